@@ -1,0 +1,67 @@
+# roughgas - build, test, benchmark.
+#   make            build build/roughgas
+#   make run        install missing Debian packages, build, run on defaults
+#   make test       every test (unit, engine, physics, CLI; unit tests also
+#                   under AddressSanitizer + UBSan); ends "N passed, N failed"
+#   make bench      the speed benchmark
+# WERROR=1 turns warnings into errors (CI does).
+
+CC      ?= gcc
+OPT     ?= -O2
+WARN     = -Wall -Wextra -Wshadow -Wconversion -Wdouble-promotion \
+           -Wmissing-prototypes -Wstrict-prototypes
+ifeq ($(WERROR),1)
+WARN    += -Werror
+endif
+# -ffp-contract=off: no fused multiply-add, so a seed gives the same bits
+# whatever the compiler decides to contract.
+CFLAGS  ?= $(OPT) -g
+CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off
+LDLIBS   = -linih -lm
+
+SRC      = $(filter-out src/main.c,$(wildcard src/*.c))
+HDR      = $(wildcard src/*.h)
+TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
+UNIT     = test_collide test_predict test_equeue test_stats test_observe
+
+B        = build
+A        = build-asan
+ASANFLAGS = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer \
+            -fno-sanitize-recover=all
+
+.PHONY: all run test bench deps clean check-format
+all: $(B)/roughgas
+
+$(B)/%.o: src/%.c $(HDR) | $(B)
+	$(CC) $(CFLAGS) -c $< -o $@
+$(B)/libroughgas.a: $(patsubst src/%.c,$(B)/%.o,$(SRC))
+	ar rcs $@ $^
+$(B)/roughgas: $(B)/main.o $(B)/libroughgas.a
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+$(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a
+	$(CC) $(CFLAGS) -Isrc $< $(B)/libroughgas.a $(LDLIBS) -o $@
+
+$(A)/%.o: src/%.c $(HDR) | $(A)
+	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
+$(A)/libroughgas.a: $(patsubst src/%.c,$(A)/%.o,$(SRC))
+	ar rcs $@ $^
+$(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a
+	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc $< $(A)/libroughgas.a $(LDLIBS) -o $@
+
+$(B) $(A):
+	mkdir -p $@
+
+deps:
+	@sh tools/deps.sh
+
+run: deps $(B)/roughgas
+	$(B)/roughgas run
+
+test: $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
+	@sh tests/run.sh "$(TESTS)" "$(UNIT)"
+
+bench: $(B)/roughgas
+	$(B)/roughgas bench
+
+clean:
+	rm -rf $(B) $(A)

@@ -1,0 +1,35 @@
+/*
+ * equeue.h - the event queue (prefix rgq_).
+ *
+ * Holds exactly one future event time per id (particles 0..n-1 and any extra
+ * ids the caller reserves), so stale events never pile up: scheduling an id
+ * again replaces its time. Invariant: rgq_min() is an id of least time;
+ * ties are broken by the smaller id so that runs are reproducible.
+ * Implementation: an indexed binary heap (O(log n) per update).
+ */
+#ifndef RG_EQUEUE_H
+#define RG_EQUEUE_H
+
+#include <stddef.h>
+
+typedef struct rg_equeue rg_equeue;
+
+/* All n ids start at time +INFINITY. Returns NULL when out of memory. */
+rg_equeue *rgq_create(int n);
+void rgq_destroy(rg_equeue *q); /* NULL is a no-op */
+
+void rgq_set(rg_equeue *q, int id, double t);
+double rgq_time(const rg_equeue *q, int id);
+int rgq_min(const rg_equeue *q);
+double rgq_min_time(const rg_equeue *q);
+
+/* Replace every time t by a + b t (b > 0 keeps the order); used when the
+ * clock is re-based (b = 1) and when velocities are rescaled. */
+void rgq_affine(rg_equeue *q, double a, double b);
+
+/* 0 when the heap order and index hold; otherwise 1 and a message. */
+int rgq_check(const rg_equeue *q, char *msg, size_t len);
+
+size_t rgq_bytes(const rg_equeue *q);
+
+#endif

@@ -1,0 +1,182 @@
+/*
+ * init.c - initial positions, velocities and spins (see init.h).
+ *
+ * Random insertion uses a scratch grid of cells at least d wide, so a trial
+ * position is tested against the spheres of 27 cells only; when a trial fails
+ * too often the lattice is used instead.
+ */
+#include "init.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#define INSERT_PHI_MAX 0.25 /* above this, go straight to the lattice */
+#define INSERT_TRIES 2000   /* failed trials per sphere before giving up */
+
+static int fcc_cells(int N)
+{
+    int M = 1;
+    while (4 * M * M * M < N) M++;
+    return M;
+}
+
+double rgi_phi_max(int N)
+{
+    /* FCC with M^3 unit cells of side a = sqrt(2) d: L = M sqrt(2) */
+    double M = fcc_cells(N);
+    double L = M * sqrt(2.0);
+    return N * (M_PI / 6.0) / (L * L * L);
+}
+
+static double wrap_delta(double d, double L)
+{
+    if (d > 0.5 * L) d -= L;
+    if (d < -0.5 * L) d += L;
+    return d;
+}
+
+static double dist2_periodic(rg_vec3 a, rg_vec3 b, double L)
+{
+    double dx = wrap_delta(a.x - b.x, L), dy = wrap_delta(a.y - b.y, L),
+           dz = wrap_delta(a.z - b.z, L);
+    return dx * dx + dy * dy + dz * dz;
+}
+
+static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
+{
+    int M = fcc_cells(N);
+    int nsite = 4 * M * M * M;
+    double a = L / M;
+    if (a / sqrt(2.0) < 1.0 + 1e-12) return -1;
+    int *site = malloc((size_t)nsite * sizeof *site);
+    if (!site) return -1;
+    for (int k = 0; k < nsite; k++) site[k] = k;
+    static const double basis[4][3] = {
+        {0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+    /* jitter that keeps nearest neighbours (a/sqrt 2 apart) at least d apart */
+    double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
+    for (int k = 0; k < N; k++) {
+        /* partial Fisher-Yates: site[k] is a uniformly chosen unused site */
+        int pick = k + (int)(rgrng_uniform(g) * (nsite - k));
+        int tmp = site[k];
+        site[k] = site[pick];
+        site[pick] = tmp;
+        int sidx = site[k], b = sidx % 4, cell = sidx / 4;
+        int ix = cell % M, iy = (cell / M) % M, iz = cell / (M * M);
+        double p[3] = {ix + basis[b][0], iy + basis[b][1], iz + basis[b][2]};
+        double q[3];
+        for (int c = 0; c < 3; c++) {
+            q[c] = (p[c] + 0.25) * a - 0.5 * L +
+                   jitter * (2.0 * rgrng_uniform(g) - 1.0);
+            if (q[c] >= 0.5 * L) q[c] -= L;
+            if (q[c] < -0.5 * L) q[c] += L;
+        }
+        r[k] = rgv_make(q[0], q[1], q[2]);
+    }
+    free(site);
+    return 0;
+}
+
+/* Random sequential insertion; returns -1 when it gives up. */
+static int insert_positions(int N, double L, rg_rng *g, rg_vec3 *r)
+{
+    int ng = (int)floor(L);
+    if (ng > 1024) ng = 1024;
+    if (ng < 3) ng = 1; /* tiny box: test against every sphere */
+    double w = L / ng;
+    size_t ncell = (size_t)ng * (size_t)ng * (size_t)ng;
+    int *head = malloc(ncell * sizeof *head);
+    int *next = malloc((size_t)N * sizeof *next);
+    if (!head || !next) {
+        free(head);
+        free(next);
+        return -1;
+    }
+    for (size_t c = 0; c < ncell; c++) head[c] = -1;
+    int status = 0;
+    for (int k = 0; k < N && status == 0; k++) {
+        int tries = 0;
+        for (;;) {
+            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
+                                 (rgrng_uniform(g) - 0.5) * L,
+                                 (rgrng_uniform(g) - 0.5) * L);
+            int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
+                        (int)((p.z + 0.5 * L) / w)};
+            for (int a = 0; a < 3; a++) {
+                if (c[a] >= ng) c[a] = ng - 1;
+                if (c[a] < 0) c[a] = 0;
+            }
+            int ok = 1, span = ng == 1 ? 0 : 1;
+            for (int dz = -span; dz <= span && ok; dz++)
+                for (int dy = -span; dy <= span && ok; dy++)
+                    for (int dx = -span; dx <= span && ok; dx++) {
+                        int x = (c[0] + dx + ng) % ng, y = (c[1] + dy + ng) % ng,
+                            z = (c[2] + dz + ng) % ng;
+                        size_t cell = ((size_t)z * (size_t)ng + (size_t)y) *
+                                          (size_t)ng + (size_t)x;
+                        for (int j = head[cell]; j >= 0; j = next[j])
+                            if (dist2_periodic(p, r[j], L) < 1.0) ok = 0;
+                    }
+            if (ok) {
+                size_t cell = ((size_t)c[2] * (size_t)ng + (size_t)c[1]) *
+                                  (size_t)ng + (size_t)c[0];
+                r[k] = p;
+                next[k] = head[cell];
+                head[cell] = k;
+                break;
+            }
+            if (++tries >= INSERT_TRIES) {
+                status = -1;
+                break;
+            }
+        }
+    }
+    free(head);
+    free(next);
+    return status;
+}
+
+int rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
+                  size_t errlen)
+{
+    double phi = N * (M_PI / 6.0) / (L * L * L);
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, g, r) == 0) return 0;
+    if (lattice_positions(N, L, g, r) == 0) return 0;
+    snprintf(err, errlen,
+             "phi = %.4g is above what the initialiser reaches for N = %d "
+             "(at most %.4f)",
+             phi, N, rgi_phi_max(N));
+    return -1;
+}
+
+void rgi_velocities(int N, double T0, double kappa, double shear,
+                    const rg_vec3 *r, rg_rng *g, rg_vec3 *v, rg_vec3 *w)
+{
+    double inertia = 0.25 * kappa;
+    rg_vec3 sv = {0, 0, 0}, sw = {0, 0, 0};
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_make(rgrng_normal(g), rgrng_normal(g), rgrng_normal(g));
+        w[i] = rgv_make(rgrng_normal(g), rgrng_normal(g), rgrng_normal(g));
+        sv = rgv_add(sv, v[i]);
+        sw = rgv_add(sw, w[i]);
+    }
+    sv = rgv_scale(sv, 1.0 / N);
+    sw = rgv_scale(sw, 1.0 / N);
+    double cv = 0, cw = 0;
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_sub(v[i], sv);
+        w[i] = rgv_sub(w[i], sw);
+        cv += rgv_norm2(v[i]);
+        cw += rgv_norm2(w[i]);
+    }
+    /* T = <C.C>/3 = T0 and theta = I <W.W>/3 = T0 exactly */
+    double fv = cv > 0 ? sqrt(3.0 * N * T0 / cv) : 0.0;
+    double fw = cw > 0 ? sqrt(3.0 * N * T0 / (inertia * cw)) : 0.0;
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_scale(v[i], fv);
+        v[i].x += shear * r[i].y;
+        w[i] = rgv_scale(w[i], fw);
+        w[i].z -= 0.5 * shear;
+    }
+}

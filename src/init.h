@@ -1,0 +1,33 @@
+/*
+ * init.h - initial states (prefix rgi_).
+ *
+ * Positions: random sequential insertion for dilute systems, an FCC lattice
+ * (a random subset of its sites) for dense ones; never two spheres closer
+ * than d. Velocities and spins: Gaussian at a chosen temperature with zero
+ * net peculiar momentum and zero net spin fluctuation, then the mean shear
+ * flow u = shear y x_hat and the fluid's mean spin -(shear/2) z_hat added.
+ * All coordinates here are public ones (origin at the box centre).
+ */
+#ifndef RG_INIT_H
+#define RG_INIT_H
+
+#include <stddef.h>
+
+#include "rng.h"
+#include "vec.h"
+
+/* Highest volume fraction rgi_positions can reach for N spheres. */
+double rgi_phi_max(int N);
+
+/* N positions in [-L/2, L/2)^3 with all pair distances >= 1 (through
+ * periodic images). Returns 0, or -1 with a message when impossible. */
+int rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
+                  size_t errlen);
+
+/* Gaussian velocities at translational temperature T0 and spins at rotational
+ * temperature T0 (I = kappa/4), both rescaled to exactly T0 with zero mean,
+ * then the mean flow shear * y x_hat and mean spin -(shear/2) z_hat added. */
+void rgi_velocities(int N, double T0, double kappa, double shear,
+                    const rg_vec3 *r, rg_rng *g, rg_vec3 *v, rg_vec3 *w);
+
+#endif

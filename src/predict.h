@@ -1,0 +1,53 @@
+/*
+ * predict.h - event-time prediction for free flight (prefix rgp_).
+ *
+ * Header-only: both functions sit in the engine's innermost loops.
+ *
+ * Pure functions of relative position and velocity. Between events particles
+ * move in straight lines, so a pair collides at the smaller root of
+ * |dr + dv t|^2 = d^2, computed in the cancellation-free form
+ * t = c / (-b + sqrt(b^2 - dv^2 c)) with b = dr.dv, c = dr^2 - d^2.
+ * Round-off overlaps never stall a run (Bannerman et al., Comp. Part. Mech. 1,
+ * 191 (2014)): an overlapping pair that approaches collides at once (t = 0);
+ * one that recedes is ignored until it has separated.
+ */
+#ifndef RG_PREDICT_H
+#define RG_PREDICT_H
+
+#include <math.h>
+
+#include "vec.h"
+
+/* Time until contact of j relative to i. dr = r_j - r_i, dv = v_j - v_i,
+ * d2 = diameter squared. Returns INFINITY when the pair never meets.
+ * Inline: it is the innermost call of the engine. */
+static inline double rgp_pair_time(rg_vec3 dr, rg_vec3 dv, double d2)
+{
+    double b = rgv_dot(dr, dv);
+    if (b >= 0.0) return (double)INFINITY; /* receding or at rest */
+    double c = rgv_norm2(dr) - d2;
+    if (c <= 0.0) return 0.0; /* touching or overlapping and approaching */
+    double a = rgv_norm2(dv);
+    double disc = b * b - a * c;
+    if (disc <= 0.0) return (double)INFINITY; /* misses */
+    /* smaller root (-b - sqrt(disc)) / a, written without cancellation */
+    return c / (-b + sqrt(disc));
+}
+
+/* Time until a coordinate moving with velocity vel leaves [lo, hi) through
+ * the wall it moves towards; INFINITY when vel == 0, and 0 (never negative)
+ * when it is already past that wall by round-off. */
+static inline double rgp_wall_time(double pos, double vel, double lo,
+                                   double hi)
+{
+    double t;
+    if (vel > 0.0)
+        t = (hi - pos) / vel;
+    else if (vel < 0.0)
+        t = (lo - pos) / vel;
+    else
+        return (double)INFINITY;
+    return t > 0.0 ? t : 0.0;
+}
+
+#endif

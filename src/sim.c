@@ -1,0 +1,864 @@
+/*
+ * sim.c - the event-driven engine (see sim.h for the model and invariants).
+ *
+ * Internal coordinates run over [0, L) in each direction (public ones are
+ * these minus L/2). The box is cut into nc^3 cubic cells of width w >= d.
+ * Each particle i has one scheduled event in the queue under id i, the
+ * earlier of two remembered candidates: its first collision found so far
+ * (partner coll_partner[i], valid while that partner's collision counter
+ * still equals coll_count[i]) and its next cell crossing. Under shear, queue
+ * id N is the window-shift event.
+ *
+ * A full prediction scans all neighbour cells. After a crossing whose
+ * remembered collision is still valid, only the slab of cells that has just
+ * come into range is scanned: every other neighbour was scanned before and
+ * was no earlier than the remembered partner, or has since changed course
+ * and then scanned i itself. Crossings next to the sheared boundary, where
+ * the neighbourhood is not a simple slab shift, get a full scan.
+ *
+ * Lees-Edwards cell windows: with delta(t) in [k w, (k+1) w), the image (above
+ * the box) of row-0 cell cu lies at x in [(cu + delta/w) w, ...), so a cell
+ * cx of the top row meets the image cells cu = cx-2-k .. cx+1-k, and a cell cx
+ * of row 0 meets the image (below) of top-row cells cu = cx-1+k .. cx+2+k.
+ * When delta passes (k+1) w one new image cell enters each top-row window;
+ * the shift event scans just that cell for every top-row particle (the
+ * windows are symmetric, so the bottom rows need no scan).
+ */
+#include "sim.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "equeue.h"
+#include "init.h"
+#include "predict.h"
+#include "rng.h"
+
+/* Hot per-particle data, one 64-byte record. */
+typedef struct {
+    rg_vec3 r;   /* internal position at time t */
+    double t;    /* the particle's own time (since the last re-base) */
+    rg_vec3 v;   /* lab-frame velocity */
+    uint32_t cell;  /* cell coordinates packed as x | y << 10 | z << 20 */
+    uint32_t count; /* collisions this particle has had (mod 2^32) */
+} particle;
+
+struct rg_sim {
+    rg_params p;      /* parameters as given */
+    rg_material mat;  /* collision parameters, d = 1 */
+    int N;            /* number of particles */
+    double L;         /* box side */
+    int nc;           /* cells per side (>= 3) */
+    int ncell;        /* nc^3 */
+    double w;         /* cell width L / nc */
+    double inv_w;     /* 1 / w */
+    double shear;     /* gamma_dot */
+    double vshear;    /* shear L: velocity of the image above */
+
+    particle *pt;     /* [N] hot state */
+    rg_vec3 *spin;    /* [N] angular velocities */
+    double *coll_t;   /* [N] time of the earliest collision found, or inf */
+    int *coll_partner; /* [N] its partner, -1 when none */
+    uint32_t *coll_count; /* [N] the partner's count when it was found */
+    double *cross_t;  /* [N] time of the next cell crossing */
+    signed char *cross_dir; /* [N] its wall: 2 * dim + (1 if moving up) */
+    int *head;        /* [ncell] first particle of each cell, -1 if none */
+    int *next, *prev; /* [N] doubly linked cell lists, -1 terminated */
+    rg_equeue *q;     /* N (+1 under shear) event ids */
+
+    double t;         /* current time since the last re-base */
+    double t_base;    /* time of the last re-base since the start */
+    int kshift;       /* delta in [kshift w, (kshift+1) w) */
+    double t_ref;     /* time at which delta was kshift w exactly */
+    double dt_shift;  /* w / (shear L): time between window shifts */
+
+    uint64_t ncoll;   /* binary collisions processed */
+    uint64_t nevent;  /* events processed, stale ones included */
+};
+
+/* ------------------------------------------------------------------ */
+/* parameters                                                          */
+
+void rgs_params_default(rg_params *p)
+{
+    p->N = 8000;
+    p->phi = 0.01;
+    p->e = 0.9;
+    p->beta = 0.0;
+    p->kappa = 0.4;
+    p->shear = 1.0;
+    p->T0 = 1.0;
+    p->seed = 1;
+    p->cell = 0.0;
+}
+
+double rgs_box_side(int N, double phi)
+{
+    return cbrt(N * (M_PI / 6.0) / phi);
+}
+
+rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
+{
+#define BAD(...)                                                            \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        return RG_ERR_PARAM;                                                \
+    } while (0)
+    if (p->N < 2 || p->N > 100000000)
+        BAD("N = %d is out of range: need 2 <= N <= 100000000", p->N);
+    if (!(p->phi > 0.0 && p->phi < 0.74))
+        BAD("phi = %g is out of range: need 0 < phi < 0.74", p->phi);
+    if (!(p->e >= 0.0 && p->e <= 1.0))
+        BAD("e = %g is out of range: need 0 <= e <= 1", p->e);
+    if (!(p->beta >= -1.0 && p->beta <= 1.0))
+        BAD("beta = %g is out of range: need -1 <= beta <= 1", p->beta);
+    if (!(p->kappa > 0.0 && p->kappa <= 2.0 / 3.0 + 1e-12))
+        BAD("kappa = %g is out of range: need 0 < kappa <= 2/3", p->kappa);
+    if (!(p->shear >= 0.0 && p->shear < 1e6))
+        BAD("shear = %g is out of range: need 0 <= shear < 1e6", p->shear);
+    if (!(p->T0 > 0.0 && p->T0 < 1e12))
+        BAD("T0 = %g is out of range: need 0 < T0 < 1e12", p->T0);
+    if (!(p->cell == 0.0 || (p->cell >= 1.0 && p->cell < 1e6)))
+        BAD("cell = %g is out of range: need 0 (automatic) or >= 1", p->cell);
+    double L = rgs_box_side(p->N, p->phi);
+    if (L < 3.0)
+        BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
+            "a lower phi (%g)", L, p->N, p->phi);
+    return RG_OK;
+#undef BAD
+}
+
+/* Cell width: at least d; in dilute gases wider, so that a flight crosses
+ * fewer walls (the value per density comes from the benchmark). */
+static double auto_cell_width(double phi)
+{
+    double n = phi * 6.0 / M_PI;
+    double w = 0.9 / cbrt(n);
+    return w > 1.0 ? w : 1.0;
+}
+
+/* ------------------------------------------------------------------ */
+/* cell lists                                                          */
+
+#define CELL_MAX 1023 /* cells per side: coordinates packed in 10 bits */
+
+static inline int cell_of(int x, int y, int z, int nc)
+{
+    return (z * nc + y) * nc + x;
+}
+
+static inline uint32_t cell_pack(int x, int y, int z)
+{
+    return (uint32_t)x | (uint32_t)y << 10 | (uint32_t)z << 20;
+}
+
+/* the particle's cell coordinates */
+static inline void cell_coords(const particle *a, int idx[3])
+{
+    idx[0] = (int)(a->cell & 1023u);
+    idx[1] = (int)(a->cell >> 10 & 1023u);
+    idx[2] = (int)(a->cell >> 20);
+}
+
+static inline int cell_index(const rg_sim *s, const particle *a)
+{
+    int idx[3];
+    cell_coords(a, idx);
+    return cell_of(idx[0], idx[1], idx[2], s->nc);
+}
+
+static void cell_insert(rg_sim *s, int i, int x, int y, int z)
+{
+    int c = cell_of(x, y, z, s->nc);
+    s->pt[i].cell = cell_pack(x, y, z);
+    s->prev[i] = -1;
+    s->next[i] = s->head[c];
+    if (s->head[c] >= 0) s->prev[s->head[c]] = i;
+    s->head[c] = i;
+}
+
+static void cell_remove(rg_sim *s, int i)
+{
+    int c = cell_index(s, &s->pt[i]);
+    if (s->prev[i] >= 0)
+        s->next[s->prev[i]] = s->next[i];
+    else
+        s->head[c] = s->next[i];
+    if (s->next[i] >= 0) s->prev[s->next[i]] = s->prev[i];
+}
+
+static inline int coord_cell(const rg_sim *s, double x)
+{
+    int c = (int)(x * s->inv_w);
+    if (c < 0) c = 0;
+    if (c >= s->nc) c = s->nc - 1;
+    return c;
+}
+
+/* ------------------------------------------------------------------ */
+/* time and the Lees-Edwards offset                                    */
+
+static inline double shear_offset(const rg_sim *s, double t)
+{
+    return s->kshift * s->w + s->vshear * (t - s->t_ref);
+}
+
+static inline rg_vec3 pos_at(const particle *a, double t)
+{
+    return rgv_axpy(a->r, t - a->t, a->v);
+}
+
+static inline void bring_up(particle *a, double t)
+{
+    a->r = pos_at(a, t);
+    a->t = t;
+}
+
+/* ------------------------------------------------------------------ */
+/* prediction                                                          */
+
+typedef struct {
+    double tau;  /* time until the event, from now */
+    int partner; /* -1: none */
+} best_event;
+
+/* Scan one cell, seen through an image shifted by (sr, sv), for the first
+ * collision with i (whose position at time t is ri). */
+static inline void scan_cell(const rg_sim *s, int i, int c, rg_vec3 ri,
+                             rg_vec3 vi, rg_vec3 sr, double svx,
+                             best_event *best)
+{
+    double t = s->t;
+    for (int j = s->head[c]; j >= 0; j = s->next[j]) {
+        if (j == i) continue;
+        const particle *b = &s->pt[j];
+        rg_vec3 dr = rgv_sub(rgv_add(pos_at(b, t), sr), ri);
+        rg_vec3 dv = rgv_sub(b->v, vi);
+        dv.x += svx;
+        double tau = rgp_pair_time(dr, dv, 1.0);
+        if (tau < best->tau) {
+            best->tau = tau;
+            best->partner = j;
+        }
+    }
+}
+
+/* Wrap an unwrapped cell index cu into [0, nc) and return the shift, in
+ * multiples of L, of the image it stands for. */
+static inline int wrap_cell(int cu, int nc, int *wraps)
+{
+    /* cu lies in [-nc - 1, 2 nc]: at most two steps, and no division */
+    int k = 0;
+    while (cu < 0) cu += nc, k--;
+    while (cu >= nc) cu -= nc, k++;
+    *wraps = k;
+    return cu;
+}
+
+/* Scan the neighbour cells of i with offsets lo[k] <= d_k <= hi[k] from its
+ * own cell (all 27: lo = -1, hi = 1). Rows across the sheared boundary are
+ * seen as windows of four image cells, whatever the x range asked. */
+static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                       const int lo[3], const int hi[3], best_event *best)
+{
+    int nc = s->nc, idx[3];
+    cell_coords(&s->pt[i], idx);
+    int cx = idx[0], cy = idx[1], cz = idx[2];
+    double L = s->L;
+    for (int dz = lo[2]; dz <= hi[2]; dz++) {
+        int wz, z = wrap_cell(cz + dz, nc, &wz);
+        for (int dy = lo[1]; dy <= hi[1]; dy++) {
+            int x0 = cx + lo[0], x1 = cx + hi[0], wy;
+            int y = wrap_cell(cy + dy, nc, &wy);
+            double sx = 0.0, svx = 0.0;
+            if (wy != 0 && s->vshear != 0.0) {
+                double delta = shear_offset(s, s->t);
+                if (wy > 0) {
+                    x0 = cx - 2 - s->kshift;
+                    sx = delta;
+                    svx = s->vshear;
+                } else {
+                    x0 = cx - 1 + s->kshift;
+                    sx = -delta;
+                    svx = -s->vshear;
+                }
+                x1 = x0 + 3;
+            }
+            for (int xu = x0; xu <= x1; xu++) {
+                int wx, x = wrap_cell(xu, nc, &wx);
+                rg_vec3 sr = rgv_make(sx + wx * L, wy * L, wz * L);
+                scan_cell(s, i, cell_of(x, y, z, nc), ri, vi, sr, svx, best);
+            }
+        }
+    }
+}
+
+/* Time and wall of i's next cell crossing. */
+static double crossing(const rg_sim *s, const particle *a, int *dir)
+{
+    int nc = s->nc, idx[3];
+    cell_coords(a, idx);
+    double r[3] = {a->r.x, a->r.y, a->r.z}, v[3] = {a->v.x, a->v.y, a->v.z};
+    double best = INFINITY;
+    *dir = -1;
+    for (int k = 0; k < 3; k++) {
+        double lo = idx[k] * s->w;
+        double hi = idx[k] == nc - 1 ? s->L : (idx[k] + 1) * s->w;
+        double tk = rgp_wall_time(r[k], v[k], lo, hi);
+        if (tk < best) {
+            best = tk;
+            *dir = 2 * k + (v[k] > 0.0);
+        }
+    }
+    return best;
+}
+
+static inline void schedule(rg_sim *s, int i)
+{
+    double tc = s->coll_t[i], tx = s->cross_t[i];
+    rgq_set(s->q, i, tc <= tx ? tc : tx);
+}
+
+static void remember(rg_sim *s, int i, const best_event *best)
+{
+    if (best->partner >= 0) {
+        s->coll_t[i] = s->t + best->tau;
+        s->coll_partner[i] = best->partner;
+        s->coll_count[i] = s->pt[best->partner].count;
+    } else {
+        s->coll_t[i] = INFINITY;
+        s->coll_partner[i] = -1;
+    }
+}
+
+static void predict_crossing(rg_sim *s, int i)
+{
+    int dir;
+    s->cross_t[i] = s->t + crossing(s, &s->pt[i], &dir);
+    s->cross_dir[i] = (signed char)dir;
+}
+
+/* Predict i's next event from scratch; i must be at the current time. */
+static void predict(rg_sim *s, int i)
+{
+    static const int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
+    particle *a = &s->pt[i];
+    best_event best = {INFINITY, -1};
+    scan_range(s, i, a->r, a->v, lo, hi, &best);
+    remember(s, i, &best);
+    predict_crossing(s, i);
+    schedule(s, i);
+}
+
+/* After i crossed wall dir into its new cell: keep the remembered collision
+ * when still valid and scan only the slab that came into range. */
+static void predict_after_crossing(rg_sim *s, int i, int dir, int edge_row)
+{
+    int p = s->coll_partner[i];
+    if (edge_row || (p >= 0 && s->pt[p].count != s->coll_count[i])) {
+        predict(s, i);
+        return;
+    }
+    int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1}, k = dir >> 1;
+    lo[k] = hi[k] = (dir & 1) ? 1 : -1;
+    particle *a = &s->pt[i];
+    best_event best = {p >= 0 ? s->coll_t[i] - s->t : (double)INFINITY, p};
+    scan_range(s, i, a->r, a->v, lo, hi, &best);
+    remember(s, i, &best);
+    predict_crossing(s, i);
+    schedule(s, i);
+}
+
+/* ------------------------------------------------------------------ */
+/* events                                                              */
+
+static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
+{
+    particle *a = &s->pt[i], *b = &s->pt[j];
+    double t = s->t, L = s->L;
+    bring_up(a, t);
+    bring_up(b, t);
+    /* the image of j nearest to i: across y first (it carries the shift) */
+    rg_vec3 rj = b->r, vj = b->v;
+    int image = 0;
+    double dy = rj.y - a->r.y;
+    if (dy > 0.5 * L) image = -1;
+    else if (dy < -0.5 * L) image = 1;
+    if (image != 0) {
+        double delta = s->vshear != 0.0 ? shear_offset(s, t) : 0.0;
+        rj.y += image * L;
+        rj.x += image * delta;
+        vj.x += image * s->vshear;
+    }
+    double dx = rj.x - a->r.x;
+    while (dx > 0.5 * L) dx -= L, rj.x -= L;
+    while (dx < -0.5 * L) dx += L, rj.x += L;
+    double dz = rj.z - a->r.z;
+    if (dz > 0.5 * L) rj.z -= L;
+    else if (dz < -0.5 * L) rj.z += L;
+
+    rg_vec3 rij = rgv_sub(a->r, rj);
+    rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
+    rg_collision out;
+    rgc_collide(&s->mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    vj.x -= image * s->vshear;
+    b->v = vj;
+    a->count++;
+    b->count++;
+    s->ncoll++;
+    if (ev) {
+        ev->kind = RG_EV_COLLISION;
+        ev->j = j;
+        ev->image = image;
+        ev->rij = rij;
+        ev->impulse = out.impulse;
+        ev->gn = out.gn;
+        ev->dE = out.dE;
+    }
+    predict(s, i);
+    predict(s, j);
+}
+
+static void do_crossing(rg_sim *s, int i)
+{
+    particle *a = &s->pt[i];
+    int nc = s->nc, dir = s->cross_dir[i], idx[3];
+    cell_coords(a, idx);
+    int old_row = idx[1];
+    int k = dir >> 1, up = dir & 1;
+    bring_up(a, s->t);
+    cell_remove(s, i);
+    idx[k] += up ? 1 : -1;
+    if (idx[k] == nc || idx[k] < 0) {
+        double sign = idx[k] == nc ? 1.0 : -1.0;
+        idx[k] = idx[k] == nc ? 0 : nc - 1;
+        if (k == 0) a->r.x -= sign * s->L;
+        if (k == 2) a->r.z -= sign * s->L;
+        if (k == 1) {
+            a->r.y -= sign * s->L;
+            if (s->vshear != 0.0) {
+                /* Lees-Edwards: re-enter shifted and slowed by the image's
+                 * motion (physics.md) */
+                a->r.x -= sign * shear_offset(s, s->t);
+                a->v.x -= sign * s->vshear;
+                while (a->r.x >= s->L) a->r.x -= s->L;
+                while (a->r.x < 0.0) a->r.x += s->L;
+                idx[0] = coord_cell(s, a->r.x);
+            }
+        }
+    }
+    int edge_row = s->vshear != 0.0 &&
+                   (old_row == 0 || old_row == nc - 1 || idx[1] == 0 ||
+                    idx[1] == nc - 1);
+    cell_insert(s, i, idx[0], idx[1], idx[2]);
+    predict_after_crossing(s, i, dir, edge_row);
+}
+
+/* delta has reached (k+1) w: advance the windows and scan the image cell
+ * that has just entered each top-row window. */
+static void do_shift(rg_sim *s)
+{
+    int nc = s->nc;
+    s->kshift++;
+    if (s->kshift == nc) s->kshift = 0; /* delta wraps from L to 0 */
+    s->t_ref = s->t;
+    rgq_set(s->q, s->N, s->t + s->dt_shift);
+    double delta = s->kshift * s->w, L = s->L;
+    for (int cz = 0; cz < nc; cz++)
+        for (int cx = 0; cx < nc; cx++) {
+            int c = cell_of(cx, nc - 1, cz, nc);
+            if (s->head[c] < 0) continue;
+            int wx, x = wrap_cell(cx - 2 - s->kshift, nc, &wx);
+            for (int i = s->head[c]; i >= 0; i = s->next[i]) {
+                const particle *a = &s->pt[i];
+                rg_vec3 ri = pos_at(a, s->t);
+                best_event best = {s->coll_t[i] - s->t, -2};
+                for (int dz = -1; dz <= 1; dz++) {
+                    int wz, z = wrap_cell(cz + dz, nc, &wz);
+                    rg_vec3 sr = rgv_make(delta + wx * L, L, wz * L);
+                    scan_cell(s, i, cell_of(x, 0, z, nc), ri, a->v, sr,
+                              s->vshear, &best);
+                }
+                if (best.partner >= 0) {
+                    remember(s, i, &best);
+                    schedule(s, i);
+                }
+            }
+        }
+}
+
+rg_status rgs_step(rg_sim *s, rg_event *ev)
+{
+    int id = rgq_min(s->q);
+    double t = rgq_min_time(s->q);
+    if (!isfinite(t)) return RG_END;
+    s->t = t;
+    s->nevent++;
+    if (ev) {
+        ev->t = s->t_base + t;
+        ev->i = id < s->N ? id : -1;
+        ev->j = -1;
+        ev->image = 0;
+    }
+    if (id == s->N) {
+        do_shift(s);
+        if (ev) ev->kind = RG_EV_SHIFT;
+        return RG_OK;
+    }
+    int j = s->coll_partner[id];
+    if (j < 0 || s->cross_t[id] < s->coll_t[id]) {
+        do_crossing(s, id);
+        if (ev) ev->kind = RG_EV_CELL;
+    } else if (s->pt[j].count != s->coll_count[id]) {
+        bring_up(&s->pt[id], t);
+        predict(s, id);
+        if (ev) ev->kind = RG_EV_STALE;
+    } else {
+        do_collision(s, id, j, ev);
+    }
+    return RG_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* creation                                                            */
+
+static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
+                           size_t errlen)
+{
+    rg_status st = rgs_params_check(p, err, errlen);
+    if (st != RG_OK) return st;
+    rg_sim *s = calloc(1, sizeof *s);
+    if (!s) goto nomem;
+    s->p = *p;
+    s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
+    s->N = p->N;
+    s->L = rgs_box_side(p->N, p->phi);
+    double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
+    s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
+    if (s->nc > CELL_MAX) s->nc = CELL_MAX;
+    if (s->nc < 3) {
+        snprintf(err, errlen,
+                 "box side L = %.4g d holds fewer than 3 cells of width "
+                 "%.4g d: use a smaller cell width or a larger box",
+                 s->L, wmin);
+        free(s);
+        return RG_ERR_PARAM;
+    }
+    s->ncell = s->nc * s->nc * s->nc;
+    s->w = s->L / s->nc;
+    s->inv_w = 1.0 / s->w;
+    s->shear = p->shear;
+    s->vshear = p->shear * s->L;
+    size_t n = (size_t)s->N;
+    s->pt = calloc(n, sizeof *s->pt);
+    s->spin = calloc(n, sizeof *s->spin);
+    s->coll_t = calloc(n, sizeof *s->coll_t);
+    s->coll_partner = calloc(n, sizeof *s->coll_partner);
+    s->coll_count = calloc(n, sizeof *s->coll_count);
+    s->cross_t = calloc(n, sizeof *s->cross_t);
+    s->cross_dir = calloc(n, sizeof *s->cross_dir);
+    s->next = calloc(n, sizeof *s->next);
+    s->prev = calloc(n, sizeof *s->prev);
+    s->head = malloc((size_t)s->ncell * sizeof *s->head);
+    s->q = rgq_create(s->N + 1);
+    if (!s->pt || !s->spin || !s->coll_t || !s->coll_partner ||
+        !s->coll_count || !s->cross_t || !s->cross_dir ||
+        !s->next || !s->prev || !s->head || !s->q) {
+        rgs_destroy(s);
+        goto nomem;
+    }
+    for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
+    s->dt_shift = s->vshear > 0.0 ? s->w / s->vshear : (double)INFINITY;
+    *out = s;
+    return RG_OK;
+nomem:
+    snprintf(err, errlen, "out of memory for N = %d", p->N);
+    return RG_ERR_NOMEM;
+}
+
+/* Load public-coordinate arrays, build the cells, check the state, predict. */
+static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
+                            const rg_vec3 *w, char *err, size_t errlen)
+{
+    double h = 0.5 * s->L;
+    for (int i = 0; i < s->N; i++) {
+        double x[9] = {r[i].x, r[i].y, r[i].z, v[i].x, v[i].y,
+                       v[i].z, w[i].x, w[i].y, w[i].z};
+        for (int k = 0; k < 9; k++)
+            if (!isfinite(x[k])) {
+                snprintf(err, errlen, "particle %d has a non-finite value", i);
+                return RG_ERR_STATE;
+            }
+        for (int k = 0; k < 3; k++)
+            if (x[k] < -h || x[k] >= h) {
+                snprintf(err, errlen,
+                         "particle %d lies outside the box [-%.6g, %.6g)", i, h,
+                         h);
+                return RG_ERR_STATE;
+            }
+        particle *a = &s->pt[i];
+        a->r = rgv_make(r[i].x + h, r[i].y + h, r[i].z + h);
+        /* r + h can round up to L */
+        if (a->r.x >= s->L) a->r.x = 0.0;
+        if (a->r.y >= s->L) a->r.y = 0.0;
+        if (a->r.z >= s->L) a->r.z = 0.0;
+        a->v = v[i];
+        a->t = 0.0;
+        a->count = 0;
+        s->spin[i] = w[i];
+        cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
+                    coord_cell(s, a->r.z));
+    }
+    char msg[256];
+    if (rgs_check(s, msg, sizeof msg) != 0) {
+        snprintf(err, errlen, "inconsistent state: %s", msg);
+        return RG_ERR_STATE;
+    }
+    for (int i = 0; i < s->N; i++) predict(s, i);
+    if (s->vshear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
+    return RG_OK;
+}
+
+rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
+                           const rg_vec3 *v, const rg_vec3 *w, rg_sim **out,
+                           char *err, size_t errlen)
+{
+    rg_sim *s = NULL;
+    rg_status st = alloc_sim(p, &s, err, errlen);
+    if (st != RG_OK) return st;
+    st = load_state(s, r, v, w, err, errlen);
+    if (st != RG_OK) {
+        rgs_destroy(s);
+        return st;
+    }
+    *out = s;
+    return RG_OK;
+}
+
+rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
+                     size_t errlen)
+{
+    rg_status st = rgs_params_check(p, err, errlen);
+    if (st != RG_OK) return st;
+    double L = rgs_box_side(p->N, p->phi);
+    size_t n = (size_t)p->N;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
+            *w = malloc(n * sizeof *w);
+    if (!r || !v || !w) {
+        free(r);
+        free(v);
+        free(w);
+        snprintf(err, errlen, "out of memory for N = %d", p->N);
+        return RG_ERR_NOMEM;
+    }
+    rg_rng g;
+    rgrng_seed(&g, p->seed);
+    if (rgi_positions(p->N, L, &g, r, err, errlen) != 0) {
+        st = RG_ERR_DENSITY;
+    } else {
+        rgi_velocities(p->N, p->T0, p->kappa, p->shear, r, &g, v, w);
+        st = rgs_create_state(p, r, v, w, out, err, errlen);
+    }
+    free(r);
+    free(v);
+    free(w);
+    return st;
+}
+
+void rgs_destroy(rg_sim *s)
+{
+    if (!s) return;
+    free(s->pt);
+    free(s->spin);
+    free(s->coll_t);
+    free(s->coll_partner);
+    free(s->coll_count);
+    free(s->cross_t);
+    free(s->cross_dir);
+    free(s->head);
+    free(s->next);
+    free(s->prev);
+    rgq_destroy(s->q);
+    free(s);
+}
+
+/* ------------------------------------------------------------------ */
+/* whole-state operations                                              */
+
+void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
+{
+    double h = 0.5 * s->L;
+    for (int i = 0; i < s->N; i++) {
+        const particle *a = &s->pt[i];
+        if (r) {
+            rg_vec3 p = pos_at(a, s->t);
+            r[i] = rgv_make(p.x - h, p.y - h, p.z - h);
+        }
+        if (v) v[i] = a->v;
+        if (w) w[i] = s->spin[i];
+    }
+}
+
+void rgs_rebase(rg_sim *s)
+{
+    double t = s->t;
+    for (int i = 0; i < s->N; i++) {
+        bring_up(&s->pt[i], t);
+        s->pt[i].t = 0.0;
+    }
+    rgq_affine(s->q, -t, 1.0);
+    s->t_ref -= t;
+    s->t_base += t;
+    s->t = 0.0;
+}
+
+rg_status rgs_rescale(rg_sim *s, double f)
+{
+    if (s->vshear != 0.0 || !(f > 0.0) || !isfinite(f)) return RG_ERR_PARAM;
+    for (int i = 0; i < s->N; i++) {
+        bring_up(&s->pt[i], s->t);
+        s->pt[i].v = rgv_scale(s->pt[i].v, f);
+        s->spin[i] = rgv_scale(s->spin[i], f);
+    }
+    for (int i = 0; i < s->N; i++) predict(s, i);
+    return RG_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* the checker                                                         */
+
+int rgs_check(const rg_sim *s, char *msg, size_t len)
+{
+    int nc = s->nc;
+    double tol = 1e-9 * s->L + 1e-12;
+    /* every particle listed once, in the cell that contains it */
+    int listed = 0;
+    for (int c = 0; c < s->ncell; c++)
+        for (int i = s->head[c], prev = -1; i >= 0; prev = i, i = s->next[i]) {
+            if (cell_index(s, &s->pt[i]) != c || s->prev[i] != prev) {
+                snprintf(msg, len, "cell list of cell %d broken at particle %d",
+                         c, i);
+                return 1;
+            }
+            if (++listed > s->N) {
+                snprintf(msg, len, "cell lists hold more than N particles");
+                return 1;
+            }
+        }
+    if (listed != s->N) {
+        snprintf(msg, len, "cell lists hold %d of %d particles", listed, s->N);
+        return 1;
+    }
+    for (int i = 0; i < s->N; i++) {
+        const particle *a = &s->pt[i];
+        rg_vec3 p = pos_at(a, s->t);
+        double x[3] = {p.x, p.y, p.z};
+        int idx[3];
+        cell_coords(a, idx);
+        if (!isfinite(p.x + p.y + p.z + a->v.x + a->v.y + a->v.z +
+                      s->spin[i].x + s->spin[i].y + s->spin[i].z)) {
+            snprintf(msg, len, "particle %d has a non-finite value", i);
+            return 1;
+        }
+        if (a->t > s->t) {
+            snprintf(msg, len, "particle %d is ahead of the clock", i);
+            return 1;
+        }
+        for (int k = 0; k < 3; k++) {
+            double lo = idx[k] * s->w;
+            double hi = idx[k] == nc - 1 ? s->L : (idx[k] + 1) * s->w;
+            if (x[k] < lo - tol || x[k] > hi + tol) {
+                snprintf(msg, len,
+                         "particle %d at %.17g (axis %d) is outside its cell "
+                         "[%.17g, %.17g)",
+                         i, x[k], k, lo, hi);
+                return 1;
+            }
+        }
+        if (rgq_time(s->q, i) < s->t) {
+            snprintf(msg, len, "particle %d has an event in the past", i);
+            return 1;
+        }
+    }
+    /* no overlaps beyond round-off: every pair within the neighbour cells */
+    for (int i = 0; i < s->N; i++) {
+        const particle *a = &s->pt[i];
+        rg_vec3 ri = pos_at(a, s->t);
+        int idx[3];
+        cell_coords(a, idx);
+        int cx = idx[0], cy = idx[1], cz = idx[2];
+        for (int dz = -1; dz <= 1; dz++) {
+            int wz, z = wrap_cell(cz + dz, nc, &wz);
+            for (int dy = -1; dy <= 1; dy++) {
+                int wy, y = wrap_cell(cy + dy, nc, &wy);
+                int x0 = cx - 1, x1 = cx + 1;
+                double sx = 0.0;
+                if (wy != 0 && s->vshear != 0.0) {
+                    double delta = shear_offset(s, s->t);
+                    x0 = wy > 0 ? cx - 2 - s->kshift : cx - 1 + s->kshift;
+                    x1 = x0 + 3;
+                    sx = wy * delta;
+                }
+                for (int xu = x0; xu <= x1; xu++) {
+                    int wx, x = wrap_cell(xu, nc, &wx);
+                    rg_vec3 sr = rgv_make(sx + wx * s->L, wy * s->L, wz * s->L);
+                    for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
+                         j = s->next[j]) {
+                        if (j == i) continue;
+                        rg_vec3 d =
+                            rgv_sub(rgv_add(pos_at(&s->pt[j], s->t), sr), ri);
+                        if (rgv_norm2(d) < 1.0 - 1e-8) {
+                            snprintf(msg, len,
+                                     "particles %d and %d overlap (distance "
+                                     "%.12g)",
+                                     i, j, sqrt(rgv_norm2(d)));
+                            return 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (rgq_check(s->q, msg, len) != 0) return 1;
+    if (s->vshear != 0.0) {
+        double delta = shear_offset(s, s->t);
+        if (!(delta >= s->kshift * s->w - tol &&
+              delta <= (s->kshift + 1) * s->w + tol && delta >= -tol &&
+              delta <= s->L + tol)) {
+            snprintf(msg, len,
+                     "shear offset %.17g outside [%d w, %d w] or [0, L)", delta,
+                     s->kshift, s->kshift + 1);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* accessors                                                           */
+
+const rg_params *rgs_params(const rg_sim *s) { return &s->p; }
+const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
+int rgs_N(const rg_sim *s) { return s->N; }
+double rgs_L(const rg_sim *s) { return s->L; }
+double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
+uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
+uint64_t rgs_events(const rg_sim *s) { return s->nevent; }
+int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
+
+double rgs_shear_offset(const rg_sim *s)
+{
+    return s->vshear != 0.0 ? shear_offset(s, s->t) : 0.0;
+}
+
+size_t rgs_bytes(const rg_sim *s)
+{
+    size_t n = (size_t)s->N;
+    return sizeof *s +
+           n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->coll_t +
+                sizeof *s->coll_partner + sizeof *s->coll_count +
+                sizeof *s->cross_t + sizeof *s->cross_dir + 2 * sizeof(int)) +
+           (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
+}

@@ -1,0 +1,134 @@
+/*
+ * sim.h - the event-driven engine (prefix rgs_).
+ *
+ * N rough inelastic hard spheres (d = 1, m = 1) in a cubic box of side L,
+ * periodic in x and z; in y either periodic (shear = 0) or Lees-Edwards
+ * (shear > 0): the image above moves with +shear L in x and is shifted by
+ * delta(t) = shear L t mod L.
+ *
+ * Invariants (checked by rgs_check): no two spheres overlap beyond round-off;
+ * every particle lies in the cell it is listed in; every particle has exactly
+ * one scheduled event, none earlier than the clock; the shear offset lies in
+ * [0, L) and agrees with the cell-window counter.
+ *
+ * Public coordinates have their origin at the box centre: -L/2 <= x,y,z < L/2,
+ * so the imposed flow is u(y) = shear y x_hat (physics.md).
+ *
+ * Algorithm (Smallenburg's EDMD design, with Lees-Edwards cell windows):
+ * each particle carries its own time and is moved only when an event involves
+ * it; each has one scheduled event, the earliest of its next collision within
+ * the neighbouring cells and its next cell crossing; an event whose partner
+ * has collided since the prediction is stale (collision counters) and only
+ * triggers a new prediction. Rows next to the sheared boundary see four image
+ * cells per z-layer; a global "window shift" event fires each time delta(t)
+ * passes a multiple of the cell width so those windows stay complete.
+ */
+#ifndef RG_SIM_H
+#define RG_SIM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "collide.h"
+#include "vec.h"
+
+typedef enum {
+    RG_OK = 0,      /* success */
+    RG_END,         /* no further event exists (not an error) */
+    RG_ERR_PARAM,   /* a parameter out of range */
+    RG_ERR_DENSITY, /* the initialiser cannot reach this volume fraction */
+    RG_ERR_STATE,   /* an inconsistent state (overlap, NaN, outside the box) */
+    RG_ERR_NOMEM    /* out of memory */
+} rg_status;
+
+typedef struct {
+    int N;           /* number of spheres, >= 2 */
+    double phi;      /* volume fraction N (pi/6) / L^3, (0, 0.74) */
+    double e;        /* normal restitution [0, 1] */
+    double beta;     /* tangential restitution [-1, 1] */
+    double kappa;    /* 4 I / (m d^2), (0, 2/3] */
+    double shear;    /* shear rate gamma_dot >= 0; 0: periodic box, no shear */
+    double T0;       /* initial translational temperature (and theta), > 0 */
+    uint64_t seed;   /* random seed of the initial state */
+    double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi */
+} rg_params;
+
+/* Fill p with roughgas defaults: N 8000, phi 0.01, e 0.9, beta 0, kappa 0.4,
+ * shear 1, T0 1, seed 1, cell 0 (automatic). */
+void rgs_params_default(rg_params *p);
+
+/* Check every field; on failure writes one line naming the field and its
+ * allowed range into err and returns RG_ERR_PARAM. */
+rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen);
+
+/* Box side for N spheres at volume fraction phi. */
+double rgs_box_side(int N, double phi);
+
+typedef enum {
+    RG_EV_COLLISION = 0, /* binary collision of i and j */
+    RG_EV_CELL,          /* i crossed a cell wall (maybe the box boundary) */
+    RG_EV_SHIFT,         /* the Lees-Edwards cell window advanced by one cell */
+    RG_EV_STALE          /* i's event was invalidated; i was re-predicted */
+} rg_event_kind;
+
+typedef struct {
+    rg_event_kind kind; /* what happened */
+    double t;           /* simulation time of the event */
+    int i, j;           /* particles (j = -1 unless a collision) */
+    int image;          /* collisions: j's image is above (+1), below (-1) or
+                           in the box (0) */
+    rg_vec3 rij;        /* collisions: r_i - r_j(image) at contact, |rij| = d */
+    rg_vec3 impulse;    /* collisions: momentum given to i (j gets minus) */
+    double gn;          /* collisions: n.g before (< 0) */
+    double dE;          /* collisions: kinetic energy change (<= 0) */
+} rg_event;
+
+typedef struct rg_sim rg_sim;
+
+/* A new random initial state: non-overlapping positions (random insertion,
+ * or an FCC lattice for dense systems), Gaussian velocities and spins at T0
+ * with zero net peculiar momentum, plus the mean shear flow. */
+rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
+                     size_t errlen);
+
+/* A simulation from a given state (public coordinates; velocities in the lab
+ * frame, mean flow included). p->N and p->phi fix the box; p->seed unused. */
+rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
+                           const rg_vec3 *v, const rg_vec3 *w, rg_sim **out,
+                           char *err, size_t errlen);
+
+void rgs_destroy(rg_sim *s); /* NULL is a no-op */
+
+/* Process the next event and describe it in *ev (may be NULL). Returns RG_OK,
+ * or RG_END when no event will ever happen. */
+rg_status rgs_step(rg_sim *s, rg_event *ev);
+
+/* 0 when every invariant holds; otherwise 1 and a one-line message. */
+int rgs_check(const rg_sim *s, char *msg, size_t len);
+
+/* Copy the state at the current time into caller-owned arrays of N vectors
+ * (any may be NULL): public positions, lab velocities, spins. */
+void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w);
+
+/* Multiply every velocity and spin by f > 0 (no shear only: hard-sphere
+ * dynamics are invariant under v -> f v, t -> t / f). Future event times are
+ * rescaled with them. */
+rg_status rgs_rescale(rg_sim *s, double f);
+
+/* Bring all particles to the current time and move the time origin there, so
+ * that event times stay small and precise on long runs. rgs_time() keeps
+ * counting from the start. */
+void rgs_rebase(rg_sim *s);
+
+const rg_params *rgs_params(const rg_sim *s);
+const rg_material *rgs_material(const rg_sim *s);
+int rgs_N(const rg_sim *s);
+double rgs_L(const rg_sim *s);
+double rgs_time(const rg_sim *s);        /* simulation time since the start */
+double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
+uint64_t rgs_collisions(const rg_sim *s); /* binary collisions processed */
+uint64_t rgs_events(const rg_sim *s);     /* all events processed */
+int rgs_cells_per_side(const rg_sim *s);
+size_t rgs_bytes(const rg_sim *s);        /* heap memory held by s */
+
+#endif
