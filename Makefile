@@ -19,10 +19,11 @@ CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off
 LDLIBS   = -linih -lm
 
-SRC      = $(filter-out src/main.c,$(wildcard src/*.c))
+CLI      = src/main.c $(wildcard src/cli_*.c)
+SRC      = $(filter-out $(CLI),$(wildcard src/*.c))
 HDR      = $(wildcard src/*.h)
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_stats test_observe
+UNIT     = test_collide test_predict test_equeue test_engine
 
 B        = build
 A        = build-asan
@@ -36,7 +37,7 @@ $(B)/%.o: src/%.c $(HDR) | $(B)
 	$(CC) $(CFLAGS) -c $< -o $@
 $(B)/libroughgas.a: $(patsubst src/%.c,$(B)/%.o,$(SRC))
 	ar rcs $@ $^
-$(B)/roughgas: $(B)/main.o $(B)/libroughgas.a
+$(B)/roughgas: $(patsubst src/%.c,$(B)/%.o,$(CLI)) $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a
 	$(CC) $(CFLAGS) -Isrc $< $(B)/libroughgas.a $(LDLIBS) -o $@

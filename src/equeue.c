@@ -102,6 +102,9 @@ void rgq_affine(rg_equeue *q, double a, double b)
 {
     for (int id = 0; id < q->n; id++)
         if (isfinite(q->t[id])) q->t[id] = a + b * q->t[id];
+    /* rounding can make distinct times equal, and equal times are ordered
+     * by id: rebuild the heap (O(n)) */
+    for (int k = q->n / 2 - 1; k >= 0; k--) sift_down(q, k);
 }
 
 int rgq_check(const rg_equeue *q, char *msg, size_t len)

@@ -23,8 +23,9 @@ double rgq_time(const rg_equeue *q, int id);
 int rgq_min(const rg_equeue *q);
 double rgq_min_time(const rg_equeue *q);
 
-/* Replace every time t by a + b t (b > 0 keeps the order); used when the
- * clock is re-based (b = 1) and when velocities are rescaled. */
+/* Replace every time t by a + b t (b > 0) and restore the heap order, which
+ * rounding may have changed among near-equal times; used when the clock is
+ * re-based. */
 void rgq_affine(rg_equeue *q, double a, double b);
 
 /* 0 when the heap order and index hold; otherwise 1 and a message. */

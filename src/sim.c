@@ -538,6 +538,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
     s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
     if (s->nc > CELL_MAX) s->nc = CELL_MAX;
+    if (p->cell == 0.0 && s->nc < 3 && s->L >= 3.0) s->nc = 3; /* small box */
     if (s->nc < 3) {
         snprintf(err, errlen,
                  "box side L = %.4g d holds fewer than 3 cells of width "
@@ -707,6 +708,8 @@ void rgs_rebase(rg_sim *s)
     for (int i = 0; i < s->N; i++) {
         bring_up(&s->pt[i], t);
         s->pt[i].t = 0.0;
+        s->coll_t[i] -= t;
+        s->cross_t[i] -= t;
     }
     rgq_affine(s->q, -t, 1.0);
     s->t_ref -= t;

@@ -369,7 +369,7 @@ static void stepwise_opt(const rg_params *p, int ncoll, int rebase_every,
     rg_vec3 *v = calloc((size_t)N, sizeof *v);
     rg_vec3 *w = calloc((size_t)N, sizeof *w);
     char msg[256];
-    int bad = 0, ties = 0, nacross = 0;
+    int bad = 0, ties = 0, nacross = 0, ndone = 0;
     uint64_t nevents = 0;
     double last_t = rgs_time(s);
 
@@ -516,6 +516,7 @@ static void stepwise_opt(const rg_params *p, int ncoll, int rebase_every,
         CHECK(ev.dE <= 0.0 && fabs(ev.dE - col.dE) <= 1e-9 * vscale * vscale,
               "collision %d: dE %.17g vs %.17g", c, ev.dE, col.dE);
 
+        ndone = c + 1;
         if (rebase_every > 0 && c % rebase_every == rebase_every - 1)
             check_rebase(s, &ref, r, v, w, c);
         if (rescale_every > 0 && c % rescale_every == rescale_every - 1)
@@ -535,7 +536,7 @@ static void stepwise_opt(const rg_params *p, int ncoll, int rebase_every,
           ncoll);
     fprintf(stderr, "    %d collisions (%d across the y boundary, %d ties) "
             "in %llu events\n",
-            ncoll, nacross, ties, (unsigned long long)nevents);
+            ndone, nacross, ties, (unsigned long long)nevents);
     free(r);
     free(v);
     free(w);
@@ -1101,6 +1102,26 @@ static void t_overlap_roundoff(void)
     overlap_run(0.999999, -1.0, 0);   /* 1e-6: ignored, or refused */
 }
 
+/* Nothing moves: no event will ever happen, and that is a result. */
+static void t_at_rest(void)
+{
+    rg_params p = mkparams(2, 0.001, 0.9, 0.0, 0.4, 0.0, 1);
+    p.cell = 1.0;
+    rg_vec3 r[2] = {{-1.0, 0.0, 0.0}, {1.0, 0.0, 0.0}};
+    rg_vec3 z[2] = {{0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}};
+    rg_sim *s = make_state(&p, r, z, z);
+    if (!s) return;
+    rg_event ev;
+    CHECK(rgs_step(s, &ev) == RG_END, "a state at rest has an event");
+    CHECK(rgs_step(s, NULL) == RG_END, "a state at rest has an event (2)");
+    CHECK(rgs_collisions(s) == 0 && rgs_time(s) == 0.0, "%llu collisions, "
+          "t %g", (unsigned long long)rgs_collisions(s), rgs_time(s));
+    char msg[256] = "";
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "rgs_check: %s", msg);
+    rgs_destroy(s);
+    rgs_destroy(NULL);
+}
+
 static void refuse(const char *what, const rg_params *p, const rg_vec3 *r,
                    const rg_vec3 *v, const rg_vec3 *w)
 {
@@ -1255,6 +1276,7 @@ static const rgt_case cases[] = {
     {"touching", t_touching},
     {"touching_le", t_touching_le},
     {"overlap_roundoff", t_overlap_roundoff},
+    {"at_rest", t_at_rest},
     {"stepwise_noshear", t_stepwise_noshear},
     {"stepwise_shear1", t_stepwise_shear1},
     {"stepwise_shear2385", t_stepwise_shear2385},

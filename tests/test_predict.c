@@ -20,6 +20,8 @@
 #include "vec.h"
 
 #define EPS 2.220446049250313e-16
+/* INFINITY is a float; cast once so -Wdouble-promotion stays quiet */
+#define INF ((double)INFINITY)
 
 /* ---- helpers ---------------------------------------------------------- */
 
@@ -87,16 +89,18 @@ static double brute_time(const motion *m, long double vmax, long double tmax)
     long double t = 0.0L, tprev = 0.0L;
     long double gp = gap_at(m, 0.0L);
     if (gp <= 0.0L) return 0.0;
-    for (long iter = 0; iter < 50000000L; iter++) {
+    int found = 0;
+    for (long iter = 0; iter < 50000000L && !found; iter++) {
         long double step = gp / vmax;
         if (step < hmin) step = hmin;
         tprev = t;
         t += step;
-        if (t > tmax) return INFINITY;
+        if (t > tmax) return INF;
         long double gg = gap_at(m, t);
-        if (gg <= 0.0L) break;
-        gp = gg;
+        if (gg <= 0.0L) found = 1;
+        else gp = gg;
     }
+    if (!found) return (double)NAN; /* undecided: makes the caller fail */
     /* the gap is convex in t on each image, so [tprev, t] holds one root */
     long double lo = tprev, hi = t;
     for (int k = 0; k < 200 && hi - lo > 0.0L; k++) {
@@ -110,7 +114,10 @@ static double brute_time(const motion *m, long double vmax, long double tmax)
 
 static motion plain_motion(rg_vec3 dr, rg_vec3 dv, double d)
 {
-    motion m = {{dr.x, dr.y, dr.z}, {dv.x, dv.y, dv.z}, d, 0, 0, 0, 0};
+    typedef long double ld;
+    motion m = {{(ld)dr.x, (ld)dr.y, (ld)dr.z},
+                {(ld)dv.x, (ld)dv.y, (ld)dv.z},
+                (ld)d, 0, 0, 0, 0};
     return m;
 }
 
@@ -121,8 +128,10 @@ typedef struct {
 
 static quad quad_of(rg_vec3 dr, rg_vec3 dv, double d2)
 {
-    long double rx = dr.x, ry = dr.y, rz = dr.z;
-    long double vx = dv.x, vy = dv.y, vz = dv.z;
+    long double rx = (long double)dr.x, ry = (long double)dr.y,
+                rz = (long double)dr.z;
+    long double vx = (long double)dv.x, vy = (long double)dv.y,
+                vz = (long double)dv.z;
     quad q;
     q.a = vx * vx + vy * vy + vz * vz;
     q.b = rx * vx + ry * vy + rz * vz;
@@ -172,9 +181,9 @@ static void check_against_brute(rg_vec3 dr, rg_vec3 dv, double d, int expect,
     double t = rgp_pair_time(dr, dv, d2);
     quad q = quad_of(dr, dv, d2);
     long double vmax = sqrtl(q.a);
-    long double tmax = 2.0L * fabsl(q.b) / q.a + 10.0L * d / vmax;
+    long double tmax = 2.0L * fabsl(q.b) / q.a + 10.0L * (long double)d / vmax;
     motion m = plain_motion(dr, dv, d);
-    double tb = brute_time(&m, vmax, tmax);
+    double tb = brute_time(&m, vmax, (long double)tmax);
     if (expect == 0 && !(isinf(t) && isinf(tb))) {
         if (*bad < 5)
             fprintf(stderr, "  %s %d: miss expected, got t=%.17g brute %.17g\n",
@@ -242,7 +251,52 @@ static void t_grazing(void)
     fprintf(stderr, "  worst |t - brute| / tol = %.3g\n", worst);
 }
 
-/* Clear misses (bimp in (1.01 d, 4 d)): INFINITY, and the brute force agrees. */
+/* Grazes too fine for the brute force, |bimp - d| = 1e-10 .. 1e-16 d: the
+ * answer is INFINITY or a time within the (tiny) contact window around the
+ * closest approach t* = -b/a, half-width sqrt(disc)/a ~
+ * sqrt(2 |1 - bimp/d|) d/|dv| -- never NaN, never negative. */
+static void t_extreme_grazing(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0x9e3d0009u);
+    int bad = 0, nhit = 0, nmiss = 0;
+    for (int rep = 0; rep < 50; rep++) {
+        for (int k = 10; k <= 16; k++) {
+            for (int side = -1; side <= 1; side += 2) {
+                double ep = pow(10.0, -k) * (1.0 + rgrng_uniform(&g));
+                double r = 1.5 + 6.0 * rgrng_uniform(&g);
+                double speed = 0.731 + 3.0 * rgrng_uniform(&g);
+                rg_vec3 dr, dv;
+                make_pair(&g, r, 1.0 + side * ep, speed, &dr, &dv);
+                double t = rgp_pair_time(dr, dv, 1.0);
+                double tca = -rgv_dot(dr, dv) / rgv_norm2(dv);
+                /* the window of the stored inputs (not of the nominal
+                 * bimp, which rounding has moved by ~eps |dr|), widened by
+                 * the round-off of b^2 - a c in double */
+                quad q = quad_of(dr, dv, 1.0);
+                double a = (double)q.a;
+                double r2c = rgv_norm2(dr) + fabs((double)q.c);
+                double w2 = fmax((double)q.disc, 0.0) + 16.0 * EPS * r2c * a;
+                double win = sqrt(w2) / a + 16.0 * EPS * tca;
+                if (isinf(t) && t > 0) {
+                    nmiss++;
+                } else if (t >= 0.0 && fabs(t - tca) <= win) {
+                    nhit++;
+                } else {
+                    if (bad < 5)
+                        fprintf(stderr, "  eps %g: t=%.17g t*=%.17g\n",
+                                side * ep, t, tca);
+                    bad++;
+                }
+            }
+        }
+    }
+    CHECK(bad == 0, "%d extreme grazes gave NaN, <0 or a time off the window",
+          bad);
+    fprintf(stderr, "  %d reported hits, %d misses\n", nhit, nmiss);
+}
+
+/* Clear misses (bimp in (1.01 d, 4 d)): INFINITY; the brute force agrees. */
 static void t_misses(void)
 {
     rg_rng g;
@@ -355,8 +409,10 @@ static void t_cancellation(void)
     rg_rng g;
     rgrng_seed(&g, 0x9e3d0006u);
     const double h = 0x1p-26;
-    const rg_vec3 drs[6] = {{1, h, 0},  {0, -1, h},       {-h, 0, 1},
-                            {-1, 0, h}, {1024, 0, 1.0 / 65536}, {0, -1024, -1.0 / 65536}};
+    const rg_vec3 drs[6] = {{1, h, 0},  {0, -1, h},
+                            {-h, 0, 1}, {-1, 0, h},
+                            {1024, 0, 1.0 / 65536},
+                            {0, -1024, -1.0 / 65536}};
     const double d2s[6] = {1, 1, 1, 1, 1048576.0, 1048576.0};
     int bad = 0;
     double worst = 0, worstf = 0;
@@ -368,7 +424,7 @@ static void t_cancellation(void)
             rg_vec3 dv = rand_normal3(&g, 2.385);
             if (rgv_dot(drs[k], dv) >= 0.0) dv = rgv_scale(dv, -1.0);
             double t = rgp_pair_time(drs[k], dv, d2s[k]);
-            long double tr = newton_root(drs[k], dv, d2s[k]);
+            long double tr = newton_root(drs[k], dv, (long double)d2s[k]);
             double rel = (double)(fabsl((long double)t - tr) / tr);
             worst = fmax(worst, rel);
             if (!(t > 0.0) || !(rel <= 16 * EPS)) {
@@ -400,7 +456,7 @@ static void t_cancellation(void)
         }
     }
     CHECK(badf == 0, "%d far pairs off the long-double reference", badf);
-    fprintf(stderr, "  near contact worst rel err %.3g; far worst err/tol %.3g\n",
+    fprintf(stderr, "  near contact worst rel err %.3g; far err/tol %.3g\n",
             worst, worstf);
 }
 
@@ -430,7 +486,7 @@ static void t_lees_edwards(void)
         double tmax = 8.0;
 
         rg_vec3 dv = rgv_sub(rgv_make(vj.x + shear * L, vj.y, vj.z), vi);
-        double tp = INFINITY;
+        double tp = INF;
         /* the shear drifts the image by up to 12 L in x before tmax, so
          * every x image it can meet in that window is tried */
         for (int kx = -16; kx <= 16; kx++) {
@@ -439,14 +495,15 @@ static void t_lees_edwards(void)
             double t = rgp_pair_time(dr, dv, 1.0);
             if (t < tp) tp = t;
         }
-        motion m = {{(long double)rj.x - ri.x, (long double)rj.y - ri.y,
-                     (long double)rj.z - ri.z},
-                    {(long double)vj.x - vi.x, (long double)vj.y - vi.y,
-                     (long double)vj.z - vi.z},
-                    1.0L, 1, L, delta0, shear};
+        typedef long double ld;
+        motion m = {{(ld)rj.x - (ld)ri.x, (ld)rj.y - (ld)ri.y,
+                     (ld)rj.z - (ld)ri.z},
+                    {(ld)vj.x - (ld)vi.x, (ld)vj.y - (ld)vi.y,
+                     (ld)vj.z - (ld)vi.z},
+                    1.0L, 1, (ld)L, (ld)delta0, (ld)shear};
         long double vmax = sqrtl((long double)rgv_norm2(dv));
-        double tb = brute_time(&m, vmax, tmax);
-        if (tp > tmax) tp = INFINITY; /* beyond the brute-force window */
+        double tb = brute_time(&m, vmax, (long double)tmax);
+        if (tp > tmax) tp = INF; /* beyond the brute-force window */
         if (isinf(tb) || isinf(tp)) {
             if (!(isinf(tb) && isinf(tp))) {
                 if (bad < 5)
@@ -510,8 +567,8 @@ static void t_wall_time(void)
         double tw = rgp_wall_time(pos, vel, lo, hi);
         double wall = vel > 0 ? hi : lo;
         double land = pos + vel * tw;
-        if (!(tw >= 0.0) || !(fabs(land - wall) <= 4 * EPS * (fabs(wall) + fabs(pos))))
-            bad++;
+        double tol = 4 * EPS * (fabs(wall) + fabs(pos));
+        if (!(tw >= 0.0) || !(fabs(land - wall) <= tol)) bad++;
     }
     CHECK(bad == 0, "%d random wall times wrong", bad);
 }
@@ -519,6 +576,7 @@ static void t_wall_time(void)
 static const rgt_case cases[] = {
     {"random_hits", t_random_hits},
     {"grazing", t_grazing},
+    {"extreme_grazing", t_extreme_grazing},
     {"misses", t_misses},
     {"receding", t_receding},
     {"touching_overlapping", t_touching_overlapping},

@@ -1,0 +1,25 @@
+/*
+ * cli.h - shared pieces of the roughgas command line (prefix cli_).
+ *
+ * The command line is the only layer that prints, exits or reads the clock;
+ * everything it runs comes from the library.
+ */
+#ifndef RG_CLI_H
+#define RG_CLI_H
+
+#include <stddef.h>
+
+/* Seconds of process CPU time and of wall time. */
+double cli_cpu_seconds(void);
+double cli_wall_seconds(void);
+
+/* Parse a whole string as a finite double / an integer; 0 on success. */
+int cli_parse_double(const char *s, double *out);
+int cli_parse_long(const char *s, long long *out);
+
+/* Print "roughgas: <message>" on stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+int cli_bench(int argc, char **argv);
+
+#endif

@@ -1,0 +1,272 @@
+/*
+ * cli_bench.c - `roughgas bench`: the speed of fixed cases.
+ *
+ * Each case runs in a child process of its own (so its peak memory is its
+ * own), warms up untimed, then processes a fixed number of collisions while
+ * the child's CPU time is measured. With --runs R every case runs R times and
+ * the median of each figure is reported.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "output.h"
+#include "sim.h"
+
+typedef struct {
+    const char *key;   /* a, b, c, d */
+    const char *title;
+    rg_params p;
+    double warmup_cpp; /* collisions per particle before timing */
+    double measure_cpp; /* collisions per particle timed */
+} bench_case;
+
+typedef struct {
+    double collisions_per_cpu_second;
+    double events_per_cpu_second;
+    double events_per_collision;
+    double ns_per_collision;
+    double peak_rss_bytes;
+    double cpu_seconds;
+    double bytes_per_particle; /* the engine's own heap */
+} bench_figures;
+
+static bench_case make_case(const char *key, const char *title, int N,
+                            double phi, double e, double beta, double shear,
+                            double warm, double measure)
+{
+    bench_case c;
+    c.key = key;
+    c.title = title;
+    rgs_params_default(&c.p);
+    c.p.N = N;
+    c.p.phi = phi;
+    c.p.e = e;
+    c.p.beta = beta;
+    c.p.shear = shear;
+    c.warmup_cpp = warm;
+    c.measure_cpp = measure;
+    return c;
+}
+
+/* Runs in the child: warm up, time, report. */
+static int run_case(const bench_case *bc, bench_figures *fig, char *err,
+                    size_t len)
+{
+    rg_sim *s = NULL;
+    if (rgs_create(&bc->p, &s, err, len) != RG_OK) return -1;
+    uint64_t warm = (uint64_t)(bc->warmup_cpp * bc->p.N / 2);
+    uint64_t meas = (uint64_t)(bc->measure_cpp * bc->p.N / 2);
+    uint64_t k = 0;
+    while (rgs_collisions(s) < warm) {
+        if (rgs_step(s, NULL) != RG_OK) break;
+        if ((++k & 0xfffff) == 0) rgs_rebase(s);
+    }
+    rgs_rebase(s);
+    uint64_t c0 = rgs_collisions(s), e0 = rgs_events(s);
+    double t0 = cli_cpu_seconds();
+    while (rgs_collisions(s) - c0 < meas) {
+        if (rgs_step(s, NULL) != RG_OK) break;
+        if ((++k & 0xfffff) == 0) rgs_rebase(s);
+    }
+    double cpu = cli_cpu_seconds() - t0;
+    double nc = (double)(rgs_collisions(s) - c0),
+           ne = (double)(rgs_events(s) - e0);
+    char msg[256];
+    if (rgs_check(s, msg, sizeof msg) != 0) {
+        snprintf(err, len, "case %s: checker failed: %s", bc->key, msg);
+        rgs_destroy(s);
+        return -1;
+    }
+    fig->cpu_seconds = cpu;
+    fig->collisions_per_cpu_second = nc / cpu;
+    fig->events_per_cpu_second = ne / cpu;
+    fig->events_per_collision = ne / nc;
+    fig->ns_per_collision = 1e9 * cpu / nc;
+    fig->bytes_per_particle = (double)rgs_bytes(s) / bc->p.N;
+    rgs_destroy(s);
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    fig->peak_rss_bytes = 1024.0 * (double)ru.ru_maxrss;
+    return 0;
+}
+
+static int run_in_child(const bench_case *bc, bench_figures *fig)
+{
+    int fd[2];
+    if (pipe(fd) != 0) return -1;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        close(fd[0]);
+        char err[512] = "";
+        bench_figures f;
+        memset(&f, 0, sizeof f);
+        int rc = run_case(bc, &f, err, sizeof err);
+        if (rc != 0) fprintf(stderr, "roughgas: bench: %s\n", err);
+        if (rc == 0 && write(fd[1], &f, sizeof f) != (ssize_t)sizeof f) rc = -1;
+        close(fd[1]);
+        _exit(rc == 0 ? 0 : 1);
+    }
+    close(fd[1]);
+    ssize_t got = read(fd[0], fig, sizeof *fig);
+    close(fd[0]);
+    int status;
+    waitpid(pid, &status, 0);
+    if (got != (ssize_t)sizeof *fig || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0)
+        return -1;
+    return 0;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median(double *x, int n)
+{
+    qsort(x, (size_t)n, sizeof *x, cmp_double);
+    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+static void bench_help(FILE *f)
+{
+    fprintf(f,
+            "usage: roughgas bench [--case a|b|c|d] [--runs R] [--scale S] "
+            "[--json]\n\n"
+            "Times fixed cases (each in its own process, after an untimed "
+            "warm-up) and\nprints collisions and events per CPU second, "
+            "events per collision, ns per\ncollision and peak memory:\n"
+            "  a  the paper's system: N 8000, phi 0.01, e 0.9, beta 0, shear 1\n"
+            "  b  elastic smooth spheres, N 8000, phi 0.01, no shear\n"
+            "  c  elastic smooth spheres, N 8000, phi 0.45, no shear\n"
+            "  d  sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1\n"
+            "options:\n"
+            "  --case K   run case K alone (default: a, b, c and d)\n"
+            "  --runs R   runs per case, the median is reported, 1..99 "
+            "(default 1)\n"
+            "  --scale S  multiply the timed collisions by S, 0.01..100 "
+            "(default 1)\n"
+            "  --json     one JSON object, cases under their keys\n");
+}
+
+int cli_bench(int argc, char **argv)
+{
+    const char *only = NULL;
+    int json = 0;
+    long long runs = 1;
+    double scale = 1.0;
+    for (int a = 0; a < argc; a++) {
+        if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
+            bench_help(stdout);
+            return 0;
+        } else if (strcmp(argv[a], "--json") == 0) {
+            json = 1;
+        } else if (strcmp(argv[a], "--case") == 0) {
+            if (a + 1 >= argc) {
+                cli_error("option '--case' needs a value (a, b, c or d)");
+                return 2;
+            }
+            only = argv[++a];
+        } else if (strcmp(argv[a], "--runs") == 0) {
+            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &runs) != 0 ||
+                runs < 1 || runs > 99) {
+                cli_error("option '--runs' needs an integer in 1..99");
+                return 2;
+            }
+            a++;
+        } else if (strcmp(argv[a], "--scale") == 0) {
+            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &scale) != 0 ||
+                scale < 0.01 || scale > 100) {
+                cli_error("option '--scale' needs a number in 0.01..100");
+                return 2;
+            }
+            a++;
+        } else {
+            cli_error("unknown bench option '%s' (see roughgas bench --help)",
+                      argv[a]);
+            return 2;
+        }
+    }
+    bench_case cases[] = {
+        make_case("a", "paper: N 8000, phi 0.01, e 0.9, beta 0, shear 1", 8000,
+                  0.01, 0.9, 0.0, 1.0, 100, 250),
+        make_case("b", "elastic smooth, N 8000, phi 0.01, no shear", 8000, 0.01,
+                  1.0, -1.0, 0.0, 5, 400),
+        make_case("c", "elastic smooth, N 8000, phi 0.45, no shear", 8000, 0.45,
+                  1.0, -1.0, 0.0, 20, 800),
+        make_case("d", "sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1",
+                  8000, 0.3, 0.9, 0.0, 1.0, 50, 400),
+    };
+    int ncase = (int)(sizeof cases / sizeof cases[0]);
+    if (only) {
+        int found = 0;
+        for (int k = 0; k < ncase; k++)
+            if (strcmp(cases[k].key, only) == 0) found = 1;
+        if (!found) {
+            cli_error("unknown bench case '%s' (a, b, c or d)", only);
+            return 2;
+        }
+    }
+    if (json) printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, runs);
+    else
+        printf("roughgas %s bench, median of %lld run(s) per case, CPU time\n"
+               "%-4s %14s %14s %9s %9s %11s %9s\n",
+               RG_VERSION, runs, "case", "collisions/s", "events/s",
+               "ev/coll", "ns/coll", "peak MiB", "B/part");
+    int failed = 0;
+    for (int k = 0; k < ncase; k++) {
+        if (only && strcmp(cases[k].key, only) != 0) continue;
+        cases[k].measure_cpp *= scale;
+        double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
+        int ok = 1;
+        for (int r = 0; r < runs && ok; r++) {
+            bench_figures f;
+            if (run_in_child(&cases[k], &f) != 0) {
+                ok = 0;
+                break;
+            }
+            cps[r] = f.collisions_per_cpu_second;
+            eps[r] = f.events_per_cpu_second;
+            epc[r] = f.events_per_collision;
+            nspc[r] = f.ns_per_collision;
+            rss[r] = f.peak_rss_bytes;
+            bpp[r] = f.bytes_per_particle;
+        }
+        if (!ok) {
+            cli_error("bench case %s failed", cases[k].key);
+            failed = 1;
+            continue;
+        }
+        int n = (int)runs;
+        bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
+                           median(nspc, n), median(rss, n), 0, median(bpp, n)};
+        if (json) {
+            printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "
+                   "%.6g, \"events_per_cpu_second\": %.6g, "
+                   "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
+                   "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
+                   "%.1f}",
+                   cases[k].key, cases[k].title, m.collisions_per_cpu_second,
+                   m.events_per_cpu_second, m.events_per_collision,
+                   m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle);
+        } else {
+            printf("%-4s %14.0f %14.0f %9.2f %9.1f %11.1f %9.0f   %s\n",
+                   cases[k].key, m.collisions_per_cpu_second,
+                   m.events_per_cpu_second, m.events_per_collision,
+                   m.ns_per_collision, m.peak_rss_bytes / 1048576.0,
+                   m.bytes_per_particle, cases[k].title);
+        }
+        fflush(stdout);
+    }
+    if (json) printf("}\n");
+    return failed ? 1 : 0;
+}

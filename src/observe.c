@@ -1,0 +1,62 @@
+/*
+ * observe.c - temperatures, orientational correlation and the flow profile
+ * (definitions of physics.md, with the global peculiar velocity).
+ */
+#include "observe.h"
+
+#include <math.h>
+
+void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+                 double shear, double kappa, rg_obs *o)
+{
+    rg_vec3 mw = {0, 0, 0}, mc = {0, 0, 0};
+    double energy = 0.0, inertia = 0.25 * kappa;
+    for (int i = 0; i < N; i++) {
+        mw = rgv_add(mw, w[i]);
+        mc = rgv_add(mc, v[i]);
+        mc.x -= shear * r[i].y;
+        energy += 0.5 * (rgv_norm2(v[i]) + inertia * rgv_norm2(w[i]));
+    }
+    mw = rgv_scale(mw, 1.0 / N);
+    mc = rgv_scale(mc, 1.0 / N);
+    double sxx = 0, syy = 0, szz = 0, sxy = 0, sww = 0, lam = 0;
+    int nlam = 0;
+    for (int i = 0; i < N; i++) {
+        rg_vec3 c = v[i];
+        c.x -= shear * r[i].y;
+        rg_vec3 om = rgv_sub(w[i], mw);
+        sxx += c.x * c.x;
+        syy += c.y * c.y;
+        szz += c.z * c.z;
+        sxy += c.x * c.y;
+        double oo = rgv_norm2(om), cc = rgv_norm2(c);
+        sww += oo;
+        if (oo > 0.0 && cc > 0.0) {
+            double co = rgv_dot(c, om);
+            lam += co * co / (cc * oo);
+            nlam++;
+        }
+    }
+    o->Txx = sxx / N;
+    o->Tyy = syy / N;
+    o->Tzz = szz / N;
+    o->Txy = sxy / N;
+    o->T = (o->Txx + o->Tyy + o->Tzz) / 3.0;
+    o->theta = inertia * sww / (3.0 * N);
+    o->Lambda = nlam > 0 ? lam / nlam : (double)NAN;
+    o->mean_spin = mw;
+    o->mean_C = mc;
+    o->energy = energy;
+}
+
+void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
+                     int nbin, double *sum, double *count)
+{
+    for (int i = 0; i < N; i++) {
+        int b = (int)((r[i].y / L + 0.5) * nbin);
+        if (b < 0) b = 0;
+        if (b >= nbin) b = nbin - 1;
+        sum[b] += v[i].x;
+        count[b] += 1.0;
+    }
+}

@@ -1,0 +1,36 @@
+/*
+ * observe.h - instantaneous observables from particle arrays (prefix rgo_).
+ *
+ * Analysis takes arrays, not the simulation, so it can be tested alone.
+ * Peculiar velocities are taken relative to the imposed profile:
+ * C = v - shear y x_hat (public coordinates, y from the box centre), and
+ * Omega = w - <w> with <w> the instantaneous mean spin of all particles.
+ * (The paper's cell-wise versions belong to the analysis module.)
+ */
+#ifndef RG_OBSERVE_H
+#define RG_OBSERVE_H
+
+#include "vec.h"
+
+typedef struct {
+    double T;              /* translational temperature <C.C>/3 */
+    double Txx, Tyy, Tzz;  /* diagonal of <C C> */
+    double Txy;            /* <C_x C_y> (negative under shear) */
+    double theta;          /* rotational temperature (I/m) <Omega.Omega>/3 */
+    double Lambda;         /* <cos^2 Psi>, Psi the angle between C and Omega;
+                              NaN when no particle has both non-zero */
+    rg_vec3 mean_spin;     /* <w> */
+    rg_vec3 mean_C;        /* <C> (zero up to round-off) */
+    double energy;         /* total kinetic energy in the lab frame, m = 1 */
+} rg_obs;
+
+/* Observables of N particles; kappa = 4 I / (m d^2), d = m = 1. */
+void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+                 double shear, double kappa, rg_obs *o);
+
+/* Mean x velocity in nbin equal slabs of y over [-L/2, L/2): adds each
+ * particle's v_x to sum[b] and 1 to count[b]. */
+void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
+                     int nbin, double *sum, double *count);
+
+#endif

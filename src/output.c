@@ -1,0 +1,260 @@
+/*
+ * output.c - summary.json, timeseries.tsv, profile.tsv and extended XYZ,
+ * each written atomically (see output.h).
+ */
+#include "output.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+int rgout_open(rg_atomic *a, const char *dir, const char *name, char *err,
+               size_t len)
+{
+    int n1 = snprintf(a->path, sizeof a->path, "%s/%s", dir, name);
+    int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
+    if (n1 < 0 || n2 < 0 || (size_t)n2 >= sizeof a->tmp) {
+        snprintf(err, len, "output path too long: %s/%s", dir, name);
+        return -1;
+    }
+    a->f = fopen(a->tmp, "w");
+    if (!a->f) {
+        snprintf(err, len, "cannot write %s: %s", a->tmp, strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+void rgout_abort(rg_atomic *a)
+{
+    if (a->f) fclose(a->f);
+    a->f = NULL;
+    remove(a->tmp);
+}
+
+int rgout_commit(rg_atomic *a, char *err, size_t len)
+{
+    int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
+    int saved = errno;
+    if (fclose(a->f) != 0 && !bad) {
+        bad = 1;
+        saved = errno;
+    }
+    a->f = NULL;
+    if (bad) {
+        remove(a->tmp);
+        snprintf(err, len, "cannot write %s: %s", a->path, strerror(saved));
+        return -1;
+    }
+    if (rename(a->tmp, a->path) != 0) {
+        saved = errno;
+        remove(a->tmp);
+        snprintf(err, len, "cannot rename into %s: %s", a->path,
+                 strerror(saved));
+        return -1;
+    }
+    return 0;
+}
+
+void rgout_json_number(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.17g", x);
+    else
+        fputs("null", f);
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20)
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+static void kv_num(FILE *f, const char *key, double x)
+{
+    fprintf(f, ",\n  \"%s\": ", key);
+    rgout_json_number(f, x);
+}
+
+static void kv_str(FILE *f, const char *key, const char *s)
+{
+    fprintf(f, ",\n  \"%s\": ", key);
+    json_string(f, s);
+}
+
+int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
+                  const rg_timing *tm, char *err, size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, "summary.json", err, len) != 0) return -1;
+    FILE *f = a.f;
+    const rg_run_config *c = rgrun_config(run);
+    const rg_sim *sim = rgrun_sim(run);
+    size_t nsamp;
+    const rg_sample *smp = rgrun_samples(run, &nsamp);
+    size_t nmeas = 0;
+    for (size_t k = 0; k < nsamp; k++) nmeas += smp[k].measuring != 0;
+
+    fprintf(f, "{\n  \"program\": \"roughgas\"");
+    kv_str(f, "version", RG_VERSION);
+    fprintf(f, ",\n  \"N\": %d", c->p.N);
+    kv_num(f, "phi", c->p.phi);
+    kv_num(f, "e", c->p.e);
+    kv_num(f, "beta", c->p.beta);
+    kv_num(f, "kappa", c->p.kappa);
+    kv_num(f, "shear", c->p.shear);
+    fprintf(f, ",\n  \"seed\": %llu", (unsigned long long)c->p.seed);
+    kv_num(f, "T0", c->p.T0);
+    kv_num(f, "warmup", c->warmup);
+    kv_num(f, "collisions_per_particle", c->collisions);
+    kv_num(f, "sample_every", c->sample_every);
+    kv_num(f, "L", rgs_L(sim));
+    fprintf(f, ",\n  \"cells_per_side\": %d", rgs_cells_per_side(sim));
+    fprintf(f, ",\n  \"collisions\": %llu",
+            (unsigned long long)rgs_collisions(sim));
+    fprintf(f, ",\n  \"events\": %llu", (unsigned long long)rgs_events(sim));
+    fprintf(f, ",\n  \"samples\": %zu", nmeas);
+    kv_num(f, "time", res->t_measured);
+    kv_num(f, "wall_seconds", tm->wall_seconds);
+    kv_num(f, "cpu_seconds", tm->cpu_seconds);
+    fprintf(f, ",\n  \"steady\": %s", res->steady ? "true" : "false");
+    kv_str(f, "state", res->state);
+    kv_str(f, "steady_reason", res->reason);
+    kv_num(f, "T_drift", res->T_drift);
+    fprintf(f, ",\n  \"rescales\": %d", res->rescales);
+    kv_num(f, "T", res->T.mean);
+    kv_num(f, "T_err", res->T.err);
+    kv_num(f, "theta", res->theta.mean);
+    kv_num(f, "theta_err", res->theta.err);
+    kv_num(f, "theta_over_T", res->theta_over_T.mean);
+    kv_num(f, "theta_over_T_err", res->theta_over_T.err);
+    kv_num(f, "theta_over_T_theory",
+           rgc_theta_over_T_theory(c->p.kappa, c->p.beta));
+    kv_num(f, "Lambda", res->Lambda.mean);
+    kv_num(f, "Lambda_err", res->Lambda.err);
+    kv_num(f, "T_xx", res->Txx.mean);
+    kv_num(f, "T_yy", res->Tyy.mean);
+    kv_num(f, "T_zz", res->Tzz.mean);
+    kv_num(f, "T_xy", res->Txy.mean);
+    kv_num(f, "T_xy_err", res->Txy.err);
+    static const char *ax = "xyz";
+    for (int i = 0; i < 3; i++)
+        for (int j = i; j < 3; j++) {
+            char key[16];
+            snprintf(key, sizeof key, "P_%c%c", ax[i], ax[j]);
+            kv_num(f, key, 0.5 * (res->P[i][j] + res->P[j][i]));
+        }
+    double n = c->p.N / pow(rgs_L(sim), 3);
+    double P = (res->P[0][0] + res->P[1][1] + res->P[2][2]) / 3.0;
+    kv_num(f, "P", P);
+    kv_num(f, "Z", P / (n * res->T.mean));
+    kv_num(f, "collision_rate", res->collision_rate);
+    kv_num(f, "dissipation_rate", res->dissipation_rate);
+    kv_num(f, "profile_slope", res->profile_slope);
+    kv_num(f, "profile_rms", res->profile_rms);
+    fprintf(f, "\n}\n");
+    return rgout_commit(&a, err, len);
+}
+
+int rgout_timeseries(const char *dir, const rg_run *run, char *err,
+                     size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, "timeseries.tsv", err, len) != 0) return -1;
+    FILE *f = a.f;
+    fprintf(f,
+            "# roughgas %s time series; units: d = m = 1, time in 1/shear "
+            "(or in the initial units when shear = 0), temperatures in m "
+            "(shear d)^2\n"
+            "# t\tcpp\tmeasuring\tT\ttheta\tLambda\tT_xx\tT_yy\tT_zz\tT_xy\t"
+            "energy_per_particle\tmean_spin_z\n",
+            RG_VERSION);
+    size_t n;
+    const rg_sample *s = rgrun_samples(run, &n);
+    int N = rgs_N(rgrun_sim(run));
+    for (size_t k = 0; k < n; k++) {
+        const rg_obs *o = &s[k].o;
+        fprintf(f,
+                "%.10g\t%.8g\t%d\t%.10g\t%.10g\t%.8g\t%.10g\t%.10g\t%.10g\t"
+                "%.10g\t%.10g\t%.8g\n",
+                s[k].t, s[k].cpp, s[k].measuring, o->T, o->theta, o->Lambda,
+                o->Txx, o->Tyy, o->Tzz, o->Txy, o->energy / N,
+                o->mean_spin.z);
+    }
+    return rgout_commit(&a, err, len);
+}
+
+int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, "profile.tsv", err, len) != 0) return -1;
+    int nb = rgrun_config(run)->profile_bins;
+    double *y = malloc((size_t)nb * sizeof *y), *vx = malloc((size_t)nb * sizeof *vx);
+    if (!y || !vx) {
+        free(y);
+        free(vx);
+        rgout_abort(&a);
+        snprintf(err, len, "out of memory");
+        return -1;
+    }
+    rgrun_profile(run, y, vx);
+    fprintf(a.f, "# mean flow profile over the measurement\n# y\tv_x\n");
+    for (int b = 0; b < nb; b++) fprintf(a.f, "%.10g\t%.10g\n", y[b], vx[b]);
+    free(y);
+    free(vx);
+    return rgout_commit(&a, err, len);
+}
+
+int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
+              char *err, size_t len)
+{
+    int N = rgs_N(sim);
+    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
+            *w = malloc((size_t)N * sizeof *w);
+    rg_atomic a;
+    if (!r || !v || !w) {
+        free(r);
+        free(v);
+        free(w);
+        snprintf(err, len, "out of memory");
+        return -1;
+    }
+    if (rgout_open(&a, dir, name, err, len) != 0) {
+        free(r);
+        free(v);
+        free(w);
+        return -1;
+    }
+    rgs_state(sim, r, v, w);
+    const rg_params *p = rgs_params(sim);
+    double L = rgs_L(sim);
+    fprintf(a.f, "%d\n", N);
+    fprintf(a.f,
+            "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
+            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
+            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
+            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
+            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, rgs_time(sim), p->shear,
+            rgs_shear_offset(sim), p->e, p->beta, p->kappa, N);
+    for (int i = 0; i < N; i++)
+        fprintf(a.f,
+                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
+                r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
+                w[i].y, w[i].z);
+    free(r);
+    free(v);
+    free(w);
+    return rgout_commit(&a, err, len);
+}

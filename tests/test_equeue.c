@@ -1,0 +1,332 @@
+/*
+ * test_equeue.c - unit tests of the event queue (rgq_).
+ *
+ * The queue is driven by long random sequences of rgq_set (INFINITY, equal
+ * times, decreasing and increasing keys, no-op updates) and compared after
+ * every update with a brute-force linear scan: the minimum is the least
+ * time, ties going to the smaller id. rgq_check must report a sound heap
+ * throughout. rgq_affine is checked for order and for the transformed times;
+ * draining the queue must give the (time, id) order; rgq_destroy(NULL) is a
+ * no-op.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+
+#include "equeue.h"
+#include "harness.h"
+#include "rng.h"
+
+#define EPS 2.220446049250313e-16
+/* INFINITY is a float; cast once so -Wdouble-promotion stays quiet */
+#define INF ((double)INFINITY)
+
+/* The reference: least time, ties to the smaller id (all INFINITY -> 0). */
+static int brute_min(const double *t, int n)
+{
+    int best = 0;
+    for (int id = 1; id < n; id++)
+        if (t[id] < t[best]) best = id;
+    return best;
+}
+
+static int rand_int(rg_rng *g, int n)
+{
+    return (int)(rgrng_uniform(g) * n);
+}
+
+/* A new time for id drawn from a mix that produces many ties, INFINITY,
+ * and both decreasing and increasing keys. */
+static double rand_time(rg_rng *g, const double *t, int n, int id)
+{
+    double u = rgrng_uniform(g);
+    double old = t[id];
+    if (u < 0.10) return INF;
+    if (u < 0.25) return t[rand_int(g, n)];             /* tie with another */
+    if (u < 0.30) return t[brute_min(t, n)];            /* tie with the min */
+    if (u < 0.35) return old;                           /* no change */
+    if (u < 0.50) return floor(8.0 * rgrng_uniform(g)) * 0.375; /* coarse */
+    if (u < 0.65 && isfinite(old))
+        return old - 2.385 * rgrng_uniform(g);          /* decrease key */
+    if (u < 0.80 && isfinite(old))
+        return old + 2.385 * rgrng_uniform(g);          /* increase key */
+    if (u < 0.83) return -7.31 * rgrng_uniform(g);      /* negative times */
+    return 100.0 * rgrng_uniform(g);
+}
+
+static int check_queue(const rg_equeue *q, const char *what, int step)
+{
+    char msg[128] = "";
+    int r = rgq_check(q, msg, sizeof msg);
+    CHECK(r == 0, "%s, step %d: rgq_check: %s", what, step, msg);
+    return r == 0;
+}
+
+/* Random updates against the linear scan, for several sizes. */
+static void run_random(int n, int nstep, uint64_t seed)
+{
+    rg_rng g;
+    rgrng_seed(&g, seed);
+    rg_equeue *q = rgq_create(n);
+    CHECK(q != NULL, "rgq_create(%d) failed", n);
+    if (!q) return;
+    double *t = malloc((size_t)n * sizeof *t);
+    for (int id = 0; id < n; id++) t[id] = INF;
+    CHECK(rgq_min(q) == 0 && isinf(rgq_min_time(q)), "fresh queue, n=%d", n);
+    int bad = 0;
+    for (int s = 0; s < nstep && bad < 5; s++) {
+        int id = rand_int(&g, n);
+        double tn = rand_time(&g, t, n, id);
+        t[id] = tn;
+        rgq_set(q, id, tn);
+        int m = brute_min(t, n);
+        if (rgq_min(q) != m || rgq_min_time(q) != t[m] ||
+            rgq_time(q, id) != tn) {
+            fprintf(stderr,
+                    "  n=%d step %d: set(%d, %g): min %d (t %g), want %d (t %g)"
+                    "\n",
+                    n, s, id, tn, rgq_min(q), rgq_min_time(q), m, t[m]);
+            bad++;
+        }
+        if (!check_queue(q, "random", s)) bad++;
+    }
+    for (int id = 0; id < n; id++)
+        if (rgq_time(q, id) != t[id]) bad++;
+    CHECK(bad == 0, "n=%d: %d mismatches", n, bad);
+    free(t);
+    rgq_destroy(q);
+}
+
+static void t_random_small(void)
+{
+    run_random(1, 200, 0xe0e0001u);
+    run_random(2, 2000, 0xe0e0002u);
+    run_random(3, 2000, 0xe0e0003u);
+    run_random(7, 5000, 0xe0e0004u);
+}
+
+static void t_random_large(void)
+{
+    run_random(257, 20000, 0xe0e0005u);
+    run_random(1000, 10000, 0xe0e0006u);
+}
+
+/* Draining: take the minimum and push it to +INFINITY until only INFINITY
+ * is left. The ids must come out in (time, id) order, each once. */
+static void t_drain_order(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e0007u);
+    const int n = 613;
+    rg_equeue *q = rgq_create(n);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    int nfinite = 0;
+    for (int id = 0; id < n; id++) {
+        /* many exact ties: 40 distinct values */
+        double tv = floor(40.0 * rgrng_uniform(&g)) * 0.1375;
+        if (id % 17 == 0) tv = INF;
+        else nfinite++;
+        rgq_set(q, id, tv);
+    }
+    double prev_t = -INF;
+    int prev_id = -1, bad = 0, seen = 0;
+    char *out = calloc((size_t)n, 1);
+    while (isfinite(rgq_min_time(q))) {
+        int id = rgq_min(q);
+        double tv = rgq_min_time(q);
+        if (id < 0 || id >= n || out[id]) {
+            bad++;
+            break;
+        }
+        out[id] = 1;
+        seen++;
+        if (tv < prev_t || (tv == prev_t && id < prev_id)) bad++;
+        prev_t = tv;
+        prev_id = id;
+        rgq_set(q, id, INF);
+    }
+    CHECK(bad == 0 && seen == nfinite, "drain order broken (%d bad, %d of %d)",
+          bad, seen, nfinite);
+    CHECK(rgq_min(q) == 0, "all infinite again: min %d", rgq_min(q));
+    check_queue(q, "after drain", 0);
+    free(out);
+    rgq_destroy(q);
+}
+
+/* The engine's use: pop the earliest event, reschedule that id later (and
+ * some random other id anywhere). Popped times never decrease. */
+static void t_event_loop(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e0008u);
+    const int n = 500;
+    rg_equeue *q = rgq_create(n);
+    double *t = malloc((size_t)n * sizeof *t);
+    CHECK(q != NULL && t != NULL, "alloc");
+    if (!q || !t) {
+        free(t);
+        rgq_destroy(q);
+        return;
+    }
+    for (int id = 0; id < n; id++) {
+        t[id] = 3.7 * rgrng_uniform(&g);
+        rgq_set(q, id, t[id]);
+    }
+    double now = -INF;
+    int bad = 0;
+    for (int s = 0; s < 20000; s++) {
+        int id = rgq_min(q);
+        if (id != brute_min(t, n) || rgq_min_time(q) < now) bad++;
+        now = rgq_min_time(q);
+        /* next event of id: later, sometimes at exactly now (a tie) */
+        t[id] = now + (s % 11 == 0 ? 0.0 : 0.731 * rgrng_uniform(&g));
+        rgq_set(q, id, t[id]);
+        int other = rand_int(&g, n);
+        t[other] = now + 2.385 * rgrng_uniform(&g);
+        rgq_set(q, other, t[other]);
+        if (s % 97 == 0 && !check_queue(q, "event loop", s)) bad++;
+    }
+    CHECK(bad == 0, "%d event-loop mismatches", bad);
+    check_queue(q, "event loop end", 0);
+    free(t);
+    rgq_destroy(q);
+}
+
+/* rgq_affine(a, b > 0): every finite time becomes a + b t, INFINITY stays,
+ * the minimum (with ties to the smaller id) still agrees with the scan, and
+ * the queue keeps working afterwards. The times are spread so that
+ * a + b t creates no new ties (see affine_rounding_ties for that case). */
+static void t_affine(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e0009u);
+    const int n = 331;
+    rg_equeue *q = rgq_create(n);
+    double *t = malloc((size_t)n * sizeof *t);
+    CHECK(q != NULL && t != NULL, "alloc");
+    if (!q || !t) {
+        free(t);
+        rgq_destroy(q);
+        return;
+    }
+    for (int id = 0; id < n; id++) t[id] = INF;
+    const double as[5] = {-2.385, 0.0, 17.31, -0.125, 3.5};
+    const double bs[5] = {1.0, 0.731, 1.0, 2.5, 0.0625};
+    int bad = 0;
+    for (int round = 0; round < 5; round++) {
+        for (int s = 0; s < 2000; s++) {
+            int id = rand_int(&g, n);
+            t[id] = rand_time(&g, t, n, id);
+            rgq_set(q, id, t[id]);
+        }
+        double a = as[round], b = bs[round];
+        rgq_affine(q, a, b);
+        for (int id = 0; id < n; id++) {
+            double want = isfinite(t[id]) ? a + b * t[id] : t[id];
+            double got = rgq_time(q, id);
+            if (!(got == want ||
+                  fabs(got - want) <= 4 * EPS * (fabs(a) + fabs(b * t[id]))))
+                bad++;
+            t[id] = got; /* continue from the queue's own values */
+        }
+        int m = brute_min(t, n);
+        if (rgq_min(q) != m || rgq_min_time(q) != t[m]) {
+            fprintf(stderr, "  affine(%g, %g): min %d, want %d\n", a, b,
+                    rgq_min(q), m);
+            bad++;
+        }
+        if (!check_queue(q, "after affine", round)) bad++;
+    }
+    CHECK(bad == 0, "%d affine mismatches", bad);
+    /* the hand case: 2 ids, times 1.5 and 4.25 -> -2 + 2 t = 1, 6.5 */
+    rg_equeue *p = rgq_create(2);
+    CHECK(p != NULL, "create 2");
+    if (p) {
+        rgq_set(p, 0, 4.25);
+        rgq_set(p, 1, 1.5);
+        rgq_affine(p, -2.0, 2.0);
+        CHECK(rgq_time(p, 0) == 6.5 && rgq_time(p, 1) == 1.0,
+              "affine times %g %g", rgq_time(p, 0), rgq_time(p, 1));
+        CHECK(rgq_min(p) == 1 && rgq_min_time(p) == 1.0, "affine min");
+        rgq_destroy(p);
+    }
+    free(t);
+    rgq_destroy(q);
+}
+
+/* Distinct times that a + b t rounds to the same value: the key (t, id)
+ * then orders by id, so the smaller id must become the minimum and the heap
+ * must still check. Times 1e-20 (id 1) and 3e-20 (id 0), re-based by
+ * a = 1, b = 1: both become exactly 1.0. */
+static void t_affine_rounding_ties(void)
+{
+    rg_equeue *q = rgq_create(2);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    rgq_set(q, 1, 1e-20);
+    rgq_set(q, 0, 3e-20);
+    CHECK(rgq_min(q) == 1, "before: min %d", rgq_min(q));
+    rgq_affine(q, 1.0, 1.0);
+    CHECK(rgq_time(q, 0) == 1.0 && rgq_time(q, 1) == 1.0, "times %g %g",
+          rgq_time(q, 0), rgq_time(q, 1));
+    CHECK(rgq_min(q) == 0, "tie after affine: min %d, want the smaller id 0",
+          rgq_min(q));
+    check_queue(q, "after tie-making affine", 0);
+    rgq_destroy(q);
+
+    /* The same through a clock re-base as rgs_rebase does it, a = -now,
+     * b = 1: with now = 0.75 + 2^-52, the adjacent doubles 3 and 3 + 2^-51
+     * lie half an ulp either side of 2.25 after the shift and both round
+     * (to even) to 2.25. */
+    q = rgq_create(3);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    const double now = 0.75 + 0x1p-52;
+    rgq_set(q, 2, 5.125);
+    rgq_set(q, 1, 3.0);
+    rgq_set(q, 0, 3.0 + 0x1p-51);
+    rgq_affine(q, -now, 1.0);
+    CHECK(rgq_time(q, 0) == 2.25 && rgq_time(q, 1) == 2.25,
+          "re-based times %.17g %.17g", rgq_time(q, 0), rgq_time(q, 1));
+    CHECK(rgq_min(q) == 0, "tie after re-base: min %d, want 0", rgq_min(q));
+    check_queue(q, "after re-base", 0);
+    rgq_destroy(q);
+}
+
+static void t_create_destroy(void)
+{
+    rgq_destroy(NULL); /* must be a no-op */
+    rg_equeue *q = rgq_create(5);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    for (int id = 0; id < 5; id++)
+        CHECK(isinf(rgq_time(q, id)) && rgq_time(q, id) > 0, "id %d not +inf",
+              id);
+    CHECK(rgq_min(q) == 0, "all-infinite min %d", rgq_min(q));
+    CHECK(rgq_bytes(q) > 5 * sizeof(double), "bytes %zu", rgq_bytes(q));
+    check_queue(q, "fresh", 0);
+    /* everything set and reset to INFINITY: back to id 0 */
+    for (int id = 4; id >= 0; id--) rgq_set(q, id, 2.385 * id);
+    CHECK(rgq_min(q) == 0 && rgq_min_time(q) == 0.0, "min after set");
+    for (int id = 0; id < 5; id++) rgq_set(q, id, INF);
+    CHECK(rgq_min(q) == 0 && isinf(rgq_min_time(q)), "min after reset %d",
+          rgq_min(q));
+    check_queue(q, "reset", 0);
+    rgq_destroy(q);
+}
+
+static const rgt_case cases[] = {
+    {"create_destroy", t_create_destroy},
+    {"random_small", t_random_small},
+    {"random_large", t_random_large},
+    {"drain_order", t_drain_order},
+    {"event_loop", t_event_loop},
+    {"affine", t_affine},
+    {"affine_rounding_ties", t_affine_rounding_ties},
+};
+
+int main(int argc, char **argv)
+{
+    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
