@@ -58,7 +58,7 @@ deps:
 run: deps $(B)/roughgas
 	$(B)/roughgas run
 
-test: $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
+test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
 	@sh tests/run.sh "$(TESTS)" "$(UNIT)"
 
 bench: $(B)/roughgas

@@ -1,8 +1,15 @@
 /*
- * equeue.c - indexed binary min-heap of event times (see equeue.h).
+ * equeue.c - the event calendar (see equeue.h).
  *
- * heap[k] holds an id, pos[id] its slot; key(a) < key(b) orders by time, then
- * by id, so equal times pop in a reproducible order.
+ * After Paul (J. Comput. Phys. 221, 615 (2007)) and Smallenburg's EDMD:
+ * time is cut into buckets of width dt, numbered b(t) = floor((t - origin)/dt).
+ * The current bucket B and anything earlier live in a small binary heap
+ * ordered by (time, id); the next nb - 1 buckets are unsorted doubly linked
+ * lists in a ring; later events wait in an overflow list, which is sorted
+ * into the ring once per turn of the ring; infinite times are kept nowhere.
+ * Every id is in exactly one of these places (loc[id]). Popping the minimum
+ * costs O(1) on average when dt holds a few events; the order is exactly
+ * that of one binary heap over all ids, so runs do not depend on dt.
  */
 #include "equeue.h"
 
@@ -10,12 +17,28 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+enum { LOC_HEAP = -1, LOC_INF = -2, LOC_OVER = -3 };
+
 struct rg_equeue {
-    int n;       /* number of ids, all always present */
-    int *heap;   /* heap[k]: id at slot k; heap[0] has the least time */
-    int *pos;    /* pos[id]: slot of id */
-    double *t;   /* t[id]: scheduled time of id */
+    int n;          /* number of ids */
+    double *t;      /* [n] scheduled time of each id */
+    int *loc;       /* [n] LOC_* or the ring slot holding the id */
+    int *next, *prev; /* [n] links of ring and overflow lists */
+    int *heap;      /* [n] the current bucket's heap of ids */
+    int *hpos;      /* [n] slot of each id in the heap */
+    int hn;         /* ids in the heap */
+    int nb;         /* ring slots */
+    int *ring;      /* [nb] first id of each bucket list, -1 if empty */
+    int nring;      /* ids in the ring */
+    int over;       /* first id of the overflow list */
+    int nover;      /* ids in the overflow list */
+    double origin;  /* time at which bucket 0 starts */
+    double dt;      /* bucket width */
+    double inv_dt;  /* 1 / dt */
+    long long B;    /* current bucket */
 };
+
+/* ---------------- heap of the current bucket ---------------- */
 
 static inline int before(const rg_equeue *q, int a, int b)
 {
@@ -30,17 +53,16 @@ static void sift_up(rg_equeue *q, int k)
         int pid = q->heap[parent];
         if (!before(q, id, pid)) break;
         q->heap[k] = pid;
-        q->pos[pid] = k;
+        q->hpos[pid] = k;
         k = parent;
     }
     q->heap[k] = id;
-    q->pos[id] = k;
+    q->hpos[id] = k;
 }
 
 static void sift_down(rg_equeue *q, int k)
 {
-    int id = q->heap[k];
-    int n = q->n;
+    int id = q->heap[k], n = q->hn;
     for (;;) {
         int c = 2 * k + 1;
         if (c >= n) break;
@@ -48,82 +70,303 @@ static void sift_down(rg_equeue *q, int k)
         int cid = q->heap[c];
         if (!before(q, cid, id)) break;
         q->heap[k] = cid;
-        q->pos[cid] = k;
+        q->hpos[cid] = k;
         k = c;
     }
     q->heap[k] = id;
-    q->pos[id] = k;
+    q->hpos[id] = k;
 }
+
+static void heap_push(rg_equeue *q, int id)
+{
+    q->loc[id] = LOC_HEAP;
+    q->heap[q->hn] = id;
+    q->hpos[id] = q->hn;
+    q->hn++;
+    sift_up(q, q->hn - 1);
+}
+
+static void heap_remove(rg_equeue *q, int id)
+{
+    int k = q->hpos[id];
+    int last = q->heap[--q->hn];
+    if (last == id) return;
+    q->heap[k] = last;
+    q->hpos[last] = k;
+    sift_up(q, k);
+    sift_down(q, q->hpos[last]);
+}
+
+/* ---------------- lists ---------------- */
+
+static void list_push(rg_equeue *q, int *head, int id)
+{
+    q->prev[id] = -1;
+    q->next[id] = *head;
+    if (*head >= 0) q->prev[*head] = id;
+    *head = id;
+}
+
+static void list_remove(rg_equeue *q, int *head, int id)
+{
+    if (q->prev[id] >= 0)
+        q->next[q->prev[id]] = q->next[id];
+    else
+        *head = q->next[id];
+    if (q->next[id] >= 0) q->prev[q->next[id]] = q->prev[id];
+}
+
+/* ---------------- placement ---------------- */
+
+static inline long long bucket_of(const rg_equeue *q, double t)
+{
+    double b = floor((t - q->origin) * q->inv_dt);
+    if (b > 4e18) return (long long)4e18;
+    if (b < -4e18) return (long long)-4e18;
+    return (long long)b;
+}
+
+static void place(rg_equeue *q, int id)
+{
+    double t = q->t[id];
+    if (!(t < HUGE_VAL)) { /* +inf (and NaN, which never pops) */
+        q->loc[id] = LOC_INF;
+        return;
+    }
+    long long b = bucket_of(q, t);
+    if (b <= q->B) {
+        heap_push(q, id);
+    } else if (b < q->B + q->nb) {
+        int slot = (int)(b % q->nb);
+        q->loc[id] = slot;
+        list_push(q, &q->ring[slot], id);
+        q->nring++;
+    } else {
+        q->loc[id] = LOC_OVER;
+        list_push(q, &q->over, id);
+        q->nover++;
+    }
+}
+
+static void unplace(rg_equeue *q, int id)
+{
+    int l = q->loc[id];
+    if (l == LOC_HEAP) {
+        heap_remove(q, id);
+    } else if (l >= 0) {
+        list_remove(q, &q->ring[l], id);
+        q->nring--;
+    } else if (l == LOC_OVER) {
+        list_remove(q, &q->over, id);
+        q->nover--;
+    }
+    q->loc[id] = LOC_INF;
+}
+
+/* Move overflow events that now fall inside the ring (or the heap). */
+static void sort_overflow(rg_equeue *q)
+{
+    int id = q->over;
+    q->over = -1;
+    q->nover = 0;
+    while (id >= 0) {
+        int nx = q->next[id];
+        place(q, id);
+        id = nx;
+    }
+}
+
+/* Choose dt from the scheduled times (about two events a bucket) and put
+ * every id back in its place. */
+static void rebuild(rg_equeue *q)
+{
+    double tmin = HUGE_VAL, sum = 0.0;
+    int nfin = 0;
+    for (int id = 0; id < q->n; id++)
+        if (q->t[id] < HUGE_VAL) {
+            if (q->t[id] < tmin) tmin = q->t[id];
+            nfin++;
+        }
+    for (int id = 0; id < q->n; id++)
+        if (q->t[id] < HUGE_VAL) sum += q->t[id] - tmin;
+    double mean = nfin > 0 ? sum / nfin : 0.0;
+    double dt = nfin > 1 && mean > 0.0 ? 4.0 * mean / nfin : 1.0;
+    if (!(dt > 0.0) || !isfinite(dt)) dt = 1.0;
+    q->dt = dt;
+    q->inv_dt = 1.0 / dt;
+    q->origin = nfin > 0 ? tmin : 0.0;
+    q->B = 0;
+    q->hn = 0;
+    q->nring = 0;
+    q->over = -1;
+    q->nover = 0;
+    for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
+    for (int id = 0; id < q->n; id++) place(q, id);
+}
+
+/* Make the heap hold the earliest events: advance B past empty buckets. */
+static void refill(rg_equeue *q)
+{
+    while (q->hn == 0) {
+        if (q->nring == 0) {
+            if (q->nover == 0) return; /* all infinite */
+            /* jump to the first overflow event's bucket */
+            double tmin = HUGE_VAL;
+            for (int id = q->over; id >= 0; id = q->next[id])
+                if (q->t[id] < tmin) tmin = q->t[id];
+            q->B = bucket_of(q, tmin);
+            sort_overflow(q);
+            if (q->nover > q->n / 2) rebuild(q);
+            continue;
+        }
+        q->B++;
+        if (q->B % q->nb == 0 && q->nover > 0) sort_overflow(q);
+        int slot = (int)(q->B % q->nb);
+        int id = q->ring[slot];
+        q->ring[slot] = -1;
+        while (id >= 0) {
+            int nx = q->next[id];
+            q->nring--;
+            heap_push(q, id);
+            id = nx;
+        }
+    }
+}
+
+/* ---------------- interface ---------------- */
 
 rg_equeue *rgq_create(int n)
 {
     rg_equeue *q = calloc(1, sizeof *q);
     if (!q) return NULL;
     q->n = n;
-    q->heap = malloc((size_t)n * sizeof *q->heap);
-    q->pos = malloc((size_t)n * sizeof *q->pos);
+    q->nb = n > 16 ? n : 16;
     q->t = malloc((size_t)n * sizeof *q->t);
-    if (!q->heap || !q->pos || !q->t) {
+    q->loc = malloc((size_t)n * sizeof *q->loc);
+    q->next = malloc((size_t)n * sizeof *q->next);
+    q->prev = malloc((size_t)n * sizeof *q->prev);
+    q->heap = malloc((size_t)n * sizeof *q->heap);
+    q->hpos = malloc((size_t)n * sizeof *q->hpos);
+    q->ring = malloc((size_t)q->nb * sizeof *q->ring);
+    if (!q->t || !q->loc || !q->next || !q->prev || !q->heap || !q->hpos ||
+        !q->ring) {
         rgq_destroy(q);
         return NULL;
     }
-    for (int k = 0; k < n; k++) {
-        q->heap[k] = k;
-        q->pos[k] = k;
-        q->t[k] = INFINITY;
+    for (int id = 0; id < n; id++) {
+        q->t[id] = HUGE_VAL;
+        q->loc[id] = LOC_INF;
     }
+    for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
+    q->over = -1;
+    q->dt = 1.0;
+    q->inv_dt = 1.0;
     return q;
 }
 
 void rgq_destroy(rg_equeue *q)
 {
     if (!q) return;
-    free(q->heap);
-    free(q->pos);
     free(q->t);
+    free(q->loc);
+    free(q->next);
+    free(q->prev);
+    free(q->heap);
+    free(q->hpos);
+    free(q->ring);
     free(q);
 }
 
 void rgq_set(rg_equeue *q, int id, double t)
 {
-    double old = q->t[id];
+    if (q->loc[id] == LOC_HEAP && t < HUGE_VAL && bucket_of(q, t) <= q->B) {
+        /* stays in the heap: one sift */
+        double old = q->t[id];
+        q->t[id] = t;
+        if (t < old)
+            sift_up(q, q->hpos[id]);
+        else
+            sift_down(q, q->hpos[id]);
+        return;
+    }
+    unplace(q, id);
     q->t[id] = t;
-    if (t < old)
-        sift_up(q, q->pos[id]);
-    else
-        sift_down(q, q->pos[id]);
+    place(q, id);
 }
 
 double rgq_time(const rg_equeue *q, int id) { return q->t[id]; }
-int rgq_min(const rg_equeue *q) { return q->heap[0]; }
-double rgq_min_time(const rg_equeue *q) { return q->t[q->heap[0]]; }
+
+int rgq_min(rg_equeue *q)
+{
+    refill(q);
+    return q->hn > 0 ? q->heap[0] : 0;
+}
+
+double rgq_min_time(rg_equeue *q)
+{
+    refill(q);
+    return q->hn > 0 ? q->t[q->heap[0]] : HUGE_VAL;
+}
 
 void rgq_affine(rg_equeue *q, double a, double b)
 {
     for (int id = 0; id < q->n; id++)
-        if (isfinite(q->t[id])) q->t[id] = a + b * q->t[id];
-    /* rounding can make distinct times equal, and equal times are ordered
-     * by id: rebuild the heap (O(n)) */
-    for (int k = q->n / 2 - 1; k >= 0; k--) sift_down(q, k);
+        if (q->t[id] < HUGE_VAL) q->t[id] = a + b * q->t[id];
+    rebuild(q);
 }
+
+void rgq_rebuild(rg_equeue *q) { rebuild(q); }
 
 int rgq_check(const rg_equeue *q, char *msg, size_t len)
 {
-    for (int k = 0; k < q->n; k++) {
-        int id = q->heap[k];
-        if (id < 0 || id >= q->n || q->pos[id] != k) {
-            snprintf(msg, len, "event queue index broken at slot %d", k);
-            return 1;
+    int nheap = 0, nring = 0, nover = 0;
+    for (int id = 0; id < q->n; id++) {
+        int l = q->loc[id];
+        double t = q->t[id];
+        if (l == LOC_INF) {
+            if (t < HUGE_VAL) {
+                snprintf(msg, len, "event queue lost id %d (time %.17g)", id, t);
+                return 1;
+            }
+            continue;
         }
-        if (k > 0 && before(q, id, q->heap[(k - 1) >> 1])) {
+        long long b = bucket_of(q, t);
+        if (l == LOC_HEAP) {
+            nheap++;
+            if (q->hpos[id] < 0 || q->hpos[id] >= q->hn ||
+                q->heap[q->hpos[id]] != id || b > q->B) {
+                snprintf(msg, len, "event queue heap broken at id %d", id);
+                return 1;
+            }
+        } else if (l == LOC_OVER) {
+            nover++;
+            if (b <= q->B) {
+                snprintf(msg, len, "event queue overflow holds a due id %d", id);
+                return 1;
+            }
+        } else {
+            nring++;
+            if (l >= q->nb || b <= q->B || b >= q->B + q->nb ||
+                (int)(b % q->nb) != l) {
+                snprintf(msg, len, "event queue ring misplaces id %d", id);
+                return 1;
+            }
+        }
+    }
+    if (nheap != q->hn || nring != q->nring || nover != q->nover) {
+        snprintf(msg, len, "event queue counts broken");
+        return 1;
+    }
+    for (int k = 1; k < q->hn; k++)
+        if (before(q, q->heap[k], q->heap[(k - 1) >> 1])) {
             snprintf(msg, len, "event queue order broken at slot %d", k);
             return 1;
         }
-    }
     return 0;
 }
 
 size_t rgq_bytes(const rg_equeue *q)
 {
-    return sizeof *q + (size_t)q->n * (2 * sizeof(int) + sizeof(double));
+    return sizeof *q + (size_t)q->n * (sizeof(double) + 5 * sizeof(int)) +
+           (size_t)q->nb * sizeof(int);
 }

@@ -5,7 +5,8 @@
  * ids the caller reserves), so stale events never pile up: scheduling an id
  * again replaces its time. Invariant: rgq_min() is an id of least time;
  * ties are broken by the smaller id so that runs are reproducible.
- * Implementation: an indexed binary heap (O(log n) per update).
+ * Implementation: an event calendar of time buckets whose current bucket is
+ * a small binary heap (O(1) per update on average; see equeue.c).
  */
 #ifndef RG_EQUEUE_H
 #define RG_EQUEUE_H
@@ -20,13 +21,19 @@ void rgq_destroy(rg_equeue *q); /* NULL is a no-op */
 
 void rgq_set(rg_equeue *q, int id, double t);
 double rgq_time(const rg_equeue *q, int id);
-int rgq_min(const rg_equeue *q);
-double rgq_min_time(const rg_equeue *q);
+/* The id of least time (any id, with time +INFINITY, when all are
+ * infinite) and that time. Not const: the calendar advances lazily. */
+int rgq_min(rg_equeue *q);
+double rgq_min_time(rg_equeue *q);
 
 /* Replace every time t by a + b t (b > 0) and restore the heap order, which
  * rounding may have changed among near-equal times; used when the clock is
  * re-based. */
 void rgq_affine(rg_equeue *q, double a, double b);
+
+/* Re-tune the bucket width to the scheduled times and re-file every id;
+ * call after many times have changed scale (O(n)). */
+void rgq_rebuild(rg_equeue *q);
 
 /* 0 when the heap order and index hold; otherwise 1 and a message. */
 int rgq_check(const rg_equeue *q, char *msg, size_t len);

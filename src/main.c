@@ -291,14 +291,21 @@ static int parse_run(int argc, char **argv, run_opts *o, ini_ctx *ctx)
         if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0)
             return 1;
         if (argv[a][0] == '-' && argv[a][1] == '-') {
-            const opt_spec *sp = NULL;
+            char name[64];
             const char *eq = strchr(argv[a] + 2, '=');
-            if (!eq) {
-                sp = find_spec(argv[a] + 2);
-                if (sp && !(sp->type == OPT_BOOL && (a + 1 >= argc ||
-                                                     argv[a + 1][0] == '-')))
-                    a++; /* skip its value */
+            size_t nlen = eq ? (size_t)(eq - argv[a] - 2) : strlen(argv[a] + 2);
+            if (nlen >= sizeof name) nlen = sizeof name - 1;
+            memcpy(name, argv[a] + 2, nlen);
+            name[nlen] = '\0';
+            const opt_spec *sp = find_spec(name);
+            if (!sp) {
+                cli_error("unknown option '--%s' (see roughgas run --help)",
+                          name);
+                return -1;
             }
+            if (!eq && !(sp->type == OPT_BOOL &&
+                         (a + 1 >= argc || argv[a + 1][0] == '-')))
+                a++; /* skip its value */
             continue;
         }
         if (config) {

@@ -13,8 +13,9 @@
  * remembered collision is still valid, only the slab of cells that has just
  * come into range is scanned: every other neighbour was scanned before and
  * was no earlier than the remembered partner, or has since changed course
- * and then scanned i itself. Crossings next to the sheared boundary, where
- * the neighbourhood is not a simple slab shift, get a full scan.
+ * and then scanned i itself. Crossings in y into or out of the rows next to
+ * the sheared boundary, where the neighbourhood changes by more than a slab,
+ * get a full scan.
  *
  * Lees-Edwards cell windows: with delta(t) in [k w, (k+1) w), the image (above
  * the box) of row-0 cell cu lies at x in [(cu + delta/w) w, ...), so a cell
@@ -26,6 +27,7 @@
  */
 #include "sim.h"
 
+#include <assert.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +58,8 @@ struct rg_sim {
     double inv_w;     /* 1 / w */
     double shear;     /* gamma_dot */
     double vshear;    /* shear L: velocity of the image above */
+    int off_all[27];  /* neighbour cell offsets of an interior cell */
+    int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
 
     particle *pt;     /* [N] hot state */
     rg_vec3 *spin;    /* [N] angular velocities */
@@ -224,17 +228,16 @@ typedef struct {
     int partner; /* -1: none */
 } best_event;
 
-/* Scan one cell, seen through an image shifted by (sr, sv), for the first
- * collision with i (whose position at time t is ri). */
-static inline void scan_cell(const rg_sim *s, int i, int c, rg_vec3 ri,
-                             rg_vec3 vi, rg_vec3 sr, double svx,
-                             best_event *best)
+/* Scan the particles of one cell, from j on, seen through an image shifted
+ * by (sr, svx), for the first collision with i; rs = r_i - sr. */
+static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
+                             rg_vec3 vi, double svx, best_event *best)
 {
     double t = s->t;
-    for (int j = s->head[c]; j >= 0; j = s->next[j]) {
+    for (; j >= 0; j = s->next[j]) {
         if (j == i) continue;
         const particle *b = &s->pt[j];
-        rg_vec3 dr = rgv_sub(rgv_add(pos_at(b, t), sr), ri);
+        rg_vec3 dr = rgv_sub(pos_at(b, t), rs);
         rg_vec3 dv = rgv_sub(b->v, vi);
         dv.x += svx;
         double tau = rgp_pair_time(dr, dv, 1.0);
@@ -258,38 +261,58 @@ static inline int wrap_cell(int cu, int nc, int *wraps)
 }
 
 /* Scan the neighbour cells of i with offsets lo[k] <= d_k <= hi[k] from its
- * own cell (all 27: lo = -1, hi = 1). Rows across the sheared boundary are
- * seen as windows of four image cells, whatever the x range asked. */
+ * own cell (all 27: lo = -1, hi = 1; a slab: lo[k] = hi[k] = +-1). A row
+ * across the sheared boundary is seen as a window of four image cells; for
+ * an x slab only the window's end cell on that side is new. */
 static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                        const int lo[3], const int hi[3], best_event *best)
 {
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
     int cx = idx[0], cy = idx[1], cz = idx[2];
+    if (cx > 0 && cy > 0 && cz > 0 && cx < nc - 1 && cy < nc - 1 &&
+        cz < nc - 1) {
+        /* an interior cell: no wrap, no image, offsets from a table */
+        const int *off = s->off_all, noff = 27;
+        int nslab = 0;
+        for (int k = 0; k < 3; k++)
+            if (lo[k] == hi[k]) {
+                off = s->off_slab[2 * k + (lo[k] > 0)];
+                nslab++;
+            }
+        assert(nslab <= 1);
+        int n = nslab ? 9 : noff;
+        const int *head = s->head + cell_of(cx, cy, cz, nc);
+        for (int k = 0; k < n; k++) {
+            int j = head[off[k]];
+            if (j >= 0) scan_list(s, i, j, ri, vi, 0.0, best);
+        }
+        return;
+    }
     double L = s->L;
+    int xslab = lo[0] == hi[0];
     for (int dz = lo[2]; dz <= hi[2]; dz++) {
         int wz, z = wrap_cell(cz + dz, nc, &wz);
+        double sz = wz ? wz * L : 0.0;
         for (int dy = lo[1]; dy <= hi[1]; dy++) {
-            int x0 = cx + lo[0], x1 = cx + hi[0], wy;
-            int y = wrap_cell(cy + dy, nc, &wy);
-            double sx = 0.0, svx = 0.0;
+            int wy, y = wrap_cell(cy + dy, nc, &wy);
+            const int *row = s->head + (z * nc + y) * nc;
+            int x0 = cx + lo[0], x1 = cx + hi[0];
+            double sx = 0.0, svx = 0.0, sy = wy ? wy * L : 0.0;
             if (wy != 0 && s->vshear != 0.0) {
-                double delta = shear_offset(s, s->t);
-                if (wy > 0) {
-                    x0 = cx - 2 - s->kshift;
-                    sx = delta;
-                    svx = s->vshear;
-                } else {
-                    x0 = cx - 1 + s->kshift;
-                    sx = -delta;
-                    svx = -s->vshear;
-                }
-                x1 = x0 + 3;
+                int w0 = wy > 0 ? cx - 2 - s->kshift : cx - 1 + s->kshift;
+                x0 = xslab && lo[0] > 0 ? w0 + 3 : w0;
+                x1 = xslab && lo[0] < 0 ? w0 : w0 + 3;
+                sx = wy * shear_offset(s, s->t);
+                svx = wy * s->vshear;
             }
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(xu, nc, &wx);
-                rg_vec3 sr = rgv_make(sx + wx * L, wy * L, wz * L);
-                scan_cell(s, i, cell_of(x, y, z, nc), ri, vi, sr, svx, best);
+                int j = row[x];
+                if (j < 0) continue;
+                rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0),
+                                      ri.y - sy, ri.z - sz);
+                scan_list(s, i, j, rs, vi, svx, best);
             }
         }
     }
@@ -449,7 +472,9 @@ static void do_crossing(rg_sim *s, int i)
             }
         }
     }
-    int edge_row = s->vshear != 0.0 &&
+    /* a y crossing into or out of a row next to the sheared boundary
+     * changes the neighbourhood by more than a slab */
+    int edge_row = s->vshear != 0.0 && k == 1 &&
                    (old_row == 0 || old_row == nc - 1 || idx[1] == 0 ||
                     idx[1] == nc - 1);
     cell_insert(s, i, idx[0], idx[1], idx[2]);
@@ -477,9 +502,11 @@ static void do_shift(rg_sim *s)
                 best_event best = {s->coll_t[i] - s->t, -2};
                 for (int dz = -1; dz <= 1; dz++) {
                     int wz, z = wrap_cell(cz + dz, nc, &wz);
-                    rg_vec3 sr = rgv_make(delta + wx * L, L, wz * L);
-                    scan_cell(s, i, cell_of(x, 0, z, nc), ri, a->v, sr,
-                              s->vshear, &best);
+                    int j = s->head[cell_of(x, 0, z, nc)];
+                    if (j < 0) continue;
+                    rg_vec3 rs = rgv_make(ri.x - delta - wx * L, ri.y - L,
+                                          ri.z - wz * L);
+                    scan_list(s, i, j, rs, a->v, s->vshear, &best);
                 }
                 if (best.partner >= 0) {
                     remember(s, i, &best);
@@ -571,6 +598,18 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         goto nomem;
     }
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
+    int nc = s->nc, nall = 0, nslab[6] = {0};
+    for (int dz = -1; dz <= 1; dz++)
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++) {
+                int off = (dz * nc + dy) * nc + dx, d[3] = {dx, dy, dz};
+                s->off_all[nall++] = off;
+                for (int k = 0; k < 3; k++)
+                    if (d[k] != 0) {
+                        int wall = 2 * k + (d[k] > 0);
+                        s->off_slab[wall][nslab[wall]++] = off;
+                    }
+            }
     s->dt_shift = s->vshear > 0.0 ? s->w / s->vshear : (double)INFINITY;
     *out = s;
     return RG_OK;
@@ -619,6 +658,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
     }
     for (int i = 0; i < s->N; i++) predict(s, i);
     if (s->vshear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
+    rgq_rebuild(s->q);
     return RG_OK;
 }
 
@@ -726,6 +766,7 @@ rg_status rgs_rescale(rg_sim *s, double f)
         s->spin[i] = rgv_scale(s->spin[i], f);
     }
     for (int i = 0; i < s->N; i++) predict(s, i);
+    rgq_rebuild(s->q);
     return RG_OK;
 }
 

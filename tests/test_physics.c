@@ -1,0 +1,757 @@
+/*
+ * test_physics.c - the engine against theory (physics.md) and invariants.
+ *
+ * Every expected value here comes from physics.md or from exact statistical
+ * mechanics, never from numbers the code printed: energy conservation of
+ * elastic spheres; Maxwell velocities (kurtosis, Kolmogorov-Smirnov) reached
+ * from a non-Maxwellian start; the Carnahan-Starling pressure from the
+ * collisional virial and the Enskog collision rate at phi = 0.3;
+ * equipartition of rough elastic spheres reached from theta != T; Haff's law
+ * of free cooling; the sheared steady state (theta/T of Lun / Huthmann &
+ * Zippelius, the linear velocity profile, seed independence, steadiness, and
+ * the absence of a steady state without dissipation). Seeds are fixed; each
+ * case prints its measurement, the theory and the statistical error on
+ * stderr. The whole file runs in about 30 s at -O2 (one core).
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "harness.h"
+#include "observe.h"
+#include "run.h"
+#include "sim.h"
+#include "stats.h"
+#include "vec.h"
+
+/* ------------------------------------------------------------------ */
+/* helpers                                                             */
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* splitmix64: the test's own generator, independent of the library's */
+static uint64_t mix_next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static double mix_uniform(uint64_t *s) /* (0, 1) */
+{
+    return ((double)(mix_next(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static double mix_normal(uint64_t *s) /* Box-Muller */
+{
+    double u1 = mix_uniform(s), u2 = mix_uniform(s);
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
+}
+
+/* Carnahan-Starling contact value and Enskog collision frequency per
+ * particle (physics.md), d = m = 1. */
+static double chi_cs(double phi)
+{
+    return (1.0 - 0.5 * phi) / pow(1.0 - phi, 3);
+}
+
+static double nu_enskog(double phi, double T)
+{
+    double n = 6.0 * phi / M_PI;
+    return 4.0 * chi_cs(phi) * n * sqrt(M_PI * T);
+}
+
+static double z_cs(double phi)
+{
+    return (1.0 + phi + phi * phi - phi * phi * phi) / pow(1.0 - phi, 3);
+}
+
+/* Translational kinetic energy (lab frame) and rotational energy. */
+static double kinetic_energy(int N, const rg_vec3 *v)
+{
+    double e = 0.0;
+    for (int i = 0; i < N; i++) e += 0.5 * rgv_norm2(v[i]);
+    return e;
+}
+
+/* T = <C.C>/3 with C = v - <v> (no shear), theta = (I/3) <W.W> with
+ * W = w - <w>, I = kappa/4: physics.md's definitions, computed here. */
+static void temperatures(int N, const rg_vec3 *v, const rg_vec3 *w,
+                         double kappa, double *T, double *theta)
+{
+    rg_vec3 mv = {0, 0, 0}, mw = {0, 0, 0};
+    for (int i = 0; i < N; i++) {
+        mv = rgv_add(mv, v[i]);
+        mw = rgv_add(mw, w[i]);
+    }
+    mv = rgv_scale(mv, 1.0 / N);
+    mw = rgv_scale(mw, 1.0 / N);
+    double sv = 0.0, sw = 0.0;
+    for (int i = 0; i < N; i++) {
+        sv += rgv_norm2(rgv_sub(v[i], mv));
+        sw += rgv_norm2(rgv_sub(w[i], mw));
+    }
+    *T = sv / (3.0 * N);
+    *theta = 0.25 * kappa * sw / (3.0 * N);
+}
+
+/* Step the raw engine until `ncoll` more binary collisions have happened. */
+static int step_collisions(rg_sim *s, uint64_t ncoll)
+{
+    uint64_t target = rgs_collisions(s) + ncoll;
+    while (rgs_collisions(s) < target) {
+        rg_status st = rgs_step(s, NULL);
+        if (st != RG_OK) return -1;
+    }
+    return 0;
+}
+
+/* Run the driver to its end; 0 on success. */
+static int run_to_end(rg_run *r)
+{
+    rg_status st;
+    while ((st = rgrun_advance(r, 1u << 20)) == RG_OK) {
+    }
+    return st == RG_END ? 0 : -1;
+}
+
+/* A driver run of config c to completion, with its result; the run is
+ * returned for its samples (caller destroys), NULL on failure. */
+static rg_run *driver_run(const rg_run_config *c, rg_result *res)
+{
+    char err[256];
+    rg_run *r = NULL;
+    rg_status st = rgrun_create(c, &r, err, sizeof err);
+    CHECK(st == RG_OK, "rgrun_create: %s", err);
+    if (st != RG_OK) return NULL;
+    int rc = run_to_end(r);
+    CHECK(rc == 0, "the run stopped with an error");
+    if (rc != 0) {
+        rgrun_destroy(r);
+        return NULL;
+    }
+    char msg[256];
+    CHECK(rgs_check(rgrun_sim(r), msg, sizeof msg) == 0, "invariants: %s",
+          msg);
+    rgrun_result(r, res);
+    return r;
+}
+
+/* A state of N spheres at volume fraction phi with the positions of the
+ * library's initialiser (seed) and velocities chosen here. */
+static int initial_positions(const rg_params *p, rg_vec3 *r)
+{
+    char err[256];
+    rg_sim *s = NULL;
+    rg_status st = rgs_create(p, &s, err, sizeof err);
+    CHECK(st == RG_OK, "rgs_create: %s", err);
+    if (st != RG_OK) return -1;
+    rgs_state(s, r, NULL, NULL);
+    rgs_destroy(s);
+    return 0;
+}
+
+/* Remove the mean of N vectors. */
+static void remove_mean(int N, rg_vec3 *v)
+{
+    rg_vec3 m = {0, 0, 0};
+    for (int i = 0; i < N; i++) m = rgv_add(m, v[i]);
+    m = rgv_scale(m, 1.0 / N);
+    for (int i = 0; i < N; i++) v[i] = rgv_sub(v[i], m);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* ------------------------------------------------------------------ */
+/* 1. energy conservation of elastic smooth spheres                    */
+
+static void test_elastic_energy(void)
+{
+    double t0 = now();
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 500;
+    p.phi = 0.2;
+    p.e = 1.0;
+    p.beta = -1.0;
+    p.shear = 0.0;
+    p.seed = 2385;
+    char err[256];
+    rg_sim *s = NULL;
+    rg_status st = rgs_create(&p, &s, err, sizeof err);
+    CHECK(st == RG_OK, "rgs_create: %s", err);
+    if (st != RG_OK) return;
+    int N = p.N;
+    rg_vec3 *v = malloc((size_t)N * sizeof *v), *w = malloc((size_t)N * sizeof *w);
+    rgs_state(s, NULL, v, w);
+    double E0 = kinetic_energy(N, v), Erot0 = 0.25 * p.kappa * kinetic_energy(N, w);
+    double worst = 0.0, worst_rot = 0.0, worst_p = 0.0;
+    const uint64_t total = 1000000, chunk = 10000;
+    int ok = 1;
+    for (uint64_t done = 0; done < total && ok; done += chunk) {
+        if (step_collisions(s, chunk) != 0) ok = 0;
+        rgs_rebase(s); /* as a long run does */
+        rgs_state(s, NULL, v, w);
+        double dE = fabs(kinetic_energy(N, v) / E0 - 1.0);
+        double dR = fabs(0.25 * p.kappa * kinetic_energy(N, w) / Erot0 - 1.0);
+        rg_vec3 P = {0, 0, 0};
+        for (int i = 0; i < N; i++) P = rgv_add(P, v[i]);
+        double dP = sqrt(rgv_norm2(P) / (2.0 * E0 * N)); /* |P| / (N v_rms) */
+        if (dE > worst) worst = dE;
+        if (dR > worst_rot) worst_rot = dR;
+        if (dP > worst_p) worst_p = dP;
+    }
+    CHECK(ok, "the engine stopped before %llu collisions",
+          (unsigned long long)total);
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "invariants: %s", msg);
+    fprintf(stderr,
+            "  N %d phi %g: %llu collisions, max |E/E0 - 1| = %.3g (tol 1e-10), "
+            "spin energy %.3g, |P|/(N v_rms) %.3g, %.1f s\n",
+            N, p.phi, (unsigned long long)rgs_collisions(s), worst, worst_rot,
+            worst_p, now() - t0);
+    CHECK(rgs_collisions(s) >= total, "only %llu collisions",
+          (unsigned long long)rgs_collisions(s));
+    CHECK(worst <= 1e-10, "kinetic energy drifted by %.3g relative", worst);
+    CHECK(worst_rot == 0.0 || worst_rot <= 1e-14,
+          "smooth spheres changed the spins: %.3g", worst_rot);
+    CHECK(worst_p <= 1e-12, "total momentum drifted: %.3g", worst_p);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+}
+
+/* ------------------------------------------------------------------ */
+/* 2. Maxwell velocities from a non-Maxwellian start                   */
+
+/* Standard normal CDF */
+static double phi_cdf(double x)
+{
+    return 0.5 * erfc(-x / sqrt(2.0));
+}
+
+static void test_maxwell(void)
+{
+    double t0 = now();
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1000;
+    p.phi = 0.1;
+    p.e = 1.0;
+    p.beta = -1.0;
+    p.shear = 0.0;
+    p.seed = 7411;
+    int N = p.N;
+    size_t n = (size_t)N;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
+            *w = calloc(n, sizeof *w);
+    if (initial_positions(&p, r) != 0) {
+        free(r);
+        free(v);
+        free(w);
+        return;
+    }
+    /* every speed the same, directions isotropic: a component is uniform
+     * on [-s, s] (kurtosis 1.8), far from a Gaussian */
+    uint64_t g = 0x5eed2385ULL;
+    for (int i = 0; i < N; i++) {
+        double cz = 2.0 * mix_uniform(&g) - 1.0, ph = 2.0 * M_PI * mix_uniform(&g);
+        double sz = sqrt(1.0 - cz * cz), sp = sqrt(3.0);
+        v[i] = rgv_make(sp * sz * cos(ph), sp * sz * sin(ph), sp * cz);
+    }
+    remove_mean(N, v);
+    {
+        /* the start really is far from a Gaussian */
+        double m2 = 0, m4 = 0;
+        for (int i = 0; i < N; i++) {
+            double c[3] = {v[i].x, v[i].y, v[i].z};
+            for (int a = 0; a < 3; a++) {
+                m2 += c[a] * c[a];
+                m4 += c[a] * c[a] * c[a] * c[a];
+            }
+        }
+        double k0 = (m4 / (3 * N)) / ((m2 / (3 * N)) * (m2 / (3 * N)));
+        fprintf(stderr, "  initial kurtosis %.3f (uniform components: 1.8)\n",
+                k0);
+        CHECK(k0 < 2.0, "initial kurtosis %g", k0);
+    }
+    char err[256];
+    rg_sim *s = NULL;
+    rg_status st = rgs_create_state(&p, r, v, w, &s, err, sizeof err);
+    CHECK(st == RG_OK, "rgs_create_state: %s", err);
+    if (st != RG_OK) {
+        free(r);
+        free(v);
+        free(w);
+        return;
+    }
+    double T;
+    {
+        double th;
+        temperatures(N, v, w, p.kappa, &T, &th);
+    }
+    /* melt: 30 collisions per particle (the velocity memory decays as
+     * exp(-2 nu t / 3), Enskog) */
+    CHECK(step_collisions(s, (uint64_t)(30 * N / 2)) == 0, "engine stopped");
+    /* snapshots 5 collisions per particle apart: velocity correlation
+     * exp(-10/3) = 0.04 between them, negligible for fourth moments */
+    enum { NSNAP = 200, NBATCH = 20 };
+    size_t nval = (size_t)NSNAP * 3 * n;
+    double *x = malloc(nval * sizeof *x);
+    double s2[3] = {0, 0, 0}, s4[3] = {0, 0, 0};
+    double b2[NBATCH], b4[NBATCH];
+    memset(b2, 0, sizeof b2);
+    memset(b4, 0, sizeof b4);
+    size_t m = 0;
+    for (int k = 0; k < NSNAP; k++) {
+        if (step_collisions(s, (uint64_t)(5 * N / 2)) != 0) break;
+        rgs_rebase(s);
+        rgs_state(s, NULL, v, NULL);
+        double sd = sqrt(T); /* elastic: T is constant (test 1) */
+        for (int i = 0; i < N; i++) {
+            double c[3] = {v[i].x / sd, v[i].y / sd, v[i].z / sd};
+            for (int a = 0; a < 3; a++) {
+                double c2 = c[a] * c[a];
+                s2[a] += c2;
+                s4[a] += c2 * c2;
+                b2[k * NBATCH / NSNAP] += c2;
+                b4[k * NBATCH / NSNAP] += c2 * c2;
+                x[m++] = c[a];
+            }
+        }
+    }
+    CHECK(m == nval, "only %zu of %zu values", m, nval);
+    /* microcanonical, zero momentum: velocities uniform on a sphere of
+     * D = 3(N-1) dimensions, whose projections have kurtosis 3D/(D+2) */
+    double D = 3.0 * (N - 1);
+    double k_theory = 3.0 * D / (D + 2.0);
+    double kb[NBATCH], kbm = 0, kbv = 0;
+    for (int b = 0; b < NBATCH; b++) {
+        double cnt = 3.0 * N * (NSNAP / NBATCH);
+        kb[b] = (b4[b] / cnt) / ((b2[b] / cnt) * (b2[b] / cnt));
+        kbm += kb[b] / NBATCH;
+    }
+    for (int b = 0; b < NBATCH; b++) kbv += (kb[b] - kbm) * (kb[b] - kbm);
+    double kerr = sqrt(kbv / (NBATCH - 1) / NBATCH); /* of the pooled value */
+    double nper = (double)NSNAP * N;
+    double kerr_gauss = sqrt(24.0 / nper); /* per component, independent */
+    const char *axis = "xyz";
+    for (int a = 0; a < 3; a++) {
+        double kurt = (s4[a] / nper) / ((s2[a] / nper) * (s2[a] / nper));
+        fprintf(stderr,
+                "  kurtosis <v%c^4>/<v%c^2>^2 = %.4f vs %.4f (+- %.4f, Gaussian "
+                "sampling)\n",
+                axis[a], axis[a], kurt, k_theory, kerr_gauss);
+        CHECK_NEAR(kurt, k_theory, 4.0 * kerr_gauss, "kurtosis of a component");
+    }
+    double s2t = s2[0] + s2[1] + s2[2], s4t = s4[0] + s4[1] + s4[2];
+    double kall = (s4t / (3 * nper)) / ((s2t / (3 * nper)) * (s2t / (3 * nper)));
+    fprintf(stderr,
+            "  pooled kurtosis %.4f vs %.4f; batch error %.4f, Gaussian "
+            "sampling error %.4f\n",
+            kall, k_theory, kerr, kerr_gauss / sqrt(3.0));
+    CHECK_NEAR(kall, k_theory, 4.0 * fmax(kerr, kerr_gauss / sqrt(3.0)),
+               "pooled kurtosis");
+    /* Kolmogorov-Smirnov of the pooled components against N(0, 1) */
+    qsort(x, m, sizeof *x, cmp_double);
+    double dks = 0.0;
+    for (size_t i = 0; i < m; i++) {
+        double F = phi_cdf(x[i]);
+        double lo = F - (double)i / (double)m, hi = (double)(i + 1) / (double)m - F;
+        if (lo > dks) dks = lo;
+        if (hi > dks) dks = hi;
+    }
+    /* independent values: P(sqrt(n) D > 1.95) = 0.001. The three components
+     * of one snapshot are not independent of each other only through the
+     * fixed energy (order 1/N), so take n = the number of values. */
+    double dcrit = 1.95 / sqrt((double)m);
+    fprintf(stderr,
+            "  KS distance to the Gaussian D = %.5f over %zu values "
+            "(critical %.5f at p = 0.001), %.1f s\n",
+            dks, m, dcrit, now() - t0);
+    CHECK(dks < dcrit, "KS distance %.5f above %.5f", dks, dcrit);
+    free(x);
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+}
+
+/* ------------------------------------------------------------------ */
+/* 3. Carnahan-Starling pressure and Enskog collision rate, phi = 0.3  */
+
+static void test_pressure_cs(void)
+{
+    double t0 = now();
+    enum { NRUN = 4 };
+    double phi = 0.3;
+    double Z[NRUN], Rn[NRUN], G[NRUN];
+    int N = 2000;
+    for (int k = 0; k < NRUN; k++) {
+        rg_run_config c;
+        rgrun_config_default(&c);
+        c.p.N = N;
+        c.p.phi = phi;
+        c.p.e = 1.0;
+        c.p.beta = -1.0;
+        c.p.shear = 0.0;
+        c.p.seed = 301 + (uint64_t)k;
+        c.warmup = 50;   /* melts the lattice start */
+        c.collisions = 400;
+        c.sample_every = 2;
+        rg_result res;
+        rg_run *r = driver_run(&c, &res);
+        if (!r) return;
+        double L = rgs_L(rgrun_sim(r));
+        double n = N / (L * L * L);
+        double P = (res.P[0][0] + res.P[1][1] + res.P[2][2]) / 3.0;
+        Z[k] = P / (n * res.T.mean);
+        Rn[k] = res.collision_rate / nu_enskog(phi, res.T.mean);
+        /* both measure g(1+): Z - 1 = 4 phi g(1+) and nu = 4 g(1+) n
+         * sqrt(pi T), exactly in equilibrium */
+        G[k] = ((Z[k] - 1.0) / (4.0 * phi)) /
+               (res.collision_rate / (4.0 * n * sqrt(M_PI * res.T.mean)));
+        fprintf(stderr,
+                "  seed %llu: T %.6f, Z %.5f, nu / nu_Enskog %.5f, steady %d\n",
+                (unsigned long long)c.p.seed, res.T.mean, Z[k], Rn[k],
+                res.steady);
+        CHECK(res.steady == 1, "equilibrium not reported as steady");
+        CHECK(fabs(res.P[0][1]) < 0.02 * P && fabs(res.P[0][2]) < 0.02 * P &&
+                  fabs(res.P[1][2]) < 0.02 * P,
+              "off-diagonal pressure in equilibrium: %g %g %g", res.P[0][1],
+              res.P[0][2], res.P[1][2]);
+        rgrun_destroy(r);
+    }
+    double zm = 0, zv = 0, rm = 0, rv = 0, gm = 0;
+    for (int k = 0; k < NRUN; k++) {
+        zm += Z[k] / NRUN;
+        rm += Rn[k] / NRUN;
+        gm += G[k] / NRUN;
+    }
+    for (int k = 0; k < NRUN; k++) {
+        zv += (Z[k] - zm) * (Z[k] - zm);
+        rv += (Rn[k] - rm) * (Rn[k] - rm);
+    }
+    double zerr = sqrt(zv / (NRUN - 1) / NRUN), rerr = sqrt(rv / (NRUN - 1) / NRUN);
+    double zcs = z_cs(phi);
+    fprintf(stderr,
+            "  phi %g N %d: Z = %.5f +- %.5f vs Carnahan-Starling %.5f "
+            "(%+.2f%%, tol 1.5%%); nu/nu_Enskog = %.5f +- %.5f (%+.2f%%, tol "
+            "2.5%%); %.1f s\n",
+            phi, N, zm, zerr, zcs, 100.0 * (zm / zcs - 1.0), rm, rerr,
+            100.0 * (rm - 1.0), now() - t0);
+    fprintf(stderr,
+            "  g(1+) from the virial / g(1+) from the collision rate = %.5f "
+            "(exactly 1 in equilibrium; tol 0.3%%)\n",
+            gm);
+    CHECK_NEAR(gm, 1.0, 0.003, "virial vs collision-rate contact value");
+    CHECK(zerr < 0.003 * zcs, "statistical error of Z too large: %g", zerr);
+    CHECK_NEAR(zm / zcs, 1.0, 0.015, "Z / Z_CS");
+    CHECK_NEAR(rm, 1.0, 0.025, "collision rate / Enskog");
+}
+
+/* ------------------------------------------------------------------ */
+/* 4. equipartition of rough elastic spheres                           */
+
+static void test_rough_equipartition(void)
+{
+    double t0 = now();
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1000;
+    p.phi = 0.1;
+    p.e = 1.0;
+    p.beta = 1.0;
+    p.shear = 0.0;
+    p.seed = 9173;
+    int N = p.N;
+    size_t n = (size_t)N;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
+            *w = malloc(n * sizeof *w);
+    if (initial_positions(&p, r) != 0) {
+        free(r);
+        free(v);
+        free(w);
+        return;
+    }
+    /* T = 1.6, theta = 0.4: the equilibrium has T = theta = 1 */
+    uint64_t g = 0xabcdef12ULL;
+    double Tstart = 1.6, thstart = 0.4, inertia = 0.25 * p.kappa;
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_make(mix_normal(&g), mix_normal(&g), mix_normal(&g));
+        w[i] = rgv_make(mix_normal(&g), mix_normal(&g), mix_normal(&g));
+    }
+    remove_mean(N, v);
+    remove_mean(N, w);
+    double T, th;
+    temperatures(N, v, w, p.kappa, &T, &th);
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_scale(v[i], sqrt(Tstart / T));
+        w[i] = rgv_scale(w[i], sqrt(thstart / th));
+    }
+    temperatures(N, v, w, p.kappa, &T, &th);
+    double E0 = kinetic_energy(N, v) + inertia * kinetic_energy(N, w);
+    char err[256];
+    rg_sim *s = NULL;
+    rg_status st = rgs_create_state(&p, r, v, w, &s, err, sizeof err);
+    CHECK(st == RG_OK, "rgs_create_state: %s", err);
+    if (st != RG_OK) {
+        free(r);
+        free(v);
+        free(w);
+        return;
+    }
+    fprintf(stderr, "  start: T %.4f theta %.4f\n", T, th);
+    /* relaxation: 20 collisions per particle */
+    CHECK(step_collisions(s, (uint64_t)(20 * N / 2)) == 0, "engine stopped");
+    rgs_state(s, NULL, v, w);
+    temperatures(N, v, w, p.kappa, &T, &th);
+    fprintf(stderr, "  after 20 coll/particle: T %.4f theta %.4f\n", T, th);
+    enum { NS = 1000 };
+    double *a = malloc(NS * sizeof *a), *b = malloc(NS * sizeof *b);
+    double worstE = 0.0;
+    for (int k = 0; k < NS; k++) {
+        if (step_collisions(s, (uint64_t)(N / 2)) != 0) break;
+        rgs_rebase(s);
+        rgs_state(s, NULL, v, w);
+        temperatures(N, v, w, p.kappa, &a[k], &b[k]);
+        double E = kinetic_energy(N, v) + inertia * kinetic_energy(N, w);
+        if (fabs(E / E0 - 1.0) > worstE) worstE = fabs(E / E0 - 1.0);
+    }
+    rg_estimate q = rgst_block_ratio(b, a, NS);
+    rg_estimate Tm = rgst_block_mean(a, NS), thm = rgst_block_mean(b, NS);
+    fprintf(stderr,
+            "  N %d phi %g kappa %g: T %.4f theta %.4f, theta/T = %.4f +- %.4f vs "
+            "1 (tol 0.02); |E/E0 - 1| <= %.2g; %.1f s\n",
+            N, p.phi, p.kappa, Tm.mean, thm.mean, q.mean, q.err, worstE,
+            now() - t0);
+    CHECK_NEAR(q.mean, 1.0, 0.02, "theta / T");
+    CHECK(q.err < 0.005, "error of theta/T %g too large to tell", q.err);
+    CHECK(worstE < 1e-10, "rough elastic energy drifted by %g", worstE);
+    /* the total energy fixes T + theta = 2 here (E0 = 3/2 N (1.6 + 0.4)) */
+    CHECK_NEAR(Tm.mean + thm.mean, Tstart + thstart, 0.01, "T + theta");
+    free(a);
+    free(b);
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+}
+
+/* ------------------------------------------------------------------ */
+/* 5. Haff's law of free cooling                                       */
+
+static void test_haff(void)
+{
+    double t0 = now();
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 4000;
+    c.p.phi = 0.01;
+    c.p.e = 0.9;
+    c.p.beta = -1.0;
+    c.p.shear = 0.0;
+    c.p.T0 = 1.0;
+    c.p.seed = 5501;
+    c.warmup = 0;
+    /* 6 / (1 - e^2) ln(10) = 73 collisions per particle bring T to T0/100 */
+    c.collisions = 80;
+    c.sample_every = 0.5;
+    rg_result res;
+    rg_run *r = driver_run(&c, &res);
+    if (!r) return;
+    double nu0 = nu_enskog(c.p.phi, c.p.T0);
+    double zeta0 = (1.0 - c.p.e * c.p.e) * nu0 / 3.0;
+    size_t ns;
+    const rg_sample *smp = rgrun_samples(r, &ns);
+    double worst = 0.0, worst_t = 0.0, Tlast = c.p.T0, dev_end = 0.0;
+    int used = 0, monotone_t = 1;
+    for (size_t k = 0; k < ns; k++) {
+        if (k > 0 && !(smp[k].t >= smp[k - 1].t)) monotone_t = 0;
+        double a = 1.0 + 0.5 * zeta0 * smp[k].t;
+        double Th = c.p.T0 / (a * a);
+        if (Th < 0.01 * c.p.T0) break; /* the homogeneous stage, T0 .. T0/100 */
+        double dev = smp[k].o.T / Th - 1.0;
+        if (fabs(dev) > fabs(worst)) {
+            worst = dev;
+            worst_t = smp[k].t;
+        }
+        Tlast = smp[k].o.T;
+        dev_end = dev;
+        used++;
+    }
+    fprintf(stderr,
+            "  N %d phi %g e %g: nu0 %.5f zeta0 %.5f; %d samples down to T = "
+            "%.4f T0; worst T/T_Haff - 1 = %+.4f at t = %.1f, at the end "
+            "%+.4f (tol 5%%); %d rescales; %.1f s\n",
+            c.p.N, c.p.phi, c.p.e, nu0, zeta0, used, Tlast, worst, worst_t,
+            dev_end, res.rescales, now() - t0);
+    CHECK(monotone_t, "sample times are not increasing");
+    CHECK(used >= 100, "only %d samples in the homogeneous stage", used);
+    CHECK(Tlast < 0.02 * c.p.T0, "T fell only to %g T0", Tlast);
+    CHECK(fabs(worst) <= 0.05, "T / T_Haff - 1 = %g at t = %g", worst, worst_t);
+    CHECK(res.rescales > 0, "the run never rescaled (test meant to cover it)");
+    CHECK(res.steady == 0, "free cooling reported as steady");
+    rgrun_destroy(r);
+}
+
+/* ------------------------------------------------------------------ */
+/* 6. uniform shear                                                    */
+
+typedef struct {
+    double beta;
+    uint64_t seed;
+    rg_result res;
+    double L;
+} shear_case;
+
+static int shear_run(shear_case *sc)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 2000;
+    c.p.phi = 0.01;
+    c.p.e = 0.9;
+    c.p.beta = sc->beta;
+    c.p.kappa = 0.4;
+    c.p.shear = 1.0;
+    c.p.T0 = 1.0;
+    c.p.seed = sc->seed;
+    c.warmup = 150;
+    c.collisions = 300;
+    c.sample_every = 1;
+    rg_run *r = driver_run(&c, &sc->res);
+    if (!r) return -1;
+    sc->L = rgs_L(rgrun_sim(r));
+    rgrun_destroy(r);
+    return 0;
+}
+
+static void test_shear_theta(void)
+{
+    double t0 = now();
+    const double betas[3] = {-0.5, 0.0, 0.5};
+    for (int k = 0; k < 3; k++) {
+        double t1 = now();
+        shear_case sc;
+        memset(&sc, 0, sizeof sc);
+        sc.beta = betas[k];
+        sc.seed = 11;
+        if (shear_run(&sc) != 0) return;
+        const rg_result *res = &sc.res;
+        double th = rgc_theta_over_T_theory(0.4, sc.beta);
+        double th_here = 0.4 * (1.0 + sc.beta) / (1.0 + 0.8 - sc.beta);
+        CHECK_NEAR(th, th_here, 1e-12, "rgc_theta_over_T_theory");
+        double dev = res->theta_over_T.mean / th_here - 1.0;
+        double srel = (res->profile_slope - 1.0);
+        double rrel = res->profile_rms / (1.0 * sc.L);
+        fprintf(stderr,
+                "  beta %+.1f: T %.3f +- %.3f, theta/T = %.4f +- %.4f vs %.4f "
+                "(%+.2f%%, tol 10%%); slope %.4f (%+.2f%%), rms %.4f shear L; "
+                "steady %d (drift %+.3f); %.1f s\n",
+                sc.beta, res->T.mean, res->T.err, res->theta_over_T.mean,
+                res->theta_over_T.err, th_here, 100.0 * dev, res->profile_slope,
+                100.0 * srel, rrel, res->steady, res->T_drift, now() - t1);
+        CHECK(fabs(dev) <= 0.10, "beta %g: theta/T %g vs %g", sc.beta,
+              res->theta_over_T.mean, th_here);
+        CHECK(fabs(srel) <= 0.03, "beta %g: profile slope %g", sc.beta,
+              res->profile_slope);
+        CHECK(rrel <= 0.01, "beta %g: profile rms %g shear L", sc.beta, rrel);
+        CHECK(res->steady == 1, "beta %g: not steady (%s)", sc.beta,
+              res->reason ? res->reason : "");
+        CHECK(res->Txy.mean < 0.0, "beta %g: <C_x C_y> = %g not negative",
+              sc.beta, res->Txy.mean);
+    }
+    fprintf(stderr, "  %.1f s\n", now() - t0);
+}
+
+static void test_shear_seeds(void)
+{
+    double t0 = now();
+    enum { NSEED = 3 };
+    shear_case sc[NSEED];
+    for (int k = 0; k < NSEED; k++) {
+        memset(&sc[k], 0, sizeof sc[k]);
+        sc[k].beta = 0.0;
+        sc[k].seed = 21 + (uint64_t)k;
+        if (shear_run(&sc[k]) != 0) return;
+        fprintf(stderr, "  beta 0 seed %llu: T %.4f +- %.4f, steady %d\n",
+                (unsigned long long)sc[k].seed, sc[k].res.T.mean,
+                sc[k].res.T.err, sc[k].res.steady);
+        CHECK(sc[k].res.steady == 1, "seed %llu not steady",
+              (unsigned long long)sc[k].seed);
+        CHECK(isfinite(sc[k].res.T.err) && sc[k].res.T.err > 0.0,
+              "no error bar");
+    }
+    for (int a = 0; a < NSEED; a++)
+        for (int b = a + 1; b < NSEED; b++) {
+            const rg_estimate *x = &sc[a].res.T, *y = &sc[b].res.T;
+            double tol = 3.0 * sqrt(x->err * x->err + y->err * y->err) +
+                         0.002 * 0.5 * (x->mean + y->mean);
+            fprintf(stderr, "  |T%d - T%d| = %.4f (tol %.4f)\n", a + 1, b + 1,
+                    fabs(x->mean - y->mean), tol);
+            CHECK(fabs(x->mean - y->mean) <= tol, "seeds %d, %d: T %g vs %g",
+                  a + 1, b + 1, x->mean, y->mean);
+        }
+    fprintf(stderr, "  %.1f s\n", now() - t0);
+}
+
+static void test_shear_heating(void)
+{
+    double t0 = now();
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 2000;
+    c.p.phi = 0.01;
+    c.p.e = 1.0;
+    c.p.beta = 1.0;
+    c.p.shear = 1.0;
+    c.p.seed = 31;
+    c.warmup = 0;
+    c.collisions = 20;
+    c.sample_every = 1;
+    rg_result res;
+    rg_run *r = driver_run(&c, &res);
+    if (!r) return;
+    size_t ns;
+    const rg_sample *smp = rgrun_samples(r, &ns);
+    double T_first = smp[0].o.T, T_last = smp[ns - 1].o.T;
+    fprintf(stderr,
+            "  e 1 beta 1 shear 1: T %.3f -> %.3f over %.0f coll/particle, "
+            "drift %+.3f, steady %d (\"%s\"); %.1f s\n",
+            T_first, T_last, c.collisions, res.T_drift, res.steady,
+            res.state ? res.state : "", now() - t0);
+    CHECK(res.steady == 0, "a heating gas reported as steady");
+    CHECK(T_last > 2.0 * T_first, "T did not grow: %g -> %g", T_first, T_last);
+    CHECK(res.T_drift > 0.05, "T drift %g", res.T_drift);
+    rgrun_destroy(r);
+}
+
+static const rgt_case cases[] = {
+    {"elastic_energy", test_elastic_energy},
+    {"maxwell", test_maxwell},
+    {"pressure_cs", test_pressure_cs},
+    {"rough_equipartition", test_rough_equipartition},
+    {"haff", test_haff},
+    {"shear_theta", test_shear_theta},
+    {"shear_seeds", test_shear_seeds},
+    {"shear_heating", test_shear_heating},
+};
+
+int main(int argc, char **argv)
+{
+    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}

@@ -1,0 +1,23 @@
+#!/bin/sh
+# Installs the Debian packages roughgas needs, if any is missing:
+#   gcc, make       to build
+#   libinih-dev     INI config files (roughgas run config.ini)
+# Runs apt-get as root, or through sudo when not root.
+set -eu
+need=""
+command -v gcc >/dev/null 2>&1 || need="$need gcc"
+command -v make >/dev/null 2>&1 || need="$need make"
+[ -f /usr/include/ini.h ] || need="$need libinih-dev"
+[ -z "$need" ] && exit 0
+echo "roughgas: installing Debian packages:$need" >&2
+if [ "$(id -u)" -eq 0 ]; then
+    sudo=""
+elif command -v sudo >/dev/null 2>&1; then
+    sudo="sudo"
+else
+    echo "roughgas: need root (or sudo) to install:$need" >&2
+    exit 1
+fi
+$sudo apt-get update -qq
+# shellcheck disable=SC2086
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq $need >/dev/null
