@@ -120,10 +120,11 @@ static void list_remove(rg_equeue *q, int *head, int id)
 
 static inline long long bucket_of(const rg_equeue *q, double t)
 {
-    double b = floor((t - q->origin) * q->inv_dt);
-    if (b > 4e18) return (long long)4e18;
-    if (b < -4e18) return (long long)-4e18;
-    return (long long)b;
+    double x = (t - q->origin) * q->inv_dt;
+    if (x > 4e18) return (long long)4e18;
+    if (x < -4e18) return (long long)-4e18;
+    long long b = (long long)x; /* floor without a libm call */
+    return (double)b > x ? b - 1 : b;
 }
 
 static void place(rg_equeue *q, int id)

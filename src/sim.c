@@ -46,6 +46,7 @@ typedef struct {
     uint32_t cell;  /* cell coordinates packed as x | y << 10 | z << 20 */
     uint32_t count; /* collisions this particle has had (mod 2^32) */
 } particle;
+_Static_assert(sizeof(particle) == 64, "a particle fills one cache line");
 
 struct rg_sim {
     rg_params p;      /* parameters as given */
@@ -59,6 +60,8 @@ struct rg_sim {
     double shear;     /* gamma_dot */
     double vshear;    /* shear L: velocity of the image above */
     int off_all[27];  /* neighbour cell offsets of an interior cell */
+    int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
+    signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
 
     particle *pt;     /* [N] hot state */
@@ -250,14 +253,12 @@ static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
 
 /* Wrap an unwrapped cell index cu into [0, nc) and return the shift, in
  * multiples of L, of the image it stands for. */
-static inline int wrap_cell(int cu, int nc, int *wraps)
+static inline int wrap_cell(const rg_sim *s, int cu, int *wraps)
 {
-    /* cu lies in [-nc - 1, 2 nc]: at most two steps, and no division */
-    int k = 0;
-    while (cu < 0) cu += nc, k--;
-    while (cu >= nc) cu -= nc, k++;
-    *wraps = k;
-    return cu;
+    /* cu lies in [-nc - 2, 2 nc + 1]: a table look-up, no division */
+    int k = cu + s->nc + 2;
+    *wraps = s->wrap_img[k];
+    return s->wrap_idx[k];
 }
 
 /* Scan the neighbour cells of i with offsets lo[k] <= d_k <= hi[k] from its
@@ -292,10 +293,10 @@ static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     double L = s->L;
     int xslab = lo[0] == hi[0];
     for (int dz = lo[2]; dz <= hi[2]; dz++) {
-        int wz, z = wrap_cell(cz + dz, nc, &wz);
+        int wz, z = wrap_cell(s, cz + dz, &wz);
         double sz = wz ? wz * L : 0.0;
         for (int dy = lo[1]; dy <= hi[1]; dy++) {
-            int wy, y = wrap_cell(cy + dy, nc, &wy);
+            int wy, y = wrap_cell(s, cy + dy, &wy);
             const int *row = s->head + (z * nc + y) * nc;
             int x0 = cx + lo[0], x1 = cx + hi[0];
             double sx = 0.0, svx = 0.0, sy = wy ? wy * L : 0.0;
@@ -307,7 +308,7 @@ static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                 svx = wy * s->vshear;
             }
             for (int xu = x0; xu <= x1; xu++) {
-                int wx, x = wrap_cell(xu, nc, &wx);
+                int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
                 rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0),
@@ -495,13 +496,13 @@ static void do_shift(rg_sim *s)
         for (int cx = 0; cx < nc; cx++) {
             int c = cell_of(cx, nc - 1, cz, nc);
             if (s->head[c] < 0) continue;
-            int wx, x = wrap_cell(cx - 2 - s->kshift, nc, &wx);
+            int wx, x = wrap_cell(s, cx - 2 - s->kshift, &wx);
             for (int i = s->head[c]; i >= 0; i = s->next[i]) {
                 const particle *a = &s->pt[i];
                 rg_vec3 ri = pos_at(a, s->t);
                 best_event best = {s->coll_t[i] - s->t, -2};
                 for (int dz = -1; dz <= 1; dz++) {
-                    int wz, z = wrap_cell(cz + dz, nc, &wz);
+                    int wz, z = wrap_cell(s, cz + dz, &wz);
                     int j = s->head[cell_of(x, 0, z, nc)];
                     if (j < 0) continue;
                     rg_vec3 rs = rgv_make(ri.x - delta - wx * L, ri.y - L,
@@ -580,7 +581,9 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->shear = p->shear;
     s->vshear = p->shear * s->L;
     size_t n = (size_t)s->N;
-    s->pt = calloc(n, sizeof *s->pt);
+    /* one particle per 64-byte cache line */
+    s->pt = aligned_alloc(64, n * sizeof *s->pt);
+    if (s->pt) memset(s->pt, 0, n * sizeof *s->pt);
     s->spin = calloc(n, sizeof *s->spin);
     s->coll_t = calloc(n, sizeof *s->coll_t);
     s->coll_partner = calloc(n, sizeof *s->coll_partner);
@@ -590,10 +593,13 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->next = calloc(n, sizeof *s->next);
     s->prev = calloc(n, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
+    s->wrap_idx = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_idx);
+    s->wrap_img = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
     if (!s->pt || !s->spin || !s->coll_t || !s->coll_partner ||
         !s->coll_count || !s->cross_t || !s->cross_dir ||
-        !s->next || !s->prev || !s->head || !s->q) {
+        !s->next || !s->prev || !s->head || !s->wrap_idx || !s->wrap_img ||
+        !s->q) {
         rgs_destroy(s);
         goto nomem;
     }
@@ -610,6 +616,13 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
                         s->off_slab[wall][nslab[wall]++] = off;
                     }
             }
+    for (int cu = -nc - 2; cu < 2 * nc + 2; cu++) {
+        int k = 0, c = cu;
+        while (c < 0) c += nc, k--;
+        while (c >= nc) c -= nc, k++;
+        s->wrap_idx[cu + nc + 2] = c;
+        s->wrap_img[cu + nc + 2] = (signed char)k;
+    }
     s->dt_shift = s->vshear > 0.0 ? s->w / s->vshear : (double)INFINITY;
     *out = s;
     return RG_OK;
@@ -719,6 +732,8 @@ void rgs_destroy(rg_sim *s)
     free(s->cross_t);
     free(s->cross_dir);
     free(s->head);
+    free(s->wrap_idx);
+    free(s->wrap_img);
     free(s->next);
     free(s->prev);
     rgq_destroy(s->q);
@@ -834,9 +849,9 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
         cell_coords(a, idx);
         int cx = idx[0], cy = idx[1], cz = idx[2];
         for (int dz = -1; dz <= 1; dz++) {
-            int wz, z = wrap_cell(cz + dz, nc, &wz);
+            int wz, z = wrap_cell(s, cz + dz, &wz);
             for (int dy = -1; dy <= 1; dy++) {
-                int wy, y = wrap_cell(cy + dy, nc, &wy);
+                int wy, y = wrap_cell(s, cy + dy, &wy);
                 int x0 = cx - 1, x1 = cx + 1;
                 double sx = 0.0;
                 if (wy != 0 && s->vshear != 0.0) {
@@ -846,7 +861,7 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
                     sx = wy * delta;
                 }
                 for (int xu = x0; xu <= x1; xu++) {
-                    int wx, x = wrap_cell(xu, nc, &wx);
+                    int wx, x = wrap_cell(s, xu, &wx);
                     rg_vec3 sr = rgv_make(sx + wx * s->L, wy * s->L, wz * s->L);
                     for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
                          j = s->next[j]) {

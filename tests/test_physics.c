@@ -195,9 +195,11 @@ static void test_elastic_energy(void)
     CHECK(st == RG_OK, "rgs_create: %s", err);
     if (st != RG_OK) return;
     int N = p.N;
-    rg_vec3 *v = malloc((size_t)N * sizeof *v), *w = malloc((size_t)N * sizeof *w);
+    rg_vec3 *v = malloc((size_t)N * sizeof *v);
+    rg_vec3 *w = malloc((size_t)N * sizeof *w);
     rgs_state(s, NULL, v, w);
-    double E0 = kinetic_energy(N, v), Erot0 = 0.25 * p.kappa * kinetic_energy(N, w);
+    double E0 = kinetic_energy(N, v);
+    double Erot0 = 0.25 * p.kappa * kinetic_energy(N, w);
     double worst = 0.0, worst_rot = 0.0, worst_p = 0.0;
     const uint64_t total = 1000000, chunk = 10000;
     int ok = 1;
@@ -219,7 +221,8 @@ static void test_elastic_energy(void)
     char msg[256];
     CHECK(rgs_check(s, msg, sizeof msg) == 0, "invariants: %s", msg);
     fprintf(stderr,
-            "  N %d phi %g: %llu collisions, max |E/E0 - 1| = %.3g (tol 1e-10), "
+            "  N %d phi %g: %llu collisions, max |E/E0 - 1| = %.3g "
+            "(tol 1e-10), "
             "spin energy %.3g, |P|/(N v_rms) %.3g, %.1f s\n",
             N, p.phi, (unsigned long long)rgs_collisions(s), worst, worst_rot,
             worst_p, now() - t0);
@@ -268,7 +271,8 @@ static void test_maxwell(void)
      * on [-s, s] (kurtosis 1.8), far from a Gaussian */
     uint64_t g = 0x5eed2385ULL;
     for (int i = 0; i < N; i++) {
-        double cz = 2.0 * mix_uniform(&g) - 1.0, ph = 2.0 * M_PI * mix_uniform(&g);
+        double cz = 2.0 * mix_uniform(&g) - 1.0;
+        double ph = 2.0 * M_PI * mix_uniform(&g);
         double sz = sqrt(1.0 - cz * cz), sp = sqrt(3.0);
         v[i] = rgv_make(sp * sz * cos(ph), sp * sz * sin(ph), sp * cz);
     }
@@ -308,11 +312,12 @@ static void test_maxwell(void)
     CHECK(step_collisions(s, (uint64_t)(30 * N / 2)) == 0, "engine stopped");
     /* snapshots 5 collisions per particle apart: velocity correlation
      * exp(-10/3) = 0.04 between them, negligible for fourth moments */
-    enum { NSNAP = 200, NBATCH = 20 };
+    enum { NSNAP = 400, NBATCH = 20 };
     size_t nval = (size_t)NSNAP * 3 * n;
     double *x = malloc(nval * sizeof *x);
-    double s2[3] = {0, 0, 0}, s4[3] = {0, 0, 0};
-    double b2[NBATCH], b4[NBATCH];
+    /* sums of c^2 and c^4 per batch of snapshots, per component (x, y, z)
+     * and pooled (index 3) */
+    double b2[NBATCH][4], b4[NBATCH][4];
     memset(b2, 0, sizeof b2);
     memset(b4, 0, sizeof b4);
     size_t m = 0;
@@ -321,14 +326,15 @@ static void test_maxwell(void)
         rgs_rebase(s);
         rgs_state(s, NULL, v, NULL);
         double sd = sqrt(T); /* elastic: T is constant (test 1) */
+        int b = k * NBATCH / NSNAP;
         for (int i = 0; i < N; i++) {
             double c[3] = {v[i].x / sd, v[i].y / sd, v[i].z / sd};
             for (int a = 0; a < 3; a++) {
                 double c2 = c[a] * c[a];
-                s2[a] += c2;
-                s4[a] += c2 * c2;
-                b2[k * NBATCH / NSNAP] += c2;
-                b4[k * NBATCH / NSNAP] += c2 * c2;
+                b2[b][a] += c2;
+                b4[b][a] += c2 * c2;
+                b2[b][3] += c2;
+                b4[b][3] += c2 * c2;
                 x[m++] = c[a];
             }
         }
@@ -338,39 +344,36 @@ static void test_maxwell(void)
      * D = 3(N-1) dimensions, whose projections have kurtosis 3D/(D+2) */
     double D = 3.0 * (N - 1);
     double k_theory = 3.0 * D / (D + 2.0);
-    double kb[NBATCH], kbm = 0, kbv = 0;
-    for (int b = 0; b < NBATCH; b++) {
-        double cnt = 3.0 * N * (NSNAP / NBATCH);
-        kb[b] = (b4[b] / cnt) / ((b2[b] / cnt) * (b2[b] / cnt));
-        kbm += kb[b] / NBATCH;
-    }
-    for (int b = 0; b < NBATCH; b++) kbv += (kb[b] - kbm) * (kb[b] - kbm);
-    double kerr = sqrt(kbv / (NBATCH - 1) / NBATCH); /* of the pooled value */
-    double nper = (double)NSNAP * N;
-    double kerr_gauss = sqrt(24.0 / nper); /* per component, independent */
-    const char *axis = "xyz";
-    for (int a = 0; a < 3; a++) {
-        double kurt = (s4[a] / nper) / ((s2[a] / nper) * (s2[a] / nper));
+    const char *name[4] = {"x", "y", "z", "pooled"};
+    for (int a = 0; a < 4; a++) {
+        double cnt = (double)NSNAP * N * (a == 3 ? 3.0 : 1.0); /* values */
+        double S2 = 0, S4 = 0, kb[NBATCH], kbm = 0, kbv = 0;
+        for (int b = 0; b < NBATCH; b++) {
+            S2 += b2[b][a];
+            S4 += b4[b][a];
+            kb[b] = b4[b][a] * (cnt / NBATCH) / (b2[b][a] * b2[b][a]);
+            kbm += kb[b] / NBATCH;
+        }
+        for (int b = 0; b < NBATCH; b++) kbv += (kb[b] - kbm) * (kb[b] - kbm);
+        double kurt = S4 * cnt / (S2 * S2);
+        double err_batch = sqrt(kbv / (NBATCH - 1) / NBATCH);
+        double err_gauss = sqrt(24.0 / cnt); /* independent Gaussian values */
+        double sig = fmax(err_batch, err_gauss);
         fprintf(stderr,
-                "  kurtosis <v%c^4>/<v%c^2>^2 = %.4f vs %.4f (+- %.4f, Gaussian "
-                "sampling)\n",
-                axis[a], axis[a], kurt, k_theory, kerr_gauss);
-        CHECK_NEAR(kurt, k_theory, 4.0 * kerr_gauss, "kurtosis of a component");
+                "  kurtosis <c^4>/<c^2>^2 (%s) = %.4f vs %.4f: %+.1f sigma "
+                "(sigma %.4f: batches %.4f, Gaussian sampling %.4f)\n",
+                name[a], kurt, k_theory, (kurt - k_theory) / sig, sig,
+                err_batch, err_gauss);
+        CHECK_NEAR(kurt, k_theory, 4.0 * sig, "kurtosis");
+        CHECK(sig < 0.02, "kurtosis error %g too large to tell", sig);
     }
-    double s2t = s2[0] + s2[1] + s2[2], s4t = s4[0] + s4[1] + s4[2];
-    double kall = (s4t / (3 * nper)) / ((s2t / (3 * nper)) * (s2t / (3 * nper)));
-    fprintf(stderr,
-            "  pooled kurtosis %.4f vs %.4f; batch error %.4f, Gaussian "
-            "sampling error %.4f\n",
-            kall, k_theory, kerr, kerr_gauss / sqrt(3.0));
-    CHECK_NEAR(kall, k_theory, 4.0 * fmax(kerr, kerr_gauss / sqrt(3.0)),
-               "pooled kurtosis");
     /* Kolmogorov-Smirnov of the pooled components against N(0, 1) */
     qsort(x, m, sizeof *x, cmp_double);
     double dks = 0.0;
     for (size_t i = 0; i < m; i++) {
         double F = phi_cdf(x[i]);
-        double lo = F - (double)i / (double)m, hi = (double)(i + 1) / (double)m - F;
+        double lo = F - (double)i / (double)m;
+        double hi = (double)(i + 1) / (double)m - F;
         if (lo > dks) dks = lo;
         if (hi > dks) dks = hi;
     }
@@ -445,7 +448,8 @@ static void test_pressure_cs(void)
         zv += (Z[k] - zm) * (Z[k] - zm);
         rv += (Rn[k] - rm) * (Rn[k] - rm);
     }
-    double zerr = sqrt(zv / (NRUN - 1) / NRUN), rerr = sqrt(rv / (NRUN - 1) / NRUN);
+    double zerr = sqrt(zv / (NRUN - 1) / NRUN);
+    double rerr = sqrt(rv / (NRUN - 1) / NRUN);
     double zcs = z_cs(phi);
     fprintf(stderr,
             "  phi %g N %d: Z = %.5f +- %.5f vs Carnahan-Starling %.5f "
@@ -534,7 +538,8 @@ static void test_rough_equipartition(void)
     rg_estimate q = rgst_block_ratio(b, a, NS);
     rg_estimate Tm = rgst_block_mean(a, NS), thm = rgst_block_mean(b, NS);
     fprintf(stderr,
-            "  N %d phi %g kappa %g: T %.4f theta %.4f, theta/T = %.4f +- %.4f vs "
+            "  N %d phi %g kappa %g: T %.4f theta %.4f, "
+            "theta/T = %.4f +- %.4f vs "
             "1 (tol 0.02); |E/E0 - 1| <= %.2g; %.1f s\n",
             N, p.phi, p.kappa, Tm.mean, thm.mean, q.mean, q.err, worstE,
             now() - t0);
