@@ -155,12 +155,15 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
             char key[16];
             snprintf(key, sizeof key, "P_%c%c", ax[i], ax[j]);
             kv_num(f, key, 0.5 * (res->P[i][j] + res->P[j][i]));
+            snprintf(key, sizeof key, "P_%c%c_err", ax[i], ax[j]);
+            kv_num(f, key, res->P_err[i][j]);
         }
     double n = c->p.N / pow(rgs_L(sim), 3);
-    double P = (res->P[0][0] + res->P[1][1] + res->P[2][2]) / 3.0;
-    kv_num(f, "P", P);
-    kv_num(f, "Z", P / (n * res->T.mean));
+    kv_num(f, "P", res->Pmean.mean);
+    kv_num(f, "P_err", res->Pmean.err);
+    kv_num(f, "Z", res->Pmean.mean / (n * res->T.mean));
     kv_num(f, "collision_rate", res->collision_rate);
+    kv_num(f, "collision_rate_err", res->collision_rate_err);
     kv_num(f, "dissipation_rate", res->dissipation_rate);
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);

@@ -31,8 +31,10 @@ struct rg_run {
     int measuring;
     int done;
     int rescales;
-    /* accumulated over the measurement */
+    /* accumulated over the measurement, and since the last sample */
     double virial[3][3];   /* sum of r_ij (x) J_i, true units */
+    double vir_int[6];     /* the same since the last sample (xx yy zz xy xz yz) */
+    double coll_int;       /* measured collisions since the last sample */
     double dissipated;     /* sum of -dE, true units */
     uint64_t coll_measured;
     double t_start;        /* true time the measurement began */
@@ -129,6 +131,13 @@ static void take_sample(rg_run *r)
     smp->t = r->t_true;
     smp->cpp = 2.0 * (double)rgs_collisions(r->sim) / r->N;
     smp->measuring = r->measuring;
+    smp->dt = r->nsample > 1 ? r->t_true - r->samples[r->nsample - 2].t : 0.0;
+    for (int k = 0; k < 6; k++) {
+        smp->virial[k] = r->vir_int[k];
+        r->vir_int[k] = 0.0;
+    }
+    smp->ncoll = r->coll_int;
+    r->coll_int = 0.0;
     rgo_measure(r->N, r->r, r->v, r->w, r->c.p.shear, r->c.p.kappa, &smp->o);
     double s2 = 1.0 / (r->scale * r->scale), s1 = 1.0 / r->scale;
     rg_obs *o = &smp->o;
@@ -212,6 +221,10 @@ static void add_collision(rg_run *r, const rg_event *ev)
     double J[3] = {ev->impulse.x * s1, ev->impulse.y * s1, ev->impulse.z * s1};
     for (int a = 0; a < 3; a++)
         for (int b = 0; b < 3; b++) r->virial[a][b] += rij[a] * J[b];
+    static const int ia[6] = {0, 1, 2, 0, 0, 1}, ib[6] = {0, 1, 2, 1, 2, 2};
+    for (int k = 0; k < 6; k++)
+        r->vir_int[k] += 0.5 * (rij[ia[k]] * J[ib[k]] + rij[ib[k]] * J[ia[k]]);
+    r->coll_int += 1.0;
     r->dissipated -= ev->dE * s1 * s1;
     r->coll_measured++;
 }
@@ -287,6 +300,56 @@ int rgrun_profile(const rg_run *r, double *y, double *vx)
     return nb;
 }
 
+/* Errors of the pressure tensor and the collision rate: the collisional
+ * parts are ratios of sums over sample intervals (sum / sum of dt), blocked
+ * like every other series; the kinetic part n <C C> adds its own error. */
+static void pressure_errors(const rg_run *r, rg_result *res)
+{
+    size_t n = r->nsample, m = 0;
+    double *num = malloc((n ? n : 1) * sizeof *num);
+    double *den = malloc((n ? n : 1) * sizeof *den);
+    double *tr = malloc((n ? n : 1) * sizeof *tr);
+    if (!num || !den || !tr) goto done;
+    double n_dens = r->N / r->V;
+    static const int ia[6] = {0, 1, 2, 0, 0, 1}, ib[6] = {0, 1, 2, 1, 2, 2};
+    const rg_estimate *kin[6] = {&res->Txx, &res->Tyy, &res->Tzz,
+                                 &res->Txy, NULL, NULL};
+    for (int k = 0; k < 6; k++) {
+        m = 0;
+        for (size_t s = 0; s < n; s++)
+            if (r->samples[s].measuring) {
+                num[m] = r->samples[s].virial[k] / r->V;
+                den[m] = r->samples[s].dt;
+                m++;
+            }
+        rg_estimate ec = rgst_block_ratio(num, den, m);
+        double ek = kin[k] ? n_dens * kin[k]->err : 0.0;
+        double e = sqrt(ec.err * ec.err + ek * ek);
+        res->P_err[ia[k]][ib[k]] = res->P_err[ib[k]][ia[k]] = e;
+    }
+    /* the mean pressure: kinetic n T plus collisional trace / 3 */
+    m = 0;
+    for (size_t s = 0; s < n; s++)
+        if (r->samples[s].measuring) {
+            const double *v = r->samples[s].virial;
+            num[m] = (v[0] + v[1] + v[2]) / (3.0 * r->V);
+            den[m] = r->samples[s].dt;
+            tr[m] = 2.0 * r->samples[s].ncoll / r->N;
+            m++;
+        }
+    rg_estimate ec = rgst_block_ratio(num, den, m);
+    double ek = n_dens * res->T.err;
+    res->Pmean.mean = (res->P[0][0] + res->P[1][1] + res->P[2][2]) / 3.0;
+    res->Pmean.err = sqrt(ec.err * ec.err + ek * ek);
+    res->Pmean.n = m;
+    rg_estimate er = rgst_block_ratio(tr, den, m);
+    res->collision_rate_err = er.err;
+done:
+    free(num);
+    free(den);
+    free(tr);
+}
+
 /* Series of one field over the measured samples. */
 static size_t measured_series(const rg_run *r, size_t off, double *out)
 {
@@ -345,6 +408,7 @@ void rgrun_result(const rg_run *r, rg_result *res)
         }
     res->collision_rate =
         dt > 0 ? 2.0 * (double)r->coll_measured / (r->N * dt) : (double)NAN;
+    pressure_errors(r, res);
     res->dissipation_rate =
         dt > 0 ? r->dissipated / (r->N * dt) : (double)NAN;
 

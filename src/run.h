@@ -44,14 +44,21 @@ typedef struct {
     double cpp;     /* collisions per particle since the start */
     int measuring;  /* 0 during warm-up */
     rg_obs o;       /* observables of the true gas */
+    /* measured collisions since the previous sample (zero in warm-up) */
+    double dt;         /* true time since the previous sample */
+    double virial[6];  /* sum of r_ij J_i: xx, yy, zz, xy, xz, yz */
+    double ncoll;      /* binary collisions */
 } rg_sample;
 
 typedef struct {
     rg_estimate T, theta, theta_over_T, Lambda;
     rg_estimate Txx, Tyy, Tzz, Txy;
     double P[3][3];          /* pressure tensor, kinetic + collisional */
+    double P_err[3][3];      /* its standard error */
     double P_kin[3][3];      /* its kinetic part n <C C> */
+    rg_estimate Pmean;       /* trace / 3 with its error */
     double collision_rate;   /* collisions per particle per unit true time */
+    double collision_rate_err;
     double dissipation_rate; /* energy lost per particle per unit time */
     double t_measured;       /* true duration of the measurement */
     double profile_slope;    /* fitted d<v_x>/dy */
