@@ -23,12 +23,16 @@ CLI      = src/main.c $(wildcard src/cli_*.c)
 SRC      = $(filter-out $(CLI),$(wildcard src/*.c))
 HDR      = $(wildcard src/*.h)
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_engine
+UNIT     = test_collide test_predict test_equeue test_engine test_raw
 
 B        = build
 A        = build-asan
+# the sanitizer build also runs the engine's checker every 997 events
 ASANFLAGS = -O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer \
-            -fno-sanitize-recover=all
+            -fno-sanitize-recover=all -DRG_CHECK_EVERY=997
+ifeq ($(DEBUG),1)
+CFLAGS  += -O0 -DRG_CHECK_EVERY=4096
+endif
 
 .PHONY: all run test bench deps clean check-format
 all: $(B)/roughgas

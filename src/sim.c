@@ -51,6 +51,7 @@ _Static_assert(sizeof(particle) == 64, "a particle fills one cache line");
 struct rg_sim {
     rg_params p;      /* parameters as given */
     rg_material mat;  /* collision parameters, d = 1 */
+    rg_material mat_tc; /* the TC model's elastic, frictionless collisions */
     int N;            /* number of particles */
     double L;         /* box side */
     int nc;           /* cells per side (>= 3) */
@@ -66,6 +67,7 @@ struct rg_sim {
 
     particle *pt;     /* [N] hot state */
     rg_vec3 *spin;    /* [N] angular velocities */
+    double *last_coll; /* [N] time of each particle's last collision */
     double *coll_t;   /* [N] time of the earliest collision found, or inf */
     int *coll_partner; /* [N] its partner, -1 when none */
     uint32_t *coll_count; /* [N] the partner's count when it was found */
@@ -83,6 +85,7 @@ struct rg_sim {
 
     uint64_t ncoll;   /* binary collisions processed */
     uint64_t nevent;  /* events processed, stale ones included */
+    char error[320];  /* what the last RG_ERR_STATE was about */
 };
 
 /* ------------------------------------------------------------------ */
@@ -99,6 +102,7 @@ void rgs_params_default(rg_params *p)
     p->T0 = 1.0;
     p->seed = 1;
     p->cell = 0.0;
+    p->tc = 0.0;
 }
 
 double rgs_box_side(int N, double phi)
@@ -129,6 +133,8 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
         BAD("T0 = %g is out of range: need 0 < T0 < 1e12", p->T0);
     if (!(p->cell == 0.0 || (p->cell >= 1.0 && p->cell < 1e6)))
         BAD("cell = %g is out of range: need 0 (automatic) or >= 1", p->cell);
+    if (!(p->tc >= 0.0 && p->tc < 1e6))
+        BAD("tc = %g is out of range: need 0 (off) <= tc < 1e6", p->tc);
     double L = rgs_box_side(p->N, p->phi);
     if (L < 3.0)
         BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
@@ -426,9 +432,22 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 rij = rgv_sub(a->r, rj);
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
-    rgc_collide(&s->mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    const rg_material *mat = &s->mat;
+    if (s->p.tc > 0.0 &&
+        (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc))
+        mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
+    s->last_coll[i] = s->last_coll[j] = t;
+    rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
     vj.x -= image * s->vshear;
     b->v = vj;
+    if (!isfinite(a->v.x + a->v.y + a->v.z + b->v.x + b->v.y + b->v.z +
+                  s->spin[i].x + s->spin[i].y + s->spin[i].z + s->spin[j].x +
+                  s->spin[j].y + s->spin[j].z) &&
+        s->error[0] == '\0')
+        snprintf(s->error, sizeof s->error,
+                 "event %llu: collision of %d and %d gave a non-finite "
+                 "velocity or spin",
+                 (unsigned long long)s->nevent, i, j);
     a->count++;
     b->count++;
     s->ncoll++;
@@ -517,7 +536,28 @@ static void do_shift(rg_sim *s)
         }
 }
 
+static rg_status step(rg_sim *s, rg_event *ev);
+
 rg_status rgs_step(rg_sim *s, rg_event *ev)
+{
+    if (s->error[0] != '\0') return RG_ERR_STATE;
+    rg_status st = step(s, ev);
+    if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
+#ifdef RG_CHECK_EVERY
+    /* debug builds: the full checker every RG_CHECK_EVERY events */
+    if (st == RG_OK && s->nevent % (RG_CHECK_EVERY) == 0) {
+        char msg[256];
+        if (rgs_check(s, msg, sizeof msg) != 0) {
+            snprintf(s->error, sizeof s->error, "event %llu: %s",
+                     (unsigned long long)s->nevent, msg);
+            return RG_ERR_STATE;
+        }
+    }
+#endif
+    return st;
+}
+
+static rg_status step(rg_sim *s, rg_event *ev)
 {
     int id = rgq_min(s->q);
     double t = rgq_min_time(s->q);
@@ -561,6 +601,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     if (!s) goto nomem;
     s->p = *p;
     s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
+    s->mat_tc = (rg_material){1.0, -1.0, p->kappa, 1.0};
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);
     double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
@@ -585,6 +626,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->pt = aligned_alloc(64, n * sizeof *s->pt);
     if (s->pt) memset(s->pt, 0, n * sizeof *s->pt);
     s->spin = calloc(n, sizeof *s->spin);
+    s->last_coll = malloc(n * sizeof *s->last_coll);
     s->coll_t = calloc(n, sizeof *s->coll_t);
     s->coll_partner = calloc(n, sizeof *s->coll_partner);
     s->coll_count = calloc(n, sizeof *s->coll_count);
@@ -596,7 +638,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    if (!s->pt || !s->spin || !s->coll_t || !s->coll_partner ||
+    if (!s->pt || !s->spin || !s->last_coll || !s->coll_t || !s->coll_partner ||
         !s->coll_count || !s->cross_t || !s->cross_dir ||
         !s->next || !s->prev || !s->head || !s->wrap_idx || !s->wrap_img ||
         !s->q) {
@@ -660,6 +702,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         a->v = v[i];
         a->t = 0.0;
         a->count = 0;
+        s->last_coll[i] = -HUGE_VAL;
         s->spin[i] = w[i];
         cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
                     coord_cell(s, a->r.z));
@@ -726,6 +769,7 @@ void rgs_destroy(rg_sim *s)
     if (!s) return;
     free(s->pt);
     free(s->spin);
+    free(s->last_coll);
     free(s->coll_t);
     free(s->coll_partner);
     free(s->coll_count);
@@ -765,6 +809,7 @@ void rgs_rebase(rg_sim *s)
         s->pt[i].t = 0.0;
         s->coll_t[i] -= t;
         s->cross_t[i] -= t;
+        s->last_coll[i] -= t;
     }
     rgq_affine(s->q, -t, 1.0);
     s->t_ref -= t;
@@ -907,6 +952,8 @@ uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
 uint64_t rgs_events(const rg_sim *s) { return s->nevent; }
 int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
 
+const char *rgs_error(const rg_sim *s) { return s->error; }
+
 double rgs_shear_offset(const rg_sim *s)
 {
     return s->vshear != 0.0 ? shear_offset(s, s->t) : 0.0;
@@ -920,4 +967,149 @@ size_t rgs_bytes(const rg_sim *s)
                 sizeof *s->coll_partner + sizeof *s->coll_count +
                 sizeof *s->cross_t + sizeof *s->cross_dir + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
+}
+
+/* ------------------------------------------------------------------ */
+/* raw state, for checkpoints                                          */
+
+/* The blob: a fixed header of scalars, then every per-particle and
+ * per-cell array as it is in memory. Restoring it gives back the very same
+ * future (cell-list order and event times included), so a resumed run is
+ * bit-identical to one never interrupted. */
+typedef struct {
+    uint64_t magic;     /* RAW_MAGIC */
+    uint64_t N, ncell;  /* sizes the arrays must have */
+    double L, w;        /* the box and cells it was made for */
+    double t, t_base, t_ref;
+    int64_t kshift;
+    uint64_t ncoll, nevent;
+} raw_header;
+
+#define RAW_MAGIC 0x3157415253475231ULL /* "1RGSRAW1" */
+
+#define RAW_NARRAY 9
+static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
+                         size_t len[RAW_NARRAY])
+{
+    size_t n = (size_t)s->N;
+    base[0] = s->pt, len[0] = n * sizeof *s->pt;
+    base[1] = s->spin, len[1] = n * sizeof *s->spin;
+    base[2] = s->coll_t, len[2] = n * sizeof *s->coll_t;
+    base[3] = s->coll_partner, len[3] = n * sizeof *s->coll_partner;
+    base[4] = s->coll_count, len[4] = n * sizeof *s->coll_count;
+    base[5] = s->cross_t, len[5] = n * sizeof *s->cross_t;
+    base[6] = s->cross_dir, len[6] = n * sizeof *s->cross_dir;
+    base[7] = s->next, len[7] = n * sizeof *s->next;
+    base[8] = s->last_coll, len[8] = n * sizeof *s->last_coll;
+    return RAW_NARRAY;
+}
+
+size_t rgs_raw_size(const rg_sim *s)
+{
+    void *base[RAW_NARRAY];
+    size_t len[RAW_NARRAY], total = sizeof(raw_header);
+    size_t k = raw_arrays(s, base, len);
+    for (size_t a = 0; a < k; a++) total += len[a];
+    total += (size_t)s->N * sizeof *s->prev;
+    total += (size_t)s->ncell * sizeof *s->head;
+    total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
+    return total;
+}
+
+void rgs_raw_write(const rg_sim *s, void *buf)
+{
+    raw_header h = {RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
+                    s->t, s->t_base, s->t_ref, s->kshift, s->ncoll, s->nevent};
+    unsigned char *p = buf;
+    memcpy(p, &h, sizeof h);
+    p += sizeof h;
+    void *base[RAW_NARRAY];
+    size_t len[RAW_NARRAY], k = raw_arrays(s, base, len);
+    for (size_t a = 0; a < k; a++) {
+        memcpy(p, base[a], len[a]);
+        p += len[a];
+    }
+    memcpy(p, s->prev, (size_t)s->N * sizeof *s->prev);
+    p += (size_t)s->N * sizeof *s->prev;
+    memcpy(p, s->head, (size_t)s->ncell * sizeof *s->head);
+    p += (size_t)s->ncell * sizeof *s->head;
+    for (int id = 0; id <= s->N; id++) {
+        double t = rgq_time(s->q, id);
+        memcpy(p, &t, sizeof t);
+        p += sizeof t;
+    }
+}
+
+rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
+                       size_t errlen)
+{
+    raw_header h;
+    if (len != rgs_raw_size(s)) {
+        snprintf(err, errlen, "engine state has %zu bytes, expected %zu", len,
+                 rgs_raw_size(s));
+        return RG_ERR_STATE;
+    }
+    const unsigned char *p = buf;
+    memcpy(&h, p, sizeof h);
+    p += sizeof h;
+    if (h.magic != RAW_MAGIC || h.N != (uint64_t)s->N ||
+        h.ncell != (uint64_t)s->ncell || h.L != s->L || h.w != s->w) {
+        snprintf(err, errlen, "engine state is for another system");
+        return RG_ERR_STATE;
+    }
+    if (!(isfinite(h.t) && isfinite(h.t_base) && isfinite(h.t_ref)) ||
+        h.kshift < 0 || h.kshift >= s->nc) {
+        snprintf(err, errlen, "engine state has a corrupt clock");
+        return RG_ERR_STATE;
+    }
+    void *base[RAW_NARRAY];
+    size_t alen[RAW_NARRAY], k = raw_arrays(s, base, alen);
+    for (size_t a = 0; a < k; a++) {
+        memcpy(base[a], p, alen[a]);
+        p += alen[a];
+    }
+    memcpy(s->prev, p, (size_t)s->N * sizeof *s->prev);
+    p += (size_t)s->N * sizeof *s->prev;
+    memcpy(s->head, p, (size_t)s->ncell * sizeof *s->head);
+    p += (size_t)s->ncell * sizeof *s->head;
+    s->t = h.t;
+    s->t_base = h.t_base;
+    s->t_ref = h.t_ref;
+    s->kshift = (int)h.kshift;
+    s->ncoll = h.ncoll;
+    s->nevent = h.nevent;
+    /* indices in range before anything follows a link */
+    for (int i = 0; i < s->N; i++) {
+        int idx[3];
+        cell_coords(&s->pt[i], idx);
+        int pa = s->coll_partner[i];
+        if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
+            s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
+            s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
+            s->cross_dir[i] < -1 || s->cross_dir[i] > 5) {
+            snprintf(err, errlen, "engine state has a corrupt particle %d", i);
+            return RG_ERR_STATE;
+        }
+    }
+    for (int c = 0; c < s->ncell; c++)
+        if (s->head[c] < -1 || s->head[c] >= s->N) {
+            snprintf(err, errlen, "engine state has a corrupt cell %d", c);
+            return RG_ERR_STATE;
+        }
+    for (int id = 0; id <= s->N; id++) {
+        double t;
+        memcpy(&t, p, sizeof t);
+        p += sizeof t;
+        if (isnan(t)) {
+            snprintf(err, errlen, "engine state has a corrupt event time");
+            return RG_ERR_STATE;
+        }
+        rgq_set(s->q, id, t);
+    }
+    char msg[256];
+    if (rgs_check(s, msg, sizeof msg) != 0) {
+        snprintf(err, errlen, "engine state is inconsistent: %s", msg);
+        return RG_ERR_STATE;
+    }
+    return RG_OK;
 }

@@ -51,10 +51,13 @@ typedef struct {
     double T0;       /* initial translational temperature (and theta), > 0 */
     uint64_t seed;   /* random seed of the initial state */
     double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi */
+    double tc;       /* TC model (Luding & McNamara 1998): a collision within
+                        tc of either partner's previous one is elastic and
+                        frictionless (e = 1, beta = -1); 0: off */
 } rg_params;
 
 /* Fill p with roughgas defaults: N 8000, phi 0.01, e 0.9, beta 0, kappa 0.4,
- * shear 1, T0 1, seed 1, cell 0 (automatic). */
+ * shear 1, T0 1, seed 1, cell 0 (automatic), tc 0 (off). */
 void rgs_params_default(rg_params *p);
 
 /* Check every field; on failure writes one line naming the field and its
@@ -100,7 +103,9 @@ rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
 void rgs_destroy(rg_sim *s); /* NULL is a no-op */
 
 /* Process the next event and describe it in *ev (may be NULL). Returns RG_OK,
- * or RG_END when no event will ever happen. */
+ * RG_END when no event will ever happen, or RG_ERR_STATE (see rgs_error)
+ * when a collision produced a non-finite value or a debug check failed;
+ * the simulation then refuses every further step. */
 rg_status rgs_step(rg_sim *s, rg_event *ev);
 
 /* 0 when every invariant holds; otherwise 1 and a one-line message. */
@@ -119,6 +124,22 @@ rg_status rgs_rescale(rg_sim *s, double f);
  * that event times stay small and precise on long runs. rgs_time() keeps
  * counting from the start. */
 void rgs_rebase(rg_sim *s);
+
+/* What the last RG_ERR_STATE from rgs_step was about ("" if none). Debug
+ * builds (-DRG_CHECK_EVERY=n) run rgs_check every n events and stop with
+ * RG_ERR_STATE when it fails. */
+const char *rgs_error(const rg_sim *s);
+
+/* The complete engine state as one blob, for checkpoints: rgs_raw_size
+ * bytes written by rgs_raw_write. rgs_raw_read restores it into a simulation
+ * created with the same parameters (rgs_create_state or rgs_create); the
+ * future then is bit-identical to that of the saved one. Corrupt or
+ * inconsistent blobs are refused with a message (RG_ERR_STATE); a refused
+ * read leaves s unusable, to be destroyed. */
+size_t rgs_raw_size(const rg_sim *s);
+void rgs_raw_write(const rg_sim *s, void *buf);
+rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
+                       size_t errlen);
 
 const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);
