@@ -7,6 +7,7 @@
  * the median of each figure is reported.
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,17 @@
 #include "cli.h"
 #include "output.h"
 #include "sim.h"
+
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define HAVE_CALLGRIND 1
+#endif
+#endif
+#ifndef HAVE_CALLGRIND
+#define CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_STOP_INSTRUMENTATION
+#endif
 
 typedef struct {
     const char *key;   /* a, b, c, d */
@@ -70,10 +82,12 @@ static int run_case(const bench_case *bc, bench_figures *fig, char *err,
     rgs_rebase(s);
     uint64_t c0 = rgs_collisions(s), e0 = rgs_events(s);
     double t0 = cli_cpu_seconds();
+    CALLGRIND_START_INSTRUMENTATION;
     while (rgs_collisions(s) - c0 < meas) {
         if (rgs_step(s, NULL) != RG_OK) break;
         if ((++k & 0xfffff) == 0) rgs_rebase(s);
     }
+    CALLGRIND_STOP_INSTRUMENTATION;
     double cpu = cli_cpu_seconds() - t0;
     double nc = (double)(rgs_collisions(s) - c0),
            ne = (double)(rgs_events(s) - e0);
@@ -125,6 +139,61 @@ static int run_in_child(const bench_case *bc, bench_figures *fig)
     return 0;
 }
 
+/* Instructions per collision of case bc, counted by callgrind on this very
+ * program (run in-process, instrumentation only around the timed loop);
+ * repeatable where times are not. Returns NAN when valgrind is missing. */
+static double count_instructions(const bench_case *bc, double base_cpp,
+                                 double scale)
+{
+#ifndef HAVE_CALLGRIND
+    (void)bc;
+    (void)base_cpp;
+    (void)scale;
+    return (double)NAN;
+#else
+    char self[4096], out[128], sc[64];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) return NAN;
+    self[n] = '\0';
+    snprintf(out, sizeof out, "/tmp/roughgas-callgrind.%d.%s", (int)getpid(),
+             bc->key);
+    snprintf(sc, sizeof sc, "%.6g", scale);
+    char cgout[160];
+    snprintf(cgout, sizeof cgout, "--callgrind-out-file=%s", out);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) return NAN;
+    if (pid == 0) {
+        FILE *o1 = freopen("/dev/null", "w", stdout);
+        FILE *o2 = freopen("/dev/null", "w", stderr);
+        (void)o1;
+        (void)o2;
+        execlp("valgrind", "valgrind", "--tool=callgrind", "--instr-atstart=no",
+               cgout, self, "bench", "--case", bc->key, "--scale", sc,
+               "--inline", (char *)NULL);
+        _exit(127);
+    }
+    int status;
+    waitpid(pid, &status, 0);
+    double ir = NAN;
+    FILE *f = fopen(out, "r");
+    if (f && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        char line[512];
+        while (fgets(line, sizeof line, f)) {
+            unsigned long long v;
+            if (sscanf(line, "totals: %llu", &v) == 1 ||
+                sscanf(line, "summary: %llu", &v) == 1)
+                ir = (double)v;
+        }
+    }
+    if (f) fclose(f);
+    remove(out);
+    /* the child times exactly this many collisions (see run_case) */
+    double coll = (double)(uint64_t)(base_cpp * scale * bc->p.N / 2);
+    return ir / coll;
+#endif
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -155,13 +224,16 @@ static void bench_help(FILE *f)
             "(default 1)\n"
             "  --scale S  multiply the timed collisions by S, 0.01..100 "
             "(default 1)\n"
-            "  --json     one JSON object, cases under their keys\n");
+            "  --json     one JSON object, cases under their keys\n"
+            "  --instructions  also count instructions per collision with "
+            "callgrind\n"
+            "             (valgrind; repeatable on a noisy machine; slow)\n");
 }
 
 int cli_bench(int argc, char **argv)
 {
     const char *only = NULL;
-    int json = 0;
+    int json = 0, inline_run = 0, instructions = 0;
     long long runs = 1;
     double scale = 1.0;
     for (int a = 0; a < argc; a++) {
@@ -170,6 +242,10 @@ int cli_bench(int argc, char **argv)
             return 0;
         } else if (strcmp(argv[a], "--json") == 0) {
             json = 1;
+        } else if (strcmp(argv[a], "--inline") == 0) {
+            inline_run = 1; /* no child process: for the callgrind count */
+        } else if (strcmp(argv[a], "--instructions") == 0) {
+            instructions = 1;
         } else if (strcmp(argv[a], "--case") == 0) {
             if (a + 1 >= argc) {
                 cli_error("option '--case' needs a value (a, b, c or d)");
@@ -219,9 +295,10 @@ int cli_bench(int argc, char **argv)
     if (json) printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, runs);
     else
         printf("roughgas %s bench, median of %lld run(s) per case, CPU time\n"
-               "%-4s %14s %14s %9s %9s %11s %9s\n",
+               "%-4s %14s %14s %9s %9s %11s %9s%s\n",
                RG_VERSION, runs, "case", "collisions/s", "events/s",
-               "ev/coll", "ns/coll", "peak MiB", "B/part");
+               "ev/coll", "ns/coll", "peak MiB", "B/part",
+               instructions ? "  instr/coll" : "");
     int failed = 0;
     for (int k = 0; k < ncase; k++) {
         if (only && strcmp(cases[k].key, only) != 0) continue;
@@ -230,7 +307,10 @@ int cli_bench(int argc, char **argv)
         int ok = 1;
         for (int r = 0; r < runs && ok; r++) {
             bench_figures f;
-            if (run_in_child(&cases[k], &f) != 0) {
+            char err[512] = "";
+            if (inline_run ? run_case(&cases[k], &f, err, sizeof err)
+                           : run_in_child(&cases[k], &f)) {
+                if (err[0]) cli_error("bench: %s", err);
                 ok = 0;
                 break;
             }
@@ -249,21 +329,32 @@ int cli_bench(int argc, char **argv)
         int n = (int)runs;
         bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
                            median(nspc, n), median(rss, n), 0, median(bpp, n)};
+        double ipc = instructions
+                         ? count_instructions(&cases[k],
+                                              cases[k].measure_cpp / scale,
+                                              0.04 * scale)
+                         : (double)NAN;
         if (json) {
             printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "
                    "%.6g, \"events_per_cpu_second\": %.6g, "
                    "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
                    "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
-                   "%.1f}",
+                   "%.1f",
                    cases[k].key, cases[k].title, m.collisions_per_cpu_second,
                    m.events_per_cpu_second, m.events_per_collision,
                    m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle);
+            if (instructions) {
+                printf(", \"instructions_per_collision\": ");
+                rgout_json_number(stdout, ipc);
+            }
+            printf("}");
         } else {
-            printf("%-4s %14.0f %14.0f %9.2f %9.1f %11.1f %9.0f   %s\n",
-                   cases[k].key, m.collisions_per_cpu_second,
-                   m.events_per_cpu_second, m.events_per_collision,
-                   m.ns_per_collision, m.peak_rss_bytes / 1048576.0,
-                   m.bytes_per_particle, cases[k].title);
+            printf("%-4s %14.0f %14.0f %9.2f %9.1f %11.1f %9.0f", cases[k].key,
+                   m.collisions_per_cpu_second, m.events_per_cpu_second,
+                   m.events_per_collision, m.ns_per_collision,
+                   m.peak_rss_bytes / 1048576.0, m.bytes_per_particle);
+            if (instructions) printf(" %10.0f", ipc);
+            printf("   %s\n", cases[k].title);
         }
         fflush(stdout);
     }

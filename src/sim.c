@@ -1,29 +1,38 @@
 /*
  * sim.c - the event-driven engine (see sim.h for the model and invariants).
  *
- * Internal coordinates run over [0, L) in each direction (public ones are
- * these minus L/2). The box is cut into nc^3 cubic cells of width w >= d.
- * Each particle i has one scheduled event in the queue under id i, the
- * earlier of two remembered candidates: its first collision found so far
+ * Cells that move with the flow. The box is cut into nc^3 cubic cells of
+ * width w >= d. Under shear every row of cells (fixed y index cy) slides
+ * along x with the mean flow at its centre, u_cy = shear w (cy + 1/2 - nc/2)
+ * (internal y runs over [0, L)), so streaming alone never makes a particle
+ * cross a cell wall. Each particle is stored in the frame of its row: x is
+ * xi = x_lab - off_cy(t) (mod L) and the x velocity is v_x - u_cy, so that
+ * within a row everything is as in a box at rest. Adjacent rows slide past
+ * each other by s(t) = shear w t (mod L) - the same for every pair of rows,
+ * the Lees-Edwards boundary included (its image moves with + shear L, which
+ * is exactly u_0 + shear L - u_top = shear w). Crossing a row boundary, in y,
+ * the particle changes frame: xi -= s, v_x -= shear w going up (the reverse
+ * going down), y wraps by L through the sheared boundary. No libm call, no
+ * special boundary row.
+ *
+ * Cell windows: with s in [k w, (k+1) w), the row above a cell cx is seen as
+ * the four cells cu = cx-2-k .. cx+1-k of its frame, shifted by s (plus L per
+ * wrap); the row below as cu = cx-1+k .. cx+2+k shifted by -s. The relative
+ * velocity across a row boundary is +-shear w. Each time s passes a multiple
+ * of w (every 1/shear) a window event advances k and every particle scans
+ * the one new cell of its upper window (windows are symmetric, so the lower
+ * ones need no scan). Without shear the rows stand still and the neighbour
+ * rows are the usual three cells.
+ *
+ * Events: each particle i has one scheduled event in the queue under id i,
+ * the earlier of two remembered candidates: its first collision found so far
  * (partner coll_partner[i], valid while that partner's collision counter
  * still equals coll_count[i]) and its next cell crossing. Under shear, queue
- * id N is the window-shift event.
- *
- * A full prediction scans all neighbour cells. After a crossing whose
- * remembered collision is still valid, only the slab of cells that has just
- * come into range is scanned: every other neighbour was scanned before and
- * was no earlier than the remembered partner, or has since changed course
- * and then scanned i itself. Crossings in y into or out of the rows next to
- * the sheared boundary, where the neighbourhood changes by more than a slab,
- * get a full scan.
- *
- * Lees-Edwards cell windows: with delta(t) in [k w, (k+1) w), the image (above
- * the box) of row-0 cell cu lies at x in [(cu + delta/w) w, ...), so a cell
- * cx of the top row meets the image cells cu = cx-2-k .. cx+1-k, and a cell cx
- * of row 0 meets the image (below) of top-row cells cu = cx-1+k .. cx+2+k.
- * When delta passes (k+1) w one new image cell enters each top-row window;
- * the shift event scans just that cell for every top-row particle (the
- * windows are symmetric, so the bottom rows need no scan).
+ * id N is the window event. A full prediction scans all neighbour cells;
+ * after a crossing whose remembered collision is still valid, only the cells
+ * that have just come into range are scanned: every other neighbour was
+ * scanned before and was no earlier than the remembered partner, or has
+ * since changed course and then scanned i itself.
  */
 #include "sim.h"
 
@@ -40,9 +49,9 @@
 
 /* Hot per-particle data, one 64-byte record. */
 typedef struct {
-    rg_vec3 r;   /* internal position at time t */
+    rg_vec3 r;   /* position at time t in the frame of its row, [0, L) */
     double t;    /* the particle's own time (since the last re-base) */
-    rg_vec3 v;   /* lab-frame velocity */
+    rg_vec3 v;   /* velocity in the frame of its row (v_x - u_row) */
     uint32_t cell;  /* cell coordinates packed as x | y << 10 | z << 20 */
     uint32_t count; /* collisions this particle has had (mod 2^32) */
 } particle;
@@ -59,11 +68,12 @@ struct rg_sim {
     double w;         /* cell width L / nc */
     double inv_w;     /* 1 / w */
     double shear;     /* gamma_dot */
-    double vshear;    /* shear L: velocity of the image above */
-    int off_all[27];  /* neighbour cell offsets of an interior cell */
+    double vrow;      /* shear w: velocity of one row relative to the next */
+    double *u_row;    /* [nc] lab mean flow velocity of each row */
+    int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
+    int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
     int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
     signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
-    int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
 
     particle *pt;     /* [N] hot state */
     rg_vec3 *spin;    /* [N] angular velocities */
@@ -75,13 +85,13 @@ struct rg_sim {
     signed char *cross_dir; /* [N] its wall: 2 * dim + (1 if moving up) */
     int *head;        /* [ncell] first particle of each cell, -1 if none */
     int *next, *prev; /* [N] doubly linked cell lists, -1 terminated */
-    rg_equeue *q;     /* N (+1 under shear) event ids */
+    rg_equeue *q;     /* N + 1 event ids (N: the window event) */
 
     double t;         /* current time since the last re-base */
     double t_base;    /* time of the last re-base since the start */
-    int kshift;       /* delta in [kshift w, (kshift+1) w) */
-    double t_ref;     /* time at which delta was kshift w exactly */
-    double dt_shift;  /* w / (shear L): time between window shifts */
+    int kwin;         /* S(t) = kwin w + vrow (t - t_ref), 0 <= kwin < 2 nc */
+    double t_ref;     /* time at which S was kwin w exactly */
+    double dt_shift;  /* 1 / shear: time between window events */
 
     uint64_t ncoll;   /* binary collisions processed */
     uint64_t nevent;  /* events processed, stale ones included */
@@ -142,6 +152,9 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     return RG_OK;
 #undef BAD
 }
+
+/* Cell width: at least d; in dilute gases wider, so that a flight crosses
+ * fewer walls (the value per density comes from the benchmark). */
 
 /* Cell width: at least d; in dilute gases wider, so that a flight crosses
  * fewer walls (the value per density comes from the benchmark). */
@@ -210,12 +223,32 @@ static inline int coord_cell(const rg_sim *s, double x)
     return c;
 }
 
-/* ------------------------------------------------------------------ */
-/* time and the Lees-Edwards offset                                    */
 
-static inline double shear_offset(const rg_sim *s, double t)
+/* ------------------------------------------------------------------ */
+/* time and the sliding rows                                           */
+
+/* S(t) = shear w t mod 2L; s = S mod L is the slide between adjacent rows */
+static inline double slide2(const rg_sim *s, double t)
 {
-    return s->kshift * s->w + s->vshear * (t - s->t_ref);
+    return s->kwin * s->w + s->vrow * (t - s->t_ref);
+}
+
+static inline int kslide(const rg_sim *s)
+{
+    return s->kwin < s->nc ? s->kwin : s->kwin - s->nc;
+}
+
+static inline double slide(const rg_sim *s, double t)
+{
+    return kslide(s) * s->w + s->vrow * (t - s->t_ref);
+}
+
+/* Offset of row cy's frame: off_cy = (cy - (nc-1)/2) S mod L, so that
+ * adjacent rows differ by s and row cy moves with u_cy. */
+static double row_offset(const rg_sim *s, int cy, double t)
+{
+    double o = fmod((cy - 0.5 * (s->nc - 1)) * slide2(s, t), s->L);
+    return o < 0.0 ? o + s->L : o;
 }
 
 static inline rg_vec3 pos_at(const particle *a, double t)
@@ -227,6 +260,75 @@ static inline void bring_up(particle *a, double t)
 {
     a->r = pos_at(a, t);
     a->t = t;
+}
+
+static inline int wrap_cell(const rg_sim *s, int cu, int *wraps)
+{
+    /* cu lies in [-nc - 2, 2 nc + 1]: a table look-up, no division */
+    int k = cu + s->nc + 2;
+    *wraps = s->wrap_img[k];
+    return s->wrap_idx[k];
+}
+
+/* ------------------------------------------------------------------ */
+/* neighbour cells                                                     */
+
+typedef struct {
+    int cell;    /* linear cell index */
+    rg_vec3 sr;  /* add to the cell's positions to get the image near i */
+    double svx;  /* add to their x velocities (frames of other rows) */
+} nb_cell;
+
+#define NB_MAX 33
+
+/* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
+ * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
+ * the rows above and below only their end cell on that side; xwin_only
+ * lists only cell cu of the windows in the rows with offset y (the new cells
+ * of a y crossing or a window event). */
+typedef struct {
+    int lo[3], hi[3];
+    int xcell;     /* >= -nc-2: list just this unwrapped x cell in those rows */
+} nb_spec;
+
+static const nb_spec NB_ALL = {{-1, -1, -1}, {1, 1, 1}, -1000000};
+
+/* Fill out[] with the neighbour cells of (cx, cy, cz) under spec at time t;
+ * returns how many. */
+static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
+                           const nb_spec *sp, double t, nb_cell *out)
+{
+    int nc = s->nc, n = 0, k = kslide(s);
+    double L = s->L, sl = s->vrow != 0.0 ? slide(s, t) : 0.0;
+    int xslab = sp->lo[0] == sp->hi[0];
+    for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
+        int wz, z = wrap_cell(s, cz + dz, &wz);
+        double sz = wz ? wz * L : 0.0;
+        for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
+            int wy, y = wrap_cell(s, cy + dy, &wy);
+            double sy = wy ? wy * L : 0.0, sx = 0.0, svx = 0.0;
+            int x0 = cx + sp->lo[0], x1 = cx + sp->hi[0];
+            if (dy != 0 && s->vrow != 0.0) {
+                /* a sliding row: its window of four cells */
+                int w0 = dy > 0 ? cx - 2 - k : cx - 1 + k;
+                x0 = w0;
+                x1 = w0 + 3;
+                if (xslab) x0 = x1 = sp->lo[0] > 0 ? w0 + 3 : w0;
+                if (sp->xcell > -1000000) x0 = x1 = sp->xcell;
+                sx = dy * sl;
+                svx = dy * s->vrow;
+            }
+            const int *row = s->head + (z * nc + y) * nc;
+            for (int xu = x0; xu <= x1; xu++) {
+                int wx, x = wrap_cell(s, xu, &wx);
+                nb_cell *o = &out[n++];
+                o->cell = (int)(row - s->head) + x;
+                o->sr = rgv_make(sx + (wx ? wx * L : 0.0), sy, sz);
+                o->svx = svx;
+            }
+        }
+    }
+    return n;
 }
 
 /* ------------------------------------------------------------------ */
@@ -257,38 +359,33 @@ static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
     }
 }
 
-/* Wrap an unwrapped cell index cu into [0, nc) and return the shift, in
- * multiples of L, of the image it stands for. */
-static inline int wrap_cell(const rg_sim *s, int cu, int *wraps)
+static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                       const nb_cell *nb, int n, best_event *best)
 {
-    /* cu lies in [-nc - 2, 2 nc + 1]: a table look-up, no division */
-    int k = cu + s->nc + 2;
-    *wraps = s->wrap_img[k];
-    return s->wrap_idx[k];
+    for (int k = 0; k < n; k++) {
+        int j = s->head[nb[k].cell];
+        if (j < 0) continue;
+        scan_list(s, i, j, rgv_sub(ri, nb[k].sr), vi, nb[k].svx, best);
+    }
 }
 
-/* Scan the neighbour cells of i with offsets lo[k] <= d_k <= hi[k] from its
- * own cell (all 27: lo = -1, hi = 1; a slab: lo[k] = hi[k] = +-1). A row
- * across the sheared boundary is seen as a window of four image cells; for
- * an x slab only the window's end cell on that side is new. */
-static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-                       const int lo[3], const int hi[3], best_event *best)
+/* Scan the neighbour cells of i given by sp. */
+static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                      const nb_spec *sp, best_event *best)
 {
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
     int cx = idx[0], cy = idx[1], cz = idx[2];
-    if (cx > 0 && cy > 0 && cz > 0 && cx < nc - 1 && cy < nc - 1 &&
-        cz < nc - 1) {
-        /* an interior cell: no wrap, no image, offsets from a table */
-        const int *off = s->off_all, noff = 27;
-        int nslab = 0;
+    if (s->vrow == 0.0 && sp->xcell <= -1000000 && cx > 0 && cy > 0 &&
+        cz > 0 && cx < nc - 1 && cy < nc - 1 && cz < nc - 1) {
+        /* no shear, an interior cell: offsets from a table */
+        const int *off = s->off_all;
+        int n = 27;
         for (int k = 0; k < 3; k++)
-            if (lo[k] == hi[k]) {
-                off = s->off_slab[2 * k + (lo[k] > 0)];
-                nslab++;
+            if (sp->lo[k] == sp->hi[k]) {
+                off = s->off_slab[2 * k + (sp->lo[k] > 0)];
+                n = 9;
             }
-        assert(nslab <= 1);
-        int n = nslab ? 9 : noff;
         const int *head = s->head + cell_of(cx, cy, cz, nc);
         for (int k = 0; k < n; k++) {
             int j = head[off[k]];
@@ -296,36 +393,39 @@ static void scan_range(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
         }
         return;
     }
-    double L = s->L;
-    int xslab = lo[0] == hi[0];
-    for (int dz = lo[2]; dz <= hi[2]; dz++) {
+    /* the general case: the loops of neighbour_cells, fused with the scan
+     * so that empty cells cost a look-up and a branch */
+    int k = kslide(s), xslab = sp->lo[0] == sp->hi[0];
+    double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
+    for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
-        double sz = wz ? wz * L : 0.0;
-        for (int dy = lo[1]; dy <= hi[1]; dy++) {
+        double rz = ri.z - (wz ? wz * L : 0.0);
+        for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
             int wy, y = wrap_cell(s, cy + dy, &wy);
-            const int *row = s->head + (z * nc + y) * nc;
-            int x0 = cx + lo[0], x1 = cx + hi[0];
-            double sx = 0.0, svx = 0.0, sy = wy ? wy * L : 0.0;
-            if (wy != 0 && s->vshear != 0.0) {
-                int w0 = wy > 0 ? cx - 2 - s->kshift : cx - 1 + s->kshift;
-                x0 = xslab && lo[0] > 0 ? w0 + 3 : w0;
-                x1 = xslab && lo[0] < 0 ? w0 : w0 + 3;
-                sx = wy * shear_offset(s, s->t);
-                svx = wy * s->vshear;
+            double ry = ri.y - (wy ? wy * L : 0.0), sx = 0.0, svx = 0.0;
+            int x0 = cx + sp->lo[0], x1 = cx + sp->hi[0];
+            if (dy != 0 && s->vrow != 0.0) {
+                int w0 = dy > 0 ? cx - 2 - k : cx - 1 + k;
+                x0 = w0;
+                x1 = w0 + 3;
+                if (xslab) x0 = x1 = sp->lo[0] > 0 ? w0 + 3 : w0;
+                if (sp->xcell > -1000000) x0 = x1 = sp->xcell;
+                sx = dy * sl;
+                svx = dy * s->vrow;
             }
+            const int *row = s->head + (z * nc + y) * nc;
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
-                rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0),
-                                      ri.y - sy, ri.z - sz);
+                rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0), ry, rz);
                 scan_list(s, i, j, rs, vi, svx, best);
             }
         }
     }
 }
 
-/* Time and wall of i's next cell crossing. */
+/* Time and wall of i's next cell crossing (walls at rest in its frame). */
 static double crossing(const rg_sim *s, const particle *a, int *dir)
 {
     int nc = s->nc, idx[3];
@@ -373,29 +473,30 @@ static void predict_crossing(rg_sim *s, int i)
 /* Predict i's next event from scratch; i must be at the current time. */
 static void predict(rg_sim *s, int i)
 {
-    static const int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
     particle *a = &s->pt[i];
     best_event best = {INFINITY, -1};
-    scan_range(s, i, a->r, a->v, lo, hi, &best);
+    scan_spec(s, i, a->r, a->v, &NB_ALL, &best);
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
 }
 
 /* After i crossed wall dir into its new cell: keep the remembered collision
- * when still valid and scan only the slab that came into range. */
-static void predict_after_crossing(rg_sim *s, int i, int dir, int edge_row)
+ * when still valid and scan only the cells that came into range: the slab
+ * sp and, after a y crossing under shear, the cells extra[] that the new
+ * window adds in the row left behind. */
+static void predict_after_crossing(rg_sim *s, int i, const nb_spec *sp,
+                                   const nb_spec *extra, int nextra)
 {
     int p = s->coll_partner[i];
-    if (edge_row || (p >= 0 && s->pt[p].count != s->coll_count[i])) {
+    if (p >= 0 && s->pt[p].count != s->coll_count[i]) {
         predict(s, i);
         return;
     }
-    int lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1}, k = dir >> 1;
-    lo[k] = hi[k] = (dir & 1) ? 1 : -1;
     particle *a = &s->pt[i];
     best_event best = {p >= 0 ? s->coll_t[i] - s->t : (double)INFINITY, p};
-    scan_range(s, i, a->r, a->v, lo, hi, &best);
+    scan_spec(s, i, a->r, a->v, sp, &best);
+    for (int k = 0; k < nextra; k++) scan_spec(s, i, a->r, a->v, &extra[k], &best);
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
@@ -410,17 +511,22 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     double t = s->t, L = s->L;
     bring_up(a, t);
     bring_up(b, t);
-    /* the image of j nearest to i: across y first (it carries the shift) */
+    int ia[3], ib[3];
+    cell_coords(a, ia);
+    cell_coords(b, ib);
+    /* the rows of a pair in contact are at most one apart */
+    int drow = ib[1] - ia[1];
+    if (drow > 1) drow -= s->nc;
+    if (drow < -1) drow += s->nc;
     rg_vec3 rj = b->r, vj = b->v;
-    int image = 0;
     double dy = rj.y - a->r.y;
+    int image = 0; /* y image of j across the box boundary */
     if (dy > 0.5 * L) image = -1;
     else if (dy < -0.5 * L) image = 1;
-    if (image != 0) {
-        double delta = s->vshear != 0.0 ? shear_offset(s, t) : 0.0;
-        rj.y += image * L;
-        rj.x += image * delta;
-        vj.x += image * s->vshear;
+    rj.y += image * L;
+    if (s->vrow != 0.0 && drow != 0) {
+        rj.x += drow * slide(s, t); /* into i's frame */
+        vj.x += drow * s->vrow;
     }
     double dx = rj.x - a->r.x;
     while (dx > 0.5 * L) dx -= L, rj.x -= L;
@@ -438,7 +544,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
     s->last_coll[i] = s->last_coll[j] = t;
     rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
-    vj.x -= image * s->vshear;
+    if (s->vrow != 0.0) vj.x -= drow * s->vrow;
     b->v = vj;
     if (!isfinite(a->v.x + a->v.y + a->v.z + b->v.x + b->v.y + b->v.z +
                   s->spin[i].x + s->spin[i].y + s->spin[i].z + s->spin[j].x +
@@ -469,71 +575,76 @@ static void do_crossing(rg_sim *s, int i)
     particle *a = &s->pt[i];
     int nc = s->nc, dir = s->cross_dir[i], idx[3];
     cell_coords(a, idx);
-    int old_row = idx[1];
-    int k = dir >> 1, up = dir & 1;
+    int k = dir >> 1, up = dir & 1, cx_old = idx[0];
     bring_up(a, s->t);
     cell_remove(s, i);
     idx[k] += up ? 1 : -1;
-    if (idx[k] == nc || idx[k] < 0) {
-        double sign = idx[k] == nc ? 1.0 : -1.0;
-        idx[k] = idx[k] == nc ? 0 : nc - 1;
-        if (k == 0) a->r.x -= sign * s->L;
-        if (k == 2) a->r.z -= sign * s->L;
-        if (k == 1) {
-            a->r.y -= sign * s->L;
-            if (s->vshear != 0.0) {
-                /* Lees-Edwards: re-enter shifted and slowed by the image's
-                 * motion (physics.md) */
-                a->r.x -= sign * shear_offset(s, s->t);
-                a->v.x -= sign * s->vshear;
-                while (a->r.x >= s->L) a->r.x -= s->L;
-                while (a->r.x < 0.0) a->r.x += s->L;
-                idx[0] = coord_cell(s, a->r.x);
-            }
+    double sign = up ? 1.0 : -1.0;
+    int wrapped = idx[k] == nc || idx[k] < 0;
+    if (wrapped) idx[k] = up ? 0 : nc - 1;
+    if (k == 0 && wrapped) a->r.x -= sign * s->L;
+    if (k == 2 && wrapped) a->r.z -= sign * s->L;
+    if (k == 1 && wrapped) a->r.y -= sign * s->L;
+    nb_spec sp = NB_ALL, extra[4];
+    int nextra = 0;
+    sp.lo[k] = sp.hi[k] = up ? 1 : -1;
+    if (k == 1 && s->vrow != 0.0) {
+        /* into the frame of the new row: slide back by s, slow by shear w
+         * going up (the reverse going down) */
+        double xu = a->r.x - sign * slide(s, s->t);
+        a->v.x -= sign * s->vrow;
+        int mw = 0;
+        while (xu >= s->L) xu -= s->L, mw++;
+        while (xu < 0.0) xu += s->L, mw--;
+        a->r.x = xu;
+        idx[0] = coord_cell(s, xu);
+        int cu = idx[0] + mw * nc; /* the new cell in the old numbering */
+        /* The row left behind is now seen through a window of four cells,
+         * lo .. lo+3 in the old numbering; those outside the old own row's
+         * cx_old-1 .. cx_old+1 are new (one, or two after round-off). */
+        int ks = kslide(s);
+        int lo = up ? cu - 1 + ks : cu - 2 - ks;
+        for (int xc = lo; xc <= lo + 3; xc++) {
+            if (xc >= cx_old - 1 && xc <= cx_old + 1) continue;
+            extra[nextra] = NB_ALL;
+            extra[nextra].lo[1] = extra[nextra].hi[1] = up ? -1 : 1;
+            extra[nextra].xcell = xc - mw * nc; /* relative to the new cell */
+            nextra++;
         }
     }
-    /* a y crossing into or out of a row next to the sheared boundary
-     * changes the neighbourhood by more than a slab */
-    int edge_row = s->vshear != 0.0 && k == 1 &&
-                   (old_row == 0 || old_row == nc - 1 || idx[1] == 0 ||
-                    idx[1] == nc - 1);
     cell_insert(s, i, idx[0], idx[1], idx[2]);
-    predict_after_crossing(s, i, dir, edge_row);
+    predict_after_crossing(s, i, &sp, extra, nextra);
 }
 
-/* delta has reached (k+1) w: advance the windows and scan the image cell
- * that has just entered each top-row window. */
+/* S has reached (kwin+1) w: advance the windows and let every particle scan
+ * the cell that has just entered the window of the row above it. */
 static void do_shift(rg_sim *s)
 {
     int nc = s->nc;
-    s->kshift++;
-    if (s->kshift == nc) s->kshift = 0; /* delta wraps from L to 0 */
+    s->kwin++;
+    if (s->kwin == 2 * nc) s->kwin = 0; /* S wraps from 2L to 0 */
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
-    double delta = s->kshift * s->w, L = s->L;
-    for (int cz = 0; cz < nc; cz++)
-        for (int cx = 0; cx < nc; cx++) {
-            int c = cell_of(cx, nc - 1, cz, nc);
-            if (s->head[c] < 0) continue;
-            int wx, x = wrap_cell(s, cx - 2 - s->kshift, &wx);
-            for (int i = s->head[c]; i >= 0; i = s->next[i]) {
-                const particle *a = &s->pt[i];
-                rg_vec3 ri = pos_at(a, s->t);
-                best_event best = {s->coll_t[i] - s->t, -2};
-                for (int dz = -1; dz <= 1; dz++) {
-                    int wz, z = wrap_cell(s, cz + dz, &wz);
-                    int j = s->head[cell_of(x, 0, z, nc)];
-                    if (j < 0) continue;
-                    rg_vec3 rs = rgv_make(ri.x - delta - wx * L, ri.y - L,
-                                          ri.z - wz * L);
-                    scan_list(s, i, j, rs, a->v, s->vshear, &best);
-                }
-                if (best.partner >= 0) {
-                    remember(s, i, &best);
-                    schedule(s, i);
-                }
+    int k = kslide(s);
+    nb_spec sp = NB_ALL;
+    sp.lo[1] = sp.hi[1] = 1;
+    for (int c = 0; c < s->ncell; c++) {
+        int i0 = s->head[c];
+        if (i0 < 0) continue;
+        int cx = c % nc, cy = (c / nc) % nc, cz = c / (nc * nc);
+        sp.xcell = cx - 2 - k;
+        nb_cell nb[3];
+        int n = neighbour_cells(s, cx, cy, cz, &sp, s->t, nb);
+        for (int i = i0; i >= 0; i = s->next[i]) {
+            const particle *a = &s->pt[i];
+            best_event best = {s->coll_t[i] - s->t, -2};
+            scan_cells(s, i, pos_at(a, s->t), a->v, nb, n, &best);
+            if (best.partner >= 0) {
+                remember(s, i, &best);
+                schedule(s, i);
             }
         }
+    }
 }
 
 static rg_status step(rg_sim *s, rg_event *ev);
@@ -616,11 +727,12 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         free(s);
         return RG_ERR_PARAM;
     }
-    s->ncell = s->nc * s->nc * s->nc;
-    s->w = s->L / s->nc;
+    int nc = s->nc;
+    s->ncell = nc * nc * nc;
+    s->w = s->L / nc;
     s->inv_w = 1.0 / s->w;
     s->shear = p->shear;
-    s->vshear = p->shear * s->L;
+    s->vrow = p->shear * s->w;
     size_t n = (size_t)s->N;
     /* one particle per 64-byte cache line */
     s->pt = aligned_alloc(64, n * sizeof *s->pt);
@@ -635,18 +747,21 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->next = calloc(n, sizeof *s->next);
     s->prev = calloc(n, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
-    s->wrap_idx = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_idx);
-    s->wrap_img = malloc((size_t)(3 * s->nc + 4) * sizeof *s->wrap_img);
+    s->u_row = malloc((size_t)nc * sizeof *s->u_row);
+    s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
+    s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    if (!s->pt || !s->spin || !s->last_coll || !s->coll_t || !s->coll_partner ||
-        !s->coll_count || !s->cross_t || !s->cross_dir ||
-        !s->next || !s->prev || !s->head || !s->wrap_idx || !s->wrap_img ||
-        !s->q) {
+    if (!s->pt || !s->spin || !s->last_coll || !s->coll_t ||
+        !s->coll_partner || !s->coll_count || !s->cross_t || !s->cross_dir ||
+        !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
+        !s->wrap_img || !s->q) {
         rgs_destroy(s);
         goto nomem;
     }
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
-    int nc = s->nc, nall = 0, nslab[6] = {0};
+    for (int cy = 0; cy < nc; cy++)
+        s->u_row[cy] = p->shear * ((cy + 0.5) * s->w - 0.5 * s->L);
+    int nall = 0, nslab[6] = {0};
     for (int dz = -1; dz <= 1; dz++)
         for (int dy = -1; dy <= 1; dy++)
             for (int dx = -1; dx <= 1; dx++) {
@@ -665,7 +780,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_idx[cu + nc + 2] = c;
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
-    s->dt_shift = s->vshear > 0.0 ? s->w / s->vshear : (double)INFINITY;
+    s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
     *out = s;
     return RG_OK;
 nomem:
@@ -673,7 +788,8 @@ nomem:
     return RG_ERR_NOMEM;
 }
 
-/* Load public-coordinate arrays, build the cells, check the state, predict. */
+/* Load public-coordinate arrays at time 0 (all row frames coincide with the
+ * lab), build the cells, check the state, predict. */
 static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
                             const rg_vec3 *w, char *err, size_t errlen)
 {
@@ -699,13 +815,14 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         if (a->r.x >= s->L) a->r.x = 0.0;
         if (a->r.y >= s->L) a->r.y = 0.0;
         if (a->r.z >= s->L) a->r.z = 0.0;
+        int cy = coord_cell(s, a->r.y);
         a->v = v[i];
+        a->v.x -= s->u_row[cy];
         a->t = 0.0;
         a->count = 0;
         s->last_coll[i] = -HUGE_VAL;
         s->spin[i] = w[i];
-        cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
-                    coord_cell(s, a->r.z));
+        cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
     }
     char msg[256];
     if (rgs_check(s, msg, sizeof msg) != 0) {
@@ -713,7 +830,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         return RG_ERR_STATE;
     }
     for (int i = 0; i < s->N; i++) predict(s, i);
-    if (s->vshear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
+    if (s->shear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
     rgq_rebuild(s->q);
     return RG_OK;
 }
@@ -776,6 +893,7 @@ void rgs_destroy(rg_sim *s)
     free(s->cross_t);
     free(s->cross_dir);
     free(s->head);
+    free(s->u_row);
     free(s->wrap_idx);
     free(s->wrap_img);
     free(s->next);
@@ -790,13 +908,25 @@ void rgs_destroy(rg_sim *s)
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
     double h = 0.5 * s->L;
+    /* each row's frame offset, once */
     for (int i = 0; i < s->N; i++) {
         const particle *a = &s->pt[i];
+        int idx[3];
+        cell_coords(a, idx);
         if (r) {
             rg_vec3 p = pos_at(a, s->t);
+            if (s->vrow != 0.0) {
+                p.x += row_offset(s, idx[1], s->t);
+                if (p.x >= s->L) p.x -= s->L;
+                if (p.x < 0.0) p.x += s->L;
+                if (p.x >= s->L) p.x = 0.0;
+            }
             r[i] = rgv_make(p.x - h, p.y - h, p.z - h);
         }
-        if (v) v[i] = a->v;
+        if (v) {
+            v[i] = a->v;
+            v[i].x += s->u_row[idx[1]];
+        }
         if (w) w[i] = s->spin[i];
     }
 }
@@ -819,7 +949,7 @@ void rgs_rebase(rg_sim *s)
 
 rg_status rgs_rescale(rg_sim *s, double f)
 {
-    if (s->vshear != 0.0 || !(f > 0.0) || !isfinite(f)) return RG_ERR_PARAM;
+    if (s->shear != 0.0 || !(f > 0.0) || !isfinite(f)) return RG_ERR_PARAM;
     for (int i = 0; i < s->N; i++) {
         bring_up(&s->pt[i], s->t);
         s->pt[i].v = rgv_scale(s->pt[i].v, f);
@@ -892,48 +1022,29 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
         rg_vec3 ri = pos_at(a, s->t);
         int idx[3];
         cell_coords(a, idx);
-        int cx = idx[0], cy = idx[1], cz = idx[2];
-        for (int dz = -1; dz <= 1; dz++) {
-            int wz, z = wrap_cell(s, cz + dz, &wz);
-            for (int dy = -1; dy <= 1; dy++) {
-                int wy, y = wrap_cell(s, cy + dy, &wy);
-                int x0 = cx - 1, x1 = cx + 1;
-                double sx = 0.0;
-                if (wy != 0 && s->vshear != 0.0) {
-                    double delta = shear_offset(s, s->t);
-                    x0 = wy > 0 ? cx - 2 - s->kshift : cx - 1 + s->kshift;
-                    x1 = x0 + 3;
-                    sx = wy * delta;
-                }
-                for (int xu = x0; xu <= x1; xu++) {
-                    int wx, x = wrap_cell(s, xu, &wx);
-                    rg_vec3 sr = rgv_make(sx + wx * s->L, wy * s->L, wz * s->L);
-                    for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
-                         j = s->next[j]) {
-                        if (j == i) continue;
-                        rg_vec3 d =
-                            rgv_sub(rgv_add(pos_at(&s->pt[j], s->t), sr), ri);
-                        if (rgv_norm2(d) < 1.0 - 1e-8) {
-                            snprintf(msg, len,
-                                     "particles %d and %d overlap (distance "
-                                     "%.12g)",
-                                     i, j, sqrt(rgv_norm2(d)));
-                            return 1;
-                        }
-                    }
+        nb_cell nb[NB_MAX];
+        int n = neighbour_cells(s, idx[0], idx[1], idx[2], &NB_ALL, s->t, nb);
+        for (int k = 0; k < n; k++)
+            for (int j = s->head[nb[k].cell]; j >= 0; j = s->next[j]) {
+                if (j == i) continue;
+                rg_vec3 d = rgv_sub(rgv_add(pos_at(&s->pt[j], s->t), nb[k].sr),
+                                    ri);
+                if (rgv_norm2(d) < 1.0 - 1e-8) {
+                    snprintf(msg, len,
+                             "particles %d and %d overlap (distance %.12g)", i,
+                             j, sqrt(rgv_norm2(d)));
+                    return 1;
                 }
             }
-        }
     }
     if (rgq_check(s->q, msg, len) != 0) return 1;
-    if (s->vshear != 0.0) {
-        double delta = shear_offset(s, s->t);
-        if (!(delta >= s->kshift * s->w - tol &&
-              delta <= (s->kshift + 1) * s->w + tol && delta >= -tol &&
-              delta <= s->L + tol)) {
+    if (s->shear != 0.0) {
+        double S = slide2(s, s->t);
+        if (!(S >= s->kwin * s->w - tol && S <= (s->kwin + 1) * s->w + tol &&
+              s->kwin >= 0 && s->kwin < 2 * nc)) {
             snprintf(msg, len,
-                     "shear offset %.17g outside [%d w, %d w] or [0, L)", delta,
-                     s->kshift, s->kshift + 1);
+                     "row slide %.17g outside [%d w, %d w] or [0, 2L)", S,
+                     s->kwin, s->kwin + 1);
             return 1;
         }
     }
@@ -951,21 +1062,25 @@ double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
 uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
 uint64_t rgs_events(const rg_sim *s) { return s->nevent; }
 int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
-
 const char *rgs_error(const rg_sim *s) { return s->error; }
 
 double rgs_shear_offset(const rg_sim *s)
 {
-    return s->vshear != 0.0 ? shear_offset(s, s->t) : 0.0;
+    /* delta = shear L t = nc S (mod L) */
+    if (s->shear == 0.0) return 0.0;
+    double d = fmod(s->nc * slide2(s, s->t), s->L);
+    if (d < 0.0) d += s->L;
+    return d >= s->L ? 0.0 : d;
 }
 
 size_t rgs_bytes(const rg_sim *s)
 {
     size_t n = (size_t)s->N;
     return sizeof *s +
-           n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->coll_t +
-                sizeof *s->coll_partner + sizeof *s->coll_count +
-                sizeof *s->cross_t + sizeof *s->cross_dir + 2 * sizeof(int)) +
+           n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
+                sizeof *s->coll_t + sizeof *s->coll_partner +
+                sizeof *s->coll_count + sizeof *s->cross_t +
+                sizeof *s->cross_dir + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
 }
 
@@ -981,11 +1096,11 @@ typedef struct {
     uint64_t N, ncell;  /* sizes the arrays must have */
     double L, w;        /* the box and cells it was made for */
     double t, t_base, t_ref;
-    int64_t kshift;
+    int64_t kwin;
     uint64_t ncoll, nevent;
 } raw_header;
 
-#define RAW_MAGIC 0x3157415253475231ULL /* "1RGSRAW1" */
+#define RAW_MAGIC 0x3257415253475231ULL /* "1RGSRAW2" */
 
 #define RAW_NARRAY 9
 static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
@@ -1019,7 +1134,7 @@ size_t rgs_raw_size(const rg_sim *s)
 void rgs_raw_write(const rg_sim *s, void *buf)
 {
     raw_header h = {RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
-                    s->t, s->t_base, s->t_ref, s->kshift, s->ncoll, s->nevent};
+                    s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent};
     unsigned char *p = buf;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
@@ -1058,7 +1173,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         return RG_ERR_STATE;
     }
     if (!(isfinite(h.t) && isfinite(h.t_base) && isfinite(h.t_ref)) ||
-        h.kshift < 0 || h.kshift >= s->nc) {
+        h.kwin < 0 || h.kwin >= 2 * s->nc) {
         snprintf(err, errlen, "engine state has a corrupt clock");
         return RG_ERR_STATE;
     }
@@ -1075,7 +1190,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->t = h.t;
     s->t_base = h.t_base;
     s->t_ref = h.t_ref;
-    s->kshift = (int)h.kshift;
+    s->kwin = (int)h.kwin;
     s->ncoll = h.ncoll;
     s->nevent = h.nevent;
     /* indices in range before anything follows a link */
