@@ -143,12 +143,13 @@ static int run_in_child(const bench_case *bc, bench_figures *fig)
  * program (run in-process, instrumentation only around the timed loop);
  * repeatable where times are not. Returns NAN when valgrind is missing. */
 static double count_instructions(const bench_case *bc, double base_cpp,
-                                 double scale)
+                                 double scale, double cell)
 {
 #ifndef HAVE_CALLGRIND
     (void)bc;
     (void)base_cpp;
     (void)scale;
+    (void)cell;
     return (double)NAN;
 #else
     char self[4096], out[128], sc[64];
@@ -168,9 +169,11 @@ static double count_instructions(const bench_case *bc, double base_cpp,
         FILE *o2 = freopen("/dev/null", "w", stderr);
         (void)o1;
         (void)o2;
+        char cw[64];
+        snprintf(cw, sizeof cw, "%.17g", cell >= 0.0 ? cell : 0.0);
         execlp("valgrind", "valgrind", "--tool=callgrind", "--instr-atstart=no",
                cgout, self, "bench", "--case", bc->key, "--scale", sc,
-               "--inline", (char *)NULL);
+               "--inline", "--cell", cw, (char *)NULL);
         _exit(127);
     }
     int status;
@@ -224,6 +227,9 @@ static void bench_help(FILE *f)
             "(default 1)\n"
             "  --scale S  multiply the timed collisions by S, 0.01..100 "
             "(default 1)\n"
+            "  --cell W   minimum cell width in d for every case, 1..100; 0 "
+            "automatic\n             (default: automatic, as in roughgas "
+            "run)\n"
             "  --json     one JSON object, cases under their keys\n"
             "  --instructions  also count instructions per collision with "
             "callgrind\n"
@@ -235,7 +241,7 @@ int cli_bench(int argc, char **argv)
     const char *only = NULL;
     int json = 0, inline_run = 0, instructions = 0;
     long long runs = 1;
-    double scale = 1.0;
+    double scale = 1.0, cell = -1.0;
     for (int a = 0; a < argc; a++) {
         if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
             bench_help(stdout);
@@ -256,6 +262,14 @@ int cli_bench(int argc, char **argv)
             if (a + 1 >= argc || cli_parse_long(argv[a + 1], &runs) != 0 ||
                 runs < 1 || runs > 99) {
                 cli_error("option '--runs' needs an integer in 1..99");
+                return 2;
+            }
+            a++;
+        } else if (strcmp(argv[a], "--cell") == 0) {
+            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &cell) != 0 ||
+                !(cell == 0.0 || (cell >= 1.0 && cell <= 100.0))) {
+                cli_error("option '--cell' needs 0 (automatic) or a width "
+                          "in 1..100");
                 return 2;
             }
             a++;
@@ -303,6 +317,7 @@ int cli_bench(int argc, char **argv)
     for (int k = 0; k < ncase; k++) {
         if (only && strcmp(cases[k].key, only) != 0) continue;
         cases[k].measure_cpp *= scale;
+        if (cell >= 0.0) cases[k].p.cell = cell;
         double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
         int ok = 1;
         for (int r = 0; r < runs && ok; r++) {
@@ -332,7 +347,7 @@ int cli_bench(int argc, char **argv)
         double ipc = instructions
                          ? count_instructions(&cases[k],
                                               cases[k].measure_cpp / scale,
-                                              0.04 * scale)
+                                              0.04 * scale, cell)
                          : (double)NAN;
         if (json) {
             printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "

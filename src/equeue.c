@@ -138,7 +138,7 @@ static void place(rg_equeue *q, int id)
     if (b <= q->B) {
         heap_push(q, id);
     } else if (b < q->B + q->nb) {
-        int slot = (int)(b % q->nb);
+        int slot = (int)(b & (q->nb - 1));
         q->loc[id] = slot;
         list_push(q, &q->ring[slot], id);
         q->nring++;
@@ -221,8 +221,8 @@ static void refill(rg_equeue *q)
             continue;
         }
         q->B++;
-        if (q->B % q->nb == 0 && q->nover > 0) sort_overflow(q);
-        int slot = (int)(q->B % q->nb);
+        if ((q->B & (q->nb - 1)) == 0 && q->nover > 0) sort_overflow(q);
+        int slot = (int)(q->B & (q->nb - 1));
         int id = q->ring[slot];
         q->ring[slot] = -1;
         while (id >= 0) {
@@ -241,7 +241,8 @@ rg_equeue *rgq_create(int n)
     rg_equeue *q = calloc(1, sizeof *q);
     if (!q) return NULL;
     q->n = n;
-    q->nb = n > 16 ? n : 16;
+    q->nb = 16;
+    while (q->nb < n) q->nb *= 2; /* a power of two: slots by mask */
     q->t = malloc((size_t)n * sizeof *q->t);
     q->loc = malloc((size_t)n * sizeof *q->loc);
     q->next = malloc((size_t)n * sizeof *q->next);
@@ -348,7 +349,7 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
         } else {
             nring++;
             if (l >= q->nb || b <= q->B || b >= q->B + q->nb ||
-                (int)(b % q->nb) != l) {
+                (int)(b & (q->nb - 1)) != l) {
                 snprintf(msg, len, "event queue ring misplaces id %d", id);
                 return 1;
             }

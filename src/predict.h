@@ -37,6 +37,22 @@ static inline double rgp_pair_time(rg_vec3 dr, rg_vec3 dv, double d2)
 /* Time until a coordinate moving with velocity vel leaves [lo, hi) through
  * the wall it moves towards; INFINITY when vel == 0, and 0 (never negative)
  * when it is already past that wall by round-off. */
+/* The same as rgp_pair_time, computed without data-dependent branches:
+ * in a dilute gas most pairs miss, and a mispredicted branch costs more than
+ * the square root. Equal results for every input (tested). */
+static inline double rgp_pair_time_nobranch(rg_vec3 dr, rg_vec3 dv, double d2)
+{
+    double b = rgv_dot(dr, dv);
+    double c = rgv_norm2(dr) - d2;
+    double a = rgv_norm2(dv);
+    double disc = b * b - a * c;
+    double root = sqrt(disc > 0.0 ? disc : 0.0);
+    double tau = c / (-b + root);
+    tau = c <= 0.0 ? 0.0 : tau;
+    int hit = (b < 0.0) & ((disc > 0.0) | (c <= 0.0));
+    return hit ? tau : (double)INFINITY;
+}
+
 static inline double rgp_wall_time(double pos, double vel, double lo,
                                    double hi)
 {

@@ -161,7 +161,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
 static double auto_cell_width(double phi)
 {
     double n = phi * 6.0 / M_PI;
-    double w = 0.9 / cbrt(n);
+    double w = 0.6 / cbrt(n); /* 2.2 d at phi = 0.01: docs/bench.md */
     return w > 1.0 ? w : 1.0;
 }
 
@@ -351,7 +351,7 @@ static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
         rg_vec3 dr = rgv_sub(pos_at(b, t), rs);
         rg_vec3 dv = rgv_sub(b->v, vi);
         dv.x += svx;
-        double tau = rgp_pair_time(dr, dv, 1.0);
+        double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
         if (tau < best->tau) {
             best->tau = tau;
             best->partner = j;
@@ -425,24 +425,24 @@ static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     }
 }
 
-/* Time and wall of i's next cell crossing (walls at rest in its frame). */
+/* Time and wall of i's next cell crossing (walls at rest in its frame).
+ * The three divisions are independent, and the choice is made without
+ * branches on their results. */
 static double crossing(const rg_sim *s, const particle *a, int *dir)
 {
-    int nc = s->nc, idx[3];
+    int idx[3];
     cell_coords(a, idx);
     double r[3] = {a->r.x, a->r.y, a->r.z}, v[3] = {a->v.x, a->v.y, a->v.z};
-    double best = INFINITY;
-    *dir = -1;
+    double tk[3];
     for (int k = 0; k < 3; k++) {
         double lo = idx[k] * s->w;
-        double hi = idx[k] == nc - 1 ? s->L : (idx[k] + 1) * s->w;
-        double tk = rgp_wall_time(r[k], v[k], lo, hi);
-        if (tk < best) {
-            best = tk;
-            *dir = 2 * k + (v[k] > 0.0);
-        }
+        double hi = idx[k] == s->nc - 1 ? s->L : (idx[k] + 1) * s->w;
+        tk[k] = rgp_wall_time(r[k], v[k], lo, hi);
     }
-    return best;
+    int k = tk[1] < tk[0];
+    k = tk[2] < tk[k] ? 2 : k;
+    *dir = 2 * k + (v[k] > 0.0);
+    return tk[k];
 }
 
 static inline void schedule(rg_sim *s, int i)
@@ -654,6 +654,7 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
     if (s->error[0] != '\0') return RG_ERR_STATE;
     rg_status st = step(s, ev);
     if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
+
 #ifdef RG_CHECK_EVERY
     /* debug builds: the full checker every RG_CHECK_EVERY events */
     if (st == RG_OK && s->nevent % (RG_CHECK_EVERY) == 0) {
@@ -908,7 +909,6 @@ void rgs_destroy(rg_sim *s)
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
     double h = 0.5 * s->L;
-    /* each row's frame offset, once */
     for (int i = 0; i < s->N; i++) {
         const particle *a = &s->pt[i];
         int idx[3];
