@@ -573,6 +573,37 @@ static void t_wall_time(void)
     CHECK(bad == 0, "%d random wall times wrong", bad);
 }
 
+/* The branch-free variant the engine uses gives the very same bits as
+ * rgp_pair_time for hits, misses, receding, touching and overlapping pairs. */
+static void t_nobranch_equal(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 4242);
+    int diff = 0, n = 0;
+    for (int k = 0; k < 200000; k++) {
+        double scale = (k % 4 == 0) ? 0.6 : (k % 4 == 1 ? 1.0 : 3.7);
+        rg_vec3 dr = rgv_make(scale * (2 * rgrng_uniform(&g) - 1),
+                              scale * (2 * rgrng_uniform(&g) - 1),
+                              scale * (2 * rgrng_uniform(&g) - 1));
+        rg_vec3 dv = rgv_make(rgrng_normal(&g), rgrng_normal(&g),
+                              rgrng_normal(&g));
+        if (k % 97 == 0) dv = rgv_make(0, 0, 0);
+        if (k % 89 == 0) { /* exactly touching */
+            double l = sqrt(rgv_norm2(dr));
+            dr = rgv_scale(dr, 1.0 / l);
+        }
+        double a = rgp_pair_time(dr, dv, 1.0);
+        double b = rgp_pair_time_nobranch(dr, dv, 1.0);
+        n++;
+        if (!(a == b || (isinf(a) && isinf(b)))) {
+            if (diff < 5)
+                fprintf(stderr, "  differ: %.17g vs %.17g\n", a, b);
+            diff++;
+        }
+    }
+    CHECK(diff == 0, "%d of %d pairs differ", diff, n);
+}
+
 static const rgt_case cases[] = {
     {"random_hits", t_random_hits},
     {"grazing", t_grazing},
@@ -583,6 +614,7 @@ static const rgt_case cases[] = {
     {"cancellation", t_cancellation},
     {"lees_edwards", t_lees_edwards},
     {"wall_time", t_wall_time},
+    {"nobranch_equal", t_nobranch_equal},
 };
 
 int main(int argc, char **argv)
