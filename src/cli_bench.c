@@ -61,6 +61,9 @@ static bench_case make_case(const char *key, const char *title, int N,
     c.p.e = e;
     c.p.beta = beta;
     c.p.shear = shear;
+    /* start the sheared gas near its steady temperature (about 139 at
+     * e 0.9, beta 0, phi 0.01) so that a short warm-up suffices */
+    if (shear > 0.0 && phi < 0.05) c.p.T0 = 139.0;
     c.warmup_cpp = warm;
     c.measure_cpp = measure;
     return c;
@@ -209,6 +212,57 @@ static double median(double *x, int n)
     return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
+/* Cases a and c at N = 1e3 .. 1e6: cost per collision against size. The
+ * timed collisions shrink per particle as N grows (at least 2e5 and 2 N). */
+static int run_scaling(int json, double scale)
+{
+    static const int sizes[] = {1000, 10000, 100000, 1000000};
+    static const char *keys[] = {"a", "c"};
+    int failed = 0;
+    if (json)
+        printf(", \"scaling\": [");
+    else
+        printf("\nscaling (one run each)\n%-4s %9s %14s %9s %9s %11s %9s\n",
+               "case", "N", "collisions/s", "ev/coll", "ns/coll", "peak MiB",
+               "B/part");
+    int first = 1;
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < 4; k++) {
+            int N = sizes[k];
+            double coll = fmax(2e5, 2.0 * N) * scale;
+            bench_case bc =
+                c == 0 ? make_case("a", "paper", N, 0.01, 0.9, 0.0, 1.0, 20,
+                                   2.0 * coll / N)
+                       : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
+                                   2.0 * coll / N);
+            bench_figures f;
+            if (run_in_child(&bc, &f) != 0) {
+                cli_error("bench scaling: case %s at N = %d failed", keys[c], N);
+                failed = 1;
+                continue;
+            }
+            if (json)
+                printf("%s{\"case\": \"%s\", \"N\": %d, "
+                       "\"collisions_per_cpu_second\": %.6g, "
+                       "\"events_per_collision\": %.4g, "
+                       "\"ns_per_collision\": %.4g, \"peak_rss_bytes\": %.0f, "
+                       "\"engine_bytes_per_particle\": %.1f}",
+                       first ? "" : ", ", keys[c], N,
+                       f.collisions_per_cpu_second, f.events_per_collision,
+                       f.ns_per_collision, f.peak_rss_bytes,
+                       f.bytes_per_particle);
+            else
+                printf("%-4s %9d %14.0f %9.2f %9.1f %11.1f %9.0f\n", keys[c], N,
+                       f.collisions_per_cpu_second, f.events_per_collision,
+                       f.ns_per_collision, f.peak_rss_bytes / 1048576.0,
+                       f.bytes_per_particle);
+            fflush(stdout);
+            first = 0;
+        }
+    if (json) printf("]");
+    return failed;
+}
+
 static void bench_help(FILE *f)
 {
     fprintf(f,
@@ -231,6 +285,8 @@ static void bench_help(FILE *f)
             "automatic\n             (default: automatic, as in roughgas "
             "run)\n"
             "  --json     one JSON object, cases under their keys\n"
+            "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
+            "(a few minutes)\n"
             "  --instructions  also count instructions per collision with "
             "callgrind\n"
             "             (valgrind; repeatable on a noisy machine; slow)\n");
@@ -239,7 +295,7 @@ static void bench_help(FILE *f)
 int cli_bench(int argc, char **argv)
 {
     const char *only = NULL;
-    int json = 0, inline_run = 0, instructions = 0;
+    int json = 0, inline_run = 0, instructions = 0, scaling = 0;
     long long runs = 1;
     double scale = 1.0, cell = -1.0;
     for (int a = 0; a < argc; a++) {
@@ -248,6 +304,8 @@ int cli_bench(int argc, char **argv)
             return 0;
         } else if (strcmp(argv[a], "--json") == 0) {
             json = 1;
+        } else if (strcmp(argv[a], "--scaling") == 0) {
+            scaling = 1;
         } else if (strcmp(argv[a], "--inline") == 0) {
             inline_run = 1; /* no child process: for the callgrind count */
         } else if (strcmp(argv[a], "--instructions") == 0) {
@@ -288,7 +346,7 @@ int cli_bench(int argc, char **argv)
     }
     bench_case cases[] = {
         make_case("a", "paper: N 8000, phi 0.01, e 0.9, beta 0, shear 1", 8000,
-                  0.01, 0.9, 0.0, 1.0, 100, 250),
+                  0.01, 0.9, 0.0, 1.0, 30, 250),
         make_case("b", "elastic smooth, N 8000, phi 0.01, no shear", 8000, 0.01,
                   1.0, -1.0, 0.0, 5, 400),
         make_case("c", "elastic smooth, N 8000, phi 0.45, no shear", 8000, 0.45,
@@ -373,6 +431,7 @@ int cli_bench(int argc, char **argv)
         }
         fflush(stdout);
     }
+    if (scaling) failed |= run_scaling(json, scale);
     if (json) printf("}\n");
     return failed ? 1 : 0;
 }
