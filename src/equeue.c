@@ -319,6 +319,30 @@ void rgq_affine(rg_equeue *q, double a, double b)
 
 void rgq_rebuild(rg_equeue *q) { rebuild(q); }
 
+void rgq_permute(rg_equeue *q, const int *perm, int n)
+{
+    /* new t[k] = old t[perm[k]], following cycles; next and loc serve as
+     * scratch, as every id is re-filed afterwards */
+    for (int k = 0; k < n; k++) q->next[k] = perm[k];
+    for (int k = 0; k < n; k++) q->loc[k] = 0; /* visited marks */
+    for (int k = 0; k < n; k++) {
+        if (q->loc[k]) continue;
+        double tmp = q->t[k];
+        int j = k;
+        for (;;) {
+            q->loc[j] = 1;
+            int src = q->next[j];
+            if (src == k) {
+                q->t[j] = tmp;
+                break;
+            }
+            q->t[j] = q->t[src];
+            j = src;
+        }
+    }
+    rebuild(q);
+}
+
 int rgq_check(const rg_equeue *q, char *msg, size_t len)
 {
     int nheap = 0, nring = 0, nover = 0;

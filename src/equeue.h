@@ -35,6 +35,10 @@ void rgq_affine(rg_equeue *q, double a, double b);
  * call after many times have changed scale (O(n)). */
 void rgq_rebuild(rg_equeue *q);
 
+/* Renumber ids 0..n-1: id k gets the time id perm[k] had (perm a
+ * permutation of 0..n-1; ids >= n keep theirs). O(n). */
+void rgq_permute(rg_equeue *q, const int *perm, int n);
+
 /* 0 when the heap order and index hold; otherwise 1 and a message. */
 int rgq_check(const rg_equeue *q, char *msg, size_t len);
 

@@ -78,6 +78,9 @@ struct rg_sim {
     particle *pt;     /* [N] hot state */
     rg_vec3 *spin;    /* [N] angular velocities */
     double *last_coll; /* [N] time of each particle's last collision */
+    int *orig;        /* [N] the public id of each internal slot */
+    unsigned char *seen; /* [N / 8 + 1] scratch bits of the re-sorting */
+    uint64_t next_sort; /* collisions at which particles are re-sorted */
     double *coll_t;   /* [N] time of the earliest collision found, or inf */
     int *coll_partner; /* [N] its partner, -1 when none */
     uint32_t *coll_count; /* [N] the partner's count when it was found */
@@ -559,7 +562,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     s->ncoll++;
     if (ev) {
         ev->kind = RG_EV_COLLISION;
-        ev->j = j;
+        ev->j = s->orig[j];
         ev->image = image;
         ev->rij = rij;
         ev->impulse = out.impulse;
@@ -647,6 +650,73 @@ static void do_shift(rg_sim *s)
     }
 }
 
+/* ------------------------------------------------------------------ */
+/* spatial re-sorting                                                  */
+
+/* Particles are renumbered in cell order every SORT_EVERY collisions, so
+ * that the particles of neighbouring cells sit close in memory; public ids
+ * are kept in orig[]. It happens at fixed collision counts, so runs stay
+ * deterministic. */
+#ifndef RG_SORT_EVERY
+#define RG_SORT_EVERY 1.0 /* collisions per particle between re-sorts */
+#endif
+#define SORT_EVERY(s) ((uint64_t)(RG_SORT_EVERY * (s)->N / 2) + 1)
+
+/* new[k] = old[perm[k]] for an array of n elements of size elem, in place,
+ * following cycles; seen is scratch of n bits, tmp of elem bytes. */
+static void permute(void *base, size_t elem, const int *perm, int n,
+                    unsigned char *seen, unsigned char *tmp)
+{
+    unsigned char *b = base;
+    memset(seen, 0, (size_t)n / 8 + 1);
+    for (int k = 0; k < n; k++) {
+        if (seen[k >> 3] & (1u << (k & 7))) continue;
+        memcpy(tmp, b + (size_t)k * elem, elem);
+        int j = k;
+        for (;;) {
+            seen[j >> 3] |= (unsigned char)(1u << (j & 7));
+            int src = perm[j];
+            if (src == k) {
+                memcpy(b + (size_t)j * elem, tmp, elem);
+                break;
+            }
+            memcpy(b + (size_t)j * elem, b + (size_t)src * elem, elem);
+            j = src;
+        }
+    }
+}
+
+static void sort_particles(rg_sim *s)
+{
+    int N = s->N;
+    int *perm = s->prev, *inv = s->next; /* the lists are rebuilt below */
+    int k = 0;
+    for (int c = 0; c < s->ncell; c++)
+        for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
+    for (k = 0; k < N; k++) inv[perm[k]] = k;
+    for (int i = 0; i < N; i++)
+        if (s->coll_partner[i] >= 0)
+            s->coll_partner[i] = inv[s->coll_partner[i]];
+    unsigned char tmp[64];
+    permute(s->pt, sizeof *s->pt, perm, N, s->seen, tmp);
+    permute(s->spin, sizeof *s->spin, perm, N, s->seen, tmp);
+    permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
+    permute(s->orig, sizeof *s->orig, perm, N, s->seen, tmp);
+    permute(s->coll_t, sizeof *s->coll_t, perm, N, s->seen, tmp);
+    permute(s->coll_partner, sizeof *s->coll_partner, perm, N, s->seen, tmp);
+    permute(s->coll_count, sizeof *s->coll_count, perm, N, s->seen, tmp);
+    permute(s->cross_t, sizeof *s->cross_t, perm, N, s->seen, tmp);
+    permute(s->cross_dir, sizeof *s->cross_dir, perm, N, s->seen, tmp);
+    rgq_permute(s->q, perm, N);
+    /* rebuild the lists in the new order (backwards: heads come first) */
+    for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
+    for (int i = N - 1; i >= 0; i--) {
+        int idx[3];
+        cell_coords(&s->pt[i], idx);
+        cell_insert(s, i, idx[0], idx[1], idx[2]);
+    }
+}
+
 static rg_status step(rg_sim *s, rg_event *ev);
 
 rg_status rgs_step(rg_sim *s, rg_event *ev)
@@ -654,6 +724,10 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
     if (s->error[0] != '\0') return RG_ERR_STATE;
     rg_status st = step(s, ev);
     if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
+    if (s->ncoll >= s->next_sort) {
+        sort_particles(s);
+        s->next_sort = s->ncoll + SORT_EVERY(s);
+    }
 
 #ifdef RG_CHECK_EVERY
     /* debug builds: the full checker every RG_CHECK_EVERY events */
@@ -678,7 +752,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
     s->nevent++;
     if (ev) {
         ev->t = s->t_base + t;
-        ev->i = id < s->N ? id : -1;
+        ev->i = id < s->N ? s->orig[id] : -1;
         ev->j = -1;
         ev->image = 0;
     }
@@ -740,6 +814,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     if (s->pt) memset(s->pt, 0, n * sizeof *s->pt);
     s->spin = calloc(n, sizeof *s->spin);
     s->last_coll = malloc(n * sizeof *s->last_coll);
+    s->orig = malloc(n * sizeof *s->orig);
+    s->seen = malloc(n / 8 + 1);
     s->coll_t = calloc(n, sizeof *s->coll_t);
     s->coll_partner = calloc(n, sizeof *s->coll_partner);
     s->coll_count = calloc(n, sizeof *s->coll_count);
@@ -752,7 +828,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    if (!s->pt || !s->spin || !s->last_coll || !s->coll_t ||
+    if (!s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
+        !s->coll_t ||
         !s->coll_partner || !s->coll_count || !s->cross_t || !s->cross_dir ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q) {
@@ -822,6 +899,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         a->t = 0.0;
         a->count = 0;
         s->last_coll[i] = -HUGE_VAL;
+        s->orig[i] = i;
         s->spin[i] = w[i];
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
     }
@@ -833,6 +911,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < s->N; i++) predict(s, i);
     if (s->shear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
     rgq_rebuild(s->q);
+    s->next_sort = SORT_EVERY(s);
     return RG_OK;
 }
 
@@ -888,6 +967,8 @@ void rgs_destroy(rg_sim *s)
     free(s->pt);
     free(s->spin);
     free(s->last_coll);
+    free(s->orig);
+    free(s->seen);
     free(s->coll_t);
     free(s->coll_partner);
     free(s->coll_count);
@@ -909,8 +990,9 @@ void rgs_destroy(rg_sim *s)
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
     double h = 0.5 * s->L;
-    for (int i = 0; i < s->N; i++) {
-        const particle *a = &s->pt[i];
+    for (int k = 0; k < s->N; k++) {
+        const particle *a = &s->pt[k];
+        int i = s->orig[k]; /* the public id */
         int idx[3];
         cell_coords(a, idx);
         if (r) {
@@ -927,7 +1009,7 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             v[i] = a->v;
             v[i].x += s->u_row[idx[1]];
         }
-        if (w) w[i] = s->spin[i];
+        if (w) w[i] = s->spin[k];
     }
 }
 
@@ -1097,12 +1179,12 @@ typedef struct {
     double L, w;        /* the box and cells it was made for */
     double t, t_base, t_ref;
     int64_t kwin;
-    uint64_t ncoll, nevent;
+    uint64_t ncoll, nevent, next_sort;
 } raw_header;
 
 #define RAW_MAGIC 0x3257415253475231ULL /* "1RGSRAW2" */
 
-#define RAW_NARRAY 9
+#define RAW_NARRAY 10
 static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
                          size_t len[RAW_NARRAY])
 {
@@ -1116,6 +1198,7 @@ static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
     base[6] = s->cross_dir, len[6] = n * sizeof *s->cross_dir;
     base[7] = s->next, len[7] = n * sizeof *s->next;
     base[8] = s->last_coll, len[8] = n * sizeof *s->last_coll;
+    base[9] = s->orig, len[9] = n * sizeof *s->orig;
     return RAW_NARRAY;
 }
 
@@ -1134,7 +1217,8 @@ size_t rgs_raw_size(const rg_sim *s)
 void rgs_raw_write(const rg_sim *s, void *buf)
 {
     raw_header h = {RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
-                    s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent};
+                    s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent,
+                    s->next_sort};
     unsigned char *p = buf;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
@@ -1193,6 +1277,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->kwin = (int)h.kwin;
     s->ncoll = h.ncoll;
     s->nevent = h.nevent;
+    s->next_sort = h.next_sort;
     /* indices in range before anything follows a link */
     for (int i = 0; i < s->N; i++) {
         int idx[3];
