@@ -1,0 +1,407 @@
+/*
+ * cellobs.c - the paper's cell-wise observables over a run (see cellobs.h).
+ *
+ * Per configuration: cell means (rga_cells_compute) give each particle's
+ * C and Omega; from them Lambda and the cos Psi histograms, the cell
+ * distributions, one VDF block of C and one of Omega; every corr_every
+ * configurations also G_CC(r) and g(r). At the end the blocks are merged for
+ * the plotted VDFs and fitted one by one for the exponents' error bars.
+ */
+#include "cellobs.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "analysis.h"
+#include "output.h"
+
+#define MAXBLOCK 64
+
+struct rgco {
+    rgco_config c;
+    int N;
+    double L, shear, kappa;
+    size_t expected;     /* configurations announced */
+    size_t n;            /* configurations added */
+    rga_cells *cells;
+    rg_vec3 *C, *Om;     /* [N] cell-wise peculiar velocities and spins */
+    rga_hist *cos2, *cosp, *hphi, *hT, *htheta;
+    rga_vdf3 *vC[MAXBLOCK], *vO[MAXBLOCK]; /* one block each */
+    rg_vec3 sC, sO;      /* first-estimate sigmas of C and Omega */
+    rga_corr *corr;      /* NULL when corr_every = 0 or the box is small */
+    int corr_n;          /* configurations in corr */
+    double *t, *lam, *Tc, *thc; /* [cap] the per-configuration series */
+    size_t cap;
+};
+
+void rgco_config_default(rgco_config *c)
+{
+    c->cells = 10;
+    c->blocks = 8;
+    c->corr_every = 10;
+    c->corr_rmax = 10.0;
+    c->corr_bins = 100;
+    c->vdf_bins = 480;
+    c->vdf_range = 12.0;
+}
+
+void rgco_destroy(rgco *o)
+{
+    if (!o) return;
+    rga_cells_destroy(o->cells);
+    free(o->C);
+    free(o->Om);
+    rga_hist_destroy(o->cos2);
+    rga_hist_destroy(o->cosp);
+    rga_hist_destroy(o->hphi);
+    rga_hist_destroy(o->hT);
+    rga_hist_destroy(o->htheta);
+    for (int b = 0; b < MAXBLOCK; b++) {
+        rga_vdf3_destroy(o->vC[b]);
+        rga_vdf3_destroy(o->vO[b]);
+    }
+    rga_corr_destroy(o->corr);
+    free(o->t);
+    free(o->lam);
+    free(o->Tc);
+    free(o->thc);
+    free(o);
+}
+
+int rgco_create(const rgco_config *c, int N, double L, double shear,
+                double kappa, size_t expected, rgco **out, char *err,
+                size_t len)
+{
+    if (c->cells < 1 || c->cells > 100 || c->blocks < 2 ||
+        c->blocks > MAXBLOCK || c->corr_every < 0 || c->corr_bins < 1 ||
+        c->vdf_bins < 20 || c->vdf_bins % 2 || !(c->vdf_range > 2) ||
+        !(c->corr_rmax > 0)) {
+        snprintf(err, len, "cell observer: a setting is out of range");
+        return -1;
+    }
+    rgco *o = calloc(1, sizeof *o);
+    if (!o) goto nomem;
+    o->c = *c;
+    o->N = N;
+    o->L = L;
+    o->shear = shear;
+    o->kappa = kappa;
+    o->expected = expected > 0 ? expected : 1;
+    o->cap = o->expected + 16;
+    o->C = malloc((size_t)N * sizeof *o->C);
+    o->Om = malloc((size_t)N * sizeof *o->Om);
+    o->t = malloc(o->cap * sizeof *o->t);
+    o->lam = malloc(o->cap * sizeof *o->lam);
+    o->Tc = malloc(o->cap * sizeof *o->Tc);
+    o->thc = malloc(o->cap * sizeof *o->thc);
+    if (!o->C || !o->Om || !o->t || !o->lam || !o->Tc || !o->thc) goto nomem;
+    if (rga_cells_create(c->cells, N, 0, &o->cells) != RGA_OK ||
+        rga_hist_create(0.0, 1.0, 50, &o->cos2) != RGA_OK ||
+        rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RGA_OK)
+        goto nomem;
+    /* local volume fraction: the mean is phi = N (pi/6) / L^3 */
+    double phi = N * (M_PI / 6.0) / (L * L * L);
+    if (rga_hist_create(0.0, fmax(0.05, 6.0 * phi), 120, &o->hphi) != RGA_OK)
+        goto nomem;
+    double rmax = fmin(c->corr_rmax, 0.49 * L);
+    if (c->corr_every > 0 &&
+        rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr) != RGA_OK)
+        goto nomem;
+    *out = o;
+    return 0;
+nomem:
+    rgco_destroy(o);
+    snprintf(err, len, "cell observer: out of memory");
+    return -1;
+}
+
+/* Standard deviation of each component of the finite vectors of X. */
+static rg_vec3 component_sigma(int N, const rg_vec3 *X)
+{
+    double s[3] = {0, 0, 0}, q[3] = {0, 0, 0};
+    int n = 0;
+    for (int i = 0; i < N; i++) {
+        double x[3] = {X[i].x, X[i].y, X[i].z};
+        if (!isfinite(x[0] + x[1] + x[2])) continue;
+        for (int a = 0; a < 3; a++) s[a] += x[a], q[a] += x[a] * x[a];
+        n++;
+    }
+    double sd[3];
+    for (int a = 0; a < 3; a++) {
+        double m = n ? s[a] / n : 0.0, v = n ? q[a] / n - m * m : 0.0;
+        sd[a] = v > 0.0 ? sqrt(v) : 1.0;
+    }
+    return rgv_make(sd[0], sd[1], sd[2]);
+}
+
+/* The first configuration fixes the histogram scales. */
+static int first_setup(rgco *o, char *err, size_t len)
+{
+    o->sC = component_sigma(o->N, o->C);
+    o->sO = component_sigma(o->N, o->Om);
+    for (int b = 0; b < o->c.blocks; b++)
+        if (rga_vdf3_create(o->sC, o->c.vdf_range, o->c.vdf_bins, &o->vC[b]) !=
+                RGA_OK ||
+            rga_vdf3_create(o->sO, o->c.vdf_range, o->c.vdf_bins, &o->vO[b]) !=
+                RGA_OK) {
+            snprintf(err, len, "cell observer: out of memory");
+            return -1;
+        }
+    double T1 = o->cells->T_mean, th1 = o->cells->theta_mean;
+    if (!(T1 > 0)) T1 = 1.0;
+    if (!(th1 > 0)) th1 = 1.0;
+    /* cell temperatures spread widely with ten particles a cell */
+    if (rga_hist_create(0.0, 8.0 * T1, 160, &o->hT) != RGA_OK ||
+        rga_hist_create(0.0, 8.0 * th1, 160, &o->htheta) != RGA_OK) {
+        snprintf(err, len, "cell observer: out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+             double delta, double t, char *err, size_t len)
+{
+    if (rga_cells_compute(o->cells, o->N, r, v, w, o->L, o->shear, o->kappa,
+                          o->C, o->Om) != RGA_OK) {
+        snprintf(err, len, "cell observer: cell averages failed");
+        return -1;
+    }
+    if (o->n == 0 && first_setup(o, err, len) != 0) return -1;
+    double lam = rga_lambda(o->N, o->C, o->Om, o->cos2, o->cosp, NULL);
+    rga_cells_hist(o->cells, o->hphi, o->hT, o->htheta);
+    size_t b = o->n * (size_t)o->c.blocks / o->expected;
+    if (b >= (size_t)o->c.blocks) b = (size_t)o->c.blocks - 1;
+    rga_vdf3_add(o->vC[b], o->N, o->C);
+    rga_vdf3_add(o->vO[b], o->N, o->Om);
+    if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
+        if (rga_corr_add(o->corr, o->N, r, o->C, delta) != RGA_OK) {
+            snprintf(err, len, "cell observer: correlation pass failed");
+            return -1;
+        }
+        o->corr_n++;
+    }
+    if (o->n < o->cap) {
+        o->t[o->n] = t;
+        o->lam[o->n] = lam;
+        o->Tc[o->n] = o->cells->T_mean;
+        o->thc[o->n] = o->cells->theta_mean;
+    }
+    o->n++;
+    return 0;
+}
+
+/* The blocks merged into one accumulator of scale sc (caller destroys). */
+static rga_vdf3 *merged(const rgco *o, rga_vdf3 *const *blk, rg_vec3 sc)
+{
+    rga_vdf3 *m = NULL;
+    if (!blk[0] || rga_vdf3_create(sc, o->c.vdf_range, o->c.vdf_bins, &m) !=
+                       RGA_OK)
+        return NULL;
+    for (int b = 0; b < o->c.blocks; b++) rga_vdf3_merge(m, blk[b]);
+    return m;
+}
+
+/* Tail fit of the pooled VDF of v; 0 on success. */
+static int pooled_fit(const rga_vdf3 *v, rga_vdf_bin *bins, rga_tail *t)
+{
+    rga_vdf_info info;
+    if (rga_vdf3_result(v, RGA_POOLED, 0.0, bins, &info) != RGA_OK) return -1;
+    return rga_tail_fit(bins, rga_vdf3_nbin(v), NULL, t) == RGA_OK ? 0 : -1;
+}
+
+/* alpha and gamma of the merged blocks, errors from the scatter of the
+ * blocks' own fits (successive configurations are correlated, so the
+ * Fisher errors of one fit would be too small). */
+static void tail_of(const rgco *o, rga_vdf3 *const *blk, rg_vec3 sc,
+                    double *alpha, double *alpha_err, double *gamma,
+                    double *gamma_err, int *nblk, double flat[4])
+{
+    *alpha = *alpha_err = *gamma = *gamma_err = NAN;
+    *nblk = 0;
+    for (int a = 0; a < 4; a++) flat[a] = NAN;
+    rga_vdf3 *m = merged(o, blk, sc);
+    if (!m) return;
+    int nbin = rga_vdf3_nbin(m);
+    rga_vdf_bin *bins = malloc((size_t)nbin * sizeof *bins);
+    if (!bins) {
+        rga_vdf3_destroy(m);
+        return;
+    }
+    rga_tail t;
+    if (pooled_fit(m, bins, &t) == 0) {
+        *alpha = t.alpha;
+        *gamma = t.gamma;
+    }
+    for (int a = 0; a < 4; a++) {
+        rga_vdf_info info;
+        if (a < 3) {
+            rga_vdf_moments(rga_vdf3_component(m, a), &info);
+            flat[a] = info.flatness;
+        }
+    }
+    flat[3] = (flat[0] + flat[1] + flat[2]) / 3.0;
+    double al[MAXBLOCK], ga[MAXBLOCK];
+    int n = 0;
+    for (int b = 0; b < o->c.blocks; b++)
+        if (pooled_fit(blk[b], bins, &t) == 0) {
+            al[n] = t.alpha;
+            ga[n] = t.gamma;
+            n++;
+        }
+    if (n >= 2) {
+        rga_combined ca = rga_combine(n, al, NULL), cg = rga_combine(n, ga, NULL);
+        /* the merged fit has the blocks' scatter over sqrt(n) as its error */
+        *alpha_err = ca.err;
+        *gamma_err = cg.err;
+    }
+    *nblk = n;
+    free(bins);
+    rga_vdf3_destroy(m);
+}
+
+void rgco_result(const rgco *o, rgco_summary *res)
+{
+    memset(res, 0, sizeof *res);
+    size_t n = o->n < o->cap ? o->n : o->cap;
+    res->samples = o->n;
+    res->Lambda = rgst_block_mean(o->lam, n);
+    res->T = rgst_block_mean(o->Tc, n);
+    res->theta = rgst_block_mean(o->thc, n);
+    res->theta_over_T = rgst_block_ratio(o->thc, o->Tc, n);
+    tail_of(o, o->vC, o->sC, &res->alpha_C, &res->alpha_C_err, &res->gamma_C,
+            &res->gamma_C_err, &res->alpha_blocks_C, res->flatness_C);
+    tail_of(o, o->vO, o->sO, &res->alpha_Omega, &res->alpha_Omega_err,
+            &res->gamma_Omega, &res->gamma_Omega_err, &res->alpha_blocks_Omega,
+            res->flatness_Omega);
+}
+
+/* ---------------- files ---------------- */
+
+static int write_hist(const char *dir, const char *name, const char *what,
+                      const rga_hist *h, char *err, size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, name, err, len) != 0) return -1;
+    fprintf(a.f, "# %s: bin centre, probability density, count\n", what);
+    for (int k = 0; h && k < h->nbin; k++)
+        fprintf(a.f, "%.8g\t%.8g\t%.8g\n", rga_hist_center(h, k),
+                rga_hist_density(h, k), h->count[k]);
+    return rgout_commit(&a, err, len);
+}
+
+/* The VDFs of one vector: gnuplot index 0..3 = x, y, z, pooled. */
+static int write_vdf(const rgco *o, const char *dir, const char *name,
+                     const char *what, rga_vdf3 *const *blk, rg_vec3 sc,
+                     char *err, size_t len)
+{
+    rga_vdf3 *m = merged(o, blk, sc);
+    rg_atomic a;
+    if (rgout_open(&a, dir, name, err, len) != 0) {
+        rga_vdf3_destroy(m);
+        return -1;
+    }
+    fprintf(a.f,
+            "# %s, cell-wise; x = value / sigma, P normalised to P(0) = 1, "
+            "dP = P - exp(-x^2/2)\n"
+            "# blocks (gnuplot index): 0 x, 1 y, 2 z, 3 pooled\n"
+            "# x\tP\terr\tdP\tcount\tsigma\tflatness\n",
+            what);
+    if (m) {
+        int nbin = rga_vdf3_nbin(m);
+        rga_vdf_bin *bins = malloc((size_t)nbin * sizeof *bins);
+        for (int c = 0; bins && c < 4; c++) {
+            rga_vdf_info info;
+            if (rga_vdf3_result(m, c, 0.0, bins, &info) != RGA_OK) {
+                fprintf(a.f, "# component %d: too few samples\n\n\n", c);
+                continue;
+            }
+            for (int k = 0; k < info.nbin; k++)
+                if (bins[k].count > 0)
+                    fprintf(a.f, "%.6g\t%.8g\t%.4g\t%.6g\t%.8g\t%.8g\t%.6g\n",
+                            bins[k].x, bins[k].P, bins[k].err, bins[k].dP,
+                            bins[k].count, info.sigma, info.flatness);
+            fprintf(a.f, "\n\n");
+        }
+        free(bins);
+    }
+    rga_vdf3_destroy(m);
+    return rgout_commit(&a, err, len);
+}
+
+int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
+{
+    rg_atomic a;
+    size_t n = o->n < o->cap ? o->n : o->cap;
+    if (rgout_open(&a, dir, "cell_series.tsv", err, len) != 0) return -1;
+    fprintf(a.f, "# cell-wise (%d^3 cells) series per sample\n"
+                 "# t\tLambda\tT_cell\ttheta_cell\n", o->c.cells);
+    for (size_t k = 0; k < n; k++)
+        fprintf(a.f, "%.10g\t%.8g\t%.10g\t%.10g\n", o->t[k], o->lam[k], o->Tc[k],
+                o->thc[k]);
+    if (rgout_commit(&a, err, len) != 0) return -1;
+    if (write_hist(dir, "hist_cos2psi.tsv", "cos^2 Psi", o->cos2, err, len) ||
+        write_hist(dir, "hist_cospsi.tsv", "cos Psi", o->cosp, err, len) ||
+        write_hist(dir, "hist_phi.tsv", "local volume fraction of the cells",
+                   o->hphi, err, len) ||
+        write_hist(dir, "hist_T.tsv", "T of the cells (>= 2 particles)", o->hT,
+                   err, len) ||
+        write_hist(dir, "hist_theta.tsv", "theta of the cells (>= 2 particles)",
+                   o->htheta, err, len) ||
+        write_vdf(o, dir, "vdf_C.tsv", "translational VDF (C)", o->vC, o->sC,
+                  err, len) ||
+        write_vdf(o, dir, "vdf_Omega.tsv", "rotational VDF (Omega)", o->vO,
+                  o->sO, err, len))
+        return -1;
+    /* the tail fits, block by block and merged */
+    if (rgout_open(&a, dir, "tailfit.tsv", err, len) != 0) return -1;
+    fprintf(a.f, "# stretched-exponential tail fits P = exp(-gamma |x|^alpha), "
+                 "pooled components, range |x| >= 2 until counts < 20\n"
+                 "# what\tblock\talpha\talpha_fit_err\tgamma\tx_lo\tx_hi\n");
+    rga_vdf_bin *bins = o->vC[0] ? malloc((size_t)rga_vdf3_nbin(o->vC[0]) *
+                                          sizeof *bins)
+                                 : NULL;
+    for (int w = 0; bins && w < 2; w++) {
+        rga_vdf3 *const *blk = w == 0 ? o->vC : o->vO;
+        for (int b = -1; b < o->c.blocks; b++) {
+            rga_vdf3 *m = b < 0 ? merged(o, blk, w == 0 ? o->sC : o->sO) : NULL;
+            const rga_vdf3 *v = b < 0 ? m : blk[b];
+            rga_tail t;
+            char label[16];
+            snprintf(label, sizeof label, b < 0 ? "all" : "%d", b);
+            if (v && pooled_fit(v, bins, &t) == 0)
+                fprintf(a.f, "%s\t%s\t%.6g\t%.3g\t%.6g\t%.4g\t%.4g\n",
+                        w == 0 ? "C" : "Omega", label, t.alpha, t.alpha_err,
+                        t.gamma, t.x_lo, t.x_hi);
+            rga_vdf3_destroy(m);
+        }
+    }
+    free(bins);
+    if (rgout_commit(&a, err, len) != 0) return -1;
+    if (!o->corr || o->corr_n == 0) return 0;
+    int nb = rga_corr_nbin(o->corr);
+    rga_corr_bin *cb = malloc((size_t)nb * sizeof *cb);
+    double C2[3];
+    if (!cb || rga_corr_result(o->corr, cb, C2) != RGA_OK) {
+        free(cb);
+        snprintf(err, len, "cell observer: correlation result failed");
+        return -1;
+    }
+    if (rgout_open(&a, dir, "corr.tsv", err, len) != 0) {
+        free(cb);
+        return -1;
+    }
+    fprintf(a.f, "# pair correlation g(r) and G_CC^aa(r) = <C_a(R) C_a(R+r)> "
+                 "(cell-wise C; Lees-Edwards images), %d configurations\n"
+                 "# <C_a^2> = %.8g %.8g %.8g\n"
+                 "# r\tg\tg_err\tG_xx\tG_yy\tG_zz\tGn_xx\tGn_yy\tGn_zz\n",
+            o->corr_n, C2[0], C2[1], C2[2]);
+    for (int k = 0; k < nb; k++)
+        fprintf(a.f, "%.6g\t%.8g\t%.4g\t%.8g\t%.8g\t%.8g\t%.6g\t%.6g\t%.6g\n",
+                cb[k].r, cb[k].g, cb[k].g_err, cb[k].G[0], cb[k].G[1], cb[k].G[2],
+                cb[k].Gn[0], cb[k].Gn[1], cb[k].Gn[2]);
+    free(cb);
+    return rgout_commit(&a, err, len);
+}

@@ -1,0 +1,75 @@
+/*
+ * cellobs.h - the paper's cell-wise observables over a run (prefix rgco_).
+ *
+ * Gayen & Alam (2008) measure with peculiar velocities relative to the means
+ * of a grid of n^3 cells (n = 10: about ten particles a cell at N = 8000,
+ * phi = 0.01). This observer takes configurations (arrays, public
+ * coordinates, lab velocities) one at a time and accumulates everything the
+ * paper's figures need: Lambda(t) = <cos^2 Psi> with the distributions of
+ * cos^2 Psi and cos Psi; distributions over cells of the local volume
+ * fraction, T and theta; the VDFs of every component of C and Omega, kept in
+ * independent blocks so that the tail-fit exponents get error bars;
+ * G_CC(r) and g(r) through the Lees-Edwards images every corr_every
+ * configurations. The estimators are those of analysis.h.
+ *
+ * Invariant: every configuration added is counted in exactly one VDF block
+ * (block k * blocks / expected for the k-th), and the first one fixes the
+ * histogram scales.
+ */
+#ifndef RG_CELLOBS_H
+#define RG_CELLOBS_H
+
+#include <stddef.h>
+
+#include "stats.h"
+#include "vec.h"
+
+typedef struct {
+    int cells;         /* cells per side, 1..100 (default 10) */
+    int blocks;        /* VDF blocks for the tail-fit errors, 2..64 (8) */
+    int corr_every;    /* configurations between G_CC / g(r) passes, 0: none
+                          (default 10) */
+    double corr_rmax;  /* range of G_CC and g(r) in d, below L/2 (10) */
+    int corr_bins;     /* bins of G_CC and g(r) (100) */
+    int vdf_bins;      /* bins of each VDF (480) */
+    double vdf_range;  /* VDF range in first-estimate sigmas (12) */
+} rgco_config;
+
+void rgco_config_default(rgco_config *c);
+
+typedef struct {
+    size_t samples;            /* configurations added */
+    rg_estimate Lambda;        /* cell-wise <cos^2 Psi>, blocking error */
+    rg_estimate T, theta;      /* cell-wise temperatures (particle-weighted) */
+    rg_estimate theta_over_T;  /* ratio of means with its error */
+    double alpha_C, alpha_C_err, gamma_C, gamma_C_err; /* pooled C tail */
+    double alpha_Omega, alpha_Omega_err, gamma_Omega, gamma_Omega_err;
+    int alpha_blocks_C, alpha_blocks_Omega; /* blocks whose fit succeeded */
+    double flatness_C[4];      /* <x^4>/<x^2>^2 of C_x, C_y, C_z, pooled */
+    double flatness_Omega[4];  /* the same for Omega */
+} rgco_summary;
+
+typedef struct rgco rgco;
+
+/* An observer for N particles in a box of side L; expected is the number of
+ * configurations that will be added (for the blocks; a larger count just
+ * lands in the last block). Returns 0, or -1 with a message. */
+int rgco_create(const rgco_config *c, int N, double L, double shear,
+                double kappa, size_t expected, rgco **out, char *err,
+                size_t len);
+void rgco_destroy(rgco *o); /* NULL is a no-op */
+
+/* Add one configuration at time t: positions r (public), lab velocities v,
+ * spins w, shear offset delta. Returns 0, or -1 with a message. */
+int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+             double delta, double t, char *err, size_t len);
+
+void rgco_result(const rgco *o, rgco_summary *res);
+
+/* Write the data files of the figures into dir (atomically): cell_series.tsv,
+ * hist_cos2psi.tsv, hist_cospsi.tsv, hist_phi.tsv, hist_T.tsv,
+ * hist_theta.tsv, vdf_C.tsv, vdf_Omega.tsv, tailfit.tsv and, when G_CC was
+ * sampled, corr.tsv. Returns 0, or -1 with a message. */
+int rgco_write(const rgco *o, const char *dir, char *err, size_t len);
+
+#endif

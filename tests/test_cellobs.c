@@ -1,0 +1,105 @@
+/*
+ * test_cellobs.c - the run-level observer of the paper's cell-wise
+ * quantities, on synthetic ideal-gas configurations with a known answer:
+ * independent Gaussian velocities and spins around a linear shear profile
+ * give Lambda = 1/3, alpha = 2 for C and Omega, flatness 3 (up to the known
+ * small bias of ten-particle cells), and every data file.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cellobs.h"
+#include "harness.h"
+#include "rng.h"
+
+static void ideal_gas(void)
+{
+    const int N = 8000, nconf = 64;
+    const double L = 74.8, shear = 1.0, kappa = 0.4;
+    rg_rng g;
+    rgrng_seed(&g, 2024);
+    rgco_config c;
+    rgco_config_default(&c);
+    c.corr_every = 16;
+    rgco *o = NULL;
+    char err[256];
+    CHECK(rgco_create(&c, N, L, shear, kappa, nconf, &o, err, sizeof err) == 0,
+          "%s", err);
+    if (!o) return;
+    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
+            *w = malloc((size_t)N * sizeof *w);
+    for (int k = 0; k < nconf; k++) {
+        for (int i = 0; i < N; i++) {
+            r[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
+                            (rgrng_uniform(&g) - 0.5) * L,
+                            (rgrng_uniform(&g) - 0.5) * L);
+            v[i] = rgv_make(3.1 * rgrng_normal(&g) + shear * r[i].y,
+                            2.3 * rgrng_normal(&g), 2.3 * rgrng_normal(&g));
+            w[i] = rgv_make(5.0 * rgrng_normal(&g), 5.0 * rgrng_normal(&g),
+                            5.0 * rgrng_normal(&g) - 0.5 * shear);
+        }
+        CHECK(rgco_add(o, r, v, w, 17.3, k, err, sizeof err) == 0, "%s", err);
+    }
+    rgco_summary s;
+    rgco_result(o, &s);
+    CHECK(s.samples == (size_t)nconf, "samples %zu", s.samples);
+    CHECK_NEAR(s.Lambda.mean, 1.0 / 3.0, 5 * s.Lambda.err + 1e-3, "Lambda");
+    /* cells of ~8 particles bias alpha slightly low (analysis.h) */
+    CHECK_NEAR(s.alpha_C, 2.0, 0.03 + 4 * s.alpha_C_err, "alpha_C");
+    CHECK_NEAR(s.alpha_Omega, 2.0, 0.03 + 4 * s.alpha_Omega_err, "alpha_Omega");
+    CHECK(s.alpha_blocks_C >= 6 && s.alpha_C_err > 0, "blocks %d err %g",
+          s.alpha_blocks_C, s.alpha_C_err);
+    CHECK_NEAR(s.flatness_C[3], 3.0, 0.05, "flatness of C");
+    CHECK_NEAR(s.flatness_Omega[3], 3.0, 0.05, "flatness of Omega");
+    /* cell temperatures: <C.C>/3 with C relative to the cell mean is
+     * (1 - 1/k) of the true one plus the shear inside a cell, h^2/12 in x */
+    double T_true = (3.1 * 3.1 + 2 * 2.3 * 2.3) / 3.0;
+    CHECK(s.T.mean > 0.75 * T_true && s.T.mean < 1.2 * T_true, "T_cell %g",
+          s.T.mean);
+    char dir[] = "/tmp/rg-cellobs-XXXXXX";
+    CHECK(mkdtemp(dir) != NULL, "mkdtemp");
+    CHECK(rgco_write(o, dir, err, sizeof err) == 0, "%s", err);
+    static const char *files[] = {"cell_series.tsv", "hist_cos2psi.tsv",
+                                  "hist_cospsi.tsv", "hist_phi.tsv",
+                                  "hist_T.tsv",      "hist_theta.tsv",
+                                  "vdf_C.tsv",       "vdf_Omega.tsv",
+                                  "tailfit.tsv",     "corr.tsv"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
+        char path[512];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, files[k]);
+        CHECK(stat(path, &st) == 0 && st.st_size > 100, "%s missing or empty",
+              files[k]);
+        remove(path);
+    }
+    rmdir(dir);
+    free(r);
+    free(v);
+    free(w);
+    rgco_destroy(o);
+    rgco_destroy(NULL);
+}
+
+static void bad_config(void)
+{
+    rgco_config c;
+    rgco_config_default(&c);
+    c.blocks = 1;
+    rgco *o = NULL;
+    char err[256] = "";
+    CHECK(rgco_create(&c, 100, 10.0, 1.0, 0.4, 10, &o, err, sizeof err) != 0 &&
+              err[0] != '\0' && o == NULL,
+          "one block accepted");
+}
+
+int main(int argc, char **argv)
+{
+    static const rgt_case cases[] = {
+        {"cellobs_ideal_gas", ideal_gas},
+        {"cellobs_bad_config", bad_config},
+    };
+    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
