@@ -4,6 +4,8 @@
 #   make test       every test (unit, engine, physics, CLI; unit tests also
 #                   under AddressSanitizer + UBSan); ends "N passed, N failed"
 #   make bench      the speed benchmark
+#   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
+#                   make test (fuzz/run.sh)
 # WERROR=1 turns warnings into errors (CI does).
 
 CC      ?= gcc
@@ -70,3 +72,10 @@ bench: $(B)/roughgas
 
 clean:
 	rm -rf $(B) $(A)
+
+# libFuzzer targets of every reader (checkpoint, XYZ, INI, command line),
+# each run for FUZZ_SECONDS; needs clang
+FUZZ_SECONDS ?= 60
+.PHONY: fuzz
+fuzz:
+	@sh fuzz/run.sh $(FUZZ_SECONDS)

@@ -21,5 +21,6 @@ int cli_parse_long(const char *s, long long *out);
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 int cli_bench(int argc, char **argv);
+int cli_check(int argc, char **argv); /* roughgas check DIR */
 
 #endif

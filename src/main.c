@@ -1,15 +1,20 @@
 /*
- * main.c - the roughgas command line: `roughgas run`, `roughgas bench`.
+ * main.c - the roughgas command line: `roughgas run`, `roughgas check`,
+ * `roughgas bench`.
  *
- * Parses options (flags override an INI file given as a plain argument),
- * validates them all before any work starts, runs with progress on stderr,
- * and writes the run directory. Exit status: 0 success, 1 a failure while
- * running or writing, 2 bad input.
+ * `run` parses options (cli_opts.c), validates them all before any work
+ * starts, runs with progress on stderr, checkpoints every so many minutes,
+ * on SIGINT/SIGTERM and at the end, and writes the run directory; `run
+ * --resume DIR` continues from DIR's checkpoint. A run directory is locked
+ * while a run uses it. Exit status: 0 success, 1 a failure while running or
+ * writing, 2 bad input, 128 + signal when stopped by SIGINT or SIGTERM after
+ * writing a checkpoint.
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <inttypes.h>
 #include <math.h>
-#include <stdarg.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,24 +23,14 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <ini.h>
-
+#include "checkpoint.h"
 #include "cli.h"
+#include "cli_sweep.h"
+#include "cli_opts.h"
+#include "init.h"
 #include "output.h"
 #include "run.h"
-
-/* ------------------------------------------------------------------ */
-/* small helpers                                                       */
-
-void cli_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("roughgas: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
+#include "xyzread.h"
 
 double cli_cpu_seconds(void)
 {
@@ -51,218 +46,6 @@ double cli_wall_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-int cli_parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x)) return -1;
-    *out = x;
-    return 0;
-}
-
-int cli_parse_long(const char *s, long long *out)
-{
-    char *end;
-    errno = 0;
-    long long x = strtoll(s, &end, 10);
-    if (end == s || *end != '\0' || errno == ERANGE) return -1;
-    *out = x;
-    return 0;
-}
-
-/* ------------------------------------------------------------------ */
-/* run options                                                         */
-
-typedef enum { OPT_INT, OPT_U64, OPT_DOUBLE, OPT_BOOL, OPT_STRING } opt_type;
-
-typedef struct {
-    rg_run_config c;
-    const char *out; /* run directory, NULL: a fresh one under roughgas-runs */
-    int force;       /* replace the files of an existing directory */
-    int quiet;       /* no progress */
-    int progress_every; /* seconds between plain progress lines */
-    char out_buf[4096];
-} run_opts;
-
-typedef struct {
-    const char *name;  /* flag without the dashes, also the INI key */
-    opt_type type;
-    size_t offset;     /* into run_opts */
-    const char *help;  /* unit, range and default */
-} opt_spec;
-
-#define OFF(field) offsetof(run_opts, field)
-static const opt_spec run_specs[] = {
-    {"N", OPT_INT, OFF(c.p.N), "number of spheres, >= 2 (default 8000)"},
-    {"phi", OPT_DOUBLE, OFF(c.p.phi),
-     "volume fraction N (pi/6) d^3 / L^3, 0 < phi < 0.74 (default 0.01)"},
-    {"e", OPT_DOUBLE, OFF(c.p.e),
-     "normal restitution coefficient, 0..1 (default 0.9)"},
-    {"beta", OPT_DOUBLE, OFF(c.p.beta),
-     "tangential restitution, -1 smooth .. +1 perfectly rough (default 0)"},
-    {"kappa", OPT_DOUBLE, OFF(c.p.kappa),
-     "reduced moment of inertia 4 I / (m d^2), 0 < kappa <= 2/3 "
-     "(default 0.4, a solid sphere)"},
-    {"shear", OPT_DOUBLE, OFF(c.p.shear),
-     "shear rate gamma_dot in the chosen time unit, >= 0; 0: periodic box, "
-     "free cooling (default 1)"},
-    {"seed", OPT_U64, OFF(c.p.seed),
-     "random seed of the initial state, 0..2^64-1 (default 1)"},
-    {"T0", OPT_DOUBLE, OFF(c.p.T0),
-     "initial temperature (translational and rotational), in m (gamma_dot "
-     "d)^2, > 0 (default 1)"},
-    {"warmup", OPT_DOUBLE, OFF(c.warmup),
-     "collisions per particle discarded before measuring, >= 0 (default "
-     "200)"},
-    {"collisions", OPT_DOUBLE, OFF(c.collisions),
-     "collisions per particle measured, > 0 (default 1000)"},
-    {"sample-every", OPT_DOUBLE, OFF(c.sample_every),
-     "collisions per particle between samples, > 0 (default 1)"},
-    {"rescale", OPT_BOOL, OFF(c.rescale),
-     "free cooling only: rescale v, spins and clock when T < T0/4, 0 or 1 "
-     "(default 1)"},
-    {"cell", OPT_DOUBLE, OFF(c.p.cell),
-     "minimum cell width in d, >= 1; 0 chooses from phi (default 0)"},
-    {"profile-bins", OPT_INT, OFF(c.profile_bins),
-     "slabs of y for the mean velocity profile, 2..10000 (default 10)"},
-    {"out", OPT_STRING, OFF(out),
-     "run directory (default: a new roughgas-runs/run-NNN)"},
-    {"force", OPT_BOOL, OFF(force),
-     "write into an existing run directory, 0 or 1 (default 0; --force "
-     "alone means 1)"},
-    {"quiet", OPT_BOOL, OFF(quiet), "no progress on stderr (default 0)"},
-    {"progress-every", OPT_INT, OFF(progress_every),
-     "seconds between progress lines when stderr is not a terminal, 1..3600 "
-     "(default 5)"},
-};
-#define NSPEC (sizeof run_specs / sizeof run_specs[0])
-
-static const opt_spec *find_spec(const char *name)
-{
-    for (size_t k = 0; k < NSPEC; k++)
-        if (strcmp(run_specs[k].name, name) == 0) return &run_specs[k];
-    return NULL;
-}
-
-/* Set one option from its text; 0, or -1 after printing the problem. */
-static int set_option(run_opts *o, const opt_spec *sp, const char *val,
-                      const char *where)
-{
-    char *base = (char *)o + sp->offset;
-    double x;
-    long long k;
-    switch (sp->type) {
-    case OPT_DOUBLE:
-        if (cli_parse_double(val, &x) != 0) {
-            cli_error("%s%s: '%s' is not a number (%s)", where, sp->name, val,
-                      sp->help);
-            return -1;
-        }
-        *(double *)base = x;
-        return 0;
-    case OPT_INT:
-        if (cli_parse_long(val, &k) != 0 || k < -2147483647 || k > 2147483647) {
-            cli_error("%s%s: '%s' is not an integer (%s)", where, sp->name, val,
-                      sp->help);
-            return -1;
-        }
-        *(int *)base = (int)k;
-        return 0;
-    case OPT_U64: {
-        char *end;
-        errno = 0;
-        if (val[0] == '-' || val[0] == '\0') goto bad_u64;
-        unsigned long long u = strtoull(val, &end, 10);
-        if (*end != '\0' || errno == ERANGE) goto bad_u64;
-        *(uint64_t *)base = (uint64_t)u;
-        return 0;
-    bad_u64:
-        cli_error("%s%s: '%s' is not an integer in 0..2^64-1", where, sp->name,
-                  val);
-        return -1;
-    }
-    case OPT_BOOL:
-        if (strcmp(val, "1") == 0 || strcmp(val, "true") == 0 ||
-            strcmp(val, "yes") == 0)
-            *(int *)base = 1;
-        else if (strcmp(val, "0") == 0 || strcmp(val, "false") == 0 ||
-                 strcmp(val, "no") == 0)
-            *(int *)base = 0;
-        else {
-            cli_error("%s%s: '%s' is not 0 or 1", where, sp->name, val);
-            return -1;
-        }
-        return 0;
-    case OPT_STRING:
-        if (val[0] == '\0') {
-            cli_error("%s%s: empty value", where, sp->name);
-            return -1;
-        }
-        *(const char **)base = val;
-        return 0;
-    }
-    return -1;
-}
-
-typedef struct {
-    run_opts *o;
-    const char *file;
-    int failed;
-    char keep[64][4096]; /* string values must outlive the parser */
-    int nkeep;
-} ini_ctx;
-
-static int config_handler(void *user, const char *section, const char *name,
-                          const char *value)
-{
-    ini_ctx *ctx = user;
-    char where[4200];
-    snprintf(where, sizeof where, "%s: ", ctx->file);
-    if (section[0] != '\0' && strcmp(section, "run") != 0) {
-        cli_error("%sunknown section [%s] (only [run] is read)", where,
-                  section);
-        ctx->failed = 1;
-        return 0;
-    }
-    const opt_spec *sp = find_spec(name);
-    if (!sp) {
-        cli_error("%sunknown key '%s' (see roughgas run --help)", where, name);
-        ctx->failed = 1;
-        return 0;
-    }
-    if (sp->type == OPT_STRING) {
-        if (ctx->nkeep >= 64) return 0;
-        snprintf(ctx->keep[ctx->nkeep], sizeof ctx->keep[0], "%s", value);
-        value = ctx->keep[ctx->nkeep++];
-    }
-    if (set_option(ctx->o, sp, value, where) != 0) {
-        ctx->failed = 1;
-        return 0;
-    }
-    return 1;
-}
-
-static void run_help(FILE *f)
-{
-    fprintf(f,
-            "usage: roughgas run [CONFIG.ini] [--option value ...]\n\n"
-            "Simulates N rough inelastic hard spheres (d = m = 1) in uniform "
-            "shear flow\n(Lees-Edwards boundaries; flow x, gradient y, "
-            "vorticity z) or, with --shear 0,\nfree cooling in a periodic "
-            "box. Collisions per particle count each collision\nfor both "
-            "partners (2 x binary collisions / N). Options given as flags "
-            "override\nthose of CONFIG.ini (keys as the flag names, in no "
-            "section or in [run]).\n\noptions:\n");
-    for (size_t k = 0; k < NSPEC; k++)
-        fprintf(f, "  --%-15s %s\n", run_specs[k].name, run_specs[k].help);
-    fprintf(f,
-            "  --help            this text\n\n"
-            "Writes into the run directory: summary.json (parameters, counts, "
-            "times,\naverages with errors), timeseries.tsv, profile.tsv and "
-            "final.xyz (extended\nXYZ). Progress goes to stderr.\n");
-}
-
 static void main_help(FILE *f)
 {
     fprintf(f,
@@ -271,105 +54,18 @@ static void main_help(FILE *f)
             "usage: roughgas COMMAND [options]\n\n"
             "commands:\n"
             "  run      a sheared (or freely cooling) run; roughgas run --help\n"
+            "           (run --resume DIR continues an interrupted run)\n"
+            "  check    verify a run directory; roughgas check --help\n"
             "  bench    speed benchmark of fixed cases; roughgas bench --help\n"
+            "  sweep    a grid of runs, resumable and shardable; roughgas sweep "
+            "--help\n"
+            "  collect  the summaries of a sweep as one TSV table; roughgas "
+            "collect --help\n"
             "  help     this text\n\n"
             "options:\n"
             "  --help      this text\n"
             "  --version   print the version\n",
             RG_VERSION);
-}
-
-/* Parse `run` arguments into o; returns 0, 1 for --help, -1 on bad input. */
-static int parse_run(int argc, char **argv, run_opts *o, ini_ctx *ctx)
-{
-    memset(o, 0, sizeof *o);
-    rgrun_config_default(&o->c);
-    o->progress_every = 5;
-    /* the INI file first, so that flags override it */
-    const char *config = NULL;
-    for (int a = 0; a < argc; a++) {
-        if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0)
-            return 1;
-        if (argv[a][0] == '-' && argv[a][1] == '-') {
-            char name[64];
-            const char *eq = strchr(argv[a] + 2, '=');
-            size_t nlen = eq ? (size_t)(eq - argv[a] - 2) : strlen(argv[a] + 2);
-            if (nlen >= sizeof name) nlen = sizeof name - 1;
-            memcpy(name, argv[a] + 2, nlen);
-            name[nlen] = '\0';
-            const opt_spec *sp = find_spec(name);
-            if (!sp) {
-                cli_error("unknown option '--%s' (see roughgas run --help)",
-                          name);
-                return -1;
-            }
-            if (!eq && !(sp->type == OPT_BOOL &&
-                         (a + 1 >= argc || argv[a + 1][0] == '-')))
-                a++; /* skip its value */
-            continue;
-        }
-        if (config) {
-            cli_error("unexpected argument '%s' (one config file at most)",
-                      argv[a]);
-            return -1;
-        }
-        config = argv[a];
-    }
-    if (config) {
-        memset(ctx, 0, sizeof *ctx);
-        ctx->o = o;
-        ctx->file = config;
-        int rc = ini_parse(config, config_handler, ctx);
-        if (rc < 0) {
-            cli_error("cannot read config file %s: %s", config,
-                      strerror(errno));
-            return -1;
-        }
-        if (ctx->failed) return -1;
-        if (rc > 0) {
-            cli_error("%s:%d: malformed line", config, rc);
-            return -1;
-        }
-    }
-    for (int a = 0; a < argc; a++) {
-        const char *arg = argv[a];
-        if (!(arg[0] == '-' && arg[1] == '-')) {
-            if (arg[0] == '-') {
-                cli_error("unknown option '%s' (see roughgas run --help)", arg);
-                return -1;
-            }
-            continue; /* the config file */
-        }
-        char name[64];
-        const char *val = NULL, *eq = strchr(arg + 2, '=');
-        size_t nlen = eq ? (size_t)(eq - arg - 2) : strlen(arg + 2);
-        if (nlen >= sizeof name) nlen = sizeof name - 1;
-        memcpy(name, arg + 2, nlen);
-        name[nlen] = '\0';
-        const opt_spec *sp = find_spec(name);
-        if (!sp) {
-            cli_error("unknown option '--%s' (see roughgas run --help)", name);
-            return -1;
-        }
-        if (eq)
-            val = eq + 1;
-        else if (sp->type == OPT_BOOL &&
-                 (a + 1 >= argc || argv[a + 1][0] == '-'))
-            val = "1"; /* a bare switch */
-        else if (a + 1 < argc)
-            val = argv[++a];
-        else {
-            cli_error("option '--%s' needs a value (%s)", name, sp->help);
-            return -1;
-        }
-        if (set_option(o, sp, val, "--") != 0) return -1;
-    }
-    if (o->progress_every < 1 || o->progress_every > 3600) {
-        cli_error("progress-every = %d is out of range: need 1..3600",
-                  o->progress_every);
-        return -1;
-    }
-    return 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -389,7 +85,16 @@ static int mkdir_p(const char *path)
     return 0;
 }
 
-static int prepare_out(run_opts *o)
+static int has_checkpoint(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    return access(path, F_OK) == 0;
+}
+
+/* A fresh or (with --force) existing directory for a new run; *out set. */
+static int prepare_out(const cli_run_opts *o, const char **out, char *buf,
+                       size_t len)
 {
     if (!o->out) {
         if (mkdir_p("roughgas-runs") != 0) {
@@ -397,9 +102,9 @@ static int prepare_out(run_opts *o)
             return -1;
         }
         for (int k = 1; k < 100000; k++) {
-            snprintf(o->out_buf, sizeof o->out_buf, "roughgas-runs/run-%03d", k);
-            if (mkdir(o->out_buf, 0777) == 0) {
-                o->out = o->out_buf;
+            snprintf(buf, len, "roughgas-runs/run-%03d", k);
+            if (mkdir(buf, 0777) == 0) {
+                *out = buf;
                 return 0;
             }
             if (errno != EEXIST) break;
@@ -408,6 +113,7 @@ static int prepare_out(run_opts *o)
                   strerror(errno));
         return -1;
     }
+    *out = o->out;
     struct stat st;
     if (stat(o->out, &st) == 0) {
         if (!S_ISDIR(st.st_mode)) {
@@ -415,9 +121,16 @@ static int prepare_out(run_opts *o)
             return -1;
         }
         if (!o->force) {
-            cli_error("output directory %s exists: choose another --out or "
-                      "pass --force to replace its files",
-                      o->out);
+            if (has_checkpoint(o->out))
+                cli_error("output directory %s exists and holds a run: "
+                          "continue it with roughgas run --resume %s, or "
+                          "choose another --out, or pass --force to replace "
+                          "it",
+                          o->out, o->out);
+            else
+                cli_error("output directory %s exists: choose another --out "
+                          "or pass --force to replace its files",
+                          o->out);
             return -1;
         }
         if (access(o->out, W_OK) != 0) {
@@ -432,6 +145,33 @@ static int prepare_out(run_opts *o)
         return -1;
     }
     return 0;
+}
+
+/* Lock dir for this process (released at exit): the descriptor, or -1
+ * after printing why. */
+static int lock_dir(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/.lock", dir);
+    int fd = open(path, O_RDWR | O_CREAT, 0644);
+    if (fd < 0) {
+        cli_error("cannot create the lock file %s: %s", path, strerror(errno));
+        return -1;
+    }
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        struct flock who = fl;
+        long pid = fcntl(fd, F_GETLK, &who) == 0 ? (long)who.l_pid : -1;
+        cli_error("run directory %s is in use by another roughgas process "
+                  "(pid %ld)",
+                  dir, pid);
+        close(fd);
+        return -1;
+    }
+    return fd;
 }
 
 /* ------------------------------------------------------------------ */
@@ -450,21 +190,45 @@ static void format_hms(double s, char *buf, size_t len)
         snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
 }
 
-static void show_progress(const rg_run *run, double t0_wall, double cpu0,
-                          int tty, int final)
+/* One run session: the run, its directory, the time spent before. */
+typedef struct {
+    const char *dir;
+    rg_run *run;
+    rgck_meta before;     /* timing of earlier sessions (zero for a new run) */
+    double wall0, cpu0;   /* this session's start */
+    double cpp0;          /* collisions per particle at its start */
+    uint64_t coll0;       /* binary collisions at its start */
+    double ck_cpp;        /* collisions per particle of the last checkpoint
+                             written or read; -1: none */
+    int quiet;            /* no progress */
+    int progress_every;   /* seconds between plain progress lines */
+} session;
+
+static rgck_meta meta_now(const session *s)
 {
+    rgck_meta m = s->before;
+    m.wall_seconds += cli_wall_seconds() - s->wall0;
+    m.cpu_seconds += cli_cpu_seconds() - s->cpu0;
+    snprintf(m.version, sizeof m.version, "%s", RG_VERSION);
+    return m;
+}
+
+static void show_progress(const session *ss, int tty, int final)
+{
+    const rg_run *run = ss->run;
     size_t n;
     const rg_sample *s = rgrun_samples(run, &n);
     const rg_obs *o = &s[n - 1].o;
     double cpp = rgrun_cpp(run), total = rgrun_cpp_total(run);
-    double wall = cli_wall_seconds() - t0_wall;
-    double cpu = cli_cpu_seconds() - cpu0;
-    double rate = cpu > 0 ? (double)rgs_collisions(rgrun_sim(run)) / cpu : 0;
+    double wall = cli_wall_seconds() - ss->wall0;
+    double cpu = cli_cpu_seconds() - ss->cpu0;
+    double rate = cpu > 0 ? (double)(rgs_collisions(rgrun_sim(run)) - ss->coll0) / cpu : 0;
     double frac = total > 0 ? cpp / total : 1;
     if (frac > 1) frac = 1;
+    double done_here = total > 0 ? (cpp - ss->cpp0) / total : 0;
     char eta[32];
-    format_hms(frac > 0 ? wall * (1 - frac) / frac : (double)NAN, eta,
-               sizeof eta);
+    format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
+               eta, sizeof eta);
     const char *stage = cpp < rgrun_config(run)->warmup ? "warm-up" : "measure";
     if (tty) {
         char bar[21];
@@ -488,76 +252,161 @@ static void show_progress(const rg_run *run, double t0_wall, double cpu0,
 }
 
 /* ------------------------------------------------------------------ */
-/* roughgas run                                                        */
+/* signals                                                             */
 
-static int cmd_run(int argc, char **argv)
+static volatile sig_atomic_t got_signal;
+
+static void on_signal(int sig) { got_signal = sig; }
+
+/* SIGINT / SIGTERM ask for a checkpoint and a clean stop; a second one
+ * kills at once (the previous checkpoint is still whole). */
+static void install_signals(void)
 {
-    static run_opts o;
-    static ini_ctx ctx;
-    char err[512];
-    int rc = parse_run(argc, argv, &o, &ctx);
-    if (rc == 1) {
-        run_help(stdout);
-        return 0;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = (int)(SA_RESETHAND | SA_RESTART);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* ------------------------------------------------------------------ */
+/* --from: a configuration from extended XYZ                           */
+
+/* Fill the configuration from the file and make the run; 0, or -1 after
+ * printing the problem (status in *code). */
+static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
+{
+    char err[600];
+    char *text = NULL;
+    size_t len = 0;
+    *code = 2;
+    const cli_spec *sp_N = cli_find_spec("N"), *sp_phi = cli_find_spec("phi");
+    rgck_status cs = rgck_slurp(o->from, (size_t)1 << 36, &text, &len, err,
+                                sizeof err);
+    if (cs != RGCK_OK) {
+        cli_error("--from: %s", err);
+        return -1;
     }
-    if (rc != 0) return 2;
-    if (rgrun_config_check(&o.c, err, sizeof err) != RG_OK) {
-        cli_error("%s", err);
-        return 2;
+    rgx_config x;
+    int rc = rgx_parse(text, len, &x, err, sizeof err);
+    free(text);
+    if (rc != 0) {
+        cli_error("--from %s: %s", o->from, err);
+        return -1;
     }
-    double t0 = cli_wall_seconds(), cpu0 = cli_cpu_seconds();
-    rg_run *run = NULL;
-    rg_status st = rgrun_create(&o.c, &run, err, sizeof err);
-    if (st != RG_OK) {
-        cli_error("%s", err);
-        return st == RG_ERR_NOMEM ? 1 : 2;
+    rg_params *p = &o->c.p;
+    double phi = x.N * (M_PI / 6.0) / (x.L * x.L * x.L);
+    if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
+        cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
+                  p->N);
+        goto bad;
     }
-    if (prepare_out(&o) != 0) {
-        rgrun_destroy(run);
-        return 2;
+    if (o->given[sp_phi - cli_spec_at(0)] &&
+        !(fabs(p->phi - phi) <= 1e-9 * phi)) {
+        cli_error("--from %s has volume fraction %.10g (N %d, L %.10g), --phi "
+                  "says %g",
+                  o->from, phi, x.N, x.L, p->phi);
+        goto bad;
     }
-    const rg_params *p = &o.c.p;
-    int tty = isatty(STDERR_FILENO);
-    if (!o.quiet)
-        fprintf(stderr,
-                "roughgas %s: N %d phi %g e %g beta %g kappa %g shear %g seed "
-                "%" PRIu64 " | L %.4g, %d^3 cells | warm-up %g + %g "
-                "collisions per particle -> %s\n",
-                RG_VERSION, p->N, p->phi, p->e, p->beta, p->kappa, p->shear,
-                p->seed, rgs_L(rgrun_sim(run)),
-                rgs_cells_per_side(rgrun_sim(run)), o.c.warmup, o.c.collisions,
-                o.out);
-    double last = cli_wall_seconds();
-    double every = tty ? 0.25 : (double)o.progress_every;
-    for (;;) {
-        st = rgrun_advance(run, 1u << 16);
-        if (st != RG_OK) break;
-        double now = cli_wall_seconds();
-        if (!o.quiet && now - last >= every) {
-            show_progress(run, t0, cpu0, tty, 0);
-            last = now;
+    if (!(phi > 0.0 && phi < 0.74)) {
+        cli_error("--from %s: volume fraction %.6g (N %d, L %.6g) is out of "
+                  "range: need 0 < phi < 0.74",
+                  o->from, phi, x.N, x.L);
+        goto bad;
+    }
+    /* the round value the file was made with, when it gives the same box */
+    char txt[32];
+    snprintf(txt, sizeof txt, "%.12g", o->given[sp_phi - cli_spec_at(0)] ? p->phi : phi);
+    double round = strtod(txt, NULL);
+    if (fabs(rgs_box_side(x.N, round) - x.L) <= 1e-12 * x.L) phi = round;
+    p->N = x.N;
+    p->phi = phi;
+    /* physics the file records, where no flag or config key says otherwise */
+    static const char *const keys[] = {"e", "beta", "kappa", "shear"};
+    const double file_val[] = {x.e, x.beta, x.kappa, x.shear};
+    double *dst[] = {&p->e, &p->beta, &p->kappa, &p->shear};
+    for (int k = 0; k < 4; k++) {
+        const cli_spec *sp = cli_find_spec(keys[k]);
+        if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
+            *dst[k] = file_val[k];
+    }
+    if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
+        cli_error("--from %s: %s", o->from, err);
+        goto bad;
+    }
+    double L = rgs_box_side(p->N, p->phi);
+    if (!(fabs(L - x.L) <= 1e-12 * x.L)) {
+        cli_error("--from %s: box side %.17g cannot be reproduced", o->from,
+                  x.L);
+        goto bad;
+    }
+    rgx_fold(&x, L);
+    size_t n = (size_t)x.N;
+    if (!x.v || !x.w) { /* Maxwellian at T0 from the seed for what is absent */
+        rg_vec3 *v = malloc(n * sizeof *v), *w = malloc(n * sizeof *w);
+        if (!v || !w) {
+            free(v);
+            free(w);
+            cli_error("out of memory for N = %d", x.N);
+            *code = 1;
+            goto bad;
         }
+        rg_rng g;
+        rgrng_seed(&g, p->seed);
+        rgi_velocities(x.N, p->T0, p->kappa, p->shear, x.r, &g, v, w);
+        if (!x.v) x.v = v;
+        else free(v);
+        if (!x.w) x.w = w;
+        else free(w);
+    } else if (!o->given[cli_find_spec("T0") - cli_spec_at(0)]) {
+        rg_obs ob;
+        rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
+        if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
     }
-    if (st != RG_END) {
-        cli_error("the run failed: status %d", (int)st);
-        rgrun_destroy(run);
-        return 1;
+    rg_status st = rgrun_create_state(&o->c, x.r, x.v, x.w, run, err, sizeof err);
+    if (st != RG_OK) {
+        cli_error("--from %s: %s%s", o->from, err,
+                  p->shear > 0 && x.shear_offset != 0 && !isnan(x.shear_offset)
+                      ? " (the run starts at shear offset 0, not the file's)"
+                      : "");
+        *code = st == RG_ERR_NOMEM ? 1 : 2;
+        goto bad;
     }
-    if (!o.quiet) show_progress(run, t0, cpu0, tty, 1);
+    rgx_free(&x);
+    return 0;
+bad:
+    rgx_free(&x);
+    return -1;
+}
+
+/* ------------------------------------------------------------------ */
+/* the end of a run                                                    */
+
+/* Outputs and the report; 0, or 1 when a file could not be written. */
+static int write_results(const session *ss, const rgck_meta *m)
+{
+    const rg_run *run = ss->run;
+    const char *dir = ss->dir;
+    char err[600];
     rg_result res;
     rgrun_result(run, &res);
-    rg_timing tm = {cli_wall_seconds() - t0, cli_cpu_seconds() - cpu0};
-    int bad = rgout_timeseries(o.out, run, err, sizeof err) != 0 ||
-              rgout_profile(o.out, run, err, sizeof err) != 0 ||
-              rgout_xyz(o.out, "final.xyz", rgrun_sim(run), err, sizeof err) !=
+    rg_timing tm = {m->wall_seconds, m->cpu_seconds};
+    int bad = rgout_timeseries(dir, run, err, sizeof err) != 0 ||
+              rgout_profile(dir, run, err, sizeof err) != 0 ||
+              rgout_xyz(dir, "final.xyz", rgrun_sim(run), err, sizeof err) !=
                   0 ||
-              rgout_summary(o.out, run, &res, &tm, err, sizeof err) != 0;
+              rgout_summary(dir, run, &res, &tm, err, sizeof err) != 0;
     if (bad) {
         cli_error("%s", err);
-        rgrun_destroy(run);
+        cli_error("the results are safe in the final checkpoint: write them "
+                  "again with roughgas run --resume %s",
+                  dir);
         return 1;
     }
     const rg_sim *sim = rgrun_sim(run);
+    const rg_params *p = &rgrun_config(run)->p;
     printf("roughgas %s  N %d  phi %g  e %g  beta %g  kappa %g  shear %g  "
            "seed %" PRIu64 "\n",
            RG_VERSION, p->N, p->phi, p->e, p->beta, p->kappa, p->shear,
@@ -581,14 +430,291 @@ static int cmd_run(int argc, char **argv)
     printf("  collisions     %" PRIu64 " (%" PRIu64 " events), %.3g s CPU, "
            "%.4g collisions per CPU second\n",
            rgs_collisions(sim), rgs_events(sim), tm.cpu_seconds,
-           (double)rgs_collisions(sim) / tm.cpu_seconds);
+           tm.cpu_seconds > 0 ? (double)rgs_collisions(sim) / tm.cpu_seconds
+                              : (double)NAN);
     printf("  output         %s/{summary.json,timeseries.tsv,profile.tsv,"
            "final.xyz}\n",
-           o.out);
+           dir);
+    if (rgrun_ended_early(run))
+        fprintf(stderr,
+                "roughgas: warning: the run ended at %.6g of %g collisions "
+                "per particle: no event is left (the gas is at rest)\n",
+                rgrun_cpp(run), rgrun_cpp_total(run));
     if (!res.steady && p->shear > 0)
         fprintf(stderr, "roughgas: warning: no steady state: %s\n", res.reason);
-    rgrun_destroy(run);
     return 0;
+}
+
+static void note_checkpoint(const session *ss)
+{
+    if (ss->ck_cpp >= 0)
+        cli_error("the last good checkpoint, at %.6g collisions per particle, "
+                  "is kept in %s/%s: roughgas run --resume %s continues from "
+                  "it",
+                  ss->ck_cpp, ss->dir, RGCK_FILE, ss->dir);
+    else
+        cli_error("no checkpoint was written");
+}
+
+/* The event loop, checkpoints, signals, the end. Returns the exit status. */
+static int drive(session *ss, double every_min)
+{
+    rg_run *run = ss->run;
+    char err[600];
+    int tty = isatty(STDERR_FILENO);
+    double last = cli_wall_seconds(), last_ck = last;
+    double every = tty ? 0.25 : (double)ss->progress_every;
+    rg_status st;
+    /* test hook: a NaN at a chosen event, to exercise the fault path */
+    const char *poison = getenv("ROUGHGAS_DEBUG_NAN_EVENT");
+    long long pk;
+    if (poison && cli_parse_long(poison, &pk) == 0 && pk > 0)
+        rgrun_debug_nan_at(run, (uint64_t)pk);
+    for (;;) {
+        st = rgrun_advance(run, 1u << 16);
+        if (st != RG_OK) break;
+        double now = cli_wall_seconds();
+        if (got_signal) {
+            int sig = got_signal;
+            const char *name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+            rgck_meta m = meta_now(ss);
+            if (tty && !ss->quiet) fputc('\n', stderr);
+            if (rgck_write(ss->dir, run, &m, err, sizeof err) != RGCK_OK) {
+                cli_error("stopped by %s; %s", name, err);
+                note_checkpoint(ss);
+                return 1;
+            }
+            cli_error("stopped by %s at %.6g of %g collisions per particle; "
+                      "checkpoint written: resume with roughgas run --resume "
+                      "%s",
+                      name, rgrun_cpp(run), rgrun_cpp_total(run), ss->dir);
+            return 128 + sig;
+        }
+        if (every_min > 0 && now - last_ck >= 60.0 * every_min) {
+            rgck_meta m = meta_now(ss);
+            if (rgck_write(ss->dir, run, &m, err, sizeof err) != RGCK_OK) {
+                if (tty && !ss->quiet) fputc('\n', stderr);
+                cli_error("%s", err);
+                note_checkpoint(ss);
+                return 1;
+            }
+            ss->ck_cpp = rgrun_cpp(run);
+            last_ck = cli_wall_seconds();
+        }
+        if (!ss->quiet && now - last >= every) {
+            show_progress(ss, tty, 0);
+            last = now;
+        }
+    }
+    if (st != RG_END) {
+        if (tty && !ss->quiet) fputc('\n', stderr);
+        cli_error("the run failed: %s", rgrun_error(run));
+        if (rgrun_collapsed(run))
+            cli_error("remedies: the TC model (a new run with --tc, e.g. "
+                      "--tc 1e-4: a collision within tc of a partner's "
+                      "previous one is elastic), a larger e, or a lower "
+                      "phi; --collapse-factor 0 turns the detector off");
+        note_checkpoint(ss);
+        return 1;
+    }
+    if (!ss->quiet) show_progress(ss, tty, 1);
+    /* the final checkpoint first: it can always write the results again */
+    rgck_meta m = meta_now(ss);
+    int ck_bad = rgck_write(ss->dir, run, &m, err, sizeof err) != RGCK_OK;
+    if (ck_bad) cli_error("%s", err);
+    int out_bad = write_results(ss, &m);
+    return ck_bad || out_bad ? 1 : 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas run --resume DIR                                           */
+
+static int cmd_resume(cli_run_opts *o)
+{
+    char err[600];
+    for (size_t k = 0; k < cli_nspecs(); k++) {
+        const cli_spec *sp = cli_spec_at(k);
+        if (o->given[k] && sp->cls == CLI_NEWRUN) {
+            cli_error("--resume %s continues that run in its own directory "
+                      "with its own start: --%s cannot be given",
+                      o->resume, sp->name);
+            return 2;
+        }
+    }
+    struct stat sb;
+    if (stat(o->resume, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error("--resume %s: no such run directory", o->resume);
+        return 2;
+    }
+    int lock = lock_dir(o->resume);
+    if (lock < 0) return 2;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", o->resume, RGCK_FILE);
+    session ss;
+    memset(&ss, 0, sizeof ss);
+    rgck_status cs = rgck_read(path, &ss.run, &ss.before, err, sizeof err);
+    if (cs == RGCK_ERR_MISSING) {
+        cli_error("--resume %s: no checkpoint (%s) to resume from", o->resume,
+                  path);
+        return 2;
+    }
+    if (cs != RGCK_OK) {
+        cli_error("--resume: %s", err);
+        return cs == RGCK_ERR_FORMAT ? 2 : 1;
+    }
+    /* physics options given again must agree with the checkpoint's */
+    cli_run_opts *ck = malloc(sizeof *ck);
+    if (!ck) {
+        cli_error("out of memory");
+        rgrun_destroy(ss.run);
+        return 1;
+    }
+    cli_run_defaults(ck);
+    ck->c = *rgrun_config(ss.run);
+    for (size_t k = 0; k < cli_nspecs(); k++) {
+        const cli_spec *sp = cli_spec_at(k);
+        if (!o->given[k] || sp->cls != CLI_PHYSICS) continue;
+        if (!cli_same_value(sp, o, ck)) {
+            char a[64], b[64];
+            cli_format_value(sp, o, a, sizeof a);
+            cli_format_value(sp, ck, b, sizeof b);
+            cli_error("--%s %s differs from the checkpoint's %s = %s: a "
+                      "resumed run keeps its parameters",
+                      sp->name, a, sp->name, b);
+            free(ck);
+            rgrun_destroy(ss.run);
+            return 2;
+        }
+    }
+    free(ck);
+    if (o->given[cli_find_spec("collapse-factor") - cli_spec_at(0)]) {
+        rg_run_config c = *rgrun_config(ss.run);
+        c.collapse_factor = o->c.collapse_factor;
+        if (rgrun_config_check(&c, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            rgrun_destroy(ss.run);
+            return 2;
+        }
+        rgrun_set_collapse_factor(ss.run, o->c.collapse_factor);
+    }
+    ss.dir = o->resume;
+    ss.wall0 = cli_wall_seconds();
+    ss.cpu0 = cli_cpu_seconds();
+    ss.cpp0 = rgrun_cpp(ss.run);
+    ss.coll0 = rgs_collisions(rgrun_sim(ss.run));
+    ss.ck_cpp = ss.cpp0;
+    ss.quiet = o->quiet;
+    ss.progress_every = o->progress_every;
+    ss.before.sessions++;
+    int rc;
+    if (rgrun_done(ss.run)) {
+        /* nothing left to run: the results again, from the checkpoint */
+        if (!o->quiet)
+            fprintf(stderr,
+                    "roughgas: the run in %s is complete; writing its results "
+                    "again from the checkpoint\n",
+                    ss.dir);
+        ss.before.sessions--;
+        rc = write_results(&ss, &ss.before);
+    } else {
+        if (!o->quiet)
+            fprintf(stderr,
+                    "roughgas %s: resuming %s at %.6g of %g collisions per "
+                    "particle (session %" PRIu64 ")\n",
+                    RG_VERSION, ss.dir, ss.cpp0, rgrun_cpp_total(ss.run),
+                    ss.before.sessions);
+        install_signals();
+        rc = drive(&ss, o->checkpoint_every);
+    }
+    rgrun_destroy(ss.run);
+    close(lock);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas run                                                        */
+
+static int cmd_run(int argc, char **argv)
+{
+    static cli_run_opts o;
+    char err[600];
+    int rc = cli_run_parse(argc, argv, &o);
+    if (rc == 1) {
+        cli_run_help(stdout);
+        return 0;
+    }
+    if (rc != 0) return 2;
+    if (o.resume) return cmd_resume(&o);
+    rg_run *run = NULL;
+    double wall0 = cli_wall_seconds(), cpu0 = cli_cpu_seconds();
+    if (o.from) {
+        int code;
+        if (run_from_file(&o, &run, &code) != 0) return code;
+    } else {
+        if (rgrun_config_check(&o.c, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            return 2;
+        }
+        rg_status st = rgrun_create(&o.c, &run, err, sizeof err);
+        if (st != RG_OK) {
+            cli_error("%s", err);
+            return st == RG_ERR_NOMEM ? 1 : 2;
+        }
+    }
+    static char out_buf[4096];
+    const char *dir = NULL;
+    if (prepare_out(&o, &dir, out_buf, sizeof out_buf) != 0) {
+        rgrun_destroy(run);
+        return 2;
+    }
+    int lock = lock_dir(dir);
+    if (lock < 0) {
+        rgrun_destroy(run);
+        return 2;
+    }
+    session ss;
+    memset(&ss, 0, sizeof ss);
+    ss.dir = dir;
+    ss.run = run;
+    ss.wall0 = wall0;
+    ss.cpu0 = cpu0;
+    ss.ck_cpp = -1;
+    ss.quiet = o.quiet;
+    ss.progress_every = o.progress_every;
+    ss.before.sessions = 1;
+    /* a checkpoint of the old run there would resume the wrong run */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    if (unlink(path) != 0 && errno != ENOENT) {
+        cli_error("cannot remove the old checkpoint %s: %s", path,
+                  strerror(errno));
+        rgrun_destroy(run);
+        return 1;
+    }
+    const rg_params *p = &rgrun_config(run)->p;
+    if (!o.quiet)
+        fprintf(stderr,
+                "roughgas %s: N %d phi %g e %g beta %g kappa %g shear %g seed "
+                "%" PRIu64 "%s%s | L %.4g, %d^3 cells | warm-up %g + %g "
+                "collisions per particle -> %s\n",
+                RG_VERSION, p->N, p->phi, p->e, p->beta, p->kappa, p->shear,
+                p->seed, o.from ? " from " : "", o.from ? o.from : "",
+                rgs_L(rgrun_sim(run)), rgs_cells_per_side(rgrun_sim(run)),
+                o.c.warmup, o.c.collisions, dir);
+    install_signals();
+    if (o.checkpoint_every > 0) { /* a first one: the directory is writable */
+        rgck_meta m = meta_now(&ss);
+        if (rgck_write(dir, run, &m, err, sizeof err) != RGCK_OK) {
+            cli_error("%s", err);
+            rgrun_destroy(run);
+            return 1;
+        }
+        ss.ck_cpp = rgrun_cpp(run);
+    }
+    rc = drive(&ss, o.checkpoint_every);
+    rgrun_destroy(run);
+    close(lock);
+    return rc;
 }
 
 int main(int argc, char **argv)
@@ -608,7 +734,10 @@ int main(int argc, char **argv)
         return 0;
     }
     if (strcmp(cmd, "run") == 0) return cmd_run(argc - 2, argv + 2);
+    if (strcmp(cmd, "check") == 0) return cli_check(argc - 2, argv + 2);
     if (strcmp(cmd, "bench") == 0) return cli_bench(argc - 2, argv + 2);
+    if (strcmp(cmd, "sweep") == 0) return cli_sweep(argc - 2, argv + 2);
+    if (strcmp(cmd, "collect") == 0) return cli_collect(argc - 2, argv + 2);
     cli_error("unknown command '%s' (try roughgas --help)", cmd);
     return 2;
 }

@@ -8,10 +8,16 @@
  */
 #include "run.h"
 
+#include <inttypes.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "wire.h"
+
+#define CW_HIST 8 /* collapse detector: windows remembered */
 
 struct rg_run {
     rg_run_config c;
@@ -19,8 +25,12 @@ struct rg_run {
     int N;
     double V;              /* box volume */
     rg_vec3 *r, *v, *w;    /* scratch arrays for samples */
+    rg_vec3 *init;         /* [3 N] the given initial state (r, v, w), or
+                              NULL for a random start from the seed */
     rg_sample *samples;    /* every sample, warm-up included */
-    size_t nsample, cap;
+    size_t nsample;        /* samples taken */
+    size_t alloc;          /* samples allocated (grows up to cap) */
+    size_t cap;            /* most samples the run can take */
     uint64_t coll_warm;    /* binary collisions that end the warm-up */
     uint64_t coll_end;     /* binary collisions that end the run */
     uint64_t coll_next;    /* binary collisions at the next sample */
@@ -39,6 +49,22 @@ struct rg_run {
     uint64_t coll_measured;
     double t_start;        /* true time the measurement began */
     double *prof_sum, *prof_count;
+    /* the collapse detector: windows of cw_size binary collisions */
+    uint64_t cw_size;      /* collisions per window, N/2 (at least 64) */
+    uint64_t cw_end;       /* collision count that closes the window */
+    double cw_t0;          /* simulated time the window opened */
+    double cw_dt[CW_HIST]; /* simulated durations of the windows before */
+    int cw_n;              /* how many of cw_dt are known */
+    uint64_t ew_size;      /* events per stalled-clock window */
+    uint64_t ew_end;       /* event count that closes it */
+    double ew_t0;          /* simulated time it opened */
+    uint64_t last_coll_ev; /* event count at the last collision */
+    uint64_t nocoll_limit; /* events without a collision that stop the run */
+    uint64_t poison_event; /* test hook: a NaN from this event on (0: off) */
+    /* faults (not saved: a failed run is never checkpointed) */
+    int failed;            /* 1 after an error: no further step */
+    int collapsed;         /* 1 when that error was inelastic collapse */
+    char error[400];       /* its message */
 };
 
 void rgrun_config_default(rg_run_config *c)
@@ -50,12 +76,23 @@ void rgrun_config_default(rg_run_config *c)
     c->rescale = 1;
     c->rescale_below = 0.25;
     c->profile_bins = 10;
+    c->collapse_factor = 1000;
 }
 
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
 {
     rg_status st = rgs_params_check(&c->p, err, len);
     if (st != RG_OK) return st;
+    double L = rgs_box_side(c->p.N, c->p.phi);
+    if (!(L <= RGRUN_MAX_BOX)) {
+        snprintf(err, len,
+                 "phi = %g gives a box side of %.3g d for N = %d: need L <= "
+                 "%g d, i.e. phi >= %.3g",
+                 c->p.phi, L, c->p.N, RGRUN_MAX_BOX,
+                 c->p.N * (M_PI / 6.0) / (RGRUN_MAX_BOX * RGRUN_MAX_BOX *
+                                          RGRUN_MAX_BOX));
+        return RG_ERR_PARAM;
+    }
     if (!(c->warmup >= 0 && c->warmup <= 1e9)) {
         snprintf(err, len, "warmup = %g is out of range: need 0 <= warmup <= 1e9",
                  c->warmup);
@@ -81,6 +118,11 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
                  c->sample_every);
         return RG_ERR_PARAM;
     }
+    if (!(c->rescale == 0 || c->rescale == 1)) {
+        snprintf(err, len, "rescale = %d is out of range: need 0 or 1",
+                 c->rescale);
+        return RG_ERR_PARAM;
+    }
     if (!(c->rescale_below > 0 && c->rescale_below < 1)) {
         snprintf(err, len,
                  "rescale-below = %g is out of range: need 0 < value < 1",
@@ -91,6 +133,28 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
         snprintf(err, len,
                  "profile-bins = %d is out of range: need 2 <= bins <= 10000",
                  c->profile_bins);
+        return RG_ERR_PARAM;
+    }
+    if (c->p.cell > 0.0) {
+        /* the engine keeps a list head per cell: bound them by N */
+        double nc = floor(rgs_box_side(c->p.N, c->p.phi) / c->p.cell);
+        if (nc > 1023) nc = 1023;
+        double most = 64.0 * c->p.N + 1e6;
+        if (nc * nc * nc > most) {
+            snprintf(err, len,
+                     "cell = %g gives %.3g cells for N = %d: need at most 64 "
+                     "per particle + 1e6, i.e. cell >= %.4g (or 0, automatic)",
+                     c->p.cell, nc * nc * nc, c->p.N,
+                     rgs_box_side(c->p.N, c->p.phi) / cbrt(most));
+            return RG_ERR_PARAM;
+        }
+    }
+    if (!(c->collapse_factor == 0 ||
+          (c->collapse_factor >= 10 && c->collapse_factor <= 1e12))) {
+        snprintf(err, len,
+                 "collapse-factor = %g is out of range: need 0 (off) or 10 <= "
+                 "factor <= 1e12",
+                 c->collapse_factor);
         return RG_ERR_PARAM;
     }
     return RG_OK;
@@ -108,6 +172,7 @@ void rgrun_destroy(rg_run *r)
     free(r->r);
     free(r->v);
     free(r->w);
+    free(r->init);
     free(r->samples);
     free(r->prof_sum);
     free(r->prof_count);
@@ -120,9 +185,43 @@ static int free_cooling(const rg_run *r)
     return p->shear == 0.0 && (p->e < 1.0 || fabs(p->beta) < 1.0);
 }
 
-/* Take a sample at the current event: observables of the true gas. */
-static void take_sample(rg_run *r)
+/* Stop the run with a message; returns RG_ERR_STATE. */
+static rg_status fail(rg_run *r, int collapsed, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static rg_status fail(rg_run *r, int collapsed, const char *fmt, ...)
 {
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->error, sizeof r->error, fmt, ap);
+    va_end(ap);
+    r->failed = 1;
+    r->collapsed = collapsed;
+    return RG_ERR_STATE;
+}
+
+/* Room for one more sample: the array grows by doubling up to cap. */
+static rg_status sample_room(rg_run *r)
+{
+    if (r->nsample < r->alloc) return RG_OK;
+    size_t n = r->alloc * 2 < r->cap ? r->alloc * 2 : r->cap;
+    if (n <= r->nsample) n = r->nsample + 1;
+    rg_sample *s = realloc(r->samples, n * sizeof *s);
+    if (!s) {
+        snprintf(r->error, sizeof r->error,
+                 "out of memory for %zu samples", n);
+        r->failed = 1;
+        return RG_ERR_NOMEM;
+    }
+    r->samples = s;
+    r->alloc = n;
+    return RG_OK;
+}
+
+/* Take a sample at the current event: observables of the true gas. */
+static rg_status take_sample(rg_run *r)
+{
+    rg_status st = sample_room(r);
+    if (st != RG_OK) return st;
     rgs_state(r->sim, r->r, r->v, r->w);
     double t_sim = rgs_time(r->sim);
     r->t_true += (t_sim - r->t_sim_last) * r->scale;
@@ -150,6 +249,12 @@ static void take_sample(rg_run *r)
     o->energy *= s2;
     o->mean_spin = rgv_scale(o->mean_spin, s1);
     o->mean_C = rgv_scale(o->mean_C, s1);
+    if (!isfinite(o->T + o->theta + o->energy + smp->t))
+        return fail(r, 0,
+                    "event %" PRIu64 ": a non-finite value in the sample at %.4g "
+                    "collisions per particle (T %g, theta %g, energy %g, t %g)",
+                    rgs_events(r->sim), smp->cpp, o->T, o->theta, o->energy,
+                    smp->t);
     if (r->measuring) {
         double L = rgs_L(r->sim);
         for (int i = 0; i < r->N; i++) r->v[i] = rgv_scale(r->v[i], s1);
@@ -166,12 +271,16 @@ static void take_sample(rg_run *r)
         if (rgs_rescale(r->sim, f) == RG_OK) {
             r->scale *= f;
             r->rescales++;
+            /* the detector's windows, in the new clock */
+            for (int k = 0; k < r->cw_n; k++) r->cw_dt[k] /= f;
         }
     }
+    return RG_OK;
 }
 
-rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
-                       size_t len)
+/* Everything but the engine: scratch, profile and a first block of samples. */
+static rg_status run_alloc(const rg_run_config *c, rg_run **out, char *err,
+                           size_t len)
 {
     rg_status st = rgrun_config_check(c, err, len);
     if (st != RG_OK) return st;
@@ -182,34 +291,108 @@ rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
     }
     r->c = *c;
     r->N = c->p.N;
-    st = rgs_create(&c->p, &r->sim, err, len);
-    if (st != RG_OK) {
-        free(r);
-        return st;
-    }
-    double L = rgs_L(r->sim);
-    r->V = L * L * L;
     size_t n = (size_t)r->N;
     r->cap = (size_t)((c->warmup + c->collisions) / c->sample_every) + 4;
+    r->alloc = r->cap < 4096 ? r->cap : 4096;
     r->r = malloc(n * sizeof *r->r);
     r->v = malloc(n * sizeof *r->v);
     r->w = malloc(n * sizeof *r->w);
-    r->samples = malloc(r->cap * sizeof *r->samples);
+    r->samples = malloc(r->alloc * sizeof *r->samples);
     r->prof_sum = calloc((size_t)c->profile_bins, sizeof *r->prof_sum);
     r->prof_count = calloc((size_t)c->profile_bins, sizeof *r->prof_count);
     if (!r->r || !r->v || !r->w || !r->samples || !r->prof_sum ||
         !r->prof_count) {
         rgrun_destroy(r);
-        snprintf(err, len, "out of memory for the samples");
+        snprintf(err, len, "out of memory for N = %d", c->p.N);
         return RG_ERR_NOMEM;
     }
     r->scale = 1.0;
     r->coll_warm = coll_at(c->warmup, r->N);
     r->coll_end = coll_at(c->warmup + c->collisions, r->N);
+    r->cw_size = r->N / 2 > 64 ? (uint64_t)(r->N / 2) : 64;
+    r->ew_size = 16 * (uint64_t)r->N + 4096;
+    /* 1000 mean free paths' worth of cell crossings per particle */
+    double L = rgs_box_side(c->p.N, c->p.phi);
+    double lambda = L * L * L / (sqrt(2.0) * M_PI * c->p.N);
+    double wcell = c->p.cell >= 1.0 ? c->p.cell : 1.0;
+    double lim = 1000.0 * c->p.N * (lambda / wcell + 1.0) + 1e6;
+    r->nocoll_limit = lim < 1e18 ? (uint64_t)lim : (uint64_t)1e18;
+    *out = r;
+    return RG_OK;
+}
+
+/* The engine is in place: the initial sample, the first targets. */
+static rg_status run_start(rg_run *r, char *err, size_t len)
+{
+    double L = rgs_L(r->sim);
+    r->V = L * L * L;
     r->measuring = r->coll_warm == 0;
-    take_sample(r); /* the initial state */
+    rg_status st = take_sample(r); /* the initial state */
+    if (st != RG_OK) {
+        snprintf(err, len, "the initial state: %s", r->error);
+        return st;
+    }
     r->sample_index = 1;
-    r->coll_next = coll_at(c->sample_every, r->N);
+    r->coll_next = coll_at(r->c.sample_every, r->N);
+    r->cw_end = rgs_collisions(r->sim) + r->cw_size;
+    r->cw_t0 = rgs_time(r->sim);
+    r->ew_end = rgs_events(r->sim) + r->ew_size;
+    r->ew_t0 = r->cw_t0;
+    r->last_coll_ev = rgs_events(r->sim);
+    return RG_OK;
+}
+
+rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
+                       size_t len)
+{
+    rg_run *r = NULL;
+    rg_status st = run_alloc(c, &r, err, len);
+    if (st != RG_OK) return st;
+    st = rgs_create(&c->p, &r->sim, err, len);
+    if (st == RG_OK) st = run_start(r, err, len);
+    if (st != RG_OK) {
+        rgrun_destroy(r);
+        return st;
+    }
+    *out = r;
+    return RG_OK;
+}
+
+rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *pos,
+                             const rg_vec3 *vel, const rg_vec3 *spin,
+                             rg_run **out, char *err, size_t len)
+{
+    rg_run *r = NULL;
+    rg_status st = run_alloc(c, &r, err, len);
+    if (st != RG_OK) return st;
+    size_t n = (size_t)r->N;
+    for (size_t i = 0; i < n; i++) {
+        double m = fmax(fmax(fabs(vel[i].x), fabs(vel[i].y)), fabs(vel[i].z));
+        double ms = fmax(fmax(fabs(spin[i].x), fabs(spin[i].y)), fabs(spin[i].z));
+        if (!(m <= RGRUN_MAX_SPEED && ms <= RGRUN_MAX_SPEED)) {
+            snprintf(err, len,
+                     "particle %zu has a velocity or spin component of %g: "
+                     "need |component| <= %g (event times would overflow)",
+                     i, m > ms || isnan(m) ? m : ms, RGRUN_MAX_SPEED);
+            rgrun_destroy(r);
+            return RG_ERR_STATE;
+        }
+    }
+    r->init = malloc(3 * n * sizeof *r->init);
+    if (!r->init) {
+        rgrun_destroy(r);
+        snprintf(err, len, "out of memory for N = %d", c->p.N);
+        return RG_ERR_NOMEM;
+    }
+    memcpy(r->init, pos, n * sizeof *pos);
+    memcpy(r->init + n, vel, n * sizeof *vel);
+    memcpy(r->init + 2 * n, spin, n * sizeof *spin);
+    st = rgs_create_state(&c->p, pos, vel, spin, &r->sim, err, len);
+    if (st == RG_OK) st = run_start(r, err, len);
+    if (st != RG_OK) {
+        rgrun_destroy(r);
+        return st;
+    }
     *out = r;
     return RG_OK;
 }
@@ -229,36 +412,113 @@ static void add_collision(rg_run *r, const rg_event *ev)
     r->coll_measured++;
 }
 
+/* The collapse detector at the close of a window of collisions: the clock
+ * must have advanced by more than 1e-12 of itself, and the window must not
+ * be collapse_factor times faster than the slowest of the CW_HIST before. */
+static rg_status window_check(rg_run *r)
+{
+    double t = rgs_time(r->sim), dt = t - r->cw_t0;
+    uint64_t nc = rgs_collisions(r->sim);
+    double f = r->c.collapse_factor, ref = 0.0;
+    for (int k = 0; k < r->cw_n; k++)
+        if (r->cw_dt[k] > ref) ref = r->cw_dt[k];
+    if (f > 0.0 && !(dt > 1e-12 * fabs(t)))
+        return fail(r, 1,
+                    "inelastic collapse at event %" PRIu64 " (collision %" PRIu64
+                    ", %.4g collisions per particle, t = %.10g): the last %" PRIu64
+                    " collisions advanced the clock by %.3g, less than 1e-12 of "
+                    "itself; time has stopped",
+                    rgs_events(r->sim), nc, 2.0 * (double)nc / r->N,
+                    t * r->scale, r->cw_size, dt * r->scale);
+    if (f > 0.0 && r->cw_n > 0 && dt * f < ref)
+        return fail(r, 1,
+                    "inelastic collapse at event %" PRIu64 " (collision %" PRIu64
+                    ", %.4g collisions per particle, t = %.10g): the last %" PRIu64
+                    " collisions took %.3g time units, %.3g times less than the "
+                    "slowest of the %d windows before; the collision rate has "
+                    "exploded",
+                    rgs_events(r->sim), nc, 2.0 * (double)nc / r->N,
+                    t * r->scale, r->cw_size, dt * r->scale, ref / dt, r->cw_n);
+    if (r->cw_n < CW_HIST) {
+        r->cw_dt[r->cw_n++] = dt;
+    } else {
+        memmove(r->cw_dt, r->cw_dt + 1, (CW_HIST - 1) * sizeof r->cw_dt[0]);
+        r->cw_dt[CW_HIST - 1] = dt;
+    }
+    r->cw_t0 = t;
+    r->cw_end = nc + r->cw_size;
+    return RG_OK;
+}
+
 rg_status rgrun_advance(rg_run *r, uint64_t max_events)
 {
+    if (r->failed) return RG_ERR_STATE;
     if (r->done) return RG_END;
     rg_event ev;
+    rg_status st;
     for (uint64_t k = 0; k < max_events; k++) {
-        rg_status st = rgs_step(r->sim, &ev);
+        st = rgs_step(r->sim, &ev);
         if (st == RG_END) {
-            take_sample(r);
+            st = take_sample(r);
+            if (st != RG_OK) return st;
             r->done = 1;
             return RG_END;
         }
-        if (st != RG_OK) return st;
-        if (ev.kind != RG_EV_COLLISION) continue;
+        if (st != RG_OK) {
+            const char *why = rgs_error(r->sim);
+            return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
+                        why[0] ? why : "the engine failed");
+        }
+        if (rgs_events(r->sim) >= r->ew_end) {
+            double t = rgs_time(r->sim);
+            if (r->c.collapse_factor > 0.0 && !(t - r->ew_t0 > 1e-12 * fabs(t)))
+                return fail(r, 1,
+                            "the clock stopped at event %" PRIu64
+                            " (t = %.17g): the last %" PRIu64
+                            " events advanced it by less than 1e-12 of itself",
+                            rgs_events(r->sim), t * r->scale, r->ew_size);
+            r->ew_t0 = t;
+            r->ew_end = rgs_events(r->sim) + r->ew_size;
+        }
+        if (ev.kind != RG_EV_COLLISION) {
+            if (rgs_events(r->sim) - r->last_coll_ev > r->nocoll_limit)
+                return fail(r, 0,
+                            "event %" PRIu64 ": no collision in the last %" PRIu64
+                            " events (t = %.10g, %.6g of %g collisions per "
+                            "particle): the spheres no longer meet (parallel "
+                            "paths?) and the run cannot reach its end",
+                            rgs_events(r->sim), r->nocoll_limit,
+                            rgs_time(r->sim) * r->scale, rgrun_cpp(r),
+                            rgrun_cpp_total(r));
+            continue;
+        }
+        r->last_coll_ev = rgs_events(r->sim);
+        if (r->poison_event && rgs_events(r->sim) >= r->poison_event)
+            ev.dE = NAN; /* the test hook: as if the collision overflowed */
+        if (!isfinite(ev.dE + ev.impulse.x + ev.impulse.y + ev.impulse.z))
+            return fail(r, 0,
+                        "event %" PRIu64 ": the collision of %d and %d gave a "
+                        "non-finite impulse or energy change (dE = %g)",
+                        rgs_events(r->sim), ev.i, ev.j, ev.dE);
         uint64_t nc = rgs_collisions(r->sim);
         if (r->measuring) add_collision(r, &ev);
+        if (nc >= r->cw_end && (st = window_check(r)) != RG_OK) return st;
         if (nc == r->coll_warm && !r->measuring) {
             /* the warm-up ends here: the measurement starts now */
-            take_sample(r);
+            if ((st = take_sample(r)) != RG_OK) return st;
             r->measuring = 1;
             r->t_start = r->t_true;
             r->nsample--; /* re-taken below as the first measured sample */
-            take_sample(r);
+            if ((st = take_sample(r)) != RG_OK) return st;
         }
         if (nc >= r->coll_end) {
-            take_sample(r);
+            if ((st = take_sample(r)) != RG_OK) return st;
             r->done = 1;
             return RG_END;
         }
         if (nc >= r->coll_next) {
-            if (nc != r->coll_warm) take_sample(r);
+            if (nc != r->coll_warm && (st = take_sample(r)) != RG_OK)
+                return st;
             r->sample_index++;
             r->coll_next =
                 coll_at((double)r->sample_index * r->c.sample_every, r->N);
@@ -267,6 +527,345 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
     }
     return RG_OK;
 }
+
+const char *rgrun_error(const rg_run *r) { return r->error; }
+int rgrun_collapsed(const rg_run *r) { return r->collapsed; }
+int rgrun_done(const rg_run *r) { return r->done; }
+int rgrun_ended_early(const rg_run *r)
+{
+    return r->done && rgs_collisions(r->sim) < r->coll_end;
+}
+
+void rgrun_set_collapse_factor(rg_run *r, double f)
+{
+    r->c.collapse_factor = f;
+}
+
+void rgrun_debug_nan_at(rg_run *r, uint64_t event) { r->poison_event = event; }
+
+/* ------------------------------------------------------------------ */
+/* the raw state, for checkpoints                                      */
+
+/* The blob: magic; the configuration; the initial state (if given); every
+ * driver field; the profile sums; the samples; the engine's own blob. All
+ * in native byte order (wire.h), each field on its own. */
+#define RUN_MAGIC 0x314e555253475231ULL /* "1RGSRUN1" */
+#define SAMPLE_DOUBLES 27
+
+static void sample_doubles(const rg_sample *s, double x[SAMPLE_DOUBLES])
+{
+    const rg_obs *o = &s->o;
+    double y[SAMPLE_DOUBLES] = {
+        s->t,          s->cpp,         o->T,           o->Txx,
+        o->Tyy,        o->Tzz,         o->Txy,         o->theta,
+        o->Lambda,     o->mean_spin.x, o->mean_spin.y, o->mean_spin.z,
+        o->mean_C.x,   o->mean_C.y,    o->mean_C.z,    o->energy,
+        s->dt,         s->virial[0],   s->virial[1],   s->virial[2],
+        s->virial[3],  s->virial[4],   s->virial[5],   s->ncoll,
+        0.0,           0.0,            0.0};
+    memcpy(x, y, sizeof y);
+}
+
+static void sample_from(rg_sample *s, const double x[SAMPLE_DOUBLES])
+{
+    rg_obs *o = &s->o;
+    s->t = x[0], s->cpp = x[1];
+    o->T = x[2], o->Txx = x[3], o->Tyy = x[4], o->Tzz = x[5], o->Txy = x[6];
+    o->theta = x[7], o->Lambda = x[8];
+    o->mean_spin = rgv_make(x[9], x[10], x[11]);
+    o->mean_C = rgv_make(x[12], x[13], x[14]);
+    o->energy = x[15];
+    s->dt = x[16];
+    for (int k = 0; k < 6; k++) s->virial[k] = x[17 + k];
+    s->ncoll = x[23];
+}
+
+static void config_write(rgw_out *w, const rg_run_config *c)
+{
+    const rg_params *p = &c->p;
+    rgw_i64(w, p->N);
+    rgw_f64(w, p->phi);
+    rgw_f64(w, p->e);
+    rgw_f64(w, p->beta);
+    rgw_f64(w, p->kappa);
+    rgw_f64(w, p->shear);
+    rgw_f64(w, p->T0);
+    rgw_u64(w, p->seed);
+    rgw_f64(w, p->cell);
+    rgw_f64(w, p->tc);
+    rgw_f64(w, c->warmup);
+    rgw_f64(w, c->collisions);
+    rgw_f64(w, c->sample_every);
+    rgw_i64(w, c->rescale);
+    rgw_f64(w, c->rescale_below);
+    rgw_i64(w, c->profile_bins);
+    rgw_f64(w, c->collapse_factor);
+}
+
+/* 0, or -1 when an integer field does not fit (the check names ranges) */
+static int config_read(rgw_in *in, rg_run_config *c)
+{
+    rg_params *p = &c->p;
+    int64_t N = rgw_get_i64(in);
+    p->phi = rgw_get_f64(in);
+    p->e = rgw_get_f64(in);
+    p->beta = rgw_get_f64(in);
+    p->kappa = rgw_get_f64(in);
+    p->shear = rgw_get_f64(in);
+    p->T0 = rgw_get_f64(in);
+    p->seed = rgw_get_u64(in);
+    p->cell = rgw_get_f64(in);
+    p->tc = rgw_get_f64(in);
+    c->warmup = rgw_get_f64(in);
+    c->collisions = rgw_get_f64(in);
+    c->sample_every = rgw_get_f64(in);
+    int64_t rescale = rgw_get_i64(in);
+    c->rescale_below = rgw_get_f64(in);
+    int64_t bins = rgw_get_i64(in);
+    c->collapse_factor = rgw_get_f64(in);
+    if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
+        rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX)
+        return -1;
+    p->N = (int)N;
+    c->rescale = (int)rescale;
+    c->profile_bins = (int)bins;
+    return 0;
+}
+
+static void raw_put(const rg_run *r, rgw_out *w)
+{
+    rgw_u64(w, RUN_MAGIC);
+    config_write(w, &r->c);
+    size_t n = (size_t)r->N;
+    rgw_u64(w, r->init ? 1 : 0);
+    if (r->init) rgw_put(w, r->init, 3 * n * sizeof *r->init);
+    rgw_f64(w, r->scale);
+    rgw_f64(w, r->t_true);
+    rgw_f64(w, r->t_sim_last);
+    rgw_f64(w, r->t_start);
+    rgw_i64(w, r->measuring);
+    rgw_i64(w, r->done);
+    rgw_i64(w, r->rescales);
+    rgw_u64(w, r->coll_warm);
+    rgw_u64(w, r->coll_end);
+    rgw_u64(w, r->coll_next);
+    rgw_i64(w, r->sample_index);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) rgw_f64(w, r->virial[a][b]);
+    for (int k = 0; k < 6; k++) rgw_f64(w, r->vir_int[k]);
+    rgw_f64(w, r->coll_int);
+    rgw_f64(w, r->dissipated);
+    rgw_u64(w, r->coll_measured);
+    rgw_u64(w, r->cw_end);
+    rgw_f64(w, r->cw_t0);
+    rgw_i64(w, r->cw_n);
+    for (int k = 0; k < CW_HIST; k++) rgw_f64(w, r->cw_dt[k]);
+    rgw_u64(w, r->ew_end);
+    rgw_f64(w, r->ew_t0);
+    rgw_u64(w, r->last_coll_ev);
+    for (int b = 0; b < r->c.profile_bins; b++) {
+        rgw_f64(w, r->prof_sum[b]);
+        rgw_f64(w, r->prof_count[b]);
+    }
+    rgw_u64(w, r->nsample);
+    for (size_t k = 0; k < r->nsample; k++) {
+        double x[SAMPLE_DOUBLES];
+        sample_doubles(&r->samples[k], x);
+        rgw_i64(w, r->samples[k].measuring);
+        for (int j = 0; j < SAMPLE_DOUBLES; j++) rgw_f64(w, x[j]);
+    }
+    size_t elen = rgs_raw_size(r->sim);
+    rgw_u64(w, elen);
+    if (w->buf) rgs_raw_write(r->sim, w->buf + w->pos);
+    w->pos += elen;
+}
+
+size_t rgrun_raw_size(const rg_run *r)
+{
+    rgw_out w = {NULL, 0};
+    raw_put(r, &w);
+    return w.pos;
+}
+
+void rgrun_raw_write(const rg_run *r, void *buf)
+{
+    rgw_out w = {buf, 0};
+    raw_put(r, &w);
+}
+
+static int finite_nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+#define REFUSE(...)                                                         \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        st = RG_ERR_STATE;                                                  \
+        goto out;                                                           \
+    } while (0)
+
+rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
+                         size_t errlen)
+{
+    rgw_in in = {buf, len, 0, 0};
+    rg_run *r = NULL;
+    rg_status st = RG_OK;
+    char why[320];
+    if (rgw_get_u64(&in) != RUN_MAGIC) REFUSE("not a roughgas run state");
+    rg_run_config c;
+    if (config_read(&in, &c) != 0 || in.bad)
+        REFUSE("corrupt run configuration");
+    if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
+        REFUSE("invalid run configuration: %s", why);
+    size_t n = (size_t)c.p.N;
+    /* every particle takes more than 64 bytes of the engine's part: N must
+       fit the blob before anything of size N is allocated */
+    if (n > len / 64)
+        REFUSE("run state too short for N = %d (%zu bytes)", c.p.N, len);
+    uint64_t kind = rgw_get_u64(&in);
+    if (kind > 1) REFUSE("corrupt run state: initial state kind %" PRIu64, kind);
+    /* sizes first, against the bytes there are, before any allocation */
+    const void *init = NULL;
+    if (kind == 1 && n > (len - in.pos) / (9 * sizeof(double)))
+        REFUSE("truncated run state (initial state of %zu particles)", n);
+    if (kind == 1) init = rgw_take(&in, 9 * n * sizeof(double));
+    st = run_alloc(&c, &r, err, errlen);
+    if (st != RG_OK) goto out;
+    r->scale = rgw_get_f64(&in);
+    r->t_true = rgw_get_f64(&in);
+    r->t_sim_last = rgw_get_f64(&in);
+    r->t_start = rgw_get_f64(&in);
+    int64_t measuring = rgw_get_i64(&in), done = rgw_get_i64(&in);
+    int64_t rescales = rgw_get_i64(&in);
+    uint64_t cwarm = rgw_get_u64(&in), cend = rgw_get_u64(&in);
+    r->coll_next = rgw_get_u64(&in);
+    int64_t sidx = rgw_get_i64(&in);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) r->virial[a][b] = rgw_get_f64(&in);
+    for (int k = 0; k < 6; k++) r->vir_int[k] = rgw_get_f64(&in);
+    r->coll_int = rgw_get_f64(&in);
+    r->dissipated = rgw_get_f64(&in);
+    r->coll_measured = rgw_get_u64(&in);
+    r->cw_end = rgw_get_u64(&in);
+    r->cw_t0 = rgw_get_f64(&in);
+    int64_t cwn = rgw_get_i64(&in);
+    for (int k = 0; k < CW_HIST; k++) r->cw_dt[k] = rgw_get_f64(&in);
+    r->ew_end = rgw_get_u64(&in);
+    r->ew_t0 = rgw_get_f64(&in);
+    r->last_coll_ev = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    if (!(isfinite(r->scale) && r->scale > 0.0) || !isfinite(r->t_true) ||
+        !isfinite(r->t_sim_last) || !isfinite(r->t_start) ||
+        !(measuring == 0 || measuring == 1) || !(done == 0 || done == 1) ||
+        rescales < 0 || rescales > INT32_MAX || cwarm != r->coll_warm ||
+        cend != r->coll_end || r->coll_next > r->coll_end || sidx < 1 ||
+        (double)sidx > (double)r->cap * 2.0 + 2.0 || cwn < 0 ||
+        cwn > CW_HIST || !isfinite(r->cw_t0) || !isfinite(r->ew_t0) ||
+        !finite_nonneg(r->coll_int) || !isfinite(r->dissipated))
+        REFUSE("corrupt run state: a driver field is out of range");
+    r->measuring = (int)measuring;
+    r->done = (int)done;
+    r->rescales = (int)rescales;
+    r->sample_index = (long)sidx;
+    r->cw_n = (int)cwn;
+    for (int a = 0; a < 9; a++)
+        if (!isfinite(r->virial[a / 3][a % 3]))
+            REFUSE("corrupt run state: a non-finite virial");
+    for (int k = 0; k < 6; k++)
+        if (!isfinite(r->vir_int[k]))
+            REFUSE("corrupt run state: a non-finite virial");
+    for (int k = 0; k < CW_HIST; k++)
+        if (!finite_nonneg(r->cw_dt[k]))
+            REFUSE("corrupt run state: a bad collapse window");
+    for (int b = 0; b < c.profile_bins; b++) {
+        r->prof_sum[b] = rgw_get_f64(&in);
+        r->prof_count[b] = rgw_get_f64(&in);
+        if (!in.bad && (!isfinite(r->prof_sum[b]) ||
+                        !finite_nonneg(r->prof_count[b])))
+            REFUSE("corrupt run state: profile bin %d", b);
+    }
+    uint64_t ns = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    size_t per = 8 + SAMPLE_DOUBLES * 8;
+    if (ns < 1 || ns > r->cap || ns > (len - in.pos) / per)
+        REFUSE("corrupt run state: %" PRIu64 " samples (at most %zu)", ns,
+               r->cap);
+    if (ns > r->alloc) {
+        rg_sample *s = realloc(r->samples, (size_t)ns * sizeof *s);
+        if (!s) {
+            snprintf(err, errlen, "out of memory for %" PRIu64 " samples", ns);
+            st = RG_ERR_NOMEM;
+            goto out;
+        }
+        r->samples = s;
+        r->alloc = (size_t)ns;
+    }
+    for (uint64_t k = 0; k < ns; k++) {
+        rg_sample *s = &r->samples[k];
+        int64_t m = rgw_get_i64(&in);
+        double x[SAMPLE_DOUBLES];
+        for (int j = 0; j < SAMPLE_DOUBLES; j++) x[j] = rgw_get_f64(&in);
+        s->measuring = (int)m;
+        sample_from(s, x);
+        /* what take_sample guarantees: finite values, in order */
+        const rg_sample *q = k ? &r->samples[k - 1] : NULL;
+        if ((m != 0 && m != 1) || !isfinite(s->o.T + s->o.theta + s->o.energy) ||
+            !(s->t >= (q ? q->t : -HUGE_VAL)) ||
+            !(s->cpp >= (q ? q->cpp : 0.0)) || (q && q->measuring > m) ||
+            !finite_nonneg(s->dt) || !finite_nonneg(s->ncoll))
+            REFUSE("corrupt run state: sample %" PRIu64, k);
+    }
+    r->nsample = (size_t)ns;
+    uint64_t elen = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    if (elen != len - in.pos)
+        REFUSE("run state: the engine's part has %" PRIu64 " bytes, %zu are "
+               "left",
+               elen, len - in.pos);
+    /* every engine particle takes more than 64 bytes: N fits the blob */
+    if (n > elen / 64)
+        REFUSE("run state: the engine's part is too short for N = %d",
+               c.p.N);
+    const void *engine = rgw_take(&in, (size_t)elen);
+    if (init) {
+        rg_vec3 *a = malloc(3 * n * sizeof *a);
+        if (!a) {
+            snprintf(err, errlen, "out of memory for N = %d", c.p.N);
+            st = RG_ERR_NOMEM;
+            goto out;
+        }
+        memcpy(a, init, 3 * n * sizeof *a);
+        r->init = a;
+        st = rgs_create_state(&c.p, a, a + n, a + 2 * n, &r->sim, why,
+                              sizeof why);
+    } else {
+        st = rgs_create(&c.p, &r->sim, why, sizeof why);
+    }
+    if (st != RG_OK) {
+        snprintf(err, errlen, "cannot rebuild the system: %s", why);
+        goto out;
+    }
+    st = rgs_raw_read(r->sim, engine, (size_t)elen, why, sizeof why);
+    if (st != RG_OK) REFUSE("%s", why);
+    double L = rgs_L(r->sim);
+    r->V = L * L * L;
+    /* the driver against the engine */
+    uint64_t nc = rgs_collisions(r->sim);
+    if (r->coll_measured > nc || nc > r->coll_end ||
+        r->last_coll_ev > rgs_events(r->sim) ||
+        (r->done == 0 && nc == r->coll_end) ||
+        !(r->samples[r->nsample - 1].cpp <= 2.0 * (double)nc / r->N) ||
+        !(r->t_sim_last <= rgs_time(r->sim)))
+        REFUSE("run state does not match the engine's (collisions %" PRIu64
+               ")",
+               nc);
+out:
+    if (st != RG_OK) {
+        rgrun_destroy(r);
+        return st;
+    }
+    *out = r;
+    return RG_OK;
+}
+#undef REFUSE
 
 const rg_sim *rgrun_sim(const rg_run *r) { return r->sim; }
 const rg_run_config *rgrun_config(const rg_run *r) { return &r->c; }

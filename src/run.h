@@ -13,6 +13,18 @@
  * together (hard-sphere dynamics are invariant under that). Every reported
  * quantity is converted back to the true, unrescaled gas: its time, its
  * temperatures, its pressure, its dissipation.
+ *
+ * Faults stop the run with RG_ERR_STATE and a message naming the event
+ * (rgrun_error): a non-finite value anywhere (engine, collision impulse or
+ * energy, a sample); no collision in 1000 mean free paths' worth of events
+ * (the spheres no longer meet); and inelastic collapse - the collisions of a window of
+ * N/2 (one per particle) taking collapse_factor times less simulated time
+ * than the slowest of the 8 windows before, or less than 1e-12 of the clock.
+ *
+ * Checkpoints: rgrun_raw_write stores the complete run (configuration, the
+ * initial state when one was given, every driver field and sample, the
+ * engine); rgrun_raw_read rebuilds it, and the restored run's future is
+ * bit-identical to the saved one's. Writing never changes the run.
  */
 #ifndef RG_RUN_H
 #define RG_RUN_H
@@ -32,10 +44,12 @@ typedef struct {
     int rescale;          /* 1: rescale in free cooling (ignored under shear) */
     double rescale_below; /* rescale when T < rescale_below T0, in (0, 1) */
     int profile_bins;     /* slabs of y for the mean velocity profile, >= 2 */
+    double collapse_factor; /* inelastic collapse detector (below); 0: off */
 } rg_run_config;
 
 /* Defaults: rgs_params_default, warm-up 200, 1000 measured, a sample every
- * collision per particle, rescaling on below T0/4, 10 profile bins. */
+ * collision per particle, rescaling on below T0/4, 10 profile bins, collapse
+ * factor 1000. */
 void rgrun_config_default(rg_run_config *c);
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
 
@@ -74,11 +88,49 @@ typedef struct rg_run rg_run;
 
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len);
+/* A run from a given state (public positions, lab velocities, spins; see
+ * rgs_create_state): c->p.N and c->p.phi fix the box, c->p.seed is unused.
+ * The state is copied and kept for checkpoints. */
+rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *r,
+                             const rg_vec3 *v, const rg_vec3 *w, rg_run **out,
+                             char *err, size_t len);
 void rgrun_destroy(rg_run *r); /* NULL is a no-op */
 
 /* Process up to max_events events. Returns RG_OK while the run goes on and
- * RG_END once it is complete (or no event is left); errors otherwise. */
+ * RG_END once it is complete (or no event is left); errors otherwise, after
+ * which the run refuses to go on. */
 rg_status rgrun_advance(rg_run *r, uint64_t max_events);
+
+/* The last error of rgrun_advance, one line naming the event ("" if none);
+ * rgrun_collapsed is 1 when that error was inelastic collapse. */
+const char *rgrun_error(const rg_run *r);
+int rgrun_collapsed(const rg_run *r);
+int rgrun_done(const rg_run *r); /* 1 once rgrun_advance returned RG_END */
+/* 1 when the run ended before its last collision: no event was left */
+int rgrun_ended_early(const rg_run *r);
+
+/* The complete run as one blob (see above). rgrun_raw_read validates it
+ * (the configuration, every field, the engine's state) and refuses a
+ * corrupt or inconsistent blob with a one-line message. Do not save a run
+ * whose rgrun_advance has failed. */
+size_t rgrun_raw_size(const rg_run *r);
+void rgrun_raw_write(const rg_run *r, void *buf);
+rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
+                         size_t errlen);
+/* Largest box side rgrun_config_check accepts (phi >= N (pi/6) / L^3):
+ * beyond it spheres hardly ever meet and the box side loses precision. */
+#define RGRUN_MAX_BOX 1e5
+
+/* Largest velocity or spin component rgrun_create_state accepts. */
+#define RGRUN_MAX_SPEED 1e15
+
+/* Test hook: from the first collision at or after this event on, the
+ * collision's energy change reads NaN, as if it had overflowed (0: off). */
+void rgrun_debug_nan_at(rg_run *r, uint64_t event);
+
+/* Change the collapse factor (it decides only when to stop, never the
+ * trajectory); the value must pass rgrun_config_check. */
+void rgrun_set_collapse_factor(rg_run *r, double f);
 
 const rg_sim *rgrun_sim(const rg_run *r);
 const rg_run_config *rgrun_config(const rg_run *r);

@@ -1,0 +1,80 @@
+/*
+ * checkpoint.h - checkpoint files of a run (prefix rgck_).
+ *
+ * Invariant: a checkpoint file on disk is always complete. It is written
+ * under a temporary name in the same directory, fsync'ed, renamed over the
+ * previous one and the directory fsync'ed; a failure at any step removes
+ * the temporary file and leaves the previous checkpoint as it was.
+ *
+ * Layout (native byte order; the engine's part is a memory image, so a
+ * checkpoint moves only between machines of the same kind):
+ *
+ *   offset  size  field
+ *        0     8  magic "RGCKPT\n\032"
+ *        8     4  format version (RGCK_VERSION)
+ *       12     4  byte-order mark 0x01020304
+ *       16     8  payload length P
+ *       24     8  FNV-1a 64 checksum of bytes 0..23 and of the payload
+ *       32     P  payload: wall seconds, CPU seconds (f64), sessions (u64),
+ *                 program version (16 bytes, NUL padded), run blob length
+ *                 (u64), the run blob of rgrun_raw_write
+ *
+ * Reading refuses, with one line naming the file and the problem: a short
+ * file, another magic, byte order or version, a wrong length, a checksum
+ * mismatch, and any run blob rgrun_raw_read refuses.
+ */
+#ifndef RG_CHECKPOINT_H
+#define RG_CHECKPOINT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "run.h"
+
+#define RGCK_VERSION 1u
+#define RGCK_FILE ".checkpoint" /* its name inside a run directory */
+#define RGCK_HEADER 32          /* bytes before the payload */
+
+typedef enum {
+    RGCK_OK = 0,
+    RGCK_ERR_MISSING, /* no such file */
+    RGCK_ERR_IO,      /* the file cannot be read or written */
+    RGCK_ERR_FORMAT,  /* truncated, corrupt, another version, inconsistent */
+    RGCK_ERR_NOMEM    /* out of memory */
+} rgck_status;
+
+/* What the command line keeps beside the run. */
+typedef struct {
+    double wall_seconds; /* wall time of every session so far */
+    double cpu_seconds;  /* CPU time of every session so far */
+    uint64_t sessions;   /* sessions that ran it: 1 + resumes */
+    char version[16];    /* program version that wrote it */
+} rgck_meta;
+
+/* FNV-1a 64 of n bytes, continuing from h (start: RGCK_FNV_OFFSET). */
+#define RGCK_FNV_OFFSET 0xcbf29ce484222325ULL
+uint64_t rgck_fnv1a(const void *p, size_t n, uint64_t h);
+
+/* The whole file image in memory: rgck_encode_size bytes. */
+size_t rgck_encode_size(const rg_run *run);
+void rgck_encode(const rg_run *run, const rgck_meta *meta, void *buf);
+
+/* Decode a file image; on success *run is a new run (caller destroys). */
+rgck_status rgck_decode(const void *buf, size_t len, const char *name,
+                        rg_run **run, rgck_meta *meta, char *err,
+                        size_t errlen);
+
+/* Write dir/RGCK_FILE atomically (see above). */
+rgck_status rgck_write(const char *dir, const rg_run *run,
+                       const rgck_meta *meta, char *err, size_t errlen);
+
+/* Read and decode a checkpoint file (a path, not a directory). */
+rgck_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
+                      char *err, size_t errlen);
+
+/* Read a whole regular file of at most max bytes into a new NUL-terminated
+ * buffer (*len excludes the NUL); refuses devices, pipes and directories. */
+rgck_status rgck_slurp(const char *path, size_t max, char **buf, size_t *len,
+                       char *err, size_t errlen);
+
+#endif

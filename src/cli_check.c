@@ -1,0 +1,558 @@
+/*
+ * cli_check.c - `roughgas check DIR`: verify a run directory.
+ *
+ * One line per check, "ok", "FAIL" or "skip" and what was compared; exit
+ * status 0 when nothing failed, 1 otherwise, 2 for bad usage. The checks:
+ * the checkpoint reads (magic, version, checksum, a consistent run and
+ * engine state); summary.json parses and agrees with the checkpoint and
+ * with timeseries.tsv (sample count, T and theta the means of the measured
+ * columns, the measured time, collisions); final.xyz parses, is the
+ * checkpoint's final state, and holds no overlapping spheres.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <inttypes.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "checkpoint.h"
+#include "cli.h"
+#include "xyzread.h"
+
+static int nfail, nok;
+
+static void result(int ok, const char *name, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static void result(int ok, const char *name, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    printf("%s %-16s ", ok > 0 ? "ok  " : ok == 0 ? "FAIL" : "skip", name);
+    vprintf(fmt, ap);
+    putchar('\n');
+    va_end(ap);
+    if (ok == 0) nfail++;
+    if (ok > 0) nok++;
+}
+
+/* ------------------------------------------------------------------ */
+/* summary.json: a flat object of numbers, strings, booleans, null      */
+
+#define MAXKEY 128
+typedef struct {
+    int n;
+    char key[MAXKEY][48];
+    double val[MAXKEY];      /* NaN for null and strings; 1/0 for booleans */
+    char text[MAXKEY][40];   /* the number as written */
+} json_flat;
+
+static const char *skip_ws(const char *p)
+{
+    while (*p && isspace((unsigned char)*p)) p++;
+    return p;
+}
+
+/* a JSON string at p into out (escapes kept as they are); end or NULL */
+static const char *json_string(const char *p, char *out, size_t len)
+{
+    if (*p != '"') return NULL;
+    p++;
+    size_t n = 0;
+    while (*p && *p != '"') {
+        if (*p == '\\') {
+            if (!p[1]) return NULL;
+            if (n + 1 < len) out[n++] = *p;
+            p++;
+        }
+        if (n + 1 < len) out[n++] = *p;
+        p++;
+    }
+    if (*p != '"') return NULL;
+    out[n] = '\0';
+    return p + 1;
+}
+
+static int json_parse(const char *p, json_flat *j)
+{
+    j->n = 0;
+    p = skip_ws(p);
+    if (*p++ != '{') return -1;
+    p = skip_ws(p);
+    if (*p == '}') return 0;
+    for (;;) {
+        char key[48], sval[512];
+        p = json_string(skip_ws(p), key, sizeof key);
+        if (!p) return -1;
+        p = skip_ws(p);
+        if (*p++ != ':') return -1;
+        p = skip_ws(p);
+        double v = NAN;
+        char text[40] = "";
+        if (*p == '"') {
+            p = json_string(p, sval, sizeof sval);
+            if (!p) return -1;
+        } else if (strncmp(p, "true", 4) == 0) {
+            v = 1, p += 4;
+        } else if (strncmp(p, "false", 5) == 0) {
+            v = 0, p += 5;
+        } else if (strncmp(p, "null", 4) == 0) {
+            p += 4;
+        } else {
+            char *end;
+            v = strtod(p, &end);
+            if (end == p) return -1;
+            size_t n = (size_t)(end - p);
+            snprintf(text, sizeof text, "%.*s", (int)(n < 39 ? n : 39), p);
+            p = end;
+        }
+        if (j->n < MAXKEY) {
+            snprintf(j->key[j->n], sizeof j->key[0], "%s", key);
+            j->val[j->n] = v;
+            snprintf(j->text[j->n], sizeof j->text[0], "%s", text);
+            j->n++;
+        }
+        p = skip_ws(p);
+        if (*p == ',') {
+            p++;
+            continue;
+        }
+        if (*p != '}') return -1;
+        return 0;
+    }
+}
+
+static int json_find(const json_flat *j, const char *key)
+{
+    for (int k = 0; k < j->n; k++)
+        if (strcmp(j->key[k], key) == 0) return k;
+    return -1;
+}
+
+static double json_num(const json_flat *j, const char *key)
+{
+    int k = json_find(j, key);
+    return k < 0 ? (double)NAN : j->val[k];
+}
+
+/* an unsigned integer key exactly; 0 found, -1 absent or not one */
+static int json_u64(const json_flat *j, const char *key, uint64_t *out)
+{
+    int k = json_find(j, key);
+    if (k < 0 || !j->text[k][0]) return -1;
+    char *end;
+    errno = 0;
+    unsigned long long u = strtoull(j->text[k], &end, 10);
+    if (*end || errno) return -1;
+    *out = (uint64_t)u;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* timeseries.tsv                                                      */
+
+typedef struct {
+    size_t rows, measured;
+    double T_sum, theta_sum;       /* over the measured rows */
+    size_t T_n, theta_n;           /* finite values among them */
+    double t_first, t_last;        /* t of the first and last measured */
+    double cpp_last;               /* cpp of the last row */
+    int bad_line;                  /* first malformed line, 0 if none */
+} series;
+
+static int read_series(const char *path, series *s, char *err, size_t len)
+{
+    memset(s, 0, sizeof *s);
+    char *text = NULL;
+    size_t n;
+    if (rgck_slurp(path, (size_t)1 << 34, &text, &n, err, len) != RGCK_OK)
+        return -1;
+    int line = 0;
+    for (char *p = text; *p;) {
+        char *e = strchr(p, '\n');
+        if (e) *e = '\0';
+        line++;
+        if (*p != '#' && *p) {
+            double x[12];
+            int k = 0;
+            char *q = p;
+            for (; k < 12; k++) {
+                char *end;
+                x[k] = strtod(q, &end);
+                if (end == q) break;
+                q = end;
+            }
+            if (k != 12 || *skip_ws(q)) {
+                if (!s->bad_line) s->bad_line = line;
+            } else {
+                s->rows++;
+                s->cpp_last = x[1];
+                if (x[2] == 1) {
+                    if (s->measured == 0) s->t_first = x[0];
+                    s->t_last = x[0];
+                    s->measured++;
+                    if (isfinite(x[3])) s->T_sum += x[3], s->T_n++;
+                    if (isfinite(x[4])) s->theta_sum += x[4], s->theta_n++;
+                }
+            }
+        }
+        if (!e) break;
+        p = e + 1;
+    }
+    free(text);
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* overlaps under Lees-Edwards, from positions alone                   */
+
+/* Squared distance of i and the nearest image of j under Lees-Edwards:
+ * the image k rows up sits at (x + k delta, y + k L). */
+static double le_dist2(rg_vec3 a, rg_vec3 b, double L, double delta)
+{
+    double dy = b.y - a.y, k = -floor(dy / L + 0.5);
+    dy += k * L;
+    double dx = b.x - a.x + k * delta;
+    dx -= L * floor(dx / L + 0.5);
+    double dz = b.z - a.z;
+    dz -= L * floor(dz / L + 0.5);
+    return dx * dx + dy * dy + dz * dz;
+}
+
+static int cell_1d(double u, double h, double w, int nc)
+{
+    int c = (int)floor((u + h) / w);
+    return ((c % nc) + nc) % nc;
+}
+
+/* Pairs closer than 1 - 1e-8 (the tolerance of rgs_check). Cells of width
+ * >= 1; rows across the y boundary are searched around x -+ delta. Returns
+ * the number of overlapping pairs (the first in *oi, *oj, its distance in
+ * *dist), or -1 when out of memory. */
+static long overlaps(int N, const rg_vec3 *r, double L, double delta, int *oi,
+                     int *oj, double *dist)
+{
+    long count = 0;
+    int nc = (int)floor(L);
+    if (nc > 256) nc = 256;
+    if (nc < 5) { /* a tiny box: every pair */
+        for (int i = 0; i < N; i++)
+            for (int j = i + 1; j < N; j++) {
+                double d2 = le_dist2(r[i], r[j], L, delta);
+                if (d2 < 1.0 - 1e-8) {
+                    if (count++ == 0) *oi = i, *oj = j, *dist = sqrt(d2);
+                }
+            }
+        return count;
+    }
+    double w = L / nc, h = 0.5 * L;
+    size_t ncell = (size_t)nc * (size_t)nc * (size_t)nc;
+    int *head = malloc(ncell * sizeof *head);
+    int *next = malloc((size_t)N * sizeof *next);
+    if (!head || !next) {
+        free(head);
+        free(next);
+        return -1;
+    }
+    for (size_t c = 0; c < ncell; c++) head[c] = -1;
+    for (int i = 0; i < N; i++) {
+        size_t c = ((size_t)cell_1d(r[i].z, h, w, nc) * (size_t)nc +
+                    (size_t)cell_1d(r[i].y, h, w, nc)) * (size_t)nc +
+                   (size_t)cell_1d(r[i].x, h, w, nc);
+        next[i] = head[c];
+        head[c] = i;
+    }
+    for (int i = 0; i < N; i++) {
+        int cy = cell_1d(r[i].y, h, w, nc), cz = cell_1d(r[i].z, h, w, nc);
+        for (int dy = -1; dy <= 1; dy++) {
+            int y = cy + dy;
+            double xs = r[i].x; /* where the partners' x lie */
+            if (y < 0) y += nc, xs += delta;
+            else if (y >= nc) y -= nc, xs -= delta;
+            int cx = cell_1d(xs, h, w, nc);
+            for (int dz = -1; dz <= 1; dz++) {
+                int z = ((cz + dz) % nc + nc) % nc;
+                for (int dx = -2; dx <= 2; dx++) {
+                    int x = ((cx + dx) % nc + nc) % nc;
+                    size_t c = ((size_t)z * (size_t)nc + (size_t)y) * (size_t)nc +
+                               (size_t)x;
+                    for (int j = head[c]; j >= 0; j = next[j]) {
+                        if (j <= i) continue;
+                        double d2 = le_dist2(r[i], r[j], L, delta);
+                        if (d2 < 1.0 - 1e-8) {
+                            if (count++ == 0) *oi = i, *oj = j, *dist = sqrt(d2);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    free(head);
+    free(next);
+    return count;
+}
+
+/* ------------------------------------------------------------------ */
+
+static void check_help(FILE *f)
+{
+    fprintf(f,
+            "usage: roughgas check DIR\n\n"
+            "Verifies a run directory: the checkpoint (magic, format version, "
+            "checksum,\na consistent run and engine state), summary.json "
+            "against the checkpoint and\ntimeseries.tsv (samples, T, theta, "
+            "time, collisions), and final.xyz (the\ncheckpoint's final state, "
+            "inside the box, no overlapping spheres). Prints one\nline per "
+            "check; exit status 0 when every check passed, 1 otherwise.\n");
+}
+
+int cli_check(int argc, char **argv)
+{
+    if (argc >= 1 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
+        check_help(stdout);
+        return 0;
+    }
+    if (argc != 1 || argv[0][0] == '-') {
+        cli_error("usage: roughgas check DIR (see roughgas check --help)");
+        return 2;
+    }
+    const char *dir = argv[0];
+    struct stat sb;
+    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error("check: %s is not a directory", dir);
+        return 2;
+    }
+    nfail = nok = 0;
+    char path[4200], err[800];
+
+    /* the checkpoint */
+    rg_run *run = NULL;
+    rgck_meta meta;
+    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    rgck_status cs = rgck_read(path, &run, &meta, err, sizeof err);
+    const rg_run_config *c = NULL;
+    int done = 0;
+    if (cs == RGCK_OK) {
+        c = rgrun_config(run);
+        done = rgrun_done(run);
+        result(1, "checkpoint", "format %u, checksum ok, N %d, %.6g of %g "
+               "collisions per particle%s, written by roughgas %s",
+               RGCK_VERSION, c->p.N, rgrun_cpp(run), rgrun_cpp_total(run),
+               done ? " (complete)" : " (not complete)", meta.version);
+    } else {
+        result(0, "checkpoint", "%s", err);
+    }
+
+    /* summary.json */
+    json_flat *js = malloc(sizeof *js);
+    int have_js = 0;
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    char *text = NULL;
+    size_t len;
+    if (!js) {
+        result(0, "summary.json", "out of memory");
+    } else if (rgck_slurp(path, 1 << 24, &text, &len, err, sizeof err) != RGCK_OK) {
+        if (run && !done)
+            result(-1, "summary.json", "absent: the run is not complete "
+                   "(roughgas run --resume %s)", dir);
+        else
+            result(0, "summary.json", "%s", err);
+    } else if (json_parse(text, js) != 0) {
+        result(0, "summary.json", "not a JSON object of plain values");
+    } else {
+        have_js = 1;
+        result(1, "summary.json", "%d keys", js->n);
+    }
+    free(text);
+
+    if (have_js && run) {
+        /* parameters and counts against the checkpoint */
+        static const char *const keys[] = {"N", "phi", "e", "beta", "kappa",
+                                           "shear", "T0", "warmup",
+                                           "collisions_per_particle",
+                                           "sample_every"};
+        const double want[] = {c->p.N, c->p.phi, c->p.e, c->p.beta,
+                               c->p.kappa, c->p.shear, c->p.T0, c->warmup,
+                               c->collisions, c->sample_every};
+        char bad[400] = "";
+        for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+            double x = json_num(js, keys[k]);
+            if (x != want[k])
+                snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
+                         "%s %.17g vs %.17g; ", keys[k], x, want[k]);
+        }
+        uint64_t seed;
+        if (json_u64(js, "seed", &seed) != 0 || seed != c->p.seed)
+            snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "seed; ");
+        if (bad[0])
+            result(0, "parameters", "summary.json differs from the "
+                   "checkpoint: %s", bad);
+        else
+            result(1, "parameters", "summary.json equals the checkpoint's");
+        uint64_t nc = 0, ne = 0;
+        const rg_sim *sim = rgrun_sim(run);
+        if (!done) {
+            result(-1, "counts", "the checkpoint is not the run's end");
+        } else if (json_u64(js, "collisions", &nc) != 0 ||
+                   json_u64(js, "events", &ne) != 0) {
+            result(0, "counts", "summary.json has no integer collisions and "
+                   "events");
+        } else if (nc != rgs_collisions(sim) || ne != rgs_events(sim)) {
+            result(0, "counts", "summary.json: %" PRIu64 " collisions, %" PRIu64
+                   " events; checkpoint: %" PRIu64 ", %" PRIu64,
+                   nc, ne, rgs_collisions(sim), rgs_events(sim));
+        } else {
+            result(1, "counts", "%" PRIu64 " collisions, %" PRIu64 " events, as "
+                   "in the checkpoint", nc, ne);
+        }
+    }
+
+    /* timeseries.tsv against summary.json */
+    series ts;
+    snprintf(path, sizeof path, "%s/timeseries.tsv", dir);
+    int have_ts = 0;
+    if (read_series(path, &ts, err, sizeof err) != 0) {
+        if (run && !done)
+            result(-1, "timeseries.tsv", "absent: the run is not complete");
+        else
+            result(0, "timeseries.tsv", "%s", err);
+    } else if (ts.bad_line || ts.rows == 0) {
+        result(0, "timeseries.tsv", ts.rows ? "line %d is not 12 numbers"
+                                            : "no data rows%.0d",
+               ts.bad_line);
+    } else {
+        have_ts = 1;
+        result(1, "timeseries.tsv", "%zu rows, %zu measured", ts.rows,
+               ts.measured);
+    }
+    if (have_ts && have_js) {
+        uint64_t ns = 0;
+        if (json_u64(js, "samples", &ns) != 0 || ns != ts.measured)
+            result(0, "samples", "summary.json says %" PRIu64 ", timeseries.tsv "
+                   "has %zu measured rows", ns, ts.measured);
+        else
+            result(1, "samples", "%zu measured samples in both", ts.measured);
+        /* the columns hold 10 significant digits: their means agree with
+           the summary's full-precision values to about 1e-10 */
+        struct {
+            const char *name;
+            double sum;
+            size_t n;
+        } col[2] = {{"T", ts.T_sum, ts.T_n}, {"theta", ts.theta_sum, ts.theta_n}};
+        for (int k = 0; k < 2; k++) {
+            double s = json_num(js, col[k].name);
+            double m = col[k].n ? col[k].sum / (double)col[k].n : (double)NAN;
+            int ok = (isnan(s) && isnan(m)) ||
+                     fabs(s - m) <= 1e-8 * fabs(s) + 1e-300;
+            result(ok, col[k].name, "summary %.12g, mean of %zu measured rows "
+                   "%.12g", s, col[k].n, m);
+        }
+        double t = json_num(js, "time"), dt = ts.t_last - ts.t_first;
+        result(fabs(t - dt) <= 1e-8 * fabs(ts.t_last) + 1e-12, "time",
+               "summary %.12g, measured rows span %.12g", t, dt);
+        if (run) {
+            double cpp = 2.0 * (double)rgs_collisions(rgrun_sim(run)) /
+                         c->p.N;
+            if (done)
+                result(fabs(ts.cpp_last - cpp) <= 1e-7 * cpp, "last sample",
+                       "at %.8g collisions per particle, the checkpoint at "
+                       "%.8g",
+                       ts.cpp_last, cpp);
+        }
+    }
+
+    /* final.xyz */
+    snprintf(path, sizeof path, "%s/final.xyz", dir);
+    text = NULL;
+    rgx_config x;
+    memset(&x, 0, sizeof x);
+    if (rgck_slurp(path, (size_t)1 << 36, &text, &len, err, sizeof err) != RGCK_OK) {
+        if (run && !done)
+            result(-1, "final.xyz", "absent: the run is not complete");
+        else
+            result(0, "final.xyz", "%s", err);
+    } else if (rgx_parse(text, len, &x, err, sizeof err) != 0) {
+        result(0, "final.xyz", "%s", err);
+    } else {
+        result(1, "final.xyz", "%d particles in a box of side %.10g", x.N, x.L);
+        double L = x.L, h = 0.5 * L, tol = 1e-9 * L + 1e-12;
+        int outside = -1;
+        for (int i = 0; i < x.N && outside < 0; i++) {
+            double q[3] = {x.r[i].x, x.r[i].y, x.r[i].z};
+            for (int k = 0; k < 3; k++)
+                if (q[k] < -h - tol || q[k] >= h + tol) outside = i;
+        }
+        if (outside >= 0)
+            result(0, "in the box", "particle %d lies outside [-%.6g, %.6g)",
+                   outside, h, h);
+        else
+            result(1, "in the box", "every particle within [-L/2, L/2)");
+        double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
+        if (!(delta >= 0 && delta <= L)) delta = 0.0;
+        int oi = -1, oj = -1;
+        double od = 0;
+        long nov = overlaps(x.N, x.r, L, delta, &oi, &oj, &od);
+        if (nov < 0)
+            result(0, "no overlaps", "out of memory");
+        else if (nov > 0)
+            result(0, "no overlaps", "%ld overlapping pairs, e.g. %d and %d at "
+                   "distance %.12g", nov, oi, oj, od);
+        else
+            result(1, "no overlaps", "no two spheres closer than 1 - 1e-8 "
+                   "(shear offset %.6g)", delta);
+        if (run && c->p.shear == 0.0) {
+            /* the engine's own validation, which starts at offset 0 */
+            rg_params p = c->p;
+            rg_sim *s = NULL;
+            rgx_fold(&x, rgs_L(rgrun_sim(run)));
+            rg_vec3 *zero = calloc((size_t)x.N, sizeof *zero);
+            rg_status st = x.N == p.N && zero
+                               ? rgs_create_state(&p, x.r, x.v ? x.v : zero,
+                                                  x.w ? x.w : zero, &s, err,
+                                                  sizeof err)
+                               : RG_ERR_PARAM;
+            if (x.N != p.N) snprintf(err, sizeof err, "N %d, the run's %d", x.N, p.N);
+            result(st == RG_OK, "engine accepts", "%s",
+                   st == RG_OK ? "rgs_create_state takes the configuration" : err);
+            rgs_destroy(s);
+            free(zero);
+        }
+        if (run && done && x.N == c->p.N) {
+            const rg_sim *sim = rgrun_sim(run);
+            size_t n = (size_t)x.N;
+            rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
+            if (r && v) {
+                rgs_state(sim, r, v, NULL);
+                double dr = 0, dv = 0;
+                for (size_t i = 0; i < n; i++) {
+                    double a = fabs(r[i].x - x.r[i].x) + fabs(r[i].y - x.r[i].y) +
+                               fabs(r[i].z - x.r[i].z);
+                    /* folded coordinates differ by L */
+                    if (a > 0.5 * L) a = fabs(a - L);
+                    if (a > dr) dr = a;
+                    if (x.v) {
+                        double b = fabs(v[i].x - x.v[i].x) +
+                                   fabs(v[i].y - x.v[i].y) +
+                                   fabs(v[i].z - x.v[i].z);
+                        if (b > dv) dv = b;
+                    }
+                }
+                result(dr <= 1e-9 * L && dv <= 1e-9 * (1 + dv), "final state",
+                       "final.xyz is the checkpoint's end state (largest "
+                       "difference %.3g in position, %.3g in velocity)",
+                       dr, dv);
+            }
+            free(r);
+            free(v);
+        }
+    }
+    rgx_free(&x);
+    free(text);
+    free(js);
+    rgrun_destroy(run);
+    printf("%d checks passed, %d failed\n", nok, nfail);
+    return nfail ? 1 : 0;
+}

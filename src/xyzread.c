@@ -1,0 +1,395 @@
+/*
+ * xyzread.c - extended XYZ configurations (see xyzread.h).
+ *
+ * The text is copied once into a NUL-terminated buffer and cut into lines
+ * in place; every number is parsed with strtod over a whole token, so a
+ * malformed file can never be read past its end.
+ */
+#include "xyzread.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define MAX_COLS 256
+
+typedef enum { COL_SKIP, COL_POS, COL_VELO, COL_OMEGA, COL_RADIUS } col_kind;
+
+typedef struct {
+    col_kind kind; /* what the column feeds */
+    int comp;      /* component 0..2 */
+    char type;     /* S, R, I or L */
+} column;
+
+static int is_space(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* whole token as a finite double */
+static int parse_real(const char *s, double *x)
+{
+    char *end;
+    errno = 0;
+    double y = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(y)) return -1;
+    *x = y;
+    return 0;
+}
+
+static int parse_int(const char *s, long long *x)
+{
+    char *end;
+    errno = 0;
+    long long y = strtoll(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE) return -1;
+    *x = y;
+    return 0;
+}
+
+/* Split s in place at blanks into at most max tokens; returns the count,
+ * or max + 1 when there are more. */
+static int tokens(char *s, char **tok, int max)
+{
+    int n = 0;
+    for (;;) {
+        while (*s && is_space(*s)) s++;
+        if (!*s) return n;
+        if (n == max) return max + 1;
+        tok[n++] = s;
+        while (*s && !is_space(*s)) s++;
+        if (!*s) return n;
+        *s++ = '\0';
+    }
+}
+
+/* The value of key in the comment line (case-insensitive), copied into
+ * val; quotes removed. 1 found, 0 absent, -1 malformed line. */
+static int comment_value(const char *line, const char *key, char *val,
+                         size_t vlen)
+{
+    const char *p = line;
+    while (*p) {
+        while (*p && is_space(*p)) p++;
+        if (!*p) break;
+        const char *k0 = p;
+        while (*p && *p != '=' && !is_space(*p)) p++;
+        size_t klen = (size_t)(p - k0);
+        const char *v0, *v1;
+        if (*p != '=') { /* a bare word: a flag key, no value */
+            v0 = v1 = p;
+        } else {
+            p++;
+            if (*p == '"') {
+                v0 = ++p;
+                while (*p && *p != '"') p++;
+                if (*p != '"') return -1; /* unterminated quote */
+                v1 = p++;
+            } else {
+                v0 = p;
+                while (*p && !is_space(*p)) p++;
+                v1 = p;
+            }
+        }
+        if (klen == strlen(key) && strncasecmp(k0, key, klen) == 0) {
+            size_t n = (size_t)(v1 - v0);
+            if (n >= vlen) return -1;
+            memcpy(val, v0, n);
+            val[n] = '\0';
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* Optional number key of the comment line: NaN when absent. */
+static int comment_number(const char *line, const char *key, double *x,
+                          char *err, size_t errlen)
+{
+    char val[256];
+    int k = comment_value(line, key, val, sizeof val);
+    *x = NAN;
+    if (k == 0) return 0;
+    if (k < 0 || parse_real(val, x) != 0) {
+        snprintf(err, errlen, "line 2: %s is not a finite number", key);
+        return -1;
+    }
+    return 0;
+}
+
+static int properties(const char *spec, column *col, int *ncol, int *has,
+                      char *err, size_t errlen)
+{
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", spec);
+    char *f[3 * MAX_COLS + 1];
+    int nf = 0;
+    for (char *s = buf;;) {
+        if (nf == 3 * MAX_COLS + 1) break;
+        f[nf++] = s;
+        char *c = strchr(s, ':');
+        if (!c) break;
+        *c = '\0';
+        s = c + 1;
+    }
+    if (nf % 3 != 0 || nf > 3 * MAX_COLS) {
+        snprintf(err, errlen,
+                 "line 2: Properties must be name:type:count triples");
+        return -1;
+    }
+    int n = 0;
+    for (int k = 0; k < nf; k += 3) {
+        const char *name = f[k], *type = f[k + 1];
+        long long cnt;
+        if (strlen(type) != 1 || !strchr("SRIL", type[0]) ||
+            parse_int(f[k + 2], &cnt) != 0 || cnt < 1 || cnt > MAX_COLS ||
+            n + cnt > MAX_COLS || name[0] == '\0') {
+            snprintf(err, errlen, "line 2: Properties entry %d (%.40s) is "
+                     "malformed: need name:S|R|I|L:count",
+                     k / 3 + 1, name);
+            return -1;
+        }
+        col_kind kind = COL_SKIP;
+        int want = 0;
+        if (strcasecmp(name, "pos") == 0) kind = COL_POS, want = 3;
+        else if (strcasecmp(name, "velo") == 0) kind = COL_VELO, want = 3;
+        else if (strcasecmp(name, "omega") == 0) kind = COL_OMEGA, want = 3;
+        else if (strcasecmp(name, "radius") == 0) kind = COL_RADIUS, want = 1;
+        if (kind != COL_SKIP) {
+            if (type[0] != 'R' || cnt != want) {
+                snprintf(err, errlen, "line 2: Properties %s must be %s:R:%d",
+                         name, name, want);
+                return -1;
+            }
+            if (has[kind]) {
+                snprintf(err, errlen, "line 2: Properties names %s twice",
+                         name);
+                return -1;
+            }
+            has[kind] = 1;
+        }
+        for (int j = 0; j < cnt; j++) {
+            col[n].kind = kind;
+            col[n].comp = j;
+            col[n].type = type[0];
+            n++;
+        }
+    }
+    if (!has[COL_POS]) {
+        snprintf(err, errlen, "line 2: Properties has no pos:R:3 column");
+        return -1;
+    }
+    *ncol = n;
+    return 0;
+}
+
+static void set_comp(rg_vec3 *a, int k, double x)
+{
+    if (k == 0) a->x = x;
+    else if (k == 1) a->y = x;
+    else a->z = x;
+}
+
+int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
+              size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    if (memchr(text, '\0', len)) {
+        snprintf(err, errlen, "not a text file (it contains a NUL byte)");
+        return -1;
+    }
+    char *buf = malloc(len + 1);
+    char **line = NULL;
+    if (!buf) goto nomem;
+    memcpy(buf, text, len);
+    buf[len] = '\0';
+    size_t nline = 1;
+    for (size_t k = 0; k < len; k++) nline += buf[k] == '\n';
+    line = malloc(nline * sizeof *line);
+    if (!line) goto nomem;
+    size_t nl = 0;
+    for (char *s = buf;;) {
+        line[nl++] = s;
+        char *e = strchr(s, '\n');
+        if (!e) break;
+        *e = '\0';
+        s = e + 1;
+    }
+    if (nl > 1 && line[nl - 1][0] == '\0') nl--; /* the final newline */
+    char *tok[MAX_COLS + 1];
+    long long N;
+    if (nl < 2 || tokens(line[0], tok, 1) != 1 || parse_int(tok[0], &N) != 0) {
+        snprintf(err, errlen, "line 1 is not a particle count");
+        goto bad;
+    }
+    if (N < 2 || N > 100000000) {
+        snprintf(err, errlen,
+                 "line 1: %lld particles: need 2 <= N <= 100000000", N);
+        goto bad;
+    }
+    if ((size_t)N > nl - 2) {
+        snprintf(err, errlen, "truncated: %zu particle lines, line 1 says %lld",
+                 nl - 2, N);
+        goto bad;
+    }
+    const char *cm = line[1];
+    char val[4096];
+    /* Lattice: a cube */
+    int k = comment_value(cm, "Lattice", val, sizeof val);
+    double lat[9];
+    if (k <= 0 || tokens(val, tok, 9) != 9) {
+        snprintf(err, errlen, "line 2: no Lattice=\"L 0 0 0 L 0 0 0 L\"");
+        goto bad;
+    }
+    for (int j = 0; j < 9; j++)
+        if (parse_real(tok[j], &lat[j]) != 0) {
+            snprintf(err, errlen, "line 2: Lattice value %d is not a finite "
+                     "number", j + 1);
+            goto bad;
+        }
+    double L = lat[0];
+    if (!(L > 0.0) || lat[1] != 0 || lat[2] != 0 || lat[3] != 0 ||
+        lat[5] != 0 || lat[6] != 0 || lat[7] != 0 ||
+        fabs(lat[4] - L) > 1e-12 * L || fabs(lat[8] - L) > 1e-12 * L) {
+        snprintf(err, errlen, "line 2: Lattice is not a cube: roughgas needs "
+                 "Lattice=\"L 0 0 0 L 0 0 0 L\" with L > 0");
+        goto bad;
+    }
+    double org[3] = {0, 0, 0};
+    k = comment_value(cm, "Origin", val, sizeof val);
+    if (k < 0 || (k > 0 && tokens(val, tok, 3) != 3)) {
+        snprintf(err, errlen, "line 2: Origin must be three numbers");
+        goto bad;
+    }
+    if (k > 0)
+        for (int j = 0; j < 3; j++)
+            if (parse_real(tok[j], &org[j]) != 0) {
+                snprintf(err, errlen, "line 2: Origin value %d is not a "
+                         "finite number", j + 1);
+                goto bad;
+            }
+    if (comment_number(cm, "Time", &c->time, err, errlen) ||
+        comment_number(cm, "shear", &c->shear, err, errlen) ||
+        comment_number(cm, "shear_offset", &c->shear_offset, err, errlen) ||
+        comment_number(cm, "e", &c->e, err, errlen) ||
+        comment_number(cm, "beta", &c->beta, err, errlen) ||
+        comment_number(cm, "kappa", &c->kappa, err, errlen))
+        goto bad;
+    double nkey;
+    if (comment_number(cm, "N", &nkey, err, errlen)) goto bad;
+    if (!isnan(nkey) && nkey != (double)N) {
+        snprintf(err, errlen, "line 2: N=%g, but line 1 says %lld", nkey, N);
+        goto bad;
+    }
+    k = comment_value(cm, "Properties", val, sizeof val);
+    if (k <= 0) {
+        snprintf(err, errlen, "line 2: no Properties=... naming the columns");
+        goto bad;
+    }
+    column col[MAX_COLS];
+    int ncol = 0, has[5] = {0};
+    if (properties(val, col, &ncol, has, err, errlen) != 0) goto bad;
+
+    size_t n = (size_t)N;
+    c->N = (int)N;
+    c->L = L;
+    c->r = malloc(n * sizeof *c->r);
+    if (has[COL_VELO]) c->v = malloc(n * sizeof *c->v);
+    if (has[COL_OMEGA]) c->w = malloc(n * sizeof *c->w);
+    if (!c->r || (has[COL_VELO] && !c->v) || (has[COL_OMEGA] && !c->w))
+        goto nomem;
+    for (size_t i = 0; i < n; i++) {
+        size_t ln = i + 2;
+        int nt = tokens(line[ln], tok, ncol);
+        if (nt != ncol) {
+            snprintf(err, errlen, "line %zu: %s%d columns, Properties declares "
+                     "%d", ln + 1, nt > ncol ? "more than " : "",
+                     nt > ncol ? ncol : nt, ncol);
+            goto bad;
+        }
+        for (int j = 0; j < ncol; j++) {
+            double x = 0.0;
+            long long iv;
+            if ((col[j].type == 'R' && parse_real(tok[j], &x) != 0) ||
+                (col[j].type == 'I' && parse_int(tok[j], &iv) != 0)) {
+                snprintf(err, errlen, "line %zu: column %d ('%.32s') is not a "
+                         "finite number", ln + 1, j + 1, tok[j]);
+                goto bad;
+            }
+            switch (col[j].kind) {
+            case COL_POS:
+                /* one subtraction: exact for rgout_xyz's Origin = -L/2 */
+                set_comp(&c->r[i], col[j].comp, x - (org[col[j].comp] + 0.5 * L));
+                break;
+            case COL_VELO: set_comp(&c->v[i], col[j].comp, x); break;
+            case COL_OMEGA: set_comp(&c->w[i], col[j].comp, x); break;
+            case COL_RADIUS:
+                if (fabs(x - 0.5) > 1e-9) {
+                    snprintf(err, errlen, "line %zu: radius %g: roughgas "
+                             "simulates spheres of diameter 1 (radius 0.5)",
+                             ln + 1, x);
+                    goto bad;
+                }
+                break;
+            case COL_SKIP: break;
+            }
+        }
+    }
+    for (size_t ln = n + 2; ln < nl; ln++)
+        if (tokens(line[ln], tok, 0) != 0) {
+            snprintf(err, errlen, "line %zu: text after the %lld particles (one "
+                     "frame only)", ln + 1, N);
+            goto bad;
+        }
+    free(line);
+    free(buf);
+    return 0;
+nomem:
+    snprintf(err, errlen, "out of memory");
+bad:
+    free(line);
+    free(buf);
+    rgx_free(c);
+    return -1;
+}
+
+void rgx_free(rgx_config *c)
+{
+    if (!c) return;
+    free(c->r);
+    free(c->v);
+    free(c->w);
+    c->r = c->v = c->w = NULL;
+}
+
+static double fold_periodic(double x, double L, double tol)
+{
+    double h = 0.5 * L;
+    if (x >= h && x < h + tol) x -= L;
+    else if (x < -h && x >= -h - tol) x += L;
+    if (x >= h && x < h + tol) x = nextafter(h, -h);
+    if (x < -h && x >= -h - tol) x = -h;
+    return x;
+}
+
+static double fold_clamp(double y, double L, double tol)
+{
+    double h = 0.5 * L;
+    if (y >= h && y < h + tol) y = nextafter(h, -h);
+    else if (y < -h && y >= -h - tol) y = -h;
+    return y;
+}
+
+void rgx_fold(rgx_config *c, double L)
+{
+    double tol = 1e-9 * L + 1e-12;
+    for (int i = 0; i < c->N; i++) {
+        c->r[i].x = fold_periodic(c->r[i].x, L, tol);
+        c->r[i].y = fold_clamp(c->r[i].y, L, tol);
+        c->r[i].z = fold_periodic(c->r[i].z, L, tol);
+    }
+}

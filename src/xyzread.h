@@ -1,0 +1,43 @@
+/*
+ * xyzread.h - a configuration from extended XYZ (prefix rgx_), the format
+ * rgout_xyz writes (final.xyz) and OVITO and ASE read.
+ *
+ * Accepted: line 1 the particle count; line 2 key=value pairs with a cubic
+ * Lattice="L 0 0 0 L 0 0 0 L", an optional Origin (default 0 0 0) and
+ * Properties naming the columns (pos:R:3 required; velo:R:3, omega:R:3 and
+ * radius:R:1 optional, any others skipped); then one line per particle with
+ * exactly those columns, every real finite, every radius 0.5 (d = 1); then
+ * nothing but blank lines. Anything else is refused with one line naming
+ * the line and the problem. Physics (overlaps, the box) is checked by
+ * rgs_create_state, not here.
+ */
+#ifndef RG_XYZREAD_H
+#define RG_XYZREAD_H
+
+#include <stddef.h>
+
+#include "vec.h"
+
+typedef struct {
+    int N;         /* particles */
+    double L;      /* box side from Lattice */
+    rg_vec3 *r;    /* [N] public positions: file position - Origin - L/2 */
+    rg_vec3 *v;    /* [N] velocities, NULL when the file has no velo */
+    rg_vec3 *w;    /* [N] spins, NULL when the file has no omega */
+    /* from the comment line, NaN when absent */
+    double time, shear, shear_offset, e, beta, kappa;
+} rgx_config;
+
+/* Parse len bytes of text (no terminating NUL needed). 0 on success (c
+ * then owns arrays for rgx_free), -1 with a message. */
+int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
+              size_t errlen);
+void rgx_free(rgx_config *c); /* frees the arrays; NULL-safe */
+
+/* Fold positions that lie outside [-L/2, L/2) by no more than round-off
+ * (1e-9 L) back in: periodic in x and z, clamped in y (under shear an image
+ * in y is shifted). Positions further out are left for the engine to
+ * refuse. */
+void rgx_fold(rgx_config *c, double L);
+
+#endif
