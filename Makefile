@@ -25,7 +25,7 @@ CLI      = src/main.c $(wildcard src/cli_*.c)
 SRC      = $(filter-out $(CLI),$(wildcard src/*.c))
 HDR      = $(wildcard src/*.h)
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis
+UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint
 
 B        = build
 A        = build-asan

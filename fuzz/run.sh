@@ -25,6 +25,7 @@ if ! command -v "$CLANG" >/dev/null 2>&1; then
 fi
 O=$(pwd)/build/fuzz
 mkdir -p "$O/obj" "$O/artifacts"
+rm -f "$O"/artifacts/* # last time's findings: copied to tests/regress by now
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all"
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fno-omit-frame-pointer \
 -ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc"

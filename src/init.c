@@ -83,6 +83,9 @@ static int insert_positions(int N, double L, rg_rng *g, rg_vec3 *r)
 {
     int ng = (int)floor(L);
     if (ng > 1024) ng = 1024;
+    /* no more than about 8 N cells: a very dilute box needs no finer grid */
+    double ngmax = cbrt(8.0 * N) + 1.0;
+    if (ng > ngmax) ng = (int)ngmax;
     if (ng < 3) ng = 1; /* tiny box: test against every sphere */
     double w = L / ng;
     size_t ncell = (size_t)ng * (size_t)ng * (size_t)ng;

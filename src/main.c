@@ -578,9 +578,9 @@ static int cmd_resume(cli_run_opts *o)
             char a[64], b[64];
             cli_format_value(sp, o, a, sizeof a);
             cli_format_value(sp, ck, b, sizeof b);
-            cli_error("--%s %s differs from the checkpoint's %s = %s: a "
-                      "resumed run keeps its parameters",
-                      sp->name, a, sp->name, b);
+            cli_error("%s = %s differs from the checkpoint's %s: a resumed "
+                      "run keeps its parameters",
+                      sp->name, a, b);
             free(ck);
             rgrun_destroy(ss.run);
             return 2;

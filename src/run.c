@@ -466,6 +466,8 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
         }
         if (st != RG_OK) {
             const char *why = rgs_error(r->sim);
+            if (strncmp(why, "event ", 6) == 0) /* it names the event */
+                return fail(r, 0, "%s", why);
             return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
                         why[0] ? why : "the engine failed");
         }

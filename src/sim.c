@@ -149,6 +149,9 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->tc >= 0.0 && p->tc < 1e6))
         BAD("tc = %g is out of range: need 0 (off) <= tc < 1e6", p->tc);
     double L = rgs_box_side(p->N, p->phi);
+    if (!(L <= 1e6))
+        BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
+            "N = %d", L, p->phi, p->N);
     if (L < 3.0)
         BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
             "a lower phi (%g)", L, p->N, p->phi);
@@ -1286,10 +1289,22 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
             s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
-            s->cross_dir[i] < -1 || s->cross_dir[i] > 5) {
+            s->cross_dir[i] < -1 || s->cross_dir[i] > 5 ||
+            (s->cross_dir[i] < 0 && s->cross_t[i] < HUGE_VAL) ||
+            s->orig[i] < 0 || s->orig[i] >= s->N) {
             snprintf(err, errlen, "engine state has a corrupt particle %d", i);
             return RG_ERR_STATE;
         }
+    }
+    /* public ids: a permutation of 0..N-1 (seen[] is free scratch here) */
+    memset(s->seen, 0, (size_t)s->N / 8 + 1);
+    for (int i = 0; i < s->N; i++) {
+        int o = s->orig[i];
+        if (s->seen[o >> 3] & (1u << (o & 7))) {
+            snprintf(err, errlen, "engine state repeats particle id %d", o);
+            return RG_ERR_STATE;
+        }
+        s->seen[o >> 3] |= (unsigned char)(1u << (o & 7));
     }
     for (int c = 0; c < s->ncell; c++)
         if (s->head[c] < -1 || s->head[c] >= s->N) {
