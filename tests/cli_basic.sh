@@ -8,45 +8,15 @@
 # shellcheck disable=SC2086,SC2012
 set -u
 
-BIN=${1:-build/roughgas}
-case $BIN in
-/*) ;;
-*) BIN=$(pwd)/$BIN ;;
-esac
-if [ ! -x "$BIN" ]; then
-    echo "FAIL setup: $BIN is not an executable"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+. "$(dirname "$0")/lib.sh"
 
-T=$(mktemp -d "${TMPDIR:-/tmp}/roughgas-cli.XXXXXX") || {
-    echo "FAIL setup: mktemp -d failed"
-    echo "0 passed, 1 failed"
-    exit 1
-}
+make_tmp cli
 trap 'rm -rf "$T"' EXIT
 trap 'exit 1' HUP INT TERM
 
 PY=
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
 
-passed=0
-failed=0
-ok() {
-    passed=$((passed + 1))
-    printf 'ok   %s\n' "$1"
-}
-fail() {
-    failed=$((failed + 1))
-    printf 'FAIL %s: %s\n' "$1" "$2"
-}
-skip() {
-    printf 'skip %s: %s\n' "$1" "$2"
-}
-# report NAME WHY: ok if WHY is empty, else FAIL with WHY
-report() {
-    if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2"; fi
-}
 
 # a tiny run: a few thousand collisions, well under a second
 TINY="--N 200 --warmup 2 --collisions 5 --quiet"
@@ -535,5 +505,4 @@ fi
 report "bench --case a --scale 0.02 --json prints the case's rates" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

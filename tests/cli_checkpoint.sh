@@ -9,21 +9,8 @@
 # shellcheck disable=SC2086
 set -u
 
-BIN=${1:-build/roughgas}
-case $BIN in
-/*) ;;
-*) BIN=$(pwd)/$BIN ;;
-esac
-if [ ! -x "$BIN" ]; then
-    echo "FAIL setup: $BIN is not an executable"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
-T=$(mktemp -d "${TMPDIR:-/tmp}/roughgas-ck.XXXXXX") || {
-    echo "FAIL setup: mktemp -d failed"
-    echo "0 passed, 1 failed"
-    exit 1
-}
+. "$(dirname "$0")/lib.sh"
+make_tmp ck
 MNT=
 cleanup() {
     [ -n "$MNT" ] && umount "$MNT" 2>/dev/null
@@ -33,18 +20,6 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 1' HUP INT TERM
 
-passed=0
-failed=0
-ok() {
-    passed=$((passed + 1))
-    printf 'ok   %s\n' "$1"
-}
-fail() {
-    failed=$((failed + 1))
-    printf 'FAIL %s: %s\n' "$1" "$2"
-}
-skip() { printf 'skip %s: %s\n' "$1" "$2"; }
-report() { if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2"; fi; }
 
 rc=0
 rg() {
@@ -570,5 +545,4 @@ if start_run "$T/lock" run $P $CK --out "$T/lock"; then
 fi
 wait "$pid" 2>/dev/null
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

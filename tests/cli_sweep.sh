@@ -10,28 +10,12 @@
 # shellcheck disable=SC2086
 set -u
 
-BIN=${1:-build/roughgas}
-case $BIN in
-/*) ;;
-*) BIN=$(pwd)/$BIN ;;
-esac
-if [ ! -x "$BIN" ]; then
-    echo "FAIL setup: $BIN is not an executable"
-    echo "0 passed, 1 failed"
-    exit 1
-fi
+. "$(dirname "$0")/lib.sh"
 if ! "$BIN" sweep --help >/dev/null 2>&1; then
-    echo "FAIL setup: $BIN has no sweep command (src/main.c must dispatch" \
-        "sweep and collect to cli_sweep / cli_collect)"
-    echo "0 passed, 1 failed"
-    exit 1
+    setup_fail "$BIN has no sweep command (src/main.c must dispatch sweep and collect to cli_sweep / cli_collect)"
 fi
 
-T=$(mktemp -d "${TMPDIR:-/tmp}/roughgas-sweep.XXXXXX") || {
-    echo "FAIL setup: mktemp -d failed"
-    echo "0 passed, 1 failed"
-    exit 1
-}
+make_tmp sweep
 # background sweeps started here (killed at exit should a check fail)
 bg=
 cleanup() {
@@ -43,24 +27,6 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 1' HUP INT TERM
 
-passed=0
-failed=0
-ok() {
-    passed=$((passed + 1))
-    printf 'ok   %s\n' "$1"
-}
-fail() {
-    failed=$((failed + 1))
-    printf 'FAIL %s: %s\n' "$1" "$2"
-}
-skip() {
-    printf 'skip %s: %s\n' "$1" "$2"
-}
-# report NAME WHY [CONTEXT]: ok if WHY is empty, else FAIL with WHY and
-# CONTEXT
-report() {
-    if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2${3:-}"; fi
-}
 
 TINY="--N 200 --warmup 2 --collisions 5"
 
@@ -435,5 +401,4 @@ want=$(printf 'index\tname\tstate\n0\tN200_e0.9_beta0_seed1\tnew\n1\tN200_e0.9_b
 report "--table rows times a list, in order (--dry-run)" \
     "$why" "stderr: $(errtext "$T/err")"
 
-echo "$passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish

@@ -1,0 +1,50 @@
+# lib.sh - what the tests/cli_*.sh scripts share: the binary under test, a
+# temporary directory, and the counting of checks.
+#   usage (in a script, with the binary as $1): . "$(dirname "$0")/lib.sh"
+# Defines BIN (absolute), ok/fail/skip/report, make_tmp NAME (sets T) and
+# finish, which prints the closing "N passed, N failed" and sets the status.
+# shellcheck shell=sh disable=SC2034
+
+BIN=${1:-build/roughgas}
+case $BIN in
+/*) ;;
+*) BIN=$(pwd)/$BIN ;;
+esac
+
+# setup_fail WHY: the script cannot run at all
+setup_fail() {
+    echo "FAIL setup: $1"
+    echo "0 passed, 1 failed"
+    exit 1
+}
+[ -x "$BIN" ] || setup_fail "$BIN is not an executable"
+
+# make_tmp NAME: a fresh temporary directory in T
+make_tmp() {
+    T=$(mktemp -d "${TMPDIR:-/tmp}/roughgas-$1.XXXXXX") ||
+        setup_fail "mktemp -d failed"
+}
+
+passed=0
+failed=0
+ok() {
+    passed=$((passed + 1))
+    printf 'ok   %s\n' "$1"
+}
+fail() {
+    failed=$((failed + 1))
+    printf 'FAIL %s: %s\n' "$1" "$2"
+}
+skip() {
+    printf 'skip %s: %s\n' "$1" "$2"
+}
+# report NAME WHY [CONTEXT]: ok if WHY is empty, else FAIL with WHY and
+# CONTEXT
+report() {
+    if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2${3:-}"; fi
+}
+
+finish() {
+    echo "$passed passed, $failed failed"
+    [ "$failed" -eq 0 ]
+}
