@@ -299,6 +299,28 @@ typedef struct {
 
 static const nb_spec NB_ALL = {{-1, -1, -1}, {1, 1, 1}, -1000000};
 
+/* The x cells x0..x1 (unwrapped) of the row at offset dy from cell cx that
+ * spec sp lists, with that row's x shift sx and x velocity shift svx: the own
+ * row and rows at rest give cx + lo..hi; a sliding row (under shear) its
+ * window of four cells, or the window's end cell for an x slab, or the one
+ * cell sp->xcell. sl is the current slide s(t), k = kslide(s). */
+static inline void row_window(const rg_sim *s, int cx, int dy,
+                              const nb_spec *sp, double sl, int k, int *x0,
+                              int *x1, double *sx, double *svx)
+{
+    *x0 = cx + sp->lo[0];
+    *x1 = cx + sp->hi[0];
+    *sx = *svx = 0.0;
+    if (dy == 0 || s->vrow == 0.0) return;
+    int w0 = dy > 0 ? cx - 2 - k : cx - 1 + k;
+    *x0 = w0;
+    *x1 = w0 + 3;
+    if (sp->lo[0] == sp->hi[0]) *x0 = *x1 = sp->lo[0] > 0 ? w0 + 3 : w0;
+    if (sp->xcell > -1000000) *x0 = *x1 = sp->xcell;
+    *sx = dy * sl;
+    *svx = dy * s->vrow;
+}
+
 /* Fill out[] with the neighbour cells of (cx, cy, cz) under spec at time t;
  * returns how many. */
 static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
@@ -306,24 +328,13 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
 {
     int nc = s->nc, n = 0, k = kslide(s);
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, t) : 0.0;
-    int xslab = sp->lo[0] == sp->hi[0];
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
         double sz = wz ? wz * L : 0.0;
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-            int wy, y = wrap_cell(s, cy + dy, &wy);
-            double sy = wy ? wy * L : 0.0, sx = 0.0, svx = 0.0;
-            int x0 = cx + sp->lo[0], x1 = cx + sp->hi[0];
-            if (dy != 0 && s->vrow != 0.0) {
-                /* a sliding row: its window of four cells */
-                int w0 = dy > 0 ? cx - 2 - k : cx - 1 + k;
-                x0 = w0;
-                x1 = w0 + 3;
-                if (xslab) x0 = x1 = sp->lo[0] > 0 ? w0 + 3 : w0;
-                if (sp->xcell > -1000000) x0 = x1 = sp->xcell;
-                sx = dy * sl;
-                svx = dy * s->vrow;
-            }
+            int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
+            double sy = wy ? wy * L : 0.0, sx, svx;
+            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
             const int *row = s->head + (z * nc + y) * nc;
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
@@ -401,24 +412,15 @@ static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
      * so that empty cells cost a look-up and a branch */
-    int k = kslide(s), xslab = sp->lo[0] == sp->hi[0];
+    int k = kslide(s);
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
         double rz = ri.z - (wz ? wz * L : 0.0);
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-            int wy, y = wrap_cell(s, cy + dy, &wy);
-            double ry = ri.y - (wy ? wy * L : 0.0), sx = 0.0, svx = 0.0;
-            int x0 = cx + sp->lo[0], x1 = cx + sp->hi[0];
-            if (dy != 0 && s->vrow != 0.0) {
-                int w0 = dy > 0 ? cx - 2 - k : cx - 1 + k;
-                x0 = w0;
-                x1 = w0 + 3;
-                if (xslab) x0 = x1 = sp->lo[0] > 0 ? w0 + 3 : w0;
-                if (sp->xcell > -1000000) x0 = x1 = sp->xcell;
-                sx = dy * sl;
-                svx = dy * s->vrow;
-            }
+            int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
+            double ry = ri.y - (wy ? wy * L : 0.0), sx, svx;
+            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
             const int *row = s->head + (z * nc + y) * nc;
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
