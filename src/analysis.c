@@ -1328,3 +1328,87 @@ rga_status rga_corr_result(const rga_corr *c, rga_corr_bin *out, double C2[3])
     }
     return RGA_OK;
 }
+
+/* ======================================================================
+ * Accumulator state as arrays of doubles, for checkpoints: what the
+ * accumulators have summed, not their fixed set-up (given at creation).
+ */
+static size_t hist_state_len(const rga_hist *h) { return 4 + (size_t)h->nbin; }
+
+static double *hist_state_get(const rga_hist *h, double *p)
+{
+    *p++ = h->under;
+    *p++ = h->over;
+    *p++ = h->nan;
+    *p++ = h->total;
+    memcpy(p, h->count, (size_t)h->nbin * sizeof *p);
+    return p + h->nbin;
+}
+
+static const double *hist_state_set(rga_hist *h, const double *p)
+{
+    h->under = *p++;
+    h->over = *p++;
+    h->nan = *p++;
+    h->total = *p++;
+    memcpy(h->count, p, (size_t)h->nbin * sizeof *p);
+    return p + h->nbin;
+}
+
+size_t rga_hist_state_len(const rga_hist *h) { return hist_state_len(h); }
+void rga_hist_state_get(const rga_hist *h, double *out)
+{
+    hist_state_get(h, out);
+}
+void rga_hist_state_set(rga_hist *h, const double *in) { hist_state_set(h, in); }
+
+size_t rga_vdf3_state_len(const rga_vdf3 *v)
+{
+    size_t n = 0;
+    for (int a = 0; a < 3; a++) n += NSUM + hist_state_len(v->c[a]->h);
+    return n;
+}
+
+void rga_vdf3_state_get(const rga_vdf3 *v, double *out)
+{
+    for (int a = 0; a < 3; a++) {
+        memcpy(out, v->c[a]->s, NSUM * sizeof *out);
+        out = hist_state_get(v->c[a]->h, out + NSUM);
+    }
+}
+
+void rga_vdf3_state_set(rga_vdf3 *v, const double *in)
+{
+    for (int a = 0; a < 3; a++) {
+        memcpy(v->c[a]->s, in, NSUM * sizeof *in);
+        in = hist_state_set(v->c[a]->h, in + NSUM);
+    }
+}
+
+size_t rga_corr_state_len(const rga_corr *c) { return 6 + 8 * (size_t)c->nbin; }
+
+void rga_corr_state_get(const rga_corr *c, double *p)
+{
+    size_t nb = (size_t)c->nbin;
+    *p++ = c->nconf;
+    *p++ = c->ideal;
+    *p++ = c->nc;
+    for (int a = 0; a < 3; a++) *p++ = c->c2[a];
+    memcpy(p, c->pairs, nb * sizeof *p);
+    memcpy(p + nb, c->vpairs, nb * sizeof *p);
+    memcpy(p + 2 * nb, c->sum, 3 * nb * sizeof *p);
+    memcpy(p + 5 * nb, c->sum2, 3 * nb * sizeof *p);
+}
+
+void rga_corr_state_set(rga_corr *c, const double *p)
+{
+    size_t nb = (size_t)c->nbin;
+    c->nconf = *p++;
+    c->ideal = *p++;
+    c->nc = *p++;
+    for (int a = 0; a < 3; a++) c->c2[a] = *p++;
+    memcpy(c->pairs, p, nb * sizeof *p);
+    memcpy(c->vpairs, p + nb, nb * sizeof *p);
+    memcpy(c->sum, p + 2 * nb, 3 * nb * sizeof *p);
+    memcpy(c->sum2, p + 5 * nb, 3 * nb * sizeof *p);
+}

@@ -51,6 +51,8 @@
 #ifndef RG_ANALYSIS_H
 #define RG_ANALYSIS_H
 
+#include <stddef.h>
+
 #include "vec.h"
 
 typedef enum {
@@ -446,5 +448,20 @@ rga_status rga_corr_result(const rga_corr *c, rga_corr_bin *out, double C2[3]);
  * partner's image below is used (dy -= L, dx -= delta), if dy < -L/2 the one
  * above (dy += L, dx += delta); then the minimum image in x and z. */
 rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, double L, double delta);
+
+/* ------------------------------------------------------------------------
+ * What an accumulator has summed, as doubles, for checkpoints: *_state_len
+ * doubles; *_state_set restores them into an accumulator created with the
+ * same set-up (scale, range, bins), which the caller guarantees.
+ */
+size_t rga_hist_state_len(const rga_hist *h);
+void rga_hist_state_get(const rga_hist *h, double *out);
+void rga_hist_state_set(rga_hist *h, const double *in);
+size_t rga_vdf3_state_len(const rga_vdf3 *v);
+void rga_vdf3_state_get(const rga_vdf3 *v, double *out);
+void rga_vdf3_state_set(rga_vdf3 *v, const double *in);
+size_t rga_corr_state_len(const rga_corr *c);
+void rga_corr_state_get(const rga_corr *c, double *out);
+void rga_corr_state_set(rga_corr *c, const double *in);
 
 #endif

@@ -16,6 +16,7 @@
 
 #include "analysis.h"
 #include "output.h"
+#include "wire.h"
 
 #define MAXBLOCK 64
 
@@ -30,6 +31,7 @@ struct rgco {
     rga_hist *cos2, *cosp, *hphi, *hT, *htheta;
     rga_vdf3 *vC[MAXBLOCK], *vO[MAXBLOCK]; /* one block each */
     rg_vec3 sC, sO;      /* first-estimate sigmas of C and Omega */
+    double T1, th1;      /* first cell-wise T and theta (histogram ranges) */
     rga_corr *corr;      /* NULL when corr_every = 0 or the box is small */
     int corr_n;          /* configurations in corr */
     double *t, *lam, *Tc, *thc; /* [cap] the per-configuration series */
@@ -136,6 +138,8 @@ static rg_vec3 component_sigma(int N, const rg_vec3 *X)
     return rgv_make(sd[0], sd[1], sd[2]);
 }
 
+static int make_cell_hists(rgco *o, char *err, size_t len);
+
 /* The first configuration fixes the histogram scales. */
 static int first_setup(rgco *o, char *err, size_t len)
 {
@@ -149,12 +153,18 @@ static int first_setup(rgco *o, char *err, size_t len)
             snprintf(err, len, "cell observer: out of memory");
             return -1;
         }
-    double T1 = o->cells->T_mean, th1 = o->cells->theta_mean;
-    if (!(T1 > 0)) T1 = 1.0;
-    if (!(th1 > 0)) th1 = 1.0;
-    /* cell temperatures spread widely with ten particles a cell */
-    if (rga_hist_create(0.0, 8.0 * T1, 160, &o->hT) != RGA_OK ||
-        rga_hist_create(0.0, 8.0 * th1, 160, &o->htheta) != RGA_OK) {
+    o->T1 = o->cells->T_mean;
+    o->th1 = o->cells->theta_mean;
+    if (!(o->T1 > 0)) o->T1 = 1.0;
+    if (!(o->th1 > 0)) o->th1 = 1.0;
+    return make_cell_hists(o, err, len);
+}
+
+/* cell temperatures spread widely with ten particles a cell: 8x the first */
+static int make_cell_hists(rgco *o, char *err, size_t len)
+{
+    if (rga_hist_create(0.0, 8.0 * o->T1, 160, &o->hT) != RGA_OK ||
+        rga_hist_create(0.0, 8.0 * o->th1, 160, &o->htheta) != RGA_OK) {
         snprintf(err, len, "cell observer: out of memory");
         return -1;
     }
@@ -191,6 +201,136 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     }
     o->n++;
     return 0;
+}
+
+/* ---------------- checkpoint state ---------------- */
+
+static void put_vec(rgw_out *w, rg_vec3 a)
+{
+    rgw_f64(w, a.x);
+    rgw_f64(w, a.y);
+    rgw_f64(w, a.z);
+}
+
+static rg_vec3 get_vec(rgw_in *in)
+{
+    double x = rgw_get_f64(in), y = rgw_get_f64(in), z = rgw_get_f64(in);
+    return rgv_make(x, y, z);
+}
+
+/* A counted block of doubles from an accumulator. */
+#define PUT_STATE(w, obj, lenf, getf)                                       \
+    do {                                                                    \
+        size_t n_ = lenf(obj);                                              \
+        rgw_u64(w, n_);                                                     \
+        if ((w)->buf) {                                                     \
+            double *tmp_ = malloc(n_ * sizeof *tmp_); /* aligned */         \
+            if (tmp_) getf(obj, tmp_);                                      \
+            else memset((w)->buf + (w)->pos, 0xff, n_ * sizeof(double));    \
+            if (tmp_) rgw_put(w, tmp_, n_ * sizeof *tmp_);                  \
+            else (w)->pos += n_ * sizeof(double);                           \
+            free(tmp_);                                                     \
+        } else {                                                            \
+            (w)->pos += n_ * sizeof(double);                                \
+        }                                                                   \
+    } while (0)
+
+void rgco_state_put(const rgco *o, rgw_out *w)
+{
+    rgw_u64(w, o->n);
+    rgw_u64(w, (uint64_t)o->corr_n);
+    size_t n = o->n < o->cap ? o->n : o->cap;
+    for (size_t k = 0; k < n; k++) {
+        rgw_f64(w, o->t[k]);
+        rgw_f64(w, o->lam[k]);
+        rgw_f64(w, o->Tc[k]);
+        rgw_f64(w, o->thc[k]);
+    }
+    PUT_STATE(w, o->cos2, rga_hist_state_len, rga_hist_state_get);
+    PUT_STATE(w, o->cosp, rga_hist_state_len, rga_hist_state_get);
+    PUT_STATE(w, o->hphi, rga_hist_state_len, rga_hist_state_get);
+    if (o->corr) PUT_STATE(w, o->corr, rga_corr_state_len, rga_corr_state_get);
+    if (o->n == 0) return;
+    put_vec(w, o->sC);
+    put_vec(w, o->sO);
+    rgw_f64(w, o->T1);
+    rgw_f64(w, o->th1);
+    PUT_STATE(w, o->hT, rga_hist_state_len, rga_hist_state_get);
+    PUT_STATE(w, o->htheta, rga_hist_state_len, rga_hist_state_get);
+    for (int b = 0; b < o->c.blocks; b++) {
+        PUT_STATE(w, o->vC[b], rga_vdf3_state_len, rga_vdf3_state_get);
+        PUT_STATE(w, o->vO[b], rga_vdf3_state_len, rga_vdf3_state_get);
+    }
+}
+
+/* Take a counted block of exactly want doubles; NULL when it does not fit. */
+static const double *take_state(rgw_in *in, size_t want)
+{
+    uint64_t n = rgw_get_u64(in);
+    if (in->bad || n != want) {
+        in->bad = 1;
+        return NULL;
+    }
+    return rgw_take(in, want * sizeof(double));
+}
+
+#define GET_STATE(in, obj, lenf, setf)                                      \
+    do {                                                                    \
+        const double *p_ = take_state(in, lenf(obj));                       \
+        if (!p_) goto bad;                                                  \
+        double *tmp_ = malloc(lenf(obj) * sizeof *tmp_);                    \
+        if (!tmp_) goto bad;                                                \
+        memcpy(tmp_, p_, lenf(obj) * sizeof *tmp_); /* aligned copy */      \
+        setf(obj, tmp_);                                                    \
+        free(tmp_);                                                         \
+    } while (0)
+
+int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
+{
+    uint64_t n = rgw_get_u64(in), cn = rgw_get_u64(in);
+    if (in->bad || n > (uint64_t)1e12 || cn > n) goto bad;
+    o->n = (size_t)n;
+    o->corr_n = (int)cn;
+    size_t m = o->n < o->cap ? o->n : o->cap;
+    for (size_t k = 0; k < m; k++) {
+        o->t[k] = rgw_get_f64(in);
+        o->lam[k] = rgw_get_f64(in);
+        o->Tc[k] = rgw_get_f64(in);
+        o->thc[k] = rgw_get_f64(in);
+    }
+    GET_STATE(in, o->cos2, rga_hist_state_len, rga_hist_state_set);
+    GET_STATE(in, o->cosp, rga_hist_state_len, rga_hist_state_set);
+    GET_STATE(in, o->hphi, rga_hist_state_len, rga_hist_state_set);
+    if (o->corr) GET_STATE(in, o->corr, rga_corr_state_len, rga_corr_state_set);
+    if (o->n == 0) return in->bad ? -1 : 0;
+    o->sC = get_vec(in);
+    o->sO = get_vec(in);
+    o->T1 = rgw_get_f64(in);
+    o->th1 = rgw_get_f64(in);
+    if (in->bad || !(o->T1 > 0) || !(o->th1 > 0) || !(o->sC.x > 0) ||
+        !(o->sC.y > 0) || !(o->sC.z > 0) || !(o->sO.x > 0) || !(o->sO.y > 0) ||
+        !(o->sO.z > 0) || !isfinite(o->T1 + o->th1))
+        goto bad;
+    if (make_cell_hists(o, err, len) != 0) return -1;
+    for (int b = 0; b < o->c.blocks; b++)
+        if (rga_vdf3_create(o->sC, o->c.vdf_range, o->c.vdf_bins, &o->vC[b]) !=
+                RGA_OK ||
+            rga_vdf3_create(o->sO, o->c.vdf_range, o->c.vdf_bins, &o->vO[b]) !=
+                RGA_OK) {
+            snprintf(err, len, "cell observer: out of memory");
+            return -1;
+        }
+    GET_STATE(in, o->hT, rga_hist_state_len, rga_hist_state_set);
+    GET_STATE(in, o->htheta, rga_hist_state_len, rga_hist_state_set);
+    for (int b = 0; b < o->c.blocks; b++) {
+        GET_STATE(in, o->vC[b], rga_vdf3_state_len, rga_vdf3_state_set);
+        GET_STATE(in, o->vO[b], rga_vdf3_state_len, rga_vdf3_state_set);
+    }
+    if (in->bad) goto bad;
+    return 0;
+bad:
+    snprintf(err, len, "corrupt cell-observer state");
+    return -1;
 }
 
 /* The blocks merged into one accumulator of scale sc (caller destroys). */

@@ -23,6 +23,7 @@
 
 #include "stats.h"
 #include "vec.h"
+#include "wire.h"
 
 typedef struct {
     int cells;         /* cells per side, 1..100 (default 10) */
@@ -65,6 +66,12 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
              double delta, double t, char *err, size_t len);
 
 void rgco_result(const rgco *o, rgco_summary *res);
+
+/* Everything accumulated, for checkpoints: rgco_state_put appends it to w;
+ * rgco_state_get reads it into an observer created with the same arguments
+ * (0, or -1 with a message when the bytes are corrupt). */
+void rgco_state_put(const rgco *o, rgw_out *w);
+int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
 
 /* Write the data files of the figures into dir (atomically): cell_series.tsv,
  * hist_cos2psi.tsv, hist_cospsi.tsv, hist_phi.tsv, hist_T.tsv,

@@ -397,6 +397,7 @@ static int write_results(const session *ss, const rgck_meta *m)
               rgout_profile(dir, run, err, sizeof err) != 0 ||
               rgout_xyz(dir, "final.xyz", rgrun_sim(run), err, sizeof err) !=
                   0 ||
+              rgco_write(rgrun_cells(run), dir, err, sizeof err) != 0 ||
               rgout_summary(dir, run, &res, &tm, err, sizeof err) != 0;
     if (bad) {
         cli_error("%s", err);

@@ -165,6 +165,26 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "collision_rate", res->collision_rate);
     kv_num(f, "collision_rate_err", res->collision_rate_err);
     kv_num(f, "dissipation_rate", res->dissipation_rate);
+    /* the paper's cell-wise statistics (cellobs.h) */
+    const rgco_summary *cs = &res->cells;
+    kv_num(f, "Lambda_cell", cs->Lambda.mean);
+    kv_num(f, "Lambda_cell_err", cs->Lambda.err);
+    kv_num(f, "T_cell", cs->T.mean);
+    kv_num(f, "T_cell_err", cs->T.err);
+    kv_num(f, "theta_cell", cs->theta.mean);
+    kv_num(f, "theta_cell_err", cs->theta.err);
+    kv_num(f, "theta_over_T_cell", cs->theta_over_T.mean);
+    kv_num(f, "theta_over_T_cell_err", cs->theta_over_T.err);
+    kv_num(f, "alpha_C", cs->alpha_C);
+    kv_num(f, "alpha_C_err", cs->alpha_C_err);
+    kv_num(f, "gamma_C", cs->gamma_C);
+    kv_num(f, "gamma_C_err", cs->gamma_C_err);
+    kv_num(f, "alpha_Omega", cs->alpha_Omega);
+    kv_num(f, "alpha_Omega_err", cs->alpha_Omega_err);
+    kv_num(f, "gamma_Omega", cs->gamma_Omega);
+    kv_num(f, "gamma_Omega_err", cs->gamma_Omega_err);
+    kv_num(f, "flatness_C", cs->flatness_C[3]);
+    kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
     fprintf(f, "\n}\n");

@@ -8,6 +8,8 @@
  */
 #include "run.h"
 
+#include "cellobs.h"
+
 #include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
@@ -22,6 +24,7 @@
 struct rg_run {
     rg_run_config c;
     rg_sim *sim;
+    rgco *cells;           /* the paper's cell-wise observables (measured) */
     int N;
     double V;              /* box volume */
     rg_vec3 *r, *v, *w;    /* scratch arrays for samples */
@@ -169,6 +172,7 @@ void rgrun_destroy(rg_run *r)
 {
     if (!r) return;
     rgs_destroy(r->sim);
+    rgco_destroy(r->cells);
     free(r->r);
     free(r->v);
     free(r->w);
@@ -260,6 +264,14 @@ static rg_status take_sample(rg_run *r)
         for (int i = 0; i < r->N; i++) r->v[i] = rgv_scale(r->v[i], s1);
         rgo_profile_add(r->N, r->r, r->v, L, r->c.profile_bins, r->prof_sum,
                         r->prof_count);
+        if (r->cells) {
+            char why[256];
+            for (int i = 0; i < r->N; i++) r->w[i] = rgv_scale(r->w[i], s1);
+            if (rgco_add(r->cells, r->r, r->v, r->w, rgs_shear_offset(r->sim),
+                         r->t_true, why, sizeof why) != 0)
+                return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
+                            why);
+        }
     }
     /* keep event times small; then rescale a cooling gas if it is due */
     rgs_rebase(r->sim);
@@ -321,9 +333,27 @@ static rg_status run_alloc(const rg_run_config *c, rg_run **out, char *err,
     return RG_OK;
 }
 
+/* The cell-wise observer of the measured samples (its box from the
+ * configuration, so that a checkpoint can rebuild it before the engine). */
+static rg_status cells_create(rg_run *r, char *err, size_t len)
+{
+    rgco_config cc;
+    rgco_config_default(&cc);
+    /* the paper: about ten particles a cell (10^3 cells at N = 8000) */
+    int n = (int)lround(cbrt(r->N / 8.0));
+    cc.cells = n < 1 ? 1 : n > 100 ? 100 : n;
+    size_t expected = (size_t)(r->c.collisions / r->c.sample_every) + 2;
+    double L = rgs_box_side(r->c.p.N, r->c.p.phi);
+    if (rgco_create(&cc, r->N, L, r->c.p.shear, r->c.p.kappa, expected,
+                    &r->cells, err, len) != 0)
+        return RG_ERR_NOMEM;
+    return RG_OK;
+}
+
 /* The engine is in place: the initial sample, the first targets. */
 static rg_status run_start(rg_run *r, char *err, size_t len)
 {
+    if (cells_create(r, err, len) != RG_OK) return RG_ERR_NOMEM;
     double L = rgs_L(r->sim);
     r->V = L * L * L;
     r->measuring = r->coll_warm == 0;
@@ -676,6 +706,7 @@ static void raw_put(const rg_run *r, rgw_out *w)
         rgw_i64(w, r->samples[k].measuring);
         for (int j = 0; j < SAMPLE_DOUBLES; j++) rgw_f64(w, x[j]);
     }
+    rgco_state_put(r->cells, w);
     size_t elen = rgs_raw_size(r->sim);
     rgw_u64(w, elen);
     if (w->buf) rgs_raw_write(r->sim, w->buf + w->pos);
@@ -816,6 +847,13 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
             REFUSE("corrupt run state: sample %" PRIu64, k);
     }
     r->nsample = (size_t)ns;
+    if (cells_create(r, why, sizeof why) != RG_OK) {
+        snprintf(err, errlen, "%s", why);
+        st = RG_ERR_NOMEM;
+        goto out;
+    }
+    if (rgco_state_get(r->cells, &in, why, sizeof why) != 0)
+        REFUSE("corrupt run state: %s", why);
     uint64_t elen = rgw_get_u64(&in);
     if (in.bad) REFUSE("truncated run state");
     if (elen != len - in.pos)
@@ -961,6 +999,8 @@ static size_t measured_series(const rg_run *r, size_t off, double *out)
     return m;
 }
 
+const rgco *rgrun_cells(const rg_run *r) { return r->cells; }
+
 void rgrun_result(const rg_run *r, rg_result *res)
 {
     memset(res, 0, sizeof *res);
@@ -1058,4 +1098,5 @@ void rgrun_result(const rg_run *r, rg_result *res)
                              "from the first half by more than 5%: lengthen "
                              "the warm-up";
     }
+    if (r->cells) rgco_result(r->cells, &res->cells);
 }

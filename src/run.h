@@ -32,6 +32,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "cellobs.h"
 #include "observe.h"
 #include "sim.h"
 #include "stats.h"
@@ -81,6 +82,7 @@ typedef struct {
     const char *state;       /* "sheared steady state", "heating", ... */
     const char *reason;      /* one sentence on why steady is what it is */
     int rescales;            /* how often velocities were rescaled */
+    rgco_summary cells;      /* the paper's cell-wise results (cellobs.h) */
     double T_drift;          /* (T second half - T first half) / T */
 } rg_result;
 
@@ -142,5 +144,9 @@ int rgrun_profile(const rg_run *r, double *y, double *vx);
 
 /* Averages over the measured samples. */
 void rgrun_result(const rg_run *r, rg_result *res);
+
+/* The cell-wise observer of the measured samples: its data files are written
+ * with rgco_write. */
+const rgco *rgrun_cells(const rg_run *r);
 
 #endif

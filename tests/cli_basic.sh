@@ -302,11 +302,13 @@ mkdir "$T/save"
 cp "$D1"/* "$T/save/" 2>/dev/null
 # cmp_saved: empty if the files of D1 equal the saved copies
 cmp_saved() {
-    for f in summary.json timeseries.tsv profile.tsv final.xyz; do
-        cmp -s "$T/save/$f" "$D1/$f" || printf '%s changed; ' "$f"
+    for p in "$T"/save/*; do
+        f=${p##*/}
+        cmp -s "$p" "$D1/$f" || printf '%s changed; ' "$f"
     done
     n=$(ls "$D1" 2>/dev/null | wc -l | tr -d ' ')
-    [ "$n" -eq 4 ] || printf '%s files in the directory, want 4; ' "$n"
+    n0=$(ls "$T/save" | wc -l | tr -d ' ')
+    [ "$n" -eq "$n0" ] || printf '%s files in the directory, want %s; ' "$n" "$n0"
 }
 
 rg run $TINY --seed 9 --out "$D1"
