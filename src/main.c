@@ -420,8 +420,16 @@ static int write_results(const session *ss, const rgck_meta *m)
     printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
            res.theta_over_T.mean, res.theta_over_T.err,
            rgc_theta_over_T_theory(p->kappa, p->beta));
-    printf("  Lambda         %.5g +- %.2g   (1/3 uncorrelated)\n",
+    printf("  Lambda         %.5g +- %.2g   (global C and Omega; 1/3 "
+           "uncorrelated)\n",
            res.Lambda.mean, res.Lambda.err);
+    printf("  Lambda (cells) %.5g +- %.2g   (the paper's cell-wise C and "
+           "Omega)\n",
+           res.cells.Lambda.mean, res.cells.Lambda.err);
+    printf("  tail exponents alpha_C %.4g +- %.2g, alpha_Omega %.4g +- %.2g "
+           "(2: Gaussian)\n",
+           res.cells.alpha_C, res.cells.alpha_C_err, res.cells.alpha_Omega,
+           res.cells.alpha_Omega_err);
     printf("  T_xx T_yy T_zz %.5g %.5g %.5g   T_xy %.5g\n", res.Txx.mean,
            res.Tyy.mean, res.Tzz.mean, res.Txy.mean);
     printf("  P_xx P_yy P_zz %.5g %.5g %.5g   P_xy %.5g\n", res.P[0][0],
@@ -434,7 +442,7 @@ static int write_results(const session *ss, const rgck_meta *m)
            tm.cpu_seconds > 0 ? (double)rgs_collisions(sim) / tm.cpu_seconds
                               : (double)NAN);
     printf("  output         %s/{summary.json,timeseries.tsv,profile.tsv,"
-           "final.xyz}\n",
+           "final.xyz} and the cell-wise data files\n",
            dir);
     if (rgrun_ended_early(run))
         fprintf(stderr,
