@@ -17,6 +17,9 @@ double cli_wall_seconds(void);
 int cli_parse_double(const char *s, double *out);
 int cli_parse_long(const char *s, long long *out);
 
+/* A duration in seconds as "m:ss" or "XhYYm" ("?" when unknown). */
+void cli_format_hms(double s, char *buf, size_t len);
+
 /* Print "roughgas: <message>" on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -40,6 +40,19 @@ int cli_parse_double(const char *s, double *out)
     return 0;
 }
 
+void cli_format_hms(double s, char *buf, size_t len)
+{
+    if (!isfinite(s) || s < 0) {
+        snprintf(buf, len, "?");
+        return;
+    }
+    long t = (long)(s + 0.5);
+    if (t >= 3600)
+        snprintf(buf, len, "%ldh%02ldm", t / 3600, (t / 60) % 60);
+    else
+        snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
+}
+
 int cli_parse_long(const char *s, long long *out)
 {
     char *end;

@@ -1179,19 +1179,6 @@ typedef struct {
     size_t n_fail_names;
 } runner;
 
-static void format_hms(double s, char *buf, size_t len)
-{
-    if (!isfinite(s) || s < 0) {
-        snprintf(buf, len, "?");
-        return;
-    }
-    long t = (long)(s + 0.5);
-    if (t >= 3600)
-        snprintf(buf, len, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-    else
-        snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
-}
-
 /* Wall time left: the mean time of the complete points for every point
  * waiting or running (less what the running ones have had), spread over
  * the job slots. */
@@ -1212,8 +1199,8 @@ static void progress(const runner *r, const char *head)
 {
     double now = wall_now();
     char el[32], left[32];
-    format_hms(now - r->t_start, el, sizeof el);
-    format_hms(time_left(r, now), left, sizeof left);
+    cli_format_hms(now - r->t_start, el, sizeof el);
+    cli_format_hms(time_left(r, now), left, sizeof left);
     fprintf(stderr,
             "roughgas sweep: %s%zu/%zu complete, %d running, %zu failed, %zu "
             "waiting; %s elapsed, %s left\n",
@@ -1404,7 +1391,7 @@ static void finish_point(runner *r, slot *sl, int st, int stopping)
             if (wall < 60)
                 snprintf(t, sizeof t, "%.2g s", wall);
             else
-                format_hms(wall, t, sizeof t);
+                cli_format_hms(wall, t, sizeof t);
             snprintf(head, sizeof head, "done   %s in %s | ", g->name[i], t);
             progress(r, head);
         }
@@ -1524,7 +1511,7 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
      * last point, is not lost but has nothing left to stop */
     size_t left = r->waiting + r->stopped;
     char el[32];
-    format_hms(wall_now() - r->t_start, el, sizeof el);
+    cli_format_hms(wall_now() - r->t_start, el, sizeof el);
     if (stopping) {
         fprintf(stderr,
                 "roughgas sweep: stopped by %s after %s: %zu/%zu complete, "

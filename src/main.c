@@ -177,19 +177,6 @@ static int lock_dir(const char *dir)
 /* ------------------------------------------------------------------ */
 /* progress                                                            */
 
-static void format_hms(double s, char *buf, size_t len)
-{
-    if (!isfinite(s) || s < 0) {
-        snprintf(buf, len, "?");
-        return;
-    }
-    long t = (long)(s + 0.5);
-    if (t >= 3600)
-        snprintf(buf, len, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-    else
-        snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
-}
-
 /* One run session: the run, its directory, the time spent before. */
 typedef struct {
     const char *dir;
@@ -227,7 +214,7 @@ static void show_progress(const session *ss, int tty, int final)
     if (frac > 1) frac = 1;
     double done_here = total > 0 ? (cpp - ss->cpp0) / total : 0;
     char eta[32];
-    format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
+    cli_format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
                eta, sizeof eta);
     const char *stage = cpp < rgrun_config(run)->warmup ? "warm-up" : "measure";
     if (tty) {
