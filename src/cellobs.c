@@ -28,6 +28,7 @@ struct rgco {
     size_t n;            /* configurations added */
     rga_cells *cells;
     rg_vec3 *C, *Om;     /* [N] cell-wise peculiar velocities and spins */
+    rg_vec3 *X;          /* [N] C or Omega standardised for the VDFs */
     rga_hist *cos2, *cosp, *hphi, *hT, *htheta;
     rga_vdf3 *vC[MAXBLOCK], *vO[MAXBLOCK]; /* one block each */
     rg_vec3 sC, sO;      /* first-estimate sigmas of C and Omega */
@@ -55,6 +56,7 @@ void rgco_destroy(rgco *o)
     rga_cells_destroy(o->cells);
     free(o->C);
     free(o->Om);
+    free(o->X);
     rga_hist_destroy(o->cos2);
     rga_hist_destroy(o->cosp);
     rga_hist_destroy(o->hphi);
@@ -94,11 +96,12 @@ int rgco_create(const rgco_config *c, int N, double L, double shear,
     o->cap = o->expected + 16;
     o->C = malloc((size_t)N * sizeof *o->C);
     o->Om = malloc((size_t)N * sizeof *o->Om);
+    o->X = malloc((size_t)N * sizeof *o->X);
     o->t = malloc(o->cap * sizeof *o->t);
     o->lam = malloc(o->cap * sizeof *o->lam);
     o->Tc = malloc(o->cap * sizeof *o->Tc);
     o->thc = malloc(o->cap * sizeof *o->thc);
-    if (!o->C || !o->Om || !o->t || !o->lam || !o->Tc || !o->thc) goto nomem;
+    if (!o->C || !o->Om || !o->X || !o->t || !o->lam || !o->Tc || !o->thc) goto nomem;
     if (rga_cells_create(c->cells, N, 0, &o->cells) != RGA_OK ||
         rga_hist_create(0.0, 1.0, 50, &o->cos2) != RGA_OK ||
         rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RGA_OK)
@@ -139,6 +142,20 @@ static rg_vec3 component_sigma(int N, const rg_vec3 *X)
 }
 
 static int make_cell_hists(rgco *o, char *err, size_t len);
+
+/* X = Y scaled component by component so that its standard deviation is
+ * the first configuration's, ref: the VDFs pool x = Y / sigma(t) with each
+ * configuration's own sigma(t), so that a gas whose temperature drifts
+ * (heating at e = 1, beta = +-1) is not read as a mixture of Gaussians of
+ * different widths; in a steady state sigma(t) hardly varies and this
+ * changes nothing. */
+static void standardise(int N, const rg_vec3 *Y, rg_vec3 ref, rg_vec3 *X)
+{
+    rg_vec3 s = component_sigma(N, Y);
+    double fx = ref.x / s.x, fy = ref.y / s.y, fz = ref.z / s.z;
+    for (int i = 0; i < N; i++)
+        X[i] = rgv_make(Y[i].x * fx, Y[i].y * fy, Y[i].z * fz);
+}
 
 /* The first configuration fixes the histogram scales. */
 static int first_setup(rgco *o, char *err, size_t len)
@@ -184,8 +201,10 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     rga_cells_hist(o->cells, o->hphi, o->hT, o->htheta);
     size_t b = o->n * (size_t)o->c.blocks / o->expected;
     if (b >= (size_t)o->c.blocks) b = (size_t)o->c.blocks - 1;
-    rga_vdf3_add(o->vC[b], o->N, o->C);
-    rga_vdf3_add(o->vO[b], o->N, o->Om);
+    standardise(o->N, o->C, o->sC, o->X);
+    rga_vdf3_add(o->vC[b], o->N, o->X);
+    standardise(o->N, o->Om, o->sO, o->X);
+    rga_vdf3_add(o->vO[b], o->N, o->X);
     if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
         if (rga_corr_add(o->corr, o->N, r, o->C, delta) != RGA_OK) {
             snprintf(err, len, "cell observer: correlation pass failed");
@@ -446,6 +465,9 @@ static int write_vdf(const rgco *o, const char *dir, const char *name,
     fprintf(a.f,
             "# %s, cell-wise; x = value / sigma, P normalised to P(0) = 1, "
             "dP = P - exp(-x^2/2)\n"
+            "# each configuration standardised by its own sigma(t) per "
+            "component; the sigma column is in units of the first "
+            "configuration's\n"
             "# blocks (gnuplot index): 0 x, 1 y, 2 z, 3 pooled\n"
             "# x\tP\terr\tdP\tcount\tsigma\tflatness\n",
             what);

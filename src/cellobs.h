@@ -8,7 +8,10 @@
  * paper's figures need: Lambda(t) = <cos^2 Psi> with the distributions of
  * cos^2 Psi and cos Psi; distributions over cells of the local volume
  * fraction, T and theta; the VDFs of every component of C and Omega, kept in
- * independent blocks so that the tail-fit exponents get error bars;
+ * independent blocks so that the tail-fit exponents get error bars (each
+ * configuration enters them standardised by its own standard deviation per
+ * component, so that a gas whose temperature drifts is not read as a
+ * mixture of Gaussians of different widths);
  * G_CC(r) and g(r) through the Lees-Edwards images every corr_every
  * configurations. The estimators are those of analysis.h.
  *

@@ -83,6 +83,52 @@ static void ideal_gas(void)
     rgco_destroy(NULL);
 }
 
+/* A heating gas: Gaussian configurations whose width grows 3x over the run
+ * (as at e = 1, beta = 1 under shear). Each configuration enters the VDFs
+ * standardised by its own sigma, so the tails stay Gaussian; pooled raw
+ * they would be a mixture of widths with flatness near 3.8. */
+static void heating_gas(void)
+{
+    const int N = 4000, nconf = 48;
+    const double L = 59.4, shear = 1.0, kappa = 0.4;
+    rg_rng g;
+    rgrng_seed(&g, 77);
+    rgco_config c;
+    rgco_config_default(&c);
+    c.corr_every = 0;
+    rgco *o = NULL;
+    char err[256];
+    CHECK(rgco_create(&c, N, L, shear, kappa, nconf, &o, err, sizeof err) == 0,
+          "%s", err);
+    if (!o) return;
+    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
+            *w = malloc((size_t)N * sizeof *w);
+    for (int k = 0; k < nconf; k++) {
+        double s = 1.0 + 2.0 * k / (nconf - 1);
+        for (int i = 0; i < N; i++) {
+            r[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
+                            (rgrng_uniform(&g) - 0.5) * L,
+                            (rgrng_uniform(&g) - 0.5) * L);
+            v[i] = rgv_make(2.7 * s * rgrng_normal(&g) + shear * r[i].y,
+                            1.9 * s * rgrng_normal(&g), 1.9 * s * rgrng_normal(&g));
+            w[i] = rgv_make(4.1 * s * rgrng_normal(&g), 4.1 * s * rgrng_normal(&g),
+                            4.1 * s * rgrng_normal(&g) - 0.5 * shear);
+        }
+        CHECK(rgco_add(o, r, v, w, 3.3, k, err, sizeof err) == 0, "%s", err);
+    }
+    rgco_summary res;
+    rgco_result(o, &res);
+    CHECK_NEAR(res.flatness_C[3], 3.0, 0.08, "flatness of C");
+    CHECK_NEAR(res.flatness_Omega[3], 3.0, 0.08, "flatness of Omega");
+    CHECK_NEAR(res.alpha_C, 2.0, 0.04 + 4 * res.alpha_C_err, "alpha_C");
+    CHECK_NEAR(res.alpha_Omega, 2.0, 0.04 + 4 * res.alpha_Omega_err,
+               "alpha_Omega");
+    free(r);
+    free(v);
+    free(w);
+    rgco_destroy(o);
+}
+
 static void bad_config(void)
 {
     rgco_config c;
@@ -99,6 +145,7 @@ int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"cellobs_ideal_gas", ideal_gas},
+        {"cellobs_heating_gas", heating_gas},
         {"cellobs_bad_config", bad_config},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
