@@ -2,12 +2,14 @@
 # Installs the Debian packages roughgas needs, if any is missing:
 #   gcc, make       to build
 #   libinih-dev     INI config files (roughgas run config.ini)
+#   gnuplot-nox     the figures of roughgas paper (PNG and SVG, no X11)
 # Runs apt-get as root, or through sudo when not root.
 set -eu
 need=""
 command -v gcc >/dev/null 2>&1 || need="$need gcc"
 command -v make >/dev/null 2>&1 || need="$need make"
 [ -f /usr/include/ini.h ] || need="$need libinih-dev"
+command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
 [ -z "$need" ] && exit 0
 echo "roughgas: installing Debian packages:$need" >&2
 if [ "$(id -u)" -eq 0 ]; then

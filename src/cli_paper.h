@@ -1,0 +1,49 @@
+/*
+ * cli_paper.h - `roughgas paper` (the runs, figures and report of Gayen &
+ * Alam 2008) and `roughgas report` (the report again from a finished paper
+ * directory). See cli_paper.c, cli_report.c and docs/paper.md.
+ *
+ * A paper directory OUT holds: paper.cfg (the settings, written first and
+ * compared when the command is run again), points.tsv (the grid as a sweep
+ * table), runs/ (one run directory per point, named N<N>_e<e>_beta<beta>),
+ * table.tsv (`roughgas collect` of runs/), figures/ (fig1a ... fig5 as PNG
+ * and SVG, gnuplot.log) and report.md with report.html.
+ */
+#ifndef RG_CLI_PAPER_H
+#define RG_CLI_PAPER_H
+
+#include <stddef.h>
+
+#define PAPER_MAX_E 16
+#define PAPER_MAX_BETA 32
+
+/* The settings of a paper directory (OUT/paper.cfg). */
+typedef struct {
+    char mode[16];        /* "quick", "full" or "custom" */
+    long N, Nlo, Nhi;     /* main size; the sizes checked at beta = 0 */
+    double warmup;        /* collisions per particle discarded */
+    double collisions;    /* collisions per particle measured */
+    unsigned long long seed;
+    double kappa;         /* moment of inertia factor (2/5) */
+    int ne, nbeta;
+    char e[PAPER_MAX_E][16];       /* values as written in point names */
+    char beta[PAPER_MAX_BETA][16];
+} paper_cfg;
+
+/* Read OUT/paper.cfg: 0, or -1 with a message. */
+int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len);
+
+/* The directory name of a point under OUT/runs. */
+void paper_point_name(const paper_cfg *c, long N, const char *e,
+                      const char *beta, char *buf, size_t len);
+
+/* Write OUT/report.md and OUT/report.html from OUT/table.tsv and the run
+ * directories (atomically). 0, or -1 with a message. cpu_estimate is the
+ * CPU time the paper command expected (seconds, NaN: unknown). */
+int paper_report(const char *out, const paper_cfg *c, double cpu_estimate,
+                 char *err, size_t len);
+
+int cli_paper(int argc, char **argv);
+int cli_report(int argc, char **argv);
+
+#endif
