@@ -250,6 +250,62 @@ static void phi_spread(const paper_data *d, long N, int ie, double lo,
     }
 }
 
+/* Asymmetry of the low-velocity part of one VDF component (gnuplot index
+ * idx of a run's vdf file): over the bin pairs x, -x with 0 < x < xmax, the
+ * mean of P(-x) - P(x) with its error, and chi^2 per pair of the
+ * differences (about 1 for a symmetric distribution). */
+static void vdf_asym(const paper_data *d, long N, int ie, int ib,
+                     const char *file, int idx, double xmax, double *D,
+                     double *Derr, double *chi2n)
+{
+    char p[256], path[4400], line[512];
+    pname(d, N, ie, ib, p, sizeof p);
+    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, file);
+    *D = *Derr = *chi2n = NAN;
+    FILE *f = fopen(path, "r");
+    if (!f) return;
+    enum { MAXB = 512 };
+    double xs[MAXB], P[MAXB], E[MAXB];
+    int n = 0, blank = 0, prev_blank = 0;
+    while (fgets(line, sizeof line, f)) {
+        if (line[0] == '\n') {
+            if (!prev_blank) blank++;
+            prev_blank = 1;
+            continue;
+        }
+        prev_blank = 0;
+        double x, pp, er;
+        if (line[0] == '#' || blank != idx ||
+            sscanf(line, "%lf %lf %lf", &x, &pp, &er) != 3 || n == MAXB)
+            continue;
+        xs[n] = x;
+        P[n] = pp;
+        E[n] = er;
+        n++;
+    }
+    fclose(f);
+    double sd = 0, se = 0, sc = 0;
+    int np = 0;
+    for (int i = 0; i < n; i++) {
+        if (!(xs[i] > 0 && xs[i] < xmax)) continue;
+        for (int j = 0; j < n; j++)
+            if (fabs(xs[j] + xs[i]) < 1e-6 * (1 + fabs(xs[i]))) {
+                double diff = P[j] - P[i], v = E[i] * E[i] + E[j] * E[j];
+                if (!(v > 0)) break;
+                sd += diff;
+                se += v;
+                sc += diff * diff / v;
+                np++;
+                break;
+            }
+    }
+    if (np > 0) {
+        *D = sd / np;
+        *Derr = sqrt(se) / np;
+        *chi2n = sc / np;
+    }
+}
+
 /* ---------------------------------------------------------------------- */
 /* the two files at once                                                  */
 
@@ -782,8 +838,40 @@ static void claims(rep *r, const paper_data *d)
                   fmin >= 0.85 ? "confirmed (at least 85 % for every e)"
                                : "fewer cells in the range than the paper's");
     }
+    /* 11. the low-velocity asymmetry of P(Omega_z) at e = 0.5, beta = 0 */
+    {
+        int ib = find_beta(c, "0");
+        int ies[2] = {e05, find_e(c, "0.9")};
+        char list[1024] = "";
+        double zz = NAN, zx = NAN;
+        for (int s = 0; s < 2 && ib >= 0; s++) {
+            if (ies[s] < 0) continue;
+            for (int k = 0; k < 3; k++) {
+                double D, De, ch;
+                vdf_asym(d, N, ies[s], ib, "vdf_Omega.tsv", k, 1.5, &D, &De,
+                         &ch);
+                if (s == 0 && k == 2) zz = D / De;
+                if (s == 0 && k == 0) zx = D / De;
+                snprintf(list + strlen(list), sizeof list - strlen(list),
+                         "%se %s Ω_%c: %+.4f ± %.4f (χ²/pair %.2f)",
+                         strlen(list) ? "; " : "", c->e[ies[s]], "xyz"[k], D,
+                         De, ch);
+            }
+        }
+        snprintf(ours, sizeof ours,
+                 "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s", list);
+        snprintf(verdict, sizeof verdict,
+                 fabs(zz) > 3 && fabs(zx) <= 3
+                     ? "confirmed at e = 0.5 (Ω_z %.1f sigma, Ω_x %.1f sigma)"
+                     : "not resolved here (Ω_z %.1f sigma, Ω_x %.1f sigma at "
+                       "e = 0.5)",
+                 zz, zx);
+        claim_row(r,
+                  "The low-velocity part of P(Ω_z) is slightly asymmetric at "
+                  "e = 0.5, β = 0; Ω_x, Ω_y and e > 0.7 are not (Fig. 3b)",
+                  "asymmetric", ours, verdict);
+    }
     rep_table_end(r);
-    (void)verdict;
 }
 
 /* ---------------------------------------------------------------------- */
