@@ -49,10 +49,10 @@ static const char *const FIGURES[] = {"fig1a", "fig1b", "fig2", "fig3a",
  * per particle"). */
 typedef struct {
     const char *name;
-    double warmup, collisions;
+    double warmup, collisions, warmup_cap;
 } paper_mode;
-static const paper_mode MODES[] = {{"quick", 200, 800},
-                                   {"full", 10000, 50000}};
+static const paper_mode MODES[] = {{"quick", 200, 800, 2000},
+                                   {"full", 10000, 50000, 30000}};
 
 static void paper_help(FILE *f)
 {
@@ -97,6 +97,13 @@ static void paper_help(FILE *f)
             "the report again. See docs/paper.md.\n");
 }
 
+double paper_point_warmup(const paper_cfg *c, double e, double beta)
+{
+    double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
+    if (!(eps > 1e-12)) return c->warmup;
+    return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eps)));
+}
+
 void paper_point_name(const paper_cfg *c, long N, const char *e,
                       const char *beta, char *buf, size_t len)
 {
@@ -117,8 +124,8 @@ static int cfg_write(const char *out, const paper_cfg *c, char *err,
             "again)\n");
     fprintf(a.f, "mode %s\nN %ld\nNlo %ld\nNhi %ld\nwarmup %.17g\n",
             c->mode, c->N, c->Nlo, c->Nhi, c->warmup);
-    fprintf(a.f, "collisions %.17g\nseed %llu\nkappa %.17g\ne", c->collisions,
-            c->seed, c->kappa);
+    fprintf(a.f, "warmup_cap %.17g\ncollisions %.17g\nseed %llu\nkappa %.17g\ne",
+            c->warmup_cap, c->collisions, c->seed, c->kappa);
     for (int i = 0; i < c->ne; i++) fprintf(a.f, " %s", c->e[i]);
     fprintf(a.f, "\nbeta");
     for (int i = 0; i < c->nbeta; i++) fprintf(a.f, " %s", c->beta[i]);
@@ -176,6 +183,9 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
         } else if (strcmp(line, "warmup") == 0 && num && x >= 0) {
             c->warmup = x;
             seen |= 16;
+        } else if (strcmp(line, "warmup_cap") == 0 && num && x >= 0) {
+            c->warmup_cap = x;
+            seen |= 1024;
         } else if (strcmp(line, "collisions") == 0 && num && x > 0) {
             c->collisions = x;
             seen |= 32;
@@ -196,7 +206,7 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
         }
     }
     fclose(f);
-    if (bad || seen != 1023) {
+    if (bad || seen != 2047) {
         snprintf(err, len, "%.300s: %s", path,
                  bad ? "a malformed line" : "a setting is missing");
         (void)ln;
@@ -209,7 +219,8 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
 static int cfg_same(const paper_cfg *a, const paper_cfg *b)
 {
     if (a->N != b->N || a->Nlo != b->Nlo || a->Nhi != b->Nhi ||
-        a->warmup != b->warmup || a->collisions != b->collisions ||
+        a->warmup != b->warmup || a->warmup_cap != b->warmup_cap ||
+        a->collisions != b->collisions ||
         a->seed != b->seed || a->kappa != b->kappa || a->ne != b->ne ||
         a->nbeta != b->nbeta)
         return 0;
@@ -231,21 +242,32 @@ static int write_points(const char *out, const paper_cfg *c, char *err,
     rg_atomic a;
     if (rgout_open(&a, out, "points.tsv", err, len) != 0) return -1;
     fprintf(a.f, "# the grid of roughgas paper (a roughgas sweep table)\n"
-                 "N\te\tbeta\n");
-    for (int i = 0; i < c->ne; i++) fprintf(a.f, "%ld\t%s\t0\n", c->Nhi, c->e[i]);
-    for (int i = 0; i < c->ne; i++)
-        for (int k = 0; k < c->nbeta; k++)
-            fprintf(a.f, "%ld\t%s\t%s\n", c->N, c->e[i], c->beta[k]);
-    for (int i = 0; i < c->ne; i++) fprintf(a.f, "%ld\t%s\t0\n", c->Nlo, c->e[i]);
+                 "N\te\tbeta\twarmup\n");
+    for (int s = 0; s < 3; s++)
+        for (int i = 0; i < c->ne; i++)
+            for (int k = 0; k < c->nbeta; k++) {
+                const char *b = s == 1 ? c->beta[k] : "0";
+                if (s != 1 && k > 0) break;
+                fprintf(a.f, "%ld\t%s\t%s\t%.17g\n",
+                        s == 0 ? c->Nhi : s == 1 ? c->N : c->Nlo, c->e[i], b,
+                        paper_point_warmup(c, atof(c->e[i]), atof(b)));
+            }
     return rgout_commit(&a, err, len);
 }
 
 /* Collisions of the whole grid (binary collisions: cpp N / 2). */
 static double grid_collisions(const paper_cfg *c)
 {
-    double per = (c->warmup + c->collisions) / 2.0;
-    return per * (double)c->ne *
-           ((double)c->nbeta * (double)c->N + (double)(c->Nlo + c->Nhi));
+    double sum = 0;
+    for (int i = 0; i < c->ne; i++) {
+        double e = atof(c->e[i]);
+        double w0 = paper_point_warmup(c, e, 0.0);
+        sum += (double)(c->Nlo + c->Nhi) * (w0 + c->collisions);
+        for (int k = 0; k < c->nbeta; k++)
+            sum += (double)c->N *
+                   (paper_point_warmup(c, e, atof(c->beta[k])) + c->collisions);
+    }
+    return sum / 2.0;
 }
 
 /* Collisions per CPU second of this machine on the paper's system with the
@@ -494,6 +516,7 @@ int cli_paper(int argc, char **argv)
     c.Nlo = c.N / 2;
     c.Nhi = 2 * c.N;
     c.warmup = isfinite(warmup) ? warmup : mode->warmup;
+    c.warmup_cap = fmax(mode->warmup_cap, c.warmup);
     c.collisions = isfinite(collisions) ? collisions : mode->collisions;
     c.seed = (unsigned long long)seed;
     c.kappa = 0.4;
@@ -542,13 +565,14 @@ int cli_paper(int argc, char **argv)
     fprintf(stderr,
             "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
             "%ld, N %ld and %ld at beta 0), %g + %g collisions per particle "
-            "each (a sample every collision per particle: %g samples a run), "
-            "%.3g collisions in all.\n"
+            "each (warm-up up to %g where dissipation is weak; a sample every "
+            "collision per particle: %g samples a run), %.3g collisions in "
+            "all.\n"
             "This machine does %.0f collisions per CPU second on the paper's "
             "system with the cell-wise analysis: expect about %s of CPU, %s "
             "with %ld jobs on %ld cores. Output: %s\n",
             c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi, c.warmup,
-            c.collisions, c.collisions, coll, rate, t_cpu, t_wall, njobs,
+            c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
             cores, out);
     if (dry) return 0;
 
@@ -588,19 +612,17 @@ int cli_paper(int argc, char **argv)
     }
 
     /* the runs */
-    char table_in[4200], runs[4200], table_out[4200], sW[32], sC[32], sS[32],
-        sJ[32];
+    char table_in[4200], runs[4200], table_out[4200], sC[32], sS[32], sJ[32];
     snprintf(table_in, sizeof table_in, "%s/points.tsv", out);
     snprintf(runs, sizeof runs, "%s/runs", out);
     snprintf(table_out, sizeof table_out, "%s/table.tsv", out);
-    snprintf(sW, sizeof sW, "%.17g", c.warmup);
     snprintf(sC, sizeof sC, "%.17g", c.collisions);
     snprintf(sS, sizeof sS, "%llu", c.seed);
     snprintf(sJ, sizeof sJ, "%ld", njobs);
-    char *sw[] = {"--table", table_in, "--warmup",     sW,    "--collisions",
-                  sC,        "--seed", sS,             "--out", runs,
-                  "--jobs",  sJ,       "--kappa",      "0.4", "--quiet",
-                  NULL};
+    char *sw[] = {"--table", table_in, "--name-by",    "N,e,beta",
+                  "--collisions", sC,  "--seed",       sS,
+                  "--out",   runs,     "--jobs",       sJ,
+                  "--kappa", "0.4",    "--quiet",      NULL};
     int swc = quiet ? 15 : 14;
     double t0 = cli_wall_seconds(), c0 = cli_cpu_seconds();
     int rc = cli_sweep(swc, sw);

@@ -21,7 +21,9 @@
 typedef struct {
     char mode[16];        /* "quick", "full" or "custom" */
     long N, Nlo, Nhi;     /* main size; the sizes checked at beta = 0 */
-    double warmup;        /* collisions per particle discarded */
+    double warmup;        /* collisions per particle discarded (at least) */
+    double warmup_cap;    /* the longest warm-up of a weakly dissipative
+                             point (paper_point_warmup) */
     double collisions;    /* collisions per particle measured */
     unsigned long long seed;
     double kappa;         /* moment of inertia factor (2/5) */
@@ -29,6 +31,15 @@ typedef struct {
     char e[PAPER_MAX_E][16];       /* values as written in point names */
     char beta[PAPER_MAX_BETA][16];
 } paper_cfg;
+
+/* The warm-up of point (e, beta): max(warmup, 5 / eps) capped at
+ * warmup_cap, where eps = ((1 - e^2) + kappa/(1+kappa) (1 - beta^2)) / 3 is
+ * the fraction of the energy a Maxwellian gas dissipates per collision per
+ * particle (physics.md's energy change with <g_n^2> = <g_t^2> = 4T over
+ * 3T/2 per particle); a weakly dissipative point relaxes to its steady state
+ * in a few 1/eps collisions per particle. Without dissipation (eps = 0) the
+ * gas heats for ever and the plain warm-up is used. */
+double paper_point_warmup(const paper_cfg *c, double e, double beta);
 
 /* Read OUT/paper.cfg: 0, or -1 with a message. */
 int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len);

@@ -880,10 +880,11 @@ static void claims(rep *r, const paper_data *d)
 static void points_table(rep *r, const paper_data *d)
 {
     const paper_cfg *c = d->c;
-    const char *head[9] = {"e",  "β",         "⟨Λ⟩ (cell-wise)",
-                           "θ/(θ+T)", "theory", "α_C",
-                           "α_Ω", "flatness C, Ω", "steady"};
-    rep_row(r, 1, 9, head);
+    const char *head[10] = {"e",       "β",      "warm-up",
+                            "⟨Λ⟩ (cell-wise)", "θ/(θ+T)", "theory",
+                            "α_C",     "α_Ω",    "flatness C, Ω",
+                            "steady"};
+    rep_row(r, 1, 10, head);
     for (int s = 0; s < 3; s++)
         for (int ie = 0; ie < c->ne; ie++)
             for (int k = 0; k < c->nbeta; k++) {
@@ -911,8 +912,11 @@ static void points_table(rep *r, const paper_data *d)
                 int st = steady_of(d, M, ie, k);
                 snprintf(b7, sizeof b7, "%s",
                          st == 1 ? "yes" : st == 0 ? "no" : "n/a");
-                const char *cells[9] = {c->e[ie], b0, b1, b2, b3, b4, b5, b6, b7};
-                rep_row(r, 0, 9, cells);
+                char bw[32];
+                snprintf(bw, sizeof bw, "%g", val(d, M, ie, k, "warmup"));
+                const char *cells[10] = {c->e[ie], b0, bw, b1, b2,
+                                         b3,       b4, b5, b6, b7};
+                rep_row(r, 0, 10, cells);
             }
     rep_table_end(r);
 }
@@ -986,11 +990,14 @@ static int report_body(rep *r, const paper_data *d, double cpu_estimate)
            c->mode, n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
            c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, c->kappa,
            c->seed);
-    rep_li(r, "Each run: %g collisions per particle of warm-up, then %g "
-              "measured, with a sample every collision per particle (%g "
-              "samples); the paper's runs are tens of thousands of collisions "
-              "per particle (--full: %s).",
-           c->warmup, c->collisions, samples,
+    rep_li(r, "Each run: at least %g collisions per particle of warm-up "
+              "(max(%g, 5/ε) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 being "
+              "the fraction of the energy dissipated per collision per "
+              "particle, so that weakly dissipative points get the time to "
+              "relax), then %g measured, with a sample every collision per "
+              "particle (%g samples); the paper's runs are tens of thousands "
+              "of collisions per particle (--full: %s).",
+           c->warmup, c->warmup, c->warmup_cap, c->collisions, samples,
            strcmp(c->mode, "full") == 0 ? "this report" : "10000 + 50000");
     char t1[32], t2[32];
     cli_format_hms(cpu, t1, sizeof t1);

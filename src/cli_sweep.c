@@ -633,6 +633,8 @@ typedef struct {
     size_t npoint;
     char **name;                    /* each point's directory name */
     int with_N;                     /* names start with N<N_text> */
+    int name_by;                    /* 1: only options in named[] name */
+    unsigned char named[CLI_MAX_OPTS]; /* --name-by: option k names */
     char N_text[32];                /* N when no value gives it */
 } grid;
 
@@ -688,7 +690,8 @@ static void name_part(sbuf *b, const char *opt, const char *val)
 }
 
 /* Point i's name: N, then every option that varies (in the option
- * table's order), each as name and value, joined by '_'. */
+ * table's order; with --name-by only those listed), each as name and
+ * value, joined by '_'. */
 static char *point_name(const grid *g, size_t i)
 {
     sbuf b = {NULL, 0, 0, 0};
@@ -696,7 +699,7 @@ static char *point_name(const grid *g, size_t i)
     if (g->with_N && !varies(g, kN))
         name_part(&b, "N", g->text[kN] ? g->text[kN] : g->N_text);
     for (size_t k = 0; k < g->nspec; k++)
-        if (varies(g, k))
+        if (varies(g, k) && (!g->name_by || g->named[k]))
             name_part(&b, cli_spec_at(k)->name, point_value(g, i, k));
     if (b.n == 0) sb_puts(&b, "point");
     if (b.oom) {
@@ -1029,8 +1032,9 @@ static int build_points(grid *g, cli_run_opts *o)
     for (size_t i = 1; i < g->npoint; i++)
         if (strcmp(sorted[i - 1], sorted[i]) == 0) {
             cli_error("two points share the directory name %s (a repeated "
-                      "table row, or values that differ only in characters "
-                      "a name cannot hold)",
+                      "table row, values that differ only in characters "
+                      "a name cannot hold, or --name-by leaving out an "
+                      "option that varies)",
                       sorted[i]);
             free(sorted);
             return -1;
@@ -1541,6 +1545,35 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
 /* ------------------------------------------------------------------ */
 /* roughgas sweep                                                      */
 
+/* --name-by N,e,beta: the run options that name a point. */
+static int parse_name_by(grid *g, const char *list)
+{
+    g->name_by = 1;
+    const char *p = list;
+    while (1) {
+        size_t n = strcspn(p, ",");
+        char opt[64];
+        if (n == 0 || n >= sizeof opt) {
+            cli_error("--name-by %.100s: need run option names separated by "
+                      "commas (N,e,beta)",
+                      list);
+            return -1;
+        }
+        memcpy(opt, p, n);
+        opt[n] = '\0';
+        size_t k = spec_index(opt);
+        if (k == (size_t)-1) {
+            cli_error("--name-by: '%s' is not a run option (see roughgas run "
+                      "--help)",
+                      opt);
+            return -1;
+        }
+        g->named[k] = 1;
+        if (p[n] == '\0') return 0;
+        p += n + 1;
+    }
+}
+
 static void sweep_help(FILE *f)
 {
     fprintf(f,
@@ -1573,6 +1606,10 @@ static void sweep_help(FILE *f)
             "ignored\n"
             "  --OPTION V1,V2,...  any run option (roughgas run --help) as a "
             "list\n"
+            "  --name-by A,B,...   only these options name a point (default: "
+            "every option\n"
+            "                      that varies); the names must stay "
+            "distinct\n"
             "  --jobs J            points at a time, 1..4096 (default: the "
             "CPUs available, %d)\n"
             "  --shard K/M         run only the points i (0-based, in "
@@ -1730,6 +1767,9 @@ int cli_sweep(int argc, char **argv)
         } else if (strcmp(name, "table") == 0) {
             if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
             g.table = v;
+        } else if (strcmp(name, "name-by") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (parse_name_by(&g, v) != 0) return 2;
         } else if (strcmp(name, "jobs") == 0) {
             long long j;
             if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;

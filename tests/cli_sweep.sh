@@ -401,4 +401,16 @@ want=$(printf 'index\tname\tstate\n0\tN200_e0.9_beta0_seed1\tnew\n1\tN200_e0.9_b
 report "--table rows times a list, in order (--dry-run)" \
     "$why" "stderr: $(errtext "$T/err")"
 
+# --name-by: a per-row warm-up column stays out of the names
+printf 'N e beta warmup\n200 0.9 0 2\n200 0.9 0.5 3\n' >"$T/nb.tsv"
+rg sweep --table "$T/nb.tsv" --collisions 3 --name-by N,e,beta --out "$T/nb" --dry-run
+report "--name-by N,e,beta names by those only" \
+    "$([ "$rc" -eq 0 ] && grep -q 'N200_e0.9_beta0.5	new' "$T/out" && ! grep -q warmup "$T/out" || echo "exit $rc: $(head -c 200 "$T/out")")"
+rg sweep --table "$T/nb.tsv" --collisions 3 --name-by N,e --out "$T/nb" --dry-run
+report "--name-by leaving out a varying option that names: refused" \
+    "$([ "$rc" -eq 2 ] && grep -q 'share the directory name' "$T/err" || echo "exit $rc")"
+rg sweep --table "$T/nb.tsv" --collisions 3 --name-by N,nonsense --out "$T/nb" --dry-run
+report "--name-by an unknown option: refused" \
+    "$([ "$rc" -eq 2 ] && grep -q nonsense "$T/err" || echo "exit $rc")"
+
 finish
