@@ -1,6 +1,7 @@
 # roughgas - build, test, benchmark.
 #   make            build build/roughgas
-#   make run        install missing Debian packages, build, run on defaults
+#   make run        install missing Debian packages, build, reproduce the
+#                   paper on defaults (roughgas paper --quick)
 #   make test       every test (unit, engine, physics, CLI; unit tests also
 #                   under AddressSanitizer + UBSan); ends "N passed, N failed"
 #   make bench      the speed benchmark
@@ -62,7 +63,7 @@ deps:
 	@sh tools/deps.sh
 
 run: deps $(B)/roughgas
-	$(B)/roughgas run
+	$(B)/roughgas paper --quick
 
 test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
 	@sh tests/run.sh "$(TESTS)" "$(UNIT)"

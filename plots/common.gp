@@ -96,6 +96,9 @@ etitle(es) = "e = ".es
 
 # rows of table.tsv: select by N and e (use inside `using`, e.g. (isrow(N,0.5) ? column("beta") : NaN))
 isrow(n, ev) = (column("N") == n && abs(column("e") - ev) < 1e-6)
+# an error column, 0 where the run could not give one ("NA": e.g. tail fits of
+# too few samples), so that the point is still drawn
+cerr(name) = (strcol(name) eq "NA" || strcol(name) eq "" ? 0 : column(name))
 steady(dummy) = (strcol("steady") eq "true")   # summary key "steady": false for e = 1, beta = +-1 (heating)
 # reading table.tsv: tab separated, first line names the columns. eval these around table plots.
 table_begin = 'set datafile separator tab; set datafile columnheaders'

@@ -30,13 +30,13 @@ bxu(n, ev)  = (isrow(n, ev) && !steady(0)) ? column("beta") : NaN
 
 plot \
   for [i=1:ne] table using (bx(N, word(elist,i))):(column("Lambda_cell")) smooth unique ls i notitle, \
-  for [i=1:ne] table using (bxs(N, word(elist,i))):(column("Lambda_cell")):(column("Lambda_cell_err")) \
+  for [i=1:ne] table using (bxs(N, word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
       with yerrorbars ls i dt 1 title etitle(word(elist,i)), \
-  for [i=1:ne] table using (bxu(N, word(elist,i))):(column("Lambda_cell")):(column("Lambda_cell_err")) \
+  for [i=1:ne] table using (bxu(N, word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
       with yerrorbars ls i dt 1 pt eptopen(i) notitle, \
-  for [i=1:ne] table using (bxlo(word(elist,i))):(column("Lambda_cell")):(column("Lambda_cell_err")) \
+  for [i=1:ne] table using (bxlo(word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
       with yerrorbars ls i dt 1 pt pt_Nlo ps ps_Nlo lw 1.5 notitle, \
-  for [i=1:ne] table using (bxhi(word(elist,i))):(column("Lambda_cell")):(column("Lambda_cell_err")) \
+  for [i=1:ne] table using (bxhi(word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
       with yerrorbars ls i dt 1 pt pt_Nhi ps ps_Nhi lw 1.5 notitle, \
   for [i=1:ne] table using (bxhi(word(elist,i))):(column("Lambda_cell")) \
       with points ls i pt pt_Nhi_hatch ps ps_Nhi lw 1.5 notitle, \

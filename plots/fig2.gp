@@ -110,7 +110,7 @@ theory(b) = kappa * (1 + b) / (1 + 2 * kappa - b)
 bsel(ev) = isrow(N, ev) ? column("beta") : NaN
 eval table_begin
 set samples 200
-plot for [i=1:ne] table using (bsel(word(elist, i))):(ratio(column("theta_over_T_cell"))):(rerr(column("theta_over_T_cell"), column("theta_over_T_cell_err"))) \
+plot for [i=1:ne] table using (bsel(word(elist, i))):(ratio(column("theta_over_T_cell"))):(rerr(column("theta_over_T_cell"), cerr("theta_over_T_cell_err"))) \
         with yerrorbars ls i dt 1 ps 0.9, \
      ratio(theory(x)) ls 102
 eval table_end

@@ -18,9 +18,9 @@ bxu(ev) = (isrow(N, ev) && !steady(0)) ? column("beta") : NaN
 eval table_begin
 amin = 2; amax = 2
 do for [i=1:ne] {
-    stats table using (isrow(N, word(elist,i)) ? column("alpha_C") - column("alpha_C_err") : NaN) nooutput
+    stats table using (isrow(N, word(elist,i)) ? column("alpha_C") - cerr("alpha_C_err") : NaN) nooutput
     amin = (STATS_min < amin) ? STATS_min : amin
-    stats table using (isrow(N, word(elist,i)) ? column("alpha_C") + column("alpha_C_err") : NaN) nooutput
+    stats table using (isrow(N, word(elist,i)) ? column("alpha_C") + cerr("alpha_C_err") : NaN) nooutput
     amax = (STATS_max > amax) ? STATS_max : amax
 }
 
@@ -36,9 +36,9 @@ set yrange [amin - 1.0 * (amax - amin) : amax + 0.08 * (amax - amin)]
 set key at screen 0.73, graph 1.0 top left Left reverse vertical samplen 2 title sprintf("N = %d", N)
 set grid xtics lc rgb "#e8e8e8"
 plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_C")) smooth unique ls i notitle, \
-     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_C")):(column("alpha_C_err")) \
+     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_C")):(cerr("alpha_C_err")) \
         with yerrorbars ls i dt 1 title etitle(word(elist,i)), \
-     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_C")):(column("alpha_C_err")) \
+     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_C")):(cerr("alpha_C_err")) \
         with yerrorbars ls i dt 1 pt eptopen(i) notitle, \
      2 ls 104 title "α = 2 (Gaussian)", \
      keyentry with points lc "black" pt 6 ps 1.3 title "open: no steady state"
@@ -53,9 +53,9 @@ set ylabel "α_Ω"
 set yrange [*:*]
 set xtics 0.5
 plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_Omega")) smooth unique ls i lw 1.2 notitle, \
-     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_Omega")):(column("alpha_Omega_err")) \
+     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
         with yerrorbars ls i dt 1 ps 0.9, \
-     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_Omega")):(column("alpha_Omega_err")) \
+     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
         with yerrorbars ls i dt 1 ps 0.9 pt eptopen(i), \
      2 ls 104
 unset object 99

@@ -129,7 +129,9 @@ static int cfg_write(const char *out, const paper_cfg *c, char *err,
     for (int i = 0; i < c->ne; i++) fprintf(a.f, " %s", c->e[i]);
     fprintf(a.f, "\nbeta");
     for (int i = 0; i < c->nbeta; i++) fprintf(a.f, " %s", c->beta[i]);
-    fprintf(a.f, "\n");
+    fprintf(a.f, "\n# not compared: the CPU time expected at the last start\n"
+                 "expected_cpu %.6g\n",
+            c->expected_cpu);
     return rgout_commit(&a, err, len);
 }
 
@@ -154,6 +156,7 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
         return -1;
     }
     memset(c, 0, sizeof *c);
+    c->expected_cpu = NAN;
     int seen = 0, bad = 0, ln = 0;
     while (!bad && fgets(line, sizeof line, f)) {
         ln++;
@@ -183,6 +186,8 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
         } else if (strcmp(line, "warmup") == 0 && num && x >= 0) {
             c->warmup = x;
             seen |= 16;
+        } else if (strcmp(line, "expected_cpu") == 0) {
+            c->expected_cpu = num ? x : (double)NAN;
         } else if (strcmp(line, "warmup_cap") == 0 && num && x >= 0) {
             c->warmup_cap = x;
             seen |= 1024;
@@ -546,41 +551,13 @@ int cli_paper(int argc, char **argv)
         return 2;
     }
 
+    char err[512];
     if (!have_gnuplot()) {
         cli_error("paper: gnuplot is not on PATH; it draws the figures: "
                   "install it with apt-get install gnuplot-nox (make deps)");
         return 2;
     }
-    long cores = ncores();
-    long njobs = jobs > 0 ? (long)jobs : cores;
-    int npoint = c.ne * (c.nbeta + 2);
-    double rate = calibrate(c.N, c.kappa);
-    double coll = grid_collisions(&c);
-    double cpu_est = coll / rate;
-    double par = (double)(njobs < npoint ? njobs : npoint);
-    if (par > (double)cores) par = (double)cores;
-    char t_cpu[32], t_wall[32];
-    cli_format_hms(cpu_est, t_cpu, sizeof t_cpu);
-    cli_format_hms(cpu_est / par, t_wall, sizeof t_wall);
-    fprintf(stderr,
-            "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
-            "%ld, N %ld and %ld at beta 0), %g + %g collisions per particle "
-            "each (warm-up up to %g where dissipation is weak; a sample every "
-            "collision per particle: %g samples a run), %.3g collisions in "
-            "all.\n"
-            "This machine does %.0f collisions per CPU second on the paper's "
-            "system with the cell-wise analysis: expect about %s of CPU, %s "
-            "with %ld jobs on %ld cores. Output: %s\n",
-            c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi, c.warmup,
-            c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
-            cores, out);
-    if (dry) return 0;
-
-    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
-        cli_error("paper: cannot create %s: %s", out, strerror(errno));
-        return 2;
-    }
-    char err[512], cfgpath[4200];
+    char cfgpath[4200];
     snprintf(cfgpath, sizeof cfgpath, "%s/paper.cfg", out);
     if (access(cfgpath, F_OK) == 0) {
         paper_cfg old;
@@ -605,6 +582,36 @@ int cli_paper(int argc, char **argv)
             return 2;
         }
     }
+    long cores = ncores();
+    long njobs = jobs > 0 ? (long)jobs : cores;
+    int npoint = c.ne * (c.nbeta + 2);
+    double rate = calibrate(c.N, c.kappa);
+    double coll = grid_collisions(&c);
+    double cpu_est = coll / rate;
+    c.expected_cpu = cpu_est;
+    double par = (double)(njobs < npoint ? njobs : npoint);
+    if (par > (double)cores) par = (double)cores;
+    char t_cpu[32], t_wall[32];
+    cli_format_hms(cpu_est, t_cpu, sizeof t_cpu);
+    cli_format_hms(cpu_est / par, t_wall, sizeof t_wall);
+    fprintf(stderr,
+            "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
+            "%ld, N %ld and %ld at beta 0), %g + %g collisions per particle "
+            "each (warm-up up to %g where dissipation is weak; a sample every "
+            "collision per particle: %g samples a run), %.3g collisions in "
+            "all.\n"
+            "This machine does %.0f collisions per CPU second on the paper's "
+            "system with the cell-wise analysis: expect about %s of CPU, %s "
+            "with %ld jobs on %ld cores. Output: %s\n",
+            c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi, c.warmup,
+            c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
+            cores, out);
+    if (dry) return 0;
+    if (mkdir(out, 0777) != 0 && errno != EEXIST) {
+        cli_error("paper: cannot create %s: %s", out, strerror(errno));
+        return 2;
+    }
+
     if (cfg_write(out, &c, err, sizeof err) != 0 ||
         write_points(out, &c, err, sizeof err) != 0) {
         cli_error("paper: %s", err);
@@ -645,7 +652,7 @@ int cli_paper(int argc, char **argv)
     (void)c0;
 
     int figs = draw_figures(out, &c, plots, quiet);
-    if (paper_report(out, &c, cpu_est, err, sizeof err) != 0) {
+    if (paper_report(out, &c, err, sizeof err) != 0) {
         cli_error("paper: %s", err);
         return 1;
     }

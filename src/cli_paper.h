@@ -27,6 +27,8 @@ typedef struct {
     double collisions;    /* collisions per particle measured */
     unsigned long long seed;
     double kappa;         /* moment of inertia factor (2/5) */
+    double expected_cpu;  /* CPU seconds the grid was expected to take when
+                             the command last started (NaN: unknown) */
     int ne, nbeta;
     char e[PAPER_MAX_E][16];       /* values as written in point names */
     char beta[PAPER_MAX_BETA][16];
@@ -49,10 +51,8 @@ void paper_point_name(const paper_cfg *c, long N, const char *e,
                       const char *beta, char *buf, size_t len);
 
 /* Write OUT/report.md and OUT/report.html from OUT/table.tsv and the run
- * directories (atomically). 0, or -1 with a message. cpu_estimate is the
- * CPU time the paper command expected (seconds, NaN: unknown). */
-int paper_report(const char *out, const paper_cfg *c, double cpu_estimate,
-                 char *err, size_t len);
+ * directories (atomically). 0, or -1 with a message. */
+int paper_report(const char *out, const paper_cfg *c, char *err, size_t len);
 
 int cli_paper(int argc, char **argv);
 int cli_report(int argc, char **argv);

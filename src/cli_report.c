@@ -324,11 +324,6 @@ static void html_esc(FILE *f, const char *s)
     }
 }
 
-static void vfmt(char *buf, size_t len, const char *fmt, va_list ap)
-{
-    vsnprintf(buf, len, fmt, ap);
-}
-
 static void rep_end_list(rep *r)
 {
     if (r->in_list) {
@@ -348,37 +343,39 @@ static void rep_h(rep *r, int level, const char *text)
     fprintf(r->html.f, "</h%d>\n", level);
 }
 
+/* A paragraph (li = 0) or a list item (li = 1) of printf-formatted text. */
+static void rep_vtext(rep *r, int li, const char *fmt, va_list ap)
+{
+    char buf[8192];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    if (!li) {
+        rep_end_list(r);
+    } else if (!r->in_list) {
+        fputs("<ul>\n", r->html.f);
+        r->in_list = 1;
+    }
+    fprintf(r->md.f, li ? "- %s\n" : "%s\n\n", buf);
+    fputs(li ? "<li>" : "<p>", r->html.f);
+    html_esc(r->html.f, buf);
+    fputs(li ? "</li>\n" : "</p>\n", r->html.f);
+}
+
 static void rep_p(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void rep_p(rep *r, const char *fmt, ...)
 {
-    char buf[8192];
     va_list ap;
     va_start(ap, fmt);
-    vfmt(buf, sizeof buf, fmt, ap);
+    rep_vtext(r, 0, fmt, ap);
     va_end(ap);
-    rep_end_list(r);
-    fprintf(r->md.f, "%s\n\n", buf);
-    fputs("<p>", r->html.f);
-    html_esc(r->html.f, buf);
-    fputs("</p>\n", r->html.f);
 }
 
 static void rep_li(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void rep_li(rep *r, const char *fmt, ...)
 {
-    char buf[8192];
     va_list ap;
     va_start(ap, fmt);
-    vfmt(buf, sizeof buf, fmt, ap);
+    rep_vtext(r, 1, fmt, ap);
     va_end(ap);
-    if (!r->in_list) {
-        fputs("<ul>\n", r->html.f);
-        r->in_list = 1;
-    }
-    fprintf(r->md.f, "- %s\n", buf);
-    fputs("<li>", r->html.f);
-    html_esc(r->html.f, buf);
-    fputs("</li>\n", r->html.f);
 }
 
 static void rep_code(rep *r, const char *text)
@@ -648,12 +645,17 @@ static void claims(rep *r, const paper_data *d)
                      pm(a, sizeof a, aC, eC), pm(b, sizeof b, aO, eO), fC, fO,
                      st ? "" : "; no steady state (the gas heats up)");
             double zC = fabs(zscore(aC, eC, 2)), zO = fabs(zscore(aO, eO, 2));
-            snprintf(verdict, sizeof verdict,
-                     zC <= 3 && zO <= 3
-                         ? "confirmed (within 3 sigma of 2)"
-                         : "not Gaussian: α_C %.1f sigma, α_Ω %.1f sigma "
-                           "from 2",
-                     zC, zO);
+            if (!isfinite(zC + zO))
+                snprintf(verdict, sizeof verdict,
+                         "no error bars (the block fits failed: too few "
+                         "samples)");
+            else
+                snprintf(verdict, sizeof verdict,
+                         zC <= 3 && zO <= 3
+                             ? "confirmed (within 3 sigma of 2)"
+                             : "not Gaussian: α_C %.1f sigma, α_Ω %.1f "
+                               "sigma from 2",
+                         zC, zO);
             claim_row(r, cl, "2, 2", ours, verdict);
         }
     }
@@ -688,11 +690,17 @@ static void claims(rep *r, const paper_data *d)
                  "mean |α(β) − α(−β)| over %d pairs: α_C %.1f sigma, α_Ω "
                  "%.1f sigma",
                  ns, zs[0], zs[1]);
-        snprintf(verdict, sizeof verdict, "%s; %s",
-                 zs[0] > 3 ? "α_C asymmetric (confirmed)"
-                           : "α_C not measurably asymmetric",
-                 zs[1] <= 2 ? "α_Ω symmetric within errors (confirmed)"
-                            : "α_Ω asymmetric (disagrees)");
+        if (!isfinite(zs[0] + zs[1])) {
+            snprintf(ours, sizeof ours, "no pairs ±β with error bars");
+            snprintf(verdict, sizeof verdict,
+                     "not measured (no error bars on α)");
+        } else {
+            snprintf(verdict, sizeof verdict, "%s; %s",
+                     zs[0] > 3 ? "α_C asymmetric (confirmed)"
+                               : "α_C not measurably asymmetric",
+                     zs[1] <= 2 ? "α_Ω symmetric within errors (confirmed)"
+                                : "α_Ω asymmetric (disagrees)");
+        }
         claim_row(r,
                   "At e = 1, α_C(β) is asymmetric and α_Ω(β) symmetric "
                   "about β = 0 (Fig. 4)",
@@ -947,8 +955,9 @@ static void figures(rep *r)
     }
 }
 
-static int report_body(rep *r, const paper_data *d, double cpu_estimate)
+static int report_body(rep *r, const paper_data *d)
 {
+    double cpu_estimate = d->c->expected_cpu;
     const paper_cfg *c = d->c;
     /* run statistics from the table */
     double cpu = 0, coll = 0, samples = NAN;
@@ -1035,8 +1044,7 @@ static int report_body(rep *r, const paper_data *d, double cpu_estimate)
     return 0;
 }
 
-int paper_report(const char *out, const paper_cfg *c, double cpu_estimate,
-                 char *err, size_t len)
+int paper_report(const char *out, const paper_cfg *c, char *err, size_t len)
 {
     paper_data d = {out, c, {0}};
     char path[4200];
@@ -1066,7 +1074,7 @@ int paper_report(const char *out, const paper_cfg *c, double cpu_estimate,
           "collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;"
           "vertical-align:top}</style></head><body>\n",
           r.html.f);
-    report_body(&r, &d, cpu_estimate);
+    report_body(&r, &d);
     fputs("</body></html>\n", r.html.f);
     tsv_free(&d.t);
     if (rgout_commit(&r.md, err, len) != 0) {
@@ -1097,7 +1105,7 @@ int cli_report(int argc, char **argv)
         cli_error("report: %s", err);
         return 2;
     }
-    if (paper_report(argv[0], &c, NAN, err, sizeof err) != 0) {
+    if (paper_report(argv[0], &c, err, sizeof err) != 0) {
         cli_error("report: %s", err);
         return 1;
     }

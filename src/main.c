@@ -25,6 +25,7 @@
 
 #include "checkpoint.h"
 #include "cli.h"
+#include "cli_paper.h"
 #include "cli_sweep.h"
 #include "cli_opts.h"
 #include "init.h"
@@ -61,6 +62,9 @@ static void main_help(FILE *f)
             "--help\n"
             "  collect  the summaries of a sweep as one TSV table; roughgas "
             "collect --help\n"
+            "  paper    the runs, figures and report of Gayen & Alam (2008); "
+            "roughgas paper --help\n"
+            "  report   write a paper directory's report again\n"
             "  help     this text\n\n"
             "options:\n"
             "  --help      this text\n"
@@ -734,6 +738,8 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) return cli_bench(argc - 2, argv + 2);
     if (strcmp(cmd, "sweep") == 0) return cli_sweep(argc - 2, argv + 2);
     if (strcmp(cmd, "collect") == 0) return cli_collect(argc - 2, argv + 2);
+    if (strcmp(cmd, "paper") == 0) return cli_paper(argc - 2, argv + 2);
+    if (strcmp(cmd, "report") == 0) return cli_report(argc - 2, argv + 2);
     cli_error("unknown command '%s' (try roughgas --help)", cmd);
     return 2;
 }

@@ -15,6 +15,23 @@
 #include "harness.h"
 #include "rng.h"
 
+/* One ideal-gas configuration: uniform positions, Gaussian velocities of
+ * widths sv around the shear profile, Gaussian spins of width sw around the
+ * fluid's -shear/2 about z. */
+static void draw_gas(rg_rng *g, int N, double L, double shear, rg_vec3 sv,
+                     double sw, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
+{
+    for (int i = 0; i < N; i++) {
+        r[i] = rgv_make((rgrng_uniform(g) - 0.5) * L,
+                        (rgrng_uniform(g) - 0.5) * L,
+                        (rgrng_uniform(g) - 0.5) * L);
+        v[i] = rgv_make(sv.x * rgrng_normal(g) + shear * r[i].y,
+                        sv.y * rgrng_normal(g), sv.z * rgrng_normal(g));
+        w[i] = rgv_make(sw * rgrng_normal(g), sw * rgrng_normal(g),
+                        sw * rgrng_normal(g) - 0.5 * shear);
+    }
+}
+
 static void ideal_gas(void)
 {
     const int N = 8000, nconf = 64;
@@ -32,15 +49,7 @@ static void ideal_gas(void)
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
             *w = malloc((size_t)N * sizeof *w);
     for (int k = 0; k < nconf; k++) {
-        for (int i = 0; i < N; i++) {
-            r[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
-                            (rgrng_uniform(&g) - 0.5) * L,
-                            (rgrng_uniform(&g) - 0.5) * L);
-            v[i] = rgv_make(3.1 * rgrng_normal(&g) + shear * r[i].y,
-                            2.3 * rgrng_normal(&g), 2.3 * rgrng_normal(&g));
-            w[i] = rgv_make(5.0 * rgrng_normal(&g), 5.0 * rgrng_normal(&g),
-                            5.0 * rgrng_normal(&g) - 0.5 * shear);
-        }
+        draw_gas(&g, N, L, shear, rgv_make(3.1, 2.3, 2.3), 5.0, r, v, w);
         CHECK(rgco_add(o, r, v, w, 17.3, k, err, sizeof err) == 0, "%s", err);
     }
     rgco_summary s;
@@ -105,15 +114,8 @@ static void heating_gas(void)
             *w = malloc((size_t)N * sizeof *w);
     for (int k = 0; k < nconf; k++) {
         double s = 1.0 + 2.0 * k / (nconf - 1);
-        for (int i = 0; i < N; i++) {
-            r[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
-                            (rgrng_uniform(&g) - 0.5) * L,
-                            (rgrng_uniform(&g) - 0.5) * L);
-            v[i] = rgv_make(2.7 * s * rgrng_normal(&g) + shear * r[i].y,
-                            1.9 * s * rgrng_normal(&g), 1.9 * s * rgrng_normal(&g));
-            w[i] = rgv_make(4.1 * s * rgrng_normal(&g), 4.1 * s * rgrng_normal(&g),
-                            4.1 * s * rgrng_normal(&g) - 0.5 * shear);
-        }
+        draw_gas(&g, N, L, shear, rgv_make(2.7 * s, 1.9 * s, 1.9 * s), 4.1 * s,
+                 r, v, w);
         CHECK(rgco_add(o, r, v, w, 3.3, k, err, sizeof err) == 0, "%s", err);
     }
     rgco_summary res;

@@ -1,0 +1,135 @@
+#!/bin/sh
+# cli_paper.sh - end to end: roughgas paper at a tiny size (N 250, 10 + 40
+# collisions per particle, the paper's whole grid of 55 runs) must produce
+# every figure as PNG and SVG with gnuplot silent, and the report with every
+# claim; running it again redoes nothing; bad input is refused in one line.
+#   usage: sh tests/cli_paper.sh build/roughgas   (from the repo root)
+# The last line is "N passed, N failed". About 30-60 s.
+# shellcheck disable=SC2086
+set -u
+
+. "$(dirname "$0")/lib.sh"
+"$BIN" paper --help >/dev/null 2>&1 || setup_fail "$BIN has no paper command"
+command -v gnuplot >/dev/null 2>&1 || setup_fail "gnuplot is not installed (tools/deps.sh installs gnuplot-nox)"
+
+make_tmp paper
+trap 'rm -rf "$T"' EXIT
+trap 'exit 1' HUP INT TERM
+
+TINY="--N 250 --warmup 10 --collisions 40 --jobs 2 --quiet"
+P="$T/p"
+rc=0
+rg() {
+    "$BIN" "$@" >"$T/out" 2>"$T/err"
+    rc=$?
+}
+one_line() { # NAME: exit 2 with exactly one line on stderr
+    n=$(awk 'END { print NR }' "$T/err")
+    if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then
+        ok "$1"
+    else
+        fail "$1" "exit $rc, $n lines: $(head -c 300 "$T/err")"
+    fi
+}
+
+# --- the whole job -----------------------------------------------------
+rg paper $TINY --out "$P"
+report "paper exits 0" "$([ "$rc" -eq 0 ] || echo "exit $rc")" ": $(tail -c 600 "$T/err")"
+grep -q "expect about" "$T/err" &&
+    ok "paper states the expected time up front" ||
+    fail "paper states the expected time up front" "$(head -c 300 "$T/err")"
+n=$(ls -d "$P"/runs/*/ | wc -l)
+report "55 run directories" "$([ "$n" -eq 55 ] || echo "$n")"
+n=$(ls "$P"/runs/*/summary.json 2>/dev/null | wc -l)
+report "55 complete runs" "$([ "$n" -eq 55 ] || echo "$n")"
+n=$(awk 'END { print NR }' "$P/table.tsv" 2>/dev/null)
+report "table.tsv: a header and 55 rows" "$([ "${n:-0}" -eq 56 ] || echo "${n:-no file}")"
+for f in fig1a fig1b fig2 fig3a fig3b fig4 fig5; do
+    why=""
+    if [ ! -s "$P/figures/$f.png" ]; then
+        why="no $f.png"
+    elif [ "$(head -c 4 "$P/figures/$f.png" | od -An -c | tr -d ' ')" != "211PNG" ]; then
+        why="$f.png is not a PNG"
+    elif ! grep -q "<svg" "$P/figures/$f.svg" 2>/dev/null; then
+        why="no or bad $f.svg"
+    elif ! grep -q "figures/$f.png" "$P/report.md" ||
+        ! grep -q "figures/$f.png" "$P/report.html"; then
+        why="$f not in the report"
+    fi
+    report "figure $f (PNG, SVG, in the report)" "$why"
+done
+report "gnuplot said nothing (no gnuplot.log left)" \
+    "$([ ! -e "$P/figures/gnuplot.log" ] || head -c 300 "$P/figures/gnuplot.log")"
+report "no temporary files left" \
+    "$(ls -a "$P" "$P/figures" | grep -E '\.tmp' | head -3)"
+for claim in "at e = 0.5, β = 0" "at e = 1, β = 0 differs from 1/3" \
+    "θ/(θ+T)" "Gaussian VDFs at e = 1, β = -0.999" "Gaussian VDFs at e = 1, β = 1" \
+    "for C at β = −0.999" "for Ω at β = 1" "G_CC^xx grows" "about 90 %"; do
+    grep -F "$claim" "$P/report.md" | grep -q '^|' &&
+        ok "report: claim row '$claim'" ||
+        fail "report: claim row '$claim'" "missing"
+done
+rows=$(grep -c '^| [01]\.*[0-9]* | [-0-9.]*' "$P/report.md")
+report "report: a row for every point" "$([ "$rows" -ge 55 ] || echo "$rows rows")"
+report "report.html is a complete page" \
+    "$(tail -n 1 "$P/report.html" | grep -q '</html>' || echo 'no </html>')"
+# the verdicts are computed: the claims table has no undefined numbers
+report "report: no nan or inf" "$(grep -inE '\bnan\b|\binf\b' "$P/report.md" | head -3)"
+
+# --- again: nothing is redone --------------------------------------------
+stamp=$(stat -c %Y "$P/runs/N250_e0.9_beta0/summary.json")
+sleep 1
+rg paper $TINY --out "$P"
+report "the same command again exits 0" "$([ "$rc" -eq 0 ] || echo "exit $rc: $(head -c 300 "$T/err")")"
+report "... and redoes no run" \
+    "$([ "$(stat -c %Y "$P/runs/N250_e0.9_beta0/summary.json")" = "$stamp" ] || echo 'summary rewritten')"
+# a killed run is carried on: remove one result, run again
+rm "$P/runs/N250_e0.5_beta1/summary.json"
+rg paper $TINY --out "$P"
+report "a missing run is redone" \
+    "$([ "$rc" -eq 0 ] && [ -s "$P/runs/N250_e0.5_beta1/summary.json" ] || echo "exit $rc")"
+
+# --- report again -------------------------------------------------------
+cp "$P/report.md" "$T/report.before"
+rg report "$P"
+report "roughgas report DIR" \
+    "$([ "$rc" -eq 0 ] && grep -q 'Claims of the paper' "$P/report.md" || echo "exit $rc")"
+
+# --- gnuplot missing: refused up front, earlier figures kept ---------------
+cp "$P/figures/fig4.png" "$T/fig4.before"
+mkdir "$T/bin"
+PATH="$T/bin" "$BIN" paper $TINY --out "$P" >"$T/out" 2>"$T/err"
+rc=$?
+one_line "without gnuplot: refused in one line"
+grep -q gnuplot-nox "$T/err" && ok "... naming the package" || fail "... naming the package" "$(head -c 200 "$T/err")"
+report "... and the earlier figures are kept" \
+    "$(cmp -s "$P/figures/fig4.png" "$T/fig4.before" || echo 'fig4.png changed or removed')"
+
+# --- bad input ----------------------------------------------------------
+rg paper $TINY --out "$P" --collisions 41
+one_line "other settings in the same directory are refused"
+rg paper --quick --full --dry-run
+one_line "--quick with --full"
+rg paper --N 10 --dry-run
+one_line "--N out of range"
+rg paper --collisions 2.5 --dry-run
+one_line "fractional --collisions"
+rg paper --frobnicate
+one_line "an unknown option"
+rg paper --out "$T/it's" --dry-run
+one_line "a quote in --out"
+rg paper --plots "$T" --dry-run
+one_line "--plots without the scripts"
+mkdir -p "$T/notpaper/runs"
+rg paper $TINY --out "$T/notpaper"
+one_line "a directory with runs/ but no paper.cfg"
+rg report "$T"
+one_line "report of a directory that is not a paper directory"
+printf 'mode quick\nN x\n' >"$P/paper.cfg"
+rg report "$P"
+one_line "report with a malformed paper.cfg"
+rg paper --dry-run --out "$T/dry"
+report "--dry-run runs nothing" \
+    "$([ "$rc" -eq 0 ] && [ ! -e "$T/dry" ] || echo "exit $rc")"
+
+finish
