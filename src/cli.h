@@ -25,5 +25,6 @@ void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
 int cli_bench(int argc, char **argv);
 int cli_check(int argc, char **argv); /* roughgas check DIR */
+int cli_analyse(int argc, char **argv); /* roughgas analyse DIR */
 
 #endif

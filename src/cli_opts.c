@@ -104,6 +104,10 @@ static const cli_spec specs[] = {
      "0)"},
     {"profile-bins", CLI_INT, OFF(c.profile_bins), CLI_PHYSICS, 1,
      "slabs of y for the mean velocity profile, 2..10000 (default 10)"},
+    {"snapshot-every", CLI_INT, OFF(c.snapshot_every), CLI_PHYSICS, 1,
+     "measured samples between saved configurations, written as "
+     "snapshots/snap-NNNNNN.xyz for roughgas analyse, 0..1e8; 0 none "
+     "(default 0)"},
     {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1,
      "TC model against inelastic collapse: a collision within tc time units "
      "of either partner's previous one is elastic and frictionless, "
@@ -393,7 +397,10 @@ void cli_run_help(FILE *f)
             "Writes into the run directory: summary.json (parameters, counts, "
             "times,\naverages with errors), timeseries.tsv, profile.tsv and "
             "final.xyz (extended\nXYZ), and a checkpoint (.checkpoint) every "
-            "--checkpoint-every minutes, on\nSIGINT or SIGTERM and at the end. "
+            "--checkpoint-every minutes, on\nSIGINT or SIGTERM and at the end; "
+            "with --snapshot-every K, every K-th measured\nsample's "
+            "configuration as snapshots/snap-NNNNNN.xyz (roughgas analyse DIR "
+            "reads\nthem). "
             "Progress goes to stderr. Exit status: 0 done,\n1 a failure while "
             "running or writing, 2 bad input, 130 / 143 stopped by\nSIGINT / "
             "SIGTERM after writing a checkpoint (roughgas run --resume "

@@ -62,6 +62,8 @@ static void main_help(FILE *f)
             "--help\n"
             "  collect  the summaries of a sweep as one TSV table; roughgas "
             "collect --help\n"
+            "  analyse  the cell-wise analysis of saved configurations; "
+            "roughgas analyse --help\n"
             "  paper    the runs, figures and report of Gayen & Alam (2008); "
             "roughgas paper --help\n"
             "  report   write a paper directory's report again\n"
@@ -597,6 +599,11 @@ static int cmd_resume(cli_run_opts *o)
         }
         rgrun_set_collapse_factor(ss.run, o->c.collapse_factor);
     }
+    if (rgrun_snapshots(ss.run, o->resume, 0, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rgrun_destroy(ss.run);
+        return 1;
+    }
     ss.dir = o->resume;
     ss.wall0 = cli_wall_seconds();
     ss.cpu0 = cli_cpu_seconds();
@@ -691,6 +698,11 @@ static int cmd_run(int argc, char **argv)
         rgrun_destroy(run);
         return 1;
     }
+    if (rgrun_snapshots(run, dir, 1, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        rgrun_destroy(run);
+        return 1;
+    }
     const rg_params *p = &rgrun_config(run)->p;
     if (!o.quiet)
         fprintf(stderr,
@@ -738,6 +750,7 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "bench") == 0) return cli_bench(argc - 2, argv + 2);
     if (strcmp(cmd, "sweep") == 0) return cli_sweep(argc - 2, argv + 2);
     if (strcmp(cmd, "collect") == 0) return cli_collect(argc - 2, argv + 2);
+    if (strcmp(cmd, "analyse") == 0) return cli_analyse(argc - 2, argv + 2);
     if (strcmp(cmd, "paper") == 0) return cli_paper(argc - 2, argv + 2);
     if (strcmp(cmd, "report") == 0) return cli_report(argc - 2, argv + 2);
     cli_error("unknown command '%s' (try roughgas --help)", cmd);

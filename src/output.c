@@ -4,11 +4,13 @@
  */
 #include "output.h"
 
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 int rgout_open(rg_atomic *a, const char *dir, const char *name, char *err,
@@ -94,6 +96,30 @@ static void kv_str(FILE *f, const char *key, const char *s)
     json_string(f, s);
 }
 
+/* The paper's cell-wise statistics (cellobs.h): the same keys in
+ * summary.json and analysis.json. */
+static void json_cells(FILE *f, const rgco_summary *cs)
+{
+    kv_num(f, "Lambda_cell", cs->Lambda.mean);
+    kv_num(f, "Lambda_cell_err", cs->Lambda.err);
+    kv_num(f, "T_cell", cs->T.mean);
+    kv_num(f, "T_cell_err", cs->T.err);
+    kv_num(f, "theta_cell", cs->theta.mean);
+    kv_num(f, "theta_cell_err", cs->theta.err);
+    kv_num(f, "theta_over_T_cell", cs->theta_over_T.mean);
+    kv_num(f, "theta_over_T_cell_err", cs->theta_over_T.err);
+    kv_num(f, "alpha_C", cs->alpha_C);
+    kv_num(f, "alpha_C_err", cs->alpha_C_err);
+    kv_num(f, "gamma_C", cs->gamma_C);
+    kv_num(f, "gamma_C_err", cs->gamma_C_err);
+    kv_num(f, "alpha_Omega", cs->alpha_Omega);
+    kv_num(f, "alpha_Omega_err", cs->alpha_Omega_err);
+    kv_num(f, "gamma_Omega", cs->gamma_Omega);
+    kv_num(f, "gamma_Omega_err", cs->gamma_Omega_err);
+    kv_num(f, "flatness_C", cs->flatness_C[3]);
+    kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
+}
+
 int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
@@ -165,28 +191,31 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "collision_rate", res->collision_rate);
     kv_num(f, "collision_rate_err", res->collision_rate_err);
     kv_num(f, "dissipation_rate", res->dissipation_rate);
-    /* the paper's cell-wise statistics (cellobs.h) */
-    const rgco_summary *cs = &res->cells;
-    kv_num(f, "Lambda_cell", cs->Lambda.mean);
-    kv_num(f, "Lambda_cell_err", cs->Lambda.err);
-    kv_num(f, "T_cell", cs->T.mean);
-    kv_num(f, "T_cell_err", cs->T.err);
-    kv_num(f, "theta_cell", cs->theta.mean);
-    kv_num(f, "theta_cell_err", cs->theta.err);
-    kv_num(f, "theta_over_T_cell", cs->theta_over_T.mean);
-    kv_num(f, "theta_over_T_cell_err", cs->theta_over_T.err);
-    kv_num(f, "alpha_C", cs->alpha_C);
-    kv_num(f, "alpha_C_err", cs->alpha_C_err);
-    kv_num(f, "gamma_C", cs->gamma_C);
-    kv_num(f, "gamma_C_err", cs->gamma_C_err);
-    kv_num(f, "alpha_Omega", cs->alpha_Omega);
-    kv_num(f, "alpha_Omega_err", cs->alpha_Omega_err);
-    kv_num(f, "gamma_Omega", cs->gamma_Omega);
-    kv_num(f, "gamma_Omega_err", cs->gamma_Omega_err);
-    kv_num(f, "flatness_C", cs->flatness_C[3]);
-    kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
+    json_cells(f, &res->cells);
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
+    fprintf(f, "\n}\n");
+    return rgout_commit(&a, err, len);
+}
+
+int rgout_analysis(const char *dir, const rgout_analysis_info *in,
+                   const rgco_summary *cs, char *err, size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, "analysis.json", err, len) != 0) return -1;
+    FILE *f = a.f;
+    fprintf(f, "{\n  \"program\": \"roughgas analyse\"");
+    kv_str(f, "version", RG_VERSION);
+    kv_str(f, "source", in->source);
+    fprintf(f, ",\n  \"N\": %d", in->N);
+    kv_num(f, "L", in->L);
+    kv_num(f, "shear", in->shear);
+    kv_num(f, "kappa", in->kappa);
+    fprintf(f, ",\n  \"cell_grid\": %d", in->cells);
+    fprintf(f, ",\n  \"configurations\": %zu", in->configurations);
+    kv_num(f, "t_first", in->t_first);
+    kv_num(f, "t_last", in->t_last);
+    json_cells(f, cs);
     fprintf(f, "\n}\n");
     return rgout_commit(&a, err, len);
 }
@@ -240,13 +269,35 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
     return rgout_commit(&a, err, len);
 }
 
+int rgout_xyz_frame(const char *dir, const char *name, const rgout_frame *x,
+                    char *err, size_t len)
+{
+    rg_atomic a;
+    if (rgout_open(&a, dir, name, err, len) != 0) return -1;
+    double L = x->L;
+    fprintf(a.f, "%d\n", x->N);
+    fprintf(a.f,
+            "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
+            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
+            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
+            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
+            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, x->time, x->shear,
+            x->shear_offset, x->e, x->beta, x->kappa, x->N);
+    const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
+    for (int i = 0; i < x->N; i++)
+        fprintf(a.f,
+                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
+                r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
+                w[i].y, w[i].z);
+    return rgout_commit(&a, err, len);
+}
+
 int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len)
 {
     int N = rgs_N(sim);
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
             *w = malloc((size_t)N * sizeof *w);
-    rg_atomic a;
     if (!r || !v || !w) {
         free(r);
         free(v);
@@ -254,30 +305,55 @@ int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
         snprintf(err, len, "out of memory");
         return -1;
     }
-    if (rgout_open(&a, dir, name, err, len) != 0) {
-        free(r);
-        free(v);
-        free(w);
-        return -1;
-    }
     rgs_state(sim, r, v, w);
     const rg_params *p = rgs_params(sim);
-    double L = rgs_L(sim);
-    fprintf(a.f, "%d\n", N);
-    fprintf(a.f,
-            "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
-            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
-            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
-            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
-            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, rgs_time(sim), p->shear,
-            rgs_shear_offset(sim), p->e, p->beta, p->kappa, N);
-    for (int i = 0; i < N; i++)
-        fprintf(a.f,
-                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
-                r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
-                w[i].y, w[i].z);
+    rgout_frame x = {N,        rgs_L(sim), r,    v,       w,
+                     rgs_time(sim), p->shear, rgs_shear_offset(sim),
+                     p->e,     p->beta,    p->kappa};
+    int rc = rgout_xyz_frame(dir, name, &x, err, len);
     free(r);
     free(v);
     free(w);
-    return rgout_commit(&a, err, len);
+    return rc;
+}
+
+int rgout_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                       char *err, size_t len)
+{
+    int n = snprintf(path, plen, "%s/%s", dir, RGOUT_SNAPSHOTS);
+    if (n < 0 || (size_t)n >= plen) {
+        snprintf(err, len, "output path too long: %s/%s", dir, RGOUT_SNAPSHOTS);
+        return -1;
+    }
+    struct stat sb;
+    if (mkdir(path, 0777) != 0 &&
+        (errno != EEXIST || stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))) {
+        snprintf(err, len, "cannot create the snapshot directory %s: %s",
+                 path, errno == EEXIST ? "it exists and is not a directory"
+                                       : strerror(errno));
+        return -1;
+    }
+    if (!clear) return 0;
+    DIR *d = opendir(path);
+    if (!d) {
+        snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
+        return -1;
+    }
+    struct dirent *e;
+    int bad = 0;
+    while (!bad && (e = readdir(d)) != NULL) {
+        size_t k = strlen(e->d_name);
+        if (strncmp(e->d_name, "snap-", 5) != 0 || k < 9 ||
+            strcmp(e->d_name + k - 4, ".xyz") != 0)
+            continue;
+        char f[4400];
+        snprintf(f, sizeof f, "%s/%s", path, e->d_name);
+        if (unlink(f) != 0 && errno != ENOENT) {
+            snprintf(err, len, "cannot remove the old snapshot %s: %s", f,
+                     strerror(errno));
+            bad = 1;
+        }
+    }
+    closedir(d);
+    return bad ? -1 : 0;
 }

@@ -44,6 +44,37 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len);
 int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len);
 
+/* One configuration for rgout_xyz_frame (rgout_xyz writes the engine's). */
+typedef struct {
+    int N;
+    double L;                 /* box side */
+    const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
+    double time, shear, shear_offset, e, beta, kappa; /* the comment line */
+} rgout_frame;
+int rgout_xyz_frame(const char *dir, const char *name, const rgout_frame *x,
+                    char *err, size_t len);
+
+/* Saved configurations of a run: RGOUT_SNAPSHOTS/snap-NNNNNN.xyz inside the
+ * run directory (NNNNNN the snapshot's number, from 0). rgout_snapshot_dir
+ * creates dir/RGOUT_SNAPSHOTS (its path in path) and, with clear, removes
+ * the snap-*.xyz an earlier run left there. */
+#define RGOUT_SNAPSHOTS "snapshots"
+int rgout_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                       char *err, size_t len);
+
+/* analysis.json of roughgas analyse: what was analysed, then the cell-wise
+ * keys of summary.json (Lambda_cell ... flatness_Omega). */
+typedef struct {
+    const char *source;    /* the run directory or the files analysed */
+    int N;
+    double L, shear, kappa;
+    int cells;             /* cells per side of the analysis grid */
+    size_t configurations; /* configurations analysed */
+    double t_first, t_last; /* their first and last time */
+} rgout_analysis_info;
+int rgout_analysis(const char *dir, const rgout_analysis_info *in,
+                   const rgco_summary *cs, char *err, size_t len);
+
 /* JSON number: %.17g, or null when not finite. */
 void rgout_json_number(FILE *f, double x);
 

@@ -9,6 +9,7 @@
 #include "run.h"
 
 #include "cellobs.h"
+#include "output.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -16,6 +17,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "wire.h"
 
@@ -44,6 +46,12 @@ struct rg_run {
     int measuring;
     int done;
     int rescales;
+    size_t nmeasured;      /* measured samples taken (the cell observer's) */
+    char *snap_dir;        /* dir/snapshots, NULL: no snapshots written */
+    int snap_pending;      /* the last sample is a snapshot not yet written
+                              (no directory then); r, v, w, snap_t and
+                              snap_delta hold it */
+    double snap_t, snap_delta;
     /* accumulated over the measurement, and since the last sample */
     double virial[3][3];   /* sum of r_ij (x) J_i, true units */
     double vir_int[6];     /* the same since the last sample (xx yy zz xy xz yz) */
@@ -80,6 +88,7 @@ void rgrun_config_default(rg_run_config *c)
     c->rescale_below = 0.25;
     c->profile_bins = 10;
     c->collapse_factor = 1000;
+    c->snapshot_every = 0;
 }
 
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
@@ -152,6 +161,13 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
             return RG_ERR_PARAM;
         }
     }
+    if (c->snapshot_every < 0 || c->snapshot_every > 100000000) {
+        snprintf(err, len,
+                 "snapshot-every = %d is out of range: need 0 (none) or 1 <= "
+                 "samples <= 1e8",
+                 c->snapshot_every);
+        return RG_ERR_PARAM;
+    }
     if (!(c->collapse_factor == 0 ||
           (c->collapse_factor >= 10 && c->collapse_factor <= 1e12))) {
         snprintf(err, len,
@@ -180,6 +196,7 @@ void rgrun_destroy(rg_run *r)
     free(r->samples);
     free(r->prof_sum);
     free(r->prof_count);
+    free(r->snap_dir);
     free(r);
 }
 
@@ -219,6 +236,19 @@ static rg_status sample_room(rg_run *r)
     r->samples = s;
     r->alloc = n;
     return RG_OK;
+}
+
+/* Write the snapshot held in r, v, w (see rgrun_snapshots); 0 or -1. */
+static int snapshot_write(rg_run *r, char *err, size_t len)
+{
+    const rg_params *p = &r->c.p;
+    char name[64];
+    snprintf(name, sizeof name, "snap-%06zu.xyz",
+             (r->nmeasured - 1) / (size_t)r->c.snapshot_every);
+    rgout_frame x = {r->N,      rgs_L(r->sim), r->r,         r->v,
+                     r->w,      r->snap_t,     p->shear,     r->snap_delta,
+                     p->e,      p->beta,       p->kappa};
+    return rgout_xyz_frame(r->snap_dir, name, &x, err, len);
 }
 
 /* Take a sample at the current event: observables of the true gas. */
@@ -266,11 +296,23 @@ static rg_status take_sample(rg_run *r)
                         r->prof_count);
         if (r->cells) {
             char why[256];
+            double delta = rgs_shear_offset(r->sim);
             for (int i = 0; i < r->N; i++) r->w[i] = rgv_scale(r->w[i], s1);
-            if (rgco_add(r->cells, r->r, r->v, r->w, rgs_shear_offset(r->sim),
-                         r->t_true, why, sizeof why) != 0)
+            if (rgco_add(r->cells, r->r, r->v, r->w, delta, r->t_true, why,
+                         sizeof why) != 0)
                 return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
                             why);
+            /* the same configuration, saved when it is due */
+            int due = r->c.snapshot_every > 0 &&
+                      r->nmeasured % (size_t)r->c.snapshot_every == 0;
+            r->nmeasured++;
+            r->snap_t = r->t_true;
+            r->snap_delta = delta;
+            r->snap_pending = due && !r->snap_dir;
+            char werr[600];
+            if (due && r->snap_dir && snapshot_write(r, werr, sizeof werr) != 0)
+                return fail(r, 0, "event %" PRIu64 ": snapshot: %s",
+                            rgs_events(r->sim), werr);
         }
     }
     /* keep event times small; then rescale a cooling gas if it is due */
@@ -333,16 +375,56 @@ static rg_status run_alloc(const rg_run_config *c, rg_run **out, char *err,
     return RG_OK;
 }
 
+void rgrun_cells_config(int N, rgco_config *cc)
+{
+    rgco_config_default(cc);
+    /* the paper: about ten particles a cell (10^3 cells at N = 8000) */
+    int n = (int)lround(cbrt(N / 8.0));
+    cc->cells = n < 1 ? 1 : n > 100 ? 100 : n;
+}
+
+/* The measured samples of a run that reaches its last collision: the
+ * schedule of rgrun_advance replayed from target to target. The cell
+ * observer's blocks are then equal, and an analysis of every measured
+ * sample (roughgas analyse, which announces the count it has) cuts them
+ * alike. */
+static size_t measured_expected(const rg_run *r)
+{
+    uint64_t nc = 0, next = coll_at(r->c.sample_every, r->N);
+    long idx = 1;
+    int meas = r->coll_warm == 0;
+    size_t ns = 1, m = (size_t)meas;
+    for (;;) {
+        /* the next collision at which something happens */
+        uint64_t t = next > nc ? next : nc + 1;
+        if (!meas && r->coll_warm > nc && r->coll_warm < t) t = r->coll_warm;
+        if (r->coll_end < t) t = r->coll_end;
+        nc = t;
+        if (nc == r->coll_warm && !meas) { /* warm-up ends: one sample */
+            meas = 1;
+            ns++;
+            m++;
+        }
+        if (nc >= r->coll_end) return m + (size_t)meas;
+        if (nc >= next) {
+            if (nc != r->coll_warm) {
+                ns++;
+                m += (size_t)meas;
+            }
+            idx++;
+            next = coll_at((double)idx * r->c.sample_every, r->N);
+            if (ns + 2 >= r->cap) next = r->coll_end;
+        }
+    }
+}
+
 /* The cell-wise observer of the measured samples (its box from the
  * configuration, so that a checkpoint can rebuild it before the engine). */
 static rg_status cells_create(rg_run *r, char *err, size_t len)
 {
     rgco_config cc;
-    rgco_config_default(&cc);
-    /* the paper: about ten particles a cell (10^3 cells at N = 8000) */
-    int n = (int)lround(cbrt(r->N / 8.0));
-    cc.cells = n < 1 ? 1 : n > 100 ? 100 : n;
-    size_t expected = (size_t)(r->c.collisions / r->c.sample_every) + 2;
+    rgrun_cells_config(r->N, &cc);
+    size_t expected = measured_expected(r);
     double L = rgs_box_side(r->c.p.N, r->c.p.phi);
     if (rgco_create(&cc, r->N, L, r->c.p.shear, r->c.p.kappa, expected,
                     &r->cells, err, len) != 0)
@@ -581,7 +663,8 @@ void rgrun_debug_nan_at(rg_run *r, uint64_t event) { r->poison_event = event; }
 /* The blob: magic; the configuration; the initial state (if given); every
  * driver field; the profile sums; the samples; the engine's own blob. All
  * in native byte order (wire.h), each field on its own. */
-#define RUN_MAGIC 0x314e555253475231ULL /* "1RGSRUN1" */
+#define RUN_MAGIC 0x324e555253475231ULL    /* "1RGSRUN2" */
+#define RUN_MAGIC_V1 0x314e555253475231ULL /* "1RGSRUN1": no snapshot_every */
 #define SAMPLE_DOUBLES 27
 
 static void sample_doubles(const rg_sample *s, double x[SAMPLE_DOUBLES])
@@ -632,6 +715,7 @@ static void config_write(rgw_out *w, const rg_run_config *c)
     rgw_f64(w, c->rescale_below);
     rgw_i64(w, c->profile_bins);
     rgw_f64(w, c->collapse_factor);
+    rgw_i64(w, c->snapshot_every);
 }
 
 /* 0, or -1 when an integer field does not fit (the check names ranges) */
@@ -655,12 +739,15 @@ static int config_read(rgw_in *in, rg_run_config *c)
     c->rescale_below = rgw_get_f64(in);
     int64_t bins = rgw_get_i64(in);
     c->collapse_factor = rgw_get_f64(in);
+    int64_t snap = rgw_get_i64(in);
     if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
-        rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX)
+        rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX ||
+        snap < INT32_MIN || snap > INT32_MAX)
         return -1;
     p->N = (int)N;
     c->rescale = (int)rescale;
     c->profile_bins = (int)bins;
+    c->snapshot_every = (int)snap;
     return 0;
 }
 
@@ -742,7 +829,12 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     rg_run *r = NULL;
     rg_status st = RG_OK;
     char why[320];
-    if (rgw_get_u64(&in) != RUN_MAGIC) REFUSE("not a roughgas run state");
+    uint64_t magic = rgw_get_u64(&in);
+    if (magic == RUN_MAGIC_V1)
+        REFUSE("a run state of an older roughgas (format 1, before "
+               "--snapshot-every): finish that run with the roughgas that "
+               "started it");
+    if (magic != RUN_MAGIC) REFUSE("not a roughgas run state");
     rg_run_config c;
     if (config_read(&in, &c) != 0 || in.bad)
         REFUSE("corrupt run configuration");
@@ -845,6 +937,7 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
             !(s->cpp >= (q ? q->cpp : 0.0)) || (q && q->measuring > m) ||
             !finite_nonneg(s->dt) || !finite_nonneg(s->ncoll))
             REFUSE("corrupt run state: sample %" PRIu64, k);
+        r->nmeasured += (size_t)m;
     }
     r->nsample = (size_t)ns;
     if (cells_create(r, why, sizeof why) != RG_OK) {
@@ -1000,6 +1093,32 @@ static size_t measured_series(const rg_run *r, size_t off, double *out)
 }
 
 const rgco *rgrun_cells(const rg_run *r) { return r->cells; }
+
+int rgrun_snapshots(rg_run *r, const char *dir, int fresh, char *err,
+                    size_t len)
+{
+    char path[4200];
+    if (r->c.snapshot_every == 0) {
+        /* no snapshots: only those of an earlier run, if any, go */
+        snprintf(path, sizeof path, "%s/%s", dir, RGOUT_SNAPSHOTS);
+        struct stat sb;
+        if (!fresh || stat(path, &sb) != 0) return 0;
+    }
+    if (rgout_snapshot_dir(dir, fresh, path, sizeof path, err, len) != 0)
+        return -1;
+    if (r->c.snapshot_every == 0) return 0;
+    free(r->snap_dir);
+    r->snap_dir = strdup(path);
+    if (!r->snap_dir) {
+        snprintf(err, len, "out of memory");
+        return -1;
+    }
+    if (r->snap_pending) {
+        if (snapshot_write(r, err, len) != 0) return -1;
+        r->snap_pending = 0;
+    }
+    return 0;
+}
 
 void rgrun_result(const rg_run *r, rg_result *res)
 {

@@ -46,11 +46,13 @@ typedef struct {
     double rescale_below; /* rescale when T < rescale_below T0, in (0, 1) */
     int profile_bins;     /* slabs of y for the mean velocity profile, >= 2 */
     double collapse_factor; /* inelastic collapse detector (below); 0: off */
+    int snapshot_every;   /* measured samples between saved configurations
+                             (rgrun_snapshots), 0..1e8; 0: none */
 } rg_run_config;
 
 /* Defaults: rgs_params_default, warm-up 200, 1000 measured, a sample every
  * collision per particle, rescaling on below T0/4, 10 profile bins, collapse
- * factor 1000. */
+ * factor 1000, no snapshots. */
 void rgrun_config_default(rg_run_config *c);
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
 
@@ -146,7 +148,24 @@ int rgrun_profile(const rg_run *r, double *y, double *vx);
 void rgrun_result(const rg_run *r, rg_result *res);
 
 /* The cell-wise observer of the measured samples: its data files are written
- * with rgco_write. */
+ * with rgco_write. rgrun_cells_config gives the settings a run of N
+ * particles uses (about ten particles a cell), for analyses that must
+ * agree with it. */
 const rgco *rgrun_cells(const rg_run *r);
+void rgrun_cells_config(int N, rgco_config *cc);
+
+/* Snapshots: with snapshot_every = K > 0, measured samples 0, K, 2K, ...
+ * (the configurations the cell observer is given: public positions, lab
+ * velocities and spins of the true gas, its time and shear offset) are
+ * written as extended XYZ, dir/snapshots/snap-NNNNNN.xyz with NNNNNN the
+ * sample's number / K, each atomically, as they are taken; a failed write
+ * stops the run (rgrun_error). Without rgrun_snapshots nothing is written.
+ * rgrun_snapshots names the run directory, creates its snapshots/ and writes
+ * a snapshot that fell due before it was called (the initial state of a run
+ * without warm-up); fresh: first remove the snap-*.xyz an earlier run left
+ * there (also with K = 0). A resumed run writes the snapshots after its
+ * checkpoint again, the same bytes. 0, or -1 with a message. */
+int rgrun_snapshots(rg_run *r, const char *dir, int fresh, char *err,
+                    size_t len);
 
 #endif

@@ -1,0 +1,562 @@
+/*
+ * cli_analyse.c - `roughgas analyse DIR`: the cell-wise analysis of a run
+ * (cellobs.h) applied to saved configurations.
+ *
+ * The configurations are the .xyz files of DIR/snapshots in the order of
+ * their numbers (roughgas run --snapshot-every), else DIR/final.xyz, or the
+ * XYZ files named. Each is parsed (xyzread.h), checked against the first (N, L,
+ * shear, kappa) and given to one observer, created with the settings a run
+ * of N particles uses (rgrun_cells_config) and announced the number of
+ * files: a run's every measured sample, analysed here, gives its own
+ * cell-wise results. The observer's data files and analysis.json go into
+ * ADIR (default DIR/analysis) through a staging directory renamed into
+ * place, so that ADIR is either complete or absent.
+ *
+ * Exit status: 0 done, 1 a failure while writing, 2 bad input (one line
+ * naming the file and the problem; nothing is written).
+ */
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cellobs.h"
+#include "checkpoint.h"
+#include "cli.h"
+#include "output.h"
+#include "run.h"
+#include "xyzread.h"
+
+#define MAX_XYZ ((size_t)1 << 36) /* bytes of one configuration file */
+
+static void analyse_help(FILE *f)
+{
+    fprintf(f,
+            "usage: roughgas analyse DIR [--out ADIR] [--cells n] [--shear S] "
+            "[--kappa K]\n"
+            "                        [--force] [FILE.xyz ...]\n\n"
+            "The cell-wise analysis of roughgas run (Lambda, cell-wise T and "
+            "theta, VDFs\nwith tail fits, G_CC and g(r)) applied to saved "
+            "configurations: DIR/snapshots/*.xyz\nin order (roughgas run "
+            "--snapshot-every K), else DIR/final.xyz, or the extended\nXYZ "
+            "files given. They must agree in N, L, shear and kappa, and hold "
+            "velocities\nand spins. Analysing every measured sample of a run "
+            "(--snapshot-every 1) gives\nthe run's own cell-wise results.\n\n"
+            "options:\n"
+            "  --out ADIR    output directory (default DIR/analysis); "
+            "refused if it exists\n"
+            "  --force       replace an existing ADIR\n"
+            "  --cells n     cells per side, 1..100 (default as roughgas run: "
+            "round((N/8)^(1/3)))\n"
+            "  --shear S     shear rate, >= 0, for files whose comment line "
+            "has none\n"
+            "  --kappa K     4 I / (m d^2), 0 < K <= 2/3, for files whose "
+            "comment line has none\n"
+            "  --help        this text\n\n"
+            "Writes into ADIR: analysis.json (the number of configurations and "
+            "the cell-wise\nkeys of summary.json: Lambda_cell, T_cell, "
+            "theta_cell, alpha_C, ... with errors),\ncell_series.tsv, "
+            "hist_*.tsv, vdf_C.tsv, vdf_Omega.tsv, tailfit.tsv, corr.tsv.\n"
+            "Exit status: 0 done, 1 a failure while writing, 2 bad input.\n");
+}
+
+/* ------------------------------------------------------------------ */
+/* the files                                                           */
+
+typedef struct {
+    char **path; /* [n] */
+    size_t n, cap;
+} path_list;
+
+static int list_push(path_list *l, const char *dir, const char *name)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 64;
+        char **p = realloc(l->path, cap * sizeof *p);
+        if (!p) return -1;
+        l->path = p;
+        l->cap = cap;
+    }
+    size_t len = (dir ? strlen(dir) + 1 : 0) + strlen(name) + 1;
+    char *s = malloc(len);
+    if (!s) return -1;
+    if (dir)
+        snprintf(s, len, "%s/%s", dir, name);
+    else
+        snprintf(s, len, "%s", name);
+    l->path[l->n++] = s;
+    return 0;
+}
+
+static void list_free(path_list *l)
+{
+    for (size_t k = 0; k < l->n; k++) free(l->path[k]);
+    free(l->path);
+    memset(l, 0, sizeof *l);
+}
+
+/* snap-000009.xyz before snap-000010.xyz before snap-1000000.xyz */
+static int by_number(const void *a, const void *b)
+{
+    const char *s = *(const char *const *)a, *t = *(const char *const *)b;
+    size_t m = strlen(s), n = strlen(t);
+    if (m != n) return m < n ? -1 : 1;
+    return strcmp(s, t);
+}
+
+static int is_xyz_name(const char *name)
+{
+    size_t k = strlen(name);
+    return name[0] != '.' && k > 4 && strcmp(name + k - 4, ".xyz") == 0;
+}
+
+/* The .xyz files of DIR/snapshots in order, else DIR/final.xyz: 0, 1 when there is
+ * nothing to analyse, -1 out of memory or an unreadable directory (both
+ * after printing). */
+static int find_configurations(const char *dir, path_list *l)
+{
+    char snap[4200];
+    snprintf(snap, sizeof snap, "%s/%s", dir, RGOUT_SNAPSHOTS);
+    DIR *d = opendir(snap);
+    if (d) {
+        struct dirent *e;
+        path_list names = {NULL, 0, 0};
+        while ((e = readdir(d)) != NULL)
+            if (is_xyz_name(e->d_name) && list_push(&names, NULL, e->d_name)) {
+                closedir(d);
+                list_free(&names);
+                cli_error("out of memory");
+                return -1;
+            }
+        closedir(d);
+        if (names.n > 1)
+            qsort(names.path, names.n, sizeof *names.path, by_number);
+        for (size_t k = 0; k < names.n; k++)
+            if (list_push(l, snap, names.path[k]) != 0) {
+                list_free(&names);
+                cli_error("out of memory");
+                return -1;
+            }
+        list_free(&names);
+        if (l->n > 0) return 0;
+    } else if (errno != ENOENT) {
+        cli_error("cannot read %s: %s", snap, strerror(errno));
+        return -1;
+    }
+    char fin[4200];
+    snprintf(fin, sizeof fin, "%s/final.xyz", dir);
+    if (access(fin, F_OK) != 0) return 1;
+    if (list_push(l, NULL, fin) != 0) {
+        cli_error("out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* the output directory                                                */
+
+/* Remove a flat directory of files (the staging or replaced output). */
+static void remove_flat(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (d) {
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            char p[4400];
+            snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
+            unlink(p);
+        }
+        closedir(d);
+    }
+    rmdir(dir);
+}
+
+/* ADIR's sibling named .BASE.TAG-PID, for staging and replacing. */
+static int sibling(const char *adir, const char *tag, char *buf, size_t len)
+{
+    char a[4096];
+    snprintf(a, sizeof a, "%s", adir);
+    size_t n = strlen(a);
+    while (n > 1 && a[n - 1] == '/') a[--n] = '\0';
+    char *slash = strrchr(a, '/');
+    const char *base = slash ? slash + 1 : a;
+    int k;
+    if (slash)
+        k = snprintf(buf, len, "%.*s/.%s.%s-%ld", (int)(slash - a), a, base,
+                     tag, (long)getpid());
+    else
+        k = snprintf(buf, len, ".%s.%s-%ld", base, tag, (long)getpid());
+    return k < 0 || (size_t)k >= len ? -1 : 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas analyse                                                    */
+
+typedef struct {
+    const char *dir;    /* the run directory */
+    const char *out;    /* ADIR, NULL: DIR/analysis */
+    int cells;          /* 0: the run's choice */
+    double shear, kappa; /* NaN: from the files */
+    int force;
+    char **files;       /* given XYZ files, or NULL */
+    int nfiles;
+} analyse_opts;
+
+/* 0, 1 for --help, -1 after printing the problem */
+static int parse_args(int argc, char **argv, analyse_opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->shear = o->kappa = NAN;
+    o->files = calloc((size_t)(argc > 0 ? argc : 1), sizeof *o->files);
+    if (!o->files) {
+        cli_error("out of memory");
+        return -1;
+    }
+    for (int a = 0; a < argc; a++) {
+        const char *arg = argv[a];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) return 1;
+        if (arg[0] != '-' || arg[1] == '\0') {
+            if (!o->dir)
+                o->dir = arg;
+            else
+                o->files[o->nfiles++] = argv[a];
+            continue;
+        }
+        if (strcmp(arg, "--force") == 0) {
+            o->force = 1;
+            continue;
+        }
+        const char *eq = strchr(arg, '=');
+        size_t nlen = eq ? (size_t)(eq - arg) : strlen(arg);
+        const char *val = eq ? eq + 1 : a + 1 < argc ? argv[a + 1] : NULL;
+        const char *names[] = {"--out", "--cells", "--shear", "--kappa"};
+        int which = -1;
+        for (int k = 0; k < 4; k++)
+            if (strlen(names[k]) == nlen && strncmp(arg, names[k], nlen) == 0)
+                which = k;
+        if (which < 0) {
+            cli_error("unknown option '%.100s' (see roughgas analyse --help)",
+                      arg);
+            return -1;
+        }
+        if (!val || !val[0]) {
+            cli_error("option '%s' needs a value (see roughgas analyse --help)",
+                      names[which]);
+            return -1;
+        }
+        if (!eq) a++;
+        long long k;
+        double x;
+        switch (which) {
+        case 0: o->out = val; break;
+        case 1:
+            if (cli_parse_long(val, &k) != 0 || k < 1 || k > 100) {
+                cli_error("--cells: '%.100s' is out of range: need an integer "
+                          "1 <= n <= 100",
+                          val);
+                return -1;
+            }
+            o->cells = (int)k;
+            break;
+        case 2:
+            if (cli_parse_double(val, &x) != 0 || !(x >= 0)) {
+                cli_error("--shear: '%.100s' is out of range: need a number "
+                          ">= 0",
+                          val);
+                return -1;
+            }
+            o->shear = x;
+            break;
+        default:
+            if (cli_parse_double(val, &x) != 0 || !(x > 0 && x <= 2.0 / 3.0)) {
+                cli_error("--kappa: '%.100s' is out of range: need 0 < kappa "
+                          "<= 2/3",
+                          val);
+                return -1;
+            }
+            o->kappa = x;
+            break;
+        }
+    }
+    if (!o->dir) {
+        cli_error("usage: roughgas analyse DIR [options] [FILE.xyz ...] (see "
+                  "roughgas analyse --help)");
+        return -1;
+    }
+    return 0;
+}
+
+/* What every configuration must share with the first. */
+typedef struct {
+    const char *first; /* its file */
+    int N;
+    double L, shear, kappa;
+    double t_first, t_last;
+} frame_ref;
+
+static int close_to(double a, double b)
+{
+    return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
+}
+
+/* A comment-line value or the option's; NaN for neither. 0, or -1 after
+ * printing that the two disagree. */
+static int pick(const char *file, const char *name, double in_file,
+                double given, double *out)
+{
+    if (!isnan(in_file) && !isnan(given) && !close_to(in_file, given)) {
+        cli_error("%s: %s=%.17g in the comment line, but --%s %.17g", file,
+                  name, in_file, name, given);
+        return -1;
+    }
+    *out = isnan(in_file) ? given : in_file;
+    return 0;
+}
+
+/* Parse file k, check it against ref (set from the first) and add it to
+ * the observer (created at the first). Returns 0, or the exit status after
+ * printing the problem. */
+static int add_file(const analyse_opts *o, const char *file, size_t k,
+                    size_t nfile, frame_ref *ref, rgco **obs)
+{
+    char err[4600], *text = NULL;
+    size_t len;
+    rgck_status cs = rgck_slurp(file, MAX_XYZ, &text, &len, err, sizeof err);
+    if (cs != RGCK_OK) {
+        cli_error("%s", err);
+        return cs == RGCK_ERR_NOMEM ? 1 : 2;
+    }
+    rgx_config x;
+    int rc = rgx_parse(text, len, &x, err, sizeof err);
+    free(text);
+    if (rc != 0) {
+        cli_error("%s: %s", file, err);
+        return 2;
+    }
+    int code = 2;
+    double shear, kappa;
+    if (!x.v || !x.w) {
+        cli_error("%s: no %s column: the analysis needs velocities and spins "
+                  "(Properties velo:R:3 and omega:R:3)",
+                  file, !x.v ? "velo:R:3" : "omega:R:3");
+        goto out;
+    }
+    if (pick(file, "shear", x.shear, o->shear, &shear) != 0 ||
+        pick(file, "kappa", x.kappa, o->kappa, &kappa) != 0)
+        goto out;
+    if (isnan(shear)) {
+        cli_error("%s: no shear in the comment line: give --shear", file);
+        goto out;
+    }
+    if (isnan(kappa)) {
+        cli_error("%s: no kappa in the comment line: give --kappa", file);
+        goto out;
+    }
+    if (!(kappa > 0 && kappa <= 2.0 / 3.0) || !(shear >= 0)) {
+        cli_error("%s: kappa = %g, shear = %g: need 0 < kappa <= 2/3 and "
+                  "shear >= 0",
+                  file, kappa, shear);
+        goto out;
+    }
+    double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
+    if (shear > 0 && isnan(x.shear_offset)) {
+        cli_error("%s: no shear_offset in the comment line (needed under "
+                  "shear)",
+                  file);
+        goto out;
+    }
+    if (k == 0) {
+        ref->first = file;
+        ref->N = x.N;
+        ref->L = x.L;
+        ref->shear = shear;
+        ref->kappa = kappa;
+    } else if (x.N != ref->N || !close_to(x.L, ref->L) ||
+               !close_to(shear, ref->shear) || !close_to(kappa, ref->kappa)) {
+        cli_error("%s does not match %s: N %d, L %.17g, shear %.17g, kappa "
+                  "%.17g there, N %d, L %.17g, shear %.17g, kappa %.17g here",
+                  file, ref->first, ref->N, ref->L, ref->shear, ref->kappa,
+                  x.N, x.L, shear, kappa);
+        goto out;
+    }
+    rgx_fold(&x, ref->L);
+    double h = 0.5 * ref->L;
+    for (int i = 0; i < x.N; i++) {
+        rg_vec3 r = x.r[i];
+        if (!(r.x >= -h && r.x < h && r.y >= -h && r.y < h && r.z >= -h &&
+              r.z < h)) {
+            cli_error("%s: line %d: particle %d at (%g, %g, %g) is outside "
+                      "the box [-L/2, L/2), L = %g",
+                      file, i + 3, i, r.x, r.y, r.z, ref->L);
+            goto out;
+        }
+    }
+    double t = isnan(x.time) ? (double)k : x.time;
+    if (k == 0) ref->t_first = t;
+    ref->t_last = t;
+    if (k == 0) {
+        rgco_config cc;
+        rgrun_cells_config(x.N, &cc);
+        if (o->cells) cc.cells = o->cells;
+        if (rgco_create(&cc, x.N, ref->L, ref->shear, ref->kappa, nfile, obs,
+                        err, sizeof err) != 0) {
+            cli_error("%s", err);
+            code = 1;
+            goto out;
+        }
+    }
+    if (rgco_add(*obs, x.r, x.v, x.w, delta, t, err, sizeof err) != 0) {
+        cli_error("%s: %s", file, err);
+        goto out;
+    }
+    code = 0;
+out:
+    rgx_free(&x);
+    return code;
+}
+
+/* Write the observer's files and analysis.json into a staging directory,
+ * then rename it to adir (replacing an old one with force). 0 or 1. */
+static int write_outputs(const analyse_opts *o, const char *adir,
+                         const rgco *obs, const rgco_summary *res,
+                         const frame_ref *ref, size_t nconf, int cells)
+{
+    char stage[4400], old[4400], err[4600];
+    if (sibling(adir, "tmp", stage, sizeof stage) != 0 ||
+        sibling(adir, "old", old, sizeof old) != 0) {
+        cli_error("output path too long: %s", adir);
+        return 1;
+    }
+    remove_flat(stage); /* a leftover of this pid, if any */
+    if (mkdir(stage, 0777) != 0) {
+        cli_error("cannot create %s: %s", stage, strerror(errno));
+        return 1;
+    }
+    rgout_analysis_info info = {o->nfiles ? "files" : o->dir,
+                                ref->N,
+                                ref->L,
+                                ref->shear,
+                                ref->kappa,
+                                cells,
+                                nconf,
+                                ref->t_first,
+                                ref->t_last};
+    if (rgco_write(obs, stage, err, sizeof err) != 0 ||
+        rgout_analysis(stage, &info, res, err, sizeof err) != 0) {
+        cli_error("%s", err);
+        remove_flat(stage);
+        return 1;
+    }
+    struct stat sb;
+    int replacing = stat(adir, &sb) == 0;
+    if (replacing && rename(adir, old) != 0) {
+        cli_error("cannot replace %s: %s", adir, strerror(errno));
+        remove_flat(stage);
+        return 1;
+    }
+    if (rename(stage, adir) != 0) {
+        cli_error("cannot rename %s to %s: %s", stage, adir, strerror(errno));
+        if (replacing) rename(old, adir);
+        remove_flat(stage);
+        return 1;
+    }
+    if (replacing) remove_flat(old);
+    return 0;
+}
+
+int cli_analyse(int argc, char **argv)
+{
+    analyse_opts o;
+    int rc = parse_args(argc, argv, &o);
+    if (rc == 1) {
+        analyse_help(stdout);
+        free(o.files);
+        return 0;
+    }
+    if (rc != 0) {
+        free(o.files);
+        return 2;
+    }
+    path_list files = {NULL, 0, 0};
+    rgco *obs = NULL;
+    char adir[4200];
+    struct stat sb;
+    int code = 2;
+    if (stat(o.dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error("%s: no such run directory", o.dir);
+        goto done;
+    }
+    if (o.out)
+        snprintf(adir, sizeof adir, "%s", o.out);
+    else
+        snprintf(adir, sizeof adir, "%s/analysis", o.dir);
+    if (stat(adir, &sb) == 0) {
+        if (!S_ISDIR(sb.st_mode)) {
+            cli_error("output %s exists and is not a directory", adir);
+            goto done;
+        }
+        if (!o.force) {
+            cli_error("output directory %s exists: choose another --out or "
+                      "pass --force to replace it",
+                      adir);
+            goto done;
+        }
+    }
+    if (o.nfiles > 0) {
+        for (int k = 0; k < o.nfiles; k++)
+            if (list_push(&files, NULL, o.files[k]) != 0) {
+                cli_error("out of memory");
+                code = 1;
+                goto done;
+            }
+    } else {
+        int f = find_configurations(o.dir, &files);
+        if (f < 0) {
+            code = 1;
+            goto done;
+        }
+        if (f > 0) {
+            cli_error("%s: no configurations to analyse (no %s/*.xyz, no "
+                      "final.xyz): run with --snapshot-every K",
+                      o.dir, RGOUT_SNAPSHOTS);
+            goto done;
+        }
+    }
+    frame_ref ref;
+    memset(&ref, 0, sizeof ref);
+    for (size_t k = 0; k < files.n; k++) {
+        int c = add_file(&o, files.path[k], k, files.n, &ref, &obs);
+        if (c != 0) {
+            code = c;
+            goto done;
+        }
+    }
+    rgco_summary res;
+    rgco_result(obs, &res);
+    rgco_config cc;
+    rgrun_cells_config(ref.N, &cc);
+    int cells = o.cells ? o.cells : cc.cells;
+    code = write_outputs(&o, adir, obs, &res, &ref, files.n, cells);
+    if (code == 0)
+        printf("roughgas analyse: %zu configurations of N %d (%d^3 cells) -> "
+               "%s\n"
+               "  Lambda (cells) %.5g +- %.2g\n"
+               "  T_cell %.6g +- %.2g   theta_cell %.6g +- %.2g\n"
+               "  alpha_C %.4g +- %.2g   alpha_Omega %.4g +- %.2g\n",
+               files.n, ref.N, cells, adir, res.Lambda.mean, res.Lambda.err,
+               res.T.mean, res.T.err, res.theta.mean, res.theta.err,
+               res.alpha_C, res.alpha_C_err, res.alpha_Omega,
+               res.alpha_Omega_err);
+done:
+    rgco_destroy(obs);
+    list_free(&files);
+    free(o.files);
+    return code;
+}
