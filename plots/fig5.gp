@@ -1,18 +1,21 @@
 # fig5.gp -- Fig. 5 of Gayen & Alam (2008): spatial correlation of the translational
-# velocity, G_CC^xx(r/d) = <C_x(R) C_x(R+r)>, with the cell-wise peculiar velocity C,
-# one curve per e, N = N.
+# velocity, G_CC^xx(r/d) = <C_x(R) C_x(R+r)>, one curve per e, N = N, with C the
+# peculiar velocity against the imposed profile, c - shear y x (corr.tsv columns Gp*):
+# velocities relative to their own cell's mean sum to zero in each cell, so their
+# correlation is negative out to a cell width and hides what the paper shows
+# (gcol=7 draws that cell-wise Gn_xx).
 #   main panel  beta = 0
 #   inset       beta = -0.999
-# Plotted normalised by <C_x^2> (corr.tsv column Gn_xx), so that curves of different e
-# (whose temperatures differ by orders of magnitude) can be compared; set  -e "gcol=4"
-# for the raw G_xx (column 4). Only r >= d is drawn: hard spheres do not overlap (the
+# Plotted normalised by <C_x^2> (corr.tsv column Gpn_xx, 13), so that curves of
+# different e (whose temperatures differ by orders of magnitude) can be compared; set
+# -e "gcol=10" for the raw Gp_xx, 7 / 4 for the cell-wise Gn_xx / G_xx. Only r >= d is drawn: hard spheres do not overlap (the
 # bin just below r = d holds pairs exactly at contact, r = d minus round-off).
 # Reads: runs/N<N>_e<e>_beta0/corr.tsv and runs/N<N>_e<e>_beta-0.999/corr.tsv
 figw = 900; figh = 760
 load plots.'/common.gp'
-if (!exists("gcol")) gcol = 7            # 7 = Gn_xx = G_xx/<C_x^2>;  4 = G_xx (raw)
+if (!exists("gcol")) gcol = 13           # 13 = Gpn_xx = Gp_xx/<C_x^2>; 10 = Gp_xx (raw)
 if (!exists("rmax")) rmax = 0            # largest r/d shown; 0: all the file holds
-gylab = (gcol == 7) ? "G_{CC}^{xx}(r) / <C_x^2>" : "G_{CC}^{xx}(r)  [(γ̇d)^2]"
+gylab = (gcol == 7 || gcol == 13) ? "G_{CC}^{xx}(r) / <C_x^2>" : "G_{CC}^{xx}(r)  [(γ̇d)^2]"
 
 file(i, b) = rundir(N, word(elist, i), b).'/corr.tsv'
 rsel(r) = (r >= 1) ? r : NaN
@@ -46,7 +49,7 @@ unset key
 set label 2 sprintf("β = %s", bsm) at graph 0.95, graph 0.88 right font font_inset
 set xlabel "r / d"
 set yrange [*:*]
-set ylabel (gcol == 7) ? "G^{xx}_{CC} / <C_x^2>" : "G^{xx}_{CC}"
+set ylabel (gcol == 7 || gcol == 13) ? "G^{xx}_{CC} / <C_x^2>" : "G^{xx}_{CC}"
 plot 0 ls 103, \
      for [i=1:ne] file(i, bsm) using (rsel($1)):(column(gcol)) ls i dt 1 lw 1.2
 unset label 2

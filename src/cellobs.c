@@ -34,6 +34,9 @@ struct rgco {
     rg_vec3 sC, sO;      /* first-estimate sigmas of C and Omega */
     double T1, th1;      /* first cell-wise T and theta (histogram ranges) */
     rga_corr *corr;      /* NULL when corr_every = 0 or the box is small */
+    rga_corr *corr_g;    /* the same with C = c - shear y x (the imposed
+                            profile), which keeps correlations longer than
+                            a cell; NULL with corr */
     int corr_n;          /* configurations in corr */
     double *t, *lam, *Tc, *thc; /* [cap] the per-configuration series */
     size_t cap;
@@ -67,6 +70,7 @@ void rgco_destroy(rgco *o)
         rga_vdf3_destroy(o->vO[b]);
     }
     rga_corr_destroy(o->corr);
+    rga_corr_destroy(o->corr_g);
     free(o->t);
     free(o->lam);
     free(o->Tc);
@@ -106,13 +110,20 @@ int rgco_create(const rgco_config *c, int N, double L, double shear,
         rga_hist_create(0.0, 1.0, 50, &o->cos2) != RGA_OK ||
         rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RGA_OK)
         goto nomem;
-    /* local volume fraction: the mean is phi = N (pi/6) / L^3 */
-    double phi = N * (M_PI / 6.0) / (L * L * L);
-    if (rga_hist_create(0.0, fmax(0.05, 6.0 * phi), 120, &o->hphi) != RGA_OK)
+    /* local volume fraction: a cell of k particles has phi = k dphi, dphi =
+     * (pi/6) / V_cell, so the bins are whole multiples of dphi centred on
+     * the values that occur (finer bins would be a comb of empty ones):
+     * one occupancy a bin up to 20 particles a cell on average, and 120
+     * bins, at least 6 times the mean */
+    double nmean = (double)N / ((double)c->cells * c->cells * c->cells);
+    double dphi = (M_PI / 6.0) * c->cells * c->cells * c->cells / (L * L * L);
+    double wbin = dphi * ceil(nmean / 20.0);
+    if (rga_hist_create(-0.5 * wbin, 119.5 * wbin, 120, &o->hphi) != RGA_OK)
         goto nomem;
     double rmax = fmin(c->corr_rmax, 0.49 * L);
     if (c->corr_every > 0 &&
-        rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr) != RGA_OK)
+        (rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr) != RGA_OK ||
+         rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr_g) != RGA_OK))
         goto nomem;
     *out = o;
     return 0;
@@ -188,6 +199,21 @@ static int make_cell_hists(rgco *o, char *err, size_t len)
     return 0;
 }
 
+/* X = v - shear y x - its mean: the peculiar velocity against the imposed
+ * profile, the same in every Lees-Edwards image (an image at y + L moves
+ * with + shear L). */
+static void profile_peculiar(int N, const rg_vec3 *r, const rg_vec3 *v,
+                             double shear, rg_vec3 *X)
+{
+    rg_vec3 m = rgv_make(0, 0, 0);
+    for (int i = 0; i < N; i++) {
+        X[i] = rgv_make(v[i].x - shear * r[i].y, v[i].y, v[i].z);
+        m = rgv_add(m, X[i]);
+    }
+    m = rgv_scale(m, 1.0 / N);
+    for (int i = 0; i < N; i++) X[i] = rgv_sub(X[i], m);
+}
+
 int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
              double delta, double t, char *err, size_t len)
 {
@@ -206,7 +232,9 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     standardise(o->N, o->Om, o->sO, o->X);
     rga_vdf3_add(o->vO[b], o->N, o->X);
     if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
-        if (rga_corr_add(o->corr, o->N, r, o->C, delta) != RGA_OK) {
+        profile_peculiar(o->N, r, v, o->shear, o->X);
+        if (rga_corr_add(o->corr, o->N, r, o->C, delta) != RGA_OK ||
+            rga_corr_add(o->corr_g, o->N, r, o->X, delta) != RGA_OK) {
             snprintf(err, len, "cell observer: correlation pass failed");
             return -1;
         }
@@ -280,6 +308,8 @@ void rgco_state_put(const rgco *o, rgw_out *w)
         PUT_STATE(w, o->vC[b], rga_vdf3_state_len, rga_vdf3_state_get);
         PUT_STATE(w, o->vO[b], rga_vdf3_state_len, rga_vdf3_state_get);
     }
+    if (o->corr_g)
+        PUT_STATE(w, o->corr_g, rga_corr_state_len, rga_corr_state_get);
 }
 
 /* Take a counted block of exactly want doubles; NULL when it does not fit. */
@@ -345,6 +375,8 @@ int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
         GET_STATE(in, o->vC[b], rga_vdf3_state_len, rga_vdf3_state_set);
         GET_STATE(in, o->vO[b], rga_vdf3_state_len, rga_vdf3_state_set);
     }
+    if (o->corr_g)
+        GET_STATE(in, o->corr_g, rga_corr_state_len, rga_corr_state_set);
     if (in->bad) goto bad;
     return 0;
 bad:
@@ -544,26 +576,39 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
     if (rgout_commit(&a, err, len) != 0) return -1;
     if (!o->corr || o->corr_n == 0) return 0;
     int nb = rga_corr_nbin(o->corr);
-    rga_corr_bin *cb = malloc((size_t)nb * sizeof *cb);
-    double C2[3];
-    if (!cb || rga_corr_result(o->corr, cb, C2) != RGA_OK) {
+    rga_corr_bin *cb = malloc((size_t)nb * sizeof *cb),
+                 *cg = malloc((size_t)nb * sizeof *cg);
+    double C2[3], G2[3];
+    if (!cb || !cg || rga_corr_result(o->corr, cb, C2) != RGA_OK ||
+        rga_corr_result(o->corr_g, cg, G2) != RGA_OK) {
         free(cb);
+        free(cg);
         snprintf(err, len, "cell observer: correlation result failed");
         return -1;
     }
     if (rgout_open(&a, dir, "corr.tsv", err, len) != 0) {
         free(cb);
+        free(cg);
         return -1;
     }
-    fprintf(a.f, "# pair correlation g(r) and G_CC^aa(r) = <C_a(R) C_a(R+r)> "
-                 "(cell-wise C; Lees-Edwards images), %d configurations\n"
-                 "# <C_a^2> = %.8g %.8g %.8g\n"
-                 "# r\tg\tg_err\tG_xx\tG_yy\tG_zz\tGn_xx\tGn_yy\tGn_zz\n",
-            o->corr_n, C2[0], C2[1], C2[2]);
+    fprintf(a.f,
+            "# pair correlation g(r) and G_CC^aa(r) = <C_a(R) C_a(R+r)> "
+            "(Lees-Edwards images), %d configurations; G, Gn: cell-wise C "
+            "(negative within a cell, whose C sum to zero); Gp, Gpn: C = c - "
+            "shear y x, against the imposed profile\n"
+            "# <C_a^2> = %.8g %.8g %.8g (cell-wise), %.8g %.8g %.8g "
+            "(profile)\n"
+            "# r\tg\tg_err\tG_xx\tG_yy\tG_zz\tGn_xx\tGn_yy\tGn_zz"
+            "\tGp_xx\tGp_yy\tGp_zz\tGpn_xx\tGpn_yy\tGpn_zz\n",
+            o->corr_n, C2[0], C2[1], C2[2], G2[0], G2[1], G2[2]);
     for (int k = 0; k < nb; k++)
-        fprintf(a.f, "%.6g\t%.8g\t%.4g\t%.8g\t%.8g\t%.8g\t%.6g\t%.6g\t%.6g\n",
-                cb[k].r, cb[k].g, cb[k].g_err, cb[k].G[0], cb[k].G[1], cb[k].G[2],
-                cb[k].Gn[0], cb[k].Gn[1], cb[k].Gn[2]);
+        fprintf(a.f,
+                "%.6g\t%.8g\t%.4g\t%.8g\t%.8g\t%.8g\t%.6g\t%.6g\t%.6g"
+                "\t%.8g\t%.8g\t%.8g\t%.6g\t%.6g\t%.6g\n",
+                cb[k].r, cb[k].g, cb[k].g_err, cb[k].G[0], cb[k].G[1],
+                cb[k].G[2], cb[k].Gn[0], cb[k].Gn[1], cb[k].Gn[2], cg[k].G[0],
+                cg[k].G[1], cg[k].G[2], cg[k].Gn[0], cg[k].Gn[1], cg[k].Gn[2]);
+    free(cg);
     free(cb);
     return rgout_commit(&a, err, len);
 }

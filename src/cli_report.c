@@ -203,10 +203,10 @@ static double corr_mean(const paper_data *d, long N, int ie, int ib, int col,
     int n = 0;
     while (fgets(line, sizeof line, f)) {
         if (line[0] == '#') continue;
-        double v[10];
+        double v[16];
         char *q = line;
         int k = 0;
-        for (; k < 10; k++) {
+        for (; k < 16; k++) {
             char *e;
             v[k] = strtod(q, &e);
             if (e == q) break;
@@ -788,7 +788,7 @@ static void claims(rep *r, const paper_data *d)
             double prev = NAN;
             int up = 0, down = 0;
             for (int ie = 0; ie < c->ne; ie++) {
-                double g = corr_mean(d, N, ie, ib, 6, 1.0, 2.0);
+                double g = corr_mean(d, N, ie, ib, 12, 1.0, 2.0);
                 if (isfinite(prev) && isfinite(g)) {
                     if (g > prev) up++;
                     else down++;
@@ -802,7 +802,9 @@ static void claims(rep *r, const paper_data *d)
                      "G_CC^xx grows with inelasticity at β = %s (Fig. 5)",
                      bl[s]);
             snprintf(ours, sizeof ours,
-                     "normalised G_CC^xx averaged over 1 ≤ r/d < 2: %s", list);
+                     "G_CC^xx / ⟨C_x²⟩ (C against the imposed profile) "
+                     "averaged over 1 ≤ r/d < 2: %s",
+                     list);
             snprintf(verdict, sizeof verdict,
                      down == 0 ? "confirmed (grows at every step of e)"
                                : "grows in %d of %d steps of e",

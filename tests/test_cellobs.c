@@ -5,6 +5,7 @@
  * give Lambda = 1/3, alpha = 2 for C and Omega, flatness 3 (up to the known
  * small bias of ten-particle cells), and every data file.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -76,6 +77,32 @@ static void ideal_gas(void)
                                   "hist_T.tsv",      "hist_theta.tsv",
                                   "vdf_C.tsv",       "vdf_Omega.tsv",
                                   "tailfit.tsv",     "corr.tsv"};
+    /* an ideal gas has no velocity correlation against the imposed
+     * profile: Gpn_xx (column 13) near 0 at every r, had the shear profile
+     * not been taken out it would be near 1 at short range */
+    {
+        char path[512], line[1024];
+        snprintf(path, sizeof path, "%s/corr.tsv", dir);
+        FILE *f = fopen(path, "r");
+        double sum = 0;
+        int n = 0;
+        while (f && fgets(line, sizeof line, f)) {
+            double col[15];
+            if (line[0] == '#' ||
+                sscanf(line, "%lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf %lf "
+                             "%lf %lf %lf",
+                       &col[0], &col[1], &col[2], &col[3], &col[4], &col[5], &col[6], &col[7],
+                       &col[8], &col[9], &col[10], &col[11], &col[12], &col[13],
+                       &col[14]) != 15 ||
+                col[0] < 1.0)
+                continue;
+            sum += col[12];
+            n++;
+        }
+        if (f) fclose(f);
+        CHECK(n > 50 && fabs(sum / n) < 0.01, "Gpn_xx of an ideal gas: %g over %d bins",
+              n ? sum / n : 0.0, n);
+    }
     for (size_t k = 0; k < sizeof files / sizeof files[0]; k++) {
         char path[512];
         struct stat st;

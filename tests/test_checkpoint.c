@@ -657,10 +657,17 @@ static void t_regress(void)
         if (strncmp(e->d_name, "checkpoint-", 11) == 0) {
             fix_checksum((unsigned char *)text, len);
             rg_run *r = NULL;
-            if (rgck_decode(text, len, path, &r, NULL, err, sizeof err) ==
-                RGCK_OK)
-                rgrun_advance(r, 1000);
+            rgck_status st =
+                rgck_decode(text, len, path, &r, NULL, err, sizeof err);
+            if (st == RGCK_OK) rgrun_advance(r, 1000);
             rgrun_destroy(r);
+            /* crafted engine states must reach the engine's own checks: a
+             * change of the run state's layout that stops them earlier
+             * would leave the engine's refusal untested */
+            if (strstr(e->d_name, "cross-dir") || strstr(e->d_name, "orig-index"))
+                CHECK(st != RGCK_OK && strstr(err, "engine state") != NULL,
+                      "%s: not refused by the engine: %s", path,
+                      st == RGCK_OK ? "accepted" : err);
         } else if (strncmp(e->d_name, "xyz-", 4) == 0) {
             long steps = feed_xyz(text, len, err, sizeof err);
             CHECK(steps >= 0, "%s: the run did not end", path);
