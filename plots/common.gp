@@ -103,6 +103,12 @@ steady(dummy) = (strcol("steady") eq "true")   # summary key "steady": false for
 # reading table.tsv: tab separated, first line names the columns. eval these around table plots.
 table_begin = 'set datafile separator tab; set datafile columnheaders'
 table_end   = 'set datafile separator whitespace; unset datafile columnheaders'
+# The e values that have steady / unsteady runs at N = cn, as index lists
+# sidx[1..ns] and uidx[1..nu] into elist: plotting a subset that turns out
+# empty would make gnuplot warn ("no valid points"), so the scripts loop
+# over these instead (call between table_begin and table_end).
+array sidx[16]; array uidx[16]
+count_steady = 'ns = 0; nu = 0; do for [ci=1:ne] { cs = 0; cu = 0; stats table using (isrow(cn, word(elist, ci)) ? (steady(0) ? (cs = cs + 1) : (cu = cu + 1)) : 0, 0) nooutput; if (cs > 0) { ns = ns + 1; sidx[ns] = ci }; if (cu > 0) { nu = nu + 1; uidx[nu] = ci } }'
 
 # ---------------------------------------------------------------- panel placement (multiplot)
 # place the next graph's plotting area at screen coordinates (x0,y0)-(x1,y1)

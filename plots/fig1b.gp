@@ -12,6 +12,7 @@ figw = 1050; figh = 700
 load plots.'/common.gp'
 
 eval table_begin
+cn = N; eval count_steady
 set xlabel "tangential restitution β"
 set ylabel "<cos^2 Ψ>"
 set xrange [-1.05:1.05]
@@ -29,11 +30,11 @@ bxs(n, ev)  = (isrow(n, ev) && steady(0))  ? column("beta") : NaN
 bxu(n, ev)  = (isrow(n, ev) && !steady(0)) ? column("beta") : NaN
 
 plot \
-  for [i=1:ne] table using (bx(N, word(elist,i))):(column("Lambda_cell")) smooth unique ls i notitle, \
-  for [i=1:ne] table using (bxs(N, word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
-      with yerrorbars ls i dt 1 title etitle(word(elist,i)), \
-  for [i=1:ne] table using (bxu(N, word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
-      with yerrorbars ls i dt 1 pt eptopen(i) notitle, \
+  for [i=1:ne] table using (bx(N, word(elist,i))):(column("Lambda_cell")) smooth unique ls i title etitle(word(elist,i)), \
+  for [j=1:ns] table using (bxs(N, word(elist,sidx[j]))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
+      with yerrorbars ls sidx[j] dt 1 notitle, \
+  for [j=1:nu] table using (bxu(N, word(elist,uidx[j]))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
+      with yerrorbars ls uidx[j] dt 1 pt eptopen(uidx[j]) notitle, \
   for [i=1:ne] table using (bxlo(word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \
       with yerrorbars ls i dt 1 pt pt_Nlo ps ps_Nlo lw 1.5 notitle, \
   for [i=1:ne] table using (bxhi(word(elist,i))):(column("Lambda_cell")):(cerr("Lambda_cell_err")) \

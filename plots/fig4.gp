@@ -16,6 +16,7 @@ bxu(ev) = (isrow(N, ev) && !steady(0)) ? column("beta") : NaN
 
 # y ranges: from the data and 2, with some room (the inset sits in the lower part)
 eval table_begin
+cn = N; eval count_steady
 amin = 2; amax = 2
 do for [i=1:ne] {
     stats table using (isrow(N, word(elist,i)) ? column("alpha_C") - cerr("alpha_C_err") : NaN) nooutput
@@ -35,11 +36,11 @@ set xrange [-1.05:1.05]; set xtics 0.5
 set yrange [amin - 1.0 * (amax - amin) : amax + 0.08 * (amax - amin)]
 set key at screen 0.73, graph 1.0 top left Left reverse vertical samplen 2 title sprintf("N = %d", N)
 set grid xtics lc rgb "#e8e8e8"
-plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_C")) smooth unique ls i notitle, \
-     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_C")):(cerr("alpha_C_err")) \
-        with yerrorbars ls i dt 1 title etitle(word(elist,i)), \
-     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_C")):(cerr("alpha_C_err")) \
-        with yerrorbars ls i dt 1 pt eptopen(i) notitle, \
+plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_C")) smooth unique ls i title etitle(word(elist,i)), \
+     for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) \
+        with yerrorbars ls sidx[j] dt 1 notitle, \
+     for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) \
+        with yerrorbars ls uidx[j] dt 1 pt eptopen(uidx[j]) notitle, \
      2 ls 104 title "α = 2 (Gaussian)", \
      keyentry with points lc "black" pt 6 ps 1.3 title "open: no steady state"
 unset grid
@@ -53,10 +54,10 @@ set ylabel "α_Ω"
 set yrange [*:*]
 set xtics 0.5
 plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_Omega")) smooth unique ls i lw 1.2 notitle, \
-     for [i=1:ne] table using (bxs(word(elist,i))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
-        with yerrorbars ls i dt 1 ps 0.9, \
-     for [i=1:ne] table using (bxu(word(elist,i))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
-        with yerrorbars ls i dt 1 ps 0.9 pt eptopen(i), \
+     for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
+        with yerrorbars ls sidx[j] dt 1 ps 0.9, \
+     for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
+        with yerrorbars ls uidx[j] dt 1 ps 0.9 pt eptopen(uidx[j]), \
      2 ls 104
 unset object 99
 unset multiplot

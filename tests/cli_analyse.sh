@@ -18,13 +18,6 @@ trap 'exit 1' HUP INT TERM
 PY=
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
 
-rc=0
-rg() {
-    "$BIN" "$@" >"$T/out" 2>"$T/err"
-    rc=$?
-}
-errtext() { head -c 600 "$T/err" | tr '\n' '|'; }
-nlines() { awk 'END { print NR }' "$1"; }
 
 # refuse NAME PATTERN OUTDIR -- ARGS: exit status 2, one line on stderr
 # matching the ERE PATTERN, OUTDIR (unless "-") not created

@@ -21,20 +21,6 @@ PY=
 # a tiny run: a few thousand collisions, well under a second
 TINY="--N 200 --warmup 2 --collisions 5 --quiet"
 
-# rg ARGS...: runs the program, stdout in $T/out, stderr in $T/err, status in rc
-rc=0
-rg() {
-    "$BIN" "$@" >"$T/out" 2>"$T/err"
-    rc=$?
-}
-# lines of a file, counting an unterminated last line
-nlines() {
-    awk 'END { print NR }' "$1"
-}
-# the first lines of stderr, on one line, for messages
-errtext() {
-    head -c 400 "$T/err" | tr '\n' '|'
-}
 # ERE matching NAME as a whole word, "--NAME" included (so "e" does not
 # match inside "beta" or "sample-every")
 word() {

@@ -21,13 +21,6 @@ trap cleanup EXIT
 trap 'exit 1' HUP INT TERM
 
 
-rc=0
-rg() {
-    "$BIN" "$@" >"$T/out" 2>"$T/err"
-    rc=$?
-}
-errtext() { head -c 600 "$T/err" | tr '\n' '|'; }
-nlines() { awk 'END { print NR }' "$1"; }
 
 # refuse NAME STATUS PATTERN -- ARGS: exit status STATUS, one line on
 # stderr matching the ERE PATTERN, no crash

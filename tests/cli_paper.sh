@@ -18,11 +18,6 @@ trap 'exit 1' HUP INT TERM
 
 TINY="--N 250 --warmup 10 --collisions 40 --jobs 2 --quiet"
 P="$T/p"
-rc=0
-rg() {
-    "$BIN" "$@" >"$T/out" 2>"$T/err"
-    rc=$?
-}
 one_line() { # NAME: exit 2 with exactly one line on stderr
     n=$(awk 'END { print NR }' "$T/err")
     if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then

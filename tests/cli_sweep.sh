@@ -30,18 +30,6 @@ trap 'exit 1' HUP INT TERM
 
 TINY="--N 200 --warmup 2 --collisions 5"
 
-# rg ARGS...: stdout in $T/out, stderr in $T/err, status in rc
-rc=0
-rg() {
-    "$BIN" "$@" >"$T/out" 2>"$T/err"
-    rc=$?
-}
-nlines() {
-    awk 'END { print NR }' "$1"
-}
-errtext() {
-    head -c 400 "$1" | tr '\n' '|'
-}
 # points DIR: the names of the complete points in DIR, sorted, one a line
 points() {
     for p_f in "$1"/*/summary.json; do

@@ -44,6 +44,22 @@ report() {
     if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2${3:-}"; fi
 }
 
+# rg ARGS...: runs the program, stdout in $T/out, stderr in $T/err, status
+# in rc
+rc=0
+rg() {
+    "$BIN" "$@" >"$T/out" 2>"$T/err"
+    rc=$?
+}
+# lines of a file, counting an unterminated last line
+nlines() {
+    awk 'END { print NR }' "$1"
+}
+# the first lines of a file (stderr by default) on one line, for messages
+errtext() {
+    head -c 600 "${1:-$T/err}" | tr '\n' '|'
+}
+
 finish() {
     echo "$passed passed, $failed failed"
     [ "$failed" -eq 0 ]

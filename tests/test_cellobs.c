@@ -33,22 +33,30 @@ static void draw_gas(rg_rng *g, int N, double L, double shear, rg_vec3 sv,
     }
 }
 
+/* An observer of N particles in a box of side L under shear 1, kappa 0.4,
+ * for nconf configurations, G_CC every corr_every (0: none). */
+static rgco *observer(int N, double L, int nconf, int corr_every)
+{
+    rgco_config c;
+    rgco_config_default(&c);
+    c.corr_every = corr_every;
+    rgco *o = NULL;
+    char err[256];
+    CHECK(rgco_create(&c, N, L, 1.0, 0.4, (size_t)nconf, &o, err, sizeof err) == 0,
+          "%s", err);
+    return o;
+}
+
 static void ideal_gas(void)
 {
     const int N = 8000, nconf = 64;
-    const double L = 74.8, shear = 1.0, kappa = 0.4;
+    const double L = 74.8, shear = 1.0;
     rg_rng g;
     rgrng_seed(&g, 2024);
-    rgco_config c;
-    rgco_config_default(&c);
-    c.corr_every = 16;
-    rgco *o = NULL;
     char err[256];
-    CHECK(rgco_create(&c, N, L, shear, kappa, nconf, &o, err, sizeof err) == 0,
-          "%s", err);
+    rgco *o = observer(N, L, nconf, 16);
     if (!o) return;
-    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
-            *w = malloc((size_t)N * sizeof *w);
+    rg_vec3 *r = malloc(3 * (size_t)N * sizeof *r), *v = r + N, *w = r + 2 * N;
     for (int k = 0; k < nconf; k++) {
         draw_gas(&g, N, L, shear, rgv_make(3.1, 2.3, 2.3), 5.0, r, v, w);
         CHECK(rgco_add(o, r, v, w, 17.3, k, err, sizeof err) == 0, "%s", err);
@@ -113,8 +121,6 @@ static void ideal_gas(void)
     }
     rmdir(dir);
     free(r);
-    free(v);
-    free(w);
     rgco_destroy(o);
     rgco_destroy(NULL);
 }
@@ -126,19 +132,13 @@ static void ideal_gas(void)
 static void heating_gas(void)
 {
     const int N = 4000, nconf = 48;
-    const double L = 59.4, shear = 1.0, kappa = 0.4;
+    const double L = 59.4, shear = 1.0;
     rg_rng g;
     rgrng_seed(&g, 77);
-    rgco_config c;
-    rgco_config_default(&c);
-    c.corr_every = 0;
-    rgco *o = NULL;
     char err[256];
-    CHECK(rgco_create(&c, N, L, shear, kappa, nconf, &o, err, sizeof err) == 0,
-          "%s", err);
+    rgco *o = observer(N, L, nconf, 0);
     if (!o) return;
-    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
-            *w = malloc((size_t)N * sizeof *w);
+    rg_vec3 *r = malloc(3 * (size_t)N * sizeof *r), *v = r + N, *w = r + 2 * N;
     for (int k = 0; k < nconf; k++) {
         double s = 1.0 + 2.0 * k / (nconf - 1);
         draw_gas(&g, N, L, shear, rgv_make(2.7 * s, 1.9 * s, 1.9 * s), 4.1 * s,
@@ -153,8 +153,6 @@ static void heating_gas(void)
     CHECK_NEAR(res.alpha_Omega, 2.0, 0.04 + 4 * res.alpha_Omega_err,
                "alpha_Omega");
     free(r);
-    free(v);
-    free(w);
     rgco_destroy(o);
 }
 
