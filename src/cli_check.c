@@ -521,11 +521,10 @@ int cli_check(int argc, char **argv)
             free(zero);
         }
         if (run && done && x.N == c->p.N) {
-            const rg_sim *sim = rgrun_sim(run);
             size_t n = (size_t)x.N;
             rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
             if (r && v) {
-                rgs_state(sim, r, v, NULL);
+                rgrun_state(run, r, v, NULL, NULL);
                 double dr = 0, dv = 0;
                 for (size_t i = 0; i < n; i++) {
                     double a = fabs(r[i].x - x.r[i].x) + fabs(r[i].y - x.r[i].y) +

@@ -388,8 +388,7 @@ static int write_results(const session *ss, const rgck_meta *m)
     rg_timing tm = {m->wall_seconds, m->cpu_seconds};
     int bad = rgout_timeseries(dir, run, err, sizeof err) != 0 ||
               rgout_profile(dir, run, err, sizeof err) != 0 ||
-              rgout_xyz(dir, "final.xyz", rgrun_sim(run), err, sizeof err) !=
-                  0 ||
+              rgout_run_xyz(dir, "final.xyz", run, err, sizeof err) != 0 ||
               rgco_write(rgrun_cells(run), dir, err, sizeof err) != 0 ||
               rgout_summary(dir, run, &res, &tm, err, sizeof err) != 0;
     if (bad) {

@@ -292,8 +292,9 @@ int rgout_xyz_frame(const char *dir, const char *name, const rgout_frame *x,
     return rgout_commit(&a, err, len);
 }
 
-int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
-              char *err, size_t len)
+/* Write the configuration of sim, or of run's true gas when run is given. */
+static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
+                  const rg_run *run, char *err, size_t len)
 {
     int N = rgs_N(sim);
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
@@ -305,16 +306,30 @@ int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
         snprintf(err, len, "out of memory");
         return -1;
     }
-    rgs_state(sim, r, v, w);
+    double t = rgs_time(sim);
+    if (run) rgrun_state(run, r, v, w, &t);
+    else rgs_state(sim, r, v, w);
     const rg_params *p = rgs_params(sim);
     rgout_frame x = {N,        rgs_L(sim), r,    v,       w,
-                     rgs_time(sim), p->shear, rgs_shear_offset(sim),
+                     t,        p->shear,   rgs_shear_offset(sim),
                      p->e,     p->beta,    p->kappa};
     int rc = rgout_xyz_frame(dir, name, &x, err, len);
     free(r);
     free(v);
     free(w);
     return rc;
+}
+
+int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
+              char *err, size_t len)
+{
+    return xyz_of(dir, name, sim, NULL, err, len);
+}
+
+int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
+                  char *err, size_t len)
+{
+    return xyz_of(dir, name, rgrun_sim(run), run, err, len);
 }
 
 int rgout_snapshot_dir(const char *dir, int clear, char *path, size_t plen,

@@ -43,6 +43,10 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len);
 /* Extended XYZ (OVITO, ASE): positions, velocities, spins, radius. */
 int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len);
+/* The same for a run's true gas (rgrun_state): final.xyz, whose velocities
+ * and time are those of the unrescaled gas also in free cooling. */
+int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
+                  char *err, size_t len);
 
 /* One configuration for rgout_xyz_frame (rgout_xyz writes the engine's). */
 typedef struct {

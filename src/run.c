@@ -1009,6 +1009,16 @@ const rg_sample *rgrun_samples(const rg_run *r, size_t *n)
     return r->samples;
 }
 
+void rgrun_state(const rg_run *r, rg_vec3 *pos, rg_vec3 *v, rg_vec3 *w,
+                 double *t)
+{
+    rgs_state(r->sim, pos, v, w);
+    double s1 = 1.0 / r->scale;
+    for (int i = 0; v && i < r->N; i++) v[i] = rgv_scale(v[i], s1);
+    for (int i = 0; w && i < r->N; i++) w[i] = rgv_scale(w[i], s1);
+    if (t) *t = r->t_true + (rgs_time(r->sim) - r->t_sim_last) * r->scale;
+}
+
 double rgrun_cpp(const rg_run *r)
 {
     return 2.0 * (double)rgs_collisions(r->sim) / r->N;

@@ -137,6 +137,12 @@ void rgrun_debug_nan_at(rg_run *r, uint64_t event);
 void rgrun_set_collapse_factor(rg_run *r, double f);
 
 const rg_sim *rgrun_sim(const rg_run *r);
+/* The true gas now (what the samples see): public positions, lab velocities
+ * and spins with every free-cooling rescale undone, and its true time; any
+ * pointer may be NULL. Under shear nothing is rescaled and this is the
+ * engine's state (rgs_state). */
+void rgrun_state(const rg_run *r, rg_vec3 *pos, rg_vec3 *v, rg_vec3 *w,
+                 double *t);
 const rg_run_config *rgrun_config(const rg_run *r);
 const rg_sample *rgrun_samples(const rg_run *r, size_t *n);
 double rgrun_cpp(const rg_run *r);        /* collisions per particle so far */

@@ -493,4 +493,24 @@ fi
 report "bench --case a --scale 0.02 --json prints the case's rates" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
+# free cooling with rescales: final.xyz holds the true gas (its T is the
+# last sample's, its Time the summary's true time), not the rescaled one
+rg run --N 500 --phi 0.05 --e 0.7 --shear 0 --warmup 0 --collisions 150 --quiet --out "$T/fcool"
+why=$(awk -v sum="$T/fcool/summary.json" -v ts="$T/fcool/timeseries.tsv" '
+    FNR == 1 && FILENAME != ARGV[1] { f++ }
+    f == 0 && FNR == 2 { for (k = 1; k <= NF; k++) if ($k ~ /^Time=/) { sub(/^Time=/, "", $k); t = $k } }
+    f == 0 && FNR > 2 { s += $5 * $5 + $6 * $6 + $7 * $7; n++ }
+    END {
+        while ((getline l < sum) > 0) {
+            if (l ~ /"rescales"/) { gsub(/[^0-9]/, "", l); resc = l }
+            if (l ~ /"time"/) { sub(/.*: /, "", l); sub(/,/, "", l); tt = l }
+        }
+        while ((getline l < ts) > 0) if (l !~ /^#/) last = l
+        split(last, c, "\t"); Tlast = c[4]; Tx = s / (3 * n)
+        if (resc + 0 < 1) print "no rescale happened"
+        else if ((Tx - Tlast) / Tlast > 1e-3 || (Tlast - Tx) / Tlast > 1e-3) print "T of final.xyz " Tx ", last sample " Tlast
+        else if ((t - tt) / tt > 1e-12 || (tt - t) / tt > 1e-12) print "Time " t ", summary time " tt
+    }' "$T/fcool/final.xyz")
+report "free cooling: final.xyz is the true, unrescaled gas" "$([ "$rc" -eq 0 ] || echo "exit $rc; ")$why"
+
 finish
