@@ -21,6 +21,7 @@
 
 #include "checkpoint.h"
 #include "cli.h"
+#include "cli_text.h"
 #include "xyzread.h"
 
 static int nfail, nok;
@@ -42,111 +43,31 @@ static void result(int ok, const char *name, const char *fmt, ...)
 /* ------------------------------------------------------------------ */
 /* summary.json: a flat object of numbers, strings, booleans, null      */
 
-#define MAXKEY 128
-typedef struct {
-    int n;
-    char key[MAXKEY][48];
-    double val[MAXKEY];      /* NaN for null and strings; 1/0 for booleans */
-    char text[MAXKEY][40];   /* the number as written */
-} json_flat;
-
 static const char *skip_ws(const char *p)
 {
     while (*p && isspace((unsigned char)*p)) p++;
     return p;
 }
 
-/* a JSON string at p into out (escapes kept as they are); end or NULL */
-static const char *json_string(const char *p, char *out, size_t len)
+/* a number (true 1, false 0) of the summary; NaN when absent or other */
+static double json_num(const jv_object *j, const char *key)
 {
-    if (*p != '"') return NULL;
-    p++;
-    size_t n = 0;
-    while (*p && *p != '"') {
-        if (*p == '\\') {
-            if (!p[1]) return NULL;
-            if (n + 1 < len) out[n++] = *p;
-            p++;
-        }
-        if (n + 1 < len) out[n++] = *p;
-        p++;
-    }
-    if (*p != '"') return NULL;
-    out[n] = '\0';
-    return p + 1;
-}
-
-static int json_parse(const char *p, json_flat *j)
-{
-    j->n = 0;
-    p = skip_ws(p);
-    if (*p++ != '{') return -1;
-    p = skip_ws(p);
-    if (*p == '}') return 0;
-    for (;;) {
-        char key[48], sval[512];
-        p = json_string(skip_ws(p), key, sizeof key);
-        if (!p) return -1;
-        p = skip_ws(p);
-        if (*p++ != ':') return -1;
-        p = skip_ws(p);
-        double v = NAN;
-        char text[40] = "";
-        if (*p == '"') {
-            p = json_string(p, sval, sizeof sval);
-            if (!p) return -1;
-        } else if (strncmp(p, "true", 4) == 0) {
-            v = 1, p += 4;
-        } else if (strncmp(p, "false", 5) == 0) {
-            v = 0, p += 5;
-        } else if (strncmp(p, "null", 4) == 0) {
-            p += 4;
-        } else {
-            char *end;
-            v = strtod(p, &end);
-            if (end == p) return -1;
-            size_t n = (size_t)(end - p);
-            snprintf(text, sizeof text, "%.*s", (int)(n < 39 ? n : 39), p);
-            p = end;
-        }
-        if (j->n < MAXKEY) {
-            snprintf(j->key[j->n], sizeof j->key[0], "%s", key);
-            j->val[j->n] = v;
-            snprintf(j->text[j->n], sizeof j->text[0], "%s", text);
-            j->n++;
-        }
-        p = skip_ws(p);
-        if (*p == ',') {
-            p++;
-            continue;
-        }
-        if (*p != '}') return -1;
-        return 0;
-    }
-}
-
-static int json_find(const json_flat *j, const char *key)
-{
-    for (int k = 0; k < j->n; k++)
-        if (strcmp(j->key[k], key) == 0) return k;
-    return -1;
-}
-
-static double json_num(const json_flat *j, const char *key)
-{
-    int k = json_find(j, key);
-    return k < 0 ? (double)NAN : j->val[k];
+    const jv_pair *pr = jv_get(j, key);
+    if (!pr) return (double)NAN;
+    if (pr->kind == JV_TRUE) return 1;
+    if (pr->kind == JV_FALSE) return 0;
+    return pr->kind == JV_NUMBER ? strtod(pr->text, NULL) : (double)NAN;
 }
 
 /* an unsigned integer key exactly; 0 found, -1 absent or not one */
-static int json_u64(const json_flat *j, const char *key, uint64_t *out)
+static int json_u64(const jv_object *j, const char *key, uint64_t *out)
 {
-    int k = json_find(j, key);
-    if (k < 0 || !j->text[k][0]) return -1;
+    const jv_pair *pr = jv_get(j, key);
+    if (!pr || pr->kind != JV_NUMBER) return -1;
     char *end;
     errno = 0;
-    unsigned long long u = strtoull(j->text[k], &end, 10);
-    if (*end || errno) return -1;
+    unsigned long long u = strtoull(pr->text, &end, 10);
+    if (*end || errno || pr->text[0] == '-') return -1;
     *out = (uint64_t)u;
     return 0;
 }
@@ -347,7 +268,7 @@ int cli_check(int argc, char **argv)
     }
 
     /* summary.json */
-    json_flat *js = malloc(sizeof *js);
+    jv_object *js = calloc(1, sizeof *js);
     int have_js = 0;
     snprintf(path, sizeof path, "%s/summary.json", dir);
     char *text = NULL;
@@ -360,11 +281,12 @@ int cli_check(int argc, char **argv)
                    "(roughgas run --resume %s)", dir);
         else
             result(0, "summary.json", "%s", err);
-    } else if (json_parse(text, js) != 0) {
-        result(0, "summary.json", "not a JSON object of plain values");
+    } else if (jv_parse(text, len, js, err, sizeof err) != 0) {
+        result(0, "summary.json", "not a JSON object of plain values: %s",
+               err);
     } else {
         have_js = 1;
-        result(1, "summary.json", "%d keys", js->n);
+        result(1, "summary.json", "%zu keys", js->n);
     }
     free(text);
 
@@ -550,6 +472,7 @@ int cli_check(int argc, char **argv)
     }
     rgx_free(&x);
     free(text);
+    if (js) jv_free(js);
     free(js);
     rgrun_destroy(run);
     printf("%d checks passed, %d failed\n", nok, nfail);

@@ -49,6 +49,7 @@
 #include "checkpoint.h"
 #include "cli.h"
 #include "cli_opts.h"
+#include "cli_text.h"
 #include "init.h"
 #include "run.h"
 
@@ -58,84 +59,6 @@
 #define MAX_TABLE (64u << 20)  /* bytes of a table file */
 #define MAX_SUMMARY (16u << 20) /* bytes of a summary.json */
 
-/* Wall-clock seconds (monotonic). Kept here rather than taken from
- * main.c's cli_wall_seconds so that this file links without main.c (the
- * fuzz targets link every src/cli_*.c but a few). */
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* ------------------------------------------------------------------ */
-/* growing text                                                        */
-
-typedef struct {
-    char *s;    /* NUL-terminated text; NULL until something is added */
-    size_t n;   /* bytes used, the NUL not counted */
-    size_t cap; /* bytes allocated */
-    int oom;    /* 1: an allocation failed, the text is incomplete */
-} sbuf;
-
-static void sb_add(sbuf *b, const char *s, size_t n)
-{
-    if (b->oom) return;
-    if (b->n + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 256;
-        while (cap < b->n + n + 1) cap *= 2;
-        char *t = realloc(b->s, cap);
-        if (!t) {
-            b->oom = 1;
-            return;
-        }
-        b->s = t;
-        b->cap = cap;
-    }
-    memcpy(b->s + b->n, s, n);
-    b->n += n;
-    b->s[b->n] = '\0';
-}
-
-static void sb_puts(sbuf *b, const char *s) { sb_add(b, s, strlen(s)); }
-static void sb_putc(sbuf *b, char c) { sb_add(b, &c, 1); }
-
-static void sb_printf(sbuf *b, const char *fmt, ...)
-    __attribute__((format(printf, 2, 3)));
-static void sb_printf(sbuf *b, const char *fmt, ...)
-{
-    char tmp[512];
-    va_list ap;
-    va_start(ap, fmt);
-    int n = vsnprintf(tmp, sizeof tmp, fmt, ap);
-    va_end(ap);
-    if (n < 0) {
-        b->oom = 1;
-        return;
-    }
-    if ((size_t)n < sizeof tmp) {
-        sb_add(b, tmp, (size_t)n);
-        return;
-    }
-    char *big = malloc((size_t)n + 1);
-    if (!big) {
-        b->oom = 1;
-        return;
-    }
-    va_start(ap, fmt);
-    vsnprintf(big, (size_t)n + 1, fmt, ap);
-    va_end(ap);
-    sb_add(b, big, (size_t)n);
-    free(big);
-}
-
-static void sb_free(sbuf *b)
-{
-    free(b->s);
-    b->s = NULL;
-    b->n = b->cap = 0;
-    b->oom = 0;
-}
 
 /* ------------------------------------------------------------------ */
 /* files                                                               */
@@ -263,323 +186,6 @@ static void last_line(const char *path, char *out, size_t len)
     size_t n_out = n - s < len - 1 ? n - s : len - 1;
     memcpy(out, buf + s, n_out);
     out[n_out] = '\0';
-}
-
-/* ------------------------------------------------------------------ */
-/* flat JSON objects: string keys to numbers, strings, booleans, null    */
-
-typedef enum { JV_NUMBER, JV_STRING, JV_TRUE, JV_FALSE, JV_NULL } jv_kind;
-
-typedef struct {
-    char *key;    /* decoded */
-    char *text;   /* the number as written, or the decoded string */
-    jv_kind kind;
-} jv_pair;
-
-typedef struct {
-    jv_pair *pair; /* in the order of the file */
-    size_t n, cap;
-} jv_object;
-
-typedef struct {
-    const char *s, *end; /* the text */
-    const char *p;       /* the next byte */
-    char err[200];       /* why the parse failed */
-} jv_parser;
-
-static void jv_free(jv_object *o)
-{
-    for (size_t k = 0; k < o->n; k++) {
-        free(o->pair[k].key);
-        free(o->pair[k].text);
-    }
-    free(o->pair);
-    o->pair = NULL;
-    o->n = o->cap = 0;
-}
-
-static const jv_pair *jv_get(const jv_object *o, const char *key)
-{
-    for (size_t k = 0; k < o->n; k++)
-        if (strcmp(o->pair[k].key, key) == 0) return &o->pair[k];
-    return NULL;
-}
-
-static int jv_fail(jv_parser *jp, const char *what)
-{
-    int line = 1;
-    for (const char *q = jp->s; q < jp->p && q < jp->end; q++)
-        line += *q == '\n';
-    snprintf(jp->err, sizeof jp->err, "line %d: %.170s", line, what);
-    return -1;
-}
-
-static void jv_ws(jv_parser *jp)
-{
-    while (jp->p < jp->end && (*jp->p == ' ' || *jp->p == '\t' ||
-                               *jp->p == '\n' || *jp->p == '\r'))
-        jp->p++;
-}
-
-static int hex4(const char *p, const char *end, unsigned *out)
-{
-    if (end - p < 4) return -1;
-    unsigned v = 0;
-    for (int k = 0; k < 4; k++) {
-        int c = (unsigned char)p[k], d;
-        if (c >= '0' && c <= '9')
-            d = c - '0';
-        else if (c >= 'a' && c <= 'f')
-            d = c - 'a' + 10;
-        else if (c >= 'A' && c <= 'F')
-            d = c - 'A' + 10;
-        else
-            return -1;
-        v = 16 * v + (unsigned)d;
-    }
-    *out = v;
-    return 0;
-}
-
-static void put_utf8(sbuf *b, unsigned long cp)
-{
-    char u[4];
-    if (cp < 0x80) {
-        u[0] = (char)cp;
-        sb_add(b, u, 1);
-    } else if (cp < 0x800) {
-        u[0] = (char)(0xC0 | (cp >> 6));
-        u[1] = (char)(0x80 | (cp & 0x3F));
-        sb_add(b, u, 2);
-    } else if (cp < 0x10000) {
-        u[0] = (char)(0xE0 | (cp >> 12));
-        u[1] = (char)(0x80 | ((cp >> 6) & 0x3F));
-        u[2] = (char)(0x80 | (cp & 0x3F));
-        sb_add(b, u, 3);
-    } else {
-        u[0] = (char)(0xF0 | (cp >> 18));
-        u[1] = (char)(0x80 | ((cp >> 12) & 0x3F));
-        u[2] = (char)(0x80 | ((cp >> 6) & 0x3F));
-        u[3] = (char)(0x80 | (cp & 0x3F));
-        sb_add(b, u, 4);
-    }
-}
-
-/* A string (jp->p at its opening quote), decoded into out. */
-static int jv_string(jv_parser *jp, sbuf *out)
-{
-    jp->p++;
-    sb_add(out, "", 0);
-    for (;;) {
-        if (jp->p >= jp->end) return jv_fail(jp, "an unterminated string");
-        unsigned char c = (unsigned char)*jp->p;
-        if (c == '"') {
-            jp->p++;
-            break;
-        }
-        if (c < 0x20) return jv_fail(jp, "a control character in a string");
-        if (c != '\\') {
-            sb_putc(out, (char)c);
-            jp->p++;
-            continue;
-        }
-        if (++jp->p >= jp->end) return jv_fail(jp, "an unterminated string");
-        char e = *jp->p++;
-        switch (e) {
-        case '"':
-        case '\\':
-        case '/': sb_putc(out, e); break;
-        case 'b': sb_putc(out, '\b'); break;
-        case 'f': sb_putc(out, '\f'); break;
-        case 'n': sb_putc(out, '\n'); break;
-        case 'r': sb_putc(out, '\r'); break;
-        case 't': sb_putc(out, '\t'); break;
-        case 'u': {
-            unsigned u, lo;
-            if (hex4(jp->p, jp->end, &u) != 0)
-                return jv_fail(jp, "a malformed \\u escape");
-            jp->p += 4;
-            unsigned long cp = u;
-            if (u >= 0xD800 && u <= 0xDBFF) {
-                if (jp->end - jp->p < 6 || jp->p[0] != '\\' ||
-                    jp->p[1] != 'u' || hex4(jp->p + 2, jp->end, &lo) != 0 ||
-                    lo < 0xDC00 || lo > 0xDFFF)
-                    return jv_fail(jp, "an unpaired surrogate in a \\u escape");
-                cp = 0x10000 + ((unsigned long)(u - 0xD800) << 10) +
-                     (lo - 0xDC00);
-                jp->p += 6;
-            } else if (u >= 0xDC00 && u <= 0xDFFF) {
-                return jv_fail(jp, "an unpaired surrogate in a \\u escape");
-            }
-            if (cp == 0) return jv_fail(jp, "\\u0000 in a string");
-            put_utf8(out, cp);
-            break;
-        }
-        default: return jv_fail(jp, "an unknown escape in a string");
-        }
-    }
-    return out->oom ? jv_fail(jp, "out of memory") : 0;
-}
-
-static int digit_at(const jv_parser *jp, const char *p)
-{
-    return p < jp->end && *p >= '0' && *p <= '9';
-}
-
-/* A number in JSON's grammar; its text is [*start, jp->p). */
-static int jv_number(jv_parser *jp, const char **start)
-{
-    const char *p = jp->p;
-    *start = p;
-    if (p < jp->end && *p == '-') p++;
-    if (!digit_at(jp, p)) return jv_fail(jp, "a malformed value");
-    if (*p == '0')
-        p++;
-    else
-        while (digit_at(jp, p)) p++;
-    if (p < jp->end && *p == '.') {
-        if (!digit_at(jp, ++p)) return jv_fail(jp, "a malformed number");
-        while (digit_at(jp, p)) p++;
-    }
-    if (p < jp->end && (*p == 'e' || *p == 'E')) {
-        p++;
-        if (p < jp->end && (*p == '+' || *p == '-')) p++;
-        if (!digit_at(jp, p)) return jv_fail(jp, "a malformed number");
-        while (digit_at(jp, p)) p++;
-    }
-    jp->p = p;
-    return 0;
-}
-
-static int jv_literal(jv_parser *jp, const char *word)
-{
-    size_t n = strlen(word);
-    if ((size_t)(jp->end - jp->p) < n || memcmp(jp->p, word, n) != 0)
-        return 0;
-    const char *after = jp->p + n;
-    if (after < jp->end && isalnum((unsigned char)*after)) return 0;
-    jp->p = after;
-    return 1;
-}
-
-/* One value into *pr (its key already set). */
-static int jv_value(jv_parser *jp, jv_pair *pr)
-{
-    if (jp->p >= jp->end) return jv_fail(jp, "a missing value");
-    char c = *jp->p;
-    if (c == '"') {
-        sbuf s = {NULL, 0, 0, 0};
-        if (jv_string(jp, &s) != 0) {
-            sb_free(&s);
-            return -1;
-        }
-        pr->kind = JV_STRING;
-        pr->text = s.s;
-        return 0;
-    }
-    if (c == '{' || c == '[')
-        return jv_fail(jp, "a nested object or array (a flat object of "
-                           "numbers, strings, booleans and null is expected)");
-    if (jv_literal(jp, "true")) {
-        pr->kind = JV_TRUE;
-        return 0;
-    }
-    if (jv_literal(jp, "false")) {
-        pr->kind = JV_FALSE;
-        return 0;
-    }
-    if (jv_literal(jp, "null")) {
-        pr->kind = JV_NULL;
-        return 0;
-    }
-    const char *start;
-    if (jv_number(jp, &start) != 0) return -1;
-    size_t n = (size_t)(jp->p - start);
-    pr->text = malloc(n + 1);
-    if (!pr->text) return jv_fail(jp, "out of memory");
-    memcpy(pr->text, start, n);
-    pr->text[n] = '\0';
-    pr->kind = JV_NUMBER;
-    return 0;
-}
-
-static int jv_members(jv_parser *jp, jv_object *o)
-{
-    if (memchr(jp->s, '\0', (size_t)(jp->end - jp->s)))
-        return jv_fail(jp, "a NUL byte (not a text file)");
-    jv_ws(jp);
-    if (jp->p >= jp->end || *jp->p != '{')
-        return jv_fail(jp, "no JSON object (expected '{')");
-    jp->p++;
-    jv_ws(jp);
-    if (jp->p < jp->end && *jp->p == '}') {
-        jp->p++;
-    } else {
-        for (;;) {
-            jv_ws(jp);
-            if (jp->p >= jp->end || *jp->p != '"')
-                return jv_fail(jp, "expected a key (a string)");
-            if (o->n == o->cap) {
-                size_t cap = o->cap ? 2 * o->cap : 64;
-                jv_pair *t = realloc(o->pair, cap * sizeof *t);
-                if (!t) return jv_fail(jp, "out of memory");
-                o->pair = t;
-                o->cap = cap;
-            }
-            jv_pair *pr = &o->pair[o->n];
-            memset(pr, 0, sizeof *pr);
-            sbuf key = {NULL, 0, 0, 0};
-            if (jv_string(jp, &key) != 0) {
-                sb_free(&key);
-                return -1;
-            }
-            if (jv_get(o, key.s)) {
-                char msg[160];
-                snprintf(msg, sizeof msg, "the key \"%.60s\" twice", key.s);
-                sb_free(&key);
-                return jv_fail(jp, msg);
-            }
-            pr->key = key.s;
-            o->n++; /* owned by o from here on */
-            jv_ws(jp);
-            if (jp->p >= jp->end || *jp->p != ':')
-                return jv_fail(jp, "expected ':' after a key");
-            jp->p++;
-            jv_ws(jp);
-            if (jv_value(jp, pr) != 0) return -1;
-            jv_ws(jp);
-            if (jp->p < jp->end && *jp->p == ',') {
-                jp->p++;
-                continue;
-            }
-            if (jp->p < jp->end && *jp->p == '}') {
-                jp->p++;
-                break;
-            }
-            return jv_fail(jp, "expected ',' or '}'");
-        }
-    }
-    jv_ws(jp);
-    if (jp->p != jp->end) return jv_fail(jp, "text after the object's '}'");
-    return 0;
-}
-
-/* Parse text as one flat object into *o (empty on failure); 0, or -1 with
- * the problem (and its line) in err. */
-static int jv_parse(const char *text, size_t len, jv_object *o, char *err,
-                    size_t errlen)
-{
-    jv_parser jp;
-    jp.s = jp.p = text;
-    jp.end = text + len;
-    jp.err[0] = '\0';
-    memset(o, 0, sizeof *o);
-    if (jv_members(&jp, o) != 0) {
-        snprintf(err, errlen, "%s", jp.err);
-        jv_free(o);
-        return -1;
-    }
-    return 0;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1201,7 +807,7 @@ static double time_left(const runner *r, double now)
 
 static void progress(const runner *r, const char *head)
 {
-    double now = wall_now();
+    double now = cli_wall_seconds();
     char el[32], left[32];
     cli_format_hms(now - r->t_start, el, sizeof el);
     cli_format_hms(time_left(r, now), left, sizeof left);
@@ -1339,7 +945,7 @@ static int start_point(runner *r, slot *sl, size_t i, pt_state how,
     sl->pid = pid;
     sl->point = i;
     sl->how = how;
-    sl->t0 = wall_now();
+    sl->t0 = cli_wall_seconds();
     r->running++;
     if (!r->quiet)
         fprintf(stderr, "roughgas sweep: %-6s %s%s\n",
@@ -1372,7 +978,7 @@ static void finish_point(runner *r, slot *sl, int st, int stopping)
 {
     const grid *g = r->g;
     size_t i = sl->point;
-    double wall = wall_now() - sl->t0;
+    double wall = cli_wall_seconds() - sl->t0;
     char pdir[MAX_PATH + 32], errp[MAX_PATH + 64], msg[600];
     snprintf(pdir, sizeof pdir, "%s/%s", r->dir, g->name[i]);
     snprintf(errp, sizeof errp, "%s/run.err", pdir);
@@ -1455,7 +1061,7 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
     sigprocmask(SIG_BLOCK, &block, &old);
     size_t next = 0;
     int stopping = 0;
-    double last = wall_now();
+    double last = cli_wall_seconds();
     r->waiting = ntodo;
     for (;;) {
         sigset_t pend;
@@ -1475,7 +1081,7 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
     idle:;
         /* sleep until a point ends, a stop signal, or the next progress
          * line; at most 1 s */
-        double now = wall_now();
+        double now = cli_wall_seconds();
         double nap = every - (now - last);
         if (nap < 0.05) nap = 0.05;
         if (nap > 1.0) nap = 1.0;
@@ -1503,9 +1109,9 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
             for (int s = 0; s < r->jobs; s++)
                 if (r->slots[s].pid == pid) {
                     finish_point(r, &r->slots[s], st, stopping);
-                    last = wall_now();
+                    last = cli_wall_seconds();
                 }
-        now = wall_now();
+        now = cli_wall_seconds();
         if (!r->quiet && now - last >= every && r->running > 0) {
             progress(r, "");
             last = now;
@@ -1515,7 +1121,7 @@ static int run_points(runner *r, const size_t *todo, const pt_state *how,
      * last point, is not lost but has nothing left to stop */
     size_t left = r->waiting + r->stopped;
     char el[32];
-    cli_format_hms(wall_now() - r->t_start, el, sizeof el);
+    cli_format_hms(cli_wall_seconds() - r->t_start, el, sizeof el);
     if (stopping) {
         fprintf(stderr,
                 "roughgas sweep: stopped by %s after %s: %zu/%zu complete, "
@@ -1842,7 +1448,7 @@ int cli_sweep(int argc, char **argv)
     r.dir = dir;
     r.quiet = quiet;
     r.jobs = jobs > 0 ? (int)jobs : default_jobs();
-    r.t_start = wall_now();
+    r.t_start = cli_wall_seconds();
     todo = malloc((g.npoint + 1) * sizeof *todo);
     how = malloc((g.npoint + 1) * sizeof *how);
     r.slots = calloc((size_t)r.jobs, sizeof *r.slots);
