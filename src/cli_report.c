@@ -21,6 +21,8 @@
 #include "cli_paper.h"
 #include "collide.h"
 #include "output.h"
+#include "rng.h"
+#include "run.h"
 
 /* ---------------------------------------------------------------------- */
 /* table.tsv                                                              */
@@ -461,6 +463,50 @@ static double zscore(double x, double err, double ref)
     return err > 0 ? (x - ref) / err : (double)NAN;
 }
 
+/* The null hypothesis of "Gaussian VDFs" as the paper measures them: an
+ * ideal gas (uniform positions, Gaussian velocities of widths sv around the
+ * shear profile, Gaussian spins of width sw) of the same N and box, nconf
+ * configurations, through the same cell-wise observer. Cell means over
+ * about ten particles make C a mixture of Gaussians of widths
+ * sigma (1 - 1/n)^(1/2) over the occupancies n, and the shear profile
+ * inside a cell adds to C_x; so a Gaussian gas does not give exactly
+ * alpha = 2 and flatness 3 here, and measured values are compared with
+ * this. 0, or -1. */
+static int gaussian_reference(const paper_cfg *c, size_t nconf, rg_vec3 sv,
+                              double sw, rgco_summary *out)
+{
+    int N = (int)c->N;
+    double L = rgs_box_side(N, 0.01);
+    rgco_config cc;
+    rgrun_cells_config(N, &cc);
+    cc.corr_every = 0;
+    rgco *o = NULL;
+    char err[256];
+    if (rgco_create(&cc, N, L, 1.0, c->kappa, nconf, &o, err, sizeof err))
+        return -1;
+    rg_vec3 *x = malloc(3 * (size_t)N * sizeof *x);
+    int rc = x ? 0 : -1;
+    rg_rng g;
+    rgrng_seed(&g, 20080101);
+    for (size_t k = 0; k < nconf && rc == 0; k++) {
+        rg_vec3 *pos = x, *v = x + N, *w = x + 2 * N;
+        for (int i = 0; i < N; i++) {
+            pos[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
+                              (rgrng_uniform(&g) - 0.5) * L,
+                              (rgrng_uniform(&g) - 0.5) * L);
+            v[i] = rgv_make(sv.x * rgrng_normal(&g) + pos[i].y,
+                            sv.y * rgrng_normal(&g), sv.z * rgrng_normal(&g));
+            w[i] = rgv_make(sw * rgrng_normal(&g), sw * rgrng_normal(&g),
+                            sw * rgrng_normal(&g) - 0.5);
+        }
+        rc = rgco_add(o, pos, v, w, 0.0, (double)k, err, sizeof err);
+    }
+    if (rc == 0) rgco_result(o, out);
+    free(x);
+    rgco_destroy(o);
+    return rc;
+}
+
 static void claims(rep *r, const paper_data *d)
 {
     const paper_cfg *c = d->c;
@@ -623,8 +669,11 @@ static void claims(rep *r, const paper_data *d)
                   fabs(dmax) <= 0.02 ? "confirmed (within 0.02 everywhere)"
                                      : "differs by more than 0.02 somewhere");
     }
-    /* 5. Gaussian at e = 1, beta = +-1 */
+    /* 5. Gaussian at e = 1, beta = +-1, against an ideal gas measured the
+     * same way (as many configurations as a run, at most 2000) */
     if (e1 >= 0) {
+        double ns = val(d, N, e1, -1, "samples");
+        size_t nref = isfinite(ns) && ns >= 16 ? (size_t)fmin(ns, 2000) : 64;
         int bs[2] = {bm, bp};
         for (int s = 0; s < 2; s++) {
             if (bs[s] < 0) continue;
@@ -635,16 +684,36 @@ static void claims(rep *r, const paper_data *d)
             double fC = val(d, N, e1, bs[s], "flatness_C"),
                    fO = val(d, N, e1, bs[s], "flatness_Omega");
             int st = steady_of(d, N, e1, bs[s]) == 1;
+            /* the reference: a Gaussian gas of this run's temperatures */
+            rg_vec3 sv = rgv_make(sqrt(val(d, N, e1, bs[s], "T_xx")),
+                                  sqrt(val(d, N, e1, bs[s], "T_yy")),
+                                  sqrt(val(d, N, e1, bs[s], "T_zz")));
+            double sw = sqrt(val(d, N, e1, bs[s], "theta") / (c->kappa / 4));
+            rgco_summary ref;
+            int have_ref = isfinite(sv.x + sv.y + sv.z + sw) && sw > 0 &&
+                           gaussian_reference(c, nref, sv, sw, &ref) == 0;
             char cl[128];
             snprintf(cl, sizeof cl,
                      "Gaussian VDFs at e = 1, β = %s (α_C = α_Ω = 2, Fig. 4)",
                      c->beta[bs[s]]);
+            char rf[256] = "";
+            if (have_ref) {
+                char a2[64], b2[64];
+                snprintf(rf, sizeof rf,
+                         "; a Gaussian gas of the same temperatures measured "
+                         "the same way (%zu configurations): α_C = %s, α_Ω = "
+                         "%s, flatness %.3f, %.3f",
+                         nref, pm(a2, sizeof a2, ref.alpha_C, ref.alpha_C_err),
+                         pm(b2, sizeof b2, ref.alpha_Omega, ref.alpha_Omega_err),
+                         ref.flatness_C[3], ref.flatness_Omega[3]);
+            }
             snprintf(ours, sizeof ours,
-                     "α_C = %s, α_Ω = %s; flatness %.3f, %.3f (3 for a "
-                     "Gaussian)%s",
+                     "α_C = %s, α_Ω = %s; flatness %.3f, %.3f%s%s",
                      pm(a, sizeof a, aC, eC), pm(b, sizeof b, aO, eO), fC, fO,
-                     st ? "" : "; no steady state (the gas heats up)");
-            double zC = fabs(zscore(aC, eC, 2)), zO = fabs(zscore(aO, eO, 2));
+                     st ? "" : " (no steady state: the gas heats up)", rf);
+            double rC = have_ref ? ref.alpha_C : 2, rO = have_ref ? ref.alpha_Omega : 2;
+            double zC = fabs(aC - rC) / hypot(eC, have_ref ? ref.alpha_C_err : 0),
+                   zO = fabs(aO - rO) / hypot(eO, have_ref ? ref.alpha_Omega_err : 0);
             if (!isfinite(zC + zO))
                 snprintf(verdict, sizeof verdict,
                          "no error bars (the block fits failed: too few "
@@ -652,9 +721,10 @@ static void claims(rep *r, const paper_data *d)
             else
                 snprintf(verdict, sizeof verdict,
                          zC <= 3 && zO <= 3
-                             ? "confirmed (within 3 sigma of 2)"
-                             : "not Gaussian: α_C %.1f sigma, α_Ω %.1f "
-                               "sigma from 2",
+                             ? "confirmed: as Gaussian as the reference (α_C "
+                               "%.1f, α_Ω %.1f sigma from it)"
+                             : "not as Gaussian as the reference: α_C %.1f "
+                               "sigma, α_Ω %.1f sigma from it",
                          zC, zO);
             claim_row(r, cl, "2, 2", ours, verdict);
         }
@@ -853,7 +923,7 @@ static void claims(rep *r, const paper_data *d)
         int ib = find_beta(c, "0");
         int ies[2] = {e05, find_e(c, "0.9")};
         char list[1024] = "";
-        double zz = NAN, zx = NAN;
+        double zz = NAN, zx = NAN, z9 = NAN;
         for (int s = 0; s < 2 && ib >= 0; s++) {
             if (ies[s] < 0) continue;
             for (int k = 0; k < 3; k++) {
@@ -862,6 +932,7 @@ static void claims(rep *r, const paper_data *d)
                          &ch);
                 if (s == 0 && k == 2) zz = D / De;
                 if (s == 0 && k == 0) zx = D / De;
+                if (s == 1 && k == 2) z9 = D / De;
                 snprintf(list + strlen(list), sizeof list - strlen(list),
                          "%se %s Ω_%c: %+.4f ± %.4f (χ²/pair %.2f)",
                          strlen(list) ? "; " : "", c->e[ies[s]], "xyz"[k], D,
@@ -871,11 +942,15 @@ static void claims(rep *r, const paper_data *d)
         snprintf(ours, sizeof ours,
                  "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s", list);
         snprintf(verdict, sizeof verdict,
-                 fabs(zz) > 3 && fabs(zx) <= 3
-                     ? "confirmed at e = 0.5 (Ω_z %.1f sigma, Ω_x %.1f sigma)"
-                     : "not resolved here (Ω_z %.1f sigma, Ω_x %.1f sigma at "
-                       "e = 0.5)",
-                 zz, zx);
+                 "%s (e = 0.5: Ω_z %.1f sigma, Ω_x %.1f sigma); %s (e = 0.9: "
+                 "Ω_z %.1f sigma)",
+                 fabs(zz) > 3 && fabs(zx) <= 3 ? "asymmetry confirmed"
+                                               : "asymmetry not resolved",
+                 zz, zx,
+                 fabs(z9) <= 3 ? "absent at e = 0.9 as the paper says"
+                               : "but also present at e = 0.9, where the paper "
+                                 "sees none",
+                 z9);
         claim_row(r,
                   "The low-velocity part of P(Ω_z) is slightly asymmetric at "
                   "e = 0.5, β = 0; Ω_x, Ω_y and e > 0.7 are not (Fig. 3b)",
