@@ -984,7 +984,7 @@ static void points_table(rep *r, const paper_data *d)
                 double rr = val(d, M, ie, k, "theta_over_T_cell");
                 pm(b2, sizeof b2, frac_of(rr),
                    frac_err(rr, val(d, M, ie, k, "theta_over_T_cell_err")));
-                snprintf(b3, sizeof b3, "%.4f",
+                snprintf(b3, sizeof b3, "%.4g",
                          frac_of(rgc_theta_over_T_theory(c->kappa,
                                                          num(c->beta[k]))));
                 pm(b4, sizeof b4, val(d, M, ie, k, "alpha_C"),
@@ -1107,6 +1107,25 @@ static int report_body(rep *r, const paper_data *d)
              "κ(1+β)/(1+2κ−β) (Lun 1991, Huthmann & Zippelius 1997). Flatness "
              "⟨x⁴⟩/⟨x²⟩² of the pooled components (3 for a Gaussian).");
     points_table(r, d);
+    rep_h(r, 2, "Notes on the comparison");
+    rep_li(r, "Tail exponents depend on the range fitted. Ours: P = "
+              "exp(−γ|x|^α) by Poisson maximum likelihood on |x| ≥ 2 up to "
+              "the last bin with at least 20 counts, pooled components "
+              "(tailfit.tsv of each run gives the range); a longer run "
+              "reaches further into the tail. The paper does not state its "
+              "range, so the (A, B) fits can differ for that reason alone.");
+    rep_li(r, "The cell-wise measurement (about ten particles a cell, as in "
+              "the paper) makes even a Gaussian gas give α slightly below 2 "
+              "and a flatness slightly above 3; the Gaussian claims are "
+              "judged against such a reference, not against 2.");
+    rep_li(r, "θ/(θ+T) is compared with the Maxwellian closure of Lun (1991) "
+              "and Huthmann & Zippelius (1997), which ignores the "
+              "anisotropy of the sheared gas; a difference of a few per "
+              "cent is what that closure leaves.");
+    rep_li(r, "G_CC^xx uses velocities relative to the imposed profile: "
+              "relative to their own cell's mean they sum to zero in each "
+              "cell and correlate negatively out to a cell width (corr.tsv "
+              "keeps both).");
     figures(r);
     rep_h(r, 2, "Reproduce");
     char cmd[256];
