@@ -847,6 +847,40 @@ static long busy_pid(const char *pdir)
     return pid;
 }
 
+/* Lock DIR/.sweep-K-of-M.lock for this process (fcntl, released when the
+ * process ends); the descriptor, or -1 with a message when another sweep
+ * holds it or it cannot be made. Shards of one sweep lock files of their
+ * own, so that they can share a directory. */
+static int shard_lock(const char *dir, long k, long m)
+{
+    char path[MAX_PATH + 64];
+    snprintf(path, sizeof path, "%s/.sweep-%ld-of-%ld.lock", dir, k, m);
+    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        cli_error("cannot create the sweep lock %s: %s", path, strerror(errno));
+        return -1;
+    }
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) != 0) {
+        struct flock q = fl;
+        long pid = fcntl(fd, F_GETLK, &q) == 0 && q.l_type != F_UNLCK
+                       ? (long)q.l_pid
+                       : 0;
+        if (pid > 0)
+            cli_error("%s is in use by another sweep (pid %ld) of the same "
+                      "shard %ld/%ld: wait for it, or stop it",
+                      dir, pid, k, m);
+        else
+            cli_error("%s: cannot lock %s: %s", dir, path, strerror(errno));
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
 /* Start point i in a free slot; 0, or -1 when it could not be started
  * (counted as failed, reported). */
 static int start_point(runner *r, slot *sl, size_t i, pt_state how,
@@ -1319,7 +1353,7 @@ int cli_sweep(int argc, char **argv)
     const char *dir = NULL;
     long jobs = 0, shard_k = 1, shard_m = 1;
     long long every = 10;
-    int quiet = 0, dry = 0, rc = 2;
+    int quiet = 0, dry = 0, rc = 2, lockfd = -1;
     cli_run_opts *o = NULL;
     size_t *todo = NULL;
     pt_state *how = NULL;
@@ -1462,6 +1496,9 @@ int cli_sweep(int argc, char **argv)
                   strerror(errno));
         goto out;
     }
+    /* one sweep process per shard of a directory: a second one would start
+     * the same points and fail on their run locks */
+    if (!dry && (lockfd = shard_lock(dir, shard_k, shard_m)) < 0) goto out;
     rc = 1;
     if (!dry && write_sweep_tsv(&g, dir) != 0) goto out;
     if (dry) printf("index\tname\tstate\n");
@@ -1509,6 +1546,7 @@ int cli_sweep(int argc, char **argv)
     }
     rc = run_points(&r, todo, how, ntodo, (double)every);
 out:
+    if (lockfd >= 0) close(lockfd);
     sb_free(&r.failures);
     free(r.slots);
     free(todo);

@@ -389,6 +389,28 @@ want=$(printf 'index\tname\tstate\n0\tN200_e0.9_beta0_seed1\tnew\n1\tN200_e0.9_b
 report "--table rows times a list, in order (--dry-run)" \
     "$why" "stderr: $(errtext "$T/err")"
 
+# a second sweep of the same shard in the same directory is refused (it
+# would start the same points and fail on their run locks)
+B=$T/busy
+setsid "$BIN" sweep --N 1000 --warmup 2 --collisions 400 --seed 1,2 --jobs 1 \
+    --out "$B" >/dev/null 2>"$T/b1.err" &
+bpid=$!
+bg="$bg $bpid"
+why=
+if wait_for 1 "$B/*/.lock" 30; then
+    rg sweep --N 1000 --warmup 2 --collisions 400 --seed 1,2 --jobs 1 --out "$B"
+    [ "$rc" -eq 2 ] || why="exit status $rc, want 2; "
+    grep -q "in use by another sweep (pid $bpid)" "$T/err" ||
+        why="${why}no 'in use by another sweep (pid $bpid)'; "
+    [ "$(nlines "$T/err")" -eq 1 ] || why="${why}$(nlines "$T/err") lines on stderr; "
+else
+    why="the first sweep did not start a point"
+fi
+kill -s KILL -- "-$bpid" 2>/dev/null
+wait "$bpid" 2>/dev/null
+report "a second sweep of the same shard in one directory is refused" \
+    "$why" " stderr: $(errtext "$T/err")"
+
 # --name-by: a per-row warm-up column stays out of the names
 printf 'N e beta warmup\n200 0.9 0 2\n200 0.9 0.5 3\n' >"$T/nb.tsv"
 rg sweep --table "$T/nb.tsv" --collisions 3 --name-by N,e,beta --out "$T/nb" --dry-run
