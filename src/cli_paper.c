@@ -104,10 +104,9 @@ double paper_point_warmup(const paper_cfg *c, double e, double beta)
     return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eps)));
 }
 
-void paper_point_name(const paper_cfg *c, long N, const char *e,
-                      const char *beta, char *buf, size_t len)
+void paper_point_name(long N, const char *e, const char *beta, char *buf,
+                      size_t len)
 {
-    (void)c;
     snprintf(buf, len, "N%ld_e%s_beta%s", N, e, beta);
 }
 
@@ -157,7 +156,7 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
     }
     memset(c, 0, sizeof *c);
     c->expected_cpu = NAN;
-    int seen = 0, bad = 0, ln = 0;
+    int seen = 0, bad = 0, ln = 0, badline = 0;
     while (!bad && fgets(line, sizeof line, f)) {
         ln++;
         line[strcspn(line, "\r\n")] = '\0';
@@ -165,6 +164,7 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
         char *sp = strchr(line, ' ');
         if (!sp) {
             bad = 1;
+            badline = ln;
             break;
         }
         *sp = '\0';
@@ -208,13 +208,16 @@ int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
             seen |= 512;
         } else {
             bad = 1;
+            badline = ln;
         }
     }
     fclose(f);
     if (bad || seen != 2047) {
-        snprintf(err, len, "%.300s: %s", path,
-                 bad ? "a malformed line" : "a setting is missing");
-        (void)ln;
+        if (bad)
+            snprintf(err, len, "%.300s:%d: a malformed or unknown setting",
+                     path, badline);
+        else
+            snprintf(err, len, "%.300s: a setting is missing", path);
         return -1;
     }
     return 0;
@@ -631,7 +634,7 @@ int cli_paper(int argc, char **argv)
                   "--out",   runs,     "--jobs",       sJ,
                   "--kappa", "0.4",    "--quiet",      NULL};
     int swc = quiet ? 15 : 14;
-    double t0 = cli_wall_seconds(), c0 = cli_cpu_seconds();
+    double t0 = cli_wall_seconds();
     int rc = cli_sweep(swc, sw);
     if (rc != 0) {
         if (rc == 1)
@@ -649,7 +652,6 @@ int cli_paper(int argc, char **argv)
                         "this session); table %s\n",
                 w, table_out);
     }
-    (void)c0;
 
     int figs = draw_figures(out, &c, plots, quiet);
     if (paper_report(out, &c, err, sizeof err) != 0) {

@@ -47,8 +47,8 @@ double paper_point_warmup(const paper_cfg *c, double e, double beta);
 int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len);
 
 /* The directory name of a point under OUT/runs. */
-void paper_point_name(const paper_cfg *c, long N, const char *e,
-                      const char *beta, char *buf, size_t len);
+void paper_point_name(long N, const char *e, const char *beta, char *buf,
+                      size_t len);
 
 /* Write OUT/report.md and OUT/report.html from OUT/table.tsv and the run
  * directories (atomically). 0, or -1 with a message. */

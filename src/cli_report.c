@@ -147,8 +147,7 @@ typedef struct {
 static void pname(const paper_data *d, long N, int ie, int ib, char *buf,
                   size_t len)
 {
-    paper_point_name(d->c, N, d->c->e[ie], ib < 0 ? "0" : d->c->beta[ib], buf,
-                     len);
+    paper_point_name(N, d->c->e[ie], ib < 0 ? "0" : d->c->beta[ib], buf, len);
 }
 
 /* A summary value of point (N, e index, beta index; -1: beta 0), NaN when
