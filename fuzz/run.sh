@@ -1,7 +1,7 @@
 #!/bin/sh
 # fuzz/run.sh [SECONDS] - fuzz every reader of roughgas with libFuzzer.
 #
-# Builds four targets with clang (AddressSanitizer + UBSan, the library
+# Builds five targets with clang (AddressSanitizer + UBSan, the library
 # compiled with FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION so that checkpoint
 # checksums do not stop mutated inputs at the door), seeds them (fresh
 # checkpoint and final.xyz from tiny runs, fuzz/seeds/), and runs each for
@@ -10,6 +10,7 @@
 #   xyz         rgx_parse + rgrun_create_state + a few hundred events
 #   ini         cli_run_ini (config files) + rgrun_config_check
 #   cli         cli_run_parse (roughgas run arguments, NUL separated)
+#   json        jv_parse (summary.json as collect, sweep and check read it)
 # The inputs of tests/regress/<target>-* are replayed first, under the same
 # sanitizers. Work goes to build/fuzz/: corpus/<target>/, artifacts/,
 # <target>.log. The last line reads "fuzz: N crashes" (status 1 if N > 0).
@@ -41,7 +42,7 @@ for f in src/*.c; do
     $CLANG $CFLAGS $SAN -fsanitize=fuzzer-no-link -c "$f" -o "$o" || exit 1
     objs="$objs $o"
 done
-targets="checkpoint xyz ini cli"
+targets="checkpoint xyz ini cli json"
 for t in $targets; do
     # shellcheck disable=SC2086
     $CLANG $CFLAGS $SAN -fsanitize=fuzzer "fuzz/fuzz_$t.c" $objs -linih -lm \
@@ -62,6 +63,7 @@ done
 for d in seed-run seed-run2; do
     cp "$O/$d/.checkpoint" "$O/corpus/checkpoint/$d.rgck" 2>/dev/null
     cp "$O/$d/final.xyz" "$O/corpus/xyz/$d.xyz" 2>/dev/null
+    cp "$O/$d/summary.json" "$O/corpus/json/$d.json" 2>/dev/null
 done
 
 crashes=0
