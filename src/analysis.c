@@ -1211,16 +1211,10 @@ static int corr_neighbours(const rga_corr *c, int ax, int ay, int az,
     return n;
 }
 
-rga_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
-                        const rg_vec3 *C, double delta)
+/* The velocity sums of one configuration into c (g's normalisation too). */
+static void corr_conf(rga_corr *c, int N, const rg_vec3 *C)
 {
-    assert(c && (N == 0 || r));
-    if (N < 0 || N > c->nmax || !isfinite(delta)) return RGA_ERR_PARAM;
-    for (int i = 0; i < N; i++)
-        if (!finite3(r[i])) return RGA_ERR_PARAM;
-    double L = c->L, invL = 1.0 / L;
-    delta -= L * floor(delta / L);
-    if (delta >= L) delta = 0.0; /* round-off of a tiny negative delta */
+    double L = c->L;
     c->nconf += 1.0;
     c->ideal += (double)N * (N - 1) / (2.0 * L * L * L);
     if (C)
@@ -1231,10 +1225,34 @@ rga_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
             c->c2[2] += C[i].z * C[i].z;
             c->nc += 1.0;
         }
+}
+
+/* One pass over the pairs of a configuration for c and, when d is not
+ * NULL, for d too (velocities D): d has c's geometry, so the pairs and
+ * separations are found once. */
+static rga_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
+                            const rg_vec3 *D, int N, const rg_vec3 *r,
+                            double delta)
+{
+    assert(c && (N == 0 || r));
+    if (N < 0 || N > c->nmax || !isfinite(delta)) return RGA_ERR_PARAM;
+    if (d && (d->L != c->L || d->r_max != c->r_max || d->nbin != c->nbin ||
+              d->m != c->m || N > d->nmax))
+        return RGA_ERR_PARAM;
+    for (int i = 0; i < N; i++)
+        if (!finite3(r[i])) return RGA_ERR_PARAM;
+    double L = c->L, invL = 1.0 / L;
+    delta -= L * floor(delta / L);
+    if (delta >= L) delta = 0.0; /* round-off of a tiny negative delta */
+    corr_conf(c, N, C);
+    if (d) corr_conf(d, N, D);
     if (c->m == 0) {
         for (int i = 0; i < N; i++)
-            for (int j = i + 1; j < N; j++)
-                pair_add(c, C, i, j, le_sep(r[i], r[j], L, invL, delta));
+            for (int j = i + 1; j < N; j++) {
+                rg_vec3 sep = le_sep(r[i], r[j], L, invL, delta);
+                pair_add(c, C, i, j, sep);
+                if (d) pair_add(d, D, i, j, sep);
+            }
         return RGA_OK;
     }
     /* counting sort of the particles by cell: contiguous cells */
@@ -1268,13 +1286,29 @@ rga_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
             for (int sa = a0; sa < a1; sa++) {
                 rg_vec3 ra = c->pos[sa];
                 int ia = c->id[sa];
-                for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++)
-                    pair_add(c, C, ia, c->id[sb],
-                             le_sep(ra, c->pos[sb], L, invL, delta));
+                for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++) {
+                    rg_vec3 sep = le_sep(ra, c->pos[sb], L, invL, delta);
+                    pair_add(c, C, ia, c->id[sb], sep);
+                    if (d) pair_add(d, D, ia, c->id[sb], sep);
+                }
             }
         }
     }
     return RGA_OK;
+}
+
+rga_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
+                        const rg_vec3 *C, double delta)
+{
+    return corr_add2(c, C, NULL, NULL, N, r, delta);
+}
+
+rga_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
+                         const rg_vec3 *D, int N, const rg_vec3 *r,
+                         double delta)
+{
+    assert(d);
+    return corr_add2(c, C, d, D, N, r, delta);
 }
 
 rga_status rga_corr_merge(rga_corr *dst, const rga_corr *src)

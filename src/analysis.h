@@ -437,6 +437,12 @@ void rga_corr_reset(rga_corr *c);
  * NULL: g only; non-finite C leave the pair out of G), shear offset delta. */
 rga_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
                         const rg_vec3 *C, double delta);
+/* The same configuration into c with velocities C and into d with D in one
+ * pass over the pairs (d created with c's L, r_max, nbin and all_pairs):
+ * the same sums as rga_corr_add on each, at about half the cost. */
+rga_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
+                         const rg_vec3 *D, int N, const rg_vec3 *r,
+                         double delta);
 rga_status rga_corr_merge(rga_corr *dst, const rga_corr *src);
 int rga_corr_nbin(const rga_corr *c);
 int rga_corr_cells(const rga_corr *c); /* cells per side, 0 for all pairs */

@@ -233,8 +233,8 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     rga_vdf3_add(o->vO[b], o->N, o->X);
     if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
         profile_peculiar(o->N, r, v, o->shear, o->X);
-        if (rga_corr_add(o->corr, o->N, r, o->C, delta) != RGA_OK ||
-            rga_corr_add(o->corr_g, o->N, r, o->X, delta) != RGA_OK) {
+        if (rga_corr_add2(o->corr, o->C, o->corr_g, o->X, o->N, r, delta) !=
+            RGA_OK) {
             snprintf(err, len, "cell observer: correlation pass failed");
             return -1;
         }

@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "analysis.h"
 #include "harness.h"
@@ -1050,6 +1051,66 @@ static void test_corr_cells_vs_all(void)
     free(C);
 }
 
+/* rga_corr_add2: one pass for two velocity sets gives, bit for bit, what
+ * two rga_corr_add calls give; a partner of another geometry is refused. */
+static void test_corr_add2(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 1414);
+    const int N = 1200;
+    const double L = 31.7, rmax = 6.1;
+    rg_vec3 *r = malloc(3 * (size_t)N * sizeof *r), *C = r + N, *D = r + 2 * N;
+    if (!r) return;
+    for (int all = 0; all < 2; all++) {
+        rga_corr *a = NULL, *b = NULL, *c = NULL, *d = NULL;
+        rga_corr_create(L, rmax, 40, N, all, &a);
+        rga_corr_create(L, rmax, 40, N, all, &b);
+        rga_corr_create(L, rmax, 40, N, all, &c);
+        rga_corr_create(L, rmax, 40, N, all, &d);
+        CHECK(a && b && c && d, "create");
+        if (!a || !b || !c || !d) return;
+        for (int conf = 0; conf < 3; conf++) {
+            for (int i = 0; i < N; i++) {
+                r[i] = rand_box(&g, L);
+                C[i] = rand_normal3(&g, 1.0);
+                D[i] = rgv_add(rand_normal3(&g, 2.5), rgv_make(0.3 * r[i].y, 0, 0));
+            }
+            double delta = L * rgrng_uniform(&g);
+            CHECK(rga_corr_add2(a, C, b, D, N, r, delta) == RGA_OK, "add2");
+            CHECK(rga_corr_add(c, N, r, C, delta) == RGA_OK, "add C");
+            CHECK(rga_corr_add(d, N, r, D, delta) == RGA_OK, "add D");
+        }
+        rga_corr_bin ba[40], bb[40], bc[40], bd[40];
+        double a2[3], b2[3], c2[3], d2[3];
+        rga_corr_result(a, ba, a2);
+        rga_corr_result(b, bb, b2);
+        rga_corr_result(c, bc, c2);
+        rga_corr_result(d, bd, d2);
+        int bad = 0;
+        for (int k = 0; k < 40; k++) {
+            if (ba[k].pairs != bc[k].pairs || bb[k].pairs != bd[k].pairs) bad++;
+            for (int q = 0; q < 3; q++)
+                if (memcmp(&ba[k].G[q], &bc[k].G[q], sizeof(double)) != 0 ||
+                    memcmp(&bb[k].G[q], &bd[k].G[q], sizeof(double)) != 0)
+                    bad++;
+        }
+        for (int q = 0; q < 3; q++) bad += a2[q] != c2[q] || b2[q] != d2[q];
+        CHECK(bad == 0, "all pairs %d: %d values differ", all, bad);
+        rga_corr_destroy(a);
+        rga_corr_destroy(b);
+        rga_corr_destroy(c);
+        rga_corr_destroy(d);
+    }
+    rga_corr *a = NULL, *e = NULL;
+    rga_corr_create(L, rmax, 40, N, 0, &a);
+    rga_corr_create(L, rmax, 41, N, 0, &e);
+    CHECK(a && e && rga_corr_add2(a, C, e, D, N, r, 0.0) == RGA_ERR_PARAM,
+          "another bin count accepted");
+    rga_corr_destroy(a);
+    rga_corr_destroy(e);
+    free(r);
+}
+
 /* Ideal gas with independent velocities and a shear offset: g = 1, G = 0. */
 static void test_corr_ideal(void)
 {
@@ -1210,6 +1271,7 @@ int main(int argc, char **argv)
         {"le_separation", test_le_separation},
         {"corr_pair", test_corr_pair},
         {"corr_cells_vs_all", test_corr_cells_vs_all},
+        {"corr_add2", test_corr_add2},
         {"corr_ideal", test_corr_ideal},
         {"corr_lattice_sc", test_corr_lattice_sc},
         {"corr_lattice_fcc", test_corr_lattice_fcc},
