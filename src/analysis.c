@@ -1150,10 +1150,10 @@ int rga_corr_cells(const rga_corr *c)
     return c->m;
 }
 
-static inline void pair_add(rga_corr *c, const rg_vec3 *C, int i, int j, rg_vec3 d)
+/* Pair (i, j) at squared distance r2 < r_max^2 into c. */
+static inline void pair_in(rga_corr *c, const rg_vec3 *C, int i, int j,
+                           double r2)
 {
-    double r2 = rgv_norm2(d);
-    if (!(r2 < c->r_max * c->r_max)) return;
     int k = (int)(sqrt(r2) / c->dr);
     if (k >= c->nbin) k = c->nbin - 1;
     c->pairs[k] += 1.0;
@@ -1164,6 +1164,12 @@ static inline void pair_add(rga_corr *c, const rg_vec3 *C, int i, int j, rg_vec3
         c->sum[a * c->nbin + k] += p[a];
         c->sum2[a * c->nbin + k] += p[a] * p[a];
     }
+}
+
+static inline void pair_add(rga_corr *c, const rg_vec3 *C, int i, int j, rg_vec3 d)
+{
+    double r2 = rgv_norm2(d);
+    if (r2 < c->r_max * c->r_max) pair_in(c, C, i, j, r2);
 }
 
 static int wrap(int i, int m)
@@ -1279,17 +1285,28 @@ static rga_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
         int a0 = c->start[A], a1 = c->start[A + 1];
         if (a0 == a1) continue;
         int nn = corr_neighbours(c, A % m, (A / m) % m, A / (m * m), delta, nb);
+        int ax = A % m, ay = (A / m) % m, az = A / (m * m);
+        double r2max = c->r_max * c->r_max;
         for (int q = 0; q < nn; q++) {
             int B = nb[q];
             if (B < A) continue;
             int b1 = c->start[B + 1];
+            /* neighbours inside the box (no periodic or Lees-Edwards wrap,
+             * m >= 4): the separation is the plain difference, the value
+             * le_sep gives there to the bit */
+            int bx = B % m, by = (B / m) % m, bz = B / (m * m);
+            int plain = abs(ax - bx) <= 1 && abs(ay - by) <= 1 &&
+                        abs(az - bz) <= 1;
             for (int sa = a0; sa < a1; sa++) {
                 rg_vec3 ra = c->pos[sa];
                 int ia = c->id[sa];
                 for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++) {
-                    rg_vec3 sep = le_sep(ra, c->pos[sb], L, invL, delta);
-                    pair_add(c, C, ia, c->id[sb], sep);
-                    if (d) pair_add(d, D, ia, c->id[sb], sep);
+                    rg_vec3 sep = plain ? rgv_sub(c->pos[sb], ra)
+                                        : le_sep(ra, c->pos[sb], L, invL, delta);
+                    double r2 = rgv_norm2(sep);
+                    if (!(r2 < r2max)) continue;
+                    pair_in(c, C, ia, c->id[sb], r2);
+                    if (d) pair_in(d, D, ia, c->id[sb], r2);
                 }
             }
         }
