@@ -16,9 +16,11 @@ ifeq ($(WERROR),1)
 WARN    += -Werror
 endif
 # -ffp-contract=off: no fused multiply-add, so a seed gives the same bits
-# whatever the compiler decides to contract.
+# whatever the compiler decides to contract. -fno-math-errno: sqrt becomes
+# the bare instruction (same bits), without a branch to the libm call that
+# would only set errno (nothing reads it).
 CFLAGS  ?= $(OPT) -g
-CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off
+CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off -fno-math-errno
 LDLIBS   = -linih -lm
 
 CLI      = src/main.c $(wildcard src/cli_*.c)

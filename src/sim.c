@@ -299,6 +299,14 @@ typedef struct {
 
 static const nb_spec NB_ALL = {{-1, -1, -1}, {1, 1, 1}, -1000000};
 
+/* The slab that enters on a crossing of wall 2 k + up: the full block with
+ * offset k fixed at -1 or +1. */
+static const nb_spec NB_SLAB[6] = {
+    {{-1, -1, -1}, {-1, 1, 1}, -1000000}, {{1, -1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, -1, 1}, -1000000}, {{-1, 1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, 1, -1}, -1000000}, {{-1, -1, 1}, {1, 1, 1}, -1000000},
+};
+
 /* The x cells x0..x1 (unwrapped) of the row at offset dy from cell cx that
  * spec sp lists, with that row's x shift sx and x velocity shift svx: the own
  * row and rows at rest give cx + lo..hi; a sliding row (under shear) its
@@ -358,7 +366,8 @@ typedef struct {
 
 /* Scan the particles of one cell, from j on, seen through an image shifted
  * by (sr, svx), for the first collision with i; rs = r_i - sr. */
-static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
+static inline __attribute__((always_inline)) void
+scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
                              rg_vec3 vi, double svx, best_event *best)
 {
     double t = s->t;
@@ -386,9 +395,12 @@ static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     }
 }
 
-/* Scan the neighbour cells of i given by sp. */
-static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-                      const nb_spec *sp, best_event *best)
+/* Scan the neighbour cells of i given by sp. Forced inline: the hot call
+ * sites pass a constant spec (NB_ALL, NB_SLAB[k]), so that each copy keeps
+ * only its own loops, with the window arithmetic of row_window folded. */
+static inline __attribute__((always_inline)) void
+scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
+          best_event *best)
 {
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
@@ -489,11 +501,18 @@ static void predict(rg_sim *s, int i)
     schedule(s, i);
 }
 
+/* scan_spec for a spec known only at run time (one copy) */
+static void scan_spec_any(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                          const nb_spec *sp, best_event *best)
+{
+    scan_spec(s, i, ri, vi, sp, best);
+}
+
 /* After i crossed wall dir into its new cell: keep the remembered collision
  * when still valid and scan only the cells that came into range: the slab
- * sp and, after a y crossing under shear, the cells extra[] that the new
- * window adds in the row left behind. */
-static void predict_after_crossing(rg_sim *s, int i, const nb_spec *sp,
+ * NB_SLAB[dir] and, after a y crossing under shear, the cells extra[] that
+ * the new window adds in the row left behind. */
+static void predict_after_crossing(rg_sim *s, int i, int dir,
                                    const nb_spec *extra, int nextra)
 {
     int p = s->coll_partner[i];
@@ -503,8 +522,16 @@ static void predict_after_crossing(rg_sim *s, int i, const nb_spec *sp,
     }
     particle *a = &s->pt[i];
     best_event best = {p >= 0 ? s->coll_t[i] - s->t : (double)INFINITY, p};
-    scan_spec(s, i, a->r, a->v, sp, &best);
-    for (int k = 0; k < nextra; k++) scan_spec(s, i, a->r, a->v, &extra[k], &best);
+    switch (dir) { /* one specialised copy of scan_spec per wall */
+    case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], &best); break;
+    case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], &best); break;
+    case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], &best); break;
+    case 3: scan_spec(s, i, a->r, a->v, &NB_SLAB[3], &best); break;
+    case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], &best); break;
+    default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], &best); break;
+    }
+    for (int k = 0; k < nextra; k++)
+        scan_spec_any(s, i, a->r, a->v, &extra[k], &best);
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
@@ -593,9 +620,8 @@ static void do_crossing(rg_sim *s, int i)
     if (k == 0 && wrapped) a->r.x -= sign * s->L;
     if (k == 2 && wrapped) a->r.z -= sign * s->L;
     if (k == 1 && wrapped) a->r.y -= sign * s->L;
-    nb_spec sp = NB_ALL, extra[4];
+    nb_spec extra[4];
     int nextra = 0;
-    sp.lo[k] = sp.hi[k] = up ? 1 : -1;
     if (k == 1 && s->vrow != 0.0) {
         /* into the frame of the new row: slide back by s, slow by shear w
          * going up (the reverse going down) */
@@ -621,7 +647,7 @@ static void do_crossing(rg_sim *s, int i)
         }
     }
     cell_insert(s, i, idx[0], idx[1], idx[2]);
-    predict_after_crossing(s, i, &sp, extra, nextra);
+    predict_after_crossing(s, i, dir, extra, nextra);
 }
 
 /* S has reached (kwin+1) w: advance the windows and let every particle scan
