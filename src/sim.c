@@ -81,6 +81,7 @@ struct rg_sim {
     int *orig;        /* [N] the public id of each internal slot */
     unsigned char *seen; /* [N / 8 + 1] scratch bits of the re-sorting */
     uint64_t next_sort; /* collisions at which particles are re-sorted */
+    uint64_t sort_every; /* collisions between re-sorts (sort_interval) */
     double *coll_t;   /* [N] time of the earliest collision found, or inf */
     int *coll_partner; /* [N] its partner, -1 when none */
     uint32_t *coll_count; /* [N] the partner's count when it was found */
@@ -684,14 +685,28 @@ static void do_shift(rg_sim *s)
 /* ------------------------------------------------------------------ */
 /* spatial re-sorting                                                  */
 
-/* Particles are renumbered in cell order every SORT_EVERY collisions, so
+/* Particles are renumbered in cell order every sort_every collisions, so
  * that the particles of neighbouring cells sit close in memory; public ids
  * are kept in orig[]. It happens at fixed collision counts, so runs stay
- * deterministic. */
+ * deterministic. The interval is the number of collisions per particle in
+ * which a particle flies about one cell width, w / lambda (Enskog mean free
+ * path lambda, physics.md), and at least one: in a dense gas the particles
+ * hardly move between collisions, and sorting every collision per particle
+ * cost 10 % of the time at phi 0.45 (docs/bench.md). */
 #ifndef RG_SORT_EVERY
-#define RG_SORT_EVERY 1.0 /* collisions per particle between re-sorts */
+#define RG_SORT_EVERY 1.0 /* multiplies the interval */
 #endif
-#define SORT_EVERY(s) ((uint64_t)(RG_SORT_EVERY * (s)->N / 2) + 1)
+
+static uint64_t sort_interval(const rg_sim *s)
+{
+    double phi = s->p.phi, n = phi * 6.0 / M_PI;
+    double chi = (1.0 - 0.5 * phi) / ((1.0 - phi) * (1.0 - phi) * (1.0 - phi));
+    double lambda = 1.0 / (sqrt(2.0) * M_PI * n * chi);
+    double cpp = s->w / lambda; /* collisions per particle */
+    if (!(cpp > 1.0)) cpp = 1.0;
+    if (cpp > 100.0) cpp = 100.0;
+    return (uint64_t)(RG_SORT_EVERY * cpp * s->N / 2) + 1;
+}
 
 /* new[k] = old[perm[k]] for an array of n elements of size elem, in place,
  * following cycles; seen is scratch of n bits, tmp of elem bytes. */
@@ -757,7 +772,7 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
     if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
     if (s->ncoll >= s->next_sort) {
         sort_particles(s);
-        s->next_sort = s->ncoll + SORT_EVERY(s);
+        s->next_sort = s->ncoll + s->sort_every;
     }
 
 #ifdef RG_CHECK_EVERY
@@ -890,6 +905,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
+    s->sort_every = sort_interval(s);
     *out = s;
     return RG_OK;
 nomem:
@@ -942,7 +958,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < s->N; i++) predict(s, i);
     if (s->shear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
     rgq_rebuild(s->q);
-    s->next_sort = SORT_EVERY(s);
+    s->next_sort = s->sort_every;
     return RG_OK;
 }
 
