@@ -26,8 +26,8 @@
  *
  * Events: each particle i has one scheduled event in the queue under id i,
  * the earlier of two remembered candidates: its first collision found so far
- * (partner coll_partner[i], valid while that partner's collision counter
- * still equals coll_count[i]) and its next cell crossing. Under shear, queue
+ * (partner ev[i].partner, valid while that partner's collision counter
+ * still equals ev[i].pcount) and its next cell crossing. Under shear, queue
  * id N is the window event. A full prediction scans all neighbour cells;
  * after a crossing whose remembered collision is still valid, only the cells
  * that have just come into range are scanned: every other neighbour was
@@ -57,6 +57,18 @@ typedef struct {
 } particle;
 _Static_assert(sizeof(particle) == 64, "a particle fills one cache line");
 
+/* Each particle's event data, one 32-byte record (two to a cache line), so
+ * that an event reads and writes one line here rather than one in each of
+ * five arrays; it matters once the state leaves the caches (large N). */
+typedef struct {
+    double coll_t;   /* time of the earliest collision found, or inf */
+    double cross_t;  /* time of the next cell crossing */
+    int partner;     /* the collision's partner, -1 when none */
+    uint32_t pcount; /* the partner's count when it was found */
+    signed char cross_dir; /* the crossing's wall: 2 * dim + (1 if moving up) */
+} evrec;
+_Static_assert(sizeof(evrec) == 32, "two event records a cache line");
+
 struct rg_sim {
     rg_params p;      /* parameters as given */
     rg_material mat;  /* collision parameters, d = 1 */
@@ -82,11 +94,7 @@ struct rg_sim {
     unsigned char *seen; /* [N / 8 + 1] scratch bits of the re-sorting */
     uint64_t next_sort; /* collisions at which particles are re-sorted */
     uint64_t sort_every; /* collisions between re-sorts (sort_interval) */
-    double *coll_t;   /* [N] time of the earliest collision found, or inf */
-    int *coll_partner; /* [N] its partner, -1 when none */
-    uint32_t *coll_count; /* [N] the partner's count when it was found */
-    double *cross_t;  /* [N] time of the next cell crossing */
-    signed char *cross_dir; /* [N] its wall: 2 * dim + (1 if moving up) */
+    evrec *ev;        /* [N] remembered collision and crossing */
     int *head;        /* [ncell] first particle of each cell, -1 if none */
     int *next, *prev; /* [N] doubly linked cell lists, -1 terminated */
     rg_equeue *q;     /* N + 1 event ids (N: the window event) */
@@ -468,27 +476,27 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
 
 static inline void schedule(rg_sim *s, int i)
 {
-    double tc = s->coll_t[i], tx = s->cross_t[i];
+    double tc = s->ev[i].coll_t, tx = s->ev[i].cross_t;
     rgq_set(s->q, i, tc <= tx ? tc : tx);
 }
 
 static void remember(rg_sim *s, int i, const best_event *best)
 {
     if (best->partner >= 0) {
-        s->coll_t[i] = s->t + best->tau;
-        s->coll_partner[i] = best->partner;
-        s->coll_count[i] = s->pt[best->partner].count;
+        s->ev[i].coll_t = s->t + best->tau;
+        s->ev[i].partner = best->partner;
+        s->ev[i].pcount = s->pt[best->partner].count;
     } else {
-        s->coll_t[i] = INFINITY;
-        s->coll_partner[i] = -1;
+        s->ev[i].coll_t = INFINITY;
+        s->ev[i].partner = -1;
     }
 }
 
 static void predict_crossing(rg_sim *s, int i)
 {
     int dir;
-    s->cross_t[i] = s->t + crossing(s, &s->pt[i], &dir);
-    s->cross_dir[i] = (signed char)dir;
+    s->ev[i].cross_t = s->t + crossing(s, &s->pt[i], &dir);
+    s->ev[i].cross_dir = (signed char)dir;
 }
 
 /* Predict i's next event from scratch; i must be at the current time. */
@@ -516,13 +524,13 @@ static void scan_spec_any(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
 static void predict_after_crossing(rg_sim *s, int i, int dir,
                                    const nb_spec *extra, int nextra)
 {
-    int p = s->coll_partner[i];
-    if (p >= 0 && s->pt[p].count != s->coll_count[i]) {
+    int p = s->ev[i].partner;
+    if (p >= 0 && s->pt[p].count != s->ev[i].pcount) {
         predict(s, i);
         return;
     }
     particle *a = &s->pt[i];
-    best_event best = {p >= 0 ? s->coll_t[i] - s->t : (double)INFINITY, p};
+    best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     switch (dir) { /* one specialised copy of scan_spec per wall */
     case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], &best); break;
     case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], &best); break;
@@ -609,7 +617,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 static void do_crossing(rg_sim *s, int i)
 {
     particle *a = &s->pt[i];
-    int nc = s->nc, dir = s->cross_dir[i], idx[3];
+    int nc = s->nc, dir = s->ev[i].cross_dir, idx[3];
     cell_coords(a, idx);
     int k = dir >> 1, up = dir & 1, cx_old = idx[0];
     bring_up(a, s->t);
@@ -672,7 +680,7 @@ static void do_shift(rg_sim *s)
         int n = neighbour_cells(s, cx, cy, cz, &sp, s->t, nb);
         for (int i = i0; i >= 0; i = s->next[i]) {
             const particle *a = &s->pt[i];
-            best_event best = {s->coll_t[i] - s->t, -2};
+            best_event best = {s->ev[i].coll_t - s->t, -2};
             scan_cells(s, i, pos_at(a, s->t), a->v, nb, n, &best);
             if (best.partner >= 0) {
                 remember(s, i, &best);
@@ -741,18 +749,13 @@ static void sort_particles(rg_sim *s)
         for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
     for (k = 0; k < N; k++) inv[perm[k]] = k;
     for (int i = 0; i < N; i++)
-        if (s->coll_partner[i] >= 0)
-            s->coll_partner[i] = inv[s->coll_partner[i]];
+        if (s->ev[i].partner >= 0) s->ev[i].partner = inv[s->ev[i].partner];
     unsigned char tmp[64];
     permute(s->pt, sizeof *s->pt, perm, N, s->seen, tmp);
     permute(s->spin, sizeof *s->spin, perm, N, s->seen, tmp);
     permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
     permute(s->orig, sizeof *s->orig, perm, N, s->seen, tmp);
-    permute(s->coll_t, sizeof *s->coll_t, perm, N, s->seen, tmp);
-    permute(s->coll_partner, sizeof *s->coll_partner, perm, N, s->seen, tmp);
-    permute(s->coll_count, sizeof *s->coll_count, perm, N, s->seen, tmp);
-    permute(s->cross_t, sizeof *s->cross_t, perm, N, s->seen, tmp);
-    permute(s->cross_dir, sizeof *s->cross_dir, perm, N, s->seen, tmp);
+    permute(s->ev, sizeof *s->ev, perm, N, s->seen, tmp);
     rgq_permute(s->q, perm, N);
     /* rebuild the lists in the new order (backwards: heads come first) */
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
@@ -807,11 +810,11 @@ static rg_status step(rg_sim *s, rg_event *ev)
         if (ev) ev->kind = RG_EV_SHIFT;
         return RG_OK;
     }
-    int j = s->coll_partner[id];
-    if (j < 0 || s->cross_t[id] < s->coll_t[id]) {
+    int j = s->ev[id].partner;
+    if (j < 0 || s->ev[id].cross_t < s->ev[id].coll_t) {
         do_crossing(s, id);
         if (ev) ev->kind = RG_EV_CELL;
-    } else if (s->pt[j].count != s->coll_count[id]) {
+    } else if (s->pt[j].count != s->ev[id].pcount) {
         bring_up(&s->pt[id], t);
         predict(s, id);
         if (ev) ev->kind = RG_EV_STALE;
@@ -862,11 +865,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->last_coll = malloc(n * sizeof *s->last_coll);
     s->orig = malloc(n * sizeof *s->orig);
     s->seen = malloc(n / 8 + 1);
-    s->coll_t = calloc(n, sizeof *s->coll_t);
-    s->coll_partner = calloc(n, sizeof *s->coll_partner);
-    s->coll_count = calloc(n, sizeof *s->coll_count);
-    s->cross_t = calloc(n, sizeof *s->cross_t);
-    s->cross_dir = calloc(n, sizeof *s->cross_dir);
+    s->ev = aligned_alloc(64, ((n * sizeof *s->ev + 63) / 64) * 64);
+    if (s->ev) memset(s->ev, 0, n * sizeof *s->ev);
     s->next = calloc(n, sizeof *s->next);
     s->prev = calloc(n, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
@@ -875,8 +875,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
     if (!s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
-        !s->coll_t ||
-        !s->coll_partner || !s->coll_count || !s->cross_t || !s->cross_dir ||
+        !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q) {
         rgs_destroy(s);
@@ -1016,11 +1015,7 @@ void rgs_destroy(rg_sim *s)
     free(s->last_coll);
     free(s->orig);
     free(s->seen);
-    free(s->coll_t);
-    free(s->coll_partner);
-    free(s->coll_count);
-    free(s->cross_t);
-    free(s->cross_dir);
+    free(s->ev);
     free(s->head);
     free(s->u_row);
     free(s->wrap_idx);
@@ -1066,8 +1061,8 @@ void rgs_rebase(rg_sim *s)
     for (int i = 0; i < s->N; i++) {
         bring_up(&s->pt[i], t);
         s->pt[i].t = 0.0;
-        s->coll_t[i] -= t;
-        s->cross_t[i] -= t;
+        s->ev[i].coll_t -= t;
+        s->ev[i].cross_t -= t;
         s->last_coll[i] -= t;
     }
     rgq_affine(s->q, -t, 1.0);
@@ -1207,9 +1202,7 @@ size_t rgs_bytes(const rg_sim *s)
     size_t n = (size_t)s->N;
     return sizeof *s +
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
-                sizeof *s->coll_t + sizeof *s->coll_partner +
-                sizeof *s->coll_count + sizeof *s->cross_t +
-                sizeof *s->cross_dir + 2 * sizeof(int)) +
+                sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
 }
 
@@ -1231,30 +1224,68 @@ typedef struct {
 
 #define RAW_MAGIC 0x3257415253475231ULL /* "1RGSRAW2" */
 
+/* One per-particle array of the blob: N elements of elem bytes, stride
+ * bytes apart in memory. The fields of the event records are written as
+ * arrays of their own, so the blob does not depend on the record layout. */
+typedef struct {
+    unsigned char *base; /* the first element */
+    size_t elem, stride;
+} raw_array;
+
 #define RAW_NARRAY 10
-static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
-                         size_t len[RAW_NARRAY])
+static size_t raw_arrays(const rg_sim *s, raw_array a[RAW_NARRAY])
 {
-    size_t n = (size_t)s->N;
-    base[0] = s->pt, len[0] = n * sizeof *s->pt;
-    base[1] = s->spin, len[1] = n * sizeof *s->spin;
-    base[2] = s->coll_t, len[2] = n * sizeof *s->coll_t;
-    base[3] = s->coll_partner, len[3] = n * sizeof *s->coll_partner;
-    base[4] = s->coll_count, len[4] = n * sizeof *s->coll_count;
-    base[5] = s->cross_t, len[5] = n * sizeof *s->cross_t;
-    base[6] = s->cross_dir, len[6] = n * sizeof *s->cross_dir;
-    base[7] = s->next, len[7] = n * sizeof *s->next;
-    base[8] = s->last_coll, len[8] = n * sizeof *s->last_coll;
-    base[9] = s->orig, len[9] = n * sizeof *s->orig;
+#define RAW_PLAIN(k, p)                                                     \
+    a[k] = (raw_array){(unsigned char *)(p), sizeof *(p), sizeof *(p)}
+#define RAW_FIELD(k, f)                                                     \
+    a[k] = (raw_array){(unsigned char *)&s->ev[0].f, sizeof s->ev[0].f,     \
+                       sizeof *s->ev}
+    RAW_PLAIN(0, s->pt);
+    RAW_PLAIN(1, s->spin);
+    RAW_FIELD(2, coll_t);
+    RAW_FIELD(3, partner);
+    RAW_FIELD(4, pcount);
+    RAW_FIELD(5, cross_t);
+    RAW_FIELD(6, cross_dir);
+    RAW_PLAIN(7, s->next);
+    RAW_PLAIN(8, s->last_coll);
+    RAW_PLAIN(9, s->orig);
+#undef RAW_PLAIN
+#undef RAW_FIELD
     return RAW_NARRAY;
+}
+
+/* copy array a (n elements) into the blob at p; returns the end */
+static unsigned char *raw_put(unsigned char *p, const raw_array *a, size_t n)
+{
+    if (a->elem == a->stride) {
+        memcpy(p, a->base, n * a->elem);
+        return p + n * a->elem;
+    }
+    for (size_t i = 0; i < n; i++, p += a->elem)
+        memcpy(p, a->base + i * a->stride, a->elem);
+    return p;
+}
+
+/* copy array a (n elements) from the blob at p; returns the end */
+static const unsigned char *raw_get(const unsigned char *p,
+                                    const raw_array *a, size_t n)
+{
+    if (a->elem == a->stride) {
+        memcpy(a->base, p, n * a->elem);
+        return p + n * a->elem;
+    }
+    for (size_t i = 0; i < n; i++, p += a->elem)
+        memcpy(a->base + i * a->stride, p, a->elem);
+    return p;
 }
 
 size_t rgs_raw_size(const rg_sim *s)
 {
-    void *base[RAW_NARRAY];
-    size_t len[RAW_NARRAY], total = sizeof(raw_header);
-    size_t k = raw_arrays(s, base, len);
-    for (size_t a = 0; a < k; a++) total += len[a];
+    raw_array arr[RAW_NARRAY];
+    size_t total = sizeof(raw_header);
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) total += (size_t)s->N * arr[a].elem;
     total += (size_t)s->N * sizeof *s->prev;
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
@@ -1269,12 +1300,9 @@ void rgs_raw_write(const rg_sim *s, void *buf)
     unsigned char *p = buf;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
-    void *base[RAW_NARRAY];
-    size_t len[RAW_NARRAY], k = raw_arrays(s, base, len);
-    for (size_t a = 0; a < k; a++) {
-        memcpy(p, base[a], len[a]);
-        p += len[a];
-    }
+    raw_array arr[RAW_NARRAY];
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) p = raw_put(p, &arr[a], (size_t)s->N);
     memcpy(p, s->prev, (size_t)s->N * sizeof *s->prev);
     p += (size_t)s->N * sizeof *s->prev;
     memcpy(p, s->head, (size_t)s->ncell * sizeof *s->head);
@@ -1308,12 +1336,9 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         snprintf(err, errlen, "engine state has a corrupt clock");
         return RG_ERR_STATE;
     }
-    void *base[RAW_NARRAY];
-    size_t alen[RAW_NARRAY], k = raw_arrays(s, base, alen);
-    for (size_t a = 0; a < k; a++) {
-        memcpy(base[a], p, alen[a]);
-        p += alen[a];
-    }
+    raw_array arr[RAW_NARRAY];
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) p = raw_get(p, &arr[a], (size_t)s->N);
     memcpy(s->prev, p, (size_t)s->N * sizeof *s->prev);
     p += (size_t)s->N * sizeof *s->prev;
     memcpy(s->head, p, (size_t)s->ncell * sizeof *s->head);
@@ -1329,12 +1354,12 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     for (int i = 0; i < s->N; i++) {
         int idx[3];
         cell_coords(&s->pt[i], idx);
-        int pa = s->coll_partner[i];
+        int pa = s->ev[i].partner;
         if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
             s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
-            s->cross_dir[i] < -1 || s->cross_dir[i] > 5 ||
-            (s->cross_dir[i] < 0 && s->cross_t[i] < HUGE_VAL) ||
+            s->ev[i].cross_dir < -1 || s->ev[i].cross_dir > 5 ||
+            (s->ev[i].cross_dir < 0 && s->ev[i].cross_t < HUGE_VAL) ||
             s->orig[i] < 0 || s->orig[i] >= s->N) {
             snprintf(err, errlen, "engine state has a corrupt particle %d", i);
             return RG_ERR_STATE;
