@@ -19,13 +19,19 @@
 
 enum { LOC_HEAP = -1, LOC_INF = -2, LOC_OVER = -3 };
 
+/* Everything the queue keeps about one id, in one 24-byte record: an
+ * update touches one cache line of it, not five arrays. */
+typedef struct {
+    double t;         /* scheduled time */
+    int loc;          /* LOC_* or the ring slot holding the id */
+    int next, prev;   /* links of ring and overflow lists */
+    int hpos;         /* slot in the heap */
+} qrec;
+
 struct rg_equeue {
     int n;          /* number of ids */
-    double *t;      /* [n] scheduled time of each id */
-    int *loc;       /* [n] LOC_* or the ring slot holding the id */
-    int *next, *prev; /* [n] links of ring and overflow lists */
+    qrec *e;        /* [n] per-id records */
     int *heap;      /* [n] the current bucket's heap of ids */
-    int *hpos;      /* [n] slot of each id in the heap */
     int hn;         /* ids in the heap */
     int nb;         /* ring slots */
     int *ring;      /* [nb] first id of each bucket list, -1 if empty */
@@ -42,7 +48,7 @@ struct rg_equeue {
 
 static inline int before(const rg_equeue *q, int a, int b)
 {
-    return q->t[a] < q->t[b] || (q->t[a] == q->t[b] && a < b);
+    return q->e[a].t < q->e[b].t || (q->e[a].t == q->e[b].t && a < b);
 }
 
 static void sift_up(rg_equeue *q, int k)
@@ -53,11 +59,11 @@ static void sift_up(rg_equeue *q, int k)
         int pid = q->heap[parent];
         if (!before(q, id, pid)) break;
         q->heap[k] = pid;
-        q->hpos[pid] = k;
+        q->e[pid].hpos = k;
         k = parent;
     }
     q->heap[k] = id;
-    q->hpos[id] = k;
+    q->e[id].hpos = k;
 }
 
 static void sift_down(rg_equeue *q, int k)
@@ -70,50 +76,50 @@ static void sift_down(rg_equeue *q, int k)
         int cid = q->heap[c];
         if (!before(q, cid, id)) break;
         q->heap[k] = cid;
-        q->hpos[cid] = k;
+        q->e[cid].hpos = k;
         k = c;
     }
     q->heap[k] = id;
-    q->hpos[id] = k;
+    q->e[id].hpos = k;
 }
 
 static void heap_push(rg_equeue *q, int id)
 {
-    q->loc[id] = LOC_HEAP;
+    q->e[id].loc = LOC_HEAP;
     q->heap[q->hn] = id;
-    q->hpos[id] = q->hn;
+    q->e[id].hpos = q->hn;
     q->hn++;
     sift_up(q, q->hn - 1);
 }
 
 static void heap_remove(rg_equeue *q, int id)
 {
-    int k = q->hpos[id];
+    int k = q->e[id].hpos;
     int last = q->heap[--q->hn];
     if (last == id) return;
     q->heap[k] = last;
-    q->hpos[last] = k;
+    q->e[last].hpos = k;
     sift_up(q, k);
-    sift_down(q, q->hpos[last]);
+    sift_down(q, q->e[last].hpos);
 }
 
 /* ---------------- lists ---------------- */
 
 static void list_push(rg_equeue *q, int *head, int id)
 {
-    q->prev[id] = -1;
-    q->next[id] = *head;
-    if (*head >= 0) q->prev[*head] = id;
+    q->e[id].prev = -1;
+    q->e[id].next = *head;
+    if (*head >= 0) q->e[*head].prev = id;
     *head = id;
 }
 
 static void list_remove(rg_equeue *q, int *head, int id)
 {
-    if (q->prev[id] >= 0)
-        q->next[q->prev[id]] = q->next[id];
+    if (q->e[id].prev >= 0)
+        q->e[q->e[id].prev].next = q->e[id].next;
     else
-        *head = q->next[id];
-    if (q->next[id] >= 0) q->prev[q->next[id]] = q->prev[id];
+        *head = q->e[id].next;
+    if (q->e[id].next >= 0) q->e[q->e[id].next].prev = q->e[id].prev;
 }
 
 /* ---------------- placement ---------------- */
@@ -129,9 +135,9 @@ static inline long long bucket_of(const rg_equeue *q, double t)
 
 static void place(rg_equeue *q, int id)
 {
-    double t = q->t[id];
+    double t = q->e[id].t;
     if (!(t < HUGE_VAL)) { /* +inf (and NaN, which never pops) */
-        q->loc[id] = LOC_INF;
+        q->e[id].loc = LOC_INF;
         return;
     }
     long long b = bucket_of(q, t);
@@ -139,11 +145,11 @@ static void place(rg_equeue *q, int id)
         heap_push(q, id);
     } else if (b < q->B + q->nb) {
         int slot = (int)(b & (q->nb - 1));
-        q->loc[id] = slot;
+        q->e[id].loc = slot;
         list_push(q, &q->ring[slot], id);
         q->nring++;
     } else {
-        q->loc[id] = LOC_OVER;
+        q->e[id].loc = LOC_OVER;
         list_push(q, &q->over, id);
         q->nover++;
     }
@@ -151,7 +157,7 @@ static void place(rg_equeue *q, int id)
 
 static void unplace(rg_equeue *q, int id)
 {
-    int l = q->loc[id];
+    int l = q->e[id].loc;
     if (l == LOC_HEAP) {
         heap_remove(q, id);
     } else if (l >= 0) {
@@ -161,7 +167,7 @@ static void unplace(rg_equeue *q, int id)
         list_remove(q, &q->over, id);
         q->nover--;
     }
-    q->loc[id] = LOC_INF;
+    q->e[id].loc = LOC_INF;
 }
 
 /* Move overflow events that now fall inside the ring (or the heap). */
@@ -171,7 +177,7 @@ static void sort_overflow(rg_equeue *q)
     q->over = -1;
     q->nover = 0;
     while (id >= 0) {
-        int nx = q->next[id];
+        int nx = q->e[id].next;
         place(q, id);
         id = nx;
     }
@@ -184,12 +190,12 @@ static void rebuild(rg_equeue *q)
     double tmin = HUGE_VAL, sum = 0.0;
     int nfin = 0;
     for (int id = 0; id < q->n; id++)
-        if (q->t[id] < HUGE_VAL) {
-            if (q->t[id] < tmin) tmin = q->t[id];
+        if (q->e[id].t < HUGE_VAL) {
+            if (q->e[id].t < tmin) tmin = q->e[id].t;
             nfin++;
         }
     for (int id = 0; id < q->n; id++)
-        if (q->t[id] < HUGE_VAL) sum += q->t[id] - tmin;
+        if (q->e[id].t < HUGE_VAL) sum += q->e[id].t - tmin;
     double mean = nfin > 0 ? sum / nfin : 0.0;
     double dt = nfin > 1 && mean > 0.0 ? 4.0 * mean / nfin : 1.0;
     if (!(dt > 0.0) || !isfinite(dt)) dt = 1.0;
@@ -213,8 +219,8 @@ static void refill(rg_equeue *q)
             if (q->nover == 0) return; /* all infinite */
             /* jump to the first overflow event's bucket */
             double tmin = HUGE_VAL;
-            for (int id = q->over; id >= 0; id = q->next[id])
-                if (q->t[id] < tmin) tmin = q->t[id];
+            for (int id = q->over; id >= 0; id = q->e[id].next)
+                if (q->e[id].t < tmin) tmin = q->e[id].t;
             q->B = bucket_of(q, tmin);
             sort_overflow(q);
             if (q->nover > q->n / 2) rebuild(q);
@@ -226,7 +232,7 @@ static void refill(rg_equeue *q)
         int id = q->ring[slot];
         q->ring[slot] = -1;
         while (id >= 0) {
-            int nx = q->next[id];
+            int nx = q->e[id].next;
             q->nring--;
             heap_push(q, id);
             id = nx;
@@ -243,21 +249,17 @@ rg_equeue *rgq_create(int n)
     q->n = n;
     q->nb = 16;
     while (q->nb < n) q->nb *= 2; /* a power of two: slots by mask */
-    q->t = malloc((size_t)n * sizeof *q->t);
-    q->loc = malloc((size_t)n * sizeof *q->loc);
-    q->next = malloc((size_t)n * sizeof *q->next);
-    q->prev = malloc((size_t)n * sizeof *q->prev);
+    q->e = malloc((size_t)n * sizeof *q->e);
     q->heap = malloc((size_t)n * sizeof *q->heap);
-    q->hpos = malloc((size_t)n * sizeof *q->hpos);
     q->ring = malloc((size_t)q->nb * sizeof *q->ring);
-    if (!q->t || !q->loc || !q->next || !q->prev || !q->heap || !q->hpos ||
+    if (!q->e || !q->heap ||
         !q->ring) {
         rgq_destroy(q);
         return NULL;
     }
     for (int id = 0; id < n; id++) {
-        q->t[id] = HUGE_VAL;
-        q->loc[id] = LOC_INF;
+        q->e[id].t = HUGE_VAL;
+        q->e[id].loc = LOC_INF;
     }
     for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
     q->over = -1;
@@ -269,34 +271,30 @@ rg_equeue *rgq_create(int n)
 void rgq_destroy(rg_equeue *q)
 {
     if (!q) return;
-    free(q->t);
-    free(q->loc);
-    free(q->next);
-    free(q->prev);
+    free(q->e);
     free(q->heap);
-    free(q->hpos);
     free(q->ring);
     free(q);
 }
 
 void rgq_set(rg_equeue *q, int id, double t)
 {
-    if (q->loc[id] == LOC_HEAP && t < HUGE_VAL && bucket_of(q, t) <= q->B) {
+    if (q->e[id].loc == LOC_HEAP && t < HUGE_VAL && bucket_of(q, t) <= q->B) {
         /* stays in the heap: one sift */
-        double old = q->t[id];
-        q->t[id] = t;
+        double old = q->e[id].t;
+        q->e[id].t = t;
         if (t < old)
-            sift_up(q, q->hpos[id]);
+            sift_up(q, q->e[id].hpos);
         else
-            sift_down(q, q->hpos[id]);
+            sift_down(q, q->e[id].hpos);
         return;
     }
     unplace(q, id);
-    q->t[id] = t;
+    q->e[id].t = t;
     place(q, id);
 }
 
-double rgq_time(const rg_equeue *q, int id) { return q->t[id]; }
+double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
 
 int rgq_min(rg_equeue *q)
 {
@@ -307,13 +305,13 @@ int rgq_min(rg_equeue *q)
 double rgq_min_time(rg_equeue *q)
 {
     refill(q);
-    return q->hn > 0 ? q->t[q->heap[0]] : HUGE_VAL;
+    return q->hn > 0 ? q->e[q->heap[0]].t : HUGE_VAL;
 }
 
 void rgq_affine(rg_equeue *q, double a, double b)
 {
     for (int id = 0; id < q->n; id++)
-        if (q->t[id] < HUGE_VAL) q->t[id] = a + b * q->t[id];
+        if (q->e[id].t < HUGE_VAL) q->e[id].t = a + b * q->e[id].t;
     rebuild(q);
 }
 
@@ -323,20 +321,20 @@ void rgq_permute(rg_equeue *q, const int *perm, int n)
 {
     /* new t[k] = old t[perm[k]], following cycles; next and loc serve as
      * scratch, as every id is re-filed afterwards */
-    for (int k = 0; k < n; k++) q->next[k] = perm[k];
-    for (int k = 0; k < n; k++) q->loc[k] = 0; /* visited marks */
+    for (int k = 0; k < n; k++) q->e[k].next = perm[k];
+    for (int k = 0; k < n; k++) q->e[k].loc = 0; /* visited marks */
     for (int k = 0; k < n; k++) {
-        if (q->loc[k]) continue;
-        double tmp = q->t[k];
+        if (q->e[k].loc) continue;
+        double tmp = q->e[k].t;
         int j = k;
         for (;;) {
-            q->loc[j] = 1;
-            int src = q->next[j];
+            q->e[j].loc = 1;
+            int src = q->e[j].next;
             if (src == k) {
-                q->t[j] = tmp;
+                q->e[j].t = tmp;
                 break;
             }
-            q->t[j] = q->t[src];
+            q->e[j].t = q->e[src].t;
             j = src;
         }
     }
@@ -347,8 +345,8 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
 {
     int nheap = 0, nring = 0, nover = 0;
     for (int id = 0; id < q->n; id++) {
-        int l = q->loc[id];
-        double t = q->t[id];
+        int l = q->e[id].loc;
+        double t = q->e[id].t;
         if (l == LOC_INF) {
             if (t < HUGE_VAL) {
                 snprintf(msg, len, "event queue lost id %d (time %.17g)", id, t);
@@ -359,8 +357,8 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
         long long b = bucket_of(q, t);
         if (l == LOC_HEAP) {
             nheap++;
-            if (q->hpos[id] < 0 || q->hpos[id] >= q->hn ||
-                q->heap[q->hpos[id]] != id || b > q->B) {
+            if (q->e[id].hpos < 0 || q->e[id].hpos >= q->hn ||
+                q->heap[q->e[id].hpos] != id || b > q->B) {
                 snprintf(msg, len, "event queue heap broken at id %d", id);
                 return 1;
             }
@@ -393,6 +391,6 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
 
 size_t rgq_bytes(const rg_equeue *q)
 {
-    return sizeof *q + (size_t)q->n * (sizeof(double) + 5 * sizeof(int)) +
+    return sizeof *q + (size_t)q->n * (sizeof *q->e + sizeof *q->heap) +
            (size_t)q->nb * sizeof(int);
 }
