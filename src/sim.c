@@ -461,13 +461,15 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
 {
     int idx[3];
     cell_coords(a, idx);
-    double r[3] = {a->r.x, a->r.y, a->r.z}, v[3] = {a->v.x, a->v.y, a->v.z};
-    double tk[3];
-    for (int k = 0; k < 3; k++) {
-        double lo = idx[k] * s->w;
-        double hi = idx[k] == s->nc - 1 ? s->L : (idx[k] + 1) * s->w;
-        tk[k] = rgp_wall_time(r[k], v[k], lo, hi);
-    }
+    double v[3] = {a->v.x, a->v.y, a->v.z}, tk[3];
+#define WALL_TIME(k, pos)                                                   \
+    tk[k] = rgp_wall_time(                                                  \
+        pos, v[k], idx[k] * s->w,                                           \
+        idx[k] == s->nc - 1 ? s->L : (idx[k] + 1) * s->w)
+    WALL_TIME(0, a->r.x);
+    WALL_TIME(1, a->r.y);
+    WALL_TIME(2, a->r.z);
+#undef WALL_TIME
     int k = tk[1] < tk[0];
     k = tk[2] < tk[k] ? 2 : k;
     *dir = 2 * k + (v[k] > 0.0);
