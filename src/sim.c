@@ -424,15 +424,25 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 off = s->off_slab[2 * k + (sp->lo[k] > 0)];
                 n = 9;
             }
+        /* two passes: the non-empty cells first, prefetching their first
+         * particles, then the scan; the fetches overlap when the state
+         * does not fit in the caches (N 1e6, phi 0.45: 7,900 -> 5,600 ns a
+         * collision in simultaneous runs; N 8000: +1 %) */
         const int *head = s->head + cell_of(cx, cy, cz, nc);
+        int first[27], nfirst = 0;
         for (int k = 0; k < n; k++) {
             int j = head[off[k]];
-            if (j >= 0) scan_list(s, i, j, ri, vi, 0.0, best);
+            if (j < 0) continue;
+            __builtin_prefetch(&s->pt[j]);
+            first[nfirst++] = j;
         }
+        for (int h = 0; h < nfirst; h++)
+            scan_list(s, i, first[h], ri, vi, 0.0, best);
         return;
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
-     * so that empty cells cost a look-up and a branch */
+     * so that empty cells cost a look-up and a branch (a two-pass walk with
+     * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
     int k = kslide(s);
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
