@@ -34,9 +34,6 @@ static inline double rgp_pair_time(rg_vec3 dr, rg_vec3 dv, double d2)
     return c / (-b + sqrt(disc));
 }
 
-/* Time until a coordinate moving with velocity vel leaves [lo, hi) through
- * the wall it moves towards; INFINITY when vel == 0, and 0 (never negative)
- * when it is already past that wall by round-off. */
 /* The same as rgp_pair_time, computed without data-dependent branches:
  * in a dilute gas most pairs miss, and a mispredicted branch costs more than
  * the square root. Equal results for every input (tested). */
@@ -53,6 +50,9 @@ static inline double rgp_pair_time_nobranch(rg_vec3 dr, rg_vec3 dv, double d2)
     return hit ? tau : (double)INFINITY;
 }
 
+/* Time until a coordinate moving with velocity vel leaves [lo, hi) through
+ * the wall it moves towards; INFINITY when vel is 0 (or NaN), and 0 (never
+ * negative) when it is already past that wall by round-off. */
 static inline double rgp_wall_time(double pos, double vel, double lo,
                                    double hi)
 {
@@ -61,7 +61,7 @@ static inline double rgp_wall_time(double pos, double vel, double lo,
      * of vel is a coin toss at each of the three walls of every crossing
      * (measured +5 % collisions/s on case b). */
     const double wall[2] = {lo, hi}, one[2] = {1.0, vel};
-    int moving = vel != 0.0;
+    int moving = (vel > 0.0) | (vel < 0.0); /* not for 0, -0 or NaN */
     double t = (wall[vel > 0.0] - pos) / one[moving];
     const double t0[2] = {0.0, t};
     const double tm[2] = {(double)INFINITY, t0[t > 0.0]};

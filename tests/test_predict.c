@@ -545,6 +545,7 @@ static void t_wall_time(void)
     /* vel = 0: never */
     CHECK(isinf(rgp_wall_time(0.3125, 0.0, -4.0, 4.0)), "vel 0");
     CHECK(isinf(rgp_wall_time(0.3125, -0.0, -4.0, 4.0)), "vel -0");
+    CHECK(isinf(rgp_wall_time(0.3125, (double)NAN, -4.0, 4.0)), "vel NaN");
     CHECK(isinf(rgp_wall_time(4.0 + 1e-15, 0.0, -4.0, 4.0)), "vel 0 outside");
     /* past the wall by round-off: 0, never negative */
     double t = rgp_wall_time(4.0 + 4 * EPS * 4.0, 1.3, -4.0, 4.0);
