@@ -26,8 +26,8 @@
  *
  * Events: each particle i has one scheduled event in the queue under id i,
  * the earlier of two remembered candidates: its first collision found so far
- * (partner coll_partner[i], valid while that partner's collision counter
- * still equals coll_count[i]) and its next cell crossing. Under shear, queue
+ * (partner ev[i].partner, valid while that partner's collision counter
+ * still equals ev[i].pcount) and its next cell crossing. Under shear, queue
  * id N is the window event. A full prediction scans all neighbour cells;
  * after a crossing whose remembered collision is still valid, only the cells
  * that have just come into range are scanned: every other neighbour was
@@ -57,6 +57,18 @@ typedef struct {
 } particle;
 _Static_assert(sizeof(particle) == 64, "a particle fills one cache line");
 
+/* Each particle's event data, one 32-byte record (two to a cache line), so
+ * that an event reads and writes one line here rather than one in each of
+ * five arrays; it matters once the state leaves the caches (large N). */
+typedef struct {
+    double coll_t;   /* time of the earliest collision found, or inf */
+    double cross_t;  /* time of the next cell crossing */
+    int partner;     /* the collision's partner, -1 when none */
+    uint32_t pcount; /* the partner's count when it was found */
+    signed char cross_dir; /* the crossing's wall: 2 * dim + (1 if moving up) */
+} evrec;
+_Static_assert(sizeof(evrec) == 32, "two event records a cache line");
+
 struct rg_sim {
     rg_params p;      /* parameters as given */
     rg_material mat;  /* collision parameters, d = 1 */
@@ -81,11 +93,8 @@ struct rg_sim {
     int *orig;        /* [N] the public id of each internal slot */
     unsigned char *seen; /* [N / 8 + 1] scratch bits of the re-sorting */
     uint64_t next_sort; /* collisions at which particles are re-sorted */
-    double *coll_t;   /* [N] time of the earliest collision found, or inf */
-    int *coll_partner; /* [N] its partner, -1 when none */
-    uint32_t *coll_count; /* [N] the partner's count when it was found */
-    double *cross_t;  /* [N] time of the next cell crossing */
-    signed char *cross_dir; /* [N] its wall: 2 * dim + (1 if moving up) */
+    uint64_t sort_every; /* collisions between re-sorts (sort_interval) */
+    evrec *ev;        /* [N] remembered collision and crossing */
     int *head;        /* [ncell] first particle of each cell, -1 if none */
     int *next, *prev; /* [N] doubly linked cell lists, -1 terminated */
     rg_equeue *q;     /* N + 1 event ids (N: the window event) */
@@ -299,6 +308,14 @@ typedef struct {
 
 static const nb_spec NB_ALL = {{-1, -1, -1}, {1, 1, 1}, -1000000};
 
+/* The slab that enters on a crossing of wall 2 k + up: the full block with
+ * offset k fixed at -1 or +1. */
+static const nb_spec NB_SLAB[6] = {
+    {{-1, -1, -1}, {-1, 1, 1}, -1000000}, {{1, -1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, -1, 1}, -1000000}, {{-1, 1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, 1, -1}, -1000000}, {{-1, -1, 1}, {1, 1, 1}, -1000000},
+};
+
 /* The x cells x0..x1 (unwrapped) of the row at offset dy from cell cx that
  * spec sp lists, with that row's x shift sx and x velocity shift svx: the own
  * row and rows at rest give cx + lo..hi; a sliding row (under shear) its
@@ -358,7 +375,8 @@ typedef struct {
 
 /* Scan the particles of one cell, from j on, seen through an image shifted
  * by (sr, svx), for the first collision with i; rs = r_i - sr. */
-static inline void scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
+static inline __attribute__((always_inline)) void
+scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
                              rg_vec3 vi, double svx, best_event *best)
 {
     double t = s->t;
@@ -386,9 +404,12 @@ static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     }
 }
 
-/* Scan the neighbour cells of i given by sp. */
-static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-                      const nb_spec *sp, best_event *best)
+/* Scan the neighbour cells of i given by sp. Forced inline: the hot call
+ * sites pass a constant spec (NB_ALL, NB_SLAB[k]), so that each copy keeps
+ * only its own loops, with the window arithmetic of row_window folded. */
+static inline __attribute__((always_inline)) void
+scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
+          best_event *best)
 {
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
@@ -403,15 +424,25 @@ static void scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                 off = s->off_slab[2 * k + (sp->lo[k] > 0)];
                 n = 9;
             }
+        /* two passes: the non-empty cells first, prefetching their first
+         * particles, then the scan; the fetches overlap when the state
+         * does not fit in the caches (N 1e6, phi 0.45: 7,900 -> 5,600 ns a
+         * collision in simultaneous runs; N 8000: +1 %) */
         const int *head = s->head + cell_of(cx, cy, cz, nc);
+        int first[27], nfirst = 0;
         for (int k = 0; k < n; k++) {
             int j = head[off[k]];
-            if (j >= 0) scan_list(s, i, j, ri, vi, 0.0, best);
+            if (j < 0) continue;
+            __builtin_prefetch(&s->pt[j]);
+            first[nfirst++] = j;
         }
+        for (int h = 0; h < nfirst; h++)
+            scan_list(s, i, first[h], ri, vi, 0.0, best);
         return;
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
-     * so that empty cells cost a look-up and a branch */
+     * so that empty cells cost a look-up and a branch (a two-pass walk with
+     * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
     int k = kslide(s);
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
@@ -440,13 +471,15 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
 {
     int idx[3];
     cell_coords(a, idx);
-    double r[3] = {a->r.x, a->r.y, a->r.z}, v[3] = {a->v.x, a->v.y, a->v.z};
-    double tk[3];
-    for (int k = 0; k < 3; k++) {
-        double lo = idx[k] * s->w;
-        double hi = idx[k] == s->nc - 1 ? s->L : (idx[k] + 1) * s->w;
-        tk[k] = rgp_wall_time(r[k], v[k], lo, hi);
-    }
+    double v[3] = {a->v.x, a->v.y, a->v.z}, tk[3];
+#define WALL_TIME(k, pos)                                                   \
+    tk[k] = rgp_wall_time(                                                  \
+        pos, v[k], idx[k] * s->w,                                           \
+        idx[k] == s->nc - 1 ? s->L : (idx[k] + 1) * s->w)
+    WALL_TIME(0, a->r.x);
+    WALL_TIME(1, a->r.y);
+    WALL_TIME(2, a->r.z);
+#undef WALL_TIME
     int k = tk[1] < tk[0];
     k = tk[2] < tk[k] ? 2 : k;
     *dir = 2 * k + (v[k] > 0.0);
@@ -455,27 +488,27 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
 
 static inline void schedule(rg_sim *s, int i)
 {
-    double tc = s->coll_t[i], tx = s->cross_t[i];
+    double tc = s->ev[i].coll_t, tx = s->ev[i].cross_t;
     rgq_set(s->q, i, tc <= tx ? tc : tx);
 }
 
 static void remember(rg_sim *s, int i, const best_event *best)
 {
     if (best->partner >= 0) {
-        s->coll_t[i] = s->t + best->tau;
-        s->coll_partner[i] = best->partner;
-        s->coll_count[i] = s->pt[best->partner].count;
+        s->ev[i].coll_t = s->t + best->tau;
+        s->ev[i].partner = best->partner;
+        s->ev[i].pcount = s->pt[best->partner].count;
     } else {
-        s->coll_t[i] = INFINITY;
-        s->coll_partner[i] = -1;
+        s->ev[i].coll_t = INFINITY;
+        s->ev[i].partner = -1;
     }
 }
 
 static void predict_crossing(rg_sim *s, int i)
 {
     int dir;
-    s->cross_t[i] = s->t + crossing(s, &s->pt[i], &dir);
-    s->cross_dir[i] = (signed char)dir;
+    s->ev[i].cross_t = s->t + crossing(s, &s->pt[i], &dir);
+    s->ev[i].cross_dir = (signed char)dir;
 }
 
 /* Predict i's next event from scratch; i must be at the current time. */
@@ -489,22 +522,37 @@ static void predict(rg_sim *s, int i)
     schedule(s, i);
 }
 
+/* scan_spec for a spec known only at run time (one copy) */
+static void scan_spec_any(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                          const nb_spec *sp, best_event *best)
+{
+    scan_spec(s, i, ri, vi, sp, best);
+}
+
 /* After i crossed wall dir into its new cell: keep the remembered collision
  * when still valid and scan only the cells that came into range: the slab
- * sp and, after a y crossing under shear, the cells extra[] that the new
- * window adds in the row left behind. */
-static void predict_after_crossing(rg_sim *s, int i, const nb_spec *sp,
+ * NB_SLAB[dir] and, after a y crossing under shear, the cells extra[] that
+ * the new window adds in the row left behind. */
+static void predict_after_crossing(rg_sim *s, int i, int dir,
                                    const nb_spec *extra, int nextra)
 {
-    int p = s->coll_partner[i];
-    if (p >= 0 && s->pt[p].count != s->coll_count[i]) {
+    int p = s->ev[i].partner;
+    if (p >= 0 && s->pt[p].count != s->ev[i].pcount) {
         predict(s, i);
         return;
     }
     particle *a = &s->pt[i];
-    best_event best = {p >= 0 ? s->coll_t[i] - s->t : (double)INFINITY, p};
-    scan_spec(s, i, a->r, a->v, sp, &best);
-    for (int k = 0; k < nextra; k++) scan_spec(s, i, a->r, a->v, &extra[k], &best);
+    best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
+    switch (dir) { /* one specialised copy of scan_spec per wall */
+    case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], &best); break;
+    case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], &best); break;
+    case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], &best); break;
+    case 3: scan_spec(s, i, a->r, a->v, &NB_SLAB[3], &best); break;
+    case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], &best); break;
+    default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], &best); break;
+    }
+    for (int k = 0; k < nextra; k++)
+        scan_spec_any(s, i, a->r, a->v, &extra[k], &best);
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
@@ -581,7 +629,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 static void do_crossing(rg_sim *s, int i)
 {
     particle *a = &s->pt[i];
-    int nc = s->nc, dir = s->cross_dir[i], idx[3];
+    int nc = s->nc, dir = s->ev[i].cross_dir, idx[3];
     cell_coords(a, idx);
     int k = dir >> 1, up = dir & 1, cx_old = idx[0];
     bring_up(a, s->t);
@@ -593,9 +641,8 @@ static void do_crossing(rg_sim *s, int i)
     if (k == 0 && wrapped) a->r.x -= sign * s->L;
     if (k == 2 && wrapped) a->r.z -= sign * s->L;
     if (k == 1 && wrapped) a->r.y -= sign * s->L;
-    nb_spec sp = NB_ALL, extra[4];
+    nb_spec extra[4];
     int nextra = 0;
-    sp.lo[k] = sp.hi[k] = up ? 1 : -1;
     if (k == 1 && s->vrow != 0.0) {
         /* into the frame of the new row: slide back by s, slow by shear w
          * going up (the reverse going down) */
@@ -621,7 +668,7 @@ static void do_crossing(rg_sim *s, int i)
         }
     }
     cell_insert(s, i, idx[0], idx[1], idx[2]);
-    predict_after_crossing(s, i, &sp, extra, nextra);
+    predict_after_crossing(s, i, dir, extra, nextra);
 }
 
 /* S has reached (kwin+1) w: advance the windows and let every particle scan
@@ -645,7 +692,7 @@ static void do_shift(rg_sim *s)
         int n = neighbour_cells(s, cx, cy, cz, &sp, s->t, nb);
         for (int i = i0; i >= 0; i = s->next[i]) {
             const particle *a = &s->pt[i];
-            best_event best = {s->coll_t[i] - s->t, -2};
+            best_event best = {s->ev[i].coll_t - s->t, -2};
             scan_cells(s, i, pos_at(a, s->t), a->v, nb, n, &best);
             if (best.partner >= 0) {
                 remember(s, i, &best);
@@ -658,14 +705,28 @@ static void do_shift(rg_sim *s)
 /* ------------------------------------------------------------------ */
 /* spatial re-sorting                                                  */
 
-/* Particles are renumbered in cell order every SORT_EVERY collisions, so
+/* Particles are renumbered in cell order every sort_every collisions, so
  * that the particles of neighbouring cells sit close in memory; public ids
  * are kept in orig[]. It happens at fixed collision counts, so runs stay
- * deterministic. */
+ * deterministic. The interval is the number of collisions per particle in
+ * which a particle flies about one cell width, w / lambda (Enskog mean free
+ * path lambda, physics.md), and at least one: in a dense gas the particles
+ * hardly move between collisions, and sorting every collision per particle
+ * cost 10 % of the time at phi 0.45 (docs/bench.md). */
 #ifndef RG_SORT_EVERY
-#define RG_SORT_EVERY 1.0 /* collisions per particle between re-sorts */
+#define RG_SORT_EVERY 1.0 /* multiplies the interval */
 #endif
-#define SORT_EVERY(s) ((uint64_t)(RG_SORT_EVERY * (s)->N / 2) + 1)
+
+static uint64_t sort_interval(const rg_sim *s)
+{
+    double phi = s->p.phi, n = phi * 6.0 / M_PI;
+    double chi = (1.0 - 0.5 * phi) / ((1.0 - phi) * (1.0 - phi) * (1.0 - phi));
+    double lambda = 1.0 / (sqrt(2.0) * M_PI * n * chi);
+    double cpp = s->w / lambda; /* collisions per particle */
+    if (!(cpp > 1.0)) cpp = 1.0;
+    if (cpp > 100.0) cpp = 100.0;
+    return (uint64_t)(RG_SORT_EVERY * cpp * s->N / 2) + 1;
+}
 
 /* new[k] = old[perm[k]] for an array of n elements of size elem, in place,
  * following cycles; seen is scratch of n bits, tmp of elem bytes. */
@@ -700,18 +761,13 @@ static void sort_particles(rg_sim *s)
         for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
     for (k = 0; k < N; k++) inv[perm[k]] = k;
     for (int i = 0; i < N; i++)
-        if (s->coll_partner[i] >= 0)
-            s->coll_partner[i] = inv[s->coll_partner[i]];
+        if (s->ev[i].partner >= 0) s->ev[i].partner = inv[s->ev[i].partner];
     unsigned char tmp[64];
     permute(s->pt, sizeof *s->pt, perm, N, s->seen, tmp);
     permute(s->spin, sizeof *s->spin, perm, N, s->seen, tmp);
     permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
     permute(s->orig, sizeof *s->orig, perm, N, s->seen, tmp);
-    permute(s->coll_t, sizeof *s->coll_t, perm, N, s->seen, tmp);
-    permute(s->coll_partner, sizeof *s->coll_partner, perm, N, s->seen, tmp);
-    permute(s->coll_count, sizeof *s->coll_count, perm, N, s->seen, tmp);
-    permute(s->cross_t, sizeof *s->cross_t, perm, N, s->seen, tmp);
-    permute(s->cross_dir, sizeof *s->cross_dir, perm, N, s->seen, tmp);
+    permute(s->ev, sizeof *s->ev, perm, N, s->seen, tmp);
     rgq_permute(s->q, perm, N);
     /* rebuild the lists in the new order (backwards: heads come first) */
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
@@ -731,7 +787,7 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
     if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
     if (s->ncoll >= s->next_sort) {
         sort_particles(s);
-        s->next_sort = s->ncoll + SORT_EVERY(s);
+        s->next_sort = s->ncoll + s->sort_every;
     }
 
 #ifdef RG_CHECK_EVERY
@@ -766,11 +822,11 @@ static rg_status step(rg_sim *s, rg_event *ev)
         if (ev) ev->kind = RG_EV_SHIFT;
         return RG_OK;
     }
-    int j = s->coll_partner[id];
-    if (j < 0 || s->cross_t[id] < s->coll_t[id]) {
+    int j = s->ev[id].partner;
+    if (j < 0 || s->ev[id].cross_t < s->ev[id].coll_t) {
         do_crossing(s, id);
         if (ev) ev->kind = RG_EV_CELL;
-    } else if (s->pt[j].count != s->coll_count[id]) {
+    } else if (s->pt[j].count != s->ev[id].pcount) {
         bring_up(&s->pt[id], t);
         predict(s, id);
         if (ev) ev->kind = RG_EV_STALE;
@@ -821,11 +877,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->last_coll = malloc(n * sizeof *s->last_coll);
     s->orig = malloc(n * sizeof *s->orig);
     s->seen = malloc(n / 8 + 1);
-    s->coll_t = calloc(n, sizeof *s->coll_t);
-    s->coll_partner = calloc(n, sizeof *s->coll_partner);
-    s->coll_count = calloc(n, sizeof *s->coll_count);
-    s->cross_t = calloc(n, sizeof *s->cross_t);
-    s->cross_dir = calloc(n, sizeof *s->cross_dir);
+    s->ev = aligned_alloc(64, ((n * sizeof *s->ev + 63) / 64) * 64);
+    if (s->ev) memset(s->ev, 0, n * sizeof *s->ev);
     s->next = calloc(n, sizeof *s->next);
     s->prev = calloc(n, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
@@ -834,8 +887,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
     if (!s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
-        !s->coll_t ||
-        !s->coll_partner || !s->coll_count || !s->cross_t || !s->cross_dir ||
+        !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q) {
         rgs_destroy(s);
@@ -864,6 +916,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
+    s->sort_every = sort_interval(s);
     *out = s;
     return RG_OK;
 nomem:
@@ -916,7 +969,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < s->N; i++) predict(s, i);
     if (s->shear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
     rgq_rebuild(s->q);
-    s->next_sort = SORT_EVERY(s);
+    s->next_sort = s->sort_every;
     return RG_OK;
 }
 
@@ -974,11 +1027,7 @@ void rgs_destroy(rg_sim *s)
     free(s->last_coll);
     free(s->orig);
     free(s->seen);
-    free(s->coll_t);
-    free(s->coll_partner);
-    free(s->coll_count);
-    free(s->cross_t);
-    free(s->cross_dir);
+    free(s->ev);
     free(s->head);
     free(s->u_row);
     free(s->wrap_idx);
@@ -1024,8 +1073,8 @@ void rgs_rebase(rg_sim *s)
     for (int i = 0; i < s->N; i++) {
         bring_up(&s->pt[i], t);
         s->pt[i].t = 0.0;
-        s->coll_t[i] -= t;
-        s->cross_t[i] -= t;
+        s->ev[i].coll_t -= t;
+        s->ev[i].cross_t -= t;
         s->last_coll[i] -= t;
     }
     rgq_affine(s->q, -t, 1.0);
@@ -1165,9 +1214,7 @@ size_t rgs_bytes(const rg_sim *s)
     size_t n = (size_t)s->N;
     return sizeof *s +
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
-                sizeof *s->coll_t + sizeof *s->coll_partner +
-                sizeof *s->coll_count + sizeof *s->cross_t +
-                sizeof *s->cross_dir + 2 * sizeof(int)) +
+                sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
 }
 
@@ -1189,30 +1236,68 @@ typedef struct {
 
 #define RAW_MAGIC 0x3257415253475231ULL /* "1RGSRAW2" */
 
+/* One per-particle array of the blob: N elements of elem bytes, stride
+ * bytes apart in memory. The fields of the event records are written as
+ * arrays of their own, so the blob does not depend on the record layout. */
+typedef struct {
+    unsigned char *base; /* the first element */
+    size_t elem, stride;
+} raw_array;
+
 #define RAW_NARRAY 10
-static size_t raw_arrays(const rg_sim *s, void *base[RAW_NARRAY],
-                         size_t len[RAW_NARRAY])
+static size_t raw_arrays(const rg_sim *s, raw_array a[RAW_NARRAY])
 {
-    size_t n = (size_t)s->N;
-    base[0] = s->pt, len[0] = n * sizeof *s->pt;
-    base[1] = s->spin, len[1] = n * sizeof *s->spin;
-    base[2] = s->coll_t, len[2] = n * sizeof *s->coll_t;
-    base[3] = s->coll_partner, len[3] = n * sizeof *s->coll_partner;
-    base[4] = s->coll_count, len[4] = n * sizeof *s->coll_count;
-    base[5] = s->cross_t, len[5] = n * sizeof *s->cross_t;
-    base[6] = s->cross_dir, len[6] = n * sizeof *s->cross_dir;
-    base[7] = s->next, len[7] = n * sizeof *s->next;
-    base[8] = s->last_coll, len[8] = n * sizeof *s->last_coll;
-    base[9] = s->orig, len[9] = n * sizeof *s->orig;
+#define RAW_PLAIN(k, p)                                                     \
+    a[k] = (raw_array){(unsigned char *)(p), sizeof *(p), sizeof *(p)}
+#define RAW_FIELD(k, f)                                                     \
+    a[k] = (raw_array){(unsigned char *)&s->ev[0].f, sizeof s->ev[0].f,     \
+                       sizeof *s->ev}
+    RAW_PLAIN(0, s->pt);
+    RAW_PLAIN(1, s->spin);
+    RAW_FIELD(2, coll_t);
+    RAW_FIELD(3, partner);
+    RAW_FIELD(4, pcount);
+    RAW_FIELD(5, cross_t);
+    RAW_FIELD(6, cross_dir);
+    RAW_PLAIN(7, s->next);
+    RAW_PLAIN(8, s->last_coll);
+    RAW_PLAIN(9, s->orig);
+#undef RAW_PLAIN
+#undef RAW_FIELD
     return RAW_NARRAY;
+}
+
+/* copy array a (n elements) into the blob at p; returns the end */
+static unsigned char *raw_put(unsigned char *p, const raw_array *a, size_t n)
+{
+    if (a->elem == a->stride) {
+        memcpy(p, a->base, n * a->elem);
+        return p + n * a->elem;
+    }
+    for (size_t i = 0; i < n; i++, p += a->elem)
+        memcpy(p, a->base + i * a->stride, a->elem);
+    return p;
+}
+
+/* copy array a (n elements) from the blob at p; returns the end */
+static const unsigned char *raw_get(const unsigned char *p,
+                                    const raw_array *a, size_t n)
+{
+    if (a->elem == a->stride) {
+        memcpy(a->base, p, n * a->elem);
+        return p + n * a->elem;
+    }
+    for (size_t i = 0; i < n; i++, p += a->elem)
+        memcpy(a->base + i * a->stride, p, a->elem);
+    return p;
 }
 
 size_t rgs_raw_size(const rg_sim *s)
 {
-    void *base[RAW_NARRAY];
-    size_t len[RAW_NARRAY], total = sizeof(raw_header);
-    size_t k = raw_arrays(s, base, len);
-    for (size_t a = 0; a < k; a++) total += len[a];
+    raw_array arr[RAW_NARRAY];
+    size_t total = sizeof(raw_header);
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) total += (size_t)s->N * arr[a].elem;
     total += (size_t)s->N * sizeof *s->prev;
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
@@ -1227,12 +1312,9 @@ void rgs_raw_write(const rg_sim *s, void *buf)
     unsigned char *p = buf;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
-    void *base[RAW_NARRAY];
-    size_t len[RAW_NARRAY], k = raw_arrays(s, base, len);
-    for (size_t a = 0; a < k; a++) {
-        memcpy(p, base[a], len[a]);
-        p += len[a];
-    }
+    raw_array arr[RAW_NARRAY];
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) p = raw_put(p, &arr[a], (size_t)s->N);
     memcpy(p, s->prev, (size_t)s->N * sizeof *s->prev);
     p += (size_t)s->N * sizeof *s->prev;
     memcpy(p, s->head, (size_t)s->ncell * sizeof *s->head);
@@ -1266,12 +1348,9 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         snprintf(err, errlen, "engine state has a corrupt clock");
         return RG_ERR_STATE;
     }
-    void *base[RAW_NARRAY];
-    size_t alen[RAW_NARRAY], k = raw_arrays(s, base, alen);
-    for (size_t a = 0; a < k; a++) {
-        memcpy(base[a], p, alen[a]);
-        p += alen[a];
-    }
+    raw_array arr[RAW_NARRAY];
+    size_t k = raw_arrays(s, arr);
+    for (size_t a = 0; a < k; a++) p = raw_get(p, &arr[a], (size_t)s->N);
     memcpy(s->prev, p, (size_t)s->N * sizeof *s->prev);
     p += (size_t)s->N * sizeof *s->prev;
     memcpy(s->head, p, (size_t)s->ncell * sizeof *s->head);
@@ -1287,12 +1366,12 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     for (int i = 0; i < s->N; i++) {
         int idx[3];
         cell_coords(&s->pt[i], idx);
-        int pa = s->coll_partner[i];
+        int pa = s->ev[i].partner;
         if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
             s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
-            s->cross_dir[i] < -1 || s->cross_dir[i] > 5 ||
-            (s->cross_dir[i] < 0 && s->cross_t[i] < HUGE_VAL) ||
+            s->ev[i].cross_dir < -1 || s->ev[i].cross_dir > 5 ||
+            (s->ev[i].cross_dir < 0 && s->ev[i].cross_t < HUGE_VAL) ||
             s->orig[i] < 0 || s->orig[i] >= s->N) {
             snprintf(err, errlen, "engine state has a corrupt particle %d", i);
             return RG_ERR_STATE;
