@@ -42,20 +42,20 @@ endif
 .PHONY: all run test bench deps clean check-format
 all: $(B)/roughgas
 
-$(B)/%.o: src/%.c $(HDR) | $(B)
+$(B)/%.o: src/%.c $(HDR) Makefile | $(B)
 	$(CC) $(CFLAGS) -c $< -o $@
 $(B)/libroughgas.a: $(patsubst src/%.c,$(B)/%.o,$(SRC))
 	ar rcs $@ $^
 $(B)/roughgas: $(patsubst src/%.c,$(B)/%.o,$(CLI)) $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
-$(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a
+$(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) -Isrc $< $(B)/libroughgas.a $(LDLIBS) -o $@
 
-$(A)/%.o: src/%.c $(HDR) | $(A)
+$(A)/%.o: src/%.c $(HDR) Makefile | $(A)
 	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
 $(A)/libroughgas.a: $(patsubst src/%.c,$(A)/%.o,$(SRC))
 	ar rcs $@ $^
-$(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a
+$(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc $< $(A)/libroughgas.a $(LDLIBS) -o $@
 
 $(B) $(A):

@@ -34,9 +34,10 @@ static inline double rgp_pair_time(rg_vec3 dr, rg_vec3 dv, double d2)
     return c / (-b + sqrt(disc));
 }
 
-/* The same as rgp_pair_time, computed without data-dependent branches:
- * in a dilute gas most pairs miss, and a mispredicted branch costs more than
- * the square root. Equal results for every input (tested). */
+/* The same as rgp_pair_time, written without data-dependent branches (in a
+ * dilute gas most pairs miss, and a mispredicted branch costs more than the
+ * square root); gcc 12 at -O2 still compiles some of the selects into
+ * branches. Equal results for every input (tested). */
 static inline double rgp_pair_time_nobranch(rg_vec3 dr, rg_vec3 dv, double d2)
 {
     double b = rgv_dot(dr, dv);

@@ -170,9 +170,6 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
 
 /* Cell width: at least d; in dilute gases wider, so that a flight crosses
  * fewer walls (the value per density comes from the benchmark). */
-
-/* Cell width: at least d; in dilute gases wider, so that a flight crosses
- * fewer walls (the value per density comes from the benchmark). */
 static double auto_cell_width(double phi)
 {
     double n = phi * 6.0 / M_PI;
