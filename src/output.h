@@ -15,7 +15,7 @@
 #include "run.h"
 #include "sim.h"
 
-#define RG_VERSION "0.1.0"
+#define RG_VERSION "0.2.0"
 
 typedef struct {
     FILE *f;           /* open on tmp */
