@@ -60,7 +60,8 @@ static void paper_help(FILE *f)
             "usage: roughgas paper [--quick | --full] [--out DIR] [--jobs J]\n"
             "                      [--N N] [--warmup W] [--collisions C] "
             "[--seed S]\n"
-            "                      [--plots DIR] [--dry-run] [--quiet]\n"
+            "                      [--shard K/M] [--plots DIR] [--dry-run] "
+            "[--quiet]\n"
             "\n"
             "Runs the grid of Gayen & Alam, PRL 100 (2008): e in {1, 0.99, "
             "0.9, 0.7, 0.5},\n"
@@ -84,6 +85,10 @@ static void paper_help(FILE *f)
             "  --N N          main size, 64..1000000 (8000)\n"
             "  --warmup W, --collisions C   override the mode's run lengths\n"
             "  --seed S       seed of every run (1)\n"
+            "  --shard K/M    run part K of M of the grid (a Slurm array task); "
+            "the figures\n"
+            "                 and the report are drawn once every run is "
+            "complete\n"
             "  --plots DIR    the gnuplot scripts (next to the program: "
             "plots/)\n"
             "  --dry-run      print the plan and the expected time, run "
@@ -462,7 +467,8 @@ static int take_double(int argc, char **argv, int *a, const char *name,
 int cli_paper(int argc, char **argv)
 {
     const paper_mode *mode = &MODES[0];
-    const char *out = NULL, *plots_given = NULL;
+    const char *out = NULL, *plots_given = NULL, *shard = NULL;
+    long shard_k = 1, shard_m = 1;
     double N = 8000, warmup = NAN, collisions = NAN, seed = 1, jobs = 0;
     int dry = 0, quiet = 0, modes_given = 0;
     for (int a = 0; a < argc; a++) {
@@ -499,6 +505,17 @@ int cli_paper(int argc, char **argv)
             rc = take_double(argc, argv, &a, "seed", 0, 9e15, &seed);
         } else if (strcmp(s, "--jobs") == 0) {
             rc = take_double(argc, argv, &a, "jobs", 1, 4096, &jobs);
+        } else if (strcmp(s, "--shard") == 0) {
+            char tail;
+            if (a + 1 >= argc ||
+                sscanf(argv[a + 1], "%ld/%ld%c", &shard_k, &shard_m, &tail) != 2 ||
+                shard_k < 1 || shard_m < shard_k || shard_m > 1000000) {
+                cli_error("paper: --shard %.100s: need K/M with integers 1 <= K "
+                          "<= M (part K of M, e.g. --shard 1/4)",
+                          a + 1 < argc ? argv[a + 1] : "");
+                return 2;
+            }
+            shard = argv[++a];
         } else {
             cli_error("paper: unknown option or argument '%.100s' (see "
                       "roughgas paper --help)",
@@ -594,19 +611,24 @@ int cli_paper(int argc, char **argv)
     c.expected_cpu = cpu_est;
     double par = (double)(njobs < npoint ? njobs : npoint);
     if (par > (double)cores) par = (double)cores;
-    char t_cpu[32], t_wall[32];
+    char t_cpu[32], t_wall[32], shard_note[96] = "";
+    if (shard)
+        snprintf(shard_note, sizeof shard_note,
+                 " (this command: shard %ld of %ld, every %ld-th run)", shard_k,
+                 shard_m, shard_m);
     cli_format_hms(cpu_est, t_cpu, sizeof t_cpu);
     cli_format_hms(cpu_est / par, t_wall, sizeof t_wall);
     fprintf(stderr,
             "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
-            "%ld, N %ld and %ld at beta 0), %g + %g collisions per particle "
+            "%ld, N %ld and %ld at beta 0)%s, %g + %g collisions per particle "
             "each (warm-up up to %g where dissipation is weak; a sample every "
             "collision per particle: %g samples a run), %.3g collisions in "
             "all.\n"
             "This machine does %.0f collisions per CPU second on the paper's "
             "system with the cell-wise analysis: expect about %s of CPU, %s "
             "with %ld jobs on %ld cores. Output: %s\n",
-            c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi, c.warmup,
+            c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi,
+            shard_note, c.warmup,
             c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
             cores, out);
     if (dry) return 0;
@@ -632,8 +654,9 @@ int cli_paper(int argc, char **argv)
     char *sw[] = {"--table", table_in, "--name-by",    "N,e,beta",
                   "--collisions", sC,  "--seed",       sS,
                   "--out",   runs,     "--jobs",       sJ,
-                  "--kappa", "0.4",    "--quiet",      NULL};
-    int swc = quiet ? 15 : 14;
+                  "--kappa", "0.4",    "--shard",      (char *)(shard ? shard : "1/1"),
+                  "--quiet", NULL};
+    int swc = quiet ? 17 : 16;
     double t0 = cli_wall_seconds();
     int rc = cli_sweep(swc, sw);
     if (rc != 0) {
@@ -643,8 +666,48 @@ int cli_paper(int argc, char **argv)
                       runs);
         return rc;
     }
+    /* a shard draws only once every point of the grid is complete */
+    int missing = 0;
+    for (int s3 = 0; s3 < 3; s3++)
+        for (int i = 0; i < c.ne; i++)
+            for (int k = 0; k < c.nbeta; k++) {
+                if (s3 != 1 && k > 0) break;
+                char name[128], path[4400];
+                paper_point_name(s3 == 0 ? c.Nhi : s3 == 1 ? c.N : c.Nlo, c.e[i],
+                                 s3 == 1 ? c.beta[k] : "0", name, sizeof name);
+                snprintf(path, sizeof path, "%s/%s/summary.json", runs, name);
+                missing += access(path, F_OK) != 0;
+            }
+    if (missing) {
+        fprintf(stderr,
+                "roughgas paper: shard %ld/%ld complete; %d of the %d runs are "
+                "still to come from the other shards: once they are done, "
+                "any shard's command (or the same without --shard) draws the "
+                "figures and the report\n",
+                shard_k, shard_m, missing, npoint);
+        return 0;
+    }
+    /* shards that complete the grid at the same moment: one collects and
+     * draws */
+    char lpath[4300];
+    snprintf(lpath, sizeof lpath, "%s/.draw.lock", out);
+    int lfd = open(lpath, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (lfd < 0 || fcntl(lfd, F_SETLK, &fl) != 0) {
+        if (lfd >= 0) close(lfd);
+        fprintf(stderr, "roughgas paper: another roughgas paper is drawing "
+                        "the figures and the report of %s\n",
+                out);
+        return 0;
+    }
     char *cl[] = {runs, "--out", table_out, NULL};
-    if (cli_collect(3, cl) != 0) return 1;
+    if (cli_collect(3, cl) != 0) {
+        close(lfd);
+        return 1;
+    }
     if (!quiet) {
         char w[32];
         cli_format_hms(cli_wall_seconds() - t0, w, sizeof w);
@@ -654,7 +717,9 @@ int cli_paper(int argc, char **argv)
     }
 
     int figs = draw_figures(out, &c, plots, quiet);
-    if (paper_report(out, &c, err, sizeof err) != 0) {
+    int rep_rc = paper_report(out, &c, err, sizeof err);
+    close(lfd);
+    if (rep_rc != 0) {
         cli_error("paper: %s", err);
         return 1;
     }

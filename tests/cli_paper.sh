@@ -100,6 +100,18 @@ grep -q gnuplot-nox "$T/err" && ok "... naming the package" || fail "... naming 
 report "... and the earlier figures are kept" \
     "$(cmp -s "$P/figures/fig4.png" "$T/fig4.before" || echo 'fig4.png changed or removed')"
 
+# --- shards: 1/2 runs its half and draws nothing; 2/2 completes and draws -
+rg paper $TINY --out "$T/sh" --shard 1/2
+n=$(ls "$T"/sh/runs/*/summary.json 2>/dev/null | wc -l)
+report "paper --shard 1/2 runs its half, draws nothing yet" \
+    "$([ "$rc" -eq 0 ] && [ "$n" -ge 27 ] && [ "$n" -le 28 ] && [ ! -e "$T/sh/report.md" ] && grep -q 'still to come' "$T/err" || echo "exit $rc, $n runs")"
+rg paper $TINY --out "$T/sh" --shard 2/2
+n=$(ls "$T"/sh/runs/*/summary.json 2>/dev/null | wc -l)
+report "paper --shard 2/2 completes the grid and draws every figure" \
+    "$([ "$rc" -eq 0 ] && [ "$n" -eq 55 ] && [ -s "$T/sh/report.md" ] && [ -s "$T/sh/figures/fig5.svg" ] || echo "exit $rc, $n runs")"
+rg paper --shard 3/2 --dry-run
+one_line "--shard 3/2 is refused"
+
 # --- bad input ----------------------------------------------------------
 rg paper $TINY --out "$P" --collisions 41
 one_line "other settings in the same directory are refused"
