@@ -20,6 +20,12 @@ int cli_parse_long(const char *s, long long *out);
 /* A duration in seconds as "m:ss" or "XhYYm" ("?" when unknown). */
 void cli_format_hms(double s, char *buf, size_t len);
 
+/* Create path if needed and take an exclusive fcntl lock on it for this
+ * process (released when it exits or closes the descriptor): the
+ * descriptor, or -1 with errno set and *holder the pid of the process that
+ * holds it (0 when unknown, e.g. the file could not be opened). */
+int cli_lock_file(const char *path, long *holder);
+
 /* Print "roughgas: <message>" on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

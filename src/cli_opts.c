@@ -6,12 +6,14 @@
 #include "cli_opts.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <ini.h>
 
@@ -33,6 +35,25 @@ double cli_wall_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int cli_lock_file(const char *path, long *holder)
+{
+    *holder = 0;
+    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) return -1;
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    if (fcntl(fd, F_SETLK, &fl) == 0) return fd;
+    int e = errno;
+    struct flock who = fl;
+    if (fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK)
+        *holder = (long)who.l_pid;
+    close(fd);
+    errno = e;
+    return -1;
 }
 
 void cli_error(const char *fmt, ...)

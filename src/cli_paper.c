@@ -690,18 +690,18 @@ int cli_paper(int argc, char **argv)
     /* shards that complete the grid at the same moment: one collects and
      * draws */
     char lpath[4300];
+    long holder;
     snprintf(lpath, sizeof lpath, "%s/.draw.lock", out);
-    int lfd = open(lpath, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    struct flock fl;
-    memset(&fl, 0, sizeof fl);
-    fl.l_type = F_WRLCK;
-    fl.l_whence = SEEK_SET;
-    if (lfd < 0 || fcntl(lfd, F_SETLK, &fl) != 0) {
-        if (lfd >= 0) close(lfd);
-        fprintf(stderr, "roughgas paper: another roughgas paper is drawing "
-                        "the figures and the report of %s\n",
-                out);
+    int lfd = cli_lock_file(lpath, &holder);
+    if (lfd < 0 && holder > 0) {
+        fprintf(stderr, "roughgas paper: another roughgas paper (pid %ld) is "
+                        "drawing the figures and the report of %s\n",
+                holder, out);
         return 0;
+    }
+    if (lfd < 0) {
+        cli_error("paper: cannot lock %s: %s", lpath, strerror(errno));
+        return 1;
     }
     char *cl[] = {runs, "--out", table_out, NULL};
     if (cli_collect(3, cl) != 0) {

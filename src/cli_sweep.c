@@ -854,31 +854,17 @@ static long busy_pid(const char *pdir)
 static int shard_lock(const char *dir, long k, long m)
 {
     char path[MAX_PATH + 64];
+    long pid;
     snprintf(path, sizeof path, "%s/.sweep-%ld-of-%ld.lock", dir, k, m);
-    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) {
-        cli_error("cannot create the sweep lock %s: %s", path, strerror(errno));
-        return -1;
-    }
-    struct flock fl;
-    memset(&fl, 0, sizeof fl);
-    fl.l_type = F_WRLCK;
-    fl.l_whence = SEEK_SET;
-    if (fcntl(fd, F_SETLK, &fl) != 0) {
-        struct flock q = fl;
-        long pid = fcntl(fd, F_GETLK, &q) == 0 && q.l_type != F_UNLCK
-                       ? (long)q.l_pid
-                       : 0;
-        if (pid > 0)
-            cli_error("%s is in use by another sweep (pid %ld) of the same "
-                      "shard %ld/%ld: wait for it, or stop it",
-                      dir, pid, k, m);
-        else
-            cli_error("%s: cannot lock %s: %s", dir, path, strerror(errno));
-        close(fd);
-        return -1;
-    }
-    return fd;
+    int fd = cli_lock_file(path, &pid);
+    if (fd >= 0) return fd;
+    if (pid > 0)
+        cli_error("%s is in use by another sweep (pid %ld) of the same shard "
+                  "%ld/%ld: wait for it, or stop it",
+                  dir, pid, k, m);
+    else
+        cli_error("%s: cannot lock %s: %s", dir, path, strerror(errno));
+    return -1;
 }
 
 /* Start point i in a free slot; 0, or -1 when it could not be started

@@ -144,26 +144,17 @@ static int prepare_out(const cli_run_opts *o, const char **out, char *buf,
 static int lock_dir(const char *dir)
 {
     char path[4200];
+    long pid;
     snprintf(path, sizeof path, "%s/.lock", dir);
-    int fd = open(path, O_RDWR | O_CREAT, 0644);
-    if (fd < 0) {
-        cli_error("cannot create the lock file %s: %s", path, strerror(errno));
-        return -1;
-    }
-    struct flock fl;
-    memset(&fl, 0, sizeof fl);
-    fl.l_type = F_WRLCK;
-    fl.l_whence = SEEK_SET;
-    if (fcntl(fd, F_SETLK, &fl) != 0) {
-        struct flock who = fl;
-        long pid = fcntl(fd, F_GETLK, &who) == 0 ? (long)who.l_pid : -1;
+    int fd = cli_lock_file(path, &pid);
+    if (fd >= 0) return fd;
+    if (pid > 0)
         cli_error("run directory %s is in use by another roughgas process "
                   "(pid %ld)",
                   dir, pid);
-        close(fd);
-        return -1;
-    }
-    return fd;
+    else
+        cli_error("cannot lock %s: %s", path, strerror(errno));
+    return -1;
 }
 
 /* ------------------------------------------------------------------ */
