@@ -1127,9 +1127,16 @@ static int report_body(rep *r, const paper_data *d)
               "keeps both).");
     figures(r);
     rep_h(r, 2, "Reproduce");
-    char cmd[256];
-    snprintf(cmd, sizeof cmd, "build/roughgas paper --%s --out %s",
-             strcmp(c->mode, "custom") == 0 ? "quick" : c->mode, d->out);
+    char cmd[4400], seed[40] = "";
+    if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
+    if (strcmp(c->mode, "custom") == 0)
+        snprintf(cmd, sizeof cmd,
+                 "build/roughgas paper --N %ld --warmup %g --collisions "
+                 "%g%s --out %s",
+                 c->N, c->warmup, c->collisions, seed, d->out);
+    else
+        snprintf(cmd, sizeof cmd, "build/roughgas paper --%s%s --out %s",
+                 c->mode, seed, d->out);
     rep_code(r, cmd);
     rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
              "writes this report again; the gnuplot scripts are in plots/ "
