@@ -247,8 +247,26 @@ static int cfg_same(const paper_cfg *a, const paper_cfg *b)
 /* ---------------------------------------------------------------------- */
 /* the plan                                                               */
 
-/* The points as a sweep table; the largest systems first, so that the
- * jobs finish at about the same time. */
+/* Point idx of the grid, 0 <= idx < paper_npoints: the 2N runs at beta 0
+ * first (the longest, so that the jobs finish together), then the N grid,
+ * then N/2 at beta 0; the sweep table lists them in this order. */
+static int paper_npoints(const paper_cfg *c) { return c->ne * (c->nbeta + 2); }
+
+static void paper_point(const paper_cfg *c, int idx, long *N, const char **e,
+                        const char **beta)
+{
+    int grid = c->ne * c->nbeta;
+    if (idx < c->ne) {
+        *N = c->Nhi, *e = c->e[idx], *beta = "0";
+    } else if (idx < c->ne + grid) {
+        int j = idx - c->ne;
+        *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
+    } else {
+        *N = c->Nlo, *e = c->e[idx - c->ne - grid], *beta = "0";
+    }
+}
+
+/* The points as a sweep table. */
 static int write_points(const char *out, const paper_cfg *c, char *err,
                         size_t len)
 {
@@ -256,15 +274,13 @@ static int write_points(const char *out, const paper_cfg *c, char *err,
     if (rgout_open(&a, out, "points.tsv", err, len) != 0) return -1;
     fprintf(a.f, "# the grid of roughgas paper (a roughgas sweep table)\n"
                  "N\te\tbeta\twarmup\n");
-    for (int s = 0; s < 3; s++)
-        for (int i = 0; i < c->ne; i++)
-            for (int k = 0; k < c->nbeta; k++) {
-                const char *b = s == 1 ? c->beta[k] : "0";
-                if (s != 1 && k > 0) break;
-                fprintf(a.f, "%ld\t%s\t%s\t%.17g\n",
-                        s == 0 ? c->Nhi : s == 1 ? c->N : c->Nlo, c->e[i], b,
-                        paper_point_warmup(c, atof(c->e[i]), atof(b)));
-            }
+    for (int p = 0; p < paper_npoints(c); p++) {
+        long N;
+        const char *e, *b;
+        paper_point(c, p, &N, &e, &b);
+        fprintf(a.f, "%ld\t%s\t%s\t%.17g\n", N, e, b,
+                paper_point_warmup(c, atof(e), atof(b)));
+    }
     return rgout_commit(&a, err, len);
 }
 
@@ -272,13 +288,11 @@ static int write_points(const char *out, const paper_cfg *c, char *err,
 static double grid_collisions(const paper_cfg *c)
 {
     double sum = 0;
-    for (int i = 0; i < c->ne; i++) {
-        double e = atof(c->e[i]);
-        double w0 = paper_point_warmup(c, e, 0.0);
-        sum += (double)(c->Nlo + c->Nhi) * (w0 + c->collisions);
-        for (int k = 0; k < c->nbeta; k++)
-            sum += (double)c->N *
-                   (paper_point_warmup(c, e, atof(c->beta[k])) + c->collisions);
+    for (int p = 0; p < paper_npoints(c); p++) {
+        long N;
+        const char *e, *b;
+        paper_point(c, p, &N, &e, &b);
+        sum += (double)N * (paper_point_warmup(c, atof(e), atof(b)) + c->collisions);
     }
     return sum / 2.0;
 }
@@ -604,7 +618,7 @@ int cli_paper(int argc, char **argv)
     }
     long cores = ncores();
     long njobs = jobs > 0 ? (long)jobs : cores;
-    int npoint = c.ne * (c.nbeta + 2);
+    int npoint = paper_npoints(&c);
     double rate = calibrate(c.N, c.kappa);
     double coll = grid_collisions(&c);
     double cpu_est = coll / rate;
@@ -668,16 +682,15 @@ int cli_paper(int argc, char **argv)
     }
     /* a shard draws only once every point of the grid is complete */
     int missing = 0;
-    for (int s3 = 0; s3 < 3; s3++)
-        for (int i = 0; i < c.ne; i++)
-            for (int k = 0; k < c.nbeta; k++) {
-                if (s3 != 1 && k > 0) break;
-                char name[128], path[4400];
-                paper_point_name(s3 == 0 ? c.Nhi : s3 == 1 ? c.N : c.Nlo, c.e[i],
-                                 s3 == 1 ? c.beta[k] : "0", name, sizeof name);
-                snprintf(path, sizeof path, "%s/%s/summary.json", runs, name);
-                missing += access(path, F_OK) != 0;
-            }
+    for (int p = 0; p < npoint; p++) {
+        long Np;
+        const char *e, *b;
+        char name[128], path[4400];
+        paper_point(&c, p, &Np, &e, &b);
+        paper_point_name(Np, e, b, name, sizeof name);
+        snprintf(path, sizeof path, "%s/%s/summary.json", runs, name);
+        missing += access(path, F_OK) != 0;
+    }
     if (missing) {
         fprintf(stderr,
                 "roughgas paper: shard %ld/%ld complete; %d of the %d runs are "
