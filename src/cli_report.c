@@ -190,15 +190,24 @@ static double num(const char *s)
     return cli_parse_double(s, &x) == 0 ? x : (double)NAN;
 }
 
+/* A data file of point (N, e index, beta index) opened for reading, or
+ * NULL. */
+static FILE *run_file(const paper_data *d, long N, int ie, int ib,
+                      const char *name)
+{
+    char p[256], path[4400];
+    pname(d, N, ie, ib, p, sizeof p);
+    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, name);
+    return fopen(path, "r");
+}
+
 /* Mean of column col of a run's corr.tsv over bins with centre in
  * [rlo, rhi) (NaN entries skipped). */
 static double corr_mean(const paper_data *d, long N, int ie, int ib, int col,
                         double rlo, double rhi)
 {
-    char p[256], path[4400], line[1024];
-    pname(d, N, ie, ib, p, sizeof p);
-    snprintf(path, sizeof path, "%s/runs/%s/corr.tsv", d->out, p);
-    FILE *f = fopen(path, "r");
+    char line[1024];
+    FILE *f = run_file(d, N, ie, ib, "corr.tsv");
     if (!f) return NAN;
     double s = 0;
     int n = 0;
@@ -227,11 +236,9 @@ static double corr_mean(const paper_data *d, long N, int ie, int ib, int col,
 static void phi_spread(const paper_data *d, long N, int ie, double lo,
                        double hi, double *frac, double *sd)
 {
-    char p[256], path[4400], line[512];
-    pname(d, N, ie, -1, p, sizeof p);
-    snprintf(path, sizeof path, "%s/runs/%s/hist_phi.tsv", d->out, p);
+    char line[512];
     *frac = *sd = NAN;
-    FILE *f = fopen(path, "r");
+    FILE *f = run_file(d, N, ie, -1, "hist_phi.tsv");
     if (!f) return;
     double in = 0, all = 0, s1 = 0, s2 = 0;
     while (fgets(line, sizeof line, f)) {
@@ -259,11 +266,9 @@ static void vdf_asym(const paper_data *d, long N, int ie, int ib,
                      const char *file, int idx, double xmax, double *D,
                      double *Derr, double *chi2n)
 {
-    char p[256], path[4400], line[512];
-    pname(d, N, ie, ib, p, sizeof p);
-    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, file);
+    char line[512];
     *D = *Derr = *chi2n = NAN;
-    FILE *f = fopen(path, "r");
+    FILE *f = run_file(d, N, ie, ib, file);
     if (!f) return;
     enum { MAXB = 512 };
     double xs[MAXB], P[MAXB], E[MAXB];
