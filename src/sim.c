@@ -42,6 +42,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "equeue.h"
 #include "init.h"
 #include "predict.h"
@@ -401,6 +405,175 @@ static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
     }
 }
 
+/* Candidate partners gathered from the cell lists, then tested in a batch:
+ * two pairs at a time with SSE2 (x86-64's baseline) on the same IEEE
+ * operations, in the same order, as rgp_pair_time_nobranch, so that the
+ * result is the very same bits as testing them one by one. Each candidate
+ * refers to the image it is seen through (img: r_i minus the image's shift,
+ * and the x velocity shift of its row), or all use (ri, 0) when uniform. */
+#define CAND_MAX 128
+
+typedef struct {
+    int n;                     /* candidates gathered */
+    int j[CAND_MAX];           /* their particles */
+    unsigned char im[CAND_MAX]; /* their images */
+    _Alignas(16) double img[NB_MAX][4]; /* rs.x, rs.y, rs.z, svx */
+} cand_buf;
+
+/* the scalar test of candidate k of cb against i (velocity vi) */
+static inline __attribute__((always_inline)) void
+test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
+         rg_vec3 vi, best_event *best)
+{
+    const particle *b = &s->pt[cb->j[k]];
+    const double *im = cb->img[cb->im[k]];
+    rg_vec3 rs = uniform ? ri : rgv_make(im[0], im[1], im[2]);
+    rg_vec3 dr = rgv_sub(pos_at(b, s->t), rs);
+    rg_vec3 dv = rgv_sub(b->v, vi);
+    dv.x += uniform ? 0.0 : im[3];
+    double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
+    if (tau < best->tau) {
+        best->tau = tau;
+        best->partner = cb->j[k];
+    }
+}
+
+/* Test the candidates of cb against i and empty the batch. The earliest
+ * collision wins; of equal times the first gathered, as in one-by-one
+ * testing (each SIMD lane keeps its own first minimum). */
+static inline __attribute__((always_inline)) void
+test_batch(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
+           best_event *best)
+{
+    int k = 0, n = cb->n;
+#ifdef __SSE2__
+    if (n >= 2) {
+        const particle *pt = s->pt;
+        const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
+                      inf = _mm_set1_pd((double)INFINITY),
+                      two = _mm_set1_pd(2.0), t = _mm_set1_pd(s->t),
+                      vix = _mm_set1_pd(vi.x), viy = _mm_set1_pd(vi.y),
+                      viz = _mm_set1_pd(vi.z);
+        __m128d rsx = _mm_set1_pd(ri.x), rsy = _mm_set1_pd(ri.y),
+                rsz = _mm_set1_pd(ri.z), svx = zero;
+        __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
+        for (; k + 1 < n; k += 2) {
+            const particle *p0 = &pt[cb->j[k]], *p1 = &pt[cb->j[k + 1]];
+            __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
+            __m128d a1 = _mm_load_pd(&p0->r.z), b1 = _mm_load_pd(&p1->r.z);
+            __m128d a2 = _mm_load_pd(&p0->v.x), b2 = _mm_load_pd(&p1->v.x);
+            __m128d rx = _mm_unpacklo_pd(a0, b0), ry = _mm_unpackhi_pd(a0, b0);
+            __m128d rz = _mm_unpacklo_pd(a1, b1), tj = _mm_unpackhi_pd(a1, b1);
+            __m128d vx = _mm_unpacklo_pd(a2, b2), vy = _mm_unpackhi_pd(a2, b2);
+            __m128d vz = _mm_loadh_pd(_mm_load_sd(&p0->v.z), &p1->v.z);
+            if (!uniform) {
+                const double *i0 = cb->img[cb->im[k]],
+                             *i1 = cb->img[cb->im[k + 1]];
+                __m128d c0 = _mm_load_pd(i0), d0 = _mm_load_pd(i1);
+                __m128d c1 = _mm_load_pd(i0 + 2), d1 = _mm_load_pd(i1 + 2);
+                rsx = _mm_unpacklo_pd(c0, d0);
+                rsy = _mm_unpackhi_pd(c0, d0);
+                rsz = _mm_unpacklo_pd(c1, d1);
+                svx = _mm_unpackhi_pd(c1, d1);
+            }
+            /* pos_at: r + (t - t_j) v; dr = pos - rs; dv = v - vi (+ svx) */
+            __m128d dt = _mm_sub_pd(t, tj);
+            __m128d drx = _mm_sub_pd(_mm_add_pd(rx, _mm_mul_pd(dt, vx)), rsx);
+            __m128d dry = _mm_sub_pd(_mm_add_pd(ry, _mm_mul_pd(dt, vy)), rsy);
+            __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
+            __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), svx);
+            __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
+            /* rgp_pair_time_nobranch, operation for operation */
+            __m128d b = _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, dvx),
+                                              _mm_mul_pd(dry, dvy)),
+                                   _mm_mul_pd(drz, dvz));
+            __m128d c = _mm_sub_pd(
+                _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
+                           _mm_mul_pd(drz, drz)),
+                one);
+            __m128d a = _mm_add_pd(
+                _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
+                _mm_mul_pd(dvz, dvz));
+            __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+            /* max(disc, 0) returns 0 for NaN, as disc > 0 ? disc : 0 */
+            __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
+            __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
+            __m128d cle = _mm_cmple_pd(c, zero);
+            tau = _mm_andnot_pd(cle, tau); /* c <= 0: +0 */
+            __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
+                                     _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
+            tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
+            __m128d lt = _mm_cmplt_pd(tau, bt);
+            bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
+            bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
+            kk = _mm_add_pd(kk, two);
+        }
+        double tv[2], kv[2];
+        _mm_storeu_pd(tv, bt);
+        _mm_storeu_pd(kv, bk);
+        int l = tv[1] < tv[0] || (tv[1] == tv[0] && kv[1] < kv[0]);
+        if (tv[l] < best->tau) {
+            best->tau = tv[l];
+            best->partner = cb->j[(int)kv[l]];
+        }
+    }
+#endif
+    for (; k < n; k++) test_one(s, cb, k, uniform, ri, vi, best);
+    cb->n = 0;
+}
+
+/* the two copies of test_batch the scans call (not inlined: one copy each
+ * keeps the many specialised scans small) */
+static __attribute__((noinline)) void
+test_uniform(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
+             best_event *best)
+{
+    test_batch(s, cb, 1, ri, vi, best);
+}
+
+static __attribute__((noinline)) void
+test_images(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
+            best_event *best)
+{
+    test_batch(s, cb, 0, ri, vi, best);
+}
+
+static inline __attribute__((always_inline)) void
+test_any(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
+         best_event *best)
+{
+    /* a dilute gas mostly has none or one: no call */
+    if (cb->n <= 1) {
+        if (cb->n == 1) test_one(s, cb, 0, uniform, ri, vi, best);
+        cb->n = 0;
+    } else if (uniform)
+        test_uniform(s, cb, ri, vi, best);
+    else
+        test_images(s, cb, ri, vi, best);
+}
+
+/* Add the particles of the list starting at j (other than i) through image
+ * im to the n candidates of cb; a full batch is tested first. Returns the
+ * new count (kept in a register: cb->n would be reloaded after each store
+ * to cb->j, which may alias it). */
+static inline __attribute__((always_inline)) int
+gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
+            int uniform, rg_vec3 ri, rg_vec3 vi, best_event *best)
+{
+    const int *next = s->next;
+    for (; j >= 0; j = next[j]) {
+        if (n == CAND_MAX) {
+            cb->n = n;
+            test_any(s, cb, uniform, ri, vi, best);
+            n = 0;
+        }
+        cb->j[n] = j;
+        if (!uniform) cb->im[n] = (unsigned char)im;
+        n += j != i;
+    }
+    return n;
+}
+
 /* Scan the neighbour cells of i given by sp. Forced inline: the hot call
  * sites pass a constant spec (NB_ALL, NB_SLAB[k]), so that each copy keeps
  * only its own loops, with the window arithmetic of row_window folded. */
@@ -433,8 +606,12 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             __builtin_prefetch(&s->pt[j]);
             first[nfirst++] = j;
         }
+        cand_buf cb;
+        int ncand = 0;
         for (int h = 0; h < nfirst; h++)
-            scan_list(s, i, first[h], ri, vi, 0.0, best);
+            ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi, best);
+        cb.n = ncand;
+        test_any(s, &cb, 1, ri, vi, best);
         return;
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
@@ -442,6 +619,8 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
      * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
     int k = kslide(s);
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
+    cand_buf cb;
+    int ncand = 0, nimg = 0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
         double rz = ri.z - (wz ? wz * L : 0.0);
@@ -454,11 +633,18 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
-                rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0), ry, rz);
-                scan_list(s, i, j, rs, vi, svx, best);
+                double *im = cb.img[nimg];
+                im[0] = ri.x - sx - (wx ? wx * L : 0.0);
+                im[1] = ry;
+                im[2] = rz;
+                im[3] = svx;
+                ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi,
+                                    best);
             }
         }
     }
+    cb.n = ncand;
+    test_any(s, &cb, 0, ri, vi, best);
 }
 
 /* Time and wall of i's next cell crossing (walls at rest in its frame).
