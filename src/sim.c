@@ -111,6 +111,7 @@ struct rg_sim {
 
     uint64_t ncoll;   /* binary collisions processed */
     uint64_t nevent;  /* events processed, stale ones included */
+    int simd;         /* pair-test kernel: 0 one by one, 1 SSE2 pairs */
     char error[320];  /* what the last RG_ERR_STATE was about */
 };
 
@@ -438,85 +439,107 @@ test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
     }
 }
 
-/* Test the candidates of cb against i and empty the batch. The earliest
- * collision wins; of equal times the first gathered, as in one-by-one
- * testing (each SIMD lane keeps its own first minimum). */
+/* Each SIMD lane keeps its own earliest time and the first candidate that
+ * had it; apply_lanes merges them into best: the earliest wins, of equal
+ * times the first gathered, exactly as one-by-one testing would choose. */
+static inline void apply_lanes(const cand_buf *cb, const double *tv,
+                               const double *kv, int lanes, best_event *best)
+{
+    int l = 0;
+    for (int m = 1; m < lanes; m++)
+        if (tv[m] < tv[l] || (tv[m] == tv[l] && kv[m] < kv[l])) l = m;
+    if (tv[l] < best->tau) {
+        best->tau = tv[l];
+        best->partner = cb->j[(int)kv[l]];
+    }
+}
+
+#ifdef __SSE2__
+/* Candidates k0 .. k0 + 2 m - 1 of cb two at a time; returns k0 + 2 m. */
+static inline __attribute__((always_inline)) int
+batch_sse2(const rg_sim *s, const cand_buf *cb, int k0, int uniform,
+           rg_vec3 ri, rg_vec3 vi, best_event *best)
+{
+    int k = k0, n = cb->n;
+    const particle *pt = s->pt;
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
+                  inf = _mm_set1_pd((double)INFINITY), two = _mm_set1_pd(2.0),
+                  t = _mm_set1_pd(s->t), vix = _mm_set1_pd(vi.x),
+                  viy = _mm_set1_pd(vi.y), viz = _mm_set1_pd(vi.z);
+    __m128d rsx = _mm_set1_pd(ri.x), rsy = _mm_set1_pd(ri.y),
+            rsz = _mm_set1_pd(ri.z), svx = zero;
+    __m128d bt = inf, bk = _mm_set1_pd(-1.0),
+            kk = _mm_set_pd(k0 + 1.0, k0 + 0.0);
+    for (; k + 1 < n; k += 2) {
+        const particle *p0 = &pt[cb->j[k]], *p1 = &pt[cb->j[k + 1]];
+        __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
+        __m128d a1 = _mm_load_pd(&p0->r.z), b1 = _mm_load_pd(&p1->r.z);
+        __m128d a2 = _mm_load_pd(&p0->v.x), b2 = _mm_load_pd(&p1->v.x);
+        __m128d rx = _mm_unpacklo_pd(a0, b0), ry = _mm_unpackhi_pd(a0, b0);
+        __m128d rz = _mm_unpacklo_pd(a1, b1), tj = _mm_unpackhi_pd(a1, b1);
+        __m128d vx = _mm_unpacklo_pd(a2, b2), vy = _mm_unpackhi_pd(a2, b2);
+        __m128d vz = _mm_loadh_pd(_mm_load_sd(&p0->v.z), &p1->v.z);
+        if (!uniform) {
+            const double *i0 = cb->img[cb->im[k]], *i1 = cb->img[cb->im[k + 1]];
+            __m128d c0 = _mm_load_pd(i0), d0 = _mm_load_pd(i1);
+            __m128d c1 = _mm_load_pd(i0 + 2), d1 = _mm_load_pd(i1 + 2);
+            rsx = _mm_unpacklo_pd(c0, d0);
+            rsy = _mm_unpackhi_pd(c0, d0);
+            rsz = _mm_unpacklo_pd(c1, d1);
+            svx = _mm_unpackhi_pd(c1, d1);
+        }
+        /* pos_at: r + (t - t_j) v; dr = pos - rs; dv = v - vi (+ svx) */
+        __m128d dt = _mm_sub_pd(t, tj);
+        __m128d drx = _mm_sub_pd(_mm_add_pd(rx, _mm_mul_pd(dt, vx)), rsx);
+        __m128d dry = _mm_sub_pd(_mm_add_pd(ry, _mm_mul_pd(dt, vy)), rsy);
+        __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
+        __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), svx);
+        __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
+        /* rgp_pair_time_nobranch, operation for operation */
+        __m128d b = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
+            _mm_mul_pd(drz, dvz));
+        __m128d c = _mm_sub_pd(
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
+                       _mm_mul_pd(drz, drz)),
+            one);
+        __m128d a = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
+            _mm_mul_pd(dvz, dvz));
+        __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+        /* max(disc, 0) returns 0 for NaN, as disc > 0 ? disc : 0 */
+        __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
+        __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
+        __m128d cle = _mm_cmple_pd(c, zero);
+        tau = _mm_andnot_pd(cle, tau); /* c <= 0: +0 */
+        __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
+                                 _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
+        tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
+        __m128d lt = _mm_cmplt_pd(tau, bt);
+        bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
+        bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
+        kk = _mm_add_pd(kk, two);
+    }
+    double tv[2], kv[2];
+    _mm_storeu_pd(tv, bt);
+    _mm_storeu_pd(kv, bk);
+    apply_lanes(cb, tv, kv, 2, best);
+    return k;
+}
+
+#endif
+
+/* Test the candidates of cb against i and empty the batch: pairs of them
+ * with SSE2 unless s->simd is 0, the rest one by one. (Four at a time with
+ * AVX was no faster: gathering the candidates costs more than testing.) */
 static inline __attribute__((always_inline)) void
 test_batch(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
            best_event *best)
 {
     int k = 0, n = cb->n;
 #ifdef __SSE2__
-    if (n >= 2) {
-        const particle *pt = s->pt;
-        const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
-                      inf = _mm_set1_pd((double)INFINITY),
-                      two = _mm_set1_pd(2.0), t = _mm_set1_pd(s->t),
-                      vix = _mm_set1_pd(vi.x), viy = _mm_set1_pd(vi.y),
-                      viz = _mm_set1_pd(vi.z);
-        __m128d rsx = _mm_set1_pd(ri.x), rsy = _mm_set1_pd(ri.y),
-                rsz = _mm_set1_pd(ri.z), svx = zero;
-        __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
-        for (; k + 1 < n; k += 2) {
-            const particle *p0 = &pt[cb->j[k]], *p1 = &pt[cb->j[k + 1]];
-            __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
-            __m128d a1 = _mm_load_pd(&p0->r.z), b1 = _mm_load_pd(&p1->r.z);
-            __m128d a2 = _mm_load_pd(&p0->v.x), b2 = _mm_load_pd(&p1->v.x);
-            __m128d rx = _mm_unpacklo_pd(a0, b0), ry = _mm_unpackhi_pd(a0, b0);
-            __m128d rz = _mm_unpacklo_pd(a1, b1), tj = _mm_unpackhi_pd(a1, b1);
-            __m128d vx = _mm_unpacklo_pd(a2, b2), vy = _mm_unpackhi_pd(a2, b2);
-            __m128d vz = _mm_loadh_pd(_mm_load_sd(&p0->v.z), &p1->v.z);
-            if (!uniform) {
-                const double *i0 = cb->img[cb->im[k]],
-                             *i1 = cb->img[cb->im[k + 1]];
-                __m128d c0 = _mm_load_pd(i0), d0 = _mm_load_pd(i1);
-                __m128d c1 = _mm_load_pd(i0 + 2), d1 = _mm_load_pd(i1 + 2);
-                rsx = _mm_unpacklo_pd(c0, d0);
-                rsy = _mm_unpackhi_pd(c0, d0);
-                rsz = _mm_unpacklo_pd(c1, d1);
-                svx = _mm_unpackhi_pd(c1, d1);
-            }
-            /* pos_at: r + (t - t_j) v; dr = pos - rs; dv = v - vi (+ svx) */
-            __m128d dt = _mm_sub_pd(t, tj);
-            __m128d drx = _mm_sub_pd(_mm_add_pd(rx, _mm_mul_pd(dt, vx)), rsx);
-            __m128d dry = _mm_sub_pd(_mm_add_pd(ry, _mm_mul_pd(dt, vy)), rsy);
-            __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
-            __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), svx);
-            __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
-            /* rgp_pair_time_nobranch, operation for operation */
-            __m128d b = _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, dvx),
-                                              _mm_mul_pd(dry, dvy)),
-                                   _mm_mul_pd(drz, dvz));
-            __m128d c = _mm_sub_pd(
-                _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
-                           _mm_mul_pd(drz, drz)),
-                one);
-            __m128d a = _mm_add_pd(
-                _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
-                _mm_mul_pd(dvz, dvz));
-            __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
-            /* max(disc, 0) returns 0 for NaN, as disc > 0 ? disc : 0 */
-            __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
-            __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
-            __m128d cle = _mm_cmple_pd(c, zero);
-            tau = _mm_andnot_pd(cle, tau); /* c <= 0: +0 */
-            __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
-                                     _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
-            tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
-            __m128d lt = _mm_cmplt_pd(tau, bt);
-            bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
-            bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
-            kk = _mm_add_pd(kk, two);
-        }
-        double tv[2], kv[2];
-        _mm_storeu_pd(tv, bt);
-        _mm_storeu_pd(kv, bk);
-        int l = tv[1] < tv[0] || (tv[1] == tv[0] && kv[1] < kv[0]);
-        if (tv[l] < best->tau) {
-            best->tau = tv[l];
-            best->partner = cb->j[(int)kv[l]];
-        }
-    }
+    if (s->simd >= 1 && n >= 2)
+        k = batch_sse2(s, cb, 0, uniform, ri, vi, best);
 #endif
     for (; k < n; k++) test_one(s, cb, k, uniform, ri, vi, best);
     cb->n = 0;
@@ -1022,6 +1045,25 @@ static rg_status step(rg_sim *s, rg_event *ev)
 /* ------------------------------------------------------------------ */
 /* creation                                                            */
 
+/* The widest pair-test kernel this build has: 1 SSE2, 0 none */
+static int simd_supported(void)
+{
+#ifdef __SSE2__
+    return 1;
+#else
+    return 0;
+#endif
+}
+
+int rgs_set_simd(rg_sim *s, int level)
+{
+    int max = simd_supported();
+    s->simd = level < 0 ? 0 : level > max ? max : level;
+    return s->simd;
+}
+
+int rgs_simd(const rg_sim *s) { return s->simd; }
+
 static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
                            size_t errlen)
 {
@@ -1100,6 +1142,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
     s->sort_every = sort_interval(s);
+    s->simd = simd_supported();
     *out = s;
     return RG_OK;
 nomem:

@@ -141,6 +141,13 @@ void rgs_raw_write(const rg_sim *s, void *buf);
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen);
 
+/* The kernel of the pair tests: 0 one pair at a time, 1 two at a time with
+ * SSE2 (the default on x86-64). Both give the same bits (the same IEEE
+ * operations in the same order). rgs_set_simd asks for one and returns the
+ * one in use (at most what the build has). */
+int rgs_set_simd(rg_sim *s, int level);
+int rgs_simd(const rg_sim *s);
+
 const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);
 int rgs_N(const rg_sim *s);

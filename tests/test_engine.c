@@ -764,6 +764,45 @@ static void t_determinism(void)
     rgs_destroy(c);
 }
 
+/* The SIMD pair-test kernel and the one-by-one tests choose the same
+ * events, bit for bit: dense and dilute, with and without shear, with the
+ * lists long enough to fill several batches (phi 0.52) and cells whose
+ * images are shifted (small boxes, Lees-Edwards). */
+static void t_simd_same_bits(void)
+{
+    const double sys[][5] = {
+        /* phi, e, beta, shear, N */
+        {0.45, 1.0, -1.0, 0.0, 2000}, {0.3, 0.9, 0.0, 1.0, 2000},
+        {0.52, 0.95, 0.3, 2.0, 2048}, {0.02, 0.9, 0.0, 1.0, 1000},
+        {0.2, 0.7, 0.5, 0.0, 300}};
+    for (size_t k = 0; k < sizeof sys / sizeof sys[0]; k++) {
+        rg_params p = mkparams((int)sys[k][4], sys[k][0], sys[k][1],
+                               sys[k][2], 0.4, sys[k][3], 11);
+        rg_sim *a = make_sim(&p), *b = make_sim(&p);
+        if (!a || !b) {
+            rgs_destroy(a);
+            rgs_destroy(b);
+            return;
+        }
+        CHECK(rgs_set_simd(a, 0) == 0, "kernel 0 refused");
+        int simd = rgs_set_simd(b, 1);
+        int differ = 0;
+        long n = 0;
+        for (; n < 100000 && !differ; n++) {
+            rg_event ea, eb;
+            if (rgs_step(a, &ea) != RG_OK || rgs_step(b, &eb) != RG_OK) break;
+            differ = ea.kind != eb.kind || ea.i != eb.i || ea.j != eb.j ||
+                     memcmp(&ea.t, &eb.t, sizeof ea.t) != 0 ||
+                     (ea.kind == RG_EV_COLLISION &&
+                      memcmp(&ea.impulse, &eb.impulse, sizeof ea.impulse));
+        }
+        CHECK(n == 100000 && !differ,
+              "system %zu (kernel %d): streams part at event %ld", k, simd, n);
+        rgs_destroy(a);
+        rgs_destroy(b);
+    }
+}
+
 /* ------------------------------------------------------------------ */
 /* Invariants                                                          */
 
@@ -1285,6 +1324,7 @@ static const rgt_case cases[] = {
     {"stepwise_rebase_rescale", t_stepwise_rebase_rescale},
     {"independent", t_independent},
     {"determinism", t_determinism},
+    {"simd_same_bits", t_simd_same_bits},
     {"conservation_elastic", t_conservation_elastic},
     {"energy_balance", t_energy_balance},
     {"check_dense", t_check_dense},
