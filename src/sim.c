@@ -623,11 +623,16 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
          * collision in simultaneous runs; N 8000: +1 %) */
         const int *head = s->head + cell_of(cx, cy, cz, nc);
         int first[27], nfirst = 0;
-        for (int k = 0; k < n; k++) {
+        for (int k = 0; k < n; k++) { /* no branch on emptiness */
             int j = head[off[k]];
-            if (j < 0) continue;
-            __builtin_prefetch(&s->pt[j]);
-            first[nfirst++] = j;
+            first[nfirst] = j;
+            nfirst += j >= 0;
+        }
+        for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+        if (!s->simd) { /* one by one, straight from the lists */
+            for (int h = 0; h < nfirst; h++)
+                scan_list(s, i, first[h], ri, vi, 0.0, best);
+            return;
         }
         cand_buf cb;
         int ncand = 0;
@@ -656,6 +661,12 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
+                if (!s->simd) {
+                    rg_vec3 rs =
+                        rgv_make(ri.x - sx - (wx ? wx * L : 0.0), ry, rz);
+                    scan_list(s, i, j, rs, vi, svx, best);
+                    continue;
+                }
                 double *im = cb.img[nimg];
                 im[0] = ri.x - sx - (wx ? wx * L : 0.0);
                 im[1] = ry;
@@ -666,6 +677,7 @@ scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             }
         }
     }
+    if (!s->simd) return;
     cb.n = ncand;
     test_any(s, &cb, 0, ri, vi, best);
 }
@@ -1142,7 +1154,11 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
     s->sort_every = sort_interval(s);
-    s->simd = simd_supported();
+    /* SIMD batches pay off once a full scan meets about 8 candidates (phi
+     * above about 0.15; below, gathering them costs more than it saves:
+     * docs/bench.md) */
+    double cand = 27.0 * p->phi * (6.0 / M_PI) * s->w * s->w * s->w;
+    s->simd = cand >= 8.0 ? simd_supported() : 0;
     *out = s;
     return RG_OK;
 nomem:

@@ -141,10 +141,12 @@ void rgs_raw_write(const rg_sim *s, void *buf);
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen);
 
-/* The kernel of the pair tests: 0 one pair at a time, 1 two at a time with
- * SSE2 (the default on x86-64). Both give the same bits (the same IEEE
- * operations in the same order). rgs_set_simd asks for one and returns the
- * one in use (at most what the build has). */
+/* The kernel of the pair tests: 0 one pair at a time, straight from the
+ * cell lists; 1 candidates gathered, then tested two at a time with SSE2
+ * (x86-64). Both give the same bits (the same IEEE operations in the same
+ * order). The default is 1 where a full neighbour scan meets about 8
+ * candidates or more (phi above about 0.15), else 0. rgs_set_simd asks for
+ * one and returns the one in use (at most what the build has). */
 int rgs_set_simd(rg_sim *s, int level);
 int rgs_simd(const rg_sim *s);
 
