@@ -765,19 +765,23 @@ static void t_determinism(void)
 }
 
 /* The SIMD pair-test kernel and the one-by-one tests choose the same
- * events, bit for bit: dense and dilute, with and without shear, with the
- * lists long enough to fill several batches (phi 0.52) and cells whose
- * images are shifted (small boxes, Lees-Edwards). */
+ * events, bit for bit: dense and dilute, with and without shear (cells
+ * seen through shifted images), up to phi 0.52 (about 27 candidates a full
+ * scan), and wide cells whose scans overflow a batch of CAND_MAX. */
 static void t_simd_same_bits(void)
 {
     const double sys[][5] = {
         /* phi, e, beta, shear, N */
         {0.45, 1.0, -1.0, 0.0, 2000}, {0.3, 0.9, 0.0, 1.0, 2000},
         {0.52, 0.95, 0.3, 2.0, 2048}, {0.02, 0.9, 0.0, 1.0, 1000},
-        {0.2, 0.7, 0.5, 0.0, 300}};
+        {0.2, 0.7, 0.5, 0.0, 300}, {0.45, 1.0, -1.0, 0.0, 4000},
+        {0.3, 0.9, 0.0, 1.0, 4000}};
     for (size_t k = 0; k < sizeof sys / sizeof sys[0]; k++) {
         rg_params p = mkparams((int)sys[k][4], sys[k][0], sys[k][1],
                                sys[k][2], 0.4, sys[k][3], 11);
+        /* the last two: cells of 3 d, so that a full scan gathers more
+         * candidates than one batch holds */
+        if (k >= 5) p.cell = 3.0;
         rg_sim *a = make_sim(&p), *b = make_sim(&p);
         if (!a || !b) {
             rgs_destroy(a);
