@@ -425,20 +425,23 @@ int cli_check(int argc, char **argv)
         else
             result(1, "no overlaps", "no two spheres closer than 1 - 1e-8 "
                    "(shear offset %.6g)", delta);
-        if (run && c->p.shear == 0.0) {
-            /* the engine's own validation, which starts at offset 0 */
+        if (run) {
+            /* the engine's own validation, at the file's shear offset */
             rg_params p = c->p;
             rg_sim *s = NULL;
             rgx_fold(&x, rgs_L(rgrun_sim(run)));
             rg_vec3 *zero = calloc((size_t)x.N, sizeof *zero);
+            double d0 = p.shear > 0.0 && delta < L ? delta : 0.0;
             rg_status st = x.N == p.N && zero
-                               ? rgs_create_state(&p, x.r, x.v ? x.v : zero,
-                                                  x.w ? x.w : zero, &s, err,
-                                                  sizeof err)
+                               ? rgs_create_state_at(&p, d0, x.r,
+                                                     x.v ? x.v : zero,
+                                                     x.w ? x.w : zero, &s, err,
+                                                     sizeof err)
                                : RG_ERR_PARAM;
             if (x.N != p.N) snprintf(err, sizeof err, "N %d, the run's %d", x.N, p.N);
             result(st == RG_OK, "engine accepts", "%s",
-                   st == RG_OK ? "rgs_create_state takes the configuration" : err);
+                   st == RG_OK ? "rgs_create_state_at takes the configuration"
+                               : err);
             rgs_destroy(s);
             free(zero);
         }

@@ -335,11 +335,18 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
         if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
     }
-    rg_status st = rgrun_create_state(&o->c, x.r, x.v, x.w, run, err, sizeof err);
+    /* a sheared state goes on from its own shear offset (the file's
+     * shear_offset; 0 if it has none); without shear there is none */
+    double delta0 = p->shear > 0.0 && !isnan(x.shear_offset) ? x.shear_offset
+                                                              : 0.0;
+    rg_status st = rgrun_create_state_at(&o->c, delta0, x.r, x.v, x.w, run,
+                                         err, sizeof err);
     if (st != RG_OK) {
         cli_error("--from %s: %s%s", o->from, err,
-                  p->shear > 0 && x.shear_offset != 0 && !isnan(x.shear_offset)
-                      ? " (the run starts at shear offset 0, not the file's)"
+                  p->shear == 0.0 && x.shear_offset != 0 &&
+                          !isnan(x.shear_offset)
+                      ? " (without shear the run starts at offset 0, not "
+                        "the file's)"
                       : "");
         *code = st == RG_ERR_NOMEM ? 1 : 2;
         goto bad;

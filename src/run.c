@@ -32,6 +32,7 @@ struct rg_run {
     rg_vec3 *r, *v, *w;    /* scratch arrays for samples */
     rg_vec3 *init;         /* [3 N] the given initial state (r, v, w), or
                               NULL for a random start from the seed */
+    double init_offset;    /* the given state's shear offset (0 without) */
     rg_sample *samples;    /* every sample, warm-up included */
     size_t nsample;        /* samples taken */
     size_t alloc;          /* samples allocated (grows up to cap) */
@@ -474,6 +475,14 @@ rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *pos,
                              const rg_vec3 *vel, const rg_vec3 *spin,
                              rg_run **out, char *err, size_t len)
 {
+    return rgrun_create_state_at(c, 0.0, pos, vel, spin, out, err, len);
+}
+
+rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
+                                const rg_vec3 *pos, const rg_vec3 *vel,
+                                const rg_vec3 *spin, rg_run **out, char *err,
+                                size_t len)
+{
     rg_run *r = NULL;
     rg_status st = run_alloc(c, &r, err, len);
     if (st != RG_OK) return st;
@@ -499,7 +508,8 @@ rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *pos,
     memcpy(r->init, pos, n * sizeof *pos);
     memcpy(r->init + n, vel, n * sizeof *vel);
     memcpy(r->init + 2 * n, spin, n * sizeof *spin);
-    st = rgs_create_state(&c->p, pos, vel, spin, &r->sim, err, len);
+    r->init_offset = delta0;
+    st = rgs_create_state_at(&c->p, delta0, pos, vel, spin, &r->sim, err, len);
     if (st == RG_OK) st = run_start(r, err, len);
     if (st != RG_OK) {
         rgrun_destroy(r);
@@ -756,8 +766,10 @@ static void raw_put(const rg_run *r, rgw_out *w)
     rgw_u64(w, RUN_MAGIC);
     config_write(w, &r->c);
     size_t n = (size_t)r->N;
-    rgw_u64(w, r->init ? 1 : 0);
+    /* 0: from the seed; 1: a given state; 2: one with a shear offset */
+    rgw_u64(w, r->init ? (r->init_offset != 0.0 ? 2 : 1) : 0);
     if (r->init) rgw_put(w, r->init, 3 * n * sizeof *r->init);
+    if (r->init && r->init_offset != 0.0) rgw_f64(w, r->init_offset);
     rgw_f64(w, r->scale);
     rgw_f64(w, r->t_true);
     rgw_f64(w, r->t_sim_last);
@@ -846,12 +858,14 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     if (n > len / 64)
         REFUSE("run state too short for N = %d (%zu bytes)", c.p.N, len);
     uint64_t kind = rgw_get_u64(&in);
-    if (kind > 1) REFUSE("corrupt run state: initial state kind %" PRIu64, kind);
+    if (kind > 2) REFUSE("corrupt run state: initial state kind %" PRIu64, kind);
     /* sizes first, against the bytes there are, before any allocation */
     const void *init = NULL;
-    if (kind == 1 && n > (len - in.pos) / (9 * sizeof(double)))
+    if (kind >= 1 && n > (len - in.pos) / (9 * sizeof(double)))
         REFUSE("truncated run state (initial state of %zu particles)", n);
-    if (kind == 1) init = rgw_take(&in, 9 * n * sizeof(double));
+    if (kind >= 1) init = rgw_take(&in, 9 * n * sizeof(double));
+    double init_offset = kind == 2 ? rgw_get_f64(&in) : 0.0;
+    if (in.bad) REFUSE("truncated run state");
     st = run_alloc(&c, &r, err, errlen);
     if (st != RG_OK) goto out;
     r->scale = rgw_get_f64(&in);
@@ -967,8 +981,9 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         }
         memcpy(a, init, 3 * n * sizeof *a);
         r->init = a;
-        st = rgs_create_state(&c.p, a, a + n, a + 2 * n, &r->sim, why,
-                              sizeof why);
+        r->init_offset = init_offset;
+        st = rgs_create_state_at(&c.p, init_offset, a, a + n, a + 2 * n,
+                                 &r->sim, why, sizeof why);
     } else {
         st = rgs_create(&c.p, &r->sim, why, sizeof why);
     }

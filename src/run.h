@@ -98,6 +98,12 @@ rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
 rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *r,
                              const rg_vec3 *v, const rg_vec3 *w, rg_run **out,
                              char *err, size_t len);
+/* The same from a sheared state whose image above is shifted by delta0 in
+ * [0, L) at time 0 (rgs_create_state_at; a sheared run's final.xyz). */
+rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
+                                const rg_vec3 *r, const rg_vec3 *v,
+                                const rg_vec3 *w, rg_run **out, char *err,
+                                size_t len);
 void rgrun_destroy(rg_run *r); /* NULL is a no-op */
 
 /* Process up to max_events events. Returns RG_OK while the run goes on and

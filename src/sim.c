@@ -1227,12 +1227,24 @@ nomem:
     return RG_ERR_NOMEM;
 }
 
-/* Load public-coordinate arrays at time 0 (all row frames coincide with the
- * lab), build the cells, check the state, predict. */
-static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
-                            const rg_vec3 *w, char *err, size_t errlen)
+/* Load public-coordinate arrays at time 0, when the image above is shifted
+ * by delta0: the rows slide by S0 = delta0 / nc from one to the next (S =
+ * kwin w + vrow (t - t_ref) with kwin 0, t_ref = -S0 / vrow), so row cy's
+ * frame is offset by row_offset(cy, 0); build the cells, check the state,
+ * predict. */
+static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
+                            const rg_vec3 *v, const rg_vec3 *w, char *err,
+                            size_t errlen)
 {
     double h = 0.5 * s->L;
+    if (!(delta0 >= 0.0 && delta0 < s->L) || (s->shear == 0.0 && delta0 != 0.0)) {
+        snprintf(err, errlen,
+                 "shear offset %.17g is out of range: need 0 <= offset < L = "
+                 "%.17g, and 0 without shear",
+                 delta0, s->L);
+        return RG_ERR_PARAM;
+    }
+    if (delta0 != 0.0) s->t_ref = -(delta0 / s->nc) / s->vrow;
     for (int i = 0; i < s->N; i++) {
         double x[9] = {r[i].x, r[i].y, r[i].z, v[i].x, v[i].y,
                        v[i].z, w[i].x, w[i].y, w[i].z};
@@ -1255,6 +1267,12 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         if (a->r.y >= s->L) a->r.y = 0.0;
         if (a->r.z >= s->L) a->r.z = 0.0;
         int cy = coord_cell(s, a->r.y);
+        if (s->shear > 0.0 && delta0 != 0.0) { /* into the row's frame */
+            double xf = a->r.x - row_offset(s, cy, 0.0);
+            if (xf < 0.0) xf += s->L;
+            if (xf >= s->L) xf -= s->L;
+            a->r.x = xf < s->L ? xf : 0.0;
+        }
         a->v = v[i];
         a->v.x -= s->u_row[cy];
         a->t = 0.0;
@@ -1270,7 +1288,7 @@ static rg_status load_state(rg_sim *s, const rg_vec3 *r, const rg_vec3 *v,
         return RG_ERR_STATE;
     }
     for (int i = 0; i < s->N; i++) predict(s, i);
-    if (s->shear > 0.0) rgq_set(s->q, s->N, s->dt_shift);
+    if (s->shear > 0.0) rgq_set(s->q, s->N, s->t_ref + s->dt_shift);
     rgq_rebuild(s->q);
     s->next_sort = s->sort_every;
     return RG_OK;
@@ -1280,10 +1298,18 @@ rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
                            const rg_vec3 *v, const rg_vec3 *w, rg_sim **out,
                            char *err, size_t errlen)
 {
+    return rgs_create_state_at(p, 0.0, r, v, w, out, err, errlen);
+}
+
+rg_status rgs_create_state_at(const rg_params *p, double delta0,
+                              const rg_vec3 *r, const rg_vec3 *v,
+                              const rg_vec3 *w, rg_sim **out, char *err,
+                              size_t errlen)
+{
     rg_sim *s = NULL;
     rg_status st = alloc_sim(p, &s, err, errlen);
     if (st != RG_OK) return st;
-    st = load_state(s, r, v, w, err, errlen);
+    st = load_state(s, delta0, r, v, w, err, errlen);
     if (st != RG_OK) {
         rgs_destroy(s);
         return st;

@@ -100,6 +100,15 @@ rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
                            const rg_vec3 *v, const rg_vec3 *w, rg_sim **out,
                            char *err, size_t errlen);
 
+/* The same, with the Lees-Edwards image above already shifted by delta0 in
+ * [0, L) at time 0 (the offset of the state's own time, rgs_shear_offset,
+ * as in a sheared run's final.xyz); delta0 must be 0 without shear. The
+ * future is that of the run the state was taken from, to round-off. */
+rg_status rgs_create_state_at(const rg_params *p, double delta0,
+                              const rg_vec3 *r, const rg_vec3 *v,
+                              const rg_vec3 *w, rg_sim **out, char *err,
+                              size_t errlen);
+
 void rgs_destroy(rg_sim *s); /* NULL is a no-op */
 
 /* Process the next event and describe it in *ev (may be NULL). Returns RG_OK,

@@ -306,6 +306,35 @@ rg run --resume "$fk" --quiet
 report "a --from run's final checkpoint rebuilds its results" \
     "$([ "$rc" -eq 0 ] || echo "exit $rc $(errtext)")$(same_results "$T/from" "$fk")"
 
+# a sheared run goes on from its final.xyz at that file's shear offset: at
+# the end of the new run, offset = (the file's offset + shear L t) mod L
+xyz_field() { # xyz_field FILE KEY: KEY=value of the comment line
+    sed -n 2p "$1" | tr ' ' '\n' | sed -n "s/^$2=//p" | tr -d '"'
+}
+rg run --N 400 --phi 0.2 --shear 1 --e 0.9 --seed 4 $SHORT --out "$T/sh"
+rg run --from "$T/sh/final.xyz" $SHORT --out "$T/shfrom"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc, stderr: $(errtext); "
+d0=$(xyz_field "$T/sh/final.xyz" shear_offset)
+d1=$(xyz_field "$T/shfrom/final.xyz" shear_offset)
+t1=$(xyz_field "$T/shfrom/final.xyz" Time)
+L=$(xyz_field "$T/shfrom/final.xyz" Lattice)
+awk -v d0="$d0" -v d1="$d1" -v t="$t1" -v L="$L" 'BEGIN {
+    if (d0 == "" || d1 == "" || t == "" || L == "" || d0 + 0 == 0) exit 1
+    e = d0 + L * t; e -= L * int(e / L); x = e - d1
+    if (x < 0) x = -x; if (L - x < x) x = L - x
+    exit !(x < 1e-9 * L) }' ||
+    why="${why}offset at the end $d1, want ($d0 + $L t) mod L with t $t1; "
+report "--from a sheared final.xyz goes on at the file's shear offset" "$why"
+rg check "$T/shfrom"
+report "check passes on a sheared --from run (the engine takes it at its offset)" \
+    "$([ "$rc" -eq 0 ] || grep FAIL "$T/out" | tr '\n' '|')"
+rg run --from "$T/sh/final.xyz" --warmup 1 --collisions 4 --quiet --out "$T/shk"
+rm -f "$T/shk/summary.json" "$T/shk/timeseries.tsv" "$T/shk/final.xyz" "$T/shk/profile.tsv"
+rg run --resume "$T/shk" --quiet
+report "a sheared --from run's checkpoint keeps the offset (resume rebuilds its results)" \
+    "$([ "$rc" -eq 0 ] || echo "exit $rc $(errtext)")$(same_results "$T/shfrom" "$T/shk")"
+
 X=$T/cool/final.xyz
 bad_xyz() { # bad_xyz NAME PATTERN: --from $T/b.xyz is refused
     refuse "--from refuses $1" 2 "$2" -- run --from "$T/b.xyz" --shear 0 $SHORT --out "$T/bx"

@@ -807,6 +807,90 @@ static void t_simd_same_bits(void)
     }
 }
 
+/* A sheared state taken at some time, with its shear offset, continues as
+ * the run it was taken from: the same collisions (public ids) at the same
+ * times to round-off. Dilute and dense, offsets in all of [0, L). */
+static void t_create_at_offset(void)
+{
+    const double sys[][4] = {{0.05, 0.9, 0.0, 1.0}, {0.3, 0.8, 0.5, 2.385}};
+    for (size_t k = 0; k < 2; k++) {
+        rg_params p = mkparams(1000, sys[k][0], sys[k][1], sys[k][2], 0.4,
+                               sys[k][3], 5);
+        rg_sim *a = make_sim(&p);
+        if (!a) return;
+        const int N = p.N;
+        size_t bytes = (size_t)N * sizeof(rg_vec3);
+        rg_vec3 *r = malloc(bytes), *v = malloc(bytes), *w = malloc(bytes);
+        for (int round = 0; round < 3; round++) {
+            run_events(a, 30000 + 7919 * round);
+            double t0 = rgs_time(a), d0 = rgs_shear_offset(a);
+            rgs_state(a, r, v, w);
+            rg_sim *b = NULL;
+            char err[256];
+            rg_status st =
+                rgs_create_state_at(&p, d0, r, v, w, &b, err, sizeof err);
+            CHECK(st == RG_OK, "system %zu: %s", k, err);
+            if (st != RG_OK) break;
+            CHECK_NEAR(rgs_shear_offset(b), d0, 1e-12 * rgs_L(b), "offset");
+            int same = 1, n = 0;
+            double tmax = 0.0;
+            while (n < 2000 && same) {
+                rg_event ea, eb;
+                rg_status sa, sb;
+                if (!step_to_collision(a, &ea, 100000, &sa) ||
+                    !step_to_collision(b, &eb, 100000, &sb))
+                    break;
+                same = same_pair(ea.i, ea.j, eb.i, eb.j) &&
+                       tclose(ea.t - t0, eb.t, 1e-8);
+                if (ea.t - t0 > tmax) tmax = ea.t - t0;
+                if (!same)
+                    CHECK(0, "system %zu round %d collision %d: %d-%d at "
+                             "%.12g, restarted: %d-%d at %.12g",
+                          k, round, n, ea.i, ea.j, ea.t - t0, eb.i, eb.j,
+                          eb.t);
+                n++;
+            }
+            CHECK(n == 2000, "system %zu: only %d collisions compared", k, n);
+            char msg[256];
+            CHECK(rgs_check(b, msg, sizeof msg) == 0, "restarted: %s", msg);
+            /* the offsets still agree: same clock, same shear */
+            double da = rgs_shear_offset(a), db = rgs_shear_offset(b);
+            double dd = fabs(da - db);
+            if (dd > 0.5 * rgs_L(a)) dd = rgs_L(a) - dd;
+            CHECK(dd <= 1e-8 * rgs_L(a), "offsets part: %.17g vs %.17g", da,
+                  db);
+            rgs_destroy(b);
+        }
+        free(r);
+        free(v);
+        free(w);
+        rgs_destroy(a);
+    }
+    /* refused: an offset outside [0, L), or one without shear */
+    rg_params p = mkparams(200, 0.1, 0.9, 0.0, 0.4, 1.0, 3);
+    rg_sim *a = make_sim(&p);
+    if (!a) return;
+    rg_vec3 *r = malloc(200 * sizeof *r), *v = malloc(200 * sizeof *v),
+            *w = malloc(200 * sizeof *w);
+    rgs_state(a, r, v, w);
+    char err[256];
+    rg_sim *b = NULL;
+    double bad[] = {-0.1, rgs_L(a), NAN, INFINITY};
+    for (int k = 0; k < 4; k++)
+        CHECK(rgs_create_state_at(&p, bad[k], r, v, w, &b, err, sizeof err) ==
+                      RG_ERR_PARAM &&
+                  strstr(err, "shear offset"),
+              "offset %g accepted or wrong message: %s", bad[k], err);
+    p.shear = 0.0;
+    CHECK(rgs_create_state_at(&p, 1.0, r, v, w, &b, err, sizeof err) ==
+              RG_ERR_PARAM,
+          "an offset without shear accepted");
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(a);
+}
+
 /* ------------------------------------------------------------------ */
 /* Invariants                                                          */
 
@@ -1329,6 +1413,7 @@ static const rgt_case cases[] = {
     {"independent", t_independent},
     {"determinism", t_determinism},
     {"simd_same_bits", t_simd_same_bits},
+    {"create_at_offset", t_create_at_offset},
     {"conservation_elastic", t_conservation_elastic},
     {"energy_balance", t_energy_balance},
     {"check_dense", t_check_dense},
