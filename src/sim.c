@@ -427,11 +427,16 @@ test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
          rg_vec3 vi, best_event *best)
 {
     const particle *b = &s->pt[cb->j[k]];
-    const double *im = cb->img[cb->im[k]];
-    rg_vec3 rs = uniform ? ri : rgv_make(im[0], im[1], im[2]);
+    rg_vec3 rs = ri;
+    double svx = 0.0;
+    if (!uniform) { /* cb->im is written only for batches with images */
+        const double *im = cb->img[cb->im[k]];
+        rs = rgv_make(im[0], im[1], im[2]);
+        svx = im[3];
+    }
     rg_vec3 dr = rgv_sub(pos_at(b, s->t), rs);
     rg_vec3 dv = rgv_sub(b->v, vi);
-    dv.x += uniform ? 0.0 : im[3];
+    dv.x += svx;
     double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
     if (tau < best->tau) {
         best->tau = tau;
