@@ -602,17 +602,21 @@ gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
     return n;
 }
 
-/* Scan the neighbour cells of i given by sp, testing each particle as its
- * list is walked (s->simd 0: dilute gases). Forced inline: the hot call
- * sites pass a constant spec (NB_ALL, NB_SLAB[k]), so that each copy keeps
- * only its own loops, with the window arithmetic of row_window folded. */
+/* Scan the neighbour cells of i given by sp: testing each particle as its
+ * list is walked (batched 0: dilute gases), or gathering the candidates
+ * and testing them in batches (batched 1: dense gases). Forced inline: the
+ * hot call sites pass a constant spec (NB_ALL, NB_SLAB[k]) and a constant
+ * batched, so that each copy keeps only its own loops, with the window
+ * arithmetic of row_window folded. */
 static inline __attribute__((always_inline)) void
-scan_direct(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
-          best_event *best)
+scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+              const nb_spec *sp, int batched, best_event *best)
 {
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
     int cx = idx[0], cy = idx[1], cz = idx[2];
+    cand_buf cb;
+    int ncand = 0;
     if (s->vrow == 0.0 && sp->xcell <= -1000000 && cx > 0 && cy > 0 &&
         cz > 0 && cx < nc - 1 && cy < nc - 1 && cz < nc - 1) {
         /* no shear, an interior cell: offsets from a table */
@@ -626,76 +630,28 @@ scan_direct(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         /* two passes: the non-empty cells first, prefetching their first
          * particles, then the scan; the fetches overlap when the state
          * does not fit in the caches (N 1e6, phi 0.45: 7,900 -> 5,600 ns a
-         * collision in simultaneous runs; N 8000: +1 %) */
+         * collision in simultaneous runs; N 8000: +1 %). Dense gases
+         * without a branch on emptiness (half the cells are empty there);
+         * dilute ones with (most are, and the branch is predicted). */
         const int *head = s->head + cell_of(cx, cy, cz, nc);
         int first[27], nfirst = 0;
         for (int k = 0; k < n; k++) {
             int j = head[off[k]];
+            if (batched) {
+                first[nfirst] = j;
+                nfirst += j >= 0;
+                continue;
+            }
             if (j < 0) continue;
             __builtin_prefetch(&s->pt[j]);
             first[nfirst++] = j;
         }
-        for (int h = 0; h < nfirst; h++)
-            scan_list(s, i, first[h], ri, vi, 0.0, best);
-        return;
-    }
-    /* the general case: the loops of neighbour_cells, fused with the scan
-     * so that empty cells cost a look-up and a branch (a two-pass walk with
-     * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
-    int k = kslide(s);
-    double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
-    for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
-        int wz, z = wrap_cell(s, cz + dz, &wz);
-        double rz = ri.z - (wz ? wz * L : 0.0);
-        for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-            int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            double ry = ri.y - (wy ? wy * L : 0.0), sx, svx;
-            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
-            const int *row = s->head + (z * nc + y) * nc;
-            for (int xu = x0; xu <= x1; xu++) {
-                int wx, x = wrap_cell(s, xu, &wx);
-                int j = row[x];
-                if (j < 0) continue;
-                rg_vec3 rs = rgv_make(ri.x - sx - (wx ? wx * L : 0.0), ry, rz);
-                scan_list(s, i, j, rs, vi, svx, best);
-            }
-        }
-    }
-}
-
-/* The same, gathering the candidates and testing them in batches (s->simd
- * 1: dense gases). */
-static inline __attribute__((always_inline)) void
-scan_batched(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
-          best_event *best)
-{
-    int nc = s->nc, idx[3];
-    cell_coords(&s->pt[i], idx);
-    int cx = idx[0], cy = idx[1], cz = idx[2];
-    if (s->vrow == 0.0 && sp->xcell <= -1000000 && cx > 0 && cy > 0 &&
-        cz > 0 && cx < nc - 1 && cy < nc - 1 && cz < nc - 1) {
-        /* no shear, an interior cell: offsets from a table */
-        const int *off = s->off_all;
-        int n = 27;
-        for (int k = 0; k < 3; k++)
-            if (sp->lo[k] == sp->hi[k]) {
-                off = s->off_slab[2 * k + (sp->lo[k] > 0)];
-                n = 9;
-            }
-        /* two passes: the non-empty cells first, prefetching their first
-         * particles, then the scan; the fetches overlap when the state
-         * does not fit in the caches (N 1e6, phi 0.45: 7,900 -> 5,600 ns a
-         * collision in simultaneous runs; N 8000: +1 %) */
-        const int *head = s->head + cell_of(cx, cy, cz, nc);
-        int first[27], nfirst = 0;
-        for (int k = 0; k < n; k++) { /* no branch on emptiness */
-            int j = head[off[k]];
-            first[nfirst] = j;
-            nfirst += j >= 0;
+        if (!batched) {
+            for (int h = 0; h < nfirst; h++)
+                scan_list(s, i, first[h], ri, vi, 0.0, best);
+            return;
         }
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
-        cand_buf cb;
-        int ncand = 0;
         for (int h = 0; h < nfirst; h++)
             ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi, best);
         cb.n = ncand;
@@ -705,10 +661,8 @@ scan_batched(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
     /* the general case: the loops of neighbour_cells, fused with the scan
      * so that empty cells cost a look-up and a branch (a two-pass walk with
      * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
-    int k = kslide(s);
+    int k = kslide(s), nimg = 0;
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
-    cand_buf cb;
-    int ncand = 0, nimg = 0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
         double rz = ri.z - (wz ? wz * L : 0.0);
@@ -721,8 +675,13 @@ scan_batched(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
+                double rsx = ri.x - sx - (wx ? wx * L : 0.0);
+                if (!batched) {
+                    scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, best);
+                    continue;
+                }
                 double *im = cb.img[nimg];
-                im[0] = ri.x - sx - (wx ? wx * L : 0.0);
+                im[0] = rsx;
                 im[1] = ry;
                 im[2] = rz;
                 im[3] = svx;
@@ -731,21 +690,22 @@ scan_batched(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             }
         }
     }
+    if (!batched) return;
     cb.n = ncand;
     test_any(s, &cb, 0, ri, vi, best);
 }
 
-/* Scan the neighbour cells of i given by sp. The two ways are separate
- * copies: one function with both cost the direct scan 8 % more
- * instructions (docs/bench.md). */
+/* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
+ * each way (one copy deciding at run time cost the direct scan 8 % more
+ * instructions: docs/bench.md). */
 static inline __attribute__((always_inline)) void
 scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
           best_event *best)
 {
     if (s->simd)
-        scan_batched(s, i, ri, vi, sp, best);
+        scan_cells_as(s, i, ri, vi, sp, 1, best);
     else
-        scan_direct(s, i, ri, vi, sp, best);
+        scan_cells_as(s, i, ri, vi, sp, 0, best);
 }
 
 /* Time and wall of i's next cell crossing (walls at rest in its frame).
