@@ -7,7 +7,8 @@
  * ordered by (time, id); the next nb - 1 buckets are unsorted doubly linked
  * lists in a ring; later events wait in an overflow list, which is sorted
  * into the ring once per turn of the ring; infinite times are kept nowhere.
- * Every id is in exactly one of these places (loc[id]). Popping the minimum
+ * Every id is in exactly one of these places (loc[id]); ring buckets are
+ * singly linked (a bucket holds a few ids), the overflow list doubly. Popping the minimum
  * costs O(1) on average when dt holds a few events; the order is exactly
  * that of one binary heap over all ids, so runs do not depend on dt.
  */
@@ -144,9 +145,12 @@ static void place(rg_equeue *q, int id)
     if (b <= q->B) {
         heap_push(q, id);
     } else if (b < q->B + q->nb) {
+        /* ring buckets are singly linked: pushing touches no other id's
+         * record (at N 1e6 that was a random cache miss per event) */
         int slot = (int)(b & (q->nb - 1));
         q->e[id].loc = slot;
-        list_push(q, &q->ring[slot], id);
+        q->e[id].next = q->ring[slot];
+        q->ring[slot] = id;
         q->nring++;
     } else {
         q->e[id].loc = LOC_OVER;
@@ -161,7 +165,10 @@ static void unplace(rg_equeue *q, int id)
     if (l == LOC_HEAP) {
         heap_remove(q, id);
     } else if (l >= 0) {
-        list_remove(q, &q->ring[l], id);
+        /* a bucket holds a few ids: find the link to id */
+        int *link = &q->ring[l];
+        while (*link != id) link = &q->e[*link].next;
+        *link = q->e[id].next;
         q->nring--;
     } else if (l == LOC_OVER) {
         list_remove(q, &q->over, id);
@@ -379,6 +386,20 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
     }
     if (nheap != q->hn || nring != q->nring || nover != q->nover) {
         snprintf(msg, len, "event queue counts broken");
+        return 1;
+    }
+    /* every ring bucket's list holds exactly its ids */
+    int linked = 0;
+    for (int slot = 0; slot < q->nb; slot++)
+        for (int id = q->ring[slot]; id >= 0; id = q->e[id].next) {
+            if (id >= q->n || q->e[id].loc != slot || ++linked > nring) {
+                snprintf(msg, len, "event queue bucket %d broken", slot);
+                return 1;
+            }
+        }
+    if (linked != nring) {
+        snprintf(msg, len, "event queue buckets hold %d of %d ids", linked,
+                 nring);
         return 1;
     }
     for (int k = 1; k < q->hn; k++)
