@@ -46,7 +46,13 @@ typedef struct {
     double peak_rss_bytes;
     double cpu_seconds;
     double bytes_per_particle; /* the engine's own heap */
+    double simd;               /* the pair-test kernel (rgs_simd) */
 } bench_figures;
+
+static const char *kernel_name(double simd)
+{
+    return simd >= 1.0 ? "sse2-pairs" : "one-by-one";
+}
 
 static bench_case make_case(const char *key, const char *title, int N,
                             double phi, double e, double beta, double shear,
@@ -106,6 +112,7 @@ static int run_case(const bench_case *bc, bench_figures *fig, char *err,
     fig->events_per_collision = ne / nc;
     fig->ns_per_collision = 1e9 * cpu / nc;
     fig->bytes_per_particle = (double)rgs_bytes(s) / bc->p.N;
+    fig->simd = rgs_simd(s);
     rgs_destroy(s);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
@@ -270,7 +277,8 @@ static void bench_help(FILE *f)
             "[--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
-            "events per collision, ns per\ncollision and peak memory:\n"
+            "events per collision, ns per\ncollision, peak memory and the "
+            "pair-test kernel (one-by-one, or sse2-pairs\nin dense gases):\n"
             "  a  the paper's system: N 8000, phi 0.01, e 0.9, beta 0, shear 1\n"
             "  b  elastic smooth spheres, N 8000, phi 0.01, no shear\n"
             "  c  elastic smooth spheres, N 8000, phi 0.45, no shear\n"
@@ -377,6 +385,7 @@ int cli_bench(int argc, char **argv)
         cases[k].measure_cpp *= scale;
         if (cell >= 0.0) cases[k].p.cell = cell;
         double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
+        double simd = 0.0;
         int ok = 1;
         for (int r = 0; r < runs && ok; r++) {
             bench_figures f;
@@ -393,6 +402,7 @@ int cli_bench(int argc, char **argv)
             nspc[r] = f.ns_per_collision;
             rss[r] = f.peak_rss_bytes;
             bpp[r] = f.bytes_per_particle;
+            simd = f.simd;
         }
         if (!ok) {
             cli_error("bench case %s failed", cases[k].key);
@@ -401,7 +411,8 @@ int cli_bench(int argc, char **argv)
         }
         int n = (int)runs;
         bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
-                           median(nspc, n), median(rss, n), 0, median(bpp, n)};
+                           median(nspc, n), median(rss, n), 0, median(bpp, n),
+                           simd};
         double ipc = instructions
                          ? count_instructions(&cases[k],
                                               cases[k].measure_cpp / scale,
@@ -412,10 +423,11 @@ int cli_bench(int argc, char **argv)
                    "%.6g, \"events_per_cpu_second\": %.6g, "
                    "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
                    "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
-                   "%.1f",
+                   "%.1f, \"pair_kernel\": \"%s\"",
                    cases[k].key, cases[k].title, m.collisions_per_cpu_second,
                    m.events_per_cpu_second, m.events_per_collision,
-                   m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle);
+                   m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle,
+                   kernel_name(m.simd));
             if (instructions) {
                 printf(", \"instructions_per_collision\": ");
                 rgout_json_number(stdout, ipc);
@@ -427,7 +439,8 @@ int cli_bench(int argc, char **argv)
                    m.events_per_collision, m.ns_per_collision,
                    m.peak_rss_bytes / 1048576.0, m.bytes_per_particle);
             if (instructions) printf(" %10.0f", ipc);
-            printf("   %s\n", cases[k].title);
+            printf("   %s (pair tests %s)\n", cases[k].title,
+                   kernel_name(m.simd));
         }
         fflush(stdout);
     }

@@ -491,6 +491,18 @@ else
     done
 fi
 report "bench --case a --scale 0.02 --json prints the case's rates" "$why"
+# the kernel follows the density: one by one for the dilute case a, SSE2
+# pairs (where the build has SSE2) for the dense case c
+grep -q '"pair_kernel": "one-by-one"' "$T/out" &&
+    why= || why="case a: no \"pair_kernel\": \"one-by-one\": $(cat "$T/out"); "
+rg bench --case c --scale 0.02 --json
+case $(uname -m) in
+x86_64) want=sse2-pairs ;;
+*) want=one-by-one ;;
+esac
+grep -q "\"pair_kernel\": \"$want\"" "$T/out" ||
+    why="${why}case c: no \"pair_kernel\": \"$want\": $(cat "$T/out")"
+report "bench names the pair-test kernel of each case" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
 # free cooling with rescales: final.xyz holds the true gas (its T is the
