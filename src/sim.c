@@ -375,25 +375,31 @@ typedef struct {
     int partner; /* -1: none */
 } best_event;
 
+/* Test j, seen through an image shifted by (sr, svx), against i for a first
+ * collision; rs = r_i - sr. */
+static inline __attribute__((always_inline)) void
+test_pair(const rg_sim *s, int j, rg_vec3 rs, rg_vec3 vi, double svx,
+          best_event *best)
+{
+    const particle *b = &s->pt[j];
+    rg_vec3 dr = rgv_sub(pos_at(b, s->t), rs);
+    rg_vec3 dv = rgv_sub(b->v, vi);
+    dv.x += svx;
+    double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
+    if (tau < best->tau) {
+        best->tau = tau;
+        best->partner = j;
+    }
+}
+
 /* Scan the particles of one cell, from j on, seen through an image shifted
  * by (sr, svx), for the first collision with i; rs = r_i - sr. */
 static inline __attribute__((always_inline)) void
 scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
                              rg_vec3 vi, double svx, best_event *best)
 {
-    double t = s->t;
-    for (; j >= 0; j = s->next[j]) {
-        if (j == i) continue;
-        const particle *b = &s->pt[j];
-        rg_vec3 dr = rgv_sub(pos_at(b, t), rs);
-        rg_vec3 dv = rgv_sub(b->v, vi);
-        dv.x += svx;
-        double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
-        if (tau < best->tau) {
-            best->tau = tau;
-            best->partner = j;
-        }
-    }
+    for (; j >= 0; j = s->next[j])
+        if (j != i) test_pair(s, j, rs, vi, svx, best);
 }
 
 static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
@@ -426,7 +432,6 @@ static inline __attribute__((always_inline)) void
 test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
          rg_vec3 vi, best_event *best)
 {
-    const particle *b = &s->pt[cb->j[k]];
     rg_vec3 rs = ri;
     double svx = 0.0;
     if (!uniform) { /* cb->im is written only for batches with images */
@@ -434,14 +439,7 @@ test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
         rs = rgv_make(im[0], im[1], im[2]);
         svx = im[3];
     }
-    rg_vec3 dr = rgv_sub(pos_at(b, s->t), rs);
-    rg_vec3 dv = rgv_sub(b->v, vi);
-    dv.x += svx;
-    double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
-    if (tau < best->tau) {
-        best->tau = tau;
-        best->partner = cb->j[k];
-    }
+    test_pair(s, cb->j[k], rs, vi, svx, best);
 }
 
 /* Each SIMD lane keeps its own earliest time and the first candidate that
@@ -460,12 +458,12 @@ static inline void apply_lanes(const cand_buf *cb, const double *tv,
 }
 
 #ifdef __SSE2__
-/* Candidates k0 .. k0 + 2 m - 1 of cb two at a time; returns k0 + 2 m. */
+/* Candidates 0 .. 2 m - 1 of cb two at a time; returns 2 m. */
 static inline __attribute__((always_inline)) int
-batch_sse2(const rg_sim *s, const cand_buf *cb, int k0, int uniform,
-           rg_vec3 ri, rg_vec3 vi, best_event *best)
+batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
+           rg_vec3 vi, best_event *best)
 {
-    int k = k0, n = cb->n;
+    int k = 0, n = cb->n;
     const particle *pt = s->pt;
     const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
                   inf = _mm_set1_pd((double)INFINITY), two = _mm_set1_pd(2.0),
@@ -473,8 +471,7 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int k0, int uniform,
                   viy = _mm_set1_pd(vi.y), viz = _mm_set1_pd(vi.z);
     __m128d rsx = _mm_set1_pd(ri.x), rsy = _mm_set1_pd(ri.y),
             rsz = _mm_set1_pd(ri.z), svx = zero;
-    __m128d bt = inf, bk = _mm_set1_pd(-1.0),
-            kk = _mm_set_pd(k0 + 1.0, k0 + 0.0);
+    __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
     for (; k + 1 < n; k += 2) {
         const particle *p0 = &pt[cb->j[k]], *p1 = &pt[cb->j[k + 1]];
         __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
@@ -544,7 +541,7 @@ test_batch(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
     int k = 0, n = cb->n;
 #ifdef __SSE2__
     if (s->simd >= 1 && n >= 2)
-        k = batch_sse2(s, cb, 0, uniform, ri, vi, best);
+        k = batch_sse2(s, cb, uniform, ri, vi, best);
 #endif
     for (; k < n; k++) test_one(s, cb, k, uniform, ri, vi, best);
     cb->n = 0;
