@@ -24,9 +24,14 @@ CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off -fno-math-errno
 LDLIBS   = -linih -lm
 
-CLI      = src/main.c $(wildcard src/cli_*.c)
-SRC      = $(filter-out $(CLI),$(wildcard src/*.c))
-HDR      = $(wildcard src/*.h)
+# the library (src/lib) and the command line (src/cli, which alone prints,
+# exits and reads the clock); tools/layers.sh checks that includes point
+# only downward
+CLI      = $(wildcard src/cli/*.c)
+SRC      = $(wildcard src/lib/*.c)
+HDR      = $(wildcard src/lib/*.h) $(wildcard src/cli/*.h)
+OBJ      = $(patsubst src/lib/%.c,%.o,$(SRC))
+CLIOBJ   = $(patsubst src/cli/%.c,cli/%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint
 
@@ -42,23 +47,25 @@ endif
 .PHONY: all run test bench deps clean check-format
 all: $(B)/roughgas
 
-$(B)/%.o: src/%.c $(HDR) Makefile | $(B)
+$(B)/%.o: src/lib/%.c $(HDR) Makefile | $(B)
 	$(CC) $(CFLAGS) -c $< -o $@
-$(B)/libroughgas.a: $(patsubst src/%.c,$(B)/%.o,$(SRC))
+$(B)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(B)/cli
+	$(CC) $(CFLAGS) -Isrc/lib -c $< -o $@
+$(B)/libroughgas.a: $(addprefix $(B)/,$(OBJ))
 	ar rcs $@ $^
-$(B)/roughgas: $(patsubst src/%.c,$(B)/%.o,$(CLI)) $(B)/libroughgas.a
+$(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) -Isrc $< $(B)/libroughgas.a $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(B)/libroughgas.a $(LDLIBS) -o $@
 
-$(A)/%.o: src/%.c $(HDR) Makefile | $(A)
+$(A)/%.o: src/lib/%.c $(HDR) Makefile | $(A)
 	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
-$(A)/libroughgas.a: $(patsubst src/%.c,$(A)/%.o,$(SRC))
+$(A)/libroughgas.a: $(addprefix $(A)/,$(OBJ))
 	ar rcs $@ $^
 $(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc $< $(A)/libroughgas.a $(LDLIBS) -o $@
+	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(A)/libroughgas.a $(LDLIBS) -o $@
 
-$(B) $(A):
+$(B) $(A) $(B)/cli:
 	mkdir -p $@
 
 deps:

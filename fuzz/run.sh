@@ -29,13 +29,13 @@ mkdir -p "$O/obj" "$O/artifacts"
 rm -f "$O"/artifacts/* # last time's findings: copied to tests/regress by now
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all"
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fno-omit-frame-pointer \
--ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc"
+-ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc/lib -Isrc/cli"
 
 # the library and the option parsers, instrumented for coverage
 objs=
-for f in src/*.c; do
+for f in src/lib/*.c src/cli/*.c; do
     case $f in
-    src/main.c | src/cli_bench.c | src/cli_check.c) continue ;;
+    src/cli/main.c | src/cli/cli_bench.c | src/cli/cli_check.c) continue ;;
     esac
     o=$O/obj/$(basename "$f" .c).o
     # shellcheck disable=SC2086

@@ -12,7 +12,7 @@ set -u
 
 . "$(dirname "$0")/lib.sh"
 if ! "$BIN" sweep --help >/dev/null 2>&1; then
-    setup_fail "$BIN has no sweep command (src/main.c must dispatch sweep and collect to cli_sweep / cli_collect)"
+    setup_fail "$BIN has no sweep command (src/cli/main.c must dispatch sweep and collect to cli_sweep / cli_collect)"
 fi
 
 make_tmp sweep

@@ -30,6 +30,7 @@ run_one() {
     passed=$((passed + p))
     failed=$((failed + f))
 }
+run_one "layers (tools/layers.sh)" sh tools/layers.sh
 for t in $unit; do
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
         run_one "$t (AddressSanitizer + UBSan)" "build-asan/$t"

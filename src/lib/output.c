@@ -13,54 +13,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-int rgout_open(rg_atomic *a, const char *dir, const char *name, char *err,
-               size_t len)
-{
-    int n1 = snprintf(a->path, sizeof a->path, "%s/%s", dir, name);
-    int n2 = snprintf(a->tmp, sizeof a->tmp, "%s/.%s.tmp", dir, name);
-    if (n1 < 0 || n2 < 0 || (size_t)n2 >= sizeof a->tmp) {
-        snprintf(err, len, "output path too long: %s/%s", dir, name);
-        return -1;
-    }
-    a->f = fopen(a->tmp, "w");
-    if (!a->f) {
-        snprintf(err, len, "cannot write %s: %s", a->tmp, strerror(errno));
-        return -1;
-    }
-    return 0;
-}
-
-void rgout_abort(rg_atomic *a)
-{
-    if (a->f) fclose(a->f);
-    a->f = NULL;
-    remove(a->tmp);
-}
-
-int rgout_commit(rg_atomic *a, char *err, size_t len)
-{
-    int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
-    int saved = errno;
-    if (fclose(a->f) != 0 && !bad) {
-        bad = 1;
-        saved = errno;
-    }
-    a->f = NULL;
-    if (bad) {
-        remove(a->tmp);
-        snprintf(err, len, "cannot write %s: %s", a->path, strerror(saved));
-        return -1;
-    }
-    if (rename(a->tmp, a->path) != 0) {
-        saved = errno;
-        remove(a->tmp);
-        snprintf(err, len, "cannot rename into %s: %s", a->path,
-                 strerror(saved));
-        return -1;
-    }
-    return 0;
-}
-
 void rgout_json_number(FILE *f, double x)
 {
     if (isfinite(x))
@@ -123,8 +75,8 @@ static void json_cells(FILE *f, const rgco_summary *cs)
 int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, dir, "summary.json", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, dir, "summary.json", err, len) != 0) return -1;
     FILE *f = a.f;
     const rg_run_config *c = rgrun_config(run);
     const rg_sim *sim = rgrun_sim(run);
@@ -195,14 +147,14 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
     fprintf(f, "\n}\n");
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 int rgout_analysis(const char *dir, const rgout_analysis_info *in,
                    const rgco_summary *cs, char *err, size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, dir, "analysis.json", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, dir, "analysis.json", err, len) != 0) return -1;
     FILE *f = a.f;
     fprintf(f, "{\n  \"program\": \"roughgas analyse\"");
     kv_str(f, "version", RG_VERSION);
@@ -217,14 +169,14 @@ int rgout_analysis(const char *dir, const rgout_analysis_info *in,
     kv_num(f, "t_last", in->t_last);
     json_cells(f, cs);
     fprintf(f, "\n}\n");
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 int rgout_timeseries(const char *dir, const rg_run *run, char *err,
                      size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, dir, "timeseries.tsv", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, dir, "timeseries.tsv", err, len) != 0) return -1;
     FILE *f = a.f;
     fprintf(f,
             "# roughgas %s time series; units: d = m = 1, time in 1/shear "
@@ -245,19 +197,19 @@ int rgout_timeseries(const char *dir, const rg_run *run, char *err,
                 o->Txx, o->Tyy, o->Tzz, o->Txy, o->energy / N,
                 o->mean_spin.z);
     }
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, dir, "profile.tsv", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, dir, "profile.tsv", err, len) != 0) return -1;
     int nb = rgrun_config(run)->profile_bins;
     double *y = malloc((size_t)nb * sizeof *y), *vx = malloc((size_t)nb * sizeof *vx);
     if (!y || !vx) {
         free(y);
         free(vx);
-        rgout_abort(&a);
+        rgd_abort(&a);
         snprintf(err, len, "out of memory");
         return -1;
     }
@@ -266,30 +218,7 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
     for (int b = 0; b < nb; b++) fprintf(a.f, "%.10g\t%.10g\n", y[b], vx[b]);
     free(y);
     free(vx);
-    return rgout_commit(&a, err, len);
-}
-
-int rgout_xyz_frame(const char *dir, const char *name, const rgout_frame *x,
-                    char *err, size_t len)
-{
-    rg_atomic a;
-    if (rgout_open(&a, dir, name, err, len) != 0) return -1;
-    double L = x->L;
-    fprintf(a.f, "%d\n", x->N);
-    fprintf(a.f,
-            "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
-            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
-            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
-            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
-            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, x->time, x->shear,
-            x->shear_offset, x->e, x->beta, x->kappa, x->N);
-    const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
-    for (int i = 0; i < x->N; i++)
-        fprintf(a.f,
-                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
-                r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
-                w[i].y, w[i].z);
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 /* Write the configuration of sim, or of run's true gas when run is given. */
@@ -310,10 +239,10 @@ static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
     if (run) rgrun_state(run, r, v, w, &t);
     else rgs_state(sim, r, v, w);
     const rg_params *p = rgs_params(sim);
-    rgout_frame x = {N,        rgs_L(sim), r,    v,       w,
+    rgxw_frame x = {N,        rgs_L(sim), r,    v,       w,
                      t,        p->shear,   rgs_shear_offset(sim),
                      p->e,     p->beta,    p->kappa};
-    int rc = rgout_xyz_frame(dir, name, &x, err, len);
+    int rc = rgxw_frame_write(dir, name, &x, err, len);
     free(r);
     free(v);
     free(w);
@@ -332,43 +261,3 @@ int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
     return xyz_of(dir, name, rgrun_sim(run), run, err, len);
 }
 
-int rgout_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
-                       char *err, size_t len)
-{
-    int n = snprintf(path, plen, "%s/%s", dir, RGOUT_SNAPSHOTS);
-    if (n < 0 || (size_t)n >= plen) {
-        snprintf(err, len, "output path too long: %s/%s", dir, RGOUT_SNAPSHOTS);
-        return -1;
-    }
-    struct stat sb;
-    if (mkdir(path, 0777) != 0 &&
-        (errno != EEXIST || stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))) {
-        snprintf(err, len, "cannot create the snapshot directory %s: %s",
-                 path, errno == EEXIST ? "it exists and is not a directory"
-                                       : strerror(errno));
-        return -1;
-    }
-    if (!clear) return 0;
-    DIR *d = opendir(path);
-    if (!d) {
-        snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
-        return -1;
-    }
-    struct dirent *e;
-    int bad = 0;
-    while (!bad && (e = readdir(d)) != NULL) {
-        size_t k = strlen(e->d_name);
-        if (strncmp(e->d_name, "snap-", 5) != 0 || k < 9 ||
-            strcmp(e->d_name + k - 4, ".xyz") != 0)
-            continue;
-        char f[4400];
-        snprintf(f, sizeof f, "%s/%s", path, e->d_name);
-        if (unlink(f) != 0 && errno != ENOENT) {
-            snprintf(err, len, "cannot remove the old snapshot %s: %s", f,
-                     strerror(errno));
-            bad = 1;
-        }
-    }
-    closedir(d);
-    return bad ? -1 : 0;
-}

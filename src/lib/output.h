@@ -12,23 +12,11 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "durable.h"
 #include "run.h"
+#include "xyzwrite.h"
+#include "version.h"
 #include "sim.h"
-
-#define RG_VERSION "0.2.0"
-
-typedef struct {
-    FILE *f;           /* open on tmp */
-    char tmp[4096];    /* temporary path */
-    char path[4096];   /* final path */
-} rg_atomic;
-
-int rgout_open(rg_atomic *a, const char *dir, const char *name, char *err,
-               size_t len);
-/* Flush, fsync and rename into place; on any failure remove the temporary
- * file and leave the old one untouched. */
-int rgout_commit(rg_atomic *a, char *err, size_t len);
-void rgout_abort(rg_atomic *a);
 
 typedef struct {
     double wall_seconds; /* of the whole run */
@@ -47,24 +35,6 @@ int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
  * and time are those of the unrescaled gas also in free cooling. */
 int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
                   char *err, size_t len);
-
-/* One configuration for rgout_xyz_frame (rgout_xyz writes the engine's). */
-typedef struct {
-    int N;
-    double L;                 /* box side */
-    const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
-    double time, shear, shear_offset, e, beta, kappa; /* the comment line */
-} rgout_frame;
-int rgout_xyz_frame(const char *dir, const char *name, const rgout_frame *x,
-                    char *err, size_t len);
-
-/* Saved configurations of a run: RGOUT_SNAPSHOTS/snap-NNNNNN.xyz inside the
- * run directory (NNNNNN the snapshot's number, from 0). rgout_snapshot_dir
- * creates dir/RGOUT_SNAPSHOTS (its path in path) and, with clear, removes
- * the snap-*.xyz an earlier run left there. */
-#define RGOUT_SNAPSHOTS "snapshots"
-int rgout_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
-                       char *err, size_t len);
 
 /* analysis.json of roughgas analyse: what was analysed, then the cell-wise
  * keys of summary.json (Lambda_cell ... flatness_Omega). */

@@ -120,7 +120,7 @@ static int is_xyz_name(const char *name)
 static int find_configurations(const char *dir, path_list *l)
 {
     char snap[4200];
-    snprintf(snap, sizeof snap, "%s/%s", dir, RGOUT_SNAPSHOTS);
+    snprintf(snap, sizeof snap, "%s/%s", dir, RGXW_SNAPSHOTS);
     DIR *d = opendir(snap);
     if (d) {
         struct dirent *e;
@@ -525,7 +525,7 @@ int cli_analyse(int argc, char **argv)
         if (f > 0) {
             cli_error("%s: no configurations to analyse (no %s/*.xyz, no "
                       "final.xyz): run with --snapshot-every K",
-                      o.dir, RGOUT_SNAPSHOTS);
+                      o.dir, RGXW_SNAPSHOTS);
             goto done;
         }
     }

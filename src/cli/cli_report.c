@@ -18,6 +18,7 @@
 
 #include "analysis.h"
 #include "cli.h"
+#include "version.h"
 #include "cli_paper.h"
 #include "collide.h"
 #include "output.h"
@@ -316,7 +317,7 @@ static void vdf_asym(const paper_data *d, long N, int ie, int ib,
 /* the two files at once                                                  */
 
 typedef struct {
-    rg_atomic md, html;
+    rgd_file md, html;
     int in_list;
 } rep;
 
@@ -1166,12 +1167,12 @@ int paper_report(const char *out, const paper_cfg *c, char *err, size_t len)
     }
     rep r;
     memset(&r, 0, sizeof r);
-    if (rgout_open(&r.md, out, "report.md", err, len) != 0) {
+    if (rgd_open(&r.md, out, "report.md", err, len) != 0) {
         tsv_free(&d.t);
         return -1;
     }
-    if (rgout_open(&r.html, out, "report.html", err, len) != 0) {
-        rgout_abort(&r.md);
+    if (rgd_open(&r.html, out, "report.html", err, len) != 0) {
+        rgd_abort(&r.md);
         tsv_free(&d.t);
         return -1;
     }
@@ -1184,11 +1185,11 @@ int paper_report(const char *out, const paper_cfg *c, char *err, size_t len)
     report_body(&r, &d);
     fputs("</body></html>\n", r.html.f);
     tsv_free(&d.t);
-    if (rgout_commit(&r.md, err, len) != 0) {
-        rgout_abort(&r.html);
+    if (rgd_commit(&r.md, err, len) != 0) {
+        rgd_abort(&r.html);
         return -1;
     }
-    return rgout_commit(&r.html, err, len);
+    return rgd_commit(&r.html, err, len);
 }
 
 int cli_report(int argc, char **argv)

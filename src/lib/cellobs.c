@@ -15,7 +15,7 @@
 #include <string.h>
 
 #include "analysis.h"
-#include "output.h"
+#include "durable.h"
 #include "wire.h"
 
 #define MAXBLOCK 64
@@ -474,13 +474,13 @@ void rgco_result(const rgco *o, rgco_summary *res)
 static int write_hist(const char *dir, const char *name, const char *what,
                       const rga_hist *h, char *err, size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, dir, name, err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, dir, name, err, len) != 0) return -1;
     fprintf(a.f, "# %s: bin centre, probability density, count\n", what);
     for (int k = 0; h && k < h->nbin; k++)
         fprintf(a.f, "%.8g\t%.8g\t%.8g\n", rga_hist_center(h, k),
                 rga_hist_density(h, k), h->count[k]);
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 /* The VDFs of one vector: gnuplot index 0..3 = x, y, z, pooled. */
@@ -489,8 +489,8 @@ static int write_vdf(const rgco *o, const char *dir, const char *name,
                      char *err, size_t len)
 {
     rga_vdf3 *m = merged(o, blk, sc);
-    rg_atomic a;
-    if (rgout_open(&a, dir, name, err, len) != 0) {
+    rgd_file a;
+    if (rgd_open(&a, dir, name, err, len) != 0) {
         rga_vdf3_destroy(m);
         return -1;
     }
@@ -522,20 +522,20 @@ static int write_vdf(const rgco *o, const char *dir, const char *name,
         free(bins);
     }
     rga_vdf3_destroy(m);
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
 {
-    rg_atomic a;
+    rgd_file a;
     size_t n = o->n < o->cap ? o->n : o->cap;
-    if (rgout_open(&a, dir, "cell_series.tsv", err, len) != 0) return -1;
+    if (rgd_open(&a, dir, "cell_series.tsv", err, len) != 0) return -1;
     fprintf(a.f, "# cell-wise (%d^3 cells) series per sample\n"
                  "# t\tLambda\tT_cell\ttheta_cell\n", o->c.cells);
     for (size_t k = 0; k < n; k++)
         fprintf(a.f, "%.10g\t%.8g\t%.10g\t%.10g\n", o->t[k], o->lam[k], o->Tc[k],
                 o->thc[k]);
-    if (rgout_commit(&a, err, len) != 0) return -1;
+    if (rgd_commit(&a, err, len) != 0) return -1;
     if (write_hist(dir, "hist_cos2psi.tsv", "cos^2 Psi", o->cos2, err, len) ||
         write_hist(dir, "hist_cospsi.tsv", "cos Psi", o->cosp, err, len) ||
         write_hist(dir, "hist_phi.tsv", "local volume fraction of the cells",
@@ -550,7 +550,7 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
                   o->sO, err, len))
         return -1;
     /* the tail fits, block by block and merged */
-    if (rgout_open(&a, dir, "tailfit.tsv", err, len) != 0) return -1;
+    if (rgd_open(&a, dir, "tailfit.tsv", err, len) != 0) return -1;
     fprintf(a.f, "# stretched-exponential tail fits P = exp(-gamma |x|^alpha), "
                  "pooled components, range |x| >= 2 until counts < 20\n"
                  "# what\tblock\talpha\talpha_fit_err\tgamma\tx_lo\tx_hi\n");
@@ -573,7 +573,7 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
         }
     }
     free(bins);
-    if (rgout_commit(&a, err, len) != 0) return -1;
+    if (rgd_commit(&a, err, len) != 0) return -1;
     if (!o->corr || o->corr_n == 0) return 0;
     int nb = rga_corr_nbin(o->corr);
     rga_corr_bin *cb = malloc((size_t)nb * sizeof *cb),
@@ -586,7 +586,7 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
         snprintf(err, len, "cell observer: correlation result failed");
         return -1;
     }
-    if (rgout_open(&a, dir, "corr.tsv", err, len) != 0) {
+    if (rgd_open(&a, dir, "corr.tsv", err, len) != 0) {
         free(cb);
         free(cg);
         return -1;
@@ -610,5 +610,5 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
                 cg[k].G[1], cg[k].G[2], cg[k].Gn[0], cg[k].Gn[1], cg[k].Gn[2]);
     free(cg);
     free(cb);
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }

@@ -121,8 +121,8 @@ void paper_point_name(long N, const char *e, const char *beta, char *buf,
 static int cfg_write(const char *out, const paper_cfg *c, char *err,
                      size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, out, "paper.cfg", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, out, "paper.cfg", err, len) != 0) return -1;
     fprintf(a.f,
             "# roughgas paper settings (compared when the command is run "
             "again)\n");
@@ -136,7 +136,7 @@ static int cfg_write(const char *out, const paper_cfg *c, char *err,
     fprintf(a.f, "\n# not compared: the CPU time expected at the last start\n"
                  "expected_cpu %.6g\n",
             c->expected_cpu);
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 static int cfg_words(char *rest, char (*dst)[16], int max, int *n)
@@ -270,8 +270,8 @@ static void paper_point(const paper_cfg *c, int idx, long *N, const char **e,
 static int write_points(const char *out, const paper_cfg *c, char *err,
                         size_t len)
 {
-    rg_atomic a;
-    if (rgout_open(&a, out, "points.tsv", err, len) != 0) return -1;
+    rgd_file a;
+    if (rgd_open(&a, out, "points.tsv", err, len) != 0) return -1;
     fprintf(a.f, "# the grid of roughgas paper (a roughgas sweep table)\n"
                  "N\te\tbeta\twarmup\n");
     for (int p = 0; p < paper_npoints(c); p++) {
@@ -281,7 +281,7 @@ static int write_points(const char *out, const paper_cfg *c, char *err,
         fprintf(a.f, "%ld\t%s\t%s\t%.17g\n", N, e, b,
                 paper_point_warmup(c, atof(e), atof(b)));
     }
-    return rgout_commit(&a, err, len);
+    return rgd_commit(&a, err, len);
 }
 
 /* Collisions of the whole grid (binary collisions: cpp N / 2). */

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "version.h"
 #include "output.h"
 #include "sim.h"
 

@@ -30,16 +30,9 @@
 #include <stdint.h>
 
 #include "collide.h"
+#include "status.h"
 #include "vec.h"
 
-typedef enum {
-    RG_OK = 0,      /* success */
-    RG_END,         /* no further event exists (not an error) */
-    RG_ERR_PARAM,   /* a parameter out of range */
-    RG_ERR_DENSITY, /* the initialiser cannot reach this volume fraction */
-    RG_ERR_STATE,   /* an inconsistent state (overlap, NaN, outside the box) */
-    RG_ERR_NOMEM    /* out of memory */
-} rg_status;
 
 typedef struct {
     int N;           /* number of spheres, >= 2 */

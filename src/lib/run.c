@@ -9,7 +9,7 @@
 #include "run.h"
 
 #include "cellobs.h"
-#include "output.h"
+#include "xyzwrite.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -246,10 +246,10 @@ static int snapshot_write(rg_run *r, char *err, size_t len)
     char name[64];
     snprintf(name, sizeof name, "snap-%06zu.xyz",
              (r->nmeasured - 1) / (size_t)r->c.snapshot_every);
-    rgout_frame x = {r->N,      rgs_L(r->sim), r->r,         r->v,
+    rgxw_frame x = {r->N,      rgs_L(r->sim), r->r,         r->v,
                      r->w,      r->snap_t,     p->shear,     r->snap_delta,
                      p->e,      p->beta,       p->kappa};
-    return rgout_xyz_frame(r->snap_dir, name, &x, err, len);
+    return rgxw_frame_write(r->snap_dir, name, &x, err, len);
 }
 
 /* Take a sample at the current event: observables of the true gas. */
@@ -1125,11 +1125,11 @@ int rgrun_snapshots(rg_run *r, const char *dir, int fresh, char *err,
     char path[4200];
     if (r->c.snapshot_every == 0) {
         /* no snapshots: only those of an earlier run, if any, go */
-        snprintf(path, sizeof path, "%s/%s", dir, RGOUT_SNAPSHOTS);
+        snprintf(path, sizeof path, "%s/%s", dir, RGXW_SNAPSHOTS);
         struct stat sb;
         if (!fresh || stat(path, &sb) != 0) return 0;
     }
-    if (rgout_snapshot_dir(dir, fresh, path, sizeof path, err, len) != 0)
+    if (rgxw_snapshot_dir(dir, fresh, path, sizeof path, err, len) != 0)
         return -1;
     if (r->c.snapshot_every == 0) return 0;
     free(r->snap_dir);

@@ -25,6 +25,7 @@
 
 #include "checkpoint.h"
 #include "cli.h"
+#include "version.h"
 #include "cli_paper.h"
 #include "cli_sweep.h"
 #include "cli_opts.h"

@@ -1,0 +1,10 @@
+/*
+ * version.h - the version of roughgas, written into every output file, the
+ * checkpoint's header and --version.
+ */
+#ifndef RG_VERSION_H
+#define RG_VERSION_H
+
+#define RG_VERSION "0.2.0"
+
+#endif

@@ -1,0 +1,78 @@
+/*
+ * xyzwrite.c - extended XYZ files and the snapshot directory (see
+ * xyzwrite.h).
+ */
+#include "xyzwrite.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "durable.h"
+
+int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+                    char *err, size_t len)
+{
+    rgd_file a;
+    if (rgd_open(&a, dir, name, err, len) != 0) return -1;
+    double L = x->L;
+    fprintf(a.f, "%d\n", x->N);
+    fprintf(a.f,
+            "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
+            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
+            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
+            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
+            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, x->time, x->shear,
+            x->shear_offset, x->e, x->beta, x->kappa, x->N);
+    const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
+    for (int i = 0; i < x->N; i++)
+        fprintf(a.f,
+                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
+                r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
+                w[i].y, w[i].z);
+    return rgd_commit(&a, err, len);
+}
+
+int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                       char *err, size_t len)
+{
+    int n = snprintf(path, plen, "%s/%s", dir, RGXW_SNAPSHOTS);
+    if (n < 0 || (size_t)n >= plen) {
+        snprintf(err, len, "output path too long: %s/%s", dir, RGXW_SNAPSHOTS);
+        return -1;
+    }
+    struct stat sb;
+    if (mkdir(path, 0777) != 0 &&
+        (errno != EEXIST || stat(path, &sb) != 0 || !S_ISDIR(sb.st_mode))) {
+        snprintf(err, len, "cannot create the snapshot directory %s: %s",
+                 path, errno == EEXIST ? "it exists and is not a directory"
+                                       : strerror(errno));
+        return -1;
+    }
+    if (!clear) return 0;
+    DIR *d = opendir(path);
+    if (!d) {
+        snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
+        return -1;
+    }
+    struct dirent *e;
+    int bad = 0;
+    while (!bad && (e = readdir(d)) != NULL) {
+        size_t k = strlen(e->d_name);
+        if (strncmp(e->d_name, "snap-", 5) != 0 || k < 9 ||
+            strcmp(e->d_name + k - 4, ".xyz") != 0)
+            continue;
+        char f[4400];
+        snprintf(f, sizeof f, "%s/%s", path, e->d_name);
+        if (unlink(f) != 0 && errno != ENOENT) {
+            snprintf(err, len, "cannot remove the old snapshot %s: %s", f,
+                     strerror(errno));
+            bad = 1;
+        }
+    }
+    closedir(d);
+    return bad ? -1 : 0;
+}

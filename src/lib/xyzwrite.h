@@ -1,0 +1,33 @@
+/*
+ * xyzwrite.h - configurations as extended XYZ files (prefix rgxw_), the
+ * format OVITO and ASE read and xyzread.h reads back: one line per sphere
+ * with its species, position, lab velocity, spin and radius, the box and the
+ * run's parameters on the comment line. Each file is written durably
+ * (durable.h).
+ */
+#ifndef RG_XYZWRITE_H
+#define RG_XYZWRITE_H
+
+#include <stddef.h>
+
+#include "vec.h"
+
+/* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
+typedef struct {
+    int N;
+    double L;                 /* box side */
+    const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
+    double time, shear, shear_offset, e, beta, kappa; /* the comment line */
+} rgxw_frame;
+int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+                    char *err, size_t len);
+
+/* Saved configurations of a run: RGXW_SNAPSHOTS/snap-NNNNNN.xyz inside the
+ * run directory (NNNNNN the snapshot's number, from 0). rgxw_snapshot_dir
+ * creates dir/RGXW_SNAPSHOTS (its path in path) and, with clear, removes
+ * the snap-*.xyz an earlier run left there. */
+#define RGXW_SNAPSHOTS "snapshots"
+int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                       char *err, size_t len);
+
+#endif
