@@ -21,7 +21,7 @@
 
 #include "checkpoint.h"
 #include "cli.h"
-#include "cli_text.h"
+#include "json.h"
 #include "xyzread.h"
 
 static int nfail, nok;

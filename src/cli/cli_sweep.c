@@ -49,7 +49,8 @@
 #include "checkpoint.h"
 #include "cli.h"
 #include "cli_opts.h"
-#include "cli_text.h"
+#include "json.h"
+#include "sbuf.h"
 #include "init.h"
 #include "run.h"
 
