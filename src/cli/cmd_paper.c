@@ -28,31 +28,10 @@
 
 #include "cli.h"
 #include "cli_sweep.h"
-#include "output.h"
-#include "run.h"
-
-/* The paper's grid (Figs. 1b, 2, 4): beta = -0.999 where the paper uses it
- * (the perfectly smooth limit with e = 1 has nothing to dissipate). */
-static const char *const PAPER_E[] = {"1", "0.99", "0.9", "0.7", "0.5"};
-static const char *const PAPER_BETA[] = {"-0.999", "-0.75", "-0.5",
-                                         "-0.25",  "0",     "0.25",
-                                         "0.5",    "0.75",  "1"};
-#define NE (sizeof PAPER_E / sizeof *PAPER_E)
-#define NBETA (sizeof PAPER_BETA / sizeof *PAPER_BETA)
-
-static const char *const FIGURES[] = {"fig1a", "fig1b", "fig2", "fig3a",
-                                      "fig3b", "fig4",  "fig5"};
-#define NFIG (sizeof FIGURES / sizeof *FIGURES)
-
-/* Run lengths in collisions per particle. quick: the whole grid within 20
- * minutes on 2 cores; full: the paper's (snapshots "after 60000 collisions
- * per particle"). */
-typedef struct {
-    const char *name;
-    double warmup, collisions, warmup_cap;
-} paper_mode;
-static const paper_mode MODES[] = {{"quick", 200, 800, 2000},
-                                   {"full", 10000, 50000, 30000}};
+#include "cli_render.h"
+#include "durable.h"
+#include "paper.h"
+#include "sbuf.h"
 
 static void paper_help(FILE *f)
 {
@@ -100,224 +79,6 @@ static void paper_help(FILE *f)
             "interrupted ones resume from their checkpoints. `roughgas "
             "report DIR` writes\n"
             "the report again. See docs/paper.md.\n");
-}
-
-double paper_point_warmup(const paper_cfg *c, double e, double beta)
-{
-    double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
-    if (!(eps > 1e-12)) return c->warmup;
-    return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eps)));
-}
-
-void paper_point_name(long N, const char *e, const char *beta, char *buf,
-                      size_t len)
-{
-    snprintf(buf, len, "N%ld_e%s_beta%s", N, e, beta);
-}
-
-/* ---------------------------------------------------------------------- */
-/* paper.cfg                                                              */
-
-static int cfg_write(const char *out, const paper_cfg *c, char *err,
-                     size_t len)
-{
-    rgd_file a;
-    if (rgd_open(&a, out, "paper.cfg", err, len) != 0) return -1;
-    fprintf(a.f,
-            "# roughgas paper settings (compared when the command is run "
-            "again)\n");
-    fprintf(a.f, "mode %s\nN %ld\nNlo %ld\nNhi %ld\nwarmup %.17g\n",
-            c->mode, c->N, c->Nlo, c->Nhi, c->warmup);
-    fprintf(a.f, "warmup_cap %.17g\ncollisions %.17g\nseed %llu\nkappa %.17g\ne",
-            c->warmup_cap, c->collisions, c->seed, c->kappa);
-    for (int i = 0; i < c->ne; i++) fprintf(a.f, " %s", c->e[i]);
-    fprintf(a.f, "\nbeta");
-    for (int i = 0; i < c->nbeta; i++) fprintf(a.f, " %s", c->beta[i]);
-    fprintf(a.f, "\n# not compared: the CPU time expected at the last start\n"
-                 "expected_cpu %.6g\n",
-            c->expected_cpu);
-    return rgd_commit(&a, err, len);
-}
-
-static int cfg_words(char *rest, char (*dst)[16], int max, int *n)
-{
-    *n = 0;
-    for (char *tok = strtok(rest, " \t"); tok; tok = strtok(NULL, " \t")) {
-        if (*n == max || strlen(tok) >= 16) return -1;
-        snprintf(dst[(*n)++], 16, "%s", tok);
-    }
-    return *n > 0 ? 0 : -1;
-}
-
-int paper_cfg_read(const char *out, paper_cfg *c, char *err, size_t len)
-{
-    char path[4200], line[1024];
-    snprintf(path, sizeof path, "%s/paper.cfg", out);
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, len, "%.300s: %s (not a roughgas paper directory?)",
-                 path, strerror(errno));
-        return -1;
-    }
-    memset(c, 0, sizeof *c);
-    c->expected_cpu = NAN;
-    int seen = 0, bad = 0, ln = 0, badline = 0;
-    while (!bad && fgets(line, sizeof line, f)) {
-        ln++;
-        line[strcspn(line, "\r\n")] = '\0';
-        if (line[0] == '#' || line[0] == '\0') continue;
-        char *sp = strchr(line, ' ');
-        if (!sp) {
-            bad = 1;
-            badline = ln;
-            break;
-        }
-        *sp = '\0';
-        char *v = sp + 1;
-        double x = NAN;
-        int num = cli_parse_double(v, &x) == 0;
-        if (strcmp(line, "mode") == 0 && strlen(v) < sizeof c->mode) {
-            snprintf(c->mode, sizeof c->mode, "%s", v);
-            seen |= 1;
-        } else if (strcmp(line, "N") == 0 && num && x >= 2 && x <= 1e7) {
-            c->N = (long)x;
-            seen |= 2;
-        } else if (strcmp(line, "Nlo") == 0 && num && x >= 2 && x <= 1e7) {
-            c->Nlo = (long)x;
-            seen |= 4;
-        } else if (strcmp(line, "Nhi") == 0 && num && x >= 2 && x <= 1e7) {
-            c->Nhi = (long)x;
-            seen |= 8;
-        } else if (strcmp(line, "warmup") == 0 && num && x >= 0) {
-            c->warmup = x;
-            seen |= 16;
-        } else if (strcmp(line, "expected_cpu") == 0) {
-            c->expected_cpu = num ? x : (double)NAN;
-        } else if (strcmp(line, "warmup_cap") == 0 && num && x >= 0) {
-            c->warmup_cap = x;
-            seen |= 1024;
-        } else if (strcmp(line, "collisions") == 0 && num && x > 0) {
-            c->collisions = x;
-            seen |= 32;
-        } else if (strcmp(line, "seed") == 0 && num && x >= 0) {
-            c->seed = strtoull(v, NULL, 10);
-            seen |= 64;
-        } else if (strcmp(line, "kappa") == 0 && num && x > 0) {
-            c->kappa = x;
-            seen |= 128;
-        } else if (strcmp(line, "e") == 0 &&
-                   cfg_words(v, c->e, PAPER_MAX_E, &c->ne) == 0) {
-            seen |= 256;
-        } else if (strcmp(line, "beta") == 0 &&
-                   cfg_words(v, c->beta, PAPER_MAX_BETA, &c->nbeta) == 0) {
-            seen |= 512;
-        } else {
-            bad = 1;
-            badline = ln;
-        }
-    }
-    fclose(f);
-    if (bad || seen != 2047) {
-        if (bad)
-            snprintf(err, len, "%.300s:%d: a malformed or unknown setting",
-                     path, badline);
-        else
-            snprintf(err, len, "%.300s: a setting is missing", path);
-        return -1;
-    }
-    return 0;
-}
-
-/* The settings that must agree for a paper directory to be carried on. */
-static int cfg_same(const paper_cfg *a, const paper_cfg *b)
-{
-    if (a->N != b->N || a->Nlo != b->Nlo || a->Nhi != b->Nhi ||
-        a->warmup != b->warmup || a->warmup_cap != b->warmup_cap ||
-        a->collisions != b->collisions ||
-        a->seed != b->seed || a->kappa != b->kappa || a->ne != b->ne ||
-        a->nbeta != b->nbeta)
-        return 0;
-    for (int i = 0; i < a->ne; i++)
-        if (strcmp(a->e[i], b->e[i]) != 0) return 0;
-    for (int i = 0; i < a->nbeta; i++)
-        if (strcmp(a->beta[i], b->beta[i]) != 0) return 0;
-    return 1;
-}
-
-/* ---------------------------------------------------------------------- */
-/* the plan                                                               */
-
-/* Point idx of the grid, 0 <= idx < paper_npoints: the 2N runs at beta 0
- * first (the longest, so that the jobs finish together), then the N grid,
- * then N/2 at beta 0; the sweep table lists them in this order. */
-static int paper_npoints(const paper_cfg *c) { return c->ne * (c->nbeta + 2); }
-
-static void paper_point(const paper_cfg *c, int idx, long *N, const char **e,
-                        const char **beta)
-{
-    int grid = c->ne * c->nbeta;
-    if (idx < c->ne) {
-        *N = c->Nhi, *e = c->e[idx], *beta = "0";
-    } else if (idx < c->ne + grid) {
-        int j = idx - c->ne;
-        *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
-    } else {
-        *N = c->Nlo, *e = c->e[idx - c->ne - grid], *beta = "0";
-    }
-}
-
-/* The points as a sweep table. */
-static int write_points(const char *out, const paper_cfg *c, char *err,
-                        size_t len)
-{
-    rgd_file a;
-    if (rgd_open(&a, out, "points.tsv", err, len) != 0) return -1;
-    fprintf(a.f, "# the grid of roughgas paper (a roughgas sweep table)\n"
-                 "N\te\tbeta\twarmup\n");
-    for (int p = 0; p < paper_npoints(c); p++) {
-        long N;
-        const char *e, *b;
-        paper_point(c, p, &N, &e, &b);
-        fprintf(a.f, "%ld\t%s\t%s\t%.17g\n", N, e, b,
-                paper_point_warmup(c, atof(e), atof(b)));
-    }
-    return rgd_commit(&a, err, len);
-}
-
-/* Collisions of the whole grid (binary collisions: cpp N / 2). */
-static double grid_collisions(const paper_cfg *c)
-{
-    double sum = 0;
-    for (int p = 0; p < paper_npoints(c); p++) {
-        long N;
-        const char *e, *b;
-        paper_point(c, p, &N, &e, &b);
-        sum += (double)N * (paper_point_warmup(c, atof(e), atof(b)) + c->collisions);
-    }
-    return sum / 2.0;
-}
-
-/* Collisions per CPU second of this machine on the paper's system with the
- * cell-wise analysis on: a short measured run at N, e 0.9, beta 0. */
-static double calibrate(long N, double kappa)
-{
-    rg_run_config rc;
-    rgrun_config_default(&rc);
-    rc.p.N = (int)N;
-    rc.p.kappa = kappa;
-    rc.warmup = 2;
-    rc.collisions = 10;
-    rg_run *r = NULL;
-    char err[256];
-    double t0 = cli_cpu_seconds();
-    if (rgrun_create(&rc, &r, err, sizeof err) != RG_OK) return NAN;
-    rg_status st;
-    do st = rgrun_advance(r, 1u << 20);
-    while (st == RG_OK);
-    double cpu = cli_cpu_seconds() - t0;
-    double coll = rgrun_cpp(r) * (double)N / 2.0;
-    rgrun_destroy(r);
-    return st == RG_END && cpu > 0 ? coll / cpu : (double)NAN;
 }
 
 static long ncores(void)
@@ -405,7 +166,7 @@ static int gnuplot_one(const char *script, const char *vars, const char *log)
                : -1;
 }
 
-static int draw_figures(const char *out, const paper_cfg *c,
+static int draw_figures(const char *out, const rgp_cfg *c,
                         const char *plots, int quiet)
 {
     char figdir[4200], log[4300], elist[400] = "", blist[600] = "";
@@ -424,11 +185,11 @@ static int draw_figures(const char *out, const paper_cfg *c,
                  i ? " " : "", c->beta[i]);
     static const char *const FMT[] = {"png", "svg"};
     int failed = 0;
-    for (size_t f = 0; f < NFIG; f++) {
+    for (size_t f = 0; f < (size_t)RGP_NFIG; f++) {
         for (int k = 0; k < 2; k++) {
             char script[4300], vars[16384], tmp[4400], fin[4400];
-            snprintf(script, sizeof script, "%s/%s.gp", plots, FIGURES[f]);
-            snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, FIGURES[f]);
+            snprintf(script, sizeof script, "%s/%s.gp", plots, RGP_FIGURES[f].name);
+            snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, RGP_FIGURES[f].name);
             snprintf(vars, sizeof vars,
                      "plots='%s'; runs='%s/runs'; table='%s/table.tsv'; "
                      "outbase='%s'; fmt='%s'; N=%ld; Nlo=%ld; Nhi=%ld; "
@@ -437,7 +198,7 @@ static int draw_figures(const char *out, const paper_cfg *c,
                      c->kappa, elist, blist);
             char made[4500];
             snprintf(made, sizeof made, "%s.%s", tmp, FMT[k]);
-            snprintf(fin, sizeof fin, "%s/%s.%s", figdir, FIGURES[f], FMT[k]);
+            snprintf(fin, sizeof fin, "%s/%s.%s", figdir, RGP_FIGURES[f].name, FMT[k]);
             if (gnuplot_one(script, vars, log) != 0 ||
                 rename(made, fin) != 0) {
                 unlink(made);
@@ -448,8 +209,8 @@ static int draw_figures(const char *out, const paper_cfg *c,
         }
     }
     if (!failed && !quiet)
-        fprintf(stderr, "roughgas paper: %zu figures in %s (PNG and SVG)\n",
-                NFIG, figdir);
+        fprintf(stderr, "roughgas paper: %d figures in %s (PNG and SVG)\n",
+                RGP_NFIG, figdir);
     if (!failed) unlink(log);
     return failed ? -1 : 0;
 }
@@ -480,7 +241,7 @@ static int take_double(int argc, char **argv, int *a, const char *name,
 
 int cli_paper(int argc, char **argv)
 {
-    const paper_mode *mode = &MODES[0];
+    const rgp_mode *mode = &RGP_MODES[0];
     const char *out = NULL, *plots_given = NULL, *shard = NULL;
     long shard_k = 1, shard_m = 1;
     double N = 8000, warmup = NAN, collisions = NAN, seed = 1, jobs = 0;
@@ -492,10 +253,10 @@ int cli_paper(int argc, char **argv)
             paper_help(stdout);
             return 0;
         } else if (strcmp(s, "--quick") == 0) {
-            mode = &MODES[0];
+            mode = &RGP_MODES[0];
             modes_given++;
         } else if (strcmp(s, "--full") == 0) {
-            mode = &MODES[1];
+            mode = &RGP_MODES[1];
             modes_given++;
         } else if (strcmp(s, "--dry-run") == 0) {
             dry = 1;
@@ -549,24 +310,9 @@ int cli_paper(int argc, char **argv)
                   "whole numbers");
         return 2;
     }
-    paper_cfg c;
-    memset(&c, 0, sizeof c);
-    c.N = (long)N;
-    c.Nlo = c.N / 2;
-    c.Nhi = 2 * c.N;
-    c.warmup = isfinite(warmup) ? warmup : mode->warmup;
-    c.warmup_cap = fmax(mode->warmup_cap, c.warmup);
-    c.collisions = isfinite(collisions) ? collisions : mode->collisions;
-    c.seed = (unsigned long long)seed;
-    c.kappa = 0.4;
-    int custom = c.N != 8000 || c.warmup != mode->warmup ||
-                 c.collisions != mode->collisions;
-    snprintf(c.mode, sizeof c.mode, "%s", custom ? "custom" : mode->name);
-    c.ne = (int)NE;
-    c.nbeta = (int)NBETA;
-    for (size_t i = 0; i < NE; i++) snprintf(c.e[i], 16, "%s", PAPER_E[i]);
-    for (size_t i = 0; i < NBETA; i++)
-        snprintf(c.beta[i], 16, "%s", PAPER_BETA[i]);
+    rgp_cfg c;
+    rgp_cfg_init(&c, mode, (long)N, warmup, collisions,
+                 (unsigned long long)seed);
 
     char defout[64];
     snprintf(defout, sizeof defout, "roughgas-paper-%s", mode->name);
@@ -594,12 +340,12 @@ int cli_paper(int argc, char **argv)
     char cfgpath[4200];
     snprintf(cfgpath, sizeof cfgpath, "%s/paper.cfg", out);
     if (access(cfgpath, F_OK) == 0) {
-        paper_cfg old;
-        if (paper_cfg_read(out, &old, err, sizeof err) != 0) {
+        rgp_cfg old;
+        if (rgp_cfg_read(out, &old, err, sizeof err) != RG_OK) {
             cli_error("paper: %s", err);
             return 2;
         }
-        if (!cfg_same(&old, &c)) {
+        if (!rgp_cfg_same(&old, &c)) {
             cli_error("paper: %s holds a paper run with other settings (N "
                       "%ld, %g + %g collisions per particle, seed %llu): "
                       "give the same options, or another --out",
@@ -618,9 +364,9 @@ int cli_paper(int argc, char **argv)
     }
     long cores = ncores();
     long njobs = jobs > 0 ? (long)jobs : cores;
-    int npoint = paper_npoints(&c);
-    double rate = calibrate(c.N, c.kappa);
-    double coll = grid_collisions(&c);
+    int npoint = rgp_npoints(&c);
+    double rate = rgp_calibrate(c.N, c.kappa, cli_cpu_seconds);
+    double coll = rgp_grid_collisions(&c);
     double cpu_est = coll / rate;
     c.expected_cpu = cpu_est;
     double par = (double)(njobs < npoint ? njobs : npoint);
@@ -651,8 +397,17 @@ int cli_paper(int argc, char **argv)
         return 2;
     }
 
-    if (cfg_write(out, &c, err, sizeof err) != 0 ||
-        write_points(out, &c, err, sizeof err) != 0) {
+    sbuf pts = {NULL, 0, 0, 0};
+    rgp_points_text(&c, &pts);
+    char ppath[4200];
+    snprintf(ppath, sizeof ppath, "%s/points.tsv", out);
+    rg_status wst = rgp_cfg_write(out, &c, err, sizeof err);
+    if (wst == RG_OK)
+        wst = pts.oom ? RG_ERR_NOMEM
+                      : rgd_write(ppath, pts.s, pts.n, err, sizeof err);
+    if (wst == RG_ERR_NOMEM && pts.oom) snprintf(err, sizeof err, "out of memory");
+    sb_free(&pts);
+    if (wst != RG_OK) {
         cli_error("paper: %s", err);
         return 1;
     }
@@ -686,8 +441,8 @@ int cli_paper(int argc, char **argv)
         long Np;
         const char *e, *b;
         char name[128], path[4400];
-        paper_point(&c, p, &Np, &e, &b);
-        paper_point_name(Np, e, b, name, sizeof name);
+        rgp_point(&c, p, &Np, &e, &b);
+        rgp_point_name(Np, e, b, name, sizeof name);
         snprintf(path, sizeof path, "%s/%s/summary.json", runs, name);
         missing += access(path, F_OK) != 0;
     }
@@ -730,7 +485,7 @@ int cli_paper(int argc, char **argv)
     }
 
     int figs = draw_figures(out, &c, plots, quiet);
-    int rep_rc = paper_report(out, &c, err, sizeof err);
+    rg_status rep_rc = cli_render_report(out, &c, err, sizeof err);
     close(lfd);
     if (rep_rc != 0) {
         cli_error("paper: %s", err);

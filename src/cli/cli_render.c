@@ -1,0 +1,367 @@
+/*
+ * cli_render.c - report.md and report.html of a paper directory (see
+ * cli_render.h): the claims table of the library (claims.h) and every
+ * point's numbers, set as Markdown and HTML at once.
+ */
+#include "cli_render.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "claims.h"
+#include "cli.h"
+#include "collide.h"
+#include "durable.h"
+#include "paperdata.h"
+#include "version.h"
+
+/* ---------------------------------------------------------------------- */
+/* the two files at once                                                  */
+
+typedef struct {
+    rgd_file md, html;
+    int in_list;
+} rep;
+
+static void html_esc(FILE *f, const char *s)
+{
+    for (; *s; s++) {
+        if (*s == '<') fputs("&lt;", f);
+        else if (*s == '>') fputs("&gt;", f);
+        else if (*s == '&') fputs("&amp;", f);
+        else fputc(*s, f);
+    }
+}
+
+static void rep_end_list(rep *r)
+{
+    if (r->in_list) {
+        fputs("\n", r->md.f);
+        fputs("</ul>\n", r->html.f);
+        r->in_list = 0;
+    }
+}
+
+static void rep_h(rep *r, int level, const char *text)
+{
+    rep_end_list(r);
+    for (int i = 0; i < level; i++) fputc('#', r->md.f);
+    fprintf(r->md.f, " %s\n\n", text);
+    fprintf(r->html.f, "<h%d>", level);
+    html_esc(r->html.f, text);
+    fprintf(r->html.f, "</h%d>\n", level);
+}
+
+/* A paragraph (li = 0) or a list item (li = 1) of printf-formatted text. */
+static void rep_vtext(rep *r, int li, const char *fmt, va_list ap)
+{
+    char buf[8192];
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    if (!li) {
+        rep_end_list(r);
+    } else if (!r->in_list) {
+        fputs("<ul>\n", r->html.f);
+        r->in_list = 1;
+    }
+    fprintf(r->md.f, li ? "- %s\n" : "%s\n\n", buf);
+    fputs(li ? "<li>" : "<p>", r->html.f);
+    html_esc(r->html.f, buf);
+    fputs(li ? "</li>\n" : "</p>\n", r->html.f);
+}
+
+static void rep_p(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void rep_p(rep *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    rep_vtext(r, 0, fmt, ap);
+    va_end(ap);
+}
+
+static void rep_li(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void rep_li(rep *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    rep_vtext(r, 1, fmt, ap);
+    va_end(ap);
+}
+
+static void rep_code(rep *r, const char *text)
+{
+    rep_end_list(r);
+    fprintf(r->md.f, "    %s\n\n", text);
+    fputs("<pre>", r->html.f);
+    html_esc(r->html.f, text);
+    fputs("</pre>\n", r->html.f);
+}
+
+static void rep_row(rep *r, int head, int n, const char *const *cells)
+{
+    rep_end_list(r);
+    fputs("|", r->md.f);
+    for (int k = 0; k < n; k++) fprintf(r->md.f, " %s |", cells[k]);
+    fputs("\n", r->md.f);
+    if (head) {
+        fputs("|", r->md.f);
+        for (int k = 0; k < n; k++) fputs("---|", r->md.f);
+        fputs("\n", r->md.f);
+        fputs("<table>\n", r->html.f);
+    }
+    fputs("<tr>", r->html.f);
+    for (int k = 0; k < n; k++) {
+        fputs(head ? "<th>" : "<td>", r->html.f);
+        html_esc(r->html.f, cells[k]);
+        fputs(head ? "</th>" : "</td>", r->html.f);
+    }
+    fputs("</tr>\n", r->html.f);
+}
+
+static void rep_table_end(rep *r)
+{
+    fputs("\n", r->md.f);
+    fputs("</table>\n", r->html.f);
+}
+
+static void rep_img(rep *r, const char *src, const char *caption)
+{
+    rep_end_list(r);
+    fprintf(r->md.f, "![%s](%s)\n\n*%s*\n\n", caption, src, caption);
+    fprintf(r->html.f, "<figure><img src=\"%s\" alt=\"", src);
+    html_esc(r->html.f, caption);
+    fputs("\" style=\"max-width:100%\"><figcaption>", r->html.f);
+    html_esc(r->html.f, caption);
+    fputs("</figcaption></figure>\n", r->html.f);
+}
+
+
+/* ---------------------------------------------------------------------- */
+/* the claims                                                             */
+
+static void claims(rep *r, const rgpd *d)
+{
+    const char *head[4] = {"claim of the paper", "paper", "roughgas",
+                           "verdict"};
+    char rules[1024];
+    rep_h(r, 2, "Claims of the paper beside our measurements");
+    rgcl_rules_text(d->c, rules, sizeof rules);
+    rep_p(r, "%s", rules);
+    rep_row(r, 1, 4, head);
+    for (size_t k = 0; k < rgcl_count(); k++) {
+        rgcl_row row;
+        if (!rgcl_evaluate(k, d, &row)) continue;
+        const char *cells[4] = {row.claim, row.paper, row.ours, row.verdict};
+        rep_row(r, 0, 4, cells);
+    }
+    rep_table_end(r);
+}
+
+/* ---------------------------------------------------------------------- */
+/* the report                                                             */
+
+static void points_table(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    const char *head[10] = {"e",       "β",      "warm-up",
+                            "⟨Λ⟩ (cell-wise)", "θ/(θ+T)", "theory",
+                            "α_C",     "α_Ω",    "flatness C, Ω",
+                            "steady"};
+    rep_row(r, 1, 10, head);
+    for (int s = 0; s < 3; s++)
+        for (int ie = 0; ie < c->ne; ie++)
+            for (int k = 0; k < c->nbeta; k++) {
+                long M = s == 0 ? c->N : s == 1 ? c->Nlo : c->Nhi;
+                if (s && strcmp(c->beta[k], "0") != 0) continue;
+                char b0[48], b1[64], b2[64], b3[32], b4[64], b5[64], b6[48],
+                    b7[16];
+                snprintf(b0, sizeof b0, "%s%s", c->beta[k],
+                         s ? (s == 1 ? " (N/2)" : " (2N)") : "");
+                rgcl_pm(b1, sizeof b1, rgpd_val(d, M, ie, k, "Lambda_cell"),
+                   rgpd_val(d, M, ie, k, "Lambda_cell_err"));
+                double rr = rgpd_val(d, M, ie, k, "theta_over_T_cell");
+                rgcl_pm(b2, sizeof b2, rgcl_frac(rr),
+                   rgcl_frac_err(rr, rgpd_val(d, M, ie, k, "theta_over_T_cell_err")));
+                snprintf(b3, sizeof b3, "%.4g",
+                         rgcl_frac(rgc_theta_over_T_theory(c->kappa,
+                                                         rgtsv_num(c->beta[k]))));
+                rgcl_pm(b4, sizeof b4, rgpd_val(d, M, ie, k, "alpha_C"),
+                   rgpd_val(d, M, ie, k, "alpha_C_err"));
+                rgcl_pm(b5, sizeof b5, rgpd_val(d, M, ie, k, "alpha_Omega"),
+                   rgpd_val(d, M, ie, k, "alpha_Omega_err"));
+                snprintf(b6, sizeof b6, "%.3f, %.3f",
+                         rgpd_val(d, M, ie, k, "flatness_C"),
+                         rgpd_val(d, M, ie, k, "flatness_Omega"));
+                int st = rgpd_steady(d, M, ie, k);
+                snprintf(b7, sizeof b7, "%s",
+                         st == 1 ? "yes" : st == 0 ? "no" : "n/a");
+                char bw[32];
+                snprintf(bw, sizeof bw, "%g", rgpd_val(d, M, ie, k, "warmup"));
+                const char *cells[10] = {c->e[ie], b0, bw, b1, b2,
+                                         b3,       b4, b5, b6, b7};
+                rep_row(r, 0, 10, cells);
+            }
+    rep_table_end(r);
+}
+
+
+static void figures(rep *r)
+{
+    rep_h(r, 2, "Figures");
+    for (size_t i = 0; i < RGP_NFIG; i++) {
+        char src[64];
+        snprintf(src, sizeof src, "figures/%s.png", RGP_FIGURES[i].name);
+        rep_img(r, src, RGP_FIGURES[i].caption);
+    }
+}
+
+static int report_body(rep *r, const rgpd *d)
+{
+    double cpu_estimate = d->c->expected_cpu;
+    const rgp_cfg *c = d->c;
+    /* run statistics from the table */
+    double cpu = 0, coll = 0, samples = NAN;
+    int n = 0, nsteady = 0;
+    char nonsteady[2048] = "";
+    int kp = rgtsv_col(&d->t, "point"), kc = rgtsv_col(&d->t, "cpu_seconds"),
+        kn = rgtsv_col(&d->t, "collisions"), ks = rgtsv_col(&d->t, "steady"),
+        km = rgtsv_col(&d->t, "samples"), kst = rgtsv_col(&d->t, "state");
+    for (size_t row = 0; row < d->t.nrow; row++) {
+        char **x = rgtsv_row(&d->t, row);
+        if (kp < 0 || !x[kp]) continue;
+        n++;
+        if (kc >= 0 && x[kc]) cpu += rgtsv_num(x[kc]);
+        if (kn >= 0 && x[kn]) coll += rgtsv_num(x[kn]);
+        if (km >= 0 && x[km] && !isfinite(samples)) samples = rgtsv_num(x[km]);
+        if (ks >= 0 && x[ks] && strcmp(x[ks], "true") == 0) nsteady++;
+        else if (strlen(nonsteady) < sizeof nonsteady - 200)
+            snprintf(nonsteady + strlen(nonsteady),
+                     sizeof nonsteady - strlen(nonsteady), "%s%s (%s)",
+                     nonsteady[0] ? ", " : "", x[kp],
+                     kst >= 0 && x[kst] ? x[kst] : "?");
+    }
+    time_t now = time(NULL);
+    char date[64];
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
+
+    rep_h(r, 1, "Gayen & Alam (2008) reproduced with roughgas");
+    rep_p(r,
+          "Orientational correlation and velocity distributions in uniform "
+          "shear flow of a dilute granular gas, Phys. Rev. Lett. 100 (2008): "
+          "every figure redrawn from our own runs, and each claim set beside "
+          "what we measured. Written by roughgas %s on %s from the paper "
+          "directory %s.",
+          RG_VERSION, date, d->out);
+    rep_h(r, 2, "What was run");
+    rep_li(r, "Mode --%s: %d runs (e in {%s%s}, %d values of β from %s to %s, "
+              "N = %ld; N = %ld and %ld at β = 0), φ = 0.01, κ = %g, shear "
+              "rate 1, Lees-Edwards boundaries, seed %llu.",
+           c->mode, n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
+           c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, c->kappa,
+           c->seed);
+    rep_li(r, "Each run: at least %g collisions per particle of warm-up "
+              "(max(%g, 5/ε) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 being "
+              "the fraction of the energy dissipated per collision per "
+              "particle, so that weakly dissipative points get the time to "
+              "relax), then %g measured, with a sample every collision per "
+              "particle (%g samples); the paper's runs are tens of thousands "
+              "of collisions per particle (--full: %s).",
+           c->warmup, c->warmup, c->warmup_cap, c->collisions, samples,
+           strcmp(c->mode, "full") == 0 ? "this report" : "10000 + 50000");
+    char t1[32], t2[32];
+    cli_format_hms(cpu, t1, sizeof t1);
+    cli_format_hms(cpu_estimate, t2, sizeof t2);
+    rep_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
+              "start: %s).",
+           coll, t1, isfinite(cpu_estimate) ? t2 : "not recorded");
+    rep_li(r, "Cell-wise statistics as in the paper: peculiar velocities "
+              "relative to the means of their own cell of a grid of n³ cells "
+              "(n = round((N/8)^(1/3)), 10³ at N = 8000).");
+    rep_li(r, "%d of %d runs reached a steady state.%s%s", nsteady, n,
+           nonsteady[0] ? " Not steady: " : "", nonsteady);
+    rep_p(r, "With e = 1 and β = 1 nothing dissipates, so the sheared gas "
+             "heats up without bound (physics.md): its numbers describe a "
+             "heating gas, not a steady state. Near β = −1 with e close to 1 "
+             "the dissipation is so weak that short runs may not reach a "
+             "steady state either; the table below says which did.");
+    claims(r, d);
+    rep_h(r, 2, "Every point");
+    rep_p(r, "θ/(θ+T) from the cell-wise temperatures; theory from θ/T = "
+             "κ(1+β)/(1+2κ−β) (Lun 1991, Huthmann & Zippelius 1997). Flatness "
+             "⟨x⁴⟩/⟨x²⟩² of the pooled components (3 for a Gaussian).");
+    points_table(r, d);
+    rep_h(r, 2, "Notes on the comparison");
+    rep_li(r, "Tail exponents depend on the range fitted. Ours: P = "
+              "exp(−γ|x|^α) by Poisson maximum likelihood on |x| ≥ 2 up to "
+              "the last bin with at least 20 counts, pooled components "
+              "(tailfit.tsv of each run gives the range); a longer run "
+              "reaches further into the tail. The paper does not state its "
+              "range, so the (A, B) fits can differ for that reason alone.");
+    rep_li(r, "The cell-wise measurement (about ten particles a cell, as in "
+              "the paper) makes even a Gaussian gas give α slightly below 2 "
+              "and a flatness slightly above 3; the Gaussian claims are "
+              "judged against such a reference, not against 2.");
+    rep_li(r, "θ/(θ+T) is compared with the Maxwellian closure of Lun (1991) "
+              "and Huthmann & Zippelius (1997), which ignores the "
+              "anisotropy of the sheared gas; a difference of a few per "
+              "cent is what that closure leaves.");
+    rep_li(r, "G_CC^xx uses velocities relative to the imposed profile: "
+              "relative to their own cell's mean they sum to zero in each "
+              "cell and correlate negatively out to a cell width (corr.tsv "
+              "keeps both).");
+    figures(r);
+    rep_h(r, 2, "Reproduce");
+    char cmd[4400], seed[40] = "";
+    if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
+    if (strcmp(c->mode, "custom") == 0)
+        snprintf(cmd, sizeof cmd,
+                 "build/roughgas paper --N %ld --warmup %g --collisions "
+                 "%g%s --out %s",
+                 c->N, c->warmup, c->collisions, seed, d->out);
+    else
+        snprintf(cmd, sizeof cmd, "build/roughgas paper --%s%s --out %s",
+                 c->mode, seed, d->out);
+    rep_code(r, cmd);
+    rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
+             "writes this report again; the gnuplot scripts are in plots/ "
+             "(see plots/README.md).",
+          d->out);
+    rep_end_list(r);
+    return 0;
+}
+
+rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
+                            size_t len)
+{
+    rgpd d;
+    rg_status st = rgpd_open(&d, out, c, err, len);
+    if (st != RG_OK) return st;
+    rep r;
+    memset(&r, 0, sizeof r);
+    if ((st = rgd_open(&r.md, out, "report.md", err, len)) != RG_OK) {
+        rgpd_close(&d);
+        return st;
+    }
+    if ((st = rgd_open(&r.html, out, "report.html", err, len)) != RG_OK) {
+        rgd_abort(&r.md);
+        rgpd_close(&d);
+        return st;
+    }
+    fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Gayen "
+          "&amp; Alam (2008) reproduced with roughgas</title>\n<style>body{"
+          "font-family:sans-serif;max-width:70em;margin:auto}table{border-"
+          "collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;"
+          "vertical-align:top}</style></head><body>\n",
+          r.html.f);
+    report_body(&r, &d);
+    fputs("</body></html>\n", r.html.f);
+    rgpd_close(&d);
+    if ((st = rgd_commit(&r.md, err, len)) != RG_OK) {
+        rgd_abort(&r.html);
+        return st;
+    }
+    return rgd_commit(&r.html, err, len);
+}

@@ -1,0 +1,293 @@
+/*
+ * paper.c - the study of Gayen & Alam (2008) as data (see paper.h).
+ */
+#include "paper.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "durable.h"
+#include "run.h"
+#include "tsv.h"
+
+/* The paper's grid (Figs. 1b, 2, 4): beta = -0.999 where the paper uses it
+ * (the perfectly smooth limit with e = 1 has nothing to dissipate). */
+static const char *const PAPER_E[] = {"1", "0.99", "0.9", "0.7", "0.5"};
+static const char *const PAPER_BETA[] = {"-0.999", "-0.75", "-0.5",
+                                         "-0.25",  "0",     "0.25",
+                                         "0.5",    "0.75",  "1"};
+#define NE (sizeof PAPER_E / sizeof *PAPER_E)
+#define NBETA (sizeof PAPER_BETA / sizeof *PAPER_BETA)
+
+const rgp_mode RGP_MODES[2] = {{"quick", 200, 800, 2000},
+                               {"full", 10000, 50000, 30000}};
+
+const rgp_figure RGP_FIGURES[RGP_NFIG] = {
+    {"fig1a", "Fig. 1a: Λ(t) = ⟨cos²Ψ⟩ at β = 0 for e = 1 and 0.5; insets "
+              "P(cos²Ψ) and P(cosΨ)"},
+    {"fig1b", "Fig. 1b: ⟨cos²Ψ⟩ against β for each e, with 1/3 and the "
+              "N/2 and 2N points at β = 0"},
+    {"fig2", "Fig. 2: distributions of the local volume fraction and of "
+             "θ at β = 0; θ/(θ+T) against β with theory; xy and yz "
+             "snapshots at e = 0.5"},
+    {"fig3a", "Fig. 3a: VDFs at β = −0.999 for e = 0.99 and 0.5 "
+              "(translational main, rotational inset, ΔP inset)"},
+    {"fig3b", "Fig. 3b: VDFs at β = 0 (rotational Ω_z main, translational "
+              "C_x inset, ΔP inset)"},
+    {"fig4", "Fig. 4: tail exponents α_C (main) and α_Ω (inset) against "
+             "β for each e"},
+    {"fig5", "Fig. 5: spatial velocity correlation G_CC^xx(r/d) at β = 0 "
+             "(main) and β = −0.999 (inset)"}};
+
+void rgp_cfg_init(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
+                  double collisions, unsigned long long seed)
+{
+    memset(c, 0, sizeof *c);
+    c->N = N;
+    c->Nlo = N / 2;
+    c->Nhi = 2 * N;
+    c->warmup = isfinite(warmup) ? warmup : m->warmup;
+    c->warmup_cap = fmax(m->warmup_cap, c->warmup);
+    c->collisions = isfinite(collisions) ? collisions : m->collisions;
+    c->seed = seed;
+    c->kappa = RGP_KAPPA;
+    c->expected_cpu = NAN;
+    int custom = c->N != RGP_N || c->warmup != m->warmup ||
+                 c->collisions != m->collisions;
+    snprintf(c->mode, sizeof c->mode, "%s", custom ? "custom" : m->name);
+    c->ne = (int)NE;
+    c->nbeta = (int)NBETA;
+    for (size_t i = 0; i < NE; i++) snprintf(c->e[i], 16, "%s", PAPER_E[i]);
+    for (size_t i = 0; i < NBETA; i++)
+        snprintf(c->beta[i], 16, "%s", PAPER_BETA[i]);
+}
+
+double rgp_point_warmup(const rgp_cfg *c, double e, double beta)
+{
+    double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
+    if (!(eps > 1e-12)) return c->warmup;
+    return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eps)));
+}
+
+void rgp_point_name(long N, const char *e, const char *beta, char *buf,
+                    size_t len)
+{
+    snprintf(buf, len, "N%ld_e%s_beta%s", N, e, beta);
+}
+
+int rgp_npoints(const rgp_cfg *c) { return c->ne * (c->nbeta + 2); }
+
+void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
+               const char **beta)
+{
+    int grid = c->ne * c->nbeta;
+    if (idx < c->ne) {
+        *N = c->Nhi, *e = c->e[idx], *beta = "0";
+    } else if (idx < c->ne + grid) {
+        int j = idx - c->ne;
+        *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
+    } else {
+        *N = c->Nlo, *e = c->e[idx - c->ne - grid], *beta = "0";
+    }
+}
+
+double rgp_grid_collisions(const rgp_cfg *c)
+{
+    double sum = 0;
+    for (int p = 0; p < rgp_npoints(c); p++) {
+        long N;
+        const char *e, *b;
+        rgp_point(c, p, &N, &e, &b);
+        sum += (double)N * (rgp_point_warmup(c, atof(e), atof(b)) + c->collisions);
+    }
+    return sum / 2.0;
+}
+
+void rgp_points_text(const rgp_cfg *c, sbuf *b)
+{
+    sb_puts(b, "# the grid of roughgas paper (a roughgas sweep table)\n"
+               "N\te\tbeta\twarmup\n");
+    for (int p = 0; p < rgp_npoints(c); p++) {
+        long N;
+        const char *e, *be;
+        rgp_point(c, p, &N, &e, &be);
+        sb_printf(b, "%ld\t%s\t%s\t%.17g\n", N, e, be,
+                  rgp_point_warmup(c, atof(e), atof(be)));
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+/* paper.cfg                                                              */
+
+rg_status rgp_cfg_write(const char *out, const rgp_cfg *c, char *err,
+                        size_t len)
+{
+    sbuf b = {NULL, 0, 0, 0};
+    sb_puts(&b, "# roughgas paper settings (compared when the command is run "
+                "again)\n");
+    sb_printf(&b, "mode %s\nN %ld\nNlo %ld\nNhi %ld\nwarmup %.17g\n", c->mode,
+              c->N, c->Nlo, c->Nhi, c->warmup);
+    sb_printf(&b, "warmup_cap %.17g\ncollisions %.17g\nseed %llu\nkappa %.17g\ne",
+              c->warmup_cap, c->collisions, c->seed, c->kappa);
+    for (int i = 0; i < c->ne; i++) sb_printf(&b, " %s", c->e[i]);
+    sb_puts(&b, "\nbeta");
+    for (int i = 0; i < c->nbeta; i++) sb_printf(&b, " %s", c->beta[i]);
+    sb_printf(&b, "\n# not compared: the CPU time expected at the last start\n"
+                  "expected_cpu %.6g\n",
+              c->expected_cpu);
+    if (b.oom) {
+        sb_free(&b);
+        snprintf(err, len, "out of memory");
+        return RG_ERR_NOMEM;
+    }
+    char path[RGD_PATH];
+    snprintf(path, sizeof path, "%s/paper.cfg", out);
+    rg_status st = rgd_write(path, b.s, b.n, err, len);
+    sb_free(&b);
+    return st;
+}
+
+/* A whole string as a finite number. */
+static int parse_num(const char *s, double *out)
+{
+    *out = rgtsv_num(s);
+    return isfinite(*out) ? 0 : -1;
+}
+
+/* Blank-separated words of rest into dst (each shorter than 16 bytes, at
+ * most max); 0, or -1 when there are none, too many or too long ones. */
+static int cfg_words(char *rest, char (*dst)[16], int max, int *n)
+{
+    *n = 0;
+    char *p = rest;
+    for (;;) {
+        p += strspn(p, " \t");
+        if (!*p) break;
+        size_t k = strcspn(p, " \t");
+        if (*n == max || k >= 16) return -1;
+        memcpy(dst[*n], p, k);
+        dst[(*n)++][k] = '\0';
+        p += k;
+    }
+    return *n > 0 ? 0 : -1;
+}
+
+rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
+{
+    char path[RGD_PATH], *text = NULL, rderr[512];
+    size_t n;
+    snprintf(path, sizeof path, "%s/paper.cfg", out);
+    rg_status st = rgd_read(path, 1u << 20, &text, &n, rderr, sizeof rderr);
+    if (st != RG_OK) {
+        snprintf(err, len, "%.400s (not a roughgas paper directory?)", rderr);
+        return st;
+    }
+    memset(c, 0, sizeof *c);
+    c->expected_cpu = NAN;
+    int seen = 0, bad = 0, ln = 0;
+    for (char *line = text, *next; !bad && line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        ln++;
+        line[strcspn(line, "\r")] = '\0';
+        if (line[0] == '#' || line[0] == '\0') continue;
+        char *sp = strchr(line, ' ');
+        if (!sp) {
+            bad = 1;
+            break;
+        }
+        *sp = '\0';
+        char *v = sp + 1;
+        double x = NAN;
+        int num = parse_num(v, &x) == 0;
+        if (strcmp(line, "mode") == 0 && strlen(v) < sizeof c->mode) {
+            snprintf(c->mode, sizeof c->mode, "%s", v);
+            seen |= 1;
+        } else if (strcmp(line, "N") == 0 && num && x >= 2 && x <= 1e7) {
+            c->N = (long)x;
+            seen |= 2;
+        } else if (strcmp(line, "Nlo") == 0 && num && x >= 2 && x <= 1e7) {
+            c->Nlo = (long)x;
+            seen |= 4;
+        } else if (strcmp(line, "Nhi") == 0 && num && x >= 2 && x <= 1e7) {
+            c->Nhi = (long)x;
+            seen |= 8;
+        } else if (strcmp(line, "warmup") == 0 && num && x >= 0) {
+            c->warmup = x;
+            seen |= 16;
+        } else if (strcmp(line, "expected_cpu") == 0) {
+            c->expected_cpu = num ? x : (double)NAN;
+        } else if (strcmp(line, "warmup_cap") == 0 && num && x >= 0) {
+            c->warmup_cap = x;
+            seen |= 1024;
+        } else if (strcmp(line, "collisions") == 0 && num && x > 0) {
+            c->collisions = x;
+            seen |= 32;
+        } else if (strcmp(line, "seed") == 0 && num && x >= 0) {
+            c->seed = strtoull(v, NULL, 10);
+            seen |= 64;
+        } else if (strcmp(line, "kappa") == 0 && num && x > 0) {
+            c->kappa = x;
+            seen |= 128;
+        } else if (strcmp(line, "e") == 0 &&
+                   cfg_words(v, c->e, RGP_MAX_E, &c->ne) == 0) {
+            seen |= 256;
+        } else if (strcmp(line, "beta") == 0 &&
+                   cfg_words(v, c->beta, RGP_MAX_BETA, &c->nbeta) == 0) {
+            seen |= 512;
+        } else {
+            bad = 1;
+        }
+    }
+    free(text);
+    if (bad || seen != 2047) {
+        if (bad)
+            snprintf(err, len, "%.300s:%d: a malformed or unknown setting",
+                     path, ln);
+        else
+            snprintf(err, len, "%.300s: a setting is missing", path);
+        return RG_ERR_FORMAT;
+    }
+    return RG_OK;
+}
+
+int rgp_cfg_same(const rgp_cfg *a, const rgp_cfg *b)
+{
+    if (a->N != b->N || a->Nlo != b->Nlo || a->Nhi != b->Nhi ||
+        a->warmup != b->warmup || a->warmup_cap != b->warmup_cap ||
+        a->collisions != b->collisions ||
+        a->seed != b->seed || a->kappa != b->kappa || a->ne != b->ne ||
+        a->nbeta != b->nbeta)
+        return 0;
+    for (int i = 0; i < a->ne; i++)
+        if (strcmp(a->e[i], b->e[i]) != 0) return 0;
+    for (int i = 0; i < a->nbeta; i++)
+        if (strcmp(a->beta[i], b->beta[i]) != 0) return 0;
+    return 1;
+}
+
+/* ---------------------------------------------------------------------- */
+/* calibration                                                            */
+
+double rgp_calibrate(long N, double kappa, double (*cpu_seconds)(void))
+{
+    rg_run_config rc;
+    rgrun_config_default(&rc);
+    rc.p.N = (int)N;
+    rc.p.kappa = kappa;
+    rc.warmup = 2;
+    rc.collisions = 10;
+    rg_run *r = NULL;
+    char err[256];
+    double t0 = cpu_seconds();
+    if (rgrun_create(&rc, &r, err, sizeof err) != RG_OK) return NAN;
+    rg_status st;
+    do st = rgrun_advance(r, 1u << 20);
+    while (st == RG_OK);
+    double cpu = cpu_seconds() - t0;
+    double coll = rgrun_cpp(r) * (double)N / 2.0;
+    rgrun_destroy(r);
+    return st == RG_END && cpu > 0 ? coll / cpu : (double)NAN;
+}
