@@ -1,9 +1,11 @@
 /*
- * cli_paper.c - `roughgas paper`: Gayen & Alam (2008) end to end. Runs the
+ * cmd_paper.c - `roughgas paper`: Gayen & Alam (2008) end to end. Runs the
  * paper's grid as a sweep (e in {1, 0.99, 0.9, 0.7, 0.5}, beta from -0.999
  * to 1 in steps of 0.25, N = 8000, with N/2 and 2N at beta = 0), collects
  * the summaries, draws every figure with the gnuplot scripts in plots/ and
- * writes the report (cli_report.c).
+ * writes the report (cli_render.c). The study is library code (paper.h:
+ * the grid, presets, warm-up, paper.cfg; claims.h); the grid runs through
+ * the sweep API (sweep.h) and is collected with collect.h.
  *
  * Invariant: OUT/paper.cfg is written before anything runs and fixes the
  * settings of OUT; running the command again with the same settings carries
@@ -11,14 +13,11 @@
  * other settings it is refused. Figures and the report are drawn again
  * every time, each file under a temporary name renamed into place.
  */
-#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
-
 #include "cli_paper.h"
 
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
-#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -79,15 +78,6 @@ static void paper_help(FILE *f)
             "interrupted ones resume from their checkpoints. `roughgas "
             "report DIR` writes\n"
             "the report again. See docs/paper.md.\n");
-}
-
-static long ncores(void)
-{
-    cpu_set_t set;
-    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
-        return CPU_COUNT(&set);
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n > 0 ? n : 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -362,7 +352,7 @@ int cli_paper(int argc, char **argv)
             return 2;
         }
     }
-    long cores = ncores();
+    long cores = cli_sweep_default_jobs();
     long njobs = jobs > 0 ? (long)jobs : cores;
     int npoint = rgp_npoints(&c);
     double rate = rgp_calibrate(c.N, c.kappa, cli_cpu_seconds);
@@ -406,28 +396,42 @@ int cli_paper(int argc, char **argv)
         wst = pts.oom ? RG_ERR_NOMEM
                       : rgd_write(ppath, pts.s, pts.n, err, sizeof err);
     if (wst == RG_ERR_NOMEM && pts.oom) snprintf(err, sizeof err, "out of memory");
-    sb_free(&pts);
     if (wst != RG_OK) {
+        sb_free(&pts);
         cli_error("paper: %s", err);
         return 1;
     }
 
-    /* the runs */
-    char table_in[4200], runs[4200], table_out[4200], sC[32], sS[32], sJ[32];
-    snprintf(table_in, sizeof table_in, "%s/points.tsv", out);
+    /* the runs: the grid as a sweep of points.tsv's rows with the
+     * paper's run lengths, seed and kappa, named by N, e and beta */
+    char runs[4200], table_out[4200], sC[32], sS[32], sK[32];
     snprintf(runs, sizeof runs, "%s/runs", out);
     snprintf(table_out, sizeof table_out, "%s/table.tsv", out);
     snprintf(sC, sizeof sC, "%.17g", c.collisions);
     snprintf(sS, sizeof sS, "%llu", c.seed);
-    snprintf(sJ, sizeof sJ, "%ld", njobs);
-    char *sw[] = {"--table", table_in, "--name-by",    "N,e,beta",
-                  "--collisions", sC,  "--seed",       sS,
-                  "--out",   runs,     "--jobs",       sJ,
-                  "--kappa", "0.4",    "--shard",      (char *)(shard ? shard : "1/1"),
-                  "--quiet", NULL};
-    int swc = quiet ? 17 : 16;
+    snprintf(sK, sizeof sK, "%g", c.kappa);
+    size_t nopt;
+    const rggrid_opt *opts = cli_sweep_options(&nopt);
+    rggrid g;
+    rggrid_init(&g, opts, nopt);
+    g.text[rggrid_opt_index(&g, "collisions")] = sC;
+    g.text[rggrid_opt_index(&g, "seed")] = sS;
+    g.text[rggrid_opt_index(&g, "kappa")] = sK;
+    rg_status gst = rggrid_name_by(&g, "N,e,beta", err, sizeof err);
+    if (gst == RG_OK) {
+        gst = rggrid_table(&g, ppath, pts.s, pts.n, err, sizeof err);
+        pts.s = NULL; /* the grid's now */
+    }
+    sb_free(&pts);
+    if (gst != RG_OK) {
+        cli_error("paper: %s", err);
+        rggrid_free(&g);
+        return 1;
+    }
     double t0 = cli_wall_seconds();
-    int rc = cli_sweep(swc, sw);
+    int rc = cli_sweep_run(&g, runs, (int)njobs, shard_k, shard_m, 10, quiet,
+                           0);
+    rggrid_free(&g);
     if (rc != 0) {
         if (rc == 1)
             cli_error("paper: a run failed (see its run.err under %s); the "
@@ -471,8 +475,7 @@ int cli_paper(int argc, char **argv)
         cli_error("paper: cannot lock %s: %s", lpath, strerror(errno));
         return 1;
     }
-    char *cl[] = {runs, "--out", table_out, NULL};
-    if (cli_collect(3, cl) != 0) {
+    if (cli_collect_to(runs, table_out) != 0) {
         close(lfd);
         return 1;
     }

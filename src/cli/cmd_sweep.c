@@ -1,0 +1,437 @@
+/*
+ * cmd_sweep.c - `roughgas sweep`: a grid of runs (grid.h, sweep.h), with
+ * the run command's own parser and checks handed to the library as hooks
+ * (also used by `roughgas paper`).
+ */
+#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
+
+#include "cli_sweep.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <sched.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cli_opts.h"
+#include "durable.h"
+#include "grid.h"
+#include "init.h"
+#include "json.h"
+#include "run.h"
+#include "sweep.h"
+
+#define MAX_TABLE ((size_t)64 << 20) /* bytes of a table file */
+
+int cli_sweep_default_jobs(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+#ifdef CPU_COUNT
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) {
+        long a = CPU_COUNT(&set);
+        if (a > 0 && (n < 1 || a < n)) n = a;
+    }
+#endif
+    return n < 1 ? 1 : n > 4096 ? 4096 : (int)n;
+}
+
+/* ------------------------------------------------------------------ */
+/* the hooks: points checked by the run command's parser               */
+
+static rggrid_opt OPTS[CLI_MAX_OPTS];
+
+const rggrid_opt *cli_sweep_options(size_t *n)
+{
+    size_t m = cli_nspecs();
+    if (m > CLI_MAX_OPTS) m = CLI_MAX_OPTS;
+    for (size_t k = 0; k < m; k++) {
+        OPTS[k].name = cli_spec_at(k)->name;
+        OPTS[k].newrun = cli_spec_at(k)->cls == CLI_NEWRUN;
+    }
+    *n = m;
+    return OPTS;
+}
+
+static const struct {
+    const char *opt, *key;
+} echoed[] = {
+    {"N", "N"},         {"phi", "phi"},
+    {"e", "e"},         {"beta", "beta"},
+    {"kappa", "kappa"}, {"shear", "shear"},
+    {"seed", "seed"},   {"T0", "T0"},
+    {"warmup", "warmup"}, {"collisions", "collisions_per_particle"},
+    {"sample-every", "sample_every"},
+};
+static int summary_agrees(const jv_object *js, const cli_run_opts *o,
+                          char *why, size_t len)
+{
+    for (size_t k = 0; k < sizeof echoed / sizeof echoed[0]; k++) {
+        const cli_spec *sp = cli_find_spec(echoed[k].opt);
+        const jv_pair *pr = jv_get(js, echoed[k].key);
+        if (!sp || !pr || pr->kind != JV_NUMBER) continue;
+        /* with --from, N, phi and T0 come from the file */
+        if (o->from && (strcmp(sp->name, "N") == 0 ||
+                        strcmp(sp->name, "phi") == 0 ||
+                        strcmp(sp->name, "T0") == 0))
+            continue;
+        char want[64];
+        cli_format_value(sp, o, want, sizeof want);
+        if (strcmp(want, pr->text) == 0) continue;
+        if (sp->type == CLI_DOUBLE &&
+            strtod(want, NULL) == strtod(pr->text, NULL))
+            continue;
+        snprintf(why, len, "its summary.json has %s = %s, the sweep asks "
+                 "--%s %s", echoed[k].key, pr->text, sp->name, want);
+        return 0;
+    }
+    return 1;
+}
+
+static rg_status hook_parse(void *ctx, int argc, char **argv, int *N,
+                            char *err, size_t len)
+{
+    cli_run_opts *o = ctx;
+    (void)len;
+    err[0] = '\0';
+    /* the parser says why itself */
+    if (cli_run_parse(argc, argv, o) != 0) return RG_ERR_PARAM;
+    *N = o->c.p.N;
+    return RG_OK;
+}
+
+/* What rgrun_create would find only after allocating N spheres, and the
+ * run's own checks, on the point parsed last. */
+static rg_status hook_check(void *ctx, const char *name, char *err,
+                            size_t len)
+{
+    cli_run_opts *o = ctx;
+    char why[600];
+    if (rgrun_config_check(&o->c, why, sizeof why) != RG_OK) {
+        snprintf(err, len, "point %s: %s", name, why);
+        return RG_ERR_PARAM;
+    }
+    if (!o->from && o->c.p.phi > rgi_phi_max(o->c.p.N) * (1.0 + 1e-9)) {
+        snprintf(err, len,
+                 "point %s: phi = %g is above what the initialiser reaches "
+                 "for N = %d (at most %.4f)",
+                 name, o->c.p.phi, o->c.p.N, rgi_phi_max(o->c.p.N));
+        return RG_ERR_PARAM;
+    }
+    if (o->from && access(o->from, R_OK) != 0) {
+        snprintf(err, len, "point %s: --from %.1000s: %s", name, o->from,
+                 strerror(errno));
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+static int hook_agrees(void *ctx, int argc, char **argv,
+                       const jv_object *js, char *why, size_t len)
+{
+    cli_run_opts *o = ctx;
+    /* the point parsed before (the checks); quietly skip the comparison
+     * should it not now */
+    if (cli_run_parse(argc, argv, o) != 0) return 1;
+    return summary_agrees(js, o, why, len);
+}
+
+static void hook_note(void *ctx, const char *text)
+{
+    (void)ctx;
+    fprintf(stderr, "roughgas sweep: %s\n", text);
+}
+
+static void hook_plan(void *ctx, size_t index, const char *name,
+                      const char *state)
+{
+    (void)ctx;
+    if (!name) printf("index\tname\tstate\n");
+    else printf("%zu\t%s\t%s\n", index, name, state);
+}
+
+int cli_sweep_hooks(rgsw_hooks *h)
+{
+    memset(h, 0, sizeof *h);
+    cli_run_opts *o = malloc(sizeof *o);
+    if (!o) return -1;
+    h->ctx = o;
+    h->parse = hook_parse;
+    h->check = hook_check;
+    h->agrees = hook_agrees;
+    h->lock = cli_lock_file;
+    h->wall = cli_wall_seconds;
+    h->note = hook_note;
+    h->plan = hook_plan;
+    return 0;
+}
+
+void cli_sweep_hooks_free(rgsw_hooks *h)
+{
+    free(h->ctx);
+    h->ctx = NULL;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas sweep                                                      */
+
+static void sweep_help(FILE *f)
+{
+    fprintf(f,
+            "usage: roughgas sweep [CONFIG.ini] --out DIR [--table FILE]\n"
+            "                      [--OPTION V1,V2,...]... [--jobs J] "
+            "[--shard K/M]\n"
+            "                      [--progress-every S] [--quiet] "
+            "[--dry-run]\n\n"
+            "Runs `roughgas run` once per point of a grid, J points at a time, "
+            "each in its\nown directory DIR/<name>. The points: the rows of "
+            "the table FILE times the\nCartesian product of the run options "
+            "given as comma-separated lists\n(--e 0.9,0.7 --beta 0,0.5); every "
+            "other run option (and CONFIG.ini) goes to\nevery point "
+            "unchanged. A point's name is N and each option that varies with "
+            "its\nvalue, e.g. N8000_e0.9_beta0.5_seed2 (characters other than "
+            "letters, digits and\n. + - become '-').\n\n"
+            "Complete points (DIR/<name>/summary.json) are skipped, so after "
+            "a kill or a stop\nthe same command runs only what is missing: an "
+            "interrupted point continues from\nits checkpoint, one without a "
+            "checkpoint runs again. DIR/sweep.tsv lists every\npoint and its "
+            "parameters; each point's stdout and stderr are kept in "
+            "run.out\nand run.err. Progress goes to stderr.\n\n"
+            "options:\n"
+            "  --out DIR           the sweep's directory (required)\n"
+            "  --table FILE        points from a table: a header line of run "
+            "option names\n"
+            "                      (N e beta seed ...), then one row of values "
+            "per point;\n"
+            "                      blanks or tabs between fields, '#' lines "
+            "ignored\n"
+            "  --OPTION V1,V2,...  any run option (roughgas run --help) as a "
+            "list\n"
+            "  --name-by A,B,...   only these options name a point (default: "
+            "every option\n"
+            "                      that varies); the names must stay "
+            "distinct\n"
+            "  --jobs J            points at a time, 1..4096 (default: the "
+            "CPUs available, %d)\n"
+            "  --shard K/M         run only the points i (0-based, in "
+            "DIR/sweep.tsv order)\n"
+            "                      with i %% M = K - 1, 1 <= K <= M; e.g. "
+            "one Slurm array task\n"
+            "  --progress-every S  seconds between progress lines, 1..3600 "
+            "(default 10)\n"
+            "  --quiet             on stderr only failures and stops (no "
+            "progress)\n"
+            "  --dry-run           list this shard's points and their states "
+            "on stdout\n"
+            "                      (new, rerun, resume, complete, conflict); "
+            "run nothing\n"
+            "  --help              this text\n\n"
+            "Not accepted: --resume and --force (the sweep decides). A point "
+            "that is complete\nbut was run with other parameters is a "
+            "conflict: reported as failed, left alone.\nSIGINT or SIGTERM "
+            "stops the running points cleanly (checkpoints) and starts no\n"
+            "more. Exit status: 0 every point complete, 1 some point failed, "
+            "2 bad input\n(nothing run), 128 + signal when stopped. See "
+            "docs/sweep.md.\n",
+            cli_sweep_default_jobs());
+}
+
+static const char *opt_value(int argc, char **argv, int *a, const char *eq,
+                             const char *name)
+{
+    if (eq) return eq + 1;
+    if (*a + 1 >= argc || strncmp(argv[*a + 1], "--", 2) == 0) {
+        cli_error("option '--%s' needs a value (see roughgas sweep --help)",
+                  name);
+        return NULL;
+    }
+    return argv[++*a];
+}
+static int all_digits(const char *s, size_t n)
+{
+    if (n == 0 || n > 9) return 0;
+    for (size_t k = 0; k < n; k++)
+        if (!isdigit((unsigned char)s[k])) return 0;
+    return 1;
+}
+static int parse_shard(const char *s, long *k, long *m)
+{
+    const char *slash = strchr(s, '/');
+    if (!slash || !all_digits(s, (size_t)(slash - s)) ||
+        !all_digits(slash + 1, strlen(slash + 1)))
+        return -1;
+    *k = strtol(s, NULL, 10);
+    *m = strtol(slash + 1, NULL, 10);
+    return *k >= 1 && *k <= *m ? 0 : -1;
+}
+
+int cli_sweep(int argc, char **argv)
+{
+    size_t nopt;
+    const rggrid_opt *opts = cli_sweep_options(&nopt);
+    rggrid g;
+    rggrid_init(&g, opts, nopt);
+    const char *dir = NULL;
+    long jobs = 0, shard_k = 1, shard_m = 1;
+    long long every = 10;
+    int quiet = 0, dry = 0;
+    const char *table = NULL;
+    char err[2048];
+
+    for (int a = 0; a < argc; a++) {
+        const char *arg = argv[a];
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            sweep_help(stdout);
+            return 0;
+        }
+        if (arg[0] != '-' || arg[1] == '\0') {
+            if (g.config || access(arg, R_OK) != 0) {
+                cli_error("unexpected argument '%.200s': %s (list items are "
+                          "separated by commas, without spaces: --e 0.9,0.7)",
+                          arg,
+                          g.config ? "a second config file"
+                                   : "not a readable config file");
+                return 2;
+            }
+            g.config = arg;
+            continue;
+        }
+        if (arg[1] != '-') {
+            cli_error("unknown option '%.100s' (see roughgas sweep --help)",
+                      arg);
+            return 2;
+        }
+        char name[64];
+        const char *eq = strchr(arg + 2, '=');
+        size_t nlen = eq ? (size_t)(eq - arg - 2) : strlen(arg + 2);
+        if (nlen >= sizeof name) nlen = sizeof name - 1;
+        memcpy(name, arg + 2, nlen);
+        name[nlen] = '\0';
+        const char *v;
+        if (strcmp(name, "quiet") == 0 || strcmp(name, "dry-run") == 0) {
+            if (eq) {
+                cli_error("option '--%s' takes no value", name);
+                return 2;
+            }
+            if (name[0] == 'q') quiet = 1;
+            else dry = 1;
+        } else if (strcmp(name, "out") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (!v[0]) {
+                cli_error("--out: an empty directory name");
+                return 2;
+            }
+            dir = v;
+        } else if (strcmp(name, "table") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            table = v;
+        } else if (strcmp(name, "name-by") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (rggrid_name_by(&g, v, err, sizeof err) != RG_OK) {
+                cli_error("%s", err);
+                return 2;
+            }
+        } else if (strcmp(name, "jobs") == 0) {
+            long long j;
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (cli_parse_long(v, &j) != 0 || j < 1 || j > 4096) {
+                cli_error("--jobs %.100s: need an integer in 1..4096", v);
+                return 2;
+            }
+            jobs = (long)j;
+        } else if (strcmp(name, "progress-every") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (cli_parse_long(v, &every) != 0 || every < 1 || every > 3600) {
+                cli_error("--progress-every %.100s: need seconds in 1..3600",
+                          v);
+                return 2;
+            }
+        } else if (strcmp(name, "shard") == 0) {
+            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
+            if (parse_shard(v, &shard_k, &shard_m) != 0) {
+                cli_error("--shard %.100s: need K/M with integers 1 <= K <= M "
+                          "(this is part K of M, e.g. --shard 1/4)",
+                          v);
+                return 2;
+            }
+        } else {
+            size_t k = rggrid_opt_index(&g, name);
+            if (k == (size_t)-1) {
+                cli_error("unknown option '--%s' (neither a sweep option nor "
+                          "a run option: see roughgas sweep --help)",
+                          name);
+                return 2;
+            }
+            if (rggrid_refused(name)) {
+                cli_error("%s", rggrid_refused(name));
+                return 2;
+            }
+            const cli_spec *sp = cli_spec_at(k);
+            if (eq)
+                v = eq + 1;
+            else if (sp->type == CLI_BOOL &&
+                     (a + 1 >= argc || argv[a + 1][0] == '-'))
+                v = "1"; /* a bare switch, as in roughgas run */
+            else if (!(v = opt_value(argc, argv, &a, eq, name)))
+                return 2;
+            if (g.text[k]) {
+                cli_error("option '--%s' is given twice (give one list: "
+                          "--%s A,B)",
+                          name, name);
+                return 2;
+            }
+            g.text[k] = v;
+        }
+    }
+    if (!dir) {
+        cli_error("sweep: --out DIR is required (each point runs in "
+                  "DIR/<name>)");
+        return 2;
+    }
+    int rc = 2;
+    rg_status st = rggrid_split_lists(&g, err, sizeof err);
+    if (st == RG_OK && table) {
+        char *text = NULL;
+        size_t n = 0;
+        st = rgd_read(table, MAX_TABLE, &text, &n, err, sizeof err);
+        if (st == RG_OK) st = rggrid_table(&g, table, text, n, err, sizeof err);
+        else if (st != RG_ERR_NOMEM) {
+            char why[sizeof err];
+            snprintf(why, sizeof why, "%s", err);
+            snprintf(err, sizeof err, "--table: %.2000s", why);
+        }
+    }
+    if (st != RG_OK) {
+        cli_error("%s", err);
+        rc = st == RG_ERR_NOMEM ? 1 : 2;
+    } else {
+        rc = cli_sweep_run(&g, dir,
+                           jobs > 0 ? (int)jobs : cli_sweep_default_jobs(),
+                           shard_k, shard_m, (double)every, quiet, dry);
+    }
+    rggrid_free(&g);
+    return rc;
+}
+
+int cli_sweep_run(rggrid *g, const char *dir, int jobs, long shard_k,
+                  long shard_m, double every, int quiet, int dry)
+{
+    char err[2048] = "";
+    rgsw_hooks h;
+    if (cli_sweep_hooks(&h) != 0) {
+        cli_error("out of memory");
+        return 1;
+    }
+    rgsw_spec s = {g, dir, "/proc/self/exe", jobs, shard_k, shard_m,
+                   every, quiet, dry};
+    rgsw_result res;
+    rg_status st = rgsw_run(&s, &h, &res, err, sizeof err);
+    cli_sweep_hooks_free(&h);
+    if (st != RG_OK && err[0]) cli_error("%s", err);
+    if (st == RG_OK && dry) return fflush(stdout) == 0 ? 0 : 1;
+    if (st == RG_ERR_NOMEM) return 1;
+    return rgsw_exit_status(st, &res);
+}
