@@ -255,13 +255,19 @@ static int report_body(rep *r, const rgpd *d)
           "what we measured. Written by roughgas %s on %s from the paper "
           "directory %s.",
           RG_VERSION, date, d->out);
+    /* the volume fraction and the shear rate as the runs had them */
+    char phi[32] = "?", shear[32] = "?";
+    double x = rgpd_val(d, c->N, 0, 0, "phi");
+    if (isfinite(x)) snprintf(phi, sizeof phi, "%g", x);
+    x = rgpd_val(d, c->N, 0, 0, "shear");
+    if (isfinite(x)) snprintf(shear, sizeof shear, "%g", x);
     rep_h(r, 2, "What was run");
     rep_li(r, "Mode --%s: %d runs (e in {%s%s}, %d values of β from %s to %s, "
-              "N = %ld; N = %ld and %ld at β = 0), φ = 0.01, κ = %g, shear "
-              "rate 1, Lees-Edwards boundaries, seed %llu.",
+              "N = %ld; N = %ld and %ld at β = 0), φ = %s, κ = %g, shear "
+              "rate %s, Lees-Edwards boundaries, seed %llu.",
            c->mode, n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
-           c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, c->kappa,
-           c->seed);
+           c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, phi,
+           c->kappa, shear, c->seed);
     rep_li(r, "Each run: at least %g collisions per particle of warm-up "
               "(max(%g, 5/ε) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 being "
               "the fraction of the energy dissipated per collision per "
