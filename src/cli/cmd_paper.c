@@ -16,17 +16,16 @@
 #include "cli_paper.h"
 
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "cli_sweep.h"
+#include "cli_figures.h"
 #include "cli_render.h"
 #include "durable.h"
 #include "paper.h"
@@ -78,131 +77,6 @@ static void paper_help(FILE *f)
             "interrupted ones resume from their checkpoints. `roughgas "
             "report DIR` writes\n"
             "the report again. See docs/paper.md.\n");
-}
-
-/* ---------------------------------------------------------------------- */
-/* figures                                                                */
-
-/* The gnuplot scripts: --plots, $ROUGHGAS_PLOTS, or plots/ beside the
- * directory of the program (build/roughgas -> plots/). */
-static int find_plots(const char *given, char *buf, size_t len)
-{
-    char probe[4300];
-    if (given || getenv("ROUGHGAS_PLOTS")) {
-        snprintf(buf, len, "%s", given ? given : getenv("ROUGHGAS_PLOTS"));
-    } else {
-        char exe[4096];
-        ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-        if (n <= 0) return -1;
-        exe[n] = '\0';
-        char *slash = strrchr(exe, '/');
-        if (slash) *slash = '\0';
-        snprintf(buf, len, "%s/../plots", exe);
-    }
-    snprintf(probe, sizeof probe, "%s/fig1a.gp", buf);
-    return access(probe, R_OK) == 0 ? 0 : -1;
-}
-
-/* 1 when an executable gnuplot is on PATH. */
-static int have_gnuplot(void)
-{
-    const char *path = getenv("PATH");
-    if (!path) return 0;
-    char dir[4096], probe[4200];
-    while (*path) {
-        size_t n = strcspn(path, ":");
-        if (n > 0 && n < sizeof dir) {
-            memcpy(dir, path, n);
-            dir[n] = '\0';
-            snprintf(probe, sizeof probe, "%s/gnuplot", dir);
-            if (access(probe, X_OK) == 0) return 1;
-        }
-        path += n;
-        if (*path == ':') path++;
-    }
-    return 0;
-}
-
-/* Run gnuplot on one script for one format; its stderr is appended to log.
- * 0 when it exited 0 and said nothing. */
-static int gnuplot_one(const char *script, const char *vars, const char *log)
-{
-    int fd = open(log, O_WRONLY | O_CREAT | O_APPEND, 0644);
-    if (fd < 0) return -1;
-    off_t before = lseek(fd, 0, SEEK_END);
-    pid_t pid = fork();
-    if (pid < 0) {
-        close(fd);
-        return -1;
-    }
-    if (pid == 0) {
-        int nul = open("/dev/null", O_RDWR);
-        if (nul >= 0) {
-            dup2(nul, STDIN_FILENO);
-            dup2(nul, STDOUT_FILENO);
-        }
-        dup2(fd, STDERR_FILENO);
-        execlp("gnuplot", "gnuplot", "-e", vars, script, (char *)NULL);
-        dprintf(fd, "cannot run gnuplot: %s\n", strerror(errno));
-        _exit(127);
-    }
-    int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    off_t after = lseek(fd, 0, SEEK_END);
-    close(fd);
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0 && after == before
-               ? 0
-               : -1;
-}
-
-static int draw_figures(const char *out, const rgp_cfg *c,
-                        const char *plots, int quiet)
-{
-    char figdir[4200], log[4300], elist[400] = "", blist[600] = "";
-    snprintf(figdir, sizeof figdir, "%s/figures", out);
-    if (mkdir(figdir, 0777) != 0 && errno != EEXIST) {
-        cli_error("cannot create %s: %s", figdir, strerror(errno));
-        return -1;
-    }
-    snprintf(log, sizeof log, "%s/gnuplot.log", figdir);
-    unlink(log);
-    for (int i = 0; i < c->ne; i++)
-        snprintf(elist + strlen(elist), sizeof elist - strlen(elist), "%s%s",
-                 i ? " " : "", c->e[i]);
-    for (int i = 0; i < c->nbeta; i++)
-        snprintf(blist + strlen(blist), sizeof blist - strlen(blist), "%s%s",
-                 i ? " " : "", c->beta[i]);
-    static const char *const FMT[] = {"png", "svg"};
-    int failed = 0;
-    for (size_t f = 0; f < (size_t)RGP_NFIG; f++) {
-        for (int k = 0; k < 2; k++) {
-            char script[4300], vars[16384], tmp[4400], fin[4400];
-            snprintf(script, sizeof script, "%s/%s.gp", plots, RGP_FIGURES[f].name);
-            snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, RGP_FIGURES[f].name);
-            snprintf(vars, sizeof vars,
-                     "plots='%s'; runs='%s/runs'; table='%s/table.tsv'; "
-                     "outbase='%s'; fmt='%s'; N=%ld; Nlo=%ld; Nhi=%ld; "
-                     "kappa=%.17g; elist='%s'; blist='%s'",
-                     plots, out, out, tmp, FMT[k], c->N, c->Nlo, c->Nhi,
-                     c->kappa, elist, blist);
-            char made[4500];
-            snprintf(made, sizeof made, "%s.%s", tmp, FMT[k]);
-            snprintf(fin, sizeof fin, "%s/%s.%s", figdir, RGP_FIGURES[f].name, FMT[k]);
-            if (gnuplot_one(script, vars, log) != 0 ||
-                rename(made, fin) != 0) {
-                unlink(made);
-                failed++;
-                cli_error("gnuplot failed on %s (%s): see %s", script, FMT[k],
-                          log);
-            }
-        }
-    }
-    if (!failed && !quiet)
-        fprintf(stderr, "roughgas paper: %d figures in %s (PNG and SVG)\n",
-                RGP_NFIG, figdir);
-    if (!failed) unlink(log);
-    return failed ? -1 : 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -314,7 +188,7 @@ int cli_paper(int argc, char **argv)
         return 2;
     }
     char plots[4200];
-    if (find_plots(plots_given, plots, sizeof plots) != 0 || bad_path(plots)) {
+    if (cli_fig_find_plots(plots_given, plots, sizeof plots) != 0 || bad_path(plots)) {
         cli_error("paper: no gnuplot scripts (fig1a.gp) in %s: give --plots "
                   "DIR (the plots/ directory of the roughgas sources)",
                   plots_given ? plots_given : "plots/ beside the program");
@@ -322,7 +196,7 @@ int cli_paper(int argc, char **argv)
     }
 
     char err[512];
-    if (!have_gnuplot()) {
+    if (!cli_fig_have_gnuplot()) {
         cli_error("paper: gnuplot is not on PATH; it draws the figures: "
                   "install it with apt-get install gnuplot-nox (make deps)");
         return 2;
@@ -487,7 +361,7 @@ int cli_paper(int argc, char **argv)
                 w, table_out);
     }
 
-    int figs = draw_figures(out, &c, plots, quiet);
+    int figs = cli_fig_draw(out, &c, plots, quiet);
     rg_status rep_rc = cli_render_report(out, &c, err, sizeof err);
     close(lfd);
     if (rep_rc != 0) {
