@@ -238,10 +238,8 @@ static int m_sizes(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     return 0;
 }
 
-/* theta/(theta+T) against the theory: the theory values below this are
- * left out of the mean relative difference (it would divide by ~0). */
-#define THEORY_FLOOR 0.05
-
+/* theta/(theta+T) against the theory; theory values below the check's lo
+ * are left out of the mean relative difference (it would divide by ~0). */
 static int m_theory(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
     const rgcl_check *ck = &cl->check[0];
@@ -260,7 +258,7 @@ static int m_theory(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
                 dmax = f - th;
                 snprintf(at, sizeof at, "e %s, β %s", c->e[ie], c->beta[k]);
             }
-            if (th > THEORY_FLOOR) {
+            if (th > ck->lo) {
                 rel_sum += fabs(f - th) / th;
                 n++;
             }
@@ -458,7 +456,8 @@ static int m_abfit(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     return 0;
 }
 
-/* G_CC^xx (column 12 of corr.tsv) over 1 <= r/d < 2 as e falls. */
+/* A column of corr.tsv (G_CC^xx) averaged over a range of r/d, as e
+ * falls. */
 static int m_corr_trend(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
     const rgcl_check *ck = &cl->check[0];
@@ -468,7 +467,7 @@ static int m_corr_trend(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     char list[1024] = "";
     double g[RGP_MAX_E];
     for (int ie = 0; ie < c->ne; ie++) {
-        g[ie] = rgpd_corr_mean(d, c->N, ie, ib, 12, 1.0, 2.0);
+        g[ie] = rgpd_corr_mean(d, c->N, ie, ib, ck->col, ck->lo, ck->hi);
         add(list, sizeof list, ", ", "e %s: %.3f", c->e[ie], g[ie]);
     }
     int up, down;
@@ -483,22 +482,23 @@ static int m_corr_trend(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     return 0;
 }
 
-/* The contact value of g(r) (column 1 of corr.tsv over 1 <= r/d < 1.3). */
+/* The contact value of g(r): a column of corr.tsv near contact. */
 static int m_contact(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
+    const rgcl_check *ck = &cl->check[0];
     const rgp_cfg *c = d->c;
-    int ib = rgpd_find_beta(c, cl->check[0].beta);
+    int ib = rgpd_find_beta(c, ck->beta);
     char list[1024] = "";
     for (int ie = 0; ib >= 0 && ie < c->ne; ie++)
         add(list, sizeof list, ", ", "e %s: %.3f", c->e[ie],
-            rgpd_corr_mean(d, c->N, ie, ib, 1, 1.0, 1.3));
+            rgpd_corr_mean(d, c->N, ie, ib, ck->col, ck->lo, ck->hi));
     snprintf(row->ours, sizeof row->ours,
              "g averaged over 1 ≤ r/d < 1.3, β = 0: %s", list);
     snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
     return 0;
 }
 
-/* The fraction of cells with 0.003 <= phi <= 0.017 at beta 0, every e. */
+/* The fraction of cells with lo <= phi <= hi at beta 0, every e. */
 static int m_density(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
     const rgcl_check *ck = &cl->check[0];
@@ -507,7 +507,7 @@ static int m_density(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     double fmin = 1;
     for (int ie = 0; ie < c->ne; ie++) {
         double fr, sd;
-        rgpd_phi_spread(d, c->N, ie, 0.003, 0.017, &fr, &sd);
+        rgpd_phi_spread(d, c->N, ie, ck->lo, ck->hi, &fr, &sd);
         if (isfinite(fr) && fr < fmin) fmin = fr;
         add(list, sizeof list, ", ", "e %s: %.0f %% (sd %.4f)", c->e[ie],
             100 * fr, sd);
@@ -535,7 +535,7 @@ static int m_vdf_asym(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
         if (ies[s] < 0) continue;
         for (int k = 0; k < 3; k++) {
             double D, De, ch;
-            rgpd_vdf_asym(d, c->N, ies[s], ib, c0->quantity, k, 1.5, &D, &De,
+            rgpd_vdf_asym(d, c->N, ies[s], ib, c0->quantity, k, c0->hi, &D, &De,
                           &ch);
             if (s == 0 && k == 2) zz = D / De;
             if (s == 0 && k == 0) zx = D / De;
@@ -564,12 +564,12 @@ static int m_vdf_asym(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 
 static const rgcl_claim RGCL_TABLE[] = {
     {"lambda_e05", "⟨Λ⟩ at e = 0.5, β = 0 (Fig. 1a)", "about 0.26",
-     {{"Lambda_cell", "0.5", "0", AGREE(0.26, 0.005, 2),
+     {{"Lambda_cell", "0.5", "0", 0, 0, 0, AGREE(0.26, 0.005, 2),
        "agrees (%+.4f from 0.26)", "disagrees: %+.4f from 0.26 (%.1f sigma)"}},
      NULL, m_value},
     {"lambda_e1", "⟨Λ⟩ at e = 1, β = 0 differs from 1/3 (Fig. 1a)",
      "below 1/3",
-     {{"Lambda_cell", "1", "0", DIFFER(1.0 / 3, 3),
+     {{"Lambda_cell", "1", "0", 0, 0, 0, DIFFER(1.0 / 3, 3),
        "confirmed: %+.4f from 1/3 (%.0f sigma)",
        "not resolved: %+.4f from 1/3 (%.1f sigma)"}},
      NULL, m_value},
@@ -577,101 +577,105 @@ static const rgcl_claim RGCL_TABLE[] = {
      "⟨Λ⟩(β): strongest correlation near β = 0, monotonic towards β = ±1 "
      "for every e (Fig. 1b)",
      "yes",
-     {{"Lambda_cell", NULL, NULL, {RGCL_STEP, 1.0 / 3, 0.25, 2, 0},
+     {{"Lambda_cell", NULL, NULL, 0, 0, 0, {RGCL_STEP, 1.0 / 3, 0.25, 2, 0},
        "confirmed for every e", "not for every e (see the steps against)"}},
      NULL, m_step},
     {"lambda_overlap", "⟨Λ⟩(β) of e = 1 and e = 0.99 almost overlap (Fig. 1b)",
      "almost overlap",
-     {{"Lambda_cell", "1", NULL, WITHIN(0, 0.01), "confirmed (within 0.01)",
+     {{"Lambda_cell", "1", NULL, 0, 0, 0, WITHIN(0, 0.01),
+       "confirmed (within 0.01)",
        "not confirmed (more than 0.01 apart)"},
-      {"Lambda_cell", "0.99", NULL, WITHIN(0, 0.01), NULL, NULL}},
+      {"Lambda_cell", "0.99", NULL, 0, 0, 0, WITHIN(0, 0.01), NULL, NULL}},
      NULL, m_overlap},
     {"lambda_size", "⟨Λ⟩ at β = 0 the same for N/2 and 2N (Fig. 1b)", "robust",
-     {{"Lambda_cell", NULL, "0", WITHIN(0, 0.01), "confirmed (within 0.01)",
+     {{"Lambda_cell", NULL, "0", 0, 0, 0, WITHIN(0, 0.01),
+       "confirmed (within 0.01)",
        "size-dependent by more than 0.01"}},
      NULL, m_sizes},
     {"theta_theory",
      "θ/(θ+T) agrees well with the theory κ(1+β)/(1+2κ−β) ratio (Fig. 2 "
      "inset)",
      "agrees well",
-     {{"theta_over_T_cell", NULL, NULL, WITHIN(0, 0.02),
+     {{"theta_over_T_cell", NULL, NULL, 0, 0.05, 0, WITHIN(0, 0.02),
        "confirmed (within 0.02 everywhere)",
        "differs by more than 0.02 somewhere"}},
      NULL, m_theory},
     {"gauss_bm", "Gaussian VDFs at e = 1, β = %s (α_C = α_Ω = 2, Fig. 4)",
      "2, 2",
-     {{"alpha_C", "1", "-0.999", AGREE(2, 0, 3),
+     {{"alpha_C", "1", "-0.999", 0, 0, 0, AGREE(2, 0, 3),
        "confirmed: as Gaussian as the reference (α_C %.1f, α_Ω %.1f sigma "
        "from it)",
        "not as Gaussian as the reference: α_C %.1f sigma, α_Ω %.1f sigma "
        "from it"},
-      {"alpha_Omega", "1", "-0.999", AGREE(2, 0, 3), NULL, NULL}},
+      {"alpha_Omega", "1", "-0.999", 0, 0, 0, AGREE(2, 0, 3), NULL, NULL}},
      "no error bars (the block fits failed: too few samples)", m_gauss},
     {"gauss_bp", "Gaussian VDFs at e = 1, β = %s (α_C = α_Ω = 2, Fig. 4)",
      "2, 2",
-     {{"alpha_C", "1", "1", AGREE(2, 0, 3),
+     {{"alpha_C", "1", "1", 0, 0, 0, AGREE(2, 0, 3),
        "confirmed: as Gaussian as the reference (α_C %.1f, α_Ω %.1f sigma "
        "from it)",
        "not as Gaussian as the reference: α_C %.1f sigma, α_Ω %.1f sigma "
        "from it"},
-      {"alpha_Omega", "1", "1", AGREE(2, 0, 3), NULL, NULL}},
+      {"alpha_Omega", "1", "1", 0, 0, 0, AGREE(2, 0, 3), NULL, NULL}},
      "no error bars (the block fits failed: too few samples)", m_gauss},
     {"alpha_symmetry",
      "At e = 1, α_C(β) is asymmetric and α_Ω(β) symmetric about β = 0 (Fig. "
      "4)",
      "asymmetric, symmetric",
-     {{"alpha_C", "1", NULL, DIFFER(0, 3), "α_C asymmetric (confirmed)",
+     {{"alpha_C", "1", NULL, 0, 0, 0, DIFFER(0, 3),
+       "α_C asymmetric (confirmed)",
        "α_C not measurably asymmetric"},
-      {"alpha_Omega", "1", NULL, AGREE(0, 0, 2),
+      {"alpha_Omega", "1", NULL, 0, 0, 0, AGREE(0, 0, 2),
        "α_Ω symmetric within errors (confirmed)", "α_Ω asymmetric (disagrees)"}},
      "not measured (no error bars on α)", m_symmetry},
     {"alpha_trend", "α_C and α_Ω decrease sharply with inelasticity (Fig. 4)",
      "decrease",
-     {{"alpha_C", NULL, NULL, {RGCL_TREND, 0, 0, 0, -1},
+     {{"alpha_C", NULL, NULL, 0, 0, 0, {RGCL_TREND, 0, 0, 0, -1},
        "confirmed (the mean α_C falls at every step of e)",
        "not monotonic in e"}},
      NULL, m_trend_e},
     {"abfit_C_bm", "α = 2 − A(1−e²)^B for C at β = −0.999 (text)",
      "A = %.3f, B = %.3f",
-     {{"alpha_C", NULL, "-0.999", AGREE(5.0 / 8, 0, 2),
+     {{"alpha_C", NULL, "-0.999", 0, 0, 0, AGREE(5.0 / 8, 0, 2),
        "consistent (A %.1f, B %.1f sigma)",
        "differs: A by %.1f sigma, B by %.1f sigma"},
-      {"alpha_C", NULL, "-0.999", AGREE(2.0 / 3, 0, 2), NULL, NULL}},
+      {"alpha_C", NULL, "-0.999", 0, 0, 0, AGREE(2.0 / 3, 0, 2), NULL, NULL}},
      "not measured", m_abfit},
     {"abfit_C_bp", "α = 2 − A(1−e²)^B for C at β = 1 (text)",
      "A = %.3f, B = %.3f",
-     {{"alpha_C", NULL, "1", AGREE(3.0 / 4, 0, 2),
+     {{"alpha_C", NULL, "1", 0, 0, 0, AGREE(3.0 / 4, 0, 2),
        "consistent (A %.1f, B %.1f sigma)",
        "differs: A by %.1f sigma, B by %.1f sigma"},
-      {"alpha_C", NULL, "1", AGREE(1.0, 0, 2), NULL, NULL}},
+      {"alpha_C", NULL, "1", 0, 0, 0, AGREE(1.0, 0, 2), NULL, NULL}},
      "not measured", m_abfit},
     {"abfit_Omega_bp", "α = 2 − A(1−e²)^B for Ω at β = 1 (text)",
      "A = %.3f, B = %.3f",
-     {{"alpha_Omega", NULL, "1", AGREE(3.0 / 8, 0, 2),
+     {{"alpha_Omega", NULL, "1", 0, 0, 0, AGREE(3.0 / 8, 0, 2),
        "consistent (A %.1f, B %.1f sigma)",
        "differs: A by %.1f sigma, B by %.1f sigma"},
-      {"alpha_Omega", NULL, "1", AGREE(7.0 / 8, 0, 2), NULL, NULL}},
+      {"alpha_Omega", NULL, "1", 0, 0, 0, AGREE(7.0 / 8, 0, 2), NULL, NULL}},
      "not measured", m_abfit},
     {"gcc_trend_b0", "G_CC^xx grows with inelasticity at β = %s (Fig. 5)",
      "grows",
-     {{"corr.tsv G_CC^xx", NULL, "0", {RGCL_TREND, 0, 0, 0, +1},
+     {{"corr.tsv G_CC^xx", NULL, "0", 12, 1.0, 2.0, {RGCL_TREND, 0, 0, 0, +1},
        "confirmed (grows at every step of e)", "grows in %d of %d steps of e"}},
      NULL, m_corr_trend},
     {"gcc_trend_bm", "G_CC^xx grows with inelasticity at β = %s (Fig. 5)",
      "grows",
-     {{"corr.tsv G_CC^xx", NULL, "-0.999", {RGCL_TREND, 0, 0, 0, +1},
+     {{"corr.tsv G_CC^xx", NULL, "-0.999", 12, 1.0, 2.0, {RGCL_TREND, 0, 0, 0, +1},
        "confirmed (grows at every step of e)", "grows in %d of %d steps of e"}},
      NULL, m_corr_trend},
     {"contact",
      "g(r) featureless, its contact value rising slightly as e falls (text)",
      "slight rise",
-     {{"corr.tsv g", NULL, "0", {RGCL_SHOW, 0, 0, 0, 0}, NULL, NULL}},
+     {{"corr.tsv g", NULL, "0", 1, 1.0, 1.3, {RGCL_SHOW, 0, 0, 0, 0},
+       NULL, NULL}},
      "see the values (no error bars)", m_contact},
     {"density",
      "local φ between 0.003 and 0.017 in about 90 % of cells, the same for "
      "every e; no clustering (Fig. 2)",
      "about 90 %",
-     {{"hist_phi.tsv", NULL, "0", {RGCL_ATLEAST, 0, 0.85, 0, 0},
+     {{"hist_phi.tsv", NULL, "0", 0, 0.003, 0.017, {RGCL_ATLEAST, 0, 0.85, 0, 0},
        "confirmed (at least 85 % for every e)",
        "fewer cells in the range than the paper's"}},
      NULL, m_density},
@@ -679,10 +683,11 @@ static const rgcl_claim RGCL_TABLE[] = {
      "The low-velocity part of P(Ω_z) is slightly asymmetric at e = 0.5, β "
      "= 0; Ω_x, Ω_y and e > 0.7 are not (Fig. 3b)",
      "asymmetric",
-     {{"vdf_Omega.tsv", "0.5", "0", DIFFER(0, 3), "asymmetry confirmed",
+     {{"vdf_Omega.tsv", "0.5", "0", 0, 0, 1.5, DIFFER(0, 3),
+       "asymmetry confirmed",
        "asymmetry not resolved"},
-      {"vdf_Omega.tsv", "0.5", "0", AGREE(0, 0, 3), NULL, NULL},
-      {"vdf_Omega.tsv", "0.9", "0", AGREE(0, 0, 3),
+      {"vdf_Omega.tsv", "0.5", "0", 0, 0, 0, AGREE(0, 0, 3), NULL, NULL},
+      {"vdf_Omega.tsv", "0.9", "0", 0, 0, 0, AGREE(0, 0, 3),
        "absent at e = 0.9 as the paper says",
        "but also present at e = 0.9, where the paper sees none"}},
      NULL, m_vdf_asym},

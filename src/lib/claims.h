@@ -79,6 +79,10 @@ int rgcl_judge(const rgcl_test *t, const double *in, size_t n);
 typedef struct {
     const char *quantity; /* a column of table.tsv, or file:what */
     const char *e, *beta; /* the point (NULL: every value of the grid) */
+    int col;              /* data files: the column of corr.tsv */
+    double lo, hi;        /* data files: the range of r/d, phi or x used;
+                             theta/(theta+T): lo the least theory value in
+                             the mean relative difference */
     rgcl_test test;
     const char *yes, *no; /* verdict text (a printf format of the claim's
                              numbers) when the rule holds / fails */

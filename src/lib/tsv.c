@@ -72,7 +72,8 @@ rg_status rgtsv_parse(char *text, size_t n, rgtsv_sep sep, size_t max_rows,
     t->text = text;
     size_t cap = 0, lineno = 0;
     char *line = text;
-    while (line && line < text + n + 1 && *line) {
+    (void)n; /* the text ends at its NUL */
+    while (line && *line) {
         char *nl = strchr(line, '\n');
         if (nl) *nl = '\0';
         lineno++;
