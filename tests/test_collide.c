@@ -409,6 +409,288 @@ static void t_theta_theory(void)
                "kappa(1+beta)/(1+2kappa-beta)");
 }
 
+/* ---------------------------------------------------------------------- */
+/* Walton's rule (Coulomb friction)                                        */
+
+/* A random friction coefficient: 0 now and then, else log-uniform over
+ * 1e-3 .. 30, so that both branches occur often. */
+static double rand_mu(rg_rng *g)
+{
+    if (rgrng_uniform(g) < 0.05) return 0.0;
+    return 1e-3 * pow(3e4, rgrng_uniform(g));
+}
+
+/* The closed form of dE derived in collide.c, written here from g_n, g_t:
+ * sticking, physics.md's constant-beta formula with beta0; sliding,
+ * -(1-e^2) gn^2 / 4 - mu (1+e) |gn| |gt| / 2 + mu^2 (1+e)^2 (1+k) gn^2 /
+ * (4 k). */
+static double dE_walton(const rg_material *m, double mu, int slid, double gn,
+                        double gt)
+{
+    double e = m->e, k = m->kappa;
+    if (!slid)
+        return -0.25 * ((1 - e * e) * gn * gn +
+                        k / (1 + k) * (1 - m->beta * m->beta) * gt * gt);
+    return -0.25 * (1 - e * e) * gn * gn - 0.5 * mu * (1 + e) * fabs(gn) * gt +
+           0.25 * mu * mu * (1 + e) * (1 + e) * (1 + k) / k * gn * gn;
+}
+
+/* Linear momentum, angular momentum about a fixed point and, for each sphere
+ * alone, about the contact point (the impulse acts there: no torque); energy
+ * never rises and changes by the closed form; J_n = -(1+e)/2 g_n; sliding:
+ * |J_t| = mu |J_n| and J_t against g_t; sticking: g_t' = -beta0 g_t. */
+static void t_walton_invariants(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0x5eed0101u);
+    int bad_p = 0, bad_l = 0, bad_lc = 0, bad_up = 0, bad_e = 0, bad_jn = 0,
+        bad_slide = 0, bad_stick = 0, bad_parts = 0, nslid = 0, nstuck = 0;
+    double worst_e = 0, worst_slide = 0;
+    for (int k = 0; k < 4 * NSTATE; k++) {
+        double d = k % 2 ? 1.0 : 0.8317;
+        rg_material m = rand_material(&g, d);
+        double mu = rand_mu(&g);
+        pair_state s = rand_state(&g, &m);
+        double I = inertia(&m);
+        rg_vec3 P = rand_normal3(&g, 11.3);
+        rg_vec3 rc = rgv_axpy(s.rj, 0.5 * d, s.n); /* the contact point */
+        rg_vec3 g0 = surface_g(&m, s.n, s.vi, s.vj, s.wi, s.wj);
+        double gn0 = rgv_dot(s.n, g0);
+        rg_vec3 gt0 = rgv_axpy(g0, -gn0, s.n);
+        rg_vec3 vi = s.vi, vj = s.vj, wi = s.wi, wj = s.wj;
+        rg_collision out;
+        rgc_collide_walton(&m, mu, s.n, &vi, &vj, &wi, &wj, &out);
+        double vsc = vel_scale(&s);
+        double rsc = fmax(vnorm(rgv_sub(s.ri, P)), vnorm(rgv_sub(s.rj, P)));
+        double E0 = energy(&m, s.vi, s.vj, s.wi, s.wj);
+        double E1 = energy(&m, vi, vj, wi, wj);
+        double esc = E0 + vsc * vsc;
+
+        if (vnorm(rgv_sub(rgv_add(vi, vj), rgv_add(s.vi, s.vj))) >
+            64 * EPS * vsc)
+            bad_p++;
+        rg_vec3 L0 = rgv_add(rgv_add(rgv_cross(rgv_sub(s.ri, P), s.vi),
+                                     rgv_cross(rgv_sub(s.rj, P), s.vj)),
+                             rgv_scale(rgv_add(s.wi, s.wj), I));
+        rg_vec3 L1 = rgv_add(rgv_add(rgv_cross(rgv_sub(s.ri, P), vi),
+                                     rgv_cross(rgv_sub(s.rj, P), vj)),
+                             rgv_scale(rgv_add(wi, wj), I));
+        if (vnorm(rgv_sub(L1, L0)) > 256 * EPS * vsc * (rsc + d)) bad_l++;
+        /* each sphere about the contact point */
+        rg_vec3 Li0 = rgv_add(rgv_cross(rgv_sub(s.ri, rc), s.vi),
+                              rgv_scale(s.wi, I));
+        rg_vec3 Li1 = rgv_add(rgv_cross(rgv_sub(s.ri, rc), vi),
+                              rgv_scale(wi, I));
+        rg_vec3 Lj0 = rgv_add(rgv_cross(rgv_sub(s.rj, rc), s.vj),
+                              rgv_scale(s.wj, I));
+        rg_vec3 Lj1 = rgv_add(rgv_cross(rgv_sub(s.rj, rc), vj),
+                              rgv_scale(wj, I));
+        if (vnorm(rgv_sub(Li1, Li0)) > 256 * EPS * vsc * d ||
+            vnorm(rgv_sub(Lj1, Lj0)) > 256 * EPS * vsc * d)
+            bad_lc++;
+        if (E1 - E0 > 1e-13 * esc) bad_up++;
+        double dEf = dE_walton(&m, mu, out.slid, gn0, vnorm(gt0));
+        double ee = fabs((E1 - E0) - dEf) / esc;
+        worst_e = fmax(worst_e, ee);
+        if (ee > 1e-12 || fabs(out.dE - dEf) > 1e-12 * esc) bad_e++;
+        if (!(out.dE_n <= 0.0) || !(out.dE_t <= 1e-15 * esc) ||
+            out.dE != out.dE_n + out.dE_t ||
+            fabs(out.dE_n + 0.25 * (1 - m.e * m.e) * gn0 * gn0) >
+                1e-13 * esc)
+            bad_parts++;
+        /* the impulse, split along n */
+        rg_vec3 J = out.impulse;
+        double Jn = rgv_dot(J, s.n);
+        rg_vec3 Jt = rgv_axpy(J, -Jn, s.n);
+        if (fabs(Jn + 0.5 * (1 + m.e) * gn0) > 64 * EPS * vsc) bad_jn++;
+        if (out.slid) {
+            nslid++;
+            double want = mu * fabs(Jn);
+            double gtn = vnorm(gt0);
+            double err = fabs(vnorm(Jt) - want);
+            /* against g_t: J_t + (|J_t| / |g_t|) g_t = 0; J_t is taken from
+             * the impulse by a subtraction, so its round-off is that of
+             * |J_n| (and of g_t, measured independently, amplified by
+             * |J_t| / |g_t|) */
+            double tj = vnorm(Jt);
+            double dev = gtn > 0.0
+                             ? vnorm(rgv_axpy(Jt, tj / gtn, gt0))
+                             : tj;
+            double tol = 64 * EPS * (want + fabs(Jn));
+            worst_slide = fmax(worst_slide, err / (want + fabs(Jn)));
+            if (err > tol ||
+                dev > 256 * EPS * (fabs(Jn) + tj * vsc / fmax(gtn, 1e-300)))
+                bad_slide++;
+            if (mu > 0.0 && gtn > 0.0 &&
+                !(m.kappa * (1 + m.beta) / (2 * (1 + m.kappa)) * gtn >=
+                  mu * fabs(Jn) * (1 - 1e-12)))
+                bad_slide++; /* it must not slide below the threshold */
+        } else {
+            nstuck++;
+            rg_vec3 g1 = surface_g(&m, s.n, vi, vj, wi, wj);
+            rg_vec3 gt1 = rgv_axpy(g1, -rgv_dot(s.n, g1), s.n);
+            if (vnorm(rgv_axpy(gt1, m.beta, gt0)) > 256 * EPS * vsc ||
+                vnorm(Jt) > mu * fabs(Jn) * (1 + 1e-12))
+                bad_stick++;
+        }
+    }
+    CHECK(bad_p == 0, "%d states break momentum", bad_p);
+    CHECK(bad_l == 0, "%d states break angular momentum about P", bad_l);
+    CHECK(bad_lc == 0, "%d states break angular momentum about the contact",
+          bad_lc);
+    CHECK(bad_up == 0, "%d states gain energy", bad_up);
+    CHECK(bad_e == 0, "%d states break the closed-form dE (worst %g)", bad_e,
+          worst_e);
+    CHECK(bad_parts == 0, "%d states report wrong dE_n / dE_t", bad_parts);
+    CHECK(bad_jn == 0, "%d states have J_n != -(1+e)/2 g_n", bad_jn);
+    CHECK(bad_slide == 0, "%d sliding states break |J_t| = mu |J_n| or its "
+                          "direction (worst %g)",
+          bad_slide, worst_slide);
+    CHECK(bad_stick == 0, "%d sticking states break g_t' = -beta0 g_t",
+          bad_stick);
+    CHECK(nslid > 1000 && nstuck > 1000, "branches: %d slid, %d stuck",
+          nslid, nstuck);
+    fprintf(stderr, "  %d slid, %d stuck; worst dE %.2g, |J_t| %.2g\n", nslid,
+            nstuck, worst_e, worst_slide);
+}
+
+/* At the threshold mu* = |J_t*| / |J_n| the branches meet: mu just above
+ * sticks, just below slides, and velocities, spins and dE agree to the
+ * relative distance of the two mu. */
+static void t_walton_continuity(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0x5eed0102u);
+    int bad = 0, bad_branch = 0, n = 0;
+    double worst = 0;
+    for (int k = 0; k < NSTATE; k++) {
+        rg_material m = rand_material(&g, 1.0);
+        if (m.beta == -1.0) m.beta = 0.3127; /* no tangential impulse at all */
+        pair_state s = rand_state(&g, &m);
+        rg_vec3 g0 = surface_g(&m, s.n, s.vi, s.vj, s.wi, s.wj);
+        double gn = rgv_dot(s.n, g0);
+        double gt = vnorm(rgv_axpy(g0, -gn, s.n));
+        double eta0 = m.kappa * (1 + m.beta) / (2 * (1 + m.kappa));
+        double jn = 0.5 * (1 + m.e) * fabs(gn);
+        if (!(jn > 1e-8 * vel_scale(&s)) || !(gt > 1e-8 * vel_scale(&s)))
+            continue;
+        double mus = eta0 * gt / jn, h = 1e-9;
+        rg_vec3 a[4] = {s.vi, s.vj, s.wi, s.wj}, b[4] = {s.vi, s.vj, s.wi, s.wj};
+        rg_collision oa, ob;
+        rgc_collide_walton(&m, mus * (1 + h), s.n, &a[0], &a[1], &a[2], &a[3],
+                           &oa);
+        rgc_collide_walton(&m, mus * (1 - h), s.n, &b[0], &b[1], &b[2], &b[3],
+                           &ob);
+        n++;
+        if (oa.slid != 0 || ob.slid != 1) bad_branch++;
+        double vsc = vel_scale(&s), dmax = 0;
+        for (int q = 0; q < 4; q++) {
+            double sc = q < 2 ? 1.0 : 0.5 * m.d;
+            dmax = fmax(dmax, sc * vnorm(rgv_sub(a[q], b[q])) / vsc);
+        }
+        double de = fabs(oa.dE - ob.dE) / (vsc * vsc);
+        worst = fmax(worst, fmax(dmax, de));
+        if (dmax > 10 * h || de > 10 * h) bad++;
+    }
+    CHECK(n > NSTATE / 2, "only %d usable states", n);
+    CHECK(bad_branch == 0, "%d states: wrong branch next to the threshold",
+          bad_branch);
+    CHECK(bad == 0, "%d states jump at the threshold (worst %g)", bad, worst);
+    fprintf(stderr, "  %d states, worst jump %.2g (mu step 2e-9)\n", n, worst);
+}
+
+/* mu = inf is the constant-beta rule bit for bit (record included); a huge
+ * finite mu sticks and runs the same arithmetic, the same bits too. */
+static void t_walton_inf_is_constant_beta(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0x5eed0103u);
+    int bad_inf = 0, bad_big = 0;
+    for (int k = 0; k < NSTATE; k++) {
+        rg_material m = rand_material(&g, k % 3 ? 1.0 : 1.4142);
+        pair_state s = rand_state(&g, &m);
+        rg_vec3 a[4] = {s.vi, s.vj, s.wi, s.wj}, b[4] = {s.vi, s.vj, s.wi, s.wj},
+                c[4] = {s.vi, s.vj, s.wi, s.wj};
+        rg_collision oa, ob, oc;
+        memset(&oa, 0, sizeof oa);
+        memset(&ob, 0, sizeof ob);
+        memset(&oc, 0, sizeof oc);
+        rgc_collide(&m, s.n, &a[0], &a[1], &a[2], &a[3], &oa);
+        rgc_collide_walton(&m, HUGE_VAL, s.n, &b[0], &b[1], &b[2], &b[3], &ob);
+        rgc_collide_walton(&m, 1e250, s.n, &c[0], &c[1], &c[2], &c[3], &oc);
+        if (memcmp(a, b, sizeof a) != 0 || memcmp(&oa, &ob, sizeof oa) != 0)
+            bad_inf++;
+        if (memcmp(a, c, sizeof a) != 0 || oc.slid != 0 ||
+            memcmp(&oa.impulse, &oc.impulse, sizeof oa.impulse) != 0 ||
+            oa.dE != oc.dE)
+            bad_big++;
+    }
+    CHECK(bad_inf == 0, "%d states: mu = inf differs from constant beta",
+          bad_inf);
+    CHECK(bad_big == 0, "%d states: mu = 1e250 differs from constant beta",
+          bad_big);
+}
+
+/* mu = 0: smooth spheres whatever beta0; spins keep their bits, v_t is
+ * unchanged and every contact counts as sliding. */
+static void t_walton_mu0(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0x5eed0104u);
+    int bad_w = 0, bad_t = 0, bad_s = 0, bad_e = 0;
+    for (int k = 0; k < NSTATE; k++) {
+        rg_material m = rand_material(&g, 1.0);
+        pair_state s = rand_state(&g, &m);
+        rg_vec3 vi = s.vi, vj = s.vj, wi = s.wi, wj = s.wj;
+        rg_collision out;
+        rgc_collide_walton(&m, 0.0, s.n, &vi, &vj, &wi, &wj, &out);
+        if (memcmp(&wi, &s.wi, sizeof wi) != 0 ||
+            memcmp(&wj, &s.wj, sizeof wj) != 0)
+            bad_w++;
+        rg_vec3 di = rgv_sub(vi, s.vi);
+        rg_vec3 dit = rgv_axpy(di, -rgv_dot(di, s.n), s.n);
+        if (vnorm(dit) > 16 * EPS * vel_scale(&s)) bad_t++;
+        if (out.slid != 1) bad_s++;
+        if (out.dE_t != 0.0) bad_e++;
+    }
+    CHECK(bad_w == 0, "%d frictionless collisions changed a spin", bad_w);
+    CHECK(bad_t == 0, "%d frictionless collisions changed v_t", bad_t);
+    CHECK(bad_s == 0, "%d frictionless collisions did not count as sliding",
+          bad_s);
+    CHECK(bad_e == 0, "%d frictionless collisions report dE_t != 0", bad_e);
+}
+
+/* Hand-computed sliding case: n = x, v_i = (-1, 1, 0), j at rest, no spin,
+ * e 0.5, beta0 0.4, kappa 0.4, mu 0.1. g_n = -1, g_t = y; |J_n| = 0.75,
+ * |J_t*| = eta0 = 0.2 > 0.075: slides with J_t = -0.075 y;
+ * v_i' = (-0.25, 0.925, 0), v_j' = (-0.75, 0.075, 0), dw = (2 0.075 / 0.4) z;
+ * dE_n = -0.1875, dE_t = -0.075 (1 - 0.075 * 3.5) = -0.0553125. */
+static void t_walton_hand_case(void)
+{
+    rg_material m = {0.5, 0.4, 0.4, 1.0};
+    rg_vec3 vi = rgv_make(-1, 1, 0), vj = rgv_make(0, 0, 0);
+    rg_vec3 wi = rgv_make(0, 0, 0), wj = rgv_make(0, 0, 0);
+    rg_collision out;
+    rgc_collide_walton(&m, 0.1, rgv_make(1, 0, 0), &vi, &vj, &wi, &wj, &out);
+    CHECK(out.slid == 1, "did not slide");
+    CHECK_NEAR(vi.x, -0.25, 1e-15, "v_i'.x");
+    CHECK_NEAR(vi.y, 0.925, 1e-15, "v_i'.y");
+    CHECK_NEAR(vj.x, -0.75, 1e-15, "v_j'.x");
+    CHECK_NEAR(vj.y, 0.075, 1e-15, "v_j'.y");
+    CHECK_NEAR(wi.z, 0.375, 1e-15, "w_i'.z");
+    CHECK_NEAR(wj.z, 0.375, 1e-15, "w_j'.z");
+    CHECK_NEAR(out.dE_n, -0.1875, 1e-16, "dE_n");
+    CHECK_NEAR(out.dE_t, -0.0553125, 1e-16, "dE_t");
+    /* the same contact at mu 0.5 sticks: J_t = -0.2 y */
+    vi = rgv_make(-1, 1, 0), vj = rgv_make(0, 0, 0);
+    wi = rgv_make(0, 0, 0), wj = rgv_make(0, 0, 0);
+    rgc_collide_walton(&m, 0.5, rgv_make(1, 0, 0), &vi, &vj, &wi, &wj, &out);
+    CHECK(out.slid == 0, "slid at mu 0.5");
+    CHECK_NEAR(vi.y, 0.8, 1e-15, "v_i'.y sticking");
+    CHECK_NEAR(out.dE_t, -0.25 * (0.4 / 1.4) * (1 - 0.16), 1e-16,
+               "dE_t sticking");
+}
+
 static const rgt_case cases[] = {
     {"contact_velocity", t_contact_velocity},
     {"conservation_d1", t_conservation_d1},
@@ -420,6 +702,11 @@ static const rgt_case cases[] = {
     {"hand_case", t_hand_case},
     {"null_out", t_null_out},
     {"theta_theory", t_theta_theory},
+    {"walton_invariants", t_walton_invariants},
+    {"walton_continuity", t_walton_continuity},
+    {"walton_inf_is_constant_beta", t_walton_inf_is_constant_beta},
+    {"walton_mu0", t_walton_mu0},
+    {"walton_hand_case", t_walton_hand_case},
 };
 
 int main(int argc, char **argv)

@@ -6,7 +6,11 @@
  * g = (v_i - v_j) + (d/2) n x (w_i + w_j), the rule enforces
  * n.g' = -e n.g and g_t' = -beta g_t while conserving linear and angular
  * momentum. Units: m = 1, d = 1 by default (d kept as a field for tests).
- * A pure function: the caller passes the partner's image velocity when the
+ * Coulomb friction (Walton & Braun 1986; physics.md "Beyond constant
+ * beta"): rgc_collide_walton sticks with beta = beta0 while the sticking
+ * impulse is below mu times the normal one and slides otherwise; mu = inf
+ * is rgc_collide itself, bit for bit; mu = 0 is smooth (spins untouched).
+ * Pure functions: the caller passes the partner's image velocity when the
  * pair meets across the Lees-Edwards boundary.
  */
 #ifndef RG_COLLIDE_H
@@ -24,13 +28,27 @@ typedef struct {
 typedef struct {
     rg_vec3 impulse; /* momentum transferred to i, m (v_i' - v_i); j gets minus this */
     double gn;       /* n.g before the collision (< 0 when approaching) */
-    double dE;       /* kinetic energy change, from physics.md's formula (<= 0) */
+    double dE;       /* kinetic energy change, from physics.md's formula (<= 0);
+                        dE_n + dE_t, bit for bit the constant-beta formula */
+    double dE_n;     /* its normal part -(1/4)(1-e^2) g_n^2 (<= 0) */
+    double dE_t;     /* its tangential part (<= 0; see collide.c) */
+    int slid;        /* 1 when the contact slid (|J_t| = mu |J_n|), else 0 */
 } rg_collision;
 
 /* Apply the rule in place to (vi, wi) and (vj, wj). n is the unit vector from
  * j (its image) to i. out may be NULL. */
 void rgc_collide(const rg_material *mat, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
                  rg_vec3 *wi, rg_vec3 *wj, rg_collision *out);
+
+/* Walton's rule with friction coefficient mu >= 0 (inf allowed), reading
+ * mat->beta as beta0, the tangential restitution of a sticking contact:
+ * J_n = -(1+e)/2 m g_n; the sticking impulse J_t* = -m eta0 g_t with
+ * eta0 = kappa (1+beta0) / (2 (1+kappa)); if |J_t*| < mu |J_n| it sticks,
+ * J_t = J_t*, otherwise it slides, J_t = -mu |J_n| g_t / |g_t| (out->slid).
+ * mu = inf runs rgc_collide; at mu = 0 every contact slides with J_t = 0. */
+void rgc_collide_walton(const rg_material *mat, double mu, rg_vec3 n,
+                        rg_vec3 *vi, rg_vec3 *vj, rg_vec3 *wi, rg_vec3 *wj,
+                        rg_collision *out);
 
 /* Contact-point relative velocity g of i with respect to j (physics.md). */
 rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
