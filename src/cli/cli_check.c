@@ -309,6 +309,13 @@ int cli_check(int argc, char **argv)
         uint64_t seed;
         if (json_u64(js, "seed", &seed) != 0 || seed != c->p.seed)
             snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "seed; ");
+        /* mu: a number, or "inf" (constant beta); absent before friction */
+        const jv_pair *mp = jv_get(js, "mu");
+        double mu = mp && mp->kind == JV_STRING && strcmp(mp->text, "inf") == 0
+                        ? HUGE_VAL
+                        : json_num(js, "mu");
+        if (mp ? mu != c->p.mu : c->p.mu < HUGE_VAL)
+            snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "mu; ");
         if (bad[0])
             result(0, "parameters", "summary.json differs from the "
                    "checkpoint: %s", bad);

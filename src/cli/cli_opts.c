@@ -111,7 +111,12 @@ static const cli_spec specs[] = {
     {"e", CLI_DOUBLE, OFF(c.p.e), CLI_PHYSICS, 1,
      "normal restitution coefficient, 0..1 (default 0.9)"},
     {"beta", CLI_DOUBLE, OFF(c.p.beta), CLI_PHYSICS, 1,
-     "tangential restitution, -1 smooth .. +1 perfectly rough (default 0)"},
+     "tangential restitution, -1 smooth .. +1 perfectly rough (default 0); "
+     "with a finite --mu, beta0: that of a sticking contact"},
+    {"mu", CLI_DOUBLE, OFF(c.p.mu), CLI_PHYSICS, 1,
+     "Coulomb friction coefficient (Walton's rule: a contact slides when "
+     "the sticking impulse exceeds mu times the normal one), >= 0 or inf; "
+     "inf: constant beta, 0: smooth (default inf)"},
     {"kappa", CLI_DOUBLE, OFF(c.p.kappa), CLI_PHYSICS, 1,
      "reduced moment of inertia 4 I / (m d^2), 0 < kappa <= 2/3 "
      "(default 0.4, a solid sphere)"},
@@ -202,6 +207,11 @@ static int set_option(cli_run_opts *o, const cli_spec *sp, const char *val,
     long long k;
     switch (sp->type) {
     case CLI_DOUBLE:
+        if (sp->offset == OFF(c.p.mu) &&
+            (strcmp(val, "inf") == 0 || strcmp(val, "infinity") == 0)) {
+            *(double *)base = HUGE_VAL; /* the only option that takes inf */
+            break;
+        }
         if (cli_parse_double(val, &x) != 0) {
             cli_error("%s%s: '%.200s' is not a number (%s)", where, sp->name,
                       val, sp->help);

@@ -295,10 +295,10 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     p->N = x.N;
     p->phi = phi;
     /* physics the file records, where no flag or config key says otherwise */
-    static const char *const keys[] = {"e", "beta", "kappa", "shear"};
-    const double file_val[] = {x.e, x.beta, x.kappa, x.shear};
-    double *dst[] = {&p->e, &p->beta, &p->kappa, &p->shear};
-    for (int k = 0; k < 4; k++) {
+    static const char *const keys[] = {"e", "beta", "kappa", "shear", "mu"};
+    const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu};
+    double *dst[] = {&p->e, &p->beta, &p->kappa, &p->shear, &p->mu};
+    for (int k = 0; k < 5; k++) {
         const cli_spec *sp = cli_find_spec(keys[k]);
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
             *dst[k] = file_val[k];
@@ -394,9 +394,16 @@ static int write_results(const session *ss, const rgck_meta *m)
     printf("  why            %s\n", res.reason);
     printf("  T              %.6g +- %.2g\n", res.T.mean, res.T.err);
     printf("  theta          %.6g +- %.2g\n", res.theta.mean, res.theta.err);
-    printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
-           res.theta_over_T.mean, res.theta_over_T.err,
-           rgc_theta_over_T_theory(p->kappa, p->beta));
+    if (p->mu < HUGE_VAL) { /* no closed form with friction */
+        printf("  theta/T        %.5g +- %.2g\n", res.theta_over_T.mean,
+               res.theta_over_T.err);
+        printf("  friction       mu %g (beta0 %g): %.4g of the collisions "
+               "slid\n",
+               p->mu, p->beta, res.sliding_fraction);
+    } else
+        printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
+               res.theta_over_T.mean, res.theta_over_T.err,
+               rgc_theta_over_T_theory(p->kappa, p->beta));
     printf("  Lambda         %.5g +- %.2g   (global C and Omega; 1/3 "
            "uncorrelated)\n",
            res.Lambda.mean, res.Lambda.err);

@@ -86,11 +86,13 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
                  "%s was written on a machine of another byte order", name);
         return RGCK_ERR_FORMAT;
     }
-    if (v != RGCK_VERSION) {
+    /* version 1 (before friction) holds a run blob of format 2, which
+     * rgrun_raw_read still reads (as mu = inf) */
+    if (v != RGCK_VERSION && v != RGCK_VERSION_OLDEST) {
         snprintf(err, errlen,
                  "%s has checkpoint format version %" PRIu32
-                 "; this roughgas reads version %u",
-                 name, v, RGCK_VERSION);
+                 "; this roughgas reads versions %u to %u",
+                 name, v, RGCK_VERSION_OLDEST, RGCK_VERSION);
         return RGCK_ERR_FORMAT;
     }
     if (plen != len - RGCK_HEADER) {

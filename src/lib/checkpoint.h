@@ -31,7 +31,9 @@
 
 #include "run.h"
 
-#define RGCK_VERSION 1u
+#define RGCK_VERSION 2u        /* 2: friction (mu, sliding counts, split
+                                  dissipation); run blob format 3 */
+#define RGCK_VERSION_OLDEST 1u /* 1: before friction, still read (mu = inf) */
 #define RGCK_FILE ".checkpoint" /* its name inside a run directory */
 #define RGCK_HEADER 32          /* bytes before the payload */
 

@@ -91,6 +91,10 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "phi", c->p.phi);
     kv_num(f, "e", c->p.e);
     kv_num(f, "beta", c->p.beta);
+    /* JSON has no infinity: constant beta (mu = inf) is the string "inf",
+     * as the option is spelt */
+    if (c->p.mu < HUGE_VAL) kv_num(f, "mu", c->p.mu);
+    else kv_str(f, "mu", "inf");
     kv_num(f, "kappa", c->p.kappa);
     kv_num(f, "shear", c->p.shear);
     fprintf(f, ",\n  \"seed\": %llu", (unsigned long long)c->p.seed);
@@ -118,8 +122,11 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "theta_err", res->theta.err);
     kv_num(f, "theta_over_T", res->theta_over_T.mean);
     kv_num(f, "theta_over_T_err", res->theta_over_T.err);
+    kv_num(f, "theta_over_T_drift", res->theta_over_T_drift);
+    /* the constant-beta closure; none is known with friction (null) */
     kv_num(f, "theta_over_T_theory",
-           rgc_theta_over_T_theory(c->p.kappa, c->p.beta));
+           c->p.mu < HUGE_VAL ? (double)NAN
+                              : rgc_theta_over_T_theory(c->p.kappa, c->p.beta));
     kv_num(f, "Lambda", res->Lambda.mean);
     kv_num(f, "Lambda_err", res->Lambda.err);
     kv_num(f, "T_xx", res->Txx.mean);
@@ -143,6 +150,9 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     kv_num(f, "collision_rate", res->collision_rate);
     kv_num(f, "collision_rate_err", res->collision_rate_err);
     kv_num(f, "dissipation_rate", res->dissipation_rate);
+    kv_num(f, "dissipation_normal", res->dissipation_normal);
+    kv_num(f, "dissipation_tangential", res->dissipation_tangential);
+    kv_num(f, "sliding_fraction", res->sliding_fraction);
     json_cells(f, &res->cells);
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
@@ -241,7 +251,7 @@ static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
     const rg_params *p = rgs_params(sim);
     rgxw_frame x = {N,        rgs_L(sim), r,    v,       w,
                      t,        p->shear,   rgs_shear_offset(sim),
-                     p->e,     p->beta,    p->kappa};
+                     p->e,     p->beta,    p->kappa,   p->mu};
     int rc = rgxw_frame_write(dir, name, &x, err, len);
     free(r);
     free(v);

@@ -58,7 +58,10 @@ struct rg_run {
     double vir_int[6];     /* the same since the last sample (xx yy zz xy xz yz) */
     double coll_int;       /* measured collisions since the last sample */
     double dissipated;     /* sum of -dE, true units */
+    double dissipated_n, dissipated_t; /* sums of -dE_n and -dE_t (NaN:
+                              unknown, resumed from a format-2 state) */
     uint64_t coll_measured;
+    uint64_t slide_measured; /* measured collisions that slid */
     double t_start;        /* true time the measurement began */
     double *prof_sum, *prof_count;
     /* the collapse detector: windows of cw_size binary collisions */
@@ -248,7 +251,7 @@ static int snapshot_write(rg_run *r, char *err, size_t len)
              (r->nmeasured - 1) / (size_t)r->c.snapshot_every);
     rgxw_frame x = {r->N,      rgs_L(r->sim), r->r,         r->v,
                      r->w,      r->snap_t,     p->shear,     r->snap_delta,
-                     p->e,      p->beta,       p->kappa};
+                     p->e,      p->beta,       p->kappa,      p->mu};
     return rgxw_frame_write(r->snap_dir, name, &x, err, len);
 }
 
@@ -531,7 +534,10 @@ static void add_collision(rg_run *r, const rg_event *ev)
         r->vir_int[k] += 0.5 * (rij[ia[k]] * J[ib[k]] + rij[ib[k]] * J[ia[k]]);
     r->coll_int += 1.0;
     r->dissipated -= ev->dE * s1 * s1;
+    r->dissipated_n -= ev->dE_n * s1 * s1;
+    r->dissipated_t -= ev->dE_t * s1 * s1;
     r->coll_measured++;
+    r->slide_measured += (uint64_t)ev->slid;
 }
 
 /* The collapse detector at the close of a window of collisions: the clock
@@ -673,7 +679,10 @@ void rgrun_debug_nan_at(rg_run *r, uint64_t event) { r->poison_event = event; }
 /* The blob: magic; the configuration; the initial state (if given); every
  * driver field; the profile sums; the samples; the engine's own blob. All
  * in native byte order (wire.h), each field on its own. */
-#define RUN_MAGIC 0x324e555253475231ULL    /* "1RGSRUN2" */
+#define RUN_MAGIC 0x334e555253475231ULL    /* "1RGSRUN3" */
+/* "1RGSRUN2": before friction (no mu, no sliding count, no split
+ * dissipation); read as mu = inf */
+#define RUN_MAGIC_V2 0x324e555253475231ULL
 #define RUN_MAGIC_V1 0x314e555253475231ULL /* "1RGSRUN1": no snapshot_every */
 #define SAMPLE_DOUBLES 27
 
@@ -726,10 +735,11 @@ static void config_write(rgw_out *w, const rg_run_config *c)
     rgw_i64(w, c->profile_bins);
     rgw_f64(w, c->collapse_factor);
     rgw_i64(w, c->snapshot_every);
+    rgw_f64(w, p->mu); /* format 3 */
 }
 
 /* 0, or -1 when an integer field does not fit (the check names ranges) */
-static int config_read(rgw_in *in, rg_run_config *c)
+static int config_read(rgw_in *in, rg_run_config *c, int v2)
 {
     rg_params *p = &c->p;
     int64_t N = rgw_get_i64(in);
@@ -750,6 +760,7 @@ static int config_read(rgw_in *in, rg_run_config *c)
     int64_t bins = rgw_get_i64(in);
     c->collapse_factor = rgw_get_f64(in);
     int64_t snap = rgw_get_i64(in);
+    p->mu = v2 ? HUGE_VAL : rgw_get_f64(in);
     if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
         rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX ||
         snap < INT32_MIN || snap > INT32_MAX)
@@ -787,6 +798,9 @@ static void raw_put(const rg_run *r, rgw_out *w)
     rgw_f64(w, r->coll_int);
     rgw_f64(w, r->dissipated);
     rgw_u64(w, r->coll_measured);
+    rgw_f64(w, r->dissipated_n); /* format 3 */
+    rgw_f64(w, r->dissipated_t);
+    rgw_u64(w, r->slide_measured);
     rgw_u64(w, r->cw_end);
     rgw_f64(w, r->cw_t0);
     rgw_i64(w, r->cw_n);
@@ -846,9 +860,10 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         REFUSE("a run state of an older roughgas (format 1, before "
                "--snapshot-every): finish that run with the roughgas that "
                "started it");
-    if (magic != RUN_MAGIC) REFUSE("not a roughgas run state");
+    int v2 = magic == RUN_MAGIC_V2;
+    if (magic != RUN_MAGIC && !v2) REFUSE("not a roughgas run state");
     rg_run_config c;
-    if (config_read(&in, &c) != 0 || in.bad)
+    if (config_read(&in, &c, v2) != 0 || in.bad)
         REFUSE("corrupt run configuration");
     if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
         REFUSE("invalid run configuration: %s", why);
@@ -883,6 +898,17 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     r->coll_int = rgw_get_f64(&in);
     r->dissipated = rgw_get_f64(&in);
     r->coll_measured = rgw_get_u64(&in);
+    if (v2) {
+        /* constant beta: nothing slid; the split of what was dissipated
+         * before the checkpoint is not known unless nothing was */
+        r->dissipated_n = r->dissipated_t =
+            r->coll_measured == 0 ? 0.0 : (double)NAN;
+        r->slide_measured = 0;
+    } else {
+        r->dissipated_n = rgw_get_f64(&in);
+        r->dissipated_t = rgw_get_f64(&in);
+        r->slide_measured = rgw_get_u64(&in);
+    }
     r->cw_end = rgw_get_u64(&in);
     r->cw_t0 = rgw_get_f64(&in);
     int64_t cwn = rgw_get_i64(&in);
@@ -898,7 +924,9 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         cend != r->coll_end || r->coll_next > r->coll_end || sidx < 1 ||
         (double)sidx > (double)r->cap * 2.0 + 2.0 || cwn < 0 ||
         cwn > CW_HIST || !isfinite(r->cw_t0) || !isfinite(r->ew_t0) ||
-        !finite_nonneg(r->coll_int) || !isfinite(r->dissipated))
+        !finite_nonneg(r->coll_int) || !isfinite(r->dissipated) ||
+        isinf(r->dissipated_n) || isinf(r->dissipated_t) ||
+        r->slide_measured > r->coll_measured)
         REFUSE("corrupt run state: a driver field is out of range");
     r->measuring = (int)measuring;
     r->done = (int)done;
@@ -1196,6 +1224,14 @@ void rgrun_result(const rg_run *r, rg_result *res)
     pressure_errors(r, res);
     res->dissipation_rate =
         dt > 0 ? r->dissipated / (r->N * dt) : (double)NAN;
+    res->dissipation_normal =
+        dt > 0 ? r->dissipated_n / (r->N * dt) : (double)NAN;
+    res->dissipation_tangential =
+        dt > 0 ? r->dissipated_t / (r->N * dt) : (double)NAN;
+    res->sliding_fraction =
+        r->coll_measured > 0
+            ? (double)r->slide_measured / (double)r->coll_measured
+            : (double)NAN;
 
     int nb = r->c.profile_bins;
     double y[nb > 0 ? nb : 1], vx[nb > 0 ? nb : 1];
@@ -1214,12 +1250,53 @@ void rgrun_result(const rg_run *r, rg_result *res)
     res->rescales = r->rescales;
 
     const rg_params *p = &r->c.p;
-    int dissipative = p->e < 1.0 || fabs(p->beta) < 1.0;
+    /* tangential impulses dissipate unless smooth (beta = -1, or mu = 0)
+     * or, at constant beta only, perfectly rough: a sliding contact loses
+     * energy even at beta0 = 1 */
+    int friction = p->mu < HUGE_VAL;
+    int tangential = p->mu > 0.0 && p->beta > -1.0 &&
+                     (fabs(p->beta) < 1.0 || friction);
+    int dissipative = p->e < 1.0 || tangential;
+    /* theta/T in the two halves of the measurement, as means of each
+     * sample's ratio (free cooling spans decades of T) */
+    res->theta_over_T_drift = NAN;
+    if (m >= 4) {
+        double h[2] = {0, 0};
+        size_t k = 0, half = m / 2;
+        for (size_t q = 0; q < n; q++) {
+            if (!r->samples[q].measuring) continue;
+            const rg_obs *o = &r->samples[q].o;
+            h[k >= half] += o->theta / o->T;
+            k++;
+        }
+        h[0] /= (double)half;
+        h[1] /= (double)(m - half);
+        res->theta_over_T_drift = (h[1] - h[0]) / (0.5 * (h[0] + h[1]));
+    }
     if (p->shear > 0.0 && !dissipative) {
         res->steady = 0;
         res->state = "heating";
-        res->reason = "nothing dissipates (e = 1, beta = +-1): shear heats the "
-                      "gas without bound, T grows and no steady state exists";
+        res->reason =
+            friction ? "nothing dissipates (e = 1 with smooth contacts: "
+                       "beta0 = -1 or mu = 0): shear heats the gas without "
+                       "bound, T grows and no steady state exists"
+                     : "nothing dissipates (e = 1, beta = +-1): shear heats "
+                       "the gas without bound, T grows and no steady state "
+                       "exists";
+    } else if (p->shear == 0.0 && dissipative &&
+               fabs(res->theta_over_T_drift) > 0.05) {
+        /* Coulomb friction at small mu (Herbst, Huthmann & Zippelius 2000):
+         * rotational energy outlives translational, there is no scaling
+         * state and theta/T is no converged ratio */
+        res->steady = 0;
+        res->state = "free cooling, theta/T not settled";
+        res->reason = "no shear and dissipative collisions: the gas cools "
+                      "without end, and theta/T of the second half of the "
+                      "measurement differs from the first half by more than "
+                      "5% (theta_over_T_drift): rotational and translational "
+                      "energy decay at different rates, so theta_over_T is "
+                      "an average over a drifting ratio, not a scaling-state "
+                      "value";
     } else if (p->shear == 0.0 && dissipative) {
         res->steady = 0;
         res->state = "free cooling";

@@ -77,6 +77,13 @@ typedef struct {
     double collision_rate;   /* collisions per particle per unit true time */
     double collision_rate_err;
     double dissipation_rate; /* energy lost per particle per unit time */
+    double dissipation_normal;     /* its part from normal impulses */
+    double dissipation_tangential; /* its part from tangential impulses;
+                                      the two sum to dissipation_rate to
+                                      round-off (NaN: unknown, a run resumed
+                                      from a format-2 state mid-measurement) */
+    double sliding_fraction; /* sliding / all collisions of the measurement */
+    double theta_over_T_drift; /* (theta/T second half - first half) / mean */
     double t_measured;       /* true duration of the measurement */
     double profile_slope;    /* fitted d<v_x>/dy */
     double profile_rms;      /* rms deviation of the profile from the fit */

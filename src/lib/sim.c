@@ -110,6 +110,8 @@ struct rg_sim {
     double dt_shift;  /* 1 / shear: time between window events */
 
     uint64_t ncoll;   /* binary collisions processed */
+    uint64_t nslide;  /* of which slid (Walton's rule, finite mu) */
+    int friction;     /* 1: Walton's rule (finite mu), 0: constant beta */
     uint64_t nevent;  /* events processed, stale ones included */
     int simd;         /* pair-test kernel: 0 one by one, 1 SSE2 pairs */
     char error[320];  /* what the last RG_ERR_STATE was about */
@@ -130,6 +132,7 @@ void rgs_params_default(rg_params *p)
     p->seed = 1;
     p->cell = 0.0;
     p->tc = 0.0;
+    p->mu = HUGE_VAL;
 }
 
 double rgs_box_side(int N, double phi)
@@ -162,6 +165,9 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
         BAD("cell = %g is out of range: need 0 (automatic) or >= 1", p->cell);
     if (!(p->tc >= 0.0 && p->tc < 1e6))
         BAD("tc = %g is out of range: need 0 (off) <= tc < 1e6", p->tc);
+    if (!(p->mu >= 0.0))
+        BAD("mu = %g is out of range: need mu >= 0 (inf: constant beta)",
+            p->mu);
     double L = rgs_box_side(p->N, p->phi);
     if (!(L <= 1e6))
         BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
@@ -840,7 +846,11 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc))
         mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
     s->last_coll[i] = s->last_coll[j] = t;
-    rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    if (s->friction && mat == &s->mat)
+        rgc_collide_walton(mat, s->p.mu, n, &a->v, &vj, &s->spin[i],
+                           &s->spin[j], &out);
+    else /* constant beta, and the TC model's smooth collisions */
+        rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
     if (s->vrow != 0.0) vj.x -= drow * s->vrow;
     b->v = vj;
     if (!isfinite(a->v.x + a->v.y + a->v.z + b->v.x + b->v.y + b->v.z +
@@ -854,6 +864,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     a->count++;
     b->count++;
     s->ncoll++;
+    s->nslide += (uint64_t)out.slid;
     if (ev) {
         ev->kind = RG_EV_COLLISION;
         ev->j = s->orig[j];
@@ -862,6 +873,9 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->impulse = out.impulse;
         ev->gn = out.gn;
         ev->dE = out.dE;
+        ev->dE_n = out.dE_n;
+        ev->dE_t = out.dE_t;
+        ev->slid = out.slid;
     }
     predict(s, i);
     predict(s, j);
@@ -1109,6 +1123,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->p = *p;
     s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
     s->mat_tc = (rg_material){1.0, -1.0, p->kappa, 1.0};
+    s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);
     double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
@@ -1487,6 +1502,7 @@ int rgs_N(const rg_sim *s) { return s->N; }
 double rgs_L(const rg_sim *s) { return s->L; }
 double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
 uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
+uint64_t rgs_sliding(const rg_sim *s) { return s->nslide; }
 uint64_t rgs_events(const rg_sim *s) { return s->nevent; }
 int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
 const char *rgs_error(const rg_sim *s) { return s->error; }
@@ -1523,9 +1539,14 @@ typedef struct {
     double t, t_base, t_ref;
     int64_t kwin;
     uint64_t ncoll, nevent, next_sort;
+    uint64_t nslide;    /* format 3 on (format 2 ends before it) */
 } raw_header;
 
-#define RAW_MAGIC 0x3257415253475231ULL /* "1RGSRAW2" */
+#define RAW_MAGIC 0x3357415253475231ULL    /* "1RGSRAW3" */
+/* Format 2 (before friction): the same without nslide; its runs had
+ * constant beta, so nothing slid. */
+#define RAW_MAGIC_V2 0x3257415253475231ULL /* "1RGSRAW2" */
+#define RAW_HEADER_V2 offsetof(raw_header, nslide)
 
 /* One per-particle array of the blob: N elements of elem bytes, stride
  * bytes apart in memory. The fields of the event records are written as
@@ -1599,7 +1620,7 @@ void rgs_raw_write(const rg_sim *s, void *buf)
 {
     raw_header h = {RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
                     s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent,
-                    s->next_sort};
+                    s->next_sort, s->nslide};
     unsigned char *p = buf;
     memcpy(p, &h, sizeof h);
     p += sizeof h;
@@ -1621,21 +1642,35 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen)
 {
     raw_header h;
-    if (len != rgs_raw_size(s)) {
+    uint64_t magic = 0;
+    if (len >= sizeof magic) memcpy(&magic, buf, sizeof magic);
+    /* format 2: a shorter header */
+    size_t hlen = magic == RAW_MAGIC_V2 ? RAW_HEADER_V2 : sizeof h;
+    size_t want = rgs_raw_size(s) - sizeof h + hlen;
+    if (len != want) {
         snprintf(err, errlen, "engine state has %zu bytes, expected %zu", len,
-                 rgs_raw_size(s));
+                 want);
         return RG_ERR_STATE;
     }
     const unsigned char *p = buf;
-    memcpy(&h, p, sizeof h);
-    p += sizeof h;
+    memset(&h, 0, sizeof h);
+    memcpy(&h, p, hlen);
+    p += hlen;
+    if (magic == RAW_MAGIC_V2) {
+        if (s->friction) {
+            snprintf(err, errlen, "engine state of format 2 (before "
+                                  "friction) for a run with finite mu");
+            return RG_ERR_STATE;
+        }
+        h.magic = RAW_MAGIC, h.nslide = 0;
+    }
     if (h.magic != RAW_MAGIC || h.N != (uint64_t)s->N ||
         h.ncell != (uint64_t)s->ncell || h.L != s->L || h.w != s->w) {
         snprintf(err, errlen, "engine state is for another system");
         return RG_ERR_STATE;
     }
     if (!(isfinite(h.t) && isfinite(h.t_base) && isfinite(h.t_ref)) ||
-        h.kwin < 0 || h.kwin >= 2 * s->nc) {
+        h.kwin < 0 || h.kwin >= 2 * s->nc || h.nslide > h.ncoll) {
         snprintf(err, errlen, "engine state has a corrupt clock");
         return RG_ERR_STATE;
     }
@@ -1651,6 +1686,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->t_ref = h.t_ref;
     s->kwin = (int)h.kwin;
     s->ncoll = h.ncoll;
+    s->nslide = h.nslide;
     s->nevent = h.nevent;
     s->next_sort = h.next_sort;
     /* indices in range before anything follows a link */

@@ -38,7 +38,8 @@ typedef struct {
     int N;           /* number of spheres, >= 2 */
     double phi;      /* volume fraction N (pi/6) / L^3, (0, 0.74) */
     double e;        /* normal restitution [0, 1] */
-    double beta;     /* tangential restitution [-1, 1] */
+    double beta;     /* tangential restitution [-1, 1]; with a finite mu,
+                        beta0: that of a sticking contact (Walton) */
     double kappa;    /* 4 I / (m d^2), (0, 2/3] */
     double shear;    /* shear rate gamma_dot >= 0; 0: periodic box, no shear */
     double T0;       /* initial translational temperature (and theta), > 0 */
@@ -47,10 +48,13 @@ typedef struct {
     double tc;       /* TC model (Luding & McNamara 1998): a collision within
                         tc of either partner's previous one is elastic and
                         frictionless (e = 1, beta = -1); 0: off */
+    double mu;       /* Coulomb friction coefficient >= 0 (Walton's rule,
+                        rgc_collide_walton); HUGE_VAL (inf): constant beta,
+                        rgc_collide; 0: smooth */
 } rg_params;
 
 /* Fill p with roughgas defaults: N 8000, phi 0.01, e 0.9, beta 0, kappa 0.4,
- * shear 1, T0 1, seed 1, cell 0 (automatic), tc 0 (off). */
+ * shear 1, T0 1, seed 1, cell 0 (automatic), tc 0 (off), mu inf. */
 void rgs_params_default(rg_params *p);
 
 /* Check every field; on failure writes one line naming the field and its
@@ -77,6 +81,8 @@ typedef struct {
     rg_vec3 impulse;    /* collisions: momentum given to i (j gets minus) */
     double gn;          /* collisions: n.g before (< 0) */
     double dE;          /* collisions: kinetic energy change (<= 0) */
+    double dE_n, dE_t;  /* collisions: its normal and tangential parts */
+    int slid;           /* collisions: 1 when the contact slid (finite mu) */
 } rg_event;
 
 typedef struct rg_sim rg_sim;
@@ -159,6 +165,7 @@ double rgs_L(const rg_sim *s);
 double rgs_time(const rg_sim *s);        /* simulation time since the start */
 double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
 uint64_t rgs_collisions(const rg_sim *s); /* binary collisions processed */
+uint64_t rgs_sliding(const rg_sim *s);    /* of which slid (finite mu) */
 uint64_t rgs_events(const rg_sim *s);     /* all events processed */
 int rgs_cells_per_side(const rg_sim *s);
 size_t rgs_bytes(const rg_sim *s);        /* heap memory held by s */

@@ -277,7 +277,8 @@ int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         comment_number(cm, "shear_offset", &c->shear_offset, err, errlen) ||
         comment_number(cm, "e", &c->e, err, errlen) ||
         comment_number(cm, "beta", &c->beta, err, errlen) ||
-        comment_number(cm, "kappa", &c->kappa, err, errlen))
+        comment_number(cm, "kappa", &c->kappa, err, errlen) ||
+        comment_number(cm, "mu", &c->mu, err, errlen))
         goto bad;
     double nkey;
     if (comment_number(cm, "N", &nkey, err, errlen)) goto bad;

@@ -26,6 +26,7 @@ typedef struct {
     rg_vec3 *w;    /* [N] spins, NULL when the file has no omega */
     /* from the comment line, NaN when absent */
     double time, shear, shear_offset, e, beta, kappa;
+    double mu; /* friction coefficient; NaN (absent): constant beta */
 } rgx_config;
 
 /* Parse len bytes of text (no terminating NUL needed). 0 on success (c

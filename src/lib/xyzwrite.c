@@ -4,6 +4,8 @@
  */
 #include "xyzwrite.h"
 
+#include <math.h>
+
 #include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
@@ -24,9 +26,12 @@ int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
             "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
             "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
             "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
-            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g N=%d\n",
+            "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g ",
             L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, x->time, x->shear,
-            x->shear_offset, x->e, x->beta, x->kappa, x->N);
+            x->shear_offset, x->e, x->beta, x->kappa);
+    /* constant beta (mu = inf) has no mu key: the files of before */
+    if (isfinite(x->mu)) fprintf(a.f, "mu=%.17g ", x->mu);
+    fprintf(a.f, "N=%d\n", x->N);
     const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
     for (int i = 0; i < x->N; i++)
         fprintf(a.f,

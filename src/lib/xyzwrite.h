@@ -18,6 +18,7 @@ typedef struct {
     double L;                 /* box side */
     const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
+    double mu; /* friction coefficient, written (mu=) only when finite */
 } rgxw_frame;
 int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                     char *err, size_t len);
