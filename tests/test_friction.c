@@ -24,6 +24,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "checkpoint.h"
 #include "harness.h"
 #include "run.h"
 #include "sim.h"
@@ -366,12 +367,70 @@ static void t_raw_round_trip(void)
     rgrun_destroy(b);
 }
 
+/* tests/regress/checkpoint-v1-warmup.rgck: written by the roughgas before
+ * friction (checkpoint version 1, run blob 2, engine blob 2), SIGTERM in the
+ * warm-up of `run --N 100 --phi 0.02 --beta 0.3 --warmup 1000000
+ * --collisions 1000 --sample-every 1000`. Read now, it is a constant-beta
+ * run whose state is that of a fresh run of today's code at the same event,
+ * and both go on alike. */
+static void t_v1_checkpoint(void)
+{
+    rg_run *old = NULL, *fresh = NULL;
+    rgck_meta meta;
+    char err[512];
+    rgck_status cs = rgck_read("tests/regress/checkpoint-v1-warmup.rgck", &old,
+                               &meta, err, sizeof err);
+    CHECK(cs == RGCK_OK, "read: %s", err);
+    if (cs != RGCK_OK) return;
+    const rg_run_config *c = rgrun_config(old);
+    CHECK(c->p.mu == HUGE_VAL, "mu %g", c->p.mu);
+    CHECK(rgs_sliding(rgrun_sim(old)) == 0, "sliding %llu",
+          (unsigned long long)rgs_sliding(rgrun_sim(old)));
+    CHECK(rgrun_create(c, &fresh, err, sizeof err) == RG_OK, "create: %s",
+          err);
+    if (!fresh) {
+        rgrun_destroy(old);
+        return;
+    }
+    const rg_sim *so = rgrun_sim(old), *sf = rgrun_sim(fresh);
+    while (rgs_events(sf) < rgs_events(so) &&
+           rgrun_advance(fresh, 1) == RG_OK) {
+    }
+    int N = c->p.N, same = 1;
+    size_t bytes = 3 * (size_t)N * sizeof(rg_vec3);
+    rg_vec3 *a = malloc(bytes), *b = malloc(bytes);
+    for (int round = 0; round < 2 && same; round++) {
+        if (round == 1) { /* and on alike */
+            rgrun_advance(old, 20000);
+            rgrun_advance(fresh, 20000);
+        }
+        double ta, tb;
+        rgrun_state(old, a, a + N, a + 2 * N, &ta);
+        rgrun_state(fresh, b, b + N, b + 2 * N, &tb);
+        same = memcmp(a, b, bytes) == 0 && ta == tb &&
+               rgs_events(so) == rgs_events(sf) &&
+               rgs_collisions(so) == rgs_collisions(sf);
+        CHECK(same, "round %d: the old checkpoint's run and a fresh one "
+                    "differ (events %llu vs %llu)",
+              round, (unsigned long long)rgs_events(so),
+              (unsigned long long)rgs_events(sf));
+    }
+    fprintf(stderr, "  version-1 checkpoint at %llu collisions read; %s\n",
+            (unsigned long long)rgs_collisions(so),
+            same ? "the same state and future as a fresh run" : "DIFFERENT");
+    free(a);
+    free(b);
+    rgrun_destroy(old);
+    rgrun_destroy(fresh);
+}
+
 static const rgt_case cases[] = {
     {"rotational_balance", t_rotational_balance},
     {"cooling_small_mu", t_cooling_small_mu},
     {"cooling_large_mu", t_cooling_large_mu},
     {"mu0_spins", t_mu0_spins},
     {"raw_round_trip", t_raw_round_trip},
+    {"v1_checkpoint", t_v1_checkpoint},
 };
 
 int main(int argc, char **argv)
