@@ -89,3 +89,86 @@ FUZZ_SECONDS ?= 60
 .PHONY: fuzz
 fuzz:
 	@sh fuzz/run.sh $(FUZZ_SECONDS)
+
+# ---------------------------------------------------------------------------
+# The installed library, program and Python package.
+#   make shared     build/libroughgas.so.$(VERSION) (objects with -fPIC in
+#                   build/pic/), with its soname link libroughgas.so.$(SOMAJOR)
+#                   and the link libroughgas.so (for ctypes in the tree)
+#   make install    PREFIX (/usr/local), DESTDIR honoured: bin/roughgas,
+#                   lib/libroughgas.{a,so*}, include/roughgas.h and
+#                   include/roughgas/*.h, lib/pkgconfig/roughgas.pc,
+#                   share/roughgas/plots, man1/roughgas.1, bash completion,
+#                   the Python package (PYDIR)
+#   make uninstall  removes exactly those (PREFIX, DESTDIR as for install)
+PREFIX  ?= /usr/local
+BINDIR  ?= $(PREFIX)/bin
+LIBDIR  ?= $(PREFIX)/lib
+INCDIR  ?= $(PREFIX)/include
+DATADIR ?= $(PREFIX)/share
+MANDIR  ?= $(DATADIR)/man
+COMPDIR ?= $(DATADIR)/bash-completion/completions
+# Debian's python3 (numpy from python3-numpy), not whatever is first on PATH;
+# its site directory for PREFIX (/usr/local/lib/python3.11/dist-packages is
+# on Debian's sys.path; elsewhere set PYTHONPATH)
+PYTHON  ?= /usr/bin/python3
+PYVER    = $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+PYDIR   ?= $(if $(filter /usr,$(PREFIX)),$(PREFIX)/lib/python3/dist-packages,$(PREFIX)/lib/python$(PYVER)/dist-packages)
+
+VERSION := $(shell sed -n 's/^\#define RG_VERSION "\(.*\)"/\1/p' src/lib/version.h)
+SOMAJOR := $(firstword $(subst ., ,$(VERSION)))
+SONAME   = libroughgas.so.$(SOMAJOR)
+# the public headers: those a program includes (with what they include);
+# the engine's internals (queue, cells, initialiser, rng, writers) stay out
+PUBHDR   = version.h status.h vec.h collide.h sim.h stats.h observe.h wire.h \
+           cellobs.h run.h checkpoint.h analysis.h xyzread.h xyzwrite.h capi.h
+PYSRC    = $(wildcard python/roughgas/*.py)
+
+$(B)/pic/%.o: src/lib/%.c $(HDR) Makefile | $(B)/pic
+	$(CC) $(CFLAGS) -fPIC -c $< -o $@
+$(B)/libroughgas.so.$(VERSION): $(addprefix $(B)/pic/,$(OBJ))
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ -lm -o $@
+$(B)/$(SONAME) $(B)/libroughgas.so: $(B)/libroughgas.so.$(VERSION)
+	ln -sf libroughgas.so.$(VERSION) $@
+$(B)/pic:
+	mkdir -p $@
+
+.PHONY: shared install uninstall
+shared: $(B)/libroughgas.so.$(VERSION) $(B)/$(SONAME) $(B)/libroughgas.so
+# the Python tests load the shared library of the tree
+test: shared
+
+# roughgas.pc and the Python package's _config.py hold the installed paths
+# (without DESTDIR), so they are written at install time
+install: $(B)/roughgas $(B)/libroughgas.a shared
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig \
+	    $(DESTDIR)$(INCDIR)/roughgas $(DESTDIR)$(DATADIR)/roughgas/plots \
+	    $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(COMPDIR) $(DESTDIR)$(PYDIR)/roughgas
+	install -m 755 $(B)/roughgas $(DESTDIR)$(BINDIR)/roughgas
+	install -m 644 $(B)/libroughgas.a $(DESTDIR)$(LIBDIR)/libroughgas.a
+	install -m 755 $(B)/libroughgas.so.$(VERSION) $(DESTDIR)$(LIBDIR)/
+	ln -sf libroughgas.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
+	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libroughgas.so
+	install -m 644 include/roughgas.h $(DESTDIR)$(INCDIR)/roughgas.h
+	install -m 644 $(addprefix src/lib/,$(PUBHDR)) $(DESTDIR)$(INCDIR)/roughgas/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCDIR@|$(INCDIR)|' -e 's|@VERSION@|$(VERSION)|' \
+	    roughgas.pc.in >$(DESTDIR)$(LIBDIR)/pkgconfig/roughgas.pc
+	install -m 644 plots/*.gp plots/README.md $(DESTDIR)$(DATADIR)/roughgas/plots/
+	install -m 644 man/roughgas.1 $(DESTDIR)$(MANDIR)/man1/roughgas.1
+	install -m 644 completion/roughgas.bash $(DESTDIR)$(COMPDIR)/roughgas
+	install -m 644 $(PYSRC) $(DESTDIR)$(PYDIR)/roughgas/
+	printf '# written by make install\nLIBDIR = "%s"\nBINDIR = "%s"\nPLOTS = "%s"\n' \
+	    '$(LIBDIR)' '$(BINDIR)' '$(DATADIR)/roughgas/plots' \
+	    >$(DESTDIR)$(PYDIR)/roughgas/_config.py
+
+# the directories roughgas alone owns go whole (with a __pycache__ Python
+# may have written); shared ones (bin, lib, man1, ...) only lose our files
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/roughgas $(DESTDIR)$(LIBDIR)/libroughgas.a \
+	    $(DESTDIR)$(LIBDIR)/libroughgas.so $(DESTDIR)$(LIBDIR)/$(SONAME) \
+	    $(DESTDIR)$(LIBDIR)/libroughgas.so.$(VERSION) \
+	    $(DESTDIR)$(LIBDIR)/pkgconfig/roughgas.pc $(DESTDIR)$(INCDIR)/roughgas.h \
+	    $(DESTDIR)$(MANDIR)/man1/roughgas.1 $(DESTDIR)$(COMPDIR)/roughgas
+	rm -rf $(DESTDIR)$(INCDIR)/roughgas $(DESTDIR)$(DATADIR)/roughgas \
+	    $(DESTDIR)$(PYDIR)/roughgas

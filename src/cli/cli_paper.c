@@ -333,7 +333,9 @@ static long ncores(void)
 /* figures                                                                */
 
 /* The gnuplot scripts: --plots, $ROUGHGAS_PLOTS, or plots/ beside the
- * directory of the program (build/roughgas -> plots/). */
+ * directory of the program (build/roughgas -> plots/), else where make
+ * install puts them (PREFIX/bin/roughgas -> PREFIX/share/roughgas/plots,
+ * wherever PREFIX and DESTDIR put the tree). */
 static int find_plots(const char *given, char *buf, size_t len)
 {
     char probe[4300];
@@ -347,6 +349,9 @@ static int find_plots(const char *given, char *buf, size_t len)
         char *slash = strrchr(exe, '/');
         if (slash) *slash = '\0';
         snprintf(buf, len, "%s/../plots", exe);
+        snprintf(probe, sizeof probe, "%s/fig1a.gp", buf);
+        if (access(probe, R_OK) != 0)
+            snprintf(buf, len, "%s/../share/roughgas/plots", exe);
     }
     snprintf(probe, sizeof probe, "%s/fig1a.gp", buf);
     return access(probe, R_OK) == 0 ? 0 : -1;

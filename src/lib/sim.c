@@ -1488,6 +1488,13 @@ double rgs_L(const rg_sim *s) { return s->L; }
 double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
 uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
 uint64_t rgs_events(const rg_sim *s) { return s->nevent; }
+double rgs_next_time(const rg_sim *s)
+{
+    /* the queue's refill only moves the next bucket into its heap, which
+     * rgs_step does first anyway: logically const, so the cast is safe */
+    double t = rgq_min_time(((rg_sim *)s)->q);
+    return isfinite(t) ? s->t_base + t : HUGE_VAL;
+}
 int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
 const char *rgs_error(const rg_sim *s) { return s->error; }
 

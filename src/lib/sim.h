@@ -158,6 +158,10 @@ int rgs_N(const rg_sim *s);
 double rgs_L(const rg_sim *s);
 double rgs_time(const rg_sim *s);        /* simulation time since the start */
 double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
+/* Time of the next event rgs_step would process (HUGE_VAL if none), without
+ * processing it: a driver that must stop at a given time (the flat API's
+ * rgapi_advance_to) looks before it steps. The same bits either way. */
+double rgs_next_time(const rg_sim *s);
 uint64_t rgs_collisions(const rg_sim *s); /* binary collisions processed */
 uint64_t rgs_events(const rg_sim *s);     /* all events processed */
 int rgs_cells_per_side(const rg_sim *s);

@@ -1,0 +1,316 @@
+/*
+ * capi.c - the flat C interface (capi.h) over a run that measures nothing.
+ *
+ * Invariant: t_view >= the time of the last event and < the time of the
+ * next one (or equal to the last event when nothing was asked beyond it),
+ * so the gas at t_view is the engine's state moved in free flight, and no
+ * particle crosses a cell wall (nor the box boundary) on the way.
+ */
+#include "capi.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "checkpoint.h"
+#include "observe.h"
+#include "run.h"
+#include "sim.h"
+#include "status.h"
+#include "version.h"
+
+/* callers hand flat arrays of doubles; the engine's vectors are the same
+ * memory (three doubles, no padding) */
+_Static_assert(sizeof(rg_vec3) == 3 * sizeof(double),
+               "rg_vec3 must be three packed doubles");
+
+struct rgapi_sim {
+    rg_run *run;     /* owns the engine */
+    double t_view;   /* the time the gas is viewed at (see above) */
+    rg_vec3 *r, *v, *w; /* scratch of N vectors: observe and hash */
+};
+
+const char *rgapi_version(void) { return RG_VERSION; }
+
+const char *rgapi_status_string(int status)
+{
+    return rg_status_string((rg_status)status);
+}
+
+/* A run that never ends by itself and measures as little as it can: one
+ * sample at the start and one after 1e9 collisions per particle. */
+static void quiet_config(rg_run_config *c)
+{
+    rgrun_config_default(c);
+    c->warmup = 0;
+    c->collisions = 1e9;
+    c->sample_every = 1e9;
+    c->rescale = 0;
+    c->snapshot_every = 0;
+}
+
+static void set_params(rg_params *p, int N, double phi, double e, double beta,
+                       double kappa, double shear, double T0, uint64_t seed,
+                       double cell, double tc)
+{
+    rgs_params_default(p);
+    p->N = N;
+    p->phi = phi;
+    p->e = e;
+    p->beta = beta;
+    p->kappa = kappa;
+    p->shear = shear;
+    p->T0 = T0;
+    p->seed = seed;
+    p->cell = cell;
+    p->tc = tc;
+}
+
+static int wrap(rg_run *run, rgapi_sim **out, char *err, size_t len)
+{
+    rgapi_sim *s = calloc(1, sizeof *s);
+    int N = rgs_N(rgrun_sim(run));
+    size_t n = (size_t)N;
+    if (s) {
+        s->r = malloc(n * sizeof *s->r);
+        s->v = malloc(n * sizeof *s->v);
+        s->w = malloc(n * sizeof *s->w);
+    }
+    if (!s || !s->r || !s->v || !s->w) {
+        if (s) {
+            free(s->r);
+            free(s->v);
+            free(s->w);
+        }
+        free(s);
+        rgrun_destroy(run);
+        snprintf(err, len, "out of memory for N = %d", N);
+        return RG_ERR_NOMEM;
+    }
+    s->run = run;
+    s->t_view = rgs_time(rgrun_sim(run));
+    *out = s;
+    return RG_OK;
+}
+
+int rgapi_create(int N, double phi, double e, double beta, double kappa,
+                 double shear, double T0, uint64_t seed, double cell,
+                 double tc, rgapi_sim **out, char *err, size_t len)
+{
+    *out = NULL;
+    rg_run_config c;
+    quiet_config(&c);
+    set_params(&c.p, N, phi, e, beta, kappa, shear, T0, seed, cell, tc);
+    rg_run *run = NULL;
+    rg_status st = rgrun_create(&c, &run, err, len);
+    if (st != RG_OK) return st;
+    return wrap(run, out, err, len);
+}
+
+int rgapi_create_state(int N, double phi, double e, double beta, double kappa,
+                       double shear, double T0, double cell, double tc,
+                       double delta0, const double *r, const double *v,
+                       const double *w, rgapi_sim **out, char *err,
+                       size_t len)
+{
+    *out = NULL;
+    if (!r || !v || !w) {
+        snprintf(err, len, "positions, velocities and spins are all needed");
+        return RG_ERR_PARAM;
+    }
+    rg_run_config c;
+    quiet_config(&c);
+    set_params(&c.p, N, phi, e, beta, kappa, shear, T0, 1, cell, tc);
+    rg_run *run = NULL;
+    rg_status st = rgrun_create_state_at(&c, delta0, (const rg_vec3 *)r,
+                                         (const rg_vec3 *)v,
+                                         (const rg_vec3 *)w, &run, err, len);
+    if (st != RG_OK) return st;
+    return wrap(run, out, err, len);
+}
+
+int rgapi_checkpoint_read(const char *path, rgapi_sim **out, char *err,
+                          size_t len)
+{
+    *out = NULL;
+    rg_run *run = NULL;
+    rgck_meta meta;
+    /* rgck_ statuses are 0 on success, like rg_status */
+    switch ((int)rgck_read(path, &run, &meta, err, len)) {
+    case 0: break;
+    case RGCK_ERR_MISSING: return RG_ERR_MISSING;
+    case RGCK_ERR_NOMEM: return RG_ERR_NOMEM;
+    case RGCK_ERR_IO: return RG_ERR_IO;
+    default: return RG_ERR_FORMAT;
+    }
+    return wrap(run, out, err, len);
+}
+
+int rgapi_checkpoint_write(const rgapi_sim *s, const char *dir, char *err,
+                           size_t len)
+{
+    rgck_meta meta;
+    memset(&meta, 0, sizeof meta);
+    meta.sessions = 1;
+    snprintf(meta.version, sizeof meta.version, "%s", RG_VERSION);
+    if ((int)rgck_write(dir, s->run, &meta, err, len) != 0) return RG_ERR_IO;
+    return RG_OK;
+}
+
+void rgapi_destroy(rgapi_sim *s)
+{
+    if (!s) return;
+    rgrun_destroy(s->run);
+    free(s->r);
+    free(s->v);
+    free(s->w);
+    free(s);
+}
+
+/* The status of a stopped run with its message. */
+static int run_failed(rgapi_sim *s, rg_status st, char *err, size_t len)
+{
+    const char *why = rgrun_error(s->run);
+    snprintf(err, len, "%s", why[0] ? why : rg_status_string(st));
+    return st;
+}
+
+int rgapi_step(rgapi_sim *s, uint64_t n, char *err, size_t len)
+{
+    rg_status st = n > 0 ? rgrun_advance(s->run, n) : RG_OK;
+    s->t_view = rgs_time(rgrun_sim(s->run));
+    if (st == RG_OK) return RG_OK;
+    if (st == RG_END) {
+        snprintf(err, len, "%s", rgrun_ended_early(s->run)
+                                     ? "no event is left"
+                                     : "the run is complete");
+        return RG_END;
+    }
+    return run_failed(s, st, err, len);
+}
+
+int rgapi_advance_to(rgapi_sim *s, double t, char *err, size_t len)
+{
+    if (!(t >= s->t_view) || !isfinite(t)) {
+        snprintf(err, len,
+                 "time %.17g is out of range: need a finite time >= the "
+                 "current %.17g",
+                 t, s->t_view);
+        return RG_ERR_PARAM;
+    }
+    const rg_sim *sim = rgrun_sim(s->run);
+    rg_status st = RG_OK;
+    while (rgs_next_time(sim) <= t) {
+        st = rgrun_advance(s->run, 1);
+        if (st != RG_OK) break;
+    }
+    if (st == RG_OK || st == RG_END) s->t_view = t;
+    if (st == RG_OK) return RG_OK;
+    if (st == RG_END) {
+        snprintf(err, len, "%s", rgrun_ended_early(s->run)
+                                     ? "no event is left"
+                                     : "the run is complete");
+        return RG_END;
+    }
+    s->t_view = rgs_time(sim);
+    return run_failed(s, st, err, len);
+}
+
+void rgapi_state(const rgapi_sim *s, double *r, double *v, double *w)
+{
+    const rg_sim *sim = rgrun_sim(s->run);
+    rg_vec3 *rv = (rg_vec3 *)r;
+    rgs_state(sim, rv, (rg_vec3 *)v, (rg_vec3 *)w);
+    double dt = s->t_view - rgs_time(sim);
+    if (!r || !(dt > 0.0)) return;
+    /* free flight: no cell wall is crossed before the next event */
+    int N = rgs_N(sim);
+    rg_vec3 *vv = v ? (rg_vec3 *)v : s->v;
+    if (!v) rgs_state(sim, NULL, vv, NULL);
+    for (int i = 0; i < N; i++) rv[i] = rgv_axpy(rv[i], dt, vv[i]);
+}
+
+void rgapi_observe(rgapi_sim *s, double *out)
+{
+    const rg_sim *sim = rgrun_sim(s->run);
+    rgapi_state(s, (double *)s->r, (double *)s->v, (double *)s->w);
+    rg_obs o;
+    const rg_params *p = rgs_params(sim);
+    rgo_measure(p->N, s->r, s->v, s->w, p->shear, p->kappa, &o);
+    out[0] = o.T;
+    out[1] = o.theta;
+    out[2] = o.Txx;
+    out[3] = o.Tyy;
+    out[4] = o.Tzz;
+    out[5] = o.Txy;
+    out[6] = o.Lambda;
+    out[7] = o.energy / p->N;
+}
+
+uint64_t rgapi_hash(rgapi_sim *s)
+{
+    const rg_sim *sim = rgrun_sim(s->run);
+    size_t n = (size_t)rgs_N(sim) * sizeof(rg_vec3);
+    rgs_state(sim, s->r, s->v, s->w);
+    double t = rgs_time(sim);
+    uint64_t h = rgck_fnv1a(s->r, n, RGCK_FNV_OFFSET);
+    h = rgck_fnv1a(s->v, n, h);
+    h = rgck_fnv1a(s->w, n, h);
+    return rgck_fnv1a(&t, sizeof t, h);
+}
+
+void rgapi_params(const rgapi_sim *s, double *out)
+{
+    const rg_params *p = rgs_params(rgrun_sim(s->run));
+    out[0] = p->N;
+    out[1] = p->phi;
+    out[2] = p->e;
+    out[3] = p->beta;
+    out[4] = p->kappa;
+    out[5] = p->shear;
+    out[6] = p->T0;
+    out[7] = p->cell;
+    out[8] = p->tc;
+}
+
+uint64_t rgapi_seed(const rgapi_sim *s)
+{
+    return rgs_params(rgrun_sim(s->run))->seed;
+}
+
+int rgapi_N(const rgapi_sim *s) { return rgs_N(rgrun_sim(s->run)); }
+double rgapi_L(const rgapi_sim *s) { return rgs_L(rgrun_sim(s->run)); }
+double rgapi_time(const rgapi_sim *s) { return s->t_view; }
+double rgapi_event_time(const rgapi_sim *s)
+{
+    return rgs_time(rgrun_sim(s->run));
+}
+double rgapi_next_time(const rgapi_sim *s)
+{
+    return rgs_next_time(rgrun_sim(s->run));
+}
+
+double rgapi_shear_offset(const rgapi_sim *s)
+{
+    const rg_sim *sim = rgrun_sim(s->run);
+    double L = rgs_L(sim);
+    double d = rgs_shear_offset(sim) +
+               rgs_params(sim)->shear * L * (s->t_view - rgs_time(sim));
+    d = fmod(d, L);
+    return d < 0.0 ? d + L : d;
+}
+
+uint64_t rgapi_events(const rgapi_sim *s)
+{
+    return rgs_events(rgrun_sim(s->run));
+}
+uint64_t rgapi_collisions(const rgapi_sim *s)
+{
+    return rgs_collisions(rgrun_sim(s->run));
+}
+
+int rgapi_check(const rgapi_sim *s, char *msg, size_t len)
+{
+    return rgs_check(rgrun_sim(s->run), msg, len);
+}
