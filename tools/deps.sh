@@ -3,6 +3,12 @@
 #   gcc, make       to build
 #   libinih-dev     INI config files (roughgas run config.ini)
 #   gnuplot-nox     the figures of roughgas paper (PNG and SVG, no X11)
+#   pkg-config      the installed library's flags (tests/t_install.sh)
+#   python3-numpy   the Python package (python/roughgas), for /usr/bin/python3
+#   python3-pytest  its tests (tests/t_python.sh)
+#   python3-matplotlib  the example of docs/python.md, run by those tests
+# (tests/t_slurm.sh and tests/t_parallel.sh install slurm-wlm, munge and
+# parallel themselves, only when they run.)
 # Runs apt-get as root, or through sudo when not root.
 set -eu
 need=""
@@ -10,6 +16,11 @@ command -v gcc >/dev/null 2>&1 || need="$need gcc"
 command -v make >/dev/null 2>&1 || need="$need make"
 [ -f /usr/include/ini.h ] || need="$need libinih-dev"
 command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
+command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
+# Debian's python3, not a pyenv or venv python3 that may come first on PATH
+for m in numpy pytest matplotlib; do
+    /usr/bin/python3 -c "import $m" >/dev/null 2>&1 || need="$need python3-$m"
+done
 [ -z "$need" ] && exit 0
 echo "roughgas: installing Debian packages:$need" >&2
 if [ "$(id -u)" -eq 0 ]; then
