@@ -6,13 +6,16 @@ import pytest
 import roughgas
 
 
-def test_run(tmp_path):
+def test_run(tmp_path, monkeypatch):
+    # run() without out makes a temporary directory: here, not in /tmp
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
     run = roughgas.run(N=200, warmup=5, collisions=20, seed=3,
                        out=tmp_path / "r")
     assert run.summary["N"] == 200 and run.summary["seed"] == 3
     assert run.summary["collisions_per_particle"] == 20
     assert run.final["positions"].shape == (200, 3)
     path = roughgas.run(N=200, warmup=0, collisions=5, load_result=False)
+    assert path.startswith(str(tmp_path))
     assert roughgas.load(path).summary["warmup"] == 0
 
 
