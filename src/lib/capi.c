@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "checkpoint.h"
 #include "observe.h"
@@ -136,13 +137,13 @@ int rgapi_checkpoint_read(const char *path, rgapi_sim **out, char *err,
     *out = NULL;
     rg_run *run = NULL;
     rgck_meta meta;
-    /* rgck_ statuses are 0 on success, like rg_status */
-    switch ((int)rgck_read(path, &run, &meta, err, len)) {
-    case 0: break;
-    case RGCK_ERR_MISSING: return RG_ERR_MISSING;
-    case RGCK_ERR_NOMEM: return RG_ERR_NOMEM;
-    case RGCK_ERR_IO: return RG_ERR_IO;
-    default: return RG_ERR_FORMAT;
+    /* 0 is success in checkpoint.h's statuses as in rg_status; the kind
+     * of failure is told from the file itself, so that this module does
+     * not depend on how checkpoint.h names its errors */
+    if ((int)rgck_read(path, &run, &meta, err, len) != 0) {
+        if (access(path, F_OK) != 0) return RG_ERR_MISSING;
+        if (access(path, R_OK) != 0) return RG_ERR_IO;
+        return RG_ERR_FORMAT;
     }
     return wrap(run, out, err, len);
 }
