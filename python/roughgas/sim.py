@@ -137,7 +137,10 @@ class Sim:
             self._h = None
 
     def __del__(self):
-        self.close()
+        try:
+            self.close()
+        except Exception:  # at interpreter exit the module may be gone
+            pass
 
     def __enter__(self):
         return self
