@@ -19,7 +19,9 @@
 
 
 /* The gnuplot scripts: --plots, $ROUGHGAS_PLOTS, or plots/ beside the
- * directory of the program (build/roughgas -> plots/). */
+ * directory of the program (build/roughgas -> plots/), else where make
+ * install puts them (PREFIX/bin/roughgas -> PREFIX/share/roughgas/plots,
+ * wherever PREFIX and DESTDIR put the tree). */
 int cli_fig_find_plots(const char *given, char *buf, size_t len)
 {
     char probe[4300];
@@ -33,6 +35,9 @@ int cli_fig_find_plots(const char *given, char *buf, size_t len)
         char *slash = strrchr(exe, '/');
         if (slash) *slash = '\0';
         snprintf(buf, len, "%s/../plots", exe);
+        snprintf(probe, sizeof probe, "%s/fig1a.gp", buf);
+        if (access(probe, R_OK) != 0)
+            snprintf(buf, len, "%s/../share/roughgas/plots", exe);
     }
     snprintf(probe, sizeof probe, "%s/fig1a.gp", buf);
     return access(probe, R_OK) == 0 ? 0 : -1;
