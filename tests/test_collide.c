@@ -1,7 +1,7 @@
 /*
  * test_collide.c - unit tests of the rough inelastic collision rule (rgc_).
  *
- * Every invariant of physics.md is checked on thousands of random
+ * Every invariant of docs/physics.md is checked on thousands of random
  * pre-collision states with random e in [0,1], beta in [-1,1] and
  * kappa in (0, 2/3]: linear and angular momentum (about an arbitrary fixed
  * point), the energy change against the closed formula, the restitution of
@@ -124,7 +124,7 @@ static rg_vec3 surface_g(const rg_material *m, rg_vec3 n, rg_vec3 vi,
     return rgv_sub(ui, uj);
 }
 
-/* physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)|g_t|^2] */
+/* docs/physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)|g_t|^2] */
 static double dE_formula(const rg_material *m, rg_vec3 n, rg_vec3 g)
 {
     double gn = rgv_dot(n, g);
@@ -392,7 +392,7 @@ static void t_null_out(void)
     }
 }
 
-/* physics.md: at kappa = 2/5, theta/(theta+T) = 0, 0.182, 0.316, 0.5 at
+/* docs/physics.md: at kappa = 2/5, theta/(theta+T) = 0, 0.182, 0.316, 0.5 at
  * beta = -1, 0, 0.5, 1. */
 static void t_theta_theory(void)
 {

@@ -1,7 +1,7 @@
 /*
  * test_engine.c - the engine equals brute force.
  *
- * An independent all-pairs reference, written here from physics.md alone,
+ * An independent all-pairs reference, written here from docs/physics.md alone,
  * finds the next binary collision of the engine's current state over every
  * pair and every periodic / Lees-Edwards image, and applies the collision
  * rule (rgc_collide with the partner's image velocity). Because hard-sphere
@@ -12,7 +12,7 @@
  * the built-in invariant checker on dense and dilute systems, round-off
  * contacts, refused states and refused parameters. All seeds are fixed.
  *
- * Conventions (physics.md, sim.h): the image of j above the box sits at
+ * Conventions (docs/physics.md, sim.h): the image of j above the box sits at
  * r_j + (delta, L, 0) and moves with v_j + (shear L, 0, 0); the one below at
  * r_j - (delta, L, 0) with v_j - (shear L, 0, 0). A particle leaving through
  * y = +L/2 re-enters at the bottom with x -= delta and v_x -= shear L.

@@ -1,7 +1,7 @@
 /*
- * test_physics.c - the engine against theory (physics.md) and invariants.
+ * test_physics.c - the engine against theory (docs/physics.md) and invariants.
  *
- * Every expected value here comes from physics.md or from exact statistical
+ * Every expected value here comes from docs/physics.md or from exact statistical
  * mechanics, never from numbers the code printed: energy conservation of
  * elastic spheres; Maxwell velocities (kurtosis, Kolmogorov-Smirnov) reached
  * from a non-Maxwellian start; the Carnahan-Starling pressure from the
@@ -58,7 +58,7 @@ static double mix_normal(uint64_t *s) /* Box-Muller */
 }
 
 /* Carnahan-Starling contact value and Enskog collision frequency per
- * particle (physics.md), d = m = 1. */
+ * particle (docs/physics.md), d = m = 1. */
 static double chi_cs(double phi)
 {
     return (1.0 - 0.5 * phi) / pow(1.0 - phi, 3);
@@ -84,7 +84,7 @@ static double kinetic_energy(int N, const rg_vec3 *v)
 }
 
 /* T = <C.C>/3 with C = v - <v> (no shear), theta = (I/3) <W.W> with
- * W = w - <w>, I = kappa/4: physics.md's definitions, computed here. */
+ * W = w - <w>, I = kappa/4: docs/physics.md's definitions, computed here. */
 static void temperatures(int N, const rg_vec3 *v, const rg_vec3 *w,
                          double kappa, double *T, double *theta)
 {

@@ -37,7 +37,7 @@ typedef struct {
 /* The warm-up of point (e, beta): max(warmup, 5 / eps) capped at
  * warmup_cap, where eps = ((1 - e^2) + kappa/(1+kappa) (1 - beta^2)) / 3 is
  * the fraction of the energy a Maxwellian gas dissipates per collision per
- * particle (physics.md's energy change with <g_n^2> = <g_t^2> = 4T over
+ * particle (docs/physics.md's energy change with <g_n^2> = <g_t^2> = 4T over
  * 3T/2 per particle); a weakly dissipative point relaxes to its steady state
  * in a few 1/eps collisions per particle. Without dissipation (eps = 0) the
  * gas heats for ever and the plain warm-up is used. */

@@ -3,7 +3,7 @@
  *
  * Analysis takes arrays (positions r, velocities v, spins w, or peculiar
  * velocities C and Omega, each N rg_vec3), never the simulation, so every
- * estimator is tested and reused alone. Public conventions of physics.md:
+ * estimator is tested and reused alone. Public conventions of docs/physics.md:
  * origin at the box centre, box [-L/2, L/2)^3, d = m = 1, flow x, gradient
  * y, vorticity z, I = kappa/4; Lees-Edwards: the image above (y + L) is
  * shifted by +delta in x (delta in [0, L)), the image below by -delta.

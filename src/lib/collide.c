@@ -1,5 +1,5 @@
 /*
- * collide.c - the rough inelastic collision rule of physics.md.
+ * collide.c - the rough inelastic collision rule of docs/physics.md.
  *
  * With g = (v_i - v_j) + (d/2) n x (w_i + w_j), g_n = (n.g) n, g_t = g - g_n
  * and eta_t = kappa (1 + beta) / (2 (1 + kappa)):
@@ -41,7 +41,7 @@ void rgc_collide(const rg_material *mat, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
     if (out) {
         out->impulse = dvi;
         out->gn = gn;
-        /* physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)|g_t|^2] */
+        /* docs/physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)|g_t|^2] */
         out->dE = -0.25 * ((1.0 - mat->e * mat->e) * gn * gn +
                            kappa / (1.0 + kappa) *
                                (1.0 - mat->beta * mat->beta) * rgv_norm2(gt));

@@ -1,7 +1,7 @@
 /*
  * collide.h - the rough inelastic collision rule (prefix rgc_).
  *
- * Walton / Lun (1991) with constant e and beta, exactly as in physics.md:
+ * Walton / Lun (1991) with constant e and beta, exactly as in docs/physics.md:
  * with n from j to i and g the contact-point relative velocity
  * g = (v_i - v_j) + (d/2) n x (w_i + w_j), the rule enforces
  * n.g' = -e n.g and g_t' = -beta g_t while conserving linear and angular
@@ -24,7 +24,7 @@ typedef struct {
 typedef struct {
     rg_vec3 impulse; /* momentum transferred to i, m (v_i' - v_i); j gets minus this */
     double gn;       /* n.g before the collision (< 0 when approaching) */
-    double dE;       /* kinetic energy change, from physics.md's formula (<= 0) */
+    double dE;       /* kinetic energy change (docs/physics.md), <= 0 */
 } rg_collision;
 
 /* Apply the rule in place to (vi, wi) and (vj, wj). n is the unit vector from
@@ -32,7 +32,7 @@ typedef struct {
 void rgc_collide(const rg_material *mat, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
                  rg_vec3 *wi, rg_vec3 *wj, rg_collision *out);
 
-/* Contact-point relative velocity g of i with respect to j (physics.md). */
+/* Contact-point relative velocity g of i against j (docs/physics.md). */
 rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
                              rg_vec3 vj, rg_vec3 wi, rg_vec3 wj);
 

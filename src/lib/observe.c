@@ -1,6 +1,6 @@
 /*
  * observe.c - temperatures, orientational correlation and the flow profile
- * (definitions of physics.md, with the global peculiar velocity).
+ * (definitions of docs/physics.md, with the global peculiar velocity).
  */
 #include "observe.h"
 

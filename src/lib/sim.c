@@ -951,7 +951,7 @@ static void do_shift(rg_sim *s)
  * are kept in orig[]. It happens at fixed collision counts, so runs stay
  * deterministic. The interval is the number of collisions per particle in
  * which a particle flies about one cell width, w / lambda (Enskog mean free
- * path lambda, physics.md), and at least one: in a dense gas the particles
+ * path lambda, docs/physics.md), and at least one: in a dense gas the particles
  * hardly move between collisions, and sorting every collision per particle
  * cost 10 % of the time at phi 0.45 (docs/bench.md). */
 #ifndef RG_SORT_EVERY

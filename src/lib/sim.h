@@ -12,7 +12,7 @@
  * [0, L) and agrees with the cell-window counter.
  *
  * Public coordinates have their origin at the box centre: -L/2 <= x,y,z < L/2,
- * so the imposed flow is u(y) = shear y x_hat (physics.md).
+ * so the imposed flow is u(y) = shear y x_hat (docs/physics.md).
  *
  * Algorithm (Smallenburg's EDMD design, with Lees-Edwards cell windows):
  * each particle carries its own time and is moved only when an event involves
