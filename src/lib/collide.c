@@ -1,5 +1,5 @@
 /*
- * collide.c - the rough inelastic collision rules of physics.md.
+ * collide.c - the rough inelastic collision rules of docs/physics.md.
  *
  * With g = (v_i - v_j) + (d/2) n x (w_i + w_j), g_n = (n.g) n, g_t = g - g_n
  * and a tangential coefficient eta_t:
@@ -72,7 +72,7 @@ void rgc_collide(const rg_material *mat, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
     if (out) {
         out->impulse = imp;
         out->gn = gn;
-        /* physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)
+        /* docs/physics.md: dE = -(m/4)[(1-e^2)|g_n|^2 + kappa/(1+kappa)(1-beta^2)
          * |g_t|^2]; the factor -1/4 is exact, so the sum of the two parts is
          * bit for bit the formula's value */
         out->dE_n = -0.25 * ((1.0 - mat->e * mat->e) * gn * gn);

@@ -1,12 +1,12 @@
 /*
  * collide.h - the rough inelastic collision rule (prefix rgc_).
  *
- * Walton / Lun (1991) with constant e and beta, exactly as in physics.md:
+ * Walton / Lun (1991) with constant e and beta, exactly as in docs/physics.md:
  * with n from j to i and g the contact-point relative velocity
  * g = (v_i - v_j) + (d/2) n x (w_i + w_j), the rule enforces
  * n.g' = -e n.g and g_t' = -beta g_t while conserving linear and angular
  * momentum. Units: m = 1, d = 1 by default (d kept as a field for tests).
- * Coulomb friction (Walton & Braun 1986; physics.md "Beyond constant
+ * Coulomb friction (Walton & Braun 1986; docs/physics.md "Beyond constant
  * beta"): rgc_collide_walton sticks with beta = beta0 while the sticking
  * impulse is below mu times the normal one and slides otherwise; mu = inf
  * is rgc_collide itself, bit for bit; mu = 0 is smooth (spins untouched).
@@ -28,7 +28,7 @@ typedef struct {
 typedef struct {
     rg_vec3 impulse; /* momentum transferred to i, m (v_i' - v_i); j gets minus this */
     double gn;       /* n.g before the collision (< 0 when approaching) */
-    double dE;       /* kinetic energy change, from physics.md's formula (<= 0);
+    double dE;       /* kinetic energy change, from docs/physics.md's formula (<= 0);
                         dE_n + dE_t, bit for bit the constant-beta formula */
     double dE_n;     /* its normal part -(1/4)(1-e^2) g_n^2 (<= 0) */
     double dE_t;     /* its tangential part (<= 0; see collide.c) */
@@ -50,7 +50,7 @@ void rgc_collide_walton(const rg_material *mat, double mu, rg_vec3 n,
                         rg_vec3 *vi, rg_vec3 *vj, rg_vec3 *wi, rg_vec3 *wj,
                         rg_collision *out);
 
-/* Contact-point relative velocity g of i with respect to j (physics.md). */
+/* Contact-point relative velocity g of i with respect to j (docs/physics.md). */
 rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
                              rg_vec3 vj, rg_vec3 wi, rg_vec3 wj);
 
