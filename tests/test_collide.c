@@ -421,7 +421,7 @@ static double rand_mu(rg_rng *g)
 }
 
 /* The closed form of dE derived in collide.c, written here from g_n, g_t:
- * sticking, physics.md's constant-beta formula with beta0; sliding,
+ * sticking, docs/physics.md's constant-beta formula with beta0; sliding,
  * -(1-e^2) gn^2 / 4 - mu (1+e) |gn| |gt| / 2 + mu^2 (1+e)^2 (1+k) gn^2 /
  * (4 k). */
 static double dE_walton(const rg_material *m, double mu, int slid, double gn,

@@ -289,7 +289,7 @@ static int report_body(rep *r, const rgpd *d)
     rep_li(r, "%d of %d runs reached a steady state.%s%s", nsteady, n,
            nonsteady[0] ? " Not steady: " : "", nonsteady);
     rep_p(r, "With e = 1 and β = 1 nothing dissipates, so the sheared gas "
-             "heats up without bound (physics.md): its numbers describe a "
+             "heats up without bound (docs/physics.md): its numbers describe a "
              "heating gas, not a steady state. Near β = −1 with e close to 1 "
              "the dissipation is so weak that short runs may not reach a "
              "steady state either; the table below says which did.");
