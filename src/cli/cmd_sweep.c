@@ -64,7 +64,7 @@ static const struct {
     {"kappa", "kappa"}, {"shear", "shear"},
     {"seed", "seed"},   {"T0", "T0"},
     {"warmup", "warmup"}, {"collisions", "collisions_per_particle"},
-    {"sample-every", "sample_every"},
+    {"sample-every", "sample_every"}, {"mu", "mu"},
 };
 static int summary_agrees(const jv_object *js, const cli_run_opts *o,
                           char *why, size_t len)
@@ -72,7 +72,14 @@ static int summary_agrees(const jv_object *js, const cli_run_opts *o,
     for (size_t k = 0; k < sizeof echoed / sizeof echoed[0]; k++) {
         const cli_spec *sp = cli_find_spec(echoed[k].opt);
         const jv_pair *pr = jv_get(js, echoed[k].key);
-        if (!sp || !pr || pr->kind != JV_NUMBER) continue;
+        /* mu is a number or "inf"; a summary without it (written before
+         * friction) ran at mu = inf */
+        int is_mu = strcmp(echoed[k].key, "mu") == 0;
+        const char *have = pr && (pr->kind == JV_NUMBER ||
+                                  (is_mu && pr->kind == JV_STRING))
+                               ? pr->text
+                               : (is_mu && !pr ? "inf" : NULL);
+        if (!sp || !have) continue;
         /* with --from, N, phi and T0 come from the file */
         if (o->from && (strcmp(sp->name, "N") == 0 ||
                         strcmp(sp->name, "phi") == 0 ||
@@ -80,12 +87,11 @@ static int summary_agrees(const jv_object *js, const cli_run_opts *o,
             continue;
         char want[64];
         cli_format_value(sp, o, want, sizeof want);
-        if (strcmp(want, pr->text) == 0) continue;
-        if (sp->type == CLI_DOUBLE &&
-            strtod(want, NULL) == strtod(pr->text, NULL))
+        if (strcmp(want, have) == 0) continue;
+        if (sp->type == CLI_DOUBLE && strtod(want, NULL) == strtod(have, NULL))
             continue;
         snprintf(why, len, "its summary.json has %s = %s, the sweep asks "
-                 "--%s %s", echoed[k].key, pr->text, sp->name, want);
+                 "--%s %s", echoed[k].key, have, sp->name, want);
         return 0;
     }
     return 1;

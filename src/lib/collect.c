@@ -162,8 +162,8 @@ rg_status rgcol_collect(const char *dir, sbuf *b, sbuf *notes,
     qsort(rows, nrow, sizeof *rows, cmp_row);
     /* columns: the parameters found, then the other keys by first
      * appearance; a pair's position is a good first guess of its column */
-    static const char *params[] = {"N",     "phi",   "e",   "beta",
-                                   "kappa", "shear", "seed"};
+    static const char *params[] = {"N",     "phi",   "e",    "beta",
+                                   "mu",    "kappa", "shear", "seed"};
     size_t nparam = sizeof params / sizeof params[0];
     capcol = nparam + 64;
     cols = malloc(capcol * sizeof *cols);
