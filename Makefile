@@ -57,6 +57,10 @@ $(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(B)/libroughgas.a $(LDLIBS) -o $@
+# test_checkpoint feeds the option parsers: it links their objects
+TESTCLI  = cli/cli_opts.o cli/cli.o
+$(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a $(LDLIBS) -o $@
 
 $(A)/%.o: src/lib/%.c $(HDR) Makefile | $(A)
 	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
@@ -64,8 +68,12 @@ $(A)/libroughgas.a: $(addprefix $(A)/,$(OBJ))
 	ar rcs $@ $^
 $(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(A)/libroughgas.a $(LDLIBS) -o $@
+$(A)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(A)/cli
+	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -c $< -o $@
+$(A)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas.a $(LDLIBS) -o $@
 
-$(B) $(A) $(B)/cli:
+$(B) $(A) $(B)/cli $(A)/cli:
 	mkdir -p $@
 
 deps:

@@ -30,7 +30,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             return 0;
     }
     if (rgck_decode(data, size, "fuzz", &run, &meta, err, sizeof err) ==
-        RGCK_OK) {
+        RG_OK) {
         rgrun_advance(run, 300);
         rgrun_destroy(run);
     }

@@ -19,7 +19,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(text, data, size);
     text[size] = '\0';
     cli_run_defaults(&o);
-    if (cli_run_ini(text, "fuzz.ini", &o) == 0)
+    if (cli_run_ini(text, "fuzz.ini", &o, err, sizeof err) == RG_OK)
         rgrun_config_check(&o.c, err, sizeof err);
     free(text);
     return 0;

@@ -35,7 +35,7 @@ CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fno-omit-frame-pointer \
 objs=
 for f in src/lib/*.c src/cli/*.c; do
     case $f in
-    src/cli/main.c | src/cli/cli_bench.c | src/cli/cli_check.c) continue ;;
+    src/cli/main.c | src/cli/cmd_bench.c | src/cli/cmd_check.c) continue ;;
     esac
     o=$O/obj/$(basename "$f" .c).o
     # shellcheck disable=SC2086

@@ -456,16 +456,20 @@ why=
 grep -q 'no collision' "$T/err" || why="${why}stderr: $(errtext)"
 report "spheres on parallel paths stop the run (no collision) instead of looping" "$why"
 
-# unwritable checkpoint: the temporary name is taken by a directory (works
-# as root too); at the start, and in the middle of a run
-mkdir -p "$T/unw/.checkpoint.tmp"
-rg run $SHORT --checkpoint-every 10 --force --out "$T/unw"
+# unwritable checkpoint: the temporary name (durable.c:
+# .<name>.<host>.<pid>.tmp) is taken by a directory (works as root too); at
+# the start (exec keeps the shell's pid), and in the middle of a run
+mkdir -p "$T/unw"
+sh -c 'mkdir "$1/..checkpoint.$(uname -n).$$.tmp" && exec "$2" run $3 --checkpoint-every 10 --force --out "$1"' \
+    sh "$T/unw" "$BIN" "$SHORT" >"$T/out" 2>"$T/err"
+rc=$?
 why=
 [ "$rc" -eq 1 ] || why="exit status $rc, want 1; "
 grep -q 'cannot .*checkpoint' "$T/err" || why="${why}stderr: $(errtext)"
 report "an unwritable checkpoint at the start is a clear error" "$why"
 if start_run "$T/unw2" run $P $CK --out "$T/unw2"; then
-    mkdir "$T/unw2/.checkpoint.tmp"
+    utmp="$T/unw2/..checkpoint.$(uname -n).$pid.tmp"
+    mkdir "$utmp"
     wait "$pid"
     urc=$?
     why=
@@ -473,7 +477,7 @@ if start_run "$T/unw2" run $P $CK --out "$T/unw2"; then
     grep -q 'cannot .*checkpoint' "$T/bg.err" || why="${why}stderr: $(tr '\n' '|' <"$T/bg.err"); "
     grep -q 'last good checkpoint' "$T/bg.err" || why="${why}no word of the kept checkpoint; "
     report "an unwritable checkpoint mid-run stops the run with a clear error" "$why"
-    rmdir "$T/unw2/.checkpoint.tmp"
+    rmdir "$utmp"
     rg run --resume "$T/unw2" --quiet
     report "the kept checkpoint resumes to the same results" \
         "$([ "$rc" -eq 0 ] || echo "exit $rc $(errtext); ")$(same_results "$T/ref" "$T/unw2")"

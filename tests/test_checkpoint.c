@@ -21,9 +21,11 @@
 #include "run.h"
 #include "xyzread.h"
 
-/* the option parsers live in the command line; the regression inputs of
-   the INI and command-line fuzzers go through them */
-#include "cli_opts.c"
+/* the option parsers live in the command line (linked from its objects);
+   the regression inputs of the INI and command-line fuzzers go through
+   them */
+#include "cli_opts.h"
+#include "durable.h"
 
 static rg_run_config config(double shear, double e, double beta)
 {
@@ -245,7 +247,7 @@ static void t_checkpoint_decode(void)
     char err[400];
     rg_run *b = NULL;
     rgck_meta m;
-    CHECK(rgck_decode(buf, len, "x", &b, &m, err, sizeof err) == RGCK_OK, "%s",
+    CHECK(rgck_decode(buf, len, "x", &b, &m, err, sizeof err) == RG_OK, "%s",
           err);
     CHECK(m.wall_seconds == 12.5 && m.cpu_seconds == 11.25 && m.sessions == 2 &&
               strcmp(m.version, "test") == 0,
@@ -274,7 +276,7 @@ static void t_checkpoint_corrupt(void)
         buf[k] = (unsigned char)(old ^ (1u << (k % 8)));
         rg_run *b = NULL;
         err[0] = '\0';
-        if (rgck_decode(buf, len, "x", &b, NULL, err, sizeof err) == RGCK_OK)
+        if (rgck_decode(buf, len, "x", &b, NULL, err, sizeof err) == RG_OK)
             accepted++;
         if (!err[0]) silent++;
         rgrun_destroy(b);
@@ -285,7 +287,7 @@ static void t_checkpoint_corrupt(void)
     accepted = 0;
     for (size_t n = 0; n < len; n++) {
         rg_run *b = NULL;
-        if (rgck_decode(buf, n, "x", &b, NULL, err, sizeof err) == RGCK_OK)
+        if (rgck_decode(buf, n, "x", &b, NULL, err, sizeof err) == RG_OK)
             accepted++;
         rgrun_destroy(b);
     }
@@ -326,7 +328,7 @@ static void t_checkpoint_valid_sum(void)
         fix_checksum(bad, len);
         rg_run *b = NULL;
         total++;
-        if (rgck_decode(bad, len, "x", &b, NULL, err, sizeof err) != RGCK_OK) {
+        if (rgck_decode(bad, len, "x", &b, NULL, err, sizeof err) != RG_OK) {
             refused++;
             CHECK(err[0] != '\0', "byte %zu: refused without a message", k);
         } else {
@@ -362,7 +364,7 @@ static void t_checkpoint_huge_n(void)
     rg_run *b = NULL;
     double t0 = (double)clock() / CLOCKS_PER_SEC;
     CHECK(rgck_decode(buf, len, "x", &b, NULL, err, sizeof err) ==
-              RGCK_ERR_FORMAT, "accepted");
+              RG_ERR_FORMAT, "accepted");
     double dt = (double)clock() / CLOCKS_PER_SEC - t0;
     CHECK(dt < 0.05, "took %.3g s", dt);
     CHECK(strstr(err, "too short") != NULL, "message: %s", err);
@@ -382,26 +384,31 @@ static void t_checkpoint_atomic(void)
     free(buf);
     char err[400], path[256], tmp[256];
     rgck_meta m = {1, 1, 1, "t"};
-    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RGCK_OK, "%s", err);
+    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RG_OK, "%s", err);
     snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
-    snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, RGCK_FILE);
+    /* rgd_write's temporary name (durable.c): .<name>.<host>.<pid>.tmp */
+    char host[64] = "host";
+    if (gethostname(host, sizeof host) != 0) strcpy(host, "host");
+    host[sizeof host - 1] = '\0';
+    snprintf(tmp, sizeof tmp, "%s/.%s.%s.%ld.tmp", dir, RGCK_FILE, host,
+             (long)getpid());
     char *before = NULL, *after = NULL;
     size_t n1 = 0, n2 = 0;
-    rgck_slurp(path, 1 << 24, &before, &n1, err, sizeof err);
+    rgd_read(path, 1 << 24, &before, &n1, err, sizeof err);
     rgrun_advance(r, 100);
     CHECK(mkdir(tmp, 0700) == 0, "mkdir %s", tmp);
     err[0] = '\0';
-    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RGCK_ERR_IO,
+    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RG_ERR_IO,
           "a blocked write succeeded");
     CHECK(strstr(err, "checkpoint") != NULL, "message: %s", err);
-    rgck_slurp(path, 1 << 24, &after, &n2, err, sizeof err);
+    rgd_read(path, 1 << 24, &after, &n2, err, sizeof err);
     CHECK(before && after && n1 == n2 && memcmp(before, after, n1) == 0,
           "the previous checkpoint changed");
     rg_run *b = NULL;
-    CHECK(rgck_read(path, &b, NULL, err, sizeof err) == RGCK_OK, "%s", err);
+    CHECK(rgck_read(path, &b, NULL, err, sizeof err) == RG_OK, "%s", err);
     rgrun_destroy(b);
     rmdir(tmp);
-    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RGCK_OK, "%s", err);
+    CHECK(rgck_write(dir, r, &m, err, sizeof err) == RG_OK, "%s", err);
     CHECK(access(tmp, F_OK) != 0, "a temporary file was left behind");
     unlink(path);
     rmdir(dir);
@@ -514,7 +521,7 @@ static void t_xyz_round_trip(void)
     char path[256], *text = NULL;
     size_t len = 0;
     snprintf(path, sizeof path, "%s/f.xyz", dir);
-    CHECK(rgck_slurp(path, 1 << 26, &text, &len, err, sizeof err) == RGCK_OK,
+    CHECK(rgd_read(path, 1 << 26, &text, &len, err, sizeof err) == RG_OK,
           "%s", err);
     rgx_config x;
     CHECK(text && rgx_parse(text, len, &x, err, sizeof err) == 0, "%s", err);
@@ -626,8 +633,8 @@ static void feed_cli(const char *text, size_t len)
     }
     argv[argc] = NULL;
     static cli_run_opts o;
-    if (cli_run_parse(argc, argv, &o) == 0) {
-        char err[400];
+    char err[8800];
+    if (cli_opts_parse(argc, argv, &o, err, sizeof err) == RG_OK) {
         rgrun_config_check(&o.c, err, sizeof err);
     }
     free(copy);
@@ -649,7 +656,7 @@ static void t_regress(void)
         snprintf(path, sizeof path, "%s/%s", dir, e->d_name);
         struct stat sb;
         if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) continue; /* pending/ */
-        if (rgck_slurp(path, 1 << 26, &text, &len, err, sizeof err) != RGCK_OK) {
+        if (rgd_read(path, 1 << 26, &text, &len, err, sizeof err) != RG_OK) {
             CHECK(0, "%s", err);
             continue;
         }
@@ -657,24 +664,24 @@ static void t_regress(void)
         if (strncmp(e->d_name, "checkpoint-", 11) == 0) {
             fix_checksum((unsigned char *)text, len);
             rg_run *r = NULL;
-            rgck_status st =
+            rg_status st =
                 rgck_decode(text, len, path, &r, NULL, err, sizeof err);
-            if (st == RGCK_OK) rgrun_advance(r, 1000);
+            if (st == RG_OK) rgrun_advance(r, 1000);
             rgrun_destroy(r);
             /* crafted engine states must reach the engine's own checks: a
              * change of the run state's layout that stops them earlier
              * would leave the engine's refusal untested */
             if (strstr(e->d_name, "cross-dir") || strstr(e->d_name, "orig-index"))
-                CHECK(st != RGCK_OK && strstr(err, "engine state") != NULL,
+                CHECK(st != RG_OK && strstr(err, "engine state") != NULL,
                       "%s: not refused by the engine: %s", path,
-                      st == RGCK_OK ? "accepted" : err);
+                      st == RG_OK ? "accepted" : err);
         } else if (strncmp(e->d_name, "xyz-", 4) == 0) {
             long steps = feed_xyz(text, len, err, sizeof err);
             CHECK(steps >= 0, "%s: the run did not end", path);
         } else if (strncmp(e->d_name, "ini-", 4) == 0) {
             static cli_run_opts o;
             cli_run_defaults(&o);
-            cli_run_ini(text, path, &o);
+            cli_run_ini(text, path, &o, err, sizeof err);
         } else if (strncmp(e->d_name, "cli-", 4) == 0) {
             feed_cli(text, len);
         } else {

@@ -29,8 +29,14 @@ int cli_lock_file(const char *path, long *holder);
 /* Print "roughgas: <message>" on stderr. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
-int cli_bench(int argc, char **argv);
-int cli_check(int argc, char **argv); /* roughgas check DIR */
-int cli_analyse(int argc, char **argv); /* roughgas analyse DIR */
+/* The number of CPUs this process may use (its affinity mask), 1..4096. */
+int cli_cores(void);
+
+/* The commands (main.c's table), each in its cmd_<name>.c: argv without
+ * "roughgas <name>"; the exit status. */
+int cmd_run(int argc, char **argv);     /* roughgas run, run --resume */
+int cmd_check(int argc, char **argv);   /* roughgas check DIR */
+int cmd_bench(int argc, char **argv);   /* roughgas bench */
+int cmd_analyse(int argc, char **argv); /* roughgas analyse DIR */
 
 #endif

@@ -1,176 +1,107 @@
 /*
  * cli_opts.c - the options of `roughgas run` and their parsers (see
- * cli_opts.h), plus the number parsers and the error printer every command
- * shares (cli.h).
+ * cli_opts.h). Each option's default and range are numbers in the table;
+ * the defaults, the range checks and the --help text all come from there.
+ * Nothing here prints but the help text: problems are returned as an
+ * rg_status with a message.
  */
 #include "cli_opts.h"
 
+#include <assert.h>
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 #include <ini.h>
 
-#include "checkpoint.h"
 #include "cli.h"
-
-/* ------------------------------------------------------------------ */
-/* shared helpers (cli.h)                                              */
-
-double cli_cpu_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-double cli_wall_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-int cli_lock_file(const char *path, long *holder)
-{
-    *holder = 0;
-    int fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) return -1;
-    struct flock fl;
-    memset(&fl, 0, sizeof fl);
-    fl.l_type = F_WRLCK;
-    fl.l_whence = SEEK_SET;
-    if (fcntl(fd, F_SETLK, &fl) == 0) return fd;
-    int e = errno;
-    struct flock who = fl;
-    if (fcntl(fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK)
-        *holder = (long)who.l_pid;
-    close(fd);
-    errno = e;
-    return -1;
-}
-
-void cli_error(const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    fputs("roughgas: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
-    va_end(ap);
-}
-
-int cli_parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x)) return -1;
-    *out = x;
-    return 0;
-}
-
-void cli_format_hms(double s, char *buf, size_t len)
-{
-    if (!isfinite(s) || s < 0) {
-        snprintf(buf, len, "?");
-        return;
-    }
-    long t = (long)(s + 0.5);
-    if (t >= 3600)
-        snprintf(buf, len, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-    else
-        snprintf(buf, len, "%ld:%02ld", t / 60, t % 60);
-}
-
-int cli_parse_long(const char *s, long long *out)
-{
-    char *end;
-    errno = 0;
-    long long x = strtoll(s, &end, 10);
-    if (end == s || *end != '\0' || errno == ERANGE) return -1;
-    *out = x;
-    return 0;
-}
+#include "durable.h"
 
 /* ------------------------------------------------------------------ */
 /* the table                                                           */
 
 #define OFF(field) offsetof(cli_run_opts, field)
+#define BIG HUGE_VAL /* no upper bound in the table (the library checks) */
+/* name, type, offset, class, ini, default, min, max, range flags, what 0
+ * means (CLI_ZERO), help (what it is and its unit: range and default are
+ * appended from the numbers), default text (strings only) */
 static const cli_spec specs[] = {
-    {"N", CLI_INT, OFF(c.p.N), CLI_PHYSICS, 1,
-     "number of spheres, >= 2 (default 8000)"},
-    {"phi", CLI_DOUBLE, OFF(c.p.phi), CLI_PHYSICS, 1,
-     "volume fraction N (pi/6) d^3 / L^3, 0 < phi < 0.74 (default 0.01)"},
-    {"e", CLI_DOUBLE, OFF(c.p.e), CLI_PHYSICS, 1,
-     "normal restitution coefficient, 0..1 (default 0.9)"},
-    {"beta", CLI_DOUBLE, OFF(c.p.beta), CLI_PHYSICS, 1,
-     "tangential restitution, -1 smooth .. +1 perfectly rough (default 0)"},
-    {"kappa", CLI_DOUBLE, OFF(c.p.kappa), CLI_PHYSICS, 1,
-     "reduced moment of inertia 4 I / (m d^2), 0 < kappa <= 2/3 "
-     "(default 0.4, a solid sphere)"},
-    {"shear", CLI_DOUBLE, OFF(c.p.shear), CLI_PHYSICS, 1,
-     "shear rate gamma_dot in the chosen time unit, >= 0; 0: periodic box, "
-     "free cooling (default 1)"},
-    {"seed", CLI_U64, OFF(c.p.seed), CLI_PHYSICS, 1,
-     "random seed of the initial state, 0..2^64-1 (default 1)"},
-    {"T0", CLI_DOUBLE, OFF(c.p.T0), CLI_PHYSICS, 1,
+    {"N", CLI_INT, OFF(c.p.N), CLI_PHYSICS, 1, 8000, 2, 1e8, 0, NULL,
+     "number of spheres", NULL},
+    {"phi", CLI_DOUBLE, OFF(c.p.phi), CLI_PHYSICS, 1, 0.01, 0, 0.74,
+     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL, "volume fraction N (pi/6) d^3 / L^3",
+     NULL},
+    {"e", CLI_DOUBLE, OFF(c.p.e), CLI_PHYSICS, 1, 0.9, 0, 1, 0, NULL,
+     "normal restitution coefficient", NULL},
+    {"beta", CLI_DOUBLE, OFF(c.p.beta), CLI_PHYSICS, 1, 0, -1, 1, 0, NULL,
+     "tangential restitution, -1 smooth .. +1 perfectly rough", NULL},
+    {"kappa", CLI_DOUBLE, OFF(c.p.kappa), CLI_PHYSICS, 1, 0.4, 0,
+     2.0 / 3.0 + 1e-12, CLI_MIN_OPEN, NULL,
+     "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)",
+     NULL},
+    {"shear", CLI_DOUBLE, OFF(c.p.shear), CLI_PHYSICS, 1, 1, 0, 1e6,
+     CLI_MAX_OPEN, NULL,
+     "shear rate gamma_dot in the chosen time unit; 0: periodic box, free "
+     "cooling",
+     NULL},
+    {"seed", CLI_U64, OFF(c.p.seed), CLI_PHYSICS, 1, 1, 0, 0, 0, NULL,
+     "random seed of the initial state", NULL},
+    {"T0", CLI_DOUBLE, OFF(c.p.T0), CLI_PHYSICS, 1, 1, 0, 1e12,
+     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL,
      "initial temperature (translational and rotational), in m (gamma_dot "
-     "d)^2, 0 < T0 < 1e12 (default 1; with --from, the file's T)"},
-    {"warmup", CLI_DOUBLE, OFF(c.warmup), CLI_PHYSICS, 1,
-     "collisions per particle discarded before measuring, 0..1e9 (default "
-     "200)"},
-    {"collisions", CLI_DOUBLE, OFF(c.collisions), CLI_PHYSICS, 1,
-     "collisions per particle measured, 0 < collisions <= 1e9 (default "
-     "1000)"},
-    {"sample-every", CLI_DOUBLE, OFF(c.sample_every), CLI_PHYSICS, 1,
-     "collisions per particle between samples, 0 < value <= collisions "
-     "(default 1)"},
-    {"rescale", CLI_BOOL, OFF(c.rescale), CLI_PHYSICS, 1,
-     "free cooling only: rescale v, spins and clock when T < T0/4, 0 or 1 "
-     "(default 1)"},
-    {"cell", CLI_DOUBLE, OFF(c.p.cell), CLI_PHYSICS, 1,
-     "minimum cell width in d, 1 <= cell < 1e6; 0 chooses from phi (default "
-     "0)"},
-    {"profile-bins", CLI_INT, OFF(c.profile_bins), CLI_PHYSICS, 1,
-     "slabs of y for the mean velocity profile, 2..10000 (default 10)"},
-    {"snapshot-every", CLI_INT, OFF(c.snapshot_every), CLI_PHYSICS, 1,
+     "d)^2; with --from, the file's T",
+     NULL},
+    {"warmup", CLI_DOUBLE, OFF(c.warmup), CLI_PHYSICS, 1, 200, 0, 1e9, 0, NULL,
+     "collisions per particle discarded before measuring", NULL},
+    {"collisions", CLI_DOUBLE, OFF(c.collisions), CLI_PHYSICS, 1, 1000, 0,
+     1e9, CLI_MIN_OPEN, NULL, "collisions per particle measured", NULL},
+    {"sample-every", CLI_DOUBLE, OFF(c.sample_every), CLI_PHYSICS, 1, 1, 0,
+     BIG, CLI_MIN_OPEN, NULL,
+     "collisions per particle between samples, at most --collisions", NULL},
+    {"rescale", CLI_BOOL, OFF(c.rescale), CLI_PHYSICS, 1, 1, 0, 1, 0, NULL,
+     "free cooling only: rescale v, spins and clock when T < T0/4", NULL},
+    {"cell", CLI_DOUBLE, OFF(c.p.cell), CLI_PHYSICS, 1, 0, 1, 1e6,
+     CLI_MAX_OPEN | CLI_ZERO, "chooses from phi", "minimum cell width in d",
+     NULL},
+    {"profile-bins", CLI_INT, OFF(c.profile_bins), CLI_PHYSICS, 1, 10, 2,
+     10000, 0, NULL, "slabs of y for the mean velocity profile", NULL},
+    {"snapshot-every", CLI_INT, OFF(c.snapshot_every), CLI_PHYSICS, 1, 0, 1,
+     1e8, CLI_ZERO, "none",
      "measured samples between saved configurations, written as "
-     "snapshots/snap-NNNNNN.xyz for roughgas analyse, 0..1e8; 0 none "
-     "(default 0)"},
-    {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1,
+     "snapshots/snap-NNNNNN.xyz for roughgas analyse",
+     NULL},
+    {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1, 0, 0, 1e6,
+     CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO, "off",
      "TC model against inelastic collapse: a collision within tc time units "
-     "of either partner's previous one is elastic and frictionless, "
-     "0 <= tc < 1e6, 0 off (default 0)"},
+     "of either partner's previous one is elastic and frictionless",
+     NULL},
     {"collapse-factor", CLI_DOUBLE, OFF(c.collapse_factor), CLI_SESSION, 1,
+     1000, 10, 1e12, CLI_ZERO, "off",
      "stop as inelastic collapse when N/2 collisions take this many times "
-     "less time than the slowest of the 8 windows before, 10..1e12, 0 off "
-     "(default 1000)"},
-    {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1,
+     "less time than the slowest of the 8 windows before",
+     NULL},
+    {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
-     "and phi come from the file (default: a random start from the seed)"},
-    {"out", CLI_STRING, OFF(out), CLI_NEWRUN, 1,
-     "run directory (default: a new roughgas-runs/run-NNN)"},
-    {"force", CLI_BOOL, OFF(force), CLI_NEWRUN, 1,
-     "write into an existing run directory, 0 or 1 (default 0; --force "
-     "alone means 1)"},
-    {"resume", CLI_STRING, OFF(resume), CLI_SESSION, 0,
+     "and phi come from the file",
+     "a random start from the seed"},
+    {"out", CLI_STRING, OFF(out), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
+     "run directory", "a new roughgas-runs/run-NNN"},
+    {"force", CLI_BOOL, OFF(force), CLI_NEWRUN, 1, 0, 0, 1, 0, NULL,
+     "write into an existing run directory (--force alone means 1)", NULL},
+    {"resume", CLI_STRING, OFF(resume), CLI_SESSION, 0, 0, 0, 0, 0, NULL,
      "continue the run in this directory from its checkpoint, with the "
-     "checkpoint's parameters (default: a new run)"},
+     "checkpoint's parameters",
+     "a new run"},
     {"checkpoint-every", CLI_DOUBLE, OFF(checkpoint_every), CLI_SESSION, 1,
-     "minutes of wall time between checkpoints, 0.001..1e6; 0: only on "
-     "SIGINT/SIGTERM and at the end (default 10)"},
-    {"quiet", CLI_BOOL, OFF(quiet), CLI_SESSION, 1,
-     "no progress on stderr, 0 or 1 (default 0)"},
-    {"progress-every", CLI_INT, OFF(progress_every), CLI_SESSION, 1,
-     "seconds between progress lines when stderr is not a terminal, 1..3600 "
-     "(default 5)"},
+     10, 0.001, 1e6, CLI_ZERO, "only on SIGINT/SIGTERM and at the end",
+     "minutes of wall time between checkpoints", NULL},
+    {"quiet", CLI_BOOL, OFF(quiet), CLI_SESSION, 1, 0, 0, 1, 0, NULL,
+     "no progress on stderr", NULL},
+    {"progress-every", CLI_INT, OFF(progress_every), CLI_SESSION, 1, 5, 1,
+     3600, 0, NULL,
+     "seconds between progress lines when stderr is not a terminal", NULL},
 };
 #define NSPEC (sizeof specs / sizeof specs[0])
 _Static_assert(NSPEC <= CLI_MAX_OPTS, "CLI_MAX_OPTS too small");
@@ -185,35 +116,159 @@ const cli_spec *cli_find_spec(const char *name)
     return NULL;
 }
 
+/* A numeric option's value as a double (u64 and strings: 0). */
+static double get_number(const cli_spec *sp, const cli_run_opts *o)
+{
+    const char *base = (const char *)o + sp->offset;
+    switch (sp->type) {
+    case CLI_DOUBLE: return *(const double *)base;
+    case CLI_INT:
+    case CLI_BOOL: return *(const int *)base;
+    case CLI_U64: return (double)*(const uint64_t *)base;
+    case CLI_STRING: return 0.0;
+    }
+    return 0.0;
+}
+
+static void set_number(const cli_spec *sp, cli_run_opts *o, double x)
+{
+    char *base = (char *)o + sp->offset;
+    switch (sp->type) {
+    case CLI_DOUBLE: *(double *)base = x; break;
+    case CLI_INT:
+    case CLI_BOOL: *(int *)base = (int)x; break;
+    case CLI_U64: *(uint64_t *)base = (uint64_t)x; break;
+    case CLI_STRING: break;
+    }
+}
+
 void cli_run_defaults(cli_run_opts *o)
 {
     memset(o, 0, offsetof(cli_run_opts, strings));
     rgrun_config_default(&o->c);
-    o->progress_every = 5;
-    o->checkpoint_every = 10;
+    for (size_t k = 0; k < NSPEC; k++) {
+        const cli_spec *sp = &specs[k];
+        if (sp->type == CLI_STRING) continue;
+        /* the table's default of a run option is the library's */
+        assert(sp->offset >= sizeof o->c || get_number(sp, o) == sp->def);
+        set_number(sp, o, sp->def);
+    }
 }
 
-/* Set one option from its text; 0, or -1 after printing the problem. */
-static int set_option(cli_run_opts *o, const cli_spec *sp, const char *val,
-                      const char *where)
+/* A number as short text: 0.74, 1e6 (not 1e+06), 2 */
+static void fmt_number(double x, char *buf, size_t len)
+{
+    char t[40];
+    snprintf(t, sizeof t, "%.6g", x);
+    char *e = strchr(t, 'e');
+    if (e) { /* 1e+06 -> 1e6, 1e-05 -> 1e-5 */
+        char *p = e + 1, *q = e + 1;
+        if (*p == '+') p++;
+        else if (*p == '-') *q++ = *p++;
+        while (*p == '0' && p[1]) p++;
+        memmove(q, p, strlen(p) + 1);
+    }
+    snprintf(buf, len, "%s", t);
+}
+
+/* The range of sp as text: "0 < phi < 0.74", "0 (off) or 10 <= ..." */
+static void range_text(const cli_spec *sp, char *buf, size_t len)
+{
+    if (sp->type == CLI_BOOL) {
+        snprintf(buf, len, "0 or 1");
+        return;
+    }
+    if (sp->type == CLI_U64) {
+        snprintf(buf, len, "0 <= %s <= 2^64-1", sp->name);
+        return;
+    }
+    char lo[40], hi[40], zero[120] = "";
+    fmt_number(sp->min, lo, sizeof lo);
+    fmt_number(sp->max, hi, sizeof hi);
+    if (sp->range & CLI_ZERO)
+        snprintf(zero, sizeof zero, "0 (%s) or ", sp->zero);
+    const char *l = sp->range & CLI_MIN_OPEN ? "<" : "<=";
+    const char *h = sp->range & CLI_MAX_OPEN ? "<" : "<=";
+    if (isinf(sp->max))
+        snprintf(buf, len, "%s%s %s %s", zero, sp->name,
+                 sp->range & CLI_MIN_OPEN ? ">" : ">=", lo);
+    else
+        snprintf(buf, len, "%s%s %s %s %s %s", zero, lo, l, sp->name, h, hi);
+}
+
+/* 1 when the value of sp in o is in its range. */
+static int in_range(const cli_spec *sp, const cli_run_opts *o)
+{
+    if (sp->type == CLI_STRING || sp->type == CLI_U64) return 1;
+    double x = get_number(sp, o);
+    if ((sp->range & CLI_ZERO) && x == 0.0) return 1;
+    int lo = sp->range & CLI_MIN_OPEN ? x > sp->min : x >= sp->min;
+    int hi = sp->range & CLI_MAX_OPEN ? x < sp->max : x <= sp->max;
+    return lo && hi;
+}
+
+/* The range check of every option, or (session_only) only of those the
+ * library does not check again (rgrun_config_check). */
+static rg_status check_ranges(const cli_run_opts *o, int session_only,
+                              char *err, size_t len)
+{
+    for (size_t k = 0; k < NSPEC; k++) {
+        const cli_spec *sp = &specs[k];
+        if (session_only && sp->offset < sizeof o->c) continue;
+        if (in_range(sp, o)) continue;
+        char val[64], need[160];
+        cli_format_value(sp, o, val, sizeof val);
+        range_text(sp, need, sizeof need);
+        snprintf(err, len, "%s = %s is out of range: need %s", sp->name, val,
+                 need);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+rg_status cli_run_check(const cli_run_opts *o, char *err, size_t len)
+{
+    return check_ranges(o, 0, err, len);
+}
+
+void cli_spec_help(const cli_spec *sp, char *buf, size_t len)
+{
+    if (sp->type == CLI_STRING) {
+        snprintf(buf, len, "%s (default: %s)", sp->help, sp->defhelp);
+        return;
+    }
+    char need[160], def[40];
+    range_text(sp, need, sizeof need);
+    fmt_number(sp->def, def, sizeof def);
+    snprintf(buf, len, "%s, %s (default %s)", sp->help, need, def);
+}
+
+/* Set one option from its text; RG_ERR_PARAM with a message if it is not
+ * of its type (ranges: cli_run_check). */
+static rg_status set_option(cli_run_opts *o, const cli_spec *sp,
+                            const char *val, const char *where, char *err,
+                            size_t len)
 {
     char *base = (char *)o + sp->offset;
+    char help[600];
     double x;
     long long k;
     switch (sp->type) {
     case CLI_DOUBLE:
         if (cli_parse_double(val, &x) != 0) {
-            cli_error("%s%s: '%.200s' is not a number (%s)", where, sp->name,
-                      val, sp->help);
-            return -1;
+            cli_spec_help(sp, help, sizeof help);
+            snprintf(err, len, "%s%s: '%.200s' is not a number (%s)", where,
+                     sp->name, val, help);
+            return RG_ERR_PARAM;
         }
         *(double *)base = x;
         break;
     case CLI_INT:
         if (cli_parse_long(val, &k) != 0 || k < -2147483647 || k > 2147483647) {
-            cli_error("%s%s: '%.200s' is not an integer (%s)", where, sp->name,
-                      val, sp->help);
-            return -1;
+            cli_spec_help(sp, help, sizeof help);
+            snprintf(err, len, "%s%s: '%.200s' is not an integer (%s)", where,
+                     sp->name, val, help);
+            return RG_ERR_PARAM;
         }
         *(int *)base = (int)k;
         break;
@@ -226,9 +281,9 @@ static int set_option(cli_run_opts *o, const cli_spec *sp, const char *val,
         *(uint64_t *)base = (uint64_t)u;
         break;
     bad_u64:
-        cli_error("%s%s: '%.200s' is not an integer in 0..2^64-1", where,
-                  sp->name, val);
-        return -1;
+        snprintf(err, len, "%s%s: '%.200s' is not an integer in 0..2^64-1",
+                 where, sp->name, val);
+        return RG_ERR_PARAM;
     }
     case CLI_BOOL:
         if (strcmp(val, "1") == 0 || strcmp(val, "true") == 0 ||
@@ -238,20 +293,21 @@ static int set_option(cli_run_opts *o, const cli_spec *sp, const char *val,
                  strcmp(val, "no") == 0)
             *(int *)base = 0;
         else {
-            cli_error("%s%s: '%.200s' is not 0 or 1", where, sp->name, val);
-            return -1;
+            snprintf(err, len, "%s%s: '%.200s' is not 0 or 1", where, sp->name,
+                     val);
+            return RG_ERR_PARAM;
         }
         break;
     case CLI_STRING:
         if (val[0] == '\0') {
-            cli_error("%s%s: empty value", where, sp->name);
-            return -1;
+            snprintf(err, len, "%s%s: empty value", where, sp->name);
+            return RG_ERR_PARAM;
         }
         *(const char **)base = val;
         break;
     }
     o->given[sp - specs] = 1;
-    return 0;
+    return RG_OK;
 }
 
 /* ------------------------------------------------------------------ */
@@ -261,6 +317,8 @@ typedef struct {
     cli_run_opts *o;
     const char *file;
     int failed;
+    char *err;
+    size_t len;
 } ini_ctx;
 
 static int config_handler(void *user, const char *section, const char *name,
@@ -271,21 +329,24 @@ static int config_handler(void *user, const char *section, const char *name,
     snprintf(where, sizeof where, "%.4000s: ", ctx->file);
     if (ctx->failed) return 0;
     if (section[0] != '\0' && strcmp(section, "run") != 0) {
-        cli_error("%sunknown section [%.100s] (only [run] is read)", where,
-                  section);
+        snprintf(ctx->err, ctx->len,
+                 "%sunknown section [%.100s] (only [run] is read)", where,
+                 section);
         ctx->failed = 1;
         return 0;
     }
     const cli_spec *sp = cli_find_spec(name);
     if (!sp) {
-        cli_error("%sunknown key '%.100s' (see roughgas run --help)", where,
-                  name);
+        snprintf(ctx->err, ctx->len,
+                 "%sunknown key '%.100s' (see roughgas run --help)", where,
+                 name);
         ctx->failed = 1;
         return 0;
     }
     if (!sp->ini) {
-        cli_error("%s%s is a command-line option only, not a config key",
-                  where, sp->name);
+        snprintf(ctx->err, ctx->len,
+                 "%s%s is a command-line option only, not a config key", where,
+                 sp->name);
         ctx->failed = 1;
         return 0;
     }
@@ -295,31 +356,33 @@ static int config_handler(void *user, const char *section, const char *name,
         snprintf(keep, CLI_MAX_STRING, "%s", value);
         value = keep;
     }
-    if (set_option(ctx->o, sp, value, where) != 0) {
+    if (set_option(ctx->o, sp, value, where, ctx->err, ctx->len) != RG_OK) {
         ctx->failed = 1;
         return 0;
     }
     return 1;
 }
 
-int cli_run_ini(const char *text, const char *name, cli_run_opts *o)
+rg_status cli_run_ini(const char *text, const char *name, cli_run_opts *o,
+                      char *err, size_t len)
 {
-    ini_ctx ctx = {o, name, 0};
+    ini_ctx ctx = {o, name, 0, err, len};
     int rc = ini_parse_string(text, config_handler, &ctx);
-    if (ctx.failed) return -1;
+    if (ctx.failed) return RG_ERR_PARAM;
     if (rc != 0) {
-        cli_error("%.4000s:%d: malformed line", name, rc);
-        return -1;
+        snprintf(err, len, "%.4000s:%d: malformed line", name, rc);
+        return RG_ERR_FORMAT;
     }
-    return 0;
+    return RG_OK;
 }
 
 /* ------------------------------------------------------------------ */
 /* the command line                                                    */
 
-/* The option named by arg ("--name" or "--name=value"); NULL after
- * printing the problem. */
-static const cli_spec *flag_spec(const char *arg, const char **eq)
+/* The option named by arg ("--name" or "--name=value"); NULL with a
+ * message. */
+static const cli_spec *flag_spec(const char *arg, const char **eq, char *err,
+                                 size_t len)
 {
     char name[64];
     *eq = strchr(arg + 2, '=');
@@ -328,7 +391,9 @@ static const cli_spec *flag_spec(const char *arg, const char **eq)
     memcpy(name, arg + 2, nlen);
     name[nlen] = '\0';
     const cli_spec *sp = cli_find_spec(name);
-    if (!sp) cli_error("unknown option '--%s' (see roughgas run --help)", name);
+    if (!sp)
+        snprintf(err, len, "unknown option '--%s' (see roughgas run --help)",
+                 name);
     return sp;
 }
 
@@ -337,55 +402,62 @@ static int takes_next(const cli_spec *sp, int a, int argc, char **argv)
     return !(sp->type == CLI_BOOL && (a + 1 >= argc || argv[a + 1][0] == '-'));
 }
 
-int cli_run_parse(int argc, char **argv, cli_run_opts *o)
+/* The parser; session_only: see check_ranges. */
+static rg_status parse(int argc, char **argv, cli_run_opts *o,
+                       int session_only, char *err, size_t len)
 {
     cli_run_defaults(o);
     /* first pass: --help, unknown options, the config file */
     for (int a = 0; a < argc; a++) {
         const char *arg = argv[a];
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) return 1;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            o->help = 1;
+            return RG_OK;
+        }
         if (arg[0] == '-' && arg[1] == '-') {
             const char *eq;
-            const cli_spec *sp = flag_spec(arg, &eq);
-            if (!sp) return -1;
+            const cli_spec *sp = flag_spec(arg, &eq, err, len);
+            if (!sp) return RG_ERR_PARAM;
             if (!eq && takes_next(sp, a, argc, argv)) a++; /* its value */
             continue;
         }
         if (arg[0] == '-' && arg[1] != '\0') {
-            cli_error("unknown option '%.100s' (see roughgas run --help)", arg);
-            return -1;
+            snprintf(err, len, "unknown option '%.100s' (see roughgas run --help)",
+                     arg);
+            return RG_ERR_PARAM;
         }
         if (o->config) {
-            cli_error("unexpected argument '%.200s' (one config file at most)",
-                      arg);
-            return -1;
+            snprintf(err, len,
+                     "unexpected argument '%.200s' (one config file at most)",
+                     arg);
+            return RG_ERR_PARAM;
         }
         o->config = arg;
     }
     if (o->config) {
-        char *text = NULL, err[4400];
-        size_t len;
-        if (rgck_slurp(o->config, 1 << 20, &text, &len, err, sizeof err) !=
-            RGCK_OK) {
-            cli_error("config file: %s", err);
-            return -1;
+        char *text = NULL, why[4400];
+        size_t n;
+        rg_status st = rgd_read(o->config, 1 << 20, &text, &n, why, sizeof why);
+        if (st != RG_OK) {
+            snprintf(err, len, "config file: %s", why);
+            return st;
         }
-        if (memchr(text, '\0', len)) {
-            cli_error("config file %.4000s is not text (a NUL byte)",
-                      o->config);
+        if (memchr(text, '\0', n)) {
+            snprintf(err, len, "config file %.4000s is not text (a NUL byte)",
+                     o->config);
             free(text);
-            return -1;
+            return RG_ERR_FORMAT;
         }
-        int rc = cli_run_ini(text, o->config, o);
+        st = cli_run_ini(text, o->config, o, err, len);
         free(text);
-        if (rc != 0) return -1;
+        if (st != RG_OK) return st;
     }
     for (int a = 0; a < argc; a++) {
         const char *arg = argv[a];
         if (!(arg[0] == '-' && arg[1] == '-')) continue; /* the config file */
         const char *eq, *val;
-        const cli_spec *sp = flag_spec(arg, &eq);
-        if (!sp) return -1;
+        const cli_spec *sp = flag_spec(arg, &eq, err, len);
+        if (!sp) return RG_ERR_PARAM;
         if (eq)
             val = eq + 1;
         else if (!takes_next(sp, a, argc, argv))
@@ -393,25 +465,32 @@ int cli_run_parse(int argc, char **argv, cli_run_opts *o)
         else if (a + 1 < argc)
             val = argv[++a];
         else {
-            cli_error("option '--%s' needs a value (%s)", sp->name, sp->help);
-            return -1;
+            char help[600];
+            cli_spec_help(sp, help, sizeof help);
+            snprintf(err, len, "option '--%s' needs a value (%s)", sp->name,
+                     help);
+            return RG_ERR_PARAM;
         }
-        if (set_option(o, sp, val, "--") != 0) return -1;
+        rg_status st = set_option(o, sp, val, "--", err, len);
+        if (st != RG_OK) return st;
     }
-    if (o->progress_every < 1 || o->progress_every > 3600) {
-        cli_error("progress-every = %d is out of range: need 1 <= "
-                  "progress-every <= 3600",
-                  o->progress_every);
+    return check_ranges(o, session_only, err, len);
+}
+
+rg_status cli_opts_parse(int argc, char **argv, cli_run_opts *o, char *err,
+                         size_t len)
+{
+    return parse(argc, argv, o, 0, err, len);
+}
+
+int cli_run_parse(int argc, char **argv, cli_run_opts *o)
+{
+    char err[8800];
+    if (parse(argc, argv, o, 1, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
         return -1;
     }
-    if (!(o->checkpoint_every == 0 ||
-          (o->checkpoint_every >= 0.001 && o->checkpoint_every <= 1e6))) {
-        cli_error("checkpoint-every = %g is out of range: need 0 (periodic "
-                  "checkpoints off) or 0.001 <= minutes <= 1e6",
-                  o->checkpoint_every);
-        return -1;
-    }
-    return 0;
+    return o->help ? 1 : 0;
 }
 
 void cli_run_help(FILE *f)
@@ -426,8 +505,11 @@ void cli_run_help(FILE *f)
             "partners (2 x binary collisions / N). Options given as flags "
             "override\nthose of CONFIG.ini (keys as the flag names, in no "
             "section or in [run]).\n\noptions:\n");
-    for (size_t k = 0; k < NSPEC; k++)
-        fprintf(f, "  --%-17s %s\n", specs[k].name, specs[k].help);
+    for (size_t k = 0; k < NSPEC; k++) {
+        char help[600];
+        cli_spec_help(&specs[k], help, sizeof help);
+        fprintf(f, "  --%-17s %s\n", specs[k].name, help);
+    }
     fprintf(f,
             "  --help              this text\n\n"
             "Writes into the run directory: summary.json (parameters, counts, "

@@ -1,12 +1,14 @@
 /*
  * cli_opts.h - the options of `roughgas run` (prefix cli_): one table with
- * each option's type, unit, range and default, and the parsers of the
- * command line and of INI config files that fill a cli_run_opts from it.
+ * each option's type, unit, numeric default and range, and the parsers of
+ * the command line and of INI config files that fill a cli_run_opts from
+ * it. The defaults (cli_run_defaults), the range checks (cli_run_check) and
+ * the --help text (cli_run_help) are all made from the table's numbers.
  *
- * Flags override the config file. Every problem is printed as one line on
- * stderr (cli_error) and makes the parser return -1; nothing but the config
- * file is read. Kept apart from main.c so that tests and fuzzers can call
- * the parsers directly.
+ * Flags override the config file. A problem is returned as an rg_status
+ * with a one-line message; the parsers print nothing, and nothing but the
+ * config file is read. Kept apart from the commands so that tests and
+ * fuzzers can call the parsers directly.
  */
 #ifndef RG_CLI_OPTS_H
 #define RG_CLI_OPTS_H
@@ -15,6 +17,7 @@
 #include <stdio.h>
 
 #include "run.h"
+#include "status.h"
 
 typedef enum { CLI_INT, CLI_U64, CLI_DOUBLE, CLI_BOOL, CLI_STRING } cli_type;
 
@@ -22,13 +25,23 @@ typedef enum { CLI_INT, CLI_U64, CLI_DOUBLE, CLI_BOOL, CLI_STRING } cli_type;
  * checkpoint, a session option is free, a new-run option is refused. */
 typedef enum { CLI_PHYSICS, CLI_SESSION, CLI_NEWRUN } cli_class;
 
+/* Range flags: a strict bound, and 0 allowed outside the range. */
+#define CLI_MIN_OPEN 1u /* value > min (else >= min) */
+#define CLI_MAX_OPEN 2u /* value < max (else <= max) */
+#define CLI_ZERO 4u     /* 0 is also accepted; zero says what it means */
+
 typedef struct {
     const char *name; /* flag without the dashes, also the INI key */
     cli_type type;
     size_t offset;    /* into cli_run_opts */
     cli_class cls;
     int ini;          /* 1: also allowed as a config file key */
-    const char *help; /* unit, range and default */
+    double def;       /* default (numbers and switches) */
+    double min, max;  /* range (numbers; max HUGE_VAL: the library's) */
+    unsigned range;   /* CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO */
+    const char *zero; /* with CLI_ZERO: what 0 means ("off") */
+    const char *help; /* what it is and its unit, without range or default */
+    const char *defhelp; /* strings: what the default (none given) does */
 } cli_spec;
 
 #define CLI_MAX_OPTS 32
@@ -44,19 +57,38 @@ typedef struct {
     int quiet;          /* no progress */
     int progress_every; /* seconds between plain progress lines */
     double checkpoint_every; /* minutes of wall time; 0: periodic off */
+    int help;           /* 1: --help was asked for (nothing else parsed) */
     unsigned char given[CLI_MAX_OPTS]; /* 1: set by a flag or the file */
     char strings[CLI_MAX_OPTS][CLI_MAX_STRING]; /* config file strings */
 } cli_run_opts;
 
-/* Defaults (rgrun_config_default; checkpoint every 10 min; progress 5 s). */
+/* Every option at the table's default (which, for the run's own fields,
+ * is rgrun_config_default's: an assert checks it). */
 void cli_run_defaults(cli_run_opts *o);
 
 /* Parse `run` arguments (argv without "roughgas run"): reads the config
- * file if one is named, then the flags. 0, 1 for --help, -1 bad input. */
+ * file if one is named, then the flags, then checks every range
+ * (cli_run_check). RG_OK (o->help set for --help), or RG_ERR_PARAM,
+ * RG_ERR_FORMAT, RG_ERR_MISSING, RG_ERR_IO with a message in err. */
+rg_status cli_opts_parse(int argc, char **argv, cli_run_opts *o, char *err,
+                         size_t len);
+
+/* Compatibility for cli_sweep.c until it calls cli_opts_parse: prints the
+ * message (cli_error) and checks only the ranges of the session options
+ * (the rest are left to rgrun_config_check); 0, 1 for --help, -1 bad
+ * input. */
 int cli_run_parse(int argc, char **argv, cli_run_opts *o);
 
-/* Apply the text of a config file named name to o: 0 or -1. */
-int cli_run_ini(const char *text, const char *name, cli_run_opts *o);
+/* Apply the text of a config file named name to o (no range check). */
+rg_status cli_run_ini(const char *text, const char *name, cli_run_opts *o,
+                      char *err, size_t len);
+
+/* The table's range of every option: RG_OK, or RG_ERR_PARAM naming the
+ * first option out of range. */
+rg_status cli_run_check(const cli_run_opts *o, char *err, size_t len);
+
+/* One option's help: what it is, its range and its default. */
+void cli_spec_help(const cli_spec *sp, char *buf, size_t len);
 
 void cli_run_help(FILE *f);
 

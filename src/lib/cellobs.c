@@ -14,7 +14,13 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "analysis.h"
+#include "cells.h"
+#include "combine.h"
+#include "corr.h"
+#include "hist.h"
+#include "lambda.h"
+#include "tailfit.h"
+#include "vdf.h"
 #include "durable.h"
 #include "wire.h"
 
@@ -78,7 +84,7 @@ void rgco_destroy(rgco *o)
     free(o);
 }
 
-int rgco_create(const rgco_config *c, int N, double L, double shear,
+rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
                 double kappa, size_t expected, rgco **out, char *err,
                 size_t len)
 {
@@ -87,7 +93,7 @@ int rgco_create(const rgco_config *c, int N, double L, double shear,
         c->vdf_bins < 20 || c->vdf_bins % 2 || !(c->vdf_range > 2) ||
         !(c->corr_rmax > 0)) {
         snprintf(err, len, "cell observer: a setting is out of range");
-        return -1;
+        return RG_ERR_PARAM;
     }
     rgco *o = calloc(1, sizeof *o);
     if (!o) goto nomem;
@@ -106,9 +112,9 @@ int rgco_create(const rgco_config *c, int N, double L, double shear,
     o->Tc = malloc(o->cap * sizeof *o->Tc);
     o->thc = malloc(o->cap * sizeof *o->thc);
     if (!o->C || !o->Om || !o->X || !o->t || !o->lam || !o->Tc || !o->thc) goto nomem;
-    if (rga_cells_create(c->cells, N, 0, &o->cells) != RGA_OK ||
-        rga_hist_create(0.0, 1.0, 50, &o->cos2) != RGA_OK ||
-        rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RGA_OK)
+    if (rga_cells_create(c->cells, N, 0, &o->cells) != RG_OK ||
+        rga_hist_create(0.0, 1.0, 50, &o->cos2) != RG_OK ||
+        rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RG_OK)
         goto nomem;
     /* local volume fraction: a cell of k particles has phi = k dphi, dphi =
      * (pi/6) / V_cell, so the bins are whole multiples of dphi centred on
@@ -118,19 +124,19 @@ int rgco_create(const rgco_config *c, int N, double L, double shear,
     double nmean = (double)N / ((double)c->cells * c->cells * c->cells);
     double dphi = (M_PI / 6.0) * c->cells * c->cells * c->cells / (L * L * L);
     double wbin = dphi * ceil(nmean / 20.0);
-    if (rga_hist_create(-0.5 * wbin, 119.5 * wbin, 120, &o->hphi) != RGA_OK)
+    if (rga_hist_create(-0.5 * wbin, 119.5 * wbin, 120, &o->hphi) != RG_OK)
         goto nomem;
     double rmax = fmin(c->corr_rmax, 0.49 * L);
     if (c->corr_every > 0 &&
-        (rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr) != RGA_OK ||
-         rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr_g) != RGA_OK))
+        (rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr) != RG_OK ||
+         rga_corr_create(L, rmax, c->corr_bins, N, 0, &o->corr_g) != RG_OK))
         goto nomem;
     *out = o;
-    return 0;
+    return RG_OK;
 nomem:
     rgco_destroy(o);
     snprintf(err, len, "cell observer: out of memory");
-    return -1;
+    return RG_ERR_NOMEM;
 }
 
 /* Standard deviation of each component of the finite vectors of X. */
@@ -152,7 +158,7 @@ static rg_vec3 component_sigma(int N, const rg_vec3 *X)
     return rgv_make(sd[0], sd[1], sd[2]);
 }
 
-static int make_cell_hists(rgco *o, char *err, size_t len);
+static rg_status make_cell_hists(rgco *o, char *err, size_t len);
 
 /* X = Y scaled component by component so that its standard deviation is
  * the first configuration's, ref: the VDFs pool x = Y / sigma(t) with each
@@ -169,17 +175,17 @@ static void standardise(int N, const rg_vec3 *Y, rg_vec3 ref, rg_vec3 *X)
 }
 
 /* The first configuration fixes the histogram scales. */
-static int first_setup(rgco *o, char *err, size_t len)
+static rg_status first_setup(rgco *o, char *err, size_t len)
 {
     o->sC = component_sigma(o->N, o->C);
     o->sO = component_sigma(o->N, o->Om);
     for (int b = 0; b < o->c.blocks; b++)
         if (rga_vdf3_create(o->sC, o->c.vdf_range, o->c.vdf_bins, &o->vC[b]) !=
-                RGA_OK ||
+                RG_OK ||
             rga_vdf3_create(o->sO, o->c.vdf_range, o->c.vdf_bins, &o->vO[b]) !=
-                RGA_OK) {
+                RG_OK) {
             snprintf(err, len, "cell observer: out of memory");
-            return -1;
+            return RG_ERR_NOMEM;
         }
     o->T1 = o->cells->T_mean;
     o->th1 = o->cells->theta_mean;
@@ -189,14 +195,14 @@ static int first_setup(rgco *o, char *err, size_t len)
 }
 
 /* cell temperatures spread widely with ten particles a cell: 8x the first */
-static int make_cell_hists(rgco *o, char *err, size_t len)
+static rg_status make_cell_hists(rgco *o, char *err, size_t len)
 {
-    if (rga_hist_create(0.0, 8.0 * o->T1, 160, &o->hT) != RGA_OK ||
-        rga_hist_create(0.0, 8.0 * o->th1, 160, &o->htheta) != RGA_OK) {
+    if (rga_hist_create(0.0, 8.0 * o->T1, 160, &o->hT) != RG_OK ||
+        rga_hist_create(0.0, 8.0 * o->th1, 160, &o->htheta) != RG_OK) {
         snprintf(err, len, "cell observer: out of memory");
-        return -1;
+        return RG_ERR_NOMEM;
     }
-    return 0;
+    return RG_OK;
 }
 
 /* X = v - shear y x - its mean: the peculiar velocity against the imposed
@@ -214,15 +220,16 @@ static void profile_peculiar(int N, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < N; i++) X[i] = rgv_sub(X[i], m);
 }
 
-int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
              double delta, double t, char *err, size_t len)
 {
     if (rga_cells_compute(o->cells, o->N, r, v, w, o->L, o->shear, o->kappa,
-                          o->C, o->Om) != RGA_OK) {
+                          o->C, o->Om) != RG_OK) {
         snprintf(err, len, "cell observer: cell averages failed");
-        return -1;
+        return RG_ERR_STATE;
     }
-    if (o->n == 0 && first_setup(o, err, len) != 0) return -1;
+    rg_status st = o->n == 0 ? first_setup(o, err, len) : RG_OK;
+    if (st != RG_OK) return st;
     double lam = rga_lambda(o->N, o->C, o->Om, o->cos2, o->cosp, NULL);
     rga_cells_hist(o->cells, o->hphi, o->hT, o->htheta);
     size_t b = o->n * (size_t)o->c.blocks / o->expected;
@@ -234,9 +241,9 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
         profile_peculiar(o->N, r, v, o->shear, o->X);
         if (rga_corr_add2(o->corr, o->C, o->corr_g, o->X, o->N, r, delta) !=
-            RGA_OK) {
+            RG_OK) {
             snprintf(err, len, "cell observer: correlation pass failed");
-            return -1;
+            return RG_ERR_STATE;
         }
         o->corr_n++;
     }
@@ -247,7 +254,7 @@ int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
         o->thc[o->n] = o->cells->theta_mean;
     }
     o->n++;
-    return 0;
+    return RG_OK;
 }
 
 /* ---------------- checkpoint state ---------------- */
@@ -334,7 +341,7 @@ static const double *take_state(rgw_in *in, size_t want)
         free(tmp_);                                                         \
     } while (0)
 
-int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
+rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
 {
     uint64_t n = rgw_get_u64(in), cn = rgw_get_u64(in);
     if (in->bad || n > (uint64_t)1e12 || cn > n) goto bad;
@@ -351,7 +358,8 @@ int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
     GET_STATE(in, o->cosp, rga_hist_state_len, rga_hist_state_set);
     GET_STATE(in, o->hphi, rga_hist_state_len, rga_hist_state_set);
     if (o->corr) GET_STATE(in, o->corr, rga_corr_state_len, rga_corr_state_set);
-    if (o->n == 0) return in->bad ? -1 : 0;
+    if (o->n == 0 && in->bad) goto bad;
+    if (o->n == 0) return RG_OK;
     o->sC = get_vec(in);
     o->sO = get_vec(in);
     o->T1 = rgw_get_f64(in);
@@ -360,14 +368,15 @@ int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
         !(o->sC.y > 0) || !(o->sC.z > 0) || !(o->sO.x > 0) || !(o->sO.y > 0) ||
         !(o->sO.z > 0) || !isfinite(o->T1 + o->th1))
         goto bad;
-    if (make_cell_hists(o, err, len) != 0) return -1;
+    rg_status st = make_cell_hists(o, err, len);
+    if (st != RG_OK) return st;
     for (int b = 0; b < o->c.blocks; b++)
         if (rga_vdf3_create(o->sC, o->c.vdf_range, o->c.vdf_bins, &o->vC[b]) !=
-                RGA_OK ||
+                RG_OK ||
             rga_vdf3_create(o->sO, o->c.vdf_range, o->c.vdf_bins, &o->vO[b]) !=
-                RGA_OK) {
+                RG_OK) {
             snprintf(err, len, "cell observer: out of memory");
-            return -1;
+            return RG_ERR_NOMEM;
         }
     GET_STATE(in, o->hT, rga_hist_state_len, rga_hist_state_set);
     GET_STATE(in, o->htheta, rga_hist_state_len, rga_hist_state_set);
@@ -378,10 +387,10 @@ int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
     if (o->corr_g)
         GET_STATE(in, o->corr_g, rga_corr_state_len, rga_corr_state_set);
     if (in->bad) goto bad;
-    return 0;
+    return RG_OK;
 bad:
     snprintf(err, len, "corrupt cell-observer state");
-    return -1;
+    return RG_ERR_FORMAT;
 }
 
 /* The blocks merged into one accumulator of scale sc (caller destroys). */
@@ -389,7 +398,7 @@ static rga_vdf3 *merged(const rgco *o, rga_vdf3 *const *blk, rg_vec3 sc)
 {
     rga_vdf3 *m = NULL;
     if (!blk[0] || rga_vdf3_create(sc, o->c.vdf_range, o->c.vdf_bins, &m) !=
-                       RGA_OK)
+                       RG_OK)
         return NULL;
     for (int b = 0; b < o->c.blocks; b++) rga_vdf3_merge(m, blk[b]);
     return m;
@@ -399,8 +408,8 @@ static rga_vdf3 *merged(const rgco *o, rga_vdf3 *const *blk, rg_vec3 sc)
 static int pooled_fit(const rga_vdf3 *v, rga_vdf_bin *bins, rga_tail *t)
 {
     rga_vdf_info info;
-    if (rga_vdf3_result(v, RGA_POOLED, 0.0, bins, &info) != RGA_OK) return -1;
-    return rga_tail_fit(bins, rga_vdf3_nbin(v), NULL, t) == RGA_OK ? 0 : -1;
+    if (rga_vdf3_result(v, RGA_POOLED, 0.0, bins, &info) != RG_OK) return -1;
+    return rga_tail_fit(bins, rga_vdf3_nbin(v), NULL, t) == RG_OK ? 0 : -1;
 }
 
 /* alpha and gamma of the merged blocks, errors from the scatter of the
@@ -471,11 +480,12 @@ void rgco_result(const rgco *o, rgco_summary *res)
 
 /* ---------------- files ---------------- */
 
-static int write_hist(const char *dir, const char *name, const char *what,
+static rg_status write_hist(const char *dir, const char *name, const char *what,
                       const rga_hist *h, char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, name, err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, name, err, len);
+    if (st != RG_OK) return st;
     fprintf(a.f, "# %s: bin centre, probability density, count\n", what);
     for (int k = 0; h && k < h->nbin; k++)
         fprintf(a.f, "%.8g\t%.8g\t%.8g\n", rga_hist_center(h, k),
@@ -484,15 +494,16 @@ static int write_hist(const char *dir, const char *name, const char *what,
 }
 
 /* The VDFs of one vector: gnuplot index 0..3 = x, y, z, pooled. */
-static int write_vdf(const rgco *o, const char *dir, const char *name,
+static rg_status write_vdf(const rgco *o, const char *dir, const char *name,
                      const char *what, rga_vdf3 *const *blk, rg_vec3 sc,
                      char *err, size_t len)
 {
     rga_vdf3 *m = merged(o, blk, sc);
     rgd_file a;
-    if (rgd_open(&a, dir, name, err, len) != 0) {
+    rg_status st = rgd_open(&a, dir, name, err, len);
+    if (st != RG_OK) {
         rga_vdf3_destroy(m);
-        return -1;
+        return st;
     }
     fprintf(a.f,
             "# %s, cell-wise; x = value / sigma, P normalised to P(0) = 1, "
@@ -508,7 +519,7 @@ static int write_vdf(const rgco *o, const char *dir, const char *name,
         rga_vdf_bin *bins = malloc((size_t)nbin * sizeof *bins);
         for (int c = 0; bins && c < 4; c++) {
             rga_vdf_info info;
-            if (rga_vdf3_result(m, c, 0.0, bins, &info) != RGA_OK) {
+            if (rga_vdf3_result(m, c, 0.0, bins, &info) != RG_OK) {
                 fprintf(a.f, "# component %d: too few samples\n\n\n", c);
                 continue;
             }
@@ -525,32 +536,38 @@ static int write_vdf(const rgco *o, const char *dir, const char *name,
     return rgd_commit(&a, err, len);
 }
 
-int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
+rg_status rgco_write(const rgco *o, const char *dir, char *err, size_t len)
 {
     rgd_file a;
     size_t n = o->n < o->cap ? o->n : o->cap;
-    if (rgd_open(&a, dir, "cell_series.tsv", err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, "cell_series.tsv", err, len);
+    if (st != RG_OK) return st;
     fprintf(a.f, "# cell-wise (%d^3 cells) series per sample\n"
                  "# t\tLambda\tT_cell\ttheta_cell\n", o->c.cells);
     for (size_t k = 0; k < n; k++)
         fprintf(a.f, "%.10g\t%.8g\t%.10g\t%.10g\n", o->t[k], o->lam[k], o->Tc[k],
                 o->thc[k]);
-    if (rgd_commit(&a, err, len) != 0) return -1;
-    if (write_hist(dir, "hist_cos2psi.tsv", "cos^2 Psi", o->cos2, err, len) ||
-        write_hist(dir, "hist_cospsi.tsv", "cos Psi", o->cosp, err, len) ||
-        write_hist(dir, "hist_phi.tsv", "local volume fraction of the cells",
-                   o->hphi, err, len) ||
-        write_hist(dir, "hist_T.tsv", "T of the cells (>= 2 particles)", o->hT,
-                   err, len) ||
-        write_hist(dir, "hist_theta.tsv", "theta of the cells (>= 2 particles)",
-                   o->htheta, err, len) ||
-        write_vdf(o, dir, "vdf_C.tsv", "translational VDF (C)", o->vC, o->sC,
-                  err, len) ||
-        write_vdf(o, dir, "vdf_Omega.tsv", "rotational VDF (Omega)", o->vO,
-                  o->sO, err, len))
-        return -1;
+    if ((st = rgd_commit(&a, err, len)) != RG_OK ||
+        (st = write_hist(dir, "hist_cos2psi.tsv", "cos^2 Psi", o->cos2, err,
+                         len)) != RG_OK ||
+        (st = write_hist(dir, "hist_cospsi.tsv", "cos Psi", o->cosp, err,
+                         len)) != RG_OK ||
+        (st = write_hist(dir, "hist_phi.tsv",
+                         "local volume fraction of the cells", o->hphi, err,
+                         len)) != RG_OK ||
+        (st = write_hist(dir, "hist_T.tsv", "T of the cells (>= 2 particles)",
+                         o->hT, err, len)) != RG_OK ||
+        (st = write_hist(dir, "hist_theta.tsv",
+                         "theta of the cells (>= 2 particles)", o->htheta,
+                         err, len)) != RG_OK ||
+        (st = write_vdf(o, dir, "vdf_C.tsv", "translational VDF (C)", o->vC,
+                        o->sC, err, len)) != RG_OK ||
+        (st = write_vdf(o, dir, "vdf_Omega.tsv", "rotational VDF (Omega)",
+                        o->vO, o->sO, err, len)) != RG_OK)
+        return st;
     /* the tail fits, block by block and merged */
-    if (rgd_open(&a, dir, "tailfit.tsv", err, len) != 0) return -1;
+    st = rgd_open(&a, dir, "tailfit.tsv", err, len);
+    if (st != RG_OK) return st;
     fprintf(a.f, "# stretched-exponential tail fits P = exp(-gamma |x|^alpha), "
                  "pooled components, range |x| >= 2 until counts < 20\n"
                  "# what\tblock\talpha\talpha_fit_err\tgamma\tx_lo\tx_hi\n");
@@ -573,23 +590,23 @@ int rgco_write(const rgco *o, const char *dir, char *err, size_t len)
         }
     }
     free(bins);
-    if (rgd_commit(&a, err, len) != 0) return -1;
-    if (!o->corr || o->corr_n == 0) return 0;
+    if ((st = rgd_commit(&a, err, len)) != RG_OK) return st;
+    if (!o->corr || o->corr_n == 0) return RG_OK;
     int nb = rga_corr_nbin(o->corr);
     rga_corr_bin *cb = malloc((size_t)nb * sizeof *cb),
                  *cg = malloc((size_t)nb * sizeof *cg);
     double C2[3], G2[3];
-    if (!cb || !cg || rga_corr_result(o->corr, cb, C2) != RGA_OK ||
-        rga_corr_result(o->corr_g, cg, G2) != RGA_OK) {
+    if (!cb || !cg || rga_corr_result(o->corr, cb, C2) != RG_OK ||
+        rga_corr_result(o->corr_g, cg, G2) != RG_OK) {
         free(cb);
         free(cg);
         snprintf(err, len, "cell observer: correlation result failed");
-        return -1;
+        return cb && cg ? RG_ERR_STATE : RG_ERR_NOMEM;
     }
-    if (rgd_open(&a, dir, "corr.tsv", err, len) != 0) {
+    if ((st = rgd_open(&a, dir, "corr.tsv", err, len)) != RG_OK) {
         free(cb);
         free(cg);
-        return -1;
+        return st;
     }
     fprintf(a.f,
             "# pair correlation g(r) and G_CC^aa(r) = <C_a(R) C_a(R+r)> "

@@ -13,7 +13,7 @@
  * component, so that a gas whose temperature drifts is not read as a
  * mixture of Gaussians of different widths);
  * G_CC(r) and g(r) through the Lees-Edwards images every corr_every
- * configurations. The estimators are those of analysis.h.
+ * configurations. The estimators are those of analysis.h (cells, lambda, vdf, tailfit, combine, corr).
  *
  * Invariant: every configuration added is counted in exactly one VDF block
  * (block k * blocks / expected for the k-th), and the first one fixes the
@@ -25,6 +25,7 @@
 #include <stddef.h>
 
 #include "stats.h"
+#include "status.h"
 #include "vec.h"
 #include "wire.h"
 
@@ -57,29 +58,29 @@ typedef struct rgco rgco;
 
 /* An observer for N particles in a box of side L; expected is the number of
  * configurations that will be added (for the blocks; a larger count just
- * lands in the last block). Returns 0, or -1 with a message. */
-int rgco_create(const rgco_config *c, int N, double L, double shear,
+ * lands in the last block). Returns RG_OK, or a status with a message. */
+rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
                 double kappa, size_t expected, rgco **out, char *err,
                 size_t len);
 void rgco_destroy(rgco *o); /* NULL is a no-op */
 
 /* Add one configuration at time t: positions r (public), lab velocities v,
- * spins w, shear offset delta. Returns 0, or -1 with a message. */
-int rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
+ * spins w, shear offset delta. Returns RG_OK, or a status with a message. */
+rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
              double delta, double t, char *err, size_t len);
 
 void rgco_result(const rgco *o, rgco_summary *res);
 
 /* Everything accumulated, for checkpoints: rgco_state_put appends it to w;
  * rgco_state_get reads it into an observer created with the same arguments
- * (0, or -1 with a message when the bytes are corrupt). */
+ * (RG_ERR_FORMAT with a message when the bytes are corrupt). */
 void rgco_state_put(const rgco *o, rgw_out *w);
-int rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
+rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
 
 /* Write the data files of the figures into dir (atomically): cell_series.tsv,
  * hist_cos2psi.tsv, hist_cospsi.tsv, hist_phi.tsv, hist_T.tsv,
  * hist_theta.tsv, vdf_C.tsv, vdf_Omega.tsv, tailfit.tsv and, when G_CC was
- * sampled, corr.tsv. Returns 0, or -1 with a message. */
-int rgco_write(const rgco *o, const char *dir, char *err, size_t len);
+ * sampled, corr.tsv. Returns RG_OK, or a status with a message. */
+rg_status rgco_write(const rgco *o, const char *dir, char *err, size_t len);
 
 #endif

@@ -1,19 +1,18 @@
 /*
- * checkpoint.c - checkpoint files: container, checksum, atomic write (see
+ * checkpoint.c - checkpoint files: container and checksum around the run's
+ * blob (run_raw.c), written and read whole through durable.h (see
  * checkpoint.h). The previous checkpoint is never touched until the new one
  * is complete on disk.
  */
 #include "checkpoint.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <inttypes.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
+#include "durable.h"
 #include "wire.h"
 
 static const unsigned char magic[8] = {'R', 'G', 'C', 'K', 'P', 'T', '\n', 032};
@@ -60,7 +59,7 @@ void rgck_encode(const rg_run *run, const rgck_meta *meta, void *buf)
     memcpy(b + 24, &h, sizeof h);
 }
 
-rgck_status rgck_decode(const void *buf, size_t len, const char *name,
+rg_status rgck_decode(const void *buf, size_t len, const char *name,
                         rg_run **run, rgck_meta *meta, char *err,
                         size_t errlen)
 {
@@ -69,12 +68,12 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
         snprintf(err, errlen,
                  "%s is truncated: %zu bytes, a checkpoint header has %d", name,
                  len, RGCK_HEADER);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     if (memcmp(b, magic, sizeof magic) != 0) {
         snprintf(err, errlen, "%s is not a roughgas checkpoint (bad magic)",
                  name);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     rgw_in in = {b, len, sizeof magic, 0};
     uint32_t v, bom;
@@ -84,21 +83,21 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
     if (bom != BOM) {
         snprintf(err, errlen,
                  "%s was written on a machine of another byte order", name);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     if (v != RGCK_VERSION) {
         snprintf(err, errlen,
                  "%s has checkpoint format version %" PRIu32
                  "; this roughgas reads version %u",
                  name, v, RGCK_VERSION);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     if (plen != len - RGCK_HEADER) {
         snprintf(err, errlen,
                  "%s is %s: %zu bytes, its header says %" PRIu64, name,
                  plen > len - RGCK_HEADER ? "truncated" : "corrupt (too long)",
                  len, plen + (uint64_t)RGCK_HEADER);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     uint64_t h = rgck_fnv1a(b, 24, RGCK_FNV_OFFSET);
     h = rgck_fnv1a(b + RGCK_HEADER, (size_t)plen, h);
@@ -107,7 +106,7 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
         snprintf(err, errlen,
                  "%s is corrupt: checksum %016" PRIx64 ", stored %016" PRIx64,
                  name, h, sum);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
 #else
     (void)sum;
@@ -121,7 +120,7 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
     uint64_t rlen = rgw_get_u64(&in);
     if (in.bad || rlen != len - in.pos) {
         snprintf(err, errlen, "%s is corrupt: inconsistent lengths", name);
-        return RGCK_ERR_FORMAT;
+        return RG_ERR_FORMAT;
     }
     memcpy(m.version, ver, 15);
     m.version[15] = '\0';
@@ -129,148 +128,41 @@ rgck_status rgck_decode(const void *buf, size_t len, const char *name,
     rg_status st = rgrun_raw_read(b + in.pos, (size_t)rlen, run, why, sizeof why);
     if (st != RG_OK) {
         snprintf(err, errlen, "%s: %s", name, why);
-        return st == RG_ERR_NOMEM ? RGCK_ERR_NOMEM : RGCK_ERR_FORMAT;
+        return st == RG_ERR_NOMEM ? RG_ERR_NOMEM : RG_ERR_FORMAT;
     }
     if (meta) *meta = m;
-    return RGCK_OK;
+    return RG_OK;
 }
 
-/* write all of buf to fd; 0, or -1 with errno */
-static int write_all(int fd, const unsigned char *buf, size_t n)
+rg_status rgck_write(const char *dir, const rg_run *run,
+                     const rgck_meta *meta, char *err, size_t errlen)
 {
-    while (n > 0) {
-        ssize_t k = write(fd, buf, n);
-        if (k < 0) {
-            if (errno == EINTR) continue;
-            return -1;
-        }
-        if (k == 0) {
-            errno = EIO;
-            return -1;
-        }
-        buf += k;
-        n -= (size_t)k;
-    }
-    return 0;
-}
-
-rgck_status rgck_write(const char *dir, const rg_run *run,
-                       const rgck_meta *meta, char *err, size_t errlen)
-{
-    char path[4096], tmp[4096];
-    int n1 = snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
-    int n2 = snprintf(tmp, sizeof tmp, "%s/%s.tmp", dir, RGCK_FILE);
-    if (n1 < 0 || n2 < 0 || (size_t)n2 >= sizeof tmp) {
+    char path[RGD_PATH];
+    int n = snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    if (n < 0 || (size_t)n >= sizeof path) {
         snprintf(err, errlen, "checkpoint path too long: %s", dir);
-        return RGCK_ERR_IO;
+        return RG_ERR_IO;
     }
     size_t len = rgck_encode_size(run);
     unsigned char *buf = malloc(len);
     if (!buf) {
         snprintf(err, errlen, "out of memory for a checkpoint of %zu bytes",
                  len);
-        return RGCK_ERR_NOMEM;
+        return RG_ERR_NOMEM;
     }
     rgck_encode(run, meta, buf);
-    const char *step = "create";
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd < 0) goto fail;
-    step = "write";
-    if (write_all(fd, buf, len) != 0) goto fail_fd;
-    step = "sync";
-    if (fsync(fd) != 0) goto fail_fd;
-    step = "close";
-    if (close(fd) != 0) {
-        fd = -1;
-        goto fail;
-    }
-    fd = -1;
-    step = "rename";
-    if (rename(tmp, path) != 0) goto fail;
+    rg_status st = rgd_write(path, buf, len, err, errlen);
     free(buf);
-    /* the rename itself must reach the disk; some file systems refuse */
-    int dfd = open(dir, O_RDONLY);
-    if (dfd >= 0) {
-        if (fsync(dfd) != 0 && errno != EINVAL && errno != EROFS) {
-            int e = errno;
-            close(dfd);
-            snprintf(err, errlen, "cannot sync directory %s: %s", dir,
-                     strerror(e));
-            return RGCK_ERR_IO;
-        }
-        close(dfd);
-    }
-    return RGCK_OK;
-fail_fd: {
-    int e = errno;
-    close(fd);
-    errno = e;
-}
-fail: {
-    int e = errno;
-    unlink(tmp);
-    free(buf);
-    snprintf(err, errlen, "cannot %s checkpoint %s: %s", step,
-             step[0] == 'r' ? path : tmp, strerror(e));
-    return RGCK_ERR_IO;
-}
+    return st;
 }
 
-rgck_status rgck_slurp(const char *path, size_t max, char **out, size_t *len,
-                       char *err, size_t errlen)
-{
-    int fd = open(path, O_RDONLY);
-    if (fd < 0) {
-        int e = errno;
-        snprintf(err, errlen, "cannot read %s: %s", path, strerror(e));
-        return e == ENOENT ? RGCK_ERR_MISSING : RGCK_ERR_IO;
-    }
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        snprintf(err, errlen, "cannot read %s: not a regular file", path);
-        return RGCK_ERR_IO;
-    }
-    if ((uintmax_t)st.st_size > (uintmax_t)max) {
-        close(fd);
-        snprintf(err, errlen, "%s is too large (%jd bytes, at most %zu)", path,
-                 (intmax_t)st.st_size, max);
-        return RGCK_ERR_FORMAT;
-    }
-    size_t n = (size_t)st.st_size, got = 0;
-    char *buf = malloc(n + 1);
-    if (!buf) {
-        close(fd);
-        snprintf(err, errlen, "out of memory reading %s (%zu bytes)", path, n);
-        return RGCK_ERR_NOMEM;
-    }
-    while (got < n) {
-        ssize_t k = read(fd, buf + got, n - got);
-        if (k < 0 && errno == EINTR) continue;
-        if (k < 0) {
-            int e = errno;
-            close(fd);
-            free(buf);
-            snprintf(err, errlen, "cannot read %s: %s", path, strerror(e));
-            return RGCK_ERR_IO;
-        }
-        if (k == 0) break; /* shrank while reading: take what is there */
-        got += (size_t)k;
-    }
-    close(fd);
-    buf[got] = '\0';
-    *out = buf;
-    *len = got;
-    return RGCK_OK;
-}
-
-rgck_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
-                      char *err, size_t errlen)
+rg_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
+                    char *err, size_t errlen)
 {
     char *buf = NULL;
     size_t len = 0;
-    rgck_status st = rgck_slurp(path, SIZE_MAX - 1, &buf, &len, err, errlen);
-    if (st != RGCK_OK) return st;
+    rg_status st = rgd_read(path, SIZE_MAX - 1, &buf, &len, err, errlen);
+    if (st != RG_OK) return st;
     st = rgck_decode(buf, len, path, run, meta, err, errlen);
     free(buf);
     return st;

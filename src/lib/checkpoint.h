@@ -2,9 +2,10 @@
  * checkpoint.h - checkpoint files of a run (prefix rgck_).
  *
  * Invariant: a checkpoint file on disk is always complete. It is written
- * under a temporary name in the same directory, fsync'ed, renamed over the
- * previous one and the directory fsync'ed; a failure at any step removes
- * the temporary file and leaves the previous checkpoint as it was.
+ * with rgd_write (durable.h): under a temporary name in the same directory,
+ * fsync'ed, renamed over the previous one and the directory fsync'ed; a
+ * failure at any step removes the temporary file and leaves the previous
+ * checkpoint as it was. Functions return an rg_status (status.h).
  *
  * Layout (native byte order; the engine's part is a memory image, so a
  * checkpoint moves only between machines of the same kind):
@@ -30,18 +31,11 @@
 #include <stdint.h>
 
 #include "run.h"
+#include "status.h"
 
 #define RGCK_VERSION 1u
 #define RGCK_FILE ".checkpoint" /* its name inside a run directory */
 #define RGCK_HEADER 32          /* bytes before the payload */
-
-typedef enum {
-    RGCK_OK = 0,
-    RGCK_ERR_MISSING, /* no such file */
-    RGCK_ERR_IO,      /* the file cannot be read or written */
-    RGCK_ERR_FORMAT,  /* truncated, corrupt, another version, inconsistent */
-    RGCK_ERR_NOMEM    /* out of memory */
-} rgck_status;
 
 /* What the command line keeps beside the run. */
 typedef struct {
@@ -59,22 +53,21 @@ uint64_t rgck_fnv1a(const void *p, size_t n, uint64_t h);
 size_t rgck_encode_size(const rg_run *run);
 void rgck_encode(const rg_run *run, const rgck_meta *meta, void *buf);
 
-/* Decode a file image; on success *run is a new run (caller destroys). */
-rgck_status rgck_decode(const void *buf, size_t len, const char *name,
-                        rg_run **run, rgck_meta *meta, char *err,
-                        size_t errlen);
+/* Decode a file image; on success *run is a new run (caller destroys).
+ * RG_ERR_FORMAT: truncated, corrupt, another version, inconsistent;
+ * RG_ERR_NOMEM. */
+rg_status rgck_decode(const void *buf, size_t len, const char *name,
+                      rg_run **run, rgck_meta *meta, char *err,
+                      size_t errlen);
 
 /* Write dir/RGCK_FILE atomically (see above). */
-rgck_status rgck_write(const char *dir, const rg_run *run,
-                       const rgck_meta *meta, char *err, size_t errlen);
+rg_status rgck_write(const char *dir, const rg_run *run,
+                     const rgck_meta *meta, char *err, size_t errlen);
 
-/* Read and decode a checkpoint file (a path, not a directory). */
-rgck_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
-                      char *err, size_t errlen);
-
-/* Read a whole regular file of at most max bytes into a new NUL-terminated
- * buffer (*len excludes the NUL); refuses devices, pipes and directories. */
-rgck_status rgck_slurp(const char *path, size_t max, char **buf, size_t *len,
-                       char *err, size_t errlen);
+/* Read (rgd_read) and decode a checkpoint file (a path, not a
+ * directory): RG_ERR_MISSING when there is none, RG_ERR_IO, or as
+ * rgck_decode. */
+rg_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
+                    char *err, size_t errlen);
 
 #endif

@@ -72,11 +72,12 @@ static void json_cells(FILE *f, const rgco_summary *cs)
     kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
 }
 
-int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
+rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, "summary.json", err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, "summary.json", err, len);
+    if (st != RG_OK) return st;
     FILE *f = a.f;
     const rg_run_config *c = rgrun_config(run);
     const rg_sim *sim = rgrun_sim(run);
@@ -150,11 +151,12 @@ int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
     return rgd_commit(&a, err, len);
 }
 
-int rgout_analysis(const char *dir, const rgout_analysis_info *in,
+rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
                    const rgco_summary *cs, char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, "analysis.json", err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, "analysis.json", err, len);
+    if (st != RG_OK) return st;
     FILE *f = a.f;
     fprintf(f, "{\n  \"program\": \"roughgas analyse\"");
     kv_str(f, "version", RG_VERSION);
@@ -172,11 +174,12 @@ int rgout_analysis(const char *dir, const rgout_analysis_info *in,
     return rgd_commit(&a, err, len);
 }
 
-int rgout_timeseries(const char *dir, const rg_run *run, char *err,
+rg_status rgout_timeseries(const char *dir, const rg_run *run, char *err,
                      size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, "timeseries.tsv", err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, "timeseries.tsv", err, len);
+    if (st != RG_OK) return st;
     FILE *f = a.f;
     fprintf(f,
             "# roughgas %s time series; units: d = m = 1, time in 1/shear "
@@ -200,10 +203,11 @@ int rgout_timeseries(const char *dir, const rg_run *run, char *err,
     return rgd_commit(&a, err, len);
 }
 
-int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
+rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, "profile.tsv", err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, "profile.tsv", err, len);
+    if (st != RG_OK) return st;
     int nb = rgrun_config(run)->profile_bins;
     double *y = malloc((size_t)nb * sizeof *y), *vx = malloc((size_t)nb * sizeof *vx);
     if (!y || !vx) {
@@ -211,7 +215,7 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
         free(vx);
         rgd_abort(&a);
         snprintf(err, len, "out of memory");
-        return -1;
+        return RG_ERR_NOMEM;
     }
     rgrun_profile(run, y, vx);
     fprintf(a.f, "# mean flow profile over the measurement\n# y\tv_x\n");
@@ -222,7 +226,7 @@ int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len)
 }
 
 /* Write the configuration of sim, or of run's true gas when run is given. */
-static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
+static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
                   const rg_run *run, char *err, size_t len)
 {
     int N = rgs_N(sim);
@@ -233,7 +237,7 @@ static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
         free(v);
         free(w);
         snprintf(err, len, "out of memory");
-        return -1;
+        return RG_ERR_NOMEM;
     }
     double t = rgs_time(sim);
     if (run) rgrun_state(run, r, v, w, &t);
@@ -242,22 +246,51 @@ static int xyz_of(const char *dir, const char *name, const rg_sim *sim,
     rgxw_frame x = {N,        rgs_L(sim), r,    v,       w,
                      t,        p->shear,   rgs_shear_offset(sim),
                      p->e,     p->beta,    p->kappa};
-    int rc = rgxw_frame_write(dir, name, &x, err, len);
+    rg_status st = rgxw_frame_write(dir, name, &x, err, len);
     free(r);
     free(v);
     free(w);
-    return rc;
+    return st;
 }
 
-int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
+rg_status rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len)
 {
     return xyz_of(dir, name, sim, NULL, err, len);
 }
 
-int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
+rg_status rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
                   char *err, size_t len)
 {
     return xyz_of(dir, name, rgrun_sim(run), run, err, len);
 }
 
+rg_status rgout_snapshot_dir(const char *dir, const rg_run *run, int fresh,
+                             char *path, size_t plen, char *err, size_t len)
+{
+    path[0] = '\0';
+    if (rgrun_config(run)->snapshot_every == 0) {
+        /* no snapshots: only those of an earlier run, if any, go */
+        char old[RGD_PATH + 16];
+        snprintf(old, sizeof old, "%s/%s", dir, RGXW_SNAPSHOTS);
+        struct stat sb;
+        if (!fresh || stat(old, &sb) != 0) return RG_OK;
+    }
+    return rgxw_snapshot_dir(dir, fresh, path, plen, err, len);
+}
+
+rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
+                          size_t len)
+{
+    size_t due = rgrun_snapshots_due(run);
+    for (size_t k = 0; k < due; k++) {
+        rgxw_frame x;
+        size_t num;
+        rgrun_snapshot(run, k, &x, &num);
+        char name[64];
+        snprintf(name, sizeof name, "snap-%06zu.xyz", num);
+        rg_status st = rgxw_frame_write(snapdir, name, &x, err, len);
+        if (st != RG_OK) return st;
+    }
+    return RG_OK;
+}

@@ -3,8 +3,8 @@
  *
  * Every file is written under a temporary name in the same directory,
  * flushed to disk and renamed into place, so that a crash or a full disk
- * never leaves a half-written file where a good one stood. Functions return
- * 0, or -1 with a one-line message in err.
+ * never leaves a half-written file where a good one stood (durable.h).
+ * Functions return RG_OK, or a status with a one-line message in err.
  */
 #ifndef RG_OUTPUT_H
 #define RG_OUTPUT_H
@@ -23,17 +23,17 @@ typedef struct {
     double cpu_seconds;  /* process CPU time of the whole run */
 } rg_timing;
 
-int rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
+rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len);
-int rgout_timeseries(const char *dir, const rg_run *run, char *err,
+rg_status rgout_timeseries(const char *dir, const rg_run *run, char *err,
                      size_t len);
-int rgout_profile(const char *dir, const rg_run *run, char *err, size_t len);
+rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t len);
 /* Extended XYZ (OVITO, ASE): positions, velocities, spins, radius. */
-int rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
+rg_status rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len);
 /* The same for a run's true gas (rgrun_state): final.xyz, whose velocities
  * and time are those of the unrescaled gas also in free cooling. */
-int rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
+rg_status rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
                   char *err, size_t len);
 
 /* analysis.json of roughgas analyse: what was analysed, then the cell-wise
@@ -46,8 +46,19 @@ typedef struct {
     size_t configurations; /* configurations analysed */
     double t_first, t_last; /* their first and last time */
 } rgout_analysis_info;
-int rgout_analysis(const char *dir, const rgout_analysis_info *in,
+rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
                    const rgco_summary *cs, char *err, size_t len);
+
+/* Snapshots (rgrun_snapshot): rgout_snapshot_dir makes dir/snapshots for a
+ * run that takes them (its path in path, "" when there is none) and, with
+ * fresh (a new run in an existing directory), first removes the
+ * snap-*.xyz an earlier run left there, also when this one takes none.
+ * rgout_snapshots writes the snapshots that fell due in the last
+ * rgrun_create or rgrun_advance into that directory, each durably. */
+rg_status rgout_snapshot_dir(const char *dir, const rg_run *run, int fresh,
+                             char *path, size_t plen, char *err, size_t len);
+rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
+                          size_t len);
 
 /* JSON number: %.17g, or null when not finite. */
 void rgout_json_number(FILE *f, double x);

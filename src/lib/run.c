@@ -1,15 +1,10 @@
 /*
- * run.c - warm-up, sampling and time averages (see run.h).
- *
- * Invariant: scale is the product of all rescaling factors f applied so far;
- * the simulated velocities are scale times the true ones, so a simulated
- * interval dt is a true interval scale * dt and a simulated temperature is
- * scale^2 times the true one.
+ * run.c - warm-up, sampling and time averages (see run.h); the fields of a
+ * run and the invariant of its scale are in run_impl.h, the checkpoint
+ * codec in run_raw.c. Nothing here writes a file: a snapshot that falls due
+ * is handed back (rgrun_snapshot) for the caller to write.
  */
 #include "run.h"
-
-#include "cellobs.h"
-#include "xyzwrite.h"
 
 #include <inttypes.h>
 #include <math.h>
@@ -17,67 +12,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
-#include "wire.h"
+#include "cellobs.h"
+#include "run_impl.h"
 
-#define CW_HIST 8 /* collapse detector: windows remembered */
-
-struct rg_run {
-    rg_run_config c;
-    rg_sim *sim;
-    rgco *cells;           /* the paper's cell-wise observables (measured) */
-    int N;
-    double V;              /* box volume */
-    rg_vec3 *r, *v, *w;    /* scratch arrays for samples */
-    rg_vec3 *init;         /* [3 N] the given initial state (r, v, w), or
-                              NULL for a random start from the seed */
-    double init_offset;    /* the given state's shear offset (0 without) */
-    rg_sample *samples;    /* every sample, warm-up included */
-    size_t nsample;        /* samples taken */
-    size_t alloc;          /* samples allocated (grows up to cap) */
-    size_t cap;            /* most samples the run can take */
-    uint64_t coll_warm;    /* binary collisions that end the warm-up */
-    uint64_t coll_end;     /* binary collisions that end the run */
-    uint64_t coll_next;    /* binary collisions at the next sample */
-    long sample_index;     /* index k of the next sample, at k sample_every */
-    double scale;          /* see the invariant above */
-    double t_true;         /* true time at the last sample */
-    double t_sim_last;     /* simulated time at the last sample */
-    int measuring;
-    int done;
-    int rescales;
-    size_t nmeasured;      /* measured samples taken (the cell observer's) */
-    char *snap_dir;        /* dir/snapshots, NULL: no snapshots written */
-    int snap_pending;      /* the last sample is a snapshot not yet written
-                              (no directory then); r, v, w, snap_t and
-                              snap_delta hold it */
-    double snap_t, snap_delta;
-    /* accumulated over the measurement, and since the last sample */
-    double virial[3][3];   /* sum of r_ij (x) J_i, true units */
-    double vir_int[6];     /* the same since the last sample (xx yy zz xy xz yz) */
-    double coll_int;       /* measured collisions since the last sample */
-    double dissipated;     /* sum of -dE, true units */
-    uint64_t coll_measured;
-    double t_start;        /* true time the measurement began */
-    double *prof_sum, *prof_count;
-    /* the collapse detector: windows of cw_size binary collisions */
-    uint64_t cw_size;      /* collisions per window, N/2 (at least 64) */
-    uint64_t cw_end;       /* collision count that closes the window */
-    double cw_t0;          /* simulated time the window opened */
-    double cw_dt[CW_HIST]; /* simulated durations of the windows before */
-    int cw_n;              /* how many of cw_dt are known */
-    uint64_t ew_size;      /* events per stalled-clock window */
-    uint64_t ew_end;       /* event count that closes it */
-    double ew_t0;          /* simulated time it opened */
-    uint64_t last_coll_ev; /* event count at the last collision */
-    uint64_t nocoll_limit; /* events without a collision that stop the run */
-    uint64_t poison_event; /* test hook: a NaN from this event on (0: off) */
-    /* faults (not saved: a failed run is never checkpointed) */
-    int failed;            /* 1 after an error: no further step */
-    int collapsed;         /* 1 when that error was inelastic collapse */
-    char error[400];       /* its message */
-};
 
 void rgrun_config_default(rg_run_config *c)
 {
@@ -197,7 +135,7 @@ void rgrun_destroy(rg_run *r)
     free(r->samples);
     free(r->prof_sum);
     free(r->prof_count);
-    free(r->snap_dir);
+    free(r->snap_keep);
     free(r);
 }
 
@@ -239,23 +177,37 @@ static rg_status sample_room(rg_run *r)
     return RG_OK;
 }
 
-/* Write the snapshot held in r, v, w (see rgrun_snapshots); 0 or -1. */
-static int snapshot_write(rg_run *r, char *err, size_t len)
+/* A sample is about to overwrite r, v, w: a due snapshot they hold moves
+ * to snap_keep first (only when the warm-up ends with the run's last
+ * collision do two fall due in one rgrun_advance; see run_impl.h). */
+static rg_status snapshot_keep(rg_run *r)
 {
-    const rg_params *p = &r->c.p;
-    char name[64];
-    snprintf(name, sizeof name, "snap-%06zu.xyz",
-             (r->nmeasured - 1) / (size_t)r->c.snapshot_every);
-    rgxw_frame x = {r->N,      rgs_L(r->sim), r->r,         r->v,
-                     r->w,      r->snap_t,     p->shear,     r->snap_delta,
-                     p->e,      p->beta,       p->kappa};
-    return rgxw_frame_write(r->snap_dir, name, &x, err, len);
+    if (r->snap_n == 0 || r->snap_kept == r->snap_n) return RG_OK;
+    size_t n = (size_t)r->N;
+    if (r->snap_kept > 0)
+        return fail(r, 0, "event %" PRIu64 ": three snapshots in one step",
+                    rgs_events(r->sim));
+    if (!r->snap_keep) {
+        r->snap_keep = malloc(3 * n * sizeof *r->snap_keep);
+        if (!r->snap_keep) {
+            snprintf(r->error, sizeof r->error,
+                     "out of memory for a snapshot of N = %d", r->N);
+            r->failed = 1;
+            return RG_ERR_NOMEM;
+        }
+    }
+    memcpy(r->snap_keep, r->r, n * sizeof *r->r);
+    memcpy(r->snap_keep + n, r->v, n * sizeof *r->v);
+    memcpy(r->snap_keep + 2 * n, r->w, n * sizeof *r->w);
+    r->snap_kept = 1;
+    return RG_OK;
 }
 
 /* Take a sample at the current event: observables of the true gas. */
 static rg_status take_sample(rg_run *r)
 {
     rg_status st = sample_room(r);
+    if (st == RG_OK) st = snapshot_keep(r);
     if (st != RG_OK) return st;
     rgs_state(r->sim, r->r, r->v, r->w);
     double t_sim = rgs_time(r->sim);
@@ -303,17 +255,15 @@ static rg_status take_sample(rg_run *r)
                          sizeof why) != 0)
                 return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
                             why);
-            /* the same configuration, saved when it is due */
-            int due = r->c.snapshot_every > 0 &&
-                      r->nmeasured % (size_t)r->c.snapshot_every == 0;
+            /* the same configuration, handed back when it is due */
+            if (r->c.snapshot_every > 0 &&
+                r->nmeasured % (size_t)r->c.snapshot_every == 0) {
+                size_t k = r->snap_n++;
+                r->snap_num[k] = r->nmeasured / (size_t)r->c.snapshot_every;
+                r->snap_t[k] = r->t_true;
+                r->snap_delta[k] = delta;
+            }
             r->nmeasured++;
-            r->snap_t = r->t_true;
-            r->snap_delta = delta;
-            r->snap_pending = due && !r->snap_dir;
-            char werr[600];
-            if (due && r->snap_dir && snapshot_write(r, werr, sizeof werr) != 0)
-                return fail(r, 0, "event %" PRIu64 ": snapshot: %s",
-                            rgs_events(r->sim), werr);
         }
     }
     /* keep event times small; then rescale a cooling gas if it is due */
@@ -333,8 +283,7 @@ static rg_status take_sample(rg_run *r)
     return RG_OK;
 }
 
-/* Everything but the engine: scratch, profile and a first block of samples. */
-static rg_status run_alloc(const rg_run_config *c, rg_run **out, char *err,
+rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
                            size_t len)
 {
     rg_status st = rgrun_config_check(c, err, len);
@@ -419,9 +368,7 @@ static size_t measured_expected(const rg_run *r)
     }
 }
 
-/* The cell-wise observer of the measured samples (its box from the
- * configuration, so that a checkpoint can rebuild it before the engine). */
-static rg_status cells_create(rg_run *r, char *err, size_t len)
+rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
 {
     rgco_config cc;
     rgrun_cells_config(r->N, &cc);
@@ -436,7 +383,7 @@ static rg_status cells_create(rg_run *r, char *err, size_t len)
 /* The engine is in place: the initial sample, the first targets. */
 static rg_status run_start(rg_run *r, char *err, size_t len)
 {
-    if (cells_create(r, err, len) != RG_OK) return RG_ERR_NOMEM;
+    if (rgrun_impl_cells(r, err, len) != RG_OK) return RG_ERR_NOMEM;
     double L = rgs_L(r->sim);
     r->V = L * L * L;
     r->measuring = r->coll_warm == 0;
@@ -459,7 +406,7 @@ rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len)
 {
     rg_run *r = NULL;
-    rg_status st = run_alloc(c, &r, err, len);
+    rg_status st = rgrun_impl_alloc(c, &r, err, len);
     if (st != RG_OK) return st;
     st = rgs_create(&c->p, &r->sim, err, len);
     if (st == RG_OK) st = run_start(r, err, len);
@@ -484,7 +431,7 @@ rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
                                 size_t len)
 {
     rg_run *r = NULL;
-    rg_status st = run_alloc(c, &r, err, len);
+    rg_status st = rgrun_impl_alloc(c, &r, err, len);
     if (st != RG_OK) return st;
     size_t n = (size_t)r->N;
     for (size_t i = 0; i < n; i++) {
@@ -575,10 +522,12 @@ static rg_status window_check(rg_run *r)
 rg_status rgrun_advance(rg_run *r, uint64_t max_events)
 {
     if (r->failed) return RG_ERR_STATE;
+    r->snap_n = r->snap_kept = 0; /* the caller has had them */
     if (r->done) return RG_END;
     rg_event ev;
     rg_status st;
-    for (uint64_t k = 0; k < max_events; k++) {
+    /* stop after the event whose sample made a snapshot due */
+    for (uint64_t k = 0; k < max_events && r->snap_n == 0; k++) {
         st = rgs_step(r->sim, &ev);
         if (st == RG_END) {
             st = take_sample(r);
@@ -667,354 +616,6 @@ void rgrun_set_collapse_factor(rg_run *r, double f)
 
 void rgrun_debug_nan_at(rg_run *r, uint64_t event) { r->poison_event = event; }
 
-/* ------------------------------------------------------------------ */
-/* the raw state, for checkpoints                                      */
-
-/* The blob: magic; the configuration; the initial state (if given); every
- * driver field; the profile sums; the samples; the engine's own blob. All
- * in native byte order (wire.h), each field on its own. */
-#define RUN_MAGIC 0x324e555253475231ULL    /* "1RGSRUN2" */
-#define RUN_MAGIC_V1 0x314e555253475231ULL /* "1RGSRUN1": no snapshot_every */
-#define SAMPLE_DOUBLES 27
-
-static void sample_doubles(const rg_sample *s, double x[SAMPLE_DOUBLES])
-{
-    const rg_obs *o = &s->o;
-    double y[SAMPLE_DOUBLES] = {
-        s->t,          s->cpp,         o->T,           o->Txx,
-        o->Tyy,        o->Tzz,         o->Txy,         o->theta,
-        o->Lambda,     o->mean_spin.x, o->mean_spin.y, o->mean_spin.z,
-        o->mean_C.x,   o->mean_C.y,    o->mean_C.z,    o->energy,
-        s->dt,         s->virial[0],   s->virial[1],   s->virial[2],
-        s->virial[3],  s->virial[4],   s->virial[5],   s->ncoll,
-        0.0,           0.0,            0.0};
-    memcpy(x, y, sizeof y);
-}
-
-static void sample_from(rg_sample *s, const double x[SAMPLE_DOUBLES])
-{
-    rg_obs *o = &s->o;
-    s->t = x[0], s->cpp = x[1];
-    o->T = x[2], o->Txx = x[3], o->Tyy = x[4], o->Tzz = x[5], o->Txy = x[6];
-    o->theta = x[7], o->Lambda = x[8];
-    o->mean_spin = rgv_make(x[9], x[10], x[11]);
-    o->mean_C = rgv_make(x[12], x[13], x[14]);
-    o->energy = x[15];
-    s->dt = x[16];
-    for (int k = 0; k < 6; k++) s->virial[k] = x[17 + k];
-    s->ncoll = x[23];
-}
-
-static void config_write(rgw_out *w, const rg_run_config *c)
-{
-    const rg_params *p = &c->p;
-    rgw_i64(w, p->N);
-    rgw_f64(w, p->phi);
-    rgw_f64(w, p->e);
-    rgw_f64(w, p->beta);
-    rgw_f64(w, p->kappa);
-    rgw_f64(w, p->shear);
-    rgw_f64(w, p->T0);
-    rgw_u64(w, p->seed);
-    rgw_f64(w, p->cell);
-    rgw_f64(w, p->tc);
-    rgw_f64(w, c->warmup);
-    rgw_f64(w, c->collisions);
-    rgw_f64(w, c->sample_every);
-    rgw_i64(w, c->rescale);
-    rgw_f64(w, c->rescale_below);
-    rgw_i64(w, c->profile_bins);
-    rgw_f64(w, c->collapse_factor);
-    rgw_i64(w, c->snapshot_every);
-}
-
-/* 0, or -1 when an integer field does not fit (the check names ranges) */
-static int config_read(rgw_in *in, rg_run_config *c)
-{
-    rg_params *p = &c->p;
-    int64_t N = rgw_get_i64(in);
-    p->phi = rgw_get_f64(in);
-    p->e = rgw_get_f64(in);
-    p->beta = rgw_get_f64(in);
-    p->kappa = rgw_get_f64(in);
-    p->shear = rgw_get_f64(in);
-    p->T0 = rgw_get_f64(in);
-    p->seed = rgw_get_u64(in);
-    p->cell = rgw_get_f64(in);
-    p->tc = rgw_get_f64(in);
-    c->warmup = rgw_get_f64(in);
-    c->collisions = rgw_get_f64(in);
-    c->sample_every = rgw_get_f64(in);
-    int64_t rescale = rgw_get_i64(in);
-    c->rescale_below = rgw_get_f64(in);
-    int64_t bins = rgw_get_i64(in);
-    c->collapse_factor = rgw_get_f64(in);
-    int64_t snap = rgw_get_i64(in);
-    if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
-        rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX ||
-        snap < INT32_MIN || snap > INT32_MAX)
-        return -1;
-    p->N = (int)N;
-    c->rescale = (int)rescale;
-    c->profile_bins = (int)bins;
-    c->snapshot_every = (int)snap;
-    return 0;
-}
-
-static void raw_put(const rg_run *r, rgw_out *w)
-{
-    rgw_u64(w, RUN_MAGIC);
-    config_write(w, &r->c);
-    size_t n = (size_t)r->N;
-    /* 0: from the seed; 1: a given state; 2: one with a shear offset */
-    rgw_u64(w, r->init ? (r->init_offset != 0.0 ? 2 : 1) : 0);
-    if (r->init) rgw_put(w, r->init, 3 * n * sizeof *r->init);
-    if (r->init && r->init_offset != 0.0) rgw_f64(w, r->init_offset);
-    rgw_f64(w, r->scale);
-    rgw_f64(w, r->t_true);
-    rgw_f64(w, r->t_sim_last);
-    rgw_f64(w, r->t_start);
-    rgw_i64(w, r->measuring);
-    rgw_i64(w, r->done);
-    rgw_i64(w, r->rescales);
-    rgw_u64(w, r->coll_warm);
-    rgw_u64(w, r->coll_end);
-    rgw_u64(w, r->coll_next);
-    rgw_i64(w, r->sample_index);
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) rgw_f64(w, r->virial[a][b]);
-    for (int k = 0; k < 6; k++) rgw_f64(w, r->vir_int[k]);
-    rgw_f64(w, r->coll_int);
-    rgw_f64(w, r->dissipated);
-    rgw_u64(w, r->coll_measured);
-    rgw_u64(w, r->cw_end);
-    rgw_f64(w, r->cw_t0);
-    rgw_i64(w, r->cw_n);
-    for (int k = 0; k < CW_HIST; k++) rgw_f64(w, r->cw_dt[k]);
-    rgw_u64(w, r->ew_end);
-    rgw_f64(w, r->ew_t0);
-    rgw_u64(w, r->last_coll_ev);
-    for (int b = 0; b < r->c.profile_bins; b++) {
-        rgw_f64(w, r->prof_sum[b]);
-        rgw_f64(w, r->prof_count[b]);
-    }
-    rgw_u64(w, r->nsample);
-    for (size_t k = 0; k < r->nsample; k++) {
-        double x[SAMPLE_DOUBLES];
-        sample_doubles(&r->samples[k], x);
-        rgw_i64(w, r->samples[k].measuring);
-        for (int j = 0; j < SAMPLE_DOUBLES; j++) rgw_f64(w, x[j]);
-    }
-    rgco_state_put(r->cells, w);
-    size_t elen = rgs_raw_size(r->sim);
-    rgw_u64(w, elen);
-    if (w->buf) rgs_raw_write(r->sim, w->buf + w->pos);
-    w->pos += elen;
-}
-
-size_t rgrun_raw_size(const rg_run *r)
-{
-    rgw_out w = {NULL, 0};
-    raw_put(r, &w);
-    return w.pos;
-}
-
-void rgrun_raw_write(const rg_run *r, void *buf)
-{
-    rgw_out w = {buf, 0};
-    raw_put(r, &w);
-}
-
-static int finite_nonneg(double x) { return isfinite(x) && x >= 0.0; }
-
-#define REFUSE(...)                                                         \
-    do {                                                                    \
-        snprintf(err, errlen, __VA_ARGS__);                                 \
-        st = RG_ERR_STATE;                                                  \
-        goto out;                                                           \
-    } while (0)
-
-rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
-                         size_t errlen)
-{
-    rgw_in in = {buf, len, 0, 0};
-    rg_run *r = NULL;
-    rg_status st = RG_OK;
-    char why[320];
-    uint64_t magic = rgw_get_u64(&in);
-    if (magic == RUN_MAGIC_V1)
-        REFUSE("a run state of an older roughgas (format 1, before "
-               "--snapshot-every): finish that run with the roughgas that "
-               "started it");
-    if (magic != RUN_MAGIC) REFUSE("not a roughgas run state");
-    rg_run_config c;
-    if (config_read(&in, &c) != 0 || in.bad)
-        REFUSE("corrupt run configuration");
-    if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
-        REFUSE("invalid run configuration: %s", why);
-    size_t n = (size_t)c.p.N;
-    /* every particle takes more than 64 bytes of the engine's part: N must
-       fit the blob before anything of size N is allocated */
-    if (n > len / 64)
-        REFUSE("run state too short for N = %d (%zu bytes)", c.p.N, len);
-    uint64_t kind = rgw_get_u64(&in);
-    if (kind > 2) REFUSE("corrupt run state: initial state kind %" PRIu64, kind);
-    /* sizes first, against the bytes there are, before any allocation */
-    const void *init = NULL;
-    if (kind >= 1 && n > (len - in.pos) / (9 * sizeof(double)))
-        REFUSE("truncated run state (initial state of %zu particles)", n);
-    if (kind >= 1) init = rgw_take(&in, 9 * n * sizeof(double));
-    double init_offset = kind == 2 ? rgw_get_f64(&in) : 0.0;
-    if (in.bad) REFUSE("truncated run state");
-    st = run_alloc(&c, &r, err, errlen);
-    if (st != RG_OK) goto out;
-    r->scale = rgw_get_f64(&in);
-    r->t_true = rgw_get_f64(&in);
-    r->t_sim_last = rgw_get_f64(&in);
-    r->t_start = rgw_get_f64(&in);
-    int64_t measuring = rgw_get_i64(&in), done = rgw_get_i64(&in);
-    int64_t rescales = rgw_get_i64(&in);
-    uint64_t cwarm = rgw_get_u64(&in), cend = rgw_get_u64(&in);
-    r->coll_next = rgw_get_u64(&in);
-    int64_t sidx = rgw_get_i64(&in);
-    for (int a = 0; a < 3; a++)
-        for (int b = 0; b < 3; b++) r->virial[a][b] = rgw_get_f64(&in);
-    for (int k = 0; k < 6; k++) r->vir_int[k] = rgw_get_f64(&in);
-    r->coll_int = rgw_get_f64(&in);
-    r->dissipated = rgw_get_f64(&in);
-    r->coll_measured = rgw_get_u64(&in);
-    r->cw_end = rgw_get_u64(&in);
-    r->cw_t0 = rgw_get_f64(&in);
-    int64_t cwn = rgw_get_i64(&in);
-    for (int k = 0; k < CW_HIST; k++) r->cw_dt[k] = rgw_get_f64(&in);
-    r->ew_end = rgw_get_u64(&in);
-    r->ew_t0 = rgw_get_f64(&in);
-    r->last_coll_ev = rgw_get_u64(&in);
-    if (in.bad) REFUSE("truncated run state");
-    if (!(isfinite(r->scale) && r->scale > 0.0) || !isfinite(r->t_true) ||
-        !isfinite(r->t_sim_last) || !isfinite(r->t_start) ||
-        !(measuring == 0 || measuring == 1) || !(done == 0 || done == 1) ||
-        rescales < 0 || rescales > INT32_MAX || cwarm != r->coll_warm ||
-        cend != r->coll_end || r->coll_next > r->coll_end || sidx < 1 ||
-        (double)sidx > (double)r->cap * 2.0 + 2.0 || cwn < 0 ||
-        cwn > CW_HIST || !isfinite(r->cw_t0) || !isfinite(r->ew_t0) ||
-        !finite_nonneg(r->coll_int) || !isfinite(r->dissipated))
-        REFUSE("corrupt run state: a driver field is out of range");
-    r->measuring = (int)measuring;
-    r->done = (int)done;
-    r->rescales = (int)rescales;
-    r->sample_index = (long)sidx;
-    r->cw_n = (int)cwn;
-    for (int a = 0; a < 9; a++)
-        if (!isfinite(r->virial[a / 3][a % 3]))
-            REFUSE("corrupt run state: a non-finite virial");
-    for (int k = 0; k < 6; k++)
-        if (!isfinite(r->vir_int[k]))
-            REFUSE("corrupt run state: a non-finite virial");
-    for (int k = 0; k < CW_HIST; k++)
-        if (!finite_nonneg(r->cw_dt[k]))
-            REFUSE("corrupt run state: a bad collapse window");
-    for (int b = 0; b < c.profile_bins; b++) {
-        r->prof_sum[b] = rgw_get_f64(&in);
-        r->prof_count[b] = rgw_get_f64(&in);
-        if (!in.bad && (!isfinite(r->prof_sum[b]) ||
-                        !finite_nonneg(r->prof_count[b])))
-            REFUSE("corrupt run state: profile bin %d", b);
-    }
-    uint64_t ns = rgw_get_u64(&in);
-    if (in.bad) REFUSE("truncated run state");
-    size_t per = 8 + SAMPLE_DOUBLES * 8;
-    if (ns < 1 || ns > r->cap || ns > (len - in.pos) / per)
-        REFUSE("corrupt run state: %" PRIu64 " samples (at most %zu)", ns,
-               r->cap);
-    if (ns > r->alloc) {
-        rg_sample *s = realloc(r->samples, (size_t)ns * sizeof *s);
-        if (!s) {
-            snprintf(err, errlen, "out of memory for %" PRIu64 " samples", ns);
-            st = RG_ERR_NOMEM;
-            goto out;
-        }
-        r->samples = s;
-        r->alloc = (size_t)ns;
-    }
-    for (uint64_t k = 0; k < ns; k++) {
-        rg_sample *s = &r->samples[k];
-        int64_t m = rgw_get_i64(&in);
-        double x[SAMPLE_DOUBLES];
-        for (int j = 0; j < SAMPLE_DOUBLES; j++) x[j] = rgw_get_f64(&in);
-        s->measuring = (int)m;
-        sample_from(s, x);
-        /* what take_sample guarantees: finite values, in order */
-        const rg_sample *q = k ? &r->samples[k - 1] : NULL;
-        if ((m != 0 && m != 1) || !isfinite(s->o.T + s->o.theta + s->o.energy) ||
-            !(s->t >= (q ? q->t : -HUGE_VAL)) ||
-            !(s->cpp >= (q ? q->cpp : 0.0)) || (q && q->measuring > m) ||
-            !finite_nonneg(s->dt) || !finite_nonneg(s->ncoll))
-            REFUSE("corrupt run state: sample %" PRIu64, k);
-        r->nmeasured += (size_t)m;
-    }
-    r->nsample = (size_t)ns;
-    if (cells_create(r, why, sizeof why) != RG_OK) {
-        snprintf(err, errlen, "%s", why);
-        st = RG_ERR_NOMEM;
-        goto out;
-    }
-    if (rgco_state_get(r->cells, &in, why, sizeof why) != 0)
-        REFUSE("corrupt run state: %s", why);
-    uint64_t elen = rgw_get_u64(&in);
-    if (in.bad) REFUSE("truncated run state");
-    if (elen != len - in.pos)
-        REFUSE("run state: the engine's part has %" PRIu64 " bytes, %zu are "
-               "left",
-               elen, len - in.pos);
-    /* every engine particle takes more than 64 bytes: N fits the blob */
-    if (n > elen / 64)
-        REFUSE("run state: the engine's part is too short for N = %d",
-               c.p.N);
-    const void *engine = rgw_take(&in, (size_t)elen);
-    if (init) {
-        rg_vec3 *a = malloc(3 * n * sizeof *a);
-        if (!a) {
-            snprintf(err, errlen, "out of memory for N = %d", c.p.N);
-            st = RG_ERR_NOMEM;
-            goto out;
-        }
-        memcpy(a, init, 3 * n * sizeof *a);
-        r->init = a;
-        r->init_offset = init_offset;
-        st = rgs_create_state_at(&c.p, init_offset, a, a + n, a + 2 * n,
-                                 &r->sim, why, sizeof why);
-    } else {
-        st = rgs_create(&c.p, &r->sim, why, sizeof why);
-    }
-    if (st != RG_OK) {
-        snprintf(err, errlen, "cannot rebuild the system: %s", why);
-        goto out;
-    }
-    st = rgs_raw_read(r->sim, engine, (size_t)elen, why, sizeof why);
-    if (st != RG_OK) REFUSE("%s", why);
-    double L = rgs_L(r->sim);
-    r->V = L * L * L;
-    /* the driver against the engine */
-    uint64_t nc = rgs_collisions(r->sim);
-    if (r->coll_measured > nc || nc > r->coll_end ||
-        r->last_coll_ev > rgs_events(r->sim) ||
-        (r->done == 0 && nc == r->coll_end) ||
-        !(r->samples[r->nsample - 1].cpp <= 2.0 * (double)nc / r->N) ||
-        !(r->t_sim_last <= rgs_time(r->sim)))
-        REFUSE("run state does not match the engine's (collisions %" PRIu64
-               ")",
-               nc);
-out:
-    if (st != RG_OK) {
-        rgrun_destroy(r);
-        return st;
-    }
-    *out = r;
-    return RG_OK;
-}
-#undef REFUSE
-
 const rg_sim *rgrun_sim(const rg_run *r) { return r->sim; }
 const rg_run_config *rgrun_config(const rg_run *r) { return &r->c; }
 
@@ -1060,12 +661,13 @@ int rgrun_profile(const rg_run *r, double *y, double *vx)
 /* Errors of the pressure tensor and the collision rate: the collisional
  * parts are ratios of sums over sample intervals (sum / sum of dt), blocked
  * like every other series; the kinetic part n <C C> adds its own error. */
-static void pressure_errors(const rg_run *r, rg_result *res)
+static rg_status pressure_errors(const rg_run *r, rg_result *res)
 {
     size_t n = r->nsample, m = 0;
     double *num = malloc((n ? n : 1) * sizeof *num);
     double *den = malloc((n ? n : 1) * sizeof *den);
     double *tr = malloc((n ? n : 1) * sizeof *tr);
+    rg_status st = RG_ERR_NOMEM;
     if (!num || !den || !tr) goto done;
     double n_dens = r->N / r->V;
     static const int ia[6] = {0, 1, 2, 0, 0, 1}, ib[6] = {0, 1, 2, 1, 2, 2};
@@ -1101,10 +703,12 @@ static void pressure_errors(const rg_run *r, rg_result *res)
     res->Pmean.n = m;
     rg_estimate er = rgst_block_ratio(tr, den, m);
     res->collision_rate_err = er.err;
+    st = RG_OK;
 done:
     free(num);
     free(den);
     free(tr);
+    return st;
 }
 
 /* Series of one field over the measured samples. */
@@ -1119,33 +723,30 @@ static size_t measured_series(const rg_run *r, size_t off, double *out)
 
 const rgco *rgrun_cells(const rg_run *r) { return r->cells; }
 
-int rgrun_snapshots(rg_run *r, const char *dir, int fresh, char *err,
-                    size_t len)
+size_t rgrun_snapshots_due(const rg_run *r) { return r->snap_n; }
+
+void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
 {
-    char path[4200];
-    if (r->c.snapshot_every == 0) {
-        /* no snapshots: only those of an earlier run, if any, go */
-        snprintf(path, sizeof path, "%s/%s", dir, RGXW_SNAPSHOTS);
-        struct stat sb;
-        if (!fresh || stat(path, &sb) != 0) return 0;
-    }
-    if (rgxw_snapshot_dir(dir, fresh, path, sizeof path, err, len) != 0)
-        return -1;
-    if (r->c.snapshot_every == 0) return 0;
-    free(r->snap_dir);
-    r->snap_dir = strdup(path);
-    if (!r->snap_dir) {
-        snprintf(err, len, "out of memory");
-        return -1;
-    }
-    if (r->snap_pending) {
-        if (snapshot_write(r, err, len) != 0) return -1;
-        r->snap_pending = 0;
-    }
-    return 0;
+    const rg_params *p = &r->c.p;
+    size_t n = (size_t)r->N;
+    /* the older of two was kept aside; the newest is in the scratch */
+    int kept = k == 0 && r->snap_kept; /* only the first is ever kept */
+    const rg_vec3 *a = kept ? r->snap_keep : NULL;
+    f->N = r->N;
+    f->L = rgs_L(r->sim);
+    f->r = kept ? a : r->r;
+    f->v = kept ? a + n : r->v;
+    f->w = kept ? a + 2 * n : r->w;
+    f->time = r->snap_t[k];
+    f->shear = p->shear;
+    f->shear_offset = r->snap_delta[k];
+    f->e = p->e;
+    f->beta = p->beta;
+    f->kappa = p->kappa;
+    if (number) *number = r->snap_num[k];
 }
 
-void rgrun_result(const rg_run *r, rg_result *res)
+rg_status rgrun_result(const rg_run *r, rg_result *res)
 {
     memset(res, 0, sizeof *res);
     size_t n = r->nsample;
@@ -1153,7 +754,7 @@ void rgrun_result(const rg_run *r, rg_result *res)
     if (!a || !b) {
         free(a);
         free(b);
-        return;
+        return RG_ERR_NOMEM;
     }
     size_t m = measured_series(r, offsetof(rg_obs, T), a);
     res->T = rgst_block_mean(a, m);
@@ -1193,7 +794,10 @@ void rgrun_result(const rg_run *r, rg_result *res)
         }
     res->collision_rate =
         dt > 0 ? 2.0 * (double)r->coll_measured / (r->N * dt) : (double)NAN;
-    pressure_errors(r, res);
+    if (pressure_errors(r, res) != RG_OK) {
+        memset(res, 0, sizeof *res);
+        return RG_ERR_NOMEM;
+    }
     res->dissipation_rate =
         dt > 0 ? r->dissipated / (r->N * dt) : (double)NAN;
 
@@ -1243,4 +847,5 @@ void rgrun_result(const rg_run *r, rg_result *res)
                              "the warm-up";
     }
     if (r->cells) rgco_result(r->cells, &res->cells);
+    return RG_OK;
 }

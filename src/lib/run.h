@@ -24,7 +24,11 @@
  * Checkpoints: rgrun_raw_write stores the complete run (configuration, the
  * initial state when one was given, every driver field and sample, the
  * engine); rgrun_raw_read rebuilds it, and the restored run's future is
- * bit-identical to the saved one's. Writing never changes the run.
+ * bit-identical to the saved one's. Writing never changes the run. (The
+ * codec is run_raw.c.)
+ *
+ * The driver writes no file: a snapshot that falls due is handed back
+ * (rgrun_snapshot) and the caller writes it.
  */
 #ifndef RG_RUN_H
 #define RG_RUN_H
@@ -32,63 +36,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "cellobs.h"
-#include "observe.h"
-#include "sim.h"
-#include "stats.h"
-
-typedef struct {
-    rg_params p;          /* the system */
-    double warmup;        /* collisions per particle discarded, >= 0 */
-    double collisions;    /* collisions per particle measured, > 0 */
-    double sample_every;  /* collisions per particle between samples, > 0 */
-    int rescale;          /* 1: rescale in free cooling (ignored under shear) */
-    double rescale_below; /* rescale when T < rescale_below T0, in (0, 1) */
-    int profile_bins;     /* slabs of y for the mean velocity profile, >= 2 */
-    double collapse_factor; /* inelastic collapse detector (below); 0: off */
-    int snapshot_every;   /* measured samples between saved configurations
-                             (rgrun_snapshots), 0..1e8; 0: none */
-} rg_run_config;
+#include "runtypes.h"
+#include "xyzwrite.h"
 
 /* Defaults: rgs_params_default, warm-up 200, 1000 measured, a sample every
  * collision per particle, rescaling on below T0/4, 10 profile bins, collapse
  * factor 1000, no snapshots. */
 void rgrun_config_default(rg_run_config *c);
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
-
-typedef struct {
-    double t;       /* true time since the start */
-    double cpp;     /* collisions per particle since the start */
-    int measuring;  /* 0 during warm-up */
-    rg_obs o;       /* observables of the true gas */
-    /* measured collisions since the previous sample (zero in warm-up) */
-    double dt;         /* true time since the previous sample */
-    double virial[6];  /* sum of r_ij J_i: xx, yy, zz, xy, xz, yz */
-    double ncoll;      /* binary collisions */
-} rg_sample;
-
-typedef struct {
-    rg_estimate T, theta, theta_over_T, Lambda;
-    rg_estimate Txx, Tyy, Tzz, Txy;
-    double P[3][3];          /* pressure tensor, kinetic + collisional */
-    double P_err[3][3];      /* its standard error */
-    double P_kin[3][3];      /* its kinetic part n <C C> */
-    rg_estimate Pmean;       /* trace / 3 with its error */
-    double collision_rate;   /* collisions per particle per unit true time */
-    double collision_rate_err;
-    double dissipation_rate; /* energy lost per particle per unit time */
-    double t_measured;       /* true duration of the measurement */
-    double profile_slope;    /* fitted d<v_x>/dy */
-    double profile_rms;      /* rms deviation of the profile from the fit */
-    int steady;              /* 1 when a steady state was measured */
-    const char *state;       /* "sheared steady state", "heating", ... */
-    const char *reason;      /* one sentence on why steady is what it is */
-    int rescales;            /* how often velocities were rescaled */
-    rgco_summary cells;      /* the paper's cell-wise results (cellobs.h) */
-    double T_drift;          /* (T second half - T first half) / T */
-} rg_result;
-
-typedef struct rg_run rg_run;
 
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len);
@@ -106,9 +61,10 @@ rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
                                 size_t len);
 void rgrun_destroy(rg_run *r); /* NULL is a no-op */
 
-/* Process up to max_events events. Returns RG_OK while the run goes on and
- * RG_END once it is complete (or no event is left); errors otherwise, after
- * which the run refuses to go on. */
+/* Process up to max_events events, fewer when a snapshot falls due (it
+ * returns after that event; see rgrun_snapshot). Returns RG_OK while the
+ * run goes on and RG_END once it is complete (or no event is left); errors
+ * otherwise, after which the run refuses to go on. */
 rg_status rgrun_advance(rg_run *r, uint64_t max_events);
 
 /* The last error of rgrun_advance, one line naming the event ("" if none);
@@ -156,8 +112,9 @@ double rgrun_cpp_total(const rg_run *r);  /* warm-up + measured */
 /* Profile bins: mean v_x of the true gas and bin centres (y); NULL-safe. */
 int rgrun_profile(const rg_run *r, double *y, double *vx);
 
-/* Averages over the measured samples. */
-void rgrun_result(const rg_run *r, rg_result *res);
+/* Averages over the measured samples: RG_OK, or RG_ERR_NOMEM (res then
+ * holds no estimate). */
+rg_status rgrun_result(const rg_run *r, rg_result *res);
 
 /* The cell-wise observer of the measured samples: its data files are written
  * with rgco_write. rgrun_cells_config gives the settings a run of N
@@ -168,16 +125,18 @@ void rgrun_cells_config(int N, rgco_config *cc);
 
 /* Snapshots: with snapshot_every = K > 0, measured samples 0, K, 2K, ...
  * (the configurations the cell observer is given: public positions, lab
- * velocities and spins of the true gas, its time and shear offset) are
- * written as extended XYZ, dir/snapshots/snap-NNNNNN.xyz with NNNNNN the
- * sample's number / K, each atomically, as they are taken; a failed write
- * stops the run (rgrun_error). Without rgrun_snapshots nothing is written.
- * rgrun_snapshots names the run directory, creates its snapshots/ and writes
- * a snapshot that fell due before it was called (the initial state of a run
- * without warm-up); fresh: first remove the snap-*.xyz an earlier run left
- * there (also with K = 0). A resumed run writes the snapshots after its
- * checkpoint again, the same bytes. 0, or -1 with a message. */
-int rgrun_snapshots(rg_run *r, const char *dir, int fresh, char *err,
-                    size_t len);
+ * velocities and spins of the true gas, its time and shear offset) fall due
+ * as they are taken; number k of them is to be saved as
+ * snapshots/snap-NNNNNN.xyz with NNNNNN = k (rgout_snapshots does it). The
+ * run writes nothing: rgrun_snapshots_due says how many fell due in
+ * rgrun_create (the initial state of a run without warm-up) or in the last
+ * rgrun_advance (which stops after the event that made one due): 0, 1, or
+ * 2 when the warm-up ends with the run's last collision. rgrun_snapshot
+ * gives the k-th of them (oldest first) as a frame whose arrays belong to
+ * the run and are valid until the next rgrun_advance, and its number. A
+ * resumed run hands back the snapshots after its checkpoint again, the same
+ * configurations. */
+size_t rgrun_snapshots_due(const rg_run *r);
+void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
 
 #endif

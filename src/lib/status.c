@@ -15,6 +15,8 @@ const char *rg_status_string(rg_status s)
     case RG_ERR_IO: return "a file cannot be read or written";
     case RG_ERR_MISSING: return "no such file";
     case RG_ERR_FORMAT: return "a malformed file";
+    case RG_ERR_DATA: return "too few data for the estimate";
+    case RG_ERR_FIT: return "fit degenerate or not converged";
     }
     return "unknown status";
 }

@@ -18,7 +18,11 @@ typedef enum {
     RG_ERR_NOMEM,    /* out of memory */
     RG_ERR_IO,       /* a file cannot be read or written */
     RG_ERR_MISSING,  /* no such file */
-    RG_ERR_FORMAT    /* a file is truncated, corrupt, of another version */
+    RG_ERR_FORMAT,   /* a file is truncated, corrupt, of another version */
+    RG_ERR_DATA,     /* too few data for an estimate (empty histogram, fewer
+                        usable bins or points than a fit needs) */
+    RG_ERR_FIT       /* a fit is degenerate (singular normal matrix) or did
+                        not converge */
 } rg_status;
 
 /* A one-line description of a status ("out of memory", ...). */

@@ -7,6 +7,8 @@
 #ifndef RG_VEC_H
 #define RG_VEC_H
 
+#include <math.h>
+
 typedef struct {
     double x; /* flow direction */
     double y; /* gradient direction */
@@ -18,6 +20,18 @@ static inline rg_vec3 rgv_make(double x, double y, double z)
     rg_vec3 a = {x, y, z};
     return a;
 }
+/* 1 when every component is finite */
+static inline int rgv_isfinite(rg_vec3 a)
+{
+    return isfinite(a.x) && isfinite(a.y) && isfinite(a.z);
+}
+
+/* (NaN, NaN, NaN): "no value" */
+static inline rg_vec3 rgv_nan(void)
+{
+    return rgv_make((double)NAN, (double)NAN, (double)NAN);
+}
+
 static inline rg_vec3 rgv_add(rg_vec3 a, rg_vec3 b)
 {
     return rgv_make(a.x + b.x, a.y + b.y, a.z + b.z);

@@ -13,11 +13,12 @@
 
 #include "durable.h"
 
-int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                     char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, name, err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, name, err, len);
+    if (st != RG_OK) return st;
     double L = x->L;
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,
@@ -36,13 +37,13 @@ int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
     return rgd_commit(&a, err, len);
 }
 
-int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                        char *err, size_t len)
 {
     int n = snprintf(path, plen, "%s/%s", dir, RGXW_SNAPSHOTS);
     if (n < 0 || (size_t)n >= plen) {
         snprintf(err, len, "output path too long: %s/%s", dir, RGXW_SNAPSHOTS);
-        return -1;
+        return RG_ERR_IO;
     }
     struct stat sb;
     if (mkdir(path, 0777) != 0 &&
@@ -50,13 +51,13 @@ int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
         snprintf(err, len, "cannot create the snapshot directory %s: %s",
                  path, errno == EEXIST ? "it exists and is not a directory"
                                        : strerror(errno));
-        return -1;
+        return RG_ERR_IO;
     }
-    if (!clear) return 0;
+    if (!clear) return RG_OK;
     DIR *d = opendir(path);
     if (!d) {
         snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
-        return -1;
+        return RG_ERR_IO;
     }
     struct dirent *e;
     int bad = 0;
@@ -74,5 +75,5 @@ int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
         }
     }
     closedir(d);
-    return bad ? -1 : 0;
+    return bad ? RG_ERR_IO : RG_OK;
 }

@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 
+#include "status.h"
 #include "vec.h"
 
 /* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
@@ -19,15 +20,15 @@ typedef struct {
     const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
 } rgxw_frame;
-int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
-                    char *err, size_t len);
+rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+                               char *err, size_t len);
 
 /* Saved configurations of a run: RGXW_SNAPSHOTS/snap-NNNNNN.xyz inside the
  * run directory (NNNNNN the snapshot's number, from 0). rgxw_snapshot_dir
  * creates dir/RGXW_SNAPSHOTS (its path in path) and, with clear, removes
  * the snap-*.xyz an earlier run left there. */
 #define RGXW_SNAPSHOTS "snapshots"
-int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
-                       char *err, size_t len);
+rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                                  char *err, size_t len);
 
 #endif

@@ -1,5 +1,5 @@
 /*
- * cli_analyse.c - `roughgas analyse DIR`: the cell-wise analysis of a run
+ * cmd_analyse.c - `roughgas analyse DIR`: the cell-wise analysis of a run
  * (cellobs.h) applied to saved configurations.
  *
  * The configurations are the .xyz files of DIR/snapshots in the order of
@@ -26,6 +26,7 @@
 
 #include "cellobs.h"
 #include "checkpoint.h"
+#include "durable.h"
 #include "cli.h"
 #include "output.h"
 #include "run.h"
@@ -328,10 +329,10 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
 {
     char err[4600], *text = NULL;
     size_t len;
-    rgck_status cs = rgck_slurp(file, MAX_XYZ, &text, &len, err, sizeof err);
-    if (cs != RGCK_OK) {
+    rg_status cs = rgd_read(file, MAX_XYZ, &text, &len, err, sizeof err);
+    if (cs != RG_OK) {
         cli_error("%s", err);
-        return cs == RGCK_ERR_NOMEM ? 1 : 2;
+        return cs == RG_ERR_NOMEM ? 1 : 2;
     }
     rgx_config x;
     int rc = rgx_parse(text, len, &x, err, sizeof err);
@@ -471,7 +472,7 @@ static int write_outputs(const analyse_opts *o, const char *adir,
     return 0;
 }
 
-int cli_analyse(int argc, char **argv)
+int cmd_analyse(int argc, char **argv)
 {
     analyse_opts o;
     int rc = parse_args(argc, argv, &o);

@@ -1,5 +1,5 @@
 /*
- * cli_check.c - `roughgas check DIR`: verify a run directory.
+ * cmd_check.c - `roughgas check DIR`: verify a run directory.
  *
  * One line per check, "ok", "FAIL" or "skip" and what was compared; exit
  * status 0 when nothing failed, 1 otherwise, 2 for bad usage. The checks:
@@ -20,6 +20,7 @@
 #include <sys/stat.h>
 
 #include "checkpoint.h"
+#include "durable.h"
 #include "cli.h"
 #include "cli_text.h"
 #include "xyzread.h"
@@ -89,7 +90,7 @@ static int read_series(const char *path, series *s, char *err, size_t len)
     memset(s, 0, sizeof *s);
     char *text = NULL;
     size_t n;
-    if (rgck_slurp(path, (size_t)1 << 34, &text, &n, err, len) != RGCK_OK)
+    if (rgd_read(path, (size_t)1 << 34, &text, &n, err, len) != RG_OK)
         return -1;
     int line = 0;
     for (char *p = text; *p;) {
@@ -230,7 +231,7 @@ static void check_help(FILE *f)
             "check; exit status 0 when every check passed, 1 otherwise.\n");
 }
 
-int cli_check(int argc, char **argv)
+int cmd_check(int argc, char **argv)
 {
     if (argc >= 1 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
         check_help(stdout);
@@ -253,10 +254,10 @@ int cli_check(int argc, char **argv)
     rg_run *run = NULL;
     rgck_meta meta;
     snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
-    rgck_status cs = rgck_read(path, &run, &meta, err, sizeof err);
+    rg_status cs = rgck_read(path, &run, &meta, err, sizeof err);
     const rg_run_config *c = NULL;
     int done = 0;
-    if (cs == RGCK_OK) {
+    if (cs == RG_OK) {
         c = rgrun_config(run);
         done = rgrun_done(run);
         result(1, "checkpoint", "format %u, checksum ok, N %d, %.6g of %g "
@@ -275,7 +276,7 @@ int cli_check(int argc, char **argv)
     size_t len;
     if (!js) {
         result(0, "summary.json", "out of memory");
-    } else if (rgck_slurp(path, 1 << 24, &text, &len, err, sizeof err) != RGCK_OK) {
+    } else if (rgd_read(path, 1 << 24, &text, &len, err, sizeof err) != RG_OK) {
         if (run && !done)
             result(-1, "summary.json", "absent: the run is not complete "
                    "(roughgas run --resume %s)", dir);
@@ -391,7 +392,7 @@ int cli_check(int argc, char **argv)
     text = NULL;
     rgx_config x;
     memset(&x, 0, sizeof x);
-    if (rgck_slurp(path, (size_t)1 << 36, &text, &len, err, sizeof err) != RGCK_OK) {
+    if (rgd_read(path, (size_t)1 << 36, &text, &len, err, sizeof err) != RG_OK) {
         if (run && !done)
             result(-1, "final.xyz", "absent: the run is not complete");
         else

@@ -1,5 +1,5 @@
 /*
- * cli_bench.c - `roughgas bench`: the speed of fixed cases.
+ * cmd_bench.c - `roughgas bench`: the speed of fixed cases.
  *
  * Each case runs in a child process of its own (so its peak memory is its
  * own), warms up untimed, then processes a fixed number of collisions while
@@ -301,7 +301,7 @@ static void bench_help(FILE *f)
             "             (valgrind; repeatable on a noisy machine; slow)\n");
 }
 
-int cli_bench(int argc, char **argv)
+int cmd_bench(int argc, char **argv)
 {
     const char *only = NULL;
     int json = 0, inline_run = 0, instructions = 0, scaling = 0;

@@ -1,0 +1,691 @@
+/*
+ * cmd_run.c - `roughgas run` and `roughgas run --resume DIR`.
+ *
+ * `run` parses options (cli_opts.c), validates them all before any work
+ * starts, runs with progress on stderr, checkpoints every so many minutes,
+ * on SIGINT/SIGTERM and at the end, writes the snapshots the run hands
+ * back as they fall due, and writes the run directory; `run --resume DIR`
+ * continues from DIR's checkpoint. A run directory is locked while a run
+ * uses it. Exit status: 0 success, 1 a failure while running or writing, 2
+ * bad input, 128 + signal when stopped by SIGINT or SIGTERM after writing a
+ * checkpoint.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <inttypes.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "checkpoint.h"
+#include "cli.h"
+#include "cli_opts.h"
+#include "durable.h"
+#include "init.h"
+#include "output.h"
+#include "run.h"
+#include "version.h"
+#include "xyzread.h"
+
+/* ------------------------------------------------------------------ */
+/* the run directory                                                   */
+
+static int has_checkpoint(const char *dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    return access(path, F_OK) == 0;
+}
+
+/* A fresh or (with --force) existing directory for a new run; *out set. */
+static int prepare_out(const cli_run_opts *o, const char **out, char *buf,
+                       size_t len)
+{
+    char err[600];
+    if (!o->out) {
+        if (rgd_mkdir_p("roughgas-runs", err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            return -1;
+        }
+        for (int k = 1; k < 100000; k++) {
+            snprintf(buf, len, "roughgas-runs/run-%03d", k);
+            if (mkdir(buf, 0777) == 0) {
+                *out = buf;
+                return 0;
+            }
+            if (errno != EEXIST) break;
+        }
+        cli_error("cannot create a run directory under roughgas-runs: %s",
+                  strerror(errno));
+        return -1;
+    }
+    *out = o->out;
+    struct stat st;
+    if (stat(o->out, &st) == 0) {
+        if (!S_ISDIR(st.st_mode)) {
+            cli_error("output %s exists and is not a directory", o->out);
+            return -1;
+        }
+        if (!o->force) {
+            if (has_checkpoint(o->out))
+                cli_error("output directory %s exists and holds a run: "
+                          "continue it with roughgas run --resume %s, or "
+                          "choose another --out, or pass --force to replace "
+                          "it",
+                          o->out, o->out);
+            else
+                cli_error("output directory %s exists: choose another --out "
+                          "or pass --force to replace its files",
+                          o->out);
+            return -1;
+        }
+        if (access(o->out, W_OK) != 0) {
+            cli_error("output directory %s is not writable", o->out);
+            return -1;
+        }
+        return 0;
+    }
+    if (rgd_mkdir_p(o->out, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Lock dir for this process (released at exit): the descriptor, or -1
+ * after printing why. */
+static int lock_dir(const char *dir)
+{
+    char path[4200];
+    long pid;
+    snprintf(path, sizeof path, "%s/.lock", dir);
+    int fd = cli_lock_file(path, &pid);
+    if (fd >= 0) return fd;
+    if (pid > 0)
+        cli_error("run directory %s is in use by another roughgas process "
+                  "(pid %ld)",
+                  dir, pid);
+    else
+        cli_error("cannot lock %s: %s", path, strerror(errno));
+    return -1;
+}
+
+/* ------------------------------------------------------------------ */
+/* progress                                                            */
+
+/* One run session: the run, its directory, the time spent before. */
+typedef struct {
+    const char *dir;
+    rg_run *run;
+    rgck_meta before;     /* timing of earlier sessions (zero for a new run) */
+    double wall0, cpu0;   /* this session's start */
+    double cpp0;          /* collisions per particle at its start */
+    uint64_t coll0;       /* binary collisions at its start */
+    double ck_cpp;        /* collisions per particle of the last checkpoint
+                             written or read; -1: none */
+    int quiet;            /* no progress */
+    int progress_every;   /* seconds between plain progress lines */
+    char snapdir[RGD_PATH + 16]; /* where snapshots go; "": none */
+} session;
+
+static rgck_meta meta_now(const session *s)
+{
+    rgck_meta m = s->before;
+    m.wall_seconds += cli_wall_seconds() - s->wall0;
+    m.cpu_seconds += cli_cpu_seconds() - s->cpu0;
+    snprintf(m.version, sizeof m.version, "%s", RG_VERSION);
+    return m;
+}
+
+static void show_progress(const session *ss, int tty, int final)
+{
+    const rg_run *run = ss->run;
+    size_t n;
+    const rg_sample *s = rgrun_samples(run, &n);
+    const rg_obs *o = &s[n - 1].o;
+    double cpp = rgrun_cpp(run), total = rgrun_cpp_total(run);
+    double wall = cli_wall_seconds() - ss->wall0;
+    double cpu = cli_cpu_seconds() - ss->cpu0;
+    double rate = cpu > 0 ? (double)(rgs_collisions(rgrun_sim(run)) - ss->coll0) / cpu : 0;
+    double frac = total > 0 ? cpp / total : 1;
+    if (frac > 1) frac = 1;
+    double done_here = total > 0 ? (cpp - ss->cpp0) / total : 0;
+    char eta[32];
+    cli_format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
+               eta, sizeof eta);
+    const char *stage = cpp < rgrun_config(run)->warmup ? "warm-up" : "measure";
+    if (tty) {
+        char bar[21];
+        int fill = (int)(frac * 20);
+        for (int k = 0; k < 20; k++) bar[k] = k < fill ? '#' : '.';
+        bar[20] = '\0';
+        fprintf(stderr,
+                "\r[%s] %5.1f%% %s cpp %.0f/%.0f T %.4g theta %.4g Lambda "
+                "%.3f %.3g coll/s left %s   ",
+                bar, 100 * frac, stage, cpp, total, o->T, o->theta, o->Lambda,
+                rate, eta);
+        if (final) fputc('\n', stderr);
+    } else {
+        fprintf(stderr,
+                "progress: %s cpp %.1f/%.0f (%.1f%%) T %.6g theta %.6g Lambda "
+                "%.4f coll/s %.4g left %s\n",
+                stage, cpp, total, 100 * frac, o->T, o->theta, o->Lambda, rate,
+                eta);
+    }
+    fflush(stderr);
+}
+
+/* ------------------------------------------------------------------ */
+/* signals                                                             */
+
+static volatile sig_atomic_t got_signal;
+
+static void on_signal(int sig) { got_signal = sig; }
+
+/* SIGINT / SIGTERM ask for a checkpoint and a clean stop; a second one
+ * kills at once (the previous checkpoint is still whole). */
+static void install_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = (int)(SA_RESETHAND | SA_RESTART);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* ------------------------------------------------------------------ */
+/* --from: a configuration from extended XYZ                           */
+
+/* Fill the configuration from the file and make the run; 0, or -1 after
+ * printing the problem (status in *code). */
+static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
+{
+    char err[600];
+    char *text = NULL;
+    size_t len = 0;
+    *code = 2;
+    const cli_spec *sp_N = cli_find_spec("N"), *sp_phi = cli_find_spec("phi");
+    if (rgd_read(o->from, (size_t)1 << 36, &text, &len, err, sizeof err) !=
+        RG_OK) {
+        cli_error("--from: %s", err);
+        return -1;
+    }
+    rgx_config x;
+    int rc = rgx_parse(text, len, &x, err, sizeof err);
+    free(text);
+    if (rc != 0) {
+        cli_error("--from %s: %s", o->from, err);
+        return -1;
+    }
+    rg_params *p = &o->c.p;
+    double phi = x.N * (M_PI / 6.0) / (x.L * x.L * x.L);
+    if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
+        cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
+                  p->N);
+        goto bad;
+    }
+    if (o->given[sp_phi - cli_spec_at(0)] &&
+        !(fabs(p->phi - phi) <= 1e-9 * phi)) {
+        cli_error("--from %s has volume fraction %.10g (N %d, L %.10g), --phi "
+                  "says %g",
+                  o->from, phi, x.N, x.L, p->phi);
+        goto bad;
+    }
+    if (!(phi > 0.0 && phi < 0.74)) {
+        cli_error("--from %s: volume fraction %.6g (N %d, L %.6g) is out of "
+                  "range: need 0 < phi < 0.74",
+                  o->from, phi, x.N, x.L);
+        goto bad;
+    }
+    /* the round value the file was made with, when it gives the same box */
+    char txt[32];
+    snprintf(txt, sizeof txt, "%.12g", o->given[sp_phi - cli_spec_at(0)] ? p->phi : phi);
+    double round = strtod(txt, NULL);
+    if (fabs(rgs_box_side(x.N, round) - x.L) <= 1e-12 * x.L) phi = round;
+    p->N = x.N;
+    p->phi = phi;
+    /* physics the file records, where no flag or config key says otherwise */
+    static const char *const keys[] = {"e", "beta", "kappa", "shear"};
+    const double file_val[] = {x.e, x.beta, x.kappa, x.shear};
+    double *dst[] = {&p->e, &p->beta, &p->kappa, &p->shear};
+    for (int k = 0; k < 4; k++) {
+        const cli_spec *sp = cli_find_spec(keys[k]);
+        if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
+            *dst[k] = file_val[k];
+    }
+    if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
+        cli_error("--from %s: %s", o->from, err);
+        goto bad;
+    }
+    double L = rgs_box_side(p->N, p->phi);
+    if (!(fabs(L - x.L) <= 1e-12 * x.L)) {
+        cli_error("--from %s: box side %.17g cannot be reproduced", o->from,
+                  x.L);
+        goto bad;
+    }
+    rgx_fold(&x, L);
+    size_t n = (size_t)x.N;
+    if (!x.v || !x.w) { /* Maxwellian at T0 from the seed for what is absent */
+        rg_vec3 *v = malloc(n * sizeof *v), *w = malloc(n * sizeof *w);
+        if (!v || !w) {
+            free(v);
+            free(w);
+            cli_error("out of memory for N = %d", x.N);
+            *code = 1;
+            goto bad;
+        }
+        rg_rng g;
+        rgrng_seed(&g, p->seed);
+        rgi_velocities(x.N, p->T0, p->kappa, p->shear, x.r, &g, v, w);
+        if (!x.v) x.v = v;
+        else free(v);
+        if (!x.w) x.w = w;
+        else free(w);
+    } else if (!o->given[cli_find_spec("T0") - cli_spec_at(0)]) {
+        rg_obs ob;
+        rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
+        if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
+    }
+    /* a sheared state goes on from its own shear offset (the file's
+     * shear_offset; 0 if it has none); without shear there is none */
+    double delta0 = p->shear > 0.0 && !isnan(x.shear_offset) ? x.shear_offset
+                                                              : 0.0;
+    rg_status st = rgrun_create_state_at(&o->c, delta0, x.r, x.v, x.w, run,
+                                         err, sizeof err);
+    if (st != RG_OK) {
+        cli_error("--from %s: %s%s", o->from, err,
+                  p->shear == 0.0 && x.shear_offset != 0 &&
+                          !isnan(x.shear_offset)
+                      ? " (without shear the run starts at offset 0, not "
+                        "the file's)"
+                      : "");
+        *code = st == RG_ERR_NOMEM ? 1 : 2;
+        goto bad;
+    }
+    rgx_free(&x);
+    return 0;
+bad:
+    rgx_free(&x);
+    return -1;
+}
+
+/* ------------------------------------------------------------------ */
+/* the end of a run                                                    */
+
+/* Outputs and the report; 0, or 1 when a file could not be written. */
+static int write_results(const session *ss, const rgck_meta *m)
+{
+    const rg_run *run = ss->run;
+    const char *dir = ss->dir;
+    char err[600];
+    rg_result res;
+    if (rgrun_result(run, &res) != RG_OK) {
+        cli_error("out of memory for the averages of %s", dir);
+        return 1;
+    }
+    rg_timing tm = {m->wall_seconds, m->cpu_seconds};
+    int bad = rgout_timeseries(dir, run, err, sizeof err) != 0 ||
+              rgout_profile(dir, run, err, sizeof err) != 0 ||
+              rgout_run_xyz(dir, "final.xyz", run, err, sizeof err) != 0 ||
+              rgco_write(rgrun_cells(run), dir, err, sizeof err) != 0 ||
+              rgout_summary(dir, run, &res, &tm, err, sizeof err) != 0;
+    if (bad) {
+        cli_error("%s", err);
+        cli_error("the results are safe in the final checkpoint: write them "
+                  "again with roughgas run --resume %s",
+                  dir);
+        return 1;
+    }
+    const rg_sim *sim = rgrun_sim(run);
+    const rg_params *p = &rgrun_config(run)->p;
+    printf("roughgas %s  N %d  phi %g  e %g  beta %g  kappa %g  shear %g  "
+           "seed %" PRIu64 "\n",
+           RG_VERSION, p->N, p->phi, p->e, p->beta, p->kappa, p->shear,
+           p->seed);
+    printf("  state          %s%s\n", res.state,
+           res.steady ? " (steady)" : " (NOT steady)");
+    printf("  why            %s\n", res.reason);
+    printf("  T              %.6g +- %.2g\n", res.T.mean, res.T.err);
+    printf("  theta          %.6g +- %.2g\n", res.theta.mean, res.theta.err);
+    printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
+           res.theta_over_T.mean, res.theta_over_T.err,
+           rgc_theta_over_T_theory(p->kappa, p->beta));
+    printf("  Lambda         %.5g +- %.2g   (global C and Omega; 1/3 "
+           "uncorrelated)\n",
+           res.Lambda.mean, res.Lambda.err);
+    printf("  Lambda (cells) %.5g +- %.2g   (the paper's cell-wise C and "
+           "Omega)\n",
+           res.cells.Lambda.mean, res.cells.Lambda.err);
+    printf("  tail exponents alpha_C %.4g +- %.2g, alpha_Omega %.4g +- %.2g "
+           "(2: Gaussian)\n",
+           res.cells.alpha_C, res.cells.alpha_C_err, res.cells.alpha_Omega,
+           res.cells.alpha_Omega_err);
+    printf("  T_xx T_yy T_zz %.5g %.5g %.5g   T_xy %.5g\n", res.Txx.mean,
+           res.Tyy.mean, res.Tzz.mean, res.Txy.mean);
+    printf("  P_xx P_yy P_zz %.5g %.5g %.5g   P_xy %.5g\n", res.P[0][0],
+           res.P[1][1], res.P[2][2], 0.5 * (res.P[0][1] + res.P[1][0]));
+    printf("  collision rate %.5g per particle per unit time\n",
+           res.collision_rate);
+    printf("  collisions     %" PRIu64 " (%" PRIu64 " events), %.3g s CPU, "
+           "%.4g collisions per CPU second\n",
+           rgs_collisions(sim), rgs_events(sim), tm.cpu_seconds,
+           tm.cpu_seconds > 0 ? (double)rgs_collisions(sim) / tm.cpu_seconds
+                              : (double)NAN);
+    printf("  output         %s/{summary.json,timeseries.tsv,profile.tsv,"
+           "final.xyz} and the cell-wise data files\n",
+           dir);
+    if (rgrun_ended_early(run))
+        fprintf(stderr,
+                "roughgas: warning: the run ended at %.6g of %g collisions "
+                "per particle: no event is left (the gas is at rest)\n",
+                rgrun_cpp(run), rgrun_cpp_total(run));
+    if (!res.steady && p->shear > 0)
+        fprintf(stderr, "roughgas: warning: no steady state: %s\n", res.reason);
+    return 0;
+}
+
+static void note_checkpoint(const session *ss)
+{
+    if (ss->ck_cpp >= 0)
+        cli_error("the last good checkpoint, at %.6g collisions per particle, "
+                  "is kept in %s/%s: roughgas run --resume %s continues from "
+                  "it",
+                  ss->ck_cpp, ss->dir, RGCK_FILE, ss->dir);
+    else
+        cli_error("no checkpoint was written");
+}
+
+/* The event loop, checkpoints, signals, the end. Returns the exit status. */
+static int drive(session *ss, double every_min)
+{
+    rg_run *run = ss->run;
+    char err[600];
+    int tty = isatty(STDERR_FILENO);
+    double last = cli_wall_seconds(), last_ck = last;
+    double every = tty ? 0.25 : (double)ss->progress_every;
+    rg_status st;
+    /* test hook: a NaN at a chosen event, to exercise the fault path */
+    const char *poison = getenv("ROUGHGAS_DEBUG_NAN_EVENT");
+    long long pk;
+    if (poison && cli_parse_long(poison, &pk) == 0 && pk > 0)
+        rgrun_debug_nan_at(run, (uint64_t)pk);
+    for (;;) {
+        st = rgrun_advance(run, 1u << 16);
+        if (ss->snapdir[0] &&
+            rgout_snapshots(ss->snapdir, run, err, sizeof err) != RG_OK) {
+            if (tty && !ss->quiet) fputc('\n', stderr);
+            cli_error("the run failed: event %" PRIu64 ": snapshot: %s",
+                      rgs_events(rgrun_sim(run)), err);
+            note_checkpoint(ss);
+            return 1;
+        }
+        if (st != RG_OK) break;
+        double now = cli_wall_seconds();
+        if (got_signal) {
+            int sig = got_signal;
+            const char *name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+            rgck_meta m = meta_now(ss);
+            if (tty && !ss->quiet) fputc('\n', stderr);
+            if (rgck_write(ss->dir, run, &m, err, sizeof err) != RG_OK) {
+                cli_error("stopped by %s; %s", name, err);
+                note_checkpoint(ss);
+                return 1;
+            }
+            cli_error("stopped by %s at %.6g of %g collisions per particle; "
+                      "checkpoint written: resume with roughgas run --resume "
+                      "%s",
+                      name, rgrun_cpp(run), rgrun_cpp_total(run), ss->dir);
+            return 128 + sig;
+        }
+        if (every_min > 0 && now - last_ck >= 60.0 * every_min) {
+            rgck_meta m = meta_now(ss);
+            if (rgck_write(ss->dir, run, &m, err, sizeof err) != RG_OK) {
+                if (tty && !ss->quiet) fputc('\n', stderr);
+                cli_error("%s", err);
+                note_checkpoint(ss);
+                return 1;
+            }
+            ss->ck_cpp = rgrun_cpp(run);
+            last_ck = cli_wall_seconds();
+        }
+        if (!ss->quiet && now - last >= every) {
+            show_progress(ss, tty, 0);
+            last = now;
+        }
+    }
+    if (st != RG_END) {
+        if (tty && !ss->quiet) fputc('\n', stderr);
+        cli_error("the run failed: %s", rgrun_error(run));
+        if (rgrun_collapsed(run))
+            cli_error("remedies: the TC model (a new run with --tc, e.g. "
+                      "--tc 1e-4: a collision within tc of a partner's "
+                      "previous one is elastic), a larger e, or a lower "
+                      "phi; --collapse-factor 0 turns the detector off");
+        note_checkpoint(ss);
+        return 1;
+    }
+    if (!ss->quiet) show_progress(ss, tty, 1);
+    /* the final checkpoint first: it can always write the results again */
+    rgck_meta m = meta_now(ss);
+    int ck_bad = rgck_write(ss->dir, run, &m, err, sizeof err) != RG_OK;
+    if (ck_bad) cli_error("%s", err);
+    int out_bad = write_results(ss, &m);
+    return ck_bad || out_bad ? 1 : 0;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas run --resume DIR                                           */
+
+static int cmd_resume(cli_run_opts *o)
+{
+    char err[600];
+    for (size_t k = 0; k < cli_nspecs(); k++) {
+        const cli_spec *sp = cli_spec_at(k);
+        if (o->given[k] && sp->cls == CLI_NEWRUN) {
+            cli_error("--resume %s continues that run in its own directory "
+                      "with its own start: --%s cannot be given",
+                      o->resume, sp->name);
+            return 2;
+        }
+    }
+    struct stat sb;
+    if (stat(o->resume, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error("--resume %s: no such run directory", o->resume);
+        return 2;
+    }
+    int lock = lock_dir(o->resume);
+    if (lock < 0) return 2;
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", o->resume, RGCK_FILE);
+    session ss;
+    memset(&ss, 0, sizeof ss);
+    rg_status cs = rgck_read(path, &ss.run, &ss.before, err, sizeof err);
+    if (cs == RG_ERR_MISSING) {
+        cli_error("--resume %s: no checkpoint (%s) to resume from", o->resume,
+                  path);
+        return 2;
+    }
+    if (cs != RG_OK) {
+        cli_error("--resume: %s", err);
+        return cs == RG_ERR_FORMAT ? 2 : 1;
+    }
+    /* physics options given again must agree with the checkpoint's */
+    cli_run_opts *ck = malloc(sizeof *ck);
+    if (!ck) {
+        cli_error("out of memory");
+        rgrun_destroy(ss.run);
+        return 1;
+    }
+    cli_run_defaults(ck);
+    ck->c = *rgrun_config(ss.run);
+    for (size_t k = 0; k < cli_nspecs(); k++) {
+        const cli_spec *sp = cli_spec_at(k);
+        if (!o->given[k] || sp->cls != CLI_PHYSICS) continue;
+        if (!cli_same_value(sp, o, ck)) {
+            char a[64], b[64];
+            cli_format_value(sp, o, a, sizeof a);
+            cli_format_value(sp, ck, b, sizeof b);
+            cli_error("%s = %s differs from the checkpoint's %s: a resumed "
+                      "run keeps its parameters",
+                      sp->name, a, b);
+            free(ck);
+            rgrun_destroy(ss.run);
+            return 2;
+        }
+    }
+    free(ck);
+    if (o->given[cli_find_spec("collapse-factor") - cli_spec_at(0)]) {
+        rg_run_config c = *rgrun_config(ss.run);
+        c.collapse_factor = o->c.collapse_factor;
+        if (rgrun_config_check(&c, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            rgrun_destroy(ss.run);
+            return 2;
+        }
+        rgrun_set_collapse_factor(ss.run, o->c.collapse_factor);
+    }
+    if (rgout_snapshot_dir(o->resume, ss.run, 0, ss.snapdir,
+                           sizeof ss.snapdir, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
+        rgrun_destroy(ss.run);
+        return 1;
+    }
+    ss.dir = o->resume;
+    ss.wall0 = cli_wall_seconds();
+    ss.cpu0 = cli_cpu_seconds();
+    ss.cpp0 = rgrun_cpp(ss.run);
+    ss.coll0 = rgs_collisions(rgrun_sim(ss.run));
+    ss.ck_cpp = ss.cpp0;
+    ss.quiet = o->quiet;
+    ss.progress_every = o->progress_every;
+    ss.before.sessions++;
+    int rc;
+    if (rgrun_done(ss.run)) {
+        /* nothing left to run: the results again, from the checkpoint */
+        if (!o->quiet)
+            fprintf(stderr,
+                    "roughgas: the run in %s is complete; writing its results "
+                    "again from the checkpoint\n",
+                    ss.dir);
+        ss.before.sessions--;
+        rc = write_results(&ss, &ss.before);
+    } else {
+        if (!o->quiet)
+            fprintf(stderr,
+                    "roughgas %s: resuming %s at %.6g of %g collisions per "
+                    "particle (session %" PRIu64 ")\n",
+                    RG_VERSION, ss.dir, ss.cpp0, rgrun_cpp_total(ss.run),
+                    ss.before.sessions);
+        install_signals();
+        rc = drive(&ss, o->checkpoint_every);
+    }
+    rgrun_destroy(ss.run);
+    close(lock);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ */
+/* roughgas run                                                        */
+
+int cmd_run(int argc, char **argv)
+{
+    static cli_run_opts o;
+    static char err[8800];
+    if (cli_opts_parse(argc, argv, &o, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
+        return 2;
+    }
+    if (o.help) {
+        cli_run_help(stdout);
+        return 0;
+    }
+    int rc;
+    if (o.resume) return cmd_resume(&o);
+    rg_run *run = NULL;
+    double wall0 = cli_wall_seconds(), cpu0 = cli_cpu_seconds();
+    if (o.from) {
+        int code;
+        if (run_from_file(&o, &run, &code) != 0) return code;
+    } else {
+        if (rgrun_config_check(&o.c, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            return 2;
+        }
+        rg_status st = rgrun_create(&o.c, &run, err, sizeof err);
+        if (st != RG_OK) {
+            cli_error("%s", err);
+            return st == RG_ERR_NOMEM ? 1 : 2;
+        }
+    }
+    static char out_buf[4096];
+    const char *dir = NULL;
+    if (prepare_out(&o, &dir, out_buf, sizeof out_buf) != 0) {
+        rgrun_destroy(run);
+        return 2;
+    }
+    int lock = lock_dir(dir);
+    if (lock < 0) {
+        rgrun_destroy(run);
+        return 2;
+    }
+    session ss;
+    memset(&ss, 0, sizeof ss);
+    ss.dir = dir;
+    ss.run = run;
+    ss.wall0 = wall0;
+    ss.cpu0 = cpu0;
+    ss.ck_cpp = -1;
+    ss.quiet = o.quiet;
+    ss.progress_every = o.progress_every;
+    ss.before.sessions = 1;
+    /* a checkpoint of the old run there would resume the wrong run */
+    char path[4200];
+    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
+    if (unlink(path) != 0 && errno != ENOENT) {
+        cli_error("cannot remove the old checkpoint %s: %s", path,
+                  strerror(errno));
+        rgrun_destroy(run);
+        return 1;
+    }
+    /* the snapshot directory, and a snapshot that fell due at the start */
+    if (rgout_snapshot_dir(dir, run, 1, ss.snapdir, sizeof ss.snapdir, err,
+                           sizeof err) != RG_OK ||
+        (ss.snapdir[0] &&
+         rgout_snapshots(ss.snapdir, run, err, sizeof err) != RG_OK)) {
+        cli_error("%s", err);
+        rgrun_destroy(run);
+        return 1;
+    }
+    const rg_params *p = &rgrun_config(run)->p;
+    if (!o.quiet)
+        fprintf(stderr,
+                "roughgas %s: N %d phi %g e %g beta %g kappa %g shear %g seed "
+                "%" PRIu64 "%s%s | L %.4g, %d^3 cells | warm-up %g + %g "
+                "collisions per particle -> %s\n",
+                RG_VERSION, p->N, p->phi, p->e, p->beta, p->kappa, p->shear,
+                p->seed, o.from ? " from " : "", o.from ? o.from : "",
+                rgs_L(rgrun_sim(run)), rgs_cells_per_side(rgrun_sim(run)),
+                o.c.warmup, o.c.collisions, dir);
+    install_signals();
+    if (o.checkpoint_every > 0) { /* a first one: the directory is writable */
+        rgck_meta m = meta_now(&ss);
+        if (rgck_write(dir, run, &m, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            rgrun_destroy(run);
+            return 1;
+        }
+        ss.ck_cpp = rgrun_cpp(run);
+    }
+    rc = drive(&ss, o.checkpoint_every);
+    rgrun_destroy(run);
+    close(lock);
+    return rc;
+}

@@ -1,0 +1,407 @@
+/*
+ * corr.c - pair and velocity correlations (see corr.h).
+ *
+ * Memory is obtained only in the _create functions; every other function
+ * works in what they set up, so it can be called from inside a run at any
+ * rate without allocating.
+ */
+#include "corr.h"
+
+#include <assert.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cells.h"
+
+#define PI 3.14159265358979323846
+
+#define CORR_MAX_CELLS 64 /* cells per side at most (memory m^3 ints) */
+
+struct rga_corr {
+    double L;       /* box side */
+    double r_max;   /* pairs with |r| < r_max are binned */
+    double dr;      /* bin width r_max / nbin */
+    int nbin;       /* bins */
+    int nmax;       /* particle capacity */
+    int m;          /* cells per side (>= 4), 0: all pairs */
+    double h;       /* cell side L / m (> r_max) */
+    int *start;     /* [m^3 + 1] cell k holds sorted slots start[k] ..
+                       start[k+1] - 1 */
+    int *id;        /* [nmax] particle in each sorted slot */
+    int *cell;      /* [nmax] cell of each particle */
+    rg_vec3 *pos;   /* [nmax] positions in sorted order (contiguous cells) */
+    double nconf;   /* configurations added */
+    double ideal;   /* sum over configurations of N (N - 1) / (2 L^3) */
+    double *pairs;  /* [nbin] pair counts */
+    double *vpairs; /* [nbin] pairs with both C finite */
+    double *sum;    /* [3 nbin] sum of C_a(i) C_a(j), a-major */
+    double *sum2;   /* [3 nbin] sum of (C_a(i) C_a(j))^2 */
+    double c2[3];   /* sum of C_a^2 over particles with finite C */
+    double nc;      /* particles with finite C */
+};
+
+/* x - L round(x / L), branch-free for |x| < 3 L (the values met here: the
+ * conversion to int truncates, which is floor for the positive argument);
+ * floor beyond. Branch-free matters: this runs once per candidate pair, on
+ * random signs, and floor is a library call on plain x86-64. */
+static inline double min_image(double x, double L, double invL)
+{
+    if (fabs(x) > 3.0 * L) return x - L * floor(x * invL + 0.5);
+    int k = (int)(x * invL + 4.5) - 4;
+    return x - k * L;
+}
+
+static inline rg_vec3 le_sep(rg_vec3 ri, rg_vec3 rj, double L, double invL,
+                             double delta)
+{
+    rg_vec3 d = rgv_sub(rj, ri);
+    /* s = +1: the partner's image below (y - L, x - delta); -1: above */
+    int s = (d.y > 0.5 * L) - (d.y < -0.5 * L);
+    d.y -= s * L;
+    d.x = min_image(d.x - s * delta, L, invL);
+    d.z = min_image(d.z, L, invL);
+    return d;
+}
+
+rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, double L, double delta)
+{
+    return le_sep(ri, rj, L, 1.0 / L, delta);
+}
+
+rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
+                           int all_pairs, rga_corr **out)
+{
+    assert(out);
+    *out = NULL;
+    if (!(L > 0.0) || !isfinite(L) || !(r_max > 0.0) || !(r_max < 0.5 * L) ||
+        nbin < 1 || nmax < 0)
+        return RG_ERR_PARAM;
+    rga_corr *c = calloc(1, sizeof *c);
+    if (!c) return RG_ERR_NOMEM;
+    c->L = L;
+    c->r_max = r_max;
+    c->nbin = nbin;
+    c->dr = r_max / nbin;
+    c->nmax = nmax;
+    /* cell side h slightly above r_max, so that a window widened against
+     * round-off (reach = r_max (1 + 1e-7)) still meets at most 3 columns, or
+     * 4 when shifted across the y boundary (width h + 2 reach < 3 h). With
+     * 3 cells per side every cell neighbours every other (nothing saved over
+     * the plain loop) and 4 shifted columns would not be distinct: the cell
+     * list starts at 4. */
+    double mf = floor(L / (r_max * (1.0 + 1e-6)));
+    int m = mf > CORR_MAX_CELLS ? CORR_MAX_CELLS : (int)mf;
+    c->m = (all_pairs || m < 4) ? 0 : m;
+    c->h = c->m ? L / c->m : 0.0;
+    size_t np = nmax > 0 ? (size_t)nmax : 1, nb = (size_t)nbin;
+    size_t ncell = c->m ? (size_t)c->m * (size_t)c->m * (size_t)c->m : 1;
+    c->start = malloc((ncell + 1) * sizeof *c->start);
+    c->id = malloc(np * sizeof *c->id);
+    c->cell = malloc(np * sizeof *c->cell);
+    c->pos = malloc(np * sizeof *c->pos);
+    c->pairs = malloc(nb * sizeof *c->pairs);
+    c->vpairs = malloc(nb * sizeof *c->vpairs);
+    c->sum = malloc(3 * nb * sizeof *c->sum);
+    c->sum2 = malloc(3 * nb * sizeof *c->sum2);
+    if (!c->start || !c->id || !c->cell || !c->pos || !c->pairs ||
+        !c->vpairs || !c->sum || !c->sum2) {
+        rga_corr_destroy(c);
+        return RG_ERR_NOMEM;
+    }
+    rga_corr_reset(c);
+    *out = c;
+    return RG_OK;
+}
+
+void rga_corr_destroy(rga_corr *c)
+{
+    if (!c) return;
+    free(c->start);
+    free(c->id);
+    free(c->cell);
+    free(c->pos);
+    free(c->pairs);
+    free(c->vpairs);
+    free(c->sum);
+    free(c->sum2);
+    free(c);
+}
+
+void rga_corr_reset(rga_corr *c)
+{
+    assert(c);
+    c->nconf = c->ideal = c->nc = 0.0;
+    c->c2[0] = c->c2[1] = c->c2[2] = 0.0;
+    for (int k = 0; k < c->nbin; k++) c->pairs[k] = c->vpairs[k] = 0.0;
+    for (int k = 0; k < 3 * c->nbin; k++) c->sum[k] = c->sum2[k] = 0.0;
+}
+
+int rga_corr_nbin(const rga_corr *c)
+{
+    return c->nbin;
+}
+
+int rga_corr_cells(const rga_corr *c)
+{
+    return c->m;
+}
+
+/* Pair (i, j) at squared distance r2 < r_max^2 into c. */
+static inline void pair_in(rga_corr *c, const rg_vec3 *C, int i, int j,
+                           double r2)
+{
+    int k = (int)(sqrt(r2) / c->dr);
+    if (k >= c->nbin) k = c->nbin - 1;
+    c->pairs[k] += 1.0;
+    if (!C || !rgv_isfinite(C[i]) || !rgv_isfinite(C[j])) return;
+    c->vpairs[k] += 1.0;
+    double p[3] = {C[i].x * C[j].x, C[i].y * C[j].y, C[i].z * C[j].z};
+    for (int a = 0; a < 3; a++) {
+        c->sum[a * c->nbin + k] += p[a];
+        c->sum2[a * c->nbin + k] += p[a] * p[a];
+    }
+}
+
+static inline void pair_add(rga_corr *c, const rg_vec3 *C, int i, int j, rg_vec3 d)
+{
+    double r2 = rgv_norm2(d);
+    if (r2 < c->r_max * c->r_max) pair_in(c, C, i, j, r2);
+}
+
+static int wrap(int i, int m)
+{
+    i %= m;
+    return i < 0 ? i + m : i;
+}
+
+/* The cells that can hold a partner within r_max of some point of cell
+ * (ax, ay, az): layers az - 1 .. az + 1, rows ay - 1 .. ay + 1 and, in a row
+ * inside the box, columns ax - 1 .. ax + 1. Across the y boundary the
+ * partner is seen through its shifted image (above: x + delta, below:
+ * x - delta), so there the columns are those meeting the cell's x range
+ * moved by -delta (top row looking up) or +delta (bottom row looking down),
+ * widened by r_max + eps: up to 4 columns, distinct since m >= 4. The
+ * relation is symmetric (B is listed for A iff A is listed for B, up to
+ * cells further apart than r_max + eps), so visiting each listed pair of
+ * cells once, from the lower index, visits every close pair once. Returns
+ * the number of cells written to nb (at most 3 x 3 x 4). */
+static int corr_neighbours(const rga_corr *c, int ax, int ay, int az,
+                           double delta, int *nb)
+{
+    int m = c->m, n = 0;
+    double h = c->h, reach = c->r_max * (1.0 + 1e-7);
+    for (int dz = -1; dz <= 1; dz++) {
+        int jz = wrap(az + dz, m);
+        for (int dy = -1; dy <= 1; dy++) {
+            int jy = ay + dy, x0 = ax - 1, x1 = ax + 1;
+            double shift = 0.0;
+            if (jy == m) {
+                jy = 0;
+                shift = -delta;
+            } else if (jy < 0) {
+                jy = m - 1;
+                shift = delta;
+            }
+            if (shift != 0.0) {
+                x0 = (int)floor((ax * h + shift - reach) / h);
+                x1 = (int)floor(((ax + 1) * h + shift + reach) / h);
+            }
+            for (int jx = x0; jx <= x1; jx++)
+                nb[n++] = wrap(jx, m) + m * (jy + m * jz);
+        }
+    }
+    return n;
+}
+
+/* The velocity sums of one configuration into c (g's normalisation too). */
+static void corr_conf(rga_corr *c, int N, const rg_vec3 *C)
+{
+    double L = c->L;
+    c->nconf += 1.0;
+    c->ideal += (double)N * (N - 1) / (2.0 * L * L * L);
+    if (C)
+        for (int i = 0; i < N; i++) {
+            if (!rgv_isfinite(C[i])) continue;
+            c->c2[0] += C[i].x * C[i].x;
+            c->c2[1] += C[i].y * C[i].y;
+            c->c2[2] += C[i].z * C[i].z;
+            c->nc += 1.0;
+        }
+}
+
+/* One pass over the pairs of a configuration for c and, when d is not
+ * NULL, for d too (velocities D): d has c's geometry, so the pairs and
+ * separations are found once. */
+static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
+                            const rg_vec3 *D, int N, const rg_vec3 *r,
+                            double delta)
+{
+    assert(c && (N == 0 || r));
+    if (N < 0 || N > c->nmax || !isfinite(delta)) return RG_ERR_PARAM;
+    if (d && (d->L != c->L || d->r_max != c->r_max || d->nbin != c->nbin ||
+              d->m != c->m || N > d->nmax))
+        return RG_ERR_PARAM;
+    for (int i = 0; i < N; i++)
+        if (!rgv_isfinite(r[i])) return RG_ERR_PARAM;
+    double L = c->L, invL = 1.0 / L;
+    delta -= L * floor(delta / L);
+    if (delta >= L) delta = 0.0; /* round-off of a tiny negative delta */
+    corr_conf(c, N, C);
+    if (d) corr_conf(d, N, D);
+    if (c->m == 0) {
+        for (int i = 0; i < N; i++)
+            for (int j = i + 1; j < N; j++) {
+                rg_vec3 sep = le_sep(r[i], r[j], L, invL, delta);
+                pair_add(c, C, i, j, sep);
+                if (d) pair_add(d, D, i, j, sep);
+            }
+        return RG_OK;
+    }
+    /* counting sort of the particles by cell: contiguous cells */
+    int m = c->m, ncell = m * m * m;
+    for (int k = 0; k <= ncell; k++) c->start[k] = 0;
+    for (int i = 0; i < N; i++) {
+        int k = rga_cell_coord(r[i].x, L, m) +
+                m * (rga_cell_coord(r[i].y, L, m) + m * rga_cell_coord(r[i].z, L, m));
+        c->cell[i] = k;
+        c->start[k + 1]++;
+    }
+    for (int k = 0; k < ncell; k++) c->start[k + 1] += c->start[k];
+    for (int i = N - 1; i >= 0; i--) {
+        int slot = --c->start[c->cell[i] + 1];
+        c->id[slot] = i;
+        c->pos[slot] = r[i];
+    }
+    /* start[k + 1] went down once per member of cell k, to the first slot
+     * of k: shift down by one */
+    for (int k = 0; k < ncell; k++) c->start[k] = c->start[k + 1];
+    c->start[ncell] = N;
+    int nb[36];
+    for (int A = 0; A < ncell; A++) {
+        int a0 = c->start[A], a1 = c->start[A + 1];
+        if (a0 == a1) continue;
+        int nn = corr_neighbours(c, A % m, (A / m) % m, A / (m * m), delta, nb);
+        int ax = A % m, ay = (A / m) % m, az = A / (m * m);
+        double r2max = c->r_max * c->r_max;
+        for (int q = 0; q < nn; q++) {
+            int B = nb[q];
+            if (B < A) continue;
+            int b1 = c->start[B + 1];
+            /* neighbours inside the box (no periodic or Lees-Edwards wrap,
+             * m >= 4): the separation is the plain difference, the value
+             * le_sep gives there to the bit */
+            int bx = B % m, by = (B / m) % m, bz = B / (m * m);
+            int plain = abs(ax - bx) <= 1 && abs(ay - by) <= 1 &&
+                        abs(az - bz) <= 1;
+            for (int sa = a0; sa < a1; sa++) {
+                rg_vec3 ra = c->pos[sa];
+                int ia = c->id[sa];
+                for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++) {
+                    rg_vec3 sep = plain ? rgv_sub(c->pos[sb], ra)
+                                        : le_sep(ra, c->pos[sb], L, invL, delta);
+                    double r2 = rgv_norm2(sep);
+                    if (!(r2 < r2max)) continue;
+                    pair_in(c, C, ia, c->id[sb], r2);
+                    if (d) pair_in(d, D, ia, c->id[sb], r2);
+                }
+            }
+        }
+    }
+    return RG_OK;
+}
+
+rg_status rga_corr_add(rga_corr *c, int N, const rg_vec3 *r,
+                        const rg_vec3 *C, double delta)
+{
+    return corr_add2(c, C, NULL, NULL, N, r, delta);
+}
+
+rg_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
+                         const rg_vec3 *D, int N, const rg_vec3 *r,
+                         double delta)
+{
+    assert(d);
+    return corr_add2(c, C, d, D, N, r, delta);
+}
+
+rg_status rga_corr_merge(rga_corr *dst, const rga_corr *src)
+{
+    assert(dst && src);
+    if (dst->L != src->L || dst->r_max != src->r_max || dst->nbin != src->nbin)
+        return RG_ERR_PARAM;
+    dst->nconf += src->nconf;
+    dst->ideal += src->ideal;
+    dst->nc += src->nc;
+    for (int a = 0; a < 3; a++) dst->c2[a] += src->c2[a];
+    for (int k = 0; k < dst->nbin; k++) {
+        dst->pairs[k] += src->pairs[k];
+        dst->vpairs[k] += src->vpairs[k];
+    }
+    for (int k = 0; k < 3 * dst->nbin; k++) {
+        dst->sum[k] += src->sum[k];
+        dst->sum2[k] += src->sum2[k];
+    }
+    return RG_OK;
+}
+
+rg_status rga_corr_result(const rga_corr *c, rga_corr_bin *out, double C2[3])
+{
+    assert(c && out);
+    double c2[3];
+    for (int a = 0; a < 3; a++) c2[a] = c->nc > 0.0 ? c->c2[a] / c->nc : (double)NAN;
+    if (C2)
+        for (int a = 0; a < 3; a++) C2[a] = c2[a];
+    if (!(c->nconf > 0.0)) return RG_ERR_DATA;
+    for (int k = 0; k < c->nbin; k++) {
+        rga_corr_bin *b = &out[k];
+        b->r_lo = k * c->dr;
+        b->r_hi = (k + 1) * c->dr;
+        b->r = 0.5 * (b->r_lo + b->r_hi);
+        b->pairs = c->pairs[k];
+        double shell = (4.0 * PI / 3.0) *
+                       (b->r_hi * b->r_hi * b->r_hi - b->r_lo * b->r_lo * b->r_lo);
+        b->ideal = c->ideal * shell;
+        b->g = b->ideal > 0.0 ? b->pairs / b->ideal : (double)NAN;
+        b->g_err = b->ideal > 0.0 ? sqrt(b->pairs) / b->ideal : (double)NAN;
+        b->vpairs = c->vpairs[k];
+        for (int a = 0; a < 3; a++) {
+            double vp = b->vpairs, s = c->sum[a * c->nbin + k];
+            double s2 = c->sum2[a * c->nbin + k];
+            b->G[a] = vp > 0.0 ? s / vp : (double)NAN;
+            double var = vp > 1.0 ? s2 / vp - b->G[a] * b->G[a] : (double)NAN;
+            b->G_err[a] = vp > 1.0 ? sqrt(fmax(var, 0.0) / vp) : (double)NAN;
+            b->Gn[a] = b->G[a] / c2[a];
+        }
+    }
+    return RG_OK;
+}
+
+/* Accumulator state as doubles, for checkpoints. */
+size_t rga_corr_state_len(const rga_corr *c) { return 6 + 8 * (size_t)c->nbin; }
+
+void rga_corr_state_get(const rga_corr *c, double *p)
+{
+    size_t nb = (size_t)c->nbin;
+    *p++ = c->nconf;
+    *p++ = c->ideal;
+    *p++ = c->nc;
+    for (int a = 0; a < 3; a++) *p++ = c->c2[a];
+    memcpy(p, c->pairs, nb * sizeof *p);
+    memcpy(p + nb, c->vpairs, nb * sizeof *p);
+    memcpy(p + 2 * nb, c->sum, 3 * nb * sizeof *p);
+    memcpy(p + 5 * nb, c->sum2, 3 * nb * sizeof *p);
+}
+
+void rga_corr_state_set(rga_corr *c, const double *p)
+{
+    size_t nb = (size_t)c->nbin;
+    c->nconf = *p++;
+    c->ideal = *p++;
+    c->nc = *p++;
+    for (int a = 0; a < 3; a++) c->c2[a] = *p++;
+    memcpy(c->pairs, p, nb * sizeof *p);
+    memcpy(c->vpairs, p + nb, nb * sizeof *p);
+    memcpy(c->sum, p + 2 * nb, 3 * nb * sizeof *p);
+    memcpy(c->sum2, p + 5 * nb, 3 * nb * sizeof *p);
+}

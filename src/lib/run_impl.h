@@ -1,0 +1,91 @@
+/*
+ * run_impl.h - the inside of a run (struct rg_run), shared by the driver
+ * (run.c) and the checkpoint codec of its state (run_raw.c); nothing else
+ * includes it. The public interface is run.h.
+ *
+ * Invariant: scale is the product of all rescaling factors f applied so far;
+ * the simulated velocities are scale times the true ones, so a simulated
+ * interval dt is a true interval scale * dt and a simulated temperature is
+ * scale^2 times the true one.
+ */
+#ifndef RG_RUN_IMPL_H
+#define RG_RUN_IMPL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "cellobs.h"
+#include "runtypes.h"
+#include "sim.h"
+
+#define CW_HIST 8 /* collapse detector: windows remembered */
+
+struct rg_run {
+    rg_run_config c;
+    rg_sim *sim;
+    rgco *cells;           /* the paper's cell-wise observables (measured) */
+    int N;
+    double V;              /* box volume */
+    rg_vec3 *r, *v, *w;    /* scratch arrays for samples */
+    rg_vec3 *init;         /* [3 N] the given initial state (r, v, w), or
+                              NULL for a random start from the seed */
+    double init_offset;    /* the given state's shear offset (0 without) */
+    rg_sample *samples;    /* every sample, warm-up included */
+    size_t nsample;        /* samples taken */
+    size_t alloc;          /* samples allocated (grows up to cap) */
+    size_t cap;            /* most samples the run can take */
+    uint64_t coll_warm;    /* binary collisions that end the warm-up */
+    uint64_t coll_end;     /* binary collisions that end the run */
+    uint64_t coll_next;    /* binary collisions at the next sample */
+    long sample_index;     /* index k of the next sample, at k sample_every */
+    double scale;          /* see the invariant above */
+    double t_true;         /* true time at the last sample */
+    double t_sim_last;     /* simulated time at the last sample */
+    int measuring;
+    int done;
+    int rescales;
+    size_t nmeasured;      /* measured samples taken (the cell observer's) */
+    /* snapshots due since the last rgrun_advance began (rgrun_snapshot):
+       the newest is in r, v, w; an older one of the same call (at most
+       one, see rgrun_snapshots_due) was copied into snap_keep */
+    size_t snap_n;         /* 0, 1 or 2 */
+    size_t snap_kept;      /* 1: the first of them is in snap_keep */
+    size_t snap_num[2];    /* their numbers, sample / snapshot_every */
+    double snap_t[2], snap_delta[2]; /* their true time and shear offset */
+    rg_vec3 *snap_keep;    /* [3 N] r, v, w of the older one (allocated
+                              when first needed) */
+    /* accumulated over the measurement, and since the last sample */
+    double virial[3][3];   /* sum of r_ij (x) J_i, true units */
+    double vir_int[6];     /* the same since the last sample (xx yy zz xy xz yz) */
+    double coll_int;       /* measured collisions since the last sample */
+    double dissipated;     /* sum of -dE, true units */
+    uint64_t coll_measured;
+    double t_start;        /* true time the measurement began */
+    double *prof_sum, *prof_count;
+    /* the collapse detector: windows of cw_size binary collisions */
+    uint64_t cw_size;      /* collisions per window, N/2 (at least 64) */
+    uint64_t cw_end;       /* collision count that closes the window */
+    double cw_t0;          /* simulated time the window opened */
+    double cw_dt[CW_HIST]; /* simulated durations of the windows before */
+    int cw_n;              /* how many of cw_dt are known */
+    uint64_t ew_size;      /* events per stalled-clock window */
+    uint64_t ew_end;       /* event count that closes it */
+    double ew_t0;          /* simulated time it opened */
+    uint64_t last_coll_ev; /* event count at the last collision */
+    uint64_t nocoll_limit; /* events without a collision that stop the run */
+    uint64_t poison_event; /* test hook: a NaN from this event on (0: off) */
+    /* faults (not saved: a failed run is never checkpointed) */
+    int failed;            /* 1 after an error: no further step */
+    int collapsed;         /* 1 when that error was inelastic collapse */
+    char error[400];       /* its message */
+};
+
+/* Everything but the engine (scratch, profile, a first block of samples)
+ * for a valid configuration; the checked configuration's message in err. */
+rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
+                           size_t len);
+/* The cell-wise observer of the measured samples, from the configuration
+ * alone (a checkpoint rebuilds it before the engine). */
+rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len);
+
+#endif

@@ -1,0 +1,363 @@
+/*
+ * run_raw.c - the complete state of a run as one blob, for checkpoints
+ * (rgrun_raw_size, rgrun_raw_write, rgrun_raw_read; see run.h).
+ *
+ * Invariant: rgrun_raw_read(rgrun_raw_write(r)) is a run whose future is
+ * bit-identical to r's, and it refuses, with one line, any blob that does
+ * not describe a run rgrun_advance could have reached: every size is checked
+ * against the bytes there are before anything is allocated.
+ */
+#include <inttypes.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "run.h"
+#include "run_impl.h"
+#include "wire.h"
+
+/* The blob: magic; the configuration; the initial state (if given); every
+ * driver field; the profile sums; the samples; the engine's own blob. All
+ * in native byte order (wire.h), each field on its own. */
+#define RUN_MAGIC 0x324e555253475231ULL    /* "1RGSRUN2" */
+#define RUN_MAGIC_V1 0x314e555253475231ULL /* "1RGSRUN1": no snapshot_every */
+#define SAMPLE_DOUBLES 27
+
+static void sample_doubles(const rg_sample *s, double x[SAMPLE_DOUBLES])
+{
+    const rg_obs *o = &s->o;
+    double y[SAMPLE_DOUBLES] = {
+        s->t,          s->cpp,         o->T,           o->Txx,
+        o->Tyy,        o->Tzz,         o->Txy,         o->theta,
+        o->Lambda,     o->mean_spin.x, o->mean_spin.y, o->mean_spin.z,
+        o->mean_C.x,   o->mean_C.y,    o->mean_C.z,    o->energy,
+        s->dt,         s->virial[0],   s->virial[1],   s->virial[2],
+        s->virial[3],  s->virial[4],   s->virial[5],   s->ncoll,
+        0.0,           0.0,            0.0};
+    memcpy(x, y, sizeof y);
+}
+
+static void sample_from(rg_sample *s, const double x[SAMPLE_DOUBLES])
+{
+    rg_obs *o = &s->o;
+    s->t = x[0], s->cpp = x[1];
+    o->T = x[2], o->Txx = x[3], o->Tyy = x[4], o->Tzz = x[5], o->Txy = x[6];
+    o->theta = x[7], o->Lambda = x[8];
+    o->mean_spin = rgv_make(x[9], x[10], x[11]);
+    o->mean_C = rgv_make(x[12], x[13], x[14]);
+    o->energy = x[15];
+    s->dt = x[16];
+    for (int k = 0; k < 6; k++) s->virial[k] = x[17 + k];
+    s->ncoll = x[23];
+}
+
+static void config_write(rgw_out *w, const rg_run_config *c)
+{
+    const rg_params *p = &c->p;
+    rgw_i64(w, p->N);
+    rgw_f64(w, p->phi);
+    rgw_f64(w, p->e);
+    rgw_f64(w, p->beta);
+    rgw_f64(w, p->kappa);
+    rgw_f64(w, p->shear);
+    rgw_f64(w, p->T0);
+    rgw_u64(w, p->seed);
+    rgw_f64(w, p->cell);
+    rgw_f64(w, p->tc);
+    rgw_f64(w, c->warmup);
+    rgw_f64(w, c->collisions);
+    rgw_f64(w, c->sample_every);
+    rgw_i64(w, c->rescale);
+    rgw_f64(w, c->rescale_below);
+    rgw_i64(w, c->profile_bins);
+    rgw_f64(w, c->collapse_factor);
+    rgw_i64(w, c->snapshot_every);
+}
+
+/* 0, or -1 when an integer field does not fit (the check names ranges) */
+static int config_read(rgw_in *in, rg_run_config *c)
+{
+    rg_params *p = &c->p;
+    int64_t N = rgw_get_i64(in);
+    p->phi = rgw_get_f64(in);
+    p->e = rgw_get_f64(in);
+    p->beta = rgw_get_f64(in);
+    p->kappa = rgw_get_f64(in);
+    p->shear = rgw_get_f64(in);
+    p->T0 = rgw_get_f64(in);
+    p->seed = rgw_get_u64(in);
+    p->cell = rgw_get_f64(in);
+    p->tc = rgw_get_f64(in);
+    c->warmup = rgw_get_f64(in);
+    c->collisions = rgw_get_f64(in);
+    c->sample_every = rgw_get_f64(in);
+    int64_t rescale = rgw_get_i64(in);
+    c->rescale_below = rgw_get_f64(in);
+    int64_t bins = rgw_get_i64(in);
+    c->collapse_factor = rgw_get_f64(in);
+    int64_t snap = rgw_get_i64(in);
+    if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
+        rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX ||
+        snap < INT32_MIN || snap > INT32_MAX)
+        return -1;
+    p->N = (int)N;
+    c->rescale = (int)rescale;
+    c->profile_bins = (int)bins;
+    c->snapshot_every = (int)snap;
+    return 0;
+}
+
+static void raw_put(const rg_run *r, rgw_out *w)
+{
+    rgw_u64(w, RUN_MAGIC);
+    config_write(w, &r->c);
+    size_t n = (size_t)r->N;
+    /* 0: from the seed; 1: a given state; 2: one with a shear offset */
+    rgw_u64(w, r->init ? (r->init_offset != 0.0 ? 2 : 1) : 0);
+    if (r->init) rgw_put(w, r->init, 3 * n * sizeof *r->init);
+    if (r->init && r->init_offset != 0.0) rgw_f64(w, r->init_offset);
+    rgw_f64(w, r->scale);
+    rgw_f64(w, r->t_true);
+    rgw_f64(w, r->t_sim_last);
+    rgw_f64(w, r->t_start);
+    rgw_i64(w, r->measuring);
+    rgw_i64(w, r->done);
+    rgw_i64(w, r->rescales);
+    rgw_u64(w, r->coll_warm);
+    rgw_u64(w, r->coll_end);
+    rgw_u64(w, r->coll_next);
+    rgw_i64(w, r->sample_index);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) rgw_f64(w, r->virial[a][b]);
+    for (int k = 0; k < 6; k++) rgw_f64(w, r->vir_int[k]);
+    rgw_f64(w, r->coll_int);
+    rgw_f64(w, r->dissipated);
+    rgw_u64(w, r->coll_measured);
+    rgw_u64(w, r->cw_end);
+    rgw_f64(w, r->cw_t0);
+    rgw_i64(w, r->cw_n);
+    for (int k = 0; k < CW_HIST; k++) rgw_f64(w, r->cw_dt[k]);
+    rgw_u64(w, r->ew_end);
+    rgw_f64(w, r->ew_t0);
+    rgw_u64(w, r->last_coll_ev);
+    for (int b = 0; b < r->c.profile_bins; b++) {
+        rgw_f64(w, r->prof_sum[b]);
+        rgw_f64(w, r->prof_count[b]);
+    }
+    rgw_u64(w, r->nsample);
+    for (size_t k = 0; k < r->nsample; k++) {
+        double x[SAMPLE_DOUBLES];
+        sample_doubles(&r->samples[k], x);
+        rgw_i64(w, r->samples[k].measuring);
+        for (int j = 0; j < SAMPLE_DOUBLES; j++) rgw_f64(w, x[j]);
+    }
+    rgco_state_put(r->cells, w);
+    size_t elen = rgs_raw_size(r->sim);
+    rgw_u64(w, elen);
+    if (w->buf) rgs_raw_write(r->sim, w->buf + w->pos);
+    w->pos += elen;
+}
+
+size_t rgrun_raw_size(const rg_run *r)
+{
+    rgw_out w = {NULL, 0};
+    raw_put(r, &w);
+    return w.pos;
+}
+
+void rgrun_raw_write(const rg_run *r, void *buf)
+{
+    rgw_out w = {buf, 0};
+    raw_put(r, &w);
+}
+
+static int finite_nonneg(double x) { return isfinite(x) && x >= 0.0; }
+
+#define REFUSE(...)                                                         \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        st = RG_ERR_STATE;                                                  \
+        goto out;                                                           \
+    } while (0)
+
+rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
+                         size_t errlen)
+{
+    rgw_in in = {buf, len, 0, 0};
+    rg_run *r = NULL;
+    rg_status st = RG_OK;
+    char why[320];
+    uint64_t magic = rgw_get_u64(&in);
+    if (magic == RUN_MAGIC_V1)
+        REFUSE("a run state of an older roughgas (format 1, before "
+               "--snapshot-every): finish that run with the roughgas that "
+               "started it");
+    if (magic != RUN_MAGIC) REFUSE("not a roughgas run state");
+    rg_run_config c;
+    if (config_read(&in, &c) != 0 || in.bad)
+        REFUSE("corrupt run configuration");
+    if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
+        REFUSE("invalid run configuration: %s", why);
+    size_t n = (size_t)c.p.N;
+    /* every particle takes more than 64 bytes of the engine's part: N must
+       fit the blob before anything of size N is allocated */
+    if (n > len / 64)
+        REFUSE("run state too short for N = %d (%zu bytes)", c.p.N, len);
+    uint64_t kind = rgw_get_u64(&in);
+    if (kind > 2) REFUSE("corrupt run state: initial state kind %" PRIu64, kind);
+    /* sizes first, against the bytes there are, before any allocation */
+    const void *init = NULL;
+    if (kind >= 1 && n > (len - in.pos) / (9 * sizeof(double)))
+        REFUSE("truncated run state (initial state of %zu particles)", n);
+    if (kind >= 1) init = rgw_take(&in, 9 * n * sizeof(double));
+    double init_offset = kind == 2 ? rgw_get_f64(&in) : 0.0;
+    if (in.bad) REFUSE("truncated run state");
+    st = rgrun_impl_alloc(&c, &r, err, errlen);
+    if (st != RG_OK) goto out;
+    r->scale = rgw_get_f64(&in);
+    r->t_true = rgw_get_f64(&in);
+    r->t_sim_last = rgw_get_f64(&in);
+    r->t_start = rgw_get_f64(&in);
+    int64_t measuring = rgw_get_i64(&in), done = rgw_get_i64(&in);
+    int64_t rescales = rgw_get_i64(&in);
+    uint64_t cwarm = rgw_get_u64(&in), cend = rgw_get_u64(&in);
+    r->coll_next = rgw_get_u64(&in);
+    int64_t sidx = rgw_get_i64(&in);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) r->virial[a][b] = rgw_get_f64(&in);
+    for (int k = 0; k < 6; k++) r->vir_int[k] = rgw_get_f64(&in);
+    r->coll_int = rgw_get_f64(&in);
+    r->dissipated = rgw_get_f64(&in);
+    r->coll_measured = rgw_get_u64(&in);
+    r->cw_end = rgw_get_u64(&in);
+    r->cw_t0 = rgw_get_f64(&in);
+    int64_t cwn = rgw_get_i64(&in);
+    for (int k = 0; k < CW_HIST; k++) r->cw_dt[k] = rgw_get_f64(&in);
+    r->ew_end = rgw_get_u64(&in);
+    r->ew_t0 = rgw_get_f64(&in);
+    r->last_coll_ev = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    if (!(isfinite(r->scale) && r->scale > 0.0) || !isfinite(r->t_true) ||
+        !isfinite(r->t_sim_last) || !isfinite(r->t_start) ||
+        !(measuring == 0 || measuring == 1) || !(done == 0 || done == 1) ||
+        rescales < 0 || rescales > INT32_MAX || cwarm != r->coll_warm ||
+        cend != r->coll_end || r->coll_next > r->coll_end || sidx < 1 ||
+        (double)sidx > (double)r->cap * 2.0 + 2.0 || cwn < 0 ||
+        cwn > CW_HIST || !isfinite(r->cw_t0) || !isfinite(r->ew_t0) ||
+        !finite_nonneg(r->coll_int) || !isfinite(r->dissipated))
+        REFUSE("corrupt run state: a driver field is out of range");
+    r->measuring = (int)measuring;
+    r->done = (int)done;
+    r->rescales = (int)rescales;
+    r->sample_index = (long)sidx;
+    r->cw_n = (int)cwn;
+    for (int a = 0; a < 9; a++)
+        if (!isfinite(r->virial[a / 3][a % 3]))
+            REFUSE("corrupt run state: a non-finite virial");
+    for (int k = 0; k < 6; k++)
+        if (!isfinite(r->vir_int[k]))
+            REFUSE("corrupt run state: a non-finite virial");
+    for (int k = 0; k < CW_HIST; k++)
+        if (!finite_nonneg(r->cw_dt[k]))
+            REFUSE("corrupt run state: a bad collapse window");
+    for (int b = 0; b < c.profile_bins; b++) {
+        r->prof_sum[b] = rgw_get_f64(&in);
+        r->prof_count[b] = rgw_get_f64(&in);
+        if (!in.bad && (!isfinite(r->prof_sum[b]) ||
+                        !finite_nonneg(r->prof_count[b])))
+            REFUSE("corrupt run state: profile bin %d", b);
+    }
+    uint64_t ns = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    size_t per = 8 + SAMPLE_DOUBLES * 8;
+    if (ns < 1 || ns > r->cap || ns > (len - in.pos) / per)
+        REFUSE("corrupt run state: %" PRIu64 " samples (at most %zu)", ns,
+               r->cap);
+    if (ns > r->alloc) {
+        rg_sample *s = realloc(r->samples, (size_t)ns * sizeof *s);
+        if (!s) {
+            snprintf(err, errlen, "out of memory for %" PRIu64 " samples", ns);
+            st = RG_ERR_NOMEM;
+            goto out;
+        }
+        r->samples = s;
+        r->alloc = (size_t)ns;
+    }
+    for (uint64_t k = 0; k < ns; k++) {
+        rg_sample *s = &r->samples[k];
+        int64_t m = rgw_get_i64(&in);
+        double x[SAMPLE_DOUBLES];
+        for (int j = 0; j < SAMPLE_DOUBLES; j++) x[j] = rgw_get_f64(&in);
+        s->measuring = (int)m;
+        sample_from(s, x);
+        /* what take_sample guarantees: finite values, in order */
+        const rg_sample *q = k ? &r->samples[k - 1] : NULL;
+        if ((m != 0 && m != 1) || !isfinite(s->o.T + s->o.theta + s->o.energy) ||
+            !(s->t >= (q ? q->t : -HUGE_VAL)) ||
+            !(s->cpp >= (q ? q->cpp : 0.0)) || (q && q->measuring > m) ||
+            !finite_nonneg(s->dt) || !finite_nonneg(s->ncoll))
+            REFUSE("corrupt run state: sample %" PRIu64, k);
+        r->nmeasured += (size_t)m;
+    }
+    r->nsample = (size_t)ns;
+    if (rgrun_impl_cells(r, why, sizeof why) != RG_OK) {
+        snprintf(err, errlen, "%s", why);
+        st = RG_ERR_NOMEM;
+        goto out;
+    }
+    if (rgco_state_get(r->cells, &in, why, sizeof why) != 0)
+        REFUSE("corrupt run state: %s", why);
+    uint64_t elen = rgw_get_u64(&in);
+    if (in.bad) REFUSE("truncated run state");
+    if (elen != len - in.pos)
+        REFUSE("run state: the engine's part has %" PRIu64 " bytes, %zu are "
+               "left",
+               elen, len - in.pos);
+    /* every engine particle takes more than 64 bytes: N fits the blob */
+    if (n > elen / 64)
+        REFUSE("run state: the engine's part is too short for N = %d",
+               c.p.N);
+    const void *engine = rgw_take(&in, (size_t)elen);
+    if (init) {
+        rg_vec3 *a = malloc(3 * n * sizeof *a);
+        if (!a) {
+            snprintf(err, errlen, "out of memory for N = %d", c.p.N);
+            st = RG_ERR_NOMEM;
+            goto out;
+        }
+        memcpy(a, init, 3 * n * sizeof *a);
+        r->init = a;
+        r->init_offset = init_offset;
+        st = rgs_create_state_at(&c.p, init_offset, a, a + n, a + 2 * n,
+                                 &r->sim, why, sizeof why);
+    } else {
+        st = rgs_create(&c.p, &r->sim, why, sizeof why);
+    }
+    if (st != RG_OK) {
+        snprintf(err, errlen, "cannot rebuild the system: %s", why);
+        goto out;
+    }
+    st = rgs_raw_read(r->sim, engine, (size_t)elen, why, sizeof why);
+    if (st != RG_OK) REFUSE("%s", why);
+    double L = rgs_L(r->sim);
+    r->V = L * L * L;
+    /* the driver against the engine */
+    uint64_t nc = rgs_collisions(r->sim);
+    if (r->coll_measured > nc || nc > r->coll_end ||
+        r->last_coll_ev > rgs_events(r->sim) ||
+        (r->done == 0 && nc == r->coll_end) ||
+        !(r->samples[r->nsample - 1].cpp <= 2.0 * (double)nc / r->N) ||
+        !(r->t_sim_last <= rgs_time(r->sim)))
+        REFUSE("run state does not match the engine's (collisions %" PRIu64
+               ")",
+               nc);
+out:
+    if (st != RG_OK) {
+        rgrun_destroy(r);
+        return st;
+    }
+    *out = r;
+    return RG_OK;
+}
+#undef REFUSE
