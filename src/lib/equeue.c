@@ -348,7 +348,7 @@ void rgq_permute(rg_equeue *q, const int *perm, int n)
     rebuild(q);
 }
 
-int rgq_check(const rg_equeue *q, char *msg, size_t len)
+rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
 {
     int nheap = 0, nring = 0, nover = 0;
     for (int id = 0; id < q->n; id++) {
@@ -357,7 +357,7 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
         if (l == LOC_INF) {
             if (t < HUGE_VAL) {
                 snprintf(msg, len, "event queue lost id %d (time %.17g)", id, t);
-                return 1;
+                return RG_ERR_STATE;
             }
             continue;
         }
@@ -367,26 +367,26 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
             if (q->e[id].hpos < 0 || q->e[id].hpos >= q->hn ||
                 q->heap[q->e[id].hpos] != id || b > q->B) {
                 snprintf(msg, len, "event queue heap broken at id %d", id);
-                return 1;
+                return RG_ERR_STATE;
             }
         } else if (l == LOC_OVER) {
             nover++;
             if (b <= q->B) {
                 snprintf(msg, len, "event queue overflow holds a due id %d", id);
-                return 1;
+                return RG_ERR_STATE;
             }
         } else {
             nring++;
             if (l >= q->nb || b <= q->B || b >= q->B + q->nb ||
                 (int)(b & (q->nb - 1)) != l) {
                 snprintf(msg, len, "event queue ring misplaces id %d", id);
-                return 1;
+                return RG_ERR_STATE;
             }
         }
     }
     if (nheap != q->hn || nring != q->nring || nover != q->nover) {
         snprintf(msg, len, "event queue counts broken");
-        return 1;
+        return RG_ERR_STATE;
     }
     /* every ring bucket's list holds exactly its ids */
     int linked = 0;
@@ -394,20 +394,20 @@ int rgq_check(const rg_equeue *q, char *msg, size_t len)
         for (int id = q->ring[slot]; id >= 0; id = q->e[id].next) {
             if (id >= q->n || q->e[id].loc != slot || ++linked > nring) {
                 snprintf(msg, len, "event queue bucket %d broken", slot);
-                return 1;
+                return RG_ERR_STATE;
             }
         }
     if (linked != nring) {
         snprintf(msg, len, "event queue buckets hold %d of %d ids", linked,
                  nring);
-        return 1;
+        return RG_ERR_STATE;
     }
     for (int k = 1; k < q->hn; k++)
         if (before(q, q->heap[k], q->heap[(k - 1) >> 1])) {
             snprintf(msg, len, "event queue order broken at slot %d", k);
-            return 1;
+            return RG_ERR_STATE;
         }
-    return 0;
+    return RG_OK;
 }
 
 size_t rgq_bytes(const rg_equeue *q)

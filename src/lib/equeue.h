@@ -13,6 +13,8 @@
 
 #include <stddef.h>
 
+#include "status.h"
+
 typedef struct rg_equeue rg_equeue;
 
 /* All n ids start at time +INFINITY. Returns NULL when out of memory. */
@@ -39,8 +41,9 @@ void rgq_rebuild(rg_equeue *q);
  * permutation of 0..n-1; ids >= n keep theirs). O(n). */
 void rgq_permute(rg_equeue *q, const int *perm, int n);
 
-/* 0 when the heap order and index hold; otherwise 1 and a message. */
-int rgq_check(const rg_equeue *q, char *msg, size_t len);
+/* RG_OK when the heap order and index hold; otherwise RG_ERR_STATE and a
+ * message. */
+rg_status rgq_check(const rg_equeue *q, char *msg, size_t len);
 
 size_t rgq_bytes(const rg_equeue *q);
 

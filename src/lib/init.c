@@ -140,17 +140,18 @@ static int insert_positions(int N, double L, rg_rng *g, rg_vec3 *r)
     return status;
 }
 
-int rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
-                  size_t errlen)
+rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
+                        size_t errlen)
 {
     double phi = N * (M_PI / 6.0) / (L * L * L);
-    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, g, r) == 0) return 0;
-    if (lattice_positions(N, L, g, r) == 0) return 0;
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, g, r) == 0)
+        return RG_OK;
+    if (lattice_positions(N, L, g, r) == 0) return RG_OK;
     snprintf(err, errlen,
              "phi = %.4g is above what the initialiser reaches for N = %d "
              "(at most %.4f)",
              phi, N, rgi_phi_max(N));
-    return -1;
+    return RG_ERR_DENSITY;
 }
 
 void rgi_velocities(int N, double T0, double kappa, double shear,

@@ -14,15 +14,17 @@
 #include <stddef.h>
 
 #include "rng.h"
+#include "status.h"
 #include "vec.h"
 
 /* Highest volume fraction rgi_positions can reach for N spheres. */
 double rgi_phi_max(int N);
 
 /* N positions in [-L/2, L/2)^3 with all pair distances >= 1 (through
- * periodic images). Returns 0, or -1 with a message when impossible. */
-int rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
-                  size_t errlen);
+ * periodic images). RG_OK, or RG_ERR_DENSITY with a message when
+ * impossible. */
+rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
+                        size_t errlen);
 
 /* Gaussian velocities at translational temperature T0 and spins at rotational
  * temperature T0 (I = kappa/4), both rescaled to exactly T0 with zero mean,

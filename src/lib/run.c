@@ -807,7 +807,7 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
     res->profile_slope = NAN;
     res->profile_rms = NAN;
     double icpt;
-    if (rgst_line_fit(y, vx, (size_t)nb, &res->profile_slope, &icpt) == 0) {
+    if (rgst_line_fit(y, vx, (size_t)nb, &res->profile_slope, &icpt) == RG_OK) {
         double ss = 0;
         for (int k = 0; k < nb; k++) {
             double d = vx[k] - (icpt + res->profile_slope * y[k]);

@@ -1390,7 +1390,7 @@ rg_status rgs_rescale(rg_sim *s, double f)
 /* ------------------------------------------------------------------ */
 /* the checker                                                         */
 
-int rgs_check(const rg_sim *s, char *msg, size_t len)
+rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
 {
     int nc = s->nc;
     double tol = 1e-9 * s->L + 1e-12;
@@ -1401,16 +1401,16 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
             if (cell_index(s, &s->pt[i]) != c || s->prev[i] != prev) {
                 snprintf(msg, len, "cell list of cell %d broken at particle %d",
                          c, i);
-                return 1;
+                return RG_ERR_STATE;
             }
             if (++listed > s->N) {
                 snprintf(msg, len, "cell lists hold more than N particles");
-                return 1;
+                return RG_ERR_STATE;
             }
         }
     if (listed != s->N) {
         snprintf(msg, len, "cell lists hold %d of %d particles", listed, s->N);
-        return 1;
+        return RG_ERR_STATE;
     }
     for (int i = 0; i < s->N; i++) {
         const particle *a = &s->pt[i];
@@ -1421,11 +1421,11 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
         if (!isfinite(p.x + p.y + p.z + a->v.x + a->v.y + a->v.z +
                       s->spin[i].x + s->spin[i].y + s->spin[i].z)) {
             snprintf(msg, len, "particle %d has a non-finite value", i);
-            return 1;
+            return RG_ERR_STATE;
         }
         if (a->t > s->t) {
             snprintf(msg, len, "particle %d is ahead of the clock", i);
-            return 1;
+            return RG_ERR_STATE;
         }
         for (int k = 0; k < 3; k++) {
             double lo = idx[k] * s->w;
@@ -1435,12 +1435,12 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
                          "particle %d at %.17g (axis %d) is outside its cell "
                          "[%.17g, %.17g)",
                          i, x[k], k, lo, hi);
-                return 1;
+                return RG_ERR_STATE;
             }
         }
         if (rgq_time(s->q, i) < s->t) {
             snprintf(msg, len, "particle %d has an event in the past", i);
-            return 1;
+            return RG_ERR_STATE;
         }
     }
     /* no overlaps beyond round-off: every pair within the neighbour cells */
@@ -1460,11 +1460,11 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
                     snprintf(msg, len,
                              "particles %d and %d overlap (distance %.12g)", i,
                              j, sqrt(rgv_norm2(d)));
-                    return 1;
+                    return RG_ERR_STATE;
                 }
             }
     }
-    if (rgq_check(s->q, msg, len) != 0) return 1;
+    if (rgq_check(s->q, msg, len) != RG_OK) return RG_ERR_STATE;
     if (s->shear != 0.0) {
         double S = slide2(s, s->t);
         if (!(S >= s->kwin * s->w - tol && S <= (s->kwin + 1) * s->w + tol &&
@@ -1472,10 +1472,10 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
             snprintf(msg, len,
                      "row slide %.17g outside [%d w, %d w] or [0, 2L)", S,
                      s->kwin, s->kwin + 1);
-            return 1;
+            return RG_ERR_STATE;
         }
     }
-    return 0;
+    return RG_OK;
 }
 
 /* ------------------------------------------------------------------ */

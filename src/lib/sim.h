@@ -110,8 +110,9 @@ void rgs_destroy(rg_sim *s); /* NULL is a no-op */
  * the simulation then refuses every further step. */
 rg_status rgs_step(rg_sim *s, rg_event *ev);
 
-/* 0 when every invariant holds; otherwise 1 and a one-line message. */
-int rgs_check(const rg_sim *s, char *msg, size_t len);
+/* RG_OK when every invariant holds; otherwise RG_ERR_STATE and a one-line
+ * message. */
+rg_status rgs_check(const rg_sim *s, char *msg, size_t len);
 
 /* Copy the state at the current time into caller-owned arrays of N vectors
  * (any may be NULL): public positions, lab velocities, spins. */

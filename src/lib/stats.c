@@ -57,10 +57,10 @@ rg_estimate rgst_block_ratio(const double *a, const double *b, size_t n)
     return out;
 }
 
-int rgst_line_fit(const double *x, const double *y, size_t n, double *slope,
-                  double *intercept)
+rg_status rgst_line_fit(const double *x, const double *y, size_t n,
+                        double *slope, double *intercept)
 {
-    if (n < 2) return -1;
+    if (n < 2) return RG_ERR_DATA;
     double sx = 0, sy = 0;
     for (size_t k = 0; k < n; k++) sx += x[k], sy += y[k];
     double mx = sx / (double)n, my = sy / (double)n, sxx = 0, sxy = 0;
@@ -68,8 +68,8 @@ int rgst_line_fit(const double *x, const double *y, size_t n, double *slope,
         sxx += (x[k] - mx) * (x[k] - mx);
         sxy += (x[k] - mx) * (y[k] - my);
     }
-    if (sxx == 0.0) return -1;
+    if (sxx == 0.0) return RG_ERR_FIT;
     *slope = sxy / sxx;
     *intercept = my - *slope * mx;
-    return 0;
+    return RG_OK;
 }

@@ -13,6 +13,8 @@
 
 #include <stddef.h>
 
+#include "status.h"
+
 typedef struct {
     double mean; /* sample mean (NaN when n = 0) */
     double err;  /* standard error of the mean (NaN when it cannot be told) */
@@ -26,8 +28,9 @@ rg_estimate rgst_block_mean(const double *x, size_t n);
  * (a_k - R b_k) / <b>. */
 rg_estimate rgst_block_ratio(const double *a, const double *b, size_t n);
 
-/* Least-squares slope and intercept of y against x; returns 0 on success. */
-int rgst_line_fit(const double *x, const double *y, size_t n, double *slope,
-                  double *intercept);
+/* Least-squares slope and intercept of y against x: RG_OK, RG_ERR_DATA
+ * with fewer than 2 points, RG_ERR_FIT when every x is the same. */
+rg_status rgst_line_fit(const double *x, const double *y, size_t n,
+                        double *slope, double *intercept);
 
 #endif

@@ -194,13 +194,14 @@ static void set_comp(rg_vec3 *a, int k, double x)
     else a->z = x;
 }
 
-int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
-              size_t errlen)
+rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
+                    size_t errlen)
 {
     memset(c, 0, sizeof *c);
+    rg_status st = RG_ERR_FORMAT;
     if (memchr(text, '\0', len)) {
         snprintf(err, errlen, "not a text file (it contains a NUL byte)");
-        return -1;
+        return RG_ERR_FORMAT;
     }
     char *buf = malloc(len + 1);
     char **line = NULL;
@@ -347,14 +348,15 @@ int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         }
     free(line);
     free(buf);
-    return 0;
+    return RG_OK;
 nomem:
     snprintf(err, errlen, "out of memory");
+    st = RG_ERR_NOMEM;
 bad:
     free(line);
     free(buf);
     rgx_free(c);
-    return -1;
+    return st;
 }
 
 void rgx_free(rgx_config *c)

@@ -16,6 +16,7 @@
 
 #include <stddef.h>
 
+#include "status.h"
 #include "vec.h"
 
 typedef struct {
@@ -28,10 +29,10 @@ typedef struct {
     double time, shear, shear_offset, e, beta, kappa;
 } rgx_config;
 
-/* Parse len bytes of text (no terminating NUL needed). 0 on success (c
- * then owns arrays for rgx_free), -1 with a message. */
-int rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
-              size_t errlen);
+/* Parse len bytes of text (no terminating NUL needed). RG_OK (c then owns
+ * arrays for rgx_free), or RG_ERR_FORMAT / RG_ERR_NOMEM with a message. */
+rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
+                    size_t errlen);
 void rgx_free(rgx_config *c); /* frees the arrays; NULL-safe */
 
 /* Fold positions that lie outside [-L/2, L/2) by no more than round-off
