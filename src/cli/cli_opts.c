@@ -72,10 +72,10 @@ static const cli_spec specs[] = {
      "measured samples between saved configurations, written as "
      "snapshots/snap-NNNNNN.xyz for roughgas analyse",
      NULL},
-    {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1, 0, 0, 1e6,
-     CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO, "off",
+    {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1, 0, 0, 1e6, CLI_MAX_OPEN,
+     NULL,
      "TC model against inelastic collapse: a collision within tc time units "
-     "of either partner's previous one is elastic and frictionless",
+     "of either partner's previous one is elastic and frictionless; 0: off",
      NULL},
     {"collapse-factor", CLI_DOUBLE, OFF(c.collapse_factor), CLI_SESSION, 1,
      1000, 10, 1e12, CLI_ZERO, "off",
@@ -508,7 +508,19 @@ void cli_run_help(FILE *f)
     for (size_t k = 0; k < NSPEC; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);
-        fprintf(f, "  --%-17s %s\n", specs[k].name, help);
+        fprintf(f, "  --%-17s", specs[k].name);
+        /* words wrapped at 79 columns, continued under the first */
+        int col = 21;
+        for (char *w = strtok(help, " "); w; w = strtok(NULL, " ")) {
+            int n = (int)strlen(w);
+            if (col > 21 && col + 1 + n > 79) {
+                fprintf(f, "\n%21s", "");
+                col = 21;
+            }
+            fprintf(f, " %s", w);
+            col += 1 + n;
+        }
+        fputc('\n', f);
     }
     fprintf(f,
             "  --help              this text\n\n"

@@ -21,6 +21,7 @@
 
 #include "checkpoint.h"
 #include "durable.h"
+#include "tsv.h"
 #include "cli.h"
 #include "cli_text.h"
 #include "xyzread.h"
@@ -88,27 +89,21 @@ typedef struct {
 static int read_series(const char *path, series *s, char *err, size_t len)
 {
     memset(s, 0, sizeof *s);
-    char *text = NULL;
-    size_t n;
-    if (rgd_read(path, (size_t)1 << 34, &text, &n, err, len) != RG_OK)
+    rgtsv t;
+    if (rgtsv_read(path, (size_t)1 << 34, 0, &t, err, len) != RG_OK)
         return -1;
-    int line = 0;
-    for (char *p = text; *p;) {
-        char *e = strchr(p, '\n');
-        if (e) *e = '\0';
-        line++;
-        if (*p != '#' && *p) {
+    for (int r = 0; r < t.nrow; r++) {
+        {
             double x[12];
             int k = 0;
-            char *q = p;
-            for (; k < 12; k++) {
+            for (; t.nfield[r] == 12 && k < 12; k++) {
+                const char *q = rgtsv_at(&t, r, k);
                 char *end;
                 x[k] = strtod(q, &end);
-                if (end == q) break;
-                q = end;
+                if (end == q || *skip_ws(end)) break;
             }
-            if (k != 12 || *skip_ws(q)) {
-                if (!s->bad_line) s->bad_line = line;
+            if (k != 12) {
+                if (!s->bad_line) s->bad_line = t.line[r];
             } else {
                 s->rows++;
                 s->cpp_last = x[1];
@@ -121,10 +116,8 @@ static int read_series(const char *path, series *s, char *err, size_t len)
                 }
             }
         }
-        if (!e) break;
-        p = e + 1;
     }
-    free(text);
+    rgtsv_free(&t);
     return 0;
 }
 
