@@ -21,7 +21,7 @@ typedef struct {
     int profile_bins;     /* slabs of y for the mean velocity profile, >= 2 */
     double collapse_factor; /* inelastic collapse detector (below); 0: off */
     int snapshot_every;   /* measured samples between saved configurations
-                             (rgrun_snapshots), 0..1e8; 0: none */
+                             (rgrun_snapshot), 0..1e8; 0: none */
 } rg_run_config;
 
 typedef struct {

@@ -53,7 +53,6 @@ rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                                        : strerror(errno));
         return RG_ERR_IO;
     }
-    if (!clear) return RG_OK;
     DIR *d = opendir(path);
     if (!d) {
         snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
@@ -63,9 +62,13 @@ rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
     int bad = 0;
     while (!bad && (e = readdir(d)) != NULL) {
         size_t k = strlen(e->d_name);
-        if (strncmp(e->d_name, "snap-", 5) != 0 || k < 9 ||
-            strcmp(e->d_name + k - 4, ".xyz") != 0)
-            continue;
+        /* a snapshot (clear), or the temporary file of a writer that was
+           killed (durable.h names them .snap-*.tmp) */
+        int snap = clear && strncmp(e->d_name, "snap-", 5) == 0 && k >= 9 &&
+                   strcmp(e->d_name + k - 4, ".xyz") == 0;
+        int stale = strncmp(e->d_name, ".snap-", 6) == 0 && k >= 10 &&
+                    strcmp(e->d_name + k - 4, ".tmp") == 0;
+        if (!snap && !stale) continue;
         char f[4400];
         snprintf(f, sizeof f, "%s/%s", path, e->d_name);
         if (unlink(f) != 0 && errno != ENOENT) {

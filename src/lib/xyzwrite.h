@@ -25,8 +25,10 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
 
 /* Saved configurations of a run: RGXW_SNAPSHOTS/snap-NNNNNN.xyz inside the
  * run directory (NNNNNN the snapshot's number, from 0). rgxw_snapshot_dir
- * creates dir/RGXW_SNAPSHOTS (its path in path) and, with clear, removes
- * the snap-*.xyz an earlier run left there. */
+ * creates dir/RGXW_SNAPSHOTS (its path in path), removes the temporary
+ * .snap-*.tmp a killed writer left there (the caller holds the run
+ * directory's lock: no other writer is at work) and, with clear, the
+ * snap-*.xyz an earlier run left there. */
 #define RGXW_SNAPSHOTS "snapshots"
 rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                                   char *err, size_t len);
