@@ -508,19 +508,8 @@ void cli_run_help(FILE *f)
     for (size_t k = 0; k < NSPEC; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);
-        fprintf(f, "  --%-17s", specs[k].name);
-        /* words wrapped at 79 columns, continued under the first */
-        int col = 21;
-        for (char *w = strtok(help, " "); w; w = strtok(NULL, " ")) {
-            int n = (int)strlen(w);
-            if (col > 21 && col + 1 + n > 79) {
-                fprintf(f, "\n%21s", "");
-                col = 21;
-            }
-            fprintf(f, " %s", w);
-            col += 1 + n;
-        }
-        fputc('\n', f);
+        /* one line each (scripts read an option's line whole) */
+        fprintf(f, "  --%-17s %s\n", specs[k].name, help);
     }
     fprintf(f,
             "  --help              this text\n\n"
