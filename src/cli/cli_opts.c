@@ -155,11 +155,20 @@ void cli_run_defaults(cli_run_opts *o)
     }
 }
 
-/* A number as short text: 0.74, 1e6 (not 1e+06), 2 */
+/* A number as short text: 0.74, 1e6 (not 1e+06), 2, and 2/3 for a bound
+ * that six digits would not give back */
 static void fmt_number(double x, char *buf, size_t len)
 {
     char t[40];
     snprintf(t, sizeof t, "%.6g", x);
+    if (!(fabs(strtod(t, NULL) - x) <= 1e-12 * fabs(x)))
+        for (int d = 2; d <= 9; d++) {
+            double k = round(x * d);
+            if (fabs(x * d - k) < 1e-9) {
+                snprintf(buf, len, "%.0f/%d", k, d);
+                return;
+            }
+        }
     char *e = strchr(t, 'e');
     if (e) { /* 1e+06 -> 1e6, 1e-05 -> 1e-5 */
         char *p = e + 1, *q = e + 1;
