@@ -6,6 +6,7 @@
  */
 #include "run.h"
 
+#include <assert.h>
 #include <inttypes.h>
 #include <math.h>
 #include <stdarg.h>
@@ -727,6 +728,7 @@ size_t rgrun_snapshots_due(const rg_run *r) { return r->snap_n; }
 
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
 {
+    assert(k < r->snap_n);
     const rg_params *p = &r->c.p;
     size_t n = (size_t)r->N;
     /* the older of two was kept aside; the newest is in the scratch */
