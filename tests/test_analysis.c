@@ -81,9 +81,9 @@ static double dist3(rg_vec3 a, rg_vec3 b)
 static void test_hist(void)
 {
     rga_hist *h = NULL;
-    CHECK(rga_hist_create(1.0, 1.0, 4, &h) == RGA_ERR_PARAM && !h, "empty range");
-    CHECK(rga_hist_create(0.0, 1.0, 0, &h) == RGA_ERR_PARAM, "no bins");
-    CHECK(rga_hist_create(-1.5, 2.5, 8, &h) == RGA_OK && h, "create");
+    CHECK(rga_hist_create(1.0, 1.0, 4, &h) == RG_ERR_PARAM && !h, "empty range");
+    CHECK(rga_hist_create(0.0, 1.0, 0, &h) == RG_ERR_PARAM, "no bins");
+    CHECK(rga_hist_create(-1.5, 2.5, 8, &h) == RG_OK && h, "create");
     if (!h) return;
     CHECK_NEAR(h->width, 0.5, 1e-15, "width");
     rga_hist_add(h, -1.5, 1.0);          /* bin 0 (closed lower edge) */
@@ -106,14 +106,14 @@ static void test_hist(void)
     for (int k = 0; k < h->nbin; k++) in += rga_hist_density(h, k) * h->width;
     CHECK_NEAR(in, 4.0 / 6.25, 1e-15, "density normalised over all samples");
     rga_hist *h2 = NULL, *h3 = NULL;
-    CHECK(rga_hist_create(-1.5, 2.5, 8, &h2) == RGA_OK, "create 2");
-    CHECK(rga_hist_create(-1.5, 2.5, 9, &h3) == RGA_OK, "create 3");
+    CHECK(rga_hist_create(-1.5, 2.5, 8, &h2) == RG_OK, "create 2");
+    CHECK(rga_hist_create(-1.5, 2.5, 9, &h3) == RG_OK, "create 3");
     if (h2 && h3) {
         rga_hist_add(h2, 0.1, 1.0);
-        CHECK(rga_hist_merge(h, h2) == RGA_OK && h->count[3] == 3.0 &&
+        CHECK(rga_hist_merge(h, h2) == RG_OK && h->count[3] == 3.0 &&
                   h->total == 7.25,
               "merge");
-        CHECK(rga_hist_merge(h, h3) == RGA_ERR_PARAM, "merge mismatch");
+        CHECK(rga_hist_merge(h, h3) == RG_ERR_PARAM, "merge mismatch");
     }
     rga_hist_reset(h);
     CHECK(h->total == 0.0 && h->count[3] == 0.0 && h->nan == 0.0, "reset");
@@ -191,15 +191,15 @@ static void test_cells_piecewise(void)
         s.w[i] = sp[s.cell[i]];
     }
     rga_cells *c = NULL;
-    CHECK(rga_cells_create(n, s.N - 1, 0, &c) == RGA_OK, "create");
+    CHECK(rga_cells_create(n, s.N - 1, 0, &c) == RG_OK, "create");
     CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
-              RGA_ERR_PARAM,
+              RG_ERR_PARAM,
           "N above capacity refused");
     rga_cells_destroy(c);
-    CHECK(rga_cells_create(n, s.N, 0, &c) == RGA_OK && c, "create");
+    CHECK(rga_cells_create(n, s.N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
     CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
-              RGA_OK,
+              RG_OK,
           "compute");
     double vol = pow(L / n, 3.0);
     int nused = 0, nlone = 0, nempty = 0, bad = 0, nvalid = 0;
@@ -242,8 +242,8 @@ static void test_cells_piecewise(void)
     CHECK(fabs(c->T_mean) < 1e-25 && fabs(c->theta_mean) < 1e-25, "T_mean");
     /* distributions: phi over all 64 cells, T over the used ones */
     rga_hist *hp = NULL, *ht = NULL;
-    CHECK(rga_hist_create(0.0, 0.05, 50, &hp) == RGA_OK, "hist");
-    CHECK(rga_hist_create(-1.0, 1.0, 10, &ht) == RGA_OK, "hist");
+    CHECK(rga_hist_create(0.0, 0.05, 50, &hp) == RG_OK, "hist");
+    CHECK(rga_hist_create(-1.0, 1.0, 10, &ht) == RG_OK, "hist");
     if (hp && ht) {
         rga_cells_hist(c, hp, ht, NULL);
         CHECK(hp->total == 64.0 && ht->total == nused && ht->nan == 0.0,
@@ -253,7 +253,7 @@ static void test_cells_piecewise(void)
     rga_hist_destroy(ht);
     /* no spins */
     CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, L, 0.0, kappa, s.C, s.Om) ==
-              RGA_OK,
+              RG_OK,
           "compute without spins");
     CHECK(isnan(c->theta_mean) && isnan3(s.Om[s.N - 1]) &&
               isnan3(c->mean_w[6]) && !isnan(c->T[6]),
@@ -301,10 +301,10 @@ static void test_cells_shear(void)
         int bessel = (flags & RGA_CELLS_BESSEL) != 0;
         double sh = (flags & RGA_CELLS_DETREND) ? 0.0 : shear; /* left in C */
         rga_cells *c = NULL;
-        CHECK(rga_cells_create(n, s.N, flags, &c) == RGA_OK && c, "create");
+        CHECK(rga_cells_create(n, s.N, flags, &c) == RG_OK && c, "create");
         if (!c) return;
         CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, shear, kappa, s.C, s.Om) ==
-                  RGA_OK,
+                  RG_OK,
               "compute");
         int bad = 0;
         for (int k = 0; k < 125; k++) {
@@ -353,11 +353,11 @@ static void test_cells_gas(void)
             *C1 = malloc((size_t)N * sizeof *C1);
     rga_cells *c0 = NULL, *c1 = NULL;
     rga_vdf3 *vd = NULL;
-    CHECK(rga_cells_create(RGA_CELLS_DEFAULT, N, 0, &c0) == RGA_OK, "create");
-    CHECK(rga_cells_create(RGA_CELLS_DEFAULT, N, RGA_CELLS_BESSEL, &c1) == RGA_OK,
+    CHECK(rga_cells_create(RGA_CELLS_DEFAULT, N, 0, &c0) == RG_OK, "create");
+    CHECK(rga_cells_create(RGA_CELLS_DEFAULT, N, RGA_CELLS_BESSEL, &c1) == RG_OK,
           "create");
     CHECK(rga_vdf3_create(rgv_make(sig, sig, sig), RGA_VDF_RANGE, RGA_VDF_NBIN,
-                          &vd) == RGA_OK,
+                          &vd) == RG_OK,
           "vdf");
     if (!r || !v || !C0 || !C1 || !c0 || !c1 || !vd) return;
     double s0 = 0, s1 = 0, expect = 0;
@@ -367,9 +367,9 @@ static void test_cells_gas(void)
             r[i] = rand_box(&g, L);
             v[i] = rand_normal3(&g, sig);
         }
-        CHECK(rga_cells_compute(c0, N, r, v, NULL, L, 0.0, 0.4, C0, NULL) == RGA_OK,
+        CHECK(rga_cells_compute(c0, N, r, v, NULL, L, 0.0, 0.4, C0, NULL) == RG_OK,
               "c0");
-        CHECK(rga_cells_compute(c1, N, r, v, NULL, L, 0.0, 0.4, C1, NULL) == RGA_OK,
+        CHECK(rga_cells_compute(c1, N, r, v, NULL, L, 0.0, 0.4, C1, NULL) == RG_OK,
               "c1");
         for (int i = 0; i < N; i++) {
             int m = c0->count[c0->cell_of[i]];
@@ -387,10 +387,10 @@ static void test_cells_gas(void)
     CHECK_NEAR(ratio, expect / nv, 1e-3, "paper's variance factor <1 - 1/k>");
     rga_vdf_info info;
     static rga_vdf_bin b[RGA_VDF_NBIN];
-    CHECK(rga_vdf3_result(vd, RGA_POOLED, 0.0, b, &info) == RGA_OK, "pooled");
+    CHECK(rga_vdf3_result(vd, RGA_POOLED, 0.0, b, &info) == RG_OK, "pooled");
     CHECK_NEAR(info.flatness, 3.0, 4.0 * info.flatness_err, "flatness of cell C");
     rga_tail t;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "tail");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RG_OK, "tail");
     CHECK_NEAR(t.alpha, 2.0, 3.5 * t.alpha_err, "alpha of cell C");
     free(r);
     free(v);
@@ -414,8 +414,8 @@ static void test_lambda(void)
         O[i] = rand_normal3(&g, 0.37);
     }
     rga_hist *h2 = NULL, *h1 = NULL;
-    CHECK(rga_hist_create(0.0, 1.0, 20, &h2) == RGA_OK, "hist");
-    CHECK(rga_hist_create(-1.0, 1.0, 20, &h1) == RGA_OK, "hist");
+    CHECK(rga_hist_create(0.0, 1.0, 20, &h2) == RG_OK, "hist");
+    CHECK(rga_hist_create(-1.0, 1.0, 20, &h1) == RG_OK, "hist");
     int used = 0;
     double lam = rga_lambda(N, C, O, h2, h1, &used);
     /* cos Psi uniform on [-1, 1]: var cos^2 = 1/5 - 1/9 = 4/45 */
@@ -487,16 +487,16 @@ static void test_vdf_gauss(void)
     const double sig = 1.37;
     const int n = 2000000;
     rga_vdf *v = NULL;
-    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, 479, &v) == RGA_ERR_PARAM, "odd nbin");
-    CHECK(rga_vdf_create(0.0, RGA_VDF_RANGE, 480, &v) == RGA_ERR_PARAM, "scale 0");
-    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RGA_OK && v,
+    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, 479, &v) == RG_ERR_PARAM, "odd nbin");
+    CHECK(rga_vdf_create(0.0, RGA_VDF_RANGE, 480, &v) == RG_ERR_PARAM, "scale 0");
+    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RG_OK && v,
           "create");
     if (!v) return;
     for (int i = 0; i < n; i++) rga_vdf_add(v, sig * rgrng_normal(&g), 1.0);
     rga_vdf_add(v, (double)NAN, 1.0);
     static rga_vdf_bin b[RGA_VDF_NBIN];
     rga_vdf_info in;
-    CHECK(rga_vdf_result(v, 0.0, b, &in) == RGA_OK, "result");
+    CHECK(rga_vdf_result(v, 0.0, b, &in) == RG_OK, "result");
     CHECK(in.n == n, "samples %g", in.n);
     CHECK_NEAR(in.sigma, sig, 4.0 * sig / sqrt(2.0 * n), "sigma");
     CHECK_NEAR(in.mean, 0.0, 4.0 * sig / sqrt(n), "mean");
@@ -516,7 +516,7 @@ static void test_vdf_gauss(void)
     int k0 = RGA_VDF_NBIN / 2;
     CHECK_NEAR(0.5 * (b[k0].P + b[k0 - 1].P), 1.0, 0.02, "P near 0");
     rga_tail t;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "tail fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RG_OK, "tail fit");
     CHECK_NEAR(t.alpha, 2.0, 3.0 * t.alpha_err, "alpha");
     CHECK_NEAR(t.gamma, 0.5, 3.0 * t.gamma_err, "gamma");
     CHECK(t.alpha_err > 0.0 && t.alpha_err < 0.05, "alpha error %g", t.alpha_err);
@@ -541,34 +541,34 @@ static void test_vdf_gauss(void)
     rga_tail_defaults(&o);
     o.free_prefactor = 1;
     rga_tail tf;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RGA_OK, "free fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RG_OK, "free fit");
     CHECK_NEAR(tf.alpha, 2.0, 3.0 * tf.alpha_err, "alpha (free prefactor)");
     CHECK_NEAR(tf.c, 0.0, 3.0 * tf.c_err, "c (free prefactor)");
     CHECK(tf.alpha_err > t.alpha_err, "the free fit is less precise");
     o.free_prefactor = 0;
     o.x_max = 3.0;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RGA_OK && tf.x_hi <= 3.0 + 1e-9,
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RG_OK && tf.x_hi <= 3.0 + 1e-9,
           "x_max caps the range: %g", tf.x_hi);
     o.x_max = 0.0;
     o.x_min = 7.0;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RGA_ERR_DATA, "no tail data");
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN - 2, NULL, &tf) == RGA_ERR_PARAM,
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RG_ERR_DATA, "no tail data");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN - 2, NULL, &tf) == RG_ERR_PARAM,
           "asymmetric bins refused");
     /* merge = one accumulator with all the samples */
     rga_vdf *v2 = NULL, *v3 = NULL;
-    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, RGA_VDF_NBIN, &v2) == RGA_OK, "v2");
-    CHECK(rga_vdf_create(1.3, RGA_VDF_RANGE, RGA_VDF_NBIN, &v3) == RGA_OK, "v3");
+    CHECK(rga_vdf_create(1.25, RGA_VDF_RANGE, RGA_VDF_NBIN, &v2) == RG_OK, "v2");
+    CHECK(rga_vdf_create(1.3, RGA_VDF_RANGE, RGA_VDF_NBIN, &v3) == RG_OK, "v3");
     if (v2 && v3) {
         rga_vdf_add(v2, 0.1, 1.0);
-        CHECK(rga_vdf_merge(v2, v) == RGA_OK, "merge");
+        CHECK(rga_vdf_merge(v2, v) == RG_OK, "merge");
         rga_vdf_info i2;
         rga_vdf_moments(v2, &i2);
         CHECK(i2.n == n + 1, "merged n");
-        CHECK(rga_vdf_merge(v3, v) == RGA_ERR_PARAM, "merge mismatch");
+        CHECK(rga_vdf_merge(v3, v) == RG_ERR_PARAM, "merge mismatch");
         rga_vdf_reset(v2);
         rga_vdf_moments(v2, &i2);
         CHECK(i2.n == 0.0 && isnan(i2.sigma), "reset");
-        CHECK(rga_vdf_result(v2, 0.0, b, &i2) == RGA_ERR_DATA, "empty: no result");
+        CHECK(rga_vdf_result(v2, 0.0, b, &i2) == RG_ERR_DATA, "empty: no result");
     }
     rga_vdf_destroy(v);
     rga_vdf_destroy(v2);
@@ -587,7 +587,7 @@ static void test_vdf_exact(void)
 {
     const double ntot = 1e12;
     rga_vdf *v = NULL;
-    CHECK(rga_vdf_create(1.0, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RGA_OK && v,
+    CHECK(rga_vdf_create(1.0, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RG_OK && v,
           "create");
     if (!v) return;
     double w = 2.0 * RGA_VDF_RANGE / RGA_VDF_NBIN, is2 = 1.0 / sqrt(2.0);
@@ -604,7 +604,7 @@ static void test_vdf_exact(void)
     }
     static rga_vdf_bin b[RGA_VDF_NBIN];
     rga_vdf_info in;
-    CHECK(rga_vdf_result(v, 0.0, b, &in) == RGA_OK, "result");
+    CHECK(rga_vdf_result(v, 0.0, b, &in) == RG_OK, "result");
     CHECK_NEAR(in.sigma, 1.0, 1e-9, "sigma exact");
     CHECK_NEAR(in.flatness, 3.0, 1e-3, "flatness");
     int bad = 0, k6 = -1;
@@ -620,7 +620,7 @@ static void test_vdf_exact(void)
     /* the bin [0, w) is the average of P over it, 1 - w^2/6 */
     CHECK_NEAR(b[RGA_VDF_NBIN / 2].P, 1.0 - w * w / 6.0, 1e-6, "P in the first bin");
     rga_tail t;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RG_OK, "fit");
     CHECK_NEAR(t.alpha, 2.0, 1e-6, "alpha");
     CHECK_NEAR(t.gamma, 0.5, 1e-6, "gamma");
     CHECK(t.x_hi > 6.0, "fit range reaches P ~ 1e-9: %g", t.x_hi);
@@ -642,7 +642,7 @@ static void test_vdf_stretched(void)
     double F =
         tgamma(5.0 / al) * tgamma(1.0 / al) / (tgamma(3.0 / al) * tgamma(3.0 / al));
     rga_vdf *v = NULL;
-    CHECK(rga_vdf_create(0.9 * sig, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RGA_OK && v,
+    CHECK(rga_vdf_create(0.9 * sig, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RG_OK && v,
           "create");
     if (!v) return;
     for (int i = 0; i < n; i++) rga_vdf_add(v, stretched_draw(&g, al, gr), 1.0);
@@ -651,14 +651,14 @@ static void test_vdf_stretched(void)
     /* the pure stretched exponential has a cusp at 0, ln P ~ -|x|^1.5, which
      * the quadratic core fit follows less well than a smooth VDF: a narrower
      * core keeps that P(0) bias (0.4 %) below the noise of the tail */
-    CHECK(rga_vdf_result(v, 0.1, b, &in) == RGA_OK, "result");
+    CHECK(rga_vdf_result(v, 0.1, b, &in) == RG_OK, "result");
     CHECK_NEAR(in.p0, sig * al * pow(gr, 1.0 / al) / (2.0 * tgamma(1.0 / al)),
                0.006 * in.p0, "p0 of the stretched exponential");
     CHECK_NEAR(in.sigma, sig, 4.0 * sig * sqrt((F - 1.0) / (4.0 * n)), "sigma");
     CHECK_NEAR(in.flatness, F, 4.0 * in.flatness_err, "flatness");
     CHECK(in.flatness > 3.5, "flatness %g well above Gaussian", in.flatness);
     rga_tail t;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RG_OK, "fit");
     CHECK_NEAR(t.alpha, al, 3.0 * t.alpha_err, "alpha");
     CHECK_NEAR(t.gamma, gs, 3.0 * t.gamma_err, "gamma (sigma units)");
     CHECK(t.alpha_err < 0.03, "alpha error %g", t.alpha_err);
@@ -668,7 +668,7 @@ static void test_vdf_stretched(void)
     rga_tail_opts o;
     rga_tail_defaults(&o);
     o.free_prefactor = 1;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &t) == RGA_OK, "free fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &t) == RG_OK, "free fit");
     CHECK_NEAR(t.alpha, al, 3.0 * t.alpha_err, "alpha (free prefactor)");
     CHECK_NEAR(t.c, 0.0, 3.0 * t.c_err, "c (free prefactor)");
     rga_vdf_destroy(v);
@@ -698,14 +698,14 @@ static void test_tail_fold(void)
         b[k].P = b[k].count / b[k].norm;
     }
     rga_tail t;
-    CHECK(rga_tail_fit(b, NB, NULL, &t) == RGA_OK, "fit");
+    CHECK(rga_tail_fit(b, NB, NULL, &t) == RG_OK, "fit");
     CHECK_NEAR(t.alpha, 2.0, 1e-7, "alpha of the folded tails");
     CHECK_NEAR(t.gamma, 0.5, 1e-7, "gamma of the folded tails");
     CHECK(t.deviance < 1e-6, "deviance %g", t.deviance);
     rga_tail_opts o;
     rga_tail_defaults(&o);
     o.free_prefactor = 1;
-    CHECK(rga_tail_fit(b, NB, &o, &t) == RGA_OK, "free fit");
+    CHECK(rga_tail_fit(b, NB, &o, &t) == RG_OK, "free fit");
     CHECK_NEAR(t.alpha, 2.0, 1e-6, "alpha, free prefactor");
     CHECK_NEAR(t.c, 0.0, 1e-6, "c, free prefactor");
     /* a stretched tail exp(-0.8 x^1.3) on both sides */
@@ -719,7 +719,7 @@ static void test_tail_fold(void)
         b[k].count = b[k].norm * s / (3.0 * 64.0);
     }
     o.free_prefactor = 0;
-    CHECK(rga_tail_fit(b, NB, &o, &t) == RGA_OK, "stretched fit");
+    CHECK(rga_tail_fit(b, NB, &o, &t) == RG_OK, "stretched fit");
     CHECK_NEAR(t.alpha, 1.3, 1e-6, "alpha 1.3");
     CHECK_NEAR(t.gamma, 0.8, 1e-6, "gamma 0.8");
 }
@@ -734,7 +734,7 @@ static void test_tail_blocks(void)
     const int n = 400000;
     double a[NB], ae[NB];
     rga_vdf *v = NULL;
-    CHECK(rga_vdf_create(2.0, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RGA_OK && v,
+    CHECK(rga_vdf_create(2.0, RGA_VDF_RANGE, RGA_VDF_NBIN, &v) == RG_OK && v,
           "create");
     if (!v) return;
     static rga_vdf_bin b[RGA_VDF_NBIN];
@@ -744,8 +744,8 @@ static void test_tail_blocks(void)
         for (int i = 0; i < n; i++) rga_vdf_add(v, 2.2 * rgrng_normal(&g), 1.0);
         rga_tail t;
         a[k] = ae[k] = (double)NAN;
-        if (rga_vdf_result(v, 0.0, b, NULL) != RGA_OK ||
-            rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) != RGA_OK) {
+        if (rga_vdf_result(v, 0.0, b, NULL) != RG_OK ||
+            rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) != RG_OK) {
             ok = 0;
             continue;
         }
@@ -788,23 +788,23 @@ static void test_ab_fit(void)
             er[k] = 0.003;
         }
         rga_abfit f;
-        CHECK(rga_ab_fit(8, e, al, er, &f) == RGA_OK, "fit");
+        CHECK(rga_ab_fit(8, e, al, er, &f) == RG_OK, "fit");
         CHECK(f.nused == 7 && f.dof == 5, "e = 1 excluded: %d", f.nused);
         CHECK_NEAR(f.A, AB[c][0], 1e-12, "A exact");
         CHECK_NEAR(f.B, AB[c][1], 1e-12, "B exact");
         CHECK(f.chi2 < 1e-20, "chi2 %g", f.chi2);
         CHECK(f.A_err > 0.0 && f.B_err > 0.0, "errors");
-        CHECK(rga_ab_fit(8, e, al, NULL, &f) == RGA_OK, "unweighted");
+        CHECK(rga_ab_fit(8, e, al, NULL, &f) == RG_OK, "unweighted");
         CHECK_NEAR(f.B, AB[c][1], 1e-12, "B exact, unweighted");
         /* noisy */
         for (int k = 0; k < 8; k++) al[k] += er[k] * rgrng_normal(&g);
-        CHECK(rga_ab_fit(8, e, al, er, &f) == RGA_OK, "noisy fit");
+        CHECK(rga_ab_fit(8, e, al, er, &f) == RG_OK, "noisy fit");
         CHECK_NEAR(f.A, AB[c][0], 3.5 * f.A_err, "A noisy");
         CHECK_NEAR(f.B, AB[c][1], 3.5 * f.B_err, "B noisy");
         CHECK(f.chi2 / f.dof < 4.0, "chi2/dof %g", f.chi2 / f.dof);
     }
     rga_abfit f;
-    CHECK(rga_ab_fit(1, e, al, er, &f) == RGA_ERR_DATA, "one point");
+    CHECK(rga_ab_fit(1, e, al, er, &f) == RG_ERR_DATA, "one point");
 }
 
 /* Anisotropic Gaussian (sigma differs per component, as under shear): the
@@ -819,7 +819,7 @@ static void test_vdf3_pooled(void)
     rg_vec3 *X = malloc((size_t)N * sizeof *X);
     rga_vdf3 *v = NULL;
     CHECK(rga_vdf3_create(rgv_make(1.7, 1.2, 0.75), RGA_VDF_RANGE, RGA_VDF_NBIN,
-                          &v) == RGA_OK,
+                          &v) == RG_OK,
           "create");
     if (!X || !v) return;
     for (int i = 0; i < N; i++)
@@ -830,11 +830,11 @@ static void test_vdf3_pooled(void)
     static rga_vdf_bin b[RGA_VDF_NBIN];
     rga_vdf_info in;
     for (int a = 0; a < 3; a++) {
-        CHECK(rga_vdf3_result(v, a, 0.0, b, &in) == RGA_OK, "component");
+        CHECK(rga_vdf3_result(v, a, 0.0, b, &in) == RG_OK, "component");
         CHECK(in.n == N - 1, "component samples %g", in.n);
         CHECK_NEAR(in.sigma, s[a], 4.0 * s[a] / sqrt(2.0 * N), "component sigma");
     }
-    CHECK(rga_vdf3_result(v, RGA_POOLED, 0.0, b, &in) == RGA_OK, "pooled");
+    CHECK(rga_vdf3_result(v, RGA_POOLED, 0.0, b, &in) == RG_OK, "pooled");
     double sum = in.under + in.over;
     for (int k = 0; k < RGA_VDF_NBIN; k++) sum += b[k].count;
     CHECK_NEAR(sum, 3.0 * (N - 1), 1e-6, "pooled counts conserved");
@@ -849,17 +849,17 @@ static void test_vdf3_pooled(void)
     CHECK(off == 0 && nb > 150, "pooled dP beyond noise in %d of %d bins", off, nb);
     CHECK(chi < 1.25, "pooled mean z^2 %g", chi);
     rga_tail t;
-    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "pooled fit");
+    CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RG_OK, "pooled fit");
     CHECK_NEAR(t.alpha, 2.0, 3.0 * t.alpha_err, "pooled alpha");
     CHECK_NEAR(t.gamma, 0.5, 3.0 * t.gamma_err, "pooled gamma");
-    CHECK(rga_vdf3_result(v, 4, 0.0, b, &in) == RGA_ERR_PARAM, "bad component");
+    CHECK(rga_vdf3_result(v, 4, 0.0, b, &in) == RG_ERR_PARAM, "bad component");
     /* merge doubles every count */
     rga_vdf3 *v2 = NULL;
     CHECK(rga_vdf3_create(rgv_make(1.7, 1.2, 0.75), RGA_VDF_RANGE, RGA_VDF_NBIN,
-                          &v2) == RGA_OK,
+                          &v2) == RG_OK,
           "create 2");
     if (v2) {
-        CHECK(rga_vdf3_merge(v2, v) == RGA_OK && rga_vdf3_merge(v2, v) == RGA_OK,
+        CHECK(rga_vdf3_merge(v2, v) == RG_OK && rga_vdf3_merge(v2, v) == RG_OK,
               "merge");
         rga_vdf_moments(rga_vdf3_component(v2, 1), &in);
         CHECK(in.n == 2.0 * (N - 1), "merged samples");
@@ -878,7 +878,7 @@ static void test_flatness(void)
     const int N = 200000;
     rg_vec3 *X = malloc((size_t)N * sizeof *X);
     rga_vdf *v = NULL;
-    CHECK(rga_vdf_create(1.4, 20.0, 800, &v) == RGA_OK, "create");
+    CHECK(rga_vdf_create(1.4, 20.0, 800, &v) == RG_OK, "create");
     if (!X || !v) return;
     for (int i = 0; i < N; i++) {
         double u = rgrng_uniform(&g);
@@ -898,7 +898,7 @@ static void test_flatness(void)
     CHECK_NEAR(in.flatness, F[1], 1e-9, "accumulator = array flatness");
     /* central moments: a shift changes nothing */
     rga_vdf *vs = NULL;
-    CHECK(rga_vdf_create(1.4, 20.0, 800, &vs) == RGA_OK, "create");
+    CHECK(rga_vdf_create(1.4, 20.0, 800, &vs) == RG_OK, "create");
     if (vs) {
         for (int i = 0; i < N; i++) {
             rga_vdf_add(vs, X[i].y + 2.5, 1.0);
@@ -965,13 +965,13 @@ static void test_corr_pair(void)
     rg_vec3 C[2] = {rgv_make(1.0, 2.0, 3.0), rgv_make(0.5, -1.0, 2.0)};
     for (int all = 0; all <= 1; all++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(L, 3.0, 30, 2, all, &c) == RGA_OK && c, "create");
+        CHECK(rga_corr_create(L, 3.0, 30, 2, all, &c) == RG_OK && c, "create");
         if (!c) return;
         CHECK((rga_corr_cells(c) == 0) == (all == 1), "cells %d", rga_corr_cells(c));
-        CHECK(rga_corr_add(c, 2, r, C, delta) == RGA_OK, "add");
+        CHECK(rga_corr_add(c, 2, r, C, delta) == RG_OK, "add");
         rga_corr_bin b[30];
         double C2[3];
-        CHECK(rga_corr_result(c, b, C2) == RGA_OK, "result");
+        CHECK(rga_corr_result(c, b, C2) == RG_OK, "result");
         int k = 15; /* |r| in [1.5, 1.6) */
         double tot = 0.0;
         for (int q = 0; q < 30; q++) tot += b[q].pairs;
@@ -990,12 +990,12 @@ static void test_corr_pair(void)
     }
     rga_corr_destroy(NULL);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, 7.0, 30, 2, 0, &c) == RGA_ERR_PARAM,
+    CHECK(rga_corr_create(L, 7.0, 30, 2, 0, &c) == RG_ERR_PARAM,
           "r_max = L/2 refused");
-    CHECK(rga_corr_create(L, 3.0, 30, 2, 0, &c) == RGA_OK, "create");
+    CHECK(rga_corr_create(L, 3.0, 30, 2, 0, &c) == RG_OK, "create");
     rga_corr_bin b[30];
-    CHECK(rga_corr_result(c, b, NULL) == RGA_ERR_DATA, "no configuration");
-    CHECK(rga_corr_add(c, 3, r, C, delta) == RGA_ERR_PARAM, "N above capacity");
+    CHECK(rga_corr_result(c, b, NULL) == RG_ERR_DATA, "no configuration");
+    CHECK(rga_corr_add(c, 3, r, C, delta) == RG_ERR_PARAM, "N above capacity");
     rga_corr_destroy(c);
 }
 
@@ -1012,8 +1012,8 @@ static void test_corr_cells_vs_all(void)
     for (int t = 0; t < 4; t++) {
         double L = Ls[t];
         rga_corr *a = NULL, *b = NULL;
-        CHECK(rga_corr_create(L, rmax, 65, N, 0, &a) == RGA_OK, "cells");
-        CHECK(rga_corr_create(L, rmax, 65, N, 1, &b) == RGA_OK, "all pairs");
+        CHECK(rga_corr_create(L, rmax, 65, N, 0, &a) == RG_OK, "cells");
+        CHECK(rga_corr_create(L, rmax, 65, N, 1, &b) == RG_OK, "all pairs");
         if (!a || !b) return;
         CHECK(rga_corr_cells(a) == (int)floor(L / rmax) && rga_corr_cells(a) >= 4,
               "L %g: %d cells", L, rga_corr_cells(a));
@@ -1028,8 +1028,8 @@ static void test_corr_cells_vs_all(void)
             r[1] = rgv_make(nextafter(0.5 * L, 0.0), nextafter(0.5 * L, 0.0), 0.0);
             r[2] = rgv_make(-0.5 * L + L / rga_corr_cells(a), 0.5 * L - 1.0, 1.0);
             double delta = conf == 0 ? 0.0 : L * rgrng_uniform(&g);
-            CHECK(rga_corr_add(a, N, r, C, delta) == RGA_OK, "add");
-            CHECK(rga_corr_add(b, N, r, C, delta) == RGA_OK, "add");
+            CHECK(rga_corr_add(a, N, r, C, delta) == RG_OK, "add");
+            CHECK(rga_corr_add(b, N, r, C, delta) == RG_OK, "add");
         }
         rga_corr_bin ba[65], bb[65];
         rga_corr_result(a, ba, NULL);
@@ -1076,9 +1076,9 @@ static void test_corr_add2(void)
                 D[i] = rgv_add(rand_normal3(&g, 2.5), rgv_make(0.3 * r[i].y, 0, 0));
             }
             double delta = L * rgrng_uniform(&g);
-            CHECK(rga_corr_add2(a, C, b, D, N, r, delta) == RGA_OK, "add2");
-            CHECK(rga_corr_add(c, N, r, C, delta) == RGA_OK, "add C");
-            CHECK(rga_corr_add(d, N, r, D, delta) == RGA_OK, "add D");
+            CHECK(rga_corr_add2(a, C, b, D, N, r, delta) == RG_OK, "add2");
+            CHECK(rga_corr_add(c, N, r, C, delta) == RG_OK, "add C");
+            CHECK(rga_corr_add(d, N, r, D, delta) == RG_OK, "add D");
         }
         rga_corr_bin ba[40], bb[40], bc[40], bd[40];
         double a2[3], b2[3], c2[3], d2[3];
@@ -1104,7 +1104,7 @@ static void test_corr_add2(void)
     rga_corr *a = NULL, *e = NULL;
     rga_corr_create(L, rmax, 40, N, 0, &a);
     rga_corr_create(L, rmax, 41, N, 0, &e);
-    CHECK(a && e && rga_corr_add2(a, C, e, D, N, r, 0.0) == RGA_ERR_PARAM,
+    CHECK(a && e && rga_corr_add2(a, C, e, D, N, r, 0.0) == RG_ERR_PARAM,
           "another bin count accepted");
     rga_corr_destroy(a);
     rga_corr_destroy(e);
@@ -1120,8 +1120,8 @@ static void test_corr_ideal(void)
     const double L = 40.0, rmax = 6.0, sig = 1.2;
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *C = malloc((size_t)N * sizeof *C);
     rga_corr *c = NULL, *c2 = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RGA_OK, "create");
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c2) == RGA_OK, "create");
+    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK, "create");
+    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c2) == RG_OK, "create");
     if (!r || !C || !c || !c2) return;
     CHECK(rga_corr_cells(c) == 6, "cells %d", rga_corr_cells(c));
     for (int conf = 0; conf < nconf; conf++) {
@@ -1129,12 +1129,12 @@ static void test_corr_ideal(void)
             r[i] = rand_box(&g, L);
             C[i] = rand_normal3(&g, sig);
         }
-        CHECK(rga_corr_add(conf < 5 ? c : c2, N, r, C, 13.7 + conf) == RGA_OK, "add");
+        CHECK(rga_corr_add(conf < 5 ? c : c2, N, r, C, 13.7 + conf) == RG_OK, "add");
     }
-    CHECK(rga_corr_merge(c, c2) == RGA_OK, "merge");
+    CHECK(rga_corr_merge(c, c2) == RG_OK, "merge");
     rga_corr_bin b[30];
     double C2[3];
-    CHECK(rga_corr_result(c, b, C2) == RGA_OK, "result");
+    CHECK(rga_corr_result(c, b, C2) == RG_OK, "result");
     int badg = 0, badG = 0;
     double chi = 0.0;
     for (int k = 0; k < nbin; k++) {
@@ -1187,7 +1187,7 @@ static void test_corr_lattice_sc(void)
         for (int t = 0; t < 3; t++) {
             double delta = t == 0 ? 0.0 : t == 1 ? 2.0 * a : 0.5 * a;
             rga_corr *c = NULL;
-            CHECK(rga_corr_create(L, rmax, nbin, N, all, &c) == RGA_OK && c,
+            CHECK(rga_corr_create(L, rmax, nbin, N, all, &c) == RG_OK && c,
                   "create");
             if (!c) return;
             CHECK(all || rga_corr_cells(c) == 4, "4 cells");
@@ -1234,7 +1234,7 @@ static void test_corr_lattice_fcc(void)
                                       -0.5 * L + (y + basis[q][1] + 0.25) * a,
                                       -0.5 * L + (z + basis[q][2] + 0.25) * a);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RGA_OK && c, "create");
+    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
     CHECK(rga_corr_cells(c) == 0, "all pairs for L < 3 r_max");
     rga_corr_add(c, N, r, NULL, 0.0);

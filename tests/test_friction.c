@@ -378,10 +378,10 @@ static void t_v1_checkpoint(void)
     rg_run *old = NULL, *fresh = NULL;
     rgck_meta meta;
     char err[512];
-    rgck_status cs = rgck_read("tests/regress/checkpoint-v1-warmup.rgck", &old,
+    rg_status cs = rgck_read("tests/regress/checkpoint-v1-warmup.rgck", &old,
                                &meta, err, sizeof err);
-    CHECK(cs == RGCK_OK, "read: %s", err);
-    if (cs != RGCK_OK) return;
+    CHECK(cs == RG_OK, "read: %s", err);
+    if (cs != RG_OK) return;
     const rg_run_config *c = rgrun_config(old);
     CHECK(c->p.mu == HUGE_VAL, "mu %g", c->p.mu);
     CHECK(rgs_sliding(rgrun_sim(old)) == 0, "sliding %llu",

@@ -3,7 +3,6 @@
  * the run command's own parser and checks handed to the library as hooks
  * (also used by `roughgas paper`).
  */
-#define _GNU_SOURCE /* sched_getaffinity, CPU_COUNT */
 
 #include "cli_sweep.h"
 
@@ -26,18 +25,7 @@
 
 #define MAX_TABLE ((size_t)64 << 20) /* bytes of a table file */
 
-int cli_sweep_default_jobs(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-#ifdef CPU_COUNT
-    cpu_set_t set;
-    if (sched_getaffinity(0, sizeof set, &set) == 0) {
-        long a = CPU_COUNT(&set);
-        if (a > 0 && (n < 1 || a < n)) n = a;
-    }
-#endif
-    return n < 1 ? 1 : n > 4096 ? 4096 : (int)n;
-}
+int cli_sweep_default_jobs(void) { return cli_cores(); }
 
 /* ------------------------------------------------------------------ */
 /* the hooks: points checked by the run command's parser               */
@@ -101,10 +89,9 @@ static rg_status hook_parse(void *ctx, int argc, char **argv, int *N,
                             char *err, size_t len)
 {
     cli_run_opts *o = ctx;
-    (void)len;
     err[0] = '\0';
-    /* the parser says why itself */
-    if (cli_run_parse(argc, argv, o) != 0) return RG_ERR_PARAM;
+    rg_status st = cli_opts_parse_point(argc, argv, o, err, len);
+    if (st != RG_OK) return st;
     *N = o->c.p.N;
     return RG_OK;
 }
@@ -141,7 +128,10 @@ static int hook_agrees(void *ctx, int argc, char **argv,
     cli_run_opts *o = ctx;
     /* the point parsed before (the checks); quietly skip the comparison
      * should it not now */
-    if (cli_run_parse(argc, argv, o) != 0) return 1;
+    char err[8800];
+    if (cli_opts_parse_point(argc, argv, o, err, sizeof err) != RG_OK ||
+        o->help)
+        return 1;
     return summary_agrees(js, o, why, len);
 }
 

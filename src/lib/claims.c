@@ -437,7 +437,7 @@ static int m_abfit(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     snprintf(row->paper, sizeof row->paper, cl->paper, cA->test.ref,
              cB->test.ref);
     rga_abfit f;
-    if (rga_ab_fit(c->ne, ev, al, er, &f) != RGA_OK) {
+    if (rga_ab_fit(c->ne, ev, al, er, &f) != RG_OK) {
         snprintf(row->ours, sizeof row->ours, "too few points with α < 2 to fit");
         snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
         return 0;

@@ -15,11 +15,12 @@
 
 #include "durable.h"
 
-int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                     char *err, size_t len)
 {
     rgd_file a;
-    if (rgd_open(&a, dir, name, err, len) != 0) return -1;
+    rg_status st = rgd_open(&a, dir, name, err, len);
+    if (st != RG_OK) return st;
     double L = x->L;
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,
@@ -41,13 +42,13 @@ int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
     return rgd_commit(&a, err, len);
 }
 
-int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                        char *err, size_t len)
 {
     int n = snprintf(path, plen, "%s/%s", dir, RGXW_SNAPSHOTS);
     if (n < 0 || (size_t)n >= plen) {
         snprintf(err, len, "output path too long: %s/%s", dir, RGXW_SNAPSHOTS);
-        return -1;
+        return RG_ERR_IO;
     }
     struct stat sb;
     if (mkdir(path, 0777) != 0 &&
@@ -55,21 +56,24 @@ int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
         snprintf(err, len, "cannot create the snapshot directory %s: %s",
                  path, errno == EEXIST ? "it exists and is not a directory"
                                        : strerror(errno));
-        return -1;
+        return RG_ERR_IO;
     }
-    if (!clear) return 0;
     DIR *d = opendir(path);
     if (!d) {
         snprintf(err, len, "cannot read %s: %s", path, strerror(errno));
-        return -1;
+        return RG_ERR_IO;
     }
     struct dirent *e;
     int bad = 0;
     while (!bad && (e = readdir(d)) != NULL) {
         size_t k = strlen(e->d_name);
-        if (strncmp(e->d_name, "snap-", 5) != 0 || k < 9 ||
-            strcmp(e->d_name + k - 4, ".xyz") != 0)
-            continue;
+        /* a snapshot (clear), or the temporary file of a writer that was
+           killed (durable.h names them .snap-*.tmp) */
+        int snap = clear && strncmp(e->d_name, "snap-", 5) == 0 && k >= 9 &&
+                   strcmp(e->d_name + k - 4, ".xyz") == 0;
+        int stale = strncmp(e->d_name, ".snap-", 6) == 0 && k >= 10 &&
+                    strcmp(e->d_name + k - 4, ".tmp") == 0;
+        if (!snap && !stale) continue;
         char f[4400];
         snprintf(f, sizeof f, "%s/%s", path, e->d_name);
         if (unlink(f) != 0 && errno != ENOENT) {
@@ -79,5 +83,5 @@ int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
         }
     }
     closedir(d);
-    return bad ? -1 : 0;
+    return bad ? RG_ERR_IO : RG_OK;
 }

@@ -10,6 +10,7 @@
 
 #include <stddef.h>
 
+#include "status.h"
 #include "vec.h"
 
 /* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
@@ -20,15 +21,17 @@ typedef struct {
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
     double mu; /* friction coefficient, written (mu=) only when finite */
 } rgxw_frame;
-int rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
-                    char *err, size_t len);
+rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
+                               char *err, size_t len);
 
 /* Saved configurations of a run: RGXW_SNAPSHOTS/snap-NNNNNN.xyz inside the
  * run directory (NNNNNN the snapshot's number, from 0). rgxw_snapshot_dir
- * creates dir/RGXW_SNAPSHOTS (its path in path) and, with clear, removes
- * the snap-*.xyz an earlier run left there. */
+ * creates dir/RGXW_SNAPSHOTS (its path in path), removes the temporary
+ * .snap-*.tmp a killed writer left there (the caller holds the run
+ * directory's lock: no other writer is at work) and, with clear, the
+ * snap-*.xyz an earlier run left there. */
 #define RGXW_SNAPSHOTS "snapshots"
-int rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
-                       char *err, size_t len);
+rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
+                                  char *err, size_t len);
 
 #endif
