@@ -103,8 +103,9 @@ bad=$(awk -F '\t' '
     NR == 1 {
         for (c = 1; c <= NF; c++) col[$c] = c
         if ($1 != "point" || $2 != "N" || $3 != "phi" || $4 != "e" ||
-            $5 != "beta" || $6 != "kappa" || $7 != "shear" || $8 != "seed")
-            print "header " $1 " " $2 " " $3 " " $4 " " $5 " " $6 " " $7 " " $8
+            $5 != "beta" || $6 != "mu" || $7 != "kappa" || $8 != "shear" ||
+            $9 != "seed")
+            print "header " $1 " " $2 " " $3 " " $4 " " $5 " " $6 " " $7 " " $8 " " $9
         if (!("T" in col) || !("steady" in col) || !("state" in col))
             print "no T, steady or state column"
         next
@@ -116,6 +117,7 @@ bad=$(awk -F '\t' '
         if ($(col["N"]) != 200) print $1 ": N " $(col["N"])
         if ($(col["e"]) + 0 != e + 0) print $1 ": e " $(col["e"])
         if ($(col["beta"]) + 0 != b + 0) print $1 ": beta " $(col["beta"])
+        if ($(col["mu"]) != "inf") print $1 ": mu " $(col["mu"])
         s = $(col["steady"])
         if (s != "true" && s != "false") print $1 ": steady " s
     }' "$T/table.tsv" | head -n 3 | tr '\n' ' ')
