@@ -3,7 +3,11 @@
 #   make run        install missing Debian packages, build, reproduce the
 #                   paper on defaults (roughgas paper --quick)
 #   make test       every test (unit, engine, physics, CLI; unit tests also
-#                   under AddressSanitizer + UBSan); ends "N passed, N failed"
+#                   under AddressSanitizer + UBSan), in parallel on the
+#                   cores (JOBS=n to choose); ends "N passed, N failed,
+#                   N skipped" (tests/run.sh)
+#   make check-long the long statistical tests (tight tolerances: equation
+#                   of state, Enskog rate, Haff, equipartition, ...)
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
@@ -44,7 +48,7 @@ ifeq ($(DEBUG),1)
 CFLAGS  += -O0 -DRG_CHECK_EVERY=4096
 endif
 
-.PHONY: all run test bench deps clean check-format
+.PHONY: all run test check-long bench deps clean check-format
 all: $(B)/roughgas
 
 $(B)/%.o: src/lib/%.c $(HDR) Makefile | $(B)
@@ -74,8 +78,14 @@ deps:
 run: deps $(B)/roughgas
 	$(B)/roughgas paper --quick
 
+# test binaries with a table of long cases (run with --long)
+LONG     = test_physics test_analysis
+
 test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
-	@sh tests/run.sh "$(TESTS)" "$(UNIT)"
+	@sh tests/run.sh test "$(TESTS)" "$(UNIT)"
+
+check-long: deps $(B)/roughgas $(addprefix $(B)/,$(LONG))
+	@sh tests/run.sh long "$(LONG)"
 
 bench: $(B)/roughgas
 	$(B)/roughgas bench

@@ -2,9 +2,14 @@
  * harness.h - the smallest test harness that can fail.
  *
  * A test is a function void t(void); CHECK records a failure with file, line
- * and a message but lets the test go on. rgt_main runs the listed tests (or
- * only those named on the command line) and ends with the line
- * "N passed, N failed", returning non-zero when anything failed.
+ * and a message but lets the test go on; SKIP(...) ends the test as skipped
+ * with a reason (a test that could not run is neither a pass nor hidden).
+ * rgt_main runs the listed tests (or only those named on the command line)
+ * and ends with the line "N passed, N failed, N skipped", returning non-zero
+ * when anything failed. rgt_main_long has a second table of long
+ * statistical tests, run by `--long` (make check-long) instead of the
+ * first; `--all` runs both. Each skipped test prints "skip NAME: why" on
+ * stdout, which tests/run.sh checks against tests/allowed-skips under CI.
  */
 #ifndef RG_HARNESS_H
 #define RG_HARNESS_H
@@ -19,6 +24,8 @@ typedef struct {
 } rgt_case;
 
 static int rgt_failures_in_case;
+static int rgt_skipped_in_case;
+static const char *rgt_case_name = "";
 
 #define CHECK(cond, ...)                                                     \
     do {                                                                     \
@@ -38,31 +45,68 @@ static int rgt_failures_in_case;
               (what), rgt_a_, rgt_b_, rgt_t_);                               \
     } while (0)
 
+/* End the current test (a void function) as skipped, with the reason. */
+#define SKIP(...)                                                            \
+    do {                                                                     \
+        rgt_skipped_in_case = 1;                                             \
+        printf("skip %s: ", rgt_case_name);                                  \
+        printf(__VA_ARGS__);                                                 \
+        putchar('\n');                                                       \
+        return;                                                              \
+    } while (0)
+
+static inline void rgt_run_case(const rgt_case *c, int *passed, int *failed,
+                                int *skipped)
+{
+    rgt_failures_in_case = 0;
+    rgt_skipped_in_case = 0;
+    rgt_case_name = c->name;
+    fprintf(stderr, "%s ...\n", c->name);
+    fflush(stderr);
+    c->fn();
+    if (rgt_failures_in_case != 0) {
+        (*failed)++;
+        printf("FAIL %s\n", c->name);
+    } else if (rgt_skipped_in_case) {
+        (*skipped)++;
+    } else {
+        (*passed)++;
+        printf("ok   %s\n", c->name);
+    }
+    fflush(stdout);
+}
+
+static inline int rgt_main_long(int argc, char **argv, const rgt_case *cases,
+                                int ncase, const rgt_case *longc, int nlong)
+{
+    int passed = 0, failed = 0, skipped = 0, quick = 1, slow = 0, named = 0;
+    for (int a = 1; a < argc; a++) {
+        if (strcmp(argv[a], "--long") == 0) quick = 0, slow = 1;
+        else if (strcmp(argv[a], "--all") == 0) quick = 1, slow = 1;
+        else named = 1;
+    }
+    for (int tab = 0; tab < 2; tab++) {
+        const rgt_case *cs = tab == 0 ? cases : longc;
+        int n = tab == 0 ? ncase : nlong;
+        if (!named && !(tab == 0 ? quick : slow)) continue;
+        for (int k = 0; k < n; k++) {
+            if (named) {
+                int wanted = 0;
+                for (int a = 1; a < argc; a++)
+                    if (strcmp(argv[a], cs[k].name) == 0) wanted = 1;
+                if (!wanted) continue;
+            }
+            rgt_run_case(&cs[k], &passed, &failed, &skipped);
+        }
+    }
+    printf("%d passed, %d failed, %d skipped\n", passed, failed, skipped);
+    return failed != 0;
+}
+
 static inline int rgt_main(int argc, char **argv, const rgt_case *cases,
                            int ncase)
 {
-    int passed = 0, failed = 0;
-    for (int k = 0; k < ncase; k++) {
-        if (argc > 1) {
-            int wanted = 0;
-            for (int a = 1; a < argc; a++)
-                if (strcmp(argv[a], cases[k].name) == 0) wanted = 1;
-            if (!wanted) continue;
-        }
-        rgt_failures_in_case = 0;
-        fprintf(stderr, "%s ...\n", cases[k].name);
-        cases[k].fn();
-        if (rgt_failures_in_case == 0) {
-            passed++;
-            printf("ok   %s\n", cases[k].name);
-        } else {
-            failed++;
-            printf("FAIL %s\n", cases[k].name);
-        }
-        fflush(stdout);
-    }
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed != 0;
+    return rgt_main_long(argc, argv, cases, ncase, NULL, 0);
 }
 
 #endif

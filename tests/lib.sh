@@ -2,7 +2,9 @@
 # temporary directory, and the counting of checks.
 #   usage (in a script, with the binary as $1): . "$(dirname "$0")/lib.sh"
 # Defines BIN (absolute), ok/fail/skip/report, make_tmp NAME (sets T) and
-# finish, which prints the closing "N passed, N failed" and sets the status.
+# finish, which prints the closing "N passed, N failed, N skipped" and sets
+# the status. A skip is counted and shown; under CI tests/run.sh fails on
+# one that tests/allowed-skips does not list.
 # shellcheck shell=sh disable=SC2034
 
 BIN=${1:-build/roughgas}
@@ -14,7 +16,7 @@ esac
 # setup_fail WHY: the script cannot run at all
 setup_fail() {
     echo "FAIL setup: $1"
-    echo "0 passed, 1 failed"
+    echo "0 passed, 1 failed, 0 skipped"
     exit 1
 }
 [ -x "$BIN" ] || setup_fail "$BIN is not an executable"
@@ -27,6 +29,7 @@ make_tmp() {
 
 passed=0
 failed=0
+skipped=0
 ok() {
     passed=$((passed + 1))
     printf 'ok   %s\n' "$1"
@@ -36,6 +39,7 @@ fail() {
     printf 'FAIL %s: %s\n' "$1" "$2"
 }
 skip() {
+    skipped=$((skipped + 1))
     printf 'skip %s: %s\n' "$1" "$2"
 }
 # report NAME WHY [CONTEXT]: ok if WHY is empty, else FAIL with WHY and
@@ -61,6 +65,6 @@ errtext() {
 }
 
 finish() {
-    echo "$passed passed, $failed failed"
+    echo "$passed passed, $failed failed, $skipped skipped"
     [ "$failed" -eq 0 ]
 }

@@ -1,0 +1,304 @@
+/*
+ * test_golden.c - golden event streams: the engine's "same bits" claims,
+ * checked by the suite itself.
+ *
+ * tests/golden/events.tsv lists six small systems (dilute and dense,
+ * sheared and not, with and without the TC model) and, for each, 64-bit
+ * FNV-1a hashes of its event stream: every event's kind, time, particles and
+ * (collisions) image, contact vector, impulse, n.g and energy change, bit for
+ * bit, taken after each quarter of the events; the last hash also covers
+ * the final positions, velocities, spins, clock and shear offset. Each
+ * system is run with both pair-test kernels (rgs_set_simd 0 and 1), which
+ * must give the same bits. The hashes were computed by the engine of commit
+ * dd020e8 (the reference); a change of the stream on purpose means a new
+ * table:
+ *   build/test_golden --print > tests/golden/events.tsv
+ * (and saying so in the commit). A failure names the system, the kernel and
+ * the quarter of the stream in which it parted from the table.
+ */
+#include <inttypes.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "sim.h"
+
+#define NQ 4 /* hashes per stream: after each quarter */
+
+typedef struct {
+    char name[64];
+    rg_params p;
+    long events;
+    uint64_t h[NQ];
+} golden;
+
+/* FNV-1a over the bytes of 64-bit words, least significant first, so the
+ * table is the same on any byte order. */
+static void fnv_u64(uint64_t *h, uint64_t x)
+{
+    for (int k = 0; k < 8; k++) {
+        *h ^= (x >> (8 * k)) & 0xffu;
+        *h *= 0x100000001b3ULL;
+    }
+}
+
+static void fnv_f64(uint64_t *h, double x)
+{
+    uint64_t u;
+    memcpy(&u, &x, sizeof u);
+    fnv_u64(h, u);
+}
+
+static void fnv_vec(uint64_t *h, rg_vec3 v)
+{
+    fnv_f64(h, v.x);
+    fnv_f64(h, v.y);
+    fnv_f64(h, v.z);
+}
+
+/* Runs g's system with the given kernel; fills h[NQ]. Returns the kernel in
+ * use, or -1 when the system could not be made or stopped early. */
+static int stream_hash(const golden *g, int kernel, uint64_t h[NQ])
+{
+    char err[256] = "";
+    rg_sim *s = NULL;
+    rg_status st = rgs_create(&g->p, &s, err, sizeof err);
+    CHECK(st == RG_OK, "%s: rgs_create: %s", g->name, err);
+    if (st != RG_OK) return -1;
+    int used = rgs_set_simd(s, kernel);
+    uint64_t x = 0xcbf29ce484222325ULL;
+    int ok = 1, qdone = 0;
+    for (long k = 0; k < g->events && ok; k++) {
+        rg_event ev;
+        if (rgs_step(s, &ev) != RG_OK) {
+            CHECK(0, "%s: stopped at event %ld: %s", g->name, k, rgs_error(s));
+            ok = 0;
+            break;
+        }
+        fnv_u64(&x, (uint64_t)ev.kind);
+        fnv_f64(&x, ev.t);
+        fnv_u64(&x, (uint64_t)(int64_t)ev.i);
+        fnv_u64(&x, (uint64_t)(int64_t)ev.j);
+        if (ev.kind == RG_EV_COLLISION) {
+            fnv_u64(&x, (uint64_t)(int64_t)ev.image);
+            fnv_vec(&x, ev.rij);
+            fnv_vec(&x, ev.impulse);
+            fnv_f64(&x, ev.gn);
+            fnv_f64(&x, ev.dE);
+        }
+        if (qdone < NQ - 1 && (k + 1) * NQ >= (qdone + 1) * g->events)
+            h[qdone++] = x; /* a quarter of the stream done */
+    }
+    if (ok) {
+        int N = g->p.N;
+        rg_vec3 *r = malloc((size_t)N * sizeof *r);
+        rg_vec3 *v = malloc((size_t)N * sizeof *v);
+        rg_vec3 *w = malloc((size_t)N * sizeof *w);
+        if (r && v && w) {
+            rgs_state(s, r, v, w);
+            for (int i = 0; i < N; i++) {
+                fnv_vec(&x, r[i]);
+                fnv_vec(&x, v[i]);
+                fnv_vec(&x, w[i]);
+            }
+        }
+        free(r);
+        free(v);
+        free(w);
+        fnv_f64(&x, rgs_time(s));
+        fnv_f64(&x, rgs_shear_offset(s));
+        fnv_u64(&x, rgs_collisions(s));
+        h[NQ - 1] = x;
+    }
+    rgs_destroy(s);
+    return ok ? used : -1;
+}
+
+/* ------------------------------------------------------------------ */
+/* The table                                                           */
+
+static const char *table_path(void)
+{
+    static char path[4096];
+    const char *env = getenv("RG_GOLDEN_EVENTS");
+    if (env && *env) return env;
+    /* beside this source file: tests/golden/events.tsv from the top */
+    const char *f = __FILE__, *slash = strrchr(f, '/');
+    int dir = slash ? (int)(slash - f + 1) : 0;
+    snprintf(path, sizeof path, "%.*sgolden/events.tsv", dir, f);
+    return path;
+}
+
+#define MAXG 16
+static golden table[MAXG];
+static int ntable = -1; /* -1: not read yet */
+
+static int read_table(void)
+{
+    if (ntable >= 0) return ntable;
+    ntable = 0;
+    const char *path = table_path();
+    FILE *f = fopen(path, "r");
+    CHECK(f != NULL, "cannot open %s (run from the top of the tree, or set "
+          "RG_GOLDEN_EVENTS)", path);
+    if (!f) return 0;
+    char line[1024];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        if (line[0] == '#' || line[0] == '\n') continue;
+        golden g;
+        memset(&g, 0, sizeof g);
+        rgs_params_default(&g.p);
+        unsigned long long seed;
+        char hs[NQ][24];
+        int got = sscanf(line,
+                         "%63s %d %lf %lf %lf %lf %lf %lf %llu %ld %23s %23s "
+                         "%23s %23s",
+                         g.name, &g.p.N, &g.p.phi, &g.p.e, &g.p.beta,
+                         &g.p.kappa, &g.p.shear, &g.p.tc, &seed, &g.events,
+                         hs[0], hs[1], hs[2], hs[3]);
+        CHECK(got == 10 + NQ, "%s:%d: %d fields, want %d", path, lineno, got,
+              10 + NQ);
+        if (got != 10 + NQ || ntable == MAXG) continue;
+        g.p.seed = seed;
+        for (int q = 0; q < NQ; q++) g.h[q] = strtoull(hs[q], NULL, 16);
+        table[ntable++] = g;
+    }
+    fclose(f);
+    return ntable;
+}
+
+static const golden *find(const char *name)
+{
+    read_table();
+    for (int k = 0; k < ntable; k++)
+        if (strcmp(table[k].name, name) == 0) return &table[k];
+    CHECK(0, "system %s is not in %s", name, table_path());
+    return NULL;
+}
+
+/* x in the fewest digits that read back as the same double */
+static void print_num(FILE *out, double x)
+{
+    char b[40];
+    for (int prec = 6; prec <= 17; prec++) {
+        snprintf(b, sizeof b, "%.*g", prec, x);
+        if (strtod(b, NULL) == x) break;
+    }
+    fprintf(out, "\t%s", b);
+}
+
+static void print_line(FILE *out, const golden *g, const uint64_t h[NQ])
+{
+    fprintf(out, "%s\t%d", g->name, g->p.N);
+    print_num(out, g->p.phi);
+    print_num(out, g->p.e);
+    print_num(out, g->p.beta);
+    print_num(out, g->p.kappa);
+    print_num(out, g->p.shear);
+    print_num(out, g->p.tc);
+    fprintf(out, "\t%" PRIu64 "\t%ld", g->p.seed, g->events);
+    for (int q = 0; q < NQ; q++) fprintf(out, "\t%016" PRIx64, h[q]);
+    fputc('\n', out);
+}
+
+/* One system, both kernels, against the table. */
+static void check_system(const char *name)
+{
+    const golden *g = find(name);
+    if (!g) return;
+    int simd_missing = 0;
+    for (int kernel = 0; kernel <= 1; kernel++) {
+        uint64_t h[NQ] = {0, 0, 0, 0};
+        int used = stream_hash(g, kernel, h);
+        if (used < 0) return;
+        if (used != kernel) {
+            simd_missing = 1; /* this build has only the one-by-one kernel */
+            continue;
+        }
+        int q = 0;
+        while (q < NQ && h[q] == g->h[q]) q++;
+        if (q < NQ) {
+            CHECK(0,
+                  "%s, kernel %d: the event stream parted from %s in quarter "
+                  "%d (events %ld to %ld)%s; table %016" PRIx64 ", now %016"
+                  PRIx64,
+                  name, kernel, table_path(), q + 1, q * g->events / NQ,
+                  (q + 1) * g->events / NQ,
+                  q == NQ - 1 ? " (or only the final state differs)" : "",
+                  g->h[q], h[q]);
+            fprintf(stderr, "  the line this engine gives:\n  ");
+            print_line(stderr, g, h);
+        } else {
+            fprintf(stderr, "  %s kernel %d: %ld events, %016" PRIx64 "\n",
+                    name, kernel, g->events, h[NQ - 1]);
+        }
+    }
+    if (simd_missing) SKIP("%s: no SIMD pair-test kernel in this build", name);
+}
+
+/* The table covers what it claims to: six systems, dilute and dense, with
+ * and without shear, one with the TC model. */
+static void t_table(void)
+{
+    int n = read_table();
+    int dilute_still = 0, dilute_shear = 0, dense_still = 0, dense_shear = 0,
+        tc = 0;
+    for (int k = 0; k < n; k++) {
+        const rg_params *p = &table[k].p;
+        int dense = p->phi >= 0.15, sheared = p->shear > 0.0;
+        dilute_still += !dense && !sheared;
+        dilute_shear += !dense && sheared;
+        dense_still += dense && !sheared;
+        dense_shear += dense && sheared;
+        tc += p->tc > 0.0;
+        char err[256] = "";
+        CHECK(rgs_params_check(p, err, sizeof err) == RG_OK, "%s: %s",
+              table[k].name, err);
+        CHECK(table[k].events >= 4 * NQ, "%s: %ld events", table[k].name,
+              table[k].events);
+    }
+    CHECK(n == 6, "%d systems in %s, want 6", n, table_path());
+    CHECK(dilute_still && dilute_shear && dense_still && dense_shear && tc,
+          "the table lacks a kind of system: dilute %d/%d, dense %d/%d "
+          "(still/sheared), TC %d",
+          dilute_still, dilute_shear, dense_still, dense_shear, tc);
+}
+
+static void t_dilute(void) { check_system("dilute"); }
+static void t_dilute_shear(void) { check_system("dilute_shear"); }
+static void t_dense(void) { check_system("dense"); }
+static void t_dense_shear(void) { check_system("dense_shear"); }
+static void t_packed_shear(void) { check_system("packed_shear"); }
+static void t_tc_cooling(void) { check_system("tc_cooling"); }
+
+static const rgt_case cases[] = {
+    {"table", t_table},
+    {"dilute", t_dilute},
+    {"dilute_shear", t_dilute_shear},
+    {"dense", t_dense},
+    {"dense_shear", t_dense_shear},
+    {"packed_shear", t_packed_shear},
+    {"tc_cooling", t_tc_cooling},
+};
+
+int main(int argc, char **argv)
+{
+    if (argc > 1 && strcmp(argv[1], "--print") == 0) {
+        /* the table of this engine (kernel 0), same systems */
+        int n = read_table();
+        printf("# golden event streams (tests/test_golden.c): name N phi e "
+               "beta kappa shear tc seed events, then FNV-1a hashes after "
+               "each quarter\n");
+        for (int k = 0; k < n; k++) {
+            uint64_t h[NQ] = {0, 0, 0, 0};
+            if (stream_hash(&table[k], 0, h) < 0) return 1;
+            print_line(stdout, &table[k], h);
+        }
+        return rgt_failures_in_case != 0;
+    }
+    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
