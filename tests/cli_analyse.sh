@@ -183,8 +183,17 @@ done
 sleep 0.4
 kill -KILL "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
+krc=$?
 before=$(ls "$T/kill/snapshots" 2>/dev/null | grep -c '^snap-')
 after_ref=$(ls "$T/ref/snapshots" | grep -c '^snap-')
+# the kill happened: status 128 + 9, a checkpoint to resume from, the run
+# unfinished (no final.xyz, fewer snapshots than the whole run's)
+why=
+[ "$krc" -eq 137 ] || why="status $krc after SIGKILL, want 137 (did the run end first?); "
+[ -f "$T/kill/.checkpoint" ] || why="${why}no checkpoint; "
+[ ! -e "$T/kill/final.xyz" ] || why="${why}final.xyz written before the kill; "
+[ "$before" -lt "$after_ref" ] || why="${why}all $before snapshots written before the kill; "
+report "SIGKILL stopped the run midway ($before of $after_ref snapshots)" "$why"
 rg run --resume "$T/kill" --quiet
 why=
 [ "$rc" -eq 0 ] || why="resume: exit status $rc; stderr: $(errtext); "

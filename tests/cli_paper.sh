@@ -86,9 +86,12 @@ report "a missing run is redone" \
 
 # --- report again -------------------------------------------------------
 cp "$P/report.md" "$T/report.before"
+cp "$P/report.html" "$T/report.html.before"
 rg report "$P"
 report "roughgas report DIR" \
     "$([ "$rc" -eq 0 ] && grep -q 'Claims of the paper' "$P/report.md" || echo "exit $rc")"
+report "roughgas report writes the same bytes again (report.md, report.html)" \
+    "$(cmp "$T/report.before" "$P/report.md" 2>&1; cmp "$T/report.html.before" "$P/report.html" 2>&1)"
 
 # --- gnuplot missing: refused up front, earlier figures kept ---------------
 cp "$P/figures/fig4.png" "$T/fig4.before"

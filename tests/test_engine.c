@@ -537,6 +537,15 @@ static void stepwise_opt(const rg_params *p, int ncoll, int rebase_every,
     fprintf(stderr, "    %d collisions (%d across the y boundary, %d ties) "
             "in %llu events\n",
             ndone, nacross, ties, (unsigned long long)nevents);
+    /* the comparison covered pairs across the y boundary (with shear: the
+     * moving, shifted Lees-Edwards image), each checked above like any
+     * other. A collision with normal n has its partner across when the
+     * centre lies within |n_y| d of the boundary: a fraction <|n_y|> d / L
+     * = 1 / (2L); half of that is a bound some 4 standard errors below */
+    CHECK(bad || nacross >= ndone / (int)(4.0 * ref.L),
+          "only %d of %d collisions across the y boundary (L %.3g)", nacross,
+          ndone, ref.L);
+    CHECK(bad || nacross > 0, "no collision across the y boundary");
     free(r);
     free(v);
     free(w);
@@ -776,6 +785,14 @@ static void t_simd_same_bits(void)
         {0.52, 0.95, 0.3, 2.0, 2048}, {0.02, 0.9, 0.0, 1.0, 1000},
         {0.2, 0.7, 0.5, 0.0, 300}, {0.45, 1.0, -1.0, 0.0, 4000},
         {0.3, 0.9, 0.0, 1.0, 4000}};
+#ifdef RG_CHECK_EVERY
+    /* the sanitizer build (which also runs rgs_check every 997 events):
+     * a tenth of the events; test_golden compares longer streams too */
+    const long nev = 10000;
+#else
+    const long nev = 100000;
+#endif
+    int simd_missing = 0;
     for (size_t k = 0; k < sizeof sys / sizeof sys[0]; k++) {
         rg_params p = mkparams((int)sys[k][4], sys[k][0], sys[k][1],
                                sys[k][2], 0.4, sys[k][3], 11);
@@ -790,9 +807,18 @@ static void t_simd_same_bits(void)
         }
         CHECK(rgs_set_simd(a, 0) == 0, "kernel 0 refused");
         int simd = rgs_set_simd(b, 1);
+        CHECK(rgs_simd(a) == 0, "system %zu: kernel %d in use, not 0", k,
+              rgs_simd(a));
+#ifdef __SSE2__
+        /* this build has the SSE2 kernel: the comparison must use it */
+        CHECK(simd == 1 && rgs_simd(b) == 1,
+              "system %zu: the SIMD kernel was not taken (%d)", k, simd);
+#else
+        simd_missing = 1;
+#endif
         int differ = 0;
         long n = 0;
-        for (; n < 100000 && !differ; n++) {
+        for (; n < nev && !differ; n++) {
             rg_event ea, eb;
             if (rgs_step(a, &ea) != RG_OK || rgs_step(b, &eb) != RG_OK) break;
             differ = ea.kind != eb.kind || ea.i != eb.i || ea.j != eb.j ||
@@ -800,11 +826,12 @@ static void t_simd_same_bits(void)
                      (ea.kind == RG_EV_COLLISION &&
                       memcmp(&ea.impulse, &eb.impulse, sizeof ea.impulse));
         }
-        CHECK(n == 100000 && !differ,
+        CHECK(n == nev && !differ,
               "system %zu (kernel %d): streams part at event %ld", k, simd, n);
         rgs_destroy(a);
         rgs_destroy(b);
     }
+    if (simd_missing) SKIP("no SIMD pair-test kernel in this build");
 }
 
 /* A sheared state taken at some time, with its shear offset, continues as
@@ -1009,6 +1036,89 @@ static void t_energy_balance(void)
     CHECK(rgs_check(s, msg, sizeof msg) == 0, "rgs_check: %s", msg);
     free(v);
     free(w);
+    rgs_destroy(s);
+}
+
+/* The TC model (sim.h, Luding & McNamara 1998): a collision within tc of
+ * either partner's previous one is elastic and frictionless. The test tells
+ * such collisions from the event times alone (its own record of each
+ * particle's last collision) and checks, from the states before and after
+ * each event: the pair's energy is unchanged and its spins are untouched,
+ * bit for bit; every other collision loses energy, as much as its record
+ * says; both kinds happen often, and each is counted as a collision. */
+static void t_tc_model(void)
+{
+    rg_params p = mkparams(300, 0.25, 0.8, 0.5, 0.4, 0.0, 91);
+    p.tc = 0.02;
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    const int N = p.N;
+    size_t bytes = (size_t)N * sizeof(rg_vec3);
+    rg_vec3 *v0 = malloc(bytes), *w0 = malloc(bytes), *v1 = malloc(bytes),
+            *w1 = malloc(bytes);
+    double *last = malloc((size_t)N * sizeof *last);
+    for (int i = 0; i < N; i++) last[i] = -HUGE_VAL;
+    rgs_state(s, NULL, v0, w0);
+    long ntc = 0, nother = 0, ncoll = 0, bad = 0;
+    double worst_tc = 0.0, worst_de = 0.0;
+    while (ncoll < 3000 && !bad) {
+        rg_event ev;
+        if (rgs_step(s, &ev) != RG_OK) {
+            CHECK(0, "rgs_step stopped: %s", rgs_error(s));
+            break;
+        }
+        if (ev.kind != RG_EV_COLLISION) continue;
+        ncoll++;
+        rgs_state(s, NULL, v1, w1);
+        const int i = ev.i, j = ev.j;
+        int tc = ev.t - last[i] < p.tc || ev.t - last[j] < p.tc;
+        last[i] = last[j] = ev.t;
+        double e0 = 0.5 * (rgv_norm2(v0[i]) + rgv_norm2(v0[j])) +
+                    0.125 * p.kappa * (rgv_norm2(w0[i]) + rgv_norm2(w0[j]));
+        double e1 = 0.5 * (rgv_norm2(v1[i]) + rgv_norm2(v1[j])) +
+                    0.125 * p.kappa * (rgv_norm2(w1[i]) + rgv_norm2(w1[j]));
+        if (tc) {
+            ntc++;
+            worst_tc = fmax(worst_tc, fabs(e1 - e0) / e0);
+            if (memcmp(&w0[i], &w1[i], sizeof w0[i]) != 0 ||
+                memcmp(&w0[j], &w1[j], sizeof w0[j]) != 0) {
+                CHECK(0, "collision %ld of %d and %d at %.17g (inside tc): "
+                      "spins changed", ncoll, i, j, ev.t);
+                bad = 1;
+            }
+            if (fabs(e1 - e0) > 1e-12 * e0) {
+                CHECK(0, "collision %ld inside tc: pair energy %.17g -> %.17g",
+                      ncoll, e0, e1);
+                bad = 1;
+            }
+        } else {
+            nother++;
+            worst_de = fmax(worst_de, fabs((e1 - e0) - ev.dE) / e0);
+            if (!(e1 < e0) || fabs((e1 - e0) - ev.dE) > 1e-10 * e0) {
+                CHECK(0, "collision %ld outside tc: pair energy %.17g -> "
+                      "%.17g, record dE %.17g", ncoll, e0, e1, ev.dE);
+                bad = 1;
+            }
+        }
+        memcpy(v0, v1, bytes);
+        memcpy(w0, w1, bytes);
+    }
+    fprintf(stderr, "  tc %g: %ld collisions inside tc (worst |dE|/E %.2g), "
+            "%ld outside (worst |dE - record| / E %.2g)\n",
+            p.tc, ntc, worst_tc, nother, worst_de);
+    CHECK(ntc >= ncoll / 20 && nother >= ncoll / 20,
+          "%ld of %ld collisions inside tc: the test wants both kinds", ntc,
+          ncoll);
+    CHECK(rgs_collisions(s) == (uint64_t)ncoll,
+          "rgs_collisions %llu, collision events %ld",
+          (unsigned long long)rgs_collisions(s), ncoll);
+    char msg[256] = "";
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "rgs_check: %s", msg);
+    free(v0);
+    free(w0);
+    free(v1);
+    free(w1);
+    free(last);
     rgs_destroy(s);
 }
 
@@ -1416,6 +1526,7 @@ static const rgt_case cases[] = {
     {"create_at_offset", t_create_at_offset},
     {"conservation_elastic", t_conservation_elastic},
     {"energy_balance", t_energy_balance},
+    {"tc_model", t_tc_model},
     {"check_dense", t_check_dense},
     {"check_dilute", t_check_dilute},
     {"small_N_auto_cell", t_small_N_auto_cell},
