@@ -57,10 +57,52 @@ static void ideal_gas(void)
     rgco *o = observer(N, L, nconf, 16);
     if (!o) return;
     rg_vec3 *r = malloc(3 * (size_t)N * sizeof *r), *v = r + N, *w = r + 2 * N;
+    /* the cell temperature of each draw, computed here from physics.md's
+     * definition (C = c - <c> of the particle's cell among 10^3, cells of
+     * at least two particles), and its expectation given the draw's cell
+     * counts: (1 - 1/k) (sx^2 + sy^2 + sz^2 + shear^2 h^2 / 12) / 3 */
+    const int nc = 10;
+    const double h = L / nc, S2 = 3.1 * 3.1 + 2 * 2.3 * 2.3;
+    int *cell = malloc((size_t)N * sizeof *cell);
+    int *cnt = malloc((size_t)(nc * nc * nc) * sizeof *cnt);
+    rg_vec3 *mv = malloc((size_t)(nc * nc * nc) * sizeof *mv);
+    double T_here = 0.0, T_expect = 0.0;
+    long n_used = 0;
     for (int k = 0; k < nconf; k++) {
         draw_gas(&g, N, L, shear, rgv_make(3.1, 2.3, 2.3), 5.0, r, v, w);
         CHECK(rgco_add(o, r, v, w, 17.3, k, err, sizeof err) == 0, "%s", err);
+        for (int c = 0; c < nc * nc * nc; c++) {
+            cnt[c] = 0;
+            mv[c] = rgv_make(0, 0, 0);
+        }
+        for (int i = 0; i < N; i++) {
+            int ix = (int)floor((r[i].x + 0.5 * L) / h),
+                iy = (int)floor((r[i].y + 0.5 * L) / h),
+                iz = (int)floor((r[i].z + 0.5 * L) / h);
+            ix = ix < 0 ? 0 : ix >= nc ? nc - 1 : ix;
+            iy = iy < 0 ? 0 : iy >= nc ? nc - 1 : iy;
+            iz = iz < 0 ? 0 : iz >= nc ? nc - 1 : iz;
+            cell[i] = ix + nc * (iy + nc * iz);
+            cnt[cell[i]]++;
+            mv[cell[i]] = rgv_add(mv[cell[i]], v[i]);
+        }
+        double sc = 0.0, se = 0.0;
+        int nv = 0;
+        for (int i = 0; i < N; i++) {
+            int m = cnt[cell[i]];
+            if (m < 2) continue;
+            rg_vec3 C = rgv_sub(v[i], rgv_scale(mv[cell[i]], 1.0 / m));
+            sc += rgv_norm2(C);
+            se += (1.0 - 1.0 / m) * (S2 + shear * shear * h * h / 12.0);
+            nv++;
+        }
+        T_here += sc / (3.0 * nv) / nconf;
+        T_expect += se / (3.0 * nv) / nconf;
+        n_used += nv;
     }
+    free(cell);
+    free(cnt);
+    free(mv);
     rgco_summary s;
     rgco_result(o, &s);
     CHECK(s.samples == (size_t)nconf, "samples %zu", s.samples);
@@ -72,11 +114,21 @@ static void ideal_gas(void)
           s.alpha_blocks_C, s.alpha_C_err);
     CHECK_NEAR(s.flatness_C[3], 3.0, 0.05, "flatness of C");
     CHECK_NEAR(s.flatness_Omega[3], 3.0, 0.05, "flatness of Omega");
-    /* cell temperatures: <C.C>/3 with C relative to the cell mean is
-     * (1 - 1/k) of the true one plus the shear inside a cell, h^2/12 in x */
-    double T_true = (3.1 * 3.1 + 2 * 2.3 * 2.3) / 3.0;
-    CHECK(s.T.mean > 0.75 * T_true && s.T.mean < 1.2 * T_true, "T_cell %g",
-          s.T.mean);
+    /* cell temperatures: the observer's equals the one computed here from
+     * the same draws (to round-off), which agrees with its expectation
+     * within a few of its standard errors: a sum of n_used |C|^2, each of
+     * variance 2 (sx^4 + sy^4 + sz^4), sx^2 including the shear inside a
+     * cell (the factors 1 - 1/k only make it smaller) */
+    double sx2 = 3.1 * 3.1 + shear * shear * h * h / 12.0, sy2 = 2.3 * 2.3;
+    double T_sd = sqrt(2.0 * (sx2 * sx2 + 2.0 * sy2 * sy2) / (double)n_used) /
+                  3.0;
+    fprintf(stderr, "  T_cell: observer %.6f, here %.6f, expected %.6f +- "
+            "%.6f (observer's error %.6f)\n", s.T.mean, T_here, T_expect,
+            T_sd, s.T.err);
+    CHECK_NEAR(s.T.mean, T_here, 1e-9 * T_here, "T_cell vs this test's");
+    CHECK_NEAR(T_here, T_expect, 4.0 * T_sd, "T_cell vs expectation");
+    CHECK(s.T.err >= 0.5 * T_sd && s.T.err <= 2.0 * T_sd, "T_cell error %g, "
+          "want about %g", s.T.err, T_sd);
     char dir[] = "/tmp/rg-cellobs-XXXXXX";
     CHECK(mkdtemp(dir) != NULL, "mkdtemp");
     CHECK(rgco_write(o, dir, err, sizeof err) == 0, "%s", err);
