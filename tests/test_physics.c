@@ -453,8 +453,8 @@ static void test_pressure_cs(void)
     double zcs = z_cs(phi);
     fprintf(stderr,
             "  phi %g N %d: Z = %.5f +- %.5f vs Carnahan-Starling %.5f "
-            "(%+.2f%%, tol 1.5%%); nu/nu_Enskog = %.5f +- %.5f (%+.2f%%, tol "
-            "2.5%%); %.1f s\n",
+            "(%+.2f%%, tol 0.5%%); nu/nu_Enskog = %.5f +- %.5f (%+.2f%%, tol "
+            "1%%); %.1f s\n",
             phi, N, zm, zerr, zcs, 100.0 * (zm / zcs - 1.0), rm, rerr,
             100.0 * (rm - 1.0), now() - t0);
     fprintf(stderr,
@@ -462,9 +462,16 @@ static void test_pressure_cs(void)
             "(exactly 1 in equilibrium; tol 0.3%%)\n",
             gm);
     CHECK_NEAR(gm, 1.0, 0.003, "virial vs collision-rate contact value");
-    CHECK(zerr < 0.003 * zcs, "statistical error of Z too large: %g", zerr);
-    CHECK_NEAR(zm / zcs, 1.0, 0.015, "Z / Z_CS");
-    CHECK_NEAR(rm, 1.0, 0.025, "collision rate / Enskog");
+    /* the tolerances are at least 3 standard errors: 0.5 % of Z and 1 % of
+     * the rate (Carnahan-Starling itself is within 0.1 % of the hard-sphere
+     * pressure at phi 0.3) */
+    CHECK(zerr > 0.0 && zerr <= 0.005 / 3.0 * zcs,
+          "statistical error of Z %g: above a third of the tolerance", zerr);
+    CHECK(rerr > 0.0 && rerr <= 0.01 / 3.0,
+          "statistical error of the rate %g: above a third of the tolerance",
+          rerr);
+    CHECK_NEAR(zm / zcs, 1.0, 0.005, "Z / Z_CS");
+    CHECK_NEAR(rm, 1.0, 0.01, "collision rate / Enskog");
 }
 
 /* ------------------------------------------------------------------ */
@@ -540,11 +547,12 @@ static void test_rough_equipartition(void)
     fprintf(stderr,
             "  N %d phi %g kappa %g: T %.4f theta %.4f, "
             "theta/T = %.4f +- %.4f vs "
-            "1 (tol 0.02); |E/E0 - 1| <= %.2g; %.1f s\n",
+            "1 (tol 4 sigma); |E/E0 - 1| <= %.2g; %.1f s\n",
             N, p.phi, p.kappa, Tm.mean, thm.mean, q.mean, q.err, worstE,
             now() - t0);
-    CHECK_NEAR(q.mean, 1.0, 0.02, "theta / T");
-    CHECK(q.err < 0.005, "error of theta/T %g too large to tell", q.err);
+    CHECK(q.err > 0.0 && q.err <= 0.003, "error of theta/T %g: too large "
+          "to tell", q.err);
+    CHECK_NEAR(q.mean, 1.0, 4.0 * q.err, "theta / T");
     CHECK(worstE < 1e-10, "rough elastic energy drifted by %g", worstE);
     /* the total energy fixes T + theta = 2 here (E0 = 3/2 N (1.6 + 0.4)) */
     CHECK_NEAR(Tm.mean + thm.mean, Tstart + thstart, 0.01, "T + theta");
@@ -559,9 +567,22 @@ static void test_rough_equipartition(void)
 /* ------------------------------------------------------------------ */
 /* 5. Haff's law of free cooling                                       */
 
-static void test_haff(void)
+/* Homogeneous cooling of smooth spheres (physics.md): with
+ * zeta = (1 - e^2) nu(T0) / 3 (1 + 3 a2 / 16), 1 / sqrt(T) grows linearly,
+ * 1/sqrt(T0) (1 + zeta t / 2). a2 = 16 (1 - e)(1 - 2 e^2) / (81 - 17 e +
+ * 30 e^2 (1 - e)) is the first Sonine coefficient of the homogeneous
+ * cooling state (van Noije & Ernst, Granular Matter 1, 57 (1998)): -0.0146
+ * at e = 0.9, a 0.27 % slower cooling than the Maxwellian estimate. One run
+ * gives the fitted slope over the theory's and the worst T / T_Haff - 1
+ * down to T0 / 100. */
+typedef struct {
+    double slope_ratio; /* fitted d(1/sqrt(T))/dt over the theory's */
+    double worst, worst_t, dev_end, Tlast;
+    int used, rescales, steady, monotone_t;
+} haff_out;
+
+static int haff_run(uint64_t seed, haff_out *h)
 {
-    double t0 = now();
     rg_run_config c;
     rgrun_config_default(&c);
     c.p.N = 4000;
@@ -570,47 +591,217 @@ static void test_haff(void)
     c.p.beta = -1.0;
     c.p.shear = 0.0;
     c.p.T0 = 1.0;
-    c.p.seed = 5501;
+    c.p.seed = seed;
     c.warmup = 0;
     /* 6 / (1 - e^2) ln(10) = 73 collisions per particle bring T to T0/100 */
     c.collisions = 80;
     c.sample_every = 0.5;
     rg_result res;
     rg_run *r = driver_run(&c, &res);
-    if (!r) return;
-    double nu0 = nu_enskog(c.p.phi, c.p.T0);
-    double zeta0 = (1.0 - c.p.e * c.p.e) * nu0 / 3.0;
+    if (!r) return -1;
+    const double e = c.p.e;
+    double a2 = 16.0 * (1.0 - e) * (1.0 - 2.0 * e * e) /
+                (81.0 - 17.0 * e + 30.0 * e * e * (1.0 - e));
+    double zeta = (1.0 - e * e) * nu_enskog(c.p.phi, c.p.T0) / 3.0 *
+                  (1.0 + 3.0 * a2 / 16.0);
     size_t ns;
     const rg_sample *smp = rgrun_samples(r, &ns);
-    double worst = 0.0, worst_t = 0.0, Tlast = c.p.T0, dev_end = 0.0;
-    int used = 0, monotone_t = 1;
-    for (size_t k = 0; k < ns; k++) {
-        if (k > 0 && !(smp[k].t >= smp[k - 1].t)) monotone_t = 0;
-        double a = 1.0 + 0.5 * zeta0 * smp[k].t;
+    double *x = malloc((ns ? ns : 1) * sizeof *x);
+    double *y = malloc((ns ? ns : 1) * sizeof *y);
+    memset(h, 0, sizeof *h);
+    h->Tlast = c.p.T0;
+    h->monotone_t = 1;
+    for (size_t k = 0; k < ns && x && y; k++) {
+        if (k > 0 && !(smp[k].t >= smp[k - 1].t)) h->monotone_t = 0;
+        double a = 1.0 + 0.5 * zeta * smp[k].t;
         double Th = c.p.T0 / (a * a);
         if (Th < 0.01 * c.p.T0) break; /* the homogeneous stage, T0 .. T0/100 */
         double dev = smp[k].o.T / Th - 1.0;
-        if (fabs(dev) > fabs(worst)) {
-            worst = dev;
-            worst_t = smp[k].t;
+        if (fabs(dev) > fabs(h->worst)) {
+            h->worst = dev;
+            h->worst_t = smp[k].t;
         }
-        Tlast = smp[k].o.T;
-        dev_end = dev;
-        used++;
+        h->Tlast = smp[k].o.T;
+        h->dev_end = dev;
+        x[h->used] = smp[k].t;
+        y[h->used] = 1.0 / sqrt(smp[k].o.T / c.p.T0);
+        h->used++;
     }
-    fprintf(stderr,
-            "  N %d phi %g e %g: nu0 %.5f zeta0 %.5f; %d samples down to T = "
-            "%.4f T0; worst T/T_Haff - 1 = %+.4f at t = %.1f, at the end "
-            "%+.4f (tol 5%%); %d rescales; %.1f s\n",
-            c.p.N, c.p.phi, c.p.e, nu0, zeta0, used, Tlast, worst, worst_t,
-            dev_end, res.rescales, now() - t0);
-    CHECK(monotone_t, "sample times are not increasing");
-    CHECK(used >= 100, "only %d samples in the homogeneous stage", used);
-    CHECK(Tlast < 0.02 * c.p.T0, "T fell only to %g T0", Tlast);
-    CHECK(fabs(worst) <= 0.05, "T / T_Haff - 1 = %g at t = %g", worst, worst_t);
-    CHECK(res.rescales > 0, "the run never rescaled (test meant to cover it)");
-    CHECK(res.steady == 0, "free cooling reported as steady");
+    double slope = NAN, icpt = NAN;
+    if (x && y && rgst_line_fit(x, y, (size_t)h->used, &slope, &icpt) == 0)
+        h->slope_ratio = slope / (0.5 * zeta);
+    else
+        h->slope_ratio = NAN;
+    h->rescales = res.rescales;
+    h->steady = res.steady;
+    free(x);
+    free(y);
     rgrun_destroy(r);
+    return 0;
+}
+
+static void test_haff(void)
+{
+    double t0 = now();
+    haff_out h;
+    if (haff_run(5501, &h) != 0) return;
+    fprintf(stderr,
+            "  N 4000 phi 0.01 e 0.9: %d samples down to T = %.4f T0; fitted "
+            "cooling rate / theory = %.5f (tol 1%%); worst T/T_Haff - 1 = "
+            "%+.4f at t = %.1f, at the end %+.4f (tol 2%%); %d rescales; "
+            "%.1f s\n",
+            h.used, h.Tlast, h.slope_ratio, h.worst, h.worst_t, h.dev_end,
+            h.rescales, now() - t0);
+    CHECK(h.monotone_t, "sample times are not increasing");
+    CHECK(h.used >= 100, "only %d samples in the homogeneous stage", h.used);
+    CHECK(h.Tlast < 0.02, "T fell only to %g T0", h.Tlast);
+    /* one run: the rate scatters by about 0.3 % from seed to seed
+     * (haff_seeds), so 1 % is some 3 standard errors */
+    CHECK_NEAR(h.slope_ratio, 1.0, 0.01, "cooling rate / Haff");
+    CHECK(fabs(h.worst) <= 0.02, "T / T_Haff - 1 = %g at t = %g", h.worst,
+          h.worst_t);
+    CHECK(h.rescales > 0, "the run never rescaled (test meant to cover it)");
+    CHECK(h.steady == 0, "free cooling reported as steady");
+}
+
+/* Long: eight seeds; their mean rate within 4 standard errors of the
+ * theory, the standard error from their spread and bounded. */
+static void test_haff_seeds(void)
+{
+    double t0 = now();
+    enum { NS = 8 };
+    double q[NS], m = 0.0, v = 0.0;
+    for (int k = 0; k < NS; k++) {
+        haff_out h;
+        if (haff_run(7001 + (uint64_t)k, &h) != 0) return;
+        q[k] = h.slope_ratio;
+        m += q[k] / NS;
+        CHECK(fabs(h.worst) <= 0.02, "seed %d: T / T_Haff - 1 = %g", k,
+              h.worst);
+    }
+    for (int k = 0; k < NS; k++) v += (q[k] - m) * (q[k] - m);
+    double err = sqrt(v / (NS - 1) / NS);
+    fprintf(stderr,
+            "  %d seeds: cooling rate / theory = %.5f +- %.5f (%+.1f sigma); "
+            "%.1f s\n",
+            NS, m, err, (m - 1.0) / err, now() - t0);
+    CHECK(err > 0.0 && err <= 0.0015, "error of the rate %g", err);
+    CHECK_NEAR(m, 1.0, 4.0 * err, "cooling rate / Haff (8 seeds)");
+}
+
+/* ------------------------------------------------------------------ */
+/* 5b. rough free cooling: theta / T reaches a constant                */
+
+/* Rough inelastic spheres cool with theta/T tending to a constant: with
+ * the Maxwellian closure of Luding, Huthmann, McNamara & Zippelius (PRE 58,
+ * 3416 (1998)) for 3D, dT/dt = G sqrt(T) (-A T + B theta), dtheta/dt =
+ * G sqrt(T) (B T - C theta), A = (1 - e^2)/4 + eta (1 - eta), B = eta^2 /
+ * kappa, C = (eta / kappa)(1 - eta / kappa), eta = kappa (1 + beta) /
+ * (2 (1 + kappa)), so r = theta / T obeys B r^2 + (C - A) r - B = 0. (In
+ * steady shear the same closure gives physics.md's r = B / C.) One run from
+ * theta = T: theta/T over collisions per particle [15, 45) and [45, 75). */
+typedef struct {
+    double r0, r1, r1_err, r2, r2_err;
+} rough_out;
+
+static double r_hcs(double e, double beta, double kappa)
+{
+    double eta = kappa * (1.0 + beta) / (2.0 * (1.0 + kappa));
+    double A = 0.25 * (1.0 - e * e) + eta * (1.0 - eta);
+    double B = eta * eta / kappa;
+    double C = (eta / kappa) * (1.0 - eta / kappa);
+    return (A - C + sqrt((A - C) * (A - C) + 4.0 * B * B)) / (2.0 * B);
+}
+
+static int rough_run(uint64_t seed, rough_out *o)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 2000;
+    c.p.phi = 0.01;
+    c.p.e = 0.9;
+    c.p.beta = 0.0;
+    c.p.kappa = 0.4;
+    c.p.shear = 0.0;
+    c.p.T0 = 1.0;
+    c.p.seed = seed;
+    c.warmup = 0;
+    c.collisions = 75;
+    c.sample_every = 0.25;
+    rg_result res;
+    rg_run *r = driver_run(&c, &res);
+    if (!r) return -1;
+    size_t ns;
+    const rg_sample *smp = rgrun_samples(r, &ns);
+    double *a = malloc((ns ? ns : 1) * sizeof *a);
+    double *b = malloc((ns ? ns : 1) * sizeof *b);
+    size_t na = 0, nb = 0;
+    o->r0 = ns ? smp[0].o.theta / smp[0].o.T : (double)NAN;
+    for (size_t k = 0; k < ns && a && b; k++) {
+        double q = smp[k].o.theta / smp[k].o.T;
+        if (smp[k].cpp >= 15.0 && smp[k].cpp < 45.0) a[na++] = q;
+        else if (smp[k].cpp >= 45.0) b[nb++] = q;
+    }
+    rg_estimate e1 = rgst_block_mean(a, na), e2 = rgst_block_mean(b, nb);
+    o->r1 = e1.mean;
+    o->r1_err = e1.err;
+    o->r2 = e2.mean;
+    o->r2_err = e2.err;
+    free(a);
+    free(b);
+    rgrun_destroy(r);
+    return 0;
+}
+
+static void test_rough_cooling(void)
+{
+    double t0 = now();
+    rough_out o;
+    if (rough_run(41, &o) != 0) return;
+    double th = r_hcs(0.9, 0.0, 0.4);
+    fprintf(stderr,
+            "  e 0.9 beta 0 kappa 0.4: theta/T %.3f at the start, %.4f +- "
+            "%.4f over 15-45 collisions per particle, %.4f +- %.4f over "
+            "45-75; closure theory %.4f; %.1f s\n",
+            o.r0, o.r1, o.r1_err, o.r2, o.r2_err, th, now() - t0);
+    /* it moved far from the start, to a value that stays put: the two
+     * windows agree within 5 % (one window's mean scatters by about 1.5 %
+     * from seed to seed; rough_cooling_seeds tests the difference against
+     * its error), near the closure's value (which, like the sheared one,
+     * holds to a few per cent) */
+    CHECK(fabs(o.r0 - 1.0) < 0.05, "start: theta/T = %g, not 1", o.r0);
+    CHECK(fabs(o.r1 - o.r0) > 0.3, "theta/T hardly moved: %g -> %g", o.r0,
+          o.r1);
+    CHECK_NEAR(o.r2 / o.r1, 1.0, 0.05, "theta/T late over early");
+    CHECK_NEAR(o.r1 / th, 1.0, 0.10, "theta/T vs the closure theory");
+    CHECK_NEAR(o.r2 / th, 1.0, 0.10, "theta/T vs the closure theory (late)");
+}
+
+/* Long: six seeds; the change of theta/T from the early to the late window,
+ * averaged, is zero within 4 standard errors (taken from the spread over
+ * seeds, bounded above at 1 %). */
+static void test_rough_cooling_seeds(void)
+{
+    double t0 = now();
+    enum { NS = 6 };
+    double d[NS], m = 0.0, v = 0.0, rm = 0.0;
+    for (int k = 0; k < NS; k++) {
+        rough_out o;
+        if (rough_run(51 + (uint64_t)k, &o) != 0) return;
+        d[k] = o.r2 / o.r1 - 1.0;
+        m += d[k] / NS;
+        rm += 0.5 * (o.r1 + o.r2) / NS;
+    }
+    for (int k = 0; k < NS; k++) v += (d[k] - m) * (d[k] - m);
+    double err = sqrt(v / (NS - 1) / NS);
+    double th = r_hcs(0.9, 0.0, 0.4);
+    fprintf(stderr,
+            "  %d seeds: late / early theta/T - 1 = %+.4f +- %.4f; mean "
+            "theta/T %.4f vs closure %.4f (%+.1f%%); %.1f s\n",
+            NS, m, err, rm, th, 100.0 * (rm / th - 1.0), now() - t0);
+    CHECK(err > 0.0 && err <= 0.01, "error %g", err);
+    CHECK_NEAR(m, 0.0, 4.0 * err, "change of theta/T");
+    CHECK_NEAR(rm / th, 1.0, 0.10, "theta/T vs the closure theory");
 }
 
 /* ------------------------------------------------------------------ */
@@ -620,8 +811,48 @@ typedef struct {
     double beta;
     uint64_t seed;
     rg_result res;
-    double L;
+    double L, N;
+    double slope_err; /* standard error of the fitted profile slope */
+    double Edot;      /* d(1.5 (T + theta))/dt over the measured samples */
+    double Edot_err;  /* its error from the fluctuations of T + theta */
 } shear_case;
+
+/* The profile slope's standard error from the scatter of the bins about
+ * the line (least squares: s^2 / Sxx, s^2 = sum of squared residuals over
+ * nb - 2), and the energy change rate per particle over the measurement. */
+static void shear_extras(const rg_run *r, shear_case *sc)
+{
+    int nb = rgrun_config(r)->profile_bins;
+    double y[64], vx[64];
+    sc->slope_err = NAN;
+    if (nb >= 3 && nb <= 64) {
+        rgrun_profile(r, y, vx);
+        double my = 0, mv = 0, sxx = 0, sxy = 0, ss = 0;
+        for (int b = 0; b < nb; b++) my += y[b] / nb, mv += vx[b] / nb;
+        for (int b = 0; b < nb; b++) {
+            sxx += (y[b] - my) * (y[b] - my);
+            sxy += (y[b] - my) * (vx[b] - mv);
+        }
+        double sl = sxy / sxx;
+        for (int b = 0; b < nb; b++) {
+            double d = vx[b] - mv - sl * (y[b] - my);
+            ss += d * d;
+        }
+        sc->slope_err = sqrt(ss / (nb - 2) / sxx);
+    }
+    size_t ns, k0 = 0;
+    const rg_sample *smp = rgrun_samples(r, &ns);
+    while (k0 < ns && !smp[k0].measuring) k0++;
+    sc->Edot = sc->Edot_err = NAN;
+    if (ns >= k0 + 2) {
+        const rg_obs *a = &smp[k0].o, *b = &smp[ns - 1].o;
+        double dt = smp[ns - 1].t - smp[k0].t;
+        sc->Edot = 1.5 * ((b->T + b->theta) - (a->T + a->theta)) / dt;
+        /* each end fluctuates by about (T + theta) sqrt(2 / (3 N)) */
+        sc->Edot_err = 1.5 * sqrt(2.0) * (a->T + a->theta) *
+                       sqrt(2.0 / (3.0 * sc->N)) / dt;
+    }
+}
 
 static int shear_run(shear_case *sc)
 {
@@ -641,6 +872,8 @@ static int shear_run(shear_case *sc)
     rg_run *r = driver_run(&c, &sc->res);
     if (!r) return -1;
     sc->L = rgs_L(rgrun_sim(r));
+    sc->N = c.p.N;
+    shear_extras(r, sc);
     rgrun_destroy(r);
     return 0;
 }
@@ -665,15 +898,46 @@ static void test_shear_theta(void)
         double rrel = res->profile_rms / (1.0 * sc.L);
         fprintf(stderr,
                 "  beta %+.1f: T %.3f +- %.3f, theta/T = %.4f +- %.4f vs %.4f "
-                "(%+.2f%%, tol 10%%); slope %.4f (%+.2f%%), rms %.4f shear L; "
-                "steady %d (drift %+.3f); %.1f s\n",
+                "(%+.2f%%, tol 10%%); slope %.4f +- %.4f (%+.1f sigma), rms "
+                "%.4f shear L; steady %d (drift %+.3f); %.1f s\n",
                 sc.beta, res->T.mean, res->T.err, res->theta_over_T.mean,
                 res->theta_over_T.err, th_here, 100.0 * dev, res->profile_slope,
-                100.0 * srel, rrel, res->steady, res->T_drift, now() - t1);
+                sc.slope_err, srel / sc.slope_err, rrel, res->steady,
+                res->T_drift, now() - t1);
         CHECK(fabs(dev) <= 0.10, "beta %g: theta/T %g vs %g", sc.beta,
               res->theta_over_T.mean, th_here);
-        CHECK(fabs(srel) <= 0.03, "beta %g: profile slope %g", sc.beta,
-              res->profile_slope);
+        /* the imposed rate within 4 standard errors of the fit, the error
+         * bounded (so that a few sigma are a few tenths of a per cent) */
+        CHECK(sc.slope_err > 0.0 && sc.slope_err <= 0.005,
+              "beta %g: slope error %g", sc.beta, sc.slope_err);
+        CHECK(fabs(srel) <= 4.0 * sc.slope_err,
+              "beta %g: profile slope %g +- %g", sc.beta, res->profile_slope,
+              sc.slope_err);
+        /* energy balance of the steady state: the shear work per particle
+         * and time, -shear P_yx V / N (P_yx: the flux of x momentum across
+         * a y plane), equals the dissipation rate plus the (small) change of
+         * the energy 3/2 (T + theta). The collisional parts of both are
+         * sums over the same collisions; what is left is the sampling of
+         * the kinetic part n <C_x C_y> and of T at the two ends. */
+        {
+            double V = sc.L * sc.L * sc.L, shear = 1.0;
+            double W = -shear * res->P[1][0] * V / sc.N;
+            double D = res->dissipation_rate;
+            double sW = shear * res->Txy.err; /* n V / N = 1 */
+            double sig = sqrt(sW * sW + sc.Edot_err * sc.Edot_err);
+            double gap = W - D - sc.Edot;
+            fprintf(stderr,
+                    "    energy balance: shear work %.5f, dissipation %.5f, "
+                    "dE/dt %+.5f per particle and time: gap %+.5f = %+.1f "
+                    "sigma (sigma %.5f = %.2f%% of the dissipation)\n",
+                    W, D, sc.Edot, gap, gap / sig, sig, 100.0 * sig / D);
+            CHECK(sig > 0.0 && sig <= 0.01 * D,
+                  "beta %g: energy balance error %g: above 1%% of %g", sc.beta,
+                  sig, D);
+            CHECK(fabs(gap) <= 4.0 * sig,
+                  "beta %g: shear work %g vs dissipation %g + dE/dt %g",
+                  sc.beta, W, D, sc.Edot);
+        }
         CHECK(rrel <= 0.01, "beta %g: profile rms %g shear L", sc.beta, rrel);
         CHECK(res->steady == 1, "beta %g: not steady (%s)", sc.beta,
               res->reason ? res->reason : "");
@@ -686,7 +950,7 @@ static void test_shear_theta(void)
 static void test_shear_seeds(void)
 {
     double t0 = now();
-    enum { NSEED = 3 };
+    enum { NSEED = 4 };
     shear_case sc[NSEED];
     for (int k = 0; k < NSEED; k++) {
         memset(&sc[k], 0, sizeof sc[k]);
@@ -701,13 +965,18 @@ static void test_shear_seeds(void)
         CHECK(isfinite(sc[k].res.T.err) && sc[k].res.T.err > 0.0,
               "no error bar");
     }
+    /* a fixed tolerance: 3 % of T apart at most, each T known to 1 %
+     * or better (a pair differs by at most 1.4 % in one standard error) */
+    for (int k = 0; k < NSEED; k++)
+        CHECK(sc[k].res.T.err <= 0.01 * sc[k].res.T.mean,
+              "seed %llu: error of T %g too large to tell",
+              (unsigned long long)sc[k].seed, sc[k].res.T.err);
     for (int a = 0; a < NSEED; a++)
         for (int b = a + 1; b < NSEED; b++) {
             const rg_estimate *x = &sc[a].res.T, *y = &sc[b].res.T;
-            double tol = 3.0 * sqrt(x->err * x->err + y->err * y->err) +
-                         0.002 * 0.5 * (x->mean + y->mean);
-            fprintf(stderr, "  |T%d - T%d| = %.4f (tol %.4f)\n", a + 1, b + 1,
-                    fabs(x->mean - y->mean), tol);
+            double tol = 0.03 * 0.5 * (x->mean + y->mean);
+            fprintf(stderr, "  |T%d - T%d| = %.4f (tol %.4f, 3%%)\n", a + 1,
+                    b + 1, fabs(x->mean - y->mean), tol);
             CHECK(fabs(x->mean - y->mean) <= tol, "seeds %d, %d: T %g vs %g",
                   a + 1, b + 1, x->mean, y->mean);
         }
@@ -751,12 +1020,21 @@ static const rgt_case cases[] = {
     {"pressure_cs", test_pressure_cs},
     {"rough_equipartition", test_rough_equipartition},
     {"haff", test_haff},
+    {"rough_cooling", test_rough_cooling},
     {"shear_theta", test_shear_theta},
-    {"shear_seeds", test_shear_seeds},
     {"shear_heating", test_shear_heating},
+};
+
+/* make check-long (--long): several seeds each */
+static const rgt_case long_cases[] = {
+    {"haff_seeds", test_haff_seeds},
+    {"rough_cooling_seeds", test_rough_cooling_seeds},
+    {"shear_seeds", test_shear_seeds},
 };
 
 int main(int argc, char **argv)
 {
-    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+    return rgt_main_long(argc, argv, cases,
+                         (int)(sizeof cases / sizeof cases[0]), long_cases,
+                         (int)(sizeof long_cases / sizeof long_cases[0]));
 }
