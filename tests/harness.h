@@ -16,6 +16,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct {
@@ -43,6 +44,23 @@ static const char *rgt_case_name = "";
         double rgt_a_ = (a), rgt_b_ = (b), rgt_t_ = (tol);                   \
         CHECK(fabs(rgt_a_ - rgt_b_) <= rgt_t_, "%s: %.17g vs %.17g (tol %g)",\
               (what), rgt_a_, rgt_b_, rgt_t_);                               \
+    } while (0)
+
+/* |x - want| <= k err with the error bar itself finite, positive and at
+ * most maxerr (a statistical check that a huge error bar cannot pass) */
+#define CHECK_SIGMA(x, want, k, err, maxerr, what)                           \
+    do {                                                                     \
+        double rgt_x_ = (x), rgt_w_ = (want), rgt_k_ = (k), rgt_e_ = (err),  \
+               rgt_m_ = (maxerr);                                            \
+        CHECK(isfinite(rgt_e_) && rgt_e_ > 0.0 && rgt_e_ <= rgt_m_,          \
+              "%s: error bar %.6g not in (0, %.6g]", (what), rgt_e_, rgt_m_);\
+        CHECK(fabs(rgt_x_ - rgt_w_) <= rgt_k_ * rgt_e_,                      \
+              "%s: %.10g vs %.10g, %+.2f sigma (sigma %.6g, tol %g sigma)",  \
+              (what), rgt_x_, rgt_w_, (rgt_x_ - rgt_w_) / rgt_e_, rgt_e_,    \
+              rgt_k_);                                                       \
+        if (getenv("RGT_SIGMA"))                                             \
+            fprintf(stderr, "  %s: %+.2f sigma, sigma %.4g of at most %.4g\n",\
+                    (what), (rgt_x_ - rgt_w_) / rgt_e_, rgt_e_, rgt_m_);     \
     } while (0)
 
 /* End the current test (a void function) as skipped, with the reason. */

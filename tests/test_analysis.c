@@ -388,10 +388,12 @@ static void test_cells_gas(void)
     rga_vdf_info info;
     static rga_vdf_bin b[RGA_VDF_NBIN];
     CHECK(rga_vdf3_result(vd, RGA_POOLED, 0.0, b, &info) == RGA_OK, "pooled");
-    CHECK_NEAR(info.flatness, 3.0, 4.0 * info.flatness_err, "flatness of cell C");
+    /* independent values: the flatness error is sqrt(24 / n) */
+    CHECK_SIGMA(info.flatness, 3.0, 4.0, info.flatness_err,
+                1.5 * sqrt(24.0 / (3.0 * nv)), "flatness of cell C");
     rga_tail t;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "tail");
-    CHECK_NEAR(t.alpha, 2.0, 3.5 * t.alpha_err, "alpha of cell C");
+    CHECK_SIGMA(t.alpha, 2.0, 3.5, t.alpha_err, 0.04, "alpha of cell C");
     free(r);
     free(v);
     free(C0);
@@ -500,12 +502,13 @@ static void test_vdf_gauss(void)
     CHECK(in.n == n, "samples %g", in.n);
     CHECK_NEAR(in.sigma, sig, 4.0 * sig / sqrt(2.0 * n), "sigma");
     CHECK_NEAR(in.mean, 0.0, 4.0 * sig / sqrt(n), "mean");
-    CHECK_NEAR(in.flatness, 3.0, 4.0 * in.flatness_err, "flatness");
+    CHECK_SIGMA(in.flatness, 3.0, 4.0, in.flatness_err, 1.05 * sqrt(24.0 / n),
+                "flatness");
     CHECK_NEAR(in.flatness_err, sqrt(24.0 / n), 0.05 * sqrt(24.0 / n),
                "flatness error");
     CHECK_NEAR(in.skewness, 0.0, 4.0 * sqrt(6.0 / n), "skewness");
-    CHECK_NEAR(in.p0, 1.0 / sqrt(2.0 * PI), 4.0 * in.p0_err, "p0");
-    CHECK(in.p0_err < 3e-3 * in.p0, "p0 precise: %g", in.p0_err);
+    CHECK_SIGMA(in.p0, 1.0 / sqrt(2.0 * PI), 4.0, in.p0_err,
+                3e-3 / sqrt(2.0 * PI), "p0");
     CHECK_NEAR(in.bin_width, 0.05 * 1.25 / sig, 1e-3, "bin width");
     double chi;
     int nb;
@@ -517,9 +520,9 @@ static void test_vdf_gauss(void)
     CHECK_NEAR(0.5 * (b[k0].P + b[k0 - 1].P), 1.0, 0.02, "P near 0");
     rga_tail t;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "tail fit");
-    CHECK_NEAR(t.alpha, 2.0, 3.0 * t.alpha_err, "alpha");
-    CHECK_NEAR(t.gamma, 0.5, 3.0 * t.gamma_err, "gamma");
-    CHECK(t.alpha_err > 0.0 && t.alpha_err < 0.05, "alpha error %g", t.alpha_err);
+    /* 2e6 values: alpha to +-0.06 and gamma to +-0.03 at 3 sigma */
+    CHECK_SIGMA(t.alpha, 2.0, 3.0, t.alpha_err, 0.02, "alpha");
+    CHECK_SIGMA(t.gamma, 0.5, 3.0, t.gamma_err, 0.01, "gamma");
     CHECK(t.x_lo > 1.97 && t.x_lo < 2.03 && t.x_hi > 3.5, "range %g %g", t.x_lo,
           t.x_hi);
     CHECK(t.deviance / t.dof < 1.6, "deviance/dof %g", t.deviance / t.dof);
@@ -542,8 +545,8 @@ static void test_vdf_gauss(void)
     o.free_prefactor = 1;
     rga_tail tf;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &tf) == RGA_OK, "free fit");
-    CHECK_NEAR(tf.alpha, 2.0, 3.0 * tf.alpha_err, "alpha (free prefactor)");
-    CHECK_NEAR(tf.c, 0.0, 3.0 * tf.c_err, "c (free prefactor)");
+    CHECK_SIGMA(tf.alpha, 2.0, 3.0, tf.alpha_err, 0.1, "alpha (free prefactor)");
+    CHECK_SIGMA(tf.c, 0.0, 3.0, tf.c_err, 0.1, "c (free prefactor)");
     CHECK(tf.alpha_err > t.alpha_err, "the free fit is less precise");
     o.free_prefactor = 0;
     o.x_max = 3.0;
@@ -655,13 +658,13 @@ static void test_vdf_stretched(void)
     CHECK_NEAR(in.p0, sig * al * pow(gr, 1.0 / al) / (2.0 * tgamma(1.0 / al)),
                0.006 * in.p0, "p0 of the stretched exponential");
     CHECK_NEAR(in.sigma, sig, 4.0 * sig * sqrt((F - 1.0) / (4.0 * n)), "sigma");
-    CHECK_NEAR(in.flatness, F, 4.0 * in.flatness_err, "flatness");
+    CHECK_SIGMA(in.flatness, F, 4.0, in.flatness_err, 0.05 * (F - 3.0),
+                "flatness");
     CHECK(in.flatness > 3.5, "flatness %g well above Gaussian", in.flatness);
     rga_tail t;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "fit");
-    CHECK_NEAR(t.alpha, al, 3.0 * t.alpha_err, "alpha");
-    CHECK_NEAR(t.gamma, gs, 3.0 * t.gamma_err, "gamma (sigma units)");
-    CHECK(t.alpha_err < 0.03, "alpha error %g", t.alpha_err);
+    CHECK_SIGMA(t.alpha, al, 3.0, t.alpha_err, 0.03, "alpha");
+    CHECK_SIGMA(t.gamma, gs, 3.0, t.gamma_err, 0.02 * gs, "gamma (sigma units)");
     CHECK(fabs(t.alpha - 2.0) > 10.0 * t.alpha_err, "distinguished from a Gaussian");
     double graw = t.gamma / pow(in.sigma, t.alpha);
     CHECK_NEAR(graw, gr, 0.05 * gr, "gamma (raw units)");
@@ -669,8 +672,8 @@ static void test_vdf_stretched(void)
     rga_tail_defaults(&o);
     o.free_prefactor = 1;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, &o, &t) == RGA_OK, "free fit");
-    CHECK_NEAR(t.alpha, al, 3.0 * t.alpha_err, "alpha (free prefactor)");
-    CHECK_NEAR(t.c, 0.0, 3.0 * t.c_err, "c (free prefactor)");
+    CHECK_SIGMA(t.alpha, al, 3.0, t.alpha_err, 0.1, "alpha (free prefactor)");
+    CHECK_SIGMA(t.c, 0.0, 3.0, t.c_err, 0.1, "c (free prefactor)");
     rga_vdf_destroy(v);
 }
 
@@ -755,8 +758,8 @@ static void test_tail_blocks(void)
     CHECK(ok, "block fits");
     rga_combined c = rga_combine(NB, a, ae);
     CHECK(c.n == NB, "n");
-    CHECK_NEAR(c.mean, 2.0, 3.5 * c.err, "block mean alpha");
-    CHECK_NEAR(c.wmean, 2.0, 3.5 * c.werr, "weighted mean alpha");
+    CHECK_SIGMA(c.mean, 2.0, 3.5, c.err, 0.015, "block mean alpha");
+    CHECK_SIGMA(c.wmean, 2.0, 3.5, c.werr, 0.015, "weighted mean alpha");
     CHECK(c.chi2_dof > 0.2 && c.chi2_dof < 2.5, "chi2/dof %g: fit errors honest",
           c.chi2_dof);
     /* known numbers */
@@ -799,8 +802,8 @@ static void test_ab_fit(void)
         /* noisy */
         for (int k = 0; k < 8; k++) al[k] += er[k] * rgrng_normal(&g);
         CHECK(rga_ab_fit(8, e, al, er, &f) == RGA_OK, "noisy fit");
-        CHECK_NEAR(f.A, AB[c][0], 3.5 * f.A_err, "A noisy");
-        CHECK_NEAR(f.B, AB[c][1], 3.5 * f.B_err, "B noisy");
+        CHECK_SIGMA(f.A, AB[c][0], 3.5, f.A_err, 0.05, "A noisy");
+        CHECK_SIGMA(f.B, AB[c][1], 3.5, f.B_err, 0.05, "B noisy");
         CHECK(f.chi2 / f.dof < 4.0, "chi2/dof %g", f.chi2 / f.dof);
     }
     rga_abfit f;
@@ -838,11 +841,13 @@ static void test_vdf3_pooled(void)
     double sum = in.under + in.over;
     for (int k = 0; k < RGA_VDF_NBIN; k++) sum += b[k].count;
     CHECK_NEAR(sum, 3.0 * (N - 1), 1e-6, "pooled counts conserved");
-    CHECK_NEAR(in.flatness, 3.0, 4.0 * in.flatness_err, "pooled flatness");
+    CHECK_SIGMA(in.flatness, 3.0, 4.0, in.flatness_err, 1.05 * sqrt(8.0 / N),
+                "pooled flatness");
     /* mean of three independent flatnesses, each sqrt(24/N) */
     CHECK_NEAR(in.flatness_err, sqrt(8.0 / N), 0.05 * sqrt(8.0 / N),
                "pooled flatness error");
-    CHECK_NEAR(in.p0, 1.0 / sqrt(2.0 * PI), 4.0 * in.p0_err, "pooled p0");
+    CHECK_SIGMA(in.p0, 1.0 / sqrt(2.0 * PI), 4.0, in.p0_err,
+                3e-3 / sqrt(2.0 * PI), "pooled p0");
     double chi;
     int nb;
     int off = gauss_bins_off(b, RGA_VDF_NBIN, &chi, &nb);
@@ -850,8 +855,8 @@ static void test_vdf3_pooled(void)
     CHECK(chi < 1.25, "pooled mean z^2 %g", chi);
     rga_tail t;
     CHECK(rga_tail_fit(b, RGA_VDF_NBIN, NULL, &t) == RGA_OK, "pooled fit");
-    CHECK_NEAR(t.alpha, 2.0, 3.0 * t.alpha_err, "pooled alpha");
-    CHECK_NEAR(t.gamma, 0.5, 3.0 * t.gamma_err, "pooled gamma");
+    CHECK_SIGMA(t.alpha, 2.0, 3.0, t.alpha_err, 0.02, "pooled alpha");
+    CHECK_SIGMA(t.gamma, 0.5, 3.0, t.gamma_err, 0.01, "pooled gamma");
     CHECK(rga_vdf3_result(v, 4, 0.0, b, &in) == RGA_ERR_PARAM, "bad component");
     /* merge doubles every count */
     rga_vdf3 *v2 = NULL;

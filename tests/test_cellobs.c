@@ -106,10 +106,18 @@ static void ideal_gas(void)
     rgco_summary s;
     rgco_result(o, &s);
     CHECK(s.samples == (size_t)nconf, "samples %zu", s.samples);
-    CHECK_NEAR(s.Lambda.mean, 1.0 / 3.0, 5 * s.Lambda.err + 1e-3, "Lambda");
+    /* Lambda of N nconf values of cos^2 (variance 4/45 for isotropic
+     * vectors): its error about sqrt(4 / (45 N nconf)) */
+    CHECK_SIGMA(s.Lambda.mean, 1.0 / 3.0, 4.0, s.Lambda.err,
+                2.0 * sqrt(4.0 / 45.0 / ((double)N * nconf)), "Lambda");
     /* cells of ~8 particles bias alpha slightly low (analysis.h) */
+    /* alpha: 0.03 for the cells' known bias (analysis.h) and 4 errors,
+     * each error at most 0.05 */
     CHECK_NEAR(s.alpha_C, 2.0, 0.03 + 4 * s.alpha_C_err, "alpha_C");
     CHECK_NEAR(s.alpha_Omega, 2.0, 0.03 + 4 * s.alpha_Omega_err, "alpha_Omega");
+    CHECK(s.alpha_C_err > 0.0 && s.alpha_C_err <= 0.05 &&
+              s.alpha_Omega_err > 0.0 && s.alpha_Omega_err <= 0.05,
+          "alpha errors %g %g", s.alpha_C_err, s.alpha_Omega_err);
     CHECK(s.alpha_blocks_C >= 6 && s.alpha_C_err > 0, "blocks %d err %g",
           s.alpha_blocks_C, s.alpha_C_err);
     CHECK_NEAR(s.flatness_C[3], 3.0, 0.05, "flatness of C");
@@ -204,6 +212,9 @@ static void heating_gas(void)
     CHECK_NEAR(res.alpha_C, 2.0, 0.04 + 4 * res.alpha_C_err, "alpha_C");
     CHECK_NEAR(res.alpha_Omega, 2.0, 0.04 + 4 * res.alpha_Omega_err,
                "alpha_Omega");
+    CHECK(res.alpha_C_err > 0.0 && res.alpha_C_err <= 0.08 &&
+              res.alpha_Omega_err > 0.0 && res.alpha_Omega_err <= 0.08,
+          "alpha errors %g %g", res.alpha_C_err, res.alpha_Omega_err);
     free(r);
     rgco_destroy(o);
 }
