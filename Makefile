@@ -79,7 +79,7 @@ run: deps $(B)/roughgas
 	$(B)/roughgas paper --quick
 
 # test binaries with a table of long cases (run with --long)
-LONG     = test_physics test_analysis
+LONG     = test_physics
 
 test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
 	@sh tests/run.sh test "$(TESTS)" "$(UNIT)"
