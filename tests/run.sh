@@ -97,7 +97,10 @@ done
 for t in $ordered; do
     case $t in
     layers) add "layers (tools/layers.sh)" sh tools/layers.sh ;;
-    asan/*) add "$t (AddressSanitizer + UBSan)" $ASAN "build-asan/${t#asan/}" ;;
+    asan/*)
+        # shellcheck disable=SC2086 # $ASAN is several words on purpose
+        add "$t (AddressSanitizer + UBSan)" $ASAN "build-asan/${t#asan/}"
+        ;;
     *.sh) add "tests/$t" sh "tests/$t" build/roughgas ;;
     *)
         if [ "$mode" = long ]; then
@@ -111,13 +114,13 @@ done
 
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 t0=$(date +%s)
+# shellcheck disable=SC2012 # the names are ours: 001.job, 002.job, ...
 ls "$d" | sed -n 's/\.job$//p' | xargs -P "$jobs" -n 1 sh "$here/run.sh" --one "$d"
 t1=$(date +%s)
 
 passed=0
 failed=0
 skipped=0
-bad_skips=
 for jf in "$d"/*.job; do
     id=$(basename "$jf" .job)
     label=$(sed -n 1p "$jf")
@@ -125,6 +128,7 @@ for jf in "$d"/*.job; do
     rc=$(cat "$d/$id.rc" 2>/dev/null || echo 127)
     line=$(grep -E '^[0-9]+ passed, [0-9]+ failed(, [0-9]+ skipped)?$' "$log" 2>/dev/null | tail -n 1)
     if [ -n "$line" ]; then
+        # shellcheck disable=SC2046 # split into its words on purpose
         set -- $(echo "$line" | tr -d ',')
         p=$1
         f=$3

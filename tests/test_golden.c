@@ -13,7 +13,8 @@
  * dd020e8 (the reference); a change of the stream on purpose means a new
  * table:
  *   build/test_golden --print > tests/golden/events.tsv
- * (and saying so in the commit). A failure names the system, the kernel and
+ * (and saying so in the commit). tests/golden/runs.tsv does the same for
+ * two driver runs (rgrun: samples and results; --print-runs). A failure names the system, the kernel and
  * the quarter of the stream in which it parted from the table.
  */
 #include <inttypes.h>
@@ -23,6 +24,7 @@
 #include <string.h>
 
 #include "harness.h"
+#include "run.h"
 #include "sim.h"
 
 #define NQ 4 /* hashes per stream: after each quarter */
@@ -240,6 +242,231 @@ static void check_system(const char *name)
     if (simd_missing) SKIP("%s: no SIMD pair-test kernel in this build", name);
 }
 
+/* ------------------------------------------------------------------ */
+/* Driver runs: tests/golden/runs.tsv                                  */
+
+/* The run driver's "same output" claims: two small runs (rgrun, as
+ * `roughgas run` makes them), a sheared steady state and free cooling with
+ * rescales, hashed over every sample (time, collisions per particle, the
+ * observables, the measured intervals' virial and collisions) and every
+ * number and sentence of rgrun_result, cell-wise results included. */
+typedef struct {
+    char name[64];
+    rg_run_config c;
+    uint64_t h_samples, h_result;
+} golden_run;
+
+static void fnv_est(uint64_t *h, rg_estimate e)
+{
+    fnv_f64(h, e.mean);
+    fnv_f64(h, e.err);
+    fnv_u64(h, (uint64_t)e.n);
+}
+
+static void fnv_str(uint64_t *h, const char *s)
+{
+    for (; s && *s; s++) fnv_u64(h, (uint64_t)(unsigned char)*s);
+    fnv_u64(h, 0);
+}
+
+static void hash_obs(uint64_t *h, const rg_obs *o)
+{
+    fnv_f64(h, o->T);
+    fnv_f64(h, o->Txx);
+    fnv_f64(h, o->Tyy);
+    fnv_f64(h, o->Tzz);
+    fnv_f64(h, o->Txy);
+    fnv_f64(h, o->theta);
+    fnv_f64(h, o->Lambda);
+    fnv_vec(h, o->mean_spin);
+    fnv_vec(h, o->mean_C);
+    fnv_f64(h, o->energy);
+}
+
+static void hash_result(uint64_t *h, const rg_result *r)
+{
+    fnv_est(h, r->T);
+    fnv_est(h, r->theta);
+    fnv_est(h, r->theta_over_T);
+    fnv_est(h, r->Lambda);
+    fnv_est(h, r->Txx);
+    fnv_est(h, r->Tyy);
+    fnv_est(h, r->Tzz);
+    fnv_est(h, r->Txy);
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            fnv_f64(h, r->P[a][b]);
+            fnv_f64(h, r->P_err[a][b]);
+            fnv_f64(h, r->P_kin[a][b]);
+        }
+    fnv_est(h, r->Pmean);
+    fnv_f64(h, r->collision_rate);
+    fnv_f64(h, r->collision_rate_err);
+    fnv_f64(h, r->dissipation_rate);
+    fnv_f64(h, r->t_measured);
+    fnv_f64(h, r->profile_slope);
+    fnv_f64(h, r->profile_rms);
+    fnv_u64(h, (uint64_t)(int64_t)r->steady);
+    fnv_str(h, r->state);
+    fnv_str(h, r->reason);
+    fnv_u64(h, (uint64_t)(int64_t)r->rescales);
+    fnv_f64(h, r->T_drift);
+    const rgco_summary *c = &r->cells;
+    fnv_u64(h, (uint64_t)c->samples);
+    fnv_est(h, c->Lambda);
+    fnv_est(h, c->T);
+    fnv_est(h, c->theta);
+    fnv_est(h, c->theta_over_T);
+    fnv_f64(h, c->alpha_C);
+    fnv_f64(h, c->alpha_C_err);
+    fnv_f64(h, c->gamma_C);
+    fnv_f64(h, c->gamma_C_err);
+    fnv_f64(h, c->alpha_Omega);
+    fnv_f64(h, c->alpha_Omega_err);
+    fnv_f64(h, c->gamma_Omega);
+    fnv_f64(h, c->gamma_Omega_err);
+    fnv_u64(h, (uint64_t)(int64_t)c->alpha_blocks_C);
+    fnv_u64(h, (uint64_t)(int64_t)c->alpha_blocks_Omega);
+    for (int k = 0; k < 4; k++) {
+        fnv_f64(h, c->flatness_C[k]);
+        fnv_f64(h, c->flatness_Omega[k]);
+    }
+}
+
+/* Runs g to its end; 0 and the two hashes, or -1. */
+static int run_hash(const golden_run *g, uint64_t *hs, uint64_t *hr)
+{
+    char err[256] = "";
+    rg_run *r = NULL;
+    rg_status st = rgrun_create(&g->c, &r, err, sizeof err);
+    CHECK(st == RG_OK, "%s: rgrun_create: %s", g->name, err);
+    if (st != RG_OK) return -1;
+    while ((st = rgrun_advance(r, 1u << 16)) == RG_OK) {
+    }
+    CHECK(st == RG_END, "%s: the run stopped: %s", g->name, rgrun_error(r));
+    if (st != RG_END) {
+        rgrun_destroy(r);
+        return -1;
+    }
+    size_t ns;
+    const rg_sample *smp = rgrun_samples(r, &ns);
+    uint64_t x = 0xcbf29ce484222325ULL;
+    for (size_t k = 0; k < ns; k++) {
+        fnv_f64(&x, smp[k].t);
+        fnv_f64(&x, smp[k].cpp);
+        fnv_u64(&x, (uint64_t)(int64_t)smp[k].measuring);
+        hash_obs(&x, &smp[k].o);
+        fnv_f64(&x, smp[k].dt);
+        for (int v = 0; v < 6; v++) fnv_f64(&x, smp[k].virial[v]);
+        fnv_f64(&x, smp[k].ncoll);
+    }
+    *hs = x;
+    rg_result res;
+    rgrun_result(r, &res);
+    x = 0xcbf29ce484222325ULL;
+    hash_result(&x, &res);
+    *hr = x;
+    rgrun_destroy(r);
+    return 0;
+}
+
+static const char *runs_path(void)
+{
+    static char path[4096];
+    const char *env = getenv("RG_GOLDEN_RUNS");
+    if (env && *env) return env;
+    const char *f = __FILE__, *slash = strrchr(f, '/');
+    int dir = slash ? (int)(slash - f + 1) : 0;
+    snprintf(path, sizeof path, "%.*sgolden/runs.tsv", dir, f);
+    return path;
+}
+
+static golden_run runs[MAXG];
+static int nruns = -1;
+
+/* name N phi e beta kappa shear seed warmup collisions sample_every
+ * h_samples h_result */
+static int read_runs(void)
+{
+    if (nruns >= 0) return nruns;
+    nruns = 0;
+    FILE *f = fopen(runs_path(), "r");
+    CHECK(f != NULL, "cannot open %s", runs_path());
+    if (!f) return 0;
+    char line[1024];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        if (line[0] == '#' || line[0] == '\n') continue;
+        golden_run g;
+        memset(&g, 0, sizeof g);
+        rgrun_config_default(&g.c);
+        unsigned long long seed;
+        char h1[24], h2[24];
+        int got = sscanf(line,
+                         "%63s %d %lf %lf %lf %lf %lf %llu %lf %lf %lf %23s "
+                         "%23s",
+                         g.name, &g.c.p.N, &g.c.p.phi, &g.c.p.e, &g.c.p.beta,
+                         &g.c.p.kappa, &g.c.p.shear, &seed, &g.c.warmup,
+                         &g.c.collisions, &g.c.sample_every, h1, h2);
+        CHECK(got == 13, "%s:%d: %d fields, want 13", runs_path(), lineno,
+              got);
+        if (got != 13 || nruns == MAXG) continue;
+        g.c.p.seed = seed;
+        g.h_samples = strtoull(h1, NULL, 16);
+        g.h_result = strtoull(h2, NULL, 16);
+        runs[nruns++] = g;
+    }
+    fclose(f);
+    return nruns;
+}
+
+static void print_run_line(FILE *out, const golden_run *g, uint64_t hs,
+                           uint64_t hr)
+{
+    fprintf(out, "%s\t%d", g->name, g->c.p.N);
+    print_num(out, g->c.p.phi);
+    print_num(out, g->c.p.e);
+    print_num(out, g->c.p.beta);
+    print_num(out, g->c.p.kappa);
+    print_num(out, g->c.p.shear);
+    fprintf(out, "\t%" PRIu64, g->c.p.seed);
+    print_num(out, g->c.warmup);
+    print_num(out, g->c.collisions);
+    print_num(out, g->c.sample_every);
+    fprintf(out, "\t%016" PRIx64 "\t%016" PRIx64 "\n", hs, hr);
+}
+
+static void check_run(const char *name)
+{
+    read_runs();
+    const golden_run *g = NULL;
+    for (int k = 0; k < nruns; k++)
+        if (strcmp(runs[k].name, name) == 0) g = &runs[k];
+    CHECK(g != NULL, "run %s is not in %s", name, runs_path());
+    if (!g) return;
+    uint64_t hs = 0, hr = 0;
+    if (run_hash(g, &hs, &hr) != 0) return;
+    if (hs != g->h_samples || hr != g->h_result) {
+        CHECK(0, "%s: %s differ from %s (samples %016" PRIx64 " vs %016" PRIx64
+              ", result %016" PRIx64 " vs %016" PRIx64 ")",
+              name,
+              hs != g->h_samples ? (hr != g->h_result ? "the samples and the "
+                                                        "result"
+                                                      : "the samples")
+                                 : "the result (the samples agree)",
+              runs_path(), hs, g->h_samples, hr, g->h_result);
+        fprintf(stderr, "  the line this driver gives:\n  ");
+        print_run_line(stderr, g, hs, hr);
+    } else {
+        fprintf(stderr, "  %s: samples %016" PRIx64 ", result %016" PRIx64
+                "\n", name, hs, hr);
+    }
+}
+
+static void t_run_shear(void) { check_run("run_shear"); }
+static void t_run_cooling(void) { check_run("run_cooling"); }
+
 /* The table covers what it claims to: six systems, dilute and dense, with
  * and without shear, one with the TC model. */
 static void t_table(void)
@@ -283,6 +510,8 @@ static const rgt_case cases[] = {
     {"dense_shear", t_dense_shear},
     {"packed_shear", t_packed_shear},
     {"tc_cooling", t_tc_cooling},
+    {"run_shear", t_run_shear},
+    {"run_cooling", t_run_cooling},
 };
 
 int main(int argc, char **argv)
@@ -297,6 +526,18 @@ int main(int argc, char **argv)
             uint64_t h[NQ] = {0, 0, 0, 0};
             if (stream_hash(&table[k], 0, h) < 0) return 1;
             print_line(stdout, &table[k], h);
+        }
+        return rgt_failures_in_case != 0;
+    }
+    if (argc > 1 && strcmp(argv[1], "--print-runs") == 0) {
+        int n = read_runs();
+        printf("# golden driver runs (tests/test_golden.c): name N phi e beta "
+               "kappa shear seed warmup collisions sample_every, then FNV-1a "
+               "hashes of the samples and of the result\n");
+        for (int k = 0; k < n; k++) {
+            uint64_t hs = 0, hr = 0;
+            if (run_hash(&runs[k], &hs, &hr) != 0) return 1;
+            print_run_line(stdout, &runs[k], hs, hr);
         }
         return rgt_failures_in_case != 0;
     }
