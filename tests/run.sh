@@ -170,6 +170,11 @@ EOF
         done <"$d/skips"
     fi
 fi
-echo "$n jobs, $jobs at a time: $((t1 - t0)) s wall"
+# CPU time of every job (the children of this shell, user + system)
+cpu=$(times | tail -n 1 | awk '{
+    s = 0
+    for (i = 1; i <= 2; i++) { split($i, a, "m"); s += a[1] * 60 + a[2] }
+    printf "%.0f", s }')
+echo "$n jobs, $jobs at a time: $((t1 - t0)) s wall, $cpu s CPU"
 echo "$passed passed, $failed failed, $skipped skipped"
 [ "$failed" -eq 0 ]
