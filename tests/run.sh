@@ -60,9 +60,9 @@ add() {
     printf 'exec%s\n' "$q" >"$d/$id.cmd"
 }
 ASAN="env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1"
-# the longest first, so that the cores stay busy to the end (measured: see
-# the Makefile); whatever is not named here follows in list order
-first="cli_checkpoint.sh cli_sweep.sh asan/test_engine test_engine cli_basic.sh test_physics cli_analyse.sh"
+# the longest first (wall time measured on 2 loaded cores), so that the
+# cores stay busy to the end; whatever is not named follows in list order
+first="cli_checkpoint.sh asan/test_checkpoint test_physics cli_paper.sh test_engine cli_sweep.sh asan/test_engine cli_analyse.sh test_checkpoint"
 case $mode in
 test)
     tests=${2:-}

@@ -359,6 +359,12 @@ static void check_rescale(rg_sim *s, ref_state *ref, rg_vec3 *r, rg_vec3 *v,
 static void stepwise_opt(const rg_params *p, int ncoll, int rebase_every,
                          int rescale_every)
 {
+#ifdef RG_CHECK_EVERY
+    /* the sanitizer build (rgs_check every 997 events as well): a third of
+     * the collisions, enough to pass every code path; the optimised build
+     * compares them all */
+    ncoll /= 3;
+#endif
     rg_sim *s = make_sim(p);
     if (!s) return;
     const int N = p->N;
