@@ -171,7 +171,8 @@ EOF
     fi
 fi
 # CPU time of every job (the children of this shell, user + system)
-cpu=$(times | tail -n 1 | awk '{
+times >"$d/times" # here, not in $(...): a subshell has no children
+cpu=$(tail -n 1 "$d/times" | awk '{
     s = 0
     for (i = 1; i <= 2; i++) { split($i, a, "m"); s += a[1] * 60 + a[2] }
     printf "%.0f", s }')
