@@ -2,12 +2,16 @@
 #   make            build build/roughgas
 #   make run        install missing Debian packages, build, reproduce the
 #                   paper on defaults (roughgas paper --quick)
-#   make test       every test (unit, engine, physics, CLI; unit tests also
-#                   under AddressSanitizer + UBSan), in parallel on the
-#                   cores (JOBS=n to choose); ends "N passed, N failed,
-#                   N skipped" (tests/run.sh)
-#   make check-long the long statistical tests (tight tolerances: equation
-#                   of state, Enskog rate, Haff, equipartition, ...)
+#   make test       every test (unit, engine, physics, CLI, golden event
+#                   streams; unit tests also under AddressSanitizer + UBSan),
+#                   in parallel on the cores (JOBS=n to choose); ends
+#                   "N passed, N failed, N skipped" (tests/run.sh). Measured
+#                   from a fresh clone on this project's 2-core machine,
+#                   shared with other work (load about 4): 3 min 39 s wall
+#                   with the build (the tests alone 181 s), 3.5 CPU-minutes
+#   make check-long the long statistical tests, several seeds each (Haff's
+#                   cooling rate, rough free cooling, seed independence):
+#                   about 25 CPU-seconds; .ci/run runs both
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
