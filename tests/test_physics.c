@@ -655,8 +655,8 @@ static void test_haff(void)
     CHECK(h.monotone_t, "sample times are not increasing");
     CHECK(h.used >= 100, "only %d samples in the homogeneous stage", h.used);
     CHECK(h.Tlast < 0.02, "T fell only to %g T0", h.Tlast);
-    /* one run: the rate scatters by about 0.3 % from seed to seed
-     * (haff_seeds), so 1 % is some 3 standard errors */
+    /* one run: the rate scatters by about 0.36 % from seed to seed
+     * (haff_seeds), so 1 % is nearly 3 standard errors */
     CHECK_NEAR(h.slope_ratio, 1.0, 0.01, "cooling rate / Haff");
     /* the single samples: the start's relaxation to the cooling state and
      * the fluctuations reach 2.2 % in one of nine seeds */
@@ -767,14 +767,14 @@ static void test_rough_cooling(void)
             "45-75; closure theory %.4f; %.1f s\n",
             o.r0, o.r1, o.r1_err, o.r2, o.r2_err, th, now() - t0);
     /* it moved far from the start, to a value that stays put: the two
-     * windows agree within 5 % (one window's mean scatters by about 1.5 %
-     * from seed to seed; rough_cooling_seeds tests the difference against
-     * its error), near the closure's value (which, like the sheared one,
-     * holds to a few per cent) */
+     * windows agree within 6 % (their ratio scatters by about 2 % from
+     * seed to seed; rough_cooling_seeds tests the mean change against its
+     * error), near the closure's value (which, like the sheared one, holds
+     * to a few per cent) */
     CHECK(fabs(o.r0 - 1.0) < 0.05, "start: theta/T = %g, not 1", o.r0);
     CHECK(fabs(o.r1 - o.r0) > 0.3, "theta/T hardly moved: %g -> %g", o.r0,
           o.r1);
-    CHECK_NEAR(o.r2 / o.r1, 1.0, 0.05, "theta/T late over early");
+    CHECK_NEAR(o.r2 / o.r1, 1.0, 0.06, "theta/T late over early");
     CHECK_NEAR(o.r1 / th, 1.0, 0.10, "theta/T vs the closure theory");
     CHECK_NEAR(o.r2 / th, 1.0, 0.10, "theta/T vs the closure theory (late)");
 }
