@@ -1045,6 +1045,99 @@ static void t_energy_balance(void)
     rgs_destroy(s);
 }
 
+/* The energy balance of uniform shear, exactly: with C = v - shear y x_hat,
+ * the peculiar energy E = sum C^2/2 + (kappa/8) sum w^2 changes between
+ * events by -shear sum C_x C_y dt (dC_x/dt = -shear C_y, so that sum is
+ * linear in time with slope -shear sum C_y^2), and at a collision by
+ * dE - shear rij_y J_x (rij from j's image: the same C whichever image).
+ * Summed, E(t) - E(0) = -shear V t P_yx - dissipation, P_yx the kinetic
+ * plus collisional flux of x momentum across y: the identity behind
+ * test_physics' shear_theta energy balance, here to round-off, per
+ * collision and over the run, Lees-Edwards crossings and collisions
+ * across the boundary included. */
+static double pec_sums(int N, const rg_vec3 *r, const rg_vec3 *v,
+                       const rg_vec3 *w, double shear, double kappa,
+                       double *S, double *Y)
+{
+    double E = 0.0, sxy = 0.0, syy = 0.0;
+    for (int i = 0; i < N; i++) {
+        rg_vec3 C = v[i];
+        C.x -= shear * r[i].y;
+        E += 0.5 * rgv_norm2(C) + 0.125 * kappa * rgv_norm2(w[i]);
+        sxy += C.x * C.y;
+        syy += C.y * C.y;
+    }
+    *S = sxy;
+    *Y = syy;
+    return E;
+}
+
+static void t_shear_energy_identity(void)
+{
+    rg_params p = mkparams(200, 0.1, 0.9, 0.3, 0.4, 1.5, 95);
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    const int N = p.N;
+    const double g = p.shear;
+    size_t bytes = (size_t)N * sizeof(rg_vec3);
+    rg_vec3 *r = malloc(bytes), *v = malloc(bytes), *w = malloc(bytes);
+    double S, Y;
+    rgs_state(s, r, v, w);
+    const double E0 = pec_sums(N, r, v, w, g, p.kappa, &S, &Y);
+    double E = E0, t = rgs_time(s), flow = 0.0, coll = 0.0, worst = 0.0;
+    long ncoll = 0, nacross = 0, nwrap = 0;
+    while (ncoll < 20000) {
+        rg_event ev;
+        if (rgs_step(s, &ev) != RG_OK) {
+            CHECK(0, "rgs_step stopped: %s", rgs_error(s));
+            break;
+        }
+        double dt = ev.t - t;
+        /* the streaming part over [t, ev.t]: integral of -g S(t') dt' */
+        double dflow = -g * (S * dt - 0.5 * g * Y * dt * dt);
+        t = ev.t;
+        rgs_state(s, r, v, w);
+        double S1, Y1;
+        double E1 = pec_sums(N, r, v, w, g, p.kappa, &S1, &Y1);
+        double dcoll = 0.0;
+        if (ev.kind == RG_EV_COLLISION) {
+            ncoll++;
+            nacross += ev.image != 0;
+            dcoll = ev.dE - g * ev.rij.y * ev.impulse.x;
+        }
+        if (ev.kind == RG_EV_CELL) nwrap++;
+        double miss = fabs((E1 - E) - dflow - dcoll) / E0;
+        worst = fmax(worst, miss);
+        if (miss > 1e-11) {
+            CHECK(0, "event %llu (kind %d, image %d): peculiar energy changed "
+                  "by %.17g, streaming %.17g + collision %.17g",
+                  (unsigned long long)rgs_events(s), (int)ev.kind, ev.image,
+                  E1 - E, dflow, dcoll);
+            break;
+        }
+        flow += dflow;
+        coll += dcoll;
+        E = E1;
+        S = S1;
+        Y = Y1;
+    }
+    double total = fabs((E - E0) - flow - coll) / E0;
+    fprintf(stderr, "  %ld collisions (%ld across the boundary), %ld cell "
+            "events: E %.6g -> %.6g, shear work %.6g, collisions %.6g; worst "
+            "event %.2g, over the run %.2g (relative to E0)\n",
+            ncoll, nacross, nwrap, E0, E, flow, coll, worst, total);
+    CHECK(total <= 1e-9, "over the run: E changed by %.17g, work + "
+          "collisions %.17g", E - E0, flow + coll);
+    CHECK(nacross > 0, "no collision across the boundary");
+    /* the shear heats and the collisions cool: both terms matter */
+    CHECK(flow > 0.1 * E0 && coll < -0.1 * E0, "work %g, collisions %g",
+          flow, coll);
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+}
+
 /* The TC model (sim.h, Luding & McNamara 1998): a collision within tc of
  * either partner's previous one is elastic and frictionless. The test tells
  * such collisions from the event times alone (its own record of each
@@ -1533,6 +1626,7 @@ static const rgt_case cases[] = {
     {"conservation_elastic", t_conservation_elastic},
     {"energy_balance", t_energy_balance},
     {"tc_model", t_tc_model},
+    {"shear_energy_identity", t_shear_energy_identity},
     {"check_dense", t_check_dense},
     {"check_dilute", t_check_dilute},
     {"small_N_auto_cell", t_small_N_auto_cell},
