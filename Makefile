@@ -8,7 +8,8 @@
 #                   "N passed, N failed, N skipped" (tests/run.sh). Measured
 #                   from a fresh clone on this project's 2-core machine,
 #                   shared with other work (load about 4): 3 min 39 s wall
-#                   with the build (the tests alone 181 s), 3.5 CPU-minutes
+#                   with the build (the tests alone 181 s), 3.5 CPU-minutes;
+#                   .ci/run (build, make test, make check-long) 5 min 9 s
 #   make check-long the long statistical tests, several seeds each (Haff's
 #                   cooling rate, rough free cooling, seed independence):
 #                   about 25 CPU-seconds; .ci/run runs both
