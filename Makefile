@@ -2,8 +2,17 @@
 #   make            build build/roughgas
 #   make run        install missing Debian packages, build, reproduce the
 #                   paper on defaults (roughgas paper --quick)
-#   make test       every test (unit, engine, physics, CLI; unit tests also
-#                   under AddressSanitizer + UBSan); ends "N passed, N failed"
+#   make test       every test (unit, engine, physics, CLI, golden event
+#                   streams; unit tests also under AddressSanitizer + UBSan),
+#                   in parallel on the cores (JOBS=n to choose); ends
+#                   "N passed, N failed, N skipped" (tests/run.sh). Measured
+#                   from a fresh clone on this project's 2-core machine,
+#                   shared with other work (load about 4): 3 min 39 s wall
+#                   with the build (the tests alone 181 s), 3.5 CPU-minutes;
+#                   .ci/run (build, make test, make check-long) 5 min 9 s
+#   make check-long the long statistical tests, several seeds each (Haff's
+#                   cooling rate, rough free cooling, seed independence):
+#                   about 25 CPU-seconds; .ci/run runs both
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
@@ -33,7 +42,7 @@ HDR      = $(wildcard src/lib/*.h) $(wildcard src/cli/*.h)
 OBJ      = $(patsubst src/lib/%.c,%.o,$(SRC))
 CLIOBJ   = $(patsubst src/cli/%.c,cli/%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint test_claims
+UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint test_claims test_stats test_capi test_friction
 
 B        = build
 A        = build-asan
@@ -44,7 +53,7 @@ ifeq ($(DEBUG),1)
 CFLAGS  += -O0 -DRG_CHECK_EVERY=4096
 endif
 
-.PHONY: all run test bench deps clean check-format
+.PHONY: all run test check-long bench deps clean check-format
 all: $(B)/roughgas
 
 $(B)/%.o: src/lib/%.c $(HDR) Makefile | $(B)
@@ -82,8 +91,14 @@ deps:
 run: deps $(B)/roughgas
 	$(B)/roughgas paper --quick
 
+# test binaries with a table of long cases (run with --long)
+LONG     = test_physics
+
 test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
-	@sh tests/run.sh "$(TESTS)" "$(UNIT)"
+	@sh tests/run.sh test "$(TESTS)" "$(UNIT)"
+
+check-long: deps $(B)/roughgas $(addprefix $(B)/,$(LONG))
+	@sh tests/run.sh long "$(LONG)"
 
 bench: $(B)/roughgas
 	$(B)/roughgas bench
