@@ -61,7 +61,7 @@ $(B)/%.o: src/lib/%.c $(HDR) Makefile | $(B)
 $(B)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(B)/cli
 	$(CC) $(CFLAGS) -Isrc/lib -c $< -o $@
 $(B)/libroughgas.a: $(addprefix $(B)/,$(OBJ))
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 $(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a Makefile
@@ -74,7 +74,7 @@ $(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,
 $(A)/%.o: src/lib/%.c $(HDR) Makefile | $(A)
 	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
 $(A)/libroughgas.a: $(addprefix $(A)/,$(OBJ))
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 $(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(A)/libroughgas.a $(LDLIBS) -o $@
 $(A)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(A)/cli

@@ -303,6 +303,10 @@ static void hash_result(uint64_t *h, const rg_result *r)
     fnv_f64(h, r->collision_rate);
     fnv_f64(h, r->collision_rate_err);
     fnv_f64(h, r->dissipation_rate);
+    fnv_f64(h, r->dissipation_normal);
+    fnv_f64(h, r->dissipation_tangential);
+    fnv_f64(h, r->sliding_fraction);
+    fnv_f64(h, r->theta_over_T_drift);
     fnv_f64(h, r->t_measured);
     fnv_f64(h, r->profile_slope);
     fnv_f64(h, r->profile_rms);
