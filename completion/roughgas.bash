@@ -3,7 +3,7 @@
 # share/bash-completion/completions/roughgas (loaded on first use).
 # shellcheck shell=bash
 
-_roughgas_run_opts="--N --phi --e --beta --kappa --shear --seed --T0 --warmup
+_roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
     --snapshot-every --tc --collapse-factor --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
@@ -42,7 +42,7 @@ _roughgas()
         [ "$cmd" = run ] && COMPREPLY=($(compgen -W "0 1" -- "$cur"))
         [ "$cmd" = run ] && return 0
         ;;
-    --N | --phi | --e | --beta | --kappa | --shear | --seed | --T0 | --warmup | \
+    --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
         --snapshot-every | --tc | --collapse-factor | --checkpoint-every | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | \
