@@ -15,6 +15,7 @@
 #define RG_HARNESS_H
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -119,6 +120,27 @@ static inline int rgt_main_long(int argc, char **argv, const rgt_case *cases,
     }
     printf("%d passed, %d failed, %d skipped\n", passed, failed, skipped);
     return failed != 0;
+}
+
+/* splitmix64: the tests' own generator, independent of the library's
+ * (so that a test of the library never checks it against itself) */
+static inline uint64_t mix_next(uint64_t *s)
+{
+    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+}
+
+static inline double mix_uniform(uint64_t *s) /* (0, 1) */
+{
+    return ((double)(mix_next(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static inline double mix_normal(uint64_t *s) /* Box-Muller */
+{
+    double u1 = mix_uniform(s), u2 = mix_uniform(s);
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
 }
 
 static inline int rgt_main(int argc, char **argv, const rgt_case *cases,

@@ -121,16 +121,23 @@ static int stream_hash(const golden *g, int kernel, uint64_t h[NQ])
 /* ------------------------------------------------------------------ */
 /* The table                                                           */
 
+/* A golden table: $env when set, else tests/golden/name beside this source
+ * file (its path from the top, as the compiler saw it). */
+static const char *golden_path(const char *env_name, const char *name,
+                               char *path, size_t len)
+{
+    const char *env = getenv(env_name);
+    if (env && *env) return env;
+    const char *f = __FILE__, *slash = strrchr(f, '/');
+    int dir = slash ? (int)(slash - f + 1) : 0;
+    snprintf(path, len, "%.*sgolden/%s", dir, f, name);
+    return path;
+}
+
 static const char *table_path(void)
 {
     static char path[4096];
-    const char *env = getenv("RG_GOLDEN_EVENTS");
-    if (env && *env) return env;
-    /* beside this source file: tests/golden/events.tsv from the top */
-    const char *f = __FILE__, *slash = strrchr(f, '/');
-    int dir = slash ? (int)(slash - f + 1) : 0;
-    snprintf(path, sizeof path, "%.*sgolden/events.tsv", dir, f);
-    return path;
+    return golden_path("RG_GOLDEN_EVENTS", "events.tsv", path, sizeof path);
 }
 
 #define MAXG 16
@@ -377,12 +384,7 @@ static int run_hash(const golden_run *g, uint64_t *hs, uint64_t *hr)
 static const char *runs_path(void)
 {
     static char path[4096];
-    const char *env = getenv("RG_GOLDEN_RUNS");
-    if (env && *env) return env;
-    const char *f = __FILE__, *slash = strrchr(f, '/');
-    int dir = slash ? (int)(slash - f + 1) : 0;
-    snprintf(path, sizeof path, "%.*sgolden/runs.tsv", dir, f);
-    return path;
+    return golden_path("RG_GOLDEN_RUNS", "runs.tsv", path, sizeof path);
 }
 
 static golden_run runs[MAXG];

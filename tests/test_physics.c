@@ -37,25 +37,6 @@ static double now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* splitmix64: the test's own generator, independent of the library's */
-static uint64_t mix_next(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-static double mix_uniform(uint64_t *s) /* (0, 1) */
-{
-    return ((double)(mix_next(s) >> 11) + 0.5) * (1.0 / 9007199254740992.0);
-}
-
-static double mix_normal(uint64_t *s) /* Box-Muller */
-{
-    double u1 = mix_uniform(s), u2 = mix_uniform(s);
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * M_PI * u2);
-}
 
 /* Carnahan-Starling contact value and Enskog collision frequency per
  * particle (docs/physics.md), d = m = 1. */
