@@ -121,6 +121,63 @@ void rgc_collide_walton(const rg_material *mat, double mu, rg_vec3 n,
     }
 }
 
+/* ------------------------------------------------------------------ */
+/* the general pair (mixtures)                                         */
+
+rg_vec3 rgc_contact_velocity_pair(const rg_body *bi, const rg_body *bj,
+                                  rg_vec3 n, rg_vec3 vi, rg_vec3 vj,
+                                  rg_vec3 wi, rg_vec3 wj)
+{
+    rg_vec3 arm = rgv_axpy(rgv_scale(wi, 0.5 * bi->d), 0.5 * bj->d, wj);
+    return rgv_add(rgv_sub(vi, vj), rgv_cross(n, arm));
+}
+
+/* The impulse J changes g by J_n / m_ij + K J_t (the spins answer only to
+ * J_t, since n x J_n = 0), so that the energy change J.(g + dg/2) splits
+ * into dE_n = J_n.g_n + |J_n|^2 / (2 m_ij) and dE_t = J_t.g_t + K |J_t|^2 / 2
+ * (physics.md "Beyond constant beta"). */
+void rgc_collide_pair(const rg_contact *law, const rg_body *bi,
+                      const rg_body *bj, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
+                      rg_vec3 *wi, rg_vec3 *wj, rg_collision *out)
+{
+    double ai = 0.5 * bi->d, aj = 0.5 * bj->d; /* contact arms */
+    double Ii = 0.25 * bi->kappa * bi->m * bi->d * bi->d;
+    double Ij = 0.25 * bj->kappa * bj->m * bj->d * bj->d;
+    double mij = bi->m * bj->m / (bi->m + bj->m);
+    double K = 1.0 / bi->m + 1.0 / bj->m + ai * ai / Ii + aj * aj / Ij;
+    rg_vec3 g = rgc_contact_velocity_pair(bi, bj, n, *vi, *vj, *wi, *wj);
+    double gn = rgv_dot(n, g);
+    rg_vec3 gt = rgv_axpy(g, -gn, n);
+    double jn = mij * (1.0 + law->e) * fabs(gn); /* |J_n| */
+    double gt2 = rgv_norm2(gt), gtn = sqrt(gt2);
+    double ct = (1.0 + law->beta) / K; /* J_t = -ct g_t */
+    /* strict, as in rgc_collide_walton: at mu = 0 every contact slides */
+    int slid = law->mu < HUGE_VAL && !(ct * gtn < law->mu * jn);
+    if (slid) ct = gtn > 0.0 ? law->mu * jn / gtn : 0.0;
+    rg_vec3 Jt = rgv_scale(gt, -ct);
+    rg_vec3 J = rgv_add(rgv_scale(n, -mij * (1.0 + law->e) * gn), Jt);
+    *vi = rgv_axpy(*vi, 1.0 / bi->m, J);
+    *vj = rgv_axpy(*vj, -1.0 / bj->m, J);
+    if (ct != 0.0) {
+        /* n x J = n x J_t, taken from J_t alone: the round-off of n x J_n
+         * would come back multiplied by d/(2I), large for a small kappa */
+        rg_vec3 nJ = rgv_cross(n, Jt);
+        *wi = rgv_axpy(*wi, -ai / Ii, nJ);
+        *wj = rgv_axpy(*wj, -aj / Ij, nJ);
+    }
+    if (out) {
+        out->impulse = J;
+        out->gn = gn;
+        out->dE_n = -0.5 * mij * (1.0 - law->e * law->e) * gn * gn;
+        if (slid)
+            out->dE_t = -law->mu * jn * (gtn - 0.5 * K * law->mu * jn);
+        else
+            out->dE_t = -0.5 * (1.0 - law->beta * law->beta) * gt2 / K;
+        out->dE = out->dE_n + out->dE_t;
+        out->slid = slid;
+    }
+}
+
 double rgc_theta_over_T_theory(double kappa, double beta)
 {
     return kappa * (1.0 + beta) / (1.0 + 2.0 * kappa - beta);

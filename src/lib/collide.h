@@ -10,6 +10,8 @@
  * beta"): rgc_collide_walton sticks with beta = beta0 while the sticking
  * impulse is below mu times the normal one and slides otherwise; mu = inf
  * is rgc_collide itself, bit for bit; mu = 0 is smooth (spins untouched).
+ * Mixtures (unequal masses, diameters, kappas): rgc_collide_pair, the
+ * general rule with reduced masses, of which the others are special cases.
  * Pure functions: the caller passes the partner's image velocity when the
  * pair meets across the Lees-Edwards boundary.
  */
@@ -49,6 +51,41 @@ void rgc_collide(const rg_material *mat, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
 void rgc_collide_walton(const rg_material *mat, double mu, rg_vec3 n,
                         rg_vec3 *vi, rg_vec3 *vj, rg_vec3 *wi, rg_vec3 *wj,
                         rg_collision *out);
+
+/* One sphere of a general pair (mixtures): mass, diameter and reduced
+ * moment of inertia, I = kappa m d^2 / 4. */
+typedef struct {
+    double m;     /* mass > 0 */
+    double d;     /* diameter > 0 */
+    double kappa; /* 4 I / (m d^2), (0, 2/3] */
+} rg_body;
+
+/* The contact law of a pair of species: normal restitution e, tangential
+ * restitution beta (beta0 of a sticking contact when mu is finite) and
+ * Coulomb coefficient mu (HUGE_VAL: constant beta, every contact sticks). */
+typedef struct {
+    double e, beta, mu;
+} rg_contact;
+
+/* The general rule of physics.md ("Beyond constant beta") for spheres of
+ * unequal masses, diameters and kappas, in contact at distance
+ * (d_i + d_j)/2 with n the unit vector from j (its image) to i:
+ * g = (v_i - v_j) + n x ((d_i/2) w_i + (d_j/2) w_j), m_ij = m_i m_j /
+ * (m_i + m_j), K = 1/m_i + 1/m_j + (d_i/2)^2/I_i + (d_j/2)^2/I_j;
+ * J_n = -m_ij (1+e) g_n, sticking J_t* = -(1+beta) g_t / K, sliding (finite
+ * mu, |J_t*| >= mu |J_n|) J_t = -mu |J_n| g_t/|g_t|. out->impulse is J, the
+ * momentum given to i; dE_n = -(m_ij/2)(1-e^2) g_n^2, dE_t = -(1-beta^2)
+ * |g_t|^2 / (2K) sticking, -mu |J_n| |g_t| + (K/2) mu^2 |J_n|^2 sliding.
+ * For equal spheres of unit mass it is rgc_collide_walton to round-off (not
+ * bit for bit: the arithmetic differs). */
+void rgc_collide_pair(const rg_contact *law, const rg_body *bi,
+                      const rg_body *bj, rg_vec3 n, rg_vec3 *vi, rg_vec3 *vj,
+                      rg_vec3 *wi, rg_vec3 *wj, rg_collision *out);
+
+/* g of the general pair, as in rgc_collide_pair. */
+rg_vec3 rgc_contact_velocity_pair(const rg_body *bi, const rg_body *bj,
+                                  rg_vec3 n, rg_vec3 vi, rg_vec3 vj,
+                                  rg_vec3 wi, rg_vec3 wj);
 
 /* Contact-point relative velocity g of i with respect to j (physics.md). */
 rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
