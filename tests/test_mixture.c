@@ -7,14 +7,24 @@
  * g_t' = -beta g_t (sliding: |J_t| = mu |J_n|); for equal unit spheres it is
  * the monodisperse rule to round-off. Tolerances are a few hundred ulps of
  * each quantity's own scale.
+ *
+ * The engine with species: an all-pairs reference written from physics.md
+ * (contact at (d_i + d_j)/2 over every periodic and Lees-Edwards image)
+ * finds each next collision of the engine's state, re-synchronised before
+ * every collision, and must agree on pair and time, and on the velocities
+ * after it (rgc_collide_pair with the image velocity); the invariant
+ * checker on dense binary states up to phi 0.5; one species given as a
+ * table is the monodisperse engine bit for bit.
  */
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "collide.h"
 #include "harness.h"
 #include "rng.h"
+#include "sim.h"
 #include "vec.h"
 
 #define NSTATE 20000
@@ -242,12 +252,338 @@ static void t_pair_hand_case(void)
     CHECK_NEAR(out.dE_t, 0.0, 1e-15, "dE_t (beta = 1)");
 }
 
+/* ------------------------------------------------------------------ */
+/* the engine with species                                             */
+
+/* a binary mixture: fraction x of species 0 (d 1, m 1), the rest d2, m2 */
+static void binary(rg_mixture *m, const rg_params *p, double x, double d2,
+                   double m2)
+{
+    rgs_mixture_init(m, 2, p);
+    m->sp[0].fraction = x;
+    m->sp[1].fraction = 1.0 - x;
+    m->sp[1].diameter = d2;
+    m->sp[1].mass = m2;
+}
+
+static rg_sim *make_mix(rg_params *p, const rg_mixture *m)
+{
+    p->mix = m;
+    rg_sim *s = NULL;
+    char err[256] = "";
+    rg_status st = rgs_create(p, &s, err, sizeof err);
+    CHECK(st == RG_OK, "rgs_create: %s", err);
+    return st == RG_OK ? s : NULL;
+}
+
+typedef struct {
+    int i, j, k; /* pair, y image of j (-1, 0, 1) */
+    double t;    /* time to contact */
+    rg_vec3 n;   /* from j's image to i at contact */
+} hit;
+
+/* earliest contact of (i, j) at distance sig over all images, from public
+ * positions r, lab velocities v, offset delta; 1 if any */
+static int ref_pair(int i, int j, const rg_vec3 *r, const rg_vec3 *v,
+                    double L, double shear, double delta, double sig, hit *h)
+{
+    int found = 0;
+    for (int k = -1; k <= 1; k++) {
+        rg_vec3 dr0 = rgv_sub(r[i], r[j]);
+        dr0.x -= k * delta;
+        dr0.y -= k * L;
+        rg_vec3 dv = rgv_sub(v[i], v[j]);
+        dv.x -= k * shear * L;
+        double sx0 = -L * round(dr0.x / L), sz0 = -L * round(dr0.z / L);
+        for (int a = -1; a <= 1; a++)
+            for (int c = -1; c <= 1; c++) {
+                rg_vec3 dr = rgv_make(dr0.x + sx0 + a * L, dr0.y,
+                                      dr0.z + sz0 + c * L);
+                double b = rgv_dot(dr, dv);
+                if (b >= 0.0) continue;
+                double cc = rgv_norm2(dr) - sig * sig, t;
+                if (cc <= 0.0)
+                    t = 0.0;
+                else {
+                    double D = b * b - rgv_norm2(dv) * cc;
+                    if (D < 0.0) continue;
+                    t = cc / (-b + sqrt(D));
+                }
+                if (!found || t < h->t) {
+                    found = 1;
+                    h->i = i, h->j = j, h->k = k, h->t = t;
+                    rg_vec3 rc = rgv_axpy(dr, t, dv);
+                    h->n = rgv_scale(rc, 1.0 / vnorm(rc));
+                }
+            }
+    }
+    return found;
+}
+
+static void stepwise_mix(rg_params *p, const rg_mixture *m, int ncoll)
+{
+    rg_sim *s = make_mix(p, m);
+    if (!s) return;
+    int N = p->N, bad = 0, nacross = 0, nunequal = 0;
+    double L = rgs_L(s);
+    rg_vec3 *r = calloc((size_t)N, sizeof *r), *v = calloc((size_t)N, sizeof *v),
+            *w = calloc((size_t)N, sizeof *w);
+    rg_vec3 *v1 = calloc((size_t)N, sizeof *v1), *w1 = calloc((size_t)N, sizeof *w1);
+    for (int c = 0; c < ncoll && !bad; c++) {
+        rgs_state(s, r, v, w);
+        double t0 = rgs_time(s), delta = rgs_shear_offset(s);
+        hit best = {-1, -1, 0, INFINITY, {0, 0, 0}};
+        for (int i = 0; i < N; i++)
+            for (int j = i + 1; j < N; j++) {
+                hit h;
+                double sig = 0.5 * (rgs_diameter(s, i) + rgs_diameter(s, j));
+                if (ref_pair(i, j, r, v, L, p->shear, delta, sig, &h) &&
+                    h.t < best.t)
+                    best = h;
+            }
+        rg_event ev;
+        rg_status st = RG_OK;
+        int got = 0;
+        for (long q = 0; q < 1000000 && !got; q++) {
+            st = rgs_step(s, &ev);
+            if (st != RG_OK) break;
+            got = ev.kind == RG_EV_COLLISION;
+        }
+        if (!got || best.i < 0) {
+            CHECK(0, "collision %d: engine %d (status %d), reference %d", c,
+                  got, (int)st, best.i >= 0);
+            bad = 1;
+            break;
+        }
+        int same = (ev.i == best.i && ev.j == best.j) ||
+                   (ev.i == best.j && ev.j == best.i);
+        double tref = t0 + best.t;
+        if (!same || fabs(ev.t - tref) > 1e-9 * fmax(1.0, fabs(tref))) {
+            CHECK(0, "collision %d: engine {%d,%d} at %.17g, reference "
+                     "{%d,%d} at %.17g",
+                  c, ev.i, ev.j, ev.t, best.i, best.j, tref);
+            bad = 1;
+            break;
+        }
+        if (ev.image != 0) nacross++;
+        int a = ev.i, b = ev.j;
+        if (rgs_species(s, a) != rgs_species(s, b)) nunequal++;
+        double sig = 0.5 * (rgs_diameter(s, a) + rgs_diameter(s, b));
+        CHECK(fabs(vnorm(ev.rij) - sig) <= 1e-9 * sig,
+              "collision %d: |rij| %.17g, contact distance %.17g", c,
+              vnorm(ev.rij), sig);
+        /* the velocities after: the general rule on the reference's state */
+        if (best.i != a) { /* the reference's pair in the engine's order */
+            best.i = a, best.j = b, best.k = -best.k;
+            best.n = rgv_scale(best.n, -1.0);
+        }
+        rg_vec3 vi = v[a], vj = v[b], wi = w[a], wj = w[b];
+        vj.x += best.k * p->shear * L;
+        int sa = rgs_species(s, a), sb = rgs_species(s, b);
+        rg_body ba = {m->sp[sa].mass, m->sp[sa].diameter, m->sp[sa].kappa},
+                bb = {m->sp[sb].mass, m->sp[sb].diameter, m->sp[sb].kappa};
+        rgc_collide_pair(&m->pair[sa][sb], &ba, &bb, best.n, &vi, &vj, &wi,
+                         &wj, NULL);
+        vj.x -= best.k * p->shear * L;
+        /* a particle that left through the sheared boundary since t0 has
+         * changed its lab velocity by -+ shear L */
+        double ya = r[a].y + v[a].y * best.t, yb = r[b].y + v[b].y * best.t;
+        vi.x -= floor((ya + 0.5 * L) / L) * p->shear * L;
+        vj.x -= floor((yb + 0.5 * L) / L) * p->shear * L;
+        rgs_state(s, NULL, v1, w1);
+        double scale = 1.0 + vnorm(v[a]) + vnorm(v[b]) + vnorm(w[a]) + vnorm(w[b]) +
+                       p->shear * L;
+        double dv = fmax(fmax(vnorm(rgv_sub(v1[a], vi)), vnorm(rgv_sub(v1[b], vj))),
+                         fmax(vnorm(rgv_sub(w1[a], wi)), vnorm(rgv_sub(w1[b], wj))));
+        if (dv > 1e-8 * scale) {
+            CHECK(0, "collision %d {%d,%d}: velocities after differ by %g", c,
+                  a, b, dv);
+            bad = 1;
+        }
+    }
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "checker: %s", msg);
+    fprintf(stderr, "  %d collisions, %d across the boundary, %d unequal\n",
+            ncoll, nacross, nunequal);
+    CHECK(bad || nunequal > ncoll / 5, "unequal pairs exercised: %d", nunequal);
+    free(r), free(v), free(w), free(v1), free(w1);
+    rgs_destroy(s);
+}
+
+static void t_engine_brute_binary(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 150, p.phi = 0.2, p.e = 0.8, p.beta = 0.3, p.shear = 0.0,
+    p.seed = 11;
+    rg_mixture m;
+    binary(&m, &p, 0.5, 2.0, 8.0);
+    m.pair[0][1].e = m.pair[1][0].e = 0.6;
+    stepwise_mix(&p, &m, 400);
+}
+
+static void t_engine_brute_binary_shear(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 150, p.phi = 0.15, p.e = 0.9, p.beta = 0.0, p.shear = 1.0,
+    p.seed = 12;
+    rg_mixture m;
+    binary(&m, &p, 0.7, 2.0, 3.0);
+    m.pair[1][1].mu = 0.2;
+    stepwise_mix(&p, &m, 400);
+}
+
+/* three species, one smaller than the unit, dilute (many crossings and
+ * window shifts between collisions) and sheared fast */
+static void t_engine_brute_three(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 120, p.phi = 0.05, p.e = 0.95, p.beta = -0.4, p.shear = 2.385,
+    p.seed = 13;
+    rg_mixture m;
+    rgs_mixture_init(&m, 3, &p);
+    m.sp[0].fraction = 0.5, m.sp[1].fraction = 0.3, m.sp[2].fraction = 0.2;
+    m.sp[1].diameter = 0.6, m.sp[1].mass = 0.3, m.sp[1].kappa = 0.25;
+    m.sp[2].diameter = 2.3, m.sp[2].mass = 5.0, m.sp[2].kappa = 2.0 / 3.0;
+    m.pair[1][2].mu = m.pair[2][1].mu = 0.5;
+    m.pair[0][2].beta = m.pair[2][0].beta = 0.9;
+    stepwise_mix(&p, &m, 300);
+}
+
+/* dense binary states (1:2 diameters, equal numbers) up to phi 0.5: the
+ * initial state and a run of a few collisions per particle pass the
+ * checker; the cells are at least the large diameter wide */
+static void t_engine_dense_binary(void)
+{
+    static const double phis[] = {0.3, 0.4, 0.5};
+    for (int k = 0; k < 3; k++) {
+        rg_params p;
+        rgs_params_default(&p);
+        p.N = 2000, p.phi = phis[k], p.e = 1.0, p.beta = -1.0, p.shear = 0.0;
+        rg_mixture m;
+        binary(&m, &p, 0.5, 2.0, 8.0);
+        rg_sim *s = make_mix(&p, &m);
+        if (!s) continue;
+        char msg[256];
+        CHECK(rgs_check(s, msg, sizeof msg) == 0, "phi %g start: %s", phis[k],
+              msg);
+        CHECK(rgs_L(s) / rgs_cells_per_side(s) >= 2.0, "cells %g wide",
+              rgs_L(s) / rgs_cells_per_side(s));
+        for (long q = 0; q < 20000 && rgs_collisions(s) < 3 * 2000; q++)
+            if (rgs_step(s, NULL) != RG_OK) break;
+        CHECK(rgs_collisions(s) >= 3 * 2000, "phi %g: %llu collisions",
+              phis[k], (unsigned long long)rgs_collisions(s));
+        CHECK(rgs_check(s, msg, sizeof msg) == 0, "phi %g after: %s", phis[k],
+              msg);
+        rgs_destroy(s);
+    }
+}
+
+/* one species given as a table (d 1, m 1) is the engine of old, bit for
+ * bit; a real mixture is refused with a clear message when inconsistent */
+static void t_engine_one_species_table(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 400, p.phi = 0.1, p.beta = 0.3, p.mu = 0.4;
+    rg_sim *a = NULL, *b = NULL;
+    char err[256];
+    CHECK(rgs_create(&p, &a, err, sizeof err) == RG_OK, "%s", err);
+    rg_params q = p;
+    q.e = 0.1, q.beta = 0.0, q.kappa = 0.2, q.mu = HUGE_VAL; /* overridden */
+    rg_mixture m;
+    rgs_mixture_init(&m, 1, &p);
+    q.mix = &m;
+    CHECK(rgs_create(&q, &b, err, sizeof err) == RG_OK, "%s", err);
+    if (!a || !b) return;
+    CHECK(rgs_mixture(b) == NULL, "a one-species table runs monodisperse");
+    int same = 1;
+    for (int k = 0; k < 20000 && same; k++) {
+        rg_event ea, eb;
+        rgs_step(a, &ea);
+        rgs_step(b, &eb);
+        same = ea.t == eb.t && ea.i == eb.i && ea.j == eb.j &&
+               ea.kind == eb.kind &&
+               (ea.kind != RG_EV_COLLISION || ea.dE == eb.dE);
+    }
+    CHECK(same, "the event streams part");
+    rgs_destroy(a);
+    rgs_destroy(b);
+    /* refusals */
+    rg_mixture bad;
+    binary(&bad, &p, 0.5, 2.0, 8.0);
+    bad.sp[0].fraction = 0.6;
+    q = p;
+    q.mix = &bad;
+    CHECK(rgs_params_check(&q, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "fractions"),
+          "fractions that do not add up: %s", err);
+    binary(&bad, &p, 0.5, 2.0, 8.0);
+    bad.pair[0][1].e = 0.5;
+    CHECK(rgs_params_check(&q, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "symmetric"),
+          "an asymmetric table: %s", err);
+    binary(&bad, &p, 0.5, 2.0, 8.0);
+    bad.sp[0].diameter = 2.0;
+    CHECK(rgs_params_check(&q, err, sizeof err) == RG_ERR_PARAM,
+          "species 0 not the unit: %s", err);
+}
+
+/* the species are kept by public id across the re-sorting of slots and a
+ * raw state round trip; a state restored goes on bit for bit */
+static void t_engine_species_kept(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1000, p.phi = 0.3, p.shear = 1.0;
+    rg_mixture m;
+    binary(&m, &p, 0.5, 2.0, 8.0);
+    rg_sim *s = make_mix(&p, &m);
+    if (!s) return;
+    for (long q = 0; q < 200000; q++) rgs_step(s, NULL);
+    int ok = 1;
+    for (int i = 0; i < p.N; i++) ok &= rgs_species(s, i) == (i < 500 ? 0 : 1);
+    CHECK(ok, "species by public id after re-sorting");
+    size_t n = rgs_raw_size(s);
+    void *buf = malloc(n);
+    rgs_raw_write(s, buf);
+    rg_vec3 *r = calloc((size_t)p.N, sizeof *r), *v = calloc((size_t)p.N, sizeof *v),
+            *w = calloc((size_t)p.N, sizeof *w);
+    rgs_state(s, r, v, w);
+    rg_sim *t = NULL;
+    char err[256];
+    /* a state made for the same parameters, then the blob */
+    CHECK(rgs_create(&p, &t, err, sizeof err) == RG_OK, "%s", err);
+    if (t) CHECK(rgs_raw_read(t, buf, n, err, sizeof err) == RG_OK, "%s", err);
+    int same = t != NULL;
+    for (int k = 0; k < 50000 && same; k++) {
+        rg_event ea, eb;
+        rgs_step(s, &ea);
+        rgs_step(t, &eb);
+        same = ea.t == eb.t && ea.i == eb.i && ea.j == eb.j &&
+               ea.kind == eb.kind &&
+               (ea.kind != RG_EV_COLLISION || ea.dE == eb.dE);
+    }
+    CHECK(same, "the restored state parts from the original");
+    free(buf), free(r), free(v), free(w);
+    rgs_destroy(s);
+    rgs_destroy(t);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"pair_invariants", t_pair_invariants},
         {"pair_equal_spheres", t_pair_equal_spheres},
         {"pair_hand_case", t_pair_hand_case},
+        {"engine_brute_binary", t_engine_brute_binary},
+        {"engine_brute_binary_shear", t_engine_brute_binary_shear},
+        {"engine_brute_three", t_engine_brute_three},
+        {"engine_dense_binary", t_engine_dense_binary},
+        {"engine_one_species_table", t_engine_one_species_table},
+        {"engine_species_kept", t_engine_species_kept},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

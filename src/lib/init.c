@@ -183,3 +183,211 @@ void rgi_velocities(int N, double T0, double kappa, double shear,
         w[i].z -= 0.5 * shear;
     }
 }
+
+/* ------------------------------------------------------------------ */
+/* mixtures                                                            */
+
+static int cmp_desc(const void *a, const void *b, const double *key)
+{
+    int i = *(const int *)a, j = *(const int *)b;
+    if (key[i] > key[j]) return -1;
+    if (key[i] < key[j]) return 1;
+    return (i > j) - (i < j); /* stable: ties in id order */
+}
+
+/* ids sorted by decreasing diameter, ties in id order: a merge sort (stable,
+ * N log N also for a continuous size distribution) */
+static void sort_by_size(int *id, int *tmp, int n, const double *diam)
+{
+    if (n < 2) return;
+    int h = n / 2;
+    sort_by_size(id, tmp, h, diam);
+    sort_by_size(id + h, tmp, n - h, diam);
+    int a = 0, b = h, k = 0;
+    while (a < h && b < n)
+        tmp[k++] = cmp_desc(&id[b], &id[a], diam) < 0 ? id[b++] : id[a++];
+    while (a < h) tmp[k++] = id[a++];
+    while (b < n) tmp[k++] = id[b++];
+    for (k = 0; k < n; k++) id[k] = tmp[k];
+}
+
+static int insert_positions_mix(int N, double L, const double *diam,
+                                const int *order, rg_rng *g, rg_vec3 *r)
+{
+    double dmax = diam[order[0]];
+    int ng = (int)floor(L / dmax);
+    if (ng > 1024) ng = 1024;
+    double ngmax = cbrt(8.0 * N) + 1.0;
+    if (ng > ngmax) ng = (int)ngmax;
+    if (ng < 3) ng = 1;
+    double w = L / ng;
+    size_t ncell = (size_t)ng * (size_t)ng * (size_t)ng;
+    int *head = malloc(ncell * sizeof *head);
+    int *next = malloc((size_t)N * sizeof *next);
+    if (!head || !next) {
+        free(head);
+        free(next);
+        return -1;
+    }
+    for (size_t c = 0; c < ncell; c++) head[c] = -1;
+    int status = 0;
+    for (int q = 0; q < N && status == 0; q++) {
+        int k = order[q], tries = 0;
+        for (;;) {
+            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
+                                 (rgrng_uniform(g) - 0.5) * L,
+                                 (rgrng_uniform(g) - 0.5) * L);
+            int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
+                        (int)((p.z + 0.5 * L) / w)};
+            for (int a = 0; a < 3; a++) {
+                if (c[a] >= ng) c[a] = ng - 1;
+                if (c[a] < 0) c[a] = 0;
+            }
+            int ok = 1, span = ng == 1 ? 0 : 1;
+            for (int dz = -span; dz <= span && ok; dz++)
+                for (int dy = -span; dy <= span && ok; dy++)
+                    for (int dx = -span; dx <= span && ok; dx++) {
+                        int x = (c[0] + dx + ng) % ng, y = (c[1] + dy + ng) % ng,
+                            z = (c[2] + dz + ng) % ng;
+                        size_t cell = ((size_t)z * (size_t)ng + (size_t)y) *
+                                          (size_t)ng + (size_t)x;
+                        for (int j = head[cell]; j >= 0; j = next[j]) {
+                            double s = 0.5 * (diam[k] + diam[j]);
+                            if (dist2_periodic(p, r[j], L) < s * s) ok = 0;
+                        }
+                    }
+            if (ok) {
+                size_t cell = ((size_t)c[2] * (size_t)ng + (size_t)c[1]) *
+                                  (size_t)ng + (size_t)c[0];
+                r[k] = p;
+                next[k] = head[cell];
+                head[cell] = k;
+                break;
+            }
+            if (++tries >= INSERT_TRIES) {
+                status = -1;
+                break;
+            }
+        }
+    }
+    free(head);
+    free(next);
+    return status;
+}
+
+/* Rock-salt lattice: M^3 cubic cells of side a = L/M, sublattice A at the
+ * FCC sites, B at the octahedral holes (A shifted by a/2 in x). Like
+ * spheres sit a/sqrt 2 apart, A next to B a/2. The largest particles take
+ * random sites of A, the rest random sites of B (and of A if B is full). */
+static int lattice_positions_mix(int N, double L, const double *diam,
+                                 const int *order, rg_rng *g, rg_vec3 *r)
+{
+    int M = 1;
+    while (8 * M * M * M < N) M++;
+    int nA = 4 * M * M * M;
+    double a = L / M;
+    /* the largest diameter on each sublattice: A holds order[0 .. nA-1] */
+    double dA = diam[order[0]], dB = N > nA ? diam[order[nA]] : 0.0;
+    double slack_AA = a / sqrt(2.0) - dA, slack_AB = 0.5 * a - 0.5 * (dA + dB);
+    double slack = slack_AA < slack_AB ? slack_AA : slack_AB;
+    if (N <= nA) slack = slack_AA; /* B empty */
+    if (!(slack > 1e-12 * a)) return -1;
+    int *site = malloc((size_t)nA * sizeof *site);
+    if (!site) return -1;
+    static const double basis[4][3] = {
+        {0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+    double jitter = 0.45 * slack / sqrt(3.0);
+    for (int sub = 0; sub < 2; sub++) {
+        int first = sub == 0 ? 0 : nA, last = sub == 0 ? (N < nA ? N : nA) : N;
+        for (int k = 0; k < nA; k++) site[k] = k;
+        for (int q = first; q < last; q++) {
+            int k = q - first;
+            int pick = k + (int)(rgrng_uniform(g) * (nA - k));
+            int tmp = site[k];
+            site[k] = site[pick];
+            site[pick] = tmp;
+            int sidx = site[k], b = sidx % 4, cell = sidx / 4;
+            int ix = cell % M, iy = (cell / M) % M, iz = cell / (M * M);
+            double p[3] = {ix + basis[b][0] + 0.5 * sub, iy + basis[b][1],
+                           iz + basis[b][2]};
+            double x[3];
+            for (int c = 0; c < 3; c++) {
+                x[c] = (p[c] + 0.25) * a - 0.5 * L +
+                       jitter * (2.0 * rgrng_uniform(g) - 1.0);
+                while (x[c] >= 0.5 * L) x[c] -= L;
+                while (x[c] < -0.5 * L) x[c] += L;
+            }
+            r[order[q]] = rgv_make(x[0], x[1], x[2]);
+        }
+    }
+    free(site);
+    return 0;
+}
+
+int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
+                      rg_vec3 *r, char *err, size_t errlen)
+{
+    int *order = malloc((size_t)N * sizeof *order);
+    int *tmp = malloc((size_t)N * sizeof *tmp);
+    if (!order || !tmp) {
+        free(order);
+        free(tmp);
+        snprintf(err, errlen, "out of memory for N = %d", N);
+        return -1;
+    }
+    double vol = 0.0;
+    for (int i = 0; i < N; i++) {
+        order[i] = i;
+        vol += (M_PI / 6.0) * diam[i] * diam[i] * diam[i];
+    }
+    sort_by_size(order, tmp, N, diam);
+    free(tmp);
+    double phi = vol / (L * L * L);
+    int st = -1;
+    if (phi <= INSERT_PHI_MAX) st = insert_positions_mix(N, L, diam, order, g, r);
+    if (st != 0) st = lattice_positions_mix(N, L, diam, order, g, r);
+    free(order);
+    if (st != 0)
+        snprintf(err, errlen,
+                 "phi = %.4g is above what the initialiser reaches for this "
+                 "mixture of N = %d",
+                 phi, N);
+    return st;
+}
+
+void rgi_velocities_mix(int N, double T0, const double *mass,
+                        const double *inertia, double shear, const rg_vec3 *r,
+                        rg_rng *g, rg_vec3 *v, rg_vec3 *w)
+{
+    rg_vec3 pv = {0, 0, 0}, pw = {0, 0, 0};
+    double M = 0.0, I = 0.0;
+    for (int i = 0; i < N; i++) {
+        /* each at its own equipartition scale: sqrt(T/m), sqrt(T/I) */
+        double sv = 1.0 / sqrt(mass[i]), sw = 1.0 / sqrt(inertia[i]);
+        v[i] = rgv_make(sv * rgrng_normal(g), sv * rgrng_normal(g),
+                        sv * rgrng_normal(g));
+        w[i] = rgv_make(sw * rgrng_normal(g), sw * rgrng_normal(g),
+                        sw * rgrng_normal(g));
+        pv = rgv_axpy(pv, mass[i], v[i]);
+        pw = rgv_axpy(pw, inertia[i], w[i]);
+        M += mass[i];
+        I += inertia[i];
+    }
+    pv = rgv_scale(pv, 1.0 / M); /* velocity of the centre of mass */
+    pw = rgv_scale(pw, 1.0 / I);
+    double cv = 0, cw = 0;
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_sub(v[i], pv);
+        w[i] = rgv_sub(w[i], pw);
+        cv += mass[i] * rgv_norm2(v[i]);
+        cw += inertia[i] * rgv_norm2(w[i]);
+    }
+    double fv = cv > 0 ? sqrt(3.0 * N * T0 / cv) : 0.0;
+    double fw = cw > 0 ? sqrt(3.0 * N * T0 / cw) : 0.0;
+    for (int i = 0; i < N; i++) {
+        v[i] = rgv_scale(v[i], fv);
+        v[i].x += shear * r[i].y;
+        w[i] = rgv_scale(w[i], fw);
+        w[i].z -= 0.5 * shear;
+    }
+}

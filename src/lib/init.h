@@ -30,4 +30,22 @@ int rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
 void rgi_velocities(int N, double T0, double kappa, double shear,
                     const rg_vec3 *r, rg_rng *g, rg_vec3 *v, rg_vec3 *w);
 
+/* Mixtures: N positions with all pair distances >= (d_i + d_j)/2 (diam[]
+ * per particle, d <= L/3). Random sequential insertion, the largest
+ * spheres first, for phi <= 0.25; else (or when that fails) a rock-salt
+ * lattice, the largest spheres on one FCC sublattice and the rest on the
+ * other (octahedral holes), random subsets of the sites, jittered: a 1:2
+ * binary mixture at equal numbers reaches phi 0.5 and beyond. Returns 0,
+ * or -1 with a message. */
+int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
+                      rg_vec3 *r, char *err, size_t errlen);
+
+/* Mixtures: Gaussian velocities and spins, with mass[i] and inertia[i] per
+ * particle, rescaled so that sum m C^2 / (3N) = T0 and sum I W^2 / (3N) =
+ * T0 with zero total momentum and zero total spin angular momentum (every
+ * species at T0 only on average); then the mean flow and mean spin. */
+void rgi_velocities_mix(int N, double T0, const double *mass,
+                        const double *inertia, double shear, const rg_vec3 *r,
+                        rg_rng *g, rg_vec3 *v, rg_vec3 *w);
+
 #endif

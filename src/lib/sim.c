@@ -115,6 +115,18 @@ struct rg_sim {
     uint64_t nevent;  /* events processed, stale ones included */
     int simd;         /* pair-test kernel: 0 one by one, 1 SSE2 pairs */
     char error[320];  /* what the last RG_ERR_STATE was about */
+
+    /* mixtures (mixed 1); with one species none of this is allocated and
+     * the monodisperse copies of the prediction run, bit for bit as ever */
+    int mixed;        /* 1: species of their own sizes, masses and laws */
+    rg_mixture mix;   /* the table (species_of -> species_pub) */
+    rg_body body[RG_SPECIES_MAX]; /* each species as the collision sees it */
+    rg_contact tc_law; /* the TC model's elastic, frictionless law */
+    int *species_pub; /* [N] species of each public id */
+    unsigned char *spc; /* [N] species of each internal slot */
+    double *rad;      /* [N] radius of each internal slot: contact at
+                         rad_i + rad_j */
+    double dmax;      /* the largest diameter present (cells >= dmax) */
 };
 
 /* ------------------------------------------------------------------ */
@@ -133,11 +145,217 @@ void rgs_params_default(rg_params *p)
     p->cell = 0.0;
     p->tc = 0.0;
     p->mu = HUGE_VAL;
+    p->mix = NULL;
+}
+
+void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
+{
+    memset(m, 0, sizeof *m);
+    m->n = n < 1 ? 1 : n > RG_SPECIES_MAX ? RG_SPECIES_MAX : n;
+    for (int a = 0; a < m->n; a++)
+        m->sp[a] = (rg_species){0, 1.0 / m->n, 1.0, 1.0, p->kappa};
+    for (int a = 0; a < RG_SPECIES_MAX; a++)
+        for (int b = 0; b < RG_SPECIES_MAX; b++)
+            m->pair[a][b] = (rg_contact){p->e, p->beta, p->mu};
+    m->species_of = NULL;
+}
+
+int rgs_mixture_counts(const rg_mixture *m, int N, int counts[RG_SPECIES_MAX],
+                       char *err, size_t errlen)
+{
+    for (int a = 0; a < RG_SPECIES_MAX; a++) counts[a] = 0;
+    if (m->species_of) {
+        for (int i = 0; i < N; i++) {
+            int a = m->species_of[i];
+            if (a < 0 || a >= m->n) {
+                snprintf(err, errlen,
+                         "particle %d has species %d: need 0 .. %d", i, a,
+                         m->n - 1);
+                return -1;
+            }
+            counts[a]++;
+        }
+        return 0;
+    }
+    int given = 0;
+    for (int a = 0; a < m->n; a++) given |= m->sp[a].count != 0;
+    long total = 0;
+    if (given) {
+        for (int a = 0; a < m->n; a++) {
+            if (m->sp[a].count < 0) {
+                snprintf(err, errlen, "species %d: count %d is negative", a,
+                         m->sp[a].count);
+                return -1;
+            }
+            counts[a] = m->sp[a].count;
+            total += counts[a];
+        }
+        if (total != N) {
+            snprintf(err, errlen,
+                     "the species counts add up to %ld, not N = %d", total, N);
+            return -1;
+        }
+        return 0;
+    }
+    double fsum = 0.0;
+    for (int a = 0; a < m->n; a++) {
+        double f = m->sp[a].fraction;
+        if (!(f >= 0.0 && f <= 1.0)) {
+            snprintf(err, errlen, "species %d: fraction %g is outside [0, 1]",
+                     a, f);
+            return -1;
+        }
+        fsum += f;
+    }
+    if (!(fabs(fsum - 1.0) <= 1e-9)) {
+        snprintf(err, errlen, "the species fractions add up to %.12g, not 1",
+                 fsum);
+        return -1;
+    }
+    for (int a = 0; a < m->n - 1; a++) {
+        counts[a] = (int)floor(m->sp[a].fraction * N + 0.5);
+        total += counts[a];
+    }
+    if (total > N) {
+        snprintf(err, errlen, "the species fractions leave no particles for "
+                              "the last species");
+        return -1;
+    }
+    counts[m->n - 1] = N - (int)total;
+    return 0;
+}
+
+/* species of each particle id: the table's species_of, or ids in species
+ * order (counts[0] of species 0 first) */
+static void species_by_id(const rg_mixture *m, int N, const int *counts,
+                          int *out)
+{
+    if (m->species_of) {
+        memcpy(out, m->species_of, (size_t)N * sizeof *out);
+        return;
+    }
+    int id = 0;
+    for (int a = 0; a < m->n; a++)
+        for (int k = 0; k < counts[a]; k++) out[id++] = a;
+}
+
+/* a one-species table of diameter 1 and mass 1 is the monodisperse engine */
+static int mixture_is_mono(const rg_mixture *m)
+{
+    return m->n == 1 && m->sp[0].diameter == 1.0 && m->sp[0].mass == 1.0;
+}
+
+/* out = in, a one-species table folded into kappa, e, beta, mu (mix NULL) */
+static void mono_params(const rg_params *in, rg_params *out)
+{
+    *out = *in;
+    if (in->mix && mixture_is_mono(in->mix)) {
+        out->kappa = in->mix->sp[0].kappa;
+        out->e = in->mix->pair[0][0].e;
+        out->beta = in->mix->pair[0][0].beta;
+        out->mu = in->mix->pair[0][0].mu;
+        out->mix = NULL;
+    }
 }
 
 double rgs_box_side(int N, double phi)
 {
     return cbrt(N * (M_PI / 6.0) / phi);
+}
+
+double rgs_box_side_params(const rg_params *p)
+{
+    if (!p->mix) return rgs_box_side(p->N, p->phi);
+    int counts[RG_SPECIES_MAX];
+    char err[160];
+    if (rgs_mixture_counts(p->mix, p->N, counts, err, sizeof err) != 0)
+        return NAN;
+    double vol = 0.0;
+    for (int a = 0; a < p->mix->n; a++) {
+        double d = p->mix->sp[a].diameter;
+        vol += counts[a] * (M_PI / 6.0) * d * d * d;
+    }
+    return cbrt(vol / p->phi);
+}
+
+/* the largest diameter among the species present */
+static double mixture_dmax(const rg_mixture *m, const int *counts)
+{
+    double dmax = 0.0;
+    for (int a = 0; a < m->n; a++)
+        if (counts[a] > 0 && m->sp[a].diameter > dmax)
+            dmax = m->sp[a].diameter;
+    return dmax;
+}
+
+static int law_ok(const rg_contact *c)
+{
+    return c->e >= 0.0 && c->e <= 1.0 && c->beta >= -1.0 && c->beta <= 1.0 &&
+           c->mu >= 0.0;
+}
+
+static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    if (m->n < 1 || m->n > RG_SPECIES_MAX) {
+        snprintf(err, errlen, "mixture of %d species: need 1 .. %d", m->n,
+                 RG_SPECIES_MAX);
+        return RG_ERR_PARAM;
+    }
+    for (int a = 0; a < m->n; a++) {
+        const rg_species *q = &m->sp[a];
+        if (!(q->diameter > 0.0 && q->diameter <= 100.0) ||
+            (a == 0 && q->diameter != 1.0)) {
+            snprintf(err, errlen,
+                     "species %d: diameter %g is out of range: need 0 < d <= "
+                     "100, and 1 for the first species (the length unit)",
+                     a, q->diameter);
+            return RG_ERR_PARAM;
+        }
+        if (!(q->mass > 0.0 && q->mass < 1e12)) {
+            snprintf(err, errlen, "species %d: mass %g is out of range: need "
+                                  "0 < m < 1e12", a, q->mass);
+            return RG_ERR_PARAM;
+        }
+        if (!(q->kappa > 0.0 && q->kappa <= 2.0 / 3.0 + 1e-12)) {
+            snprintf(err, errlen, "species %d: kappa %g is out of range: need "
+                                  "0 < kappa <= 2/3", a, q->kappa);
+            return RG_ERR_PARAM;
+        }
+        for (int b = 0; b < m->n; b++) {
+            const rg_contact *c = &m->pair[a][b], *c2 = &m->pair[b][a];
+            if (!law_ok(c)) {
+                snprintf(err, errlen,
+                         "pair %d %d: e %g, beta %g, mu %g out of range: need "
+                         "0 <= e <= 1, -1 <= beta <= 1, mu >= 0",
+                         a, b, c->e, c->beta, c->mu);
+                return RG_ERR_PARAM;
+            }
+            if (c->e != c2->e || c->beta != c2->beta || c->mu != c2->mu) {
+                snprintf(err, errlen, "pair %d %d and pair %d %d differ: "
+                                      "the table must be symmetric",
+                         a, b, b, a);
+                return RG_ERR_PARAM;
+            }
+        }
+    }
+    int counts[RG_SPECIES_MAX];
+    if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0)
+        return RG_ERR_PARAM;
+    double L = rgs_box_side_params(p), dmax = mixture_dmax(m, counts);
+    if (!(L <= 1e6)) {
+        snprintf(err, errlen, "box side L = %.3g d is above 1e6 d: phi = %g "
+                              "is too small for N = %d", L, p->phi, p->N);
+        return RG_ERR_PARAM;
+    }
+    if (L < 3.0 * dmax) {
+        snprintf(err, errlen,
+                 "box side L = %.3g d is below 3 of the largest diameter "
+                 "(%g d): use more particles (N = %d) or a lower phi (%g)",
+                 L, dmax, p->N, p->phi);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
 }
 
 rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
@@ -168,6 +386,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->mu >= 0.0))
         BAD("mu = %g is out of range: need mu >= 0 (inf: constant beta)",
             p->mu);
+    if (p->mix) return mixture_check(p, err, errlen);
     double L = rgs_box_side(p->N, p->phi);
     if (!(L <= 1e6))
         BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
@@ -246,6 +465,13 @@ static inline int coord_cell(const rg_sim *s, double x)
     return c;
 }
 
+
+/* internal slot i holds a particle of species a (mixtures) */
+static void set_species(rg_sim *s, int i, int a)
+{
+    s->spc[i] = (unsigned char)a;
+    s->rad[i] = 0.5 * s->mix.sp[a].diameter;
+}
 
 /* ------------------------------------------------------------------ */
 /* time and the sliding rows                                           */
@@ -382,16 +608,22 @@ typedef struct {
 } best_event;
 
 /* Test j, seen through an image shifted by (sr, svx), against i for a first
- * collision; rs = r_i - sr. */
+ * collision; rs = r_i - sr. Mixtures (mixed, a constant in every copy):
+ * contact at radi + rad_j; one species: at d = 1, as ever. */
 static inline __attribute__((always_inline)) void
 test_pair(const rg_sim *s, int j, rg_vec3 rs, rg_vec3 vi, double svx,
-          best_event *best)
+          int mixed, double radi, best_event *best)
 {
     const particle *b = &s->pt[j];
     rg_vec3 dr = rgv_sub(pos_at(b, s->t), rs);
     rg_vec3 dv = rgv_sub(b->v, vi);
     dv.x += svx;
-    double tau = rgp_pair_time_nobranch(dr, dv, 1.0);
+    double d2 = 1.0;
+    if (mixed) {
+        double sg = radi + s->rad[j];
+        d2 = sg * sg;
+    }
+    double tau = rgp_pair_time_nobranch(dr, dv, d2);
     if (tau < best->tau) {
         best->tau = tau;
         best->partner = j;
@@ -401,21 +633,33 @@ test_pair(const rg_sim *s, int j, rg_vec3 rs, rg_vec3 vi, double svx,
 /* Scan the particles of one cell, from j on, seen through an image shifted
  * by (sr, svx), for the first collision with i; rs = r_i - sr. */
 static inline __attribute__((always_inline)) void
-scan_list(const rg_sim *s, int i, int j, rg_vec3 rs,
-                             rg_vec3 vi, double svx, best_event *best)
+scan_list(const rg_sim *s, int i, int j, rg_vec3 rs, rg_vec3 vi, double svx,
+          int mixed, double radi, best_event *best)
 {
     for (; j >= 0; j = s->next[j])
-        if (j != i) test_pair(s, j, rs, vi, svx, best);
+        if (j != i) test_pair(s, j, rs, vi, svx, mixed, radi, best);
+}
+
+static inline __attribute__((always_inline)) void
+scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+              const nb_cell *nb, int n, int mixed, best_event *best)
+{
+    double radi = mixed ? s->rad[i] : 0.0;
+    for (int k = 0; k < n; k++) {
+        int j = s->head[nb[k].cell];
+        if (j < 0) continue;
+        scan_list(s, i, j, rgv_sub(ri, nb[k].sr), vi, nb[k].svx, mixed, radi,
+                  best);
+    }
 }
 
 static void scan_cells(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                        const nb_cell *nb, int n, best_event *best)
 {
-    for (int k = 0; k < n; k++) {
-        int j = s->head[nb[k].cell];
-        if (j < 0) continue;
-        scan_list(s, i, j, rgv_sub(ri, nb[k].sr), vi, nb[k].svx, best);
-    }
+    if (s->mixed)
+        scan_cells_as(s, i, ri, vi, nb, n, 1, best);
+    else
+        scan_cells_as(s, i, ri, vi, nb, n, 0, best);
 }
 
 /* Candidate partners gathered from the cell lists, then tested in a batch:
@@ -436,7 +680,7 @@ typedef struct {
 /* the scalar test of candidate k of cb against i (velocity vi) */
 static inline __attribute__((always_inline)) void
 test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
-         rg_vec3 vi, best_event *best)
+         rg_vec3 vi, int mixed, double radi, best_event *best)
 {
     rg_vec3 rs = ri;
     double svx = 0.0;
@@ -445,7 +689,7 @@ test_one(const rg_sim *s, const cand_buf *cb, int k, int uniform, rg_vec3 ri,
         rs = rgv_make(im[0], im[1], im[2]);
         svx = im[3];
     }
-    test_pair(s, cb->j[k], rs, vi, svx, best);
+    test_pair(s, cb->j[k], rs, vi, svx, mixed, radi, best);
 }
 
 /* Each SIMD lane keeps its own earliest time and the first candidate that
@@ -467,7 +711,7 @@ static inline void apply_lanes(const cand_buf *cb, const double *tv,
 /* Candidates 0 .. 2 m - 1 of cb two at a time; returns 2 m. */
 static inline __attribute__((always_inline)) int
 batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
-           rg_vec3 vi, best_event *best)
+           rg_vec3 vi, int mixed, double radi, best_event *best)
 {
     int k = 0, n = cb->n;
     const particle *pt = s->pt;
@@ -478,6 +722,8 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
     __m128d rsx = _mm_set1_pd(ri.x), rsy = _mm_set1_pd(ri.y),
             rsz = _mm_set1_pd(ri.z), svx = zero;
     __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
+    const __m128d radv = _mm_set1_pd(radi);
+    (void)radv;
     for (; k + 1 < n; k += 2) {
         const particle *p0 = &pt[cb->j[k]], *p1 = &pt[cb->j[k + 1]];
         __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
@@ -507,10 +753,17 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
         __m128d b = _mm_add_pd(
             _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
             _mm_mul_pd(drz, dvz));
+        __m128d d2 = one;
+        if (mixed) { /* (radi + rad_j)^2, as test_pair */
+            __m128d rj = _mm_loadh_pd(_mm_load_sd(&s->rad[cb->j[k]]),
+                                      &s->rad[cb->j[k + 1]]);
+            __m128d sg = _mm_add_pd(radv, rj);
+            d2 = _mm_mul_pd(sg, sg);
+        }
         __m128d c = _mm_sub_pd(
             _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
                        _mm_mul_pd(drz, drz)),
-            one);
+            d2);
         __m128d a = _mm_add_pd(
             _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
             _mm_mul_pd(dvz, dvz));
@@ -542,41 +795,60 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
  * AVX was no faster: gathering the candidates costs more than testing.) */
 static inline __attribute__((always_inline)) void
 test_batch(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
-           best_event *best)
+           int mixed, double radi, best_event *best)
 {
     int k = 0, n = cb->n;
 #ifdef __SSE2__
     if (s->simd >= 1 && n >= 2)
-        k = batch_sse2(s, cb, uniform, ri, vi, best);
+        k = batch_sse2(s, cb, uniform, ri, vi, mixed, radi, best);
 #endif
-    for (; k < n; k++) test_one(s, cb, k, uniform, ri, vi, best);
+    for (; k < n; k++) test_one(s, cb, k, uniform, ri, vi, mixed, radi, best);
     cb->n = 0;
 }
 
-/* the two copies of test_batch the scans call (not inlined: one copy each
- * keeps the many specialised scans small) */
+/* the copies of test_batch the scans call (not inlined: one copy each
+ * keeps the many specialised scans small); the mixtures' copies apart */
 static __attribute__((noinline)) void
 test_uniform(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
              best_event *best)
 {
-    test_batch(s, cb, 1, ri, vi, best);
+    test_batch(s, cb, 1, ri, vi, 0, 0.0, best);
 }
 
 static __attribute__((noinline)) void
 test_images(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
             best_event *best)
 {
-    test_batch(s, cb, 0, ri, vi, best);
+    test_batch(s, cb, 0, ri, vi, 0, 0.0, best);
+}
+
+static __attribute__((noinline)) void
+test_uniform_mix(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
+                 double radi, best_event *best)
+{
+    test_batch(s, cb, 1, ri, vi, 1, radi, best);
+}
+
+static __attribute__((noinline)) void
+test_images_mix(const rg_sim *s, cand_buf *cb, rg_vec3 ri, rg_vec3 vi,
+                double radi, best_event *best)
+{
+    test_batch(s, cb, 0, ri, vi, 1, radi, best);
 }
 
 static inline __attribute__((always_inline)) void
 test_any(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
-         best_event *best)
+         int mixed, double radi, best_event *best)
 {
     /* a dilute gas mostly has none or one: no call */
     if (cb->n <= 1) {
-        if (cb->n == 1) test_one(s, cb, 0, uniform, ri, vi, best);
+        if (cb->n == 1) test_one(s, cb, 0, uniform, ri, vi, mixed, radi, best);
         cb->n = 0;
+    } else if (mixed) {
+        if (uniform)
+            test_uniform_mix(s, cb, ri, vi, radi, best);
+        else
+            test_images_mix(s, cb, ri, vi, radi, best);
     } else if (uniform)
         test_uniform(s, cb, ri, vi, best);
     else
@@ -589,13 +861,14 @@ test_any(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
  * to cb->j, which may alias it). */
 static inline __attribute__((always_inline)) int
 gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
-            int uniform, rg_vec3 ri, rg_vec3 vi, best_event *best)
+            int uniform, rg_vec3 ri, rg_vec3 vi, int mixed, double radi,
+            best_event *best)
 {
     const int *next = s->next;
     for (; j >= 0; j = next[j]) {
         if (n == CAND_MAX) {
             cb->n = n;
-            test_any(s, cb, uniform, ri, vi, best);
+            test_any(s, cb, uniform, ri, vi, mixed, radi, best);
             n = 0;
         }
         cb->j[n] = j;
@@ -612,9 +885,10 @@ gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
  * batched, so that each copy keeps only its own loops, with the window
  * arithmetic of row_window folded. */
 static inline __attribute__((always_inline)) void
-scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-              const nb_spec *sp, int batched, best_event *best)
+scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
+           int batched, int mixed, best_event *best)
 {
+    double radi = mixed ? s->rad[i] : 0.0;
     int nc = s->nc, idx[3];
     cell_coords(&s->pt[i], idx);
     int cx = idx[0], cy = idx[1], cz = idx[2];
@@ -651,14 +925,15 @@ scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
         }
         if (!batched) {
             for (int h = 0; h < nfirst; h++)
-                scan_list(s, i, first[h], ri, vi, 0.0, best);
+                scan_list(s, i, first[h], ri, vi, 0.0, mixed, radi, best);
             return;
         }
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
         for (int h = 0; h < nfirst; h++)
-            ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi, best);
+            ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi,
+                                mixed, radi, best);
         cb.n = ncand;
-        test_any(s, &cb, 1, ri, vi, best);
+        test_any(s, &cb, 1, ri, vi, mixed, radi, best);
         return;
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
@@ -680,7 +955,8 @@ scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                 if (j < 0) continue;
                 double rsx = ri.x - sx - (wx ? wx * L : 0.0);
                 if (!batched) {
-                    scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, best);
+                    scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed,
+                              radi, best);
                     continue;
                 }
                 double *im = cb.img[nimg];
@@ -689,13 +965,13 @@ scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                 im[2] = rz;
                 im[3] = svx;
                 ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi,
-                                    best);
+                                    mixed, radi, best);
             }
         }
     }
     if (!batched) return;
     cb.n = ncand;
-    test_any(s, &cb, 0, ri, vi, best);
+    test_any(s, &cb, 0, ri, vi, mixed, radi, best);
 }
 
 /* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
@@ -703,12 +979,12 @@ scan_cells_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
  * instructions: docs/bench.md). */
 static inline __attribute__((always_inline)) void
 scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
-          best_event *best)
+          int mixed, best_event *best)
 {
     if (s->simd)
-        scan_cells_as(s, i, ri, vi, sp, 1, best);
+        scan_nb_as(s, i, ri, vi, sp, 1, mixed, best);
     else
-        scan_cells_as(s, i, ri, vi, sp, 0, best);
+        scan_nb_as(s, i, ri, vi, sp, 0, mixed, best);
 }
 
 /* Time and wall of i's next cell crossing (walls at rest in its frame).
@@ -758,51 +1034,103 @@ static void predict_crossing(rg_sim *s, int i)
     s->ev[i].cross_dir = (signed char)dir;
 }
 
-/* Predict i's next event from scratch; i must be at the current time. */
-static void predict(rg_sim *s, int i)
+/* Predict i's next event from scratch; i must be at the current time.
+ * One copy for one species, one for mixtures (mixed a constant in each). */
+static inline __attribute__((always_inline)) void
+predict_as(rg_sim *s, int i, int mixed)
 {
     particle *a = &s->pt[i];
     best_event best = {INFINITY, -1};
-    scan_spec(s, i, a->r, a->v, &NB_ALL, &best);
+    scan_spec(s, i, a->r, a->v, &NB_ALL, mixed, &best);
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
 }
 
-/* scan_spec for a spec known only at run time (one copy) */
+static void predict_mono(rg_sim *s, int i) { predict_as(s, i, 0); }
+static __attribute__((noinline)) void predict_mix(rg_sim *s, int i)
+{
+    predict_as(s, i, 1);
+}
+
+static inline void predict(rg_sim *s, int i)
+{
+    if (s->mixed)
+        predict_mix(s, i);
+    else
+        predict_mono(s, i);
+}
+
+/* scan_spec for a spec known only at run time (one copy each) */
 static void scan_spec_any(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
                           const nb_spec *sp, best_event *best)
 {
-    scan_spec(s, i, ri, vi, sp, best);
+    scan_spec(s, i, ri, vi, sp, 0, best);
+}
+
+static void scan_spec_any_mix(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+                              const nb_spec *sp, best_event *best)
+{
+    scan_spec(s, i, ri, vi, sp, 1, best);
 }
 
 /* After i crossed wall dir into its new cell: keep the remembered collision
  * when still valid and scan only the cells that came into range: the slab
  * NB_SLAB[dir] and, after a y crossing under shear, the cells extra[] that
  * the new window adds in the row left behind. */
-static void predict_after_crossing(rg_sim *s, int i, int dir,
-                                   const nb_spec *extra, int nextra)
+static inline __attribute__((always_inline)) void
+predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
+                          int nextra, int mixed)
 {
     int p = s->ev[i].partner;
     if (p >= 0 && s->pt[p].count != s->ev[i].pcount) {
-        predict(s, i);
+        if (mixed)
+            predict_mix(s, i);
+        else
+            predict_mono(s, i);
         return;
     }
     particle *a = &s->pt[i];
     best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     switch (dir) { /* one specialised copy of scan_spec per wall */
-    case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], &best); break;
-    case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], &best); break;
-    case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], &best); break;
-    case 3: scan_spec(s, i, a->r, a->v, &NB_SLAB[3], &best); break;
-    case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], &best); break;
-    default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], &best); break;
+    case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], mixed, &best); break;
+    case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], mixed, &best); break;
+    case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], mixed, &best); break;
+    case 3: scan_spec(s, i, a->r, a->v, &NB_SLAB[3], mixed, &best); break;
+    case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], mixed, &best); break;
+    default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], mixed, &best); break;
     }
-    for (int k = 0; k < nextra; k++)
-        scan_spec_any(s, i, a->r, a->v, &extra[k], &best);
+    for (int k = 0; k < nextra; k++) {
+        if (mixed)
+            scan_spec_any_mix(s, i, a->r, a->v, &extra[k], &best);
+        else
+            scan_spec_any(s, i, a->r, a->v, &extra[k], &best);
+    }
     remember(s, i, &best);
     predict_crossing(s, i);
     schedule(s, i);
+}
+
+static void predict_after_crossing_mono(rg_sim *s, int i, int dir,
+                                        const nb_spec *extra, int nextra)
+{
+    predict_after_crossing_as(s, i, dir, extra, nextra, 0);
+}
+
+static __attribute__((noinline)) void
+predict_after_crossing_mix(rg_sim *s, int i, int dir, const nb_spec *extra,
+                           int nextra)
+{
+    predict_after_crossing_as(s, i, dir, extra, nextra, 1);
+}
+
+static inline void predict_after_crossing(rg_sim *s, int i, int dir,
+                                          const nb_spec *extra, int nextra)
+{
+    if (s->mixed)
+        predict_after_crossing_mix(s, i, dir, extra, nextra);
+    else
+        predict_after_crossing_mono(s, i, dir, extra, nextra);
 }
 
 /* ------------------------------------------------------------------ */
@@ -842,11 +1170,16 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
     const rg_material *mat = &s->mat;
-    if (s->p.tc > 0.0 &&
-        (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc))
-        mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
+    int tc = s->p.tc > 0.0 &&
+             (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
+    if (tc) mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
     s->last_coll[i] = s->last_coll[j] = t;
-    if (s->friction && mat == &s->mat)
+    if (s->mixed) { /* the general rule, with the pair's own law */
+        int si = s->spc[i], sj = s->spc[j];
+        rgc_collide_pair(tc ? &s->tc_law : &s->mix.pair[si][sj], &s->body[si],
+                         &s->body[sj], n, &a->v, &vj, &s->spin[i],
+                         &s->spin[j], &out);
+    } else if (s->friction && mat == &s->mat)
         rgc_collide_walton(mat, s->p.mu, n, &a->v, &vj, &s->spin[i],
                            &s->spin[j], &out);
     else /* constant beta, and the TC model's smooth collisions */
@@ -985,8 +1318,9 @@ static uint64_t sort_interval(const rg_sim *s)
 
 /* new[k] = old[perm[k]] for an array of n elements of size elem, in place,
  * following cycles; seen is scratch of n bits, tmp of elem bytes. */
-static void permute(void *base, size_t elem, const int *perm, int n,
-                    unsigned char *seen, unsigned char *tmp)
+static inline __attribute__((always_inline)) void
+permute(void *base, size_t elem, const int *perm, int n, unsigned char *seen,
+        unsigned char *tmp)
 {
     unsigned char *b = base;
     memset(seen, 0, (size_t)n / 8 + 1);
@@ -1023,6 +1357,10 @@ static void sort_particles(rg_sim *s)
     permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
     permute(s->orig, sizeof *s->orig, perm, N, s->seen, tmp);
     permute(s->ev, sizeof *s->ev, perm, N, s->seen, tmp);
+    if (s->mixed) {
+        permute(s->spc, sizeof *s->spc, perm, N, s->seen, tmp);
+        permute(s->rad, sizeof *s->rad, perm, N, s->seen, tmp);
+    }
     rgq_permute(s->q, perm, N);
     /* rebuild the lists in the new order (backwards: heads come first) */
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
@@ -1120,16 +1458,39 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     if (st != RG_OK) return st;
     rg_sim *s = calloc(1, sizeof *s);
     if (!s) goto nomem;
-    s->p = *p;
+    mono_params(p, &s->p);
+    p = &s->p;
     s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
     s->mat_tc = (rg_material){1.0, -1.0, p->kappa, 1.0};
     s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);
     double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
+    int counts[RG_SPECIES_MAX];
+    const rg_mixture *umix = p->mix; /* the caller's table */
+    if (umix) {
+        s->mixed = 1;
+        s->mix = *umix;
+        s->p.mix = &s->mix;
+        s->tc_law = (rg_contact){1.0, -1.0, HUGE_VAL};
+        for (int a = 0; a < s->mix.n; a++)
+            s->body[a] = (rg_body){s->mix.sp[a].mass, s->mix.sp[a].diameter,
+                                   s->mix.sp[a].kappa};
+        rgs_mixture_counts(umix, p->N, counts, err, errlen); /* checked */
+        s->dmax = mixture_dmax(umix, counts);
+        s->L = rgs_box_side_params(p); /* s->mix still has species_of */
+        s->mix.species_of = NULL; /* until species_pub exists */
+        /* cells at least as wide as the largest pair's contact distance;
+         * automatic widths from the number density as for one species */
+        double n = p->N / (s->L * s->L * s->L);
+        double wauto = 0.6 / cbrt(n);
+        wmin = p->cell > 0.0 ? p->cell : wauto > 1.0 ? wauto : 1.0;
+        if (wmin < s->dmax) wmin = s->dmax;
+    }
     s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
     if (s->nc > CELL_MAX) s->nc = CELL_MAX;
-    if (p->cell == 0.0 && s->nc < 3 && s->L >= 3.0) s->nc = 3; /* small box */
+    if (p->cell == 0.0 && s->nc < 3 && s->L >= 3.0 * (s->mixed ? s->dmax : 1.0))
+        s->nc = 3; /* small box */
     if (s->nc < 3) {
         snprintf(err, errlen,
                  "box side L = %.4g d holds fewer than 3 cells of width "
@@ -1161,7 +1522,17 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    if (!s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
+    if (s->mixed) {
+        s->species_pub = malloc(n * sizeof *s->species_pub);
+        s->spc = malloc(n);
+        s->rad = malloc(n * sizeof *s->rad);
+        if (s->species_pub && s->spc && s->rad) {
+            species_by_id(umix, p->N, counts, s->species_pub);
+            s->mix.species_of = s->species_pub;
+        }
+    }
+    if ((s->mixed && (!s->species_pub || !s->spc || !s->rad)) ||
+        !s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q) {
@@ -1196,6 +1567,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
      * above about 0.15; below, gathering them costs more than it saves:
      * docs/bench.md) */
     double cand = 27.0 * p->phi * (6.0 / M_PI) * s->w * s->w * s->w;
+    if (s->mixed) cand = 27.0 * (p->N / (s->L * s->L * s->L)) * s->w * s->w * s->w;
     s->simd = cand >= 8.0 ? simd_supported() : 0;
     *out = s;
     return RG_OK;
@@ -1257,6 +1629,7 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         s->last_coll[i] = -HUGE_VAL;
         s->orig[i] = i;
         s->spin[i] = w[i];
+        if (s->mixed) set_species(s, i, s->species_pub[i]);
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
     }
     char msg[256];
@@ -1295,11 +1668,63 @@ rg_status rgs_create_state_at(const rg_params *p, double delta0,
     return RG_OK;
 }
 
+/* rgs_create for a mixture: positions for each particle's diameter,
+ * velocities and spins for its mass and moment of inertia */
+static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
+                                size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    int counts[RG_SPECIES_MAX];
+    rgs_mixture_counts(m, p->N, counts, err, errlen); /* checked */
+    double L = rgs_box_side_params(p);
+    size_t n = (size_t)p->N;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
+            *w = malloc(n * sizeof *w);
+    int *sp = malloc(n * sizeof *sp);
+    double *diam = malloc(n * sizeof *diam), *mass = malloc(n * sizeof *mass),
+           *inert = malloc(n * sizeof *inert);
+    rg_status st = RG_OK;
+    if (!r || !v || !w || !sp || !diam || !mass || !inert) {
+        snprintf(err, errlen, "out of memory for N = %d", p->N);
+        st = RG_ERR_NOMEM;
+        goto done;
+    }
+    species_by_id(m, p->N, counts, sp);
+    for (int i = 0; i < p->N; i++) {
+        const rg_species *q = &m->sp[sp[i]];
+        diam[i] = q->diameter;
+        mass[i] = q->mass;
+        inert[i] = 0.25 * q->kappa * q->mass * q->diameter * q->diameter;
+    }
+    rg_rng g;
+    rgrng_seed(&g, p->seed);
+    if (rgi_positions_mix(p->N, L, diam, &g, r, err, errlen) != 0) {
+        st = RG_ERR_DENSITY;
+        goto done;
+    }
+    rgi_velocities_mix(p->N, p->T0, mass, inert, p->shear, r, &g, v, w);
+    st = rgs_create_state(p, r, v, w, out, err, errlen);
+done:
+    free(r);
+    free(v);
+    free(w);
+    free(sp);
+    free(diam);
+    free(mass);
+    free(inert);
+    return st;
+}
+
 rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
                      size_t errlen)
 {
     rg_status st = rgs_params_check(p, err, errlen);
     if (st != RG_OK) return st;
+    if (p->mix && !mixture_is_mono(p->mix))
+        return create_mixture(p, out, err, errlen);
+    rg_params q;
+    mono_params(p, &q);
+    p = &q;
     double L = rgs_box_side(p->N, p->phi);
     size_t n = (size_t)p->N;
     rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
@@ -1340,6 +1765,9 @@ void rgs_destroy(rg_sim *s)
     free(s->wrap_img);
     free(s->next);
     free(s->prev);
+    free(s->species_pub);
+    free(s->spc);
+    free(s->rad);
     rgq_destroy(s->q);
     free(s);
 }
@@ -1471,7 +1899,13 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
                 if (j == i) continue;
                 rg_vec3 d = rgv_sub(rgv_add(pos_at(&s->pt[j], s->t), nb[k].sr),
                                     ri);
-                if (rgv_norm2(d) < 1.0 - 1e-8) {
+                /* contact distance squared: 1, or (r_i + r_j)^2 */
+                double s2 = 1.0;
+                if (s->mixed) {
+                    double sg = s->rad[i] + s->rad[j];
+                    s2 = sg * sg;
+                }
+                if (rgv_norm2(d) < s2 - 1e-8 * s2) {
                     snprintf(msg, len,
                              "particles %d and %d overlap (distance %.12g)", i,
                              j, sqrt(rgv_norm2(d)));
@@ -1497,6 +1931,28 @@ int rgs_check(const rg_sim *s, char *msg, size_t len)
 /* accessors                                                           */
 
 const rg_params *rgs_params(const rg_sim *s) { return &s->p; }
+const rg_mixture *rgs_mixture(const rg_sim *s)
+{
+    return s->mixed ? &s->mix : NULL;
+}
+int rgs_species(const rg_sim *s, int id)
+{
+    return s->mixed ? s->species_pub[id] : 0;
+}
+double rgs_mass(const rg_sim *s, int id)
+{
+    return s->mixed ? s->body[s->species_pub[id]].m : 1.0;
+}
+double rgs_diameter(const rg_sim *s, int id)
+{
+    return s->mixed ? s->body[s->species_pub[id]].d : 1.0;
+}
+double rgs_inertia(const rg_sim *s, int id)
+{
+    if (!s->mixed) return 0.25 * s->mat.kappa;
+    const rg_body *b = &s->body[s->species_pub[id]];
+    return 0.25 * b->kappa * b->m * b->d * b->d;
+}
 const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
 int rgs_N(const rg_sim *s) { return s->N; }
 double rgs_L(const rg_sim *s) { return s->L; }
@@ -1522,7 +1978,10 @@ size_t rgs_bytes(const rg_sim *s)
     return sizeof *s +
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
                 sizeof *s->ev + 2 * sizeof(int)) +
-           (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q);
+           (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
+           (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
+                            sizeof *s->rad)
+                     : 0);
 }
 
 /* ------------------------------------------------------------------ */
@@ -1719,6 +2178,10 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
             snprintf(err, errlen, "engine state has a corrupt cell %d", c);
             return RG_ERR_STATE;
         }
+    /* mixtures: each slot's species and radius follow from its public id
+     * (the blob does not hold them; the parameters do) */
+    if (s->mixed)
+        for (int i = 0; i < s->N; i++) set_species(s, i, s->species_pub[s->orig[i]]);
     for (int id = 0; id <= s->N; id++) {
         double t;
         memcpy(&t, p, sizeof t);

@@ -1,7 +1,8 @@
 /*
  * sim.h - the event-driven engine (prefix rgs_).
  *
- * N rough inelastic hard spheres (d = 1, m = 1) in a cubic box of side L,
+ * N rough inelastic hard spheres (d = 1, m = 1; or a mixture of species of
+ * their own diameters and masses, rg_mixture) in a cubic box of side L,
  * periodic in x and z; in y either periodic (shear = 0) or Lees-Edwards
  * (shear > 0): the image above moves with +shear L in x and is shifted by
  * delta(t) = shear L t mod L.
@@ -34,7 +35,47 @@
 #include "vec.h"
 
 
+/* Mixtures. Species k has its own diameter, mass and kappa; each pair of
+ * species its own e, beta and mu. Lengths are in units of species 0's
+ * diameter (so species 0 has diameter 1); phi is the total volume fraction
+ * sum_k N_k (pi/6) d_k^3 / L^3. A particle's species is an array indexed by
+ * particle id. The engine copies the table: the caller keeps its own. */
+#define RG_SPECIES_MAX 8
+
+struct rg_params;
+
 typedef struct {
+    int count;       /* particles of this species; 0 in every species: from
+                        the fractions */
+    double fraction; /* number fraction (when every count is 0) */
+    double diameter; /* in units of species 0's diameter, (0, 100] */
+    double mass;     /* > 0 (species 0: the mass unit, usually 1) */
+    double kappa;    /* 4 I / (m d^2), (0, 2/3] */
+} rg_species;
+
+typedef struct {
+    int n;                          /* species, 1 .. RG_SPECIES_MAX */
+    rg_species sp[RG_SPECIES_MAX];  /* species 0 .. n-1 */
+    /* the contact law of each pair (e, beta, mu as in rg_params);
+     * symmetric: pair[a][b] == pair[b][a] */
+    rg_contact pair[RG_SPECIES_MAX][RG_SPECIES_MAX];
+    const int *species_of; /* [N] species of each particle id, or NULL:
+                              ids in species order, the counts of species 0
+                              first; read by rgs_create* only */
+} rg_mixture;
+
+/* Fill m with n species (1 .. RG_SPECIES_MAX) of diameter 1, mass 1, kappa
+ * p->kappa, equal fractions, every pair with p's e, beta and mu, and
+ * species_of NULL; the caller then sets what differs. */
+void rgs_mixture_init(rg_mixture *m, int n, const struct rg_params *p);
+
+/* Particles of each species for N particles: the counts, or the fractions
+ * rounded (the last species takes what remains). Returns 0, or -1 with a
+ * message when they do not add up to N. */
+int rgs_mixture_counts(const rg_mixture *m, int N, int counts[RG_SPECIES_MAX],
+                       char *err, size_t errlen);
+
+typedef struct rg_params {
     int N;           /* number of spheres, >= 2 */
     double phi;      /* volume fraction N (pi/6) / L^3, (0, 0.74) */
     double e;        /* normal restitution [0, 1] */
@@ -51,6 +92,11 @@ typedef struct {
     double mu;       /* Coulomb friction coefficient >= 0 (Walton's rule,
                         rgc_collide_walton); HUGE_VAL (inf): constant beta,
                         rgc_collide; 0: smooth */
+    const rg_mixture *mix; /* NULL: one species (d = 1, m = 1, kappa, e,
+                              beta, mu above), the engine of old, bit for
+                              bit; else the species table (copied by
+                              rgs_create*; e, beta, mu, kappa above are then
+                              not used) */
 } rg_params;
 
 /* Fill p with roughgas defaults: N 8000, phi 0.01, e 0.9, beta 0, kappa 0.4,
@@ -63,6 +109,9 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen);
 
 /* Box side for N spheres at volume fraction phi. */
 double rgs_box_side(int N, double phi);
+
+/* Box side for the parameters, the mixture's species included. */
+double rgs_box_side_params(const rg_params *p);
 
 typedef enum {
     RG_EV_COLLISION = 0, /* binary collision of i and j */
@@ -157,6 +206,15 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
  * one and returns the one in use (at most what the build has). */
 int rgs_set_simd(rg_sim *s, int level);
 int rgs_simd(const rg_sim *s);
+
+/* The species table in use: NULL for one species (rg_params.mix NULL);
+ * its species_of points at the engine's own array of N species by
+ * particle id (rgs_species). */
+const rg_mixture *rgs_mixture(const rg_sim *s);
+int rgs_species(const rg_sim *s, int id); /* species of particle id (0) */
+double rgs_mass(const rg_sim *s, int id);     /* its mass (1 without mix) */
+double rgs_diameter(const rg_sim *s, int id); /* its diameter (1) */
+double rgs_inertia(const rg_sim *s, int id);  /* kappa m d^2 / 4 */
 
 const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);
