@@ -32,7 +32,7 @@
 #endif
 
 typedef struct {
-    const char *key;   /* a, b, c, d */
+    const char *key;   /* a, b, c, d, e */
     const char *title;
     rg_params p;
     double warmup_cpp; /* collisions per particle before timing */
@@ -73,6 +73,24 @@ static bench_case make_case(const char *key, const char *title, int N,
     if (shear > 0.0 && phi < 0.05) c.p.T0 = 139.0;
     c.warmup_cpp = warm;
     c.measure_cpp = measure;
+    return c;
+}
+
+/* Case e's species (rg_params.mix points here): a 1:2 binary mixture at
+ * equal numbers, masses as d^3 (1 and 8), one contact law for every pair. */
+static rg_mixture binary_mix;
+
+static bench_case make_binary_case(void)
+{
+    bench_case c = make_case(
+        "e", "binary 1:2 (m 1:8, equal numbers): N 8000, phi 0.3, e 0.9, "
+             "beta 0, shear 1",
+        8000, 0.3, 0.9, 0.0, 1.0, 50, 400);
+    rgs_mixture_init(&binary_mix, 2, &c.p);
+    binary_mix.sp[0].fraction = binary_mix.sp[1].fraction = 0.5;
+    binary_mix.sp[1].diameter = 2.0;
+    binary_mix.sp[1].mass = 8.0;
+    c.p.mix = &binary_mix;
     return c;
 }
 
@@ -274,7 +292,7 @@ static int run_scaling(int json, double scale)
 static void bench_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas bench [--case a|b|c|d] [--runs R] [--scale S] "
+            "usage: roughgas bench [--case a|b|c|d|e] [--runs R] [--scale S] "
             "[--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
@@ -284,8 +302,10 @@ static void bench_help(FILE *f)
             "  b  elastic smooth spheres, N 8000, phi 0.01, no shear\n"
             "  c  elastic smooth spheres, N 8000, phi 0.45, no shear\n"
             "  d  sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1\n"
+            "  e  the same as a binary mixture: diameters 1:2, masses 1:8,\n"
+            "     equal numbers, N 8000, phi 0.3 (total)\n"
             "options:\n"
-            "  --case K   run case K alone (default: a, b, c and d)\n"
+            "  --case K   run case K alone (default: a, b, c, d and e)\n"
             "  --runs R   runs per case, the median is reported, 1..99 "
             "(default 1)\n"
             "  --scale S  multiply the timed collisions by S, 0.01..100 "
@@ -321,7 +341,7 @@ int cli_bench(int argc, char **argv)
             instructions = 1;
         } else if (strcmp(argv[a], "--case") == 0) {
             if (a + 1 >= argc) {
-                cli_error("option '--case' needs a value (a, b, c or d)");
+                cli_error("option '--case' needs a value (a, b, c, d or e)");
                 return 2;
             }
             only = argv[++a];
@@ -362,6 +382,7 @@ int cli_bench(int argc, char **argv)
                   1.0, -1.0, 0.0, 20, 800),
         make_case("d", "sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1",
                   8000, 0.3, 0.9, 0.0, 1.0, 50, 400),
+        make_binary_case(),
     };
     int ncase = (int)(sizeof cases / sizeof cases[0]);
     if (only) {
@@ -369,7 +390,7 @@ int cli_bench(int argc, char **argv)
         for (int k = 0; k < ncase; k++)
             if (strcmp(cases[k].key, only) == 0) found = 1;
         if (!found) {
-            cli_error("unknown bench case '%s' (a, b, c or d)", only);
+            cli_error("unknown bench case '%s' (a, b, c, d or e)", only);
             return 2;
         }
     }
