@@ -29,6 +29,9 @@
 
 #define NSTATE 20000
 #define EPS 2.220446049250313e-16
+#ifndef PCPP
+#define PCPP 600.0 /* collisions per particle of a pressure measurement */
+#endif
 
 static rg_vec3 rand_normal3(rg_rng *g, double s)
 {
@@ -572,6 +575,239 @@ static void t_engine_species_kept(void)
     rgs_destroy(t);
 }
 
+/* ------------------------------------------------------------------ */
+/* physics of mixtures                                                 */
+
+/* translational and rotational temperature of species a: sum m v^2 / (3
+ * N_a) and sum I w^2 / (3 N_a) (no flow: the lab velocities are peculiar) */
+static void species_T(const rg_sim *s, const rg_vec3 *v, const rg_vec3 *w,
+                      int a, double *T, double *theta)
+{
+    double st = 0.0, sr = 0.0;
+    int n = 0;
+    for (int i = 0; i < rgs_N(s); i++) {
+        if (rgs_species(s, i) != a) continue;
+        st += rgs_mass(s, i) * rgv_norm2(v[i]);
+        sr += rgs_inertia(s, i) * rgv_norm2(w[i]);
+        n++;
+    }
+    *T = st / (3.0 * n);
+    *theta = sr / (3.0 * n);
+}
+
+/* an engine from p's random state, with species 1 given f times the
+ * velocities and spins (so it starts f^2 hotter), momentum re-centred */
+static rg_sim *make_unequal(rg_params *p, const rg_mixture *m, double f)
+{
+    rg_sim *s0 = make_mix(p, m);
+    if (!s0) return NULL;
+    int N = p->N;
+    rg_vec3 *r = calloc((size_t)N, sizeof *r), *v = calloc((size_t)N, sizeof *v),
+            *w = calloc((size_t)N, sizeof *w);
+    rgs_state(s0, r, v, w);
+    rg_vec3 P = {0, 0, 0};
+    double M = 0.0;
+    for (int i = 0; i < N; i++) {
+        if (rgs_species(s0, i) == 1) {
+            v[i] = rgv_scale(v[i], f);
+            w[i] = rgv_scale(w[i], f);
+        }
+        P = rgv_axpy(P, rgs_mass(s0, i), v[i]);
+        M += rgs_mass(s0, i);
+    }
+    for (int i = 0; i < N; i++) v[i] = rgv_axpy(v[i], -1.0 / M, P);
+    rgs_destroy(s0);
+    rg_sim *s = NULL;
+    char err[256];
+    CHECK(rgs_create_state(p, r, v, w, &s, err, sizeof err) == RG_OK, "%s",
+          err);
+    free(r), free(v), free(w);
+    return s;
+}
+
+/* Elastic mixtures share one temperature (equipartition is exact in
+ * equilibrium): started with the large spheres four times hotter, a 1:2
+ * (masses 1:8) binary mixture relaxes to T_0 = T_1; perfectly rough
+ * (beta = 1, energy conserved) the spins join in, theta_a = T_a too. */
+static void equipartition(double beta, int rough)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1000, p.phi = 0.2, p.e = 1.0, p.beta = beta, p.shear = 0.0,
+    p.seed = 21;
+    rg_mixture m;
+    binary(&m, &p, 0.5, 2.0, 8.0);
+    rg_sim *s = make_unequal(&p, &m, 2.0);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *v = calloc((size_t)N, sizeof *v), *w = calloc((size_t)N, sizeof *w);
+    double sum[4] = {0, 0, 0, 0};
+    int ns = 0;
+    /* 30 collisions per particle to relax, then 2000 samples 0.5 apart */
+    uint64_t next = 15 * (uint64_t)N;
+    rgs_state(s, NULL, v, w);
+    double T0[2], th0[2];
+    species_T(s, v, w, 0, &T0[0], &th0[0]);
+    species_T(s, v, w, 1, &T0[1], &th0[1]);
+    while (ns < 2000) {
+        if (rgs_step(s, NULL) != RG_OK) break;
+        if (rgs_collisions(s) < next) continue;
+        next += (uint64_t)N / 4;
+        rgs_state(s, NULL, v, w);
+        double T, th;
+        species_T(s, v, w, 0, &T, &th);
+        sum[0] += T, sum[1] += th;
+        species_T(s, v, w, 1, &T, &th);
+        sum[2] += T, sum[3] += th;
+        ns++;
+    }
+    double T_0 = sum[0] / ns, T_1 = sum[2] / ns, th_0 = sum[1] / ns,
+           th_1 = sum[3] / ns;
+    fprintf(stderr,
+            "  beta %g: start T_1/T_0 %.3f; relaxed T_0 %.4f T_1 %.4f "
+            "(ratio %.4f), theta_0 %.4f theta_1 %.4f\n",
+            beta, T0[1] / T0[0], T_0, T_1, T_1 / T_0, th_0, th_1);
+    CHECK(T0[1] / T0[0] > 3.0, "the start is unequal: %g", T0[1] / T0[0]);
+    CHECK(fabs(T_1 / T_0 - 1.0) < 0.015, "T_1 / T_0 = %.4f", T_1 / T_0);
+    if (rough) {
+        CHECK(fabs(th_0 / T_0 - 1.0) < 0.03, "theta_0 / T_0 = %.4f",
+              th_0 / T_0);
+        CHECK(fabs(th_1 / T_0 - 1.0) < 0.03, "theta_1 / T_0 = %.4f",
+              th_1 / T_0);
+    }
+    free(v), free(w);
+    rgs_destroy(s);
+}
+
+static void t_phys_equipartition_smooth(void) { equipartition(-1.0, 0); }
+static void t_phys_equipartition_rough(void) { equipartition(1.0, 1); }
+
+/* BMCSL: P / (kT) = (6/pi) [xi0/(1-xi3) + 3 xi1 xi2/(1-xi3)^2 +
+ * (3 - xi3) xi2^3/(1-xi3)^3], xi_k = (pi/6) sum_s n_s d_s^k (physics.md;
+ * Boublik 1970, Mansoori et al. 1971) */
+static double bmcsl_Z(int ns, const double *n, const double *d)
+{
+    double xi[4] = {0, 0, 0, 0}, ntot = 0.0;
+    for (int a = 0; a < ns; a++) {
+        double dk = 1.0;
+        for (int k = 0; k < 4; k++, dk *= d[a]) xi[k] += (M_PI / 6.0) * n[a] * dk;
+        ntot += n[a];
+    }
+    double y = 1.0 - xi[3];
+    double P = (6.0 / M_PI) * (xi[0] / y + 3.0 * xi[1] * xi[2] / (y * y) +
+                               (3.0 - xi[3]) * xi[2] * xi[2] * xi[2] / (y * y * y));
+    return P / ntot;
+}
+
+/* The pressure of an elastic smooth binary mixture (diameters 1:2, masses
+ * 1:8, equal numbers) from the collisional virial, Z = 1 + sum r_ij.J_ij /
+ * (3 N T dt), against BMCSL within 0.5 %. */
+static void pressure(double phi, uint64_t seed)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 2000, p.phi = phi, p.e = 1.0, p.beta = -1.0, p.shear = 0.0,
+    p.seed = seed;
+    rg_mixture m;
+    binary(&m, &p, 0.5, 2.0, 8.0);
+    rg_sim *s = make_mix(&p, &m);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *v = calloc((size_t)N, sizeof *v);
+    rgs_state(s, NULL, v, NULL);
+    double K = 0.0;
+    for (int i = 0; i < N; i++) K += 0.5 * rgs_mass(s, i) * rgv_norm2(v[i]);
+    double T = 2.0 * K / (3.0 * N); /* constant: elastic, smooth */
+    /* melt the lattice and relax: 40 collisions per particle */
+    while (rgs_collisions(s) < 20 * (uint64_t)N)
+        if (rgs_step(s, NULL) != RG_OK) break;
+    double t0 = rgs_time(s), vir = 0.0;
+    uint64_t c0 = rgs_collisions(s), ncoll = (uint64_t)(PCPP * N / 2);
+    rg_event ev;
+    while (rgs_collisions(s) - c0 < ncoll) {
+        if (rgs_step(s, &ev) != RG_OK) break;
+        if (ev.kind == RG_EV_COLLISION) vir += rgv_dot(ev.rij, ev.impulse);
+    }
+    double dt = rgs_time(s) - t0;
+    double Z = 1.0 + vir / (3.0 * N * T * dt);
+    double L = rgs_L(s), V = L * L * L;
+    double n[2] = {0.5 * N / V, 0.5 * N / V}, d[2] = {1.0, 2.0};
+    double Zt = bmcsl_Z(2, n, d);
+    rgs_state(s, NULL, v, NULL);
+    double K1 = 0.0;
+    for (int i = 0; i < N; i++) K1 += 0.5 * rgs_mass(s, i) * rgv_norm2(v[i]);
+    fprintf(stderr, "  phi %g: Z %.5f, BMCSL %.5f (%+.3f %%), %llu collisions\n",
+            phi, Z, Zt, 100.0 * (Z / Zt - 1.0),
+            (unsigned long long)(rgs_collisions(s) - c0));
+    CHECK(fabs(K1 / K - 1.0) < 1e-9, "energy drifted by %g", K1 / K - 1.0);
+    CHECK(fabs(Z / Zt - 1.0) < 0.005, "Z %.5f against BMCSL %.5f", Z, Zt);
+    free(v);
+    rgs_destroy(s);
+}
+
+static void t_phys_pressure_bmcsl_02(void) { pressure(0.2, 31); }
+static void t_phys_pressure_bmcsl_04(void) { pressure(0.4, 32); }
+
+/* A whole mixed run, inelastic and rough, friction on one pair, three
+ * species, no shear: the total momentum sum m v stays what it was, and the
+ * kinetic energy lost equals the sum of the events' dE, to round-off. */
+static void t_phys_run_invariants(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1500, p.phi = 0.25, p.e = 0.85, p.beta = 0.4, p.shear = 0.0,
+    p.seed = 41;
+    rg_mixture m;
+    rgs_mixture_init(&m, 3, &p);
+    m.sp[0].fraction = 0.5, m.sp[1].fraction = 0.25, m.sp[2].fraction = 0.25;
+    m.sp[1].diameter = 1.7, m.sp[1].mass = 4.9, m.sp[1].kappa = 0.3;
+    m.sp[2].diameter = 0.6, m.sp[2].mass = 0.2, m.sp[2].kappa = 0.55;
+    m.pair[1][2].mu = m.pair[2][1].mu = 0.15;
+    m.pair[0][1].e = m.pair[1][0].e = 0.7;
+    rg_sim *s = make_mix(&p, &m);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *v = calloc((size_t)N, sizeof *v), *w = calloc((size_t)N, sizeof *w);
+    rgs_state(s, NULL, v, w);
+    rg_vec3 P0 = {0, 0, 0};
+    double E0 = 0.0, pscale = 0.0;
+    for (int i = 0; i < N; i++) {
+        P0 = rgv_axpy(P0, rgs_mass(s, i), v[i]);
+        pscale += rgs_mass(s, i) * vnorm(v[i]);
+        E0 += 0.5 * (rgs_mass(s, i) * rgv_norm2(v[i]) +
+                     rgs_inertia(s, i) * rgv_norm2(w[i]));
+    }
+    double sum_dE = 0.0;
+    rg_event ev;
+    uint64_t nslid = 0;
+    while (rgs_collisions(s) < 40 * (uint64_t)N / 2) {
+        if (rgs_step(s, &ev) != RG_OK) break;
+        if (ev.kind == RG_EV_COLLISION) sum_dE += ev.dE, nslid += (uint64_t)ev.slid;
+    }
+    rgs_state(s, NULL, v, w);
+    rg_vec3 P1 = {0, 0, 0};
+    double E1 = 0.0;
+    for (int i = 0; i < N; i++) {
+        P1 = rgv_axpy(P1, rgs_mass(s, i), v[i]);
+        E1 += 0.5 * (rgs_mass(s, i) * rgv_norm2(v[i]) +
+                     rgs_inertia(s, i) * rgv_norm2(w[i]));
+    }
+    fprintf(stderr, "  E %.6g -> %.6g, sum dE %.6g (rel. mismatch %.2g), |dP| "
+                    "%.2g of %.3g, %llu slid\n",
+            E0, E1, sum_dE, (E1 - E0 - sum_dE) / E0, vnorm(rgv_sub(P1, P0)),
+            pscale, (unsigned long long)nslid);
+    CHECK(vnorm(rgv_sub(P1, P0)) < 1e-10 * pscale, "momentum moved by %g",
+          vnorm(rgv_sub(P1, P0)));
+    CHECK(fabs(E1 - E0 - sum_dE) < 1e-9 * E0, "energy balance off by %g",
+          E1 - E0 - sum_dE);
+    CHECK(E1 < 0.5 * E0, "the gas cooled: %g -> %g", E0, E1);
+    CHECK(nslid > 0, "some contacts slid");
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "checker: %s", msg);
+    free(v), free(w);
+    rgs_destroy(s);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -584,6 +820,11 @@ int main(int argc, char **argv)
         {"engine_dense_binary", t_engine_dense_binary},
         {"engine_one_species_table", t_engine_one_species_table},
         {"engine_species_kept", t_engine_species_kept},
+        {"phys_equipartition_smooth", t_phys_equipartition_smooth},
+        {"phys_equipartition_rough", t_phys_equipartition_rough},
+        {"phys_pressure_bmcsl_02", t_phys_pressure_bmcsl_02},
+        {"phys_pressure_bmcsl_04", t_phys_pressure_bmcsl_04},
+        {"phys_run_invariants", t_phys_run_invariants},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
