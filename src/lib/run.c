@@ -742,6 +742,7 @@ static void config_write(rgw_out *w, const rg_run_config *c)
 static int config_read(rgw_in *in, rg_run_config *c, int v2)
 {
     rg_params *p = &c->p;
+    p->mix = NULL; /* one species: run states hold no species table yet */
     int64_t N = rgw_get_i64(in);
     p->phi = rgw_get_f64(in);
     p->e = rgw_get_f64(in);
