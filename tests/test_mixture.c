@@ -15,6 +15,13 @@
  * after it (rgc_collide_pair with the image velocity); the invariant
  * checker on dense binary states up to phi 0.5; one species given as a
  * table is the monodisperse engine bit for bit.
+ *
+ * Physics: equipartition of elastic mixtures (smooth, and perfectly rough
+ * with the spins); the pressure of an elastic 1:2 binary from the virial
+ * against the BMCSL equation of state (0.5 %); momentum and energy over a
+ * whole mixed run; the free-cooling temperature ratio of smooth inelastic
+ * binaries against Garzo & Dufty's homogeneous cooling state, computed
+ * here from their equations (2 %).
  */
 #include <math.h>
 #include <stdint.h>
@@ -808,6 +815,123 @@ static void t_phys_run_invariants(void)
     rgs_destroy(s);
 }
 
+/* ------------------------------------------------------------------ */
+/* free cooling of a smooth inelastic binary mixture (Garzo & Dufty)   */
+
+/* Enskog contact values of the pair correlation from BMCSL (Boublik 1970,
+ * Grundke & Henderson 1972): chi_ab = 1/(1-xi3) + (3/2) xi2 D/(1-xi3)^2 +
+ * (1/2) xi2^2 D^2/(1-xi3)^3 with D = d_a d_b / d_ab, d_ab = (d_a+d_b)/2. */
+static double chi_bmcsl(const double *n, const double *d, int a, int b)
+{
+    double xi2 = (M_PI / 6.0) * (n[0] * d[0] * d[0] + n[1] * d[1] * d[1]);
+    double xi3 = (M_PI / 6.0) * (n[0] * d[0] * d[0] * d[0] +
+                                 n[1] * d[1] * d[1] * d[1]);
+    double y = 1.0 - xi3, D = d[a] * d[b] / (0.5 * (d[a] + d[b]));
+    return 1.0 / y + 1.5 * xi2 * D / (y * y) +
+           0.5 * xi2 * xi2 * D * D / (y * y * y);
+}
+
+/* Partial cooling rate zeta_a of species a (dT_a/dt = -zeta_a T_a) for
+ * Maxwellians at T[a], smooth spheres (Garzo & Dufty, PRE 60, 5706 (1999),
+ * their leading Sonine approximation, d = 3):
+ *   zeta_a = sum_b (8/3) sqrt(2 pi) n_b chi_ab d_ab^2 mu_ba (1+e_ab)
+ *            sqrt(T_a/m_a + T_b/m_b)
+ *            [1 - (mu_ba/2)(1+e_ab)(1 + m_a T_b / (m_b T_a))],
+ * mu_ba = m_b/(m_a+m_b); for one species (1/3)(1-e^2) nu of physics.md. */
+static double gd_zeta(int a, const double *n, const double *d, const double *m,
+                      double e[2][2], const double *T)
+{
+    double z = 0.0;
+    for (int b = 0; b < 2; b++) {
+        double dab = 0.5 * (d[a] + d[b]), mu = m[b] / (m[a] + m[b]);
+        double s = sqrt(T[a] / m[a] + T[b] / m[b]);
+        z += (8.0 / 3.0) * sqrt(2.0 * M_PI) * n[b] * chi_bmcsl(n, d, a, b) *
+             dab * dab * mu * (1.0 + e[a][b]) * s *
+             (1.0 - 0.5 * mu * (1.0 + e[a][b]) *
+                        (1.0 + m[a] * T[b] / (m[b] * T[a])));
+    }
+    return z;
+}
+
+/* The homogeneous cooling state has zeta_0 = zeta_1: the ratio T_1/T_0
+ * solved by bisection (zeta_0 - zeta_1 changes sign once). */
+static double gd_ratio(const double *n, const double *d, const double *m,
+                       double e[2][2])
+{
+    double lo = 1e-3, hi = 1e3;
+    for (int it = 0; it < 200; it++) {
+        double g = sqrt(lo * hi), T[2] = {1.0, g};
+        double f = gd_zeta(0, n, d, m, e, T) - gd_zeta(1, n, d, m, e, T);
+        /* a hotter species 1 cools faster: f < 0 above the root */
+        if (f > 0.0) lo = g;
+        else hi = g;
+    }
+    return sqrt(lo * hi);
+}
+
+/* Free cooling of a smooth inelastic binary mixture: after the initial
+ * transient the partial temperatures decay at one rate, T_1/T_0 constant
+ * and not 1; measured over 15 .. 75 collisions per particle (before the
+ * gas clusters) against gd_ratio. */
+static void cooling_ratio(double d1, double m1, double x0, double e,
+                          double phi, uint64_t seed)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 4000, p.phi = phi, p.e = e, p.beta = -1.0, p.shear = 0.0,
+    p.seed = seed;
+    rg_mixture mx;
+    binary(&mx, &p, x0, d1, m1);
+    rg_sim *s = make_mix(&p, &mx);
+    if (!s) return;
+    int N = p.N;
+    double L = rgs_L(s), V = L * L * L;
+    double n[2] = {x0 * N / V, (1.0 - x0) * N / V}, d[2] = {1.0, d1},
+           m[2] = {1.0, m1}, ee[2][2] = {{e, e}, {e, e}};
+    double theory = gd_ratio(n, d, m, ee);
+    rg_vec3 *v = calloc((size_t)N, sizeof *v), *w = calloc((size_t)N, sizeof *w);
+    double sum = 0.0;
+    int ns = 0;
+    uint64_t next = 15 * (uint64_t)N / 2;
+    while (rgs_collisions(s) < 75 * (uint64_t)N / 2) {
+        if (rgs_step(s, NULL) != RG_OK) break;
+        if (rgs_collisions(s) < next) continue;
+        next += (uint64_t)N / 4;
+        rgs_state(s, NULL, v, w);
+        double T0, T1, th;
+        species_T(s, v, w, 0, &T0, &th);
+        species_T(s, v, w, 1, &T1, &th);
+        sum += T1 / T0;
+        ns++;
+        if (T0 < 1e-4) rgs_rescale(s, 100.0); /* keep the scales near 1 */
+    }
+    double ratio = sum / ns;
+    fprintf(stderr,
+            "  d %g m %g x0 %g e %g phi %g: T_1/T_0 %.4f, Garzo-Dufty %.4f "
+            "(%+.2f %%)\n",
+            d1, m1, x0, e, phi, ratio, theory, 100.0 * (ratio / theory - 1.0));
+    CHECK(fabs(ratio / theory - 1.0) < 0.02, "T_1/T_0 %.4f, theory %.4f",
+          ratio, theory);
+    free(v), free(w);
+    rgs_destroy(s);
+}
+
+/* the theory's limits: equal spheres share T; one species gives Haff's
+ * cooling rate of physics.md */
+static void t_phys_gd_limits(void)
+{
+    double n[2] = {0.01, 0.02}, d[2] = {1.0, 1.0}, m[2] = {1.0, 1.0},
+           e[2][2] = {{0.8, 0.8}, {0.8, 0.8}};
+    CHECK_NEAR(gd_ratio(n, d, m, e), 1.0, 1e-9, "equal spheres");
+    double T[2] = {2.0, 2.0}, nn[2] = {0.03, 0.0};
+    double chi = chi_bmcsl(nn, d, 0, 0);
+    double zeta0 = (1.0 - 0.64) / 3.0 * 4.0 * chi * 0.03 * sqrt(M_PI * 2.0);
+    CHECK_NEAR(gd_zeta(0, nn, d, m, e, T), zeta0, 1e-12, "Haff's zeta0");
+}
+
+static void t_phys_cooling_binary_12(void) { cooling_ratio(2.0, 8.0, 0.5, 0.9, 0.05, 51); }
+static void t_phys_cooling_mass4(void) { cooling_ratio(1.0, 4.0, 0.5, 0.8, 0.05, 52); }
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -825,6 +949,9 @@ int main(int argc, char **argv)
         {"phys_pressure_bmcsl_02", t_phys_pressure_bmcsl_02},
         {"phys_pressure_bmcsl_04", t_phys_pressure_bmcsl_04},
         {"phys_run_invariants", t_phys_run_invariants},
+        {"phys_gd_limits", t_phys_gd_limits},
+        {"phys_cooling_binary_12", t_phys_cooling_binary_12},
+        {"phys_cooling_mass4", t_phys_cooling_mass4},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
