@@ -491,6 +491,30 @@ static void t_engine_dense_binary(void)
     }
 }
 
+/* other number fractions at phi 0.5 (the lattice does not fit them): the
+ * growth from small sizes; the state passes the checker and runs */
+static void t_engine_dense_growth(void)
+{
+    static const double xs[] = {0.8, 0.2};
+    for (int k = 0; k < 2; k++) {
+        rg_params p;
+        rgs_params_default(&p);
+        p.N = 1000, p.phi = 0.5, p.e = 1.0, p.beta = -1.0, p.shear = 0.0;
+        rg_mixture m;
+        binary(&m, &p, xs[k], 2.0, 8.0);
+        rg_sim *s = make_mix(&p, &m);
+        if (!s) continue;
+        char msg[256];
+        CHECK(rgs_check(s, msg, sizeof msg) == 0, "x %g start: %s", xs[k], msg);
+        for (long q = 0; q < 20000 && rgs_collisions(s) < 3 * 1000; q++)
+            if (rgs_step(s, NULL) != RG_OK) break;
+        CHECK(rgs_collisions(s) >= 3 * 1000 && rgs_check(s, msg, sizeof msg) == 0,
+              "x %g: %llu collisions, %s", xs[k],
+              (unsigned long long)rgs_collisions(s), msg);
+        rgs_destroy(s);
+    }
+}
+
 /* one species given as a table (d 1, m 1) is the engine of old, bit for
  * bit; a real mixture is refused with a clear message when inconsistent */
 static void t_engine_one_species_table(void)
@@ -942,6 +966,7 @@ int main(int argc, char **argv)
         {"engine_brute_binary_shear", t_engine_brute_binary_shear},
         {"engine_brute_three", t_engine_brute_three},
         {"engine_dense_binary", t_engine_dense_binary},
+        {"engine_dense_growth", t_engine_dense_growth},
         {"engine_one_species_table", t_engine_one_species_table},
         {"engine_species_kept", t_engine_species_kept},
         {"phys_equipartition_smooth", t_phys_equipartition_smooth},

@@ -3,7 +3,8 @@
  *
  * Random insertion uses a scratch grid of cells at least d wide, so a trial
  * position is tested against the spheres of 27 cells only; when a trial fails
- * too often the lattice is used instead.
+ * too often the lattice is used instead. Mixtures: insertion, a rock-salt
+ * lattice, and where neither fits, growth from small sizes (Monte Carlo).
  */
 #include "init.h"
 
@@ -324,6 +325,172 @@ static int lattice_positions_mix(int N, double L, const double *diam,
     return 0;
 }
 
+/* Growth (for mixtures neither insertion nor the lattice can place):
+ * random insertion at diameters lam0 d_i small enough to succeed, then
+ * sweeps of Monte Carlo displacements (refused when they overlap at the
+ * current sizes) each followed by letting every sphere grow into its free
+ * space, lam_i = min(1, min_j (r_ij - lam_j d_j/2) / (d_i/2)), until all
+ * have their full size. Each sphere grows on its own, so that the smallest
+ * gap of the whole system does not hold the others back (a uniform
+ * compression would crawl at large N). */
+#define GROW_SWEEPS 20000
+#define GROW_CAP_STEP 0.005 /* rise of the size cap */
+#define GROW_STALL 1000     /* sweeps without progress: jammed */
+#define GROW_PHI0 0.2
+#ifndef GROW_FRAC
+#define GROW_FRAC 0.5 /* share of its free space a sphere grows into */
+#endif
+
+typedef struct {
+    int ng;      /* grid cells per side (1: every sphere is a neighbour) */
+    double w;    /* cell width >= the largest diameter */
+    int *head, *next, *prev, *cell;
+} grow_grid;
+
+static int grid_cell(const grow_grid *gr, rg_vec3 p, double L)
+{
+    int c[3] = {(int)((p.x + 0.5 * L) / gr->w), (int)((p.y + 0.5 * L) / gr->w),
+                (int)((p.z + 0.5 * L) / gr->w)};
+    for (int a = 0; a < 3; a++) {
+        if (c[a] >= gr->ng) c[a] = gr->ng - 1;
+        if (c[a] < 0) c[a] = 0;
+    }
+    return (c[2] * gr->ng + c[1]) * gr->ng + c[0];
+}
+
+static void grid_insert(grow_grid *gr, int i, int c)
+{
+    gr->cell[i] = c;
+    gr->prev[i] = -1;
+    gr->next[i] = gr->head[c];
+    if (gr->head[c] >= 0) gr->prev[gr->head[c]] = i;
+    gr->head[c] = i;
+}
+
+static void grid_remove(grow_grid *gr, int i)
+{
+    if (gr->prev[i] >= 0) gr->next[gr->prev[i]] = gr->next[i];
+    else gr->head[gr->cell[i]] = gr->next[i];
+    if (gr->next[i] >= 0) gr->prev[gr->next[i]] = gr->prev[i];
+}
+
+/* The smallest (r_ij - a_j) over the neighbours j != i of a sphere at p,
+ * a_j = lam_j d_j / 2 (HUGE_VAL when none is within reach). */
+static double free_space(const grow_grid *gr, int i, rg_vec3 p,
+                         const rg_vec3 *r, const double *diam,
+                         const double *lam, double L)
+{
+    double best = HUGE_VAL;
+    int c = grid_cell(gr, p, L), ng = gr->ng, span = ng == 1 ? 0 : 1;
+    int cx = c % ng, cy = (c / ng) % ng, cz = c / (ng * ng);
+    for (int dz = -span; dz <= span; dz++)
+        for (int dy = -span; dy <= span; dy++)
+            for (int dx = -span; dx <= span; dx++) {
+                int x = (cx + dx + ng) % ng, y = (cy + dy + ng) % ng,
+                    z = (cz + dz + ng) % ng;
+                for (int j = gr->head[(z * ng + y) * ng + x]; j >= 0;
+                     j = gr->next[j]) {
+                    if (j == i) continue;
+                    double f = sqrt(dist2_periodic(p, r[j], L)) -
+                               0.5 * lam[j] * diam[j];
+                    if (f < best) best = f;
+                }
+            }
+    return best;
+}
+
+static int grow_positions_mix(int N, double L, const double *diam,
+                              const int *order, double phi, rg_rng *g,
+                              rg_vec3 *r)
+{
+    double dmax = diam[order[0]];
+    double lam0 = phi > GROW_PHI0 ? cbrt(GROW_PHI0 / phi) : 1.0;
+    double *lam = malloc((size_t)N * sizeof *lam);
+    double *sd = malloc((size_t)N * sizeof *sd);
+    grow_grid gr = {0, 0.0, NULL, NULL, NULL, NULL};
+    gr.ng = (int)floor(L / dmax);
+    if (gr.ng > 1024) gr.ng = 1024;
+    double ngmax = cbrt(2.0 * N) + 1.0;
+    if (gr.ng > ngmax) gr.ng = (int)ngmax;
+    if (gr.ng < 3) gr.ng = 1;
+    gr.w = L / gr.ng;
+    size_t ncell = (size_t)gr.ng * (size_t)gr.ng * (size_t)gr.ng;
+    gr.head = malloc(ncell * sizeof *gr.head);
+    gr.next = malloc((size_t)N * sizeof *gr.next);
+    gr.prev = malloc((size_t)N * sizeof *gr.prev);
+    gr.cell = malloc((size_t)N * sizeof *gr.cell);
+    int st = -1;
+    if (!lam || !sd || !gr.head || !gr.next || !gr.prev || !gr.cell) goto done;
+    for (int i = 0; i < N; i++) {
+        lam[i] = lam0;
+        sd[i] = lam0 * diam[i];
+    }
+    if (insert_positions_mix(N, L, sd, order, g, r) != 0) goto done;
+    for (size_t c = 0; c < ncell; c++) gr.head[c] = -1;
+    for (int i = 0; i < N; i++) grid_insert(&gr, i, grid_cell(&gr, r[i], L));
+    double step = 0.1; /* trial displacement, in units of the own diameter */
+    double cap = lam0; /* no sphere grows beyond cap (rising to 1) */
+    int last_rise = 0, best_at_cap = 0; /* progress: the last sweep that
+                                           raised the cap or the best count */
+    for (int sweep = 0; sweep < GROW_SWEEPS && st != 0; sweep++) {
+        long acc = 0;
+        for (int i = 0; i < N; i++) {
+            double h = step * diam[i];
+            rg_vec3 p = rgv_make(r[i].x + h * (2.0 * rgrng_uniform(g) - 1.0),
+                                 r[i].y + h * (2.0 * rgrng_uniform(g) - 1.0),
+                                 r[i].z + h * (2.0 * rgrng_uniform(g) - 1.0));
+            double q[3] = {p.x, p.y, p.z};
+            for (int a = 0; a < 3; a++) {
+                if (q[a] >= 0.5 * L) q[a] -= L;
+                if (q[a] < -0.5 * L) q[a] += L;
+            }
+            p = rgv_make(q[0], q[1], q[2]);
+            if (free_space(&gr, i, p, r, diam, lam, L) < 0.5 * lam[i] * diam[i])
+                continue;
+            grid_remove(&gr, i);
+            r[i] = p;
+            grid_insert(&gr, i, grid_cell(&gr, p, L));
+            acc++;
+        }
+        /* about a third accepted: steps neither wasted nor timid */
+        step *= acc > N / 3 ? 1.1 : 0.9;
+        if (step > 0.5) step = 0.5;
+        if (step < 1e-4) step = 1e-4;
+        int at_cap = 0;
+        for (int i = 0; i < N; i++) {
+            if (lam[i] < cap) {
+                double f = free_space(&gr, i, r[i], r, diam, lam, L);
+                double l = f / (0.5 * diam[i]) * (1.0 - 1e-12);
+                /* part of the way only: spheres left touching would
+                 * refuse most moves and jam */
+                double to = lam[i] + GROW_FRAC * (l - lam[i]);
+                lam[i] = l >= cap ? cap : to > lam[i] ? to : lam[i];
+            }
+            at_cap += lam[i] == cap;
+        }
+        if (at_cap == N && cap == 1.0) st = 0;
+        /* all grow together (as in Lubachevsky-Stillinger): the cap rises
+         * once nearly every sphere has reached it, so that none is left
+         * small in a cavity the others have closed */
+        if (at_cap > best_at_cap) best_at_cap = at_cap, last_rise = sweep;
+        if (at_cap >= N - N / 50 && cap < 1.0) {
+            cap = cap + GROW_CAP_STEP < 1.0 ? cap + GROW_CAP_STEP : 1.0;
+            last_rise = sweep;
+            best_at_cap = 0;
+        }
+        /* jammed: no sphere has reached the cap for so long */
+        if (sweep - last_rise > GROW_STALL) break;
+    }
+done:
+    free(lam);
+    free(sd);
+    free(gr.head);
+    free(gr.next);
+    free(gr.prev);
+    free(gr.cell);
+    return st;
+}
+
 int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
                       rg_vec3 *r, char *err, size_t errlen)
 {
@@ -346,6 +513,7 @@ int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
     int st = -1;
     if (phi <= INSERT_PHI_MAX) st = insert_positions_mix(N, L, diam, order, g, r);
     if (st != 0) st = lattice_positions_mix(N, L, diam, order, g, r);
+    if (st != 0) st = grow_positions_mix(N, L, diam, order, phi, g, r);
     free(order);
     if (st != 0)
         snprintf(err, errlen,

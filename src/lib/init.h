@@ -35,8 +35,10 @@ void rgi_velocities(int N, double T0, double kappa, double shear,
  * spheres first, for phi <= 0.25; else (or when that fails) a rock-salt
  * lattice, the largest spheres on one FCC sublattice and the rest on the
  * other (octahedral holes), random subsets of the sites, jittered: a 1:2
- * binary mixture at equal numbers reaches phi 0.5 and beyond. Returns 0,
- * or -1 with a message. */
+ * binary mixture at equal numbers reaches phi 0.5 and beyond; where
+ * neither fits (other number fractions), growth: insertion at reduced sizes,
+ * then Monte Carlo moves while each sphere grows into its free space to its
+ * full size. Returns 0, or -1 with a message. */
 int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
                       rg_vec3 *r, char *err, size_t errlen);
 

@@ -19,7 +19,8 @@
 #include "vec.h"
 
 /* Time until contact of j relative to i. dr = r_j - r_i, dv = v_j - v_i,
- * d2 = diameter squared. Returns INFINITY when the pair never meets.
+ * d2 = contact distance squared (1, or (r_i + r_j)^2 in a mixture).
+ * Returns INFINITY when the pair never meets.
  * Inline: it is the innermost call of the engine. */
 static inline double rgp_pair_time(rg_vec3 dr, rg_vec3 dv, double d2)
 {

@@ -85,7 +85,8 @@ typedef struct rg_params {
     double shear;    /* shear rate gamma_dot >= 0; 0: periodic box, no shear */
     double T0;       /* initial translational temperature (and theta), > 0 */
     uint64_t seed;   /* random seed of the initial state */
-    double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi */
+    double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi;
+                        mixtures: never below the largest diameter */
     double tc;       /* TC model (Luding & McNamara 1998): a collision within
                         tc of either partner's previous one is elastic and
                         frictionless (e = 1, beta = -1); 0: off */
@@ -143,7 +144,8 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
                      size_t errlen);
 
 /* A simulation from a given state (public coordinates; velocities in the lab
- * frame, mean flow included). p->N and p->phi fix the box; p->seed unused. */
+ * frame, mean flow included). p->N and p->phi (with p->mix, the species of
+ * each id: species_of or species order) fix the box; p->seed unused. */
 rg_status rgs_create_state(const rg_params *p, const rg_vec3 *r,
                            const rg_vec3 *v, const rg_vec3 *w, rg_sim **out,
                            char *err, size_t errlen);
