@@ -20,7 +20,7 @@ static void collect_help(FILE *f)
             "run directories)\ninto one TSV table: a header line, then one "
             "row per point sorted by name\n(numbers inside names by value). "
             "Columns: point (the directory name), the\nparameters N phi e "
-            "beta kappa shear seed, then every other key in the order\nof "
+            "beta mu kappa shear seed, then every other key in the order\nof "
             "the files. Numbers as written in the JSON, booleans true/false, "
             "null and\nmissing keys NA; tabs and newlines inside strings "
             "become spaces.\n\n"

@@ -1,8 +1,7 @@
 /*
  * main.c - the roughgas command line: a table of commands, each with its
  * one-line help, from which `roughgas --help` is made. Each command lives
- * in its own file (cmd_run.c, cmd_check.c, ...; sweep, collect, paper and
- * report in cli_sweep.c and cli_paper.c / cli_report.c).
+ * in its own file, cmd_<name>.c.
  */
 #include <stdio.h>
 #include <string.h>
