@@ -6,6 +6,8 @@
  */
 #include "cli_figures.h"
 
+#include "durable.h"
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -129,12 +131,16 @@ int cli_fig_draw(const char *out, const rgp_cfg *c,
             char made[4500];
             snprintf(made, sizeof made, "%s.%s", tmp, FMT[k]);
             snprintf(fin, sizeof fin, "%s/%s.%s", figdir, RGP_FIGURES[f].name, FMT[k]);
-            if (gnuplot_one(script, vars, log) != 0 ||
-                rename(made, fin) != 0) {
+            char why[600];
+            if (gnuplot_one(script, vars, log) != 0) {
                 unlink(made);
                 failed++;
                 cli_error("gnuplot failed on %s (%s): see %s", script, FMT[k],
                           log);
+            } else if (rgd_rename(made, fin, why, sizeof why) != RG_OK) {
+                unlink(made);
+                failed++;
+                cli_error("%s", why);
             }
         }
     }

@@ -462,8 +462,9 @@ static int write_outputs(const analyse_opts *o, const char *adir,
         remove_flat(stage);
         return 1;
     }
-    if (rename(stage, adir) != 0) {
-        cli_error("cannot rename %s to %s: %s", stage, adir, strerror(errno));
+    char why[600];
+    if (rgd_rename(stage, adir, why, sizeof why) != RG_OK) {
+        cli_error("%s", why);
         if (replacing) rename(old, adir);
         remove_flat(stage);
         return 1;

@@ -50,6 +50,27 @@ rg_status rgd_sync_dir(const char *dir, char *err, size_t len)
     return RG_OK;
 }
 
+rg_status rgd_rename(const char *tmp, const char *path, char *err,
+                     size_t len)
+{
+    int fd = open(tmp, O_RDONLY | O_CLOEXEC);
+    if (fd < 0 || (fsync(fd) != 0 && errno != EINVAL)) {
+        int e = errno;
+        if (fd >= 0) close(fd);
+        snprintf(err, len, "cannot sync %s: %s", tmp, strerror(e));
+        return RG_ERR_IO;
+    }
+    close(fd);
+    if (rename(tmp, path) != 0) {
+        snprintf(err, len, "cannot rename %s to %s: %s", tmp, path,
+                 strerror(errno));
+        return RG_ERR_IO;
+    }
+    char dir[RGD_PATH];
+    dir_of(path, dir, sizeof dir);
+    return rgd_sync_dir(dir, err, len);
+}
+
 rg_status rgd_open(rgd_file *a, const char *dir, const char *name, char *err,
                    size_t len)
 {

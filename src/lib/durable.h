@@ -38,6 +38,12 @@ void rgd_abort(rgd_file *a);
 rg_status rgd_write(const char *path, const void *data, size_t n, char *err,
                     size_t len);
 
+/* Put a file (or directory) another program wrote at tmp into place as
+ * path, durably: fsync it, rename, fsync the directory. On failure tmp is
+ * left for the caller to remove. */
+rg_status rgd_rename(const char *tmp, const char *path, char *err,
+                     size_t len);
+
 /* fsync a directory, so that a rename inside it reaches the disk (file
  * systems that refuse to sync a directory are not an error). */
 rg_status rgd_sync_dir(const char *dir, char *err, size_t len);
