@@ -89,6 +89,14 @@ static const cli_spec specs[] = {
      "stop as inelastic collapse when N/2 collisions take this many times "
      "less time than the slowest of the 8 windows before",
      NULL},
+    {"species", CLI_STRING, OFF(species), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
+     "a mixture: NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]] per species, "
+     "comma-separated, e.g. small:0.5:1:1,big:0.5:2:8 (diameter 1, mass "
+     "diameter^3, kappa --kappa when left out; the first species' diameter "
+     "is the length unit: 1; --phi is the total volume fraction); replaces "
+     "the config file's [species NAME] sections, whose [pair A B] sections "
+     "(e, beta, mu of a pair) still apply",
+     "one species, d = m = 1"},
     {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
      "and phi come from the file",
@@ -332,6 +340,309 @@ static rg_status set_option(cli_run_opts *o, const cli_spec *sp,
 }
 
 /* ------------------------------------------------------------------ */
+/* mixtures: [species NAME], [pair A B], --species                     */
+
+/* A name of the section header's words: "species small" -> "small";
+ * 0, or -1 when there are not exactly `want` names or one is too long. */
+static int section_names(const char *section, int want,
+                         char names[2][RGRUN_NAME_MAX])
+{
+    const char *p = section;
+    while (*p && *p != ' ' && *p != '\t') p++; /* the section's kind */
+    int n = 0;
+    for (;;) {
+        while (*p == ' ' || *p == '\t') p++;
+        if (!*p) break;
+        const char *q = p;
+        while (*q && *q != ' ' && *q != '\t') q++;
+        if (n == want || (size_t)(q - p) >= RGRUN_NAME_MAX) return -1;
+        memcpy(names[n], p, (size_t)(q - p));
+        names[n][q - p] = '\0';
+        n++;
+        p = q;
+    }
+    return n == want ? 0 : -1;
+}
+
+static void species_blank(cli_species *sp, const char *name)
+{
+    memset(sp, 0, sizeof *sp);
+    snprintf(sp->name, sizeof sp->name, "%s", name);
+    sp->fraction = sp->diameter = sp->mass = sp->kappa = (double)NAN;
+}
+
+/* A number of a species or pair key ("inf" for mu); 0 or -1. */
+static int key_number(const char *key, const char *val, double *x)
+{
+    if (strcmp(key, "mu") == 0 &&
+        (strcmp(val, "inf") == 0 || strcmp(val, "infinity") == 0)) {
+        *x = HUGE_VAL;
+        return 0;
+    }
+    return cli_parse_double(val, x) != 0 || !isfinite(*x) ? -1 : 0;
+}
+
+/* One key of a [species NAME] or [pair A B] section (ranges: the library
+ * checks them when the table is made). */
+static rg_status mixture_key(cli_run_opts *o, const char *section,
+                             const char *key, const char *val,
+                             const char *where, char *err, size_t len)
+{
+    char names[2][RGRUN_NAME_MAX];
+    int species = strncmp(section, "species", 7) == 0 &&
+                  (section[7] == ' ' || section[7] == '\t' || !section[7]);
+    int pair = strncmp(section, "pair", 4) == 0 &&
+               (section[4] == ' ' || section[4] == '\t' || !section[4]);
+    if (!species && !pair) {
+        snprintf(err, len, "%sunknown section [%.100s]", where, section);
+        return RG_ERR_PARAM;
+    }
+    if (section_names(section, species ? 1 : 2, names) != 0) {
+        snprintf(err, len, "%s[%.100s]: need %s", where, section,
+                 species ? "[species NAME]" : "[pair A B]");
+        return RG_ERR_PARAM;
+    }
+    double x;
+    if (key_number(key, val, &x) != 0) {
+        snprintf(err, len, "%s[%.100s] %.40s: '%.100s' is not a number", where,
+                 section, key, val);
+        return RG_ERR_PARAM;
+    }
+    if (species) {
+        cli_species *sp = NULL;
+        for (int k = 0; k < o->nfile_species; k++)
+            if (strcmp(o->file_species[k].name, names[0]) == 0)
+                sp = &o->file_species[k];
+        if (!sp) {
+            if (o->nfile_species == RG_SPECIES_MAX) {
+                snprintf(err, len, "%s[%.100s]: at most %d species", where,
+                         section, RG_SPECIES_MAX);
+                return RG_ERR_PARAM;
+            }
+            sp = &o->file_species[o->nfile_species++];
+            species_blank(sp, names[0]);
+        }
+        if (strcmp(key, "fraction") == 0) sp->fraction = x;
+        else if (strcmp(key, "diameter") == 0) sp->diameter = x;
+        else if (strcmp(key, "mass") == 0) sp->mass = x;
+        else if (strcmp(key, "kappa") == 0) sp->kappa = x;
+        else if (strcmp(key, "count") == 0) {
+            if (x != floor(x) || x < 1 || x > 1e8) {
+                snprintf(err, len, "%s[%.100s] count = %.100s: need an integer "
+                                   "1 .. 1e8",
+                         where, section, val);
+                return RG_ERR_PARAM;
+            }
+            sp->count = (int)x;
+        } else {
+            snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (fraction or "
+                               "count, diameter, mass, kappa)",
+                     where, section, key);
+            return RG_ERR_PARAM;
+        }
+        return RG_OK;
+    }
+    cli_pair *pp = NULL;
+    for (int k = 0; k < o->npairs; k++) {
+        cli_pair *q = &o->pairs[k];
+        if ((strcmp(q->a, names[0]) == 0 && strcmp(q->b, names[1]) == 0) ||
+            (strcmp(q->a, names[1]) == 0 && strcmp(q->b, names[0]) == 0))
+            pp = q;
+    }
+    if (!pp) {
+        if (o->npairs == CLI_MAX_PAIRS) {
+            snprintf(err, len, "%s[%.100s]: too many pairs", where, section);
+            return RG_ERR_PARAM;
+        }
+        pp = &o->pairs[o->npairs++];
+        snprintf(pp->a, sizeof pp->a, "%s", names[0]);
+        snprintf(pp->b, sizeof pp->b, "%s", names[1]);
+        pp->e = pp->beta = pp->mu = (double)NAN;
+    }
+    if (strcmp(key, "e") == 0) pp->e = x;
+    else if (strcmp(key, "beta") == 0) pp->beta = x;
+    else if (strcmp(key, "mu") == 0) pp->mu = x;
+    else {
+        snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (e, beta, mu)",
+                 where, section, key);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+/* --species NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]],... into list. */
+static rg_status species_flag(const char *text, cli_species *list, int *n,
+                              char *err, size_t len)
+{
+    *n = 0;
+    const char *p = text;
+    for (;;) {
+        const char *end = strchr(p, ',');
+        size_t l = end ? (size_t)(end - p) : strlen(p);
+        char item[256];
+        if (l == 0 || l >= sizeof item) {
+            snprintf(err, len, "--species: an empty or overlong entry in "
+                               "'%.200s' (NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]],...)",
+                     text);
+            return RG_ERR_PARAM;
+        }
+        if (*n == RG_SPECIES_MAX) {
+            snprintf(err, len, "--species: at most %d species", RG_SPECIES_MAX);
+            return RG_ERR_PARAM;
+        }
+        memcpy(item, p, l);
+        item[l] = '\0';
+        char *field[6];
+        int nf = 0;
+        for (char *q = item;; q++) {
+            if (nf < 6) field[nf] = q;
+            nf++;
+            q = strchr(q, ':');
+            if (!q) break;
+            *q = '\0';
+        }
+        if (nf < 2 || nf > 5 || field[0][0] == '\0' ||
+            strlen(field[0]) >= RGRUN_NAME_MAX) {
+            snprintf(err, len, "--species: '%.200s' is not "
+                               "NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]]",
+                     p);
+            return RG_ERR_PARAM;
+        }
+        cli_species *sp = &list[(*n)++];
+        species_blank(sp, field[0]);
+        double *dst[4] = {&sp->fraction, &sp->diameter, &sp->mass, &sp->kappa};
+        for (int k = 1; k < nf; k++)
+            if (key_number("x", field[k], dst[k - 1]) != 0) {
+                snprintf(err, len, "--species %s: '%.100s' is not a number",
+                         sp->name, field[k]);
+                return RG_ERR_PARAM;
+            }
+        if (!end) break;
+        p = end + 1;
+    }
+    return RG_OK;
+}
+
+/* The run configuration's species table from --species or the file's
+ * sections, the pairs' laws from the [pair] sections and the global e,
+ * beta, mu; no species: the configuration of one species as before. */
+static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
+{
+    cli_species flag[RG_SPECIES_MAX];
+    const cli_species *list = o->file_species;
+    int n = o->nfile_species;
+    if (o->species) {
+        rg_status st = species_flag(o->species, flag, &n, err, len);
+        if (st != RG_OK) return st;
+        list = flag;
+    }
+    rg_run_config *c = &o->c;
+    c->nspecies = 0;
+    c->p.mix = NULL;
+    if (n == 0) {
+        if (o->npairs > 0) {
+            snprintf(err, len, "[pair %s %s] without [species] sections",
+                     o->pairs[0].a, o->pairs[0].b);
+            return RG_ERR_PARAM;
+        }
+        return RG_OK;
+    }
+    rgs_mixture_init(&c->mix, n, &c->p);
+    int ncount = 0;
+    long total = 0;
+    double fsum = 0.0;
+    for (int a = 0; a < n; a++) {
+        const cli_species *s = &list[a];
+        for (int b = 0; b < a; b++)
+            if (strcmp(list[b].name, s->name) == 0) {
+                snprintf(err, len, "species '%s' is given twice", s->name);
+                return RG_ERR_PARAM;
+            }
+        _Static_assert(sizeof c->species_name[a] == sizeof s->name, "names");
+        memcpy(c->species_name[a], s->name, sizeof s->name);
+        rg_species *sp = &c->mix.sp[a];
+        sp->diameter = isnan(s->diameter) ? 1.0 : s->diameter;
+        if (a == 0 && sp->diameter != 1.0) {
+            snprintf(err, len,
+                     "species '%s': the first species' diameter is the length "
+                     "unit, 1 (given %g): divide every diameter by it",
+                     s->name, sp->diameter);
+            return RG_ERR_PARAM;
+        }
+        sp->mass = isnan(s->mass) ? sp->diameter * sp->diameter * sp->diameter
+                                  : s->mass;
+        if (!isnan(s->kappa)) sp->kappa = s->kappa;
+        if (s->count > 0 && !isnan(s->fraction)) {
+            snprintf(err, len, "species '%s': a fraction or a count, not both",
+                     s->name);
+            return RG_ERR_PARAM;
+        }
+        if (s->count > 0) {
+            ncount++;
+            total += s->count;
+            sp->count = s->count;
+            sp->fraction = 0.0;
+        } else if (isnan(s->fraction)) {
+            snprintf(err, len, "species '%s': no fraction (or count) given",
+                     s->name);
+            return RG_ERR_PARAM;
+        } else {
+            if (!(s->fraction >= 0.0 && s->fraction <= 1.0)) {
+                snprintf(err, len, "species '%s': fraction %g is not in [0, 1]",
+                         s->name, s->fraction);
+                return RG_ERR_PARAM;
+            }
+            sp->count = 0;
+            sp->fraction = s->fraction;
+            fsum += s->fraction;
+        }
+    }
+    if (ncount != 0 && ncount != n) {
+        snprintf(err, len, "species: counts for every species or fractions for "
+                           "every species, not both");
+        return RG_ERR_PARAM;
+    }
+    if (ncount) {
+        const cli_spec *spN = cli_find_spec("N");
+        if (o->given[spN - specs] && total != c->p.N) {
+            snprintf(err, len, "the species' counts add up to %ld, --N says %d",
+                     total, c->p.N);
+            return RG_ERR_PARAM;
+        }
+        if (total > 100000000) {
+            snprintf(err, len, "the species' counts add up to %ld (at most 1e8)",
+                     total);
+            return RG_ERR_PARAM;
+        }
+        c->p.N = (int)total;
+    } else if (!(fabs(fsum - 1.0) <= 1e-9)) {
+        snprintf(err, len, "the species' fractions add up to %.12g, not 1", fsum);
+        return RG_ERR_PARAM;
+    }
+    for (int k = 0; k < o->npairs; k++) {
+        const cli_pair *q = &o->pairs[k];
+        int ia = -1, ib = -1;
+        for (int a = 0; a < n; a++) {
+            if (strcmp(c->species_name[a], q->a) == 0) ia = a;
+            if (strcmp(c->species_name[a], q->b) == 0) ib = a;
+        }
+        if (ia < 0 || ib < 0) {
+            snprintf(err, len, "[pair %s %s]: no species '%s'", q->a, q->b,
+                     ia < 0 ? q->a : q->b);
+            return RG_ERR_PARAM;
+        }
+        rg_contact *ct = &c->mix.pair[ia][ib];
+        if (!isnan(q->e)) ct->e = q->e;
+        if (!isnan(q->beta)) ct->beta = q->beta;
+        if (!isnan(q->mu)) ct->mu = q->mu;
+        c->mix.pair[ib][ia] = *ct;
+    }
+    c->nspecies = n;
+    c->p.mix = &c->mix;
+    return RG_OK;
+}
+
+/* ------------------------------------------------------------------ */
 /* config files                                                        */
 
 typedef struct {
@@ -349,10 +660,19 @@ static int config_handler(void *user, const char *section, const char *name,
     char where[4200];
     snprintf(where, sizeof where, "%.4000s: ", ctx->file);
     if (ctx->failed) return 0;
+    if (strncmp(section, "species", 7) == 0 || strncmp(section, "pair", 4) == 0) {
+        if (mixture_key(ctx->o, section, name, value, where, ctx->err,
+                        ctx->len) != RG_OK) {
+            ctx->failed = 1;
+            return 0;
+        }
+        return 1;
+    }
     if (section[0] != '\0' && strcmp(section, "run") != 0) {
         snprintf(ctx->err, ctx->len,
-                 "%sunknown section [%.100s] (only [run] is read)", where,
-                 section);
+                 "%sunknown section [%.100s] (only [run], [species NAME] and "
+                 "[pair A B] are read)",
+                 where, section);
         ctx->failed = 1;
         return 0;
     }
@@ -495,6 +815,8 @@ static rg_status parse(int argc, char **argv, cli_run_opts *o,
         rg_status st = set_option(o, sp, val, "--", err, len);
         if (st != RG_OK) return st;
     }
+    rg_status st = species_finish(o, err, len);
+    if (st != RG_OK) return st;
     return check_ranges(o, session_only, err, len);
 }
 

@@ -47,8 +47,32 @@ typedef struct {
 #define CLI_MAX_OPTS 32
 #define CLI_MAX_STRING 4096
 
+/* A species as the config file or --species states it (cli_species_*
+ * make the run configuration's table of them). */
+typedef struct {
+    char name[RGRUN_NAME_MAX];
+    int count;       /* particles; 0: from the fraction */
+    double fraction; /* number fraction; NAN: not given */
+    double diameter; /* NAN: not given (1) */
+    double mass;     /* NAN: not given (diameter^3) */
+    double kappa;    /* NAN: not given (--kappa) */
+} cli_species;
+
+/* A [pair A B] section: NAN where the global flag applies. */
+typedef struct {
+    char a[RGRUN_NAME_MAX], b[RGRUN_NAME_MAX];
+    double e, beta, mu;
+} cli_pair;
+
+#define CLI_MAX_PAIRS (RG_SPECIES_MAX * (RG_SPECIES_MAX + 1) / 2)
+
 typedef struct {
     rg_run_config c;
+    const char *species; /* --species text, NULL: the file's sections */
+    int nfile_species;   /* [species NAME] sections read, in order */
+    cli_species file_species[RG_SPECIES_MAX];
+    int npairs;          /* [pair A B] sections read */
+    cli_pair pairs[CLI_MAX_PAIRS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
     const char *resume; /* run directory to resume, NULL: a new run */

@@ -150,21 +150,33 @@ static int cell_1d(double u, double h, double w, int nc)
     return ((c % nc) + nc) % nc;
 }
 
-/* Pairs closer than 1 - 1e-8 (the tolerance of rgs_check). Cells of width
- * >= 1; rows across the y boundary are searched around x -+ delta. Returns
- * the number of overlapping pairs (the first in *oi, *oj, its distance in
- * *dist), or -1 when out of memory. */
-static long overlaps(int N, const rg_vec3 *r, double L, double delta, int *oi,
-                     int *oj, double *dist)
+/* Contact distance of i and j: d = 1, or the mean of their diameters. */
+static double contact(const double *diam, int i, int j)
+{
+    return diam ? 0.5 * (diam[i] + diam[j]) : 1.0;
+}
+
+/* Pairs closer than their contact distance sigma (1, or with diam [N], a
+ * mixture's, (d_i + d_j) / 2) by the tolerance of rgs_check,
+ * sigma^2 (1 - 1e-8). Cells of width >= the largest diameter; rows across
+ * the y boundary are searched around x -+ delta. Returns the number of
+ * overlapping pairs (the first in *oi, *oj, its distance in *dist), or -1
+ * when out of memory. */
+static long overlaps(int N, const rg_vec3 *r, const double *diam, double L,
+                     double delta, int *oi, int *oj, double *dist)
 {
     long count = 0;
-    int nc = (int)floor(L);
+    double dmax = 1.0;
+    for (int i = 0; diam && i < N; i++)
+        if (diam[i] > dmax) dmax = diam[i];
+    int nc = (int)floor(L / dmax);
     if (nc > 256) nc = 256;
     if (nc < 5) { /* a tiny box: every pair */
         for (int i = 0; i < N; i++)
             for (int j = i + 1; j < N; j++) {
-                double d2 = le_dist2(r[i], r[j], L, delta);
-                if (d2 < 1.0 - 1e-8) {
+                double d2 = le_dist2(r[i], r[j], L, delta),
+                       sg = contact(diam, i, j);
+                if (d2 < sg * sg * (1.0 - 1e-8)) {
                     if (count++ == 0) *oi = i, *oj = j, *dist = sqrt(d2);
                 }
             }
@@ -203,8 +215,9 @@ static long overlaps(int N, const rg_vec3 *r, double L, double delta, int *oi,
                                (size_t)x;
                     for (int j = head[c]; j >= 0; j = next[j]) {
                         if (j <= i) continue;
-                        double d2 = le_dist2(r[i], r[j], L, delta);
-                        if (d2 < 1.0 - 1e-8) {
+                        double d2 = le_dist2(r[i], r[j], L, delta),
+                               sg = contact(diam, i, j);
+                        if (d2 < sg * sg * (1.0 - 1e-8)) {
                             if (count++ == 0) *oi = i, *oj = j, *dist = sqrt(d2);
                         }
                     }
@@ -317,6 +330,35 @@ int cmd_check(int argc, char **argv)
                         : json_num(js, "mu");
         if (mp ? mu != c->p.mu : c->p.mu < HUGE_VAL)
             snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "mu; ");
+        /* a mixture's table: species.NAME.* and pairs.A-B.* */
+        for (int a = 0; a < c->nspecies; a++) {
+            const rg_species *sp = &c->mix.sp[a];
+            static const char *const sk[] = {"diameter", "mass", "kappa"};
+            const double sv[] = {sp->diameter, sp->mass, sp->kappa};
+            for (int k = 0; k < 3; k++) {
+                char key[96];
+                snprintf(key, sizeof key, "species.%s.%s", c->species_name[a],
+                         sk[k]);
+                if (json_num(js, key) != sv[k])
+                    snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
+                             "%s; ", key);
+            }
+            for (int b = a; b < c->nspecies; b++) {
+                char key[120];
+                const rg_contact *ct = &c->mix.pair[a][b];
+                snprintf(key, sizeof key, "pairs.%s-%s.", c->species_name[a],
+                         c->species_name[b]);
+                size_t kl = strlen(key);
+                snprintf(key + kl, sizeof key - kl, "e");
+                double e = json_num(js, key);
+                snprintf(key + kl, sizeof key - kl, "beta");
+                double be = json_num(js, key);
+                if (e != ct->e || be != ct->beta)
+                    snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
+                             "pair %s-%s; ", c->species_name[a],
+                             c->species_name[b]);
+            }
+        }
         if (bad[0])
             result(0, "parameters", "summary.json differs from the "
                    "checkpoint: %s", bad);
@@ -424,15 +466,25 @@ int cmd_check(int argc, char **argv)
         if (!(delta >= 0 && delta <= L)) delta = 0.0;
         int oi = -1, oj = -1;
         double od = 0;
-        long nov = overlaps(x.N, x.r, L, delta, &oi, &oj, &od);
+        /* a mixture's diameters: the run's species of each id */
+        double *diam = NULL;
+        if (run && rgs_mixture(rgrun_sim(run)) && x.N == c->p.N) {
+            diam = malloc((size_t)x.N * sizeof *diam);
+            for (int i = 0; diam && i < x.N; i++)
+                diam[i] = rgs_diameter(rgrun_sim(run), i);
+        }
+        long nov = overlaps(x.N, x.r, diam, L, delta, &oi, &oj, &od);
+        free(diam);
         if (nov < 0)
             result(0, "no overlaps", "out of memory");
         else if (nov > 0)
             result(0, "no overlaps", "%ld overlapping pairs, e.g. %d and %d at "
                    "distance %.12g", nov, oi, oj, od);
         else
-            result(1, "no overlaps", "no two spheres closer than 1 - 1e-8 "
-                   "(shear offset %.6g)", delta);
+            result(1, "no overlaps", "no two spheres closer than %s - 1e-8 "
+                   "(shear offset %.6g)",
+                   run && rgs_mixture(rgrun_sim(run)) ? "(d_i + d_j) / 2" : "1",
+                   delta);
         if (run) {
             /* the engine's own validation, at the file's shear offset */
             rg_params p = c->p;

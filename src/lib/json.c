@@ -1,5 +1,5 @@
 /*
- * json.c - a reader of flat JSON objects (see json.h).
+ * json.c - a reader of JSON objects, nested ones flattened (see json.h).
  */
 #include "json.h"
 
@@ -207,8 +207,8 @@ static int jv_value(jv_parser *jp, jv_pair *pr)
         return 0;
     }
     if (c == '{' || c == '[')
-        return jv_fail(jp, "a nested object or array (a flat object of "
-                           "numbers, strings, booleans and null is expected)");
+        return jv_fail(jp, "an array (an object of numbers, strings, "
+                           "booleans, null and objects of them is expected)");
     if (jv_literal(jp, "true")) {
         pr->kind = JV_TRUE;
         return 0;
@@ -232,62 +232,83 @@ static int jv_value(jv_parser *jp, jv_pair *pr)
     return 0;
 }
 
-static int jv_members(jv_parser *jp, jv_object *o)
+/* One object from its '{' to its '}'; its members' keys get the prefix
+ * "outer.", a nested object's members "outer.inner." (depth: how deep). */
+static int jv_body(jv_parser *jp, jv_object *o, const char *prefix, int depth)
 {
-    if (memchr(jp->s, '\0', (size_t)(jp->end - jp->s)))
-        return jv_fail(jp, "a NUL byte (not a text file)");
-    jv_ws(jp);
     if (jp->p >= jp->end || *jp->p != '{')
         return jv_fail(jp, "no JSON object (expected '{')");
     jp->p++;
     jv_ws(jp);
     if (jp->p < jp->end && *jp->p == '}') {
         jp->p++;
-    } else {
-        for (;;) {
-            jv_ws(jp);
-            if (jp->p >= jp->end || *jp->p != '"')
-                return jv_fail(jp, "expected a key (a string)");
-            if (o->n == o->cap) {
-                size_t cap = o->cap ? 2 * o->cap : 64;
-                jv_pair *t = realloc(o->pair, cap * sizeof *t);
-                if (!t) return jv_fail(jp, "out of memory");
-                o->pair = t;
-                o->cap = cap;
-            }
-            jv_pair *pr = &o->pair[o->n];
-            memset(pr, 0, sizeof *pr);
-            sbuf key = {NULL, 0, 0, 0};
-            if (jv_string(jp, &key) != 0) {
-                sb_free(&key);
-                return -1;
-            }
-            if (jv_get(o, key.s)) {
-                char msg[160];
-                snprintf(msg, sizeof msg, "the key \"%.60s\" twice", key.s);
-                sb_free(&key);
-                return jv_fail(jp, msg);
-            }
+        return 0;
+    }
+    for (;;) {
+        jv_ws(jp);
+        if (jp->p >= jp->end || *jp->p != '"')
+            return jv_fail(jp, "expected a key (a string)");
+        if (o->n == o->cap) {
+            size_t cap = o->cap ? 2 * o->cap : 64;
+            jv_pair *t = realloc(o->pair, cap * sizeof *t);
+            if (!t) return jv_fail(jp, "out of memory");
+            o->pair = t;
+            o->cap = cap;
+        }
+        jv_pair *pr = &o->pair[o->n];
+        memset(pr, 0, sizeof *pr);
+        sbuf key = {NULL, 0, 0, 0};
+        if (prefix) {
+            sb_puts(&key, prefix);
+            sb_putc(&key, '.');
+        }
+        if (jv_string(jp, &key) != 0) {
+            sb_free(&key);
+            return -1;
+        }
+        if (jv_get(o, key.s)) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "the key \"%.60s\" twice", key.s);
+            sb_free(&key);
+            return jv_fail(jp, msg);
+        }
+        jv_ws(jp);
+        if (jp->p >= jp->end || *jp->p != ':') {
+            sb_free(&key);
+            return jv_fail(jp, "expected ':' after a key");
+        }
+        jp->p++;
+        jv_ws(jp);
+        if (jp->p < jp->end && *jp->p == '{') {
+            /* a nested object: its members flattened as "key.member" */
+            int rc = depth < 4 ? jv_body(jp, o, key.s, depth + 1)
+                               : jv_fail(jp, "objects nested more than 4 deep");
+            sb_free(&key);
+            if (rc != 0) return -1;
+        } else {
             pr->key = key.s;
             o->n++; /* owned by o from here on */
-            jv_ws(jp);
-            if (jp->p >= jp->end || *jp->p != ':')
-                return jv_fail(jp, "expected ':' after a key");
-            jp->p++;
-            jv_ws(jp);
             if (jv_value(jp, pr) != 0) return -1;
-            jv_ws(jp);
-            if (jp->p < jp->end && *jp->p == ',') {
-                jp->p++;
-                continue;
-            }
-            if (jp->p < jp->end && *jp->p == '}') {
-                jp->p++;
-                break;
-            }
-            return jv_fail(jp, "expected ',' or '}'");
         }
+        jv_ws(jp);
+        if (jp->p < jp->end && *jp->p == ',') {
+            jp->p++;
+            continue;
+        }
+        if (jp->p < jp->end && *jp->p == '}') {
+            jp->p++;
+            return 0;
+        }
+        return jv_fail(jp, "expected ',' or '}'");
     }
+}
+
+static int jv_members(jv_parser *jp, jv_object *o)
+{
+    if (memchr(jp->s, '\0', (size_t)(jp->end - jp->s)))
+        return jv_fail(jp, "a NUL byte (not a text file)");
+    jv_ws(jp);
+    if (jv_body(jp, o, NULL, 0) != 0) return -1;
     jv_ws(jp);
     if (jp->p != jp->end) return jv_fail(jp, "text after the object's '}'");
     return 0;

@@ -1,6 +1,9 @@
 /*
- * json.h - a reader of flat JSON objects (prefix jv_), such as a run's
- * summary.json: string keys to numbers, strings, booleans and null.
+ * json.h - a reader of JSON objects (prefix jv_), such as a run's
+ * summary.json: string keys to numbers, strings, booleans and null. A
+ * nested object's members are flattened into the outer object under
+ * dotted keys: {"species": {"big": {"T": 2}}} reads as "species.big.T"
+ * (up to 4 levels; arrays are refused).
  *
  * Invariant: a jv_object holds every member of the object in the order of
  * the file; a parse that fails leaves it empty.

@@ -72,6 +72,88 @@ static void json_cells(FILE *f, const rgco_summary *cs)
     kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
 }
 
+static void sub_num(FILE *f, const char *indent, int first, const char *key,
+                    double x)
+{
+    fprintf(f, "%s\n%s\"%s\": ", first ? "" : ",", indent, key);
+    rgout_json_number(f, x);
+}
+
+/* mu as the option spells it: a number, or "inf" (constant beta) */
+static void sub_mu(FILE *f, const char *indent, double mu)
+{
+    if (mu < HUGE_VAL) sub_num(f, indent, 0, "mu", mu);
+    else fprintf(f, ",\n%s\"mu\": \"inf\"", indent);
+}
+
+/* A mixture: "species" keyed by name (the table, then what was measured of
+ * each) and "pairs" keyed "A-B" (each pair's law and its collisions). */
+static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
+                         const rg_result *res)
+{
+    const rg_mixture *m = &c->mix;
+    int counts[RG_SPECIES_MAX] = {0};
+    for (int i = 0; i < rgs_N(sim); i++) counts[rgs_species(sim, i)]++;
+    fprintf(f, ",\n  \"species\": {");
+    for (int a = 0; a < c->nspecies; a++) {
+        const rg_species *sp = &m->sp[a];
+        fprintf(f, "%s\n    ", a ? "," : "");
+        json_string(f, c->species_name[a]);
+        fprintf(f, ": {\n      \"index\": %d,\n      \"N\": %d", a, counts[a]);
+        const char *in = "      ";
+        sub_num(f, in, 0, "fraction", (double)counts[a] / rgs_N(sim));
+        sub_num(f, in, 0, "diameter", sp->diameter);
+        sub_num(f, in, 0, "mass", sp->mass);
+        sub_num(f, in, 0, "kappa", sp->kappa);
+        if (a < res->nspecies) {
+            const rg_species_result *q = &res->species[a];
+            sub_num(f, in, 0, "T", q->T.mean);
+            sub_num(f, in, 0, "T_err", q->T.err);
+            sub_num(f, in, 0, "theta", q->theta.mean);
+            sub_num(f, in, 0, "theta_err", q->theta.err);
+            sub_num(f, in, 0, "theta_over_T", q->theta_over_T.mean);
+            sub_num(f, in, 0, "theta_over_T_err", q->theta_over_T.err);
+            sub_num(f, in, 0, "T_over_T0", q->T_ratio.mean);
+            sub_num(f, in, 0, "T_over_T0_err", q->T_ratio.err);
+            sub_num(f, in, 0, "Lambda", q->Lambda.mean);
+            sub_num(f, in, 0, "Lambda_err", q->Lambda.err);
+            static const char *ax = "xyz";
+            for (int i = 0; i < 3; i++)
+                for (int j = i; j < 3; j++) {
+                    char key[24];
+                    snprintf(key, sizeof key, "P_%c%c", ax[i], ax[j]);
+                    sub_num(f, in, 0, key, 0.5 * (q->P[i][j] + q->P[j][i]));
+                }
+            sub_num(f, in, 0, "P", q->Pmean);
+            sub_num(f, in, 0, "P_kin", q->Pmean_kin);
+        }
+        fprintf(f, "\n    }");
+    }
+    fprintf(f, "\n  }");
+    fprintf(f, ",\n  \"pairs\": {");
+    int first = 1;
+    for (int a = 0; a < c->nspecies; a++)
+        for (int b = a; b < c->nspecies; b++) {
+            char key[2 * RGRUN_NAME_MAX + 2];
+            snprintf(key, sizeof key, "%s-%s", c->species_name[a],
+                     c->species_name[b]);
+            fprintf(f, "%s\n    ", first ? "" : ",");
+            first = 0;
+            json_string(f, key);
+            fprintf(f, ": {");
+            const rg_contact *ct = &m->pair[a][b];
+            const char *in = "      ";
+            sub_num(f, in, 1, "e", ct->e);
+            sub_num(f, in, 0, "beta", ct->beta);
+            sub_mu(f, in, ct->mu);
+            if (a < res->nspecies && b < res->nspecies)
+                fprintf(f, ",\n%s\"collisions\": %llu", in,
+                        (unsigned long long)res->pair_collisions[a][b]);
+            fprintf(f, "\n    }");
+        }
+    fprintf(f, "\n  }");
+}
+
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
@@ -157,6 +239,7 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     json_cells(f, &res->cells);
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
+    if (c->nspecies > 0) json_species(f, c, sim, res);
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
 }

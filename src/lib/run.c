@@ -20,6 +20,7 @@
 
 void rgrun_config_default(rg_run_config *c)
 {
+    memset(c, 0, sizeof *c); /* no species table, every byte defined */
     rgs_params_default(&c->p);
     c->warmup = 200;
     c->collisions = 1000;
@@ -31,11 +32,72 @@ void rgrun_config_default(rg_run_config *c)
     c->snapshot_every = 0;
 }
 
-rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
+void rgrun_config_own(rg_run_config *c)
 {
-    rg_status st = rgs_params_check(&c->p, err, len);
+    if (c->nspecies == 0 && c->p.mix && c->p.mix != &c->mix) {
+        /* a table set on p alone: the configuration's own copy of it */
+        c->mix = *c->p.mix;
+        c->nspecies = c->mix.n;
+        for (int a = 0; a < c->nspecies && a < RG_SPECIES_MAX; a++)
+            snprintf(c->species_name[a], sizeof c->species_name[a], "s%d", a);
+    }
+    c->p.mix = c->nspecies > 0 ? &c->mix : NULL;
+}
+
+/* The species' names: unique, non-empty, of the characters XYZ columns and
+ * JSON keys take as they are. */
+static rg_status names_check(const rg_run_config *c, char *err, size_t len)
+{
+    for (int a = 0; a < c->nspecies; a++) {
+        const char *nm = c->species_name[a];
+        size_t n = strnlen(nm, RGRUN_NAME_MAX);
+        if (n == 0 || n == RGRUN_NAME_MAX) {
+            snprintf(err, len, "species %d: a name of 1 to %d characters", a,
+                     RGRUN_NAME_MAX - 1);
+            return RG_ERR_PARAM;
+        }
+        for (size_t k = 0; k < n; k++) {
+            char ch = nm[k];
+            if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                  (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+                  ch == '.')) {
+                snprintf(err, len,
+                         "species name '%s': letters, digits, '_', '-' and "
+                         "'.' only",
+                         nm);
+                return RG_ERR_PARAM;
+            }
+        }
+        for (int b = 0; b < a; b++)
+            if (strcmp(nm, c->species_name[b]) == 0) {
+                snprintf(err, len, "species '%s' is named twice", nm);
+                return RG_ERR_PARAM;
+            }
+    }
+    return RG_OK;
+}
+
+rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
+{
+    rg_run_config own = *c0; /* its table bound to itself */
+    rgrun_config_own(&own);
+    const rg_run_config *c = &own;
+    if (c->nspecies < 0 || c->nspecies > RG_SPECIES_MAX ||
+        (c->nspecies > 0 && c->mix.n != c->nspecies)) {
+        snprintf(err, len, "species: %d (need 0 .. %d, the table's count)",
+                 c->nspecies, RG_SPECIES_MAX);
+        return RG_ERR_PARAM;
+    }
+    if (c->nspecies > 0 && c->mix.species_of) {
+        snprintf(err, len, "a run takes its particles in species order "
+                           "(species_of must be NULL)");
+        return RG_ERR_PARAM;
+    }
+    rg_status st = names_check(c, err, len);
     if (st != RG_OK) return st;
-    double L = rgs_box_side(c->p.N, c->p.phi);
+    st = rgs_params_check(&c->p, err, len);
+    if (st != RG_OK) return st;
+    double L = rgs_box_side_params(&c->p);
     if (!(L <= RGRUN_MAX_BOX)) {
         snprintf(err, len,
                  "phi = %g gives a box side of %.3g d for N = %d: need L <= "
@@ -89,7 +151,7 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
     }
     if (c->p.cell > 0.0) {
         /* the engine keeps a list head per cell: bound them by N */
-        double nc = floor(rgs_box_side(c->p.N, c->p.phi) / c->p.cell);
+        double nc = floor(L / c->p.cell);
         if (nc > 1023) nc = 1023;
         double most = 64.0 * c->p.N + 1e6;
         if (nc * nc * nc > most) {
@@ -97,7 +159,7 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
                      "cell = %g gives %.3g cells for N = %d: need at most 64 "
                      "per particle + 1e6, i.e. cell >= %.4g (or 0, automatic)",
                      c->p.cell, nc * nc * nc, c->p.N,
-                     rgs_box_side(c->p.N, c->p.phi) / cbrt(most));
+                     L / cbrt(most));
             return RG_ERR_PARAM;
         }
     }
@@ -295,6 +357,7 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
         return RG_ERR_NOMEM;
     }
     r->c = *c;
+    rgrun_config_own(&r->c); /* the run's own table from here on */
     r->N = c->p.N;
     size_t n = (size_t)r->N;
     r->cap = (size_t)((c->warmup + c->collisions) / c->sample_every) + 4;
@@ -317,7 +380,7 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
     r->cw_size = r->N / 2 > 64 ? (uint64_t)(r->N / 2) : 64;
     r->ew_size = 16 * (uint64_t)r->N + 4096;
     /* 1000 mean free paths' worth of cell crossings per particle */
-    double L = rgs_box_side(c->p.N, c->p.phi);
+    double L = rgs_box_side_params(&r->c.p);
     double lambda = L * L * L / (sqrt(2.0) * M_PI * c->p.N);
     double wcell = c->p.cell >= 1.0 ? c->p.cell : 1.0;
     double lim = 1000.0 * c->p.N * (lambda / wcell + 1.0) + 1e6;
@@ -374,7 +437,7 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rgco_config cc;
     rgrun_cells_config(r->N, &cc);
     size_t expected = measured_expected(r);
-    double L = rgs_box_side(r->c.p.N, r->c.p.phi);
+    double L = rgs_box_side_params(&r->c.p);
     if (rgco_create(&cc, r->N, L, r->c.p.shear, r->c.p.kappa, expected,
                     &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
@@ -409,7 +472,7 @@ rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
     rg_run *r = NULL;
     rg_status st = rgrun_impl_alloc(c, &r, err, len);
     if (st != RG_OK) return st;
-    st = rgs_create(&c->p, &r->sim, err, len);
+    st = rgs_create(&r->c.p, &r->sim, err, len);
     if (st == RG_OK) st = run_start(r, err, len);
     if (st != RG_OK) {
         rgrun_destroy(r);
@@ -457,7 +520,8 @@ rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
     memcpy(r->init + n, vel, n * sizeof *vel);
     memcpy(r->init + 2 * n, spin, n * sizeof *spin);
     r->init_offset = delta0;
-    st = rgs_create_state_at(&c->p, delta0, pos, vel, spin, &r->sim, err, len);
+    st = rgs_create_state_at(&r->c.p, delta0, pos, vel, spin, &r->sim, err,
+                             len);
     if (st == RG_OK) st = run_start(r, err, len);
     if (st != RG_OK) {
         rgrun_destroy(r);

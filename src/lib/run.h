@@ -44,6 +44,11 @@
  * factor 1000, no snapshots. */
 void rgrun_config_default(rg_run_config *c);
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
+/* Bind c's species table to c itself (see rg_run_config): afterwards
+ * p.mix is &c->mix with nspecies > 0, or NULL; a table set on p.mix alone
+ * is first copied into c (species named s0, s1, ...). A copied
+ * configuration is to be bound again before its p is used. */
+void rgrun_config_own(rg_run_config *c);
 
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len);

@@ -20,7 +20,9 @@
 /* The blob: magic; the configuration; the initial state (if given); every
  * driver field; the profile sums; the samples; the engine's own blob. All
  * in native byte order (wire.h), each field on its own. */
-#define RUN_MAGIC 0x334e555253475231ULL    /* "1RGSRUN3" */
+#define RUN_MAGIC 0x344e555253475231ULL    /* "1RGSRUN4" */
+/* "1RGSRUN3": before mixtures (no species table); read as one species */
+#define RUN_MAGIC_V3 0x334e555253475231ULL
 /* "1RGSRUN2": before friction (no mu, no sliding count, no split
  * dissipation); read as mu = inf */
 #define RUN_MAGIC_V2 0x324e555253475231ULL
@@ -77,13 +79,32 @@ static void config_write(rgw_out *w, const rg_run_config *c)
     rgw_f64(w, c->collapse_factor);
     rgw_i64(w, c->snapshot_every);
     rgw_f64(w, p->mu); /* format 3 */
+    /* format 4: the species table (names, species, the pairs a <= b) */
+    rgw_i64(w, c->nspecies);
+    for (int a = 0; a < c->nspecies; a++) {
+        char name[RGRUN_NAME_MAX] = {0};
+        snprintf(name, sizeof name, "%s", c->species_name[a]);
+        rgw_put(w, name, sizeof name);
+        const rg_species *sp = &c->mix.sp[a];
+        rgw_i64(w, sp->count);
+        rgw_f64(w, sp->fraction);
+        rgw_f64(w, sp->diameter);
+        rgw_f64(w, sp->mass);
+        rgw_f64(w, sp->kappa);
+    }
+    for (int a = 0; a < c->nspecies; a++)
+        for (int b = a; b < c->nspecies; b++) {
+            rgw_f64(w, c->mix.pair[a][b].e);
+            rgw_f64(w, c->mix.pair[a][b].beta);
+            rgw_f64(w, c->mix.pair[a][b].mu);
+        }
 }
 
 /* 0, or -1 when an integer field does not fit (the check names ranges) */
-static int config_read(rgw_in *in, rg_run_config *c, int v2)
+static int config_read(rgw_in *in, rg_run_config *c, int v2, int v3)
 {
     rg_params *p = &c->p;
-    p->mix = NULL; /* one species: run states hold no species table yet */
+    memset(c, 0, sizeof *c); /* formats 2 and 3: one species */
     int64_t N = rgw_get_i64(in);
     p->phi = rgw_get_f64(in);
     p->e = rgw_get_f64(in);
@@ -103,6 +124,33 @@ static int config_read(rgw_in *in, rg_run_config *c, int v2)
     c->collapse_factor = rgw_get_f64(in);
     int64_t snap = rgw_get_i64(in);
     p->mu = v2 ? HUGE_VAL : rgw_get_f64(in);
+    int64_t ns = v2 || v3 ? 0 : rgw_get_i64(in);
+    if (ns < 0 || ns > RG_SPECIES_MAX) return -1;
+    c->nspecies = (int)ns;
+    c->mix.n = (int)ns;
+    for (int a = 0; a < c->nspecies; a++) {
+        const char *name = rgw_take(in, RGRUN_NAME_MAX);
+        if (!name) return -1;
+        memcpy(c->species_name[a], name, RGRUN_NAME_MAX);
+        c->species_name[a][RGRUN_NAME_MAX - 1] = '\0'; /* checked later */
+        rg_species *sp = &c->mix.sp[a];
+        int64_t count = rgw_get_i64(in);
+        if (count < 0 || count > INT32_MAX) return -1;
+        sp->count = (int)count;
+        sp->fraction = rgw_get_f64(in);
+        sp->diameter = rgw_get_f64(in);
+        sp->mass = rgw_get_f64(in);
+        sp->kappa = rgw_get_f64(in);
+    }
+    for (int a = 0; a < c->nspecies; a++)
+        for (int b = a; b < c->nspecies; b++) {
+            rg_contact *q = &c->mix.pair[a][b];
+            q->e = rgw_get_f64(in);
+            q->beta = rgw_get_f64(in);
+            q->mu = rgw_get_f64(in);
+            c->mix.pair[b][a] = *q;
+        }
+    rgrun_config_own(c);
     if (N < INT32_MIN || N > INT32_MAX || rescale < INT32_MIN ||
         rescale > INT32_MAX || bins < INT32_MIN || bins > INT32_MAX ||
         snap < INT32_MIN || snap > INT32_MAX)
@@ -202,10 +250,10 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         REFUSE("a run state of an older roughgas (format 1, before "
                "--snapshot-every): finish that run with the roughgas that "
                "started it");
-    int v2 = magic == RUN_MAGIC_V2;
-    if (magic != RUN_MAGIC && !v2) REFUSE("not a roughgas run state");
+    int v2 = magic == RUN_MAGIC_V2, v3 = magic == RUN_MAGIC_V3;
+    if (magic != RUN_MAGIC && !v2 && !v3) REFUSE("not a roughgas run state");
     rg_run_config c;
-    if (config_read(&in, &c, v2) != 0 || in.bad)
+    if (config_read(&in, &c, v2, v3) != 0 || in.bad)
         REFUSE("corrupt run configuration");
     if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
         REFUSE("invalid run configuration: %s", why);
@@ -352,10 +400,10 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         memcpy(a, init, 3 * n * sizeof *a);
         r->init = a;
         r->init_offset = init_offset;
-        st = rgs_create_state_at(&c.p, init_offset, a, a + n, a + 2 * n,
+        st = rgs_create_state_at(&r->c.p, init_offset, a, a + n, a + 2 * n,
                                  &r->sim, why, sizeof why);
     } else {
-        st = rgs_create(&c.p, &r->sim, why, sizeof why);
+        st = rgs_create(&r->c.p, &r->sim, why, sizeof why);
     }
     if (st != RG_OK) {
         snprintf(err, errlen, "cannot rebuild the system: %s", why);

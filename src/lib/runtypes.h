@@ -11,8 +11,21 @@
 #include "sim.h"
 #include "stats.h"
 
+#define RGRUN_NAME_MAX 32 /* a species' name, its NUL included */
+
 typedef struct {
-    rg_params p;          /* the system */
+    rg_params p;          /* the system; p.mix is not read (see below) */
+    /* The species table, owned by the configuration itself (a copy of the
+     * configuration would otherwise point at another's table): nspecies 0
+     * is one species (p.mix NULL, the engine of old, bit for bit); else
+     * mix holds nspecies species (species_of NULL: ids in species order)
+     * and the run points its own p.mix at its own copy. A library caller
+     * may instead set p.mix alone (nspecies 0): the run then copies that
+     * table, naming its species s0, s1, ... */
+    int nspecies;
+    rg_mixture mix;
+    char species_name[RG_SPECIES_MAX][RGRUN_NAME_MAX]; /* unique, non-empty:
+                             letters, digits, '_', '-', '.' */
     double warmup;        /* collisions per particle discarded, >= 0 */
     double collisions;    /* collisions per particle measured, > 0 */
     double sample_every;  /* collisions per particle between samples, > 0 */
@@ -34,6 +47,21 @@ typedef struct {
     double virial[6];  /* sum of r_ij J_i: xx, yy, zz, xy, xz, yz */
     double ncoll;      /* binary collisions */
 } rg_sample;
+
+/* What was measured of one species of a mixture. T = m <C.C>/3 and
+ * theta = I <Omega.Omega>/3 over its particles, C against the imposed
+ * shear profile and Omega against the mean spin of all particles (as the
+ * global observables); its share of the pressure tensor is its kinetic
+ * part n_s m <C C>_s plus half the collisional virial of every collision
+ * it takes part in (so the shares add up to the total, P). */
+typedef struct {
+    rg_estimate T, theta, theta_over_T, Lambda;
+    rg_estimate T_ratio;  /* T / T of species 0 (ratio estimator) */
+    double P[3][3];       /* its share of the pressure tensor */
+    double P_kin[3][3];   /* its kinetic part */
+    double Pmean;         /* trace / 3 of P */
+    double Pmean_kin;     /* trace / 3 of P_kin */
+} rg_species_result;
 
 typedef struct {
     rg_estimate T, theta, theta_over_T, Lambda;
@@ -61,6 +89,10 @@ typedef struct {
     int rescales;            /* how often velocities were rescaled */
     rgco_summary cells;      /* the paper's cell-wise results (cellobs.h) */
     double T_drift;          /* (T second half - T first half) / T */
+    int nspecies;            /* a mixture's species (0: one species) */
+    rg_species_result species[RG_SPECIES_MAX];
+    /* measured collisions between species a and b (a <= b; symmetric) */
+    uint64_t pair_collisions[RG_SPECIES_MAX][RG_SPECIES_MAX];
 } rg_result;
 
 typedef struct rg_run rg_run;

@@ -1,0 +1,143 @@
+#!/bin/sh
+# cli_species.sh - mixtures on the command line (issue 12): [species NAME] and
+# [pair A B] sections, --species, refusals, summary.json's species and
+# pairs, a SIGTERM'd mixture resumed bit for bit, roughgas check with radii.
+#   usage: sh tests/cli_species.sh build/roughgas   (from the repo root)
+# shellcheck disable=SC2086
+set -u
+
+. "$(dirname "$0")/lib.sh"
+make_tmp species
+trap 'rm -rf "$T"' EXIT
+trap 'exit 1' HUP INT TERM
+
+# the files of two runs alike (timing fields of summary.json aside)
+same_results() {
+    for f in timeseries.tsv final.xyz profile.tsv; do
+        cmp -s "$1/$f" "$2/$f" || printf '%s differs; ' "$f"
+    done
+    grep -Ev '"(wall|cpu)_seconds"' "$1/summary.json" >"$T/sa" 2>/dev/null
+    grep -Ev '"(wall|cpu)_seconds"' "$2/summary.json" >"$T/sb" 2>/dev/null
+    cmp -s "$T/sa" "$T/sb" || printf 'summary.json differs beyond timing; '
+}
+# key FILE DOTTED.KEY: a value of summary.json (python3: nested objects)
+key() {
+    python3 -c 'import json,sys
+d = json.load(open(sys.argv[1]))
+for k in sys.argv[2].split("."): d = d[k]
+print(d)' "$1" "$2" 2>/dev/null
+}
+# refuse NAME PATTERN ARGS...: exit status 2 and a message matching PATTERN
+refuse() {
+    r_name=$1 r_pat=$2
+    shift 2
+    rg "$@"
+    why=
+    [ "$rc" -eq 2 ] || why="exit status $rc (want 2); "
+    grep -Eq "$r_pat" "$T/err" || why="${why}stderr lacks /$r_pat/: $(errtext)"
+    report "$r_name" "$why"
+}
+
+S="--phi 0.2 --warmup 10 --collisions 20 --quiet"
+
+# ------------------------------------------------------------------
+# the configuration file's form
+
+cat >"$T/mix.ini" <<'EOF'
+N = 600
+[species small]
+count = 400
+diameter = 1
+mass = 1
+[species big]
+count = 200
+diameter = 2
+mass = 8
+kappa = 0.5
+[pair small big]
+e = 0.8
+EOF
+rg run "$T/mix.ini" $S --e 0.95 --out "$T/ini"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+[ "$(key "$T/ini/summary.json" species.small.N)" = 400 ] || why="${why}small N; "
+[ "$(key "$T/ini/summary.json" species.big.N)" = 200 ] || why="${why}big N; "
+[ "$(key "$T/ini/summary.json" species.big.kappa)" = 0.5 ] || why="${why}big kappa; "
+[ "$(key "$T/ini/summary.json" species.small.kappa)" = 0.4 ] || why="${why}small kappa (--kappa); "
+[ "$(key "$T/ini/summary.json" pairs.small-big.e)" = 0.8 ] || why="${why}pair e; "
+[ "$(key "$T/ini/summary.json" pairs.big-big.e)" = 0.95 ] || why="${why}big-big e (--e); "
+report "[species] counts, kappa and [pair] e reach summary.json; the rest the flags" "$why"
+
+# ------------------------------------------------------------------
+# --species
+
+rg run --N 500 $S --species small:0.5:1:1,big:0.5:2 --out "$T/flag"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+[ "$(key "$T/flag/summary.json" species.big.mass)" = 8 ] || why="${why}big's mass is not 2^3; "
+[ "$(key "$T/flag/summary.json" species.big.N)" = 250 ] || why="${why}big N; "
+report "--species NAME:FRACTION:DIAMETER, mass diameter^3" "$why"
+rg check "$T/flag"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(grep FAIL "$T/out" | tr '\n' '|')"
+grep -q 'closer than (d_i + d_j) / 2' "$T/out" || why="${why}no overlap check with radii; "
+report "roughgas check passes a mixture run, overlaps by the sum of radii" "$why"
+
+# the big spheres overlapping in final.xyz: check must see it (only
+# the radii tell it: the distance is above 1)
+python3 - "$T/flag/final.xyz" <<'EOF'
+import sys
+p = sys.argv[1]
+lines = open(p).read().split("\n")
+# the last particle (a big one) moved next to the one before it
+a = lines[2 + 498].split()
+b = lines[2 + 499].split()
+b[1] = repr(float(a[1]) + 1.5)
+b[2], b[3] = a[2], a[3]
+lines[2 + 499] = " ".join(b)
+open(p, "w").write("\n".join(lines))
+EOF
+rg check "$T/flag"
+why=
+grep -q 'FAIL no overlaps' "$T/out" || why="no overlap found: $(grep overlaps "$T/out")"
+report "roughgas check finds two big spheres 1.5 apart" "$why"
+
+refuse "fractions must add up to 1" "add up to 0.9" run --species a:0.5,b:0.4
+refuse "the first species' diameter is 1" "length unit" run --species a:0.5:2,b:0.5
+refuse "a non-number in --species" "not a number" run --species a:x
+refuse "a species named twice" "twice" run --species a:0.5,a:0.5
+refuse "a bad species name" "letters, digits" run --species 'a b:0.5,c:0.5' --out "$T/x"
+printf '[pair a b]\ne = 0.5\n[species a]\nfraction = 1\n' >"$T/p.ini"
+refuse "a pair of an unknown species" "no species 'b'" run "$T/p.ini"
+printf '[species a]\nfraction = 1\nweight = 2\n' >"$T/w.ini"
+refuse "an unknown species key" "unknown key 'weight'" run "$T/w.ini"
+printf '[species a]\ncount = 10\n' >"$T/c.ini"
+refuse "counts against --N" "add up to 10, --N says 20" run "$T/c.ini" --N 20
+refuse "--species on --resume" "cannot be given" run --resume "$T/flag" --species a:1
+
+# ------------------------------------------------------------------
+# SIGTERM and --resume: the same bits as an uninterrupted run
+
+P="--N 1000 --phi 0.2 --warmup 50 --collisions 800 --species small:0.6:1:1,big:0.4:2:8 --beta 0.3 --quiet"
+rg run $P --out "$T/ref"
+"$BIN" run $P --out "$T/term" >/dev/null 2>&1 &
+pid=$!
+k=0
+while [ ! -f "$T/term/.checkpoint" ] && [ $k -lt 400 ]; do
+    sleep 0.01
+    k=$((k + 1))
+done
+sleep 0.3
+kill -TERM $pid 2>/dev/null
+wait $pid
+trc=$?
+if [ "$trc" -ne 143 ]; then
+    skip "a SIGTERM'd mixture resumes bit for bit" "the run ended (status $trc) before SIGTERM"
+else
+    rg run --resume "$T/term"
+    why=
+    [ "$rc" -eq 0 ] || why="resume: exit status $rc: $(errtext); "
+    report "a SIGTERM'd mixture resumes bit for bit" "$why$(same_results "$T/ref" "$T/term")"
+fi
+
+finish
