@@ -28,6 +28,24 @@ typedef struct {
 void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
                  double shear, double kappa, rg_obs *o);
 
+/* The same for a mixture: particle i of mass m[i] and moment of inertia
+ * I[i]. T = sum m C.C / (3N), T_ab = sum m C_a C_b / N, theta =
+ * sum I Omega.Omega / (3N), the energy with m and I; <w> and <C> are
+ * number means as above. */
+void rgo_measure_mix(int N, const rg_vec3 *r, const rg_vec3 *v,
+                     const rg_vec3 *w, double shear, const double *m,
+                     const double *I, rg_obs *o);
+
+/* Each of ns species' observables (species[i] of particle i) into o[ns]:
+ * T, the T_ab, theta and Lambda over its particles (T = m <C.C>/3 ...),
+ * Omega against mean_spin (that of all particles, rgo_measure_mix's);
+ * mean_spin, mean_C and energy of o are those of the species alone. A
+ * species without particles gets NaN. */
+void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
+                         const rg_vec3 *w, double shear, const double *m,
+                         const double *I, const int *species, int ns,
+                         rg_vec3 mean_spin, rg_obs *o);
+
 /* Mean x velocity in nbin equal slabs of y over [-L/2, L/2): adds each
  * particle's v_x to sum[b] and 1 to count[b]. */
 void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,

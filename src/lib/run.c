@@ -199,13 +199,55 @@ void rgrun_destroy(rg_run *r)
     free(r->prof_sum);
     free(r->prof_count);
     free(r->snap_keep);
+    free(r->spec);
+    free(r->mass);
+    free(r->inertia);
+    free(r->sp_obs);
     free(r);
+}
+
+/* Some pair of species dissipates: e < 1 or |beta| < 1 (the test of one
+ * species, pair by pair). */
+static int some_pair_inelastic(const rg_run *r)
+{
+    const rg_params *p = &r->c.p;
+    if (r->c.nspecies == 0) return p->e < 1.0 || fabs(p->beta) < 1.0;
+    for (int a = 0; a < r->c.nspecies; a++)
+        for (int b = a; b < r->c.nspecies; b++) {
+            const rg_contact *ct = &r->c.mix.pair[a][b];
+            if (ct->e < 1.0 || fabs(ct->beta) < 1.0) return 1;
+        }
+    return 0;
 }
 
 static int free_cooling(const rg_run *r)
 {
-    const rg_params *p = &r->c.p;
-    return p->shear == 0.0 && (p->e < 1.0 || fabs(p->beta) < 1.0);
+    return r->c.p.shear == 0.0 && some_pair_inelastic(r);
+}
+
+rg_status rgrun_impl_room(rg_run *r, size_t n)
+{
+    if (n <= r->alloc) return RG_OK;
+    rg_sample *s = realloc(r->samples, n * sizeof *s);
+    if (!s) return RG_ERR_NOMEM;
+    r->samples = s;
+    if (r->ns > 0) {
+        rg_obs *o = realloc(r->sp_obs, n * (size_t)r->ns * sizeof *o);
+        if (!o) return RG_ERR_NOMEM; /* alloc unchanged: samples is larger */
+        r->sp_obs = o;
+    }
+    r->alloc = n;
+    return RG_OK;
+}
+
+void rgrun_impl_species(rg_run *r)
+{
+    if (r->ns == 0) return;
+    for (int i = 0; i < r->N; i++) {
+        r->spec[i] = rgs_species(r->sim, i);
+        r->mass[i] = rgs_mass(r->sim, i);
+        r->inertia[i] = rgs_inertia(r->sim, i);
+    }
 }
 
 /* Stop the run with a message; returns RG_ERR_STATE. */
@@ -228,15 +270,12 @@ static rg_status sample_room(rg_run *r)
     if (r->nsample < r->alloc) return RG_OK;
     size_t n = r->alloc * 2 < r->cap ? r->alloc * 2 : r->cap;
     if (n <= r->nsample) n = r->nsample + 1;
-    rg_sample *s = realloc(r->samples, n * sizeof *s);
-    if (!s) {
+    if (rgrun_impl_room(r, n) != RG_OK) {
         snprintf(r->error, sizeof r->error,
                  "out of memory for %zu samples", n);
         r->failed = 1;
         return RG_ERR_NOMEM;
     }
-    r->samples = s;
-    r->alloc = n;
     return RG_OK;
 }
 
@@ -287,8 +326,28 @@ static rg_status take_sample(rg_run *r)
     }
     smp->ncoll = r->coll_int;
     r->coll_int = 0.0;
-    rgo_measure(r->N, r->r, r->v, r->w, r->c.p.shear, r->c.p.kappa, &smp->o);
     double s2 = 1.0 / (r->scale * r->scale), s1 = 1.0 / r->scale;
+    if (r->ns == 0) {
+        rgo_measure(r->N, r->r, r->v, r->w, r->c.p.shear, r->c.p.kappa,
+                    &smp->o);
+    } else {
+        rgo_measure_mix(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
+                        r->inertia, &smp->o);
+        rg_obs *so = &r->sp_obs[(r->nsample - 1) * (size_t)r->ns];
+        rgo_measure_species(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
+                            r->inertia, r->spec, r->ns, smp->o.mean_spin, so);
+        for (int a = 0; a < r->ns; a++) {
+            so[a].T *= s2;
+            so[a].Txx *= s2;
+            so[a].Tyy *= s2;
+            so[a].Tzz *= s2;
+            so[a].Txy *= s2;
+            so[a].theta *= s2;
+            so[a].energy *= s2;
+            so[a].mean_spin = rgv_scale(so[a].mean_spin, s1);
+            so[a].mean_C = rgv_scale(so[a].mean_C, s1);
+        }
+    }
     rg_obs *o = &smp->o;
     o->T *= s2;
     o->Txx *= s2;
@@ -362,6 +421,18 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
     size_t n = (size_t)r->N;
     r->cap = (size_t)((c->warmup + c->collisions) / c->sample_every) + 4;
     r->alloc = r->cap < 4096 ? r->cap : 4096;
+    r->ns = r->c.nspecies;
+    if (r->ns > 0) {
+        r->spec = malloc(n * sizeof *r->spec);
+        r->mass = malloc(n * sizeof *r->mass);
+        r->inertia = malloc(n * sizeof *r->inertia);
+        r->sp_obs = malloc(r->alloc * (size_t)r->ns * sizeof *r->sp_obs);
+        if (!r->spec || !r->mass || !r->inertia || !r->sp_obs) {
+            rgrun_destroy(r);
+            snprintf(err, len, "out of memory for N = %d", c->p.N);
+            return RG_ERR_NOMEM;
+        }
+    }
     r->r = malloc(n * sizeof *r->r);
     r->v = malloc(n * sizeof *r->v);
     r->w = malloc(n * sizeof *r->w);
@@ -448,6 +519,7 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
 static rg_status run_start(rg_run *r, char *err, size_t len)
 {
     if (rgrun_impl_cells(r, err, len) != RG_OK) return RG_ERR_NOMEM;
+    rgrun_impl_species(r);
     double L = rgs_L(r->sim);
     r->V = L * L * L;
     r->measuring = r->coll_warm == 0;
@@ -547,6 +619,16 @@ static void add_collision(rg_run *r, const rg_event *ev)
     r->dissipated_t -= ev->dE_t * s1 * s1;
     r->coll_measured++;
     r->slide_measured += (uint64_t)ev->slid;
+    if (r->ns > 0) {
+        int a = r->spec[ev->i], b = r->spec[ev->j];
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) {
+                double h = 0.5 * rij[x] * J[y];
+                r->sp_virial[a][x][y] += h;
+                r->sp_virial[b][x][y] += h;
+            }
+        r->pair_coll[a < b ? a : b][a < b ? b : a]++;
+    }
 }
 
 /* The collapse detector at the close of a window of collisions: the clock
@@ -816,6 +898,77 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     if (number) *number = r->snap_num[k];
 }
 
+/* A mixture's per-species averages (rg_species_result) and pair counts. */
+static rg_status species_result(const rg_run *r, rg_result *res)
+{
+    size_t n = r->nsample, ns = (size_t)r->ns;
+    double *a = calloc(n ? n : 1, sizeof *a), *b = calloc(n ? n : 1, sizeof *b),
+           *t0 = calloc(n ? n : 1, sizeof *t0);
+    if (!a || !b || !t0) {
+        free(a);
+        free(b);
+        free(t0);
+        return RG_ERR_NOMEM;
+    }
+    int count[RG_SPECIES_MAX] = {0};
+    for (int i = 0; i < r->N; i++) count[r->spec[i]]++;
+    double dt = r->t_true - r->t_start;
+    res->nspecies = r->ns;
+    for (size_t sp = 0; sp < ns; sp++) {
+        rg_species_result *q = &res->species[sp];
+        double kin[4] = {0, 0, 0, 0};
+        const size_t off[4] = {offsetof(rg_obs, Txx), offsetof(rg_obs, Tyy),
+                               offsetof(rg_obs, Tzz), offsetof(rg_obs, Txy)};
+        size_t m = 0;
+        for (size_t k = 0; k < n; k++) {
+            if (!r->samples[k].measuring) continue;
+            const rg_obs *o = &r->sp_obs[k * ns + sp];
+            a[m] = o->T;
+            b[m] = o->theta;
+            t0[m] = r->sp_obs[k * ns].T;
+            m++;
+        }
+        q->T = rgst_block_mean(a, m);
+        q->theta = rgst_block_mean(b, m);
+        q->theta_over_T = rgst_block_ratio(b, a, m);
+        q->T_ratio = rgst_block_ratio(a, t0, m);
+        m = 0;
+        for (size_t k = 0; k < n; k++)
+            if (r->samples[k].measuring)
+                a[m++] = r->sp_obs[k * ns + sp].Lambda;
+        q->Lambda = rgst_block_mean(a, m);
+        for (int c4 = 0; c4 < 4; c4++) {
+            m = 0;
+            for (size_t k = 0; k < n; k++)
+                if (r->samples[k].measuring)
+                    a[m++] = *(const double *)((const char *)&r->sp_obs[k * ns + sp] +
+                                               off[c4]);
+            kin[c4] = rgst_block_mean(a, m).mean;
+        }
+        /* n_s m <C C>_s: the species' number density times its T_ab */
+        double nd = count[sp] / r->V;
+        double K[3][3] = {{kin[0], kin[3], 0}, {kin[3], kin[1], 0},
+                          {0, 0, kin[2]}};
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                q->P_kin[i][j] = count[sp] > 0 ? nd * K[i][j] : 0.0;
+                q->P[i][j] = q->P_kin[i][j] +
+                             (dt > 0 ? r->sp_virial[sp][i][j] / (r->V * dt)
+                                     : (double)NAN);
+            }
+        q->Pmean = (q->P[0][0] + q->P[1][1] + q->P[2][2]) / 3.0;
+        q->Pmean_kin = (q->P_kin[0][0] + q->P_kin[1][1] + q->P_kin[2][2]) / 3.0;
+    }
+    for (size_t x = 0; x < ns; x++)
+        for (size_t y = x; y < ns; y++)
+            res->pair_collisions[x][y] = res->pair_collisions[y][x] =
+                r->pair_coll[x][y];
+    free(a);
+    free(b);
+    free(t0);
+    return RG_OK;
+}
+
 rg_status rgrun_result(const rg_run *r, rg_result *res)
 {
     memset(res, 0, sizeof *res);
@@ -879,6 +1032,11 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
             ? (double)r->slide_measured / (double)r->coll_measured
             : (double)NAN;
 
+    if (r->ns > 0 && species_result(r, res) != RG_OK) {
+        memset(res, 0, sizeof *res);
+        return RG_ERR_NOMEM;
+    }
+
     int nb = r->c.profile_bins;
     double y[nb > 0 ? nb : 1], vx[nb > 0 ? nb : 1];
     rgrun_profile(r, y, vx);
@@ -903,6 +1061,18 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
     int tangential = p->mu > 0.0 && p->beta > -1.0 &&
                      (fabs(p->beta) < 1.0 || friction);
     int dissipative = p->e < 1.0 || tangential;
+    for (int sa = 0; sa < r->c.nspecies; sa++) { /* a mixture: its pairs */
+        if (sa == 0) friction = tangential = dissipative = 0;
+        for (int sb = sa; sb < r->c.nspecies; sb++) {
+            const rg_contact *ct = &r->c.mix.pair[sa][sb];
+            int fr = ct->mu < HUGE_VAL;
+            int tg = ct->mu > 0.0 && ct->beta > -1.0 &&
+                     (fabs(ct->beta) < 1.0 || fr);
+            friction |= fr;
+            tangential |= tg;
+            dissipative |= ct->e < 1.0 || tg;
+        }
+    }
     /* theta/T in the two halves of the measurement, as means of each
      * sample's ratio (free cooling spans decades of T) */
     res->theta_over_T_drift = NAN;

@@ -77,6 +77,17 @@ struct rg_run {
     uint64_t last_coll_ev; /* event count at the last collision */
     uint64_t nocoll_limit; /* events without a collision that stop the run */
     uint64_t poison_event; /* test hook: a NaN from this event on (0: off) */
+    /* a mixture (c.nspecies > 0; else ns 0 and the arrays NULL) */
+    int ns;                /* species */
+    int *spec;             /* [N] species of each id (from the engine) */
+    double *mass, *inertia; /* [N] each particle's m and I */
+    rg_obs *sp_obs;        /* [alloc * ns] each sample's observables of
+                              each species (true units) */
+    /* measured, true units: half of each collision's r_ij (x) J_i to the
+       species of each partner (the shares add up to virial), and the
+       collisions of each pair of species (a <= b) */
+    double sp_virial[RG_SPECIES_MAX][3][3];
+    uint64_t pair_coll[RG_SPECIES_MAX][RG_SPECIES_MAX];
     /* faults (not saved: a failed run is never checkpointed) */
     int failed;            /* 1 after an error: no further step */
     int collapsed;         /* 1 when that error was inelastic collapse */
@@ -90,5 +101,11 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
 /* The cell-wise observer of the measured samples, from the configuration
  * alone (a checkpoint rebuilds it before the engine). */
 rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len);
+/* A mixture's species, masses and inertias of each id, from the engine
+ * (once r->sim exists). */
+void rgrun_impl_species(rg_run *r);
+/* Room for n samples (and their per-species observables); RG_ERR_NOMEM
+ * leaves the arrays as they were. */
+rg_status rgrun_impl_room(rg_run *r, size_t n);
 
 #endif

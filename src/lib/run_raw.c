@@ -57,6 +57,21 @@ static void sample_from(rg_sample *s, const double x[SAMPLE_DOUBLES])
     s->ncoll = x[23];
 }
 
+/* A species' observables of one sample (the fields the averages use). */
+#define SPECIES_DOUBLES 7
+static void species_doubles(const rg_obs *o, double y[SPECIES_DOUBLES])
+{
+    y[0] = o->T, y[1] = o->theta, y[2] = o->Lambda, y[3] = o->Txx;
+    y[4] = o->Tyy, y[5] = o->Tzz, y[6] = o->Txy;
+}
+
+static void species_from(rg_obs *o, const double y[SPECIES_DOUBLES])
+{
+    memset(o, 0, sizeof *o);
+    o->T = y[0], o->theta = y[1], o->Lambda = y[2], o->Txx = y[3];
+    o->Tyy = y[4], o->Tzz = y[5], o->Txy = y[6];
+}
+
 static void config_write(rgw_out *w, const rg_run_config *c)
 {
     const rg_params *p = &c->p;
@@ -208,6 +223,16 @@ static void raw_put(const rg_run *r, rgw_out *w)
         sample_doubles(&r->samples[k], x);
         rgw_i64(w, r->samples[k].measuring);
         for (int j = 0; j < SAMPLE_DOUBLES; j++) rgw_f64(w, x[j]);
+        for (int a = 0; a < r->ns; a++) { /* a mixture's species */
+            double y[SPECIES_DOUBLES];
+            species_doubles(&r->sp_obs[k * (size_t)r->ns + (size_t)a], y);
+            for (int j = 0; j < SPECIES_DOUBLES; j++) rgw_f64(w, y[j]);
+        }
+    }
+    for (int a = 0; a < r->ns; a++) {
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) rgw_f64(w, r->sp_virial[a][x][y]);
+        for (int b = a; b < r->ns; b++) rgw_u64(w, r->pair_coll[a][b]);
     }
     rgco_state_put(r->cells, w);
     size_t elen = rgs_raw_size(r->sim);
@@ -341,19 +366,14 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     }
     uint64_t ns = rgw_get_u64(&in);
     if (in.bad) REFUSE("truncated run state");
-    size_t per = 8 + SAMPLE_DOUBLES * 8;
+    size_t per = 8 + SAMPLE_DOUBLES * 8 + (size_t)r->ns * SPECIES_DOUBLES * 8;
     if (ns < 1 || ns > r->cap || ns > (len - in.pos) / per)
         REFUSE("corrupt run state: %" PRIu64 " samples (at most %zu)", ns,
                r->cap);
-    if (ns > r->alloc) {
-        rg_sample *s = realloc(r->samples, (size_t)ns * sizeof *s);
-        if (!s) {
-            snprintf(err, errlen, "out of memory for %" PRIu64 " samples", ns);
-            st = RG_ERR_NOMEM;
-            goto out;
-        }
-        r->samples = s;
-        r->alloc = (size_t)ns;
+    if (rgrun_impl_room(r, (size_t)ns) != RG_OK) {
+        snprintf(err, errlen, "out of memory for %" PRIu64 " samples", ns);
+        st = RG_ERR_NOMEM;
+        goto out;
     }
     for (uint64_t k = 0; k < ns; k++) {
         rg_sample *s = &r->samples[k];
@@ -362,6 +382,11 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         for (int j = 0; j < SAMPLE_DOUBLES; j++) x[j] = rgw_get_f64(&in);
         s->measuring = (int)m;
         sample_from(s, x);
+        for (int a = 0; a < r->ns; a++) {
+            double y[SPECIES_DOUBLES];
+            for (int j = 0; j < SPECIES_DOUBLES; j++) y[j] = rgw_get_f64(&in);
+            species_from(&r->sp_obs[k * (size_t)r->ns + (size_t)a], y);
+        }
         /* what take_sample guarantees: finite values, in order */
         const rg_sample *q = k ? &r->samples[k - 1] : NULL;
         if ((m != 0 && m != 1) || !isfinite(s->o.T + s->o.theta + s->o.energy) ||
@@ -372,6 +397,25 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         r->nmeasured += (size_t)m;
     }
     r->nsample = (size_t)ns;
+    for (int a = 0; a < r->ns; a++) {
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) {
+                r->sp_virial[a][x][y] = rgw_get_f64(&in);
+                if (!in.bad && !isfinite(r->sp_virial[a][x][y]))
+                    REFUSE("corrupt run state: a non-finite species virial");
+            }
+        for (int b = a; b < r->ns; b++) r->pair_coll[a][b] = rgw_get_u64(&in);
+    }
+    if (in.bad) REFUSE("truncated run state");
+    if (r->ns > 0) {
+        uint64_t sum = 0;
+        for (int a = 0; a < r->ns; a++)
+            for (int b = a; b < r->ns; b++) sum += r->pair_coll[a][b];
+        if (sum != r->coll_measured)
+            REFUSE("corrupt run state: the pairs' collisions add up to %" PRIu64
+                   ", not %" PRIu64,
+                   sum, r->coll_measured);
+    }
     if (rgrun_impl_cells(r, why, sizeof why) != RG_OK) {
         snprintf(err, errlen, "%s", why);
         st = RG_ERR_NOMEM;
@@ -411,6 +455,7 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     }
     st = rgs_raw_read(r->sim, engine, (size_t)elen, why, sizeof why);
     if (st != RG_OK) REFUSE("%s", why);
+    rgrun_impl_species(r);
     double L = rgs_L(r->sim);
     r->V = L * L * L;
     /* the driver against the engine */
