@@ -360,8 +360,9 @@ sed '10s/ 0.5$//' "$X" >"$T/b.xyz"
 bad_xyz "a missing column" 'line 10'
 sed '11s/ 0.5$/ 0.5 7/' "$X" >"$T/b.xyz"
 bad_xyz "an extra column" 'line 11'
-sed '12s/ 0.5$/ 0.6/' "$X" >"$T/b.xyz"
-bad_xyz "radius 0.6" 'radius'
+# (another radius is another species of a mixture: tests/cli_species.sh)
+sed '12s/ 0.5$/ -0.5/' "$X" >"$T/b.xyz"
+bad_xyz "a negative radius" 'radius'
 sed '1s/.*/301/; 2s/ N=[0-9]*//' "$X" >"$T/b.xyz"
 bad_xyz "a count larger than the lines" 'truncated'
 sed '1s/.*/299/; 2s/ N=[0-9]*//' "$X" >"$T/b.xyz"

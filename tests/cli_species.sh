@@ -116,6 +116,49 @@ refuse "counts against --N" "add up to 10, --N says 20" run "$T/c.ini" --N 20
 refuse "--species on --resume" "cannot be given" run --resume "$T/flag" --species a:1
 
 # ------------------------------------------------------------------
+# XYZ: species names, radii and masses written, and read back by --from
+
+why=
+X="$T/ini/final.xyz"
+sed -n 2p "$X" | grep -q 'Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1:mass:R:1 ' ||
+    why="no mass column in Properties; "
+[ "$(awk 'NR > 2 && $1 == "small" && $11 == 0.5 && $12 == 1' "$X" | wc -l)" -eq 400 ] ||
+    why="${why}not 400 lines 'small ... 0.5 1'; "
+[ "$(awk 'NR > 2 && $1 == "big" && $11 == 1 && $12 == 8' "$X" | wc -l)" -eq 200 ] ||
+    why="${why}not 200 lines 'big ... 1 8'; "
+report "final.xyz: species names, radius and mass columns" "$why"
+
+# the big ones first in the file: still small (radius 0.5) is species 0
+{ sed -n 1,2p "$X"; awk 'NR > 2 && $1 == "big"' "$X"; awk 'NR > 2 && $1 == "small"' "$X"; } >"$T/swap.xyz"
+rg run --from "$T/swap.xyz" --warmup 2 --collisions 4 --quiet --out "$T/from"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+[ "$(key "$T/from/summary.json" species.small.index)" = 0 ] || why="${why}small is not species 0; "
+[ "$(key "$T/from/summary.json" species.big.N)" = 200 ] || why="${why}big N; "
+[ "$(key "$T/from/summary.json" species.big.mass)" = 8 ] || why="${why}big mass; "
+[ "$(key "$T/from/summary.json" phi)" = 0.2 ] || why="${why}phi $(key "$T/from/summary.json" phi) (the total, 0.2); "
+report "--from reads species back from names, radii and masses" "$why"
+rg check "$T/from"
+report "roughgas check passes the run from a mixture's XYZ" \
+    "$([ "$rc" -eq 0 ] || grep FAIL "$T/out" | tr '\n' '|')"
+
+# no mass column: mass d^3; an unnamed second radius: its own species
+rg run --N 200 --phi 0.01 --warmup 0 --collisions 2 --quiet --out "$T/mono"
+awk 'NR <= 2 { print; next }
+     NR % 4 == 0 { $11 = 0.45 } { print }' "$T/mono/final.xyz" >"$T/r6.xyz"
+rg run --from "$T/r6.xyz" --warmup 0 --collisions 2 --quiet --out "$T/r6"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+[ "$(key "$T/r6/summary.json" species.S_1.diameter)" = 0.9 ] || why="${why}no species S_1 of diameter 0.9; "
+m=$(key "$T/r6/summary.json" species.S_1.mass)
+python3 -c "import sys; sys.exit(abs($m - 0.729) > 1e-12)" 2>/dev/null || why="${why}mass $m, not 0.9^3; "
+report "--from: a second radius is a second species, mass d^3 without a mass column" "$why"
+rg run --from "$T/r6.xyz" --species a:1 --out "$T/x2"
+why=
+[ "$rc" -eq 2 ] && grep -q 'cannot be given' "$T/err" || why="exit status $rc: $(errtext)"
+report "--from with species columns refuses --species" "$why"
+
+# ------------------------------------------------------------------
 # SIGTERM and --resume: the same bits as an uninterrupted run
 
 P="--N 1000 --phi 0.2 --warmup 50 --collisions 800 --species small:0.6:1:1,big:0.4:2:8 --beta 0.3 --quiet"

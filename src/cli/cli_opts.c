@@ -536,6 +536,12 @@ static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
         if (st != RG_OK) return st;
         list = flag;
     }
+    return cli_species_apply(o, list, n, err, len);
+}
+
+rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
+                            char *err, size_t len)
+{
     rg_run_config *c = &o->c;
     c->nspecies = 0;
     c->p.mix = NULL;

@@ -107,6 +107,14 @@ rg_status cli_opts_parse_point(int argc, char **argv, cli_run_opts *o,
 rg_status cli_run_ini(const char *text, const char *name, cli_run_opts *o,
                       char *err, size_t len);
 
+/* The run configuration's species table (o->c.nspecies, mix, names) from
+ * n species (n 0: one species, as without) and o's [pair] sections, the
+ * rest of each pair's law from o->c.p's e, beta, mu and each species' kappa
+ * from its kappa; the parsers call it, --from again with the file's kinds.
+ * RG_ERR_PARAM with a message for a table that does not add up. */
+rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
+                            char *err, size_t len);
+
 /* The table's range of every option: RG_OK, or RG_ERR_PARAM naming the
  * first option out of range. */
 rg_status cli_run_check(const cli_run_opts *o, char *err, size_t len);

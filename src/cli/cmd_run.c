@@ -204,6 +204,111 @@ static void install_signals(void)
 /* ------------------------------------------------------------------ */
 /* --from: a configuration from extended XYZ                           */
 
+/* Each particle's mass and moment of inertia from c's species table (ids
+ * in species order); 0, or -1 out of memory. */
+static int mix_arrays(const rg_run_config *c, int N, double **m, double **I)
+{
+    if (*m) return 0;
+    *m = malloc((size_t)N * sizeof **m);
+    *I = malloc((size_t)N * sizeof **I);
+    if (!*m || !*I) return -1;
+    int counts[RG_SPECIES_MAX];
+    char err[200];
+    if (rgs_mixture_counts(&c->mix, N, counts, err, sizeof err) != 0) return -1;
+    int i = 0;
+    for (int a = 0; a < c->nspecies; a++)
+        for (int k = 0; k < counts[a]; k++, i++) {
+            const rg_species *sp = &c->mix.sp[a];
+            (*m)[i] = sp->mass;
+            (*I)[i] = 0.25 * sp->kappa * sp->mass * sp->diameter * sp->diameter;
+        }
+    return 0;
+}
+
+/* A file of several kinds of particle (radii, masses): the species of a
+ * mixture, the kind of radius 0.5 first (diameter 1 is the length unit),
+ * the others in the order they first appear, named by the species column
+ * (made unique with _K where two kinds share one), masses from the mass
+ * column or d^3; the particles reordered by species (a run takes its ids in
+ * species order). 0, 1 for one kind of unit spheres (no mixture), or -1
+ * after printing the problem. */
+static int from_species(cli_run_opts *o, rgx_config *x)
+{
+    int unit = x->nkind == 1 && x->kind_radius[0] == 0.5 &&
+               (isnan(x->kind_mass[0]) || x->kind_mass[0] == 1.0);
+    if (o->c.nspecies > 0) {
+        cli_error("--from %s: the file's radius, mass and species columns "
+                  "make the species; --species and [species] sections cannot "
+                  "be given with it",
+                  o->from);
+        return -1;
+    }
+    if (unit) return 1;
+    int first = -1;
+    for (int k = 0; k < x->nkind; k++)
+        if (x->kind_radius[k] == 0.5 && first < 0) first = k;
+    if (first < 0) {
+        cli_error("--from %s: no particle of radius 0.5: the first species' "
+                  "diameter is the length unit (1), so one kind must have "
+                  "radius 0.5 (rescale the file)",
+                  o->from);
+        return -1;
+    }
+    int order[RGX_KINDS], rank[RGX_KINDS], ns = 0;
+    order[ns++] = first;
+    for (int k = 0; k < x->nkind; k++)
+        if (k != first) order[ns++] = k;
+    for (int a = 0; a < ns; a++) rank[order[a]] = a;
+    cli_species list[RG_SPECIES_MAX];
+    int count[RGX_KINDS] = {0};
+    for (int i = 0; i < x->N; i++) count[x->kind[i]]++;
+    for (int a = 0; a < ns; a++) {
+        int k = order[a];
+        cli_species *sp = &list[a];
+        memset(sp, 0, sizeof *sp);
+        snprintf(sp->name, sizeof sp->name, "%s", x->kind_name[k]);
+        for (int b = 0; b < a; b++)
+            if (strcmp(list[b].name, sp->name) == 0) {
+                char nm[sizeof sp->name];
+                snprintf(nm, sizeof nm, "%.24s_%d", x->kind_name[k], a);
+                memcpy(sp->name, nm, sizeof nm);
+            }
+        sp->count = count[k];
+        sp->fraction = (double)NAN;
+        sp->diameter = 2.0 * x->kind_radius[k];
+        sp->mass = x->kind_mass[k]; /* NaN: d^3 */
+        sp->kappa = (double)NAN;
+    }
+    char err[600];
+    if (cli_species_apply(o, list, ns, err, sizeof err) != RG_OK) {
+        cli_error("--from %s: %s", o->from, err);
+        return -1;
+    }
+    /* ids in species order, each species in the file's order */
+    size_t n = (size_t)x->N;
+    rg_vec3 *buf = malloc(n * sizeof *buf);
+    int *pos = malloc(n * sizeof *pos);
+    if (!buf || !pos) {
+        free(buf);
+        free(pos);
+        cli_error("out of memory for N = %d", x->N);
+        return -1;
+    }
+    int start[RGX_KINDS + 1] = {0};
+    for (int a = 0; a < ns; a++) start[a + 1] = start[a] + count[order[a]];
+    for (size_t i = 0; i < n; i++) pos[i] = start[rank[x->kind[i]]]++;
+    rg_vec3 *arr[3] = {x->r, x->v, x->w};
+    for (int q = 0; q < 3; q++) {
+        if (!arr[q]) continue;
+        for (size_t i = 0; i < n; i++) buf[pos[i]] = arr[q][i];
+        memcpy(arr[q], buf, n * sizeof *buf);
+    }
+    for (size_t i = 0; i < n; i++) x->kind[i] = 0; /* no longer in order */
+    free(buf);
+    free(pos);
+    return 0;
+}
+
 /* Fill the configuration from the file and make the run; 0, or -1 after
  * printing the problem (status in *code). */
 static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
@@ -219,6 +324,7 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         return -1;
     }
     rgx_config x;
+    double *ms = NULL, *is = NULL; /* a mixture's masses and inertias */
     int rc = rgx_parse(text, len, &x, err, sizeof err);
     free(text);
     if (rc != 0) {
@@ -226,7 +332,13 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         return -1;
     }
     rg_params *p = &o->c.p;
-    double phi = x.N * (M_PI / 6.0) / (x.L * x.L * x.L);
+    /* the volume of the spheres: sum (pi/6) d^3 over the particles */
+    double vol = 0.0;
+    for (int i = 0; i < x.N; i++) {
+        double d = 2.0 * x.kind_radius[x.kind[i]];
+        vol += (M_PI / 6.0) * d * d * d;
+    }
+    double phi = vol / (x.L * x.L * x.L);
     if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
         cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
                   p->N);
@@ -249,9 +361,7 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     char txt[32];
     snprintf(txt, sizeof txt, "%.12g", o->given[sp_phi - cli_spec_at(0)] ? p->phi : phi);
     double round = strtod(txt, NULL);
-    if (fabs(rgs_box_side(x.N, round) - x.L) <= 1e-12 * x.L) phi = round;
     p->N = x.N;
-    p->phi = phi;
     /* physics the file records, where no flag or config key says otherwise */
     static const char *const keys[] = {"e", "beta", "kappa", "shear", "mu"};
     const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu};
@@ -261,11 +371,15 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
             *dst[k] = file_val[k];
     }
+    int fs = from_species(o, &x);
+    if (fs < 0) goto bad;
+    p->phi = round;
+    if (fabs(rgs_box_side_params(p) - x.L) > 1e-12 * x.L) p->phi = phi;
     if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
         cli_error("--from %s: %s", o->from, err);
         goto bad;
     }
-    double L = rgs_box_side(p->N, p->phi);
+    double L = rgs_box_side_params(p);
     if (!(fabs(L - x.L) <= 1e-12 * x.L)) {
         cli_error("--from %s: box side %.17g cannot be reproduced", o->from,
                   x.L);
@@ -284,14 +398,32 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         }
         rg_rng g;
         rgrng_seed(&g, p->seed);
-        rgi_velocities(x.N, p->T0, p->kappa, p->shear, x.r, &g, v, w);
+        if (o->c.nspecies == 0) {
+            rgi_velocities(x.N, p->T0, p->kappa, p->shear, x.r, &g, v, w);
+        } else if (mix_arrays(&o->c, x.N, &ms, &is) == 0) {
+            rgi_velocities_mix(x.N, p->T0, ms, is, p->shear, x.r, &g, v, w);
+        } else {
+            free(v);
+            free(w);
+            cli_error("out of memory for N = %d", x.N);
+            *code = 1;
+            goto bad;
+        }
         if (!x.v) x.v = v;
         else free(v);
         if (!x.w) x.w = w;
         else free(w);
     } else if (!o->given[cli_find_spec("T0") - cli_spec_at(0)]) {
         rg_obs ob;
-        rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
+        if (o->c.nspecies == 0) {
+            rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
+        } else if (mix_arrays(&o->c, x.N, &ms, &is) == 0) {
+            rgo_measure_mix(x.N, x.r, x.v, x.w, p->shear, ms, is, &ob);
+        } else {
+            cli_error("out of memory for N = %d", x.N);
+            *code = 1;
+            goto bad;
+        }
         if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
     }
     /* a sheared state goes on from its own shear offset (the file's
@@ -310,9 +442,13 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         *code = st == RG_ERR_NOMEM ? 1 : 2;
         goto bad;
     }
+    free(ms);
+    free(is);
     rgx_free(&x);
     return 0;
 bad:
+    free(ms);
+    free(is);
     rgx_free(&x);
     return -1;
 }

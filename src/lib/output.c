@@ -336,10 +336,31 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
     if (run) rgrun_state(run, r, v, w, &t);
     else rgs_state(sim, r, v, w);
     const rg_params *p = rgs_params(sim);
-    rgxw_frame x = {N,        rgs_L(sim), r,    v,       w,
-                     t,        p->shear,   rgs_shear_offset(sim),
-                     p->e,     p->beta,    p->kappa,   p->mu};
+    rgxw_frame x;
+    memset(&x, 0, sizeof x); /* one species unless set below */
+    x.N = N, x.L = rgs_L(sim), x.r = r, x.v = v, x.w = w, x.time = t;
+    x.shear = p->shear, x.shear_offset = rgs_shear_offset(sim);
+    x.e = p->e, x.beta = p->beta, x.kappa = p->kappa, x.mu = p->mu;
+    int *spec = NULL;
+    if (run) rgrun_species_frame(run, &x);
+    else if (rgs_mixture(sim)) { /* the engine alone: species s0, s1, ... */
+        const rg_mixture *m = rgs_mixture(sim);
+        static const char *const nm[RGXW_SPECIES_MAX] = {"s0", "s1", "s2", "s3",
+                                                         "s4", "s5", "s6", "s7"};
+        spec = malloc((size_t)N * sizeof *spec);
+        if (spec) {
+            for (int i = 0; i < N; i++) spec[i] = rgs_species(sim, i);
+            x.nspecies = m->n;
+            x.species = spec;
+            for (int k = 0; k < m->n; k++) {
+                x.name[k] = nm[k];
+                x.diameter[k] = m->sp[k].diameter;
+                x.mass[k] = m->sp[k].mass;
+            }
+        }
+    }
     rg_status st = rgxw_frame_write(dir, name, &x, err, len);
+    free(spec);
     free(r);
     free(v);
     free(w);

@@ -895,7 +895,19 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     f->beta = p->beta;
     f->kappa = p->kappa;
     f->mu = p->mu;
+    rgrun_species_frame(r, f);
     if (number) *number = r->snap_num[k];
+}
+
+void rgrun_species_frame(const rg_run *r, rgxw_frame *f)
+{
+    f->nspecies = r->ns;
+    f->species = r->spec;
+    for (int k = 0; k < r->ns && k < RGXW_SPECIES_MAX; k++) {
+        f->name[k] = r->c.species_name[k];
+        f->diameter[k] = r->c.mix.sp[k].diameter;
+        f->mass[k] = r->c.mix.sp[k].mass;
+    }
 }
 
 /* A mixture's per-species averages (rg_species_result) and pair counts. */

@@ -141,6 +141,10 @@ void rgrun_cells_config(int N, rgco_config *cc);
  * the run and are valid until the next rgrun_advance, and its number. A
  * resumed run hands back the snapshots after its checkpoint again, the same
  * configurations. */
+/* A mixture's species in a frame of the run (rgxw_frame's nspecies,
+ * species, name, diameter, mass; arrays the run's, valid while it lives);
+ * one species: nspecies 0. */
+void rgrun_species_frame(const rg_run *r, rgxw_frame *f);
 size_t rgrun_snapshots_due(const rg_run *r);
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
 

@@ -17,7 +17,16 @@
 
 #define MAX_COLS 256
 
-typedef enum { COL_SKIP, COL_POS, COL_VELO, COL_OMEGA, COL_RADIUS } col_kind;
+typedef enum {
+    COL_SKIP,
+    COL_POS,
+    COL_VELO,
+    COL_OMEGA,
+    COL_RADIUS,
+    COL_MASS,
+    COL_SPECIES,
+    COL_KINDS /* how many */
+} col_kind;
 
 typedef struct {
     col_kind kind; /* what the column feeds */
@@ -159,10 +168,14 @@ static int properties(const char *spec, column *col, int *ncol, int *has,
         else if (strcasecmp(name, "velo") == 0) kind = COL_VELO, want = 3;
         else if (strcasecmp(name, "omega") == 0) kind = COL_OMEGA, want = 3;
         else if (strcasecmp(name, "radius") == 0) kind = COL_RADIUS, want = 1;
+        else if (strcasecmp(name, "mass") == 0) kind = COL_MASS, want = 1;
+        else if (strcasecmp(name, "species") == 0 && type[0] == 'S')
+            kind = COL_SPECIES, want = 1;
         if (kind != COL_SKIP) {
-            if (type[0] != 'R' || cnt != want) {
-                snprintf(err, errlen, "line 2: Properties %s must be %s:R:%d",
-                         name, name, want);
+            char wt = kind == COL_SPECIES ? 'S' : 'R';
+            if (type[0] != wt || cnt != want) {
+                snprintf(err, errlen, "line 2: Properties %s must be %s:%c:%d",
+                         name, name, wt, want);
                 return -1;
             }
             if (has[kind]) {
@@ -293,7 +306,7 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         goto bad;
     }
     column col[MAX_COLS];
-    int ncol = 0, has[5] = {0};
+    int ncol = 0, has[COL_KINDS] = {0};
     if (properties(val, col, &ncol, has, err, errlen) != 0) goto bad;
 
     size_t n = (size_t)N;
@@ -302,10 +315,14 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
     c->r = malloc(n * sizeof *c->r);
     if (has[COL_VELO]) c->v = malloc(n * sizeof *c->v);
     if (has[COL_OMEGA]) c->w = malloc(n * sizeof *c->w);
-    if (!c->r || (has[COL_VELO] && !c->v) || (has[COL_OMEGA] && !c->w))
+    c->kind = malloc(n * sizeof *c->kind);
+    if (!c->r || (has[COL_VELO] && !c->v) || (has[COL_OMEGA] && !c->w) ||
+        !c->kind)
         goto nomem;
     for (size_t i = 0; i < n; i++) {
         size_t ln = i + 2;
+        const char *pname = "S";
+        double prad = 0.5, pmass = (double)NAN;
         int nt = tokens(line[ln], tok, ncol);
         if (nt != ncol) {
             snprintf(err, errlen, "line %zu: %s%d columns, Properties declares "
@@ -330,16 +347,49 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
             case COL_VELO: set_comp(&c->v[i], col[j].comp, x); break;
             case COL_OMEGA: set_comp(&c->w[i], col[j].comp, x); break;
             case COL_RADIUS:
-                if (fabs(x - 0.5) > 1e-9) {
-                    snprintf(err, errlen, "line %zu: radius %g: roughgas "
-                             "simulates spheres of diameter 1 (radius 0.5)",
-                             ln + 1, x);
+            case COL_MASS:
+                if (!(x > 0.0)) {
+                    snprintf(err, errlen, "line %zu: %s %g: need > 0", ln + 1,
+                             col[j].kind == COL_RADIUS ? "radius" : "mass", x);
                     goto bad;
                 }
+                if (col[j].kind == COL_RADIUS) prad = x;
+                else pmass = x;
                 break;
-            case COL_SKIP: break;
+            case COL_SPECIES:
+                if (strlen(tok[j]) >= sizeof c->kind_name[0]) {
+                    snprintf(err, errlen, "line %zu: species name '%.40s...' "
+                             "longer than %zu characters", ln + 1, tok[j],
+                             sizeof c->kind_name[0] - 1);
+                    goto bad;
+                }
+                pname = tok[j];
+                break;
+            case COL_SKIP:
+            case COL_KINDS: break;
             }
         }
+        /* radius 0.5 within round-off is the unit sphere of old files */
+        if (fabs(prad - 0.5) <= 1e-9) prad = 0.5;
+        int kk = 0;
+        while (kk < c->nkind &&
+               !(c->kind_radius[kk] == prad &&
+                 (c->kind_mass[kk] == pmass ||
+                  (isnan(pmass) && isnan(c->kind_mass[kk])))))
+            kk++;
+        if (kk == c->nkind) {
+            if (c->nkind == RGX_KINDS) {
+                snprintf(err, errlen, "line %zu: more than %d kinds of particle "
+                         "(radius and mass): roughgas takes at most %d species",
+                         ln + 1, RGX_KINDS, RGX_KINDS);
+                goto bad;
+            }
+            c->kind_radius[kk] = prad;
+            c->kind_mass[kk] = pmass;
+            snprintf(c->kind_name[kk], sizeof c->kind_name[kk], "%s", pname);
+            c->nkind++;
+        }
+        c->kind[i] = kk;
     }
     for (size_t ln = n + 2; ln < nl; ln++)
         if (tokens(line[ln], tok, 0) != 0) {
@@ -366,7 +416,9 @@ void rgx_free(rgx_config *c)
     free(c->r);
     free(c->v);
     free(c->w);
+    free(c->kind);
     c->r = c->v = c->w = NULL;
+    c->kind = NULL;
 }
 
 static double fold_periodic(double x, double L, double tol)

@@ -5,9 +5,11 @@
  * Accepted: line 1 the particle count; line 2 key=value pairs with a cubic
  * Lattice="L 0 0 0 L 0 0 0 L", an optional Origin (default 0 0 0) and
  * Properties naming the columns (pos:R:3 required; velo:R:3, omega:R:3 and
- * radius:R:1 optional, any others skipped); then one line per particle with
- * exactly those columns, every real finite, every radius 0.5 (d = 1); then
- * nothing but blank lines. Anything else is refused with one line naming
+ * radius:R:1, mass:R:1 and species:S:1 optional, any others skipped);
+ * then one line per particle with exactly those columns, every real finite,
+ * every radius and mass > 0; then nothing but blank lines. Particles of
+ * the same radius and mass are of one kind (a species of a mixture, at
+ * most RGX_KINDS), named by the species column of its first particle. Anything else is refused with one line naming
  * the line and the problem. Physics (overlaps, the box) is checked by
  * rgs_create_state, not here.
  */
@@ -19,6 +21,8 @@
 #include "status.h"
 #include "vec.h"
 
+#define RGX_KINDS 8 /* RG_SPECIES_MAX */
+
 typedef struct {
     int N;         /* particles */
     double L;      /* box side from Lattice */
@@ -28,6 +32,13 @@ typedef struct {
     /* from the comment line, NaN when absent */
     double time, shear, shear_offset, e, beta, kappa;
     double mu; /* friction coefficient; NaN (absent): constant beta */
+    /* kinds of particle: one, radius 0.5 and mass 1 (or no such columns),
+     * is the monodisperse gas of old */
+    int nkind;     /* 1 .. RGX_KINDS, in the order they first appear */
+    int *kind;     /* [N] kind of each particle */
+    char kind_name[RGX_KINDS][32]; /* the species column ("S" without) */
+    double kind_radius[RGX_KINDS];  /* radius column (0.5 without) */
+    double kind_mass[RGX_KINDS];    /* mass column (NaN without) */
 } rgx_config;
 
 /* Parse len bytes of text (no terminating NUL needed). RG_OK (c then owns

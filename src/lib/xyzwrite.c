@@ -22,19 +22,32 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
     rg_status st = rgd_open(&a, dir, name, err, len);
     if (st != RG_OK) return st;
     double L = x->L;
+    int with_mass = 0;
+    for (int k = 0; k < x->nspecies; k++) with_mass |= x->mass[k] != 1.0;
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,
             "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
             "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
-            "radius:R:1 pbc=\"T T T\" Time=%.17g shear=%.17g "
+            "radius:R:1%s pbc=\"T T T\" Time=%.17g shear=%.17g "
             "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g ",
-            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L, x->time, x->shear,
-            x->shear_offset, x->e, x->beta, x->kappa);
+            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L,
+            with_mass ? ":mass:R:1" : "", x->time, x->shear, x->shear_offset,
+            x->e, x->beta, x->kappa);
     /* constant beta (mu = inf) has no mu key: the files of before */
     if (isfinite(x->mu)) fprintf(a.f, "mu=%.17g ", x->mu);
     fprintf(a.f, "N=%d\n", x->N);
     const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
-    for (int i = 0; i < x->N; i++)
+    for (int i = 0; x->nspecies > 0 && i < x->N; i++) {
+        int k = x->species[i];
+        fprintf(a.f,
+                "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
+                "%.17g",
+                x->name[k], r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z,
+                w[i].x, w[i].y, w[i].z, 0.5 * x->diameter[k]);
+        if (with_mass) fprintf(a.f, " %.17g", x->mass[k]);
+        fputc('\n', a.f);
+    }
+    for (int i = 0; x->nspecies == 0 && i < x->N; i++)
         fprintf(a.f,
                 "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
                 r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,

@@ -13,6 +13,8 @@
 #include "status.h"
 #include "vec.h"
 
+#define RGXW_SPECIES_MAX 8 /* RG_SPECIES_MAX */
+
 /* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
 typedef struct {
     int N;
@@ -20,6 +22,13 @@ typedef struct {
     const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
     double mu; /* friction coefficient, written (mu=) only when finite */
+    /* a mixture (nspecies > 0): each particle's species name in the species
+     * column (OVITO colours by it), its radius, and a mass column when a
+     * mass is not 1; nspecies 0: species "S", radius 0.5, no mass column */
+    int nspecies;
+    const int *species;                  /* [N] species of each particle */
+    const char *name[RGXW_SPECIES_MAX];  /* each species' name */
+    double diameter[RGXW_SPECIES_MAX], mass[RGXW_SPECIES_MAX];
 } rgxw_frame;
 rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                                char *err, size_t len);
