@@ -849,7 +849,14 @@ void cli_run_help(FILE *f)
             "box. Collisions per particle count each collision\nfor both "
             "partners (2 x binary collisions / N). Options given as flags "
             "override\nthose of CONFIG.ini (keys as the flag names, in no "
-            "section or in [run]).\n\noptions:\n");
+            "section or in [run]).\n\n"
+            "Mixtures: CONFIG.ini sections [species NAME] (keys fraction or "
+            "count, diameter,\nmass, kappa; in the order given; the first "
+            "species' diameter is 1, the length\nunit; mass defaults to "
+            "diameter^3, kappa to --kappa) and [pair A B] (keys e,\nbeta, mu; "
+            "else the flags'); or --species for one-off runs. --phi is then "
+            "the\ntotal volume fraction; summary.json has species and pairs "
+            "objects\n(docs/mixtures.md).\n\noptions:\n");
     for (size_t k = 0; k < NSPEC; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);

@@ -468,10 +468,16 @@ int cmd_check(int argc, char **argv)
         double od = 0;
         /* a mixture's diameters: the run's species of each id */
         double *diam = NULL;
-        if (run && rgs_mixture(rgrun_sim(run)) && x.N == c->p.N) {
+        int mixed = run ? rgs_mixture(rgrun_sim(run)) != NULL
+                        : x.nkind > 1 || x.kind_radius[0] != 0.5;
+        if (run && mixed && x.N == c->p.N) {
             diam = malloc((size_t)x.N * sizeof *diam);
             for (int i = 0; diam && i < x.N; i++)
                 diam[i] = rgs_diameter(rgrun_sim(run), i);
+        } else if (!run && mixed) { /* no checkpoint: the file's radii */
+            diam = malloc((size_t)x.N * sizeof *diam);
+            for (int i = 0; diam && i < x.N; i++)
+                diam[i] = 2.0 * x.kind_radius[x.kind[i]];
         }
         long nov = overlaps(x.N, x.r, diam, L, delta, &oi, &oj, &od);
         free(diam);
@@ -483,7 +489,7 @@ int cmd_check(int argc, char **argv)
         else
             result(1, "no overlaps", "no two spheres closer than %s - 1e-8 "
                    "(shear offset %.6g)",
-                   run && rgs_mixture(rgrun_sim(run)) ? "(d_i + d_j) / 2" : "1",
+                   mixed ? "(d_i + d_j) / 2" : "1",
                    delta);
         if (run) {
             /* the engine's own validation, at the file's shear offset */

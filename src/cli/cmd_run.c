@@ -497,7 +497,10 @@ static int write_results(const session *ss, const rgck_meta *m)
         printf("  friction       mu %g (beta0 %g): %.4g of the collisions "
                "slid\n",
                p->mu, p->beta, res.sliding_fraction);
-    } else
+    } else if (rgrun_config(run)->nspecies > 0) /* no closed form either */
+        printf("  theta/T        %.5g +- %.2g\n", res.theta_over_T.mean,
+               res.theta_over_T.err);
+    else
         printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
                res.theta_over_T.mean, res.theta_over_T.err,
                rgc_theta_over_T_theory(p->kappa, p->beta));
@@ -515,6 +518,24 @@ static int write_results(const session *ss, const rgck_meta *m)
            res.Tyy.mean, res.Tzz.mean, res.Txy.mean);
     printf("  P_xx P_yy P_zz %.5g %.5g %.5g   P_xy %.5g\n", res.P[0][0],
            res.P[1][1], res.P[2][2], 0.5 * (res.P[0][1] + res.P[1][0]));
+    const rg_run_config *rc = rgrun_config(run);
+    for (int a = 0; a < res.nspecies; a++) { /* a mixture's species */
+        const rg_species_result *q = &res.species[a];
+        printf("  species %-6s d %g m %g: T %.5g +- %.2g (T/T_%s %.4g +- %.2g)"
+               "  theta %.5g +- %.2g  Lambda %.4g  P %.5g\n",
+               rc->species_name[a], rc->mix.sp[a].diameter,
+               rc->mix.sp[a].mass, q->T.mean, q->T.err, rc->species_name[0],
+               q->T_ratio.mean, q->T_ratio.err, q->theta.mean, q->theta.err,
+               q->Lambda.mean, q->Pmean);
+    }
+    if (res.nspecies > 0) {
+        printf("  collisions of each pair (measured):");
+        for (int a = 0; a < res.nspecies; a++)
+            for (int b = a; b < res.nspecies; b++)
+                printf(" %s-%s %" PRIu64, rc->species_name[a],
+                       rc->species_name[b], res.pair_collisions[a][b]);
+        printf("\n");
+    }
     printf("  collision rate %.5g per particle per unit time\n",
            res.collision_rate);
     printf("  collisions     %" PRIu64 " (%" PRIu64 " events), %.3g s CPU, "
