@@ -561,7 +561,9 @@ static void t_xyz_refusals(void)
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3\n0 0 0\n2 0 0\n9 9 9\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10 Properties=pos:R:3\n0 0 0\n2 0 0\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3:pos:R:3\n0 0 0 0 0 0\n2 0 0 2 0 0\n",
-        "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3:radius:R:1\n0 0 0 0.5\n2 0 0 1\n",
+        /* radius and mass > 0 (another radius: another species) */
+        "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3:radius:R:1\n0 0 0 0.5\n2 0 0 -1\n",
+        "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3:mass:R:1\n0 0 0 0\n2 0 0 1\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\" N=3 Properties=pos:R:3\n0 0 0\n2 0 0\n",
         "1\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3\n0 0 0\n",
         "2\nLattice=\"-10 0 0 0 -10 0 0 0 -10\" Properties=pos:R:3\n0 0 0\n2 0 0\n",
@@ -581,6 +583,17 @@ static void t_xyz_refusals(void)
     CHECK(rgx_parse(good, strlen(good), &x, err, sizeof err) == 0, "%s", err);
     CHECK(x.N == 2 && x.r && x.r[0].x == 0.0 && x.r[1].x == 2.0 && !x.v && !x.w,
           "parsed wrongly");
+    CHECK(x.nkind == 1 && x.kind_radius[0] == 0.5 && isnan(x.kind_mass[0]),
+          "one kind of unit spheres, %d kinds", x.nkind);
+    rgx_free(&x);
+    /* a mixture: kinds by radius and mass, named by the species column */
+    const char *mix = "3\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3:radius:R:1:mass:R:1\nbig 5 5 5 1 8\nsmall 7 5 5 0.5 1\nbig 2 5 5 1 8\n";
+    CHECK(rgx_parse(mix, strlen(mix), &x, err, sizeof err) == 0, "%s", err);
+    CHECK(x.nkind == 2 && strcmp(x.kind_name[0], "big") == 0 &&
+              x.kind_radius[0] == 1.0 && x.kind_mass[0] == 8.0 &&
+              strcmp(x.kind_name[1], "small") == 0 && x.kind[0] == 0 &&
+              x.kind[1] == 1 && x.kind[2] == 0,
+          "the kinds of a mixture: %d", x.nkind);
     rgx_free(&x);
 }
 
