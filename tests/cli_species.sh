@@ -159,6 +159,21 @@ why=
 report "--from with species columns refuses --species" "$why"
 
 # ------------------------------------------------------------------
+# a species' parameter as a sweep axis: '/' between species in a list
+
+rg sweep --N 400 --phi 0.2 --warmup 2 --collisions 4 --quiet --out "$T/sw" \
+    --species small:0.5:1:1/big:0.5:2:2,small:0.5:1:1/big:0.5:2:8
+why=
+[ "$rc" -eq 0 ] || why="sweep: exit status $rc: $(errtext); "
+"$BIN" collect "$T/sw" >"$T/sw.tsv" 2>"$T/err" || why="${why}collect failed: $(errtext); "
+masses=$(python3 -c 'import csv,sys
+r = list(csv.reader(open(sys.argv[1]), delimiter="\t"))
+k = r[0].index("species.big.mass")
+print(" ".join(sorted(x[k] for x in r[1:])))' "$T/sw.tsv" 2>/dev/null)
+[ "$masses" = "2 8" ] || why="${why}collect's species.big.mass column: '$masses'; "
+report "a sweep over the mass ratio (--species list with '/'), collected" "$why"
+
+# ------------------------------------------------------------------
 # SIGTERM and --resume: the same bits as an uninterrupted run
 
 P="--N 1000 --phi 0.2 --warmup 50 --collisions 800 --species small:0.6:1:1,big:0.4:2:8 --beta 0.3 --quiet"

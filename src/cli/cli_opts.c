@@ -91,7 +91,8 @@ static const cli_spec specs[] = {
      NULL},
     {"species", CLI_STRING, OFF(species), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "a mixture: NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]] per species, "
-     "comma-separated, e.g. small:0.5:1:1,big:0.5:2:8 (diameter 1, mass "
+     "separated by ',' or '/' (in sweep lists), e.g. small:0.5:1:1,big:0.5:2:8 "
+     "(diameter 1, mass "
      "diameter^3, kappa --kappa when left out; the first species' diameter "
      "is the length unit: 1; --phi is the total volume fraction); replaces "
      "the config file's [species NAME] sections, whose [pair A B] sections "
@@ -477,7 +478,8 @@ static rg_status species_flag(const char *text, cli_species *list, int *n,
     *n = 0;
     const char *p = text;
     for (;;) {
-        const char *end = strchr(p, ',');
+        /* ',' or '/' between species ('/' inside a sweep's comma list) */
+        const char *end = strpbrk(p, ",/");
         size_t l = end ? (size_t)(end - p) : strlen(p);
         char item[256];
         if (l == 0 || l >= sizeof item) {
