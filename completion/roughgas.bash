@@ -5,7 +5,7 @@
 
 _roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
-    --snapshot-every --tc --collapse-factor --from --out --force --resume
+    --snapshot-every --tc --collapse-factor --species --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
 
 _roughgas()
@@ -44,7 +44,7 @@ _roughgas()
         ;;
     --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
-        --snapshot-every | --tc | --collapse-factor | --checkpoint-every | \
+        --snapshot-every | --tc | --collapse-factor | --checkpoint-every | --species | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | \
         --cells)
         return 0

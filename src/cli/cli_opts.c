@@ -31,7 +31,9 @@ static const cli_spec specs[] = {
     {"N", CLI_INT, OFF(c.p.N), CLI_PHYSICS, 1, 8000, 2, 1e8, 0, NULL,
      "number of spheres", NULL},
     {"phi", CLI_DOUBLE, OFF(c.p.phi), CLI_PHYSICS, 1, 0.01, 0, 0.74,
-     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL, "volume fraction N (pi/6) d^3 / L^3",
+     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL,
+     "volume fraction N (pi/6) d^3 / L^3 (a mixture: the total, sum "
+     "N_s (pi/6) d_s^3 / L^3)",
      NULL},
     {"e", CLI_DOUBLE, OFF(c.p.e), CLI_PHYSICS, 1, 0.9, 0, 1, 0, NULL,
      "normal restitution coefficient", NULL},
