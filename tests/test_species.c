@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "harness.h"
+#include "json.h"
 #include "run.h"
 #include "sim.h"
 
@@ -243,6 +244,32 @@ static void t_checkpoint(void)
     rgrun_destroy(r);
 }
 
+/* summary.json's species and pairs objects read flattened, dotted keys */
+static void t_json_nested(void)
+{
+    const char *t = "{\"N\": 3, \"species\": {\"big\": {\"T\": 2.5, "
+                    "\"name\": \"x\"}, \"e\": {}}, \"pairs\": {\"a-b\": "
+                    "{\"collisions\": 7}}, \"z\": null}";
+    jv_object o;
+    char err[200];
+    CHECK(jv_parse(t, strlen(t), &o, err, sizeof err) == RG_OK, "%s", err);
+    const jv_pair *p = jv_get(&o, "species.big.T");
+    CHECK(p && p->kind == JV_NUMBER && strcmp(p->text, "2.5") == 0,
+          "species.big.T");
+    p = jv_get(&o, "pairs.a-b.collisions");
+    CHECK(p && strcmp(p->text, "7") == 0, "pairs.a-b.collisions");
+    CHECK(o.n == 5 && jv_get(&o, "z") && !jv_get(&o, "species"),
+          "%zu keys", o.n);
+    jv_free(&o);
+    const char *bad[] = {"{\"a\": [1]}", "{\"a\": {\"b\": 1}, \"a.b\": 2}",
+                         "{\"a\": {\"b\": {\"c\": {\"d\": {\"e\": {\"f\": 1}}}}}}",
+                         "{\"a\": {\"b\": 1}"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++)
+        CHECK(jv_parse(bad[k], strlen(bad[k]), &o, err, sizeof err) != RG_OK &&
+                  o.n == 0,
+              "accepted: %s", bad[k]);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -250,6 +277,7 @@ int main(int argc, char **argv)
         {"equipartition_run", t_equipartition_run},
         {"sums", t_sums},
         {"checkpoint", t_checkpoint},
+        {"json_nested", t_json_nested},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
