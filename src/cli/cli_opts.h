@@ -47,8 +47,32 @@ typedef struct {
 #define CLI_MAX_OPTS 32
 #define CLI_MAX_STRING 4096
 
+/* A species as the config file or --species states it (cli_species_*
+ * make the run configuration's table of them). */
+typedef struct {
+    char name[RGRUN_NAME_MAX];
+    int count;       /* particles; 0: from the fraction */
+    double fraction; /* number fraction; NAN: not given */
+    double diameter; /* NAN: not given (1) */
+    double mass;     /* NAN: not given (diameter^3) */
+    double kappa;    /* NAN: not given (--kappa) */
+} cli_species;
+
+/* A [pair A B] section: NAN where the global flag applies. */
+typedef struct {
+    char a[RGRUN_NAME_MAX], b[RGRUN_NAME_MAX];
+    double e, beta, mu;
+} cli_pair;
+
+#define CLI_MAX_PAIRS (RG_SPECIES_MAX * (RG_SPECIES_MAX + 1) / 2)
+
 typedef struct {
     rg_run_config c;
+    const char *species; /* --species text, NULL: the file's sections */
+    int nfile_species;   /* [species NAME] sections read, in order */
+    cli_species file_species[RG_SPECIES_MAX];
+    int npairs;          /* [pair A B] sections read */
+    cli_pair pairs[CLI_MAX_PAIRS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
     const char *resume; /* run directory to resume, NULL: a new run */
@@ -82,6 +106,14 @@ rg_status cli_opts_parse_point(int argc, char **argv, cli_run_opts *o,
 /* Apply the text of a config file named name to o (no range check). */
 rg_status cli_run_ini(const char *text, const char *name, cli_run_opts *o,
                       char *err, size_t len);
+
+/* The run configuration's species table (o->c.nspecies, mix, names) from
+ * n species (n 0: one species, as without) and o's [pair] sections, the
+ * rest of each pair's law from o->c.p's e, beta, mu and each species' kappa
+ * from its kappa; the parsers call it, --from again with the file's kinds.
+ * RG_ERR_PARAM with a message for a table that does not add up. */
+rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
+                            char *err, size_t len);
 
 /* The table's range of every option: RG_OK, or RG_ERR_PARAM naming the
  * first option out of range. */

@@ -20,6 +20,7 @@
 
 void rgrun_config_default(rg_run_config *c)
 {
+    memset(c, 0, sizeof *c); /* no species table, every byte defined */
     rgs_params_default(&c->p);
     c->warmup = 200;
     c->collisions = 1000;
@@ -31,11 +32,72 @@ void rgrun_config_default(rg_run_config *c)
     c->snapshot_every = 0;
 }
 
-rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
+void rgrun_config_own(rg_run_config *c)
 {
-    rg_status st = rgs_params_check(&c->p, err, len);
+    if (c->nspecies == 0 && c->p.mix && c->p.mix != &c->mix) {
+        /* a table set on p alone: the configuration's own copy of it */
+        c->mix = *c->p.mix;
+        c->nspecies = c->mix.n;
+        for (int a = 0; a < c->nspecies && a < RG_SPECIES_MAX; a++)
+            snprintf(c->species_name[a], sizeof c->species_name[a], "s%d", a);
+    }
+    c->p.mix = c->nspecies > 0 ? &c->mix : NULL;
+}
+
+/* The species' names: unique, non-empty, of the characters XYZ columns and
+ * JSON keys take as they are. */
+static rg_status names_check(const rg_run_config *c, char *err, size_t len)
+{
+    for (int a = 0; a < c->nspecies; a++) {
+        const char *nm = c->species_name[a];
+        size_t n = strnlen(nm, RGRUN_NAME_MAX);
+        if (n == 0 || n == RGRUN_NAME_MAX) {
+            snprintf(err, len, "species %d: a name of 1 to %d characters", a,
+                     RGRUN_NAME_MAX - 1);
+            return RG_ERR_PARAM;
+        }
+        for (size_t k = 0; k < n; k++) {
+            char ch = nm[k];
+            if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                  (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' ||
+                  ch == '.')) {
+                snprintf(err, len,
+                         "species name '%s': letters, digits, '_', '-' and "
+                         "'.' only",
+                         nm);
+                return RG_ERR_PARAM;
+            }
+        }
+        for (int b = 0; b < a; b++)
+            if (strcmp(nm, c->species_name[b]) == 0) {
+                snprintf(err, len, "species '%s' is named twice", nm);
+                return RG_ERR_PARAM;
+            }
+    }
+    return RG_OK;
+}
+
+rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
+{
+    rg_run_config own = *c0; /* its table bound to itself */
+    rgrun_config_own(&own);
+    const rg_run_config *c = &own;
+    if (c->nspecies < 0 || c->nspecies > RG_SPECIES_MAX ||
+        (c->nspecies > 0 && c->mix.n != c->nspecies)) {
+        snprintf(err, len, "species: %d (need 0 .. %d, the table's count)",
+                 c->nspecies, RG_SPECIES_MAX);
+        return RG_ERR_PARAM;
+    }
+    if (c->nspecies > 0 && c->mix.species_of) {
+        snprintf(err, len, "a run takes its particles in species order "
+                           "(species_of must be NULL)");
+        return RG_ERR_PARAM;
+    }
+    rg_status st = names_check(c, err, len);
     if (st != RG_OK) return st;
-    double L = rgs_box_side(c->p.N, c->p.phi);
+    st = rgs_params_check(&c->p, err, len);
+    if (st != RG_OK) return st;
+    double L = rgs_box_side_params(&c->p);
     if (!(L <= RGRUN_MAX_BOX)) {
         snprintf(err, len,
                  "phi = %g gives a box side of %.3g d for N = %d: need L <= "
@@ -89,7 +151,7 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
     }
     if (c->p.cell > 0.0) {
         /* the engine keeps a list head per cell: bound them by N */
-        double nc = floor(rgs_box_side(c->p.N, c->p.phi) / c->p.cell);
+        double nc = floor(L / c->p.cell);
         if (nc > 1023) nc = 1023;
         double most = 64.0 * c->p.N + 1e6;
         if (nc * nc * nc > most) {
@@ -97,7 +159,7 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len)
                      "cell = %g gives %.3g cells for N = %d: need at most 64 "
                      "per particle + 1e6, i.e. cell >= %.4g (or 0, automatic)",
                      c->p.cell, nc * nc * nc, c->p.N,
-                     rgs_box_side(c->p.N, c->p.phi) / cbrt(most));
+                     L / cbrt(most));
             return RG_ERR_PARAM;
         }
     }
@@ -137,13 +199,55 @@ void rgrun_destroy(rg_run *r)
     free(r->prof_sum);
     free(r->prof_count);
     free(r->snap_keep);
+    free(r->spec);
+    free(r->mass);
+    free(r->inertia);
+    free(r->sp_obs);
     free(r);
+}
+
+/* Some pair of species dissipates: e < 1 or |beta| < 1 (the test of one
+ * species, pair by pair). */
+static int some_pair_inelastic(const rg_run *r)
+{
+    const rg_params *p = &r->c.p;
+    if (r->c.nspecies == 0) return p->e < 1.0 || fabs(p->beta) < 1.0;
+    for (int a = 0; a < r->c.nspecies; a++)
+        for (int b = a; b < r->c.nspecies; b++) {
+            const rg_contact *ct = &r->c.mix.pair[a][b];
+            if (ct->e < 1.0 || fabs(ct->beta) < 1.0) return 1;
+        }
+    return 0;
 }
 
 static int free_cooling(const rg_run *r)
 {
-    const rg_params *p = &r->c.p;
-    return p->shear == 0.0 && (p->e < 1.0 || fabs(p->beta) < 1.0);
+    return r->c.p.shear == 0.0 && some_pair_inelastic(r);
+}
+
+rg_status rgrun_impl_room(rg_run *r, size_t n)
+{
+    if (n <= r->alloc) return RG_OK;
+    rg_sample *s = realloc(r->samples, n * sizeof *s);
+    if (!s) return RG_ERR_NOMEM;
+    r->samples = s;
+    if (r->ns > 0) {
+        rg_obs *o = realloc(r->sp_obs, n * (size_t)r->ns * sizeof *o);
+        if (!o) return RG_ERR_NOMEM; /* alloc unchanged: samples is larger */
+        r->sp_obs = o;
+    }
+    r->alloc = n;
+    return RG_OK;
+}
+
+void rgrun_impl_species(rg_run *r)
+{
+    if (r->ns == 0) return;
+    for (int i = 0; i < r->N; i++) {
+        r->spec[i] = rgs_species(r->sim, i);
+        r->mass[i] = rgs_mass(r->sim, i);
+        r->inertia[i] = rgs_inertia(r->sim, i);
+    }
 }
 
 /* Stop the run with a message; returns RG_ERR_STATE. */
@@ -166,15 +270,12 @@ static rg_status sample_room(rg_run *r)
     if (r->nsample < r->alloc) return RG_OK;
     size_t n = r->alloc * 2 < r->cap ? r->alloc * 2 : r->cap;
     if (n <= r->nsample) n = r->nsample + 1;
-    rg_sample *s = realloc(r->samples, n * sizeof *s);
-    if (!s) {
+    if (rgrun_impl_room(r, n) != RG_OK) {
         snprintf(r->error, sizeof r->error,
                  "out of memory for %zu samples", n);
         r->failed = 1;
         return RG_ERR_NOMEM;
     }
-    r->samples = s;
-    r->alloc = n;
     return RG_OK;
 }
 
@@ -225,8 +326,28 @@ static rg_status take_sample(rg_run *r)
     }
     smp->ncoll = r->coll_int;
     r->coll_int = 0.0;
-    rgo_measure(r->N, r->r, r->v, r->w, r->c.p.shear, r->c.p.kappa, &smp->o);
     double s2 = 1.0 / (r->scale * r->scale), s1 = 1.0 / r->scale;
+    if (r->ns == 0) {
+        rgo_measure(r->N, r->r, r->v, r->w, r->c.p.shear, r->c.p.kappa,
+                    &smp->o);
+    } else {
+        rgo_measure_mix(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
+                        r->inertia, &smp->o);
+        rg_obs *so = &r->sp_obs[(r->nsample - 1) * (size_t)r->ns];
+        rgo_measure_species(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
+                            r->inertia, r->spec, r->ns, smp->o.mean_spin, so);
+        for (int a = 0; a < r->ns; a++) {
+            so[a].T *= s2;
+            so[a].Txx *= s2;
+            so[a].Tyy *= s2;
+            so[a].Tzz *= s2;
+            so[a].Txy *= s2;
+            so[a].theta *= s2;
+            so[a].energy *= s2;
+            so[a].mean_spin = rgv_scale(so[a].mean_spin, s1);
+            so[a].mean_C = rgv_scale(so[a].mean_C, s1);
+        }
+    }
     rg_obs *o = &smp->o;
     o->T *= s2;
     o->Txx *= s2;
@@ -295,10 +416,23 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
         return RG_ERR_NOMEM;
     }
     r->c = *c;
+    rgrun_config_own(&r->c); /* the run's own table from here on */
     r->N = c->p.N;
     size_t n = (size_t)r->N;
     r->cap = (size_t)((c->warmup + c->collisions) / c->sample_every) + 4;
     r->alloc = r->cap < 4096 ? r->cap : 4096;
+    r->ns = r->c.nspecies;
+    if (r->ns > 0) {
+        r->spec = malloc(n * sizeof *r->spec);
+        r->mass = malloc(n * sizeof *r->mass);
+        r->inertia = malloc(n * sizeof *r->inertia);
+        r->sp_obs = malloc(r->alloc * (size_t)r->ns * sizeof *r->sp_obs);
+        if (!r->spec || !r->mass || !r->inertia || !r->sp_obs) {
+            rgrun_destroy(r);
+            snprintf(err, len, "out of memory for N = %d", c->p.N);
+            return RG_ERR_NOMEM;
+        }
+    }
     r->r = malloc(n * sizeof *r->r);
     r->v = malloc(n * sizeof *r->v);
     r->w = malloc(n * sizeof *r->w);
@@ -317,7 +451,7 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
     r->cw_size = r->N / 2 > 64 ? (uint64_t)(r->N / 2) : 64;
     r->ew_size = 16 * (uint64_t)r->N + 4096;
     /* 1000 mean free paths' worth of cell crossings per particle */
-    double L = rgs_box_side(c->p.N, c->p.phi);
+    double L = rgs_box_side_params(&r->c.p);
     double lambda = L * L * L / (sqrt(2.0) * M_PI * c->p.N);
     double wcell = c->p.cell >= 1.0 ? c->p.cell : 1.0;
     double lim = 1000.0 * c->p.N * (lambda / wcell + 1.0) + 1e6;
@@ -374,7 +508,7 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rgco_config cc;
     rgrun_cells_config(r->N, &cc);
     size_t expected = measured_expected(r);
-    double L = rgs_box_side(r->c.p.N, r->c.p.phi);
+    double L = rgs_box_side_params(&r->c.p);
     if (rgco_create(&cc, r->N, L, r->c.p.shear, r->c.p.kappa, expected,
                     &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
@@ -385,6 +519,7 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
 static rg_status run_start(rg_run *r, char *err, size_t len)
 {
     if (rgrun_impl_cells(r, err, len) != RG_OK) return RG_ERR_NOMEM;
+    rgrun_impl_species(r);
     double L = rgs_L(r->sim);
     r->V = L * L * L;
     r->measuring = r->coll_warm == 0;
@@ -409,7 +544,7 @@ rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
     rg_run *r = NULL;
     rg_status st = rgrun_impl_alloc(c, &r, err, len);
     if (st != RG_OK) return st;
-    st = rgs_create(&c->p, &r->sim, err, len);
+    st = rgs_create(&r->c.p, &r->sim, err, len);
     if (st == RG_OK) st = run_start(r, err, len);
     if (st != RG_OK) {
         rgrun_destroy(r);
@@ -457,7 +592,8 @@ rg_status rgrun_create_state_at(const rg_run_config *c, double delta0,
     memcpy(r->init + n, vel, n * sizeof *vel);
     memcpy(r->init + 2 * n, spin, n * sizeof *spin);
     r->init_offset = delta0;
-    st = rgs_create_state_at(&c->p, delta0, pos, vel, spin, &r->sim, err, len);
+    st = rgs_create_state_at(&r->c.p, delta0, pos, vel, spin, &r->sim, err,
+                             len);
     if (st == RG_OK) st = run_start(r, err, len);
     if (st != RG_OK) {
         rgrun_destroy(r);
@@ -483,6 +619,16 @@ static void add_collision(rg_run *r, const rg_event *ev)
     r->dissipated_t -= ev->dE_t * s1 * s1;
     r->coll_measured++;
     r->slide_measured += (uint64_t)ev->slid;
+    if (r->ns > 0) {
+        int a = r->spec[ev->i], b = r->spec[ev->j];
+        for (int x = 0; x < 3; x++)
+            for (int y = 0; y < 3; y++) {
+                double h = 0.5 * rij[x] * J[y];
+                r->sp_virial[a][x][y] += h;
+                r->sp_virial[b][x][y] += h;
+            }
+        r->pair_coll[a < b ? a : b][a < b ? b : a]++;
+    }
 }
 
 /* The collapse detector at the close of a window of collisions: the clock
@@ -749,7 +895,90 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     f->beta = p->beta;
     f->kappa = p->kappa;
     f->mu = p->mu;
+    rgrun_species_frame(r, f);
     if (number) *number = r->snap_num[k];
+}
+
+void rgrun_species_frame(const rg_run *r, rgxw_frame *f)
+{
+    f->nspecies = r->ns;
+    f->species = r->spec;
+    for (int k = 0; k < r->ns && k < RGXW_SPECIES_MAX; k++) {
+        f->name[k] = r->c.species_name[k];
+        f->diameter[k] = r->c.mix.sp[k].diameter;
+        f->mass[k] = r->c.mix.sp[k].mass;
+    }
+}
+
+/* A mixture's per-species averages (rg_species_result) and pair counts. */
+static rg_status species_result(const rg_run *r, rg_result *res)
+{
+    size_t n = r->nsample, ns = (size_t)r->ns;
+    double *a = calloc(n ? n : 1, sizeof *a), *b = calloc(n ? n : 1, sizeof *b),
+           *t0 = calloc(n ? n : 1, sizeof *t0);
+    if (!a || !b || !t0) {
+        free(a);
+        free(b);
+        free(t0);
+        return RG_ERR_NOMEM;
+    }
+    int count[RG_SPECIES_MAX] = {0};
+    for (int i = 0; i < r->N; i++) count[r->spec[i]]++;
+    double dt = r->t_true - r->t_start;
+    res->nspecies = r->ns;
+    for (size_t sp = 0; sp < ns; sp++) {
+        rg_species_result *q = &res->species[sp];
+        double kin[4] = {0, 0, 0, 0};
+        const size_t off[4] = {offsetof(rg_obs, Txx), offsetof(rg_obs, Tyy),
+                               offsetof(rg_obs, Tzz), offsetof(rg_obs, Txy)};
+        size_t m = 0;
+        for (size_t k = 0; k < n; k++) {
+            if (!r->samples[k].measuring) continue;
+            const rg_obs *o = &r->sp_obs[k * ns + sp];
+            a[m] = o->T;
+            b[m] = o->theta;
+            t0[m] = r->sp_obs[k * ns].T;
+            m++;
+        }
+        q->T = rgst_block_mean(a, m);
+        q->theta = rgst_block_mean(b, m);
+        q->theta_over_T = rgst_block_ratio(b, a, m);
+        q->T_ratio = rgst_block_ratio(a, t0, m);
+        m = 0;
+        for (size_t k = 0; k < n; k++)
+            if (r->samples[k].measuring)
+                a[m++] = r->sp_obs[k * ns + sp].Lambda;
+        q->Lambda = rgst_block_mean(a, m);
+        for (int c4 = 0; c4 < 4; c4++) {
+            m = 0;
+            for (size_t k = 0; k < n; k++)
+                if (r->samples[k].measuring)
+                    a[m++] = *(const double *)((const char *)&r->sp_obs[k * ns + sp] +
+                                               off[c4]);
+            kin[c4] = rgst_block_mean(a, m).mean;
+        }
+        /* n_s m <C C>_s: the species' number density times its T_ab */
+        double nd = count[sp] / r->V;
+        double K[3][3] = {{kin[0], kin[3], 0}, {kin[3], kin[1], 0},
+                          {0, 0, kin[2]}};
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                q->P_kin[i][j] = count[sp] > 0 ? nd * K[i][j] : 0.0;
+                q->P[i][j] = q->P_kin[i][j] +
+                             (dt > 0 ? r->sp_virial[sp][i][j] / (r->V * dt)
+                                     : (double)NAN);
+            }
+        q->Pmean = (q->P[0][0] + q->P[1][1] + q->P[2][2]) / 3.0;
+        q->Pmean_kin = (q->P_kin[0][0] + q->P_kin[1][1] + q->P_kin[2][2]) / 3.0;
+    }
+    for (size_t x = 0; x < ns; x++)
+        for (size_t y = x; y < ns; y++)
+            res->pair_collisions[x][y] = res->pair_collisions[y][x] =
+                r->pair_coll[x][y];
+    free(a);
+    free(b);
+    free(t0);
+    return RG_OK;
 }
 
 rg_status rgrun_result(const rg_run *r, rg_result *res)
@@ -815,6 +1044,11 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
             ? (double)r->slide_measured / (double)r->coll_measured
             : (double)NAN;
 
+    if (r->ns > 0 && species_result(r, res) != RG_OK) {
+        memset(res, 0, sizeof *res);
+        return RG_ERR_NOMEM;
+    }
+
     int nb = r->c.profile_bins;
     double y[nb > 0 ? nb : 1], vx[nb > 0 ? nb : 1];
     rgrun_profile(r, y, vx);
@@ -839,6 +1073,18 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
     int tangential = p->mu > 0.0 && p->beta > -1.0 &&
                      (fabs(p->beta) < 1.0 || friction);
     int dissipative = p->e < 1.0 || tangential;
+    for (int sa = 0; sa < r->c.nspecies; sa++) { /* a mixture: its pairs */
+        if (sa == 0) friction = tangential = dissipative = 0;
+        for (int sb = sa; sb < r->c.nspecies; sb++) {
+            const rg_contact *ct = &r->c.mix.pair[sa][sb];
+            int fr = ct->mu < HUGE_VAL;
+            int tg = ct->mu > 0.0 && ct->beta > -1.0 &&
+                     (fabs(ct->beta) < 1.0 || fr);
+            friction |= fr;
+            tangential |= tg;
+            dissipative |= ct->e < 1.0 || tg;
+        }
+    }
     /* theta/T in the two halves of the measurement, as means of each
      * sample's ratio (free cooling spans decades of T) */
     res->theta_over_T_drift = NAN;

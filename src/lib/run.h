@@ -44,6 +44,11 @@
  * factor 1000, no snapshots. */
 void rgrun_config_default(rg_run_config *c);
 rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
+/* Bind c's species table to c itself (see rg_run_config): afterwards
+ * p.mix is &c->mix with nspecies > 0, or NULL; a table set on p.mix alone
+ * is first copied into c (species named s0, s1, ...). A copied
+ * configuration is to be bound again before its p is used. */
+void rgrun_config_own(rg_run_config *c);
 
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len);
@@ -136,6 +141,10 @@ void rgrun_cells_config(int N, rgco_config *cc);
  * the run and are valid until the next rgrun_advance, and its number. A
  * resumed run hands back the snapshots after its checkpoint again, the same
  * configurations. */
+/* A mixture's species in a frame of the run (rgxw_frame's nspecies,
+ * species, name, diameter, mass; arrays the run's, valid while it lives);
+ * one species: nspecies 0. */
+void rgrun_species_frame(const rg_run *r, rgxw_frame *f);
 size_t rgrun_snapshots_due(const rg_run *r);
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
 
