@@ -113,22 +113,33 @@ int cli_fig_draw(const char *out, const rgp_cfg *c,
     for (int i = 0; i < c->nbeta; i++)
         snprintf(blist + strlen(blist), sizeof blist - strlen(blist), "%s%s",
                  i ? " " : "", c->beta[i]);
+    /* the friction study's scripts also take the mu values */
+    char mulist[400] = "";
+    if (rgp_is_friction(c)) {
+        snprintf(mulist, sizeof mulist, "; mulist='");
+        for (int i = 0; i < c->nmu; i++)
+            snprintf(mulist + strlen(mulist), sizeof mulist - strlen(mulist),
+                     "%s%s", i ? " " : "", c->mu[i]);
+        snprintf(mulist + strlen(mulist), sizeof mulist - strlen(mulist), "'");
+    }
+    size_t nfig;
+    const rgp_figure *fig = rgp_figures(c, &nfig);
     static const char *const FMT[] = {"png", "svg"};
     int failed = 0;
-    for (size_t f = 0; f < (size_t)RGP_NFIG; f++) {
+    for (size_t f = 0; f < nfig; f++) {
         for (int k = 0; k < 2; k++) {
             char script[4300], vars[16384], tmp[4400], fin[4400];
-            snprintf(script, sizeof script, "%s/%s.gp", plots, RGP_FIGURES[f].name);
-            snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, RGP_FIGURES[f].name);
+            snprintf(script, sizeof script, "%s/%s.gp", plots, fig[f].name);
+            snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, fig[f].name);
             snprintf(vars, sizeof vars,
                      "plots='%s'; runs='%s/runs'; table='%s/table.tsv'; "
                      "outbase='%s'; fmt='%s'; N=%ld; Nlo=%ld; Nhi=%ld; "
-                     "kappa=%.17g; elist='%s'; blist='%s'",
+                     "kappa=%.17g; elist='%s'; blist='%s'%s",
                      plots, out, out, tmp, FMT[k], c->N, c->Nlo, c->Nhi,
-                     c->kappa, elist, blist);
+                     c->kappa, elist, blist, mulist);
             char made[4500];
             snprintf(made, sizeof made, "%s.%s", tmp, FMT[k]);
-            snprintf(fin, sizeof fin, "%s/%s.%s", figdir, RGP_FIGURES[f].name, FMT[k]);
+            snprintf(fin, sizeof fin, "%s/%s.%s", figdir, fig[f].name, FMT[k]);
             if (gnuplot_one(script, vars, log) != 0 ||
                 rename(made, fin) != 0) {
                 unlink(made);
@@ -139,8 +150,8 @@ int cli_fig_draw(const char *out, const rgp_cfg *c,
         }
     }
     if (!failed && !quiet)
-        fprintf(stderr, "roughgas paper: %d figures in %s (PNG and SVG)\n",
-                RGP_NFIG, figdir);
+        fprintf(stderr, "roughgas paper: %zu figures in %s (PNG and SVG)\n",
+                nfig, figdir);
     if (!failed) unlink(log);
     return failed ? -1 : 0;
 }

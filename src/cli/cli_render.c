@@ -17,6 +17,7 @@
 #include "collide.h"
 #include "durable.h"
 #include "paperdata.h"
+#include "study.h"
 #include "version.h"
 
 /* ---------------------------------------------------------------------- */
@@ -208,13 +209,15 @@ static void points_table(rep *r, const rgpd *d)
 }
 
 
-static void figures(rep *r)
+static void figures(rep *r, const rgp_cfg *c)
 {
+    size_t nfig;
+    const rgp_figure *fig = rgp_figures(c, &nfig);
     rep_h(r, 2, "Figures");
-    for (size_t i = 0; i < RGP_NFIG; i++) {
+    for (size_t i = 0; i < nfig; i++) {
         char src[64];
-        snprintf(src, sizeof src, "figures/%s.png", RGP_FIGURES[i].name);
-        rep_img(r, src, RGP_FIGURES[i].caption);
+        snprintf(src, sizeof src, "figures/%s.png", fig[i].name);
+        rep_img(r, src, fig[i].caption);
     }
 }
 
@@ -318,7 +321,7 @@ static int report_body(rep *r, const rgpd *d)
               "relative to their own cell's mean they sum to zero in each "
               "cell and correlate negatively out to a cell width (corr.tsv "
               "keeps both).");
-    figures(r);
+    figures(r, c);
     rep_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
@@ -334,6 +337,258 @@ static int report_body(rep *r, const rgpd *d)
     rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
              "writes this report again; the gnuplot scripts are in plots/ "
              "(see plots/README.md).",
+          d->out);
+    rep_end_list(r);
+    return 0;
+}
+
+/* ---------------------------------------------------------------------- */
+/* the friction study                                                     */
+
+/* CPU time, collisions, samples and the runs that were not steady, from
+ * the table. */
+typedef struct {
+    double cpu, coll, samples;
+    int n, nsteady;
+    char nonsteady[4096];
+} run_stats;
+
+static void table_stats(const rgpd *d, run_stats *s)
+{
+    memset(s, 0, sizeof *s);
+    s->samples = NAN;
+    int kp = rgtsv_col(&d->t, "point"), kc = rgtsv_col(&d->t, "cpu_seconds"),
+        kn = rgtsv_col(&d->t, "collisions"), ks = rgtsv_col(&d->t, "steady"),
+        km = rgtsv_col(&d->t, "samples"), kst = rgtsv_col(&d->t, "state");
+    for (size_t row = 0; row < d->t.nrow; row++) {
+        char **x = rgtsv_row(&d->t, row);
+        if (kp < 0 || !x[kp]) continue;
+        s->n++;
+        if (kc >= 0 && x[kc]) s->cpu += rgtsv_num(x[kc]);
+        if (kn >= 0 && x[kn]) s->coll += rgtsv_num(x[kn]);
+        if (km >= 0 && x[km] && !isfinite(s->samples))
+            s->samples = rgtsv_num(x[km]);
+        if (ks >= 0 && x[ks] && strcmp(x[ks], "true") == 0) s->nsteady++;
+        else if (strlen(s->nonsteady) < sizeof s->nonsteady - 200)
+            snprintf(s->nonsteady + strlen(s->nonsteady),
+                     sizeof s->nonsteady - strlen(s->nonsteady), "%s%s (%s)",
+                     s->nonsteady[0] ? ", " : "", x[kp],
+                     kst >= 0 && x[kst] ? x[kst] : "?");
+    }
+}
+
+static const char *mu_label(const char *mu)
+{
+    return strcmp(mu, "inf") == 0 ? "∞" : mu;
+}
+
+/* Per observable: at how many (e, beta0) it rises, falls, stays. */
+static void study_summary(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    rep_h(r, 2, "What friction changes");
+    rep_p(r, "Each line counts the %d combinations of e and β0 by how the "
+             "quantity changes from μ = %s to μ = %s (the rule below); the "
+             "table after it has the numbers.",
+          c->ne * c->nbeta, mu_label(c->mu[0]), mu_label(c->mu[c->nmu - 1]));
+    for (size_t k = 0; k < rgst_nobs(); k++) {
+        int up = 0, down = 0, flat = 0, hi = 0, lo = 0, same = 0, few = 0;
+        char ups[512] = "", downs[512] = "";
+        for (int ie = 0; ie < c->ne; ie++)
+            for (int ib = 0; ib < c->nbeta; ib++) {
+                char buf[1024], at[64];
+                rgst_trend t;
+                rgst_sentence(d, k, ie, ib, buf, sizeof buf, &t);
+                snprintf(at, sizeof at, "e %s β0 %s", c->e[ie], c->beta[ib]);
+                if (t.n < 2) few++;
+                else if (!t.has_err) {
+                    if (t.dir > 0) hi++;
+                    else if (t.dir < 0) lo++;
+                    else same++;
+                }
+                else if (t.dir > 0) {
+                    up++;
+                    snprintf(ups + strlen(ups), sizeof ups - strlen(ups),
+                             "%s%s", ups[0] ? ", " : "", at);
+                } else if (t.dir < 0) {
+                    down++;
+                    snprintf(downs + strlen(downs), sizeof downs - strlen(downs),
+                             "%s%s", downs[0] ? ", " : "", at);
+                } else flat++;
+            }
+        const rgst_obs *o = rgst_obs_at(k);
+        char line[2048];
+        if (hi + lo + same > 0 && up + down + flat == 0)
+            snprintf(line, sizeof line,
+                     "%s (no error bars, not judged): higher at μ = %s than "
+                     "at μ = %s at %d, lower at %d, the same at %d",
+                     o->label, mu_label(c->mu[c->nmu - 1]), mu_label(c->mu[0]),
+                     hi, lo, same);
+        else
+            snprintf(line, sizeof line,
+                     "%s: rises with μ at %d%s%s%s, falls at %d%s%s%s, no "
+                     "change beyond the error bars at %d",
+                     o->label, up, up ? " (" : "", ups, up ? ")" : "", down,
+                     down ? " (" : "", downs, down ? ")" : "", flat);
+        if (few || (hi + lo + same > 0 && up + down + flat > 0))
+            snprintf(line + strlen(line), sizeof line - strlen(line),
+                     "; %d without error bars, %d with too few steady points",
+                     hi + lo + same, few);
+        rep_li(r, "%s.", line);
+    }
+}
+
+static void study_trends(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    rep_h(r, 2, "Trends against μ");
+    const char *head[4] = {"quantity", "e", "β0", "from μ = 0 to μ = ∞"};
+    rep_row(r, 1, 4, head);
+    for (size_t k = 0; k < rgst_nobs(); k++)
+        for (int ie = 0; ie < c->ne; ie++)
+            for (int ib = 0; ib < c->nbeta; ib++) {
+                char buf[1024];
+                rgst_sentence(d, k, ie, ib, buf, sizeof buf, NULL);
+                const char *cells[4] = {rgst_obs_at(k)->label, c->e[ie],
+                                        c->beta[ib], buf};
+                rep_row(r, 0, 4, cells);
+            }
+    rep_table_end(r);
+}
+
+static void study_points(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    rep_h(r, 2, "Every point");
+    rep_p(r, "θ/(θ+T), ⟨cos²Ψ⟩ from the cell-wise temperatures and "
+             "velocities as in the 2008 paper; T in units of (γ̇d)²; D_t/D "
+             "the tangential share of the dissipation.");
+    const char *head[12] = {"e", "β0", "μ", "warm-up", "⟨Λ⟩ (cell-wise)",
+                            "θ/(θ+T)", "α_C", "α_Ω", "T", "sliding",
+                            "D_t/D", "steady"};
+    rep_row(r, 1, 12, head);
+    for (int ie = 0; ie < c->ne; ie++)
+        for (int ib = 0; ib < c->nbeta; ib++)
+            for (int im = 0; im < c->nmu; im++) {
+                char p[256], b[8][64];
+                rgp_point_name_mu(c->N, c->e[ie], c->beta[ib], c->mu[im], p,
+                                  sizeof p);
+                rgcl_pm(b[0], 64, rgpd_val_at(d, p, "Lambda_cell"),
+                        rgpd_val_at(d, p, "Lambda_cell_err"));
+                double rr = rgpd_val_at(d, p, "theta_over_T_cell");
+                rgcl_pm(b[1], 64, rgcl_frac(rr),
+                        rgcl_frac_err(rr, rgpd_val_at(d, p, "theta_over_T_cell_err")));
+                rgcl_pm(b[2], 64, rgpd_val_at(d, p, "alpha_C"),
+                        rgpd_val_at(d, p, "alpha_C_err"));
+                rgcl_pm(b[3], 64, rgpd_val_at(d, p, "alpha_Omega"),
+                        rgpd_val_at(d, p, "alpha_Omega_err"));
+                rgcl_pm(b[4], 64, rgpd_val_at(d, p, "T"), rgpd_val_at(d, p, "T_err"));
+                snprintf(b[5], 64, "%.3f", rgpd_val_at(d, p, "sliding_fraction"));
+                double dt = rgpd_val_at(d, p, "dissipation_tangential"),
+                       da = rgpd_val_at(d, p, "dissipation_rate");
+                snprintf(b[6], 64, "%.3f", da > 0 ? dt / da : (double)NAN);
+                int st = rgpd_steady_at(d, p);
+                snprintf(b[7], 64, "%s", st == 1 ? "yes" : st == 0 ? "no" : "n/a");
+                char bw[32];
+                snprintf(bw, sizeof bw, "%g", rgpd_val_at(d, p, "warmup"));
+                const char *cells[12] = {c->e[ie], c->beta[ib], mu_label(c->mu[im]),
+                                         bw, b[0], b[1], b[2], b[3], b[4],
+                                         b[5], b[6], b[7]};
+                rep_row(r, 0, 12, cells);
+            }
+    rep_table_end(r);
+}
+
+static int study_body(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    run_stats s;
+    table_stats(d, &s);
+    time_t now = time(NULL);
+    char date[64];
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
+    rep_h(r, 1, "Friction study: Walton's e, μ, β0 in the sheared gas of "
+                "Gayen & Alam (2008)");
+    rep_p(r, "The observables of Gayen & Alam, Phys. Rev. Lett. 100 (2008) "
+             "measured against the Coulomb friction coefficient μ of "
+             "Walton's model (docs/friction.md): μ = ∞ is the paper's "
+             "constant tangential restitution β = β0, μ = 0 smooth spheres. "
+             "There is no paper to check against, so this report has no "
+             "verdicts: it states the measured trends, computed from the "
+             "values and their error bars. Written by roughgas %s on %s from "
+             "the study directory %s.",
+          RG_VERSION, date, d->out);
+    char phi[32] = "?", shear[32] = "?", elist[128] = "", blist[128] = "",
+         mlist[160] = "", p0[256];
+    rgp_point_dir(c, 0, p0, sizeof p0);
+    double x = rgpd_val_at(d, p0, "phi");
+    if (isfinite(x)) snprintf(phi, sizeof phi, "%g", x);
+    x = rgpd_val_at(d, p0, "shear");
+    if (isfinite(x)) snprintf(shear, sizeof shear, "%g", x);
+    for (int i = 0; i < c->ne; i++)
+        snprintf(elist + strlen(elist), sizeof elist - strlen(elist), "%s%s",
+                 i ? ", " : "", c->e[i]);
+    for (int i = 0; i < c->nbeta; i++)
+        snprintf(blist + strlen(blist), sizeof blist - strlen(blist), "%s%s",
+                 i ? ", " : "", c->beta[i]);
+    for (int i = 0; i < c->nmu; i++)
+        snprintf(mlist + strlen(mlist), sizeof mlist - strlen(mlist), "%s%s",
+                 i ? ", " : "", mu_label(c->mu[i]));
+    rep_h(r, 2, "What was run");
+    rep_li(r, "Mode --%s: %d runs (e in {%s}, β0 in {%s}, μ in {%s}), N = "
+              "%ld, φ = %s, κ = %g, shear rate %s, Lees-Edwards boundaries, "
+              "seed %llu.",
+           c->mode, s.n, elist, blist, mlist, c->N, phi, c->kappa, shear,
+           c->seed);
+    rep_li(r, "Each run: at least %g collisions per particle of warm-up "
+              "(max(%g, 5/ε) up to %g, ε the constant-β dissipation per "
+              "collision at β0), then %g measured, with a sample every "
+              "collision per particle (%g samples).",
+           c->warmup, c->warmup, c->warmup_cap, c->collisions, s.samples);
+    char t1[32], t2[32];
+    cli_format_hms(s.cpu, t1, sizeof t1);
+    cli_format_hms(c->expected_cpu, t2, sizeof t2);
+    rep_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
+              "start: %s).",
+           s.coll, t1, isfinite(c->expected_cpu) ? t2 : "not recorded");
+    rep_li(r, "%d of %d runs reached a steady state.%s%s", s.nsteady, s.n,
+           s.nonsteady[0] ? " Not steady: " : "", s.nonsteady);
+    rep_p(r, "At μ = 0 the spins never change: θ keeps the value of the "
+             "initial state, and θ/(θ+T) there measures that state, not a "
+             "balance of the collisions. At small μ the rotational "
+             "temperature relaxes slowly, so short runs may not be steady "
+             "there; such points are drawn open in the figures and left out "
+             "of the trends (each trend names them).");
+    rep_p(r, "Rule of the trends (no verdicts): the change from the first "
+             "to the last steady point along μ counts when it exceeds %g "
+             "sigma of the two points' errors; a step between neighbouring "
+             "μ goes against it when it does so by more than %g sigma of the "
+             "step. Errors are one standard error from independent blocks of "
+             "each run (cell-wise Λ, temperatures) or from the scatter of "
+             "the tail fits of 8 independent blocks (α); G_CC and g(r), the "
+             "sliding fraction and the share of the dissipation have no "
+             "error bars, so only their sign of change is given.",
+          RGST_K, RGST_KSTEP);
+    study_summary(r, d);
+    study_trends(r, d);
+    study_points(r, d);
+    figures(r, c);
+    rep_h(r, 2, "Reproduce");
+    char cmd[4400], seed[40] = "";
+    if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
+    if (strcmp(c->mode, "custom") == 0)
+        snprintf(cmd, sizeof cmd,
+                 "build/roughgas paper --study friction --N %ld --warmup %g "
+                 "--collisions %g%s --out %s",
+                 c->N, c->warmup, c->collisions, seed, d->out);
+    else
+        snprintf(cmd, sizeof cmd,
+                 "build/roughgas paper --study friction --%s%s --out %s",
+                 c->mode, seed, d->out);
+    rep_code(r, cmd);
+    rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
+             "writes this report again; the gnuplot scripts are in plots/ "
+             "(fric1.gp ... fric4.gp, see plots/README.md).",
           d->out);
     rep_end_list(r);
     return 0;
@@ -356,13 +611,19 @@ rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
         rgpd_close(&d);
         return st;
     }
-    fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Gayen "
-          "&amp; Alam (2008) reproduced with roughgas</title>\n<style>body{"
+    fputs(rgp_is_friction(c)
+              ? "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
+                "Friction study with roughgas</title>\n"
+              : "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
+                "Gayen &amp; Alam (2008) reproduced with roughgas</title>\n",
+          r.html.f);
+    fputs("<style>body{"
           "font-family:sans-serif;max-width:70em;margin:auto}table{border-"
           "collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;"
           "vertical-align:top}</style></head><body>\n",
           r.html.f);
-    report_body(&r, &d);
+    if (rgp_is_friction(c)) study_body(&r, &d);
+    else report_body(&r, &d);
     fputs("</body></html>\n", r.html.f);
     rgpd_close(&d);
     if ((st = rgd_commit(&r.md, err, len)) != RG_OK) {

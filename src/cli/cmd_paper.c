@@ -34,7 +34,8 @@
 static void paper_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas paper [--quick | --full] [--out DIR] [--jobs J]\n"
+            "usage: roughgas paper [--study friction] [--quick | --full] "
+            "[--out DIR] [--jobs J]\n"
             "                      [--N N] [--warmup W] [--collisions C] "
             "[--seed S]\n"
             "                      [--shard K/M] [--plots DIR] [--dry-run] "
@@ -50,6 +51,15 @@ static void paper_help(FILE *f)
             "report.html, which set\n"
             "each claim of the paper beside the measured value.\n"
             "\n"
+            "  --study friction   instead: the friction study (Walton's e, mu, "
+            "beta0): the\n"
+            "                 paper's observables against mu in {0, 0.05, 0.1, "
+            "0.2, 0.5, inf}\n"
+            "                 at e in {0.9, 0.7, 0.5}, beta0 in {0.4, 1}: 36 "
+            "runs at N 8000,\n"
+            "                 figures fric1-fric4 and a report of the measured "
+            "trends (quick:\n"
+            "                 about 7 minutes on 2 cores; docs/friction.md)\n"
             "  --quick        200 + 800 collisions per particle a point "
             "(default; about\n"
             "                 10 minutes on 2 cores)\n"
@@ -106,7 +116,7 @@ static int take_double(int argc, char **argv, int *a, const char *name,
 int cli_paper(int argc, char **argv)
 {
     const rgp_mode *mode = &RGP_MODES[0];
-    const char *out = NULL, *plots_given = NULL, *shard = NULL;
+    const char *out = NULL, *plots_given = NULL, *shard = NULL, *study = NULL;
     long shard_k = 1, shard_m = 1;
     double N = 8000, warmup = NAN, collisions = NAN, seed = 1, jobs = 0;
     int dry = 0, quiet = 0, modes_given = 0;
@@ -133,6 +143,14 @@ int cli_paper(int argc, char **argv)
             }
             if (s[2] == 'o') out = argv[++a];
             else plots_given = argv[++a];
+        } else if (strcmp(s, "--study") == 0) {
+            if (a + 1 >= argc || strcmp(argv[a + 1], "friction") != 0) {
+                cli_error("paper: --study %.100s: the one study is 'friction' "
+                          "(without --study: the 2008 paper)",
+                          a + 1 < argc ? argv[a + 1] : "");
+                return 2;
+            }
+            study = argv[++a];
         } else if (strcmp(s, "--N") == 0) {
             rc = take_double(argc, argv, &a, "N", 64, 1e6, &N);
         } else if (strcmp(s, "--warmup") == 0) {
@@ -175,11 +193,19 @@ int cli_paper(int argc, char **argv)
         return 2;
     }
     rgp_cfg c;
-    rgp_cfg_init(&c, mode, (long)N, warmup, collisions,
-                 (unsigned long long)seed);
+    if (study)
+        rgp_cfg_init_friction(&c, &RGP_STUDY_MODES[mode - RGP_MODES],
+                              (long)N, warmup, collisions,
+                              (unsigned long long)seed);
+    else
+        rgp_cfg_init(&c, mode, (long)N, warmup, collisions,
+                     (unsigned long long)seed);
 
     char defout[64];
-    snprintf(defout, sizeof defout, "roughgas-paper-%s", mode->name);
+    if (study)
+        snprintf(defout, sizeof defout, "roughgas-%s-%s", study, mode->name);
+    else
+        snprintf(defout, sizeof defout, "roughgas-paper-%s", mode->name);
     if (!out) out = defout;
     if (bad_path(out)) {
         cli_error("paper: --out %.200s: quotes, backslashes and line breaks "
@@ -207,6 +233,13 @@ int cli_paper(int argc, char **argv)
         rgp_cfg old;
         if (rgp_cfg_read(out, &old, err, sizeof err) != RG_OK) {
             cli_error("paper: %s", err);
+            return 2;
+        }
+        if (!rgp_cfg_same(&old, &c) && strcmp(old.study, c.study) != 0) {
+            cli_error("paper: %s holds %s, not %s: give the same options, "
+                      "or another --out",
+                      out, old.study[0] ? "the friction study" : "the 2008 paper",
+                      c.study[0] ? "the friction study" : "the 2008 paper");
             return 2;
         }
         if (!rgp_cfg_same(&old, &c)) {
@@ -242,19 +275,33 @@ int cli_paper(int argc, char **argv)
                  shard_m, shard_m);
     cli_format_hms(cpu_est, t_cpu, sizeof t_cpu);
     cli_format_hms(cpu_est / par, t_wall, sizeof t_wall);
-    fprintf(stderr,
-            "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
-            "%ld, N %ld and %ld at beta 0)%s, %g + %g collisions per particle "
-            "each (warm-up up to %g where dissipation is weak; a sample every "
-            "collision per particle: %g samples a run), %.3g collisions in "
-            "all.\n"
-            "This machine does %.0f collisions per CPU second on the paper's "
-            "system with the cell-wise analysis: expect about %s of CPU, %s "
-            "with %ld jobs on %ld cores. Output: %s\n",
-            c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi,
-            shard_note, c.warmup,
-            c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
-            cores, out);
+    if (study)
+        fprintf(stderr,
+                "roughgas paper --study friction --%s: %d runs (e %d values "
+                "x beta0 %d values x mu %d values at N %ld)%s, %g + %g "
+                "collisions per particle each (a sample every collision per "
+                "particle: %g samples a run), %.3g collisions in all.\n"
+                "This machine does %.0f collisions per CPU second on the "
+                "paper's system with the cell-wise analysis: expect about %s "
+                "of CPU, %s with %ld jobs on %ld cores. Output: %s\n",
+                c.mode, npoint, c.ne, c.nbeta, c.nmu, c.N, shard_note,
+                c.warmup, c.collisions, c.collisions, coll, rate, t_cpu,
+                t_wall, njobs, cores, out);
+    else {
+        fprintf(stderr,
+                "roughgas paper --%s: %d runs (e %d values x beta %d values at N "
+                "%ld, N %ld and %ld at beta 0)%s, %g + %g collisions per particle "
+                "each (warm-up up to %g where dissipation is weak; a sample every "
+                "collision per particle: %g samples a run), %.3g collisions in "
+                "all.\n"
+                "This machine does %.0f collisions per CPU second on the paper's "
+                "system with the cell-wise analysis: expect about %s of CPU, %s "
+                "with %ld jobs on %ld cores. Output: %s\n",
+                c.mode, npoint, c.ne, c.nbeta, c.N, c.Nlo, c.Nhi,
+                shard_note, c.warmup,
+                c.collisions, c.warmup_cap, c.collisions, coll, rate, t_cpu, t_wall, njobs,
+                cores, out);
+    }
     if (dry) return 0;
     if (mkdir(out, 0777) != 0 && errno != EEXIST) {
         cli_error("paper: cannot create %s: %s", out, strerror(errno));
@@ -291,7 +338,8 @@ int cli_paper(int argc, char **argv)
     g.text[rggrid_opt_index(&g, "collisions")] = sC;
     g.text[rggrid_opt_index(&g, "seed")] = sS;
     g.text[rggrid_opt_index(&g, "kappa")] = sK;
-    rg_status gst = rggrid_name_by(&g, "N,e,beta", err, sizeof err);
+    rg_status gst = rggrid_name_by(&g, study ? "N,e,beta,mu" : "N,e,beta",
+                                   err, sizeof err);
     if (gst == RG_OK) {
         gst = rggrid_table(&g, ppath, pts.s, pts.n, err, sizeof err);
         pts.s = NULL; /* the grid's now */
@@ -316,11 +364,8 @@ int cli_paper(int argc, char **argv)
     /* a shard draws only once every point of the grid is complete */
     int missing = 0;
     for (int p = 0; p < npoint; p++) {
-        long Np;
-        const char *e, *b;
         char name[128], path[4400];
-        rgp_point(&c, p, &Np, &e, &b);
-        rgp_point_name(Np, e, b, name, sizeof name);
+        rgp_point_dir(&c, p, name, sizeof name);
         snprintf(path, sizeof path, "%s/%s/summary.json", runs, name);
         missing += access(path, F_OK) != 0;
     }

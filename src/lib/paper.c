@@ -24,6 +24,34 @@ static const char *const PAPER_BETA[] = {"-0.999", "-0.75", "-0.5",
 const rgp_mode RGP_MODES[2] = {{"quick", 200, 800, 2000},
                                {"full", 10000, 50000, 30000}};
 
+/* The friction study's grid (issue 11): the paper's three dissipative e
+ * that relax quickly, a measured beta0 (glass, cellulose acetate: about
+ * 0.4) and the perfectly rough one, mu from frictionless to constant beta.
+ * Its presets: the paper's run lengths; with 36 points at N 8000 the quick
+ * one is about 13 CPU minutes on this kind of machine. */
+static const char *const STUDY_E[] = {"0.9", "0.7", "0.5"};
+static const char *const STUDY_BETA[] = {"0.4", "1"};
+static const char *const STUDY_MU[] = {"0", "0.05", "0.1", "0.2", "0.5", "inf"};
+#define SNE (sizeof STUDY_E / sizeof *STUDY_E)
+#define SNBETA (sizeof STUDY_BETA / sizeof *STUDY_BETA)
+#define SNMU (sizeof STUDY_MU / sizeof *STUDY_MU)
+
+const rgp_mode RGP_STUDY_MODES[2] = {{"quick", 200, 800, 2000},
+                                     {"full", 10000, 50000, 30000}};
+
+static const rgp_figure STUDY_FIGURES[] = {
+    {"fric1", "Friction 1: ⟨cos²Ψ⟩ (top) and θ/(θ+T) (bottom) against μ "
+              "for each e; β0 = 0.4 left, β0 = 1 right; μ = ∞ is constant "
+              "β = β0; open symbols: no steady state"},
+    {"fric2", "Friction 2: tail exponents α_C (top) and α_Ω (bottom) "
+              "against μ for each e; β0 = 0.4 left, β0 = 1 right"},
+    {"fric3", "Friction 3: the fraction of sliding collisions (top), T in "
+              "units of (γ̇d)² (middle) and the tangential share of the "
+              "dissipation (bottom) against μ"},
+    {"fric4", "Friction 4: G_CC^xx(r/d) / ⟨C_x²⟩ at the most inelastic e "
+              "for each μ; β0 = 0.4 left, β0 = 1 right"}};
+#define NSFIG (sizeof STUDY_FIGURES / sizeof *STUDY_FIGURES)
+
 const rgp_figure RGP_FIGURES[RGP_NFIG] = {
     {"fig1a", "Fig. 1a: Λ(t) = ⟨cos²Ψ⟩ at β = 0 for e = 1 and 0.5; insets "
               "P(cos²Ψ) and P(cosΨ)"},
@@ -64,6 +92,40 @@ void rgp_cfg_init(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
         snprintf(c->beta[i], 16, "%s", PAPER_BETA[i]);
 }
 
+void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
+                           double warmup, double collisions,
+                           unsigned long long seed)
+{
+    rgp_cfg_init(c, m, N, warmup, collisions, seed);
+    int custom = c->N != RGP_STUDY_N || c->warmup != m->warmup ||
+                 c->collisions != m->collisions;
+    snprintf(c->mode, sizeof c->mode, "%s", custom ? "custom" : m->name);
+    snprintf(c->study, sizeof c->study, "friction");
+    c->Nlo = c->Nhi = N;
+    c->ne = (int)SNE;
+    c->nbeta = (int)SNBETA;
+    c->nmu = (int)SNMU;
+    for (size_t i = 0; i < SNE; i++) snprintf(c->e[i], 16, "%s", STUDY_E[i]);
+    for (size_t i = 0; i < SNBETA; i++)
+        snprintf(c->beta[i], 16, "%s", STUDY_BETA[i]);
+    for (size_t i = 0; i < SNMU; i++) snprintf(c->mu[i], 16, "%s", STUDY_MU[i]);
+}
+
+int rgp_is_friction(const rgp_cfg *c) { return strcmp(c->study, "friction") == 0; }
+
+const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n)
+{
+    if (rgp_is_friction(c)) {
+        *n = NSFIG;
+        return STUDY_FIGURES;
+    }
+    *n = RGP_NFIG;
+    return RGP_FIGURES;
+}
+
+/* The warm-up of a friction point is the constant-beta rule's at beta0:
+ * friction only lowers the tangential dissipation, and at the study's e
+ * the normal part alone gives 5 / eps below the plain warm-up. */
 double rgp_point_warmup(const rgp_cfg *c, double e, double beta)
 {
     double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
@@ -77,11 +139,40 @@ void rgp_point_name(long N, const char *e, const char *beta, char *buf,
     snprintf(buf, len, "N%ld_e%s_beta%s", N, e, beta);
 }
 
-int rgp_npoints(const rgp_cfg *c) { return c->ne * (c->nbeta + 2); }
+void rgp_point_name_mu(long N, const char *e, const char *beta,
+                       const char *mu, char *buf, size_t len)
+{
+    snprintf(buf, len, "N%ld_e%s_beta%s_mu%s", N, e, beta, mu);
+}
+
+int rgp_npoints(const rgp_cfg *c)
+{
+    if (rgp_is_friction(c)) return c->ne * c->nbeta * c->nmu;
+    return c->ne * (c->nbeta + 2);
+}
+
+const char *rgp_point_mu(const rgp_cfg *c, int idx)
+{
+    return rgp_is_friction(c) && c->nmu > 0 ? c->mu[idx % c->nmu] : NULL;
+}
+
+void rgp_point_dir(const rgp_cfg *c, int idx, char *buf, size_t len)
+{
+    long N;
+    const char *e, *b, *mu = rgp_point_mu(c, idx);
+    rgp_point(c, idx, &N, &e, &b);
+    if (mu) rgp_point_name_mu(N, e, b, mu, buf, len);
+    else rgp_point_name(N, e, b, buf, len);
+}
 
 void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
                const char **beta)
 {
+    if (rgp_is_friction(c)) {
+        int j = idx / c->nmu;
+        *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
+        return;
+    }
     int grid = c->ne * c->nbeta;
     if (idx < c->ne) {
         *N = c->Nhi, *e = c->e[idx], *beta = "0";
@@ -107,6 +198,19 @@ double rgp_grid_collisions(const rgp_cfg *c)
 
 void rgp_points_text(const rgp_cfg *c, sbuf *b)
 {
+    if (rgp_is_friction(c)) {
+        sb_puts(b, "# the grid of roughgas paper --study friction (a roughgas "
+                   "sweep table)\nN\te\tbeta\tmu\twarmup\n");
+        for (int p = 0; p < rgp_npoints(c); p++) {
+            long N;
+            const char *e, *be;
+            rgp_point(c, p, &N, &e, &be);
+            sb_printf(b, "%ld\t%s\t%s\t%s\t%.17g\n", N, e, be,
+                      rgp_point_mu(c, p),
+                      rgp_point_warmup(c, atof(e), atof(be)));
+        }
+        return;
+    }
     sb_puts(b, "# the grid of roughgas paper (a roughgas sweep table)\n"
                "N\te\tbeta\twarmup\n");
     for (int p = 0; p < rgp_npoints(c); p++) {
@@ -134,6 +238,10 @@ rg_status rgp_cfg_write(const char *out, const rgp_cfg *c, char *err,
     for (int i = 0; i < c->ne; i++) sb_printf(&b, " %s", c->e[i]);
     sb_puts(&b, "\nbeta");
     for (int i = 0; i < c->nbeta; i++) sb_printf(&b, " %s", c->beta[i]);
+    if (c->study[0]) {
+        sb_printf(&b, "\nstudy %s\nmu", c->study);
+        for (int i = 0; i < c->nmu; i++) sb_printf(&b, " %s", c->mu[i]);
+    }
     sb_printf(&b, "\n# not compared: the CPU time expected at the last start\n"
                   "expected_cpu %.6g\n",
               c->expected_cpu);
@@ -237,13 +345,21 @@ rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
         } else if (strcmp(line, "beta") == 0 &&
                    cfg_words(v, c->beta, RGP_MAX_BETA, &c->nbeta) == 0) {
             seen |= 512;
+        } else if (strcmp(line, "study") == 0 && strcmp(v, "friction") == 0) {
+            snprintf(c->study, sizeof c->study, "%s", v);
+            seen |= 2048;
+        } else if (strcmp(line, "mu") == 0 &&
+                   cfg_words(v, c->mu, RGP_MAX_MU, &c->nmu) == 0) {
+            seen |= 4096;
         } else {
             bad = 1;
         }
     }
     free(text);
-    if (bad || seen != 2047) {
-        if (bad)
+    /* a study names its mu values; the 2008 paper has neither line */
+    if (!bad && seen != 2047 && seen != (2047 | 2048 | 4096)) bad = -1;
+    if (bad) {
+        if (bad > 0)
             snprintf(err, len, "%.300s:%d: a malformed or unknown setting",
                      path, ln);
         else
@@ -259,8 +375,11 @@ int rgp_cfg_same(const rgp_cfg *a, const rgp_cfg *b)
         a->warmup != b->warmup || a->warmup_cap != b->warmup_cap ||
         a->collisions != b->collisions ||
         a->seed != b->seed || a->kappa != b->kappa || a->ne != b->ne ||
-        a->nbeta != b->nbeta)
+        a->nbeta != b->nbeta || strcmp(a->study, b->study) != 0 ||
+        a->nmu != b->nmu)
         return 0;
+    for (int i = 0; i < a->nmu; i++)
+        if (strcmp(a->mu[i], b->mu[i]) != 0) return 0;
     for (int i = 0; i < a->ne; i++)
         if (strcmp(a->e[i], b->e[i]) != 0) return 0;
     for (int i = 0; i < a->nbeta; i++)

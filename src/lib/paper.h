@@ -25,6 +25,7 @@
 
 #define RGP_MAX_E 16
 #define RGP_MAX_BETA 32
+#define RGP_MAX_MU 16
 
 /* A preset of run lengths, in collisions per particle. */
 typedef struct {
@@ -57,7 +58,38 @@ typedef struct {
     int ne, nbeta;
     char e[RGP_MAX_E][16];       /* values as written in point names */
     char beta[RGP_MAX_BETA][16];
+    /* the study: "" the 2008 paper (paper.cfg then has no study line, as
+     * before studies existed), "friction" the friction study (beta is
+     * beta0, every (e, beta0) is run at every mu, no N/2 and 2N points) */
+    char study[16];
+    int nmu;
+    char mu[RGP_MAX_MU][16];     /* friction: values as in point names */
 } rgp_cfg;
+
+/* The friction study (Walton's e, mu, beta0; docs/friction.md): the
+ * 2008 paper's observables against mu at e in {0.9, 0.7, 0.5}, beta0 in
+ * {0.4, 1}, mu in {0, 0.05, 0.1, 0.2, 0.5, inf}; its presets (quick: the
+ * whole grid in about 10 minutes on 2 cores) and its main size. */
+extern const rgp_mode RGP_STUDY_MODES[2];
+#define RGP_STUDY_N 8000
+
+/* The settings of a friction study of preset m (as rgp_cfg_init; mode
+ * "custom" when N or a run length differs from the study's preset). */
+void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
+                           double warmup, double collisions,
+                           unsigned long long seed);
+
+/* 1 when c is the friction study. */
+int rgp_is_friction(const rgp_cfg *c);
+
+/* Point idx's mu as in its name (NULL: the 2008 paper, no mu) and its
+ * directory name under OUT/runs (every study). */
+const char *rgp_point_mu(const rgp_cfg *c, int idx);
+void rgp_point_dir(const rgp_cfg *c, int idx, char *buf, size_t len);
+
+/* The directory name of friction point (N, e, beta0, mu). */
+void rgp_point_name_mu(long N, const char *e, const char *beta,
+                       const char *mu, char *buf, size_t len);
 
 /* The settings of a paper run of preset m with main size N, the run
  * lengths given (NaN: the preset's) and seed: the paper's grid (e in {1,
@@ -82,7 +114,8 @@ void rgp_point_name(long N, const char *e, const char *beta, char *buf,
 
 /* Points of the grid, and point idx (0 <= idx < rgp_npoints): the 2N runs
  * at beta 0 first (the longest, so that the jobs finish together), then the
- * N grid, then N/2 at beta 0; the sweep table lists them in this order. */
+ * N grid, then N/2 at beta 0; the sweep table lists them in this order.
+ * Friction: e outermost, then beta0, mu fastest (rgp_point_mu). */
 int rgp_npoints(const rgp_cfg *c);
 void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
                const char **beta);
@@ -116,5 +149,8 @@ typedef struct {
 } rgp_figure;
 extern const rgp_figure RGP_FIGURES[7];
 #define RGP_NFIG 7
+
+/* The figures of c's study (*n of them): RGP_FIGURES for the paper. */
+const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n);
 
 #endif

@@ -55,31 +55,48 @@ void rgpd_name(const rgpd *d, long N, int ie, int ib, char *buf, size_t len)
     rgp_point_name(N, d->c->e[ie], ib < 0 ? "0" : d->c->beta[ib], buf, len);
 }
 
+double rgpd_val_at(const rgpd *d, const char *point, const char *key)
+{
+    return rgtsv_num(rgtsv_lookup(&d->t, point, key));
+}
+
 double rgpd_val(const rgpd *d, long N, int ie, int ib, const char *key)
 {
     char p[256];
     rgpd_name(d, N, ie, ib, p, sizeof p);
-    return rgtsv_num(rgtsv_lookup(&d->t, p, key));
+    return rgpd_val_at(d, p, key);
+}
+
+int rgpd_steady_at(const rgpd *d, const char *p)
+{
+    const char *s = rgtsv_lookup(&d->t, p, "steady");
+    return !s ? -1 : strcmp(s, "true") == 0 ? 1 : strcmp(s, "false") == 0 ? 0 : -1;
 }
 
 int rgpd_steady(const rgpd *d, long N, int ie, int ib)
 {
     char p[256];
     rgpd_name(d, N, ie, ib, p, sizeof p);
-    const char *s = rgtsv_lookup(&d->t, p, "steady");
-    return !s ? -1 : strcmp(s, "true") == 0 ? 1 : strcmp(s, "false") == 0 ? 0 : -1;
+    return rgpd_steady_at(d, p);
+}
+
+/* The whole of a data file of the point named p, or NULL. */
+static char *run_file_at(const rgpd *d, const char *p, const char *name)
+{
+    char path[RGD_PATH], err[64], *text = NULL;
+    size_t n;
+    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, name);
+    return rgd_read(path, MAX_DATA, &text, &n, err, sizeof err) == RG_OK
+               ? text
+               : NULL;
 }
 
 /* The whole of a data file of point (N, ie, ib), or NULL. */
 static char *run_file(const rgpd *d, long N, int ie, int ib, const char *name)
 {
-    char p[256], path[RGD_PATH], err[64], *text = NULL;
-    size_t n;
+    char p[256];
     rgpd_name(d, N, ie, ib, p, sizeof p);
-    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, name);
-    return rgd_read(path, MAX_DATA, &text, &n, err, sizeof err) == RG_OK
-               ? text
-               : NULL;
+    return run_file_at(d, p, name);
 }
 
 /* The next line at *p (its newline removed), or NULL at the end; the
@@ -101,7 +118,15 @@ static char *next_line(char **p)
 double rgpd_corr_mean(const rgpd *d, long N, int ie, int ib, int col,
                       double rlo, double rhi)
 {
-    char *text = run_file(d, N, ie, ib, "corr.tsv");
+    char p[256];
+    rgpd_name(d, N, ie, ib, p, sizeof p);
+    return rgpd_corr_mean_at(d, p, col, rlo, rhi);
+}
+
+double rgpd_corr_mean_at(const rgpd *d, const char *point, int col,
+                         double rlo, double rhi)
+{
+    char *text = run_file_at(d, point, "corr.tsv");
     if (!text) return NAN;
     double s = 0;
     int n = 0;

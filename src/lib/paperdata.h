@@ -41,6 +41,12 @@ double rgpd_val(const rgpd *d, long N, int ie, int ib, const char *key);
 /* 1 steady, 0 not, -1 unknown. */
 int rgpd_steady(const rgpd *d, long N, int ie, int ib);
 
+/* The same by the point's directory name (every study; rgp_point_dir). */
+double rgpd_val_at(const rgpd *d, const char *point, const char *key);
+int rgpd_steady_at(const rgpd *d, const char *point);
+double rgpd_corr_mean_at(const rgpd *d, const char *point, int col,
+                         double rlo, double rhi);
+
 /* Mean of column col of a run's corr.tsv over the bins with centre in
  * [rlo, rhi) (NaN entries skipped). */
 double rgpd_corr_mean(const rgpd *d, long N, int ie, int ib, int col,
