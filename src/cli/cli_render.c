@@ -388,8 +388,9 @@ static void study_summary(rep *r, const rgpd *d)
     const rgp_cfg *c = d->c;
     rep_h(r, 2, "What friction changes");
     rep_p(r, "Each line counts the %d combinations of e and β0 by how the "
-             "quantity changes from μ = %s to μ = %s (the rule below); the "
-             "table after it has the numbers.",
+             "quantity changes along μ, from its first to its last steady "
+             "point (μ = %s to μ = %s when both are steady; the rule above); "
+             "the table after it has the numbers and the ends used.",
           c->ne * c->nbeta, mu_label(c->mu[0]), mu_label(c->mu[c->nmu - 1]));
     for (size_t k = 0; k < rgst_nobs(); k++) {
         int up = 0, down = 0, flat = 0, hi = 0, lo = 0, same = 0, few = 0;
@@ -442,7 +443,7 @@ static void study_trends(rep *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
     rep_h(r, 2, "Trends against μ");
-    const char *head[4] = {"quantity", "e", "β0", "from μ = 0 to μ = ∞"};
+    const char *head[4] = {"quantity", "e", "β0", "against μ (steady points)"};
     rep_row(r, 1, 4, head);
     for (size_t k = 0; k < rgst_nobs(); k++)
         for (int ie = 0; ie < c->ne; ie++)
