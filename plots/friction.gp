@@ -14,7 +14,8 @@
 if (!exists("mulist")) mulist = '0 0.05 0.1 0.2 0.5 inf'
 nmu = words(mulist)
 nb = words(blist)
-if (!exists("mugap")) mugap = 0.6          # decades between an end and the log axis
+font_xmu = sprintf("%s,%d", fontname, fontsize - 2)   # the mu tics, closer together than most
+if (!exists("mugap")) mugap = 0.45         # decades between an end and the log axis
 
 # the log axis' finite positive ends
 mulo = 1e300; muhi = -1e300
@@ -31,7 +32,7 @@ xmuinf = log10(muhi) + mugap
 # x of a mu as written in table.tsv's mu column ("inf", or a number)
 mux(s) = (s eq "inf") ? xmuinf : ((s + 0 <= 0) ? xmu0 : log10(s + 0))
 # the axis: range, tics at every mu of the list, the gap marks
-mu_axis = 'set xrange [xmu0 - 0.25 : xmuinf + 0.25]; set xtics (); unset mxtics; do for [i=1:nmu] { w = word(mulist, i); set xtics add ((w eq "inf" ? "∞" : w) mux(w)) }; set label 90 "≈" at first (xmu0 + log10(mulo)) / 2, graph 0 center front; set label 91 "≈" at first (log10(muhi) + xmuinf) / 2, graph 0 center front'
+mu_axis = 'set xrange [xmu0 - 0.15 : xmuinf + 0.15]; set xtics () font font_xmu; unset mxtics; do for [i=1:nmu] { w = word(mulist, i); set xtics add ((w eq "inf" ? "∞" : w) mux(w)) }; set label 90 "≈" at first (xmu0 + log10(mulo)) / 2, graph 0 center front; set label 91 "≈" at first (log10(muhi) + xmuinf) / 2, graph 0 center front'
 mu_axis_off = 'unset label 90; unset label 91'
 
 # rows of table.tsv at N, e = ev and beta0 = bv (use inside `using`)

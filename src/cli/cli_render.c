@@ -431,10 +431,12 @@ static void study_summary(rep *r, const rgpd *d)
                      "change beyond the error bars at %d",
                      o->label, up, up ? " (" : "", ups, up ? ")" : "", down,
                      down ? " (" : "", downs, down ? ")" : "", flat);
-        if (few || (hi + lo + same > 0 && up + down + flat > 0))
+        if (hi + lo + same > 0 && up + down + flat > 0)
             snprintf(line + strlen(line), sizeof line - strlen(line),
-                     "; %d without error bars, %d with too few steady points",
-                     hi + lo + same, few);
+                     "; without error bars at %d", hi + lo + same);
+        if (few)
+            snprintf(line + strlen(line), sizeof line - strlen(line),
+                     "; too few steady points to tell at %d", few);
         rep_li(r, "%s.", line);
     }
 }
