@@ -41,9 +41,11 @@ mx(ev)  = isrowb(ev, cb) ? mux(strcol("mu")) : NaN
 mxs(ev) = (isrowb(ev, cb) && steady(0))  ? mux(strcol("mu")) : NaN
 mxu(ev) = (isrowb(ev, cb) && !steady(0)) ? mux(strcol("mu")) : NaN
 # the e with steady / unsteady points at beta0 = cb, as index lists sidx[1..ns],
+# (jj and the first entries set, because gnuplot evaluates the point type of an empty
+# `for [jj=1:0]` clause once all the same)
 # uidx[1..nu] into elist (an empty subset would make gnuplot warn); between table_begin
 # and table_end
-count_steady_b = 'ns = 0; nu = 0; do for [ci=1:ne] { cs = 0; cu = 0; stats table using (isrowb(word(elist, ci), cb) ? (steady(0) ? (cs = cs + 1) : (cu = cu + 1)) : 0, 0) nooutput; if (cs > 0) { ns = ns + 1; sidx[ns] = ci }; if (cu > 0) { nu = nu + 1; uidx[nu] = ci } }'
+count_steady_b = 'ns = 0; nu = 0; jj = 1; sidx[1] = 1; uidx[1] = 1; do for [ci=1:ne] { cs = 0; cu = 0; stats table using (isrowb(word(elist, ci), cb) ? (steady(0) ? (cs = cs + 1) : (cu = cu + 1)) : 0, 0) nooutput; if (cs > 0) { ns = ns + 1; sidx[ns] = ci }; if (cu > 0) { nu = nu + 1; uidx[nu] = ci } }'
 
 # panel placement: nb columns, nrow rows, the key in a column on the right
 if (!exists("nrow")) nrow = 2
@@ -55,4 +57,10 @@ cell(j, k) = panel(fx0 + (j - 1) * (pw + fgap), fy1 - k * ph - (k - 1) * fvgap, 
 # One row k of panels (one per beta0) of yv(0) +- ye(0) against mu, y label ylab:
 # lines through every point of an e, filled symbols with error bars where the run was
 # steady, open ones where it was not. Define yv, ye, ylab and k, then  eval mu_row
-mu_row = 'do for [j=1:nb] { cb = word(blist, j) + 0; eval count_steady_b; eval cell(j, k); eval mu_axis; set ylabel ylab; set title sprintf("β0 = %s", word(blist, j)) offset 0,-0.5; set xlabel (k == nrow ? "friction coefficient μ" : ""); if (j == 1 && k == 1) { set key at screen 0.805, screen 0.95 top left Left reverse vertical samplen 2 title sprintf("N = %d", N) } else { unset key }; plot for [i=1:ne] table using (mx(word(elist,i))):(yv(0)) smooth unique ls i title etitle(word(elist,i)), for [jj=1:ns] table using (mxs(word(elist,sidx[jj]))):(yv(0)):(ye(0)) with yerrorbars ls sidx[jj] dt 1 notitle, for [jj=1:nu] table using (mxu(word(elist,uidx[jj]))):(yv(0)):(ye(0)) with yerrorbars ls uidx[jj] dt 1 pt eptopen(uidx[jj]) notitle, keyentry with points lc "black" pt 6 ps 1.3 title "open: not steady", keyentry with lines lc "white" title "∞: constant β"; eval mu_axis_off }'
+# the clauses of a row's plot: the steady and the unsteady symbols only where there are
+# any (gnuplot still reads an empty `for [jj=1:0]` clause's data, and warns)
+pl_lines = 'for [i=1:ne] table using (mx(word(elist,i))):(yv(0)) smooth unique ls i title etitle(word(elist,i))'
+pl_steady = ', for [jj=1:ns] table using (mxs(word(elist,sidx[jj]))):(yv(0)):(ye(0)) with yerrorbars ls sidx[jj] dt 1 notitle'
+pl_unsteady = ', for [jj=1:nu] table using (mxu(word(elist,uidx[jj]))):(yv(0)):(ye(0)) with yerrorbars ls uidx[jj] dt 1 pt eptopen(uidx[jj]) notitle'
+pl_keys = ', keyentry with points lc "black" pt 6 ps 1.3 title "open: not steady", keyentry with lines lc "white" title "∞: constant β"'
+mu_row = 'do for [j=1:nb] { cb = word(blist, j) + 0; eval count_steady_b; eval cell(j, k); eval mu_axis; set ylabel ylab; set title sprintf("β0 = %s", word(blist, j)) offset 0,-0.5; set xlabel (k == nrow ? "friction coefficient μ" : ""); if (j == 1 && k == 1) { set key at screen 0.805, screen 0.95 top left Left reverse vertical samplen 2 title sprintf("N = %d", N) } else { unset key }; eval "plot " . pl_lines . (ns > 0 ? pl_steady : "") . (nu > 0 ? pl_unsteady : "") . pl_keys; eval mu_axis_off }'

@@ -130,6 +130,15 @@ report "a flat T: 'no change beyond the error bars'" "$([ "$n" -eq 6 ] || echo "
 grep -qF -- '- θ/(θ+T) (cell-wise): rises with μ at 6 (' "$P/report.md" &&
     ok "summary: θ/(θ+T) rises with μ at 6 (e, β0)" ||
     fail "summary: θ/(θ+T) rises with μ at 6 (e, β0)" "$(grep -F -- '- θ/(θ+T)' "$P/report.md")"
+# every point steady now: the figures must still draw without a word from
+# gnuplot (no open symbols to draw)
+PL=$(cd "$(dirname "$0")/../plots" && pwd)
+why=""
+for f in fric1 fric2 fric3; do
+    gnuplot -e "plots='$PL'; runs='$P/runs'; table='$P/table.tsv'; outbase='$T/$f'; fmt='png'; N=250; Nlo=250; Nhi=250; kappa=0.4; elist='0.9 0.7 0.5'; blist='0.4 1'; mulist='0 0.05 0.1 0.2 0.5 inf'" "$PL/$f.gp" >"$T/gp.out" 2>&1 || why="$why $f failed"
+    [ -s "$T/gp.out" ] && why="$why $f: $(head -c 200 "$T/gp.out")"
+done
+report "every point steady: fric1-fric3 draw, gnuplot silent" "$why"
 # the same table turned round: theta/(theta+T) falls
 awk -F'\t' -v OFS='\t' '
 NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next }
