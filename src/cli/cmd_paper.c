@@ -59,7 +59,7 @@ static void paper_help(FILE *f)
             "runs at N 8000,\n"
             "                 figures fric1-fric4 and a report of the measured "
             "trends (quick:\n"
-            "                 about 7 minutes on 2 cores; docs/friction.md)\n"
+            "                 about 10 minutes on 2 cores; docs/friction.md)\n"
             "  --quick        200 + 800 collisions per particle a point "
             "(default; about\n"
             "                 10 minutes on 2 cores)\n"
