@@ -38,6 +38,10 @@ _roughgas()
         COMPREPLY=($(compgen -W "a b c d" -- "$cur"))
         return 0
         ;;
+    --study)
+        COMPREPLY=($(compgen -W "friction" -- "$cur"))
+        return 0
+        ;;
     --rescale | --force | --quiet)
         [ "$cmd" = run ] && COMPREPLY=($(compgen -W "0 1" -- "$cur"))
         [ "$cmd" = run ] && return 0
@@ -63,7 +67,7 @@ _roughgas()
     collect) opts="--out --help" ;;
     analyse) opts="--out --force --cells --shear --kappa --help" ;;
     paper)
-        opts="--quick --full --out --jobs --N --warmup --collisions --seed
+        opts="--study --quick --full --out --jobs --N --warmup --collisions --seed
             --shard --plots --dry-run --quiet --help"
         ;;
     bench)
