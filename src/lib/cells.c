@@ -167,9 +167,9 @@ void rga_cells_hist(const rga_cells *c, rga_hist *phi, rga_hist *T,
 {
     assert(c);
     for (int k = 0; k < c->ncell; k++) {
-        if (phi) rga_hist_add(phi, c->phi[k], 1.0);
+        if (phi) rga_hist_add_in(phi, c->phi[k], 1.0);
         if (c->count[k] < 2) continue;
-        if (T) rga_hist_add(T, c->T[k], 1.0);
-        if (theta && !isnan(c->theta[k])) rga_hist_add(theta, c->theta[k], 1.0);
+        if (T) rga_hist_add_in(T, c->T[k], 1.0);
+        if (theta && !isnan(c->theta[k])) rga_hist_add_in(theta, c->theta[k], 1.0);
     }
 }

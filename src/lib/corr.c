@@ -31,6 +31,11 @@ struct rga_corr {
     int *id;        /* [nmax] particle in each sorted slot */
     int *cell;      /* [nmax] cell of each particle */
     rg_vec3 *pos;   /* [nmax] positions in sorted order (contiguous cells) */
+    rg_vec3 *vel;   /* [nmax] this accumulator's velocities in sorted order */
+    unsigned char *ok; /* [nmax] per slot: 1 when this accumulator's velocity
+                          is finite, | 2 when the partner accumulator's of a
+                          paired pass is */
+    long long *cnt; /* [nbin] pairs of the pass under way */
     double nconf;   /* configurations added */
     double ideal;   /* sum over configurations of N (N - 1) / (2 L^3) */
     double *pairs;  /* [nbin] pair counts */
@@ -100,11 +105,16 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     c->id = malloc(np * sizeof *c->id);
     c->cell = malloc(np * sizeof *c->cell);
     c->pos = malloc(np * sizeof *c->pos);
+    c->vel = malloc(np * sizeof *c->vel);
+    c->ok = malloc(np * sizeof *c->ok);
+    c->cnt = malloc(nb * sizeof *c->cnt);
     c->pairs = malloc(nb * sizeof *c->pairs);
     c->vpairs = malloc(nb * sizeof *c->vpairs);
     c->sum = malloc(3 * nb * sizeof *c->sum);
     c->sum2 = malloc(3 * nb * sizeof *c->sum2);
-    if (!c->start || !c->id || !c->cell || !c->pos || !c->pairs ||
+    if (!c->start || !c->id || !c->cell || !c->pos || !c->vel || !c->ok ||
+        !c->cnt ||
+        !c->pairs ||
         !c->vpairs || !c->sum || !c->sum2) {
         rga_corr_destroy(c);
         return RG_ERR_NOMEM;
@@ -121,6 +131,9 @@ void rga_corr_destroy(rga_corr *c)
     free(c->id);
     free(c->cell);
     free(c->pos);
+    free(c->vel);
+    free(c->ok);
+    free(c->cnt);
     free(c->pairs);
     free(c->vpairs);
     free(c->sum);
@@ -230,6 +243,73 @@ static void corr_conf(rga_corr *c, int N, const rg_vec3 *C)
         }
 }
 
+/* The velocities V[N] (NULL: none) in the slot order id[N] into c->vel,
+ * and bit `bit` of ok[] set where they are finite. */
+static void gather(rga_corr *c, const int *id, const rg_vec3 *V, int N,
+                   unsigned char *ok, unsigned char bit)
+{
+    if (!V) return;
+    for (int s = 0; s < N; s++) {
+        rg_vec3 x = V[id[s]];
+        c->vel[s] = x;
+        if (rgv_isfinite(x)) ok[s] |= bit;
+    }
+}
+
+/* The G sums of slots (sa, sb) in bin k into c: the same sums in the same
+ * order as pair_in. */
+static inline void slots_in(rga_corr *c, int sa, int sb, int k)
+{
+    c->vpairs[k] += 1.0;
+    rg_vec3 a = c->vel[sa], b = c->vel[sb];
+    double px = a.x * b.x, py = a.y * b.y, pz = a.z * b.z;
+    double *s = c->sum + k, *s2 = c->sum2 + k;
+    size_t nb = (size_t)c->nbin;
+    s[0] += px;
+    s2[0] += px * px;
+    s[nb] += py;
+    s2[nb] += py * py;
+    s[2 * nb] += pz;
+    s2[2 * nb] += pz * pz;
+}
+
+/* Pair of slots at squared distance r2 < r_max^2 into c and d (d, with
+ * c's bins, may be NULL): the bin found once for both; the pair counted in
+ * c->cnt (whole numbers: added to pairs[] at the end of the pass, the same
+ * sums as adding 1 per pair). */
+static inline void pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
+                              double r2)
+{
+    int k = (int)(sqrt(r2) / c->dr);
+    if (k >= c->nbin) k = c->nbin - 1;
+    c->cnt[k]++;
+    unsigned f = (unsigned)(c->ok[sa] & c->ok[sb]);
+    if (f & 1u) slots_in(c, sa, sb, k);
+    if (f & 2u) slots_in(d, sa, sb, k);
+}
+
+/* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any
+ * pair of their particles closer than r_max: le_sep's integers s (y image)
+ * and kx, kz (x and z images) taken at the cells' centres. A close pair's
+ * separation is within r_max of an image, the centres' within r_max + h
+ * < L/2 (h < L/4) of the same one, so the rounding agrees; the products
+ * are those le_sep forms. */
+static void cell_image(const rga_corr *c, int A, int B, double delta,
+                       double *sL, double *sdel, double *kxL, double *kzL)
+{
+    int m = c->m;
+    double L = c->L, h = c->h, invL = 1.0 / L;
+    double dx = ((B % m) - (A % m)) * h, dy = ((B / m) % m - (A / m) % m) * h;
+    double dz = (B / (m * m) - A / (m * m)) * h;
+    int s = (dy > 0.5 * L) - (dy < -0.5 * L);
+    double x1 = dx - s * delta;
+    int kx = (int)(x1 * invL + 4.5) - 4, kz = (int)(dz * invL + 4.5) - 4;
+    *sL = s * L;
+    *sdel = s * delta;
+    *kxL = kx * L;
+    *kzL = kz * L;
+}
+
 /* One pass over the pairs of a configuration for c and, when d is not
  * NULL, for d too (velocities D): d has c's geometry, so the pairs and
  * separations are found once. */
@@ -277,36 +357,56 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
      * of k: shift down by one */
     for (int k = 0; k < ncell; k++) c->start[k] = c->start[k + 1];
     c->start[ncell] = N;
+    /* the velocities in slot order beside the positions, with their
+     * finiteness decided once per particle instead of once per pair */
+    memset(c->ok, 0, (size_t)N * sizeof *c->ok);
+    gather(c, c->id, C, N, c->ok, 1);
+    if (d) gather(d, c->id, D, N, c->ok, 2);
+    for (int k = 0; k < c->nbin; k++) c->cnt[k] = 0;
     int nb[36];
+    double r2max = c->r_max * c->r_max;
     for (int A = 0; A < ncell; A++) {
         int a0 = c->start[A], a1 = c->start[A + 1];
         if (a0 == a1) continue;
-        int nn = corr_neighbours(c, A % m, (A / m) % m, A / (m * m), delta, nb);
         int ax = A % m, ay = (A / m) % m, az = A / (m * m);
-        double r2max = c->r_max * c->r_max;
+        int nn = corr_neighbours(c, ax, ay, az, delta, nb);
         for (int q = 0; q < nn; q++) {
             int B = nb[q];
             if (B < A) continue;
             int b1 = c->start[B + 1];
             /* neighbours inside the box (no periodic or Lees-Edwards wrap,
              * m >= 4): the separation is the plain difference, the value
-             * le_sep gives there to the bit */
+             * le_sep gives there to the bit; across a boundary, le_sep's
+             * operations with the image of the cell pair (cell_image) */
             int bx = B % m, by = (B / m) % m, bz = B / (m * m);
             int plain = abs(ax - bx) <= 1 && abs(ay - by) <= 1 &&
                         abs(az - bz) <= 1;
+            double sL = 0.0, sdel = 0.0, kxL = 0.0, kzL = 0.0;
+            if (!plain) cell_image(c, A, B, delta, &sL, &sdel, &kxL, &kzL);
             for (int sa = a0; sa < a1; sa++) {
                 rg_vec3 ra = c->pos[sa];
-                int ia = c->id[sa];
-                for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++) {
-                    rg_vec3 sep = plain ? rgv_sub(c->pos[sb], ra)
-                                        : le_sep(ra, c->pos[sb], L, invL, delta);
-                    double r2 = rgv_norm2(sep);
-                    if (!(r2 < r2max)) continue;
-                    pair_in(c, C, ia, c->id[sb], r2);
-                    if (d) pair_in(d, D, ia, c->id[sb], r2);
+                int sb0 = B == A ? sa + 1 : c->start[B];
+                if (plain) {
+                    for (int sb = sb0; sb < b1; sb++) {
+                        double r2 = rgv_norm2(rgv_sub(c->pos[sb], ra));
+                        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
+                    }
+                } else {
+                    for (int sb = sb0; sb < b1; sb++) {
+                        rg_vec3 pb = c->pos[sb];
+                        rg_vec3 sep = rgv_make(((pb.x - ra.x) - sdel) - kxL,
+                                               (pb.y - ra.y) - sL,
+                                               (pb.z - ra.z) - kzL);
+                        double r2 = rgv_norm2(sep);
+                        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
+                    }
                 }
             }
         }
+    }
+    for (int k = 0; k < c->nbin; k++) {
+        c->pairs[k] += (double)c->cnt[k];
+        if (d) d->pairs[k] += (double)c->cnt[k];
     }
     return RG_OK;
 }

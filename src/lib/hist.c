@@ -43,24 +43,12 @@ void rga_hist_reset(rga_hist *h)
 
 int rga_hist_bin(const rga_hist *h, double x)
 {
-    if (isnan(x)) return -2;
-    if (x < h->lo) return -1;
-    if (x >= h->hi) return h->nbin;
-    int k = (int)((x - h->lo) / h->width);
-    return k < h->nbin ? k : h->nbin - 1;
+    return rga_hist_bin_in(h, x);
 }
 
 void rga_hist_add(rga_hist *h, double x, double w)
 {
-    int k = rga_hist_bin(h, x);
-    if (k == -2) {
-        h->nan += w;
-        return;
-    }
-    if (k < 0) h->under += w;
-    else if (k >= h->nbin) h->over += w;
-    else h->count[k] += w;
-    h->total += w;
+    rga_hist_add_in(h, x, w);
 }
 
 double rga_hist_center(const rga_hist *h, int k)

@@ -8,6 +8,7 @@
 #ifndef RG_HIST_H
 #define RG_HIST_H
 
+#include <math.h>
 #include <stddef.h>
 
 #include "status.h"
@@ -31,6 +32,31 @@ void rga_hist_reset(rga_hist *h);   /* zero every count */
 void rga_hist_add(rga_hist *h, double x, double w);
 /* Bin of x: 0..nbin-1, -1 below lo, nbin at or above hi, -2 for NaN. */
 int rga_hist_bin(const rga_hist *h, double x);
+
+/* rga_hist_bin and rga_hist_add inline, for the estimators' loops over
+ * particles (a call per sample had been a third of their cost); the
+ * functions above are these. */
+static inline int rga_hist_bin_in(const rga_hist *h, double x)
+{
+    if (isnan(x)) return -2;
+    if (x < h->lo) return -1;
+    if (x >= h->hi) return h->nbin;
+    int k = (int)((x - h->lo) / h->width);
+    return k < h->nbin ? k : h->nbin - 1;
+}
+
+static inline void rga_hist_add_in(rga_hist *h, double x, double w)
+{
+    int k = rga_hist_bin_in(h, x);
+    if (k == -2) {
+        h->nan += w;
+        return;
+    }
+    if (k < 0) h->under += w;
+    else if (k >= h->nbin) h->over += w;
+    else h->count[k] += w;
+    h->total += w;
+}
 double rga_hist_center(const rga_hist *h, int k);
 /* count[k] / (total width): a probability density normalised over all
  * non-NaN samples, under- and overflow included (0 when empty). */

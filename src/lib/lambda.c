@@ -18,7 +18,7 @@ static void add_closed(rga_hist *h, double x)
         h->count[h->nbin - 1] += 1.0;
         h->total += 1.0;
     } else {
-        rga_hist_add(h, x, 1.0);
+        rga_hist_add_in(h, x, 1.0);
     }
 }
 double rga_lambda(int N, const rg_vec3 *C, const rg_vec3 *Om, rga_hist *cos2,

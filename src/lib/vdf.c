@@ -231,14 +231,30 @@ void rga_vdf3_reset(rga_vdf3 *v)
     for (int a = 0; a < 3; a++) rga_vdf_reset(v->c[a]);
 }
 
+/* rga_vdf_add of a finite x at weight 1, inline: the products by wt = 1
+ * are exact, so the sums are those rga_vdf_add makes, to the bit. */
+static inline void vdf_add1(rga_vdf *v, double x)
+{
+    double x2 = x * x, x4 = x2 * x2;
+    v->s[S0] += 1.0;
+    v->s[S1] += x;
+    v->s[S2] += x2;
+    v->s[S3] += x2 * x;
+    v->s[S4] += x4;
+    v->s[S6] += x4 * x2;
+    v->s[S8] += x4 * x4;
+    rga_hist_add_in(v->h, x, 1.0);
+}
+
 void rga_vdf3_add(rga_vdf3 *v, int N, const rg_vec3 *X)
 {
     assert(v && (N == 0 || X));
+    rga_vdf *cx = v->c[0], *cy = v->c[1], *cz = v->c[2];
     for (int i = 0; i < N; i++) {
         if (!rgv_isfinite(X[i])) continue;
-        rga_vdf_add(v->c[0], X[i].x, 1.0);
-        rga_vdf_add(v->c[1], X[i].y, 1.0);
-        rga_vdf_add(v->c[2], X[i].z, 1.0);
+        vdf_add1(cx, X[i].x);
+        vdf_add1(cy, X[i].y);
+        vdf_add1(cz, X[i].z);
     }
 }
 
