@@ -288,6 +288,15 @@ static inline void pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
     if (f & 2u) slots_in(d, sa, sb, k);
 }
 
+/* Squared distance from x to the box [lo, hi] (0 inside). */
+static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
+{
+    double gx = x.x < lo.x ? lo.x - x.x : x.x > hi.x ? x.x - hi.x : 0.0;
+    double gy = x.y < lo.y ? lo.y - x.y : x.y > hi.y ? x.y - hi.y : 0.0;
+    double gz = x.z < lo.z ? lo.z - x.z : x.z > hi.z ? x.z - hi.z : 0.0;
+    return gx * gx + gy * gy + gz * gz;
+}
+
 /* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any
  * pair of their particles closer than r_max: le_sep's integers s (y image)
  * and kx, kz (x and z images) taken at the cells' centres. A close pair's
@@ -364,7 +373,7 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     if (d) gather(d, c->id, D, N, c->ok, 2);
     for (int k = 0; k < c->nbin; k++) c->cnt[k] = 0;
     int nb[36];
-    double r2max = c->r_max * c->r_max;
+    double r2max = c->r_max * c->r_max, h = c->h;
     for (int A = 0; A < ncell; A++) {
         int a0 = c->start[A], a1 = c->start[A + 1];
         if (a0 == a1) continue;
@@ -383,9 +392,21 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
                         abs(az - bz) <= 1;
             double sL = 0.0, sdel = 0.0, kxL = 0.0, kzL = 0.0;
             if (!plain) cell_image(c, A, B, delta, &sL, &sdel, &kxL, &kzL);
+            /* cell B's box as seen from A (its image), widened by eps for
+             * the round-off of cell membership and of the separations: a
+             * particle of A further than r_max from it has no partner in B
+             * (most of a corner cell's rows are skipped so; the pairs that
+             * remain are visited in the same order) */
+            double eps = 1e-9 * L;
+            rg_vec3 lo = rgv_make(bx * h - 0.5 * L - (sdel + kxL) - eps,
+                                  by * h - 0.5 * L - sL - eps,
+                                  bz * h - 0.5 * L - kzL - eps);
+            rg_vec3 hi = rgv_make(lo.x + h + 2 * eps, lo.y + h + 2 * eps,
+                                  lo.z + h + 2 * eps);
             for (int sa = a0; sa < a1; sa++) {
                 rg_vec3 ra = c->pos[sa];
                 int sb0 = B == A ? sa + 1 : c->start[B];
+                if (B != A && box_gap2(ra, lo, hi) >= r2max) continue;
                 if (plain) {
                     for (int sb = sb0; sb < b1; sb++) {
                         double r2 = rgv_norm2(rgv_sub(c->pos[sb], ra));

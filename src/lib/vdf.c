@@ -231,31 +231,41 @@ void rga_vdf3_reset(rga_vdf3 *v)
     for (int a = 0; a < 3; a++) rga_vdf_reset(v->c[a]);
 }
 
-/* rga_vdf_add of a finite x at weight 1, inline: the products by wt = 1
- * are exact, so the sums are those rga_vdf_add makes, to the bit. */
-static inline void vdf_add1(rga_vdf *v, double x)
+/* rga_vdf_add at weight 1 of component a of every finite X[i], in one
+ * pass: the sums in locals (the products by wt = 1 are exact), so each
+ * accumulator meets the same additions in the same order as with
+ * rga_vdf_add, to the bit; the histogram's counts are whole numbers. */
+static void vdf_add_component(rga_vdf *v, int N, const rg_vec3 *X, int a)
 {
-    double x2 = x * x, x4 = x2 * x2;
-    v->s[S0] += 1.0;
-    v->s[S1] += x;
-    v->s[S2] += x2;
-    v->s[S3] += x2 * x;
-    v->s[S4] += x4;
-    v->s[S6] += x4 * x2;
-    v->s[S8] += x4 * x4;
-    rga_hist_add_in(v->h, x, 1.0);
+    double s0 = v->s[S0], s1 = v->s[S1], s2 = v->s[S2], s3 = v->s[S3];
+    double s4 = v->s[S4], s6 = v->s[S6], s8 = v->s[S8];
+    rga_hist *h = v->h;
+    for (int i = 0; i < N; i++) {
+        if (!rgv_isfinite(X[i])) continue;
+        double x = a == 0 ? X[i].x : a == 1 ? X[i].y : X[i].z;
+        double x2 = x * x, x4 = x2 * x2;
+        s0 += 1.0;
+        s1 += x;
+        s2 += x2;
+        s3 += x2 * x;
+        s4 += x4;
+        s6 += x4 * x2;
+        s8 += x4 * x4;
+        rga_hist_add_in(h, x, 1.0);
+    }
+    v->s[S0] = s0;
+    v->s[S1] = s1;
+    v->s[S2] = s2;
+    v->s[S3] = s3;
+    v->s[S4] = s4;
+    v->s[S6] = s6;
+    v->s[S8] = s8;
 }
 
 void rga_vdf3_add(rga_vdf3 *v, int N, const rg_vec3 *X)
 {
     assert(v && (N == 0 || X));
-    rga_vdf *cx = v->c[0], *cy = v->c[1], *cz = v->c[2];
-    for (int i = 0; i < N; i++) {
-        if (!rgv_isfinite(X[i])) continue;
-        vdf_add1(cx, X[i].x);
-        vdf_add1(cy, X[i].y);
-        vdf_add1(cz, X[i].z);
-    }
+    for (int a = 0; a < 3; a++) vdf_add_component(v->c[a], N, X, a);
 }
 
 rg_status rga_vdf3_merge(rga_vdf3 *dst, const rga_vdf3 *src)
