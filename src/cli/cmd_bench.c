@@ -15,9 +15,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cellobs.h"
 #include "cli.h"
 #include "version.h"
 #include "output.h"
+#include "run.h"
 #include "sim.h"
 
 #if defined(__has_include)
@@ -240,6 +242,200 @@ static double median(double *x, int n)
 
 /* Cases a and c at N = 1e3 .. 1e6: cost per collision against size. The
  * timed collisions shrink per particle as N grows (at least 2e5 and 2 N). */
+/* ---------------- --analysis: the cell-wise analysis' share ----------------
+ *
+ * The measured phase of a default `roughgas run` (rgs_params_default, the
+ * run's cell-observer settings): one sample per collision per particle, the
+ * engine's steps between samples against rgco_add on each sample and
+ * rgco_result at the end. part: 0 times both; 1 and 2 (under callgrind,
+ * --inline) count the engine's or the analysis' instructions alone. */
+static int analysis_case(int samples, int part, double *t_engine,
+                         double *t_analysis, char *err, size_t len)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.T0 = 139.0; /* near the steady temperature, as case a */
+    rg_sim *s = NULL;
+    if (rgs_create(&p, &s, err, len) != RG_OK) return -1;
+    int N = p.N, rc = -1;
+    rgco_config cc;
+    rgrun_cells_config(N, &cc);
+    rgco *o = NULL;
+    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
+            *w = malloc((size_t)N * sizeof *w);
+    if (!r || !v || !w ||
+        rgco_create(&cc, N, rgs_L(s), p.shear, p.kappa, (size_t)samples, &o, err,
+                    len) != RG_OK)
+        goto done;
+    uint64_t per = (uint64_t)N / 2, next = (uint64_t)(30 * per);
+    while (rgs_collisions(s) < next)
+        if (rgs_step(s, NULL) != RG_OK) goto done;
+    rgs_rebase(s);
+    double te = 0.0, ta = 0.0;
+    for (int k = 0; k < samples; k++) {
+        next += per;
+        double t0 = cli_cpu_seconds();
+        if (part == 1) CALLGRIND_START_INSTRUMENTATION;
+        while (rgs_collisions(s) < next)
+            if (rgs_step(s, NULL) != RG_OK) goto done;
+        rgs_rebase(s);
+        if (part == 1) CALLGRIND_STOP_INSTRUMENTATION;
+        double t1 = cli_cpu_seconds();
+        rgs_state(s, r, v, w);
+        double delta = rgs_shear_offset(s), t = rgs_time(s);
+        double t2 = cli_cpu_seconds();
+        if (part == 2) CALLGRIND_START_INSTRUMENTATION;
+        rg_status st = rgco_add(o, r, v, w, delta, t, err, len);
+        if (part == 2) CALLGRIND_STOP_INSTRUMENTATION;
+        if (st != RG_OK) goto done;
+        double t3 = cli_cpu_seconds();
+        te += t1 - t0;
+        ta += t3 - t2;
+    }
+    double t4 = cli_cpu_seconds();
+    rgco_summary sum;
+    if (part == 2) CALLGRIND_START_INSTRUMENTATION;
+    rgco_result(o, &sum);
+    if (part == 2) CALLGRIND_STOP_INSTRUMENTATION;
+    ta += cli_cpu_seconds() - t4;
+    *t_engine = te;
+    *t_analysis = ta;
+    rc = 0;
+done:
+    rgco_destroy(o);
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+    return rc;
+}
+
+static int analysis_in_child(int samples, double *te, double *ta)
+{
+    int fd[2];
+    if (pipe(fd) != 0) return -1;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) return -1;
+    if (pid == 0) {
+        close(fd[0]);
+        char err[512] = "";
+        double t[2] = {0, 0};
+        int rc = analysis_case(samples, 0, &t[0], &t[1], err, sizeof err);
+        if (rc != 0) fprintf(stderr, "roughgas: bench: %s\n", err);
+        if (rc == 0 && write(fd[1], t, sizeof t) != (ssize_t)sizeof t) rc = -1;
+        close(fd[1]);
+        _exit(rc == 0 ? 0 : 1);
+    }
+    close(fd[1]);
+    double t[2];
+    ssize_t got = read(fd[0], t, sizeof t);
+    close(fd[0]);
+    int status;
+    waitpid(pid, &status, 0);
+    if (got != (ssize_t)sizeof t || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0)
+        return -1;
+    *te = t[0];
+    *ta = t[1];
+    return 0;
+}
+
+/* Instructions of one part (1 engine, 2 analysis) over samples, counted by
+ * callgrind on this program; NAN without valgrind. */
+static double analysis_instructions(int samples, int part)
+{
+#ifndef HAVE_CALLGRIND
+    (void)samples;
+    (void)part;
+    return (double)NAN;
+#else
+    char self[4096], out[128], ns[32], pt[8], cgout[160];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) return NAN;
+    self[n] = '\0';
+    snprintf(out, sizeof out, "/tmp/roughgas-callgrind.%d.analysis%d",
+             (int)getpid(), part);
+    snprintf(cgout, sizeof cgout, "--callgrind-out-file=%s", out);
+    snprintf(ns, sizeof ns, "%d", samples);
+    snprintf(pt, sizeof pt, "%d", part);
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) return NAN;
+    if (pid == 0) {
+        FILE *o1 = freopen("/dev/null", "w", stdout);
+        FILE *o2 = freopen("/dev/null", "w", stderr);
+        (void)o1;
+        (void)o2;
+        execlp("valgrind", "valgrind", "--tool=callgrind", "--instr-atstart=no",
+               cgout, self, "bench", "--analysis", "--samples", ns,
+               "--count-part", pt, (char *)NULL);
+        _exit(127);
+    }
+    int status;
+    waitpid(pid, &status, 0);
+    double ir = NAN;
+    FILE *f = fopen(out, "r");
+    if (f && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        char line[512];
+        while (fgets(line, sizeof line, f)) {
+            unsigned long long val;
+            if (sscanf(line, "totals: %llu", &val) == 1 ||
+                sscanf(line, "summary: %llu", &val) == 1)
+                ir = (double)val;
+        }
+    }
+    if (f) fclose(f);
+    remove(out);
+    return ir;
+#endif
+}
+
+/* roughgas bench --analysis: CPU shares (median of runs) and, with
+ * --instructions, instruction shares of a shorter run of the same kind. */
+static int run_analysis(int json, int runs, int samples, int instructions)
+{
+    double share[99], te[99], ta[99];
+    for (int k = 0; k < runs; k++) {
+        if (analysis_in_child(samples, &te[k], &ta[k]) != 0) {
+            cli_error("bench --analysis failed");
+            return 1;
+        }
+        share[k] = ta[k] / (te[k] + ta[k]);
+    }
+    double sh = median(share, runs), me = median(te, runs), ma = median(ta, runs);
+    double ie = NAN, ia = NAN;
+    if (instructions) {
+        /* a multiple of corr_every (10) samples keeps G_CC's proportion */
+        int ns = samples / 5 < 10 ? 10 : samples / 5 / 10 * 10;
+        ie = analysis_instructions(ns, 1);
+        ia = analysis_instructions(ns, 2);
+    }
+    double ish = ia / (ia + ie);
+    if (json) {
+        printf(", \"analysis\": {\"samples\": %d, \"engine_cpu_seconds\": %.4g, "
+               "\"analysis_cpu_seconds\": %.4g, \"cpu_share\": %.4g",
+               samples, me, ma, sh);
+        if (instructions) {
+            printf(", \"instruction_share\": ");
+            rgout_json_number(stdout, ish);
+        }
+        printf("}");
+    } else {
+        printf("analysis: default run's measured phase, %d samples (one per "
+               "collision per particle), N 8000\n"
+               "  CPU: engine %.3f s, cell-wise analysis %.3f s: share %.1f %% "
+               "(median of %d)\n",
+               samples, me, ma, 100.0 * sh, runs);
+        if (instructions)
+            printf("  instructions (callgrind, %d samples): engine %.4g, "
+                   "analysis %.4g: share %.1f %%\n",
+                   samples / 5 < 10 ? 10 : samples / 5 / 10 * 10, ie, ia,
+                   100.0 * ish);
+    }
+    return 0;
+}
+
 static int run_scaling(int json, double scale)
 {
     static const int sizes[] = {1000, 10000, 100000, 1000000};
@@ -292,7 +488,8 @@ static int run_scaling(int json, double scale)
 static void bench_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas bench [--case a|b|c|d|e] [--runs R] [--scale S] "
+            "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--runs R] "
+            "[--scale S] "
             "[--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
@@ -316,6 +513,16 @@ static void bench_help(FILE *f)
             "  --json     one JSON object, cases under their keys\n"
             "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
             "(a few minutes)\n"
+            "  --analysis the share of the cell-wise analysis (rgco_add per "
+            "sample,\n"
+            "             rgco_result at the end) in the measured phase of a "
+            "default run,\n"
+            "             CPU time against the engine's (with --instructions "
+            "also\n"
+            "             callgrind's instruction counts of each part)\n"
+            "  --samples S  samples of --analysis (default 100, one per "
+            "collision per\n"
+            "             particle)\n"
             "  --instructions  also count instructions per collision with "
             "callgrind\n"
             "             (valgrind; repeatable on a noisy machine; slow)\n");
@@ -324,8 +531,8 @@ static void bench_help(FILE *f)
 int cmd_bench(int argc, char **argv)
 {
     const char *only = NULL;
-    int json = 0, inline_run = 0, instructions = 0, scaling = 0;
-    long long runs = 1;
+    int json = 0, inline_run = 0, instructions = 0, scaling = 0, analysis = 0;
+    long long runs = 1, samples = 100, count_part = 0;
     double scale = 1.0, cell = -1.0;
     for (int a = 0; a < argc; a++) {
         if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
@@ -339,6 +546,23 @@ int cmd_bench(int argc, char **argv)
             inline_run = 1; /* no child process: for the callgrind count */
         } else if (strcmp(argv[a], "--instructions") == 0) {
             instructions = 1;
+        } else if (strcmp(argv[a], "--analysis") == 0) {
+            analysis = 1;
+        } else if (strcmp(argv[a], "--samples") == 0) {
+            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &samples) != 0 ||
+                samples < 1 || samples > 100000) {
+                cli_error("option '--samples' needs an integer in 1..100000");
+                return 2;
+            }
+            a++;
+        } else if (strcmp(argv[a], "--count-part") == 0) {
+            /* internal: in the callgrind child, count one part (1, 2) */
+            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &count_part) != 0 ||
+                count_part < 1 || count_part > 2) {
+                cli_error("option '--count-part' needs 1 or 2");
+                return 2;
+            }
+            a++;
         } else if (strcmp(argv[a], "--case") == 0) {
             if (a + 1 >= argc) {
                 cli_error("option '--case' needs a value (a, b, c, d or e)");
@@ -372,6 +596,22 @@ int cmd_bench(int argc, char **argv)
                       argv[a]);
             return 2;
         }
+    }
+    if (analysis && count_part) {
+        char err[512] = "";
+        double te, ta;
+        if (analysis_case((int)samples, (int)count_part, &te, &ta, err,
+                          sizeof err) != 0) {
+            cli_error("bench: %s", err);
+            return 1;
+        }
+        return 0;
+    }
+    if (analysis) {
+        if (json) printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, runs);
+        int rc = run_analysis(json, (int)runs, (int)samples, instructions);
+        if (json) printf("}\n");
+        return rc;
     }
     bench_case cases[] = {
         make_case("a", "paper: N 8000, phi 0.01, e 0.9, beta 0, shear 1", 8000,

@@ -231,18 +231,26 @@ void rga_vdf3_reset(rga_vdf3 *v)
     for (int a = 0; a < 3; a++) rga_vdf_reset(v->c[a]);
 }
 
-/* rga_vdf_add at weight 1 of component a of every finite X[i], in one
- * pass: the sums in locals (the products by wt = 1 are exact), so each
- * accumulator meets the same additions in the same order as with
- * rga_vdf_add, to the bit; the histogram's counts are whole numbers. */
-static void vdf_add_component(rga_vdf *v, int N, const rg_vec3 *X, int a)
+/* rga_vdf_add at weight 1 of component a of every finite X[i], one pass
+ * per component (a constant in each inlined copy): the moment sums in
+ * locals (the products by wt = 1 are exact), so each meets the same
+ * additions in the same order as with rga_vdf_add, to the bit. The
+ * histogram's weights are whole numbers, so its total is counted in an
+ * integer and added once (exact below 2^53, as adding 1 at a time is). */
+static inline __attribute__((always_inline)) void
+vdf_add_component(rga_vdf *v, int N, const rg_vec3 *X, int a)
 {
     double s0 = v->s[S0], s1 = v->s[S1], s2 = v->s[S2], s3 = v->s[S3];
     double s4 = v->s[S4], s6 = v->s[S6], s8 = v->s[S8];
     rga_hist *h = v->h;
+    double lo = h->lo, hi = h->hi, width = h->width;
+    int nbin = h->nbin;
+    long long n = 0;
     for (int i = 0; i < N; i++) {
-        if (!rgv_isfinite(X[i])) continue;
-        double x = a == 0 ? X[i].x : a == 1 ? X[i].y : X[i].z;
+        rg_vec3 y = X[i];
+        /* a finite sum has finite terms; the full test only when it is not */
+        if (!isfinite(y.x + y.y + y.z) && !rgv_isfinite(y)) continue;
+        double x = a == 0 ? y.x : a == 1 ? y.y : y.z;
         double x2 = x * x, x4 = x2 * x2;
         s0 += 1.0;
         s1 += x;
@@ -251,8 +259,17 @@ static void vdf_add_component(rga_vdf *v, int N, const rg_vec3 *X, int a)
         s4 += x4;
         s6 += x4 * x2;
         s8 += x4 * x4;
-        rga_hist_add_in(h, x, 1.0);
+        n++;
+        if (x < lo) {
+            h->under += 1.0;
+        } else if (x >= hi) {
+            h->over += 1.0;
+        } else {
+            int k = (int)((x - lo) / width); /* rga_hist_bin's */
+            h->count[k < nbin ? k : nbin - 1] += 1.0;
+        }
     }
+    h->total += (double)n;
     v->s[S0] = s0;
     v->s[S1] = s1;
     v->s[S2] = s2;
@@ -265,7 +282,9 @@ static void vdf_add_component(rga_vdf *v, int N, const rg_vec3 *X, int a)
 void rga_vdf3_add(rga_vdf3 *v, int N, const rg_vec3 *X)
 {
     assert(v && (N == 0 || X));
-    for (int a = 0; a < 3; a++) vdf_add_component(v->c[a], N, X, a);
+    vdf_add_component(v->c[0], N, X, 0);
+    vdf_add_component(v->c[1], N, X, 1);
+    vdf_add_component(v->c[2], N, X, 2);
 }
 
 rg_status rga_vdf3_merge(rga_vdf3 *dst, const rga_vdf3 *src)
