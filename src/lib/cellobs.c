@@ -144,12 +144,21 @@ static rg_vec3 component_sigma(int N, const rg_vec3 *X)
 {
     double s[3] = {0, 0, 0}, q[3] = {0, 0, 0};
     int n = 0;
+    /* the sums in locals, written out per component: the same additions
+     * in the same order */
+    double s0 = 0, s1 = 0, s2 = 0, q0 = 0, q1 = 0, q2 = 0;
     for (int i = 0; i < N; i++) {
-        double x[3] = {X[i].x, X[i].y, X[i].z};
-        if (!isfinite(x[0] + x[1] + x[2])) continue;
-        for (int a = 0; a < 3; a++) s[a] += x[a], q[a] += x[a] * x[a];
+        double x = X[i].x, y = X[i].y, z = X[i].z;
+        if (!isfinite(x + y + z)) continue;
+        s0 += x;
+        q0 += x * x;
+        s1 += y;
+        q1 += y * y;
+        s2 += z;
+        q2 += z * z;
         n++;
     }
+    s[0] = s0, s[1] = s1, s[2] = s2, q[0] = q0, q[1] = q1, q[2] = q2;
     double sd[3];
     for (int a = 0; a < 3; a++) {
         double m = n ? s[a] / n : 0.0, v = n ? q[a] / n - m * m : 0.0;
