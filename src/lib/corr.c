@@ -14,6 +14,10 @@
 
 #include "cells.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #define PI 3.14159265358979323846
 
 #define CORR_MAX_CELLS 64 /* cells per side at most (memory m^3 ints) */
@@ -30,7 +34,8 @@ struct rga_corr {
                        start[k+1] - 1 */
     int *id;        /* [nmax] particle in each sorted slot */
     int *cell;      /* [nmax] cell of each particle */
-    rg_vec3 *pos;   /* [nmax] positions in sorted order (contiguous cells) */
+    double *px, *py, *pz; /* [nmax] positions in sorted order (contiguous
+                             cells), by component: two at a time in SSE2 */
     rg_vec3 *vel;   /* [nmax] this accumulator's velocities in sorted order */
     unsigned char *ok; /* [nmax] per slot: 1 when this accumulator's velocity
                           is finite, | 2 when the partner accumulator's of a
@@ -104,7 +109,9 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     c->start = malloc((ncell + 1) * sizeof *c->start);
     c->id = malloc(np * sizeof *c->id);
     c->cell = malloc(np * sizeof *c->cell);
-    c->pos = malloc(np * sizeof *c->pos);
+    c->px = malloc(np * sizeof *c->px);
+    c->py = malloc(np * sizeof *c->py);
+    c->pz = malloc(np * sizeof *c->pz);
     c->vel = malloc(np * sizeof *c->vel);
     c->ok = malloc(np * sizeof *c->ok);
     c->cnt = malloc(nb * sizeof *c->cnt);
@@ -112,7 +119,7 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     c->vpairs = malloc(nb * sizeof *c->vpairs);
     c->sum = malloc(3 * nb * sizeof *c->sum);
     c->sum2 = malloc(3 * nb * sizeof *c->sum2);
-    if (!c->start || !c->id || !c->cell || !c->pos || !c->vel || !c->ok ||
+    if (!c->start || !c->id || !c->cell || !c->px || !c->py || !c->pz || !c->vel || !c->ok ||
         !c->cnt ||
         !c->pairs ||
         !c->vpairs || !c->sum || !c->sum2) {
@@ -130,7 +137,9 @@ void rga_corr_destroy(rga_corr *c)
     free(c->start);
     free(c->id);
     free(c->cell);
-    free(c->pos);
+    free(c->px);
+    free(c->py);
+    free(c->pz);
     free(c->vel);
     free(c->ok);
     free(c->cnt);
@@ -297,6 +306,52 @@ static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
     return gx * gx + gy * gy + gz * gz;
 }
 
+/* Slot sa against slots sb0 .. b1 - 1: the separation pb - ra, and with
+ * shifted ((x - sdel) - kxL, y - sL, z - kzL) (cell_image), squared as
+ * rgv_norm2 does, and the pairs closer than r_max in slot order. SSE2 takes
+ * two candidates at a time with the same IEEE operations, so the values
+ * and the order of the pairs are those of the plain loop. */
+static inline __attribute__((always_inline)) void
+row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
+         double r2max, int shifted, double sdel, double kxL, double sL,
+         double kzL)
+{
+    int sb = sb0;
+#ifdef __SSE2__
+    __m128d rx = _mm_set1_pd(ra.x), ry = _mm_set1_pd(ra.y),
+            rz = _mm_set1_pd(ra.z), cut = _mm_set1_pd(r2max);
+    __m128d vsdel = _mm_set1_pd(sdel), vkxL = _mm_set1_pd(kxL),
+            vsL = _mm_set1_pd(sL), vkzL = _mm_set1_pd(kzL);
+    for (; sb + 1 < b1; sb += 2) {
+        __m128d dx = _mm_sub_pd(_mm_loadu_pd(c->px + sb), rx);
+        __m128d dy = _mm_sub_pd(_mm_loadu_pd(c->py + sb), ry);
+        __m128d dz = _mm_sub_pd(_mm_loadu_pd(c->pz + sb), rz);
+        if (shifted) {
+            dx = _mm_sub_pd(_mm_sub_pd(dx, vsdel), vkxL);
+            dy = _mm_sub_pd(dy, vsL);
+            dz = _mm_sub_pd(dz, vkzL);
+        }
+        __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
+                                _mm_mul_pd(dz, dz));
+        int mk = _mm_movemask_pd(_mm_cmplt_pd(r2, cut));
+        if (mk) {
+            double t[2];
+            _mm_storeu_pd(t, r2);
+            if (mk & 1) pair_slots(c, d, sa, sb, t[0]);
+            if (mk & 2) pair_slots(c, d, sa, sb + 1, t[1]);
+        }
+    }
+#endif
+    for (; sb < b1; sb++) {
+        rg_vec3 sep = rgv_make(c->px[sb] - ra.x, c->py[sb] - ra.y,
+                               c->pz[sb] - ra.z);
+        if (shifted)
+            sep = rgv_make((sep.x - sdel) - kxL, sep.y - sL, sep.z - kzL);
+        double r2 = rgv_norm2(sep);
+        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
+    }
+}
+
 /* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any
  * pair of their particles closer than r_max: le_sep's integers s (y image)
  * and kx, kz (x and z images) taken at the cells' centres. A close pair's
@@ -360,7 +415,9 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     for (int i = N - 1; i >= 0; i--) {
         int slot = --c->start[c->cell[i] + 1];
         c->id[slot] = i;
-        c->pos[slot] = r[i];
+        c->px[slot] = r[i].x;
+        c->py[slot] = r[i].y;
+        c->pz[slot] = r[i].z;
     }
     /* start[k + 1] went down once per member of cell k, to the first slot
      * of k: shift down by one */
@@ -404,24 +461,11 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
             rg_vec3 hi = rgv_make(lo.x + h + 2 * eps, lo.y + h + 2 * eps,
                                   lo.z + h + 2 * eps);
             for (int sa = a0; sa < a1; sa++) {
-                rg_vec3 ra = c->pos[sa];
+                rg_vec3 ra = rgv_make(c->px[sa], c->py[sa], c->pz[sa]);
                 int sb0 = B == A ? sa + 1 : c->start[B];
                 if (B != A && box_gap2(ra, lo, hi) >= r2max) continue;
-                if (plain) {
-                    for (int sb = sb0; sb < b1; sb++) {
-                        double r2 = rgv_norm2(rgv_sub(c->pos[sb], ra));
-                        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
-                    }
-                } else {
-                    for (int sb = sb0; sb < b1; sb++) {
-                        rg_vec3 pb = c->pos[sb];
-                        rg_vec3 sep = rgv_make(((pb.x - ra.x) - sdel) - kxL,
-                                               (pb.y - ra.y) - sL,
-                                               (pb.z - ra.z) - kzL);
-                        double r2 = rgv_norm2(sep);
-                        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
-                    }
-                }
+                if (plain) row_scan(c, d, sa, ra, sb0, b1, r2max, 0, 0, 0, 0, 0);
+                else row_scan(c, d, sa, ra, sb0, b1, r2max, 1, sdel, kxL, sL, kzL);
             }
         }
     }
