@@ -286,8 +286,9 @@ static inline void slots_in(rga_corr *c, int sa, int sb, int k)
  * c's bins, may be NULL): the bin found once for both; the pair counted in
  * c->cnt (whole numbers: added to pairs[] at the end of the pass, the same
  * sums as adding 1 per pair). */
-static inline void pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
-                              double r2)
+static inline __attribute__((always_inline)) void
+pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
+           double r2)
 {
     int k = (int)(sqrt(r2) / c->dr);
     if (k >= c->nbin) k = c->nbin - 1;
