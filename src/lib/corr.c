@@ -41,6 +41,7 @@ struct rga_corr {
                           is finite, | 2 when the partner accumulator's of a
                           paired pass is */
     long long *cnt; /* [nbin] pairs of the pass under way */
+    long long *vcnt; /* [nbin] pairs with both velocities finite, the same */
     double nconf;   /* configurations added */
     double ideal;   /* sum over configurations of N (N - 1) / (2 L^3) */
     double *pairs;  /* [nbin] pair counts */
@@ -115,12 +116,13 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     c->vel = malloc(np * sizeof *c->vel);
     c->ok = malloc(np * sizeof *c->ok);
     c->cnt = malloc(nb * sizeof *c->cnt);
+    c->vcnt = malloc(nb * sizeof *c->vcnt);
     c->pairs = malloc(nb * sizeof *c->pairs);
     c->vpairs = malloc(nb * sizeof *c->vpairs);
     c->sum = malloc(3 * nb * sizeof *c->sum);
     c->sum2 = malloc(3 * nb * sizeof *c->sum2);
     if (!c->start || !c->id || !c->cell || !c->px || !c->py || !c->pz || !c->vel || !c->ok ||
-        !c->cnt ||
+        !c->cnt || !c->vcnt ||
         !c->pairs ||
         !c->vpairs || !c->sum || !c->sum2) {
         rga_corr_destroy(c);
@@ -143,6 +145,7 @@ void rga_corr_destroy(rga_corr *c)
     free(c->vel);
     free(c->ok);
     free(c->cnt);
+    free(c->vcnt);
     free(c->pairs);
     free(c->vpairs);
     free(c->sum);
@@ -269,7 +272,7 @@ static void gather(rga_corr *c, const int *id, const rg_vec3 *V, int N,
  * order as pair_in. */
 static inline void slots_in(rga_corr *c, int sa, int sb, int k)
 {
-    c->vpairs[k] += 1.0;
+    c->vcnt[k]++;
     rg_vec3 a = c->vel[sa], b = c->vel[sb];
     double px = a.x * b.x, py = a.y * b.y, pz = a.z * b.z;
     double *s = c->sum + k, *s2 = c->sum2 + k;
@@ -284,8 +287,9 @@ static inline void slots_in(rga_corr *c, int sa, int sb, int k)
 
 /* Pair of slots at squared distance r2 < r_max^2 into c and d (d, with
  * c's bins, may be NULL): the bin found once for both; the pair counted in
- * c->cnt (whole numbers: added to pairs[] at the end of the pass, the same
- * sums as adding 1 per pair). */
+ * c->cnt and, with finite velocities, in vcnt (whole numbers: added to
+ * pairs[] and vpairs[] at the end of the pass, the same sums as adding 1
+ * per pair). */
 static inline __attribute__((always_inline)) void
 pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
            double r2)
@@ -429,7 +433,10 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     memset(c->ok, 0, (size_t)N * sizeof *c->ok);
     gather(c, c->id, C, N, c->ok, 1);
     if (d) gather(d, c->id, D, N, c->ok, 2);
-    for (int k = 0; k < c->nbin; k++) c->cnt[k] = 0;
+    for (int k = 0; k < c->nbin; k++) {
+        c->cnt[k] = c->vcnt[k] = 0;
+        if (d) d->vcnt[k] = 0;
+    }
     int nb[36];
     double r2max = c->r_max * c->r_max, h = c->h;
     for (int A = 0; A < ncell; A++) {
@@ -472,7 +479,9 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     }
     for (int k = 0; k < c->nbin; k++) {
         c->pairs[k] += (double)c->cnt[k];
+        c->vpairs[k] += (double)c->vcnt[k];
         if (d) d->pairs[k] += (double)c->cnt[k];
+        if (d) d->vpairs[k] += (double)d->vcnt[k];
     }
     return RG_OK;
 }

@@ -12,7 +12,7 @@
 
 /* A sample exactly at the upper edge (cos^2 = 1, cos = 1: parallel vectors)
  * belongs to the last bin of a closed range, not to the overflow. */
-static void add_closed(rga_hist *h, double x)
+static inline void add_closed(rga_hist *h, double x)
 {
     if (x == h->hi) {
         h->count[h->nbin - 1] += 1.0;
@@ -28,7 +28,11 @@ double rga_lambda(int N, const rg_vec3 *C, const rg_vec3 *Om, rga_hist *cos2,
     double sum = 0.0;
     int used = 0;
     for (int i = 0; i < N; i++) {
-        if (!rgv_isfinite(C[i]) || !rgv_isfinite(Om[i])) continue;
+        /* a finite sum has finite terms; the full test only when it is not */
+        rg_vec3 a = C[i], b = Om[i];
+        if (!isfinite(a.x + a.y + a.z + b.x + b.y + b.z) &&
+            (!rgv_isfinite(a) || !rgv_isfinite(b)))
+            continue;
         double cc = rgv_norm2(C[i]), oo = rgv_norm2(Om[i]);
         if (!(cc > 0.0) || !(oo > 0.0)) continue;
         double co = rgv_dot(C[i], Om[i]);
