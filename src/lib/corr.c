@@ -14,6 +14,10 @@
 
 #include "cells.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #define PI 3.14159265358979323846
 
 #define CORR_MAX_CELLS 64 /* cells per side at most (memory m^3 ints) */
@@ -30,7 +34,14 @@ struct rga_corr {
                        start[k+1] - 1 */
     int *id;        /* [nmax] particle in each sorted slot */
     int *cell;      /* [nmax] cell of each particle */
-    rg_vec3 *pos;   /* [nmax] positions in sorted order (contiguous cells) */
+    double *px, *py, *pz; /* [nmax] positions in sorted order (contiguous
+                             cells), by component: two at a time in SSE2 */
+    rg_vec3 *vel;   /* [nmax] this accumulator's velocities in sorted order */
+    unsigned char *ok; /* [nmax] per slot: 1 when this accumulator's velocity
+                          is finite, | 2 when the partner accumulator's of a
+                          paired pass is */
+    long long *cnt; /* [nbin] pairs of the pass under way */
+    long long *vcnt; /* [nbin] pairs with both velocities finite, the same */
     double nconf;   /* configurations added */
     double ideal;   /* sum over configurations of N (N - 1) / (2 L^3) */
     double *pairs;  /* [nbin] pair counts */
@@ -99,12 +110,20 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     c->start = malloc((ncell + 1) * sizeof *c->start);
     c->id = malloc(np * sizeof *c->id);
     c->cell = malloc(np * sizeof *c->cell);
-    c->pos = malloc(np * sizeof *c->pos);
+    c->px = malloc(np * sizeof *c->px);
+    c->py = malloc(np * sizeof *c->py);
+    c->pz = malloc(np * sizeof *c->pz);
+    c->vel = malloc(np * sizeof *c->vel);
+    c->ok = malloc(np * sizeof *c->ok);
+    c->cnt = malloc(nb * sizeof *c->cnt);
+    c->vcnt = malloc(nb * sizeof *c->vcnt);
     c->pairs = malloc(nb * sizeof *c->pairs);
     c->vpairs = malloc(nb * sizeof *c->vpairs);
     c->sum = malloc(3 * nb * sizeof *c->sum);
     c->sum2 = malloc(3 * nb * sizeof *c->sum2);
-    if (!c->start || !c->id || !c->cell || !c->pos || !c->pairs ||
+    if (!c->start || !c->id || !c->cell || !c->px || !c->py || !c->pz || !c->vel || !c->ok ||
+        !c->cnt || !c->vcnt ||
+        !c->pairs ||
         !c->vpairs || !c->sum || !c->sum2) {
         rga_corr_destroy(c);
         return RG_ERR_NOMEM;
@@ -120,7 +139,13 @@ void rga_corr_destroy(rga_corr *c)
     free(c->start);
     free(c->id);
     free(c->cell);
-    free(c->pos);
+    free(c->px);
+    free(c->py);
+    free(c->pz);
+    free(c->vel);
+    free(c->ok);
+    free(c->cnt);
+    free(c->vcnt);
     free(c->pairs);
     free(c->vpairs);
     free(c->sum);
@@ -230,6 +255,130 @@ static void corr_conf(rga_corr *c, int N, const rg_vec3 *C)
         }
 }
 
+/* The velocities V[N] (NULL: none) in the slot order id[N] into c->vel,
+ * and bit `bit` of ok[] set where they are finite. */
+static void gather(rga_corr *c, const int *id, const rg_vec3 *V, int N,
+                   unsigned char *ok, unsigned char bit)
+{
+    if (!V) return;
+    for (int s = 0; s < N; s++) {
+        rg_vec3 x = V[id[s]];
+        c->vel[s] = x;
+        if (rgv_isfinite(x)) ok[s] |= bit;
+    }
+}
+
+/* The G sums of slots (sa, sb) in bin k into c: the same sums in the same
+ * order as pair_in. */
+static inline void slots_in(rga_corr *c, int sa, int sb, int k)
+{
+    c->vcnt[k]++;
+    rg_vec3 a = c->vel[sa], b = c->vel[sb];
+    double px = a.x * b.x, py = a.y * b.y, pz = a.z * b.z;
+    double *s = c->sum + k, *s2 = c->sum2 + k;
+    size_t nb = (size_t)c->nbin;
+    s[0] += px;
+    s2[0] += px * px;
+    s[nb] += py;
+    s2[nb] += py * py;
+    s[2 * nb] += pz;
+    s2[2 * nb] += pz * pz;
+}
+
+/* Pair of slots at squared distance r2 < r_max^2 into c and d (d, with
+ * c's bins, may be NULL): the bin found once for both; the pair counted in
+ * c->cnt and, with finite velocities, in vcnt (whole numbers: added to
+ * pairs[] and vpairs[] at the end of the pass, the same sums as adding 1
+ * per pair). */
+static inline __attribute__((always_inline)) void
+pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
+           double r2)
+{
+    int k = (int)(sqrt(r2) / c->dr);
+    if (k >= c->nbin) k = c->nbin - 1;
+    c->cnt[k]++;
+    unsigned f = (unsigned)(c->ok[sa] & c->ok[sb]);
+    if (f & 1u) slots_in(c, sa, sb, k);
+    if (f & 2u) slots_in(d, sa, sb, k);
+}
+
+/* Squared distance from x to the box [lo, hi] (0 inside). */
+static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
+{
+    double gx = x.x < lo.x ? lo.x - x.x : x.x > hi.x ? x.x - hi.x : 0.0;
+    double gy = x.y < lo.y ? lo.y - x.y : x.y > hi.y ? x.y - hi.y : 0.0;
+    double gz = x.z < lo.z ? lo.z - x.z : x.z > hi.z ? x.z - hi.z : 0.0;
+    return gx * gx + gy * gy + gz * gz;
+}
+
+/* Slot sa against slots sb0 .. b1 - 1: the separation pb - ra, and with
+ * shifted ((x - sdel) - kxL, y - sL, z - kzL) (cell_image), squared as
+ * rgv_norm2 does, and the pairs closer than r_max in slot order. SSE2 takes
+ * two candidates at a time with the same IEEE operations, so the values
+ * and the order of the pairs are those of the plain loop. */
+static inline __attribute__((always_inline)) void
+row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
+         double r2max, int shifted, double sdel, double kxL, double sL,
+         double kzL)
+{
+    int sb = sb0;
+#ifdef __SSE2__
+    __m128d rx = _mm_set1_pd(ra.x), ry = _mm_set1_pd(ra.y),
+            rz = _mm_set1_pd(ra.z), cut = _mm_set1_pd(r2max);
+    __m128d vsdel = _mm_set1_pd(sdel), vkxL = _mm_set1_pd(kxL),
+            vsL = _mm_set1_pd(sL), vkzL = _mm_set1_pd(kzL);
+    for (; sb + 1 < b1; sb += 2) {
+        __m128d dx = _mm_sub_pd(_mm_loadu_pd(c->px + sb), rx);
+        __m128d dy = _mm_sub_pd(_mm_loadu_pd(c->py + sb), ry);
+        __m128d dz = _mm_sub_pd(_mm_loadu_pd(c->pz + sb), rz);
+        if (shifted) {
+            dx = _mm_sub_pd(_mm_sub_pd(dx, vsdel), vkxL);
+            dy = _mm_sub_pd(dy, vsL);
+            dz = _mm_sub_pd(dz, vkzL);
+        }
+        __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
+                                _mm_mul_pd(dz, dz));
+        int mk = _mm_movemask_pd(_mm_cmplt_pd(r2, cut));
+        if (mk) {
+            double t[2];
+            _mm_storeu_pd(t, r2);
+            if (mk & 1) pair_slots(c, d, sa, sb, t[0]);
+            if (mk & 2) pair_slots(c, d, sa, sb + 1, t[1]);
+        }
+    }
+#endif
+    for (; sb < b1; sb++) {
+        rg_vec3 sep = rgv_make(c->px[sb] - ra.x, c->py[sb] - ra.y,
+                               c->pz[sb] - ra.z);
+        if (shifted)
+            sep = rgv_make((sep.x - sdel) - kxL, sep.y - sL, sep.z - kzL);
+        double r2 = rgv_norm2(sep);
+        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
+    }
+}
+
+/* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any
+ * pair of their particles closer than r_max: le_sep's integers s (y image)
+ * and kx, kz (x and z images) taken at the cells' centres. A close pair's
+ * separation is within r_max of an image, the centres' within r_max + h
+ * < L/2 (h < L/4) of the same one, so the rounding agrees; the products
+ * are those le_sep forms. */
+static void cell_image(const rga_corr *c, int A, int B, double delta,
+                       double *sL, double *sdel, double *kxL, double *kzL)
+{
+    int m = c->m;
+    double L = c->L, h = c->h, invL = 1.0 / L;
+    double dx = ((B % m) - (A % m)) * h, dy = ((B / m) % m - (A / m) % m) * h;
+    double dz = (B / (m * m) - A / (m * m)) * h;
+    int s = (dy > 0.5 * L) - (dy < -0.5 * L);
+    double x1 = dx - s * delta;
+    int kx = (int)(x1 * invL + 4.5) - 4, kz = (int)(dz * invL + 4.5) - 4;
+    *sL = s * L;
+    *sdel = s * delta;
+    *kxL = kx * L;
+    *kzL = kz * L;
+}
+
 /* One pass over the pairs of a configuration for c and, when d is not
  * NULL, for d too (velocities D): d has c's geometry, so the pairs and
  * separations are found once. */
@@ -271,42 +420,68 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     for (int i = N - 1; i >= 0; i--) {
         int slot = --c->start[c->cell[i] + 1];
         c->id[slot] = i;
-        c->pos[slot] = r[i];
+        c->px[slot] = r[i].x;
+        c->py[slot] = r[i].y;
+        c->pz[slot] = r[i].z;
     }
     /* start[k + 1] went down once per member of cell k, to the first slot
      * of k: shift down by one */
     for (int k = 0; k < ncell; k++) c->start[k] = c->start[k + 1];
     c->start[ncell] = N;
+    /* the velocities in slot order beside the positions, with their
+     * finiteness decided once per particle instead of once per pair */
+    memset(c->ok, 0, (size_t)N * sizeof *c->ok);
+    gather(c, c->id, C, N, c->ok, 1);
+    if (d) gather(d, c->id, D, N, c->ok, 2);
+    for (int k = 0; k < c->nbin; k++) {
+        c->cnt[k] = c->vcnt[k] = 0;
+        if (d) d->vcnt[k] = 0;
+    }
     int nb[36];
+    double r2max = c->r_max * c->r_max, h = c->h;
     for (int A = 0; A < ncell; A++) {
         int a0 = c->start[A], a1 = c->start[A + 1];
         if (a0 == a1) continue;
-        int nn = corr_neighbours(c, A % m, (A / m) % m, A / (m * m), delta, nb);
         int ax = A % m, ay = (A / m) % m, az = A / (m * m);
-        double r2max = c->r_max * c->r_max;
+        int nn = corr_neighbours(c, ax, ay, az, delta, nb);
         for (int q = 0; q < nn; q++) {
             int B = nb[q];
             if (B < A) continue;
             int b1 = c->start[B + 1];
             /* neighbours inside the box (no periodic or Lees-Edwards wrap,
              * m >= 4): the separation is the plain difference, the value
-             * le_sep gives there to the bit */
+             * le_sep gives there to the bit; across a boundary, le_sep's
+             * operations with the image of the cell pair (cell_image) */
             int bx = B % m, by = (B / m) % m, bz = B / (m * m);
             int plain = abs(ax - bx) <= 1 && abs(ay - by) <= 1 &&
                         abs(az - bz) <= 1;
+            double sL = 0.0, sdel = 0.0, kxL = 0.0, kzL = 0.0;
+            if (!plain) cell_image(c, A, B, delta, &sL, &sdel, &kxL, &kzL);
+            /* cell B's box as seen from A (its image), widened by eps for
+             * the round-off of cell membership and of the separations: a
+             * particle of A further than r_max from it has no partner in B
+             * (most of a corner cell's rows are skipped so; the pairs that
+             * remain are visited in the same order) */
+            double eps = 1e-9 * L;
+            rg_vec3 lo = rgv_make(bx * h - 0.5 * L - (sdel + kxL) - eps,
+                                  by * h - 0.5 * L - sL - eps,
+                                  bz * h - 0.5 * L - kzL - eps);
+            rg_vec3 hi = rgv_make(lo.x + h + 2 * eps, lo.y + h + 2 * eps,
+                                  lo.z + h + 2 * eps);
             for (int sa = a0; sa < a1; sa++) {
-                rg_vec3 ra = c->pos[sa];
-                int ia = c->id[sa];
-                for (int sb = B == A ? sa + 1 : c->start[B]; sb < b1; sb++) {
-                    rg_vec3 sep = plain ? rgv_sub(c->pos[sb], ra)
-                                        : le_sep(ra, c->pos[sb], L, invL, delta);
-                    double r2 = rgv_norm2(sep);
-                    if (!(r2 < r2max)) continue;
-                    pair_in(c, C, ia, c->id[sb], r2);
-                    if (d) pair_in(d, D, ia, c->id[sb], r2);
-                }
+                rg_vec3 ra = rgv_make(c->px[sa], c->py[sa], c->pz[sa]);
+                int sb0 = B == A ? sa + 1 : c->start[B];
+                if (B != A && box_gap2(ra, lo, hi) >= r2max) continue;
+                if (plain) row_scan(c, d, sa, ra, sb0, b1, r2max, 0, 0, 0, 0, 0);
+                else row_scan(c, d, sa, ra, sb0, b1, r2max, 1, sdel, kxL, sL, kzL);
             }
         }
+    }
+    for (int k = 0; k < c->nbin; k++) {
+        c->pairs[k] += (double)c->cnt[k];
+        c->vpairs[k] += (double)c->vcnt[k];
+        if (d) d->pairs[k] += (double)c->cnt[k];
+        if (d) d->vpairs[k] += (double)d->vcnt[k];
     }
     return RG_OK;
 }
