@@ -29,8 +29,8 @@
 #endif
 #endif
 #ifndef HAVE_CALLGRIND
-#define CALLGRIND_START_INSTRUMENTATION
-#define CALLGRIND_STOP_INSTRUMENTATION
+#define CALLGRIND_START_INSTRUMENTATION ((void)0)
+#define CALLGRIND_STOP_INSTRUMENTATION ((void)0)
 #endif
 
 typedef struct {
@@ -170,6 +170,30 @@ static int run_in_child(const bench_case *bc, bench_figures *fig)
     return 0;
 }
 
+#ifdef HAVE_CALLGRIND
+/* Wait for the callgrind child pid and read the instruction total of its
+ * output file out (then removed); NaN when it failed. */
+static double callgrind_total(pid_t pid, const char *out)
+{
+    int status;
+    waitpid(pid, &status, 0);
+    double ir = NAN;
+    FILE *f = fopen(out, "r");
+    if (f && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+        char line[512];
+        while (fgets(line, sizeof line, f)) {
+            unsigned long long v;
+            if (sscanf(line, "totals: %llu", &v) == 1 ||
+                sscanf(line, "summary: %llu", &v) == 1)
+                ir = (double)v;
+        }
+    }
+    if (f) fclose(f);
+    remove(out);
+    return ir;
+}
+#endif
+
 /* Instructions per collision of case bc, counted by callgrind on this very
  * program (run in-process, instrumentation only around the timed loop);
  * repeatable where times are not. Returns NAN when valgrind is missing. */
@@ -207,21 +231,7 @@ static double count_instructions(const bench_case *bc, double base_cpp,
                "--inline", "--cell", cw, (char *)NULL);
         _exit(127);
     }
-    int status;
-    waitpid(pid, &status, 0);
-    double ir = NAN;
-    FILE *f = fopen(out, "r");
-    if (f && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-        char line[512];
-        while (fgets(line, sizeof line, f)) {
-            unsigned long long v;
-            if (sscanf(line, "totals: %llu", &v) == 1 ||
-                sscanf(line, "summary: %llu", &v) == 1)
-                ir = (double)v;
-        }
-    }
-    if (f) fclose(f);
-    remove(out);
+    double ir = callgrind_total(pid, out);
     /* the child times exactly this many collisions (see run_case) */
     double coll = (double)(uint64_t)(base_cpp * scale * bc->p.N / 2);
     return ir / coll;
@@ -372,21 +382,7 @@ static double analysis_instructions(int samples, int part)
                "--count-part", pt, (char *)NULL);
         _exit(127);
     }
-    int status;
-    waitpid(pid, &status, 0);
-    double ir = NAN;
-    FILE *f = fopen(out, "r");
-    if (f && WIFEXITED(status) && WEXITSTATUS(status) == 0) {
-        char line[512];
-        while (fgets(line, sizeof line, f)) {
-            unsigned long long val;
-            if (sscanf(line, "totals: %llu", &val) == 1 ||
-                sscanf(line, "summary: %llu", &val) == 1)
-                ir = (double)val;
-        }
-    }
-    if (f) fclose(f);
-    remove(out);
+    double ir = callgrind_total(pid, out);
     return ir;
 #endif
 }
