@@ -49,7 +49,7 @@ _roughgas()
     --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
         --snapshot-every | --tc | --collapse-factor | --checkpoint-every | --species | \
-        --progress-every | --jobs | --shard | --name-by | --runs | --scale | \
+        --progress-every | --jobs | --shard | --name-by | --runs | --scale | --samples | \
         --cells)
         return 0
         ;;
@@ -71,7 +71,7 @@ _roughgas()
             --shard --plots --dry-run --quiet --help"
         ;;
     bench)
-        opts="--case --runs --scale --cell --json --scaling --instructions
+        opts="--case --runs --scale --cell --json --scaling --instructions --analysis --samples
             --help"
         ;;
     check | report) opts="--help" ;;
