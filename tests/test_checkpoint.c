@@ -227,7 +227,7 @@ static unsigned char *small_checkpoint(size_t *len, rg_run **keep)
         return NULL;
     }
     rgrun_advance(r, 40);
-    rgck_meta m = {12.5, 11.25, 2, "test"};
+    rgck_meta m = {12.5, 11.25, 2, "test", 0};
     *len = rgck_encode_size(r);
     unsigned char *buf = malloc(*len);
     rgck_encode(r, &m, buf);
@@ -383,7 +383,7 @@ static void t_checkpoint_atomic(void)
     if (!buf) return;
     free(buf);
     char err[400], path[256], tmp[256];
-    rgck_meta m = {1, 1, 1, "t"};
+    rgck_meta m = {1, 1, 1, "t", 0};
     CHECK(rgck_write(dir, r, &m, err, sizeof err) == RG_OK, "%s", err);
     snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
     /* rgd_write's temporary name (durable.c): .<name>.<host>.<pid>.tmp */

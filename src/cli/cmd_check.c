@@ -275,7 +275,7 @@ int cmd_check(int argc, char **argv)
         done = rgrun_done(run);
         result(1, "checkpoint", "format %u, checksum ok, N %d, %.6g of %g "
                "collisions per particle%s, written by roughgas %s",
-               RGCK_VERSION, c->p.N, rgrun_cpp(run), rgrun_cpp_total(run),
+               meta.format, c->p.N, rgrun_cpp(run), rgrun_cpp_total(run),
                done ? " (complete)" : " (not complete)", meta.version);
     } else {
         result(0, "checkpoint", "%s", err);

@@ -118,6 +118,7 @@ rg_status rgck_decode(const void *buf, size_t len, const char *name,
     m.wall_seconds = rgw_get_f64(&in);
     m.cpu_seconds = rgw_get_f64(&in);
     m.sessions = rgw_get_u64(&in);
+    m.format = v;
     const void *ver = rgw_take(&in, 16);
     uint64_t rlen = rgw_get_u64(&in);
     if (in.bad || rlen != len - in.pos) {

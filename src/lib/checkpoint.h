@@ -45,6 +45,9 @@ typedef struct {
     double cpu_seconds;  /* CPU time of every session so far */
     uint64_t sessions;   /* sessions that ran it: 1 + resumes */
     char version[16];    /* program version that wrote it */
+    uint32_t format;     /* format version of the file read (rgck_decode;
+                            ignored by rgck_encode, which writes
+                            RGCK_VERSION) */
 } rgck_meta;
 
 /* FNV-1a 64 of n bytes, continuing from h (start: RGCK_FNV_OFFSET). */
