@@ -6,6 +6,25 @@
 
 #include <math.h>
 
+/* The observables from the sums of rgo_measure and rgo_measure_mix (each
+ * keeps its own arithmetic for the sums: one species' bits are those of
+ * the monodisperse formulas). */
+static void finish(rg_obs *o, int N, double sxx, double syy, double szz,
+                   double sxy, double theta, double lam, int nlam, rg_vec3 mw,
+                   rg_vec3 mc, double energy)
+{
+    o->Txx = sxx / N;
+    o->Tyy = syy / N;
+    o->Tzz = szz / N;
+    o->Txy = sxy / N;
+    o->T = (o->Txx + o->Tyy + o->Tzz) / 3.0;
+    o->theta = theta;
+    o->Lambda = nlam > 0 ? lam / nlam : (double)NAN;
+    o->mean_spin = mw;
+    o->mean_C = mc;
+    o->energy = energy;
+}
+
 void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
                  double shear, double kappa, rg_obs *o)
 {
@@ -37,16 +56,8 @@ void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
             nlam++;
         }
     }
-    o->Txx = sxx / N;
-    o->Tyy = syy / N;
-    o->Tzz = szz / N;
-    o->Txy = sxy / N;
-    o->T = (o->Txx + o->Tyy + o->Tzz) / 3.0;
-    o->theta = inertia * sww / (3.0 * N);
-    o->Lambda = nlam > 0 ? lam / nlam : (double)NAN;
-    o->mean_spin = mw;
-    o->mean_C = mc;
-    o->energy = energy;
+    finish(o, N, sxx, syy, szz, sxy, inertia * sww / (3.0 * N), lam, nlam,
+           mw, mc, energy);
 }
 
 void rgo_measure_mix(int N, const rg_vec3 *r, const rg_vec3 *v,
@@ -81,16 +92,8 @@ void rgo_measure_mix(int N, const rg_vec3 *r, const rg_vec3 *v,
             nlam++;
         }
     }
-    o->Txx = sxx / N;
-    o->Tyy = syy / N;
-    o->Tzz = szz / N;
-    o->Txy = sxy / N;
-    o->T = (o->Txx + o->Tyy + o->Tzz) / 3.0;
-    o->theta = sww / (3.0 * N);
-    o->Lambda = nlam > 0 ? lam / nlam : (double)NAN;
-    o->mean_spin = mw;
-    o->mean_C = mc;
-    o->energy = energy;
+    finish(o, N, sxx, syy, szz, sxy, sww / (3.0 * N), lam, nlam, mw, mc,
+           energy);
 }
 
 void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
