@@ -527,6 +527,193 @@ static rg_status species_flag(const char *text, cli_species *list, int *n,
     return RG_OK;
 }
 
+/* ---- one parameter: --species.NAME.KEY, --pair.A-B.KEY ---- */
+
+/* The parts of a set option's name: 0 and prefix/name/key, or -1. */
+static int set_parts(const char *opt, int *pair, char *name, size_t nlen,
+                     char *key, size_t klen)
+{
+    size_t skip;
+    if (strncmp(opt, "species.", 8) == 0) {
+        *pair = 0;
+        skip = 8;
+    } else if (strncmp(opt, "pair.", 5) == 0) {
+        *pair = 1;
+        skip = 5;
+    } else {
+        return -1;
+    }
+    const char *dot = strrchr(opt, '.');
+    if (!dot || dot < opt + skip + 1 || !dot[1]) return -1;
+    size_t n = (size_t)(dot - opt) - skip, k = strlen(dot + 1);
+    if (n >= nlen || k >= klen) return -1;
+    memcpy(name, opt + skip, n);
+    name[n] = '\0';
+    memcpy(key, dot + 1, k + 1);
+    return 0;
+}
+
+int cli_is_set_option(const char *name)
+{
+    int pair;
+    char nm[2 * RGRUN_NAME_MAX + 2], key[16];
+    return set_parts(name, &pair, nm, sizeof nm, key, sizeof key) == 0;
+}
+
+/* Record --opt=val (opt without "--"). */
+static rg_status set_flag(cli_run_opts *o, const char *opt, const char *val,
+                          char *err, size_t len)
+{
+    cli_set *q = &o->sets[o->nsets];
+    if (o->nsets == CLI_MAX_SETS) {
+        snprintf(err, len, "--%.100s: at most %d --species.NAME.KEY and "
+                 "--pair.A-B.KEY options", opt, CLI_MAX_SETS);
+        return RG_ERR_PARAM;
+    }
+    if (strlen(opt) >= sizeof q->opt ||
+        set_parts(opt, &q->pair, q->name, sizeof q->name, q->key,
+                  sizeof q->key) != 0) {
+        snprintf(err, len, "--%.100s: need --species.NAME.KEY or "
+                 "--pair.A-B.KEY", opt);
+        return RG_ERR_PARAM;
+    }
+    static const char *skeys[] = {"fraction", "count", "diameter", "mass",
+                                  "kappa"};
+    static const char *pkeys[] = {"e", "beta", "mu"};
+    int known = 0;
+    for (size_t k = 0; !q->pair && k < 5; k++) known |= !strcmp(q->key, skeys[k]);
+    for (size_t k = 0; q->pair && k < 3; k++) known |= !strcmp(q->key, pkeys[k]);
+    if (!known) {
+        snprintf(err, len, "--%.100s: unknown key '%s' (%s)", opt, q->key,
+                 q->pair ? "e, beta, mu"
+                         : "fraction, count, diameter, mass, kappa");
+        return RG_ERR_PARAM;
+    }
+    if (key_number(q->key, val, &q->x) != 0) {
+        snprintf(err, len, "--%.100s: '%.100s' is not a number", opt, val);
+        return RG_ERR_PARAM;
+    }
+    if (strcmp(q->key, "count") == 0 &&
+        (q->x != floor(q->x) || q->x < 1 || q->x > 1e8)) {
+        snprintf(err, len, "--%.100s %.100s: need an integer 1 .. 1e8", opt,
+                 val);
+        return RG_ERR_PARAM;
+    }
+    for (int k = 0; k < o->nsets; k++)
+        if (strcmp(o->sets[k].opt, opt) == 0) {
+            snprintf(err, len, "--%.100s is given twice", opt);
+            return RG_ERR_PARAM;
+        }
+    snprintf(q->opt, sizeof q->opt, "%s", opt);
+    o->nsets++;
+    return RG_OK;
+}
+
+/* The species of list named name, -1 if none. */
+static int species_index(const cli_species *list, int n, const char *name)
+{
+    for (int a = 0; a < n; a++)
+        if (strcmp(list[a].name, name) == 0) return a;
+    return -1;
+}
+
+/* The --species.NAME.KEY values over list (a copy): a fraction given to
+ * one species scales the others' so that they still add up to 1. */
+static rg_status sets_species(const cli_run_opts *o, cli_species *list, int n,
+                              char *err, size_t len)
+{
+    for (int k = 0; k < o->nsets; k++) {
+        const cli_set *q = &o->sets[k];
+        if (n == 0) {
+            snprintf(err, len, "--%s: no species (give --species or "
+                     "[species NAME] sections)", q->opt);
+            return RG_ERR_PARAM;
+        }
+        if (q->pair) continue;
+        int a = species_index(list, n, q->name);
+        if (a < 0) {
+            snprintf(err, len, "--%s: no species '%s'", q->opt, q->name);
+            return RG_ERR_PARAM;
+        }
+        cli_species *sp = &list[a];
+        if (strcmp(q->key, "diameter") == 0) sp->diameter = q->x;
+        else if (strcmp(q->key, "mass") == 0) sp->mass = q->x;
+        else if (strcmp(q->key, "kappa") == 0) sp->kappa = q->x;
+        else if (strcmp(q->key, "count") == 0) {
+            if (sp->count == 0) {
+                snprintf(err, len, "--%s: the species are given by fractions "
+                         "(use --species.%s.fraction)", q->opt, q->name);
+                return RG_ERR_PARAM;
+            }
+            sp->count = (int)q->x;
+        } else { /* fraction */
+            if (sp->count > 0 || isnan(sp->fraction)) {
+                snprintf(err, len, "--%s: the species are given by counts "
+                         "(use --species.%s.count)", q->opt, q->name);
+                return RG_ERR_PARAM;
+            }
+            if (!(q->x >= 0.0 && q->x <= 1.0)) {
+                snprintf(err, len, "--%s: fraction %g is not in [0, 1]",
+                         q->opt, q->x);
+                return RG_ERR_PARAM;
+            }
+            double rest = 0.0;
+            for (int b = 0; b < n; b++)
+                if (b != a && !isnan(list[b].fraction)) rest += list[b].fraction;
+            if (!(rest > 0.0) && q->x < 1.0) {
+                snprintf(err, len, "--%s: the other species have no fraction "
+                         "to give", q->opt);
+                return RG_ERR_PARAM;
+            }
+            for (int b = 0; b < n; b++)
+                if (b != a && !isnan(list[b].fraction) && rest > 0.0)
+                    list[b].fraction *= (1.0 - q->x) / rest;
+            sp->fraction = q->x;
+        }
+    }
+    return RG_OK;
+}
+
+/* The --pair.A-B.KEY values over the table c (names checked). */
+static rg_status sets_pairs(const cli_run_opts *o, rg_run_config *c,
+                            char *err, size_t len)
+{
+    for (int k = 0; k < o->nsets; k++) {
+        const cli_set *q = &o->sets[k];
+        if (!q->pair) continue;
+        /* A-B: the one cut at a '-' that names two species */
+        int ia = -1, ib = -1, found = 0;
+        for (const char *d = strchr(q->name, '-'); d; d = strchr(d + 1, '-')) {
+            char a[2 * RGRUN_NAME_MAX + 2];
+            size_t na = (size_t)(d - q->name);
+            memcpy(a, q->name, na);
+            a[na] = '\0';
+            int x = -1, y = -1;
+            for (int s = 0; s < c->nspecies; s++) {
+                if (strcmp(c->species_name[s], a) == 0) x = s;
+                if (strcmp(c->species_name[s], d + 1) == 0) y = s;
+            }
+            if (x >= 0 && y >= 0) {
+                found++;
+                ia = x;
+                ib = y;
+            }
+        }
+        if (found != 1) {
+            snprintf(err, len, "--%s: '%s' %s", q->opt, q->name,
+                     found ? "names more than one pair" :
+                             "is not a pair A-B of the species");
+            return RG_ERR_PARAM;
+        }
+        rg_contact *ct = &c->mix.pair[ia][ib];
+        if (strcmp(q->key, "e") == 0) ct->e = q->x;
+        else if (strcmp(q->key, "beta") == 0) ct->beta = q->x;
+        else ct->mu = q->x;
+        c->mix.pair[ib][ia] = *ct;
+    }
+    return RG_OK;
+}
+
 /* The run configuration's species table from --species or the file's
  * sections, the pairs' laws from the [pair] sections and the global e,
  * beta, mu; no species: the configuration of one species as before. */
@@ -543,12 +730,17 @@ static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
     return cli_species_apply(o, list, n, err, len);
 }
 
-rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
+rg_status cli_species_apply(cli_run_opts *o, const cli_species *given, int n,
                             char *err, size_t len)
 {
     rg_run_config *c = &o->c;
     c->nspecies = 0;
     c->p.mix = NULL;
+    cli_species list[RG_SPECIES_MAX];
+    if (n > RG_SPECIES_MAX) n = RG_SPECIES_MAX;
+    if (n > 0) memcpy(list, given, (size_t)n * sizeof *list);
+    rg_status sst = sets_species(o, list, n, err, len);
+    if (sst != RG_OK) return sst;
     if (n == 0) {
         if (o->npairs > 0) {
             snprintf(err, len, "[pair %s %s] without [species] sections",
@@ -649,7 +841,7 @@ rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
     }
     c->nspecies = n;
     c->p.mix = &c->mix;
-    return RG_OK;
+    return sets_pairs(o, c, err, len);
 }
 
 /* ------------------------------------------------------------------ */
@@ -748,6 +940,13 @@ static const cli_spec *flag_spec(const char *arg, const char **eq, char *err,
     return sp;
 }
 
+/* "--species.NAME.KEY[=V]" or "--pair.A-B.KEY[=V]" */
+static int is_set_arg(const char *arg)
+{
+    return strncmp(arg, "--species.", 10) == 0 ||
+           strncmp(arg, "--pair.", 7) == 0;
+}
+
 static int takes_next(const cli_spec *sp, int a, int argc, char **argv)
 {
     return !(sp->type == CLI_BOOL && (a + 1 >= argc || argv[a + 1][0] == '-'));
@@ -764,6 +963,10 @@ static rg_status parse(int argc, char **argv, cli_run_opts *o,
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             o->help = 1;
             return RG_OK;
+        }
+        if (arg[0] == '-' && arg[1] == '-' && is_set_arg(arg)) {
+            if (!strchr(arg, '=')) a++; /* its value */
+            continue;
         }
         if (arg[0] == '-' && arg[1] == '-') {
             const char *eq;
@@ -806,6 +1009,22 @@ static rg_status parse(int argc, char **argv, cli_run_opts *o,
     for (int a = 0; a < argc; a++) {
         const char *arg = argv[a];
         if (!(arg[0] == '-' && arg[1] == '-')) continue; /* the config file */
+        if (is_set_arg(arg)) {
+            char name[128];
+            const char *e = strchr(arg, '=');
+            size_t nl = e ? (size_t)(e - arg - 2) : strlen(arg + 2);
+            if (nl >= sizeof name) nl = sizeof name - 1;
+            memcpy(name, arg + 2, nl);
+            name[nl] = '\0';
+            const char *v = e ? e + 1 : a + 1 < argc ? argv[++a] : NULL;
+            if (!v) {
+                snprintf(err, len, "option '--%s' needs a value", name);
+                return RG_ERR_PARAM;
+            }
+            rg_status sst = set_flag(o, name, v, err, len);
+            if (sst != RG_OK) return sst;
+            continue;
+        }
         const char *eq, *val;
         const cli_spec *sp = flag_spec(arg, &eq, err, len);
         if (!sp) return RG_ERR_PARAM;
@@ -824,6 +1043,11 @@ static rg_status parse(int argc, char **argv, cli_run_opts *o,
         }
         rg_status st = set_option(o, sp, val, "--", err, len);
         if (st != RG_OK) return st;
+    }
+    if (o->resume && o->nsets > 0) {
+        snprintf(err, len, "--%s is a new-run option: --resume takes the "
+                 "species table from the checkpoint", o->sets[0].opt);
+        return RG_ERR_PARAM;
     }
     rg_status st = species_finish(o, err, len);
     if (st != RG_OK) return st;

@@ -66,6 +66,20 @@ typedef struct {
 
 #define CLI_MAX_PAIRS (RG_SPECIES_MAX * (RG_SPECIES_MAX + 1) / 2)
 
+/* One parameter of one species or pair set on the command line,
+ * --species.NAME.KEY V (KEY fraction, count, diameter, mass, kappa) or
+ * --pair.A-B.KEY V (KEY e, beta, mu), over the table of --species or the
+ * config file: a sweep axis of that parameter alone. */
+typedef struct {
+    char opt[96];   /* the option without "--" */
+    char name[2 * RGRUN_NAME_MAX + 2]; /* NAME, or A-B */
+    char key[16];
+    int pair;       /* 1: a pair's */
+    double x;
+} cli_set;
+
+#define CLI_MAX_SETS 16
+
 typedef struct {
     rg_run_config c;
     const char *species; /* --species text, NULL: the file's sections */
@@ -73,6 +87,8 @@ typedef struct {
     cli_species file_species[RG_SPECIES_MAX];
     int npairs;          /* [pair A B] sections read */
     cli_pair pairs[CLI_MAX_PAIRS];
+    int nsets;          /* --species.NAME.KEY / --pair.A-B.KEY given */
+    cli_set sets[CLI_MAX_SETS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
     const char *resume; /* run directory to resume, NULL: a new run */
@@ -114,6 +130,10 @@ rg_status cli_run_ini(const char *text, const char *name, cli_run_opts *o,
  * RG_ERR_PARAM with a message for a table that does not add up. */
 rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
                             char *err, size_t len);
+
+/* 1 when name (without "--") has the form of a --species.NAME.KEY or
+ * --pair.A-B.KEY option (its names and key are checked on use). */
+int cli_is_set_option(const char *name);
 
 /* The table's range of every option: RG_OK, or RG_ERR_PARAM naming the
  * first option out of range. */

@@ -27,6 +27,7 @@
 #include "cellobs.h"
 #include "checkpoint.h"
 #include "durable.h"
+#include "json.h"
 #include "cli.h"
 #include "output.h"
 #include "run.h"
@@ -300,7 +301,68 @@ typedef struct {
     int N;
     double L, shear, kappa;
     double t_first, t_last;
+    /* a mixture (nkind 0: one species of radius 0.5 and mass 1) */
+    int nkind;
+    int *kind;                  /* [N] the first file's kind of each */
+    char name[RGX_KINDS][32];
+    int count[RGX_KINDS];
+    double diameter[RGX_KINDS], mass[RGX_KINDS], kap[RGX_KINDS];
 } frame_ref;
+
+/* A member of DIR/summary.json, NaN when absent. */
+static double summary_num(const jv_object *j, const char *name,
+                          const char *key)
+{
+    char k[96];
+    snprintf(k, sizeof k, "species.%s.%s", name, key);
+    const jv_pair *p = j ? jv_get(j, k) : NULL;
+    if (!p || p->kind != JV_NUMBER) return NAN;
+    return strtod(p->text, NULL);
+}
+
+/* The species of the first file: its kinds, with each kind's mass and
+ * kappa from the run's summary.json when it names the species (the XYZ
+ * file has no kappa per particle, and no mass column when every mass is
+ * 1), else the file's mass column (none: d^3, as --from reads it) and its
+ * kappa. 0, or 2 after printing. */
+static int mixture_of(const analyse_opts *o, const rgx_config *x,
+                      double kappa, frame_ref *ref)
+{
+    int mixed = x->nkind > 1 || x->kind_radius[0] != 0.5 ||
+                !(isnan(x->kind_mass[0]) || x->kind_mass[0] == 1.0);
+    if (!mixed) return 0;
+    jv_object js = {NULL, 0, 0}, *j = NULL;
+    char path[4200], err[600], *text = NULL;
+    size_t len;
+    snprintf(path, sizeof path, "%s/summary.json", o->dir);
+    if (access(path, F_OK) == 0 &&
+        rgd_read(path, (size_t)1 << 24, &text, &len, err, sizeof err) == RG_OK &&
+        jv_parse(text, len, &js, err, sizeof err) == RG_OK)
+        j = &js;
+    free(text);
+    ref->kind = malloc((size_t)x->N * sizeof *ref->kind);
+    if (!ref->kind) {
+        jv_free(&js);
+        cli_error("out of memory");
+        return 1;
+    }
+    memcpy(ref->kind, x->kind, (size_t)x->N * sizeof *ref->kind);
+    ref->nkind = x->nkind;
+    for (int a = 0; a < x->nkind; a++) {
+        snprintf(ref->name[a], sizeof ref->name[a], "%s", x->kind_name[a]);
+        double d = 2.0 * x->kind_radius[a];
+        double m = summary_num(j, x->kind_name[a], "mass"),
+               kp = summary_num(j, x->kind_name[a], "kappa");
+        if (isnan(m)) m = isnan(x->kind_mass[a]) ? d * d * d : x->kind_mass[a];
+        ref->diameter[a] = d;
+        ref->mass[a] = m;
+        ref->kap[a] = isnan(kp) ? kappa : kp;
+        ref->count[a] = 0;
+    }
+    for (int i = 0; i < x->N; i++) ref->count[x->kind[i]]++;
+    jv_free(&js);
+    return 0;
+}
 
 static int close_to(double a, double b)
 {
@@ -379,6 +441,8 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
         ref->L = x.L;
         ref->shear = shear;
         ref->kappa = kappa;
+        if ((code = mixture_of(o, &x, kappa, ref)) != 0) goto out;
+        code = 2;
     } else if (x.N != ref->N || !close_to(x.L, ref->L) ||
                !close_to(shear, ref->shear) || !close_to(kappa, ref->kappa)) {
         cli_error("%s does not match %s: N %d, L %.17g, shear %.17g, kappa "
@@ -386,6 +450,20 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
                   file, ref->first, ref->N, ref->L, ref->shear, ref->kappa,
                   x.N, x.L, shear, kappa);
         goto out;
+    }
+    if (k > 0) {
+        int same = x.nkind == (ref->nkind ? ref->nkind : 1);
+        for (int a = 0; same && ref->nkind && a < x.nkind; a++)
+            same = 2.0 * x.kind_radius[a] == ref->diameter[a] &&
+                   strcmp(x.kind_name[a], ref->name[a]) == 0;
+        for (int i = 0; same && ref->nkind && i < x.N; i++)
+            same = x.kind[i] == ref->kind[i];
+        if (!same) {
+            cli_error("%s does not match %s: the particles' species (or "
+                      "radii) differ",
+                      file, ref->first);
+            goto out;
+        }
     }
     rgx_fold(&x, ref->L);
     double h = 0.5 * ref->L;
@@ -410,6 +488,12 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
                         err, sizeof err) != 0) {
             cli_error("%s", err);
             code = 1;
+            goto out;
+        }
+        if (ref->nkind > 0 &&
+            rgco_set_species(*obs, ref->nkind, ref->kind, ref->mass,
+                             ref->diameter, ref->kap, err, sizeof err) != 0) {
+            cli_error("%s: %s", file, err);
             goto out;
         }
     }
@@ -448,7 +532,13 @@ static int write_outputs(const analyse_opts *o, const char *adir,
                                 cells,
                                 nconf,
                                 ref->t_first,
-                                ref->t_last};
+                                ref->t_last,
+                                ref->nkind,
+                                (const char(*)[32])ref->name,
+                                ref->count,
+                                ref->diameter,
+                                ref->mass,
+                                ref->kap};
     if (rgco_write(obs, stage, err, sizeof err) != 0 ||
         rgout_analysis(stage, &info, res, err, sizeof err) != 0) {
         cli_error("%s", err);
@@ -488,6 +578,8 @@ int cmd_analyse(int argc, char **argv)
     }
     path_list files = {NULL, 0, 0};
     rgco *obs = NULL;
+    frame_ref ref;
+    memset(&ref, 0, sizeof ref);
     char adir[4200];
     struct stat sb;
     int code = 2;
@@ -531,8 +623,6 @@ int cmd_analyse(int argc, char **argv)
             goto done;
         }
     }
-    frame_ref ref;
-    memset(&ref, 0, sizeof ref);
     for (size_t k = 0; k < files.n; k++) {
         int c = add_file(&o, files.path[k], k, files.n, &ref, &obs);
         if (c != 0) {
@@ -556,8 +646,19 @@ int cmd_analyse(int argc, char **argv)
                res.T.mean, res.T.err, res.theta.mean, res.theta.err,
                res.alpha_C, res.alpha_C_err, res.alpha_Omega,
                res.alpha_Omega_err);
+    for (int a = 0; code == 0 && a < res.nspecies; a++) {
+        const rgco_species_summary *q = &res.species[a];
+        printf("  species %s (N %d, d %g, m %g): T_cell %.6g +- %.2g (/ "
+               "species 0: %.4g +- %.2g)  theta_cell %.6g +- %.2g  Lambda "
+               "%.5g +- %.2g  flatness_C %.4g\n",
+               ref.name[a], ref.count[a], ref.diameter[a], ref.mass[a],
+               q->T.mean, q->T.err, q->T_ratio.mean, q->T_ratio.err,
+               q->theta.mean, q->theta.err, q->Lambda.mean, q->Lambda.err,
+               q->flatness_C[3]);
+    }
 done:
     rgco_destroy(obs);
+    free(ref.kind);
     list_free(&files);
     free(o.files);
     return code;

@@ -46,6 +46,18 @@ struct rgco {
     int corr_n;          /* configurations in corr */
     double *t, *lam, *Tc, *thc; /* [cap] the per-configuration series */
     size_t cap;
+    /* a mixture (rgco_set_species; ns 0: one species, m = 1) */
+    int ns;
+    int sp_lost;         /* 1: resumed from a state without the species'
+                            part: no per-species results */
+    int *spec;           /* [N] species of each particle */
+    double *pm, *pI, *pd3; /* [N] each particle's m, I and d^3 */
+    double sm[RGCO_SPECIES_MAX], sI[RGCO_SPECIES_MAX]; /* each species' m, I */
+    rg_vec3 *Y, *Z;      /* [N] work: weighted or one species' C, Omega */
+    double *sp_T[RGCO_SPECIES_MAX], *sp_th[RGCO_SPECIES_MAX],
+        *sp_lam[RGCO_SPECIES_MAX]; /* [cap] each species' series */
+    rga_vdf3 *svC[RGCO_SPECIES_MAX][MAXBLOCK], *svO[RGCO_SPECIES_MAX][MAXBLOCK];
+    rg_vec3 ssC[RGCO_SPECIES_MAX], ssO[RGCO_SPECIES_MAX]; /* their scales */
 };
 
 void rgco_config_default(rgco_config *c)
@@ -81,6 +93,21 @@ void rgco_destroy(rgco *o)
     free(o->lam);
     free(o->Tc);
     free(o->thc);
+    free(o->spec);
+    free(o->pm);
+    free(o->pI);
+    free(o->pd3);
+    free(o->Y);
+    free(o->Z);
+    for (int a = 0; a < RGCO_SPECIES_MAX; a++) {
+        free(o->sp_T[a]);
+        free(o->sp_th[a]);
+        free(o->sp_lam[a]);
+        for (int b = 0; b < MAXBLOCK; b++) {
+            rga_vdf3_destroy(o->svC[a][b]);
+            rga_vdf3_destroy(o->svO[a][b]);
+        }
+    }
     free(o);
 }
 
@@ -184,10 +211,11 @@ static void standardise(int N, const rg_vec3 *Y, rg_vec3 ref, rg_vec3 *X)
 }
 
 /* The first configuration fixes the histogram scales. */
-static rg_status first_setup(rgco *o, char *err, size_t len)
+static rg_status first_setup(rgco *o, const rg_vec3 *C, const rg_vec3 *Om,
+                             char *err, size_t len)
 {
-    o->sC = component_sigma(o->N, o->C);
-    o->sO = component_sigma(o->N, o->Om);
+    o->sC = component_sigma(o->N, C);
+    o->sO = component_sigma(o->N, Om);
     for (int b = 0; b < o->c.blocks; b++)
         if (rga_vdf3_create(o->sC, o->c.vdf_range, o->c.vdf_bins, &o->vC[b]) !=
                 RG_OK ||
@@ -229,24 +257,154 @@ static void profile_peculiar(int N, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < N; i++) X[i] = rgv_sub(X[i], m);
 }
 
+rg_status rgco_set_species(rgco *o, int ns, const int *species,
+                           const double *mass, const double *diameter,
+                           const double *kappa, char *err, size_t len)
+{
+    if (o->n > 0 || o->ns > 0 || ns < 1 || ns > RGCO_SPECIES_MAX) {
+        snprintf(err, len, "cell observer: %d species (need 1..%d, before "
+                 "the first configuration)", ns, RGCO_SPECIES_MAX);
+        return RG_ERR_PARAM;
+    }
+    for (int a = 0; a < ns; a++)
+        if (!(mass[a] > 0) || !(diameter[a] > 0) || !(kappa[a] > 0) ||
+            !isfinite(mass[a] + diameter[a] + kappa[a])) {
+            snprintf(err, len, "cell observer: species %d has mass %g, "
+                     "diameter %g, kappa %g (each must be > 0)", a, mass[a],
+                     diameter[a], kappa[a]);
+            return RG_ERR_PARAM;
+        }
+    for (int i = 0; i < o->N; i++)
+        if (species[i] < 0 || species[i] >= ns) {
+            snprintf(err, len, "cell observer: particle %d of species %d "
+                     "(of %d)", i, species[i], ns);
+            return RG_ERR_PARAM;
+        }
+    size_t N = (size_t)o->N;
+    o->spec = malloc(N * sizeof *o->spec);
+    o->pm = malloc(N * sizeof *o->pm);
+    o->pI = malloc(N * sizeof *o->pI);
+    o->pd3 = malloc(N * sizeof *o->pd3);
+    o->Y = malloc(N * sizeof *o->Y);
+    o->Z = malloc(N * sizeof *o->Z);
+    int ok = o->spec && o->pm && o->pI && o->pd3 && o->Y && o->Z;
+    for (int a = 0; ok && a < ns; a++) {
+        o->sp_T[a] = malloc(o->cap * sizeof *o->sp_T[a]);
+        o->sp_th[a] = malloc(o->cap * sizeof *o->sp_th[a]);
+        o->sp_lam[a] = malloc(o->cap * sizeof *o->sp_lam[a]);
+        ok = o->sp_T[a] && o->sp_th[a] && o->sp_lam[a];
+    }
+    if (!ok) {
+        snprintf(err, len, "cell observer: out of memory");
+        return RG_ERR_NOMEM;
+    }
+    for (int a = 0; a < ns; a++) {
+        o->sm[a] = mass[a];
+        o->sI[a] = 0.25 * kappa[a] * mass[a] * diameter[a] * diameter[a];
+    }
+    for (int i = 0; i < o->N; i++) {
+        int a = species[i];
+        o->spec[i] = a;
+        o->pm[i] = o->sm[a];
+        o->pI[i] = o->sI[a];
+        o->pd3[i] = diameter[a] * diameter[a] * diameter[a];
+    }
+    o->ns = ns;
+    return RG_OK;
+}
+
+/* Y = sqrt(f[i]) X[i] (NaN stays NaN). */
+static void weighted(int N, const rg_vec3 *X, const double *f, rg_vec3 *Y)
+{
+    for (int i = 0; i < N; i++) Y[i] = rgv_scale(X[i], sqrt(f[i]));
+}
+
+/* The particles of species a: their C into Y and Omega into Z, packed;
+ * returns how many. */
+static int gather(const rgco *o, int a, rg_vec3 *Y, rg_vec3 *Z)
+{
+    int n = 0;
+    for (int i = 0; i < o->N; i++)
+        if (o->spec[i] == a) {
+            Y[n] = o->C[i];
+            Z[n] = o->Om[i];
+            n++;
+        }
+    return n;
+}
+
+/* One configuration of each species: its series values and VDF block b
+ * (its scales fixed at the first configuration). */
+static rg_status add_species(rgco *o, size_t b, char *err, size_t len)
+{
+    for (int a = 0; a < o->ns; a++) {
+        int n = gather(o, a, o->Y, o->Z), nv = 0;
+        double sc = 0.0, so = 0.0;
+        for (int i = 0; i < n; i++) {
+            if (!rgv_isfinite(o->Y[i]) || !rgv_isfinite(o->Z[i])) continue;
+            sc += rgv_norm2(o->Y[i]);
+            so += rgv_norm2(o->Z[i]);
+            nv++;
+        }
+        if (o->n == 0) {
+            o->ssC[a] = component_sigma(n, o->Y);
+            o->ssO[a] = component_sigma(n, o->Z);
+            for (int k = 0; k < o->c.blocks; k++)
+                if (rga_vdf3_create(o->ssC[a], o->c.vdf_range, o->c.vdf_bins,
+                                    &o->svC[a][k]) != RG_OK ||
+                    rga_vdf3_create(o->ssO[a], o->c.vdf_range, o->c.vdf_bins,
+                                    &o->svO[a][k]) != RG_OK) {
+                    snprintf(err, len, "cell observer: out of memory");
+                    return RG_ERR_NOMEM;
+                }
+        }
+        if (o->n < o->cap) {
+            o->sp_T[a][o->n] = nv ? o->sm[a] * sc / (3.0 * nv) : (double)NAN;
+            o->sp_th[a][o->n] = nv ? o->sI[a] * so / (3.0 * nv) : (double)NAN;
+            o->sp_lam[a][o->n] = rga_lambda(n, o->Y, o->Z, NULL, NULL, NULL);
+        }
+        standardise(n, o->Y, o->ssC[a], o->X);
+        rga_vdf3_add(o->svC[a][b], n, o->X);
+        standardise(n, o->Z, o->ssO[a], o->X);
+        rga_vdf3_add(o->svO[a][b], n, o->X);
+    }
+    return RG_OK;
+}
+
 rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
              double delta, double t, char *err, size_t len)
 {
-    if (rga_cells_compute(o->cells, o->N, r, v, w, o->L, o->shear, o->kappa,
-                          o->C, o->Om) != RG_OK) {
+    rg_status cs =
+        o->ns > 0 ? rga_cells_compute_mix(o->cells, o->N, r, v, w, o->L,
+                                          o->shear, o->pm, o->pI, o->pd3,
+                                          o->C, o->Om)
+                  : rga_cells_compute(o->cells, o->N, r, v, w, o->L, o->shear,
+                                      o->kappa, o->C, o->Om);
+    if (cs != RG_OK) {
         snprintf(err, len, "cell observer: cell averages failed");
         return RG_ERR_STATE;
     }
-    rg_status st = o->n == 0 ? first_setup(o, err, len) : RG_OK;
+    /* the VDFs of the whole gas: of C and Omega for one species, of
+     * sqrt(m) C and sqrt(I) Omega for a mixture */
+    const rg_vec3 *VC = o->C, *VO = o->Om;
+    if (o->ns > 0) {
+        weighted(o->N, o->C, o->pm, o->Y);
+        weighted(o->N, o->Om, o->pI, o->Z);
+        VC = o->Y;
+        VO = o->Z;
+    }
+    rg_status st = o->n == 0 ? first_setup(o, VC, VO, err, len) : RG_OK;
     if (st != RG_OK) return st;
     double lam = rga_lambda(o->N, o->C, o->Om, o->cos2, o->cosp, NULL);
     rga_cells_hist(o->cells, o->hphi, o->hT, o->htheta);
     size_t b = o->n * (size_t)o->c.blocks / o->expected;
     if (b >= (size_t)o->c.blocks) b = (size_t)o->c.blocks - 1;
-    standardise(o->N, o->C, o->sC, o->X);
+    standardise(o->N, VC, o->sC, o->X);
     rga_vdf3_add(o->vC[b], o->N, o->X);
-    standardise(o->N, o->Om, o->sO, o->X);
+    standardise(o->N, VO, o->sO, o->X);
     rga_vdf3_add(o->vO[b], o->N, o->X);
+    if (o->ns > 0 && !o->sp_lost && (st = add_species(o, b, err, len)) != RG_OK)
+        return st;
     if (o->corr && o->n % (size_t)o->c.corr_every == 0) {
         profile_peculiar(o->N, r, v, o->shear, o->X);
         if (rga_corr_add2(o->corr, o->C, o->corr_g, o->X, o->N, r, delta) !=
@@ -298,7 +456,7 @@ static rg_vec3 get_vec(rgw_in *in)
         }                                                                   \
     } while (0)
 
-void rgco_state_put(const rgco *o, rgw_out *w)
+static void put_main(const rgco *o, rgw_out *w)
 {
     rgw_u64(w, o->n);
     rgw_u64(w, (uint64_t)o->corr_n);
@@ -350,7 +508,7 @@ static const double *take_state(rgw_in *in, size_t want)
         free(tmp_);                                                         \
     } while (0)
 
-rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
+static rg_status get_main(rgco *o, rgw_in *in, char *err, size_t len)
 {
     uint64_t n = rgw_get_u64(in), cn = rgw_get_u64(in);
     if (in->bad || n > (uint64_t)1e12 || cn > n) goto bad;
@@ -399,6 +557,86 @@ rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
     return RG_OK;
 bad:
     snprintf(err, len, "corrupt cell-observer state");
+    return RG_ERR_FORMAT;
+}
+
+/* A mixture's part follows the rest, behind a tag: a state written before
+ * observers knew species has none (then the per-species results are
+ * given up, and the rest reads as before). */
+#define SPECIES_TAG UINT64_C(0x5345494345505331) /* "1SPECIES" */
+
+void rgco_state_put(const rgco *o, rgw_out *w)
+{
+    put_main(o, w);
+    if (o->ns == 0 || o->sp_lost) return;
+    rgw_u64(w, SPECIES_TAG);
+    rgw_u64(w, (uint64_t)o->ns);
+    size_t n = o->n < o->cap ? o->n : o->cap;
+    for (int a = 0; a < o->ns; a++)
+        for (size_t k = 0; k < n; k++) {
+            rgw_f64(w, o->sp_T[a][k]);
+            rgw_f64(w, o->sp_th[a][k]);
+            rgw_f64(w, o->sp_lam[a][k]);
+        }
+    if (o->n == 0) return;
+    for (int a = 0; a < o->ns; a++) {
+        put_vec(w, o->ssC[a]);
+        put_vec(w, o->ssO[a]);
+        for (int b = 0; b < o->c.blocks; b++) {
+            PUT_STATE(w, o->svC[a][b], rga_vdf3_state_len, rga_vdf3_state_get);
+            PUT_STATE(w, o->svO[a][b], rga_vdf3_state_len, rga_vdf3_state_get);
+        }
+    }
+}
+
+static int positive_vec(rg_vec3 a)
+{
+    return a.x > 0 && a.y > 0 && a.z > 0 && isfinite(a.x + a.y + a.z);
+}
+
+rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len)
+{
+    rg_status st = get_main(o, in, err, len);
+    if (st != RG_OK || o->ns == 0) return st;
+    size_t at = in->pos;
+    if (rgw_get_u64(in) != SPECIES_TAG || in->bad) {
+        in->pos = at; /* an older state: the rest is someone else's */
+        in->bad = 0;
+        o->sp_lost = 1;
+        return RG_OK;
+    }
+    if (rgw_get_u64(in) != (uint64_t)o->ns) goto bad;
+    size_t n = o->n < o->cap ? o->n : o->cap;
+    for (int a = 0; a < o->ns; a++)
+        for (size_t k = 0; k < n; k++) {
+            o->sp_T[a][k] = rgw_get_f64(in);
+            o->sp_th[a][k] = rgw_get_f64(in);
+            o->sp_lam[a][k] = rgw_get_f64(in);
+        }
+    if (in->bad) goto bad;
+    if (o->n == 0) return RG_OK;
+    for (int a = 0; a < o->ns; a++) {
+        o->ssC[a] = get_vec(in);
+        o->ssO[a] = get_vec(in);
+        if (in->bad || !positive_vec(o->ssC[a]) || !positive_vec(o->ssO[a]))
+            goto bad;
+        for (int b = 0; b < o->c.blocks; b++)
+            if (rga_vdf3_create(o->ssC[a], o->c.vdf_range, o->c.vdf_bins,
+                                &o->svC[a][b]) != RG_OK ||
+                rga_vdf3_create(o->ssO[a], o->c.vdf_range, o->c.vdf_bins,
+                                &o->svO[a][b]) != RG_OK) {
+                snprintf(err, len, "cell observer: out of memory");
+                return RG_ERR_NOMEM;
+            }
+        for (int b = 0; b < o->c.blocks; b++) {
+            GET_STATE(in, o->svC[a][b], rga_vdf3_state_len, rga_vdf3_state_set);
+            GET_STATE(in, o->svO[a][b], rga_vdf3_state_len, rga_vdf3_state_set);
+        }
+    }
+    if (in->bad) goto bad;
+    return RG_OK;
+bad:
+    snprintf(err, len, "corrupt cell-observer state (species)");
     return RG_ERR_FORMAT;
 }
 
@@ -485,6 +723,22 @@ void rgco_result(const rgco *o, rgco_summary *res)
     tail_of(o, o->vO, o->sO, &res->alpha_Omega, &res->alpha_Omega_err,
             &res->gamma_Omega, &res->gamma_Omega_err, &res->alpha_blocks_Omega,
             res->flatness_Omega);
+    if (o->ns == 0 || o->sp_lost) return;
+    res->nspecies = o->ns;
+    for (int a = 0; a < o->ns; a++) {
+        rgco_species_summary *q = &res->species[a];
+        q->Lambda = rgst_block_mean(o->sp_lam[a], n);
+        q->T = rgst_block_mean(o->sp_T[a], n);
+        q->theta = rgst_block_mean(o->sp_th[a], n);
+        q->theta_over_T = rgst_block_ratio(o->sp_th[a], o->sp_T[a], n);
+        q->T_ratio = rgst_block_ratio(o->sp_T[a], o->sp_T[0], n);
+        tail_of(o, o->svC[a], o->ssC[a], &q->alpha_C, &q->alpha_C_err,
+                &q->gamma_C, &q->gamma_C_err, &q->alpha_blocks_C,
+                q->flatness_C);
+        tail_of(o, o->svO[a], o->ssO[a], &q->alpha_Omega, &q->alpha_Omega_err,
+                &q->gamma_Omega, &q->gamma_Omega_err, &q->alpha_blocks_Omega,
+                q->flatness_Omega);
+    }
 }
 
 /* ---------------- files ---------------- */

@@ -42,6 +42,22 @@ typedef struct {
 
 void rgco_config_default(rgco_config *c);
 
+#define RGCO_SPECIES_MAX 8 /* = RG_SPECIES_MAX (sim.h) */
+
+/* The cell-wise results of one species of a mixture (rgco_set_species):
+ * the means over that species' particles of the mixture's cell-wise C and
+ * Omega (cell means of the whole mixture, rga_cells_compute_mix). */
+typedef struct {
+    rg_estimate Lambda;        /* <cos^2 Psi> over its particles */
+    rg_estimate T, theta;      /* m <C.C>/3, I <Omega.Omega>/3 */
+    rg_estimate theta_over_T;  /* ratio of means */
+    rg_estimate T_ratio;       /* its T over species 0's (ratio of means) */
+    double alpha_C, alpha_C_err, gamma_C, gamma_C_err; /* its own VDF's tail */
+    double alpha_Omega, alpha_Omega_err, gamma_Omega, gamma_Omega_err;
+    int alpha_blocks_C, alpha_blocks_Omega;
+    double flatness_C[4], flatness_Omega[4]; /* x, y, z, pooled */
+} rgco_species_summary;
+
 typedef struct {
     size_t samples;            /* configurations added */
     rg_estimate Lambda;        /* cell-wise <cos^2 Psi>, blocking error */
@@ -52,6 +68,9 @@ typedef struct {
     int alpha_blocks_C, alpha_blocks_Omega; /* blocks whose fit succeeded */
     double flatness_C[4];      /* <x^4>/<x^2>^2 of C_x, C_y, C_z, pooled */
     double flatness_Omega[4];  /* the same for Omega */
+    int nspecies;              /* 0: one species (or the species' state was
+                                  not in an older checkpoint) */
+    rgco_species_summary species[RGCO_SPECIES_MAX];
 } rgco_summary;
 
 typedef struct rgco rgco;
@@ -63,6 +82,23 @@ rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
                 double kappa, size_t expected, rgco **out, char *err,
                 size_t len);
 void rgco_destroy(rgco *o); /* NULL is a no-op */
+
+/* Make the observer mass-aware, before the first rgco_add or
+ * rgco_state_get: ns species (1 .. RGCO_SPECIES_MAX), species[i] the
+ * species of particle i (0 .. ns-1), mass[s], diameter[s] and kappa[s] each
+ * species' (each > 0; I = kappa m d^2 / 4). From then on the cell means are
+ * the cells' centre-of-mass velocities and I-weighted spins
+ * (rga_cells_compute_mix), T_cell = sum m C.C / (3 N'), theta_cell = sum I
+ * Omega.Omega / (3 N'), the local volume fraction counts each d^3, the
+ * whole gas's VDFs are those of sqrt(m) C and sqrt(I) Omega (so that a
+ * mixture in equipartition with Maxwellian species is Gaussian), and each
+ * species gets its own Lambda, T, theta, VDFs with tail fits and flatness
+ * (rgco_summary.species). Without this call: one species, m = 1,
+ * I = kappa/4, bit for bit the observer of old. Returns RG_OK, or a status
+ * with a message. */
+rg_status rgco_set_species(rgco *o, int ns, const int *species,
+                           const double *mass, const double *diameter,
+                           const double *kappa, char *err, size_t len);
 
 /* Add one configuration at time t: positions r (public), lab velocities v,
  * spins w, shear offset delta. Returns RG_OK, or a status with a message. */

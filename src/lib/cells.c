@@ -35,8 +35,10 @@ rg_status rga_cells_create(int n, int nmax, unsigned flags, rga_cells **out)
     c->mean_w = malloc(nc * sizeof *c->mean_w);
     c->T = malloc(nc * sizeof *c->T);
     c->theta = malloc(nc * sizeof *c->theta);
+    c->msum = malloc(nc * sizeof *c->msum);
+    c->isum = malloc(nc * sizeof *c->isum);
     if (!c->cell_of || !c->count || !c->phi || !c->mean_v || !c->mean_y ||
-        !c->mean_w || !c->T || !c->theta) {
+        !c->mean_w || !c->T || !c->theta || !c->msum || !c->isum) {
         rga_cells_destroy(c);
         return RG_ERR_NOMEM;
     }
@@ -56,6 +58,8 @@ void rga_cells_destroy(rga_cells *c)
     free(c->mean_w);
     free(c->T);
     free(c->theta);
+    free(c->msum);
+    free(c->isum);
     free(c);
 }
 
@@ -159,6 +163,105 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
     c->nvalid = nvalid;
     c->T_mean = nvalid > 0 ? sc / (3.0 * nvalid) : (double)NAN;
     c->theta_mean = (nvalid > 0 && w) ? inertia * so / (3.0 * nvalid) : (double)NAN;
+    return RG_OK;
+}
+
+rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
+                                const rg_vec3 *v, const rg_vec3 *w, double L,
+                                double shear, const double *m,
+                                const double *I, const double *d3, rg_vec3 *C,
+                                rg_vec3 *Om)
+{
+    assert(c && (N == 0 || (r && v && m && I && d3)));
+    if (N < 0 || N > c->nmax || !(L > 0.0) || !isfinite(L) ||
+        !isfinite(shear))
+        return RG_ERR_PARAM;
+    int n = c->n, nc = c->ncell;
+    double h = L / n;
+    c->N = N;
+    c->L = L;
+    c->shear = shear;
+    for (int k = 0; k < nc; k++) {
+        c->count[k] = 0;
+        c->mean_y[k] = c->msum[k] = c->isum[k] = c->phi[k] = 0.0;
+        c->mean_v[k] = rgv_make(0, 0, 0);
+        c->mean_w[k] = rgv_make(0, 0, 0);
+        c->T[k] = c->theta[k] = 0.0;
+    }
+    /* pass 1: membership and the weighted sums */
+    for (int i = 0; i < N; i++) {
+        if (!rgv_isfinite(r[i]) || !(m[i] > 0.0) || !(I[i] > 0.0) ||
+            !(d3[i] > 0.0))
+            return RG_ERR_PARAM;
+        int k = rga_cell_coord(r[i].x, L, n) +
+                n * (rga_cell_coord(r[i].y, L, n) + n * rga_cell_coord(r[i].z, L, n));
+        c->cell_of[i] = k;
+        c->count[k]++;
+        c->msum[k] += m[i];
+        c->isum[k] += I[i];
+        c->phi[k] += d3[i];
+        c->mean_y[k] += m[i] * r[i].y;
+        c->mean_v[k] = rgv_add(c->mean_v[k], rgv_scale(v[i], m[i]));
+        if (w) c->mean_w[k] = rgv_add(c->mean_w[k], rgv_scale(w[i], I[i]));
+    }
+    double vol = h * h * h;
+    c->nused = c->nlone = c->nempty = 0;
+    for (int k = 0; k < nc; k++) {
+        int cnt = c->count[k];
+        c->phi[k] *= (PI / 6.0) / vol;
+        if (cnt == 0) {
+            c->mean_v[k] = c->mean_w[k] = rgv_nan();
+            c->mean_y[k] = (double)NAN;
+            c->nempty++;
+            continue;
+        }
+        c->mean_y[k] /= c->msum[k];
+        c->mean_v[k] = rgv_scale(c->mean_v[k], 1.0 / c->msum[k]);
+        c->mean_w[k] = w ? rgv_scale(c->mean_w[k], 1.0 / c->isum[k]) : rgv_nan();
+        if (cnt == 1) c->nlone++;
+        else c->nused++;
+    }
+    /* pass 2: deviations from the own cell's means */
+    double sc = 0.0, so = 0.0;
+    int nvalid = 0;
+    for (int i = 0; i < N; i++) {
+        int k = c->cell_of[i];
+        if (c->count[k] < 2) {
+            if (C) C[i] = rgv_nan();
+            if (Om) Om[i] = rgv_nan();
+            continue;
+        }
+        double fc = c->bessel ? c->msum[k] / (c->msum[k] - m[i]) : 1.0;
+        double fo = c->bessel ? c->isum[k] / (c->isum[k] - I[i]) : 1.0;
+        rg_vec3 ci = rgv_sub(v[i], c->mean_v[k]);
+        if (c->detrend) ci.x -= shear * (r[i].y - c->mean_y[k]);
+        double cc = fc * m[i] * rgv_norm2(ci);
+        c->T[k] += cc;
+        sc += cc;
+        if (C) C[i] = rgv_scale(ci, sqrt(fc));
+        if (w) {
+            rg_vec3 oi = rgv_sub(w[i], c->mean_w[k]);
+            double oo = fo * I[i] * rgv_norm2(oi);
+            c->theta[k] += oo;
+            so += oo;
+            if (Om) Om[i] = rgv_scale(oi, sqrt(fo));
+        } else if (Om) {
+            Om[i] = rgv_nan();
+        }
+        nvalid++;
+    }
+    for (int k = 0; k < nc; k++) {
+        int cnt = c->count[k];
+        if (cnt < 2) {
+            c->T[k] = c->theta[k] = (double)NAN;
+            continue;
+        }
+        c->T[k] /= 3.0 * cnt;
+        c->theta[k] = w ? c->theta[k] / (3.0 * cnt) : (double)NAN;
+    }
+    c->nvalid = nvalid;
+    c->T_mean = nvalid > 0 ? sc / (3.0 * nvalid) : (double)NAN;
+    c->theta_mean = (nvalid > 0 && w) ? so / (3.0 * nvalid) : (double)NAN;
     return RG_OK;
 }
 

@@ -76,6 +76,8 @@ typedef struct {
     double T_mean;      /* sum |C|^2 / (3 nvalid): the particle-weighted mean
                            of T_cell (NaN when nvalid = 0) */
     double theta_mean;  /* (I/3) sum |Omega|^2 / nvalid (NaN likewise) */
+    double *msum, *isum; /* [ncell] work of rga_cells_compute_mix: the
+                            members' total mass and moment of inertia */
 } rga_cells;
 
 #define RGA_CELLS_DEFAULT 10 /* the paper's 10^3 cells */
@@ -94,6 +96,25 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
                              const rg_vec3 *v, const rg_vec3 *w, double L,
                              double shear, double kappa, rg_vec3 *C,
                              rg_vec3 *Om);
+/* The same for a mixture: particle i of mass m[i], moment of inertia I[i]
+ * and diameter cubed d3[i] (all > 0). The cell's mean velocity is its
+ * centre-of-mass velocity sum m v / sum m (mean y mass-weighted alike, for
+ * RGA_CELLS_DETREND), its mean spin sum I w / sum I, so that sum m C = 0
+ * and sum I Omega = 0 in every cell and sum m C.C is the cell's internal
+ * kinetic energy; phi = (pi/6) sum d3 / (L/n)^3; T = sum m C.C / (3k),
+ * theta = sum I Omega.Omega / (3k), T_mean = sum m C.C / (3 nvalid),
+ * theta_mean = sum I Omega.Omega / (3 nvalid). For independent Maxwellian
+ * velocities of one temperature T, E[m_i C_i^2] = 3 T (1 - m_i / M) in a
+ * cell of total mass M (k particles of equal mass: (k - 1)/k as above);
+ * RGA_CELLS_BESSEL multiplies m_i C_i^2 by M / (M - m_i) and I_i
+ * Omega_i^2 by J / (J - I_i) (J the cell's sum of I), which is k/(k-1)
+ * for equal masses. Equal masses 1, I = kappa/4 and d3 = 1 give the
+ * values of rga_cells_compute to round-off (not bit for bit). */
+rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
+                                const rg_vec3 *v, const rg_vec3 *w, double L,
+                                double shear, const double *m,
+                                const double *I, const double *d3, rg_vec3 *C,
+                                rg_vec3 *Om);
 /* Add the last compute's cells to distributions (each may be NULL): phi of
  * every cell, T and theta of the cells with >= 2 particles. */
 void rga_cells_hist(const rga_cells *c, rga_hist *phi, rga_hist *T,

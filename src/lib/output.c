@@ -86,6 +86,32 @@ static void sub_mu(FILE *f, const char *indent, double mu)
     else fprintf(f, ",\n%s\"mu\": \"inf\"", indent);
 }
 
+/* A species' cell-wise results (cellobs.h), under the global names. */
+static void json_species_cells(FILE *f, const char *in,
+                               const rgco_species_summary *q)
+{
+    sub_num(f, in, 0, "Lambda_cell", q->Lambda.mean);
+    sub_num(f, in, 0, "Lambda_cell_err", q->Lambda.err);
+    sub_num(f, in, 0, "T_cell", q->T.mean);
+    sub_num(f, in, 0, "T_cell_err", q->T.err);
+    sub_num(f, in, 0, "theta_cell", q->theta.mean);
+    sub_num(f, in, 0, "theta_cell_err", q->theta.err);
+    sub_num(f, in, 0, "theta_over_T_cell", q->theta_over_T.mean);
+    sub_num(f, in, 0, "theta_over_T_cell_err", q->theta_over_T.err);
+    sub_num(f, in, 0, "T_over_T0_cell", q->T_ratio.mean);
+    sub_num(f, in, 0, "T_over_T0_cell_err", q->T_ratio.err);
+    sub_num(f, in, 0, "alpha_C", q->alpha_C);
+    sub_num(f, in, 0, "alpha_C_err", q->alpha_C_err);
+    sub_num(f, in, 0, "gamma_C", q->gamma_C);
+    sub_num(f, in, 0, "gamma_C_err", q->gamma_C_err);
+    sub_num(f, in, 0, "alpha_Omega", q->alpha_Omega);
+    sub_num(f, in, 0, "alpha_Omega_err", q->alpha_Omega_err);
+    sub_num(f, in, 0, "gamma_Omega", q->gamma_Omega);
+    sub_num(f, in, 0, "gamma_Omega_err", q->gamma_Omega_err);
+    sub_num(f, in, 0, "flatness_C", q->flatness_C[3]);
+    sub_num(f, in, 0, "flatness_Omega", q->flatness_Omega[3]);
+}
+
 /* A mixture: "species" keyed by name (the table, then what was measured of
  * each) and "pairs" keyed "A-B" (each pair's law and its collisions). */
 static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
@@ -127,6 +153,8 @@ static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
             sub_num(f, in, 0, "P", q->Pmean);
             sub_num(f, in, 0, "P_kin", q->Pmean_kin);
         }
+        if (a < res->cells.nspecies)
+            json_species_cells(f, in, &res->cells.species[a]);
         fprintf(f, "\n    }");
     }
     fprintf(f, "\n  }");
@@ -263,6 +291,22 @@ rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
     kv_num(f, "t_first", in->t_first);
     kv_num(f, "t_last", in->t_last);
     json_cells(f, cs);
+    if (in->nspecies > 0) {
+        fprintf(f, ",\n  \"species\": {");
+        for (int s = 0; s < in->nspecies; s++) {
+            const char *ind = "      ";
+            fprintf(f, "%s\n    ", s ? "," : "");
+            json_string(f, in->species_name[s]);
+            fprintf(f, ": {\n      \"index\": %d,\n      \"N\": %d", s,
+                    in->species_N[s]);
+            sub_num(f, ind, 0, "diameter", in->diameter[s]);
+            sub_num(f, ind, 0, "mass", in->mass[s]);
+            sub_num(f, ind, 0, "kappa", in->species_kappa[s]);
+            if (s < cs->nspecies) json_species_cells(f, ind, &cs->species[s]);
+            fprintf(f, "\n    }");
+        }
+        fprintf(f, "\n  }");
+    }
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
 }

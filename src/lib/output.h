@@ -45,6 +45,11 @@ typedef struct {
     int cells;             /* cells per side of the analysis grid */
     size_t configurations; /* configurations analysed */
     double t_first, t_last; /* their first and last time */
+    /* a mixture (nspecies 0: one species, no "species" object) */
+    int nspecies;
+    const char (*species_name)[32]; /* [nspecies] */
+    const int *species_N;           /* [nspecies] particles of each */
+    const double *diameter, *mass, *species_kappa; /* [nspecies] */
 } rgout_analysis_info;
 rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
                    const rgco_summary *cs, char *err, size_t len);

@@ -512,7 +512,27 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     if (rgco_create(&cc, r->N, L, r->c.p.shear, r->c.p.kappa, expected,
                     &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
-    return RG_OK;
+    if (r->ns == 0) return RG_OK;
+    /* a mixture: ids in species order (species_of is NULL in a run) */
+    const rg_mixture *m = &r->c.mix;
+    int counts[RG_SPECIES_MAX];
+    double mass[RG_SPECIES_MAX], diam[RG_SPECIES_MAX], kap[RG_SPECIES_MAX];
+    if (rgs_mixture_counts(m, r->N, counts, err, len) != 0) return RG_ERR_PARAM;
+    int *spec = malloc((size_t)r->N * sizeof *spec);
+    if (!spec) {
+        snprintf(err, len, "out of memory for N = %d", r->N);
+        return RG_ERR_NOMEM;
+    }
+    for (int a = 0, i = 0; a < m->n; a++) {
+        for (int k = 0; k < counts[a]; k++) spec[i++] = a;
+        mass[a] = m->sp[a].mass;
+        diam[a] = m->sp[a].diameter;
+        kap[a] = m->sp[a].kappa;
+    }
+    rg_status st = rgco_set_species(r->cells, m->n, spec, mass, diam, kap, err,
+                                    len);
+    free(spec);
+    return st;
 }
 
 /* The engine is in place: the initial sample, the first targets. */
