@@ -54,9 +54,76 @@ static const struct {
     {"warmup", "warmup"}, {"collisions", "collisions_per_particle"},
     {"sample-every", "sample_every"}, {"mu", "mu"},
 };
+/* A number of summary.json ("inf" for mu), NaN when absent. */
+static double summary_number(const jv_object *js, const char *key)
+{
+    const jv_pair *pr = jv_get(js, key);
+    if (!pr) return NAN;
+    if (pr->kind == JV_STRING && strcmp(pr->text, "inf") == 0) return HUGE_VAL;
+    return pr->kind == JV_NUMBER ? strtod(pr->text, NULL) : (double)NAN;
+}
+
+/* The species table of the point (o) against the summary's "species" and
+ * "pairs": 1 when they agree, else 0 with the first difference. */
+static int species_agree(const jv_object *js, const cli_run_opts *o,
+                         char *why, size_t len)
+{
+    const rg_run_config *c = &o->c;
+    int nsum = 0;
+    for (size_t k = 0; k < js->n; k++) {
+        const char *key = js->pair[k].key, *dot;
+        if (strncmp(key, "species.", 8) == 0 && (dot = strrchr(key, '.')) &&
+            strcmp(dot, ".index") == 0)
+            nsum++;
+    }
+    if (nsum != c->nspecies) {
+        snprintf(why, len, "its summary.json has %d species, the point %d",
+                 nsum, c->nspecies);
+        return 0;
+    }
+    if (c->nspecies == 0) return 1;
+    int counts[RG_SPECIES_MAX];
+    char err[300];
+    if (rgs_mixture_counts(&c->mix, c->p.N, counts, err, sizeof err) != 0)
+        return 1; /* the run's checks say why */
+    for (int a = 0; a < c->nspecies; a++) {
+        const rg_species *sp = &c->mix.sp[a];
+        const char *keys[] = {"N", "diameter", "mass", "kappa"};
+        double want[] = {counts[a], sp->diameter, sp->mass, sp->kappa};
+        for (int k = 0; k < 4; k++) {
+            char key[128];
+            snprintf(key, sizeof key, "species.%s.%s", c->species_name[a],
+                     keys[k]);
+            double have = summary_number(js, key);
+            if (have == want[k]) continue;
+            snprintf(why, len, "its summary.json has %s = %.17g, the point "
+                     "%.17g", key, have, want[k]);
+            return 0;
+        }
+        for (int b = a; b < c->nspecies; b++) {
+            const rg_contact *ct = &c->mix.pair[a][b];
+            const char *pk[] = {"e", "beta", "mu"};
+            double pw[] = {ct->e, ct->beta, ct->mu};
+            for (int k = 0; k < 3; k++) {
+                char key[160];
+                snprintf(key, sizeof key, "pairs.%s-%s.%s", c->species_name[a],
+                         c->species_name[b], pk[k]);
+                double have = summary_number(js, key);
+                if (have == pw[k]) continue;
+                snprintf(why, len, "its summary.json has %s = %.17g, the "
+                         "point %.17g", key, have, pw[k]);
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 static int summary_agrees(const jv_object *js, const cli_run_opts *o,
                           char *why, size_t len)
 {
+    /* with --from, the species come from the file too */
+    if (!o->from && !species_agree(js, o, why, len)) return 0;
     for (size_t k = 0; k < sizeof echoed / sizeof echoed[0]; k++) {
         const cli_spec *sp = cli_find_spec(echoed[k].opt);
         const jv_pair *pr = jv_get(js, echoed[k].key);
@@ -264,12 +331,63 @@ static int parse_shard(const char *s, long *k, long *m)
     return *k >= 1 && *k <= *m ? 0 : -1;
 }
 
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+/* The --species.NAME.KEY and --pair.A-B.KEY options of argv as grid
+ * options after the run's, sorted by name (so that the points' order and
+ * names do not depend on the order of the command's options); 0, or 2
+ * after printing. */
+static int add_set_options(rggrid *g, int argc, char **argv)
+{
+    char *names[RGGRID_MAX_ADDED + 1];
+    int n = 0;
+    for (int a = 0; a < argc; a++) {
+        const char *arg = argv[a];
+        if (strncmp(arg, "--", 2) != 0) continue;
+        char name[RGGRID_ADDED_NAME];
+        const char *eq = strchr(arg + 2, '=');
+        size_t nl = eq ? (size_t)(eq - arg - 2) : strlen(arg + 2);
+        if (nl >= sizeof name) continue; /* refused later as unknown */
+        memcpy(name, arg + 2, nl);
+        name[nl] = '\0';
+        if (!cli_is_set_option(name)) continue;
+        if (n == RGGRID_MAX_ADDED) {
+            cli_error("--%s: at most %d --species.NAME.KEY and --pair.A-B.KEY "
+                      "options", name, RGGRID_MAX_ADDED);
+            for (int k = 0; k < n; k++) free(names[k]);
+            return 2;
+        }
+        if (!(names[n++] = strdup(name))) {
+            cli_error("out of memory");
+            for (int k = 0; k < n - 1; k++) free(names[k]);
+            return 2;
+        }
+    }
+    qsort(names, (size_t)n, sizeof *names, cmp_str);
+    int rc = 0;
+    char err[300];
+    for (int k = 0; k < n; k++) {
+        if (!rc && rggrid_add_opt(g, names[k], 1, err, sizeof err) ==
+                       (size_t)-1) {
+            cli_error("%s", err);
+            rc = 2;
+        }
+        free(names[k]);
+    }
+    g->extra = cli_is_set_option;
+    return rc;
+}
+
 int cli_sweep(int argc, char **argv)
 {
     size_t nopt;
     const rggrid_opt *opts = cli_sweep_options(&nopt);
     rggrid g;
     rggrid_init(&g, opts, nopt);
+    if (add_set_options(&g, argc, argv) != 0) return 2;
     const char *dir = NULL;
     long jobs = 0, shard_k = 1, shard_m = 1;
     long long every = 10;
@@ -365,10 +483,10 @@ int cli_sweep(int argc, char **argv)
                 cli_error("%s", rggrid_refused(name));
                 return 2;
             }
-            const cli_spec *sp = cli_spec_at(k);
+            const cli_spec *sp = k < cli_nspecs() ? cli_spec_at(k) : NULL;
             if (eq)
                 v = eq + 1;
-            else if (sp->type == CLI_BOOL &&
+            else if (sp && sp->type == CLI_BOOL &&
                      (a + 1 >= argc || argv[a + 1][0] == '-'))
                 v = "1"; /* a bare switch, as in roughgas run */
             else if (!(v = opt_value(argc, argv, &a, eq, name)))

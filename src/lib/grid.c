@@ -40,8 +40,9 @@ void rggrid_argv_free(rggrid_argv *a)
 void rggrid_init(rggrid *g, const rggrid_opt *opt, size_t nopt)
 {
     memset(g, 0, sizeof *g);
-    g->opt = opt;
     g->nopt = nopt < RGGRID_MAX_OPTS ? nopt : RGGRID_MAX_OPTS;
+    memcpy(g->own, opt, g->nopt * sizeof *opt);
+    g->opt = g->own;
     g->nrow = 1;
     for (size_t k = 0; k < RGGRID_MAX_OPTS; k++) g->tcol[k] = -1;
 }
@@ -64,6 +65,24 @@ size_t rggrid_opt_index(const rggrid *g, const char *name)
     for (size_t k = 0; k < g->nopt; k++)
         if (strcmp(g->opt[k].name, name) == 0) return k;
     return (size_t)-1;
+}
+
+size_t rggrid_add_opt(rggrid *g, const char *name, int newrun, char *err,
+                      size_t len)
+{
+    size_t k = rggrid_opt_index(g, name);
+    if (k != (size_t)-1) return k;
+    if (g->nadded == RGGRID_MAX_ADDED || g->nopt == RGGRID_MAX_OPTS ||
+        strlen(name) >= RGGRID_ADDED_NAME) {
+        snprintf(err, len, "--%.100s: too many such options (at most %d) or "
+                 "too long a name", name, RGGRID_MAX_ADDED);
+        return (size_t)-1;
+    }
+    char *n = g->added[g->nadded++];
+    snprintf(n, RGGRID_ADDED_NAME, "%s", name);
+    g->own[g->nopt].name = n;
+    g->own[g->nopt].newrun = newrun;
+    return g->nopt++;
 }
 
 const char *rggrid_refused(const char *name)
@@ -187,6 +206,10 @@ rg_status rggrid_table(rggrid *g, const char *name, char *text, size_t n,
             snprintf(where, sizeof where, "%.1000s:%zu: column ", name,
                      t->head_line);
             size_t k = rggrid_opt_index(g, h);
+            if (k == (size_t)-1 && g->extra && g->extra(h)) {
+                k = rggrid_add_opt(g, h, 1, err, len);
+                if (k == (size_t)-1) return RG_ERR_FORMAT;
+            }
             if (k != (size_t)-1 && rggrid_own(h)) {
                 snprintf(err, len, "%s'%s' is the sweep's own option, not a "
                                    "point's",

@@ -17,7 +17,9 @@
 #include "status.h"
 #include "tsv.h"
 
-#define RGGRID_MAX_OPTS 32     /* run options */
+#define RGGRID_MAX_OPTS 48     /* run options, those added included */
+#define RGGRID_MAX_ADDED 16    /* options added by rggrid_add_opt */
+#define RGGRID_ADDED_NAME 96   /* bytes of an added option's name */
 #define RGGRID_MAX_POINTS 1000000
 #define RGGRID_MAX_NAME 200    /* bytes of a point's directory name */
 
@@ -39,7 +41,15 @@ void rggrid_argv_free(rggrid_argv *a);
 
 typedef struct {
     size_t nopt;                       /* run options */
-    const rggrid_opt *opt;             /* [nopt] */
+    const rggrid_opt *opt;             /* [nopt]: own, below (a grid is
+                                          not to be copied) */
+    rggrid_opt own[RGGRID_MAX_OPTS];   /* the caller's table, then the
+                                          options added */
+    size_t nadded;
+    char added[RGGRID_MAX_ADDED][RGGRID_ADDED_NAME];
+    /* A name outside the table that still names a run option (a table
+     * column such as species.big.mass, added when met); NULL: none. */
+    int (*extra)(const char *name);
     const char *text[RGGRID_MAX_OPTS]; /* value given for every point */
     char *listbuf[RGGRID_MAX_OPTS];    /* a list's text, cut into items */
     char **item[RGGRID_MAX_OPTS];      /* a list's items; NULL: not a list */
@@ -60,6 +70,13 @@ typedef struct {
  * RGGRID_MAX_OPTS; both outlive the grid). */
 void rggrid_init(rggrid *g, const rggrid_opt *opt, size_t nopt);
 void rggrid_free(rggrid *g);
+
+/* Add a run option outside the caller's table (e.g. species.big.mass,
+ * one parameter of a species): its index (an existing one's if already
+ * there), or (size_t)-1 with a message when the grid is full. Options
+ * added come after the table's in the points' order and names. */
+size_t rggrid_add_opt(rggrid *g, const char *name, int newrun, char *err,
+                      size_t len);
 
 /* Index of run option name, or (size_t)-1. */
 size_t rggrid_opt_index(const rggrid *g, const char *name);
