@@ -79,6 +79,34 @@ why=
 [ "$(grep -c 'complete$' "$T/out")" -eq 3 ] || why="${why}not three complete points: $(cat "$T/out"); "
 report "the same sweep again (options reordered): the same names, all complete" "$why"
 
+# roughgas report on the sweep: the points and the species' table
+rg report "$T/sw"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(cat "$T/err"); "
+md="$T/sw/report.md"
+[ -f "$md" ] && [ -f "$T/sw/report.html" ] || why="${why}no report.md/report.html; "
+grep -q '^| point | species.big.mass | T |' "$md" || why="${why}no points table with the axis; "
+grep -q '^| point | species | N | d | m | T_k/T | θ_k/θ | Λ_k | P_k/P | T_k/T_0 |' "$md" || why="${why}no species table; "
+[ "$(grep -c '^| N300_species.big.mass[248] | big | 150 | 2 | [248] |' "$md")" -eq 3 ] || why="${why}not three rows of big; "
+# the shares of T over the mixture's (N-weighted), and of P, add up to 1
+python3 - "$md" <<'PY' || why="${why}T_k/T or P_k/P do not add up; "
+import sys
+rows = [l.split("|")[1:-1] for l in open(sys.argv[1]) if l.startswith("| N300")]
+rows = [[c.strip() for c in r] for r in rows if len(r) == 11]
+by = {}
+for r in rows:
+    by.setdefault(r[0], []).append(r)
+ok = len(by) == 3
+for p, rs in by.items():
+    n = sum(float(r[2]) for r in rs)
+    t = sum(float(r[2]) * float(r[5]) for r in rs) / n
+    s = sum(float(r[8]) for r in rs)
+    ok = ok and abs(t - 1) < 2e-4 and abs(s - 1) < 2e-4
+sys.exit(not ok)
+PY
+grep -Eq '^- N300_species.big.mass8: T_big/T_small = [0-9.]+ ± [0-9.]+\.$' "$md" || why="${why}no temperature ratio line; "
+report "roughgas report of a mixture sweep: points, species, T ratios" "$why"
+
 # another base table under the same names: a conflict, not reused
 sed 's/^diameter = 2$/diameter = 1.5/' "$T/mix.ini" >"$T/mix15.ini"
 rg sweep "$T/mix15.ini" $L --species.big.mass 2,4,8 --out "$T/sw"

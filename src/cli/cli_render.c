@@ -14,6 +14,7 @@
 
 #include "claims.h"
 #include "cli.h"
+#include "collect.h"
 #include "collide.h"
 #include "durable.h"
 #include "paperdata.h"
@@ -139,6 +140,9 @@ static void rep_img(rep *r, const char *src, const char *caption)
     fputs("</figcaption></figure>\n", r->html.f);
 }
 
+
+/* the species of a mixture's points (below); nothing for one species */
+static void species_section(rep *r, const rgtsv *t);
 
 /* ---------------------------------------------------------------------- */
 /* the claims                                                             */
@@ -321,6 +325,7 @@ static int report_body(rep *r, const rgpd *d)
               "relative to their own cell's mean they sum to zero in each "
               "cell and correlate negatively out to a cell width (corr.tsv "
               "keeps both).");
+    species_section(r, &d->t);
     figures(r, c);
     rep_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
@@ -575,6 +580,7 @@ static int study_body(rep *r, const rgpd *d)
     study_summary(r, d);
     study_trends(r, d);
     study_points(r, d);
+    species_section(r, &d->t);
     figures(r, c);
     rep_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
@@ -595,6 +601,278 @@ static int study_body(rep *r, const rgpd *d)
           d->out);
     rep_end_list(r);
     return 0;
+}
+
+/* ---------------------------------------------------------------------- */
+/* mixtures: the species of a collected table                             */
+
+#define SPECIES_MAX 8 /* RG_SPECIES_MAX */
+
+/* The species named by a collected table's columns species.NAME.index,
+ * ordered by that index (then by name): how many, at most SPECIES_MAX. */
+static int table_species(const rgtsv *t, char names[SPECIES_MAX][40])
+{
+    int n = 0;
+    double idx[SPECIES_MAX];
+    for (size_t c = 0; c < t->ncol; c++) {
+        const char *h = t->head[c];
+        size_t k = strlen(h);
+        if (strncmp(h, "species.", 8) != 0 || k < 15 ||
+            strcmp(h + k - 6, ".index") != 0 || k - 14 >= 40 || n == SPECIES_MAX)
+            continue;
+        char nm[40];
+        memcpy(nm, h + 8, k - 14);
+        nm[k - 14] = '\0';
+        double x = NAN;
+        for (size_t row = 0; row < t->nrow && !isfinite(x); row++)
+            x = rgtsv_num(rgtsv_row(t, row)[c]);
+        int at = n;
+        while (at > 0 && (idx[at - 1] > x ||
+                          (idx[at - 1] == x && strcmp(names[at - 1], nm) > 0))) {
+            idx[at] = idx[at - 1];
+            memcpy(names[at], names[at - 1], 40);
+            at--;
+        }
+        idx[at] = x;
+        memcpy(names[at], nm, 40);
+        n++;
+    }
+    return n;
+}
+
+/* A value of row x by column name, NaN when absent. */
+static double cell_num(const rgtsv *t, char **x, const char *name)
+{
+    int k = rgtsv_col(t, name);
+    return k >= 0 ? rgtsv_num(x[k]) : (double)NAN;
+}
+
+static double species_num(const rgtsv *t, char **x, const char *sp,
+                          const char *key)
+{
+    char name[96];
+    snprintf(name, sizeof name, "species.%s.%s", sp, key);
+    return cell_num(t, x, name);
+}
+
+/* The species of every mixture point of the collected table t (nothing
+ * when no point is a mixture): a table per species and point, and the
+ * temperature ratios with their errors. */
+static void species_section(rep *r, const rgtsv *t)
+{
+    char sp[SPECIES_MAX][40];
+    int ns = table_species(t, sp);
+    int kp = rgtsv_col(t, "point");
+    if (ns == 0 || kp < 0) return;
+    rep_h(r, 2, "Species");
+    rep_p(r, "Each species of the mixtures: its particles N, diameter d and "
+             "mass m; its partial temperatures over the mixture's, T_k/T "
+             "(T_k = m ⟨C·C⟩/3 over its particles, T of the whole gas "
+             "mass-weighted) and θ_k/θ (θ_k = I ⟨Ω·Ω⟩/3); its orientational "
+             "correlation Λ_k; its share of the pressure P_k/P (its kinetic "
+             "part and half the collisional virial of each of its "
+             "collisions, so that the shares add up to 1). T_k/T_0 is the "
+             "ratio to the first species' temperature, a ratio estimator "
+             "over the samples with its blocking error (1 in equipartition); "
+             "its cell-wise version uses the velocities relative to the "
+             "centre-of-mass velocity of each cell, which takes about a "
+             "share m/M (M the mass of a cell) from a heavy species' "
+             "temperature and, under shear, adds m times the shear left "
+             "inside a cell, (γ̇h)²/12 in C_x (docs/mixtures.md).");
+    const char *head[11] = {"point", "species", "N", "d", "m", "T_k/T",
+                            "θ_k/θ", "Λ_k", "P_k/P", "T_k/T_0",
+                            "T_k/T_0 (cell-wise)"};
+    rep_row(r, 1, 11, head);
+    for (size_t row = 0; row < t->nrow; row++) {
+        char **x = rgtsv_row(t, row);
+        if (!x[kp]) continue;
+        double T = cell_num(t, x, "T"), th = cell_num(t, x, "theta"),
+               P = cell_num(t, x, "P");
+        for (int a = 0; a < ns; a++) {
+            if (!isfinite(species_num(t, x, sp[a], "index"))) continue;
+            char b[9][64];
+            snprintf(b[0], 64, "%.0f", species_num(t, x, sp[a], "N"));
+            snprintf(b[1], 64, "%g", species_num(t, x, sp[a], "diameter"));
+            snprintf(b[2], 64, "%g", species_num(t, x, sp[a], "mass"));
+            snprintf(b[3], 64, "%.4f", species_num(t, x, sp[a], "T") / T);
+            snprintf(b[4], 64, "%.4f", species_num(t, x, sp[a], "theta") / th);
+            rgcl_pm(b[5], 64, species_num(t, x, sp[a], "Lambda"),
+                    species_num(t, x, sp[a], "Lambda_err"));
+            snprintf(b[6], 64, "%.4f", species_num(t, x, sp[a], "P") / P);
+            rgcl_pm(b[7], 64, species_num(t, x, sp[a], "T_over_T0"),
+                    species_num(t, x, sp[a], "T_over_T0_err"));
+            rgcl_pm(b[8], 64, species_num(t, x, sp[a], "T_over_T0_cell"),
+                    species_num(t, x, sp[a], "T_over_T0_cell_err"));
+            const char *cells[11] = {x[kp], sp[a], b[0], b[1], b[2], b[3],
+                                     b[4], b[5], b[6], b[7], b[8]};
+            rep_row(r, 0, 11, cells);
+        }
+    }
+    rep_table_end(r);
+    /* the temperature ratios, one line a point */
+    for (size_t row = 0; row < t->nrow; row++) {
+        char **x = rgtsv_row(t, row);
+        if (!x[kp] || !isfinite(species_num(t, x, sp[0], "index"))) continue;
+        char line[2048] = "";
+        for (int a = 1; a < ns; a++) {
+            if (!isfinite(species_num(t, x, sp[a], "index"))) continue;
+            char pm[64];
+            rgcl_pm(pm, sizeof pm, species_num(t, x, sp[a], "T_over_T0"),
+                    species_num(t, x, sp[a], "T_over_T0_err"));
+            snprintf(line + strlen(line), sizeof line - strlen(line),
+                     "%sT_%s/T_%s = %s", line[0] ? ", " : "", sp[a], sp[0], pm);
+        }
+        if (line[0]) rep_li(r, "%s: %s.", x[kp], line);
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+/* the report of a sweep directory                                        */
+
+/* The columns of DIR/sweep.tsv whose values differ between points. */
+static int sweep_axes(const rgtsv *sw, int *cols, int max)
+{
+    int n = 0;
+    for (size_t c = 2; c < sw->ncol && n < max; c++) {
+        int differs = 0;
+        for (size_t row = 1; row < sw->nrow && !differs; row++) {
+            const char *a = rgtsv_row(sw, 0)[c], *b = rgtsv_row(sw, row)[c];
+            differs = (a == NULL) != (b == NULL) || (a && strcmp(a, b) != 0);
+        }
+        if (differs) cols[n++] = (int)c;
+    }
+    return n;
+}
+
+static int sweep_body(rep *r, const char *dir, const rgtsv *sw,
+                      const rgtsv *t, const rgcol_result *cr)
+{
+    time_t now = time(NULL);
+    char date[64];
+    strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
+    rep_h(r, 1, "Sweep report");
+    rep_p(r, "The points of the sweep directory %s, collected (roughgas "
+             "collect); written by roughgas %s on %s.",
+          dir, RG_VERSION, date);
+    int axes[32];
+    int na = sweep_axes(sw, axes, 32);
+    char what[1024] = "";
+    for (int k = 0; k < na; k++)
+        snprintf(what + strlen(what), sizeof what - strlen(what), "%s%s",
+                 k ? ", " : "", sw->head[axes[k]]);
+    rep_h(r, 2, "What was run");
+    rep_li(r, "%zu points in sweep.tsv, %zu complete%s%s.", sw->nrow,
+           cr->rows, na ? "; varied: " : "", what);
+    if (cr->incomplete || cr->skipped)
+        rep_li(r, "%zu without a summary yet, %zu unreadable (left out).",
+               cr->incomplete, cr->skipped);
+    rep_h(r, 2, "Every point");
+    rep_p(r, "T and θ of the whole gas (mass-weighted for a mixture), Λ "
+             "from the cell-wise C and Ω, tail exponent α_C of the cell-wise "
+             "velocity distribution.");
+    const char *head[40];
+    int nh = 0;
+    head[nh++] = "point";
+    for (int k = 0; k < na; k++) head[nh++] = sw->head[axes[k]];
+    const char *more[] = {"T", "θ", "θ/T", "⟨Λ⟩ (cell-wise)", "α_C", "steady"};
+    for (int k = 0; k < 6; k++) head[nh++] = more[k];
+    rep_row(r, 1, nh, head);
+    int kname = rgtsv_col(sw, "name");
+    for (size_t row = 0; row < sw->nrow; row++) {
+        char **y = rgtsv_row(sw, row);
+        const char *name = kname >= 0 ? y[kname] : NULL;
+        char **x = NULL;
+        int kp = rgtsv_col(t, "point");
+        for (size_t q = 0; name && kp >= 0 && q < t->nrow && !x; q++)
+            if (rgtsv_row(t, q)[kp] && strcmp(rgtsv_row(t, q)[kp], name) == 0)
+                x = rgtsv_row(t, q);
+        const char *cells[40];
+        char b[6][64];
+        int nc = 0;
+        cells[nc++] = name ? name : "?";
+        for (int k = 0; k < na; k++) cells[nc++] = y[axes[k]] ? y[axes[k]] : "";
+        if (x) {
+            rgcl_pm(b[0], 64, cell_num(t, x, "T"), cell_num(t, x, "T_err"));
+            rgcl_pm(b[1], 64, cell_num(t, x, "theta"),
+                    cell_num(t, x, "theta_err"));
+            rgcl_pm(b[2], 64, cell_num(t, x, "theta_over_T"),
+                    cell_num(t, x, "theta_over_T_err"));
+            rgcl_pm(b[3], 64, cell_num(t, x, "Lambda_cell"),
+                    cell_num(t, x, "Lambda_cell_err"));
+            rgcl_pm(b[4], 64, cell_num(t, x, "alpha_C"),
+                    cell_num(t, x, "alpha_C_err"));
+            int ks = rgtsv_col(t, "steady");
+            snprintf(b[5], 64, "%s",
+                     ks >= 0 && x[ks] ? (strcmp(x[ks], "true") == 0 ? "yes"
+                                                                    : "no")
+                                      : "n/a");
+        } else {
+            for (int k = 0; k < 6; k++) snprintf(b[k], 64, "%s", k ? "" : "not run");
+        }
+        for (int k = 0; k < 6; k++) cells[nc++] = b[k];
+        rep_row(r, 0, nc, cells);
+    }
+    rep_table_end(r);
+    species_section(r, t);
+    rep_h(r, 2, "Reproduce");
+    rep_p(r, "`roughgas collect %s` gives every key of every point's "
+             "summary.json as a column (species.NAME.KEY, pairs.A-B.KEY for "
+             "mixtures); `roughgas report %s` writes this report again.",
+          dir, dir);
+    rep_end_list(r);
+    return 0;
+}
+
+rg_status cli_render_sweep_report(const char *dir, char *err, size_t len)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/sweep.tsv", dir);
+    rgtsv sw, t;
+    memset(&sw, 0, sizeof sw);
+    memset(&t, 0, sizeof t);
+    rg_status st = rgtsv_read(path, (size_t)1 << 28, RGTSV_TABS, &sw, err, len);
+    if (st != RG_OK) return st;
+    sbuf table = {NULL, 0, 0, 0}, notes = {NULL, 0, 0, 0};
+    rgcol_result cr;
+    memset(&cr, 0, sizeof cr);
+    st = rgcol_collect(dir, &table, &notes, &cr, err, len);
+    sb_free(&notes);
+    if (st == RG_ERR_MISSING) { /* nothing complete yet: an empty table */
+        st = RG_OK;
+        sb_free(&table);
+        table.s = strdup("point\n");
+        table.n = table.s ? 6 : 0;
+        if (!table.s) st = RG_ERR_NOMEM;
+    }
+    if (st == RG_OK) {
+        st = rgtsv_parse(table.s, table.n, RGTSV_TABS, 0, &t, err, len);
+        table.s = NULL; /* the table's now */
+    }
+    sb_free(&table);
+    if (st != RG_OK) {
+        rgtsv_free(&sw);
+        return st;
+    }
+    rep r;
+    memset(&r, 0, sizeof r);
+    if ((st = rgd_open(&r.md, dir, "report.md", err, len)) == RG_OK &&
+        (st = rgd_open(&r.html, dir, "report.html", err, len)) != RG_OK)
+        rgd_abort(&r.md);
+    if (st == RG_OK) {
+        fputs("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
+              "Sweep report</title>\n<style>body{font-family:sans-serif;"
+              "max-width:70em;margin:auto}table{border-collapse:collapse}"
+              "td,th{border:1px solid #999;padding:3px 6px;vertical-align:"
+              "top}</style></head><body>\n",
+              r.html.f);
+        sweep_body(&r, dir, &sw, &t, &cr);
+        fputs("</body></html>\n", r.html.f);
+        if ((st = rgd_commit(&r.md, err, len)) != RG_OK) rgd_abort(&r.html);
+        else st = rgd_commit(&r.html, err, len);
+    }
+    rgtsv_free(&t);
+    rgtsv_free(&sw);
+    return st;
 }
 
 rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,

@@ -19,4 +19,10 @@
 rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
                             size_t len);
 
+/* DIR/report.md and DIR/report.html of a sweep directory (DIR/sweep.tsv
+ * and the points' summaries, collect.h): every point with the options that
+ * vary, and for mixtures the species (N, d, m, T_k/T, theta_k/theta,
+ * Lambda_k, P_k/P, T_k/T_0 with errors). */
+rg_status cli_render_sweep_report(const char *dir, char *err, size_t len);
+
 #endif
