@@ -1084,7 +1084,11 @@ void cli_run_help(FILE *f)
             "diameter^3, kappa to --kappa) and [pair A B] (keys e,\nbeta, mu; "
             "else the flags'); or --species for one-off runs. --phi is then "
             "the\ntotal volume fraction; summary.json has species and pairs "
-            "objects\n(docs/mixtures.md).\n\noptions:\n");
+            "objects\n(docs/mixtures.md). One parameter over that table: "
+            "--species.NAME.KEY V (KEY\nfraction, count, diameter, mass, "
+            "kappa) and --pair.A-B.KEY V (e, beta, mu),\ne.g. "
+            "--species.big.mass 4 (a sweep takes a list of them).\n\n"
+            "options:\n");
     for (size_t k = 0; k < NSPEC; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);

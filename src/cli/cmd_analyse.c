@@ -63,6 +63,11 @@ static void analyse_help(FILE *f)
             "the cell-wise\nkeys of summary.json: Lambda_cell, T_cell, "
             "theta_cell, alpha_C, ... with errors),\ncell_series.tsv, "
             "hist_*.tsv, vdf_C.tsv, vdf_Omega.tsv, tailfit.tsv, corr.tsv.\n"
+            "Mixtures (species, radius and mass columns): the cell means are "
+            "the cells'\ncentre-of-mass velocities, T_cell weighs m C.C and "
+            "theta_cell I Omega.Omega, and\nanalysis.json has a species "
+            "object with each species' cell-wise values (masses\nand kappas "
+            "from DIR/summary.json when it names the species).\n"
             "Exit status: 0 done, 1 a failure while writing, 2 bad input.\n");
 }
 
