@@ -242,6 +242,13 @@ rg_status rgrun_impl_room(rg_run *r, size_t n)
 
 void rgrun_impl_species(rg_run *r)
 {
+    /* sizes given per particle: from here on the engine's copies (the
+     * caller's arrays need not outlive the run; checkpoints write them) */
+    const rg_mixture *m = rgs_mixture(r->sim);
+    if (m && (r->c.mix.diameter_of || r->c.mix.mass_of)) {
+        r->c.mix.diameter_of = m->diameter_of;
+        r->c.mix.mass_of = m->mass_of;
+    }
     if (r->ns == 0) return;
     for (int i = 0; i < r->N; i++) {
         r->spec[i] = rgs_species(r->sim, i);
@@ -903,6 +910,8 @@ void rgrun_species_frame(const rg_run *r, rgxw_frame *f)
 {
     f->nspecies = r->ns;
     f->species = r->spec;
+    f->diameter_of = r->sim ? rgs_diameters(r->sim) : NULL; /* polydisperse */
+    f->mass_of = r->sim ? rgs_masses(r->sim) : NULL;
     for (int k = 0; k < r->ns && k < RGXW_SPECIES_MAX; k++) {
         f->name[k] = r->c.species_name[k];
         f->diameter[k] = r->c.mix.sp[k].diameter;

@@ -20,7 +20,10 @@
 /* The blob: magic; the configuration; the initial state (if given); every
  * driver field; the profile sums; the samples; the engine's own blob. All
  * in native byte order (wire.h), each field on its own. */
-#define RUN_MAGIC 0x344e555253475231ULL    /* "1RGSRUN4" */
+#define RUN_MAGIC 0x354e555253475231ULL    /* "1RGSRUN5" */
+/* "1RGSRUN4": before polydispersity (no distributions, no sizes per
+ * particle); read as discrete species */
+#define RUN_MAGIC_V4 0x344e555253475231ULL
 /* "1RGSRUN3": before mixtures (no species table); read as one species */
 #define RUN_MAGIC_V3 0x334e555253475231ULL
 /* "1RGSRUN2": before friction (no mu, no sliding count, no split
@@ -106,6 +109,11 @@ static void config_write(rgw_out *w, const rg_run_config *c)
         rgw_f64(w, sp->diameter);
         rgw_f64(w, sp->mass);
         rgw_f64(w, sp->kappa);
+        rgw_i64(w, sp->dist); /* format 5 */
+        rgw_f64(w, sp->width);
+        rgw_f64(w, sp->dmin);
+        rgw_f64(w, sp->dmax);
+        rgw_i64(w, sp->mass_law);
     }
     for (int a = 0; a < c->nspecies; a++)
         for (int b = a; b < c->nspecies; b++) {
@@ -116,7 +124,7 @@ static void config_write(rgw_out *w, const rg_run_config *c)
 }
 
 /* 0, or -1 when an integer field does not fit (the check names ranges) */
-static int config_read(rgw_in *in, rg_run_config *c, int v2, int v3)
+static int config_read(rgw_in *in, rg_run_config *c, int v2, int v3, int v4)
 {
     rg_params *p = &c->p;
     memset(c, 0, sizeof *c); /* formats 2 and 3: one species */
@@ -156,6 +164,15 @@ static int config_read(rgw_in *in, rg_run_config *c, int v2, int v3)
         sp->diameter = rgw_get_f64(in);
         sp->mass = rgw_get_f64(in);
         sp->kappa = rgw_get_f64(in);
+        if (v4) continue; /* format 4: discrete species */
+        int64_t dist = rgw_get_i64(in);
+        sp->width = rgw_get_f64(in);
+        sp->dmin = rgw_get_f64(in);
+        sp->dmax = rgw_get_f64(in);
+        int64_t law = rgw_get_i64(in);
+        if (dist < 0 || dist > 2 || law < 0 || law > 1) return -1;
+        sp->dist = (int)dist;
+        sp->mass_law = (int)law;
     }
     for (int a = 0; a < c->nspecies; a++)
         for (int b = a; b < c->nspecies; b++) {
@@ -182,6 +199,14 @@ static void raw_put(const rg_run *r, rgw_out *w)
     rgw_u64(w, RUN_MAGIC);
     config_write(w, &r->c);
     size_t n = (size_t)r->N;
+    /* format 5: sizes given per particle (an XYZ file's), the engine's
+     * copies; drawn sizes follow from the table and the seed */
+    int given = r->c.mix.diameter_of || r->c.mix.mass_of;
+    rgw_u64(w, (uint64_t)given);
+    if (given) {
+        rgw_put(w, rgs_diameters(r->sim), n * sizeof(double));
+        rgw_put(w, rgs_masses(r->sim), n * sizeof(double));
+    }
     /* 0: from the seed; 1: a given state; 2: one with a shear offset */
     rgw_u64(w, r->init ? (r->init_offset != 0.0 ? 2 : 1) : 0);
     if (r->init) rgw_put(w, r->init, 3 * n * sizeof *r->init);
@@ -269,6 +294,7 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     rgw_in in = {buf, len, 0, 0};
     rg_run *r = NULL;
     rg_status st = RG_OK;
+    double *sizes = NULL; /* given sizes, until the engine has copied them */
     char why[320];
     uint64_t magic = rgw_get_u64(&in);
     if (magic == RUN_MAGIC_V1)
@@ -276,10 +302,29 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
                "--snapshot-every): finish that run with the roughgas that "
                "started it");
     int v2 = magic == RUN_MAGIC_V2, v3 = magic == RUN_MAGIC_V3;
-    if (magic != RUN_MAGIC && !v2 && !v3) REFUSE("not a roughgas run state");
+    int v4 = v2 || v3 || magic == RUN_MAGIC_V4;
+    if (magic != RUN_MAGIC && !v4) REFUSE("not a roughgas run state");
     rg_run_config c;
-    if (config_read(&in, &c, v2, v3) != 0 || in.bad)
+    if (config_read(&in, &c, v2, v3, v4) != 0 || in.bad)
         REFUSE("corrupt run configuration");
+    uint64_t given = v4 ? 0 : rgw_get_u64(&in);
+    if (in.bad || given > 1 || (given && c.nspecies == 0))
+        REFUSE("corrupt run configuration (sizes per particle)");
+    if (given) {
+        size_t ng = (size_t)(c.p.N > 0 ? c.p.N : 0);
+        if (ng == 0 || ng > (len - in.pos) / (2 * sizeof(double)))
+            REFUSE("truncated run state (sizes of %d particles)", c.p.N);
+        sizes = malloc(2 * ng * sizeof *sizes);
+        if (!sizes) {
+            snprintf(err, errlen, "out of memory for N = %d", c.p.N);
+            st = RG_ERR_NOMEM;
+            goto out;
+        }
+        memcpy(sizes, rgw_take(&in, 2 * ng * sizeof *sizes),
+               2 * ng * sizeof *sizes);
+        c.mix.diameter_of = sizes;
+        c.mix.mass_of = sizes + ng;
+    }
     if (rgrun_config_check(&c, why, sizeof why) != RG_OK)
         REFUSE("invalid run configuration: %s", why);
     size_t n = (size_t)c.p.N;
@@ -469,6 +514,7 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
                ")",
                nc);
 out:
+    free(sizes); /* the run's own configuration points at the engine's */
     if (st != RG_OK) {
         rgrun_destroy(r);
         return st;

@@ -127,6 +127,12 @@ struct rg_sim {
     double *rad;      /* [N] radius of each internal slot: contact at
                          rad_i + rad_j */
     double dmax;      /* the largest diameter present (cells >= dmax) */
+    /* polydisperse (poly 1, rgs_mixture_is_poly): each particle's own
+     * diameter and mass by public id, and its body by slot (the species'
+     * body[] is then not used by the collision rule) */
+    int poly;
+    double *diam_pub, *mass_pub; /* [N] by public id */
+    rg_body *pbody;   /* [N] by internal slot */
 };
 
 /* ------------------------------------------------------------------ */
@@ -153,11 +159,14 @@ void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
     memset(m, 0, sizeof *m);
     m->n = n < 1 ? 1 : n > RG_SPECIES_MAX ? RG_SPECIES_MAX : n;
     for (int a = 0; a < m->n; a++)
-        m->sp[a] = (rg_species){0, 1.0 / m->n, 1.0, 1.0, p->kappa};
+        m->sp[a] = (rg_species){0, 1.0 / m->n, 1.0, 1.0, p->kappa,
+                                RG_DIST_NONE, 0.0, 0.0, 0.0, RG_MASS_VOLUME};
     for (int a = 0; a < RG_SPECIES_MAX; a++)
         for (int b = 0; b < RG_SPECIES_MAX; b++)
             m->pair[a][b] = (rg_contact){p->e, p->beta, p->mu};
     m->species_of = NULL;
+    m->diameter_of = NULL;
+    m->mass_of = NULL;
 }
 
 int rgs_mixture_counts(const rg_mixture *m, int N, int counts[RG_SPECIES_MAX],
@@ -239,10 +248,81 @@ static void species_by_id(const rg_mixture *m, int N, const int *counts,
         for (int k = 0; k < counts[a]; k++) out[id++] = a;
 }
 
+int rgs_mixture_is_poly(const rg_mixture *m)
+{
+    if (m->diameter_of || m->mass_of) return 1;
+    for (int a = 0; a < m->n && a < RG_SPECIES_MAX; a++)
+        if (m->sp[a].dist != RG_DIST_NONE) return 1;
+    return 0;
+}
+
 /* a one-species table of diameter 1 and mass 1 is the monodisperse engine */
 static int mixture_is_mono(const rg_mixture *m)
 {
-    return m->n == 1 && m->sp[0].diameter == 1.0 && m->sp[0].mass == 1.0;
+    return m->n == 1 && m->sp[0].diameter == 1.0 && m->sp[0].mass == 1.0 &&
+           !rgs_mixture_is_poly(m);
+}
+
+/* One diameter of species q's distribution (q->dist set): inverse of the
+ * uniform's cumulative, or exp of a Gaussian; draws outside the cut are
+ * drawn again (the check keeps the cut around the mean). */
+static double draw_diameter(const rg_species *q, rg_rng *g)
+{
+    for (;;) {
+        double d;
+        if (q->dist == RG_DIST_UNIFORM) {
+            double h = sqrt(3.0) * q->width;
+            d = q->diameter * (1.0 + h * (2.0 * rgrng_uniform(g) - 1.0));
+        } else {
+            double s2 = log1p(q->width * q->width);
+            d = exp(log(q->diameter) - 0.5 * s2 + sqrt(s2) * rgrng_normal(g));
+        }
+        if ((q->dmin == 0.0 || d >= q->dmin) &&
+            (q->dmax == 0.0 || d <= q->dmax) && d > 0.0 && d <= 100.0)
+            return d;
+    }
+}
+
+/* the stream of the drawn diameters: p->seed's, apart from the positions' */
+#define POLY_STREAM 0x706f6c7964697370ULL /* "polydisp" */
+
+int rgs_mixture_sizes(const rg_params *p, double *diam, double *mass,
+                      char *err, size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    if (!m) {
+        for (int i = 0; i < p->N; i++) diam[i] = mass[i] = 1.0;
+        return 0;
+    }
+    int counts[RG_SPECIES_MAX], *sp = malloc((size_t)p->N * sizeof *sp);
+    if (!sp) {
+        snprintf(err, errlen, "out of memory for N = %d", p->N);
+        return -1;
+    }
+    if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0) {
+        free(sp);
+        return -1;
+    }
+    species_by_id(m, p->N, counts, sp);
+    rg_rng g;
+    rgrng_seed(&g, p->seed ^ POLY_STREAM);
+    for (int i = 0; i < p->N; i++) {
+        const rg_species *q = &m->sp[sp[i]];
+        double d = m->diameter_of ? m->diameter_of[i]
+                   : q->dist != RG_DIST_NONE ? draw_diameter(q, &g)
+                                             : q->diameter;
+        diam[i] = d;
+        if (m->mass_of)
+            mass[i] = m->mass_of[i];
+        else if (q->mass_law == RG_MASS_EQUAL || d == q->diameter)
+            mass[i] = q->mass;
+        else {
+            double x = d / q->diameter;
+            mass[i] = q->mass * x * x * x;
+        }
+    }
+    free(sp);
+    return 0;
 }
 
 /* out = in, a one-species table folded into kappa, e, beta, mu (mix NULL) */
@@ -263,6 +343,26 @@ double rgs_box_side(int N, double phi)
     return cbrt(N * (M_PI / 6.0) / phi);
 }
 
+/* sum of the particles' volumes (pi/6) d^3 of a polydisperse table (NAN
+ * when the counts fail), and the largest diameter in *dmax */
+static double poly_volume(const rg_params *p, double *dmax)
+{
+    size_t n = (size_t)p->N;
+    double *d = malloc(2 * n * sizeof *d), vol = 0.0;
+    char err[160];
+    *dmax = 0.0;
+    if (!d || rgs_mixture_sizes(p, d, d + n, err, sizeof err) != 0) {
+        free(d);
+        return NAN;
+    }
+    for (size_t i = 0; i < n; i++) {
+        vol += (M_PI / 6.0) * d[i] * d[i] * d[i];
+        if (d[i] > *dmax) *dmax = d[i];
+    }
+    free(d);
+    return vol;
+}
+
 double rgs_box_side_params(const rg_params *p)
 {
     if (!p->mix) return rgs_box_side(p->N, p->phi);
@@ -270,6 +370,10 @@ double rgs_box_side_params(const rg_params *p)
     char err[160];
     if (rgs_mixture_counts(p->mix, p->N, counts, err, sizeof err) != 0)
         return NAN;
+    if (rgs_mixture_is_poly(p->mix)) {
+        double dmax;
+        return cbrt(poly_volume(p, &dmax) / p->phi);
+    }
     double vol = 0.0;
     for (int a = 0; a < p->mix->n; a++) {
         double d = p->mix->sp[a].diameter;
@@ -294,6 +398,61 @@ static int law_ok(const rg_contact *c)
            c->mu >= 0.0;
 }
 
+/* a species' distribution: its width and cut (draws stay in (0, 100]) */
+static rg_status poly_species_check(int a, const rg_species *q, char *err,
+                                    size_t errlen)
+{
+    if (!(q->mass_law == RG_MASS_VOLUME || q->mass_law == RG_MASS_EQUAL)) {
+        snprintf(err, errlen, "species %d: mass law %d: need 0 (volume) or "
+                              "1 (equal)", a, q->mass_law);
+        return RG_ERR_PARAM;
+    }
+    if (q->dist == RG_DIST_NONE) return RG_OK;
+    double wmax = q->dist == RG_DIST_UNIFORM ? 1.0 / sqrt(3.0) : 1.0;
+    if (q->dist != RG_DIST_UNIFORM && q->dist != RG_DIST_LOGNORMAL) {
+        snprintf(err, errlen, "species %d: distribution %d: need 0 (none), "
+                              "1 (uniform) or 2 (lognormal)", a, q->dist);
+        return RG_ERR_PARAM;
+    }
+    if (!(q->width > 0.0 && (q->dist == RG_DIST_LOGNORMAL ? q->width <= wmax
+                                                           : q->width < wmax))) {
+        snprintf(err, errlen, "species %d: width %g is out of range: need "
+                              "0 < width %s %.6g (std / mean)",
+                 a, q->width, q->dist == RG_DIST_LOGNORMAL ? "<=" : "<", wmax);
+        return RG_ERR_PARAM;
+    }
+    if (!(q->dmin >= 0.0 && q->dmin < q->diameter &&
+          (q->dmax == 0.0 || (q->dmax > q->diameter && q->dmax <= 100.0)))) {
+        snprintf(err, errlen,
+                 "species %d: cut [%g, %g] of the diameters: need 0 <= dmin < "
+                 "mean %g < dmax <= 100 (0: no cut)",
+                 a, q->dmin, q->dmax, q->diameter);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+/* each particle's own diameter and mass, when the table gives them */
+static rg_status given_sizes_check(const rg_params *p, char *err,
+                                   size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    for (int i = 0; i < p->N; i++) {
+        if (m->diameter_of &&
+            !(m->diameter_of[i] > 0.0 && m->diameter_of[i] <= 100.0)) {
+            snprintf(err, errlen, "particle %d: diameter %g is out of range: "
+                                  "need 0 < d <= 100", i, m->diameter_of[i]);
+            return RG_ERR_PARAM;
+        }
+        if (m->mass_of && !(m->mass_of[i] > 0.0 && m->mass_of[i] < 1e12)) {
+            snprintf(err, errlen, "particle %d: mass %g is out of range: need "
+                                  "0 < m < 1e12", i, m->mass_of[i]);
+            return RG_ERR_PARAM;
+        }
+    }
+    return RG_OK;
+}
+
 static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
 {
     const rg_mixture *m = p->mix;
@@ -305,7 +464,7 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     for (int a = 0; a < m->n; a++) {
         const rg_species *q = &m->sp[a];
         if (!(q->diameter > 0.0 && q->diameter <= 100.0) ||
-            (a == 0 && q->diameter != 1.0)) {
+            (a == 0 && q->diameter != 1.0 && !m->diameter_of)) {
             snprintf(err, errlen,
                      "species %d: diameter %g is out of range: need 0 < d <= "
                      "100, and 1 for the first species (the length unit)",
@@ -322,6 +481,8 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
                                   "0 < kappa <= 2/3", a, q->kappa);
             return RG_ERR_PARAM;
         }
+        if (poly_species_check(a, q, err, errlen) != RG_OK)
+            return RG_ERR_PARAM;
         for (int b = 0; b < m->n; b++) {
             const rg_contact *c = &m->pair[a][b], *c2 = &m->pair[b][a];
             if (!law_ok(c)) {
@@ -342,7 +503,9 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     int counts[RG_SPECIES_MAX];
     if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0)
         return RG_ERR_PARAM;
+    if (given_sizes_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     double L = rgs_box_side_params(p), dmax = mixture_dmax(m, counts);
+    if (rgs_mixture_is_poly(m)) poly_volume(p, &dmax);
     if (!(L <= 1e6)) {
         snprintf(err, errlen, "box side L = %.3g d is above 1e6 d: phi = %g "
                               "is too small for N = %d", L, p->phi, p->N);
@@ -466,11 +629,19 @@ static inline int coord_cell(const rg_sim *s, double x)
 }
 
 
-/* internal slot i holds a particle of species a (mixtures) */
-static void set_species(rg_sim *s, int i, int a)
+/* internal slot i holds particle id (mixtures): its species, radius and,
+ * polydisperse, its own body */
+static void set_slot(rg_sim *s, int i, int id)
 {
+    int a = s->species_pub[id];
     s->spc[i] = (unsigned char)a;
-    s->rad[i] = 0.5 * s->mix.sp[a].diameter;
+    if (!s->poly) {
+        s->rad[i] = 0.5 * s->mix.sp[a].diameter;
+        return;
+    }
+    s->rad[i] = 0.5 * s->diam_pub[id];
+    s->pbody[i] = (rg_body){s->mass_pub[id], s->diam_pub[id],
+                            s->mix.sp[a].kappa};
 }
 
 /* ------------------------------------------------------------------ */
@@ -1176,9 +1347,10 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     s->last_coll[i] = s->last_coll[j] = t;
     if (s->mixed) { /* the general rule, with the pair's own law */
         int si = s->spc[i], sj = s->spc[j];
-        rgc_collide_pair(tc ? &s->tc_law : &s->mix.pair[si][sj], &s->body[si],
-                         &s->body[sj], n, &a->v, &vj, &s->spin[i],
-                         &s->spin[j], &out);
+        const rg_body *bi = s->poly ? &s->pbody[i] : &s->body[si],
+                      *bj = s->poly ? &s->pbody[j] : &s->body[sj];
+        rgc_collide_pair(tc ? &s->tc_law : &s->mix.pair[si][sj], bi, bj, n,
+                         &a->v, &vj, &s->spin[i], &s->spin[j], &out);
     } else if (s->friction && mat == &s->mat)
         rgc_collide_walton(mat, s->p.mu, n, &a->v, &vj, &s->spin[i],
                            &s->spin[j], &out);
@@ -1360,6 +1532,8 @@ static void sort_particles(rg_sim *s)
     if (s->mixed) {
         permute(s->spc, sizeof *s->spc, perm, N, s->seen, tmp);
         permute(s->rad, sizeof *s->rad, perm, N, s->seen, tmp);
+        if (s->poly)
+            permute(s->pbody, sizeof *s->pbody, perm, N, s->seen, tmp);
     }
     rgq_permute(s->q, perm, N);
     /* rebuild the lists in the new order (backwards: heads come first) */
@@ -1478,6 +1652,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
                                    s->mix.sp[a].kappa};
         rgs_mixture_counts(umix, p->N, counts, err, errlen); /* checked */
         s->dmax = mixture_dmax(umix, counts);
+        s->poly = rgs_mixture_is_poly(umix);
+        if (s->poly) poly_volume(p, &s->dmax); /* cells for the largest */
         s->L = rgs_box_side_params(p); /* s->mix still has species_of */
         s->mix.species_of = NULL; /* until species_pub exists */
         /* cells at least as wide as the largest pair's contact distance;
@@ -1531,7 +1707,23 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
             s->mix.species_of = s->species_pub;
         }
     }
-    if ((s->mixed && (!s->species_pub || !s->spc || !s->rad)) ||
+    if (s->poly) {
+        s->diam_pub = malloc(n * sizeof *s->diam_pub);
+        s->mass_pub = malloc(n * sizeof *s->mass_pub);
+        s->pbody = malloc(n * sizeof *s->pbody);
+        rg_params up = *p;
+        up.mix = umix; /* the caller's table: its species_of, diameter_of */
+        if (s->diam_pub && s->mass_pub && s->pbody &&
+            rgs_mixture_sizes(&up, s->diam_pub, s->mass_pub, err, errlen) == 0) {
+            s->mix.diameter_of = s->diam_pub;
+            s->mix.mass_of = s->mass_pub;
+        } else {
+            free(s->pbody);
+            s->pbody = NULL; /* out of memory below */
+        }
+    }
+    if ((s->poly && !s->pbody) ||
+        (s->mixed && (!s->species_pub || !s->spc || !s->rad)) ||
         !s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
@@ -1629,7 +1821,7 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         s->last_coll[i] = -HUGE_VAL;
         s->orig[i] = i;
         s->spin[i] = w[i];
-        if (s->mixed) set_species(s, i, s->species_pub[i]);
+        if (s->mixed) set_slot(s, i, i);
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
     }
     char msg[256];
@@ -1690,12 +1882,20 @@ static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
         goto done;
     }
     species_by_id(m, p->N, counts, sp);
-    for (int i = 0; i < p->N; i++) {
-        const rg_species *q = &m->sp[sp[i]];
-        diam[i] = q->diameter;
-        mass[i] = q->mass;
-        inert[i] = 0.25 * q->kappa * q->mass * q->diameter * q->diameter;
-    }
+    if (rgs_mixture_is_poly(m)) { /* each particle's own size and mass */
+        if (rgs_mixture_sizes(p, diam, mass, err, errlen) != 0) {
+            st = RG_ERR_NOMEM;
+            goto done;
+        }
+        for (int i = 0; i < p->N; i++)
+            inert[i] = 0.25 * m->sp[sp[i]].kappa * mass[i] * diam[i] * diam[i];
+    } else
+        for (int i = 0; i < p->N; i++) {
+            const rg_species *q = &m->sp[sp[i]];
+            diam[i] = q->diameter;
+            mass[i] = q->mass;
+            inert[i] = 0.25 * q->kappa * q->mass * q->diameter * q->diameter;
+        }
     rg_rng g;
     rgrng_seed(&g, p->seed);
     if (rgi_positions_mix(p->N, L, diam, &g, r, err, errlen) != 0) {
@@ -1768,6 +1968,9 @@ void rgs_destroy(rg_sim *s)
     free(s->species_pub);
     free(s->spc);
     free(s->rad);
+    free(s->diam_pub);
+    free(s->mass_pub);
+    free(s->pbody);
     rgq_destroy(s->q);
     free(s);
 }
@@ -1941,17 +2144,30 @@ int rgs_species(const rg_sim *s, int id)
 }
 double rgs_mass(const rg_sim *s, int id)
 {
+    if (s->poly) return s->mass_pub[id];
     return s->mixed ? s->body[s->species_pub[id]].m : 1.0;
 }
 double rgs_diameter(const rg_sim *s, int id)
 {
+    if (s->poly) return s->diam_pub[id];
     return s->mixed ? s->body[s->species_pub[id]].d : 1.0;
 }
 double rgs_inertia(const rg_sim *s, int id)
 {
     if (!s->mixed) return 0.25 * s->mat.kappa;
     const rg_body *b = &s->body[s->species_pub[id]];
+    if (s->poly)
+        return 0.25 * b->kappa * s->mass_pub[id] * s->diam_pub[id] *
+               s->diam_pub[id];
     return 0.25 * b->kappa * b->m * b->d * b->d;
+}
+const double *rgs_diameters(const rg_sim *s)
+{
+    return s->poly ? s->diam_pub : NULL;
+}
+const double *rgs_masses(const rg_sim *s)
+{
+    return s->poly ? s->mass_pub : NULL;
 }
 const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
 int rgs_N(const rg_sim *s) { return s->N; }
@@ -1988,7 +2204,8 @@ size_t rgs_bytes(const rg_sim *s)
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
                             sizeof *s->rad)
-                     : 0);
+                     : 0) +
+           (s->poly ? n * (2 * sizeof(double) + sizeof *s->pbody) : 0);
 }
 
 /* ------------------------------------------------------------------ */
@@ -2188,7 +2405,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     /* mixtures: each slot's species and radius follow from its public id
      * (the blob does not hold them; the parameters do) */
     if (s->mixed)
-        for (int i = 0; i < s->N; i++) set_species(s, i, s->species_pub[s->orig[i]]);
+        for (int i = 0; i < s->N; i++) set_slot(s, i, s->orig[i]);
     for (int id = 0; id <= s->N; id++) {
         double t;
         memcpy(&t, p, sizeof t);

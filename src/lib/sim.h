@@ -44,13 +44,36 @@
 
 struct rg_params;
 
+/* Continuous polydispersity: a species' diameters drawn from a
+ * distribution of mean `diameter` and relative width `width` (standard
+ * deviation / mean), optionally cut to [dmin, dmax] (draws outside are
+ * drawn again); each particle's mass follows the mass law, its I =
+ * kappa m d^2 / 4 with the species' kappa. */
+typedef enum {
+    RG_DIST_NONE = 0,  /* every particle of the species has `diameter` */
+    RG_DIST_UNIFORM,   /* uniform on mean (1 -+ sqrt(3) width) */
+    RG_DIST_LOGNORMAL  /* log-normal of that mean and relative width */
+} rg_dist;
+
+typedef enum {
+    RG_MASS_VOLUME = 0, /* m = mass (d / diameter)^3: equal density */
+    RG_MASS_EQUAL       /* m = mass whatever d */
+} rg_mass_law;
+
 typedef struct {
     int count;       /* particles of this species; 0 in every species: from
                         the fractions */
     double fraction; /* number fraction (when every count is 0) */
-    double diameter; /* in units of species 0's diameter, (0, 100] */
-    double mass;     /* > 0 (species 0: the mass unit, usually 1) */
+    double diameter; /* in units of species 0's diameter, (0, 100]; with a
+                        distribution its mean (species 0: the length unit) */
+    double mass;     /* > 0 (species 0: the mass unit, usually 1); with a
+                        distribution that of a sphere of the mean diameter */
     double kappa;    /* 4 I / (m d^2), (0, 2/3] */
+    int dist;        /* rg_dist: RG_DIST_NONE (0) is a discrete species */
+    double width;    /* relative width std/mean: uniform (0, 1/sqrt(3)),
+                        log-normal (0, 1] */
+    double dmin, dmax; /* cut of the draws, 0: none; dmin < diameter < dmax */
+    int mass_law;    /* rg_mass_law (distributions and diameter_of) */
 } rg_species;
 
 typedef struct {
@@ -62,7 +85,26 @@ typedef struct {
     const int *species_of; /* [N] species of each particle id, or NULL:
                               ids in species order, the counts of species 0
                               first; read by rgs_create* only */
+    /* Each particle's own diameter and mass by id (polydisperse states,
+     * e.g. an XYZ file with a radius column), or NULL: diameters drawn
+     * from each species' distribution with p->seed (rgs_mixture_sizes),
+     * or the species' diameter; masses by the species' mass law. Read by
+     * rgs_create* only (the engine keeps copies). */
+    const double *diameter_of; /* [N] in (0, 100] */
+    const double *mass_of;     /* [N] > 0 */
 } rg_mixture;
+
+/* 1 when the table gives particles sizes of their own (a distribution,
+ * diameter_of or mass_of): the engine then keeps a diameter, mass and
+ * inertia per particle. */
+int rgs_mixture_is_poly(const rg_mixture *m);
+
+/* Each particle id's diameter and mass for p (p->mix may be NULL: d 1,
+ * m 1): diameter_of, or draws from the species' distributions in id order
+ * from a stream of p->seed of their own, or the species' diameter; then
+ * mass_of or the mass law. Returns 0, or -1 with a message (the counts). */
+int rgs_mixture_sizes(const struct rg_params *p, double *diam, double *mass,
+                      char *err, size_t errlen);
 
 /* Fill m with n species (1 .. RG_SPECIES_MAX) of diameter 1, mass 1, kappa
  * p->kappa, equal fractions, every pair with p's e, beta and mu, and
@@ -218,6 +260,10 @@ int rgs_species(const rg_sim *s, int id); /* species of particle id (0) */
 double rgs_mass(const rg_sim *s, int id);     /* its mass (1 without mix) */
 double rgs_diameter(const rg_sim *s, int id); /* its diameter (1) */
 double rgs_inertia(const rg_sim *s, int id);  /* kappa m d^2 / 4 */
+/* Polydisperse (rgs_mixture_is_poly): the engine's [N] diameters and
+ * masses by id (also rgs_mixture(s)->diameter_of, ->mass_of); else NULL. */
+const double *rgs_diameters(const rg_sim *s);
+const double *rgs_masses(const rg_sim *s);
 
 const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);

@@ -24,6 +24,7 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
     double L = x->L;
     int with_mass = 0;
     for (int k = 0; k < x->nspecies; k++) with_mass |= x->mass[k] != 1.0;
+    if (x->nspecies > 0 && x->mass_of) with_mass = 1;
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,
             "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
@@ -43,8 +44,10 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
                 "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
                 "%.17g",
                 x->name[k], r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z,
-                w[i].x, w[i].y, w[i].z, 0.5 * x->diameter[k]);
-        if (with_mass) fprintf(a.f, " %.17g", x->mass[k]);
+                w[i].x, w[i].y, w[i].z,
+                0.5 * (x->diameter_of ? x->diameter_of[i] : x->diameter[k]));
+        if (with_mass)
+            fprintf(a.f, " %.17g", x->mass_of ? x->mass_of[i] : x->mass[k]);
         fputc('\n', a.f);
     }
     for (int i = 0; x->nspecies == 0 && i < x->N; i++)

@@ -29,6 +29,10 @@ typedef struct {
     const int *species;                  /* [N] species of each particle */
     const char *name[RGXW_SPECIES_MAX];  /* each species' name */
     double diameter[RGXW_SPECIES_MAX], mass[RGXW_SPECIES_MAX];
+    /* polydisperse: each particle's own diameter and mass ([N], by
+     * particle), written in place of its species' (a mass column then
+     * always); NULL: the species' */
+    const double *diameter_of, *mass_of;
 } rgxw_frame;
 rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                                char *err, size_t len);
