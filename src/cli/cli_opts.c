@@ -100,6 +100,13 @@ static const cli_spec specs[] = {
      "the config file's [species NAME] sections, whose [pair A B] sections "
      "(e, beta, mu of a pair) still apply",
      "one species, d = m = 1"},
+    {"poly", CLI_STRING, OFF(poly), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
+     "continuous polydispersity of the one species (named poly): diameters "
+     "drawn from lognormal:WIDTH[:MIN:MAX] (mean 1, WIDTH = std/mean, cut "
+     "to [MIN, MAX]), uniform:WIDTH or uniform:MIN:MAX (mean 1), mass d^3, "
+     "I = kappa m d^2/4 per particle; a mixture's species take "
+     "distribution, width, min, max, mass_law in their [species] sections",
+     "every sphere d = 1"},
     {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
      "and phi come from the file",
@@ -385,6 +392,107 @@ static int key_number(const char *key, const char *val, double *x)
     return cli_parse_double(val, x) != 0 || !isfinite(*x) ? -1 : 0;
 }
 
+/* RG_DIST_* of a distribution's name, -1 if none */
+static int dist_word(const char *w)
+{
+    return strcmp(w, "uniform") == 0     ? RG_DIST_UNIFORM
+           : strcmp(w, "lognormal") == 0 ? RG_DIST_LOGNORMAL
+           : strcmp(w, "none") == 0      ? RG_DIST_NONE
+                                         : -1;
+}
+
+/* --poly KIND:ARGS, the one species "poly" of fraction 1 */
+static rg_status poly_flag(const char *text, cli_species *sp, char *err,
+                           size_t len)
+{
+    char item[256], *field[5];
+    int nf = 0;
+    if (strlen(text) >= sizeof item) {
+        snprintf(err, len, "--poly: overlong '%.60s...'", text);
+        return RG_ERR_PARAM;
+    }
+    snprintf(item, sizeof item, "%s", text);
+    for (char *q = item;; q++) {
+        if (nf < 5) field[nf] = q;
+        nf++;
+        q = strchr(q, ':');
+        if (!q) break;
+        *q = '\0';
+    }
+    species_blank(sp, "poly");
+    sp->fraction = 1.0;
+    int kind = nf <= 5 ? dist_word(field[0]) : -1;
+    double x[4] = {0, 0, 0, 0};
+    for (int k = 1; k < nf && k < 5; k++)
+        if (key_number("x", field[k], &x[k - 1]) != 0 || !(x[k - 1] > 0.0)) {
+            snprintf(err, len, "--poly %.200s: '%.60s' is not a number > 0",
+                     text, field[k]);
+            return RG_ERR_PARAM;
+        }
+    if (kind == RG_DIST_LOGNORMAL && (nf == 2 || nf == 4)) {
+        sp->width = x[0];
+        if (nf == 4) sp->dmin = x[1], sp->dmax = x[2];
+    } else if (kind == RG_DIST_UNIFORM && nf == 2) {
+        sp->width = x[0];
+    } else if (kind == RG_DIST_UNIFORM && nf == 3) {
+        sp->dmin = x[0], sp->dmax = x[1];
+    } else {
+        snprintf(err, len, "--poly: '%.200s' is not lognormal:WIDTH[:MIN:MAX], "
+                           "uniform:WIDTH or uniform:MIN:MAX",
+                 text);
+        return RG_ERR_PARAM;
+    }
+    sp->dist = kind;
+    return RG_OK;
+}
+
+/* A species' distribution from its keys into sp (diameter set: the mean);
+ * RG_OK or RG_ERR_PARAM naming the problem. */
+static rg_status species_dist(const cli_species *s, rg_species *sp,
+                              int diameter_given, char *err, size_t len)
+{
+    sp->mass_law = s->mass_law;
+    if (s->dist == RG_DIST_NONE) {
+        if (s->width > 0.0 || s->dmin > 0.0 || s->dmax > 0.0) {
+            snprintf(err, len, "species '%s': width, min and max need a "
+                               "distribution (uniform or lognormal)",
+                     s->name);
+            return RG_ERR_PARAM;
+        }
+        return RG_OK;
+    }
+    sp->dist = s->dist;
+    if (s->dist == RG_DIST_UNIFORM && !(s->width > 0.0)) {
+        /* uniform on [min, max]: its mean and relative width */
+        if (!(s->dmin > 0.0 && s->dmax > s->dmin)) {
+            snprintf(err, len, "species '%s': a uniform distribution needs "
+                               "a width, or 0 < min < max (given %g, %g)",
+                     s->name, s->dmin, s->dmax);
+            return RG_ERR_PARAM;
+        }
+        double mean = 0.5 * (s->dmin + s->dmax);
+        if (diameter_given && sp->diameter != mean) {
+            snprintf(err, len, "species '%s': diameter %g is not the mean %g "
+                               "of min and max",
+                     s->name, sp->diameter, mean);
+            return RG_ERR_PARAM;
+        }
+        sp->diameter = mean;
+        sp->width = (s->dmax - s->dmin) / (2.0 * sqrt(3.0) * mean);
+        return RG_OK;
+    }
+    if (!(s->width > 0.0)) {
+        snprintf(err, len, "species '%s': the %s distribution needs a width "
+                           "(std / mean)",
+                 s->name, s->dist == RG_DIST_UNIFORM ? "uniform" : "lognormal");
+        return RG_ERR_PARAM;
+    }
+    sp->width = s->width;
+    sp->dmin = s->dmin;
+    sp->dmax = s->dmax;
+    return RG_OK;
+}
+
 /* One key of a [species NAME] or [pair A B] section (ranges: the library
  * checks them when the table is made). */
 static rg_status mixture_key(cli_run_opts *o, const char *section,
@@ -405,8 +513,10 @@ static rg_status mixture_key(cli_run_opts *o, const char *section,
                  species ? "[species NAME]" : "[pair A B]");
         return RG_ERR_PARAM;
     }
-    double x;
-    if (key_number(key, val, &x) != 0) {
+    double x = 0.0;
+    int word = species && (strcmp(key, "distribution") == 0 ||
+                           strcmp(key, "mass_law") == 0);
+    if (!word && key_number(key, val, &x) != 0) {
         snprintf(err, len, "%s[%.100s] %.40s: '%.100s' is not a number", where,
                  section, key, val);
         return RG_ERR_PARAM;
@@ -429,7 +539,34 @@ static rg_status mixture_key(cli_run_opts *o, const char *section,
         else if (strcmp(key, "diameter") == 0) sp->diameter = x;
         else if (strcmp(key, "mass") == 0) sp->mass = x;
         else if (strcmp(key, "kappa") == 0) sp->kappa = x;
-        else if (strcmp(key, "count") == 0) {
+        else if (strcmp(key, "distribution") == 0) {
+            sp->dist = dist_word(val);
+            if (sp->dist < 0) {
+                snprintf(err, len, "%s[%.100s] distribution = %.100s: need "
+                                   "uniform, lognormal or none",
+                         where, section, val);
+                return RG_ERR_PARAM;
+            }
+        } else if (strcmp(key, "mass_law") == 0) {
+            sp->mass_law = strcmp(val, "volume") == 0  ? RG_MASS_VOLUME
+                           : strcmp(val, "equal") == 0 ? RG_MASS_EQUAL
+                                                       : -1;
+            if (sp->mass_law < 0) {
+                snprintf(err, len, "%s[%.100s] mass_law = %.100s: need volume "
+                                   "(m ~ d^3) or equal",
+                         where, section, val);
+                return RG_ERR_PARAM;
+            }
+        } else if (strcmp(key, "width") == 0 || strcmp(key, "min") == 0 ||
+                   strcmp(key, "max") == 0) {
+            if (!(x > 0.0)) {
+                snprintf(err, len, "%s[%.100s] %s = %.100s: need > 0", where,
+                         section, key, val);
+                return RG_ERR_PARAM;
+            }
+            *(key[0] == 'w' ? &sp->width : key[1] == 'i' ? &sp->dmin
+                                                         : &sp->dmax) = x;
+        } else if (strcmp(key, "count") == 0) {
             if (x != floor(x) || x < 1 || x > 1e8) {
                 snprintf(err, len, "%s[%.100s] count = %.100s: need an integer "
                                    "1 .. 1e8",
@@ -439,7 +576,8 @@ static rg_status mixture_key(cli_run_opts *o, const char *section,
             sp->count = (int)x;
         } else {
             snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (fraction or "
-                               "count, diameter, mass, kappa)",
+                               "count, diameter, mass, kappa, distribution, "
+                               "width, min, max, mass_law)",
                      where, section, key);
             return RG_ERR_PARAM;
         }
@@ -540,6 +678,19 @@ static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
         if (st != RG_OK) return st;
         list = flag;
     }
+    if (o->poly) {
+        if (n > 0) {
+            snprintf(err, len, "--poly is the distribution of the one "
+                               "species: a mixture's species take theirs in "
+                               "[species NAME] sections (distribution, "
+                               "width, min, max)");
+            return RG_ERR_PARAM;
+        }
+        rg_status st = poly_flag(o->poly, flag, err, len);
+        if (st != RG_OK) return st;
+        list = flag;
+        n = 1;
+    }
     return cli_species_apply(o, list, n, err, len);
 }
 
@@ -572,11 +723,14 @@ rg_status cli_species_apply(cli_run_opts *o, const cli_species *list, int n,
         memcpy(c->species_name[a], s->name, sizeof s->name);
         rg_species *sp = &c->mix.sp[a];
         sp->diameter = isnan(s->diameter) ? 1.0 : s->diameter;
-        if (a == 0 && sp->diameter != 1.0) {
+        if (species_dist(s, sp, !isnan(s->diameter), err, len) != RG_OK)
+            return RG_ERR_PARAM;
+        if (a == 0 && sp->diameter != 1.0 && !s->own_sizes) {
             snprintf(err, len,
-                     "species '%s': the first species' diameter is the length "
-                     "unit, 1 (given %g): divide every diameter by it",
-                     s->name, sp->diameter);
+                     "species '%s': the first species' %sdiameter is the "
+                     "length unit, 1 (given %g): divide every diameter by it",
+                     s->name, sp->dist != RG_DIST_NONE ? "mean " : "",
+                     sp->diameter);
             return RG_ERR_PARAM;
         }
         sp->mass = isnan(s->mass) ? sp->diameter * sp->diameter * sp->diameter

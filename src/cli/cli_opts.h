@@ -56,6 +56,13 @@ typedef struct {
     double diameter; /* NAN: not given (1) */
     double mass;     /* NAN: not given (diameter^3) */
     double kappa;    /* NAN: not given (--kappa) */
+    /* polydispersity (0 where not given): the distribution (RG_DIST_*),
+     * its relative width, its cut or (uniform, without width) its range,
+     * the mass law (RG_MASS_*); own_sizes: the particles bring their own
+     * (an XYZ file's), the diameter is their mean */
+    int dist;
+    double width, dmin, dmax;
+    int mass_law, own_sizes;
 } cli_species;
 
 /* A [pair A B] section: NAN where the global flag applies. */
@@ -69,6 +76,7 @@ typedef struct {
 typedef struct {
     rg_run_config c;
     const char *species; /* --species text, NULL: the file's sections */
+    const char *poly;    /* --poly text, NULL: none */
     int nfile_species;   /* [species NAME] sections read, in order */
     cli_species file_species[RG_SPECIES_MAX];
     int npairs;          /* [pair A B] sections read */

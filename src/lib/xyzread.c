@@ -207,11 +207,48 @@ static void set_comp(rg_vec3 *a, int k, double x)
     else a->z = x;
 }
 
+/* A polydisperse file's kinds: the species names alone, in the order they
+ * first appear, with the means of their particles' radii and masses. */
+static int poly_kinds(rgx_config *c, const char *const *pnames, char *err,
+                      size_t errlen)
+{
+    double rsum[RGX_KINDS] = {0}, msum[RGX_KINDS] = {0};
+    int cnt[RGX_KINDS] = {0};
+    c->nkind = 0;
+    for (int i = 0; i < c->N; i++) {
+        int kk = 0;
+        while (kk < c->nkind && strcmp(c->kind_name[kk], pnames[i]) != 0) kk++;
+        if (kk == c->nkind) {
+            if (c->nkind == RGX_KINDS) {
+                snprintf(err, errlen,
+                         "line %d: more than %d kinds of radius and mass, and "
+                         "more than %d species names: roughgas takes at most "
+                         "%d species",
+                         i + 3, RGX_KINDS, RGX_KINDS, RGX_KINDS);
+                return -1;
+            }
+            snprintf(c->kind_name[kk], sizeof c->kind_name[kk], "%s",
+                     pnames[i]);
+            c->nkind++;
+        }
+        c->kind[i] = kk;
+        rsum[kk] += c->radius[i];
+        msum[kk] += c->mass[i]; /* NaN without a mass column */
+        cnt[kk]++;
+    }
+    for (int k = 0; k < c->nkind; k++) {
+        c->kind_radius[k] = rsum[k] / cnt[k];
+        c->kind_mass[k] = msum[k] / cnt[k];
+    }
+    return 0;
+}
+
 rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
                     size_t errlen)
 {
     memset(c, 0, sizeof *c);
     rg_status st = RG_ERR_FORMAT;
+    const char **pnames = NULL; /* each particle's species name (in buf) */
     if (memchr(text, '\0', len)) {
         snprintf(err, errlen, "not a text file (it contains a NUL byte)");
         return RG_ERR_FORMAT;
@@ -316,8 +353,11 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
     if (has[COL_VELO]) c->v = malloc(n * sizeof *c->v);
     if (has[COL_OMEGA]) c->w = malloc(n * sizeof *c->w);
     c->kind = malloc(n * sizeof *c->kind);
+    c->radius = malloc(n * sizeof *c->radius);
+    c->mass = malloc(n * sizeof *c->mass);
+    pnames = malloc(n * sizeof *pnames);
     if (!c->r || (has[COL_VELO] && !c->v) || (has[COL_OMEGA] && !c->w) ||
-        !c->kind)
+        !c->kind || !c->radius || !c->mass || !pnames)
         goto nomem;
     for (size_t i = 0; i < n; i++) {
         size_t ln = i + 2;
@@ -371,6 +411,10 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         }
         /* radius 0.5 within round-off is the unit sphere of old files */
         if (fabs(prad - 0.5) <= 1e-9) prad = 0.5;
+        c->radius[i] = prad;
+        c->mass[i] = pmass;
+        pnames[i] = pname;
+        if (c->poly) continue; /* the kinds by name, below */
         int kk = 0;
         while (kk < c->nkind &&
                !(c->kind_radius[kk] == prad &&
@@ -378,11 +422,9 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
                   (isnan(pmass) && isnan(c->kind_mass[kk])))))
             kk++;
         if (kk == c->nkind) {
-            if (c->nkind == RGX_KINDS) {
-                snprintf(err, errlen, "line %zu: more than %d kinds of particle "
-                         "(radius and mass): roughgas takes at most %d species",
-                         ln + 1, RGX_KINDS, RGX_KINDS);
-                goto bad;
+            if (c->nkind == RGX_KINDS) { /* polydisperse */
+                c->poly = 1;
+                continue;
             }
             c->kind_radius[kk] = prad;
             c->kind_mass[kk] = pmass;
@@ -391,12 +433,14 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         }
         c->kind[i] = kk;
     }
+    if (c->poly && poly_kinds(c, pnames, err, errlen) != 0) goto bad;
     for (size_t ln = n + 2; ln < nl; ln++)
         if (tokens(line[ln], tok, 0) != 0) {
             snprintf(err, errlen, "line %zu: text after the %lld particles (one "
                      "frame only)", ln + 1, N);
             goto bad;
         }
+    free(pnames);
     free(line);
     free(buf);
     return RG_OK;
@@ -404,6 +448,7 @@ nomem:
     snprintf(err, errlen, "out of memory");
     st = RG_ERR_NOMEM;
 bad:
+    free(pnames);
     free(line);
     free(buf);
     rgx_free(c);
@@ -417,8 +462,11 @@ void rgx_free(rgx_config *c)
     free(c->v);
     free(c->w);
     free(c->kind);
+    free(c->radius);
+    free(c->mass);
     c->r = c->v = c->w = NULL;
     c->kind = NULL;
+    c->radius = c->mass = NULL;
 }
 
 static double fold_periodic(double x, double L, double tol)

@@ -9,7 +9,10 @@
  * then one line per particle with exactly those columns, every real finite,
  * every radius and mass > 0; then nothing but blank lines. Particles of
  * the same radius and mass are of one kind (a species of a mixture, at
- * most RGX_KINDS), named by the species column of its first particle. Anything else is refused with one line naming
+ * most RGX_KINDS), named by the species column of its first particle; a
+ * file of more kinds than that is polydisperse (poly 1): its kinds are the
+ * species column's names alone (at most RGX_KINDS), and every particle
+ * keeps its own radius and mass (radius[], mass[]). Anything else is refused with one line naming
  * the line and the problem. Physics (overlaps, the box) is checked by
  * rgs_create_state, not here.
  */
@@ -39,6 +42,11 @@ typedef struct {
     char kind_name[RGX_KINDS][32]; /* the species column ("S" without) */
     double kind_radius[RGX_KINDS];  /* radius column (0.5 without) */
     double kind_mass[RGX_KINDS];    /* mass column (NaN without) */
+    /* polydisperse (poly 1): kind_radius and kind_mass are the means of
+     * the kind's particles; radius[] and mass[] each particle's own (the
+     * radius column or 0.5, the mass column or NaN), also when poly is 0 */
+    int poly;
+    double *radius, *mass; /* [N] */
 } rgx_config;
 
 /* Parse len bytes of text (no terminating NUL needed). RG_OK (c then owns
