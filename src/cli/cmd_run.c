@@ -216,11 +216,15 @@ static int mix_arrays(const rg_run_config *c, int N, double **m, double **I)
     char err[200];
     if (rgs_mixture_counts(&c->mix, N, counts, err, sizeof err) != 0) return -1;
     int i = 0;
+    const double *dp = c->mix.diameter_of, *mp = c->mix.mass_of; /* poly */
     for (int a = 0; a < c->nspecies; a++)
         for (int k = 0; k < counts[a]; k++, i++) {
             const rg_species *sp = &c->mix.sp[a];
-            (*m)[i] = sp->mass;
-            (*I)[i] = 0.25 * sp->kappa * sp->mass * sp->diameter * sp->diameter;
+            double d = dp ? dp[i] : sp->diameter;
+            (*m)[i] = mp ? mp[i] : sp->mass;
+            (*I)[i] = dp ? 0.25 * sp->kappa * (*m)[i] * d * d
+                         : 0.25 * sp->kappa * sp->mass * sp->diameter *
+                               sp->diameter;
         }
     return 0;
 }
@@ -238,7 +242,8 @@ static int from_species(cli_run_opts *o, rgx_config *x)
                (isnan(x->kind_mass[0]) || x->kind_mass[0] == 1.0);
     if (o->c.nspecies > 0) {
         cli_error("--from %s: the file's radius, mass and species columns "
-                  "make the species; --species and [species] sections cannot "
+                  "make the species; --species, --poly and [species] sections "
+                  "cannot "
                   "be given with it",
                   o->from);
         return -1;
@@ -247,6 +252,7 @@ static int from_species(cli_run_opts *o, rgx_config *x)
     int first = -1;
     for (int k = 0; k < x->nkind; k++)
         if (x->kind_radius[k] == 0.5 && first < 0) first = k;
+    if (x->poly) first = 0; /* the file's lengths as they are */
     if (first < 0) {
         cli_error("--from %s: no particle of radius 0.5: the first species' "
                   "diameter is the length unit (1), so one kind must have "
@@ -278,6 +284,7 @@ static int from_species(cli_run_opts *o, rgx_config *x)
         sp->diameter = 2.0 * x->kind_radius[k];
         sp->mass = x->kind_mass[k]; /* NaN: d^3 */
         sp->kappa = (double)NAN;
+        sp->own_sizes = x->poly; /* the mean diameter and mass */
     }
     char err[600];
     if (cli_species_apply(o, list, ns, err, sizeof err) != RG_OK) {
@@ -302,6 +309,20 @@ static int from_species(cli_run_opts *o, rgx_config *x)
         if (!arr[q]) continue;
         for (size_t i = 0; i < n; i++) buf[pos[i]] = arr[q][i];
         memcpy(arr[q], buf, n * sizeof *buf);
+    }
+    if (x->poly) {
+        /* each particle's own diameter and mass (the mass column, or d^3),
+         * in species order, in place of x's radii and masses */
+        double *dm = (double *)buf; /* n vectors hold 2 n doubles */
+        for (size_t i = 0; i < n; i++) {
+            double d = 2.0 * x->radius[i];
+            dm[pos[i]] = d;
+            dm[n + (size_t)pos[i]] = isnan(x->mass[i]) ? d * d * d : x->mass[i];
+        }
+        memcpy(x->radius, dm, n * sizeof *dm);
+        memcpy(x->mass, dm + n, n * sizeof *dm);
+        o->c.mix.diameter_of = x->radius;
+        o->c.mix.mass_of = x->mass;
     }
     for (size_t i = 0; i < n; i++) x->kind[i] = 0; /* no longer in order */
     free(buf);
@@ -335,7 +356,7 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     /* the volume of the spheres: sum (pi/6) d^3 over the particles */
     double vol = 0.0;
     for (int i = 0; i < x.N; i++) {
-        double d = 2.0 * x.kind_radius[x.kind[i]];
+        double d = 2.0 * x.radius[i]; /* each particle's own */
         vol += (M_PI / 6.0) * d * d * d;
     }
     double phi = vol / (x.L * x.L * x.L);
@@ -444,11 +465,13 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     }
     free(ms);
     free(is);
+    o->c.mix.diameter_of = o->c.mix.mass_of = NULL; /* x's; the run has its own */
     rgx_free(&x);
     return 0;
 bad:
     free(ms);
     free(is);
+    o->c.mix.diameter_of = o->c.mix.mass_of = NULL;
     rgx_free(&x);
     return -1;
 }
@@ -535,6 +558,13 @@ static int write_results(const session *ss, const rgck_meta *m)
                 printf(" %s-%s %" PRIu64, rc->species_name[a],
                        rc->species_name[b], res.pair_collisions[a][b]);
         printf("\n");
+    }
+    for (int k = 0; k < res.nclass; k++) { /* polydisperse: size quartiles */
+        const rg_class_result *q = &res.size_class[k];
+        printf("  size class q%d  d %.4g .. %.4g: T %.5g +- %.2g  theta %.5g "
+               "+- %.2g\n",
+               k + 1, q->d_min, q->d_max, q->T.mean, q->T.err, q->theta.mean,
+               q->theta.err);
     }
     printf("  collision rate %.5g per particle per unit time\n",
            res.collision_rate);

@@ -86,6 +86,61 @@ static void sub_mu(FILE *f, const char *indent, double mu)
     else fprintf(f, ",\n%s\"mu\": \"inf\"", indent);
 }
 
+/* A polydisperse species: its distribution as configured (the table's
+ * mean is "diameter") and its particles' moments of the diameter. */
+static void json_poly(FILE *f, const char *in, const rg_sim *sim,
+                      const rg_species *sp, int a)
+{
+    static const char *const dist[] = {"given", "uniform", "lognormal"};
+    fprintf(f, ",\n%s\"distribution\": \"%s\"", in,
+            dist[sp->dist >= 0 && sp->dist <= 2 ? sp->dist : 0]);
+    if (sp->dist != RG_DIST_NONE) {
+        sub_num(f, in, 0, "width", sp->width);
+        if (sp->dmin > 0.0) sub_num(f, in, 0, "cut_min", sp->dmin);
+        if (sp->dmax > 0.0) sub_num(f, in, 0, "cut_max", sp->dmax);
+        fprintf(f, ",\n%s\"mass_law\": \"%s\"", in,
+                sp->mass_law == RG_MASS_EQUAL ? "equal" : "volume");
+    }
+    const double *d = rgs_diameters(sim);
+    double mom[4] = {0, 0, 0, 0}, lo = HUGE_VAL, hi = 0.0;
+    for (int i = 0; i < rgs_N(sim); i++) {
+        if (rgs_species(sim, i) != a) continue;
+        double x = d[i];
+        mom[0] += 1.0, mom[1] += x, mom[2] += x * x, mom[3] += x * x * x;
+        lo = fmin(lo, x), hi = fmax(hi, x);
+    }
+    for (int k = 1; k < 4; k++) mom[k] /= mom[0] > 0 ? mom[0] : 1.0;
+    sub_num(f, in, 0, "d_mean", mom[1]);
+    sub_num(f, in, 0, "d2_mean", mom[2]);
+    sub_num(f, in, 0, "d3_mean", mom[3]);
+    sub_num(f, in, 0, "d_width", sqrt(fmax(mom[2] - mom[1] * mom[1], 0.0)) /
+                                     mom[1]);
+    sub_num(f, in, 0, "d_min", lo);
+    sub_num(f, in, 0, "d_max", hi);
+}
+
+/* A polydisperse run: "size_classes" keyed q1 .. q4, the quartiles of the
+ * diameters, each with its diameters and its T and theta. */
+static void json_classes(FILE *f, const rg_result *res)
+{
+    fprintf(f, ",\n  \"size_classes\": {");
+    for (int k = 0; k < res->nclass; k++) {
+        const rg_class_result *q = &res->size_class[k];
+        const char *in = "      ";
+        fprintf(f, "%s\n    \"q%d\": {\n      \"N\": %d", k ? "," : "", k + 1,
+                q->N);
+        sub_num(f, in, 0, "d_min", q->d_min);
+        sub_num(f, in, 0, "d_max", q->d_max);
+        sub_num(f, in, 0, "d_mean", q->d_mean);
+        sub_num(f, in, 0, "T", q->T.mean);
+        sub_num(f, in, 0, "T_err", q->T.err);
+        sub_num(f, in, 0, "theta", q->theta.mean);
+        sub_num(f, in, 0, "theta_err", q->theta.err);
+        fprintf(f, "\n    }");
+    }
+    fprintf(f, "\n  }");
+}
+
 /* A mixture: "species" keyed by name (the table, then what was measured of
  * each) and "pairs" keyed "A-B" (each pair's law and its collisions). */
 static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
@@ -105,6 +160,7 @@ static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
         sub_num(f, in, 0, "diameter", sp->diameter);
         sub_num(f, in, 0, "mass", sp->mass);
         sub_num(f, in, 0, "kappa", sp->kappa);
+        if (rgs_diameters(sim)) json_poly(f, in, sim, sp, a);
         if (a < res->nspecies) {
             const rg_species_result *q = &res->species[a];
             sub_num(f, in, 0, "T", q->T.mean);
@@ -240,6 +296,7 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_num(f, "profile_slope", res->profile_slope);
     kv_num(f, "profile_rms", res->profile_rms);
     if (c->nspecies > 0) json_species(f, c, sim, res);
+    if (res->nclass > 0) json_classes(f, res);
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
 }

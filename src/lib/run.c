@@ -203,6 +203,8 @@ void rgrun_destroy(rg_run *r)
     free(r->mass);
     free(r->inertia);
     free(r->sp_obs);
+    free(r->cls);
+    free(r->cl_obs);
     free(r);
 }
 
@@ -236,8 +238,40 @@ rg_status rgrun_impl_room(rg_run *r, size_t n)
         if (!o) return RG_ERR_NOMEM; /* alloc unchanged: samples is larger */
         r->sp_obs = o;
     }
+    if (r->nclass > 0) {
+        rg_obs *o = realloc(r->cl_obs, n * (size_t)r->nclass * sizeof *o);
+        if (!o) return RG_ERR_NOMEM;
+        r->cl_obs = o;
+    }
     r->alloc = n;
     return RG_OK;
+}
+
+/* the diameters' quartiles: class k holds the ids of rank k N/4 ..
+ * (ranked by diameter, ties by id) */
+typedef struct {
+    double d;
+    int id;
+} ranked;
+static int ranked_cmp(const void *a, const void *b)
+{
+    const ranked *x = a, *y = b;
+    if (x->d != y->d) return x->d < y->d ? -1 : 1;
+    return (x->id > y->id) - (x->id < y->id);
+}
+static void size_classes(const double *d, int N, int *cls)
+{
+    ranked *ord = malloc((size_t)N * sizeof *ord);
+    if (!ord || !d) { /* out of memory: one class, still a valid array */
+        for (int i = 0; i < N; i++) cls[i] = 0;
+        free(ord);
+        return;
+    }
+    for (int i = 0; i < N; i++) ord[i] = (ranked){d[i], i};
+    qsort(ord, (size_t)N, sizeof *ord, ranked_cmp);
+    for (int k = 0; k < N; k++)
+        cls[ord[k].id] = (int)((long)k * RGRUN_CLASSES / N);
+    free(ord);
 }
 
 void rgrun_impl_species(rg_run *r)
@@ -255,6 +289,7 @@ void rgrun_impl_species(rg_run *r)
         r->mass[i] = rgs_mass(r->sim, i);
         r->inertia[i] = rgs_inertia(r->sim, i);
     }
+    if (r->nclass > 0) size_classes(rgs_diameters(r->sim), r->N, r->cls);
 }
 
 /* Stop the run with a message; returns RG_ERR_STATE. */
@@ -354,6 +389,20 @@ static rg_status take_sample(rg_run *r)
             so[a].mean_spin = rgv_scale(so[a].mean_spin, s1);
             so[a].mean_C = rgv_scale(so[a].mean_C, s1);
         }
+        if (r->nclass > 0) { /* polydisperse: the size classes likewise */
+            rg_obs *co = &r->cl_obs[(r->nsample - 1) * (size_t)r->nclass];
+            rgo_measure_species(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
+                                r->inertia, r->cls, r->nclass,
+                                smp->o.mean_spin, co);
+            for (int a = 0; a < r->nclass; a++) {
+                co[a].T *= s2;
+                co[a].Txx *= s2;
+                co[a].Tyy *= s2;
+                co[a].Tzz *= s2;
+                co[a].Txy *= s2;
+                co[a].theta *= s2;
+            }
+        }
     }
     rg_obs *o = &smp->o;
     o->T *= s2;
@@ -434,7 +483,13 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
         r->mass = malloc(n * sizeof *r->mass);
         r->inertia = malloc(n * sizeof *r->inertia);
         r->sp_obs = malloc(r->alloc * (size_t)r->ns * sizeof *r->sp_obs);
-        if (!r->spec || !r->mass || !r->inertia || !r->sp_obs) {
+        if (rgs_mixture_is_poly(&r->c.mix)) {
+            r->nclass = RGRUN_CLASSES;
+            r->cls = calloc(n, sizeof *r->cls);
+            r->cl_obs = malloc(r->alloc * RGRUN_CLASSES * sizeof *r->cl_obs);
+        }
+        if (!r->spec || !r->mass || !r->inertia || !r->sp_obs ||
+            (r->nclass > 0 && (!r->cls || !r->cl_obs))) {
             rgrun_destroy(r);
             snprintf(err, len, "out of memory for N = %d", c->p.N);
             return RG_ERR_NOMEM;
@@ -984,6 +1039,31 @@ static rg_status species_result(const rg_run *r, rg_result *res)
         for (size_t y = x; y < ns; y++)
             res->pair_collisions[x][y] = res->pair_collisions[y][x] =
                 r->pair_coll[x][y];
+    /* polydisperse: each size class's T and theta, its diameters */
+    res->nclass = r->nclass;
+    const double *dia = r->nclass > 0 ? rgs_diameters(r->sim) : NULL;
+    for (int k = 0; k < r->nclass && dia; k++) {
+        rg_class_result *q = &res->size_class[k];
+        q->d_min = HUGE_VAL, q->d_max = 0.0, q->d_mean = 0.0, q->N = 0;
+        for (int i = 0; i < r->N; i++)
+            if (r->cls[i] == k) {
+                q->N++;
+                q->d_mean += dia[i];
+                q->d_min = fmin(q->d_min, dia[i]);
+                q->d_max = fmax(q->d_max, dia[i]);
+            }
+        q->d_mean /= q->N > 0 ? q->N : 1;
+        size_t m = 0;
+        for (size_t k2 = 0; k2 < n; k2++) {
+            if (!r->samples[k2].measuring) continue;
+            const rg_obs *o = &r->cl_obs[k2 * (size_t)r->nclass + (size_t)k];
+            a[m] = o->T;
+            b[m] = o->theta;
+            m++;
+        }
+        q->T = rgst_block_mean(a, m);
+        q->theta = rgst_block_mean(b, m);
+    }
     free(a);
     free(b);
     free(t0);

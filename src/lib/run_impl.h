@@ -81,6 +81,11 @@ struct rg_run {
     int ns;                /* species */
     int *spec;             /* [N] species of each id (from the engine) */
     double *mass, *inertia; /* [N] each particle's m and I */
+    /* polydisperse (sizes per particle): nclass size classes, the
+       quartiles of the diameters, measured as the species are */
+    int nclass;            /* RGRUN_CLASSES, or 0 */
+    int *cls;              /* [N] size class of each id */
+    rg_obs *cl_obs;        /* [alloc * nclass] each sample's, per class */
     rg_obs *sp_obs;        /* [alloc * ns] each sample's observables of
                               each species (true units) */
     /* measured, true units: half of each collision's r_ij (x) J_i to the

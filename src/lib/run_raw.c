@@ -253,6 +253,11 @@ static void raw_put(const rg_run *r, rgw_out *w)
             species_doubles(&r->sp_obs[k * (size_t)r->ns + (size_t)a], y);
             for (int j = 0; j < SPECIES_DOUBLES; j++) rgw_f64(w, y[j]);
         }
+        for (int a = 0; a < r->nclass; a++) { /* format 5: size classes */
+            double y[SPECIES_DOUBLES];
+            species_doubles(&r->cl_obs[k * (size_t)r->nclass + (size_t)a], y);
+            for (int j = 0; j < SPECIES_DOUBLES; j++) rgw_f64(w, y[j]);
+        }
     }
     for (int a = 0; a < r->ns; a++) {
         for (int x = 0; x < 3; x++)
@@ -411,7 +416,8 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     }
     uint64_t ns = rgw_get_u64(&in);
     if (in.bad) REFUSE("truncated run state");
-    size_t per = 8 + SAMPLE_DOUBLES * 8 + (size_t)r->ns * SPECIES_DOUBLES * 8;
+    size_t per = 8 + SAMPLE_DOUBLES * 8 +
+                 (size_t)(r->ns + r->nclass) * SPECIES_DOUBLES * 8;
     if (ns < 1 || ns > r->cap || ns > (len - in.pos) / per)
         REFUSE("corrupt run state: %" PRIu64 " samples (at most %zu)", ns,
                r->cap);
@@ -431,6 +437,11 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
             double y[SPECIES_DOUBLES];
             for (int j = 0; j < SPECIES_DOUBLES; j++) y[j] = rgw_get_f64(&in);
             species_from(&r->sp_obs[k * (size_t)r->ns + (size_t)a], y);
+        }
+        for (int a = 0; a < r->nclass; a++) {
+            double y[SPECIES_DOUBLES];
+            for (int j = 0; j < SPECIES_DOUBLES; j++) y[j] = rgw_get_f64(&in);
+            species_from(&r->cl_obs[k * (size_t)r->nclass + (size_t)a], y);
         }
         /* what take_sample guarantees: finite values, in order */
         const rg_sample *q = k ? &r->samples[k - 1] : NULL;

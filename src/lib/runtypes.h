@@ -63,6 +63,16 @@ typedef struct {
     double Pmean_kin;     /* trace / 3 of P_kin */
 } rg_species_result;
 
+/* A polydisperse run's size classes: the quartiles of the diameters (ids
+ * ranked by diameter, ties by id), T = <m C.C>/3 and theta = <I W.W>/3
+ * over each, as for a species. */
+#define RGRUN_CLASSES 4
+typedef struct {
+    int N;
+    double d_min, d_max, d_mean; /* its particles' diameters */
+    rg_estimate T, theta;
+} rg_class_result;
+
 typedef struct {
     rg_estimate T, theta, theta_over_T, Lambda;
     rg_estimate Txx, Tyy, Tzz, Txy;
@@ -93,6 +103,8 @@ typedef struct {
     rg_species_result species[RG_SPECIES_MAX];
     /* measured collisions between species a and b (a <= b; symmetric) */
     uint64_t pair_collisions[RG_SPECIES_MAX][RG_SPECIES_MAX];
+    int nclass;              /* polydisperse: RGRUN_CLASSES; else 0 */
+    rg_class_result size_class[RGRUN_CLASSES];
 } rg_result;
 
 typedef struct rg_run rg_run;
