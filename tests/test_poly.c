@@ -744,6 +744,21 @@ static void resume_same(const rg_run_config *c, const rg_vec3 *r0,
               memcmp(&ra.theta, &rb.theta, sizeof ra.theta) == 0 &&
               memcmp(&ra.species[0].T, &rb.species[0].T, sizeof ra.T) == 0,
           "averages differ: T %.17g %.17g", ra.T.mean, rb.T.mean);
+    CHECK(ra.nclass == RGRUN_CLASSES &&
+              memcmp(ra.size_class, rb.size_class, sizeof ra.size_class) == 0,
+          "size classes differ (%d classes)", ra.nclass);
+    int nsum = 0;
+    for (int k = 0; k < ra.nclass; k++) {
+        nsum += ra.size_class[k].N;
+        CHECK(ra.size_class[k].T.mean > 0 && ra.size_class[k].d_min <=
+                                                 ra.size_class[k].d_max,
+              "class %d: T %g, d %g .. %g", k, ra.size_class[k].T.mean,
+              ra.size_class[k].d_min, ra.size_class[k].d_max);
+        if (k > 0)
+            CHECK(ra.size_class[k - 1].d_max <= ra.size_class[k].d_min,
+                  "classes %d and %d overlap", k - 1, k);
+    }
+    CHECK(nsum == c->p.N, "the classes hold %d of %d", nsum, c->p.N);
     free(x);
     rgrun_destroy(a);
     rgrun_destroy(b2);
