@@ -5,7 +5,7 @@
 
 _roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
-    --snapshot-every --tc --collapse-factor --species --from --out --force --resume
+    --snapshot-every --tc --collapse-factor --species --poly --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
 
 _roughgas()
@@ -44,6 +44,11 @@ _roughgas()
         ;;
     --rescale | --force | --quiet)
         [ "$cmd" = run ] && COMPREPLY=($(compgen -W "0 1" -- "$cur"))
+        [ "$cmd" = run ] && return 0
+        ;;
+    --poly)
+        [ "$cmd" = run ] && COMPREPLY=($(compgen -W "lognormal: uniform:" -- "$cur"))
+        [ "$cmd" = run ] && compopt -o nospace 2>/dev/null
         [ "$cmd" = run ] && return 0
         ;;
     --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --warmup | \
