@@ -385,6 +385,9 @@ static void brute(double shear, uint64_t seed)
         sizes_free(&z);
         return;
     }
+    /* both pair-test kernels: SSE2 pairs without shear, one by one with */
+    int kernel = rgs_set_simd(s, shear > 0.0 ? 0 : 1);
+    CHECK(kernel == (shear > 0.0 ? 0 : rgs_simd(s)), "kernel %d", kernel);
     int N = p.N, nacross = 0, ncoll = 600;
     double L = rgs_L(s);
     rg_vec3 *r = calloc((size_t)N, sizeof *r), *v = calloc((size_t)N, sizeof *v);
@@ -420,9 +423,9 @@ static void brute(double shear, uint64_t seed)
     }
     char msg[256];
     CHECK(rgs_check(s, msg, sizeof msg) == 0, "checker: %s", msg);
-    fprintf(stderr, "  shear %g: %d collisions, %d across the boundary, cells "
-                    "%.3g wide (largest d %.3g)\n",
-            shear, ncoll, nacross, L / rgs_cells_per_side(s),
+    fprintf(stderr, "  shear %g, kernel %d: %d collisions, %d across the "
+                    "boundary, cells %.3g wide (largest d %.3g)\n",
+            shear, kernel, ncoll, nacross, L / rgs_cells_per_side(s),
             dmax_of(z.d, N));
     double dmax = dmax_of(z.d, N);
     CHECK(L / rgs_cells_per_side(s) >= dmax, "cells %g below d_max %g",

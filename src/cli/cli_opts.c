@@ -1014,7 +1014,10 @@ void cli_run_help(FILE *f)
             "diameter^3, kappa to --kappa) and [pair A B] (keys e,\nbeta, mu; "
             "else the flags'); or --species for one-off runs. --phi is then "
             "the\ntotal volume fraction; summary.json has species and pairs "
-            "objects\n(docs/mixtures.md).\n\noptions:\n");
+            "objects\n(docs/mixtures.md). Polydisperse species: keys "
+            "distribution (uniform, lognormal),\nwidth (std/mean), min, max, "
+            "mass_law (volume, equal); or --poly for one species.\n\n"
+            "options:\n");
     for (size_t k = 0; k < NSPEC; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);
