@@ -22,7 +22,9 @@
  * the moments xi_k = (pi/6) n <d^k> of the actual diameters (1 %).
  *
  * The run layer: a polydisperse run's state (rgrun_raw_write) resumes bit
- * for bit, drawn from the seed and given per particle (an XYZ file's).
+ * for bit, drawn from the seed and given per particle (an XYZ file's); a
+ * discrete mixture's state in the format before (1RGSRUN4) still reads
+ * and goes on bit for bit.
  */
 #include <math.h>
 #include <stdint.h>
@@ -803,6 +805,74 @@ static void t_run_resume_given(void)
     free(d);
 }
 
+/* A discrete mixture's state in the format before polydispersity
+ * (1RGSRUN4: no distribution fields, no sizes flag), made from a format-5
+ * blob by cutting those fields out, still reads and goes on bit for bit. */
+static void t_run_read_v4(void)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 400, c.p.phi = 0.2, c.p.shear = 1.0, c.p.seed = 3;
+    c.warmup = 2, c.collisions = 10;
+    c.nspecies = 2;
+    rgs_mixture_init(&c.mix, 2, &c.p);
+    c.mix.sp[1].diameter = 1.5, c.mix.sp[1].mass = 3.375;
+    snprintf(c.species_name[0], RGRUN_NAME_MAX, "a");
+    snprintf(c.species_name[1], RGRUN_NAME_MAX, "b");
+    char err[300] = "";
+    rg_run *a = NULL, *b = NULL;
+    CHECK(rgrun_create(&c, &a, err, sizeof err) == RG_OK, "%s", err);
+    if (!a) return;
+    while (rgrun_cpp(a) < 5.0)
+        if (rgrun_advance(a, 500) != RG_OK) break;
+    size_t len = rgrun_raw_size(a);
+    unsigned char *v5 = malloc(len), *v4 = malloc(len);
+    rgrun_raw_write(a, v5);
+    /* magic, 20 configuration fields, then per species a 32-byte name and
+     * 5 fields (format 4) plus 5 (format 5); the 3 pairs; the sizes flag */
+    const uint64_t magic4 = 0x344e555253475231ULL; /* "1RGSRUN4" */
+    size_t at = 8 + 20 * 8, out = 0;
+    memcpy(v4, &magic4, 8);
+    memcpy(v4 + 8, v5 + 8, at - 8);
+    out = at;
+    for (int sp = 0; sp < 2; sp++) {
+        memcpy(v4 + out, v5 + at, 72);
+        out += 72, at += 72 + 40;
+    }
+    memcpy(v4 + out, v5 + at, 3 * 24);
+    out += 72, at += 72 + 8;
+    uint64_t flag;
+    memcpy(&flag, v5 + at - 8, 8);
+    CHECK(flag == 0, "the sizes flag where it should be: %llu",
+          (unsigned long long)flag);
+    memcpy(v4 + out, v5 + at, len - at);
+    out += len - at;
+    rg_status st = rgrun_raw_read(v4, out, &b, err, sizeof err);
+    CHECK(st == RG_OK, "format 4: %s", err);
+    if (st == RG_OK) {
+        while (rgrun_advance(a, 1000) == RG_OK) {}
+        while (rgrun_advance(b, 1000) == RG_OK) {}
+        size_t n = (size_t)c.p.N;
+        rg_vec3 *x = malloc(6 * n * sizeof *x);
+        rgs_state(rgrun_sim(a), x, NULL, NULL);
+        rgs_state(rgrun_sim(b), x + n, NULL, NULL);
+        CHECK(memcmp(x, x + n, n * sizeof *x) == 0 &&
+                  rgs_collisions(rgrun_sim(a)) == rgs_collisions(rgrun_sim(b)),
+              "a format-4 state goes on otherwise");
+        free(x);
+    }
+    /* a format-4 blob with a kappa out of range is refused */
+    v4[8 + 20 * 8 + 64 + 7] ^= 0x40; /* species 0's kappa's top byte */
+    rg_run *bad = NULL;
+    CHECK(rgrun_raw_read(v4, out, &bad, err, sizeof err) != RG_OK,
+          "a corrupt kappa accepted");
+    rgrun_destroy(bad);
+    free(v5);
+    free(v4);
+    rgrun_destroy(a);
+    rgrun_destroy(b);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -818,6 +888,7 @@ int main(int argc, char **argv)
         {"phys_pressure_uniform", t_phys_pressure_uniform},
         {"run_resume_drawn", t_run_resume_drawn},
         {"run_resume_given", t_run_resume_given},
+        {"run_read_v4", t_run_read_v4},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
