@@ -280,6 +280,103 @@ static void t_one_species(void)
     rgco_destroy(b);
 }
 
+/* Particles of their own sizes (rgco_set_sizes): sizes equal to their
+ * species' give that species table's results to round-off; a polydisperse
+ * ideal gas in equipartition (masses log-uniform over 0.2 .. 5, one
+ * species) has Gaussian sqrt(m) C and sqrt(I) Omega only when every
+ * particle's own m and I weigh them (with the species' mass the widths
+ * spread and the flatness rises well above 3). */
+static void t_sized(void)
+{
+    enum { N = 1600, CONF = 30 };
+    static rg_vec3 r[N], v[N], w[N];
+    static double m[N], I[N], mo[N], dof[N];
+    static int spec[N];
+    double mass[2] = {1.0, 8.0}, diam[2] = {1.0, 2.0}, kap[2] = {0.4, 0.5};
+    double L = 24.0, T = 1.7;
+    char err[300];
+    for (int i = 0; i < N; i++) {
+        spec[i] = i % 3 == 0;
+        m[i] = mo[i] = mass[spec[i]];
+        dof[i] = diam[spec[i]];
+        I[i] = 0.25 * kap[spec[i]] * m[i] * dof[i] * dof[i];
+    }
+    rgco *a = observer(N, L, CONF, 2, spec, mass, diam, kap);
+    rgco *b = observer(N, L, CONF, 2, spec, mass, diam, kap);
+    if (!a || !b) return;
+    CHECK(rgco_set_sizes(b, mo, dof, err, sizeof err) == RG_OK, "%s", err);
+    rg_rng g;
+    rgrng_seed(&g, 6121);
+    for (int k = 0; k < CONF; k++) {
+        ideal_mixture(&g, N, L, 0.5, T, m, I, r, v, w);
+        CHECK(rgco_add(a, r, v, w, 0.0, k, err, sizeof err) == RG_OK, "%s", err);
+        CHECK(rgco_add(b, r, v, w, 0.0, k, err, sizeof err) == RG_OK, "%s", err);
+    }
+    rgco_summary x, y;
+    rgco_result(a, &x);
+    rgco_result(b, &y);
+    CHECK_NEAR(x.T.mean, y.T.mean, 1e-12 * x.T.mean, "T_cell");
+    CHECK_NEAR(x.flatness_C[3], y.flatness_C[3], 1e-9, "flatness_C");
+    for (int s = 0; s < 2; s++) {
+        CHECK_NEAR(x.species[s].T.mean, y.species[s].T.mean,
+                   1e-12 * x.species[s].T.mean, "species T_cell");
+        CHECK_NEAR(x.species[s].theta.mean, y.species[s].theta.mean,
+                   1e-12 * x.species[s].theta.mean, "species theta_cell");
+    }
+    rgco_destroy(a);
+    rgco_destroy(b);
+
+    /* one polydisperse species: d from 0.6 to 1.7, m = d^3 * (log-uniform
+     * factor), so that mass and size vary apart */
+    int one[N] = {0};
+    double m1 = 1.0, d1 = 1.0, k1 = 0.4;
+    for (int i = 0; i < N; i++) {
+        dof[i] = 0.6 + 1.1 * rgrng_uniform(&g);
+        mo[i] = exp(log(0.2) + log(25.0) * rgrng_uniform(&g));
+        m[i] = mo[i];
+        I[i] = 0.25 * k1 * mo[i] * dof[i] * dof[i];
+    }
+    rgco *c = observer(N, L, CONF, 1, one, &m1, &d1, &k1);
+    rgco *u = observer(N, L, CONF, 1, one, &m1, &d1, &k1);
+    if (!c || !u) return;
+    CHECK(rgco_set_sizes(c, mo, dof, err, sizeof err) == RG_OK, "%s", err);
+    for (int k = 0; k < CONF; k++) {
+        ideal_mixture(&g, N, L, 0.0, T, m, I, r, v, w);
+        CHECK(rgco_add(c, r, v, w, 0.0, k, err, sizeof err) == RG_OK, "%s", err);
+        CHECK(rgco_add(u, r, v, w, 0.0, k, err, sizeof err) == RG_OK, "%s", err);
+    }
+    rgco_result(c, &x);
+    rgco_result(u, &y);
+    fprintf(stderr, "  polydisperse: flatness C %.4f Omega %.4f (own sizes), "
+            "%.4f %.4f (species' mass); T_cell %.4f, %.4f\n", x.flatness_C[3],
+            x.flatness_Omega[3], y.flatness_C[3], y.flatness_Omega[3],
+            x.species[0].T.mean, y.species[0].T.mean);
+    CHECK(fabs(x.flatness_C[3] - 3.0) < 0.1 &&
+              fabs(x.flatness_Omega[3] - 3.0) < 0.1,
+          "own sizes: Gaussian (flatness %.4f %.4f)", x.flatness_C[3],
+          x.flatness_Omega[3]);
+    CHECK(fabs(x.species[0].flatness_C[3] - 3.0) < 0.1,
+          "the species' own VDF, weighted: flatness %.4f",
+          x.species[0].flatness_C[3]);
+    CHECK(y.flatness_C[3] > 3.5, "the species' mass alone is not (%.4f)",
+          y.flatness_C[3]);
+    /* each particle's m C^2 has mean 3 T (1 - m/M): between 0.5 T and T */
+    CHECK(x.species[0].T.mean < T && x.species[0].T.mean > 0.5 * T,
+          "T_cell %.4f of T %.4f", x.species[0].T.mean, T);
+    CHECK(rgco_set_sizes(c, mo, dof, err, sizeof err) == RG_ERR_PARAM,
+          "sizes after the first configuration are refused");
+    mo[7] = -1.0;
+    rgco *z = observer(N, L, CONF, 1, one, &m1, &d1, &k1);
+    if (z) {
+        CHECK(rgco_set_sizes(z, mo, dof, err, sizeof err) == RG_ERR_PARAM,
+              "a negative mass is refused");
+        CHECK(strstr(err, "particle 7") != NULL, "names the particle: %s", err);
+    }
+    rgco_destroy(z);
+    rgco_destroy(c);
+    rgco_destroy(u);
+}
+
 /* A 1:2 binary (masses 1:8) in equipartition, Maxwellian: each species'
  * cell-wise T is T times the mean of 1 - m/M (t_bias), its Lambda 1/3, its
  * C and Omega Gaussian up to the spread of cell variances (flatness near
@@ -422,6 +519,7 @@ int main(int argc, char **argv)
         {"bias", t_bias},
         {"one_species", t_one_species},
         {"observer_binary", t_observer_binary},
+        {"sized", t_sized},
         {"refusals", t_refusals},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));

@@ -388,6 +388,34 @@ static int pick(const char *file, const char *name, double in_file,
     return 0;
 }
 
+
+/* A polydisperse file: every particle's own mass (the mass column, else
+ * d^3 as --from takes it) and diameter for the observer. 0, or 2 with the
+ * error printed. */
+static int set_sizes(rgco *obs, const rgx_config *x, const char *file)
+{
+    char err[300];
+    double *m = malloc((size_t)x->N * sizeof *m);
+    double *d = malloc((size_t)x->N * sizeof *d);
+    int code = 2;
+    if (!m || !d) {
+        cli_error("%s: out of memory for N = %d", file, x->N);
+        goto out;
+    }
+    for (int i = 0; i < x->N; i++) {
+        d[i] = 2.0 * x->radius[i];
+        m[i] = isnan(x->mass[i]) ? d[i] * d[i] * d[i] : x->mass[i];
+    }
+    if (rgco_set_sizes(obs, m, d, err, sizeof err) != RG_OK)
+        cli_error("%s: %s", file, err);
+    else
+        code = 0;
+out:
+    free(m);
+    free(d);
+    return code;
+}
+
 /* Parse file k, check it against ref (set from the first) and add it to
  * the observer (created at the first). Returns 0, or the exit status after
  * printing the problem. */
@@ -501,6 +529,8 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
             cli_error("%s: %s", file, err);
             goto out;
         }
+        if (ref->nkind > 0 && x.poly && set_sizes(*obs, &x, file) != 0)
+            goto out;
     }
     if (rgco_add(*obs, x.r, x.v, x.w, delta, t, err, sizeof err) != 0) {
         cli_error("%s: %s", file, err);

@@ -53,6 +53,8 @@ struct rgco {
     int *spec;           /* [N] species of each particle */
     double *pm, *pI, *pd3; /* [N] each particle's m, I and d^3 */
     double sm[RGCO_SPECIES_MAX], sI[RGCO_SPECIES_MAX]; /* each species' m, I */
+    double skap[RGCO_SPECIES_MAX]; /* each species' kappa */
+    int sized;           /* 1: masses of their own (rgco_set_sizes) */
     rg_vec3 *Y, *Z;      /* [N] work: weighted or one species' C, Omega */
     double *sp_T[RGCO_SPECIES_MAX], *sp_th[RGCO_SPECIES_MAX],
         *sp_lam[RGCO_SPECIES_MAX]; /* [cap] each species' series */
@@ -301,6 +303,7 @@ rg_status rgco_set_species(rgco *o, int ns, const int *species,
     for (int a = 0; a < ns; a++) {
         o->sm[a] = mass[a];
         o->sI[a] = 0.25 * kappa[a] * mass[a] * diameter[a] * diameter[a];
+        o->skap[a] = kappa[a];
     }
     for (int i = 0; i < o->N; i++) {
         int a = species[i];
@@ -313,19 +316,52 @@ rg_status rgco_set_species(rgco *o, int ns, const int *species,
     return RG_OK;
 }
 
+rg_status rgco_set_sizes(rgco *o, const double *mass_of,
+                         const double *diameter_of, char *err, size_t len)
+{
+    if (o->ns < 1 || o->n > 0) {
+        snprintf(err, len, "cell observer: sizes need the species first and "
+                           "no configuration yet");
+        return RG_ERR_PARAM;
+    }
+    for (int i = 0; i < o->N; i++)
+        if (!(mass_of[i] > 0) || !(diameter_of[i] > 0) ||
+            !isfinite(mass_of[i] + diameter_of[i])) {
+            snprintf(err, len, "cell observer: particle %d has mass %g, "
+                     "diameter %g (each must be > 0)", i, mass_of[i],
+                     diameter_of[i]);
+            return RG_ERR_PARAM;
+        }
+    for (int i = 0; i < o->N; i++) {
+        double m = mass_of[i], d = diameter_of[i];
+        o->pm[i] = m;
+        o->pI[i] = 0.25 * o->skap[o->spec[i]] * m * d * d;
+        o->pd3[i] = d * d * d;
+    }
+    o->sized = 1;
+    return RG_OK;
+}
+
 /* Y = sqrt(f[i]) X[i] (NaN stays NaN). */
 static void weighted(int N, const rg_vec3 *X, const double *f, rg_vec3 *Y)
 {
     for (int i = 0; i < N; i++) Y[i] = rgv_scale(X[i], sqrt(f[i]));
 }
 
-/* The particles of species a: their C into Y and Omega into Z, packed;
+/* The particles of species a: their C into Y and Omega into Z, packed
+ * (with sizes of their own: sqrt(m/m_a) C and sqrt(I/I_a) Omega, m_a and
+ * I_a the species');
  * returns how many. */
 static int gather(const rgco *o, int a, rg_vec3 *Y, rg_vec3 *Z)
 {
     int n = 0;
     for (int i = 0; i < o->N; i++)
-        if (o->spec[i] == a) {
+        if (o->spec[i] == a && o->sized) {
+            /* in units of the species' m and I: sqrt(m/m_a) C */
+            Y[n] = rgv_scale(o->C[i], sqrt(o->pm[i] / o->sm[a]));
+            Z[n] = rgv_scale(o->Om[i], sqrt(o->pI[i] / o->sI[a]));
+            n++;
+        } else if (o->spec[i] == a) {
             Y[n] = o->C[i];
             Z[n] = o->Om[i];
             n++;
@@ -361,6 +397,8 @@ static rg_status add_species(rgco *o, size_t b, char *err, size_t len)
         if (o->n < o->cap) {
             o->sp_T[a][o->n] = nv ? o->sm[a] * sc / (3.0 * nv) : (double)NAN;
             o->sp_th[a][o->n] = nv ? o->sI[a] * so / (3.0 * nv) : (double)NAN;
+        }
+        if (o->n < o->cap) {
             o->sp_lam[a][o->n] = rga_lambda(n, o->Y, o->Z, NULL, NULL, NULL);
         }
         standardise(n, o->Y, o->ssC[a], o->X);

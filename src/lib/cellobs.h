@@ -100,6 +100,15 @@ rg_status rgco_set_species(rgco *o, int ns, const int *species,
                            const double *mass, const double *diameter,
                            const double *kappa, char *err, size_t len);
 
+/* After rgco_set_species, before the first configuration: particles of
+ * their own sizes (a polydisperse run), mass_of[i] and diameter_of[i] of
+ * each particle i (each > 0), I = kappa m d^2 / 4 with its species' kappa.
+ * The cell means, T_cell, theta_cell, the local volume fraction, the whole
+ * gas's weighted VDFs and each species' T and theta then use every
+ * particle's own m, I and d^3. Returns RG_OK, or a status with a message. */
+rg_status rgco_set_sizes(rgco *o, const double *mass_of,
+                         const double *diameter_of, char *err, size_t len);
+
 /* Add one configuration at time t: positions r (public), lab velocities v,
  * spins w, shear offset delta. Returns RG_OK, or a status with a message. */
 rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,

@@ -594,6 +594,22 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rg_status st = rgco_set_species(r->cells, m->n, spec, mass, diam, kap, err,
                                     len);
     free(spec);
+    /* polydisperse: every particle its own mass and diameter (those the
+     * engine has or will have: from the table and the seed) */
+    if (st == RG_OK && rgs_mixture_is_poly(m)) {
+        double *dm = malloc(2 * (size_t)r->N * sizeof *dm);
+        rg_params p = r->c.p;
+        p.mix = m;
+        if (!dm) {
+            snprintf(err, len, "out of memory for N = %d", r->N);
+            return RG_ERR_NOMEM;
+        }
+        if (rgs_mixture_sizes(&p, dm, dm + r->N, err, len) != 0)
+            st = RG_ERR_PARAM;
+        else
+            st = rgco_set_sizes(r->cells, dm + r->N, dm, err, len);
+        free(dm);
+    }
     return st;
 }
 
