@@ -142,6 +142,16 @@ rg check "$T/from"
 report "roughgas check passes the run from a mixture's XYZ" \
     "$([ "$rc" -eq 0 ] || grep FAIL "$T/out" | tr '\n' '|')"
 
+# unit masses of unequal diameters: the mass column is written (without
+# it --from would take d^3), and they come back with mass 1
+rg run --N 300 --species a:0.5:1:1,b:0.5:2:1 $S --out "$T/um"
+rg run --from "$T/um/final.xyz" --warmup 0 --collisions 2 --quiet --out "$T/um2"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+sed -n 2p "$T/um/final.xyz" | grep -q ':radius:R:1:mass:R:1 ' || why="${why}no mass column; "
+[ "$(key "$T/um2/summary.json" species.b.mass)" = 1 ] || why="${why}b's mass $(key "$T/um2/summary.json" species.b.mass), not 1; "
+report "unit masses of diameter 2 keep mass 1 through final.xyz" "$why"
+
 # no mass column: mass d^3; an unnamed second radius: its own species
 rg run --N 200 --phi 0.01 --warmup 0 --collisions 2 --quiet --out "$T/mono"
 awk 'NR <= 2 { print; next }

@@ -23,7 +23,10 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
     if (st != RG_OK) return st;
     double L = x->L;
     int with_mass = 0;
-    for (int k = 0; k < x->nspecies; k++) with_mass |= x->mass[k] != 1.0;
+    /* a mass column unless every mass is 1 and every diameter 1 (--from
+     * takes d^3 without the column, so unit masses of other sizes need it) */
+    for (int k = 0; k < x->nspecies; k++)
+        with_mass |= x->mass[k] != 1.0 || x->diameter[k] != 1.0;
     if (x->nspecies > 0 && x->mass_of) with_mass = 1;
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,

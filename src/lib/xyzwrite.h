@@ -24,7 +24,8 @@ typedef struct {
     double mu; /* friction coefficient, written (mu=) only when finite */
     /* a mixture (nspecies > 0): each particle's species name in the species
      * column (OVITO colours by it), its radius, and a mass column when a
-     * mass is not 1; nspecies 0: species "S", radius 0.5, no mass column */
+     * mass or a diameter is not 1; nspecies 0: species "S", radius 0.5, no
+     * mass column */
     int nspecies;
     const int *species;                  /* [N] species of each particle */
     const char *name[RGXW_SPECIES_MAX];  /* each species' name */
