@@ -50,12 +50,21 @@ typedef struct {
     double cpu_seconds;
     double bytes_per_particle; /* the engine's own heap */
     double simd;               /* the pair-test kernel (rgs_simd) */
+    double nlist;              /* 1: neighbour lists (rgs_nlist) */
 } bench_figures;
 
 static const char *kernel_name(double simd)
 {
     return simd >= 1.0 ? "sse2-pairs" : "one-by-one";
 }
+
+static const char *nlist_name(double nlist)
+{
+    return nlist >= 1.0 ? "neighbour lists" : "cells";
+}
+
+/* --nlist: rg_params.nlist for every case (2: leave each case's own) */
+static int bench_nlist = 2;
 
 static bench_case make_case(const char *key, const char *title, int N,
                             double phi, double e, double beta, double shear,
@@ -134,6 +143,7 @@ static int run_case(const bench_case *bc, bench_figures *fig, char *err,
     fig->ns_per_collision = 1e9 * cpu / nc;
     fig->bytes_per_particle = (double)rgs_bytes(s) / bc->p.N;
     fig->simd = rgs_simd(s);
+    fig->nlist = rgs_nlist(s);
     rgs_destroy(s);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
@@ -226,9 +236,11 @@ static double count_instructions(const bench_case *bc, double base_cpp,
         (void)o2;
         char cw[64];
         snprintf(cw, sizeof cw, "%.17g", cell >= 0.0 ? cell : 0.0);
+        const char *nl = bc->p.nlist > 0 ? "on" : bc->p.nlist < 0 ? "off"
+                                                                  : "auto";
         execlp("valgrind", "valgrind", "--tool=callgrind", "--instr-atstart=no",
                cgout, self, "bench", "--case", bc->key, "--scale", sc,
-               "--inline", "--cell", cw, (char *)NULL);
+               "--inline", "--cell", cw, "--nlist", nl, (char *)NULL);
         _exit(127);
     }
     double ir = callgrind_total(pid, out);
@@ -453,6 +465,7 @@ static int run_scaling(int json, double scale)
                                    2.0 * coll / N)
                        : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
                                    2.0 * coll / N);
+            if (bench_nlist != 2) bc.p.nlist = bench_nlist;
             bench_figures f;
             if (run_in_child(&bc, &f) != 0) {
                 cli_error("bench scaling: case %s at N = %d failed", keys[c], N);
@@ -464,16 +477,18 @@ static int run_scaling(int json, double scale)
                        "\"collisions_per_cpu_second\": %.6g, "
                        "\"events_per_collision\": %.4g, "
                        "\"ns_per_collision\": %.4g, \"peak_rss_bytes\": %.0f, "
-                       "\"engine_bytes_per_particle\": %.1f}",
+                       "\"engine_bytes_per_particle\": %.1f, "
+                       "\"neighbour_lists\": %s}",
                        first ? "" : ", ", keys[c], N,
                        f.collisions_per_cpu_second, f.events_per_collision,
                        f.ns_per_collision, f.peak_rss_bytes,
-                       f.bytes_per_particle);
+                       f.bytes_per_particle, f.nlist >= 1.0 ? "true" : "false");
             else
-                printf("%-4s %9d %14.0f %9.2f %9.1f %11.1f %9.0f\n", keys[c], N,
-                       f.collisions_per_cpu_second, f.events_per_collision,
-                       f.ns_per_collision, f.peak_rss_bytes / 1048576.0,
-                       f.bytes_per_particle);
+                printf("%-4s %9d %14.0f %9.2f %9.1f %11.1f %9.0f   %s\n",
+                       keys[c], N, f.collisions_per_cpu_second,
+                       f.events_per_collision, f.ns_per_collision,
+                       f.peak_rss_bytes / 1048576.0, f.bytes_per_particle,
+                       nlist_name(f.nlist));
             fflush(stdout);
             first = 0;
         }
@@ -486,7 +501,7 @@ static void bench_help(FILE *f)
     fprintf(f,
             "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--runs R] "
             "[--scale S] "
-            "[--json]\n\n"
+            "[--nlist auto|on|off] [--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
             "events per collision, ns per\ncollision, peak memory and the "
@@ -506,6 +521,11 @@ static void bench_help(FILE *f)
             "  --cell W   minimum cell width in d for every case, 1..100; 0 "
             "automatic\n             (default: automatic, as in roughgas "
             "run)\n"
+            "  --nlist M  pair candidates from neighbour lists: auto (the "
+            "engine's\n"
+            "             choice: without shear from phi %g on), on (wherever "
+            "there is\n"
+            "             no shear) or off (cells only) (default auto)\n"
             "  --json     one JSON object, cases under their keys\n"
             "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
             "(a few minutes)\n"
@@ -521,7 +541,8 @@ static void bench_help(FILE *f)
             "             particle)\n"
             "  --instructions  also count instructions per collision with "
             "callgrind\n"
-            "             (valgrind; repeatable on a noisy machine; slow)\n");
+            "             (valgrind; repeatable on a noisy machine; slow)\n",
+            RG_NLIST_PHI);
 }
 
 int cmd_bench(int argc, char **argv)
@@ -556,6 +577,16 @@ int cmd_bench(int argc, char **argv)
             if (a + 1 >= argc || cli_parse_long(argv[a + 1], &count_part) != 0 ||
                 count_part < 1 || count_part > 2) {
                 cli_error("option '--count-part' needs 1 or 2");
+                return 2;
+            }
+            a++;
+        } else if (strcmp(argv[a], "--nlist") == 0) {
+            const char *m = a + 1 < argc ? argv[a + 1] : "";
+            if (strcmp(m, "auto") == 0) bench_nlist = 0;
+            else if (strcmp(m, "on") == 0) bench_nlist = 1;
+            else if (strcmp(m, "off") == 0) bench_nlist = -1;
+            else {
+                cli_error("option '--nlist' needs auto, on or off");
                 return 2;
             }
             a++;
@@ -642,8 +673,9 @@ int cmd_bench(int argc, char **argv)
         if (only && strcmp(cases[k].key, only) != 0) continue;
         cases[k].measure_cpp *= scale;
         if (cell >= 0.0) cases[k].p.cell = cell;
+        if (bench_nlist != 2) cases[k].p.nlist = bench_nlist;
         double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
-        double simd = 0.0;
+        double simd = 0.0, nlist = 0.0;
         int ok = 1;
         for (int r = 0; r < runs && ok; r++) {
             bench_figures f;
@@ -661,6 +693,7 @@ int cmd_bench(int argc, char **argv)
             rss[r] = f.peak_rss_bytes;
             bpp[r] = f.bytes_per_particle;
             simd = f.simd;
+            nlist = f.nlist;
         }
         if (!ok) {
             cli_error("bench case %s failed", cases[k].key);
@@ -670,7 +703,7 @@ int cmd_bench(int argc, char **argv)
         int n = (int)runs;
         bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
                            median(nspc, n), median(rss, n), 0, median(bpp, n),
-                           simd};
+                           simd, nlist};
         double ipc = instructions
                          ? count_instructions(&cases[k],
                                               cases[k].measure_cpp / scale,
@@ -681,11 +714,11 @@ int cmd_bench(int argc, char **argv)
                    "%.6g, \"events_per_cpu_second\": %.6g, "
                    "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
                    "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
-                   "%.1f, \"pair_kernel\": \"%s\"",
+                   "%.1f, \"pair_kernel\": \"%s\", \"neighbour_lists\": %s",
                    cases[k].key, cases[k].title, m.collisions_per_cpu_second,
                    m.events_per_cpu_second, m.events_per_collision,
                    m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle,
-                   kernel_name(m.simd));
+                   kernel_name(m.simd), nlist ? "true" : "false");
             if (instructions) {
                 printf(", \"instructions_per_collision\": ");
                 rgout_json_number(stdout, ipc);
@@ -697,8 +730,8 @@ int cmd_bench(int argc, char **argv)
                    m.events_per_collision, m.ns_per_collision,
                    m.peak_rss_bytes / 1048576.0, m.bytes_per_particle);
             if (instructions) printf(" %10.0f", ipc);
-            printf("   %s (pair tests %s)\n", cases[k].title,
-                   kernel_name(m.simd));
+            printf("   %s (pair tests %s, %s)\n", cases[k].title,
+                   kernel_name(m.simd), nlist_name(nlist));
         }
         fflush(stdout);
     }

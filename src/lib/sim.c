@@ -127,6 +127,20 @@ struct rg_sim {
     double *rad;      /* [N] radius of each internal slot: contact at
                          rad_i + rad_j */
     double dmax;      /* the largest diameter present (cells >= dmax) */
+
+    /* neighbour lists (nl 1; sim.h rgs_nlist): cells hold the shell
+     * centres, positions stay within nl_skin of them (they may lie up to
+     * that far outside [0, L)); list entries are j | image << NL_SHIFT */
+    int nl;           /* 1: pair candidates from the lists */
+    int nl_cap;       /* entries per list (grows when one overflows) */
+    double nl_skin;   /* the shell's width beyond the radius */
+    double nl_exit2;  /* squared distance from the centre that ends it */
+    rg_vec3 *nl_ctr;  /* [N] shell centres, in [0, L) */
+    int *nl_n;        /* [N] list lengths */
+    uint32_t *nl_list; /* [N * nl_cap] the lists */
+    uint32_t *nl_tmp; /* [nl_tmpcap] scratch: a list being built */
+    int nl_tmpcap;
+    _Alignas(16) double nl_img[27][4]; /* shift of each image: x, y, z, 0 */
 };
 
 /* ------------------------------------------------------------------ */
@@ -146,6 +160,7 @@ void rgs_params_default(rg_params *p)
     p->tc = 0.0;
     p->mu = HUGE_VAL;
     p->mix = NULL;
+    p->nlist = 0;
 }
 
 void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
@@ -386,6 +401,9 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->mu >= 0.0))
         BAD("mu = %g is out of range: need mu >= 0 (inf: constant beta)",
             p->mu);
+    if (p->nlist < -1 || p->nlist > 1)
+        BAD("nlist = %d is out of range: need -1 (off), 0 (automatic) or 1 "
+            "(on)", p->nlist);
     if (p->mix) return mixture_check(p, err, errlen);
     double L = rgs_box_side(p->N, p->phi);
     if (!(L <= 1e6))
@@ -1053,9 +1071,13 @@ static __attribute__((noinline)) void predict_mix(rg_sim *s, int i)
     predict_as(s, i, 1);
 }
 
+static void nl_predict(rg_sim *s, int i);
+
 static inline void predict(rg_sim *s, int i)
 {
-    if (s->mixed)
+    if (s->nl)
+        nl_predict(s, i);
+    else if (s->mixed)
         predict_mix(s, i);
     else
         predict_mono(s, i);
@@ -1131,6 +1153,316 @@ static inline void predict_after_crossing(rg_sim *s, int i, int dir,
         predict_after_crossing_mix(s, i, dir, extra, nextra);
     else
         predict_after_crossing_mono(s, i, dir, extra, nextra);
+}
+
+/* ------------------------------------------------------------------ */
+/* neighbour lists                                                     */
+
+/* A list entry: the partner's slot in the low NL_SHIFT bits (N <= 1e8 <
+ * 2^27), the image it is seen through above them: code (wx + 1) + 3 (wy +
+ * 1) + 9 (wz + 1) for the shift (wx, wy, wz) L added to its position; the
+ * partner's entry for i has the opposite image, 26 - code. */
+#define NL_SHIFT 27
+#define NL_ID ((1u << NL_SHIFT) - 1u)
+#define NL_IMG0 13 /* no shift */
+
+/* Test the entries e[0 .. n-1] of a list against i (at ri with vi) for a
+ * first collision: each as test_pair with rs = ri minus its image's shift
+ * (and the same + 0.0 on the x velocity as the cell scans), so that the
+ * SSE2 pairs below give the same bits as one by one. */
+static inline __attribute__((always_inline)) void
+nl_test_one(const rg_sim *s, uint32_t e, rg_vec3 ri, rg_vec3 vi, int mixed,
+            double radi, best_event *best)
+{
+    const double *im = s->nl_img[e >> NL_SHIFT];
+    rg_vec3 rs = rgv_make(ri.x - im[0], ri.y - im[1], ri.z - im[2]);
+    test_pair(s, (int)(e & NL_ID), rs, vi, 0.0, mixed, radi, best);
+}
+
+#ifdef __SSE2__
+/* Entries 0 .. 2 m - 1 two at a time (batch_sse2's arithmetic, with the
+ * image shifts from nl_img); returns 2 m. */
+static inline __attribute__((always_inline)) int
+nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
+              rg_vec3 vi, int mixed, double radi, best_event *best)
+{
+    int k = 0;
+    const particle *pt = s->pt;
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
+                  inf = _mm_set1_pd((double)INFINITY), two = _mm_set1_pd(2.0),
+                  t = _mm_set1_pd(s->t), vix = _mm_set1_pd(vi.x),
+                  viy = _mm_set1_pd(vi.y), viz = _mm_set1_pd(vi.z),
+                  rix = _mm_set1_pd(ri.x), riy = _mm_set1_pd(ri.y),
+                  riz = _mm_set1_pd(ri.z);
+    __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
+    const __m128d radv = _mm_set1_pd(radi);
+    (void)radv;
+    for (; k + 1 < n; k += 2) {
+        uint32_t e0 = e[k], e1 = e[k + 1];
+        const particle *p0 = &pt[e0 & NL_ID], *p1 = &pt[e1 & NL_ID];
+        const double *i0 = s->nl_img[e0 >> NL_SHIFT],
+                     *i1 = s->nl_img[e1 >> NL_SHIFT];
+        __m128d a0 = _mm_load_pd(&p0->r.x), b0 = _mm_load_pd(&p1->r.x);
+        __m128d a1 = _mm_load_pd(&p0->r.z), b1 = _mm_load_pd(&p1->r.z);
+        __m128d a2 = _mm_load_pd(&p0->v.x), b2 = _mm_load_pd(&p1->v.x);
+        __m128d rx = _mm_unpacklo_pd(a0, b0), ry = _mm_unpackhi_pd(a0, b0);
+        __m128d rz = _mm_unpacklo_pd(a1, b1), tj = _mm_unpackhi_pd(a1, b1);
+        __m128d vx = _mm_unpacklo_pd(a2, b2), vy = _mm_unpackhi_pd(a2, b2);
+        __m128d vz = _mm_loadh_pd(_mm_load_sd(&p0->v.z), &p1->v.z);
+        __m128d c0 = _mm_load_pd(i0), d0 = _mm_load_pd(i1);
+        __m128d c1 = _mm_load_sd(i0 + 2), d1 = _mm_load_sd(i1 + 2);
+        __m128d rsx = _mm_sub_pd(rix, _mm_unpacklo_pd(c0, d0));
+        __m128d rsy = _mm_sub_pd(riy, _mm_unpackhi_pd(c0, d0));
+        __m128d rsz = _mm_sub_pd(riz, _mm_unpacklo_pd(c1, d1));
+        __m128d dt = _mm_sub_pd(t, tj);
+        __m128d drx = _mm_sub_pd(_mm_add_pd(rx, _mm_mul_pd(dt, vx)), rsx);
+        __m128d dry = _mm_sub_pd(_mm_add_pd(ry, _mm_mul_pd(dt, vy)), rsy);
+        __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
+        __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), zero);
+        __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
+        __m128d b = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
+            _mm_mul_pd(drz, dvz));
+        __m128d d2 = one;
+        if (mixed) {
+            __m128d rj = _mm_loadh_pd(_mm_load_sd(&s->rad[e0 & NL_ID]),
+                                      &s->rad[e1 & NL_ID]);
+            __m128d sg = _mm_add_pd(radv, rj);
+            d2 = _mm_mul_pd(sg, sg);
+        }
+        __m128d c = _mm_sub_pd(
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
+                       _mm_mul_pd(drz, drz)),
+            d2);
+        __m128d a = _mm_add_pd(
+            _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
+            _mm_mul_pd(dvz, dvz));
+        __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+        __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
+        __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
+        __m128d cle = _mm_cmple_pd(c, zero);
+        tau = _mm_andnot_pd(cle, tau);
+        __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
+                                 _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
+        tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
+        __m128d lt = _mm_cmplt_pd(tau, bt);
+        bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
+        bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
+        kk = _mm_add_pd(kk, two);
+    }
+    double tv[2], kv[2];
+    _mm_storeu_pd(tv, bt);
+    _mm_storeu_pd(kv, bk);
+    int l = tv[1] < tv[0] || (tv[1] == tv[0] && kv[1] < kv[0]);
+    if (tv[l] < best->tau) {
+        best->tau = tv[l];
+        best->partner = (int)(e[(int)kv[l]] & NL_ID);
+    }
+    return k;
+}
+#endif
+
+/* the first collision of i with any particle of its list */
+static inline __attribute__((always_inline)) void
+nl_scan_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, int mixed,
+           best_event *best)
+{
+    double radi = mixed ? s->rad[i] : 0.0;
+    const uint32_t *e = s->nl_list + (size_t)i * (size_t)s->nl_cap;
+    int n = s->nl_n[i], k = 0;
+#ifdef __SSE2__
+    if (s->simd >= 1 && n >= 2)
+        k = nl_batch_sse2(s, e, n, ri, vi, mixed, radi, best);
+#endif
+    for (; k < n; k++) nl_test_one(s, e[k], ri, vi, mixed, radi, best);
+}
+
+/* Time until i (at the current time) is nl_exit2 from its centre: the
+ * larger root of |dr + v t|^2 = exit^2, without cancellation; 0 when it is
+ * already out, inf when it stands still. */
+static double nl_exit_time(const rg_sim *s, int i)
+{
+    const particle *a = &s->pt[i];
+    rg_vec3 dr = rgv_sub(pos_at(a, s->t), s->nl_ctr[i]);
+    double b = rgv_dot(dr, a->v), aa = rgv_norm2(a->v);
+    double c = rgv_norm2(dr) - s->nl_exit2;
+    if (!(aa > 0.0)) return (double)INFINITY;
+    if (!(c < 0.0)) return 0.0;
+    double root = sqrt(b * b - aa * c);
+    return b <= 0.0 ? (root - b) / aa : -c / (b + root);
+}
+
+/* Predict i's next event from its list: its first collision, or leaving
+ * its shell. */
+static inline __attribute__((always_inline)) void
+nl_predict_as(rg_sim *s, int i, int mixed)
+{
+    particle *a = &s->pt[i];
+    best_event best = {INFINITY, -1};
+    nl_scan_as(s, i, a->r, a->v, mixed, &best);
+    remember(s, i, &best);
+    s->ev[i].cross_t = s->t + nl_exit_time(s, i);
+    s->ev[i].cross_dir = -1;
+    schedule(s, i);
+}
+
+static void nl_predict_mono(rg_sim *s, int i) { nl_predict_as(s, i, 0); }
+static __attribute__((noinline)) void nl_predict_mix(rg_sim *s, int i)
+{
+    nl_predict_as(s, i, 1);
+}
+
+static void nl_predict(rg_sim *s, int i)
+{
+    if (s->mixed)
+        nl_predict_mix(s, i);
+    else
+        nl_predict_mono(s, i);
+}
+
+static int nl_tmp_room(rg_sim *s, int m);
+
+/* Give every list room for cap entries (rows moved in place, the last
+ * first); 0, or -1 out of memory (the lists are then unchanged). */
+static int nl_grow(rg_sim *s, int cap)
+{
+    if (cap <= s->nl_cap) return 0;
+    if (nl_tmp_room(s, cap) != 0) return -1; /* nl_permute moves a row there */
+    size_t n = (size_t)s->N, old = (size_t)s->nl_cap, c = (size_t)cap;
+    uint32_t *l = realloc(s->nl_list, n * c * sizeof *l);
+    if (!l) return -1;
+    for (size_t i = n; i-- > 0;)
+        memmove(l + i * c, l + i * old, (size_t)s->nl_n[i] * sizeof *l);
+    s->nl_list = l;
+    s->nl_cap = cap;
+    return 0;
+}
+
+/* room for m entries in the scratch list */
+static int nl_tmp_room(rg_sim *s, int m)
+{
+    if (m <= s->nl_tmpcap) return 0;
+    int cap = 2 * m;
+    uint32_t *t = realloc(s->nl_tmp, (size_t)cap * sizeof *t);
+    if (!t) return -1;
+    s->nl_tmp = t;
+    s->nl_tmpcap = cap;
+    return 0;
+}
+
+/* The shells of i and j (seen through the image of shift code img)
+ * overlap: their centres are closer than rad_i + rad_j + 2 skin. */
+static inline int nl_overlap(const rg_sim *s, int i, int j, int img)
+{
+    const double *im = s->nl_img[img];
+    rg_vec3 ci = s->nl_ctr[i], cj = s->nl_ctr[j];
+    rg_vec3 d = rgv_make(cj.x + im[0] - ci.x, cj.y + im[1] - ci.y,
+                         cj.z + im[2] - ci.z);
+    double r = (s->mixed ? s->rad[i] + s->rad[j] : 1.0) + 2.0 * s->nl_skin;
+    return rgv_norm2(d) < r * r;
+}
+
+/* Gather into nl_tmp the particles (other than i, and with only_above
+ * those above i) whose shells overlap i's, from the 27 cells around i's
+ * centre cell; returns how many, or -1 out of memory. */
+static int nl_gather(rg_sim *s, int i, int only_above)
+{
+    int nc = s->nc, idx[3], m = 0;
+    cell_coords(&s->pt[i], idx);
+    for (int dz = -1; dz <= 1; dz++) {
+        int wz, z = wrap_cell(s, idx[2] + dz, &wz);
+        for (int dy = -1; dy <= 1; dy++) {
+            int wy, y = wrap_cell(s, idx[1] + dy, &wy);
+            for (int dx = -1; dx <= 1; dx++) {
+                int wx, x = wrap_cell(s, idx[0] + dx, &wx);
+                int img = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
+                for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
+                     j = s->next[j]) {
+                    if (j == i || (only_above && j < i) ||
+                        !nl_overlap(s, i, j, img))
+                        continue;
+                    if (nl_tmp_room(s, m + 1) != 0) return -1;
+                    s->nl_tmp[m++] = (uint32_t)j | (uint32_t)img << NL_SHIFT;
+                }
+            }
+        }
+    }
+    return m;
+}
+
+/* Add the m entries of nl_tmp to i's list and i to each of theirs, growing
+ * the lists when one would overflow; 0, or -1 out of memory. */
+static int nl_link(rg_sim *s, int i, int m)
+{
+    int need = s->nl_n[i] + m;
+    for (int k = 0; k < m; k++) {
+        int j = (int)(s->nl_tmp[k] & NL_ID);
+        if (s->nl_n[j] + 1 > need) need = s->nl_n[j] + 1;
+    }
+    if (need > s->nl_cap && nl_grow(s, need + need / 8 + 2) != 0) return -1;
+    size_t cap = (size_t)s->nl_cap;
+    uint32_t *li = s->nl_list + (size_t)i * cap;
+    for (int k = 0; k < m; k++) {
+        uint32_t e = s->nl_tmp[k];
+        int j = (int)(e & NL_ID);
+        uint32_t back = (uint32_t)i | (26u - (e >> NL_SHIFT)) << NL_SHIFT;
+        li[s->nl_n[i]++] = e;
+        s->nl_list[(size_t)j * cap + (size_t)s->nl_n[j]++] = back;
+    }
+    return 0;
+}
+
+/* Every list from scratch (the centres and cells set): each pair once. */
+static int nl_build_all(rg_sim *s)
+{
+    for (int i = 0; i < s->N; i++) s->nl_n[i] = 0;
+    for (int i = 0; i < s->N; i++) {
+        int m = nl_gather(s, i, 1);
+        if (m < 0 || nl_link(s, i, m) != 0) return -1;
+    }
+    return 0;
+}
+
+/* i has left its shell: a new shell at its position (brought into the
+ * box), out of its old neighbours' lists, into those of the new ones. */
+static void nl_rebuild(rg_sim *s, int i)
+{
+    particle *a = &s->pt[i];
+    bring_up(a, s->t);
+    size_t cap = (size_t)s->nl_cap;
+    uint32_t *li = s->nl_list + (size_t)i * cap;
+    for (int k = 0; k < s->nl_n[i]; k++) {
+        int j = (int)(li[k] & NL_ID);
+        uint32_t *lj = s->nl_list + (size_t)j * cap;
+        int nj = s->nl_n[j];
+        for (int h = 0; h < nj; h++)
+            if ((lj[h] & NL_ID) == (uint32_t)i) {
+                lj[h] = lj[nj - 1]; /* the last takes its place */
+                s->nl_n[j] = nj - 1;
+                break;
+            }
+    }
+    s->nl_n[i] = 0;
+    double L = s->L;
+    if (a->r.x < 0.0) a->r.x += L;
+    else if (a->r.x >= L) a->r.x -= L;
+    if (a->r.y < 0.0) a->r.y += L;
+    else if (a->r.y >= L) a->r.y -= L;
+    if (a->r.z < 0.0) a->r.z += L;
+    else if (a->r.z >= L) a->r.z -= L;
+    s->nl_ctr[i] = a->r;
+    cell_remove(s, i);
+    cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
+                coord_cell(s, a->r.z));
+    int m = nl_gather(s, i, 0);
+    if (m < 0 || nl_link(s, i, m) != 0) {
+        if (s->error[0] == '\0')
+            snprintf(s->error, sizeof s->error,
+                     "event %llu: out of memory for the neighbour lists",
+                     (unsigned long long)s->nevent);
+        return;
+    }
+    nl_predict(s, i);
 }
 
 /* ------------------------------------------------------------------ */
@@ -1341,6 +1673,42 @@ permute(void *base, size_t elem, const int *perm, int n, unsigned char *seen,
     }
 }
 
+/* the neighbour lists in the new order: their rows and centres moved as
+ * the particles, their entries renamed (inv: old slot -> new) */
+static void nl_permute(rg_sim *s, const int *perm, const int *inv)
+{
+    int N = s->N;
+    size_t cap = (size_t)s->nl_cap;
+    for (int i = 0; i < N; i++) {
+        uint32_t *li = s->nl_list + (size_t)i * cap;
+        for (int k = 0; k < s->nl_n[i]; k++)
+            li[k] = (li[k] & ~NL_ID) | (uint32_t)inv[li[k] & NL_ID];
+    }
+    unsigned char tmp[sizeof(rg_vec3)];
+    permute(s->nl_ctr, sizeof *s->nl_ctr, perm, N, s->seen, tmp);
+    permute(s->nl_n, sizeof *s->nl_n, perm, N, s->seen, tmp);
+    /* rows: through the scratch list, which holds one row */
+    if (nl_tmp_room(s, (int)cap) != 0) return; /* has room: nl_grow */
+    memset(s->seen, 0, (size_t)N / 8 + 1);
+    unsigned char *b = (unsigned char *)s->nl_list, *t = (unsigned char *)s->nl_tmp;
+    size_t row = cap * sizeof *s->nl_list;
+    for (int k = 0; k < N; k++) {
+        if (s->seen[k >> 3] & (1u << (k & 7))) continue;
+        memcpy(t, b + (size_t)k * row, row);
+        int j = k;
+        for (;;) {
+            s->seen[j >> 3] |= (unsigned char)(1u << (j & 7));
+            int src = perm[j];
+            if (src == k) {
+                memcpy(b + (size_t)j * row, t, row);
+                break;
+            }
+            memcpy(b + (size_t)j * row, b + (size_t)src * row, row);
+            j = src;
+        }
+    }
+}
+
 static void sort_particles(rg_sim *s)
 {
     int N = s->N;
@@ -1352,6 +1720,7 @@ static void sort_particles(rg_sim *s)
     for (int i = 0; i < N; i++)
         if (s->ev[i].partner >= 0) s->ev[i].partner = inv[s->ev[i].partner];
     unsigned char tmp[64];
+    if (s->nl) nl_permute(s, perm, inv);
     permute(s->pt, sizeof *s->pt, perm, N, s->seen, tmp);
     permute(s->spin, sizeof *s->spin, perm, N, s->seen, tmp);
     permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
@@ -1417,7 +1786,10 @@ static rg_status step(rg_sim *s, rg_event *ev)
     }
     int j = s->ev[id].partner;
     if (j < 0 || s->ev[id].cross_t < s->ev[id].coll_t) {
-        do_crossing(s, id);
+        if (s->nl)
+            nl_rebuild(s, id);
+        else
+            do_crossing(s, id);
         if (ev) ev->kind = RG_EV_CELL;
     } else if (s->pt[j].count != s->ev[id].pcount) {
         bring_up(&s->pt[id], t);
@@ -1450,6 +1822,51 @@ int rgs_set_simd(rg_sim *s, int level)
 }
 
 int rgs_simd(const rg_sim *s) { return s->simd; }
+int rgs_nlist(const rg_sim *s) { return s->nl; }
+double rgs_nlist_skin(const rg_sim *s) { return s->nl ? s->nl_skin : 0.0; }
+
+#ifndef RG_NL_SKIN
+#define RG_NL_SKIN 0.3 /* the shell beyond the radius, in d (docs/bench.md) */
+#endif
+
+/* Neighbour lists or not (rg_params.nlist; never under shear): if so, the
+ * cells hold shell centres and must be as wide as the largest shell pair,
+ * dmax + 2 skin (wmin raised to that), at least 3 to a side. */
+static void nl_choose(rg_sim *s, const rg_params *p, double *wmin)
+{
+    int want = p->nlist > 0 || (p->nlist == 0 && p->phi >= RG_NLIST_PHI);
+    double wn = (s->mixed ? s->dmax : 1.0) + 2.0 * RG_NL_SKIN;
+    s->nl = want && p->shear == 0.0 && floor(s->L / (wn * (1.0 + 1e-12))) >= 3.0;
+    if (!s->nl) return;
+    s->nl_skin = RG_NL_SKIN;
+    double ex = RG_NL_SKIN * (1.0 - 1e-6); /* round-off margin */
+    s->nl_exit2 = ex * ex;
+    if (p->cell == 0.0 || *wmin < wn) *wmin = wn;
+}
+
+/* the neighbour lists' arrays and image shifts; 0, or -1 out of memory */
+static int nl_alloc(rg_sim *s)
+{
+    size_t n = (size_t)s->N;
+    double dens = s->N / (s->L * s->L * s->L), r = 1.0 + 2.0 * s->nl_skin;
+    if (s->mixed) r = s->dmax + 2.0 * s->nl_skin;
+    /* room for twice the mean number of shells around one: grows if not */
+    double mean = dens * (4.0 * M_PI / 3.0) * r * r * r;
+    s->nl_cap = (int)(1.0 * mean) + 4;
+    s->nl_ctr = malloc(n * sizeof *s->nl_ctr);
+    s->nl_n = calloc(n, sizeof *s->nl_n);
+    s->nl_list = malloc(n * (size_t)s->nl_cap * sizeof *s->nl_list);
+    if (!s->nl_ctr || !s->nl_n || !s->nl_list ||
+        nl_tmp_room(s, s->nl_cap) != 0)
+        return -1;
+    for (int c = 0; c < 27; c++) {
+        s->nl_img[c][0] = (c % 3 - 1) * s->L;
+        s->nl_img[c][1] = (c / 3 % 3 - 1) * s->L;
+        s->nl_img[c][2] = (c / 9 - 1) * s->L;
+        s->nl_img[c][3] = 0.0;
+    }
+    return 0;
+}
 
 static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
                            size_t errlen)
@@ -1487,6 +1904,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         wmin = p->cell > 0.0 ? p->cell : wauto > 1.0 ? wauto : 1.0;
         if (wmin < s->dmax) wmin = s->dmax;
     }
+    nl_choose(s, p, &wmin);
     s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
     if (s->nc > CELL_MAX) s->nc = CELL_MAX;
     if (p->cell == 0.0 && s->nc < 3 && s->L >= 3.0 * (s->mixed ? s->dmax : 1.0))
@@ -1531,7 +1949,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
             s->mix.species_of = s->species_pub;
         }
     }
-    if ((s->mixed && (!s->species_pub || !s->spc || !s->rad)) ||
+    if ((s->nl && nl_alloc(s) != 0) ||
+        (s->mixed && (!s->species_pub || !s->spc || !s->rad)) ||
         !s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
@@ -1568,7 +1987,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
      * docs/bench.md) */
     double cand = 27.0 * p->phi * (6.0 / M_PI) * s->w * s->w * s->w;
     if (s->mixed) cand = 27.0 * (p->N / (s->L * s->L * s->L)) * s->w * s->w * s->w;
-    s->simd = cand >= 8.0 ? simd_supported() : 0;
+    s->simd = cand >= 8.0 || s->nl ? simd_supported() : 0;
     *out = s;
     return RG_OK;
 nomem:
@@ -1631,6 +2050,12 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         s->spin[i] = w[i];
         if (s->mixed) set_species(s, i, s->species_pub[i]);
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
+        if (s->nl) s->nl_ctr[i] = a->r;
+    }
+    if (s->nl && nl_build_all(s) != 0) {
+        snprintf(err, errlen, "out of memory for the neighbour lists of N = %d",
+                 s->N);
+        return RG_ERR_NOMEM;
     }
     char msg[256];
     if (rgs_check(s, msg, sizeof msg) != 0) {
@@ -1768,12 +2193,29 @@ void rgs_destroy(rg_sim *s)
     free(s->species_pub);
     free(s->spc);
     free(s->rad);
+    free(s->nl_ctr);
+    free(s->nl_n);
+    free(s->nl_list);
+    free(s->nl_tmp);
     rgq_destroy(s->q);
     free(s);
 }
 
 /* ------------------------------------------------------------------ */
 /* whole-state operations                                              */
+
+/* a position of the lists' engine (up to the skin outside [0, L)) in the
+ * box */
+static rg_vec3 nl_wrap(const rg_sim *s, rg_vec3 p)
+{
+    double x[3] = {p.x, p.y, p.z}, L = s->L;
+    for (int k = 0; k < 3; k++) {
+        if (x[k] < 0.0) x[k] += L;
+        else if (x[k] >= L) x[k] -= L;
+        if (x[k] >= L) x[k] = 0.0; /* -tiny + L rounds to L */
+    }
+    return rgv_make(x[0], x[1], x[2]);
+}
 
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
@@ -1785,6 +2227,7 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
         cell_coords(a, idx);
         if (r) {
             rg_vec3 p = pos_at(a, s->t);
+            if (s->nl) p = nl_wrap(s, p);
             if (s->vrow != 0.0) {
                 p.x += row_offset(s, idx[1], s->t);
                 if (p.x >= s->L) p.x -= s->L;
@@ -1833,6 +2276,91 @@ rg_status rgs_rescale(rg_sim *s, double f)
 /* ------------------------------------------------------------------ */
 /* the checker                                                         */
 
+/* The lists: entries in range, each pair in both lists with opposite
+ * images and only once, every pair of overlapping shells listed (beyond
+ * round-off), no pair listed whose shells are apart. */
+static rg_status nl_check(const rg_sim *s, char *msg, size_t len)
+{
+    size_t cap = (size_t)s->nl_cap;
+    for (int i = 0; i < s->N; i++) {
+        const uint32_t *li = s->nl_list + (size_t)i * cap;
+        if (s->nl_n[i] < 0 || (size_t)s->nl_n[i] > cap) {
+            snprintf(msg, len, "neighbour list of %d has %d entries", i,
+                     s->nl_n[i]);
+            return RG_ERR_STATE;
+        }
+        for (int k = 0; k < s->nl_n[i]; k++) {
+            uint32_t e = li[k], j = e & NL_ID, img = e >> NL_SHIFT;
+            if (j >= (uint32_t)s->N || j == (uint32_t)i || img > 26) {
+                snprintf(msg, len, "neighbour list of %d: bad entry %u", i,
+                         (unsigned)e);
+                return RG_ERR_STATE;
+            }
+            int back = 0, twice = 0;
+            const uint32_t *lj = s->nl_list + (size_t)j * cap;
+            for (int h = 0; h < s->nl_n[j]; h++)
+                back += lj[h] == ((uint32_t)i | (26u - img) << NL_SHIFT);
+            for (int h = 0; h < s->nl_n[i]; h++) twice += (li[h] & NL_ID) == j;
+            if (back != 1 || twice != 1) {
+                snprintf(msg, len, "neighbour lists of %d and %u disagree", i,
+                         (unsigned)j);
+                return RG_ERR_STATE;
+            }
+            /* listed: the shells overlap, to round-off */
+            const double *im = s->nl_img[img];
+            rg_vec3 ci = s->nl_ctr[i], cj = s->nl_ctr[j];
+            rg_vec3 d = rgv_make(cj.x + im[0] - ci.x, cj.y + im[1] - ci.y,
+                                 cj.z + im[2] - ci.z);
+            double r = (s->mixed ? s->rad[i] + s->rad[j] : 1.0) +
+                       2.0 * s->nl_skin;
+            if (!(sqrt(rgv_norm2(d)) < r * (1.0 + 1e-9))) {
+                snprintf(msg, len, "neighbour lists hold %d and %u, whose "
+                         "shells are apart", i, (unsigned)j);
+                return RG_ERR_STATE;
+            }
+        }
+    }
+    /* every overlapping pair listed (each list's length already bounds
+     * the search) */
+    int nc = s->nc;
+    for (int i = 0; i < s->N; i++) {
+        int idx[3];
+        cell_coords(&s->pt[i], idx);
+        const uint32_t *li = s->nl_list + (size_t)i * cap;
+        for (int dz = -1; dz <= 1; dz++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int wx, wy, wz, x = wrap_cell(s, idx[0] + dx, &wx),
+                                    y = wrap_cell(s, idx[1] + dy, &wy),
+                                    z = wrap_cell(s, idx[2] + dz, &wz);
+                    int img = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
+                    for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
+                         j = s->next[j]) {
+                        if (j == i) continue;
+                        const double *im = s->nl_img[img];
+                        rg_vec3 ci = s->nl_ctr[i], cj = s->nl_ctr[j];
+                        rg_vec3 d = rgv_make(cj.x + im[0] - ci.x,
+                                             cj.y + im[1] - ci.y,
+                                             cj.z + im[2] - ci.z);
+                        double r = (s->mixed ? s->rad[i] + s->rad[j] : 1.0) +
+                                   2.0 * s->nl_skin;
+                        if (!(sqrt(rgv_norm2(d)) < r * (1.0 - 1e-9))) continue;
+                        int found = 0;
+                        for (int h = 0; h < s->nl_n[i]; h++)
+                            found |= li[h] == ((uint32_t)j |
+                                               (uint32_t)img << NL_SHIFT);
+                        if (!found) {
+                            snprintf(msg, len, "the shells of %d and %d "
+                                     "overlap, but neither lists the other",
+                                     i, j);
+                            return RG_ERR_STATE;
+                        }
+                    }
+                }
+    }
+    return RG_OK;
+}
+
 rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
 {
     int nc = s->nc;
@@ -1869,6 +2397,16 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
         if (a->t > s->t) {
             snprintf(msg, len, "particle %d is ahead of the clock", i);
             return RG_ERR_STATE;
+        }
+        if (s->nl) { /* the centre in the cell, the particle in its shell */
+            rg_vec3 c = s->nl_ctr[i];
+            x[0] = c.x, x[1] = c.y, x[2] = c.z;
+            double d = sqrt(rgv_norm2(rgv_sub(p, c)));
+            if (!(d <= s->nl_skin + tol)) {
+                snprintf(msg, len, "particle %d is %.17g from its shell's "
+                         "centre, beyond the skin %.17g", i, d, s->nl_skin);
+                return RG_ERR_STATE;
+            }
         }
         for (int k = 0; k < 3; k++) {
             double lo = idx[k] * s->w;
@@ -1913,6 +2451,7 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
                 }
             }
     }
+    if (s->nl && nl_check(s, msg, len) != RG_OK) return RG_ERR_STATE;
     if (rgq_check(s->q, msg, len) != RG_OK) return RG_ERR_STATE;
     if (s->shear != 0.0) {
         double S = slide2(s, s->t);
@@ -1988,7 +2527,11 @@ size_t rgs_bytes(const rg_sim *s)
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
                             sizeof *s->rad)
-                     : 0);
+                     : 0) +
+           (s->nl ? n * (sizeof *s->nl_ctr + sizeof *s->nl_n +
+                         (size_t)s->nl_cap * sizeof *s->nl_list) +
+                        (size_t)s->nl_tmpcap * sizeof *s->nl_tmp
+                  : 0);
 }
 
 /* ------------------------------------------------------------------ */
@@ -2013,6 +2556,17 @@ typedef struct {
  * constant beta, so nothing slid. */
 #define RAW_MAGIC_V2 0x3257415253475231ULL /* "1RGSRAW2" */
 #define RAW_HEADER_V2 offsetof(raw_header, nslide)
+/* The neighbour lists' engine (rgs_nlist): format 3's blob with this
+ * magic, then the lists' capacity (u64), centres, lengths and rows. */
+#define RAW_MAGIC_NL 0x4e57415253475231ULL /* "1RGSRAWN" */
+
+/* bytes of the lists' part for capacity cap */
+static size_t raw_nl_size(const rg_sim *s, size_t cap)
+{
+    size_t n = (size_t)s->N;
+    return sizeof(uint64_t) +
+           n * (sizeof *s->nl_ctr + sizeof *s->nl_n + cap * sizeof *s->nl_list);
+}
 
 /* One per-particle array of the blob: N elements of elem bytes, stride
  * bytes apart in memory. The fields of the event records are written as
@@ -2079,12 +2633,13 @@ size_t rgs_raw_size(const rg_sim *s)
     total += (size_t)s->N * sizeof *s->prev;
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
+    if (s->nl) total += raw_nl_size(s, (size_t)s->nl_cap);
     return total;
 }
 
 void rgs_raw_write(const rg_sim *s, void *buf)
 {
-    raw_header h = {RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
+    raw_header h = {s->nl ? RAW_MAGIC_NL : RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
                     s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent,
                     s->next_sort, s->nslide};
     unsigned char *p = buf;
@@ -2102,6 +2657,51 @@ void rgs_raw_write(const rg_sim *s, void *buf)
         memcpy(p, &t, sizeof t);
         p += sizeof t;
     }
+    if (!s->nl) return;
+    size_t n = (size_t)s->N;
+    uint64_t cap = (uint64_t)s->nl_cap;
+    memcpy(p, &cap, sizeof cap);
+    p += sizeof cap;
+    memcpy(p, s->nl_ctr, n * sizeof *s->nl_ctr);
+    p += n * sizeof *s->nl_ctr;
+    memcpy(p, s->nl_n, n * sizeof *s->nl_n);
+    p += n * sizeof *s->nl_n;
+    memcpy(p, s->nl_list, n * (size_t)s->nl_cap * sizeof *s->nl_list);
+}
+
+/* the lists' part of a blob (capacity cap, at least the engine's) */
+static rg_status raw_nl_read(rg_sim *s, const unsigned char *p, size_t cap,
+                             char *err, size_t errlen)
+{
+    size_t n = (size_t)s->N;
+    p += sizeof(uint64_t);
+    memcpy(s->nl_ctr, p, n * sizeof *s->nl_ctr);
+    p += n * sizeof *s->nl_ctr;
+    memcpy(s->nl_n, p, n * sizeof *s->nl_n);
+    p += n * sizeof *s->nl_n;
+    s->nl_cap = (int)cap; /* nl_grow made room for it */
+    memcpy(s->nl_list, p, n * cap * sizeof *s->nl_list);
+    for (size_t i = 0; i < n; i++) {
+        rg_vec3 c = s->nl_ctr[i];
+        if (s->nl_n[i] < 0 || (size_t)s->nl_n[i] > cap ||
+            !(c.x >= 0.0 && c.x <= s->L && c.y >= 0.0 && c.y <= s->L &&
+              c.z >= 0.0 && c.z <= s->L) ||
+            s->ev[i].cross_dir != -1) {
+            snprintf(err, errlen, "engine state has a corrupt neighbour list "
+                                  "%zu", i);
+            return RG_ERR_STATE;
+        }
+        /* entries in range before rgs_check follows them */
+        for (int k = 0; k < s->nl_n[i]; k++) {
+            uint32_t e = s->nl_list[i * cap + (size_t)k];
+            if ((e & NL_ID) >= (uint32_t)s->N || (e >> NL_SHIFT) > 26) {
+                snprintf(err, errlen, "engine state has a corrupt neighbour "
+                                      "list %zu", i);
+                return RG_ERR_STATE;
+            }
+        }
+    }
+    return RG_OK;
 }
 
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
@@ -2112,7 +2712,27 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     if (len >= sizeof magic) memcpy(&magic, buf, sizeof magic);
     /* format 2: a shorter header */
     size_t hlen = magic == RAW_MAGIC_V2 ? RAW_HEADER_V2 : sizeof h;
+    if ((magic == RAW_MAGIC_NL) != (s->nl != 0)) {
+        snprintf(err, errlen, "engine state is %s neighbour lists, the "
+                              "engine %s",
+                 magic == RAW_MAGIC_NL ? "with" : "without",
+                 s->nl ? "has them" : "has none");
+        return RG_ERR_STATE;
+    }
     size_t want = rgs_raw_size(s) - sizeof h + hlen;
+    uint64_t nlcap = 0;
+    if (s->nl) { /* the blob's capacity may have grown */
+        size_t base = want - raw_nl_size(s, (size_t)s->nl_cap);
+        if (len >= base + sizeof nlcap)
+            memcpy(&nlcap, (const unsigned char *)buf + base, sizeof nlcap);
+        if (nlcap < 1 || nlcap > 1000000 ||
+            nl_grow(s, (int)nlcap) != 0) {
+            snprintf(err, errlen, "engine state has a corrupt neighbour list "
+                                  "capacity");
+            return RG_ERR_STATE;
+        }
+        want = base + raw_nl_size(s, (size_t)nlcap);
+    }
     if (len != want) {
         snprintf(err, errlen, "engine state has %zu bytes, expected %zu", len,
                  want);
@@ -2130,6 +2750,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         }
         h.magic = RAW_MAGIC, h.nslide = 0;
     }
+    if (h.magic == RAW_MAGIC_NL) h.magic = RAW_MAGIC; /* checked above */
     if (h.magic != RAW_MAGIC || h.N != (uint64_t)s->N ||
         h.ncell != (uint64_t)s->ncell || h.L != s->L || h.w != s->w) {
         snprintf(err, errlen, "engine state is for another system");
@@ -2164,7 +2785,8 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
             s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
             s->ev[i].cross_dir < -1 || s->ev[i].cross_dir > 5 ||
-            (s->ev[i].cross_dir < 0 && s->ev[i].cross_t < HUGE_VAL) ||
+            (!s->nl && s->ev[i].cross_dir < 0 &&
+             s->ev[i].cross_t < HUGE_VAL) ||
             s->orig[i] < 0 || s->orig[i] >= s->N) {
             snprintf(err, errlen, "engine state has a corrupt particle %d", i);
             return RG_ERR_STATE;
@@ -2199,6 +2821,8 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         }
         rgq_set(s->q, id, t);
     }
+    if (s->nl && raw_nl_read(s, p, (size_t)nlcap, err, errlen) != RG_OK)
+        return RG_ERR_STATE;
     char msg[256];
     if (rgs_check(s, msg, sizeof msg) != 0) {
         snprintf(err, errlen, "engine state is inconsistent: %s", msg);

@@ -98,10 +98,19 @@ typedef struct rg_params {
                               bit; else the species table (copied by
                               rgs_create*; e, beta, mu, kappa above are then
                               not used) */
+    int nlist;       /* pair candidates from neighbour lists (Verlet shells,
+                        rgs_nlist): 0 automatic (without shear at phi >=
+                        RG_NLIST_PHI), 1 wherever possible (without shear),
+                        -1 never (the cell engine of old) */
 } rg_params;
 
+/* The automatic choice of rg_params.nlist: neighbour lists from this
+ * volume fraction on (without shear; docs/bench.md). */
+#define RG_NLIST_PHI 0.35
+
 /* Fill p with roughgas defaults: N 8000, phi 0.01, e 0.9, beta 0, kappa 0.4,
- * shear 1, T0 1, seed 1, cell 0 (automatic), tc 0 (off), mu inf. */
+ * shear 1, T0 1, seed 1, cell 0 (automatic), tc 0 (off), mu inf, nlist 0
+ * (automatic). */
 void rgs_params_default(rg_params *p);
 
 /* Check every field; on failure writes one line naming the field and its
@@ -116,7 +125,9 @@ double rgs_box_side_params(const rg_params *p);
 
 typedef enum {
     RG_EV_COLLISION = 0, /* binary collision of i and j */
-    RG_EV_CELL,          /* i crossed a cell wall (maybe the box boundary) */
+    RG_EV_CELL,          /* i crossed a cell wall (maybe the box boundary);
+                            with neighbour lists: i left its shell and
+                            rebuilt its list */
     RG_EV_SHIFT,         /* the Lees-Edwards cell window advanced by one cell */
     RG_EV_STALE          /* i's event was invalidated; i was re-predicted */
 } rg_event_kind;
@@ -209,6 +220,16 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
  * one and returns the one in use (at most what the build has). */
 int rgs_set_simd(rg_sim *s, int level);
 int rgs_simd(const rg_sim *s);
+
+/* Neighbour lists (rg_params.nlist): each particle keeps a shell, a sphere
+ * of radius rad + skin around a centre fixed when its list was built, and
+ * the list of every particle whose shell overlaps its own (contact possible
+ * while both stay inside). Pair tests read that list; instead of cell
+ * crossings a particle has one shell-exit event (reported as RG_EV_CELL),
+ * at which it rebuilds its list from cells of centres. Returns 1 when the
+ * engine uses them (then rgs_nlist_skin is the skin, in d), else 0. */
+int rgs_nlist(const rg_sim *s);
+double rgs_nlist_skin(const rg_sim *s);
 
 /* The species table in use: NULL for one species (rg_params.mix NULL);
  * its species_of points at the engine's own array of N species by
