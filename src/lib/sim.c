@@ -1180,8 +1180,10 @@ nl_test_one(const rg_sim *s, uint32_t e, rg_vec3 ri, rg_vec3 vi, int mixed,
 }
 
 #ifdef __SSE2__
-/* Entries 0 .. 2 m - 1 two at a time (batch_sse2's arithmetic, with the
- * image shifts from nl_img); returns 2 m. */
+/* All n >= 1 entries two at a time (batch_sse2's arithmetic, with the
+ * image shifts from nl_img); an odd last entry fills both lanes (the two
+ * lanes then give the same time, and the first lane wins the tie, as one
+ * by one). Returns n. */
 static inline __attribute__((always_inline)) int
 nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
               rg_vec3 vi, int mixed, double radi, best_event *best)
@@ -1197,8 +1199,8 @@ nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
     __m128d bt = inf, bk = _mm_set1_pd(-1.0), kk = _mm_set_pd(1.0, 0.0);
     const __m128d radv = _mm_set1_pd(radi);
     (void)radv;
-    for (; k + 1 < n; k += 2) {
-        uint32_t e0 = e[k], e1 = e[k + 1];
+    for (; k < n; k += 2) {
+        uint32_t e0 = e[k], e1 = k + 1 < n ? e[k + 1] : e0;
         const particle *p0 = &pt[e0 & NL_ID], *p1 = &pt[e1 & NL_ID];
         const double *i0 = s->nl_img[e0 >> NL_SHIFT],
                      *i1 = s->nl_img[e1 >> NL_SHIFT];
@@ -1255,10 +1257,11 @@ nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
     _mm_storeu_pd(kv, bk);
     int l = tv[1] < tv[0] || (tv[1] == tv[0] && kv[1] < kv[0]);
     if (tv[l] < best->tau) {
+        int at = (int)kv[l];
         best->tau = tv[l];
-        best->partner = (int)(e[(int)kv[l]] & NL_ID);
+        best->partner = (int)(e[at < n ? at : n - 1] & NL_ID);
     }
-    return k;
+    return n;
 }
 #endif
 
@@ -1271,7 +1274,7 @@ nl_scan_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, int mixed,
     const uint32_t *e = s->nl_list + (size_t)i * (size_t)s->nl_cap;
     int n = s->nl_n[i], k = 0;
 #ifdef __SSE2__
-    if (s->simd >= 1 && n >= 2)
+    if (s->simd >= 1 && n >= 1)
         k = nl_batch_sse2(s, e, n, ri, vi, mixed, radi, best);
 #endif
     for (; k < n; k++) nl_test_one(s, e[k], ri, vi, mixed, radi, best);
@@ -1350,16 +1353,20 @@ static int nl_tmp_room(rg_sim *s, int m)
     return 0;
 }
 
-/* The shells of i and j (seen through the image of shift code img)
- * overlap: their centres are closer than rad_i + rad_j + 2 skin. */
-static inline int nl_overlap(const rg_sim *s, int i, int j, int img)
+/* The shells of i (centre ci) and j (seen through the image of shift im)
+ * overlap: their centres are closer than rad_i + rad_j + 2 skin (r2: the
+ * square of that for one species). */
+static inline int nl_overlap(const rg_sim *s, rg_vec3 ci, double radi, int j,
+                             const double *im, double r2)
 {
-    const double *im = s->nl_img[img];
-    rg_vec3 ci = s->nl_ctr[i], cj = s->nl_ctr[j];
+    rg_vec3 cj = s->nl_ctr[j];
     rg_vec3 d = rgv_make(cj.x + im[0] - ci.x, cj.y + im[1] - ci.y,
                          cj.z + im[2] - ci.z);
-    double r = (s->mixed ? s->rad[i] + s->rad[j] : 1.0) + 2.0 * s->nl_skin;
-    return rgv_norm2(d) < r * r;
+    if (s->mixed) {
+        double r = radi + s->rad[j] + 2.0 * s->nl_skin;
+        r2 = r * r;
+    }
+    return rgv_norm2(d) < r2;
 }
 
 /* Gather into nl_tmp the particles (other than i, and with only_above
@@ -1369,6 +1376,8 @@ static int nl_gather(rg_sim *s, int i, int only_above)
 {
     int nc = s->nc, idx[3], m = 0;
     cell_coords(&s->pt[i], idx);
+    rg_vec3 ci = s->nl_ctr[i];
+    double radi = s->mixed ? s->rad[i] : 0.0, r = 1.0 + 2.0 * s->nl_skin;
     for (int dz = -1; dz <= 1; dz++) {
         int wz, z = wrap_cell(s, idx[2] + dz, &wz);
         for (int dy = -1; dy <= 1; dy++) {
@@ -1376,13 +1385,15 @@ static int nl_gather(rg_sim *s, int i, int only_above)
             for (int dx = -1; dx <= 1; dx++) {
                 int wx, x = wrap_cell(s, idx[0] + dx, &wx);
                 int img = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
+                const double *im = s->nl_img[img];
                 for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
                      j = s->next[j]) {
-                    if (j == i || (only_above && j < i) ||
-                        !nl_overlap(s, i, j, img))
-                        continue;
-                    if (nl_tmp_room(s, m + 1) != 0) return -1;
-                    s->nl_tmp[m++] = (uint32_t)j | (uint32_t)img << NL_SHIFT;
+                    if (m == s->nl_tmpcap && nl_tmp_room(s, m + 1) != 0)
+                        return -1;
+                    /* without a branch on the outcome (a coin toss) */
+                    s->nl_tmp[m] = (uint32_t)j | (uint32_t)img << NL_SHIFT;
+                    m += (j != i) & (!only_above | (j > i)) &
+                         nl_overlap(s, ci, radi, j, im, r * r);
                 }
             }
         }
