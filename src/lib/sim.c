@@ -1273,6 +1273,9 @@ nl_scan_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, int mixed,
     double radi = mixed ? s->rad[i] : 0.0;
     const uint32_t *e = s->nl_list + (size_t)i * (size_t)s->nl_cap;
     int n = s->nl_n[i], k = 0;
+    /* every partner's line requested before the first test (+10 % on
+     * case c in alternating runs: docs/bench.md) */
+    for (int h = 0; h < n; h++) __builtin_prefetch(&s->pt[e[h] & NL_ID]);
 #ifdef __SSE2__
     if (s->simd >= 1 && n >= 1)
         k = nl_batch_sse2(s, e, n, ri, vi, mixed, radi, best);
