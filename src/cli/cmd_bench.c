@@ -444,7 +444,8 @@ static int run_analysis(int json, int runs, int samples, int instructions)
     return 0;
 }
 
-static int run_scaling(int json, double scale)
+/* only: "a" or "c" for that case's rows alone, else both */
+static int run_scaling(int json, double scale, const char *only)
 {
     static const int sizes[] = {1000, 10000, 100000, 1000000};
     static const char *keys[] = {"a", "c"};
@@ -458,6 +459,9 @@ static int run_scaling(int json, double scale)
     int first = 1;
     for (int c = 0; c < 2; c++)
         for (int k = 0; k < 4; k++) {
+            if (only && (strcmp(only, "a") == 0 || strcmp(only, "c") == 0) &&
+                strcmp(only, keys[c]) != 0)
+                continue;
             int N = sizes[k];
             double coll = fmax(2e5, 2.0 * N) * scale;
             bench_case bc =
@@ -528,7 +532,8 @@ static void bench_help(FILE *f)
             "             no shear) or off (cells only) (default auto)\n"
             "  --json     one JSON object, cases under their keys\n"
             "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
-            "(a few minutes)\n"
+            "(a few minutes;\n"
+            "             with --case a or c, that case's rows alone)\n"
             "  --analysis the share of the cell-wise analysis (rgco_add per "
             "sample,\n"
             "             rgco_result at the end) in the measured phase of a "
@@ -735,7 +740,7 @@ int cmd_bench(int argc, char **argv)
         }
         fflush(stdout);
     }
-    if (scaling) failed |= run_scaling(json, scale);
+    if (scaling) failed |= run_scaling(json, scale, only);
     if (json) printf("}\n");
     return failed ? 1 : 0;
 }
