@@ -465,7 +465,10 @@ static void cell_insert(rg_sim *s, int i, int x, int y, int z)
     s->head[c] = i;
 }
 
-static void cell_remove(rg_sim *s, int i)
+/* always inlined: a second caller (nl_rebuild) made gcc call it out of
+ * line in the crossings too (+1.6 % instructions on case b) */
+static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
+                                                              int i)
 {
     int c = cell_index(s, &s->pt[i]);
     if (s->prev[i] >= 0)
