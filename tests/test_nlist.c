@@ -243,14 +243,20 @@ static int same_state(const rg_sim *a, const rg_sim *b)
     return same;
 }
 
-static void round_trip(rg_params p)
+/* grows: the lists must have grown (a blob of a larger capacity than a
+ * new engine's) */
+static void round_trip(rg_params p, int grows)
 {
     char err[256] = "";
     rg_sim *a = make(&p), *b = NULL;
     if (!a) return;
+    size_t bytes0 = rgs_bytes(a);
     for (int k = 0; k < 30011; k++) rgs_step(a, NULL);
     rgs_rebase(a);
     for (int k = 0; k < 1234; k++) rgs_step(a, NULL);
+    if (grows)
+        CHECK(rgs_bytes(a) > bytes0, "the lists did not grow (%zu bytes)",
+              bytes0);
     size_t n = rgs_raw_size(a);
     unsigned char *buf = malloc(n);
     rgs_raw_write(a, buf);
@@ -291,10 +297,12 @@ static void round_trip(rg_params p)
 
 static void t_raw_round_trip(void)
 {
-    round_trip(params(700, 0.45, 0.97, 0.1, 1, 41));
+    round_trip(params(700, 0.45, 0.97, 0.1, 1, 41), 0);
+    /* strongly inelastic: clusters grow the lists after the start */
+    round_trip(params(700, 0.40, 0.5, 0.1, 1, 41), 1);
     rg_params p = params(600, 0.4, 0.9, 0.0, 1, 42);
     set_mix(&p);
-    round_trip(p);
+    round_trip(p, 0);
 }
 
 /* elastic collisions keep the energy and the momentum */
