@@ -640,6 +640,9 @@ static void pressure(int dist, double width, double phi, uint64_t seed)
     poly_table(&m, &p, dist, width, 0.0, 0.0);
     rg_sim *s = make(&p, &m);
     if (!s) return;
+    /* from phi 0.35 without shear the engine takes neighbour lists */
+    CHECK(rgs_nlist(s) == (phi >= 0.35), "neighbour lists %d at phi %g",
+          rgs_nlist(s), phi);
     int N = p.N;
     rg_vec3 *v = calloc((size_t)N, sizeof *v);
     rgs_state(s, NULL, v, NULL);
@@ -681,6 +684,11 @@ static void t_phys_pressure_lognormal(void)
 static void t_phys_pressure_uniform(void)
 {
     pressure(RG_DIST_UNIFORM, 0.25, 0.3, 32);
+}
+/* the same through the neighbour lists (phi 0.4, no shear) */
+static void t_phys_pressure_nlist(void)
+{
+    pressure(RG_DIST_UNIFORM, 0.25, 0.4, 33);
 }
 
 /* ------------------------------------------------------------------ */
@@ -886,6 +894,7 @@ int main(int argc, char **argv)
         {"phys_equipartition", t_phys_equipartition},
         {"phys_pressure_lognormal", t_phys_pressure_lognormal},
         {"phys_pressure_uniform", t_phys_pressure_uniform},
+        {"phys_pressure_nlist", t_phys_pressure_nlist},
         {"run_resume_drawn", t_run_resume_drawn},
         {"run_resume_given", t_run_resume_given},
         {"run_read_v4", t_run_read_v4},
