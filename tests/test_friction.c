@@ -367,19 +367,15 @@ static void t_raw_round_trip(void)
     rgrun_destroy(b);
 }
 
-/* tests/regress/checkpoint-v1-warmup.rgck: written by the roughgas before
- * friction (checkpoint version 1, run blob 2, engine blob 2), SIGTERM in the
- * warm-up of `run --N 100 --phi 0.02 --beta 0.3 --warmup 1000000
- * --collisions 1000 --sample-every 1000`. Read now, it is a constant-beta
- * run whose state is that of a fresh run of today's code at the same event,
- * and both go on alike. */
-static void t_v1_checkpoint(void)
+/* An old checkpoint read now, as a run whose state is that of a fresh run
+ * of today's code (from the checkpoint's configuration) at the same event;
+ * both go on alike. */
+static void same_as_fresh(const char *path, const char *what)
 {
     rg_run *old = NULL, *fresh = NULL;
     rgck_meta meta;
     char err[512];
-    rg_status cs = rgck_read("tests/regress/checkpoint-v1-warmup.rgck", &old,
-                               &meta, err, sizeof err);
+    rg_status cs = rgck_read(path, &old, &meta, err, sizeof err);
     CHECK(cs == RG_OK, "read: %s", err);
     if (cs != RG_OK) return;
     const rg_run_config *c = rgrun_config(old);
@@ -415,13 +411,50 @@ static void t_v1_checkpoint(void)
               round, (unsigned long long)rgs_events(so),
               (unsigned long long)rgs_events(sf));
     }
-    fprintf(stderr, "  version-1 checkpoint at %llu collisions read; %s\n",
+    fprintf(stderr, "  %s at %llu collisions read; %s\n", what,
             (unsigned long long)rgs_collisions(so),
             same ? "the same state and future as a fresh run" : "DIFFERENT");
     free(a);
     free(b);
     rgrun_destroy(old);
     rgrun_destroy(fresh);
+}
+
+/* tests/regress/checkpoint-v1-warmup.rgck: written by the roughgas before
+ * friction (checkpoint version 1, run blob 2, engine blob 2), SIGTERM in the
+ * warm-up of `run --N 100 --phi 0.02 --beta 0.3 --warmup 1000000
+ * --collisions 1000 --sample-every 1000`. Read now, it is a constant-beta
+ * run whose state is that of a fresh run of today's code at the same event,
+ * and both go on alike. */
+static void t_v1_checkpoint(void)
+{
+    same_as_fresh("tests/regress/checkpoint-v1-warmup.rgck",
+                  "version-1 checkpoint");
+}
+
+/* tests/regress/checkpoint-cells-dense.rgck: written by the roughgas before
+ * neighbour lists (963119d), SIGTERM in the warm-up of `run --N 200 --phi
+ * 0.4 --shear 0 --e 1 --beta -1 --warmup 1000000 --collisions 1000
+ * --sample-every 1000`, a system today's engine would run with lists. It
+ * goes on with cells (rgs_raw_nlist), as it would have. */
+static void t_cells_checkpoint(void)
+{
+    same_as_fresh("tests/regress/checkpoint-cells-dense.rgck",
+                  "a dense checkpoint from before neighbour lists");
+    rg_run *r = NULL;
+    rgck_meta meta;
+    char err[512];
+    if (rgck_read("tests/regress/checkpoint-cells-dense.rgck", &r, &meta, err,
+                  sizeof err) != RG_OK)
+        return;
+    CHECK(rgs_nlist(rgrun_sim(r)) == 0, "resumed without lists");
+    rg_run_config c = *rgrun_config(r);
+    c.p.nlist = 0; /* as a new run: lists */
+    rg_run *n = NULL;
+    CHECK(rgrun_create(&c, &n, err, sizeof err) == RG_OK, "%s", err);
+    if (n) CHECK(rgs_nlist(rgrun_sim(n)) == 1, "a new run of it has lists");
+    rgrun_destroy(n);
+    rgrun_destroy(r);
 }
 
 static const rgt_case cases[] = {
@@ -431,6 +464,7 @@ static const rgt_case cases[] = {
     {"mu0_spins", t_mu0_spins},
     {"raw_round_trip", t_raw_round_trip},
     {"v1_checkpoint", t_v1_checkpoint},
+    {"cells_checkpoint", t_cells_checkpoint},
 };
 
 int main(int argc, char **argv)

@@ -490,6 +490,9 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
         REFUSE("run state: the engine's part is too short for N = %d",
                c.p.N);
     const void *engine = rgw_take(&in, (size_t)elen);
+    /* the engine as it was: a state without neighbour lists (one written
+     * before them) goes on with cells, bit for bit */
+    if (engine) r->c.p.nlist = rgs_raw_nlist(engine, (size_t)elen) ? 1 : -1;
     if (init) {
         rg_vec3 *a = malloc(3 * n * sizeof *a);
         if (!a) {

@@ -2937,6 +2937,13 @@ static rg_status raw_nl_read(rg_sim *s, const unsigned char *p, size_t cap,
     return RG_OK;
 }
 
+int rgs_raw_nlist(const void *buf, size_t len)
+{
+    uint64_t magic = 0;
+    if (len >= sizeof magic) memcpy(&magic, buf, sizeof magic);
+    return magic == RAW_MAGIC_NL;
+}
+
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen)
 {

@@ -253,6 +253,11 @@ size_t rgs_raw_size(const rg_sim *s);
 void rgs_raw_write(const rg_sim *s, void *buf);
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen);
+/* Whether a blob of rgs_raw_write holds neighbour lists (1) or not (0): a
+ * state written by an engine of cells alone (before neighbour lists, or
+ * with rg_params.nlist -1) is restored into an engine created with nlist
+ * -1, one with lists into one with nlist 1. */
+int rgs_raw_nlist(const void *buf, size_t len);
 
 /* The kernel of the pair tests: 0 one pair at a time, straight from the
  * cell lists; 1 candidates gathered, then tested two at a time with SSE2
