@@ -35,7 +35,7 @@ _roughgas()
         return 0
         ;;
     --case)
-        COMPREPLY=($(compgen -W "a b c d" -- "$cur"))
+        COMPREPLY=($(compgen -W "a b c d e" -- "$cur"))
         return 0
         ;;
     --study)
