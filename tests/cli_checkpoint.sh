@@ -36,20 +36,6 @@ refuse() {
     report "$r_name" "$r_why"
 }
 
-# same_results A B: empty when the runs in A and B agree bit for bit
-# (timing fields of summary.json aside)
-same_results() {
-    for f in timeseries.tsv final.xyz profile.tsv; do
-        cmp -s "$1/$f" "$2/$f" || printf '%s differs; ' "$f"
-    done
-    if [ -f "$1/summary.json" ] && [ -f "$2/summary.json" ]; then
-        grep -Ev '"(wall|cpu)_seconds"' "$1/summary.json" >"$T/sa"
-        grep -Ev '"(wall|cpu)_seconds"' "$2/summary.json" >"$T/sb"
-        cmp -s "$T/sa" "$T/sb" || printf 'summary.json differs beyond timing; '
-    else
-        printf 'a summary.json is missing; '
-    fi
-}
 
 inode() { stat -c %i "$1" 2>/dev/null || echo none; }
 # wait_new_checkpoint DIR INODE PID: until DIR/.checkpoint has been replaced

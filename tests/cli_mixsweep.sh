@@ -14,13 +14,6 @@ make_tmp mixsweep
 trap 'rm -rf "$T"' EXIT
 trap 'exit 1' HUP INT TERM
 
-# key FILE DOTTED.KEY: a value of a JSON file (nested objects)
-key() {
-    python3 -c 'import json,sys
-d = json.load(open(sys.argv[1]))
-for k in sys.argv[2].split("."): d = d[k]
-print(d)' "$1" "$2" 2>/dev/null
-}
 # column TSV NAME: the values of a column of a table, sorted, on one line
 column() {
     python3 -c 'import csv,sys

@@ -11,22 +11,6 @@ make_tmp species
 trap 'rm -rf "$T"' EXIT
 trap 'exit 1' HUP INT TERM
 
-# the files of two runs alike (timing fields of summary.json aside)
-same_results() {
-    for f in timeseries.tsv final.xyz profile.tsv; do
-        cmp -s "$1/$f" "$2/$f" || printf '%s differs; ' "$f"
-    done
-    grep -Ev '"(wall|cpu)_seconds"' "$1/summary.json" >"$T/sa" 2>/dev/null
-    grep -Ev '"(wall|cpu)_seconds"' "$2/summary.json" >"$T/sb" 2>/dev/null
-    cmp -s "$T/sa" "$T/sb" || printf 'summary.json differs beyond timing; '
-}
-# key FILE DOTTED.KEY: a value of summary.json (python3: nested objects)
-key() {
-    python3 -c 'import json,sys
-d = json.load(open(sys.argv[1]))
-for k in sys.argv[2].split("."): d = d[k]
-print(d)' "$1" "$2" 2>/dev/null
-}
 # refuse NAME PATTERN ARGS...: exit status 2 and a message matching PATTERN
 refuse() {
     r_name=$1 r_pat=$2

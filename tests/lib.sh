@@ -64,6 +64,28 @@ errtext() {
     head -c 600 "${1:-$T/err}" | tr '\n' '|'
 }
 
+# same_results A B: empty when the runs in A and B agree bit for bit
+# (timing fields of summary.json aside)
+same_results() {
+    for f in timeseries.tsv final.xyz profile.tsv; do
+        cmp -s "$1/$f" "$2/$f" || printf '%s differs; ' "$f"
+    done
+    if [ -f "$1/summary.json" ] && [ -f "$2/summary.json" ]; then
+        grep -Ev '"(wall|cpu)_seconds"' "$1/summary.json" >"$T/sa"
+        grep -Ev '"(wall|cpu)_seconds"' "$2/summary.json" >"$T/sb"
+        cmp -s "$T/sa" "$T/sb" || printf 'summary.json differs beyond timing; '
+    else
+        printf 'a summary.json is missing; '
+    fi
+}
+# key FILE DOTTED.KEY: a value of a JSON file (nested objects)
+key() {
+    python3 -c 'import json,sys
+d = json.load(open(sys.argv[1]))
+for k in sys.argv[2].split("."): d = d[k]
+print(d)' "$1" "$2" 2>/dev/null
+}
+
 finish() {
     echo "$passed passed, $failed failed, $skipped skipped"
     [ "$failed" -eq 0 ]
