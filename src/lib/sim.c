@@ -900,6 +900,46 @@ static inline void apply_lanes(const cand_buf *cb, const double *tv,
 }
 
 #ifdef __SSE2__
+/* rgp_pair_time_nobranch on two lanes, operation for operation: the time
+ * to contact of separations dr and velocities dv at the squared contact
+ * distance d2, +inf for none (a NaN disc counts as none). */
+static inline __attribute__((always_inline)) __m128d
+pair_time2(__m128d drx, __m128d dry, __m128d drz, __m128d dvx, __m128d dvy,
+           __m128d dvz, __m128d d2)
+{
+    const __m128d zero = _mm_setzero_pd(),
+                  inf = _mm_set1_pd((double)INFINITY);
+    __m128d b = _mm_add_pd(
+        _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
+        _mm_mul_pd(drz, dvz));
+    __m128d c = _mm_sub_pd(
+        _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
+                   _mm_mul_pd(drz, drz)),
+        d2);
+    __m128d a = _mm_add_pd(
+        _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
+        _mm_mul_pd(dvz, dvz));
+    __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
+    /* max(disc, 0) returns 0 for NaN, as disc > 0 ? disc : 0 */
+    __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
+    __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
+    __m128d cle = _mm_cmple_pd(c, zero);
+    tau = _mm_andnot_pd(cle, tau); /* c <= 0: +0 */
+    __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
+                             _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
+    return _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
+}
+
+/* Per lane: the earlier of tau and *bt, with its candidate index (kk or
+ * *bk); a tie keeps the earlier candidate. */
+static inline __attribute__((always_inline)) void
+lane_min(__m128d tau, __m128d kk, __m128d *bt, __m128d *bk)
+{
+    __m128d lt = _mm_cmplt_pd(tau, *bt);
+    *bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, *bt));
+    *bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, *bk));
+}
+
 /* Candidates 0 .. 2 m - 1 of cb two at a time; returns 2 m. */
 static inline __attribute__((always_inline)) int
 batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
@@ -941,10 +981,6 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
         __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
         __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), svx);
         __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
-        /* rgp_pair_time_nobranch, operation for operation */
-        __m128d b = _mm_add_pd(
-            _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
-            _mm_mul_pd(drz, dvz));
         __m128d d2 = one;
         if (mixed) { /* (radi + rad_j)^2, as test_pair */
             __m128d rj = _mm_loadh_pd(_mm_load_sd(&s->rad[cb->j[k]]),
@@ -952,25 +988,7 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
             __m128d sg = _mm_add_pd(radv, rj);
             d2 = _mm_mul_pd(sg, sg);
         }
-        __m128d c = _mm_sub_pd(
-            _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
-                       _mm_mul_pd(drz, drz)),
-            d2);
-        __m128d a = _mm_add_pd(
-            _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
-            _mm_mul_pd(dvz, dvz));
-        __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
-        /* max(disc, 0) returns 0 for NaN, as disc > 0 ? disc : 0 */
-        __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
-        __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
-        __m128d cle = _mm_cmple_pd(c, zero);
-        tau = _mm_andnot_pd(cle, tau); /* c <= 0: +0 */
-        __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
-                                 _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
-        tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
-        __m128d lt = _mm_cmplt_pd(tau, bt);
-        bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
-        bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
+        lane_min(pair_time2(drx, dry, drz, dvx, dvy, dvz, d2), kk, &bt, &bk);
         kk = _mm_add_pd(kk, two);
     }
     double tv[2], kv[2];
@@ -1396,9 +1414,6 @@ nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
         __m128d drz = _mm_sub_pd(_mm_add_pd(rz, _mm_mul_pd(dt, vz)), rsz);
         __m128d dvx = _mm_add_pd(_mm_sub_pd(vx, vix), zero);
         __m128d dvy = _mm_sub_pd(vy, viy), dvz = _mm_sub_pd(vz, viz);
-        __m128d b = _mm_add_pd(
-            _mm_add_pd(_mm_mul_pd(drx, dvx), _mm_mul_pd(dry, dvy)),
-            _mm_mul_pd(drz, dvz));
         __m128d d2 = one;
         if (mixed) {
             __m128d rj = _mm_loadh_pd(_mm_load_sd(&s->rad[e0 & NL_ID]),
@@ -1406,24 +1421,7 @@ nl_batch_sse2(const rg_sim *s, const uint32_t *e, int n, rg_vec3 ri,
             __m128d sg = _mm_add_pd(radv, rj);
             d2 = _mm_mul_pd(sg, sg);
         }
-        __m128d c = _mm_sub_pd(
-            _mm_add_pd(_mm_add_pd(_mm_mul_pd(drx, drx), _mm_mul_pd(dry, dry)),
-                       _mm_mul_pd(drz, drz)),
-            d2);
-        __m128d a = _mm_add_pd(
-            _mm_add_pd(_mm_mul_pd(dvx, dvx), _mm_mul_pd(dvy, dvy)),
-            _mm_mul_pd(dvz, dvz));
-        __m128d disc = _mm_sub_pd(_mm_mul_pd(b, b), _mm_mul_pd(a, c));
-        __m128d root = _mm_sqrt_pd(_mm_max_pd(disc, zero));
-        __m128d tau = _mm_div_pd(c, _mm_sub_pd(root, b));
-        __m128d cle = _mm_cmple_pd(c, zero);
-        tau = _mm_andnot_pd(cle, tau);
-        __m128d hit = _mm_and_pd(_mm_cmplt_pd(b, zero),
-                                 _mm_or_pd(_mm_cmpgt_pd(disc, zero), cle));
-        tau = _mm_or_pd(_mm_and_pd(hit, tau), _mm_andnot_pd(hit, inf));
-        __m128d lt = _mm_cmplt_pd(tau, bt);
-        bt = _mm_or_pd(_mm_and_pd(lt, tau), _mm_andnot_pd(lt, bt));
-        bk = _mm_or_pd(_mm_and_pd(lt, kk), _mm_andnot_pd(lt, bk));
+        lane_min(pair_time2(drx, dry, drz, dvx, dvy, dvz, d2), kk, &bt, &bk);
         kk = _mm_add_pd(kk, two);
     }
     double tv[2], kv[2];
