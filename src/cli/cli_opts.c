@@ -59,8 +59,13 @@ static const cli_spec specs[] = {
      "random seed of the initial state", NULL},
     {"T0", CLI_DOUBLE, OFF(c.p.T0), CLI_PHYSICS, 1, 1, 0, 1e12,
      CLI_MIN_OPEN | CLI_MAX_OPEN, NULL,
-     "initial temperature (translational and rotational), in m (gamma_dot "
-     "d)^2; with --from, the file's T",
+     "initial temperature (translational, and rotational unless --theta0 "
+     "is given), in m (gamma_dot d)^2; with --from, the file's T",
+     NULL},
+    {"theta0", CLI_DOUBLE, OFF(theta0), CLI_NEWRUN, 1, 0, 0, 1e12,
+     CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO, "T0",
+     "initial rotational temperature, in m (gamma_dot d)^2: the spins of "
+     "the random start rescaled to it (one species, not with --from)",
      NULL},
     {"warmup", CLI_DOUBLE, OFF(c.warmup), CLI_PHYSICS, 1, 200, 0, 1e9, 0, NULL,
      "collisions per particle discarded before measuring", NULL},

@@ -75,6 +75,7 @@ typedef struct {
     cli_pair pairs[CLI_MAX_PAIRS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
+    double theta0;      /* initial rotational temperature, 0: T0 */
     const char *resume; /* run directory to resume, NULL: a new run */
     const char *config; /* the config file given, NULL if none */
     int force;          /* write into an existing run directory */

@@ -198,6 +198,8 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_str(f, "state", res->state);
     kv_str(f, "steady_reason", res->reason);
     kv_num(f, "T_drift", res->T_drift);
+    kv_num(f, "theta_drift", res->theta_drift);
+    kv_num(f, "Lambda_drift", res->Lambda_drift);
     fprintf(f, ",\n  \"rescales\": %d", res->rescales);
     kv_num(f, "T", res->T.mean);
     kv_num(f, "T_err", res->T.err);

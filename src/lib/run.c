@@ -981,6 +981,18 @@ static rg_status species_result(const rg_run *r, rg_result *res)
     return RG_OK;
 }
 
+/* (mean of the second half - mean of the first half) / mean of all of
+ * the m >= 4 values x (NaN when the mean is 0) */
+static double half_drift(const double *x, size_t m)
+{
+    double h[2] = {0, 0};
+    for (size_t q = 0; q < m; q++) h[q >= m / 2] += x[q];
+    double all = (h[0] + h[1]) / (double)m;
+    h[0] /= (double)(m / 2);
+    h[1] /= (double)(m - m / 2);
+    return all != 0.0 ? (h[1] - h[0]) / all : (double)NAN;
+}
+
 rg_status rgrun_result(const rg_run *r, rg_result *res)
 {
     memset(res, 0, sizeof *res);
@@ -1001,12 +1013,15 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
     measured_series(r, offsetof(rg_obs, theta), b);
     res->theta = rgst_block_mean(b, m);
     res->theta_over_T = rgst_block_ratio(b, a, m);
+    res->theta_drift = res->Lambda_drift = NAN;
+    if (m >= 4) res->theta_drift = half_drift(b, m);
 #define SERIES(field, dst)                                                  \
     do {                                                                    \
         measured_series(r, offsetof(rg_obs, field), a);                     \
         res->dst = rgst_block_mean(a, m);                                   \
     } while (0)
     SERIES(Lambda, Lambda);
+    if (m >= 4) res->Lambda_drift = half_drift(a, m);
     SERIES(Txx, Txx);
     SERIES(Tyy, Tyy);
     SERIES(Tzz, Tzz);
@@ -1136,16 +1151,30 @@ rg_status rgrun_result(const rg_run *r, rg_result *res)
         res->state = "equilibrium";
         res->reason = "elastic collisions without shear conserve energy";
     } else {
-        /* sheared and dissipative: steady when T no longer drifts */
-        double tol = 0.05;
-        int flat = m >= 4 && fabs(res->T_drift) < tol;
+        /* sheared and dissipative: steady when neither temperature nor
+         * Lambda drifts (theta relaxes on its own, often much longer, time
+         * near beta = -1; Lambda varies little across the whole grid, so
+         * its tolerance is tighter). A theta that stays 0 (beta = -1
+         * exactly, spins never touched) does not drift. */
+        int flatT = m >= 4 && fabs(res->T_drift) < RGRUN_STEADY_TOL_T;
+        int flatth = m >= 4 && (res->theta.mean == 0.0 ||
+                                fabs(res->theta_drift) < RGRUN_STEADY_TOL_T);
+        int flatL = m >= 4 && fabs(res->Lambda_drift) < RGRUN_STEADY_TOL_LAMBDA;
+        int flat = flatT && flatth && flatL;
         res->steady = flat;
         res->state = flat ? "sheared steady state" : "sheared, not yet steady";
-        res->reason = flat ? "T of the second half of the measurement agrees "
-                             "with the first half within 5%"
-                           : "T of the second half of the measurement differs "
-                             "from the first half by more than 5%: lengthen "
-                             "the warm-up";
+        res->reason =
+            flat ? "T and theta of the second half of the measurement agree "
+                   "with the first half within 5%, Lambda within 1%"
+            : !flatT ? "T of the second half of the measurement differs from "
+                       "the first half by more than 5%: lengthen the warm-up"
+            : !flatth ? "theta of the second half of the measurement differs "
+                        "from the first half by more than 5% (the spins "
+                        "relax slowly when 1 + beta is small): lengthen the "
+                        "warm-up or start near the steady theta (--theta0)"
+                      : "Lambda of the second half of the measurement "
+                        "differs from the first half by more than 1%: "
+                        "lengthen the warm-up";
     }
     if (r->cells) rgco_result(r->cells, &res->cells);
     return RG_OK;

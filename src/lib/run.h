@@ -92,6 +92,14 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
  * beyond it spheres hardly ever meet and the box side loses precision. */
 #define RGRUN_MAX_BOX 1e5
 
+/* A sheared dissipative run is steady when the second half of its
+ * measurement agrees with the first half within these fractions of the
+ * mean: T and theta within 5 %, Lambda within 1 % (Lambda spans only 0.26
+ * to 1/3 over the paper's whole grid). rg_result's T_drift, theta_drift
+ * and Lambda_drift are the measured fractions. */
+#define RGRUN_STEADY_TOL_T 0.05
+#define RGRUN_STEADY_TOL_LAMBDA 0.01
+
 /* Largest velocity or spin component rgrun_create_state accepts. */
 #define RGRUN_MAX_SPEED 1e15
 

@@ -89,6 +89,8 @@ typedef struct {
     int rescales;            /* how often velocities were rescaled */
     rgco_summary cells;      /* the paper's cell-wise results (cellobs.h) */
     double T_drift;          /* (T second half - T first half) / T */
+    double theta_drift;      /* the same for theta (NaN: too few samples) */
+    double Lambda_drift;     /* the same for Lambda */
     int nspecies;            /* a mixture's species (0: one species) */
     rg_species_result species[RG_SPECIES_MAX];
     /* measured collisions between species a and b (a <= b; symmetric) */
