@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "collide.h"
 #include "durable.h"
 #include "run.h"
 #include "tsv.h"
@@ -123,14 +124,53 @@ const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n)
     return RGP_FIGURES;
 }
 
+double rgp_spin_relaxation(double kappa, double beta)
+{
+    double q = (1 + beta) / (2 * (1 + kappa)); /* eta_t / kappa */
+    return 4.0 / 3.0 * q * (1 - q);
+}
+
 /* The warm-up of a friction point is the constant-beta rule's at beta0:
  * friction only lowers the tangential dissipation, and at the study's e
- * the normal part alone gives 5 / eps below the plain warm-up. */
+ * the normal part alone gives 5 / eps below the plain warm-up (and the
+ * spins of beta0 0.4 and 1 relax within 20 collisions per particle). */
 double rgp_point_warmup(const rgp_cfg *c, double e, double beta)
 {
     double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
     if (!(eps > 1e-12)) return c->warmup;
-    return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eps)));
+    double w = fmax(c->warmup, 5 / eps), rot = rgp_spin_relaxation(c->kappa, beta);
+    if (rot > 0) w = fmax(w, 5 / rot);
+    return ceil(fmin(c->warmup_cap, w));
+}
+
+double rgp_steady_T(double phi, double kappa, double shear, double e,
+                    double beta)
+{
+    double r = rgc_theta_over_T_theory(kappa, beta);
+    double D = (1 - e * e) + kappa / (1 + kappa) * (1 - beta * beta) * (1 + r / kappa);
+    if (!(D > 0) || !(phi > 0) || !(shear > 0)) return NAN;
+    double zs = D / 2.4;                      /* zeta / nu_eta */
+    double as = sqrt(1.5 * zs) * (1 + zs);    /* shear / nu_eta */
+    double nu = shear / (0.8 * as);           /* collisions per particle per time */
+    double chi = (1 - phi / 2) / pow(1 - phi, 3), n = 6 * phi / M_PI;
+    double s = nu / (4 * chi * n * sqrt(M_PI)); /* sqrt(T) */
+    return s * s;
+}
+
+void rgp_point_start(const rgp_cfg *c, double e, double beta, double *T0,
+                     double *theta0)
+{
+    double T = rgp_steady_T(RGP_PHI, c->kappa, RGP_SHEAR, e, beta);
+    if (!isfinite(T) || !(T > 0) || !(T < 1e11)) {
+        *T0 = *theta0 = 1; /* no steady state: the default start */
+        return;
+    }
+    /* four significant digits: the table shows what the runs were given */
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.4g", T);
+    *T0 = atof(buf);
+    snprintf(buf, sizeof buf, "%.4g", *T0 * rgc_theta_over_T_theory(c->kappa, beta));
+    *theta0 = atof(buf);
 }
 
 void rgp_point_name(long N, const char *e, const char *beta, char *buf,
@@ -211,14 +251,17 @@ void rgp_points_text(const rgp_cfg *c, sbuf *b)
         }
         return;
     }
-    sb_puts(b, "# the grid of roughgas paper (a roughgas sweep table)\n"
-               "N\te\tbeta\twarmup\n");
+    sb_puts(b, "# the grid of roughgas paper (a roughgas sweep table); T0 and "
+               "theta0 start each run near its steady state (rgp_point_start)\n"
+               "N\te\tbeta\twarmup\tT0\ttheta0\n");
     for (int p = 0; p < rgp_npoints(c); p++) {
         long N;
         const char *e, *be;
         rgp_point(c, p, &N, &e, &be);
-        sb_printf(b, "%ld\t%s\t%s\t%.17g\n", N, e, be,
-                  rgp_point_warmup(c, atof(e), atof(be)));
+        double T0, th0;
+        rgp_point_start(c, atof(e), atof(be), &T0, &th0);
+        sb_printf(b, "%ld\t%s\t%s\t%.17g\t%.10g\t%.10g\n", N, e, be,
+                  rgp_point_warmup(c, atof(e), atof(be)), T0, th0);
     }
 }
 

@@ -43,6 +43,8 @@ extern const rgp_mode RGP_MODES[2];
  * in point names and to the runs). */
 #define RGP_N 8000
 #define RGP_KAPPA 0.4
+#define RGP_PHI 0.01  /* the runs' volume fraction and shear rate (the */
+#define RGP_SHEAR 1.0 /* run defaults) */
 
 /* The settings of a paper directory (OUT/paper.cfg). */
 typedef struct {
@@ -107,6 +109,37 @@ void rgp_cfg_init(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
  * state in a few 1/eps collisions per particle. Without dissipation (eps =
  * 0) the gas heats for ever and the plain warm-up is used. */
 double rgp_point_warmup(const rgp_cfg *c, double e, double beta);
+
+/* The rate at which the spin temperature relaxes to its steady value,
+ * per collision per particle: (4/3) q (1 - q) with q = eta_t / kappa =
+ * (1 + beta) / (2 (1 + kappa)). From docs/physics.md's rotational energy
+ * change per collision, d theta = (4/3) q [eta_t T - (1 - q) theta] per
+ * collision per particle at fixed T (Maxwellian C and Omega). It vanishes
+ * at beta = -1 (the spins are never touched): at beta = -0.999 it is
+ * 4.8e-4, some 2100 collisions per particle, far slower than T. */
+double rgp_spin_relaxation(double kappa, double beta);
+
+/* The warm-up of point (e, beta) also covers the spins: max(warmup, 5 /
+ * eps, 5 / rgp_spin_relaxation), capped at warmup_cap. */
+
+/* An estimate of the steady T of uniform shear flow (units m (shear d)^2)
+ * at volume fraction phi: the moment equations of the BGK-type kinetic
+ * model with a cooling term (Brey, Ruiz-Montero & Moreno 1997; Santos &
+ * Garzo) give (shear / nu_eta)^2 = (3/2) z (1 + z)^2, z = zeta / nu_eta,
+ * with the viscosity rate nu_eta = 0.8 nu (the first Chapman-Enskog
+ * viscosity) and the cooling rate zeta = nu D / 3 of the energy lost per
+ * binary collision, D T (docs/physics.md's <dE> with theta/T from the
+ * closure); then T from nu = 4 chi n d^2 sqrt(pi T). It is within 10 %
+ * of measured steady states (e 0.9, beta 0: 128 against 139; e 0.5, beta
+ * -0.999: 100 against 100); NaN without dissipation. */
+double rgp_steady_T(double phi, double kappa, double shear, double e,
+                    double beta);
+
+/* The start of a paper run at (e, beta): T0 = rgp_steady_T, theta0 = T0
+ * times the closure's theta/T, each rounded to 4 digits (both 1 where
+ * no steady state exists). */
+void rgp_point_start(const rgp_cfg *c, double e, double beta, double *T0,
+                     double *theta0);
 
 /* The directory name of a point under OUT/runs. */
 void rgp_point_name(long N, const char *e, const char *beta, char *buf,
