@@ -421,6 +421,93 @@ static int pooled_fit(const rga_vdf3 *v, rga_vdf_bin *bins, rga_tail *t)
     return rga_tail_fit(bins, rga_vdf3_nbin(v), NULL, t) == RG_OK ? 0 : -1;
 }
 
+/* The windows of tailfit.tsv (issue 14): lower edges x_min and the upper
+ * cuts of the range rule (the last bin before one with fewer than
+ * min_count counts in the merged data). */
+static const double WIN_XMIN[] = {1.5, 2.0, 2.5, 3.0, 3.5};
+static const double WIN_CUT[] = {20.0, 100.0};
+#define NWIN_XMIN (sizeof WIN_XMIN / sizeof *WIN_XMIN)
+#define NWIN_CUT (sizeof WIN_CUT / sizeof *WIN_CUT)
+
+/* Every window's fits into f: for C and Omega, each component and the
+ * pooled one, each (x_min, cut): the merged data ("all", with errors from
+ * the scatter of the blocks) and then every block fitted over the merged
+ * fit's very range (rga_tail_fit_range), so that the blocks' scatter is
+ * that of the window itself. */
+static rg_status write_tail_windows(const rgco *o, FILE *f)
+{
+    static const char *const comp[4] = {"x", "y", "z", "pooled"};
+    fprintf(f, "# stretched-exponential tail fits P = exp(-gamma |x|^alpha) "
+               "(P(0) = 1), Poisson likelihood on |x| >= x_min up to the last "
+               "bin before one with fewer than min_count counts (merged data); "
+               "every block over the merged fit's range; alpha_err, gamma_err: "
+               "the scatter of the blocks over sqrt(blocks); the default "
+               "window: pooled, x_min 2, min_count 20 (summary.json)\n"
+               "# what\tcomponent\tx_min\tmin_count\tblock\talpha\t"
+               "alpha_err\talpha_fit_err\tgamma\tgamma_err\tx_lo\tx_hi\t"
+               "counts\n");
+    if (!o->vC[0]) return RG_OK;
+    int nbin = rga_vdf3_nbin(o->vC[0]);
+    rga_vdf_bin *bins = malloc((size_t)nbin * sizeof *bins);
+    if (!bins) return RG_ERR_NOMEM;
+    for (int w = 0; w < 2; w++) {
+        rga_vdf3 *const *blk = w == 0 ? o->vC : o->vO;
+        rga_vdf3 *m = merged(o, blk, w == 0 ? o->sC : o->sO);
+        if (!m) {
+            free(bins);
+            return RG_ERR_NOMEM;
+        }
+        for (int c = 0; c < 4; c++) {
+            int a = c < 3 ? c : RGA_POOLED;
+            rga_vdf_info info;
+            for (size_t ix = 0; ix < NWIN_XMIN; ix++)
+                for (size_t ic = 0; ic < NWIN_CUT; ic++) {
+                    if (rga_vdf3_result(m, a, 0.0, bins, &info) != RG_OK)
+                        continue;
+                    double xmin = WIN_XMIN[ix];
+                    double cut = rga_tail_cut(bins, nbin, xmin, WIN_CUT[ic]);
+                    rga_tail t, tb[MAXBLOCK];
+                    if (!isfinite(cut) ||
+                        rga_tail_fit_range(bins, nbin, xmin, cut, &t) != RG_OK)
+                        continue;
+                    double al[MAXBLOCK], ga[MAXBLOCK];
+                    int ok[MAXBLOCK], n = 0;
+                    for (int b = 0; b < o->c.blocks; b++) {
+                        ok[b] = rga_vdf3_result(blk[b], a, 0.0, bins, &info) ==
+                                    RG_OK &&
+                                rga_tail_fit_range(bins, nbin, xmin, cut,
+                                                   &tb[b]) == RG_OK;
+                        if (ok[b]) {
+                            al[n] = tb[b].alpha;
+                            ga[n++] = tb[b].gamma;
+                        }
+                    }
+                    double ae = NAN, ge = NAN;
+                    if (n >= 2) {
+                        ae = rga_combine(n, al, NULL).err;
+                        ge = rga_combine(n, ga, NULL).err;
+                    }
+                    const char *what = w == 0 ? "C" : "Omega";
+                    fprintf(f, "%s\t%s\t%g\t%g\tall\t%.6g\t%.3g\t%.3g\t"
+                               "%.6g\t%.3g\t%.4g\t%.4g\t%.0f\n",
+                            what, comp[c], xmin, WIN_CUT[ic], t.alpha, ae,
+                            t.alpha_err, t.gamma, ge, t.x_lo, t.x_hi,
+                            t.counts);
+                    for (int b = 0; b < o->c.blocks; b++)
+                        if (ok[b])
+                            fprintf(f, "%s\t%s\t%g\t%g\t%d\t%.6g\tnan\t"
+                                       "%.3g\t%.6g\tnan\t%.4g\t%.4g\t%.0f\n",
+                                    what, comp[c], xmin, WIN_CUT[ic], b,
+                                    tb[b].alpha, tb[b].alpha_err, tb[b].gamma,
+                                    tb[b].x_lo, tb[b].x_hi, tb[b].counts);
+                }
+        }
+        rga_vdf3_destroy(m);
+    }
+    free(bins);
+    return RG_OK;
+}
+
 /* alpha and gamma of the merged blocks, errors from the scatter of the
  * blocks' own fits (successive configurations are correlated, so the
  * Fisher errors of one fit would be too small). */
@@ -574,31 +661,15 @@ rg_status rgco_write(const rgco *o, const char *dir, char *err, size_t len)
         (st = write_vdf(o, dir, "vdf_Omega.tsv", "rotational VDF (Omega)",
                         o->vO, o->sO, err, len)) != RG_OK)
         return st;
-    /* the tail fits, block by block and merged */
+    /* the tail fits in every window, merged and block by block */
     st = rgd_open(&a, dir, "tailfit.tsv", err, len);
     if (st != RG_OK) return st;
-    fprintf(a.f, "# stretched-exponential tail fits P = exp(-gamma |x|^alpha), "
-                 "pooled components, range |x| >= 2 until counts < 20\n"
-                 "# what\tblock\talpha\talpha_fit_err\tgamma\tx_lo\tx_hi\n");
-    rga_vdf_bin *bins = o->vC[0] ? malloc((size_t)rga_vdf3_nbin(o->vC[0]) *
-                                          sizeof *bins)
-                                 : NULL;
-    for (int w = 0; bins && w < 2; w++) {
-        rga_vdf3 *const *blk = w == 0 ? o->vC : o->vO;
-        for (int b = -1; b < o->c.blocks; b++) {
-            rga_vdf3 *m = b < 0 ? merged(o, blk, w == 0 ? o->sC : o->sO) : NULL;
-            const rga_vdf3 *v = b < 0 ? m : blk[b];
-            rga_tail t;
-            char label[16];
-            snprintf(label, sizeof label, b < 0 ? "all" : "%d", b);
-            if (v && pooled_fit(v, bins, &t) == 0)
-                fprintf(a.f, "%s\t%s\t%.6g\t%.3g\t%.6g\t%.4g\t%.4g\n",
-                        w == 0 ? "C" : "Omega", label, t.alpha, t.alpha_err,
-                        t.gamma, t.x_lo, t.x_hi);
-            rga_vdf3_destroy(m);
-        }
+    st = write_tail_windows(o, a.f);
+    if (st != RG_OK) {
+        rgd_abort(&a);
+        snprintf(err, len, "cell observer: out of memory");
+        return st;
     }
-    free(bins);
     if ((st = rgd_commit(&a, err, len)) != RG_OK) return st;
     if (!o->corr || o->corr_n == 0) return RG_OK;
     int nb = rga_corr_nbin(o->corr);

@@ -93,6 +93,23 @@ static double tail_pass(const tail_data *t, const double *p, double U[3],
     return D;
 }
 
+static rg_status fit_bins(const tail_data *tp, rga_tail *out);
+
+/* Checks shared by the fits: 0 when the nbin bins are even in number and
+ * symmetric about 0. */
+static int bins_ok(const rga_vdf_bin *b, int nbin)
+{
+    if (nbin < 4 || nbin % 2 != 0) return -1;
+    int half = nbin / 2;
+    for (int k = 0; k < half; k++) {
+        const rga_vdf_bin *m = &b[k], *p = &b[nbin - 1 - k];
+        double tol = 1e-9 * (p->x_hi - p->x_lo);
+        if (!(fabs(m->x_lo + p->x_hi) <= tol) || !(fabs(m->x_hi + p->x_lo) <= tol))
+            return -1;
+    }
+    return 0;
+}
+
 rg_status rga_tail_fit(const rga_vdf_bin *b, int nbin,
                         const rga_tail_opts *opt, rga_tail *out)
 {
@@ -125,6 +142,16 @@ rg_status rga_tail_fit(const rga_vdf_bin *b, int nbin,
         if (o.x_max > 0.0 && hi > o.x_max * (1.0 + 1e-12)) break;
         t.j1++;
     }
+    return fit_bins(&t, out);
+}
+
+/* The fit of the folded bins t->j0 <= j < t->j1 into out (out already
+ * cleared, alpha and the rest NaN). */
+static rg_status fit_bins(const tail_data *tp, rga_tail *out)
+{
+    tail_data t = *tp;
+    const rga_vdf_bin *b = t.b;
+    int half = t.half;
     int nfit = t.j1 - t.j0;
     out->nbin = nfit;
     if (nfit < t.np + 2) return RG_ERR_DATA;
@@ -195,4 +222,94 @@ rg_status rga_tail_fit(const rga_vdf_bin *b, int nbin,
     out->deviance = D;
     out->dof = nfit - t.np;
     return RG_OK;
+}
+
+/* ---------------------------------------------------------------------- */
+/* fit windows and the local exponent (tailfit.h)                         */
+
+static void tail_clear(rga_tail *out)
+{
+    memset(out, 0, sizeof *out);
+    out->alpha = out->alpha_err = out->gamma = out->gamma_err = (double)NAN;
+    out->corr = (double)NAN;
+}
+
+double rga_tail_cut(const rga_vdf_bin *b, int nbin, double x_min,
+                    double min_count)
+{
+    if (bins_ok(b, nbin) != 0 || !(min_count >= 1.0)) return (double)NAN;
+    int half = nbin / 2, j = 0;
+    while (j < half && 0.5 * (b[half + j].x_lo + b[half + j].x_hi) < x_min) j++;
+    double hi = (double)NAN;
+    for (; j < half; j++) {
+        if (b[half + j].count + b[half - 1 - j].count < min_count) break;
+        hi = b[half + j].x_hi;
+    }
+    return hi;
+}
+
+rg_status rga_tail_fit_range(const rga_vdf_bin *b, int nbin, double x_min,
+                             double x_max, rga_tail *out)
+{
+    assert(b && out);
+    tail_clear(out);
+    if (bins_ok(b, nbin) != 0 || !(x_min >= 0.0) || !(x_max > x_min))
+        return RG_ERR_PARAM;
+    int half = nbin / 2;
+    tail_data t = {b, half, 0, 0, 2};
+    while (t.j0 < half &&
+           0.5 * (b[half + t.j0].x_lo + b[half + t.j0].x_hi) < x_min)
+        t.j0++;
+    t.j1 = t.j0;
+    while (t.j1 < half && b[half + t.j1].x_hi <= x_max * (1.0 + 1e-12)) t.j1++;
+    return fit_bins(&t, out);
+}
+
+int rga_tail_local(const rga_vdf_bin *b, int nbin, double width,
+                   double min_count, rga_tail_local_pt *pt, int max)
+{
+    if (bins_ok(b, nbin) != 0 || !(width > 0.0) || !(min_count >= 1.0))
+        return -1;
+    int half = nbin / 2, np = 0;
+    /* coarse folded bins of the given width from x = 0: counts, expected
+     * counts per unit P (norm), and the mean ln x weighted by counts */
+    double py = 0, pey = 0, plx = 0; /* the previous coarse bin */
+    int have = 0;
+    int j = 0;
+    while (j < half && np < max) {
+        double lo = b[half + j].x_lo, n = 0, norm = 0, slx = 0;
+        int k = j;
+        while (k < half && b[half + k].x_hi <= lo + width * (1.0 + 1e-9)) {
+            const rga_vdf_bin *p = &b[half + k], *m = &b[half - 1 - k];
+            double c = p->count + m->count;
+            n += c;
+            norm += p->norm + m->norm;
+            slx += log(0.5 * (p->x_lo + p->x_hi)) * (c > 0 ? c : 0);
+            k++;
+        }
+        if (k == j) break;
+        j = k;
+        if (n < min_count) break;
+        double P = n / norm;
+        if (!(P > 0.0 && P < 1.0)) {
+            have = 0;
+            continue;
+        }
+        double cur = log(-log(P));
+        /* var ln P = 1/n (Poisson); ln(-ln P) has that over (ln P)^2 */
+        double cur_e = 1.0 / (sqrt(n) * fabs(log(P)));
+        double cur_lx = slx / n;
+        if (have) {
+            double dx = cur_lx - plx;
+            if (dx > 0) {
+                pt[np].x = exp(0.5 * (cur_lx + plx));
+                pt[np].slope = (cur - py) / dx;
+                pt[np].err = sqrt(cur_e * cur_e + pey * pey) / dx;
+                np++;
+            }
+        }
+        py = cur, pey = cur_e, plx = cur_lx;
+        have = 1;
+    }
+    return np;
 }

@@ -60,4 +60,38 @@ void rga_tail_defaults(rga_tail_opts *o);
 rg_status rga_tail_fit(const rga_vdf_bin *b, int nbin,
                         const rga_tail_opts *opt, rga_tail *out);
 
+/* Windows of the fit (issue 14, the sensitivity of alpha to the range).
+ * rga_tail_cut: the upper edge (x_hi) of the last folded bin, counting
+ * outward from the first bin whose centre is >= x_min, before the first
+ * bin with fewer than min_count counts: the range rule of rga_tail_fit.
+ * NaN when no bin qualifies or the bins are not symmetric. */
+double rga_tail_cut(const rga_vdf_bin *b, int nbin, double x_min,
+                    double min_count);
+
+/* The fit (c = 0) on exactly the folded bins whose centre is >= x_min and
+ * whose upper edge is <= x_max, whatever their counts (a bin without
+ * counts is a Poisson zero): so that independent blocks of a run can be
+ * fitted over the very range of their merged fit. Statuses as
+ * rga_tail_fit. */
+rg_status rga_tail_fit_range(const rga_vdf_bin *b, int nbin, double x_min,
+                             double x_max, rga_tail *out);
+
+/* The local exponent d ln(-ln P) / d ln x of folded bins merged into
+ * coarse bins of the given width from x = 0, P the VDF as scaled (P(0) =
+ * 1, the normalisation under which rga_tail_fit's c = 0 fit is a line of
+ * slope alpha in ln(-ln P) against ln x, so the local exponent is that
+ * fit's alpha point by point: flat and equal to alpha where P = exp(-gamma
+ * x^alpha) holds). Between neighbouring coarse bins, at the geometric mean
+ * of their count-weighted mean x; err from Poisson counts (independent
+ * samples). Coarse bins with P >= 1 are skipped; the scan stops at the
+ * first coarse bin below min_count. Up to max points; returns their
+ * number, -1 on bad bins or arguments. */
+typedef struct {
+    double x;     /* where, in sigma */
+    double slope; /* d ln(-ln P) / d ln x */
+    double err;   /* its counting error */
+} rga_tail_local_pt;
+int rga_tail_local(const rga_vdf_bin *b, int nbin, double width,
+                   double min_count, rga_tail_local_pt *pt, int max);
+
 #endif
