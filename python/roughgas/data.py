@@ -223,8 +223,14 @@ def _cell_data(d, out, files):
 def _tails(t):
     """tailfit.tsv as {"C": {"all": {...}, "0": {...}}, "Omega": ...}."""
     res = {}
+    windows = "x_min" in t.names  # one row per fit window (issue 14)
     for k in range(len(t)):
-        row = {n: t[n][k] for n in t.names if n not in ("what", "block")}
+        if windows and (str(t["component"][k]) != "pooled" or
+                        float(t["x_min"][k]) != 2.0 or
+                        float(t["min_count"][k]) != 20.0):
+            continue  # the default window only, as before windows
+        row = {n: t[n][k] for n in t.names
+               if n not in ("what", "block", "component")}
         row = {n: (float(v) if not isinstance(v, str) else v)
                for n, v in row.items()}
         res.setdefault(str(t["what"][k]), {})[str(t["block"][k])] = row

@@ -8,10 +8,12 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "analysis.h"
 #include "collide.h"
+#include "durable.h"
 #include "gaussref.h"
 
 /* ---------------------------------------------------------------------- */
@@ -726,4 +728,166 @@ void rgcl_rules_text(const rgp_cfg *c, char *buf, size_t len)
              "particle at N = %ld.",
              agree->tol, agree->k, differ->k, step->k, 8, c->warmup,
              c->collisions, c->N);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Fig. 4: the tail-fit windows of every run (issue 14)                   */
+
+const double RGCL_WIN_XMIN[RGCL_NWIN_XMIN] = {1.5, 2.0, 2.5, 3.0, 3.5};
+const double RGCL_WIN_CUT[RGCL_NWIN_CUT] = {20.0, 100.0};
+
+int rgcl_tail_window(const rgpd *d, const char *p, const char *what,
+                     const char *comp, double x_min, double cut,
+                     double *alpha, double *err, double *x_hi)
+{
+    double a = NAN, e = NAN, h = NAN;
+    char path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    int found = 0;
+    snprintf(path, sizeof path, "%s/runs/%s/tailfit.tsv", d->out, p);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) == RG_OK) {
+        for (char *line = text, *next; line && *line && !found; line = next) {
+            next = strchr(line, '\n');
+            if (next) *next++ = '\0';
+            if (line[0] == '#') continue;
+            char *f[14];
+            int k = 0;
+            for (char *q = line; k < 14 && q;) {
+                f[k++] = q;
+                q = strchr(q, '\t');
+                if (q) *q++ = '\0';
+            }
+            if (k < 13 || strcmp(f[0], what) != 0 || strcmp(f[1], comp) != 0 ||
+                strcmp(f[4], "all") != 0 || rgtsv_num(f[2]) != x_min ||
+                rgtsv_num(f[3]) != cut)
+                continue;
+            a = rgtsv_num(f[5]);
+            e = rgtsv_num(f[6]);
+            h = rgtsv_num(f[11]);
+            found = 1;
+        }
+        free(text);
+    }
+    if (alpha) *alpha = a;
+    if (err) *err = e;
+    if (x_hi) *x_hi = h;
+    return found ? 0 : -1;
+}
+
+rg_status rgcl_window_abfit(const rgpd *d, int ib, const char *what,
+                            const char *comp, double x_min, double cut,
+                            rga_abfit *f)
+{
+    const rgp_cfg *c = d->c;
+    double ev[RGP_MAX_E], al[RGP_MAX_E], er[RGP_MAX_E];
+    for (int ie = 0; ie < c->ne; ie++) {
+        char p[256];
+        rgpd_name(d, c->N, ie, ib, p, sizeof p);
+        ev[ie] = rgtsv_num(c->e[ie]);
+        rgcl_tail_window(d, p, what, comp, x_min, cut, &al[ie], &er[ie], NULL);
+        if (rgpd_steady(d, c->N, ie, ib) != 1) al[ie] = NAN;
+    }
+    return rga_ab_fit(c->ne, ev, al, er, f);
+}
+
+void rgcl_tail_drift(const rgpd *d, const char *p, const char *what,
+                     double cut, double *slope, double *err)
+{
+    double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+    int n = 0;
+    for (int k = 0; k < RGCL_NWIN_XMIN; k++) {
+        double a, e;
+        if (rgcl_tail_window(d, p, what, "pooled", RGCL_WIN_XMIN[k], cut, &a,
+                             &e, NULL) != 0 ||
+            !isfinite(a) || !(e > 0))
+            continue;
+        double w = 1 / (e * e), x = RGCL_WIN_XMIN[k];
+        S += w, Sx += w * x, Sy += w * a, Sxx += w * x * x, Sxy += w * x * a;
+        n++;
+    }
+    double det = S * Sxx - Sx * Sx;
+    *slope = *err = NAN;
+    if (n < 3 || !(det > 0)) return;
+    *slope = (S * Sxy - Sx * Sy) / det;
+    *err = sqrt(S / det);
+}
+
+int rgcl_local_exponent(const rgpd *d, const char *p, const char *file,
+                        double width, double min_count, rga_tail_local_pt *pt,
+                        int max)
+{
+    char path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, file);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) != RG_OK)
+        return -1;
+    /* the pooled block (gnuplot index 3): x P err dP count ... */
+    enum { MAXROW = 4096 };
+    double *xs = malloc(3 * MAXROW * sizeof *xs), *cs = xs + MAXROW,
+           *ks = xs + 2 * MAXROW;
+    if (!xs) {
+        free(text);
+        return -1;
+    }
+    int nr = 0, block = 0, blank = 0;
+    for (char *line = text, *next; line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        if (line[0] == '#') continue;
+        if (line[0] == '\0') {
+            if (++blank == 2 && nr == 0) block++;
+            else if (blank == 2) break; /* the end of the pooled block */
+            continue;
+        }
+        blank = 0;
+        if (block != 3 || nr == MAXROW) continue;
+        double v[5];
+        char *q = line;
+        int k = 0;
+        for (; k < 5; k++) {
+            char *e;
+            v[k] = strtod(q, &e);
+            if (e == q) break;
+            q = e;
+        }
+        if (k < 5 || !(v[1] > 0) || !(v[4] > 0)) continue;
+        xs[nr] = v[0], cs[nr] = v[4], ks[nr] = v[4] / v[1];
+        nr++;
+    }
+    free(text);
+    if (nr < 4) {
+        free(xs);
+        return -1;
+    }
+    /* equal bins: the width is the least spacing, norm = count / P the
+     * same in every bin (vdf.h) */
+    double w = HUGE_VAL, K = 0, R = 0;
+    for (int i = 1; i < nr; i++)
+        if (xs[i] - xs[i - 1] > 1e-9) w = fmin(w, xs[i] - xs[i - 1]);
+    for (int i = 0; i < nr; i++) {
+        K += ks[i] / nr;
+        R = fmax(R, fabs(xs[i]) + 0.5 * w);
+    }
+    int half = w < HUGE_VAL ? (int)ceil(R / w - 1e-6) : 0;
+    rga_vdf_bin *b = half >= 2 && half <= 100000
+                         ? calloc((size_t)(2 * half), sizeof *b)
+                         : NULL;
+    if (!b) {
+        free(xs);
+        return -1;
+    }
+    for (int j = 0; j < 2 * half; j++) {
+        b[j].x_lo = (j - half) * w;
+        b[j].x_hi = (j - half + 1) * w;
+        b[j].x = 0.5 * (b[j].x_lo + b[j].x_hi);
+        b[j].norm = K;
+    }
+    for (int i = 0; i < nr; i++) {
+        int j = (int)floor(xs[i] / w) + half;
+        if (j >= 0 && j < 2 * half) b[j].count += cs[i];
+    }
+    free(xs);
+    int np = rga_tail_local(b, 2 * half, width, min_count, pt, max);
+    free(b);
+    return np;
 }

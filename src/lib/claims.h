@@ -14,6 +14,8 @@
 
 #include <stddef.h>
 
+#include "abfit.h"
+#include "tailfit.h"
 #include "paperdata.h"
 
 /* ---------------------------------------------------------------------- */
@@ -123,5 +125,45 @@ const char *rgcl_pm(char *buf, size_t len, double x, double err);
 /* theta/(theta+T) from theta/T and its error. */
 double rgcl_frac(double r);
 double rgcl_frac_err(double r, double er);
+
+/* ---- Fig. 4: the tail-fit windows (issue 14) ----
+ * The windows every run's tailfit.tsv holds: lower edges x_min and the
+ * upper cuts (the last bin before one with fewer than cut counts). The
+ * default window, that of summary.json and Fig. 4, is x_min 2, cut 20. */
+#define RGCL_NWIN_XMIN 5
+#define RGCL_NWIN_CUT 2
+extern const double RGCL_WIN_XMIN[RGCL_NWIN_XMIN];
+extern const double RGCL_WIN_CUT[RGCL_NWIN_CUT];
+
+/* One window's merged fit at point p (a directory under OUT/runs) from
+ * its tailfit.tsv: what "C" or "Omega", comp "x", "y", "z" or "pooled".
+ * 0 with alpha, its block error and the range's upper edge x_hi (any may
+ * be NULL), or -1 when the file or the row is missing (all NaN). */
+int rgcl_tail_window(const rgpd *d, const char *p, const char *what,
+                     const char *comp, double x_min, double cut,
+                     double *alpha, double *err, double *x_hi);
+
+/* alpha = 2 - A (1 - e^2)^B across the e of d's grid at beta index ib (at
+ * N) for one window (rga_ab_fit, weighted by the block errors); the
+ * points used must be steady. RG_OK, or the status of rga_ab_fit. */
+rg_status rgcl_window_abfit(const rgpd *d, int ib, const char *what,
+                            const char *comp, double x_min, double cut,
+                            rga_abfit *f);
+
+/* How the pooled alpha drifts with x_min at one point and cut: the
+ * weighted least-squares slope d alpha / d x_min over the windows that
+ * exist, with its error from the block errors (windows share data, so the
+ * error is a lower bound of the real one). NaN with fewer than 3. */
+void rgcl_tail_drift(const rgpd *d, const char *p, const char *what,
+                     double cut, double *slope, double *err);
+
+/* The local exponent d ln(-ln P) / d ln x (rga_tail_local, coarse bins of
+ * the given width, down to min_count counts) of the pooled block of a
+ * run's VDF file ("vdf_C.tsv" or "vdf_Omega.tsv"), P as the file has it:
+ * normalised to P(0) = 1 by the fit of its core, the normalisation of the
+ * tail fits. Points in pt (up to max); their number, or -1. */
+int rgcl_local_exponent(const rgpd *d, const char *p, const char *file,
+                        double width, double min_count, rga_tail_local_pt *pt,
+                        int max);
 
 #endif
