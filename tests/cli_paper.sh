@@ -39,7 +39,7 @@ n=$(ls "$P"/runs/*/summary.json 2>/dev/null | wc -l)
 report "55 complete runs" "$([ "$n" -eq 55 ] || echo "$n")"
 n=$(awk 'END { print NR }' "$P/table.tsv" 2>/dev/null)
 report "table.tsv: a header and 55 rows" "$([ "${n:-0}" -eq 56 ] || echo "${n:-no file}")"
-for f in fig1a fig1b fig2 fig3a fig3b fig4 fig5; do
+for f in fig1a fig1b fig2 fig3a fig3b fig4 fig4local fig5; do
     why=""
     if [ ! -s "$P/figures/$f.png" ]; then
         why="no $f.png"

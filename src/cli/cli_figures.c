@@ -17,7 +17,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "claims.h"
 #include "cli.h"
+#include "paperdata.h"
+#include "sbuf.h"
 
 
 /* The gnuplot scripts: --plots, $ROUGHGAS_PLOTS, or plots/ beside the
@@ -98,6 +101,48 @@ static int gnuplot_one(const char *script, const char *vars, const char *log)
                : -1;
 }
 
+/* figures/fig4local.tsv, the data of fig4local.gp: the local exponent of
+ * the pooled VDFs of C and Omega at beta -0.999 and 1 for every e (coarse
+ * bins of 0.25 sigma with at least 100 counts; claims.h). Columns: what
+ * beta e x slope err steady. 0, or -1 when it cannot be written. */
+static int write_local_data(const char *out, const rgp_cfg *c,
+                            const char *figdir)
+{
+    rgpd d;
+    char err[512];
+    if (rgpd_open(&d, out, c, err, sizeof err) != RG_OK) return -1;
+    sbuf b = {NULL, 0, 0, 0};
+    sb_puts(&b, "# the local exponent d ln(-ln P)/d ln x of the pooled VDF "
+                "(P(0) = 1), coarse bins of 0.25 sigma with >= 100 counts, "
+                "counting errors\nwhat\tbeta\te\tx\tslope\terr\tsteady\n");
+    static const char *const B[2] = {"-0.999", "1"};
+    for (int w = 0; w < 2; w++)
+        for (int k = 0; k < 2; k++) {
+            int ib = rgpd_find_beta(c, B[k]);
+            if (ib < 0) continue;
+            for (int ie = 0; ie < c->ne; ie++) {
+                char p[256];
+                rga_tail_local_pt pt[64];
+                rgpd_name(&d, c->N, ie, ib, p, sizeof p);
+                int n = rgcl_local_exponent(&d, p, w ? "vdf_Omega.tsv"
+                                                     : "vdf_C.tsv",
+                                            0.25, 100.0, pt, 64);
+                for (int q = 0; q < n; q++)
+                    sb_printf(&b, "%s\t%s\t%s\t%.5g\t%.5g\t%.3g\t%d\n",
+                              w ? "Omega" : "C", B[k], c->e[ie], pt[q].x,
+                              pt[q].slope, pt[q].err,
+                              rgpd_steady(&d, c->N, ie, ib) == 1);
+            }
+        }
+    rgpd_close(&d);
+    char path[4400];
+    snprintf(path, sizeof path, "%s/fig4local.tsv", figdir);
+    rg_status st = b.oom ? RG_ERR_NOMEM
+                         : rgd_write(path, b.s, b.n, err, sizeof err);
+    sb_free(&b);
+    return st == RG_OK ? 0 : -1;
+}
+
 int cli_fig_draw(const char *out, const rgp_cfg *c,
                         const char *plots, int quiet)
 {
@@ -124,6 +169,9 @@ int cli_fig_draw(const char *out, const rgp_cfg *c,
                      "%s%s", i ? " " : "", c->mu[i]);
         snprintf(mulist + strlen(mulist), sizeof mulist - strlen(mulist), "'");
     }
+    if (!rgp_is_friction(c) && write_local_data(out, c, figdir) != 0)
+        cli_error("cannot write %s/fig4local.tsv (fig4local is drawn empty)",
+                  figdir);
     size_t nfig;
     const rgp_figure *fig = rgp_figures(c, &nfig);
     static const char *const FMT[] = {"png", "svg"};

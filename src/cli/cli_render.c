@@ -221,6 +221,222 @@ static void figures(rep *r, const rgp_cfg *c)
     }
 }
 
+/* ---------------------------------------------------------------------- */
+/* Fig. 4: the tail-fit windows (issue 14)                                */
+
+/* The paper's three fits alpha = 2 - A (1-e^2)^B. */
+static const struct {
+    const char *what, *beta, *label;
+    double A, B;
+} PAPER_AB[3] = {{"C", "-0.999", "C, β = −0.999", 5.0 / 8, 2.0 / 3},
+                 {"C", "1", "C, β = 1", 3.0 / 4, 1.0},
+                 {"Omega", "1", "Ω, β = 1", 3.0 / 8, 7.0 / 8}};
+
+/* 1 when fit f agrees with the paper's (A, B) within 2 sigma in both (the
+ * rule of the claims table's (A, B) rows). */
+static int ab_agrees(const rga_abfit *f, double A, double B)
+{
+    return isfinite(f->A_err) && isfinite(f->B_err) &&
+           fabs(f->A - A) <= 2 * f->A_err && fabs(f->B - B) <= 2 * f->B_err;
+}
+
+/* The (A, B) of every window, and in agree[k] the windows that reproduce
+ * the paper's k-th fit. */
+static void fig4_ab_table(rep *r, const rgpd *d, const int *ibs,
+                          char agree[3][512])
+{
+    const char *head[4] = {"window (x_min, cut)", PAPER_AB[0].label,
+                           PAPER_AB[1].label, PAPER_AB[2].label};
+    rep_p(r, "The fit α = 2 − A(1−e²)^B over e = 0.99 … 0.5 (steady points "
+             "only, weighted by the block errors) in each window, beside the "
+             "paper's (A, B) = (5/8, 2/3), (3/4, 1) and (3/8, 7/8); ✓ marks "
+             "agreement within 2σ in both A and B (not counted where the "
+             "errors exceed half the paper's values).");
+    rep_row(r, 1, 4, head);
+    for (int ix = 0; ix < RGCL_NWIN_XMIN; ix++)
+        for (int ic = 0; ic < RGCL_NWIN_CUT; ic++) {
+            double xm = RGCL_WIN_XMIN[ix], cut = RGCL_WIN_CUT[ic];
+            char w[64], cell[3][160];
+            snprintf(w, sizeof w, "%g, %g%s", xm, cut,
+                     xm == 2.0 && cut == 20.0 ? " (default)" : "");
+            for (int k = 0; k < 3; k++) {
+                rga_abfit f;
+                if (ibs[k] < 0 ||
+                    rgcl_window_abfit(d, ibs[k], PAPER_AB[k].what, "pooled",
+                                      xm, cut, &f) != RG_OK) {
+                    snprintf(cell[k], sizeof cell[k], "n/a");
+                    continue;
+                }
+                char a[64], b[64];
+                int ok = ab_agrees(&f, PAPER_AB[k].A, PAPER_AB[k].B);
+                /* errors as large as half the paper's values test nothing */
+                int vague = !(f.A_err < 0.5 * PAPER_AB[k].A &&
+                              f.B_err < 0.5 * PAPER_AB[k].B);
+                snprintf(cell[k], sizeof cell[k], "A %s, B %s%s",
+                         rgcl_pm(a, sizeof a, f.A, f.A_err),
+                         rgcl_pm(b, sizeof b, f.B, f.B_err),
+                         vague ? " (errors too large to tell)"
+                         : ok  ? " ✓"
+                               : "");
+                ok = ok && !vague;
+                if (ok && strlen(agree[k]) < 512 - 40)
+                    snprintf(agree[k] + strlen(agree[k]),
+                             512 - strlen(agree[k]), "%s(%g, %g)",
+                             agree[k][0] ? ", " : "", xm, cut);
+            }
+            const char *cells[4] = {w, cell[0], cell[1], cell[2]};
+            rep_row(r, 0, 4, cells);
+        }
+    rep_table_end(r);
+    for (int k = 0; k < 3; k++)
+        rep_li(r, "%s: %s", PAPER_AB[k].label,
+               agree[k][0] ? agree[k]
+                           : "no window reproduces the paper's (A, B) within "
+                             "2σ");
+}
+
+/* The drift counts of fig4_drift_tables. */
+typedef struct {
+    int fall, rise, flat, n;
+    double smin, smax;
+} drift_count;
+
+/* alpha against x_min at beta -0.999 and 1, C then Omega. */
+static void fig4_drift_tables(rep *r, const rgpd *d, const int *ibs,
+                              drift_count *dc)
+{
+    const rgp_cfg *c = d->c;
+    rep_p(r, "α against x_min (pooled, cut 20) at the two β of the paper's "
+             "fits, and the weighted slope dα/dx_min with its error (the "
+             "windows share their data, so that error is a lower bound).");
+    const char *dh[9] = {"", "e", "x_min 1.5", "2", "2.5", "3", "3.5",
+                         "dα/dx_min", "steady"};
+    memset(dc, 0, sizeof *dc);
+    dc->smin = HUGE_VAL;
+    dc->smax = -HUGE_VAL;
+    for (int w = 0; w < 2; w++) {
+        rep_row(r, 1, 9, dh);
+        for (int k = 0; k < 2; k++) {
+            int ib = ibs[k];
+            if (ib < 0) continue;
+            for (int ie = 0; ie < c->ne; ie++) {
+                char p[256], lab[64], v[5][48], sl[64];
+                rgpd_name(d, c->N, ie, ib, p, sizeof p);
+                snprintf(lab, sizeof lab, "%s, β = %s", w ? "Ω" : "C",
+                         c->beta[ib]);
+                for (int ix = 0; ix < RGCL_NWIN_XMIN; ix++) {
+                    double a, e;
+                    rgcl_tail_window(d, p, w ? "Omega" : "C", "pooled",
+                                     RGCL_WIN_XMIN[ix], 20.0, &a, &e, NULL);
+                    rgcl_pm(v[ix], sizeof v[ix], a, e);
+                }
+                double s, se;
+                rgcl_tail_drift(d, p, w ? "Omega" : "C", 20.0, &s, &se);
+                rgcl_pm(sl, sizeof sl, s, se);
+                int st = rgpd_steady(d, c->N, ie, ib);
+                if (st == 1 && isfinite(s) && rgtsv_num(c->e[ie]) < 1) {
+                    dc->n++;
+                    if (s < -3 * se) dc->fall++;
+                    else if (s > 3 * se) dc->rise++;
+                    else dc->flat++;
+                    dc->smin = fmin(dc->smin, s);
+                    dc->smax = fmax(dc->smax, s);
+                }
+                const char *cells[9] = {lab,  c->e[ie], v[0], v[1], v[2],
+                                        v[3], v[4],     sl,
+                                        st == 1 ? "yes" : "no"};
+                rep_row(r, 0, 9, cells);
+            }
+        }
+        rep_table_end(r);
+    }
+}
+
+/* The default window per component. */
+static void fig4_components(rep *r, const rgpd *d, const int *ibs)
+{
+    const rgp_cfg *c = d->c;
+    rep_p(r, "The default window per component (x: flow, y: gradient, z: "
+             "vorticity) and pooled.");
+    const char *ch[7] = {"", "e", "x", "y", "z", "pooled", "steady"};
+    rep_row(r, 1, 7, ch);
+    for (int w = 0; w < 2; w++)
+        for (int k = 0; k < 2; k++) {
+            int ib = ibs[k];
+            if (ib < 0) continue;
+            for (int ie = 0; ie < c->ne; ie++) {
+                static const char *const comp[4] = {"x", "y", "z", "pooled"};
+                char p[256], lab[64], v[4][48];
+                rgpd_name(d, c->N, ie, ib, p, sizeof p);
+                snprintf(lab, sizeof lab, "α_%s, β = %s", w ? "Ω" : "C",
+                         c->beta[ib]);
+                for (int q = 0; q < 4; q++) {
+                    double a, e;
+                    rgcl_tail_window(d, p, w ? "Omega" : "C", comp[q], 2.0,
+                                     20.0, &a, &e, NULL);
+                    rgcl_pm(v[q], sizeof v[q], a, e);
+                }
+                int st = rgpd_steady(d, c->N, ie, ib);
+                const char *cells[7] = {lab,  c->e[ie], v[0], v[1],
+                                        v[2], v[3], st == 1 ? "yes" : "no"};
+                rep_row(r, 0, 7, cells);
+            }
+        }
+    rep_table_end(r);
+}
+
+static void fig4_section(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    rep_h(r, 2, "Fig. 4: what the tail exponents depend on");
+    rep_p(r, "Every run's tailfit.tsv holds the fit P = exp(−γ|x|^α) (P(0) = "
+             "1, Poisson likelihood) in %d windows, for each component and "
+             "pooled: lower edges x_min = 1.5, 2, 2.5, 3, 3.5 σ, and as "
+             "upper edge the last bin before one with fewer than 20 or than "
+             "100 counts; errors from the scatter of the 8 blocks of the "
+             "run, each fitted over its window's range. The default window "
+             "(Fig. 4, summary.json, the claims above) is pooled, x_min = 2, "
+             "cut 20: chosen before any comparison and never tuned. Why: "
+             "inside about 2σ a VDF is its core, where the deviations from a "
+             "Maxwellian are the smooth Sonine-like corrections, not a tail "
+             "(a Gaussian has fallen to e⁻² ≈ 0.14 at 2σ); the cut keeps "
+             "only bins whose relative Poisson error is below 1/√20 ≈ 22 %%.",
+          RGCL_NWIN_XMIN * RGCL_NWIN_CUT);
+    int ibs[3];
+    for (int k = 0; k < 3; k++) ibs[k] = rgpd_find_beta(c, PAPER_AB[k].beta);
+    char agree[3][512] = {"", "", ""};
+    fig4_ab_table(r, d, ibs, agree);
+    int two[2] = {ibs[0], ibs[1]};
+    drift_count dc;
+    fig4_drift_tables(r, d, two, &dc);
+    fig4_components(r, d, two);
+    int nagree = (agree[0][0] != 0) + (agree[1][0] != 0) + (agree[2][0] != 0);
+    if (dc.n == 0) return;
+    rep_p(r, "What the measurements support. At %d of the %d steady "
+             "dissipative (point, C or Ω) cases above α falls with x_min "
+             "beyond 3σ, at %d it rises, at %d it does not change beyond 3σ "
+             "(slopes %.3g to %.3g per σ of x_min). %s %s",
+          dc.fall, dc.n, dc.rise, dc.flat, dc.smin, dc.smax,
+          dc.fall > dc.n / 2
+              ? "So these tails are not one stretched exponential over "
+                "1.5–3.5σ: the local exponent (fig4local) falls across the "
+                "range, and α, and with it (A, B), is a property of the "
+                "window as much as of e and β; a fit whose window is not "
+                "stated cannot be compared to better than that spread."
+              : "So within the errors α is mostly the same in every window: "
+                "the tails are close to one stretched exponential over "
+                "1.5–3.5σ, and the window does not explain a difference "
+                "from the paper.",
+          nagree == 3
+              ? "Some window reproduces each of the paper's three (A, B) "
+                "within 2σ (listed above)."
+          : nagree > 0
+              ? "Some window reproduces one or two of the paper's (A, B) "
+                "within 2σ (listed above), none all three."
+              : "No window reproduces any of the paper's three (A, B) within "
+                "2σ: the difference is not the fit window alone.");
+}
+
 static int report_body(rep *r, const rgpd *d)
 {
     double cpu_estimate = d->c->expected_cpu;
@@ -321,15 +537,17 @@ static int report_body(rep *r, const rgpd *d)
               "relative to their own cell's mean they sum to zero in each "
               "cell and correlate negatively out to a cell width (corr.tsv "
               "keeps both).");
+    fig4_section(r, d);
     figures(r, c);
     rep_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
     if (strcmp(c->mode, "custom") == 0)
         snprintf(cmd, sizeof cmd,
-                 "build/roughgas paper --N %ld --warmup %g --collisions "
+                 "build/roughgas paper%s --N %ld --warmup %g --collisions "
                  "%g%s --out %s",
-                 c->N, c->warmup, c->collisions, seed, d->out);
+                 rgp_is_tails(c) ? " --tails" : "", c->N, c->warmup,
+                 c->collisions, seed, d->out);
     else
         snprintf(cmd, sizeof cmd, "build/roughgas paper --%s%s --out %s",
                  c->mode, seed, d->out);

@@ -34,7 +34,8 @@
 static void paper_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas paper [--study friction] [--quick | --full] "
+            "usage: roughgas paper [--study friction] [--quick | --full | "
+            "--tails] "
             "[--out DIR] [--jobs J]\n"
             "                      [--N N] [--warmup W] [--collisions C] "
             "[--seed S]\n"
@@ -60,6 +61,14 @@ static void paper_help(FILE *f)
             "                 figures fric1-fric4 and a report of the measured "
             "trends (quick:\n"
             "                 about 10 minutes on 2 cores; docs/friction.md)\n"
+            "  --tails        instead: the long runs of the paper's fits of "
+            "alpha(e): e in\n"
+            "                 {0.99, 0.9, 0.7, 0.5}, beta in {-0.999, 1}, N "
+            "8000, 1000+ (warm-up\n"
+            "                 rule) + 60000 collisions per particle: 8 runs, "
+            "about 3 CPU hours\n"
+            "                 here; figures fig4 and fig4local "
+            "(roughgas-paper-tails)\n"
             "  --quick        200 + 800 collisions per particle a point "
             "(default; about\n"
             "                 10 minutes on 2 cores)\n"
@@ -119,7 +128,7 @@ int cli_paper(int argc, char **argv)
     const char *out = NULL, *plots_given = NULL, *shard = NULL, *study = NULL;
     long shard_k = 1, shard_m = 1;
     double N = 8000, warmup = NAN, collisions = NAN, seed = 1, jobs = 0;
-    int dry = 0, quiet = 0, modes_given = 0;
+    int dry = 0, quiet = 0, modes_given = 0, tails = 0;
     for (int a = 0; a < argc; a++) {
         const char *s = argv[a];
         int rc = 0;
@@ -131,6 +140,9 @@ int cli_paper(int argc, char **argv)
             modes_given++;
         } else if (strcmp(s, "--full") == 0) {
             mode = &RGP_MODES[1];
+            modes_given++;
+        } else if (strcmp(s, "--tails") == 0) {
+            tails = 1;
             modes_given++;
         } else if (strcmp(s, "--dry-run") == 0) {
             dry = 1;
@@ -182,7 +194,12 @@ int cli_paper(int argc, char **argv)
         if (rc != 0) return 2;
     }
     if (modes_given > 1) {
-        cli_error("paper: give one of --quick and --full");
+        cli_error("paper: give one of --quick, --full and --tails");
+        return 2;
+    }
+    if (tails && study) {
+        cli_error("paper: --tails is a preset of the 2008 paper, not of "
+                  "--study friction");
         return 2;
     }
     if (N != floor(N) || seed != floor(seed) || jobs != floor(jobs) ||
@@ -197,12 +214,17 @@ int cli_paper(int argc, char **argv)
         rgp_cfg_init_friction(&c, &RGP_STUDY_MODES[mode - RGP_MODES],
                               (long)N, warmup, collisions,
                               (unsigned long long)seed);
+    else if (tails)
+        rgp_cfg_init_tails(&c, (long)N, warmup, collisions,
+                           (unsigned long long)seed);
     else
         rgp_cfg_init(&c, mode, (long)N, warmup, collisions,
                      (unsigned long long)seed);
 
     char defout[64];
-    if (study)
+    if (tails)
+        snprintf(defout, sizeof defout, "roughgas-paper-tails");
+    else if (study)
         snprintf(defout, sizeof defout, "roughgas-%s-%s", study, mode->name);
     else
         snprintf(defout, sizeof defout, "roughgas-paper-%s", mode->name);
@@ -238,8 +260,13 @@ int cli_paper(int argc, char **argv)
         if (!rgp_cfg_same(&old, &c) && strcmp(old.study, c.study) != 0) {
             cli_error("paper: %s holds %s, not %s: give the same options, "
                       "or another --out",
-                      out, old.study[0] ? "the friction study" : "the 2008 paper",
-                      c.study[0] ? "the friction study" : "the 2008 paper");
+                      out,
+                      rgp_is_friction(&old) ? "the friction study"
+                      : rgp_is_tails(&old)  ? "the tails preset"
+                                            : "the 2008 paper",
+                      rgp_is_friction(&c) ? "the friction study"
+                      : rgp_is_tails(&c)  ? "the tails preset"
+                                          : "the 2008 paper");
             return 2;
         }
         if (!rgp_cfg_same(&old, &c)) {
@@ -287,6 +314,18 @@ int cli_paper(int argc, char **argv)
                 c.mode, npoint, c.ne, c.nbeta, c.nmu, c.N, shard_note,
                 c.warmup, c.collisions, c.collisions, coll, rate, t_cpu,
                 t_wall, njobs, cores, out);
+    else if (tails)
+        fprintf(stderr,
+                "roughgas paper --tails (%s): %d runs (e %d values x beta %d "
+                "values at N %ld)%s, %g + %g collisions per particle each "
+                "(warm-up up to %g by the warm-up rule; a sample every "
+                "collision per particle), %.3g collisions in all.\n"
+                "This machine does %.0f collisions per CPU second on the "
+                "paper's system with the cell-wise analysis: expect about %s "
+                "of CPU, %s with %ld jobs on %ld cores. Output: %s\n",
+                c.mode, npoint, c.ne, c.nbeta, c.N, shard_note, c.warmup,
+                c.collisions, c.warmup_cap, coll, rate, t_cpu, t_wall, njobs,
+                cores, out);
     else {
         fprintf(stderr,
                 "roughgas paper --%s: %d runs (e %d values x beta %d values at N "

@@ -40,6 +40,20 @@ static const char *const STUDY_MU[] = {"0", "0.05", "0.1", "0.2", "0.5", "inf"};
 const rgp_mode RGP_STUDY_MODES[2] = {{"quick", 200, 800, 2000},
                                      {"full", 10000, 50000, 30000}};
 
+/* The tails preset (issue 14): the two series of the paper's fits of
+ * alpha(e), long enough for bins out to x = 5 with >= 100 counts. A
+ * Gaussian has the thinnest tail: P(5) = exp(-12.5) of P(0), so a bin of
+ * 0.05 sigma at x = 5 collects 3 N 0.05 exp(-12.5) / sqrt(2 pi) = 1.8e-3
+ * counts per sample of N = 8000 pooled components, and 100 counts take
+ * 56000 samples: 60000 collisions per particle measured, the paper's own
+ * length. The warm-up rule as the full mode's from 1000 (the runs start
+ * near their steady states). */
+static const char *const TAILS_E[] = {"0.99", "0.9", "0.7", "0.5"};
+static const char *const TAILS_BETA[] = {"-0.999", "1"};
+#define TNE (sizeof TAILS_E / sizeof *TAILS_E)
+#define TNBETA (sizeof TAILS_BETA / sizeof *TAILS_BETA)
+const rgp_mode RGP_TAILS_MODE = {"tails", 1000, 60000, 30000};
+
 static const rgp_figure STUDY_FIGURES[] = {
     {"fric1", "Friction 1: ⟨cos²Ψ⟩ (top) and θ/(θ+T) (bottom) against μ "
               "for each e; β0 = 0.4 left, β0 = 1 right; μ = ∞ is constant "
@@ -67,6 +81,11 @@ const rgp_figure RGP_FIGURES[RGP_NFIG] = {
               "C_x inset, ΔP inset)"},
     {"fig4", "Fig. 4: tail exponents α_C (main) and α_Ω (inset) against "
              "β for each e"},
+    {"fig4local", "Beyond Fig. 4: the local exponent d ln(−ln P)/d ln x of "
+                  "the pooled VDFs (P(0) = 1), C (top) and Ω (bottom), at "
+                  "β = −0.999 (left) and β = 1 (right) for each e; flat and "
+                  "equal to α where P = exp(−γx^α) holds; open symbols: no "
+                  "steady state"},
     {"fig5", "Fig. 5: spatial velocity correlation G_CC^xx(r/d) at β = 0 "
              "(main) and β = −0.999 (inset)"}};
 
@@ -114,11 +133,30 @@ void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
 
 int rgp_is_friction(const rgp_cfg *c) { return strcmp(c->study, "friction") == 0; }
 
+int rgp_is_tails(const rgp_cfg *c) { return strcmp(c->study, "tails") == 0; }
+
+void rgp_cfg_init_tails(rgp_cfg *c, long N, double warmup, double collisions,
+                        unsigned long long seed)
+{
+    rgp_cfg_init(c, &RGP_TAILS_MODE, N, warmup, collisions, seed);
+    snprintf(c->study, sizeof c->study, "tails");
+    c->Nlo = c->Nhi = N;
+    c->ne = (int)TNE;
+    c->nbeta = (int)TNBETA;
+    for (size_t i = 0; i < TNE; i++) snprintf(c->e[i], 16, "%s", TAILS_E[i]);
+    for (size_t i = 0; i < TNBETA; i++)
+        snprintf(c->beta[i], 16, "%s", TAILS_BETA[i]);
+}
+
 const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n)
 {
     if (rgp_is_friction(c)) {
         *n = NSFIG;
         return STUDY_FIGURES;
+    }
+    if (rgp_is_tails(c)) { /* fig4 and fig4local */
+        *n = 2;
+        return &RGP_FIGURES[5];
     }
     *n = RGP_NFIG;
     return RGP_FIGURES;
@@ -188,6 +226,7 @@ void rgp_point_name_mu(long N, const char *e, const char *beta,
 int rgp_npoints(const rgp_cfg *c)
 {
     if (rgp_is_friction(c)) return c->ne * c->nbeta * c->nmu;
+    if (rgp_is_tails(c)) return c->ne * c->nbeta;
     return c->ne * (c->nbeta + 2);
 }
 
@@ -211,6 +250,10 @@ void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
     if (rgp_is_friction(c)) {
         int j = idx / c->nmu;
         *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
+        return;
+    }
+    if (rgp_is_tails(c)) {
+        *N = c->N, *e = c->e[idx / c->nbeta], *beta = c->beta[idx % c->nbeta];
         return;
     }
     int grid = c->ne * c->nbeta;
@@ -281,8 +324,9 @@ rg_status rgp_cfg_write(const char *out, const rgp_cfg *c, char *err,
     for (int i = 0; i < c->ne; i++) sb_printf(&b, " %s", c->e[i]);
     sb_puts(&b, "\nbeta");
     for (int i = 0; i < c->nbeta; i++) sb_printf(&b, " %s", c->beta[i]);
-    if (c->study[0]) {
-        sb_printf(&b, "\nstudy %s\nmu", c->study);
+    if (c->study[0]) sb_printf(&b, "\nstudy %s", c->study);
+    if (rgp_is_friction(c)) {
+        sb_puts(&b, "\nmu");
         for (int i = 0; i < c->nmu; i++) sb_printf(&b, " %s", c->mu[i]);
     }
     sb_printf(&b, "\n# not compared: the CPU time expected at the last start\n"
@@ -388,7 +432,8 @@ rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
         } else if (strcmp(line, "beta") == 0 &&
                    cfg_words(v, c->beta, RGP_MAX_BETA, &c->nbeta) == 0) {
             seen |= 512;
-        } else if (strcmp(line, "study") == 0 && strcmp(v, "friction") == 0) {
+        } else if (strcmp(line, "study") == 0 &&
+                   (strcmp(v, "friction") == 0 || strcmp(v, "tails") == 0)) {
             snprintf(c->study, sizeof c->study, "%s", v);
             seen |= 2048;
         } else if (strcmp(line, "mu") == 0 &&
@@ -400,7 +445,10 @@ rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
     }
     free(text);
     /* a study names its mu values; the 2008 paper has neither line */
-    if (!bad && seen != 2047 && seen != (2047 | 2048 | 4096)) bad = -1;
+    /* the tails preset names no mu either */
+    if (!bad && seen != 2047 && seen != (2047 | 2048 | 4096) &&
+        !(seen == (2047 | 2048) && strcmp(c->study, "tails") == 0))
+        bad = -1;
     if (bad) {
         if (bad > 0)
             snprintf(err, len, "%.300s:%d: a malformed or unknown setting",

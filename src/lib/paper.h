@@ -84,6 +84,17 @@ void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
 /* 1 when c is the friction study. */
 int rgp_is_friction(const rgp_cfg *c);
 
+/* The tails preset (roughgas paper --tails, issue 14): the two series of
+ * the paper's fits alpha = 2 - A (1-e^2)^B, e in {0.99, 0.9, 0.7, 0.5} at
+ * beta in {-0.999, 1}, N 8000 only (8 runs), 1000 (by the warm-up rule up
+ * to 30000) + 60000 collisions per particle: bins out to x = 5 sigma of
+ * even a Gaussian tail hold 100 counts (paper.c). Study "tails" in
+ * paper.cfg; figures fig4 and fig4local; the paper's report. */
+extern const rgp_mode RGP_TAILS_MODE;
+void rgp_cfg_init_tails(rgp_cfg *c, long N, double warmup, double collisions,
+                        unsigned long long seed);
+int rgp_is_tails(const rgp_cfg *c);
+
 /* Point idx's mu as in its name (NULL: the 2008 paper, no mu) and its
  * directory name under OUT/runs (every study). */
 const char *rgp_point_mu(const rgp_cfg *c, int idx);
@@ -180,8 +191,8 @@ typedef struct {
     const char *name;    /* "fig1a" ... */
     const char *caption; /* as under the figure in the report */
 } rgp_figure;
-extern const rgp_figure RGP_FIGURES[7];
-#define RGP_NFIG 7
+extern const rgp_figure RGP_FIGURES[8];
+#define RGP_NFIG 8
 
 /* The figures of c's study (*n of them): RGP_FIGURES for the paper. */
 const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n);
