@@ -42,7 +42,7 @@ HDR      = $(wildcard src/lib/*.h) $(wildcard src/cli/*.h)
 OBJ      = $(patsubst src/lib/%.c,%.o,$(SRC))
 CLIOBJ   = $(patsubst src/cli/%.c,cli/%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_study test_tailfit
+UNIT     = test_collide test_predict test_equeue test_engine test_raw test_analysis test_cellobs test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_study test_tailfit test_paperstart
 
 B        = build
 A        = build-asan

@@ -3,7 +3,7 @@
 # share/bash-completion/completions/roughgas (loaded on first use).
 # shellcheck shell=bash
 
-_roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --warmup
+_roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --theta0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
     --snapshot-every --tc --collapse-factor --species --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
@@ -46,7 +46,7 @@ _roughgas()
         [ "$cmd" = run ] && COMPREPLY=($(compgen -W "0 1" -- "$cur"))
         [ "$cmd" = run ] && return 0
         ;;
-    --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --warmup | \
+    --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --theta0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
         --snapshot-every | --tc | --collapse-factor | --checkpoint-every | --species | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | --samples | \
@@ -67,7 +67,7 @@ _roughgas()
     collect) opts="--out --help" ;;
     analyse) opts="--out --force --cells --shear --kappa --help" ;;
     paper)
-        opts="--study --quick --full --out --jobs --N --warmup --collisions --seed
+        opts="--study --quick --full --tails --out --jobs --N --warmup --collisions --seed
             --shard --plots --dry-run --quiet --help"
         ;;
     bench)
