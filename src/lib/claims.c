@@ -484,19 +484,74 @@ static int m_corr_trend(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     return 0;
 }
 
-/* The contact value of g(r): a column of corr.tsv near contact. */
+/* The mean of g over the bins of corr.tsv with lo <= r < hi at point
+ * (N, ie, ib), with its counting error sqrt(sum g_err^2) / bins (pairs
+ * counted as independent: the error of a Poisson count). */
+static void contact_value(const rgpd *d, long N, int ie, int ib, double lo,
+                          double hi, double *g, double *err)
+{
+    *g = *err = NAN;
+    char p[256], path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    rgpd_name(d, N, ie, ib, p, sizeof p);
+    snprintf(path, sizeof path, "%s/runs/%s/corr.tsv", d->out, p);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) != RG_OK)
+        return;
+    double sg = 0, se = 0;
+    int nb = 0;
+    for (char *line = text, *next; line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        double r, gg, ge;
+        if (line[0] == '#' || sscanf(line, "%lf %lf %lf", &r, &gg, &ge) != 3)
+            continue;
+        if (!(r >= lo && r < hi)) continue;
+        sg += gg;
+        se += ge * ge;
+        nb++;
+    }
+    free(text);
+    if (nb > 0) {
+        *g = sg / nb;
+        *err = sqrt(se) / nb;
+    }
+}
+
+/* The contact value of g(r): the mean of corr.tsv's g near contact, with
+ * its counting error, at every e; the change from the first to the last e
+ * counts beyond the claim's k sigma. */
 static int m_contact(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
     const rgcl_check *ck = &cl->check[0];
     const rgp_cfg *c = d->c;
     int ib = rgpd_find_beta(c, ck->beta);
+    if (ib < 0) return -1;
     char list[1024] = "";
-    for (int ie = 0; ib >= 0 && ie < c->ne; ie++)
-        add(list, sizeof list, ", ", "e %s: %.3f", c->e[ie],
-            rgpd_corr_mean(d, c->N, ie, ib, ck->col, ck->lo, ck->hi));
+    double g[RGP_MAX_E], ge[RGP_MAX_E];
+    for (int ie = 0; ie < c->ne; ie++) {
+        char pm[64];
+        contact_value(d, c->N, ie, ib, ck->lo, ck->hi, &g[ie], &ge[ie]);
+        add(list, sizeof list, ", ", "e %s: %s", c->e[ie],
+            rgcl_pm(pm, sizeof pm, g[ie], ge[ie]));
+    }
     snprintf(row->ours, sizeof row->ours,
-             "g averaged over 1 ≤ r/d < 1.3, β = 0: %s", list);
-    snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
+             "g averaged over 1 ≤ r/d < 1.3, β = 0 (counting errors): %s", list);
+    int a = 0, b = c->ne - 1;
+    double dg = g[b] - g[a], de = hypot(ge[a], ge[b]);
+    if (!isfinite(dg) || !(de > 0)) {
+        snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
+        return 0;
+    }
+    double z = dg / de;
+    snprintf(row->verdict, sizeof row->verdict,
+             rgcl_differs(z, 3.0)
+                 ? (dg > 0 ? "rises from e = %s to %s by %.3f ± %.3f (%.1f "
+                             "sigma)"
+                           : "falls from e = %s to %s by %.3f ± %.3f (%.1f "
+                             "sigma): disagrees")
+                 : "no change from e = %s to %s beyond 3 sigma (%+.3f ± %.3f, "
+                   "%.1f sigma)",
+             c->e[a], c->e[b], fabs(dg), de, z);
     return 0;
 }
 
@@ -546,14 +601,27 @@ static int m_vdf_asym(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
                 c->e[ies[s]], "xyz"[k], D, De, ch);
         }
     }
+    /* Omega_z at every e, and where its asymmetry is significant */
+    char every[768] = "", sig[256] = "";
+    for (int ie = 0; ib >= 0 && ie < c->ne; ie++) {
+        double D, De, ch;
+        rgpd_vdf_asym(d, c->N, ie, ib, c0->quantity, 2, c0->hi, &D, &De, &ch);
+        add(every, sizeof every, ", ", "e %s: %+.4f ± %.4f (%.1f sigma)",
+            c->e[ie], D, De, D / De);
+        if (rgcl_differs(D / De, c0->test.k))
+            add(sig, sizeof sig, ", ", "%s", c->e[ie]);
+    }
     snprintf(row->ours, sizeof row->ours,
-             "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s", list);
+             "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s. Ω_z at every "
+             "e: %s",
+             list, every);
     int asym = rgcl_differs(zz, c0->test.k) && rgcl_consistent(zx, c1->test.k);
     snprintf(row->verdict, sizeof row->verdict,
              "%s (e = 0.5: Ω_z %.1f sigma, Ω_x %.1f sigma); %s (e = 0.9: "
-             "Ω_z %.1f sigma)",
+             "Ω_z %.1f sigma). Beyond 3 sigma at e = %s",
              asym ? c0->yes : c0->no, zz, zx,
-             rgcl_consistent(z9, c2->test.k) ? c2->yes : c2->no, z9);
+             rgcl_consistent(z9, c2->test.k) ? c2->yes : c2->no, z9,
+             sig[0] ? sig : "none");
     return 0;
 }
 
@@ -672,7 +740,7 @@ static const rgcl_claim RGCL_TABLE[] = {
      "slight rise",
      {{"corr.tsv g", NULL, "0", 1, 1.0, 1.3, {RGCL_SHOW, 0, 0, 0, 0},
        NULL, NULL}},
-     "see the values (no error bars)", m_contact},
+     "not measured", m_contact},
     {"density",
      "local φ between 0.003 and 0.017 in about 90 % of cells, the same for "
      "every e; no clustering (Fig. 2)",
