@@ -115,6 +115,38 @@ report "paper --shard 2/2 completes the grid and draws every figure" \
 rg paper --shard 3/2 --dry-run
 one_line "--shard 3/2 is refused"
 
+# --- the tails preset and the Fig. 4 section ------------------------------
+PT="$T/tails"
+rg paper --tails --N 250 --warmup 10 --collisions 200 --jobs 2 --quiet --out "$PT"
+n=$(ls "$PT"/runs/*/summary.json 2>/dev/null | wc -l)
+report "--tails: 8 runs, exit 0" "$([ "$rc" -eq 0 ] && [ "$n" -eq 8 ] || echo "exit $rc, $n runs: $(tail -c 300 "$T/err")")"
+report "--tails: paper.cfg says study tails" "$(grep -qx 'study tails' "$PT/paper.cfg" || echo 'no study line')"
+report "--tails: fig4 and fig4local only, gnuplot silent" \
+    "$([ -s "$PT/figures/fig4.png" ] && [ -s "$PT/figures/fig4local.svg" ] &&
+        [ ! -e "$PT/figures/fig1a.png" ] && [ ! -e "$PT/figures/gnuplot.log" ] || ls "$PT/figures")"
+report "--tails: T0 and theta0 in points.tsv" \
+    "$(awk -F'\t' '$2 == "0.5" && $3 == "-0.999" { if ($5 > 50 && $6 / $5 > 1e-4 && $6 / $5 < 2e-4) ok = 1 } END { if (!ok) print "no near-steady start" }' "$PT/points.tsv")"
+report "--tails: the report's Fig. 4 section" \
+    "$(grep -q 'Fig. 4: what the tail exponents depend on' "$PT/report.md" &&
+        grep -q 'What the measurements support' "$PT/report.md" || echo 'missing')"
+w=$(grep -c . "$PT/runs/N250_e0.5_beta1/tailfit.tsv")
+report "tailfit.tsv: a row per window, component and block" \
+    "$([ "$w" -gt 200 ] && grep -q "$(printf 'C\tpooled\t2\t20\tall\t')" "$PT/runs/N250_e0.5_beta1/tailfit.tsv" &&
+        grep -q "$(printf 'Omega\tz\t1.5\t100\t3\t')" "$PT/runs/N250_e0.5_beta1/tailfit.tsv" || echo "$w lines")"
+rg paper --quick --N 250 --warmup 10 --collisions 200 --out "$PT"
+one_line "the tails directory refuses the 2008 grid"
+rg paper --tails --study friction --dry-run
+one_line "--tails with --study"
+
+# --- run --theta0 ---------------------------------------------------------
+rg run --N 250 --warmup 0 --collisions 2 --T0 3 --theta0 0.01 --quiet --out "$T/th"
+report "run --theta0: the first sample has theta = theta0, T = T0" \
+    "$(awk -F'\t' '!/^#/ { if ($4 + 0 != 3 || $5 + 0 != 0.01) print "T " $4 ", theta " $5; exit }' "$T/th/timeseries.tsv")"
+rg run --from "$T/th/final.xyz" --theta0 1 --quiet --out "$T/th2"
+one_line "--theta0 with --from is refused"
+rg run --N 250 --theta0 -1 --quiet --out "$T/th3"
+one_line "--theta0 < 0 is refused"
+
 # --- bad input ----------------------------------------------------------
 rg paper $TINY --out "$P" --collisions 41
 one_line "other settings in the same directory are refused"
