@@ -524,7 +524,8 @@ static int report_body(rep *r, const rgpd *d)
               "the last bin with at least 20 counts, pooled components "
               "(tailfit.tsv of each run gives the range); a longer run "
               "reaches further into the tail. The paper does not state its "
-              "range, so the (A, B) fits can differ for that reason alone.");
+              "range; the section on Fig. 4 below shows what nine other "
+              "windows give.");
     rep_li(r, "The cell-wise measurement (about ten particles a cell, as in "
               "the paper) makes even a Gaussian gas give α slightly below 2 "
               "and a flatness slightly above 3; the Gaussian claims are "
