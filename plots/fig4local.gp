@@ -39,7 +39,7 @@ do for [iw=1:2] { do for [ib=1:2] {
     set ylabel (ib == 1) ? sprintf("d ln(−ln P) / d ln x  (%s)", (iw == 1) ? "C" : "Ω") : ""
     set label 1 sprintf("%s, β = %s", (iw == 1) ? "C" : "Ω", word(B, ib)) at graph 0.03, graph 0.93 left front
     if (iw == 1 && ib == 2) {
-        set key top right samplen 1.5 title sprintf("N = %d", N)
+        set key bottom left samplen 1.5 title sprintf("N = %d", N)
     } else {
         unset key
     }

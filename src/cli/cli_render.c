@@ -488,12 +488,18 @@ static int report_body(rep *r, const rgpd *d)
            c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, phi,
            c->kappa, shear, c->seed);
     rep_li(r, "Each run: at least %g collisions per particle of warm-up "
-              "(max(%g, 5/ε) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 being "
-              "the fraction of the energy dissipated per collision per "
-              "particle, so that weakly dissipative points get the time to "
-              "relax), then %g measured, with a sample every collision per "
-              "particle (%g samples); the paper's runs are tens of thousands "
-              "of collisions per particle (--full: %s).",
+              "(max(%g, 5/ε, 5/λ) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 "
+              "being the fraction of the energy dissipated per collision per "
+              "particle and λ = (4/3)q(1−q), q = (1+β)/(2(1+κ)), the rate at "
+              "which the spin temperature relaxes, so that weakly "
+              "dissipative points and nearly smooth spins get the time to "
+              "relax), started near the steady state (T0 from the BGK "
+              "solution of uniform shear flow, θ0 from the closure's θ/T; "
+              "points.tsv), then %g measured, with a sample every collision "
+              "per particle (%g samples); the paper's runs are tens of "
+              "thousands of collisions per particle (--full: %s). Steady: T "
+              "and θ of the two halves of the measurement within 5 %%, Λ "
+              "within 1 %%.",
            c->warmup, c->warmup, c->warmup_cap, c->collisions, samples,
            strcmp(c->mode, "full") == 0 ? "this report" : "10000 + 50000");
     char t1[32], t2[32];
