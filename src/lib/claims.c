@@ -8,10 +8,12 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "analysis.h"
 #include "collide.h"
+#include "durable.h"
 #include "gaussref.h"
 
 /* ---------------------------------------------------------------------- */
@@ -482,19 +484,74 @@ static int m_corr_trend(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
     return 0;
 }
 
-/* The contact value of g(r): a column of corr.tsv near contact. */
+/* The mean of g over the bins of corr.tsv with lo <= r < hi at point
+ * (N, ie, ib), with its counting error sqrt(sum g_err^2) / bins (pairs
+ * counted as independent: the error of a Poisson count). */
+static void contact_value(const rgpd *d, long N, int ie, int ib, double lo,
+                          double hi, double *g, double *err)
+{
+    *g = *err = NAN;
+    char p[256], path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    rgpd_name(d, N, ie, ib, p, sizeof p);
+    snprintf(path, sizeof path, "%s/runs/%s/corr.tsv", d->out, p);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) != RG_OK)
+        return;
+    double sg = 0, se = 0;
+    int nb = 0;
+    for (char *line = text, *next; line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        double r, gg, ge;
+        if (line[0] == '#' || sscanf(line, "%lf %lf %lf", &r, &gg, &ge) != 3)
+            continue;
+        if (!(r >= lo && r < hi)) continue;
+        sg += gg;
+        se += ge * ge;
+        nb++;
+    }
+    free(text);
+    if (nb > 0) {
+        *g = sg / nb;
+        *err = sqrt(se) / nb;
+    }
+}
+
+/* The contact value of g(r): the mean of corr.tsv's g near contact, with
+ * its counting error, at every e; the change from the first to the last e
+ * counts beyond the claim's k sigma. */
 static int m_contact(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
 {
     const rgcl_check *ck = &cl->check[0];
     const rgp_cfg *c = d->c;
     int ib = rgpd_find_beta(c, ck->beta);
+    if (ib < 0) return -1;
     char list[1024] = "";
-    for (int ie = 0; ib >= 0 && ie < c->ne; ie++)
-        add(list, sizeof list, ", ", "e %s: %.3f", c->e[ie],
-            rgpd_corr_mean(d, c->N, ie, ib, ck->col, ck->lo, ck->hi));
+    double g[RGP_MAX_E], ge[RGP_MAX_E];
+    for (int ie = 0; ie < c->ne; ie++) {
+        char pm[64];
+        contact_value(d, c->N, ie, ib, ck->lo, ck->hi, &g[ie], &ge[ie]);
+        add(list, sizeof list, ", ", "e %s: %s", c->e[ie],
+            rgcl_pm(pm, sizeof pm, g[ie], ge[ie]));
+    }
     snprintf(row->ours, sizeof row->ours,
-             "g averaged over 1 ≤ r/d < 1.3, β = 0: %s", list);
-    snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
+             "g averaged over 1 ≤ r/d < 1.3, β = 0 (counting errors): %s", list);
+    int a = 0, b = c->ne - 1;
+    double dg = g[b] - g[a], de = hypot(ge[a], ge[b]);
+    if (!isfinite(dg) || !(de > 0)) {
+        snprintf(row->verdict, sizeof row->verdict, "%s", cl->none);
+        return 0;
+    }
+    double z = dg / de;
+    snprintf(row->verdict, sizeof row->verdict,
+             rgcl_differs(z, 3.0)
+                 ? (dg > 0 ? "rises from e = %s to %s by %.3f ± %.3f (%.1f "
+                             "sigma)"
+                           : "falls from e = %s to %s by %.3f ± %.3f (%.1f "
+                             "sigma): disagrees")
+                 : "no change from e = %s to %s beyond 3 sigma (%+.3f ± %.3f, "
+                   "%.1f sigma)",
+             c->e[a], c->e[b], fabs(dg), de, z);
     return 0;
 }
 
@@ -544,14 +601,27 @@ static int m_vdf_asym(const rgcl_claim *cl, const rgpd *d, rgcl_row *row)
                 c->e[ies[s]], "xyz"[k], D, De, ch);
         }
     }
+    /* Omega_z at every e, and where its asymmetry is significant */
+    char every[768] = "", sig[256] = "";
+    for (int ie = 0; ib >= 0 && ie < c->ne; ie++) {
+        double D, De, ch;
+        rgpd_vdf_asym(d, c->N, ie, ib, c0->quantity, 2, c0->hi, &D, &De, &ch);
+        add(every, sizeof every, ", ", "e %s: %+.4f ± %.4f (%.1f sigma)",
+            c->e[ie], D, De, D / De);
+        if (rgcl_differs(D / De, c0->test.k))
+            add(sig, sizeof sig, ", ", "%s", c->e[ie]);
+    }
     snprintf(row->ours, sizeof row->ours,
-             "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s", list);
+             "mean P(−x) − P(x) over 0 < x < 1.5 at β = 0: %s. Ω_z at every "
+             "e: %s",
+             list, every);
     int asym = rgcl_differs(zz, c0->test.k) && rgcl_consistent(zx, c1->test.k);
     snprintf(row->verdict, sizeof row->verdict,
              "%s (e = 0.5: Ω_z %.1f sigma, Ω_x %.1f sigma); %s (e = 0.9: "
-             "Ω_z %.1f sigma)",
+             "Ω_z %.1f sigma). Beyond 3 sigma at e = %s",
              asym ? c0->yes : c0->no, zz, zx,
-             rgcl_consistent(z9, c2->test.k) ? c2->yes : c2->no, z9);
+             rgcl_consistent(z9, c2->test.k) ? c2->yes : c2->no, z9,
+             sig[0] ? sig : "none");
     return 0;
 }
 
@@ -670,7 +740,7 @@ static const rgcl_claim RGCL_TABLE[] = {
      "slight rise",
      {{"corr.tsv g", NULL, "0", 1, 1.0, 1.3, {RGCL_SHOW, 0, 0, 0, 0},
        NULL, NULL}},
-     "see the values (no error bars)", m_contact},
+     "not measured", m_contact},
     {"density",
      "local φ between 0.003 and 0.017 in about 90 % of cells, the same for "
      "every e; no clustering (Fig. 2)",
@@ -726,4 +796,166 @@ void rgcl_rules_text(const rgp_cfg *c, char *buf, size_t len)
              "particle at N = %ld.",
              agree->tol, agree->k, differ->k, step->k, 8, c->warmup,
              c->collisions, c->N);
+}
+
+/* ---------------------------------------------------------------------- */
+/* Fig. 4: the tail-fit windows of every run (issue 14)                   */
+
+const double RGCL_WIN_XMIN[RGCL_NWIN_XMIN] = {1.5, 2.0, 2.5, 3.0, 3.5};
+const double RGCL_WIN_CUT[RGCL_NWIN_CUT] = {20.0, 100.0};
+
+int rgcl_tail_window(const rgpd *d, const char *p, const char *what,
+                     const char *comp, double x_min, double cut,
+                     double *alpha, double *err, double *x_hi)
+{
+    double a = NAN, e = NAN, h = NAN;
+    char path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    int found = 0;
+    snprintf(path, sizeof path, "%s/runs/%s/tailfit.tsv", d->out, p);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) == RG_OK) {
+        for (char *line = text, *next; line && *line && !found; line = next) {
+            next = strchr(line, '\n');
+            if (next) *next++ = '\0';
+            if (line[0] == '#') continue;
+            char *f[14];
+            int k = 0;
+            for (char *q = line; k < 14 && q;) {
+                f[k++] = q;
+                q = strchr(q, '\t');
+                if (q) *q++ = '\0';
+            }
+            if (k < 13 || strcmp(f[0], what) != 0 || strcmp(f[1], comp) != 0 ||
+                strcmp(f[4], "all") != 0 || rgtsv_num(f[2]) != x_min ||
+                rgtsv_num(f[3]) != cut)
+                continue;
+            a = rgtsv_num(f[5]);
+            e = rgtsv_num(f[6]);
+            h = rgtsv_num(f[11]);
+            found = 1;
+        }
+        free(text);
+    }
+    if (alpha) *alpha = a;
+    if (err) *err = e;
+    if (x_hi) *x_hi = h;
+    return found ? 0 : -1;
+}
+
+rg_status rgcl_window_abfit(const rgpd *d, int ib, const char *what,
+                            const char *comp, double x_min, double cut,
+                            rga_abfit *f)
+{
+    const rgp_cfg *c = d->c;
+    double ev[RGP_MAX_E], al[RGP_MAX_E], er[RGP_MAX_E];
+    for (int ie = 0; ie < c->ne; ie++) {
+        char p[256];
+        rgpd_name(d, c->N, ie, ib, p, sizeof p);
+        ev[ie] = rgtsv_num(c->e[ie]);
+        rgcl_tail_window(d, p, what, comp, x_min, cut, &al[ie], &er[ie], NULL);
+        if (rgpd_steady(d, c->N, ie, ib) != 1) al[ie] = NAN;
+    }
+    return rga_ab_fit(c->ne, ev, al, er, f);
+}
+
+void rgcl_tail_drift(const rgpd *d, const char *p, const char *what,
+                     double cut, double *slope, double *err)
+{
+    double S = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0;
+    int n = 0;
+    for (int k = 0; k < RGCL_NWIN_XMIN; k++) {
+        double a, e;
+        if (rgcl_tail_window(d, p, what, "pooled", RGCL_WIN_XMIN[k], cut, &a,
+                             &e, NULL) != 0 ||
+            !isfinite(a) || !(e > 0))
+            continue;
+        double w = 1 / (e * e), x = RGCL_WIN_XMIN[k];
+        S += w, Sx += w * x, Sy += w * a, Sxx += w * x * x, Sxy += w * x * a;
+        n++;
+    }
+    double det = S * Sxx - Sx * Sx;
+    *slope = *err = NAN;
+    if (n < 3 || !(det > 0)) return;
+    *slope = (S * Sxy - Sx * Sy) / det;
+    *err = sqrt(S / det);
+}
+
+int rgcl_local_exponent(const rgpd *d, const char *p, const char *file,
+                        double width, double min_count, rga_tail_local_pt *pt,
+                        int max)
+{
+    char path[RGD_PATH], rerr[64], *text = NULL;
+    size_t n;
+    snprintf(path, sizeof path, "%s/runs/%s/%s", d->out, p, file);
+    if (rgd_read(path, (size_t)64 << 20, &text, &n, rerr, sizeof rerr) != RG_OK)
+        return -1;
+    /* the pooled block (gnuplot index 3): x P err dP count ... */
+    enum { MAXROW = 4096 };
+    double *xs = malloc(3 * MAXROW * sizeof *xs), *cs = xs + MAXROW,
+           *ks = xs + 2 * MAXROW;
+    if (!xs) {
+        free(text);
+        return -1;
+    }
+    int nr = 0, block = 0, blank = 0;
+    for (char *line = text, *next; line && *line; line = next) {
+        next = strchr(line, '\n');
+        if (next) *next++ = '\0';
+        if (line[0] == '#') continue;
+        if (line[0] == '\0') {
+            if (++blank == 2 && nr == 0) block++;
+            else if (blank == 2) break; /* the end of the pooled block */
+            continue;
+        }
+        blank = 0;
+        if (block != 3 || nr == MAXROW) continue;
+        double v[5];
+        char *q = line;
+        int k = 0;
+        for (; k < 5; k++) {
+            char *e;
+            v[k] = strtod(q, &e);
+            if (e == q) break;
+            q = e;
+        }
+        if (k < 5 || !(v[1] > 0) || !(v[4] > 0)) continue;
+        xs[nr] = v[0], cs[nr] = v[4], ks[nr] = v[4] / v[1];
+        nr++;
+    }
+    free(text);
+    if (nr < 4) {
+        free(xs);
+        return -1;
+    }
+    /* equal bins: the width is the least spacing, norm = count / P the
+     * same in every bin (vdf.h) */
+    double w = HUGE_VAL, K = 0, R = 0;
+    for (int i = 1; i < nr; i++)
+        if (xs[i] - xs[i - 1] > 1e-9) w = fmin(w, xs[i] - xs[i - 1]);
+    for (int i = 0; i < nr; i++) {
+        K += ks[i] / nr;
+        R = fmax(R, fabs(xs[i]) + 0.5 * w);
+    }
+    int half = w < HUGE_VAL ? (int)ceil(R / w - 1e-6) : 0;
+    rga_vdf_bin *b = half >= 2 && half <= 100000
+                         ? calloc((size_t)(2 * half), sizeof *b)
+                         : NULL;
+    if (!b) {
+        free(xs);
+        return -1;
+    }
+    for (int j = 0; j < 2 * half; j++) {
+        b[j].x_lo = (j - half) * w;
+        b[j].x_hi = (j - half + 1) * w;
+        b[j].x = 0.5 * (b[j].x_lo + b[j].x_hi);
+        b[j].norm = K;
+    }
+    for (int i = 0; i < nr; i++) {
+        int j = (int)floor(xs[i] / w) + half;
+        if (j >= 0 && j < 2 * half) b[j].count += cs[i];
+    }
+    free(xs);
+    int np = rga_tail_local(b, 2 * half, width, min_count, pt, max);
+    free(b);
+    return np;
 }
