@@ -36,13 +36,12 @@ set xrange [-1.05:1.05]; set xtics 0.5
 set yrange [amin - 1.0 * (amax - amin) : amax + 0.08 * (amax - amin)]
 set key at screen 0.73, graph 1.0 top left Left reverse vertical samplen 2 title sprintf("N = %d", N)
 set grid xtics lc rgb "#e8e8e8"
-plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_C")) smooth unique ls i title etitle(word(elist,i)), \
-     for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) \
-        with yerrorbars ls sidx[j] dt 1 notitle, \
-     for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) \
-        with yerrorbars ls uidx[j] dt 1 pt eptopen(uidx[j]) notitle, \
-     2 ls 104 title "α = 2 (Gaussian)", \
-     keyentry with points lc "black" pt 6 ps 1.3 title "open: no steady state"
+# the steady and the unsteady subsets only where they have points (an empty
+# `plot for` still reads its element once, and an empty subset makes gnuplot warn)
+ps_s = (ns > 0) ? 'for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) with yerrorbars ls sidx[j] dt 1 notitle, ' : ''
+ps_u = (nu > 0) ? 'for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_C")):(cerr("alpha_C_err")) with yerrorbars ls uidx[j] dt 1 pt eptopen(uidx[j]) notitle, ' : ''
+ps_k = (nu > 0) ? ', keyentry with points lc "black" pt 6 ps 1.3 title "open: no steady state"' : ''
+eval 'plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_C")) smooth unique ls i title etitle(word(elist,i)), ' . ps_s . ps_u . '2 ls 104 title "α = 2 (Gaussian)"' . ps_k
 unset grid
 
 # ---------------------------------------------------------------- inset: alpha_Omega
@@ -53,12 +52,9 @@ set xlabel "β"
 set ylabel "α_Ω"
 set yrange [*:*]
 set xtics 0.5
-plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_Omega")) smooth unique ls i lw 1.2 notitle, \
-     for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
-        with yerrorbars ls sidx[j] dt 1 ps 0.9, \
-     for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) \
-        with yerrorbars ls uidx[j] dt 1 ps 0.9 pt eptopen(uidx[j]), \
-     2 ls 104
+pi_s = (ns > 0) ? 'for [j=1:ns] table using (bxs(word(elist,sidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) with yerrorbars ls sidx[j] dt 1 ps 0.9, ' : ''
+pi_u = (nu > 0) ? 'for [j=1:nu] table using (bxu(word(elist,uidx[j]))):(column("alpha_Omega")):(cerr("alpha_Omega_err")) with yerrorbars ls uidx[j] dt 1 ps 0.9 pt eptopen(uidx[j]), ' : ''
+eval 'plot for [i=1:ne] table using (bx(word(elist,i))):(column("alpha_Omega")) smooth unique ls i lw 1.2 notitle, ' . pi_s . pi_u . '2 ls 104
 unset object 99
 unset multiplot
 eval table_end
