@@ -76,7 +76,7 @@ _roughgas()
             --shard --plots --dry-run --quiet --help"
         ;;
     bench)
-        opts="--case --runs --scale --cell --nlist --json --scaling --instructions --analysis --samples
+        opts="--case --runs --scale --cell --nlist --json --scaling --sizes --instructions --analysis --samples
             --help"
         ;;
     check | report) opts="--help" ;;

@@ -444,10 +444,34 @@ static int run_analysis(int json, int runs, int samples, int instructions)
     return 0;
 }
 
+/* --sizes: the N of the scaling rows (default 1e3 .. 1e6) */
+#define MAX_SIZES 8
+static int scaling_sizes[MAX_SIZES] = {1000, 10000, 100000, 1000000};
+static int scaling_nsizes = 4;
+
+/* "N[,N...]", each 1000..1e7: 0 and the list in scaling_sizes, else -1 */
+static int parse_sizes(const char *arg)
+{
+    int n = 0;
+    const char *q = arg;
+    while (*q) {
+        char *end = NULL;
+        double v = strtod(q, &end);
+        if (end == q || n == MAX_SIZES || !(v >= 1000 && v <= 1e7) ||
+            v != floor(v) || (*end != ',' && *end != '\0'))
+            return -1;
+        scaling_sizes[n++] = (int)v;
+        q = *end == ',' ? end + 1 : end;
+        if (*end == ',' && *q == '\0') return -1;
+    }
+    if (n == 0) return -1;
+    scaling_nsizes = n;
+    return 0;
+}
+
 /* only: "a" or "c" for that case's rows alone, else both */
 static int run_scaling(int json, double scale, const char *only)
 {
-    static const int sizes[] = {1000, 10000, 100000, 1000000};
     static const char *keys[] = {"a", "c"};
     int failed = 0;
     if (json)
@@ -458,15 +482,17 @@ static int run_scaling(int json, double scale, const char *only)
                "B/part");
     int first = 1;
     for (int c = 0; c < 2; c++)
-        for (int k = 0; k < 4; k++) {
+        for (int k = 0; k < scaling_nsizes; k++) {
             if (only && (strcmp(only, "a") == 0 || strcmp(only, "c") == 0) &&
                 strcmp(only, keys[c]) != 0)
                 continue;
-            int N = sizes[k];
+            int N = scaling_sizes[k];
             double coll = fmax(2e5, 2.0 * N) * scale;
+            /* case a warms up 20 collisions per particle, at most 1e7
+             * collisions (the same up to N 1e6; 2 per particle at 1e7) */
             bench_case bc =
-                c == 0 ? make_case("a", "paper", N, 0.01, 0.9, 0.0, 1.0, 20,
-                                   2.0 * coll / N)
+                c == 0 ? make_case("a", "paper", N, 0.01, 0.9, 0.0, 1.0,
+                                   fmin(20.0, 2e7 / N), 2.0 * coll / N)
                        : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
                                    2.0 * coll / N);
             if (bench_nlist != 2) bc.p.nlist = bench_nlist;
@@ -505,7 +531,7 @@ static void bench_help(FILE *f)
     fprintf(f,
             "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--runs R] "
             "[--scale S] "
-            "[--nlist auto|on|off] [--json]\n\n"
+            "[--nlist auto|on|off] [--scaling [--sizes N,...]] [--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
             "events per collision, ns per\ncollision, peak memory and the "
@@ -534,6 +560,9 @@ static void bench_help(FILE *f)
             "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
             "(a few minutes;\n"
             "             with --case a or c, that case's rows alone)\n"
+            "  --sizes N[,N...]  the N of the --scaling rows, each 1000..1e7\n"
+            "             (default 1000,10000,100000,1000000; timed collisions\n"
+            "             max(2e5, 2 N) times --scale)\n"
             "  --analysis the share of the cell-wise analysis (rgco_add per "
             "sample,\n"
             "             rgco_result at the end) in the measured phase of a "
@@ -564,6 +593,14 @@ int cmd_bench(int argc, char **argv)
             json = 1;
         } else if (strcmp(argv[a], "--scaling") == 0) {
             scaling = 1;
+        } else if (strcmp(argv[a], "--sizes") == 0) {
+            if (a + 1 >= argc || parse_sizes(argv[a + 1]) != 0) {
+                cli_error("option '--sizes' needs a list N[,N...] of up to %d "
+                          "sizes, each a whole number in 1000..1e7",
+                          MAX_SIZES);
+                return 2;
+            }
+            a++;
         } else if (strcmp(argv[a], "--inline") == 0) {
             inline_run = 1; /* no child process: for the callgrind count */
         } else if (strcmp(argv[a], "--instructions") == 0) {
