@@ -315,6 +315,14 @@ double rgq_min_time(rg_equeue *q)
     return q->hn > 0 ? q->e[q->heap[0]].t : HUGE_VAL;
 }
 
+int rgq_hint_next(const rg_equeue *q)
+{
+    if (q->hn > 2)
+        return before(q, q->heap[1], q->heap[2]) ? q->heap[1] : q->heap[2];
+    if (q->hn == 2) return q->heap[1];
+    return q->ring[(q->B + 1) & (q->nb - 1)];
+}
+
 void rgq_affine(rg_equeue *q, double a, double b)
 {
     for (int id = 0; id < q->n; id++)

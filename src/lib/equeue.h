@@ -28,6 +28,11 @@ double rgq_time(const rg_equeue *q, int id);
 int rgq_min(rg_equeue *q);
 double rgq_min_time(rg_equeue *q);
 
+/* A hint for prefetching, after rgq_min(): an id likely to be the minimum
+ * after this one (the lesser child of the heap's root, else the first id
+ * of the next bucket), or -1. Changes nothing. */
+int rgq_hint_next(const rg_equeue *q);
+
 /* Replace every time t by a + b t (b > 0) and restore the heap order, which
  * rounding may have changed among near-equal times; used when the clock is
  * re-based. */

@@ -1962,6 +1962,17 @@ static rg_status step(rg_sim *s, rg_event *ev)
     int id = rgq_min(s->q);
     double t = rgq_min_time(s->q);
     if (!isfinite(t)) return RG_END;
+    /* with lists: the records of the probable next event, fetched while
+     * this one runs (at large N each is a cache miss; c -6 to -11 % ns per
+     * collision at N 8000-1e6, the cell engine's case a not better:
+     * docs/bench.md) */
+    if (s->nl) {
+        int hint = rgq_hint_next(s->q);
+        if (hint >= 0 && hint < s->N) {
+            __builtin_prefetch(&s->pt[hint]);
+            __builtin_prefetch(&s->ev[hint]);
+        }
+    }
     s->t = t;
     s->nevent++;
     if (ev) {
