@@ -747,7 +747,7 @@ static rg_status set_flag(cli_run_opts *o, const char *opt, const char *val,
             snprintf(err, len, "--%.100s is given twice", opt);
             return RG_ERR_PARAM;
         }
-    snprintf(q->opt, sizeof q->opt, "%s", opt);
+    memcpy(q->opt, opt, strlen(opt) + 1); /* shorter: checked above */
     o->nsets++;
     return RG_OK;
 }
