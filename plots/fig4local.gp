@@ -39,9 +39,12 @@ do for [iw=1:2] { do for [ib=1:2] {
     set ylabel (ib == 1) ? sprintf("d ln(−ln P) / d ln x  (%s)", (iw == 1) ? "C" : "Ω") : ""
     set label 1 sprintf("%s, β = %s", (iw == 1) ? "C" : "Ω", word(B, ib)) at graph 0.03, graph 0.93 left front
     if (iw == 1 && ib == 2) {
-        set key bottom left samplen 1.5 title sprintf("N = %d", N)
+        # the key in two columns below the points: the y range reaches lower
+        set key bottom left maxrows 4 samplen 1 width -3 reverse Left title sprintf("N = %d", N)
+        set offsets 0, 0, 0, graph 0.3
     } else {
         unset key
+        set offsets 0, 0, 0, 0
     }
     eval panel_rows
     # the plot command made up piece by piece (an empty `plot for` still warns)
