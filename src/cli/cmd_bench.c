@@ -749,7 +749,8 @@ int cmd_bench(int argc, char **argv)
         double ipc = instructions
                          ? count_instructions(&cases[k],
                                               cases[k].measure_cpp / scale,
-                                              0.04 * scale, cell)
+                                              /* --scale's least */
+                                              fmax(0.04 * scale, 0.01), cell)
                          : (double)NAN;
         if (json) {
             printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "
