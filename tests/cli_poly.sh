@@ -146,25 +146,6 @@ refuse "--poly on --resume" "cannot be given" run --resume "$T/ln" --poly lognor
 # SIGTERM and --resume: the same bits as an uninterrupted run
 
 P="--N 1000 --phi 0.3 --warmup 50 --collisions 800 --poly lognormal:0.2 --beta 0.3 --quiet"
-rg run $P --out "$T/ref"
-"$BIN" run $P --out "$T/term" >/dev/null 2>&1 &
-pid=$!
-k=0
-while [ ! -f "$T/term/.checkpoint" ] && [ $k -lt 400 ]; do
-    sleep 0.01
-    k=$((k + 1))
-done
-sleep 0.3
-kill -TERM $pid 2>/dev/null
-wait $pid
-trc=$?
-if [ "$trc" -ne 143 ]; then
-    skip "a SIGTERM'd polydisperse run resumes bit for bit" "the run ended (status $trc) before SIGTERM"
-else
-    rg run --resume "$T/term"
-    why=
-    [ "$rc" -eq 0 ] || why="resume: exit status $rc: $(errtext); "
-    report "a SIGTERM'd polydisperse run resumes bit for bit" "$why$(same_results "$T/ref" "$T/term")"
-fi
+term_resume "a SIGTERM'd polydisperse run resumes bit for bit" $P
 
 finish

@@ -171,25 +171,6 @@ report "a sweep over the mass ratio (--species list with '/'), collected" "$why"
 # SIGTERM and --resume: the same bits as an uninterrupted run
 
 P="--N 1000 --phi 0.2 --warmup 50 --collisions 800 --species small:0.6:1:1,big:0.4:2:8 --beta 0.3 --quiet"
-rg run $P --out "$T/ref"
-"$BIN" run $P --out "$T/term" >/dev/null 2>&1 &
-pid=$!
-k=0
-while [ ! -f "$T/term/.checkpoint" ] && [ $k -lt 400 ]; do
-    sleep 0.01
-    k=$((k + 1))
-done
-sleep 0.3
-kill -TERM $pid 2>/dev/null
-wait $pid
-trc=$?
-if [ "$trc" -ne 143 ]; then
-    skip "a SIGTERM'd mixture resumes bit for bit" "the run ended (status $trc) before SIGTERM"
-else
-    rg run --resume "$T/term"
-    why=
-    [ "$rc" -eq 0 ] || why="resume: exit status $rc: $(errtext); "
-    report "a SIGTERM'd mixture resumes bit for bit" "$why$(same_results "$T/ref" "$T/term")"
-fi
+term_resume "a SIGTERM'd mixture resumes bit for bit" $P
 
 finish

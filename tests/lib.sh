@@ -86,6 +86,34 @@ for k in sys.argv[2].split("."): d = d[k]
 print(d)' "$1" "$2" 2>/dev/null
 }
 
+# term_resume NAME RUN-ARGS...: a run stopped by SIGTERM once it has written
+# a checkpoint, then resumed, leaves the files of an uninterrupted run
+# ($T/ref and $T/term); a skip when the run ended before the signal
+term_resume() {
+    t_name=$1
+    shift
+    rg run "$@" --out "$T/ref"
+    "$BIN" run "$@" --out "$T/term" >/dev/null 2>&1 &
+    t_pid=$!
+    t_k=0
+    while [ ! -f "$T/term/.checkpoint" ] && [ $t_k -lt 400 ]; do
+        sleep 0.01
+        t_k=$((t_k + 1))
+    done
+    sleep 0.3
+    kill -TERM $t_pid 2>/dev/null
+    wait $t_pid
+    t_rc=$?
+    if [ "$t_rc" -ne 143 ]; then
+        skip "$t_name" "the run ended (status $t_rc) before SIGTERM"
+        return
+    fi
+    rg run --resume "$T/term"
+    t_why=
+    [ "$rc" -eq 0 ] || t_why="resume: exit status $rc: $(errtext); "
+    report "$t_name" "$t_why$(same_results "$T/ref" "$T/term")"
+}
+
 finish() {
     echo "$passed passed, $failed failed, $skipped skipped"
     [ "$failed" -eq 0 ]
