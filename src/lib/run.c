@@ -347,6 +347,24 @@ static rg_status snapshot_keep(rg_run *r)
     return RG_OK;
 }
 
+/* n groups' observables of the engine's gas as those of the true one:
+ * temperatures and energy by s2, mean velocities and spins by s1 (the
+ * free-cooling rescale, --rescale). */
+static void obs_rescale(rg_obs *o, int n, double s1, double s2)
+{
+    for (int a = 0; a < n; a++) {
+        o[a].T *= s2;
+        o[a].Txx *= s2;
+        o[a].Tyy *= s2;
+        o[a].Tzz *= s2;
+        o[a].Txy *= s2;
+        o[a].theta *= s2;
+        o[a].energy *= s2;
+        o[a].mean_spin = rgv_scale(o[a].mean_spin, s1);
+        o[a].mean_C = rgv_scale(o[a].mean_C, s1);
+    }
+}
+
 /* Take a sample at the current event: observables of the true gas. */
 static rg_status take_sample(rg_run *r)
 {
@@ -378,42 +396,17 @@ static rg_status take_sample(rg_run *r)
         rg_obs *so = &r->sp_obs[(r->nsample - 1) * (size_t)r->ns];
         rgo_measure_species(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
                             r->inertia, r->spec, r->ns, smp->o.mean_spin, so);
-        for (int a = 0; a < r->ns; a++) {
-            so[a].T *= s2;
-            so[a].Txx *= s2;
-            so[a].Tyy *= s2;
-            so[a].Tzz *= s2;
-            so[a].Txy *= s2;
-            so[a].theta *= s2;
-            so[a].energy *= s2;
-            so[a].mean_spin = rgv_scale(so[a].mean_spin, s1);
-            so[a].mean_C = rgv_scale(so[a].mean_C, s1);
-        }
+        obs_rescale(so, r->ns, s1, s2);
         if (r->nclass > 0) { /* polydisperse: the size classes likewise */
             rg_obs *co = &r->cl_obs[(r->nsample - 1) * (size_t)r->nclass];
             rgo_measure_species(r->N, r->r, r->v, r->w, r->c.p.shear, r->mass,
                                 r->inertia, r->cls, r->nclass,
                                 smp->o.mean_spin, co);
-            for (int a = 0; a < r->nclass; a++) {
-                co[a].T *= s2;
-                co[a].Txx *= s2;
-                co[a].Tyy *= s2;
-                co[a].Tzz *= s2;
-                co[a].Txy *= s2;
-                co[a].theta *= s2;
-            }
+            obs_rescale(co, r->nclass, s1, s2);
         }
     }
     rg_obs *o = &smp->o;
-    o->T *= s2;
-    o->Txx *= s2;
-    o->Tyy *= s2;
-    o->Tzz *= s2;
-    o->Txy *= s2;
-    o->theta *= s2;
-    o->energy *= s2;
-    o->mean_spin = rgv_scale(o->mean_spin, s1);
-    o->mean_C = rgv_scale(o->mean_C, s1);
+    obs_rescale(o, 1, s1, s2);
     if (!isfinite(o->T + o->theta + o->energy + smp->t))
         return fail(r, 0,
                     "event %" PRIu64 ": a non-finite value in the sample at %.4g "
