@@ -622,9 +622,11 @@ static void cell_insert(rg_sim *s, int i, int x, int y, int z)
 {
     int c = cell_of(x, y, z, s->nc);
     s->pt[i].cell = cell_pack(x, y, z);
+    int h = s->head[c];
     s->prev[i] = -1;
-    s->next[i] = s->head[c];
-    if (s->head[c] >= 0) s->prev[s->head[c]] = i;
+    s->next[i] = h;
+    s->prev[h >= 0 ? h : s->N] = i; /* no branch: 4 cells in 5 are empty at
+                                      phi 0.01 */
     s->head[c] = i;
 }
 
@@ -633,12 +635,10 @@ static void cell_insert(rg_sim *s, int i, int x, int y, int z)
 static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
                                                               int i)
 {
-    int c = cell_index(s, &s->pt[i]);
-    if (s->prev[i] >= 0)
-        s->next[s->prev[i]] = s->next[i];
-    else
-        s->head[c] = s->next[i];
-    if (s->next[i] >= 0) s->prev[s->next[i]] = s->prev[i];
+    int c = cell_index(s, &s->pt[i]), p = s->prev[i], nx = s->next[i];
+    int *link = p >= 0 ? &s->next[p] : &s->head[c];
+    *link = nx;
+    s->prev[nx >= 0 ? nx : s->N] = p;
 }
 
 static inline int coord_cell(const rg_sim *s, double x)
@@ -1088,6 +1088,48 @@ gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
     return n;
 }
 
+/* Is cell idx interior: all its neighbours without a wrap? */
+static inline int cell_interior(const rg_sim *s, const int idx[3])
+{
+    int m = s->nc - 1;
+    return idx[0] > 0 && idx[1] > 0 && idx[2] > 0 && idx[0] < m &&
+           idx[1] < m && idx[2] < m;
+}
+
+/* Scan the n neighbour cells at offsets off[] of interior cell idx, without
+ * shear, in two passes: the non-empty cells first, without a branch on
+ * emptiness (at phi 0.01, where 4 cells in 5 are empty, that branch was
+ * mispredicted about once a scan), prefetching their first particles, then
+ * the scan; the fetches overlap when the state does not fit in the caches
+ * (N 1e6, phi 0.45: 7,900 -> 5,600 ns a collision in simultaneous runs;
+ * N 8000: +1 %). */
+static inline __attribute__((always_inline)) void
+scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
+           const int *off, int n, int batched, int mixed, best_event *best)
+{
+    double radi = mixed ? s->rad[i] : 0.0;
+    const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
+    int first[27], nfirst = 0;
+    for (int k = 0; k < n; k++) {
+        int j = head[off[k]];
+        __builtin_prefetch(&s->pt[j >= 0 ? j : 0]); /* no second loop */
+        first[nfirst] = j;
+        nfirst += j >= 0;
+    }
+    if (!batched) {
+        for (int h = 0; h < nfirst; h++)
+            scan_list(s, i, first[h], ri, vi, 0.0, mixed, radi, best);
+        return;
+    }
+    cand_buf cb;
+    int ncand = 0;
+    for (int h = 0; h < nfirst; h++)
+        ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi, mixed,
+                            radi, best);
+    cb.n = ncand;
+    test_any(s, &cb, 1, ri, vi, mixed, radi, best);
+}
+
 /* Scan the neighbour cells of i given by sp: testing each particle as its
  * list is walked (batched 0: dilute gases), or gathering the candidates
  * and testing them in batches (batched 1: dense gases). Forced inline: the
@@ -1104,8 +1146,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
     int cx = idx[0], cy = idx[1], cz = idx[2];
     cand_buf cb;
     int ncand = 0;
-    if (s->vrow == 0.0 && sp->xcell <= -1000000 && cx > 0 && cy > 0 &&
-        cz > 0 && cx < nc - 1 && cy < nc - 1 && cz < nc - 1) {
+    if (s->vrow == 0.0 && sp->xcell <= -1000000 && cell_interior(s, idx)) {
         /* no shear, an interior cell: offsets from a table */
         const int *off = s->off_all;
         int n = 27;
@@ -1114,36 +1155,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 off = s->off_slab[2 * k + (sp->lo[k] > 0)];
                 n = 9;
             }
-        /* two passes: the non-empty cells first, prefetching their first
-         * particles, then the scan; the fetches overlap when the state
-         * does not fit in the caches (N 1e6, phi 0.45: 7,900 -> 5,600 ns a
-         * collision in simultaneous runs; N 8000: +1 %). Dense gases
-         * without a branch on emptiness (half the cells are empty there);
-         * dilute ones with (most are, and the branch is predicted). */
-        const int *head = s->head + cell_of(cx, cy, cz, nc);
-        int first[27], nfirst = 0;
-        for (int k = 0; k < n; k++) {
-            int j = head[off[k]];
-            if (batched) {
-                first[nfirst] = j;
-                nfirst += j >= 0;
-                continue;
-            }
-            if (j < 0) continue;
-            __builtin_prefetch(&s->pt[j]);
-            first[nfirst++] = j;
-        }
-        if (!batched) {
-            for (int h = 0; h < nfirst; h++)
-                scan_list(s, i, first[h], ri, vi, 0.0, mixed, radi, best);
-            return;
-        }
-        for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
-        for (int h = 0; h < nfirst; h++)
-            ncand = gather_list(s, &cb, ncand, i, first[h], 0, 1, ri, vi,
-                                mixed, radi, best);
-        cb.n = ncand;
-        test_any(s, &cb, 1, ri, vi, mixed, radi, best);
+        scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
     }
     /* the general case: the loops of neighbour_cells, fused with the scan
@@ -1159,24 +1171,37 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             double ry = ri.y - (wy ? wy * L : 0.0), sx, svx;
             row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
             const int *row = s->head + (z * nc + y) * nc;
+#define SCAN_CELL(rsx)                                                      \
+    do {                                                                    \
+        if (!batched) {                                                     \
+            scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed, radi, \
+                      best);                                                \
+            break;                                                          \
+        }                                                                   \
+        double *im = cb.img[nimg];                                          \
+        im[0] = rsx;                                                        \
+        im[1] = ry;                                                         \
+        im[2] = rz;                                                         \
+        im[3] = svx;                                                        \
+        ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi, mixed,  \
+                            radi, best);                                    \
+    } while (0)
+            if (x0 >= 0 && x1 < nc) {
+                /* the row's cells need no wrap (x - 0.0 is x: same bits) */
+                double rsx = ri.x - sx;
+                for (int x = x0; x <= x1; x++) {
+                    int j = row[x];
+                    if (j >= 0) SCAN_CELL(rsx);
+                }
+                continue;
+            }
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
-                double rsx = ri.x - sx - (wx ? wx * L : 0.0);
-                if (!batched) {
-                    scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed,
-                              radi, best);
-                    continue;
-                }
-                double *im = cb.img[nimg];
-                im[0] = rsx;
-                im[1] = ry;
-                im[2] = rz;
-                im[3] = svx;
-                ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi,
-                                    mixed, radi, best);
+                SCAN_CELL(ri.x - sx - (wx ? wx * L : 0.0));
             }
+#undef SCAN_CELL
         }
     }
     if (!batched) return;
@@ -1214,7 +1239,8 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
     WALL_TIME(2, a->r.z);
 #undef WALL_TIME
     int k = tk[1] < tk[0];
-    k = tk[2] < tk[k] ? 2 : k;
+    int z = tk[2] < tk[k];
+    k += z * (2 - k); /* no branch: the wall is a coin toss */
     *dir = 2 * k + (v[k] > 0.0);
     return tk[k];
 }
@@ -1275,17 +1301,49 @@ static inline void predict(rg_sim *s, int i)
         predict_mono(s, i);
 }
 
-/* scan_spec for a spec known only at run time (one copy each) */
-static void scan_spec_any(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-                          const nb_spec *sp, best_event *best)
+/* The cells extra[0 .. n-1] that a y crossing under shear adds: each the
+ * one x cell extra[e].xcell of the row at offset dy = extra[e].lo[1], at z
+ * offsets -1 .. 1. The same arithmetic and order as scan_nb_as on each
+ * spec in turn (so the same bits), with the set-up done once. */
+static inline __attribute__((always_inline)) void
+scan_extra(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
+           const nb_spec *extra, int n, int batched, int mixed,
+           best_event *best)
 {
-    scan_spec(s, i, ri, vi, sp, 0, best);
-}
-
-static void scan_spec_any_mix(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
-                              const nb_spec *sp, best_event *best)
-{
-    scan_spec(s, i, ri, vi, sp, 1, best);
+    double radi = mixed ? s->rad[i] : 0.0;
+    int nc = s->nc, idx[3];
+    cell_coords(&s->pt[i], idx);
+    double L = s->L, sl = slide(s, s->t);
+    for (int e = 0; e < n; e++) {
+        int dy = extra[e].lo[1];
+        int wy, y = wrap_cell(s, idx[1] + dy, &wy);
+        int wx, x = wrap_cell(s, extra[e].xcell, &wx);
+        double ry = ri.y - (wy ? wy * L : 0.0), svx = dy * s->vrow;
+        double rsx = ri.x - dy * sl - (wx ? wx * L : 0.0);
+        cand_buf cb;
+        int ncand = 0, nimg = 0;
+        for (int dz = -1; dz <= 1; dz++) {
+            int wz, z = wrap_cell(s, idx[2] + dz, &wz);
+            double rz = ri.z - (wz ? wz * L : 0.0);
+            int j = s->head[(z * nc + y) * nc + x];
+            if (j < 0) continue;
+            if (!batched) {
+                scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed,
+                          radi, best);
+                continue;
+            }
+            double *im = cb.img[nimg];
+            im[0] = rsx;
+            im[1] = ry;
+            im[2] = rz;
+            im[3] = svx;
+            ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi, mixed,
+                                radi, best);
+        }
+        if (!batched) continue;
+        cb.n = ncand;
+        test_any(s, &cb, 0, ri, vi, mixed, radi, best);
+    }
 }
 
 /* After i crossed wall dir into its new cell: keep the remembered collision
@@ -1306,7 +1364,18 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
     }
     particle *a = &s->pt[i];
     best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
-    switch (dir) { /* one specialised copy of scan_spec per wall */
+    int idx[3];
+    cell_coords(a, idx);
+    if (s->vrow == 0.0 && cell_interior(s, idx)) {
+        /* the slab's offsets from the table, indexed by dir: no jump on
+         * it (six targets at random, mispredicted 5 times in 6) */
+        if (s->simd)
+            scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 1, mixed,
+                       &best);
+        else
+            scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
+                       &best);
+    } else switch (dir) { /* one specialised copy of scan_spec per wall */
     case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], mixed, &best); break;
     case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], mixed, &best); break;
     case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], mixed, &best); break;
@@ -1314,11 +1383,11 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
     case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], mixed, &best); break;
     default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], mixed, &best); break;
     }
-    for (int k = 0; k < nextra; k++) {
-        if (mixed)
-            scan_spec_any_mix(s, i, a->r, a->v, &extra[k], &best);
+    if (nextra > 0) {
+        if (s->simd)
+            scan_extra(s, i, a->r, a->v, extra, nextra, 1, mixed, &best);
         else
-            scan_spec_any(s, i, a->r, a->v, &extra[k], &best);
+            scan_extra(s, i, a->r, a->v, extra, nextra, 0, mixed, &best);
     }
     remember(s, i, &best);
     predict_crossing(s, i);
@@ -1741,8 +1810,9 @@ static void do_crossing(rg_sim *s, int i)
     int k = dir >> 1, up = dir & 1, cx_old = idx[0];
     bring_up(a, s->t);
     cell_remove(s, i);
-    idx[k] += up ? 1 : -1;
-    double sign = up ? 1.0 : -1.0;
+    idx[k] += 2 * up - 1; /* up is a coin toss: no branch on it */
+    const double signs[2] = {-1.0, 1.0};
+    double sign = signs[up];
     int wrapped = idx[k] == nc || idx[k] < 0;
     if (wrapped) idx[k] = up ? 0 : nc - 1;
     if (k == 0 && wrapped) a->r.x -= sign * s->L;
@@ -1750,7 +1820,7 @@ static void do_crossing(rg_sim *s, int i)
     if (k == 1 && wrapped) a->r.y -= sign * s->L;
     nb_spec extra[4];
     int nextra = 0;
-    if (k == 1 && s->vrow != 0.0) {
+    if (s->vrow != 0.0 && k == 1) {
         /* into the frame of the new row: slide back by s, slow by shear w
          * going up (the reverse going down) */
         double xu = a->r.x - sign * slide(s, s->t);
@@ -2135,8 +2205,10 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->seen = malloc(n / 8 + 1);
     s->ev = aligned_alloc(64, ((n * sizeof *s->ev + 63) / 64) * 64);
     if (s->ev) memset(s->ev, 0, n * sizeof *s->ev);
-    s->next = calloc(n, sizeof *s->next);
-    s->prev = calloc(n, sizeof *s->prev);
+    /* one slot more: [N] takes the list updates meant for "no particle",
+     * so that cell_insert and cell_remove need no branch on it */
+    s->next = calloc(n + 1, sizeof *s->next);
+    s->prev = calloc(n + 1, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
     s->u_row = malloc((size_t)nc * sizeof *s->u_row);
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
