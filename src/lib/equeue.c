@@ -29,10 +29,17 @@ typedef struct {
     int hpos;         /* slot in the heap */
 } qrec;
 
+/* A heap entry holds a copy of its id's time, so that the sifts compare
+ * without going through the id's record. */
+typedef struct {
+    double t;
+    int id;
+} hent;
+
 struct rg_equeue {
     int n;          /* number of ids */
     qrec *e;        /* [n] per-id records */
-    int *heap;      /* [n] the current bucket's heap of ids */
+    hent *heap;     /* [n] the current bucket's heap of (time, id) */
     int hn;         /* ids in the heap */
     int nb;         /* ring slots */
     int *ring;      /* [nb] first id of each bucket list, -1 if empty */
@@ -47,61 +54,63 @@ struct rg_equeue {
 
 /* ---------------- heap of the current bucket ---------------- */
 
-static inline int before(const rg_equeue *q, int a, int b)
+static inline int before(hent a, hent b)
 {
-    return q->e[a].t < q->e[b].t || (q->e[a].t == q->e[b].t && a < b);
+    return a.t < b.t || (a.t == b.t && a.id < b.id);
 }
 
-static void sift_up(rg_equeue *q, int k)
+/* Put x into the hole at slot k and move it up while it precedes its
+ * parent. */
+static inline void sift_up(rg_equeue *q, int k, hent x)
 {
-    int id = q->heap[k];
+    hent *h = q->heap;
     while (k > 0) {
         int parent = (k - 1) >> 1;
-        int pid = q->heap[parent];
-        if (!before(q, id, pid)) break;
-        q->heap[k] = pid;
-        q->e[pid].hpos = k;
+        if (!before(x, h[parent])) break;
+        h[k] = h[parent];
+        q->e[h[k].id].hpos = k;
         k = parent;
     }
-    q->heap[k] = id;
-    q->e[id].hpos = k;
+    h[k] = x;
+    q->e[x.id].hpos = k;
 }
 
-static void sift_down(rg_equeue *q, int k)
+/* Put x into the hole at slot k and move it down while a child precedes
+ * it. */
+static inline void sift_down(rg_equeue *q, int k, hent x)
 {
-    int id = q->heap[k], n = q->hn;
+    hent *h = q->heap;
+    int n = q->hn;
     for (;;) {
         int c = 2 * k + 1;
         if (c >= n) break;
-        if (c + 1 < n && before(q, q->heap[c + 1], q->heap[c])) c++;
-        int cid = q->heap[c];
-        if (!before(q, cid, id)) break;
-        q->heap[k] = cid;
-        q->e[cid].hpos = k;
+        if (c + 1 < n && before(h[c + 1], h[c])) c++;
+        if (!before(h[c], x)) break;
+        h[k] = h[c];
+        q->e[h[k].id].hpos = k;
         k = c;
     }
-    q->heap[k] = id;
-    q->e[id].hpos = k;
+    h[k] = x;
+    q->e[x.id].hpos = k;
 }
 
-static void heap_push(rg_equeue *q, int id)
+static inline void heap_push(rg_equeue *q, int id, double t)
 {
     q->e[id].loc = LOC_HEAP;
-    q->heap[q->hn] = id;
-    q->e[id].hpos = q->hn;
-    q->hn++;
-    sift_up(q, q->hn - 1);
+    sift_up(q, q->hn++, (hent){t, id});
 }
 
-static void heap_remove(rg_equeue *q, int id)
+/* Take id out of the heap: the last entry fills its slot and moves up or
+ * down from there. */
+static inline void heap_remove(rg_equeue *q, int id)
 {
     int k = q->e[id].hpos;
-    int last = q->heap[--q->hn];
-    if (last == id) return;
-    q->heap[k] = last;
-    q->e[last].hpos = k;
-    sift_up(q, k);
-    sift_down(q, q->e[last].hpos);
+    hent last = q->heap[--q->hn];
+    if (k == q->hn) return;
+    if (k > 0 && before(last, q->heap[(k - 1) >> 1]))
+        sift_up(q, k, last);
+    else
+        sift_down(q, k, last);
 }
 
 /* ---------------- lists ---------------- */
@@ -143,7 +152,7 @@ static void place(rg_equeue *q, int id)
     }
     long long b = bucket_of(q, t);
     if (b <= q->B) {
-        heap_push(q, id);
+        heap_push(q, id, t);
     } else if (b < q->B + q->nb) {
         /* ring buckets are singly linked: pushing touches no other id's
          * record (at N 1e6 that was a random cache miss per event) */
@@ -241,7 +250,7 @@ static void refill(rg_equeue *q)
         while (id >= 0) {
             int nx = q->e[id].next;
             q->nring--;
-            heap_push(q, id);
+            heap_push(q, id, q->e[id].t);
             id = nx;
         }
     }
@@ -291,9 +300,9 @@ void rgq_set(rg_equeue *q, int id, double t)
         double old = q->e[id].t;
         q->e[id].t = t;
         if (t < old)
-            sift_up(q, q->e[id].hpos);
+            sift_up(q, q->e[id].hpos, (hent){t, id});
         else
-            sift_down(q, q->e[id].hpos);
+            sift_down(q, q->e[id].hpos, (hent){t, id});
         return;
     }
     unplace(q, id);
@@ -306,20 +315,20 @@ double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
 int rgq_min(rg_equeue *q)
 {
     refill(q);
-    return q->hn > 0 ? q->heap[0] : 0;
+    return q->hn > 0 ? q->heap[0].id : 0;
 }
 
 double rgq_min_time(rg_equeue *q)
 {
     refill(q);
-    return q->hn > 0 ? q->e[q->heap[0]].t : HUGE_VAL;
+    return q->hn > 0 ? q->heap[0].t : HUGE_VAL;
 }
 
 int rgq_hint_next(const rg_equeue *q)
 {
     if (q->hn > 2)
-        return before(q, q->heap[1], q->heap[2]) ? q->heap[1] : q->heap[2];
-    if (q->hn == 2) return q->heap[1];
+        return before(q->heap[1], q->heap[2]) ? q->heap[1].id : q->heap[2].id;
+    if (q->hn == 2) return q->heap[1].id;
     return q->ring[(q->B + 1) & (q->nb - 1)];
 }
 
@@ -373,7 +382,8 @@ rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
         if (l == LOC_HEAP) {
             nheap++;
             if (q->e[id].hpos < 0 || q->e[id].hpos >= q->hn ||
-                q->heap[q->e[id].hpos] != id || b > q->B) {
+                q->heap[q->e[id].hpos].id != id ||
+                q->heap[q->e[id].hpos].t != t || b > q->B) {
                 snprintf(msg, len, "event queue heap broken at id %d", id);
                 return RG_ERR_STATE;
             }
@@ -411,7 +421,7 @@ rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
         return RG_ERR_STATE;
     }
     for (int k = 1; k < q->hn; k++)
-        if (before(q, q->heap[k], q->heap[(k - 1) >> 1])) {
+        if (before(q->heap[k], q->heap[(k - 1) >> 1])) {
             snprintf(msg, len, "event queue order broken at slot %d", k);
             return RG_ERR_STATE;
         }
