@@ -6,8 +6,9 @@
  * every update with a brute-force linear scan: the minimum is the least
  * time, ties going to the smaller id. rgq_check must report a sound heap
  * throughout. rgq_affine is checked for order and for the transformed times;
- * draining the queue must give the (time, id) order; rgq_destroy(NULL) is a
- * no-op.
+ * draining the queue must give the (time, id) order; rgq_peek (id and time
+ * in one call) must agree with the scan when it is the only call between
+ * updates; rgq_destroy(NULL) is a no-op.
  */
 #include <math.h>
 #include <stdint.h>
@@ -193,6 +194,78 @@ static void t_event_loop(void)
     rgq_destroy(q);
 }
 
+/* rgq_peek alone, as the engine calls it: no rgq_min or rgq_min_time
+ * between the updates (they would advance the calendar first), so peek
+ * must itself move the next bucket into the heap. Each step peeks, checks
+ * id and time against the scan, reschedules the peeked id (later, often
+ * past the current bucket; sometimes INFINITY, the same time, or earlier
+ * ids), and now and then another id anywhere. */
+static void run_peek(int n, int nstep, uint64_t seed)
+{
+    rg_rng g;
+    rgrng_seed(&g, seed);
+    rg_equeue *q = rgq_create(n);
+    double *t = malloc((size_t)n * sizeof *t);
+    CHECK(q != NULL && t != NULL, "alloc");
+    if (!q || !t) {
+        free(t);
+        rgq_destroy(q);
+        return;
+    }
+    double tp = 0.0;
+    int idp = rgq_peek(q, &tp);
+    CHECK(idp == 0 && isinf(tp) && tp > 0, "fresh peek: %d %g", idp, tp);
+    for (int id = 0; id < n; id++) {
+        t[id] = id % 5 == 4 ? INF : 3.7 * rgrng_uniform(&g);
+        rgq_set(q, id, t[id]);
+    }
+    int bad = 0;
+    for (int s = 0; s < nstep && bad < 5; s++) {
+        double tv = -1.0;
+        int id = rgq_peek(q, &tv);
+        int m = brute_min(t, n);
+        if (id != m || !(tv == t[m] || (isnan(tv) && isnan(t[m])))) {
+            fprintf(stderr, "  n=%d step %d: peek %d (t %g), want %d (t %g)\n",
+                    n, s, id, tv, m, t[m]);
+            bad++;
+            break;
+        }
+        double u = rgrng_uniform(&g);
+        double now = isfinite(tv) ? tv : 0.0;
+        if (u < 0.05)
+            t[id] = INF;
+        else if (u < 0.10)
+            t[id] = now; /* a tie with itself: stays the minimum */
+        else
+            t[id] = now + 0.731 * rgrng_uniform(&g) * (u < 0.2 ? 40.0 : 1.0);
+        rgq_set(q, id, t[id]);
+        if (s % 3 == 0) {
+            int other = rand_int(&g, n);
+            t[other] = rand_time(&g, t, n, other);
+            if (t[other] < now) t[other] = now; /* the clock never goes back */
+            rgq_set(q, other, t[other]);
+        }
+        if (s % 101 == 0 && !check_queue(q, "peek loop", s)) bad++;
+    }
+    CHECK(bad == 0, "n=%d: %d peek mismatches", n, bad);
+    /* everything to INFINITY: the peek says id 0 at +INFINITY */
+    for (int id = 0; id < n; id++) rgq_set(q, id, INF);
+    idp = rgq_peek(q, &tp);
+    CHECK(idp == 0 && isinf(tp) && tp > 0, "all-infinite peek: %d %g", idp, tp);
+    check_queue(q, "peek end", 0);
+    free(t);
+    rgq_destroy(q);
+}
+
+static void t_peek(void)
+{
+    run_peek(1, 500, 0xe0e000au);
+    run_peek(2, 2000, 0xe0e000bu);
+    run_peek(7, 5000, 0xe0e000cu);
+    run_peek(500, 30000, 0xe0e000du);
+    run_peek(4099, 30000, 0xe0e000eu);
+}
+
 /* rgq_affine(a, b > 0): every finite time becomes a + b t, INFINITY stays,
  * the minimum (with ties to the smaller id) still agrees with the scan, and
  * the queue keeps working afterwards. The times are spread so that
@@ -322,6 +395,7 @@ static const rgt_case cases[] = {
     {"random_large", t_random_large},
     {"drain_order", t_drain_order},
     {"event_loop", t_event_loop},
+    {"peek", t_peek},
     {"affine", t_affine},
     {"affine_rounding_ties", t_affine_rounding_ties},
 };

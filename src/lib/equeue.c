@@ -143,11 +143,12 @@ static inline long long bucket_of(const rg_equeue *q, double t)
     return (double)b > x ? b - 1 : b;
 }
 
-static void place(rg_equeue *q, int id)
+/* File id, which is in no place, at time t (its record's t). */
+static inline void place_at(rg_equeue *q, int id, double t)
 {
-    double t = q->e[id].t;
+    qrec *r = &q->e[id];
     if (!(t < HUGE_VAL)) { /* +inf (and NaN, which never pops) */
-        q->e[id].loc = LOC_INF;
+        r->loc = LOC_INF;
         return;
     }
     long long b = bucket_of(q, t);
@@ -157,23 +158,24 @@ static void place(rg_equeue *q, int id)
         /* ring buckets are singly linked: pushing touches no other id's
          * record (at N 1e6 that was a random cache miss per event) */
         int slot = (int)(b & (q->nb - 1));
-        q->e[id].loc = slot;
-        q->e[id].next = q->ring[slot];
+        r->loc = slot;
+        r->next = q->ring[slot];
         q->ring[slot] = id;
         q->nring++;
     } else {
-        q->e[id].loc = LOC_OVER;
+        r->loc = LOC_OVER;
         list_push(q, &q->over, id);
         q->nover++;
     }
 }
 
-static void unplace(rg_equeue *q, int id)
+static void place(rg_equeue *q, int id) { place_at(q, id, q->e[id].t); }
+
+/* Take id out of the ring or the overflow list (loc l >= 0 or LOC_OVER;
+ * LOC_INF is a no-op). */
+static inline void unplace_list(rg_equeue *q, int id, int l)
 {
-    int l = q->e[id].loc;
-    if (l == LOC_HEAP) {
-        heap_remove(q, id);
-    } else if (l >= 0) {
+    if (l >= 0) {
         /* a bucket holds a few ids: find the link to id */
         int *link = &q->ring[l];
         while (*link != id) link = &q->e[*link].next;
@@ -183,7 +185,6 @@ static void unplace(rg_equeue *q, int id)
         list_remove(q, &q->over, id);
         q->nover--;
     }
-    q->e[id].loc = LOC_INF;
 }
 
 /* Move overflow events that now fall inside the ring (or the heap). */
@@ -295,22 +296,59 @@ void rgq_destroy(rg_equeue *q)
 
 void rgq_set(rg_equeue *q, int id, double t)
 {
-    if (q->e[id].loc == LOC_HEAP && t < HUGE_VAL && bucket_of(q, t) <= q->B) {
-        /* stays in the heap: one sift */
-        double old = q->e[id].t;
-        q->e[id].t = t;
-        if (t < old)
-            sift_up(q, q->e[id].hpos, (hent){t, id});
-        else
-            sift_down(q, q->e[id].hpos, (hent){t, id});
+    qrec *r = &q->e[id];
+    int l = r->loc;
+    r->t = t;
+    if (l != LOC_HEAP) {
+        unplace_list(q, id, l);
+        place_at(q, id, t);
         return;
     }
-    unplace(q, id);
-    q->e[id].t = t;
-    place(q, id);
+    /* in the heap (the engine's usual case: the root, just popped, gets a
+     * later time); the bucket is found once */
+    long long b = 0;
+    if (t < HUGE_VAL) {
+        b = bucket_of(q, t);
+        if (b <= q->B) { /* stays in the heap: one sift */
+            int k = r->hpos;
+            hent x = {t, id};
+            if (before(x, q->heap[k]))
+                sift_up(q, k, x);
+            else
+                sift_down(q, k, x);
+            return;
+        }
+    }
+    heap_remove(q, id);
+    if (!(t < HUGE_VAL)) {
+        r->loc = LOC_INF;
+    } else if (b < q->B + q->nb) {
+        int slot = (int)(b & (q->nb - 1));
+        r->loc = slot;
+        r->next = q->ring[slot];
+        q->ring[slot] = id;
+        q->nring++;
+    } else {
+        r->loc = LOC_OVER;
+        list_push(q, &q->over, id);
+        q->nover++;
+    }
 }
 
 double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
+
+int rgq_peek(rg_equeue *q, double *t)
+{
+    if (q->hn == 0) {
+        refill(q);
+        if (q->hn == 0) {
+            *t = HUGE_VAL;
+            return 0;
+        }
+    }
+    *t = q->heap[0].t;
+    return q->heap[0].id;
+}
 
 int rgq_min(rg_equeue *q)
 {

@@ -27,6 +27,9 @@ double rgq_time(const rg_equeue *q, int id);
  * infinite) and that time. Not const: the calendar advances lazily. */
 int rgq_min(rg_equeue *q);
 double rgq_min_time(rg_equeue *q);
+/* Both at once: returns rgq_min() and stores rgq_min_time() in *t (the
+ * engine's pop; the id stays scheduled until rgq_set gives it a new time). */
+int rgq_peek(rg_equeue *q, double *t);
 
 /* A hint for prefetching, after rgq_min(): an id likely to be the minimum
  * after this one (the lesser child of the heap's root, else the first id

@@ -1957,8 +1957,8 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
 
 static rg_status step(rg_sim *s, rg_event *ev)
 {
-    int id = rgq_min(s->q);
-    double t = rgq_min_time(s->q);
+    double t;
+    int id = rgq_peek(s->q, &t);
     if (!isfinite(t)) return RG_END;
     /* with lists: the records of the probable next event, fetched while
      * this one runs (at large N each is a cache miss; c -6 to -11 % ns per
