@@ -137,10 +137,12 @@ static void list_remove(rg_equeue *q, int *head, int id)
 static inline long long bucket_of(const rg_equeue *q, double t)
 {
     double x = (t - q->origin) * q->inv_dt;
-    if (x > 4e18) return (long long)4e18;
-    if (x < -4e18) return (long long)-4e18;
-    long long b = (long long)x; /* floor without a libm call */
-    return (double)b > x ? b - 1 : b;
+    /* clamped, so that the conversion is defined (minsd, maxsd), then
+     * truncated rather than floored: bucket 0 reaches back to -dt, and
+     * any non-decreasing map from times to buckets gives the same order */
+    x = x < 4e18 ? x : 4e18;
+    x = x > -4e18 ? x : -4e18;
+    return (long long)x;
 }
 
 /* File id, which is in no place, at time t (its record's t). */
@@ -294,7 +296,20 @@ void rgq_destroy(rg_equeue *q)
     free(q);
 }
 
-void rgq_set(rg_equeue *q, int id, double t)
+/* Fill the hole left at slot k by a removal with the heap's former last
+ * entry x (out of line, so that rgq_set's common case saves no
+ * registers). */
+static __attribute__((noinline)) void heap_fill(rg_equeue *q, int k, hent x)
+{
+    if (k > 0 && before(x, q->heap[(k - 1) >> 1]))
+        sift_up(q, k, x);
+    else
+        sift_down(q, k, x);
+}
+
+/* rgq_set for all but its common case. */
+static __attribute__((noinline)) void set_general(rg_equeue *q, int id,
+                                                  double t)
 {
     qrec *r = &q->e[id];
     int l = r->loc;
@@ -304,48 +319,63 @@ void rgq_set(rg_equeue *q, int id, double t)
         place_at(q, id, t);
         return;
     }
-    /* in the heap (the engine's usual case: the root, just popped, gets a
-     * later time); the bucket is found once */
-    long long b = 0;
-    if (t < HUGE_VAL) {
-        b = bucket_of(q, t);
-        if (b <= q->B) { /* stays in the heap: one sift */
-            int k = r->hpos;
-            hent x = {t, id};
-            if (before(x, q->heap[k]))
-                sift_up(q, k, x);
-            else
-                sift_down(q, k, x);
+    if (t < HUGE_VAL && bucket_of(q, t) <= q->B) { /* stays: one sift */
+        int k = r->hpos;
+        hent x = {t, id};
+        if (before(x, q->heap[k]))
+            sift_up(q, k, x);
+        else
+            sift_down(q, k, x);
+        return;
+    }
+    heap_remove(q, id);
+    place_at(q, id, t);
+}
+
+void rgq_set(rg_equeue *q, int id, double t)
+{
+    /* the engine's usual case: an id of the heap (the root, just popped)
+     * gets a later time in the ring */
+    qrec *r = &q->e[id];
+    if (r->loc == LOC_HEAP) {
+        /* +INFINITY and NaN map to the last bucket, past the ring */
+        long long b = bucket_of(q, t);
+        /* B < b < B + nb, in one unsigned comparison */
+        if ((unsigned long long)b - (unsigned long long)q->B - 1u <
+            (unsigned long long)q->nb - 1u) {
+            r->t = t;
+            int slot = (int)(b & (q->nb - 1));
+            r->loc = slot;
+            r->next = q->ring[slot];
+            q->ring[slot] = id;
+            q->nring++;
+            /* the heap's last entry fills id's slot (a tail call) */
+            int k = r->hpos, last = --q->hn;
+            if (k != last) heap_fill(q, k, q->heap[last]);
             return;
         }
     }
-    heap_remove(q, id);
-    if (!(t < HUGE_VAL)) {
-        r->loc = LOC_INF;
-    } else if (b < q->B + q->nb) {
-        int slot = (int)(b & (q->nb - 1));
-        r->loc = slot;
-        r->next = q->ring[slot];
-        q->ring[slot] = id;
-        q->nring++;
-    } else {
-        r->loc = LOC_OVER;
-        list_push(q, &q->over, id);
-        q->nover++;
-    }
+    set_general(q, id, t);
 }
 
 double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
 
+/* rgq_peek when the heap is empty, out of line: the common case (the root
+ * is there) then saves no registers. */
+static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
+{
+    refill(q);
+    if (q->hn == 0) {
+        *t = HUGE_VAL;
+        return 0;
+    }
+    *t = q->heap[0].t;
+    return q->heap[0].id;
+}
+
 int rgq_peek(rg_equeue *q, double *t)
 {
-    if (q->hn == 0) {
-        refill(q);
-        if (q->hn == 0) {
-            *t = HUGE_VAL;
-            return 0;
-        }
-    }
+    if (q->hn == 0) return peek_refill(q, t);
     *t = q->heap[0].t;
     return q->heap[0].id;
 }
