@@ -54,9 +54,12 @@ struct rg_equeue {
 
 /* ---------------- heap of the current bucket ---------------- */
 
+/* (time, id) order. Heap times are never NaN (NaN is kept with the
+ * infinite ones), so times are equal when neither is less: two plain
+ * comparisons, without the parity test that == needs. */
 static inline int before(hent a, hent b)
 {
-    return a.t < b.t || (a.t == b.t && a.id < b.id);
+    return a.t < b.t || (!(b.t < a.t) && a.id < b.id);
 }
 
 /* Put x into the hole at slot k and move it up while it precedes its
