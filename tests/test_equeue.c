@@ -266,6 +266,39 @@ static void t_peek(void)
     run_peek(4099, 30000, 0xe0e000eu);
 }
 
+/* A turn of the ring that meets both an overflow id now due (it joins the
+ * heap) and a ring bucket with ids: the heap must keep both. A fresh queue
+ * has origin 0, width 1, bucket 0 and 16 ring slots (n < 16), so time 16.5
+ * (bucket 16) waits in the overflow list while the current bucket is 0,
+ * and 16.25 goes to ring slot 0 once the current bucket is 1. */
+static void t_wrap_overflow(void)
+{
+    rg_equeue *q = rgq_create(3);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    double tv;
+    rgq_set(q, 0, 16.5);  /* overflow */
+    rgq_set(q, 1, 0.5);   /* heap */
+    CHECK(rgq_peek(q, &tv) == 1 && tv == 0.5, "first %g", tv);
+    rgq_set(q, 1, 1.5);   /* ring, bucket 1 */
+    CHECK(rgq_peek(q, &tv) == 1 && tv == 1.5, "second %g", tv); /* bucket 1 */
+    rgq_set(q, 2, 16.25); /* ring slot 0 (bucket 16) */
+    rgq_set(q, 1, INF);
+    check_queue(q, "before the turn", 0);
+    int id = rgq_peek(q, &tv);
+    CHECK(id == 2 && tv == 16.25, "after the turn: %d at %g, want 2 at 16.25",
+          id, tv);
+    check_queue(q, "after the turn", 0);
+    rgq_set(q, 2, INF);
+    id = rgq_peek(q, &tv);
+    CHECK(id == 0 && tv == 16.5, "then %d at %g, want 0 at 16.5", id, tv);
+    rgq_set(q, 0, INF);
+    id = rgq_peek(q, &tv);
+    CHECK(id == 0 && isinf(tv), "then %d at %g, want all infinite", id, tv);
+    check_queue(q, "drained", 0);
+    rgq_destroy(q);
+}
+
 /* rgq_affine(a, b > 0): every finite time becomes a + b t, INFINITY stays,
  * the minimum (with ties to the smaller id) still agrees with the scan, and
  * the queue keeps working afterwards. The times are spread so that
@@ -396,6 +429,7 @@ static const rgt_case cases[] = {
     {"drain_order", t_drain_order},
     {"event_loop", t_event_loop},
     {"peek", t_peek},
+    {"wrap_overflow", t_wrap_overflow},
     {"affine", t_affine},
     {"affine_rounding_ties", t_affine_rounding_ties},
 };

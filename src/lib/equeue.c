@@ -193,7 +193,7 @@ static inline void unplace_list(rg_equeue *q, int id, int l)
 }
 
 /* Move overflow events that now fall inside the ring (or the heap). */
-static void sort_overflow(rg_equeue *q)
+static __attribute__((noinline)) void sort_overflow(rg_equeue *q)
 {
     int id = q->over;
     q->over = -1;
@@ -233,32 +233,57 @@ static void rebuild(rg_equeue *q)
     for (int id = 0; id < q->n; id++) place(q, id);
 }
 
+/* The ring is empty: jump to the first overflow event's bucket. */
+static __attribute__((noinline)) void overflow_jump(rg_equeue *q)
+{
+    double tmin = HUGE_VAL;
+    for (int id = q->over; id >= 0; id = q->e[id].next)
+        if (q->e[id].t < tmin) tmin = q->e[id].t;
+    q->B = bucket_of(q, tmin);
+    sort_overflow(q);
+    if (q->nover > q->n / 2) rebuild(q);
+}
+
 /* Make the heap hold the earliest events: advance B past empty buckets. */
 static void refill(rg_equeue *q)
 {
     while (q->hn == 0) {
         if (q->nring == 0) {
             if (q->nover == 0) return; /* all infinite */
-            /* jump to the first overflow event's bucket */
-            double tmin = HUGE_VAL;
-            for (int id = q->over; id >= 0; id = q->e[id].next)
-                if (q->e[id].t < tmin) tmin = q->e[id].t;
-            q->B = bucket_of(q, tmin);
-            sort_overflow(q);
-            if (q->nover > q->n / 2) rebuild(q);
+            overflow_jump(q);
             continue;
         }
         q->B++;
-        if ((q->B & (q->nb - 1)) == 0 && q->nover > 0) sort_overflow(q);
         int slot = (int)(q->B & (q->nb - 1));
+        if (slot == 0 && q->nover > 0) sort_overflow(q);
         int id = q->ring[slot];
+        if (id < 0) continue;
         q->ring[slot] = -1;
-        while (id >= 0) {
-            int nx = q->e[id].next;
-            q->nring--;
-            heap_push(q, id, q->e[id].t);
+        /* the bucket's ids into the heap (empty, unless a turn of the
+         * ring has just brought due overflow ids), each sifted up; the
+         * count in a local, as the records' stores might alias q->hn */
+        qrec *e = q->e;
+        hent *h = q->heap;
+        int n0 = q->hn, n = n0;
+        do {
+            qrec *r = &e[id];
+            int nx = r->next;
+            hent x = {r->t, id};
+            r->loc = LOC_HEAP;
+            int k = n++;
+            while (k > 0) {
+                int parent = (k - 1) >> 1;
+                if (!before(x, h[parent])) break;
+                h[k] = h[parent];
+                e[h[k].id].hpos = k;
+                k = parent;
+            }
+            h[k] = x;
+            r->hpos = k;
             id = nx;
-        }
+        } while (id >= 0);
+        q->hn = n;
+        q->nring -= n - n0;
     }
 }
 
