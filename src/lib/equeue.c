@@ -17,6 +17,9 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 enum { LOC_HEAP = -1, LOC_INF = -2, LOC_OVER = -3 };
 
@@ -140,12 +143,20 @@ static void list_remove(rg_equeue *q, int *head, int id)
 static inline long long bucket_of(const rg_equeue *q, double t)
 {
     double x = (t - q->origin) * q->inv_dt;
-    /* clamped, so that the conversion is defined (minsd, maxsd), then
-     * truncated rather than floored: bucket 0 reaches back to -dt, and
-     * any non-decreasing map from times to buckets gives the same order */
+    /* clamped to +-4e18, so that the conversion is defined (NaN, and
+     * +INFINITY, give the upper bound), then truncated rather than
+     * floored: bucket 0 reaches back to -dt, and any non-decreasing map
+     * from times to buckets gives the same order */
+#ifdef __SSE2__
+    /* without branches (gcc 12 branches on the plain C) */
+    __m128d v = _mm_min_sd(_mm_set_sd(x), _mm_set_sd(4e18));
+    v = _mm_max_sd(v, _mm_set_sd(-4e18));
+    return _mm_cvttsd_si64(v);
+#else
     x = x < 4e18 ? x : 4e18;
     x = x > -4e18 ? x : -4e18;
     return (long long)x;
+#endif
 }
 
 /* File id, which is in no place, at time t (its record's t). */
