@@ -400,7 +400,7 @@ void rgq_set(rg_equeue *q, int id, double t)
 double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
 
 /* rgq_peek when the heap is empty, out of line: the common case (the root
- * is there) then saves no registers. */
+ * is there) then saves no registers. refill's one caller. */
 static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
 {
     refill(q);
@@ -421,14 +421,15 @@ int rgq_peek(rg_equeue *q, double *t)
 
 int rgq_min(rg_equeue *q)
 {
-    refill(q);
-    return q->hn > 0 ? q->heap[0].id : 0;
+    double t;
+    return rgq_peek(q, &t);
 }
 
 double rgq_min_time(rg_equeue *q)
 {
-    refill(q);
-    return q->hn > 0 ? q->heap[0].t : HUGE_VAL;
+    double t;
+    rgq_peek(q, &t);
+    return t;
 }
 
 int rgq_hint_next(const rg_equeue *q)
