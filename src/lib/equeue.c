@@ -23,13 +23,18 @@
 
 enum { LOC_HEAP = -1, LOC_INF = -2, LOC_OVER = -3 };
 
-/* Everything the queue keeps about one id, in one 24-byte record: an
- * update touches one cache line of it, not five arrays. */
+/* What the queue keeps about one id, in one 16-byte record: an update
+ * touches one cache line of it, not five arrays. An id is in one place at
+ * a time, so its list link and its heap slot share a word (read the link
+ * before the slot is written, and the other way round); the overflow
+ * list's back links, needed only there, are an array of their own. */
 typedef struct {
     double t;         /* scheduled time */
     int loc;          /* LOC_* or the ring slot holding the id */
-    int next, prev;   /* links of ring and overflow lists */
-    int hpos;         /* slot in the heap */
+    union {
+        int next;     /* ring and overflow lists: the next id, or -1 */
+        int hpos;     /* heap: the slot */
+    };
 } qrec;
 
 /* A heap entry holds a copy of its id's time, so that the sifts compare
@@ -42,6 +47,7 @@ typedef struct {
 struct rg_equeue {
     int n;          /* number of ids */
     qrec *e;        /* [n] per-id records */
+    int *prev;      /* [n] back links of the overflow list */
     hent *heap;     /* [n] the current bucket's heap of (time, id) */
     int hn;         /* ids in the heap */
     int nb;         /* ring slots */
@@ -123,19 +129,19 @@ static inline void heap_remove(rg_equeue *q, int id)
 
 static void list_push(rg_equeue *q, int *head, int id)
 {
-    q->e[id].prev = -1;
+    q->prev[id] = -1;
     q->e[id].next = *head;
-    if (*head >= 0) q->e[*head].prev = id;
+    if (*head >= 0) q->prev[*head] = id;
     *head = id;
 }
 
 static void list_remove(rg_equeue *q, int *head, int id)
 {
-    if (q->e[id].prev >= 0)
-        q->e[q->e[id].prev].next = q->e[id].next;
+    if (q->prev[id] >= 0)
+        q->e[q->prev[id]].next = q->e[id].next;
     else
         *head = q->e[id].next;
-    if (q->e[id].next >= 0) q->e[q->e[id].next].prev = q->e[id].prev;
+    if (q->e[id].next >= 0) q->prev[q->e[id].next] = q->prev[id];
 }
 
 /* ---------------- placement ---------------- */
@@ -309,9 +315,9 @@ rg_equeue *rgq_create(int n)
     while (q->nb < n) q->nb *= 2; /* a power of two: slots by mask */
     q->e = malloc((size_t)n * sizeof *q->e);
     q->heap = malloc((size_t)n * sizeof *q->heap);
+    q->prev = malloc((size_t)n * sizeof *q->prev);
     q->ring = malloc((size_t)q->nb * sizeof *q->ring);
-    if (!q->e || !q->heap ||
-        !q->ring) {
+    if (!q->e || !q->heap || !q->prev || !q->ring) {
         rgq_destroy(q);
         return NULL;
     }
@@ -331,6 +337,7 @@ void rgq_destroy(rg_equeue *q)
     if (!q) return;
     free(q->e);
     free(q->heap);
+    free(q->prev);
     free(q->ring);
     free(q);
 }
@@ -382,6 +389,7 @@ void rgq_set(rg_equeue *q, int id, double t)
         /* B < b < B + nb, in one unsigned comparison */
         if ((unsigned long long)b - (unsigned long long)q->B - 1u <
             (unsigned long long)q->nb - 1u) {
+            int k = r->hpos; /* before the link overwrites it */
             r->t = t;
             int slot = (int)(b & (q->nb - 1));
             r->loc = slot;
@@ -389,7 +397,7 @@ void rgq_set(rg_equeue *q, int id, double t)
             q->ring[slot] = id;
             q->nring++;
             /* the heap's last entry fills id's slot (a tail call) */
-            int k = r->hpos, last = --q->hn;
+            int last = --q->hn;
             if (k != last) heap_fill(q, k, q->heap[last]);
             return;
         }
@@ -538,6 +546,7 @@ rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
 
 size_t rgq_bytes(const rg_equeue *q)
 {
-    return sizeof *q + (size_t)q->n * (sizeof *q->e + sizeof *q->heap) +
+    return sizeof *q +
+           (size_t)q->n * (sizeof *q->e + sizeof *q->heap + sizeof *q->prev) +
            (size_t)q->nb * sizeof(int);
 }
