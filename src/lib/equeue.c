@@ -2,15 +2,17 @@
  * equeue.c - the event calendar (see equeue.h).
  *
  * After Paul (J. Comput. Phys. 221, 615 (2007)) and Smallenburg's EDMD:
- * time is cut into buckets of width dt, numbered b(t) = floor((t - origin)/dt).
- * The current bucket B and anything earlier live in a small binary heap
- * ordered by (time, id); the next nb - 1 buckets are unsorted doubly linked
+ * time is cut into buckets of width dt, numbered b(t) = trunc((t - origin)/dt).
+ * The current bucket B and anything earlier live in the front, ordered by
+ * (time, id): a short array sorted backwards, which becomes a binary heap
+ * when it grows past SORTED_MAX ids; the next nb - 1 buckets are unsorted
  * lists in a ring; later events wait in an overflow list, which is sorted
  * into the ring once per turn of the ring; infinite times are kept nowhere.
  * Every id is in exactly one of these places (loc[id]); ring buckets are
- * singly linked (a bucket holds a few ids), the overflow list doubly. Popping the minimum
- * costs O(1) on average when dt holds a few events; the order is exactly
- * that of one binary heap over all ids, so runs do not depend on dt.
+ * singly linked (a bucket holds a few ids), the overflow list doubly.
+ * Popping the minimum costs O(1) on average when dt holds a few events;
+ * the order is exactly that of one binary heap over all ids, so runs do
+ * not depend on dt (nor on the front's form).
  */
 #include "equeue.h"
 
@@ -21,6 +23,8 @@
 #include <emmintrin.h>
 #endif
 
+/* where an id is: the front (LOC_HEAP), nowhere (infinite time), the
+ * overflow list, or the ring slot (>= 0) */
 enum { LOC_HEAP = -1, LOC_INF = -2, LOC_OVER = -3 };
 
 /* What the queue keeps about one id, in one 16-byte record: an update
@@ -37,8 +41,8 @@ typedef struct {
     };
 } qrec;
 
-/* A heap entry holds a copy of its id's time, so that the sifts compare
- * without going through the id's record. */
+/* A front entry holds a copy of its id's time, so that comparisons do not
+ * go through the id's record. */
 typedef struct {
     double t;
     int id;
@@ -48,8 +52,9 @@ struct rg_equeue {
     int n;          /* number of ids */
     qrec *e;        /* [n] per-id records */
     int *prev;      /* [n] back links of the overflow list */
-    hent *heap;     /* [n] the current bucket's heap of (time, id) */
-    int hn;         /* ids in the heap */
+    hent *heap;     /* [n] the current bucket's (time, id): see "front" */
+    int hn;         /* ids in the front */
+    int heaped;     /* 0: heap[] sorted, first at hn - 1; 1: a binary heap */
     int nb;         /* ring slots */
     int *ring;      /* [nb] first id of each bucket list, -1 if empty */
     int nring;      /* ids in the ring */
@@ -61,7 +66,7 @@ struct rg_equeue {
     long long B;    /* current bucket */
 };
 
-/* ---------------- heap of the current bucket ---------------- */
+/* ---------------- (time, id) order and the binary heap ---------------- */
 
 /* (time, id) order. Heap times are never NaN (NaN is kept with the
  * infinite ones), so times are equal when neither is less: two plain
@@ -106,23 +111,92 @@ static inline void sift_down(rg_equeue *q, int k, hent x)
     q->e[x.id].hpos = k;
 }
 
-static inline void heap_push(rg_equeue *q, int id, double t)
+/* ---------------- the front: the current bucket ----------------
+ *
+ * A bucket holds a few ids, so the front starts as an array sorted
+ * backwards (the first to pop at hn - 1): a pop is then hn-- with nothing
+ * to move, and a bucket's ids come in by insertion. Past SORTED_MAX ids
+ * (a badly tuned width, many equal times) it turns into a binary heap
+ * (reversed, the array is one) until it has emptied: O(log n) again. */
+enum { SORTED_MAX = 16 };
+
+/* The slot of the first id (hn > 0). */
+static inline int front_first(const rg_equeue *q)
 {
-    q->e[id].loc = LOC_HEAP;
-    sift_up(q, q->hn++, (hent){t, id});
+    return q->heaped ? 0 : q->hn - 1;
 }
 
-/* Take id out of the heap: the last entry fills its slot and moves up or
- * down from there. */
-static inline void heap_remove(rg_equeue *q, int id)
+/* The sorted array into a binary heap: reversed, it is one. */
+static void front_to_heap(rg_equeue *q)
+{
+    hent *h = q->heap;
+    for (int i = 0, j = q->hn - 1; i < j; i++, j--) {
+        hent x = h[i];
+        h[i] = h[j];
+        h[j] = x;
+    }
+    for (int k = 0; k < q->hn; k++) q->e[h[k].id].hpos = k;
+    q->heaped = 1;
+}
+
+/* Insert x into the sorted array of n entries at hole n (from the end,
+ * past every entry that pops before it). */
+static inline void sorted_insert(hent *h, qrec *e, int n, hent x)
+{
+    int k = n;
+    while (k > 0 && before(h[k - 1], x)) {
+        h[k] = h[k - 1];
+        e[h[k].id].hpos = k;
+        k--;
+    }
+    h[k] = x;
+    e[x.id].hpos = k;
+}
+
+static __attribute__((noinline)) void front_push_slow(rg_equeue *q, hent x)
+{
+    if (!q->heaped) front_to_heap(q);
+    sift_up(q, q->hn++, x);
+}
+
+static inline void front_push(rg_equeue *q, int id, double t)
+{
+    q->e[id].loc = LOC_HEAP;
+    hent x = {t, id};
+    if (!q->heaped && q->hn < SORTED_MAX) {
+        sorted_insert(q->heap, q->e, q->hn++, x);
+        return;
+    }
+    front_push_slow(q, x);
+}
+
+/* Close the hole at slot k left by a removal; q->hn is already one less,
+ * and k != q->hn (the array's last entry, or the heap's, was not the one
+ * removed). Out of line, so that rgq_set's common case saves no
+ * registers. */
+static __attribute__((noinline)) void front_fill(rg_equeue *q, int k)
+{
+    hent *h = q->heap;
+    int n = q->hn;
+    if (!q->heaped) {
+        for (; k < n; k++) {
+            h[k] = h[k + 1];
+            q->e[h[k].id].hpos = k;
+        }
+        return;
+    }
+    hent x = h[n];
+    if (k > 0 && before(x, h[(k - 1) >> 1]))
+        sift_up(q, k, x);
+    else
+        sift_down(q, k, x);
+}
+
+/* Take id out of the front. */
+static inline void front_remove(rg_equeue *q, int id)
 {
     int k = q->e[id].hpos;
-    hent last = q->heap[--q->hn];
-    if (k == q->hn) return;
-    if (k > 0 && before(last, q->heap[(k - 1) >> 1]))
-        sift_up(q, k, last);
-    else
-        sift_down(q, k, last);
+    if (k != --q->hn) front_fill(q, k);
 }
 
 /* ---------------- lists ---------------- */
@@ -175,7 +249,7 @@ static inline void place_at(rg_equeue *q, int id, double t)
     }
     long long b = bucket_of(q, t);
     if (b <= q->B) {
-        heap_push(q, id, t);
+        front_push(q, id, t);
     } else if (b < q->B + q->nb) {
         /* ring buckets are singly linked: pushing touches no other id's
          * record (at N 1e6 that was a random cache miss per event) */
@@ -209,7 +283,7 @@ static inline void unplace_list(rg_equeue *q, int id, int l)
     }
 }
 
-/* Move overflow events that now fall inside the ring (or the heap). */
+/* Move overflow events that now fall inside the ring (or the front). */
 static __attribute__((noinline)) void sort_overflow(rg_equeue *q)
 {
     int id = q->over;
@@ -243,6 +317,7 @@ static void rebuild(rg_equeue *q)
     q->origin = nfin > 0 ? tmin : 0.0;
     q->B = 0;
     q->hn = 0;
+    q->heaped = 0;
     q->nring = 0;
     q->over = -1;
     q->nover = 0;
@@ -261,9 +336,10 @@ static __attribute__((noinline)) void overflow_jump(rg_equeue *q)
     if (q->nover > q->n / 2) rebuild(q);
 }
 
-/* Make the heap hold the earliest events: advance B past empty buckets. */
+/* Make the front hold the earliest events: advance B past empty buckets. */
 static void refill(rg_equeue *q)
 {
+    if (q->hn == 0) q->heaped = 0; /* an empty front starts sorted again */
     while (q->hn == 0) {
         if (q->nring == 0) {
             if (q->nover == 0) return; /* all infinite */
@@ -276,31 +352,31 @@ static void refill(rg_equeue *q)
         int id = q->ring[slot];
         if (id < 0) continue;
         q->ring[slot] = -1;
-        /* the bucket's ids into the heap (empty, unless a turn of the
-         * ring has just brought due overflow ids), each sifted up; the
+        /* the bucket's ids into the front (empty, unless a turn of the
+         * ring has just brought due overflow ids): inserted into the
+         * sorted array while it is short (below SORTED_MAX it is still
+         * sorted, as nothing leaves during a refill), then heaped; the
          * count in a local, as the records' stores might alias q->hn */
         qrec *e = q->e;
         hent *h = q->heap;
-        int n0 = q->hn, n = n0;
+        int n = q->hn, moved = 0;
         do {
             qrec *r = &e[id];
             int nx = r->next;
             hent x = {r->t, id};
             r->loc = LOC_HEAP;
-            int k = n++;
-            while (k > 0) {
-                int parent = (k - 1) >> 1;
-                if (!before(x, h[parent])) break;
-                h[k] = h[parent];
-                e[h[k].id].hpos = k;
-                k = parent;
+            if (n < SORTED_MAX) {
+                sorted_insert(h, e, n++, x);
+            } else {
+                q->hn = n;
+                front_push_slow(q, x);
+                n = q->hn;
             }
-            h[k] = x;
-            r->hpos = k;
+            moved++;
             id = nx;
         } while (id >= 0);
         q->hn = n;
-        q->nring -= n - n0;
+        q->nring -= moved;
     }
 }
 
@@ -342,17 +418,6 @@ void rgq_destroy(rg_equeue *q)
     free(q);
 }
 
-/* Fill the hole left at slot k by a removal with the heap's former last
- * entry x (out of line, so that rgq_set's common case saves no
- * registers). */
-static __attribute__((noinline)) void heap_fill(rg_equeue *q, int k, hent x)
-{
-    if (k > 0 && before(x, q->heap[(k - 1) >> 1]))
-        sift_up(q, k, x);
-    else
-        sift_down(q, k, x);
-}
-
 /* rgq_set for all but its common case. */
 static __attribute__((noinline)) void set_general(rg_equeue *q, int id,
                                                   double t)
@@ -365,23 +430,14 @@ static __attribute__((noinline)) void set_general(rg_equeue *q, int id,
         place_at(q, id, t);
         return;
     }
-    if (t < HUGE_VAL && bucket_of(q, t) <= q->B) { /* stays: one sift */
-        int k = r->hpos;
-        hent x = {t, id};
-        if (before(x, q->heap[k]))
-            sift_up(q, k, x);
-        else
-            sift_down(q, k, x);
-        return;
-    }
-    heap_remove(q, id);
-    place_at(q, id, t);
+    front_remove(q, id);
+    place_at(q, id, t); /* back into the front if still due */
 }
 
 void rgq_set(rg_equeue *q, int id, double t)
 {
-    /* the engine's usual case: an id of the heap (the root, just popped)
-     * gets a later time in the ring */
+    /* the engine's usual case: an id of the front (the first, just
+     * popped) gets a later time in the ring */
     qrec *r = &q->e[id];
     if (r->loc == LOC_HEAP) {
         /* +INFINITY and NaN map to the last bucket, past the ring */
@@ -396,9 +452,9 @@ void rgq_set(rg_equeue *q, int id, double t)
             r->next = q->ring[slot];
             q->ring[slot] = id;
             q->nring++;
-            /* the heap's last entry fills id's slot (a tail call) */
-            int last = --q->hn;
-            if (k != last) heap_fill(q, k, q->heap[last]);
+            /* the front's hole closed (a tail call); none when id was the
+             * first of a sorted front, the engine's usual case */
+            if (k != --q->hn) front_fill(q, k);
             return;
         }
     }
@@ -407,8 +463,8 @@ void rgq_set(rg_equeue *q, int id, double t)
 
 double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
 
-/* rgq_peek when the heap is empty, out of line: the common case (the root
- * is there) then saves no registers. refill's one caller. */
+/* rgq_peek when the front is empty, out of line: the common case then
+ * saves no registers. refill's one caller. */
 static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
 {
     refill(q);
@@ -416,15 +472,17 @@ static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
         *t = HUGE_VAL;
         return 0;
     }
-    *t = q->heap[0].t;
-    return q->heap[0].id;
+    hent x = q->heap[front_first(q)];
+    *t = x.t;
+    return x.id;
 }
 
 int rgq_peek(rg_equeue *q, double *t)
 {
     if (q->hn == 0) return peek_refill(q, t);
-    *t = q->heap[0].t;
-    return q->heap[0].id;
+    hent x = q->heap[front_first(q)];
+    *t = x.t;
+    return x.id;
 }
 
 int rgq_min(rg_equeue *q)
@@ -442,6 +500,7 @@ double rgq_min_time(rg_equeue *q)
 
 int rgq_hint_next(const rg_equeue *q)
 {
+    if (!q->heaped && q->hn >= 2) return q->heap[q->hn - 2].id;
     if (q->hn > 2)
         return before(q->heap[1], q->heap[2]) ? q->heap[1].id : q->heap[2].id;
     if (q->hn == 2) return q->heap[1].id;
@@ -537,7 +596,8 @@ rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
         return RG_ERR_STATE;
     }
     for (int k = 1; k < q->hn; k++)
-        if (before(q->heap[k], q->heap[(k - 1) >> 1])) {
+        if (q->heaped ? before(q->heap[k], q->heap[(k - 1) >> 1])
+                      : before(q->heap[k - 1], q->heap[k])) {
             snprintf(msg, len, "event queue order broken at slot %d", k);
             return RG_ERR_STATE;
         }

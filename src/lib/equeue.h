@@ -6,7 +6,8 @@
  * again replaces its time. Invariant: rgq_min() is an id of least time;
  * ties are broken by the smaller id so that runs are reproducible.
  * Implementation: an event calendar of time buckets whose current bucket is
- * a small binary heap (O(1) per update on average; see equeue.c).
+ * a short sorted array, or a binary heap when it grows (O(1) per update on
+ * average; see equeue.c).
  */
 #ifndef RG_EQUEUE_H
 #define RG_EQUEUE_H
@@ -32,8 +33,8 @@ double rgq_min_time(rg_equeue *q);
 int rgq_peek(rg_equeue *q, double *t);
 
 /* A hint for prefetching, after rgq_min(): an id likely to be the minimum
- * after this one (the lesser child of the heap's root, else the first id
- * of the next bucket), or -1. Changes nothing. */
+ * after this one (the current bucket's second, else the first id of the
+ * next bucket), or -1. Changes nothing. */
 int rgq_hint_next(const rg_equeue *q);
 
 /* Replace every time t by a + b t (b > 0) and restore the heap order, which
