@@ -8,7 +8,8 @@
  * throughout. rgq_affine is checked for order and for the transformed times;
  * draining the queue must give the (time, id) order; rgq_peek (id and time
  * in one call) must agree with the scan when it is the only call between
- * updates; rgq_destroy(NULL) is a no-op.
+ * updates; rgq_permute must move the times with the ids; rgq_destroy(NULL)
+ * is a no-op.
  */
 #include <math.h>
 #include <stdint.h>
@@ -299,6 +300,59 @@ static void t_wrap_overflow(void)
     rgq_destroy(q);
 }
 
+/* rgq_permute: id k gets the time id perm[k] had, ids >= n keep theirs,
+ * and the queue still agrees with the scan (several rounds, with
+ * INFINITY and ties among the times). */
+static void t_permute(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e000fu);
+    const int nq = 301, n = 300; /* one extra id, as the engine's shear */
+    rg_equeue *q = rgq_create(nq);
+    double *t = malloc((size_t)nq * sizeof *t);
+    double *old = malloc((size_t)nq * sizeof *old);
+    int *perm = malloc((size_t)n * sizeof *perm);
+    CHECK(q && t && old && perm, "alloc");
+    if (!q || !t || !old || !perm) {
+        free(t);
+        free(old);
+        free(perm);
+        rgq_destroy(q);
+        return;
+    }
+    for (int id = 0; id < nq; id++) t[id] = INF;
+    int bad = 0;
+    for (int round = 0; round < 6; round++) {
+        for (int s = 0; s < 1500; s++) {
+            int id = rand_int(&g, nq);
+            t[id] = rand_time(&g, t, nq, id);
+            rgq_set(q, id, t[id]);
+        }
+        (void)rgq_min(q); /* the calendar part-way through a bucket */
+        for (int k = 0; k < n; k++) perm[k] = k;
+        for (int k = n - 1; k > 0; k--) { /* Fisher-Yates */
+            int j = rand_int(&g, k + 1), x = perm[k];
+            perm[k] = perm[j];
+            perm[j] = x;
+        }
+        for (int id = 0; id < nq; id++) old[id] = t[id];
+        for (int k = 0; k < n; k++) t[k] = old[perm[k]];
+        rgq_permute(q, perm, n);
+        for (int id = 0; id < nq; id++)
+            if (!(rgq_time(q, id) == t[id] ||
+                  (isnan(rgq_time(q, id)) && isnan(t[id]))))
+                bad++;
+        int m = brute_min(t, nq);
+        if (rgq_min(q) != m || rgq_min_time(q) != t[m]) bad++;
+        if (!check_queue(q, "after permute", round)) bad++;
+    }
+    CHECK(bad == 0, "%d permute mismatches", bad);
+    free(t);
+    free(old);
+    free(perm);
+    rgq_destroy(q);
+}
+
 /* rgq_affine(a, b > 0): every finite time becomes a + b t, INFINITY stays,
  * the minimum (with ties to the smaller id) still agrees with the scan, and
  * the queue keeps working afterwards. The times are spread so that
@@ -430,6 +484,7 @@ static const rgt_case cases[] = {
     {"event_loop", t_event_loop},
     {"peek", t_peek},
     {"wrap_overflow", t_wrap_overflow},
+    {"permute", t_permute},
     {"affine", t_affine},
     {"affine_rounding_ties", t_affine_rounding_ties},
 };

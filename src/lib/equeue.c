@@ -518,25 +518,11 @@ void rgq_rebuild(rg_equeue *q) { rebuild(q); }
 
 void rgq_permute(rg_equeue *q, const int *perm, int n)
 {
-    /* new t[k] = old t[perm[k]], following cycles; next and loc serve as
-     * scratch, as every id is re-filed afterwards */
-    for (int k = 0; k < n; k++) q->e[k].next = perm[k];
-    for (int k = 0; k < n; k++) q->e[k].loc = 0; /* visited marks */
-    for (int k = 0; k < n; k++) {
-        if (q->e[k].loc) continue;
-        double tmp = q->e[k].t;
-        int j = k;
-        for (;;) {
-            q->e[j].loc = 1;
-            int src = q->e[j].next;
-            if (src == k) {
-                q->e[j].t = tmp;
-                break;
-            }
-            q->e[j].t = q->e[src].t;
-            j = src;
-        }
-    }
+    /* new t[k] = old t[perm[k]], through the front's array (n entries;
+     * every id is re-filed afterwards, so it serves as scratch) */
+    hent *h = q->heap;
+    for (int k = 0; k < n; k++) h[k].t = q->e[perm[k]].t;
+    for (int k = 0; k < n; k++) q->e[k].t = h[k].t;
     rebuild(q);
 }
 
