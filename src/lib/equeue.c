@@ -359,7 +359,7 @@ static void refill(rg_equeue *q)
          * count in a local, as the records' stores might alias q->hn */
         qrec *e = q->e;
         hent *h = q->heap;
-        int n = q->hn, moved = 0;
+        int n0 = q->hn, n = n0;
         do {
             qrec *r = &e[id];
             int nx = r->next;
@@ -372,11 +372,10 @@ static void refill(rg_equeue *q)
                 front_push_slow(q, x);
                 n = q->hn;
             }
-            moved++;
             id = nx;
         } while (id >= 0);
         q->hn = n;
-        q->nring -= moved;
+        q->nring -= n - n0;
     }
 }
 
