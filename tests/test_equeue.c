@@ -6,8 +6,10 @@
  * every update with a brute-force linear scan: the minimum is the least
  * time, ties going to the smaller id. rgq_check must report a sound heap
  * throughout. rgq_affine is checked for order and for the transformed times;
- * draining the queue must give the (time, id) order; rgq_destroy(NULL) is a
- * no-op.
+ * draining the queue must give the (time, id) order; rgq_peek (id and time
+ * in one call) must agree with the scan when it is the only call between
+ * updates; rgq_permute must move the times with the ids; rgq_destroy(NULL)
+ * is a no-op.
  */
 #include <math.h>
 #include <stdint.h>
@@ -193,6 +195,164 @@ static void t_event_loop(void)
     rgq_destroy(q);
 }
 
+/* rgq_peek alone, as the engine calls it: no rgq_min or rgq_min_time
+ * between the updates (they would advance the calendar first), so peek
+ * must itself move the next bucket into the heap. Each step peeks, checks
+ * id and time against the scan, reschedules the peeked id (later, often
+ * past the current bucket; sometimes INFINITY, the same time, or earlier
+ * ids), and now and then another id anywhere. */
+static void run_peek(int n, int nstep, uint64_t seed)
+{
+    rg_rng g;
+    rgrng_seed(&g, seed);
+    rg_equeue *q = rgq_create(n);
+    double *t = malloc((size_t)n * sizeof *t);
+    CHECK(q != NULL && t != NULL, "alloc");
+    if (!q || !t) {
+        free(t);
+        rgq_destroy(q);
+        return;
+    }
+    double tp = 0.0;
+    int idp = rgq_peek(q, &tp);
+    CHECK(idp == 0 && isinf(tp) && tp > 0, "fresh peek: %d %g", idp, tp);
+    for (int id = 0; id < n; id++) {
+        t[id] = id % 5 == 4 ? INF : 3.7 * rgrng_uniform(&g);
+        rgq_set(q, id, t[id]);
+    }
+    int bad = 0;
+    for (int s = 0; s < nstep && bad < 5; s++) {
+        double tv = -1.0;
+        int id = rgq_peek(q, &tv);
+        int m = brute_min(t, n);
+        if (id != m || !(tv == t[m] || (isnan(tv) && isnan(t[m])))) {
+            fprintf(stderr, "  n=%d step %d: peek %d (t %g), want %d (t %g)\n",
+                    n, s, id, tv, m, t[m]);
+            bad++;
+            break;
+        }
+        double u = rgrng_uniform(&g);
+        double now = isfinite(tv) ? tv : 0.0;
+        if (u < 0.05)
+            t[id] = INF;
+        else if (u < 0.10)
+            t[id] = now; /* a tie with itself: stays the minimum */
+        else
+            t[id] = now + 0.731 * rgrng_uniform(&g) * (u < 0.2 ? 40.0 : 1.0);
+        rgq_set(q, id, t[id]);
+        if (s % 3 == 0) {
+            int other = rand_int(&g, n);
+            t[other] = rand_time(&g, t, n, other);
+            if (t[other] < now) t[other] = now; /* the clock never goes back */
+            rgq_set(q, other, t[other]);
+        }
+        if (s % 101 == 0 && !check_queue(q, "peek loop", s)) bad++;
+    }
+    CHECK(bad == 0, "n=%d: %d peek mismatches", n, bad);
+    /* everything to INFINITY: the peek says id 0 at +INFINITY */
+    for (int id = 0; id < n; id++) rgq_set(q, id, INF);
+    idp = rgq_peek(q, &tp);
+    CHECK(idp == 0 && isinf(tp) && tp > 0, "all-infinite peek: %d %g", idp, tp);
+    check_queue(q, "peek end", 0);
+    free(t);
+    rgq_destroy(q);
+}
+
+static void t_peek(void)
+{
+    run_peek(1, 500, 0xe0e000au);
+    run_peek(2, 2000, 0xe0e000bu);
+    run_peek(7, 5000, 0xe0e000cu);
+    run_peek(500, 30000, 0xe0e000du);
+    run_peek(4099, 30000, 0xe0e000eu);
+}
+
+/* A turn of the ring that meets both an overflow id now due (it joins the
+ * heap) and a ring bucket with ids: the heap must keep both. A fresh queue
+ * has origin 0, width 1, bucket 0 and 16 ring slots (n < 16), so time 16.5
+ * (bucket 16) waits in the overflow list while the current bucket is 0,
+ * and 16.25 goes to ring slot 0 once the current bucket is 1. */
+static void t_wrap_overflow(void)
+{
+    rg_equeue *q = rgq_create(3);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    double tv;
+    rgq_set(q, 0, 16.5);  /* overflow */
+    rgq_set(q, 1, 0.5);   /* heap */
+    CHECK(rgq_peek(q, &tv) == 1 && tv == 0.5, "first %g", tv);
+    rgq_set(q, 1, 1.5);   /* ring, bucket 1 */
+    CHECK(rgq_peek(q, &tv) == 1 && tv == 1.5, "second %g", tv); /* bucket 1 */
+    rgq_set(q, 2, 16.25); /* ring slot 0 (bucket 16) */
+    rgq_set(q, 1, INF);
+    check_queue(q, "before the turn", 0);
+    int id = rgq_peek(q, &tv);
+    CHECK(id == 2 && tv == 16.25, "after the turn: %d at %g, want 2 at 16.25",
+          id, tv);
+    check_queue(q, "after the turn", 0);
+    rgq_set(q, 2, INF);
+    id = rgq_peek(q, &tv);
+    CHECK(id == 0 && tv == 16.5, "then %d at %g, want 0 at 16.5", id, tv);
+    rgq_set(q, 0, INF);
+    id = rgq_peek(q, &tv);
+    CHECK(id == 0 && isinf(tv), "then %d at %g, want all infinite", id, tv);
+    check_queue(q, "drained", 0);
+    rgq_destroy(q);
+}
+
+/* rgq_permute: id k gets the time id perm[k] had, ids >= n keep theirs,
+ * and the queue still agrees with the scan (several rounds, with
+ * INFINITY and ties among the times). */
+static void t_permute(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e000fu);
+    const int nq = 301, n = 300; /* one extra id, as the engine's shear */
+    rg_equeue *q = rgq_create(nq);
+    double *t = malloc((size_t)nq * sizeof *t);
+    double *old = malloc((size_t)nq * sizeof *old);
+    int *perm = malloc((size_t)n * sizeof *perm);
+    CHECK(q && t && old && perm, "alloc");
+    if (!q || !t || !old || !perm) {
+        free(t);
+        free(old);
+        free(perm);
+        rgq_destroy(q);
+        return;
+    }
+    for (int id = 0; id < nq; id++) t[id] = INF;
+    int bad = 0;
+    for (int round = 0; round < 6; round++) {
+        for (int s = 0; s < 1500; s++) {
+            int id = rand_int(&g, nq);
+            t[id] = rand_time(&g, t, nq, id);
+            rgq_set(q, id, t[id]);
+        }
+        (void)rgq_min(q); /* the calendar part-way through a bucket */
+        for (int k = 0; k < n; k++) perm[k] = k;
+        for (int k = n - 1; k > 0; k--) { /* Fisher-Yates */
+            int j = rand_int(&g, k + 1), x = perm[k];
+            perm[k] = perm[j];
+            perm[j] = x;
+        }
+        for (int id = 0; id < nq; id++) old[id] = t[id];
+        for (int k = 0; k < n; k++) t[k] = old[perm[k]];
+        rgq_permute(q, perm, n);
+        for (int id = 0; id < nq; id++)
+            if (!(rgq_time(q, id) == t[id] ||
+                  (isnan(rgq_time(q, id)) && isnan(t[id]))))
+                bad++;
+        int m = brute_min(t, nq);
+        if (rgq_min(q) != m || rgq_min_time(q) != t[m]) bad++;
+        if (!check_queue(q, "after permute", round)) bad++;
+    }
+    CHECK(bad == 0, "%d permute mismatches", bad);
+    free(t);
+    free(old);
+    free(perm);
+    rgq_destroy(q);
+}
+
 /* rgq_affine(a, b > 0): every finite time becomes a + b t, INFINITY stays,
  * the minimum (with ties to the smaller id) still agrees with the scan, and
  * the queue keeps working afterwards. The times are spread so that
@@ -322,6 +482,9 @@ static const rgt_case cases[] = {
     {"random_large", t_random_large},
     {"drain_order", t_drain_order},
     {"event_loop", t_event_loop},
+    {"peek", t_peek},
+    {"wrap_overflow", t_wrap_overflow},
+    {"permute", t_permute},
     {"affine", t_affine},
     {"affine_rounding_ties", t_affine_rounding_ties},
 };
