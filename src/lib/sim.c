@@ -1112,10 +1112,10 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     int first[27], nfirst = 0;
     for (int k = 0; k < n; k++) {
         int j = head[off[k]];
-        __builtin_prefetch(&s->pt[j >= 0 ? j : 0]); /* no second loop */
         first[nfirst] = j;
         nfirst += j >= 0;
     }
+    for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     if (!batched) {
         for (int h = 0; h < nfirst; h++)
             scan_list(s, i, first[h], ri, vi, 0.0, mixed, radi, best);
