@@ -1088,6 +1088,28 @@ gather_list(const rg_sim *s, cand_buf *cb, int n, int i, int j, int im,
     return n;
 }
 
+/* The particles of the cell list from j, seen through the image (rsx, ry,
+ * rz) = r_i minus its shift, with x velocity shift svx: tested now
+ * (batched 0), or added to cb as image *nimg (batched 1). Returns the new
+ * candidate count. */
+static inline __attribute__((always_inline)) int
+scan_image(const rg_sim *s, cand_buf *cb, int ncand, int *nimg, int i, int j,
+           double rsx, double ry, double rz, double svx, rg_vec3 ri,
+           rg_vec3 vi, int batched, int mixed, double radi, best_event *best)
+{
+    if (!batched) {
+        scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed, radi, best);
+        return ncand;
+    }
+    double *im = cb->img[*nimg];
+    im[0] = rsx;
+    im[1] = ry;
+    im[2] = rz;
+    im[3] = svx;
+    return gather_list(s, cb, ncand, i, j, (*nimg)++, 0, ri, vi, mixed, radi,
+                       best);
+}
+
 /* Is cell idx interior: all its neighbours without a wrap? */
 static inline int cell_interior(const rg_sim *s, const int idx[3])
 {
@@ -1171,27 +1193,15 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             double ry = ri.y - (wy ? wy * L : 0.0), sx, svx;
             row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
             const int *row = s->head + (z * nc + y) * nc;
-#define SCAN_CELL(rsx)                                                      \
-    do {                                                                    \
-        if (!batched) {                                                     \
-            scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed, radi, \
-                      best);                                                \
-            break;                                                          \
-        }                                                                   \
-        double *im = cb.img[nimg];                                          \
-        im[0] = rsx;                                                        \
-        im[1] = ry;                                                         \
-        im[2] = rz;                                                         \
-        im[3] = svx;                                                        \
-        ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi, mixed,  \
-                            radi, best);                                    \
-    } while (0)
             if (x0 >= 0 && x1 < nc) {
                 /* the row's cells need no wrap (x - 0.0 is x: same bits) */
                 double rsx = ri.x - sx;
                 for (int x = x0; x <= x1; x++) {
                     int j = row[x];
-                    if (j >= 0) SCAN_CELL(rsx);
+                    if (j >= 0)
+                        ncand = scan_image(s, &cb, ncand, &nimg, i, j, rsx, ry,
+                                           rz, svx, ri, vi, batched, mixed,
+                                           radi, best);
                 }
                 continue;
             }
@@ -1199,9 +1209,10 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
                 if (j < 0) continue;
-                SCAN_CELL(ri.x - sx - (wx ? wx * L : 0.0));
+                ncand = scan_image(s, &cb, ncand, &nimg, i, j,
+                                   ri.x - sx - (wx ? wx * L : 0.0), ry, rz,
+                                   svx, ri, vi, batched, mixed, radi, best);
             }
-#undef SCAN_CELL
         }
     }
     if (!batched) return;
@@ -1327,18 +1338,8 @@ scan_extra(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
             double rz = ri.z - (wz ? wz * L : 0.0);
             int j = s->head[(z * nc + y) * nc + x];
             if (j < 0) continue;
-            if (!batched) {
-                scan_list(s, i, j, rgv_make(rsx, ry, rz), vi, svx, mixed,
-                          radi, best);
-                continue;
-            }
-            double *im = cb.img[nimg];
-            im[0] = rsx;
-            im[1] = ry;
-            im[2] = rz;
-            im[3] = svx;
-            ncand = gather_list(s, &cb, ncand, i, j, nimg++, 0, ri, vi, mixed,
-                                radi, best);
+            ncand = scan_image(s, &cb, ncand, &nimg, i, j, rsx, ry, rz, svx,
+                               ri, vi, batched, mixed, radi, best);
         }
         if (!batched) continue;
         cb.n = ncand;
