@@ -1180,40 +1180,42 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
     }
-    /* the general case: the loops of neighbour_cells, fused with the scan
-     * so that empty cells cost a look-up and a branch (a two-pass walk with
-     * prefetches, as above, cost 3 % on case a and gained nothing at N 1e6) */
-    int k = kslide(s), nimg = 0;
+    /* the general case (shear, or a cell at the box's faces): the loops of
+     * neighbour_cells in two passes, as scan_table: the non-empty cells
+     * first, in the walk's order, without a branch on emptiness (at phi
+     * 0.01 a coin toss, mispredicted about once a scan), each with its
+     * image as a code (z and y offsets, x wrap), then the scan */
+    int k = kslide(s), nimg = 0, nfirst = 0;
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
+    int first[NB_MAX];
+    unsigned char code[NB_MAX];
+    double rz[3], ry[3], sx[3], svx[3];
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
-        double rz = ri.z - (wz ? wz * L : 0.0);
+        rz[dz + 1] = ri.z - (wz ? wz * L : 0.0);
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
             int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            double ry = ri.y - (wy ? wy * L : 0.0), sx, svx;
-            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
+            ry[dy + 1] = ri.y - (wy ? wy * L : 0.0);
+            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx[dy + 1],
+                       &svx[dy + 1]);
             const int *row = s->head + (z * nc + y) * nc;
-            if (x0 >= 0 && x1 < nc) {
-                /* the row's cells need no wrap (x - 0.0 is x: same bits) */
-                double rsx = ri.x - sx;
-                for (int x = x0; x <= x1; x++) {
-                    int j = row[x];
-                    if (j >= 0)
-                        ncand = scan_image(s, &cb, ncand, &nimg, i, j, rsx, ry,
-                                           rz, svx, ri, vi, batched, mixed,
-                                           radi, best);
-                }
-                continue;
-            }
+            int c0 = (dz + 1) | (dy + 1) << 2;
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
                 int j = row[x];
-                if (j < 0) continue;
-                ncand = scan_image(s, &cb, ncand, &nimg, i, j,
-                                   ri.x - sx - (wx ? wx * L : 0.0), ry, rz,
-                                   svx, ri, vi, batched, mixed, radi, best);
+                first[nfirst] = j;
+                code[nfirst] = (unsigned char)(c0 | (wx + 2) << 4);
+                nfirst += j >= 0;
             }
         }
+    }
+    for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+    for (int h = 0; h < nfirst; h++) {
+        int c = code[h], iz = c & 3, iy = c >> 2 & 3, wx = (c >> 4) - 2;
+        /* x - 0.0 is x: the same bits as the walk without a wrap */
+        ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
+                           ri.x - sx[iy] - (wx ? wx * L : 0.0), ry[iy], rz[iz],
+                           svx[iy], ri, vi, batched, mixed, radi, best);
     }
     if (!batched) return;
     cb.n = ncand;
