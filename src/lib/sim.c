@@ -88,6 +88,13 @@ struct rg_sim {
     double *u_row;    /* [nc] lab mean flow velocity of each row */
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
+    /* under shear, for the current window position (shear_tables): the
+     * offsets of the cells of spec tab (0: all, 1 + wall: a slab) from an
+     * interior cell's own, by how its windows lie (sheared_way), in the
+     * walk's order, with each cell's row dy + 1 */
+    int sh_n[7];
+    int sh_off[7][4][33];
+    unsigned char sh_row[7][33];
     int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
     signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
 
@@ -791,6 +798,43 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
     return n;
 }
 
+/* The sheared scans' offset tables for window position kslide(s): for
+ * each spec and each way, the cells that the general walk lists for an
+ * interior cell whose windows lie that way. Rebuilt at each window event. */
+static void shear_tables(rg_sim *s)
+{
+    int nc = s->nc, k = kslide(s);
+    for (int t = 0; t < 7; t++) {
+        const nb_spec *sp = t == 0 ? &NB_ALL : &NB_SLAB[t - 1];
+        for (int way = 0; way < 4; way++) {
+            int n = 0;
+            for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++)
+                for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
+                    int x0, x1, wx = dy > 0 ? -(way & 1) : dy < 0 ? way >> 1 : 0;
+                    double sx, svx;
+                    row_window(s, 0, dy, sp, 0.0, k, &x0, &x1, &sx, &svx);
+                    for (int xu = x0; xu <= x1; xu++) {
+                        s->sh_off[t][way][n] = (dz * nc + dy) * nc + xu - wx * nc;
+                        s->sh_row[t][n++] = (unsigned char)(dy + 1);
+                    }
+                }
+            s->sh_n[t] = n;
+        }
+    }
+}
+
+/* How the windows of interior cell idx lie under shear: bit 0 set when the
+ * row above's window (cells a .. a+3, a = cx - 2 - k) lies wholly one image
+ * to the left (a < 0), bit 1 when the row below's (b .. b+3, b = cx - 1 + k)
+ * lies wholly one to the right (b >= nc); -1 when either straddles the box's
+ * x faces (then the general walk). */
+static inline int sheared_way(const rg_sim *s, const int idx[3])
+{
+    int k = kslide(s), a = idx[0] - 2 - k, b = idx[0] - 1 + k;
+    if ((unsigned)(a + 3) < 3u || (unsigned)(b - s->nc + 3) < 3u) return -1;
+    return (a < 0) | (b >= s->nc) << 1;
+}
+
 /* ------------------------------------------------------------------ */
 /* prediction                                                          */
 
@@ -1152,6 +1196,45 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     test_any(s, &cb, 1, ri, vi, mixed, radi, best);
 }
 
+/* Scan the cells of spec tab of interior cell idx under shear, its windows
+ * lying as way says: as scan_table, the non-empty cells first, each with
+ * its row, then the scan, each row through its image (the arithmetic of
+ * the general walk, so the same bits: its y and z shifts are 0.0, its x
+ * shift for the row at dy is dy sl plus the window's image). */
+static inline __attribute__((always_inline)) void
+scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
+             int tab, int way, int batched, int mixed, best_event *best)
+{
+    double radi = mixed ? s->rad[i] : 0.0;
+    const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
+    const int *off = s->sh_off[tab][way];
+    const unsigned char *rowof = s->sh_row[tab];
+    int first[33], nfirst = 0, n = s->sh_n[tab];
+    unsigned char row[33];
+    for (int e = 0; e < n; e++) {
+        int j = head[off[e]];
+        first[nfirst] = j;
+        row[nfirst] = rowof[e];
+        nfirst += j >= 0;
+    }
+    for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+    double L = s->L, sl = slide(s, s->t);
+    int wa = -(way & 1), wb = way >> 1;
+    double rsx[3] = {ri.x - -1 * sl - (wb ? wb * L : 0.0), ri.x,
+                     ri.x - 1 * sl - (wa ? wa * L : 0.0)};
+    double svx[3] = {-1 * s->vrow, 0.0, 1 * s->vrow};
+    cand_buf cb;
+    int ncand = 0, nimg = 0;
+    for (int h = 0; h < nfirst; h++) {
+        int r = row[h];
+        ncand = scan_image(s, &cb, ncand, &nimg, i, first[h], rsx[r], ri.y,
+                           ri.z, svx[r], ri, vi, batched, mixed, radi, best);
+    }
+    if (!batched) return;
+    cb.n = ncand;
+    test_any(s, &cb, 0, ri, vi, mixed, radi, best);
+}
+
 /* Scan the neighbour cells of i given by sp: testing each particle as its
  * list is walked (batched 0: dilute gases), or gathering the candidates
  * and testing them in batches (batched 1: dense gases). Forced inline: the
@@ -1179,6 +1262,16 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
             }
         scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
+    }
+    if (s->vrow != 0.0 && sp->xcell <= -1000000 && cell_interior(s, idx)) {
+        int way = sheared_way(s, idx);
+        if (way >= 0) {
+            int tab = 0;
+            for (int k = 0; k < 3; k++)
+                if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
+            scan_sheared(s, i, ri, vi, idx, tab, way, batched, mixed, best);
+            return;
+        }
     }
     /* the general case (shear, or a cell at the box's faces): the loops of
      * neighbour_cells in two passes, as scan_table: the non-empty cells
@@ -1369,6 +1462,7 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
     best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     int idx[3];
     cell_coords(a, idx);
+    int way = -1;
     if (s->vrow == 0.0 && cell_interior(s, idx)) {
         /* the slab's offsets from the table, indexed by dir: no jump on
          * it (six targets at random, mispredicted 5 times in 6) */
@@ -1378,6 +1472,13 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
                        &best);
+    } else if (s->vrow != 0.0 && cell_interior(s, idx) &&
+               (way = sheared_way(s, idx)) >= 0) {
+        /* sheared, the same from the tables of this window position */
+        if (s->simd)
+            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, way, 1, mixed, &best);
+        else
+            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, way, 0, mixed, &best);
     } else switch (dir) { /* one specialised copy of scan_spec per wall */
     case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], mixed, &best); break;
     case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], mixed, &best); break;
@@ -1858,6 +1959,7 @@ static void do_shift(rg_sim *s)
     int nc = s->nc;
     s->kwin++;
     if (s->kwin == 2 * nc) s->kwin = 0; /* S wraps from 2L to 0 */
+    shear_tables(s);
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
     int k = kslide(s);
@@ -2273,6 +2375,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
+    if (s->vrow != 0.0) shear_tables(s);
     s->sort_every = sort_interval(s);
     /* SIMD batches pay off once a full scan meets about 8 candidates (phi
      * above about 0.15; below, gathering them costs more than it saves:
@@ -3096,6 +3199,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->t_base = h.t_base;
     s->t_ref = h.t_ref;
     s->kwin = (int)h.kwin;
+    if (s->vrow != 0.0) shear_tables(s);
     s->ncoll = h.ncoll;
     s->nslide = h.nslide;
     s->nevent = h.nevent;
