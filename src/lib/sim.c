@@ -88,13 +88,14 @@ struct rg_sim {
     double *u_row;    /* [nc] lab mean flow velocity of each row */
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
-    /* under shear, for the current window position (shear_tables): the
-     * offsets of the cells of spec tab (0: all, 1 + wall: a slab) from an
-     * interior cell's own, by how its windows lie (sheared_way), in the
-     * walk's order, with each cell's row dy + 1 */
-    int sh_n[7];
-    int sh_off[7][4][33];
-    unsigned char sh_row[7][33];
+    /* under shear, for the current window position (shear_tables): for
+     * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets of the
+     * cells the walk lists for a cell (cx, cy, cz) with cy and cz off the
+     * box's faces from that cell, in the walk's order, and their images
+     * (dy + 1) | (wx + 2) << 2; spec t at [cx * SH_ROW + sh_base[t]] */
+    int sh_base[7], sh_n[7];
+    int *sh_off;             /* [nc * SH_ROW] */
+    unsigned char *sh_code;  /* [nc * SH_ROW] */
     int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
     signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
 
@@ -728,6 +729,7 @@ typedef struct {
 } nb_cell;
 
 #define NB_MAX 33
+#define SH_ROW 97 /* cells of all seven specs under shear: 33 + 2 (9 + 12 + 11) */
 
 /* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
  * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
@@ -798,41 +800,42 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
     return n;
 }
 
-/* The sheared scans' offset tables for window position kslide(s): for
- * each spec and each way, the cells that the general walk lists for an
- * interior cell whose windows lie that way. Rebuilt at each window event. */
+/* The sheared scans' tables (sh_off, sh_code) for window position
+ * kslide(s): rebuilt at each window event. */
 static void shear_tables(rg_sim *s)
 {
-    int nc = s->nc, k = kslide(s);
+    int nc = s->nc, k = kslide(s), base = 0;
     for (int t = 0; t < 7; t++) {
         const nb_spec *sp = t == 0 ? &NB_ALL : &NB_SLAB[t - 1];
-        for (int way = 0; way < 4; way++) {
-            int n = 0;
+        int n = 0;
+        for (int cx = 0; cx < nc; cx++) {
+            int *off = s->sh_off + cx * SH_ROW + base;
+            unsigned char *code = s->sh_code + cx * SH_ROW + base;
+            n = 0;
             for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++)
                 for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-                    int x0, x1, wx = dy > 0 ? -(way & 1) : dy < 0 ? way >> 1 : 0;
+                    int x0, x1;
                     double sx, svx;
-                    row_window(s, 0, dy, sp, 0.0, k, &x0, &x1, &sx, &svx);
+                    row_window(s, cx, dy, sp, 0.0, k, &x0, &x1, &sx, &svx);
                     for (int xu = x0; xu <= x1; xu++) {
-                        s->sh_off[t][way][n] = (dz * nc + dy) * nc + xu - wx * nc;
-                        s->sh_row[t][n++] = (unsigned char)(dy + 1);
+                        int wx, x = wrap_cell(s, xu, &wx);
+                        off[n] = (dz * nc + dy) * nc + x - cx;
+                        code[n++] = (unsigned char)((dy + 1) | (wx + 2) << 2);
                     }
                 }
-            s->sh_n[t] = n;
         }
+        s->sh_base[t] = base;
+        s->sh_n[t] = n;
+        base += n;
     }
 }
 
-/* How the windows of interior cell idx lie under shear: bit 0 set when the
- * row above's window (cells a .. a+3, a = cx - 2 - k) lies wholly one image
- * to the left (a < 0), bit 1 when the row below's (b .. b+3, b = cx - 1 + k)
- * lies wholly one to the right (b >= nc); -1 when either straddles the box's
- * x faces (then the general walk). */
-static inline int sheared_way(const rg_sim *s, const int idx[3])
+/* Can cell idx scan from the sheared tables: its rows and planes without a
+ * wrap (y and z off the box's faces)? */
+static inline int cell_interior_yz(const rg_sim *s, const int idx[3])
 {
-    int k = kslide(s), a = idx[0] - 2 - k, b = idx[0] - 1 + k;
-    if ((unsigned)(a + 3) < 3u || (unsigned)(b - s->nc + 3) < 3u) return -1;
-    return (a < 0) | (b >= s->nc) << 1;
+    int m = s->nc - 1;
+    return idx[1] > 0 && idx[2] > 0 && idx[1] < m && idx[2] < m;
 }
 
 /* ------------------------------------------------------------------ */
@@ -1196,39 +1199,48 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     test_any(s, &cb, 1, ri, vi, mixed, radi, best);
 }
 
-/* Scan the cells of spec tab of interior cell idx under shear, its windows
- * lying as way says: as scan_table, the non-empty cells first, each with
- * its row, then the scan, each row through its image (the arithmetic of
- * the general walk, so the same bits: its y and z shifts are 0.0, its x
- * shift for the row at dy is dy sl plus the window's image). */
+/* Scan the cells of spec tab of cell idx under shear (cell_interior_yz):
+ * as scan_table, the non-empty cells first, each with its image, then the
+ * scan, with the arithmetic of the general walk (so the same bits: the y
+ * and z shifts are 0.0, the x shift of the row at dy is dy sl plus the x
+ * image). */
 static inline __attribute__((always_inline)) void
 scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
-             int tab, int way, int batched, int mixed, best_event *best)
+             int tab, int batched, int mixed, best_event *best)
 {
     double radi = mixed ? s->rad[i] : 0.0;
     const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
-    const int *off = s->sh_off[tab][way];
-    const unsigned char *rowof = s->sh_row[tab];
-    int first[33], nfirst = 0, n = s->sh_n[tab];
-    unsigned char row[33];
+    const int *off = s->sh_off + idx[0] * SH_ROW + s->sh_base[tab];
+    const unsigned char *codeof = s->sh_code + idx[0] * SH_ROW + s->sh_base[tab];
+    int first[NB_MAX], nfirst = 0, n = s->sh_n[tab];
+    unsigned char code[NB_MAX];
     for (int e = 0; e < n; e++) {
         int j = head[off[e]];
         first[nfirst] = j;
-        row[nfirst] = rowof[e];
+        code[nfirst] = codeof[e];
         nfirst += j >= 0;
     }
     for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     double L = s->L, sl = slide(s, s->t);
-    int wa = -(way & 1), wb = way >> 1;
-    double rsx[3] = {ri.x - -1 * sl - (wb ? wb * L : 0.0), ri.x,
-                     ri.x - 1 * sl - (wa ? wa * L : 0.0)};
+    double sx[3] = {-1 * sl, 0.0, 1 * sl};
     double svx[3] = {-1 * s->vrow, 0.0, 1 * s->vrow};
     cand_buf cb;
     int ncand = 0, nimg = 0;
+    /* batched (dense: most cells full), the x shifts of all fifteen images
+     * (wx -2 .. 2) first; else each non-empty cell's own */
+    double rsx[20];
+    if (batched)
+        for (int c = 0; c < 20; c++) {
+            int iy = c & 3, wx = (c >> 2) - 2;
+            rsx[c] = iy < 3 ? ri.x - sx[iy] - (wx ? wx * L : 0.0) : 0.0;
+        }
     for (int h = 0; h < nfirst; h++) {
-        int r = row[h];
-        ncand = scan_image(s, &cb, ncand, &nimg, i, first[h], rsx[r], ri.y,
-                           ri.z, svx[r], ri, vi, batched, mixed, radi, best);
+        int c = code[h], iy = c & 3, wx = (c >> 2) - 2;
+        ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
+                           batched ? rsx[c]
+                                   : ri.x - sx[iy] - (wx ? wx * L : 0.0),
+                           ri.y, ri.z, svx[iy], ri, vi, batched, mixed, radi,
+                           best);
     }
     if (!batched) return;
     cb.n = ncand;
@@ -1263,15 +1275,12 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
     }
-    if (s->vrow != 0.0 && sp->xcell <= -1000000 && cell_interior(s, idx)) {
-        int way = sheared_way(s, idx);
-        if (way >= 0) {
-            int tab = 0;
-            for (int k = 0; k < 3; k++)
-                if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
-            scan_sheared(s, i, ri, vi, idx, tab, way, batched, mixed, best);
-            return;
-        }
+    if (s->vrow != 0.0 && sp->xcell <= -1000000 && cell_interior_yz(s, idx)) {
+        int tab = 0;
+        for (int k = 0; k < 3; k++)
+            if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
+        scan_sheared(s, i, ri, vi, idx, tab, batched, mixed, best);
+        return;
     }
     /* the general case (shear, or a cell at the box's faces): the loops of
      * neighbour_cells in two passes, as scan_table: the non-empty cells
@@ -1462,7 +1471,6 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
     best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     int idx[3];
     cell_coords(a, idx);
-    int way = -1;
     if (s->vrow == 0.0 && cell_interior(s, idx)) {
         /* the slab's offsets from the table, indexed by dir: no jump on
          * it (six targets at random, mispredicted 5 times in 6) */
@@ -1472,13 +1480,12 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
                        &best);
-    } else if (s->vrow != 0.0 && cell_interior(s, idx) &&
-               (way = sheared_way(s, idx)) >= 0) {
+    } else if (s->vrow != 0.0 && cell_interior_yz(s, idx)) {
         /* sheared, the same from the tables of this window position */
         if (s->simd)
-            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, way, 1, mixed, &best);
+            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
         else
-            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, way, 0, mixed, &best);
+            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best);
     } else switch (dir) { /* one specialised copy of scan_spec per wall */
     case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], mixed, &best); break;
     case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], mixed, &best); break;
@@ -2319,6 +2326,10 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
+    if (s->vrow != 0.0) {
+        s->sh_off = malloc((size_t)nc * SH_ROW * sizeof *s->sh_off);
+        s->sh_code = malloc((size_t)nc * SH_ROW);
+    }
     if (s->mixed) {
         s->species_pub = malloc(n * sizeof *s->species_pub);
         s->spc = malloc(n);
@@ -2348,7 +2359,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         !s->pt || !s->spin || !s->last_coll || !s->orig || !s->seen ||
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
-        !s->wrap_img || !s->q) {
+        !s->wrap_img || !s->q ||
+        (s->vrow != 0.0 && (!s->sh_off || !s->sh_code))) {
         rgs_destroy(s);
         goto nomem;
     }
@@ -2591,6 +2603,8 @@ void rgs_destroy(rg_sim *s)
     free(s->u_row);
     free(s->wrap_idx);
     free(s->wrap_img);
+    free(s->sh_off);
+    free(s->sh_code);
     free(s->next);
     free(s->prev);
     free(s->species_pub);
@@ -2944,6 +2958,7 @@ size_t rgs_bytes(const rg_sim *s)
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
                 sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
+           (s->sh_off ? (size_t)s->nc * SH_ROW * (sizeof *s->sh_off + 1) : 0) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
                             sizeof *s->rad)
                      : 0) +
