@@ -729,7 +729,10 @@ typedef struct {
 } nb_cell;
 
 #define NB_MAX 33
-#define SH_ROW 97 /* cells of all seven specs under shear: 33 + 2 (9 + 12 + 11) */
+/* the cells of the seven specs under shear, each slab padded to 12 (its
+ * largest, a y slab) so that its scan has a fixed count: 33 + 6 x 12 */
+#define SH_SLAB 12
+#define SH_ROW (NB_MAX + 6 * SH_SLAB)
 
 /* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
  * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
@@ -782,17 +785,17 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
     double L = s->L, sl = s->vrow != 0.0 ? slide(s, t) : 0.0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
-        double sz = wz ? wz * L : 0.0;
+        double sz = wz * L;
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
             int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            double sy = wy ? wy * L : 0.0, sx, svx;
+            double sy = wy * L, sx, svx;
             row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
             const int *row = s->head + (z * nc + y) * nc;
             for (int xu = x0; xu <= x1; xu++) {
                 int wx, x = wrap_cell(s, xu, &wx);
                 nb_cell *o = &out[n++];
                 o->cell = (int)(row - s->head) + x;
-                o->sr = rgv_make(sx + (wx ? wx * L : 0.0), sy, sz);
+                o->sr = rgv_make(sx + wx * L, sy, sz);
                 o->svx = svx;
             }
         }
@@ -804,10 +807,10 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
  * kslide(s): rebuilt at each window event. */
 static void shear_tables(rg_sim *s)
 {
-    int nc = s->nc, k = kslide(s), base = 0;
+    int nc = s->nc, k = kslide(s);
     for (int t = 0; t < 7; t++) {
         const nb_spec *sp = t == 0 ? &NB_ALL : &NB_SLAB[t - 1];
-        int n = 0;
+        int n = 0, base = t == 0 ? 0 : NB_MAX + (t - 1) * SH_SLAB;
         for (int cx = 0; cx < nc; cx++) {
             int *off = s->sh_off + cx * SH_ROW + base;
             unsigned char *code = s->sh_code + cx * SH_ROW + base;
@@ -823,10 +826,11 @@ static void shear_tables(rg_sim *s)
                         code[n++] = (unsigned char)((dy + 1) | (wx + 2) << 2);
                     }
                 }
+            for (int e = n; t > 0 && e < SH_SLAB; e++)
+                off[e] = 0, code[e] = 0; /* padding: read, then ignored */
         }
         s->sh_base[t] = base;
         s->sh_n[t] = n;
-        base += n;
     }
 }
 
@@ -1208,14 +1212,18 @@ static inline __attribute__((always_inline)) void
 scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
              int tab, int batched, int mixed, best_event *best)
 {
+    /* a fixed count, the slabs' padding included: the count of a slab
+     * depends on its wall, a coin toss */
+    int nmax = tab == 0 ? NB_MAX : SH_SLAB;
     double radi = mixed ? s->rad[i] : 0.0;
     const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
     const int *off = s->sh_off + idx[0] * SH_ROW + s->sh_base[tab];
     const unsigned char *codeof = s->sh_code + idx[0] * SH_ROW + s->sh_base[tab];
     int first[NB_MAX], nfirst = 0, n = s->sh_n[tab];
     unsigned char code[NB_MAX];
-    for (int e = 0; e < n; e++) {
+    for (int e = 0; e < nmax; e++) {
         int j = head[off[e]];
+        j = e < n ? j : -1;
         first[nfirst] = j;
         code[nfirst] = codeof[e];
         nfirst += j >= 0;
@@ -1232,13 +1240,13 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     if (batched)
         for (int c = 0; c < 20; c++) {
             int iy = c & 3, wx = (c >> 2) - 2;
-            rsx[c] = iy < 3 ? ri.x - sx[iy] - (wx ? wx * L : 0.0) : 0.0;
+            rsx[c] = iy < 3 ? ri.x - sx[iy] - wx * L : 0.0;
         }
     for (int h = 0; h < nfirst; h++) {
         int c = code[h], iy = c & 3, wx = (c >> 2) - 2;
         ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
                            batched ? rsx[c]
-                                   : ri.x - sx[iy] - (wx ? wx * L : 0.0),
+                                   : ri.x - sx[iy] - wx * L,
                            ri.y, ri.z, svx[iy], ri, vi, batched, mixed, radi,
                            best);
     }
@@ -1294,10 +1302,10 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
     double rz[3], ry[3], sx[3], svx[3];
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
         int wz, z = wrap_cell(s, cz + dz, &wz);
-        rz[dz + 1] = ri.z - (wz ? wz * L : 0.0);
+        rz[dz + 1] = ri.z - wz * L;
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
             int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            ry[dy + 1] = ri.y - (wy ? wy * L : 0.0);
+            ry[dy + 1] = ri.y - wy * L;
             row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx[dy + 1],
                        &svx[dy + 1]);
             const int *row = s->head + (z * nc + y) * nc;
@@ -1316,7 +1324,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         int c = code[h], iz = c & 3, iy = c >> 2 & 3, wx = (c >> 4) - 2;
         /* x - 0.0 is x: the same bits as the walk without a wrap */
         ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
-                           ri.x - sx[iy] - (wx ? wx * L : 0.0), ry[iy], rz[iz],
+                           ri.x - sx[iy] - wx * L, ry[iy], rz[iz],
                            svx[iy], ri, vi, batched, mixed, radi, best);
     }
     if (!batched) return;
@@ -1433,13 +1441,13 @@ scan_extra(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
         int dy = extra[e].lo[1];
         int wy, y = wrap_cell(s, idx[1] + dy, &wy);
         int wx, x = wrap_cell(s, extra[e].xcell, &wx);
-        double ry = ri.y - (wy ? wy * L : 0.0), svx = dy * s->vrow;
-        double rsx = ri.x - dy * sl - (wx ? wx * L : 0.0);
+        double ry = ri.y - wy * L, svx = dy * s->vrow;
+        double rsx = ri.x - dy * sl - wx * L;
         cand_buf cb;
         int ncand = 0, nimg = 0;
         for (int dz = -1; dz <= 1; dz++) {
             int wz, z = wrap_cell(s, idx[2] + dz, &wz);
-            double rz = ri.z - (wz ? wz * L : 0.0);
+            double rz = ri.z - wz * L;
             int j = s->head[(z * nc + y) * nc + x];
             if (j < 0) continue;
             ncand = scan_image(s, &cb, ncand, &nimg, i, j, rsx, ry, rz, svx,
