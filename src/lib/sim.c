@@ -1977,26 +1977,43 @@ static void do_shift(rg_sim *s)
     shear_tables(s);
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
+    /* the loops of neighbour_cells for the one new cell, cx - 2 - k of the
+     * row above, at z offsets -1 .. 1 (the same arithmetic, so the same
+     * bits), in cell order; in each row the non-empty cells are gathered
+     * first, without a branch on emptiness */
     int k = kslide(s);
-    nb_spec sp = NB_ALL;
-    sp.lo[1] = sp.hi[1] = 1;
-    for (int c = 0; c < s->ncell; c++) {
-        int i0 = s->head[c];
-        if (i0 < 0) continue;
-        int cx = c % nc, cy = (c / nc) % nc, cz = c / (nc * nc);
-        sp.xcell = cx - 2 - k;
-        nb_cell nb[3];
-        int n = neighbour_cells(s, cx, cy, cz, &sp, s->t, nb);
-        for (int i = i0; i >= 0; i = s->next[i]) {
-            const particle *a = &s->pt[i];
-            best_event best = {s->ev[i].coll_t - s->t, -2};
-            scan_cells(s, i, pos_at(a, s->t), a->v, nb, n, &best);
-            if (best.partner >= 0) {
-                remember(s, i, &best);
-                schedule(s, i);
+    double L = s->L, sl = slide(s, s->t), svx = 1 * s->vrow;
+    for (int cz = 0; cz < nc; cz++)
+        for (int cy = 0; cy < nc; cy++) {
+            const int *row = s->head + (cz * nc + cy) * nc;
+            int full[CELL_MAX], nfull = 0;
+            for (int cx = 0; cx < nc; cx++) {
+                full[nfull] = cx;
+                nfull += row[cx] >= 0;
+            }
+            if (nfull == 0) continue;
+            int wy, y = wrap_cell(s, cy + 1, &wy);
+            double sy = wy * L;
+            for (int h = 0; h < nfull; h++) {
+                int cx = full[h], wx, x = wrap_cell(s, cx - 2 - k, &wx);
+                nb_cell nb[3];
+                for (int dz = -1; dz <= 1; dz++) {
+                    int wz, z = wrap_cell(s, cz + dz, &wz);
+                    nb[dz + 1].cell = (z * nc + y) * nc + x;
+                    nb[dz + 1].sr = rgv_make(1 * sl + wx * L, sy, wz * L);
+                    nb[dz + 1].svx = svx;
+                }
+                for (int i = row[cx]; i >= 0; i = s->next[i]) {
+                    const particle *a = &s->pt[i];
+                    best_event best = {s->ev[i].coll_t - s->t, -2};
+                    scan_cells(s, i, pos_at(a, s->t), a->v, nb, 3, &best);
+                    if (best.partner >= 0) {
+                        remember(s, i, &best);
+                        schedule(s, i);
+                    }
+                }
             }
         }
-    }
 }
 
 /* ------------------------------------------------------------------ */
