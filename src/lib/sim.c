@@ -92,7 +92,8 @@ struct rg_sim {
      * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets of the
      * cells the walk lists for a cell (cx, cy, cz) with cy and cz off the
      * box's faces from that cell, in the walk's order, and their images
-     * (dy + 1) | (wx + 2) << 2; spec t at [cx * SH_ROW + sh_base[t]] */
+     * (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at [cx * SH_ROW +
+     * sh_base[t]] */
     int sh_base[7], sh_n[7];
     int *sh_off;             /* [nc * SH_ROW] */
     unsigned char *sh_code;  /* [nc * SH_ROW] */
@@ -733,6 +734,7 @@ typedef struct {
  * largest, a y slab) so that its scan has a fixed count: 33 + 6 x 12 */
 #define SH_SLAB 12
 #define SH_ROW (NB_MAX + 6 * SH_SLAB)
+#define SH_OWN (1 | 2 << 2 | 1 << 5) /* the code of dx = dy = dz = 0 */
 
 /* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
  * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
@@ -823,19 +825,21 @@ static void shear_tables(rg_sim *s)
                     for (int xu = x0; xu <= x1; xu++) {
                         int wx, x = wrap_cell(s, xu, &wx);
                         off[n] = (dz * nc + dy) * nc + x - cx;
-                        code[n++] = (unsigned char)((dy + 1) | (wx + 2) << 2);
+                        code[n++] = (unsigned char)((dy + 1) | (wx + 2) << 2 |
+                                                    (dz + 1) << 5);
                     }
                 }
+            /* padding: the own cell (no wrap), read, then ignored */
             for (int e = n; t > 0 && e < SH_SLAB; e++)
-                off[e] = 0, code[e] = 0; /* padding: read, then ignored */
+                off[e] = 0, code[e] = SH_OWN;
         }
         s->sh_base[t] = base;
         s->sh_n[t] = n;
     }
 }
 
-/* Can cell idx scan from the sheared tables: its rows and planes without a
- * wrap (y and z off the box's faces)? */
+/* Are cell idx's rows and planes free of wraps (y and z off the box's
+ * faces)? */
 static inline int cell_interior_yz(const rg_sim *s, const int idx[3])
 {
     int m = s->nc - 1;
@@ -1203,11 +1207,12 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     test_any(s, &cb, 1, ri, vi, mixed, radi, best);
 }
 
-/* Scan the cells of spec tab of cell idx under shear (cell_interior_yz):
- * as scan_table, the non-empty cells first, each with its image, then the
- * scan, with the arithmetic of the general walk (so the same bits: the y
- * and z shifts are 0.0, the x shift of the row at dy is dy sl plus the x
- * image). */
+/* Scan the cells of spec tab of cell idx under shear: as scan_table, the
+ * non-empty cells first, each with its image, then the scan, with the
+ * arithmetic of the general walk (so the same bits: the x shift of the row
+ * at dy is dy sl plus the x image, the y and z shifts the images of the
+ * rows and planes). A cell at the y or z faces adds to each offset the wrap
+ * of its row and plane. */
 static inline __attribute__((always_inline)) void
 scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
              int tab, int batched, int mixed, best_event *best)
@@ -1221,15 +1226,40 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     const unsigned char *codeof = s->sh_code + idx[0] * SH_ROW + s->sh_base[tab];
     int first[NB_MAX], nfirst = 0, n = s->sh_n[tab];
     unsigned char code[NB_MAX];
-    for (int e = 0; e < nmax; e++) {
-        int j = head[off[e]];
-        j = e < n ? j : -1;
-        first[nfirst] = j;
-        code[nfirst] = codeof[e];
-        nfirst += j >= 0;
+    double L = s->L, ry[3] = {ri.y, ri.y, ri.y}, rz[3] = {ri.z, ri.z, ri.z};
+    if (cell_interior_yz(s, idx)) {
+        for (int e = 0; e < nmax; e++) {
+            int j = head[off[e]];
+            j = e < n ? j : -1;
+            first[nfirst] = j;
+            code[nfirst] = codeof[e];
+            nfirst += j >= 0;
+        }
+    } else {
+        /* corr[4 (dz + 1) + dy + 1]: the wraps' change of the offset */
+        int nc = s->nc, corr[12];
+        for (int dz = -1; dz <= 1; dz++) {
+            int wz;
+            wrap_cell(s, idx[2] + dz, &wz);
+            rz[dz + 1] = ri.z - wz * L;
+            for (int dy = -1; dy <= 1; dy++) {
+                int wy;
+                wrap_cell(s, idx[1] + dy, &wy);
+                ry[dy + 1] = ri.y - wy * L;
+                corr[4 * (dz + 1) + dy + 1] = -(wz * nc + wy) * nc * nc;
+            }
+        }
+        for (int e = 0; e < nmax; e++) {
+            int c = codeof[e];
+            int j = head[off[e] + corr[4 * (c >> 5) + (c & 3)]];
+            j = e < n ? j : -1;
+            first[nfirst] = j;
+            code[nfirst] = (unsigned char)c;
+            nfirst += j >= 0;
+        }
     }
     for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
-    double L = s->L, sl = slide(s, s->t);
+    double sl = slide(s, s->t);
     double sx[3] = {-1 * sl, 0.0, 1 * sl};
     double svx[3] = {-1 * s->vrow, 0.0, 1 * s->vrow};
     cand_buf cb;
@@ -1243,12 +1273,12 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
             rsx[c] = iy < 3 ? ri.x - sx[iy] - wx * L : 0.0;
         }
     for (int h = 0; h < nfirst; h++) {
-        int c = code[h], iy = c & 3, wx = (c >> 2) - 2;
+        int c = code[h], iy = c & 3, wx = (c >> 2 & 7) - 2, iz = c >> 5;
         ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
-                           batched ? rsx[c]
+                           batched ? rsx[c & 31]
                                    : ri.x - sx[iy] - wx * L,
-                           ri.y, ri.z, svx[iy], ri, vi, batched, mixed, radi,
-                           best);
+                           ry[iy], rz[iz], svx[iy], ri, vi, batched, mixed,
+                           radi, best);
     }
     if (!batched) return;
     cb.n = ncand;
@@ -1283,7 +1313,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
     }
-    if (s->vrow != 0.0 && sp->xcell <= -1000000 && cell_interior_yz(s, idx)) {
+    if (s->vrow != 0.0 && sp->xcell <= -1000000) {
         int tab = 0;
         for (int k = 0; k < 3; k++)
             if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
@@ -1488,7 +1518,7 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
                        &best);
-    } else if (s->vrow != 0.0 && cell_interior_yz(s, idx)) {
+    } else if (s->vrow != 0.0) {
         /* sheared, the same from the tables of this window position */
         if (s->simd)
             scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
