@@ -1258,7 +1258,8 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
             nfirst += j >= 0;
         }
     }
-    for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+    if (batched)
+        for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     double sl = slide(s, s->t);
     double sx[3] = {-1 * sl, 0.0, 1 * sl};
     double svx[3] = {-1 * s->vrow, 0.0, 1 * s->vrow};
