@@ -1321,7 +1321,9 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         scan_sheared(s, i, ri, vi, idx, tab, batched, mixed, best);
         return;
     }
-    /* the general case (shear, or a cell at the box's faces): the loops of
+    /* the general case (a cell at the box's faces without shear, or a spec
+     * of one x cell; the sheared specs above come from scan_sheared's
+     * tables): the loops of
      * neighbour_cells in two passes, as scan_table: the non-empty cells
      * first, in the walk's order, without a branch on emptiness (at phi
      * 0.01 a coin toss, mispredicted about once a scan), each with its
