@@ -1006,6 +1006,46 @@ static void test_corr_pair(void)
 
 /* The cell list finds exactly the pairs of the O(N^2) loop, for 4 (the
  * least it uses), 5 and 7 cells per side and arbitrary shear offsets. */
+/* rga_corr_bin_index, found from thresholds, against the formula it
+ * replaces, (int)(sqrt(r2) / dr) clamped to the last bin: at every bin edge
+ * and 40 doubles on either side of it, and at random distances. */
+static void test_corr_bin_index(void)
+{
+    const double rmaxs[3] = {10.0, 6.5, 0.7};
+    const int nbins[3] = {100, 65, 7};
+    rg_rng g;
+    rgrng_seed(&g, 99);
+    for (int t = 0; t < 3; t++) {
+        rga_corr *c = NULL;
+        CHECK(rga_corr_create(30.0, rmaxs[t], nbins[t], 4, 0, &c) == RG_OK && c,
+              "create");
+        if (!c) return;
+        double dr = rmaxs[t] / nbins[t];
+        int bad = 0, n = 0;
+        for (int k = 0; k <= nbins[t]; k++) {
+            double x = (k * dr) * (k * dr);
+            for (int j = 0; j < 40; j++) x = nextafter(x, 0.0);
+            for (int j = 0; j <= 80; j++, x = nextafter(x, INFINITY)) {
+                if (x < 0.0 || !(x < rmaxs[t] * rmaxs[t] * 1.0001)) continue;
+                int want = (int)(sqrt(x) / dr);
+                if (want >= nbins[t]) want = nbins[t] - 1;
+                bad += rga_corr_bin_index(c, x) != want;
+                n++;
+            }
+        }
+        for (int j = 0; j < 100000; j++) {
+            double x = rgrng_uniform(&g) * rmaxs[t] * rmaxs[t];
+            int want = (int)(sqrt(x) / dr);
+            if (want >= nbins[t]) want = nbins[t] - 1;
+            bad += rga_corr_bin_index(c, x) != want;
+            n++;
+        }
+        CHECK(bad == 0, "r_max %g, %d bins: %d of %d distances in another bin",
+              rmaxs[t], nbins[t], bad, n);
+        rga_corr_destroy(c);
+    }
+}
+
 static void test_corr_cells_vs_all(void)
 {
     rg_rng g;
@@ -1275,6 +1315,7 @@ int main(int argc, char **argv)
         {"flatness", test_flatness},
         {"le_separation", test_le_separation},
         {"corr_pair", test_corr_pair},
+        {"corr_bin_index", test_corr_bin_index},
         {"corr_cells_vs_all", test_corr_cells_vs_all},
         {"corr_add2", test_corr_add2},
         {"corr_ideal", test_corr_ideal},

@@ -119,6 +119,7 @@ rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
 {
     if (c->cells < 1 || c->cells > 100 || c->blocks < 2 ||
         c->blocks > MAXBLOCK || c->corr_every < 0 || c->corr_bins < 1 ||
+        c->corr_bins > 65535 ||
         c->vdf_bins < 20 || c->vdf_bins % 2 || !(c->vdf_range > 2) ||
         !(c->corr_rmax > 0)) {
         snprintf(err, len, "cell observer: a setting is out of range");

@@ -9,6 +9,7 @@
 
 #include <assert.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,6 +41,14 @@ struct rga_corr {
     unsigned char *ok; /* [nmax] per slot: 1 when this accumulator's velocity
                           is finite, | 2 when the partner accumulator's of a
                           paired pass is */
+    /* the bin of a squared distance without a square root or a division
+     * (bin_of): thr[k] the least r2 whose bin (int)(sqrt(r2) / dr) is k or
+     * more, exactly (thr[0] 0, thr[nbin] inf), and a first guess of the
+     * bin by r2 * gscale */
+    double *thr;    /* [nbin + 1] */
+    unsigned short *guess; /* [nguess] */
+    int nguess;
+    double gscale;
     long long *cnt; /* [nbin] pairs of the pass under way */
     long long *vcnt; /* [nbin] pairs with both velocities finite, the same */
     double nconf;   /* configurations added */
@@ -80,13 +89,85 @@ rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, double L, double delta)
     return le_sep(ri, rj, L, 1.0 / L, delta);
 }
 
+/* The bin of a pair at squared distance r2, as the pair tests have always
+ * found it: (int)(sqrt(r2) / dr), the last bin for round-off beyond. */
+static int bin_formula(double r2, double dr, int nbin)
+{
+    int k = (int)(sqrt(r2) / dr);
+    return k >= nbin ? nbin - 1 : k;
+}
+
+static double from_bits(uint64_t b)
+{
+    double x;
+    memcpy(&x, &b, sizeof x);
+    return x;
+}
+
+/* The least r2 >= 0 whose bin_formula is k (1 <= k < nbin) or more. The
+ * formula does not decrease with r2 (a square root and a division by dr >
+ * 0, each correctly rounded, then truncation), so a bisection over the
+ * bit patterns of the non-negative doubles (ordered as the values) finds
+ * it exactly. */
+static double bin_threshold(double dr, int k, int nbin)
+{
+    double top = 4.0 * (k + 1) * (k + 1) * dr * dr; /* bin 2 k + 1 or more */
+    uint64_t lo, hi;
+    memcpy(&hi, &top, sizeof hi);
+    lo = 0; /* r2 = 0: bin 0 */
+    while (hi - lo > 1) {
+        uint64_t mid = lo + (hi - lo) / 2;
+        if (bin_formula(from_bits(mid), dr, nbin) >= k)
+            hi = mid;
+        else
+            lo = mid;
+    }
+    return from_bits(hi);
+}
+
+/* bin_formula(r2) from the thresholds: a guess, then the thresholds on
+ * either side (at most a step or two), so the same bin to the bit. */
+static inline int bin_of(const rga_corr *c, double r2)
+{
+    int g = (int)(r2 * c->gscale);
+    int k = c->guess[g < c->nguess ? g : c->nguess - 1];
+    while (r2 >= c->thr[k + 1]) k++;
+    while (r2 < c->thr[k]) k--;
+    return k;
+}
+
+int rga_corr_bin_index(const rga_corr *c, double r2)
+{
+    assert(c && r2 >= 0.0 && isfinite(r2));
+    return bin_of(c, r2);
+}
+
+/* The thresholds and the guesses: nbin^2 guesses (at most 2^17) over [0,
+ * r_max^2), so that a guess is mostly the bin or one below it. */
+static int bin_tables(rga_corr *c)
+{
+    int nbin = c->nbin;
+    double n2 = (double)nbin * nbin;
+    c->nguess = n2 > 131072.0 ? 131072 : (int)n2;
+    c->thr = malloc((size_t)(nbin + 1) * sizeof *c->thr);
+    c->guess = malloc((size_t)c->nguess * sizeof *c->guess);
+    if (!c->thr || !c->guess || nbin > 65535) return -1;
+    c->thr[0] = 0.0;
+    for (int k = 1; k < nbin; k++) c->thr[k] = bin_threshold(c->dr, k, nbin);
+    c->thr[nbin] = (double)INFINITY;
+    c->gscale = c->nguess / (c->r_max * c->r_max);
+    for (int g = 0; g < c->nguess; g++)
+        c->guess[g] = (unsigned short)bin_formula(g / c->gscale, c->dr, nbin);
+    return 0;
+}
+
 rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
                            int all_pairs, rga_corr **out)
 {
     assert(out);
     *out = NULL;
     if (!(L > 0.0) || !isfinite(L) || !(r_max > 0.0) || !(r_max < 0.5 * L) ||
-        nbin < 1 || nmax < 0)
+        nbin < 1 || nbin > 65535 || nmax < 0)
         return RG_ERR_PARAM;
     rga_corr *c = calloc(1, sizeof *c);
     if (!c) return RG_ERR_NOMEM;
@@ -124,7 +205,7 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
     if (!c->start || !c->id || !c->cell || !c->px || !c->py || !c->pz || !c->vel || !c->ok ||
         !c->cnt || !c->vcnt ||
         !c->pairs ||
-        !c->vpairs || !c->sum || !c->sum2) {
+        !c->vpairs || !c->sum || !c->sum2 || bin_tables(c) != 0) {
         rga_corr_destroy(c);
         return RG_ERR_NOMEM;
     }
@@ -150,6 +231,8 @@ void rga_corr_destroy(rga_corr *c)
     free(c->vpairs);
     free(c->sum);
     free(c->sum2);
+    free(c->thr);
+    free(c->guess);
     free(c);
 }
 
@@ -294,8 +377,7 @@ static inline __attribute__((always_inline)) void
 pair_slots(rga_corr *c, rga_corr *d, int sa, int sb,
            double r2)
 {
-    int k = (int)(sqrt(r2) / c->dr);
-    if (k >= c->nbin) k = c->nbin - 1;
+    int k = bin_of(c, r2);
     c->cnt[k]++;
     unsigned f = (unsigned)(c->ok[sa] & c->ok[sb]);
     if (f & 1u) slots_in(c, sa, sb, k);
@@ -315,13 +397,18 @@ static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
  * shifted ((x - sdel) - kxL, y - sL, z - kzL) (cell_image), squared as
  * rgv_norm2 does, and the pairs closer than r_max in slot order. SSE2 takes
  * two candidates at a time with the same IEEE operations, so the values
- * and the order of the pairs are those of the plain loop. */
+ * and the order of the pairs are those of the plain loop. The close pairs
+ * are first listed without a branch (about one candidate in eight is one,
+ * at random: a branch on it was mispredicted), then added in their order. */
+#define ROW_HITS 64
+
 static inline __attribute__((always_inline)) void
 row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
          double r2max, int shifted, double sdel, double kxL, double sL,
          double kzL)
 {
-    int sb = sb0;
+    int sb = sb0, hit[ROW_HITS + 2], nh = 0;
+    double hr2[ROW_HITS + 2];
 #ifdef __SSE2__
     __m128d rx = _mm_set1_pd(ra.x), ry = _mm_set1_pd(ra.y),
             rz = _mm_set1_pd(ra.z), cut = _mm_set1_pd(r2max);
@@ -339,11 +426,15 @@ row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
         __m128d r2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)),
                                 _mm_mul_pd(dz, dz));
         int mk = _mm_movemask_pd(_mm_cmplt_pd(r2, cut));
-        if (mk) {
-            double t[2];
-            _mm_storeu_pd(t, r2);
-            if (mk & 1) pair_slots(c, d, sa, sb, t[0]);
-            if (mk & 2) pair_slots(c, d, sa, sb + 1, t[1]);
+        _mm_storel_pd(&hr2[nh], r2);
+        hit[nh] = sb;
+        nh += mk & 1;
+        _mm_storeh_pd(&hr2[nh], r2);
+        hit[nh] = sb + 1;
+        nh += mk >> 1;
+        if (nh >= ROW_HITS) {
+            for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+            nh = 0;
         }
     }
 #endif
@@ -353,8 +444,15 @@ row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
         if (shifted)
             sep = rgv_make((sep.x - sdel) - kxL, sep.y - sL, sep.z - kzL);
         double r2 = rgv_norm2(sep);
-        if (r2 < r2max) pair_slots(c, d, sa, sb, r2);
+        hr2[nh] = r2;
+        hit[nh] = sb;
+        nh += r2 < r2max;
+        if (nh >= ROW_HITS) { /* without SSE2 this loop takes the row */
+            for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+            nh = 0;
+        }
     }
+    for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
 }
 
 /* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any

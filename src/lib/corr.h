@@ -35,7 +35,8 @@ typedef struct {
 
 typedef struct rga_corr rga_corr;
 
-/* Box side L, range r_max in (0, L/2), nbin >= 1, up to nmax particles.
+/* Box side L, range r_max in (0, L/2), 1 <= nbin <= 65535, up to nmax
+ * particles.
  * all_pairs = 1 forces the O(N^2) loop (for tests); otherwise a cell list of
  * m = floor(L / r_max) cells per side (at most 64) is used when m >= 4, the
  * plain loop over all pairs below. */
@@ -56,6 +57,10 @@ rg_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
 rg_status rga_corr_merge(rga_corr *dst, const rga_corr *src);
 int rga_corr_nbin(const rga_corr *c);
 int rga_corr_cells(const rga_corr *c); /* cells per side, 0 for all pairs */
+/* the bin of a pair at squared distance r2 >= 0: (int)(sqrt(r2) / dr), the
+ * last bin beyond; found without a square root or a division (tested
+ * against that formula) */
+int rga_corr_bin_index(const rga_corr *c, double r2);
 /* out[nbin]; C2 (may be NULL) receives <C_a^2>. RG_ERR_DATA before any
  * configuration was added. */
 rg_status rga_corr_result(const rga_corr *c, rga_corr_bin *out, double C2[3]);
