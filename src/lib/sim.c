@@ -89,11 +89,12 @@ struct rg_sim {
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
     /* under shear, for the current window position (shear_tables): for
-     * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets of the
-     * cells the walk lists for a cell (cx, cy, cz) with cy and cz off the
-     * box's faces from that cell, in the walk's order, and their images
-     * (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at [cx * SH_ROW +
-     * sh_base[t]] */
+     * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets from
+     * a cell (cx, cy, cz) of the cells the walk lists for it, in the walk's
+     * order, as they are when cy and cz are off the box's faces (a cell at
+     * the faces adds the wraps of its rows and planes: scan_sheared), and
+     * their images (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at
+     * [cx * SH_ROW + sh_base[t]] */
     int sh_base[7], sh_n[7];
     int *sh_off;             /* [nc * SH_ROW] */
     unsigned char *sh_code;  /* [nc * SH_ROW] */
@@ -1258,6 +1259,9 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
             nfirst += j >= 0;
         }
     }
+    /* the prefetch pass only when batched: in a dilute gas its loop, whose
+     * count is a coin toss, cost more than it saved (a +3.9 % without it at
+     * N 8000, nothing at 1e6: docs/bench.md) */
     if (batched)
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     double sl = slide(s, s->t);
