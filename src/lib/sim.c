@@ -88,7 +88,8 @@ struct rg_sim {
     double *u_row;    /* [nc] lab mean flow velocity of each row */
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
-    /* under shear, for the current window position (shear_tables): for
+    /* for the scans under shear or at the box's faces, at the current
+     * window position (shear_tables): for
      * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets from
      * a cell (cx, cy, cz) of the cells the walk lists for it, in the walk's
      * order, as they are when cy and cz are off the box's faces (a cell at
@@ -830,8 +831,9 @@ static void shear_tables(rg_sim *s)
                                                     (dz + 1) << 5);
                     }
                 }
-            /* padding: the own cell (no wrap), read, then ignored */
-            for (int e = n; t > 0 && e < SH_SLAB; e++)
+            /* padding (a slab, or all 27 cells without shear): the own
+             * cell (no wrap), read, then ignored */
+            for (int e = n; e < (t == 0 ? NB_MAX : SH_SLAB); e++)
                 off[e] = 0, code[e] = SH_OWN;
         }
         s->sh_base[t] = base;
@@ -1208,12 +1210,12 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     test_any(s, &cb, 1, ri, vi, mixed, radi, best);
 }
 
-/* Scan the cells of spec tab of cell idx under shear: as scan_table, the
- * non-empty cells first, each with its image, then the scan, with the
- * arithmetic of the general walk (so the same bits: the x shift of the row
- * at dy is dy sl plus the x image, the y and z shifts the images of the
- * rows and planes). A cell at the y or z faces adds to each offset the wrap
- * of its row and plane. */
+/* Scan the cells of spec tab of cell idx (under shear, or at the box's
+ * faces): as scan_table, the non-empty cells first, each with its image,
+ * then the scan, with the arithmetic of the walk over the rows that it
+ * replaced (the same bits: the x shift of the row at dy is dy sl plus the
+ * x image, the y and z shifts the images of the rows and planes). A cell
+ * at the y or z faces adds to each offset the wrap of its row and plane. */
 static inline __attribute__((always_inline)) void
 scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
              int tab, int batched, int mixed, best_event *best)
@@ -1265,8 +1267,10 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     if (batched)
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     double sl = slide(s, s->t);
-    double sx[3] = {-1 * sl, 0.0, 1 * sl};
-    double svx[3] = {-1 * s->vrow, 0.0, 1 * s->vrow};
+    /* without shear every row's shifts are 0.0, as in the walk it replaced */
+    int sh = s->vrow != 0.0;
+    double sx[3] = {sh ? -1 * sl : 0.0, 0.0, sh ? 1 * sl : 0.0};
+    double svx[3] = {sh ? -1 * s->vrow : 0.0, 0.0, sh ? 1 * s->vrow : 0.0};
     cand_buf cb;
     int ncand = 0, nimg = 0;
     /* batched (dense: most cells full), the x shifts of all fifteen images
@@ -1290,24 +1294,22 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     test_any(s, &cb, 0, ri, vi, mixed, radi, best);
 }
 
-/* Scan the neighbour cells of i given by sp: testing each particle as its
- * list is walked (batched 0: dilute gases), or gathering the candidates
- * and testing them in batches (batched 1: dense gases). Forced inline: the
- * hot call sites pass a constant spec (NB_ALL, NB_SLAB[k]) and a constant
- * batched, so that each copy keeps only its own loops, with the window
- * arithmetic of row_window folded. */
+/* Scan the neighbour cells of i given by sp (NB_ALL or a slab of NB_SLAB):
+ * testing each particle as its list is walked (batched 0: dilute gases), or
+ * gathering the candidates and testing them in batches (batched 1: dense
+ * gases). Forced inline: the hot call sites pass a constant spec and a
+ * constant batched, so that each copy keeps only its own loops. Without
+ * shear an interior cell takes its offsets from off_all or off_slab; every
+ * other cell (under shear, or at the box's faces) from the tables of its x
+ * cell (scan_sheared). */
 static inline __attribute__((always_inline)) void
 scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
            int batched, int mixed, best_event *best)
 {
-    double radi = mixed ? s->rad[i] : 0.0;
-    int nc = s->nc, idx[3];
+    int idx[3];
     cell_coords(&s->pt[i], idx);
-    int cx = idx[0], cy = idx[1], cz = idx[2];
-    cand_buf cb;
-    int ncand = 0;
-    if (s->vrow == 0.0 && sp->xcell <= -1000000 && cell_interior(s, idx)) {
-        /* no shear, an interior cell: offsets from a table */
+    assert(sp->xcell <= -1000000);
+    if (s->vrow == 0.0 && cell_interior(s, idx)) {
         const int *off = s->off_all;
         int n = 27;
         for (int k = 0; k < 3; k++)
@@ -1318,55 +1320,10 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
         scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
         return;
     }
-    if (s->vrow != 0.0 && sp->xcell <= -1000000) {
-        int tab = 0;
-        for (int k = 0; k < 3; k++)
-            if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
-        scan_sheared(s, i, ri, vi, idx, tab, batched, mixed, best);
-        return;
-    }
-    /* the general case (a cell at the box's faces without shear, or a spec
-     * of one x cell; the sheared specs above come from scan_sheared's
-     * tables): the loops of
-     * neighbour_cells in two passes, as scan_table: the non-empty cells
-     * first, in the walk's order, without a branch on emptiness (at phi
-     * 0.01 a coin toss, mispredicted about once a scan), each with its
-     * image as a code (z and y offsets, x wrap), then the scan */
-    int k = kslide(s), nimg = 0, nfirst = 0;
-    double L = s->L, sl = s->vrow != 0.0 ? slide(s, s->t) : 0.0;
-    int first[NB_MAX];
-    unsigned char code[NB_MAX];
-    double rz[3], ry[3], sx[3], svx[3];
-    for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
-        int wz, z = wrap_cell(s, cz + dz, &wz);
-        rz[dz + 1] = ri.z - wz * L;
-        for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-            int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            ry[dy + 1] = ri.y - wy * L;
-            row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx[dy + 1],
-                       &svx[dy + 1]);
-            const int *row = s->head + (z * nc + y) * nc;
-            int c0 = (dz + 1) | (dy + 1) << 2;
-            for (int xu = x0; xu <= x1; xu++) {
-                int wx, x = wrap_cell(s, xu, &wx);
-                int j = row[x];
-                first[nfirst] = j;
-                code[nfirst] = (unsigned char)(c0 | (wx + 2) << 4);
-                nfirst += j >= 0;
-            }
-        }
-    }
-    for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
-    for (int h = 0; h < nfirst; h++) {
-        int c = code[h], iz = c & 3, iy = c >> 2 & 3, wx = (c >> 4) - 2;
-        /* x - 0.0 is x: the same bits as the walk without a wrap */
-        ncand = scan_image(s, &cb, ncand, &nimg, i, first[h],
-                           ri.x - sx[iy] - wx * L, ry[iy], rz[iz],
-                           svx[iy], ri, vi, batched, mixed, radi, best);
-    }
-    if (!batched) return;
-    cb.n = ncand;
-    test_any(s, &cb, 0, ri, vi, mixed, radi, best);
+    int tab = 0;
+    for (int k = 0; k < 3; k++)
+        if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
+    scan_sheared(s, i, ri, vi, idx, tab, batched, mixed, best);
 }
 
 /* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
@@ -1525,19 +1482,13 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
                        &best);
-    } else if (s->vrow != 0.0) {
-        /* sheared, the same from the tables of this window position */
+    } else {
+        /* sheared, or at the box's faces: from the tables of the cell's x
+         * and the window position */
         if (s->simd)
             scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
         else
             scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best);
-    } else switch (dir) { /* one specialised copy of scan_spec per wall */
-    case 0: scan_spec(s, i, a->r, a->v, &NB_SLAB[0], mixed, &best); break;
-    case 1: scan_spec(s, i, a->r, a->v, &NB_SLAB[1], mixed, &best); break;
-    case 2: scan_spec(s, i, a->r, a->v, &NB_SLAB[2], mixed, &best); break;
-    case 3: scan_spec(s, i, a->r, a->v, &NB_SLAB[3], mixed, &best); break;
-    case 4: scan_spec(s, i, a->r, a->v, &NB_SLAB[4], mixed, &best); break;
-    default: scan_spec(s, i, a->r, a->v, &NB_SLAB[5], mixed, &best); break;
     }
     if (nextra > 0) {
         if (s->simd)
@@ -2388,10 +2339,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    if (s->vrow != 0.0) {
-        s->sh_off = malloc((size_t)nc * SH_ROW * sizeof *s->sh_off);
-        s->sh_code = malloc((size_t)nc * SH_ROW);
-    }
+    s->sh_off = malloc((size_t)nc * SH_ROW * sizeof *s->sh_off);
+    s->sh_code = malloc((size_t)nc * SH_ROW);
     if (s->mixed) {
         s->species_pub = malloc(n * sizeof *s->species_pub);
         s->spc = malloc(n);
@@ -2422,7 +2371,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q ||
-        (s->vrow != 0.0 && (!s->sh_off || !s->sh_code))) {
+        !s->sh_off || !s->sh_code) {
         rgs_destroy(s);
         goto nomem;
     }
@@ -2449,7 +2398,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
-    if (s->vrow != 0.0) shear_tables(s);
+    shear_tables(s);
     s->sort_every = sort_interval(s);
     /* SIMD batches pay off once a full scan meets about 8 candidates (phi
      * above about 0.15; below, gathering them costs more than it saves:
@@ -3276,7 +3225,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->t_base = h.t_base;
     s->t_ref = h.t_ref;
     s->kwin = (int)h.kwin;
-    if (s->vrow != 0.0) shear_tables(s);
+    shear_tables(s);
     s->ncoll = h.ncoll;
     s->nslide = h.nslide;
     s->nevent = h.nevent;
