@@ -151,7 +151,7 @@ static int bin_tables(rga_corr *c)
     c->nguess = n2 > 131072.0 ? 131072 : (int)n2;
     c->thr = malloc((size_t)(nbin + 1) * sizeof *c->thr);
     c->guess = malloc((size_t)c->nguess * sizeof *c->guess);
-    if (!c->thr || !c->guess || nbin > 65535) return -1;
+    if (!c->thr || !c->guess) return -1; /* nbin <= 65535: checked */
     c->thr[0] = 0.0;
     for (int k = 1; k < nbin; k++) c->thr[k] = bin_threshold(c->dr, k, nbin);
     c->thr[nbin] = (double)INFINITY;
@@ -402,6 +402,14 @@ static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
  * at random: a branch on it was mispredicted), then added in their order. */
 #define ROW_HITS 64
 
+/* The listed close pairs of slot sa into c and d, in their order. */
+static inline __attribute__((always_inline)) void
+add_hits(rga_corr *c, rga_corr *d, int sa, const int *hit, const double *hr2,
+         int nh)
+{
+    for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+}
+
 static inline __attribute__((always_inline)) void
 row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
          double r2max, int shifted, double sdel, double kxL, double sL,
@@ -433,7 +441,7 @@ row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
         hit[nh] = sb + 1;
         nh += mk >> 1;
         if (nh >= ROW_HITS) {
-            for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+            add_hits(c, d, sa, hit, hr2, nh);
             nh = 0;
         }
     }
@@ -448,11 +456,11 @@ row_scan(rga_corr *c, rga_corr *d, int sa, rg_vec3 ra, int sb0, int b1,
         hit[nh] = sb;
         nh += r2 < r2max;
         if (nh >= ROW_HITS) { /* without SSE2 this loop takes the row */
-            for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+            add_hits(c, d, sa, hit, hr2, nh);
             nh = 0;
         }
     }
-    for (int h = 0; h < nh; h++) pair_slots(c, d, sa, hit[h], hr2[h]);
+    add_hits(c, d, sa, hit, hr2, nh);
 }
 
 /* The Lees-Edwards image of cell pair (A, B) that le_sep chooses for any

@@ -89,16 +89,16 @@ struct rg_sim {
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
     /* for the scans under shear or at the box's faces, at the current
-     * window position (shear_tables): for
+     * window position (xtab_build): for
      * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets from
      * a cell (cx, cy, cz) of the cells the walk lists for it, in the walk's
      * order, as they are when cy and cz are off the box's faces (a cell at
-     * the faces adds the wraps of its rows and planes: scan_sheared), and
+     * the faces adds the wraps of its rows and planes: scan_xtab), and
      * their images (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at
-     * [cx * SH_ROW + sh_base[t]] */
-    int sh_base[7], sh_n[7];
-    int *sh_off;             /* [nc * SH_ROW] */
-    unsigned char *sh_code;  /* [nc * SH_ROW] */
+     * [cx * XT_ROW + xt_base[t]] */
+    int xt_base[7], xt_n[7];
+    int *xt_off;             /* [nc * XT_ROW] */
+    unsigned char *xt_code;  /* [nc * XT_ROW] */
     int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
     signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
 
@@ -732,11 +732,12 @@ typedef struct {
 } nb_cell;
 
 #define NB_MAX 33
-/* the cells of the seven specs under shear, each slab padded to 12 (its
- * largest, a y slab) so that its scan has a fixed count: 33 + 6 x 12 */
-#define SH_SLAB 12
-#define SH_ROW (NB_MAX + 6 * SH_SLAB)
-#define SH_OWN (1 | 2 << 2 | 1 << 5) /* the code of dx = dy = dz = 0 */
+/* the cells of the seven specs in the x-cell tables (xtab_build), each
+ * slab padded to 12 (its largest, a y slab) so that its scan has a fixed
+ * count: 33 + 6 x 12 */
+#define XT_SLAB 12
+#define XT_ROW (NB_MAX + 6 * XT_SLAB)
+#define XT_OWN (1 | 2 << 2 | 1 << 5) /* the code of dx = dy = dz = 0 */
 
 /* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
  * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
@@ -807,17 +808,18 @@ static int neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
     return n;
 }
 
-/* The sheared scans' tables (sh_off, sh_code) for window position
- * kslide(s): rebuilt at each window event. */
-static void shear_tables(rg_sim *s)
+/* The x-cell tables (xt_off, xt_code) for window position kslide(s),
+ * used by every scan under shear or at the box's faces: rebuilt at each
+ * window event. */
+static void xtab_build(rg_sim *s)
 {
     int nc = s->nc, k = kslide(s);
     for (int t = 0; t < 7; t++) {
         const nb_spec *sp = t == 0 ? &NB_ALL : &NB_SLAB[t - 1];
-        int n = 0, base = t == 0 ? 0 : NB_MAX + (t - 1) * SH_SLAB;
+        int n = 0, base = t == 0 ? 0 : NB_MAX + (t - 1) * XT_SLAB;
         for (int cx = 0; cx < nc; cx++) {
-            int *off = s->sh_off + cx * SH_ROW + base;
-            unsigned char *code = s->sh_code + cx * SH_ROW + base;
+            int *off = s->xt_off + cx * XT_ROW + base;
+            unsigned char *code = s->xt_code + cx * XT_ROW + base;
             n = 0;
             for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++)
                 for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
@@ -833,11 +835,11 @@ static void shear_tables(rg_sim *s)
                 }
             /* padding (a slab, or all 27 cells without shear): the own
              * cell (no wrap), read, then ignored */
-            for (int e = n; e < (t == 0 ? NB_MAX : SH_SLAB); e++)
-                off[e] = 0, code[e] = SH_OWN;
+            for (int e = n; e < (t == 0 ? NB_MAX : XT_SLAB); e++)
+                off[e] = 0, code[e] = XT_OWN;
         }
-        s->sh_base[t] = base;
-        s->sh_n[t] = n;
+        s->xt_base[t] = base;
+        s->xt_n[t] = n;
     }
 }
 
@@ -1217,17 +1219,17 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
  * x image, the y and z shifts the images of the rows and planes). A cell
  * at the y or z faces adds to each offset the wrap of its row and plane. */
 static inline __attribute__((always_inline)) void
-scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
+scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
              int tab, int batched, int mixed, best_event *best)
 {
     /* a fixed count, the slabs' padding included: the count of a slab
      * depends on its wall, a coin toss */
-    int nmax = tab == 0 ? NB_MAX : SH_SLAB;
+    int nmax = tab == 0 ? NB_MAX : XT_SLAB;
     double radi = mixed ? s->rad[i] : 0.0;
     const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
-    const int *off = s->sh_off + idx[0] * SH_ROW + s->sh_base[tab];
-    const unsigned char *codeof = s->sh_code + idx[0] * SH_ROW + s->sh_base[tab];
-    int first[NB_MAX], nfirst = 0, n = s->sh_n[tab];
+    const int *off = s->xt_off + idx[0] * XT_ROW + s->xt_base[tab];
+    const unsigned char *codeof = s->xt_code + idx[0] * XT_ROW + s->xt_base[tab];
+    int first[NB_MAX], nfirst = 0, n = s->xt_n[tab];
     unsigned char code[NB_MAX];
     double L = s->L, ry[3] = {ri.y, ri.y, ri.y}, rz[3] = {ri.z, ri.z, ri.z};
     if (cell_interior_yz(s, idx)) {
@@ -1301,7 +1303,7 @@ scan_sheared(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
  * constant batched, so that each copy keeps only its own loops. Without
  * shear an interior cell takes its offsets from off_all or off_slab; every
  * other cell (under shear, or at the box's faces) from the tables of its x
- * cell (scan_sheared). */
+ * cell (scan_xtab). */
 static inline __attribute__((always_inline)) void
 scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
            int batched, int mixed, best_event *best)
@@ -1323,7 +1325,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
     int tab = 0;
     for (int k = 0; k < 3; k++)
         if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
-    scan_sheared(s, i, ri, vi, idx, tab, batched, mixed, best);
+    scan_xtab(s, i, ri, vi, idx, tab, batched, mixed, best);
 }
 
 /* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
@@ -1486,9 +1488,9 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         /* sheared, or at the box's faces: from the tables of the cell's x
          * and the window position */
         if (s->simd)
-            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
+            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
         else
-            scan_sheared(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best);
+            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best);
     }
     if (nextra > 0) {
         if (s->simd)
@@ -1962,7 +1964,7 @@ static void do_shift(rg_sim *s)
     int nc = s->nc;
     s->kwin++;
     if (s->kwin == 2 * nc) s->kwin = 0; /* S wraps from 2L to 0 */
-    shear_tables(s);
+    xtab_build(s);
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
     /* the loops of neighbour_cells for the one new cell, cx - 2 - k of the
@@ -2339,8 +2341,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
     s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
     s->q = rgq_create(s->N + 1);
-    s->sh_off = malloc((size_t)nc * SH_ROW * sizeof *s->sh_off);
-    s->sh_code = malloc((size_t)nc * SH_ROW);
+    s->xt_off = malloc((size_t)nc * XT_ROW * sizeof *s->xt_off);
+    s->xt_code = malloc((size_t)nc * XT_ROW);
     if (s->mixed) {
         s->species_pub = malloc(n * sizeof *s->species_pub);
         s->spc = malloc(n);
@@ -2371,7 +2373,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q ||
-        !s->sh_off || !s->sh_code) {
+        !s->xt_off || !s->xt_code) {
         rgs_destroy(s);
         goto nomem;
     }
@@ -2398,7 +2400,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         s->wrap_img[cu + nc + 2] = (signed char)k;
     }
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
-    shear_tables(s);
+    xtab_build(s);
     s->sort_every = sort_interval(s);
     /* SIMD batches pay off once a full scan meets about 8 candidates (phi
      * above about 0.15; below, gathering them costs more than it saves:
@@ -2614,8 +2616,8 @@ void rgs_destroy(rg_sim *s)
     free(s->u_row);
     free(s->wrap_idx);
     free(s->wrap_img);
-    free(s->sh_off);
-    free(s->sh_code);
+    free(s->xt_off);
+    free(s->xt_code);
     free(s->next);
     free(s->prev);
     free(s->species_pub);
@@ -2969,7 +2971,7 @@ size_t rgs_bytes(const rg_sim *s)
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
                 sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
-           (s->sh_off ? (size_t)s->nc * SH_ROW * (sizeof *s->sh_off + 1) : 0) +
+           (s->xt_off ? (size_t)s->nc * XT_ROW * (sizeof *s->xt_off + 1) : 0) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
                             sizeof *s->rad)
                      : 0) +
@@ -3225,7 +3227,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
     s->t_base = h.t_base;
     s->t_ref = h.t_ref;
     s->kwin = (int)h.kwin;
-    shear_tables(s);
+    xtab_build(s);
     s->ncoll = h.ncoll;
     s->nslide = h.nslide;
     s->nevent = h.nevent;
