@@ -1731,24 +1731,43 @@ static int nl_gather(rg_sim *s, int i, int only_above)
     cell_coords(&s->pt[i], idx);
     rg_vec3 ci = s->nl_ctr[i];
     double radi = s->mixed ? s->rad[i] : 0.0, r = 1.0 + 2.0 * s->nl_skin;
+    int first[27], imgs[27], n = 0;
     for (int dz = -1; dz <= 1; dz++) {
         int wz, z = wrap_cell(s, idx[2] + dz, &wz);
         for (int dy = -1; dy <= 1; dy++) {
             int wy, y = wrap_cell(s, idx[1] + dy, &wy);
             for (int dx = -1; dx <= 1; dx++) {
                 int wx, x = wrap_cell(s, idx[0] + dx, &wx);
-                int img = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
-                const double *im = s->nl_img[img];
-                for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
-                     j = s->next[j]) {
-                    if (m == s->nl_tmpcap && nl_tmp_room(s, m + 1) != 0)
-                        return -1;
-                    /* without a branch on the outcome (a coin toss) */
-                    s->nl_tmp[m] = (uint32_t)j | (uint32_t)img << NL_SHIFT;
-                    m += (j != i) & (!only_above | (j > i)) &
-                         nl_overlap(s, ci, radi, j, im, r * r);
-                }
+                first[n] = s->head[cell_of(x, y, z, nc)];
+                imgs[n++] = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
             }
+        }
+    }
+    /* the cells' first particles and then their second ones fetched all
+     * at once, before the walk: walking list after list waited on each
+     * load in turn, a cache miss each at large N (c at N 1e6 -7 %,
+     * docs/bench.md); an empty cell fetches i's own, at hand */
+    for (int k = 0; k < 27; k++) {
+        int j = first[k] >= 0 ? first[k] : i;
+        __builtin_prefetch(&s->nl_ctr[j]);
+        __builtin_prefetch(&s->next[j]);
+    }
+    for (int k = 0; k < 27; k++) {
+        int j = first[k] >= 0 ? s->next[first[k]] : -1;
+        j = j >= 0 ? j : i;
+        __builtin_prefetch(&s->nl_ctr[j]);
+        __builtin_prefetch(&s->next[j]);
+    }
+    for (int k = 0; k < 27; k++) {
+        int img = imgs[k];
+        const double *im = s->nl_img[img];
+        for (int j = first[k]; j >= 0; j = s->next[j]) {
+            if (m == s->nl_tmpcap && nl_tmp_room(s, m + 1) != 0)
+                return -1;
+            /* without a branch on the outcome (a coin toss) */
+            s->nl_tmp[m] = (uint32_t)j | (uint32_t)img << NL_SHIFT;
+            m += (j != i) & (!only_above | (j > i)) &
+                 nl_overlap(s, ci, radi, j, im, r * r);
         }
     }
     return m;
@@ -2157,15 +2176,21 @@ static rg_status step(rg_sim *s, rg_event *ev)
     double t;
     int id = rgq_peek(s->q, &t);
     if (!isfinite(t)) return RG_END;
-    /* with lists: the records of the probable next event, fetched while
-     * this one runs (at large N each is a cache miss; c -6 to -11 % ns per
-     * collision at N 8000-1e6, the cell engine's case a not better:
+    /* with lists: the records of the probable next event, its list's
+     * length and row included, fetched while this one runs (at large N
+     * each is a cache miss; c -6 to -11 % ns per collision at N 8000-1e6,
+     * the list -9 % more at 1e6; the cell engine's case a not better:
      * docs/bench.md) */
     if (s->nl) {
         int hint = rgq_hint_next(s->q);
         if (hint >= 0 && hint < s->N) {
             __builtin_prefetch(&s->pt[hint]);
             __builtin_prefetch(&s->ev[hint]);
+            const uint32_t *li = s->nl_list + (size_t)hint * (size_t)s->nl_cap;
+            __builtin_prefetch(&s->nl_n[hint]);
+            __builtin_prefetch(li);
+            __builtin_prefetch(li + s->nl_cap / 2);
+            __builtin_prefetch(li + s->nl_cap - 1);
         }
     }
     s->t = t;
