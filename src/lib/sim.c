@@ -111,7 +111,9 @@ struct rg_sim {
     uint64_t sort_every; /* collisions between re-sorts (sort_interval) */
     evrec *ev;        /* [N] remembered collision and crossing */
     int *head;        /* [ncell] first particle of each cell, -1 if none */
-    int *next, *prev; /* [N] doubly linked cell lists, -1 terminated */
+    int *next;        /* [N] singly linked cell lists, -1 terminated */
+    int *prev;        /* [N + 1] scratch: the re-sorting's permutation, the
+                         predecessors read from a raw state */
     rg_equeue *q;     /* N + 1 event ids (N: the window event) */
 
     double t;         /* current time since the last re-base */
@@ -633,23 +635,22 @@ static void cell_insert(rg_sim *s, int i, int x, int y, int z)
 {
     int c = cell_of(x, y, z, s->nc);
     s->pt[i].cell = cell_pack(x, y, z);
-    int h = s->head[c];
-    s->prev[i] = -1;
-    s->next[i] = h;
-    s->prev[h >= 0 ? h : s->N] = i; /* no branch: 4 cells in 5 are empty at
-                                      phi 0.01 */
+    s->next[i] = s->head[c];
     s->head[c] = i;
 }
 
-/* always inlined: a second caller (nl_rebuild) made gcc call it out of
- * line in the crossings too (+1.6 % instructions on case b) */
+/* The lists are singly linked: a cell holds a particle or two (0.2 at phi
+ * 0.01, 1.5 with the lists at 0.45), so finding the link to i from the
+ * head costs less than the back links did, which were a cache line more
+ * per crossing to read and one of a neighbour to write (docs/bench.md).
+ * Always inlined: a second caller (nl_rebuild) made gcc call it out of
+ * line in the crossings too (+1.6 % instructions on case b). */
 static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
                                                               int i)
 {
-    int c = cell_index(s, &s->pt[i]), p = s->prev[i], nx = s->next[i];
-    int *link = p >= 0 ? &s->next[p] : &s->head[c];
-    *link = nx;
-    s->prev[nx >= 0 ? nx : s->N] = p;
+    int *link = &s->head[cell_index(s, &s->pt[i])];
+    while (*link != i) link = &s->next[*link];
+    *link = s->next[i];
 }
 
 static inline int coord_cell(const rg_sim *s, double x)
@@ -2826,8 +2827,8 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
     /* every particle listed once, in the cell that contains it */
     int listed = 0;
     for (int c = 0; c < s->ncell; c++)
-        for (int i = s->head[c], prev = -1; i >= 0; prev = i, i = s->next[i]) {
-            if (cell_index(s, &s->pt[i]) != c || s->prev[i] != prev) {
+        for (int i = s->head[c]; i >= 0; i = s->next[i]) {
+            if (cell_index(s, &s->pt[i]) != c) {
                 snprintf(msg, len, "cell list of cell %d broken at particle %d",
                          c, i);
                 return RG_ERR_STATE;
@@ -3121,7 +3122,11 @@ void rgs_raw_write(const rg_sim *s, void *buf)
     raw_array arr[RAW_NARRAY];
     size_t k = raw_arrays(s, arr);
     for (size_t a = 0; a < k; a++) p = raw_put(p, &arr[a], (size_t)s->N);
-    memcpy(p, s->prev, (size_t)s->N * sizeof *s->prev);
+    /* each particle's predecessor in its cell list (-1 first): the lists
+     * are singly linked now, and the format keeps the array */
+    for (int c = 0; c < s->ncell; c++)
+        for (int i = s->head[c], pr = -1; i >= 0; pr = i, i = s->next[i])
+            memcpy(p + (size_t)i * sizeof pr, &pr, sizeof pr);
     p += (size_t)s->N * sizeof *s->prev;
     memcpy(p, s->head, (size_t)s->ncell * sizeof *s->head);
     p += (size_t)s->ncell * sizeof *s->head;
@@ -3288,6 +3293,15 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
             snprintf(err, errlen, "engine state has a corrupt cell %d", c);
             return RG_ERR_STATE;
         }
+    /* the predecessors the file holds (s->prev, scratch otherwise) agree
+     * with the lists, which hold at most N particles in all */
+    int listed = 0;
+    for (int c = 0; c < s->ncell; c++)
+        for (int i = s->head[c], pr = -1; i >= 0; pr = i, i = s->next[i])
+            if (s->prev[i] != pr || ++listed > s->N) {
+                snprintf(err, errlen, "engine state has a corrupt cell %d", c);
+                return RG_ERR_STATE;
+            }
     /* mixtures: each slot's species and radius follow from its public id
      * (the blob does not hold them; the parameters do) */
     if (s->mixed)
