@@ -376,6 +376,18 @@ static void refill(rg_equeue *q)
         } while (id >= 0);
         q->hn = n;
         q->nring -= n - n0;
+        /* the next buckets' records fetched ahead, so that their refills
+         * do not wait on one list link after another (a cache miss each at
+         * large N; a at N 1e6 -3 to -7 %, docs/bench.md): bucket B + 2's
+         * first id and B + 1's second (its first came with the last
+         * refill, or has just been pushed) */
+        int mask = q->nb - 1;
+        int h2 = q->ring[(q->B + 2) & mask], h1 = q->ring[(q->B + 1) & mask];
+        if (h2 >= 0) __builtin_prefetch(&e[h2]);
+        if (h1 >= 0) {
+            int nx = e[h1].next;
+            if (nx >= 0) __builtin_prefetch(&e[nx]);
+        }
     }
 }
 
