@@ -8,10 +8,12 @@
  * throughout. rgq_affine is checked for order and for the transformed times;
  * draining the queue must give the (time, id) order; rgq_peek (id and time
  * in one call) must agree with the scan when it is the only call between
- * updates; rgq_permute must move the times with the ids; rgq_destroy(NULL)
- * is a no-op.
+ * updates; rgq_permute must move the times with the ids; the ids
+ * rgq_ahead names must come up within a few pops; rgq_destroy(NULL) is a
+ * no-op.
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <stdlib.h>
 
@@ -476,6 +478,58 @@ static void t_create_destroy(void)
     rgq_destroy(q);
 }
 
+/* rgq_ahead: in the engine's use (pop, reschedule that id a random
+ * time later; buckets of a few events after rgq_rebuild), the ids the last
+ * refill fetched ahead are valid and come up soon: nearly all within the
+ * next 16 pops. */
+static void t_ahead(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 0xe0e000au);
+    const int n = 4096, npop = 200000, W = 16;
+    rg_equeue *q = rgq_create(n);
+    CHECK(q != NULL, "create");
+    if (!q) return;
+    for (int id = 0; id < n; id++) rgq_set(q, id, 5.0 * rgrng_uniform(&g));
+    rgq_rebuild(q); /* buckets of a few events, as the engine has them */
+    int pending[2 * W], npend = 0, due[2 * W], hinted = 0, met = 0, bad = 0;
+    for (int k = 0; k < npop; k++) {
+        double tv;
+        int id = rgq_peek(q, &tv);
+        /* a pending hint is met when its id pops in time */
+        for (int p = 0; p < npend; p++)
+            if (pending[p] == id) {
+                met++;
+                pending[p] = pending[--npend];
+                due[p] = due[npend];
+                p--;
+            } else if (due[p] <= k) {
+                pending[p] = pending[--npend];
+                due[p] = due[npend];
+                p--;
+            }
+        const int *ah = rgq_ahead(q);
+        for (int a = 0; a < 2; a++) {
+            if (ah[a] < -1 || ah[a] >= n) bad++;
+            if (ah[a] < 0 || npend == 2 * W) continue;
+            int dup = 0;
+            for (int p = 0; p < npend; p++) dup |= pending[p] == ah[a];
+            if (dup) continue;
+            pending[npend] = ah[a];
+            due[npend++] = k + W;
+            hinted++;
+        }
+        rgq_set(q, id, tv + 5.0 * rgrng_uniform(&g));
+    }
+    CHECK(bad == 0, "rgq_ahead gave %d ids out of range", bad);
+    CHECK(hinted > npop / 4 && met > 0.9 * hinted,
+          "rgq_ahead: %d of %d hinted ids popped within %d pops (%d pops)",
+          met, hinted, W, npop);
+    printf("  %d of %d ids fetched ahead popped within %d pops\n", met,
+           hinted, W);
+    rgq_destroy(q);
+}
+
 static const rgt_case cases[] = {
     {"create_destroy", t_create_destroy},
     {"random_small", t_random_small},
@@ -487,6 +541,7 @@ static const rgt_case cases[] = {
     {"permute", t_permute},
     {"affine", t_affine},
     {"affine_rounding_ties", t_affine_rounding_ties},
+    {"ahead", t_ahead},
 };
 
 int main(int argc, char **argv)

@@ -64,6 +64,7 @@ struct rg_equeue {
     double dt;      /* bucket width */
     double inv_dt;  /* 1 / dt */
     long long B;    /* current bucket */
+    int ahead[2];   /* ids whose records the last refill fetched ahead */
 };
 
 /* ---------------- (time, id) order and the binary heap ---------------- */
@@ -384,9 +385,12 @@ static void refill(rg_equeue *q)
         int mask = q->nb - 1;
         int h2 = q->ring[(q->B + 2) & mask], h1 = q->ring[(q->B + 1) & mask];
         if (h2 >= 0) __builtin_prefetch(&e[h2]);
+        q->ahead[0] = h2;
+        q->ahead[1] = -1;
         if (h1 >= 0) {
             int nx = e[h1].next;
             if (nx >= 0) __builtin_prefetch(&e[nx]);
+            q->ahead[1] = nx;
         }
     }
 }
@@ -414,6 +418,7 @@ rg_equeue *rgq_create(int n)
     }
     for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
     q->over = -1;
+    q->ahead[0] = q->ahead[1] = -1;
     q->dt = 1.0;
     q->inv_dt = 1.0;
     return q;
@@ -508,6 +513,8 @@ double rgq_min_time(rg_equeue *q)
     rgq_peek(q, &t);
     return t;
 }
+
+const int *rgq_ahead(const rg_equeue *q) { return q->ahead; }
 
 int rgq_hint_next(const rg_equeue *q)
 {

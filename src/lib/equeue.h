@@ -36,6 +36,10 @@ int rgq_peek(rg_equeue *q, double *t);
  * after this one (the current bucket's second, else the first id of the
  * next bucket), or -1. Changes nothing. */
 int rgq_hint_next(const rg_equeue *q);
+/* Two ids (or -1) whose records the last refill fetched ahead: the first of
+ * the bucket after next and the second of the next one, due a few events
+ * on; for prefetching what the caller keeps about them. Changes nothing. */
+const int *rgq_ahead(const rg_equeue *q);
 
 /* Replace every time t by a + b t (b > 0) and restore the heap order, which
  * rounding may have changed among near-equal times; used when the clock is

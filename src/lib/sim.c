@@ -51,6 +51,10 @@
 #include "predict.h"
 #include "rng.h"
 
+/* From this N on (about 13 MB of state) the cell engine fetches ahead the
+ * records of coming events (step). */
+#define RG_AHEAD_N 65536
+
 /* Hot per-particle data, one 64-byte record. */
 typedef struct {
     rg_vec3 r;   /* position at time t in the frame of its row, [0, L) */
@@ -2192,6 +2196,20 @@ static rg_status step(rg_sim *s, rg_event *ev)
             __builtin_prefetch(li);
             __builtin_prefetch(li + s->nl_cap / 2);
             __builtin_prefetch(li + s->nl_cap - 1);
+        }
+    } else if (s->N >= RG_AHEAD_N) {
+        /* the cell engine at large N: the records of the ids whose queue
+         * records the calendar's last refill fetched ahead (2 to 4 events
+         * on), so that they too are at hand when their events come (a at
+         * N 1e6 -4 to -8 %; at N 8000 everything is in the caches, and the
+         * lone hint of the next event did not pay: docs/bench.md) */
+        const int *ah = rgq_ahead(s->q);
+        for (int k = 0; k < 2; k++) {
+            int h = ah[k];
+            if (h >= 0 && h < s->N) {
+                __builtin_prefetch(&s->pt[h]);
+                __builtin_prefetch(&s->ev[h]);
+            }
         }
     }
     s->t = t;
