@@ -1858,6 +1858,16 @@ static void nl_rebuild(rg_sim *s, int i)
 
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
+    /* with lists: what j's prediction will read, fetched ahead (i's came
+     * with the hint of the last event; c at N 1e6 about -5 %) */
+    if (s->nl) {
+        const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
+        __builtin_prefetch(&s->nl_n[j]);
+        __builtin_prefetch(&s->nl_ctr[j]);
+        __builtin_prefetch(lj);
+        __builtin_prefetch(lj + s->nl_cap / 2);
+        __builtin_prefetch(lj + s->nl_cap - 1);
+    }
     particle *a = &s->pt[i], *b = &s->pt[j];
     double t = s->t, L = s->L;
     bring_up(a, t);
@@ -1930,6 +1940,11 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->dE_n = out.dE_n;
         ev->dE_t = out.dE_t;
         ev->slid = out.slid;
+    }
+    if (s->nl) { /* and j's list's particles, while i's prediction runs */
+        const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
+        for (int h = 0; h < s->nl_n[j]; h++)
+            __builtin_prefetch(&s->pt[lj[h] & NL_ID]);
     }
     predict(s, i);
     predict(s, j);
@@ -2193,6 +2208,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
             __builtin_prefetch(&s->ev[hint]);
             const uint32_t *li = s->nl_list + (size_t)hint * (size_t)s->nl_cap;
             __builtin_prefetch(&s->nl_n[hint]);
+            __builtin_prefetch(&s->nl_ctr[hint]);
             __builtin_prefetch(li);
             __builtin_prefetch(li + s->nl_cap / 2);
             __builtin_prefetch(li + s->nl_cap - 1);
