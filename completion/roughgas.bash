@@ -76,7 +76,7 @@ _roughgas()
             --shard --plots --dry-run --quiet --help"
         ;;
     bench)
-        opts="--case --runs --scale --cell --nlist --json --scaling --sizes --instructions --analysis --samples
+        opts="--case --runs --scale --cell --nlist --json --scaling --sizes --warmup --instructions --analysis --memory --samples
             --help"
         ;;
     check | report) opts="--help" ;;

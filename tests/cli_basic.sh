@@ -505,6 +505,39 @@ grep -q "\"pair_kernel\": \"$want\"" "$T/out" ||
 report "bench names the pair-test kernel of each case" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
+# bench --memory: three working sets, each with a time per dependent load
+# and per independent one; a walk along a random cycle through 256 MiB
+# waits on memory, through 2 MiB on the caches, so it is slower
+rg bench --memory --json
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+if [ -n "$PY" ]; then
+    why=$why$("$PY" - "$T/out" <<'EOF' 2>&1
+import json, sys
+try:
+    d = json.loads(open(sys.argv[1]).read())
+except Exception as ex:
+    print("stdout is not one JSON object: %s" % ex)
+    sys.exit()
+rows = d.get("memory") if isinstance(d, dict) else None
+if not isinstance(rows, list) or [r.get("mib") for r in rows] != [2, 32, 256]:
+    print("no rows for 2, 32 and 256 MiB under memory: %r" % rows)
+    sys.exit()
+bad = ["%d MiB: dependent %r, independent %r" % (r["mib"], r.get("dependent_ns"),
+       r.get("independent_ns")) for r in rows
+       if not (r.get("dependent_ns", 0) > 0 and r.get("independent_ns", -1) >= 0)]
+if not bad and not rows[2]["dependent_ns"] > rows[0]["dependent_ns"]:
+    bad.append("a dependent load as quick at 256 MiB (%g ns) as at 2 MiB (%g ns)"
+               % (rows[2]["dependent_ns"], rows[0]["dependent_ns"]))
+print("; ".join(bad))
+EOF
+)
+else
+    [ "$(grep -o '"dependent_ns": *[0-9.]*[1-9]' "$T/out" | wc -l)" -eq 3 ] ||
+        why="${why}not three positive dependent_ns: $(cat "$T/out")"
+fi
+report "bench --memory --json times dependent and independent loads" "$why"
+
 # free cooling with rescales: final.xyz holds the true gas (its T is the
 # last sample's, its Time the summary's true time), not the rescaled one
 rg run --N 500 --phi 0.05 --e 0.7 --shear 0 --warmup 0 --collisions 150 --quiet --out "$T/fcool"

@@ -469,6 +469,10 @@ static int parse_sizes(const char *arg)
     return 0;
 }
 
+/* --warmup: the scaling rows' warm-up in collisions per particle (< 0:
+ * each case's own) */
+static double scaling_warmup = -1.0;
+
 /* only: "a" or "c" for that case's rows alone, else both */
 static int run_scaling(int json, double scale, const char *only)
 {
@@ -496,6 +500,7 @@ static int run_scaling(int json, double scale, const char *only)
                        : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
                                    2.0 * coll / N);
             if (bench_nlist != 2) bc.p.nlist = bench_nlist;
+            if (scaling_warmup >= 0.0) bc.warmup_cpp = scaling_warmup;
             bench_figures f;
             if (run_in_child(&bc, &f) != 0) {
                 cli_error("bench scaling: case %s at N = %d failed", keys[c], N);
@@ -526,12 +531,99 @@ static int run_scaling(int json, double scale, const char *only)
     return failed;
 }
 
+/* ---------------- --memory: the machine's memory ----------------
+ *
+ * What bounds the engine at large N (docs/bench.md): the time of a load
+ * that waits on the one before it (a walk along a random cycle through the
+ * working set, one 64-byte line a step) and of loads at random addresses
+ * that do not (the memory system serves many at once), for working sets in
+ * the caches and beyond them. */
+
+static uint64_t mem_rand(uint64_t *x)
+{
+    *x ^= *x << 13;
+    *x ^= *x >> 7;
+    *x ^= *x << 17;
+    return *x;
+}
+
+static volatile uint64_t mem_sink;
+
+/* ns per dependent and per independent load over a working set of bytes;
+ * 0, or -1 out of memory */
+static int mem_probe(size_t bytes, double *dep, double *indep)
+{
+    size_t n = bytes / 64, *perm = malloc(n * sizeof *perm);
+    uint64_t *line = malloc(n * 64); /* 8 words a line, the first used */
+    if (!perm || !line) {
+        free(perm);
+        free(line);
+        return -1;
+    }
+    uint64_t x = 0x9e3779b97f4a7c15u;
+    for (size_t i = 0; i < n; i++) perm[i] = i;
+    for (size_t i = n - 1; i > 0; i--) { /* Sattolo: one cycle through all */
+        size_t j = (size_t)(mem_rand(&x) % i), t = perm[i];
+        perm[i] = perm[j];
+        perm[j] = t;
+    }
+    for (size_t i = 0; i < n; i++) line[8 * i] = perm[i];
+    free(perm);
+    const long steps = 4000000;
+    uint64_t k = 0;
+    for (long s = 0; s < steps / 4; s++) k = line[8 * k]; /* warm */
+    double t0 = cli_cpu_seconds();
+    for (long s = 0; s < steps; s++) k = line[8 * k];
+    double t1 = cli_cpu_seconds();
+    uint64_t sum = k;
+    for (long s = 0; s < steps; s++) sum += line[8 * (mem_rand(&x) % n)];
+    double t2 = cli_cpu_seconds();
+    /* the loop's own cost (the random numbers) without the loads */
+    for (long s = 0; s < steps; s++) sum += mem_rand(&x) % n;
+    double t3 = cli_cpu_seconds();
+    free(line);
+    *dep = 1e9 * (t1 - t0) / (double)steps;
+    *indep = 1e9 * ((t2 - t1) - (t3 - t2)) / (double)steps;
+    if (*indep < 0.0) *indep = 0.0;
+    mem_sink = sum; /* the loads are used: not optimised away */
+    return 0;
+}
+
+static int run_memory(int json)
+{
+    static const int mib[] = {2, 32, 256};
+    if (json) printf("{\"version\": \"%s\", \"memory\": [", RG_VERSION);
+    else
+        printf("roughgas %s bench --memory: ns per load, CPU time\n"
+               "%10s %12s %14s\n",
+               RG_VERSION, "set MiB", "dependent", "independent");
+    for (int k = 0; k < 3; k++) {
+        double dep, indep;
+        if (mem_probe((size_t)mib[k] << 20, &dep, &indep) < 0) {
+            if (json) printf("]}\n");
+            cli_error("bench --memory: out of memory for %d MiB", mib[k]);
+            return 1;
+        }
+        if (json)
+            printf("%s{\"mib\": %d, \"dependent_ns\": %.4g, "
+                   "\"independent_ns\": %.4g}",
+                   k ? ", " : "", mib[k], dep, indep);
+        else
+            printf("%10d %12.1f %14.1f\n", mib[k], dep, indep);
+        fflush(stdout);
+    }
+    if (json) printf("]}\n");
+    return 0;
+}
+
 static void bench_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--runs R] "
+            "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--memory] "
+            "[--runs R] "
             "[--scale S] "
-            "[--nlist auto|on|off] [--scaling [--sizes N,...]] [--json]\n\n"
+            "[--nlist auto|on|off] [--scaling [--sizes N,...] [--warmup W]] "
+            "[--json]\n\n"
             "Times fixed cases (each in its own process, after an untimed "
             "warm-up) and\nprints collisions and events per CPU second, "
             "events per collision, ns per\ncollision, peak memory and the "
@@ -563,6 +655,9 @@ static void bench_help(FILE *f)
             "  --sizes N[,N...]  the N of the --scaling rows, each 1000..1e7\n"
             "             (default 1000,10000,100000,1000000; timed collisions\n"
             "             max(2e5, 2 N) times --scale)\n"
+            "  --warmup W the --scaling rows' warm-up, collisions per particle, "
+            "0..100\n"
+            "             (default: a 20, at most 1e7 collisions; c 5)\n"
             "  --analysis the share of the cell-wise analysis (rgco_add per "
             "sample,\n"
             "             rgco_result at the end) in the measured phase of a "
@@ -575,14 +670,20 @@ static void bench_help(FILE *f)
             "             particle)\n"
             "  --instructions  also count instructions per collision with "
             "callgrind\n"
-            "             (valgrind; repeatable on a noisy machine; slow)\n",
+            "             (valgrind; repeatable on a noisy machine; slow)\n"
+            "  --memory   the machine's memory instead: ns per load that waits "
+            "on the one\n"
+            "             before it and per load at a random address that does "
+            "not,\n"
+            "             over 2, 32 and 256 MiB (what bounds large N)\n",
             RG_NLIST_PHI);
 }
 
 int cmd_bench(int argc, char **argv)
 {
     const char *only = NULL;
-    int json = 0, inline_run = 0, instructions = 0, scaling = 0, analysis = 0;
+    int json = 0, inline_run = 0, instructions = 0, scaling = 0, analysis = 0,
+        memory = 0;
     long long runs = 1, samples = 100, count_part = 0;
     double scale = 1.0, cell = -1.0;
     for (int a = 0; a < argc; a++) {
@@ -607,6 +708,18 @@ int cmd_bench(int argc, char **argv)
             instructions = 1;
         } else if (strcmp(argv[a], "--analysis") == 0) {
             analysis = 1;
+        } else if (strcmp(argv[a], "--memory") == 0) {
+            memory = 1;
+        } else if (strcmp(argv[a], "--warmup") == 0) {
+            double w;
+            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &w) != 0 ||
+                !(w >= 0.0 && w <= 100.0)) {
+                cli_error("option '--warmup' needs collisions per particle in "
+                          "0..100");
+                return 2;
+            }
+            scaling_warmup = w;
+            a++;
         } else if (strcmp(argv[a], "--samples") == 0) {
             if (a + 1 >= argc || cli_parse_long(argv[a + 1], &samples) != 0 ||
                 samples < 1 || samples > 100000) {
@@ -666,6 +779,7 @@ int cmd_bench(int argc, char **argv)
             return 2;
         }
     }
+    if (memory) return run_memory(json);
     if (analysis && count_part) {
         char err[512] = "";
         double te, ta;
