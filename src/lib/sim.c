@@ -1856,18 +1856,25 @@ static void nl_rebuild(rg_sim *s, int i)
 /* ------------------------------------------------------------------ */
 /* events                                                              */
 
+/* What a list prediction of i reads beyond its particle record: its
+ * list's length, shell centre and row (a row is nl_cap entries, up to
+ * three cache lines). */
+static inline __attribute__((always_inline)) void nl_prefetch(const rg_sim *s,
+                                                              int i)
+{
+    const uint32_t *li = s->nl_list + (size_t)i * (size_t)s->nl_cap;
+    __builtin_prefetch(&s->nl_n[i]);
+    __builtin_prefetch(&s->nl_ctr[i]);
+    __builtin_prefetch(li);
+    __builtin_prefetch(li + s->nl_cap / 2);
+    __builtin_prefetch(li + s->nl_cap - 1);
+}
+
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
     /* with lists: what j's prediction will read, fetched ahead (i's came
      * with the hint of the last event; c at N 1e6 about -5 %) */
-    if (s->nl) {
-        const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
-        __builtin_prefetch(&s->nl_n[j]);
-        __builtin_prefetch(&s->nl_ctr[j]);
-        __builtin_prefetch(lj);
-        __builtin_prefetch(lj + s->nl_cap / 2);
-        __builtin_prefetch(lj + s->nl_cap - 1);
-    }
+    if (s->nl) nl_prefetch(s, j);
     particle *a = &s->pt[i], *b = &s->pt[j];
     double t = s->t, L = s->L;
     bring_up(a, t);
@@ -2206,12 +2213,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
         if (hint >= 0 && hint < s->N) {
             __builtin_prefetch(&s->pt[hint]);
             __builtin_prefetch(&s->ev[hint]);
-            const uint32_t *li = s->nl_list + (size_t)hint * (size_t)s->nl_cap;
-            __builtin_prefetch(&s->nl_n[hint]);
-            __builtin_prefetch(&s->nl_ctr[hint]);
-            __builtin_prefetch(li);
-            __builtin_prefetch(li + s->nl_cap / 2);
-            __builtin_prefetch(li + s->nl_cap - 1);
+            nl_prefetch(s, hint);
         }
     } else if (s->N >= RG_AHEAD_N) {
         /* the cell engine at large N: the records of the ids whose queue
