@@ -16,6 +16,15 @@ trap 'exit 1' HUP INT TERM
 
 PY=
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
+# py_json FILE: the Python on stdin, run with d = FILE's one JSON object
+# (or one line saying it is not); prints what the script prints
+py_json() {
+    { printf '%s\n' 'import json, sys' 'try:' \
+        '    d = json.loads(open(sys.argv[1]).read())' \
+        'except Exception as ex:' \
+        '    print("stdout is not one JSON object: %s" % ex)' '    sys.exit()'
+      cat; } | "$PY" - "$1" 2>&1
+}
 
 
 # a tiny run: a few thousand collisions, well under a second
@@ -464,13 +473,7 @@ rg bench --case a --scale 0.02 --json
 why=
 [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
 if [ -n "$PY" ]; then
-    why=$why$("$PY" - "$T/out" <<'EOF' 2>&1
-import json, sys
-try:
-    d = json.loads(open(sys.argv[1]).read())
-except Exception as ex:
-    print("stdout is not one JSON object: %s" % ex)
-    sys.exit()
+    why=$why$(py_json "$T/out" <<'EOF'
 a = d.get("a") if isinstance(d, dict) else None
 if not isinstance(a, dict):
     print("no object under key a")
@@ -512,13 +515,7 @@ rg bench --memory --json
 why=
 [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
 if [ -n "$PY" ]; then
-    why=$why$("$PY" - "$T/out" <<'EOF' 2>&1
-import json, sys
-try:
-    d = json.loads(open(sys.argv[1]).read())
-except Exception as ex:
-    print("stdout is not one JSON object: %s" % ex)
-    sys.exit()
+    why=$why$(py_json "$T/out" <<'EOF'
 rows = d.get("memory") if isinstance(d, dict) else None
 if not isinstance(rows, list) or [r.get("mib") for r in rows] != [2, 32, 256]:
     print("no rows for 2, 32 and 256 MiB under memory: %r" % rows)
