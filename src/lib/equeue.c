@@ -322,6 +322,7 @@ static void rebuild(rg_equeue *q)
     q->nring = 0;
     q->over = -1;
     q->nover = 0;
+    q->ahead[0] = q->ahead[1] = -1; /* named before the ids moved */
     for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
     for (int id = 0; id < q->n; id++) place(q, id);
 }
