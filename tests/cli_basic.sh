@@ -508,6 +508,27 @@ grep -q "\"pair_kernel\": \"$want\"" "$T/out" ||
 report "bench names the pair-test kernel of each case" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
+# bench --scaling with --case b: b's rows alone, one per size, in order
+rg bench --case b --scaling --sizes 1000,2000 --warmup 0 --scale 0.02 --json
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+if [ -n "$PY" ]; then
+    why=$why$(py_json "$T/out" <<'EOF'
+rows = d.get("scaling") if isinstance(d, dict) else None
+if not isinstance(rows, list) or [(r.get("case"), r.get("N")) for r in rows] \
+        != [("b", 1000), ("b", 2000)]:
+    print("scaling rows are not b at N 1000 and 2000: %r" % rows)
+    sys.exit()
+print("; ".join("N %d: ns_per_collision %r" % (r["N"], r.get("ns_per_collision"))
+                for r in rows if not r.get("ns_per_collision", 0) > 0))
+EOF
+)
+else
+    [ "$(grep -o '"case": "b", "N": [12]000' "$T/out" | wc -l)" -eq 2 ] ||
+        why="${why}not two scaling rows of case b: $(cat "$T/out")"
+fi
+report "bench --case b --scaling times case b's rows alone" "$why"
+
 # bench --memory: three working sets, each with a time per dependent load
 # and per independent one; a walk along a random cycle through 256 MiB
 # waits on memory, through 2 MiB on the caches, so it is slower

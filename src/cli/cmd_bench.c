@@ -476,7 +476,9 @@ static double scaling_warmup = -1.0;
 /* only: "a" or "c" for that case's rows alone, else both */
 static int run_scaling(int json, double scale, const char *only)
 {
-    static const char *keys[] = {"a", "c"};
+    /* rows of a and c; with --case a, b or c that case's rows alone (b,
+     * the dilute elastic gas, only when asked: its peer is a cell code) */
+    static const char *keys[] = {"a", "b", "c"};
     int failed = 0;
     if (json)
         printf(", \"scaling\": [");
@@ -484,21 +486,23 @@ static int run_scaling(int json, double scale, const char *only)
         printf("\nscaling (one run each)\n%-4s %9s %14s %9s %9s %11s %9s\n",
                "case", "N", "collisions/s", "ev/coll", "ns/coll", "peak MiB",
                "B/part");
+    int asked = only && (strcmp(only, "a") == 0 || strcmp(only, "b") == 0 ||
+                         strcmp(only, "c") == 0);
     int first = 1;
-    for (int c = 0; c < 2; c++)
+    for (int c = 0; c < 3; c++)
         for (int k = 0; k < scaling_nsizes; k++) {
-            if (only && (strcmp(only, "a") == 0 || strcmp(only, "c") == 0) &&
-                strcmp(only, keys[c]) != 0)
-                continue;
+            if (asked ? strcmp(only, keys[c]) != 0 : c == 1) continue;
             int N = scaling_sizes[k];
             double coll = fmax(2e5, 2.0 * N) * scale;
             /* case a warms up 20 collisions per particle, at most 1e7
              * collisions (the same up to N 1e6; 2 per particle at 1e7) */
             bench_case bc =
-                c == 0 ? make_case("a", "paper", N, 0.01, 0.9, 0.0, 1.0,
-                                   fmin(20.0, 2e7 / N), 2.0 * coll / N)
-                       : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
-                                   2.0 * coll / N);
+                c == 0   ? make_case("a", "paper", N, 0.01, 0.9, 0.0, 1.0,
+                                     fmin(20.0, 2e7 / N), 2.0 * coll / N)
+                : c == 1 ? make_case("b", "dilute", N, 0.01, 1.0, -1.0, 0.0, 5,
+                                     2.0 * coll / N)
+                         : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
+                                     2.0 * coll / N);
             if (bench_nlist != 2) bc.p.nlist = bench_nlist;
             if (scaling_warmup >= 0.0) bc.warmup_cpp = scaling_warmup;
             bench_figures f;
@@ -651,13 +655,13 @@ static void bench_help(FILE *f)
             "  --json     one JSON object, cases under their keys\n"
             "  --scaling  also cases a and c at N = 1e3, 1e4, 1e5, 1e6 "
             "(a few minutes;\n"
-            "             with --case a or c, that case's rows alone)\n"
+            "             with --case a, b or c, that case's rows alone)\n"
             "  --sizes N[,N...]  the N of the --scaling rows, each 1000..1e7\n"
             "             (default 1000,10000,100000,1000000; timed collisions\n"
             "             max(2e5, 2 N) times --scale)\n"
             "  --warmup W the --scaling rows' warm-up, collisions per particle, "
             "0..100\n"
-            "             (default: a 20, at most 1e7 collisions; c 5)\n"
+            "             (default: a 20, at most 1e7 collisions; b and c 5)\n"
             "  --analysis the share of the cell-wise analysis (rgco_add per "
             "sample,\n"
             "             rgco_result at the end) in the measured phase of a "
