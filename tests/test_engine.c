@@ -1579,6 +1579,93 @@ static void t_params(void)
     CHECK_NEAR(L, cbrt(64.0 * 3.14159265358979323846 / 6.0 / 0.15), 1e-12, "rgs_box_side");
 }
 
+/* Large N (from 65536 on, the engine sorts the particles at the start and
+ * re-sorts them along a Morton curve, with and without neighbour lists):
+ * a state made elsewhere comes back as given, by public id, after the
+ * sort at the start; the checker holds after the sort and the re-sorts
+ * (every 32768 collisions here); energy and momentum of the elastic gas
+ * are conserved across them. */
+static void large_n_run(rg_params *p, long ncoll)
+{
+#ifdef RG_CHECK_EVERY
+    /* the sanitizer build: the sort at the start alone (its rgs_check
+     * every 997 events is O(N) each; the optimised build re-sorts) */
+    ncoll = 2000;
+#endif
+    rg_sim *s0 = make_sim(p);
+    if (!s0) return;
+    const int N = p->N;
+    rg_vec3 *r = calloc((size_t)N, sizeof *r), *v = calloc((size_t)N, sizeof *v),
+            *w = calloc((size_t)N, sizeof *w), *r1 = calloc((size_t)N, sizeof *r1),
+            *v1 = calloc((size_t)N, sizeof *v1), *w1 = calloc((size_t)N, sizeof *w1);
+    CHECK(r && v && w && r1 && v1 && w1, "out of memory");
+    rgs_state(s0, r, v, w);
+    rgs_destroy(s0);
+    /* the same state given again in reverse order: a creation order the
+     * sort must undo */
+    for (int i = 0; i < N / 2; i++) {
+        rg_vec3 t = r[i]; r[i] = r[N - 1 - i]; r[N - 1 - i] = t;
+        t = v[i]; v[i] = v[N - 1 - i]; v[N - 1 - i] = t;
+        t = w[i]; w[i] = w[N - 1 - i]; w[N - 1 - i] = t;
+    }
+    rg_sim *s = make_state(p, r, v, w);
+    if (!s) goto out;
+    rgs_state(s, r1, v1, w1);
+    int moved = 0;
+    for (int i = 0; i < N; i++)
+        moved += memcmp(&r[i], &r1[i], sizeof r[i]) != 0 ||
+                 memcmp(&v[i], &v1[i], sizeof v[i]) != 0 ||
+                 memcmp(&w[i], &w1[i], sizeof w[i]) != 0;
+    CHECK(moved == 0, "N %d: %d particles not as given after the first sort",
+          N, moved);
+    char msg[256] = "";
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "N %d: rgs_check after the "
+          "first sort: %s", N, msg);
+    const double E0 = kinetic_energy(N, v, w, p->kappa);
+    const rg_vec3 P0 = momentum(N, v);
+    double pscale = 0.0;
+    for (int i = 0; i < N; i++) pscale += sqrt(rgv_norm2(v[i]));
+    long next_check = 32768 + 1000;
+    while ((long)rgs_collisions(s) < ncoll) {
+        rg_status st = rgs_step(s, NULL);
+        if (st != RG_OK) {
+            CHECK(0, "N %d: rgs_step status %d after %llu collisions", N,
+                  (int)st, (unsigned long long)rgs_collisions(s));
+            break;
+        }
+        if ((long)rgs_collisions(s) == next_check) { /* past a re-sort */
+            msg[0] = '\0';
+            CHECK(rgs_check(s, msg, sizeof msg) == 0,
+                  "N %d: rgs_check at %ld collisions: %s", N, next_check, msg);
+            next_check += 32768;
+        }
+    }
+    rgs_state(s, NULL, v1, w1);
+    const double E1 = kinetic_energy(N, v1, w1, p->kappa);
+    rg_vec3 dP = rgv_sub(momentum(N, v1), P0);
+    CHECK(fabs(E1 - E0) <= 1e-11 * E0, "N %d: energy %.17g -> %.17g", N, E0,
+          E1);
+    CHECK(sqrt(rgv_norm2(dP)) <= 1e-12 * pscale,
+          "N %d: momentum drift (%.3g %.3g %.3g)", N, dP.x, dP.y, dP.z);
+    msg[0] = '\0';
+    CHECK(rgs_check(s, msg, sizeof msg) == 0, "N %d: final rgs_check: %s", N,
+          msg);
+    rgs_destroy(s);
+out:
+    free(r), free(v), free(w), free(r1), free(v1), free(w1);
+}
+
+static void t_large_n_sorted(void)
+{
+    /* cells: dilute, re-sorted every collision per particle */
+    rg_params p = mkparams(65536, 0.01, 1.0, -1.0, 0.4, 0.0, 71);
+    large_n_run(&p, 3 * 32768 + 2000);
+    /* neighbour lists (on without shear), re-sorted as often */
+    p = mkparams(65536, 0.05, 1.0, -1.0, 0.4, 0.0, 72);
+    p.nlist = 1;
+    large_n_run(&p, 3 * 32768 + 2000);
+}
+
 /* Parameters that rgs_params_check accepts must not make rgs_create fail
  * when the box holds three unit cells: with cell = 0 (automatic) a small N
  * at any phi, e.g. N = 8 at phi = 0.01 (L = 7.49), must still work. */
@@ -1630,6 +1717,7 @@ static const rgt_case cases[] = {
     {"check_dense", t_check_dense},
     {"check_dilute", t_check_dilute},
     {"small_N_auto_cell", t_small_N_auto_cell},
+    {"large_n_sorted", t_large_n_sorted},
 };
 
 int main(int argc, char **argv)

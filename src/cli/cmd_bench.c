@@ -474,7 +474,7 @@ static int parse_sizes(const char *arg)
 static double scaling_warmup = -1.0;
 
 /* only: "a" or "c" for that case's rows alone, else both */
-static int run_scaling(int json, double scale, const char *only)
+static int run_scaling(int json, double scale, double cell, const char *only)
 {
     /* rows of a and c; with --case a, b or c that case's rows alone (b,
      * the dilute elastic gas, only when asked: its peer is a cell code) */
@@ -504,6 +504,7 @@ static int run_scaling(int json, double scale, const char *only)
                          : make_case("c", "dense", N, 0.45, 1.0, -1.0, 0.0, 5,
                                      2.0 * coll / N);
             if (bench_nlist != 2) bc.p.nlist = bench_nlist;
+            if (cell >= 0.0) bc.p.cell = cell;
             if (scaling_warmup >= 0.0) bc.warmup_cpp = scaling_warmup;
             bench_figures f;
             if (run_in_child(&bc, &f) != 0) {
@@ -896,7 +897,7 @@ int cmd_bench(int argc, char **argv)
         }
         fflush(stdout);
     }
-    if (scaling) failed |= run_scaling(json, scale, only);
+    if (scaling) failed |= run_scaling(json, scale, cell, only);
     if (json) printf("}\n");
     return failed ? 1 : 0;
 }

@@ -51,9 +51,12 @@
 #include "predict.h"
 #include "rng.h"
 
-/* From this N on (about 13 MB of state) the cell engine fetches ahead the
- * records of coming events (step). */
-#define RG_AHEAD_N 65536
+/* From this N on (about 13 MB of state) the state lies beyond the caches:
+ * the cell engine fetches ahead the records of coming events (step), and
+ * the particles are sorted at the start and re-sorted along a Morton curve
+ * (sort_particles). Below it every order costs the same, and runs keep the
+ * bits of earlier versions. */
+#define RG_LARGE_N 65536
 
 /* Hot per-particle data, one 64-byte record. */
 typedef struct {
@@ -2104,8 +2107,9 @@ permute(void *base, size_t elem, const int *perm, int n, unsigned char *seen,
 }
 
 /* the neighbour lists in the new order: their rows and centres moved as
- * the particles, their entries renamed (inv: old slot -> new) */
-static void nl_permute(rg_sim *s, const int *perm, const int *inv)
+ * the particles, their entries renamed (inv: old slot -> new); rows 0:
+ * the lists are empty (not yet built), and only the centres move */
+static void nl_permute(rg_sim *s, const int *perm, const int *inv, int rows)
 {
     int N = s->N;
     size_t cap = (size_t)s->nl_cap;
@@ -2117,6 +2121,7 @@ static void nl_permute(rg_sim *s, const int *perm, const int *inv)
     unsigned char tmp[sizeof(rg_vec3)];
     permute(s->nl_ctr, sizeof *s->nl_ctr, perm, N, s->seen, tmp);
     permute(s->nl_n, sizeof *s->nl_n, perm, N, s->seen, tmp);
+    if (!rows) return;
     /* rows: through the scratch list, which holds one row */
     if (nl_tmp_room(s, (int)cap) != 0) return; /* has room: nl_grow */
     memset(s->seen, 0, (size_t)N / 8 + 1);
@@ -2139,18 +2144,57 @@ static void nl_permute(rg_sim *s, const int *perm, const int *inv)
     }
 }
 
-static void sort_particles(rg_sim *s)
+/* The particles of the cells in the block of side size at (x0, y0, z0)
+ * (a power of two), in Morton order, appended to perm from k on; returns
+ * the new k. Blocks beyond the nc cells a side are skipped whole. */
+static int morton_walk(const rg_sim *s, int x0, int y0, int z0, int size,
+                       int *perm, int k)
+{
+    int nc = s->nc;
+    if (x0 >= nc || y0 >= nc || z0 >= nc) return k;
+    if (size == 1) {
+        for (int i = s->head[cell_of(x0, y0, z0, nc)]; i >= 0; i = s->next[i])
+            perm[k++] = i;
+        return k;
+    }
+    int h = size / 2;
+    for (int o = 0; o < 8; o++)
+        k = morton_walk(s, x0 + (o & 1) * h, y0 + (o >> 1 & 1) * h,
+                        z0 + (o >> 2) * h, h, perm, k);
+    return k;
+}
+
+/* Renumber the particles in the order of their cells, so that neighbours
+ * lie near each other in memory; lists 0: the neighbour lists are not yet
+ * built. Below RG_LARGE_N the cells go in their index order (x fastest);
+ * from it on along a Morton curve, which keeps a cell's 26 neighbours
+ * closer in memory than the rows and planes of the index order (c at N
+ * 1e6 -6 %, a unchanged: docs/bench.md). */
+static void sort_particles(rg_sim *s, int lists)
 {
     int N = s->N;
     int *perm = s->prev, *inv = s->next; /* the lists are rebuilt below */
     int k = 0;
-    for (int c = 0; c < s->ncell; c++)
-        for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
+    if (N >= RG_LARGE_N) {
+        int size = 1;
+        while (size < s->nc) size *= 2;
+        k = morton_walk(s, 0, 0, 0, size, perm, 0);
+    } else {
+        for (int c = 0; c < s->ncell; c++)
+            for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
+    }
+    if (k != N) { /* the cells do not hold every particle once: leave all */
+        if (s->error[0] == '\0')
+            snprintf(s->error, sizeof s->error,
+                     "event %llu: the cells hold %d particles, not %d",
+                     (unsigned long long)s->nevent, k, N);
+        return;
+    }
     for (k = 0; k < N; k++) inv[perm[k]] = k;
     for (int i = 0; i < N; i++)
         if (s->ev[i].partner >= 0) s->ev[i].partner = inv[s->ev[i].partner];
     unsigned char tmp[64];
-    if (s->nl) nl_permute(s, perm, inv);
+    if (s->nl) nl_permute(s, perm, inv, lists);
     permute(s->pt, sizeof *s->pt, perm, N, s->seen, tmp);
     permute(s->spin, sizeof *s->spin, perm, N, s->seen, tmp);
     permute(s->last_coll, sizeof *s->last_coll, perm, N, s->seen, tmp);
@@ -2180,7 +2224,7 @@ rg_status rgs_step(rg_sim *s, rg_event *ev)
     rg_status st = step(s, ev);
     if (st == RG_OK && s->error[0] != '\0') return RG_ERR_STATE;
     if (s->ncoll >= s->next_sort) {
-        sort_particles(s);
+        sort_particles(s, 1);
         s->next_sort = s->ncoll + s->sort_every;
     }
 
@@ -2215,7 +2259,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
             __builtin_prefetch(&s->ev[hint]);
             nl_prefetch(s, hint);
         }
-    } else if (s->N >= RG_AHEAD_N) {
+    } else if (s->N >= RG_LARGE_N) {
         /* the cell engine at large N: the records of the ids whose queue
          * records the calendar's last refill fetched ahead (2 to 4 events
          * on), so that they too are at hand when their events come (a at
@@ -2528,11 +2572,23 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         a->t = 0.0;
         a->count = 0;
         s->last_coll[i] = -HUGE_VAL;
+        s->ev[i] = (evrec){INFINITY, INFINITY, -1, 0, -1}; /* none yet */
         s->orig[i] = i;
         s->spin[i] = w[i];
         if (s->mixed) set_slot(s, i, i);
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
         if (s->nl) s->nl_ctr[i] = a->r;
+    }
+    /* at large N sorted from the start: the first re-sort may be far off
+     * (50 collisions a particle in dense gases), and in the order of
+     * creation (random lattice sites) neighbours lie anywhere in memory
+     * (c at N 1e6 -20 %: docs/bench.md) */
+    if (s->N >= RG_LARGE_N) {
+        sort_particles(s, 0);
+        if (s->error[0] != '\0') {
+            snprintf(err, errlen, "%s", s->error);
+            return RG_ERR_STATE;
+        }
     }
     if (s->nl && nl_build_all(s) != 0) {
         snprintf(err, errlen, "out of memory for the neighbour lists of N = %d",
