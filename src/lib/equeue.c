@@ -65,6 +65,11 @@ struct rg_equeue {
     double inv_dt;  /* 1 / dt */
     long long B;    /* current bucket */
     int ahead[2];   /* ids whose records the last refill fetched ahead */
+    /* the last push into the ring by rgq_set, not yet linked: its slot's
+     * head is fetched then and read at the queue's next use (a random
+     * cache miss at large N that the engine's next prediction hides);
+     * id -1 when none. Counted in nring and placed in its record. */
+    int pend_id, pend_slot;
 };
 
 /* ---------------- (time, id) order and the binary heap ---------------- */
@@ -221,6 +226,16 @@ static void list_remove(rg_equeue *q, int *head, int id)
 
 /* ---------------- placement ---------------- */
 
+/* Link the pending push (see rg_equeue): before anything reads the ring. */
+static inline void flush(rg_equeue *q)
+{
+    int id = q->pend_id;
+    if (id < 0) return;
+    q->e[id].next = q->ring[q->pend_slot];
+    q->ring[q->pend_slot] = id;
+    q->pend_id = -1;
+}
+
 static inline long long bucket_of(const rg_equeue *q, double t)
 {
     double x = (t - q->origin) * q->inv_dt;
@@ -323,6 +338,7 @@ static void rebuild(rg_equeue *q)
     q->over = -1;
     q->nover = 0;
     q->ahead[0] = q->ahead[1] = -1; /* named before the ids moved */
+    q->pend_id = -1; /* every id is placed again below */
     for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
     for (int id = 0; id < q->n; id++) place(q, id);
 }
@@ -420,6 +436,7 @@ rg_equeue *rgq_create(int n)
     for (int s = 0; s < q->nb; s++) q->ring[s] = -1;
     q->over = -1;
     q->ahead[0] = q->ahead[1] = -1;
+    q->pend_id = -1;
     q->dt = 1.0;
     q->inv_dt = 1.0;
     return q;
@@ -453,6 +470,7 @@ static __attribute__((noinline)) void set_general(rg_equeue *q, int id,
 
 void rgq_set(rg_equeue *q, int id, double t)
 {
+    flush(q);
     /* the engine's usual case: an id of the front (the first, just
      * popped) gets a later time in the ring */
     qrec *r = &q->e[id];
@@ -466,8 +484,9 @@ void rgq_set(rg_equeue *q, int id, double t)
             r->t = t;
             int slot = (int)(b & (q->nb - 1));
             r->loc = slot;
-            r->next = q->ring[slot];
-            q->ring[slot] = id;
+            __builtin_prefetch(&q->ring[slot], 1);
+            q->pend_id = id; /* linked at the next use: flush */
+            q->pend_slot = slot;
             q->nring++;
             /* the front's hole closed (a tail call); none when id was the
              * first of a sorted front, the engine's usual case */
@@ -484,6 +503,7 @@ double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
  * saves no registers. refill's one caller. */
 static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
 {
+    flush(q);
     refill(q);
     if (q->hn == 0) {
         *t = HUGE_VAL;
@@ -595,6 +615,14 @@ rg_status rgq_check(const rg_equeue *q, char *msg, size_t len)
                 return RG_ERR_STATE;
             }
         }
+    if (q->pend_id >= 0) { /* the pending push: placed, not yet linked */
+        if (q->pend_id >= q->n || q->e[q->pend_id].loc != q->pend_slot) {
+            snprintf(msg, len, "event queue pending id %d misplaced",
+                     q->pend_id);
+            return RG_ERR_STATE;
+        }
+        linked++;
+    }
     if (linked != nring) {
         snprintf(msg, len, "event queue buckets hold %d of %d ids", linked,
                  nring);
