@@ -537,6 +537,14 @@ double rgq_min_time(rg_equeue *q)
 
 const int *rgq_ahead(const rg_equeue *q) { return q->ahead; }
 
+void rgq_prefetch(const rg_equeue *q, int id) { __builtin_prefetch(&q->e[id]); }
+
+void rgq_prefetch_place(const rg_equeue *q, int id)
+{
+    int l = q->e[id].loc;
+    if (l >= 0) __builtin_prefetch(&q->ring[l]);
+}
+
 int rgq_hint_next(const rg_equeue *q)
 {
     if (!q->heaped && q->hn >= 2) return q->heap[q->hn - 2].id;

@@ -1878,6 +1878,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     /* with lists: what j's prediction will read, fetched ahead (i's came
      * with the hint of the last event; c at N 1e6 about -5 %) */
     if (s->nl) nl_prefetch(s, j);
+    rgq_prefetch(s->q, j); /* j's new time is set after i's prediction */
     particle *a = &s->pt[i], *b = &s->pt[j];
     double t = s->t, L = s->L;
     bring_up(a, t);
@@ -1957,6 +1958,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
             __builtin_prefetch(&s->pt[lj[h] & NL_ID]);
     }
     predict(s, i);
+    rgq_prefetch_place(s->q, j);
     predict(s, j);
 }
 
