@@ -302,6 +302,7 @@ static inline void unplace_list(rg_equeue *q, int id, int l)
 /* Move overflow events that now fall inside the ring (or the front). */
 static __attribute__((noinline)) void sort_overflow(rg_equeue *q)
 {
+    flush(q); /* its pushes into the ring come after the pending one */
     int id = q->over;
     q->over = -1;
     q->nover = 0;
@@ -367,6 +368,9 @@ static void refill(rg_equeue *q)
         q->B++;
         int slot = (int)(q->B & (q->nb - 1));
         if (slot == 0 && q->nover > 0) sort_overflow(q);
+        /* the pending push only when its bucket comes: its slot's head
+         * has mostly arrived by then (at once it had not, a at N 1e6) */
+        if (slot == q->pend_slot) flush(q);
         int id = q->ring[slot];
         if (id < 0) continue;
         q->ring[slot] = -1;
@@ -503,7 +507,6 @@ double rgq_time(const rg_equeue *q, int id) { return q->e[id].t; }
  * saves no registers. refill's one caller. */
 static __attribute__((noinline)) int peek_refill(rg_equeue *q, double *t)
 {
-    flush(q);
     refill(q);
     if (q->hn == 0) {
         *t = HUGE_VAL;

@@ -2268,8 +2268,9 @@ static rg_status step(rg_sim *s, rg_event *ev)
          * N 1e6 -4 to -8 %; at N 8000 everything is in the caches, and the
          * lone hint of the next event did not pay: docs/bench.md) */
         const int *ah = rgq_ahead(s->q);
-        for (int k = 0; k < 2; k++) {
-            int h = ah[k];
+        int hs[3] = {ah[0], ah[1], rgq_hint_next(s->q)};
+        for (int k = 0; k < 3; k++) {
+            int h = hs[k];
             if (h >= 0 && h < s->N) {
                 __builtin_prefetch(&s->pt[h]);
                 __builtin_prefetch(&s->ev[h]);
