@@ -557,6 +557,11 @@ int rgq_hint_next(const rg_equeue *q)
     return q->ring[(q->B + 1) & (q->nb - 1)];
 }
 
+int rgq_hint_after(const rg_equeue *q)
+{
+    return !q->heaped && q->hn >= 3 ? q->heap[q->hn - 3].id : -1;
+}
+
 void rgq_affine(rg_equeue *q, double a, double b)
 {
     for (int id = 0; id < q->n; id++)

@@ -40,6 +40,8 @@ int rgq_hint_next(const rg_equeue *q);
  * the bucket after next and the second of the next one, due a few events
  * on; for prefetching what the caller keeps about them. Changes nothing. */
 const int *rgq_ahead(const rg_equeue *q);
+/* The id likely after rgq_hint_next's (the sorted front's third), or -1. */
+int rgq_hint_after(const rg_equeue *q);
 
 /* Prefetching before an rgq_set of id that is not the last popped: first
  * its record, then, once that is at hand, the head of the bucket list it

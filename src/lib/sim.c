@@ -2260,6 +2260,20 @@ static rg_status step(rg_sim *s, rg_event *ev)
             __builtin_prefetch(&s->pt[hint]);
             __builtin_prefetch(&s->ev[hint]);
             nl_prefetch(s, hint);
+            /* its partner's particle and queue records (its event record
+             * came as the id after the hint, an event ago) */
+            int pj = s->ev[hint].partner;
+            if (pj >= 0 && pj < s->N) {
+                __builtin_prefetch(&s->pt[pj]);
+                rgq_prefetch(s->q, pj);
+            }
+        }
+        /* the records of the id after it, so that its partner can be
+         * named at the next event (c at N 1e6 -2.5 %, N 8000 unchanged) */
+        int h2 = rgq_hint_after(s->q);
+        if (h2 >= 0 && h2 < s->N) {
+            __builtin_prefetch(&s->pt[h2]);
+            __builtin_prefetch(&s->ev[h2]);
         }
     } else if (s->N >= RG_LARGE_N) {
         /* the cell engine at large N: the records of the ids whose queue
