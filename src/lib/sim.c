@@ -1822,6 +1822,13 @@ static void nl_rebuild(rg_sim *s, int i)
     bring_up(a, s->t);
     size_t cap = (size_t)s->nl_cap;
     uint32_t *li = s->nl_list + (size_t)i * cap;
+    /* every neighbour's list length and row requested before the first
+     * search */
+    for (int k = 0; k < s->nl_n[i]; k++) {
+        int j = (int)(li[k] & NL_ID);
+        __builtin_prefetch(&s->nl_n[j]);
+        __builtin_prefetch(s->nl_list + (size_t)j * cap);
+    }
     for (int k = 0; k < s->nl_n[i]; k++) {
         int j = (int)(li[k] & NL_ID);
         uint32_t *lj = s->nl_list + (size_t)j * cap;
