@@ -2163,7 +2163,7 @@ static int morton_walk(const rg_sim *s, int x0, int y0, int z0, int size,
     if (x0 >= nc || y0 >= nc || z0 >= nc) return k;
     if (size == 1) {
         for (int i = s->head[cell_of(x0, y0, z0, nc)]; i >= 0; i = s->next[i])
-            perm[k++] = i;
+            if (k++ < s->N) perm[k - 1] = i; /* counted past N: a broken state */
         return k;
     }
     int h = size / 2;
@@ -2190,7 +2190,8 @@ static void sort_particles(rg_sim *s, int lists)
         k = morton_walk(s, 0, 0, 0, size, perm, 0);
     } else {
         for (int c = 0; c < s->ncell; c++)
-            for (int i = s->head[c]; i >= 0; i = s->next[i]) perm[k++] = i;
+            for (int i = s->head[c]; i >= 0; i = s->next[i])
+                if (k++ < N) perm[k - 1] = i;
     }
     if (k != N) { /* the cells do not hold every particle once: leave all */
         if (s->error[0] == '\0')
