@@ -548,6 +548,14 @@ void rgq_prefetch_place(const rg_equeue *q, int id)
     if (l >= 0) __builtin_prefetch(&q->ring[l]);
 }
 
+void rgq_prefetch_link(const rg_equeue *q, int id)
+{
+    int l = q->e[id].loc;
+    if (l < 0) return;
+    int h = q->ring[l];
+    if (h >= 0 && h != id) __builtin_prefetch(&q->e[h]);
+}
+
 int rgq_hint_next(const rg_equeue *q)
 {
     if (!q->heaped && q->hn >= 2) return q->heap[q->hn - 2].id;

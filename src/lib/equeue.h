@@ -45,9 +45,12 @@ int rgq_hint_after(const rg_equeue *q);
 
 /* Prefetching before an rgq_set of id that is not the last popped: first
  * its record, then, once that is at hand, the head of the bucket list it
- * is in (which the set walks). Change nothing. */
+ * is in (which the set walks), then, once that is at hand too, the head's
+ * record (the walk's first step when id is not the head). Change
+ * nothing. */
 void rgq_prefetch(const rg_equeue *q, int id);
 void rgq_prefetch_place(const rg_equeue *q, int id);
+void rgq_prefetch_link(const rg_equeue *q, int id);
 
 /* Replace every time t by a + b t (b > 0) and restore the heap order, which
  * rounding may have changed among near-equal times; used when the clock is

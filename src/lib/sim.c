@@ -1886,6 +1886,9 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
      * with the hint of the last event; c at N 1e6 about -5 %) */
     if (s->nl) nl_prefetch(s, j);
     rgq_prefetch(s->q, j); /* j's new time is set after i's prediction */
+    /* with lists j's queue record came an event ago (step): its bucket
+     * head now, the head's record after i's prediction (c at N 1e6 -2 %) */
+    if (s->nl) rgq_prefetch_place(s->q, j);
     particle *a = &s->pt[i], *b = &s->pt[j];
     double t = s->t, L = s->L;
     bring_up(a, t);
@@ -1965,7 +1968,10 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
             __builtin_prefetch(&s->pt[lj[h] & NL_ID]);
     }
     predict(s, i);
-    rgq_prefetch_place(s->q, j);
+    if (s->nl)
+        rgq_prefetch_link(s->q, j);
+    else
+        rgq_prefetch_place(s->q, j);
     predict(s, j);
 }
 
