@@ -9,8 +9,9 @@
  * stepwise cases therefore re-synchronise on the engine's state before every
  * collision, and only a short run (about a hundred collisions) is compared
  * free-running. Further cases: bit-for-bit determinism, conservation laws,
- * the built-in invariant checker on dense and dilute systems, round-off
- * contacts, refused states and refused parameters. All seeds are fixed.
+ * the built-in invariant checker on dense and dilute systems, the sorts of
+ * large systems (N 65536), round-off contacts, refused states and refused
+ * parameters. All seeds are fixed.
  *
  * Conventions (docs/physics.md, sim.h): the image of j above the box sits at
  * r_j + (delta, L, 0) and moves with v_j + (shear L, 0, 0); the one below at
