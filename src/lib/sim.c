@@ -1885,9 +1885,12 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     /* with lists: what j's prediction will read, fetched ahead (i's came
      * with the hint of the last event; c at N 1e6 about -5 %) */
     if (s->nl) nl_prefetch(s, j);
-    rgq_prefetch(s->q, j); /* j's new time is set after i's prediction */
-    /* with lists j's queue record came an event ago (step): its bucket
-     * head now, the head's record after i's prediction (c at N 1e6 -2 %) */
+    /* j's new time is set after i's prediction, which walks the bucket
+     * list holding j: its queue record, the list's head and the head's
+     * record fetched in stages, each when the one before is at hand (with
+     * lists the record came an event ago, from step, so a stage earlier:
+     * c at N 1e6 -2 %) */
+    rgq_prefetch(s->q, j);
     if (s->nl) rgq_prefetch_place(s->q, j);
     particle *a = &s->pt[i], *b = &s->pt[j];
     double t = s->t, L = s->L;
@@ -2292,9 +2295,10 @@ static rg_status step(rg_sim *s, rg_event *ev)
     } else if (s->N >= RG_LARGE_N) {
         /* the cell engine at large N: the records of the ids whose queue
          * records the calendar's last refill fetched ahead (2 to 4 events
-         * on), so that they too are at hand when their events come (a at
-         * N 1e6 -4 to -8 %; at N 8000 everything is in the caches, and the
-         * lone hint of the next event did not pay: docs/bench.md) */
+         * on) and of the next event's id, so that they are at hand when
+         * their events come (a at N 1e6 -4 to -8 % and -8 to -12 % more
+         * with the next id; at N 8000 everything is in the caches, and the
+         * next id's records cost 6 % there: docs/bench.md) */
         const int *ah = rgq_ahead(s->q);
         int hs[3] = {ah[0], ah[1], rgq_hint_next(s->q)};
         for (int k = 0; k < 3; k++) {
