@@ -1667,6 +1667,95 @@ static void t_large_n_sorted(void)
     large_n_run(&p, 3 * 32768 + 2000);
 }
 
+/* The first k collisions of a and b: the same pairs, by public ids, at the
+ * same times and with the same impulses to tol (relative); returns 0 when
+ * they agree. shifts counts a's window advances. */
+static int same_collisions(rg_sim *a, rg_sim *b, int k, double tol,
+                           int *shifts)
+{
+    for (int c = 0; c < k; c++) {
+        rg_event ea, eb;
+        do {
+            if (rgs_step(a, &ea) != RG_OK) return -1;
+            *shifts += ea.kind == RG_EV_SHIFT;
+        } while (ea.kind != RG_EV_COLLISION);
+        do {
+            if (rgs_step(b, &eb) != RG_OK) return -1;
+        } while (eb.kind != RG_EV_COLLISION);
+        int same = (ea.i == eb.i && ea.j == eb.j) ||
+                   (ea.i == eb.j && ea.j == eb.i);
+        rg_vec3 dJ = rgv_sub(ea.impulse,
+                             rgv_scale(eb.impulse, ea.i == eb.i ? 1.0 : -1.0));
+        if (!same || fabs(ea.t - eb.t) > tol * (1.0 + ea.t) ||
+            sqrt(rgv_norm2(dJ)) > tol * (1.0 + sqrt(rgv_norm2(ea.impulse)))) {
+            CHECK(0, "collision %d: %d-%d at %.17g against %d-%d at %.17g", c,
+                  ea.i, ea.j, ea.t, eb.i, eb.j, eb.t);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* From N 262144 on, a dilute gas's automatic cells are half as wide again
+ * (3.4 d at phi 0.01 instead of 2.2 d; sim.c, RG_WIDE_N); dense gases keep
+ * 1 d. The cells decide only which pairs are tested, never the dynamics:
+ * the paper's sheared rough gas (at shear 10, where the Lees-Edwards
+ * windows advance every 4,000 collisions or so) gives the same collisions,
+ * by public ids, at the same times and with the same impulses, in cells of
+ * 3.4 d as in cells of 2.2 d: at N 262144 (automatic against 2.2 asked)
+ * for its first 10,000 collisions, and at N 8000 (both asked) for 4
+ * collisions per particle, long enough that each particle has been
+ * predicted again from its own scans, not only its partners'. Round-off
+ * differs (crossings bring particles up to date at other times), so the
+ * times agree to a tolerance, not in every bit. */
+static void t_wide_cells(void)
+{
+#ifdef RG_CHECK_EVERY
+    /* the sanitizer build checks the whole state every few hundred events:
+     * at N 262144 the widths and a few collisions alone */
+    const int kbig = 300;
+#else
+    const int kbig = 10000;
+#endif
+    rg_params p = mkparams(262144, 0.01, 0.9, 0.0, 0.4, 10.0, 73);
+    rg_params q = p;
+    q.cell = 2.2;
+    rg_sim *a = make_sim(&p), *b = make_sim(&q);
+    if (a && b) {
+        double wa = rgs_L(a) / rgs_cells_per_side(a);
+        double wb = rgs_L(b) / rgs_cells_per_side(b);
+        CHECK(wa > 3.3 && wa < 3.5 && wb > 2.2 && wb < 2.3,
+              "cell widths %.4g (automatic) and %.4g (2.2 asked)", wa, wb);
+        int shifts = 0;
+        CHECK(same_collisions(a, b, kbig, 1e-9, &shifts) == 0,
+              "N 262144: wide cells change the collisions");
+        CHECK(shifts >= 2 || kbig < 10000, "%d window advances (t %g)",
+              shifts, rgs_time(a));
+        char msg[256] = "";
+        CHECK(rgs_check(a, msg, sizeof msg) == 0, "rgs_check: %s", msg);
+    }
+    rgs_destroy(a);
+    rgs_destroy(b);
+    /* a dense gas keeps cells of 1 d at large N */
+    rg_params d = mkparams(262144, 0.3, 0.9, 0.0, 0.4, 1.0, 74);
+    rg_sim *sd = make_sim(&d);
+    if (sd)
+        CHECK(rgs_L(sd) / rgs_cells_per_side(sd) < 1.01,
+              "phi 0.3: cells %.4g wide", rgs_L(sd) / rgs_cells_per_side(sd));
+    rgs_destroy(sd);
+    p.N = q.N = 8000;
+    p.shear = q.shear = 1.0;
+    p.cell = 3.4;
+    a = make_sim(&p), b = make_sim(&q);
+    if (a && b) {
+        int shifts = 0;
+        CHECK(same_collisions(a, b, 2 * 4000, 1e-6, &shifts) == 0,
+              "N 8000: cells of 3.4 d change the collisions");
+    }
+    rgs_destroy(a);
+    rgs_destroy(b);
+}
+
 /* Parameters that rgs_params_check accepts must not make rgs_create fail
  * when the box holds three unit cells: with cell = 0 (automatic) a small N
  * at any phi, e.g. N = 8 at phi = 0.01 (L = 7.49), must still work. */
@@ -1719,6 +1808,7 @@ static const rgt_case cases[] = {
     {"check_dilute", t_check_dilute},
     {"small_N_auto_cell", t_small_N_auto_cell},
     {"large_n_sorted", t_large_n_sorted},
+    {"wide_cells", t_wide_cells},
 };
 
 int main(int argc, char **argv)

@@ -77,7 +77,7 @@ static const cli_spec specs[] = {
     {"rescale", CLI_BOOL, OFF(c.rescale), CLI_PHYSICS, 1, 1, 0, 1, 0, NULL,
      "free cooling only: rescale v, spins and clock when T < T0/4", NULL},
     {"cell", CLI_DOUBLE, OFF(c.p.cell), CLI_PHYSICS, 1, 0, 1, 1e6,
-     CLI_MAX_OPEN | CLI_ZERO, "chooses from phi", "minimum cell width in d",
+     CLI_MAX_OPEN | CLI_ZERO, "chooses from phi and N", "minimum cell width in d",
      NULL},
     {"profile-bins", CLI_INT, OFF(c.profile_bins), CLI_PHYSICS, 1, 10, 2,
      10000, 0, NULL, "slabs of y for the mean velocity profile", NULL},

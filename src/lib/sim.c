@@ -58,6 +58,14 @@
  * bits of earlier versions. */
 #define RG_LARGE_N 65536
 
+/* From this N on (a cell index of 4.8 MB in a dilute gas) the automatic
+ * cells of a dilute gas are half as wide again (auto_cell_width): fewer
+ * crossings, each with more candidates, which the batched scans fetch
+ * together, pay once the cell heads no longer stay in the caches. Measured
+ * here, ns a collision of (a) and (b): at N 2e5 +6 to +21 % and -6 %, at
+ * 3e5 -3 % and -8 %, at 1e6 -12 % and -19 % (docs/bench.md, Speed VII). */
+#define RG_WIDE_N 262144
+
 /* Hot per-particle data, one 64-byte record. */
 typedef struct {
     rg_vec3 r;   /* position at time t in the frame of its row, [0, L) */
@@ -599,13 +607,16 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
 #undef BAD
 }
 
-/* Cell width: at least d; in dilute gases wider, so that a flight crosses
- * fewer walls (the value per density comes from the benchmark). */
-static double auto_cell_width(double phi)
+/* Cell width at number density n for N particles: at least d; in dilute
+ * gases wider, so that a flight crosses fewer walls (the factors come from
+ * the benchmark: 0.6 is 2.2 d at phi = 0.01, 0.9 is 3.4 d; docs/bench.md).
+ * Dense gases (phi above 0.113) keep 1 d: at phi 0.3 and N 1e6 cells of
+ * 1.09 d cost 12-20 % more. */
+static double auto_cell_width(double n, int N)
 {
-    double n = phi * 6.0 / M_PI;
-    double w = 0.6 / cbrt(n); /* 2.2 d at phi = 0.01: docs/bench.md */
-    return w > 1.0 ? w : 1.0;
+    double w = 0.6 / cbrt(n);
+    if (w <= 1.0) return 1.0; /* dense: wider cells only add pair tests */
+    return N >= RG_WIDE_N ? 0.9 / cbrt(n) : w;
 }
 
 /* ------------------------------------------------------------------ */
@@ -2420,7 +2431,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);
-    double wmin = p->cell > 0.0 ? p->cell : auto_cell_width(p->phi);
+    double wmin =
+        p->cell > 0.0 ? p->cell : auto_cell_width(p->phi * 6.0 / M_PI, p->N);
     int counts[RG_SPECIES_MAX];
     const rg_mixture *umix = p->mix; /* the caller's table */
     if (umix) {
@@ -2440,8 +2452,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         /* cells at least as wide as the largest pair's contact distance;
          * automatic widths from the number density as for one species */
         double n = p->N / (s->L * s->L * s->L);
-        double wauto = 0.6 / cbrt(n);
-        wmin = p->cell > 0.0 ? p->cell : wauto > 1.0 ? wauto : 1.0;
+        wmin = p->cell > 0.0 ? p->cell : auto_cell_width(n, p->N);
         if (wmin < s->dmax) wmin = s->dmax;
     }
     nl_choose(s, p, &wmin);

@@ -127,7 +127,8 @@ typedef struct rg_params {
     double shear;    /* shear rate gamma_dot >= 0; 0: periodic box, no shear */
     double T0;       /* initial translational temperature (and theta), > 0 */
     uint64_t seed;   /* random seed of the initial state */
-    double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi;
+    double cell;     /* minimum cell width in d (>= 1); 0: chosen from phi
+                        and N (design.md, "Cell lists");
                         mixtures: never below the largest diameter */
     double tc;       /* TC model (Luding & McNamara 1998): a collision within
                         tc of either partner's previous one is elastic and
