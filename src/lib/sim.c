@@ -1197,6 +1197,19 @@ static inline int cell_interior(const rg_sim *s, const int idx[3])
            idx[1] < m && idx[2] < m;
 }
 
+/* i's next crossing (time from now, wall), worked out by a slab scan after
+ * a crossing between the loads of its cells' heads and candidates and the
+ * tests (crossing() needs none of them): its three divisions then overlap
+ * the scan's loads and tests (a and b +4 to +5 % at N 8000, a -2.5 % at N
+ * 1e6; in the full scans after a collision it gained nothing and cost the
+ * mixture 1 %: docs/bench.md, Speed VII). NULL: no crossing wanted. */
+typedef struct {
+    double tau;
+    int dir;
+} xing;
+
+static double crossing(const rg_sim *s, const particle *a, int *dir);
+
 /* Scan the n neighbour cells at offsets off[] of interior cell idx, without
  * shear, in two passes: the non-empty cells first, without a branch on
  * emptiness (at phi 0.01, where 4 cells in 5 are empty, that branch was
@@ -1206,7 +1219,8 @@ static inline int cell_interior(const rg_sim *s, const int idx[3])
  * N 8000: +1 %). */
 static inline __attribute__((always_inline)) void
 scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
-           const int *off, int n, int batched, int mixed, best_event *best)
+           const int *off, int n, int batched, int mixed, best_event *best,
+           xing *cx)
 {
     double radi = mixed ? s->rad[i] : 0.0;
     const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
@@ -1217,6 +1231,7 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
         nfirst += j >= 0;
     }
     for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+    if (cx) cx->tau = crossing(s, &s->pt[i], &cx->dir);
     if (!batched) {
         for (int h = 0; h < nfirst; h++)
             scan_list(s, i, first[h], ri, vi, 0.0, mixed, radi, best);
@@ -1239,7 +1254,7 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
  * at the y or z faces adds to each offset the wrap of its row and plane. */
 static inline __attribute__((always_inline)) void
 scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
-             int tab, int batched, int mixed, best_event *best)
+             int tab, int batched, int mixed, best_event *best, xing *cx)
 {
     /* a fixed count, the slabs' padding included: the count of a slab
      * depends on its wall, a coin toss */
@@ -1287,6 +1302,7 @@ scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
      * N 8000, nothing at 1e6: docs/bench.md) */
     if (batched)
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
+    if (cx) cx->tau = crossing(s, &s->pt[i], &cx->dir);
     double sl = slide(s, s->t);
     /* without shear every row's shifts are 0.0, as in the walk it replaced */
     int sh = s->vrow != 0.0;
@@ -1338,13 +1354,13 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
                 off = s->off_slab[2 * k + (sp->lo[k] > 0)];
                 n = 9;
             }
-        scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best);
+        scan_table(s, i, ri, vi, idx, off, n, batched, mixed, best, NULL);
         return;
     }
     int tab = 0;
     for (int k = 0; k < 3; k++)
         if (sp->lo[k] == sp->hi[k]) tab = 1 + 2 * k + (sp->lo[k] > 0);
-    scan_xtab(s, i, ri, vi, idx, tab, batched, mixed, best);
+    scan_xtab(s, i, ri, vi, idx, tab, batched, mixed, best, NULL);
 }
 
 /* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
@@ -1494,22 +1510,23 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
     best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     int idx[3];
     cell_coords(a, idx);
+    xing cx;
     if (s->vrow == 0.0 && cell_interior(s, idx)) {
         /* the slab's offsets from the table, indexed by dir: no jump on
          * it (six targets at random, mispredicted 5 times in 6) */
         if (s->simd)
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 1, mixed,
-                       &best);
+                       &best, &cx);
         else
             scan_table(s, i, a->r, a->v, idx, s->off_slab[dir], 9, 0, mixed,
-                       &best);
+                       &best, &cx);
     } else {
         /* sheared, or at the box's faces: from the tables of the cell's x
          * and the window position */
         if (s->simd)
-            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best);
+            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 1, mixed, &best, &cx);
         else
-            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best);
+            scan_xtab(s, i, a->r, a->v, idx, 1 + dir, 0, mixed, &best, &cx);
     }
     if (nextra > 0) {
         if (s->simd)
@@ -1517,8 +1534,9 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_extra(s, i, a->r, a->v, extra, nextra, 0, mixed, &best);
     }
-    remember(s, i, &best);
-    predict_crossing(s, i);
+    remember(s, i, &best); /* the crossing, from the scan: */
+    s->ev[i].cross_t = s->t + cx.tau;
+    s->ev[i].cross_dir = (signed char)cx.dir;
     schedule(s, i);
 }
 
