@@ -110,10 +110,13 @@ struct rg_sim {
      * order, as they are when cy and cz are off the box's faces (a cell at
      * the faces adds the wraps of its rows and planes: scan_xtab), and
      * their images (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at
-     * [cx * XT_ROW + xt_base[t]] */
+     * [xt_row[cx] * XT_ROW + xt_base[t]]. Most x cells share their rows
+     * (the same offsets where the windows do not wrap, or wrap alike), so
+     * the distinct rows come first, a few kB that stay in the caches. */
     int xt_base[7], xt_n[7];
     int *xt_off;             /* [nc * XT_ROW] */
     unsigned char *xt_code;  /* [nc * XT_ROW] */
+    int *xt_row;             /* [nc]: x cell -> its distinct row */
     int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
     signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
 
@@ -860,6 +863,26 @@ static void xtab_build(rg_sim *s)
         s->xt_base[t] = base;
         s->xt_n[t] = n;
     }
+    /* the distinct rows to the front (row cx moves to nd <= cx, over rows
+     * already looked at) */
+    int nd = 0;
+    for (int cx = 0; cx < nc; cx++) {
+        const int *off = s->xt_off + cx * XT_ROW;
+        const unsigned char *code = s->xt_code + cx * XT_ROW;
+        int d = 0;
+        while (d < nd &&
+               (memcmp(s->xt_off + d * XT_ROW, off, XT_ROW * sizeof *off) != 0 ||
+                memcmp(s->xt_code + d * XT_ROW, code, XT_ROW) != 0))
+            d++;
+        if (d == nd) {
+            if (nd != cx) {
+                memcpy(s->xt_off + nd * XT_ROW, off, XT_ROW * sizeof *off);
+                memcpy(s->xt_code + nd * XT_ROW, code, XT_ROW);
+            }
+            nd++;
+        }
+        s->xt_row[cx] = d;
+    }
 }
 
 /* Are cell idx's rows and planes free of wraps (y and z off the box's
@@ -1261,8 +1284,9 @@ scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     int nmax = tab == 0 ? NB_MAX : XT_SLAB;
     double radi = mixed ? s->rad[i] : 0.0;
     const int *head = s->head + cell_of(idx[0], idx[1], idx[2], s->nc);
-    const int *off = s->xt_off + idx[0] * XT_ROW + s->xt_base[tab];
-    const unsigned char *codeof = s->xt_code + idx[0] * XT_ROW + s->xt_base[tab];
+    int row = s->xt_row[idx[0]] * XT_ROW + s->xt_base[tab];
+    const int *off = s->xt_off + row;
+    const unsigned char *codeof = s->xt_code + row;
     int first[NB_MAX], nfirst = 0, n = s->xt_n[tab];
     unsigned char code[NB_MAX];
     double L = s->L, ry[3] = {ri.y, ri.y, ri.y}, rz[3] = {ri.z, ri.z, ri.z};
@@ -2513,6 +2537,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     s->q = rgq_create(s->N + 1);
     s->xt_off = malloc((size_t)nc * XT_ROW * sizeof *s->xt_off);
     s->xt_code = malloc((size_t)nc * XT_ROW);
+    s->xt_row = malloc((size_t)nc * sizeof *s->xt_row);
     if (s->mixed) {
         s->species_pub = malloc(n * sizeof *s->species_pub);
         s->spc = malloc(n);
@@ -2543,7 +2568,7 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
         !s->ev ||
         !s->next || !s->prev || !s->head || !s->u_row || !s->wrap_idx ||
         !s->wrap_img || !s->q ||
-        !s->xt_off || !s->xt_code) {
+        !s->xt_off || !s->xt_code || !s->xt_row) {
         rgs_destroy(s);
         goto nomem;
     }
@@ -2800,6 +2825,7 @@ void rgs_destroy(rg_sim *s)
     free(s->wrap_img);
     free(s->xt_off);
     free(s->xt_code);
+    free(s->xt_row);
     free(s->next);
     free(s->prev);
     free(s->species_pub);
@@ -3153,7 +3179,9 @@ size_t rgs_bytes(const rg_sim *s)
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
                 sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
-           (s->xt_off ? (size_t)s->nc * XT_ROW * (sizeof *s->xt_off + 1) : 0) +
+           (s->xt_off ? (size_t)s->nc * (XT_ROW * (sizeof *s->xt_off + 1) +
+                                         sizeof *s->xt_row)
+                      : 0) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +
                             sizeof *s->rad)
                      : 0) +
