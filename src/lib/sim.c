@@ -112,7 +112,8 @@ struct rg_sim {
      * their images (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at
      * [xt_row[cx] * XT_ROW + xt_base[t]]. Most x cells share their rows
      * (the same offsets where the windows do not wrap, or wrap alike), so
-     * the distinct rows come first, a few kB that stay in the caches. */
+     * the distinct rows come first: 5 to 11 of them at N 8000 (at most
+     * 5.8 kB, against 17 kB for all 33), which stay in the L1 cache. */
     int xt_base[7], xt_n[7];
     int *xt_off;             /* [nc * XT_ROW] */
     unsigned char *xt_code;  /* [nc * XT_ROW] */
