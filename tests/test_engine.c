@@ -10,8 +10,9 @@
  * collision, and only a short run (about a hundred collisions) is compared
  * free-running. Further cases: bit-for-bit determinism, conservation laws,
  * the built-in invariant checker on dense and dilute systems, the sorts of
- * large systems (N 65536), round-off contacts, refused states and refused
- * parameters. All seeds are fixed.
+ * large systems (N 65536), the wide cells of large dilute ones (N 262144:
+ * the same collisions as in narrow cells), round-off contacts, refused
+ * states and refused parameters. All seeds are fixed.
  *
  * Conventions (docs/physics.md, sim.h): the image of j above the box sits at
  * r_j + (delta, L, 0) and moves with v_j + (shear L, 0, 0); the one below at
@@ -1703,11 +1704,14 @@ static int same_collisions(rg_sim *a, rg_sim *b, int k, double tol,
  * windows advance every 4,000 collisions or so) gives the same collisions,
  * by public ids, at the same times and with the same impulses, in cells of
  * 3.4 d as in cells of 2.2 d: at N 262144 (automatic against 2.2 asked)
- * for its first 10,000 collisions, and at N 8000 (both asked) for 4
- * collisions per particle, long enough that each particle has been
- * predicted again from its own scans, not only its partners'. Round-off
+ * for its first 10,000 collisions, and at N 8000 (both asked, shear 1) for
+ * 2 collisions per particle, long enough that each particle has been
+ * predicted again from its own scans, not only its partners' (dropping
+ * the cells a y crossing adds, or the last candidate of a batch, fails
+ * there; at N 262144, 10,000 collisions are too few to tell). Round-off
  * differs (crossings bring particles up to date at other times), so the
- * times agree to a tolerance, not in every bit. */
+ * times agree to a tolerance (1e-9; 1e-6 at N 8000, where the runs part
+ * after about 2.5 collisions per particle), not in every bit. */
 static void t_wide_cells(void)
 {
 #ifdef RG_CHECK_EVERY
