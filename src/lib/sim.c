@@ -1442,11 +1442,18 @@ static void remember(rg_sim *s, int i, const best_event *best)
     }
 }
 
+/* keep i's next crossing, tau from now through wall dir */
+static inline void keep_crossing(rg_sim *s, int i, double tau, int dir)
+{
+    s->ev[i].cross_t = s->t + tau;
+    s->ev[i].cross_dir = (signed char)dir;
+}
+
 static void predict_crossing(rg_sim *s, int i)
 {
     int dir;
-    s->ev[i].cross_t = s->t + crossing(s, &s->pt[i], &dir);
-    s->ev[i].cross_dir = (signed char)dir;
+    double tau = crossing(s, &s->pt[i], &dir);
+    keep_crossing(s, i, tau, dir);
 }
 
 /* Predict i's next event from scratch; i must be at the current time.
@@ -1559,9 +1566,8 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_extra(s, i, a->r, a->v, extra, nextra, 0, mixed, &best);
     }
-    remember(s, i, &best); /* the crossing, from the scan: */
-    s->ev[i].cross_t = s->t + cx.tau;
-    s->ev[i].cross_dir = (signed char)cx.dir;
+    remember(s, i, &best);
+    keep_crossing(s, i, cx.tau, cx.dir); /* worked out by the scan */
     schedule(s, i);
 }
 
