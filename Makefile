@@ -33,14 +33,31 @@ CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off -fno-math-errno
 LDLIBS   = -linih -lm
 
-# the library (src/lib) and the command line (src/cli, which alone prints,
-# exits and reads the clock); tools/layers.sh checks that includes point
-# only downward
+# The layers, each a folder, each including only its own headers and those
+# of the layers before it (tools/layers.sh checks the order):
+#   src/lib/base      statuses, vectors, byte cursors, rng, durable files
+#   src/lib/engine    the collision rules, predictions, calendar, the engine
+#   src/lib/analysis  observables, statistics, the estimators, cellobs
+#   src/lib/io        extended-XYZ configurations in and out
+#   src/lib/run       the run driver, its files, checkpoints, the flat C API
+#                     (these five make libroughgas)
+#   src/app           the application: sweeps, the process pool, the
+#                     paper's study, claims and report data (libroughgas-app.a,
+#                     linked by the command line and tests, never installed)
+#   src/cli           the command line, which alone prints, exits and reads
+#                     the clock
+LAYERS   = base engine analysis io run
+LIBDIRS  = $(addprefix src/lib/,$(LAYERS))
+LIBINC   = $(addprefix -I,$(LIBDIRS))
+# each layer sees its own headers and those below (tools/layers.sh)
+INC      = $(LIBINC) -Isrc/app -Isrc/cli
+SRC      = $(foreach d,$(LIBDIRS),$(wildcard $(d)/*.c))
+APPSRC   = $(wildcard src/app/*.c)
 CLI      = $(wildcard src/cli/*.c)
-SRC      = $(wildcard src/lib/*.c)
-HDR      = $(wildcard src/lib/*.h) $(wildcard src/cli/*.h)
-OBJ      = $(patsubst src/lib/%.c,%.o,$(SRC))
-CLIOBJ   = $(patsubst src/cli/%.c,cli/%.o,$(CLI))
+HDR      = $(foreach d,$(LIBDIRS) src/app src/cli,$(wildcard $(d)/*.h))
+OBJ      = $(patsubst src/%.c,%.o,$(SRC))
+APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
+CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
 UNIT     = test_collide test_predict test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart
 
@@ -56,34 +73,37 @@ endif
 .PHONY: all run test check-long bench deps clean check-format
 all: $(B)/roughgas
 
-$(B)/%.o: src/lib/%.c $(HDR) Makefile | $(B)
-	$(CC) $(CFLAGS) -c $< -o $@
-$(B)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(B)/cli
-	$(CC) $(CFLAGS) -Isrc/lib -c $< -o $@
+# one object per source, under the same folders as the source
+$(B)/lib/%.o: src/lib/%.c $(HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LIBINC) -c $< -o $@
+$(B)/%.o: src/%.c $(HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC) -c $< -o $@
 $(B)/libroughgas.a: $(addprefix $(B)/,$(OBJ))
 	rm -f $@ && ar rcs $@ $^
-$(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas.a
+$(B)/libroughgas-app.a: $(addprefix $(B)/,$(APPOBJ))
+	rm -f $@ && ar rcs $@ $^
+$(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas-app.a $(B)/libroughgas.a
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
-$(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(B)/libroughgas.a $(LDLIBS) -o $@
+$(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(INC) $< $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 # test_checkpoint feeds the option parsers: it links their objects
 TESTCLI  = cli/cli_opts.o cli/cli.o
-$(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a $(LDLIBS) -o $@
+$(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 
-$(A)/%.o: src/lib/%.c $(HDR) Makefile | $(A)
-	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
+$(A)/%.o: src/%.c $(HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) -c $< -o $@
 $(A)/libroughgas.a: $(addprefix $(A)/,$(OBJ))
 	rm -f $@ && ar rcs $@ $^
-$(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(A)/libroughgas.a $(LDLIBS) -o $@
-$(A)/cli/%.o: src/cli/%.c $(HDR) Makefile | $(A)/cli
-	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -c $< -o $@
-$(A)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas.a Makefile
-	$(CC) $(CFLAGS) $(ASANFLAGS) -Isrc/lib -Isrc/cli $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas.a $(LDLIBS) -o $@
-
-$(B) $(A) $(B)/cli $(A)/cli:
-	mkdir -p $@
+$(A)/libroughgas-app.a: $(addprefix $(A)/,$(APPOBJ))
+	rm -f $@ && ar rcs $@ $^
+$(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
+$(A)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
 
 deps:
 	@sh tools/deps.sh
@@ -138,7 +158,7 @@ PYTHON  ?= /usr/bin/python3
 PYVER    = $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
 PYDIR   ?= $(if $(filter /usr,$(PREFIX)),$(PREFIX)/lib/python3/dist-packages,$(PREFIX)/lib/python$(PYVER)/dist-packages)
 
-VERSION := $(shell sed -n 's/^\#define RG_VERSION "\(.*\)"/\1/p' src/lib/version.h)
+VERSION := $(shell sed -n 's/^\#define RG_VERSION "\(.*\)"/\1/p' src/lib/base/version.h)
 SOMAJOR := $(firstword $(subst ., ,$(VERSION)))
 SONAME   = libroughgas.so.$(SOMAJOR)
 # the public headers: those a program includes (with what they include);
@@ -149,14 +169,13 @@ PUBHDR   = version.h status.h vec.h collide.h sim.h stats.h observe.h wire.h \
            hist.h lambda.h tailfit.h vdf.h
 PYSRC    = $(wildcard python/roughgas/*.py)
 
-$(B)/pic/%.o: src/lib/%.c $(HDR) Makefile | $(B)/pic
-	$(CC) $(CFLAGS) -fPIC -c $< -o $@
+$(B)/pic/%.o: src/%.c $(HDR) Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(LIBINC) -fPIC -fvisibility=hidden -c $< -o $@
 $(B)/libroughgas.so.$(VERSION): $(addprefix $(B)/pic/,$(OBJ))
 	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ -lm -o $@
 $(B)/$(SONAME) $(B)/libroughgas.so: $(B)/libroughgas.so.$(VERSION)
 	ln -sf libroughgas.so.$(VERSION) $@
-$(B)/pic:
-	mkdir -p $@
 
 .PHONY: shared install uninstall
 shared: $(B)/libroughgas.so.$(VERSION) $(B)/$(SONAME) $(B)/libroughgas.so
@@ -175,7 +194,7 @@ install: $(B)/roughgas $(B)/libroughgas.a shared
 	ln -sf libroughgas.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(SONAME)
 	ln -sf $(SONAME) $(DESTDIR)$(LIBDIR)/libroughgas.so
 	install -m 644 include/roughgas.h $(DESTDIR)$(INCDIR)/roughgas.h
-	install -m 644 $(addprefix src/lib/,$(PUBHDR)) $(DESTDIR)$(INCDIR)/roughgas/
+	install -m 644 $(foreach h,$(PUBHDR),$(wildcard $(addsuffix /$(h),$(LIBDIRS)))) $(DESTDIR)$(INCDIR)/roughgas/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
 	    -e 's|@INCDIR@|$(INCDIR)|' -e 's|@VERSION@|$(VERSION)|' \
 	    roughgas.pc.in >$(DESTDIR)$(LIBDIR)/pkgconfig/roughgas.pc

@@ -29,11 +29,11 @@ mkdir -p "$O/obj" "$O/artifacts"
 rm -f "$O"/artifacts/* # last time's findings: copied to tests/regress by now
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all"
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fno-omit-frame-pointer \
--ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc/lib -Isrc/cli"
+-ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc/lib/base -Isrc/lib/engine -Isrc/lib/analysis -Isrc/lib/io -Isrc/lib/run -Isrc/app -Isrc/cli"
 
 # the library and the option parsers, instrumented for coverage
 objs=
-for f in src/lib/*.c src/cli/*.c; do
+for f in src/lib/*/*.c src/app/*.c src/cli/*.c; do
     case $f in
     src/cli/main.c | src/cli/cmd_bench.c | src/cli/cmd_check.c) continue ;;
     esac

@@ -26,7 +26,7 @@ mk() {
 
 S=$T/stage
 P=/usr/local
-V=$(sed -n 's/^#define RG_VERSION "\(.*\)"/\1/p' "$ROOT/src/lib/version.h")
+V=$(sed -n 's/^#define RG_VERSION "\(.*\)"/\1/p' "$ROOT/src/lib/base/version.h")
 M=${V%%.*}
 
 # --- install into DESTDIR -----------------------------------------------
@@ -122,6 +122,32 @@ gcc -std=c11 "$T/prog.c" $CF "$S$P/lib/libroughgas.a" -lm -o "$T/prog_static" 2>
     out2=$("$T/prog_static" 2>&1)
 report "... and statically against libroughgas.a, the same output" \
     "$([ "${out2:-}" = "$out" ] || echo "${out2:-no program}: $(errtext)")"
+
+# --- C++ callers and the exported symbols ---------------------------------
+if command -v g++ >/dev/null 2>&1; then
+    cp "$T/prog.c" "$T/prog.cpp"
+    # shellcheck disable=SC2086
+    g++ -std=c++17 -Wall -Wextra -Werror "$T/prog.cpp" $CF $LIBS -o "$T/progxx" 2>"$T/err"
+    report "the same program builds as C++ (g++ -std=c++17 -Werror) and links" "$([ $? -eq 0 ] || errtext)"
+    outxx=$(LD_LIBRARY_PATH="$S$P/lib" "$T/progxx" 2>&1)
+    report "... and runs with the same output" "$([ "$outxx" = "$out" ] || echo "$outxx")"
+else
+    skip "the same program builds as C++" "g++ is not installed"
+fi
+# the shared library exports exactly the functions and data declared in
+# the installed headers, each prefixed rg
+nm -D --defined-only "$S$P/lib/libroughgas.so.$V" | awk '$2 ~ /^[TDBR]$/ { print $3 }' |
+    sort -u >"$T/exported"
+cat "$S$P"/include/roughgas/*.h | sed 's,/\*.*\*/,,' |
+    grep -o '\brg[a-zA-Z0-9_]*[[:space:]]*(' | tr -d ' (' | sort -u >"$T/declared"
+report "every exported symbol is prefixed rg" \
+    "$(grep -v '^rg' "$T/exported" | head -5 | tr '\n' ' ')"
+report "every exported symbol is declared in an installed header" \
+    "$(comm -23 "$T/exported" "$T/declared" | head -5 | tr '\n' ' ')"
+ndecl=$(wc -l <"$T/declared")
+nexp=$(wc -l <"$T/exported")
+report "the library exports what it declares ($nexp exported, $ndecl declared names, of which macros and types are not symbols)" \
+    "$([ "$nexp" -ge $((ndecl * 3 / 4)) ] || comm -13 "$T/exported" "$T/declared" | head -8 | tr '\n' ' ')"
 
 # --- the man page and completion -----------------------------------------
 MAN=$S$P/share/man/man1/roughgas.1

@@ -1,39 +1,68 @@
 #!/bin/sh
-# tools/layers.sh - the layers of the source tree, checked:
-#   src/lib  the library: includes only its own headers (and the system's)
-#   src/cli  the command line: includes the library and its own headers
+# tools/layers.sh - the layers of the source tree, checked. In order, each
+# folder a layer that may include only its own headers and those of the
+# layers before it (and the system's):
+#   src/lib/base src/lib/engine src/lib/analysis src/lib/io src/lib/run
+#                 the library, libroughgas
+#   src/app       the application (sweeps, the paper's study), not installed
+#   src/cli       the command line
 # and no module (a .c/.h pair) includes, through any chain, itself.
 # Prints one line per violation and a closing "N passed, N failed".
 set -u
 cd "$(dirname "$0")/.." || exit 1
+ORDER="lib/base lib/engine lib/analysis lib/io lib/run app cli"
+# rank DIR: the position of a layer in ORDER (0 when it is not a layer)
+rank() {
+    i=0
+    for l in $ORDER; do
+        i=$((i + 1))
+        [ "$l" = "$1" ] && { echo "$i"; return; }
+    done
+    echo 0
+}
 bad=0
 edges=$(mktemp)
 trap 'rm -f "$edges"' EXIT
-for f in src/lib/*.[ch] src/cli/*.[ch]; do
-    layer=$(basename "$(dirname "$f")")
-    mod=$(basename "$f" | sed 's/\.[ch]$//')
-    for inc in $(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$f"); do
-        if [ -f "src/lib/$inc" ]; then
-            :
-        elif [ -f "src/$layer/$inc" ] && [ "$layer" = cli ]; then
-            :
-        else
-            echo "layers: $f includes \"$inc\", which is not below it"
-            bad=$((bad + 1))
-            continue
-        fi
-        if [ -f "src/lib/$inc" ]; then dl=lib; else dl=cli; fi
-        dep="$dl/$(echo "$inc" | sed 's/\.[ch]$//')"
-        [ "$dep" = "$layer/$mod" ] || echo "$layer/$mod $dep" >>"$edges"
+for layer in $ORDER; do
+    lr=$(rank "$layer")
+    for f in src/$layer/*.[ch]; do
+        [ -f "$f" ] || continue
+        mod=$(basename "$f" | sed 's/\.[ch]$//')
+        for inc in $(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$f"); do
+            # the layer that holds the header (a name is unique in the tree)
+            hl=
+            for l in $ORDER; do
+                [ -f "src/$l/$inc" ] && { hl=$l; break; }
+            done
+            if [ -z "$hl" ]; then
+                echo "layers: $f includes \"$inc\", which is in no layer"
+                bad=$((bad + 1))
+                continue
+            fi
+            if [ "$(rank "$hl")" -gt "$lr" ]; then
+                echo "layers: $f (layer $layer) includes \"$inc\" of the later layer $hl"
+                bad=$((bad + 1))
+                continue
+            fi
+            dep="$hl/$(echo "$inc" | sed 's/\.[ch]$//')"
+            [ "$dep" = "$layer/$mod" ] || echo "$layer/$mod $dep" >>"$edges"
+        done
     done
 done
+# a header name used twice would make the includes ambiguous
+dups=$(for l in $ORDER; do ls "src/$l" 2>/dev/null; done | grep '\.h$' | sort | uniq -d)
+if [ -n "$dups" ]; then
+    echo "layers: header names used in two layers: $dups" | tr '\n' ' '
+    echo
+    bad=$((bad + 1))
+fi
 if ! out=$(tsort "$edges" 2>&1 >/dev/null) || [ -n "$out" ]; then
     echo "layers: include cycle: $out" | tr '\n' ' '
     echo
     bad=$((bad + 1))
 fi
 if [ "$bad" -eq 0 ]; then
-    echo "ok   layers: src/lib includes only itself, no include cycle"
+    echo "ok   layers: each of $ORDER includes only itself and the layers before it, no include cycle"
     echo "1 passed, 0 failed"
 else
     echo "0 passed, $bad failed"

@@ -9,7 +9,7 @@
  * callgrind counts over the difference of C:
  *
  *   cc -O2 -std=c11 -D_XOPEN_SOURCE=700 -ffp-contract=off -fno-math-errno \
- *      -Isrc/lib tools/polycost.c build/libroughgas.a -lm -o build/polycost
+ *      -Isrc/lib/base -Isrc/lib/engine tools/polycost.c build/libroughgas.a -lm -o build/polycost
  *   for c in 100000 300000; do
  *     valgrind --tool=callgrind --callgrind-out-file=/dev/null \
  *       build/polycost 0.2 $c 2>&1 | grep Collected; done

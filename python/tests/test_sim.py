@@ -54,7 +54,8 @@ def stream_c(tmp_path_factory, root):
     src.write_text(STREAM_C)
     exe = str(d / "stream")
     subprocess.run(["gcc", "-std=c11", "-O2", "-ffp-contract=off",
-                    "-fno-math-errno", "-I", os.path.join(root, "src", "lib"),
+                    "-fno-math-errno"] + ["-I" + os.path.join(root, "src", "lib", layer)
+                   for layer in ("base", "engine", "analysis", "io", "run")] + [
                     str(src), os.path.join(root, "build", "libroughgas.a"),
                     "-lm", "-o", exe], check=True)
     return exe

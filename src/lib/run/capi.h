@@ -28,6 +28,15 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct rgapi_sim rgapi_sim;
 
 /* The library's version (RG_VERSION) and the text of a status. */
@@ -98,5 +107,12 @@ uint64_t rgapi_collisions(const rgapi_sim *s);
 /* 0 when the engine's invariants hold (sim.h: rgs_check), else 1 and a
  * one-line message. */
 int rgapi_check(const rgapi_sim *s, char *msg, size_t len);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -29,6 +29,15 @@
 #include "vec.h"
 #include "wire.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     int cells;         /* cells per side, 1..100 (default 10) */
     int blocks;        /* VDF blocks for the tail-fit errors, 2..64 (8) */
@@ -127,5 +136,12 @@ rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
  * hist_theta.tsv, vdf_C.tsv, vdf_Omega.tsv, tailfit.tsv and, when G_CC was
  * sampled, corr.tsv. Returns RG_OK, or a status with a message. */
 rg_status rgco_write(const rgco *o, const char *dir, char *err, size_t len);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

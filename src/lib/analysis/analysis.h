@@ -66,4 +66,20 @@
 #include "tailfit.h"
 #include "vdf.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
+
 #endif

@@ -12,6 +12,15 @@
 
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double T;              /* translational temperature <C.C>/3 */
     double Txx, Tyy, Tzz;  /* diagonal of <C C> */
@@ -50,5 +59,12 @@ void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
  * particle's v_x to sum[b] and 1 to count[b]. */
 void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
                      int nbin, double *sum, double *count);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

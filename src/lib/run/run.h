@@ -39,6 +39,15 @@
 #include "runtypes.h"
 #include "xyzwrite.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 /* Defaults: rgs_params_default, warm-up 200, 1000 measured, a sample every
  * collision per particle, rescaling on below T0/4, 10 profile bins, collapse
  * factor 1000, no snapshots. */
@@ -155,5 +164,12 @@ void rgrun_cells_config(int N, rgco_config *cc);
 void rgrun_species_frame(const rg_run *r, rgxw_frame *f);
 size_t rgrun_snapshots_due(const rg_run *r);
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

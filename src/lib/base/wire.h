@@ -14,6 +14,15 @@
 #include <stdint.h>
 #include <string.h>
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     unsigned char *buf; /* destination, or NULL to count only */
     size_t pos;         /* bytes written (or counted) so far */
@@ -67,5 +76,12 @@ static inline double rgw_get_f64(rgw_in *r)
     if (p) memcpy(&x, p, sizeof x);
     return x;
 }
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -32,6 +32,15 @@
 #include "status.h"
 #include "vdf.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double x_min;       /* lower end of the range, in sigma (default 2) */
     double x_max;       /* upper cap in sigma, 0: none (default) */
@@ -93,5 +102,12 @@ typedef struct {
 } rga_tail_local_pt;
 int rga_tail_local(const rga_vdf_bin *b, int nbin, double width,
                    double min_count, rga_tail_local_pt *pt, int max);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

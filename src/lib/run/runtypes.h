@@ -11,6 +11,15 @@
 #include "sim.h"
 #include "stats.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 #define RGRUN_NAME_MAX 32 /* a species' name, its NUL included */
 
 typedef struct {
@@ -110,5 +119,12 @@ typedef struct {
 } rg_result;
 
 typedef struct rg_run rg_run;
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

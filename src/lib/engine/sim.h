@@ -34,6 +34,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 
 /* Mixtures. Species k has its own diameter, mass and kappa; each pair of
  * species its own e, beta and mu. Lengths are in units of species 0's
@@ -307,5 +316,12 @@ uint64_t rgs_sliding(const rg_sim *s);    /* of which slid (finite mu) */
 uint64_t rgs_events(const rg_sim *s);     /* all events processed */
 int rgs_cells_per_side(const rg_sim *s);
 size_t rgs_bytes(const rg_sim *s);        /* heap memory held by s */
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

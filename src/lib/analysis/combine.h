@@ -7,6 +7,15 @@
 #ifndef RG_COMBINE_H
 #define RG_COMBINE_H
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 /* Mean of n independent estimates (blocks or seeds; non-finite entries
  * skipped). */
 typedef struct {
@@ -23,5 +32,12 @@ typedef struct {
 /* err may be NULL; entries with err <= 0 or non-finite are skipped when it is
  * given. */
 rga_combined rga_combine(int n, const double *x, const double *err);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

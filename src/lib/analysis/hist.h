@@ -13,6 +13,15 @@
 
 #include "status.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double lo;      /* lower edge of bin 0 */
     double hi;      /* upper edge of bin nbin - 1 (exclusive) */
@@ -71,5 +80,12 @@ rg_status rga_hist_merge(rga_hist *dst, const rga_hist *src);
 size_t rga_hist_state_len(const rga_hist *h);
 void rga_hist_state_get(const rga_hist *h, double *out);
 void rga_hist_state_set(rga_hist *h, const double *in);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

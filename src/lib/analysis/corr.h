@@ -21,6 +21,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double r_lo, r_hi; /* bin edges */
     double r;          /* bin centre */
@@ -76,5 +85,12 @@ rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, double L, double delta);
 size_t rga_corr_state_len(const rga_corr *c);
 void rga_corr_state_get(const rga_corr *c, double *out);
 void rga_corr_state_set(rga_corr *c, const double *in);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -49,6 +49,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     int n;              /* cells per side, >= 1 */
     int ncell;          /* n^3; cell index ix + n (iy + n iz) */
@@ -123,5 +132,12 @@ void rga_cells_hist(const rga_cells *c, rga_hist *phi, rga_hist *T,
 
 /* Cell coordinate of x in [-L/2, L/2) among n, clamped into the box. */
 int rga_cell_coord(double x, double L, int n);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

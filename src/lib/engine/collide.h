@@ -20,6 +20,15 @@
 
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double e;     /* normal restitution, 0 <= e <= 1 */
     double beta;  /* tangential restitution, -1 (smooth) .. +1 (rough) */
@@ -94,5 +103,12 @@ rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
 /* Steady theta/T of uniform shear under the Maxwellian closure of Lun (1991),
  * Huthmann & Zippelius (1997): kappa (1 + beta) / (1 + 2 kappa - beta). */
 double rgc_theta_over_T_theory(double kappa, double beta);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

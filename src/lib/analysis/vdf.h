@@ -35,6 +35,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 #define RGA_VDF_RANGE 12.0 /* default half-range in units of scale */
 #define RGA_VDF_NBIN 480   /* default bins (0.05 scale) */
 #define RGA_VDF_CORE 0.25  /* default |x| <= x_core region of the P(0) fit */
@@ -120,5 +129,12 @@ rg_status rga_vdf3_result(const rga_vdf3 *v, int a, double x_core,
 size_t rga_vdf3_state_len(const rga_vdf3 *v);
 void rga_vdf3_state_get(const rga_vdf3 *v, double *out);
 void rga_vdf3_state_set(rga_vdf3 *v, const double *in);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

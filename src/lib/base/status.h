@@ -9,6 +9,15 @@
 #ifndef RG_STATUS_H
 #define RG_STATUS_H
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef enum {
     RG_OK = 0,       /* success */
     RG_END,          /* no further event exists (not an error) */
@@ -27,5 +36,12 @@ typedef enum {
 
 /* A one-line description of a status ("out of memory", ...). */
 const char *rg_status_string(rg_status s);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -9,6 +9,15 @@
 
 #include <math.h>
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double x; /* flow direction */
     double y; /* gradient direction */
@@ -62,5 +71,12 @@ static inline rg_vec3 rgv_cross(rg_vec3 a, rg_vec3 b)
     return rgv_make(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z,
                     a.x * b.y - a.y * b.x);
 }
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

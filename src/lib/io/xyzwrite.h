@@ -13,6 +13,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 #define RGXW_SPECIES_MAX 8 /* RG_SPECIES_MAX */
 
 /* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
@@ -47,5 +56,12 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
 #define RGXW_SNAPSHOTS "snapshots"
 rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                                   char *err, size_t len);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -15,6 +15,15 @@
 
 #include "status.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 typedef struct {
     double mean; /* sample mean (NaN when n = 0) */
     double err;  /* standard error of the mean (NaN when it cannot be told) */
@@ -32,5 +41,12 @@ rg_estimate rgst_block_ratio(const double *a, const double *b, size_t n);
  * with fewer than 2 points, RG_ERR_FIT when every x is the same. */
 rg_status rgst_line_fit(const double *x, const double *y, size_t n,
                         double *slope, double *intercept);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -24,6 +24,15 @@
 #include "status.h"
 #include "vec.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 #define RGX_KINDS 8 /* RG_SPECIES_MAX */
 
 typedef struct {
@@ -60,5 +69,12 @@ void rgx_free(rgx_config *c); /* frees the arrays; NULL-safe */
  * in y is shifted). Positions further out are left for the engine to
  * refuse. */
 void rgx_fold(rgx_config *c, double L);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif

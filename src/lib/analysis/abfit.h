@@ -9,6 +9,15 @@
 
 #include "status.h"
 
+/* C++ callers link the C symbols; the declarations below are the
+ * exported interface of the shared library (the rest is hidden). */
+#ifdef __cplusplus
+extern "C" {
+#endif
+#ifdef __GNUC__
+#pragma GCC visibility push(default)
+#endif
+
 /* alpha(e) = 2 - A (1 - e^2)^B, the paper's fit across e at fixed beta:
  * least squares of ln(2 - alpha) = ln A + B ln(1 - e^2), weighted by
  * ((2 - alpha) / alpha_err)^2 when alpha_err is given (else unweighted,
@@ -27,5 +36,12 @@ typedef struct {
 /* RG_ERR_DATA with fewer than 2 usable points (3 without errors). */
 rg_status rga_ab_fit(int n, const double *e, const double *alpha,
                       const double *alpha_err, rga_abfit *out);
+
+#ifdef __GNUC__
+#pragma GCC visibility pop
+#endif
+#ifdef __cplusplus
+}
+#endif
 
 #endif
