@@ -7,7 +7,11 @@
 # every command and option of the --help texts, bash completion completes;
 # into a plain PREFIX the installed program finds the installed gnuplot
 # scripts and the installed Python package the installed library; uninstall
-# leaves no file behind.
+# leaves no file behind. The same program and docs/api.md's example
+# (examples/shear.c) build and run as C and C++; the shared library exports
+# exactly the installed headers' rg-prefixed declarations; docs/api.md is
+# what tools/apidoc.py writes from the headers; the man page's ENVIRONMENT
+# names every ROUGHGAS_ variable the sources read.
 #   usage: sh tests/t_install.sh build/roughgas   (from the repo root)
 # The last line is "N passed, N failed". About 10 s once built.
 set -u
@@ -149,6 +153,30 @@ nexp=$(wc -l <"$T/exported")
 report "the library exports what it declares ($nexp exported, $ndecl declared names, of which macros and types are not symbols)" \
     "$([ "$nexp" -ge $((ndecl * 3 / 4)) ] || comm -13 "$T/exported" "$T/declared" | head -8 | tr '\n' ' ')"
 
+# --- docs/api.md and its example program ---------------------------------
+if command -v python3 >/dev/null 2>&1; then
+    msg=$(python3 "$ROOT/tools/apidoc.py" --check 2>&1)
+    report "docs/api.md is the reference the installed headers give (tools/apidoc.py)" "$msg"
+else
+    skip "docs/api.md is the reference the installed headers give" "python3 is not installed"
+fi
+# shellcheck disable=SC2086
+gcc -std=c11 -Wall -Wextra -Werror "$ROOT/examples/shear.c" $CF $LIBS -o "$T/shear" 2>"$T/err"
+report "docs/api.md's example (examples/shear.c) builds against the installed library" "$([ $? -eq 0 ] || errtext)"
+ex=$(LD_LIBRARY_PATH="$S$P/lib" "$T/shear" 2>&1)
+# theta/T of a sheared rough gas lies between 0 and 1 whatever the sample
+exok=$(echo "$ex" | awk '/^state /{s=1} /^theta\/T /{ if ($2 > 0 && $2 < 1 && $4 > 0) t=1 }
+    /^Lambda /{ if ($2 > 0.2 && $2 < 0.3334) l=1 } END { print (s && t && l) ? "yes" : "no" }')
+report "... and runs: a state, theta/T in (0, 1) with an error, Lambda below 1/3" \
+    "$([ "$exok" = yes ] || echo "$ex" | tr '\n' ' ')"
+if command -v g++ >/dev/null 2>&1; then
+    cp "$ROOT/examples/shear.c" "$T/shear.cpp"
+    # shellcheck disable=SC2086
+    g++ -std=c++17 -Wall -Wextra -Werror "$T/shear.cpp" $CF $LIBS -o "$T/shearxx" 2>"$T/err"
+    report "... and as C++, with the same output" \
+        "$([ $? -eq 0 ] && [ "$(LD_LIBRARY_PATH="$S$P/lib" "$T/shearxx" 2>&1)" = "$ex" ] || errtext)"
+fi
+
 # --- the man page and completion -----------------------------------------
 MAN=$S$P/share/man/man1/roughgas.1
 if command -v man >/dev/null 2>&1; then
@@ -176,6 +204,11 @@ done
 report "man page: every command ($(echo $cmds | wc -w)) and option ($nopt) of the --help texts" "$miss" " missing"
 report "man page: EXIT STATUS, FILES, ENVIRONMENT" \
     "$(for s in 'EXIT STATUS' FILES ENVIRONMENT; do grep -q "^\.SH $s" "$MAN" || echo "no $s"; done)"
+# every variable the program and the Python package read is in ENVIRONMENT
+envs=$(cat "$ROOT"/src/*/*.c "$ROOT"/src/lib/*/*.c "$ROOT"/python/roughgas/*.py |
+    grep -o 'ROUGHGAS_[A-Z_]*' | sort -u)
+report "man page: ENVIRONMENT names every ROUGHGAS_ variable read ($(echo $envs | wc -w))" \
+    "$(for v in $envs; do sed -n '/^\.SH ENVIRONMENT/,/^\.SH /p' "$MAN" | grep -q "^\.B $v" || echo "$v"; done | tr '\n' ' ')"
 if command -v bash >/dev/null 2>&1; then
     comp() { # WORDS...: what completing the last word offers
         bash -c '. "$1"; shift; COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1));
