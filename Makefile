@@ -152,11 +152,12 @@ DATADIR ?= $(PREFIX)/share
 MANDIR  ?= $(DATADIR)/man
 COMPDIR ?= $(DATADIR)/bash-completion/completions
 # Debian's python3 (numpy from python3-numpy), not whatever is first on PATH;
-# its site directory for PREFIX (/usr/local/lib/python3.11/dist-packages is
-# on Debian's sys.path; elsewhere set PYTHONPATH)
+# the folder under PREFIX where it searches packages, as it says itself
+# (tools/pydir.py: /usr/local/lib/python3.X/dist-packages,
+# /usr/lib/python3/dist-packages, ~/.local/lib/python3.X/site-packages for
+# PREFIX=$HOME/.local; elsewhere a line says which PYTHONPATH to set)
 PYTHON  ?= /usr/bin/python3
-PYVER    = $(shell $(PYTHON) -c 'import sys; print("%d.%d" % sys.version_info[:2])')
-PYDIR   ?= $(if $(filter /usr,$(PREFIX)),$(PREFIX)/lib/python3/dist-packages,$(PREFIX)/lib/python$(PYVER)/dist-packages)
+PYDIR   ?= $(shell $(PYTHON) tools/pydir.py $(PREFIX))
 
 VERSION := $(shell sed -n 's/^\#define RG_VERSION "\(.*\)"/\1/p' src/lib/base/version.h)
 SOMAJOR := $(firstword $(subst ., ,$(VERSION)))

@@ -256,4 +256,20 @@ else
     fail "make install PREFIX=..." "$(tail -c 600 "$T/make.log")"
 fi
 
+# --- PREFIX=$HOME/.local, as docs/usage.md shows: Python finds the package
+# with no PYTHONPATH (the user site)
+H=$T/home
+mkdir -p "$H"
+if /usr/bin/python3 -c 'import numpy' 2>/dev/null && HOME="$H" mk install PREFIX="$H/.local"; then
+    py=$(cd "$T" && HOME="$H" PYTHONDONTWRITEBYTECODE=1 PYTHONPATH= \
+        /usr/bin/python3 -c 'import roughgas; print(roughgas.__file__)' 2>&1)
+    report "make install PREFIX=\$HOME/.local: /usr/bin/python3 imports it with no PYTHONPATH" \
+        "$(case "$py" in "$H"/.local/lib/python3*/site-packages/roughgas/__init__.py) ;; *) echo "$py" ;; esac)"
+    HOME="$H" mk uninstall PREFIX="$H/.local"
+    left=$(find "$H/.local" ! -type d 2>/dev/null | head -5)
+    report "make uninstall PREFIX=\$HOME/.local leaves no file" "$left"
+else
+    skip "make install PREFIX=\$HOME/.local" "no numpy for /usr/bin/python3, or the install failed: $(tail -c 300 "$T/make.log")"
+fi
+
 finish

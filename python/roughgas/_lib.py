@@ -2,8 +2,9 @@
 interface of src/lib/capi.h (prefix rgapi_) with its argument types.
 
 Found, in this order: $ROUGHGAS_LIB (a path to the .so), the LIBDIR that
-`make install` wrote into _config.py, the build/ directory of the source
-tree this package sits in (python/roughgas -> build/), the system's loader.
+`make install` wrote into _config.py, the copy a pip install bundled
+(_bundled/lib), the build/ directory of the source tree this package sits
+in (python/roughgas -> build/), the system's loader.
 """
 import ctypes
 import os
@@ -24,6 +25,9 @@ def _candidates():
         yield os.path.join(_config.LIBDIR, SONAME)
     except ImportError:
         pass
+    bundled = os.path.join(_HERE, "_bundled", "lib", SONAME)
+    if os.path.exists(bundled):
+        yield bundled
     yield os.path.join(_HERE, "..", "..", "build", SONAME)
     yield SONAME
 

@@ -1,8 +1,9 @@
 """roughgas.run() and roughgas.sweep(): the roughgas program from Python.
 
 The program: $ROUGHGAS_BIN, else the BINDIR that `make install` wrote into
-_config.py, else build/roughgas of the source tree this package sits in,
-else roughgas on PATH. Options are the program's (roughgas run --help),
+_config.py, else the copy a pip install bundled (_bundled/bin), else
+build/roughgas of the source tree this package sits in, else roughgas on
+PATH. Options are the program's (roughgas run --help),
 written with underscores for dashes: sample_every=2 is --sample-every 2.
 """
 import os
@@ -30,6 +31,9 @@ def program_path():
             return p
     except ImportError:
         pass
+    p = os.path.join(_HERE, "_bundled", "bin", "roughgas")
+    if os.path.exists(p):
+        return p
     p = os.path.normpath(os.path.join(_HERE, "..", "..", "build", "roughgas"))
     if os.path.exists(p):
         return p
@@ -81,12 +85,19 @@ def _call(argv, capture_stdout=False):
 
 def run(out=None, config=None, load_result=True, quiet=True, **options):
     """roughgas run with these options (N=2000, e=0.7, collisions=500, ...)
-    into out (default: a new temporary directory). Returns roughgas.load of
-    the run directory, or its path with load_result=False. Bad options
-    raise ParamError with the program's message, a failed run
+    into out. Returns roughgas.load of the run directory, or its path with
+    load_result=False. Without out the run goes to a temporary directory
+    that is removed once its files are loaded (or when the run fails), so
+    nothing is left behind; out is then required with load_result=False.
+    Bad options raise ParamError with the program's message, a failed run
     CommandError."""
+    tmp = None
     if out is None:
-        out = os.path.join(tempfile.mkdtemp(prefix="roughgas-"), "run")
+        if not load_result:
+            raise ParamError("roughgas.run: load_result=False needs out= "
+                             "(a temporary run would be removed at once)")
+        tmp = tempfile.mkdtemp(prefix="roughgas-")
+        out = os.path.join(tmp, "run")
     out = os.fspath(out)
     argv = [program_path(), "run"]
     if config is not None:
@@ -94,8 +105,17 @@ def run(out=None, config=None, load_result=True, quiet=True, **options):
     argv += _flags(options) + ["--out", out]
     if quiet:
         argv += ["--quiet"]
-    _call(argv)
-    return load(out) if load_result else out
+    try:
+        _call(argv)
+        if not load_result:
+            return out
+        result = load(out)
+        if tmp is not None:
+            result["path"] = None  # its directory is gone with the return
+        return result
+    finally:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def _collect_table(text):

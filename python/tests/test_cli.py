@@ -7,16 +7,30 @@ import roughgas
 
 
 def test_run(tmp_path, monkeypatch):
-    # run() without out makes a temporary directory: here, not in /tmp
-    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
     run = roughgas.run(N=200, warmup=5, collisions=20, seed=3,
                        out=tmp_path / "r")
     assert run.summary["N"] == 200 and run.summary["seed"] == 3
     assert run.summary["collisions_per_particle"] == 20
     assert run.final["positions"].shape == (200, 3)
-    path = roughgas.run(N=200, warmup=0, collisions=5, load_result=False)
-    assert path.startswith(str(tmp_path))
+    path = roughgas.run(N=200, warmup=0, collisions=5, load_result=False,
+                        out=tmp_path / "p")
     assert roughgas.load(path).summary["warmup"] == 0
+
+
+def test_run_leaves_no_temporary_directory(tmp_path, monkeypatch):
+    # run() without out works in a temporary directory (here under
+    # tmp_path), which is gone afterwards, after a failed run too
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    monkeypatch.setattr("tempfile.tempdir", str(tmp))
+    run = roughgas.run(N=200, warmup=0, collisions=5, seed=4)
+    assert run.summary["warmup"] == 0 and run.final["positions"].shape == (200, 3)
+    assert list(tmp.iterdir()) == []
+    with pytest.raises(roughgas.ParamError):
+        roughgas.run(N=200, phi=2.0)
+    assert list(tmp.iterdir()) == []
+    with pytest.raises(roughgas.ParamError, match="out="):
+        roughgas.run(N=200, load_result=False)
 
 
 def test_run_errors(tmp_path):
