@@ -178,6 +178,12 @@ $(B)/libroughgas.so.$(VERSION): $(addprefix $(B)/pic/,$(OBJ))
 $(B)/$(SONAME) $(B)/libroughgas.so: $(B)/libroughgas.so.$(VERSION)
 	ln -sf libroughgas.so.$(VERSION) $@
 
+# Debian packages in build/deb/ (tools/deb.sh): roughgas, libroughgas0,
+# libroughgas-dev, python3-roughgas; apt install ./build/deb/*.deb
+.PHONY: deb
+deb: $(B)/roughgas $(B)/libroughgas.a shared
+	@sh tools/deb.sh
+
 .PHONY: shared install uninstall
 shared: $(B)/libroughgas.so.$(VERSION) $(B)/$(SONAME) $(B)/libroughgas.so
 # the Python tests load the shared library of the tree
