@@ -16,6 +16,16 @@
  * (and saying so in the commit). tests/golden/runs.tsv does the same for
  * two driver runs (rgrun: samples and results; --print-runs). A failure names the system, the kernel and
  * the quarter of the stream in which it parted from the table.
+ *
+ * tests/golden/events_mix.tsv adds the engine's other collision rules:
+ * Walton friction (a finite mu), a binary mixture (two species of their own
+ * diameter, mass and kappa, each pair of species its own e, beta and mu)
+ * and a polydisperse gas (log-normal diameters, a finite mu). Its lines
+ * also give mu and the species table by name (mixture_table below); the
+ * hashes also cover each collision's dE_n, dE_t and slid, and the final
+ * hash each particle's species, diameter and mass. Those hashes were
+ * computed by the engine of commit 61c4330 (the reference):
+ *   build/test_golden --print-mix > tests/golden/events_mix.tsv
  */
 #include <inttypes.h>
 #include <stdint.h>
@@ -34,6 +44,9 @@ typedef struct {
     rg_params p;
     long events;
     uint64_t h[NQ];
+    int ext;          /* a line of events_mix.tsv: the wider hash */
+    char mixname[32]; /* its species table (mixture_table), or "none" */
+    rg_mixture mix;   /* p.mix points here when there is one */
 } golden;
 
 /* FNV-1a over the bytes of 64-bit words, least significant first, so the
@@ -89,6 +102,11 @@ static int stream_hash(const golden *g, int kernel, uint64_t h[NQ])
             fnv_vec(&x, ev.impulse);
             fnv_f64(&x, ev.gn);
             fnv_f64(&x, ev.dE);
+            if (g->ext) {
+                fnv_f64(&x, ev.dE_n);
+                fnv_f64(&x, ev.dE_t);
+                fnv_u64(&x, (uint64_t)(int64_t)ev.slid);
+            }
         }
         if (qdone < NQ - 1 && (k + 1) * NQ >= (qdone + 1) * g->events)
             h[qdone++] = x; /* a quarter of the stream done */
@@ -109,6 +127,12 @@ static int stream_hash(const golden *g, int kernel, uint64_t h[NQ])
         free(r);
         free(v);
         free(w);
+        if (g->ext)
+            for (int i = 0; i < N; i++) {
+                fnv_u64(&x, (uint64_t)(int64_t)rgs_species(s, i));
+                fnv_f64(&x, rgs_diameter(s, i));
+                fnv_f64(&x, rgs_mass(s, i));
+            }
         fnv_f64(&x, rgs_time(s));
         fnv_f64(&x, rgs_shear_offset(s));
         fnv_u64(&x, rgs_collisions(s));
@@ -180,12 +204,101 @@ static int read_table(void)
     return ntable;
 }
 
+/* events_mix.tsv: name N phi e beta kappa shear tc mu mix seed events and
+ * the hashes; mix names a species table built here. */
+static const char *mix_path(void)
+{
+    static char path[4096];
+    return golden_path("RG_GOLDEN_EVENTS_MIX", "events_mix.tsv", path,
+                       sizeof path);
+}
+
+/* The species table called name for p (p's e, beta, mu, kappa as the
+ * default law), into m: 0, or -1 for an unknown name.
+ *   none       one species, p.mix NULL
+ *   binary     70 % spheres of d 1, m 1; 30 % of d 1.5, m 1.5^3, kappa
+ *              0.5; the unlike pair e 0.8, beta 0.2, mu 0.3, the large
+ *              pair e 0.85, beta 0.5 at constant beta
+ *   lognormal  one species of log-normal diameters, relative width 0.2,
+ *              masses d^3 */
+static int mixture_table(const char *name, const rg_params *p, rg_mixture *m)
+{
+    if (strcmp(name, "none") == 0) return 0;
+    if (strcmp(name, "binary") == 0) {
+        rgs_mixture_init(m, 2, p);
+        m->sp[0].fraction = 0.7;
+        m->sp[1].fraction = 0.3;
+        m->sp[1].diameter = 1.5;
+        m->sp[1].mass = 1.5 * 1.5 * 1.5;
+        m->sp[1].kappa = 0.5;
+        rg_contact ab = {0.8, 0.2, 0.3}, bb = {0.85, 0.5, HUGE_VAL};
+        m->pair[0][1] = m->pair[1][0] = ab;
+        m->pair[1][1] = bb;
+        return 0;
+    }
+    if (strcmp(name, "lognormal") == 0) {
+        rgs_mixture_init(m, 1, p);
+        m->sp[0].dist = RG_DIST_LOGNORMAL;
+        m->sp[0].width = 0.2;
+        return 0;
+    }
+    return -1;
+}
+
+static golden mtable[MAXG];
+static int nmtable = -1;
+
+static int read_mix_table(void)
+{
+    if (nmtable >= 0) return nmtable;
+    nmtable = 0;
+    const char *path = mix_path();
+    FILE *f = fopen(path, "r");
+    CHECK(f != NULL, "cannot open %s (run from the top of the tree, or set "
+          "RG_GOLDEN_EVENTS_MIX)", path);
+    if (!f) return 0;
+    char line[1024];
+    int lineno = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        if (line[0] == '#' || line[0] == '\n') continue;
+        golden *g = &mtable[nmtable];
+        if (nmtable == MAXG) break;
+        memset(g, 0, sizeof *g);
+        rgs_params_default(&g->p);
+        unsigned long long seed;
+        char hs[NQ][24];
+        int got = sscanf(line,
+                         "%63s %d %lf %lf %lf %lf %lf %lf %lf %31s %llu %ld "
+                         "%23s %23s %23s %23s",
+                         g->name, &g->p.N, &g->p.phi, &g->p.e, &g->p.beta,
+                         &g->p.kappa, &g->p.shear, &g->p.tc, &g->p.mu,
+                         g->mixname, &seed, &g->events, hs[0], hs[1], hs[2],
+                         hs[3]);
+        CHECK(got == 12 + NQ, "%s:%d: %d fields, want %d", path, lineno, got,
+              12 + NQ);
+        if (got != 12 + NQ) continue;
+        g->p.seed = seed;
+        g->ext = 1;
+        CHECK(mixture_table(g->mixname, &g->p, &g->mix) == 0,
+              "%s:%d: no species table %s", path, lineno, g->mixname);
+        g->p.mix = strcmp(g->mixname, "none") == 0 ? NULL : &g->mix;
+        for (int q = 0; q < NQ; q++) g->h[q] = strtoull(hs[q], NULL, 16);
+        nmtable++;
+    }
+    fclose(f);
+    return nmtable;
+}
+
 static const golden *find(const char *name)
 {
     read_table();
+    read_mix_table();
     for (int k = 0; k < ntable; k++)
         if (strcmp(table[k].name, name) == 0) return &table[k];
-    CHECK(0, "system %s is not in %s", name, table_path());
+    for (int k = 0; k < nmtable; k++)
+        if (strcmp(mtable[k].name, name) == 0) return &mtable[k];
+    CHECK(0, "system %s is not in %s nor %s", name, table_path(), mix_path());
     return NULL;
 }
 
@@ -209,6 +322,10 @@ static void print_line(FILE *out, const golden *g, const uint64_t h[NQ])
     print_num(out, g->p.kappa);
     print_num(out, g->p.shear);
     print_num(out, g->p.tc);
+    if (g->ext) {
+        print_num(out, g->p.mu);
+        fprintf(out, "\t%s", g->mixname);
+    }
     fprintf(out, "\t%" PRIu64 "\t%ld", g->p.seed, g->events);
     for (int q = 0; q < NQ; q++) fprintf(out, "\t%016" PRIx64, h[q]);
     fputc('\n', out);
@@ -501,12 +618,41 @@ static void t_table(void)
           dilute_still, dilute_shear, dense_still, dense_shear, tc);
 }
 
+/* events_mix.tsv covers what it claims to: a finite mu, a discrete
+ * mixture of two species and a polydisperse gas, sheared and not. */
+static void t_table_mix(void)
+{
+    int n = read_mix_table();
+    int friction = 0, binary = 0, poly = 0, sheared = 0, still = 0;
+    for (int k = 0; k < n; k++) {
+        const golden *g = &mtable[k];
+        const rg_mixture *m = g->p.mix;
+        friction += g->p.mu < HUGE_VAL && !m;
+        binary += m && m->n == 2 && !rgs_mixture_is_poly(m);
+        poly += m && rgs_mixture_is_poly(m);
+        sheared += g->p.shear > 0.0;
+        still += g->p.shear == 0.0;
+        char err[256] = "";
+        CHECK(rgs_params_check(&g->p, err, sizeof err) == RG_OK, "%s: %s",
+              g->name, err);
+        CHECK(g->events >= 4 * NQ, "%s: %ld events", g->name, g->events);
+    }
+    CHECK(n == 3, "%d systems in %s, want 3", n, mix_path());
+    CHECK(friction && binary && poly && sheared && still,
+          "the table lacks a kind of system: friction %d, binary %d, poly "
+          "%d, sheared %d, still %d",
+          friction, binary, poly, sheared, still);
+}
+
 static void t_dilute(void) { check_system("dilute"); }
 static void t_dilute_shear(void) { check_system("dilute_shear"); }
 static void t_dense(void) { check_system("dense"); }
 static void t_dense_shear(void) { check_system("dense_shear"); }
 static void t_packed_shear(void) { check_system("packed_shear"); }
 static void t_tc_cooling(void) { check_system("tc_cooling"); }
+static void t_friction_shear(void) { check_system("friction_shear"); }
+static void t_binary_shear(void) { check_system("binary_shear"); }
+static void t_poly_cooling(void) { check_system("poly_cooling"); }
 
 static const rgt_case cases[] = {
     {"table", t_table},
@@ -516,6 +662,10 @@ static const rgt_case cases[] = {
     {"dense_shear", t_dense_shear},
     {"packed_shear", t_packed_shear},
     {"tc_cooling", t_tc_cooling},
+    {"table_mix", t_table_mix},
+    {"friction_shear", t_friction_shear},
+    {"binary_shear", t_binary_shear},
+    {"poly_cooling", t_poly_cooling},
     {"run_shear", t_run_shear},
     {"run_cooling", t_run_cooling},
 };
@@ -532,6 +682,20 @@ int main(int argc, char **argv)
             uint64_t h[NQ] = {0, 0, 0, 0};
             if (stream_hash(&table[k], 0, h) < 0) return 1;
             print_line(stdout, &table[k], h);
+        }
+        return rgt_failures_in_case != 0;
+    }
+    if (argc > 1 && strcmp(argv[1], "--print-mix") == 0) {
+        /* the same for events_mix.tsv */
+        int n = read_mix_table();
+        printf("# golden event streams with friction, mixtures and "
+               "polydispersity (tests/test_golden.c): name N phi e beta kappa "
+               "shear tc mu mix seed events, then FNV-1a hashes after each "
+               "quarter\n");
+        for (int k = 0; k < n; k++) {
+            uint64_t h[NQ] = {0, 0, 0, 0};
+            if (stream_hash(&mtable[k], 0, h) < 0) return 1;
+            print_line(stdout, &mtable[k], h);
         }
         return rgt_failures_in_case != 0;
     }
