@@ -303,9 +303,10 @@ static void t_classes_equipartition(void)
         fprintf(stderr, "  q%d: d_mean %.4f, T %.5f +- %.5f, theta %.5f +- "
                         "%.5f, theta/T %.4f +- %.4f\n",
                 k, dm, T, Te, th, the, ratio, err_r);
-        /* the two errors taken as independent overestimate the ratio's
-         * (T and theta of a class are anticorrelated only through their
-         * exchange); at most 1.5 % so that a wrong inertia (20 %) fails */
+        /* the two errors combined as if independent (a class's T and
+         * theta exchange energy, so the ratio's true error is somewhat
+         * larger: 4 of these errors leave room); bounded at 1.5 % so that
+         * a wrong inertia (some 20 % on the outer classes) fails */
         CHECK_SIGMA(ratio, 1.0, 4.0, err_r, 0.015, "theta/T of the class");
     }
     /* the premise: classes of clearly different sizes */
