@@ -94,10 +94,15 @@ run: deps $(B)/roughgas
 # test binaries with a table of long cases (run with --long)
 LONG     = test_physics
 
-test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
+# the LD_PRELOAD library of tests/t_faults.sh: counts and fails the calls
+# that write files (tests/faultshim.c says how)
+$(B)/faultshim.so: tests/faultshim.c Makefile | $(B)
+	$(CC) -O2 -g -Wall -Wextra $(filter -Werror,$(WARN)) -fPIC -shared $< -ldl -o $@
+
+test: deps $(B)/roughgas $(B)/faultshim.so $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
 	@sh tests/run.sh test "$(TESTS)" "$(UNIT)"
 
-check-long: deps $(B)/roughgas $(addprefix $(B)/,$(LONG))
+check-long: deps $(B)/roughgas $(B)/faultshim.so $(addprefix $(B)/,$(LONG))
 	@sh tests/run.sh long "$(LONG)"
 
 bench: $(B)/roughgas
