@@ -6,8 +6,10 @@
 # python3-numpy, python3-pytest and python3-matplotlib (tools/deps.sh);
 # the shared library of the tree (make shared).
 #   usage: sh tests/t_python.sh build/roughgas   (from the repo root)
-# Prints pytest's summary, then "N passed, N failed" (pytest's counts; a
-# skipped pytest test is named in its summary and counted in neither).
+# Prints pytest's summary, a line "skip FILE:LINE: why" for each skipped
+# pytest case (so tests/run.sh lists it and, under CI, holds it against
+# tests/allowed-skips), then "N passed, N failed, N skipped" (pytest's
+# counts).
 set -u
 
 . "$(dirname "$0")/lib.sh"
@@ -42,6 +44,9 @@ count() { # WORD: the number before WORD in pytest's summary line
 passed=$(count passed)
 failed=$(count failed)
 errors=$(count error)
+skipped=$(count skipped)
+# pytest -rs: "SKIPPED [n] python/tests/test_x.py:12: why", one a reason
+sed -n 's/^SKIPPED \[[0-9]*\] /skip /p' "$T/log"
 passed=${passed:-0}
 failed=$((${failed:-0} + ${errors:-0}))
 if [ "$rc" -ne 0 ] && [ "$failed" -eq 0 ]; then
