@@ -244,6 +244,336 @@ static void check_help(FILE *f)
             "check; exit status 0 when every check passed, 1 otherwise.\n");
 }
 
+/* What the checks of one directory share. */
+typedef struct {
+    const char *dir;
+    char path[4200], err[800];
+    rg_run *run;                /* the checkpoint's run, or NULL */
+    const rg_run_config *c;     /* its configuration */
+    int done;                   /* 1: the checkpoint is the run's end */
+    jv_object *js;              /* summary.json (have_js 1: parsed) */
+    int have_js;
+} check_ctx;
+
+static void check_checkpoint(check_ctx *k)
+{
+    rgck_meta meta;
+    snprintf(k->path, sizeof k->path, "%s/%s", k->dir, RGCK_FILE);
+    rg_status cs = rgck_read(k->path, &k->run, &meta, k->err, sizeof k->err);
+    if (cs == RG_OK) {
+        k->c = rgrun_config(k->run);
+        k->done = rgrun_done(k->run);
+        result(1, "checkpoint", "format %u, checksum ok, N %d, %.6g of %g "
+               "collisions per particle%s, written by roughgas %s",
+               meta.format, k->c->p.N, rgrun_cpp(k->run),
+               rgrun_cpp_total(k->run),
+               k->done ? " (complete)" : " (not complete)", meta.version);
+    } else {
+        result(0, "checkpoint", "%s", k->err);
+    }
+}
+
+static void check_summary(check_ctx *k)
+{
+    k->js = calloc(1, sizeof *k->js);
+    snprintf(k->path, sizeof k->path, "%s/summary.json", k->dir);
+    char *text = NULL;
+    size_t len;
+    if (!k->js) {
+        result(0, "summary.json", "out of memory");
+    } else if (rgd_read(k->path, 1 << 24, &text, &len, k->err,
+                        sizeof k->err) != RG_OK) {
+        if (k->run && !k->done)
+            result(-1, "summary.json", "absent: the run is not complete "
+                   "(roughgas run --resume %s)", k->dir);
+        else
+            result(0, "summary.json", "%s", k->err);
+    } else if (jv_parse(text, len, k->js, k->err, sizeof k->err) != 0) {
+        result(0, "summary.json", "not a JSON object of plain values: %s",
+               k->err);
+    } else {
+        k->have_js = 1;
+        result(1, "summary.json", "%zu keys", k->js->n);
+    }
+    free(text);
+}
+
+/* The parameters where summary.json js differs from the checkpoint's c,
+ * appended to bad as "key a vs b; " items. */
+static void summary_differences(const jv_object *js, const rg_run_config *c,
+                                char *bad, size_t blen)
+{
+    static const char *const keys[] = {"N", "phi", "e", "beta", "kappa",
+                                       "shear", "T0", "warmup",
+                                       "collisions_per_particle",
+                                       "sample_every"};
+    const double want[] = {c->p.N, c->p.phi, c->p.e, c->p.beta,
+                           c->p.kappa, c->p.shear, c->p.T0, c->warmup,
+                           c->collisions, c->sample_every};
+    for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+        double x = json_num(js, keys[k]);
+        if (x != want[k])
+            snprintf(bad + strlen(bad), blen - strlen(bad),
+                     "%s %.17g vs %.17g; ", keys[k], x, want[k]);
+    }
+    uint64_t seed;
+    if (json_u64(js, "seed", &seed) != 0 || seed != c->p.seed)
+        snprintf(bad + strlen(bad), blen - strlen(bad), "seed; ");
+    /* mu: a number, or "inf" (constant beta); a summary without the key
+     * is of a constant-beta run */
+    const jv_pair *mp = jv_get(js, "mu");
+    double mu = mp && mp->kind == JV_STRING && strcmp(mp->text, "inf") == 0
+                    ? HUGE_VAL
+                    : json_num(js, "mu");
+    if (mp ? mu != c->p.mu : c->p.mu < HUGE_VAL)
+        snprintf(bad + strlen(bad), blen - strlen(bad), "mu; ");
+    /* a mixture's table: species.NAME.* and pairs.A-B.* */
+    for (int a = 0; a < c->nspecies; a++) {
+        const rg_species *sp = &c->mix.sp[a];
+        static const char *const sk[] = {"diameter", "mass", "kappa"};
+        const double sv[] = {sp->diameter, sp->mass, sp->kappa};
+        for (int k = 0; k < 3; k++) {
+            char key[96];
+            snprintf(key, sizeof key, "species.%s.%s", c->species_name[a],
+                     sk[k]);
+            if (json_num(js, key) != sv[k])
+                snprintf(bad + strlen(bad), blen - strlen(bad), "%s; ", key);
+        }
+        for (int b = a; b < c->nspecies; b++) {
+            char key[120];
+            const rg_contact *ct = &c->mix.pair[a][b];
+            snprintf(key, sizeof key, "pairs.%s-%s.", c->species_name[a],
+                     c->species_name[b]);
+            size_t kl = strlen(key);
+            snprintf(key + kl, sizeof key - kl, "e");
+            double e = json_num(js, key);
+            snprintf(key + kl, sizeof key - kl, "beta");
+            double be = json_num(js, key);
+            if (e != ct->e || be != ct->beta)
+                snprintf(bad + strlen(bad), blen - strlen(bad),
+                         "pair %s-%s; ", c->species_name[a],
+                         c->species_name[b]);
+        }
+    }
+}
+
+/* summary.json's parameters and counts against the checkpoint */
+static void check_parameters(const check_ctx *k)
+{
+    char bad[400] = "";
+    summary_differences(k->js, k->c, bad, sizeof bad);
+    if (bad[0])
+        result(0, "parameters", "summary.json differs from the "
+               "checkpoint: %s", bad);
+    else
+        result(1, "parameters", "summary.json equals the checkpoint's");
+    uint64_t nc = 0, ne = 0;
+    const rg_sim *sim = rgrun_sim(k->run);
+    if (!k->done) {
+        result(-1, "counts", "the checkpoint is not the run's end");
+    } else if (json_u64(k->js, "collisions", &nc) != 0 ||
+               json_u64(k->js, "events", &ne) != 0) {
+        result(0, "counts", "summary.json has no integer collisions and "
+               "events");
+    } else if (nc != rgs_collisions(sim) || ne != rgs_events(sim)) {
+        result(0, "counts", "summary.json: %" PRIu64 " collisions, %" PRIu64
+               " events; checkpoint: %" PRIu64 ", %" PRIu64,
+               nc, ne, rgs_collisions(sim), rgs_events(sim));
+    } else {
+        result(1, "counts", "%" PRIu64 " collisions, %" PRIu64 " events, as "
+               "in the checkpoint", nc, ne);
+    }
+}
+
+/* timeseries.tsv, and against summary.json */
+static void check_series(check_ctx *k)
+{
+    series ts;
+    snprintf(k->path, sizeof k->path, "%s/timeseries.tsv", k->dir);
+    if (read_series(k->path, &ts, k->err, sizeof k->err) != 0) {
+        if (k->run && !k->done)
+            result(-1, "timeseries.tsv", "absent: the run is not complete");
+        else
+            result(0, "timeseries.tsv", "%s", k->err);
+        return;
+    }
+    if (ts.bad_line || ts.rows == 0) {
+        result(0, "timeseries.tsv", ts.rows ? "line %d is not 12 numbers"
+                                            : "no data rows%.0d",
+               ts.bad_line);
+        return;
+    }
+    result(1, "timeseries.tsv", "%zu rows, %zu measured", ts.rows,
+           ts.measured);
+    if (!k->have_js) return;
+    const jv_object *js = k->js;
+    uint64_t ns = 0;
+    if (json_u64(js, "samples", &ns) != 0 || ns != ts.measured)
+        result(0, "samples", "summary.json says %" PRIu64 ", timeseries.tsv "
+               "has %zu measured rows", ns, ts.measured);
+    else
+        result(1, "samples", "%zu measured samples in both", ts.measured);
+    /* the columns hold 10 significant digits: their means agree with
+       the summary's full-precision values to about 1e-10 */
+    struct {
+        const char *name;
+        double sum;
+        size_t n;
+    } col[2] = {{"T", ts.T_sum, ts.T_n}, {"theta", ts.theta_sum, ts.theta_n}};
+    for (int j = 0; j < 2; j++) {
+        double s = json_num(js, col[j].name);
+        double m = col[j].n ? col[j].sum / (double)col[j].n : (double)NAN;
+        int ok = (isnan(s) && isnan(m)) ||
+                 fabs(s - m) <= 1e-8 * fabs(s) + 1e-300;
+        result(ok, col[j].name, "summary %.12g, mean of %zu measured rows "
+               "%.12g", s, col[j].n, m);
+    }
+    double t = json_num(js, "time"), dt = ts.t_last - ts.t_first;
+    result(fabs(t - dt) <= 1e-8 * fabs(ts.t_last) + 1e-12, "time",
+           "summary %.12g, measured rows span %.12g", t, dt);
+    if (k->run) {
+        double cpp = 2.0 * (double)rgs_collisions(rgrun_sim(k->run)) /
+                     k->c->p.N;
+        if (k->done)
+            result(fabs(ts.cpp_last - cpp) <= 1e-7 * cpp, "last sample",
+                   "at %.8g collisions per particle, the checkpoint at "
+                   "%.8g",
+                   ts.cpp_last, cpp);
+    }
+}
+
+static void check_in_box(const rgx_config *x)
+{
+    double h = 0.5 * x->L, tol = 1e-9 * x->L + 1e-12;
+    int outside = -1;
+    for (int i = 0; i < x->N && outside < 0; i++) {
+        double q[3] = {x->r[i].x, x->r[i].y, x->r[i].z};
+        for (int k = 0; k < 3; k++)
+            if (q[k] < -h - tol || q[k] >= h + tol) outside = i;
+    }
+    if (outside >= 0)
+        result(0, "in the box", "particle %d lies outside [-%.6g, %.6g)",
+               outside, h, h);
+    else
+        result(1, "in the box", "every particle within [-L/2, L/2)");
+}
+
+/* no two spheres of final.xyz x closer than contact, at shear offset
+ * delta */
+static void check_overlaps(const check_ctx *k, const rgx_config *x,
+                           double delta)
+{
+    int oi = -1, oj = -1;
+    double od = 0;
+    /* a mixture's diameters: the run's species of each id */
+    double *diam = NULL;
+    int mixed = k->run ? rgs_mixture(rgrun_sim(k->run)) != NULL
+                       : x->nkind > 1 || x->kind_radius[0] != 0.5;
+    if (k->run && mixed && x->N == k->c->p.N) {
+        diam = malloc((size_t)x->N * sizeof *diam);
+        for (int i = 0; diam && i < x->N; i++)
+            diam[i] = rgs_diameter(rgrun_sim(k->run), i);
+    } else if (!k->run && mixed) { /* no checkpoint: the file's radii */
+        diam = malloc((size_t)x->N * sizeof *diam);
+        for (int i = 0; diam && i < x->N; i++)
+            diam[i] = 2.0 * x->kind_radius[x->kind[i]];
+    }
+    long nov = overlaps(x->N, x->r, diam, x->L, delta, &oi, &oj, &od);
+    free(diam);
+    if (nov < 0)
+        result(0, "no overlaps", "out of memory");
+    else if (nov > 0)
+        result(0, "no overlaps", "%ld overlapping pairs, e.g. %d and %d at "
+               "distance %.12g", nov, oi, oj, od);
+    else
+        result(1, "no overlaps", "no two spheres closer than %s - 1e-8 "
+               "(shear offset %.6g)",
+               mixed ? "(d_i + d_j) / 2" : "1",
+               delta);
+}
+
+/* the engine's own validation, at the file's shear offset (x folded into
+ * the run's box) */
+static void check_engine_accepts(check_ctx *k, rgx_config *x, double delta)
+{
+    rg_params p = k->c->p;
+    rg_sim *s = NULL;
+    rgx_fold(x, rgs_L(rgrun_sim(k->run)));
+    rg_vec3 *zero = calloc((size_t)x->N, sizeof *zero);
+    double d0 = p.shear > 0.0 && delta < x->L ? delta : 0.0;
+    rg_status st = x->N == p.N && zero
+                       ? rgs_create_state_at(&p, d0, x->r, x->v ? x->v : zero,
+                                             x->w ? x->w : zero, &s, k->err,
+                                             sizeof k->err)
+                       : RG_ERR_PARAM;
+    if (x->N != p.N)
+        snprintf(k->err, sizeof k->err, "N %d, the run's %d", x->N, p.N);
+    result(st == RG_OK, "engine accepts", "%s",
+           st == RG_OK ? "rgs_create_state_at takes the configuration"
+                       : k->err);
+    rgs_destroy(s);
+    free(zero);
+}
+
+/* final.xyz x is the complete run's end state */
+static void check_final_state(const check_ctx *k, const rgx_config *x)
+{
+    size_t n = (size_t)x->N;
+    double L = x->L;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
+    if (r && v) {
+        rgrun_state(k->run, r, v, NULL, NULL);
+        double dr = 0, dv = 0;
+        for (size_t i = 0; i < n; i++) {
+            double a = fabs(r[i].x - x->r[i].x) + fabs(r[i].y - x->r[i].y) +
+                       fabs(r[i].z - x->r[i].z);
+            /* folded coordinates differ by L */
+            if (a > 0.5 * L) a = fabs(a - L);
+            if (a > dr) dr = a;
+            if (x->v) {
+                double b = fabs(v[i].x - x->v[i].x) +
+                           fabs(v[i].y - x->v[i].y) +
+                           fabs(v[i].z - x->v[i].z);
+                if (b > dv) dv = b;
+            }
+        }
+        result(dr <= 1e-9 * L && dv <= 1e-9 * (1 + dv), "final state",
+               "final.xyz is the checkpoint's end state (largest "
+               "difference %.3g in position, %.3g in velocity)",
+               dr, dv);
+    }
+    free(r);
+    free(v);
+}
+
+static void check_final(check_ctx *k)
+{
+    snprintf(k->path, sizeof k->path, "%s/final.xyz", k->dir);
+    char *text = NULL;
+    size_t len;
+    rgx_config x;
+    memset(&x, 0, sizeof x);
+    if (rgd_read(k->path, (size_t)1 << 36, &text, &len, k->err,
+                 sizeof k->err) != RG_OK) {
+        if (k->run && !k->done)
+            result(-1, "final.xyz", "absent: the run is not complete");
+        else
+            result(0, "final.xyz", "%s", k->err);
+    } else if (rgx_parse(text, len, &x, k->err, sizeof k->err) != 0) {
+        result(0, "final.xyz", "%s", k->err);
+    } else {
+        result(1, "final.xyz", "%d particles in a box of side %.10g", x.N, x.L);
+        check_in_box(&x);
+        double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
+        if (!(delta >= 0 && delta <= x.L)) delta = 0.0;
+        check_overlaps(k, &x, delta);
+        if (k->run) check_engine_accepts(k, &x, delta);
+        if (k->run && k->done && x.N == k->c->p.N) check_final_state(k, &x);
+    }
+    rgx_free(&x);
+    free(text);
+}
+
 int cmd_check(int argc, char **argv)
 {
     if (argc >= 1 && (strcmp(argv[0], "--help") == 0 || strcmp(argv[0], "-h") == 0)) {
@@ -254,296 +584,23 @@ int cmd_check(int argc, char **argv)
         cli_error("usage: roughgas check DIR (see roughgas check --help)");
         return 2;
     }
-    const char *dir = argv[0];
+    check_ctx k;
+    memset(&k, 0, sizeof k);
+    k.dir = argv[0];
     struct stat sb;
-    if (stat(dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
-        cli_error("check: %s is not a directory", dir);
+    if (stat(k.dir, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+        cli_error("check: %s is not a directory", k.dir);
         return 2;
     }
     nfail = nok = 0;
-    char path[4200], err[800];
-
-    /* the checkpoint */
-    rg_run *run = NULL;
-    rgck_meta meta;
-    snprintf(path, sizeof path, "%s/%s", dir, RGCK_FILE);
-    rg_status cs = rgck_read(path, &run, &meta, err, sizeof err);
-    const rg_run_config *c = NULL;
-    int done = 0;
-    if (cs == RG_OK) {
-        c = rgrun_config(run);
-        done = rgrun_done(run);
-        result(1, "checkpoint", "format %u, checksum ok, N %d, %.6g of %g "
-               "collisions per particle%s, written by roughgas %s",
-               meta.format, c->p.N, rgrun_cpp(run), rgrun_cpp_total(run),
-               done ? " (complete)" : " (not complete)", meta.version);
-    } else {
-        result(0, "checkpoint", "%s", err);
-    }
-
-    /* summary.json */
-    jv_object *js = calloc(1, sizeof *js);
-    int have_js = 0;
-    snprintf(path, sizeof path, "%s/summary.json", dir);
-    char *text = NULL;
-    size_t len;
-    if (!js) {
-        result(0, "summary.json", "out of memory");
-    } else if (rgd_read(path, 1 << 24, &text, &len, err, sizeof err) != RG_OK) {
-        if (run && !done)
-            result(-1, "summary.json", "absent: the run is not complete "
-                   "(roughgas run --resume %s)", dir);
-        else
-            result(0, "summary.json", "%s", err);
-    } else if (jv_parse(text, len, js, err, sizeof err) != 0) {
-        result(0, "summary.json", "not a JSON object of plain values: %s",
-               err);
-    } else {
-        have_js = 1;
-        result(1, "summary.json", "%zu keys", js->n);
-    }
-    free(text);
-
-    if (have_js && run) {
-        /* parameters and counts against the checkpoint */
-        static const char *const keys[] = {"N", "phi", "e", "beta", "kappa",
-                                           "shear", "T0", "warmup",
-                                           "collisions_per_particle",
-                                           "sample_every"};
-        const double want[] = {c->p.N, c->p.phi, c->p.e, c->p.beta,
-                               c->p.kappa, c->p.shear, c->p.T0, c->warmup,
-                               c->collisions, c->sample_every};
-        char bad[400] = "";
-        for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
-            double x = json_num(js, keys[k]);
-            if (x != want[k])
-                snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
-                         "%s %.17g vs %.17g; ", keys[k], x, want[k]);
-        }
-        uint64_t seed;
-        if (json_u64(js, "seed", &seed) != 0 || seed != c->p.seed)
-            snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "seed; ");
-        /* mu: a number, or "inf" (constant beta); absent before friction */
-        const jv_pair *mp = jv_get(js, "mu");
-        double mu = mp && mp->kind == JV_STRING && strcmp(mp->text, "inf") == 0
-                        ? HUGE_VAL
-                        : json_num(js, "mu");
-        if (mp ? mu != c->p.mu : c->p.mu < HUGE_VAL)
-            snprintf(bad + strlen(bad), sizeof bad - strlen(bad), "mu; ");
-        /* a mixture's table: species.NAME.* and pairs.A-B.* */
-        for (int a = 0; a < c->nspecies; a++) {
-            const rg_species *sp = &c->mix.sp[a];
-            static const char *const sk[] = {"diameter", "mass", "kappa"};
-            const double sv[] = {sp->diameter, sp->mass, sp->kappa};
-            for (int k = 0; k < 3; k++) {
-                char key[96];
-                snprintf(key, sizeof key, "species.%s.%s", c->species_name[a],
-                         sk[k]);
-                if (json_num(js, key) != sv[k])
-                    snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
-                             "%s; ", key);
-            }
-            for (int b = a; b < c->nspecies; b++) {
-                char key[120];
-                const rg_contact *ct = &c->mix.pair[a][b];
-                snprintf(key, sizeof key, "pairs.%s-%s.", c->species_name[a],
-                         c->species_name[b]);
-                size_t kl = strlen(key);
-                snprintf(key + kl, sizeof key - kl, "e");
-                double e = json_num(js, key);
-                snprintf(key + kl, sizeof key - kl, "beta");
-                double be = json_num(js, key);
-                if (e != ct->e || be != ct->beta)
-                    snprintf(bad + strlen(bad), sizeof bad - strlen(bad),
-                             "pair %s-%s; ", c->species_name[a],
-                             c->species_name[b]);
-            }
-        }
-        if (bad[0])
-            result(0, "parameters", "summary.json differs from the "
-                   "checkpoint: %s", bad);
-        else
-            result(1, "parameters", "summary.json equals the checkpoint's");
-        uint64_t nc = 0, ne = 0;
-        const rg_sim *sim = rgrun_sim(run);
-        if (!done) {
-            result(-1, "counts", "the checkpoint is not the run's end");
-        } else if (json_u64(js, "collisions", &nc) != 0 ||
-                   json_u64(js, "events", &ne) != 0) {
-            result(0, "counts", "summary.json has no integer collisions and "
-                   "events");
-        } else if (nc != rgs_collisions(sim) || ne != rgs_events(sim)) {
-            result(0, "counts", "summary.json: %" PRIu64 " collisions, %" PRIu64
-                   " events; checkpoint: %" PRIu64 ", %" PRIu64,
-                   nc, ne, rgs_collisions(sim), rgs_events(sim));
-        } else {
-            result(1, "counts", "%" PRIu64 " collisions, %" PRIu64 " events, as "
-                   "in the checkpoint", nc, ne);
-        }
-    }
-
-    /* timeseries.tsv against summary.json */
-    series ts;
-    snprintf(path, sizeof path, "%s/timeseries.tsv", dir);
-    int have_ts = 0;
-    if (read_series(path, &ts, err, sizeof err) != 0) {
-        if (run && !done)
-            result(-1, "timeseries.tsv", "absent: the run is not complete");
-        else
-            result(0, "timeseries.tsv", "%s", err);
-    } else if (ts.bad_line || ts.rows == 0) {
-        result(0, "timeseries.tsv", ts.rows ? "line %d is not 12 numbers"
-                                            : "no data rows%.0d",
-               ts.bad_line);
-    } else {
-        have_ts = 1;
-        result(1, "timeseries.tsv", "%zu rows, %zu measured", ts.rows,
-               ts.measured);
-    }
-    if (have_ts && have_js) {
-        uint64_t ns = 0;
-        if (json_u64(js, "samples", &ns) != 0 || ns != ts.measured)
-            result(0, "samples", "summary.json says %" PRIu64 ", timeseries.tsv "
-                   "has %zu measured rows", ns, ts.measured);
-        else
-            result(1, "samples", "%zu measured samples in both", ts.measured);
-        /* the columns hold 10 significant digits: their means agree with
-           the summary's full-precision values to about 1e-10 */
-        struct {
-            const char *name;
-            double sum;
-            size_t n;
-        } col[2] = {{"T", ts.T_sum, ts.T_n}, {"theta", ts.theta_sum, ts.theta_n}};
-        for (int k = 0; k < 2; k++) {
-            double s = json_num(js, col[k].name);
-            double m = col[k].n ? col[k].sum / (double)col[k].n : (double)NAN;
-            int ok = (isnan(s) && isnan(m)) ||
-                     fabs(s - m) <= 1e-8 * fabs(s) + 1e-300;
-            result(ok, col[k].name, "summary %.12g, mean of %zu measured rows "
-                   "%.12g", s, col[k].n, m);
-        }
-        double t = json_num(js, "time"), dt = ts.t_last - ts.t_first;
-        result(fabs(t - dt) <= 1e-8 * fabs(ts.t_last) + 1e-12, "time",
-               "summary %.12g, measured rows span %.12g", t, dt);
-        if (run) {
-            double cpp = 2.0 * (double)rgs_collisions(rgrun_sim(run)) /
-                         c->p.N;
-            if (done)
-                result(fabs(ts.cpp_last - cpp) <= 1e-7 * cpp, "last sample",
-                       "at %.8g collisions per particle, the checkpoint at "
-                       "%.8g",
-                       ts.cpp_last, cpp);
-        }
-    }
-
-    /* final.xyz */
-    snprintf(path, sizeof path, "%s/final.xyz", dir);
-    text = NULL;
-    rgx_config x;
-    memset(&x, 0, sizeof x);
-    if (rgd_read(path, (size_t)1 << 36, &text, &len, err, sizeof err) != RG_OK) {
-        if (run && !done)
-            result(-1, "final.xyz", "absent: the run is not complete");
-        else
-            result(0, "final.xyz", "%s", err);
-    } else if (rgx_parse(text, len, &x, err, sizeof err) != 0) {
-        result(0, "final.xyz", "%s", err);
-    } else {
-        result(1, "final.xyz", "%d particles in a box of side %.10g", x.N, x.L);
-        double L = x.L, h = 0.5 * L, tol = 1e-9 * L + 1e-12;
-        int outside = -1;
-        for (int i = 0; i < x.N && outside < 0; i++) {
-            double q[3] = {x.r[i].x, x.r[i].y, x.r[i].z};
-            for (int k = 0; k < 3; k++)
-                if (q[k] < -h - tol || q[k] >= h + tol) outside = i;
-        }
-        if (outside >= 0)
-            result(0, "in the box", "particle %d lies outside [-%.6g, %.6g)",
-                   outside, h, h);
-        else
-            result(1, "in the box", "every particle within [-L/2, L/2)");
-        double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
-        if (!(delta >= 0 && delta <= L)) delta = 0.0;
-        int oi = -1, oj = -1;
-        double od = 0;
-        /* a mixture's diameters: the run's species of each id */
-        double *diam = NULL;
-        int mixed = run ? rgs_mixture(rgrun_sim(run)) != NULL
-                        : x.nkind > 1 || x.kind_radius[0] != 0.5;
-        if (run && mixed && x.N == c->p.N) {
-            diam = malloc((size_t)x.N * sizeof *diam);
-            for (int i = 0; diam && i < x.N; i++)
-                diam[i] = rgs_diameter(rgrun_sim(run), i);
-        } else if (!run && mixed) { /* no checkpoint: the file's radii */
-            diam = malloc((size_t)x.N * sizeof *diam);
-            for (int i = 0; diam && i < x.N; i++)
-                diam[i] = 2.0 * x.kind_radius[x.kind[i]];
-        }
-        long nov = overlaps(x.N, x.r, diam, L, delta, &oi, &oj, &od);
-        free(diam);
-        if (nov < 0)
-            result(0, "no overlaps", "out of memory");
-        else if (nov > 0)
-            result(0, "no overlaps", "%ld overlapping pairs, e.g. %d and %d at "
-                   "distance %.12g", nov, oi, oj, od);
-        else
-            result(1, "no overlaps", "no two spheres closer than %s - 1e-8 "
-                   "(shear offset %.6g)",
-                   mixed ? "(d_i + d_j) / 2" : "1",
-                   delta);
-        if (run) {
-            /* the engine's own validation, at the file's shear offset */
-            rg_params p = c->p;
-            rg_sim *s = NULL;
-            rgx_fold(&x, rgs_L(rgrun_sim(run)));
-            rg_vec3 *zero = calloc((size_t)x.N, sizeof *zero);
-            double d0 = p.shear > 0.0 && delta < L ? delta : 0.0;
-            rg_status st = x.N == p.N && zero
-                               ? rgs_create_state_at(&p, d0, x.r,
-                                                     x.v ? x.v : zero,
-                                                     x.w ? x.w : zero, &s, err,
-                                                     sizeof err)
-                               : RG_ERR_PARAM;
-            if (x.N != p.N) snprintf(err, sizeof err, "N %d, the run's %d", x.N, p.N);
-            result(st == RG_OK, "engine accepts", "%s",
-                   st == RG_OK ? "rgs_create_state_at takes the configuration"
-                               : err);
-            rgs_destroy(s);
-            free(zero);
-        }
-        if (run && done && x.N == c->p.N) {
-            size_t n = (size_t)x.N;
-            rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
-            if (r && v) {
-                rgrun_state(run, r, v, NULL, NULL);
-                double dr = 0, dv = 0;
-                for (size_t i = 0; i < n; i++) {
-                    double a = fabs(r[i].x - x.r[i].x) + fabs(r[i].y - x.r[i].y) +
-                               fabs(r[i].z - x.r[i].z);
-                    /* folded coordinates differ by L */
-                    if (a > 0.5 * L) a = fabs(a - L);
-                    if (a > dr) dr = a;
-                    if (x.v) {
-                        double b = fabs(v[i].x - x.v[i].x) +
-                                   fabs(v[i].y - x.v[i].y) +
-                                   fabs(v[i].z - x.v[i].z);
-                        if (b > dv) dv = b;
-                    }
-                }
-                result(dr <= 1e-9 * L && dv <= 1e-9 * (1 + dv), "final state",
-                       "final.xyz is the checkpoint's end state (largest "
-                       "difference %.3g in position, %.3g in velocity)",
-                       dr, dv);
-            }
-            free(r);
-            free(v);
-        }
-    }
-    rgx_free(&x);
-    free(text);
-    if (js) jv_free(js);
-    free(js);
-    rgrun_destroy(run);
+    check_checkpoint(&k);
+    check_summary(&k);
+    if (k.have_js && k.run) check_parameters(&k);
+    check_series(&k);
+    check_final(&k);
+    if (k.js) jv_free(k.js);
+    free(k.js);
+    rgrun_destroy(k.run);
     printf("%d checks passed, %d failed\n", nok, nfail);
     return nfail ? 1 : 0;
 }
