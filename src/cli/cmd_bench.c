@@ -684,123 +684,224 @@ static void bench_help(FILE *f)
             RG_NLIST_PHI);
 }
 
-int cmd_bench(int argc, char **argv)
+/* The command's options (--nlist, --sizes and --warmup go to bench_nlist,
+ * scaling_sizes and scaling_warmup). */
+typedef struct {
+    const char *only;  /* --case K, or NULL: every case */
+    int json, instructions, scaling, analysis, memory;
+    int inline_run;    /* --inline: no child process (the callgrind count) */
+    long long runs, samples;
+    long long count_part; /* --count-part: the part counted (callgrind child) */
+    double scale;      /* --scale */
+    double cell;       /* --cell, < 0: each case's own */
+} bench_opts;
+
+/* A value of argv[*a + 1] as a long in lo..hi, *a moved to it; else -1
+ * after printing that option needs one. */
+static int take_long(int argc, char **argv, int *a, long long lo,
+                     long long hi, long long *x)
 {
-    const char *only = NULL;
-    int json = 0, inline_run = 0, instructions = 0, scaling = 0, analysis = 0,
-        memory = 0;
-    long long runs = 1, samples = 100, count_part = 0;
-    double scale = 1.0, cell = -1.0;
-    for (int a = 0; a < argc; a++) {
-        if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
-            bench_help(stdout);
-            return 0;
-        } else if (strcmp(argv[a], "--json") == 0) {
-            json = 1;
-        } else if (strcmp(argv[a], "--scaling") == 0) {
-            scaling = 1;
-        } else if (strcmp(argv[a], "--sizes") == 0) {
-            if (a + 1 >= argc || parse_sizes(argv[a + 1]) != 0) {
-                cli_error("option '--sizes' needs a list N[,N...] of up to %d "
-                          "sizes, each a whole number in 1000..1e7",
-                          MAX_SIZES);
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--inline") == 0) {
-            inline_run = 1; /* no child process: for the callgrind count */
-        } else if (strcmp(argv[a], "--instructions") == 0) {
-            instructions = 1;
-        } else if (strcmp(argv[a], "--analysis") == 0) {
-            analysis = 1;
-        } else if (strcmp(argv[a], "--memory") == 0) {
-            memory = 1;
-        } else if (strcmp(argv[a], "--warmup") == 0) {
-            double w;
-            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &w) != 0 ||
-                !(w >= 0.0 && w <= 100.0)) {
-                cli_error("option '--warmup' needs collisions per particle in "
-                          "0..100");
-                return 2;
-            }
-            scaling_warmup = w;
-            a++;
-        } else if (strcmp(argv[a], "--samples") == 0) {
-            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &samples) != 0 ||
-                samples < 1 || samples > 100000) {
-                cli_error("option '--samples' needs an integer in 1..100000");
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--count-part") == 0) {
-            /* internal: in the callgrind child, count one part (1, 2) */
-            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &count_part) != 0 ||
-                count_part < 1 || count_part > 2) {
-                cli_error("option '--count-part' needs 1 or 2");
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--nlist") == 0) {
-            const char *m = a + 1 < argc ? argv[a + 1] : "";
-            if (strcmp(m, "auto") == 0) bench_nlist = 0;
-            else if (strcmp(m, "on") == 0) bench_nlist = 1;
-            else if (strcmp(m, "off") == 0) bench_nlist = -1;
-            else {
-                cli_error("option '--nlist' needs auto, on or off");
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--case") == 0) {
-            if (a + 1 >= argc) {
-                cli_error("option '--case' needs a value (a, b, c, d or e)");
-                return 2;
-            }
-            only = argv[++a];
-        } else if (strcmp(argv[a], "--runs") == 0) {
-            if (a + 1 >= argc || cli_parse_long(argv[a + 1], &runs) != 0 ||
-                runs < 1 || runs > 99) {
-                cli_error("option '--runs' needs an integer in 1..99");
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--cell") == 0) {
-            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &cell) != 0 ||
-                !(cell == 0.0 || (cell >= 1.0 && cell <= 100.0))) {
-                cli_error("option '--cell' needs 0 (automatic) or a width "
-                          "in 1..100");
-                return 2;
-            }
-            a++;
-        } else if (strcmp(argv[a], "--scale") == 0) {
-            if (a + 1 >= argc || cli_parse_double(argv[a + 1], &scale) != 0 ||
-                scale < 0.01 || scale > 100) {
-                cli_error("option '--scale' needs a number in 0.01..100");
-                return 2;
-            }
-            a++;
-        } else {
-            cli_error("unknown bench option '%s' (see roughgas bench --help)",
-                      argv[a]);
+    if (*a + 1 >= argc || cli_parse_long(argv[*a + 1], x) != 0 || *x < lo ||
+        *x > hi) {
+        cli_error("option '%s' needs an integer in %lld..%lld", argv[*a], lo,
+                  hi);
+        return -1;
+    }
+    ++*a;
+    return 0;
+}
+
+/* Option argv[*a] (and its value, *a moved past it) into o: -1 to go on,
+ * else the exit status (0 after --help). */
+static int bench_option(int argc, char **argv, int *a, bench_opts *o)
+{
+    const char *s = argv[*a];
+    if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
+        bench_help(stdout);
+        return 0;
+    } else if (strcmp(s, "--json") == 0) {
+        o->json = 1;
+    } else if (strcmp(s, "--scaling") == 0) {
+        o->scaling = 1;
+    } else if (strcmp(s, "--sizes") == 0) {
+        if (*a + 1 >= argc || parse_sizes(argv[*a + 1]) != 0) {
+            cli_error("option '--sizes' needs a list N[,N...] of up to %d "
+                      "sizes, each a whole number in 1000..1e7",
+                      MAX_SIZES);
             return 2;
         }
+        ++*a;
+    } else if (strcmp(s, "--inline") == 0) {
+        o->inline_run = 1;
+    } else if (strcmp(s, "--instructions") == 0) {
+        o->instructions = 1;
+    } else if (strcmp(s, "--analysis") == 0) {
+        o->analysis = 1;
+    } else if (strcmp(s, "--memory") == 0) {
+        o->memory = 1;
+    } else if (strcmp(s, "--warmup") == 0) {
+        double w;
+        if (*a + 1 >= argc || cli_parse_double(argv[*a + 1], &w) != 0 ||
+            !(w >= 0.0 && w <= 100.0)) {
+            cli_error("option '--warmup' needs collisions per particle in "
+                      "0..100");
+            return 2;
+        }
+        scaling_warmup = w;
+        ++*a;
+    } else if (strcmp(s, "--samples") == 0) {
+        if (take_long(argc, argv, a, 1, 100000, &o->samples) != 0) return 2;
+    } else if (strcmp(s, "--count-part") == 0) {
+        /* internal: in the callgrind child, count one part (1, 2) */
+        if (*a + 1 >= argc || cli_parse_long(argv[*a + 1], &o->count_part) != 0 ||
+            o->count_part < 1 || o->count_part > 2) {
+            cli_error("option '--count-part' needs 1 or 2");
+            return 2;
+        }
+        ++*a;
+    } else if (strcmp(s, "--nlist") == 0) {
+        const char *m = *a + 1 < argc ? argv[*a + 1] : "";
+        if (strcmp(m, "auto") == 0) bench_nlist = 0;
+        else if (strcmp(m, "on") == 0) bench_nlist = 1;
+        else if (strcmp(m, "off") == 0) bench_nlist = -1;
+        else {
+            cli_error("option '--nlist' needs auto, on or off");
+            return 2;
+        }
+        ++*a;
+    } else if (strcmp(s, "--case") == 0) {
+        if (*a + 1 >= argc) {
+            cli_error("option '--case' needs a value (a, b, c, d or e)");
+            return 2;
+        }
+        o->only = argv[++*a];
+    } else if (strcmp(s, "--runs") == 0) {
+        if (take_long(argc, argv, a, 1, 99, &o->runs) != 0) return 2;
+    } else if (strcmp(s, "--cell") == 0) {
+        if (*a + 1 >= argc || cli_parse_double(argv[*a + 1], &o->cell) != 0 ||
+            !(o->cell == 0.0 || (o->cell >= 1.0 && o->cell <= 100.0))) {
+            cli_error("option '--cell' needs 0 (automatic) or a width "
+                      "in 1..100");
+            return 2;
+        }
+        ++*a;
+    } else if (strcmp(s, "--scale") == 0) {
+        if (*a + 1 >= argc || cli_parse_double(argv[*a + 1], &o->scale) != 0 ||
+            o->scale < 0.01 || o->scale > 100) {
+            cli_error("option '--scale' needs a number in 0.01..100");
+            return 2;
+        }
+        ++*a;
+    } else {
+        cli_error("unknown bench option '%s' (see roughgas bench --help)", s);
+        return 2;
     }
-    if (memory) return run_memory(json);
-    if (analysis && count_part) {
+    return -1;
+}
+
+/* One row of the table (or one member of the JSON object): case bc's
+ * median figures m and, with --instructions, ipc instructions per
+ * collision. */
+static void print_case(const bench_opts *o, const bench_case *bc,
+                       const bench_figures *m, double ipc)
+{
+    if (o->json) {
+        printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "
+               "%.6g, \"events_per_cpu_second\": %.6g, "
+               "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
+               "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
+               "%.1f, \"pair_kernel\": \"%s\", \"neighbour_lists\": %s",
+               bc->key, bc->title, m->collisions_per_cpu_second,
+               m->events_per_cpu_second, m->events_per_collision,
+               m->ns_per_collision, m->peak_rss_bytes, m->bytes_per_particle,
+               kernel_name(m->simd), m->nlist ? "true" : "false");
+        if (o->instructions) {
+            printf(", \"instructions_per_collision\": ");
+            rgout_json_number(stdout, ipc);
+        }
+        printf("}");
+    } else {
+        printf("%-4s %14.0f %14.0f %9.2f %9.1f %11.1f %9.0f", bc->key,
+               m->collisions_per_cpu_second, m->events_per_cpu_second,
+               m->events_per_collision, m->ns_per_collision,
+               m->peak_rss_bytes / 1048576.0, m->bytes_per_particle);
+        if (o->instructions) printf(" %10.0f", ipc);
+        printf("   %s (pair tests %s, %s)\n", bc->title,
+               kernel_name(m->simd), nlist_name(m->nlist));
+    }
+    fflush(stdout);
+}
+
+/* Case bc --runs times (in a child each, or inline), its medians printed;
+ * 0, or 1 after printing that it failed. */
+static int bench_one(const bench_opts *o, bench_case *bc)
+{
+    bc->measure_cpp *= o->scale;
+    if (o->cell >= 0.0) bc->p.cell = o->cell;
+    if (bench_nlist != 2) bc->p.nlist = bench_nlist;
+    double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
+    double simd = 0.0, nlist = 0.0;
+    for (int r = 0; r < o->runs; r++) {
+        bench_figures f;
+        char err[512] = "";
+        if (o->inline_run ? run_case(bc, &f, err, sizeof err)
+                          : run_in_child(bc, &f)) {
+            if (err[0]) cli_error("bench: %s", err);
+            cli_error("bench case %s failed", bc->key);
+            return 1;
+        }
+        cps[r] = f.collisions_per_cpu_second;
+        eps[r] = f.events_per_cpu_second;
+        epc[r] = f.events_per_collision;
+        nspc[r] = f.ns_per_collision;
+        rss[r] = f.peak_rss_bytes;
+        bpp[r] = f.bytes_per_particle;
+        simd = f.simd;
+        nlist = f.nlist;
+    }
+    int n = (int)o->runs;
+    bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
+                       median(nspc, n), median(rss, n), 0, median(bpp, n),
+                       simd, nlist};
+    double ipc = o->instructions
+                     ? count_instructions(bc, bc->measure_cpp / o->scale,
+                                          /* --scale's least */
+                                          fmax(0.04 * o->scale, 0.01), o->cell)
+                     : (double)NAN;
+    print_case(o, bc, &m, ipc);
+    return 0;
+}
+
+/* --analysis: its callgrind child (--count-part), or the shares */
+static int bench_analysis(const bench_opts *o)
+{
+    if (o->count_part) {
         char err[512] = "";
         double te, ta;
-        if (analysis_case((int)samples, (int)count_part, &te, &ta, err,
+        if (analysis_case((int)o->samples, (int)o->count_part, &te, &ta, err,
                           sizeof err) != 0) {
             cli_error("bench: %s", err);
             return 1;
         }
         return 0;
     }
-    if (analysis) {
-        if (json) printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, runs);
-        int rc = run_analysis(json, (int)runs, (int)samples, instructions);
-        if (json) printf("}\n");
-        return rc;
+    if (o->json)
+        printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, o->runs);
+    int rc = run_analysis(o->json, (int)o->runs, (int)o->samples,
+                          o->instructions);
+    if (o->json) printf("}\n");
+    return rc;
+}
+
+int cmd_bench(int argc, char **argv)
+{
+    bench_opts o = {NULL, 0, 0, 0, 0, 0, 0, 1, 100, 0, 1.0, -1.0};
+    for (int a = 0; a < argc; a++) {
+        int rc = bench_option(argc, argv, &a, &o);
+        if (rc >= 0) return rc;
     }
+    if (o.memory) return run_memory(o.json);
+    if (o.analysis) return bench_analysis(&o);
     bench_case cases[] = {
         make_case("a", "paper: N 8000, phi 0.01, e 0.9, beta 0, shear 1", 8000,
                   0.01, 0.9, 0.0, 1.0, 30, 250),
@@ -813,91 +914,28 @@ int cmd_bench(int argc, char **argv)
         make_binary_case(),
     };
     int ncase = (int)(sizeof cases / sizeof cases[0]);
-    if (only) {
+    if (o.only) {
         int found = 0;
         for (int k = 0; k < ncase; k++)
-            if (strcmp(cases[k].key, only) == 0) found = 1;
+            if (strcmp(cases[k].key, o.only) == 0) found = 1;
         if (!found) {
-            cli_error("unknown bench case '%s' (a, b, c, d or e)", only);
+            cli_error("unknown bench case '%s' (a, b, c, d or e)", o.only);
             return 2;
         }
     }
-    if (json) printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, runs);
+    if (o.json)
+        printf("{\"version\": \"%s\", \"runs\": %lld", RG_VERSION, o.runs);
     else
         printf("roughgas %s bench, median of %lld run(s) per case, CPU time\n"
                "%-4s %14s %14s %9s %9s %11s %9s%s\n",
-               RG_VERSION, runs, "case", "collisions/s", "events/s",
+               RG_VERSION, o.runs, "case", "collisions/s", "events/s",
                "ev/coll", "ns/coll", "peak MiB", "B/part",
-               instructions ? "  instr/coll" : "");
+               o.instructions ? "  instr/coll" : "");
     int failed = 0;
-    for (int k = 0; k < ncase; k++) {
-        if (only && strcmp(cases[k].key, only) != 0) continue;
-        cases[k].measure_cpp *= scale;
-        if (cell >= 0.0) cases[k].p.cell = cell;
-        if (bench_nlist != 2) cases[k].p.nlist = bench_nlist;
-        double cps[99], eps[99], epc[99], nspc[99], rss[99], bpp[99];
-        double simd = 0.0, nlist = 0.0;
-        int ok = 1;
-        for (int r = 0; r < runs && ok; r++) {
-            bench_figures f;
-            char err[512] = "";
-            if (inline_run ? run_case(&cases[k], &f, err, sizeof err)
-                           : run_in_child(&cases[k], &f)) {
-                if (err[0]) cli_error("bench: %s", err);
-                ok = 0;
-                break;
-            }
-            cps[r] = f.collisions_per_cpu_second;
-            eps[r] = f.events_per_cpu_second;
-            epc[r] = f.events_per_collision;
-            nspc[r] = f.ns_per_collision;
-            rss[r] = f.peak_rss_bytes;
-            bpp[r] = f.bytes_per_particle;
-            simd = f.simd;
-            nlist = f.nlist;
-        }
-        if (!ok) {
-            cli_error("bench case %s failed", cases[k].key);
-            failed = 1;
-            continue;
-        }
-        int n = (int)runs;
-        bench_figures m = {median(cps, n), median(eps, n), median(epc, n),
-                           median(nspc, n), median(rss, n), 0, median(bpp, n),
-                           simd, nlist};
-        double ipc = instructions
-                         ? count_instructions(&cases[k],
-                                              cases[k].measure_cpp / scale,
-                                              /* --scale's least */
-                                              fmax(0.04 * scale, 0.01), cell)
-                         : (double)NAN;
-        if (json) {
-            printf(", \"%s\": {\"title\": \"%s\", \"collisions_per_cpu_second\": "
-                   "%.6g, \"events_per_cpu_second\": %.6g, "
-                   "\"events_per_collision\": %.4g, \"ns_per_collision\": %.4g, "
-                   "\"peak_rss_bytes\": %.0f, \"engine_bytes_per_particle\": "
-                   "%.1f, \"pair_kernel\": \"%s\", \"neighbour_lists\": %s",
-                   cases[k].key, cases[k].title, m.collisions_per_cpu_second,
-                   m.events_per_cpu_second, m.events_per_collision,
-                   m.ns_per_collision, m.peak_rss_bytes, m.bytes_per_particle,
-                   kernel_name(m.simd), nlist ? "true" : "false");
-            if (instructions) {
-                printf(", \"instructions_per_collision\": ");
-                rgout_json_number(stdout, ipc);
-            }
-            printf("}");
-        } else {
-            printf("%-4s %14.0f %14.0f %9.2f %9.1f %11.1f %9.0f", cases[k].key,
-                   m.collisions_per_cpu_second, m.events_per_cpu_second,
-                   m.events_per_collision, m.ns_per_collision,
-                   m.peak_rss_bytes / 1048576.0, m.bytes_per_particle);
-            if (instructions) printf(" %10.0f", ipc);
-            printf("   %s (pair tests %s, %s)\n", cases[k].title,
-                   kernel_name(m.simd), nlist_name(nlist));
-        }
-        fflush(stdout);
-    }
-    if (scaling) failed |= run_scaling(json, scale, cell, only);
-    if (json) printf("}\n");
+    for (int k = 0; k < ncase; k++)
+        if (!o.only || strcmp(cases[k].key, o.only) == 0)
+            failed |= bench_one(&o, &cases[k]);
+    if (o.scaling) failed |= run_scaling(o.json, o.scale, o.cell, o.only);
+    if (o.json) printf("}\n");
     return failed ? 1 : 0;
 }
