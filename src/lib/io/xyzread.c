@@ -243,86 +243,109 @@ static int poly_kinds(rgx_config *c, const char *const *pnames, char *err,
     return 0;
 }
 
-rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
-                    size_t errlen)
+/* A parse under way: the text cut into lines, what line 2 declares. */
+typedef struct {
+    char *buf;               /* a NUL-terminated copy of the text */
+    char **line;             /* [nl] the lines, cut in place in buf */
+    size_t nl;               /* lines, without an empty one after the last
+                              * newline */
+    long long N;             /* line 1 */
+    double L, org[3];        /* Lattice's side, Origin */
+    column col[MAX_COLS];    /* Properties' columns */
+    int ncol, has[COL_KINDS];
+    const char **pnames;     /* [N] each particle's species name (in buf) */
+    char *tok[MAX_COLS + 1]; /* the tokens of the line at hand */
+    char *err;
+    size_t errlen;
+} xyz_parse;
+
+/* p->buf and p->line from len bytes of text; -1 out of memory */
+static int split_lines(xyz_parse *p, const char *text, size_t len)
 {
-    memset(c, 0, sizeof *c);
-    rg_status st = RG_ERR_FORMAT;
-    const char **pnames = NULL; /* each particle's species name (in buf) */
-    if (memchr(text, '\0', len)) {
-        snprintf(err, errlen, "not a text file (it contains a NUL byte)");
-        return RG_ERR_FORMAT;
-    }
-    char *buf = malloc(len + 1);
-    char **line = NULL;
-    if (!buf) goto nomem;
-    memcpy(buf, text, len);
-    buf[len] = '\0';
+    p->buf = malloc(len + 1);
+    if (!p->buf) return -1;
+    memcpy(p->buf, text, len);
+    p->buf[len] = '\0';
     size_t nline = 1;
-    for (size_t k = 0; k < len; k++) nline += buf[k] == '\n';
-    line = malloc(nline * sizeof *line);
-    if (!line) goto nomem;
-    size_t nl = 0;
-    for (char *s = buf;;) {
-        line[nl++] = s;
+    for (size_t k = 0; k < len; k++) nline += p->buf[k] == '\n';
+    p->line = malloc(nline * sizeof *p->line);
+    if (!p->line) return -1;
+    p->nl = 0;
+    for (char *s = p->buf;;) {
+        p->line[p->nl++] = s;
         char *e = strchr(s, '\n');
         if (!e) break;
         *e = '\0';
         s = e + 1;
     }
-    if (nl > 1 && line[nl - 1][0] == '\0') nl--; /* the final newline */
-    char *tok[MAX_COLS + 1];
-    long long N;
-    if (nl < 2 || tokens(line[0], tok, 1) != 1 || parse_int(tok[0], &N) != 0) {
-        snprintf(err, errlen, "line 1 is not a particle count");
-        goto bad;
-    }
-    if (N < 2 || N > 100000000) {
-        snprintf(err, errlen,
-                 "line 1: %lld particles: need 2 <= N <= 100000000", N);
-        goto bad;
-    }
-    if ((size_t)N > nl - 2) {
-        snprintf(err, errlen, "truncated: %zu particle lines, line 1 says %lld",
-                 nl - 2, N);
-        goto bad;
-    }
-    const char *cm = line[1];
-    char val[4096];
-    /* Lattice: a cube */
+    if (p->nl > 1 && p->line[p->nl - 1][0] == '\0') p->nl--; /* the final newline */
+    return 0;
+}
+
+/* Lattice (a cube) and Origin of comment line cm into p->L, p->org */
+static int read_box(xyz_parse *p, const char *cm)
+{
+    char val[4096], **tok = p->tok;
     int k = comment_value(cm, "Lattice", val, sizeof val);
     double lat[9];
     if (k <= 0 || tokens(val, tok, 9) != 9) {
-        snprintf(err, errlen, "line 2: no Lattice=\"L 0 0 0 L 0 0 0 L\"");
-        goto bad;
+        snprintf(p->err, p->errlen, "line 2: no Lattice=\"L 0 0 0 L 0 0 0 L\"");
+        return -1;
     }
     for (int j = 0; j < 9; j++)
         if (parse_real(tok[j], &lat[j]) != 0) {
-            snprintf(err, errlen, "line 2: Lattice value %d is not a finite "
-                     "number", j + 1);
-            goto bad;
+            snprintf(p->err, p->errlen, "line 2: Lattice value %d is not a "
+                     "finite number", j + 1);
+            return -1;
         }
     double L = lat[0];
     if (!(L > 0.0) || lat[1] != 0 || lat[2] != 0 || lat[3] != 0 ||
         lat[5] != 0 || lat[6] != 0 || lat[7] != 0 ||
         fabs(lat[4] - L) > 1e-12 * L || fabs(lat[8] - L) > 1e-12 * L) {
-        snprintf(err, errlen, "line 2: Lattice is not a cube: roughgas needs "
-                 "Lattice=\"L 0 0 0 L 0 0 0 L\" with L > 0");
-        goto bad;
+        snprintf(p->err, p->errlen, "line 2: Lattice is not a cube: roughgas "
+                 "needs Lattice=\"L 0 0 0 L 0 0 0 L\" with L > 0");
+        return -1;
     }
-    double org[3] = {0, 0, 0};
+    p->L = L;
     k = comment_value(cm, "Origin", val, sizeof val);
     if (k < 0 || (k > 0 && tokens(val, tok, 3) != 3)) {
-        snprintf(err, errlen, "line 2: Origin must be three numbers");
-        goto bad;
+        snprintf(p->err, p->errlen, "line 2: Origin must be three numbers");
+        return -1;
     }
     if (k > 0)
         for (int j = 0; j < 3; j++)
-            if (parse_real(tok[j], &org[j]) != 0) {
-                snprintf(err, errlen, "line 2: Origin value %d is not a "
+            if (parse_real(tok[j], &p->org[j]) != 0) {
+                snprintf(p->err, p->errlen, "line 2: Origin value %d is not a "
                          "finite number", j + 1);
-                goto bad;
+                return -1;
             }
+    return 0;
+}
+
+/* Lines 1 and 2: the count, the box, the comment line's numbers into c,
+ * the columns */
+static int read_header(xyz_parse *p, rgx_config *c)
+{
+    char *err = p->err;
+    size_t errlen = p->errlen;
+    if (p->nl < 2 || tokens(p->line[0], p->tok, 1) != 1 ||
+        parse_int(p->tok[0], &p->N) != 0) {
+        snprintf(err, errlen, "line 1 is not a particle count");
+        return -1;
+    }
+    long long N = p->N;
+    if (N < 2 || N > 100000000) {
+        snprintf(err, errlen,
+                 "line 1: %lld particles: need 2 <= N <= 100000000", N);
+        return -1;
+    }
+    if ((size_t)N > p->nl - 2) {
+        snprintf(err, errlen, "truncated: %zu particle lines, line 1 says %lld",
+                 p->nl - 2, N);
+        return -1;
+    }
+    const char *cm = p->line[1];
+    if (read_box(p, cm) != 0) return -1;
     if (comment_number(cm, "Time", &c->time, err, errlen) ||
         comment_number(cm, "shear", &c->shear, err, errlen) ||
         comment_number(cm, "shear_offset", &c->shear_offset, err, errlen) ||
@@ -330,128 +353,175 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         comment_number(cm, "beta", &c->beta, err, errlen) ||
         comment_number(cm, "kappa", &c->kappa, err, errlen) ||
         comment_number(cm, "mu", &c->mu, err, errlen))
-        goto bad;
+        return -1;
     double nkey;
-    if (comment_number(cm, "N", &nkey, err, errlen)) goto bad;
+    if (comment_number(cm, "N", &nkey, err, errlen)) return -1;
     if (!isnan(nkey) && nkey != (double)N) {
         snprintf(err, errlen, "line 2: N=%g, but line 1 says %lld", nkey, N);
-        goto bad;
+        return -1;
     }
-    k = comment_value(cm, "Properties", val, sizeof val);
-    if (k <= 0) {
+    char val[4096];
+    if (comment_value(cm, "Properties", val, sizeof val) <= 0) {
         snprintf(err, errlen, "line 2: no Properties=... naming the columns");
-        goto bad;
+        return -1;
     }
-    column col[MAX_COLS];
-    int ncol = 0, has[COL_KINDS] = {0};
-    if (properties(val, col, &ncol, has, err, errlen) != 0) goto bad;
+    return properties(val, p->col, &p->ncol, p->has, err, errlen);
+}
 
-    size_t n = (size_t)N;
-    c->N = (int)N;
-    c->L = L;
+/* Particle i's line into c (r, v, w) and its radius, mass and species name
+ * into *prad, *pmass, *pname (0.5, NaN and "S" without those columns). */
+static int read_particle(xyz_parse *p, rgx_config *c, size_t i, double *prad,
+                         double *pmass, const char **pname)
+{
+    size_t ln = i + 2;
+    char **tok = p->tok;
+    int ncol = p->ncol;
+    int nt = tokens(p->line[ln], tok, ncol);
+    if (nt != ncol) {
+        snprintf(p->err, p->errlen, "line %zu: %s%d columns, Properties "
+                 "declares %d", ln + 1, nt > ncol ? "more than " : "",
+                 nt > ncol ? ncol : nt, ncol);
+        return -1;
+    }
+    for (int j = 0; j < ncol; j++) {
+        const column *cl = &p->col[j];
+        double x = 0.0;
+        long long iv;
+        if ((cl->type == 'R' && parse_real(tok[j], &x) != 0) ||
+            (cl->type == 'I' && parse_int(tok[j], &iv) != 0)) {
+            snprintf(p->err, p->errlen, "line %zu: column %d ('%.32s') is not "
+                     "a finite number", ln + 1, j + 1, tok[j]);
+            return -1;
+        }
+        switch (cl->kind) {
+        case COL_POS:
+            /* one subtraction: exact for rgout_xyz's Origin = -L/2 */
+            set_comp(&c->r[i], cl->comp, x - (p->org[cl->comp] + 0.5 * p->L));
+            break;
+        case COL_VELO: set_comp(&c->v[i], cl->comp, x); break;
+        case COL_OMEGA: set_comp(&c->w[i], cl->comp, x); break;
+        case COL_RADIUS:
+        case COL_MASS:
+            if (!(x > 0.0)) {
+                snprintf(p->err, p->errlen, "line %zu: %s %g: need > 0",
+                         ln + 1, cl->kind == COL_RADIUS ? "radius" : "mass", x);
+                return -1;
+            }
+            if (cl->kind == COL_RADIUS) *prad = x;
+            else *pmass = x;
+            break;
+        case COL_SPECIES:
+            if (strlen(tok[j]) >= sizeof c->kind_name[0]) {
+                snprintf(p->err, p->errlen, "line %zu: species name '%.40s...' "
+                         "longer than %zu characters", ln + 1, tok[j],
+                         sizeof c->kind_name[0] - 1);
+                return -1;
+            }
+            *pname = tok[j];
+            break;
+        case COL_SKIP:
+        case COL_KINDS: break;
+        }
+    }
+    return 0;
+}
+
+/* Particle i of radius prad and mass pmass into the kind of that radius
+ * and mass (a new one, named pname, at its first particle); past
+ * RGX_KINDS kinds the file is polydisperse (poly 1, kinds by name later). */
+static void assign_kind(rgx_config *c, size_t i, double prad, double pmass,
+                        const char *pname)
+{
+    int kk = 0;
+    while (kk < c->nkind &&
+           !(c->kind_radius[kk] == prad &&
+             (c->kind_mass[kk] == pmass ||
+              (isnan(pmass) && isnan(c->kind_mass[kk])))))
+        kk++;
+    if (kk == c->nkind) {
+        if (c->nkind == RGX_KINDS) { /* polydisperse */
+            c->poly = 1;
+            return;
+        }
+        c->kind_radius[kk] = prad;
+        c->kind_mass[kk] = pmass;
+        snprintf(c->kind_name[kk], sizeof c->kind_name[kk], "%s", pname);
+        c->nkind++;
+    }
+    c->kind[i] = kk;
+}
+
+/* c's arrays for p->N particles (v, w only when the file has those
+ * columns); -1 out of memory */
+static int alloc_config(xyz_parse *p, rgx_config *c)
+{
+    size_t n = (size_t)p->N;
     c->r = malloc(n * sizeof *c->r);
-    if (has[COL_VELO]) c->v = malloc(n * sizeof *c->v);
-    if (has[COL_OMEGA]) c->w = malloc(n * sizeof *c->w);
+    if (p->has[COL_VELO]) c->v = malloc(n * sizeof *c->v);
+    if (p->has[COL_OMEGA]) c->w = malloc(n * sizeof *c->w);
     c->kind = malloc(n * sizeof *c->kind);
     c->radius = malloc(n * sizeof *c->radius);
     c->mass = malloc(n * sizeof *c->mass);
-    pnames = malloc(n * sizeof *pnames);
-    if (!c->r || (has[COL_VELO] && !c->v) || (has[COL_OMEGA] && !c->w) ||
-        !c->kind || !c->radius || !c->mass || !pnames)
-        goto nomem;
+    p->pnames = malloc(n * sizeof *p->pnames);
+    if (!c->r || (p->has[COL_VELO] && !c->v) || (p->has[COL_OMEGA] && !c->w) ||
+        !c->kind || !c->radius || !c->mass || !p->pnames)
+        return -1;
+    return 0;
+}
+
+/* The particle lines, the kinds, and nothing but blank lines after */
+static int read_particles(xyz_parse *p, rgx_config *c)
+{
+    size_t n = (size_t)p->N;
     for (size_t i = 0; i < n; i++) {
-        size_t ln = i + 2;
         const char *pname = "S";
         double prad = 0.5, pmass = (double)NAN;
-        int nt = tokens(line[ln], tok, ncol);
-        if (nt != ncol) {
-            snprintf(err, errlen, "line %zu: %s%d columns, Properties declares "
-                     "%d", ln + 1, nt > ncol ? "more than " : "",
-                     nt > ncol ? ncol : nt, ncol);
-            goto bad;
-        }
-        for (int j = 0; j < ncol; j++) {
-            double x = 0.0;
-            long long iv;
-            if ((col[j].type == 'R' && parse_real(tok[j], &x) != 0) ||
-                (col[j].type == 'I' && parse_int(tok[j], &iv) != 0)) {
-                snprintf(err, errlen, "line %zu: column %d ('%.32s') is not a "
-                         "finite number", ln + 1, j + 1, tok[j]);
-                goto bad;
-            }
-            switch (col[j].kind) {
-            case COL_POS:
-                /* one subtraction: exact for rgout_xyz's Origin = -L/2 */
-                set_comp(&c->r[i], col[j].comp, x - (org[col[j].comp] + 0.5 * L));
-                break;
-            case COL_VELO: set_comp(&c->v[i], col[j].comp, x); break;
-            case COL_OMEGA: set_comp(&c->w[i], col[j].comp, x); break;
-            case COL_RADIUS:
-            case COL_MASS:
-                if (!(x > 0.0)) {
-                    snprintf(err, errlen, "line %zu: %s %g: need > 0", ln + 1,
-                             col[j].kind == COL_RADIUS ? "radius" : "mass", x);
-                    goto bad;
-                }
-                if (col[j].kind == COL_RADIUS) prad = x;
-                else pmass = x;
-                break;
-            case COL_SPECIES:
-                if (strlen(tok[j]) >= sizeof c->kind_name[0]) {
-                    snprintf(err, errlen, "line %zu: species name '%.40s...' "
-                             "longer than %zu characters", ln + 1, tok[j],
-                             sizeof c->kind_name[0] - 1);
-                    goto bad;
-                }
-                pname = tok[j];
-                break;
-            case COL_SKIP:
-            case COL_KINDS: break;
-            }
-        }
-        /* radius 0.5 within round-off is the unit sphere of old files */
+        if (read_particle(p, c, i, &prad, &pmass, &pname) != 0) return -1;
+        /* a radius within round-off of 0.5 is the unit sphere exactly */
         if (fabs(prad - 0.5) <= 1e-9) prad = 0.5;
         c->radius[i] = prad;
         c->mass[i] = pmass;
-        pnames[i] = pname;
-        if (c->poly) continue; /* the kinds by name, below */
-        int kk = 0;
-        while (kk < c->nkind &&
-               !(c->kind_radius[kk] == prad &&
-                 (c->kind_mass[kk] == pmass ||
-                  (isnan(pmass) && isnan(c->kind_mass[kk])))))
-            kk++;
-        if (kk == c->nkind) {
-            if (c->nkind == RGX_KINDS) { /* polydisperse */
-                c->poly = 1;
-                continue;
-            }
-            c->kind_radius[kk] = prad;
-            c->kind_mass[kk] = pmass;
-            snprintf(c->kind_name[kk], sizeof c->kind_name[kk], "%s", pname);
-            c->nkind++;
-        }
-        c->kind[i] = kk;
+        p->pnames[i] = pname;
+        if (!c->poly) assign_kind(c, i, prad, pmass, pname);
     }
-    if (c->poly && poly_kinds(c, pnames, err, errlen) != 0) goto bad;
-    for (size_t ln = n + 2; ln < nl; ln++)
-        if (tokens(line[ln], tok, 0) != 0) {
-            snprintf(err, errlen, "line %zu: text after the %lld particles (one "
-                     "frame only)", ln + 1, N);
-            goto bad;
+    if (c->poly && poly_kinds(c, p->pnames, p->err, p->errlen) != 0) return -1;
+    for (size_t ln = n + 2; ln < p->nl; ln++)
+        if (tokens(p->line[ln], p->tok, 0) != 0) {
+            snprintf(p->err, p->errlen, "line %zu: text after the %lld "
+                     "particles (one frame only)", ln + 1, p->N);
+            return -1;
         }
-    free(pnames);
-    free(line);
-    free(buf);
-    return RG_OK;
-nomem:
-    snprintf(err, errlen, "out of memory");
-    st = RG_ERR_NOMEM;
-bad:
-    free(pnames);
-    free(line);
-    free(buf);
-    rgx_free(c);
+    return 0;
+}
+
+rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
+                    size_t errlen)
+{
+    memset(c, 0, sizeof *c);
+    if (memchr(text, '\0', len)) {
+        snprintf(err, errlen, "not a text file (it contains a NUL byte)");
+        return RG_ERR_FORMAT;
+    }
+    xyz_parse p;
+    memset(&p, 0, sizeof p);
+    p.err = err;
+    p.errlen = errlen;
+    rg_status st = RG_OK;
+    if (split_lines(&p, text, len) != 0) {
+        st = RG_ERR_NOMEM;
+    } else if (read_header(&p, c) != 0) {
+        st = RG_ERR_FORMAT;
+    } else {
+        c->N = (int)p.N;
+        c->L = p.L;
+        if (alloc_config(&p, c) != 0) st = RG_ERR_NOMEM;
+        else if (read_particles(&p, c) != 0) st = RG_ERR_FORMAT;
+    }
+    if (st == RG_ERR_NOMEM) snprintf(err, errlen, "out of memory");
+    free(p.pnames);
+    free(p.line);
+    free(p.buf);
+    if (st != RG_OK) rgx_free(c);
     return st;
 }
 
