@@ -416,6 +416,125 @@ out:
     return code;
 }
 
+/* The shear rate and kappa of configuration x (its comment line's, else
+ * the options'), which must have velocities and spins, and a shear offset
+ * under shear. 0, or -1 after printing. */
+static int frame_params(const analyse_opts *o, const rgx_config *x,
+                        const char *file, double *shear, double *kappa)
+{
+    if (!x->v || !x->w) {
+        cli_error("%s: no %s column: the analysis needs velocities and spins "
+                  "(Properties velo:R:3 and omega:R:3)",
+                  file, !x->v ? "velo:R:3" : "omega:R:3");
+        return -1;
+    }
+    if (pick(file, "shear", x->shear, o->shear, shear) != 0 ||
+        pick(file, "kappa", x->kappa, o->kappa, kappa) != 0)
+        return -1;
+    if (isnan(*shear)) {
+        cli_error("%s: no shear in the comment line: give --shear", file);
+        return -1;
+    }
+    if (isnan(*kappa)) {
+        cli_error("%s: no kappa in the comment line: give --kappa", file);
+        return -1;
+    }
+    if (!(*kappa > 0 && *kappa <= 2.0 / 3.0) || !(*shear >= 0)) {
+        cli_error("%s: kappa = %g, shear = %g: need 0 < kappa <= 2/3 and "
+                  "shear >= 0",
+                  file, *kappa, *shear);
+        return -1;
+    }
+    if (*shear > 0 && isnan(x->shear_offset)) {
+        cli_error("%s: no shear_offset in the comment line (needed under "
+                  "shear)",
+                  file);
+        return -1;
+    }
+    return 0;
+}
+
+/* Configuration k: the first sets ref, every other must match it (size,
+ * box, shear, kappa, species). 0, or the exit status after printing. */
+static int match_first(const analyse_opts *o, const rgx_config *x,
+                       const char *file, size_t k, double shear, double kappa,
+                       frame_ref *ref)
+{
+    if (k == 0) {
+        ref->first = file;
+        ref->N = x->N;
+        ref->L = x->L;
+        ref->shear = shear;
+        ref->kappa = kappa;
+        return mixture_of(o, x, kappa, ref);
+    }
+    if (x->N != ref->N || !close_to(x->L, ref->L) ||
+        !close_to(shear, ref->shear) || !close_to(kappa, ref->kappa)) {
+        cli_error("%s does not match %s: N %d, L %.17g, shear %.17g, kappa "
+                  "%.17g there, N %d, L %.17g, shear %.17g, kappa %.17g here",
+                  file, ref->first, ref->N, ref->L, ref->shear, ref->kappa,
+                  x->N, x->L, shear, kappa);
+        return 2;
+    }
+    int same = x->nkind == (ref->nkind ? ref->nkind : 1);
+    for (int a = 0; same && ref->nkind && a < x->nkind; a++)
+        same = 2.0 * x->kind_radius[a] == ref->diameter[a] &&
+               strcmp(x->kind_name[a], ref->name[a]) == 0;
+    for (int i = 0; same && ref->nkind && i < x->N; i++)
+        same = x->kind[i] == ref->kind[i];
+    if (!same) {
+        cli_error("%s does not match %s: the particles' species (or "
+                  "radii) differ",
+                  file, ref->first);
+        return 2;
+    }
+    return 0;
+}
+
+/* x folded into the box [-L/2, L/2) of side ref->L; 0, or -1 after
+ * printing the first particle outside. */
+static int fold_into_box(rgx_config *x, const frame_ref *ref, const char *file)
+{
+    rgx_fold(x, ref->L);
+    double h = 0.5 * ref->L;
+    for (int i = 0; i < x->N; i++) {
+        rg_vec3 r = x->r[i];
+        if (!(r.x >= -h && r.x < h && r.y >= -h && r.y < h && r.z >= -h &&
+              r.z < h)) {
+            cli_error("%s: line %d: particle %d at (%g, %g, %g) is outside "
+                      "the box [-L/2, L/2), L = %g",
+                      file, i + 3, i, r.x, r.y, r.z, ref->L);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The observer of nfile configurations like the first, x; its species and
+ * a polydisperse file's sizes. 0, or the exit status after printing. */
+static int create_observer(const analyse_opts *o, const rgx_config *x,
+                           const char *file, size_t nfile,
+                           const frame_ref *ref, rgco **obs)
+{
+    char err[4600];
+    rgco_config cc;
+    rgrun_cells_config(x->N, &cc);
+    if (o->cells) cc.cells = o->cells;
+    if (rgco_create(&cc, x->N, ref->L, ref->shear, ref->kappa, nfile, obs,
+                    err, sizeof err) != 0) {
+        cli_error("%s", err);
+        return 1;
+    }
+    if (ref->nkind > 0 &&
+        rgco_set_species(*obs, ref->nkind, ref->kind, ref->mass,
+                         ref->diameter, ref->kap, err, sizeof err) != 0) {
+        cli_error("%s: %s", file, err);
+        return 2;
+    }
+    if (ref->nkind > 0 && x->poly && set_sizes(*obs, x, file) != 0) return 2;
+    return 0;
+}
+
 /* Parse file k, check it against ref (set from the first) and add it to
  * the observer (created at the first). Returns 0, or the exit status after
  * printing the problem. */
@@ -438,100 +557,18 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
     }
     int code = 2;
     double shear, kappa;
-    if (!x.v || !x.w) {
-        cli_error("%s: no %s column: the analysis needs velocities and spins "
-                  "(Properties velo:R:3 and omega:R:3)",
-                  file, !x.v ? "velo:R:3" : "omega:R:3");
-        goto out;
-    }
-    if (pick(file, "shear", x.shear, o->shear, &shear) != 0 ||
-        pick(file, "kappa", x.kappa, o->kappa, &kappa) != 0)
-        goto out;
-    if (isnan(shear)) {
-        cli_error("%s: no shear in the comment line: give --shear", file);
-        goto out;
-    }
-    if (isnan(kappa)) {
-        cli_error("%s: no kappa in the comment line: give --kappa", file);
-        goto out;
-    }
-    if (!(kappa > 0 && kappa <= 2.0 / 3.0) || !(shear >= 0)) {
-        cli_error("%s: kappa = %g, shear = %g: need 0 < kappa <= 2/3 and "
-                  "shear >= 0",
-                  file, kappa, shear);
-        goto out;
-    }
+    if (frame_params(o, &x, file, &shear, &kappa) != 0) goto out;
     double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
-    if (shear > 0 && isnan(x.shear_offset)) {
-        cli_error("%s: no shear_offset in the comment line (needed under "
-                  "shear)",
-                  file);
-        goto out;
-    }
-    if (k == 0) {
-        ref->first = file;
-        ref->N = x.N;
-        ref->L = x.L;
-        ref->shear = shear;
-        ref->kappa = kappa;
-        if ((code = mixture_of(o, &x, kappa, ref)) != 0) goto out;
-        code = 2;
-    } else if (x.N != ref->N || !close_to(x.L, ref->L) ||
-               !close_to(shear, ref->shear) || !close_to(kappa, ref->kappa)) {
-        cli_error("%s does not match %s: N %d, L %.17g, shear %.17g, kappa "
-                  "%.17g there, N %d, L %.17g, shear %.17g, kappa %.17g here",
-                  file, ref->first, ref->N, ref->L, ref->shear, ref->kappa,
-                  x.N, x.L, shear, kappa);
-        goto out;
-    }
-    if (k > 0) {
-        int same = x.nkind == (ref->nkind ? ref->nkind : 1);
-        for (int a = 0; same && ref->nkind && a < x.nkind; a++)
-            same = 2.0 * x.kind_radius[a] == ref->diameter[a] &&
-                   strcmp(x.kind_name[a], ref->name[a]) == 0;
-        for (int i = 0; same && ref->nkind && i < x.N; i++)
-            same = x.kind[i] == ref->kind[i];
-        if (!same) {
-            cli_error("%s does not match %s: the particles' species (or "
-                      "radii) differ",
-                      file, ref->first);
-            goto out;
-        }
-    }
-    rgx_fold(&x, ref->L);
-    double h = 0.5 * ref->L;
-    for (int i = 0; i < x.N; i++) {
-        rg_vec3 r = x.r[i];
-        if (!(r.x >= -h && r.x < h && r.y >= -h && r.y < h && r.z >= -h &&
-              r.z < h)) {
-            cli_error("%s: line %d: particle %d at (%g, %g, %g) is outside "
-                      "the box [-L/2, L/2), L = %g",
-                      file, i + 3, i, r.x, r.y, r.z, ref->L);
-            goto out;
-        }
-    }
+    if ((code = match_first(o, &x, file, k, shear, kappa, ref)) != 0) goto out;
+    code = 2;
+    if (fold_into_box(&x, ref, file) != 0) goto out;
     double t = isnan(x.time) ? (double)k : x.time;
     if (k == 0) ref->t_first = t;
     ref->t_last = t;
-    if (k == 0) {
-        rgco_config cc;
-        rgrun_cells_config(x.N, &cc);
-        if (o->cells) cc.cells = o->cells;
-        if (rgco_create(&cc, x.N, ref->L, ref->shear, ref->kappa, nfile, obs,
-                        err, sizeof err) != 0) {
-            cli_error("%s", err);
-            code = 1;
-            goto out;
-        }
-        if (ref->nkind > 0 &&
-            rgco_set_species(*obs, ref->nkind, ref->kind, ref->mass,
-                             ref->diameter, ref->kap, err, sizeof err) != 0) {
-            cli_error("%s: %s", file, err);
-            goto out;
-        }
-        if (ref->nkind > 0 && x.poly && set_sizes(*obs, &x, file) != 0)
-            goto out;
-    }
+    if (k == 0 &&
+        (code = create_observer(o, &x, file, nfile, ref, obs)) != 0)
+        goto out;
+    code = 2;
     if (rgco_add(*obs, x.r, x.v, x.w, delta, t, err, sizeof err) != 0) {
         cli_error("%s: %s", file, err);
         goto out;
