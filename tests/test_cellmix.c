@@ -1,10 +1,10 @@
 /*
- * test_cellmix.c - the cell-wise analysis of mixtures (issue 12):
+ * test_cellmix.c - the cell-wise analysis of mixtures:
  * rga_cells_compute_mix against its definition and against the one-species
  * compute, the bias of cell-wise partial temperatures against its exact
  * expectation for Maxwellian velocities, and the species part of the cell
- * observer (rgco_set_species): one species of mass 1 as the observer of
- * old, per-species results of an ideal gas in equipartition, a checkpoint
+ * observer (rgco_set_species): one species of mass 1 as the one-species
+ * observer, per-species results of an ideal gas in equipartition, a checkpoint
  * mid-way restored bit for bit, and a state without the species part.
  */
 #include <math.h>

@@ -1,6 +1,6 @@
 /*
  * test_collapse3.c - the inelastic collapse of a light sphere between two
- * heavy ones (issue 12): why a 1:4 binary (masses 1:64) at phi 0.3 stops at
+ * heavy ones: why a 1:4 binary (masses 1:64) at phi 0.3 stops at
  * its start with "inelastic collapse ... time has stopped". Not a false
  * alarm of the detector: the engine's collisions pile up at one instant
  * exactly when the theory of the three-body problem says they must.

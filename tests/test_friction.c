@@ -367,8 +367,8 @@ static void t_raw_round_trip(void)
     rgrun_destroy(b);
 }
 
-/* An old checkpoint read now, as a run whose state is that of a fresh run
- * of today's code (from the checkpoint's configuration) at the same event;
+/* A checkpoint of an earlier format reads as a run whose state is that of
+ * a fresh run (from the checkpoint's configuration) at the same event;
  * both go on alike. */
 static void same_as_fresh(const char *path, const char *what)
 {
@@ -420,23 +420,23 @@ static void same_as_fresh(const char *path, const char *what)
     rgrun_destroy(fresh);
 }
 
-/* tests/regress/checkpoint-v1-warmup.rgck: written by the roughgas before
- * friction (checkpoint version 1, run blob 2, engine blob 2), SIGTERM in the
+/* tests/regress/checkpoint-v1-warmup.rgck: a checkpoint without friction
+ * (checkpoint version 1, run blob 2, engine blob 2), SIGTERM in the
  * warm-up of `run --N 100 --phi 0.02 --beta 0.3 --warmup 1000000
- * --collisions 1000 --sample-every 1000`. Read now, it is a constant-beta
- * run whose state is that of a fresh run of today's code at the same event,
- * and both go on alike. */
+ * --collisions 1000 --sample-every 1000`. It reads as a constant-beta
+ * run whose state is that of a fresh run at the same event, and both go
+ * on alike. */
 static void t_v1_checkpoint(void)
 {
     same_as_fresh("tests/regress/checkpoint-v1-warmup.rgck",
                   "version-1 checkpoint");
 }
 
-/* tests/regress/checkpoint-cells-dense.rgck: written by the roughgas before
- * neighbour lists (963119d), SIGTERM in the warm-up of `run --N 200 --phi
- * 0.4 --shear 0 --e 1 --beta -1 --warmup 1000000 --collisions 1000
- * --sample-every 1000`, a system today's engine would run with lists. It
- * goes on with cells (rgs_raw_nlist), as it would have. */
+/* tests/regress/checkpoint-cells-dense.rgck: an engine blob without
+ * neighbour-list state (963119d), SIGTERM in the warm-up of
+ * `run --N 200 --phi 0.4 --shear 0 --e 1 --beta -1 --warmup 1000000
+ * --collisions 1000 --sample-every 1000`, a system a fresh run would give
+ * lists. It goes on with cells (rgs_raw_nlist), as its blob says. */
 static void t_cells_checkpoint(void)
 {
     same_as_fresh("tests/regress/checkpoint-cells-dense.rgck",

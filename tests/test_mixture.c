@@ -515,8 +515,8 @@ static void t_engine_dense_growth(void)
     }
 }
 
-/* one species given as a table (d 1, m 1) is the engine of old, bit for
- * bit; a real mixture is refused with a clear message when inconsistent */
+/* one species given as a table (d 1, m 1) is the one-species engine, bit
+ * for bit; a real mixture is refused with a clear message when inconsistent */
 static void t_engine_one_species_table(void)
 {
     rg_params p;

@@ -1,5 +1,5 @@
 /*
- * test_paperstart.c - the start of the paper's runs (issue 14): the spin
+ * test_paperstart.c - the start of the paper's runs: the spin
  * relaxation rate of the warm-up rule, the steady-T estimate and the
  * (T0, theta0) each point is given.
  *

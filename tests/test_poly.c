@@ -23,8 +23,8 @@
  *
  * The run layer: a polydisperse run's state (rgrun_raw_write) resumes bit
  * for bit, drawn from the seed and given per particle (an XYZ file's); a
- * discrete mixture's state in the format before (1RGSRUN4) still reads
- * and goes on bit for bit.
+ * discrete mixture's state in format 4 (1RGSRUN4, without polydispersity)
+ * reads and goes on bit for bit.
  */
 #include <math.h>
 #include <stdint.h>
@@ -813,9 +813,9 @@ static void t_run_resume_given(void)
     free(d);
 }
 
-/* A discrete mixture's state in the format before polydispersity
- * (1RGSRUN4: no distribution fields, no sizes flag), made from a format-5
- * blob by cutting those fields out, still reads and goes on bit for bit. */
+/* A discrete mixture's state in format 4 (1RGSRUN4: no distribution
+ * fields, no sizes flag), made from a format-5 blob by cutting those fields
+ * out, reads and goes on bit for bit. */
 static void t_run_read_v4(void)
 {
     rg_run_config c;

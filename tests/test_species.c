@@ -1,5 +1,5 @@
 /*
- * test_species.c - the run layer of mixtures (issue 12): the configuration
+ * test_species.c - the run layer of mixtures: the configuration
  * owning its species table, per-species observables (partial temperatures,
  * pressure shares, collisions per pair), equipartition of an elastic binary
  * through rgrun, and a mixture's checkpoint. Quick and deterministic.

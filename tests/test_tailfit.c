@@ -1,5 +1,5 @@
 /*
- * test_tailfit.c - the sensitivity machinery of the tail fits (issue 14)
+ * test_tailfit.c - the sensitivity machinery of the tail fits
  * on synthetic data: samples drawn with a fixed seed from a symmetric
  * density f(x) = exp(-g(|x|)) / Z, histogrammed into the bins the runs use
  * (width 0.05, +-12) with P = count / (N w / Z), i.e. P(0) = 1 exactly.

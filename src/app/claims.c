@@ -799,7 +799,7 @@ void rgcl_rules_text(const rgp_cfg *c, char *buf, size_t len)
 }
 
 /* ---------------------------------------------------------------------- */
-/* Fig. 4: the tail-fit windows of every run (issue 14)                   */
+/* Fig. 4: the tail-fit windows of every run                              */
 
 const double RGCL_WIN_XMIN[RGCL_NWIN_XMIN] = {1.5, 2.0, 2.5, 3.0, 3.5};
 const double RGCL_WIN_CUT[RGCL_NWIN_CUT] = {20.0, 100.0};

@@ -126,7 +126,7 @@ const char *rgcl_pm(char *buf, size_t len, double x, double err);
 double rgcl_frac(double r);
 double rgcl_frac_err(double r, double er);
 
-/* ---- Fig. 4: the tail-fit windows (issue 14) ----
+/* ---- Fig. 4: the tail-fit windows ----
  * The windows every run's tailfit.tsv holds: lower edges x_min and the
  * upper cuts (the last bin before one with fewer than cut counts). The
  * default window, that of summary.json and Fig. 4, is x_min 2, cut 20. */

@@ -25,11 +25,11 @@ static const char *const PAPER_BETA[] = {"-0.999", "-0.75", "-0.5",
 const rgp_mode RGP_MODES[2] = {{"quick", 200, 800, 2000},
                                {"full", 10000, 50000, 30000}};
 
-/* The friction study's grid (issue 11): the paper's three dissipative e
+/* The friction study's grid: the paper's three dissipative e
  * that relax quickly, a measured beta0 (glass, cellulose acetate: about
  * 0.4) and the perfectly rough one, mu from frictionless to constant beta.
- * Its presets: the paper's run lengths; with 36 points at N 8000 the quick
- * one is about 13 CPU minutes on this kind of machine. */
+ * Its presets: the paper's run lengths (36 points at N 8000; roughgas
+ * paper prints the expected time first, from rgp_calibrate). */
 static const char *const STUDY_E[] = {"0.9", "0.7", "0.5"};
 static const char *const STUDY_BETA[] = {"0.4", "1"};
 static const char *const STUDY_MU[] = {"0", "0.05", "0.1", "0.2", "0.5", "inf"};
@@ -40,7 +40,7 @@ static const char *const STUDY_MU[] = {"0", "0.05", "0.1", "0.2", "0.5", "inf"};
 const rgp_mode RGP_STUDY_MODES[2] = {{"quick", 200, 800, 2000},
                                      {"full", 10000, 50000, 30000}};
 
-/* The tails preset (issue 14): the two series of the paper's fits of
+/* The tails preset: the two series of the paper's fits of
  * alpha(e), long enough for bins out to x = 5 with >= 100 counts. A
  * Gaussian has the thinnest tail: P(5) = exp(-12.5) of P(0), so a bin of
  * 0.05 sigma at x = 5 collects 3 N 0.05 exp(-12.5) / sqrt(2 pi) = 1.8e-3

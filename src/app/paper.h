@@ -60,8 +60,7 @@ typedef struct {
     int ne, nbeta;
     char e[RGP_MAX_E][16];       /* values as written in point names */
     char beta[RGP_MAX_BETA][16];
-    /* the study: "" the 2008 paper (paper.cfg then has no study line, as
-     * before studies existed), "friction" the friction study (beta is
+    /* the study: "" the 2008 paper (paper.cfg then has no study line), "friction" the friction study (beta is
      * beta0, every (e, beta0) is run at every mu, no N/2 and 2N points) */
     char study[16];
     int nmu;
@@ -84,7 +83,7 @@ void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
 /* 1 when c is the friction study. */
 int rgp_is_friction(const rgp_cfg *c);
 
-/* The tails preset (roughgas paper --tails, issue 14): the two series of
+/* The tails preset (roughgas paper --tails): the two series of
  * the paper's fits alpha = 2 - A (1-e^2)^B, e in {0.99, 0.9, 0.7, 0.5} at
  * beta in {-0.999, 1}, N 8000 only (8 runs), 1000 (by the warm-up rule up
  * to 30000) + 60000 collisions per particle: bins out to x = 5 sigma of

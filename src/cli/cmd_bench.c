@@ -262,8 +262,6 @@ static double median(double *x, int n)
     return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
-/* Cases a and c at N = 1e3 .. 1e6: cost per collision against size. The
- * timed collisions shrink per particle as N grows (at least 2e5 and 2 N). */
 /* ---------------- --analysis: the cell-wise analysis' share ----------------
  *
  * The measured phase of a default `roughgas run` (rgs_params_default, the
@@ -473,7 +471,10 @@ static int parse_sizes(const char *arg)
  * each case's own) */
 static double scaling_warmup = -1.0;
 
-/* only: "a" or "c" for that case's rows alone, else both */
+/* --scaling: cases a and c at the --sizes N (1e3 .. 1e6): cost per
+ * collision against size. The timed collisions shrink per particle as N
+ * grows (at least 2e5 and 2 N). only: "a" or "c" for that case's rows
+ * alone, else both. */
 static int run_scaling(int json, double scale, double cell, const char *only)
 {
     /* rows of a and c; with --case a, b or c that case's rows alone (b,

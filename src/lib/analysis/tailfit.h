@@ -69,7 +69,7 @@ void rga_tail_defaults(rga_tail_opts *o);
 rg_status rga_tail_fit(const rga_vdf_bin *b, int nbin,
                         const rga_tail_opts *opt, rga_tail *out);
 
-/* Windows of the fit (issue 14, the sensitivity of alpha to the range).
+/* Windows of the fit (for the sensitivity of alpha to the range).
  * rga_tail_cut: the upper edge (x_hi) of the last folded bin, counting
  * outward from the first bin whose centre is >= x_min, before the first
  * bin with fewer than min_count counts: the range rule of rga_tail_fit.

@@ -45,7 +45,7 @@ typedef struct {
     double time, shear, shear_offset, e, beta, kappa;
     double mu; /* friction coefficient; NaN (absent): constant beta */
     /* kinds of particle: one, radius 0.5 and mass 1 (or no such columns),
-     * is the monodisperse gas of old */
+     * is the monodisperse gas */
     int nkind;     /* 1 .. RGX_KINDS, in the order they first appear */
     int *kind;     /* [N] kind of each particle */
     char kind_name[RGX_KINDS][32]; /* the species column ("S" without) */

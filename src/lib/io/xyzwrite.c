@@ -37,7 +37,8 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
             L, L, L, -0.5 * L, -0.5 * L, -0.5 * L,
             with_mass ? ":mass:R:1" : "", x->time, x->shear, x->shear_offset,
             x->e, x->beta, x->kappa);
-    /* constant beta (mu = inf) has no mu key: the files of before */
+    /* constant beta (mu = inf) has no mu key: rgx_parse reads none as
+     * constant beta, as in files written without friction */
     if (isfinite(x->mu)) fprintf(a.f, "mu=%.17g ", x->mu);
     fprintf(a.f, "N=%d\n", x->N);
     const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
