@@ -4,8 +4,9 @@
  * compute, the bias of cell-wise partial temperatures against its exact
  * expectation for Maxwellian velocities, and the species part of the cell
  * observer (rgco_set_species): one species of mass 1 as the one-species
- * observer, per-species results of an ideal gas in equipartition, a checkpoint
- * mid-way restored bit for bit, and a state without the species part.
+ * observer, per-species results of an ideal gas in equipartition, a
+ * checkpoint mid-way restored bit for bit, and a state without the species
+ * part.
  */
 #include <math.h>
 #include <stdint.h>

@@ -60,8 +60,9 @@ typedef struct {
     int ne, nbeta;
     char e[RGP_MAX_E][16];       /* values as written in point names */
     char beta[RGP_MAX_BETA][16];
-    /* the study: "" the 2008 paper (paper.cfg then has no study line), "friction" the friction study (beta is
-     * beta0, every (e, beta0) is run at every mu, no N/2 and 2N points) */
+    /* the study: "" the 2008 paper (paper.cfg then has no study line),
+     * "friction" the friction study (beta is beta0, every (e, beta0) is
+     * run at every mu, no N/2 and 2N points) */
     char study[16];
     int nmu;
     char mu[RGP_MAX_MU][16];     /* friction: values as in point names */

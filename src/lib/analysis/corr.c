@@ -399,7 +399,8 @@ static inline double box_gap2(rg_vec3 x, rg_vec3 lo, rg_vec3 hi)
  * two candidates at a time with the same IEEE operations, so the values
  * and the order of the pairs are those of the plain loop. The close pairs
  * are first listed without a branch (about one candidate in eight is one,
- * at random: a branch on it would be mispredicted), then added in their order. */
+ * at random: a branch on it would be mispredicted), then added in their
+ * order. */
 #define ROW_HITS 64
 
 /* The listed close pairs of slot sa into c and d, in their order. */
