@@ -116,7 +116,8 @@ LONG     = test_physics
 
 # the LD_PRELOAD library of tests/t_faults.sh: counts and fails the calls
 # that write files (tests/faultshim.c says how)
-$(B)/faultshim.so: tests/faultshim.c Makefile | $(B)
+$(B)/faultshim.so: tests/faultshim.c Makefile
+	@mkdir -p $(@D)
 	$(CC) -O2 -g -Wall -Wextra $(filter -Werror,$(WARN)) -fPIC -shared $< -ldl -o $@
 
 test: deps $(B)/roughgas $(B)/faultshim.so $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))

@@ -161,11 +161,8 @@ fault_cmd() {
         why=
         [ "$rc" -ne 0 ] || why="exit status 0; "
         cp "$T/err" "$T/ferr"
-        # the error lines: not warnings, not the line saying how to go on
-        # (the results are safe in the checkpoint), not a sweep's closing
-        # line
-        grep -v -e '^roughgas: warning:' -e 'the results are safe in the final checkpoint' \
-            -e '^roughgas sweep: finished' "$T/ferr" >"$T/errs"
+        # the error lines: not warnings, not a sweep's closing line
+        grep -v -e '^roughgas: warning:' -e '^roughgas sweep: finished' "$T/ferr" >"$T/errs"
         errs=$(nlines "$T/errs")
         [ "$errs" -eq 1 ] || why="$why$errs error lines; "
         grep -Eq "^roughgas( sweep)?: .*$msg" "$T/errs" ||

@@ -497,10 +497,10 @@ static int write_results(const session *ss, const rgck_meta *m)
               rgco_write(rgrun_cells(run), dir, err, sizeof err) != 0 ||
               rgout_summary(dir, run, &res, &tm, err, sizeof err) != 0;
     if (bad) {
-        cli_error("%s", err);
-        cli_error("the results are safe in the final checkpoint: write them "
-                  "again with roughgas run --resume %s",
-                  dir);
+        /* one line, the cause first: a sweep quotes a point's last line */
+        cli_error("%s; the results are safe in the final checkpoint: write "
+                  "them again with roughgas run --resume %s",
+                  err, dir);
         return 1;
     }
     const rg_sim *sim = rgrun_sim(run);
