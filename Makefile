@@ -71,6 +71,10 @@ TESTCLI  = cli/cli_opts.o cli/cli.o
 $(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas.a $(LDLIBS) -o $@
 
+# test_dsmc links its own DSMC solver of the Boltzmann equation
+$(B)/test_dsmc: tests/test_dsmc.c tests/dsmc.c tests/dsmc.h tests/harness.h $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) -Isrc/lib -Isrc/cli $< tests/dsmc.c $(B)/libroughgas.a $(LDLIBS) -o $@
+
 $(A)/%.o: src/lib/%.c $(HDR) Makefile | $(A)
 	$(CC) $(CFLAGS) $(ASANFLAGS) -c $< -o $@
 $(A)/libroughgas.a: $(addprefix $(A)/,$(OBJ))
@@ -92,7 +96,7 @@ run: deps $(B)/roughgas
 	$(B)/roughgas paper --quick
 
 # test binaries with a table of long cases (run with --long)
-LONG     = test_physics
+LONG     = test_physics test_dsmc
 
 test: deps $(B)/roughgas $(addprefix $(B)/,$(TESTS)) $(addprefix $(A)/,$(UNIT))
 	@sh tests/run.sh test "$(TESTS)" "$(UNIT)"
