@@ -208,6 +208,10 @@ void dsmc_rescale(dsmc *d, double T)
     double T1, th;
     dsmc_temps(d, &T1, &th);
     double f = sqrt(T / T1);
+    /* about the mean velocity: collisions conserve it, so its round-off
+     * would otherwise grow by f at every rescale until, after some 1e16 of
+     * cooling, it swamps the thermal motion */
+    remove_mean(d->N, d->v);
     for (int k = 0; k < 3 * d->N; k++) {
         d->v[k] *= f;
         d->w[k] *= f;

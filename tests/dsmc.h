@@ -80,9 +80,10 @@ void dsmc_step(dsmc *d, double dt);
 /* T = <V.V>/3 and theta = I <(w - <w>)^2>/3, V about its mean. */
 void dsmc_temps(const dsmc *d, double *T, double *theta);
 
-/* Multiply velocities and spins by sqrt(T / T now): theta/T is unchanged,
- * and the collisions' sequence in collision count is the same (hard spheres
- * have no energy scale). The majorant follows. */
+/* Remove the mean velocity and multiply velocities and spins by
+ * sqrt(T / T now): theta/T is unchanged, and the collisions' sequence in
+ * collision count is the same (hard spheres have no energy scale). The
+ * majorant follows. */
 void dsmc_rescale(dsmc *d, double T);
 
 #endif
