@@ -545,6 +545,17 @@ typedef struct {
     double e, beta, mu; /* mu HUGE_VAL: constant beta */
 } point;
 
+/* theta/T of the two halves of a measurement, r1 and r2. They agree within
+ * 3 %: a ratio that drifts (a cooling state with Coulomb friction whose
+ * fast-spinning tail has begun to outlive the translational energy) has
+ * no value to compare. */
+static void settled(double r1, double r2, const char *who)
+{
+    CHECK(fabs(r2 / r1 - 1.0) < 0.03,
+          "%s: theta/T %.4g in the first half, %.4g in the second", who, r1,
+          r2);
+}
+
 /* The homogeneous cooling state at phi 0.005: N = 2000 spheres in a box
  * of about 2.5 mean free paths, far below the size at which the cooling
  * gas forms vortices and clusters (at e 0.7 too), so the gas stays
@@ -573,6 +584,8 @@ static void compare_hcs(const point *p, double cpp, double tol,
             isinf(p->mu) ? closure_hcs(p->e, p->beta) : (double)NAN);
     CHECK(err <= maxerr, "combined error %.3g above %.3g", err, maxerr);
     CHECK_NEAR(q, 1.0, tol, "cooling theta/T engine over DSMC");
+    settled(g.r1, g.r2, "engine");
+    settled(d.r1, d.r2, "DSMC");
 }
 
 /* Uniform shear flow: the engine at phi (Lees-Edwards, shear 1, N 2000)
@@ -606,6 +619,8 @@ static void compare_usf(const point *p, double phi, double cpp, double tol,
             isinf(p->mu) ? closure_usf(p->beta) : (double)NAN);
     CHECK(err <= maxerr, "combined error %.3g above %.3g", err, maxerr);
     CHECK_NEAR(q, 1.0, tol, "sheared theta/T engine over DSMC");
+    settled(g.r1, g.r2, "engine");
+    settled(d.r1, d.r2, "DSMC");
     if (!isinf(p->mu))
         CHECK_NEAR(g.slid, d.slid, 0.03, "sliding fraction engine vs DSMC");
 }
@@ -613,7 +628,7 @@ static void compare_usf(const point *p, double phi, double cpp, double tol,
 static const point P_HCS[4] = {{0.9, 0.0, HUGE_VAL},
                                {0.7, 0.5, HUGE_VAL},
                                {0.9, -0.5, HUGE_VAL},
-                               {0.9, 0.4, 0.5}};
+                               {0.9, 0.4, 1.0}};
 static const point P_USF[4] = {{0.9, 0.0, HUGE_VAL},
                                {0.7, 0.5, HUGE_VAL},
                                {0.9, -0.5, HUGE_VAL},
@@ -629,9 +644,9 @@ static void test_usf_quick(void)
 /* long: every point within 1 %, the combined error at most 0.33 % */
 static void test_hcs_long(void)
 {
+    static const double cpp[4] = {3000, 1200, 4000, 1200};
     for (int k = 0; k < 4; k++)
-        compare_hcs(&P_HCS[k], k == 2 ? 3000 : 1200, 0.01, 0.0033,
-                    31 + (uint64_t)k);
+        compare_hcs(&P_HCS[k], cpp[k], 0.01, 0.0033, 31 + (uint64_t)k);
 }
 
 static void test_usf_long(void)
