@@ -11,8 +11,9 @@
 #                   with the build (the tests alone 181 s), 3.5 CPU-minutes;
 #                   .ci/run (build, make test, make check-long) 5 min 9 s
 #   make check-long the long statistical tests, several seeds each (Haff's
-#                   cooling rate, rough free cooling, seed independence):
-#                   about 25 CPU-seconds; .ci/run runs both
+#                   cooling rate, rough free cooling, seed independence),
+#                   and theta/T against the DSMC oracle (test_dsmc):
+#                   about 110 CPU-seconds; .ci/run runs both
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)

@@ -18,8 +18,9 @@
  *   closure is an approximation: agreement to a few per cent is what is
  *   expected (the measured deviations are printed), and Walton's cooling
  *   state at mu 0.1 must run away (theta/T without bound).
- * - hcs_quick, usf_quick: one point each, engine against DSMC, short runs
- *   with a 3 % tolerance (the tight checks are the long cases).
+ * - hcs_quick, usf_quick: engine against DSMC at (e, beta) = (0.9, 0), and
+ *   under shear also Walton's e 0.9, beta0 0.4, mu 0.1: short runs with a
+ *   3 % tolerance (the tight checks are the long cases).
  * Long cases (make check-long): theta/T of the engine against the DSMC
  * within 1 % at four points each, in the homogeneous cooling state and in
  * dilute uniform shear flow, each combined standard error bounded at
@@ -634,11 +635,13 @@ static const point P_USF[4] = {{0.9, 0.0, HUGE_VAL},
                                {0.9, -0.5, HUGE_VAL},
                                {0.9, 0.4, 0.1}};
 
-/* quick: one point each, 200 collisions per particle, 3 % */
+/* quick: 200 collisions per particle, 3 %; the cooling state at (0.9, 0),
+ * the sheared one at (0.9, 0) and with Walton's friction */
 static void test_hcs_quick(void) { compare_hcs(&P_HCS[0], 200, 0.03, 0.01, 21); }
 static void test_usf_quick(void)
 {
-    compare_usf(&P_USF[3], 0.01, 200, 0.03, 0.01, 22);
+    compare_usf(&P_USF[0], 0.01, 200, 0.03, 0.01, 22);
+    compare_usf(&P_USF[3], 0.01, 200, 0.03, 0.01, 23);
 }
 
 /* long: every point within 1 %, the combined error at most 0.33 % */
