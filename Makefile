@@ -11,8 +11,9 @@
 #                   with the build (the tests alone 181 s), 3.5 CPU-minutes;
 #                   .ci/run (build, make test, make check-long) 5 min 9 s
 #   make check-long the long statistical tests, several seeds each (Haff's
-#                   cooling rate, rough free cooling, seed independence):
-#                   about 25 CPU-seconds; .ci/run runs both
+#                   cooling rate, rough free cooling, seed independence),
+#                   and theta/T against the DSMC oracle (test_dsmc):
+#                   about 110 CPU-seconds; .ci/run runs both
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
@@ -93,6 +94,10 @@ TESTCLI  = cli/cli_opts.o cli/cli.o
 $(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 
+# test_dsmc links its own DSMC solver of the Boltzmann equation
+$(B)/test_dsmc: tests/test_dsmc.c tests/dsmc.c tests/dsmc.h tests/harness.h $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(INC) $< tests/dsmc.c $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
+
 $(A)/%.o: src/%.c $(HDR) Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) -c $< -o $@
@@ -112,7 +117,7 @@ run: deps $(B)/roughgas
 	$(B)/roughgas paper --quick
 
 # test binaries with a table of long cases (run with --long)
-LONG     = test_physics
+LONG     = test_physics test_dsmc
 
 # the LD_PRELOAD library of tests/t_faults.sh: counts and fails the calls
 # that write files (tests/faultshim.c says how)
