@@ -166,9 +166,13 @@ double rgtsv_num(const char *s)
 {
     if (!s) return NAN;
     char *end;
+    /* errno as the caller left it: a write error waiting to be reported
+     * (rgd_commit) must not turn into "Success" */
+    int saved = errno;
     errno = 0;
     double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x))
-        return NAN;
+    int range = errno == ERANGE;
+    errno = saved;
+    if (end == s || *end != '\0' || range || !isfinite(x)) return NAN;
     return x;
 }

@@ -63,9 +63,12 @@ void cli_error(const char *fmt, ...)
 int cli_parse_double(const char *s, double *out)
 {
     char *end;
+    int saved = errno; /* left as the caller had it (see rgtsv_num) */
     errno = 0;
     double x = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(x)) return -1;
+    int range = errno == ERANGE;
+    errno = saved;
+    if (end == s || *end != '\0' || range || !isfinite(x)) return -1;
     *out = x;
     return 0;
 }
@@ -86,9 +89,12 @@ void cli_format_hms(double s, char *buf, size_t len)
 int cli_parse_long(const char *s, long long *out)
 {
     char *end;
+    int saved = errno;
     errno = 0;
     long long x = strtoll(s, &end, 10);
-    if (end == s || *end != '\0' || errno == ERANGE) return -1;
+    int range = errno == ERANGE;
+    errno = saved;
+    if (end == s || *end != '\0' || range) return -1;
     *out = x;
     return 0;
 }

@@ -103,7 +103,9 @@ void rgd_abort(rgd_file *a)
 rg_status rgd_commit(rgd_file *a, char *err, size_t len)
 {
     int bad = ferror(a->f) || fflush(a->f) != 0 || fsync(fileno(a->f)) != 0;
-    int saved = errno;
+    /* a stream's error left errno as its failed write set it; should code
+     * in between have cleared it, the cause is at least named as I/O */
+    int saved = errno ? errno : EIO;
     if (fclose(a->f) != 0 && !bad) {
         bad = 1;
         saved = errno;
