@@ -5,10 +5,11 @@
 # shellcheck shell=sh
 
 # names that are not results: logs, locks, the checkpoint (checked by
-# resuming from it) and temporary files (checked by name where it matters)
+# resuming from it) and temporary files, .NAME.tmp or .NAME.tmp.EXT for
+# the figures (checked by name where it matters)
 not_result() {
     case $(basename "$1") in
-    .checkpoint | .lock | *.lock | run.out | run.err | gnuplot.log | *.tmp) return 0 ;;
+    .checkpoint | .lock | *.lock | run.out | run.err | gnuplot.log | *.tmp | .*.tmp.*) return 0 ;;
     esac
     return 1
 }
