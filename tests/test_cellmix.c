@@ -1,11 +1,13 @@
 /*
- * test_cellmix.c - the cell-wise analysis of mixtures (issue 12):
+ * test_cellmix.c - the cell-wise analysis of mixtures:
  * rga_cells_compute_mix against its definition and against the one-species
  * compute, the bias of cell-wise partial temperatures against its exact
  * expectation for Maxwellian velocities, and the species part of the cell
- * observer (rgco_set_species): one species of mass 1 as the observer of
- * old, per-species results of an ideal gas in equipartition, a checkpoint
- * mid-way restored bit for bit, and a state without the species part.
+ * observer (rgco_set_species): one species of mass 1 as the observer
+ * without a table, per-species results of an ideal gas in equipartition, a
+ * checkpoint mid-way restored bit for bit, the untagged state (with and
+ * without its species part) read as the framed one, and damaged framed
+ * states refused.
  */
 #include <math.h>
 #include <stdint.h>
@@ -377,6 +379,97 @@ static void t_sized(void)
     rgco_destroy(u);
 }
 
+
+/* ---- the untagged state, rebuilt from the framed one ---- */
+
+typedef struct {
+    const uint8_t *p;
+    size_t len;
+} bytes;
+
+static uint64_t u64_at(const uint8_t *p)
+{
+    uint64_t u;
+    memcpy(&u, p, 8);
+    return u;
+}
+
+/* The payload of the record of tag in a framed state (len 0: none). */
+static bytes record_of(const uint8_t *st, size_t len, uint64_t tag)
+{
+    bytes b = {NULL, 0};
+    size_t at = 24, nrec = (size_t)u64_at(st + 16);
+    for (size_t k = 0; k < nrec && at + 16 <= len; k++) {
+        size_t n = (size_t)u64_at(st + at + 8);
+        if (u64_at(st + at) == tag) {
+            b.p = st + at + 16;
+            b.len = n;
+        }
+        at += 16 + n;
+    }
+    return b;
+}
+
+/* Bytes of a counted block of doubles at p. */
+static size_t block_len(const uint8_t *p) { return 8 + 8 * (size_t)u64_at(p); }
+
+static void put(uint8_t **w, const void *p, size_t n)
+{
+    memcpy(*w, p, n);
+    *w += n;
+}
+
+/* The untagged layout (docs/formats.md) of a framed state of an observer
+ * with the correlation pass and n configurations (n below its series'
+ * capacity): n, passes, series to phi, the cell-wise correlation; then
+ * the VDF scales, T1 to theta, the VDF blocks, the profile's correlation;
+ * with species, their tag and part. Returns the length written to out. */
+static size_t untagged(const uint8_t *st, size_t len, int species,
+                       uint8_t *out)
+{
+    uint64_t n = u64_at(st + 8);
+    bytes ce = record_of(st, len, UINT64_C(0x534c4c4543424f31)),
+          vd = record_of(st, len, UINT64_C(0x2046445642424f31)),
+          co = record_of(st, len, UINT64_C(0x2052524f43424f31)),
+          sp = record_of(st, len, UINT64_C(0x5345494345505331));
+    size_t c1 = 32 * (size_t)n;
+    for (int h = 0; h < 3; h++) c1 += block_len(ce.p + c1);
+    size_t k1 = 8 + block_len(co.p + 8);
+    uint8_t *w = out;
+    put(&w, &n, 8);
+    put(&w, co.p, 8);
+    put(&w, ce.p, c1);
+    put(&w, co.p + 8, k1 - 8);
+    if (n > 0) {
+        put(&w, vd.p, 48);
+        put(&w, ce.p + c1, ce.len - c1);
+        put(&w, vd.p + 48, vd.len - 48);
+        put(&w, co.p + k1, co.len - k1);
+    }
+    if (species && sp.p) {
+        uint64_t tag = UINT64_C(0x5345494345505331);
+        put(&w, &tag, 8);
+        put(&w, sp.p, sp.len);
+    }
+    return (size_t)(w - out);
+}
+
+/* Restore bytes st[0, len) followed by 8 bytes of what follows into q:
+ * the status, and the bytes read in *used. */
+static rg_status restore(rgco *q, const uint8_t *st, size_t len, size_t *used,
+                         char *err, size_t elen)
+{
+    uint8_t *buf = malloc(len + 8);
+    memcpy(buf, st, len);
+    uint64_t next = 777;
+    memcpy(buf + len, &next, 8);
+    rgw_in in = {buf, len + 8, 0, 0};
+    rg_status s = rgco_state_get(q, &in, err, elen);
+    *used = in.pos;
+    free(buf);
+    return s;
+}
+
 /* A 1:2 binary (masses 1:8) in equipartition, Maxwellian: each species'
  * cell-wise T is T times the mean of 1 - m/M (t_bias), its Lambda 1/3, its
  * C and Omega Gaussian up to the spread of cell variances (flatness near
@@ -444,38 +537,70 @@ static void t_observer_binary(void)
     CHECK(a.species[1].T.mean < a.species[0].T.mean,
           "the big spheres' cell-wise T is biased lower (%.4f vs %.4f)",
           a.species[1].T.mean, a.species[0].T.mean);
-    /* the state without its species part: o's blob cut at the tag */
+    /* the untagged state of p's blob (taken mid-way), with and without its
+     * species part, read into fresh observers */
     {
-        rgw_out cnt = {NULL, 0};
-        rgco_state_put(o, &cnt);
-        size_t full = cnt.pos;
-        uint8_t *all = malloc(full);
-        rgw_out wr = {all, 0};
-        rgco_state_put(o, &wr);
-        /* the main part alone: as long as a table-less observer's state
-         * with the same content, found as the tag's position */
-        size_t cut = 0;
-        for (size_t k = 0; k + 8 <= full; k += 8) {
-            uint64_t u;
-            memcpy(&u, all + k, 8);
-            if (u == UINT64_C(0x5345494345505331)) cut = k;
+        uint8_t *old = malloc(blen + 8);
+        for (int with = 1; with >= 0; with--) {
+            size_t olen = untagged(blob, blen, with, old), used = 0;
+            CHECK(olen > 0 && olen < blen, "untagged %zu bytes of %zu", olen,
+                  blen);
+            rgco *u = observer(N, L, CONF, 2, spec, mass, diam, kap);
+            if (!u) break;
+            CHECK(restore(u, old, olen, &used, err, sizeof err) == RG_OK, "%s",
+                  err);
+            CHECK(used == olen, "stopped before what follows (%zu, %zu)",
+                  used, olen);
+            /* framed again: the framed state it came from, byte for byte
+             * (without the species' part: its first bytes and no species
+             * record) */
+            rgw_out cnt = {NULL, 0};
+            rgco_state_put(u, &cnt);
+            uint8_t *again = malloc(cnt.pos);
+            rgw_out wr = {again, 0};
+            rgco_state_put(u, &wr);
+            CHECK(with ? cnt.pos == blen && memcmp(again, blob, blen) == 0
+                       : cnt.pos < blen &&
+                             memcmp(again + 24, blob + 24, cnt.pos - 24) == 0,
+                  "framed again: %zu bytes, %zu before", cnt.pos, blen);
+            free(again);
+            rgco_summary c;
+            rgco_result(u, &c);
+            CHECK(c.nspecies == (with ? 2 : 0), "%d species' results",
+                  c.nspecies);
+            rgco_destroy(u);
         }
-        CHECK(cut > 0, "the species tag is in the state");
-        uint8_t *buf = malloc(cut + 8);
-        memcpy(buf, all, cut);
-        uint64_t next = 777;
-        memcpy(buf + cut, &next, 8);
-        rgw_in in = {buf, cut + 8, 0, 0};
-        CHECK(rgco_state_get(q, &in, err, sizeof err) == RG_OK, "%s", err);
-        CHECK(in.pos == cut, "stopped before what follows (%zu, %zu)", in.pos,
-              cut);
-        rgco_summary c;
-        rgco_result(q, &c);
-        CHECK(c.nspecies == 0, "no per-species results from such a state");
-        CHECK(c.T.mean == a.T.mean && c.Lambda.mean == a.Lambda.mean,
-              "the rest as before");
-        free(buf);
-        free(all);
+        free(old);
+    }
+    /* damaged framed states are refused: a record one byte short, an
+     * unknown tag, the header's count of records one too many */
+    {
+        uint8_t *bad = malloc(blen);
+        size_t used;
+        rgco *u = observer(N, L, CONF, 2, spec, mass, diam, kap);
+        memcpy(bad, blob, blen);
+        uint64_t n = u64_at(bad + 24 + 8) - 8;
+        memcpy(bad + 24 + 8, &n, 8);
+        CHECK(u && restore(u, bad, blen, &used, err, sizeof err) ==
+                       RG_ERR_FORMAT,
+              "a record 8 bytes short accepted");
+        rgco_destroy(u);
+        u = observer(N, L, CONF, 2, spec, mass, diam, kap);
+        memcpy(bad, blob, blen);
+        bad[24] ^= 0x40;
+        CHECK(u && restore(u, bad, blen, &used, err, sizeof err) ==
+                       RG_ERR_FORMAT && strstr(err, "unknown"),
+              "an unknown tag accepted (%s)", err);
+        rgco_destroy(u);
+        u = observer(N, L, CONF, 2, spec, mass, diam, kap);
+        memcpy(bad, blob, blen);
+        n = u64_at(bad + 16) + 1;
+        memcpy(bad + 16, &n, 8);
+        CHECK(u && restore(u, bad, blen, &used, err, sizeof err) ==
+                       RG_ERR_FORMAT,
+              "a fifth record accepted");
+        rgco_destroy(u);
+        free(bad);
     }
     free(blob);
     rgco_destroy(o);

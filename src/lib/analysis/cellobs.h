@@ -13,7 +13,10 @@
  * component, so that a gas whose temperature drifts is not read as a
  * mixture of Gaussians of different widths);
  * G_CC(r) and g(r) through the Lees-Edwards images every corr_every
- * configurations. The estimators are those of analysis.h (cells, lambda, vdf, tailfit, combine, corr).
+ * configurations. The estimators are those of analysis.h (cells, lambda,
+ * vdf, tailfit, combine, corr). Inside, the observer is a list of
+ * observables, each of which accumulates, saves, gives its results and
+ * writes its files on its own (cellobs_impl.h).
  *
  * Invariant: every configuration added is counted in exactly one VDF block
  * (block k * blocks / expected for the k-th), and the first one fixes the
@@ -77,8 +80,8 @@ typedef struct {
     int alpha_blocks_C, alpha_blocks_Omega; /* blocks whose fit succeeded */
     double flatness_C[4];      /* <x^4>/<x^2>^2 of C_x, C_y, C_z, pooled */
     double flatness_Omega[4];  /* the same for Omega */
-    int nspecies;              /* 0: one species (or the species' state was
-                                  not in an older checkpoint) */
+    int nspecies;              /* 0: one species (or a saved state without
+                                  the species' part) */
     rgco_species_summary species[RGCO_SPECIES_MAX];
 } rgco_summary;
 
@@ -103,8 +106,7 @@ void rgco_destroy(rgco *o); /* NULL is a no-op */
  * mixture in equipartition with Maxwellian species is Gaussian), and each
  * species gets its own Lambda, T, theta, VDFs with tail fits and flatness
  * (rgco_summary.species). Without this call: one species, m = 1,
- * I = kappa/4, bit for bit the observer of old. Returns RG_OK, or a status
- * with a message. */
+ * I = kappa/4. Returns RG_OK, or a status with a message. */
 rg_status rgco_set_species(rgco *o, int ns, const int *species,
                            const double *mass, const double *diameter,
                            const double *kappa, char *err, size_t len);
@@ -125,9 +127,13 @@ rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w
 
 void rgco_result(const rgco *o, rgco_summary *res);
 
-/* Everything accumulated, for checkpoints: rgco_state_put appends it to w;
- * rgco_state_get reads it into an observer created with the same arguments
- * (RG_ERR_FORMAT with a message when the bytes are corrupt). */
+/* Everything accumulated, for checkpoints: rgco_state_put appends it to w
+ * as one framed state (a header and one tagged, length-framed record per
+ * observable; docs/formats.md); rgco_state_get reads it, or the untagged
+ * state (one stream without records), into an observer created with the
+ * same arguments (RG_ERR_FORMAT with a message when the bytes are
+ * corrupt). A state without a mixture's species record gives no
+ * per-species results. */
 void rgco_state_put(const rgco *o, rgw_out *w);
 rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
 
