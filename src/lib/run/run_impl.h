@@ -1,8 +1,8 @@
 /*
  * run_impl.h - the inside of a run (struct rg_run), shared by the driver
  * (run.c), its time averages (run_result.c) and the checkpoint codec of
- * its state (run_raw.c); nothing else
- * includes it. The public interface is run.h.
+ * its state (run_raw.c); nothing else includes it. The public interface
+ * is run.h.
  *
  * Invariant: scale is the product of all rescaling factors f applied so far;
  * the simulated velocities are scale times the true ones, so a simulated
