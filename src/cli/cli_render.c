@@ -168,50 +168,127 @@ static void claims(rep *r, const rgpd *d)
 /* ---------------------------------------------------------------------- */
 /* the report                                                             */
 
+/* A point of the table of every point: its size, e and beta indices, and
+ * s (0 the main size, 1 N/2, 2 2N). */
+typedef struct {
+    long N;
+    int ie, ib, s;
+} point;
+
+/* One column of the table of every point: its heading, the file its
+ * values come from, what of that file (a summary key or two), and the
+ * reader that sets a point's cell. */
+typedef struct {
+    const char *head, *file, *key, *key2;
+    void (*read)(const rgpd *d, const point *p, const char *key,
+                 const char *key2, char *buf, size_t len);
+} point_col;
+
+static void col_e(const rgpd *d, const point *p, const char *key,
+                  const char *key2, char *buf, size_t len)
+{
+    (void)key, (void)key2;
+    snprintf(buf, len, "%s", d->c->e[p->ie]);
+}
+
+static void col_beta(const rgpd *d, const point *p, const char *key,
+                     const char *key2, char *buf, size_t len)
+{
+    (void)key, (void)key2;
+    snprintf(buf, len, "%s%s", d->c->beta[p->ib],
+             p->s ? (p->s == 1 ? " (N/2)" : " (2N)") : "");
+}
+
+/* key as %g */
+static void col_num(const rgpd *d, const point *p, const char *key,
+                    const char *key2, char *buf, size_t len)
+{
+    (void)key2;
+    snprintf(buf, len, "%g", rgpd_val(d, p->N, p->ie, p->ib, key));
+}
+
+/* key ± key2 */
+static void col_pm(const rgpd *d, const point *p, const char *key,
+                   const char *key2, char *buf, size_t len)
+{
+    rgcl_pm(buf, len, rgpd_val(d, p->N, p->ie, p->ib, key),
+            rgpd_val(d, p->N, p->ie, p->ib, key2));
+}
+
+/* the ratio r = key (± key2) as r / (1 + r) */
+static void col_frac_pm(const rgpd *d, const point *p, const char *key,
+                        const char *key2, char *buf, size_t len)
+{
+    double rr = rgpd_val(d, p->N, p->ie, p->ib, key);
+    rgcl_pm(buf, len, rgcl_frac(rr),
+            rgcl_frac_err(rr, rgpd_val(d, p->N, p->ie, p->ib, key2)));
+}
+
+/* theta/(theta+T) of the closure at the point's kappa and beta */
+static void col_theory(const rgpd *d, const point *p, const char *key,
+                       const char *key2, char *buf, size_t len)
+{
+    (void)key, (void)key2;
+    snprintf(buf, len, "%.4g",
+             rgcl_frac(rgc_theta_over_T_theory(d->c->kappa,
+                                               rgtsv_num(d->c->beta[p->ib]))));
+}
+
+/* key, key2 as %.3f */
+static void col_pair(const rgpd *d, const point *p, const char *key,
+                     const char *key2, char *buf, size_t len)
+{
+    snprintf(buf, len, "%.3f, %.3f", rgpd_val(d, p->N, p->ie, p->ib, key),
+             rgpd_val(d, p->N, p->ie, p->ib, key2));
+}
+
+static void col_steady(const rgpd *d, const point *p, const char *key,
+                       const char *key2, char *buf, size_t len)
+{
+    (void)key, (void)key2;
+    int st = rgpd_steady(d, p->N, p->ie, p->ib);
+    snprintf(buf, len, "%s", st == 1 ? "yes" : st == 0 ? "no" : "n/a");
+}
+
+/* The columns of the table of every point. A value of a new observable
+ * is one row: its heading, its file, its key, a reader. */
+static const point_col POINT_COLS[] = {
+    {"e", "paper.cfg", NULL, NULL, col_e},
+    {"β", "paper.cfg", NULL, NULL, col_beta},
+    {"warm-up", "table.tsv", "warmup", NULL, col_num},
+    {"⟨Λ⟩ (cell-wise)", "table.tsv", "Lambda_cell", "Lambda_cell_err", col_pm},
+    {"θ/(θ+T)", "table.tsv", "theta_over_T_cell", "theta_over_T_cell_err",
+     col_frac_pm},
+    {"theory", "paper.cfg", NULL, NULL, col_theory},
+    {"α_C", "table.tsv", "alpha_C", "alpha_C_err", col_pm},
+    {"α_Ω", "table.tsv", "alpha_Omega", "alpha_Omega_err", col_pm},
+    {"flatness C, Ω", "table.tsv", "flatness_C", "flatness_Omega", col_pair},
+    {"steady", "table.tsv", "steady", NULL, col_steady},
+};
+#define NPOINT_COLS ((int)(sizeof POINT_COLS / sizeof *POINT_COLS))
+
 static void points_table(rep *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    const char *head[10] = {"e",       "β",      "warm-up",
-                            "⟨Λ⟩ (cell-wise)", "θ/(θ+T)", "theory",
-                            "α_C",     "α_Ω",    "flatness C, Ω",
-                            "steady"};
-    rep_row(r, 1, 10, head);
+    const char *head[NPOINT_COLS];
+    for (int j = 0; j < NPOINT_COLS; j++) head[j] = POINT_COLS[j].head;
+    rep_row(r, 1, NPOINT_COLS, head);
     for (int s = 0; s < 3; s++)
         for (int ie = 0; ie < c->ne; ie++)
             for (int k = 0; k < c->nbeta; k++) {
-                long M = s == 0 ? c->N : s == 1 ? c->Nlo : c->Nhi;
                 if (s && strcmp(c->beta[k], "0") != 0) continue;
-                char b0[48], b1[64], b2[64], b3[32], b4[64], b5[64], b6[48],
-                    b7[16];
-                snprintf(b0, sizeof b0, "%s%s", c->beta[k],
-                         s ? (s == 1 ? " (N/2)" : " (2N)") : "");
-                rgcl_pm(b1, sizeof b1, rgpd_val(d, M, ie, k, "Lambda_cell"),
-                   rgpd_val(d, M, ie, k, "Lambda_cell_err"));
-                double rr = rgpd_val(d, M, ie, k, "theta_over_T_cell");
-                rgcl_pm(b2, sizeof b2, rgcl_frac(rr),
-                   rgcl_frac_err(rr, rgpd_val(d, M, ie, k, "theta_over_T_cell_err")));
-                snprintf(b3, sizeof b3, "%.4g",
-                         rgcl_frac(rgc_theta_over_T_theory(c->kappa,
-                                                         rgtsv_num(c->beta[k]))));
-                rgcl_pm(b4, sizeof b4, rgpd_val(d, M, ie, k, "alpha_C"),
-                   rgpd_val(d, M, ie, k, "alpha_C_err"));
-                rgcl_pm(b5, sizeof b5, rgpd_val(d, M, ie, k, "alpha_Omega"),
-                   rgpd_val(d, M, ie, k, "alpha_Omega_err"));
-                snprintf(b6, sizeof b6, "%.3f, %.3f",
-                         rgpd_val(d, M, ie, k, "flatness_C"),
-                         rgpd_val(d, M, ie, k, "flatness_Omega"));
-                int st = rgpd_steady(d, M, ie, k);
-                snprintf(b7, sizeof b7, "%s",
-                         st == 1 ? "yes" : st == 0 ? "no" : "n/a");
-                char bw[32];
-                snprintf(bw, sizeof bw, "%g", rgpd_val(d, M, ie, k, "warmup"));
-                const char *cells[10] = {c->e[ie], b0, bw, b1, b2,
-                                         b3,       b4, b5, b6, b7};
-                rep_row(r, 0, 10, cells);
+                point p = {s == 0 ? c->N : s == 1 ? c->Nlo : c->Nhi, ie, k, s};
+                char buf[NPOINT_COLS][64];
+                const char *cells[NPOINT_COLS];
+                for (int j = 0; j < NPOINT_COLS; j++) {
+                    const point_col *pc = &POINT_COLS[j];
+                    pc->read(d, &p, pc->key, pc->key2, buf[j], sizeof buf[j]);
+                    cells[j] = buf[j];
+                }
+                rep_row(r, 0, NPOINT_COLS, cells);
             }
     rep_table_end(r);
 }
-
 
 static void figures(rep *r, const rgp_cfg *c)
 {
@@ -441,35 +518,45 @@ static void fig4_section(rep *r, const rgpd *d)
                 "2σ: the difference is not the fit window alone.");
 }
 
-static int report_body(rep *r, const rgpd *d)
+/* CPU time, collisions, samples and the runs that were not steady, from
+ * the table; the names of those runs in the first keep bytes of
+ * nonsteady (less 200). */
+typedef struct {
+    double cpu, coll, samples;
+    int n, nsteady;
+    char nonsteady[4096];
+} run_stats;
+
+static void table_stats(const rgpd *d, size_t keep, run_stats *s)
 {
-    double cpu_estimate = d->c->expected_cpu;
-    const rgp_cfg *c = d->c;
-    /* run statistics from the table */
-    double cpu = 0, coll = 0, samples = NAN;
-    int n = 0, nsteady = 0;
-    char nonsteady[2048] = "";
+    memset(s, 0, sizeof *s);
+    s->samples = NAN;
     int kp = rgtsv_col(&d->t, "point"), kc = rgtsv_col(&d->t, "cpu_seconds"),
         kn = rgtsv_col(&d->t, "collisions"), ks = rgtsv_col(&d->t, "steady"),
         km = rgtsv_col(&d->t, "samples"), kst = rgtsv_col(&d->t, "state");
     for (size_t row = 0; row < d->t.nrow; row++) {
         char **x = rgtsv_row(&d->t, row);
         if (kp < 0 || !x[kp]) continue;
-        n++;
-        if (kc >= 0 && x[kc]) cpu += rgtsv_num(x[kc]);
-        if (kn >= 0 && x[kn]) coll += rgtsv_num(x[kn]);
-        if (km >= 0 && x[km] && !isfinite(samples)) samples = rgtsv_num(x[km]);
-        if (ks >= 0 && x[ks] && strcmp(x[ks], "true") == 0) nsteady++;
-        else if (strlen(nonsteady) < sizeof nonsteady - 200)
-            snprintf(nonsteady + strlen(nonsteady),
-                     sizeof nonsteady - strlen(nonsteady), "%s%s (%s)",
-                     nonsteady[0] ? ", " : "", x[kp],
+        s->n++;
+        if (kc >= 0 && x[kc]) s->cpu += rgtsv_num(x[kc]);
+        if (kn >= 0 && x[kn]) s->coll += rgtsv_num(x[kn]);
+        if (km >= 0 && x[km] && !isfinite(s->samples))
+            s->samples = rgtsv_num(x[km]);
+        if (ks >= 0 && x[ks] && strcmp(x[ks], "true") == 0) s->nsteady++;
+        else if (strlen(s->nonsteady) < keep - 200)
+            snprintf(s->nonsteady + strlen(s->nonsteady),
+                     keep - strlen(s->nonsteady), "%s%s (%s)",
+                     s->nonsteady[0] ? ", " : "", x[kp],
                      kst >= 0 && x[kst] ? x[kst] : "?");
     }
+}
+
+/* The title and what the report is. */
+static void sec_title(rep *r, const rgpd *d)
+{
     time_t now = time(NULL);
     char date[64];
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
-
     rep_h(r, 1, "Gayen & Alam (2008) reproduced with roughgas");
     rep_p(r,
           "Orientational correlation and velocity distributions in uniform "
@@ -478,6 +565,15 @@ static int report_body(rep *r, const rgpd *d)
           "what we measured. Written by roughgas %s on %s from the paper "
           "directory %s.",
           RG_VERSION, date, d->out);
+}
+
+/* What was run: the grid, each run's length, the cost, the steady runs. */
+static void sec_run(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    double cpu_estimate = c->expected_cpu;
+    run_stats st;
+    table_stats(d, 2048, &st);
     /* the volume fraction and the shear rate as the runs had them */
     char phi[32] = "?", shear[32] = "?";
     double x = rgpd_val(d, c->N, 0, 0, "phi");
@@ -488,7 +584,7 @@ static int report_body(rep *r, const rgpd *d)
     rep_li(r, "Mode --%s: %d runs (e in {%s%s}, %d values of β from %s to %s, "
               "N = %ld; N = %ld and %ld at β = 0), φ = %s, κ = %g, shear "
               "rate %s, Lees-Edwards boundaries, seed %llu.",
-           c->mode, n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
+           c->mode, st.n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
            c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, phi,
            c->kappa, shear, c->seed);
     rep_li(r, "Each run: at least %g collisions per particle of warm-up "
@@ -504,30 +600,39 @@ static int report_body(rep *r, const rgpd *d)
               "thousands of collisions per particle (--full: %s). Steady: T "
               "and θ of the two halves of the measurement within 5 %%, Λ "
               "within 1 %%.",
-           c->warmup, c->warmup, c->warmup_cap, c->collisions, samples,
+           c->warmup, c->warmup, c->warmup_cap, c->collisions, st.samples,
            strcmp(c->mode, "full") == 0 ? "this report" : "10000 + 50000");
     char t1[32], t2[32];
-    cli_format_hms(cpu, t1, sizeof t1);
+    cli_format_hms(st.cpu, t1, sizeof t1);
     cli_format_hms(cpu_estimate, t2, sizeof t2);
     rep_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
               "start: %s).",
-           coll, t1, isfinite(cpu_estimate) ? t2 : "not recorded");
+           st.coll, t1, isfinite(cpu_estimate) ? t2 : "not recorded");
     rep_li(r, "Cell-wise statistics as in the paper: peculiar velocities "
               "relative to the means of their own cell of a grid of n³ cells "
               "(n = round((N/8)^(1/3)), 10³ at N = 8000).");
-    rep_li(r, "%d of %d runs reached a steady state.%s%s", nsteady, n,
-           nonsteady[0] ? " Not steady: " : "", nonsteady);
+    rep_li(r, "%d of %d runs reached a steady state.%s%s", st.nsteady, st.n,
+           st.nonsteady[0] ? " Not steady: " : "", st.nonsteady);
     rep_p(r, "With e = 1 and β = 1 nothing dissipates, so the sheared gas "
              "heats up without bound (docs/physics.md): its numbers describe a "
              "heating gas, not a steady state. Near β = −1 with e close to 1 "
              "the dissipation is so weak that short runs may not reach a "
              "steady state either; the table below says which did.");
-    claims(r, d);
+}
+
+/* Every point's numbers (POINT_COLS). */
+static void sec_points(rep *r, const rgpd *d)
+{
     rep_h(r, 2, "Every point");
     rep_p(r, "θ/(θ+T) from the cell-wise temperatures; theory from θ/T = "
              "κ(1+β)/(1+2κ−β) (Lun 1991, Huthmann & Zippelius 1997). Flatness "
              "⟨x⁴⟩/⟨x²⟩² of the pooled components (3 for a Gaussian).");
     points_table(r, d);
+}
+
+static void sec_notes(rep *r, const rgpd *d)
+{
+    (void)d;
     rep_h(r, 2, "Notes on the comparison");
     rep_li(r, "Tail exponents depend on the range fitted. Ours: P = "
               "exp(−γ|x|^α) by Poisson maximum likelihood on |x| ≥ 2 up to "
@@ -548,9 +653,16 @@ static int report_body(rep *r, const rgpd *d)
               "relative to their own cell's mean they sum to zero in each "
               "cell and correlate negatively out to a cell width (corr.tsv "
               "keeps both).");
-    species_section(r, &d->t);
-    fig4_section(r, d);
-    figures(r, c);
+}
+
+static void sec_species(rep *r, const rgpd *d) { species_section(r, &d->t); }
+
+static void sec_figures(rep *r, const rgpd *d) { figures(r, d->c); }
+
+/* The command that makes this directory again. */
+static void sec_reproduce(rep *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
     rep_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
@@ -568,44 +680,35 @@ static int report_body(rep *r, const rgpd *d)
              "writes this report again; the gnuplot scripts are in plots/ "
              "(see plots/README.md).",
           d->out);
+}
+
+/* The sections of the paper's report, in order: what each reads and the
+ * function that writes it. A new section is one row. */
+static const struct {
+    const char *reads; /* the files of the paper directory it reads */
+    void (*write)(rep *r, const rgpd *d);
+} PAPER_SECTIONS[] = {
+    {"paper.cfg", sec_title},
+    {"table.tsv, paper.cfg", sec_run},
+    {"table.tsv, runs/*/ data files (claims.h)", claims},
+    {"table.tsv (POINT_COLS)", sec_points},
+    {NULL, sec_notes},
+    {"table.tsv (species columns)", sec_species},
+    {"runs/*/tailfit.tsv, table.tsv", fig4_section},
+    {"figures/*.png", sec_figures},
+    {"paper.cfg", sec_reproduce},
+};
+
+static int report_body(rep *r, const rgpd *d)
+{
+    for (size_t k = 0; k < sizeof PAPER_SECTIONS / sizeof *PAPER_SECTIONS; k++)
+        PAPER_SECTIONS[k].write(r, d);
     rep_end_list(r);
     return 0;
 }
 
 /* ---------------------------------------------------------------------- */
 /* the friction study                                                     */
-
-/* CPU time, collisions, samples and the runs that were not steady, from
- * the table. */
-typedef struct {
-    double cpu, coll, samples;
-    int n, nsteady;
-    char nonsteady[4096];
-} run_stats;
-
-static void table_stats(const rgpd *d, run_stats *s)
-{
-    memset(s, 0, sizeof *s);
-    s->samples = NAN;
-    int kp = rgtsv_col(&d->t, "point"), kc = rgtsv_col(&d->t, "cpu_seconds"),
-        kn = rgtsv_col(&d->t, "collisions"), ks = rgtsv_col(&d->t, "steady"),
-        km = rgtsv_col(&d->t, "samples"), kst = rgtsv_col(&d->t, "state");
-    for (size_t row = 0; row < d->t.nrow; row++) {
-        char **x = rgtsv_row(&d->t, row);
-        if (kp < 0 || !x[kp]) continue;
-        s->n++;
-        if (kc >= 0 && x[kc]) s->cpu += rgtsv_num(x[kc]);
-        if (kn >= 0 && x[kn]) s->coll += rgtsv_num(x[kn]);
-        if (km >= 0 && x[km] && !isfinite(s->samples))
-            s->samples = rgtsv_num(x[km]);
-        if (ks >= 0 && x[ks] && strcmp(x[ks], "true") == 0) s->nsteady++;
-        else if (strlen(s->nonsteady) < sizeof s->nonsteady - 200)
-            snprintf(s->nonsteady + strlen(s->nonsteady),
-                     sizeof s->nonsteady - strlen(s->nonsteady), "%s%s (%s)",
-                     s->nonsteady[0] ? ", " : "", x[kp],
-                     kst >= 0 && x[kst] ? x[kst] : "?");
-    }
-}
 
 static const char *mu_label(const char *mu)
 {
@@ -736,7 +839,7 @@ static int study_body(rep *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
     run_stats s;
-    table_stats(d, &s);
+    table_stats(d, sizeof s.nonsteady, &s);
     time_t now = time(NULL);
     char date[64];
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
