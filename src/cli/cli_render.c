@@ -1,7 +1,9 @@
 /*
  * cli_render.c - report.md and report.html of a paper directory (see
  * cli_render.h): the claims table of the library (claims.h) and every
- * point's numbers, set as Markdown and HTML at once.
+ * point's numbers, set as Markdown and HTML at once (cli_doc.h). The
+ * paper's report is the rows of PAPER_SECTIONS in order, its table of every
+ * point the rows of POINT_COLS.
  */
 #include "cli_render.h"
 
@@ -14,6 +16,7 @@
 
 #include "claims.h"
 #include "cli.h"
+#include "cli_doc.h"
 #include "collect.h"
 #include "collide.h"
 #include "durable.h"
@@ -21,148 +24,28 @@
 #include "study.h"
 #include "version.h"
 
-/* ---------------------------------------------------------------------- */
-/* the two files at once                                                  */
-
-typedef struct {
-    rgd_file md, html;
-    int in_list;
-} rep;
-
-static void html_esc(FILE *f, const char *s)
-{
-    for (; *s; s++) {
-        if (*s == '<') fputs("&lt;", f);
-        else if (*s == '>') fputs("&gt;", f);
-        else if (*s == '&') fputs("&amp;", f);
-        else fputc(*s, f);
-    }
-}
-
-static void rep_end_list(rep *r)
-{
-    if (r->in_list) {
-        fputs("\n", r->md.f);
-        fputs("</ul>\n", r->html.f);
-        r->in_list = 0;
-    }
-}
-
-static void rep_h(rep *r, int level, const char *text)
-{
-    rep_end_list(r);
-    for (int i = 0; i < level; i++) fputc('#', r->md.f);
-    fprintf(r->md.f, " %s\n\n", text);
-    fprintf(r->html.f, "<h%d>", level);
-    html_esc(r->html.f, text);
-    fprintf(r->html.f, "</h%d>\n", level);
-}
-
-/* A paragraph (li = 0) or a list item (li = 1) of printf-formatted text. */
-static void rep_vtext(rep *r, int li, const char *fmt, va_list ap)
-{
-    char buf[8192];
-    vsnprintf(buf, sizeof buf, fmt, ap);
-    if (!li) {
-        rep_end_list(r);
-    } else if (!r->in_list) {
-        fputs("<ul>\n", r->html.f);
-        r->in_list = 1;
-    }
-    fprintf(r->md.f, li ? "- %s\n" : "%s\n\n", buf);
-    fputs(li ? "<li>" : "<p>", r->html.f);
-    html_esc(r->html.f, buf);
-    fputs(li ? "</li>\n" : "</p>\n", r->html.f);
-}
-
-static void rep_p(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void rep_p(rep *r, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    rep_vtext(r, 0, fmt, ap);
-    va_end(ap);
-}
-
-static void rep_li(rep *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static void rep_li(rep *r, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    rep_vtext(r, 1, fmt, ap);
-    va_end(ap);
-}
-
-static void rep_code(rep *r, const char *text)
-{
-    rep_end_list(r);
-    fprintf(r->md.f, "    %s\n\n", text);
-    fputs("<pre>", r->html.f);
-    html_esc(r->html.f, text);
-    fputs("</pre>\n", r->html.f);
-}
-
-static void rep_row(rep *r, int head, int n, const char *const *cells)
-{
-    rep_end_list(r);
-    fputs("|", r->md.f);
-    for (int k = 0; k < n; k++) fprintf(r->md.f, " %s |", cells[k]);
-    fputs("\n", r->md.f);
-    if (head) {
-        fputs("|", r->md.f);
-        for (int k = 0; k < n; k++) fputs("---|", r->md.f);
-        fputs("\n", r->md.f);
-        fputs("<table>\n", r->html.f);
-    }
-    fputs("<tr>", r->html.f);
-    for (int k = 0; k < n; k++) {
-        fputs(head ? "<th>" : "<td>", r->html.f);
-        html_esc(r->html.f, cells[k]);
-        fputs(head ? "</th>" : "</td>", r->html.f);
-    }
-    fputs("</tr>\n", r->html.f);
-}
-
-static void rep_table_end(rep *r)
-{
-    fputs("\n", r->md.f);
-    fputs("</table>\n", r->html.f);
-}
-
-static void rep_img(rep *r, const char *src, const char *caption)
-{
-    rep_end_list(r);
-    fprintf(r->md.f, "![%s](%s)\n\n*%s*\n\n", caption, src, caption);
-    fprintf(r->html.f, "<figure><img src=\"%s\" alt=\"", src);
-    html_esc(r->html.f, caption);
-    fputs("\" style=\"max-width:100%\"><figcaption>", r->html.f);
-    html_esc(r->html.f, caption);
-    fputs("</figcaption></figure>\n", r->html.f);
-}
-
-
 /* the species of a mixture's points (below); nothing for one species */
-static void species_section(rep *r, const rgtsv *t);
+static void species_section(cli_doc *r, const rgtsv *t);
 
 /* ---------------------------------------------------------------------- */
 /* the claims                                                             */
 
-static void claims(rep *r, const rgpd *d)
+static void claims(cli_doc *r, const rgpd *d)
 {
     const char *head[4] = {"claim of the paper", "paper", "roughgas",
                            "verdict"};
     char rules[1024];
-    rep_h(r, 2, "Claims of the paper beside our measurements");
+    cli_doc_h(r, 2, "Claims of the paper beside our measurements");
     rgcl_rules_text(d->c, rules, sizeof rules);
-    rep_p(r, "%s", rules);
-    rep_row(r, 1, 4, head);
+    cli_doc_p(r, "%s", rules);
+    cli_doc_row(r, 1, 4, head);
     for (size_t k = 0; k < rgcl_count(); k++) {
         rgcl_row row;
         if (!rgcl_evaluate(k, d, &row)) continue;
         const char *cells[4] = {row.claim, row.paper, row.ours, row.verdict};
-        rep_row(r, 0, 4, cells);
+        cli_doc_row(r, 0, 4, cells);
     }
-    rep_table_end(r);
+    cli_doc_table_end(r);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -267,12 +150,12 @@ static const point_col POINT_COLS[] = {
 };
 #define NPOINT_COLS ((int)(sizeof POINT_COLS / sizeof *POINT_COLS))
 
-static void points_table(rep *r, const rgpd *d)
+static void points_table(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
     const char *head[NPOINT_COLS];
     for (int j = 0; j < NPOINT_COLS; j++) head[j] = POINT_COLS[j].head;
-    rep_row(r, 1, NPOINT_COLS, head);
+    cli_doc_row(r, 1, NPOINT_COLS, head);
     for (int s = 0; s < 3; s++)
         for (int ie = 0; ie < c->ne; ie++)
             for (int k = 0; k < c->nbeta; k++) {
@@ -285,25 +168,25 @@ static void points_table(rep *r, const rgpd *d)
                     pc->read(d, &p, pc->key, pc->key2, buf[j], sizeof buf[j]);
                     cells[j] = buf[j];
                 }
-                rep_row(r, 0, NPOINT_COLS, cells);
+                cli_doc_row(r, 0, NPOINT_COLS, cells);
             }
-    rep_table_end(r);
+    cli_doc_table_end(r);
 }
 
-static void figures(rep *r, const rgp_cfg *c)
+static void figures(cli_doc *r, const rgp_cfg *c)
 {
     size_t nfig;
     const rgp_figure *fig = rgp_figures(c, &nfig);
-    rep_h(r, 2, "Figures");
+    cli_doc_h(r, 2, "Figures");
     for (size_t i = 0; i < nfig; i++) {
         char src[64];
         snprintf(src, sizeof src, "figures/%s.png", fig[i].name);
-        rep_img(r, src, fig[i].caption);
+        cli_doc_img(r, src, fig[i].caption);
     }
 }
 
 /* ---------------------------------------------------------------------- */
-/* Fig. 4: the tail-fit windows (issue 14)                                */
+/* Fig. 4: the tail-fit windows                                           */
 
 /* The paper's three fits alpha = 2 - A (1-e^2)^B. */
 static const struct {
@@ -323,17 +206,17 @@ static int ab_agrees(const rga_abfit *f, double A, double B)
 
 /* The (A, B) of every window, and in agree[k] the windows that reproduce
  * the paper's k-th fit. */
-static void fig4_ab_table(rep *r, const rgpd *d, const int *ibs,
+static void fig4_ab_table(cli_doc *r, const rgpd *d, const int *ibs,
                           char agree[3][512])
 {
     const char *head[4] = {"window (x_min, cut)", PAPER_AB[0].label,
                            PAPER_AB[1].label, PAPER_AB[2].label};
-    rep_p(r, "The fit α = 2 − A(1−e²)^B over e = 0.99 … 0.5 (steady points "
+    cli_doc_p(r, "The fit α = 2 − A(1−e²)^B over e = 0.99 … 0.5 (steady points "
              "only, weighted by the block errors) in each window, beside the "
              "paper's (A, B) = (5/8, 2/3), (3/4, 1) and (3/8, 7/8); ✓ marks "
              "agreement within 2σ in both A and B (not counted where the "
              "errors exceed half the paper's values).");
-    rep_row(r, 1, 4, head);
+    cli_doc_row(r, 1, 4, head);
     for (int ix = 0; ix < RGCL_NWIN_XMIN; ix++)
         for (int ic = 0; ic < RGCL_NWIN_CUT; ic++) {
             double xm = RGCL_WIN_XMIN[ix], cut = RGCL_WIN_CUT[ic];
@@ -366,11 +249,11 @@ static void fig4_ab_table(rep *r, const rgpd *d, const int *ibs,
                              agree[k][0] ? ", " : "", xm, cut);
             }
             const char *cells[4] = {w, cell[0], cell[1], cell[2]};
-            rep_row(r, 0, 4, cells);
+            cli_doc_row(r, 0, 4, cells);
         }
-    rep_table_end(r);
+    cli_doc_table_end(r);
     for (int k = 0; k < 3; k++)
-        rep_li(r, "%s: %s", PAPER_AB[k].label,
+        cli_doc_li(r, "%s: %s", PAPER_AB[k].label,
                agree[k][0] ? agree[k]
                            : "no window reproduces the paper's (A, B) within "
                              "2σ");
@@ -383,11 +266,11 @@ typedef struct {
 } drift_count;
 
 /* alpha against x_min at beta -0.999 and 1, C then Omega. */
-static void fig4_drift_tables(rep *r, const rgpd *d, const int *ibs,
+static void fig4_drift_tables(cli_doc *r, const rgpd *d, const int *ibs,
                               drift_count *dc)
 {
     const rgp_cfg *c = d->c;
-    rep_p(r, "α against x_min (pooled, cut 20) at the two β of the paper's "
+    cli_doc_p(r, "α against x_min (pooled, cut 20) at the two β of the paper's "
              "fits, and the weighted slope dα/dx_min with its error (the "
              "windows share their data, so that error is a lower bound).");
     const char *dh[9] = {"", "e", "x_min 1.5", "2", "2.5", "3", "3.5",
@@ -396,7 +279,7 @@ static void fig4_drift_tables(rep *r, const rgpd *d, const int *ibs,
     dc->smin = HUGE_VAL;
     dc->smax = -HUGE_VAL;
     for (int w = 0; w < 2; w++) {
-        rep_row(r, 1, 9, dh);
+        cli_doc_row(r, 1, 9, dh);
         for (int k = 0; k < 2; k++) {
             int ib = ibs[k];
             if (ib < 0) continue;
@@ -426,21 +309,21 @@ static void fig4_drift_tables(rep *r, const rgpd *d, const int *ibs,
                 const char *cells[9] = {lab,  c->e[ie], v[0], v[1], v[2],
                                         v[3], v[4],     sl,
                                         st == 1 ? "yes" : "no"};
-                rep_row(r, 0, 9, cells);
+                cli_doc_row(r, 0, 9, cells);
             }
         }
-        rep_table_end(r);
+        cli_doc_table_end(r);
     }
 }
 
 /* The default window per component. */
-static void fig4_components(rep *r, const rgpd *d, const int *ibs)
+static void fig4_components(cli_doc *r, const rgpd *d, const int *ibs)
 {
     const rgp_cfg *c = d->c;
-    rep_p(r, "The default window per component (x: flow, y: gradient, z: "
+    cli_doc_p(r, "The default window per component (x: flow, y: gradient, z: "
              "vorticity) and pooled.");
     const char *ch[7] = {"", "e", "x", "y", "z", "pooled", "steady"};
-    rep_row(r, 1, 7, ch);
+    cli_doc_row(r, 1, 7, ch);
     for (int w = 0; w < 2; w++)
         for (int k = 0; k < 2; k++) {
             int ib = ibs[k];
@@ -460,17 +343,17 @@ static void fig4_components(rep *r, const rgpd *d, const int *ibs)
                 int st = rgpd_steady(d, c->N, ie, ib);
                 const char *cells[7] = {lab,  c->e[ie], v[0], v[1],
                                         v[2], v[3], st == 1 ? "yes" : "no"};
-                rep_row(r, 0, 7, cells);
+                cli_doc_row(r, 0, 7, cells);
             }
         }
-    rep_table_end(r);
+    cli_doc_table_end(r);
 }
 
-static void fig4_section(rep *r, const rgpd *d)
+static void fig4_section(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    rep_h(r, 2, "Fig. 4: what the tail exponents depend on");
-    rep_p(r, "Every run's tailfit.tsv holds the fit P = exp(−γ|x|^α) (P(0) = "
+    cli_doc_h(r, 2, "Fig. 4: what the tail exponents depend on");
+    cli_doc_p(r, "Every run's tailfit.tsv holds the fit P = exp(−γ|x|^α) (P(0) = "
              "1, Poisson likelihood) in %d windows, for each component and "
              "pooled: lower edges x_min = 1.5, 2, 2.5, 3, 3.5 σ, and as "
              "upper edge the last bin before one with fewer than 20 or than "
@@ -493,7 +376,7 @@ static void fig4_section(rep *r, const rgpd *d)
     fig4_components(r, d, two);
     int nagree = (agree[0][0] != 0) + (agree[1][0] != 0) + (agree[2][0] != 0);
     if (dc.n == 0) return;
-    rep_p(r, "What the measurements support. At %d of the %d steady "
+    cli_doc_p(r, "What the measurements support. At %d of the %d steady "
              "dissipative (point, C or Ω) cases above α falls with x_min "
              "beyond 3σ, at %d it rises, at %d it does not change beyond 3σ "
              "(slopes %.3g to %.3g per σ of x_min). %s %s",
@@ -552,13 +435,13 @@ static void table_stats(const rgpd *d, size_t keep, run_stats *s)
 }
 
 /* The title and what the report is. */
-static void sec_title(rep *r, const rgpd *d)
+static void sec_title(cli_doc *r, const rgpd *d)
 {
     time_t now = time(NULL);
     char date[64];
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
-    rep_h(r, 1, "Gayen & Alam (2008) reproduced with roughgas");
-    rep_p(r,
+    cli_doc_h(r, 1, "Gayen & Alam (2008) reproduced with roughgas");
+    cli_doc_p(r,
           "Orientational correlation and velocity distributions in uniform "
           "shear flow of a dilute granular gas, Phys. Rev. Lett. 100 (2008): "
           "every figure redrawn from our own runs, and each claim set beside "
@@ -568,7 +451,7 @@ static void sec_title(rep *r, const rgpd *d)
 }
 
 /* What was run: the grid, each run's length, the cost, the steady runs. */
-static void sec_run(rep *r, const rgpd *d)
+static void sec_run(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
     double cpu_estimate = c->expected_cpu;
@@ -580,14 +463,14 @@ static void sec_run(rep *r, const rgpd *d)
     if (isfinite(x)) snprintf(phi, sizeof phi, "%g", x);
     x = rgpd_val(d, c->N, 0, 0, "shear");
     if (isfinite(x)) snprintf(shear, sizeof shear, "%g", x);
-    rep_h(r, 2, "What was run");
-    rep_li(r, "Mode --%s: %d runs (e in {%s%s}, %d values of β from %s to %s, "
+    cli_doc_h(r, 2, "What was run");
+    cli_doc_li(r, "Mode --%s: %d runs (e in {%s%s}, %d values of β from %s to %s, "
               "N = %ld; N = %ld and %ld at β = 0), φ = %s, κ = %g, shear "
               "rate %s, Lees-Edwards boundaries, seed %llu.",
            c->mode, st.n, c->e[0], c->ne > 1 ? ", ..." : "", c->nbeta,
            c->beta[0], c->beta[c->nbeta - 1], c->N, c->Nlo, c->Nhi, phi,
            c->kappa, shear, c->seed);
-    rep_li(r, "Each run: at least %g collisions per particle of warm-up "
+    cli_doc_li(r, "Each run: at least %g collisions per particle of warm-up "
               "(max(%g, 5/ε, 5/λ) up to %g, ε = ((1−e²) + κ/(1+κ)(1−β²))/3 "
               "being the fraction of the energy dissipated per collision per "
               "particle and λ = (4/3)q(1−q), q = (1+β)/(2(1+κ)), the rate at "
@@ -605,15 +488,15 @@ static void sec_run(rep *r, const rgpd *d)
     char t1[32], t2[32];
     cli_format_hms(st.cpu, t1, sizeof t1);
     cli_format_hms(cpu_estimate, t2, sizeof t2);
-    rep_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
+    cli_doc_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
               "start: %s).",
            st.coll, t1, isfinite(cpu_estimate) ? t2 : "not recorded");
-    rep_li(r, "Cell-wise statistics as in the paper: peculiar velocities "
+    cli_doc_li(r, "Cell-wise statistics as in the paper: peculiar velocities "
               "relative to the means of their own cell of a grid of n³ cells "
               "(n = round((N/8)^(1/3)), 10³ at N = 8000).");
-    rep_li(r, "%d of %d runs reached a steady state.%s%s", st.nsteady, st.n,
+    cli_doc_li(r, "%d of %d runs reached a steady state.%s%s", st.nsteady, st.n,
            st.nonsteady[0] ? " Not steady: " : "", st.nonsteady);
-    rep_p(r, "With e = 1 and β = 1 nothing dissipates, so the sheared gas "
+    cli_doc_p(r, "With e = 1 and β = 1 nothing dissipates, so the sheared gas "
              "heats up without bound (docs/physics.md): its numbers describe a "
              "heating gas, not a steady state. Near β = −1 with e close to 1 "
              "the dissipation is so weak that short runs may not reach a "
@@ -621,49 +504,49 @@ static void sec_run(rep *r, const rgpd *d)
 }
 
 /* Every point's numbers (POINT_COLS). */
-static void sec_points(rep *r, const rgpd *d)
+static void sec_points(cli_doc *r, const rgpd *d)
 {
-    rep_h(r, 2, "Every point");
-    rep_p(r, "θ/(θ+T) from the cell-wise temperatures; theory from θ/T = "
+    cli_doc_h(r, 2, "Every point");
+    cli_doc_p(r, "θ/(θ+T) from the cell-wise temperatures; theory from θ/T = "
              "κ(1+β)/(1+2κ−β) (Lun 1991, Huthmann & Zippelius 1997). Flatness "
              "⟨x⁴⟩/⟨x²⟩² of the pooled components (3 for a Gaussian).");
     points_table(r, d);
 }
 
-static void sec_notes(rep *r, const rgpd *d)
+static void sec_notes(cli_doc *r, const rgpd *d)
 {
     (void)d;
-    rep_h(r, 2, "Notes on the comparison");
-    rep_li(r, "Tail exponents depend on the range fitted. Ours: P = "
+    cli_doc_h(r, 2, "Notes on the comparison");
+    cli_doc_li(r, "Tail exponents depend on the range fitted. Ours: P = "
               "exp(−γ|x|^α) by Poisson maximum likelihood on |x| ≥ 2 up to "
               "the last bin with at least 20 counts, pooled components "
               "(tailfit.tsv of each run gives the range); a longer run "
               "reaches further into the tail. The paper does not state its "
               "range; the section on Fig. 4 below shows what nine other "
               "windows give.");
-    rep_li(r, "The cell-wise measurement (about ten particles a cell, as in "
+    cli_doc_li(r, "The cell-wise measurement (about ten particles a cell, as in "
               "the paper) makes even a Gaussian gas give α slightly below 2 "
               "and a flatness slightly above 3; the Gaussian claims are "
               "judged against such a reference, not against 2.");
-    rep_li(r, "θ/(θ+T) is compared with the Maxwellian closure of Lun (1991) "
+    cli_doc_li(r, "θ/(θ+T) is compared with the Maxwellian closure of Lun (1991) "
               "and Huthmann & Zippelius (1997), which ignores the "
               "anisotropy of the sheared gas; a difference of a few per "
               "cent is what that closure leaves.");
-    rep_li(r, "G_CC^xx uses velocities relative to the imposed profile: "
+    cli_doc_li(r, "G_CC^xx uses velocities relative to the imposed profile: "
               "relative to their own cell's mean they sum to zero in each "
               "cell and correlate negatively out to a cell width (corr.tsv "
               "keeps both).");
 }
 
-static void sec_species(rep *r, const rgpd *d) { species_section(r, &d->t); }
+static void sec_species(cli_doc *r, const rgpd *d) { species_section(r, &d->t); }
 
-static void sec_figures(rep *r, const rgpd *d) { figures(r, d->c); }
+static void sec_figures(cli_doc *r, const rgpd *d) { figures(r, d->c); }
 
 /* The command that makes this directory again. */
-static void sec_reproduce(rep *r, const rgpd *d)
+static void sec_reproduce(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    rep_h(r, 2, "Reproduce");
+    cli_doc_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
     if (strcmp(c->mode, "custom") == 0)
@@ -675,8 +558,8 @@ static void sec_reproduce(rep *r, const rgpd *d)
     else
         snprintf(cmd, sizeof cmd, "build/roughgas paper --%s%s --out %s",
                  c->mode, seed, d->out);
-    rep_code(r, cmd);
-    rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
+    cli_doc_code(r, cmd);
+    cli_doc_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
              "writes this report again; the gnuplot scripts are in plots/ "
              "(see plots/README.md).",
           d->out);
@@ -686,7 +569,7 @@ static void sec_reproduce(rep *r, const rgpd *d)
  * function that writes it. A new section is one row. */
 static const struct {
     const char *reads; /* the files of the paper directory it reads */
-    void (*write)(rep *r, const rgpd *d);
+    void (*write)(cli_doc *r, const rgpd *d);
 } PAPER_SECTIONS[] = {
     {"paper.cfg", sec_title},
     {"table.tsv, paper.cfg", sec_run},
@@ -699,11 +582,11 @@ static const struct {
     {"paper.cfg", sec_reproduce},
 };
 
-static int report_body(rep *r, const rgpd *d)
+static int report_body(cli_doc *r, const rgpd *d)
 {
     for (size_t k = 0; k < sizeof PAPER_SECTIONS / sizeof *PAPER_SECTIONS; k++)
         PAPER_SECTIONS[k].write(r, d);
-    rep_end_list(r);
+    cli_doc_end_list(r);
     return 0;
 }
 
@@ -716,11 +599,11 @@ static const char *mu_label(const char *mu)
 }
 
 /* Per observable: at how many (e, beta0) it rises, falls, stays. */
-static void study_summary(rep *r, const rgpd *d)
+static void study_summary(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    rep_h(r, 2, "What friction changes");
-    rep_p(r, "Each line counts the %d combinations of e and β0 by how the "
+    cli_doc_h(r, 2, "What friction changes");
+    cli_doc_p(r, "Each line counts the %d combinations of e and β0 by how the "
              "quantity changes along μ, from its first to its last steady "
              "point (μ = %s to μ = %s when both are steady; the rule above); "
              "the table after it has the numbers and the ends used.",
@@ -770,16 +653,16 @@ static void study_summary(rep *r, const rgpd *d)
         if (few)
             snprintf(line + strlen(line), sizeof line - strlen(line),
                      "; too few steady points to tell at %d", few);
-        rep_li(r, "%s.", line);
+        cli_doc_li(r, "%s.", line);
     }
 }
 
-static void study_trends(rep *r, const rgpd *d)
+static void study_trends(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    rep_h(r, 2, "Trends against μ");
+    cli_doc_h(r, 2, "Trends against μ");
     const char *head[4] = {"quantity", "e", "β0", "against μ (steady points)"};
-    rep_row(r, 1, 4, head);
+    cli_doc_row(r, 1, 4, head);
     for (size_t k = 0; k < rgst_nobs(); k++)
         for (int ie = 0; ie < c->ne; ie++)
             for (int ib = 0; ib < c->nbeta; ib++) {
@@ -787,22 +670,22 @@ static void study_trends(rep *r, const rgpd *d)
                 rgst_sentence(d, k, ie, ib, buf, sizeof buf, NULL);
                 const char *cells[4] = {rgst_obs_at(k)->label, c->e[ie],
                                         c->beta[ib], buf};
-                rep_row(r, 0, 4, cells);
+                cli_doc_row(r, 0, 4, cells);
             }
-    rep_table_end(r);
+    cli_doc_table_end(r);
 }
 
-static void study_points(rep *r, const rgpd *d)
+static void study_points(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
-    rep_h(r, 2, "Every point");
-    rep_p(r, "θ/(θ+T), ⟨cos²Ψ⟩ from the cell-wise temperatures and "
+    cli_doc_h(r, 2, "Every point");
+    cli_doc_p(r, "θ/(θ+T), ⟨cos²Ψ⟩ from the cell-wise temperatures and "
              "velocities as in the 2008 paper; T in units of (γ̇d)²; D_t/D "
              "the tangential share of the dissipation.");
     const char *head[12] = {"e", "β0", "μ", "warm-up", "⟨Λ⟩ (cell-wise)",
                             "θ/(θ+T)", "α_C", "α_Ω", "T", "sliding",
                             "D_t/D", "steady"};
-    rep_row(r, 1, 12, head);
+    cli_doc_row(r, 1, 12, head);
     for (int ie = 0; ie < c->ne; ie++)
         for (int ib = 0; ib < c->nbeta; ib++)
             for (int im = 0; im < c->nmu; im++) {
@@ -830,12 +713,12 @@ static void study_points(rep *r, const rgpd *d)
                 const char *cells[12] = {c->e[ie], c->beta[ib], mu_label(c->mu[im]),
                                          bw, b[0], b[1], b[2], b[3], b[4],
                                          b[5], b[6], b[7]};
-                rep_row(r, 0, 12, cells);
+                cli_doc_row(r, 0, 12, cells);
             }
-    rep_table_end(r);
+    cli_doc_table_end(r);
 }
 
-static int study_body(rep *r, const rgpd *d)
+static int study_body(cli_doc *r, const rgpd *d)
 {
     const rgp_cfg *c = d->c;
     run_stats s;
@@ -843,9 +726,9 @@ static int study_body(rep *r, const rgpd *d)
     time_t now = time(NULL);
     char date[64];
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
-    rep_h(r, 1, "Friction study: Walton's e, μ, β0 in the sheared gas of "
+    cli_doc_h(r, 1, "Friction study: Walton's e, μ, β0 in the sheared gas of "
                 "Gayen & Alam (2008)");
-    rep_p(r, "The observables of Gayen & Alam, Phys. Rev. Lett. 100 (2008) "
+    cli_doc_p(r, "The observables of Gayen & Alam, Phys. Rev. Lett. 100 (2008) "
              "measured against the Coulomb friction coefficient μ of "
              "Walton's model (docs/friction.md): μ = ∞ is the paper's "
              "constant tangential restitution β = β0, μ = 0 smooth spheres. "
@@ -870,13 +753,13 @@ static int study_body(rep *r, const rgpd *d)
     for (int i = 0; i < c->nmu; i++)
         snprintf(mlist + strlen(mlist), sizeof mlist - strlen(mlist), "%s%s",
                  i ? ", " : "", mu_label(c->mu[i]));
-    rep_h(r, 2, "What was run");
-    rep_li(r, "Mode --%s: %d runs (e in {%s}, β0 in {%s}, μ in {%s}), N = "
+    cli_doc_h(r, 2, "What was run");
+    cli_doc_li(r, "Mode --%s: %d runs (e in {%s}, β0 in {%s}, μ in {%s}), N = "
               "%ld, φ = %s, κ = %g, shear rate %s, Lees-Edwards boundaries, "
               "seed %llu.",
            c->mode, s.n, elist, blist, mlist, c->N, phi, c->kappa, shear,
            c->seed);
-    rep_li(r, "Each run: at least %g collisions per particle of warm-up "
+    cli_doc_li(r, "Each run: at least %g collisions per particle of warm-up "
               "(max(%g, 5/ε) up to %g, ε the constant-β dissipation per "
               "collision at β0), then %g measured, with a sample every "
               "collision per particle (%g samples).",
@@ -884,18 +767,18 @@ static int study_body(rep *r, const rgpd *d)
     char t1[32], t2[32];
     cli_format_hms(s.cpu, t1, sizeof t1);
     cli_format_hms(c->expected_cpu, t2, sizeof t2);
-    rep_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
+    cli_doc_li(r, "%.3g collisions in all, %s of CPU time (expected before the "
               "start: %s).",
            s.coll, t1, isfinite(c->expected_cpu) ? t2 : "not recorded");
-    rep_li(r, "%d of %d runs reached a steady state.%s%s", s.nsteady, s.n,
+    cli_doc_li(r, "%d of %d runs reached a steady state.%s%s", s.nsteady, s.n,
            s.nonsteady[0] ? " Not steady: " : "", s.nonsteady);
-    rep_p(r, "At μ = 0 the spins never change: θ keeps the value of the "
+    cli_doc_p(r, "At μ = 0 the spins never change: θ keeps the value of the "
              "initial state, and θ/(θ+T) there measures that state, not a "
              "balance of the collisions. At small μ the rotational "
              "temperature relaxes slowly, so short runs may not be steady "
              "there; such points are drawn open in the figures and left out "
              "of the trends (each trend names them).");
-    rep_p(r, "Rule of the trends (no verdicts): the change from the first "
+    cli_doc_p(r, "Rule of the trends (no verdicts): the change from the first "
              "to the last steady point along μ counts when it exceeds %g "
              "sigma of the two points' errors; a step between neighbouring "
              "μ goes against it when it does so by more than %g sigma of the "
@@ -910,7 +793,7 @@ static int study_body(rep *r, const rgpd *d)
     study_points(r, d);
     species_section(r, &d->t);
     figures(r, c);
-    rep_h(r, 2, "Reproduce");
+    cli_doc_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);
     if (strcmp(c->mode, "custom") == 0)
@@ -922,12 +805,12 @@ static int study_body(rep *r, const rgpd *d)
         snprintf(cmd, sizeof cmd,
                  "build/roughgas paper --study friction --%s%s --out %s",
                  c->mode, seed, d->out);
-    rep_code(r, cmd);
-    rep_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
+    cli_doc_code(r, cmd);
+    cli_doc_p(r, "Run it again to carry on after a stop; `roughgas report %s` "
              "writes this report again; the gnuplot scripts are in plots/ "
              "(fric1.gp ... fric4.gp, see plots/README.md).",
           d->out);
-    rep_end_list(r);
+    cli_doc_end_list(r);
     return 0;
 }
 
@@ -986,14 +869,14 @@ static double species_num(const rgtsv *t, char **x, const char *sp,
 /* The species of every mixture point of the collected table t (nothing
  * when no point is a mixture): a table per species and point, and the
  * temperature ratios with their errors. */
-static void species_section(rep *r, const rgtsv *t)
+static void species_section(cli_doc *r, const rgtsv *t)
 {
     char sp[SPECIES_MAX][40];
     int ns = table_species(t, sp);
     int kp = rgtsv_col(t, "point");
     if (ns == 0 || kp < 0) return;
-    rep_h(r, 2, "Species");
-    rep_p(r, "Each species of the mixtures: its particles N, diameter d and "
+    cli_doc_h(r, 2, "Species");
+    cli_doc_p(r, "Each species of the mixtures: its particles N, diameter d and "
              "mass m; its partial temperatures over the mixture's, T_k/T "
              "(T_k = m ⟨C·C⟩/3 over its particles, T of the whole gas "
              "mass-weighted) and θ_k/θ (θ_k = I ⟨Ω·Ω⟩/3); its orientational "
@@ -1010,7 +893,7 @@ static void species_section(rep *r, const rgtsv *t)
     const char *head[11] = {"point", "species", "N", "d", "m", "T_k/T",
                             "θ_k/θ", "Λ_k", "P_k/P", "T_k/T_0",
                             "T_k/T_0 (cell-wise)"};
-    rep_row(r, 1, 11, head);
+    cli_doc_row(r, 1, 11, head);
     for (size_t row = 0; row < t->nrow; row++) {
         char **x = rgtsv_row(t, row);
         if (!x[kp]) continue;
@@ -1033,10 +916,10 @@ static void species_section(rep *r, const rgtsv *t)
                     species_num(t, x, sp[a], "T_over_T0_cell_err"));
             const char *cells[11] = {x[kp], sp[a], b[0], b[1], b[2], b[3],
                                      b[4], b[5], b[6], b[7], b[8]};
-            rep_row(r, 0, 11, cells);
+            cli_doc_row(r, 0, 11, cells);
         }
     }
-    rep_table_end(r);
+    cli_doc_table_end(r);
     /* the temperature ratios, one line a point */
     for (size_t row = 0; row < t->nrow; row++) {
         char **x = rgtsv_row(t, row);
@@ -1050,7 +933,7 @@ static void species_section(rep *r, const rgtsv *t)
             snprintf(line + strlen(line), sizeof line - strlen(line),
                      "%sT_%s/T_%s = %s", line[0] ? ", " : "", sp[a], sp[0], pm);
         }
-        if (line[0]) rep_li(r, "%s: %s.", x[kp], line);
+        if (line[0]) cli_doc_li(r, "%s: %s.", x[kp], line);
     }
 }
 
@@ -1072,14 +955,14 @@ static int sweep_axes(const rgtsv *sw, int *cols, int max)
     return n;
 }
 
-static int sweep_body(rep *r, const char *dir, const rgtsv *sw,
+static int sweep_body(cli_doc *r, const char *dir, const rgtsv *sw,
                       const rgtsv *t, const rgcol_result *cr)
 {
     time_t now = time(NULL);
     char date[64];
     strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", gmtime(&now));
-    rep_h(r, 1, "Sweep report");
-    rep_p(r, "The points of the sweep directory %s, collected (roughgas "
+    cli_doc_h(r, 1, "Sweep report");
+    cli_doc_p(r, "The points of the sweep directory %s, collected (roughgas "
              "collect); written by roughgas %s on %s.",
           dir, RG_VERSION, date);
     int axes[32];
@@ -1088,14 +971,14 @@ static int sweep_body(rep *r, const char *dir, const rgtsv *sw,
     for (int k = 0; k < na; k++)
         snprintf(what + strlen(what), sizeof what - strlen(what), "%s%s",
                  k ? ", " : "", sw->head[axes[k]]);
-    rep_h(r, 2, "What was run");
-    rep_li(r, "%zu points in sweep.tsv, %zu complete%s%s.", sw->nrow,
+    cli_doc_h(r, 2, "What was run");
+    cli_doc_li(r, "%zu points in sweep.tsv, %zu complete%s%s.", sw->nrow,
            cr->rows, na ? "; varied: " : "", what);
     if (cr->incomplete || cr->skipped)
-        rep_li(r, "%zu without a summary yet, %zu unreadable (left out).",
+        cli_doc_li(r, "%zu without a summary yet, %zu unreadable (left out).",
                cr->incomplete, cr->skipped);
-    rep_h(r, 2, "Every point");
-    rep_p(r, "T and θ of the whole gas (mass-weighted for a mixture), Λ "
+    cli_doc_h(r, 2, "Every point");
+    cli_doc_p(r, "T and θ of the whole gas (mass-weighted for a mixture), Λ "
              "from the cell-wise C and Ω, tail exponent α_C of the cell-wise "
              "velocity distribution.");
     const char *head[40];
@@ -1104,7 +987,7 @@ static int sweep_body(rep *r, const char *dir, const rgtsv *sw,
     for (int k = 0; k < na; k++) head[nh++] = sw->head[axes[k]];
     const char *more[] = {"T", "θ", "θ/T", "⟨Λ⟩ (cell-wise)", "α_C", "steady"};
     for (int k = 0; k < 6; k++) head[nh++] = more[k];
-    rep_row(r, 1, nh, head);
+    cli_doc_row(r, 1, nh, head);
     int kname = rgtsv_col(sw, "name");
     for (size_t row = 0; row < sw->nrow; row++) {
         char **y = rgtsv_row(sw, row);
@@ -1138,16 +1021,16 @@ static int sweep_body(rep *r, const char *dir, const rgtsv *sw,
             for (int k = 0; k < 6; k++) snprintf(b[k], 64, "%s", k ? "" : "not run");
         }
         for (int k = 0; k < 6; k++) cells[nc++] = b[k];
-        rep_row(r, 0, nc, cells);
+        cli_doc_row(r, 0, nc, cells);
     }
-    rep_table_end(r);
+    cli_doc_table_end(r);
     species_section(r, t);
-    rep_h(r, 2, "Reproduce");
-    rep_p(r, "`roughgas collect %s` gives every key of every point's "
+    cli_doc_h(r, 2, "Reproduce");
+    cli_doc_p(r, "`roughgas collect %s` gives every key of every point's "
              "summary.json as a column (species.NAME.KEY, pairs.A-B.KEY for "
              "mixtures); `roughgas report %s` writes this report again.",
           dir, dir);
-    rep_end_list(r);
+    cli_doc_end_list(r);
     return 0;
 }
 
@@ -1174,14 +1057,14 @@ rg_status cli_render_sweep_report(const char *dir, char *err, size_t len)
     }
     if (st == RG_OK) {
         st = rgtsv_parse(table.s, table.n, RGTSV_TABS, 0, &t, err, len);
-        table.s = NULL; /* the table's now */
+        table.s = NULL; /* the table owns the text */
     }
     sb_free(&table);
     if (st != RG_OK) {
         rgtsv_free(&sw);
         return st;
     }
-    rep r;
+    cli_doc r;
     memset(&r, 0, sizeof r);
     if ((st = rgd_open(&r.md, dir, "report.md", err, len)) == RG_OK &&
         (st = rgd_open(&r.html, dir, "report.html", err, len)) != RG_OK)
@@ -1209,7 +1092,7 @@ rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
     rgpd d;
     rg_status st = rgpd_open(&d, out, c, err, len);
     if (st != RG_OK) return st;
-    rep r;
+    cli_doc r;
     memset(&r, 0, sizeof r);
     if ((st = rgd_open(&r.md, out, "report.md", err, len)) != RG_OK) {
         rgpd_close(&d);
