@@ -18,8 +18,11 @@
 #include "cellobs_impl.h"
 #include "wire.h"
 
-/* The observables, in the order they are fed, saved and written. Adding
- * one: its file (an rgco_type with its tag), and a row here. */
+/* The observables, in the order they are fed, saved and written (each
+ * defined in its file, cellobs_NAME.c). Adding one: its file, and its
+ * declaration and row here (docs/design.md). */
+extern const rgco_type rgco_obs_cells, rgco_obs_vdf, rgco_obs_corr,
+    rgco_obs_species;
 static const rgco_type *const TYPES[] = {
     &rgco_obs_cells,
     &rgco_obs_vdf,

@@ -70,6 +70,16 @@ typedef struct {
     double flatness_C[4], flatness_Omega[4]; /* x, y, z, pooled */
 } rgco_species_summary;
 
+/* A named result of an observable beyond the fields of rgco_summary:
+ * summary.json and analysis.json write it as "key": value after the
+ * cell-wise keys, and table.tsv gets its column. */
+typedef struct {
+    const char *key;           /* a static string of the observable */
+    double value;
+} rgco_value;
+
+#define RGCO_VALUES_MAX 32
+
 typedef struct {
     size_t samples;            /* configurations added */
     rg_estimate Lambda;        /* cell-wise <cos^2 Psi>, blocking error */
@@ -83,6 +93,8 @@ typedef struct {
     int nspecies;              /* 0: one species (or a saved state without
                                   the species' part) */
     rgco_species_summary species[RGCO_SPECIES_MAX];
+    int nvalues;               /* named results in values */
+    rgco_value values[RGCO_VALUES_MAX];
 } rgco_summary;
 
 typedef struct rgco rgco;

@@ -79,12 +79,9 @@ typedef struct {
     void (*destroy)(void *self);
 } rgco_type;
 
-/* The table's rows (cellobs_cells.c, cellobs_vdf.c, cellobs_corr.c,
- * cellobs_species.c). */
-extern const rgco_type rgco_obs_cells, rgco_obs_vdf, rgco_obs_corr,
-    rgco_obs_species;
-
-/* Record tags: eight ASCII bytes read as a little-endian u64. */
+/* Record tags: eight ASCII bytes read as a little-endian u64. The untagged
+ * state (cellobs_untagged.c) knows these four; a new observable defines
+ * its own tag in its file. */
 #define RGCO_TAG_CELLS UINT64_C(0x534c4c4543424f31)   /* "1OBCELLS" */
 #define RGCO_TAG_VDF UINT64_C(0x2046445642424f31)     /* "1OBBVDF " */
 #define RGCO_TAG_CORR UINT64_C(0x2052524f43424f31)    /* "1OBCORR " */
@@ -175,6 +172,10 @@ int rgco_positive_vec(rg_vec3 a);
         setf(obj, p_);                                                      \
         free(p_);                                                           \
     } while (0)
+
+/* Append a named result to res (results beyond RGCO_VALUES_MAX are
+ * dropped; key must outlive res). */
+void rgco_put_value(rgco_summary *res, const char *key, double value);
 
 /* Write a histogram's file: bin centre, density, count. */
 rg_status rgco_write_hist(const char *dir, const char *name, const char *what,

@@ -207,6 +207,14 @@ int rgco_positive_vec(rg_vec3 a)
     return a.x > 0 && a.y > 0 && a.z > 0 && isfinite(a.x + a.y + a.z);
 }
 
+void rgco_put_value(rgco_summary *res, const char *key, double value)
+{
+    if (res->nvalues >= RGCO_VALUES_MAX) return;
+    res->values[res->nvalues].key = key;
+    res->values[res->nvalues].value = value;
+    res->nvalues++;
+}
+
 rg_status rgco_write_hist(const char *dir, const char *name, const char *what,
                           const rga_hist *h, char *err, size_t len)
 {

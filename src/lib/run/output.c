@@ -70,6 +70,8 @@ static void json_cells(FILE *f, const rgco_summary *cs)
     kv_num(f, "gamma_Omega_err", cs->gamma_Omega_err);
     kv_num(f, "flatness_C", cs->flatness_C[3]);
     kv_num(f, "flatness_Omega", cs->flatness_Omega[3]);
+    for (int k = 0; k < cs->nvalues; k++) /* the observables' own */
+        kv_num(f, cs->values[k].key, cs->values[k].value);
 }
 
 static void sub_num(FILE *f, const char *indent, int first, const char *key,
