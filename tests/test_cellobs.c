@@ -3,7 +3,9 @@
  * quantities, on synthetic ideal-gas configurations with a known answer:
  * independent Gaussian velocities and spins around a linear shear profile
  * give Lambda = 1/3, alpha = 2 for C and Omega, flatness 3 (up to the known
- * small bias of ten-particle cells), and every data file.
+ * small bias of ten-particle cells), and every data file; an observer
+ * saved mid-way and restored gives the same results and the same files,
+ * byte for byte.
  */
 #include <math.h>
 #include <stdio.h>
@@ -15,6 +17,7 @@
 #include "cellobs.h"
 #include "harness.h"
 #include "rng.h"
+#include "wire.h"
 
 /* One ideal-gas configuration: uniform positions, Gaussian velocities of
  * widths sv around the shear profile, Gaussian spins of width sw around the
@@ -231,12 +234,97 @@ static void bad_config(void)
           "one block accepted");
 }
 
+/* The whole of a file, or NULL (caller frees); its length in *n. */
+static char *slurp(const char *dir, const char *name, long *n)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f) return NULL;
+    fseek(f, 0, SEEK_END);
+    *n = ftell(f);
+    rewind(f);
+    char *b = malloc((size_t)*n + 1);
+    if (b && fread(b, 1, (size_t)*n, f) != (size_t)*n) *n = -1;
+    fclose(f);
+    return b;
+}
+
+/* Saved after 13 of 30 configurations and restored into a fresh observer
+ * that sees the other 17: the results and every file as the observer that
+ * saw all 30. */
+static void resumed(void)
+{
+    const int N = 1000, nconf = 30, cut = 13;
+    const double L = 37.4;
+    rgco *a = observer(N, L, nconf, 4), *b = observer(N, L, nconf, 4),
+         *c = observer(N, L, nconf, 4);
+    rg_vec3 *r = malloc(3 * (size_t)N * sizeof *r), *v = r + N, *w = r + 2 * N;
+    if (!a || !b || !c || !r) return;
+    rg_rng g;
+    rgrng_seed(&g, 4077);
+    char err[256];
+    for (int k = 0; k < nconf; k++) {
+        draw_gas(&g, N, L, 1.0, rgv_make(2.3, 1.7, 1.6), 3.9, r, v, w);
+        CHECK(rgco_add(a, r, v, w, 0.37 * k, k, err, sizeof err) == 0, "%s",
+              err);
+        CHECK(rgco_add(k < cut ? b : c, r, v, w, 0.37 * k, k, err,
+                       sizeof err) == 0,
+              "%s", err);
+        if (k != cut - 1) continue;
+        rgw_out cnt = {NULL, 0};
+        rgco_state_put(b, &cnt);
+        unsigned char *buf = malloc(cnt.pos);
+        rgw_out wr = {buf, 0};
+        rgco_state_put(b, &wr);
+        CHECK(wr.pos == cnt.pos, "counted %zu, wrote %zu", cnt.pos, wr.pos);
+        rgw_in in = {buf, wr.pos, 0, 0};
+        CHECK(rgco_state_get(c, &in, err, sizeof err) == 0 && in.pos == wr.pos,
+              "%s", err);
+        free(buf);
+    }
+    rgco_summary x, y;
+    rgco_result(a, &x);
+    rgco_result(c, &y);
+    CHECK(memcmp(&x, &y, sizeof x) == 0, "restored: other results");
+    char da[] = "/tmp/rg-cellobs-XXXXXX", dc[] = "/tmp/rg-cellobs-XXXXXX";
+    CHECK(mkdtemp(da) && mkdtemp(dc), "mkdtemp");
+    CHECK(rgco_write(a, da, err, sizeof err) == 0 &&
+              rgco_write(c, dc, err, sizeof err) == 0,
+          "%s", err);
+    static const char *files[] = {"cell_series.tsv", "hist_cos2psi.tsv",
+                                  "hist_cospsi.tsv", "hist_phi.tsv",
+                                  "hist_T.tsv",      "hist_theta.tsv",
+                                  "vdf_C.tsv",       "vdf_Omega.tsv",
+                                  "tailfit.tsv",     "corr.tsv"};
+    for (size_t k = 0; k < sizeof files / sizeof *files; k++) {
+        long na = -2, nc = -3;
+        char *fa = slurp(da, files[k], &na), *fc = slurp(dc, files[k], &nc);
+        CHECK(fa && fc && na == nc && na > 0 && memcmp(fa, fc, (size_t)na) == 0,
+              "%s differs after the restore", files[k]);
+        free(fa);
+        free(fc);
+        char path[600];
+        snprintf(path, sizeof path, "%s/%s", da, files[k]);
+        unlink(path);
+        snprintf(path, sizeof path, "%s/%s", dc, files[k]);
+        unlink(path);
+    }
+    rmdir(da);
+    rmdir(dc);
+    free(r);
+    rgco_destroy(a);
+    rgco_destroy(b);
+    rgco_destroy(c);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"cellobs_ideal_gas", ideal_gas},
         {"cellobs_heating_gas", heating_gas},
         {"cellobs_bad_config", bad_config},
+        {"cellobs_resumed", resumed},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }
