@@ -5,6 +5,7 @@
  *
  *   sim.h         the event-driven engine (rgs_): create, step, state
  *   run.h         a run: warm-up, samples, averages (rgrun_)
+ *   params.h      the registry of a run's parameters (rg_param_, rg_set)
  *   checkpoint.h  run checkpoint files (rgck_)
  *   observe.h     instantaneous observables from arrays (rgo_)
  *   analysis.h    the paper's estimators on arrays (rga_)
@@ -28,6 +29,7 @@
 #include "roughgas/observe.h"
 #include "roughgas/cellobs.h"
 #include "roughgas/run.h"
+#include "roughgas/params.h"
 #include "roughgas/checkpoint.h"
 #include "roughgas/analysis.h"
 #include "roughgas/xyzread.h"

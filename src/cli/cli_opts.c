@@ -1,9 +1,10 @@
 /*
  * cli_opts.c - the options of `roughgas run` and their parsers (see
- * cli_opts.h). Each option's default and range are numbers in the table;
- * the defaults, the range checks and the --help text all come from there.
- * Nothing here prints but the help text: problems are returned as an
- * rg_status with a message.
+ * cli_opts.h). The run's parameters are the library's registry (params.h);
+ * the command line adds its own rows (the start's files and tables, the
+ * run directory, the session) after them. Defaults, range checks and the
+ * --help text all come from the rows' numbers. Nothing here prints but
+ * the help text: problems are returned as an rg_status with a message.
  */
 #include "cli_opts.h"
 
@@ -23,79 +24,11 @@
 /* the table                                                           */
 
 #define OFF(field) offsetof(cli_run_opts, field)
-#define BIG HUGE_VAL /* no upper bound in the table (the library checks) */
-/* name, type, offset, class, ini, default, min, max, range flags, what 0
- * means (CLI_ZERO), help (what it is and its unit: range and default are
- * appended from the numbers), default text (strings only) */
-static const cli_spec specs[] = {
-    {"N", CLI_INT, OFF(c.p.N), CLI_PHYSICS, 1, 8000, 2, 1e8, 0, NULL,
-     "number of spheres", NULL},
-    {"phi", CLI_DOUBLE, OFF(c.p.phi), CLI_PHYSICS, 1, 0.01, 0, 0.74,
-     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL,
-     "volume fraction N (pi/6) d^3 / L^3 (a mixture: the total, sum "
-     "N_s (pi/6) d_s^3 / L^3)",
-     NULL},
-    {"e", CLI_DOUBLE, OFF(c.p.e), CLI_PHYSICS, 1, 0.9, 0, 1, 0, NULL,
-     "normal restitution coefficient", NULL},
-    {"beta", CLI_DOUBLE, OFF(c.p.beta), CLI_PHYSICS, 1, 0, -1, 1, 0, NULL,
-     "tangential restitution, -1 smooth .. +1 perfectly rough; with a finite "
-     "--mu, beta0: that of a sticking contact",
-     NULL},
-    {"mu", CLI_DOUBLE, OFF(c.p.mu), CLI_PHYSICS, 1, HUGE_VAL, 0, BIG, 0, NULL,
-     "Coulomb friction coefficient (Walton's rule: a contact slides when the "
-     "sticking impulse exceeds mu times the normal one), a number or inf; "
-     "inf: constant beta, 0: smooth",
-     NULL},
-    {"kappa", CLI_DOUBLE, OFF(c.p.kappa), CLI_PHYSICS, 1, 0.4, 0,
-     2.0 / 3.0 + 1e-12, CLI_MIN_OPEN, NULL,
-     "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)",
-     NULL},
-    {"shear", CLI_DOUBLE, OFF(c.p.shear), CLI_PHYSICS, 1, 1, 0, 1e6,
-     CLI_MAX_OPEN, NULL,
-     "shear rate gamma_dot in the chosen time unit; 0: periodic box, free "
-     "cooling",
-     NULL},
-    {"seed", CLI_U64, OFF(c.p.seed), CLI_PHYSICS, 1, 1, 0, 0, 0, NULL,
-     "random seed of the initial state", NULL},
-    {"T0", CLI_DOUBLE, OFF(c.p.T0), CLI_PHYSICS, 1, 1, 0, 1e12,
-     CLI_MIN_OPEN | CLI_MAX_OPEN, NULL,
-     "initial temperature (translational, and rotational unless --theta0 "
-     "is given), in m (gamma_dot d)^2; with --from, the file's T",
-     NULL},
-    {"theta0", CLI_DOUBLE, OFF(theta0), CLI_NEWRUN, 1, 0, 0, 1e12,
-     CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO, "T0",
-     "initial rotational temperature, in m (gamma_dot d)^2: the spins of "
-     "the random start rescaled to it (one species, not with --from)",
-     NULL},
-    {"warmup", CLI_DOUBLE, OFF(c.warmup), CLI_PHYSICS, 1, 200, 0, 1e9, 0, NULL,
-     "collisions per particle discarded before measuring", NULL},
-    {"collisions", CLI_DOUBLE, OFF(c.collisions), CLI_PHYSICS, 1, 1000, 0,
-     1e9, CLI_MIN_OPEN, NULL, "collisions per particle measured", NULL},
-    {"sample-every", CLI_DOUBLE, OFF(c.sample_every), CLI_PHYSICS, 1, 1, 0,
-     BIG, CLI_MIN_OPEN, NULL,
-     "collisions per particle between samples, at most --collisions", NULL},
-    {"rescale", CLI_BOOL, OFF(c.rescale), CLI_PHYSICS, 1, 1, 0, 1, 0, NULL,
-     "free cooling only: rescale v, spins and clock when T < T0/4", NULL},
-    {"cell", CLI_DOUBLE, OFF(c.p.cell), CLI_PHYSICS, 1, 0, 1, 1e6,
-     CLI_MAX_OPEN | CLI_ZERO, "chooses from phi and N", "minimum cell width in d",
-     NULL},
-    {"profile-bins", CLI_INT, OFF(c.profile_bins), CLI_PHYSICS, 1, 10, 2,
-     10000, 0, NULL, "slabs of y for the mean velocity profile", NULL},
-    {"snapshot-every", CLI_INT, OFF(c.snapshot_every), CLI_PHYSICS, 1, 0, 1,
-     1e8, CLI_ZERO, "none",
-     "measured samples between saved configurations, written as "
-     "snapshots/snap-NNNNNN.xyz for roughgas analyse",
-     NULL},
-    {"tc", CLI_DOUBLE, OFF(c.p.tc), CLI_PHYSICS, 1, 0, 0, 1e6, CLI_MAX_OPEN,
-     NULL,
-     "TC model against inelastic collapse: a collision within tc time units "
-     "of either partner's previous one is elastic and frictionless; 0: off",
-     NULL},
-    {"collapse-factor", CLI_DOUBLE, OFF(c.collapse_factor), CLI_SESSION, 1,
-     1000, 10, 1e12, CLI_ZERO, "off",
-     "stop as inelastic collapse when N/2 collisions take this many times "
-     "less time than the slowest of the 8 windows before",
-     NULL},
+/* The command line's own rows, after the registry's: name, type, offset,
+ * class, ini, default, min, max, range flags, what 0 means (CLI_ZERO),
+ * help (what it is and its unit: range and default are appended from the
+ * numbers), default text (strings only). */
+static const cli_spec own_specs[] = {
     {"species", CLI_STRING, OFF(species), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "a mixture: NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]] per species, "
      "separated by ',' or '/' (in sweep lists), e.g. small:0.5:1:1,big:0.5:2:8 "
@@ -104,44 +37,97 @@ static const cli_spec specs[] = {
      "is the length unit: 1; --phi is the total volume fraction); replaces "
      "the config file's [species NAME] sections, whose [pair A B] sections "
      "(e, beta, mu of a pair) still apply",
-     "one species, d = m = 1"},
+     "one species, d = m = 1", NULL},
     {"poly", CLI_STRING, OFF(poly), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "continuous polydispersity of the one species (named poly): diameters "
      "drawn from lognormal:WIDTH[:MIN:MAX] (mean 1, WIDTH = std/mean, cut "
      "to [MIN, MAX]), uniform:WIDTH or uniform:MIN:MAX (mean 1), mass d^3, "
      "I = kappa m d^2/4 per particle; a mixture's species take "
      "distribution, width, min, max, mass_law in their [species] sections",
-     "every sphere d = 1"},
+     "every sphere d = 1", NULL},
     {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
      "and phi come from the file",
-     "a random start from the seed"},
+     "a random start from the seed", NULL},
     {"out", CLI_STRING, OFF(out), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
-     "run directory", "a new roughgas-runs/run-NNN"},
+     "run directory", "a new roughgas-runs/run-NNN", NULL},
     {"force", CLI_BOOL, OFF(force), CLI_NEWRUN, 1, 0, 0, 1, 0, NULL,
-     "write into an existing run directory (--force alone means 1)", NULL},
+     "write into an existing run directory (--force alone means 1)", NULL,
+     NULL},
     {"resume", CLI_STRING, OFF(resume), CLI_SESSION, 0, 0, 0, 0, 0, NULL,
      "continue the run in this directory from its checkpoint, with the "
      "checkpoint's parameters",
-     "a new run"},
+     "a new run", NULL},
     {"checkpoint-every", CLI_DOUBLE, OFF(checkpoint_every), CLI_SESSION, 1,
      10, 0.001, 1e6, CLI_ZERO, "only on SIGINT/SIGTERM and at the end",
-     "minutes of wall time between checkpoints", NULL},
+     "minutes of wall time between checkpoints", NULL, NULL},
     {"quiet", CLI_BOOL, OFF(quiet), CLI_SESSION, 1, 0, 0, 1, 0, NULL,
-     "no progress on stderr", NULL},
+     "no progress on stderr", NULL, NULL},
     {"progress-every", CLI_INT, OFF(progress_every), CLI_SESSION, 1, 5, 1,
      3600, 0, NULL,
-     "seconds between progress lines when stderr is not a terminal", NULL},
+     "seconds between progress lines when stderr is not a terminal", NULL,
+     NULL},
 };
-#define NSPEC (sizeof specs / sizeof specs[0])
-_Static_assert(NSPEC <= CLI_MAX_OPTS, "CLI_MAX_OPTS too small");
+#define NOWN (sizeof own_specs / sizeof own_specs[0])
 
-size_t cli_nspecs(void) { return NSPEC; }
-const cli_spec *cli_spec_at(size_t k) { return k < NSPEC ? &specs[k] : NULL; }
+/* The whole table: the registry's rows, then the command line's. */
+static cli_spec specs[CLI_MAX_OPTS];
+static size_t nspec;
+
+static cli_type type_of(rg_param_type t)
+{
+    switch (t) {
+    case RG_PARAM_INT: return CLI_INT;
+    case RG_PARAM_U64: return CLI_U64;
+    case RG_PARAM_DOUBLE: return CLI_DOUBLE;
+    case RG_PARAM_BOOL: return CLI_BOOL;
+    }
+    return CLI_DOUBLE;
+}
+
+static void table_init(void)
+{
+    if (nspec) return;
+    size_t n = rg_param_count();
+    assert(n + NOWN <= CLI_MAX_OPTS);
+    for (size_t k = 0; k < n; k++) {
+        const rg_param *p = rg_param_at(k);
+        cli_spec *sp = &specs[nspec++];
+        sp->name = p->name;
+        sp->type = type_of(p->type);
+        sp->offset = OFF(c) + p->offset;
+        sp->cls = p->flags & RG_PARAM_SESSION ? CLI_SESSION
+                  : p->flags & RG_PARAM_START ? CLI_NEWRUN
+                                              : CLI_PHYSICS;
+        sp->ini = 1;
+        sp->def = p->def;
+        sp->min = p->min;
+        sp->max = p->max;
+        sp->range = p->range;
+        sp->zero = p->zero;
+        sp->help = p->help;
+        sp->defhelp = NULL;
+        sp->param = p;
+    }
+    for (size_t k = 0; k < NOWN; k++) specs[nspec++] = own_specs[k];
+}
+
+size_t cli_nspecs(void)
+{
+    table_init();
+    return nspec;
+}
+
+const cli_spec *cli_spec_at(size_t k)
+{
+    table_init();
+    return k < nspec ? &specs[k] : NULL;
+}
 
 const cli_spec *cli_find_spec(const char *name)
 {
-    for (size_t k = 0; k < NSPEC; k++)
+    table_init();
+    for (size_t k = 0; k < nspec; k++)
         if (strcmp(specs[k].name, name) == 0) return &specs[k];
     return NULL;
 }
@@ -174,76 +160,44 @@ static void set_number(const cli_spec *sp, cli_run_opts *o, double x)
 
 void cli_run_defaults(cli_run_opts *o)
 {
+    table_init();
     memset(o, 0, offsetof(cli_run_opts, strings));
     rgrun_config_default(&o->c);
-    for (size_t k = 0; k < NSPEC; k++) {
+    for (size_t k = 0; k < nspec; k++) {
         const cli_spec *sp = &specs[k];
         if (sp->type == CLI_STRING) continue;
-        /* the table's default of a run option is the library's */
-        assert(sp->offset >= sizeof o->c || get_number(sp, o) == sp->def);
+        /* the registry's default is the library's */
+        assert(!sp->param || get_number(sp, o) == sp->def);
         set_number(sp, o, sp->def);
     }
 }
 
-/* A number as short text: 0.74, 1e6 (not 1e+06), 2, and 2/3 for a bound
- * that six digits would not give back */
-static void fmt_number(double x, char *buf, size_t len)
+/* A numeric row of the command line's own as a registry row (for its
+ * range and help text). */
+static rg_param as_param(const cli_spec *sp)
 {
-    char t[40];
-    snprintf(t, sizeof t, "%.6g", x);
-    if (!(fabs(strtod(t, NULL) - x) <= 1e-12 * fabs(x)))
-        for (int d = 2; d <= 9; d++) {
-            double k = round(x * d);
-            if (fabs(x * d - k) < 1e-9) {
-                snprintf(buf, len, "%.0f/%d", k, d);
-                return;
-            }
-        }
-    char *e = strchr(t, 'e');
-    if (e) { /* 1e+06 -> 1e6, 1e-05 -> 1e-5 */
-        char *p = e + 1, *q = e + 1;
-        if (*p == '+') p++;
-        else if (*p == '-') *q++ = *p++;
-        while (*p == '0' && p[1]) p++;
-        memmove(q, p, strlen(p) + 1);
-    }
-    snprintf(buf, len, "%s", t);
+    rg_param p = {sp->name, NULL, RG_PARAM_DOUBLE, 0, sp->def, sp->min,
+                  sp->max, sp->range, sp->zero, "1", sp->help, 0};
+    p.type = sp->type == CLI_INT    ? RG_PARAM_INT
+             : sp->type == CLI_BOOL ? RG_PARAM_BOOL
+             : sp->type == CLI_U64  ? RG_PARAM_U64
+                                    : RG_PARAM_DOUBLE;
+    return p;
 }
 
 /* The range of sp as text: "0 < phi < 0.74", "0 (off) or 10 <= ..." */
 static void range_text(const cli_spec *sp, char *buf, size_t len)
 {
-    if (sp->type == CLI_BOOL) {
-        snprintf(buf, len, "0 or 1");
-        return;
-    }
-    if (sp->type == CLI_U64) {
-        snprintf(buf, len, "0 <= %s <= 2^64-1", sp->name);
-        return;
-    }
-    char lo[40], hi[40], zero[120] = "";
-    fmt_number(sp->min, lo, sizeof lo);
-    fmt_number(sp->max, hi, sizeof hi);
-    if (sp->range & CLI_ZERO)
-        snprintf(zero, sizeof zero, "0 (%s) or ", sp->zero);
-    const char *l = sp->range & CLI_MIN_OPEN ? "<" : "<=";
-    const char *h = sp->range & CLI_MAX_OPEN ? "<" : "<=";
-    if (isinf(sp->max))
-        snprintf(buf, len, "%s%s %s %s", zero, sp->name,
-                 sp->range & CLI_MIN_OPEN ? ">" : ">=", lo);
-    else
-        snprintf(buf, len, "%s%s %s %s %s %s", zero, lo, l, sp->name, h, hi);
+    rg_param p = as_param(sp);
+    rg_param_range_text(sp->param ? sp->param : &p, buf, len);
 }
 
 /* 1 when the value of sp in o is in its range. */
 static int in_range(const cli_spec *sp, const cli_run_opts *o)
 {
-    if (sp->type == CLI_STRING || sp->type == CLI_U64) return 1;
-    double x = get_number(sp, o);
-    if ((sp->range & CLI_ZERO) && x == 0.0) return 1;
-    int lo = sp->range & CLI_MIN_OPEN ? x > sp->min : x >= sp->min;
-    int hi = sp->range & CLI_MAX_OPEN ? x < sp->max : x <= sp->max;
-    return lo && hi;
+    if (sp->type == CLI_STRING) return 1;
+    rg_param p = as_param(sp);
+    return rg_param_in_range(sp->param ? sp->param : &p, get_number(sp, o));
 }
 
 /* The range check of every option, or (session_only) only of those the
@@ -251,7 +205,7 @@ static int in_range(const cli_spec *sp, const cli_run_opts *o)
 static rg_status check_ranges(const cli_run_opts *o, int session_only,
                               char *err, size_t len)
 {
-    for (size_t k = 0; k < NSPEC; k++) {
+    for (size_t k = 0; k < nspec; k++) {
         const cli_spec *sp = &specs[k];
         if (session_only && sp->offset < sizeof o->c) continue;
         if (in_range(sp, o)) continue;
@@ -276,10 +230,42 @@ void cli_spec_help(const cli_spec *sp, char *buf, size_t len)
         snprintf(buf, len, "%s (default: %s)", sp->help, sp->defhelp);
         return;
     }
-    char need[160], def[40];
-    range_text(sp, need, sizeof need);
-    fmt_number(sp->def, def, sizeof def);
-    snprintf(buf, len, "%s, %s (default %s)", sp->help, need, def);
+    rg_param p = as_param(sp);
+    rg_param_help(sp->param ? sp->param : &p, buf, len);
+}
+
+/* A number of the command line's own rows from text: 0, or -1 with a
+ * message (the registry's rows: rg_param_parse). */
+static int own_number(const cli_spec *sp, const char *val, char *base,
+                      char *err, size_t len)
+{
+    char help[600];
+    double x;
+    long long k;
+    cli_spec_help(sp, help, sizeof help);
+    if (sp->type == CLI_BOOL) {
+        int on = !strcmp(val, "1") || !strcmp(val, "true") || !strcmp(val, "yes");
+        if (!on && strcmp(val, "0") && strcmp(val, "false") && strcmp(val, "no")) {
+            snprintf(err, len, "%s: '%.200s' is not 0 or 1", sp->name, val);
+            return -1;
+        }
+        *(int *)base = on;
+    } else if (sp->type == CLI_INT) {
+        if (cli_parse_long(val, &k) != 0 || k < -2147483647 || k > 2147483647) {
+            snprintf(err, len, "%s: '%.200s' is not an integer (%s)", sp->name,
+                     val, help);
+            return -1;
+        }
+        *(int *)base = (int)k;
+    } else {
+        if (cli_parse_double(val, &x) != 0) {
+            snprintf(err, len, "%s: '%.200s' is not a number (%s)", sp->name,
+                     val, help);
+            return -1;
+        }
+        *(double *)base = x;
+    }
+    return 0;
 }
 
 /* Set one option from its text; RG_ERR_PARAM with a message if it is not
@@ -288,67 +274,18 @@ static rg_status set_option(cli_run_opts *o, const cli_spec *sp,
                             const char *val, const char *where, char *err,
                             size_t len)
 {
-    char *base = (char *)o + sp->offset;
-    char help[600];
-    double x;
-    long long k;
-    switch (sp->type) {
-    case CLI_DOUBLE:
-        if (sp->offset == OFF(c.p.mu) &&
-            (strcmp(val, "inf") == 0 || strcmp(val, "infinity") == 0)) {
-            *(double *)base = HUGE_VAL; /* the only option that takes inf */
-            break;
-        }
-        if (cli_parse_double(val, &x) != 0) {
-            cli_spec_help(sp, help, sizeof help);
-            snprintf(err, len, "%s%s: '%.200s' is not a number (%s)", where,
-                     sp->name, val, help);
-            return RG_ERR_PARAM;
-        }
-        *(double *)base = x;
-        break;
-    case CLI_INT:
-        if (cli_parse_long(val, &k) != 0 || k < -2147483647 || k > 2147483647) {
-            cli_spec_help(sp, help, sizeof help);
-            snprintf(err, len, "%s%s: '%.200s' is not an integer (%s)", where,
-                     sp->name, val, help);
-            return RG_ERR_PARAM;
-        }
-        *(int *)base = (int)k;
-        break;
-    case CLI_U64: {
-        char *end;
-        errno = 0;
-        if (val[0] == '-' || val[0] == '\0') goto bad_u64;
-        unsigned long long u = strtoull(val, &end, 10);
-        if (*end != '\0' || errno == ERANGE) goto bad_u64;
-        *(uint64_t *)base = (uint64_t)u;
-        break;
-    bad_u64:
-        snprintf(err, len, "%s%s: '%.200s' is not an integer in 0..2^64-1",
-                 where, sp->name, val);
-        return RG_ERR_PARAM;
-    }
-    case CLI_BOOL:
-        if (strcmp(val, "1") == 0 || strcmp(val, "true") == 0 ||
-            strcmp(val, "yes") == 0)
-            *(int *)base = 1;
-        else if (strcmp(val, "0") == 0 || strcmp(val, "false") == 0 ||
-                 strcmp(val, "no") == 0)
-            *(int *)base = 0;
-        else {
-            snprintf(err, len, "%s%s: '%.200s' is not 0 or 1", where, sp->name,
-                     val);
-            return RG_ERR_PARAM;
-        }
-        break;
-    case CLI_STRING:
+    char *base = (char *)o + sp->offset, why[1400];
+    if (sp->type == CLI_STRING) {
         if (val[0] == '\0') {
             snprintf(err, len, "%s%s: empty value", where, sp->name);
             return RG_ERR_PARAM;
         }
         *(const char **)base = val;
-        break;
+    } else if (sp->param ? rg_param_parse(sp->param, val, &o->c, why,
+                                          sizeof why) != RG_OK
+                         : own_number(sp, val, base, why, sizeof why) != 0) {
+        snprintf(err, len, "%s%s", where, why);
+        return RG_ERR_PARAM;
     }
     o->given[sp - specs] = 1;
     return RG_OK;
@@ -1251,7 +1188,8 @@ void cli_run_help(FILE *f)
             "distribution (uniform, lognormal),\nwidth (std/mean), min, max, "
             "mass_law (volume, equal); or --poly for one species.\n\n"
             "options:\n");
-    for (size_t k = 0; k < NSPEC; k++) {
+    table_init();
+    for (size_t k = 0; k < nspec; k++) {
         char help[600];
         cli_spec_help(&specs[k], help, sizeof help);
         /* one line each (scripts read an option's line whole) */

@@ -1,6 +1,8 @@
 /*
  * cli_opts.h - the options of `roughgas run` (prefix cli_): one table with
- * each option's type, unit, numeric default and range, and the parsers of
+ * each option's type, unit, numeric default and range (the library's
+ * parameter registry, params.h, then the command line's own rows: the
+ * start's files and tables, the run directory, the session), and the parsers of
  * the command line and of INI config files that fill a cli_run_opts from
  * it. The defaults (cli_run_defaults), the range checks (cli_run_check) and
  * the --help text (cli_run_help) are all made from the table's numbers.
@@ -16,6 +18,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "params.h"
 #include "run.h"
 #include "status.h"
 
@@ -25,10 +28,11 @@ typedef enum { CLI_INT, CLI_U64, CLI_DOUBLE, CLI_BOOL, CLI_STRING } cli_type;
  * checkpoint, a session option is free, a new-run option is refused. */
 typedef enum { CLI_PHYSICS, CLI_SESSION, CLI_NEWRUN } cli_class;
 
-/* Range flags: a strict bound, and 0 allowed outside the range. */
-#define CLI_MIN_OPEN 1u /* value > min (else >= min) */
-#define CLI_MAX_OPEN 2u /* value < max (else <= max) */
-#define CLI_ZERO 4u     /* 0 is also accepted; zero says what it means */
+/* Range flags: a strict bound, and 0 allowed outside the range (the
+ * registry's RG_PARAM_MIN_OPEN, _MAX_OPEN, _ZERO). */
+#define CLI_MIN_OPEN RG_PARAM_MIN_OPEN /* value > min (else >= min) */
+#define CLI_MAX_OPEN RG_PARAM_MAX_OPEN /* value < max (else <= max) */
+#define CLI_ZERO RG_PARAM_ZERO /* 0 is also accepted; zero says what it means */
 
 typedef struct {
     const char *name; /* flag without the dashes, also the INI key */
@@ -42,6 +46,8 @@ typedef struct {
     const char *zero; /* with CLI_ZERO: what 0 means ("off") */
     const char *help; /* what it is and its unit, without range or default */
     const char *defhelp; /* strings: what the default (none given) does */
+    const rg_param *param; /* the registry's row (offset: into o->c), NULL:
+                              one of the command line's own */
 } cli_spec;
 
 #define CLI_MAX_OPTS 32
@@ -99,7 +105,6 @@ typedef struct {
     cli_set sets[CLI_MAX_SETS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
-    double theta0;      /* initial rotational temperature, 0: T0 */
     const char *resume; /* run directory to resume, NULL: a new run */
     const char *config; /* the config file given, NULL if none */
     int force;          /* write into an existing run directory */

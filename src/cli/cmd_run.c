@@ -789,64 +789,6 @@ static int cmd_resume(cli_run_opts *o)
 /* ------------------------------------------------------------------ */
 /* roughgas run                                                        */
 
-/* --theta0: the random start of the seed (the same positions and
- * velocities as rgrun_create's) with the spin fluctuations about the mean
- * spin of the shear rescaled to rotational temperature theta0; the run
- * starts from that state (kept in its checkpoints). 0, or -1 after
- * printing the error (*code the exit status). */
-static int run_with_theta0(cli_run_opts *o, rg_run **run, int *code)
-{
-    rg_params *p = &o->c.p;
-    *code = 2;
-    if (o->c.nspecies > 0) {
-        cli_error("--theta0 is for one species (a mixture's spins start at "
-                  "T0)");
-        return -1;
-    }
-    char err[600];
-    if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
-        cli_error("%s", err);
-        return -1;
-    }
-    size_t n = (size_t)p->N;
-    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
-            *w = malloc(n * sizeof *w);
-    int rc = -1;
-    if (!r || !v || !w) {
-        cli_error("out of memory for N = %d", p->N);
-        *code = 1;
-        goto done;
-    }
-    rg_rng g;
-    rgrng_seed(&g, p->seed);
-    if (rgi_positions(p->N, rgs_box_side(p->N, p->phi), &g, r, err,
-                      sizeof err) != RG_OK) {
-        cli_error("%s", err);
-        goto done;
-    }
-    rgi_velocities(p->N, p->T0, p->kappa, p->shear, r, &g, v, w);
-    /* theta = (kappa/4) <W.W> / 3 was T0 exactly; W = w - mean spin */
-    double f = sqrt(o->theta0 / p->T0);
-    for (size_t i = 0; i < n; i++) {
-        w[i].x *= f;
-        w[i].y *= f;
-        w[i].z = (w[i].z + 0.5 * p->shear) * f - 0.5 * p->shear;
-    }
-    rg_status st = rgrun_create_state_at(&o->c, 0.0, r, v, w, run, err,
-                                         sizeof err);
-    if (st != RG_OK) {
-        cli_error("%s", err);
-        *code = st == RG_ERR_NOMEM ? 1 : 2;
-        goto done;
-    }
-    rc = 0;
-done:
-    free(r);
-    free(v);
-    free(w);
-    return rc;
-}
-
 int cmd_run(int argc, char **argv)
 {
     static cli_run_opts o;
@@ -863,7 +805,7 @@ int cmd_run(int argc, char **argv)
     if (o.resume) return cmd_resume(&o);
     rg_run *run = NULL;
     double wall0 = cli_wall_seconds(), cpu0 = cli_cpu_seconds();
-    if (o.from && o.theta0 > 0.0) {
+    if (o.from && o.c.theta0 > 0.0) {
         cli_error("--theta0 does not go with --from (the file's spins are "
                   "the start)");
         return 2;
@@ -871,9 +813,6 @@ int cmd_run(int argc, char **argv)
     if (o.from) {
         int code;
         if (run_from_file(&o, &run, &code) != 0) return code;
-    } else if (o.theta0 > 0.0) {
-        int code;
-        if (run_with_theta0(&o, &run, &code) != 0) return code;
     } else {
         if (rgrun_config_check(&o.c, err, sizeof err) != RG_OK) {
             cli_error("%s", err);

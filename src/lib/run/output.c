@@ -13,6 +13,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "params.h"
+
 void rgout_json_number(FILE *f, double x)
 {
     if (isfinite(x))
@@ -238,6 +240,23 @@ static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
     fprintf(f, "\n  }");
 }
 
+/* "parameters": every row of the registry (params.h) under its name, as
+ * the option spells it (numbers; "inf" as a string, JSON has none). */
+static void json_parameters(FILE *f, const rg_run_config *c)
+{
+    fprintf(f, ",\n  \"parameters\": {");
+    for (size_t k = 0; k < rg_param_count(); k++) {
+        const rg_param *p = rg_param_at(k);
+        char v[64];
+        rg_param_format(p, c, v, sizeof v);
+        fprintf(f, "%s\n    ", k ? "," : "");
+        json_string(f, p->name);
+        if (isfinite(rg_param_value(p, c))) fprintf(f, ": %s", v);
+        else fprintf(f, ": \"%s\"", v);
+    }
+    fprintf(f, "\n  }");
+}
+
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
@@ -327,6 +346,7 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_num(f, "profile_rms", res->profile_rms);
     if (c->nspecies > 0) json_species(f, c, sim, res);
     if (res->nclass > 0) json_classes(f, res);
+    json_parameters(f, c);
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
 }

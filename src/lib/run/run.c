@@ -15,6 +15,8 @@
 #include <string.h>
 
 #include "cellobs.h"
+#include "init.h"
+#include "rng.h"
 #include "run_impl.h"
 
 
@@ -176,6 +178,18 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
                  "collapse-factor = %g is out of range: need 0 (off) or 10 <= "
                  "factor <= 1e12",
                  c->collapse_factor);
+        return RG_ERR_PARAM;
+    }
+    if (!(c->theta0 == 0 || (c->theta0 > 0 && c->theta0 < 1e12))) {
+        snprintf(err, len,
+                 "theta0 = %g is out of range: need 0 (T0) or 0 < theta0 < "
+                 "1e12",
+                 c->theta0);
+        return RG_ERR_PARAM;
+    }
+    if (c->theta0 > 0 && c->nspecies > 0) {
+        snprintf(err, len, "theta0 is for one species (a mixture's spins "
+                           "start at T0)");
         return RG_ERR_PARAM;
     }
     return RG_OK;
@@ -629,9 +643,48 @@ static rg_status run_start(rg_run *r, char *err, size_t len)
     return RG_OK;
 }
 
+/* theta0 > 0: the random start of the seed (the positions and velocities
+ * rgs_create draws) with the spin fluctuations about the mean spin of the
+ * shear rescaled to rotational temperature theta0; the run starts from
+ * that state (kept in its checkpoints). */
+static rg_status create_theta0(const rg_run_config *c, rg_run **out,
+                               char *err, size_t len)
+{
+    const rg_params *p = &c->p;
+    rg_status st = rgrun_config_check(c, err, len);
+    if (st != RG_OK) return st;
+    size_t n = (size_t)p->N;
+    rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
+            *w = malloc(n * sizeof *w);
+    if (!r || !v || !w) {
+        snprintf(err, len, "out of memory for N = %d", p->N);
+        st = RG_ERR_NOMEM;
+        goto done;
+    }
+    rg_rng g;
+    rgrng_seed(&g, p->seed);
+    st = rgi_positions(p->N, rgs_box_side(p->N, p->phi), &g, r, err, len);
+    if (st != RG_OK) goto done;
+    rgi_velocities(p->N, p->T0, p->kappa, p->shear, r, &g, v, w);
+    /* theta = (kappa/4) <W.W> / 3 was T0 exactly; W = w - mean spin */
+    double f = sqrt(c->theta0 / p->T0);
+    for (size_t i = 0; i < n; i++) {
+        w[i].x *= f;
+        w[i].y *= f;
+        w[i].z = (w[i].z + 0.5 * p->shear) * f - 0.5 * p->shear;
+    }
+    st = rgrun_create_state_at(c, 0.0, r, v, w, out, err, len);
+done:
+    free(r);
+    free(v);
+    free(w);
+    return st;
+}
+
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len)
 {
+    if (c->theta0 > 0.0) return create_theta0(c, out, err, len);
     rg_run *r = NULL;
     rg_status st = rgrun_impl_alloc(c, &r, err, len);
     if (st != RG_OK) return st;

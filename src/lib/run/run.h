@@ -59,10 +59,14 @@ rg_status rgrun_config_check(const rg_run_config *c, char *err, size_t len);
  * configuration is to be bound again before its p is used. */
 void rgrun_config_own(rg_run_config *c);
 
+/* A run from the seed's random start; with c->theta0 > 0 its spins
+ * rescaled to that rotational temperature (the run then keeps that start
+ * as a given state, as rgrun_create_state). */
 rg_status rgrun_create(const rg_run_config *c, rg_run **out, char *err,
                        size_t len);
 /* A run from a given state (public positions, lab velocities, spins; see
- * rgs_create_state): c->p.N and c->p.phi fix the box, c->p.seed is unused.
+ * rgs_create_state): c->p.N and c->p.phi fix the box, c->p.seed and
+ * c->theta0 are not used (kept as a record).
  * The state is copied and kept for checkpoints. */
 rg_status rgrun_create_state(const rg_run_config *c, const rg_vec3 *r,
                              const rg_vec3 *v, const rg_vec3 *w, rg_run **out,

@@ -44,6 +44,8 @@ typedef struct {
     double collapse_factor; /* inelastic collapse detector (below); 0: off */
     int snapshot_every;   /* measured samples between saved configurations
                              (rgrun_snapshot), 0..1e8; 0: none */
+    double theta0;        /* rotational temperature of the random start,
+                             (0, 1e12); 0: T0 (rgrun_create; one species) */
 } rg_run_config;
 
 typedef struct {
