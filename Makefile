@@ -59,7 +59,7 @@ OBJ      = $(patsubst src/%.c,%.o,$(SRC))
 APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
 CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_collide test_predict test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart
+UNIT     = test_collide test_predict test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params
 
 B        = build
 A        = build-asan
@@ -88,10 +88,14 @@ $(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas-app.a $(B)/librough
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
-# test_checkpoint feeds the option parsers: it links their objects
+# test_checkpoint feeds the option parsers: it links their objects;
+# test_params also the sweep's hooks
 TESTCLI  = cli/cli_opts.o cli/cli.o
+TESTSWEEP = cli/cmd_sweep.o $(TESTCLI)
 $(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
+$(B)/test_params: tests/test_params.c tests/harness.h $(addprefix $(B)/,$(TESTSWEEP)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTSWEEP)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 
 $(A)/%.o: src/%.c $(HDR) Makefile
 	@mkdir -p $(@D)
@@ -104,6 +108,8 @@ $(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas-app.a $(A)/librough
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
 $(A)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
+$(A)/test_params: tests/test_params.c tests/harness.h $(addprefix $(A)/,$(TESTSWEEP)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTSWEEP)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
 
 deps:
 	@sh tools/deps.sh

@@ -44,16 +44,6 @@ const rggrid_opt *cli_sweep_options(size_t *n)
     return OPTS;
 }
 
-static const struct {
-    const char *opt, *key;
-} echoed[] = {
-    {"N", "N"},         {"phi", "phi"},
-    {"e", "e"},         {"beta", "beta"},
-    {"kappa", "kappa"}, {"shear", "shear"},
-    {"seed", "seed"},   {"T0", "T0"},
-    {"warmup", "warmup"}, {"collisions", "collisions_per_particle"},
-    {"sample-every", "sample_every"}, {"mu", "mu"},
-};
 /* A number of summary.json ("inf" for mu), NaN when absent. */
 static double summary_number(const jv_object *js, const char *key)
 {
@@ -119,34 +109,49 @@ static int species_agree(const jv_object *js, const cli_run_opts *o,
     return 1;
 }
 
+/* The value summary.json records of registry row p as text: its
+ * "parameters" entry, else (a summary written before that object) its
+ * top-level key, mu without one being inf; NULL when it records none. */
+static const char *summary_value(const jv_object *js, const rg_param *p)
+{
+    char key[96];
+    snprintf(key, sizeof key, "parameters.%s", p->name);
+    const jv_pair *pr = jv_get(js, key);
+    if (!pr && p->key) pr = jv_get(js, p->key);
+    if (!pr) return strcmp(p->name, "mu") == 0 && !jv_get(js, "parameters.N")
+                        ? "inf"
+                        : NULL;
+    if (pr->kind == JV_NUMBER) return pr->text;
+    return pr->kind == JV_STRING && strcmp(pr->text, "inf") == 0 ? pr->text
+                                                                 : NULL;
+}
+
+/* The point (o) against a complete point's summary: every registry row
+ * that changes the trajectory or the measurement, and the species table.
+ * 1 when they agree, else 0 with the first difference. */
 static int summary_agrees(const jv_object *js, const cli_run_opts *o,
                           char *why, size_t len)
 {
     /* with --from, the species come from the file too */
     if (!o->from && !species_agree(js, o, why, len)) return 0;
-    for (size_t k = 0; k < sizeof echoed / sizeof echoed[0]; k++) {
-        const cli_spec *sp = cli_find_spec(echoed[k].opt);
-        const jv_pair *pr = jv_get(js, echoed[k].key);
-        /* mu is a number or "inf"; a summary without it (written before
-         * friction) ran at mu = inf */
-        int is_mu = strcmp(echoed[k].key, "mu") == 0;
-        const char *have = pr && (pr->kind == JV_NUMBER ||
-                                  (is_mu && pr->kind == JV_STRING))
-                               ? pr->text
-                               : (is_mu && !pr ? "inf" : NULL);
-        if (!sp || !have) continue;
+    for (size_t k = 0; k < rg_param_count(); k++) {
+        const rg_param *p = rg_param_at(k);
+        if (!(p->flags & (RG_PARAM_TRAJECTORY | RG_PARAM_MEASURE))) continue;
         /* with --from, N, phi and T0 come from the file */
-        if (o->from && (strcmp(sp->name, "N") == 0 ||
-                        strcmp(sp->name, "phi") == 0 ||
-                        strcmp(sp->name, "T0") == 0))
+        if (o->from && (strcmp(p->name, "N") == 0 ||
+                        strcmp(p->name, "phi") == 0 ||
+                        strcmp(p->name, "T0") == 0))
             continue;
+        const char *have = summary_value(js, p);
+        if (!have) continue; /* not recorded: nothing to compare */
         char want[64];
-        cli_format_value(sp, o, want, sizeof want);
+        rg_param_format(p, &o->c, want, sizeof want);
         if (strcmp(want, have) == 0) continue;
-        if (sp->type == CLI_DOUBLE && strtod(want, NULL) == strtod(have, NULL))
+        if (p->type == RG_PARAM_DOUBLE &&
+            strtod(want, NULL) == strtod(have, NULL))
             continue;
         snprintf(why, len, "its summary.json has %s = %s, the sweep asks "
-                 "--%s %s", echoed[k].key, have, sp->name, want);
+                 "--%s %s", p->name, have, p->name, want);
         return 0;
     }
     return 1;
