@@ -18,6 +18,13 @@
 rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                     char *err, size_t len)
 {
+    return rgxw_frame_write_extra(dir, name, x, NULL, err, len);
+}
+
+rg_status rgxw_frame_write_extra(const char *dir, const char *name,
+                                 const rgxw_frame *x, const char *extra,
+                                 char *err, size_t len)
+{
     rgd_file a;
     rg_status st = rgd_open(&a, dir, name, err, len);
     if (st != RG_OK) return st;
@@ -39,6 +46,7 @@ rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *
             x->e, x->beta, x->kappa);
     /* constant beta (mu = inf) has no mu key: the files of before */
     if (isfinite(x->mu)) fprintf(a.f, "mu=%.17g ", x->mu);
+    if (extra && extra[0]) fprintf(a.f, "%s ", extra);
     fprintf(a.f, "N=%d\n", x->N);
     const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
     for (int i = 0; x->nspecies > 0 && i < x->N; i++) {

@@ -46,6 +46,12 @@ typedef struct {
 } rgxw_frame;
 rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                                char *err, size_t len);
+/* The same with further KEY=VALUE pairs (separated by blanks, keys of
+ * letters, digits and '_') on the comment line before N=, e.g. the run's
+ * other parameters; extra NULL or "": none. */
+rg_status rgxw_frame_write_extra(const char *dir, const char *name,
+                                 const rgxw_frame *x, const char *extra,
+                                 char *err, size_t len);
 
 /* Saved configurations of a run: RGXW_SNAPSHOTS/snap-NNNNNN.xyz inside the
  * run directory (NNNNNN the snapshot's number, from 0). rgxw_snapshot_dir

@@ -441,6 +441,35 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
     return rgd_commit(&a, err, len);
 }
 
+/* The run's parameters the comment line of an XYZ file does not already
+ * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
+ * '-' in a name written '_' (keys as ASE and OVITO read them). */
+static void xyz_parameters(const rg_run_config *c, char *buf, size_t len)
+{
+    static const char *const on_line[] = {"N", "e", "beta", "kappa", "mu",
+                                          "shear"};
+    size_t at = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < rg_param_count(); k++) {
+        const rg_param *p = rg_param_at(k);
+        int skip = 0;
+        for (size_t j = 0; j < sizeof on_line / sizeof on_line[0]; j++)
+            skip |= strcmp(p->name, on_line[j]) == 0;
+        if (skip) continue;
+        char key[64], v[64];
+        snprintf(key, sizeof key, "%s", p->name);
+        for (char *q = key; *q; q++)
+            if (*q == '-') *q = '_';
+        rg_param_format(p, c, v, sizeof v);
+        int w = snprintf(buf + at, len - at, "%s%s=%s", at ? " " : "", key, v);
+        if (w < 0 || (size_t)w >= len - at) {
+            buf[at] = '\0';
+            return;
+        }
+        at += (size_t)w;
+    }
+}
+
 /* Write the configuration of sim, or of run's true gas when run is given. */
 static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
                   const rg_run *run, char *err, size_t len)
@@ -482,7 +511,9 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
             }
         }
     }
-    rg_status st = rgxw_frame_write(dir, name, &x, err, len);
+    char extra[1024] = "";
+    if (run) xyz_parameters(rgrun_config(run), extra, sizeof extra);
+    rg_status st = rgxw_frame_write_extra(dir, name, &x, extra, err, len);
     free(spec);
     free(r);
     free(v);
@@ -526,7 +557,10 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         rgrun_snapshot(run, k, &x, &num);
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
-        rg_status st = rgxw_frame_write(snapdir, name, &x, err, len);
+        char extra[1024];
+        xyz_parameters(rgrun_config(run), extra, sizeof extra);
+        rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
+                                              len);
         if (st != RG_OK) return st;
     }
     return RG_OK;
