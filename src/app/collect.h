@@ -2,8 +2,11 @@
  * collect.h - the summaries of a sweep as one table (prefix rgcol_): every
  * DIR/<name>/summary.json as a row of TSV text, sorted by name (numbers
  * inside names by value: N1000 before N16000, e0.7 before e0.85), columns
- * point, the parameters N phi e beta mu kappa shear seed found, then every
- * other key in the order of the files. Numbers as written in the JSON,
+ * point, the run's parameters found (the registry's rows, params.h, in its
+ * order: N phi e beta mu kappa shear seed T0 ...; by their top-level key
+ * in summary.json, collisions_per_particle for collisions, else under
+ * "parameters" and named as the option), then every other key in the
+ * order of the files ("parameters" not again). Numbers as written in the JSON,
  * booleans true/false, null and missing keys NA; tabs and newlines inside
  * strings become spaces.
  */
