@@ -13,6 +13,7 @@
 
 #include "harness.h"
 #include "capi.h"
+#include "params.h"
 #include "checkpoint.h"
 #include "sim.h"
 #include "status.h"
@@ -163,6 +164,56 @@ static void t_errors(void)
     rgapi_destroy(NULL);
 }
 
+/* The registry through the flat interface: a sim made from names and
+ * values is the one of the positional call (the same stream), its values
+ * read back by name, bad names and values refused. */
+static void t_params(void)
+{
+    char err[256], buf[64];
+    CHECK(rgapi_param_count() == (int)rg_param_count(), "%d rows",
+          rgapi_param_count());
+    const char *name = NULL;
+    int type = -1;
+    double def = 0;
+    CHECK(rgapi_param_info(0, &name, &type, &def, NULL, NULL, NULL, NULL,
+                           NULL, NULL) == 0 && strcmp(name, "N") == 0 &&
+              type == RG_PARAM_INT && def == 8000,
+          "row 0: %s", name ? name : "(none)");
+    CHECK(rgapi_param_info(rgapi_param_count(), &name, NULL, NULL, NULL,
+                           NULL, NULL, NULL, NULL, NULL) == -1, "past the end");
+    const char *names[] = {"N", "phi", "seed", "tc"};
+    const char *vals[] = {"200", "0.05", "5", "0.25"};
+    rgapi_sim *a = NULL, *b = NULL;
+    CHECK(rgapi_create_params(4, names, vals, &a, err, sizeof err) == RG_OK,
+          "%s", err);
+    CHECK(rgapi_create(200, 0.05, 0.9, 0, 0.4, 1, 1, 5, 0, 0.25, &b, err,
+                       sizeof err) == RG_OK, "%s", err);
+    if (a && b) {
+        CHECK(rgapi_step(a, 3000, err, sizeof err) == RG_OK, "%s", err);
+        CHECK(rgapi_step(b, 3000, err, sizeof err) == RG_OK, "%s", err);
+        CHECK(rgapi_hash(a) == rgapi_hash(b), "the same stream");
+        CHECK(rgapi_get_param(a, "tc", buf, sizeof buf, err, sizeof err) ==
+                  RG_OK && strcmp(buf, "0.25") == 0, "tc '%s'", buf);
+        CHECK(rgapi_get_param(a, "mu", buf, sizeof buf, err, sizeof err) ==
+                  RG_OK && strcmp(buf, "inf") == 0, "mu '%s'", buf);
+        CHECK(rgapi_get_param(a, "warmup", buf, sizeof buf, err, sizeof err) ==
+                  RG_OK && strcmp(buf, "0") == 0, "the quiet run's warmup '%s'",
+              buf);
+        CHECK(rgapi_get_param(a, "nope", buf, sizeof buf, err, sizeof err) ==
+                  RG_ERR_PARAM && strstr(err, "nope"), "unknown: '%s'", err);
+    }
+    rgapi_destroy(a);
+    rgapi_destroy(b);
+    const char *bad[] = {"e"}, *badv[] = {"1.5"};
+    a = (rgapi_sim *)&err;
+    CHECK(rgapi_create_params(1, bad, badv, &a, err, sizeof err) ==
+              RG_ERR_PARAM && a == NULL && strstr(err, "e = 1.5"),
+          "e 1.5: '%s'", err);
+    const char *unk[] = {"gravity"}, *unkv[] = {"1"};
+    CHECK(rgapi_create_params(1, unk, unkv, &a, err, sizeof err) ==
+              RG_ERR_PARAM && strstr(err, "gravity"), "unknown: '%s'", err);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -170,6 +221,7 @@ int main(int argc, char **argv)
         {"advance_to", t_advance_to},
         {"arrays_and_checkpoint", t_arrays_and_checkpoint},
         {"errors", t_errors},
+        {"params", t_params},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
 }

@@ -52,6 +52,9 @@ S = ctypes.c_char_p
 Z = ctypes.c_size_t
 DP = ctypes.POINTER(ctypes.c_double)
 PP = ctypes.POINTER(ctypes.c_void_p)
+SP = ctypes.POINTER(ctypes.c_char_p)
+IP = ctypes.POINTER(ctypes.c_int)
+UP = ctypes.POINTER(ctypes.c_uint)
 
 _SIGNATURES = {
     "rgapi_version": (S, []),
@@ -78,6 +81,10 @@ _SIGNATURES = {
     "rgapi_events": (U64, [P]),
     "rgapi_collisions": (U64, [P]),
     "rgapi_check": (I, [P, S, Z]),
+    "rgapi_param_count": (I, []),
+    "rgapi_param_info": (I, [I, SP, IP, DP, DP, DP, UP, UP, SP, SP]),
+    "rgapi_create_params": (I, [I, SP, SP, PP, S, Z]),
+    "rgapi_get_param": (I, [P, S, S, Z, S, Z]),
 }
 for _name, (_res, _args) in _SIGNATURES.items():
     _f = getattr(lib, _name)

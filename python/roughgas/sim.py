@@ -16,7 +16,45 @@ import numpy as np
 from . import _lib
 from .errors import ParamError
 
-_PARAMS = ("N", "phi", "e", "beta", "kappa", "shear", "T0", "cell", "tc")
+_INT, _U64, _DOUBLE, _BOOL = range(4)  # the registry's types (params.h)
+TRAJECTORY, MEASURE, SESSION, START = 1, 2, 4, 8  # its flags
+
+
+def _registry():
+    """The library's parameter registry (src/lib/run/params.h), one dict a
+    row in its order: name, type ("int", "u64", "double", "bool"),
+    default, min, max, unit, help, flags."""
+    rows = []
+    names = ("int", "u64", "double", "bool")
+    for k in range(_lib.lib.rgapi_param_count()):
+        name, unit, help_ = (ctypes.c_char_p() for _ in range(3))
+        typ = ctypes.c_int()
+        d, lo, hi = (ctypes.c_double() for _ in range(3))
+        rng, flags = ctypes.c_uint(), ctypes.c_uint()
+        _lib.lib.rgapi_param_info(k, ctypes.byref(name), ctypes.byref(typ),
+                                  ctypes.byref(d), ctypes.byref(lo),
+                                  ctypes.byref(hi), ctypes.byref(rng),
+                                  ctypes.byref(flags), ctypes.byref(unit),
+                                  ctypes.byref(help_))
+        rows.append({"name": name.value.decode(), "type": names[typ.value],
+                     "default": d.value, "min": lo.value, "max": hi.value,
+                     "unit": unit.value.decode(), "help": help_.value.decode(),
+                     "flags": flags.value})
+    return tuple(rows)
+
+
+PARAMETERS = _registry()
+_BY_NAME = {p["name"]: p for p in PARAMETERS}
+
+
+def _text(value):
+    """A parameter's value as the library reads it ("inf" for infinity)."""
+    if isinstance(value, bool):
+        return "1" if value else "0"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    x = float(value)
+    return "inf" if x == math.inf else repr(x)
 
 
 def _as_state(a, N, what):
@@ -37,14 +75,33 @@ class Sim:
 
     Sim(N=8000, phi=0.01, e=0.9, beta=0, kappa=0.4, shear=1, T0=1, seed=1,
     cell=0, tc=0) is a random initial state from the seed (the defaults of
-    roughgas run). Bad values raise ParamError with the library's message.
+    roughgas run); any other parameter of the library's registry
+    (PARAMETERS) as a keyword too, e.g. mu=0.3 or theta0=0.5 ('_' for '-').
+    Bad values raise ParamError with the library's message.
     """
 
     def __init__(self, N=8000, phi=0.01, e=0.9, beta=0.0, kappa=0.4,
-                 shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, _handle=None):
+                 shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, _handle=None,
+                 **params):
         self._h = None
         if _handle is not None:
             self._h = _handle
+            return
+        if params:
+            # any other parameter of the registry (mu=0.3, theta0=0.5;
+            # '_' for '-' in a name: sample_every)
+            given = dict(N=N, phi=phi, e=e, beta=beta, kappa=kappa,
+                         shear=shear, T0=T0, seed=seed, cell=cell, tc=tc)
+            for k, v in params.items():
+                given[k if k in _BY_NAME else k.replace("_", "-")] = v
+            names = (ctypes.c_char_p * len(given))(
+                *(k.encode() for k in given))
+            vals = (ctypes.c_char_p * len(given))(
+                *(_text(v).encode() for v in given.values()))
+            h = ctypes.c_void_p()
+            _lib.call(_lib.lib.rgapi_create_params, len(given), names, vals,
+                      ctypes.byref(h))
+            self._h = h
             return
         if not isinstance(N, (int, np.integer)) or isinstance(N, bool):
             raise ParamError("N must be an integer, not %r" % (N,))
@@ -235,11 +292,15 @@ class Sim:
     # ------------------------------------------------------------------
     @property
     def params(self):
-        out = (ctypes.c_double * 9)()
-        _lib.lib.rgapi_params(self._handle(), out)
-        d = dict(zip(_PARAMS, list(out)))
-        d["N"] = int(d["N"])
-        d["seed"] = int(_lib.lib.rgapi_seed(self._handle()))
+        """Every parameter of the registry (PARAMETERS) by name: int for
+        integers and switches, float else (mu inf: math.inf)."""
+        buf = ctypes.create_string_buffer(64)
+        d = {}
+        for p in PARAMETERS:
+            _lib.call(_lib.lib.rgapi_get_param, self._handle(),
+                      p["name"].encode(), buf, ctypes.sizeof(buf))
+            v = buf.value.decode()
+            d[p["name"]] = float(v) if p["type"] == "double" else int(v)
         return d
 
     @property

@@ -195,3 +195,25 @@ def test_errors_carry_the_library_message(tmp_path):
     s.close()
     with pytest.raises(ValueError, match="closed"):
         s.step(1)
+
+
+def test_registry_parameters():
+    from roughgas import sim
+    names = [p["name"] for p in sim.PARAMETERS]
+    # the registry of the library, in the order of roughgas run --help
+    assert names[:8] == ["N", "phi", "e", "beta", "mu", "kappa", "shear",
+                         "seed"]
+    assert {"tc", "theta0", "cell"} <= set(names)
+    tc = next(p for p in sim.PARAMETERS if p["name"] == "tc")
+    assert tc["type"] == "double" and tc["flags"] & sim.TRAJECTORY
+    # a keyword of the registry makes the same stream as the positional one
+    a = roughgas.Sim(N=200, phi=0.05, seed=3, tc=0.25)
+    b = roughgas.Sim(N=200, phi=0.05, seed=3, tc=0.25, mu=float("inf"))
+    a.step(2000)
+    b.step(2000)
+    assert a.hash() == b.hash()
+    c = roughgas.Sim(N=200, phi=0.05, seed=3, mu=0.3, theta0=0.5)
+    assert c.params["mu"] == 0.3 and c.params["theta0"] == 0.5
+    assert a.params["tc"] == 0.25 and set(a.params) == set(names)
+    with pytest.raises(roughgas.ParamError, match="unknown parameter"):
+        roughgas.Sim(N=200, gravity=1.0)

@@ -16,6 +16,7 @@
 
 #include "checkpoint.h"
 #include "observe.h"
+#include "params.h"
 #include "run.h"
 #include "sim.h"
 #include "status.h"
@@ -314,4 +315,47 @@ uint64_t rgapi_collisions(const rgapi_sim *s)
 int rgapi_check(const rgapi_sim *s, char *msg, size_t len)
 {
     return rgs_check(rgrun_sim(s->run), msg, len);
+}
+
+int rgapi_param_count(void) { return (int)rg_param_count(); }
+
+int rgapi_param_info(int k, const char **name, int *type, double *def,
+                     double *min, double *max, unsigned *range,
+                     unsigned *flags, const char **unit, const char **help)
+{
+    const rg_param *p = k >= 0 ? rg_param_at((size_t)k) : NULL;
+    if (!p) return -1;
+    if (name) *name = p->name;
+    if (type) *type = (int)p->type;
+    if (def) *def = p->def;
+    if (min) *min = p->min;
+    if (max) *max = p->max;
+    if (range) *range = p->range;
+    if (flags) *flags = p->flags;
+    if (unit) *unit = p->unit;
+    if (help) *help = p->help;
+    return 0;
+}
+
+int rgapi_create_params(int n, const char *const *names,
+                        const char *const *values, rgapi_sim **out,
+                        char *err, size_t len)
+{
+    *out = NULL;
+    rg_run_config c;
+    quiet_config(&c);
+    for (int k = 0; k < n; k++) {
+        rg_status st = rg_set_text(&c, names[k], values[k], err, len);
+        if (st != RG_OK) return st;
+    }
+    rg_run *run = NULL;
+    rg_status st = rgrun_create(&c, &run, err, len);
+    if (st != RG_OK) return st;
+    return wrap(run, out, err, len);
+}
+
+int rgapi_get_param(const rgapi_sim *s, const char *name, char *buf,
+                    size_t buflen, char *err, size_t len)
+{
+    return rg_get_text(rgrun_config(s->run), name, buf, buflen, err, len);
 }

@@ -108,6 +108,30 @@ uint64_t rgapi_collisions(const rgapi_sim *s);
  * one-line message. */
 int rgapi_check(const rgapi_sim *s, char *msg, size_t len);
 
+/* The parameter registry (params.h), by row k in 0 .. rgapi_param_count()
+ * - 1: its name, type (0 int, 1 64-bit unsigned, 2 double, 3 0/1), default,
+ * range min and max (+inf: none above), the registry's range and
+ * trajectory flags, unit and one line of help; any pointer may be NULL.
+ * Returns 0, or -1 past the end. */
+int rgapi_param_count(void);
+int rgapi_param_info(int k, const char **name, int *type, double *def,
+                     double *min, double *max, unsigned *range,
+                     unsigned *flags, const char **unit, const char **help);
+
+/* A new random initial state from registry names and values as text
+ * (n of each; "inf" for mu), every other parameter at rgapi_create's
+ * defaults (those of roughgas run, but no warm-up, no rescaling and
+ * nothing measured; naming warmup, collisions, sample-every or rescale
+ * sets the run's own). An unknown name or a bad value: RG_ERR_PARAM. */
+int rgapi_create_params(int n, const char *const *names,
+                        const char *const *values, rgapi_sim **out,
+                        char *err, size_t len);
+
+/* The value of the registry parameter `name` of s as text (the shortest
+ * that reads back the same; "inf"); RG_ERR_PARAM for an unknown name. */
+int rgapi_get_param(const rgapi_sim *s, const char *name, char *buf,
+                    size_t buflen, char *err, size_t len);
+
 #ifdef __GNUC__
 #pragma GCC visibility pop
 #endif
