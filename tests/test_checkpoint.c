@@ -353,12 +353,16 @@ static void t_checkpoint_huge_n(void)
     size_t len;
     unsigned char *buf = small_checkpoint(&len, NULL);
     if (!buf) return;
-    /* header 32, meta 48, run magic 8: then N as a 64-bit integer */
+    /* header 32, meta 48, run magic 8, the configuration's record count
+     * 8, then its first record: key length 8, "N", value length 8, and N
+     * as a 64-bit integer */
+    const size_t at = 88 + 8 + 8 + 1 + 8;
     int64_t N;
-    memcpy(&N, buf + 88, sizeof N);
-    CHECK(N == 30, "N not at offset 88 (%lld)", (long long)N);
+    CHECK(buf[88 + 16] == 'N', "the first record is not N");
+    memcpy(&N, buf + at, sizeof N);
+    CHECK(N == 30, "N not at offset %zu (%lld)", at, (long long)N);
     N = 100000000;
-    memcpy(buf + 88, &N, sizeof N);
+    memcpy(buf + at, &N, sizeof N);
     fix_checksum(buf, len);
     char err[400];
     rg_run *b = NULL;

@@ -319,6 +319,69 @@ static void walk(void)
     CHECK(system(cmd) == 0, "%s", cmd);
 }
 
+/* The checkpoint's configuration records (run_raw.c, format 6): every
+ * row under its name; a missing record reads as the default, an unknown
+ * one is refused, a row's value comes back. */
+static void checkpoint_records(void)
+{
+    rg_run_config c;
+    char err[600];
+    base_config(&c);
+    CHECK(rg_set(&c, "tc", 0.125, err, sizeof err) == RG_OK, "%s", err);
+    rg_run *r = NULL;
+    CHECK(rgrun_create(&c, &r, err, sizeof err) == RG_OK, "%s", err);
+    if (!r) return;
+    size_t len = rgrun_raw_size(r);
+    unsigned char *blob = malloc(len), *cut = malloc(len);
+    rgrun_raw_write(r, blob);
+    /* the records: count at 8, then key length, key, value length, value */
+    uint64_t nrec, kl, vl;
+    memcpy(&nrec, blob + 8, 8);
+    CHECK(nrec == rg_param_count() + 2, "%llu records",
+          (unsigned long long)nrec);
+    size_t at = 16, tc_at = 0, tc_end = 0;
+    for (uint64_t k = 0; k < nrec; k++) {
+        memcpy(&kl, blob + at, 8);
+        memcpy(&vl, blob + at + 8 + kl, 8);
+        if (kl == 2 && memcmp(blob + at + 8, "tc", 2) == 0)
+            tc_at = at, tc_end = at + 8 + kl + 8 + vl;
+        at += 8 + kl + 8 + vl;
+    }
+    CHECK(tc_at > 0, "no tc record");
+    rg_run *b = NULL;
+    CHECK(rgrun_raw_read(blob, len, &b, err, sizeof err) == RG_OK, "%s", err);
+    CHECK(b && rgrun_config(b)->p.tc == 0.125, "tc read back");
+    rgrun_destroy(b);
+    b = NULL;
+    /* without the tc record: tc takes its default */
+    size_t n = 0;
+    memcpy(cut, blob, tc_at);
+    n = tc_at;
+    memcpy(cut + n, blob + tc_end, len - tc_end);
+    n += len - tc_end;
+    uint64_t fewer = nrec - 1;
+    memcpy(cut + 8, &fewer, 8);
+    CHECK(rgrun_raw_read(cut, n, &b, err, sizeof err) == RG_OK, "%s", err);
+    CHECK(b && rgrun_config(b)->p.tc == 0.0, "a missing tc is the default");
+    rgrun_destroy(b);
+    b = NULL;
+    /* a key it does not know */
+    memcpy(cut, blob, len);
+    cut[tc_at + 8 + 1] = 'X';
+    CHECK(rgrun_raw_read(cut, len, &b, err, sizeof err) != RG_OK &&
+              strstr(err, "unknown parameter 'tX'"),
+          "an unknown record: '%s'", err);
+    /* the same record twice */
+    memcpy(cut, blob, len);
+    cut[16 + 8] = 'e';        /* the first record, "N", becomes "e" */
+    CHECK(rgrun_raw_read(cut, len, &b, err, sizeof err) != RG_OK &&
+              strstr(err, "twice"),
+          "a record twice: '%s'", err);
+    free(blob);
+    free(cut);
+    rgrun_destroy(r);
+}
+
 /* Every option of `roughgas run` (the registry's and the command line's
  * own) has an entry ".BI \-\-NAME ..." or ".BR \-\-NAME ..." in the man
  * page. */
@@ -353,6 +416,7 @@ int main(int argc, char **argv)
         {"set_get", set_get},
         {"walk", walk},
         {"trajectory_flags", trajectory_flags},
+        {"checkpoint_records", checkpoint_records},
         {"man_page", man_page},
     };
     return rgt_main_long(argc, argv, cases, sizeof cases / sizeof cases[0],

@@ -814,8 +814,16 @@ static void t_run_resume_given(void)
 }
 
 /* A discrete mixture's state in the format before polydispersity
- * (1RGSRUN4: no distribution fields, no sizes flag), made from a format-5
- * blob by cutting those fields out, still reads and goes on bit for bit. */
+ * (1RGSRUN4: positional configuration fields, no distribution fields, no
+ * sizes flag), made from a format-6 blob: its configuration records and
+ * sizes flag replaced by the format-4 fields, still reads and goes on bit
+ * for bit. */
+static void put8(unsigned char *b, size_t *at, const void *x)
+{
+    memcpy(b + *at, x, 8);
+    *at += 8;
+}
+
 static void t_run_read_v4(void)
 {
     rg_run_config c;
@@ -834,26 +842,66 @@ static void t_run_read_v4(void)
     while (rgrun_cpp(a) < 5.0)
         if (rgrun_advance(a, 500) != RG_OK) break;
     size_t len = rgrun_raw_size(a);
-    unsigned char *v5 = malloc(len), *v4 = malloc(len);
-    rgrun_raw_write(a, v5);
-    /* magic, 20 configuration fields, then per species a 32-byte name and
-     * 5 fields (format 4) plus 5 (format 5); the 3 pairs; the sizes flag */
-    const uint64_t magic4 = 0x344e555253475231ULL; /* "1RGSRUN4" */
-    size_t at = 8 + 20 * 8, out = 0;
-    memcpy(v4, &magic4, 8);
-    memcpy(v4 + 8, v5 + 8, at - 8);
-    out = at;
-    for (int sp = 0; sp < 2; sp++) {
-        memcpy(v4 + out, v5 + at, 72);
-        out += 72, at += 72 + 40;
+    unsigned char *v6 = malloc(len), *v4 = malloc(len + 4096);
+    rgrun_raw_write(a, v6);
+    /* the end of format 6's configuration records, then its sizes flag */
+    uint64_t nrec, kl, vl, flag;
+    size_t at = 8;
+    memcpy(&nrec, v6 + at, 8);
+    at += 8;
+    for (uint64_t k = 0; k < nrec && at < len; k++) {
+        memcpy(&kl, v6 + at, 8);
+        memcpy(&vl, v6 + at + 8 + kl, 8);
+        at += 8 + kl + 8 + vl;
     }
-    memcpy(v4 + out, v5 + at, 3 * 24);
-    out += 72, at += 72 + 8;
-    uint64_t flag;
-    memcpy(&flag, v5 + at - 8, 8);
+    memcpy(&flag, v6 + at, 8);
+    at += 8;
     CHECK(flag == 0, "the sizes flag where it should be: %llu",
           (unsigned long long)flag);
-    memcpy(v4 + out, v5 + at, len - at);
+    /* format 4: magic, 20 configuration fields, per species a 32-byte name
+     * and 5 fields, the 3 pairs */
+    const uint64_t magic4 = 0x344e555253475231ULL; /* "1RGSRUN4" */
+    const rg_run_config *q = rgrun_config(a);
+    const rg_params *p = &q->p;
+    int64_t i64[] = {p->N, q->rescale, q->profile_bins, q->snapshot_every,
+                     q->nspecies};
+    size_t out = 0;
+    put8(v4, &out, &magic4);
+    put8(v4, &out, &i64[0]);
+    const double *f1[] = {&p->phi, &p->e, &p->beta, &p->kappa, &p->shear,
+                          &p->T0};
+    for (int k = 0; k < 6; k++) put8(v4, &out, f1[k]);
+    put8(v4, &out, &p->seed);
+    const double *f2[] = {&p->cell, &p->tc, &q->warmup, &q->collisions,
+                          &q->sample_every};
+    for (int k = 0; k < 5; k++) put8(v4, &out, f2[k]);
+    put8(v4, &out, &i64[1]);
+    put8(v4, &out, &q->rescale_below);
+    put8(v4, &out, &i64[2]);
+    put8(v4, &out, &q->collapse_factor);
+    put8(v4, &out, &i64[3]);
+    put8(v4, &out, &p->mu);
+    put8(v4, &out, &i64[4]);
+    for (int s = 0; s < 2; s++) {
+        char name[RGRUN_NAME_MAX] = {0};
+        snprintf(name, sizeof name, "%s", q->species_name[s]);
+        memcpy(v4 + out, name, sizeof name);
+        out += sizeof name;
+        const rg_species *sp = &q->mix.sp[s];
+        int64_t count = sp->count;
+        put8(v4, &out, &count);
+        put8(v4, &out, &sp->fraction);
+        put8(v4, &out, &sp->diameter);
+        put8(v4, &out, &sp->mass);
+        put8(v4, &out, &sp->kappa);
+    }
+    for (int x = 0; x < 2; x++)
+        for (int y = x; y < 2; y++) {
+            put8(v4, &out, &q->mix.pair[x][y].e);
+            put8(v4, &out, &q->mix.pair[x][y].beta);
+            put8(v4, &out, &q->mix.pair[x][y].mu);
+        }
+    memcpy(v4 + out, v6 + at, len - at);
     out += len - at;
     rg_status st = rgrun_raw_read(v4, out, &b, err, sizeof err);
     CHECK(st == RG_OK, "format 4: %s", err);
@@ -875,7 +923,7 @@ static void t_run_read_v4(void)
     CHECK(rgrun_raw_read(v4, out, &bad, err, sizeof err) != RG_OK,
           "a corrupt kappa accepted");
     rgrun_destroy(bad);
-    free(v5);
+    free(v6);
     free(v4);
     rgrun_destroy(a);
     rgrun_destroy(b);
