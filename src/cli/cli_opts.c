@@ -132,30 +132,14 @@ const cli_spec *cli_find_spec(const char *name)
     return NULL;
 }
 
-/* A numeric option's value as a double (u64 and strings: 0). */
+/* A number of the command line's own rows (strings: 0); the registry's
+ * rows: rg_param_value. */
 static double get_number(const cli_spec *sp, const cli_run_opts *o)
 {
     const char *base = (const char *)o + sp->offset;
-    switch (sp->type) {
-    case CLI_DOUBLE: return *(const double *)base;
-    case CLI_INT:
-    case CLI_BOOL: return *(const int *)base;
-    case CLI_U64: return (double)*(const uint64_t *)base;
-    case CLI_STRING: return 0.0;
-    }
-    return 0.0;
-}
-
-static void set_number(const cli_spec *sp, cli_run_opts *o, double x)
-{
-    char *base = (char *)o + sp->offset;
-    switch (sp->type) {
-    case CLI_DOUBLE: *(double *)base = x; break;
-    case CLI_INT:
-    case CLI_BOOL: *(int *)base = (int)x; break;
-    case CLI_U64: *(uint64_t *)base = (uint64_t)x; break;
-    case CLI_STRING: break;
-    }
+    if (sp->param) return rg_param_value(sp->param, &o->c);
+    if (sp->type == CLI_DOUBLE) return *(const double *)base;
+    return sp->type == CLI_STRING ? 0.0 : *(const int *)base;
 }
 
 void cli_run_defaults(cli_run_opts *o)
@@ -165,10 +149,12 @@ void cli_run_defaults(cli_run_opts *o)
     rgrun_config_default(&o->c);
     for (size_t k = 0; k < nspec; k++) {
         const cli_spec *sp = &specs[k];
-        if (sp->type == CLI_STRING) continue;
+        char *base = (char *)o + sp->offset;
         /* the registry's default is the library's */
         assert(!sp->param || get_number(sp, o) == sp->def);
-        set_number(sp, o, sp->def);
+        if (sp->param || sp->type == CLI_STRING) continue;
+        if (sp->type == CLI_DOUBLE) *(double *)base = sp->def;
+        else *(int *)base = (int)sp->def;
     }
 }
 
@@ -435,6 +421,107 @@ static rg_status species_dist(const cli_species *s, rg_species *sp,
     return RG_OK;
 }
 
+/* One key of a [species NAME] section (x: its number, where one). */
+static rg_status species_key(cli_run_opts *o, const char *name,
+                             const char *section, const char *key,
+                             const char *val, double x, const char *where,
+                             char *err, size_t len)
+{
+    cli_species *sp = NULL;
+    for (int k = 0; k < o->nfile_species; k++)
+        if (strcmp(o->file_species[k].name, name) == 0)
+            sp = &o->file_species[k];
+    if (!sp) {
+        if (o->nfile_species == RG_SPECIES_MAX) {
+            snprintf(err, len, "%s[%.100s]: at most %d species", where,
+                     section, RG_SPECIES_MAX);
+            return RG_ERR_PARAM;
+        }
+        sp = &o->file_species[o->nfile_species++];
+        species_blank(sp, name);
+    }
+    if (strcmp(key, "fraction") == 0) sp->fraction = x;
+    else if (strcmp(key, "diameter") == 0) sp->diameter = x;
+    else if (strcmp(key, "mass") == 0) sp->mass = x;
+    else if (strcmp(key, "kappa") == 0) sp->kappa = x;
+    else if (strcmp(key, "distribution") == 0) {
+        sp->dist = dist_word(val);
+        if (sp->dist < 0) {
+            snprintf(err, len, "%s[%.100s] distribution = %.100s: need "
+                               "uniform, lognormal or none",
+                     where, section, val);
+            return RG_ERR_PARAM;
+        }
+    } else if (strcmp(key, "mass_law") == 0) {
+        sp->mass_law = strcmp(val, "volume") == 0  ? RG_MASS_VOLUME
+                       : strcmp(val, "equal") == 0 ? RG_MASS_EQUAL
+                                                   : -1;
+        if (sp->mass_law < 0) {
+            snprintf(err, len, "%s[%.100s] mass_law = %.100s: need volume "
+                               "(m ~ d^3) or equal",
+                     where, section, val);
+            return RG_ERR_PARAM;
+        }
+    } else if (strcmp(key, "width") == 0 || strcmp(key, "min") == 0 ||
+               strcmp(key, "max") == 0) {
+        if (!(x > 0.0)) {
+            snprintf(err, len, "%s[%.100s] %s = %.100s: need > 0", where,
+                     section, key, val);
+            return RG_ERR_PARAM;
+        }
+        *(key[0] == 'w' ? &sp->width : key[1] == 'i' ? &sp->dmin
+                                                     : &sp->dmax) = x;
+    } else if (strcmp(key, "count") == 0) {
+        if (x != floor(x) || x < 1 || x > 1e8) {
+            snprintf(err, len, "%s[%.100s] count = %.100s: need an integer "
+                               "1 .. 1e8",
+                     where, section, val);
+            return RG_ERR_PARAM;
+        }
+        sp->count = (int)x;
+    } else {
+        snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (fraction or "
+                           "count, diameter, mass, kappa, distribution, "
+                           "width, min, max, mass_law)",
+                 where, section, key);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+/* One key of a [pair A B] section. */
+static rg_status pair_key(cli_run_opts *o, char names[2][RGRUN_NAME_MAX],
+                          const char *section, const char *key, double x,
+                          const char *where, char *err, size_t len)
+{
+    cli_pair *pp = NULL;
+    for (int k = 0; k < o->npairs; k++) {
+        cli_pair *q = &o->pairs[k];
+        if ((strcmp(q->a, names[0]) == 0 && strcmp(q->b, names[1]) == 0) ||
+            (strcmp(q->a, names[1]) == 0 && strcmp(q->b, names[0]) == 0))
+            pp = q;
+    }
+    if (!pp) {
+        if (o->npairs == CLI_MAX_PAIRS) {
+            snprintf(err, len, "%s[%.100s]: too many pairs", where, section);
+            return RG_ERR_PARAM;
+        }
+        pp = &o->pairs[o->npairs++];
+        snprintf(pp->a, sizeof pp->a, "%.*s", RGRUN_NAME_MAX - 1, names[0]);
+        snprintf(pp->b, sizeof pp->b, "%.*s", RGRUN_NAME_MAX - 1, names[1]);
+        pp->e = pp->beta = pp->mu = (double)NAN;
+    }
+    if (strcmp(key, "e") == 0) pp->e = x;
+    else if (strcmp(key, "beta") == 0) pp->beta = x;
+    else if (strcmp(key, "mu") == 0) pp->mu = x;
+    else {
+        snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (e, beta, mu)",
+                 where, section, key);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
 /* One key of a [species NAME] or [pair A B] section (ranges: the library
  * checks them when the table is made). */
 static rg_status mixture_key(cli_run_opts *o, const char *section,
@@ -463,94 +550,9 @@ static rg_status mixture_key(cli_run_opts *o, const char *section,
                  section, key, val);
         return RG_ERR_PARAM;
     }
-    if (species) {
-        cli_species *sp = NULL;
-        for (int k = 0; k < o->nfile_species; k++)
-            if (strcmp(o->file_species[k].name, names[0]) == 0)
-                sp = &o->file_species[k];
-        if (!sp) {
-            if (o->nfile_species == RG_SPECIES_MAX) {
-                snprintf(err, len, "%s[%.100s]: at most %d species", where,
-                         section, RG_SPECIES_MAX);
-                return RG_ERR_PARAM;
-            }
-            sp = &o->file_species[o->nfile_species++];
-            species_blank(sp, names[0]);
-        }
-        if (strcmp(key, "fraction") == 0) sp->fraction = x;
-        else if (strcmp(key, "diameter") == 0) sp->diameter = x;
-        else if (strcmp(key, "mass") == 0) sp->mass = x;
-        else if (strcmp(key, "kappa") == 0) sp->kappa = x;
-        else if (strcmp(key, "distribution") == 0) {
-            sp->dist = dist_word(val);
-            if (sp->dist < 0) {
-                snprintf(err, len, "%s[%.100s] distribution = %.100s: need "
-                                   "uniform, lognormal or none",
-                         where, section, val);
-                return RG_ERR_PARAM;
-            }
-        } else if (strcmp(key, "mass_law") == 0) {
-            sp->mass_law = strcmp(val, "volume") == 0  ? RG_MASS_VOLUME
-                           : strcmp(val, "equal") == 0 ? RG_MASS_EQUAL
-                                                       : -1;
-            if (sp->mass_law < 0) {
-                snprintf(err, len, "%s[%.100s] mass_law = %.100s: need volume "
-                                   "(m ~ d^3) or equal",
-                         where, section, val);
-                return RG_ERR_PARAM;
-            }
-        } else if (strcmp(key, "width") == 0 || strcmp(key, "min") == 0 ||
-                   strcmp(key, "max") == 0) {
-            if (!(x > 0.0)) {
-                snprintf(err, len, "%s[%.100s] %s = %.100s: need > 0", where,
-                         section, key, val);
-                return RG_ERR_PARAM;
-            }
-            *(key[0] == 'w' ? &sp->width : key[1] == 'i' ? &sp->dmin
-                                                         : &sp->dmax) = x;
-        } else if (strcmp(key, "count") == 0) {
-            if (x != floor(x) || x < 1 || x > 1e8) {
-                snprintf(err, len, "%s[%.100s] count = %.100s: need an integer "
-                                   "1 .. 1e8",
-                         where, section, val);
-                return RG_ERR_PARAM;
-            }
-            sp->count = (int)x;
-        } else {
-            snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (fraction or "
-                               "count, diameter, mass, kappa, distribution, "
-                               "width, min, max, mass_law)",
-                     where, section, key);
-            return RG_ERR_PARAM;
-        }
-        return RG_OK;
-    }
-    cli_pair *pp = NULL;
-    for (int k = 0; k < o->npairs; k++) {
-        cli_pair *q = &o->pairs[k];
-        if ((strcmp(q->a, names[0]) == 0 && strcmp(q->b, names[1]) == 0) ||
-            (strcmp(q->a, names[1]) == 0 && strcmp(q->b, names[0]) == 0))
-            pp = q;
-    }
-    if (!pp) {
-        if (o->npairs == CLI_MAX_PAIRS) {
-            snprintf(err, len, "%s[%.100s]: too many pairs", where, section);
-            return RG_ERR_PARAM;
-        }
-        pp = &o->pairs[o->npairs++];
-        snprintf(pp->a, sizeof pp->a, "%s", names[0]);
-        snprintf(pp->b, sizeof pp->b, "%s", names[1]);
-        pp->e = pp->beta = pp->mu = (double)NAN;
-    }
-    if (strcmp(key, "e") == 0) pp->e = x;
-    else if (strcmp(key, "beta") == 0) pp->beta = x;
-    else if (strcmp(key, "mu") == 0) pp->mu = x;
-    else {
-        snprintf(err, len, "%s[%.100s]: unknown key '%.40s' (e, beta, mu)",
-                 where, section, key);
-        return RG_ERR_PARAM;
-    }
-    return RG_OK;
+    if (species) return species_key(o, names[0], section, key, val, x, where,
+                                    err, len);
+    return pair_key(o, names, section, key, x, where, err, len);
 }
 
 /* --species NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]],... into list. */
@@ -823,6 +825,31 @@ static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
     return cli_species_apply(o, list, n, err, len);
 }
 
+/* The [pair A B] sections over the table of n species in c. */
+static rg_status pair_sections(const cli_run_opts *o, rg_run_config *c, int n,
+                               char *err, size_t len)
+{
+    for (int k = 0; k < o->npairs; k++) {
+        const cli_pair *q = &o->pairs[k];
+        int ia = -1, ib = -1;
+        for (int a = 0; a < n; a++) {
+            if (strcmp(c->species_name[a], q->a) == 0) ia = a;
+            if (strcmp(c->species_name[a], q->b) == 0) ib = a;
+        }
+        if (ia < 0 || ib < 0) {
+            snprintf(err, len, "[pair %s %s]: no species '%s'", q->a, q->b,
+                     ia < 0 ? q->a : q->b);
+            return RG_ERR_PARAM;
+        }
+        rg_contact *ct = &c->mix.pair[ia][ib];
+        if (!isnan(q->e)) ct->e = q->e;
+        if (!isnan(q->beta)) ct->beta = q->beta;
+        if (!isnan(q->mu)) ct->mu = q->mu;
+        c->mix.pair[ib][ia] = *ct;
+    }
+    return RG_OK;
+}
+
 rg_status cli_species_apply(cli_run_opts *o, const cli_species *given, int n,
                             char *err, size_t len)
 {
@@ -917,24 +944,7 @@ rg_status cli_species_apply(cli_run_opts *o, const cli_species *given, int n,
         snprintf(err, len, "the species' fractions add up to %.12g, not 1", fsum);
         return RG_ERR_PARAM;
     }
-    for (int k = 0; k < o->npairs; k++) {
-        const cli_pair *q = &o->pairs[k];
-        int ia = -1, ib = -1;
-        for (int a = 0; a < n; a++) {
-            if (strcmp(c->species_name[a], q->a) == 0) ia = a;
-            if (strcmp(c->species_name[a], q->b) == 0) ib = a;
-        }
-        if (ia < 0 || ib < 0) {
-            snprintf(err, len, "[pair %s %s]: no species '%s'", q->a, q->b,
-                     ia < 0 ? q->a : q->b);
-            return RG_ERR_PARAM;
-        }
-        rg_contact *ct = &c->mix.pair[ia][ib];
-        if (!isnan(q->e)) ct->e = q->e;
-        if (!isnan(q->beta)) ct->beta = q->beta;
-        if (!isnan(q->mu)) ct->mu = q->mu;
-        c->mix.pair[ib][ia] = *ct;
-    }
+    if (pair_sections(o, c, n, err, len) != RG_OK) return RG_ERR_PARAM;
     c->nspecies = n;
     c->p.mix = &c->mix;
     return sets_pairs(o, c, err, len);
@@ -1162,93 +1172,26 @@ rg_status cli_opts_parse_point(int argc, char **argv, cli_run_opts *o,
     return parse(argc, argv, o, 1, err, len);
 }
 
-void cli_run_help(FILE *f)
-{
-    fprintf(f,
-            "usage: roughgas run [CONFIG.ini] [--option value ...]\n"
-            "       roughgas run --resume DIR\n\n"
-            "Simulates N rough inelastic hard spheres (d = m = 1) in uniform "
-            "shear flow\n(Lees-Edwards boundaries; flow x, gradient y, "
-            "vorticity z) or, with --shear 0,\nfree cooling in a periodic "
-            "box. Collisions per particle count each collision\nfor both "
-            "partners (2 x binary collisions / N). Options given as flags "
-            "override\nthose of CONFIG.ini (keys as the flag names, in no "
-            "section or in [run]).\n\n"
-            "Mixtures: CONFIG.ini sections [species NAME] (keys fraction or "
-            "count, diameter,\nmass, kappa; in the order given; the first "
-            "species' diameter is 1, the length\nunit; mass defaults to "
-            "diameter^3, kappa to --kappa) and [pair A B] (keys e,\nbeta, mu; "
-            "else the flags'); or --species for one-off runs. --phi is then "
-            "the\ntotal volume fraction; summary.json has species and pairs "
-            "objects\n(docs/mixtures.md). One parameter over that table: "
-            "--species.NAME.KEY V (KEY\nfraction, count, diameter, mass, "
-            "kappa) and --pair.A-B.KEY V (e, beta, mu),\ne.g. "
-            "--species.big.mass 4 (a sweep takes a list of them).\n"
-            "Polydisperse species: keys "
-            "distribution (uniform, lognormal),\nwidth (std/mean), min, max, "
-            "mass_law (volume, equal); or --poly for one species.\n\n"
-            "options:\n");
-    table_init();
-    for (size_t k = 0; k < nspec; k++) {
-        char help[600];
-        cli_spec_help(&specs[k], help, sizeof help);
-        /* one line each (scripts read an option's line whole) */
-        fprintf(f, "  --%-17s %s\n", specs[k].name, help);
-    }
-    fprintf(f,
-            "  --help              this text\n\n"
-            "Writes into the run directory: summary.json (parameters, counts, "
-            "times,\naverages with errors), timeseries.tsv, profile.tsv and "
-            "final.xyz (extended\nXYZ), and a checkpoint (.checkpoint) every "
-            "--checkpoint-every minutes, on\nSIGINT or SIGTERM and at the end; "
-            "with --snapshot-every K, every K-th measured\nsample's "
-            "configuration as snapshots/snap-NNNNNN.xyz (roughgas analyse DIR "
-            "reads\nthem). "
-            "Progress goes to stderr. Exit status: 0 done,\n1 a failure while "
-            "running or writing, 2 bad input, 130 / 143 stopped by\nSIGINT / "
-            "SIGTERM after writing a checkpoint (roughgas run --resume "
-            "DIR).\n");
-}
-
 void cli_format_value(const cli_spec *sp, const cli_run_opts *o, char *buf,
                       size_t len)
 {
     const char *base = (const char *)o + sp->offset;
-    switch (sp->type) {
-    case CLI_DOUBLE: { /* the shortest text that reads back the same */
-        double x = *(const double *)base;
-        for (int prec = 6; prec <= 17; prec++) {
-            snprintf(buf, len, "%.*g", prec, x);
-            if (strtod(buf, NULL) == x) break;
-        }
-        break;
-    }
-    case CLI_INT:
-    case CLI_BOOL: snprintf(buf, len, "%d", *(const int *)base); break;
-    case CLI_U64:
-        snprintf(buf, len, "%llu", (unsigned long long)*(const uint64_t *)base);
-        break;
-    case CLI_STRING: {
+    if (sp->param) {
+        rg_param_format(sp->param, &o->c, buf, len);
+    } else if (sp->type == CLI_STRING) {
         const char *s = *(const char *const *)base;
         snprintf(buf, len, "%s", s ? s : "(none)");
-        break;
-    }
+    } else {
+        rg_param_number_text(get_number(sp, o), buf, len);
     }
 }
 
 int cli_same_value(const cli_spec *sp, const cli_run_opts *a,
                    const cli_run_opts *b)
 {
-    const char *x = (const char *)a + sp->offset, *y = (const char *)b + sp->offset;
-    switch (sp->type) {
-    case CLI_DOUBLE: return *(const double *)x == *(const double *)y;
-    case CLI_INT:
-    case CLI_BOOL: return *(const int *)x == *(const int *)y;
-    case CLI_U64: return *(const uint64_t *)x == *(const uint64_t *)y;
-    case CLI_STRING: {
-        const char *s = *(const char *const *)x, *t = *(const char *const *)y;
-        return (!s && !t) || (s && t && strcmp(s, t) == 0);
-    }
-    }
-    return 0;
+    if (sp->param) return rg_param_same(sp->param, &a->c, &b->c);
+    if (sp->type != CLI_STRING) return get_number(sp, a) == get_number(sp, b);
+    const char *s = *(const char *const *)((const char *)a + sp->offset);
+    const char *t = *(const char *const *)((const char *)b + sp->offset);
+    return (!s && !t) || (s && t && strcmp(s, t) == 0);
 }

@@ -330,6 +330,57 @@ static int from_species(cli_run_opts *o, rgx_config *x)
     return 0;
 }
 
+/* The velocities and spins of a --from start: those the file lacks drawn
+ * as a Maxwellian at T0 from the seed, else T0 measured from the file
+ * (unless given); 0, or -1 after printing (*code the exit status). The
+ * mixture's masses and inertias land in *ms, *is (the caller frees). */
+static int from_motion(cli_run_opts *o, rgx_config *x, double **ms,
+                       double **is, int *code)
+{
+    rg_params *p = &o->c.p;
+    size_t n = (size_t)x->N;
+    if (!x->v || !x->w) { /* Maxwellian at T0 from the seed for what is absent */
+        rg_vec3 *v = malloc(n * sizeof *v), *w = malloc(n * sizeof *w);
+        if (!v || !w) {
+            free(v);
+            free(w);
+            cli_error("out of memory for N = %d", x->N);
+            *code = 1;
+            return -1;
+        }
+        rg_rng g;
+        rgrng_seed(&g, p->seed);
+        if (o->c.nspecies == 0) {
+            rgi_velocities(x->N, p->T0, p->kappa, p->shear, x->r, &g, v, w);
+        } else if (mix_arrays(&o->c, x->N, ms, is) == 0) {
+            rgi_velocities_mix(x->N, p->T0, *ms, *is, p->shear, x->r, &g, v, w);
+        } else {
+            free(v);
+            free(w);
+            cli_error("out of memory for N = %d", x->N);
+            *code = 1;
+            return -1;
+        }
+        if (!x->v) x->v = v;
+        else free(v);
+        if (!x->w) x->w = w;
+        else free(w);
+    } else if (!o->given[cli_find_spec("T0") - cli_spec_at(0)]) {
+        rg_obs ob;
+        if (o->c.nspecies == 0) {
+            rgo_measure(x->N, x->r, x->v, x->w, p->shear, p->kappa, &ob);
+        } else if (mix_arrays(&o->c, x->N, ms, is) == 0) {
+            rgo_measure_mix(x->N, x->r, x->v, x->w, p->shear, *ms, *is, &ob);
+        } else {
+            cli_error("out of memory for N = %d", x->N);
+            *code = 1;
+            return -1;
+        }
+        if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
+    }
+    return 0;
+}
+
 /* Fill the configuration from the file and make the run; 0, or -1 after
  * printing the problem (status in *code). */
 static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
@@ -407,46 +458,7 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         goto bad;
     }
     rgx_fold(&x, L);
-    size_t n = (size_t)x.N;
-    if (!x.v || !x.w) { /* Maxwellian at T0 from the seed for what is absent */
-        rg_vec3 *v = malloc(n * sizeof *v), *w = malloc(n * sizeof *w);
-        if (!v || !w) {
-            free(v);
-            free(w);
-            cli_error("out of memory for N = %d", x.N);
-            *code = 1;
-            goto bad;
-        }
-        rg_rng g;
-        rgrng_seed(&g, p->seed);
-        if (o->c.nspecies == 0) {
-            rgi_velocities(x.N, p->T0, p->kappa, p->shear, x.r, &g, v, w);
-        } else if (mix_arrays(&o->c, x.N, &ms, &is) == 0) {
-            rgi_velocities_mix(x.N, p->T0, ms, is, p->shear, x.r, &g, v, w);
-        } else {
-            free(v);
-            free(w);
-            cli_error("out of memory for N = %d", x.N);
-            *code = 1;
-            goto bad;
-        }
-        if (!x.v) x.v = v;
-        else free(v);
-        if (!x.w) x.w = w;
-        else free(w);
-    } else if (!o->given[cli_find_spec("T0") - cli_spec_at(0)]) {
-        rg_obs ob;
-        if (o->c.nspecies == 0) {
-            rgo_measure(x.N, x.r, x.v, x.w, p->shear, p->kappa, &ob);
-        } else if (mix_arrays(&o->c, x.N, &ms, &is) == 0) {
-            rgo_measure_mix(x.N, x.r, x.v, x.w, p->shear, ms, is, &ob);
-        } else {
-            cli_error("out of memory for N = %d", x.N);
-            *code = 1;
-            goto bad;
-        }
-        if (ob.T > 0.0 && ob.T < 1e12) p->T0 = ob.T;
-    }
+    if (from_motion(o, &x, &ms, &is, code) != 0) goto bad;
     /* a sheared state goes on from its own shear offset (the file's
      * shear_offset; 0 if it has none); without shear there is none */
     double delta0 = p->shear > 0.0 && !isnan(x.shear_offset) ? x.shear_offset
@@ -788,6 +800,55 @@ static int cmd_resume(cli_run_opts *o)
 
 /* ------------------------------------------------------------------ */
 /* roughgas run                                                        */
+
+/* The text of roughgas run --help: the command, then one line per option
+ * of the table (cli_opts.h). */
+void cli_run_help(FILE *f)
+{
+    fprintf(f,
+            "usage: roughgas run [CONFIG.ini] [--option value ...]\n"
+            "       roughgas run --resume DIR\n\n"
+            "Simulates N rough inelastic hard spheres (d = m = 1) in uniform "
+            "shear flow\n(Lees-Edwards boundaries; flow x, gradient y, "
+            "vorticity z) or, with --shear 0,\nfree cooling in a periodic "
+            "box. Collisions per particle count each collision\nfor both "
+            "partners (2 x binary collisions / N). Options given as flags "
+            "override\nthose of CONFIG.ini (keys as the flag names, in no "
+            "section or in [run]).\n\n"
+            "Mixtures: CONFIG.ini sections [species NAME] (keys fraction or "
+            "count, diameter,\nmass, kappa; in the order given; the first "
+            "species' diameter is 1, the length\nunit; mass defaults to "
+            "diameter^3, kappa to --kappa) and [pair A B] (keys e,\nbeta, mu; "
+            "else the flags'); or --species for one-off runs. --phi is then "
+            "the\ntotal volume fraction; summary.json has species and pairs "
+            "objects\n(docs/mixtures.md). One parameter over that table: "
+            "--species.NAME.KEY V (KEY\nfraction, count, diameter, mass, "
+            "kappa) and --pair.A-B.KEY V (e, beta, mu),\ne.g. "
+            "--species.big.mass 4 (a sweep takes a list of them).\n"
+            "Polydisperse species: keys "
+            "distribution (uniform, lognormal),\nwidth (std/mean), min, max, "
+            "mass_law (volume, equal); or --poly for one species.\n\n"
+            "options:\n");
+    for (size_t k = 0; k < cli_nspecs(); k++) {
+        char help[600];
+        cli_spec_help(cli_spec_at(k), help, sizeof help);
+        /* one line each (scripts read an option's line whole) */
+        fprintf(f, "  --%-17s %s\n", cli_spec_at(k)->name, help);
+    }
+    fprintf(f,
+            "  --help              this text\n\n"
+            "Writes into the run directory: summary.json (parameters, counts, "
+            "times,\naverages with errors), timeseries.tsv, profile.tsv and "
+            "final.xyz (extended\nXYZ), and a checkpoint (.checkpoint) every "
+            "--checkpoint-every minutes, on\nSIGINT or SIGTERM and at the end; "
+            "with --snapshot-every K, every K-th measured\nsample's "
+            "configuration as snapshots/snap-NNNNNN.xyz (roughgas analyse DIR "
+            "reads\nthem). "
+            "Progress goes to stderr. Exit status: 0 done,\n1 a failure while "
+            "running or writing, 2 bad input, 130 / 143 stopped by\nSIGINT / "
+            "SIGTERM after writing a checkpoint (roughgas run --resume "
+            "DIR).\n");
+}
 
 int cmd_run(int argc, char **argv)
 {

@@ -389,6 +389,108 @@ static int add_set_options(rggrid *g, int argc, char **argv)
     return rc;
 }
 
+/* A run option's list (--e 0.9,0.7) into g; 0, or 2 after printing. */
+static int run_option(rggrid *g, int argc, char **argv, int *a,
+                      const char *name, const char *eq)
+{
+    const char *v;
+    size_t k = rggrid_opt_index(g, name);
+    if (k == (size_t)-1) {
+        cli_error("unknown option '--%s' (neither a sweep option nor "
+                  "a run option: see roughgas sweep --help)",
+                  name);
+        return 2;
+    }
+    if (rggrid_refused(name)) {
+        cli_error("%s", rggrid_refused(name));
+        return 2;
+    }
+    const cli_spec *sp = k < cli_nspecs() ? cli_spec_at(k) : NULL;
+    if (eq)
+        v = eq + 1;
+    else if (sp && sp->type == CLI_BOOL &&
+             (*a + 1 >= argc || argv[*a + 1][0] == '-'))
+        v = "1"; /* a bare switch, as in roughgas run */
+    else if (!(v = opt_value(argc, argv, a, eq, name)))
+        return 2;
+    if (g->text[k]) {
+        cli_error("option '--%s' is given twice (give one list: "
+                  "--%s A,B)",
+                  name, name);
+        return 2;
+    }
+    g->text[k] = v;
+    return 0;
+}
+
+/* What `roughgas sweep` was given besides the grid. */
+typedef struct {
+    const char *dir, *table;
+    long jobs, shard_k, shard_m;
+    long long every;
+    int quiet, dry;
+} sweep_args;
+
+/* One option --name (eq: its "=value", or NULL) at argv[*a]: a sweep
+ * option into w, else a run option's list into g; 0, or 2 after
+ * printing. */
+static int sweep_option(rggrid *g, sweep_args *w, int argc, char **argv,
+                        int *a, const char *name, const char *eq)
+{
+    char err[2048];
+    const char *v;
+    if (strcmp(name, "quiet") == 0 || strcmp(name, "dry-run") == 0) {
+        if (eq) {
+            cli_error("option '--%s' takes no value", name);
+            return 2;
+        }
+        if (name[0] == 'q') w->quiet = 1;
+        else w->dry = 1;
+    } else if (strcmp(name, "out") == 0) {
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        if (!v[0]) {
+            cli_error("--out: an empty directory name");
+            return 2;
+        }
+        w->dir = v;
+    } else if (strcmp(name, "table") == 0) {
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        w->table = v;
+    } else if (strcmp(name, "name-by") == 0) {
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        if (rggrid_name_by(g, v, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            return 2;
+        }
+    } else if (strcmp(name, "jobs") == 0) {
+        long long j;
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        if (cli_parse_long(v, &j) != 0 || j < 1 || j > 4096) {
+            cli_error("--jobs %.100s: need an integer in 1..4096", v);
+            return 2;
+        }
+        w->jobs = (long)j;
+    } else if (strcmp(name, "progress-every") == 0) {
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        if (cli_parse_long(v, &w->every) != 0 || w->every < 1 ||
+            w->every > 3600) {
+            cli_error("--progress-every %.100s: need seconds in 1..3600", v);
+            return 2;
+        }
+    } else if (strcmp(name, "shard") == 0) {
+        if (!(v = opt_value(argc, argv, a, eq, name))) return 2;
+        if (parse_shard(v, &w->shard_k, &w->shard_m) != 0) {
+            cli_error("--shard %.100s: need K/M with integers 1 <= K <= M "
+                      "(this is part K of M, e.g. --shard 1/4)",
+                      v);
+            return 2;
+        }
+    } else {
+        return run_option(g, argc, argv, a, name, eq);
+    }
+    return 0;
+}
+
 int cli_sweep(int argc, char **argv)
 {
     size_t nopt;
@@ -396,11 +498,7 @@ int cli_sweep(int argc, char **argv)
     rggrid g;
     rggrid_init(&g, opts, nopt);
     if (add_set_options(&g, argc, argv) != 0) return 2;
-    const char *dir = NULL;
-    long jobs = 0, shard_k = 1, shard_m = 1;
-    long long every = 10;
-    int quiet = 0, dry = 0;
-    const char *table = NULL;
+    sweep_args w = {NULL, NULL, 0, 1, 1, 10, 0, 0};
     char err[2048];
 
     for (int a = 0; a < argc; a++) {
@@ -432,94 +530,21 @@ int cli_sweep(int argc, char **argv)
         if (nlen >= sizeof name) nlen = sizeof name - 1;
         memcpy(name, arg + 2, nlen);
         name[nlen] = '\0';
-        const char *v;
-        if (strcmp(name, "quiet") == 0 || strcmp(name, "dry-run") == 0) {
-            if (eq) {
-                cli_error("option '--%s' takes no value", name);
-                return 2;
-            }
-            if (name[0] == 'q') quiet = 1;
-            else dry = 1;
-        } else if (strcmp(name, "out") == 0) {
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            if (!v[0]) {
-                cli_error("--out: an empty directory name");
-                return 2;
-            }
-            dir = v;
-        } else if (strcmp(name, "table") == 0) {
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            table = v;
-        } else if (strcmp(name, "name-by") == 0) {
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            if (rggrid_name_by(&g, v, err, sizeof err) != RG_OK) {
-                cli_error("%s", err);
-                return 2;
-            }
-        } else if (strcmp(name, "jobs") == 0) {
-            long long j;
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            if (cli_parse_long(v, &j) != 0 || j < 1 || j > 4096) {
-                cli_error("--jobs %.100s: need an integer in 1..4096", v);
-                return 2;
-            }
-            jobs = (long)j;
-        } else if (strcmp(name, "progress-every") == 0) {
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            if (cli_parse_long(v, &every) != 0 || every < 1 || every > 3600) {
-                cli_error("--progress-every %.100s: need seconds in 1..3600",
-                          v);
-                return 2;
-            }
-        } else if (strcmp(name, "shard") == 0) {
-            if (!(v = opt_value(argc, argv, &a, eq, name))) return 2;
-            if (parse_shard(v, &shard_k, &shard_m) != 0) {
-                cli_error("--shard %.100s: need K/M with integers 1 <= K <= M "
-                          "(this is part K of M, e.g. --shard 1/4)",
-                          v);
-                return 2;
-            }
-        } else {
-            size_t k = rggrid_opt_index(&g, name);
-            if (k == (size_t)-1) {
-                cli_error("unknown option '--%s' (neither a sweep option nor "
-                          "a run option: see roughgas sweep --help)",
-                          name);
-                return 2;
-            }
-            if (rggrid_refused(name)) {
-                cli_error("%s", rggrid_refused(name));
-                return 2;
-            }
-            const cli_spec *sp = k < cli_nspecs() ? cli_spec_at(k) : NULL;
-            if (eq)
-                v = eq + 1;
-            else if (sp && sp->type == CLI_BOOL &&
-                     (a + 1 >= argc || argv[a + 1][0] == '-'))
-                v = "1"; /* a bare switch, as in roughgas run */
-            else if (!(v = opt_value(argc, argv, &a, eq, name)))
-                return 2;
-            if (g.text[k]) {
-                cli_error("option '--%s' is given twice (give one list: "
-                          "--%s A,B)",
-                          name, name);
-                return 2;
-            }
-            g.text[k] = v;
-        }
+        if (sweep_option(&g, &w, argc, argv, &a, name, eq) != 0) return 2;
     }
-    if (!dir) {
+    if (!w.dir) {
         cli_error("sweep: --out DIR is required (each point runs in "
                   "DIR/<name>)");
         return 2;
     }
     int rc = 2;
     rg_status st = rggrid_split_lists(&g, err, sizeof err);
-    if (st == RG_OK && table) {
+    if (st == RG_OK && w.table) {
         char *text = NULL;
         size_t n = 0;
-        st = rgd_read(table, MAX_TABLE, &text, &n, err, sizeof err);
-        if (st == RG_OK) st = rggrid_table(&g, table, text, n, err, sizeof err);
+        st = rgd_read(w.table, MAX_TABLE, &text, &n, err, sizeof err);
+        if (st == RG_OK)
+            st = rggrid_table(&g, w.table, text, n, err, sizeof err);
         else if (st != RG_ERR_NOMEM) {
             char why[sizeof err];
             snprintf(why, sizeof why, "%s", err);
@@ -530,9 +555,10 @@ int cli_sweep(int argc, char **argv)
         cli_error("%s", err);
         rc = st == RG_ERR_NOMEM ? 1 : 2;
     } else {
-        rc = cli_sweep_run(&g, dir,
-                           jobs > 0 ? (int)jobs : cli_sweep_default_jobs(),
-                           shard_k, shard_m, (double)every, quiet, dry);
+        rc = cli_sweep_run(&g, w.dir,
+                           w.jobs > 0 ? (int)w.jobs : cli_sweep_default_jobs(),
+                           w.shard_k, w.shard_m, (double)w.every, w.quiet,
+                           w.dry);
     }
     rggrid_free(&g);
     return rc;
