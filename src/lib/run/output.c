@@ -13,6 +13,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "params.h"
+
 void rgout_json_number(FILE *f, double x)
 {
     if (isfinite(x))
@@ -240,6 +242,23 @@ static void json_species(FILE *f, const rg_run_config *c, const rg_sim *sim,
     fprintf(f, "\n  }");
 }
 
+/* "parameters": every row of the registry (params.h) under its name, as
+ * the option spells it (numbers; "inf" as a string, JSON has none). */
+static void json_parameters(FILE *f, const rg_run_config *c)
+{
+    fprintf(f, ",\n  \"parameters\": {");
+    for (size_t k = 0; k < rg_param_count(); k++) {
+        const rg_param *p = rg_param_at(k);
+        char v[64];
+        rg_param_format(p, c, v, sizeof v);
+        fprintf(f, "%s\n    ", k ? "," : "");
+        json_string(f, p->name);
+        if (isfinite(rg_param_value(p, c))) fprintf(f, ": %s", v);
+        else fprintf(f, ": \"%s\"", v);
+    }
+    fprintf(f, "\n  }");
+}
+
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
@@ -329,6 +348,7 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_num(f, "profile_rms", res->profile_rms);
     if (c->nspecies > 0) json_species(f, c, sim, res);
     if (res->nclass > 0) json_classes(f, res);
+    json_parameters(f, c);
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
 }
@@ -423,6 +443,35 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
     return rgd_commit(&a, err, len);
 }
 
+/* The run's parameters the comment line of an XYZ file does not already
+ * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
+ * '-' in a name written '_' (keys as ASE and OVITO read them). */
+static void xyz_parameters(const rg_run_config *c, char *buf, size_t len)
+{
+    static const char *const on_line[] = {"N", "e", "beta", "kappa", "mu",
+                                          "shear"};
+    size_t at = 0;
+    buf[0] = '\0';
+    for (size_t k = 0; k < rg_param_count(); k++) {
+        const rg_param *p = rg_param_at(k);
+        int skip = 0;
+        for (size_t j = 0; j < sizeof on_line / sizeof on_line[0]; j++)
+            skip |= strcmp(p->name, on_line[j]) == 0;
+        if (skip) continue;
+        char key[64], v[64];
+        snprintf(key, sizeof key, "%s", p->name);
+        for (char *q = key; *q; q++)
+            if (*q == '-') *q = '_';
+        rg_param_format(p, c, v, sizeof v);
+        int w = snprintf(buf + at, len - at, "%s%s=%s", at ? " " : "", key, v);
+        if (w < 0 || (size_t)w >= len - at) {
+            buf[at] = '\0';
+            return;
+        }
+        at += (size_t)w;
+    }
+}
+
 /* Write the configuration of sim, or of run's true gas when run is given. */
 static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
                   const rg_run *run, char *err, size_t len)
@@ -464,7 +513,9 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
             }
         }
     }
-    rg_status st = rgxw_frame_write(dir, name, &x, err, len);
+    char extra[1024] = "";
+    if (run) xyz_parameters(rgrun_config(run), extra, sizeof extra);
+    rg_status st = rgxw_frame_write_extra(dir, name, &x, extra, err, len);
     free(spec);
     free(r);
     free(v);
@@ -508,7 +559,10 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         rgrun_snapshot(run, k, &x, &num);
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
-        rg_status st = rgxw_frame_write(snapdir, name, &x, err, len);
+        char extra[1024];
+        xyz_parameters(rgrun_config(run), extra, sizeof extra);
+        rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
+                                              len);
         if (st != RG_OK) return st;
     }
     return RG_OK;
