@@ -6,7 +6,10 @@
 #                 the library, libroughgas
 #   src/app       the application (sweeps, the paper's study), not installed
 #   src/cli       the command line
-# and no module (a .c/.h pair) includes, through any chain, itself.
+# and no module (a .c/.h pair) includes, through any chain, itself. A file
+# named <m>_<part> that has no partner of its own (an internal header such
+# as sim_impl.h, a source such as sim_raw.c) is a part of module <m> when
+# <m>.h sits beside it.
 # Prints one line per violation and a closing "N passed, N failed".
 set -u
 cd "$(dirname "$0")/.." || exit 1
@@ -20,6 +23,18 @@ rank() {
     done
     echo 0
 }
+# module FILE: the module a file belongs to
+module() {
+    b=$(basename "$1" | sed 's/\.[ch]$//')
+    d=$(dirname "$1")
+    p=${b%%_*}
+    case $1 in *.c) other=$d/$b.h ;; *) other=$d/$b.c ;; esac
+    if [ "$p" != "$b" ] && [ -f "$d/$p.h" ] && [ ! -f "$other" ]; then
+        echo "$p"
+    else
+        echo "$b"
+    fi
+}
 bad=0
 edges=$(mktemp)
 trap 'rm -f "$edges"' EXIT
@@ -27,7 +42,7 @@ for layer in $ORDER; do
     lr=$(rank "$layer")
     for f in src/$layer/*.[ch]; do
         [ -f "$f" ] || continue
-        mod=$(basename "$f" | sed 's/\.[ch]$//')
+        mod=$(module "$f")
         for inc in $(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"\([^"]*\)".*/\1/p' "$f"); do
             # the layer that holds the header (a name is unique in the tree)
             hl=
@@ -44,7 +59,7 @@ for layer in $ORDER; do
                 bad=$((bad + 1))
                 continue
             fi
-            dep="$hl/$(echo "$inc" | sed 's/\.[ch]$//')"
+            dep="$hl/$(module "src/$hl/$inc")"
             [ "$dep" = "$layer/$mod" ] || echo "$layer/$mod $dep" >>"$edges"
         done
     done

@@ -12,6 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "boundary.h"
+
 #define INSERT_PHI_MAX 0.25 /* above this, go straight to the lattice */
 #define INSERT_TRIES 2000   /* failed trials per sphere before giving up */
 
@@ -180,7 +182,7 @@ void rgi_velocities(int N, double T0, double kappa, double shear,
     double fw = cw > 0 ? sqrt(3.0 * N * T0 / (inertia * cw)) : 0.0;
     for (int i = 0; i < N; i++) {
         v[i] = rgv_scale(v[i], fv);
-        v[i].x += shear * r[i].y;
+        v[i].x += rgb_flow(shear, r[i].y);
         w[i] = rgv_scale(w[i], fw);
         w[i].z -= 0.5 * shear;
     }
@@ -555,7 +557,7 @@ void rgi_velocities_mix(int N, double T0, const double *mass,
     double fw = cw > 0 ? sqrt(3.0 * N * T0 / cw) : 0.0;
     for (int i = 0; i < N; i++) {
         v[i] = rgv_scale(v[i], fv);
-        v[i].x += shear * r[i].y;
+        v[i].x += rgb_flow(shear, r[i].y);
         w[i] = rgv_scale(w[i], fw);
         w[i].z -= 0.5 * shear;
     }

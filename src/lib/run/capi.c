@@ -14,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "boundary.h"
 #include "checkpoint.h"
 #include "observe.h"
 #include "run.h"
@@ -225,11 +226,14 @@ void rgapi_state(const rgapi_sim *s, double *r, double *v, double *w)
     rgs_state(sim, rv, (rg_vec3 *)v, (rg_vec3 *)w);
     double dt = s->t_view - rgs_time(sim);
     if (!r || !(dt > 0.0)) return;
-    /* free flight: no cell wall is crossed before the next event */
+    /* free flight to the view's time: no event comes before it */
     int N = rgs_N(sim);
     rg_vec3 *vv = v ? (rg_vec3 *)v : s->v;
     if (!v) rgs_state(sim, NULL, vv, NULL);
-    for (int i = 0; i < N; i++) rv[i] = rgv_axpy(rv[i], dt, vv[i]);
+    for (int i = 0; i < N; i++) {
+        rv[i] = rgb_flight_pos(rv[i], dt, vv[i]);
+        vv[i] = rgb_flight_vel(vv[i], dt);
+    }
 }
 
 void rgapi_observe(rgapi_sim *s, double *out)
@@ -295,11 +299,8 @@ double rgapi_next_time(const rgapi_sim *s)
 double rgapi_shear_offset(const rgapi_sim *s)
 {
     const rg_sim *sim = rgrun_sim(s->run);
-    double L = rgs_L(sim);
-    double d = rgs_shear_offset(sim) +
-               rgs_params(sim)->shear * L * (s->t_view - rgs_time(sim));
-    d = fmod(d, L);
-    return d < 0.0 ? d + L : d;
+    return rgb_offset_after(rgs_shear_offset(sim), rgs_params(sim)->shear,
+                            rgs_L(sim), s->t_view - rgs_time(sim));
 }
 
 uint64_t rgapi_events(const rgapi_sim *s)

@@ -1,0 +1,385 @@
+/*
+ * sim_impl.h - the engine's internal header: struct rg_sim, its records,
+ * the cell lists' inline helpers and the functions its files share
+ * (prefix rgsi_). Included by the engine's own files only (sim.c, sim_*.c);
+ * the file comment of sim.c explains the design.
+ *
+ * Invariants (rgs_check): every particle sits in the cell list of the cell
+ * that contains it (its position in its row's frame, or with neighbour
+ * lists its shell centre), is at a time no later than the clock, and has
+ * one event in the queue; remembered partners are valid while their
+ * collision counters agree.
+ */
+#ifndef RG_SIM_IMPL_H
+#define RG_SIM_IMPL_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "boundary.h"
+#include "equeue.h"
+#include "sim.h"
+
+
+/* From this N on (about 13 MB of state) the state lies beyond the caches:
+ * the cell engine fetches ahead the records of coming events (step), and
+ * the particles are sorted at the start and re-sorted along a Morton curve
+ * (sort_particles). Below it every order costs the same, and runs keep the
+ * bits of earlier versions. */
+#define RG_LARGE_N 65536
+
+/* From this N on (a cell index of 4.8 MB in a dilute gas) the automatic
+ * cells of a dilute gas are half as wide again (auto_cell_width): fewer
+ * crossings, each with more candidates, which the batched scans fetch
+ * together, pay once the cell heads no longer stay in the caches. Measured
+ * here, ns a collision of (a) and (b): at N 2e5 +6 to +21 % and -6 %, at
+ * 3e5 -3 % and -8 %, at 1e6 -12 % and -19 % (docs/bench.md, Speed VII). */
+#define RG_WIDE_N 262144
+
+/* Hot per-particle data, one 64-byte record. */
+typedef struct {
+    rg_vec3 r;   /* position at time t in the frame of its row, [0, L) */
+    double t;    /* the particle's own time (since the last re-base) */
+    rg_vec3 v;   /* velocity in the frame of its row (v_x - u_row) */
+    uint32_t cell;  /* cell coordinates packed as x | y << 10 | z << 20 */
+    uint32_t count; /* collisions this particle has had (mod 2^32) */
+} particle;
+_Static_assert(sizeof(particle) == 64, "a particle fills one cache line");
+
+/* Each particle's event data, one 32-byte record (two to a cache line), so
+ * that an event reads and writes one line here rather than one in each of
+ * five arrays; it matters once the state leaves the caches (large N). */
+typedef struct {
+    double coll_t;   /* time of the earliest collision found, or inf */
+    double cross_t;  /* time of the next cell crossing */
+    int partner;     /* the collision's partner, -1 when none */
+    uint32_t pcount; /* the partner's count when it was found */
+    signed char cross_dir; /* the crossing's wall: 2 * dim + (1 if moving up) */
+} evrec;
+_Static_assert(sizeof(evrec) == 32, "two event records a cache line");
+
+struct rg_sim {
+    rg_params p;      /* parameters as given */
+    rg_material mat;  /* collision parameters, d = 1 */
+    rg_material mat_tc; /* the TC model's elastic, frictionless collisions */
+    int N;            /* number of particles */
+    double L;         /* box side */
+    int nc;           /* cells per side (>= 3) */
+    int ncell;        /* nc^3 */
+    double w;         /* cell width L / nc */
+    double inv_w;     /* 1 / w */
+    double shear;     /* gamma_dot */
+    double vrow;      /* shear w: velocity of one row relative to the next */
+    double *u_row;    /* [nc] lab mean flow velocity of each row */
+    int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
+    int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
+    /* for the scans under shear or at the box's faces, at the current
+     * window position (xtab_build): for
+     * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets from
+     * a cell (cx, cy, cz) of the cells the walk lists for it, in the walk's
+     * order, as they are when cy and cz are off the box's faces (a cell at
+     * the faces adds the wraps of its rows and planes: scan_xtab), and
+     * their images (dy + 1) | (wx + 2) << 2 | (dz + 1) << 5; spec t at
+     * [xt_row[cx] * XT_ROW + xt_base[t]]. Most x cells share their rows
+     * (the same offsets where the windows do not wrap, or wrap alike), so
+     * the distinct rows come first: 5 to 11 of them at N 8000 (at most
+     * 5.8 kB, against 17 kB for all 33), which stay in the L1 cache. */
+    int xt_base[7], xt_n[7];
+    int *xt_off;             /* [nc * XT_ROW] */
+    unsigned char *xt_code;  /* [nc * XT_ROW] */
+    int *xt_row;             /* [nc]: x cell -> its distinct row */
+    int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
+    signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
+
+    particle *pt;     /* [N] hot state */
+    rg_vec3 *spin;    /* [N] angular velocities */
+    double *last_coll; /* [N] time of each particle's last collision */
+    int *orig;        /* [N] the public id of each internal slot */
+    unsigned char *seen; /* [N / 8 + 1] scratch bits of the re-sorting */
+    uint64_t next_sort; /* collisions at which particles are re-sorted */
+    uint64_t sort_every; /* collisions between re-sorts (sort_interval) */
+    evrec *ev;        /* [N] remembered collision and crossing */
+    int *head;        /* [ncell] first particle of each cell, -1 if none */
+    int *next;        /* [N] singly linked cell lists, -1 terminated */
+    int *prev;        /* [N + 1] scratch: the re-sorting's permutation, the
+                         predecessors read from a raw state */
+    rg_equeue *q;     /* N + 1 event ids (N: the window event) */
+
+    double t;         /* current time since the last re-base */
+    double t_base;    /* time of the last re-base since the start */
+    int kwin;         /* S(t) = kwin w + vrow (t - t_ref), 0 <= kwin < 2 nc */
+    double t_ref;     /* time at which S was kwin w exactly */
+    double dt_shift;  /* 1 / shear: time between window events */
+
+    uint64_t ncoll;   /* binary collisions processed */
+    uint64_t nslide;  /* of which slid (Walton's rule, finite mu) */
+    int friction;     /* 1: Walton's rule (finite mu), 0: constant beta */
+    uint64_t nevent;  /* events processed, stale ones included */
+    int simd;         /* pair-test kernel: 0 one by one, 1 SSE2 pairs */
+    char error[320];  /* what the last RG_ERR_STATE was about */
+
+    /* mixtures (mixed 1); with one species none of this is allocated and
+     * the monodisperse copies of the prediction run, bit for bit as ever */
+    int mixed;        /* 1: species of their own sizes, masses and laws */
+    rg_mixture mix;   /* the table (species_of -> species_pub) */
+    rg_body body[RG_SPECIES_MAX]; /* each species as the collision sees it */
+    rg_contact tc_law; /* the TC model's elastic, frictionless law */
+    int *species_pub; /* [N] species of each public id */
+    unsigned char *spc; /* [N] species of each internal slot */
+    double *rad;      /* [N] radius of each internal slot: contact at
+                         rad_i + rad_j */
+    double dmax;      /* the largest diameter present (cells >= dmax) */
+    /* polydisperse (poly 1, rgs_mixture_is_poly): each particle's own
+     * diameter and mass by public id, and its body by slot (the species'
+     * body[] is then not used by the collision rule) */
+    int poly;
+    double *diam_pub, *mass_pub; /* [N] by public id */
+    rg_body *pbody;   /* [N] by internal slot */
+
+    /* neighbour lists (nl 1; sim.h rgs_nlist): cells hold the shell
+     * centres, positions stay within nl_skin of them (they may lie up to
+     * that far outside [0, L)); list entries are j | image << NL_SHIFT */
+    int nl;           /* 1: pair candidates from the lists */
+    int nl_cap;       /* entries per list (grows when one overflows) */
+    double nl_skin;   /* the shell's width beyond the radius */
+    double nl_exit2;  /* squared distance from the centre that ends it */
+    rg_vec3 *nl_ctr;  /* [N] shell centres, in [0, L) */
+    int *nl_n;        /* [N] list lengths */
+    uint32_t *nl_list; /* [N * nl_cap] the lists */
+    uint32_t *nl_tmp; /* [nl_tmpcap] scratch: a list being built */
+    int nl_tmpcap;
+    _Alignas(16) double nl_img[27][4]; /* shift of each image: x, y, z, 0 */
+};
+
+/* ------------------------------------------------------------------ */
+/* cell lists                                                          */
+
+#define CELL_MAX 1023 /* cells per side: coordinates packed in 10 bits */
+
+static inline int cell_of(int x, int y, int z, int nc)
+{
+    return (z * nc + y) * nc + x;
+}
+
+static inline uint32_t cell_pack(int x, int y, int z)
+{
+    return (uint32_t)x | (uint32_t)y << 10 | (uint32_t)z << 20;
+}
+
+/* the particle's cell coordinates */
+static inline void cell_coords(const particle *a, int idx[3])
+{
+    idx[0] = (int)(a->cell & 1023u);
+    idx[1] = (int)(a->cell >> 10 & 1023u);
+    idx[2] = (int)(a->cell >> 20);
+}
+
+static inline int cell_index(const rg_sim *s, const particle *a)
+{
+    int idx[3];
+    cell_coords(a, idx);
+    return cell_of(idx[0], idx[1], idx[2], s->nc);
+}
+
+static inline void cell_insert(rg_sim *s, int i, int x, int y, int z)
+{
+    int c = cell_of(x, y, z, s->nc);
+    s->pt[i].cell = cell_pack(x, y, z);
+    s->next[i] = s->head[c];
+    s->head[c] = i;
+}
+
+/* The lists are singly linked: a cell holds a particle or two (0.2 at phi
+ * 0.01, 1.5 with the lists at 0.45), so finding the link to i from the
+ * head costs less than the back links did, which were a cache line more
+ * per crossing to read and one of a neighbour to write (docs/bench.md).
+ * Always inlined: a second caller (nl_rebuild) made gcc call it out of
+ * line in the crossings too (+1.6 % instructions on case b). */
+static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
+                                                              int i)
+{
+    int *link = &s->head[cell_index(s, &s->pt[i])];
+    while (*link != i) link = &s->next[*link];
+    *link = s->next[i];
+}
+
+static inline int coord_cell(const rg_sim *s, double x)
+{
+    int c = (int)(x * s->inv_w);
+    if (c < 0) c = 0;
+    if (c >= s->nc) c = s->nc - 1;
+    return c;
+}
+
+/* ------------------------------------------------------------------ */
+/* time, free flight and the sliding rows (boundary.h on the engine)   */
+
+/* S(t) mod 2L, from the window counter kwin */
+static inline double slide2(const rg_sim *s, double t)
+{
+    return rgb_slide(s->kwin, s->w, s->vrow, t, s->t_ref);
+}
+
+static inline int kslide(const rg_sim *s) { return rgb_kslide(s->kwin, s->nc); }
+
+/* s(t) = S mod L, the slide between adjacent rows */
+static inline double slide(const rg_sim *s, double t)
+{
+    return rgb_slide(kslide(s), s->w, s->vrow, t, s->t_ref);
+}
+
+/* offset of row cy's frame at time t */
+static inline double row_offset(const rg_sim *s, int cy, double t)
+{
+    return rgb_row_offset(cy, s->nc, slide2(s, t), s->L);
+}
+
+/* particle a's position at time t */
+static inline rg_vec3 pos_at(const particle *a, double t)
+{
+    return rgb_flight_pos(a->r, t - a->t, a->v);
+}
+
+/* particle a moved to time t */
+static inline void bring_up(particle *a, double t)
+{
+    rg_vec3 r = pos_at(a, t);
+    a->v = rgb_flight_vel(a->v, t - a->t);
+    a->r = r;
+    a->t = t;
+}
+
+static inline int wrap_cell(const rg_sim *s, int cu, int *wraps)
+{
+    return rgb_wrap_cell(s->wrap_idx, s->wrap_img, s->nc, cu, wraps);
+}
+
+/* ------------------------------------------------------------------ */
+/* neighbour cells                                                     */
+
+typedef struct {
+    int cell;    /* linear cell index */
+    rg_vec3 sr;  /* add to the cell's positions to get the image near i */
+    double svx;  /* add to their x velocities (frames of other rows) */
+} nb_cell;
+
+#define NB_MAX 33
+/* the cells of the seven specs in the x-cell tables (xtab_build), each
+ * slab padded to 12 (its largest, a y slab) so that its scan has a fixed
+ * count: 33 + 6 x 12 */
+#define XT_SLAB 12
+#define XT_ROW (NB_MAX + 6 * XT_SLAB)
+#define XT_OWN (1 | 2 << 2 | 1 << 5) /* the code of dx = dy = dz = 0 */
+
+/* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
+ * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
+ * the rows above and below only their end cell on that side; xwin_only
+ * lists only cell cu of the windows in the rows with offset y (the new cells
+ * of a y crossing or a window event). */
+typedef struct {
+    int lo[3], hi[3];
+    int xcell;     /* >= -nc-2: list just this unwrapped x cell in those rows */
+} nb_spec;
+
+static const nb_spec NB_ALL = {{-1, -1, -1}, {1, 1, 1}, -1000000};
+
+/* The slab that enters on a crossing of wall 2 k + up: the full block with
+ * offset k fixed at -1 or +1. */
+static const nb_spec NB_SLAB[6] = {
+    {{-1, -1, -1}, {-1, 1, 1}, -1000000}, {{1, -1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, -1, 1}, -1000000}, {{-1, 1, -1}, {1, 1, 1}, -1000000},
+    {{-1, -1, -1}, {1, 1, -1}, -1000000}, {{-1, -1, 1}, {1, 1, 1}, -1000000},
+};
+
+/* Are cell idx's rows and planes free of wraps (y and z off the box's
+ * faces)? */
+static inline int cell_interior_yz(const rg_sim *s, const int idx[3])
+{
+    int m = s->nc - 1;
+    return idx[1] > 0 && idx[2] > 0 && idx[1] < m && idx[2] < m;
+}
+
+
+/* Is cell idx interior: all its neighbours without a wrap? */
+static inline int cell_interior(const rg_sim *s, const int idx[3])
+{
+    int m = s->nc - 1;
+    return idx[0] > 0 && idx[1] > 0 && idx[2] > 0 && idx[0] < m &&
+           idx[1] < m && idx[2] < m;
+}
+
+/* A neighbour-list entry: the partner's slot in the low NL_SHIFT bits (N
+ * <= 1e8 < 2^27), the image it is seen through above them: code (wx + 1)
+ * + 3 (wy + 1) + 9 (wz + 1) for the shift (wx, wy, wz) L added to its
+ * position; the partner's entry for i has the opposite image, 26 - code. */
+#define NL_SHIFT 27
+#define NL_ID ((1u << NL_SHIFT) - 1u)
+#define NL_IMG0 13 /* no shift */
+
+/* new[k] = old[perm[k]] for an array of n elements of size elem, in place,
+ * following cycles; seen is scratch of n bits, tmp of elem bytes. */
+static inline __attribute__((always_inline)) void
+permute(void *base, size_t elem, const int *perm, int n, unsigned char *seen,
+        unsigned char *tmp)
+{
+    unsigned char *b = base;
+    memset(seen, 0, (size_t)n / 8 + 1);
+    for (int k = 0; k < n; k++) {
+        if (seen[k >> 3] & (1u << (k & 7))) continue;
+        memcpy(tmp, b + (size_t)k * elem, elem);
+        int j = k;
+        for (;;) {
+            seen[j >> 3] |= (unsigned char)(1u << (j & 7));
+            int src = perm[j];
+            if (src == k) {
+                memcpy(b + (size_t)j * elem, tmp, elem);
+                break;
+            }
+            memcpy(b + (size_t)j * elem, b + (size_t)src * elem, elem);
+            j = src;
+        }
+    }
+}
+
+/* ------------------------------------------------------------------ */
+/* shared between the engine's files                                   */
+
+/* sim_params.c */
+void rgsi_species_by_id(const rg_mixture *m, int N, const int *counts,
+                        int *out);
+int rgsi_mixture_is_mono(const rg_mixture *m);
+void rgsi_mono_params(const rg_params *in, rg_params *out);
+double rgsi_poly_volume(const rg_params *p, double *dmax);
+double rgsi_mixture_dmax(const rg_mixture *m, const int *counts);
+double rgsi_auto_cell_width(double n, int N);
+
+/* sim_cells.c: the neighbour cells of (cx, cy, cz) under spec sp at time t
+ * into out[] (returns how many); the scans' tables of offsets */
+int rgsi_neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
+                         const nb_spec *sp, double t, nb_cell *out);
+void rgsi_xtab_build(rg_sim *s);
+void rgsi_cell_tables(rg_sim *s);
+
+/* sim_nlist.c: the neighbour lists' storage, building and re-ordering */
+int rgsi_nl_grow(rg_sim *s, int cap);
+int rgsi_nl_gather(rg_sim *s, int i, int only_above);
+int rgsi_nl_link(rg_sim *s, int i, int m);
+int rgsi_nl_build_all(rg_sim *s);
+void rgsi_nl_permute(rg_sim *s, const int *perm, const int *inv, int rows);
+void rgsi_nl_choose(rg_sim *s, const rg_params *p, double *wmin);
+int rgsi_nl_alloc(rg_sim *s);
+
+/* sim_sort.c: the particles renumbered in the order of their cells */
+uint64_t rgsi_sort_interval(const rg_sim *s);
+void rgsi_sort_particles(rg_sim *s, int lists);
+
+/* sim.c: i's next event predicted from scratch (i at the current time);
+ * the widest pair-test kernel of the build */
+void rgsi_predict(rg_sim *s, int i);
+int rgsi_simd_supported(void);
+
+/* sim_create.c: internal slot i holds particle id (mixtures) */
+void rgsi_set_slot(rg_sim *s, int i, int id);
+
+#endif

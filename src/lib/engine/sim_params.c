@@ -1,0 +1,453 @@
+/*
+ * sim_params.c - the engine's parameters (rgs_params_*), the species
+ * tables of mixtures and polydisperse systems (rgs_mixture_*): defaults,
+ * checks with a one-line message naming the field and its range, the
+ * counts and sizes of each species, the box side; and the automatic cell
+ * width. Nothing here depends on a simulation.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rng.h"
+#include "sim_impl.h"
+
+void rgs_params_default(rg_params *p)
+{
+    p->N = 8000;
+    p->phi = 0.01;
+    p->e = 0.9;
+    p->beta = 0.0;
+    p->kappa = 0.4;
+    p->shear = 1.0;
+    p->T0 = 1.0;
+    p->seed = 1;
+    p->cell = 0.0;
+    p->tc = 0.0;
+    p->mu = HUGE_VAL;
+    p->mix = NULL;
+    p->nlist = 0;
+}
+
+void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
+{
+    memset(m, 0, sizeof *m);
+    m->n = n < 1 ? 1 : n > RG_SPECIES_MAX ? RG_SPECIES_MAX : n;
+    for (int a = 0; a < m->n; a++)
+        m->sp[a] = (rg_species){0, 1.0 / m->n, 1.0, 1.0, p->kappa,
+                                RG_DIST_NONE, 0.0, 0.0, 0.0, RG_MASS_VOLUME};
+    for (int a = 0; a < RG_SPECIES_MAX; a++)
+        for (int b = 0; b < RG_SPECIES_MAX; b++)
+            m->pair[a][b] = (rg_contact){p->e, p->beta, p->mu};
+    m->species_of = NULL;
+    m->diameter_of = NULL;
+    m->mass_of = NULL;
+}
+
+int rgs_mixture_counts(const rg_mixture *m, int N, int counts[RG_SPECIES_MAX],
+                       char *err, size_t errlen)
+{
+    for (int a = 0; a < RG_SPECIES_MAX; a++) counts[a] = 0;
+    if (m->species_of) {
+        for (int i = 0; i < N; i++) {
+            int a = m->species_of[i];
+            if (a < 0 || a >= m->n) {
+                snprintf(err, errlen,
+                         "particle %d has species %d: need 0 .. %d", i, a,
+                         m->n - 1);
+                return -1;
+            }
+            counts[a]++;
+        }
+        return 0;
+    }
+    int given = 0;
+    for (int a = 0; a < m->n; a++) given |= m->sp[a].count != 0;
+    long total = 0;
+    if (given) {
+        for (int a = 0; a < m->n; a++) {
+            if (m->sp[a].count < 0) {
+                snprintf(err, errlen, "species %d: count %d is negative", a,
+                         m->sp[a].count);
+                return -1;
+            }
+            counts[a] = m->sp[a].count;
+            total += counts[a];
+        }
+        if (total != N) {
+            snprintf(err, errlen,
+                     "the species counts add up to %ld, not N = %d", total, N);
+            return -1;
+        }
+        return 0;
+    }
+    double fsum = 0.0;
+    for (int a = 0; a < m->n; a++) {
+        double f = m->sp[a].fraction;
+        if (!(f >= 0.0 && f <= 1.0)) {
+            snprintf(err, errlen, "species %d: fraction %g is outside [0, 1]",
+                     a, f);
+            return -1;
+        }
+        fsum += f;
+    }
+    if (!(fabs(fsum - 1.0) <= 1e-9)) {
+        snprintf(err, errlen, "the species fractions add up to %.12g, not 1",
+                 fsum);
+        return -1;
+    }
+    for (int a = 0; a < m->n - 1; a++) {
+        counts[a] = (int)floor(m->sp[a].fraction * N + 0.5);
+        total += counts[a];
+    }
+    if (total > N) {
+        snprintf(err, errlen, "the species fractions leave no particles for "
+                              "the last species");
+        return -1;
+    }
+    counts[m->n - 1] = N - (int)total;
+    return 0;
+}
+
+/* species of each particle id: the table's species_of, or ids in species
+ * order (counts[0] of species 0 first) */
+void rgsi_species_by_id(const rg_mixture *m, int N, const int *counts,
+                        int *out)
+{
+    if (m->species_of) {
+        memcpy(out, m->species_of, (size_t)N * sizeof *out);
+        return;
+    }
+    int id = 0;
+    for (int a = 0; a < m->n; a++)
+        for (int k = 0; k < counts[a]; k++) out[id++] = a;
+}
+
+int rgs_mixture_is_poly(const rg_mixture *m)
+{
+    if (m->diameter_of || m->mass_of) return 1;
+    for (int a = 0; a < m->n && a < RG_SPECIES_MAX; a++)
+        if (m->sp[a].dist != RG_DIST_NONE) return 1;
+    return 0;
+}
+
+/* a one-species table of diameter 1 and mass 1 is the monodisperse engine */
+int rgsi_mixture_is_mono(const rg_mixture *m)
+{
+    return m->n == 1 && m->sp[0].diameter == 1.0 && m->sp[0].mass == 1.0 &&
+           !rgs_mixture_is_poly(m);
+}
+
+/* One diameter of species q's distribution (q->dist set): inverse of the
+ * uniform's cumulative, or exp of a Gaussian; draws outside the cut are
+ * drawn again (the check keeps the cut around the mean). */
+static double draw_diameter(const rg_species *q, rg_rng *g)
+{
+    for (;;) {
+        double d;
+        if (q->dist == RG_DIST_UNIFORM) {
+            double h = sqrt(3.0) * q->width;
+            d = q->diameter * (1.0 + h * (2.0 * rgrng_uniform(g) - 1.0));
+        } else {
+            double s2 = log1p(q->width * q->width);
+            d = exp(log(q->diameter) - 0.5 * s2 + sqrt(s2) * rgrng_normal(g));
+        }
+        if ((q->dmin == 0.0 || d >= q->dmin) &&
+            (q->dmax == 0.0 || d <= q->dmax) && d > 0.0 && d <= 100.0)
+            return d;
+    }
+}
+
+/* the stream of the drawn diameters: p->seed's, apart from the positions' */
+#define POLY_STREAM 0x706f6c7964697370ULL /* "polydisp" */
+
+int rgs_mixture_sizes(const rg_params *p, double *diam, double *mass,
+                      char *err, size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    if (!m) {
+        for (int i = 0; i < p->N; i++) diam[i] = mass[i] = 1.0;
+        return 0;
+    }
+    int counts[RG_SPECIES_MAX], *sp = malloc((size_t)p->N * sizeof *sp);
+    if (!sp) {
+        snprintf(err, errlen, "out of memory for N = %d", p->N);
+        return -1;
+    }
+    if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0) {
+        free(sp);
+        return -1;
+    }
+    rgsi_species_by_id(m, p->N, counts, sp);
+    rg_rng g;
+    rgrng_seed(&g, p->seed ^ POLY_STREAM);
+    for (int i = 0; i < p->N; i++) {
+        const rg_species *q = &m->sp[sp[i]];
+        double d = m->diameter_of ? m->diameter_of[i]
+                   : q->dist != RG_DIST_NONE ? draw_diameter(q, &g)
+                                             : q->diameter;
+        diam[i] = d;
+        if (m->mass_of)
+            mass[i] = m->mass_of[i];
+        else if (q->mass_law == RG_MASS_EQUAL || d == q->diameter)
+            mass[i] = q->mass;
+        else {
+            double x = d / q->diameter;
+            mass[i] = q->mass * x * x * x;
+        }
+    }
+    free(sp);
+    return 0;
+}
+
+/* out = in, a one-species table folded into kappa, e, beta, mu (mix NULL) */
+void rgsi_mono_params(const rg_params *in, rg_params *out)
+{
+    *out = *in;
+    if (in->mix && rgsi_mixture_is_mono(in->mix)) {
+        out->kappa = in->mix->sp[0].kappa;
+        out->e = in->mix->pair[0][0].e;
+        out->beta = in->mix->pair[0][0].beta;
+        out->mu = in->mix->pair[0][0].mu;
+        out->mix = NULL;
+    }
+}
+
+double rgs_box_side(int N, double phi)
+{
+    return cbrt(N * (M_PI / 6.0) / phi);
+}
+
+/* sum of the particles' volumes (pi/6) d^3 of a polydisperse table (NAN
+ * when the counts fail), and the largest diameter in *dmax */
+double rgsi_poly_volume(const rg_params *p, double *dmax)
+{
+    size_t n = (size_t)p->N;
+    double *d = malloc(2 * n * sizeof *d), vol = 0.0;
+    char err[160];
+    *dmax = 0.0;
+    if (!d || rgs_mixture_sizes(p, d, d + n, err, sizeof err) != 0) {
+        free(d);
+        return NAN;
+    }
+    for (size_t i = 0; i < n; i++) {
+        vol += (M_PI / 6.0) * d[i] * d[i] * d[i];
+        if (d[i] > *dmax) *dmax = d[i];
+    }
+    free(d);
+    return vol;
+}
+
+double rgs_box_side_params(const rg_params *p)
+{
+    if (!p->mix) return rgs_box_side(p->N, p->phi);
+    int counts[RG_SPECIES_MAX];
+    char err[160];
+    if (rgs_mixture_counts(p->mix, p->N, counts, err, sizeof err) != 0)
+        return NAN;
+    if (rgs_mixture_is_poly(p->mix)) {
+        double dmax;
+        return cbrt(rgsi_poly_volume(p, &dmax) / p->phi);
+    }
+    double vol = 0.0;
+    for (int a = 0; a < p->mix->n; a++) {
+        double d = p->mix->sp[a].diameter;
+        vol += counts[a] * (M_PI / 6.0) * d * d * d;
+    }
+    return cbrt(vol / p->phi);
+}
+
+/* the largest diameter among the species present */
+double rgsi_mixture_dmax(const rg_mixture *m, const int *counts)
+{
+    double dmax = 0.0;
+    for (int a = 0; a < m->n; a++)
+        if (counts[a] > 0 && m->sp[a].diameter > dmax)
+            dmax = m->sp[a].diameter;
+    return dmax;
+}
+
+static int law_ok(const rg_contact *c)
+{
+    return c->e >= 0.0 && c->e <= 1.0 && c->beta >= -1.0 && c->beta <= 1.0 &&
+           c->mu >= 0.0;
+}
+
+/* a species' distribution: its width and cut (draws stay in (0, 100]) */
+static rg_status poly_species_check(int a, const rg_species *q, char *err,
+                                    size_t errlen)
+{
+    if (!(q->mass_law == RG_MASS_VOLUME || q->mass_law == RG_MASS_EQUAL)) {
+        snprintf(err, errlen, "species %d: mass law %d: need 0 (volume) or "
+                              "1 (equal)", a, q->mass_law);
+        return RG_ERR_PARAM;
+    }
+    if (q->dist == RG_DIST_NONE) return RG_OK;
+    double wmax = q->dist == RG_DIST_UNIFORM ? 1.0 / sqrt(3.0) : 1.0;
+    if (q->dist != RG_DIST_UNIFORM && q->dist != RG_DIST_LOGNORMAL) {
+        snprintf(err, errlen, "species %d: distribution %d: need 0 (none), "
+                              "1 (uniform) or 2 (lognormal)", a, q->dist);
+        return RG_ERR_PARAM;
+    }
+    if (!(q->width > 0.0 && (q->dist == RG_DIST_LOGNORMAL ? q->width <= wmax
+                                                           : q->width < wmax))) {
+        snprintf(err, errlen, "species %d: width %g is out of range: need "
+                              "0 < width %s %.6g (std / mean)",
+                 a, q->width, q->dist == RG_DIST_LOGNORMAL ? "<=" : "<", wmax);
+        return RG_ERR_PARAM;
+    }
+    if (!(q->dmin >= 0.0 && q->dmin < q->diameter &&
+          (q->dmax == 0.0 || (q->dmax > q->diameter && q->dmax <= 100.0)))) {
+        snprintf(err, errlen,
+                 "species %d: cut [%g, %g] of the diameters: need 0 <= dmin < "
+                 "mean %g < dmax <= 100 (0: no cut)",
+                 a, q->dmin, q->dmax, q->diameter);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+/* each particle's own diameter and mass, when the table gives them */
+static rg_status given_sizes_check(const rg_params *p, char *err,
+                                   size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    for (int i = 0; i < p->N; i++) {
+        if (m->diameter_of &&
+            !(m->diameter_of[i] > 0.0 && m->diameter_of[i] <= 100.0)) {
+            snprintf(err, errlen, "particle %d: diameter %g is out of range: "
+                                  "need 0 < d <= 100", i, m->diameter_of[i]);
+            return RG_ERR_PARAM;
+        }
+        if (m->mass_of && !(m->mass_of[i] > 0.0 && m->mass_of[i] < 1e12)) {
+            snprintf(err, errlen, "particle %d: mass %g is out of range: need "
+                                  "0 < m < 1e12", i, m->mass_of[i]);
+            return RG_ERR_PARAM;
+        }
+    }
+    return RG_OK;
+}
+
+static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
+{
+    const rg_mixture *m = p->mix;
+    if (m->n < 1 || m->n > RG_SPECIES_MAX) {
+        snprintf(err, errlen, "mixture of %d species: need 1 .. %d", m->n,
+                 RG_SPECIES_MAX);
+        return RG_ERR_PARAM;
+    }
+    for (int a = 0; a < m->n; a++) {
+        const rg_species *q = &m->sp[a];
+        if (!(q->diameter > 0.0 && q->diameter <= 100.0) ||
+            (a == 0 && q->diameter != 1.0 && !m->diameter_of)) {
+            snprintf(err, errlen,
+                     "species %d: diameter %g is out of range: need 0 < d <= "
+                     "100, and 1 for the first species (the length unit)",
+                     a, q->diameter);
+            return RG_ERR_PARAM;
+        }
+        if (!(q->mass > 0.0 && q->mass < 1e12)) {
+            snprintf(err, errlen, "species %d: mass %g is out of range: need "
+                                  "0 < m < 1e12", a, q->mass);
+            return RG_ERR_PARAM;
+        }
+        if (!(q->kappa > 0.0 && q->kappa <= 2.0 / 3.0 + 1e-12)) {
+            snprintf(err, errlen, "species %d: kappa %g is out of range: need "
+                                  "0 < kappa <= 2/3", a, q->kappa);
+            return RG_ERR_PARAM;
+        }
+        if (poly_species_check(a, q, err, errlen) != RG_OK)
+            return RG_ERR_PARAM;
+        for (int b = 0; b < m->n; b++) {
+            const rg_contact *c = &m->pair[a][b], *c2 = &m->pair[b][a];
+            if (!law_ok(c)) {
+                snprintf(err, errlen,
+                         "pair %d %d: e %g, beta %g, mu %g out of range: need "
+                         "0 <= e <= 1, -1 <= beta <= 1, mu >= 0",
+                         a, b, c->e, c->beta, c->mu);
+                return RG_ERR_PARAM;
+            }
+            if (c->e != c2->e || c->beta != c2->beta || c->mu != c2->mu) {
+                snprintf(err, errlen, "pair %d %d and pair %d %d differ: "
+                                      "the table must be symmetric",
+                         a, b, b, a);
+                return RG_ERR_PARAM;
+            }
+        }
+    }
+    int counts[RG_SPECIES_MAX];
+    if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0)
+        return RG_ERR_PARAM;
+    if (given_sizes_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
+    double L = rgs_box_side_params(p), dmax = rgsi_mixture_dmax(m, counts);
+    if (rgs_mixture_is_poly(m)) rgsi_poly_volume(p, &dmax);
+    if (!(L <= 1e6)) {
+        snprintf(err, errlen, "box side L = %.3g d is above 1e6 d: phi = %g "
+                              "is too small for N = %d", L, p->phi, p->N);
+        return RG_ERR_PARAM;
+    }
+    if (L < 3.0 * dmax) {
+        snprintf(err, errlen,
+                 "box side L = %.3g d is below 3 of the largest diameter "
+                 "(%g d): use more particles (N = %d) or a lower phi (%g)",
+                 L, dmax, p->N, p->phi);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
+rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
+{
+#define BAD(...)                                                            \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        return RG_ERR_PARAM;                                                \
+    } while (0)
+    if (p->N < 2 || p->N > 100000000)
+        BAD("N = %d is out of range: need 2 <= N <= 100000000", p->N);
+    if (!(p->phi > 0.0 && p->phi < 0.74))
+        BAD("phi = %g is out of range: need 0 < phi < 0.74", p->phi);
+    if (!(p->e >= 0.0 && p->e <= 1.0))
+        BAD("e = %g is out of range: need 0 <= e <= 1", p->e);
+    if (!(p->beta >= -1.0 && p->beta <= 1.0))
+        BAD("beta = %g is out of range: need -1 <= beta <= 1", p->beta);
+    if (!(p->kappa > 0.0 && p->kappa <= 2.0 / 3.0 + 1e-12))
+        BAD("kappa = %g is out of range: need 0 < kappa <= 2/3", p->kappa);
+    if (!(p->shear >= 0.0 && p->shear < 1e6))
+        BAD("shear = %g is out of range: need 0 <= shear < 1e6", p->shear);
+    if (!(p->T0 > 0.0 && p->T0 < 1e12))
+        BAD("T0 = %g is out of range: need 0 < T0 < 1e12", p->T0);
+    if (!(p->cell == 0.0 || (p->cell >= 1.0 && p->cell < 1e6)))
+        BAD("cell = %g is out of range: need 0 (automatic) or >= 1", p->cell);
+    if (!(p->tc >= 0.0 && p->tc < 1e6))
+        BAD("tc = %g is out of range: need 0 (off) <= tc < 1e6", p->tc);
+    if (!(p->mu >= 0.0))
+        BAD("mu = %g is out of range: need mu >= 0 (inf: constant beta)",
+            p->mu);
+    if (p->nlist < -1 || p->nlist > 1)
+        BAD("nlist = %d is out of range: need -1 (off), 0 (automatic) or 1 "
+            "(on)", p->nlist);
+    if (p->mix) return mixture_check(p, err, errlen);
+    double L = rgs_box_side(p->N, p->phi);
+    if (!(L <= 1e6))
+        BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
+            "N = %d", L, p->phi, p->N);
+    if (L < 3.0)
+        BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
+            "a lower phi (%g)", L, p->N, p->phi);
+    return RG_OK;
+#undef BAD
+}
+
+/* Cell width at number density n for N particles: at least d; in dilute
+ * gases wider, so that a flight crosses fewer walls (the factors come from
+ * the benchmark: 0.6 is 2.2 d at phi = 0.01, 0.9 is 3.4 d; docs/bench.md).
+ * Dense gases (phi above 0.113) keep 1 d: at phi 0.3 and N 1e6 cells of
+ * 1.09 d cost 12-20 % more. */
+double rgsi_auto_cell_width(double n, int N)
+{
+    double w = 0.6 / cbrt(n);
+    if (w <= 1.0) return 1.0; /* dense: wider cells only add pair tests */
+    return N >= RG_WIDE_N ? 0.9 / cbrt(n) : w;
+}
