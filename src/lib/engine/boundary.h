@@ -84,16 +84,17 @@ rgb_flight_pos2(__m128d r, __m128d dt, __m128d v)
  * up) of the first axis k it reaches. The three divisions are
  * independent, and the choice is made without branches on their results
  * (the wall is a coin toss). */
-static inline double rgb_crossing(const int idx[3], rg_vec3 r, rg_vec3 v,
-                                  double w, int nc, double L, int *dir)
+static inline double rgb_crossing(const int idx[3], const rg_vec3 *r,
+                                  const rg_vec3 *v, double w, int nc,
+                                  double L, int *dir)
 {
-    double vk[3] = {v.x, v.y, v.z}, tk[3];
+    double vk[3] = {v->x, v->y, v->z}, tk[3];
 #define RGB_WALL_TIME(k, pos)                                               \
     tk[k] = rgp_wall_time(pos, vk[k], idx[k] * w,                           \
                           idx[k] == nc - 1 ? L : (idx[k] + 1) * w)
-    RGB_WALL_TIME(0, r.x);
-    RGB_WALL_TIME(1, r.y);
-    RGB_WALL_TIME(2, r.z);
+    RGB_WALL_TIME(0, r->x);
+    RGB_WALL_TIME(1, r->y);
+    RGB_WALL_TIME(2, r->z);
 #undef RGB_WALL_TIME
     int k = tk[1] < tk[0];
     int z = tk[2] < tk[k];

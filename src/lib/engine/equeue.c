@@ -268,7 +268,7 @@ static inline void place_at(rg_equeue *q, int id, double t)
         front_push(q, id, t);
     } else if (b < q->B + q->nb) {
         /* ring buckets are singly linked: pushing touches no other id's
-         * record (at N 1e6 that was a random cache miss per event) */
+         * record (at large N a random cache miss per event) */
         int slot = (int)(b & (q->nb - 1));
         r->loc = slot;
         r->next = q->ring[slot];
@@ -400,7 +400,7 @@ static void refill(rg_equeue *q)
         q->nring -= n - n0;
         /* the next buckets' records fetched ahead, so that their refills
          * do not wait on one list link after another (a cache miss each at
-         * large N; a at N 1e6 -3 to -7 %, docs/bench.md): bucket B + 2's
+         * large N: docs/bench.md): bucket B + 2's
          * first id and B + 1's second (its first came with the last
          * refill, or has just been pushed) */
         int mask = q->nb - 1;

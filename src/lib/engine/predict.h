@@ -61,7 +61,7 @@ static inline double rgp_wall_time(double pos, double vel, double lo,
     /* The same results as choosing with if/else, but selected by table
      * index: gcc 12 turns ?: on doubles here into branches, and the sign
      * of vel is a coin toss at each of the three walls of every crossing
-     * (measured +5 % collisions/s on case b). */
+     * (docs/bench.md). */
     const double wall[2] = {lo, hi}, one[2] = {1.0, vel};
     int moving = (vel > 0.0) | (vel < 0.0); /* not for 0, -0 or NaN */
     double t = (wall[vel > 0.0] - pos) / one[moving];

@@ -1,5 +1,12 @@
 /*
- * sim.c - the event-driven engine (see sim.h for the model and invariants).
+ * sim.c - the event-driven engine's predictions, events and step loop (see
+ * sim.h for the model and invariants). Its other parts: sim_impl.h (the
+ * state, struct rg_sim), sim_kernels.h (pair tests and scans, inlined
+ * here), boundary.h (free flight, wraps, crossings, the sliding rows),
+ * sim_cells.c (neighbour cells and their tables), sim_nlist.c (neighbour
+ * lists), sim_sort.c (re-sorting), sim_create.c (creation, whole-state
+ * operations, accessors), sim_check.c (the checker), sim_raw.c (the raw
+ * state of checkpoints), sim_params.c (parameters and species tables).
  *
  * Cells that move with the flow. The box is cut into nc^3 cubic cells of
  * width w >= d. Under shear every row of cells (fixed y index cy) slides
@@ -509,9 +516,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
     if (!isfinite(t)) return RG_END;
     /* with lists: the records of the probable next event, its list's
      * length and row included, fetched while this one runs (at large N
-     * each is a cache miss; c -6 to -11 % ns per collision at N 8000-1e6,
-     * the list -9 % more at 1e6; the cell engine's case a not better:
-     * docs/bench.md) */
+     * each is a cache miss: docs/bench.md) */
     if (s->nl) {
         int hint = rgq_hint_next(s->q);
         if (hint >= 0 && hint < s->N) {
@@ -527,7 +532,7 @@ static rg_status step(rg_sim *s, rg_event *ev)
             }
         }
         /* the records of the id after it, so that its partner can be
-         * named at the next event (c at N 1e6 -2.5 %, N 8000 unchanged) */
+         * named at the next event */
         int h2 = rgq_hint_after(s->q);
         if (h2 >= 0 && h2 < s->N) {
             __builtin_prefetch(&s->pt[h2]);
@@ -537,9 +542,8 @@ static rg_status step(rg_sim *s, rg_event *ev)
         /* the cell engine at large N: the records of the ids whose queue
          * records the calendar's last refill fetched ahead (2 to 4 events
          * on) and of the next event's id, so that they are at hand when
-         * their events come (a at N 1e6 -4 to -8 % and -8 to -12 % more
-         * with the next id; at N 8000 everything is in the caches, and the
-         * next id's records cost 6 % there: docs/bench.md) */
+         * their events come; below RG_LARGE_N everything is in the
+         * caches, and the fetches only cost (docs/bench.md) */
         const int *ah = rgq_ahead(s->q);
         int hs[3] = {ah[0], ah[1], rgq_hint_next(s->q)};
         for (int k = 0; k < 3; k++) {

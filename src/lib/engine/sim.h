@@ -146,14 +146,13 @@ typedef struct rg_params {
                         rgc_collide_walton); HUGE_VAL (inf): constant beta,
                         rgc_collide; 0: smooth */
     const rg_mixture *mix; /* NULL: one species (d = 1, m = 1, kappa, e,
-                              beta, mu above), the engine of old, bit for
-                              bit; else the species table (copied by
-                              rgs_create*; e, beta, mu, kappa above are then
-                              not used) */
+                              beta, mu above); else the species table
+                              (copied by rgs_create*; e, beta, mu, kappa
+                              above are then not used) */
     int nlist;       /* pair candidates from neighbour lists (Verlet shells,
                         rgs_nlist): 0 automatic (without shear at phi >=
                         RG_NLIST_PHI), 1 wherever possible (without shear),
-                        -1 never (the cell engine of old) */
+                        -1 never (cells alone) */
 } rg_params;
 
 /* The automatic choice of rg_params.nlist: neighbour lists from this
@@ -264,9 +263,9 @@ void rgs_raw_write(const rg_sim *s, void *buf);
 rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
                        size_t errlen);
 /* Whether a blob of rgs_raw_write holds neighbour lists (1) or not (0): a
- * state written by an engine of cells alone (before neighbour lists, or
- * with rg_params.nlist -1) is restored into an engine created with nlist
- * -1, one with lists into one with nlist 1. */
+ * state written by an engine of cells alone (rg_params.nlist -1, or a
+ * version without neighbour lists) is restored into an engine created
+ * with nlist -1, one with lists into one with nlist 1. */
 int rgs_raw_nlist(const void *buf, size_t len);
 
 /* The kernel of the pair tests: 0 one pair at a time, straight from the

@@ -261,7 +261,7 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
     /* at large N sorted from the start: the first re-sort may be far off
      * (50 collisions a particle in dense gases), and in the order of
      * creation (random lattice sites) neighbours lie anywhere in memory
-     * (c at N 1e6 -20 %: docs/bench.md) */
+     * (docs/bench.md) */
     if (s->N >= RG_LARGE_N) {
         rgsi_sort_particles(s, 0);
         if (s->error[0] != '\0') {

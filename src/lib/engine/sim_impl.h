@@ -21,20 +21,18 @@
 #include "equeue.h"
 #include "sim.h"
 
-
 /* From this N on (about 13 MB of state) the state lies beyond the caches:
  * the cell engine fetches ahead the records of coming events (step), and
  * the particles are sorted at the start and re-sorted along a Morton curve
- * (sort_particles). Below it every order costs the same, and runs keep the
- * bits of earlier versions. */
+ * (rgsi_sort_particles). Below it every order costs the same, and the
+ * particles keep the order of creation until the first re-sort. */
 #define RG_LARGE_N 65536
 
 /* From this N on (a cell index of 4.8 MB in a dilute gas) the automatic
- * cells of a dilute gas are half as wide again (auto_cell_width): fewer
- * crossings, each with more candidates, which the batched scans fetch
- * together, pay once the cell heads no longer stay in the caches. Measured
- * here, ns a collision of (a) and (b): at N 2e5 +6 to +21 % and -6 %, at
- * 3e5 -3 % and -8 %, at 1e6 -12 % and -19 % (docs/bench.md, Speed VII). */
+ * cells of a dilute gas are half as wide again (rgsi_auto_cell_width):
+ * fewer crossings, each with more candidates, which the batched scans
+ * fetch together, pay once the cell heads no longer stay in the caches
+ * (docs/bench.md). */
 #define RG_WIDE_N 262144
 
 /* Hot per-particle data, one 64-byte record. */
@@ -120,7 +118,7 @@ struct rg_sim {
     char error[320];  /* what the last RG_ERR_STATE was about */
 
     /* mixtures (mixed 1); with one species none of this is allocated and
-     * the monodisperse copies of the prediction run, bit for bit as ever */
+     * the monodisperse copies of the prediction run */
     int mixed;        /* 1: species of their own sizes, masses and laws */
     rg_mixture mix;   /* the table (species_of -> species_pub) */
     rg_body body[RG_SPECIES_MAX]; /* each species as the collision sees it */
@@ -192,10 +190,10 @@ static inline void cell_insert(rg_sim *s, int i, int x, int y, int z)
 
 /* The lists are singly linked: a cell holds a particle or two (0.2 at phi
  * 0.01, 1.5 with the lists at 0.45), so finding the link to i from the
- * head costs less than the back links did, which were a cache line more
- * per crossing to read and one of a neighbour to write (docs/bench.md).
- * Always inlined: a second caller (nl_rebuild) made gcc call it out of
- * line in the crossings too (+1.6 % instructions on case b). */
+ * head costs less than back links would, a cache line more per crossing to
+ * read and one of a neighbour to write (docs/bench.md). Always inlined:
+ * with two callers (crossings and shell exits) gcc would call it out of
+ * line in both. */
 static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
                                                               int i)
 {

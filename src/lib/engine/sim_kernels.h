@@ -34,7 +34,7 @@ typedef struct {
 
 /* Test j, seen through an image shifted by (sr, svx), against i for a first
  * collision; rs = r_i - sr. Mixtures (mixed, a constant in every copy):
- * contact at radi + rad_j; one species: at d = 1, as ever. */
+ * contact at radi + rad_j; one species: at d = 1. */
 static inline __attribute__((always_inline)) void
 test_pair(const rg_sim *s, int j, rg_vec3 rs, rg_vec3 vi, double svx,
           int mixed, double radi, best_event *best)
@@ -234,8 +234,9 @@ batch_sse2(const rg_sim *s, const cand_buf *cb, int uniform, rg_vec3 ri,
 #endif
 
 /* Test the candidates of cb against i and empty the batch: pairs of them
- * with SSE2 unless s->simd is 0, the rest one by one. (Four at a time with
- * AVX was no faster: gathering the candidates costs more than testing.) */
+ * with SSE2 unless s->simd is 0, the rest one by one (gathering the
+ * candidates costs more than testing them, so wider vectors do not pay:
+ * docs/bench.md). */
 static inline __attribute__((always_inline)) void
 test_batch(const rg_sim *s, cand_buf *cb, int uniform, rg_vec3 ri, rg_vec3 vi,
            int mixed, double radi, best_event *best)
@@ -346,9 +347,8 @@ scan_image(const rg_sim *s, cand_buf *cb, int ncand, int *nimg, int i, int j,
 /* i's next crossing (time from now, wall), worked out by a slab scan after
  * a crossing between the loads of its cells' heads and candidates and the
  * tests (crossing() needs none of them): its three divisions then overlap
- * the scan's loads and tests (a and b +4 to +5 % at N 8000, a -2.5 % at N
- * 1e6; in the full scans after a collision it gained nothing and cost the
- * mixture 1 %: docs/bench.md, Speed VII). NULL: no crossing wanted. */
+ * the scan's loads and tests (docs/bench.md; the full scans after a
+ * collision work it out apart). NULL: no crossing wanted. */
 typedef struct {
     double tau;
     int dir;
@@ -359,16 +359,15 @@ static double crossing(const rg_sim *s, const particle *a, int *dir)
 {
     int idx[3];
     cell_coords(a, idx);
-    return rgb_crossing(idx, a->r, a->v, s->w, s->nc, s->L, dir);
+    return rgb_crossing(idx, &a->r, &a->v, s->w, s->nc, s->L, dir);
 }
 
 /* Scan the n neighbour cells at offsets off[] of interior cell idx, without
  * shear, in two passes: the non-empty cells first, without a branch on
- * emptiness (at phi 0.01, where 4 cells in 5 are empty, that branch was
- * mispredicted about once a scan), prefetching their first particles, then
- * the scan; the fetches overlap when the state does not fit in the caches
- * (N 1e6, phi 0.45: 7,900 -> 5,600 ns a collision in simultaneous runs;
- * N 8000: +1 %). */
+ * emptiness (at phi 0.01, where 4 cells in 5 are empty, that branch would
+ * be mispredicted about once a scan), prefetching their first particles,
+ * then the scan; the fetches overlap when the state does not fit in the
+ * caches (large N: docs/bench.md). */
 static inline __attribute__((always_inline)) void
 scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
            const int *off, int n, int batched, int mixed, best_event *best,
@@ -400,9 +399,10 @@ scan_table(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
 
 /* Scan the cells of spec tab of cell idx (under shear, or at the box's
  * faces): as scan_table, the non-empty cells first, each with its image,
- * then the scan, with the arithmetic of the walk over the rows that it
- * replaced (the same bits: the x shift of the row at dy is dy sl plus the
- * x image, the y and z shifts the images of the rows and planes). A cell
+ * then the scan, with the arithmetic of the walk over the rows of
+ * rgsi_neighbour_cells (the same bits: the x shift of the row at dy is dy
+ * sl plus the x image, the y and z shifts the images of the rows and
+ * planes). A cell
  * at the y or z faces adds to each offset the wrap of its row and plane. */
 static inline __attribute__((always_inline)) void
 scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
@@ -451,13 +451,13 @@ scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
         }
     }
     /* the prefetch pass only when batched: in a dilute gas its loop, whose
-     * count is a coin toss, cost more than it saved (a +3.9 % without it at
-     * N 8000, nothing at 1e6: docs/bench.md) */
+     * count is a coin toss, costs more than it saves (docs/bench.md) */
     if (batched)
         for (int h = 0; h < nfirst; h++) __builtin_prefetch(&s->pt[first[h]]);
     if (cx) cx->tau = crossing(s, &s->pt[i], &cx->dir);
     double sl = slide(s, s->t);
-    /* without shear every row's shifts are 0.0, as in the walk it replaced */
+    /* without shear every row's shifts are 0.0, as in
+     * rgsi_neighbour_cells */
     int sh = s->vrow != 0.0;
     double sx[3] = {sh ? -1 * sl : 0.0, 0.0, sh ? 1 * sl : 0.0};
     double svx[3] = {sh ? -1 * s->vrow : 0.0, 0.0, sh ? 1 * s->vrow : 0.0};
@@ -517,7 +517,7 @@ scan_nb_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
 }
 
 /* Scan the neighbour cells of i given by sp, one copy of scan_cells_as for
- * each way (one copy deciding at run time cost the direct scan 8 % more
+ * each way (one copy deciding at run time costs the direct scan more
  * instructions: docs/bench.md). */
 static inline __attribute__((always_inline)) void
 scan_spec(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const nb_spec *sp,
@@ -654,8 +654,8 @@ nl_scan_as(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, int mixed,
     double radi = mixed ? s->rad[i] : 0.0;
     const uint32_t *e = s->nl_list + (size_t)i * (size_t)s->nl_cap;
     int n = s->nl_n[i], k = 0;
-    /* every partner's line requested before the first test (+10 % on
-     * case c in alternating runs: docs/bench.md) */
+    /* every partner's line requested before the first test
+     * (docs/bench.md) */
     for (int h = 0; h < n; h++) __builtin_prefetch(&s->pt[e[h] & NL_ID]);
 #ifdef __SSE2__
     if (s->simd >= 1 && n >= 1)

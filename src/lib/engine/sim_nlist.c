@@ -81,9 +81,9 @@ int rgsi_nl_gather(rg_sim *s, int i, int only_above)
         }
     }
     /* the cells' first particles and then their second ones fetched all
-     * at once, before the walk: walking list after list waited on each
-     * load in turn, a cache miss each at large N (c at N 1e6 -7 %,
-     * docs/bench.md); an empty cell fetches i's own, at hand */
+     * at once, before the walk: walking list after list would wait on
+     * each load in turn, a cache miss each at large N (docs/bench.md); an
+     * empty cell fetches i's own, at hand */
     for (int k = 0; k < 27; k++) {
         int j = first[k] >= 0 ? first[k] : i;
         __builtin_prefetch(&s->nl_ctr[j]);

@@ -443,8 +443,8 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
 /* Cell width at number density n for N particles: at least d; in dilute
  * gases wider, so that a flight crosses fewer walls (the factors come from
  * the benchmark: 0.6 is 2.2 d at phi = 0.01, 0.9 is 3.4 d; docs/bench.md).
- * Dense gases (phi above 0.113) keep 1 d: at phi 0.3 and N 1e6 cells of
- * 1.09 d cost 12-20 % more. */
+ * Dense gases (phi above 0.113) keep 1 d: wider cells there only add pair
+ * tests. */
 double rgsi_auto_cell_width(double n, int N)
 {
     double w = 0.6 / cbrt(n);

@@ -23,12 +23,12 @@ typedef struct {
     double t, t_base, t_ref;
     int64_t kwin;
     uint64_t ncoll, nevent, next_sort;
-    uint64_t nslide;    /* format 3 on (format 2 ends before it) */
+    uint64_t nslide;    /* formats 3 and N (format 2 ends before it) */
 } raw_header;
 
 #define RAW_MAGIC 0x3357415253475231ULL    /* "1RGSRAW3" */
-/* Format 2 (before friction): the same without nslide; its runs had
- * constant beta, so nothing slid. */
+/* Format 2: the same without nslide; it holds runs of constant beta, in
+ * which nothing slides. */
 #define RAW_MAGIC_V2 0x3257415253475231ULL /* "1RGSRAW2" */
 #define RAW_HEADER_V2 offsetof(raw_header, nslide)
 /* The neighbour lists' engine (rgs_nlist): format 3's blob with this
@@ -123,8 +123,8 @@ void rgs_raw_write(const rg_sim *s, void *buf)
     raw_array arr[RAW_NARRAY];
     size_t k = raw_arrays(s, arr);
     for (size_t a = 0; a < k; a++) p = raw_put(p, &arr[a], (size_t)s->N);
-    /* each particle's predecessor in its cell list (-1 first): the lists
-     * are singly linked now, and the format keeps the array */
+    /* each particle's predecessor in its cell list (-1 first): the format
+     * holds the array, the engine's singly linked lists derive it */
     for (int c = 0; c < s->ncell; c++)
         for (int i = s->head[c], pr = -1; i >= 0; pr = i, i = s->next[i])
             memcpy(p + (size_t)i * sizeof pr, &pr, sizeof pr);

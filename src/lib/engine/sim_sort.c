@@ -17,7 +17,7 @@
  * which a particle flies about one cell width, w / lambda (Enskog mean free
  * path lambda, docs/physics.md), and at least one: in a dense gas the particles
  * hardly move between collisions, and sorting every collision per particle
- * cost 10 % of the time at phi 0.45 (docs/bench.md). */
+ * would take much of the time (docs/bench.md). */
 #ifndef RG_SORT_EVERY
 #define RG_SORT_EVERY 1.0 /* multiplies the interval */
 #endif
@@ -57,8 +57,8 @@ static int morton_walk(const rg_sim *s, int x0, int y0, int z0, int size,
  * lie near each other in memory; lists 0: the neighbour lists are not yet
  * built. Below RG_LARGE_N the cells go in their index order (x fastest);
  * from it on along a Morton curve, which keeps a cell's 26 neighbours
- * closer in memory than the rows and planes of the index order (c at N
- * 1e6 -6 %, a unchanged: docs/bench.md). */
+ * closer in memory than the rows and planes of the index order
+ * (docs/bench.md). */
 void rgsi_sort_particles(rg_sim *s, int lists)
 {
     int N = s->N;
