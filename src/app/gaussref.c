@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "boundary.h"
 #include "rng.h"
 #include "run.h"
 #include "sim.h"
@@ -41,8 +42,9 @@ rg_status rggr_measure(const rggr_params *p, rgco_summary *out, char *err,
             pos[i] = rgv_make((rgrng_uniform(&g) - 0.5) * L,
                               (rgrng_uniform(&g) - 0.5) * L,
                               (rgrng_uniform(&g) - 0.5) * L);
-            v[i] = rgv_make(sv.x * rgrng_normal(&g) + p->shear * pos[i].y,
-                            sv.y * rgrng_normal(&g), sv.z * rgrng_normal(&g));
+            v[i] = rgv_make(
+                sv.x * rgrng_normal(&g) + rgb_flow(p->shear, pos[i].y),
+                sv.y * rgrng_normal(&g), sv.z * rgrng_normal(&g));
             w[i] = rgv_make(sw * rgrng_normal(&g), sw * rgrng_normal(&g),
                             sw * rgrng_normal(&g) + wz);
         }

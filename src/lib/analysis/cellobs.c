@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "boundary.h"
 #include "cells.h"
 #include "combine.h"
 #include "corr.h"
@@ -253,7 +254,7 @@ static void profile_peculiar(int N, const rg_vec3 *r, const rg_vec3 *v,
 {
     rg_vec3 m = rgv_make(0, 0, 0);
     for (int i = 0; i < N; i++) {
-        X[i] = rgv_make(v[i].x - shear * r[i].y, v[i].y, v[i].z);
+        X[i] = rgv_make(v[i].x - rgb_flow(shear, r[i].y), v[i].y, v[i].z);
         m = rgv_add(m, X[i]);
     }
     m = rgv_scale(m, 1.0 / N);

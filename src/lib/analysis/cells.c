@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "boundary.h"
+
 #define PI 3.14159265358979323846
 
 rg_status rga_cells_create(int n, int nmax, unsigned flags, rga_cells **out)
@@ -134,7 +136,7 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
         }
         double f2 = c->bessel ? (double)m / (m - 1) : 1.0, f = sqrt(f2);
         rg_vec3 ci = rgv_sub(v[i], c->mean_v[k]);
-        if (c->detrend) ci.x -= shear * (r[i].y - c->mean_y[k]);
+        if (c->detrend) ci.x -= rgb_flow(shear, r[i].y - c->mean_y[k]);
         double cc = rgv_norm2(ci);
         c->T[k] += cc;
         sc += f2 * cc;
@@ -234,7 +236,7 @@ rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
         double fc = c->bessel ? c->msum[k] / (c->msum[k] - m[i]) : 1.0;
         double fo = c->bessel ? c->isum[k] / (c->isum[k] - I[i]) : 1.0;
         rg_vec3 ci = rgv_sub(v[i], c->mean_v[k]);
-        if (c->detrend) ci.x -= shear * (r[i].y - c->mean_y[k]);
+        if (c->detrend) ci.x -= rgb_flow(shear, r[i].y - c->mean_y[k]);
         double cc = fc * m[i] * rgv_norm2(ci);
         c->T[k] += cc;
         sc += cc;

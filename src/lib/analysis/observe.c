@@ -6,6 +6,8 @@
 
 #include <math.h>
 
+#include "boundary.h"
+
 /* The observables from the sums of rgo_measure and rgo_measure_mix (each
  * keeps its own arithmetic for the sums: one species' bits are those of
  * the monodisperse formulas). */
@@ -33,7 +35,7 @@ void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     for (int i = 0; i < N; i++) {
         mw = rgv_add(mw, w[i]);
         mc = rgv_add(mc, v[i]);
-        mc.x -= shear * r[i].y;
+        mc.x -= rgb_flow(shear, r[i].y);
         energy += 0.5 * (rgv_norm2(v[i]) + inertia * rgv_norm2(w[i]));
     }
     mw = rgv_scale(mw, 1.0 / N);
@@ -42,7 +44,7 @@ void rgo_measure(int N, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w,
     int nlam = 0;
     for (int i = 0; i < N; i++) {
         rg_vec3 c = v[i];
-        c.x -= shear * r[i].y;
+        c.x -= rgb_flow(shear, r[i].y);
         rg_vec3 om = rgv_sub(w[i], mw);
         sxx += c.x * c.x;
         syy += c.y * c.y;
@@ -69,7 +71,7 @@ void rgo_measure_mix(int N, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < N; i++) {
         mw = rgv_add(mw, w[i]);
         mc = rgv_add(mc, v[i]);
-        mc.x -= shear * r[i].y;
+        mc.x -= rgb_flow(shear, r[i].y);
         energy += 0.5 * (m[i] * rgv_norm2(v[i]) + I[i] * rgv_norm2(w[i]));
     }
     mw = rgv_scale(mw, 1.0 / N);
@@ -78,7 +80,7 @@ void rgo_measure_mix(int N, const rg_vec3 *r, const rg_vec3 *v,
     int nlam = 0;
     for (int i = 0; i < N; i++) {
         rg_vec3 c = v[i];
-        c.x -= shear * r[i].y;
+        c.x -= rgb_flow(shear, r[i].y);
         rg_vec3 om = rgv_sub(w[i], mw);
         sxx += m[i] * c.x * c.x;
         syy += m[i] * c.y * c.y;
@@ -112,7 +114,7 @@ void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
         int a = species[i];
         if (a < 0 || a >= ns) continue;
         rg_vec3 c = v[i];
-        c.x -= shear * r[i].y;
+        c.x -= rgb_flow(shear, r[i].y);
         rg_vec3 om = rgv_sub(w[i], mean_spin);
         cnt[a]++;
         mw[a] = rgv_add(mw[a], w[i]);
