@@ -444,8 +444,8 @@ static void do_shift(rg_sim *s)
     rgsi_xtab_build(s);
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
-    /* the loops of neighbour_cells for the one new cell, cx - 2 - k of the
-     * row above, at z offsets -1 .. 1 (the same arithmetic, so the same
+    /* the loops of rgsi_neighbour_cells for the one new cell, cx - 2 - k
+     * of the row above, at z offsets -1 .. 1 (the same arithmetic, so the same
      * bits), in cell order; in each row the non-empty cells are gathered
      * first, without a branch on emptiness */
     int k = kslide(s);

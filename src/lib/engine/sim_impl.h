@@ -73,7 +73,7 @@ struct rg_sim {
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
     /* for the scans under shear or at the box's faces, at the current
-     * window position (xtab_build): for
+     * window position (rgsi_xtab_build): for
      * each x cell cx and spec (0: all, 1 + wall: a slab), the offsets from
      * a cell (cx, cy, cz) of the cells the walk lists for it, in the walk's
      * order, as they are when cy and cz are off the box's faces (a cell at
@@ -263,8 +263,8 @@ typedef struct {
 } nb_cell;
 
 #define NB_MAX 33
-/* the cells of the seven specs in the x-cell tables (xtab_build), each
- * slab padded to 12 (its largest, a y slab) so that its scan has a fixed
+/* the cells of the seven specs in the x-cell tables (rgsi_xtab_build),
+ * each slab padded to 12 (its largest, a y slab) so that its scan has a fixed
  * count: 33 + 6 x 12 */
 #define XT_SLAB 12
 #define XT_ROW (NB_MAX + 6 * XT_SLAB)
@@ -272,8 +272,8 @@ typedef struct {
 
 /* Which neighbour cells to list: offsets lo[k]..hi[k] of z, y and of x in
  * the own row; an x slab (lo[0] == hi[0] = +-1) takes from the windows of
- * the rows above and below only their end cell on that side; xwin_only
- * lists only cell cu of the windows in the rows with offset y (the new cells
+ * the rows above and below only their end cell on that side; xcell lists
+ * only that cell of the windows in the rows with offset y (the new cells
  * of a y crossing or a window event). */
 typedef struct {
     int lo[3], hi[3];

@@ -20,7 +20,8 @@ static int nl_tmp_room(rg_sim *s, int m);
 int rgsi_nl_grow(rg_sim *s, int cap)
 {
     if (cap <= s->nl_cap) return 0;
-    if (nl_tmp_room(s, cap) != 0) return -1; /* nl_permute moves a row there */
+    /* rgsi_nl_permute moves a row through the scratch list */
+    if (nl_tmp_room(s, cap) != 0) return -1;
     size_t n = (size_t)s->N, old = (size_t)s->nl_cap, c = (size_t)cap;
     uint32_t *l = realloc(s->nl_list, n * c * sizeof *l);
     if (!l) return -1;
@@ -160,7 +161,8 @@ void rgsi_nl_permute(rg_sim *s, const int *perm, const int *inv, int rows)
     permute(s->nl_n, sizeof *s->nl_n, perm, N, s->seen, tmp);
     if (!rows) return;
     /* rows: through the scratch list, which holds one row */
-    if (nl_tmp_room(s, (int)cap) != 0) return; /* has room: nl_grow */
+    /* it has room (rgsi_nl_grow) */
+    if (nl_tmp_room(s, (int)cap) != 0) return;
     memset(s->seen, 0, (size_t)N / 8 + 1);
     unsigned char *b = (unsigned char *)s->nl_list, *t = (unsigned char *)s->nl_tmp;
     size_t row = cap * sizeof *s->nl_list;
