@@ -48,6 +48,7 @@
 
 #include "equeue.h"
 #include "init.h"
+#include "law.h"
 #include "predict.h"
 #include "rng.h"
 
@@ -91,7 +92,8 @@ _Static_assert(sizeof(evrec) == 32, "two event records a cache line");
 struct rg_sim {
     rg_params p;      /* parameters as given */
     rg_material mat;  /* collision parameters, d = 1 */
-    rg_material mat_tc; /* the TC model's elastic, frictionless collisions */
+    rg_law law[2];    /* [0] the contact law p asks for (law.h), [1] the TC
+                         model's elastic smooth law; one species */
     int N;            /* number of particles */
     double L;         /* box side */
     int nc;           /* cells per side (>= 3) */
@@ -186,6 +188,7 @@ struct rg_sim {
 
 void rgs_params_default(rg_params *p)
 {
+    *p = (rg_params){0}; /* a field not set below nor by a law is 0 */
     p->N = 8000;
     p->phi = 0.01;
     p->e = 0.9;
@@ -199,6 +202,7 @@ void rgs_params_default(rg_params *p)
     p->mu = HUGE_VAL;
     p->mix = NULL;
     p->nlist = 0;
+    rgl_params_default(p);
 }
 
 void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
@@ -599,6 +603,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (p->nlist < -1 || p->nlist > 1)
         BAD("nlist = %d is out of range: need -1 (off), 0 (automatic) or 1 "
             "(on)", p->nlist);
+    if (rgl_params_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     if (p->mix) return mixture_check(p, err, errlen);
     double L = rgs_box_side(p->N, p->phi);
     if (!(L <= 1e6))
@@ -1983,10 +1988,9 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 rij = rgv_sub(a->r, rj);
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
-    const rg_material *mat = &s->mat;
+    /* TC model: a quick repeat collision is elastic and smooth */
     int tc = s->p.tc > 0.0 &&
              (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
-    if (tc) mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
     s->last_coll[i] = s->last_coll[j] = t;
     if (s->mixed) { /* the general rule, with the pair's own law */
         int si = s->spc[i], sj = s->spc[j];
@@ -1994,11 +1998,10 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
                       *bj = s->poly ? &s->pbody[j] : &s->body[sj];
         rgc_collide_pair(tc ? &s->tc_law : &s->mix.pair[si][sj], bi, bj, n,
                          &a->v, &vj, &s->spin[i], &s->spin[j], &out);
-    } else if (s->friction && mat == &s->mat)
-        rgc_collide_walton(mat, s->p.mu, n, &a->v, &vj, &s->spin[i],
-                           &s->spin[j], &out);
-    else /* constant beta, and the TC model's smooth collisions */
-        rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    } else {
+        const rg_law *law = &s->law[tc];
+        law->collide(law, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    }
     if (s->vrow != 0.0) vj.x -= drow * s->vrow;
     b->v = vj;
     if (!isfinite(a->v.x + a->v.y + a->v.z + b->v.x + b->v.y + b->v.z +
@@ -2476,7 +2479,8 @@ static rg_status alloc_sim(const rg_params *p, rg_sim **out, char *err,
     mono_params(p, &s->p);
     p = &s->p;
     s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
-    s->mat_tc = (rg_material){1.0, -1.0, p->kappa, 1.0};
+    rgl_choose(p, &s->law[0]);
+    rgl_elastic(p->kappa, &s->law[1]);
     s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);
