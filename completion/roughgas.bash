@@ -3,7 +3,7 @@
 # share/bash-completion/completions/roughgas (loaded on first use).
 # shellcheck shell=bash
 
-_roughgas_run_opts="--N --phi --e --beta --mu --kappa --shear --seed --T0 --theta0 --warmup
+_roughgas_run_opts="--N --phi --e --beta --mu --visco --kappa --shear --seed --T0 --theta0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
     --snapshot-every --tc --collapse-factor --species --poly --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
@@ -51,7 +51,7 @@ _roughgas()
         [ "$cmd" = run ] && compopt -o nospace 2>/dev/null
         [ "$cmd" = run ] && return 0
         ;;
-    --N | --phi | --e | --beta | --mu | --kappa | --shear | --seed | --T0 | --theta0 | --warmup | \
+    --N | --phi | --e | --beta | --mu | --visco | --kappa | --shear | --seed | --T0 | --theta0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
         --snapshot-every | --tc | --collapse-factor | --checkpoint-every | --species | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | --samples | \

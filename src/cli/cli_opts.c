@@ -46,6 +46,14 @@ static const cli_spec specs[] = {
      "sticking impulse exceeds mu times the normal one), a number or inf; "
      "inf: constant beta, 0: smooth",
      NULL},
+    {"visco", CLI_DOUBLE, OFF(c.p.visco), CLI_PHYSICS, 1, 0, 0, 1e6,
+     CLI_MIN_OPEN | CLI_MAX_OPEN | CLI_ZERO, "off",
+     "viscoelastic spheres (docs/viscoelastic.md): each collision's normal "
+     "restitution is e = 1 - 1.1534 b g_n^(1/5) + ... with this dissipative "
+     "constant b, in (velocity unit)^(-1/5), instead of --e; tangential: "
+     "constant --beta; one species, --mu inf, and --rescale 0 in free "
+     "cooling (e depends on the speed)",
+     NULL},
     {"kappa", CLI_DOUBLE, OFF(c.p.kappa), CLI_PHYSICS, 1, 0.4, 0,
      2.0 / 3.0 + 1e-12, CLI_MIN_OPEN, NULL,
      "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)",

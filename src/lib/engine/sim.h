@@ -154,6 +154,10 @@ typedef struct rg_params {
                         rgs_nlist): 0 automatic (without shear at phi >=
                         RG_NLIST_PHI), 1 wherever possible (without shear),
                         -1 never (the cell engine of old) */
+    double visco;    /* viscoelastic spheres (law_visco.c): the dissipative
+                        constant b of e(g_n) = 1 - C_1 b g_n^(1/5) + ...,
+                        in (velocity unit)^(-1/5), with constant beta;
+                        0: off (constant e) */
 } rg_params;
 
 /* The automatic choice of rg_params.nlist: neighbour lists from this
