@@ -65,7 +65,11 @@ static const rgl_type rgl_walton = {"Walton friction", walton_applies, NULL,
 /* ------------------------------------------------------------------ */
 /* the table                                                           */
 
-const rgl_type *const rgl_table[] = {&rgl_walton, &rgl_const, NULL};
+/* the rows in files of their own */
+extern const rgl_type rgl_visco; /* law_visco.c */
+
+const rgl_type *const rgl_table[] = {&rgl_visco, &rgl_walton, &rgl_const,
+                                     NULL};
 
 void rgl_choose(const rg_params *p, rg_law *law)
 {
