@@ -19,6 +19,8 @@
  * - Free cooling of smooth viscoelastic spheres: T ~ t^(-5/3) at late
  *   times (Schwager & Poeschel 1998), against Haff's t^(-2) for constant e
  *   in the same run length; each within 10 %.
+ * - Rough viscoelastic spheres (beta 0): theta/T is no constant but
+ *   follows the constant-e cooling state's value at the e of the moment.
  * Seeds are fixed; each case prints what it measured. About 2 s at -O2.
  */
 #include <math.h>
@@ -351,12 +353,98 @@ static void t_free_cooling(void)
     CHECK(fabs(sh / -2.0 - 1.0) <= 0.1, "Haff slope %g", sh);
 }
 
+/* theta/T of the homogeneous cooling state of rough spheres at constant e
+ * and beta, under the Maxwellian closure of Luding, Huthmann, McNamara &
+ * Zippelius (PRE 58, 3416 (1998)), as in test_physics.c: B r^2 + (C - A) r
+ * - B = 0 with A = (1 - e^2)/4 + eta (1 - eta), B = eta^2 / kappa,
+ * C = (eta / kappa)(1 - eta / kappa), eta = kappa (1 + beta) / (2 (1 +
+ * kappa)). */
+static double r_hcs(double e, double beta, double kappa)
+{
+    double eta = kappa * (1.0 + beta) / (2.0 * (1.0 + kappa));
+    double A = 0.25 * (1.0 - e * e) + eta * (1.0 - eta);
+    double B = eta * eta / kappa;
+    double C = (eta / kappa) * (1.0 - eta / kappa);
+    return (A - C + sqrt((A - C) * (A - C) + 4.0 * B * B)) / (2.0 * B);
+}
+
+/* Rough viscoelastic spheres: e drifts towards 1 as the gas cools, and
+ * theta/T follows the constant-e value at the e of the moment: in windows
+ * of 8 collisions per particle, the mean of theta/T at four points of the
+ * window against r_hcs(e_w), 1 - e_w^2 = sum (-4 dE_n) / sum g_n^2 over the window's
+ * collisions (the loss-weighted e). */
+static void t_rough_theta(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 4000;
+    p.phi = 0.01;
+    p.beta = 0.0;
+    p.kappa = 0.4;
+    p.shear = 0.0;
+    p.seed = 777;
+    p.visco = 0.5;
+    rg_sim *s = NULL;
+    char err[200];
+    if (rgs_create(&p, &s, err, sizeof err) != RG_OK) {
+        CHECK(0, "rgs_create: %s", err);
+        return;
+    }
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
+            *w = malloc((size_t)N * sizeof *w);
+    double first = NAN, last = NAN, worst = 0.0, e_first = NAN, e_last = NAN;
+    uint64_t per = (uint64_t)(4 * N); /* 8 collisions per particle */
+    for (int win = 0; win < 10 && r && v && w; win++) {
+        double loss = 0.0, g2 = 0.0, q = 0.0;
+        for (int part = 0; part < 4; part++) { /* theta/T 4 times a window */
+            uint64_t n0 = rgs_collisions(s);
+            while (rgs_collisions(s) - n0 < per / 4) {
+                rg_event ev;
+                if (rgs_step(s, &ev) != RG_OK) {
+                    CHECK(0, "step: %s", rgs_error(s));
+                    goto done;
+                }
+                if (ev.kind != RG_EV_COLLISION) continue;
+                loss += -4.0 * ev.dE_n;
+                g2 += ev.gn * ev.gn;
+            }
+            rgs_state(s, r, v, w);
+            double sv = 0.0, sw = 0.0;
+            for (int i = 0; i < N; i++) {
+                sv += rgv_norm2(v[i]);
+                sw += rgv_norm2(w[i]);
+            }
+            q += 0.25 * (0.25 * p.kappa * sw) / sv;
+        }
+        if (win < 2) continue; /* theta/T settles in about 15 per particle */
+        double ew = sqrt(1.0 - loss / g2), th = r_hcs(ew, p.beta, p.kappa);
+        printf("  %3.0f collisions per particle: e_w %.4f, theta/T %.4f, "
+               "closure at e_w %.4f (%+.1f %%)\n",
+               2.0 * (double)rgs_collisions(s) / N, ew, q, th,
+               100.0 * (q / th - 1.0));
+        if (fabs(q / th - 1.0) > worst) worst = fabs(q / th - 1.0);
+        if (isnan(first)) first = q, e_first = ew;
+        last = q, e_last = ew;
+    }
+    CHECK(worst <= 0.1, "theta/T off the closure at e_w by %g", worst);
+    CHECK(e_last - e_first > 0.03, "e_w hardly moved: %g -> %g", e_first,
+          e_last);
+    CHECK(first / last > 1.1, "theta/T hardly moved: %g -> %g", first, last);
+done:
+    free(r);
+    free(v);
+    free(w);
+    rgs_destroy(s);
+}
+
 static const rgt_case cases[] = {
     {"table", t_table},
     {"elastic_limit", t_elastic_limit},
     {"series_vs_contact", t_series_vs_contact},
     {"collision_invariants", t_collision_invariants},
     {"free_cooling", t_free_cooling},
+    {"rough_theta", t_rough_theta},
 };
 
 int main(int argc, char **argv)
