@@ -337,10 +337,9 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 rij = rgv_sub(a->r, rj);
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
-    const rg_material *mat = &s->mat;
+    /* TC model: a quick repeat collision is elastic and smooth */
     int tc = s->p.tc > 0.0 &&
              (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
-    if (tc) mat = &s->mat_tc; /* TC model: a quick repeat collision is elastic */
     s->last_coll[i] = s->last_coll[j] = t;
     if (s->mixed) { /* the general rule, with the pair's own law */
         int si = s->spc[i], sj = s->spc[j];
@@ -348,11 +347,10 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
                       *bj = s->poly ? &s->pbody[j] : &s->body[sj];
         rgc_collide_pair(tc ? &s->tc_law : &s->mix.pair[si][sj], bi, bj, n,
                          &a->v, &vj, &s->spin[i], &s->spin[j], &out);
-    } else if (s->friction && mat == &s->mat)
-        rgc_collide_walton(mat, s->p.mu, n, &a->v, &vj, &s->spin[i],
-                           &s->spin[j], &out);
-    else /* constant beta, and the TC model's smooth collisions */
-        rgc_collide(mat, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    } else {
+        const rg_law *law = &s->law[tc];
+        law->collide(law, n, &a->v, &vj, &s->spin[i], &s->spin[j], &out);
+    }
     if (s->vrow != 0.0) vj.x -= drow * s->vrow;
     b->v = vj;
     if (!isfinite(a->v.x + a->v.y + a->v.z + b->v.x + b->v.y + b->v.z +

@@ -41,7 +41,8 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
 {
     const rg_params *p = &s->p;
     s->mat = (rg_material){p->e, p->beta, p->kappa, 1.0};
-    s->mat_tc = (rg_material){1.0, -1.0, p->kappa, 1.0};
+    rgl_choose(p, &s->law[0]);
+    rgl_elastic(p->kappa, &s->law[1]);
     s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
     s->L = rgs_box_side(p->N, p->phi);

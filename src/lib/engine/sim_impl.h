@@ -19,6 +19,7 @@
 
 #include "boundary.h"
 #include "equeue.h"
+#include "law.h"
 #include "sim.h"
 
 /* From this N on (about 13 MB of state) the state lies beyond the caches:
@@ -60,7 +61,8 @@ _Static_assert(sizeof(evrec) == 32, "two event records a cache line");
 struct rg_sim {
     rg_params p;      /* parameters as given */
     rg_material mat;  /* collision parameters, d = 1 */
-    rg_material mat_tc; /* the TC model's elastic, frictionless collisions */
+    rg_law law[2];    /* [0] the contact law p asks for (law.h), [1] the TC
+                         model's elastic smooth law; one species */
     int N;            /* number of particles */
     double L;         /* box side */
     int nc;           /* cells per side (>= 3) */

@@ -15,6 +15,7 @@
 
 void rgs_params_default(rg_params *p)
 {
+    *p = (rg_params){0}; /* a field not set below nor by a law is 0 */
     p->N = 8000;
     p->phi = 0.01;
     p->e = 0.9;
@@ -28,6 +29,7 @@ void rgs_params_default(rg_params *p)
     p->mu = HUGE_VAL;
     p->mix = NULL;
     p->nlist = 0;
+    rgl_params_default(p);
 }
 
 void rgs_mixture_init(rg_mixture *m, int n, const rg_params *p)
@@ -428,6 +430,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (p->nlist < -1 || p->nlist > 1)
         BAD("nlist = %d is out of range: need -1 (off), 0 (automatic) or 1 "
             "(on)", p->nlist);
+    if (rgl_params_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     if (p->mix) return mixture_check(p, err, errlen);
     double L = rgs_box_side(p->N, p->phi);
     if (!(L <= 1e6))
