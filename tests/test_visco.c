@@ -31,6 +31,7 @@
 
 #include "harness.h"
 #include "law.h"
+#include "run.h"
 #include "sim.h"
 #include "stats.h"
 #include "vec.h"
@@ -326,6 +327,29 @@ done:
     return slope;
 }
 
+/* The run driver refuses its free-cooling rescale with the viscoelastic
+ * law (whose e depends on the speed the rescale changes), and accepts the
+ * same run without it, or under shear. */
+static void t_run_rescale(void)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 200;
+    c.p.shear = 0;
+    c.p.visco = 0.05;
+    char err[256] = "";
+    CHECK(rgrun_config_check(&c, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "rescale") != NULL,
+          "free cooling, visco and rescale: refused naming rescale ('%s')", err);
+    c.rescale = 0;
+    CHECK(rgrun_config_check(&c, err, sizeof err) == RG_OK,
+          "free cooling, visco, no rescale: accepted (%s)", err);
+    c.rescale = 1;
+    c.p.shear = 1;
+    CHECK(rgrun_config_check(&c, err, sizeof err) == RG_OK,
+          "sheared, visco: accepted (%s)", err);
+}
+
 static void t_free_cooling(void)
 {
     rg_params p;
@@ -443,6 +467,7 @@ static const rgt_case cases[] = {
     {"elastic_limit", t_elastic_limit},
     {"series_vs_contact", t_series_vs_contact},
     {"collision_invariants", t_collision_invariants},
+    {"run_rescale", t_run_rescale},
     {"free_cooling", t_free_cooling},
     {"rough_theta", t_rough_theta},
 };

@@ -41,7 +41,7 @@ static const rg_param table[] = {
      "sticking impulse exceeds mu times the normal one), a number or inf; "
      "inf: constant beta, 0: smooth",
      TRAJ},
-    {"visco", "visco", RG_PARAM_DOUBLE, OFF(p.visco), 0, 0, 1e6,
+    {"visco", NULL, RG_PARAM_DOUBLE, OFF(p.visco), 0, 0, 1e6,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
      "(velocity)^(-1/5)",
      "viscoelastic spheres (docs/viscoelastic.md): each collision's normal "

@@ -80,6 +80,31 @@ static rg_status names_check(const rg_run_config *c, char *err, size_t len)
     return RG_OK;
 }
 
+/* The free-cooling rescale: its switch, its threshold, and the laws it
+ * suits. Rescaling a cooling gas rests on the dynamics being the same at
+ * every speed, which a speed-dependent restitution breaks. */
+static rg_status rescale_check(const rg_run_config *c, char *err, size_t len)
+{
+    if (!(c->rescale == 0 || c->rescale == 1)) {
+        snprintf(err, len, "rescale = %d is out of range: need 0 or 1",
+                 c->rescale);
+        return RG_ERR_PARAM;
+    }
+    if (c->rescale && c->p.visco > 0.0 && c->p.shear == 0.0) {
+        snprintf(err, len, "visco = %g with rescale = 1: a viscoelastic gas "
+                 "cools at its own speed-dependent rate, which rescaling "
+                 "would change; add --rescale 0", c->p.visco);
+        return RG_ERR_PARAM;
+    }
+    if (!(c->rescale_below > 0 && c->rescale_below < 1)) {
+        snprintf(err, len,
+                 "rescale-below = %g is out of range: need 0 < value < 1",
+                 c->rescale_below);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
 rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
 {
     rg_run_config own = *c0; /* its table bound to itself */
@@ -135,17 +160,7 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
                  c->sample_every);
         return RG_ERR_PARAM;
     }
-    if (!(c->rescale == 0 || c->rescale == 1)) {
-        snprintf(err, len, "rescale = %d is out of range: need 0 or 1",
-                 c->rescale);
-        return RG_ERR_PARAM;
-    }
-    if (!(c->rescale_below > 0 && c->rescale_below < 1)) {
-        snprintf(err, len,
-                 "rescale-below = %g is out of range: need 0 < value < 1",
-                 c->rescale_below);
-        return RG_ERR_PARAM;
-    }
+    if (rescale_check(c, err, len) != RG_OK) return RG_ERR_PARAM;
     if (c->profile_bins < 2 || c->profile_bins > 10000) {
         snprintf(err, len,
                  "profile-bins = %d is out of range: need 2 <= bins <= 10000",
@@ -223,12 +238,13 @@ void rgrun_destroy(rg_run *r)
     free(r);
 }
 
-/* Some pair of species dissipates: e < 1 or |beta| < 1 (the test of one
- * species, pair by pair). */
+/* Some pair of species dissipates: e < 1 or |beta| < 1, or viscoelastic
+ * restitution (the test of one species, pair by pair). */
 static int some_pair_inelastic(const rg_run *r)
 {
     const rg_params *p = &r->c.p;
-    if (r->c.nspecies == 0) return p->e < 1.0 || fabs(p->beta) < 1.0;
+    if (r->c.nspecies == 0)
+        return p->e < 1.0 || fabs(p->beta) < 1.0 || p->visco > 0.0;
     for (int a = 0; a < r->c.nspecies; a++)
         for (int b = a; b < r->c.nspecies; b++) {
             const rg_contact *ct = &r->c.mix.pair[a][b];

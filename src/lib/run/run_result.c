@@ -289,7 +289,7 @@ static void contact_kind(const rg_run *r, int *friction, int *dissipative)
     int fric = p->mu < HUGE_VAL;
     int tangential = p->mu > 0.0 && p->beta > -1.0 &&
                      (fabs(p->beta) < 1.0 || fric);
-    int diss = p->e < 1.0 || tangential;
+    int diss = p->e < 1.0 || p->visco > 0.0 || tangential;
     for (int sa = 0; sa < r->c.nspecies; sa++) {
         if (sa == 0) fric = tangential = diss = 0;
         for (int sb = sa; sb < r->c.nspecies; sb++) {
