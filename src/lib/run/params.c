@@ -41,14 +41,6 @@ static const rg_param table[] = {
      "sticking impulse exceeds mu times the normal one), a number or inf; "
      "inf: constant beta, 0: smooth",
      TRAJ},
-    {"visco", NULL, RG_PARAM_DOUBLE, OFF(p.visco), 0, 0, 1e6,
-     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
-     "(velocity)^(-1/5)",
-     "viscoelastic spheres (docs/viscoelastic.md): each collision's normal "
-     "restitution is e = 1 - 1.1534 b g_n^(1/5) + ... with this dissipative "
-     "constant b instead of --e; tangential: constant --beta; one species, "
-     "--mu inf, and --rescale 0 in free cooling (e depends on the speed)",
-     TRAJ},
     {"kappa", "kappa", RG_PARAM_DOUBLE, OFF(p.kappa), 0.4, 0,
      2.0 / 3.0 + 1e-12, RG_PARAM_MIN_OPEN, NULL, "1",
      "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)", TRAJ},
@@ -93,6 +85,14 @@ static const rg_param table[] = {
      NULL, "time",
      "TC model against inelastic collapse: a collision within tc time units "
      "of either partner's previous one is elastic and frictionless; 0: off",
+     TRAJ},
+    {"visco", NULL, RG_PARAM_DOUBLE, OFF(p.visco), 0, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
+     "(velocity)^(-1/5)",
+     "viscoelastic spheres (docs/viscoelastic.md): each collision's normal "
+     "restitution is e = 1 - 1.1534 b g_n^(1/5) + ... with this dissipative "
+     "constant b instead of --e; tangential: constant --beta; one species, "
+     "--mu inf, and --rescale 0 in free cooling (e depends on the speed)",
      TRAJ},
     {"collapse-factor", NULL, RG_PARAM_DOUBLE, OFF(collapse_factor), 1000, 10,
      1e12, RG_PARAM_ZERO, "off", "1",
