@@ -90,7 +90,8 @@ def public_headers():
             text = f.read()
         for inc in re.findall(r'#include "([a-z_0-9]+\.h)"', text):
             q = find(inc)
-            if inc not in seen and q and "visibility push(default)" in open(q).read():
+            if inc not in seen and q and inc != "rgdecl.h" and \
+                    "RG_BEGIN_DECLS" in open(q).read():
                 seen.add(inc)
                 add(inc)
 
@@ -117,7 +118,7 @@ def uncomment(block):
 
 
 SKIP = re.compile(r"^\s*(#ifndef RG_|#define RG_[A-Z0-9_]*_H\s*$|#endif|#ifdef __cplusplus|"
-                  r"#ifdef __GNUC__|#pragma GCC visibility|extern \"C\" \{|\}\s*$|#include)")
+                  r"#ifdef __GNUC__|#pragma GCC visibility|extern \"C\" \{|\}\s*$|#include|RG_BEGIN_DECLS|RG_END_DECLS)")
 
 
 def items(text):

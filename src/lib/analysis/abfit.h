@@ -8,15 +8,9 @@
 #define RG_ABFIT_H
 
 #include "status.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 /* alpha(e) = 2 - A (1 - e^2)^B, the paper's fit across e at fixed beta:
  * least squares of ln(2 - alpha) = ln A + B ln(1 - e^2), weighted by
@@ -37,11 +31,6 @@ typedef struct {
 rg_status rga_ab_fit(int n, const double *e, const double *alpha,
                       const double *alpha_err, rga_abfit *out);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

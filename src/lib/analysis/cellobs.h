@@ -31,15 +31,9 @@
 #include "status.h"
 #include "vec.h"
 #include "wire.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     int cells;         /* cells per side, 1..100 (default 10) */
@@ -155,11 +149,6 @@ rg_status rgco_state_get(rgco *o, rgw_in *in, char *err, size_t len);
  * sampled, corr.tsv. Returns RG_OK, or a status with a message. */
 rg_status rgco_write(const rgco *o, const char *dir, char *err, size_t len);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

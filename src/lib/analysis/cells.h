@@ -48,15 +48,9 @@
 #include "hist.h"
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     int n;              /* cells per side, >= 1 */
@@ -133,11 +127,6 @@ void rga_cells_hist(const rga_cells *c, rga_hist *phi, rga_hist *T,
 /* Cell coordinate of x in [-L/2, L/2) among n, clamped into the box. */
 int rga_cell_coord(double x, double L, int n);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -7,14 +7,9 @@
 #ifndef RG_COMBINE_H
 #define RG_COMBINE_H
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+#include "rgdecl.h"
+
+RG_BEGIN_DECLS
 
 /* Mean of n independent estimates (blocks or seeds; non-finite entries
  * skipped). */
@@ -33,11 +28,6 @@ typedef struct {
  * given. */
 rga_combined rga_combine(int n, const double *x, const double *err);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -20,15 +20,9 @@
 
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double r_lo, r_hi; /* bin edges */
@@ -86,11 +80,6 @@ size_t rga_corr_state_len(const rga_corr *c);
 void rga_corr_state_get(const rga_corr *c, double *out);
 void rga_corr_state_set(rga_corr *c, const double *in);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -12,15 +12,9 @@
 #include <stddef.h>
 
 #include "status.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double lo;      /* lower edge of bin 0 */
@@ -81,11 +75,6 @@ size_t rga_hist_state_len(const rga_hist *h);
 void rga_hist_state_get(const rga_hist *h, double *out);
 void rga_hist_state_set(rga_hist *h, const double *in);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -14,24 +14,13 @@
 
 #include "hist.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 double rga_lambda(int N, const rg_vec3 *C, const rg_vec3 *Om, rga_hist *cos2,
                   rga_hist *cosp, int *nused);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

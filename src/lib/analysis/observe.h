@@ -11,15 +11,9 @@
 #define RG_OBSERVE_H
 
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double T;              /* translational temperature <C.C>/3 */
@@ -60,11 +54,6 @@ void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
 void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
                      int nbin, double *sum, double *count);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -14,15 +14,9 @@
 #include <stddef.h>
 
 #include "status.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double mean; /* sample mean (NaN when n = 0) */
@@ -42,11 +36,6 @@ rg_estimate rgst_block_ratio(const double *a, const double *b, size_t n);
 rg_status rgst_line_fit(const double *x, const double *y, size_t n,
                         double *slope, double *intercept);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

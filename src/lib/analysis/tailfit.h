@@ -31,15 +31,9 @@
 
 #include "status.h"
 #include "vdf.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double x_min;       /* lower end of the range, in sigma (default 2) */
@@ -103,11 +97,6 @@ typedef struct {
 int rga_tail_local(const rga_vdf_bin *b, int nbin, double width,
                    double min_count, rga_tail_local_pt *pt, int max);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -34,15 +34,9 @@
 
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 #define RGA_VDF_RANGE 12.0 /* default half-range in units of scale */
 #define RGA_VDF_NBIN 480   /* default bins (0.05 scale) */
@@ -130,11 +124,6 @@ size_t rga_vdf3_state_len(const rga_vdf3 *v);
 void rga_vdf3_state_get(const rga_vdf3 *v, double *out);
 void rga_vdf3_state_set(rga_vdf3 *v, const double *in);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

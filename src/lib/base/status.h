@@ -9,14 +9,9 @@
 #ifndef RG_STATUS_H
 #define RG_STATUS_H
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+#include "rgdecl.h"
+
+RG_BEGIN_DECLS
 
 typedef enum {
     RG_OK = 0,       /* success */
@@ -37,11 +32,6 @@ typedef enum {
 /* A one-line description of a status ("out of memory", ...). */
 const char *rg_status_string(rg_status s);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -8,15 +8,9 @@
 #define RG_VEC_H
 
 #include <math.h>
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double x; /* flow direction */
@@ -72,11 +66,6 @@ static inline rg_vec3 rgv_cross(rg_vec3 a, rg_vec3 b)
                     a.x * b.y - a.y * b.x);
 }
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

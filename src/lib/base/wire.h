@@ -13,15 +13,9 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     unsigned char *buf; /* destination, or NULL to count only */
@@ -77,11 +71,6 @@ static inline double rgw_get_f64(rgw_in *r)
     return x;
 }
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -19,15 +19,9 @@
 #define RG_COLLIDE_H
 
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct {
     double e;     /* normal restitution, 0 <= e <= 1 */
@@ -104,11 +98,6 @@ rg_vec3 rgc_contact_velocity(const rg_material *mat, rg_vec3 n, rg_vec3 vi,
  * Huthmann & Zippelius (1997): kappa (1 + beta) / (1 + 2 kappa - beta). */
 double rgc_theta_over_T_theory(double kappa, double beta);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

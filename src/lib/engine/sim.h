@@ -33,15 +33,9 @@
 #include "collide.h"
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 
 /* Mixtures. Species k has its own diameter, mass and kappa; each pair of
@@ -320,11 +314,6 @@ uint64_t rgs_events(const rg_sim *s);     /* all events processed */
 int rgs_cells_per_side(const rg_sim *s);
 size_t rgs_bytes(const rg_sim *s);        /* heap memory held by s */
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -23,15 +23,9 @@
 
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 #define RGX_KINDS 8 /* RG_SPECIES_MAX */
 
@@ -70,11 +64,6 @@ void rgx_free(rgx_config *c); /* frees the arrays; NULL-safe */
  * refuse. */
 void rgx_fold(rgx_config *c, double L);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

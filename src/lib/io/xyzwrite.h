@@ -12,15 +12,9 @@
 
 #include "status.h"
 #include "vec.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 #define RGXW_SPECIES_MAX 8 /* RG_SPECIES_MAX */
 
@@ -63,11 +57,6 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
 rg_status rgxw_snapshot_dir(const char *dir, int clear, char *path, size_t plen,
                                   char *err, size_t len);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -27,15 +27,9 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef struct rgapi_sim rgapi_sim;
 
@@ -132,11 +126,6 @@ int rgapi_create_params(int n, const char *const *names,
 int rgapi_get_param(const rgapi_sim *s, const char *name, char *buf,
                     size_t buflen, char *err, size_t len);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -32,15 +32,9 @@
 
 #include "run.h"
 #include "status.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 #define RGCK_VERSION 2u        /* 2: friction (mu, sliding counts, split
                                   dissipation); run blob format 3 */
@@ -84,11 +78,6 @@ rg_status rgck_write(const char *dir, const rg_run *run,
 rg_status rgck_read(const char *path, rg_run **run, rgck_meta *meta,
                     char *err, size_t errlen);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

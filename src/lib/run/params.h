@@ -22,15 +22,9 @@
 
 #include "runtypes.h"
 #include "status.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 typedef enum {
     RG_PARAM_INT = 0, /* int */
@@ -122,11 +116,6 @@ rg_status rg_get(const rg_run_config *c, const char *name, double *value,
 rg_status rg_get_text(const rg_run_config *c, const char *name, char *buf,
                       size_t buflen, char *err, size_t len);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

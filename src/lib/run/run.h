@@ -38,15 +38,9 @@
 
 #include "runtypes.h"
 #include "xyzwrite.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 /* Defaults: rgs_params_default, warm-up 200, 1000 measured, a sample every
  * collision per particle, rescaling on below T0/4, 10 profile bins, collapse
@@ -169,11 +163,6 @@ void rgrun_species_frame(const rg_run *r, rgxw_frame *f);
 size_t rgrun_snapshots_due(const rg_run *r);
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif

@@ -10,15 +10,9 @@
 #include "observe.h"
 #include "sim.h"
 #include "stats.h"
+#include "rgdecl.h"
 
-/* C++ callers link the C symbols; the declarations below are the
- * exported interface of the shared library (the rest is hidden). */
-#ifdef __cplusplus
-extern "C" {
-#endif
-#ifdef __GNUC__
-#pragma GCC visibility push(default)
-#endif
+RG_BEGIN_DECLS
 
 #define RGRUN_NAME_MAX 32 /* a species' name, its NUL included */
 
@@ -122,11 +116,6 @@ typedef struct {
 
 typedef struct rg_run rg_run;
 
-#ifdef __GNUC__
-#pragma GCC visibility pop
-#endif
-#ifdef __cplusplus
-}
-#endif
+RG_END_DECLS
 
 #endif
