@@ -19,11 +19,9 @@
 #include <stddef.h>
 
 #include "collide.h"
+#include "simparams.h"
 #include "status.h"
 
-/* sim.h's parameters, declared rather than included: sim.c includes this
- * header, and the includes may not form a cycle (tools/layers.sh) */
-struct rg_params;
 
 typedef struct rg_law rg_law;
 

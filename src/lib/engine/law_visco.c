@@ -33,7 +33,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "sim.h"
+#include "simparams.h"
 
 #define NH 10             /* terms of the series */
 #define DELTA_MAX 1.0     /* harder impacts: e(DELTA_MAX) */

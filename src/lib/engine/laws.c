@@ -11,7 +11,7 @@
 
 #include <math.h>
 
-#include "sim.h"
+#include "simparams.h"
 
 /* ------------------------------------------------------------------ */
 /* constant beta                                                       */
