@@ -198,8 +198,8 @@ static int hook_agrees(void *ctx, int argc, char **argv,
                        const jv_object *js, char *why, size_t len)
 {
     cli_run_opts *o = ctx;
-    /* the point parsed before (the checks); quietly skip the comparison
-     * should it not now */
+    /* the point parsed before (the checks); the comparison is skipped
+     * quietly should it not parse here */
     char err[8800];
     if (cli_opts_parse_point(argc, argv, o, err, sizeof err) != RG_OK ||
         o->help)

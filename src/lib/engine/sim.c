@@ -297,13 +297,13 @@ static inline __attribute__((always_inline)) void nl_prefetch(const rg_sim *s,
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
     /* with lists: what j's prediction will read, fetched ahead (i's came
-     * with the hint of the last event; c at N 1e6 about -5 %) */
+     * with the hint of the last event; docs/bench.md) */
     if (s->nl) nl_prefetch(s, j);
     /* j's new time is set after i's prediction, which walks the bucket
      * list holding j: its queue record, the list's head and the head's
      * record fetched in stages, each when the one before is at hand (with
-     * lists the record came an event ago, from step, so a stage earlier:
-     * c at N 1e6 -2 %) */
+     * lists the record came an event ago, from step, so a stage earlier;
+     * docs/bench.md) */
     rgq_prefetch(s->q, j);
     if (s->nl) rgq_prefetch_place(s->q, j);
     particle *a = &s->pt[i], *b = &s->pt[j];

@@ -20,7 +20,7 @@ typedef struct {
     rg_params p;          /* the system; p.mix is not read (see below) */
     /* The species table, owned by the configuration itself (a copy of the
      * configuration would otherwise point at another's table): nspecies 0
-     * is one species (p.mix NULL, the engine of old, bit for bit); else
+     * is one species (p.mix NULL, the single-species engine); else
      * mix holds nspecies species (species_of NULL: ids in species order)
      * and the run points its own p.mix at its own copy. A library caller
      * may instead set p.mix alone (nspecies 0): the run then copies that
