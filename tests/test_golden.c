@@ -14,7 +14,8 @@
  * table:
  *   build/test_golden --print > tests/golden/events.tsv
  * (and saying so in the commit). tests/golden/runs.tsv does the same for
- * two driver runs (rgrun: samples and results; --print-runs). A failure names the system, the kernel and
+ * two driver runs (rgrun: samples and results; --print-runs; run_cooling's
+ * line from the engine whose rescale takes out the centre-of-mass velocity). A failure names the system, the kernel and
  * the quarter of the stream in which it parted from the table.
  *
  * tests/golden/events_mix.tsv adds the engine's other collision rules:

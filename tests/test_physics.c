@@ -997,6 +997,67 @@ static void test_shear_heating(void)
     rgrun_destroy(r);
 }
 
+/* A long free-cooling run with rescaling (T falls by 1e-40, over a dozen
+ * rescales): the centre of mass stays at rest relative to the thermal
+ * speed, the events per collision stay those of a homogeneous gas, and
+ * theta/T holds a cooling state's value rather than falling away. Without
+ * the removal of the centre-of-mass velocity at each rescale, its
+ * round-off grows with each rescale until it carries the energy, T stops
+ * falling and the events run away; a cap on the events stops such a run. */
+static void test_cooling_rescaled(void)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 2000;
+    c.p.phi = 0.01;
+    c.p.e = 0.9;
+    c.p.beta = 0.0;
+    c.p.shear = 0.0;
+    c.p.seed = 21;
+    c.warmup = 400;
+    c.collisions = 200;
+    char err[256];
+    rg_run *r = NULL;
+    if (rgrun_create(&c, &r, err, sizeof err) != RG_OK) {
+        CHECK(0, "rgrun_create: %s", err);
+        return;
+    }
+    /* a homogeneous dilute gas takes about 16 events a collision */
+    uint64_t cap = (uint64_t)(40.0 * (c.warmup + c.collisions) * c.p.N / 2);
+    rg_status st = RG_OK;
+    while (st == RG_OK && rgs_events(rgrun_sim(r)) < cap)
+        st = rgrun_advance(r, 1u << 18);
+    const rg_sim *s = rgrun_sim(r);
+    double epc = (double)rgs_events(s) / (double)rgs_collisions(s);
+    CHECK(st == RG_END, "the run ended (status %d after %.3g events, %.1f "
+          "a collision)", (int)st, (double)rgs_events(s), epc);
+    CHECK(epc < 25.0, "events per collision %.1f (homogeneous: about 16)", epc);
+    int N = rgs_N(s);
+    rg_vec3 *v = malloc((size_t)N * sizeof *v);
+    rgs_state(s, NULL, v, NULL);
+    rg_vec3 u = rgv_make(0, 0, 0);
+    for (int i = 0; i < N; i++) u = rgv_add(u, v[i]);
+    u = rgv_scale(u, 1.0 / N);
+    double T = 0.0;
+    for (int i = 0; i < N; i++) T += rgv_norm2(rgv_sub(v[i], u));
+    T /= 3.0 * N;
+    free(v);
+    /* round-off of N velocities: |u| about sqrt(T / N) * 1e-15 */
+    CHECK(rgv_norm2(u) < 1e-12 * T, "centre-of-mass speed^2 %.3g against T %.3g",
+          rgv_norm2(u), T);
+    rg_result res;
+    rgrun_result(r, &res);
+    double want = r_hcs(c.p.e, c.p.beta, c.p.kappa);
+    printf("  %.0f events a collision, %d rescales, theta/T %.4f +- %.4f "
+           "(closure %.4f)\n", epc, res.rescales, res.theta_over_T.mean,
+           res.theta_over_T.err, want);
+    CHECK(res.rescales >= 10, "%d rescales", res.rescales);
+    CHECK(fabs(res.theta_over_T.mean / want - 1.0) < 0.1,
+          "theta/T %.4f against the cooling state's closure %.4f (10 %%)",
+          res.theta_over_T.mean, want);
+    rgrun_destroy(r);
+}
+
 static const rgt_case cases[] = {
     {"elastic_energy", test_elastic_energy},
     {"maxwell", test_maxwell},
@@ -1004,6 +1065,7 @@ static const rgt_case cases[] = {
     {"rough_equipartition", test_rough_equipartition},
     {"haff", test_haff},
     {"rough_cooling", test_rough_cooling},
+    {"cooling_rescaled", test_cooling_rescaled},
     {"shear_theta", test_shear_theta},
     {"shear_heating", test_shear_heating},
 };

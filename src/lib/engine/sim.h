@@ -148,8 +148,9 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len);
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w);
 
 /* Multiply every velocity and spin by f > 0 (no shear only: hard-sphere
- * dynamics are invariant under v -> f v, t -> t / f). Future event times are
- * rescaled with them. */
+ * dynamics are invariant under v -> f v, t -> t / f), after taking out the
+ * centre-of-mass velocity (round-off that rescaling would otherwise grow
+ * into a bulk drift). Future event times are rescaled with them. */
 rg_status rgs_rescale(rg_sim *s, double f);
 
 /* Bring all particles to the current time and move the time origin there, so

@@ -476,12 +476,31 @@ void rgs_rebase(rg_sim *s)
     s->t = 0.0;
 }
 
+/* mass of the particle in internal slot i */
+static double slot_mass(const rg_sim *s, int i)
+{
+    if (s->poly) return s->pbody[i].m;
+    return s->mixed ? s->body[s->spc[i]].m : 1.0;
+}
+
 rg_status rgs_rescale(rg_sim *s, double f)
 {
     if (s->shear != 0.0 || !(f > 0.0) || !isfinite(f)) return RG_ERR_PARAM;
+    /* The centre of mass velocity is zero but for round-off, which every
+     * collision leaves as it is while the peculiar velocities cool; scaled
+     * up with them, time after time, it would grow into a bulk drift that
+     * holds all the energy left. It is taken out before each rescale. */
+    rg_vec3 P = rgv_make(0, 0, 0);
+    double M = 0.0;
     for (int i = 0; i < s->N; i++) {
         bring_up(&s->pt[i], s->t);
-        s->pt[i].v = rgv_scale(s->pt[i].v, f);
+        double m = slot_mass(s, i);
+        P = rgv_add(P, rgv_scale(s->pt[i].v, m));
+        M += m;
+    }
+    rg_vec3 u = rgv_scale(P, 1.0 / M);
+    for (int i = 0; i < s->N; i++) {
+        s->pt[i].v = rgv_scale(rgv_sub(s->pt[i].v, u), f);
         s->spin[i] = rgv_scale(s->spin[i], f);
     }
     for (int i = 0; i < s->N; i++) rgsi_predict(s, i);
