@@ -598,22 +598,26 @@ static int write_results(const session *ss, const rgck_meta *m)
     return 0;
 }
 
-static void note_checkpoint(const session *ss)
+/* The end of a fault's one line: where the last good checkpoint is and how
+ * to go on from it. */
+static const char *checkpoint_note(const session *ss, char *buf, size_t len)
 {
     if (ss->ck_cpp >= 0)
-        cli_error("the last good checkpoint, at %.6g collisions per particle, "
-                  "is kept in %s/%s: roughgas run --resume %s continues from "
-                  "it",
-                  ss->ck_cpp, ss->dir, RGCK_FILE, ss->dir);
+        snprintf(buf, len,
+                 "; the last good checkpoint, at %.6g collisions per "
+                 "particle, is kept in %s/%s: roughgas run --resume %s "
+                 "continues from it",
+                 ss->ck_cpp, ss->dir, RGCK_FILE, ss->dir);
     else
-        cli_error("no checkpoint was written");
+        snprintf(buf, len, "; no checkpoint was written");
+    return buf;
 }
 
 /* The event loop, checkpoints, signals, the end. Returns the exit status. */
 static int drive(session *ss, double every_min)
 {
     rg_run *run = ss->run;
-    char err[600];
+    char err[600], note[2 * RGD_PATH + 160];
     int tty = isatty(STDERR_FILENO);
     double last = cli_wall_seconds(), last_ck = last;
     double every = tty ? 0.25 : (double)ss->progress_every;
@@ -628,9 +632,9 @@ static int drive(session *ss, double every_min)
         if (ss->snapdir[0] &&
             rgout_snapshots(ss->snapdir, run, err, sizeof err) != RG_OK) {
             if (tty && !ss->quiet) fputc('\n', stderr);
-            cli_error("the run failed: event %" PRIu64 ": snapshot: %s",
-                      rgs_events(rgrun_sim(run)), err);
-            note_checkpoint(ss);
+            cli_error("the run failed: event %" PRIu64 ": snapshot: %s%s",
+                      rgs_events(rgrun_sim(run)), err,
+                      checkpoint_note(ss, note, sizeof note));
             return 1;
         }
         if (st != RG_OK) break;
@@ -641,8 +645,8 @@ static int drive(session *ss, double every_min)
             rgck_meta m = meta_now(ss);
             if (tty && !ss->quiet) fputc('\n', stderr);
             if (rgck_write(ss->dir, run, &m, err, sizeof err) != RG_OK) {
-                cli_error("stopped by %s; %s", name, err);
-                note_checkpoint(ss);
+                cli_error("stopped by %s; %s%s", name, err,
+                          checkpoint_note(ss, note, sizeof note));
                 return 1;
             }
             cli_error("stopped by %s at %.6g of %g collisions per particle; "
@@ -655,8 +659,7 @@ static int drive(session *ss, double every_min)
             rgck_meta m = meta_now(ss);
             if (rgck_write(ss->dir, run, &m, err, sizeof err) != RG_OK) {
                 if (tty && !ss->quiet) fputc('\n', stderr);
-                cli_error("%s", err);
-                note_checkpoint(ss);
+                cli_error("%s%s", err, checkpoint_note(ss, note, sizeof note));
                 return 1;
             }
             ss->ck_cpp = rgrun_cpp(run);
@@ -669,13 +672,14 @@ static int drive(session *ss, double every_min)
     }
     if (st != RG_END) {
         if (tty && !ss->quiet) fputc('\n', stderr);
-        cli_error("the run failed: %s", rgrun_error(run));
-        if (rgrun_collapsed(run))
-            cli_error("remedies: the TC model (a new run with --tc, e.g. "
-                      "--tc 1e-4: a collision within tc of a partner's "
-                      "previous one is elastic), a larger e, or a lower "
-                      "phi; --collapse-factor 0 turns the detector off");
-        note_checkpoint(ss);
+        cli_error("the run failed: %s%s%s", rgrun_error(run),
+                  rgrun_collapsed(run)
+                      ? "; remedies: the TC model (a new run with --tc, e.g. "
+                        "--tc 1e-4: a collision within tc of a partner's "
+                        "previous one is elastic), a larger e, or a lower "
+                        "phi; --collapse-factor 0 turns the detector off"
+                      : "",
+                  checkpoint_note(ss, note, sizeof note));
         return 1;
     }
     if (!ss->quiet) show_progress(ss, tty, 1);
