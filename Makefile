@@ -6,14 +6,15 @@
 #                   streams; unit tests also under AddressSanitizer + UBSan),
 #                   in parallel on the cores (JOBS=n to choose); ends
 #                   "N passed, N failed, N skipped" (tests/run.sh). Measured
-#                   from a fresh clone on this project's 2-core machine,
-#                   shared with other work (load about 4): 3 min 39 s wall
-#                   with the build (the tests alone 181 s), 3.5 CPU-minutes;
-#                   .ci/run (build, make test, make check-long) 5 min 9 s
+#                   from a fresh clone on this project's 2-core machine:
+#                   the tests 388 s wall, 675 CPU-seconds; .ci/run (packages,
+#                   build, make test, make check-long) 18 min 6 s
 #   make check-long the long statistical tests, several seeds each (Haff's
 #                   cooling rate, rough free cooling, seed independence),
-#                   and theta/T against the DSMC oracle (test_dsmc):
-#                   about 110 CPU-seconds; .ci/run runs both
+#                   theta/T against the DSMC oracle (test_dsmc), a fault at
+#                   every call site (long_faults.sh) and 100 kills
+#                   (long_crash.sh): 646 s wall, 904 CPU-seconds; .ci/run
+#                   runs both
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
