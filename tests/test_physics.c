@@ -636,8 +636,8 @@ static void test_haff(void)
     CHECK(h.monotone_t, "sample times are not increasing");
     CHECK(h.used >= 100, "only %d samples in the homogeneous stage", h.used);
     CHECK(h.Tlast < 0.02, "T fell only to %g T0", h.Tlast);
-    /* one run: the rate scatters by about 0.36 % from seed to seed
-     * (haff_seeds), so 1 % is nearly 3 standard errors */
+    /* one run: the rate scatters by about 0.5 % from seed to seed
+     * (haff_seeds), so 1 % is about 2 standard errors */
     CHECK_NEAR(h.slope_ratio, 1.0, 0.01, "cooling rate / Haff");
     /* the single samples: the start's relaxation to the cooling state and
      * the fluctuations reach 2.2 % in one of nine seeds */
@@ -668,7 +668,10 @@ static void test_haff_seeds(void)
             "  %d seeds: cooling rate / theory = %.5f +- %.5f (%+.1f sigma); "
             "%.1f s\n",
             NS, m, err, (m - 1.0) / err, now() - t0);
-    CHECK(err > 0.0 && err <= 0.002, "error of the rate %g", err);
+    /* the rate scatters by about 0.5 % from seed to seed (two sets of eight
+     * seeds gave 0.36 % and 0.60 %), a standard error of about 0.0018 for
+     * eight; the bound keeps the mean's test at 4 errors within 1.2 % */
+    CHECK(err > 0.0 && err <= 0.003, "error of the rate %g", err);
     CHECK_NEAR(m, 1.0, 4.0 * err, "cooling rate / Haff (8 seeds)");
 }
 
