@@ -1,6 +1,6 @@
 #!/bin/sh
 # cli_mixsweep.sh - one parameter of a species or pair as a sweep axis
-# (--species.NAME.KEY, --pair.A-B.KEY; issue 12): stable point names, the
+# (--species.NAME.KEY, --pair.A-B.KEY): stable point names, the
 # parameter reaching each run, collect's columns, reuse of complete points
 # and conflicts when the table differs; and the cell-wise analysis of a
 # mixture (summary.json's per-species *_cell keys, roughgas analyse on the

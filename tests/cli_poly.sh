@@ -1,5 +1,5 @@
 #!/bin/sh
-# cli_poly.sh - continuous polydispersity on the command line (issue 12):
+# cli_poly.sh - continuous polydispersity on the command line:
 # --poly, the [species] keys distribution/width/min/max/mass_law,
 # summary.json's distribution, moments and size classes, final.xyz with each
 # particle's radius and mass, --from such a file, refusals (one line, exit

@@ -1,5 +1,5 @@
 #!/bin/sh
-# cli_species.sh - mixtures on the command line (issue 12): [species NAME] and
+# cli_species.sh - mixtures on the command line: [species NAME] and
 # [pair A B] sections, --species, refusals, summary.json's species and
 # pairs, a SIGTERM'd mixture resumed bit for bit, roughgas check with radii.
 #   usage: sh tests/cli_species.sh build/roughgas   (from the repo root)
