@@ -79,11 +79,12 @@ P=usr/lib/python3/dist-packages
 printf '# written by tools/deb.sh\nLIBDIR = "/%s"\nBINDIR = "/usr/bin"\nPLOTS = "/usr/share/roughgas/plots"\n' \
     "$L" >"$ST/$P/roughgas/_config.py"
 rm -rf "$ST/$P/roughgas/__pycache__"
+# the shared library's package runs ldconfig when installed or removed
+mkdir -p "$OUT/libroughgas0/DEBIAN"
+printf 'activate-noawait ldconfig\n' >"$OUT/libroughgas0/DEBIAN/triggers"
 pkg libroughgas0 libs "$(shlibs "$ST/$L/libroughgas.so.$V" "libc6 (>= 2.34)")" \
     "rough inelastic hard spheres by event-driven MD - shared library" \
     "$L/libroughgas.so.$V" "$L/libroughgas.so.0"
-printf 'activate-noawait ldconfig\n' >"$OUT/libroughgas0/DEBIAN/triggers"
-dpkg-deb --build --root-owner-group "$OUT/libroughgas0" "$OUT/libroughgas0_$V-${REV}_$ARCH.deb" >/dev/null
 pkg libroughgas-dev libdevel "libroughgas0 (= $V-$REV)" \
     "rough inelastic hard spheres by event-driven MD - development files" \
     usr/include/roughgas.h usr/include/roughgas "$L/libroughgas.a" "$L/libroughgas.so" \
