@@ -116,6 +116,42 @@ static inline double rgb_exit_time(rg_vec3 dr, rg_vec3 v, double exit2)
     return b <= 0.0 ? (root - b) / aa : -c / (b + root);
 }
 
+/* ---------------- walls and gravity ---------------- */
+
+/* Time until a sphere c above its contact height with the floor (c >= 0,
+ * the centre's height minus the radius), moving up at u and falling with
+ * g >= 0, touches the floor: the positive root of c + u t - g t^2 / 2 = 0,
+ * each branch in the form without cancellation; 0 when it already touches
+ * (c <= 0) moving down, inf when it never comes back (g 0, u >= 0). */
+static inline double rgb_floor_time(double c, double u, double g)
+{
+    if (c < 0.0) c = 0.0;
+    if (u < 0.0 && c == 0.0) return 0.0;
+    if (g == 0.0) return u < 0.0 ? c / -u : (double)INFINITY;
+    double D = sqrt(u * u + 2.0 * g * c);
+    return u >= 0.0 ? (u + D) / g : 2.0 * c / (D - u);
+}
+
+/* Time until a sphere c below its contact height with the ceiling (c >= 0),
+ * moving up at u and falling with g >= 0, touches it: the smaller positive
+ * root of c - u t + g t^2 / 2 = 0, inf when it never reaches it. */
+static inline double rgb_ceiling_time(double c, double u, double g)
+{
+    if (c < 0.0) c = 0.0;
+    if (!(u > 0.0)) return (double)INFINITY;
+    if (c == 0.0) return 0.0;
+    double disc = u * u - 2.0 * g * c;
+    if (disc < 0.0) return (double)INFINITY;
+    return 2.0 * c / (u + sqrt(disc));
+}
+
+/* The height above the floor of a coordinate y - G of the falling frame,
+ * brought into [-gap/2, L - gap/2) of the period L. */
+static inline double rgb_wall_height(double yg, double L, double gap)
+{
+    return yg - L * floor((yg + 0.5 * gap) / L);
+}
+
 /* ---------------- wraps and images ---------------- */
 
 /* The tables of rgb_wrap_cell for nc cells a side: an unwrapped cell

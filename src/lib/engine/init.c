@@ -81,8 +81,11 @@ static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
     return 0;
 }
 
-/* Random sequential insertion; returns -1 when it gives up. */
-static int insert_positions(int N, double L, rg_rng *g, rg_vec3 *r)
+/* Random sequential insertion; returns -1 when it gives up. slab > 0:
+ * centres only at y in [-L/2 + 1/2, -L/2 + slab - 1/2] (between walls
+ * slab apart, the floor at -L/2). */
+static int insert_positions(int N, double L, double slab, rg_rng *g,
+                            rg_vec3 *r)
 {
     int ng = (int)floor(L);
     if (ng > 1024) ng = 1024;
@@ -107,6 +110,10 @@ static int insert_positions(int N, double L, rg_rng *g, rg_vec3 *r)
             rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
                                  (rgrng_uniform(g) - 0.5) * L,
                                  (rgrng_uniform(g) - 0.5) * L);
+            /* between walls: y from the draws' order of rgv_make's
+             * arguments as gcc evaluates them, the y draw rescaled */
+            if (slab > 0.0)
+                p.y = 0.5 - 0.5 * L + (p.y / L + 0.5) * (slab - 1.0);
             int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
                         (int)((p.z + 0.5 * L) / w)};
             for (int a = 0; a < 3; a++) {
@@ -147,13 +154,26 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
                         size_t errlen)
 {
     double phi = N * (M_PI / 6.0) / (L * L * L);
-    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, g, r) == 0)
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, 0.0, g, r) == 0)
         return RG_OK;
     if (lattice_positions(N, L, g, r) == 0) return RG_OK;
     snprintf(err, errlen,
              "phi = %.4g is above what the initialiser reaches for N = %d "
              "(at most %.4f)",
              phi, N, rgi_phi_max(N));
+    return RG_ERR_DENSITY;
+}
+
+rg_status rgi_positions_walls(int N, double L, double LY, rg_rng *g,
+                              rg_vec3 *r, char *err, size_t errlen)
+{
+    double phi = N * (M_PI / 6.0) / (L * L * LY);
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, LY, g, r) == 0)
+        return RG_OK;
+    snprintf(err, errlen,
+             "phi = %.4g between walls is above what random insertion "
+             "reaches for N = %d (it places spheres up to phi %.2g)",
+             phi, N, INSERT_PHI_MAX);
     return RG_ERR_DENSITY;
 }
 

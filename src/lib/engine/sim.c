@@ -51,6 +51,7 @@
 #include "equeue.h"
 #include "sim_impl.h"
 #include "sim_kernels.h"
+#include "wall.h"
 
 /* ------------------------------------------------------------------ */
 /* prediction                                                          */
@@ -67,6 +68,10 @@ static void remember(rg_sim *s, int i, const best_event *best)
         s->ev[i].coll_t = s->t + best->tau;
         s->ev[i].partner = best->partner;
         s->ev[i].pcount = s->pt[best->partner].count;
+    } else if (best->partner < -1) { /* a wall */
+        s->ev[i].coll_t = s->t + best->tau;
+        s->ev[i].partner = best->partner;
+        s->ev[i].pcount = 0;
     } else {
         s->ev[i].coll_t = INFINITY;
         s->ev[i].partner = -1;
@@ -87,6 +92,21 @@ static void predict_crossing(rg_sim *s, int i)
     keep_crossing(s, i, tau, dir);
 }
 
+/* i's next wall collision (i at the current time) as the first candidate
+ * of its prediction: the floor's or the ceiling's time from its height and
+ * lab v_y (sim_impl.h: the falling frame). */
+static void wall_best(const rg_sim *s, int i, best_event *best)
+{
+    const particle *a = &s->pt[i];
+    double t = s->t, g = s->grav;
+    double h = rgb_wall_height(a->r.y - 0.5 * g * t * t, s->L, RG_WALL_GAP);
+    double u = a->v.y - g * t;
+    double tf = rgb_floor_time(h - 0.5, u, g);
+    double tc = rgb_ceiling_time(s->LY - 0.5 - h, u, g);
+    best->tau = tf <= tc ? tf : tc;
+    best->partner = tf <= tc ? WALL_FLOOR : WALL_CEIL;
+}
+
 /* Predict i's next event from scratch; i must be at the current time.
  * One copy for one species, one for mixtures (mixed a constant in each). */
 static inline __attribute__((always_inline)) void
@@ -94,6 +114,7 @@ predict_as(rg_sim *s, int i, int mixed)
 {
     particle *a = &s->pt[i];
     best_event best = {INFINITY, -1};
+    if (s->walls) wall_best(s, i, &best);
     scan_spec(s, i, a->r, a->v, &NB_ALL, mixed, &best);
     remember(s, i, &best);
     predict_crossing(s, i);
@@ -137,7 +158,8 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         return;
     }
     particle *a = &s->pt[i];
-    best_event best = {p >= 0 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
+    /* p < -1: a wall, valid until i's next event */
+    best_event best = {p != -1 ? s->ev[i].coll_t - s->t : (double)INFINITY, p};
     int idx[3];
     cell_coords(a, idx);
     xing cx;
@@ -337,6 +359,9 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 rij = rgv_sub(a->r, rj);
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
+    double Ei = 0.0; /* walled boxes: i's energy before, for dE_i */
+    if (s->walls) Ei = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
+                                                     rgv_norm2(s->spin[i]));
     /* TC model: a quick repeat collision is elastic and smooth */
     int tc = s->p.tc > 0.0 &&
              (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
@@ -376,6 +401,17 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->dE_n = out.dE_n;
         ev->dE_t = out.dE_t;
         ev->slid = out.slid;
+        ev->y = ev->dE_i = 0.0;
+        if (s->walls) {
+            double gt = s->grav * t, ay = a->r.y - 0.5 * gt * t;
+            ev->y = rgb_wall_height(ay, L, RG_WALL_GAP) - 0.5 * L;
+            /* the change of i's energy in the lab frame, whose velocities
+             * are the falling frame's less g t in y: that frame's change
+             * less g t J_y */
+            ev->dE_i = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
+                                                    rgv_norm2(s->spin[i])) -
+                       Ei - gt * out.impulse.y;
+        }
     }
     if (s->nl) { /* and j's list's particles, while i's prediction runs */
         const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
@@ -388,6 +424,48 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     else
         rgq_prefetch_place(s->q, j);
     predict(s, j);
+}
+
+/* i meets wall k (0 the floor, 1 the ceiling): the law in the lab frame,
+ * where the wall moves along x at wall_u[k]; a quick repeat under the TC
+ * model is elastic and smooth, as between spheres. */
+static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
+{
+    particle *a = &s->pt[i];
+    double t = s->t, gt = s->grav * t;
+    bring_up(a, t);
+    rg_vec3 v = a->v;
+    v.y -= gt; /* the lab's */
+    rg_vec3 n = rgv_make(0.0, k == 0 ? 1.0 : -1.0, 0.0);
+    rg_vec3 V = rgv_make(s->wall_u[k], 0.0, 0.0);
+    rg_body b = {1.0, 1.0, s->mat.kappa};
+    rg_collision out;
+    int tc = s->p.tc > 0.0 && t - s->last_coll[i] < s->p.tc;
+    s->last_coll[i] = t;
+    if (s->walls == RG_WALLS_THERMAL && !tc) {
+        rgwl_thermal(s->wall_T[k], &b, n, V, &s->wrng, &v, &s->spin[i], &out);
+    } else {
+        const rg_contact elastic = {1.0, -1.0, HUGE_VAL};
+        rgwl_flat(tc ? &elastic : &s->wall_law, &b, n, V, &v, &s->spin[i],
+                  &out);
+    }
+    v.y += gt;
+    a->v = v;
+    a->count++;
+    s->nwall++;
+    if (ev) {
+        ev->kind = RG_EV_WALL;
+        ev->image = k;
+        ev->impulse = out.impulse;
+        ev->gn = out.gn;
+        ev->dE = out.dE;
+        ev->dE_n = out.dE_n;
+        ev->dE_t = out.dE_t;
+        ev->slid = out.slid;
+        ev->y = k == 0 ? -0.5 * s->L : s->LY - 0.5 * s->L;
+        ev->rij = rgv_scale(n, 0.5);
+    }
+    predict(s, i);
 }
 
 static void do_crossing(rg_sim *s, int i)
@@ -566,7 +644,9 @@ static rg_status step(rg_sim *s, rg_event *ev)
         return RG_OK;
     }
     int j = s->ev[id].partner;
-    if (j < 0 || s->ev[id].cross_t < s->ev[id].coll_t) {
+    if (j < -1 && s->ev[id].coll_t <= s->ev[id].cross_t) {
+        do_wall(s, id, WALL_FLOOR - j, ev);
+    } else if (j < 0 || s->ev[id].cross_t < s->ev[id].coll_t) {
         if (s->nl)
             nl_rebuild(s, id);
         else

@@ -78,6 +78,12 @@ void rgs_params_default(rg_params *p);
  * allowed range into err and returns RG_ERR_PARAM. */
 rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen);
 
+/* With walls (rg_params.walls) the cells span the box's side L in y as in
+ * x and z, and the gas fills the height LY = L - RG_WALL_GAP above the
+ * floor: the empty gap keeps every sphere out of contact with the images
+ * of those across the walls. */
+#define RG_WALL_GAP 1.0
+
 /* Box side for N spheres at volume fraction phi. */
 double rgs_box_side(int N, double phi);
 
@@ -90,7 +96,12 @@ typedef enum {
                             with neighbour lists: i left its shell and
                             rebuilt its list */
     RG_EV_SHIFT,         /* the Lees-Edwards cell window advanced by one cell */
-    RG_EV_STALE          /* i's event was invalidated; i was re-predicted */
+    RG_EV_STALE,         /* i's event was invalidated; i was re-predicted */
+    RG_EV_WALL           /* i met a wall: image 0 the floor, 1 the ceiling;
+                            impulse, dE (the change of i's kinetic energy,
+                            translation and spin, in the lab frame: the
+                            heat the wall gave), dE_n and dE_t (what the
+                            contact dissipated, in the wall's frame) */
 } rg_event_kind;
 
 typedef struct {
@@ -105,6 +116,10 @@ typedef struct {
     double dE;          /* collisions: kinetic energy change (<= 0) */
     double dE_n, dE_t;  /* collisions: its normal and tangential parts */
     int slid;           /* collisions: 1 when the contact slid (finite mu) */
+    double y;           /* collisions and wall events of walled boxes: i's
+                           public y at contact (0 otherwise) */
+    double dE_i;        /* collisions of walled boxes: the change of i's
+                           kinetic energy (j's is dE - dE_i) */
 } rg_event;
 
 typedef struct rg_sim rg_sim;
@@ -215,6 +230,11 @@ const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);
 int rgs_N(const rg_sim *s);
 double rgs_L(const rg_sim *s);
+/* The gas's height: L, or with walls the floor-to-ceiling distance LY (the
+ * floor at public y = -L/2, the ceiling at LY - L/2). */
+double rgs_LY(const rg_sim *s);
+/* Wall collisions processed (0 without walls). */
+uint64_t rgs_wall_collisions(const rg_sim *s);
 double rgs_time(const rg_sim *s);        /* simulation time since the start */
 double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
 /* Time of the next event rgs_step would process (HUGE_VAL if none), without

@@ -130,6 +130,17 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
             snprintf(msg, len, "particle %d has a non-finite value", i);
             return RG_ERR_STATE;
         }
+        if (s->walls) { /* between the walls, to round-off */
+            double h = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t,
+                                       s->L, RG_WALL_GAP);
+            if (!(h >= 0.5 - tol && h <= s->LY - 0.5 + tol)) {
+                snprintf(msg, len,
+                         "particle %d is %.17g above the floor: not between "
+                         "the walls (%.17g apart)",
+                         i, h, s->LY);
+                return RG_ERR_STATE;
+            }
+        }
         if (a->t > s->t) {
             snprintf(msg, len, "particle %d is ahead of the clock", i);
             return RG_ERR_STATE;

@@ -34,6 +34,26 @@ void rgsi_set_slot(rg_sim *s, int i, int id)
 /* ------------------------------------------------------------------ */
 /* creation                                                            */
 
+/* Walls (one species): the box, the walls' motion, temperatures and law
+ * (a law field left NaN takes the particles' value), their stream of
+ * draws. */
+static void walls_setup(rg_sim *s, const rg_params *p)
+{
+    s->walls = p->walls;
+    s->L = rgs_box_side_params(p);
+    s->LY = s->L - RG_WALL_GAP;
+    s->grav = p->gravity;
+    s->wall_u[0] = -0.5 * p->wall_speed;
+    s->wall_u[1] = 0.5 * p->wall_speed;
+    s->wall_T[0] = p->wall_T;
+    s->wall_T[1] = p->wall_T_top > 0.0 ? p->wall_T_top : p->wall_T;
+    s->wall_law = (rg_contact){isnan(p->wall_e) ? p->e : p->wall_e,
+                               isnan(p->wall_beta) ? p->beta : p->wall_beta,
+                               isnan(p->wall_mu) ? p->mu : p->wall_mu};
+    /* a stream of its own, apart from the initial state's */
+    rgrng_seed(&s->wrng, p->seed ^ 0x5741554c4c530a01ULL);
+}
+
 /* The box and its cells for p (s->p set): L, the species (mixtures) and
  * the cell width; RG_ERR_PARAM when fewer than 3 cells fit. */
 static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
@@ -70,6 +90,7 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
         wmin = p->cell > 0.0 ? p->cell : rgsi_auto_cell_width(n, p->N);
         if (wmin < s->dmax) wmin = s->dmax;
     }
+    if (p->walls != RG_WALLS_NONE) walls_setup(s, p);
     rgsi_nl_choose(s, p, &wmin);
     s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
     if (s->nc > CELL_MAX) s->nc = CELL_MAX;
@@ -238,6 +259,14 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
                          h);
                 return RG_ERR_STATE;
             }
+        double tol = 1e-9;
+        if (s->walls && !(x[1] + h >= 0.5 - tol && x[1] + h <= s->LY - 0.5 + tol)) {
+            snprintf(err, errlen,
+                     "particle %d (y = %.6g) is not between the walls: its "
+                     "centre must lie in [%.6g, %.6g]",
+                     i, x[1], 0.5 - h, s->LY - 0.5 - h);
+            return RG_ERR_STATE;
+        }
         particle *a = &s->pt[i];
         a->r = rgv_make(r[i].x + h, r[i].y + h, r[i].z + h);
         /* r + h can round up to L */
@@ -389,7 +418,11 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     }
     rg_rng g;
     rgrng_seed(&g, p->seed);
-    if (rgi_positions(p->N, L, &g, r, err, errlen) != 0) {
+    if (p->walls != RG_WALLS_NONE) L = rgs_box_side_params(p);
+    if ((p->walls != RG_WALLS_NONE
+             ? rgi_positions_walls(p->N, L, L - RG_WALL_GAP, &g, r, err,
+                                   errlen)
+             : rgi_positions(p->N, L, &g, r, err, errlen)) != 0) {
         st = RG_ERR_DENSITY;
     } else {
         rgi_velocities(p->N, p->T0, p->kappa, p->shear, r, &g, v, w);
@@ -447,6 +480,9 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
         if (r) {
             rg_vec3 p = pos_at(a, s->t);
             if (s->nl) p = rgb_wrap_pos(p, s->L);
+            if (s->walls) /* the height above the floor (lab frame) */
+                p.y = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t, s->L,
+                                      RG_WALL_GAP);
             if (s->vrow != 0.0)
                 p.x = rgb_from_row_frame(p.x, row_offset(s, idx[1], s->t),
                                          s->L);
@@ -455,9 +491,31 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
         if (v) {
             v[i] = rgb_flight_vel(a->v, s->t - a->t);
             v[i].x += s->u_row[idx[1]];
+            v[i].y -= s->grav * s->t;
         }
         if (w) w[i] = s->spin[k];
     }
+}
+
+/* Under gravity, after a re-base t after the falling frame's origin: the
+ * frame moved to the lab's (each particle down by G = g t^2 / 2, its v_y
+ * less g t), the cells rebuilt for the new positions and every event
+ * predicted again (the crossings change with the velocities). */
+static void fall_frame_reset(rg_sim *s, double t)
+{
+    double G = 0.5 * s->grav * t * t, gt = s->grav * t;
+    for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
+    for (int i = 0; i < s->N; i++) {
+        particle *a = &s->pt[i];
+        double h = rgb_wall_height(a->r.y - G, s->L, RG_WALL_GAP);
+        a->r.y = h < 0.0 ? h + s->L : h; /* in [0, L) */
+        if (a->r.y >= s->L) a->r.y = 0.0;
+        a->v.y -= gt;
+        cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
+                    coord_cell(s, a->r.z));
+    }
+    for (int i = 0; i < s->N; i++) rgsi_predict(s, i);
+    rgq_rebuild(s->q);
 }
 
 void rgs_rebase(rg_sim *s)
@@ -474,6 +532,7 @@ void rgs_rebase(rg_sim *s)
     s->t_ref -= t;
     s->t_base += t;
     s->t = 0.0;
+    if (s->grav > 0.0) fall_frame_reset(s, t);
 }
 
 /* mass of the particle in internal slot i */
@@ -485,7 +544,8 @@ static double slot_mass(const rg_sim *s, int i)
 
 rg_status rgs_rescale(rg_sim *s, double f)
 {
-    if (s->shear != 0.0 || !(f > 0.0) || !isfinite(f)) return RG_ERR_PARAM;
+    if (s->shear != 0.0 || s->walls || !(f > 0.0) || !isfinite(f))
+        return RG_ERR_PARAM;
     /* The centre of mass velocity is zero but for round-off, which every
      * collision leaves as it is while the peculiar velocities cool; scaled
      * up with them, time after time, it would grow into a bulk drift that
@@ -550,6 +610,8 @@ const double *rgs_masses(const rg_sim *s)
 const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
 int rgs_N(const rg_sim *s) { return s->N; }
 double rgs_L(const rg_sim *s) { return s->L; }
+double rgs_LY(const rg_sim *s) { return s->walls ? s->LY : s->L; }
+uint64_t rgs_wall_collisions(const rg_sim *s) { return s->nwall; }
 double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
 uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
 uint64_t rgs_sliding(const rg_sim *s) { return s->nslide; }

@@ -20,6 +20,7 @@
 #include "boundary.h"
 #include "equeue.h"
 #include "law.h"
+#include "rng.h"
 #include "sim.h"
 
 /* From this N on (about 13 MB of state) the state lies beyond the caches:
@@ -150,7 +151,28 @@ struct rg_sim {
     uint32_t *nl_tmp; /* [nl_tmpcap] scratch: a list being built */
     int nl_tmpcap;
     _Alignas(16) double nl_img[27][4]; /* shift of each image: x, y, z, 0 */
+
+    /* walls (walls != 0; docs/walls.md): the floor and the ceiling are
+     * partners of their own (ev.partner WALL_FLOOR, WALL_CEIL), predicted
+     * with the pairs. Under gravity the engine keeps the particles in the
+     * frame that falls with them since the last re-base: there every flight
+     * is straight, the pair tests and crossings are those of a box without
+     * gravity, and the walls rise through the periodic cells as
+     * G(t) = g t^2 / 2; a particle's height above the floor is its y - G(t)
+     * (mod L), its lab v_y is v_y - g t. rgs_rebase moves the frame to the
+     * lab's at the current time. */
+    int walls;           /* rg_walls */
+    double LY;           /* floor-to-ceiling height, L - RG_WALL_GAP */
+    double grav;         /* g */
+    double wall_u[2];    /* x velocity of the floor and of the ceiling */
+    double wall_T[2];    /* thermal walls' temperatures */
+    rg_contact wall_law; /* flat walls' e, beta, mu */
+    rg_rng wrng;         /* thermal walls' draws (checkpointed) */
+    uint64_t nwall;      /* wall collisions */
 };
+
+#define WALL_FLOOR (-2) /* ev.partner of a coming wall collision */
+#define WALL_CEIL (-3)
 
 /* ------------------------------------------------------------------ */
 /* cell lists                                                          */

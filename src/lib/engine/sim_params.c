@@ -29,6 +29,12 @@ void rgs_params_default(rg_params *p)
     p->mu = HUGE_VAL;
     p->mix = NULL;
     p->nlist = 0;
+    p->walls = RG_WALLS_NONE;
+    p->wall_e = p->wall_beta = p->wall_mu = NAN; /* the particles' law */
+    p->wall_T = 1.0;
+    p->wall_T_top = 0.0;
+    p->wall_speed = 0.0;
+    p->gravity = 0.0;
     rgl_params_default(p);
 }
 
@@ -241,8 +247,25 @@ double rgsi_poly_volume(const rg_params *p, double *dmax)
     return vol;
 }
 
+/* The side L of a walled box: L^2 (L - RG_WALL_GAP) = N (pi/6) / phi, by
+ * Newton's method from above (the cubic is convex there, so the iterates
+ * fall monotonically onto the root). */
+static double walled_side(int N, double phi)
+{
+    double V = N * (M_PI / 6.0) / phi, L = cbrt(V) + RG_WALL_GAP;
+    for (int k = 0; k < 100; k++) {
+        double f = L * L * (L - RG_WALL_GAP) - V;
+        double df = 3.0 * L * L - 2.0 * RG_WALL_GAP * L;
+        double next = L - f / df;
+        if (!(next < L)) break;
+        L = next;
+    }
+    return L;
+}
+
 double rgs_box_side_params(const rg_params *p)
 {
+    if (!p->mix && p->walls != RG_WALLS_NONE) return walled_side(p->N, p->phi);
     if (!p->mix) return rgs_box_side(p->N, p->phi);
     int counts[RG_SPECIES_MAX];
     char err[160];
@@ -399,6 +422,56 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     return RG_OK;
 }
 
+/* The walls' and gravity's fields, and what they cannot go with. */
+static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
+{
+#define BAD(...)                                                            \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        return RG_ERR_PARAM;                                                \
+    } while (0)
+    if (p->walls < RG_WALLS_NONE || p->walls > RG_WALLS_THERMAL)
+        BAD("walls = %d is out of range: need 0 (none), 1 (flat) or 2 "
+            "(thermal)", p->walls);
+    if (!(p->gravity >= 0.0 && p->gravity < 1e12))
+        BAD("gravity = %g is out of range: need 0 <= gravity < 1e12",
+            p->gravity);
+    if (p->walls == RG_WALLS_NONE) {
+        if (p->gravity > 0.0)
+            BAD("gravity needs walls (--walls flat or thermal): in a periodic "
+                "box the gas would fall for ever");
+        return RG_OK;
+    }
+    if (!(isnan(p->wall_e) || (p->wall_e >= 0.0 && p->wall_e <= 1.0)))
+        BAD("wall-e = %g is out of range: need 0 <= wall-e <= 1", p->wall_e);
+    if (!(isnan(p->wall_beta) || (p->wall_beta >= -1.0 && p->wall_beta <= 1.0)))
+        BAD("wall-beta = %g is out of range: need -1 <= wall-beta <= 1",
+            p->wall_beta);
+    if (!(isnan(p->wall_mu) || p->wall_mu >= 0.0))
+        BAD("wall-mu = %g is out of range: need wall-mu >= 0", p->wall_mu);
+    if (!(p->wall_T > 0.0 && p->wall_T < 1e12))
+        BAD("wall-T = %g is out of range: need 0 < wall-T < 1e12", p->wall_T);
+    if (!(p->wall_T_top == 0.0 || (p->wall_T_top > 0.0 && p->wall_T_top < 1e12)))
+        BAD("wall-T-top = %g is out of range: need 0 (wall-T) or 0 < "
+            "wall-T-top < 1e12", p->wall_T_top);
+    if (!(fabs(p->wall_speed) < 1e12))
+        BAD("wall-speed = %g is out of range: need |wall-speed| < 1e12",
+            p->wall_speed);
+    if (p->shear > 0.0)
+        BAD("walls with Lees-Edwards shear (shear = %g): give --shear 0; the "
+            "walls' motion (--wall-speed) shears a walled gas", p->shear);
+    if (p->mix && !rgsi_mixture_is_mono(p->mix))
+        BAD("walls hold one species of spheres: a mixture or a polydisperse "
+            "gas between walls is not supported");
+    if (p->visco > 0.0)
+        BAD("walls and viscoelastic spheres (--visco) cannot be combined: the "
+            "wall contact has no viscoelastic law");
+    if (p->nlist == 1)
+        BAD("walls use cell lists: give --nlist 0 or -1, not 1");
+    return RG_OK;
+#undef BAD
+}
+
 rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
 {
 #define BAD(...)                                                            \
@@ -431,14 +504,18 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
         BAD("nlist = %d is out of range: need -1 (off), 0 (automatic) or 1 "
             "(on)", p->nlist);
     if (rgl_params_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
+    if (walls_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     if (p->mix) return mixture_check(p, err, errlen);
-    double L = rgs_box_side(p->N, p->phi);
+    double L = rgs_box_side_params(p);
     if (!(L <= 1e6))
         BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
             "N = %d", L, p->phi, p->N);
     if (L < 3.0)
         BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
             "a lower phi (%g)", L, p->N, p->phi);
+    if (p->walls != RG_WALLS_NONE && L - RG_WALL_GAP < 2.0)
+        BAD("the walls are %.3g d apart, less than 2 d: use more particles "
+            "(N = %d) or a lower phi (%g)", L - RG_WALL_GAP, p->N, p->phi);
     return RG_OK;
 #undef BAD
 }

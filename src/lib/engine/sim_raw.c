@@ -35,6 +35,29 @@ typedef struct {
  * magic, then the lists' capacity (u64), centres, lengths and rows. */
 #define RAW_MAGIC_NL 0x4e57415253475231ULL /* "1RGSRAWN" */
 
+/* Walled boxes: after the queue's times, the wall collisions (u64) and
+ * the thermal walls' generator (four u64). */
+#define RAW_WALLS_SIZE (5 * sizeof(uint64_t))
+
+static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
+{
+    memcpy(p, &s->nwall, sizeof s->nwall);
+    memcpy(p + sizeof s->nwall, s->wrng.s, sizeof s->wrng.s);
+    return p + RAW_WALLS_SIZE;
+}
+
+static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
+                                          char *err, size_t errlen)
+{
+    memcpy(&s->nwall, p, sizeof s->nwall);
+    memcpy(s->wrng.s, p + sizeof s->nwall, sizeof s->wrng.s);
+    if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3])) {
+        snprintf(err, errlen, "engine state has a corrupt wall generator");
+        return NULL;
+    }
+    return p + RAW_WALLS_SIZE;
+}
+
 /* bytes of the lists' part for capacity cap */
 static size_t raw_nl_size(const rg_sim *s, size_t cap)
 {
@@ -109,6 +132,7 @@ size_t rgs_raw_size(const rg_sim *s)
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
     if (s->nl) total += raw_nl_size(s, (size_t)s->nl_cap);
+    if (s->walls) total += RAW_WALLS_SIZE;
     return total;
 }
 
@@ -136,6 +160,7 @@ void rgs_raw_write(const rg_sim *s, void *buf)
         memcpy(p, &t, sizeof t);
         p += sizeof t;
     }
+    if (s->walls) p = raw_walls_put(s, p);
     if (!s->nl) return;
     size_t n = (size_t)s->N;
     uint64_t cap = (uint64_t)s->nl_cap;
@@ -280,7 +305,8 @@ static rg_status raw_links_check(rg_sim *s, char *err, size_t errlen)
         int pa = s->ev[i].partner;
         if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
-            s->prev[i] >= s->N || pa < -1 || pa >= s->N || pa == i ||
+            s->prev[i] >= s->N || pa < (s->walls ? WALL_CEIL : -1) ||
+            pa >= s->N || pa == i ||
             s->ev[i].cross_dir < -1 || s->ev[i].cross_dir > 5 ||
             (!s->nl && s->ev[i].cross_dir < 0 &&
              s->ev[i].cross_t < HUGE_VAL) ||
@@ -345,6 +371,8 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         }
         rgq_set(s->q, id, t);
     }
+    if (s->walls && !(p = raw_walls_get(s, p, err, errlen)))
+        return RG_ERR_STATE;
     if (s->nl && raw_nl_read(s, p, (size_t)nlcap, err, errlen) != RG_OK)
         return RG_ERR_STATE;
     char msg[256];

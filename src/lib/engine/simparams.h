@@ -74,6 +74,16 @@ typedef struct {
     const double *mass_of;     /* [N] > 0 */
 } rg_mixture;
 
+/* The box's faces normal to y (rg_params.walls). */
+typedef enum {
+    RG_WALLS_NONE = 0, /* periodic in y, or Lees-Edwards under shear */
+    RG_WALLS_FLAT,     /* planes, met by the contact law of wall_e,
+                          wall_beta, wall_mu (infinite mass and inertia) */
+    RG_WALLS_THERMAL   /* planes that send each sphere back with a velocity
+                          drawn from the Maxwellian flux at their temperature
+                          and a spin from the Maxwellian at it */
+} rg_walls;
+
 typedef struct rg_params {
     int N;           /* number of spheres, >= 2 */
     double phi;      /* volume fraction N (pi/6) / L^3, (0, 0.74) */
@@ -105,6 +115,22 @@ typedef struct rg_params {
                         constant b of e(g_n) = 1 - C_1 b g_n^(1/5) + ...,
                         in (velocity unit)^(-1/5), with constant beta;
                         0: off (constant e) */
+    /* Walls (docs/walls.md): with walls != RG_WALLS_NONE the gas lies
+     * between a floor and a ceiling normal to y, LY apart (the box's x and
+     * z side L, periodic; LY = L - 1: the cells span L, the last diameter
+     * an empty gap); phi is the gas's N (pi/6) / (L^2 LY). One species,
+     * no shear (the walls' motion shears the gas). */
+    int walls;          /* rg_walls */
+    double wall_e;      /* flat walls: normal restitution; NaN: e */
+    double wall_beta;   /* flat walls: tangential restitution (beta0 with
+                           a finite wall_mu); NaN: beta */
+    double wall_mu;     /* flat walls: Coulomb coefficient; NaN: mu */
+    double wall_T;      /* thermal walls: the floor's temperature, > 0 */
+    double wall_T_top;  /* thermal walls: the ceiling's; 0: wall_T */
+    double wall_speed;  /* U: the ceiling moves along +x at U/2, the floor
+                           along -x at U/2 (Couette flow) */
+    double gravity;     /* g >= 0 along -y (walls needed): free flight is
+                           parabolic */
 } rg_params;
 
 RG_END_DECLS

@@ -1,0 +1,409 @@
+/*
+ * test_walls.c - walls and gravity in the engine (docs/walls.md).
+ *
+ * The wall rule against the invariants of a sphere meeting an infinitely
+ * heavy plane (the restitutions of the contact velocity, the angular
+ * momentum about the contact point, the energy split, the wall's work);
+ * the thermal wall's draw against the moments of the Maxwellian flux;
+ * whole runs against mechanics and equilibrium statistical mechanics:
+ * elastic smooth spheres under gravity between flat elastic walls conserve
+ * kinetic plus potential energy to round-off, the walls' mean force
+ * balances the weight N m g (momentum), the dilute column is barometric
+ * with the contact density n(0) T = N m g / A (contact theorem); thermal
+ * walls at one temperature bring the gas to it; a saved state's future is
+ * the uninterrupted one bit for bit.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "harness.h"
+#include "rng.h"
+#include "sim.h"
+#include "wall.h"
+
+static rg_vec3 rand_vec(rg_rng *g, double s)
+{
+    return rgv_make(s * rgrng_normal(g), s * rgrng_normal(g),
+                    s * rgrng_normal(g));
+}
+
+/* the contact-point velocity relative to the wall */
+static rg_vec3 contact_g(const rg_body *b, rg_vec3 n, rg_vec3 V, rg_vec3 v,
+                         rg_vec3 w)
+{
+    return rgv_add(rgv_sub(v, V), rgv_scale(rgv_cross(n, w), 0.5 * b->d));
+}
+
+/* Random flat-wall collisions: n.g' = -e n.g, g_t' = -beta g_t (sticking)
+ * or |J_t| = mu |J_n| (sliding), angular momentum about the contact point
+ * unchanged, dE = dE_n + dE_t + J.V (what the moving wall works). */
+static void wall_rule(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 7);
+    int nslid = 0, nstick = 0;
+    for (int k = 0; k < 4000; k++) {
+        rg_body b = {0.5 + rgrng_uniform(&g), 0.5 + rgrng_uniform(&g),
+                     0.05 + 0.6 * rgrng_uniform(&g)};
+        rg_contact law = {rgrng_uniform(&g), 2.0 * rgrng_uniform(&g) - 1.0,
+                          k % 2 ? HUGE_VAL : 0.5 * rgrng_uniform(&g)};
+        rg_vec3 n = rgv_make(0, k % 3 ? 1.0 : -1.0, 0);
+        rg_vec3 V = rgv_make(rgrng_normal(&g), 0, rgrng_normal(&g));
+        rg_vec3 v = rand_vec(&g, 1.0), w = rand_vec(&g, 2.0);
+        /* approaching the wall */
+        if (rgv_dot(n, contact_g(&b, n, V, v, w)) > 0.0) v = rgv_axpy(v, -2.0 * rgv_dot(n, v), n);
+        rg_vec3 g0 = contact_g(&b, n, V, v, w);
+        double gn0 = rgv_dot(n, g0);
+        if (!(gn0 < 0.0)) continue;
+        double I = 0.25 * b.kappa * b.m * b.d * b.d;
+        rg_vec3 arm = rgv_scale(n, 0.5 * b.d); /* centre minus contact */
+        rg_vec3 L0 = rgv_add(rgv_scale(w, I), rgv_scale(rgv_cross(arm, v), b.m));
+        double E0 = rgwl_energy(&b, v, w);
+        rg_collision out;
+        rg_vec3 v1 = v, w1 = w;
+        rgwl_flat(&law, &b, n, V, &v1, &w1, &out);
+        rg_vec3 g1 = contact_g(&b, n, V, v1, w1);
+        double gn1 = rgv_dot(n, g1);
+        rg_vec3 gt0 = rgv_axpy(g0, -gn0, n), gt1 = rgv_axpy(g1, -gn1, n);
+        double s = 1.0 + sqrt(rgv_norm2(g0));
+        CHECK(fabs(gn1 + law.e * gn0) < 1e-12 * s, "n.g' %g vs %g", gn1,
+              -law.e * gn0);
+        rg_vec3 L1 = rgv_add(rgv_scale(w1, I), rgv_scale(rgv_cross(arm, v1), b.m));
+        CHECK(sqrt(rgv_norm2(rgv_sub(L1, L0))) < 1e-12 * (1.0 + sqrt(rgv_norm2(L0))) * 10,
+              "angular momentum about the contact point changed by %g",
+              sqrt(rgv_norm2(rgv_sub(L1, L0))));
+        rg_vec3 J = rgv_scale(rgv_sub(v1, v), b.m);
+        CHECK(sqrt(rgv_norm2(rgv_sub(J, out.impulse))) < 1e-12 * s * 10,
+              "impulse %g", sqrt(rgv_norm2(rgv_sub(J, out.impulse))));
+        double Jn = rgv_dot(n, J);
+        rg_vec3 Jt = rgv_axpy(J, -Jn, n);
+        if (out.slid) {
+            nslid++;
+            CHECK(fabs(sqrt(rgv_norm2(Jt)) - law.mu * fabs(Jn)) < 1e-12 * s * 10,
+                  "sliding |J_t| %g vs mu |J_n| %g", sqrt(rgv_norm2(Jt)),
+                  law.mu * fabs(Jn));
+        } else {
+            nstick++;
+            CHECK(sqrt(rgv_norm2(rgv_axpy(gt1, law.beta, gt0))) < 1e-11 * s,
+                  "g_t' + beta g_t = %g", sqrt(rgv_norm2(rgv_axpy(gt1, law.beta, gt0))));
+        }
+        double E1 = rgwl_energy(&b, v1, w1);
+        CHECK(fabs(E1 - E0 - out.dE) < 1e-12 * (1.0 + E0) * 10, "dE %g vs %g",
+              out.dE, E1 - E0);
+        CHECK(fabs(out.dE - (out.dE_n + out.dE_t + rgv_dot(J, V))) <
+                  1e-11 * (1.0 + E0),
+              "dE %g vs dissipation + work %g", out.dE,
+              out.dE_n + out.dE_t + rgv_dot(J, V));
+        CHECK(out.dE_n <= 0.0 && out.dE_t <= 1e-15 * (1.0 + E0),
+              "dissipation of a sign: %g %g", out.dE_n, out.dE_t);
+    }
+    CHECK(nslid > 200 && nstick > 200, "both branches: %d slid, %d stuck",
+          nslid, nstick);
+}
+
+/* The thermal wall's draws: <u_n> = sqrt(pi T / 2m), <u_n^2> = 2 T / m of
+ * the flux; tangential and spin components of variance T/m and T/I. */
+static void thermal_draw(void)
+{
+    rg_rng g;
+    rgrng_seed(&g, 11);
+    rg_body b = {2.0, 1.0, 0.4};
+    double T = 1.7, I = 0.25 * b.kappa * b.m;
+    rg_vec3 n = rgv_make(0, -1, 0), V = rgv_make(0.3, 0, 0);
+    int M = 200000;
+    double su = 0, su2 = 0, st2 = 0, sw2 = 0, stx = 0;
+    for (int k = 0; k < M; k++) {
+        rg_vec3 v = rgv_make(0, 1, 0), w = rgv_make(0, 0, 0);
+        rg_collision out;
+        rgwl_thermal(T, &b, n, V, &g, &v, &w, &out);
+        double un = rgv_dot(n, v);
+        CHECK(un > 0.0, "leaves the wall: u_n %g", un);
+        if (!(un > 0.0)) return;
+        su += un;
+        su2 += un * un;
+        stx += v.x - V.x;
+        st2 += (v.x - V.x) * (v.x - V.x) + v.z * v.z;
+        sw2 += rgv_norm2(w);
+    }
+    double mu = su / M, mu2 = su2 / M;
+    CHECK_NEAR(mu, sqrt(M_PI * T / (2.0 * b.m)), 4.0 * sqrt(T / b.m / M),
+               "<u_n>");
+    CHECK_NEAR(mu2, 2.0 * T / b.m, 4.0 * 2.0 * T / b.m / sqrt(M), "<u_n^2>");
+    CHECK_NEAR(stx / M, 0.0, 4.0 * sqrt(T / b.m / M), "<u_x - V>");
+    CHECK_NEAR(st2 / (2.0 * M), T / b.m, 4.0 * sqrt(2.0 / (2.0 * M)) * T / b.m,
+               "<u_t^2>");
+    CHECK_NEAR(sw2 / (3.0 * M), T / I, 4.0 * sqrt(2.0 / (3.0 * M)) * T / I,
+               "<w^2>");
+}
+
+static rg_params walled(int N, double phi, int kind, double g, uint64_t seed)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = N;
+    p.phi = phi;
+    p.shear = 0.0;
+    p.seed = seed;
+    p.walls = kind;
+    p.gravity = g;
+    return p;
+}
+
+/* kinetic (translation and spin) plus potential energy; heights above the
+ * floor at y = -L/2 */
+static double total_energy(const rg_sim *s, rg_vec3 *r, rg_vec3 *v,
+                           rg_vec3 *w, double g, double kappa)
+{
+    int N = rgs_N(s);
+    rgs_state(s, r, v, w);
+    double E = 0.0, h = 0.5 * rgs_L(s);
+    for (int i = 0; i < N; i++)
+        E += 0.5 * rgv_norm2(v[i]) + 0.125 * kappa * rgv_norm2(w[i]) +
+             g * (r[i].y + h);
+    return E;
+}
+
+/* Elastic smooth spheres, flat elastic walls, gravity: energy with the
+ * potential conserved; every particle between the walls (rgs_check);
+ * the walls' impulse per unit time balances the weight. */
+static void gravity_energy(void)
+{
+    rg_params p = walled(400, 0.05, RG_WALLS_FLAT, 0.3, 3);
+    p.e = 1.0;
+    p.beta = -1.0;
+    rg_sim *s;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    double E0 = total_energy(s, r, v, w, p.gravity, p.kappa), Emax = 0.0;
+    double Jy = 0.0, t0 = rgs_time(s);
+    rg_vec3 P0 = rgv_make(0, 0, 0);
+    for (int i = 0; i < N; i++) P0 = rgv_add(P0, v[i]);
+    rg_event ev;
+    uint64_t nw = 0;
+    for (int k = 0; k < 400000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "step %d: %s", k, rgs_error(s));
+        if (ev.kind == RG_EV_WALL) {
+            Jy += ev.impulse.y;
+            nw++;
+            CHECK(fabs(ev.dE) < 1e-12 * (1.0 + fabs(ev.gn) * fabs(ev.gn)), "an elastic wall changed the energy by %g", ev.dE);
+        }
+        if (k % 50000 == 49999) {
+            char msg[256];
+            CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+            double E = total_energy(s, r, v, w, p.gravity, p.kappa);
+            if (fabs(E - E0) > Emax) Emax = fabs(E - E0);
+            rgs_rebase(s);
+        }
+    }
+    CHECK(Emax < 1e-10 * E0, "energy drifted by %g of %g", Emax, E0);
+    CHECK(nw > 5000, "%llu wall collisions", (unsigned long long)nw);
+    /* momentum balance: the walls' impulse less the weight's equals the
+     * change of the total momentum */
+    rgs_state(s, r, v, w);
+    rg_vec3 P1 = rgv_make(0, 0, 0);
+    for (int i = 0; i < N; i++) P1 = rgv_add(P1, v[i]);
+    double T = rgs_time(s) - t0;
+    double bal = Jy - N * p.gravity * T - (P1.y - P0.y);
+    CHECK(fabs(bal) < 1e-9 * N * p.gravity * T,
+          "impulse %g - weight %g - dP %g = %g", Jy, N * p.gravity * T,
+          P1.y - P0.y, bal);
+    CHECK(fabs(Jy / (N * p.gravity * T) - 1.0) < 0.02,
+          "mean force over the weight: %g", Jy / (N * p.gravity * T));
+    free(r);
+    rgs_destroy(s);
+}
+
+/* A dilute elastic column: heights barometric, n(y) = n(0) exp(-m g y /
+ * T), with n(0) T = N m g / A at the floor (contact theorem). Measured
+ * from states every few collisions per particle. */
+static void barometric(void)
+{
+    double g = 0.1;
+    rg_params p = walled(1000, 0.005, RG_WALLS_FLAT, g, 5);
+    p.e = 1.0;
+    p.beta = -1.0;
+    rg_sim *s;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int N = p.N;
+    double L = rgs_L(s), LY = rgs_LY(s);
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    enum { NB = 8 };
+    double hist[NB] = {0}, T = 0.0;
+    int nsamp = 0;
+    rg_event ev;
+    for (int k = 0; k < 60; k++) {
+        uint64_t c0 = rgs_collisions(s);
+        while (rgs_collisions(s) < c0 + (uint64_t)N)
+            CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        rgs_rebase(s);
+        if (k < 20) continue; /* settle from the uniform start */
+        rgs_state(s, r, v, w);
+        double K = 0.0;
+        for (int i = 0; i < N; i++) {
+            K += rgv_norm2(v[i]);
+            double y = r[i].y + 0.5 * L - 0.5; /* centre above its lowest */
+            int b = (int)(y / ((LY - 1.0) / NB));
+            if (b >= 0 && b < NB) hist[b] += 1.0;
+        }
+        T += K / (3.0 * N);
+        nsamp++;
+    }
+    T /= nsamp;
+    /* the barometric law over [0, LY - 1] of the centre's height */
+    double H = LY - 1.0, dh = H / NB, lam = g / T;
+    double Z = (1.0 - exp(-lam * H)) / lam, chi2 = 0.0;
+    for (int b = 0; b < NB; b++) {
+        double want = nsamp * N * (exp(-lam * b * dh) - exp(-lam * (b + 1) * dh)) / lam / Z;
+        /* states a few collisions apart are correlated: a generous
+         * variance, ten times Poisson's */
+        chi2 += (hist[b] - want) * (hist[b] - want) / (10.0 * want);
+    }
+    CHECK(chi2 < 3.0 * NB, "barometric profile: chi2 %g over %d bins", chi2, NB);
+    /* contact density: n(0) = N lam / (A (1 - exp(-lam H))) against N g /
+     * (A T) from the first bin's */
+    double n0 = hist[0] / (nsamp * L * L * dh) * lam * dh / (1.0 - exp(-lam * dh));
+    CHECK(fabs(n0 * T / (N * g / (L * L)) - 1.0) < 0.06,
+          "n(0) T / (N m g / A) = %g", n0 * T / (N * g / (L * L)));
+    CHECK(lam * H > 1.0, "the column is not flat: m g H / T = %g", lam * H);
+    free(r);
+    rgs_destroy(s);
+}
+
+/* Thermal walls at one temperature: an elastic rough gas comes to it, in
+ * translation and in spin. */
+static void thermal_equilibrium(void)
+{
+    rg_params p = walled(500, 0.02, RG_WALLS_THERMAL, 0.0, 9);
+    p.e = 1.0;
+    p.beta = 1.0; /* perfectly rough, elastic: spins exchange energy */
+    p.wall_T = 2.5;
+    p.T0 = 0.5;
+    rg_sim *s;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    rg_event ev;
+    double T = 0, th = 0;
+    int n = 0;
+    for (int k = 0; k < 100; k++) {
+        uint64_t c0 = rgs_collisions(s);
+        while (rgs_collisions(s) < c0 + (uint64_t)N / 2)
+            CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        rgs_rebase(s);
+        if (k < 30) continue;
+        rgs_state(s, r, v, w);
+        rg_vec3 P = rgv_make(0, 0, 0);
+        for (int i = 0; i < N; i++) P = rgv_add(P, v[i]);
+        P = rgv_scale(P, 1.0 / N);
+        double K = 0, R = 0;
+        for (int i = 0; i < N; i++) {
+            K += rgv_norm2(rgv_sub(v[i], P));
+            R += 0.1 * rgv_norm2(w[i]);
+        }
+        T += K / (3.0 * N);
+        th += R / (3.0 * N);
+        n++;
+    }
+    T /= n;
+    th /= n;
+    CHECK(fabs(T / p.wall_T - 1.0) < 0.03, "T %g vs the walls' %g", T, p.wall_T);
+    CHECK(fabs(th / p.wall_T - 1.0) < 0.03, "theta %g vs the walls' %g", th,
+          p.wall_T);
+    free(r);
+    rgs_destroy(s);
+}
+
+/* A saved walled state under gravity (thermal walls: their generator
+ * too) goes on as the uninterrupted run, event for event. */
+static void raw_resume(void)
+{
+    rg_params p = walled(300, 0.03, RG_WALLS_THERMAL, 0.4, 13);
+    p.wall_T = 1.0;
+    p.wall_T_top = 0.5;
+    p.wall_speed = 0.7;
+    rg_sim *a, *b;
+    char err[256];
+    CHECK(rgs_create(&p, &a, err, sizeof err) == RG_OK, "%s", err);
+    CHECK(rgs_create(&p, &b, err, sizeof err) == RG_OK, "%s", err);
+    if (!a || !b) return;
+    rg_event ev, eb;
+    for (int k = 0; k < 30000; k++) {
+        rgs_step(a, &ev);
+        if (k % 7000 == 6999) rgs_rebase(a);
+    }
+    size_t n = rgs_raw_size(a);
+    void *buf = malloc(n);
+    rgs_raw_write(a, buf);
+    CHECK(rgs_raw_read(b, buf, n, err, sizeof err) == RG_OK, "%s", err);
+    int same = 1;
+    for (int k = 0; k < 30000 && same; k++) {
+        rgs_step(a, &ev);
+        rgs_step(b, &eb);
+        same = ev.kind == eb.kind && ev.t == eb.t && ev.i == eb.i &&
+               ev.j == eb.j &&
+               (ev.kind != RG_EV_WALL || (ev.dE == eb.dE && ev.image == eb.image));
+        if (k % 7000 == 6999) {
+            rgs_rebase(a);
+            rgs_rebase(b);
+        }
+    }
+    CHECK(same, "the restored engine parted from the saved one");
+    CHECK(rgs_wall_collisions(a) == rgs_wall_collisions(b) &&
+              rgs_wall_collisions(a) > 1000,
+          "wall collisions %llu, %llu", (unsigned long long)rgs_wall_collisions(a),
+          (unsigned long long)rgs_wall_collisions(b));
+    free(buf);
+    rgs_destroy(a);
+    rgs_destroy(b);
+}
+
+/* Impossible walled systems get one line each. */
+static void bad_params(void)
+{
+    char err[256];
+    rg_sim *s = NULL;
+    rg_params p = walled(400, 0.05, RG_WALLS_FLAT, 0.0, 1);
+    p.shear = 1.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "shear"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_NONE, 1.0, 1);
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "gravity needs walls"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_FLAT, 0.0, 1);
+    p.wall_e = 1.5;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "wall-e"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_THERMAL, 0.0, 1);
+    p.wall_T = 0.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "wall-T"), "%s", err);
+    p = walled(400, 0.4, RG_WALLS_FLAT, 0.0, 1);
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_DENSITY, "%s", err);
+    p = walled(8, 0.3, RG_WALLS_FLAT, 0.0, 1);
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM, "%s", err);
+    CHECK(s == NULL, "no engine from a refused system");
+}
+
+static const rgt_case cases[] = {
+    {"wall_rule", wall_rule},
+    {"thermal_draw", thermal_draw},
+    {"gravity_energy", gravity_energy},
+    {"barometric", barometric},
+    {"thermal_equilibrium", thermal_equilibrium},
+    {"raw_resume", raw_resume},
+    {"bad_params", bad_params},
+};
+
+int main(int argc, char **argv)
+{
+    return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));
+}
