@@ -151,7 +151,8 @@ void cli_run_defaults(cli_run_opts *o)
         const cli_spec *sp = &specs[k];
         char *base = (char *)o + sp->offset;
         /* the registry's default is the library's */
-        assert(!sp->param || get_number(sp, o) == sp->def);
+        assert(!sp->param || get_number(sp, o) == sp->def ||
+               (isnan(get_number(sp, o)) && isnan(sp->def)));
         if (sp->param || sp->type == CLI_STRING) continue;
         if (sp->type == CLI_DOUBLE) *(double *)base = sp->def;
         else *(int *)base = (int)sp->def;
@@ -163,7 +164,7 @@ void cli_run_defaults(cli_run_opts *o)
 static rg_param as_param(const cli_spec *sp)
 {
     rg_param p = {sp->name, NULL, RG_PARAM_DOUBLE, 0, sp->def, sp->min,
-                  sp->max, sp->range, sp->zero, "1", sp->help, 0};
+                  sp->max, sp->range, sp->zero, "1", sp->help, 0, NULL};
     p.type = sp->type == CLI_INT    ? RG_PARAM_INT
              : sp->type == CLI_BOOL ? RG_PARAM_BOOL
              : sp->type == CLI_U64  ? RG_PARAM_U64

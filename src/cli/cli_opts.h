@@ -50,7 +50,7 @@ typedef struct {
                               one of the command line's own */
 } cli_spec;
 
-#define CLI_MAX_OPTS 32
+#define CLI_MAX_OPTS 96
 #define CLI_MAX_STRING 4096
 
 /* A species as the config file or --species states it (cli_species_*

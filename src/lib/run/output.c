@@ -348,6 +348,7 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_num(f, "profile_rms", res->profile_rms);
     if (c->nspecies > 0) json_species(f, c, sim, res);
     if (res->nclass > 0) json_classes(f, res);
+    rgrw_summary(f, run);
     json_parameters(f, c);
     fprintf(f, "\n}\n");
     return rgd_commit(&a, err, len);
@@ -440,7 +441,9 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
     for (int b = 0; b < nb; b++) fprintf(a.f, "%.10g\t%.10g\n", y[b], vx[b]);
     free(y);
     free(vx);
-    return rgd_commit(&a, err, len);
+    st = rgd_commit(&a, err, len);
+    if (st != RG_OK) return st;
+    return rgrw_profile(dir, run, err, len); /* walled gases */
 }
 
 /* The run's parameters the comment line of an XYZ file does not already

@@ -23,69 +23,69 @@
  * flags, what 0 means, unit, help, flags */
 static const rg_param table[] = {
     {"N", "N", RG_PARAM_INT, OFF(p.N), 8000, 2, 1e8, 0, NULL, "1",
-     "number of spheres", TRAJ},
+     "number of spheres", TRAJ, NULL},
     {"phi", "phi", RG_PARAM_DOUBLE, OFF(p.phi), 0.01, 0, 0.74,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "1",
      "volume fraction N (pi/6) d^3 / L^3 (a mixture: the total, sum "
      "N_s (pi/6) d_s^3 / L^3)",
-     TRAJ},
+     TRAJ, NULL},
     {"e", "e", RG_PARAM_DOUBLE, OFF(p.e), 0.9, 0, 1, 0, NULL, "1",
-     "normal restitution coefficient", TRAJ},
+     "normal restitution coefficient", TRAJ, NULL},
     {"beta", "beta", RG_PARAM_DOUBLE, OFF(p.beta), 0, -1, 1, 0, NULL, "1",
      "tangential restitution, -1 smooth .. +1 perfectly rough; with a finite "
      "--mu, beta0: that of a sticking contact",
-     TRAJ},
+     TRAJ, NULL},
     {"mu", "mu", RG_PARAM_DOUBLE, OFF(p.mu), HUGE_VAL, 0, BIG, RG_PARAM_INF,
      NULL, "1",
      "Coulomb friction coefficient (Walton's rule: a contact slides when the "
      "sticking impulse exceeds mu times the normal one), a number or inf; "
      "inf: constant beta, 0: smooth",
-     TRAJ},
+     TRAJ, NULL},
     {"kappa", "kappa", RG_PARAM_DOUBLE, OFF(p.kappa), 0.4, 0,
      2.0 / 3.0 + 1e-12, RG_PARAM_MIN_OPEN, NULL, "1",
-     "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)", TRAJ},
+     "reduced moment of inertia 4 I / (m d^2) (0.4: a solid sphere)", TRAJ, NULL},
     {"shear", "shear", RG_PARAM_DOUBLE, OFF(p.shear), 1, 0, 1e6,
      RG_PARAM_MAX_OPEN, NULL, "1/time",
      "shear rate gamma_dot in the chosen time unit; 0: periodic box, free "
      "cooling",
-     TRAJ},
+     TRAJ, NULL},
     {"seed", "seed", RG_PARAM_U64, OFF(p.seed), 1, 0, 0, 0, NULL, "1",
-     "random seed of the initial state", TRAJ},
+     "random seed of the initial state", TRAJ, NULL},
     {"T0", "T0", RG_PARAM_DOUBLE, OFF(p.T0), 1, 0, 1e12,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, TEMP,
      "initial temperature (translational, and rotational unless --theta0 "
      "is given), in m (gamma_dot d)^2; with --from, the file's T",
-     TRAJ},
+     TRAJ, NULL},
     {"theta0", NULL, RG_PARAM_DOUBLE, OFF(theta0), 0, 0, 1e12,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "T0", TEMP,
      "initial rotational temperature, in m (gamma_dot d)^2: the spins of "
      "the random start rescaled to it (one species, not with --from)",
-     TRAJ | RG_PARAM_START},
+     TRAJ | RG_PARAM_START, NULL},
     {"warmup", "warmup", RG_PARAM_DOUBLE, OFF(warmup), 200, 0, 1e9, 0, NULL,
-     CPP, "collisions per particle discarded before measuring", TRAJ},
+     CPP, "collisions per particle discarded before measuring", TRAJ, NULL},
     {"collisions", "collisions_per_particle", RG_PARAM_DOUBLE, OFF(collisions),
      1000, 0, 1e9, RG_PARAM_MIN_OPEN, NULL, CPP,
-     "collisions per particle measured", MEAS},
+     "collisions per particle measured", MEAS, NULL},
     {"sample-every", "sample_every", RG_PARAM_DOUBLE, OFF(sample_every), 1, 0,
      BIG, RG_PARAM_MIN_OPEN, NULL, CPP,
-     "collisions per particle between samples, at most --collisions", TRAJ},
+     "collisions per particle between samples, at most --collisions", TRAJ, NULL},
     {"rescale", NULL, RG_PARAM_BOOL, OFF(rescale), 1, 0, 1, 0, NULL, "1",
-     "free cooling only: rescale v, spins and clock when T < T0/4", TRAJ},
+     "free cooling only: rescale v, spins and clock when T < T0/4", TRAJ, NULL},
     {"cell", NULL, RG_PARAM_DOUBLE, OFF(p.cell), 0, 1, 1e6,
      RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "chooses from phi and N", "d",
-     "minimum cell width in d", TRAJ},
+     "minimum cell width in d", TRAJ, NULL},
     {"profile-bins", NULL, RG_PARAM_INT, OFF(profile_bins), 10, 2, 10000, 0,
-     NULL, "1", "slabs of y for the mean velocity profile", MEAS},
+     NULL, "1", "slabs of y for the mean velocity profile", MEAS, NULL},
     {"snapshot-every", NULL, RG_PARAM_INT, OFF(snapshot_every), 0, 1, 1e8,
      RG_PARAM_ZERO, "none", "samples",
      "measured samples between saved configurations, written as "
      "snapshots/snap-NNNNNN.xyz for roughgas analyse",
-     0},
+     0, NULL},
     {"tc", NULL, RG_PARAM_DOUBLE, OFF(p.tc), 0, 0, 1e6, RG_PARAM_MAX_OPEN,
      NULL, "time",
      "TC model against inelastic collapse: a collision within tc time units "
      "of either partner's previous one is elastic and frictionless; 0: off",
-     TRAJ},
+     TRAJ, NULL},
     {"visco", NULL, RG_PARAM_DOUBLE, OFF(p.visco), 0, 0, 1e6,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
      "(velocity)^(-1/5)",
@@ -93,12 +93,46 @@ static const rg_param table[] = {
      "restitution is e = 1 - 1.1534 b g_n^(1/5) + ... with this dissipative "
      "constant b instead of --e; tangential: constant --beta; one species, "
      "--mu inf, and --rescale 0 in free cooling (e depends on the speed)",
-     TRAJ},
+     TRAJ, NULL},
+    {"walls", NULL, RG_PARAM_INT, OFF(p.walls), 0, 0, 2, 0, NULL, "1",
+     "faces normal to y (docs/walls.md): none (periodic, or Lees-Edwards "
+     "under shear), flat (planes met by the contact law of --wall-e, "
+     "--wall-beta, --wall-mu) or thermal (planes that send spheres back "
+     "from the Maxwellian at --wall-T); the gas fills L x (L - 1) x L, "
+     "needs --shear 0 and one species",
+     TRAJ, "none|flat|thermal"},
+    {"wall-e", NULL, RG_PARAM_DOUBLE, OFF(p.wall_e), NAN, 0, 1, RG_PARAM_UNSET,
+     "--e", "1", "flat walls' normal restitution", TRAJ, NULL},
+    {"wall-beta", NULL, RG_PARAM_DOUBLE, OFF(p.wall_beta), NAN, -1, 1,
+     RG_PARAM_UNSET, "--beta", "1",
+     "flat walls' tangential restitution (beta0 with a finite --wall-mu)",
+     TRAJ, NULL},
+    {"wall-mu", NULL, RG_PARAM_DOUBLE, OFF(p.wall_mu), NAN, 0, BIG,
+     RG_PARAM_UNSET | RG_PARAM_INF, "--mu", "1",
+     "flat walls' Coulomb friction coefficient (inf: constant --wall-beta)",
+     TRAJ, NULL},
+    {"wall-T", NULL, RG_PARAM_DOUBLE, OFF(p.wall_T), 1, 0, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, TEMP,
+     "thermal walls' temperature (the floor's, and the ceiling's unless "
+     "--wall-T-top)",
+     TRAJ, NULL},
+    {"wall-T-top", NULL, RG_PARAM_DOUBLE, OFF(p.wall_T_top), 0, 0, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "--wall-T", TEMP,
+     "thermal walls: the ceiling's temperature (Fourier flow)", TRAJ, NULL},
+    {"wall-speed", NULL, RG_PARAM_DOUBLE, OFF(p.wall_speed), 0, -1e12, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "gamma_dot d",
+     "U: the ceiling moves along +x at U/2 and the floor along -x at U/2 "
+     "(Couette flow, shear rate U / LY)",
+     TRAJ, NULL},
+    {"gravity", NULL, RG_PARAM_DOUBLE, OFF(p.gravity), 0, 0, 1e12,
+     RG_PARAM_MAX_OPEN, NULL, "d gamma_dot^2",
+     "acceleration g along -y (needs walls): free flight is parabolic",
+     TRAJ, NULL},
     {"collapse-factor", NULL, RG_PARAM_DOUBLE, OFF(collapse_factor), 1000, 10,
      1e12, RG_PARAM_ZERO, "off", "1",
      "stop as inelastic collapse when N/2 collisions take this many times "
      "less time than the slowest of the 8 windows before",
-     RG_PARAM_SESSION},
+     RG_PARAM_SESSION, NULL},
 };
 #define NPARAM (sizeof table / sizeof table[0])
 
@@ -150,6 +184,11 @@ static int parse_integer(const char *s, long long *k)
 /* A finite number (or inf where the row takes it); 0 or -1. */
 static int parse_real(const rg_param *p, const char *s, double *x)
 {
+    if ((p->range & RG_PARAM_UNSET) &&
+        (strcmp(s, "same") == 0 || strcmp(s, "nan") == 0)) {
+        *x = NAN;
+        return 0;
+    }
     if ((p->range & RG_PARAM_INF) &&
         (strcmp(s, "inf") == 0 || strcmp(s, "infinity") == 0)) {
         *x = HUGE_VAL;
@@ -161,6 +200,24 @@ static int parse_real(const rg_param *p, const char *s, double *x)
     if (end == s || *end != '\0' || !isfinite(y)) return -1;
     *x = y;
     return 0;
+}
+
+/* The index of name s in names ("a|b|c"); 0, or -1 when absent. */
+static int name_index(const char *names, const char *s, long long *k)
+{
+    size_t n = strlen(s);
+    long long i = 0;
+    for (const char *q = names; *q; i++) {
+        const char *bar = strchr(q, '|');
+        size_t m = bar ? (size_t)(bar - q) : strlen(q);
+        if (m == n && n > 0 && strncmp(q, s, n) == 0) {
+            *k = i;
+            return 0;
+        }
+        if (!bar) break;
+        q = bar + 1;
+    }
+    return -1;
 }
 
 rg_status rg_param_parse(const rg_param *p, const char *s, rg_run_config *c,
@@ -181,6 +238,10 @@ rg_status rg_param_parse(const rg_param *p, const char *s, rg_run_config *c,
         *(double *)base = x;
         return RG_OK;
     case RG_PARAM_INT:
+        if (p->names && name_index(p->names, s, &k) == 0) {
+            *(int *)base = (int)k;
+            return RG_OK;
+        }
         if (parse_integer(s, &k) != 0 || k < -2147483647 || k > 2147483647) {
             rg_param_help(p, help, sizeof help);
             snprintf(err, len, "%s: '%.200s' is not an integer (%s)", p->name,
@@ -224,6 +285,10 @@ void rg_param_format(const rg_param *p, const rg_run_config *c, char *buf,
     switch (p->type) {
     case RG_PARAM_DOUBLE: { /* the shortest text that reads back the same */
         double x = *(const double *)base;
+        if (isnan(x)) {
+            snprintf(buf, len, "same");
+            return;
+        }
         if (isinf(x)) {
             snprintf(buf, len, "%s", x > 0 ? "inf" : "-inf");
             return;
@@ -248,7 +313,10 @@ int rg_param_same(const rg_param *p, const rg_run_config *a,
     const char *x = (const char *)a + p->offset;
     const char *y = (const char *)b + p->offset;
     switch (p->type) {
-    case RG_PARAM_DOUBLE: return *(const double *)x == *(const double *)y;
+    case RG_PARAM_DOUBLE: /* two unset values are the same */
+        return *(const double *)x == *(const double *)y ||
+               ((p->range & RG_PARAM_UNSET) && isnan(*(const double *)x) &&
+                isnan(*(const double *)y));
     case RG_PARAM_INT:
     case RG_PARAM_BOOL: return *(const int *)x == *(const int *)y;
     case RG_PARAM_U64: return *(const uint64_t *)x == *(const uint64_t *)y;
@@ -293,11 +361,21 @@ void rg_param_range_text(const rg_param *p, char *buf, size_t len)
         snprintf(buf, len, "0 <= %s <= 2^64-1", p->name);
         return;
     }
+    if (p->names) {
+        char t[160];
+        snprintf(t, sizeof t, "%s", p->names);
+        for (char *q = t; *q; q++)
+            if (*q == '|') *q = ',';
+        snprintf(buf, len, "one of %s", t);
+        return;
+    }
     char lo[40], hi[40], zero[120] = "";
     rg_param_number_text(p->min, lo, sizeof lo);
     rg_param_number_text(p->max, hi, sizeof hi);
     if (p->range & RG_PARAM_ZERO)
         snprintf(zero, sizeof zero, "0 (%s) or ", p->zero);
+    if (p->range & RG_PARAM_UNSET)
+        snprintf(zero, sizeof zero, "same (as %s) or ", p->zero);
     const char *l = p->range & RG_PARAM_MIN_OPEN ? "<" : "<=";
     const char *h = p->range & RG_PARAM_MAX_OPEN ? "<" : "<=";
     if (isinf(p->max))
@@ -307,11 +385,26 @@ void rg_param_range_text(const rg_param *p, char *buf, size_t len)
         snprintf(buf, len, "%s%s %s %s %s %s", zero, lo, l, p->name, h, hi);
 }
 
+/* The k-th name of names into buf. */
+static void name_of(const char *names, int k, char *buf, size_t len)
+{
+    const char *q = names;
+    for (int i = 0; i < k && q; i++) {
+        q = strchr(q, '|');
+        if (q) q++;
+    }
+    if (!q) q = "";
+    size_t m = strcspn(q, "|");
+    snprintf(buf, len, "%.*s", (int)m, q);
+}
+
 void rg_param_help(const rg_param *p, char *buf, size_t len)
 {
     char need[160], def[40];
     rg_param_range_text(p, need, sizeof need);
     rg_param_number_text(p->def, def, sizeof def);
+    if (isnan(p->def)) snprintf(def, sizeof def, "same");
+    if (p->names) name_of(p->names, (int)p->def, def, sizeof def);
     snprintf(buf, len, "%s, %s (default %s)", p->help, need, def);
 }
 
@@ -320,6 +413,7 @@ int rg_param_in_range(const rg_param *p, double x)
     if (p->type == RG_PARAM_U64) return 1;
     if ((p->range & RG_PARAM_ZERO) && x == 0.0) return 1;
     if ((p->range & RG_PARAM_INF) && x == HUGE_VAL) return 1;
+    if ((p->range & RG_PARAM_UNSET) && isnan(x)) return 1;
     int lo = p->range & RG_PARAM_MIN_OPEN ? x > p->min : x >= p->min;
     int hi = p->range & RG_PARAM_MAX_OPEN ? x < p->max : x <= p->max;
     return lo && hi;

@@ -38,6 +38,9 @@ typedef enum {
 #define RG_PARAM_MAX_OPEN 2u /* value < max (else <= max) */
 #define RG_PARAM_ZERO 4u     /* 0 is also accepted; `zero` says what it means */
 #define RG_PARAM_INF 8u      /* +inf is also accepted, written "inf" */
+#define RG_PARAM_UNSET 16u   /* NaN is also accepted, written "same": the
+                                value is taken from elsewhere, as `zero`
+                                says (a row has this flag or _ZERO) */
 
 /* What a parameter is to a run (rg_param.flags). */
 #define RG_PARAM_TRAJECTORY 1u /* changes the event stream */
@@ -60,6 +63,9 @@ typedef struct {
     const char *unit;   /* "1" for pure numbers and counts */
     const char *help;   /* one line: what it is, without range or default */
     unsigned flags;     /* RG_PARAM_TRAJECTORY, _MEASURE, _SESSION, _START */
+    const char *names;  /* RG_PARAM_INT rows of named values, NULL or
+                           "none|flat|thermal": value k is the k-th name,
+                           which the text forms also accept */
 } rg_param;
 
 /* The table, in the order of `roughgas run --help`. */

@@ -219,6 +219,7 @@ static uint64_t coll_at(double cpp, int N)
 void rgrun_destroy(rg_run *r)
 {
     if (!r) return;
+    rgrw_destroy(r);
     rgs_destroy(r->sim);
     rgco_destroy(r->cells);
     free(r->r);
@@ -255,7 +256,8 @@ static int some_pair_inelastic(const rg_run *r)
 
 static int free_cooling(const rg_run *r)
 {
-    return r->c.p.shear == 0.0 && some_pair_inelastic(r);
+    return r->c.p.shear == 0.0 && r->c.p.walls == RG_WALLS_NONE &&
+           some_pair_inelastic(r);
 }
 
 rg_status rgrun_impl_room(rg_run *r, size_t n)
@@ -449,6 +451,7 @@ static rg_status take_sample(rg_run *r)
         for (int i = 0; i < r->N; i++) r->v[i] = rgv_scale(r->v[i], s1);
         rgo_profile_add(r->N, r->r, r->v, L, r->c.profile_bins, r->prof_sum,
                         r->prof_count);
+        rgrw_sample(r, smp->dt, r->nmeasured == 0);
         if (r->cells) {
             char why[256];
             double delta = rgs_shear_offset(r->sim);
@@ -526,7 +529,7 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
     r->prof_sum = calloc((size_t)c->profile_bins, sizeof *r->prof_sum);
     r->prof_count = calloc((size_t)c->profile_bins, sizeof *r->prof_count);
     if (!r->r || !r->v || !r->w || !r->samples || !r->prof_sum ||
-        !r->prof_count) {
+        !r->prof_count || rgrw_create(r) != RG_OK) {
         rgrun_destroy(r);
         snprintf(err, len, "out of memory for N = %d", c->p.N);
         return RG_ERR_NOMEM;
@@ -864,6 +867,7 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
             r->ew_t0 = t;
             r->ew_end = rgs_events(r->sim) + r->ew_size;
         }
+        if (ev.kind == RG_EV_WALL && r->measuring) rgrw_event(r, &ev);
         if (ev.kind != RG_EV_COLLISION) {
             if (rgs_events(r->sim) - r->last_coll_ev > r->nocoll_limit)
                 return fail(r, 0,
@@ -885,7 +889,10 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
                         "non-finite impulse or energy change (dE = %g)",
                         rgs_events(r->sim), ev.i, ev.j, ev.dE);
         uint64_t nc = rgs_collisions(r->sim);
-        if (r->measuring) add_collision(r, &ev);
+        if (r->measuring) {
+            add_collision(r, &ev);
+            if (r->wl) rgrw_event(r, &ev);
+        }
         if (nc >= r->cw_end && (st = window_check(r)) != RG_OK) return st;
         if (nc == r->coll_warm && !r->measuring) {
             /* the warm-up ends here: the measurement starts now */

@@ -18,8 +18,22 @@
 #include "cellobs.h"
 #include "runtypes.h"
 #include "sim.h"
+#include "wire.h"
+#include "yprofile.h"
 
 #define CW_HIST 8 /* collapse detector: windows remembered */
+
+/* A walled gas's measurement (run_walls.c): per batch of samples (the
+ * profile's), the impulse, heat and dissipation of each wall (0 floor, 1
+ * ceiling); the potential energy at the first and last measured sample. */
+typedef struct {
+    rgyp *prof;
+    double J[RGYP_NBATCH][2][3];
+    double heat[RGYP_NBATCH][2];
+    double diss[RGYP_NBATCH][2];
+    uint64_t n[2];
+    double pe_start, pe_end;
+} rgrw;
 
 struct rg_run {
     rg_run_config c;
@@ -94,6 +108,7 @@ struct rg_run {
        collisions of each pair of species (a <= b) */
     double sp_virial[RG_SPECIES_MAX][3][3];
     uint64_t pair_coll[RG_SPECIES_MAX][RG_SPECIES_MAX];
+    rgrw *wl;              /* walls (c.p.walls), else NULL */
     /* faults (not saved: a failed run is never checkpointed) */
     int failed;            /* 1 after an error: no further step */
     int collapsed;         /* 1 when that error was inelastic collapse */
@@ -113,5 +128,13 @@ void rgrun_impl_species(rg_run *r);
 /* Room for n samples (and their per-species observables); RG_ERR_NOMEM
  * leaves the arrays as they were. */
 rg_status rgrun_impl_room(rg_run *r, size_t n);
+
+/* run_walls.c: a walled gas's measurement (nothing without walls) */
+rg_status rgrw_create(rg_run *r);
+void rgrw_destroy(rg_run *r);
+void rgrw_event(rg_run *r, const rg_event *ev);
+void rgrw_sample(rg_run *r, double dt, int first);
+void rgrw_state_put(const rg_run *r, rgw_out *o);
+rg_status rgrw_state_get(rg_run *r, rgw_in *in, char *err, size_t len);
 
 #endif

@@ -364,6 +364,7 @@ static void raw_put(const rg_run *r, rgw_out *w)
         for (int b = a; b < r->ns; b++) rgw_u64(w, r->pair_coll[a][b]);
     }
     rgco_state_put(r->cells, w);
+    rgrw_state_put(r, w); /* walled gases */
     size_t elen = rgs_raw_size(r->sim);
     rgw_u64(w, elen);
     if (w->buf) rgs_raw_write(r->sim, w->buf + w->pos);
@@ -605,6 +606,11 @@ static rg_status read_engine(rgw_in *in, rg_run *r, const raw_head *h,
     }
     if (rgco_state_get(r->cells, in, why, sizeof why) != 0)
         REFUSE("corrupt run state: %s", why);
+    rg_status wst = rgrw_state_get(r, in, why, sizeof why);
+    if (wst != RG_OK) {
+        snprintf(err, errlen, "%s", why);
+        return wst;
+    }
     uint64_t elen = rgw_get_u64(in);
     if (in->bad) REFUSE("truncated run state");
     if (elen != in->len - in->pos)

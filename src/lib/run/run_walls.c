@@ -1,0 +1,251 @@
+/*
+ * run_walls.c - what a run measures of a walled gas (rgrw_; run_impl.h):
+ * the walls' forces and heat, the energy that walls and gravity put in,
+ * and the profiles across the gas (yprofile.h, profile_y.tsv), over the
+ * measurement, in batches of samples for the error bars; their part of
+ * the checkpoint.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "durable.h"
+#include "run.h"
+#include "output.h"
+#include "run_impl.h"
+
+rg_status rgrw_create(rg_run *r)
+{
+    if (r->c.p.walls == RG_WALLS_NONE) return RG_OK;
+    r->wl = calloc(1, sizeof *r->wl);
+    if (!r->wl) return RG_ERR_NOMEM;
+    double L = rgs_box_side_params(&r->c.p), LY = L - RG_WALL_GAP;
+    long nexp = (long)floor(r->c.collisions / r->c.sample_every) + 1;
+    r->wl->prof = rgyp_create(r->c.profile_bins, -0.5 * L, LY, L,
+                              0.25 * r->c.p.kappa, nexp);
+    if (!r->wl->prof) {
+        free(r->wl);
+        r->wl = NULL;
+        return RG_ERR_NOMEM;
+    }
+    return RG_OK;
+}
+
+void rgrw_destroy(rg_run *r)
+{
+    if (!r->wl) return;
+    rgyp_destroy(r->wl->prof);
+    free(r->wl);
+    r->wl = NULL;
+}
+
+/* the batch the coming sample falls in (the profile's) */
+static int batch_now(const rgrw *w)
+{
+    long b = w->prof->nsample * RGYP_NBATCH / w->prof->nexpect;
+    return b >= RGYP_NBATCH ? RGYP_NBATCH - 1 : (int)b;
+}
+
+void rgrw_event(rg_run *r, const rg_event *ev)
+{
+    rgrw *w = r->wl;
+    if (!w) return;
+    if (ev->kind == RG_EV_COLLISION) {
+        double dEj = ev->dE - ev->dE_i;
+        rgyp_add_transfer(w->prof, ev->y, ev->rij, ev->impulse,
+                          0.5 * (ev->dE_i - dEj));
+        return;
+    }
+    if (ev->kind != RG_EV_WALL) return;
+    int k = ev->image, b = batch_now(w);
+    double J[3] = {ev->impulse.x, ev->impulse.y, ev->impulse.z};
+    for (int a = 0; a < 3; a++) w->J[b][k][a] += J[a];
+    w->heat[b][k] += ev->dE;
+    w->diss[b][k] -= ev->dE_n + ev->dE_t;
+    w->n[k]++;
+    /* from the contact point to the centre */
+    rg_vec3 arm = rgv_make(0.0, k == 0 ? 0.5 : -0.5, 0.0);
+    rgyp_add_transfer(w->prof, ev->y + arm.y, arm, ev->impulse, ev->dE);
+}
+
+/* the gas's potential energy N-sum g h (h above the floor) */
+static double potential(const rg_run *r)
+{
+    double g = r->c.p.gravity, E = 0.0, h = 0.5 * rgs_L(r->sim);
+    for (int i = 0; i < r->N; i++) E += g * (r->r[i].y + h);
+    return E;
+}
+
+void rgrw_sample(rg_run *r, double dt, int first)
+{
+    rgrw *w = r->wl;
+    if (!w) return;
+    if (first) {
+        w->pe_start = potential(r);
+        return; /* the measurement starts here: nothing before it counts */
+    }
+    w->pe_end = potential(r);
+    rgyp_add_sample(w->prof, r->N, r->r, r->v, r->w, dt);
+}
+
+/* time covered by batch b */
+static double batch_time(const rgrw *w, int b) { return w->prof->tb[b]; }
+
+/* The wall k's value q (0..2: force components, 3: heat, 4: dissipation)
+ * per unit area and time over batches (all when b < 0). */
+static double wall_rate(const rgrw *w, double A, int k, int q, int b)
+{
+    double s = 0.0, t = 0.0;
+    for (int x = 0; x < RGYP_NBATCH; x++) {
+        if (b >= 0 && x != b) continue;
+        s += q < 3 ? w->J[x][k][q] : q == 3 ? w->heat[x][k] : w->diss[x][k];
+        t += batch_time(w, x);
+    }
+    return t > 0.0 ? s / (A * t) : (double)NAN;
+}
+
+static double wall_err(const rgrw *w, double A, int k, int q)
+{
+    double m1 = 0.0, m2 = 0.0;
+    int n = 0;
+    for (int b = 0; b < RGYP_NBATCH; b++) {
+        if (!(batch_time(w, b) > 0.0)) continue;
+        double x = wall_rate(w, A, k, q, b);
+        m1 += x;
+        m2 += x * x;
+        n++;
+    }
+    if (n < 2) return NAN;
+    double mean = m1 / n, var = m2 / n - mean * mean;
+    return sqrt((var > 0.0 ? var : 0.0) / (n - 1.0));
+}
+
+static void json_num(FILE *f, double x)
+{
+    if (isfinite(x)) fprintf(f, "%.10g", x);
+    else fprintf(f, "null");
+}
+
+static void json_vec(FILE *f, const rgrw *w, double A, int k, int err)
+{
+    fputc('[', f);
+    for (int a = 0; a < 3; a++) {
+        if (a) fprintf(f, ", ");
+        json_num(f, err ? wall_err(w, A, k, a) : wall_rate(w, A, k, a, -1));
+    }
+    fputc(']', f);
+}
+
+void rgrw_summary(FILE *f, const rg_run *r)
+{
+    const rgrw *w = r->wl;
+    if (!w) return;
+    static const char *const kinds[] = {"none", "flat", "thermal"};
+    double L = rgs_L(r->sim), A = L * L, t = 0.0;
+    for (int b = 0; b < RGYP_NBATCH; b++) t += batch_time(w, b);
+    fprintf(f, ",\n  \"walls\": {\"kind\": \"%s\", \"height\": %.10g, "
+               "\"gravity\": %.10g",
+            kinds[r->c.p.walls], rgs_LY(r->sim), r->c.p.gravity);
+    static const char *const names[] = {"bottom", "top"};
+    for (int k = 0; k < 2; k++) {
+        fprintf(f, ",\n    \"%s\": {\"collisions\": %llu, \"force_per_area\": ",
+                names[k], (unsigned long long)w->n[k]);
+        json_vec(f, w, A, k, 0);
+        fprintf(f, ", \"force_per_area_err\": ");
+        json_vec(f, w, A, k, 1);
+        fprintf(f, ", \"heat_per_area\": ");
+        json_num(f, wall_rate(w, A, k, 3, -1));
+        fprintf(f, ", \"heat_per_area_err\": ");
+        json_num(f, wall_err(w, A, k, 3));
+        fprintf(f, ", \"dissipation_per_area\": ");
+        json_num(f, wall_rate(w, A, k, 4, -1));
+        fputc('}', f);
+    }
+    /* walls' heat and gravity's work (the fall of the potential energy),
+     * per particle and unit time */
+    double heat = 0.0;
+    for (int k = 0; k < 2; k++) heat += wall_rate(w, A, k, 3, -1) * A;
+    double grav = t > 0.0 ? -(w->pe_end - w->pe_start) / t : (double)NAN;
+    fprintf(f, "\n  },\n  \"energy_input\": ");
+    json_num(f, (heat + grav) / r->N);
+    fprintf(f, ",\n  \"energy_input_walls\": ");
+    json_num(f, heat / r->N);
+    fprintf(f, ",\n  \"energy_input_gravity\": ");
+    json_num(f, grav / r->N);
+}
+
+rg_status rgrw_profile(const char *dir, const rg_run *r, char *err, size_t len)
+{
+    if (!r->wl) return RG_OK;
+    rgd_file a;
+    rg_status st = rgd_open(&a, dir, "profile_y.tsv", err, len);
+    if (st != RG_OK) return st;
+    if (rgyp_write(r->wl->prof, a.f) != 0) {
+        rgd_abort(&a);
+        snprintf(err, len, "profile_y.tsv: write failed");
+        return RG_ERR_IO;
+    }
+    return rgd_commit(&a, err, len);
+}
+
+const rgyp *rgrw_profiles(const rg_run *r) { return r->wl ? r->wl->prof : NULL; }
+
+void rgrw_state_put(const rg_run *r, rgw_out *o)
+{
+    const rgrw *w = r->wl;
+    if (!w) return;
+    for (int b = 0; b < RGYP_NBATCH; b++)
+        for (int k = 0; k < 2; k++) {
+            for (int a = 0; a < 3; a++) rgw_f64(o, w->J[b][k][a]);
+            rgw_f64(o, w->heat[b][k]);
+            rgw_f64(o, w->diss[b][k]);
+        }
+    rgw_u64(o, w->n[0]);
+    rgw_u64(o, w->n[1]);
+    rgw_f64(o, w->pe_start);
+    rgw_f64(o, w->pe_end);
+    size_t n = rgyp_state_len(w->prof);
+    rgw_u64(o, n);
+    if (o->buf) rgyp_state_get(w->prof, (double *)(void *)(o->buf + o->pos));
+    o->pos += n * sizeof(double);
+}
+
+rg_status rgrw_state_get(rg_run *r, rgw_in *in, char *err, size_t len)
+{
+    rgrw *w = r->wl;
+    if (!w) return RG_OK;
+    int bad = 0;
+    for (int b = 0; b < RGYP_NBATCH; b++)
+        for (int k = 0; k < 2; k++) {
+            for (int a = 0; a < 3; a++) w->J[b][k][a] = rgw_get_f64(in);
+            w->heat[b][k] = rgw_get_f64(in);
+            w->diss[b][k] = rgw_get_f64(in);
+            bad |= !isfinite(w->J[b][k][0] + w->J[b][k][1] + w->J[b][k][2] +
+                             w->heat[b][k] + w->diss[b][k]);
+        }
+    w->n[0] = rgw_get_u64(in);
+    w->n[1] = rgw_get_u64(in);
+    w->pe_start = rgw_get_f64(in);
+    w->pe_end = rgw_get_f64(in);
+    uint64_t n = rgw_get_u64(in);
+    if (in->bad || bad || !isfinite(w->pe_start + w->pe_end) ||
+        n != rgyp_state_len(w->prof)) {
+        snprintf(err, len, "corrupt run state: the walls' part");
+        return RG_ERR_STATE;
+    }
+    const void *p = rgw_take(in, (size_t)n * sizeof(double));
+    double *x = p ? malloc((size_t)n * sizeof *x) : NULL;
+    if (p && !x) {
+        snprintf(err, len, "out of memory for the walls' profiles");
+        return RG_ERR_NOMEM;
+    }
+    if (!p || (memcpy(x, p, (size_t)n * sizeof *x),
+               rgyp_state_set(w->prof, x, (size_t)n) != 0)) {
+        free(x);
+        snprintf(err, len, "corrupt run state: the walls' profiles");
+        return RG_ERR_STATE;
+    }
+    free(x);
+    return RG_OK;
+}
