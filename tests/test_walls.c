@@ -366,6 +366,85 @@ static void raw_resume(void)
     rgs_destroy(b);
 }
 
+/* White-noise driving of a periodic rough gas: the kicks put in 3 chi^2
+ * / 2 per sphere and unit time (their expectation, exact), the steady
+ * state dissipates what they put in, the total momentum stays zero, and
+ * theta/T is near the Maxwellian balance of the spins, eta kappa / (kappa
+ * - eta) (printed, with its distance). */
+static void driven_balance(void)
+{
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 1000;
+    p.phi = 0.05;
+    p.shear = 0.0;
+    p.e = 0.8;
+    p.beta = 0.0;
+    p.seed = 17;
+    p.drive_white = 0.5;
+    rg_sim *s;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    rg_event ev;
+    double diss = 0.0, in0 = 0.0, t0 = 0.0, T = 0.0, th = 0.0;
+    int n = 0;
+    enum { NB = 10 };
+    double bin_in[NB] = {0}, bin_t[NB] = {0};
+    for (int k = 0; k < 100 + NB * 20; k++) {
+        if (k == 100) {
+            in0 = rgs_drive_energy(s);
+            t0 = rgs_time(s);
+            diss = 0.0;
+        }
+        double e0 = rgs_drive_energy(s), ta = rgs_time(s);
+        uint64_t c0 = rgs_collisions(s);
+        while (rgs_collisions(s) < c0 + (uint64_t)N) {
+            CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+            if (ev.kind == RG_EV_COLLISION) diss -= ev.dE;
+        }
+        rgs_rebase(s);
+        if (k < 100) continue;
+        int b = (k - 100) / 20;
+        bin_in[b] += rgs_drive_energy(s) - e0;
+        bin_t[b] += rgs_time(s) - ta;
+        rgs_state(s, r, v, w);
+        rg_vec3 P = rgv_make(0, 0, 0);
+        double K = 0, R = 0;
+        for (int i = 0; i < N; i++) {
+            P = rgv_add(P, v[i]);
+            K += rgv_norm2(v[i]);
+            R += 0.25 * p.kappa * rgv_norm2(w[i]);
+        }
+        CHECK(sqrt(rgv_norm2(P)) < 1e-9 * sqrt(K), "total momentum %g",
+              sqrt(rgv_norm2(P)));
+        T += K / (3.0 * N);
+        th += R / (3.0 * N);
+        n++;
+    }
+    double tt = rgs_time(s) - t0, in = rgs_drive_energy(s) - in0;
+    double m1 = 0, m2 = 0;
+    for (int b = 0; b < NB; b++) {
+        double x = bin_in[b] / bin_t[b] / N;
+        m1 += x;
+        m2 += x * x;
+    }
+    double mean = m1 / NB, sd = sqrt((m2 / NB - mean * mean) / (NB - 1));
+    CHECK_SIGMA(in / tt / N, 1.5 * p.drive_white, 4.0, sd, 0.02,
+                "energy input per sphere and time against 3 chi^2 / 2");
+    CHECK(fabs(diss / in - 1.0) < 0.02, "dissipated %g of %g put in",
+          diss, in);
+    double eta = p.kappa * (1.0 + p.beta) / (2.0 * (1.0 + p.kappa));
+    double want = eta * p.kappa / (p.kappa - eta);
+    printf("  driven: theta/T %.4f, Maxwellian balance %.4f (%+.1f %%)\n",
+           th / T, want, 100.0 * (th / T / want - 1.0));
+    CHECK(fabs(th / T / want - 1.0) < 0.1, "theta/T %g vs %g", th / T, want);
+    free(r);
+    rgs_destroy(s);
+}
+
 /* Impossible walled systems get one line each. */
 static void bad_params(void)
 {
@@ -400,6 +479,7 @@ static const rgt_case cases[] = {
     {"barometric", barometric},
     {"thermal_equilibrium", thermal_equilibrium},
     {"raw_resume", raw_resume},
+    {"driven_balance", driven_balance},
     {"bad_params", bad_params},
 };
 

@@ -145,11 +145,12 @@ static inline double rgb_ceiling_time(double c, double u, double g)
     return 2.0 * c / (u + sqrt(disc));
 }
 
-/* The height above the floor of a coordinate y - G of the falling frame,
- * brought into [-gap/2, L - gap/2) of the period L. */
-static inline double rgb_wall_height(double yg, double L, double gap)
+/* The height above the floor's rest position of a coordinate y - G of
+ * the falling frame, brought into [lo, lo + L) of the period L (lo below
+ * the lowest the floor goes, lo + L above the ceiling). */
+static inline double rgb_wall_height(double yg, double L, double lo)
 {
-    return yg - L * floor((yg + 0.5 * gap) / L);
+    return yg - L * floor((yg - lo) / L);
 }
 
 /* ---------------- wraps and images ---------------- */

@@ -50,6 +50,7 @@
 #include "boundary.h"
 #include "equeue.h"
 #include "sim_impl.h"
+#include "rng.h"
 #include "sim_kernels.h"
 #include "wall.h"
 
@@ -92,6 +93,38 @@ static void predict_crossing(rg_sim *s, int i)
     keep_crossing(s, i, tau, dir);
 }
 
+/* The floor's height above its rest position at time ta since the start:
+ * A sin(w ta) for a sine floor, else 0. */
+static inline double floor_y(const rg_sim *s, double ta)
+{
+    return s->vib_kind == 0 && s->vib_A > 0.0 ? s->vib_A * sin(s->vib_w * ta)
+                                              : 0.0;
+}
+
+/* The first contact of a sphere at height h, moving up at u (lab), with
+ * the sine floor, no later than tmax: the gap D(tau) = h + u tau - g
+ * tau^2 / 2 - 1/2 - A sin(w (ta + tau)) has |D''| <= M = g + A w^2, so
+ * D stays above D + D' s - M s^2 / 2, whose first root (rgb_floor_time)
+ * is a step that cannot pass the contact; the steps close on it
+ * quadratically, and a sphere that only grazes the floor is stepped past
+ * its nearest approach. inf when none comes before tmax. */
+static double vib_floor_time(const rg_sim *s, double h, double u, double tmax)
+{
+    double g = s->grav, A = s->vib_A, w = s->vib_w, M = g + A * w * w;
+    double ta0 = s->t_base + s->t, tau = 0.0;
+    for (int it = 0; it < 1000000; it++) {
+        double ph = w * (ta0 + tau);
+        double D = h + tau * (u - 0.5 * g * tau) - 0.5 - A * sin(ph);
+        double dD = u - g * tau - A * w * cos(ph);
+        if (D <= 1e-12 && dD < 0.0) return tau; /* touching, approaching */
+        double step = rgb_floor_time(D, dD, M);
+        if (!(step > 1e-15)) step = 1e-15; /* receding from a touch */
+        tau += step;
+        if (tau > tmax) return (double)INFINITY;
+    }
+    return tau;
+}
+
 /* i's next wall collision (i at the current time) as the first candidate
  * of its prediction: the floor's or the ceiling's time from its height and
  * lab v_y (sim_impl.h: the falling frame). */
@@ -99,10 +132,12 @@ static void wall_best(const rg_sim *s, int i, best_event *best)
 {
     const particle *a = &s->pt[i];
     double t = s->t, g = s->grav;
-    double h = rgb_wall_height(a->r.y - 0.5 * g * t * t, s->L, RG_WALL_GAP);
+    double h = rgb_wall_height(a->r.y - 0.5 * g * t * t, s->L, s->wlo);
     double u = a->v.y - g * t;
-    double tf = rgb_floor_time(h - 0.5, u, g);
     double tc = rgb_ceiling_time(s->LY - 0.5 - h, u, g);
+    double tf = s->vib_kind == 0 && s->vib_A > 0.0
+                    ? vib_floor_time(s, h, u, tc)
+                    : rgb_floor_time(h - 0.5, u, g);
     best->tau = tf <= tc ? tf : tc;
     best->partner = tf <= tc ? WALL_FLOOR : WALL_CEIL;
 }
@@ -316,6 +351,54 @@ static inline __attribute__((always_inline)) void nl_prefetch(const rg_sim *s,
     __builtin_prefetch(li + s->nl_cap - 1);
 }
 
+/* ---- white-noise driving ---- */
+
+/* A Gaussian vector of variance var per component. */
+static rg_vec3 kick(rg_rng *g, double var)
+{
+    double sd = sqrt(var);
+    double x = rgrng_normal(g), y = rgrng_normal(g), z = rgrng_normal(g);
+    return rgv_make(sd * x, sd * y, sd * z);
+}
+
+/* The kicks of a collision of i and j, di and dj after their previous
+ * kicks: k to i and -k to j, of variance chi^2 (di + dj) / 2 per
+ * component, so that each sphere is kicked chi^2 per unit time on average
+ * and the total momentum stays; the spins (drive_spin) each their own, of
+ * variance chi^2 d / I. */
+static void drive_pair(rg_sim *s, int i, int j, double di, double dj)
+{
+    particle *a = &s->pt[i], *b = &s->pt[j];
+    double e0 = rgv_norm2(a->v) + rgv_norm2(b->v);
+    rg_vec3 k = kick(&s->wrng, 0.5 * s->drive * (di + dj));
+    a->v = rgv_add(a->v, k);
+    b->v = rgv_sub(b->v, k);
+    double de = 0.5 * (rgv_norm2(a->v) + rgv_norm2(b->v) - e0);
+    if (s->drive_spin) {
+        double I = 0.25 * s->mat.kappa;
+        double r0 = rgv_norm2(s->spin[i]) + rgv_norm2(s->spin[j]);
+        s->spin[i] = rgv_add(s->spin[i], kick(&s->wrng, s->drive * di / I));
+        s->spin[j] = rgv_add(s->spin[j], kick(&s->wrng, s->drive * dj / I));
+        de += 0.5 * I * (rgv_norm2(s->spin[i]) + rgv_norm2(s->spin[j]) - r0);
+    }
+    s->drive_in += de;
+}
+
+/* The kick of a wall contact, d after i's previous one (walls take up
+ * the momentum). */
+static void drive_one(rg_sim *s, int i, rg_vec3 *v, double d)
+{
+    double e0 = rgv_norm2(*v);
+    *v = rgv_add(*v, kick(&s->wrng, s->drive * d));
+    double de = 0.5 * (rgv_norm2(*v) - e0);
+    if (s->drive_spin) {
+        double I = 0.25 * s->mat.kappa, r0 = rgv_norm2(s->spin[i]);
+        s->spin[i] = rgv_add(s->spin[i], kick(&s->wrng, s->drive * d / I));
+        de += 0.5 * I * (rgv_norm2(s->spin[i]) - r0);
+    }
+    s->drive_in += de;
+}
+
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
     /* with lists: what j's prediction will read, fetched ahead (i's came
@@ -363,8 +446,8 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     if (s->walls) Ei = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
                                                      rgv_norm2(s->spin[i]));
     /* TC model: a quick repeat collision is elastic and smooth */
-    int tc = s->p.tc > 0.0 &&
-             (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
+    double ti0 = s->last_coll[i], tj0 = s->last_coll[j];
+    int tc = s->p.tc > 0.0 && (t - ti0 < s->p.tc || t - tj0 < s->p.tc);
     s->last_coll[i] = s->last_coll[j] = t;
     if (s->mixed) { /* the general rule, with the pair's own law */
         int si = s->spc[i], sj = s->spc[j];
@@ -404,7 +487,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->y = ev->dE_i = 0.0;
         if (s->walls) {
             double gt = s->grav * t, ay = a->r.y - 0.5 * gt * t;
-            ev->y = rgb_wall_height(ay, L, RG_WALL_GAP) - 0.5 * L;
+            ev->y = rgb_wall_height(ay, L, s->wlo) + s->ypub;
             /* the change of i's energy in the lab frame, whose velocities
              * are the falling frame's less g t in y: that frame's change
              * less g t J_y */
@@ -413,6 +496,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
                        Ei - gt * out.impulse.y;
         }
     }
+    if (s->drive > 0.0) drive_pair(s, i, j, t - ti0, t - tj0);
     if (s->nl) { /* and j's list's particles, while i's prediction runs */
         const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
         for (int h = 0; h < s->nl_n[j]; h++)
@@ -437,10 +521,17 @@ static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
     rg_vec3 v = a->v;
     v.y -= gt; /* the lab's */
     rg_vec3 n = rgv_make(0.0, k == 0 ? 1.0 : -1.0, 0.0);
-    rg_vec3 V = rgv_make(s->wall_u[k], 0.0, 0.0);
+    /* the floor's own velocity: a sine floor's, or the sawtooth's strike */
+    double vy = 0.0;
+    if (k == 0 && s->vib_A > 0.0)
+        vy = s->vib_kind == 0
+                 ? s->vib_A * s->vib_w * cos(s->vib_w * (s->t_base + t))
+                 : s->vib_A * s->vib_w;
+    rg_vec3 V = rgv_make(s->wall_u[k], vy, 0.0);
     rg_body b = {1.0, 1.0, s->mat.kappa};
     rg_collision out;
-    int tc = s->p.tc > 0.0 && t - s->last_coll[i] < s->p.tc;
+    double t0 = s->last_coll[i];
+    int tc = s->p.tc > 0.0 && t - t0 < s->p.tc;
     s->last_coll[i] = t;
     if (s->walls == RG_WALLS_THERMAL && !tc) {
         rgwl_thermal(s->wall_T[k], &b, n, V, &s->wrng, &v, &s->spin[i], &out);
@@ -449,6 +540,7 @@ static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
         rgwl_flat(tc ? &elastic : &s->wall_law, &b, n, V, &v, &s->spin[i],
                   &out);
     }
+    if (s->drive > 0.0) drive_one(s, i, &v, t - t0);
     v.y += gt;
     a->v = v;
     a->count++;
@@ -462,7 +554,7 @@ static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
         ev->dE_n = out.dE_n;
         ev->dE_t = out.dE_t;
         ev->slid = out.slid;
-        ev->y = k == 0 ? -0.5 * s->L : s->LY - 0.5 * s->L;
+        ev->y = s->ypub + (k == 0 ? floor_y(s, s->t_base + t) : s->LY);
         ev->rij = rgv_scale(n, 0.5);
     }
     predict(s, i);

@@ -84,6 +84,11 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen);
  * of those across the walls. */
 #define RG_WALL_GAP 1.0
 
+/* The height of the cells' span that the gas does not fill: RG_WALL_GAP,
+ * and a sine-vibrated floor's amplitude, which the floor needs below its
+ * rest position (0 without walls). */
+double rgs_wall_gap_params(const struct rg_params *p);
+
 /* Box side for N spheres at volume fraction phi. */
 double rgs_box_side(int N, double phi);
 
@@ -123,6 +128,9 @@ typedef struct {
 } rg_event;
 
 typedef struct rg_sim rg_sim;
+
+/* Walls: the floor is at public y = rgs_floor_y (at rest, or its mean
+ * position when it vibrates), the ceiling LY above it. */
 
 /* A new random initial state: non-overlapping positions (random insertion,
  * or an FCC lattice for dense systems), Gaussian velocities and spins at T0
@@ -233,8 +241,15 @@ double rgs_L(const rg_sim *s);
 /* The gas's height: L, or with walls the floor-to-ceiling distance LY (the
  * floor at public y = -L/2, the ceiling at LY - L/2). */
 double rgs_LY(const rg_sim *s);
+/* The public y of the floor at rest: -L/2, or above it by the amplitude
+ * of a sine-vibrated floor (heights above the floor are y - rgs_floor_y;
+ * 0 without walls). */
+double rgs_floor_y(const rg_sim *s);
 /* Wall collisions processed (0 without walls). */
 uint64_t rgs_wall_collisions(const rg_sim *s);
+/* The kinetic energy white-noise driving has put in since the start (0
+ * without). */
+double rgs_drive_energy(const rg_sim *s);
 double rgs_time(const rg_sim *s);        /* simulation time since the start */
 double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
 /* Time of the next event rgs_step would process (HUGE_VAL if none), without

@@ -132,8 +132,11 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
         }
         if (s->walls) { /* between the walls, to round-off */
             double h = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t,
-                                       s->L, RG_WALL_GAP);
-            if (!(h >= 0.5 - tol && h <= s->LY - 0.5 + tol)) {
+                                       s->L, s->wlo);
+            double fl = s->vib_kind == 0 && s->vib_A > 0.0
+                            ? s->vib_A * sin(s->vib_w * (s->t_base + s->t))
+                            : 0.0;
+            if (!(h >= fl + 0.5 - tol && h <= s->LY - 0.5 + tol)) {
                 snprintf(msg, len,
                          "particle %d is %.17g above the floor: not between "
                          "the walls (%.17g apart)",

@@ -41,17 +41,20 @@ static void walls_setup(rg_sim *s, const rg_params *p)
 {
     s->walls = p->walls;
     s->L = rgs_box_side_params(p);
-    s->LY = s->L - RG_WALL_GAP;
+    s->LY = s->L - rgs_wall_gap_params(p);
+    s->wlo = -0.5 - (p->vibrate_kind == 0 ? p->vibrate_A : 0.0);
+    s->ypub = -0.5 * s->L - s->wlo - 0.5;
     s->grav = p->gravity;
     s->wall_u[0] = -0.5 * p->wall_speed;
     s->wall_u[1] = 0.5 * p->wall_speed;
     s->wall_T[0] = p->wall_T;
     s->wall_T[1] = p->wall_T_top > 0.0 ? p->wall_T_top : p->wall_T;
+    s->vib_A = p->vibrate_A;
+    s->vib_w = 2.0 * M_PI * p->vibrate_F;
+    s->vib_kind = p->vibrate_kind;
     s->wall_law = (rg_contact){isnan(p->wall_e) ? p->e : p->wall_e,
                                isnan(p->wall_beta) ? p->beta : p->wall_beta,
                                isnan(p->wall_mu) ? p->mu : p->wall_mu};
-    /* a stream of its own, apart from the initial state's */
-    rgrng_seed(&s->wrng, p->seed ^ 0x5741554c4c530a01ULL);
 }
 
 /* The box and its cells for p (s->p set): L, the species (mixtures) and
@@ -91,6 +94,10 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
         if (wmin < s->dmax) wmin = s->dmax;
     }
     if (p->walls != RG_WALLS_NONE) walls_setup(s, p);
+    s->drive = p->drive_white;
+    s->drive_spin = p->drive_spin;
+    /* the walls' and kicks' stream, apart from the initial state's */
+    rgrng_seed(&s->wrng, p->seed ^ 0x5741554c4c530a01ULL);
     rgsi_nl_choose(s, p, &wmin);
     s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
     if (s->nc > CELL_MAX) s->nc = CELL_MAX;
@@ -260,15 +267,16 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
                 return RG_ERR_STATE;
             }
         double tol = 1e-9;
-        if (s->walls && !(x[1] + h >= 0.5 - tol && x[1] + h <= s->LY - 0.5 + tol)) {
+        double hy = x[1] - s->ypub; /* height above the floor at rest */
+        if (s->walls && !(hy >= 0.5 - tol && hy <= s->LY - 0.5 + tol)) {
             snprintf(err, errlen,
                      "particle %d (y = %.6g) is not between the walls: its "
                      "centre must lie in [%.6g, %.6g]",
-                     i, x[1], 0.5 - h, s->LY - 0.5 - h);
+                     i, x[1], s->ypub + 0.5, s->ypub + s->LY - 0.5);
             return RG_ERR_STATE;
         }
         particle *a = &s->pt[i];
-        a->r = rgv_make(r[i].x + h, r[i].y + h, r[i].z + h);
+        a->r = rgv_make(r[i].x + h, s->walls ? hy : r[i].y + h, r[i].z + h);
         /* r + h can round up to L */
         if (a->r.x >= s->L) a->r.x = 0.0;
         if (a->r.y >= s->L) a->r.y = 0.0;
@@ -280,7 +288,8 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         a->v.x -= s->u_row[cy];
         a->t = 0.0;
         a->count = 0;
-        s->last_coll[i] = -HUGE_VAL;
+        /* driving: the kicks' clocks start now */
+        s->last_coll[i] = s->drive > 0.0 ? 0.0 : -HUGE_VAL;
         s->ev[i] = (evrec){INFINITY, INFINITY, -1, 0, -1}; /* none yet */
         s->orig[i] = i;
         s->spin[i] = w[i];
@@ -420,7 +429,7 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     rgrng_seed(&g, p->seed);
     if (p->walls != RG_WALLS_NONE) L = rgs_box_side_params(p);
     if ((p->walls != RG_WALLS_NONE
-             ? rgi_positions_walls(p->N, L, L - RG_WALL_GAP, &g, r, err,
+             ? rgi_positions_walls(p->N, L, L - rgs_wall_gap_params(p), &g, r, err,
                                    errlen)
              : rgi_positions(p->N, L, &g, r, err, errlen)) != 0) {
         st = RG_ERR_DENSITY;
@@ -482,11 +491,12 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             if (s->nl) p = rgb_wrap_pos(p, s->L);
             if (s->walls) /* the height above the floor (lab frame) */
                 p.y = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t, s->L,
-                                      RG_WALL_GAP);
+                                      s->wlo);
             if (s->vrow != 0.0)
                 p.x = rgb_from_row_frame(p.x, row_offset(s, idx[1], s->t),
                                          s->L);
-            r[i] = rgv_make(p.x - h, p.y - h, p.z - h);
+            r[i] = rgv_make(p.x - h, s->walls ? p.y + s->ypub : p.y - h,
+                            p.z - h);
         }
         if (v) {
             v[i] = rgb_flight_vel(a->v, s->t - a->t);
@@ -507,7 +517,7 @@ static void fall_frame_reset(rg_sim *s, double t)
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
     for (int i = 0; i < s->N; i++) {
         particle *a = &s->pt[i];
-        double h = rgb_wall_height(a->r.y - G, s->L, RG_WALL_GAP);
+        double h = rgb_wall_height(a->r.y - G, s->L, s->wlo);
         a->r.y = h < 0.0 ? h + s->L : h; /* in [0, L) */
         if (a->r.y >= s->L) a->r.y = 0.0;
         a->v.y -= gt;
@@ -544,7 +554,8 @@ static double slot_mass(const rg_sim *s, int i)
 
 rg_status rgs_rescale(rg_sim *s, double f)
 {
-    if (s->shear != 0.0 || s->walls || !(f > 0.0) || !isfinite(f))
+    if (s->shear != 0.0 || s->walls || s->drive > 0.0 || !(f > 0.0) ||
+        !isfinite(f))
         return RG_ERR_PARAM;
     /* The centre of mass velocity is zero but for round-off, which every
      * collision leaves as it is while the peculiar velocities cool; scaled
@@ -612,6 +623,8 @@ int rgs_N(const rg_sim *s) { return s->N; }
 double rgs_L(const rg_sim *s) { return s->L; }
 double rgs_LY(const rg_sim *s) { return s->walls ? s->LY : s->L; }
 uint64_t rgs_wall_collisions(const rg_sim *s) { return s->nwall; }
+double rgs_drive_energy(const rg_sim *s) { return s->drive_in; }
+double rgs_floor_y(const rg_sim *s) { return s->walls ? s->ypub : 0.0; }
 double rgs_time(const rg_sim *s) { return s->t_base + s->t; }
 uint64_t rgs_collisions(const rg_sim *s) { return s->ncoll; }
 uint64_t rgs_sliding(const rg_sim *s) { return s->nslide; }

@@ -162,13 +162,29 @@ struct rg_sim {
      * (mod L), its lab v_y is v_y - g t. rgs_rebase moves the frame to the
      * lab's at the current time. */
     int walls;           /* rg_walls */
-    double LY;           /* floor-to-ceiling height, L - RG_WALL_GAP */
+    double LY;           /* floor-to-ceiling height, L - the gap
+                            (rgs_wall_gap_params) */
+    double wlo;          /* heights are taken in [wlo, wlo + L)
+                            (rgb_wall_height): half a diameter below the
+                            floor's lowest */
+    double ypub;         /* the public y of the floor's rest position:
+                            -L/2, and above it by a sine floor's amplitude,
+                            so that public positions stay in [-L/2, L/2) */
     double grav;         /* g */
     double wall_u[2];    /* x velocity of the floor and of the ceiling */
     double wall_T[2];    /* thermal walls' temperatures */
     rg_contact wall_law; /* flat walls' e, beta, mu */
-    rg_rng wrng;         /* thermal walls' draws (checkpointed) */
+    rg_rng wrng;         /* thermal walls' and driving's draws
+                            (checkpointed) */
     uint64_t nwall;      /* wall collisions */
+    /* white-noise driving (drive > 0): last_coll[i] is the time of i's
+     * last kick (its last collision or wall contact) */
+    double drive;        /* chi^2 */
+    int drive_spin;      /* spins kicked too */
+    double drive_in;     /* energy the kicks have put in */
+    double vib_A, vib_w; /* vibrated floor: amplitude, angular frequency */
+    int vib_kind;        /* 0 sine (the floor moves), 1 sawtooth (it
+                            strikes at A w from rest) */
 };
 
 #define WALL_FLOOR (-2) /* ev.partner of a coming wall collision */

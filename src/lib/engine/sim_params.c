@@ -247,15 +247,21 @@ double rgsi_poly_volume(const rg_params *p, double *dmax)
     return vol;
 }
 
-/* The side L of a walled box: L^2 (L - RG_WALL_GAP) = N (pi/6) / phi, by
- * Newton's method from above (the cubic is convex there, so the iterates
- * fall monotonically onto the root). */
-static double walled_side(int N, double phi)
+double rgs_wall_gap_params(const rg_params *p)
 {
-    double V = N * (M_PI / 6.0) / phi, L = cbrt(V) + RG_WALL_GAP;
+    if (p->walls == RG_WALLS_NONE) return 0.0;
+    return RG_WALL_GAP + (p->vibrate_kind == 0 ? p->vibrate_A : 0.0);
+}
+
+/* The side L of a walled box: L^2 (L - gap) = N (pi/6) / phi, by Newton's
+ * method from above (the cubic is convex there, so the iterates fall
+ * monotonically onto the root). */
+static double walled_side(int N, double phi, double gap)
+{
+    double V = N * (M_PI / 6.0) / phi, L = cbrt(V) + gap;
     for (int k = 0; k < 100; k++) {
-        double f = L * L * (L - RG_WALL_GAP) - V;
-        double df = 3.0 * L * L - 2.0 * RG_WALL_GAP * L;
+        double f = L * L * (L - gap) - V;
+        double df = 3.0 * L * L - 2.0 * gap * L;
         double next = L - f / df;
         if (!(next < L)) break;
         L = next;
@@ -265,7 +271,8 @@ static double walled_side(int N, double phi)
 
 double rgs_box_side_params(const rg_params *p)
 {
-    if (!p->mix && p->walls != RG_WALLS_NONE) return walled_side(p->N, p->phi);
+    if (!p->mix && p->walls != RG_WALLS_NONE)
+        return walled_side(p->N, p->phi, rgs_wall_gap_params(p));
     if (!p->mix) return rgs_box_side(p->N, p->phi);
     int counts[RG_SPECIES_MAX];
     char err[160];
@@ -436,6 +443,34 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->gravity >= 0.0 && p->gravity < 1e12))
         BAD("gravity = %g is out of range: need 0 <= gravity < 1e12",
             p->gravity);
+    if (!(p->drive_white >= 0.0 && p->drive_white < 1e12))
+        BAD("drive-white = %g is out of range: need 0 (off) <= drive-white < "
+            "1e12", p->drive_white);
+    if (!(p->drive_spin == 0 || p->drive_spin == 1))
+        BAD("drive-spin = %d is out of range: need 0 or 1", p->drive_spin);
+    if (p->drive_spin && !(p->drive_white > 0.0))
+        BAD("drive-spin needs --drive-white > 0: it kicks the spins as the "
+            "velocities");
+    if (p->drive_white > 0.0 && p->shear > 0.0)
+        BAD("white-noise driving under Lees-Edwards shear (shear = %g): give "
+            "--shear 0", p->shear);
+    if (p->drive_white > 0.0 && p->mix && !rgsi_mixture_is_mono(p->mix))
+        BAD("white-noise driving holds one species of spheres: a mixture is "
+            "not supported");
+    if (!(p->vibrate_A >= 0.0 && p->vibrate_A < 1e6))
+        BAD("vibrate-A = %g is out of range: need 0 (off) <= vibrate-A < 1e6",
+            p->vibrate_A);
+    if (!(p->vibrate_F >= 0.0 && p->vibrate_F < 1e12))
+        BAD("vibrate-F = %g is out of range: need 0 <= vibrate-F < 1e12",
+            p->vibrate_F);
+    if (p->vibrate_kind < 0 || p->vibrate_kind > 1)
+        BAD("vibrate-kind = %d is out of range: need 0 (sine) or 1 "
+            "(sawtooth)", p->vibrate_kind);
+    if (p->vibrate_A > 0.0 && !(p->vibrate_F > 0.0))
+        BAD("vibrate-A = %g needs a frequency: give --vibrate-F > 0",
+            p->vibrate_A);
+    if (p->vibrate_A > 0.0 && p->walls == RG_WALLS_NONE)
+        BAD("a vibrated floor needs walls (--walls flat or thermal)");
     if (p->walls == RG_WALLS_NONE) {
         if (p->gravity > 0.0)
             BAD("gravity needs walls (--walls flat or thermal): in a periodic "
@@ -513,9 +548,15 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (L < 3.0)
         BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
             "a lower phi (%g)", L, p->N, p->phi);
-    if (p->walls != RG_WALLS_NONE && L - RG_WALL_GAP < 2.0)
+    double LY = L - rgs_wall_gap_params(p);
+    if (p->walls != RG_WALLS_NONE && LY < 2.0)
         BAD("the walls are %.3g d apart, less than 2 d: use more particles "
-            "(N = %d) or a lower phi (%g)", L - RG_WALL_GAP, p->N, p->phi);
+            "(N = %d) or a lower phi (%g)", LY, p->N, p->phi);
+    if (p->walls != RG_WALLS_NONE && p->vibrate_kind == 0 &&
+        p->vibrate_A + 2.0 > LY)
+        BAD("vibrate-A = %g leaves the box: the floor would rise to within a "
+            "diameter of the ceiling (the walls are %.4g d apart)",
+            p->vibrate_A, LY);
     return RG_OK;
 #undef BAD
 }

@@ -35,14 +35,17 @@ typedef struct {
  * magic, then the lists' capacity (u64), centres, lengths and rows. */
 #define RAW_MAGIC_NL 0x4e57415253475231ULL /* "1RGSRAWN" */
 
-/* Walled boxes: after the queue's times, the wall collisions (u64) and
- * the thermal walls' generator (four u64). */
-#define RAW_WALLS_SIZE (5 * sizeof(uint64_t))
+/* Walled or driven gases: after the queue's times, the wall collisions
+ * (u64), the walls' and kicks' generator (four u64) and the energy the
+ * kicks put in (f64). */
+#define RAW_WALLS_SIZE (6 * sizeof(uint64_t))
+#define RAW_HAS_WALLS(s) ((s)->walls || (s)->drive > 0.0)
 
 static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
 {
     memcpy(p, &s->nwall, sizeof s->nwall);
     memcpy(p + sizeof s->nwall, s->wrng.s, sizeof s->wrng.s);
+    memcpy(p + 5 * sizeof(uint64_t), &s->drive_in, sizeof s->drive_in);
     return p + RAW_WALLS_SIZE;
 }
 
@@ -51,7 +54,9 @@ static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
 {
     memcpy(&s->nwall, p, sizeof s->nwall);
     memcpy(s->wrng.s, p + sizeof s->nwall, sizeof s->wrng.s);
-    if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3])) {
+    memcpy(&s->drive_in, p + 5 * sizeof(uint64_t), sizeof s->drive_in);
+    if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3]) ||
+        !isfinite(s->drive_in)) {
         snprintf(err, errlen, "engine state has a corrupt wall generator");
         return NULL;
     }
@@ -132,7 +137,7 @@ size_t rgs_raw_size(const rg_sim *s)
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
     if (s->nl) total += raw_nl_size(s, (size_t)s->nl_cap);
-    if (s->walls) total += RAW_WALLS_SIZE;
+    if (RAW_HAS_WALLS(s)) total += RAW_WALLS_SIZE;
     return total;
 }
 
@@ -160,7 +165,7 @@ void rgs_raw_write(const rg_sim *s, void *buf)
         memcpy(p, &t, sizeof t);
         p += sizeof t;
     }
-    if (s->walls) p = raw_walls_put(s, p);
+    if (RAW_HAS_WALLS(s)) p = raw_walls_put(s, p);
     if (!s->nl) return;
     size_t n = (size_t)s->N;
     uint64_t cap = (uint64_t)s->nl_cap;
@@ -371,7 +376,7 @@ rg_status rgs_raw_read(rg_sim *s, const void *buf, size_t len, char *err,
         }
         rgq_set(s->q, id, t);
     }
-    if (s->walls && !(p = raw_walls_get(s, p, err, errlen)))
+    if (RAW_HAS_WALLS(s) && !(p = raw_walls_get(s, p, err, errlen)))
         return RG_ERR_STATE;
     if (s->nl && raw_nl_read(s, p, (size_t)nlcap, err, errlen) != RG_OK)
         return RG_ERR_STATE;

@@ -128,6 +128,29 @@ static const rg_param table[] = {
      RG_PARAM_MAX_OPEN, NULL, "d gamma_dot^2",
      "acceleration g along -y (needs walls): free flight is parabolic",
      TRAJ, NULL},
+    {"vibrate-A", NULL, RG_PARAM_DOUBLE, OFF(p.vibrate_A), 0, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "a floor at rest",
+     "d", "vibrated floor (needs walls): its amplitude A", TRAJ, NULL},
+    {"vibrate-F", NULL, RG_PARAM_DOUBLE, OFF(p.vibrate_F), 0, 0, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "none", "gamma_dot",
+     "vibrated floor: its frequency F (y = A sin(2 pi F t))", TRAJ, NULL},
+    {"vibrate-kind", NULL, RG_PARAM_INT, OFF(p.vibrate_kind), 0, 0, 1, 0, NULL,
+     "1",
+     "vibrated floor: sine (it moves as A sin(2 pi F t); contacts found by "
+     "steps that cannot pass one) or sawtooth (it stays at y = 0 and strikes "
+     "every sphere as if moving up at 2 pi A F)",
+     TRAJ, "sine|sawtooth"},
+    {"drive-white", NULL, RG_PARAM_DOUBLE, OFF(p.drive_white), 0, 0, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
+     "T gamma_dot",
+     "white-noise driving chi^2 (docs/walls.md): Gaussian kicks to the "
+     "velocities at each collision, of variance chi^2 per component and unit "
+     "time of each sphere's own clock, opposite for the two partners (the "
+     "total momentum stays zero); needs --shear 0",
+     TRAJ, NULL},
+    {"drive-spin", NULL, RG_PARAM_BOOL, OFF(p.drive_spin), 0, 0, 1, 0, NULL,
+     "1", "white-noise kicks to the spins as well (variance chi^2 / I)", TRAJ,
+     NULL},
     {"collapse-factor", NULL, RG_PARAM_DOUBLE, OFF(collapse_factor), 1000, 10,
      1e12, RG_PARAM_ZERO, "off", "1",
      "stop as inelastic collapse when N/2 collisions take this many times "

@@ -257,7 +257,7 @@ static int some_pair_inelastic(const rg_run *r)
 static int free_cooling(const rg_run *r)
 {
     return r->c.p.shear == 0.0 && r->c.p.walls == RG_WALLS_NONE &&
-           some_pair_inelastic(r);
+           !(r->c.p.drive_white > 0.0) && some_pair_inelastic(r);
 }
 
 rg_status rgrun_impl_room(rg_run *r, size_t n)
@@ -891,7 +891,7 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
         uint64_t nc = rgs_collisions(r->sim);
         if (r->measuring) {
             add_collision(r, &ev);
-            if (r->wl) rgrw_event(r, &ev);
+            if (r->wl && r->c.p.walls) rgrw_event(r, &ev);
         }
         if (nc >= r->cw_end && (st = window_check(r)) != RG_OK) return st;
         if (nc == r->coll_warm && !r->measuring) {

@@ -23,7 +23,7 @@
 
 #define CW_HIST 8 /* collapse detector: windows remembered */
 
-/* A walled gas's measurement (run_walls.c): per batch of samples (the
+/* A walled or driven gas's measurement (run_walls.c): per batch of samples (the
  * profile's), the impulse, heat and dissipation of each wall (0 floor, 1
  * ceiling); the potential energy at the first and last measured sample. */
 typedef struct {
@@ -33,6 +33,7 @@ typedef struct {
     double diss[RGYP_NBATCH][2];
     uint64_t n[2];
     double pe_start, pe_end;
+    double drive_start, drive_end; /* the kicks' energy (rgs_drive_energy) */
 } rgrw;
 
 struct rg_run {
@@ -108,7 +109,7 @@ struct rg_run {
        collisions of each pair of species (a <= b) */
     double sp_virial[RG_SPECIES_MAX][3][3];
     uint64_t pair_coll[RG_SPECIES_MAX][RG_SPECIES_MAX];
-    rgrw *wl;              /* walls (c.p.walls), else NULL */
+    rgrw *wl;              /* walls or driving, else NULL */
     /* faults (not saved: a failed run is never checkpointed) */
     int failed;            /* 1 after an error: no further step */
     int collapsed;         /* 1 when that error was inelastic collapse */

@@ -1,6 +1,7 @@
 /*
- * run_walls.c - what a run measures of a walled gas (rgrw_; run_impl.h):
- * the walls' forces and heat, the energy that walls and gravity put in,
+ * run_walls.c - what a run measures of a walled or driven gas (rgrw_;
+ * run_impl.h): the walls' forces and heat, the energy that walls, gravity
+ * and white-noise driving put in,
  * and the profiles across the gas (yprofile.h, profile_y.tsv), over the
  * measurement, in batches of samples for the error bars; their part of
  * the checkpoint.
@@ -17,12 +18,17 @@
 
 rg_status rgrw_create(rg_run *r)
 {
-    if (r->c.p.walls == RG_WALLS_NONE) return RG_OK;
+    if (r->c.p.walls == RG_WALLS_NONE && !(r->c.p.drive_white > 0.0))
+        return RG_OK;
     r->wl = calloc(1, sizeof *r->wl);
     if (!r->wl) return RG_ERR_NOMEM;
-    double L = rgs_box_side_params(&r->c.p), LY = L - RG_WALL_GAP;
+    double L = rgs_box_side_params(&r->c.p);
+    double LY = L - rgs_wall_gap_params(&r->c.p);
     long nexp = (long)floor(r->c.collisions / r->c.sample_every) + 1;
-    r->wl->prof = rgyp_create(r->c.profile_bins, -0.5 * L, LY, L,
+    /* a driven periodic gas: no profile, one batch of the same sizes */
+    if (r->c.p.walls == RG_WALLS_NONE) LY = L;
+    double y0 = -0.5 * L + (r->c.p.vibrate_kind == 0 ? r->c.p.vibrate_A : 0.0);
+    r->wl->prof = rgyp_create(r->c.p.walls ? r->c.profile_bins : 1, y0, LY, L,
                               0.25 * r->c.p.kappa, nexp);
     if (!r->wl->prof) {
         free(r->wl);
@@ -72,8 +78,8 @@ void rgrw_event(rg_run *r, const rg_event *ev)
 /* the gas's potential energy N-sum g h (h above the floor) */
 static double potential(const rg_run *r)
 {
-    double g = r->c.p.gravity, E = 0.0, h = 0.5 * rgs_L(r->sim);
-    for (int i = 0; i < r->N; i++) E += g * (r->r[i].y + h);
+    double g = r->c.p.gravity, E = 0.0, y0 = rgs_floor_y(r->sim);
+    for (int i = 0; i < r->N; i++) E += g * (r->r[i].y - y0);
     return E;
 }
 
@@ -83,9 +89,11 @@ void rgrw_sample(rg_run *r, double dt, int first)
     if (!w) return;
     if (first) {
         w->pe_start = potential(r);
+        w->drive_start = rgs_drive_energy(r->sim);
         return; /* the measurement starts here: nothing before it counts */
     }
     w->pe_end = potential(r);
+    w->drive_end = rgs_drive_energy(r->sim);
     rgyp_add_sample(w->prof, r->N, r->r, r->v, r->w, dt);
 }
 
@@ -144,6 +152,14 @@ void rgrw_summary(FILE *f, const rg_run *r)
     static const char *const kinds[] = {"none", "flat", "thermal"};
     double L = rgs_L(r->sim), A = L * L, t = 0.0;
     for (int b = 0; b < RGYP_NBATCH; b++) t += batch_time(w, b);
+    double drive = t > 0.0 ? (w->drive_end - w->drive_start) / t : (double)NAN;
+    if (r->c.p.walls == RG_WALLS_NONE) { /* driven alone */
+        fprintf(f, ",\n  \"energy_input\": ");
+        json_num(f, drive / r->N);
+        fprintf(f, ",\n  \"energy_input_drive\": ");
+        json_num(f, drive / r->N);
+        return;
+    }
     fprintf(f, ",\n  \"walls\": {\"kind\": \"%s\", \"height\": %.10g, "
                "\"gravity\": %.10g",
             kinds[r->c.p.walls], rgs_LY(r->sim), r->c.p.gravity);
@@ -168,7 +184,9 @@ void rgrw_summary(FILE *f, const rg_run *r)
     for (int k = 0; k < 2; k++) heat += wall_rate(w, A, k, 3, -1) * A;
     double grav = t > 0.0 ? -(w->pe_end - w->pe_start) / t : (double)NAN;
     fprintf(f, "\n  },\n  \"energy_input\": ");
-    json_num(f, (heat + grav) / r->N);
+    json_num(f, (heat + grav + drive) / r->N);
+    fprintf(f, ",\n  \"energy_input_drive\": ");
+    json_num(f, drive / r->N);
     fprintf(f, ",\n  \"energy_input_walls\": ");
     json_num(f, heat / r->N);
     fprintf(f, ",\n  \"energy_input_gravity\": ");
@@ -177,7 +195,7 @@ void rgrw_summary(FILE *f, const rg_run *r)
 
 rg_status rgrw_profile(const char *dir, const rg_run *r, char *err, size_t len)
 {
-    if (!r->wl) return RG_OK;
+    if (!r->wl || r->c.p.walls == RG_WALLS_NONE) return RG_OK;
     rgd_file a;
     rg_status st = rgd_open(&a, dir, "profile_y.tsv", err, len);
     if (st != RG_OK) return st;
@@ -189,7 +207,10 @@ rg_status rgrw_profile(const char *dir, const rg_run *r, char *err, size_t len)
     return rgd_commit(&a, err, len);
 }
 
-const rgyp *rgrw_profiles(const rg_run *r) { return r->wl ? r->wl->prof : NULL; }
+const rgyp *rgrw_profiles(const rg_run *r)
+{
+    return r->wl && r->c.p.walls != RG_WALLS_NONE ? r->wl->prof : NULL;
+}
 
 void rgrw_state_put(const rg_run *r, rgw_out *o)
 {
@@ -205,6 +226,8 @@ void rgrw_state_put(const rg_run *r, rgw_out *o)
     rgw_u64(o, w->n[1]);
     rgw_f64(o, w->pe_start);
     rgw_f64(o, w->pe_end);
+    rgw_f64(o, w->drive_start);
+    rgw_f64(o, w->drive_end);
     size_t n = rgyp_state_len(w->prof);
     rgw_u64(o, n);
     if (o->buf) rgyp_state_get(w->prof, (double *)(void *)(o->buf + o->pos));
@@ -228,8 +251,11 @@ rg_status rgrw_state_get(rg_run *r, rgw_in *in, char *err, size_t len)
     w->n[1] = rgw_get_u64(in);
     w->pe_start = rgw_get_f64(in);
     w->pe_end = rgw_get_f64(in);
+    w->drive_start = rgw_get_f64(in);
+    w->drive_end = rgw_get_f64(in);
     uint64_t n = rgw_get_u64(in);
-    if (in->bad || bad || !isfinite(w->pe_start + w->pe_end) ||
+    if (in->bad || bad ||
+        !isfinite(w->pe_start + w->pe_end + w->drive_start + w->drive_end) ||
         n != rgyp_state_len(w->prof)) {
         snprintf(err, len, "corrupt run state: the walls' part");
         return RG_ERR_STATE;
