@@ -29,6 +29,53 @@
 static const char *const base_args[] = {"--N", "40", "--phi", "0.05",
                                         "--warmup", "2", "--collisions", "4"};
 #define NBASE (sizeof base_args / sizeof base_args[0])
+#define NCOMP 16 /* the most companion arguments of a row */
+
+/* Rows that only act with others set: those others, as "--k v" pairs
+ * ending in NULL (walls need --shear 0; the walls' own rows, gravity and
+ * the floor's vibration need walls; the driving's rows need driving). */
+static const char *const *companions(const char *name)
+{
+    /* (and more collisions: a walled box of 40 has fewer events a
+     * collision than trajectory_flags' count) */
+#define LONGER "--collisions", "20"
+    static const char *const walls[] = {"--shear", "0", LONGER, NULL};
+    static const char *const flat[] = {"--shear", "0", "--walls", "flat",
+                                       "--e", "0.8", LONGER, NULL};
+    static const char *const grav[] = {"--shear", "0", "--walls", "thermal",
+                                       "--e", "0.8", LONGER, NULL};
+    static const char *const thermal[] = {"--shear", "0", "--walls", "thermal",
+                                          "--e", "0.8", LONGER, NULL};
+    static const char *const vib[] = {"--shear", "0", "--walls", "thermal",
+                                      "--e", "0.8", "--gravity", "1",
+                                      "--vibrate-F", "1", LONGER, NULL};
+    static const char *const vibf[] = {"--shear", "0", "--walls", "thermal",
+                                       "--e", "0.8", "--gravity", "1",
+                                       "--vibrate-A", "0.5", "--vibrate-F",
+                                       "1", LONGER, NULL};
+    static const char *const drive[] = {"--shear", "0", "--drive-white", "1",
+                                        LONGER, NULL};
+#undef LONGER
+    static const char *const none[] = {NULL};
+    if (!strcmp(name, "walls") || !strcmp(name, "drive-white")) return walls;
+    if (!strcmp(name, "wall-T") || !strcmp(name, "wall-T-top")) return thermal;
+    if (!strcmp(name, "gravity")) return grav;
+    if (!strncmp(name, "wall-", 5)) return flat;
+    if (!strcmp(name, "vibrate-A") || !strcmp(name, "vibrate-kind")) return vib;
+    if (!strcmp(name, "vibrate-F")) return vibf;
+    if (!strncmp(name, "drive-", 6)) return drive;
+    return none;
+}
+
+/* c with row name's companions set */
+static void with_companions(rg_run_config *c, const char *name)
+{
+    char err[300];
+    const char *const *x = companions(name);
+    for (size_t k = 0; x[k]; k += 2)
+        CHECK(rg_set_text(c, x[k] + 2, x[k + 1], err, sizeof err) == RG_OK,
+              "%s", err);
+}
 
 static void base_config(rg_run_config *c)
 {
@@ -48,6 +95,7 @@ static int other_value(const rg_param *p, const rg_run_config *base,
     double d = p->def, b = rg_param_value(p, base);
     double cand[] = {d * 1.25, d + 0.5, d - 0.5, p->min * 1.5, 0.5, 1.5};
     if (p->type == RG_PARAM_BOOL) cand[0] = d == 0.0 ? 1.0 : 0.0;
+    if (isnan(d)) cand[0] = 0.5; /* unset by default: a middle value */
     for (size_t k = 0; k < sizeof cand / sizeof cand[0]; k++) {
         double y = p->type == RG_PARAM_DOUBLE ? cand[k] : round(cand[k]);
         if (p->type == RG_PARAM_BOOL && k > 0) break;
@@ -72,7 +120,8 @@ static void defaults(void)
         const rg_param *p = rg_param_at(k);
         CHECK(rg_param_find(p->name) == p, "%s: found by name", p->name);
         double v = rg_param_value(p, &c);
-        CHECK(v == p->def || (isinf(v) && isinf(p->def)),
+        CHECK(v == p->def || (isinf(v) && isinf(p->def)) ||
+                  (isnan(v) && isnan(p->def)),
               "%s: the library's default %.17g, the row's %.17g", p->name, v,
               p->def);
         CHECK(p->help && p->help[0] && !strchr(p->help, '\n'),
@@ -170,6 +219,8 @@ static int point_args(char **argv, const char *name, const char *v,
         }
         argv[n++] = (char *)base_args[k];
     }
+    const char *const *x = companions(name ? name : "");
+    for (size_t k = 0; x[k]; k++) argv[n++] = (char *)x[k];
     if (v) {
         snprintf(flag, len, "--%s", name);
         argv[n++] = flag;
@@ -236,10 +287,12 @@ static void trajectory_flags(void)
         int differs = 0;
         for (int b = 0; b < 2; b++) {
             double x;
-            if (other_value(p, &bases[b], &x) != 0) continue;
-            rg_run_config c = bases[b];
+            rg_run_config rb = bases[b];
+            with_companions(&rb, p->name);
+            if (other_value(p, &rb, &x) != 0) continue;
+            rg_run_config c = rb;
             rg_param_store(p, &c, x);
-            uint64_t ha = state_at(&c, E), hb = state_at(&bases[b], E);
+            uint64_t ha = state_at(&c, E), hb = state_at(&rb, E);
             if (getenv("RGT_VERBOSE"))
                 fprintf(stderr, "  %s base %d: %s\n", p->name, b,
                         ha != hb ? "changes" : "same");
@@ -267,16 +320,19 @@ static void walk(void)
         const rg_param *p = rg_param_at(k);
         double x;
         int changes = (p->flags & (RG_PARAM_TRAJECTORY | RG_PARAM_MEASURE)) != 0;
-        if (other_value(p, &base, &x) != 0) {
+        rg_run_config rb = base;
+        with_companions(&rb, p->name);
+        if (other_value(p, &rb, &x) != 0) {
             CHECK(0, "%s: no other value to try", p->name);
             continue;
         }
-        rg_run_config c = base;
+        rg_run_config c = rb;
         rg_param_store(p, &c, x);
         char want[64], pdir[RGD_PATH], key[96], flag[80], why[600];
         rg_param_format(p, &c, want, sizeof want);
         snprintf(pdir, sizeof pdir, "%s/%s", dir, p->name);
         CHECK(mkdir(pdir, 0700) == 0, "mkdir %s", pdir);
+        if (getenv("RGT_VERBOSE")) fprintf(stderr, "  walk %s = %s\n", p->name, want);
         if (run_summary(&c, pdir) != 0) continue;
         jv_object js;
         if (!rgpt_read_summary(pdir, &js)) {
@@ -295,7 +351,7 @@ static void walk(void)
         if (p->key)
             CHECK(jv_get(&js, p->key) != NULL, "%s: the key %s stays",
                   p->name, p->key);
-        char *argv[NBASE + 2];
+        char *argv[NBASE + NCOMP + 2];
         /* the same value agrees; another (the base run's) is a conflict
          * exactly when the row changes the run */
         int n = point_args(argv, p->name, want, flag, sizeof flag);

@@ -367,7 +367,8 @@ static void raw_resume(void)
 }
 
 /* White-noise driving of a periodic rough gas: the kicks put in 3 chi^2
- * / 2 per sphere and unit time (their expectation, exact), the steady
+ * / 2 (1 - 1/N) per sphere and unit time (their expectation, exact: the
+ * kicks' mean is taken out), the steady
  * state dissipates what they put in, the total momentum stays zero, and
  * theta/T is near the Maxwellian balance of the spins, eta kappa / (kappa
  * - eta) (printed, with its distance). */
@@ -432,7 +433,7 @@ static void driven_balance(void)
         m2 += x * x;
     }
     double mean = m1 / NB, sd = sqrt((m2 / NB - mean * mean) / (NB - 1));
-    CHECK_SIGMA(in / tt / N, 1.5 * p.drive_white, 4.0, sd, 0.02,
+    CHECK_SIGMA(in / tt / N, 1.5 * p.drive_white * (1.0 - 1.0 / N), 4.0, sd, 0.02,
                 "energy input per sphere and time against 3 chi^2 / 2");
     CHECK(fabs(diss / in - 1.0) < 0.02, "dissipated %g of %g put in",
           diss, in);
@@ -440,7 +441,71 @@ static void driven_balance(void)
     double want = eta * p.kappa / (p.kappa - eta);
     printf("  driven: theta/T %.4f, Maxwellian balance %.4f (%+.1f %%)\n",
            th / T, want, 100.0 * (th / T / want - 1.0));
-    CHECK(fabs(th / T / want - 1.0) < 0.1, "theta/T %g vs %g", th / T, want);
+    CHECK(fabs(th / T / want - 1.0) < 0.05, "theta/T %g vs %g", th / T, want);
+    free(r);
+    rgs_destroy(s);
+}
+
+/* A sine-vibrated floor under gravity: no contact is missed (between
+ * every two events each sphere's parabola, walked in small steps, stays
+ * above the moving floor) and, once steady, the walls put in what the
+ * collisions dissipate (the energy with the potential balanced). */
+static void vibrated_floor(void)
+{
+    rg_params p = walled(60, 0.01, RG_WALLS_FLAT, 1.0, 21);
+    p.e = 0.9;
+    p.beta = 0.0;
+    p.vibrate_A = 0.6;
+    p.vibrate_F = 1.5;
+    rg_sim *s;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int N = p.N;
+    double A = p.vibrate_A, w = 2.0 * M_PI * p.vibrate_F, g = p.gravity;
+    double y0 = rgs_floor_y(s);
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *wv = r + 2 * N;
+    rg_event ev;
+    double worst = HUGE_VAL, heat = 0.0, diss = 0.0, E0 = 0.0, t0 = 0.0;
+    long walked = 0, nfloor = 0;
+    for (int k = 0; k < 300000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        if (k < 20000) { /* brute force, every event, while it settles */
+            double t = rgs_time(s), tn = rgs_next_time(s);
+            rgs_state(s, r, v, wv);
+            for (int i = 0; i < N; i++)
+                for (int q = 1; q <= 16; q++) {
+                    double tau = (tn - t) * q / 16.0;
+                    double h = r[i].y - y0 + v[i].y * tau - 0.5 * g * tau * tau;
+                    double gap = h - 0.5 - A * sin(w * (t + tau));
+                    if (gap < worst) worst = gap;
+                    walked++;
+                }
+        }
+        if (k == 100000) {
+            rgs_state(s, r, v, wv);
+            E0 = total_energy(s, r, v, wv, g, p.kappa);
+            t0 = rgs_time(s);
+        }
+        if (k > 100000) {
+            if (ev.kind == RG_EV_WALL) heat += ev.dE, nfloor += ev.image == 0;
+            if (ev.kind == RG_EV_COLLISION) diss -= ev.dE;
+        }
+        if (k % 10000 == 9999) rgs_rebase(s);
+    }
+    CHECK(worst > -1e-9, "a sphere passed %g into the floor", -worst);
+    double E1 = total_energy(s, r, v, wv, g, p.kappa);
+    rgs_state(s, r, v, wv);
+    E1 = total_energy(s, r, v, wv, g, p.kappa);
+    double T = rgs_time(s) - t0;
+    CHECK(nfloor > 1000, "%ld floor contacts", nfloor);
+    /* heat in = dissipated + the change of the energy, to round-off */
+    CHECK(fabs(heat - diss - (E1 - E0)) < 1e-8 * (heat + diss + fabs(E0)),
+          "heat %g, dissipated %g, energy change %g", heat, diss, E1 - E0);
+    CHECK(fabs(diss / heat - 1.0) < 0.1,
+          "over %g time units the collisions dissipated %g of the %g the "
+          "walls put in", T, diss, heat);
+    CHECK(walked > 100000, "%ld points walked", walked);
     free(r);
     rgs_destroy(s);
 }
@@ -469,6 +534,20 @@ static void bad_params(void)
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_DENSITY, "%s", err);
     p = walled(8, 0.3, RG_WALLS_FLAT, 0.0, 1);
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM, "%s", err);
+    p = walled(400, 0.05, RG_WALLS_FLAT, 1.0, 1);
+    p.vibrate_A = 30.0;
+    p.vibrate_F = 1.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "leaves the box"), "%s", err);
+    p.vibrate_A = 0.5;
+    p.vibrate_F = 0.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "vibrate-F"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_NONE, 0.0, 1);
+    p.drive_white = 1.0;
+    p.shear = 1.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "shear"), "%s", err);
     CHECK(s == NULL, "no engine from a refused system");
 }
 
@@ -480,6 +559,7 @@ static const rgt_case cases[] = {
     {"thermal_equilibrium", thermal_equilibrium},
     {"raw_resume", raw_resume},
     {"driven_balance", driven_balance},
+    {"vibrated_floor", vibrated_floor},
     {"bad_params", bad_params},
 };
 

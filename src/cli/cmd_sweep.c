@@ -122,8 +122,10 @@ static const char *summary_value(const jv_object *js, const rg_param *p)
                         ? "inf"
                         : NULL;
     if (pr->kind == JV_NUMBER) return pr->text;
-    return pr->kind == JV_STRING && strcmp(pr->text, "inf") == 0 ? pr->text
-                                                                 : NULL;
+    return pr->kind == JV_STRING && (strcmp(pr->text, "inf") == 0 ||
+                                     strcmp(pr->text, "same") == 0)
+               ? pr->text
+               : NULL;
 }
 
 /* The point (o) against a complete point's summary: every registry row
@@ -147,8 +149,9 @@ static int summary_agrees(const jv_object *js, const cli_run_opts *o,
         char want[64];
         rg_param_format(p, &o->c, want, sizeof want);
         if (strcmp(want, have) == 0) continue;
-        if (p->type == RG_PARAM_DOUBLE &&
-            strtod(want, NULL) == strtod(have, NULL))
+        char *ew, *eh; /* the same number written two ways */
+        if (p->type == RG_PARAM_DOUBLE && strtod(want, &ew) == strtod(have, &eh) &&
+            ew != want && *ew == '\0' && eh != have && *eh == '\0')
             continue;
         snprintf(why, len, "its summary.json has %s = %s, the sweep asks "
                  "--%s %s", p->name, have, p->name, want);

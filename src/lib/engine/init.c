@@ -82,10 +82,10 @@ static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
 }
 
 /* Random sequential insertion; returns -1 when it gives up. slab > 0:
- * centres only at y in [-L/2 + 1/2, -L/2 + slab - 1/2] (between walls
- * slab apart, the floor at -L/2). */
-static int insert_positions(int N, double L, double slab, rg_rng *g,
-                            rg_vec3 *r)
+ * centres only at y in [y0 + 1/2, y0 + slab - 1/2] (between walls slab
+ * apart, the floor at y0). */
+static int insert_positions(int N, double L, double slab, double y0,
+                            rg_rng *g, rg_vec3 *r)
 {
     int ng = (int)floor(L);
     if (ng > 1024) ng = 1024;
@@ -113,7 +113,7 @@ static int insert_positions(int N, double L, double slab, rg_rng *g,
             /* between walls: y from the draws' order of rgv_make's
              * arguments as gcc evaluates them, the y draw rescaled */
             if (slab > 0.0)
-                p.y = 0.5 - 0.5 * L + (p.y / L + 0.5) * (slab - 1.0);
+                p.y = y0 + 0.5 + (p.y / L + 0.5) * (slab - 1.0);
             int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
                         (int)((p.z + 0.5 * L) / w)};
             for (int a = 0; a < 3; a++) {
@@ -154,7 +154,7 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
                         size_t errlen)
 {
     double phi = N * (M_PI / 6.0) / (L * L * L);
-    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, 0.0, g, r) == 0)
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, 0.0, 0.0, g, r) == 0)
         return RG_OK;
     if (lattice_positions(N, L, g, r) == 0) return RG_OK;
     snprintf(err, errlen,
@@ -164,11 +164,11 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
     return RG_ERR_DENSITY;
 }
 
-rg_status rgi_positions_walls(int N, double L, double LY, rg_rng *g,
-                              rg_vec3 *r, char *err, size_t errlen)
+rg_status rgi_positions_walls(int N, double L, double LY, double y0,
+                              rg_rng *g, rg_vec3 *r, char *err, size_t errlen)
 {
     double phi = N * (M_PI / 6.0) / (L * L * LY);
-    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, LY, g, r) == 0)
+    if (phi <= INSERT_PHI_MAX && insert_positions(N, L, LY, y0, g, r) == 0)
         return RG_OK;
     snprintf(err, errlen,
              "phi = %.4g between walls is above what random insertion "

@@ -26,12 +26,12 @@ double rgi_phi_max(int N);
 rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
                         size_t errlen);
 
-/* N positions between walls LY apart (the floor at y = -L/2; centres at
- * least 1/2 from each wall), periodic in x and z of side L, all pair
- * distances >= 1; random insertion up to phi 0.25. RG_OK, or
- * RG_ERR_DENSITY with a message. */
-rg_status rgi_positions_walls(int N, double L, double LY, rg_rng *g,
-                              rg_vec3 *r, char *err, size_t errlen);
+/* N positions between walls LY apart (the floor at y = y0 >= -L/2, the
+ * ceiling at y0 + LY <= L/2 - 1; centres at least 1/2 from each wall),
+ * periodic in x and z of side L, all pair distances >= 1; random
+ * insertion up to phi 0.25. RG_OK, or RG_ERR_DENSITY with a message. */
+rg_status rgi_positions_walls(int N, double L, double LY, double y0,
+                              rg_rng *g, rg_vec3 *r, char *err, size_t errlen);
 
 /* Gaussian velocities at translational temperature T0 and spins at rotational
  * temperature T0 (I = kappa/4), both rescaled to exactly T0 with zero mean,

@@ -351,54 +351,6 @@ static inline __attribute__((always_inline)) void nl_prefetch(const rg_sim *s,
     __builtin_prefetch(li + s->nl_cap - 1);
 }
 
-/* ---- white-noise driving ---- */
-
-/* A Gaussian vector of variance var per component. */
-static rg_vec3 kick(rg_rng *g, double var)
-{
-    double sd = sqrt(var);
-    double x = rgrng_normal(g), y = rgrng_normal(g), z = rgrng_normal(g);
-    return rgv_make(sd * x, sd * y, sd * z);
-}
-
-/* The kicks of a collision of i and j, di and dj after their previous
- * kicks: k to i and -k to j, of variance chi^2 (di + dj) / 2 per
- * component, so that each sphere is kicked chi^2 per unit time on average
- * and the total momentum stays; the spins (drive_spin) each their own, of
- * variance chi^2 d / I. */
-static void drive_pair(rg_sim *s, int i, int j, double di, double dj)
-{
-    particle *a = &s->pt[i], *b = &s->pt[j];
-    double e0 = rgv_norm2(a->v) + rgv_norm2(b->v);
-    rg_vec3 k = kick(&s->wrng, 0.5 * s->drive * (di + dj));
-    a->v = rgv_add(a->v, k);
-    b->v = rgv_sub(b->v, k);
-    double de = 0.5 * (rgv_norm2(a->v) + rgv_norm2(b->v) - e0);
-    if (s->drive_spin) {
-        double I = 0.25 * s->mat.kappa;
-        double r0 = rgv_norm2(s->spin[i]) + rgv_norm2(s->spin[j]);
-        s->spin[i] = rgv_add(s->spin[i], kick(&s->wrng, s->drive * di / I));
-        s->spin[j] = rgv_add(s->spin[j], kick(&s->wrng, s->drive * dj / I));
-        de += 0.5 * I * (rgv_norm2(s->spin[i]) + rgv_norm2(s->spin[j]) - r0);
-    }
-    s->drive_in += de;
-}
-
-/* The kick of a wall contact, d after i's previous one (walls take up
- * the momentum). */
-static void drive_one(rg_sim *s, int i, rg_vec3 *v, double d)
-{
-    double e0 = rgv_norm2(*v);
-    *v = rgv_add(*v, kick(&s->wrng, s->drive * d));
-    double de = 0.5 * (rgv_norm2(*v) - e0);
-    if (s->drive_spin) {
-        double I = 0.25 * s->mat.kappa, r0 = rgv_norm2(s->spin[i]);
-        s->spin[i] = rgv_add(s->spin[i], kick(&s->wrng, s->drive * d / I));
-        de += 0.5 * I * (rgv_norm2(s->spin[i]) - r0);
-    }
-    s->drive_in += de;
-}
-
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
     /* with lists: what j's prediction will read, fetched ahead (i's came
@@ -446,8 +398,8 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     if (s->walls) Ei = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
                                                      rgv_norm2(s->spin[i]));
     /* TC model: a quick repeat collision is elastic and smooth */
-    double ti0 = s->last_coll[i], tj0 = s->last_coll[j];
-    int tc = s->p.tc > 0.0 && (t - ti0 < s->p.tc || t - tj0 < s->p.tc);
+    int tc = s->p.tc > 0.0 &&
+             (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
     s->last_coll[i] = s->last_coll[j] = t;
     if (s->mixed) { /* the general rule, with the pair's own law */
         int si = s->spc[i], sj = s->spc[j];
@@ -496,7 +448,6 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
                        Ei - gt * out.impulse.y;
         }
     }
-    if (s->drive > 0.0) drive_pair(s, i, j, t - ti0, t - tj0);
     if (s->nl) { /* and j's list's particles, while i's prediction runs */
         const uint32_t *lj = s->nl_list + (size_t)j * (size_t)s->nl_cap;
         for (int h = 0; h < s->nl_n[j]; h++)
@@ -509,6 +460,10 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         rgq_prefetch_place(s->q, j);
     predict(s, j);
 }
+
+/* the height of a bounce below which a sphere's contact with the floor
+ * under gravity is elastic in the normal direction (do_wall), in d */
+#define WALL_REST_HEIGHT 1e-6
 
 /* i meets wall k (0 the floor, 1 the ceiling): the law in the lab frame,
  * where the wall moves along x at wall_u[k]; a quick repeat under the TC
@@ -530,17 +485,23 @@ static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
     rg_vec3 V = rgv_make(s->wall_u[k], vy, 0.0);
     rg_body b = {1.0, 1.0, s->mat.kappa};
     rg_collision out;
-    double t0 = s->last_coll[i];
-    int tc = s->p.tc > 0.0 && t - t0 < s->p.tc;
+    int tc = s->p.tc > 0.0 && t - s->last_coll[i] < s->p.tc;
     s->last_coll[i] = t;
     if (s->walls == RG_WALLS_THERMAL && !tc) {
         rgwl_thermal(s->wall_T[k], &b, n, V, &s->wrng, &v, &s->spin[i], &out);
     } else {
         const rg_contact elastic = {1.0, -1.0, HUGE_VAL};
-        rgwl_flat(tc ? &elastic : &s->wall_law, &b, n, V, &v, &s->spin[i],
-                  &out);
+        /* Under gravity a sphere that meets the floor slower than it would
+         * need to rise WALL_REST_HEIGHT bounces back elastically (in the
+         * normal direction): with any e < 1 the bounces of a sphere
+         * coming to rest on the floor would grow without bound in number
+         * within a finite time. */
+        rg_contact law = s->wall_law;
+        double gn = rgv_dot(n, rgv_sub(v, V));
+        if (k == 0 && s->grav > 0.0 && gn * gn < 2.0 * s->grav * WALL_REST_HEIGHT)
+            law.e = 1.0;
+        rgwl_flat(tc ? &elastic : &law, &b, n, V, &v, &s->spin[i], &out);
     }
-    if (s->drive > 0.0) drive_one(s, i, &v, t - t0);
     v.y += gt;
     a->v = v;
     a->count++;
@@ -651,6 +612,48 @@ static void do_shift(rg_sim *s)
         }
 }
 
+/* ---- white-noise driving ---- */
+
+/* The kick event (queue id N, every drive_dt): every sphere's velocity
+ * gets an independent Gaussian kick of variance chi^2 drive_dt per
+ * component, less the kicks' mean (the total momentum stays), and with
+ * drive_spin its spin one of variance chi^2 drive_dt / I; then every
+ * event is predicted again. */
+static void do_kick(rg_sim *s)
+{
+    int N = s->N;
+    double var = s->drive * s->drive_dt, sd = sqrt(var);
+    double I = 0.25 * s->mat.kappa, sw = sqrt(var / I);
+    rg_vec3 mean = rgv_make(0.0, 0.0, 0.0);
+    for (int i = 0; i < N; i++) {
+        bring_up(&s->pt[i], s->t);
+        /* the draws kept in the spins' slots until the mean is known */
+        double x = rgrng_normal(&s->wrng), y = rgrng_normal(&s->wrng),
+               z = rgrng_normal(&s->wrng);
+        s->kick[i] = rgv_make(sd * x, sd * y, sd * z);
+        mean = rgv_add(mean, s->kick[i]);
+    }
+    mean = rgv_scale(mean, 1.0 / N);
+    double e0 = 0.0, e1 = 0.0;
+    for (int i = 0; i < N; i++) {
+        particle *a = &s->pt[i];
+        e0 += rgv_norm2(a->v);
+        a->v = rgv_add(a->v, rgv_sub(s->kick[i], mean));
+        e1 += rgv_norm2(a->v);
+        if (s->drive_spin) {
+            double x = rgrng_normal(&s->wrng), y = rgrng_normal(&s->wrng),
+                   z = rgrng_normal(&s->wrng);
+            double r0 = rgv_norm2(s->spin[i]);
+            s->spin[i] = rgv_add(s->spin[i], rgv_make(sw * x, sw * y, sw * z));
+            e1 += I * (rgv_norm2(s->spin[i]) - r0);
+        }
+    }
+    s->drive_in += 0.5 * (e1 - e0);
+    for (int i = 0; i < N; i++) rgsi_predict(s, i);
+    rgq_set(s->q, N, s->t + s->drive_dt);
+    rgq_rebuild(s->q);
+}
+
 static rg_status step(rg_sim *s, rg_event *ev);
 
 rg_status rgs_step(rg_sim *s, rg_event *ev)
@@ -731,6 +734,11 @@ static rg_status step(rg_sim *s, rg_event *ev)
         ev->image = 0;
     }
     if (id == s->N) {
+        if (s->drive > 0.0) {
+            do_kick(s);
+            if (ev) ev->kind = RG_EV_KICK;
+            return RG_OK;
+        }
         do_shift(s);
         if (ev) ev->kind = RG_EV_SHIFT;
         return RG_OK;

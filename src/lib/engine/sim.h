@@ -102,6 +102,7 @@ typedef enum {
                             rebuilt its list */
     RG_EV_SHIFT,         /* the Lees-Edwards cell window advanced by one cell */
     RG_EV_STALE,         /* i's event was invalidated; i was re-predicted */
+    RG_EV_KICK,          /* white-noise driving kicked every sphere */
     RG_EV_WALL           /* i met a wall: image 0 the floor, 1 the ceiling;
                             impulse, dE (the change of i's kinetic energy,
                             translation and spin, in the lab frame: the
@@ -250,6 +251,10 @@ uint64_t rgs_wall_collisions(const rg_sim *s);
 /* The kinetic energy white-noise driving has put in since the start (0
  * without). */
 double rgs_drive_energy(const rg_sim *s);
+/* The interval of the driving's kicks for p: drive_dt, or when 0 a quarter
+ * of the mean free time 1 / (4 n sqrt(pi T0) chi(phi)) (Enskog's
+ * collision rate, Carnahan-Starling chi). */
+double rgs_drive_dt_params(const struct rg_params *p);
 double rgs_time(const rg_sim *s);        /* simulation time since the start */
 double rgs_shear_offset(const rg_sim *s); /* delta(t) in [0, L) */
 /* Time of the next event rgs_step would process (HUGE_VAL if none), without

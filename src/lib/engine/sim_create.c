@@ -95,6 +95,7 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
     }
     if (p->walls != RG_WALLS_NONE) walls_setup(s, p);
     s->drive = p->drive_white;
+    s->drive_dt = s->drive > 0.0 ? rgs_drive_dt_params(p) : 0.0;
     s->drive_spin = p->drive_spin;
     /* the walls' and kicks' stream, apart from the initial state's */
     rgrng_seed(&s->wrng, p->seed ^ 0x5741554c4c530a01ULL);
@@ -173,6 +174,7 @@ static int alloc_arrays(rg_sim *s, const rg_mixture *umix, const int *counts,
     s->xt_off = malloc((size_t)nc * XT_ROW * sizeof *s->xt_off);
     s->xt_code = malloc((size_t)nc * XT_ROW);
     s->xt_row = malloc((size_t)nc * sizeof *s->xt_row);
+    if (s->drive > 0.0 && !(s->kick = malloc(n * sizeof *s->kick))) return -1;
     if (s->mixed && alloc_species(s, umix, counts, err, errlen) != 0)
         return -1;
     if ((s->nl && rgsi_nl_alloc(s) != 0) || !s->pt || !s->spin ||
@@ -288,8 +290,7 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         a->v.x -= s->u_row[cy];
         a->t = 0.0;
         a->count = 0;
-        /* driving: the kicks' clocks start now */
-        s->last_coll[i] = s->drive > 0.0 ? 0.0 : -HUGE_VAL;
+        s->last_coll[i] = -HUGE_VAL;
         s->ev[i] = (evrec){INFINITY, INFINITY, -1, 0, -1}; /* none yet */
         s->orig[i] = i;
         s->spin[i] = w[i];
@@ -320,6 +321,7 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
     }
     for (int i = 0; i < s->N; i++) rgsi_predict(s, i);
     if (s->shear > 0.0) rgq_set(s->q, s->N, s->t_ref + s->dt_shift);
+    if (s->drive > 0.0) rgq_set(s->q, s->N, s->drive_dt);
     rgq_rebuild(s->q);
     s->next_sort = s->sort_every;
     return RG_OK;
@@ -429,7 +431,11 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     rgrng_seed(&g, p->seed);
     if (p->walls != RG_WALLS_NONE) L = rgs_box_side_params(p);
     if ((p->walls != RG_WALLS_NONE
-             ? rgi_positions_walls(p->N, L, L - rgs_wall_gap_params(p), &g, r, err,
+             ? rgi_positions_walls(p->N, L, L - rgs_wall_gap_params(p),
+                                   -0.5 * L + (p->vibrate_kind == 0
+                                                   ? p->vibrate_A
+                                                   : 0.0),
+                                   &g, r, err,
                                    errlen)
              : rgi_positions(p->N, L, &g, r, err, errlen)) != 0) {
         st = RG_ERR_DENSITY;
@@ -471,6 +477,7 @@ void rgs_destroy(rg_sim *s)
     free(s->nl_n);
     free(s->nl_list);
     free(s->nl_tmp);
+    free(s->kick);
     rgq_destroy(s->q);
     free(s);
 }

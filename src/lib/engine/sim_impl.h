@@ -177,9 +177,10 @@ struct rg_sim {
     rg_rng wrng;         /* thermal walls' and driving's draws
                             (checkpointed) */
     uint64_t nwall;      /* wall collisions */
-    /* white-noise driving (drive > 0): last_coll[i] is the time of i's
-     * last kick (its last collision or wall contact) */
+    /* white-noise driving (drive > 0): the kick event, queue id N */
     double drive;        /* chi^2 */
+    double drive_dt;     /* its interval */
+    rg_vec3 *kick;       /* [N] scratch of the kicks */
     int drive_spin;      /* spins kicked too */
     double drive_in;     /* energy the kicks have put in */
     double vib_A, vib_w; /* vibrated floor: amplitude, angular frequency */

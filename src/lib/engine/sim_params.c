@@ -247,6 +247,14 @@ double rgsi_poly_volume(const rg_params *p, double *dmax)
     return vol;
 }
 
+double rgs_drive_dt_params(const rg_params *p)
+{
+    if (p->drive_dt > 0.0) return p->drive_dt;
+    double phi = p->phi, n = phi * 6.0 / M_PI;
+    double chi = (1.0 - 0.5 * phi) / ((1.0 - phi) * (1.0 - phi) * (1.0 - phi));
+    return 0.25 / (4.0 * n * sqrt(M_PI * p->T0) * chi);
+}
+
 double rgs_wall_gap_params(const rg_params *p)
 {
     if (p->walls == RG_WALLS_NONE) return 0.0;
@@ -448,6 +456,9 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
             "1e12", p->drive_white);
     if (!(p->drive_spin == 0 || p->drive_spin == 1))
         BAD("drive-spin = %d is out of range: need 0 or 1", p->drive_spin);
+    if (!(p->drive_dt >= 0.0 && p->drive_dt < 1e12))
+        BAD("drive-dt = %g is out of range: need 0 (automatic) <= drive-dt < "
+            "1e12", p->drive_dt);
     if (p->drive_spin && !(p->drive_white > 0.0))
         BAD("drive-spin needs --drive-white > 0: it kicks the spins as the "
             "velocities");

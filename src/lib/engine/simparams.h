@@ -131,12 +131,13 @@ typedef struct rg_params {
                            along -x at U/2 (Couette flow) */
     double gravity;     /* g >= 0 along -y (walls needed): free flight is
                            parabolic */
-    /* White-noise driving (docs/walls.md, "Driving"): random kicks to the
-     * velocities at each collision, of variance drive_white per component
-     * per unit time of each sphere's own clock (chi^2 of the stochastic
-     * thermostat), opposite for the two partners so that the total
-     * momentum stays as it is; 0: off. */
+    /* White-noise driving (docs/walls.md, "Driving"): every drive_dt,
+     * independent Gaussian kicks to every velocity of variance drive_white
+     * drive_dt per component (chi^2 of the stochastic thermostat), less
+     * their mean so that the total momentum stays; 0: off. */
     double drive_white;
+    double drive_dt;    /* the kicks' interval; 0: a quarter of the mean
+                           free time at T0 (rgs_drive_dt_params) */
     /* A vibrated floor (walls needed): it moves along y as A sin(2 pi F t)
      * (vibrate_kind 0), or stays at y = 0 and strikes every sphere that
      * touches it as if moving up at 2 pi A F (1, the sawtooth's ideal);
@@ -144,7 +145,7 @@ typedef struct rg_params {
     double vibrate_A, vibrate_F;
     int vibrate_kind;
     int drive_spin;     /* 1: kicks to the spins as well, of variance
-                           drive_white / I per component and unit time */
+                           drive_white drive_dt / I per component */
 } rg_params;
 
 RG_END_DECLS

@@ -143,13 +143,17 @@ static const rg_param table[] = {
     {"drive-white", NULL, RG_PARAM_DOUBLE, OFF(p.drive_white), 0, 0, 1e12,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off",
      "T gamma_dot",
-     "white-noise driving chi^2 (docs/walls.md): Gaussian kicks to the "
-     "velocities at each collision, of variance chi^2 per component and unit "
-     "time of each sphere's own clock, opposite for the two partners (the "
-     "total momentum stays zero); needs --shear 0",
+     "white-noise driving chi^2 (docs/walls.md): every --drive-dt, "
+     "independent Gaussian kicks to every velocity, of variance chi^2 "
+     "drive-dt per component, less their mean (the total momentum stays); "
+     "needs --shear 0",
      TRAJ, NULL},
+    {"drive-dt", NULL, RG_PARAM_DOUBLE, OFF(p.drive_dt), 0, 0, 1e12,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO,
+     "a quarter of the mean free time at T0", "1/gamma_dot",
+     "white-noise driving: the interval between kicks", TRAJ, NULL},
     {"drive-spin", NULL, RG_PARAM_BOOL, OFF(p.drive_spin), 0, 0, 1, 0, NULL,
-     "1", "white-noise kicks to the spins as well (variance chi^2 / I)", TRAJ,
+     "1", "white-noise kicks to the spins as well (variance chi^2 drive-dt / I)", TRAJ,
      NULL},
     {"collapse-factor", NULL, RG_PARAM_DOUBLE, OFF(collapse_factor), 1000, 10,
      1e12, RG_PARAM_ZERO, "off", "1",

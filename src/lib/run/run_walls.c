@@ -135,14 +135,17 @@ static void json_num(FILE *f, double x)
     else fprintf(f, "null");
 }
 
+/* a vector as {"x": .., "y": .., "z": ..} (the readers of summary.json
+ * take objects of numbers, not arrays) */
 static void json_vec(FILE *f, const rgrw *w, double A, int k, int err)
 {
-    fputc('[', f);
+    static const char *const axis[] = {"x", "y", "z"};
+    fputc('{', f);
     for (int a = 0; a < 3; a++) {
-        if (a) fprintf(f, ", ");
+        fprintf(f, "%s\"%s\": ", a ? ", " : "", axis[a]);
         json_num(f, err ? wall_err(w, A, k, a) : wall_rate(w, A, k, a, -1));
     }
-    fputc(']', f);
+    fputc('}', f);
 }
 
 void rgrw_summary(FILE *f, const rg_run *r)
