@@ -38,5 +38,6 @@ int cmd_run(int argc, char **argv);     /* roughgas run, run --resume */
 int cmd_check(int argc, char **argv);   /* roughgas check DIR */
 int cmd_bench(int argc, char **argv);   /* roughgas bench */
 int cmd_analyse(int argc, char **argv); /* roughgas analyse DIR */
+int cmd_plot(int argc, char **argv);    /* roughgas plot DIR */
 
 #endif

@@ -101,6 +101,35 @@ static int gnuplot_one(const char *script, const char *vars, const char *log)
                : -1;
 }
 
+int cli_fig_draw_one(const char *script, const char *vars_fmt,
+                     const char *figdir, const char *name)
+{
+    char log[4300];
+    snprintf(log, sizeof log, "%s/gnuplot.log", figdir);
+    unlink(log);
+    static const char *const FMT[] = {"png", "svg"};
+    int failed = 0;
+    for (int k = 0; k < 2; k++) {
+        char tmp[4400], made[4500], fin[4500], vars[9000], why[600];
+        snprintf(tmp, sizeof tmp, "%s/.%s.tmp", figdir, name);
+        snprintf(vars, sizeof vars, "%s; outbase='%s'; fmt='%s'", vars_fmt,
+                 tmp, FMT[k]);
+        snprintf(made, sizeof made, "%s.%s", tmp, FMT[k]);
+        snprintf(fin, sizeof fin, "%s/%s.%s", figdir, name, FMT[k]);
+        if (gnuplot_one(script, vars, log) != 0) {
+            unlink(made);
+            failed++;
+            cli_error("gnuplot failed on %s (%s): see %s", script, FMT[k], log);
+        } else if (rgd_rename(made, fin, why, sizeof why) != RG_OK) {
+            unlink(made);
+            failed++;
+            cli_error("%s", why);
+        }
+    }
+    if (!failed) unlink(log);
+    return failed ? -1 : 0;
+}
+
 /* figures/fig4local.tsv, the data of fig4local.gp: the local exponent of
  * the pooled VDFs of C and Omega at beta -0.999 and 1 for every e (coarse
  * bins of 0.25 sigma with at least 100 counts; claims.h). Columns: what

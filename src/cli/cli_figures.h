@@ -18,6 +18,13 @@ int cli_fig_find_plots(const char *given, char *buf, size_t len);
 /* 1 when an executable gnuplot is on PATH. */
 int cli_fig_have_gnuplot(void);
 
+/* Draw one figure NAME into figdir (NAME.png and NAME.svg, each under a
+ * temporary name, then renamed) with gnuplot on script, given the
+ * variables vars ("a='x'; b=2"; outbase and fmt are added); 0, or -1
+ * after saying what failed (gnuplot's words in figdir/gnuplot.log). */
+int cli_fig_draw_one(const char *script, const char *vars,
+                     const char *figdir, const char *name);
+
 /* Draw every figure of OUT into OUT/figures (PNG and SVG); 0, or -1 after
  * saying which failed (gnuplot's words in OUT/figures/gnuplot.log). */
 int cli_fig_draw(const char *out, const rgp_cfg *c, const char *plots,

@@ -34,7 +34,7 @@
 #endif
 
 typedef struct {
-    const char *key;   /* a, b, c, d, e */
+    const char *key;   /* a, b, c, d, e, f */
     const char *title;
     rg_params p;
     double warmup_cpp; /* collisions per particle before timing */
@@ -102,6 +102,19 @@ static bench_case make_binary_case(void)
     binary_mix.sp[1].diameter = 2.0;
     binary_mix.sp[1].mass = 8.0;
     c.p.mix = &binary_mix;
+    return c;
+}
+
+/* Case f: case b's gas between flat elastic walls under gravity (the
+ * column's scale height T0 / g = 50 d, about two thirds of its height),
+ * to set against b. */
+static bench_case make_walled_case(void)
+{
+    bench_case c = make_case(
+        "f", "walled column: case b between flat elastic walls, gravity 0.02",
+        8000, 0.01, 1.0, -1.0, 0.0, 5, 400);
+    c.p.walls = RG_WALLS_FLAT;
+    c.p.gravity = 0.02;
     return c;
 }
 
@@ -641,7 +654,7 @@ static void bench_help(FILE *f)
             "  e  the same as a binary mixture: diameters 1:2, masses 1:8,\n"
             "     equal numbers, N 8000, phi 0.3 (total)\n"
             "options:\n"
-            "  --case K   run case K alone (default: a, b, c, d and e)\n"
+            "  --case K   run case K alone (default: a, b, c, d, e and f)\n"
             "  --runs R   runs per case, the median is reported, 1..99 "
             "(default 1)\n"
             "  --scale S  multiply the timed collisions by S, 0.01..100 "
@@ -772,7 +785,7 @@ static int bench_option(int argc, char **argv, int *a, bench_opts *o)
         ++*a;
     } else if (strcmp(s, "--case") == 0) {
         if (*a + 1 >= argc) {
-            cli_error("option '--case' needs a value (a, b, c, d or e)");
+            cli_error("option '--case' needs a value (a, b, c, d, e or f)");
             return 2;
         }
         o->only = argv[++*a];
@@ -913,6 +926,7 @@ int cmd_bench(int argc, char **argv)
         make_case("d", "sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1",
                   8000, 0.3, 0.9, 0.0, 1.0, 50, 400),
         make_binary_case(),
+        make_walled_case(),
     };
     int ncase = (int)(sizeof cases / sizeof cases[0]);
     if (o.only) {
@@ -920,7 +934,7 @@ int cmd_bench(int argc, char **argv)
         for (int k = 0; k < ncase; k++)
             if (strcmp(cases[k].key, o.only) == 0) found = 1;
         if (!found) {
-            cli_error("unknown bench case '%s' (a, b, c, d or e)", o.only);
+            cli_error("unknown bench case '%s' (a, b, c, d, e or f)", o.only);
             return 2;
         }
     }

@@ -29,6 +29,7 @@ static const command commands[] = {
      "the cell-wise analysis of saved configurations"},
     {"paper", cli_paper, "the runs, figures and report of Gayen & Alam (2008)"},
     {"report", cli_report, "write a paper directory's report again"},
+    {"plot", cmd_plot, "the figures of a walled run (profiles across the gas)"},
 };
 #define NCOMMAND (sizeof commands / sizeof commands[0])
 

@@ -1,0 +1,179 @@
+#!/bin/sh
+# cli_walls.sh - walled, gravitating, vibrated and driven gases from the
+# command line: every example under examples/*.ini at a small size, the
+# outputs they add (profile_y.tsv, the "walls" object and energy_input of
+# summary.json), one clear line and status 2 for each impossible
+# combination, a walled run under gravity killed and resumed with the bits
+# of the uninterrupted one, and `roughgas plot`.
+#   usage: sh tests/cli_walls.sh build/roughgas   (from the repo root)
+# Each check prints "ok   name", "FAIL name: details" or "skip name: why";
+# the last line is "N passed, N failed, N skipped".
+# shellcheck disable=SC2086
+set -u
+
+. "$(dirname "$0")/lib.sh"
+make_tmp walls
+trap 'rm -rf "$T"' EXIT
+trap 'exit 1' HUP INT TERM
+
+PY=
+[ -x /usr/bin/python3 ] && PY=/usr/bin/python3
+SMALL="--N 400 --warmup 5 --collisions 20 --quiet"
+
+# refuse NAME PATTERN -- ARGS: status 2 and one line on stderr matching
+# the ERE PATTERN
+refuse() {
+    r_name=$1 r_pat=$2
+    shift 3
+    rg "$@"
+    r_why=
+    [ "$rc" -eq 2 ] || r_why="exit status $rc, want 2; "
+    [ "$(nlines "$T/err")" -eq 1 ] || r_why="${r_why}$(nlines "$T/err") lines on stderr; "
+    head -n 1 "$T/err" | grep -Eq -- "$r_pat" || r_why="${r_why}message lacks /$r_pat/; "
+    [ -n "$r_why" ] && r_why="${r_why}stderr: $(errtext)"
+    report "$r_name" "$r_why"
+}
+
+# profile_ok FILE BINS: the header names the columns, BINS rows of 39
+# fields follow
+profile_ok() {
+    p_why=
+    if [ ! -f "$1" ]; then
+        echo "$1 is missing"
+        return
+    fi
+    h=$(head -n 1 "$1")
+    want="# y	n	n_err	phi	phi_err	u_x	u_x_err	u_y	u_y_err	u_z	u_z_err	T	T_err	T_xx	T_xx_err	T_yy	T_yy_err	T_zz	T_zz_err	T_xy	T_xy_err	theta	theta_err	omega_x	omega_x_err	omega_y	omega_y_err	omega_z	omega_z_err	P_xx	P_xx_err	P_yy	P_yy_err	P_zz	P_zz_err	P_xy	P_xy_err	q_y	q_y_err"
+    [ "$h" = "$want" ] || p_why="header '$h'; "
+    rows=$(grep -vc '^#' "$1")
+    [ "$rows" -eq "$2" ] || p_why="${p_why}$rows rows, want $2; "
+    bad=$(grep -v '^#' "$1" | awk -F '\t' 'NF != 39' | wc -l)
+    [ "$bad" -eq 0 ] || p_why="${p_why}$bad rows without 39 fields; "
+    echo "$p_why"
+}
+
+# ------------------------------------------------------------------
+# the examples, small
+
+for ini in examples/couette.ini examples/fourier.ini examples/column.ini \
+    examples/vibrated.ini examples/driven.ini; do
+    name=$(basename "$ini" .ini)
+    rg run "$ini" $SMALL --out "$T/$name"
+    why=
+    [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+    report "example $name runs" "$why"
+    if [ "$name" = driven ]; then
+        grep -q '"energy_input_drive"' "$T/$name/summary.json" 2>/dev/null ||
+            why="${why}no energy_input_drive; "
+        [ -f "$T/$name/profile_y.tsv" ] && why="${why}a profile without walls; "
+        report "example $name: summary.json has the driving's energy input" "$why"
+        continue
+    fi
+    report "example $name: profile_y.tsv has its header and 16 bins" \
+        "$(profile_ok "$T/$name/profile_y.tsv" 16)"
+    why=
+    for k in '"walls"' '"bottom"' '"top"' '"force_per_area"' \
+        '"force_per_area_err"' '"heat_per_area"' '"energy_input"'; do
+        grep -q "$k" "$T/$name/summary.json" || why="${why}no $k; "
+    done
+    report "example $name: summary.json has the walls' forces and heat" "$why"
+done
+
+# the column's floor carries the weight: the walls' y forces per unit area
+# add up to N m g / L^2, within their error bars (momentum balance)
+if [ -n "$PY" ]; then
+    why=$("$PY" - "$T/column/summary.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+w = d["walls"]
+L = d["L"] if "L" in d else None
+N, g = d["N"], w["gravity"]
+f = w["bottom"]["force_per_area"]["y"] + w["top"]["force_per_area"]["y"]
+e = (w["bottom"]["force_per_area_err"]["y"] ** 2 +
+     w["top"]["force_per_area_err"]["y"] ** 2) ** 0.5
+phi, H = d["phi"], w["height"]
+import math
+# L from phi = N (pi/6) / (L^2 H)
+L = math.sqrt(N * math.pi / 6 / (phi * H))
+want = N * g / L ** 2
+if not (abs(f - want) < 4 * e + 1e-3 * want):
+    print("walls' force %g +- %g, weight per area %g" % (f, e, want))
+EOF
+)
+    report "the column's walls carry its weight (within 4 sigma)" "$why"
+else
+    skip "the column's walls carry its weight (within 4 sigma)" "no /usr/bin/python3"
+fi
+
+# ------------------------------------------------------------------
+# impossible combinations: one line, status 2
+
+refuse "walls with Lees-Edwards shear are refused" 'shear' -- \
+    run $SMALL --walls flat --out "$T/bad1"
+refuse "gravity without walls is refused" 'gravity needs walls' -- \
+    run $SMALL --shear 0 --gravity 1 --out "$T/bad2"
+refuse "an unknown kind of wall is refused with the kinds" 'none,flat,thermal' -- \
+    run $SMALL --shear 0 --walls bumpy --out "$T/bad3"
+refuse "a thermal wall at T 0 is refused" 'wall-T' -- \
+    run $SMALL --shear 0 --walls thermal --wall-T 0 --out "$T/bad4"
+refuse "a vibration that leaves the box is refused" 'leaves the box' -- \
+    run $SMALL --shear 0 --walls flat --gravity 1 --vibrate-A 40 --vibrate-F 1 --out "$T/bad5"
+refuse "a vibration without a frequency is refused" 'vibrate-F' -- \
+    run $SMALL --shear 0 --walls flat --vibrate-A 0.5 --out "$T/bad6"
+refuse "a walled box too dense to fill is refused" 'phi' -- \
+    run $SMALL --shear 0 --walls flat --phi 0.4 --out "$T/bad7"
+refuse "white noise under shear is refused" 'shear' -- \
+    run $SMALL --drive-white 1 --out "$T/bad8"
+refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
+    run $SMALL --shear 0 --drive-white -1 --out "$T/bad9"
+refuse "walls with a mixture are refused" 'one species' -- \
+    run $SMALL --shear 0 --walls flat --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
+
+# ------------------------------------------------------------------
+# a walled run under gravity with thermal walls, a moving ceiling and a
+# vibrated floor, killed after a checkpoint and resumed: the same bits
+
+P="--N 600 --phi 0.02 --shear 0 --e 0.9 --beta 0.3 --walls thermal --wall-T 1 --wall-T-top 2 --wall-speed 0.5 --gravity 0.2 --vibrate-A 0.4 --vibrate-F 1 --seed 5 --warmup 10 --collisions 1500 --quiet"
+rg run $P --out "$T/ref"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+report "the walled reference run completes" "$why"
+"$BIN" run $P --checkpoint-every 0.005 --out "$T/kill" >"$T/bg.out" 2>"$T/bg.err" &
+pid=$!
+k=0
+while [ ! -f "$T/kill/.checkpoint" ] && [ $k -lt 500 ]; do
+    sleep 0.02
+    k=$((k + 1))
+done
+sleep 0.3
+kill -KILL "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+krc=$?
+if [ "$krc" -ne 137 ]; then
+    skip "a killed walled run resumes with the same bits" "the run ended before the kill (status $krc)"
+else
+    rg run --resume "$T/kill"
+    why=
+    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
+    cmp -s "$T/ref/profile_y.tsv" "$T/kill/profile_y.tsv" || why="${why}profile_y.tsv differs; "
+    report "a killed walled run resumes with the same bits" "$why$(same_results "$T/ref" "$T/kill")"
+fi
+
+# ------------------------------------------------------------------
+# roughgas plot
+
+if command -v gnuplot >/dev/null 2>&1; then
+    rg plot "$T/couette"
+    why=
+    [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+    for f in profile_y.png profile_y.svg; do
+        [ -s "$T/couette/figures/$f" ] || why="${why}no figures/$f; "
+    done
+    report "roughgas plot draws the profiles" "$why"
+else
+    skip "roughgas plot draws the profiles" "no gnuplot"
+fi
+refuse "roughgas plot on a directory without profiles says so" 'profile_y.tsv' -- \
+    plot "$T/driven"
+
+finish
