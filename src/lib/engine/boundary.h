@@ -21,18 +21,15 @@
  * Hot functions are static inline here (each kernel's inner loop inlines
  * them); the cold ones are in boundary.c.
  *
- * What the next boundaries add here, and only here:
- * - Walls normal to y (no wrap in y): rgb_wrap_cell on the y axis gives
- *   "no cell" beyond a wall instead of the far row (the scans then skip
- *   that row, the tables are built once); rgb_crossing adds the wall's
- *   contact time (pos -+ radius against the wall) as a fourth candidate,
- *   an event of its own kind; the Lees-Edwards functions are unused (a
- *   wall-driven shear moves the walls, not the images).
- * - Gravity g along -y: rgb_flight_pos and rgb_flight_pos2 add -g dt^2 / 2
- *   to y and rgb_flight_vel -g dt to v_y; rgb_crossing's y time and
- *   rgb_exit_time become the roots of quadratics. The pair tests need
- *   nothing: a uniform field cancels in the relative motion, so the pair
- *   kernels read positions through rgb_flight_pos/rgb_flight_pos2 alone.
+ * Walls normal to y keep the cells periodic in y: the gas fills LY = L -
+ * gap of the cells' span, and the empty gap keeps every sphere out of
+ * contact with the images across the walls, so the scans, wraps and
+ * crossings are those of the periodic box. The walls' contact times are
+ * rgb_floor_time and rgb_ceiling_time, of a sphere's height above the
+ * floor (rgb_wall_height). Gravity is taken out of the flights: the engine
+ * keeps the particles in the frame that falls with them (sim_impl.h), where
+ * every flight is straight, so that a uniform field changes no pair test
+ * and no crossing; only the walls' times are roots of quadratics.
  */
 #ifndef RG_BOUNDARY_H
 #define RG_BOUNDARY_H

@@ -63,7 +63,9 @@ static inline void schedule(rg_sim *s, int i)
     rgq_set(s->q, i, tc <= tx ? tc : tx);
 }
 
-static void remember(rg_sim *s, int i, const best_event *best)
+/* Always inlined: a call here is one per crossing. */
+static inline __attribute__((always_inline)) void
+remember(rg_sim *s, int i, const best_event *best)
 {
     if (best->partner >= 0) {
         s->ev[i].coll_t = s->t + best->tau;
@@ -128,7 +130,8 @@ static double vib_floor_time(const rg_sim *s, double h, double u, double tmax)
 /* i's next wall collision (i at the current time) as the first candidate
  * of its prediction: the floor's or the ceiling's time from its height and
  * lab v_y (sim_impl.h: the falling frame). */
-static void wall_best(const rg_sim *s, int i, best_event *best)
+static __attribute__((noinline)) void wall_best(const rg_sim *s, int i,
+                                                 best_event *best)
 {
     const particle *a = &s->pt[i];
     double t = s->t, g = s->grav;
@@ -468,7 +471,8 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 /* i meets wall k (0 the floor, 1 the ceiling): the law in the lab frame,
  * where the wall moves along x at wall_u[k]; a quick repeat under the TC
  * model is elastic and smooth, as between spheres. */
-static void do_wall(rg_sim *s, int i, int k, rg_event *ev)
+static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
+                                               rg_event *ev)
 {
     particle *a = &s->pt[i];
     double t = s->t, gt = s->grav * t;
@@ -619,7 +623,7 @@ static void do_shift(rg_sim *s)
  * component, less the kicks' mean (the total momentum stays), and with
  * drive_spin its spin one of variance chi^2 drive_dt / I; then every
  * event is predicted again. */
-static void do_kick(rg_sim *s)
+static __attribute__((noinline)) void do_kick(rg_sim *s)
 {
     int N = s->N;
     double var = s->drive * s->drive_dt, sd = sqrt(var);

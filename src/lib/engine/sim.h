@@ -3,9 +3,11 @@
  *
  * N rough inelastic hard spheres (d = 1, m = 1; or a mixture of species of
  * their own diameters and masses, rg_mixture) in a cubic box of side L,
- * periodic in x and z; in y either periodic (shear = 0) or Lees-Edwards
- * (shear > 0): the image above moves with +shear L in x and is shifted by
- * delta(t) = shear L t mod L.
+ * periodic in x and z; in y either periodic (shear = 0), Lees-Edwards
+ * (shear > 0: the image above moves with +shear L in x and is shifted by
+ * delta(t) = shear L t mod L), or between a floor and a ceiling (walls,
+ * one species: flat or thermal, moving along x, a vibrated floor, gravity
+ * along -y); optionally heated by white noise (rg_params).
  *
  * Invariants (checked by rgs_check): no two spheres overlap beyond round-off;
  * every particle lies in the cell it is listed in; every particle has exactly
