@@ -164,14 +164,13 @@ static void columns(const rgyp *p, const double *s, double nsamp, double tau,
     }
 }
 
-/* bin b's sums over every batch (all: -1) or batch k */
-static void sums_of(const rgyp *p, int b, int k, double *s, double *nsamp,
-                    double *tau)
+/* bin b's sums over the batches k0 .. k1 - 1 */
+static void sums_of(const rgyp *p, int b, int k0, int k1, double *s,
+                    double *nsamp, double *tau)
 {
     memset(s, 0, RGYP_NSUM * sizeof *s);
     *nsamp = *tau = 0.0;
-    for (int q = 0; q < RGYP_NBATCH; q++) {
-        if (k >= 0 && q != k) continue;
+    for (int q = k0; q < k1; q++) {
         const double *x = p->sum + ((size_t)q * (size_t)p->nb + (size_t)b) * RGYP_NSUM;
         for (int m = 0; m < RGYP_NSUM; m++) s[m] += x[m];
         *nsamp += (double)p->nsb[q];
@@ -179,15 +178,17 @@ static void sums_of(const rgyp *p, int b, int k, double *s, double *nsamp,
     }
 }
 
-/* bin b's columns and their errors from the batches' scatter */
-static void bin_table(const rgyp *p, int b, double val[NCOL], double err[NCOL])
+/* bin b's columns over the batches k0 .. k1 - 1 and their errors from
+ * those batches' scatter */
+static void bin_table(const rgyp *p, int b, int k0, int k1, double val[NCOL],
+                      double err[NCOL])
 {
     double s[RGYP_NSUM], ns, tau, x[NCOL], m1[NCOL] = {0}, m2[NCOL] = {0};
-    sums_of(p, b, -1, s, &ns, &tau);
+    sums_of(p, b, k0, k1, s, &ns, &tau);
     columns(p, s, ns, tau, val);
     int nbat = 0;
-    for (int k = 0; k < RGYP_NBATCH; k++) {
-        sums_of(p, b, k, s, &ns, &tau);
+    for (int k = k0; k < k1; k++) {
+        sums_of(p, b, k, k + 1, s, &ns, &tau);
         if (!(ns > 0.0)) continue;
         columns(p, s, ns, tau, x);
         nbat++;
@@ -213,7 +214,7 @@ int rgyp_write(const rgyp *p, FILE *f)
     fputc('\n', f);
     for (int b = 0; b < p->nb; b++) {
         double val[NCOL], err[NCOL];
-        bin_table(p, b, val, err);
+        bin_table(p, b, 0, RGYP_NBATCH, val, err);
         fprintf(f, "%.6g", (b + 0.5) * p->H / p->nb);
         for (size_t c = 0; c < NCOL; c++)
             fprintf(f, "\t%.8g\t%.3g", val[c], err[c]);
@@ -225,10 +226,18 @@ int rgyp_write(const rgyp *p, FILE *f)
 int rgyp_value(const rgyp *p, int b, const char *name, double *val,
                double *err)
 {
+    return rgyp_value_half(p, -1, b, name, val, err);
+}
+
+int rgyp_value_half(const rgyp *p, int half, int b, const char *name,
+                    double *val, double *err)
+{
+    int k0 = half == 1 ? RGYP_NBATCH / 2 : 0;
+    int k1 = half == 0 ? RGYP_NBATCH / 2 : RGYP_NBATCH;
     for (size_t c = 0; c < NCOL; c++)
         if (strcmp(cols[c], name) == 0) {
             double v[NCOL], e[NCOL];
-            bin_table(p, b, v, e);
+            bin_table(p, b, k0, k1, v, e);
             *val = v[c];
             *err = e[c];
             return 0;

@@ -68,6 +68,11 @@ int rgyp_write(const rgyp *p, FILE *f);
 int rgyp_value(const rgyp *p, int b, const char *name, double *val,
                double *err);
 
+/* The same over the first (half 0) or second (1) half of the batches (-1:
+ * all), the error from those batches' scatter. */
+int rgyp_value_half(const rgyp *p, int half, int b, const char *name,
+                    double *val, double *err);
+
 /* The state as an array of rgyp_state_len doubles (checkpoints), and
  * back (returns -1 when the sizes do not match or a value is not finite). */
 size_t rgyp_state_len(const rgyp *p);

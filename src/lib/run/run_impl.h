@@ -135,6 +135,11 @@ rg_status rgrw_create(rg_run *r);
 void rgrw_destroy(rg_run *r);
 void rgrw_event(rg_run *r, const rg_event *ev);
 void rgrw_sample(rg_run *r, double dt, int first);
+/* How far the profiles of n and T across a walled gas moved between the
+ * two halves of the measurement: the largest over bins of |x2 - x1| / (5 %
+ * of x + 3 sigma), so that below 1 they are stationary; the column in
+ * *which. 0 without walls. */
+double rgrw_profile_drift(const rg_run *r, const char **which);
 void rgrw_state_put(const rg_run *r, rgw_out *o);
 rg_status rgrw_state_get(rg_run *r, rgw_in *in, char *err, size_t len);
 

@@ -352,6 +352,44 @@ static void sheared_verdict(rg_result *res, size_t m)
                     "lengthen the warm-up";
 }
 
+/* Walled or driven: steady when neither temperature drifts and, with
+ * walls, the profiles across the gas stayed where they were. */
+static void walled_verdict(const rg_run *r, rg_result *res, size_t m)
+{
+    int walled = r->c.p.walls != RG_WALLS_NONE;
+    const char *which;
+    double pd = rgrw_profile_drift(r, &which);
+    int flatT = m >= 4 && fabs(res->T_drift) < RGRUN_STEADY_TOL_T;
+    int flatth = m >= 4 && (res->theta.mean == 0.0 ||
+                            fabs(res->theta_drift) < RGRUN_STEADY_TOL_T);
+    int flatp = pd < 1.0;
+    res->steady = flatT && flatth && flatp;
+    res->state = walled ? (res->steady ? "walled steady state"
+                                       : "walled, not yet steady")
+                        : (res->steady ? "driven steady state"
+                                       : "driven, not yet steady");
+    res->reason =
+        res->steady ? (walled ? "T and theta of the second half of the "
+                                "measurement agree with the first half "
+                                "within 5%, and so do the profiles of n and "
+                                "T across the gas (within 5% and 3 sigma)"
+                              : "T and theta of the second half of the "
+                                "measurement agree with the first half "
+                                "within 5%")
+        : !flatT  ? "T of the second half of the measurement differs from "
+                    "the first half by more than 5%: lengthen the warm-up"
+        : !flatth ? "theta of the second half of the measurement differs "
+                    "from the first half by more than 5%: lengthen the "
+                    "warm-up"
+        : strcmp(which, "n") == 0
+            ? "the density profile across the gas moved between the halves "
+              "of the measurement (more than 5% and 3 sigma in a bin): "
+              "lengthen the warm-up"
+            : "the temperature profile across the gas moved between the "
+              "halves of the measurement (more than 5% and 3 sigma in a "
+              "bin): lengthen the warm-up";
+}
+
 /* The regime (steady, state, reason) from the contacts, the shear and
  * the drifts of the m measured samples. */
 static void regime(const rg_run *r, rg_result *res, size_t m)
@@ -360,7 +398,9 @@ static void regime(const rg_run *r, rg_result *res, size_t m)
     int friction, dissipative;
     contact_kind(r, &friction, &dissipative);
     res->theta_over_T_drift = theta_over_T_drift(r, m);
-    if (p->shear > 0.0 && !dissipative) {
+    if (p->walls != RG_WALLS_NONE || p->drive_white > 0.0) {
+        walled_verdict(r, res, m);
+    } else if (p->shear > 0.0 && !dissipative) {
         res->steady = 0;
         res->state = "heating";
         res->reason =

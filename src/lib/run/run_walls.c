@@ -210,6 +210,30 @@ rg_status rgrw_profile(const char *dir, const rg_run *r, char *err, size_t len)
     return rgd_commit(&a, err, len);
 }
 
+double rgrw_profile_drift(const rg_run *r, const char **which)
+{
+    static const char *const names[] = {"n", "T"};
+    double worst = 0.0;
+    *which = "n";
+    if (!r->wl || r->c.p.walls == RG_WALLS_NONE) return 0.0;
+    const rgyp *p = r->wl->prof;
+    for (int c = 0; c < 2; c++)
+        for (int b = 0; b < p->nb; b++) {
+            double x0, e0, x1, e1;
+            rgyp_value_half(p, 0, b, names[c], &x0, &e0);
+            rgyp_value_half(p, 1, b, names[c], &x1, &e1);
+            if (!isfinite(x0 + x1)) continue; /* an empty bin */
+            double sig = isfinite(e0 + e1) ? sqrt(e0 * e0 + e1 * e1) : 0.0;
+            double d = fabs(x1 - x0) /
+                       (RGRUN_STEADY_TOL_T * 0.5 * fabs(x0 + x1) + 3.0 * sig);
+            if (d > worst) {
+                worst = d;
+                *which = names[c];
+            }
+        }
+    return worst;
+}
+
 const rgyp *rgrw_profiles(const rg_run *r)
 {
     return r->wl && r->c.p.walls != RG_WALLS_NONE ? r->wl->prof : NULL;
