@@ -1,0 +1,86 @@
+/*
+ * flowshare.c - the box-scale flow's share of the kinetic energy (see
+ * flowshare.h).
+ *
+ * Two passes: the mass-weighted mean velocity U of the gas, then each
+ * cell's mass and momentum relative to U, so that F and E are sums of
+ * squares of differences (no cancellation between two large sums). The
+ * cells live on the stack (at most RGA_FLOWSHARE_MAXN^3).
+ */
+#include "flowshare.h"
+
+#include <assert.h>
+#include <math.h>
+#include <stdio.h>
+
+#define MAXC (RGA_FLOWSHARE_MAXN * RGA_FLOWSHARE_MAXN * RGA_FLOWSHARE_MAXN)
+
+/* the cell of coordinate x along one side: periodic, 0 .. n-1 */
+static int side_index(double x, double L, int n)
+{
+    double u = x / L + 0.5;
+    u -= floor(u); /* [0, 1] (1 only by round-off) */
+    int k = (int)(u * n);
+    return k < 0 ? 0 : k >= n ? n - 1 : k;
+}
+
+rg_status rga_flowshare(int N, const rg_vec3 *r, const rg_vec3 *v,
+                        const double *m, double L, int n,
+                        rga_flowshare_result *out, char *err, size_t len)
+{
+    assert(r && v && out);
+    if (n < 1 || n > RGA_FLOWSHARE_MAXN || N < 2 || !(L > 0.0) ||
+        !isfinite(L)) {
+        snprintf(err, len,
+                 "flow share: need 1 <= cells per side <= %d, N >= 2 and a "
+                 "finite L > 0 (have %d, %d, %g)",
+                 RGA_FLOWSHARE_MAXN, n, N, L);
+        return RG_ERR_PARAM;
+    }
+    double M = 0.0, P[3] = {0, 0, 0};
+    for (int i = 0; i < N; i++) {
+        double mi = m ? m[i] : 1.0;
+        if (!(mi > 0.0) || !isfinite(mi) || !rgv_isfinite(v[i]) ||
+            !rgv_isfinite(r[i])) {
+            snprintf(err, len,
+                     "flow share: particle %d has a non-finite position or "
+                     "velocity, or a mass %g (need a finite m > 0)",
+                     i, mi);
+            return RG_ERR_PARAM;
+        }
+        M += mi;
+        P[0] += mi * v[i].x;
+        P[1] += mi * v[i].y;
+        P[2] += mi * v[i].z;
+    }
+    double U[3] = {P[0] / M, P[1] / M, P[2] / M};
+    double cm[MAXC], cp[MAXC][3];
+    int nc = n * n * n;
+    for (int c = 0; c < nc; c++) cm[c] = cp[c][0] = cp[c][1] = cp[c][2] = 0.0;
+    double E = 0.0;
+    for (int i = 0; i < N; i++) {
+        double mi = m ? m[i] : 1.0;
+        double d[3] = {v[i].x - U[0], v[i].y - U[1], v[i].z - U[2]};
+        int c = (side_index(r[i].x, L, n) * n + side_index(r[i].y, L, n)) * n +
+                side_index(r[i].z, L, n);
+        cm[c] += mi;
+        for (int a = 0; a < 3; a++) {
+            cp[c][a] += mi * d[a];
+            E += mi * d[a] * d[a];
+        }
+    }
+    double F = 0.0;
+    int K = 0;
+    for (int c = 0; c < nc; c++) {
+        if (cm[c] <= 0.0) continue;
+        K++;
+        F += (cp[c][0] * cp[c][0] + cp[c][1] * cp[c][1] +
+              cp[c][2] * cp[c][2]) / cm[c];
+    }
+    out->flow = 0.5 * F;
+    out->energy = 0.5 * E;
+    out->share = E > 0.0 ? fmin(F / E, 1.0) : (double)NAN;
+    out->expected = (double)(K - 1) / (double)(N - 1);
+    out->occupied = K;
+    return RG_OK;
+}
