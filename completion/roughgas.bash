@@ -5,7 +5,7 @@
 
 _roughgas_run_opts="--N --phi --e --beta --mu --visco --kappa --shear --seed --T0 --theta0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
-    --snapshot-every --tc --collapse-factor --species --poly --from --out --force --resume
+    --snapshot-every --tc --collapse-factor --flow-stop --species --poly --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
 
 _roughgas()
@@ -53,7 +53,7 @@ _roughgas()
         ;;
     --N | --phi | --e | --beta | --mu | --visco | --kappa | --shear | --seed | --T0 | --theta0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
-        --snapshot-every | --tc | --collapse-factor | --checkpoint-every | --species | \
+        --snapshot-every | --tc | --collapse-factor | --flow-stop | --checkpoint-every | --species | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | --samples | \
         --cells)
         return 0

@@ -131,6 +131,7 @@ typedef struct {
                              written or read; -1: none */
     int quiet;            /* no progress */
     int progress_every;   /* seconds between plain progress lines */
+    int flow_said;        /* the flow watch's warning has been printed */
     char snapdir[RGD_PATH + 16]; /* where snapshots go; "": none */
 } session;
 
@@ -160,6 +161,13 @@ static void show_progress(const session *ss, int tty, int final)
     cli_format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
                eta, sizeof eta);
     const char *stage = cpp < rgrun_config(run)->warmup ? "warm-up" : "measure";
+    /* free cooling: the flow of 2x2x2 cells' share of the energy */
+    char flow[64] = "";
+    double f2, e2, f4, e4;
+    if (rgrun_flow(run, 2, &f2, &e2, NULL, NULL) &&
+        rgrun_flow(run, 4, &f4, &e4, NULL, NULL))
+        snprintf(flow, sizeof flow, " flow %.2g (x%.0f) %.2g (x%.0f)", f2,
+                 f2 / e2, f4, f4 / e4);
     if (tty) {
         char bar[21];
         int fill = (int)(frac * 20);
@@ -167,16 +175,16 @@ static void show_progress(const session *ss, int tty, int final)
         bar[20] = '\0';
         fprintf(stderr,
                 "\r[%s] %5.1f%% %s cpp %.0f/%.0f T %.4g theta %.4g Lambda "
-                "%.3f %.3g coll/s left %s   ",
+                "%.3f%s %.3g coll/s left %s   ",
                 bar, 100 * frac, stage, cpp, total, o->T, o->theta, o->Lambda,
-                rate, eta);
+                flow, rate, eta);
         if (final) fputc('\n', stderr);
     } else {
         fprintf(stderr,
                 "progress: %s cpp %.1f/%.0f (%.1f%%) T %.6g theta %.6g Lambda "
-                "%.4f coll/s %.4g left %s\n",
-                stage, cpp, total, 100 * frac, o->T, o->theta, o->Lambda, rate,
-                eta);
+                "%.4f%s coll/s %.4g left %s\n",
+                stage, cpp, total, 100 * frac, o->T, o->theta, o->Lambda, flow,
+                rate, eta);
     }
     fflush(stderr);
 }
@@ -637,6 +645,11 @@ static int drive(session *ss, double every_min)
                       checkpoint_note(ss, note, sizeof note));
             return 1;
         }
+        if (!ss->flow_said && rgrun_flow_warning(run)[0]) {
+            if (tty && !ss->quiet) fputc('\n', stderr);
+            fprintf(stderr, "roughgas: warning: %s\n", rgrun_flow_warning(run));
+            ss->flow_said = 1;
+        }
         if (st != RG_OK) break;
         double now = cli_wall_seconds();
         if (got_signal) {
@@ -669,6 +682,17 @@ static int drive(session *ss, double every_min)
             show_progress(ss, tty, 0);
             last = now;
         }
+    }
+    if (st != RG_END && rgrun_flow_stopped(run)) {
+        /* what was measured up to the stop: the results, no checkpoint
+         * (a failed run is never saved) */
+        if (tty && !ss->quiet) fputc('\n', stderr);
+        rgck_meta m = meta_now(ss);
+        int out_bad = write_results(ss, &m);
+        cli_error("the run stopped: %s%s%s", rgrun_error(run),
+                  out_bad ? "" : "; the results up to here are written",
+                  checkpoint_note(ss, note, sizeof note));
+        return 1;
     }
     if (st != RG_END) {
         if (tty && !ss->quiet) fputc('\n', stderr);
@@ -761,6 +785,16 @@ static int cmd_resume(cli_run_opts *o)
             return 2;
         }
         rgrun_set_collapse_factor(ss.run, o->c.collapse_factor);
+    }
+    if (o->given[cli_find_spec("flow-stop") - cli_spec_at(0)]) {
+        rg_run_config c = *rgrun_config(ss.run);
+        c.flow_stop = o->c.flow_stop;
+        if (rgrun_config_check(&c, err, sizeof err) != RG_OK) {
+            cli_error("%s", err);
+            rgrun_destroy(ss.run);
+            return 2;
+        }
+        rgrun_set_flow_stop(ss.run, o->c.flow_stop);
     }
     if (rgout_snapshot_dir(o->resume, ss.run, 0, ss.snapdir,
                            sizeof ss.snapdir, err, sizeof err) != RG_OK) {

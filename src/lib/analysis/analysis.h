@@ -1,8 +1,8 @@
 /*
  * analysis.h - the estimators of Gayen & Alam, PRL 100 (2008) (prefix rga_):
  * one header that includes them all. Each estimator is its own module
- * (hist, cells, lambda, vdf, flatness, tailfit, combine, abfit, corr), with
- * lsq.c the least squares its fits share.
+ * (hist, cells, lambda, vdf, flatness, flowshare, tailfit, combine, abfit,
+ * corr), with lsq.c the least squares its fits share.
  *
  * Analysis takes arrays (positions r, velocities v, spins w, or peculiar
  * velocities C and Omega, each N rg_vec3), never the simulation, so every
@@ -51,6 +51,8 @@
  *              N = 8000, ~1.2 s at 16000). Per configuration: r_max = 5:
  *              4 ms (16000: 8 ms); r_max = 10: 26 ms (16000: 50 ms).
  *   rga_flatness3  flatness <x^4>/<x^2>^2 of one configuration   O(N)
+ *   rga_flowshare  share of the kinetic energy in the mean velocities of
+ *              n^3 cells, and its homogeneous value       O(N + n^3)
  */
 #ifndef RG_ANALYSIS_H
 #define RG_ANALYSIS_H
@@ -60,6 +62,7 @@
 #include "combine.h"
 #include "corr.h"
 #include "flatness.h"
+#include "flowshare.h"
 #include "hist.h"
 #include "lambda.h"
 #include "status.h"

@@ -306,6 +306,17 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     kv_num(f, "theta_drift", res->theta_drift);
     kv_num(f, "Lambda_drift", res->Lambda_drift);
     fprintf(f, ",\n  \"rescales\": %d", res->rescales);
+    /* free cooling's flow watch (run.h); null under shear */
+    fprintf(f, ",\n  \"flow_stopped\": %s",
+            rgrun_flow_stopped(run) ? "true" : "false");
+    for (int n = 2; n <= 4; n += 2) {
+        double fs, fe, fm;
+        rgrun_flow(run, n, &fs, &fe, &fm, NULL);
+        kv_num(f, n == 2 ? "flow_share" : "flow_share_4", fs);
+        kv_num(f, n == 2 ? "flow_share_max" : "flow_share_4_max", fm);
+        kv_num(f, n == 2 ? "flow_share_homogeneous" : "flow_share_4_homogeneous",
+               fe);
+    }
     kv_num(f, "T", res->T.mean);
     kv_num(f, "T_err", res->T.err);
     kv_num(f, "theta", res->theta.mean);

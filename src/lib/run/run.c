@@ -32,6 +32,7 @@ void rgrun_config_default(rg_run_config *c)
     c->rescale_below = 0.25;
     c->profile_bins = 10;
     c->collapse_factor = 1000;
+    c->flow_stop = 0.5;
     c->snapshot_every = 0;
 }
 
@@ -194,6 +195,13 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
                  "collapse-factor = %g is out of range: need 0 (off) or 10 <= "
                  "factor <= 1e12",
                  c->collapse_factor);
+        return RG_ERR_PARAM;
+    }
+    if (!(c->flow_stop == 0 || (c->flow_stop > 0 && c->flow_stop < 1))) {
+        snprintf(err, len,
+                 "flow-stop = %g is out of range: need 0 (off) or 0 < share "
+                 "< 1",
+                 c->flow_stop);
         return RG_ERR_PARAM;
     }
     if (!(c->theta0 == 0 || (c->theta0 > 0 && c->theta0 < 1e12))) {
@@ -444,6 +452,8 @@ static rg_status take_sample(rg_run *r)
                     "collisions per particle (T %g, theta %g, energy %g, t %g)",
                     rgs_events(r->sim), smp->cpp, o->T, o->theta, o->energy,
                     smp->t);
+    if (free_cooling(r) && (st = rgrun_impl_flow(r, smp->cpp)) != RG_OK)
+        return st;
     if (r->measuring) {
         double L = rgs_L(r->sim);
         for (int i = 0; i < r->N; i++) r->v[i] = rgv_scale(r->v[i], s1);
@@ -532,6 +542,7 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
         return RG_ERR_NOMEM;
     }
     r->scale = 1.0;
+    rgrun_impl_flow_reset(r);
     r->coll_warm = coll_at(c->warmup, r->N);
     r->coll_end = coll_at(c->warmup + c->collisions, r->N);
     r->cw_size = r->N / 2 > 64 ? (uint64_t)(r->N / 2) : 64;

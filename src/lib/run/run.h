@@ -19,7 +19,9 @@
  * energy, a sample); no collision in 1000 mean free paths' worth of events
  * (the spheres no longer meet); and inelastic collapse - the collisions of a window of
  * N/2 (one per particle) taking collapse_factor times less simulated time
- * than the slowest of the 8 windows before, or less than 1e-12 of the clock.
+ * than the slowest of the 8 windows before, or less than 1e-12 of the clock;
+ * and, in free cooling, a box-scale flow above flow_stop (the flow watch,
+ * below).
  *
  * Checkpoints: rgrun_raw_write stores the complete run (configuration, the
  * initial state when one was given, every driver field and sample, the
@@ -117,6 +119,32 @@ void rgrun_debug_nan_at(rg_run *r, uint64_t event);
 /* Change the collapse factor (it decides only when to stop, never the
  * trajectory); the value must pass rgrun_config_check. */
 void rgrun_set_collapse_factor(rg_run *r, double f);
+
+/* The flow watch of free cooling (shear 0 with dissipation): at every
+ * sample, the share of the peculiar kinetic energy carried by the mean
+ * velocities of 2 x 2 x 2 and of 4 x 4 x 4 cells (flowshare.h), and the
+ * value of each in a homogeneous gas, (K - 1)/(N - 1) (about 8/N and 64/N).
+ * A gas in a box beyond the shear mode's critical size leaves the
+ * homogeneous cooling state and the shares grow towards 1. rgrun_flow
+ * gives, for cells = 2 or 4 per side, the last share, its homogeneous
+ * value and the largest share since the run was created or resumed, with
+ * the collisions per particle of that sample (any pointer may be NULL; NaN
+ * before the first watched sample); it returns 1 when a share is known.
+ * rgrun_flow_warning is "" until a share first passes RGRUN_FLOW_WARN
+ * times its homogeneous value and RGRUN_FLOW_WARN_MIN, then one line saying
+ * so (for the caller to print once). A share above flow_stop (and
+ * RGRUN_FLOW_WARN times its homogeneous value) stops the run with
+ * RG_ERR_STATE, its message in rgrun_error and rgrun_flow_stopped 1; the
+ * samples before it stay for rgrun_result. */
+#define RGRUN_FLOW_WARN 10.0
+#define RGRUN_FLOW_WARN_MIN 0.05
+int rgrun_flow(const rg_run *r, int cells, double *share, double *expected,
+               double *max, double *max_cpp);
+const char *rgrun_flow_warning(const rg_run *r);
+int rgrun_flow_stopped(const rg_run *r);
+/* Change flow_stop (it decides only when to stop); the value must pass
+ * rgrun_config_check. */
+void rgrun_set_flow_stop(rg_run *r, double share);
 
 const rg_sim *rgrun_sim(const rg_run *r);
 /* The true gas now (what the samples see): public positions, lab velocities

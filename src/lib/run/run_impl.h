@@ -94,10 +94,19 @@ struct rg_run {
        collisions of each pair of species (a <= b) */
     double sp_virial[RG_SPECIES_MAX][3][3];
     uint64_t pair_coll[RG_SPECIES_MAX][RG_SPECIES_MAX];
+    /* the flow watch of free cooling (run_flow.c; not saved: a resumed
+       run watches afresh from its first sample); [k]: 2^3 and 4^3 cells */
+    double flow_share[2];    /* at the last sample (NaN: none watched) */
+    double flow_expected[2]; /* its homogeneous value then */
+    double flow_max[2];      /* the largest so far */
+    double flow_max_cpp[2];  /* at what collisions per particle */
+    int flow_warned;         /* 1 once flow_note is set */
+    int flow_stopped;        /* 1 when the run failed by flow_stop */
+    char flow_note[400];     /* the warning ("" until it is due) */
     /* faults (not saved: a failed run is never checkpointed) */
     int failed;            /* 1 after an error: no further step */
     int collapsed;         /* 1 when that error was inelastic collapse */
-    char error[400];       /* its message */
+    char error[512];       /* its message */
 };
 
 /* Everything but the engine (scratch, profile, a first block of samples)
@@ -110,6 +119,11 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len);
 /* A mixture's species, masses and inertias of each id, from the engine
  * (once r->sim exists). */
 void rgrun_impl_species(rg_run *r);
+/* The flow watch: reset (every value NaN), and its look at the sample
+ * just taken into r->r, r->v (run_flow.c); RG_ERR_STATE with the message in
+ * r->error when the share passes flow_stop. */
+void rgrun_impl_flow_reset(rg_run *r);
+rg_status rgrun_impl_flow(rg_run *r, double cpp);
 /* Room for n samples (and their per-species observables); RG_ERR_NOMEM
  * leaves the arrays as they were. */
 rg_status rgrun_impl_room(rg_run *r, size_t n);

@@ -40,6 +40,9 @@ typedef struct {
                              (rgrun_snapshot), 0..1e8; 0: none */
     double theta0;        /* rotational temperature of the random start,
                              (0, 1e12); 0: T0 (rgrun_create; one species) */
+    double flow_stop;     /* free cooling: stop when the flow of 2x2x2 cells
+                             carries more than this share of the kinetic
+                             energy (run.h, the flow watch), (0, 1); 0: off */
 } rg_run_config;
 
 typedef struct {

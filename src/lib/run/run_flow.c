@@ -1,0 +1,99 @@
+/*
+ * run_flow.c - the flow watch of a freely cooling run (see run.h): at each
+ * sample, the share of the peculiar kinetic energy carried by the mean
+ * velocities of 2 x 2 x 2 and of 4 x 4 x 4 cells (flowshare.h), each
+ * against its value in a homogeneous gas, (K - 1)/(N - 1).
+ *
+ * A cooling gas in a box larger than the shear mode's critical size leaves
+ * the homogeneous cooling state: a box-scale flow (vortices) grows, T then
+ * measures that flow and theta/T falls. Vortices of half the box's size
+ * hardly project on 2^3 cells, hence the two grids. The watch keeps the
+ * last and the largest share of each, notes once when either passes
+ * RGRUN_FLOW_WARN times its homogeneous value and RGRUN_FLOW_WARN_MIN, and
+ * stops the run when either passes flow_stop (and RGRUN_FLOW_WARN times
+ * its homogeneous value, so that a gas of a few particles, whose noise
+ * alone is a large share, never stops). The share does not depend on the
+ * velocities' scale: the engine's rescaled velocities serve.
+ */
+#include <math.h>
+#include <stdio.h>
+
+#include "flowshare.h"
+#include "run.h"
+#include "run_impl.h"
+
+static const int flow_cells[2] = {2, 4}; /* per side */
+
+void rgrun_impl_flow_reset(rg_run *r)
+{
+    for (int k = 0; k < 2; k++)
+        r->flow_share[k] = r->flow_expected[k] = r->flow_max[k] =
+            r->flow_max_cpp[k] = (double)NAN;
+    r->flow_warned = 0;
+    r->flow_note[0] = '\0';
+}
+
+rg_status rgrun_impl_flow(rg_run *r, double cpp)
+{
+    double L = rgs_L(r->sim);
+    for (int k = 0; k < 2; k++) {
+        int n = flow_cells[k];
+        rga_flowshare_result fs;
+        char why[200];
+        if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL, L, n,
+                          &fs, why, sizeof why) != RG_OK ||
+            !isfinite(fs.share))
+            continue; /* a gas at rest: nothing to watch */
+        r->flow_share[k] = fs.share;
+        r->flow_expected[k] = fs.expected;
+        if (!(fs.share <= r->flow_max[k])) { /* NaN at first */
+            r->flow_max[k] = fs.share;
+            r->flow_max_cpp[k] = cpp;
+        }
+        int above = fs.share > RGRUN_FLOW_WARN * fs.expected;
+        if (above && fs.share > RGRUN_FLOW_WARN_MIN && !r->flow_warned) {
+            r->flow_warned = 1;
+            snprintf(r->flow_note, sizeof r->flow_note,
+                     "at %.6g collisions per particle the flow of %dx%dx%d "
+                     "cells carries %.3g of the kinetic energy, %.3g times "
+                     "its value in a homogeneous gas (%.2g): a box-scale flow "
+                     "(the shear mode) is growing and the gas is leaving the "
+                     "homogeneous cooling state",
+                     cpp, n, n, n, fs.share, fs.share / fs.expected,
+                     fs.expected);
+        }
+        if (above && r->c.flow_stop > 0.0 && fs.share > r->c.flow_stop) {
+            snprintf(r->error, sizeof r->error,
+                     "the gas left the homogeneous cooling state at %.6g "
+                     "collisions per particle: the flow of %dx%dx%d cells "
+                     "carries %.3g of the kinetic energy (%.2g if "
+                     "homogeneous; --flow-stop %g), so T measures that flow; "
+                     "the box (L = %.4g d) is past the shear mode's critical "
+                     "size: use fewer N at this phi, a larger e or a shorter "
+                     "run (--tc is against collapse, not this); --flow-stop "
+                     "0 turns this stop off",
+                     cpp, n, n, n, fs.share, fs.expected, r->c.flow_stop, L);
+            r->failed = 1;
+            r->flow_stopped = 1;
+            return RG_ERR_STATE;
+        }
+    }
+    return RG_OK;
+}
+
+int rgrun_flow(const rg_run *r, int cells, double *share, double *expected,
+               double *max, double *max_cpp)
+{
+    int k = cells == 4;
+    if (share) *share = r->flow_share[k];
+    if (expected) *expected = r->flow_expected[k];
+    if (max) *max = r->flow_max[k];
+    if (max_cpp) *max_cpp = r->flow_max_cpp[k];
+    return (cells == 2 || cells == 4) && isfinite(r->flow_share[k]);
+}
+
+const char *rgrun_flow_warning(const rg_run *r) { return r->flow_note; }
+
+int rgrun_flow_stopped(const rg_run *r) { return r->flow_stopped; }
+
+void rgrun_set_flow_stop(rg_run *r, double share) { r->c.flow_stop = share; }
