@@ -12,14 +12,20 @@
  *   - the same mode on random positions with thermal noise sigma: share
  *     ((4/pi^2) A^2 + 3 sigma^2 (K-1)/N) / (A^2/2 + 3 sigma^2) to sampling
  *     error.
+ * And the run's flow watch in its blob (run.h): a free-cooling run's
+ * shares survive a checkpoint exactly, a 1RGSRUN6 blob (the same without
+ * the watch) reads with the watch unset and goes on bit for bit, and a
+ * sheared run watches nothing.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "flowshare.h"
 #include "harness.h"
 #include "rng.h"
+#include "run.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -179,6 +185,99 @@ static void bad_input(void)
     CHECK(isnan(res.share), "at rest: share %g", res.share);
 }
 
+/* a free-cooling run at 6 collisions per particle, and its blob */
+static rg_run *cooling_run(double shear, unsigned char **blob, size_t *len)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 300, c.p.phi = 0.05, c.p.shear = shear, c.p.seed = 7;
+    c.warmup = 2, c.collisions = 10, c.sample_every = 0.5;
+    char err[300] = "";
+    rg_run *a = NULL;
+    CHECK(rgrun_create(&c, &a, err, sizeof err) == RG_OK, "%s", err);
+    if (!a) return NULL;
+    while (rgrun_cpp(a) < 6.0)
+        if (rgrun_advance(a, 200) != RG_OK) break;
+    *len = rgrun_raw_size(a);
+    *blob = malloc(*len);
+    rgrun_raw_write(a, *blob);
+    return a;
+}
+
+static void run_blob(void)
+{
+    unsigned char *v7;
+    size_t len;
+    rg_run *a = cooling_run(0.0, &v7, &len);
+    if (!a) return;
+    double s[2][4], t[2][4];
+    for (int k = 0; k < 2; k++)
+        CHECK(rgrun_flow(a, 2 + 2 * k, &s[k][0], &s[k][1], &s[k][2],
+                         &s[k][3]) == 1,
+              "a free-cooling run watches its flow");
+    CHECK(s[0][1] == 7.0 / 299.0 && s[1][1] == 63.0 / 299.0 &&
+              s[0][0] > 0 && s[0][0] <= s[0][2] && s[0][3] <= 6.0,
+          "2^3: share %g of %g, max %g at %g", s[0][0], s[0][1], s[0][2],
+          s[0][3]);
+    char err[300] = "";
+    rg_run *b = NULL, *c6 = NULL;
+    CHECK(rgrun_raw_read(v7, len, &b, err, sizeof err) == RG_OK, "%s", err);
+    for (int k = 0; b && k < 2; k++) {
+        rgrun_flow(b, 2 + 2 * k, &t[k][0], &t[k][1], &t[k][2], &t[k][3]);
+        CHECK(memcmp(s[k], t[k], sizeof s[k]) == 0, "restored %d^3", 2 + 2 * k);
+    }
+    /* format 6: the magic, and no flow watch after the profile sums (the
+     * configuration records, the sizes flag, the initial state's kind, 46
+     * driver fields and the profile sums before it) */
+    uint64_t nrec, kl, vl;
+    size_t at = 8;
+    memcpy(&nrec, v7 + at, 8);
+    at += 8;
+    for (uint64_t k = 0; k < nrec && at < len; k++) {
+        memcpy(&kl, v7 + at, 8);
+        memcpy(&vl, v7 + at + 8 + kl, 8);
+        at += 8 + kl + 8 + vl;
+    }
+    size_t flow = at + 8 * (1 + 1 + 46 + 2 * (size_t)rgrun_config(a)->profile_bins);
+    unsigned char *v6 = malloc(len);
+    memcpy(v6, v7, flow);
+    memcpy(v6 + flow, v7 + flow + 72, len - flow - 72);
+    const uint64_t magic6 = 0x364e555253475231ULL; /* "1RGSRUN6" */
+    memcpy(v6, &magic6, 8);
+    CHECK(rgrun_raw_read(v6, len - 72, &c6, err, sizeof err) == RG_OK,
+          "format 6: %s", err);
+    if (c6) {
+        CHECK(rgrun_flow(c6, 2, NULL, NULL, NULL, NULL) == 0,
+              "format 6: no flow watch yet");
+        while (rgrun_advance(a, 1000) == RG_OK) {}
+        while (rgrun_advance(c6, 1000) == RG_OK) {}
+        size_t n = 300, na, nc;
+        rg_vec3 *x = malloc(2 * n * sizeof *x);
+        rgs_state(rgrun_sim(a), x, NULL, NULL);
+        rgs_state(rgrun_sim(c6), x + n, NULL, NULL);
+        const rg_sample *sa = rgrun_samples(a, &na), *sc = rgrun_samples(c6, &nc);
+        CHECK(memcmp(x, x + n, n * sizeof *x) == 0 && na == nc &&
+                  memcmp(&sa[na - 1].o, &sc[nc - 1].o, sizeof sa->o) == 0,
+              "format 6 goes on bit for bit");
+        double m6;
+        CHECK(rgrun_flow(c6, 2, NULL, NULL, &m6, NULL) == 1 && m6 > 0,
+              "format 6: watched after the resume");
+        free(x);
+    }
+    rgrun_destroy(a);
+    rgrun_destroy(b);
+    rgrun_destroy(c6);
+    free(v6);
+    free(v7);
+    /* under shear the profile is no box-scale fluctuation: not watched */
+    rg_run *sh = cooling_run(1.0, &v7, &len);
+    CHECK(sh && rgrun_flow(sh, 2, NULL, NULL, NULL, NULL) == 0 &&
+              rgrun_flow_warning(sh)[0] == '\0',
+          "a sheared run watches nothing");
+    rgrun_destroy(sh);
+    free(v7);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -186,6 +285,7 @@ int main(int argc, char **argv)
         {"lattice_mode", lattice_mode},
         {"noisy_mode", noisy_mode},
         {"bad_input", bad_input},
+        {"run_blob", run_blob},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));
 }

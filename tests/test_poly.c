@@ -815,9 +815,9 @@ static void t_run_resume_given(void)
 
 /* A discrete mixture's state in the format before polydispersity
  * (1RGSRUN4: positional configuration fields, no distribution fields, no
- * sizes flag), made from a format-6 blob: its configuration records and
- * sizes flag replaced by the format-4 fields, still reads and goes on bit
- * for bit. */
+ * sizes flag, no flow watch), made from a format-7 blob: its configuration
+ * records and sizes flag replaced by the format-4 fields and its flow watch
+ * cut out, still reads and goes on bit for bit. */
 static void put8(unsigned char *b, size_t *at, const void *x)
 {
     memcpy(b + *at, x, 8);
@@ -901,8 +901,13 @@ static void t_run_read_v4(void)
             put8(v4, &out, &q->mix.pair[x][y].beta);
             put8(v4, &out, &q->mix.pair[x][y].mu);
         }
-    memcpy(v4 + out, v6 + at, len - at);
-    out += len - at;
+    /* the rest but the flow watch (9 words after the initial state's kind,
+     * 46 driver fields and the profile sums) */
+    size_t flow = at + 8 * (1 + 46 + 2 * (size_t)q->profile_bins);
+    memcpy(v4 + out, v6 + at, flow - at);
+    out += flow - at;
+    memcpy(v4 + out, v6 + flow + 72, len - flow - 72);
+    out += len - flow - 72;
     rg_status st = rgrun_raw_read(v4, out, &b, err, sizeof err);
     CHECK(st == RG_OK, "format 4: %s", err);
     if (st == RG_OK) {

@@ -97,3 +97,36 @@ const char *rgrun_flow_warning(const rg_run *r) { return r->flow_note; }
 int rgrun_flow_stopped(const rg_run *r) { return r->flow_stopped; }
 
 void rgrun_set_flow_stop(rg_run *r, double share) { r->c.flow_stop = share; }
+
+void rgrun_impl_flow_put(const rg_run *r, rgw_out *w)
+{
+    for (int k = 0; k < 2; k++) {
+        rgw_f64(w, r->flow_share[k]);
+        rgw_f64(w, r->flow_expected[k]);
+        rgw_f64(w, r->flow_max[k]);
+        rgw_f64(w, r->flow_max_cpp[k]);
+    }
+    rgw_i64(w, r->flow_warned);
+}
+
+/* a share: NaN (none yet) or in [0, 1] */
+static int share_ok(double x) { return isnan(x) || (x >= 0.0 && x <= 1.0); }
+
+int rgrun_impl_flow_get(rg_run *r, rgw_in *in)
+{
+    for (int k = 0; k < 2; k++) {
+        r->flow_share[k] = rgw_get_f64(in);
+        r->flow_expected[k] = rgw_get_f64(in);
+        r->flow_max[k] = rgw_get_f64(in);
+        r->flow_max_cpp[k] = rgw_get_f64(in);
+        if (!share_ok(r->flow_share[k]) || !share_ok(r->flow_expected[k]) ||
+            !share_ok(r->flow_max[k]) || isinf(r->flow_max_cpp[k]) ||
+            r->flow_max_cpp[k] < 0.0 ||
+            isnan(r->flow_share[k]) != isnan(r->flow_max[k]))
+            return -1;
+    }
+    int64_t warned = rgw_get_i64(in);
+    if (in->bad || !(warned == 0 || warned == 1)) return -1;
+    r->flow_warned = (int)warned;
+    return 0;
+}

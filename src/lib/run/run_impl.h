@@ -1,7 +1,8 @@
 /*
  * run_impl.h - the inside of a run (struct rg_run), shared by the driver
- * (run.c), its time averages (run_result.c) and the checkpoint codec of
- * its state (run_raw.c); nothing else includes it. The public interface
+ * (run.c), its time averages (run_result.c), its flow watch (run_flow.c)
+ * and the checkpoint codec of its state (run_raw.c); nothing else includes
+ * it. The public interface
  * is run.h.
  *
  * Invariant: scale is the product of all rescaling factors f applied so far;
@@ -18,6 +19,7 @@
 #include "cellobs.h"
 #include "runtypes.h"
 #include "sim.h"
+#include "wire.h"
 
 #define CW_HIST 8 /* collapse detector: windows remembered */
 
@@ -94,8 +96,9 @@ struct rg_run {
        collisions of each pair of species (a <= b) */
     double sp_virial[RG_SPECIES_MAX][3][3];
     uint64_t pair_coll[RG_SPECIES_MAX][RG_SPECIES_MAX];
-    /* the flow watch of free cooling (run_flow.c; not saved: a resumed
-       run watches afresh from its first sample); [k]: 2^3 and 4^3 cells */
+    /* the flow watch of free cooling (run_flow.c; saved but for the
+       note, which a resumed run does not give again); [k]: 2^3 and 4^3
+       cells */
     double flow_share[2];    /* at the last sample (NaN: none watched) */
     double flow_expected[2]; /* its homogeneous value then */
     double flow_max[2];      /* the largest so far */
@@ -124,6 +127,10 @@ void rgrun_impl_species(rg_run *r);
  * r->error when the share passes flow_stop. */
 void rgrun_impl_flow_reset(rg_run *r);
 rg_status rgrun_impl_flow(rg_run *r, double cpp);
+/* Its fields in a run blob (run_raw.c, format 7): put, and get (0, or -1
+ * for a truncated or inconsistent record). */
+void rgrun_impl_flow_put(const rg_run *r, rgw_out *w);
+int rgrun_impl_flow_get(rg_run *r, rgw_in *in);
 /* Room for n samples (and their per-species observables); RG_ERR_NOMEM
  * leaves the arrays as they were. */
 rg_status rgrun_impl_room(rg_run *r, size_t n);

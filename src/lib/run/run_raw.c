@@ -28,8 +28,11 @@
  * or u64 for the seed); "rescale-below" (f64); "species", the species
  * table as format 5 stores it. A record a reader does not know is refused;
  * one it misses takes rgrun_config_default's value, so a new parameter is
- * a new row and its record, with no new format. */
-#define RUN_MAGIC 0x364e555253475231ULL    /* "1RGSRUN6" */
+ * a new row and its record, with no new format. Format 7 adds the flow
+ * watch (run_flow.c) after the profile sums. */
+#define RUN_MAGIC 0x374e555253475231ULL    /* "1RGSRUN7" */
+/* "1RGSRUN6": no flow watch (a resumed run watches afresh) */
+#define RUN_MAGIC_V6 0x364e555253475231ULL
 /* "1RGSRUN5": the configuration as 20 positional fields and the table */
 #define RUN_MAGIC_V5 0x354e555253475231ULL
 /* "1RGSRUN4": before polydispersity (no distributions, no sizes per
@@ -341,6 +344,7 @@ static void raw_put(const rg_run *r, rgw_out *w)
         rgw_f64(w, r->prof_sum[b]);
         rgw_f64(w, r->prof_count[b]);
     }
+    rgrun_impl_flow_put(r, w); /* format 7 */
     rgw_u64(w, r->nsample);
     for (size_t k = 0; k < r->nsample; k++) {
         double x[SAMPLE_DOUBLES];
@@ -396,6 +400,7 @@ static int finite_nonneg(double x) { return isfinite(x) && x >= 0.0; }
  * state (a view into the blob). */
 typedef struct {
     int v2;                /* format 2: no friction fields */
+    int v6;                /* format 6 or older: no flow watch */
     rg_run_config c;
     double *sizes;         /* given sizes until the engine has copied them */
     const void *init;      /* the given initial state, or NULL */
@@ -414,7 +419,8 @@ static rg_status read_head(rgw_in *in, raw_head *h, char *err, size_t errlen)
     int v2 = magic == RUN_MAGIC_V2, v3 = magic == RUN_MAGIC_V3;
     int v4 = v2 || v3 || magic == RUN_MAGIC_V4;
     h->v2 = v2;
-    if (magic == RUN_MAGIC) {
+    h->v6 = magic != RUN_MAGIC;
+    if (magic == RUN_MAGIC || magic == RUN_MAGIC_V6) {
         if (config_read_records(in, &h->c, why, sizeof why) != 0)
             REFUSE("%s", why);
     } else if (magic != RUN_MAGIC_V5 && !v4) {
@@ -667,6 +673,10 @@ rg_status rgrun_raw_read(const void *buf, size_t len, rg_run **out, char *err,
     rg_status st = read_head(&in, &h, err, errlen);
     if (st == RG_OK) st = rgrun_impl_alloc(&h.c, &r, err, errlen);
     if (st == RG_OK) st = read_driver(&in, r, h.v2, err, errlen);
+    if (st == RG_OK && !h.v6 && rgrun_impl_flow_get(r, &in) != 0) {
+        snprintf(err, errlen, "corrupt run state: the flow watch");
+        st = RG_ERR_STATE;
+    }
     if (st == RG_OK) st = read_samples(&in, r, err, errlen);
     if (st == RG_OK) st = read_engine(&in, r, &h, err, errlen);
     free(h.sizes); /* the run's own configuration points at the engine's */
