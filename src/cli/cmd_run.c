@@ -161,7 +161,8 @@ static void show_progress(const session *ss, int tty, int final)
     cli_format_hms(done_here > 0 ? wall * (1 - frac) / done_here : (double)NAN,
                eta, sizeof eta);
     const char *stage = cpp < rgrun_config(run)->warmup ? "warm-up" : "measure";
-    /* free cooling: the flow of 2x2x2 cells' share of the energy */
+    /* free cooling: the shares of the energy in the flow of 2x2x2 and
+     * 4x4x4 cells, and their ratios to a homogeneous gas's */
     char flow[64] = "";
     double f2, e2, f4, e4;
     if (rgrun_flow(run, 2, &f2, &e2, NULL, NULL) &&

@@ -101,9 +101,9 @@ static const rg_param table[] = {
      RG_PARAM_SESSION},
     {"flow-stop", NULL, RG_PARAM_DOUBLE, OFF(flow_stop), 0.5, 0, 1,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "off", "1",
-     "free cooling: stop when the mean velocities of 2x2x2 cells carry more "
-     "than this share of the kinetic energy (and 10 times its homogeneous "
-     "value): the gas has left the homogeneous cooling state",
+     "free cooling: stop when the mean velocities of 2x2x2 or 4x4x4 cells "
+     "carry more than this share of the kinetic energy (and 10 times its "
+     "homogeneous value): the gas has left the homogeneous cooling state",
      RG_PARAM_SESSION},
 };
 #define NPARAM (sizeof table / sizeof table[0])
