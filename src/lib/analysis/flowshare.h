@@ -48,11 +48,14 @@ typedef struct {
 
 /* The flow's share at n cells per side (1 <= n <= RGA_FLOWSHARE_MAXN) of N
  * >= 2 particles at r with velocities v and masses m (NULL: all 1) in a
- * cubic box of side L > 0. RG_ERR_PARAM with a message for n, N or L out of
- * range or a non-finite position, velocity or mass (m > 0 needed). */
+ * cubic box of side L > 0, into out; with coarse not NULL (n even), also
+ * that of n/2 cells per side, from the same pass (each coarse cell is 2^3
+ * fine ones). RG_ERR_PARAM with a message for n, N or L out of range or a
+ * non-finite position, velocity or mass (m > 0 needed). */
 rg_status rga_flowshare(int N, const rg_vec3 *r, const rg_vec3 *v,
                         const double *m, double L, int n,
-                        rga_flowshare_result *out, char *err, size_t len);
+                        rga_flowshare_result *out,
+                        rga_flowshare_result *coarse, char *err, size_t len);
 
 RG_END_DECLS
 

@@ -36,22 +36,25 @@ void rgrun_impl_flow_reset(rg_run *r)
 rg_status rgrun_impl_flow(rg_run *r, double cpp)
 {
     double L = rgs_L(r->sim);
+    rga_flowshare_result fs[2];
+    char why[200];
+    /* 4^3 cells and, from the same pass, 2^3 */
+    if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL, L, 4,
+                      &fs[1], &fs[0], why, sizeof why) != RG_OK)
+        return RG_OK; /* not a state the watch can read (take_sample
+                         checks the values) */
     for (int k = 0; k < 2; k++) {
+        const rga_flowshare_result *f = &fs[k];
         int n = flow_cells[k];
-        rga_flowshare_result fs;
-        char why[200];
-        if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL, L, n,
-                          &fs, why, sizeof why) != RG_OK ||
-            !isfinite(fs.share))
-            continue; /* a gas at rest: nothing to watch */
-        r->flow_share[k] = fs.share;
-        r->flow_expected[k] = fs.expected;
-        if (!(fs.share <= r->flow_max[k])) { /* NaN at first */
-            r->flow_max[k] = fs.share;
+        if (!isfinite(f->share)) continue; /* a gas at rest */
+        r->flow_share[k] = f->share;
+        r->flow_expected[k] = f->expected;
+        if (!(f->share <= r->flow_max[k])) { /* NaN at first */
+            r->flow_max[k] = f->share;
             r->flow_max_cpp[k] = cpp;
         }
-        int above = fs.share > RGRUN_FLOW_WARN * fs.expected;
-        if (above && fs.share > RGRUN_FLOW_WARN_MIN && !r->flow_warned) {
+        int above = f->share > RGRUN_FLOW_WARN * f->expected;
+        if (above && f->share > RGRUN_FLOW_WARN_MIN && !r->flow_warned) {
             r->flow_warned = 1;
             snprintf(r->flow_note, sizeof r->flow_note,
                      "at %.6g collisions per particle the flow of %dx%dx%d "
@@ -59,10 +62,10 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
                      "its value in a homogeneous gas (%.2g): a box-scale flow "
                      "(the shear mode) is growing and the gas is leaving the "
                      "homogeneous cooling state",
-                     cpp, n, n, n, fs.share, fs.share / fs.expected,
-                     fs.expected);
+                     cpp, n, n, n, f->share, f->share / f->expected,
+                     f->expected);
         }
-        if (above && r->c.flow_stop > 0.0 && fs.share > r->c.flow_stop) {
+        if (above && r->c.flow_stop > 0.0 && f->share > r->c.flow_stop) {
             snprintf(r->error, sizeof r->error,
                      "the gas left the homogeneous cooling state at %.6g "
                      "collisions per particle: the flow of %dx%dx%d cells "
@@ -72,7 +75,7 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
                      "size: use fewer N at this phi, a larger e or a shorter "
                      "run (--tc is against collapse, not this); --flow-stop "
                      "0 turns this stop off",
-                     cpp, n, n, n, fs.share, fs.expected, r->c.flow_stop, L);
+                     cpp, n, n, n, f->share, f->expected, r->c.flow_stop, L);
             r->failed = 1;
             r->flow_stopped = 1;
             return RG_ERR_STATE;
