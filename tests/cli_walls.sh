@@ -160,6 +160,16 @@ else
 fi
 
 # ------------------------------------------------------------------
+# --from a walled run's final.xyz: the walls come with the file
+
+rg run --from "$T/column/final.xyz" --warmup 0 --collisions 5 --quiet --out "$T/from"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+grep -q '"walls": {"kind": "flat"' "$T/from/summary.json" 2>/dev/null || why="${why}no flat walls in summary.json; "
+grep -q '"gravity": 0.05' "$T/from/summary.json" 2>/dev/null || why="${why}not the file's gravity; "
+report "a run --from a walled final.xyz keeps its walls, gravity and box" "$why"
+
+# ------------------------------------------------------------------
 # roughgas plot
 
 if command -v gnuplot >/dev/null 2>&1; then

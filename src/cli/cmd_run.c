@@ -419,7 +419,22 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         double d = 2.0 * x.radius[i]; /* each particle's own */
         vol += (M_PI / 6.0) * d * d * d;
     }
-    double phi = vol / (x.L * x.L * x.L);
+    /* physics the file records, where no flag or config key says
+     * otherwise (before phi: a walled box holds the gas in L^2 (L - gap)) */
+    static const char *const keys[] = {
+        "e", "beta", "kappa", "shear", "mu", "walls", "wall-T", "wall-T-top",
+        "wall-speed", "gravity", "vibrate-A", "vibrate-F", "vibrate-kind",
+        "drive-white"};
+    const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu,
+                               x.walls, x.wall_T, x.wall_T_top, x.wall_speed,
+                               x.gravity, x.vibrate_A, x.vibrate_F,
+                               x.vibrate_kind, x.drive_white};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        const cli_spec *sp = cli_find_spec(keys[k]);
+        if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
+            rg_param_store(rg_param_find(keys[k]), &o->c, file_val[k]);
+    }
+    double phi = vol / (x.L * x.L * (x.L - rgs_wall_gap_params(p)));
     if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
         cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
                   p->N);
@@ -443,15 +458,6 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     snprintf(txt, sizeof txt, "%.12g", o->given[sp_phi - cli_spec_at(0)] ? p->phi : phi);
     double round = strtod(txt, NULL);
     p->N = x.N;
-    /* physics the file records, where no flag or config key says otherwise */
-    static const char *const keys[] = {"e", "beta", "kappa", "shear", "mu"};
-    const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu};
-    double *dst[] = {&p->e, &p->beta, &p->kappa, &p->shear, &p->mu};
-    for (int k = 0; k < 5; k++) {
-        const cli_spec *sp = cli_find_spec(keys[k]);
-        if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
-            *dst[k] = file_val[k];
-    }
     int fs = from_species(o, &x);
     if (fs < 0) goto bad;
     p->phi = round;

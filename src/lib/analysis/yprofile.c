@@ -147,7 +147,10 @@ static void columns(const rgyp *p, const double *s, double nsamp, double tau,
         out[14] = n * txx + pc[0];
         out[15] = n * tyy + pc[4];
         out[16] = n * tzz + pc[8];
-        out[17] = n * txy + 0.5 * (pc[1] + pc[3]);
+        /* the x momentum that crosses planes of constant y: r_y J_x (a
+         * wall contact's arm has no x part, so the symmetrised form would
+         * halve its share in the bins at the walls) */
+        out[17] = n * txy + pc[3];
         /* sum C_y (C^2/2 + E_rot) from the raw sums, C = v - u */
         double u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
         double Syv[3] = {s[S_VV + 3], s[S_VV + 1], s[S_VV + 5]}; /* v_y v_a */

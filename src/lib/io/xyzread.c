@@ -352,7 +352,16 @@ static int read_header(xyz_parse *p, rgx_config *c)
         comment_number(cm, "e", &c->e, err, errlen) ||
         comment_number(cm, "beta", &c->beta, err, errlen) ||
         comment_number(cm, "kappa", &c->kappa, err, errlen) ||
-        comment_number(cm, "mu", &c->mu, err, errlen))
+        comment_number(cm, "mu", &c->mu, err, errlen) ||
+        comment_number(cm, "walls", &c->walls, err, errlen) ||
+        comment_number(cm, "wall_T", &c->wall_T, err, errlen) ||
+        comment_number(cm, "wall_T_top", &c->wall_T_top, err, errlen) ||
+        comment_number(cm, "wall_speed", &c->wall_speed, err, errlen) ||
+        comment_number(cm, "gravity", &c->gravity, err, errlen) ||
+        comment_number(cm, "vibrate_A", &c->vibrate_A, err, errlen) ||
+        comment_number(cm, "vibrate_F", &c->vibrate_F, err, errlen) ||
+        comment_number(cm, "vibrate_kind", &c->vibrate_kind, err, errlen) ||
+        comment_number(cm, "drive_white", &c->drive_white, err, errlen))
         return -1;
     double nkey;
     if (comment_number(cm, "N", &nkey, err, errlen)) return -1;
