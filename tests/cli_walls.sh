@@ -105,6 +105,42 @@ else
     skip "the column's walls carry its weight (within 4 sigma)" "no /usr/bin/python3"
 fi
 
+# inelastic rough spheres sheared between moving flat walls of the same
+# law: in the steady state the walls put in what the collisions dissipate,
+# and the profiles are symmetric about the mid-plane (T even, u_x odd)
+rg run --N 1500 --phi 0.05 --shear 0 --e 0.9 --beta 0 --walls flat \
+    --wall-speed 3 --warmup 100 --collisions 300 --profile-bins 8 --quiet \
+    --out "$T/rough"
+if [ -n "$PY" ] && [ "$rc" -eq 0 ]; then
+    why=$("$PY" - "$T/rough" <<'EOF2'
+import json, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+out = []
+if not (d["steady"] and abs(d["energy_input"] / d["dissipation_rate"] - 1) < 0.02):
+    out.append("input %g, dissipation %g, steady %s" % (
+        d["energy_input"], d["dissipation_rate"], d["steady"]))
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
+        if not l.startswith("#")]
+n = len(rows)
+# u_x about its mean over the bins: the gas as a whole drifts along x
+# (the walls take up momentum), slower than the batches resolve
+u0 = sum(float(r[5]) for r in rows) / n
+for b in range(n // 2):
+    a, z = rows[b], rows[n - 1 - b]
+    for col, sign, off in ((11, 1, 0.0), (5, -1, u0)):  # T, u_x
+        x, ex = float(a[col]) - off, float(a[col + 1])
+        y, ey = float(z[col]) - off, float(z[col + 1])
+        if abs(x - sign * y) > 4 * (ex * ex + ey * ey) ** 0.5:
+            out.append("bin %d column %d: %g vs %g" % (b, col, x, sign * y))
+print("; ".join(out))
+EOF2
+)
+    report "rough spheres between moving walls: work = dissipation, profiles symmetric" "$why"
+else
+    fail "rough spheres between moving walls: work = dissipation, profiles symmetric" \
+        "exit status $rc or no python: $(errtext)"
+fi
+
 # ------------------------------------------------------------------
 # impossible combinations: one line, status 2
 

@@ -62,7 +62,7 @@ add() {
 ASAN="env ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1"
 # the longest first (wall time measured on 2 loaded cores), so that the
 # cores stay busy to the end; whatever is not named follows in list order
-first="t_faults.sh t_crash.sh cli_checkpoint.sh asan/test_checkpoint test_physics cli_paper.sh test_engine cli_sweep.sh asan/test_engine cli_analyse.sh test_checkpoint"
+first="long_crash.sh long_faults.sh long_transport.sh t_faults.sh t_crash.sh cli_checkpoint.sh asan/test_checkpoint test_physics cli_paper.sh test_engine cli_sweep.sh asan/test_engine cli_analyse.sh test_checkpoint"
 case $mode in
 test)
     tests=${2:-}

@@ -135,7 +135,7 @@ static __attribute__((noinline)) void wall_best(const rg_sim *s, int i,
 {
     const particle *a = &s->pt[i];
     double t = s->t, g = s->grav;
-    double h = rgb_wall_height(a->r.y - 0.5 * g * t * t, s->L, s->wlo);
+    double h = rgb_wall_height(a->r.y - floor_at(s, t), s->L, s->wlo);
     double u = a->v.y - g * t;
     double tc = rgb_ceiling_time(s->LY - 0.5 - h, u, g);
     double tf = s->vib_kind == 0 && s->vib_A > 0.0
@@ -178,6 +178,12 @@ static inline void predict(rg_sim *s, int i)
 }
 
 void rgsi_predict(rg_sim *s, int i) { predict(s, i); }
+
+void rgsi_recross(rg_sim *s, int i)
+{
+    predict_crossing(s, i);
+    schedule(s, i);
+}
 
 /* After i crossed wall dir into its new cell: keep the remembered collision
  * when still valid and scan only the cells that came into range: the slab
@@ -441,7 +447,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->slid = out.slid;
         ev->y = ev->dE_i = 0.0;
         if (s->walls) {
-            double gt = s->grav * t, ay = a->r.y - 0.5 * gt * t;
+            double gt = s->grav * t, ay = a->r.y - floor_at(s, t);
             ev->y = rgb_wall_height(ay, L, s->wlo) + s->ypub;
             /* the change of i's energy in the lab frame, whose velocities
              * are the falling frame's less g t in y: that frame's change
@@ -523,6 +529,10 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
         ev->rij = rgv_scale(n, 0.5);
     }
     predict(s, i);
+    /* under gravity every sphere comes back to the floor: there, a new
+     * falling frame before its velocities run far from the lab's (which
+     * would add crossings) */
+    if (s->grav * t > s->fall_vmax) rgs_rebase(s);
 }
 
 static void do_crossing(rg_sim *s, int i)

@@ -131,7 +131,7 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
             return RG_ERR_STATE;
         }
         if (s->walls) { /* between the walls, to round-off */
-            double h = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t,
+            double h = rgb_wall_height(p.y - floor_at(s, s->t),
                                        s->L, s->wlo);
             double fl = s->vib_kind == 0 && s->vib_A > 0.0
                             ? s->vib_A * sin(s->vib_w * (s->t_base + s->t))

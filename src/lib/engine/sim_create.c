@@ -49,6 +49,12 @@ static void walls_setup(rg_sim *s, const rg_params *p)
     s->wall_u[1] = 0.5 * p->wall_speed;
     s->wall_T[0] = p->wall_T;
     s->wall_T[1] = p->wall_T_top > 0.0 ? p->wall_T_top : p->wall_T;
+    /* a new falling frame once g t passes a quarter of the thermal speed
+     * at T0 (or at the walls' temperatures) */
+    double Tref = p->T0;
+    if (p->walls == RG_WALLS_THERMAL)
+        Tref = fmin(Tref, fmin(s->wall_T[0], s->wall_T[1]));
+    s->fall_vmax = 0.25 * sqrt(Tref);
     s->vib_A = p->vibrate_A;
     s->vib_w = 2.0 * M_PI * p->vibrate_F;
     s->vib_kind = p->vibrate_kind;
@@ -497,7 +503,7 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             rg_vec3 p = pos_at(a, s->t);
             if (s->nl) p = rgb_wrap_pos(p, s->L);
             if (s->walls) /* the height above the floor (lab frame) */
-                p.y = rgb_wall_height(p.y - 0.5 * s->grav * s->t * s->t, s->L,
+                p.y = rgb_wall_height(p.y - floor_at(s, s->t), s->L,
                                       s->wlo);
             if (s->vrow != 0.0)
                 p.x = rgb_from_row_frame(p.x, row_offset(s, idx[1], s->t),
@@ -514,24 +520,20 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
     }
 }
 
-/* Under gravity, after a re-base t after the falling frame's origin: the
- * frame moved to the lab's (each particle down by G = g t^2 / 2, its v_y
- * less g t), the cells rebuilt for the new positions and every event
- * predicted again (the crossings change with the velocities). */
+/* Under gravity, after a re-base t after the falling frame's origin: a
+ * new frame that falls from rest in the lab now. Every v_y less g t; the
+ * positions, cells and remembered collisions stay (relative motion is
+ * the same in every falling frame), the floor's offset g t^2 / 2 goes
+ * into yfall, and only the crossings are predicted again. */
 static void fall_frame_reset(rg_sim *s, double t)
 {
-    double G = 0.5 * s->grav * t * t, gt = s->grav * t;
-    for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
+    double gt = s->grav * t, y = floor_at(s, t);
+    s->yfall = y - s->L * floor(y / s->L);
+    if (!(s->yfall < s->L)) s->yfall = 0.0;
     for (int i = 0; i < s->N; i++) {
-        particle *a = &s->pt[i];
-        double h = rgb_wall_height(a->r.y - G, s->L, s->wlo);
-        a->r.y = h < 0.0 ? h + s->L : h; /* in [0, L) */
-        if (a->r.y >= s->L) a->r.y = 0.0;
-        a->v.y -= gt;
-        cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
-                    coord_cell(s, a->r.z));
+        s->pt[i].v.y -= gt;
+        rgsi_recross(s, i);
     }
-    for (int i = 0; i < s->N; i++) rgsi_predict(s, i);
     rgq_rebuild(s->q);
 }
 

@@ -157,10 +157,12 @@ struct rg_sim {
      * with the pairs. Under gravity the engine keeps the particles in the
      * frame that falls with them since the last re-base: there every flight
      * is straight, the pair tests and crossings are those of a box without
-     * gravity, and the walls rise through the periodic cells as
-     * G(t) = g t^2 / 2; a particle's height above the floor is its y - G(t)
-     * (mod L), its lab v_y is v_y - g t. rgs_rebase moves the frame to the
-     * lab's at the current time. */
+     * gravity, and the floor rises through the periodic cells as yfall +
+     * g t^2 / 2 (floor_at); a particle's height above the floor is its y
+     * less that (mod L), its lab v_y is v_y - g t. rgs_rebase starts a new
+     * frame at the lab's velocity: the velocities change by -g t, the
+     * positions and cells stay (the floor's offset goes into yfall), so
+     * that only the crossings are predicted again. */
     int walls;           /* rg_walls */
     double LY;           /* floor-to-ceiling height, L - the gap
                             (rgs_wall_gap_params) */
@@ -174,6 +176,9 @@ struct rg_sim {
     double wall_u[2];    /* x velocity of the floor and of the ceiling */
     double wall_T[2];    /* thermal walls' temperatures */
     rg_contact wall_law; /* flat walls' e, beta, mu */
+    double yfall;        /* the floor's y in the falling frame at its
+                            origin, in [0, L) */
+    double fall_vmax;    /* g t beyond which rgs_step starts a new frame */
     rg_rng wrng;         /* thermal walls' and driving's draws
                             (checkpointed) */
     uint64_t nwall;      /* wall collisions */
@@ -189,6 +194,12 @@ struct rg_sim {
 };
 
 #define WALL_FLOOR (-2) /* ev.partner of a coming wall collision */
+
+/* the floor's rest position in the falling frame at time t */
+static inline double floor_at(const rg_sim *s, double t)
+{
+    return s->yfall + 0.5 * s->grav * t * t;
+}
 #define WALL_CEIL (-3)
 
 /* ------------------------------------------------------------------ */
@@ -416,6 +427,9 @@ void rgsi_sort_particles(rg_sim *s, int lists);
 /* sim.c: i's next event predicted from scratch (i at the current time);
  * the widest pair-test kernel of the build */
 void rgsi_predict(rg_sim *s, int i);
+/* i's next crossing predicted again and its event scheduled (i at the
+ * current time, its collision kept) */
+void rgsi_recross(rg_sim *s, int i);
 int rgsi_simd_supported(void);
 
 /* sim_create.c: internal slot i holds particle id (mixtures) */

@@ -36,9 +36,9 @@ typedef struct {
 #define RAW_MAGIC_NL 0x4e57415253475231ULL /* "1RGSRAWN" */
 
 /* Walled or driven gases: after the queue's times, the wall collisions
- * (u64), the walls' and kicks' generator (four u64) and the energy the
- * kicks put in (f64). */
-#define RAW_WALLS_SIZE (6 * sizeof(uint64_t))
+ * (u64), the walls' and kicks' generator (four u64), the energy the kicks
+ * put in (f64) and the floor's offset in the falling frame (f64). */
+#define RAW_WALLS_SIZE (7 * sizeof(uint64_t))
 #define RAW_HAS_WALLS(s) ((s)->walls || (s)->drive > 0.0)
 
 static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
@@ -46,6 +46,7 @@ static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
     memcpy(p, &s->nwall, sizeof s->nwall);
     memcpy(p + sizeof s->nwall, s->wrng.s, sizeof s->wrng.s);
     memcpy(p + 5 * sizeof(uint64_t), &s->drive_in, sizeof s->drive_in);
+    memcpy(p + 6 * sizeof(uint64_t), &s->yfall, sizeof s->yfall);
     return p + RAW_WALLS_SIZE;
 }
 
@@ -55,8 +56,9 @@ static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
     memcpy(&s->nwall, p, sizeof s->nwall);
     memcpy(s->wrng.s, p + sizeof s->nwall, sizeof s->wrng.s);
     memcpy(&s->drive_in, p + 5 * sizeof(uint64_t), sizeof s->drive_in);
+    memcpy(&s->yfall, p + 6 * sizeof(uint64_t), sizeof s->yfall);
     if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3]) ||
-        !isfinite(s->drive_in)) {
+        !isfinite(s->drive_in) || !(s->yfall >= 0.0 && s->yfall < s->L)) {
         snprintf(err, errlen, "engine state has a corrupt wall generator");
         return NULL;
     }

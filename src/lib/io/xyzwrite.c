@@ -39,10 +39,11 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
     fprintf(a.f,
             "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
             "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
-            "radius:R:1%s pbc=\"T T T\" Time=%.17g shear=%.17g "
+            "radius:R:1%s pbc=\"T %s T\" Time=%.17g shear=%.17g "
             "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g ",
             L, L, L, -0.5 * L, -0.5 * L, -0.5 * L,
-            with_mass ? ":mass:R:1" : "", x->time, x->shear, x->shear_offset,
+            with_mass ? ":mass:R:1" : "", x->walled ? "F" : "T", x->time,
+            x->shear, x->shear_offset,
             x->e, x->beta, x->kappa);
     /* constant beta (mu = inf) has no mu key: rgx_parse reads none as
      * constant beta, as in files written without friction */

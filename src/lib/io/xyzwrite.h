@@ -37,6 +37,7 @@ typedef struct {
      * particle), written in place of its species' (a mass column then
      * always); NULL: the species' */
     const double *diameter_of, *mass_of;
+    int walled; /* 1: walls normal to y, written pbc="T F T" */
 } rgxw_frame;
 rg_status rgxw_frame_write(const char *dir, const char *name, const rgxw_frame *x,
                                char *err, size_t len);

@@ -509,6 +509,7 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
     x.N = N, x.L = rgs_L(sim), x.r = r, x.v = v, x.w = w, x.time = t;
     x.shear = p->shear, x.shear_offset = rgs_shear_offset(sim);
     x.e = p->e, x.beta = p->beta, x.kappa = p->kappa, x.mu = p->mu;
+    x.walled = p->walls != RG_WALLS_NONE;
     int *spec = NULL;
     if (run) rgrun_species_frame(run, &x);
     else if (rgs_mixture(sim)) { /* the engine alone: species s0, s1, ... */

@@ -1006,6 +1006,7 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     f->w = kept ? a + 2 * n : r->w;
     f->time = r->snap_t[k];
     f->shear = p->shear;
+    f->walled = p->walls != RG_WALLS_NONE;
     f->shear_offset = r->snap_delta[k];
     f->e = p->e;
     f->beta = p->beta;
