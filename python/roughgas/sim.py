@@ -48,7 +48,13 @@ _BY_NAME = {p["name"]: p for p in PARAMETERS}
 
 
 def _text(value):
-    """A parameter's value as the library reads it ("inf" for infinity)."""
+    """A parameter's value as the library reads it ("inf" for infinity,
+    None for "same": a wall's law taken from the particles'; a name such
+    as "flat" for a named value)."""
+    if value is None:
+        return "same"
+    if isinstance(value, str):
+        return value
     if isinstance(value, bool):
         return "1" if value else "0"
     if isinstance(value, (int, np.integer)):
@@ -293,14 +299,18 @@ class Sim:
     @property
     def params(self):
         """Every parameter of the registry (PARAMETERS) by name: int for
-        integers and switches, float else (mu inf: math.inf)."""
+        integers and switches, float else (mu inf: math.inf; None for a
+        wall law's "same", the particles' value)."""
         buf = ctypes.create_string_buffer(64)
         d = {}
         for p in PARAMETERS:
             _lib.call(_lib.lib.rgapi_get_param, self._handle(),
                       p["name"].encode(), buf, ctypes.sizeof(buf))
             v = buf.value.decode()
-            d[p["name"]] = float(v) if p["type"] == "double" else int(v)
+            if v == "same":
+                d[p["name"]] = None
+            else:
+                d[p["name"]] = float(v) if p["type"] == "double" else int(v)
         return d
 
     @property

@@ -216,4 +216,20 @@ def test_registry_parameters():
     assert c.params["mu"] == 0.3 and c.params["theta0"] == 0.5
     assert a.params["tc"] == 0.25 and set(a.params) == set(names)
     with pytest.raises(roughgas.ParamError, match="unknown parameter"):
-        roughgas.Sim(N=200, gravity=1.0)
+        roughgas.Sim(N=200, magnetic_field=1.0)
+
+
+def test_walls_and_gravity():
+    # a walled column from registry names: the kinds by name, the wall's
+    # law "same" as None, and its floor between -L/2 and the ceiling
+    s = roughgas.Sim(N=300, phi=0.05, shear=0.0, e=1.0, beta=-1.0,
+                     walls="flat", gravity=0.5, seed=4)
+    assert s.params["walls"] == 1 and s.params["gravity"] == 0.5
+    assert s.params["wall-e"] is None
+    s.step(20000)
+    r, v, w = s.state()
+    L = s.L
+    assert (r[:, 1] >= -0.5 * L + 0.5 - 1e-9).all()
+    assert (r[:, 1] <= 0.5 * L - 1.5 + 1e-9).all()
+    with pytest.raises(roughgas.ParamError, match="gravity needs walls"):
+        roughgas.Sim(N=200, shear=0.0, gravity=1.0)

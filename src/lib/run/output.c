@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "params.h"
+#include "run_walls.h"
 
 void rgout_json_number(FILE *f, double x)
 {

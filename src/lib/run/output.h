@@ -14,7 +14,6 @@
 
 #include "durable.h"
 #include "run.h"
-#include "yprofile.h"
 #include "xyzwrite.h"
 #include "version.h"
 #include "sim.h"
@@ -31,12 +30,6 @@ rg_status rgout_timeseries(const char *dir, const rg_run *run, char *err,
 /* profile.tsv, and for a walled gas profile_y.tsv (yprofile.h). */
 rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t len);
 
-/* run_walls.c: a walled gas's part of summary.json (",\n  \"walls\": ...",
- * then energy_input and its parts; nothing without walls), its
- * profile_y.tsv (RG_OK without walls), and its profiles (NULL without). */
-void rgrw_summary(FILE *f, const rg_run *r);
-rg_status rgrw_profile(const char *dir, const rg_run *r, char *err, size_t len);
-const rgyp *rgrw_profiles(const rg_run *r);
 /* Extended XYZ (OVITO, ASE): positions, velocities, spins, radius. */
 rg_status rgout_xyz(const char *dir, const char *name, const rg_sim *sim,
               char *err, size_t len);

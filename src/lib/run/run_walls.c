@@ -13,8 +13,8 @@
 
 #include "durable.h"
 #include "run.h"
-#include "output.h"
 #include "run_impl.h"
+#include "run_walls.h"
 
 rg_status rgrw_create(rg_run *r)
 {
