@@ -15,6 +15,11 @@
 #                   every call site (long_faults.sh) and 100 kills
 #                   (long_crash.sh): 646 s wall, 904 CPU-seconds; .ci/run
 #                   runs both
+#   make mutate     the mutation score: each entry of tests/mutations/
+#                   changed into the source, the tests it names rebuilt and
+#                   run (they must fail), the file restored
+#                   (tools/mutate.sh; MUT=name for one entry); not in make
+#                   test or CI (too slow)
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
@@ -140,6 +145,10 @@ check-long: deps $(B)/roughgas $(B)/faultshim.so $(addprefix $(B)/,$(LONG))
 
 bench: $(B)/roughgas
 	$(B)/roughgas bench
+
+.PHONY: mutate
+mutate:
+	@MUT='$(MUT)' sh tools/mutate.sh
 
 clean:
 	rm -rf $(B) $(A)
