@@ -27,6 +27,12 @@
  *   or an observable with a wrong moment of inertia puts the classes'
  *   theta / T at the ratio of the wrong to the right inertia, some 20 %
  *   off for the outer classes.
+ * - averages: T, theta, theta_over_T, Lambda, T_xy, collision_rate and
+ *   theta_over_T_theory of a sheared rough run against the plain means
+ *   of its measured samples (rgrun_samples), their ratio, twice the
+ *   collisions per particle and measured time, and the closure
+ *   kappa (1 + beta) / (1 + 2 kappa - beta) written here: each key reads
+ *   the value it names.
  * About 1 s at -O2.
  */
 #include <math.h>
@@ -316,11 +322,71 @@ static void t_classes_equipartition(void)
     rgrun_destroy(r);
 }
 
+/* ------------------------------------------------------------------ */
+/* the averages and their keys                                         */
+
+static void t_averages(void)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 300, c.p.phi = 0.08, c.p.e = 0.85, c.p.beta = 0.35;
+    c.p.kappa = 0.385, c.p.shear = 1.0, c.p.seed = 2385, c.p.T0 = 1.5;
+    c.warmup = 0, c.collisions = 40, c.sample_every = 1;
+    char err[256] = "";
+    rg_run *r = NULL;
+    CHECK(rgrun_create(&c, &r, err, sizeof err) == RG_OK, "%s", err);
+    if (!r) return;
+    rg_status st;
+    while ((st = rgrun_advance(r, 1u << 16)) == RG_OK) {
+    }
+    CHECK(st == RG_END, "the run stopped: %s", rgrun_error(r));
+    rg_result res;
+    CHECK(rgrun_result(r, &res) == RG_OK, "rgrun_result");
+    if (write_and_read(r, &res) != 0) {
+        rgrun_destroy(r);
+        return;
+    }
+    size_t n;
+    const rg_sample *smp = rgrun_samples(r, &n);
+    double sT = 0, sth = 0, sL = 0, sxy = 0;
+    size_t m = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (!smp[k].measuring) continue;
+        sT += smp[k].o.T, sth += smp[k].o.theta, sL += smp[k].o.Lambda;
+        sxy += smp[k].o.Txy;
+        m++;
+    }
+    CHECK(m >= 20, "%zu measured samples", m);
+    if (m == 0) m = 1;
+    double T = sT / (double)m, th = sth / (double)m, Lam = sL / (double)m;
+    double Txy = sxy / (double)m;
+    double t = num("time");
+    double rate = 2.0 * (double)rgs_collisions(rgrun_sim(r)) / (c.p.N * t);
+    double k = c.p.kappa, b = c.p.beta;
+    double closure = k * (1.0 + b) / (1.0 + 2.0 * k - b);
+    fprintf(stderr, "  %zu samples: T %.8g, theta %.8g, Lambda %.6g, T_xy "
+                    "%.6g, collision rate %.8g, closure %.8g\n",
+            m, T, th, Lam, Txy, rate, closure);
+    /* the premise: the keys' values differ from one another */
+    CHECK(fabs(th / T - 1.0) > 0.05, "theta %g too near T %g", th, T);
+    CHECK(Txy < -0.01 * T, "T_xy %g", Txy);
+    CHECK_NEAR(num("T"), T, 1e-12 * T, "T");
+    CHECK_NEAR(num("theta"), th, 1e-12 * th, "theta");
+    CHECK_NEAR(num("theta_over_T"), th / T, 1e-12 * th / T, "theta_over_T");
+    CHECK_NEAR(num("Lambda"), Lam, 1e-12 * Lam, "Lambda");
+    CHECK_NEAR(num("T_xy"), Txy, 1e-12 * fabs(Txy), "T_xy");
+    CHECK_NEAR(num("collision_rate"), rate, 1e-12 * rate, "collision_rate");
+    CHECK_NEAR(num("theta_over_T_theory"), closure, 1e-12 * closure,
+               "theta_over_T_theory");
+    rgrun_destroy(r);
+}
+
 static const rgt_case cases[] = {
     {"split_rough", t_split_rough},
     {"split_friction", t_split_friction},
     {"split_smooth", t_split_smooth},
     {"classes_equipartition", t_classes_equipartition},
+    {"averages", t_averages},
 };
 
 int main(int argc, char **argv)

@@ -42,6 +42,7 @@
 # Prints one row per entry (entry, caught/MISSED/broken, the tests that
 # failed, seconds) and the closing line "caught N / total M"; exits
 # non-zero when any entry is missed or broken.
+# shellcheck disable=SC2086,SC2046 # lists of tests and targets split on purpose
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 cd "$here/.." || exit 2
@@ -105,12 +106,10 @@ run_test() {
         s=${x%%:*}
         vars=
         case $x in *:*) vars=$(printf '%s' "${x#*:}" | tr ',' ' ') ;; esac
-        # shellcheck disable=SC2086 # the assignments are words on purpose
         env $vars nice timeout "$tmo" sh "tests/$s" build/roughgas >"$2" 2>&1
         ;;
     *:*)
         cases=$(printf '%s' "${x#*:}" | tr ',' ' ')
-        # shellcheck disable=SC2086
         nice timeout "$tmo" "build/${x%%:*}" $cases >"$2" 2>&1
         ;;
     *) nice timeout "$tmo" "build/$x" >"$2" 2>&1 ;;
@@ -128,7 +127,6 @@ all_targets=$(targets $uniq_tests)
 now() { date +%s.%N; }
 t_start=$(now)
 echo "mutate: building $all_targets"
-# shellcheck disable=SC2086
 if ! nice make -j"$J" $all_targets >"$w/build.log" 2>&1; then
     tail -n 20 "$w/build.log"
     echo "mutate: the unmutated tree does not build" >&2
@@ -156,7 +154,7 @@ limit() {
 
 n=0
 caught=0
-printf '%-28s %-7s %6s  %s\n' entry result secs "failed (tests that passed)"
+printf '%-28s %-7s %6s  %s\n' entry result secs "failed (passed)"
 for e in $entries; do
     n=$((n + 1))
     name=$(basename "$e" .mut)
@@ -167,6 +165,8 @@ for e in $entries; do
         ! after=$(key "$e" after) || ! tests=$(key "$e" tests) ||
         ! key "$e" what >/dev/null || [ -z "$tests" ]; then
         why="a key (file, before, after, tests, what) is missing"
+    elif [ "$before" = "$after" ]; then
+        why="the line after is the line before"
     elif [ ! -f "$file" ]; then
         why="no file $file"
     else
@@ -182,7 +182,6 @@ for e in $entries; do
             $0 == ENVIRON["B"] { if (ENVIRON["A"] != "") print ENVIRON["A"]; next }
             { print }' "$w/orig" >"$w/mutant"
         cp "$w/mutant" "$file"
-        # shellcheck disable=SC2046 # the targets are words
         if ! nice make -j"$J" $(targets $tests) >"$w/build.log" 2>&1; then
             why="the mutated code does not build: $(grep -m 1 'error' "$w/build.log")"
         else
@@ -217,7 +216,6 @@ for e in $entries; do
 done
 
 echo "mutate: rebuilding from the restored sources"
-# shellcheck disable=SC2086
 nice make -j"$J" $all_targets >"$w/build.log" 2>&1 ||
     echo "mutate: the restored tree does not build" >&2
 git_state "$w/git1"
