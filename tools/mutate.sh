@@ -24,7 +24,8 @@
 #   NAME.sh:V=x,W=y     the same with the variables V=x and W=y set
 # The entry is caught when every listed test fails (a non-zero exit); it
 # is missed when any of them passes, and broken when the line is not found
-# once, the mutated code does not build, or a key is missing.
+# exactly once, the line after equals it, the mutated code does not
+# build, or a key is missing.
 #
 # Steps: each listed test is first run on the unmutated tree (a test that
 # fails there stops the harness: it would catch everything). Then for
