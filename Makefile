@@ -19,7 +19,7 @@
 #                   changed into the source, the tests it names rebuilt and
 #                   run (they must fail), the file restored
 #                   (tools/mutate.sh; MUT=name for one entry); not in make
-#                   test or CI (too slow)
+#                   test or CI: 18 min on the 2 shared cores
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
