@@ -105,6 +105,29 @@ else
     skip "the column's walls carry its weight (within 4 sigma)" "no /usr/bin/python3"
 fi
 
+# Couette flow: P_xy the same in every bin, the walls' bins included, and
+# equal to the x force of the floor per unit area (momentum balance)
+if [ -n "$PY" ]; then
+    why=$("$PY" - "$T/couette" <<'EOF2'
+import json, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+fb = d["walls"]["bottom"]["force_per_area"]["x"]
+eb = d["walls"]["bottom"]["force_per_area_err"]["x"]
+rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
+        if not l.startswith("#")]
+out = []
+for b, r in enumerate(rows):
+    p, e = float(r[35]), float(r[36])
+    if abs(p - fb) > 4 * (e * e + eb * eb) ** 0.5:
+        out.append("bin %d: P_xy %g +- %g, floor %g +- %g" % (b, p, e, fb, eb))
+print("; ".join(out))
+EOF2
+)
+    report "Couette: P_xy uniform and equal to the floor's force (4 sigma)" "$why"
+else
+    skip "Couette: P_xy uniform and equal to the floor's force (4 sigma)" "no /usr/bin/python3"
+fi
+
 # inelastic rough spheres sheared between moving flat walls of the same
 # law: in the steady state the walls put in what the collisions dissipate,
 # and the profiles are symmetric about the mid-plane (T even, u_x odd)

@@ -185,11 +185,19 @@ static void gravity_energy(void)
     for (int i = 0; i < N; i++) P0 = rgv_add(P0, v[i]);
     rg_event ev;
     uint64_t nw = 0;
+    double LY = rgs_LY(s), y0 = rgs_floor_y(s), worst = 0.0;
     for (int k = 0; k < 400000; k++) {
         CHECK(rgs_step(s, &ev) == RG_OK, "step %d: %s", k, rgs_error(s));
         if (ev.kind == RG_EV_WALL) {
             Jy += ev.impulse.y;
             nw++;
+            /* the sphere touches the wall it met */
+            if (nw % 16 == 0) {
+                rgs_state(s, r, v, w);
+                double h = r[ev.i].y - y0;
+                double gap = ev.image == 0 ? h - 0.5 : LY - 0.5 - h;
+                if (fabs(gap) > worst) worst = fabs(gap);
+            }
             CHECK(fabs(ev.dE) < 1e-12 * (1.0 + fabs(ev.gn) * fabs(ev.gn)), "an elastic wall changed the energy by %g", ev.dE);
         }
         if (k % 50000 == 49999) {
@@ -201,6 +209,7 @@ static void gravity_energy(void)
         }
     }
     CHECK(Emax < 1e-10 * E0, "energy drifted by %g of %g", Emax, E0);
+    CHECK(worst < 1e-9, "a wall contact %g away from the wall", worst);
     CHECK(nw > 5000, "%llu wall collisions", (unsigned long long)nw);
     /* momentum balance: the walls' impulse less the weight's equals the
      * change of the total momentum */
