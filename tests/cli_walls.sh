@@ -107,8 +107,11 @@ fi
 
 # Couette flow: P_xy the same in every bin, the walls' bins included, and
 # equal to the x force of the floor per unit area (momentum balance)
-if [ -n "$PY" ]; then
-    why=$("$PY" - "$T/couette" <<'EOF2'
+rg run --N 3000 --phi 0.02 --shear 0 --e 1 --beta -1 --walls thermal \
+    --wall-speed 2 --warmup 50 --collisions 300 --profile-bins 16 --quiet \
+    --out "$T/pxy"
+if [ -n "$PY" ] && [ "$rc" -eq 0 ]; then
+    why=$("$PY" - "$T/pxy" <<'EOF2'
 import json, sys
 d = json.load(open(sys.argv[1] + "/summary.json"))
 fb = d["walls"]["bottom"]["force_per_area"]["x"]
