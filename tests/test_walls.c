@@ -138,6 +138,15 @@ static void thermal_draw(void)
                "<w^2>");
 }
 
+/* A new engine for p (NULL after a failed check). */
+static rg_sim *make_sim(const rg_params *p)
+{
+    rg_sim *s = NULL;
+    char err[256];
+    CHECK(rgs_create(p, &s, err, sizeof err) == RG_OK, "%s", err);
+    return s;
+}
+
 static rg_params walled(int N, double phi, int kind, double g, uint64_t seed)
 {
     rg_params p;
@@ -173,9 +182,7 @@ static void gravity_energy(void)
     rg_params p = walled(400, 0.05, RG_WALLS_FLAT, 0.3, 3);
     p.e = 1.0;
     p.beta = -1.0;
-    rg_sim *s;
-    char err[256];
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
@@ -236,9 +243,7 @@ static void barometric(void)
     rg_params p = walled(1000, 0.005, RG_WALLS_FLAT, g, 5);
     p.e = 1.0;
     p.beta = -1.0;
-    rg_sim *s;
-    char err[256];
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     double L = rgs_L(s), LY = rgs_LY(s);
@@ -294,9 +299,7 @@ static void thermal_equilibrium(void)
     p.beta = 1.0; /* perfectly rough, elastic: spins exchange energy */
     p.wall_T = 2.5;
     p.T0 = 0.5;
-    rg_sim *s;
-    char err[256];
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
@@ -392,9 +395,7 @@ static void driven_balance(void)
     p.beta = 0.0;
     p.seed = 17;
     p.drive_white = 0.5;
-    rg_sim *s;
-    char err[256];
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
@@ -466,9 +467,7 @@ static void vibrated_floor(void)
     p.beta = 0.0;
     p.vibrate_A = 0.6;
     p.vibrate_F = 1.5;
-    rg_sim *s;
-    char err[256];
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     double A = p.vibrate_A, w = 2.0 * M_PI * p.vibrate_F, g = p.gravity;

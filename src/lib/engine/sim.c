@@ -360,6 +360,17 @@ static inline __attribute__((always_inline)) void nl_prefetch(const rg_sim *s,
     __builtin_prefetch(li + s->nl_cap - 1);
 }
 
+/* What a contact did, into its event. */
+static inline void event_contact(rg_event *ev, const rg_collision *out)
+{
+    ev->impulse = out->impulse;
+    ev->gn = out->gn;
+    ev->dE = out->dE;
+    ev->dE_n = out->dE_n;
+    ev->dE_t = out->dE_t;
+    ev->slid = out->slid;
+}
+
 static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
 {
     /* with lists: what j's prediction will read, fetched ahead (i's came
@@ -439,12 +450,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->j = s->orig[j];
         ev->image = image;
         ev->rij = rij;
-        ev->impulse = out.impulse;
-        ev->gn = out.gn;
-        ev->dE = out.dE;
-        ev->dE_n = out.dE_n;
-        ev->dE_t = out.dE_t;
-        ev->slid = out.slid;
+        event_contact(ev, &out);
         ev->y = ev->dE_i = 0.0;
         if (s->walls) {
             double gt = s->grav * t, ay = a->r.y - floor_at(s, t);
@@ -519,12 +525,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
     if (ev) {
         ev->kind = RG_EV_WALL;
         ev->image = k;
-        ev->impulse = out.impulse;
-        ev->gn = out.gn;
-        ev->dE = out.dE;
-        ev->dE_n = out.dE_n;
-        ev->dE_t = out.dE_t;
-        ev->slid = out.slid;
+        event_contact(ev, &out);
         ev->y = s->ypub + (k == 0 ? floor_y(s, s->t_base + t) : s->LY);
         ev->rij = rgv_scale(n, 0.5);
     }
