@@ -28,9 +28,11 @@ plot profile using 1:12:13 with yerrorlines lw 2 pt 7 ps 0.6 title "T", \
      '' using 1:16:17 with yerrorlines lw 1 pt 9 ps 0.5 title "T_{yy}", \
      '' using 1:22:23 with yerrorlines lw 2 pt 11 ps 0.6 title "θ"
 set ylabel "mean velocity"
+set key top left
 plot profile using 1:6:7 with yerrorlines lw 2 pt 7 ps 0.6 title "u_x", \
      '' using 1:8:9 with yerrorlines lw 1 pt 5 ps 0.5 title "u_y"
 set ylabel "P, q"
+set key center right
 plot profile using 1:32:33 with yerrorlines lw 2 pt 7 ps 0.6 title "P_{yy}", \
      '' using 1:36:37 with yerrorlines lw 2 pt 5 ps 0.6 title "P_{xy}", \
      '' using 1:38:39 with yerrorlines lw 2 pt 9 ps 0.6 title "q_y"
