@@ -324,6 +324,19 @@ static double theta_over_T_drift(const rg_run *r, size_t m)
     return (h[1] - h[0]) / (0.5 * (h[0] + h[1]));
 }
 
+/* T of the second half of the m measured samples within 5 % of the
+ * first half's, and theta too (a theta that stays 0 does not drift) */
+static int flat_T(const rg_result *res, size_t m)
+{
+    return m >= 4 && fabs(res->T_drift) < RGRUN_STEADY_TOL_T;
+}
+
+static int flat_theta(const rg_result *res, size_t m)
+{
+    return m >= 4 && (res->theta.mean == 0.0 ||
+                      fabs(res->theta_drift) < RGRUN_STEADY_TOL_T);
+}
+
 /* Sheared and dissipative: steady when neither temperature nor Lambda
  * drifts (theta relaxes on its own, often much longer, time near
  * beta = -1; Lambda varies little across the whole grid, so its tolerance
@@ -331,9 +344,7 @@ static double theta_over_T_drift(const rg_run *r, size_t m)
  * touched) does not drift. */
 static void sheared_verdict(rg_result *res, size_t m)
 {
-    int flatT = m >= 4 && fabs(res->T_drift) < RGRUN_STEADY_TOL_T;
-    int flatth = m >= 4 && (res->theta.mean == 0.0 ||
-                            fabs(res->theta_drift) < RGRUN_STEADY_TOL_T);
+    int flatT = flat_T(res, m), flatth = flat_theta(res, m);
     int flatL = m >= 4 && fabs(res->Lambda_drift) < RGRUN_STEADY_TOL_LAMBDA;
     int flat = flatT && flatth && flatL;
     res->steady = flat;
@@ -359,9 +370,7 @@ static void walled_verdict(const rg_run *r, rg_result *res, size_t m)
     int walled = r->c.p.walls != RG_WALLS_NONE;
     const char *which;
     double pd = rgrw_profile_drift(r, &which);
-    int flatT = m >= 4 && fabs(res->T_drift) < RGRUN_STEADY_TOL_T;
-    int flatth = m >= 4 && (res->theta.mean == 0.0 ||
-                            fabs(res->theta_drift) < RGRUN_STEADY_TOL_T);
+    int flatT = flat_T(res, m), flatth = flat_theta(res, m);
     int flatp = pd < 1.0;
     res->steady = flatT && flatth && flatp;
     res->state = walled ? (res->steady ? "walled steady state"
