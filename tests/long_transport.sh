@@ -150,8 +150,10 @@ def pooled(runs, col, bins):
     return out
 
 def wall_mean(runs, side, key, comp=None):
-    v = [w[side][key] if comp is None else w[side][key][comp] for _, w in runs]
-    e = [w[side][key + "_err"] if comp is None else w[side][key + "_err"][comp]
+    # a vector is an object of x, y, z in summary.json
+    c = None if comp is None else "xyz"[comp]
+    v = [w[side][key] if c is None else w[side][key][c] for _, w in runs]
+    e = [w[side][key + "_err"] if c is None else w[side][key + "_err"][c]
          for _, w in runs]
     return sum(v) / len(v), math.sqrt(sum(x * x for x in e)) / len(v)
 
