@@ -7,8 +7,8 @@
 #                   in parallel on the cores (JOBS=n to choose); ends
 #                   "N passed, N failed, N skipped" (tests/run.sh). Measured
 #                   from a fresh clone on this project's 2-core machine:
-#                   the tests 388 s wall, 675 CPU-seconds; .ci/run (packages,
-#                   build, make test, make check-long) 18 min 6 s
+#                   the tests 446 s wall, 794 CPU-seconds; .ci/run (packages,
+#                   build, make test, make check-long) 19 min 10 s
 #   make check-long the long statistical tests, several seeds each (Haff's
 #                   cooling rate, rough free cooling, seed independence),
 #                   theta/T against the DSMC oracle (test_dsmc), a fault at
