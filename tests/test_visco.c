@@ -13,6 +13,8 @@
  *   (in the time s with dt = sqrt(xi) ds, where the contact is a smooth
  *   polynomial system), to the series' truncation accuracy for delta <=
  *   0.5; the integration alone gives C_1 of the closed form.
+ * - A sphere meeting a flat wall: the engine's wall contacts against the
+ *   same contact with the wall's R_eff = R and m_eff = m.
  * - Each collision (random states, spins, tangential parts) conserves
  *   momentum and angular momentum, has n.g' = -e(|g_n|) n.g and g_t' =
  *   -beta g_t, and its reported dE, dE_n, dE_t are those of the states.
@@ -191,6 +193,55 @@ static void t_series_vs_contact(void)
                d, g, ec, el, el - ec, tol);
         CHECK(fabs(el - ec) <= tol, "delta %g: %.15g vs %.15g", d, el, ec);
     }
+}
+
+/* A sphere meeting a flat wall of its own material: the contact is that of
+ * two spheres with R_eff = R and m_eff = m (against R/2 and m/2), so rho
+ * grows by sqrt(2) and alpha = rho / m_eff is that of the pair over
+ * sqrt(2). The restitution of the engine's wall contacts, from their
+ * impulses, against this contact integrated. */
+static void t_wall_contact(void)
+{
+    const double rho = 2385.0, A = 6.73e-3;
+    contact pair = {rho / 0.5, A}, wall = {rho * sqrt(2.0), A};
+    double b = A * pow(pow(1.5, 2.5) * pair.alpha, 0.4);
+    double bw = A * pow(pow(1.5, 2.5) * wall.alpha, 0.4);
+    rg_params p;
+    rgs_params_default(&p);
+    p.N = 200;
+    p.phi = 0.05;
+    p.shear = 0.0;
+    p.seed = 5;
+    p.visco = b;
+    p.beta = -1.0;
+    p.walls = RG_WALLS_FLAT;
+    rg_sim *s = NULL;
+    char err[256];
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
+    if (!s) return;
+    int seen = 0;
+    double worst = 0.0;
+    rg_event ev;
+    for (long k = 0; k < 200000 && seen < 40; k++) {
+        if (rgs_step(s, &ev) != RG_OK) {
+            CHECK(0, "step %ld: %s", k, rgs_error(s));
+            break;
+        }
+        if (ev.kind != RG_EV_WALL) continue;
+        double g = fabs(ev.gn), d = bw * pow(g, 0.2);
+        if (d > 0.5 || d < 0.05) continue;
+        seen++;
+        double e = fabs(ev.impulse.y) / g - 1.0, ec = contact_e(&wall, g);
+        double tol = 2.0 * 0.0229 * pow(d, 11.0) + 1e-9;
+        if (fabs(e - ec) > worst) worst = fabs(e - ec);
+        CHECK(fabs(e - ec) <= tol, "wall impact at %g (delta %g): e %.12f, "
+              "the contact %.12f", g, d, e, ec);
+    }
+    printf("  b %.6f between spheres, %.6f at the wall; %d wall contacts, "
+           "largest |e - contact| %.2e\n", b, bw, seen, worst);
+    CHECK(seen == 40, "only %d wall contacts in range", seen);
+    CHECK_NEAR(bw / b, pow(2.0, -0.2), 1e-12, "b at the wall over b");
+    rgs_destroy(s);
 }
 
 /* ------------------------------------------------------------------ */
@@ -466,6 +517,7 @@ static const rgt_case cases[] = {
     {"table", t_table},
     {"elastic_limit", t_elastic_limit},
     {"series_vs_contact", t_series_vs_contact},
+    {"wall_contact", t_wall_contact},
     {"collision_invariants", t_collision_invariants},
     {"run_rescale", t_run_rescale},
     {"free_cooling", t_free_cooling},

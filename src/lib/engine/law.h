@@ -66,6 +66,17 @@ void rgl_choose(const struct rg_params *p, rg_law *law);
 /* The TC model's law: e = 1, beta = -1 (elastic, spins untouched). */
 void rgl_elastic(double kappa, rg_law *law);
 
+/* The viscoelastic restitution e(|gn|) of an impact at normal speed gn
+ * for the dissipative constant b (law_visco.c): the series in
+ * delta = b |gn|^(1/5), held at delta = 1 beyond. */
+double rgl_visco_e(double b, double gn);
+
+/* b of a sphere meeting a flat wall of its own material, from b of two
+ * equal spheres: the contact's kappa_B goes as sqrt(R_eff) / m_eff, with
+ * R_eff = R and m_eff = m at the wall against R/2 and m/2 between two
+ * spheres, so b (as kappa_B^(2/5)) is smaller by 2^(-1/5). */
+#define RGL_VISCO_WALL_B(b) ((b) * 0.8705505632961241)
+
 /* Every row's check; RG_ERR_PARAM with the first row's message. */
 rg_status rgl_params_check(const struct rg_params *p, char *err,
                            size_t errlen);

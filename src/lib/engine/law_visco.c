@@ -43,8 +43,7 @@ static const double h[NH] = {
     0.15668260,    -0.10582260, 0.07176067, -0.04884992, 0.03337232,
 };
 
-/* e of an impact at normal speed |gn| for the dissipative constant b */
-static double visco_e(double b, double gn)
+double rgl_visco_e(double b, double gn)
 {
     double d = b * pow(fabs(gn), 0.2);
     if (d > DELTA_MAX) d = DELTA_MAX;
@@ -59,7 +58,7 @@ static void visco_collide(const rg_law *law, rg_vec3 n, rg_vec3 *vi,
 {
     rg_material m = law->mat;
     rg_vec3 g = rgc_contact_velocity(&m, n, *vi, *vj, *wi, *wj);
-    m.e = visco_e(law->k[0], rgv_dot(n, g));
+    m.e = rgl_visco_e(law->k[0], rgv_dot(n, g));
     rgc_collide(&m, n, vi, vj, wi, wj, out);
 }
 

@@ -514,6 +514,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
          * within a finite time. */
         rg_contact law = s->wall_law;
         double gn = rgv_dot(n, rgv_sub(v, V));
+        if (s->wall_visco > 0.0) law.e = rgl_visco_e(s->wall_visco, gn);
         if (k == 0 && s->grav > 0.0 && gn * gn < 2.0 * s->grav * WALL_REST_HEIGHT)
             law.e = 1.0;
         rgwl_flat(tc ? &elastic : &law, &b, n, V, &v, &s->spin[i], &out);

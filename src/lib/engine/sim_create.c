@@ -61,6 +61,10 @@ static void walls_setup(rg_sim *s, const rg_params *p)
     s->wall_law = (rg_contact){isnan(p->wall_e) ? p->e : p->wall_e,
                                isnan(p->wall_beta) ? p->beta : p->wall_beta,
                                isnan(p->wall_mu) ? p->mu : p->wall_mu};
+    /* viscoelastic spheres meet a wall of their own material, unless
+     * --wall-e gives the wall a constant e */
+    s->wall_visco =
+        p->visco > 0.0 && isnan(p->wall_e) ? RGL_VISCO_WALL_B(p->visco) : 0.0;
 }
 
 /* The box and its cells for p (s->p set): L, the species (mixtures) and

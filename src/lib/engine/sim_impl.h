@@ -176,6 +176,8 @@ struct rg_sim {
     double wall_u[2];    /* x velocity of the floor and of the ceiling */
     double wall_T[2];    /* thermal walls' temperatures */
     rg_contact wall_law; /* flat walls' e, beta, mu */
+    double wall_visco;   /* > 0: flat walls' e is viscoelastic, of this b
+                            (RGL_VISCO_WALL_B), in place of wall_law.e */
     double yfall;        /* the floor's y in the falling frame at its
                             origin, in [0, L) */
     double fall_vmax;    /* g t beyond which rgs_step starts a new frame */

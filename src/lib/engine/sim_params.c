@@ -509,9 +509,6 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (p->mix && !rgsi_mixture_is_mono(p->mix))
         BAD("walls hold one species of spheres: a mixture or a polydisperse "
             "gas between walls is not supported");
-    if (p->visco > 0.0)
-        BAD("walls and viscoelastic spheres (--visco) cannot be combined: the "
-            "wall contact has no viscoelastic law");
     if (p->nlist == 1)
         BAD("walls use cell lists: give --nlist 0 or -1, not 1");
     return RG_OK;

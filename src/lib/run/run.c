@@ -91,7 +91,10 @@ static rg_status rescale_check(const rg_run_config *c, char *err, size_t len)
                  c->rescale);
         return RG_ERR_PARAM;
     }
-    if (c->rescale && c->p.visco > 0.0 && c->p.shear == 0.0) {
+    /* the rescale acts in free cooling only: not under shear, between
+     * walls or under driving */
+    if (c->rescale && c->p.visco > 0.0 && c->p.shear == 0.0 &&
+        c->p.walls == RG_WALLS_NONE && !(c->p.drive_white > 0.0)) {
         snprintf(err, len, "visco = %g with rescale = 1: a viscoelastic gas "
                  "cools at its own speed-dependent rate, which rescaling "
                  "would change; add --rescale 0", c->p.visco);
