@@ -105,6 +105,43 @@ else
     skip "the column's walls carry its weight (within 4 sigma)" "no /usr/bin/python3"
 fi
 
+# a binary mixture (d 1.5, m 3.375) on a vibrated floor under gravity: the
+# walls carry the weight of both species, sum m g / L^2 (momentum
+# balance), and the profile's phi averages to the run's
+rg run --N 600 --phi 0.03 --shear 0 --e 0.9 --beta 0 --walls flat \
+    --species small:0.5:1:1,big:0.5:1.5:3.375 --gravity 0.05 \
+    --vibrate-A 0.5 --vibrate-F 0.3 --warmup 50 --collisions 200 \
+    --profile-bins 8 --quiet --out "$T/mixcol"
+if [ -n "$PY" ] && [ "$rc" -eq 0 ]; then
+    why=$("$PY" - "$T/mixcol" <<'EOF'
+import json, math, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+w = d["walls"]
+N, g, phi, H = d["N"], w["gravity"], d["phi"], w["height"]
+M = N * (0.5 * 1.0 + 0.5 * 3.375)
+vol = N * math.pi / 6 * (0.5 * 1.0 + 0.5 * 1.5 ** 3)
+L = math.sqrt(vol / (phi * H))
+f = w["bottom"]["force_per_area"]["y"] + w["top"]["force_per_area"]["y"]
+e = (w["bottom"]["force_per_area_err"]["y"] ** 2 +
+     w["top"]["force_per_area_err"]["y"] ** 2) ** 0.5
+out = []
+if not abs(f - M * g / L ** 2) < 4 * e + 1e-3 * M * g / L ** 2:
+    out.append("walls' force %g +- %g, weight per area %g" % (f, e, M * g / L ** 2))
+rows = [l.split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
+        if not l.startswith("#")]
+mphi = sum(float(r[3]) for r in rows) / len(rows)
+if abs(mphi / phi - 1) > 1e-6:
+    out.append("mean phi of the bins %g, the run's %g" % (mphi, phi))
+print("; ".join(out))
+EOF
+)
+    report "a walled mixture: the walls carry both species' weight, the bins' phi averages to phi" "$why"
+elif [ "$rc" -ne 0 ]; then
+    report "a walled mixture runs" "exit status $rc: $(errtext)"
+else
+    skip "a walled mixture: the walls carry both species' weight" "no /usr/bin/python3"
+fi
+
 # Couette flow: P_xy the same in every bin, the walls' bins included, and
 # equal to the x force of the floor per unit area (momentum balance)
 rg run --N 3000 --phi 0.02 --shear 0 --e 1 --beta -1 --walls thermal \
@@ -188,8 +225,8 @@ refuse "white noise under shear is refused" 'shear' -- \
     run $SMALL --drive-white 1 --out "$T/bad8"
 refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
     run $SMALL --shear 0 --drive-white -1 --out "$T/bad9"
-refuse "walls with a mixture are refused" 'one species' -- \
-    run $SMALL --shear 0 --walls flat --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
+refuse "white noise with a mixture between walls is refused" 'one species' -- \
+    run $SMALL --shear 0 --walls flat --drive-white 1 --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
 
 # ------------------------------------------------------------------
 # a walled run under gravity with thermal walls, a moving ceiling and a

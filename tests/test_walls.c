@@ -9,7 +9,8 @@
  * elastic smooth spheres under gravity between flat elastic walls conserve
  * kinetic plus potential energy to round-off, the walls' mean force
  * balances the weight N m g (momentum), the dilute column is barometric
- * with the contact density n(0) T = N m g / A (contact theorem); thermal
+ * with the contact density n(0) T = N m g / A (contact theorem), and so is
+ * each species of a binary mixture with its own mass; thermal
  * walls at one temperature bring the gas to it; a saved state's future is
  * the uninterrupted one bit for bit.
  */
@@ -290,22 +291,114 @@ static void barometric(void)
     rgs_destroy(s);
 }
 
+/* A dilute elastic binary mixture under gravity (species 1 of diameter
+ * 1.4 and mass 3): each species' heights barometric with its own mass,
+ * n_a(y) ~ exp(-m_a g y / T), over the heights its centres can reach,
+ * [d_a/2, LY - d_a/2]; the mean height above the lowest against
+ * 1/lam - H / (exp(lam H) - 1), lam = m_a g / T, H = LY - d_a. Every wall
+ * contact has the sphere's centre its own radius from the wall. */
+static void barometric_mixture(void)
+{
+    double g = 0.03, d1 = 1.4, m1 = 3.0;
+    rg_params p = walled(600, 0.001, RG_WALLS_FLAT, g, 9);
+    p.e = 1.0;
+    p.beta = -1.0;
+    rg_mixture m;
+    rgs_mixture_init(&m, 2, &p);
+    m.sp[0].fraction = 0.5;
+    m.sp[1].fraction = 0.5;
+    m.sp[1].diameter = d1;
+    m.sp[1].mass = m1;
+    p.mix = &m;
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    int N = p.N;
+    double LY = rgs_LY(s), y0 = rgs_floor_y(s);
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    double hsum[2] = {0}, cnt[2] = {0}, T = 0.0, worst = 0.0, M = 0.0;
+    double Jy = 0.0, P0 = 0.0, t0 = 0.0;
+    int nsamp = 0;
+    uint64_t nw = 0;
+    rg_event ev;
+    for (int i = 0; i < N; i++) M += rgs_mass(s, i);
+    for (int k = 0; k < 150; k++) {
+        if (k == 50) { /* the momentum balance from here on */
+            rgs_state(s, r, v, w);
+            for (int i = 0; i < N; i++) P0 += rgs_mass(s, i) * v[i].y;
+            t0 = rgs_time(s);
+        }
+        uint64_t c0 = rgs_collisions(s);
+        while (rgs_collisions(s) < c0 + (uint64_t)N) {
+            if (rgs_step(s, &ev) != RG_OK) {
+                CHECK(0, "%s", rgs_error(s));
+                goto done;
+            }
+            if (ev.kind != RG_EV_WALL) continue;
+            if (k >= 50) Jy += ev.impulse.y;
+            if (++nw % 16 == 0) {
+                double a = 0.5 * rgs_diameter(s, ev.i);
+                rgs_state(s, r, v, w);
+                double h = r[ev.i].y - y0;
+                double gap = ev.image == 0 ? h - a : LY - a - h;
+                gap = fmax(fabs(gap), fabs(fabs(ev.rij.y) - a));
+                if (gap > worst) worst = gap;
+            }
+        }
+        rgs_rebase(s);
+        if (k < 50) continue; /* settle from the uniform start */
+        rgs_state(s, r, v, w);
+        double K = 0.0;
+        for (int i = 0; i < N; i++) {
+            int a = rgs_species(s, i);
+            K += rgs_mass(s, i) * rgv_norm2(v[i]);
+            hsum[a] += r[i].y - y0 - 0.5 * rgs_diameter(s, i);
+            cnt[a] += 1.0;
+        }
+        T += K / (3.0 * N);
+        nsamp++;
+    }
+    T /= nsamp;
+    for (int a = 0; a < 2; a++) {
+        double ma = a ? m1 : 1.0, H = LY - (a ? d1 : 1.0), lam = ma * g / T;
+        double want = 1.0 / lam - H / expm1(lam * H), got = hsum[a] / cnt[a];
+        printf("  species %d (m %g): mean height %.4f, barometric %.4f "
+               "(m g H / T = %.2f)\n", a, ma, got, want, lam * H);
+        CHECK(fabs(got / want - 1.0) < 0.02,
+              "species %d: mean height %g against %g", a, got, want);
+    }
+    /* the walls' impulse less the weight's is the momentum's change */
+    rgs_state(s, r, v, w);
+    double P1 = 0.0, dt = rgs_time(s) - t0;
+    for (int i = 0; i < N; i++) P1 += rgs_mass(s, i) * v[i].y;
+    double bal = Jy - M * g * dt - (P1 - P0);
+    CHECK(fabs(bal) < 1e-9 * M * g * dt, "impulse %g - weight %g - dP %g = %g",
+          Jy, M * g * dt, P1 - P0, bal);
+    CHECK(worst < 1e-9, "a wall contact %g away from the sphere's radius",
+          worst);
+    CHECK(nw > 2000, "%llu wall collisions", (unsigned long long)nw);
+done:
+    free(r);
+    rgs_destroy(s);
+}
+
 /* Thermal walls at one temperature: an elastic rough gas comes to it, in
  * translation and in spin. */
-static void thermal_equilibrium(void)
+static void equilibrium_of(const rg_mixture *mix)
 {
     rg_params p = walled(500, 0.02, RG_WALLS_THERMAL, 0.0, 9);
     p.e = 1.0;
     p.beta = 1.0; /* perfectly rough, elastic: spins exchange energy */
     p.wall_T = 2.5;
     p.T0 = 0.5;
+    p.mix = mix;
     rg_sim *s = make_sim(&p);
     if (!s) return;
     int N = p.N;
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
     rg_event ev;
-    double T = 0, th = 0;
+    double T = 0, th = 0, M = 0;
     int n = 0;
+    for (int i = 0; i < N; i++) M += rgs_mass(s, i);
     for (int k = 0; k < 100; k++) {
         uint64_t c0 = rgs_collisions(s);
         while (rgs_collisions(s) < c0 + (uint64_t)N / 2)
@@ -314,12 +407,12 @@ static void thermal_equilibrium(void)
         if (k < 30) continue;
         rgs_state(s, r, v, w);
         rg_vec3 P = rgv_make(0, 0, 0);
-        for (int i = 0; i < N; i++) P = rgv_add(P, v[i]);
-        P = rgv_scale(P, 1.0 / N);
+        for (int i = 0; i < N; i++) P = rgv_axpy(P, rgs_mass(s, i), v[i]);
+        P = rgv_scale(P, 1.0 / M);
         double K = 0, R = 0;
         for (int i = 0; i < N; i++) {
-            K += rgv_norm2(rgv_sub(v[i], P));
-            R += 0.1 * rgv_norm2(w[i]);
+            K += rgs_mass(s, i) * rgv_norm2(rgv_sub(v[i], P));
+            R += rgs_inertia(s, i) * rgv_norm2(w[i]);
         }
         T += K / (3.0 * N);
         th += R / (3.0 * N);
@@ -332,6 +425,23 @@ static void thermal_equilibrium(void)
           p.wall_T);
     free(r);
     rgs_destroy(s);
+}
+
+static void thermal_equilibrium(void) { equilibrium_of(NULL); }
+
+/* the same for a polydisperse gas (log-normal diameters, width 0.3): every
+ * sphere meets the walls as its own body */
+static void thermal_equilibrium_poly(void)
+{
+    rg_params p = walled(500, 0.02, RG_WALLS_THERMAL, 0.0, 9);
+    p.e = 1.0; /* the table's pair law, as equilibrium_of's */
+    p.beta = 1.0;
+    rg_mixture m;
+    rgs_mixture_init(&m, 1, &p);
+    m.sp[0].dist = RG_DIST_LOGNORMAL;
+    m.sp[0].width = 0.3;
+    m.sp[0].mass_law = RG_MASS_VOLUME;
+    equilibrium_of(&m);
 }
 
 /* A saved walled state under gravity (thermal walls: their generator
@@ -564,7 +674,9 @@ static const rgt_case cases[] = {
     {"thermal_draw", thermal_draw},
     {"gravity_energy", gravity_energy},
     {"barometric", barometric},
+    {"barometric_mixture", barometric_mixture},
     {"thermal_equilibrium", thermal_equilibrium},
+    {"thermal_equilibrium_poly", thermal_equilibrium_poly},
     {"raw_resume", raw_resume},
     {"driven_balance", driven_balance},
     {"vibrated_floor", vibrated_floor},

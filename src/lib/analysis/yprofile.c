@@ -1,10 +1,12 @@
 /*
  * yprofile.c - profiles across a walled gas (yprofile.h).
  *
- * Per bin and batch, the raw sums: the count; sum v; sum v_a v_b (xx yy zz
- * xy xz yz); sum w; sum E_rot = I w^2 / 2; sum v_y v^2 / 2; sum v_y E_rot;
- * the collisional momentum transfer sum r_a J_b f (nine components) and
- * energy transfer sum f r_y heat, f the share of the bin. Every
+ * Per bin and batch, the raw sums: the count; sum m v; sum m v_a v_b (xx yy
+ * zz xy xz yz); sum w; sum E_rot = I w^2 / 2; sum m v_y v^2 / 2; sum v_y
+ * E_rot; the collisional momentum transfer sum r_a J_b f (nine components)
+ * and energy transfer sum f r_y heat, f the share of the bin; sum m; sum
+ * d^3. With unit masses and diameters every product by m or d^3 is exact,
+ * so that one species of unit spheres gets the sums of counts. Every
  * column follows from them and the bin's own mean velocity, so that the
  * peculiar parts (T, the kinetic heat flux, the collisional energy carried
  * relative to the local flow, heat - u.J) need no second pass.
@@ -17,8 +19,9 @@
 
 enum {
     S_N = 0, S_V = 1, S_VV = 4, S_W = 10, S_EROT = 13, S_Q3 = 14, S_QR = 15,
-    S_PC = 16, S_HC = 25
+    S_PC = 16, S_HC = 25, S_M = 26, S_D3 = 27
 };
+#define NSUM_UNIT 26 /* the sums before S_M */
 
 static const char *const cols[] = {
     "n", "phi", "u_x", "u_y", "u_z", "T", "T_xx", "T_yy", "T_zz", "T_xy",
@@ -66,7 +69,8 @@ static int bin_of(const rgyp *p, double y)
 }
 
 void rgyp_add_sample(rgyp *p, int N, const rg_vec3 *r, const rg_vec3 *v,
-                     const rg_vec3 *w, double dt)
+                     const rg_vec3 *w, const double *mass,
+                     const double *inertia, const double *diam, double dt)
 {
     int batch = batch_of(p, p->nsample);
     p->tb[batch] += dt;
@@ -75,22 +79,26 @@ void rgyp_add_sample(rgyp *p, int N, const rg_vec3 *r, const rg_vec3 *v,
     for (int i = 0; i < N; i++) {
         double *s = bin_sums(p, batch, bin_of(p, r[i].y));
         rg_vec3 u = v[i];
-        double er = 0.5 * p->I * rgv_norm2(w[i]), v2 = 0.5 * rgv_norm2(u);
+        double m = mass ? mass[i] : 1.0, I = inertia ? inertia[i] : p->I;
+        double d = diam ? diam[i] : 1.0;
+        double er = 0.5 * I * rgv_norm2(w[i]), v2 = 0.5 * rgv_norm2(u);
         s[S_N] += 1.0;
-        s[S_V] += u.x;
-        s[S_V + 1] += u.y;
-        s[S_V + 2] += u.z;
-        s[S_VV] += u.x * u.x;
-        s[S_VV + 1] += u.y * u.y;
-        s[S_VV + 2] += u.z * u.z;
-        s[S_VV + 3] += u.x * u.y;
-        s[S_VV + 4] += u.x * u.z;
-        s[S_VV + 5] += u.y * u.z;
+        s[S_M] += m;
+        s[S_D3] += d * d * d;
+        s[S_V] += m * u.x;
+        s[S_V + 1] += m * u.y;
+        s[S_V + 2] += m * u.z;
+        s[S_VV] += m * u.x * u.x;
+        s[S_VV + 1] += m * u.y * u.y;
+        s[S_VV + 2] += m * u.z * u.z;
+        s[S_VV + 3] += m * u.x * u.y;
+        s[S_VV + 4] += m * u.x * u.z;
+        s[S_VV + 5] += m * u.y * u.z;
         s[S_W] += w[i].x;
         s[S_W + 1] += w[i].y;
         s[S_W + 2] += w[i].z;
         s[S_EROT] += er;
-        s[S_Q3] += u.y * v2;
+        s[S_Q3] += m * u.y * v2;
         s[S_QR] += u.y * er;
     }
 }
@@ -131,14 +139,18 @@ static void columns(const rgyp *p, const double *s, double nsamp, double tau,
     if (!(nsamp > 0.0)) return;
     double n = c / (nsamp * Vb);
     out[0] = n;
-    out[1] = n * M_PI / 6.0;
+    out[1] = s[S_D3] / (nsamp * Vb) * M_PI / 6.0;
     double pc[9];
     for (int k = 0; k < 9; k++) pc[k] = tau > 0.0 ? s[S_PC + k] / (Vb * tau) : (double)NAN;
     if (c > 0.0) {
-        double u[3] = {s[S_V] / c, s[S_V + 1] / c, s[S_V + 2] / c};
-        double txx = s[S_VV] / c - u[0] * u[0], tyy = s[S_VV + 1] / c - u[1] * u[1];
-        double tzz = s[S_VV + 2] / c - u[2] * u[2];
-        double txy = s[S_VV + 3] / c - u[0] * u[1];
+        /* u the momentum's mean velocity; T_ab = (sum m v_a v_b - M u_a
+         * u_b) / count, M = sum m (M / count is 1 for unit masses) */
+        double M = s[S_M], mc = M / c;
+        double u[3] = {s[S_V] / M, s[S_V + 1] / M, s[S_V + 2] / M};
+        double txx = s[S_VV] / c - mc * u[0] * u[0],
+               tyy = s[S_VV + 1] / c - mc * u[1] * u[1];
+        double tzz = s[S_VV + 2] / c - mc * u[2] * u[2];
+        double txy = s[S_VV + 3] / c - mc * u[0] * u[1];
         for (int k = 0; k < 3; k++) out[2 + k] = u[k];
         out[5] = (txx + tyy + tzz) / 3.0;
         out[6] = txx, out[7] = tyy, out[8] = tzz, out[9] = txy;
@@ -151,14 +163,14 @@ static void columns(const rgyp *p, const double *s, double nsamp, double tau,
          * wall contact's arm has no x part, so the symmetrised form would
          * halve its share in the bins at the walls) */
         out[17] = n * txy + pc[3];
-        /* sum C_y (C^2/2 + E_rot) from the raw sums, C = v - u */
+        /* sum m C_y C^2/2 + C_y E_rot from the raw sums, C = v - u */
         double u2 = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
         double Syv[3] = {s[S_VV + 3], s[S_VV + 1], s[S_VV + 5]}; /* v_y v_a */
         double vyvu = Syv[0] * u[0] + Syv[1] * u[1] + Syv[2] * u[2];
         double su = s[S_V] * u[0] + s[S_V + 1] * u[1] + s[S_V + 2] * u[2];
         double half_v2 = 0.5 * (s[S_VV] + s[S_VV + 1] + s[S_VV + 2]);
         double qk = s[S_Q3] - vyvu + 0.5 * u2 * s[S_V + 1] + s[S_QR] -
-                    u[1] * (half_v2 - su + 0.5 * u2 * c + s[S_EROT]);
+                    u[1] * (half_v2 - su + 0.5 * u2 * M + s[S_EROT]);
         double qc = tau > 0.0 ? (s[S_HC] - (u[0] * s[S_PC + 3] + u[1] * s[S_PC + 4] +
                                            u[2] * s[S_PC + 5])) /
                                     (Vb * tau)
@@ -253,6 +265,11 @@ size_t rgyp_state_len(const rgyp *p)
     return 1 + 2 * RGYP_NBATCH + (size_t)RGYP_NBATCH * (size_t)p->nb * RGYP_NSUM;
 }
 
+size_t rgyp_state_len_unit(const rgyp *p)
+{
+    return 1 + 2 * RGYP_NBATCH + (size_t)RGYP_NBATCH * (size_t)p->nb * NSUM_UNIT;
+}
+
 void rgyp_state_get(const rgyp *p, double *out)
 {
     out[0] = (double)p->nsample;
@@ -266,7 +283,8 @@ void rgyp_state_get(const rgyp *p, double *out)
 
 int rgyp_state_set(rgyp *p, const double *in, size_t n)
 {
-    if (n != rgyp_state_len(p)) return -1;
+    int unit = n == rgyp_state_len_unit(p);
+    if (n != rgyp_state_len(p) && !unit) return -1;
     for (size_t k = 0; k < n; k++)
         if (!isfinite(in[k])) return -1;
     if (!(in[0] >= 0.0 && in[0] < 1e15)) return -1;
@@ -276,7 +294,16 @@ int rgyp_state_set(rgyp *p, const double *in, size_t n)
         if (!(in[1 + RGYP_NBATCH + k] >= 0.0)) return -1;
         p->nsb[k] = (long)in[1 + RGYP_NBATCH + k];
     }
-    memcpy(p->sum, in + 1 + 2 * RGYP_NBATCH,
-           (size_t)RGYP_NBATCH * (size_t)p->nb * RGYP_NSUM * sizeof *p->sum);
+    const double *x = in + 1 + 2 * RGYP_NBATCH;
+    if (!unit) {
+        memcpy(p->sum, x,
+               (size_t)RGYP_NBATCH * (size_t)p->nb * RGYP_NSUM * sizeof *p->sum);
+        return 0;
+    }
+    for (size_t k = 0; k < (size_t)RGYP_NBATCH * (size_t)p->nb; k++) {
+        double *s = p->sum + k * RGYP_NSUM;
+        memcpy(s, x + k * NSUM_UNIT, NSUM_UNIT * sizeof *s);
+        s[S_M] = s[S_D3] = s[S_N];
+    }
     return 0;
 }

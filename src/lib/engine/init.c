@@ -235,8 +235,11 @@ static void sort_by_size(int *id, int *tmp, int n, const double *diam)
     for (k = 0; k < n; k++) id[k] = tmp[k];
 }
 
-static int insert_positions_mix(int N, double L, const double *diam,
-                                const int *order, rg_rng *g, rg_vec3 *r)
+/* slab > 0: centres only at y in [y0 + d/2, y0 + slab - d/2], as
+ * insert_positions */
+static int insert_positions_mix(int N, double L, double slab, double y0,
+                                const double *diam, const int *order,
+                                rg_rng *g, rg_vec3 *r)
 {
     double dmax = diam[order[0]];
     int ng = (int)floor(L / dmax);
@@ -261,6 +264,8 @@ static int insert_positions_mix(int N, double L, const double *diam,
             rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
                                  (rgrng_uniform(g) - 0.5) * L,
                                  (rgrng_uniform(g) - 0.5) * L);
+            if (slab > 0.0)
+                p.y = y0 + 0.5 * diam[k] + (p.y / L + 0.5) * (slab - diam[k]);
             int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
                         (int)((p.z + 0.5 * L) / w)};
             for (int a = 0; a < 3; a++) {
@@ -448,7 +453,7 @@ static int grow_positions_mix(int N, double L, const double *diam,
         lam[i] = lam0;
         sd[i] = lam0 * diam[i];
     }
-    if (insert_positions_mix(N, L, sd, order, g, r) != 0) goto done;
+    if (insert_positions_mix(N, L, 0.0, 0.0, sd, order, g, r) != 0) goto done;
     for (size_t c = 0; c < ncell; c++) gr.head[c] = -1;
     for (int i = 0; i < N; i++) grid_insert(&gr, i, grid_cell(&gr, r[i], L));
     double step = 0.1; /* trial displacement, in units of the own diameter */
@@ -514,8 +519,10 @@ done:
     return st;
 }
 
-int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
-                      rg_vec3 *r, char *err, size_t errlen)
+/* The ids 0 .. N-1 by decreasing diameter (NULL when out of memory, with
+ * a message), and the spheres' volume. */
+static int *size_order(int N, const double *diam, double *vol, char *err,
+                       size_t errlen)
 {
     int *order = malloc((size_t)N * sizeof *order);
     int *tmp = malloc((size_t)N * sizeof *tmp);
@@ -523,18 +530,28 @@ int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
         free(order);
         free(tmp);
         snprintf(err, errlen, "out of memory for N = %d", N);
-        return -1;
+        return NULL;
     }
-    double vol = 0.0;
+    *vol = 0.0;
     for (int i = 0; i < N; i++) {
         order[i] = i;
-        vol += (M_PI / 6.0) * diam[i] * diam[i] * diam[i];
+        *vol += (M_PI / 6.0) * diam[i] * diam[i] * diam[i];
     }
     sort_by_size(order, tmp, N, diam);
     free(tmp);
+    return order;
+}
+
+int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
+                      rg_vec3 *r, char *err, size_t errlen)
+{
+    double vol;
+    int *order = size_order(N, diam, &vol, err, errlen);
+    if (!order) return -1;
     double phi = vol / (L * L * L);
     int st = -1;
-    if (phi <= INSERT_PHI_MAX) st = insert_positions_mix(N, L, diam, order, g, r);
+    if (phi <= INSERT_PHI_MAX)
+        st = insert_positions_mix(N, L, 0.0, 0.0, diam, order, g, r);
     if (st != 0) st = lattice_positions_mix(N, L, diam, order, g, r);
     if (st != 0) st = grow_positions_mix(N, L, diam, order, phi, g, r);
     free(order);
@@ -543,6 +560,27 @@ int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
                  "phi = %.4g is above what the initialiser reaches for this "
                  "mixture of N = %d",
                  phi, N);
+    return st;
+}
+
+int rgi_positions_mix_walls(int N, double L, double LY, double y0,
+                            const double *diam, rg_rng *g, rg_vec3 *r,
+                            char *err, size_t errlen)
+{
+    double vol;
+    int *order = size_order(N, diam, &vol, err, errlen);
+    if (!order) return -1;
+    double phi = vol / (L * L * LY);
+    int st = -1;
+    if (phi <= INSERT_PHI_MAX)
+        st = insert_positions_mix(N, L, LY, y0, diam, order, g, r);
+    free(order);
+    if (st != 0)
+        snprintf(err, errlen,
+                 "phi = %.4g between walls is above what random insertion "
+                 "reaches for this mixture of N = %d (it places spheres up to "
+                 "phi %.2g)",
+                 phi, N, INSERT_PHI_MAX);
     return st;
 }
 

@@ -51,6 +51,14 @@ void rgi_velocities(int N, double T0, double kappa, double shear,
 int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
                       rg_vec3 *r, char *err, size_t errlen);
 
+/* Mixtures between walls LY apart (the floor at y0, as
+ * rgi_positions_walls): centres at least d_i/2 from each wall, random
+ * insertion (the largest first) up to phi 0.25 of the volume between the
+ * walls. Returns 0, or -1 with a message. */
+int rgi_positions_mix_walls(int N, double L, double LY, double y0,
+                            const double *diam, rg_rng *g, rg_vec3 *r,
+                            char *err, size_t errlen);
+
 /* Mixtures: Gaussian velocities and spins, with mass[i] and inertia[i] per
  * particle, rescaled so that sum m C^2 / (3N) = T0 and sum I W^2 / (3N) =
  * T0 with zero total momentum and zero total spin angular momentum (every

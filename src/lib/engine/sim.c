@@ -103,20 +103,21 @@ static inline double floor_y(const rg_sim *s, double ta)
                                               : 0.0;
 }
 
-/* The first contact of a sphere at height h, moving up at u (lab), with
- * the sine floor, no later than tmax: the gap D(tau) = h + u tau - g
- * tau^2 / 2 - 1/2 - A sin(w (ta + tau)) has |D''| <= M = g + A w^2, so
+/* The first contact of a sphere of radius a at height h, moving up at u
+ * (lab), with the sine floor, no later than tmax: the gap D(tau) = h + u
+ * tau - g tau^2 / 2 - a - A sin(w (ta + tau)) has |D''| <= M = g + A w^2, so
  * D stays above D + D' s - M s^2 / 2, whose first root (rgb_floor_time)
  * is a step that cannot pass the contact; the steps close on it
  * quadratically, and a sphere that only grazes the floor is stepped past
  * its nearest approach. inf when none comes before tmax. */
-static double vib_floor_time(const rg_sim *s, double h, double u, double tmax)
+static double vib_floor_time(const rg_sim *s, double h, double a, double u,
+                             double tmax)
 {
     double g = s->grav, A = s->vib_A, w = s->vib_w, M = g + A * w * w;
     double ta0 = s->t_base + s->t, tau = 0.0;
     for (int it = 0; it < 1000000; it++) {
         double ph = w * (ta0 + tau);
-        double D = h + tau * (u - 0.5 * g * tau) - 0.5 - A * sin(ph);
+        double D = h + tau * (u - 0.5 * g * tau) - a - A * sin(ph);
         double dD = u - g * tau - A * w * cos(ph);
         if (D <= 1e-12 && dD < 0.0) return tau; /* touching, approaching */
         double step = rgb_floor_time(D, dD, M);
@@ -134,13 +135,13 @@ static __attribute__((noinline)) void wall_best(const rg_sim *s, int i,
                                                  best_event *best)
 {
     const particle *a = &s->pt[i];
-    double t = s->t, g = s->grav;
+    double t = s->t, g = s->grav, rad = slot_radius(s, i);
     double h = rgb_wall_height(a->r.y - floor_at(s, t), s->L, s->wlo);
     double u = a->v.y - g * t;
-    double tc = rgb_ceiling_time(s->LY - 0.5 - h, u, g);
+    double tc = rgb_ceiling_time(s->LY - rad - h, u, g);
     double tf = s->vib_kind == 0 && s->vib_A > 0.0
-                    ? vib_floor_time(s, h, u, tc)
-                    : rgb_floor_time(h - 0.5, u, g);
+                    ? vib_floor_time(s, h, rad, u, tc)
+                    : rgb_floor_time(h - rad, u, g);
     best->tau = tf <= tc ? tf : tc;
     best->partner = tf <= tc ? WALL_FLOOR : WALL_CEIL;
 }
@@ -415,8 +416,11 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
     rg_collision out;
     double Ei = 0.0; /* walled boxes: i's energy before, for dE_i */
-    if (s->walls) Ei = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
-                                                     rgv_norm2(s->spin[i]));
+    rg_body bi_w = {1.0, 1.0, 0.0};
+    if (s->walls) {
+        bi_w = slot_body(s, i);
+        Ei = rgwl_energy(&bi_w, a->v, s->spin[i]);
+    }
     /* TC model: a quick repeat collision is elastic and smooth */
     int tc = s->p.tc > 0.0 &&
              (t - s->last_coll[i] < s->p.tc || t - s->last_coll[j] < s->p.tc);
@@ -458,9 +462,8 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
             /* the change of i's energy in the lab frame, whose velocities
              * are the falling frame's less g t in y: that frame's change
              * less g t J_y */
-            ev->dE_i = 0.5 * (rgv_norm2(a->v) + 0.25 * s->mat.kappa *
-                                                    rgv_norm2(s->spin[i])) -
-                       Ei - gt * out.impulse.y;
+            ev->dE_i =
+                rgwl_energy(&bi_w, a->v, s->spin[i]) - Ei - gt * out.impulse.y;
         }
     }
     if (s->nl) { /* and j's list's particles, while i's prediction runs */
@@ -499,7 +502,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
                  ? s->vib_A * s->vib_w * cos(s->vib_w * (s->t_base + t))
                  : s->vib_A * s->vib_w;
     rg_vec3 V = rgv_make(s->wall_u[k], vy, 0.0);
-    rg_body b = {1.0, 1.0, s->mat.kappa};
+    rg_body b = slot_body(s, i);
     rg_collision out;
     int tc = s->p.tc > 0.0 && t - s->last_coll[i] < s->p.tc;
     s->last_coll[i] = t;
@@ -512,7 +515,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
          * normal direction): with any e < 1 the bounces of a sphere
          * coming to rest on the floor would grow without bound in number
          * within a finite time. */
-        rg_contact law = s->wall_law;
+        rg_contact law = s->mixed ? s->wall_law_sp[s->spc[i]] : s->wall_law;
         double gn = rgv_dot(n, rgv_sub(v, V));
         if (s->wall_visco > 0.0) law.e = rgl_visco_e(s->wall_visco, gn);
         if (k == 0 && s->grav > 0.0 && gn * gn < 2.0 * s->grav * WALL_REST_HEIGHT)
@@ -528,7 +531,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
         ev->image = k;
         event_contact(ev, &out);
         ev->y = s->ypub + (k == 0 ? floor_y(s, s->t_base + t) : s->LY);
-        ev->rij = rgv_scale(n, 0.5);
+        ev->rij = rgv_scale(n, b.d * 0.5);
     }
     predict(s, i);
     /* under gravity every sphere comes back to the floor: there, a new

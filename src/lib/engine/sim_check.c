@@ -136,7 +136,8 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
             double fl = s->vib_kind == 0 && s->vib_A > 0.0
                             ? s->vib_A * sin(s->vib_w * (s->t_base + s->t))
                             : 0.0;
-            if (!(h >= fl + 0.5 - tol && h <= s->LY - 0.5 + tol)) {
+            double rad = slot_radius(s, i);
+            if (!(h >= fl + rad - tol && h <= s->LY - rad + tol)) {
                 snprintf(msg, len,
                          "particle %d is %.17g above the floor: not between "
                          "the walls (%.17g apart)",

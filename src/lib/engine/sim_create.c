@@ -34,9 +34,8 @@ void rgsi_set_slot(rg_sim *s, int i, int id)
 /* ------------------------------------------------------------------ */
 /* creation                                                            */
 
-/* Walls (one species): the box, the walls' motion, temperatures and law
- * (a law field left NaN takes the particles' value), their stream of
- * draws. */
+/* Walls: the box, the walls' motion, temperatures and law (a law field
+ * left NaN takes the particles' value). */
 static void walls_setup(rg_sim *s, const rg_params *p)
 {
     s->walls = p->walls;
@@ -61,6 +60,15 @@ static void walls_setup(rg_sim *s, const rg_params *p)
     s->wall_law = (rg_contact){isnan(p->wall_e) ? p->e : p->wall_e,
                                isnan(p->wall_beta) ? p->beta : p->wall_beta,
                                isnan(p->wall_mu) ? p->mu : p->wall_mu};
+    /* each species of a mixture meets the walls with its own pair law
+     * where a field is "same" */
+    for (int a = 0; s->mixed && a < s->mix.n; a++) {
+        const rg_contact *q = &s->mix.pair[a][a];
+        s->wall_law_sp[a] =
+            (rg_contact){isnan(p->wall_e) ? q->e : p->wall_e,
+                         isnan(p->wall_beta) ? q->beta : p->wall_beta,
+                         isnan(p->wall_mu) ? q->mu : p->wall_mu};
+    }
     /* viscoelastic spheres meet a wall of their own material, unless
      * --wall-e gives the wall a constant e */
     s->wall_visco =
@@ -280,11 +288,13 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
             }
         double tol = 1e-9;
         double hy = x[1] - s->ypub; /* height above the floor at rest */
-        if (s->walls && !(hy >= 0.5 - tol && hy <= s->LY - 0.5 + tol)) {
+        if (s->mixed) rgsi_set_slot(s, i, i);
+        double rad = slot_radius(s, i);
+        if (s->walls && !(hy >= rad - tol && hy <= s->LY - rad + tol)) {
             snprintf(err, errlen,
                      "particle %d (y = %.6g) is not between the walls: its "
                      "centre must lie in [%.6g, %.6g]",
-                     i, x[1], s->ypub + 0.5, s->ypub + s->LY - 0.5);
+                     i, x[1], s->ypub + rad, s->ypub + s->LY - rad);
             return RG_ERR_STATE;
         }
         particle *a = &s->pt[i];
@@ -304,7 +314,6 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         s->ev[i] = (evrec){INFINITY, INFINITY, -1, 0, -1}; /* none yet */
         s->orig[i] = i;
         s->spin[i] = w[i];
-        if (s->mixed) rgsi_set_slot(s, i, i);
         cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
         if (s->nl) s->nl_ctr[i] = a->r;
     }
@@ -399,7 +408,15 @@ static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
         }
     rg_rng g;
     rgrng_seed(&g, p->seed);
-    if (rgi_positions_mix(p->N, L, diam, &g, r, err, errlen) != 0) {
+    int placed =
+        p->walls != RG_WALLS_NONE
+            ? rgi_positions_mix_walls(p->N, L, L - rgs_wall_gap_params(p),
+                                      -0.5 * L + (p->vibrate_kind == 0
+                                                      ? p->vibrate_A
+                                                      : 0.0),
+                                      diam, &g, r, err, errlen)
+            : rgi_positions_mix(p->N, L, diam, &g, r, err, errlen);
+    if (placed != 0) {
         st = RG_ERR_DENSITY;
         goto done;
     }

@@ -176,6 +176,8 @@ struct rg_sim {
     double wall_u[2];    /* x velocity of the floor and of the ceiling */
     double wall_T[2];    /* thermal walls' temperatures */
     rg_contact wall_law; /* flat walls' e, beta, mu */
+    rg_contact wall_law_sp[RG_SPECIES_MAX]; /* mixtures: each species'
+                            (its own pair law where a field is "same") */
     double wall_visco;   /* > 0: flat walls' e is viscoelastic, of this b
                             (RGL_VISCO_WALL_B), in place of wall_law.e */
     double yfall;        /* the floor's y in the falling frame at its
@@ -203,6 +205,20 @@ static inline double floor_at(const rg_sim *s, double t)
     return s->yfall + 0.5 * s->grav * t * t;
 }
 #define WALL_CEIL (-3)
+
+/* the radius of the sphere in slot i: the distance of its centre from a
+ * wall it touches */
+static inline double slot_radius(const rg_sim *s, int i)
+{
+    return s->mixed ? s->rad[i] : 0.5;
+}
+
+/* the sphere in slot i as a body (mass, diameter, kappa) */
+static inline rg_body slot_body(const rg_sim *s, int i)
+{
+    if (!s->mixed) return (rg_body){1.0, 1.0, s->mat.kappa};
+    return s->poly ? s->pbody[i] : s->body[s->spc[i]];
+}
 
 /* ------------------------------------------------------------------ */
 /* cell lists                                                          */

@@ -261,12 +261,12 @@ double rgs_wall_gap_params(const rg_params *p)
     return RG_WALL_GAP + (p->vibrate_kind == 0 ? p->vibrate_A : 0.0);
 }
 
-/* The side L of a walled box: L^2 (L - gap) = N (pi/6) / phi, by Newton's
- * method from above (the cubic is convex there, so the iterates fall
- * monotonically onto the root). */
-static double walled_side(int N, double phi, double gap)
+/* The side L of a walled box: L^2 (L - gap) = V, the spheres' volume over
+ * phi, by Newton's method from above (the cubic is convex there, so the
+ * iterates fall monotonically onto the root). */
+static double walled_side(double V, double gap)
 {
-    double V = N * (M_PI / 6.0) / phi, L = cbrt(V) + gap;
+    double L = cbrt(V) + gap;
     for (int k = 0; k < 100; k++) {
         double f = L * L * (L - gap) - V;
         double df = 3.0 * L * L - 2.0 * gap * L;
@@ -277,25 +277,34 @@ static double walled_side(int N, double phi, double gap)
     return L;
 }
 
-double rgs_box_side_params(const rg_params *p)
+/* The volume of the spheres of p (NaN when the mixture's counts fail). */
+static double spheres_volume(const rg_params *p)
 {
-    if (!p->mix && p->walls != RG_WALLS_NONE)
-        return walled_side(p->N, p->phi, rgs_wall_gap_params(p));
-    if (!p->mix) return rgs_box_side(p->N, p->phi);
+    if (!p->mix) return p->N * (M_PI / 6.0);
     int counts[RG_SPECIES_MAX];
     char err[160];
     if (rgs_mixture_counts(p->mix, p->N, counts, err, sizeof err) != 0)
         return NAN;
     if (rgs_mixture_is_poly(p->mix)) {
         double dmax;
-        return cbrt(rgsi_poly_volume(p, &dmax) / p->phi);
+        return rgsi_poly_volume(p, &dmax);
     }
     double vol = 0.0;
     for (int a = 0; a < p->mix->n; a++) {
         double d = p->mix->sp[a].diameter;
         vol += counts[a] * (M_PI / 6.0) * d * d * d;
     }
-    return cbrt(vol / p->phi);
+    return vol;
+}
+
+double rgs_box_side_params(const rg_params *p)
+{
+    if (!p->mix && p->walls == RG_WALLS_NONE)
+        return rgs_box_side(p->N, p->phi);
+    double V = spheres_volume(p) / p->phi;
+    if (p->walls != RG_WALLS_NONE)
+        return walled_side(V, rgs_wall_gap_params(p));
+    return cbrt(V);
 }
 
 /* the largest diameter among the species present */
@@ -369,6 +378,30 @@ static rg_status given_sizes_check(const rg_params *p, char *err,
     return RG_OK;
 }
 
+/* Room between the walls of a box of side L for spheres up to dmax across:
+ * two diameters, and a vibrated floor that stays a diameter below the
+ * ceiling. */
+static rg_status walls_room_check(const rg_params *p, double L, double dmax,
+                                  char *err, size_t errlen)
+{
+    if (p->walls == RG_WALLS_NONE) return RG_OK;
+    double LY = L - rgs_wall_gap_params(p);
+    if (LY < 2.0 * dmax) {
+        snprintf(err, errlen,
+                 "the walls are %.3g d apart, less than 2 diameters: use more "
+                 "particles (N = %d) or a lower phi (%g)", LY, p->N, p->phi);
+        return RG_ERR_PARAM;
+    }
+    if (p->vibrate_kind == 0 && p->vibrate_A + 2.0 * dmax > LY) {
+        snprintf(err, errlen,
+                 "vibrate-A = %g leaves the box: the floor would rise to "
+                 "within a diameter of the ceiling (the walls are %.4g d "
+                 "apart)", p->vibrate_A, LY);
+        return RG_ERR_PARAM;
+    }
+    return RG_OK;
+}
+
 static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
 {
     const rg_mixture *m = p->mix;
@@ -434,7 +467,7 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
                  L, dmax, p->N, p->phi);
         return RG_ERR_PARAM;
     }
-    return RG_OK;
+    return walls_room_check(p, L, dmax, err, errlen);
 }
 
 /* The walls' and gravity's fields, and what they cannot go with. */
@@ -506,9 +539,6 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (p->shear > 0.0)
         BAD("walls with Lees-Edwards shear (shear = %g): give --shear 0; the "
             "walls' motion (--wall-speed) shears a walled gas", p->shear);
-    if (p->mix && !rgsi_mixture_is_mono(p->mix))
-        BAD("walls hold one species of spheres: a mixture or a polydisperse "
-            "gas between walls is not supported");
     if (p->nlist == 1)
         BAD("walls use cell lists: give --nlist 0 or -1, not 1");
     return RG_OK;
@@ -556,16 +586,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (L < 3.0)
         BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
             "a lower phi (%g)", L, p->N, p->phi);
-    double LY = L - rgs_wall_gap_params(p);
-    if (p->walls != RG_WALLS_NONE && LY < 2.0)
-        BAD("the walls are %.3g d apart, less than 2 d: use more particles "
-            "(N = %d) or a lower phi (%g)", LY, p->N, p->phi);
-    if (p->walls != RG_WALLS_NONE && p->vibrate_kind == 0 &&
-        p->vibrate_A + 2.0 > LY)
-        BAD("vibrate-A = %g leaves the box: the floor would rise to within a "
-            "diameter of the ceiling (the walls are %.4g d apart)",
-            p->vibrate_A, LY);
-    return RG_OK;
+    return walls_room_check(p, L, 1.0, err, errlen);
 #undef BAD
 }
 

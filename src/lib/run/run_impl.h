@@ -35,6 +35,7 @@ typedef struct {
     uint64_t n[2];
     double pe_start, pe_end;
     double drive_start, drive_end; /* the kicks' energy (rgs_drive_energy) */
+    double *diam; /* [N] a mixture's diameters by id (the profile's phi) */
 } rgrw;
 
 struct rg_run {

@@ -30,7 +30,9 @@ rg_status rgrw_create(rg_run *r)
     double y0 = -0.5 * L + (r->c.p.vibrate_kind == 0 ? r->c.p.vibrate_A : 0.0);
     r->wl->prof = rgyp_create(r->c.p.walls ? r->c.profile_bins : 1, y0, LY, L,
                               0.25 * r->c.p.kappa, nexp);
-    if (!r->wl->prof) {
+    if (r->ns > 0) r->wl->diam = malloc((size_t)r->N * sizeof *r->wl->diam);
+    if (!r->wl->prof || (r->ns > 0 && !r->wl->diam)) {
+        rgyp_destroy(r->wl->prof);
         free(r->wl);
         r->wl = NULL;
         return RG_ERR_NOMEM;
@@ -42,8 +44,19 @@ void rgrw_destroy(rg_run *r)
 {
     if (!r->wl) return;
     rgyp_destroy(r->wl->prof);
+    free(r->wl->diam);
     free(r->wl);
     r->wl = NULL;
+}
+
+/* each particle's diameter by id, NULL for one species of unit spheres */
+static const double *diameters(rg_run *r)
+{
+    const double *d = rgs_diameters(r->sim);
+    if (d || !r->wl->diam) return d;
+    const rg_mixture *m = rgs_mixture(r->sim);
+    for (int i = 0; i < r->N; i++) r->wl->diam[i] = m->sp[r->spec[i]].diameter;
+    return r->wl->diam;
 }
 
 /* the batch the coming sample falls in (the profile's) */
@@ -70,16 +83,17 @@ void rgrw_event(rg_run *r, const rg_event *ev)
     w->heat[b][k] += ev->dE;
     w->diss[b][k] -= ev->dE_n + ev->dE_t;
     w->n[k]++;
-    /* from the contact point to the centre */
-    rg_vec3 arm = rgv_make(0.0, k == 0 ? 0.5 : -0.5, 0.0);
-    rgyp_add_transfer(w->prof, ev->y + arm.y, arm, ev->impulse, ev->dE);
+    /* rij: from the contact point to the centre */
+    rgyp_add_transfer(w->prof, ev->y + ev->rij.y, ev->rij, ev->impulse,
+                      ev->dE);
 }
 
-/* the gas's potential energy N-sum g h (h above the floor) */
+/* the gas's potential energy, the sum of m g h (h above the floor) */
 static double potential(const rg_run *r)
 {
     double g = r->c.p.gravity, E = 0.0, y0 = rgs_floor_y(r->sim);
-    for (int i = 0; i < r->N; i++) E += g * (r->r[i].y - y0);
+    for (int i = 0; i < r->N; i++)
+        E += (r->mass ? r->mass[i] : 1.0) * g * (r->r[i].y - y0);
     return E;
 }
 
@@ -94,7 +108,8 @@ void rgrw_sample(rg_run *r, double dt, int first)
     }
     w->pe_end = potential(r);
     w->drive_end = rgs_drive_energy(r->sim);
-    rgyp_add_sample(w->prof, r->N, r->r, r->v, r->w, dt);
+    rgyp_add_sample(w->prof, r->N, r->r, r->v, r->w, r->mass, r->inertia,
+                    diameters(r), dt);
 }
 
 /* time covered by batch b */
@@ -283,7 +298,7 @@ rg_status rgrw_state_get(rg_run *r, rgw_in *in, char *err, size_t len)
     uint64_t n = rgw_get_u64(in);
     if (in->bad || bad ||
         !isfinite(w->pe_start + w->pe_end + w->drive_start + w->drive_end) ||
-        n != rgyp_state_len(w->prof)) {
+        (n != rgyp_state_len(w->prof) && n != rgyp_state_len_unit(w->prof))) {
         snprintf(err, len, "corrupt run state: the walls' part");
         return RG_ERR_STATE;
     }
