@@ -220,7 +220,7 @@ refuse "a vibration that leaves the box is refused" 'leaves the box' -- \
 refuse "a vibration without a frequency is refused" 'vibrate-F' -- \
     run $SMALL --shear 0 --walls flat --vibrate-A 0.5 --out "$T/bad6"
 refuse "a walled box too dense to fill is refused" 'phi' -- \
-    run $SMALL --shear 0 --walls flat --phi 0.4 --out "$T/bad7"
+    run $SMALL --shear 0 --walls flat --phi 0.72 --out "$T/bad7"
 refuse "white noise under shear is refused" 'shear' -- \
     run $SMALL --drive-white 1 --out "$T/bad8"
 refuse "a negative chi^2 is refused with its range" 'drive-white' -- \

@@ -648,7 +648,7 @@ static void bad_params(void)
     p.wall_T = 0.0;
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
               strstr(err, "wall-T"), "%s", err);
-    p = walled(400, 0.4, RG_WALLS_FLAT, 0.0, 1);
+    p = walled(400, 0.72, RG_WALLS_FLAT, 0.0, 1);
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_DENSITY, "%s", err);
     p = walled(8, 0.3, RG_WALLS_FLAT, 0.0, 1);
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM, "%s", err);
@@ -669,6 +669,32 @@ static void bad_params(void)
     CHECK(s == NULL, "no engine from a refused system");
 }
 
+/* Dense starts between walls (the FCC layers): every sphere clear of the
+ * others and of the walls (rgs_create's check), and a few thousand events
+ * on. */
+static void dense_start(void)
+{
+    const double dense[] = {0.3, 0.45, 0.6};
+    for (int k = 0; k < 3; k++) {
+        rg_params p = walled(1000, dense[k], RG_WALLS_FLAT, 0.5, 1);
+        rg_sim *s = NULL;
+        char err[256];
+        rg_status st = rgs_create(&p, &s, err, sizeof err);
+        CHECK(st == RG_OK, "phi %g between walls: %s", dense[k], err);
+        if (st != RG_OK) continue;
+        rg_event ev;
+        for (int e = 0; e < 20000; e++)
+            if (rgs_step(s, &ev) != RG_OK) {
+                CHECK(0, "phi %g: %s", dense[k], rgs_error(s));
+                break;
+            }
+        char msg[256];
+        CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "phi %g: %s", dense[k],
+              msg);
+        rgs_destroy(s);
+    }
+}
+
 static const rgt_case cases[] = {
     {"wall_rule", wall_rule},
     {"thermal_draw", thermal_draw},
@@ -681,6 +707,7 @@ static const rgt_case cases[] = {
     {"driven_balance", driven_balance},
     {"vibrated_floor", vibrated_floor},
     {"bad_params", bad_params},
+    {"dense_start", dense_start},
 };
 
 int main(int argc, char **argv)

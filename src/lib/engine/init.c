@@ -164,16 +164,67 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
     return RG_ERR_DENSITY;
 }
 
+/* Between walls LY apart (the floor at y0): the (100) layers of an FCC
+ * lattice parallel to the walls, M x M cubic cells of side a = L/M in x
+ * and z (a >= sqrt 2, the largest M), the layers a/2 apart from y0 + 1/2
+ * up to y0 + LY - 1/2, each with 2 M^2 sites; N random sites, jittered
+ * within the walls. Nearest neighbours are a/sqrt 2 apart, in a layer and
+ * between layers. Returns -1 when the sites are too few. */
+static int lattice_positions_walls(int N, double L, double LY, double y0,
+                                   rg_rng *g, rg_vec3 *r)
+{
+    int M = (int)floor(L / (sqrt(2.0) * (1.0 + 1e-12)));
+    if (M < 1) return -1;
+    double a = L / M;
+    int K = (int)floor((LY - 1.0) / (0.5 * a)) + 1;
+    if (K < 1 || (double)K * 2.0 * M * M < N) return -1;
+    int nsite = K * 2 * M * M;
+    int *site = malloc((size_t)nsite * sizeof *site);
+    if (!site) return -1;
+    for (int k = 0; k < nsite; k++) site[k] = k;
+    double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
+    for (int k = 0; k < N; k++) {
+        int pick = k + (int)(rgrng_uniform(g) * (nsite - k));
+        int tmp = site[k];
+        site[k] = site[pick];
+        site[pick] = tmp;
+        /* site = ((layer * M + iz) * M + ix) * 2 + b */
+        int s = site[k], b = s % 2, ix = (s / 2) % M, iz = (s / (2 * M)) % M;
+        int layer = s / (2 * M * M);
+        /* even layers at (0, 0) and (1/2, 1/2) of a cell, odd ones at
+         * (1/2, 0) and (0, 1/2) */
+        double fx = ix + 0.5 * ((b + layer) % 2), fz = iz + 0.5 * b;
+        double q[3] = {(fx + 0.25) * a - 0.5 * L,
+                       y0 + 0.5 + 0.5 * a * layer,
+                       (fz + 0.25) * a - 0.5 * L};
+        for (int c = 0; c < 3; c++) {
+            q[c] += jitter * (2.0 * rgrng_uniform(g) - 1.0);
+            if (c == 1) {
+                if (q[c] < y0 + 0.5) q[c] = y0 + 0.5;
+                if (q[c] > y0 + LY - 0.5) q[c] = y0 + LY - 0.5;
+            } else {
+                if (q[c] >= 0.5 * L) q[c] -= L;
+                if (q[c] < -0.5 * L) q[c] += L;
+            }
+        }
+        r[k] = rgv_make(q[0], q[1], q[2]);
+    }
+    free(site);
+    return 0;
+}
+
 rg_status rgi_positions_walls(int N, double L, double LY, double y0,
                               rg_rng *g, rg_vec3 *r, char *err, size_t errlen)
 {
     double phi = N * (M_PI / 6.0) / (L * L * LY);
     if (phi <= INSERT_PHI_MAX && insert_positions(N, L, LY, y0, g, r) == 0)
         return RG_OK;
+    if (lattice_positions_walls(N, L, LY, y0, g, r) == 0) return RG_OK;
     snprintf(err, errlen,
-             "phi = %.4g between walls is above what random insertion "
-             "reaches for N = %d (it places spheres up to phi %.2g)",
-             phi, N, INSERT_PHI_MAX);
+             "phi = %.4g between walls is above what the initialiser "
+             "reaches for N = %d (the layers of an FCC lattice between the "
+             "walls)",
+             phi, N);
     return RG_ERR_DENSITY;
 }
 

@@ -29,7 +29,9 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
 /* N positions between walls LY apart (the floor at y = y0 >= -L/2, the
  * ceiling at y0 + LY <= L/2 - 1; centres at least 1/2 from each wall),
  * periodic in x and z of side L, all pair distances >= 1; random
- * insertion up to phi 0.25. RG_OK, or RG_ERR_DENSITY with a message. */
+ * insertion up to phi 0.25, above it the (100) layers of an FCC lattice
+ * parallel to the walls, jittered. RG_OK, or RG_ERR_DENSITY with a
+ * message. */
 rg_status rgi_positions_walls(int N, double L, double LY, double y0,
                               rg_rng *g, rg_vec3 *r, char *err, size_t errlen);
 
