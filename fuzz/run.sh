@@ -1,5 +1,9 @@
 #!/bin/sh
 # fuzz/run.sh [SECONDS] - fuzz every reader of roughgas with libFuzzer.
+# FUZZ_MERGE=1 fuzz/run.sh [SECONDS]: then minimise each target's corpus
+# into fuzz/corpus/<target>/ (libFuzzer's -merge=1 into an empty
+# directory: the smallest set of inputs with the same coverage), which
+# make test replays (tests/test_corpus.c).
 #
 # Builds five targets with clang (AddressSanitizer + UBSan, the library
 # compiled with FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION so that checkpoint
@@ -49,7 +53,8 @@ for t in $targets; do
         -o "$O/fuzz_$t" || exit 1
 done
 
-# seeds: a fresh checkpoint and configuration from the current engine
+# seeds: the kept corpus, fuzz/seeds/, and a fresh checkpoint and
+# configuration from the current engine
 make -s build/roughgas >/dev/null || exit 1
 rm -rf "$O/seed-run" "$O/seed-run2"
 ./build/roughgas run --N 30 --phi 0.1 --warmup 1 --collisions 2 --quiet \
@@ -59,6 +64,7 @@ rm -rf "$O/seed-run" "$O/seed-run2"
 for t in $targets; do
     mkdir -p "$O/corpus/$t"
     [ -d "fuzz/seeds/$t" ] && cp fuzz/seeds/"$t"/* "$O/corpus/$t/" 2>/dev/null
+    [ -d "fuzz/corpus/$t" ] && cp fuzz/corpus/"$t"/* "$O/corpus/$t/" 2>/dev/null
 done
 for d in seed-run seed-run2; do
     cp "$O/$d/.checkpoint" "$O/corpus/checkpoint/$d.rgck" 2>/dev/null
@@ -79,6 +85,9 @@ for t in $targets; do
         crashes=$((crashes + 1))
     fi
 done
+# checkpoints of the seed runs are some 200 kB: the checkpoint target's
+# inputs may be that long, so that its mutations start from whole images
+maxlen() { if [ "$1" = checkpoint ]; then echo 262144; else echo 65536; fi; }
 for t in $targets; do
     echo "fuzz: $t for $secs s"
     # the cli target reads config files named by its input: keep it away
@@ -86,12 +95,31 @@ for t in $targets; do
     (cd "$O/scratch" &&
         ASAN_OPTIONS=allocator_may_return_null=1:detect_leaks=1 \
             "$O/fuzz_$t" "$O/corpus/$t" -max_total_time="$secs" \
-            -timeout=20 -rss_limit_mb=2048 -max_len=65536 -close_fd_mask=3 \
-            -artifact_prefix="$O/artifacts/$t-" >"$O/$t.log" 2>&1)
+            -timeout=20 -rss_limit_mb=2048 -max_len="$(maxlen "$t")" \
+            -close_fd_mask=3 -artifact_prefix="$O/artifacts/$t-" \
+            >"$O/$t.log" 2>&1)
     tail -n 3 "$O/$t.log" | sed "s/^/  /"
     n=$(find "$O/artifacts" -name "$t-*" | wc -l | tr -d ' ')
     [ "$n" -gt 0 ] && echo "  $n crashing inputs: $O/artifacts/$t-*"
     crashes=$((crashes + n))
 done
+if [ "${FUZZ_MERGE:-0}" = 1 ]; then
+    for t in $targets; do
+        rm -rf "$O/merged-$t"
+        mkdir -p "$O/merged-$t"
+        (cd "$O/scratch" &&
+            "$O/fuzz_$t" -merge=1 -timeout=20 -rss_limit_mb=2048 \
+                -max_len="$(maxlen "$t")" -close_fd_mask=3 "$O/merged-$t" \
+                "$O/corpus/$t" >"$O/$t-merge.log" 2>&1) || {
+            echo "fuzz: $t: the merge failed: $O/$t-merge.log"
+            crashes=$((crashes + 1))
+            continue
+        }
+        rm -rf "fuzz/corpus/$t"
+        mkdir -p fuzz/corpus
+        mv "$O/merged-$t" "fuzz/corpus/$t"
+        echo "fuzz: $t: $(find "fuzz/corpus/$t" -type f | wc -l | tr -d ' ') inputs kept in fuzz/corpus/$t"
+    done
+fi
 echo "fuzz: $crashes crashes"
 [ "$crashes" -eq 0 ]

@@ -46,6 +46,17 @@ static double dist2_periodic(rg_vec3 a, rg_vec3 b, double L)
     return dx * dx + dy * dy + dz * dz;
 }
 
+/* A step of a partial Fisher-Yates shuffle: swaps a uniformly chosen one
+ * of the unused sites site[k .. nsite-1] into site[k] and returns it. */
+static int draw_site(int *site, int k, int nsite, rg_rng *g)
+{
+    int pick = k + (int)(rgrng_uniform(g) * (nsite - k));
+    int tmp = site[k];
+    site[k] = site[pick];
+    site[pick] = tmp;
+    return site[k];
+}
+
 static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
 {
     int M = fcc_cells(N);
@@ -60,12 +71,7 @@ static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
     /* jitter that keeps nearest neighbours (a/sqrt 2 apart) at least d apart */
     double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
     for (int k = 0; k < N; k++) {
-        /* partial Fisher-Yates: site[k] is a uniformly chosen unused site */
-        int pick = k + (int)(rgrng_uniform(g) * (nsite - k));
-        int tmp = site[k];
-        site[k] = site[pick];
-        site[pick] = tmp;
-        int sidx = site[k], b = sidx % 4, cell = sidx / 4;
+        int sidx = draw_site(site, k, nsite, g), b = sidx % 4, cell = sidx / 4;
         int ix = cell % M, iy = (cell / M) % M, iz = cell / (M * M);
         double p[3] = {ix + basis[b][0], iy + basis[b][1], iz + basis[b][2]};
         double q[3];
@@ -184,12 +190,9 @@ static int lattice_positions_walls(int N, double L, double LY, double y0,
     for (int k = 0; k < nsite; k++) site[k] = k;
     double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
     for (int k = 0; k < N; k++) {
-        int pick = k + (int)(rgrng_uniform(g) * (nsite - k));
-        int tmp = site[k];
-        site[k] = site[pick];
-        site[pick] = tmp;
         /* site = ((layer * M + iz) * M + ix) * 2 + b */
-        int s = site[k], b = s % 2, ix = (s / 2) % M, iz = (s / (2 * M)) % M;
+        int s = draw_site(site, k, nsite, g), b = s % 2, ix = (s / 2) % M,
+            iz = (s / (2 * M)) % M;
         int layer = s / (2 * M * M);
         /* even layers at (0, 0) and (1/2, 1/2) of a cell, odd ones at
          * (1/2, 0) and (0, 1/2) */
