@@ -228,6 +228,15 @@ refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
 refuse "white noise with a mixture between walls is refused" 'one species' -- \
     run $SMALL --shear 0 --walls flat --drive-white 1 --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
 
+# an inelastic gas on a still flat floor comes to rest: the run stops with
+# one line that says so and what would put energy in
+rg run --walls flat --gravity 0.5 --e 0.7 --shear 0 --N 200 --phi 0.05 \
+    --warmup 50 --collisions 5000 --quiet --out "$T/rest"
+why=
+[ "$rc" -eq 1 ] || why="exit status $rc, want 1; "
+grep -q "come to rest on the floor.*--vibrate-A" "$T/err" || why="${why}stderr: $(errtext)"
+report "a gas at rest on a still floor stops with one line naming the inputs" "$why"
+
 # ------------------------------------------------------------------
 # a walled run under gravity with thermal walls, a moving ceiling and a
 # vibrated floor, killed after a checkpoint and resumed: the same bits

@@ -265,6 +265,15 @@ static int some_pair_inelastic(const rg_run *r)
     return 0;
 }
 
+/* an inelastic gas between still flat walls under gravity, with no energy
+ * input: it comes to rest on the floor */
+static int at_rest(const rg_params *p)
+{
+    return p->walls == RG_WALLS_FLAT && p->gravity > 0.0 &&
+           !(p->vibrate_A > 0.0) && p->wall_speed == 0.0 &&
+           !(p->drive_white > 0.0);
+}
+
 static int free_cooling(const rg_run *r)
 {
     return r->c.p.shear == 0.0 && r->c.p.walls == RG_WALLS_NONE &&
@@ -883,6 +892,18 @@ rg_status rgrun_advance(rg_run *r, uint64_t max_events)
         }
         if (ev.kind == RG_EV_WALL && r->measuring) rgrw_event(r, &ev);
         if (ev.kind != RG_EV_COLLISION) {
+            if (rgs_events(r->sim) - r->last_coll_ev > r->nocoll_limit &&
+                at_rest(&r->c.p))
+                return fail(r, 0,
+                            "event %" PRIu64 ": no collision in the last %" PRIu64
+                            " events (t = %.10g, %.6g of %g collisions per "
+                            "particle): the gas has come to rest on the floor, "
+                            "as nothing puts energy in; give the floor a "
+                            "vibration (--vibrate-A, --vibrate-F), thermal "
+                            "walls, --wall-speed or --drive-white",
+                            rgs_events(r->sim), r->nocoll_limit,
+                            rgs_time(r->sim) * r->scale, rgrun_cpp(r),
+                            rgrun_cpp_total(r));
             if (rgs_events(r->sim) - r->last_coll_ev > r->nocoll_limit)
                 return fail(r, 0,
                             "event %" PRIu64 ": no collision in the last %" PRIu64
