@@ -59,6 +59,7 @@ PP = ctypes.POINTER(ctypes.c_void_p)
 SP = ctypes.POINTER(ctypes.c_char_p)
 IP = ctypes.POINTER(ctypes.c_int)
 UP = ctypes.POINTER(ctypes.c_uint)
+ZP = ctypes.POINTER(ctypes.c_size_t)
 
 _SIGNATURES = {
     "rgapi_version": (S, []),
@@ -89,6 +90,9 @@ _SIGNATURES = {
     "rgapi_param_info": (I, [I, SP, IP, DP, DP, DP, UP, UP, SP, SP]),
     "rgapi_create_params": (I, [I, SP, SP, PP, S, Z]),
     "rgapi_get_param": (I, [P, S, S, Z, S, Z]),
+    "rgapi_create_run": (I, [I, SP, SP, PP, S, Z]),
+    "rgapi_progress": (None, [P, DP, DP, IP]),
+    "rgapi_summary": (I, [P, D, D, S, Z, ZP, S, Z]),
 }
 for _name, (_res, _args) in _SIGNATURES.items():
     _f = getattr(lib, _name)

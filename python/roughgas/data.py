@@ -16,6 +16,22 @@ import numpy as np
 from .errors import FormatError, MissingError
 
 
+_SPECIAL = {"inf": float("inf"), "-inf": float("-inf"), "nan": float("nan")}
+
+
+def numbers(obj):
+    """obj (parsed JSON) with the strings "inf", "-inf" and "nan" as floats
+    (summary.json writes mu = inf as "inf", JSON having no infinity),
+    throughout its dicts and lists."""
+    if isinstance(obj, dict):
+        return {k: numbers(v) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [numbers(v) for v in obj]
+    if isinstance(obj, str) and obj in _SPECIAL:
+        return _SPECIAL[obj]
+    return obj
+
+
 class Run(dict):
     """A dict whose keys are also attributes (run.summary, run.timeseries)."""
 
@@ -243,7 +259,7 @@ def load_analysis(d):
     d = os.fspath(d)
     files = []
     with open(os.path.join(d, "analysis.json"), encoding="utf-8") as f:
-        out = Run(summary=json.load(f), path=d)
+        out = Run(summary=numbers(json.load(f)), path=d)
     files.append("analysis.json")
     _cell_data(d, out, files)
     out["files"] = files
@@ -273,7 +289,7 @@ def load(run_dir, snapshots=True):
     p = os.path.join(d, "summary.json")
     if os.path.exists(p):
         with open(p, encoding="utf-8") as f:
-            out["summary"] = json.load(f)
+            out["summary"] = numbers(json.load(f))
         files.append("summary.json")
     for name in ("timeseries", "profile"):
         p = os.path.join(d, name + ".tsv")

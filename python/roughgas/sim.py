@@ -75,6 +75,58 @@ def _dp(a):
     return a.ctypes.data_as(_lib.DP)
 
 
+def _species_items(species, poly):
+    """(name, text) pairs of a mixture or a polydisperse gas as the C API
+    reads them (capi.h, rgapi_create_params): species as the text of
+    roughgas run --species, as a dict of species (name -> dict of their
+    keys: fraction or count, diameter, mass, kappa, distribution, width,
+    min, max, mass_law), or a list of such dicts each with its "name";
+    poly as the text of --poly."""
+    items = []
+    if isinstance(species, str):
+        items.append(("species", species))
+    elif species is not None:
+        if isinstance(species, dict):
+            rows = [dict(keys, name=name) for name, keys in species.items()]
+        else:
+            rows = [dict(row) for row in species]
+        for row in rows:
+            if "name" not in row:
+                raise ParamError("species: each species needs a name, not %r"
+                                 % (row,))
+            name = str(row.pop("name"))
+            if not row:
+                raise ParamError("species '%s': no fraction (or count) given"
+                                 % name)
+            for key, value in row.items():
+                items.append(("species.%s.%s" % (name, key), _text(value)))
+    if poly is not None:
+        items.append(("poly", str(poly)))
+    return items
+
+
+class Progress(tuple):
+    """What Sim.run hands its progress callback: collisions per particle so
+    far (cpp) of the run's total (warm-up and measurement), the stage
+    ("warm-up" or "measure"), the events processed and the seconds since
+    run() began."""
+    __slots__ = ()
+    _fields = ("cpp", "total", "stage", "events", "seconds")
+
+    def __new__(cls, cpp, total, stage, events, seconds):
+        return tuple.__new__(cls, (cpp, total, stage, events, seconds))
+
+    cpp = property(lambda self: self[0])
+    total = property(lambda self: self[1])
+    stage = property(lambda self: self[2])
+    events = property(lambda self: self[3])
+    seconds = property(lambda self: self[4])
+
+    def __repr__(self):
+        return ("Progress(cpp=%g, total=%g, stage=%r, events=%d, seconds=%.3g)"
+                % self)
+
+
 class Sim:
     """N rough inelastic hard spheres (d = m = 1) in a cubic box, sheared by
     Lees-Edwards boundaries (shear > 0) or freely cooling (shear = 0).
@@ -82,33 +134,55 @@ class Sim:
     Sim(N=8000, phi=0.01, e=0.9, beta=0, kappa=0.4, shear=1, T0=1, seed=1,
     cell=0, tc=0) is a random initial state from the seed (the defaults of
     roughgas run); any other parameter of the library's registry
-    (PARAMETERS) as a keyword too, e.g. mu=0.3 or theta0=0.5 ('_' for '-').
-    Bad values raise ParamError with the library's message.
+    (PARAMETERS) as a keyword too, e.g. mu=0.3, theta0=0.5, walls="flat"
+    ('_' for '-'). species= a mixture (the text of roughgas run --species,
+    "small:0.5,big:0.5:2", or a dict name -> {fraction, diameter, mass,
+    kappa, distribution, width, min, max, mass_law}); poly= the one
+    species' size distribution (the text of --poly, "lognormal:0.2").
+
+    measure=False: the bare engine (no warm-up, no rescaling, nothing
+    measured unless warmup, collisions, sample_every or rescale are named),
+    for step() and advance_to(). measure=True: a run as roughgas run makes
+    it, with its defaults for what is not named (warm-up 200, 1000
+    collisions per particle, a sample every one); run() goes through it and
+    returns summary.json's averages with their errors. Bad values raise
+    ParamError with the library's message. `with Sim(...) as s:` closes it.
     """
 
-    def __init__(self, N=8000, phi=0.01, e=0.9, beta=0.0, kappa=0.4,
-                 shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, _handle=None,
-                 **params):
+    def __init__(self, N=None, phi=0.01, e=0.9, beta=0.0, kappa=0.4,
+                 shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, species=None,
+                 poly=None, measure=False, _handle=None, **params):
         self._h = None
+        self._named = set()
         if _handle is not None:
             self._h = _handle
             return
-        if params:
+        if params or measure or species is not None or poly is not None:
             # any other parameter of the registry (mu=0.3, theta0=0.5;
             # '_' for '-' in a name: sample_every)
             given = dict(N=N, phi=phi, e=e, beta=beta, kappa=kappa,
                          shear=shear, T0=T0, seed=seed, cell=cell, tc=tc)
+            if N is None:  # the default, or the species' counts
+                del given["N"]
             for k, v in params.items():
                 given[k if k in _BY_NAME else k.replace("_", "-")] = v
-            names = (ctypes.c_char_p * len(given))(
-                *(k.encode() for k in given))
-            vals = (ctypes.c_char_p * len(given))(
-                *(_text(v).encode() for v in given.values()))
+            self._named = set(given) - {"N", "phi", "e", "beta", "kappa",
+                                        "shear", "T0", "seed", "cell", "tc"}
+            items = [(k, _text(v)) for k, v in given.items()]
+            items += _species_items(species, poly)
+            names = (ctypes.c_char_p * len(items))(
+                *(k.encode() for k, _ in items))
+            vals = (ctypes.c_char_p * len(items))(
+                *(v.encode() for _, v in items))
             h = ctypes.c_void_p()
-            _lib.call(_lib.lib.rgapi_create_params, len(given), names, vals,
-                      ctypes.byref(h))
+            create = (_lib.lib.rgapi_create_run if measure
+                      else _lib.lib.rgapi_create_params)
+            _lib.call(create, len(items), names, vals, ctypes.byref(h))
             self._h = h
+            self._measure = bool(measure)
             return
+        if N is None:
+            N = 8000
         if not isinstance(N, (int, np.integer)) or isinstance(N, bool):
             raise ParamError("N must be an integer, not %r" % (N,))
         if not isinstance(seed, (int, np.integer)) or not 0 <= seed < 2**64:
@@ -212,12 +286,78 @@ class Sim:
         self.close()
 
     def __repr__(self):
-        if self._h is None:
+        if getattr(self, "_h", None) is None:
             return "<roughgas.Sim closed>"
         p = self.params
         return ("<roughgas.Sim N=%d phi=%g e=%g beta=%g shear=%g t=%.6g "
                 "events=%d>" % (p["N"], p["phi"], p["e"], p["beta"],
                                 p["shear"], self.time, self.events))
+
+    # ------------------------------------------------------------------
+    def progress(self):
+        """(collisions per particle so far, the run's total, done)."""
+        cpp, total, done = ctypes.c_double(), ctypes.c_double(), ctypes.c_int()
+        _lib.lib.rgapi_progress(self._handle(), ctypes.byref(cpp),
+                                ctypes.byref(total), ctypes.byref(done))
+        return cpp.value, total.value, bool(done.value)
+
+    def run(self, progress=None, every=0.5):
+        """Go through the run's warm-up and measurement to its end, in this
+        process, and return summary() (with wall_seconds and cpu_seconds
+        of this call). progress: None (quiet); True, a bar on stderr (tqdm's
+        when tqdm is installed, else a line of text); or a callable given a
+        Progress (cpp, total, stage, events, seconds) at most every `every`
+        seconds of wall time and once at the end. A Sim made with
+        measure=False runs only when collisions was named (else it would
+        measure for 1e9 collisions per particle). A failure (inelastic
+        collapse, a non-finite value) raises StateError with the library's
+        message; the samples before it stay for summary()."""
+        import time
+        if not getattr(self, "_measure", False) and \
+                "collisions" not in self._named:
+            raise ParamError("run: this Sim measures nothing (give "
+                             "measure=True, or collisions=, to Sim)")
+        h = self._handle()
+        report = _reporter(progress)
+        wall0, cpu0 = time.perf_counter(), time.process_time()
+        last = -math.inf
+        chunk = 1 << 16
+        try:
+            while True:
+                st = _lib.call(_lib.lib.rgapi_step, h, chunk)
+                now = time.perf_counter()
+                if report and (st == 1 or now - last >= every):
+                    last = now
+                    cpp, total, _ = self.progress()
+                    warm = self.params["warmup"]
+                    report(Progress(cpp, total,
+                                    "warm-up" if cpp < warm else "measure",
+                                    self.events, now - wall0))
+                if st == 1:
+                    break
+        finally:
+            if report:
+                report(None)
+        self._seconds = (time.perf_counter() - wall0,
+                         time.process_time() - cpu0)
+        return self.summary()
+
+    def summary(self):
+        """summary.json of the run so far as roughgas run writes it, as a
+        dict: the averages of the measured samples with their errors (T,
+        T_err, theta, theta_over_T, Lambda, P_xy, ..., the species and
+        size classes of a mixture or a polydisperse gas), the state and
+        the parameters; "inf" as float('inf'), JSON's null as None."""
+        import json
+        from .data import numbers
+        wall, cpu = getattr(self, "_seconds", (0.0, 0.0))
+        need = ctypes.c_size_t()
+        _lib.call(_lib.lib.rgapi_summary, self._handle(), wall, cpu, None, 0,
+                  ctypes.byref(need))
+        buf = ctypes.create_string_buffer(need.value)
+        _lib.call(_lib.lib.rgapi_summary, self._handle(), wall, cpu, buf,
+                  need.value, ctypes.byref(need))
+        return numbers(json.loads(buf.value.decode()))
 
     # ------------------------------------------------------------------
     def step(self, n=1):
@@ -349,3 +489,60 @@ class Sim:
     def collisions(self):
         """Binary collisions so far (collisions per particle: 2 C / N)."""
         return int(_lib.lib.rgapi_collisions(self._handle()))
+
+
+def _reporter(progress):
+    """A function of a Progress (None: the end) from run()'s progress
+    argument."""
+    if progress is None or progress is False:
+        return None
+    if callable(progress):
+        def call(p):
+            if p is not None:
+                progress(p)
+        return call
+    if progress is not True:
+        raise ParamError("progress: None, True or a callable, not %r"
+                         % (progress,))
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return _TextBar()
+    bar = {}
+
+    def tq(p):
+        if p is None:
+            if bar:
+                bar["b"].close()
+            return
+        if not bar:
+            bar["b"] = tqdm(total=p.total, unit="cpp", desc="roughgas")
+        b = bar["b"]
+        b.set_description("roughgas " + p.stage)
+        b.update(min(p.cpp, p.total) - b.n)
+    return tq
+
+
+class _TextBar:
+    """A plain progress line on stderr, redrawn in place: the bar, the
+    collisions per particle, the stage and the seconds so far."""
+
+    def __init__(self, width=30):
+        import sys
+        self.f = sys.stderr
+        self.width = width
+        self.drawn = False
+
+    def __call__(self, p):
+        if p is None:
+            if self.drawn:
+                self.f.write("\n")
+                self.f.flush()
+            return
+        frac = min(1.0, p.cpp / p.total) if p.total > 0 else 1.0
+        k = int(round(frac * self.width))
+        self.f.write("\r[%s%s] %3d%% %.6g/%.6g cpp %s %.1f s" % (
+            "#" * k, " " * (self.width - k), int(100 * frac), p.cpp, p.total,
+            p.stage, p.seconds))
+        self.f.flush()
+        self.drawn = True

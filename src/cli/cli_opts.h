@@ -18,6 +18,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "mixspec.h"
 #include "params.h"
 #include "run.h"
 #include "status.h"
@@ -53,23 +54,9 @@ typedef struct {
 #define CLI_MAX_OPTS 96
 #define CLI_MAX_STRING 4096
 
-/* A species as the config file or --species states it (cli_species_*
- * make the run configuration's table of them). */
-typedef struct {
-    char name[RGRUN_NAME_MAX];
-    int count;       /* particles; 0: from the fraction */
-    double fraction; /* number fraction; NAN: not given */
-    double diameter; /* NAN: not given (1) */
-    double mass;     /* NAN: not given (diameter^3) */
-    double kappa;    /* NAN: not given (--kappa) */
-    /* polydispersity (0 where not given): the distribution (RG_DIST_*),
-     * its relative width, its cut or (uniform, without width) its range,
-     * the mass law (RG_MASS_*); own_sizes: the particles bring their own
-     * (an XYZ file's), the diameter is their mean */
-    int dist;
-    double width, dmin, dmax;
-    int mass_law, own_sizes;
-} cli_species;
+/* A species as the config file or --species states it (mixspec.h;
+ * cli_species_apply makes the run configuration's table of them). */
+typedef rgms_species cli_species;
 
 /* A [pair A B] section: NAN where the global flag applies. */
 typedef struct {

@@ -16,7 +16,9 @@
 
 #include "boundary.h"
 #include "checkpoint.h"
+#include "mixspec.h"
 #include "observe.h"
+#include "output.h"
 #include "params.h"
 #include "run.h"
 #include "sim.h"
@@ -338,21 +340,160 @@ int rgapi_param_info(int k, const char **name, int *type, double *def,
     return 0;
 }
 
+/* The species a caller states into list (*ns of them): "species" the text
+ * of --species, "poly" that of --poly, "species.NAME.KEY" one key of a
+ * [species NAME] section (a new species when no text names it). */
+static rg_status species_from(int n, const char *const *names,
+                              const char *const *values, rgms_species *list,
+                              int *ns, char *err, size_t len)
+{
+    const char *text = NULL, *poly = NULL;
+    *ns = 0;
+    for (int k = 0; k < n; k++) {
+        if (strcmp(names[k], "species") == 0) text = values[k];
+        if (strcmp(names[k], "poly") == 0) poly = values[k];
+    }
+    rg_status st = RG_OK;
+    if (text) st = rgms_parse_species(text, list, ns, err, len);
+    if (st == RG_OK && poly) {
+        if (text) {
+            snprintf(err, len, "--poly is the distribution of the one "
+                               "species: a mixture's species take theirs "
+                               "as keys (species.NAME.distribution, width, "
+                               "min, max)");
+            return RG_ERR_PARAM;
+        }
+        st = rgms_parse_poly(poly, &list[0], err, len);
+        *ns = 1;
+    }
+    for (int k = 0; k < n && st == RG_OK; k++) {
+        const char *nm = names[k];
+        if (strncmp(nm, "species.", 8) != 0) continue;
+        const char *dot = strrchr(nm, '.');
+        size_t l = (size_t)(dot - nm) - 8;
+        if (l == 0 || l >= RGRUN_NAME_MAX || !dot[1]) {
+            snprintf(err, len, "%.100s: need species.NAME.KEY", nm);
+            return RG_ERR_PARAM;
+        }
+        char name[RGRUN_NAME_MAX];
+        memcpy(name, nm + 8, l);
+        name[l] = '\0';
+        int a = 0;
+        while (a < *ns && strcmp(list[a].name, name) != 0) a++;
+        if (a == *ns) {
+            if (text || poly) {
+                snprintf(err, len, "%.100s: no species '%s'", nm, name);
+                return RG_ERR_PARAM;
+            }
+            if (a == RG_SPECIES_MAX) {
+                snprintf(err, len, "at most %d species", RG_SPECIES_MAX);
+                return RG_ERR_PARAM;
+            }
+            rgms_blank(&list[(*ns)++], name);
+        }
+        char why[512];
+        if (rgms_set(&list[a], dot + 1, values[k], why, sizeof why) != RG_OK) {
+            snprintf(err, len, "species '%s': %s", name, why);
+            return RG_ERR_PARAM;
+        }
+    }
+    return st;
+}
+
+/* c from registry names and values as text and the species stated
+ * (species_from); the species table is made last, from the run's e, beta,
+ * mu and kappa. */
+static rg_status config_from(rg_run_config *c, int n,
+                             const char *const *names,
+                             const char *const *values, char *err, size_t len)
+{
+    int N_given = 0;
+    for (int k = 0; k < n; k++) {
+        if (strcmp(names[k], "species") == 0 || strcmp(names[k], "poly") == 0 ||
+            strncmp(names[k], "species.", 8) == 0)
+            continue;
+        rg_status st = rg_set_text(c, names[k], values[k], err, len);
+        if (st != RG_OK) return st;
+        N_given |= strcmp(names[k], "N") == 0;
+    }
+    rgms_species list[RG_SPECIES_MAX];
+    int ns = 0;
+    rg_status st = species_from(n, names, values, list, &ns, err, len);
+    if (st != RG_OK) return st;
+    return rgms_apply(c, list, ns, N_given, err, len);
+}
+
+static int create_from(rg_run_config *c, int n, const char *const *names,
+                       const char *const *values, rgapi_sim **out, char *err,
+                       size_t len)
+{
+    *out = NULL;
+    rg_status st = config_from(c, n, names, values, err, len);
+    if (st != RG_OK) return st;
+    rg_run *run = NULL;
+    st = rgrun_create(c, &run, err, len);
+    if (st != RG_OK) return st;
+    return wrap(run, out, err, len);
+}
+
 int rgapi_create_params(int n, const char *const *names,
                         const char *const *values, rgapi_sim **out,
                         char *err, size_t len)
 {
-    *out = NULL;
     rg_run_config c;
     quiet_config(&c);
-    for (int k = 0; k < n; k++) {
-        rg_status st = rg_set_text(&c, names[k], values[k], err, len);
-        if (st != RG_OK) return st;
+    return create_from(&c, n, names, values, out, err, len);
+}
+
+int rgapi_create_run(int n, const char *const *names,
+                     const char *const *values, rgapi_sim **out, char *err,
+                     size_t len)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    return create_from(&c, n, names, values, out, err, len);
+}
+
+void rgapi_progress(const rgapi_sim *s, double *cpp, double *total,
+                    int *done)
+{
+    if (cpp) *cpp = rgrun_cpp(s->run);
+    if (total) *total = rgrun_cpp_total(s->run);
+    if (done) *done = rgrun_done(s->run);
+}
+
+int rgapi_summary(const rgapi_sim *s, double wall, double cpu, char *buf,
+                  size_t buflen, size_t *need, char *err, size_t len)
+{
+    rg_result *res = malloc(sizeof *res);
+    char *text = NULL;
+    size_t n = 0;
+    FILE *f = res ? open_memstream(&text, &n) : NULL;
+    if (!f || rgrun_result(s->run, res) != RG_OK) {
+        if (f) fclose(f);
+        free(text);
+        free(res);
+        snprintf(err, len, "out of memory for the summary");
+        return RG_ERR_NOMEM;
     }
-    rg_run *run = NULL;
-    rg_status st = rgrun_create(&c, &run, err, len);
-    if (st != RG_OK) return st;
-    return wrap(run, out, err, len);
+    rg_timing tm = {wall, cpu};
+    rgout_summary_write(f, s->run, res, &tm);
+    int bad = ferror(f);
+    if (fclose(f) != 0) bad = 1;
+    free(res);
+    if (bad || !text) {
+        free(text);
+        snprintf(err, len, "out of memory for the summary");
+        return RG_ERR_NOMEM;
+    }
+    if (need) *need = n + 1;
+    if (buf && buflen > 0) {
+        size_t m = n < buflen - 1 ? n : buflen - 1;
+        memcpy(buf, text, m);
+        buf[m] = '\0';
+    }
+    free(text);
+    return RG_OK;
 }
 
 int rgapi_get_param(const rgapi_sim *s, const char *name, char *buf,

@@ -116,10 +116,39 @@ int rgapi_param_info(int k, const char **name, int *type, double *def,
  * (n of each; "inf" for mu), every other parameter at rgapi_create's
  * defaults (those of roughgas run, but no warm-up, no rescaling and
  * nothing measured; naming warmup, collisions, sample-every or rescale
- * sets the run's own). An unknown name or a bad value: RG_ERR_PARAM. */
+ * sets the run's own). Besides the registry's names, a mixture or a
+ * polydisperse gas: "species" (the text of roughgas run --species,
+ * NAME:FRACTION[:DIAMETER[:MASS[:KAPPA]]],...), "poly" (of --poly,
+ * lognormal:WIDTH[:MIN:MAX] or uniform:...), and "species.NAME.KEY", a key
+ * of a config file's [species NAME] section (fraction or count, diameter,
+ * mass, kappa, distribution, width, min, max, mass_law; a species of its
+ * own unless "species" names NAME). An unknown name or a bad value:
+ * RG_ERR_PARAM. */
 int rgapi_create_params(int n, const char *const *names,
                         const char *const *values, rgapi_sim **out,
                         char *err, size_t len);
+
+/* The same as a run of roughgas run: its defaults (warm-up 200, 1000
+ * collisions per particle measured, a sample every one, rescaling in free
+ * cooling) for every parameter not named. rgapi_step then goes through
+ * warm-up and measurement and returns RG_END once the run is complete;
+ * rgapi_summary gives its averages. */
+int rgapi_create_run(int n, const char *const *names,
+                     const char *const *values, rgapi_sim **out, char *err,
+                     size_t len);
+
+/* Collisions per particle so far, those the run takes in all (warm-up and
+ * measurement), and 1 once it is complete; any pointer may be NULL. */
+void rgapi_progress(const rgapi_sim *s, double *cpp, double *total,
+                    int *done);
+
+/* summary.json of the run so far (the averages of its measured samples
+ * with their errors, as roughgas run writes it) as text into buf (buflen
+ * bytes, cut to fit and NUL-terminated; buf may be NULL), with *need the
+ * bytes the whole text takes (its NUL included); wall and cpu are the
+ * seconds it reports as wall_seconds and cpu_seconds. */
+int rgapi_summary(const rgapi_sim *s, double wall, double cpu, char *buf,
+                  size_t buflen, size_t *need, char *err, size_t len);
 
 /* The value of the registry parameter `name` of s as text (the shortest
  * that reads back the same; "inf"); RG_ERR_PARAM for an unknown name. */

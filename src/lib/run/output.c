@@ -266,7 +266,13 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     rgd_file a;
     rg_status st = rgd_open(&a, dir, "summary.json", err, len);
     if (st != RG_OK) return st;
-    FILE *f = a.f;
+    rgout_summary_write(a.f, run, res, tm);
+    return rgd_commit(&a, err, len);
+}
+
+void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
+                         const rg_timing *tm)
+{
     const rg_run_config *c = rgrun_config(run);
     const rg_sim *sim = rgrun_sim(run);
     size_t nsamp;
@@ -363,7 +369,6 @@ rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res
     rgrw_summary(f, run);
     json_parameters(f, c);
     fprintf(f, "\n}\n");
-    return rgd_commit(&a, err, len);
 }
 
 rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,

@@ -25,6 +25,9 @@ typedef struct {
 
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len);
+/* The same JSON text onto f (the caller checks f for errors). */
+void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
+                         const rg_timing *tm);
 rg_status rgout_timeseries(const char *dir, const rg_run *run, char *err,
                      size_t len);
 /* profile.tsv, and for a walled gas profile_y.tsv (yprofile.h). */
