@@ -9,12 +9,19 @@
 # once (gnuplot is counted through a wrapper on PATH), by one task, and
 # match a single-process run of the same grid: the same table.tsv, figure
 # bytes, run summaries (but their timing keys) and report (but its date,
-# directory and CPU times). The daemons are stopped by their pids.
+# directory and CPU times). Then docs/sweep.md's sweep.sbatch on a grid of
+# 4 points in 2 shards: it must ask for no more CPUs than the node has; the
+# time limit's signal (--signal=B:TERM, sent as Slurm sends it with
+# scancel --batch --signal=TERM while points run) stops the running points
+# with checkpoints, and submitting the same script again completes them
+# (2 sessions in their checkpoints, 1 in the others'). The daemons are
+# stopped by their pids.
 # Installs slurm-wlm and munge with apt-get when they are missing; when
 # Slurm cannot start (not root, no package, a daemon fails) it says why and
 # counts as skipped.
 #   usage: sh tests/t_slurm.sh build/roughgas   (from the repo root)
-# The last line is "N passed, N failed". About 70 s (two tiny paper grids).
+# The last line is "N passed, N failed". About 70 s (two tiny paper grids)
+# and some 20 s for the sweep.
 set -u
 
 . "$(dirname "$0")/lib.sh"
@@ -242,6 +249,75 @@ norm "$S/report.md" "$S" >"$T/a.md"
 norm "$T/single/report.md" "$T/single" >"$T/b.md"
 report "report.md as the single run's (but its date, directory, CPU times)" \
     "$(diff "$T/a.md" "$T/b.md" | head -n 6 | tr '\n' '|')"
+
+# --- docs/sweep.md's sweep.sbatch: its signal, then submitted again ---------
+# the script of "A Slurm job array", as written but for the program's path,
+# the grid (4 points of a few seconds), 2 shards and the sweep directory
+awk '/^### A Slurm job array/ { f = 1; next } f && /^    / { print substr($0, 5); g = 1; next }
+     f && g { exit }' "$ROOT/docs/sweep.md" >"$T/sweep.doc"
+GRID="--N 250 --e 0.9,0.8 --seed 1,2 --warmup 100 --collisions 6000"
+sed -e "s|\./build/roughgas|$BIN|" -e 's|--array=1-[0-9]*|--array=1-2|' \
+    -e "s|^\( *\)--N 8000 .*|\1$GRID \\\\|" -e '/^ *--warmup 200 --collisions 2000 \\$/d' \
+    -e "s|--out [^ ]*|--out $T/sw|" "$T/sweep.doc" >"$T/sweep.sbatch"
+why=""
+grep -q -- "$GRID" "$T/sweep.sbatch" || why="no grid line '--N 8000 ...' to replace"
+grep -q -- '--collisions 2000' "$T/sweep.sbatch" && why="$why; the warm-up line is still there"
+grep -q '^#SBATCH --signal=B:TERM@' "$T/sweep.sbatch" || why="$why; no #SBATCH --signal=B:TERM@..."
+grep -q '^ *exec ' "$T/sweep.sbatch" || why="$why; the sweep is not exec'd (the signal would stop the shell)"
+report "docs/sweep.md has sweep.sbatch (exec'd sweep, --signal=B:TERM, --shard)" "$why" \
+    ": $(tr '\n' '|' <"$T/sweep.doc")"
+# what it asks for fits this node (16 CPUs a task pends forever on 2)
+cpus=$(echo "$NODE" | sed -n 's/.*CPUs=\([0-9]*\).*/\1/p')
+ask=$(sed -n 's/^#SBATCH --cpus-per-task=\([0-9]*\).*/\1/p' "$T/sweep.sbatch")
+report "sweep.sbatch asks for no more CPUs than the node has (${ask:-the node's}, of ${cpus:-?})" \
+    "$([ -z "$ask" ] || [ "$ask" -le "${cpus:-0}" ] || echo "--cpus-per-task=$ask")"
+job_over() { [ -z "$(squeue -h -j "$JOB" 2>/dev/null)" ]; }
+running_point() { # a point whose run has started (its lock) and not ended
+    for d in "$T"/sw/*/; do
+        [ -e "$d.lock" ] && [ ! -e "${d}summary.json" ] && return 0
+    done
+    return 1
+}
+JOB=$(cd "$T" && sbatch --parsable -o "$T/sw-%A_%a.out" "$T/sweep.sbatch" 2>"$T/sw.err" | cut -d';' -f1)
+report "sbatch sweep.sbatch submits (job ${JOB:-none})" "$([ -n "$JOB" ] || errtext "$T/sw.err")"
+# the time limit's signal as --signal=B:TERM sends it: to the batch shell,
+# which is the sweep, while it runs its points
+sig=""
+if [ -n "$JOB" ] && wait_for 120 running_point; then
+    scancel --batch --signal=TERM "$JOB" 2>"$T/scancel.err" || sig="scancel: $(errtext "$T/scancel.err")"
+else
+    sig="no point started within 120 s"
+fi
+wait_for "$TIMEOUT" job_over || sig="$sig; the job did not end"
+JOB=""
+stopped=""
+for d in "$T"/sw/*/; do
+    [ -e "${d}summary.json" ] || { [ -e "$d.checkpoint" ] && stopped="$stopped $(basename "$d")"; }
+done
+report "the signal stops the running points with checkpoints (${stopped:-none})" \
+    "$sig$([ -n "$stopped" ] || echo "; no point left with a checkpoint and no result")" \
+    ": $(cat "$T"/sw-*.out 2>/dev/null | tail -n 4 | tr '\n' '|')"
+# submitted again, the same script carries on: the stopped points resume
+rm -f "$T"/sw-*.out
+(cd "$T" && timeout "$TIMEOUT" sbatch --wait --parsable -o "$T/sw-%A_%a.out" \
+    "$T/sweep.sbatch" >"$T/sw2.out" 2>"$T/sw2.err")
+rc=$?
+report "sweep.sbatch submitted again completes (sbatch --wait exit 0)" \
+    "$([ $rc -eq 0 ] || echo "exit $rc: $(errtext "$T/sw2.err") $(cat "$T"/sw-*.out 2>/dev/null | tail -n 3 | tr '\n' '|')")"
+n=$(ls "$T"/sw/*/summary.json 2>/dev/null | wc -l)
+bad=""
+for d in "$T"/sw/*/; do
+    p=$(basename "$d")
+    s=$(od -An -t u8 -j 48 -N 8 "$d.checkpoint" 2>/dev/null | tr -d ' ')
+    case " $stopped " in
+    *" $p "*) [ "$s" = 2 ] || bad="$bad $p: $s sessions, want 2 (resumed);" ;;
+    *) [ "$s" = 1 ] || bad="$bad $p: $s sessions, want 1 (not run again);" ;;
+    esac
+done
+report "all 4 points complete, the stopped ones resumed, the others not run again" \
+    "$([ "$n" -eq 4 ] || echo "$n results; ")$bad"
+rows=$("$BIN" collect "$T/sw" 2>/dev/null | wc -l)
+report "roughgas collect of the sweep: a header and 4 rows" "$([ "$rows" -eq 5 ] || echo "$rows lines")"
 
 # --- the daemons, stopped by pid -------------------------------------------
 stop_daemons
