@@ -230,7 +230,9 @@ EOF
     report "summary.json counts are positive numbers, steady a boolean" "$why"
 fi
 
-# timeseries.tsv: '#' header lines, the last naming the columns
+# timeseries.tsv: '#' comment lines, then a line of column names (no '#':
+# pandas.read_csv(sep="\t", comment="#") names the columns from it), then
+# rows of as many fields
 why=
 f=$D1/timeseries.tsv
 if [ -f "$f" ]; then
@@ -239,20 +241,20 @@ if [ -f "$f" ]; then
     "#"*) ;;
     *) why="first line does not start with '#': $first; " ;;
     esac
-    hdr=$(awk '!/^#/ { exit } { h = $0 } END { print h }' "$f")
+    hdr=$(awk '!/^#/ { print; exit }' "$f")
     printf '%s\n' "$hdr" | grep -Eq "$(word T)" ||
-        why="${why}last header line does not name column T: $hdr; "
-    printf '%s\n' "$hdr" | grep -Eq "$(word theta)" ||
-        why="${why}last header line does not name column theta: $hdr; "
-    why=$why$(awk -F '\t' '/^#/ { if (!data) n = NF; next }
-        { data++; if (NF != n) { printf "line %d has %d columns, header %d; ", NR, NF, n; exit } }
+        why="${why}the names line does not name column T: $hdr; "
+    printf '%s\n' "$hdr" | grep -Eq "^t	cpp	measuring	T	theta	" ||
+        why="${why}the names line is not t cpp measuring T theta ...: $hdr; "
+    why=$why$(awk -F '\t' '/^#/ { next } !n { n = NF; next }
+        { data++; if (NF != n) { printf "line %d has %d columns, names %d; ", NR, NF, n; exit } }
         END { if (!data) printf "no data lines; " }' "$f")
 else
     why="no file"
 fi
-report "timeseries.tsv has '#' header lines naming the columns" "$why"
+report "timeseries.tsv: '#' comments, a line naming the columns, rows" "$why"
 
-# profile.tsv: '#' header, then y and v_x rows
+# profile.tsv: '#' comment, the names y and v_x, then the rows
 why=
 f=$D1/profile.tsv
 if [ -f "$f" ]; then
@@ -260,12 +262,14 @@ if [ -f "$f" ]; then
     "#"*) ;;
     *) why="first line does not start with '#'; " ;;
     esac
-    n=$(grep -vc '^#' "$f")
+    [ "$(grep -v '^#' "$f" | head -n 1)" = "$(printf 'y\tv_x')" ] ||
+        why="${why}no names line 'y	v_x'; "
+    n=$(grep -v '^#' "$f" | tail -n +2 | wc -l)
     [ "$n" -eq 10 ] || why="${why}$n data rows, want 10 (default --profile-bins); "
 else
     why="no file"
 fi
-report "profile.tsv has a header and one row per slab" "$why"
+report "profile.tsv has a comment, its names line and one row per slab" "$why"
 
 # final.xyz: N, a comment line with Lattice= and Properties=, N atom lines
 why=

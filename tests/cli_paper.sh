@@ -141,7 +141,7 @@ one_line "--tails with --study"
 # --- run --theta0 ---------------------------------------------------------
 rg run --N 250 --warmup 0 --collisions 2 --T0 3 --theta0 0.01 --quiet --out "$T/th"
 report "run --theta0: the first sample has theta = theta0, T = T0" \
-    "$(awk -F'\t' '!/^#/ { if ($4 + 0 != 3 || $5 + 0 != 0.01) print "T " $4 ", theta " $5; exit }' "$T/th/timeseries.tsv")"
+    "$(awk -F'\t' '!/^#/ && $1 != "t" { if ($4 + 0 != 3 || $5 + 0 != 0.01) print "T " $4 ", theta " $5; exit }' "$T/th/timeseries.tsv")"
 rg run --from "$T/th/final.xyz" --theta0 1 --quiet --out "$T/th2"
 one_line "--theta0 with --from is refused"
 rg run --N 250 --theta0 -1 --quiet --out "$T/th3"

@@ -34,8 +34,8 @@ refuse() {
     report "$r_name" "$r_why"
 }
 
-# profile_ok FILE BINS: the header names the columns, BINS rows of 39
-# fields follow
+# profile_ok FILE BINS: the first line names the columns (a line of names
+# without '#', as pandas reads it), BINS rows of 39 fields follow
 profile_ok() {
     p_why=
     if [ ! -f "$1" ]; then
@@ -43,11 +43,11 @@ profile_ok() {
         return
     fi
     h=$(head -n 1 "$1")
-    want="# y	n	n_err	phi	phi_err	u_x	u_x_err	u_y	u_y_err	u_z	u_z_err	T	T_err	T_xx	T_xx_err	T_yy	T_yy_err	T_zz	T_zz_err	T_xy	T_xy_err	theta	theta_err	omega_x	omega_x_err	omega_y	omega_y_err	omega_z	omega_z_err	P_xx	P_xx_err	P_yy	P_yy_err	P_zz	P_zz_err	P_xy	P_xy_err	q_y	q_y_err"
+    want="y	n	n_err	phi	phi_err	u_x	u_x_err	u_y	u_y_err	u_z	u_z_err	T	T_err	T_xx	T_xx_err	T_yy	T_yy_err	T_zz	T_zz_err	T_xy	T_xy_err	theta	theta_err	omega_x	omega_x_err	omega_y	omega_y_err	omega_z	omega_z_err	P_xx	P_xx_err	P_yy	P_yy_err	P_zz	P_zz_err	P_xy	P_xy_err	q_y	q_y_err"
     [ "$h" = "$want" ] || p_why="header '$h'; "
-    rows=$(grep -vc '^#' "$1")
+    rows=$(tail -n +2 "$1" | grep -vc '^#')
     [ "$rows" -eq "$2" ] || p_why="${p_why}$rows rows, want $2; "
-    bad=$(grep -v '^#' "$1" | awk -F '\t' 'NF != 39' | wc -l)
+    bad=$(tail -n +2 "$1" | grep -v '^#' | awk -F '\t' 'NF != 39' | wc -l)
     [ "$bad" -eq 0 ] || p_why="${p_why}$bad rows without 39 fields; "
     echo "$p_why"
 }
@@ -117,7 +117,7 @@ d = json.load(open(sys.argv[1] + "/summary.json"))
 fb = d["walls"]["bottom"]["force_per_area"]["x"]
 eb = d["walls"]["bottom"]["force_per_area_err"]["x"]
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
-        if not l.startswith("#")]
+        if not l.startswith(("#", "y\t"))]
 out = []
 for b, r in enumerate(rows):
     p, e = float(r[35]), float(r[36])
@@ -146,7 +146,7 @@ if not (d["steady"] and abs(d["energy_input"] / d["dissipation_rate"] - 1) < 0.0
     out.append("input %g, dissipation %g, steady %s" % (
         d["energy_input"], d["dissipation_rate"], d["steady"]))
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
-        if not l.startswith("#")]
+        if not l.startswith(("#", "y\t"))]
 n = len(rows)
 # u_x about its mean over the bins: the gas as a whole drifts along x
 # (the walls take up momentum), slower than the batches resolve

@@ -3,7 +3,8 @@
 # python/tests/ (the same event stream from Python as from C, load reads
 # every file a run writes, errors carry the library's message, run and
 # sweep, the docs/python.md example). Debian's /usr/bin/python3 with
-# python3-numpy, python3-pytest and python3-matplotlib (tools/deps.sh);
+# python3-numpy, python3-pytest and python3-matplotlib (tools/deps.sh;
+# python3-pandas too, without which the pandas cases skip);
 # the shared library of the tree (make shared).
 #   usage: sh tests/t_python.sh build/roughgas   (from the repo root)
 # Prints pytest's summary, a line "skip FILE:LINE: why" for each skipped

@@ -7,6 +7,7 @@
 #   python3-numpy   the Python package (python/roughgas), for /usr/bin/python3
 #   python3-pytest  its tests (tests/t_python.sh)
 #   python3-matplotlib  the example of docs/python.md, run by those tests
+#   python3-pandas  .to_pandas() of the tables, run by those tests
 #   python3-setuptools, python3-venv  pip install of python/ into a venv
 #                   (tests/t_pip.sh), with no download
 #   g++             the C++ callers of the installed headers (t_install.sh)
@@ -21,7 +22,7 @@ command -v make >/dev/null 2>&1 || need="$need make"
 command -v gnuplot >/dev/null 2>&1 || need="$need gnuplot-nox"
 command -v pkg-config >/dev/null 2>&1 || need="$need pkg-config"
 # Debian's python3, not a pyenv or venv python3 that may come first on PATH
-for m in numpy pytest matplotlib setuptools; do
+for m in numpy pytest matplotlib pandas setuptools; do
     /usr/bin/python3 -c "import $m" >/dev/null 2>&1 || need="$need python3-$m"
 done
 /usr/bin/python3 -c "import venv, ensurepip" >/dev/null 2>&1 || need="$need python3-venv"

@@ -13,7 +13,7 @@ import tempfile
 
 import numpy as np
 
-from .data import Run, Table, load
+from .data import Run, load, parse_table
 from .errors import CommandError, ParamError
 
 _HERE = os.path.dirname(os.path.abspath(__file__))
@@ -118,25 +118,6 @@ def run(out=None, config=None, load_result=True, quiet=True, **options):
             shutil.rmtree(tmp, ignore_errors=True)
 
 
-def _collect_table(text):
-    lines = [ln for ln in text.split("\n") if ln]
-    if not lines:
-        return Table([], [], [])
-    names = lines[0].split("\t")
-    rows = [ln.split("\t") for ln in lines[1:]]
-    cols = []
-    for j in range(len(names)):
-        vals = [r[j] if j < len(r) else "NA" for r in rows]
-        try:
-            cols.append(np.array([float("nan") if x == "NA" else
-                                  1.0 if x == "true" else
-                                  0.0 if x == "false" else float(x)
-                                  for x in vals]))
-        except ValueError:
-            cols.append(np.array(vals, dtype=str))
-    return Table(names, cols, [])
-
-
 def sweep(out, table=None, config=None, jobs=None, shard=None, quiet=True,
           **options):
     """roughgas sweep: options with a list of values span the grid
@@ -159,6 +140,6 @@ def sweep(out, table=None, config=None, jobs=None, shard=None, quiet=True,
         argv += ["--quiet"]
     _call(argv)
     p = _call([program_path(), "collect", out], capture_stdout=True)
-    t = _collect_table(p.stdout)
+    t = parse_table(p.stdout)
     points = [os.path.join(out, str(n)) for n in t.get("point", [])]
     return Run(path=out, table=t, points=points)

@@ -6,6 +6,7 @@ or strings for text columns such as tailfit.tsv's "what"), with the
 comment lines in .comments. Files in blocks (the VDFs: x, y, z, pooled,
 separated by two blank lines as gnuplot's index) become a dict of Tables.
 """
+import importlib
 import json
 import os
 import re
@@ -44,6 +45,33 @@ class Run(dict):
     def __dir__(self):
         return list(self.keys()) + list(super().__dir__())
 
+    def to_pandas(self):
+        """The tables of a run directory (load, load_analysis) as pandas
+        DataFrames with named columns: each Table as one; the VDFs' blocks
+        as one DataFrame with a column "block" (x, y, z, pooled) first;
+        the summary's numbers and strings as a Series (its nested objects,
+        species or walls, as the Series' dict values). Keys without a table
+        (final, snapshots, files) are left out; an analysis as a dict of
+        its own. Needs pandas."""
+        import pandas as pd
+        out = Run()
+        for key, val in self.items():
+            if isinstance(val, Table):
+                out[key] = val.to_pandas()
+            elif key == "summary" and isinstance(val, dict):
+                out[key] = pd.Series(val, dtype=object)
+            elif key == "analysis" and isinstance(val, Run):
+                out[key] = val.to_pandas()
+            elif isinstance(val, Run) and val and \
+                    all(isinstance(t, Table) for t in val.values()):
+                frames = []
+                for name, t in val.items():
+                    df = t.to_pandas()
+                    df.insert(0, "block", name)
+                    frames.append(df)
+                out[key] = pd.concat(frames, ignore_index=True)
+        return out
+
 
 class Table(dict):
     """Columns of a TSV file: name -> numpy array; .comments the '#' lines,
@@ -68,19 +96,64 @@ class Table(dict):
         return len(self)
 
     def array(self):
-        """The numeric columns as one 2-d array (rows x columns)."""
-        cols = [self[n] for n in self.names if self[n].dtype.kind == "f"]
+        """The numeric columns as one 2-d array of floats (rows x
+        columns)."""
+        cols = [self[n].astype(np.float64) for n in self.names
+                if self[n].dtype.kind in "fiub"]
         return np.column_stack(cols) if cols else np.empty((0, 0))
+
+    def to_pandas(self):
+        """The table as a pandas DataFrame, its columns named and in file
+        order (pandas must be installed)."""
+        import pandas as pd
+        return pd.DataFrame({n: self[n] for n in self.names},
+                            columns=self.names)
 
     def __repr__(self):
         return "<Table %d rows: %s>" % (len(self), " ".join(self.names))
 
 
-def _column(values):
+_NA = ("NA", "")  # roughgas collect's missing value, and an empty cell
+_BOOLS = {"true": True, "false": False}
+_INT = re.compile(r"[+-]?[0-9]+")
+
+
+def _number(x):
+    """A cell as a float (NA and empty as nan, "inf" as inf), else None."""
+    if x in _NA:
+        return float("nan")
     try:
-        return np.array([float(x) for x in values], dtype=np.float64)
+        return float(x)
     except ValueError:
+        return None
+
+
+def _column(values):
+    """A column's cells as numbers where every cell is one (float64; an
+    integer column beyond 2^53, the seeds of collect's table, as uint64 or
+    int64), as booleans where every cell is true or false, as strings
+    where none is a number, else as objects (floats and strings mixed:
+    a wall's e "same" beside numbers)."""
+    nums = [_number(x) for x in values]
+    if all(v is not None for v in nums):
+        if any(abs(v) > 2.0**53 for v in nums if v == v) and \
+                all(_INT.fullmatch(x) for x in values):
+            big = [int(x) for x in values]
+            return np.array(big, dtype=np.uint64 if min(big) >= 0
+                            else np.int64)
+        return np.array(nums, dtype=np.float64)
+    if values and all(x in _BOOLS for x in values):
+        return np.array([_BOOLS[x] for x in values], dtype=bool)
+    if all(v is None for v in nums):
         return np.array(values, dtype=str)
+    return np.array([v if v is not None else x for v, x in zip(nums, values)],
+                    dtype=object)
+
+
+def _is_header(fields):
+    """A line of column names: none of its fields is a number (nor NA,
+    true or false)."""
+    return all(_number(f) is None and f not in _BOOLS for f in fields)
 
 
 def _names(comments, ncol):
@@ -97,43 +170,64 @@ def _names(comments, ncol):
     return ["col%d" % k for k in range(ncol)]
 
 
-def _parse_block(lines, comments, path):
+def _parse_block(lines, comments, path, names=None):
     rows = [ln.split("\t") for ln in lines]
-    ncol = len(rows[0]) if rows else len(_names(comments, 0))
+    if names is not None:
+        ncol = len(names)
+    else:
+        ncol = len(rows[0]) if rows else len(_names(comments, 0))
     for k, r in enumerate(rows):
         if len(r) != ncol:
             raise FormatError("%s: a row of %d fields among rows of %d"
-                              % (path, len(r), ncol))
-    names = _names(comments, ncol)
+                              % (path, len(r), ncol), 8, "RG_ERR_FORMAT")
+    if names is None:
+        names = _names(comments, ncol)
     cols = [_column([r[j] for r in rows]) for j in range(ncol)]
     return Table(names, cols, comments)
 
 
 def read_table(path, blocks=False):
     """A TSV file of roughgas as a Table; with blocks=True a list of Tables,
-    one per block (blocks are separated by blank lines)."""
+    one per block (blocks are separated by blank lines).
+
+    Every table the project writes: the run's (timeseries.tsv, profile.tsv,
+    the cell-wise files; comment lines '#' first, then a line of column
+    names, then the rows), roughgas collect's table.tsv and a sweep's
+    sweep.tsv (a line of names, then rows), and files of older versions
+    whose names stand in the last '#' line. The names line is the first
+    line after the comments none of whose fields is a number. Cells
+    become numbers where a whole column is (NA as nan, inf as inf),
+    booleans for true/false, strings else (see _column)."""
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()
     except FileNotFoundError:
         raise MissingError("%s: no such file" % path, 7, "RG_ERR_MISSING") from None
-    comments, chunks, cur = [], [], []
+    return parse_table(text, blocks, os.fspath(path))
+
+
+def parse_table(text, blocks=False, path="<text>"):
+    """read_table of a table's text (roughgas collect's stdout, say)."""
+    comments, chunks, cur, names = [], [], [], None
     for ln in text.split("\n"):
+        ln = ln.rstrip("\r")
         if ln.startswith("#"):
             comments.append(ln)
         elif ln.strip() == "":
             if cur:
                 chunks.append(cur)
                 cur = []
+        elif names is None and not chunks and not cur and \
+                _is_header(ln.split("\t")):
+            names = [w.strip() for w in ln.split("\t")]
         else:
             cur.append(ln)
     if cur:
         chunks.append(cur)
     if not blocks:
-        if len(chunks) > 1:
-            return _parse_block([ln for c in chunks for ln in c], comments, path)
-        return _parse_block(chunks[0] if chunks else [], comments, path)
-    return [_parse_block(c, comments, path) for c in chunks]
+        rows = [ln for c in chunks for ln in c]
+        return _parse_block(rows, comments, path, names)
+    return [_parse_block(c, comments, path, names) for c in chunks]
 
 
 _KV = re.compile(r'(\w+)=("([^"]*)"|\S+)')
@@ -266,11 +360,28 @@ def load_analysis(d):
     return out
 
 
+def _trajectory(d, out, files):
+    """The first *.h5 of d (by name) as out["trajectory"], through
+    roughgas.h5md (imported only here: it needs h5py)."""
+    names = sorted(n for n in os.listdir(d) if n.endswith(".h5") and
+                   os.path.isfile(os.path.join(d, n)))
+    if not names:
+        return
+    try:
+        h5md = importlib.import_module(__package__ + ".h5md")
+        read = h5md.read_trajectory
+    except (ImportError, AttributeError):
+        return
+    out["trajectory"] = read(os.path.join(d, names[0]))
+    files.append(names[0])
+
+
 def load(run_dir, snapshots=True):
     """Everything a run directory of `roughgas run` holds:
       summary      summary.json as a dict
       timeseries   timeseries.tsv (t, cpp, measuring, T, theta, Lambda, ...)
       profile      profile.tsv (y, v_x)
+      profile_y    profile_y.tsv of a walled gas (n, T, theta, v_x by y)
       final        final.xyz (read_xyz)
       snapshots    the snapshots/snap-NNNNNN.xyz in order (a list)
       cell_series, hist_T, hist_theta, hist_phi, hist_cos2psi, hist_cospsi,
@@ -278,6 +389,9 @@ def load(run_dir, snapshots=True):
                    quantity and block; vdf_C, vdf_Omega: {x, y, z, pooled}
       checkpoint   the checkpoint's header (read_checkpoint_header)
       analysis     an analysis/ directory of roughgas analyse, if any
+      trajectory   an H5MD trajectory (*.h5) in the directory, through
+                   roughgas.h5md.read_trajectory where that module and
+                   h5py can be imported (else the file is listed in other)
       files        the files read; other: files found but not known
     Missing files are left out (a run still going has no summary.json)."""
     d = os.fspath(run_dir)
@@ -291,7 +405,7 @@ def load(run_dir, snapshots=True):
         with open(p, encoding="utf-8") as f:
             out["summary"] = numbers(json.load(f))
         files.append("summary.json")
-    for name in ("timeseries", "profile"):
+    for name in ("timeseries", "profile", "profile_y"):
         p = os.path.join(d, name + ".tsv")
         if os.path.exists(p):
             out[name] = read_table(p)
@@ -317,6 +431,7 @@ def load(run_dir, snapshots=True):
     if os.path.exists(os.path.join(ad, "analysis.json")):
         out["analysis"] = load_analysis(ad)
         files += ["analysis/" + n for n in out["analysis"]["files"]]
+    _trajectory(d, out, files)
     known = set(files) | {".lock", "snapshots", "analysis"}
     other = []
     for root, _dirs, names in os.walk(d):

@@ -541,8 +541,11 @@ class _TextBar:
             return
         frac = min(1.0, p.cpp / p.total) if p.total > 0 else 1.0
         k = int(round(frac * self.width))
-        self.f.write("\r[%s%s] %3d%% %.6g/%.6g cpp %s %.1f s" % (
+        line = "[%s%s] %3d%% %.6g/%.6g cpp %s %.1f s" % (
             "#" * k, " " * (self.width - k), int(100 * frac), p.cpp, p.total,
-            p.stage, p.seconds))
+            p.stage, p.seconds)
+        # blanks over what a longer line before left
+        self.f.write("\r" + line.ljust(getattr(self, "n", 0)))
+        self.n = len(line)
         self.f.flush()
         self.drawn = True

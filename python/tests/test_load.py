@@ -23,7 +23,11 @@ def test_every_file_is_read(run_dir):
 def test_summary_and_series(run_dir):
     run = roughgas.load(run_dir)
     with open(os.path.join(run_dir, "summary.json")) as f:
-        assert run.summary == json.load(f)
+        raw = json.load(f)
+    # the same but "inf" (JSON has none) as float inf
+    assert raw["mu"] == "inf" and run.summary["mu"] == float("inf")
+    raw["mu"] = raw["parameters"]["mu"] = float("inf")
+    assert run.summary == raw
     assert run.summary["N"] == 500
     ts = run.timeseries
     assert {"t", "cpp", "measuring", "T", "theta", "Lambda"} <= set(ts.names)

@@ -92,12 +92,16 @@ static int read_series(const char *path, series *s, char *err, size_t len)
     size_t n;
     if (rgd_read(path, (size_t)1 << 34, &text, &n, err, len) != RG_OK)
         return -1;
-    int line = 0;
+    int line = 0, names = 0;
     for (char *p = text; *p;) {
         char *e = strchr(p, '\n');
         if (e) *e = '\0';
         line++;
-        if (*p != '#' && *p) {
+        /* the line of column names after the '#' lines: "t\tcpp\t..." */
+        int is_names = !names && s->rows == 0 && !s->bad_line &&
+                       strncmp(p, "t\tcpp\t", 6) == 0;
+        names |= is_names;
+        if (*p != '#' && *p && !is_names) {
             double x[12];
             int k = 0;
             char *q = p;

@@ -135,7 +135,7 @@ static rg_status corr_write(const void *self, const char *dir, char *err,
                 "C = c - shear y x, against the imposed profile\n"
                 "# <C_a^2> = %.8g %.8g %.8g (cell-wise), %.8g %.8g %.8g "
                 "(profile)\n"
-                "# r\tg\tg_err\tG_xx\tG_yy\tG_zz\tGn_xx\tGn_yy\tGn_zz"
+                "r\tg\tg_err\tG_xx\tG_yy\tG_zz\tGn_xx\tGn_yy\tGn_zz"
                 "\tGp_xx\tGp_yy\tGp_zz\tGpn_xx\tGpn_yy\tGpn_zz\n",
                 o->passes, C2[0], C2[1], C2[2], G2[0], G2[1], G2[2]);
         for (int k = 0; k < nb; k++)

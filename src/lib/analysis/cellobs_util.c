@@ -221,7 +221,9 @@ rg_status rgco_write_hist(const char *dir, const char *name, const char *what,
     rgd_file a;
     rg_status st = rgd_open(&a, dir, name, err, len);
     if (st != RG_OK) return st;
-    fprintf(a.f, "# %s: bin centre, probability density, count\n", what);
+    fprintf(a.f, "# %s: bin centre, probability density, count\n"
+                 "centre\tdensity\tcount\n",
+            what);
     for (int k = 0; h && k < h->nbin; k++)
         fprintf(a.f, "%.8g\t%.8g\t%.8g\n", rga_hist_center(h, k),
                 rga_hist_density(h, k), h->count[k]);

@@ -184,7 +184,7 @@ static rg_status write_tail_windows(const vdf_obs *o, FILE *f)
                "every block over the merged fit's range; alpha_err, gamma_err: "
                "the scatter of the blocks over sqrt(blocks); the default "
                "window: pooled, x_min 2, min_count 20 (summary.json)\n"
-               "# what\tcomponent\tx_min\tmin_count\tblock\talpha\t"
+               "what\tcomponent\tx_min\tmin_count\tblock\talpha\t"
                "alpha_err\talpha_fit_err\tgamma\tgamma_err\tx_lo\tx_hi\t"
                "counts\n");
     if (!o->C.blk[0]) return RG_OK;
@@ -229,7 +229,7 @@ static rg_status write_vdf(const vdf_obs *o, const char *dir, const char *name,
             "component; the sigma column is in units of the first "
             "configuration's\n"
             "# blocks (gnuplot index): 0 x, 1 y, 2 z, 3 pooled\n"
-            "# x\tP\terr\tdP\tcount\tsigma\tflatness\n",
+            "x\tP\terr\tdP\tcount\tsigma\tflatness\n",
             what);
     if (m) {
         int nbin = rga_vdf3_nbin(m);

@@ -212,7 +212,7 @@ static void bin_table(const rgyp *p, int b, int k0, int k1, double val[NCOL],
 
 int rgyp_write(const rgyp *p, FILE *f)
 {
-    fprintf(f, "# y");
+    fprintf(f, "y");
     for (size_t c = 0; c < NCOL; c++) fprintf(f, "\t%s\t%s_err", cols[c], cols[c]);
     fputc('\n', f);
     for (int b = 0; b < p->nb; b++) {

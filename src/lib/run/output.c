@@ -421,7 +421,7 @@ rg_status rgout_timeseries(const char *dir, const rg_run *run, char *err,
             "# roughgas %s time series; units: d = m = 1, time in 1/shear "
             "(or in the initial units when shear = 0), temperatures in m "
             "(shear d)^2\n"
-            "# t\tcpp\tmeasuring\tT\ttheta\tLambda\tT_xx\tT_yy\tT_zz\tT_xy\t"
+            "t\tcpp\tmeasuring\tT\ttheta\tLambda\tT_xx\tT_yy\tT_zz\tT_xy\t"
             "energy_per_particle\tmean_spin_z\n",
             RG_VERSION);
     size_t n;
@@ -454,7 +454,7 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
         return RG_ERR_NOMEM;
     }
     rgrun_profile(run, y, vx);
-    fprintf(a.f, "# mean flow profile over the measurement\n# y\tv_x\n");
+    fprintf(a.f, "# mean flow profile over the measurement\ny\tv_x\n");
     for (int b = 0; b < nb; b++) fprintf(a.f, "%.10g\t%.10g\n", y[b], vx[b]);
     free(y);
     free(vx);
