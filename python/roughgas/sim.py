@@ -153,7 +153,6 @@ class Sim:
                  shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, species=None,
                  poly=None, measure=False, _handle=None, **params):
         self._h = None
-        self._named = set()
         if _handle is not None:
             self._h = _handle
             return
@@ -166,8 +165,6 @@ class Sim:
                 del given["N"]
             for k, v in params.items():
                 given[k if k in _BY_NAME else k.replace("_", "-")] = v
-            self._named = set(given) - {"N", "phi", "e", "beta", "kappa",
-                                        "shear", "T0", "seed", "cell", "tc"}
             items = [(k, _text(v)) for k, v in given.items()]
             items += _species_items(species, poly)
             names = (ctypes.c_char_p * len(items))(
@@ -179,7 +176,6 @@ class Sim:
                       else _lib.lib.rgapi_create_params)
             _lib.call(create, len(items), names, vals, ctypes.byref(h))
             self._h = h
-            self._measure = bool(measure)
             return
         if N is None:
             N = 8000
@@ -308,16 +304,17 @@ class Sim:
         when tqdm is installed, else a line of text); or a callable given a
         Progress (cpp, total, stage, events, seconds) at most every `every`
         seconds of wall time and once at the end. A Sim made with
-        measure=False runs only when collisions was named (else it would
-        measure for 1e9 collisions per particle). A failure (inelastic
+        measure=False runs only when collisions and sample_every were
+        named (else it would measure for 1e9 collisions per particle); a
+        run's checkpoint read back (from_checkpoint) runs to its end. A failure (inelastic
         collapse, a non-finite value) raises StateError with the library's
         message; the samples before it stay for summary()."""
         import time
-        if not getattr(self, "_measure", False) and \
-                "collisions" not in self._named:
-            raise ParamError("run: this Sim measures nothing (give "
-                             "measure=True, or collisions=, to Sim)")
         h = self._handle()
+        if self.params["collisions"] >= 1e9:  # capi.c's quiet_config
+            raise ParamError("run: this Sim measures nothing (give "
+                             "measure=True, or collisions= and "
+                             "sample_every=, to Sim)")
         report = _reporter(progress)
         wall0, cpu0 = time.perf_counter(), time.process_time()
         last = -math.inf

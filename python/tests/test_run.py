@@ -153,12 +153,26 @@ def test_errors(kw, msg):
     assert msg in str(e.value) and e.value.status_name == "RG_ERR_PARAM"
 
 
-def test_run_needs_a_measurement():
-    with roughgas.Sim(N=200, e=0.8) as s:
-        pass
+def test_run_needs_a_measurement(tmp_path, binary):
     with roughgas.Sim(N=200, e=0.8, beta=0.1, seed=2, mu=0.2) as s:
         with pytest.raises(roughgas.ParamError, match="measures nothing"):
             s.run()
+    # the bare engine with a measurement named runs
+    with roughgas.Sim(N=200, collisions=10, sample_every=1) as s:
+        assert s.run()["samples"] == 11
+    # a roughgas run stopped half way, continued in process: its summary
+    d = str(tmp_path / "r")
+    subprocess.run([binary, "run", "--N", "200", "--warmup", "5",
+                    "--collisions", "20", "--out", d, "--quiet"], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    want = roughgas.load(d).summary
+    with roughgas.Sim(N=200, warmup=5, collisions=20, measure=True) as s:
+        s.step(20000)
+        s.checkpoint(str(tmp_path / "half"))
+    with roughgas.Sim.from_checkpoint(str(tmp_path / "half")) as s:
+        got = s.run()
+    assert {k: v for k, v in got.items() if k not in TIMING} == \
+        {k: v for k, v in want.items() if k not in TIMING}
 
 
 def test_collapse_is_a_state_error():
