@@ -100,6 +100,7 @@ if not (abs(f - want) < 4 * e + 1e-3 * want):
     print("walls' force %g +- %g, weight per area %g" % (f, e, want))
 EOF
 )
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
     report "the column's walls carry its weight (within 4 sigma)" "$why"
 else
     skip "the column's walls carry its weight (within 4 sigma)" "no /usr/bin/python3"
@@ -128,13 +129,14 @@ out = []
 if not abs(f - M * g / L ** 2) < 4 * e + 1e-3 * M * g / L ** 2:
     out.append("walls' force %g +- %g, weight per area %g" % (f, e, M * g / L ** 2))
 rows = [l.split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
-        if not l.startswith("#")]
+        if not l.startswith(("#", "y\t"))]
 mphi = sum(float(r[3]) for r in rows) / len(rows)
 if abs(mphi / phi - 1) > 1e-6:
     out.append("mean phi of the bins %g, the run's %g" % (mphi, phi))
 print("; ".join(out))
 EOF
 )
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
     report "a walled mixture: the walls carry both species' weight, the bins' phi averages to phi" "$why"
 elif [ "$rc" -ne 0 ]; then
     report "a walled mixture runs" "exit status $rc: $(errtext)"
@@ -163,6 +165,7 @@ for b, r in enumerate(rows):
 print("; ".join(out))
 EOF2
 )
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
     report "Couette: P_xy uniform and equal to the floor's force (4 sigma)" "$why"
 else
     skip "Couette: P_xy uniform and equal to the floor's force (4 sigma)" "no /usr/bin/python3"
@@ -198,6 +201,7 @@ for b in range(n // 2):
 print("; ".join(out))
 EOF2
 )
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
     report "rough spheres between moving walls: work = dissipation, profiles symmetric" "$why"
 else
     fail "rough spheres between moving walls: work = dissipation, profiles symmetric" \
