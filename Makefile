@@ -38,7 +38,11 @@ endif
 # would only set errno (nothing reads it).
 CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off -fno-math-errno
-LDLIBS   = -linih -lm
+# HDF5 (Debian's libhdf5-dev, serial) for the H5MD trajectories
+# (src/lib/io/h5md.c); pkg-config's flags, else Debian's paths
+H5CFLAGS := $(shell pkg-config --cflags hdf5 2>/dev/null || echo -I/usr/include/hdf5/serial)
+H5LIBS   := $(shell pkg-config --libs hdf5 2>/dev/null || echo -lhdf5_serial)
+LDLIBS   = -linih $(H5LIBS) -lm
 
 # The layers, each a folder, each including only its own headers and those
 # of the layers before it (tools/layers.sh checks the order):
@@ -55,7 +59,7 @@ LDLIBS   = -linih -lm
 #                     the clock
 LAYERS   = base engine analysis io run
 LIBDIRS  = $(addprefix src/lib/,$(LAYERS))
-LIBINC   = $(addprefix -I,$(LIBDIRS))
+LIBINC   = $(addprefix -I,$(LIBDIRS)) $(H5CFLAGS)
 # each layer sees its own headers and those below (tools/layers.sh)
 INC      = $(LIBINC) -Isrc/app -Isrc/cli
 SRC      = $(foreach d,$(LIBDIRS),$(wildcard $(d)/*.c))
@@ -201,7 +205,7 @@ $(B)/pic/%.o: src/%.c $(HDR) Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(LIBINC) -fPIC -fvisibility=hidden -c $< -o $@
 $(B)/libroughgas.so.$(VERSION): $(addprefix $(B)/pic/,$(OBJ))
-	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ -lm -o $@
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ $(H5LIBS) -lm -o $@
 $(B)/$(SONAME) $(B)/libroughgas.so: $(B)/libroughgas.so.$(VERSION)
 	ln -sf libroughgas.so.$(VERSION) $@
 

@@ -20,9 +20,10 @@ from .errors import (CommandError, FormatError, LibIOError, MissingError,
 from .data import (Run, Table, load, load_analysis, read_checkpoint_header,
                    read_table, read_xyz)
 from .cli import program_path, run, sweep
+from .h5md import read_trajectory
 
 __all__ = ["Sim", "load", "load_analysis", "read_table", "read_xyz",
-           "read_checkpoint_header", "run", "sweep", "Run", "Table",
+           "read_checkpoint_header", "read_trajectory", "run", "sweep", "Run", "Table",
            "RoughgasError", "ParamError", "StateError", "FormatError",
            "MissingError", "LibIOError", "NoMemoryError", "CommandError",
            "library_path", "program_path", "__version__"]

@@ -49,6 +49,13 @@ static const cli_spec own_specs[] = {
      "start from this configuration, extended XYZ (a run's final.xyz); N "
      "and phi come from the file",
      "a random start from the seed", NULL},
+    {"trajectory", CLI_STRING, OFF(trajectory), CLI_NEWRUN, 1, 0, 0, 0, 0,
+     NULL,
+     "the H5MD trajectory (HDF5) of every --trajectory-every K-th measured "
+     "sample: positions, velocities, spins, species, diameters, masses, the "
+     "box and its shear offset; a resumed run appends to it; --force "
+     "replaces an existing one",
+     "DIR/trajectory.h5 with --trajectory-every", NULL},
     {"out", CLI_STRING, OFF(out), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "run directory", "a new roughgas-runs/run-NNN", NULL},
     {"force", CLI_BOOL, OFF(force), CLI_NEWRUN, 1, 0, 0, 1, 0, NULL,

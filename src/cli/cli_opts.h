@@ -105,6 +105,8 @@ typedef struct {
     cli_set sets[CLI_MAX_SETS];
     const char *out;    /* run directory, NULL: a fresh one */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
+    const char *trajectory; /* H5MD trajectory file, NULL: DIR/trajectory.h5
+                               (with --trajectory-every) */
     const char *resume; /* run directory to resume, NULL: a new run */
     const char *config; /* the config file given, NULL if none */
     int force;          /* write into an existing run directory */

@@ -133,6 +133,7 @@ typedef struct {
     int progress_every;   /* seconds between plain progress lines */
     int flow_said;        /* the flow watch's warning has been printed */
     char snapdir[RGD_PATH + 16]; /* where snapshots go; "": none */
+    rgh5 *traj;           /* the open trajectory, NULL: none */
 } session;
 
 static rgck_meta meta_now(const session *s)
@@ -613,6 +614,103 @@ static int write_results(const session *ss, const rgck_meta *m)
     return 0;
 }
 
+/* ------------------------------------------------------------------ */
+/* the trajectory                                                      */
+
+/* The trajectory's path of a new run: --trajectory, else in its directory. */
+static void trajectory_path(const cli_run_opts *o, const char *dir, char *buf,
+                            size_t len)
+{
+    if (o->trajectory)
+        snprintf(buf, len, "%s", o->trajectory);
+    else
+        snprintf(buf, len, "%s/%s", dir, RGOUT_TRAJECTORY_DEFAULT);
+}
+
+/* Bad input of a new run's trajectory options: 0, or -1 after printing. */
+static int trajectory_check(const cli_run_opts *o)
+{
+    if (o->trajectory && o->c.trajectory_every == 0) {
+        cli_error("--trajectory %s needs --trajectory-every K (measured "
+                  "samples between frames)",
+                  o->trajectory);
+        return -1;
+    }
+    struct stat sb;
+    if (o->trajectory && !o->force && stat(o->trajectory, &sb) == 0) {
+        cli_error("trajectory %s exists: choose another --trajectory or pass "
+                  "--force to replace it",
+                  o->trajectory);
+        return -1;
+    }
+    return 0;
+}
+
+/* A new run's trajectory: the old file and record go, the record of this
+ * one is written, the file created with the frames due at the start.
+ * 0, or -1 after printing. */
+static int trajectory_start(session *ss, const cli_run_opts *o,
+                            const char *dir)
+{
+    char err[600], path[RGD_PATH + 32], ref[RGD_PATH + 32];
+    snprintf(ref, sizeof ref, "%s/%s", dir, RGOUT_TRAJECTORY_REF);
+    if (unlink(ref) != 0 && errno != ENOENT) {
+        cli_error("cannot remove the old trajectory record %s: %s", ref,
+                  strerror(errno));
+        return -1;
+    }
+    if (rgrun_config(ss->run)->trajectory_every == 0) return 0;
+    trajectory_path(o, dir, path, sizeof path);
+    if (unlink(path) != 0 && errno != ENOENT) { /* --force, checked before */
+        cli_error("cannot remove the old trajectory %s: %s", path,
+                  strerror(errno));
+        return -1;
+    }
+    if (rgout_trajectory_ref_write(dir, path, err, sizeof err) != RG_OK ||
+        rgout_trajectory_open(path, ss->run, 1, &ss->traj, err, sizeof err) !=
+            RG_OK ||
+        rgout_trajectory(ss->traj, ss->run, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
+        return -1;
+    }
+    return 0;
+}
+
+/* A resumed run's trajectory, named by its record and trimmed to the
+ * checkpoint's frames. 0, or -1 after printing. */
+static int trajectory_resume(session *ss, const char *dir)
+{
+    char err[600], path[RGD_PATH];
+    if (rgrun_config(ss->run)->trajectory_every == 0) return 0;
+    rg_status st = rgout_trajectory_ref_read(dir, path, sizeof path, err,
+                                             sizeof err);
+    if (st == RG_ERR_MISSING) {
+        cli_error("--resume %s: the run writes a trajectory, but %s/%s, which "
+                  "names its file, is missing",
+                  dir, dir, RGOUT_TRAJECTORY_REF);
+        return -1;
+    }
+    if (st != RG_OK ||
+        rgout_trajectory_open(path, ss->run, 0, &ss->traj, err, sizeof err) !=
+            RG_OK) {
+        cli_error("--resume %s: %s", dir, err);
+        return -1;
+    }
+    return 0;
+}
+
+/* Close the trajectory (its frames are on disk already). 0, or -1 after
+ * printing. */
+static int trajectory_close(session *ss)
+{
+    char err[600];
+    rg_status st = rgh5_close(ss->traj, err, sizeof err);
+    ss->traj = NULL;
+    if (st == RG_OK) return 0;
+    cli_error("%s", err);
+    return -1;
+}
+
 /* The end of a fault's one line: where the last good checkpoint is and how
  * to go on from it. */
 static const char *checkpoint_note(const session *ss, char *buf, size_t len)
@@ -644,12 +742,14 @@ static int drive(session *ss, double every_min)
         rgrun_debug_nan_at(run, (uint64_t)pk);
     for (;;) {
         st = rgrun_advance(run, 1u << 16);
-        if (ss->snapdir[0] &&
-            rgout_snapshots(ss->snapdir, run, err, sizeof err) != RG_OK) {
+        int snap_bad = ss->snapdir[0] && rgout_snapshots(ss->snapdir, run, err,
+                                                         sizeof err) != RG_OK;
+        if (snap_bad ||
+            rgout_trajectory(ss->traj, run, err, sizeof err) != RG_OK) {
             if (tty && !ss->quiet) fputc('\n', stderr);
-            cli_error("the run failed: event %" PRIu64 ": snapshot: %s%s",
-                      rgs_events(rgrun_sim(run)), err,
-                      checkpoint_note(ss, note, sizeof note));
+            cli_error("the run failed: event %" PRIu64 ": %s%s%s",
+                      rgs_events(rgrun_sim(run)), snap_bad ? "snapshot: " : "",
+                      err, checkpoint_note(ss, note, sizeof note));
             return 1;
         }
         if (!ss->flow_said && rgrun_flow_warning(run)[0]) {
@@ -809,6 +909,10 @@ static int cmd_resume(cli_run_opts *o)
         rgrun_destroy(ss.run);
         return 1;
     }
+    if (trajectory_resume(&ss, o->resume) != 0) {
+        rgrun_destroy(ss.run);
+        return 1;
+    }
     ss.dir = o->resume;
     ss.wall0 = cli_wall_seconds();
     ss.cpu0 = cli_cpu_seconds();
@@ -838,6 +942,7 @@ static int cmd_resume(cli_run_opts *o)
         install_signals();
         rc = drive(&ss, o->checkpoint_every);
     }
+    if (trajectory_close(&ss) != 0) rc = rc ? rc : 1;
     rgrun_destroy(ss.run);
     close(lock);
     return rc;
@@ -909,6 +1014,7 @@ int cmd_run(int argc, char **argv)
     }
     int rc;
     if (o.resume) return cmd_resume(&o);
+    if (trajectory_check(&o) != 0) return 2;
     rg_run *run = NULL;
     double wall0 = cli_wall_seconds(), cpu0 = cli_cpu_seconds();
     if (o.from && o.c.theta0 > 0.0) {
@@ -969,6 +1075,11 @@ int cmd_run(int argc, char **argv)
         rgrun_destroy(run);
         return 1;
     }
+    if (trajectory_start(&ss, &o, dir) != 0) {
+        trajectory_close(&ss);
+        rgrun_destroy(run);
+        return 1;
+    }
     const rg_params *p = &rgrun_config(run)->p;
     if (!o.quiet)
         fprintf(stderr,
@@ -984,12 +1095,14 @@ int cmd_run(int argc, char **argv)
         rgck_meta m = meta_now(&ss);
         if (rgck_write(dir, run, &m, err, sizeof err) != RG_OK) {
             cli_error("%s", err);
+            trajectory_close(&ss);
             rgrun_destroy(run);
             return 1;
         }
         ss.ck_cpp = rgrun_cpp(run);
     }
     rc = drive(&ss, o.checkpoint_every);
+    if (trajectory_close(&ss) != 0) rc = rc ? rc : 1;
     rgrun_destroy(run);
     close(lock);
     return rc;

@@ -569,9 +569,12 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
                           size_t len)
 {
     size_t due = rgrun_snapshots_due(run);
+    size_t every = (size_t)rgrun_config(run)->snapshot_every;
     for (size_t k = 0; k < due; k++) {
         rgxw_frame x;
-        size_t num;
+        size_t num, sample;
+        rgrun_snapshot_when(run, k, &sample, NULL);
+        if (every == 0 || sample % every != 0) continue; /* a trajectory's */
         rgrun_snapshot(run, k, &x, &num);
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
@@ -580,6 +583,105 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
                                               len);
         if (st != RG_OK) return st;
+    }
+    return RG_OK;
+}
+
+rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
+                                rgh5 **h, char *err, size_t len)
+{
+    const rg_run_config *c = rgrun_config(run);
+    const rg_sim *sim = rgrun_sim(run);
+    rgxw_frame x;
+    memset(&x, 0, sizeof x);
+    x.N = rgs_N(sim);
+    x.L = rgs_L(sim);
+    x.walled = c->p.walls != RG_WALLS_NONE;
+    rgrun_species_frame(run, &x);
+    rgh5_info info;
+    memset(&info, 0, sizeof info);
+    info.creator_version = RG_VERSION;
+    for (size_t k = 0; k < rg_param_count() && k < RGH5_PARAMS_MAX; k++) {
+        const rg_param *p = rg_param_at(k);
+        info.param_name[info.nparam] = p->name;
+        info.param_value[info.nparam++] = rg_param_value(p, c);
+    }
+    info.walled = x.walled;
+    info.floor_y = rgs_floor_y(sim);
+    info.ceiling_y = rgs_floor_y(sim) + rgs_LY(sim);
+    size_t K = (size_t)c->trajectory_every;
+    size_t keep = K ? (rgrun_measured(run) + K - 1) / K : 0;
+    return rgh5_open(path, &x, &info, fresh, fresh ? 0 : keep, h, err, len);
+}
+
+rg_status rgout_trajectory(rgh5 *h, const rg_run *run, char *err, size_t len)
+{
+    size_t due = rgrun_snapshots_due(run);
+    size_t every = (size_t)rgrun_config(run)->trajectory_every;
+    for (size_t k = 0; h && every && k < due; k++) {
+        size_t sample;
+        uint64_t coll;
+        rgrun_snapshot_when(run, k, &sample, &coll);
+        if (sample % every != 0) continue; /* a snapshot's alone */
+        rgxw_frame x;
+        rgrun_snapshot(run, k, &x, NULL);
+        rg_status st = rgh5_append(h, &x, (int64_t)coll, err, len);
+        if (st != RG_OK) return st;
+    }
+    return RG_OK;
+}
+
+/* The absolute form of path, its directory resolved (the file itself may
+ * not exist yet); 0, or -1. */
+static int absolute_path(const char *path, char *out, size_t len)
+{
+    char dir[RGD_PATH], real[RGD_PATH];
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    if (!slash) snprintf(dir, sizeof dir, ".");
+    else if (slash == path) snprintf(dir, sizeof dir, "/");
+    else snprintf(dir, sizeof dir, "%.*s", (int)(slash - path), path);
+    if (!realpath(dir, real) || base[0] == '\0') return -1;
+    int n = snprintf(out, len, "%s/%s", strcmp(real, "/") ? real : "", base);
+    return n < 0 || (size_t)n >= len ? -1 : 0;
+}
+
+rg_status rgout_trajectory_ref_write(const char *dir, const char *path,
+                                     char *err, size_t len)
+{
+    char abs[RGD_PATH], real[RGD_PATH], ref[RGD_PATH + 1];
+    if (absolute_path(path, abs, sizeof abs) != 0 || !realpath(dir, real)) {
+        snprintf(err, len, "trajectory %s: its directory cannot be resolved",
+                 path);
+        return RG_ERR_IO;
+    }
+    size_t n = strlen(real);
+    const char *rec = abs;
+    if (strncmp(abs, real, n) == 0 && abs[n] == '/') rec = abs + n + 1;
+    snprintf(ref, sizeof ref, "%s\n", rec);
+    char file[RGD_PATH + 32];
+    snprintf(file, sizeof file, "%s/%s", dir, RGOUT_TRAJECTORY_REF);
+    return rgd_write(file, ref, strlen(ref), err, len);
+}
+
+rg_status rgout_trajectory_ref_read(const char *dir, char *path, size_t plen,
+                                    char *err, size_t len)
+{
+    char file[RGD_PATH + 32], *text = NULL;
+    size_t n;
+    snprintf(file, sizeof file, "%s/%s", dir, RGOUT_TRAJECTORY_REF);
+    struct stat sb;
+    if (stat(file, &sb) != 0) return RG_ERR_MISSING;
+    rg_status st = rgd_read(file, RGD_PATH, &text, &n, err, len);
+    if (st != RG_OK) return st;
+    while (n > 0 && (text[n - 1] == '\n' || text[n - 1] == '\r')) n--;
+    int w = n == 0 ? -1
+            : text[0] == '/' ? snprintf(path, plen, "%.*s", (int)n, text)
+                             : snprintf(path, plen, "%s/%.*s", dir, (int)n, text);
+    free(text);
+    if (w < 0 || (size_t)w >= plen) {
+        snprintf(err, len, "%s: not a trajectory path", file);
+        return RG_ERR_FORMAT;
     }
     return RG_OK;
 }

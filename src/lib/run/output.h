@@ -13,6 +13,7 @@
 #include <stdio.h>
 
 #include "durable.h"
+#include "h5md.h"
 #include "run.h"
 #include "xyzwrite.h"
 #include "version.h"
@@ -66,6 +67,25 @@ rg_status rgout_snapshot_dir(const char *dir, const rg_run *run, int fresh,
                              char *path, size_t plen, char *err, size_t len);
 rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
                           size_t len);
+
+/* The trajectory (trajectory_every = K > 0; h5md.h). rgout_trajectory_open
+ * opens path for the run: fresh, a new file (refused if one exists); else
+ * the run's file trimmed to the frames the run has handed back before
+ * (ceil(rgrun_measured / K): those a checkpoint's run wrote before it was
+ * saved). rgout_trajectory appends the frames that fell due in the last
+ * rgrun_create or rgrun_advance. The run directory records the file's
+ * path in RGOUT_TRAJECTORY_REF (relative to the directory when the file
+ * lies inside it, else absolute) so that a resumed run finds it:
+ * rgout_trajectory_ref_write and _read (RG_ERR_MISSING: no record). */
+#define RGOUT_TRAJECTORY_REF ".trajectory"
+#define RGOUT_TRAJECTORY_DEFAULT "trajectory.h5"
+rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
+                                rgh5 **h, char *err, size_t len);
+rg_status rgout_trajectory(rgh5 *h, const rg_run *run, char *err, size_t len);
+rg_status rgout_trajectory_ref_write(const char *dir, const char *path,
+                                     char *err, size_t len);
+rg_status rgout_trajectory_ref_read(const char *dir, char *path, size_t plen,
+                                    char *err, size_t len);
 
 /* JSON number: %.17g, or null when not finite. */
 void rgout_json_number(FILE *f, double x);

@@ -81,6 +81,12 @@ static const rg_param table[] = {
      "measured samples between saved configurations, written as "
      "snapshots/snap-NNNNNN.xyz for roughgas analyse",
      0, NULL},
+    {"trajectory-every", NULL, RG_PARAM_INT, OFF(trajectory_every), 0, 1, 1e8,
+     RG_PARAM_ZERO, "none", "samples",
+     "measured samples between the frames of the H5MD trajectory "
+     "(--trajectory FILE.h5, else DIR/trajectory.h5) for h5py, ASE, VMD and "
+     "roughgas analyse",
+     0, NULL},
     {"tc", NULL, RG_PARAM_DOUBLE, OFF(p.tc), 0, 0, 1e6, RG_PARAM_MAX_OPEN,
      NULL, "time",
      "TC model against inelastic collapse: a collision within tc time units "

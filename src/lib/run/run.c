@@ -189,6 +189,13 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
                  c->snapshot_every);
         return RG_ERR_PARAM;
     }
+    if (c->trajectory_every < 0 || c->trajectory_every > 100000000) {
+        snprintf(err, len,
+                 "trajectory-every = %d is out of range: need 0 (none) or 1 "
+                 "<= samples <= 1e8",
+                 c->trajectory_every);
+        return RG_ERR_PARAM;
+    }
     if (!(c->collapse_factor == 0 ||
           (c->collapse_factor >= 10 && c->collapse_factor <= 1e12))) {
         snprintf(err, len,
@@ -471,12 +478,12 @@ static rg_status take_sample(rg_run *r)
                 return fail(r, 0, "event %" PRIu64 ": %s", rgs_events(r->sim),
                             why);
             /* the same configuration, handed back when it is due */
-            if (r->c.snapshot_every > 0 &&
-                r->nmeasured % (size_t)r->c.snapshot_every == 0) {
+            if (rgrun_frame_due(&r->c, r->nmeasured)) {
                 size_t k = r->snap_n++;
-                r->snap_num[k] = r->nmeasured / (size_t)r->c.snapshot_every;
+                r->snap_num[k] = r->nmeasured;
                 r->snap_t[k] = r->t_true;
                 r->snap_delta[k] = delta;
+                r->snap_step[k] = rgs_collisions(r->sim);
             }
             r->nmeasured++;
         }
@@ -1013,8 +1020,29 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     f->kappa = p->kappa;
     f->mu = p->mu;
     rgrun_species_frame(r, f);
-    if (number) *number = r->snap_num[k];
+    if (number)
+        *number = r->c.snapshot_every > 0
+                      ? r->snap_num[k] / (size_t)r->c.snapshot_every
+                      : 0;
 }
+
+int rgrun_frame_due(const rg_run_config *c, size_t sample)
+{
+    return (c->snapshot_every > 0 &&
+            sample % (size_t)c->snapshot_every == 0) ||
+           (c->trajectory_every > 0 &&
+            sample % (size_t)c->trajectory_every == 0);
+}
+
+void rgrun_snapshot_when(const rg_run *r, size_t k, size_t *sample,
+                         uint64_t *collisions)
+{
+    assert(k < r->snap_n);
+    if (sample) *sample = r->snap_num[k];
+    if (collisions) *collisions = r->snap_step[k];
+}
+
+size_t rgrun_measured(const rg_run *r) { return r->nmeasured; }
 
 void rgrun_species_frame(const rg_run *r, rgxw_frame *f)
 {

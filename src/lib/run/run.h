@@ -190,6 +190,18 @@ void rgrun_cells_config(int N, rgco_config *cc);
 void rgrun_species_frame(const rg_run *r, rgxw_frame *f);
 size_t rgrun_snapshots_due(const rg_run *r);
 void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number);
+/* The trajectory (trajectory_every = K > 0, rgout_trajectory): measured
+ * samples 0, K, 2K, ... fall due the same way, with the snapshots' (a
+ * sample due for either is handed back; number is then that of a snapshot
+ * only when snapshot_every divides it). rgrun_frame_due: whether measured
+ * sample `sample` (from 0) is due for either; rgrun_snapshot_when: the
+ * k-th due one's measured sample and the binary collisions then;
+ * rgrun_measured: measured samples taken so far (a checkpoint's run has
+ * handed back every frame before it: ceil(measured / K) of them). */
+int rgrun_frame_due(const rg_run_config *c, size_t sample);
+void rgrun_snapshot_when(const rg_run *r, size_t k, size_t *sample,
+                         uint64_t *collisions);
+size_t rgrun_measured(const rg_run *r);
 
 RG_END_DECLS
 

@@ -67,7 +67,8 @@ struct rg_run {
        one, see rgrun_snapshots_due) was copied into snap_keep */
     size_t snap_n;         /* 0, 1 or 2 */
     size_t snap_kept;      /* 1: the first of them is in snap_keep */
-    size_t snap_num[2];    /* their numbers, sample / snapshot_every */
+    size_t snap_num[2];    /* their measured samples (nmeasured then) */
+    uint64_t snap_step[2]; /* binary collisions then */
     double snap_t[2], snap_delta[2]; /* their true time and shear offset */
     rg_vec3 *snap_keep;    /* [3 N] r, v, w of the older one (allocated
                               when first needed) */

@@ -43,6 +43,9 @@ typedef struct {
     double flow_stop;     /* free cooling: stop when the flow of 2x2x2 cells
                              carries more than this share of the kinetic
                              energy (run.h, the flow watch), (0, 1); 0: off */
+    int trajectory_every; /* measured samples between trajectory frames
+                             (rgrun_snapshot, as the snapshots), 0..1e8;
+                             0: none */
 } rg_run_config;
 
 typedef struct {
