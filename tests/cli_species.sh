@@ -104,7 +104,7 @@ refuse "--species on --resume" "cannot be given" run --resume "$T/flag" --specie
 
 why=
 X="$T/ini/final.xyz"
-sed -n 2p "$X" | grep -q 'Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1:mass:R:1 ' ||
+sed -n 2p "$X" | grep -q 'Properties=type:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1:masses:R:1:momenta:R:3 ' ||
     why="no mass column in Properties; "
 [ "$(awk 'NR > 2 && $1 == "small" && $11 == 0.5 && $12 == 1' "$X" | wc -l)" -eq 400 ] ||
     why="${why}not 400 lines 'small ... 0.5 1'; "
@@ -132,7 +132,7 @@ rg run --N 300 --species a:0.5:1:1,b:0.5:2:1 $S --out "$T/um"
 rg run --from "$T/um/final.xyz" --warmup 0 --collisions 2 --quiet --out "$T/um2"
 why=
 [ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
-sed -n 2p "$T/um/final.xyz" | grep -q ':radius:R:1:mass:R:1 ' || why="${why}no mass column; "
+sed -n 2p "$T/um/final.xyz" | grep -q ':radius:R:1:masses:R:1:momenta:R:3 ' || why="${why}no mass column; "
 [ "$(key "$T/um2/summary.json" species.b.mass)" = 1 ] || why="${why}b's mass $(key "$T/um2/summary.json" species.b.mass), not 1; "
 report "unit masses of diameter 2 keep mass 1 through final.xyz" "$why"
 

@@ -32,6 +32,7 @@
 #include "output.h"
 #include "run.h"
 #include "xyzread.h"
+#include "h5md.h"
 
 #define MAX_XYZ ((size_t)1 << 36) /* bytes of one configuration file */
 
@@ -153,6 +154,17 @@ static int find_configurations(const char *dir, path_list *l)
     } else if (errno != ENOENT) {
         cli_error("cannot read %s: %s", snap, strerror(errno));
         return -1;
+    }
+    /* the run's trajectory, where its record names one */
+    char traj[RGD_PATH], err[600];
+    if (rgout_trajectory_ref_read(dir, traj, sizeof traj, err, sizeof err) ==
+            RG_OK &&
+        access(traj, F_OK) == 0) {
+        if (list_push(l, NULL, traj) != 0) {
+            cli_error("out of memory");
+            return -1;
+        }
+        return 0;
     }
     char fin[4200];
     snprintf(fin, sizeof fin, "%s/final.xyz", dir);
@@ -535,6 +547,9 @@ static int create_observer(const analyse_opts *o, const rgx_config *x,
     return 0;
 }
 
+static int add_config(const analyse_opts *o, rgx_config *xp, const char *file,
+                      size_t k, size_t nfile, frame_ref *ref, rgco **obs);
+
 /* Parse file k, check it against ref (set from the first) and add it to
  * the observer (created at the first). Returns 0, or the exit status after
  * printing the problem. */
@@ -555,6 +570,65 @@ static int add_file(const analyse_opts *o, const char *file, size_t k,
         cli_error("%s: %s", file, err);
         return 2;
     }
+    return add_config(o, &x, file, k, nfile, ref, obs);
+}
+
+/* The frames of an H5MD trajectory (h5md.h), from configuration k on:
+ * each read as an XYZ file is and given to add_config. Returns 0, or the
+ * exit status after printing. */
+static int add_trajectory(const analyse_opts *o, const char *file, size_t *k,
+                          size_t nfile, frame_ref *ref, rgco **obs)
+{
+    char err[4600];
+    rgh5 *h;
+    rg_status st = rgh5_read_open(file, &h, err, sizeof err);
+    if (st != RG_OK) {
+        cli_error("%s", err);
+        return st == RG_ERR_NOMEM ? 1 : 2;
+    }
+    int code = 0;
+    for (size_t f = 0; code == 0 && f < rgh5_frames(h); f++) {
+        rgx_config x;
+        st = rgh5_read(h, f, &x, err, sizeof err);
+        if (st != RG_OK) {
+            cli_error("%s", err);
+            code = st == RG_ERR_NOMEM ? 1 : 2;
+        } else {
+            code = add_config(o, &x, file, (*k)++, nfile, ref, obs);
+        }
+    }
+    rgh5_close(h, err, sizeof err);
+    return code;
+}
+
+/* Frames in an H5MD trajectory: the count, or -1 after printing. */
+static long long trajectory_frames(const char *file)
+{
+    char err[4600];
+    rgh5 *h;
+    if (rgh5_read_open(file, &h, err, sizeof err) != RG_OK) {
+        cli_error("%s", err);
+        return -1;
+    }
+    long long n = (long long)rgh5_frames(h);
+    rgh5_close(h, err, sizeof err);
+    return n;
+}
+
+static int is_h5_name(const char *name)
+{
+    size_t k = strlen(name);
+    return k > 3 && strcmp(name + k - 3, ".h5") == 0;
+}
+
+/* Configuration x (owned: freed here) of file, the k-th of nfile: checked
+ * against ref (set from the first) and added to the observer (created at
+ * the first). Returns 0, or the exit status after printing the problem. */
+static int add_config(const analyse_opts *o, rgx_config *xp, const char *file,
+                      size_t k, size_t nfile, frame_ref *ref, rgco **obs)
+{
+    char err[4600];
+    rgx_config x = *xp;
     int code = 2;
     double shear, kappa;
     if (frame_params(o, &x, file, &shear, &kappa) != 0) goto out;
@@ -695,8 +769,23 @@ int cmd_analyse(int argc, char **argv)
             goto done;
         }
     }
+    /* configurations: one an XYZ file, every frame of a trajectory */
+    size_t nconf = 0;
     for (size_t k = 0; k < files.n; k++) {
-        int c = add_file(&o, files.path[k], k, files.n, &ref, &obs);
+        long long n = is_h5_name(files.path[k])
+                          ? trajectory_frames(files.path[k])
+                          : 1;
+        if (n < 0) goto done;
+        nconf += (size_t)n;
+    }
+    if (nconf == 0) {
+        cli_error("%s: no frame to analyse", files.path[0]);
+        goto done;
+    }
+    for (size_t k = 0, at = 0; k < files.n; k++) {
+        int c = is_h5_name(files.path[k])
+                    ? add_trajectory(&o, files.path[k], &at, nconf, &ref, &obs)
+                    : add_file(&o, files.path[k], at++, nconf, &ref, &obs);
         if (c != 0) {
             code = c;
             goto done;
@@ -707,14 +796,14 @@ int cmd_analyse(int argc, char **argv)
     rgco_config cc;
     rgrun_cells_config(ref.N, &cc);
     int cells = o.cells ? o.cells : cc.cells;
-    code = write_outputs(&o, adir, obs, &res, &ref, files.n, cells);
+    code = write_outputs(&o, adir, obs, &res, &ref, nconf, cells);
     if (code == 0)
         printf("roughgas analyse: %zu configurations of N %d (%d^3 cells) -> "
                "%s\n"
                "  Lambda (cells) %.5g +- %.2g\n"
                "  T_cell %.6g +- %.2g   theta_cell %.6g +- %.2g\n"
                "  alpha_C %.4g +- %.2g   alpha_Omega %.4g +- %.2g\n",
-               files.n, ref.N, cells, adir, res.Lambda.mean, res.Lambda.err,
+               nconf, ref.N, cells, adir, res.Lambda.mean, res.Lambda.err,
                res.T.mean, res.T.err, res.theta.mean, res.theta.err,
                res.alpha_C, res.alpha_C_err, res.alpha_Omega,
                res.alpha_Omega_err);

@@ -168,8 +168,12 @@ static int properties(const char *spec, column *col, int *ncol, int *has,
         else if (strcasecmp(name, "velo") == 0) kind = COL_VELO, want = 3;
         else if (strcasecmp(name, "omega") == 0) kind = COL_OMEGA, want = 3;
         else if (strcasecmp(name, "radius") == 0) kind = COL_RADIUS, want = 1;
-        else if (strcasecmp(name, "mass") == 0) kind = COL_MASS, want = 1;
-        else if (strcasecmp(name, "species") == 0 && type[0] == 'S')
+        else if (strcasecmp(name, "mass") == 0 ||
+                 strcasecmp(name, "masses") == 0)
+            kind = COL_MASS, want = 1;
+        else if ((strcasecmp(name, "species") == 0 ||
+                  strcasecmp(name, "type") == 0) &&
+                 type[0] == 'S')
             kind = COL_SPECIES, want = 1;
         if (kind != COL_SKIP) {
             char wt = kind == COL_SPECIES ? 'S' : 'R';

@@ -5,7 +5,9 @@
  * Accepted: line 1 the particle count; line 2 key=value pairs with a cubic
  * Lattice="L 0 0 0 L 0 0 0 L", an optional Origin (default 0 0 0) and
  * Properties naming the columns (pos:R:3 required; velo:R:3, omega:R:3 and
- * radius:R:1, mass:R:1 and species:S:1 optional, any others skipped);
+ * radius:R:1, mass:R:1 (or masses:R:1) and species:S:1 (or type:S:1)
+ * optional, at most one of each pair; any others, momenta among them,
+ * skipped);
  * then one line per particle with exactly those columns, every real finite,
  * every radius and mass > 0; then nothing but blank lines. Particles of
  * the same radius and mass are of one kind (a species of a mixture, at

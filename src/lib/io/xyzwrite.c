@@ -38,11 +38,11 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
     fprintf(a.f, "%d\n", x->N);
     fprintf(a.f,
             "Lattice=\"%.17g 0 0 0 %.17g 0 0 0 %.17g\" Origin=\"%.17g %.17g "
-            "%.17g\" Properties=species:S:1:pos:R:3:velo:R:3:omega:R:3:"
-            "radius:R:1%s pbc=\"T %s T\" Time=%.17g shear=%.17g "
+            "%.17g\" Properties=type:S:1:pos:R:3:velo:R:3:omega:R:3:"
+            "radius:R:1%s:momenta:R:3 pbc=\"T %s T\" Time=%.17g shear=%.17g "
             "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g ",
             L, L, L, -0.5 * L, -0.5 * L, -0.5 * L,
-            with_mass ? ":mass:R:1" : "", x->walled ? "F" : "T", x->time,
+            with_mass ? ":masses:R:1" : "", x->walled ? "F" : "T", x->time,
             x->shear, x->shear_offset,
             x->e, x->beta, x->kappa);
     /* constant beta (mu = inf) has no mu key: rgx_parse reads none as
@@ -53,21 +53,23 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
     const rg_vec3 *r = x->r, *v = x->v, *w = x->w;
     for (int i = 0; x->nspecies > 0 && i < x->N; i++) {
         int k = x->species[i];
+        double m = x->mass_of ? x->mass_of[i] : x->mass[k];
         fprintf(a.f,
                 "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g "
                 "%.17g",
                 x->name[k], r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z,
                 w[i].x, w[i].y, w[i].z,
                 0.5 * (x->diameter_of ? x->diameter_of[i] : x->diameter[k]));
-        if (with_mass)
-            fprintf(a.f, " %.17g", x->mass_of ? x->mass_of[i] : x->mass[k]);
-        fputc('\n', a.f);
+        if (with_mass) fprintf(a.f, " %.17g", m);
+        fprintf(a.f, " %.17g %.17g %.17g\n", m * v[i].x, m * v[i].y,
+                m * v[i].z);
     }
     for (int i = 0; x->nspecies == 0 && i < x->N; i++)
         fprintf(a.f,
-                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5\n",
+                "S %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g 0.5 "
+                "%.17g %.17g %.17g\n",
                 r[i].x, r[i].y, r[i].z, v[i].x, v[i].y, v[i].z, w[i].x,
-                w[i].y, w[i].z);
+                w[i].y, w[i].z, v[i].x, v[i].y, v[i].z);
     return rgd_commit(&a, err, len);
 }
 

@@ -1,9 +1,17 @@
 /*
  * xyzwrite.h - configurations as extended XYZ files (prefix rgxw_), the
  * format OVITO and ASE read and xyzread.h reads back: one line per sphere
- * with its species, position, lab velocity, spin and radius, the box and the
- * run's parameters on the comment line. Each file is written durably
- * (durable.h).
+ * with its species, position, lab velocity, spin, radius, (mass) and
+ * momentum, the box and the run's parameters on the comment line. Each file
+ * is written durably (durable.h).
+ *
+ * The species column is named type (OVITO's particle type), not species:
+ * ASE takes a species column for chemical symbols, and the spheres are
+ * none (in ASE they are dummy atoms X, their names in arrays["type"]).
+ * ASE's velocities are its momenta over its masses: the momenta column
+ * holds m v and the masses column (written when a mass is not 1; a dummy
+ * atom's mass in ASE is 1) m, so that Atoms.get_velocities() is the lab
+ * velocity.
  */
 #ifndef RG_XYZWRITE_H
 #define RG_XYZWRITE_H
@@ -25,10 +33,10 @@ typedef struct {
     const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
     double mu; /* friction coefficient, written (mu=) only when finite */
-    /* a mixture (nspecies > 0): each particle's species name in the species
-     * column (OVITO colours by it), its radius, and a mass column when a
-     * mass or a diameter is not 1; nspecies 0: species "S", radius 0.5, no
-     * mass column */
+    /* a mixture (nspecies > 0): each particle's species name in the type
+     * column (OVITO colours by it), its radius, and a masses column when a
+     * mass or a diameter is not 1; nspecies 0: type "S", radius 0.5, no
+     * masses column */
     int nspecies;
     const int *species;                  /* [N] species of each particle */
     const char *name[RGXW_SPECIES_MAX];  /* each species' name */
