@@ -235,6 +235,7 @@ install: $(B)/roughgas $(B)/libroughgas.a shared
 	install -m 644 $(foreach h,$(PUBHDR),$(wildcard $(addsuffix /$(h),$(LIBDIRS)))) $(DESTDIR)$(INCDIR)/roughgas/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
 	    -e 's|@INCDIR@|$(INCDIR)|' -e 's|@VERSION@|$(VERSION)|' \
+	    -e 's|@H5LIBS@|$(H5LIBS)|' \
 	    roughgas.pc.in >$(DESTDIR)$(LIBDIR)/pkgconfig/roughgas.pc
 	install -m 644 plots/*.gp plots/README.md $(DESTDIR)$(DATADIR)/roughgas/plots/
 	install -m 644 man/roughgas.1 $(DESTDIR)$(MANDIR)/man1/roughgas.1

@@ -29,9 +29,10 @@ mkdir -p "$O/obj" "$O/artifacts"
 rm -f "$O"/artifacts/* # last time's findings: copied to tests/regress by now
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all"
 CFLAGS="-std=c11 -D_XOPEN_SOURCE=700 -g -O1 -fno-omit-frame-pointer \
--ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc/lib/base -Isrc/lib/engine -Isrc/lib/analysis -Isrc/lib/io -Isrc/lib/run -Isrc/app -Isrc/cli"
+-ffp-contract=off -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION -Isrc/lib/base -Isrc/lib/engine -Isrc/lib/analysis -Isrc/lib/io -Isrc/lib/run -Isrc/app -Isrc/cli $(pkg-config --cflags hdf5 2>/dev/null || echo -I/usr/include/hdf5/serial)"
 
 # the library and the option parsers, instrumented for coverage
+H5LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo -lhdf5_serial)
 objs=
 for f in src/lib/*/*.c src/app/*.c src/cli/*.c; do
     case $f in
@@ -45,7 +46,7 @@ done
 targets="checkpoint xyz ini cli json"
 for t in $targets; do
     # shellcheck disable=SC2086
-    $CLANG $CFLAGS $SAN -fsanitize=fuzzer "fuzz/fuzz_$t.c" $objs -linih -lm \
+    $CLANG $CFLAGS $SAN -fsanitize=fuzzer "fuzz/fuzz_$t.c" $objs -linih $H5LIBS -lm \
         -o "$O/fuzz_$t" || exit 1
 done
 

@@ -3,8 +3,9 @@
  * (cellobs.h) applied to saved configurations.
  *
  * The configurations are the .xyz files of DIR/snapshots in the order of
- * their numbers (roughgas run --snapshot-every), else DIR/final.xyz, or the
- * XYZ files named. Each is parsed (xyzread.h), checked against the first (N, L,
+ * their numbers (roughgas run --snapshot-every), else the frames of the
+ * run's H5MD trajectory (--trajectory-every, h5md.h), else DIR/final.xyz,
+ * or the XYZ files and every frame of the .h5 trajectories named. Each is parsed (xyzread.h), checked against the first (N, L,
  * shear, kappa) and given to one observer, created with the settings a run
  * of N particles uses (rgrun_cells_config) and announced the number of
  * files: a run's every measured sample, analysed here, gives its own
@@ -41,14 +42,16 @@ static void analyse_help(FILE *f)
     fprintf(f,
             "usage: roughgas analyse DIR [--out ADIR] [--cells n] [--shear S] "
             "[--kappa K]\n"
-            "                        [--force] [FILE.xyz ...]\n\n"
+            "                        [--force] [FILE.xyz|FILE.h5 ...]\n\n"
             "The cell-wise analysis of roughgas run (Lambda, cell-wise T and "
             "theta, VDFs\nwith tail fits, G_CC and g(r)) applied to saved "
             "configurations: DIR/snapshots/*.xyz\nin order (roughgas run "
-            "--snapshot-every K), else DIR/final.xyz, or the extended\nXYZ "
-            "files given. They must agree in N, L, shear and kappa, and hold "
-            "velocities\nand spins. Analysing every measured sample of a run "
-            "(--snapshot-every 1) gives\nthe run's own cell-wise results.\n\n"
+            "--snapshot-every K), else the run's H5MD trajectory\n(roughgas "
+            "run --trajectory-every K), else DIR/final.xyz, or the extended "
+            "XYZ\nfiles and every frame of the trajectories (.h5) given.\n"
+            "They must agree in N, L, shear and kappa, and hold velocities "
+            "and spins.\nAnalysing every measured sample of a run "
+            "(--snapshot-every 1) gives the run's\nown cell-wise results.\n\n"
             "options:\n"
             "  --out ADIR    output directory (default DIR/analysis); "
             "refused if it exists\n"
@@ -764,7 +767,8 @@ int cmd_analyse(int argc, char **argv)
         }
         if (f > 0) {
             cli_error("%s: no configurations to analyse (no %s/*.xyz, no "
-                      "final.xyz): run with --snapshot-every K",
+                      "trajectory, no final.xyz): run with --snapshot-every K "
+                      "or --trajectory-every K",
                       o.dir, RGXW_SNAPSHOTS);
             goto done;
         }

@@ -993,10 +993,12 @@ void cli_run_help(FILE *f)
             "--checkpoint-every minutes, on\nSIGINT or SIGTERM and at the end; "
             "with --snapshot-every K, every K-th measured\nsample's "
             "configuration as snapshots/snap-NNNNNN.xyz (roughgas analyse DIR "
-            "reads\nthem). "
-            "Progress goes to stderr. Exit status: 0 done,\n1 a failure while "
-            "running or writing, 2 bad input, 130 / 143 stopped by\nSIGINT / "
-            "SIGTERM after writing a checkpoint (roughgas run --resume "
+            "reads\nthem); with --trajectory-every K, every K-th measured "
+            "sample as a frame of\nthe H5MD trajectory DIR/trajectory.h5 (or "
+            "--trajectory FILE.h5).\n"
+            "Progress goes to stderr. Exit status: 0 done, 1 a failure while "
+            "running or\nwriting, 2 bad input, 130 / 143 stopped by SIGINT / "
+            "SIGTERM after writing a\ncheckpoint (roughgas run --resume "
             "DIR).\n");
 }
 
