@@ -5,7 +5,7 @@
 
 _roughgas_run_opts="--N --phi --e --beta --mu --visco --kappa --shear --seed --T0 --theta0 --warmup
     --collisions --sample-every --rescale --cell --profile-bins
-    --snapshot-every --tc --collapse-factor --flow-stop --species --poly --from --out --force --resume
+    --snapshot-every --trajectory-every --trajectory --tc --collapse-factor --flow-stop --species --poly --from --out --force --resume
     --checkpoint-every --quiet --progress-every --help"
 
 _roughgas()
@@ -28,6 +28,10 @@ _roughgas()
         ;;
     --from)
         COMPREPLY=($(compgen -f -X '!*.xyz' -- "$cur") $(compgen -d -- "$cur"))
+        return 0
+        ;;
+    --trajectory)
+        COMPREPLY=($(compgen -f -X '!*.h5' -- "$cur") $(compgen -d -- "$cur"))
         return 0
         ;;
     --table)
@@ -53,7 +57,7 @@ _roughgas()
         ;;
     --N | --phi | --e | --beta | --mu | --visco | --kappa | --shear | --seed | --T0 | --theta0 | --warmup | \
         --collisions | --sample-every | --cell | --profile-bins | \
-        --snapshot-every | --tc | --collapse-factor | --flow-stop | --checkpoint-every | --species | \
+        --snapshot-every | --trajectory-every | --tc | --collapse-factor | --flow-stop | --checkpoint-every | --species | \
         --progress-every | --jobs | --shard | --name-by | --runs | --scale | --samples | \
         --cells)
         return 0
