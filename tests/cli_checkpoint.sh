@@ -259,7 +259,7 @@ grep -Eq '^FAIL T ' "$T/out" || why="${why}no 'FAIL T' line: $(tr '\n' '|' <"$T/
 report "check finds a summary T that is not the mean of the series" "$why"
 cp "$T/ref/summary.json" "$T/tam/summary.json"
 # the second particle next to the first, 0.3 apart
-awk 'NR == 3 { split($0, a, " ") } NR == 4 { $0 = "S " a[2] + 0.3 " " a[3] " " a[4] " 0 0 0 0 0 0 0.5" } { print }' \
+awk 'NR == 3 { split($0, a, " ") } NR == 4 { $0 = "S " a[2] + 0.3 " " a[3] " " a[4] " 0 0 0 0 0 0 0.5 0 0 0" } { print }' \
     "$T/ref/final.xyz" >"$T/tam/final.xyz"
 rg check "$T/tam"
 why=
@@ -342,12 +342,12 @@ sed '8s/^S [^ ]*/S nan/' "$X" >"$T/b.xyz"
 bad_xyz "NaN" 'line 8'
 sed '9s/^S [^ ]*/S inf/' "$X" >"$T/b.xyz"
 bad_xyz "infinity" 'line 9'
-sed '10s/ 0.5$//' "$X" >"$T/b.xyz"
+sed '10s/ [^ ]*$//' "$X" >"$T/b.xyz"
 bad_xyz "a missing column" 'line 10'
-sed '11s/ 0.5$/ 0.5 7/' "$X" >"$T/b.xyz"
+sed '11s/$/ 7/' "$X" >"$T/b.xyz"
 bad_xyz "an extra column" 'line 11'
 # (another radius is another species of a mixture: tests/cli_species.sh)
-sed '12s/ 0.5$/ -0.5/' "$X" >"$T/b.xyz"
+sed '12s/ 0.5 / -0.5 /' "$X" >"$T/b.xyz"
 bad_xyz "a negative radius" 'radius'
 sed '1s/.*/301/; 2s/ N=[0-9]*//' "$X" >"$T/b.xyz"
 bad_xyz "a count larger than the lines" 'truncated'
@@ -357,7 +357,7 @@ sed '1s/.*/299/' "$X" >"$T/b.xyz"
 bad_xyz "a count that disagrees with N=" 'N=300'
 sed '1s/.*/-5/' "$X" >"$T/b.xyz"
 bad_xyz "a negative count" 'line 1'
-awk 'NR == 4 { split($0, a, " ") } NR == 5 { $0 = "S " a[2] + 0.3 " " a[3] " " a[4] " 0 0 0 0 0 0 0.5" } { print }' "$X" >"$T/b.xyz"
+awk 'NR == 4 { split($0, a, " ") } NR == 5 { $0 = "S " a[2] + 0.3 " " a[3] " " a[4] " 0 0 0 0 0 0 0.5 0 0 0" } { print }' "$X" >"$T/b.xyz"
 bad_xyz "overlapping spheres" 'overlap'
 awk 'NR == 6 { $2 = 1e3 } { print }' "$X" >"$T/b.xyz"
 bad_xyz "a sphere outside the box" 'outside'
