@@ -82,18 +82,18 @@ rm -rf "$ST/$P/roughgas/__pycache__"
 # the shared library's package runs ldconfig when installed or removed
 mkdir -p "$OUT/libroughgas0/DEBIAN"
 printf 'activate-noawait ldconfig\n' >"$OUT/libroughgas0/DEBIAN/triggers"
-pkg libroughgas0 libs "$(shlibs "$ST/$L/libroughgas.so.$V" "libc6 (>= 2.34)")" \
+pkg libroughgas0 libs "$(shlibs "$ST/$L/libroughgas.so.$V" "libc6 (>= 2.34), libhdf5-103-1")" \
     "rough inelastic hard spheres by event-driven MD - shared library" \
     "$L/libroughgas.so.$V" "$L/libroughgas.so.0"
-pkg libroughgas-dev libdevel "libroughgas0 (= $V-$REV)" \
+pkg libroughgas-dev libdevel "libroughgas0 (= $V-$REV), libhdf5-dev" \
     "rough inelastic hard spheres by event-driven MD - development files" \
     usr/include/roughgas.h usr/include/roughgas "$L/libroughgas.a" "$L/libroughgas.so" \
     "$L/pkgconfig/roughgas.pc"
-pkg roughgas science "$(shlibs "$ST/usr/bin/roughgas" "libc6 (>= 2.34), libinih1 (>= 53)"), bash-completion, gnuplot-nox | gnuplot" \
+pkg roughgas science "$(shlibs "$ST/usr/bin/roughgas" "libc6 (>= 2.34), libinih1 (>= 53), libhdf5-103-1"), bash-completion, gnuplot-nox | gnuplot" \
     "rough inelastic hard spheres by event-driven MD - the program" \
     usr/bin/roughgas usr/share/man/man1/roughgas.1 usr/share/roughgas \
     usr/share/bash-completion/completions/roughgas
-pkg python3-roughgas python "python3, python3-numpy, libroughgas0 (= $V-$REV), roughgas (= $V-$REV)" \
+pkg python3-roughgas python "python3, python3-numpy, python3-h5py, libroughgas0 (= $V-$REV), roughgas (= $V-$REV)" \
     "rough inelastic hard spheres by event-driven MD - Python package" \
     "$P/roughgas"
 rm -rf "$ST"
