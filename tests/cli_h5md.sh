@@ -141,7 +141,7 @@ for p in ("particles/all/position/step", "particles/all/position/time",
 '
 frames() { py -c 'import sys, h5py; print(h5py.File(sys.argv[1], "r")["particles/all/position/value"].shape[0])' "$1"; }
 
-R="--N 400 --phi 0.1 --e 0.85 --beta 0.3 --seed 7 --warmup 2 --collisions 400 --sample-every 0.5 --quiet --trajectory-every 1"
+R="--N 400 --phi 0.1 --e 0.85 --beta 0.3 --seed 7 --warmup 2 --collisions 300 --sample-every 0.5 --quiet --trajectory-every 1"
 rg run $R --out "$T/ref"
 "$BIN" run $R --checkpoint-every 0.002 --out "$T/k" >/dev/null 2>&1 &
 pid=$!
@@ -174,7 +174,7 @@ k=0
 while [ ! -f "$T/kk/.checkpoint" ] && [ $k -lt 300 ]; do sleep 0.02; k=$((k + 1)); done
 sleep 0.53
 kill -KILL "$pid" 2>/dev/null
-wait "$pid"
+wait "$pid" 2>/dev/null
 krc=$?
 if [ "$krc" -eq 137 ]; then
     cp -a "$T/kk" "$T/lost"
