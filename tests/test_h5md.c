@@ -55,6 +55,7 @@ static rgh5_info info_of(void)
     rgh5_info in;
     memset(&in, 0, sizeof in);
     in.creator_version = "test";
+    in.author = "tester";
     in.nparam = 2;
     in.param_name[0] = "shear", in.param_value[0] = 1.0;
     in.param_name[1] = "kappa", in.param_value[1] = 0.4;

@@ -667,8 +667,8 @@ static int trajectory_start(session *ss, const cli_run_opts *o,
         return -1;
     }
     if (rgout_trajectory_ref_write(dir, path, err, sizeof err) != RG_OK ||
-        rgout_trajectory_open(path, ss->run, 1, &ss->traj, err, sizeof err) !=
-            RG_OK ||
+        rgout_trajectory_open(path, ss->run, 1, getenv("USER"), &ss->traj, err,
+                              sizeof err) != RG_OK ||
         rgout_trajectory(ss->traj, ss->run, err, sizeof err) != RG_OK) {
         cli_error("%s", err);
         return -1;
@@ -691,8 +691,8 @@ static int trajectory_resume(session *ss, const char *dir)
         return -1;
     }
     if (st != RG_OK ||
-        rgout_trajectory_open(path, ss->run, 0, &ss->traj, err, sizeof err) !=
-            RG_OK) {
+        rgout_trajectory_open(path, ss->run, 0, NULL, &ss->traj, err,
+                              sizeof err) != RG_OK) {
         cli_error("--resume %s: %s", dir, err);
         return -1;
     }

@@ -201,8 +201,8 @@ static int write_h5md(hid_t file, const rgh5_info *info)
     int bad = g < 0 || attr_ints(g, "version", version, 2) < 0;
     if (g >= 0) H5Gclose(g);
     hid_t a = bad ? -1 : group_make(file, "/h5md/author");
-    const char *user = getenv("USER");
-    bad = bad || a < 0 || attr_string(a, "name", user && *user ? user : "unknown") < 0;
+    const char *who = info->author && *info->author ? info->author : "unknown";
+    bad = bad || a < 0 || attr_string(a, "name", who) < 0;
     if (a >= 0) H5Gclose(a);
     hid_t c = bad ? -1 : group_make(file, "/h5md/creator");
     bad = bad || c < 0 || attr_string(c, "name", "roughgas") < 0 ||
@@ -414,6 +414,7 @@ rg_status rgh5_open(const char *path, const rgxw_frame *first,
     quiet_t q = quiet_on();
     rgh5 *h = handle_new(path, first->N);
     rg_status st = RG_OK;
+    int created = 0; /* a file of this call's, removed on failure */
     if (!h) {
         quiet_off(q);
         snprintf(err, len, "out of memory");
@@ -432,7 +433,8 @@ rg_status rgh5_open(const char *path, const rgxw_frame *first,
                       stat(path, &sb) == 0 ? "exists (a new run does not write "
                                              "over it)"
                                            : "cannot be created");
-        } else if (create_layout(h, first, info) < 0 || H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
+        } else if ((created = 1, create_layout(h, first, info) < 0) ||
+                   H5Fflush(h->file, H5F_SCOPE_GLOBAL) < 0) {
             st = fail(err, len, path, "cannot write the layout");
         }
     } else {
@@ -464,8 +466,7 @@ rg_status rgh5_open(const char *path, const rgxw_frame *first,
     }
     if (st != RG_OK) {
         handle_free(h);
-        if (fresh && st == RG_ERR_IO && strstr(err, "exists") == NULL)
-            remove(path); /* a half-made file of our own */
+        if (created) remove(path); /* a half-made file of our own */
         quiet_off(q);
         return st;
     }

@@ -44,6 +44,7 @@
 /* What is fixed over a run, written once when the file is created. */
 typedef struct {
     const char *creator_version; /* the program's version */
+    const char *author;          /* h5md/author's name; NULL: "unknown" */
     int nparam;                  /* run parameters, at most RGH5_PARAMS_MAX */
     const char *param_name[RGH5_PARAMS_MAX];
     double param_value[RGH5_PARAMS_MAX];

@@ -588,7 +588,8 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
 }
 
 rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
-                                rgh5 **h, char *err, size_t len)
+                                const char *author, rgh5 **h, char *err,
+                                size_t len)
 {
     const rg_run_config *c = rgrun_config(run);
     const rg_sim *sim = rgrun_sim(run);
@@ -601,6 +602,7 @@ rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
     rgh5_info info;
     memset(&info, 0, sizeof info);
     info.creator_version = RG_VERSION;
+    info.author = author;
     for (size_t k = 0; k < rg_param_count() && k < RGH5_PARAMS_MAX; k++) {
         const rg_param *p = rg_param_at(k);
         info.param_name[info.nparam] = p->name;

@@ -69,7 +69,8 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
                           size_t len);
 
 /* The trajectory (trajectory_every = K > 0; h5md.h). rgout_trajectory_open
- * opens path for the run: fresh, a new file (refused if one exists); else
+ * opens path for the run: fresh, a new file (refused if one exists;
+ * author is the name its h5md/author records); else
  * the run's file trimmed to the frames the run has handed back before
  * (ceil(rgrun_measured / K): those a checkpoint's run wrote before it was
  * saved). rgout_trajectory appends the frames that fell due in the last
@@ -80,7 +81,8 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
 #define RGOUT_TRAJECTORY_REF ".trajectory"
 #define RGOUT_TRAJECTORY_DEFAULT "trajectory.h5"
 rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
-                                rgh5 **h, char *err, size_t len);
+                                const char *author, rgh5 **h, char *err,
+                                size_t len);
 rg_status rgout_trajectory(rgh5 *h, const rg_run *run, char *err, size_t len);
 rg_status rgout_trajectory_ref_write(const char *dir, const char *path,
                                      char *err, size_t len);
