@@ -45,8 +45,9 @@ def read_trajectory(path):
         raise MissingError("%s: no such file" % path, 7, "RG_ERR_MISSING")
     try:
         f = h5py.File(path, "r")
-    except OSError:
-        raise FormatError("%s: not an HDF5 file" % path, 8,
+    except OSError as e:
+        # not HDF5, or locked by the run still writing it
+        raise FormatError("%s: cannot be opened as HDF5 (%s)" % (path, e), 8,
                           "RG_ERR_FORMAT") from None
     with f:
         try:

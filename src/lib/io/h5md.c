@@ -446,8 +446,9 @@ rg_status rgh5_open(const char *path, const rgxw_frame *first,
         if (h->file < 0)
             st = fail(err, len, path,
                       stat(path, &sb) != 0 ? "no such file to resume"
-                                           : "not an HDF5 file, or not "
-                                             "writable");
+                                           : "not an HDF5 file, not "
+                                             "writable, or locked by "
+                                             "another process");
         else if (file_N(h->file) != first->N ||
                  (F = open_series(h)) < 0)
             st = fail(err, len, path,
@@ -652,7 +653,7 @@ rg_status rgh5_read_open(const char *path, rgh5 **out, char *err, size_t len)
     const char *why = NULL;
     long long F = -1;
     if (h->file < 0)
-        why = "not an HDF5 file";
+        why = "not an HDF5 file, or locked by the run writing it";
     else if ((h->N = file_N(h->file)) < 1)
         why = "not a trajectory of roughgas (h5md/creator, particles/all/species)";
     else if ((F = open_series(h)) < 0)
