@@ -38,7 +38,11 @@ endif
 # would only set errno (nothing reads it).
 CFLAGS  ?= $(OPT) -g
 CFLAGS  += -std=c11 -D_XOPEN_SOURCE=700 $(WARN) -ffp-contract=off -fno-math-errno
-LDLIBS   = -linih -lm
+# HDF5 (Debian's libhdf5-dev, serial) for the H5MD trajectories
+# (src/lib/io/h5md.c); pkg-config's flags, else Debian's paths
+H5CFLAGS := $(shell pkg-config --cflags hdf5 2>/dev/null || echo -I/usr/include/hdf5/serial)
+H5LIBS   := $(shell pkg-config --libs hdf5 2>/dev/null || echo -lhdf5_serial)
+LDLIBS   = -linih $(H5LIBS) -lm
 
 # The layers, each a folder, each including only its own headers and those
 # of the layers before it (tools/layers.sh checks the order):
@@ -55,7 +59,7 @@ LDLIBS   = -linih -lm
 #                     the clock
 LAYERS   = base engine analysis io run
 LIBDIRS  = $(addprefix src/lib/,$(LAYERS))
-LIBINC   = $(addprefix -I,$(LIBDIRS))
+LIBINC   = $(addprefix -I,$(LIBDIRS)) $(H5CFLAGS)
 # each layer sees its own headers and those below (tools/layers.sh)
 INC      = $(LIBINC) -Isrc/app -Isrc/cli
 SRC      = $(foreach d,$(LIBDIRS),$(wildcard $(d)/*.c))
@@ -66,7 +70,7 @@ OBJ      = $(patsubst src/%.c,%.o,$(SRC))
 APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
 CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare
+UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md
 
 B        = build
 A        = build-asan
@@ -201,7 +205,7 @@ $(B)/pic/%.o: src/%.c $(HDR) Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(LIBINC) -fPIC -fvisibility=hidden -c $< -o $@
 $(B)/libroughgas.so.$(VERSION): $(addprefix $(B)/pic/,$(OBJ))
-	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ -lm -o $@
+	$(CC) $(CFLAGS) -shared -Wl,-soname,$(SONAME) $^ $(H5LIBS) -lm -o $@
 $(B)/$(SONAME) $(B)/libroughgas.so: $(B)/libroughgas.so.$(VERSION)
 	ln -sf libroughgas.so.$(VERSION) $@
 
@@ -231,6 +235,7 @@ install: $(B)/roughgas $(B)/libroughgas.a shared
 	install -m 644 $(foreach h,$(PUBHDR),$(wildcard $(addsuffix /$(h),$(LIBDIRS)))) $(DESTDIR)$(INCDIR)/roughgas/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
 	    -e 's|@INCDIR@|$(INCDIR)|' -e 's|@VERSION@|$(VERSION)|' \
+	    -e 's|@H5LIBS@|$(H5LIBS)|' \
 	    roughgas.pc.in >$(DESTDIR)$(LIBDIR)/pkgconfig/roughgas.pc
 	install -m 644 plots/*.gp plots/README.md $(DESTDIR)$(DATADIR)/roughgas/plots/
 	install -m 644 man/roughgas.1 $(DESTDIR)$(MANDIR)/man1/roughgas.1

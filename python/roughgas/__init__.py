@@ -25,9 +25,10 @@ from .errors import (CommandError, FormatError, LibIOError, MissingError,
 from .data import (Run, Table, load, load_analysis, parse_table,
                    read_checkpoint_header, read_table, read_xyz)
 from .cli import program_path, run, sweep
+from .h5md import read_trajectory
 
 __all__ = ["Sim", "load", "load_analysis", "read_table", "parse_table",
-           "read_xyz",
+           "read_xyz", "read_trajectory",
            "read_checkpoint_header", "run", "sweep", "Run", "Table",
            "RoughgasError", "ParamError", "StateError", "FormatError",
            "MissingError", "LibIOError", "NoMemoryError", "CommandError",
