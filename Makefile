@@ -70,7 +70,7 @@ OBJ      = $(patsubst src/%.c,%.o,$(SRC))
 APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
 CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md
+UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md test_corpus
 
 B        = build
 A        = build-asan
@@ -100,10 +100,14 @@ $(B)/roughgas: $(addprefix $(B)/,$(CLIOBJ)) $(B)/libroughgas-app.a $(B)/librough
 $(B)/test_%: tests/test_%.c tests/harness.h $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 # test_checkpoint feeds the option parsers: it links their objects;
-# test_params also the sweep's hooks
+# test_params also the sweep's hooks; test_corpus replays the fuzzers'
+# corpus through their targets (fuzz/fuzz_*.c, which it includes)
 TESTCLI  = cli/cli_opts.o cli/cli.o
 TESTSWEEP = cli/cmd_sweep.o $(TESTCLI)
+FUZZSRC  = $(wildcard fuzz/fuzz_*.c)
 $(B)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
+$(B)/test_corpus: tests/test_corpus.c tests/harness.h $(FUZZSRC) $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTCLI)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
 $(B)/test_params: tests/test_params.c tests/harness.h $(addprefix $(B)/,$(TESTSWEEP)) $(B)/libroughgas-app.a $(B)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(INC) $< $(addprefix $(B)/,$(TESTSWEEP)) $(B)/libroughgas-app.a $(B)/libroughgas.a $(LDLIBS) -o $@
@@ -122,6 +126,8 @@ $(A)/libroughgas-app.a: $(addprefix $(A)/,$(APPOBJ))
 $(A)/test_%: tests/test_%.c tests/harness.h $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
 $(A)/test_checkpoint: tests/test_checkpoint.c tests/harness.h $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
+	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
+$(A)/test_corpus: tests/test_corpus.c tests/harness.h $(FUZZSRC) $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTCLI)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
 $(A)/test_params: tests/test_params.c tests/harness.h $(addprefix $(A)/,$(TESTSWEEP)) $(A)/libroughgas-app.a $(A)/libroughgas.a Makefile
 	$(CC) $(CFLAGS) $(ASANFLAGS) $(INC) $< $(addprefix $(A)/,$(TESTSWEEP)) $(A)/libroughgas-app.a $(A)/libroughgas.a $(LDLIBS) -o $@
