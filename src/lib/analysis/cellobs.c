@@ -22,12 +22,13 @@
  * defined in its file, cellobs_NAME.c). Adding one: its file, and its
  * declaration and row here (docs/design.md). */
 extern const rgco_type rgco_obs_cells, rgco_obs_vdf, rgco_obs_corr,
-    rgco_obs_species;
+    rgco_obs_species, rgco_obs_hcs;
 static const rgco_type *const TYPES[] = {
     &rgco_obs_cells,
     &rgco_obs_vdf,
     &rgco_obs_corr,
     &rgco_obs_species,
+    &rgco_obs_hcs,
 };
 #define NTYPES ((int)(sizeof TYPES / sizeof *TYPES))
 
