@@ -10,6 +10,7 @@
 
 #include "collide.h"
 #include "durable.h"
+#include "hcsstat.h"
 #include "run.h"
 #include "tsv.h"
 
@@ -53,6 +54,37 @@ static const char *const TAILS_BETA[] = {"-0.999", "1"};
 #define TNE (sizeof TAILS_E / sizeof *TAILS_E)
 #define TNBETA (sizeof TAILS_BETA / sizeof *TAILS_BETA)
 const rgp_mode RGP_TAILS_MODE = {"tails", 1000, 60000, 30000};
+
+/* The cooling-state study's grid (docs/hcs.md) and presets. */
+static const char *const HCS_E[] = {"0.9", "0.7", "0.5"};
+static const char *const HCS_BETA[] = {"-0.999", "-0.99", "-0.95", "-0.9",
+                                       "-0.75",  "-0.5",  "-0.25", "0",
+                                       "0.25",   "0.5",   "0.75",  "0.9",
+                                       "1"};
+#define HNE (sizeof HCS_E / sizeof *HCS_E)
+#define HNBETA (sizeof HCS_BETA / sizeof *HCS_BETA)
+const rgp_mode RGP_HCS_MODES[3] = {{"quick", 20, 60, 60},
+                                   {"standard", 100, 300, 300},
+                                   {"full", 300, 400, 1000}};
+const long RGP_HCS_NMODE[3] = {1000, 8000, 8000};
+
+static const rgp_figure HCS_FIGURES[] = {
+    {"hcs_lambda", "HCS 1: ⟨cos²Ψ⟩ against β for each e, cooling (filled) "
+                   "and white-noise driven (open), with 1/3 (no "
+                   "correlation) dashed"},
+    {"hcs_ratio", "HCS 2: θ/T against β for each e, cooling with the "
+                  "Huthmann-Zippelius closure (lines) and driven with the "
+                  "spins' balance (dashed)"},
+    {"hcs_cumulants", "HCS 3: the cumulants a20 (top), a02 (middle) and a11 "
+                      "(bottom) against β, cooling (left) and driven (right); "
+                      "a20's smooth first-Sonine values at β = −1 as "
+                      "crosses"},
+    {"hcs_settle", "HCS 4: collisions per particle until θ/T (top) and "
+                   "⟨cos²Ψ⟩ (bottom) stay within their errors of the final "
+                   "values, from θ/T = 1, against β"},
+    {"hcs_pcos", "HCS 5: P(cos Ψ) in the cooling state at e = 0.7 for a few "
+                 "β (global C and Ω, the second half of each run)"}};
+#define NHFIG (sizeof HCS_FIGURES / sizeof *HCS_FIGURES)
 
 static const rgp_figure STUDY_FIGURES[] = {
     {"fric1", "Friction 1: ⟨cos²Ψ⟩ (top) and θ/(θ+T) (bottom) against μ "
@@ -131,6 +163,46 @@ void rgp_cfg_init_friction(rgp_cfg *c, const rgp_mode *m, long N,
     for (size_t i = 0; i < SNMU; i++) snprintf(c->mu[i], 16, "%s", STUDY_MU[i]);
 }
 
+void rgp_cfg_init_hcs(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
+                      double collisions, unsigned long long seed)
+{
+    rgp_cfg_init(c, m, N, warmup, collisions, seed);
+    c->warmup_cap = fmax(m->warmup_cap, c->warmup);
+    long Nm = RGP_HCS_NMODE[m - RGP_HCS_MODES];
+    int custom = c->N != Nm || c->warmup != m->warmup ||
+                 c->collisions != m->collisions;
+    snprintf(c->mode, sizeof c->mode, "%s", custom ? "custom" : m->name);
+    snprintf(c->study, sizeof c->study, "hcs");
+    c->Nlo = N;
+    c->Nhi = 2 * N;
+    c->ne = (int)HNE;
+    c->nbeta = (int)HNBETA;
+    for (size_t i = 0; i < HNE; i++) snprintf(c->e[i], 16, "%s", HCS_E[i]);
+    for (size_t i = 0; i < HNBETA; i++)
+        snprintf(c->beta[i], 16, "%s", HCS_BETA[i]);
+}
+
+int rgp_is_hcs(const rgp_cfg *c) { return strcmp(c->study, "hcs") == 0; }
+
+int rgp_point_driven(const rgp_cfg *c, int idx)
+{
+    return rgp_is_hcs(c) && idx > c->ne * c->nbeta;
+}
+
+void rgp_hcs_drive(const rgp_cfg *c, double e, double beta, char *chi2,
+                   size_t len, double *theta0)
+{
+    double k = c->kappa, eta = k * (1 + beta) / (2 * (1 + k)), q = eta / k;
+    double A = (1 - e * e) / 4 + eta * (1 - eta), B = eta * eta / k,
+           C = q * (1 - q), r = rga_hcs_white_theta_over_T(k, beta);
+    double phi = RGP_PHI, chi = (1 - phi / 2) / pow(1 - phi, 3),
+           nu = 4 * chi * (6 * phi / M_PI) * sqrt(M_PI);
+    snprintf(chi2, len, "%.4g", 4.0 / 3.0 * nu * ((A - B) - (B - C) * r));
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.4g", r);
+    *theta0 = atof(buf);
+}
+
 int rgp_is_friction(const rgp_cfg *c) { return strcmp(c->study, "friction") == 0; }
 
 int rgp_is_tails(const rgp_cfg *c) { return strcmp(c->study, "tails") == 0; }
@@ -154,6 +226,10 @@ const rgp_figure *rgp_figures(const rgp_cfg *c, size_t *n)
         *n = NSFIG;
         return STUDY_FIGURES;
     }
+    if (rgp_is_hcs(c)) {
+        *n = NHFIG;
+        return HCS_FIGURES;
+    }
     if (rgp_is_tails(c)) { /* fig4 and fig4local */
         *n = 2;
         return &RGP_FIGURES[5];
@@ -174,6 +250,10 @@ double rgp_spin_relaxation(double kappa, double beta)
  * spins of beta0 0.4 and 1 relax within 20 collisions per particle). */
 double rgp_point_warmup(const rgp_cfg *c, double e, double beta)
 {
+    if (rgp_is_hcs(c)) { /* driven points; the spins start at balance */
+        double eh = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
+        return ceil(fmin(c->warmup_cap, fmax(c->warmup, 5 / eh)));
+    }
     double eps = ((1 - e * e) + c->kappa / (1 + c->kappa) * (1 - beta * beta)) / 3;
     if (!(eps > 1e-12)) return c->warmup;
     double w = fmax(c->warmup, 5 / eps), rot = rgp_spin_relaxation(c->kappa, beta);
@@ -227,6 +307,7 @@ int rgp_npoints(const rgp_cfg *c)
 {
     if (rgp_is_friction(c)) return c->ne * c->nbeta * c->nmu;
     if (rgp_is_tails(c)) return c->ne * c->nbeta;
+    if (rgp_is_hcs(c)) return 2 * c->ne * c->nbeta + 1;
     return c->ne * (c->nbeta + 2);
 }
 
@@ -240,8 +321,17 @@ void rgp_point_dir(const rgp_cfg *c, int idx, char *buf, size_t len)
     long N;
     const char *e, *b, *mu = rgp_point_mu(c, idx);
     rgp_point(c, idx, &N, &e, &b);
-    if (mu) rgp_point_name_mu(N, e, b, mu, buf, len);
-    else rgp_point_name(N, e, b, buf, len);
+    if (mu) {
+        rgp_point_name_mu(N, e, b, mu, buf, len);
+    } else if (rgp_is_hcs(c)) { /* named by the drive too, 0 cooling */
+        char chi2[32] = "0";
+        double th0;
+        if (rgp_point_driven(c, idx))
+            rgp_hcs_drive(c, atof(e), atof(b), chi2, sizeof chi2, &th0);
+        snprintf(buf, len, "N%ld_e%s_beta%s_drive-white%s", N, e, b, chi2);
+    } else {
+        rgp_point_name(N, e, b, buf, len);
+    }
 }
 
 void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
@@ -254,6 +344,12 @@ void rgp_point(const rgp_cfg *c, int idx, long *N, const char **e,
     }
     if (rgp_is_tails(c)) {
         *N = c->N, *e = c->e[idx / c->nbeta], *beta = c->beta[idx % c->nbeta];
+        return;
+    }
+    if (rgp_is_hcs(c)) { /* the 2N run, then cooling, then driven */
+        int g = c->ne * c->nbeta, j = (idx - 1) % g;
+        if (idx == 0) *N = c->Nhi, *e = "0.7", *beta = "0";
+        else *N = c->N, *e = c->e[j / c->nbeta], *beta = c->beta[j % c->nbeta];
         return;
     }
     int grid = c->ne * c->nbeta;
@@ -274,7 +370,10 @@ double rgp_grid_collisions(const rgp_cfg *c)
         long N;
         const char *e, *b;
         rgp_point(c, p, &N, &e, &b);
-        sum += (double)N * (rgp_point_warmup(c, atof(e), atof(b)) + c->collisions);
+        double w = rgp_is_hcs(c) && !rgp_point_driven(c, p)
+                       ? 0.0
+                       : rgp_point_warmup(c, atof(e), atof(b));
+        sum += (double)N * (w + c->collisions);
     }
     return sum / 2.0;
 }
@@ -291,6 +390,27 @@ void rgp_points_text(const rgp_cfg *c, sbuf *b)
             sb_printf(b, "%ld\t%s\t%s\t%s\t%.17g\n", N, e, be,
                       rgp_point_mu(c, p),
                       rgp_point_warmup(c, atof(e), atof(be)));
+        }
+        return;
+    }
+    if (rgp_is_hcs(c)) {
+        sb_puts(b, "# the grid of roughgas paper --study hcs (a roughgas sweep "
+                   "table): free cooling from theta/T = 1 without warm-up, "
+                   "and white-noise driving (rgp_hcs_drive)\n"
+                   "N\te\tbeta\tshear\twarmup\tsample-every\tdrive-white"
+                   "\tT0\ttheta0\tflow-stop\n");
+        for (int p = 0; p < rgp_npoints(c); p++) {
+            long N;
+            const char *e, *be;
+            rgp_point(c, p, &N, &e, &be);
+            char chi2[32] = "0";
+            double th0 = 1, w = 0;
+            if (rgp_point_driven(c, p)) {
+                rgp_hcs_drive(c, atof(e), atof(be), chi2, sizeof chi2, &th0);
+                w = rgp_point_warmup(c, atof(e), atof(be));
+            }
+            sb_printf(b, "%ld\t%s\t%s\t0\t%.17g\t%g\t%s\t1\t%.10g\t0\n", N,
+                      e, be, w, RGP_HCS_SAMPLE, chi2, th0);
         }
         return;
     }
@@ -433,7 +553,8 @@ rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
                    cfg_words(v, c->beta, RGP_MAX_BETA, &c->nbeta) == 0) {
             seen |= 512;
         } else if (strcmp(line, "study") == 0 &&
-                   (strcmp(v, "friction") == 0 || strcmp(v, "tails") == 0)) {
+                   (strcmp(v, "friction") == 0 || strcmp(v, "tails") == 0 ||
+                    strcmp(v, "hcs") == 0)) {
             snprintf(c->study, sizeof c->study, "%s", v);
             seen |= 2048;
         } else if (strcmp(line, "mu") == 0 &&
@@ -447,7 +568,8 @@ rg_status rgp_cfg_read(const char *out, rgp_cfg *c, char *err, size_t len)
     /* a study names its mu values; the 2008 paper has neither line */
     /* the tails preset names no mu either */
     if (!bad && seen != 2047 && seen != (2047 | 2048 | 4096) &&
-        !(seen == (2047 | 2048) && strcmp(c->study, "tails") == 0))
+        !(seen == (2047 | 2048) && (strcmp(c->study, "tails") == 0 ||
+                                    strcmp(c->study, "hcs") == 0)))
         bad = -1;
     if (bad) {
         if (bad > 0)

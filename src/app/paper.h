@@ -95,6 +95,35 @@ void rgp_cfg_init_tails(rgp_cfg *c, long N, double warmup, double collisions,
                         unsigned long long seed);
 int rgp_is_tails(const rgp_cfg *c);
 
+/* The cooling-state study (roughgas paper --study hcs, docs/hcs.md):
+ * free cooling of rough spheres from a Maxwellian with theta/T = 1 at e
+ * in {0.9, 0.7, 0.5}, beta in {-0.999, -0.99, -0.95, -0.9, -0.75, -0.5,
+ * -0.25, 0, 0.25, 0.5, 0.75, 0.9, 1}, kappa 0.4, phi 0.01, no warm-up
+ * (the settling is measured), a sample every RGP_HCS_SAMPLE collisions
+ * per particle; one more cooling run at 2N (Nhi) at e 0.7, beta 0; and
+ * the same grid driven by white noise on the translations (--drive-white
+ * chi2 chosen for a steady T near 1, theta0 at the spins' balance), with
+ * the preset's warm-up. Presets: quick (N 1000, a test of the pipeline),
+ * standard (the default, N 8000) and full (N 8000, longer). Point order:
+ * the 2N run, the cooling grid (e outermost), the driven grid. */
+extern const rgp_mode RGP_HCS_MODES[3];
+extern const long RGP_HCS_NMODE[3]; /* each preset's N */
+#define RGP_HCS_SAMPLE 0.5
+void rgp_cfg_init_hcs(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
+                      double collisions, unsigned long long seed);
+int rgp_is_hcs(const rgp_cfg *c);
+
+/* 1 when point idx of the study is driven by white noise. */
+int rgp_point_driven(const rgp_cfg *c, int idx);
+
+/* The white-noise strength of a driven point, as written in its name and
+ * to the run (4 digits): chi2 = (4/3) nu(1) [(A - B) - (B - C) r] of the
+ * closure (hcsstat.h), the energy the gas loses per unit time at T = 1
+ * with theta/T = r at the spins' balance, so that T stays near 1; and
+ * that theta0 = r (4 digits). */
+void rgp_hcs_drive(const rgp_cfg *c, double e, double beta, char *chi2,
+                   size_t len, double *theta0);
+
 /* Point idx's mu as in its name (NULL: the 2008 paper, no mu) and its
  * directory name under OUT/runs (every study). */
 const char *rgp_point_mu(const rgp_cfg *c, int idx);

@@ -34,7 +34,7 @@
 static void paper_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas paper [--study friction] [--quick | --full | "
+            "usage: roughgas paper [--study friction|hcs] [--quick | --full | "
             "--tails] "
             "[--out DIR] [--jobs J]\n"
             "                      [--N N] [--warmup W] [--collisions C] "
@@ -61,6 +61,20 @@ static void paper_help(FILE *f)
             "                 figures fric1-fric4 and a report of the measured "
             "trends (quick:\n"
             "                 about 10 minutes on 2 cores; docs/friction.md)\n"
+            "  --study hcs    instead: free cooling of rough spheres (e in "
+            "{0.9, 0.7, 0.5} x\n"
+            "                 13 beta from -0.999 to 1, from theta/T = 1) "
+            "and the same grid\n"
+            "                 under white-noise driving, plus a 2N cooling "
+            "run: 79 runs;\n"
+            "                 theta/T, <cos^2 Psi>, P(cos Psi), the cumulants "
+            "a20, a02, a11,\n"
+            "                 the settling time; figures hcs_* and a report of "
+            "claims 1-6\n"
+            "                 (--quick: N 1000, a test of the pipeline; "
+            "default: N 8000,\n"
+            "                 300 collisions per particle; --full: 400; "
+            "docs/hcs.md)\n"
             "  --tails        instead: the long runs of the paper's fits of "
             "alpha(e): e in\n"
             "                 {0.99, 0.9, 0.7, 0.5}, beta in {-0.999, 1}, N "
@@ -172,9 +186,10 @@ static int paper_option(int argc, char **argv, int *a, paper_job *j)
         if (s[2] == 'o') j->out = argv[++*a];
         else j->plots_given = argv[++*a];
     } else if (strcmp(s, "--study") == 0) {
-        if (*a + 1 >= argc || strcmp(argv[*a + 1], "friction") != 0) {
-            cli_error("paper: --study %.100s: the one study is 'friction' "
-                      "(without --study: the 2008 paper)",
+        if (*a + 1 >= argc || (strcmp(argv[*a + 1], "friction") != 0 &&
+                               strcmp(argv[*a + 1], "hcs") != 0)) {
+            cli_error("paper: --study %.100s: the studies are 'friction' and "
+                      "'hcs' (without --study: the 2008 paper)",
                       *a + 1 < argc ? argv[*a + 1] : "");
             return 2;
         }
@@ -216,7 +231,7 @@ static int paper_parse(int argc, char **argv, paper_job *j)
 {
     j->mode = &RGP_MODES[0];
     j->shard_k = j->shard_m = 1;
-    j->N = 8000;
+    j->N = NAN;
     j->warmup = j->collisions = NAN;
     j->seed = 1;
     for (int a = 0; a < argc; a++) {
@@ -229,9 +244,16 @@ static int paper_parse(int argc, char **argv, paper_job *j)
     }
     if (j->tails && j->study) {
         cli_error("paper: --tails is a preset of the 2008 paper, not of "
-                  "--study friction");
+                  "--study %s", j->study);
         return 2;
     }
+    int hcs = j->study && strcmp(j->study, "hcs") == 0;
+    /* the cooling-state study: quick, standard (no preset given), full */
+    const rgp_mode *hm = &RGP_HCS_MODES[j->modes_given == 0       ? 1
+                                        : j->mode == &RGP_MODES[0] ? 0
+                                                                   : 2];
+    if (isnan(j->N)) j->N = hcs ? (double)RGP_HCS_NMODE[hm - RGP_HCS_MODES]
+                                : 8000;
     if (j->N != floor(j->N) || j->seed != floor(j->seed) ||
         j->jobs != floor(j->jobs) ||
         (isfinite(j->warmup) && j->warmup != floor(j->warmup)) ||
@@ -242,7 +264,9 @@ static int paper_parse(int argc, char **argv, paper_job *j)
     }
     long N = (long)j->N;
     unsigned long long seed = (unsigned long long)j->seed;
-    if (j->study)
+    if (hcs)
+        rgp_cfg_init_hcs(&j->c, hm, N, j->warmup, j->collisions, seed);
+    else if (j->study)
         rgp_cfg_init_friction(&j->c, &RGP_STUDY_MODES[j->mode - RGP_MODES], N,
                               j->warmup, j->collisions, seed);
     else if (j->tails)
@@ -255,6 +279,7 @@ static int paper_parse(int argc, char **argv, paper_job *j)
 static const char *paper_kind(const rgp_cfg *c)
 {
     return rgp_is_friction(c) ? "the friction study"
+           : rgp_is_hcs(c)    ? "the cooling-state study"
            : rgp_is_tails(c)  ? "the tails preset"
                               : "the 2008 paper";
 }
@@ -268,7 +293,7 @@ static int paper_check_dirs(paper_job *j)
         snprintf(j->defout, sizeof j->defout, "roughgas-paper-tails");
     else if (j->study)
         snprintf(j->defout, sizeof j->defout, "roughgas-%s-%s", j->study,
-                 j->mode->name);
+                 rgp_is_hcs(&j->c) ? j->c.mode : j->mode->name);
     else
         snprintf(j->defout, sizeof j->defout, "roughgas-paper-%s",
                  j->mode->name);
@@ -347,7 +372,21 @@ static void paper_plan(paper_job *j)
                  j->shard_k, j->shard_m, j->shard_m);
     cli_format_hms(cpu_est, t_cpu, sizeof t_cpu);
     cli_format_hms(cpu_est / par, t_wall, sizeof t_wall);
-    if (j->study)
+    if (rgp_is_hcs(c))
+        fprintf(stderr,
+                "roughgas paper --study hcs (%s): %d runs (free cooling at e "
+                "%d values x beta %d values at N %ld from theta/T = 1, one at "
+                "N %ld, e 0.7, beta 0; the same grid under white-noise "
+                "driving)%s, %g collisions per particle each (driven: after "
+                "a warm-up of %g to %g; a sample every %g collisions per "
+                "particle), %.3g collisions in all.\n"
+                "This machine does %.0f collisions per CPU second on the "
+                "paper's system with the cell-wise analysis: expect about %s "
+                "of CPU, %s with %ld jobs on %ld cores. Output: %s\n",
+                c->mode, j->npoint, c->ne, c->nbeta, c->N, c->Nhi, shard_note,
+                c->collisions, c->warmup, c->warmup_cap, RGP_HCS_SAMPLE, coll,
+                rate, t_cpu, t_wall, j->njobs, cores, j->out);
+    else if (j->study)
         fprintf(stderr,
                 "roughgas paper --study friction --%s: %d runs (e %d values "
                 "x beta0 %d values x mu %d values at N %ld)%s, %g + %g "
@@ -429,7 +468,10 @@ static int paper_sweep(paper_job *j, sbuf *pts, double *t0)
     g.text[rggrid_opt_index(&g, "collisions")] = sC;
     g.text[rggrid_opt_index(&g, "seed")] = sS;
     g.text[rggrid_opt_index(&g, "kappa")] = sK;
-    rg_status gst = rggrid_name_by(&g, j->study ? "N,e,beta,mu" : "N,e,beta",
+    rg_status gst = rggrid_name_by(&g,
+                                   rgp_is_hcs(&j->c)  ? "N,e,beta,drive-white"
+                                   : j->study         ? "N,e,beta,mu"
+                                                      : "N,e,beta",
                                    j->err, sizeof j->err);
     if (gst == RG_OK) {
         gst = rggrid_table(&g, j->ppath, pts->s, pts->n, j->err,
