@@ -12,7 +12,7 @@
  *     (1 + g P_2(x))/2, x = cos Psi: <P_2> = g/5, <P_4> = 0, <cos^2 Psi> =
  *     1/3 + 2g/15, a11 = 0, and the histogram of cos Psi is that density;
  *   - the settling index of a step (exact) and of a noisy exponential
- *     relaxation (where its window means come within 3 sigma);
+ *     relaxation (where its window means come within 4 sigma);
  *   - the closure: the root satisfies its quadratic and makes T and theta
  *     cool at one rate, equipartition for elastic perfectly rough spheres,
  *     the white-noise ratio equal to the shear one of collide.h, theta/T

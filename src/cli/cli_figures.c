@@ -19,6 +19,7 @@
 
 #include "claims.h"
 #include "cli.h"
+#include "hcs.h"
 #include "paperdata.h"
 #include "sbuf.h"
 
@@ -172,6 +173,25 @@ static int write_local_data(const char *out, const rgp_cfg *c,
     return st == RG_OK ? 0 : -1;
 }
 
+/* figures/hcs_points.tsv, the data of the hcs_*.gp scripts (hcs.h). 0, or
+ * -1 when it cannot be written. */
+static int write_hcs_points(const char *out, const rgp_cfg *c,
+                            const char *figdir)
+{
+    rgpd d;
+    char err[512];
+    if (rgpd_open(&d, out, c, err, sizeof err) != RG_OK) return -1;
+    sbuf b = {NULL, 0, 0, 0};
+    rghcs_points_text(&d, &b);
+    rgpd_close(&d);
+    char path[4400];
+    snprintf(path, sizeof path, "%s/hcs_points.tsv", figdir);
+    rg_status st = b.oom ? RG_ERR_NOMEM
+                         : rgd_write(path, b.s, b.n, err, sizeof err);
+    sb_free(&b);
+    return st == RG_OK ? 0 : -1;
+}
+
 int cli_fig_draw(const char *out, const rgp_cfg *c,
                         const char *plots, int quiet)
 {
@@ -198,7 +218,12 @@ int cli_fig_draw(const char *out, const rgp_cfg *c,
                      "%s%s", i ? " " : "", c->mu[i]);
         snprintf(mulist + strlen(mulist), sizeof mulist - strlen(mulist), "'");
     }
-    if (!rgp_is_friction(c) && write_local_data(out, c, figdir) != 0)
+    if (rgp_is_hcs(c) && write_hcs_points(out, c, figdir) != 0)
+        cli_error("cannot write %s/hcs_points.tsv (the hcs figures are "
+                  "drawn empty)",
+                  figdir);
+    if (!rgp_is_friction(c) && !rgp_is_hcs(c) &&
+        write_local_data(out, c, figdir) != 0)
         cli_error("cannot write %s/fig4local.tsv (fig4local is drawn empty)",
                   figdir);
     size_t nfig;

@@ -21,6 +21,7 @@
 #include "collide.h"
 #include "durable.h"
 #include "paperdata.h"
+#include "cli_render_hcs.h"
 #include "study.h"
 #include "version.h"
 
@@ -1103,7 +1104,10 @@ rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
         rgpd_close(&d);
         return st;
     }
-    fputs(rgp_is_friction(c)
+    fputs(rgp_is_hcs(c)
+              ? "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
+                "The cooling state of rough spheres with roughgas</title>\n"
+          : rgp_is_friction(c)
               ? "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
                 "Friction study with roughgas</title>\n"
               : "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>"
@@ -1114,7 +1118,8 @@ rg_status cli_render_report(const char *out, const rgp_cfg *c, char *err,
           "collapse:collapse}td,th{border:1px solid #999;padding:3px 6px;"
           "vertical-align:top}</style></head><body>\n",
           r.html.f);
-    if (rgp_is_friction(c)) study_body(&r, &d);
+    if (rgp_is_hcs(c)) cli_render_hcs(&r, &d);
+    else if (rgp_is_friction(c)) study_body(&r, &d);
     else report_body(&r, &d);
     fputs("</body></html>\n", r.html.f);
     rgpd_close(&d);

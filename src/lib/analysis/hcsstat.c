@@ -78,27 +78,42 @@ void rga_hcs_snapshot(int N, const rg_vec3 *v, const rg_vec3 *w, double kappa,
     s->P4 = (35 * q4 - 30 * q2 + 3) / 8;
 }
 
+/* mean of the finite x[lo, hi); *m the count */
+static double window_mean(const double *x, size_t lo, size_t hi, size_t *m)
+{
+    double s = 0;
+    *m = 0;
+    for (size_t i = lo; i < hi; i++) {
+        if (!isfinite(x[i])) continue;
+        s += x[i];
+        (*m)++;
+    }
+    return *m ? s / (double)*m : (double)NAN;
+}
+
 size_t rga_hcs_settle(const double *x, size_t n, size_t width, double final,
                       double final_err, double k)
 {
     if (width < 2) width = 2;
     if (!isfinite(final_err)) final_err = 0;
+    /* the scatter of the window means in the second half */
+    size_t nw = 0, m;
+    double s = 0, ss = 0;
+    for (size_t j = (n / 2 + width - 1) / width * width; j + width <= n;
+         j += width) {
+        double w = window_mean(x, j, j + width, &m);
+        if (!m) continue;
+        s += w;
+        ss += w * w;
+        nw++;
+    }
+    double var = nw > 1 ? (ss - s * s / (double)nw) / (double)(nw - 1) : 0;
+    double tol = k * sqrt((var > 0 ? var : 0) + final_err * final_err);
     size_t settled = 0; /* the first sample of the run of windows within */
     for (size_t j = 0; j < n; j += width) {
-        size_t hi = j + width < n ? j + width : n, m = 0;
-        double s = 0, ss = 0;
-        for (size_t i = j; i < hi; i++) {
-            if (!isfinite(x[i])) continue;
-            s += x[i];
-            m++;
-        }
-        if (m == 0) continue;
-        double mean = s / (double)m;
-        for (size_t i = j; i < hi; i++)
-            if (isfinite(x[i])) ss += (x[i] - mean) * (x[i] - mean);
-        double se2 = m > 1 ? ss / (double)(m - 1) / (double)m : 0;
-        if (fabs(mean - final) > k * sqrt(se2 + final_err * final_err))
-            settled = hi < n ? hi : n;
+        size_t hi = j + width < n ? j + width : n;
+        double w = window_mean(x, j, hi, &m);
+        if (m && fabs(w - final) > tol) settled = hi;
     }
     return settled;
 }

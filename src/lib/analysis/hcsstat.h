@@ -52,11 +52,13 @@ void rga_hcs_snapshot(int N, const rg_vec3 *v, const rg_vec3 *w, double kappa,
 
 /* The settling index of a series x[0..n) that relaxes to final (with
  * error final_err): the series is cut into consecutive windows of width
- * samples; a window's mean m_j has the standard error s_j of its samples'
- * spread. The result is the first sample of the first window j0 such that
- * every window from j0 on has |m_j - final| <= k sqrt(s_j^2 +
- * final_err^2); n when even the last one does not, 0 when all do. NaN
- * samples are skipped (a window without samples counts as within). */
+ * samples; their scatter s_w is the standard deviation of the means of
+ * the whole windows in the second half (where the series is taken to be
+ * stationary, so that the correlation of successive samples is in it).
+ * The result is the first sample of the first window j0 such that every
+ * window from j0 on has its mean within k sqrt(s_w^2 + final_err^2) of
+ * final; n when even the last one does not, 0 when all do. NaN samples
+ * are skipped (a window without samples counts as within). */
 size_t rga_hcs_settle(const double *x, size_t n, size_t width, double final,
                       double final_err, double k);
 
