@@ -165,11 +165,7 @@ int rghcs_measure(const rgpd *d, int idx, rghcs_pt *p)
 
 void rghcs_points_text(const rgpd *d, sbuf *b)
 {
-    sb_puts(b, "# the points of the cooling-state study (roughgas paper "
-               "--study hcs): means over the second half of each run with "
-               "blocking errors, settling times in collisions per particle "
-               "(inf: not within the run), theory (docs/hcs.md)\n"
-               "driven\tN\te\tbeta\tr\tr_err\tr_th\tLambda\tLambda_err\tP2"
+    sb_puts(b, "driven\tN\te\tbeta\tr\tr_err\tr_th\tLambda\tLambda_err\tP2"
                "\tP2_err\tP4\tP4_err\ta20\ta20_err\ta02\ta02_err\ta11"
                "\ta11_err\ta2_smooth\tsettle_r\tsettle_L\tzeta\tzeta_err"
                "\tzeta_th\tflow2\tflow2_hom\tflow4\tflow4_hom\tname\n");

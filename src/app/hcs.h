@@ -56,7 +56,8 @@ typedef struct {
 int rghcs_measure(const rgpd *d, int idx, rghcs_pt *p);
 
 /* Every point as a table (OUT/figures/hcs_points.tsv, the figures' data):
- * a header, then one row per point. */
+ * a header line of column names, then one row per point, tab-separated;
+ * settling times "inf" when not within the run (docs/hcs.md). */
 void rghcs_points_text(const rgpd *d, sbuf *b);
 
 /* A claim's row in the report. */
