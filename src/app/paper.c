@@ -396,9 +396,10 @@ void rgp_points_text(const rgp_cfg *c, sbuf *b)
     if (rgp_is_hcs(c)) {
         sb_puts(b, "# the grid of roughgas paper --study hcs (a roughgas sweep "
                    "table): free cooling from theta/T = 1 without warm-up, "
-                   "and white-noise driving (rgp_hcs_drive)\n"
+                   "and white-noise driving (rgp_hcs_drive); the TC model "
+                   "(RGP_HCS_TC) against inelastic collapse\n"
                    "N\te\tbeta\tshear\twarmup\tsample-every\tdrive-white"
-                   "\tT0\ttheta0\tflow-stop\n");
+                   "\tT0\ttheta0\tflow-stop\ttc\n");
         for (int p = 0; p < rgp_npoints(c); p++) {
             long N;
             const char *e, *be;
@@ -409,8 +410,8 @@ void rgp_points_text(const rgp_cfg *c, sbuf *b)
                 rgp_hcs_drive(c, atof(e), atof(be), chi2, sizeof chi2, &th0);
                 w = rgp_point_warmup(c, atof(e), atof(be));
             }
-            sb_printf(b, "%ld\t%s\t%s\t0\t%.17g\t%g\t%s\t1\t%.10g\t0\n", N,
-                      e, be, w, RGP_HCS_SAMPLE, chi2, th0);
+            sb_printf(b, "%ld\t%s\t%s\t0\t%.17g\t%g\t%s\t1\t%.10g\t0\t%g\n",
+                      N, e, be, w, RGP_HCS_SAMPLE, chi2, th0, RGP_HCS_TC);
         }
         return;
     }

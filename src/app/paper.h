@@ -109,6 +109,11 @@ int rgp_is_tails(const rgp_cfg *c);
 extern const rgp_mode RGP_HCS_MODES[3];
 extern const long RGP_HCS_NMODE[3]; /* each preset's N */
 #define RGP_HCS_SAMPLE 0.5
+/* Every run of the study uses the TC model with this tc (time units of
+ * the engine, whose cooling gas is rescaled to T near 1, so tc stays far
+ * below the mean free time, about 7): nearly smooth spheres at e = 0.5
+ * collapse within 63 collisions per particle at N 8000 without it. */
+#define RGP_HCS_TC 1e-4
 void rgp_cfg_init_hcs(rgp_cfg *c, const rgp_mode *m, long N, double warmup,
                       double collisions, unsigned long long seed);
 int rgp_is_hcs(const rgp_cfg *c);

@@ -96,7 +96,10 @@ static void points_section(cli_doc *r, const rgpd *d)
         rgcl_pm(c6, sizeof c6, p.a11, p.a11_err);
         if (p.driven) snprintf(c7, sizeof c7, "-");
         else snprintf(c7, sizeof c7, "%g, %g", p.settle_r, p.settle_L);
-        snprintf(c8, sizeof c8, "%.2g", p.flow2 / p.flow2_hom);
+        if (isfinite(p.flow2 / p.flow2_hom))
+            snprintf(c8, sizeof c8, "%.2g", p.flow2 / p.flow2_hom);
+        else
+            snprintf(c8, sizeof c8, "-"); /* driven: no flow watch */
         const char *row[11] = {kind, e, b, c1, c2, c3, c4, c5, c6, c7, c8};
         cli_doc_row(r, 0, 11, row);
     }
