@@ -17,12 +17,18 @@
  *     cool at one rate, equipartition for elastic perfectly rough spheres,
  *     the white-noise ratio equal to the shear one of collide.h, theta/T
  *     relaxing at the stated rate in an integration of the closure's
- *     equations, and the first Sonine values at e = 1, 1/sqrt 2 and 1/2.
+ *     equations, and the first Sonine values at e = 1, 1/sqrt 2 and 1/2;
+ *   - the observer's row (cellobs_hcs.c): in a gas without shear its
+ *     results are the means over the second half of the configurations of
+ *     the snapshots' own values, they survive a saved state exactly, and a
+ *     sheared gas has none.
  */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "cellobs.h"
 #include "collide.h"
 #include "harness.h"
 #include "hcsstat.h"
@@ -249,11 +255,92 @@ static void t_theory(void)
     CHECK_NEAR(rga_hcs_a2_white(0.5), 4 / 156.25, 1e-15, "white a2(0.5)");
 }
 
+/* named result key of res, NaN when absent */
+static double value_of(const rgco_summary *res, const char *key)
+{
+    for (int k = 0; k < res->nvalues; k++)
+        if (strcmp(res->values[k].key, key) == 0) return res->values[k].value;
+    return (double)NAN;
+}
+
+static void t_observer(void)
+{
+    enum { M = 400, K = 20 };
+    static rg_vec3 r[M], v[M], w[M];
+    double L = 40, want_r = 0, want_a = 0;
+    rgco_config cc;
+    rgco_config_default(&cc);
+    cc.cells = 3;
+    cc.corr_every = 0;
+    rgco *o, *sh;
+    char err[256];
+    CHECK(rgco_create(&cc, M, L, 0.0, 0.4, K, &o, err, sizeof err) == RG_OK,
+          "%s", err);
+    CHECK(rgco_create(&cc, M, L, 1.0, 0.4, K, &sh, err, sizeof err) == RG_OK,
+          "%s", err);
+    rg_rng g;
+    rgrng_seed(&g, 4411);
+    for (int k = 0; k < K; k++) {
+        /* spins twice as hot as translations in the first half, half as hot
+         * in the second */
+        double sw = k < K / 2 ? sqrt(2 / 0.1) : sqrt(0.5 / 0.1);
+        for (int i = 0; i < M; i++) {
+            r[i] = rgv_make(L * (rgrng_uniform(&g) - 0.5),
+                            L * (rgrng_uniform(&g) - 0.5),
+                            L * (rgrng_uniform(&g) - 0.5));
+            v[i] = gauss3(&g);
+            w[i] = rgv_scale(gauss3(&g), sw);
+        }
+        rga_hcs_snap s;
+        rga_hcs_snapshot(M, v, w, 0.4, NULL, &s);
+        if (k >= K / 2) {
+            want_r += s.theta / s.T / (K / 2);
+            want_a += s.a20 / (K / 2);
+        }
+        CHECK(rgco_add(o, r, v, w, 0, k, err, sizeof err) == RG_OK, "%s", err);
+        CHECK(rgco_add(sh, r, v, w, 0, k, err, sizeof err) == RG_OK, "%s", err);
+    }
+    rgco_summary res;
+    rgco_result(o, &res);
+    CHECK_NEAR(value_of(&res, "hcs_theta_over_T"), want_r, 1e-12 * want_r,
+               "theta/T over the second half");
+    CHECK_NEAR(value_of(&res, "hcs_a20"), want_a, 1e-12,
+               "a20 over the second half");
+    CHECK(value_of(&res, "hcs_a20_err") > 0, "a20 has an error");
+    /* a saved state gives the same results */
+    rgw_out cnt = {NULL, 0};
+    rgco_state_put(o, &cnt);
+    unsigned char *buf = malloc(cnt.pos);
+    rgw_out wr = {buf, 0};
+    rgco_state_put(o, &wr);
+    rgco *o2;
+    CHECK(rgco_create(&cc, M, L, 0.0, 0.4, K, &o2, err, sizeof err) == RG_OK,
+          "%s", err);
+    rgw_in in = {buf, wr.pos, 0, 0};
+    CHECK(rgco_state_get(o2, &in, err, sizeof err) == RG_OK, "%s", err);
+    rgco_summary res2;
+    rgco_result(o2, &res2);
+    const char *keys[3] = {"hcs_theta_over_T", "hcs_Lambda_err", "hcs_a11"};
+    for (int k = 0; k < 3; k++)
+        CHECK(value_of(&res2, keys[k]) == value_of(&res, keys[k]),
+              "%s after a saved state: %.17g vs %.17g", keys[k],
+              value_of(&res2, keys[k]), value_of(&res, keys[k]));
+    rgco_summary res3;
+    rgco_result(sh, &res3);
+    CHECK(isnan(value_of(&res3, "hcs_theta_over_T")),
+          "a sheared gas has no cooling-state values");
+    free(buf);
+    rgco_destroy(o);
+    rgco_destroy(o2);
+    rgco_destroy(sh);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"maxwellian", t_maxwellian}, {"uniform", t_uniform},
         {"parallel", t_parallel},     {"angular", t_angular},
-        {"settle", t_settle},         {"theory", t_theory}};
+        {"settle", t_settle},         {"theory", t_theory},
+        {"observer", t_observer}};
     return rgt_main(argc, argv, cases, sizeof cases / sizeof *cases);
 }
