@@ -1,7 +1,8 @@
 # hcs_pcos.gp -- the cooling-state study, figure 5: the distribution P(cos Psi) of the
 # angle between C and Omega (global, over the second half of the run; hist_hcs_cospsi.tsv
 # of each run) in free cooling at e = 0.7 (or the second e of elist) for a few beta;
-# 1/2 is no correlation. Reads: runs/<point>/hist_hcs_cospsi.tsv.
+# 1/2 is no correlation. The 100 bins of each file are drawn merged into 20 (the mean
+# density of five neighbours). Reads: runs/<point>/hist_hcs_cospsi.tsv.
 figw = 1000; figh = 700
 load plots.'/common.gp'
 load plots.'/hcs.gp'
@@ -14,5 +15,6 @@ set xlabel "cos Ψ"
 set ylabel "P(cos Ψ)"
 set title sprintf("free cooling, e = %s, N = %d", es, N)
 set key top center
-plot for [k=1:words(bl)] hist(word(bl,k)) using 1:2 with lines lw 2 lc rgb bcol[k] title "β = ".word(bl,k), \
+cbin(x) = -0.95 + 0.1 * floor((x + 1) / 0.1)
+plot for [k=1:words(bl)] hist(word(bl,k)) using (cbin($1)):2 smooth unique with linespoints lw 2 pt 7 ps 0.8 lc rgb bcol[k] title "β = ".word(bl,k), \
      0.5 ls 101 title "1/2"

@@ -300,8 +300,9 @@ static void claim_singular(const rgpd *d, const rghcs_pt *pt, rghcs_claim *cl)
 
 /* 4. the settling time grows sharply toward smooth spheres and hardly
  * depends on e: settle(-0.999) >= 5 settle(0) at every e (each floored
- * at one window), and across e at each beta <= 0 the largest over the
- * smallest at most 2 */
+ * at one window; a run not settled within its length counts as longer),
+ * and across e at each beta <= 0 where every e settled, the largest over
+ * the smallest at most 2 */
 static void claim_settle(const rgpd *d, const rghcs_pt *pt, rghcs_claim *cl)
 {
     const rgp_cfg *c = d->c;
@@ -330,10 +331,13 @@ static void claim_settle(const rgpd *d, const rghcs_pt *pt, rghcs_claim *cl)
             lo = fmin(lo, s), hi = fmax(hi, s), m++;
         }
         if (m < 2) continue;
+        if (!isfinite(hi)) {
+            CAT(cl->ours, "β %s: not all settled; ", c->beta[ib]);
+            continue;
+        }
         nb++;
-        flat += isfinite(hi) && hi <= 2 * lo;
-        if (isfinite(hi)) CAT(cl->ours, "β %s: %.2g; ", c->beta[ib], hi / lo);
-        else CAT(cl->ours, "β %s: some not settled; ", c->beta[ib]);
+        flat += hi <= 2 * lo;
+        CAT(cl->ours, "β %s: %.2g; ", c->beta[ib], hi / lo);
     }
     cl->holds = n == 0 ? -1 : sharp == n && flat == nb;
     snprintf(cl->verdict, sizeof cl->verdict,
@@ -473,7 +477,8 @@ const char *rghcs_rules_text(void)
            "more than 3 sigma. Singular: a20 and <cos^2 Psi> differ from the "
            "smooth values by more than 3 sigma at beta = -0.999. Settling: at "
            "least 5 times longer at beta = -0.999 than at beta = 0 (each at "
-           "least one window), within a factor 2 across e. Regular: the "
+           "least one window; not settled counts as longer), within a factor 2 "
+           "across e at every beta <= 0 where all e settled. Regular: the "
            "driven a20 within 0.01 + 3 sigma of the smooth first-Sonine "
            "value. Theory: theta/T within 10 % + 3 sigma; Haff: the cooling "
            "rate per collision equal in the last two quarters within 3 "

@@ -75,15 +75,15 @@ static void points_section(cli_doc *r, const rgpd *d)
                  "particle (∞: not within the run); flow: the largest share "
                  "of the kinetic energy in the mean velocities of 2³ cells "
                  "over its value in a homogeneous gas.");
-    const char *head[11] = {"run",  "e",   "β",   "θ/T",  "theory",
-                            "⟨cos²Ψ⟩", "a20", "a02", "a11", "settle θ/T, Λ",
-                            "flow"};
-    cli_doc_row(r, 1, 11, head);
+    const char *head[12] = {"run",     "e",     "β",   "θ/T",
+                            "theory",  "⟨cos²Ψ⟩", "⟨P₂⟩", "a20",
+                            "a02",     "a11",   "settle θ/T, Λ", "flow"};
+    cli_doc_row(r, 1, 12, head);
     for (int i = 0; i < rgp_npoints(d->c); i++) {
         rghcs_pt p;
         if (rghcs_measure(d, i, &p) != 0) continue;
         char kind[32], e[16], b[16], c1[48], c2[24], c3[48], c4[48], c5[48],
-            c6[48], c7[48], c8[24];
+            c6[48], c7[48], c8[24], c9[48];
         snprintf(kind, sizeof kind, "%s N %ld", p.driven ? "driven" : "cooling",
                  p.N);
         snprintf(e, sizeof e, "%g", p.e);
@@ -91,6 +91,7 @@ static void points_section(cli_doc *r, const rgpd *d)
         rgcl_pm(c1, sizeof c1, p.r, p.r_err);
         snprintf(c2, sizeof c2, "%.4g", p.r_th);
         rgcl_pm(c3, sizeof c3, p.L, p.L_err);
+        rgcl_pm(c9, sizeof c9, p.P2, p.P2_err);
         rgcl_pm(c4, sizeof c4, p.a20, p.a20_err);
         rgcl_pm(c5, sizeof c5, p.a02, p.a02_err);
         rgcl_pm(c6, sizeof c6, p.a11, p.a11_err);
@@ -100,10 +101,40 @@ static void points_section(cli_doc *r, const rgpd *d)
             snprintf(c8, sizeof c8, "%.2g", p.flow2 / p.flow2_hom);
         else
             snprintf(c8, sizeof c8, "-"); /* driven: no flow watch */
-        const char *row[11] = {kind, e, b, c1, c2, c3, c4, c5, c6, c7, c8};
-        cli_doc_row(r, 0, 11, row);
+        const char *row[12] = {kind, e, b, c1, c2, c3, c9, c4, c5, c6, c7, c8};
+        cli_doc_row(r, 0, 12, row);
     }
     cli_doc_table_end(r);
+}
+
+/* the 2N run against the run at N of the same (e, beta) */
+static void size_section(cli_doc *r, const rgpd *d)
+{
+    const rgp_cfg *c = d->c;
+    int ie = rgpd_find_e(c, "0.7"), ib = rgpd_find_beta(c, "0");
+    rghcs_pt a, b;
+    if (ie < 0 || ib < 0 || rghcs_measure(d, 0, &b) != 0 ||
+        rghcs_measure(d, 1 + ie * c->nbeta + ib, &a) != 0)
+        return;
+    cli_doc_h(r, 2, "Size");
+    const char *what[4] = {"θ/T", "⟨cos²Ψ⟩", "a20", "a11"};
+    double x[4][4] = {{a.r, a.r_err, b.r, b.r_err},
+                      {a.L, a.L_err, b.L, b.L_err},
+                      {a.a20, a.a20_err, b.a20, b.a20_err},
+                      {a.a11, a.a11_err, b.a11, b.a11_err}};
+    char line[1024] = "";
+    for (int k = 0; k < 4; k++) {
+        char u[48], v[48];
+        rgcl_pm(u, sizeof u, x[k][0], x[k][1]);
+        rgcl_pm(v, sizeof v, x[k][2], x[k][3]);
+        snprintf(line + strlen(line), sizeof line - strlen(line),
+                 "%s%s %s at N %ld, %s at N %ld (%+.1fσ)", k ? "; " : "",
+                 what[k], u, a.N, v, b.N,
+                 (x[k][2] - x[k][0]) / hypot(x[k][1], x[k][3]));
+    }
+    cli_doc_p(r, "Cooling at e = 0.7, β = 0: %s. Largest flow share over "
+                 "its homogeneous value: %.2g at N %ld, %.2g at N %ld.",
+              line, a.flow2 / a.flow2_hom, a.N, b.flow2 / b.flow2_hom, b.N);
 }
 
 void cli_render_hcs(cli_doc *r, const rgpd *d)
@@ -120,6 +151,7 @@ void cli_render_hcs(cli_doc *r, const rgpd *d)
               RG_VERSION, d->out);
     what_was_run(r, d);
     claims_section(r, d);
+    size_section(r, d);
     points_section(r, d);
     size_t nfig;
     const rgp_figure *fig = rgp_figures(c, &nfig);
