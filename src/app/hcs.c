@@ -313,6 +313,10 @@ static void claim_settle(const rgpd *d, const rghcs_pt *pt, rghcs_claim *cl)
         const rghcs_pt *a = &pt[ie * c->nbeta + i1], *b = &pt[ie * c->nbeta + i0];
         if (!a->N || !b->N) continue;
         double sa = fmax(settled_of(a), floor_s), sb = fmax(settled_of(b), floor_s);
+        if (!isfinite(sb)) { /* no reference: this e is not judged */
+            CAT(cl->ours, "e %g: β = 0 not settled; ", a->e);
+            continue;
+        }
         n++;
         sharp += sa >= 5 * sb;
         CAT(cl->ours, "e %g: %s%g at β = −0.999, %g at β = 0; ", a->e,
@@ -339,7 +343,7 @@ static void claim_settle(const rgpd *d, const rghcs_pt *pt, rghcs_claim *cl)
         flat += hi <= 2 * lo;
         CAT(cl->ours, "β %s: %.2g; ", c->beta[ib], hi / lo);
     }
-    cl->holds = n == 0 ? -1 : sharp == n && flat == nb;
+    cl->holds = n == 0 || nb == 0 ? -1 : sharp == n && flat == nb;
     snprintf(cl->verdict, sizeof cl->verdict,
              "%s: the settling time is %s 5 times longer at β = −0.999 than "
              "at β = 0 at %d of %d e, and within a factor 2 across e at %d of "
