@@ -14,7 +14,7 @@ set xrange [-1:1]
 set xlabel "cos Ψ"
 set ylabel "P(cos Ψ)"
 set title sprintf("free cooling, e = %s, N = %d", es, N)
-set key top center
+set key bottom center maxrows 3
 cbin(x) = -0.95 + 0.1 * floor((x + 1) / 0.1)
 plot for [k=1:words(bl)] hist(word(bl,k)) using (cbin($1)):2 smooth unique with linespoints lw 2 pt 7 ps 0.8 lc rgb bcol[k] title "β = ".word(bl,k), \
      0.5 ls 101 title "1/2"

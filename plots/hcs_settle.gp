@@ -17,6 +17,7 @@ plot for [i=1:ne] pts using (px(0, word(elist,i))):(fin("settle_r")) with linesp
 eval panel(0.1, 0.1, 0.95, 0.5)
 set xlabel "tangential restitution β"; set format x "%g"
 set ylabel "settling of <cos^2 Ψ>"
+unset key
 plot for [i=1:ne] pts using (px(0, word(elist,i))):(fin("settle_L")) with linespoints ls i notitle
 unset multiplot
 eval pts_end
