@@ -193,7 +193,7 @@ SONAME   = libroughgas.so.$(SOMAJOR)
 # the engine's internals (queue, cells, initialiser, rng, writers) stay out
 PUBHDR   = rgdecl.h version.h status.h vec.h collide.h simparams.h sim.h stats.h observe.h wire.h \
            cellobs.h run.h runtypes.h params.h checkpoint.h xyzread.h xyzwrite.h \
-           capi.h analysis.h abfit.h cells.h combine.h corr.h flatness.h flowshare.h \
+           capi.h analysis.h abfit.h cells.h combine.h corr.h flatness.h flowshare.h hcsstat.h \
            hist.h lambda.h tailfit.h vdf.h
 PYSRC    = $(wildcard python/roughgas/*.py)
 

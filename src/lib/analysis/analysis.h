@@ -1,8 +1,8 @@
 /*
  * analysis.h - the estimators of Gayen & Alam, PRL 100 (2008) (prefix rga_):
  * one header that includes them all. Each estimator is its own module
- * (hist, cells, lambda, vdf, flatness, flowshare, tailfit, combine, abfit,
- * corr), with lsq.c the least squares its fits share.
+ * (hist, cells, lambda, vdf, flatness, flowshare, hcsstat, tailfit,
+ * combine, abfit, corr), with lsq.c the least squares its fits share.
  *
  * Analysis takes arrays (positions r, velocities v, spins w, or peculiar
  * velocities C and Omega, each N rg_vec3), never the simulation, so every
@@ -63,6 +63,7 @@
 #include "corr.h"
 #include "flatness.h"
 #include "flowshare.h"
+#include "hcsstat.h"
 #include "hist.h"
 #include "lambda.h"
 #include "status.h"
