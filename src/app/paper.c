@@ -604,14 +604,12 @@ int rgp_cfg_same(const rgp_cfg *a, const rgp_cfg *b)
 /* ---------------------------------------------------------------------- */
 /* calibration                                                            */
 
-double rgp_calibrate(long N, double kappa, double (*cpu_seconds)(void))
+/* Collisions per CPU second of a short run of rc (its N given). */
+static double calibrate_run(const rg_run_config *rc0,
+                            double (*cpu_seconds)(void))
 {
-    rg_run_config rc;
-    rgrun_config_default(&rc);
-    rc.p.N = (int)N;
-    rc.p.kappa = kappa;
-    rc.warmup = 2;
-    rc.collisions = 10;
+    rg_run_config rc = *rc0;
+    long N = rc.p.N;
     rg_run *r = NULL;
     char err[256];
     double t0 = cpu_seconds();
@@ -623,4 +621,32 @@ double rgp_calibrate(long N, double kappa, double (*cpu_seconds)(void))
     double coll = rgrun_cpp(r) * (double)N / 2.0;
     rgrun_destroy(r);
     return st == RG_END && cpu > 0 ? coll / cpu : (double)NAN;
+}
+
+double rgp_calibrate(long N, double kappa, double (*cpu_seconds)(void))
+{
+    rg_run_config rc;
+    rgrun_config_default(&rc);
+    rc.p.N = (int)N;
+    rc.p.kappa = kappa;
+    rc.warmup = 2;
+    rc.collisions = 10;
+    return calibrate_run(&rc, cpu_seconds);
+}
+
+double rgp_calibrate_cfg(const rgp_cfg *c, double (*cpu_seconds)(void))
+{
+    if (!rgp_is_hcs(c)) return rgp_calibrate(c->N, c->kappa, cpu_seconds);
+    rg_run_config rc; /* a cooling run of the study's kind */
+    rgrun_config_default(&rc);
+    rc.p.N = (int)c->N;
+    rc.p.kappa = c->kappa;
+    rc.p.e = 0.7;
+    rc.p.beta = 0;
+    rc.p.shear = 0;
+    rc.p.tc = RGP_HCS_TC;
+    rc.warmup = 0;
+    rc.collisions = 12;
+    rc.sample_every = RGP_HCS_SAMPLE;
+    return calibrate_run(&rc, cpu_seconds);
 }

@@ -219,6 +219,10 @@ void rgp_points_text(const rgp_cfg *c, sbuf *b);
  * cell-wise analysis on: a short run at N, e 0.9, beta 0, timed with the
  * caller's CPU clock (seconds). NaN when it could not run. */
 double rgp_calibrate(long N, double kappa, double (*cpu_seconds)(void));
+/* The same for c's study: the cooling-state study on a short cooling run
+ * of its own kind (e 0.7, beta 0, a sample every RGP_HCS_SAMPLE, the TC
+ * model), every other study as rgp_calibrate. */
+double rgp_calibrate_cfg(const rgp_cfg *c, double (*cpu_seconds)(void));
 
 /* The figures (plots/<name>.gp draws figures/<name>.png and .svg). */
 typedef struct {

@@ -359,7 +359,7 @@ static void paper_plan(paper_job *j)
     long cores = cli_sweep_default_jobs();
     j->njobs = j->jobs > 0 ? (long)j->jobs : cores;
     j->npoint = rgp_npoints(c);
-    double rate = rgp_calibrate(c->N, c->kappa, cli_cpu_seconds);
+    double rate = rgp_calibrate_cfg(c, cli_cpu_seconds);
     double coll = rgp_grid_collisions(c);
     double cpu_est = coll / rate;
     c->expected_cpu = cpu_est;
@@ -380,8 +380,8 @@ static void paper_plan(paper_job *j)
                 "driving)%s, %g collisions per particle each (driven: after "
                 "a warm-up of %g to %g; a sample every %g collisions per "
                 "particle), %.3g collisions in all.\n"
-                "This machine does %.0f collisions per CPU second on the "
-                "paper's system with the cell-wise analysis: expect about %s "
+                "This machine does %.0f collisions per CPU second on a "
+                "cooling run of the study with its analysis: expect about %s "
                 "of CPU, %s with %ld jobs on %ld cores. Output: %s\n",
                 c->mode, j->npoint, c->ne, c->nbeta, c->N, c->Nhi, shard_note,
                 c->collisions, c->warmup, c->warmup_cap, RGP_HCS_SAMPLE, coll,
