@@ -551,10 +551,13 @@ static int write_results(const session *ss, const rgck_meta *m)
     } else if (rgrun_config(run)->nspecies > 0) /* no closed form either */
         printf("  theta/T        %.5g +- %.2g\n", res.theta_over_T.mean,
                res.theta_over_T.err);
+    else if (isnan(rgout_theta_over_T_theory(p)))
+        printf("  theta/T        %.5g +- %.2g\n", res.theta_over_T.mean,
+               res.theta_over_T.err);
     else
         printf("  theta/T        %.5g +- %.2g   (theory %.5g)\n",
                res.theta_over_T.mean, res.theta_over_T.err,
-               rgc_theta_over_T_theory(p->kappa, p->beta));
+               rgout_theta_over_T_theory(p));
     printf("  Lambda         %.5g +- %.2g   (global C and Omega; 1/3 "
            "uncorrelated)\n",
            res.Lambda.mean, res.Lambda.err);

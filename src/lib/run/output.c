@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "hcsstat.h"
 #include "params.h"
 #include "run_walls.h"
 
@@ -260,6 +261,18 @@ static void json_parameters(FILE *f, const rg_run_config *c)
     fprintf(f, "\n  }");
 }
 
+double rgout_theta_over_T_theory(const rg_params *p)
+{
+    if (p->mu < HUGE_VAL || p->visco > 0.0 || p->walls != RG_WALLS_NONE)
+        return (double)NAN;
+    if (p->shear > 0.0) return rgc_theta_over_T_theory(p->kappa, p->beta);
+    if (p->drive_white > 0.0)
+        return p->drive_spin ? (double)NAN
+                             : rga_hcs_white_theta_over_T(p->kappa, p->beta);
+    if (p->e == 1.0 && p->beta == -1.0) return (double)NAN;
+    return rga_hcs_theta_over_T(p->kappa, p->e, p->beta);
+}
+
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len)
 {
@@ -331,10 +344,7 @@ void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
     kv_num(f, "theta_over_T", res->theta_over_T.mean);
     kv_num(f, "theta_over_T_err", res->theta_over_T.err);
     kv_num(f, "theta_over_T_drift", res->theta_over_T_drift);
-    /* the constant-beta closure; none is known with friction (null) */
-    kv_num(f, "theta_over_T_theory",
-           c->p.mu < HUGE_VAL ? (double)NAN
-                              : rgc_theta_over_T_theory(c->p.kappa, c->p.beta));
+    kv_num(f, "theta_over_T_theory", rgout_theta_over_T_theory(&c->p));
     kv_num(f, "Lambda", res->Lambda.mean);
     kv_num(f, "Lambda_err", res->Lambda.err);
     kv_num(f, "T_xx", res->Txx.mean);

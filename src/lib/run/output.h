@@ -24,6 +24,15 @@ typedef struct {
     double cpu_seconds;  /* process CPU time of the whole run */
 } rg_timing;
 
+/* The Maxwellian closure's theta/T for the state p runs in (NaN where
+ * none applies): under uniform shear, and under white noise on the
+ * translations, the spins' balance with the translations,
+ * kappa (1 + beta) / (1 + 2 kappa - beta); in free cooling Huthmann and
+ * Zippelius's cooling value (rga_hcs_theta_over_T), which depends on e.
+ * None with friction (finite mu), viscoelastic spheres, walls, spins
+ * kicked by the noise, or an elastic smooth gas. */
+double rgout_theta_over_T_theory(const rg_params *p);
+
 rg_status rgout_summary(const char *dir, const rg_run *run, const rg_result *res,
                   const rg_timing *tm, char *err, size_t len);
 /* The same JSON text onto f (the caller checks f for errors). */
