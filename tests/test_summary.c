@@ -381,8 +381,54 @@ static void t_averages(void)
     rgrun_destroy(r);
 }
 
+/* theta_over_T_theory of a cooling run is the cooling state's closure
+ * (Huthmann and Zippelius): with eta = kappa (1 + beta) / (2 (1 + kappa)),
+ * A = (1 - e^2)/4 + eta (1 - eta), B = eta^2 / kappa, C = (eta / kappa)
+ * (1 - eta / kappa), the positive root r of B r^2 - (A - C) r - B = 0; of
+ * a driven one (white noise on the translations) B / C. Both worked out
+ * here from the closure's equations, not from the library. */
+static double summary_theory(double e, double drive)
+{
+    rg_run_config c;
+    rgrun_config_default(&c);
+    c.p.N = 200, c.p.phi = 0.05, c.p.e = e, c.p.beta = 0.2, c.p.kappa = 0.4;
+    c.p.shear = 0.0, c.p.seed = 5, c.p.drive_white = drive;
+    c.warmup = 0, c.collisions = 2, c.sample_every = 1;
+    char err[256] = "";
+    rg_run *r = NULL;
+    CHECK(rgrun_create(&c, &r, err, sizeof err) == RG_OK, "%s", err);
+    if (!r) return (double)NAN;
+    while (rgrun_advance(r, 1u << 16) == RG_OK) {
+    }
+    rg_result res;
+    double x = (double)NAN;
+    if (rgrun_result(r, &res) == RG_OK && write_and_read(r, &res) == 0)
+        x = num("theta_over_T_theory");
+    rgrun_destroy(r);
+    return x;
+}
+
+static void t_theory_states(void)
+{
+    double k = 0.4, b = 0.2, eta = k * (1.0 + b) / (2.0 * (1.0 + k));
+    double B = eta * eta / k, C = (eta / k) * (1.0 - eta / k);
+    const double es[] = {0.9, 0.6};
+    for (int q = 0; q < 2; q++) {
+        double e = es[q], A = 0.25 * (1.0 - e * e) + eta * (1.0 - eta);
+        double want = ((A - C) + sqrt((A - C) * (A - C) + 4.0 * B * B)) /
+                      (2.0 * B);
+        double got = summary_theory(e, 0.0);
+        fprintf(stderr, "  cooling, e %g: theta_over_T_theory %.10g, the "
+                        "closure's root %.10g\n", e, got, want);
+        CHECK(fabs(got - want) <= 1e-12 * want, "cooling theory at e %g: %.15g against %.15g", e, got, want);
+    }
+    double got = summary_theory(0.8, 1.0);
+    CHECK_NEAR(got, B / C, 1e-12 * B / C, "white-noise theory");
+}
+
 static const rgt_case cases[] = {
     {"split_rough", t_split_rough},
+    {"theory_states", t_theory_states},
     {"split_friction", t_split_friction},
     {"split_smooth", t_split_smooth},
     {"classes_equipartition", t_classes_equipartition},
