@@ -49,9 +49,13 @@ set yrange [ylo:yhi]
 set key at graph 0.98, graph 0.485 top right horizontal samplen 2 width 1
 set label 1 sprintf("β = %s, N = %d", b0, N) at graph 0.02, graph 0.465 left
 set autoscale xfix
+# the line of column names after the '#' lines is the header: $0 counts
+# the samples from 0
+set datafile columnheaders
 plot for [i=1:words(e1a)] file(i, 'cell_series.tsv') using (cpp0[i] + $0 * dcpp[i]):2 \
         ls ls1a(i) dt 1 lw 1.2 title etitle(word(e1a, i)), \
      1.0/3 ls 101 title "1/3"
+set datafile nocolumnheaders
 
 unset label 1
 # ---------------------------------------------------------------- left inset: P(cos^2 Psi)

@@ -57,15 +57,11 @@ def test_sweep_tsv(sweep_dir):
 
 def test_pandas_names_the_run_tables(run_dir):
     """Every table of a run, read by pandas as docs/python.md says, has the
-    columns read_table gives (cell_series.tsv keeps its names in its '#'
-    line: the paper's figure 1a counts its rows)."""
+    columns read_table gives."""
     files = sorted(glob.glob(os.path.join(run_dir, "*.tsv")))
     assert len(files) >= 11
     for f in files:
         t = roughgas.read_table(f)
-        if os.path.basename(f) == "cell_series.tsv":
-            assert t.names == ["t", "Lambda", "T_cell", "theta_cell"]
-            continue
         df = pd.read_csv(f, sep="\t", comment="#")
         assert list(df.columns) == t.names, f
         assert len(df) == len(t), f

@@ -177,7 +177,8 @@ static rg_status cells_write(const void *self, const char *dir, char *err,
     rg_status st = rgd_open(&a, dir, "cell_series.tsv", err, len);
     if (st != RG_OK) return st;
     fprintf(a.f, "# cell-wise (%d^3 cells) series per sample\n"
-                 "# t\tLambda\tT_cell\ttheta_cell\n", o->x->c.cells);
+                 "# t\tLambda\tT_cell\ttheta_cell\n"
+                 "t\tLambda\tT_cell\ttheta_cell\n", o->x->c.cells);
     for (size_t k = 0; k < n; k++)
         fprintf(a.f, "%.10g\t%.8g\t%.10g\t%.10g\n", o->t[k], o->lam[k],
                 o->Tc[k], o->thc[k]);
