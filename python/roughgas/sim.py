@@ -75,14 +75,18 @@ def _dp(a):
     return a.ctypes.data_as(_lib.DP)
 
 
-def _species_items(species, poly):
+def _species_items(species, poly, pairs=None):
     """(name, text) pairs of a mixture or a polydisperse gas as the C API
     reads them (capi.h, rgapi_create_params): species as the text of
     roughgas run --species, as a dict of species (name -> dict of their
     keys: fraction or count, diameter, mass, kappa, distribution, width,
     min, max, mass_law), or a list of such dicts each with its "name";
-    poly as the text of --poly."""
+    poly as the text of --poly; pairs a dict (A, B) -> dict of the pair's
+    law (e, beta, mu)."""
     items = []
+    for (a, b), law in (pairs or {}).items():
+        for key, value in law.items():
+            items.append(("pair.%s-%s.%s" % (a, b, key), _text(value)))
     if isinstance(species, str):
         items.append(("species", species))
     elif species is not None:
@@ -138,7 +142,9 @@ class Sim:
     ('_' for '-'). species= a mixture (the text of roughgas run --species,
     "small:0.5,big:0.5:2", or a dict name -> {fraction, diameter, mass,
     kappa, distribution, width, min, max, mass_law}); poly= the one
-    species' size distribution (the text of --poly, "lognormal:0.2").
+    species' size distribution (the text of --poly, "lognormal:0.2");
+    pairs= each pair's own law, {("small", "big"): {"e": 0.7, "mu": 0.2}}
+    (the [pair A B] sections; the others take e, beta and mu).
 
     measure=False: the bare engine (no warm-up, no rescaling, nothing
     measured unless warmup, collisions, sample_every or rescale are named),
@@ -151,12 +157,14 @@ class Sim:
 
     def __init__(self, N=None, phi=0.01, e=0.9, beta=0.0, kappa=0.4,
                  shear=1.0, T0=1.0, seed=1, cell=0.0, tc=0.0, species=None,
-                 poly=None, measure=False, _handle=None, **params):
+                 poly=None, pairs=None, measure=False, _handle=None,
+                 **params):
         self._h = None
         if _handle is not None:
             self._h = _handle
             return
-        if params or measure or species is not None or poly is not None:
+        if (params or measure or species is not None or poly is not None
+                or pairs):
             # any other parameter of the registry (mu=0.3, theta0=0.5;
             # '_' for '-' in a name: sample_every)
             given = dict(N=N, phi=phi, e=e, beta=beta, kappa=kappa,
@@ -166,7 +174,7 @@ class Sim:
             for k, v in params.items():
                 given[k if k in _BY_NAME else k.replace("_", "-")] = v
             items = [(k, _text(v)) for k, v in given.items()]
-            items += _species_items(species, poly)
+            items += _species_items(species, poly, pairs)
             names = (ctypes.c_char_p * len(items))(
                 *(k.encode() for k, _ in items))
             vals = (ctypes.c_char_p * len(items))(

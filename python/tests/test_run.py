@@ -19,6 +19,10 @@ CASES = [
      ["--mu", "0.3", "--beta", "0.4", "--e", "0.8", "--seed", "5"]),
     (dict(species="small:0.5,big:0.5:1.6:3", seed=3),
      ["--species", "small:0.5,big:0.5:1.6:3", "--seed", "3"]),
+    (dict(species="small:0.5,big:0.5:1.6:3", seed=7,
+          pairs={("small", "big"): {"e": 0.6}, ("big", "big"): {"mu": 0.2}}),
+     ["--species", "small:0.5,big:0.5:1.6:3", "--pair.small-big.e", "0.6",
+      "--pair.big-big.mu", "0.2", "--seed", "7"]),
     (dict(poly="lognormal:0.2", shear=0, seed=9),
      ["--poly", "lognormal:0.2", "--shear", "0", "--seed", "9"]),
     (dict(species={"a": {"count": 150}, "b": {"count": 150, "diameter": 1.3,
@@ -141,6 +145,11 @@ def test_with_closes():
      "distribution = normal: need uniform, lognormal or none"),
     (dict(poly="gauss:0.1"), "is not lognormal:WIDTH"),
     (dict(poly="lognormal:0.2", species="a:1"), "--poly is the distribution"),
+    (dict(species="a:0.5,b:0.5", pairs={("a", "z"): {"e": 0.5}}),
+     "is not a pair A-B of the species"),
+    (dict(species="a:0.5,b:0.5", pairs={("a", "b"): {"kappa": 0.5}}),
+     "a pair's keys are e, beta and mu"),
+    (dict(pairs={("a", "b"): {"e": 0.5}}), "is not a pair A-B of the species"),
     (dict(species="a:1", **{"species_b": None}), None),
 ])
 def test_errors(kw, msg):

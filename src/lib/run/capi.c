@@ -400,9 +400,63 @@ static rg_status species_from(int n, const char *const *names,
     return st;
 }
 
+/* The pair keys "pair.A-B.KEY" (KEY e, beta or mu) over c's species table:
+ * A-B cut at the one '-' that names two species, as --pair.A-B.KEY. */
+static rg_status pairs_from(rg_run_config *c, int n, const char *const *names,
+                            const char *const *values, char *err, size_t len)
+{
+    for (int k = 0; k < n; k++) {
+        const char *nm = names[k];
+        if (strncmp(nm, "pair.", 5) != 0) continue;
+        const char *dot = strrchr(nm, '.'), *ab = nm + 5;
+        size_t l = (size_t)(dot - ab);
+        if (dot <= ab || l >= 2 * RGRUN_NAME_MAX || !dot[1]) {
+            snprintf(err, len, "%.100s: need pair.A-B.KEY", nm);
+            return RG_ERR_PARAM;
+        }
+        const char *key = dot + 1;
+        if (strcmp(key, "e") != 0 && strcmp(key, "beta") != 0 &&
+            strcmp(key, "mu") != 0) {
+            snprintf(err, len, "%.100s: a pair's keys are e, beta and mu", nm);
+            return RG_ERR_PARAM;
+        }
+        char both[2 * RGRUN_NAME_MAX];
+        memcpy(both, ab, l);
+        both[l] = '\0';
+        int ia = -1, ib = -1, found = 0;
+        for (char *d = strchr(both, '-'); d; d = strchr(d + 1, '-')) {
+            *d = '\0';
+            int x = -1, y = -1;
+            for (int s = 0; s < c->nspecies; s++) {
+                if (strcmp(c->species_name[s], both) == 0) x = s;
+                if (strcmp(c->species_name[s], d + 1) == 0) y = s;
+            }
+            *d = '-';
+            if (x >= 0 && y >= 0) found++, ia = x, ib = y;
+        }
+        if (found != 1) {
+            snprintf(err, len, "%.100s: '%s' %s", nm, both,
+                     found ? "names more than one pair"
+                           : "is not a pair A-B of the species");
+            return RG_ERR_PARAM;
+        }
+        double x;
+        if (rgms_number(key, values[k], &x) != 0) {
+            snprintf(err, len, "%.100s = %.60s: need a number", nm, values[k]);
+            return RG_ERR_PARAM;
+        }
+        rg_contact *ct = &c->mix.pair[ia][ib];
+        if (key[0] == 'e') ct->e = x;
+        else if (key[0] == 'b') ct->beta = x;
+        else ct->mu = x;
+        c->mix.pair[ib][ia] = *ct;
+    }
+    return RG_OK;
+}
+
 /* c from registry names and values as text and the species stated
  * (species_from); the species table is made last, from the run's e, beta,
- * mu and kappa. */
+ * mu and kappa, then the pairs' own laws (pairs_from). */
 static rg_status config_from(rg_run_config *c, int n,
                              const char *const *names,
                              const char *const *values, char *err, size_t len)
@@ -410,17 +464,21 @@ static rg_status config_from(rg_run_config *c, int n,
     int N_given = 0;
     for (int k = 0; k < n; k++) {
         if (strcmp(names[k], "species") == 0 || strcmp(names[k], "poly") == 0 ||
-            strncmp(names[k], "species.", 8) == 0)
+            strncmp(names[k], "species.", 8) == 0 ||
+            strncmp(names[k], "pair.", 5) == 0)
             continue;
         rg_status st = rg_set_text(c, names[k], values[k], err, len);
         if (st != RG_OK) return st;
         N_given |= strcmp(names[k], "N") == 0;
     }
     rgms_species list[RG_SPECIES_MAX];
+    memset(list, 0, sizeof list);
     int ns = 0;
     rg_status st = species_from(n, names, values, list, &ns, err, len);
     if (st != RG_OK) return st;
-    return rgms_apply(c, list, ns, N_given, err, len);
+    st = rgms_apply(c, list, ns, N_given, err, len);
+    if (st != RG_OK) return st;
+    return pairs_from(c, n, names, values, err, len);
 }
 
 static int create_from(rg_run_config *c, int n, const char *const *names,

@@ -122,8 +122,9 @@ int rgapi_param_info(int k, const char **name, int *type, double *def,
  * lognormal:WIDTH[:MIN:MAX] or uniform:...), and "species.NAME.KEY", a key
  * of a config file's [species NAME] section (fraction or count, diameter,
  * mass, kappa, distribution, width, min, max, mass_law; a species of its
- * own unless "species" names NAME). An unknown name or a bad value:
- * RG_ERR_PARAM. */
+ * own unless "species" names NAME), and "pair.A-B.KEY", the law of the
+ * pair of species A and B (KEY e, beta or mu, as --pair.A-B.KEY). An
+ * unknown name or a bad value: RG_ERR_PARAM. */
 int rgapi_create_params(int n, const char *const *names,
                         const char *const *values, rgapi_sim **out,
                         char *err, size_t len);
