@@ -23,14 +23,6 @@ trap 'exit 1' HUP INT TERM
 
 Q="--study hcs --quick --jobs 2 --quiet"
 P="$T/h"
-one_line() { # NAME: exit 2 with exactly one line on stderr
-    n=$(awk 'END { print NR }' "$T/err")
-    if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then
-        ok "$1"
-    else
-        fail "$1" "exit $rc, $n lines: $(head -c 300 "$T/err")"
-    fi
-}
 
 # --- the plan ------------------------------------------------------------
 rg paper --study hcs --quick --dry-run

@@ -18,14 +18,6 @@ trap 'exit 1' HUP INT TERM
 
 TINY="--N 250 --warmup 10 --collisions 40 --jobs 2 --quiet"
 P="$T/p"
-one_line() { # NAME: exit 2 with exactly one line on stderr
-    n=$(awk 'END { print NR }' "$T/err")
-    if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then
-        ok "$1"
-    else
-        fail "$1" "exit $rc, $n lines: $(head -c 300 "$T/err")"
-    fi
-}
 
 # --- the whole job -----------------------------------------------------
 rg paper $TINY --out "$P"

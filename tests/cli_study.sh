@@ -22,14 +22,6 @@ trap 'exit 1' HUP INT TERM
 
 TINY="--study friction --N 250 --warmup 10 --collisions 40 --jobs 2 --quiet"
 P="$T/s"
-one_line() { # NAME: exit 2 with exactly one line on stderr
-    n=$(awk 'END { print NR }' "$T/err")
-    if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then
-        ok "$1"
-    else
-        fail "$1" "exit $rc, $n lines: $(head -c 300 "$T/err")"
-    fi
-}
 
 # --- the plan ------------------------------------------------------------
 rg paper --study friction --dry-run

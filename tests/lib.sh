@@ -48,6 +48,18 @@ report() {
     if [ -z "$2" ]; then ok "$1"; else fail "$1" "$2${3:-}"; fi
 }
 
+# one_line NAME: the last command (rg) exited 2 with exactly one line on
+# stderr
+one_line() {
+    n=$(awk 'END { print NR }' "$T/err")
+    if [ "$rc" -eq 2 ] && [ "$n" -eq 1 ]; then
+        ok "$1"
+    else
+        fail "$1" "exit $rc, $n lines: $(head -c 300 "$T/err")"
+    fi
+}
+
+
 # rg ARGS...: runs the program, stdout in $T/out, stderr in $T/err, status
 # in rc
 rc=0

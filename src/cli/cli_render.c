@@ -174,7 +174,7 @@ static void points_table(cli_doc *r, const rgpd *d)
     cli_doc_table_end(r);
 }
 
-static void figures(cli_doc *r, const rgp_cfg *c)
+void cli_render_figures(cli_doc *r, const rgp_cfg *c)
 {
     size_t nfig;
     const rgp_figure *fig = rgp_figures(c, &nfig);
@@ -541,7 +541,10 @@ static void sec_notes(cli_doc *r, const rgpd *d)
 
 static void sec_species(cli_doc *r, const rgpd *d) { species_section(r, &d->t); }
 
-static void sec_figures(cli_doc *r, const rgpd *d) { figures(r, d->c); }
+static void sec_figures(cli_doc *r, const rgpd *d)
+{
+    cli_render_figures(r, d->c);
+}
 
 /* The command that makes this directory again. */
 static void sec_reproduce(cli_doc *r, const rgpd *d)
@@ -793,7 +796,7 @@ static int study_body(cli_doc *r, const rgpd *d)
     study_trends(r, d);
     study_points(r, d);
     species_section(r, &d->t);
-    figures(r, c);
+    cli_render_figures(r, c);
     cli_doc_h(r, 2, "Reproduce");
     char cmd[4400], seed[40] = "";
     if (c->seed != 1) snprintf(seed, sizeof seed, " --seed %llu", c->seed);

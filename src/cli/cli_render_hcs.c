@@ -153,14 +153,7 @@ void cli_render_hcs(cli_doc *r, const rgpd *d)
     claims_section(r, d);
     size_section(r, d);
     points_section(r, d);
-    size_t nfig;
-    const rgp_figure *fig = rgp_figures(c, &nfig);
-    cli_doc_h(r, 2, "Figures");
-    for (size_t i = 0; i < nfig; i++) {
-        char src[64];
-        snprintf(src, sizeof src, "figures/%s.png", fig[i].name);
-        cli_doc_img(r, src, fig[i].caption);
-    }
+    cli_render_figures(r, c);
     cli_doc_h(r, 2, "Reproduce");
     char cmd[4400];
     if (strcmp(c->mode, "custom") == 0)

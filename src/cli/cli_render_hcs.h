@@ -13,4 +13,8 @@
 
 void cli_render_hcs(cli_doc *r, const rgpd *d);
 
+/* The report's "Figures" section: each figure of the study c with its
+ * caption (cli_render.c). */
+void cli_render_figures(cli_doc *r, const rgp_cfg *c);
+
 #endif

@@ -477,22 +477,31 @@ rg_status rgh5_open(const char *path, const rgxw_frame *first,
 }
 
 /* Grow dataset k by one frame and write row F of it from v. */
-static int append_row(rgh5 *h, int k, hid_t mem, const void *v)
+/* Frame f of dataset k (rank 3 for the vectors, else 1) from wv to the
+ * file, or from the file into rv (wv NULL). */
+static int row_io(rgh5 *h, int k, hsize_t f, hid_t mem, const void *wv,
+                  void *rv)
 {
     int rank = k >= D_POS && k <= D_SPIN ? 3 : 1;
-    hsize_t F = h->frames, N = (hsize_t)h->N;
-    hsize_t dims[3] = {F + 1, N, 3};
-    hsize_t start[3] = {F, 0, 0}, count[3] = {1, N, 3};
-    if (H5Dset_extent(h->d[k], dims) < 0) return -1;
+    hsize_t N = (hsize_t)h->N;
+    hsize_t start[3] = {f, 0, 0}, count[3] = {1, N, 3};
     hid_t fs = H5Dget_space(h->d[k]);
     hid_t ms = H5Screate_simple(rank, count, NULL);
     int bad = fs < 0 || ms < 0 ||
               H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count,
                                   NULL) < 0 ||
-              H5Dwrite(h->d[k], mem, ms, fs, H5P_DEFAULT, v) < 0;
+              (wv ? H5Dwrite(h->d[k], mem, ms, fs, H5P_DEFAULT, wv)
+                  : H5Dread(h->d[k], mem, ms, fs, H5P_DEFAULT, rv)) < 0;
     if (ms >= 0) H5Sclose(ms);
     if (fs >= 0) H5Sclose(fs);
     return bad ? -1 : 0;
+}
+
+static int append_row(rgh5 *h, int k, hid_t mem, const void *v)
+{
+    hsize_t F = h->frames, dims[3] = {F + 1, (hsize_t)h->N, 3};
+    if (H5Dset_extent(h->d[k], dims) < 0) return -1;
+    return row_io(h, k, F, mem, v, NULL);
 }
 
 static const double *pack(rgh5 *h, const rg_vec3 *a)
@@ -674,18 +683,7 @@ rg_status rgh5_read_open(const char *path, rgh5 **out, char *err, size_t len)
 
 static int read_row(rgh5 *h, int k, size_t f, hid_t mem, void *v)
 {
-    int rank = k >= D_POS && k <= D_SPIN ? 3 : 1;
-    hsize_t N = (hsize_t)h->N;
-    hsize_t start[3] = {f, 0, 0}, count[3] = {1, N, 3};
-    hid_t fs = H5Dget_space(h->d[k]);
-    hid_t ms = H5Screate_simple(rank, count, NULL);
-    int bad = fs < 0 || ms < 0 ||
-              H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count,
-                                  NULL) < 0 ||
-              H5Dread(h->d[k], mem, ms, fs, H5P_DEFAULT, v) < 0;
-    if (ms >= 0) H5Sclose(ms);
-    if (fs >= 0) H5Sclose(fs);
-    return bad ? -1 : 0;
+    return row_io(h, k, (hsize_t)f, mem, NULL, v);
 }
 
 static int read_vectors(rgh5 *h, int k, size_t f, rg_vec3 *a)
