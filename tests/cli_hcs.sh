@@ -51,7 +51,7 @@ R="$P/runs/N1000_e0.7_beta0_drive-white0"
 report "a cooling run: no warm-up, no shear, theta/T = 1 at the start, 121 configurations" \
     "$(grep -q '"warmup": 0,' "$R/summary.json" && grep -q '"shear": 0,' "$R/summary.json" &&
         awk '!/^#/ && $1 == 0 { ok = ($5 == 1) } END { exit !ok }' "$R/hcs_series.tsv" &&
-        [ "$(grep -vc '^#' "$R/hcs_series.tsv")" -eq 121 ] || echo "$(head -c 300 "$R/hcs_series.tsv")")"
+        [ "$(grep -Evc '^(#|k	)' "$R/hcs_series.tsv")" -eq 121 ] || echo "$(head -c 300 "$R/hcs_series.tsv")")"
 d=$(ls -d "$P"/runs/N1000_e0.9_beta0_drive-white0.*)
 T_d=$(sed -n 's/^  "T": \(.*\),$/\1/p' "$d/summary.json")
 report "a driven run is steady with T near 1 (the drive's choice)" \

@@ -43,7 +43,8 @@ static int series_read(const rgpd *d, const char *name, series *s)
     for (char *line = text, *next; !bad && line && *line; line = next) {
         next = strchr(line, '\n');
         if (next) *next++ = '\0';
-        if (line[0] == '#' || !line[0]) continue;
+        /* comments, and the line of column names */
+        if (line[0] == '#' || !line[0] || line[0] == 'k') continue;
         char *p = line, *end;
         strtod(p, &end); /* k */
         strtod(end, &p); /* t */

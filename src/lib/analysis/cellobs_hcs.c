@@ -157,6 +157,8 @@ static rg_status hcs_write(const void *self, const char *dir, char *err,
     fprintf(a.f, "# the cooling state's series per measured configuration k "
                  "(global C = v - <v>, Omega = w - <w>; docs/hcs.md)\n"
                  "# k\tt\tT\ttheta\ttheta_over_T\tLambda\tP2\tP4\ta20\ta02"
+                 "\ta11\n"
+                 "k\tt\tT\ttheta\ttheta_over_T\tLambda\tP2\tP4\ta20\ta02"
                  "\ta11\n");
     for (size_t k = 0; k < hcs_n(o); k++) {
         fprintf(a.f, "%zu\t%.10g", k, o->t[k]);
