@@ -70,6 +70,27 @@ def test_pandas_names_the_run_tables(run_dir):
     assert ts["T"].dtype == np.float64 and ts["measuring"].iloc[-1] == 1
 
 
+@pytest.mark.parametrize("flags", [
+    ["--shear", "0", "--e", "0.8"],  # free cooling: hcs_series.tsv
+    ["--shear", "0", "--walls", "flat", "--gravity", "0.1", "--phi",
+     "0.05", "--vibrate-A", "0.5", "--vibrate-F", "0.3"],  # profile_y.tsv
+])
+def test_pandas_names_other_states(tmp_path, binary, flags):
+    """The tables of a cooling and of a walled run, too."""
+    d = str(tmp_path / "r")
+    subprocess.run([binary, "run", "--N", "300", "--warmup", "5",
+                    "--collisions", "20", "--out", d, "--quiet"] + flags,
+                   check=True, stderr=subprocess.DEVNULL,
+                   stdout=subprocess.DEVNULL)
+    files = sorted(glob.glob(os.path.join(d, "*.tsv")))
+    assert any(f.endswith(("hcs_series.tsv", "profile_y.tsv")) for f in files)
+    for f in files:
+        t = roughgas.read_table(f)
+        df = pd.read_csv(f, sep="\t", comment="#")
+        assert list(df.columns) == t.names, f
+        assert len(df) == len(t), f
+
+
 def test_load_to_pandas(run_dir):
     run = roughgas.load(run_dir)
     assert run.summary["mu"] == math.inf
