@@ -11,10 +11,7 @@
 #       each LONG binary in build/ with --long (its long statistical
 #       cases), and every tests/long_*.sh with build/roughgas
 #
-# Jobs run JOBS at a time (default: one more than the cores, nproc + 1:
-# the crash, fault and Slurm tests spend much of their time waiting on
-# fsync, sleeps and daemons, and a third job keeps both cores busy),
-# longest first; each
+# Jobs run JOBS at a time (default: the cores, nproc), longest first; each
 # job's output is printed whole when it ends ("== name (seconds)"), never
 # interleaved with another's. A job counts as failed when its closing line
 # is missing or it exits non-zero without a failure.
@@ -115,7 +112,7 @@ for t in $ordered; do
     esac
 done
 
-jobs=${JOBS:-$(($(nproc 2>/dev/null || echo 2) + 1))}
+jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 t0=$(date +%s)
 # shellcheck disable=SC2012 # the names are ours: 001.job, 002.job, ...
 ls "$d" | sed -n 's/\.job$//p' | xargs -P "$jobs" -n 1 sh "$here/run.sh" --one "$d"
