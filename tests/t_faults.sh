@@ -248,7 +248,13 @@ paper_prep() {
     # as the earlier version
     sed -i 's/^/ /' "$W/report.md" "$W/report.html"
 }
-fault_cmd "report" paper_prep same_again report "$W"
+# the report under faults takes most of this script's time (each report
+# is drawn again from the paper directory): make test (FAULTS=few, every
+# command) leaves it to tests/long_faults.sh, which tries its every call
+# site
+if [ "$FAULTS" != few ] || [ -n "$ONLY" ]; then
+    fault_cmd "report" paper_prep same_again report "$W"
+fi
 
 echo "faults injected in all: $total"
 finish
