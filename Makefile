@@ -7,19 +7,19 @@
 #                   in parallel on the cores (JOBS=n to choose); ends
 #                   "N passed, N failed, N skipped" (tests/run.sh). Measured
 #                   from a fresh clone on this project's 2-core machine:
-#                   the tests 446 s wall, 794 CPU-seconds; .ci/run (packages,
-#                   build, make test, make check-long) 19 min 10 s
+#                   the tests 384 s wall, 639 CPU-seconds; .ci/run (packages,
+#                   build, make test, make check-long) 17 min 43 s
 #   make check-long the long statistical tests, several seeds each (Haff's
 #                   cooling rate, rough free cooling, seed independence),
 #                   theta/T against the DSMC oracle (test_dsmc), a fault at
 #                   every call site (long_faults.sh) and 100 kills
-#                   (long_crash.sh): 646 s wall, 904 CPU-seconds; .ci/run
+#                   (long_crash.sh): 614 s wall, 1050 CPU-seconds; .ci/run
 #                   runs both
 #   make mutate     the mutation score: each entry of tests/mutations/
 #                   changed into the source, the tests it names rebuilt and
 #                   run (they must fail), the file restored
 #                   (tools/mutate.sh; MUT=name for one entry); not in make
-#                   test or CI: 18 min on the 2 shared cores
+#                   test or CI: 18 min for 70 entries on the 2 shared cores
 #   make bench      the speed benchmark
 #   make fuzz       libFuzzer on every reader, FUZZ_SECONDS (60) each; not in
 #                   make test (fuzz/run.sh)
