@@ -193,8 +193,8 @@ def read_table(path, blocks=False):
     Every table the project writes: the run's (timeseries.tsv, profile.tsv,
     the cell-wise files; comment lines '#' first, then a line of column
     names, then the rows), roughgas collect's table.tsv and a sweep's
-    sweep.tsv (a line of names, then rows), and files of older versions
-    whose names stand in the last '#' line. The names line is the first
+    sweep.tsv (a line of names, then rows), and tables whose names stand
+    only in their last '#' line. The names line is the first
     line after the comments none of whose fields is a number. Cells
     become numbers where a whole column is (NA as nan, inf as inf),
     booleans for true/false, strings else (see _column)."""

@@ -1,6 +1,6 @@
 """Tables as users read them: read_table names the columns of every table
 the project writes (a run's, collect's table.tsv, a sweep's sweep.tsv, and
-files of older versions) with numbers as numbers; pandas.read_csv(sep="\\t",
+tables whose names stand only in a '#' line) with numbers as numbers; pandas.read_csv(sep="\\t",
 comment="#") names the run's columns too; load(DIR).to_pandas(); summary
 "inf" as float inf; an H5MD trajectory attached through roughgas.h5md."""
 import glob
@@ -108,7 +108,7 @@ def test_load_to_pandas(run_dir):
 
 
 def test_older_tables(tmp_path):
-    # the names in the last '#' line, as older versions wrote them
+    # the names only in the last '#' line
     f = tmp_path / "old.tsv"
     f.write_text("# a series\n# t\tT\n0\t1.5\n1\tinf\n")
     t = roughgas.read_table(f)
