@@ -5,6 +5,7 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <string.h>
 
 static void html_esc(FILE *f, const char *s)
 {
@@ -113,4 +114,10 @@ void cli_doc_img(cli_doc *r, const char *src, const char *caption)
     fputs("\" style=\"max-width:100%\"><figcaption>", r->html.f);
     html_esc(r->html.f, caption);
     fputs("</figcaption></figure>\n", r->html.f);
+}
+
+void cli_doc_list_add(char *buf, size_t len, const char *word)
+{
+    size_t n = strlen(buf);
+    snprintf(buf + n, len - n, "%s%s", n ? ", " : "", word);
 }

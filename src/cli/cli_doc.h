@@ -21,6 +21,10 @@ typedef struct {
 void cli_doc_end_list(cli_doc *r);
 /* A heading of level 1.. */
 void cli_doc_h(cli_doc *r, int level, const char *text);
+
+/* word appended to the list in buf (len bytes), after ", " unless the list
+ * is empty; cut at len like snprintf. */
+void cli_doc_list_add(char *buf, size_t len, const char *word);
 /* A paragraph, and a list item, of printf-formatted text. */
 void cli_doc_p(cli_doc *r, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));

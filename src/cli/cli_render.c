@@ -749,14 +749,11 @@ static int study_body(cli_doc *r, const rgpd *d)
     x = rgpd_val_at(d, p0, "shear");
     if (isfinite(x)) snprintf(shear, sizeof shear, "%g", x);
     for (int i = 0; i < c->ne; i++)
-        snprintf(elist + strlen(elist), sizeof elist - strlen(elist), "%s%s",
-                 i ? ", " : "", c->e[i]);
+        cli_doc_list_add(elist, sizeof elist, c->e[i]);
     for (int i = 0; i < c->nbeta; i++)
-        snprintf(blist + strlen(blist), sizeof blist - strlen(blist), "%s%s",
-                 i ? ", " : "", c->beta[i]);
+        cli_doc_list_add(blist, sizeof blist, c->beta[i]);
     for (int i = 0; i < c->nmu; i++)
-        snprintf(mlist + strlen(mlist), sizeof mlist - strlen(mlist), "%s%s",
-                 i ? ", " : "", mu_label(c->mu[i]));
+        cli_doc_list_add(mlist, sizeof mlist, mu_label(c->mu[i]));
     cli_doc_h(r, 2, "What was run");
     cli_doc_li(r, "Mode --%s: %d runs (e in {%s}, β0 in {%s}, μ in {%s}), N = "
               "%ld, φ = %s, κ = %g, shear rate %s, Lees-Edwards boundaries, "

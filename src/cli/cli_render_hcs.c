@@ -18,11 +18,9 @@ static void what_was_run(cli_doc *r, const rgpd *d)
     const rgp_cfg *c = d->c;
     char elist[128] = "", blist[256] = "";
     for (int i = 0; i < c->ne; i++)
-        snprintf(elist + strlen(elist), sizeof elist - strlen(elist), "%s%s",
-                 i ? ", " : "", c->e[i]);
+        cli_doc_list_add(elist, sizeof elist, c->e[i]);
     for (int i = 0; i < c->nbeta; i++)
-        snprintf(blist + strlen(blist), sizeof blist - strlen(blist), "%s%s",
-                 i ? ", " : "", c->beta[i]);
+        cli_doc_list_add(blist, sizeof blist, c->beta[i]);
     cli_doc_h(r, 2, "What was run");
     cli_doc_li(r, "Preset %s: %d runs, seed %llu, κ = %g, φ = %g, no shear. "
                   "Free cooling at e in {%s} and β in {%s} at N = %ld from a "
