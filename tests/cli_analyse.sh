@@ -100,7 +100,7 @@ done
 report "the analysis's data files equal the run's (and it counts the configurations)" "$why"
 
 if [ -n "$PY" ]; then
-    why=$("$PY" - "$T/a/analysis/analysis.json" "$T/a/summary.json" <<'EOF'
+    why=$("$PY" - "$T/a/analysis/analysis.json" "$T/a/summary.json" 2>&1 <<'EOF'
 import json, sys
 a = json.load(open(sys.argv[1]))
 s = json.load(open(sys.argv[2]))
@@ -112,7 +112,7 @@ bad = [k for k in keys if k not in a or a[k] != s[k]]
 if bad: print("differ:", bad)
 if a.get("configurations") != s["samples"]: print("configurations differ")
 EOF
-)
+) || why="the check's script failed: $why"
     report "analysis.json parses as JSON and agrees" "$why"
 else
     skip "analysis.json parses as JSON and agrees" "no python3"

@@ -1146,7 +1146,10 @@ static void t_shear_energy_identity(void)
  * particle's last collision) and checks, from the states before and after
  * each event: the pair's energy is unchanged and its spins are untouched,
  * bit for bit; every other collision loses energy, as much as its record
- * says; both kinds happen often, and each is counted as a collision. */
+ * says; both kinds happen often, and each is counted as a collision. The
+ * velocities are rescaled every 400 collisions, as a cooling run does: the
+ * clock then runs f times faster, and a time elapsed before the rescale
+ * counts 1/f as much against tc. */
 static void t_tc_model(void)
 {
     rg_params p = mkparams(300, 0.25, 0.8, 0.5, 0.4, 0.0, 91);
@@ -1203,6 +1206,17 @@ static void t_tc_model(void)
         }
         memcpy(v0, v1, bytes);
         memcpy(w0, w1, bytes);
+        /* a cooling run's rescale: the clock runs f times faster, so a time
+         * elapsed before it counts 1/f as much against tc after it */
+        if (ncoll % 400 == 0) {
+            double f = ncoll % 800 == 0 ? 0.5 : 4.0, t = rgs_time(s);
+            if (rgs_rescale(s, f) != RG_OK) {
+                CHECK(0, "collision %ld: rgs_rescale(%g) refused", ncoll, f);
+                break;
+            }
+            for (int k = 0; k < N; k++) last[k] = t - (t - last[k]) / f;
+            rgs_state(s, NULL, v0, w0);
+        }
     }
     fprintf(stderr, "  tc %g: %ld collisions inside tc (worst |dE|/E %.2g), "
             "%ld outside (worst |dE - record| / E %.2g)\n",

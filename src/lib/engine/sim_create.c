@@ -600,9 +600,16 @@ rg_status rgs_rescale(rg_sim *s, double f)
         M += m;
     }
     rg_vec3 u = rgv_scale(P, 1.0 / M);
+    /* Faster by f, the clock measures a time elapsed before the rescale
+     * as 1/f of what it was: the TC model's times since the last
+     * collisions shrink alike, so that its window tc keeps its meaning in
+     * the clock that runs on. */
+    double t = s->t;
     for (int i = 0; i < s->N; i++) {
         s->pt[i].v = rgv_scale(rgv_sub(s->pt[i].v, u), f);
         s->spin[i] = rgv_scale(s->spin[i], f);
+        if (s->last_coll[i] > -HUGE_VAL)
+            s->last_coll[i] = t - (t - s->last_coll[i]) / f;
     }
     for (int i = 0; i < s->N; i++) rgsi_predict(s, i);
     rgq_rebuild(s->q);
