@@ -695,6 +695,75 @@ static void dense_start(void)
     }
 }
 
+/* Neighbour lists between walls: a dense inelastic rough gas under
+ * gravity on lists follows the cell engine's event for event (the same
+ * partners, the times to round-off) until chaos parts them, and keeps its
+ * invariants (rgs_check) and its spheres off the walls over a longer run. */
+static void nlist_walls(void)
+{
+    rg_params p = walled(1000, 0.4, RG_WALLS_FLAT, 0.5, 5);
+    p.e = 0.9;
+    p.beta = 0.2;
+    rg_sim *sc = NULL, *sl = NULL;
+    char err[256];
+    p.nlist = -1;
+    CHECK(rgs_create(&p, &sc, err, sizeof err) == RG_OK, "cells: %s", err);
+    p.nlist = 1;
+    CHECK(rgs_create(&p, &sl, err, sizeof err) == RG_OK, "lists: %s", err);
+    if (!sc || !sl) {
+        rgs_destroy(sc);
+        rgs_destroy(sl);
+        return;
+    }
+    CHECK(rgs_nlist(sl) && !rgs_nlist(sc), "lists %d, cells %d", rgs_nlist(sl),
+          rgs_nlist(sc));
+    int same = 0, nwall = 0;
+    double worst = 0.0;
+    rg_event a, b;
+    for (int k = 0; k < 3000; k++) {
+        do
+            CHECK(rgs_step(sc, &a) == RG_OK, "cells: %s", rgs_error(sc));
+        while (a.kind != RG_EV_COLLISION && a.kind != RG_EV_WALL);
+        do
+            CHECK(rgs_step(sl, &b) == RG_OK, "lists: %s", rgs_error(sl));
+        while (b.kind != RG_EV_COLLISION && b.kind != RG_EV_WALL);
+        int ai = a.i < a.j || a.j < 0 ? a.i : a.j, aj = a.i ^ a.j ^ ai;
+        int bi = b.i < b.j || b.j < 0 ? b.i : b.j, bj = b.i ^ b.j ^ bi;
+        if (a.kind != b.kind || ai != bi || aj != bj) break;
+        worst = fmax(worst, fabs(a.t - b.t) / (1.0 + a.t));
+        if (worst > 1e-6) break;
+        nwall += a.kind == RG_EV_WALL;
+        same++;
+    }
+    CHECK(same >= 500 && nwall >= 20, "the engines agree for %d contacts (%d "
+          "with the walls), the times to %.3g", same, nwall, worst);
+    fprintf(stderr, "  lists and cells: the same %d contacts (%d with the "
+            "walls), times to %.2g\n", same, nwall, worst);
+    rg_vec3 *r = malloc((size_t)p.N * 3 * sizeof *r), *v = r + p.N,
+            *w = r + 2 * p.N;
+    double LY = rgs_LY(sl), y0 = rgs_floor_y(sl), deep = 0.0;
+    for (int k = 0; k < 200000; k++) {
+        if (rgs_step(sl, &b) != RG_OK) {
+            CHECK(0, "lists, event %d: %s", k, rgs_error(sl));
+            break;
+        }
+        if (k % 20000 == 19999) {
+            char msg[256];
+            CHECK(rgs_check(sl, msg, sizeof msg) == RG_OK, "%s", msg);
+            rgs_state(sl, r, v, w);
+            for (int i = 0; i < p.N; i++) {
+                double h = r[i].y - y0;
+                deep = fmax(deep, fmax(0.5 - h, h - (LY - 0.5)));
+            }
+            rgs_rebase(sl);
+        }
+    }
+    CHECK(deep < 1e-9, "a sphere %g into a wall", deep);
+    free(r);
+    rgs_destroy(sc);
+    rgs_destroy(sl);
+}
+
 static const rgt_case cases[] = {
     {"wall_rule", wall_rule},
     {"thermal_draw", thermal_draw},
@@ -708,6 +777,7 @@ static const rgt_case cases[] = {
     {"vibrated_floor", vibrated_floor},
     {"bad_params", bad_params},
     {"dense_start", dense_start},
+    {"nlist_walls", nlist_walls},
 };
 
 int main(int argc, char **argv)

@@ -180,9 +180,14 @@ static inline void predict(rg_sim *s, int i)
 
 void rgsi_predict(rg_sim *s, int i) { predict(s, i); }
 
+static double nl_exit_time(const rg_sim *s, int i);
+
 void rgsi_recross(rg_sim *s, int i)
 {
-    predict_crossing(s, i);
+    if (s->nl)
+        s->ev[i].cross_t = s->t + nl_exit_time(s, i);
+    else
+        predict_crossing(s, i);
     schedule(s, i);
 }
 
@@ -277,6 +282,7 @@ nl_predict_as(rg_sim *s, int i, int mixed)
 {
     particle *a = &s->pt[i];
     best_event best = {INFINITY, -1};
+    if (s->walls) wall_best(s, i, &best);
     nl_scan_as(s, i, a->r, a->v, mixed, &best);
     remember(s, i, &best);
     s->ev[i].cross_t = s->t + nl_exit_time(s, i);

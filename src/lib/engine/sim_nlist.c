@@ -194,7 +194,7 @@ void rgsi_nl_choose(rg_sim *s, const rg_params *p, double *wmin)
 {
     int want = p->nlist > 0 || (p->nlist == 0 && p->phi >= RG_NLIST_PHI);
     double wn = (s->mixed ? s->dmax : 1.0) + 2.0 * RG_NL_SKIN;
-    s->nl = want && p->shear == 0.0 && p->walls == RG_WALLS_NONE &&
+    s->nl = want && p->shear == 0.0 &&
             floor(s->L / (wn * (1.0 + 1e-12))) >= 3.0;
     if (!s->nl) return;
     s->nl_skin = RG_NL_SKIN;

@@ -539,8 +539,6 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (p->shear > 0.0)
         BAD("walls with Lees-Edwards shear (shear = %g): give --shear 0; the "
             "walls' motion (--wall-speed) shears a walled gas", p->shear);
-    if (p->nlist == 1)
-        BAD("walls use cell lists: give --nlist 0 or -1, not 1");
     return RG_OK;
 #undef BAD
 }
