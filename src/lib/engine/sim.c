@@ -275,14 +275,14 @@ static double nl_exit_time(const rg_sim *s, int i)
     return rgb_exit_time(dr, a->v, s->nl_exit2);
 }
 
-/* Predict i's next event from its list: its first collision, or leaving
- * its shell. */
+/* Predict i's next event from its list: its first collision, a wall's
+ * contact (walls a constant in each copy), or leaving its shell. */
 static inline __attribute__((always_inline)) void
-nl_predict_as(rg_sim *s, int i, int mixed)
+nl_predict_as(rg_sim *s, int i, int mixed, int walls)
 {
     particle *a = &s->pt[i];
     best_event best = {INFINITY, -1};
-    if (s->walls) wall_best(s, i, &best);
+    if (walls) wall_best(s, i, &best);
     nl_scan_as(s, i, a->r, a->v, mixed, &best);
     remember(s, i, &best);
     s->ev[i].cross_t = s->t + nl_exit_time(s, i);
@@ -290,16 +290,22 @@ nl_predict_as(rg_sim *s, int i, int mixed)
     schedule(s, i);
 }
 
-static void nl_predict_mono(rg_sim *s, int i) { nl_predict_as(s, i, 0); }
+static void nl_predict_mono(rg_sim *s, int i) { nl_predict_as(s, i, 0, 0); }
 static __attribute__((noinline)) void nl_predict_mix(rg_sim *s, int i)
 {
-    nl_predict_as(s, i, 1);
+    nl_predict_as(s, i, 1, s->walls);
+}
+static __attribute__((noinline)) void nl_predict_walls(rg_sim *s, int i)
+{
+    nl_predict_as(s, i, 0, 1);
 }
 
 static void nl_predict(rg_sim *s, int i)
 {
     if (s->mixed)
         nl_predict_mix(s, i);
+    else if (s->walls)
+        nl_predict_walls(s, i);
     else
         nl_predict_mono(s, i);
 }
