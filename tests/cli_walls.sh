@@ -208,6 +208,66 @@ else
         "exit status $rc or no python: $(errtext)"
 fi
 
+# gravity along x between thermal walls (Poiseuille flow) of inelastic
+# rough spheres: the walls' x forces carry the weight, N m g / L^2; P_xy
+# falls from the floor's force by g times the mass below (dP_xy/dy =
+# -rho g; in the bins off the walls, where half a bin's centres lie below
+# its middle); u_x is even about the mid-plane; the fall puts in what the
+# collisions and the walls take out
+rg run --N 400 --phi 0.05 --shear 0 --e 0.9 --beta 0 --walls thermal \
+    --gravity 0.1 --gravity-axis x --profile-bins 10 --warmup 20 \
+    --collisions 2000 --seed 3 --quiet --out "$T/poiseuille"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+if [ -z "$why" ] && [ -n "$PY" ]; then
+    why=$("$PY" - "$T/poiseuille" <<'EOF'
+import json, math, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+w = d["walls"]
+N, g, phi, H = d["N"], w["gravity"], d["phi"], w["height"]
+L = math.sqrt(N * math.pi / 6 / (phi * H))
+out = []
+if w["gravity_axis"] != "x":
+    out.append("gravity_axis %r" % w["gravity_axis"])
+fb, ft = (w[k]["force_per_area"]["x"] for k in ("bottom", "top"))
+eb, et = (w[k]["force_per_area_err"]["x"] for k in ("bottom", "top"))
+want = N * g / L ** 2
+if not abs(fb + ft - want) < 4 * math.hypot(eb, et) + 2e-3 * want:
+    out.append("walls' x force %g, weight per area %g" % (fb + ft, want))
+lines = open(sys.argv[1] + "/profile_y.tsv").read().split("\n")
+head = lines[0].split("\t")
+rows = [dict(zip(head, map(float, l.split("\t")))) for l in lines[1:]
+        if l and not l.startswith("#")]
+nb = len(rows)
+dy = H / nb
+below = 0.0  # the mass per area of the centres below each bin's centre
+for b, r in enumerate(rows):
+    at = below + 0.5 * r["n"] * dy
+    p = fb - g * at
+    if 0 < b < nb - 1 and not abs(r["P_xy"] - p) < 4 * r["P_xy_err"] + 0.01 * want:
+        out.append("bin %d: P_xy %g +- %g, floor's force less the weight "
+                   "below %g" % (b, r["P_xy"], r["P_xy_err"], p))
+    below += r["n"] * dy
+    s = rows[nb - 1 - b]
+    if not abs(r["u_x"] - s["u_x"]) < 4 * math.hypot(r["u_x_err"], s["u_x_err"]) + 0.02:
+        out.append("u_x not even: bin %d %g, bin %d %g" % (b, r["u_x"], nb - 1 - b, s["u_x"]))
+if not rows[nb // 2]["u_x"] < rows[0]["u_x"] < 0.0:
+    out.append("u_x %g at the wall, %g in the middle: no downward flow"
+               % (rows[0]["u_x"], rows[nb // 2]["u_x"]))
+ein, diss = d["energy_input"], d["dissipation_rate"]
+if not abs(ein / diss - 1.0) < 0.02:
+    out.append("energy input %g against dissipation %g" % (ein, diss))
+print("; ".join(out))
+EOF
+)
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
+fi
+if [ -n "$PY" ]; then
+    report "Poiseuille flow: the walls carry the weight, P_xy falls by rho g, u_x even, input = dissipation" "$why"
+else
+    skip "Poiseuille flow: the walls carry the weight" "no /usr/bin/python3"
+fi
+
 # ------------------------------------------------------------------
 # impossible combinations: one line, status 2
 
@@ -231,6 +291,14 @@ refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
     run $SMALL --shear 0 --drive-white -1 --out "$T/bad9"
 refuse "white noise with a mixture between walls is refused" 'one species' -- \
     run $SMALL --shear 0 --walls flat --drive-white 1 --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
+refuse "gravity along x without walls is refused" 'gravity needs walls' -- \
+    run $SMALL --shear 0 --gravity 1 --gravity-axis x --out "$T/bad11"
+refuse "a vibrated floor with gravity along z is refused" 'gravity along y' -- \
+    run $SMALL --shear 0 --walls flat --gravity 1 --gravity-axis z --vibrate-A 0.5 --vibrate-F 1 --out "$T/bad12"
+refuse "gravity along x between smooth flat walls is refused" 'friction' -- \
+    run $SMALL --shear 0 --walls flat --gravity 1 --gravity-axis x --wall-beta -1 --out "$T/bad13"
+refuse "an unknown gravity axis is refused with the axes" 'x,y,z' -- \
+    run $SMALL --shear 0 --walls flat --gravity 1 --gravity-axis w --out "$T/bad14"
 
 # an inelastic gas on a still flat floor comes to rest: the run stops with
 # one line that says so and what would put energy in
@@ -271,6 +339,34 @@ else
     report "a killed walled run resumes with the same bits" "$why$(same_results "$T/ref" "$T/kill")"
 fi
 
+# the same with gravity along z between flat rough walls and a moving
+# ceiling
+P="--N 400 --phi 0.03 --shear 0 --e 0.9 --beta 0.3 --walls flat --wall-speed 0.5 --gravity 0.2 --gravity-axis z --seed 6 --warmup 10 --collisions 2500 --quiet"
+rg run $P --out "$T/refz"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+report "the walled reference run under gravity along z completes" "$why"
+"$BIN" run $P --checkpoint-every 0.005 --out "$T/killz" >"$T/bg.out" 2>"$T/bg.err" &
+pid=$!
+k=0
+while [ ! -f "$T/killz/.checkpoint" ] && [ $k -lt 500 ]; do
+    sleep 0.02
+    k=$((k + 1))
+done
+sleep 0.3
+kill -KILL "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+krc=$?
+if [ "$krc" -ne 137 ]; then
+    skip "a killed run under gravity along z resumes with the same bits" "the run ended before the kill (status $krc)"
+else
+    rg run --resume "$T/killz"
+    why=
+    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
+    cmp -s "$T/refz/profile_y.tsv" "$T/killz/profile_y.tsv" || why="${why}profile_y.tsv differs; "
+    report "a killed run under gravity along z resumes with the same bits" "$why$(same_results "$T/refz" "$T/killz")"
+fi
+
 # ------------------------------------------------------------------
 # --from a walled run's final.xyz: the walls come with the file
 
@@ -280,6 +376,11 @@ why=
 grep -q '"walls": {"kind": "flat"' "$T/from/summary.json" 2>/dev/null || why="${why}no flat walls in summary.json; "
 grep -q '"gravity": 0.05' "$T/from/summary.json" 2>/dev/null || why="${why}not the file's gravity; "
 report "a run --from a walled final.xyz keeps its walls, gravity and box" "$why"
+rg run --from "$T/refz/final.xyz" --warmup 0 --collisions 5 --quiet --out "$T/fromz"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+grep -q '"gravity_axis": "z"' "$T/fromz/summary.json" 2>/dev/null || why="${why}not the file's gravity axis; "
+report "a run --from a final.xyz keeps its gravity axis" "$why"
 
 # ------------------------------------------------------------------
 # roughgas plot

@@ -53,6 +53,9 @@ static const char *const *companions(const char *name)
                                        "--e", "0.8", "--gravity", "1",
                                        "--vibrate-A", "0.5", "--vibrate-F",
                                        "1", LONGER, NULL};
+    static const char *const gaxis[] = {"--shear", "0", "--walls", "thermal",
+                                        "--e", "0.8", "--gravity", "1",
+                                        LONGER, NULL};
     static const char *const drive[] = {"--shear", "0", "--drive-white", "1",
                                         LONGER, NULL};
 #undef LONGER
@@ -60,6 +63,7 @@ static const char *const *companions(const char *name)
     if (!strcmp(name, "walls") || !strcmp(name, "drive-white")) return walls;
     if (!strcmp(name, "wall-T") || !strcmp(name, "wall-T-top")) return thermal;
     if (!strcmp(name, "gravity")) return grav;
+    if (!strcmp(name, "gravity-axis")) return gaxis;
     if (!strncmp(name, "wall-", 5)) return flat;
     if (!strcmp(name, "vibrate-A") || !strcmp(name, "vibrate-kind")) return vib;
     if (!strcmp(name, "vibrate-F")) return vibf;

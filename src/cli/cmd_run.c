@@ -424,12 +424,12 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
      * otherwise (before phi: a walled box holds the gas in L^2 (L - gap)) */
     static const char *const keys[] = {
         "e", "beta", "kappa", "shear", "mu", "walls", "wall-T", "wall-T-top",
-        "wall-speed", "gravity", "vibrate-A", "vibrate-F", "vibrate-kind",
-        "drive-white"};
+        "wall-speed", "gravity", "gravity-axis", "vibrate-A", "vibrate-F",
+        "vibrate-kind", "drive-white"};
     const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu,
                                x.walls, x.wall_T, x.wall_T_top, x.wall_speed,
-                               x.gravity, x.vibrate_A, x.vibrate_F,
-                               x.vibrate_kind, x.drive_white};
+                               x.gravity, x.gravity_axis, x.vibrate_A,
+                               x.vibrate_F, x.vibrate_kind, x.drive_white};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         const cli_spec *sp = cli_find_spec(keys[k]);
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))

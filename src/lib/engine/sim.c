@@ -464,6 +464,8 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
              * less g t J_y */
             ev->dE_i =
                 rgwl_energy(&bi_w, a->v, s->spin[i]) - Ei - gt * out.impulse.y;
+            if (s->gside > 0.0) /* the same along x or z */
+                ev->dE_i -= s->gside * t * *vec_at(&out.impulse, s->gax);
         }
     }
     if (s->nl) { /* and j's list's particles, while i's prediction runs */
@@ -494,6 +496,8 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
     bring_up(a, t);
     rg_vec3 v = a->v;
     v.y -= gt; /* the lab's */
+    double gst = s->gside * t; /* gravity along x or z: the same there */
+    if (s->gside > 0.0) *vec_at(&v, s->gax) -= gst;
     rg_vec3 n = rgv_make(0.0, k == 0 ? 1.0 : -1.0, 0.0);
     /* the floor's own velocity: a sine floor's, or the sawtooth's strike */
     double vy = 0.0;
@@ -523,6 +527,10 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
         rgwl_flat(tc ? &elastic : &law, &b, n, V, &v, &s->spin[i], &out);
     }
     v.y += gt;
+    if (s->gside > 0.0) {
+        *vec_at(&v, s->gax) += gst;
+        s->gjt += *vec_at(&out.impulse, s->gax) * t;
+    }
     a->v = v;
     a->count++;
     s->nwall++;
@@ -537,7 +545,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
     /* under gravity every sphere comes back to the floor: there, a new
      * falling frame before its velocities run far from the lab's (which
      * would add crossings) */
-    if (s->grav * t > s->fall_vmax) rgs_rebase(s);
+    if (s->gfall * t > s->fall_vmax) rgs_rebase(s);
 }
 
 static void do_crossing(rg_sim *s, int i)

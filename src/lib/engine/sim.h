@@ -253,6 +253,11 @@ uint64_t rgs_wall_collisions(const rg_sim *s);
 /* The kinetic energy white-noise driving has put in since the start (0
  * without). */
 double rgs_drive_energy(const rg_sim *s);
+/* The work gravity along x or z (gravity_axis 0 or 2) has done on the gas
+ * since the start, -g times the time integral of the total momentum along
+ * the axis, exact between events (0 for gravity along y, whose work is
+ * the fall of the potential energy m g y). */
+double rgs_gravity_work(const rg_sim *s);
 /* The interval of the driving's kicks for p: drive_dt, or when 0 a quarter
  * of the mean free time 1 / (4 n sqrt(pi T0) chi(phi)) (Enskog's
  * collision rate, Carnahan-Starling chi). */

@@ -43,7 +43,10 @@ static void walls_setup(rg_sim *s, const rg_params *p)
     s->LY = s->L - rgs_wall_gap_params(p);
     s->wlo = -0.5 - (p->vibrate_kind == 0 ? p->vibrate_A : 0.0);
     s->ypub = -0.5 * s->L - s->wlo - 0.5;
-    s->grav = p->gravity;
+    s->gax = p->gravity_axis;
+    s->gfall = p->gravity;
+    s->grav = s->gax == 1 ? p->gravity : 0.0;
+    s->gside = s->gax == 1 ? 0.0 : p->gravity;
     s->wall_u[0] = -0.5 * p->wall_speed;
     s->wall_u[1] = 0.5 * p->wall_speed;
     s->wall_T[0] = p->wall_T;
@@ -512,6 +515,13 @@ void rgs_destroy(rg_sim *s)
 /* ------------------------------------------------------------------ */
 /* whole-state operations                                              */
 
+/* x brought into [0, L) of the period L */
+static double fold(double x, double L)
+{
+    double y = x - L * floor(x / L);
+    return y < L ? y : 0.0;
+}
+
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
     double h = 0.5 * s->L;
@@ -529,6 +539,9 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             if (s->vrow != 0.0)
                 p.x = rgb_from_row_frame(p.x, row_offset(s, idx[1], s->t),
                                          s->L);
+            if (s->gside > 0.0) /* the frame has fallen along gax */
+                *vec_at(&p, s->gax) =
+                    fold(*vec_at(&p, s->gax) - fall_at(s, s->t), s->L);
             r[i] = rgv_make(p.x - h, s->walls ? p.y + s->ypub : p.y - h,
                             p.z - h);
         }
@@ -536,6 +549,7 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             v[i] = rgb_flight_vel(a->v, s->t - a->t);
             v[i].x += s->u_row[idx[1]];
             v[i].y -= s->grav * s->t;
+            if (s->gside > 0.0) *vec_at(&v[i], s->gax) -= s->gside * s->t;
         }
         if (w) w[i] = s->spin[k];
     }
@@ -558,6 +572,41 @@ static void fall_frame_reset(rg_sim *s, double t)
     rgq_rebuild(s->q);
 }
 
+/* Gravity along x or z: the work of this frame's t, -g (integral of the
+ * lab's momentum P_f - M g t along gax), with the frame's momentum P_f
+ * constant between wall contacts: its integral is P_f(t) t - gjt. */
+static double side_work(const rg_sim *s, double t)
+{
+    double P = 0.0, M = 0.0, g = s->gside;
+    for (int i = 0; i < s->N; i++) {
+        double m = slot_body(s, i).m;
+        rg_vec3 v = s->pt[i].v;
+        P += m * *vec_at(&v, s->gax);
+        M += m;
+    }
+    return -g * (P * t - s->gjt - 0.5 * M * g * t * t);
+}
+
+/* The same for gravity along x or z: the lab origin's offset goes into
+ * yfall, every velocity's component along gax changes by -g t. */
+static void side_frame_reset(rg_sim *s, double t)
+{
+    double gt = s->gside * t;
+    s->gwork += side_work(s, t);
+    s->gjt = 0.0;
+    s->sfall = fold(fall_at(s, t), s->L);
+    for (int i = 0; i < s->N; i++) {
+        *vec_at(&s->pt[i].v, s->gax) -= gt;
+        rgsi_recross(s, i);
+    }
+    rgq_rebuild(s->q);
+}
+
+double rgs_gravity_work(const rg_sim *s)
+{
+    return s->gside > 0.0 ? s->gwork + side_work(s, s->t) : 0.0;
+}
+
 void rgs_rebase(rg_sim *s)
 {
     double t = s->t;
@@ -573,6 +622,7 @@ void rgs_rebase(rg_sim *s)
     s->t_base += t;
     s->t = 0.0;
     if (s->grav > 0.0) fall_frame_reset(s, t);
+    if (s->gside > 0.0) side_frame_reset(s, t);
 }
 
 /* mass of the particle in internal slot i */

@@ -162,7 +162,12 @@ struct rg_sim {
      * less that (mod L), its lab v_y is v_y - g t. rgs_rebase starts a new
      * frame at the lab's velocity: the velocities change by -g t, the
      * positions and cells stay (the floor's offset goes into yfall), so
-     * that only the crossings are predicted again. */
+     * that only the crossings are predicted again. Gravity along x or z
+     * (gax 0 or 2) falls along the walls: the frame falls along that axis,
+     * every particle shifts alike, so the walls' times are straight-line
+     * ones (grav 0) and the walls move at -g t along gax in the frame
+     * (do_wall), and the lab's origin lies at sfall + g t^2 / 2 along gax
+     * in the frame (fall_at). */
     int walls;           /* rg_walls */
     double LY;           /* floor-to-ceiling height, L - the gap
                             (rgs_wall_gap_params) */
@@ -172,7 +177,13 @@ struct rg_sim {
     double ypub;         /* the public y of the floor's rest position:
                             -L/2, and above it by a sine floor's amplitude,
                             so that public positions stay in [-L/2, L/2) */
-    double grav;         /* g */
+    double grav;         /* g along -y (0 when gravity pulls along x or z) */
+    int gax;             /* the axis gravity pulls along: 0 x, 1 y, 2 z */
+    double gside;        /* g along -x or -z (gax 0 or 2), else 0 */
+    double gfall;        /* g along whichever axis */
+    double gwork;        /* gside: the work gravity did in earlier frames */
+    double gjt;          /* gside: sum of the walls' impulses along gax
+                            times the frame's time of each, this frame */
     double wall_u[2];    /* x velocity of the floor and of the ceiling */
     double wall_T[2];    /* thermal walls' temperatures */
     rg_contact wall_law; /* flat walls' e, beta, mu */
@@ -182,6 +193,8 @@ struct rg_sim {
                             (RGL_VISCO_WALL_B), in place of wall_law.e */
     double yfall;        /* the floor's y in the falling frame at its
                             origin, in [0, L) */
+    double sfall;        /* gside: the lab origin's coordinate along gax
+                            in the falling frame at its origin, in [0, L) */
     double fall_vmax;    /* g t beyond which rgs_step starts a new frame */
     rg_rng wrng;         /* thermal walls' and driving's draws
                             (checkpointed) */
@@ -205,6 +218,19 @@ static inline double floor_at(const rg_sim *s, double t)
     return s->yfall + 0.5 * s->grav * t * t;
 }
 #define WALL_CEIL (-3)
+
+/* gravity along x or z: the lab origin's coordinate along gax in the
+ * falling frame at time t, before it is brought into [0, L) */
+static inline double fall_at(const rg_sim *s, double t)
+{
+    return s->sfall + 0.5 * s->gside * t * t;
+}
+
+/* component k (0 x, 1 y, 2 z) of v */
+static inline double *vec_at(rg_vec3 *v, int k)
+{
+    return k == 0 ? &v->x : k == 1 ? &v->y : &v->z;
+}
 
 /* the radius of the sphere in slot i: the distance of its centre from a
  * wall it touches */

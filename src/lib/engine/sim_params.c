@@ -35,6 +35,7 @@ void rgs_params_default(rg_params *p)
     p->wall_T_top = 0.0;
     p->wall_speed = 0.0;
     p->gravity = 0.0;
+    p->gravity_axis = 1;
     rgl_params_default(p);
 }
 
@@ -470,6 +471,21 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     return walls_room_check(p, L, dmax, err, errlen);
 }
 
+/* Do flat walls meet some species without friction (beta -1 or mu 0 of
+ * the walls' law, or of the species' own where the walls' is "same")? */
+static int smooth_walls(const rg_params *p)
+{
+    int n = p->mix ? p->mix->n : 1;
+    for (int a = 0; a < n; a++) {
+        double beta = p->mix ? p->mix->pair[a][a].beta : p->beta;
+        double mu = p->mix ? p->mix->pair[a][a].mu : p->mu;
+        if (!isnan(p->wall_beta)) beta = p->wall_beta;
+        if (!isnan(p->wall_mu)) mu = p->wall_mu;
+        if (beta == -1.0 || mu == 0.0) return 1;
+    }
+    return 0;
+}
+
 /* The walls' and gravity's fields, and what they cannot go with. */
 static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
 {
@@ -484,6 +500,9 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->gravity >= 0.0 && p->gravity < 1e12))
         BAD("gravity = %g is out of range: need 0 <= gravity < 1e12",
             p->gravity);
+    if (p->gravity_axis < 0 || p->gravity_axis > 2)
+        BAD("gravity-axis = %d is out of range: need 0 (x), 1 (y) or 2 (z)",
+            p->gravity_axis);
     if (!(p->drive_white >= 0.0 && p->drive_white < 1e12))
         BAD("drive-white = %g is out of range: need 0 (off) <= drive-white < "
             "1e12", p->drive_white);
@@ -515,6 +534,9 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
             p->vibrate_A);
     if (p->vibrate_A > 0.0 && p->walls == RG_WALLS_NONE)
         BAD("a vibrated floor needs walls (--walls flat or thermal)");
+    if (p->vibrate_A > 0.0 && p->gravity_axis != 1)
+        BAD("a vibrated floor needs gravity along y (--gravity-axis y): along "
+            "the walls it would throw the gas at nothing that holds it");
     if (p->walls == RG_WALLS_NONE) {
         if (p->gravity > 0.0)
             BAD("gravity needs walls (--walls flat or thermal): in a periodic "
@@ -541,6 +563,11 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
             "walls' motion (--wall-speed) shears a walled gas", p->shear);
     if (p->nlist == 1)
         BAD("walls use cell lists: give --nlist 0 or -1, not 1");
+    if (p->gravity > 0.0 && p->gravity_axis != 1 &&
+        p->walls == RG_WALLS_FLAT && smooth_walls(p))
+        BAD("gravity along %c needs walls with friction: smooth flat walls "
+            "(wall-beta -1 or wall-mu 0) let the gas fall for ever",
+            "xyz"[p->gravity_axis]);
     return RG_OK;
 #undef BAD
 }

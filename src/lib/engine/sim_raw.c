@@ -37,8 +37,11 @@ typedef struct {
 
 /* Walled or driven gases: after the queue's times, the wall collisions
  * (u64), the walls' and kicks' generator (four u64), the energy the kicks
- * put in (f64) and the floor's offset in the falling frame (f64). */
-#define RAW_WALLS_SIZE (7 * sizeof(uint64_t))
+ * put in (f64) and the floor's offset in the falling frame (f64); under
+ * gravity along x or z then the lab origin's offset in the falling frame,
+ * gravity's work of the earlier frames and this frame's sum of wall
+ * impulses times time (three f64). */
+#define RAW_WALLS_SIZE(s) (((s)->gside > 0.0 ? 10 : 7) * sizeof(uint64_t))
 #define RAW_HAS_WALLS(s) ((s)->walls || (s)->drive > 0.0)
 
 static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
@@ -47,7 +50,12 @@ static unsigned char *raw_walls_put(const rg_sim *s, unsigned char *p)
     memcpy(p + sizeof s->nwall, s->wrng.s, sizeof s->wrng.s);
     memcpy(p + 5 * sizeof(uint64_t), &s->drive_in, sizeof s->drive_in);
     memcpy(p + 6 * sizeof(uint64_t), &s->yfall, sizeof s->yfall);
-    return p + RAW_WALLS_SIZE;
+    if (s->gside > 0.0) {
+        memcpy(p + 7 * sizeof(uint64_t), &s->sfall, sizeof s->sfall);
+        memcpy(p + 8 * sizeof(uint64_t), &s->gwork, sizeof s->gwork);
+        memcpy(p + 9 * sizeof(uint64_t), &s->gjt, sizeof s->gjt);
+    }
+    return p + RAW_WALLS_SIZE(s);
 }
 
 static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
@@ -57,12 +65,19 @@ static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
     memcpy(s->wrng.s, p + sizeof s->nwall, sizeof s->wrng.s);
     memcpy(&s->drive_in, p + 5 * sizeof(uint64_t), sizeof s->drive_in);
     memcpy(&s->yfall, p + 6 * sizeof(uint64_t), sizeof s->yfall);
+    if (s->gside > 0.0) {
+        memcpy(&s->sfall, p + 7 * sizeof(uint64_t), sizeof s->sfall);
+        memcpy(&s->gwork, p + 8 * sizeof(uint64_t), sizeof s->gwork);
+        memcpy(&s->gjt, p + 9 * sizeof(uint64_t), sizeof s->gjt);
+    }
     if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3]) ||
-        !isfinite(s->drive_in) || !(s->yfall >= 0.0 && s->yfall < s->L)) {
+        !isfinite(s->drive_in) || !(s->yfall >= 0.0 && s->yfall < s->L) ||
+        !(s->sfall >= 0.0 && s->sfall < s->L) ||
+        !isfinite(s->gwork + s->gjt)) {
         snprintf(err, errlen, "engine state has a corrupt wall generator");
         return NULL;
     }
-    return p + RAW_WALLS_SIZE;
+    return p + RAW_WALLS_SIZE(s);
 }
 
 /* bytes of the lists' part for capacity cap */
@@ -139,7 +154,7 @@ size_t rgs_raw_size(const rg_sim *s)
     total += (size_t)s->ncell * sizeof *s->head;
     total += (size_t)(s->N + 1) * sizeof(double); /* queue times */
     if (s->nl) total += raw_nl_size(s, (size_t)s->nl_cap);
-    if (RAW_HAS_WALLS(s)) total += RAW_WALLS_SIZE;
+    if (RAW_HAS_WALLS(s)) total += RAW_WALLS_SIZE(s);
     return total;
 }
 

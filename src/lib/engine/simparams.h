@@ -129,8 +129,8 @@ typedef struct rg_params {
     double wall_T_top;  /* thermal walls: the ceiling's; 0: wall_T */
     double wall_speed;  /* U: the ceiling moves along +x at U/2, the floor
                            along -x at U/2 (Couette flow) */
-    double gravity;     /* g >= 0 along -y (walls needed): free flight is
-                           parabolic */
+    double gravity;     /* g >= 0 along -y, or along -x or -z by
+                           gravity_axis (walls needed) */
     /* White-noise driving (docs/walls.md, "Driving"): every drive_dt,
      * independent Gaussian kicks to every velocity of variance drive_white
      * drive_dt per component (chi^2 of the stochastic thermostat), less
@@ -146,6 +146,9 @@ typedef struct rg_params {
     int vibrate_kind;
     int drive_spin;     /* 1: kicks to the spins as well, of variance
                            drive_white drive_dt / I per component */
+    int gravity_axis;   /* gravity along -x (0), -y (1, the default: the
+                           gas falls on the floor) or -z (2: along the
+                           walls, held back by their friction) */
 } rg_params;
 
 RG_END_DECLS

@@ -766,6 +766,7 @@ rg_status rgh5_read(rgh5 *h, size_t k, rgx_config *x, char *err, size_t len)
     x->mu = isinf(h->mu) ? (double)NAN : h->mu; /* as the XYZ file: no mu = inf */
     x->walls = h->walls;
     x->wall_T = x->wall_T_top = x->wall_speed = x->gravity = NAN;
+    x->gravity_axis = NAN;
     x->vibrate_A = x->vibrate_F = x->vibrate_kind = x->drive_white = NAN;
     kinds_of(h, x);
     return RG_OK;

@@ -362,6 +362,7 @@ static int read_header(xyz_parse *p, rgx_config *c)
         comment_number(cm, "wall_T_top", &c->wall_T_top, err, errlen) ||
         comment_number(cm, "wall_speed", &c->wall_speed, err, errlen) ||
         comment_number(cm, "gravity", &c->gravity, err, errlen) ||
+        comment_number(cm, "gravity_axis", &c->gravity_axis, err, errlen) ||
         comment_number(cm, "vibrate_A", &c->vibrate_A, err, errlen) ||
         comment_number(cm, "vibrate_F", &c->vibrate_F, err, errlen) ||
         comment_number(cm, "vibrate_kind", &c->vibrate_kind, err, errlen) ||

@@ -41,9 +41,10 @@ typedef struct {
     double time, shear, shear_offset, e, beta, kappa;
     double mu; /* friction coefficient; NaN (absent): constant beta */
     /* a walled or driven run's (NaN when absent): walls (0 none, 1 flat,
-     * 2 thermal), their temperatures and speed, gravity, the floor's
+     * 2 thermal), their temperatures and speed, gravity and its axis (0
+     * x, 1 y, 2 z), the floor's
      * vibration, white-noise driving */
-    double walls, wall_T, wall_T_top, wall_speed, gravity;
+    double walls, wall_T, wall_T_top, wall_speed, gravity, gravity_axis;
     double vibrate_A, vibrate_F, vibrate_kind, drive_white;
     /* kinds of particle: one, radius 0.5 and mass 1 (or no such columns),
      * is the monodisperse gas */

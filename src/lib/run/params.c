@@ -132,8 +132,16 @@ static const rg_param table[] = {
      TRAJ, NULL},
     {"gravity", NULL, RG_PARAM_DOUBLE, OFF(p.gravity), 0, 0, 1e12,
      RG_PARAM_MAX_OPEN, NULL, "d gamma_dot^2",
-     "acceleration g along -y (needs walls): free flight is parabolic",
+     "acceleration g along -y, or along the axis --gravity-axis names "
+     "(needs walls): free flight is parabolic",
      TRAJ, NULL},
+    {"gravity-axis", NULL, RG_PARAM_INT, OFF(p.gravity_axis), 1, 0, 2, 0,
+     NULL, "1",
+     "the axis gravity pulls along, towards its minus end: y (onto the "
+     "floor) or x or z (along the walls, which hold the gas back by "
+     "friction: Poiseuille flow); x or z need flat walls with friction or "
+     "thermal walls, and no vibrated floor",
+     TRAJ, "x|y|z"},
     {"vibrate-A", NULL, RG_PARAM_DOUBLE, OFF(p.vibrate_A), 0, 0, 1e6,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO, "a floor at rest",
      "d", "vibrated floor (needs walls): its amplitude A", TRAJ, NULL},

@@ -277,6 +277,7 @@ static int some_pair_inelastic(const rg_run *r)
 static int at_rest(const rg_params *p)
 {
     return p->walls == RG_WALLS_FLAT && p->gravity > 0.0 &&
+           p->gravity_axis == 1 &&
            !(p->vibrate_A > 0.0) && p->wall_speed == 0.0 &&
            !(p->drive_white > 0.0);
 }

@@ -88,9 +88,12 @@ void rgrw_event(rg_run *r, const rg_event *ev)
                       ev->dE);
 }
 
-/* the gas's potential energy, the sum of m g h (h above the floor) */
+/* the gas's potential energy, the sum of m g h (h above the floor); along
+ * x or z, where the wrapped positions do not say how far the gas fell,
+ * less the work gravity has done since the start */
 static double potential(const rg_run *r)
 {
+    if (r->c.p.gravity_axis != 1) return -rgs_gravity_work(r->sim);
     double g = r->c.p.gravity, E = 0.0, y0 = rgs_floor_y(r->sim);
     for (int i = 0; i < r->N; i++)
         E += (r->mass ? r->mass[i] : 1.0) * g * (r->r[i].y - y0);
@@ -179,8 +182,9 @@ void rgrw_summary(FILE *f, const rg_run *r)
         return;
     }
     fprintf(f, ",\n  \"walls\": {\"kind\": \"%s\", \"height\": %.10g, "
-               "\"gravity\": %.10g",
-            kinds[r->c.p.walls], rgs_LY(r->sim), r->c.p.gravity);
+               "\"gravity\": %.10g, \"gravity_axis\": \"%c\"",
+            kinds[r->c.p.walls], rgs_LY(r->sim), r->c.p.gravity,
+            "xyz"[r->c.p.gravity_axis]);
     static const char *const names[] = {"bottom", "top"};
     for (int k = 0; k < 2; k++) {
         fprintf(f, ",\n    \"%s\": {\"collisions\": %llu, \"force_per_area\": ",
