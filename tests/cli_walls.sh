@@ -268,6 +268,26 @@ else
     skip "Poiseuille flow: the walls carry the weight" "no /usr/bin/python3"
 fi
 
+# white noise drives a binary mixture (m 1 and 8) between thermal walls:
+# what the kicks and the walls put in, the collisions take out
+rg run --N 400 --phi 0.05 --shear 0 --e 0.8 --beta 0 --walls thermal \
+    --drive-white 1 --drive-spin 1 --species small:0.5:1:1,big:0.5:2:8 \
+    --warmup 20 --collisions 300 --seed 4 --quiet --out "$T/drivemix"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+if [ -z "$why" ] && [ -n "$PY" ]; then
+    why=$("$PY" - "$T/drivemix/summary.json" <<'EOF'
+import json, sys
+d = json.load(open(sys.argv[1]))
+ein, drv, diss = d["energy_input"], d["energy_input_drive"], d["dissipation_rate"]
+if not (drv > 0 and abs(ein / diss - 1.0) < 0.05):
+    print("drive %g, energy input %g against dissipation %g" % (drv, ein, diss))
+EOF
+)
+    [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
+fi
+report "white noise drives a mixture between walls: input = dissipation" "$why"
+
 # ------------------------------------------------------------------
 # impossible combinations: one line, status 2
 
@@ -289,8 +309,6 @@ refuse "white noise under shear is refused" 'shear' -- \
     run $SMALL --drive-white 1 --out "$T/bad8"
 refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
     run $SMALL --shear 0 --drive-white -1 --out "$T/bad9"
-refuse "white noise with a mixture between walls is refused" 'one species' -- \
-    run $SMALL --shear 0 --walls flat --drive-white 1 --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
 refuse "gravity along x without walls is refused" 'gravity needs walls' -- \
     run $SMALL --shear 0 --gravity 1 --gravity-axis x --out "$T/bad11"
 refuse "a vibrated floor with gravity along z is refused" 'gravity along y' -- \

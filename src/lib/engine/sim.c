@@ -641,16 +641,29 @@ static void do_shift(rg_sim *s)
 
 /* ---- white-noise driving ---- */
 
+/* The mass and the moment of inertia of the sphere in slot i (unit mass
+ * and diameter for one species) */
+static inline void kick_body(const rg_sim *s, int i, double *m, double *I)
+{
+    if (!s->mixed) {
+        *m = 1.0;
+        *I = 0.25 * s->mat.kappa;
+        return;
+    }
+    rg_body b = slot_body(s, i);
+    *m = b.m;
+    *I = 0.25 * b.kappa * b.m * b.d * b.d;
+}
+
 /* The kick event (queue id N, every drive_dt): every sphere's velocity
  * gets an independent Gaussian kick of variance chi^2 drive_dt per
- * component, less the kicks' mean (the total momentum stays), and with
- * drive_spin its spin one of variance chi^2 drive_dt / I; then every
- * event is predicted again. */
+ * component whatever its mass, less the kicks' mass-weighted mean, sum m
+ * dv / sum m (the total momentum stays), and with drive_spin its spin one
+ * of variance chi^2 drive_dt / I; then every event is predicted again. */
 static __attribute__((noinline)) void do_kick(rg_sim *s)
 {
     int N = s->N;
-    double var = s->drive * s->drive_dt, sd = sqrt(var);
-    double I = 0.25 * s->mat.kappa, sw = sqrt(var / I);
+    double var = s->drive * s->drive_dt, sd = sqrt(var), m, I, M = 0.0;
     rg_vec3 mean = rgv_make(0.0, 0.0, 0.0);
     for (int i = 0; i < N; i++) {
         bring_up(&s->pt[i], s->t);
@@ -658,18 +671,21 @@ static __attribute__((noinline)) void do_kick(rg_sim *s)
         double x = rgrng_normal(&s->wrng), y = rgrng_normal(&s->wrng),
                z = rgrng_normal(&s->wrng);
         s->kick[i] = rgv_make(sd * x, sd * y, sd * z);
-        mean = rgv_add(mean, s->kick[i]);
+        kick_body(s, i, &m, &I);
+        mean = rgv_add(mean, rgv_scale(s->kick[i], m));
+        M += m;
     }
-    mean = rgv_scale(mean, 1.0 / N);
+    mean = rgv_scale(mean, 1.0 / M);
     double e0 = 0.0, e1 = 0.0;
     for (int i = 0; i < N; i++) {
         particle *a = &s->pt[i];
-        e0 += rgv_norm2(a->v);
+        kick_body(s, i, &m, &I);
+        e0 += m * rgv_norm2(a->v);
         a->v = rgv_add(a->v, rgv_sub(s->kick[i], mean));
-        e1 += rgv_norm2(a->v);
+        e1 += m * rgv_norm2(a->v);
         if (s->drive_spin) {
             double x = rgrng_normal(&s->wrng), y = rgrng_normal(&s->wrng),
-                   z = rgrng_normal(&s->wrng);
+                   z = rgrng_normal(&s->wrng), sw = sqrt(var / I);
             double r0 = rgv_norm2(s->spin[i]);
             s->spin[i] = rgv_add(s->spin[i], rgv_make(sw * x, sw * y, sw * z));
             e1 += I * (rgv_norm2(s->spin[i]) - r0);

@@ -517,9 +517,6 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
     if (p->drive_white > 0.0 && p->shear > 0.0)
         BAD("white-noise driving under Lees-Edwards shear (shear = %g): give "
             "--shear 0", p->shear);
-    if (p->drive_white > 0.0 && p->mix && !rgsi_mixture_is_mono(p->mix))
-        BAD("white-noise driving holds one species of spheres: a mixture is "
-            "not supported");
     if (!(p->vibrate_A >= 0.0 && p->vibrate_A < 1e6))
         BAD("vibrate-A = %g is out of range: need 0 (off) <= vibrate-A < 1e6",
             p->vibrate_A);

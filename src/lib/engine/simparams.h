@@ -134,7 +134,7 @@ typedef struct rg_params {
     /* White-noise driving (docs/walls.md, "Driving"): every drive_dt,
      * independent Gaussian kicks to every velocity of variance drive_white
      * drive_dt per component (chi^2 of the stochastic thermostat), less
-     * their mean so that the total momentum stays; 0: off. */
+     * their mass-weighted mean so that the total momentum stays; 0: off. */
     double drive_white;
     double drive_dt;    /* the kicks' interval; 0: a quarter of the mean
                            free time at T0 (rgs_drive_dt_params) */

@@ -159,8 +159,8 @@ static const rg_param table[] = {
      "T gamma_dot",
      "white-noise driving chi^2 (docs/walls.md): every --drive-dt, "
      "independent Gaussian kicks to every velocity, of variance chi^2 "
-     "drive-dt per component, less their mean (the total momentum stays); "
-     "needs --shear 0",
+     "drive-dt per component whatever the mass, less their mass-weighted "
+     "mean (the total momentum stays); needs --shear 0",
      TRAJ, NULL},
     {"drive-dt", NULL, RG_PARAM_DOUBLE, OFF(p.drive_dt), 0, 0, 1e12,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN | RG_PARAM_ZERO,
