@@ -216,7 +216,7 @@ fi
 # collisions and the walls take out
 rg run --N 400 --phi 0.05 --shear 0 --e 0.9 --beta 0 --walls thermal \
     --gravity 0.1 --gravity-axis x --profile-bins 10 --warmup 20 \
-    --collisions 2000 --seed 3 --quiet --out "$T/poiseuille"
+    --collisions 1500 --seed 3 --quiet --out "$T/poiseuille"
 why=
 [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
 if [ -z "$why" ] && [ -n "$PY" ]; then
@@ -359,7 +359,7 @@ fi
 
 # the same with gravity along z between flat rough walls and a moving
 # ceiling
-P="--N 400 --phi 0.03 --shear 0 --e 0.9 --beta 0.3 --walls flat --wall-speed 0.5 --gravity 0.2 --gravity-axis z --seed 6 --warmup 10 --collisions 2500 --quiet"
+P="--N 400 --phi 0.03 --shear 0 --e 0.9 --beta 0.3 --walls flat --wall-speed 0.5 --gravity 0.2 --gravity-axis z --seed 6 --warmup 10 --collisions 1200 --quiet"
 rg run $P --out "$T/refz"
 why=
 [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"

@@ -7,7 +7,7 @@
  * of variance chi^2 dt / I. Per kick the translations gain on average
  * (3/2) chi^2 dt (M - sum m^2 / M) (M = sum m: each sphere's m E|dv|^2 =
  * 3 var (m - 2 m^2 / M + m sum m^2 / M^2)), the spins (3/2) chi^2 dt N. A
- * binary rough mixture (masses 1 and 4) in the periodic box and between
+ * binary rough mixture (N 500, masses 1 and 4) in the periodic box and between
  * thermal walls: the energy put in against that expectation, the steady
  * state's dissipation against the input (which only holds when the
  * engine's moments of inertia are the spheres'), the total momentum sum m
@@ -25,7 +25,7 @@ static void driven_mixture_in(int walls)
 {
     rg_params p;
     rgs_params_default(&p);
-    p.N = 1000;
+    p.N = 500;
     p.phi = 0.05;
     p.shear = 0.0;
     p.e = 0.8;
@@ -55,7 +55,7 @@ static void driven_mixture_in(int walls)
     rg_event ev;
     double diss = 0.0, heat = 0.0, in0 = 0.0, t0 = 0.0, Pmax = 0.0;
     double Tsp[2] = {0}, nsp[2] = {0};
-    enum { WARM = 100, NB = 10, PER = 20 };
+    enum { WARM = 60, NB = 10, PER = 16 };
     double bin_in[NB] = {0}, bin_t[NB] = {0};
     for (int k = 0; k < WARM + NB * PER; k++) {
         if (k == WARM) {

@@ -587,8 +587,9 @@ static double side_work(const rg_sim *s, double t)
     return -g * (P * t - s->gjt - 0.5 * M * g * t * t);
 }
 
-/* The same for gravity along x or z: the lab origin's offset goes into
- * yfall, every velocity's component along gax changes by -g t. */
+/* The same for gravity along x or z: gravity's work so far goes into
+ * gwork, the lab origin's offset into sfall, and every velocity's
+ * component along gax changes by -g t. */
 static void side_frame_reset(rg_sim *s, double t)
 {
     double gt = s->gside * t;
