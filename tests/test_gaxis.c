@@ -7,7 +7,8 @@
  * walls' impulse less N m g t (momentum balance, to round-off), the
  * kinetic energy by the work gravity did (rgs_gravity_work, the integral
  * of -g P along the axis: energy with the potential conserved), the lab's
- * positions fall by g t^2 / 2 between wall contacts; a saved state's
+ * positions fall by g t^2 / 2 between events and a collision's dE_i is the
+ * lab's change of energy; a saved state's
  * future is the uninterrupted one bit for bit; the refused combinations.
  */
 #include <math.h>
@@ -126,10 +127,13 @@ static void balance_x(void) { balance_on(0); }
 static void balance_z(void) { balance_on(2); }
 
 /* The lab's positions along the axis fall by g t^2 / 2 in free flight:
- * the states at two consecutive events, for the spheres neither moved. */
+ * the states at two consecutive events, for the spheres neither moved;
+ * a collision's dE_i is the change of i's kinetic energy in the lab (the
+ * profiles' heat flux takes it), its velocity before the collision the
+ * previous event's less g dt. */
 static void free_fall(void)
 {
-    rg_params p = channel(50, 0.002, RG_WALLS_THERMAL, 0.7, 0, 3);
+    rg_params p = channel(200, 0.05, RG_WALLS_THERMAL, 0.7, 0, 3);
     char err[256];
     rg_sim *s = NULL;
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
@@ -138,29 +142,42 @@ static void free_fall(void)
     rg_vec3 *r = malloc((size_t)N * 6 * sizeof *r), *v = r + N, *w = r + 2 * N;
     rg_vec3 *r1 = r + 3 * N, *v1 = r + 4 * N, *w1 = r + 5 * N;
     rg_event ev;
-    int tested = 0;
-    double L = rgs_L(s), worst = 0.0;
-    for (int k = 0; k < 4000 && tested < 20; k++) {
-        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
-        if (k % 97) continue;
+    int ncoll = 0;
+    double L = rgs_L(s), worst = 0.0, worstE = 0.0, I = 0.25 * p.kappa;
+    rgs_state(s, r, v, w);
+    for (int k = 0; k < 3000; k++) {
         double t = rgs_time(s);
-        rgs_state(s, r, v, w);
         CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
         double dt = rgs_time(s) - t;
         rgs_state(s, r1, v1, w1);
         for (int i = 0; i < N; i++) {
-            if (i == ev.i || i == ev.j) continue;
+            if (i == ev.i || (ev.kind == RG_EV_COLLISION && i == ev.j))
+                continue;
             double want = r[i].x + v[i].x * dt - 0.5 * p.gravity * dt * dt;
             double d = remainder(r1[i].x - want, L);
             double dv = v1[i].x - (v[i].x - p.gravity * dt);
             if (fabs(d) > worst) worst = fabs(d);
             if (fabs(dv) > worst) worst = fabs(dv);
         }
-        tested++;
+        if (ev.kind == RG_EV_COLLISION) {
+            int i = ev.i;
+            rg_vec3 vb = v[i];
+            vb.x -= p.gravity * dt;
+            double E0 = 0.5 * rgv_norm2(vb) + 0.5 * I * rgv_norm2(w[i]);
+            double E1 = 0.5 * rgv_norm2(v1[i]) + 0.5 * I * rgv_norm2(w1[i]);
+            double x = fabs(ev.dE_i - (E1 - E0)) / (1.0 + E0);
+            if (x > worstE) worstE = x;
+            ncoll++;
+        }
+        rg_vec3 *q;
+        q = r, r = r1, r1 = q;
+        q = v, v = v1, v1 = q;
+        q = w, w = w1, w1 = q;
     }
-    CHECK(tested >= 10, "%d free flights tested", tested);
+    CHECK(ncoll >= 100, "%d collisions", ncoll);
     CHECK(worst < 1e-9, "a lab flight along x %g from the parabola", worst);
-    free(r);
+    CHECK(worstE < 1e-9, "a collision's dE_i %g from the lab's change", worstE);
+    free(r < r1 ? r : r1);
     rgs_destroy(s);
 }
 
