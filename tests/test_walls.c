@@ -695,6 +695,242 @@ static void dense_start(void)
     }
 }
 
+/* ---- bumpy walls ---- */
+
+/* The test's own bump lattice, from docs/walls.md: nx = floor(L / d) a
+ * row at sx = L / nx; square: nx rows; hex: odd rows offset by sx / 2, the
+ * even number of rows at least sx sqrt(3) / 2 apart; wall k's bumps moved
+ * along x by its speed times the time. */
+typedef struct {
+    int nx, nz, hex;
+    double sx, sz, L, r;
+} tlat;
+
+static tlat tlat_make(double L, double d, int hex)
+{
+    tlat b;
+    b.nx = (int)floor(L / d);
+    b.sx = L / b.nx;
+    b.nz = hex ? 2 * (int)floor(L / (b.sx * sqrt(3.0))) : b.nx;
+    b.sz = L / b.nz;
+    b.L = L;
+    b.r = 0.5 * d;
+    b.hex = hex;
+    return b;
+}
+
+/* The distance from (x, y, z) (public x and z, y above the wall's plane)
+ * to the nearest bump's centre, over every bump, shifted by shift in x. */
+static double tlat_dist(const tlat *b, double shift, double x, double y,
+                        double z)
+{
+    double best = HUGE_VAL, L = b->L;
+    for (int j = 0; j < b->nz; j++)
+        for (int i = 0; i < b->nx; i++) {
+            double bx = -0.5 * L + i * b->sx +
+                        (b->hex && j % 2 ? 0.5 * b->sx : 0.0) + shift;
+            double bz = -0.5 * L + j * b->sz;
+            double dx = x - bx, dz = z - bz;
+            dx -= L * floor(dx / L + 0.5);
+            dz -= L * floor(dz / L + 0.5);
+            double d2 = dx * dx + y * y + dz * dz;
+            if (d2 < best) best = d2;
+        }
+    return sqrt(best);
+}
+
+/* Bumpy walls in flight and at contact, brute force: every sphere, walked
+ * in 8 steps along each flight between two events, stays clear of every
+ * bump and of the planes behind them (no contact missed); at each bump
+ * contact the centre is a contact distance from a bump, n.g' = -e n.g
+ * with the bump's velocity, and the angular momentum about the contact
+ * point is unchanged. One species on a hexagonal lattice (the plane out
+ * of reach), and a binary mixture on a square one whose small spheres
+ * (d 0.45 against bumps of 1.2) reach the plane between the bumps. */
+static void bumpy_geometry_of(int mixed)
+{
+    rg_params p = walled(150, 0.05, RG_WALLS_BUMPY, 0.0, mixed ? 31 : 29);
+    p.e = 0.85;
+    p.beta = 0.4;
+    p.wall_speed = 1.7;
+    p.wall_bump_d = mixed ? 1.2 : 1.0;
+    p.wall_bump_lattice = !mixed;
+    rg_mixture m;
+    if (mixed) {
+        rgs_mixture_init(&m, 2, &p);
+        m.sp[0].fraction = 0.5;
+        m.sp[1].fraction = 0.5;
+        m.sp[1].diameter = 0.45;
+        m.sp[1].mass = 0.2;
+        p.mix = &m;
+    }
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    int N = p.N;
+    double L = rgs_L(s), LY = rgs_LY(s), y0 = rgs_floor_y(s);
+    tlat b = tlat_make(L, p.wall_bump_d, p.wall_bump_lattice);
+    if (!mixed) CHECK(b.nz != b.nx, "a hexagonal lattice of %d rows", b.nz);
+    double U[2] = {-0.5 * p.wall_speed, 0.5 * p.wall_speed};
+    rg_vec3 *r = malloc((size_t)N * 6 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    rg_vec3 *v0 = r + 3 * N, *w0 = r + 4 * N;
+    double *rad = malloc((size_t)N * sizeof *rad);
+    for (int i = 0; i < N; i++)
+        rad[i] = 0.5 * (mixed ? m.sp[rgs_species(s, i)].diameter : 1.0);
+    rg_event ev;
+    double worst = HUGE_VAL, worst_plane = HUGE_VAL, at = 0.0, gerr = 0.0,
+           lerr = 0.0, minh = HUGE_VAL;
+    long walked = 0, nbump = 0, nplane = 0;
+    rgs_state(s, r, v0, w0);
+    for (int k = 0; k < 10000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        double t = rgs_time(s), tn = rgs_next_time(s);
+        rgs_state(s, r, v, w);
+        int i = ev.i;
+        if (ev.kind == RG_EV_WALL && ev.rij.x * ev.rij.x + ev.rij.z * ev.rij.z > 0.0) {
+            int kw = ev.image;
+            double h = r[i].y - y0 - (kw ? LY : 0.0);
+            double dist = tlat_dist(&b, U[kw] * t, r[i].x, h, r[i].z);
+            double dev = fabs(dist - b.r - rad[i]);
+            if (dev > at) at = dev;
+            rg_vec3 n = rgv_scale(ev.rij, 1.0 / sqrt(rgv_norm2(ev.rij)));
+            rg_body bd = {rgs_mass(s, i), 2.0 * rad[i], p.kappa};
+            rg_vec3 V = rgv_make(U[kw], 0, 0);
+            double gn0 = rgv_dot(n, contact_g(&bd, n, V, v0[i], w0[i]));
+            double gn1 = rgv_dot(n, contact_g(&bd, n, V, v[i], w[i]));
+            double e = gerr, ge = fabs(gn1 + p.e * gn0) / (1.0 + fabs(gn0));
+            gerr = ge > e ? ge : e;
+            double I = 0.25 * bd.kappa * bd.m * bd.d * bd.d;
+            rg_vec3 dL = rgv_add(rgv_scale(rgv_sub(w[i], w0[i]), I),
+                                 rgv_scale(rgv_cross(ev.rij, rgv_sub(v[i], v0[i])), bd.m));
+            double le = sqrt(rgv_norm2(dL)) / (1.0 + I * sqrt(rgv_norm2(w0[i])) + bd.m * sqrt(rgv_norm2(v0[i])));
+            if (le > lerr) lerr = le;
+            nbump++;
+        } else if (ev.kind == RG_EV_WALL)
+            nplane++;
+        for (int q = 0; q < N; q++) {
+            double h = r[q].y - y0;
+            if (h < minh) minh = h - rad[q];
+            double reach = b.r + rad[q] + sqrt(rgv_norm2(v[q])) * (tn - t);
+            int kw = h < reach ? 0 : h > LY - reach ? 1 : -1;
+            double gp = fmin(h - rad[q], LY - rad[q] - h);
+            if (gp < worst_plane) worst_plane = gp;
+            if (kw < 0) continue;
+            for (int st = 1; st <= 8; st++) {
+                double tau = (tn - t) * st / 8.0;
+                double hy = h + v[q].y * tau - (kw ? LY : 0.0);
+                double d = tlat_dist(&b, U[kw] * (t + tau), r[q].x + v[q].x * tau,
+                                     hy, r[q].z + v[q].z * tau);
+                double gap = d - b.r - rad[q];
+                if (gap < worst) worst = gap;
+                double hp = kw ? -hy - rad[q] : hy - rad[q];
+                if (hp < worst_plane) worst_plane = hp;
+                walked++;
+            }
+        }
+        memcpy(v0, v, (size_t)N * sizeof *v);
+        memcpy(w0, w, (size_t)N * sizeof *w);
+    }
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+    CHECK(worst > -1e-9, "a sphere passed %g into a bump", -worst);
+    CHECK(worst_plane > -1e-9, "a sphere passed %g into a wall's plane",
+          -worst_plane);
+    CHECK(at < 1e-9, "a bump contact %g off the contact distance", at);
+    CHECK(gerr < 1e-12, "n.g' + e n.g = %g at a bump", gerr);
+    CHECK(lerr < 1e-12, "angular momentum about the contact point changed "
+          "by %g", lerr);
+    CHECK(nbump > 300 && walked > 100000, "%ld bump contacts, %ld points",
+          nbump, walked);
+    /* the small spheres reach the plane between the bumps; the large ones
+     * cannot */
+    if (mixed)
+        CHECK(nplane > 0, "no sphere reached a plane: %ld contacts", nplane);
+    else
+        CHECK(nplane == 0 && minh > 0.2, "%ld plane contacts, lowest %g above "
+              "the plane", nplane, minh);
+    free(r);
+    free(rad);
+    rgs_destroy(s);
+}
+
+static void bumpy_geometry(void)
+{
+    bumpy_geometry_of(0);
+    bumpy_geometry_of(1);
+}
+
+/* Elastic smooth spheres between still elastic bumpy walls: the kinetic
+ * energy conserved to round-off. */
+static void bumpy_energy(void)
+{
+    rg_params p = walled(300, 0.08, RG_WALLS_BUMPY, 0.0, 33);
+    p.e = 1.0;
+    p.beta = -1.0;
+    p.wall_bump_d = 1.3;
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    double E0 = total_energy(s, r, v, w, 0.0, p.kappa), Emax = 0.0;
+    rg_event ev;
+    long nw = 0;
+    for (int k = 0; k < 300000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        nw += ev.kind == RG_EV_WALL;
+        if (k % 50000 == 49999) {
+            char msg[256];
+            CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+            double E = total_energy(s, r, v, w, 0.0, p.kappa);
+            if (fabs(E - E0) > Emax) Emax = fabs(E - E0);
+        }
+    }
+    CHECK(Emax < 1e-10 * E0, "energy drifted by %g of %g", Emax, E0);
+    CHECK(nw > 5000, "%ld wall contacts", nw);
+    free(r);
+    rgs_destroy(s);
+}
+
+/* Inelastic rough spheres (e 0.9, beta 0) sheared between bumpy walls
+ * moving apart at U 2: what the walls put in (the heat of their
+ * contacts, their work less what the contacts dissipate) less what the
+ * collisions dissipate is the change of the energy, to round-off; in the
+ * steady state the collisions dissipate what the walls put in, and each
+ * wall puts in half. */
+static void bumpy_balance(void)
+{
+    rg_params p = walled(300, 0.05, RG_WALLS_BUMPY, 0.0, 35);
+    p.e = 0.9;
+    p.beta = 0.0;
+    p.wall_speed = 2.0;
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    rg_event ev;
+    double heat[2] = {0.0, 0.0}, diss = 0.0, E0 = 0.0, work = 0.0;
+    for (int k = 0; k < 700000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        if (k == 200000) E0 = total_energy(s, r, v, w, 0.0, p.kappa);
+        if (k <= 200000) continue;
+        if (ev.kind == RG_EV_WALL) {
+            heat[ev.image] += ev.dE;
+            work += ev.impulse.x * 0.5 * p.wall_speed * (ev.image ? 1 : -1);
+        }
+        if (ev.kind == RG_EV_COLLISION) diss -= ev.dE;
+    }
+    double E1 = total_energy(s, r, v, w, 0.0, p.kappa);
+    double in = heat[0] + heat[1];
+    CHECK(fabs(in - diss - (E1 - E0)) < 1e-9 * (in + diss + E0),
+          "heat %g, dissipated %g, energy change %g", in, diss, E1 - E0);
+    CHECK(fabs(diss / in - 1.0) < 0.05,
+          "the collisions dissipated %g of the %g the walls put in", diss, in);
+    CHECK(fabs(heat[0] / heat[1] - 1.0) < 0.1, "the walls put in %g and %g",
+          heat[0], heat[1]);
+    CHECK(work > in, "the walls' work %g, below their heat %g", work, in);
+    free(r);
+    rgs_destroy(s);
+}
+
 static const rgt_case cases[] = {
     {"wall_rule", wall_rule},
     {"thermal_draw", thermal_draw},
@@ -708,6 +944,9 @@ static const rgt_case cases[] = {
     {"vibrated_floor", vibrated_floor},
     {"bad_params", bad_params},
     {"dense_start", dense_start},
+    {"bumpy_geometry", bumpy_geometry},
+    {"bumpy_energy", bumpy_energy},
+    {"bumpy_balance", bumpy_balance},
 };
 
 int main(int argc, char **argv)

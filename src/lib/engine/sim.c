@@ -52,6 +52,7 @@
 #include "sim_impl.h"
 #include "rng.h"
 #include "sim_kernels.h"
+#include "bump.h"
 #include "wall.h"
 
 /* ------------------------------------------------------------------ */
@@ -128,6 +129,36 @@ static double vib_floor_time(const rg_sim *s, double h, double a, double u,
     return tau;
 }
 
+/* i's first contact with a bump (i at the current time, without gravity)
+ * within tmax, when it comes before best's: the flight is straight, and
+ * each wall's bumps move along x with it. Searched up to i's next cell
+ * crossing (tmax), and again from each crossing to the next
+ * (predict_after_crossing_as), so that every part of a flight is
+ * searched once while it is i's coming part. */
+static __attribute__((noinline)) void bump_best(const rg_sim *s, int i,
+                                                double tmax, best_event *best)
+{
+    const particle *a = &s->pt[i];
+    double T = tmax < best->tau ? tmax : best->tau;
+    double sig = s->bump.r + slot_radius(s, i);
+    double h = rgb_wall_height(a->r.y - floor_at(s, s->t), s->L, s->wlo);
+    double h1 = h + a->v.y * T;
+    for (int k = 0; k < 2; k++) {
+        if (k == 0 ? !(h < sig || h1 < sig)
+                   : !(h > s->LY - sig || h1 > s->LY - sig))
+            continue; /* out of the bumps' reach */
+        rg_vec3 r = rgv_make(a->r.x, k == 0 ? h : h - s->LY, a->r.z);
+        rg_vec3 u = rgv_make(a->v.x - s->wall_u[k], a->v.y, a->v.z);
+        int b = 0;
+        double tau =
+            rgbm_first(&s->bump, bump_shift(s, k, s->t), r, u, sig, T, &b);
+        if (tau < best->tau) {
+            best->tau = T = tau;
+            best->partner = WALL_BUMPS - (2 * b + k);
+        }
+    }
+}
+
 /* i's next wall collision (i at the current time) as the first candidate
  * of its prediction: the floor's or the ceiling's time from its height and
  * lab v_y (sim_impl.h: the falling frame). */
@@ -144,6 +175,10 @@ static __attribute__((noinline)) void wall_best(const rg_sim *s, int i,
                     : rgb_floor_time(h - rad, u, g);
     best->tau = tf <= tc ? tf : tc;
     best->partner = tf <= tc ? WALL_FLOOR : WALL_CEIL;
+    if (s->walls == RG_WALLS_BUMPY) {
+        int dir;
+        bump_best(s, i, crossing(s, a, &dir), best);
+    }
 }
 
 /* Predict i's next event from scratch; i must be at the current time.
@@ -231,6 +266,8 @@ predict_after_crossing_as(rg_sim *s, int i, int dir, const nb_spec *extra,
         else
             scan_extra(s, i, a->r, a->v, extra, nextra, 0, mixed, &best);
     }
+    /* bumps: the new part of the flight, up to the next crossing */
+    if (s->walls == RG_WALLS_BUMPY) bump_best(s, i, cx.tau, &best);
     remember(s, i, &best);
     keep_crossing(s, i, cx.tau, cx.dir); /* worked out by the scan */
     schedule(s, i);
@@ -483,9 +520,11 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
  * under gravity is elastic in the normal direction (do_wall), in d */
 #define WALL_REST_HEIGHT 1e-6
 
-/* i meets wall k (0 the floor, 1 the ceiling): the law in the lab frame,
- * where the wall moves along x at wall_u[k]; a quick repeat under the TC
- * model is elastic and smooth, as between spheres. */
+/* i meets wall k (0 the floor, 1 the ceiling; 2 + 2 b + w: bump b of wall
+ * w): the law in the lab frame, where the wall and its bumps move along x
+ * at wall_u[k]; a bump is met as the flat wall is, along the line of the
+ * centres; a quick repeat under the TC model is elastic and smooth, as
+ * between spheres. */
 static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
                                                rg_event *ev)
 {
@@ -495,6 +534,16 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
     rg_vec3 v = a->v;
     v.y -= gt; /* the lab's */
     rg_vec3 n = rgv_make(0.0, k == 0 ? 1.0 : -1.0, 0.0);
+    double h = 0.0; /* a bump's contact: i's height above the floor */
+    int bump = k >= 2;
+    if (bump) { /* bump (k - 2) / 2 of wall k % 2: along the centres */
+        int kb = (k - 2) >> 1;
+        k &= 1;
+        h = rgb_wall_height(a->r.y - floor_at(s, t), s->L, s->wlo);
+        rg_vec3 r = rgv_make(a->r.x, k == 0 ? h : h - s->LY, a->r.z);
+        n = rgbm_offset(&s->bump, kb, bump_shift(s, k, t), r);
+        n = rgv_scale(n, 1.0 / sqrt(rgv_norm2(n)));
+    }
     /* the floor's own velocity: a sine floor's, or the sawtooth's strike */
     double vy = 0.0;
     if (k == 0 && s->vib_A > 0.0)
@@ -531,6 +580,8 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
         ev->image = k;
         event_contact(ev, &out);
         ev->y = s->ypub + (k == 0 ? floor_y(s, s->t_base + t) : s->LY);
+        if (bump)
+            ev->y = s->ypub + h - 0.5 * b.d * n.y; /* a bump's contact */
         ev->rij = rgv_scale(n, b.d * 0.5);
     }
     predict(s, i);

@@ -144,6 +144,12 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
                          i, h, s->LY);
                 return RG_ERR_STATE;
             }
+            if (s->walls == RG_WALLS_BUMPY &&
+                !(rgsi_bump_gap(s, i, p.x, h, p.z, s->t) >= -tol)) {
+                snprintf(msg, len, "particle %d overlaps a bump by %.3g", i,
+                         -rgsi_bump_gap(s, i, p.x, h, p.z, s->t));
+                return RG_ERR_STATE;
+            }
         }
         if (a->t > s->t) {
             snprintf(msg, len, "particle %d is ahead of the clock", i);

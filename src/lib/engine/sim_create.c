@@ -30,6 +30,20 @@ void rgsi_set_slot(rg_sim *s, int i, int id)
                             s->mix.sp[a].kappa};
 }
 
+double rgsi_bump_gap(const rg_sim *s, int i, double x, double h, double z,
+                     double t)
+{
+    double sig = s->bump.r + slot_radius(s, i), gap = (double)INFINITY;
+    for (int k = 0; k < 2; k++) {
+        rg_vec3 d;
+        rg_vec3 r = rgv_make(x, k ? h - s->LY : h, z);
+        rgbm_nearest(&s->bump, bump_shift(s, k, t), r, &d);
+        double g = sqrt(rgv_norm2(d)) - sig;
+        if (g < gap) gap = g;
+    }
+    return gap;
+}
+
 
 /* ------------------------------------------------------------------ */
 /* creation                                                            */
@@ -73,6 +87,15 @@ static void walls_setup(rg_sim *s, const rg_params *p)
      * --wall-e gives the wall a constant e */
     s->wall_visco =
         p->visco > 0.0 && isnan(p->wall_e) ? RGL_VISCO_WALL_B(p->visco) : 0.0;
+    if (p->walls == RG_WALLS_BUMPY) /* checked: it fits */
+        rgbm_setup(&s->bump, s->L, p->wall_bump_d, p->wall_bump_lattice);
+}
+
+/* How far above the floor (and below the ceiling) a new state's spheres
+ * start: clear of the bumps. */
+static double start_lift(const rg_params *p)
+{
+    return p->walls == RG_WALLS_BUMPY ? 0.5 * p->wall_bump_d : 0.0;
 }
 
 /* The box and its cells for p (s->p set): L, the species (mixtures) and
@@ -297,6 +320,13 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
                      i, x[1], s->ypub + rad, s->ypub + s->LY - rad);
             return RG_ERR_STATE;
         }
+        if (s->walls == RG_WALLS_BUMPY &&
+            !(rgsi_bump_gap(s, i, r[i].x + h, hy, r[i].z + h, 0.0) >= -tol)) {
+            snprintf(err, errlen,
+                     "particle %d (%.6g, %.6g, %.6g) overlaps a bump of the "
+                     "walls", i, r[i].x, r[i].y, r[i].z);
+            return RG_ERR_STATE;
+        }
         particle *a = &s->pt[i];
         a->r = rgv_make(r[i].x + h, s->walls ? hy : r[i].y + h, r[i].z + h);
         /* r + h can round up to L */
@@ -410,10 +440,13 @@ static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
     rgrng_seed(&g, p->seed);
     int placed =
         p->walls != RG_WALLS_NONE
-            ? rgi_positions_mix_walls(p->N, L, L - rgs_wall_gap_params(p),
-                                      -0.5 * L + (p->vibrate_kind == 0
-                                                      ? p->vibrate_A
-                                                      : 0.0),
+            ? rgi_positions_mix_walls(p->N, L,
+                                      L - rgs_wall_gap_params(p) -
+                                          2.0 * start_lift(p),
+                                      -0.5 * L + start_lift(p) +
+                                          (p->vibrate_kind == 0
+                                               ? p->vibrate_A
+                                               : 0.0),
                                       diam, &g, r, err, errlen)
             : rgi_positions_mix(p->N, L, diam, &g, r, err, errlen);
     if (placed != 0) {
@@ -458,10 +491,12 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     rgrng_seed(&g, p->seed);
     if (p->walls != RG_WALLS_NONE) L = rgs_box_side_params(p);
     if ((p->walls != RG_WALLS_NONE
-             ? rgi_positions_walls(p->N, L, L - rgs_wall_gap_params(p),
-                                   -0.5 * L + (p->vibrate_kind == 0
-                                                   ? p->vibrate_A
-                                                   : 0.0),
+             ? rgi_positions_walls(p->N, L,
+                                   L - rgs_wall_gap_params(p) -
+                                       2.0 * start_lift(p),
+                                   -0.5 * L + start_lift(p) +
+                                       (p->vibrate_kind == 0 ? p->vibrate_A
+                                                             : 0.0),
                                    &g, r, err,
                                    errlen)
              : rgi_positions(p->N, L, &g, r, err, errlen)) != 0) {

@@ -18,6 +18,7 @@
 #include <string.h>
 
 #include "boundary.h"
+#include "bump.h"
 #include "equeue.h"
 #include "law.h"
 #include "rng.h"
@@ -195,6 +196,12 @@ struct rg_sim {
     double vib_A, vib_w; /* vibrated floor: amplitude, angular frequency */
     int vib_kind;        /* 0 sine (the floor moves), 1 sawtooth (it
                             strikes at A w from rest) */
+    /* bumpy walls (walls RG_WALLS_BUMPY): each wall's bumps, centred in
+     * its plane and moving with it (bump_shift); a bump is a partner of
+     * its own, WALL_BUMPS - (2 k + wall) for bump k of the floor (wall
+     * 0) or the ceiling (1), predicted up to the next cell crossing and
+     * again after each (sim.c, bump_best) */
+    rg_bumps bump;
 };
 
 #define WALL_FLOOR (-2) /* ev.partner of a coming wall collision */
@@ -205,6 +212,23 @@ static inline double floor_at(const rg_sim *s, double t)
     return s->yfall + 0.5 * s->grav * t * t;
 }
 #define WALL_CEIL (-3)
+#define WALL_BUMPS (-4) /* the first bump partner (struct rg_sim) */
+
+/* the least valid ev.partner */
+static inline int partner_min(const rg_sim *s)
+{
+    if (!s->walls) return -1;
+    if (s->walls != RG_WALLS_BUMPY) return WALL_CEIL;
+    return WALL_BUMPS - (2 * s->bump.nx * s->bump.nz - 1);
+}
+
+/* how far wall k's bumps have moved along x by time t (since the last
+ * re-base), in [0, L) */
+static inline double bump_shift(const rg_sim *s, int k, double t)
+{
+    double x = s->wall_u[k] * (s->t_base + t);
+    return x - s->L * floor(x / s->L);
+}
 
 /* the radius of the sphere in slot i: the distance of its centre from a
  * wall it touches */
@@ -452,5 +476,10 @@ int rgsi_simd_supported(void);
 
 /* sim_create.c: internal slot i holds particle id (mixtures) */
 void rgsi_set_slot(rg_sim *s, int i, int id);
+/* sim_create.c: the least distance of the centre of the sphere in slot i,
+ * at x, height h above the floor and z, from a bump's surface less its
+ * radius (negative: it overlaps one), at time t */
+double rgsi_bump_gap(const rg_sim *s, int i, double x, double h, double z,
+                     double t);
 
 #endif

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bump.h"
 #include "rng.h"
 #include "sim_impl.h"
 
@@ -35,6 +36,8 @@ void rgs_params_default(rg_params *p)
     p->wall_T_top = 0.0;
     p->wall_speed = 0.0;
     p->gravity = 0.0;
+    p->wall_bump_d = 1.0;
+    p->wall_bump_lattice = 0;
     rgl_params_default(p);
 }
 
@@ -392,6 +395,22 @@ static rg_status walls_room_check(const rg_params *p, double L, double dmax,
                  "particles (N = %d) or a lower phi (%g)", LY, p->N, p->phi);
         return RG_ERR_PARAM;
     }
+    if (p->walls == RG_WALLS_BUMPY) {
+        rg_bumps b;
+        if (rgbm_setup(&b, L, p->wall_bump_d, p->wall_bump_lattice) != 0) {
+            snprintf(err, errlen,
+                     "wall-bump-d = %g does not fit: fewer than 2 bumps on "
+                     "the box's side L = %.4g d", p->wall_bump_d, L);
+            return RG_ERR_PARAM;
+        }
+        if (LY < 2.0 * dmax + p->wall_bump_d) {
+            snprintf(err, errlen,
+                     "wall-bump-d = %g leaves the gas no room: the walls are "
+                     "%.4g d apart, less than 2 diameters more than the "
+                     "bumps' reach", p->wall_bump_d, LY);
+            return RG_ERR_PARAM;
+        }
+    }
     if (p->vibrate_kind == 0 && p->vibrate_A + 2.0 * dmax > LY) {
         snprintf(err, errlen,
                  "vibrate-A = %g leaves the box: the floor would rise to "
@@ -470,6 +489,34 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     return walls_room_check(p, L, dmax, err, errlen);
 }
 
+/* Bumpy walls' fields, and what they cannot go with (the side's fit is
+ * walls_room_check's). */
+static rg_status bumps_check(const rg_params *p, char *err, size_t errlen)
+{
+#define BAD(...)                                                            \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        return RG_ERR_PARAM;                                                \
+    } while (0)
+    if (!(p->wall_bump_d > 0.0 && p->wall_bump_d < 1e6))
+        BAD("wall-bump-d = %g is out of range: need 0 < wall-bump-d < 1e6",
+            p->wall_bump_d);
+    if (p->wall_bump_lattice < 0 || p->wall_bump_lattice > 1)
+        BAD("wall-bump-lattice = %d is out of range: need 0 (square) or 1 "
+            "(hex)", p->wall_bump_lattice);
+    if (p->gravity > 0.0)
+        BAD("bumpy walls under gravity are not supported: give --gravity 0 "
+            "or flat walls");
+    if (p->vibrate_A > 0.0)
+        BAD("a vibrated bumpy floor is not supported: give --vibrate-A 0 or "
+            "flat walls");
+    if (p->visco > 0.0 && isnan(p->wall_e))
+        BAD("viscoelastic spheres against bumpy walls are not supported: give "
+            "the bumps a constant --wall-e");
+    return RG_OK;
+#undef BAD
+}
+
 /* The walls' and gravity's fields, and what they cannot go with. */
 static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
 {
@@ -478,9 +525,9 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
         snprintf(err, errlen, __VA_ARGS__);                                 \
         return RG_ERR_PARAM;                                                \
     } while (0)
-    if (p->walls < RG_WALLS_NONE || p->walls > RG_WALLS_THERMAL)
-        BAD("walls = %d is out of range: need 0 (none), 1 (flat) or 2 "
-            "(thermal)", p->walls);
+    if (p->walls < RG_WALLS_NONE || p->walls > RG_WALLS_BUMPY)
+        BAD("walls = %d is out of range: need 0 (none), 1 (flat), 2 "
+            "(thermal) or 3 (bumpy)", p->walls);
     if (!(p->gravity >= 0.0 && p->gravity < 1e12))
         BAD("gravity = %g is out of range: need 0 <= gravity < 1e12",
             p->gravity);
@@ -541,6 +588,7 @@ static rg_status walls_check(const rg_params *p, char *err, size_t errlen)
             "walls' motion (--wall-speed) shears a walled gas", p->shear);
     if (p->nlist == 1)
         BAD("walls use cell lists: give --nlist 0 or -1, not 1");
+    if (p->walls == RG_WALLS_BUMPY) return bumps_check(p, err, errlen);
     return RG_OK;
 #undef BAD
 }

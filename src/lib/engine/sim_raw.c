@@ -312,7 +312,7 @@ static rg_status raw_links_check(rg_sim *s, char *err, size_t errlen)
         int pa = s->ev[i].partner;
         if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
-            s->prev[i] >= s->N || pa < (s->walls ? WALL_CEIL : -1) ||
+            s->prev[i] >= s->N || pa < partner_min(s) ||
             pa >= s->N || pa == i ||
             s->ev[i].cross_dir < -1 || s->ev[i].cross_dir > 5 ||
             (!s->nl && s->ev[i].cross_dir < 0 &&

@@ -79,9 +79,12 @@ typedef enum {
     RG_WALLS_NONE = 0, /* periodic in y, or Lees-Edwards under shear */
     RG_WALLS_FLAT,     /* planes, met by the contact law of wall_e,
                           wall_beta, wall_mu (infinite mass and inertia) */
-    RG_WALLS_THERMAL   /* planes that send each sphere back with a velocity
+    RG_WALLS_THERMAL,  /* planes that send each sphere back with a velocity
                           drawn from the Maxwellian flux at their temperature
                           and a spin from the Maxwellian at it */
+    RG_WALLS_BUMPY     /* planes carrying a layer of fixed spheres
+                          (wall_bump_d, wall_bump_lattice; bump.h), met by
+                          the flat walls' law */
 } rg_walls;
 
 typedef struct rg_params {
@@ -121,10 +124,11 @@ typedef struct rg_params {
      * an empty gap); phi is the gas's N (pi/6) / (L^2 LY). One species,
      * no shear (the walls' motion shears the gas). */
     int walls;          /* rg_walls */
-    double wall_e;      /* flat walls: normal restitution; NaN: e */
-    double wall_beta;   /* flat walls: tangential restitution (beta0 with
-                           a finite wall_mu); NaN: beta */
-    double wall_mu;     /* flat walls: Coulomb coefficient; NaN: mu */
+    double wall_e;      /* flat and bumpy walls: normal restitution; NaN: e */
+    double wall_beta;   /* flat and bumpy walls: tangential restitution
+                           (beta0 with a finite wall_mu); NaN: beta */
+    double wall_mu;     /* flat and bumpy walls: Coulomb coefficient; NaN:
+                           mu */
     double wall_T;      /* thermal walls: the floor's temperature, > 0 */
     double wall_T_top;  /* thermal walls: the ceiling's; 0: wall_T */
     double wall_speed;  /* U: the ceiling moves along +x at U/2, the floor
@@ -146,6 +150,11 @@ typedef struct rg_params {
     int vibrate_kind;
     int drive_spin;     /* 1: kicks to the spins as well, of variance
                            drive_white drive_dt / I per component */
+    /* Bumpy walls (walls RG_WALLS_BUMPY, docs/walls.md): the bumps'
+     * diameter, > 0 with at least 2 bumps a side, and their lattice, 0
+     * square or 1 hexagonal */
+    double wall_bump_d;
+    int wall_bump_lattice;
 } rg_params;
 
 RG_END_DECLS

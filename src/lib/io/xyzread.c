@@ -365,7 +365,10 @@ static int read_header(xyz_parse *p, rgx_config *c)
         comment_number(cm, "vibrate_A", &c->vibrate_A, err, errlen) ||
         comment_number(cm, "vibrate_F", &c->vibrate_F, err, errlen) ||
         comment_number(cm, "vibrate_kind", &c->vibrate_kind, err, errlen) ||
-        comment_number(cm, "drive_white", &c->drive_white, err, errlen))
+        comment_number(cm, "drive_white", &c->drive_white, err, errlen) ||
+        comment_number(cm, "wall_bump_d", &c->wall_bump_d, err, errlen) ||
+        comment_number(cm, "wall_bump_lattice", &c->wall_bump_lattice, err,
+                       errlen))
         return -1;
     double nkey;
     if (comment_number(cm, "N", &nkey, err, errlen)) return -1;

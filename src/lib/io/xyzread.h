@@ -41,10 +41,11 @@ typedef struct {
     double time, shear, shear_offset, e, beta, kappa;
     double mu; /* friction coefficient; NaN (absent): constant beta */
     /* a walled or driven run's (NaN when absent): walls (0 none, 1 flat,
-     * 2 thermal), their temperatures and speed, gravity, the floor's
+     * 2 thermal, 3 bumpy), their temperatures and speed, gravity, the floor's
      * vibration, white-noise driving */
     double walls, wall_T, wall_T_top, wall_speed, gravity;
     double vibrate_A, vibrate_F, vibrate_kind, drive_white;
+    double wall_bump_d, wall_bump_lattice; /* bumpy walls' bumps */
     /* kinds of particle: one, radius 0.5 and mass 1 (or no such columns),
      * is the monodisperse gas */
     int nkind;     /* 1 .. RGX_KINDS, in the order they first appear */

@@ -100,22 +100,36 @@ static const rg_param table[] = {
      "constant b instead of --e; tangential: constant --beta; one species, "
      "--mu inf, and --rescale 0 in free cooling (e depends on the speed)",
      TRAJ, NULL},
-    {"walls", NULL, RG_PARAM_INT, OFF(p.walls), 0, 0, 2, 0, NULL, "1",
+    {"walls", NULL, RG_PARAM_INT, OFF(p.walls), 0, 0, 3, 0, NULL, "1",
      "faces normal to y (docs/walls.md): none (periodic, or Lees-Edwards "
      "under shear), flat (planes met by the contact law of --wall-e, "
-     "--wall-beta, --wall-mu) or thermal (planes that send spheres back "
-     "from the Maxwellian at --wall-T); the gas fills L x (L - 1) x L, "
-     "needs --shear 0 and one species",
-     TRAJ, "none|flat|thermal"},
+     "--wall-beta, --wall-mu), thermal (planes that send spheres back "
+     "from the Maxwellian at --wall-T) or bumpy (planes carrying a layer "
+     "of fixed spheres of --wall-bump-d, met by the flat walls' law); the "
+     "gas fills L x (L - 1) x L, needs --shear 0",
+     TRAJ, "none|flat|thermal|bumpy"},
+    {"wall-bump-d", NULL, RG_PARAM_DOUBLE, OFF(p.wall_bump_d), 1, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "d",
+     "bumpy walls: the bumps' diameter (at least 2 bumps a side: L / "
+     "wall-bump-d >= 2); their centres lie in the walls' planes",
+     TRAJ, NULL},
+    {"wall-bump-lattice", NULL, RG_PARAM_INT, OFF(p.wall_bump_lattice), 0, 0,
+     1, 0, NULL, "1",
+     "bumpy walls: the bumps' lattice, square (floor(L / wall-bump-d) a "
+     "side) or hex (rows offset by half a spacing, an even number of rows "
+     "at least sqrt(3)/2 spacings apart)",
+     TRAJ, "square|hex"},
     {"wall-e", NULL, RG_PARAM_DOUBLE, OFF(p.wall_e), NAN, 0, 1, RG_PARAM_UNSET,
-     "--e", "1", "flat walls' normal restitution", TRAJ, NULL},
+     "--e", "1", "flat and bumpy walls' normal restitution", TRAJ, NULL},
     {"wall-beta", NULL, RG_PARAM_DOUBLE, OFF(p.wall_beta), NAN, -1, 1,
      RG_PARAM_UNSET, "--beta", "1",
-     "flat walls' tangential restitution (beta0 with a finite --wall-mu)",
+     "flat and bumpy walls' tangential restitution (beta0 with a finite "
+     "--wall-mu)",
      TRAJ, NULL},
     {"wall-mu", NULL, RG_PARAM_DOUBLE, OFF(p.wall_mu), NAN, 0, BIG,
      RG_PARAM_UNSET | RG_PARAM_INF, "--mu", "1",
-     "flat walls' Coulomb friction coefficient (inf: constant --wall-beta)",
+     "flat and bumpy walls' Coulomb friction coefficient (inf: constant "
+     "--wall-beta)",
      TRAJ, NULL},
     {"wall-T", NULL, RG_PARAM_DOUBLE, OFF(p.wall_T), 1, 0, 1e12,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, TEMP,

@@ -167,7 +167,7 @@ void rgrw_summary(FILE *f, const rg_run *r)
 {
     const rgrw *w = r->wl;
     if (!w) return;
-    static const char *const kinds[] = {"none", "flat", "thermal"};
+    static const char *const kinds[] = {"none", "flat", "thermal", "bumpy"};
     double L = rgs_L(r->sim), A = L * L, t = 0.0;
     for (int b = 0; b < RGYP_NBATCH; b++) t += batch_time(w, b);
     double drive = t > 0.0 ? (w->drive_end - w->drive_start) / t : (double)NAN;
