@@ -56,7 +56,7 @@ profile_ok() {
 # the examples, small
 
 for ini in examples/couette.ini examples/fourier.ini examples/column.ini \
-    examples/vibrated.ini examples/driven.ini; do
+    examples/vibrated.ini examples/driven.ini examples/bumpy.ini; do
     name=$(basename "$ini" .ini)
     rg run "$ini" $SMALL --out "$T/$name"
     why=
@@ -172,19 +172,28 @@ else
 fi
 
 # inelastic rough spheres sheared between moving flat walls of the same
-# law: in the steady state the walls put in what the collisions dissipate,
-# and the profiles are symmetric about the mid-plane (T even, u_x odd)
-rg run --N 1500 --phi 0.05 --shear 0 --e 0.9 --beta 0 --walls flat \
+# law, and between moving bumpy walls (the bumps met by that law): in the
+# steady state the walls put in what the collisions dissipate (the
+# walls' heat over their area, summed, is energy_input), and the profiles
+# are symmetric about the mid-plane (n and T even, u_x odd)
+for kind in flat bumpy; do
+rg run --N 1500 --phi 0.05 --shear 0 --e 0.9 --beta 0 --walls $kind \
     --wall-speed 3 --warmup 100 --collisions 300 --profile-bins 8 --quiet \
-    --out "$T/rough"
+    --out "$T/rough-$kind"
 if [ -n "$PY" ] && [ "$rc" -eq 0 ]; then
-    why=$("$PY" - "$T/rough" <<'EOF2'
-import json, sys
+    why=$("$PY" - "$T/rough-$kind" <<'EOF2'
+import json, math, sys
 d = json.load(open(sys.argv[1] + "/summary.json"))
 out = []
 if not (d["steady"] and abs(d["energy_input"] / d["dissipation_rate"] - 1) < 0.02):
     out.append("input %g, dissipation %g, steady %s" % (
         d["energy_input"], d["dissipation_rate"], d["steady"]))
+w = d["walls"]
+L2 = d["N"] * math.pi / 6 / (d["phi"] * w["height"])
+heat = (w["bottom"]["heat_per_area"] + w["top"]["heat_per_area"]) * L2 / d["N"]
+if abs(heat / d["energy_input"] - 1) > 1e-6:
+    out.append("the walls' heat %g per sphere, energy_input %g" % (
+        heat, d["energy_input"]))
 rows = [l.rstrip("\n").split("\t") for l in open(sys.argv[1] + "/profile_y.tsv")
         if not l.startswith(("#", "y\t"))]
 n = len(rows)
@@ -193,7 +202,7 @@ n = len(rows)
 u0 = sum(float(r[5]) for r in rows) / n
 for b in range(n // 2):
     a, z = rows[b], rows[n - 1 - b]
-    for col, sign, off in ((11, 1, 0.0), (5, -1, u0)):  # T, u_x
+    for col, sign, off in ((1, 1, 0.0), (11, 1, 0.0), (5, -1, u0)):  # n, T, u_x
         x, ex = float(a[col]) - off, float(a[col + 1])
         y, ey = float(z[col]) - off, float(z[col + 1])
         if abs(x - sign * y) > 4 * (ex * ex + ey * ey) ** 0.5:
@@ -202,11 +211,12 @@ print("; ".join(out))
 EOF2
 )
     [ $? -eq 0 ] || why="${why}the check's script failed (its message is above)"
-    report "rough spheres between moving walls: work = dissipation, profiles symmetric" "$why"
+    report "rough spheres between moving $kind walls: work = dissipation, profiles symmetric" "$why"
 else
-    fail "rough spheres between moving walls: work = dissipation, profiles symmetric" \
+    fail "rough spheres between moving $kind walls: work = dissipation, profiles symmetric" \
         "exit status $rc or no python: $(errtext)"
 fi
+done
 
 # ------------------------------------------------------------------
 # impossible combinations: one line, status 2
@@ -215,8 +225,8 @@ refuse "walls with Lees-Edwards shear are refused" 'shear' -- \
     run $SMALL --walls flat --out "$T/bad1"
 refuse "gravity without walls is refused" 'gravity needs walls' -- \
     run $SMALL --shear 0 --gravity 1 --out "$T/bad2"
-refuse "an unknown kind of wall is refused with the kinds" 'none,flat,thermal' -- \
-    run $SMALL --shear 0 --walls bumpy --out "$T/bad3"
+refuse "an unknown kind of wall is refused with the kinds" 'none,flat,thermal,bumpy' -- \
+    run $SMALL --shear 0 --walls sticky --out "$T/bad3"
 refuse "a thermal wall at T 0 is refused" 'wall-T' -- \
     run $SMALL --shear 0 --walls thermal --wall-T 0 --out "$T/bad4"
 refuse "a vibration that leaves the box is refused" 'leaves the box' -- \
@@ -231,6 +241,14 @@ refuse "a negative chi^2 is refused with its range" 'drive-white' -- \
     run $SMALL --shear 0 --drive-white -1 --out "$T/bad9"
 refuse "white noise with a mixture between walls is refused" 'one species' -- \
     run $SMALL --shear 0 --walls flat --drive-white 1 --species small:0.5:1:1,big:0.5:2:8 --out "$T/bad10"
+refuse "bumps of diameter 0 are refused" 'wall-bump-d = 0 is out of range' -- \
+    run $SMALL --shear 0 --walls bumpy --wall-bump-d 0 --out "$T/bad11"
+refuse "bumps too large for the box's side are refused" 'wall-bump-d = 20 does not fit' -- \
+    run $SMALL --shear 0 --walls bumpy --wall-bump-d 20 --out "$T/bad12"
+refuse "an unknown lattice of bumps is refused with the lattices" 'square,hex' -- \
+    run $SMALL --shear 0 --walls bumpy --wall-bump-lattice tri --out "$T/bad13"
+refuse "bumpy walls under gravity are refused" 'bumpy walls under gravity' -- \
+    run $SMALL --shear 0 --walls bumpy --gravity 1 --out "$T/bad14"
 
 # an inelastic gas on a still flat floor comes to rest: the run stops with
 # one line that says so and what would put energy in
@@ -280,6 +298,16 @@ why=
 grep -q '"walls": {"kind": "flat"' "$T/from/summary.json" 2>/dev/null || why="${why}no flat walls in summary.json; "
 grep -q '"gravity": 0.05' "$T/from/summary.json" 2>/dev/null || why="${why}not the file's gravity; "
 report "a run --from a walled final.xyz keeps its walls, gravity and box" "$why"
+
+# --from a moving bumpy run's final.xyz: the bumps' kind, size, lattice
+# and offset come with the file (where they were, so no sphere overlaps
+# one)
+rg run --from "$T/rough-bumpy/final.xyz" --warmup 0 --collisions 5 --quiet --out "$T/from-bumpy"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+grep -q '"walls": {"kind": "bumpy"' "$T/from-bumpy/summary.json" 2>/dev/null || why="${why}no bumpy walls in summary.json; "
+grep -q 'wall_bump_shift=' "$T/rough-bumpy/final.xyz" || why="${why}final.xyz has no wall_bump_shift; "
+report "a run --from a moving bumpy final.xyz keeps its bumps where they were" "$why"
 
 # ------------------------------------------------------------------
 # roughgas plot

@@ -446,12 +446,9 @@ static void thermal_equilibrium_poly(void)
 
 /* A saved walled state under gravity (thermal walls: their generator
  * too) goes on as the uninterrupted run, event for event. */
-static void raw_resume(void)
+static void raw_resume_of(const rg_params *pp)
 {
-    rg_params p = walled(300, 0.03, RG_WALLS_THERMAL, 0.4, 13);
-    p.wall_T = 1.0;
-    p.wall_T_top = 0.5;
-    p.wall_speed = 0.7;
+    rg_params p = *pp;
     rg_sim *a, *b;
     char err[256];
     CHECK(rgs_create(&p, &a, err, sizeof err) == RG_OK, "%s", err);
@@ -486,6 +483,21 @@ static void raw_resume(void)
     free(buf);
     rgs_destroy(a);
     rgs_destroy(b);
+}
+
+static void raw_resume(void)
+{
+    rg_params p = walled(300, 0.03, RG_WALLS_THERMAL, 0.4, 13);
+    p.wall_T = 1.0;
+    p.wall_T_top = 0.5;
+    p.wall_speed = 0.7;
+    raw_resume_of(&p);
+    /* moving bumps (hexagonal), with their state and partners */
+    p = walled(300, 0.05, RG_WALLS_BUMPY, 0.0, 13);
+    p.wall_speed = 1.9;
+    p.wall_bump_lattice = 1;
+    p.wall_bump_shift = 2.71;
+    raw_resume_of(&p);
 }
 
 /* White-noise driving of a periodic rough gas: the kicks put in 3 chi^2

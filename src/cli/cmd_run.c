@@ -425,12 +425,12 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     static const char *const keys[] = {
         "e", "beta", "kappa", "shear", "mu", "walls", "wall-T", "wall-T-top",
         "wall-speed", "gravity", "vibrate-A", "vibrate-F", "vibrate-kind",
-        "drive-white", "wall-bump-d", "wall-bump-lattice"};
+        "drive-white", "wall-bump-d", "wall-bump-lattice", "wall-bump-shift"};
     const double file_val[] = {x.e, x.beta, x.kappa, x.shear, x.mu,
                                x.walls, x.wall_T, x.wall_T_top, x.wall_speed,
                                x.gravity, x.vibrate_A, x.vibrate_F,
                                x.vibrate_kind, x.drive_white, x.wall_bump_d,
-                               x.wall_bump_lattice};
+                               x.wall_bump_lattice, x.wall_bump_shift};
     for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
         const cli_spec *sp = cli_find_spec(keys[k]);
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))

@@ -87,8 +87,10 @@ static void walls_setup(rg_sim *s, const rg_params *p)
      * --wall-e gives the wall a constant e */
     s->wall_visco =
         p->visco > 0.0 && isnan(p->wall_e) ? RGL_VISCO_WALL_B(p->visco) : 0.0;
-    if (p->walls == RG_WALLS_BUMPY) /* checked: it fits */
+    if (p->walls == RG_WALLS_BUMPY) { /* checked: it fits */
         rgbm_setup(&s->bump, s->L, p->wall_bump_d, p->wall_bump_lattice);
+        s->bump_x0 = p->wall_bump_shift;
+    }
 }
 
 /* How far above the floor (and below the ceiling) a new state's spheres

@@ -202,6 +202,8 @@ struct rg_sim {
      * 0) or the ceiling (1), predicted up to the next cell crossing and
      * again after each (sim.c, bump_best) */
     rg_bumps bump;
+    double bump_x0;      /* the ceiling's bumps' offset at time 0 (the
+                            floor's: -bump_x0) */
 };
 
 #define WALL_FLOOR (-2) /* ev.partner of a coming wall collision */
@@ -226,7 +228,7 @@ static inline int partner_min(const rg_sim *s)
  * re-base), in [0, L) */
 static inline double bump_shift(const rg_sim *s, int k, double t)
 {
-    double x = s->wall_u[k] * (s->t_base + t);
+    double x = s->wall_u[k] * (s->t_base + t) + (k ? s->bump_x0 : -s->bump_x0);
     return x - s->L * floor(x / s->L);
 }
 

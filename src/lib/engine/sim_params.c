@@ -501,6 +501,9 @@ static rg_status bumps_check(const rg_params *p, char *err, size_t errlen)
     if (!(p->wall_bump_d > 0.0 && p->wall_bump_d < 1e6))
         BAD("wall-bump-d = %g is out of range: need 0 < wall-bump-d < 1e6",
             p->wall_bump_d);
+    if (!(fabs(p->wall_bump_shift) < 1e12))
+        BAD("wall-bump-shift = %g is out of range: need |wall-bump-shift| < "
+            "1e12", p->wall_bump_shift);
     if (p->wall_bump_lattice < 0 || p->wall_bump_lattice > 1)
         BAD("wall-bump-lattice = %d is out of range: need 0 (square) or 1 "
             "(hex)", p->wall_bump_lattice);

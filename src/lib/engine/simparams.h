@@ -155,6 +155,10 @@ typedef struct rg_params {
      * square or 1 hexagonal */
     double wall_bump_d;
     int wall_bump_lattice;
+    double wall_bump_shift; /* the ceiling's bumps' offset along x at time
+                               0 (the floor's: its negative), so that a
+                               run from a saved state finds them where
+                               they were */
 } rg_params;
 
 RG_END_DECLS

@@ -767,7 +767,7 @@ rg_status rgh5_read(rgh5 *h, size_t k, rgx_config *x, char *err, size_t len)
     x->walls = h->walls;
     x->wall_T = x->wall_T_top = x->wall_speed = x->gravity = NAN;
     x->vibrate_A = x->vibrate_F = x->vibrate_kind = x->drive_white = NAN;
-    x->wall_bump_d = x->wall_bump_lattice = NAN;
+    x->wall_bump_d = x->wall_bump_lattice = x->wall_bump_shift = NAN;
     kinds_of(h, x);
     return RG_OK;
 }

@@ -368,6 +368,8 @@ static int read_header(xyz_parse *p, rgx_config *c)
         comment_number(cm, "drive_white", &c->drive_white, err, errlen) ||
         comment_number(cm, "wall_bump_d", &c->wall_bump_d, err, errlen) ||
         comment_number(cm, "wall_bump_lattice", &c->wall_bump_lattice, err,
+                       errlen) ||
+        comment_number(cm, "wall_bump_shift", &c->wall_bump_shift, err,
                        errlen))
         return -1;
     double nkey;

@@ -45,7 +45,7 @@ typedef struct {
      * vibration, white-noise driving */
     double walls, wall_T, wall_T_top, wall_speed, gravity;
     double vibrate_A, vibrate_F, vibrate_kind, drive_white;
-    double wall_bump_d, wall_bump_lattice; /* bumpy walls' bumps */
+    double wall_bump_d, wall_bump_lattice, wall_bump_shift; /* bumps */
     /* kinds of particle: one, radius 0.5 and mass 1 (or no such columns),
      * is the monodisperse gas */
     int nkind;     /* 1 .. RGX_KINDS, in the order they first appear */

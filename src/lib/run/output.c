@@ -476,7 +476,11 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
 /* The run's parameters the comment line of an XYZ file does not already
  * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
  * '-' in a name written '_' (keys as ASE and OVITO read them). */
-static void xyz_parameters(const rg_run_config *c, char *buf, size_t len)
+/* The parameters of c as key=value for the comment line of a frame at
+ * time t in a box of side L: moving bumps' offset (wall-bump-shift) as it
+ * is at t, so that a run --from the frame finds them there. */
+static void xyz_parameters(const rg_run_config *c, double t, double L,
+                           char *buf, size_t len)
 {
     static const char *const on_line[] = {"N", "e", "beta", "kappa", "mu",
                                           "shear"};
@@ -493,6 +497,10 @@ static void xyz_parameters(const rg_run_config *c, char *buf, size_t len)
         for (char *q = key; *q; q++)
             if (*q == '-') *q = '_';
         rg_param_format(p, c, v, sizeof v);
+        if (strcmp(p->name, "wall-bump-shift") == 0) {
+            double x = 0.5 * c->p.wall_speed * t + c->p.wall_bump_shift;
+            snprintf(v, sizeof v, "%.17g", x - L * floor(x / L));
+        }
         int w = snprintf(buf + at, len - at, "%s%s=%s", at ? " " : "", key, v);
         if (w < 0 || (size_t)w >= len - at) {
             buf[at] = '\0';
@@ -545,7 +553,7 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
         }
     }
     char extra[1024] = "";
-    if (run) xyz_parameters(rgrun_config(run), extra, sizeof extra);
+    if (run) xyz_parameters(rgrun_config(run), x.time, x.L, extra, sizeof extra);
     rg_status st = rgxw_frame_write_extra(dir, name, &x, extra, err, len);
     free(spec);
     free(r);
@@ -594,7 +602,7 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
         char extra[1024];
-        xyz_parameters(rgrun_config(run), extra, sizeof extra);
+        xyz_parameters(rgrun_config(run), x.time, x.L, extra, sizeof extra);
         rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
                                               len);
         if (st != RG_OK) return st;

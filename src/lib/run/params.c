@@ -119,6 +119,12 @@ static const rg_param table[] = {
      "side) or hex (rows offset by half a spacing, an even number of rows "
      "at least sqrt(3)/2 spacings apart)",
      TRAJ, "square|hex"},
+    {"wall-bump-shift", NULL, RG_PARAM_DOUBLE, OFF(p.wall_bump_shift), 0,
+     -1e12, 1e12, RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "d",
+     "bumpy walls: the ceiling's bumps' offset along x at time 0, the "
+     "floor's its negative (final.xyz and the snapshots record where the "
+     "moving bumps are, so that --from finds them there)",
+     TRAJ, NULL},
     {"wall-e", NULL, RG_PARAM_DOUBLE, OFF(p.wall_e), NAN, 0, 1, RG_PARAM_UNSET,
      "--e", "1", "flat and bumpy walls' normal restitution", TRAJ, NULL},
     {"wall-beta", NULL, RG_PARAM_DOUBLE, OFF(p.wall_beta), NAN, -1, 1,
