@@ -732,9 +732,10 @@ static tlat tlat_make(double L, double d, int hex)
 }
 
 /* The distance from (x, y, z) (public x and z, y above the wall's plane)
- * to the nearest bump's centre, over every bump, shifted by shift in x. */
-static double tlat_dist(const tlat *b, double shift, double x, double y,
-                        double z)
+ * to the nearest bump's centre, over every bump, shifted by shift in x;
+ * the vector from that centre into *dv unless NULL. */
+static double tlat_near(const tlat *b, double shift, double x, double y,
+                        double z, rg_vec3 *dv)
 {
     double best = HUGE_VAL, L = b->L;
     for (int j = 0; j < b->nz; j++)
@@ -746,9 +747,18 @@ static double tlat_dist(const tlat *b, double shift, double x, double y,
             dx -= L * floor(dx / L + 0.5);
             dz -= L * floor(dz / L + 0.5);
             double d2 = dx * dx + y * y + dz * dz;
-            if (d2 < best) best = d2;
+            if (d2 < best) {
+                best = d2;
+                if (dv) *dv = rgv_make(dx, y, dz);
+            }
         }
     return sqrt(best);
+}
+
+static double tlat_dist(const tlat *b, double shift, double x, double y,
+                        double z)
+{
+    return tlat_near(b, shift, x, y, z, NULL);
 }
 
 /* Bumpy walls in flight and at contact, brute force: every sphere, walked
@@ -801,10 +811,13 @@ static void bumpy_geometry_of(int mixed)
         if (ev.kind == RG_EV_WALL && ev.rij.x * ev.rij.x + ev.rij.z * ev.rij.z > 0.0) {
             int kw = ev.image;
             double h = r[i].y - y0 - (kw ? LY : 0.0);
-            double dist = tlat_dist(&b, U[kw] * t, r[i].x, h, r[i].z);
-            double dev = fabs(dist - b.r - rad[i]);
+            rg_vec3 dv;
+            double dist = tlat_near(&b, U[kw] * t, r[i].x, h, r[i].z, &dv);
+            rg_vec3 n = rgv_scale(dv, 1.0 / dist); /* along the centres */
+            /* the contact point a radius from the centre along them */
+            double dev = fabs(dist - b.r - rad[i]) +
+                         sqrt(rgv_norm2(rgv_axpy(ev.rij, -rad[i], n)));
             if (dev > at) at = dev;
-            rg_vec3 n = rgv_scale(ev.rij, 1.0 / sqrt(rgv_norm2(ev.rij)));
             rg_body bd = {rgs_mass(s, i), 2.0 * rad[i], p.kappa};
             rg_vec3 V = rgv_make(U[kw], 0, 0);
             double gn0 = rgv_dot(n, contact_g(&bd, n, V, v0[i], w0[i]));
@@ -844,6 +857,10 @@ static void bumpy_geometry_of(int mixed)
     }
     char msg[256];
     CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+    printf("  %s: %ld bump and %ld plane contacts, %ld points walked, "
+           "nearest %.3g, at contact %.2g off, n.g' %.2g, L %.2g\n",
+           mixed ? "mixture, square" : "one species, hex", nbump, nplane,
+           walked, worst, at, gerr, lerr);
     CHECK(worst > -1e-9, "a sphere passed %g into a bump", -worst);
     CHECK(worst_plane > -1e-9, "a sphere passed %g into a wall's plane",
           -worst_plane);
@@ -896,6 +913,7 @@ static void bumpy_energy(void)
             if (fabs(E - E0) > Emax) Emax = fabs(E - E0);
         }
     }
+    printf("  %ld wall contacts, energy drift %.2g relative\n", nw, Emax / E0);
     CHECK(Emax < 1e-10 * E0, "energy drifted by %g of %g", Emax, E0);
     CHECK(nw > 5000, "%ld wall contacts", nw);
     free(r);
@@ -932,6 +950,9 @@ static void bumpy_balance(void)
     }
     double E1 = total_energy(s, r, v, w, 0.0, p.kappa);
     double in = heat[0] + heat[1];
+    printf("  walls' heat %.6g (%.6g + %.6g), work %.6g, dissipated %.6g: "
+           "%.4f of the heat; balance off by %.2g\n", in, heat[0], heat[1],
+           work, diss, diss / in, (in - diss - (E1 - E0)) / in);
     CHECK(fabs(in - diss - (E1 - E0)) < 1e-9 * (in + diss + E0),
           "heat %g, dissipated %g, energy change %g", in, diss, E1 - E0);
     CHECK(fabs(diss / in - 1.0) < 0.05,
