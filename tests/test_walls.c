@@ -678,6 +678,20 @@ static void bad_params(void)
     p.shear = 1.0;
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
               strstr(err, "shear"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_BUMPY, 0.0, 1);
+    p.wall_bump_d = 0.0;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "wall-bump-d"), "%s", err);
+    p.wall_bump_d = 15.0; /* L 16.5: one bump a side */
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "does not fit"), "%s", err);
+    p.wall_bump_d = 1.0;
+    p.wall_bump_lattice = 2;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "wall-bump-lattice"), "%s", err);
+    p = walled(400, 0.05, RG_WALLS_BUMPY, 1.0, 1);
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_ERR_PARAM &&
+              strstr(err, "under gravity"), "%s", err);
     CHECK(s == NULL, "no engine from a refused system");
 }
 
@@ -811,11 +825,17 @@ static void bumpy_geometry_of(int mixed)
         if (ev.kind == RG_EV_WALL && ev.rij.x * ev.rij.x + ev.rij.z * ev.rij.z > 0.0) {
             int kw = ev.image;
             double h = r[i].y - y0 - (kw ? LY : 0.0);
+            /* the bump met: the nearest to the contact point (a sphere in
+             * a hollow may touch several) */
             rg_vec3 dv;
-            double dist = tlat_near(&b, U[kw] * t, r[i].x, h, r[i].z, &dv);
-            rg_vec3 n = rgv_scale(dv, 1.0 / dist); /* along the centres */
-            /* the contact point a radius from the centre along them */
-            double dev = fabs(dist - b.r - rad[i]) +
+            double dc = tlat_near(&b, U[kw] * t, r[i].x - ev.rij.x,
+                                  h - ev.rij.y, r[i].z - ev.rij.z, &dv);
+            double dist = tlat_dist(&b, U[kw] * t, r[i].x, h, r[i].z);
+            rg_vec3 n = rgv_scale(rgv_add(dv, ev.rij), 1.0 / (b.r + rad[i]));
+            /* the centre a contact distance from the bumps, the contact
+             * point a radius from the centre along the line of the
+             * centres */
+            double dev = fabs(dist - b.r - rad[i]) + fabs(dc - b.r) +
                          sqrt(rgv_norm2(rgv_axpy(ev.rij, -rad[i], n)));
             if (dev > at) at = dev;
             rg_body bd = {rgs_mass(s, i), 2.0 * rad[i], p.kappa};
