@@ -17,7 +17,7 @@
 #include "status.h"
 #include "tsv.h"
 
-#define RGGRID_MAX_OPTS 48     /* run options, those added included */
+#define RGGRID_MAX_OPTS 96     /* run options, those added included */
 #define RGGRID_MAX_ADDED 16    /* options added by rggrid_add_opt */
 #define RGGRID_ADDED_NAME 96   /* bytes of an added option's name */
 #define RGGRID_MAX_POINTS 1000000

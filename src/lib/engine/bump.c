@@ -10,8 +10,9 @@
 
 int rgbm_setup(rg_bumps *b, double L, double d, int hex)
 {
+    if (!(d > 0.0) || !(L / d >= 2.0)) return -1;
+    if (L / d >= RGBM_SIDE_MAX + 1.0) return -2;
     int nx = (int)floor(L / d);
-    if (!(d > 0.0) || nx < 2) return -1;
     int nz = nx;
     double sx = L / nx;
     if (hex) { /* an even number of rows at least sx sqrt(3) / 2 apart */

@@ -25,8 +25,13 @@ typedef struct {
     int hex;        /* 1: odd rows offset by sx / 2 */
 } rg_bumps;
 
+/* At most this many bumps a side, so that every bump partner's code
+ * (sim_impl.h) fits an int. */
+#define RGBM_SIDE_MAX 30000
+
 /* The lattice of bumps of diameter d on a side L (hex 0 square, 1
- * hexagonal); -1 when fewer than 2 fit a side. */
+ * hexagonal); -1 when fewer than 2 fit a side, -2 when more than
+ * RGBM_SIDE_MAX would. */
 int rgbm_setup(rg_bumps *b, double L, double d, int hex);
 
 /* The centre of bump k in the wall's plane: its x (in [0, L) when shift

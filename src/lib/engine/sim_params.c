@@ -397,10 +397,13 @@ static rg_status walls_room_check(const rg_params *p, double L, double dmax,
     }
     if (p->walls == RG_WALLS_BUMPY) {
         rg_bumps b;
-        if (rgbm_setup(&b, L, p->wall_bump_d, p->wall_bump_lattice) != 0) {
+        int fit = rgbm_setup(&b, L, p->wall_bump_d, p->wall_bump_lattice);
+        if (fit != 0) {
             snprintf(err, errlen,
-                     "wall-bump-d = %g does not fit: fewer than 2 bumps on "
-                     "the box's side L = %.4g d", p->wall_bump_d, L);
+                     "wall-bump-d = %g does not fit: %s %d bumps on the box's "
+                     "side L = %.4g d", p->wall_bump_d,
+                     fit == -1 ? "fewer than" : "more than",
+                     fit == -1 ? 2 : RGBM_SIDE_MAX, L);
             return RG_ERR_PARAM;
         }
         if (LY < 2.0 * dmax + p->wall_bump_d) {
