@@ -6,7 +6,8 @@
 # measured up to there. A homogeneous cooling gas (N 2000, phi 0.01, e 0.9,
 # 700 collisions per particle) is not stopped and keeps its share near the
 # homogeneous value; resumed with --flow-stop 0, the stopped run goes on to
-# its end with the same samples; a sheared
+# its end with the same samples; under --tc the run carries on past the
+# share with a second warning; a sheared
 # run is not watched; out-of-range values are refused, also on --resume.
 #   usage: sh tests/cli_flow.sh build/roughgas   (from the repo root)
 # About 3 s.
@@ -62,6 +63,20 @@ n=$(awk 'END { print NR }' "$T/stopped.tsv")
 head -n "$n" "$T/stop/timeseries.tsv" | cmp -s - "$T/stopped.tsv" ||
     why="${why}the samples before the stop differ; "
 report "--resume --flow-stop 0 runs on past the share to the end, with the same samples" "$why"
+
+# under the TC model the run carries on past --flow-stop into the
+# clustering regime: the warning, one line that it carries on, exit 0
+rg run $UNSTABLE --collisions 150 --tc 1e-4 --out "$T/tc"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc: $(errtext); "
+[ "$(nlines "$T/err")" -eq 2 ] || why="${why}$(nlines "$T/err") lines on stderr (want 2); "
+head -n 1 "$T/err" | grep -Eq '^roughgas: warning: at [0-9.]+ collisions per particle the flow of [24]x[24]x[24] cells carries .* times its value in a homogeneous gas' ||
+    why="${why}no warning first: $(errtext); "
+tail -n 1 "$T/err" | grep -Eq '^roughgas: warning: at [0-9.]+ collisions per particle the flow of [24]x[24]x[24] cells carries 0\.5[0-9]* of the kinetic energy .*--flow-stop 0\.5\): the gas has left the homogeneous cooling state; the run carries on under the TC model \(--tc 0\.0001\) into the clustering regime' ||
+    why="${why}no carry-on line last: $(errtext); "
+[ "$(key "$T/tc/summary.json" flow_stopped)" = False ] || why="${why}flow_stopped; "
+[ "$(key "$T/tc/summary.json" collisions)" = 150000 ] || why="${why}collisions $(key "$T/tc/summary.json" collisions); "
+report "--tc: past --flow-stop the run warns that it carries on under the TC model and runs to its end" "$why"
 
 # ------------------------------------------------------------------
 # a homogeneous cooling gas: not stopped, no warning, share near (K-1)/(N-1)

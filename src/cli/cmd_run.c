@@ -132,6 +132,7 @@ typedef struct {
     int quiet;            /* no progress */
     int progress_every;   /* seconds between plain progress lines */
     int flow_said;        /* the flow watch's warning has been printed */
+    int carry_said;       /* and its line that a TC run carries on */
     char snapdir[RGD_PATH + 16]; /* where snapshots go; "": none */
     rgh5 *traj;           /* the open trajectory, NULL: none */
 } session;
@@ -759,6 +760,12 @@ static int drive(session *ss, double every_min)
             if (tty && !ss->quiet) fputc('\n', stderr);
             fprintf(stderr, "roughgas: warning: %s\n", rgrun_flow_warning(run));
             ss->flow_said = 1;
+        }
+        if (!ss->carry_said && rgrun_flow_carry_note(run)[0]) {
+            if (tty && !ss->quiet) fputc('\n', stderr);
+            fprintf(stderr, "roughgas: warning: %s\n",
+                    rgrun_flow_carry_note(run));
+            ss->carry_said = 1;
         }
         if (st != RG_OK) break;
         double now = cli_wall_seconds();

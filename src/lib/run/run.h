@@ -135,12 +135,16 @@ void rgrun_set_collapse_factor(rg_run *r, double f);
  * so (for the caller to print once). A share above flow_stop (and
  * RGRUN_FLOW_WARN times its homogeneous value) stops the run with
  * RG_ERR_STATE, its message in rgrun_error and rgrun_flow_stopped 1; the
- * samples before it stay for rgrun_result. */
+ * samples before it stay for rgrun_result. Under the TC model (p.tc > 0)
+ * the run is not stopped: rgrun_flow_carry_note is "" until then, and
+ * then one line saying that the run carries on (for the caller to print
+ * once). */
 #define RGRUN_FLOW_WARN 10.0
 #define RGRUN_FLOW_WARN_MIN 0.05
 int rgrun_flow(const rg_run *r, int cells, double *share, double *expected,
                double *max, double *max_cpp);
 const char *rgrun_flow_warning(const rg_run *r);
+const char *rgrun_flow_carry_note(const rg_run *r);
 int rgrun_flow_stopped(const rg_run *r);
 /* Change flow_stop (it decides only when to stop); the value must pass
  * rgrun_config_check. */

@@ -12,7 +12,10 @@
  * RGRUN_FLOW_WARN times its homogeneous value and RGRUN_FLOW_WARN_MIN, and
  * stops the run when either passes flow_stop (and RGRUN_FLOW_WARN times
  * its homogeneous value, so that a gas of a few particles, whose noise
- * alone is a large share, never stops). The share does not depend on the
+ * alone is a large share, never stops). A run under the TC model (tc > 0)
+ * is not stopped there: it was asked to go on where dense regions form, so
+ * it notes once that it carries on into the clustering regime. The share
+ * does not depend on the
  * velocities' scale: the engine's rescaled velocities serve.
  */
 #include <math.h>
@@ -31,6 +34,7 @@ void rgrun_impl_flow_reset(rg_run *r)
             r->flow_max_cpp[k] = (double)NAN;
     r->flow_warned = 0;
     r->flow_note[0] = '\0';
+    r->flow_carry[0] = '\0';
 }
 
 rg_status rgrun_impl_flow(rg_run *r, double cpp)
@@ -65,7 +69,20 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
                      cpp, n, n, n, f->share, f->share / f->expected,
                      f->expected);
         }
-        if (above && r->c.flow_stop > 0.0 && f->share > r->c.flow_stop) {
+        if (above && r->c.flow_stop > 0.0 && f->share > r->c.flow_stop &&
+            r->c.p.tc > 0.0) {
+            if (!r->flow_carry[0])
+                snprintf(r->flow_carry, sizeof r->flow_carry,
+                         "at %.6g collisions per particle the flow of "
+                         "%dx%dx%d cells carries %.3g of the kinetic energy "
+                         "(%.2g if homogeneous; --flow-stop %g): the gas has "
+                         "left the homogeneous cooling state; the run carries "
+                         "on under the TC model (--tc %g) into the clustering "
+                         "regime, where T measures the flow",
+                         cpp, n, n, n, f->share, f->expected, r->c.flow_stop,
+                         r->c.p.tc);
+        } else if (above && r->c.flow_stop > 0.0 &&
+                   f->share > r->c.flow_stop) {
             snprintf(r->error, sizeof r->error,
                      "the gas left the homogeneous cooling state at %.6g "
                      "collisions per particle: the flow of %dx%dx%d cells "
@@ -73,8 +90,9 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
                      "homogeneous; --flow-stop %g), so T measures that flow; "
                      "the box (L = %.4g d) is past the shear mode's critical "
                      "size: use fewer N at this phi, a larger e or a shorter "
-                     "run (--tc is against collapse, not this); --flow-stop "
-                     "0 turns this stop off",
+                     "run (a run under the TC model, --tc, carries on into "
+                     "the clustering regime instead); --flow-stop 0 turns "
+                     "this stop off",
                      cpp, n, n, n, f->share, f->expected, r->c.flow_stop, L);
             r->failed = 1;
             r->flow_stopped = 1;
@@ -96,6 +114,8 @@ int rgrun_flow(const rg_run *r, int cells, double *share, double *expected,
 }
 
 const char *rgrun_flow_warning(const rg_run *r) { return r->flow_note; }
+
+const char *rgrun_flow_carry_note(const rg_run *r) { return r->flow_carry; }
 
 int rgrun_flow_stopped(const rg_run *r) { return r->flow_stopped; }
 

@@ -123,6 +123,8 @@ struct rg_run {
     int flow_warned;         /* 1 once flow_note is set */
     int flow_stopped;        /* 1 when the run failed by flow_stop */
     char flow_note[400];     /* the warning ("" until it is due) */
+    char flow_carry[400];    /* under the TC model, past flow_stop: the
+                                line that the run carries on ("" before) */
     /* faults (not saved: a failed run is never checkpointed) */
     int failed;            /* 1 after an error: no further step */
     int collapsed;         /* 1 when that error was inelastic collapse */
