@@ -70,7 +70,7 @@ OBJ      = $(patsubst src/%.c,%.o,$(SRC))
 APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
 CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md test_corpus test_hcsstat
+UNIT     = test_walls test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md test_corpus test_hcsstat test_tmode
 
 B        = build
 A        = build-asan
@@ -203,7 +203,7 @@ SONAME   = libroughgas.so.$(SOMAJOR)
 # the engine's internals (queue, cells, initialiser, rng, writers) stay out
 PUBHDR   = rgdecl.h version.h status.h vec.h collide.h simparams.h sim.h stats.h observe.h wire.h \
            cellobs.h run.h runtypes.h params.h checkpoint.h xyzread.h xyzwrite.h \
-           capi.h analysis.h abfit.h cells.h combine.h corr.h flatness.h flowshare.h hcsstat.h \
+           capi.h analysis.h abfit.h cells.h combine.h corr.h flatness.h flowshare.h hcsstat.h tmode.h \
            hist.h lambda.h tailfit.h vdf.h
 PYSRC    = $(wildcard python/roughgas/*.py)
 

@@ -26,6 +26,8 @@
 #include <unistd.h>
 
 #include "cellobs.h"
+#include "flowshare.h"
+#include "tmode.h"
 #include "checkpoint.h"
 #include "durable.h"
 #include "json.h"
@@ -42,7 +44,8 @@ static void analyse_help(FILE *f)
     fprintf(f,
             "usage: roughgas analyse DIR [--out ADIR] [--cells n] [--shear S] "
             "[--kappa K]\n"
-            "                        [--force] [FILE.xyz|FILE.h5 ...]\n\n"
+            "                        [--force] [--modes] [FILE.xyz|FILE.h5 "
+            "...]\n\n"
             "The cell-wise analysis of roughgas run (Lambda, cell-wise T and "
             "theta, VDFs\nwith tail fits, G_CC and g(r)) applied to saved "
             "configurations: DIR/snapshots/*.xyz\nin order (roughgas run "
@@ -56,6 +59,18 @@ static void analyse_help(FILE *f)
             "  --out ADIR    output directory (default DIR/analysis); "
             "refused if it exists\n"
             "  --force       replace an existing ADIR\n"
+            "  --modes       instead: one row per configuration on stdout, "
+            "the box's\n"
+            "                longest-wavelength modes (tmode.h): T, theta, "
+            "theta/T, the mean\n"
+            "                of the six transverse and the three "
+            "longitudinal mode energies\n"
+            "                over T (1 in a homogeneous gas), each "
+            "transverse one, the\n"
+            "                density modes N |rho_k|^2 and the flow shares "
+            "of 2^3 and 4^3\n"
+            "                cells (docs/hcs.md); nothing is written to "
+            "ADIR\n"
             "  --cells n     cells per side, 1..100 (default as roughgas run: "
             "round((N/8)^(1/3)))\n"
             "  --shear S     shear rate, >= 0, for files whose comment line "
@@ -227,6 +242,7 @@ typedef struct {
     int cells;          /* 0: the run's choice */
     double shear, kappa; /* NaN: from the files */
     int force;
+    int modes;          /* print the mode table instead of the analysis */
     char **files;       /* given XYZ files, or NULL */
     int nfiles;
 } analyse_opts;
@@ -253,6 +269,10 @@ static int parse_args(int argc, char **argv, analyse_opts *o)
         }
         if (strcmp(arg, "--force") == 0) {
             o->force = 1;
+            continue;
+        }
+        if (strcmp(arg, "--modes") == 0) {
+            o->modes = 1;
             continue;
         }
         const char *eq = strchr(arg, '=');
@@ -624,6 +644,79 @@ static int is_h5_name(const char *name)
     return k > 3 && strcmp(name + k - 3, ".h5") == 0;
 }
 
+/* The mode table's row of configuration k (x folded into the box): 0, or
+ * 2 after printing. The header goes before the first row. */
+static int mode_row(const rgx_config *x, const frame_ref *ref,
+                    const char *file, size_t k, double t, double kappa)
+{
+    char err[600];
+    double *m = NULL;
+    if (ref->nkind > 0) {
+        m = malloc((size_t)x->N * sizeof *m);
+        if (!m) {
+            cli_error("%s: out of memory for N = %d", file, x->N);
+            return 1;
+        }
+        for (int i = 0; i < x->N; i++)
+            m[i] = x->poly && !isnan(x->mass[i]) ? x->mass[i]
+                                                  : ref->mass[ref->kind[i]];
+    }
+    rga_tmode_result md;
+    rga_flowshare_result f4, f2;
+    int code = 2;
+    if (rga_tmode(x->N, x->r, x->v, m, ref->L, &md, err, sizeof err) !=
+            RG_OK ||
+        rga_flowshare(x->N, x->r, x->v, m, ref->L, 4, &f4, &f2, err,
+                      sizeof err) != RG_OK) {
+        cli_error("%s: %s", file, err);
+        goto out;
+    }
+    /* theta = sum_i I_i |w_i - <w>|^2 / (3 N), I_i = kappa_i m_i d_i^2 / 4 */
+    double W[3] = {0, 0, 0}, th = 0.0;
+    for (int i = 0; i < x->N; i++) {
+        W[0] += x->w[i].x / x->N;
+        W[1] += x->w[i].y / x->N;
+        W[2] += x->w[i].z / x->N;
+    }
+    for (int i = 0; i < x->N; i++) {
+        int a = ref->nkind > 0 ? ref->kind[i] : 0;
+        double mi = m ? m[i] : 1.0, d = 2.0 * x->radius[i];
+        double I = (ref->nkind > 0 ? ref->kap[a] : kappa) * mi * d * d / 4;
+        double dx = x->w[i].x - W[0], dy = x->w[i].y - W[1],
+               dz = x->w[i].z - W[2];
+        th += I * (dx * dx + dy * dy + dz * dz);
+    }
+    th /= 3.0 * x->N;
+    if (k == 0)
+        printf("# k t T theta theta_over_T E_perp E_long S E_xy E_xz E_yx "
+               "E_yz E_zx E_zy S_x S_y S_z flow2 flow4 (N %d, L %.10g: "
+               "E_ab = M |w_ab|^2 / T of the velocity component b at k = "
+               "2 pi / L along a, S_a = N |rho_a|^2)\n",
+               x->N, ref->L);
+    rga_tmode_theory_result tt;
+    double phi = x->N * M_PI / 6.0 / (ref->L * ref->L * ref->L);
+    if (k == 0 && ref->nkind == 0 && !isnan(x->e) && !isnan(x->beta) &&
+        (isnan(x->mu) || isinf(x->mu)) &&
+        rga_tmode_theory(x->e, x->beta, kappa, phi, ref->L, &tt, err,
+                         sizeof err) == RG_OK)
+        printf("# theory: e %g beta %g kappa %g phi %.6g: theta/T %.6g "
+               "zeta %.6g h %.6g chi %.6g F %.6g D %.6g kc %.6g Lc %.6g "
+               "k %.6g k/kc %.6g s_perp %.6g (E grows at 2 s_perp = %.6g "
+               "per collision per particle)\n",
+               x->e, x->beta, kappa, phi, tt.theta_over_T, tt.zeta, tt.h,
+               tt.chi, tt.F, tt.D, tt.kc, tt.Lc, tt.k, tt.k / tt.kc,
+               tt.s_perp, 2 * tt.s_perp);
+    printf("%zu %.10g %.10g %.10g %.10g %.8g %.8g %.8g %.8g %.8g %.8g %.8g "
+           "%.8g %.8g %.8g %.8g %.8g %.8g %.8g\n",
+           k, t, md.T, th, th / md.T, md.perp, md.longi, md.dens, md.E[0][1],
+           md.E[0][2], md.E[1][0], md.E[1][2], md.E[2][0], md.E[2][1],
+           md.S[0], md.S[1], md.S[2], f2.share, f4.share);
+    code = 0;
+out:
+    free(m);
+    return code;
+}
+
 /* Configuration x (owned: freed here) of file, the k-th of nfile: checked
  * against ref (set from the first) and added to the observer (created at
  * the first). Returns 0, or the exit status after printing the problem. */
@@ -642,6 +735,10 @@ static int add_config(const analyse_opts *o, rgx_config *xp, const char *file,
     double t = isnan(x.time) ? (double)k : x.time;
     if (k == 0) ref->t_first = t;
     ref->t_last = t;
+    if (o->modes) {
+        code = mode_row(&x, ref, file, k, t, kappa);
+        goto out;
+    }
     if (k == 0 &&
         (code = create_observer(o, &x, file, nfile, ref, obs)) != 0)
         goto out;
@@ -740,7 +837,7 @@ int cmd_analyse(int argc, char **argv)
         snprintf(adir, sizeof adir, "%s", o.out);
     else
         snprintf(adir, sizeof adir, "%s/analysis", o.dir);
-    if (stat(adir, &sb) == 0) {
+    if (!o.modes && stat(adir, &sb) == 0) {
         if (!S_ISDIR(sb.st_mode)) {
             cli_error("output %s exists and is not a directory", adir);
             goto done;
@@ -794,6 +891,10 @@ int cmd_analyse(int argc, char **argv)
             code = c;
             goto done;
         }
+    }
+    if (o.modes) {
+        code = fflush(stdout) == 0 ? 0 : 1;
+        goto done;
     }
     rgco_summary res;
     rgco_result(obs, &res);

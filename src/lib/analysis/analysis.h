@@ -1,7 +1,7 @@
 /*
  * analysis.h - the estimators of Gayen & Alam, PRL 100 (2008) (prefix rga_):
  * one header that includes them all. Each estimator is its own module
- * (hist, cells, lambda, vdf, flatness, flowshare, hcsstat, tailfit,
+ * (hist, cells, lambda, vdf, flatness, flowshare, hcsstat, tmode, tailfit,
  * combine, abfit, corr), with lsq.c the least squares its fits share.
  *
  * Analysis takes arrays (positions r, velocities v, spins w, or peculiar
@@ -53,6 +53,8 @@
  *   rga_flatness3  flatness <x^4>/<x^2>^2 of one configuration   O(N)
  *   rga_flowshare  share of the kinetic energy in the mean velocities of
  *              n^3 cells, and its homogeneous value       O(N + n^3)
+ *   rga_tmode  the velocity and density modes at the box's longest
+ *              wavelength, and the shear mode's linear theory   O(N)
  */
 #ifndef RG_ANALYSIS_H
 #define RG_ANALYSIS_H
@@ -68,6 +70,7 @@
 #include "lambda.h"
 #include "status.h"
 #include "tailfit.h"
+#include "tmode.h"
 #include "vdf.h"
 #include "rgdecl.h"
 
