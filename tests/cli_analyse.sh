@@ -1,7 +1,8 @@
 #!/bin/sh
 # cli_analyse.sh - snapshots (roughgas run --snapshot-every) and roughgas
 # analyse: the analysis of every measured sample equals the run's own
-# cell-wise results; snapshots survive kill and resume; bad input is refused.
+# cell-wise results; --modes prints the box's longest-wavelength modes;
+# snapshots survive kill and resume; bad input is refused.
 #   usage: sh tests/cli_analyse.sh build/roughgas   (from the repo root)
 # Each check prints "ok   name", "FAIL name: details" or "skip name: why";
 # the last line is "N passed, N failed", the exit status non-zero on any
@@ -137,6 +138,20 @@ n=$(key_line "$T/f-an/analysis.json" configurations | sed 's/.*: //')
 g=$(key_line "$T/f-an/analysis.json" cell_grid | sed 's/.*: //')
 [ "$n" = "$want" ] && [ "$g" = 3 ] || why="${why}configurations $n (want $want), cell_grid $g (want 3)"
 report "analyse --out ADIR --cells n of every 4th sample" "$why"
+
+# --modes: one row of the box's longest-wavelength modes per snapshot on
+# stdout after the header and the theory line; nothing written
+rg analyse "$T/f" --modes
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+head -n 1 "$T/out" | grep -q '^# k t T theta theta_over_T E_perp E_long S E_xy' || why="${why}header: $(errtext "$T/out"); "
+sed -n 2p "$T/out" | grep -Eq '^# theory: e .* k/kc [0-9.e+-]+ s_perp ' || why="${why}no theory line; "
+rows=$(grep -vc '^#' "$T/out")
+[ "$rows" = "$want" ] || why="${why}$rows rows, want $want; "
+awk '!/^#/ && NF == 19 && $6 > 0 && $8 > 0 && $19 >= 0 { n++ } !/^#/ && $1 == 0 && $5 != 1 { bad = 1 }
+     END { exit !(n == NR - 2 && !bad) }' "$T/out" || why="${why}rows malformed: $(errtext "$T/out"); "
+[ -e "$T/f/analysis" ] && why="${why}DIR/analysis written; "
+report "analyse --modes prints the modes of every snapshot and writes nothing" "$why"
 
 # a new run into the directory leaves no snapshots of the old one
 rg run $P --warmup 1 --collisions 5 --force --out "$T/f"
