@@ -1,8 +1,8 @@
 #!/bin/sh
 # hcs_clustering.sh - the shear (vortex) instability of a freely cooling gas
 # of rough spheres at N 1e6, against the linear theory (docs/hcs.md, "The
-# clustering instability"). Not part of make test: about 15 CPU minutes and
-# 6 GB of trajectory.
+# clustering instability"). Not part of make test: about 20 CPU minutes (15
+# for the run, 5 for the picture's) and 5.4 GB of trajectory.
 #
 #   sh tools/hcs_clustering.sh [OUT]     (from the repo root; OUT default
 #                                         roughgas-clustering)
