@@ -349,59 +349,45 @@ report "a gas at rest on a still floor stops with one line naming the inputs" "$
 # a walled run under gravity with thermal walls, a moving ceiling and a
 # vibrated floor, killed after a checkpoint and resumed: the same bits
 
-P="--N 600 --phi 0.02 --shear 0 --e 0.9 --beta 0.3 --walls thermal --wall-T 1 --wall-T-top 2 --wall-speed 0.5 --gravity 0.2 --vibrate-A 0.4 --vibrate-F 1 --seed 5 --warmup 10 --collisions 1500 --quiet"
-rg run $P --out "$T/ref"
-why=
-[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
-report "the walled reference run completes" "$why"
-"$BIN" run $P --checkpoint-every 0.005 --out "$T/kill" >"$T/bg.out" 2>"$T/bg.err" &
-pid=$!
-k=0
-while [ ! -f "$T/kill/.checkpoint" ] && [ $k -lt 500 ]; do
-    sleep 0.02
-    k=$((k + 1))
-done
-sleep 0.3
-kill -KILL "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
-krc=$?
-if [ "$krc" -ne 137 ]; then
-    skip "a killed walled run resumes with the same bits" "the run ended before the kill (status $krc)"
-else
-    rg run --resume "$T/kill"
+# kill_resume WHAT NAME ARGS...: the run ARGS to its end in $T/ref$NAME,
+# and again in $T/kill$NAME killed (SIGKILL) once its first checkpoint is
+# written, then resumed: the same bits
+kill_resume() {
+    kr_what=$1 kr_name=$2
+    shift 2
+    rg run "$@" --out "$T/ref$kr_name"
+    why=
+    [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+    report "the $kr_what reference run completes" "$why"
+    "$BIN" run "$@" --checkpoint-every 0.005 --out "$T/kill$kr_name" >"$T/bg.out" 2>"$T/bg.err" &
+    pid=$!
+    k=0
+    while [ ! -f "$T/kill$kr_name/.checkpoint" ] && [ $k -lt 500 ]; do
+        sleep 0.02
+        k=$((k + 1))
+    done
+    sleep 0.1
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    krc=$?
+    if [ "$krc" -ne 137 ]; then
+        skip "a killed $kr_what run resumes with the same bits" "the run ended before the kill (status $krc)"
+        return
+    fi
+    rg run --resume "$T/kill$kr_name"
     why=
     [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
-    cmp -s "$T/ref/profile_y.tsv" "$T/kill/profile_y.tsv" || why="${why}profile_y.tsv differs; "
-    report "a killed walled run resumes with the same bits" "$why$(same_results "$T/ref" "$T/kill")"
-fi
-
+    cmp -s "$T/ref$kr_name/profile_y.tsv" "$T/kill$kr_name/profile_y.tsv" || why="${why}profile_y.tsv differs; "
+    report "a killed $kr_what run resumes with the same bits" "$why$(same_results "$T/ref$kr_name" "$T/kill$kr_name")"
+}
+kill_resume walled "" --N 600 --phi 0.02 --shear 0 --e 0.9 --beta 0.3 --walls thermal \
+    --wall-T 1 --wall-T-top 2 --wall-speed 0.5 --gravity 0.2 --vibrate-A 0.4 \
+    --vibrate-F 1 --seed 5 --warmup 10 --collisions 1500 --quiet
 # the same with gravity along z between flat rough walls and a moving
 # ceiling
-P="--N 400 --phi 0.03 --shear 0 --e 0.9 --beta 0.3 --walls flat --wall-speed 0.5 --gravity 0.2 --gravity-axis z --seed 6 --warmup 10 --collisions 1200 --quiet"
-rg run $P --out "$T/refz"
-why=
-[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
-report "the walled reference run under gravity along z completes" "$why"
-"$BIN" run $P --checkpoint-every 0.005 --out "$T/killz" >"$T/bg.out" 2>"$T/bg.err" &
-pid=$!
-k=0
-while [ ! -f "$T/killz/.checkpoint" ] && [ $k -lt 500 ]; do
-    sleep 0.02
-    k=$((k + 1))
-done
-sleep 0.3
-kill -KILL "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
-krc=$?
-if [ "$krc" -ne 137 ]; then
-    skip "a killed run under gravity along z resumes with the same bits" "the run ended before the kill (status $krc)"
-else
-    rg run --resume "$T/killz"
-    why=
-    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
-    cmp -s "$T/refz/profile_y.tsv" "$T/killz/profile_y.tsv" || why="${why}profile_y.tsv differs; "
-    report "a killed run under gravity along z resumes with the same bits" "$why$(same_results "$T/refz" "$T/killz")"
-fi
+kill_resume "gravity-along-z" z --N 400 --phi 0.03 --shear 0 --e 0.9 --beta 0.3 \
+    --walls flat --wall-speed 0.5 --gravity 0.2 --gravity-axis z --seed 6 \
+    --warmup 10 --collisions 4000 --quiet
 
 # ------------------------------------------------------------------
 # --from a walled run's final.xyz: the walls come with the file
