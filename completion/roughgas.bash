@@ -39,11 +39,11 @@ _roughgas()
         return 0
         ;;
     --case)
-        COMPREPLY=($(compgen -W "a b c d e" -- "$cur"))
+        COMPREPLY=($(compgen -W "a b c d e f g" -- "$cur"))
         return 0
         ;;
     --study)
-        COMPREPLY=($(compgen -W "friction" -- "$cur"))
+        COMPREPLY=($(compgen -W "friction hcs" -- "$cur"))
         return 0
         ;;
     --rescale | --force | --quiet)

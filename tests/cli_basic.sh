@@ -510,6 +510,15 @@ esac
 grep -q "\"pair_kernel\": \"$want\"" "$T/out" ||
     why="${why}case c: no \"pair_kernel\": \"$want\": $(cat "$T/out")"
 report "bench names the pair-test kernel of each case" "$why"
+# case g, a dense gas between walls under gravity, runs on neighbour
+# lists, and on cells with --nlist off
+rg bench --case g --scale 0.02 --json
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext); "
+grep -q '"neighbour_lists": true' "$T/out" || why="${why}not on lists: $(cat "$T/out"); "
+rg bench --case g --scale 0.02 --json --nlist off
+grep -q '"neighbour_lists": false' "$T/out" || why="${why}--nlist off: $(cat "$T/out")"
+report "bench --case g runs the walled column on lists, on cells with --nlist off" "$why"
 refuse "bench --case z is refused" nz - "$(word z)" -- bench --case z
 
 # bench --scaling with --case b: b's rows alone, one per size, in order

@@ -34,7 +34,7 @@
 #endif
 
 typedef struct {
-    const char *key;   /* a, b, c, d, e, f */
+    const char *key;   /* a to g */
     const char *title;
     rg_params p;
     double warmup_cpp; /* collisions per particle before timing */
@@ -115,6 +115,19 @@ static bench_case make_walled_case(void)
         8000, 0.01, 1.0, -1.0, 0.0, 5, 400);
     c.p.walls = RG_WALLS_FLAT;
     c.p.gravity = 0.02;
+    return c;
+}
+
+/* Case g: case c's dense gas between flat elastic walls under gravity
+ * (scale height T0 / g = 20 d, about the box's side), on neighbour lists
+ * as a dense walled gas runs; `--nlist off` times it on cells. */
+static bench_case make_dense_walled_case(void)
+{
+    bench_case c = make_case(
+        "g", "dense column: case c between flat elastic walls, gravity 0.05",
+        8000, 0.45, 1.0, -1.0, 0.0, 20, 800);
+    c.p.walls = RG_WALLS_FLAT;
+    c.p.gravity = 0.05;
     return c;
 }
 
@@ -638,7 +651,7 @@ static int run_memory(int json)
 static void bench_help(FILE *f)
 {
     fprintf(f,
-            "usage: roughgas bench [--case a|b|c|d|e] [--analysis] [--memory] "
+            "usage: roughgas bench [--case a|b|c|d|e|f|g] [--analysis] [--memory] "
             "[--runs R] "
             "[--scale S] "
             "[--nlist auto|on|off] [--scaling [--sizes N,...] [--warmup W]] "
@@ -653,8 +666,11 @@ static void bench_help(FILE *f)
             "  d  sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1\n"
             "  e  the same as a binary mixture: diameters 1:2, masses 1:8,\n"
             "     equal numbers, N 8000, phi 0.3 (total)\n"
+            "  f  case b between flat elastic walls under gravity 0.02\n"
+            "  g  case c between flat elastic walls under gravity 0.05 (on\n"
+            "     neighbour lists; --nlist off times it on cells)\n"
             "options:\n"
-            "  --case K   run case K alone (default: a, b, c, d, e and f)\n"
+            "  --case K   run case K alone (default: a to g)\n"
             "  --runs R   runs per case, the median is reported, 1..99 "
             "(default 1)\n"
             "  --scale S  multiply the timed collisions by S, 0.01..100 "
@@ -785,7 +801,7 @@ static int bench_option(int argc, char **argv, int *a, bench_opts *o)
         ++*a;
     } else if (strcmp(s, "--case") == 0) {
         if (*a + 1 >= argc) {
-            cli_error("option '--case' needs a value (a, b, c, d, e or f)");
+            cli_error("option '--case' needs a value (a, b, c, d, e, f or g)");
             return 2;
         }
         o->only = argv[++*a];
@@ -927,6 +943,7 @@ int cmd_bench(int argc, char **argv)
                   8000, 0.3, 0.9, 0.0, 1.0, 50, 400),
         make_binary_case(),
         make_walled_case(),
+        make_dense_walled_case(),
     };
     int ncase = (int)(sizeof cases / sizeof cases[0]);
     if (o.only) {
@@ -934,7 +951,7 @@ int cmd_bench(int argc, char **argv)
         for (int k = 0; k < ncase; k++)
             if (strcmp(cases[k].key, o.only) == 0) found = 1;
         if (!found) {
-            cli_error("unknown bench case '%s' (a, b, c, d, e or f)", o.only);
+            cli_error("unknown bench case '%s' (a, b, c, d, e, f or g)", o.only);
             return 2;
         }
     }
