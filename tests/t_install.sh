@@ -219,7 +219,7 @@ if command -v bash >/dev/null 2>&1; then
     c2=$(comp roughgas run --snap)
     c3=$(comp roughgas bench --case "")
     report "bash completion: commands, a command's options, an option's values" \
-        "$([ "$c1" = paper ] && [ "$c2" = --snapshot-every ] && [ "$c3" = "a b c d e" ] ||
+        "$([ "$c1" = paper ] && [ "$c2" = --snapshot-every ] && [ "$c3" = "a b c d e f g" ] ||
             echo "'$c1' '$c2' '$c3'")"
 else
     skip "bash completion" "no bash"
