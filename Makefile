@@ -7,13 +7,13 @@
 #                   in parallel on the cores (JOBS=n to choose); ends
 #                   "N passed, N failed, N skipped" (tests/run.sh). Measured
 #                   from a fresh clone on this project's 2-core machine:
-#                   the tests 384 s wall, 639 CPU-seconds; .ci/run (packages,
-#                   build, make test, make check-long) 17 min 43 s
+#                   the tests 383 s wall, 633 CPU-seconds; .ci/run (packages,
+#                   build, make test, make check-long) 17 min 30 s
 #   make check-long the long statistical tests, several seeds each (Haff's
 #                   cooling rate, rough free cooling, seed independence),
 #                   theta/T against the DSMC oracle (test_dsmc), a fault at
 #                   every call site (long_faults.sh) and 100 kills
-#                   (long_crash.sh): 614 s wall, 1050 CPU-seconds; .ci/run
+#                   (long_crash.sh): 606 s wall, 1039 CPU-seconds; .ci/run
 #                   runs both
 #   make mutate     the mutation score: each entry of tests/mutations/
 #                   changed into the source, the tests it names rebuilt and
