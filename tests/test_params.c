@@ -469,10 +469,26 @@ static void man_page(void)
     free(text);
 }
 
+/* The sweep's table takes every run option and the options a sweep adds
+ * (--set): a registry grown past it would lose options from every sweep
+ * without a word (rggrid_init keeps the first RGGRID_MAX_OPTS). */
+static void sweep_room(void)
+{
+    size_t n = 0;
+    const rggrid_opt *o = cli_sweep_options(&n);
+    CHECK(o != NULL && n > 0, "no run options");
+    CHECK(n + RGGRID_MAX_ADDED <= RGGRID_MAX_OPTS,
+          "%zu run options and %d added do not fit the sweep's table of %d "
+          "(raise RGGRID_MAX_OPTS in src/app/grid.h)", n, RGGRID_MAX_ADDED,
+          RGGRID_MAX_OPTS);
+    fprintf(stderr, "  %zu run options, room for %d\n", n, RGGRID_MAX_OPTS);
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"defaults", defaults},
+        {"sweep_room", sweep_room},
         {"set_get", set_get},
         {"walk", walk},
         {"trajectory_flags", trajectory_flags},
