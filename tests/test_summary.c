@@ -424,6 +424,33 @@ static void t_theory_states(void)
     }
     double got = summary_theory(0.8, 1.0);
     CHECK_NEAR(got, B / C, 1e-12 * B / C, "white-noise theory");
+    /* the closures are of one species: a binary mixture (masses 1 and 2)
+     * gets none, sheared or driven */
+    for (int q = 0; q < 2; q++) {
+        rg_run_config c;
+        rgrun_config_default(&c);
+        c.p.N = 200, c.p.phi = 0.05, c.p.e = 0.8, c.p.beta = 0.2;
+        c.p.shear = q ? 0.0 : 1.0, c.p.drive_white = q ? 1.0 : 0.0;
+        c.p.seed = 5, c.warmup = 0, c.collisions = 2, c.sample_every = 1;
+        c.nspecies = 2;
+        rgs_mixture_init(&c.mix, 2, &c.p);
+        c.mix.sp[0].fraction = c.mix.sp[1].fraction = 0.5;
+        c.mix.sp[1].mass = 2.0;
+        snprintf(c.species_name[0], RGRUN_NAME_MAX, "a");
+        snprintf(c.species_name[1], RGRUN_NAME_MAX, "b");
+        char err[256] = "";
+        rg_run *r = NULL;
+        CHECK(rgrun_create(&c, &r, err, sizeof err) == RG_OK, "%s", err);
+        if (!r) continue;
+        while (rgrun_advance(r, 1u << 16) == RG_OK) {
+        }
+        rg_result res;
+        int ok = rgrun_result(r, &res) == RG_OK && write_and_read(r, &res) == 0;
+        CHECK(ok && strstr(json, "\"theta_over_T_theory\": null") != NULL,
+              "a %s binary mixture has a theta_over_T_theory: %.6g",
+              q ? "driven" : "sheared", num("theta_over_T_theory"));
+        rgrun_destroy(r);
+    }
 }
 
 static const rgt_case cases[] = {

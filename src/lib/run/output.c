@@ -263,7 +263,10 @@ static void json_parameters(FILE *f, const rg_run_config *c)
 
 double rgout_theta_over_T_theory(const rg_params *p)
 {
+    /* the closures are of one species' gas, free or sheared */
     if (p->mu < HUGE_VAL || p->visco > 0.0 || p->walls != RG_WALLS_NONE)
+        return (double)NAN;
+    if (p->mix && (p->mix->n > 1 || rgs_mixture_is_poly(p->mix)))
         return (double)NAN;
     if (p->shear > 0.0) return rgc_theta_over_T_theory(p->kappa, p->beta);
     if (p->drive_white > 0.0)
