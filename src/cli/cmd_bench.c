@@ -105,29 +105,19 @@ static bench_case make_binary_case(void)
     return c;
 }
 
-/* Case f: case b's gas between flat elastic walls under gravity (the
- * column's scale height T0 / g = 50 d, about two thirds of its height),
- * to set against b. */
-static bench_case make_walled_case(void)
+/* Cases f and g: case b's and case c's gases of elastic smooth spheres
+ * between flat elastic walls under gravity g, to set against b and c: f's
+ * scale height T0 / g = 50 d is about two thirds of its column's height,
+ * g's 20 d about its side; g, dense, runs on neighbour lists (`--nlist
+ * off` times it on cells). */
+static bench_case make_walled_case(const char *key, const char *title,
+                                   double phi, double g, double warm,
+                                   double measure)
 {
-    bench_case c = make_case(
-        "f", "walled column: case b between flat elastic walls, gravity 0.02",
-        8000, 0.01, 1.0, -1.0, 0.0, 5, 400);
+    bench_case c = make_case(key, title, 8000, phi, 1.0, -1.0, 0.0, warm,
+                             measure);
     c.p.walls = RG_WALLS_FLAT;
-    c.p.gravity = 0.02;
-    return c;
-}
-
-/* Case g: case c's dense gas between flat elastic walls under gravity
- * (scale height T0 / g = 20 d, about the box's side), on neighbour lists
- * as a dense walled gas runs; `--nlist off` times it on cells. */
-static bench_case make_dense_walled_case(void)
-{
-    bench_case c = make_case(
-        "g", "dense column: case c between flat elastic walls, gravity 0.05",
-        8000, 0.45, 1.0, -1.0, 0.0, 20, 800);
-    c.p.walls = RG_WALLS_FLAT;
-    c.p.gravity = 0.05;
+    c.p.gravity = g;
     return c;
 }
 
@@ -942,8 +932,12 @@ int cmd_bench(int argc, char **argv)
         make_case("d", "sheared dense: N 8000, phi 0.3, e 0.9, beta 0, shear 1",
                   8000, 0.3, 0.9, 0.0, 1.0, 50, 400),
         make_binary_case(),
-        make_walled_case(),
-        make_dense_walled_case(),
+        make_walled_case(
+            "f", "walled column: case b between flat elastic walls, gravity 0.02",
+            0.01, 0.02, 5, 400),
+        make_walled_case(
+            "g", "dense column: case c between flat elastic walls, gravity 0.05",
+            0.45, 0.05, 20, 800),
     };
     int ncase = (int)(sizeof cases / sizeof cases[0]);
     if (o.only) {

@@ -707,15 +707,9 @@ static void do_shift(rg_sim *s)
 
 /* ---- white-noise driving ---- */
 
-/* The mass and the moment of inertia of the sphere in slot i (unit mass
- * and diameter for one species) */
+/* The mass and the moment of inertia of the sphere in slot i */
 static inline void kick_body(const rg_sim *s, int i, double *m, double *I)
 {
-    if (!s->mixed) {
-        *m = 1.0;
-        *I = 0.25 * s->mat.kappa;
-        return;
-    }
     rg_body b = slot_body(s, i);
     *m = b.m;
     *I = 0.25 * b.kappa * b.m * b.d * b.d;
