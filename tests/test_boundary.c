@@ -65,14 +65,17 @@ static void t_crossing(void)
 {
     rg_rng g;
     rgrng_seed(&g, 2385);
-    int nc = 7, bad = 0;
-    double L = 9.31, w = L / nc;
+    /* a box of three sides, each cut into its own number of cells */
+    int nc[3] = {7, 4, 9}, bad = 0;
+    double L[3] = {9.31, 5.2, 13.7}, w[3];
+    for (int k = 0; k < 3; k++) w[k] = L[k] / nc[k];
     for (int n = 0; n < 20000; n++) {
         int idx[3];
         double pos[3], vel[3];
         for (int k = 0; k < 3; k++) {
-            idx[k] = (int)(rgrng_uniform(&g) * nc);
-            double lo = idx[k] * w, hi = idx[k] == nc - 1 ? L : lo + w;
+            idx[k] = (int)(rgrng_uniform(&g) * nc[k]);
+            double lo = idx[k] * w[k];
+            double hi = idx[k] == nc[k] - 1 ? L[k] : lo + w[k];
             pos[k] = uni(&g, lo, hi);
             vel[k] = rgrng_normal(&g);
         }
@@ -84,15 +87,17 @@ static void t_crossing(void)
         double best = INF;
         int bk = -1;
         for (int k = 0; k < 3; k++) {
-            double lo = idx[k] * w, hi = idx[k] == nc - 1 ? L : lo + w;
+            double lo = idx[k] * w[k];
+            double hi = idx[k] == nc[k] - 1 ? L[k] : lo + w[k];
             double tk = ((vel[k] > 0.0 ? hi : lo) - pos[k]) / vel[k];
             if (tk < best) best = tk, bk = k;
         }
         int want = 2 * bk + (vel[bk] > 0.0);
         double at = pos[bk] + t * vel[bk];
-        double wall = vel[bk] > 0.0 ? (idx[bk] == nc - 1 ? L : (idx[bk] + 1) * w)
-                                    : idx[bk] * w;
-        if (t != best || dir != want || fabs(at - wall) > 1e-12 * L) {
+        double wall = vel[bk] > 0.0 ? (idx[bk] == nc[bk] - 1 ? L[bk]
+                                                             : (idx[bk] + 1) * w[bk])
+                                    : idx[bk] * w[bk];
+        if (t != best || dir != want || fabs(at - wall) > 1e-12 * L[bk]) {
             if (bad < 3)
                 fprintf(stderr, "  crossing %.17g (wall %d), want %.17g (%d)\n",
                         t, dir, best, want);
@@ -145,9 +150,14 @@ static void t_wraps(void)
     CHECK(rgb_wrap1(-0.5, L) == L - 0.5 && rgb_wrap1(L + 0.25, L) == 0.25 &&
               rgb_wrap1(3.0, L) == 3.0,
           "coordinate wraps");
-    rg_vec3 p = rgb_wrap_pos(rgv_make(-1e-300, L, 1.5), L);
+    rg_vec3 p = rgb_wrap_pos(rgv_make(-1e-300, L, 1.5), (double[3]){L, L, L});
     CHECK(p.x == 0.0 && p.y == 0.0 && p.z == 1.5,
           "position wrap %.17g %.17g %.17g", p.x, p.y, p.z);
+    /* each axis by its own side */
+    p = rgb_wrap_pos(rgv_make(-0.5, 2.5, 3.5), (double[3]){L, 2.0, 3.0});
+    CHECK(p.x == L - 0.5 && p.y == 0.5 && p.z == 0.5,
+          "position wrap of a box of three sides %.17g %.17g %.17g", p.x, p.y,
+          p.z);
 }
 
 /* The rows: frames that differ by the slide, row flows one vrow apart, and

@@ -76,19 +76,21 @@ rgb_flight_pos2(__m128d r, __m128d dt, __m128d v)
 #endif
 
 /* Time and wall of the next crossing of a particle at r with velocity v
- * out of cell idx (cells of width w, nc a side, the last one up to L;
+ * out of cell idx (cells of width w[k], nc[k] along axis k, the last one
+ * up to L[k];
  * walls at rest in the particle's frame): the wall 2 k + (1 if moving
  * up) of the first axis k it reaches. The three divisions are
  * independent, and the choice is made without branches on their results
  * (the wall is a coin toss). */
 static inline double rgb_crossing(const int idx[3], const rg_vec3 *r,
-                                  const rg_vec3 *v, double w, int nc,
-                                  double L, int *dir)
+                                  const rg_vec3 *v, const double w[3],
+                                  const int nc[3], const double L[3],
+                                  int *dir)
 {
     double vk[3] = {v->x, v->y, v->z}, tk[3];
 #define RGB_WALL_TIME(k, pos)                                               \
-    tk[k] = rgp_wall_time(pos, vk[k], idx[k] * w,                           \
-                          idx[k] == nc - 1 ? L : (idx[k] + 1) * w)
+    tk[k] = rgp_wall_time(pos, vk[k], idx[k] * w[k],                        \
+                          idx[k] == nc[k] - 1 ? L[k] : (idx[k] + 1) * w[k])
     RGB_WALL_TIME(0, r->x);
     RGB_WALL_TIME(1, r->y);
     RGB_WALL_TIME(2, r->z);
@@ -175,14 +177,14 @@ static inline double rgb_wrap1(double x, double L)
     return x;
 }
 
-/* A position less than L outside the box [0, L)^3 in the box; -tiny + L,
- * which rounds to L, goes to 0. */
-static inline rg_vec3 rgb_wrap_pos(rg_vec3 p, double L)
+/* A position less than a side outside the box [0, L[0]) x [0, L[1]) x
+ * [0, L[2]) in the box; -tiny + L[k], which rounds to L[k], goes to 0. */
+static inline rg_vec3 rgb_wrap_pos(rg_vec3 p, const double L[3])
 {
     double x[3] = {p.x, p.y, p.z};
     for (int k = 0; k < 3; k++) {
-        x[k] = rgb_wrap1(x[k], L);
-        if (x[k] >= L) x[k] = 0.0;
+        x[k] = rgb_wrap1(x[k], L[k]);
+        if (x[k] >= L[k]) x[k] = 0.0;
     }
     return rgv_make(x[0], x[1], x[2]);
 }

@@ -8,18 +8,19 @@
 
 #include <math.h>
 
-int rgbm_setup(rg_bumps *b, double L, double d, int hex)
+int rgbm_setup(rg_bumps *b, double Lx, double Lz, double d, int hex)
 {
-    if (!(d > 0.0) || !(L / d >= 2.0)) return -1;
-    if (L / d >= RGBM_SIDE_MAX + 1.0) return -2;
-    int nx = (int)floor(L / d);
-    int nz = nx;
-    double sx = L / nx;
+    if (!(d > 0.0) || !(Lx / d >= 2.0) || !(Lz / d >= 2.0)) return -1;
+    if (Lx / d >= RGBM_SIDE_MAX + 1.0 || Lz / d >= RGBM_SIDE_MAX + 1.0)
+        return -2;
+    int nx = (int)floor(Lx / d);
+    int nz = (int)floor(Lz / d);
+    double sx = Lx / nx;
     if (hex) { /* an even number of rows at least sx sqrt(3) / 2 apart */
-        nz = 2 * (int)floor(L / (sx * sqrt(3.0)));
+        nz = 2 * (int)floor(Lz / (sx * sqrt(3.0)));
         if (nz < 2) return -1;
     }
-    *b = (rg_bumps){nx, nz, sx, L / nz, 0.5 * d, L, hex != 0};
+    *b = (rg_bumps){nx, nz, sx, Lz / nz, 0.5 * d, Lx, Lz, hex != 0};
     return 0;
 }
 
@@ -120,10 +121,10 @@ int rgbm_nearest(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 *d)
 
 rg_vec3 rgbm_offset(const rg_bumps *b, int k, double shift, rg_vec3 r)
 {
-    double x, z, L = b->L;
+    double x, z;
     rgbm_centre(b, k, shift, &x, &z);
     double dx = r.x - x, dz = r.z - z;
-    dx -= L * floor(dx / L + 0.5);
-    dz -= L * floor(dz / L + 0.5);
+    dx -= b->Lx * floor(dx / b->Lx + 0.5);
+    dz -= b->Lz * floor(dz / b->Lz + 0.5);
     return rgv_make(dx, r.y, dz);
 }

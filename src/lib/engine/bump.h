@@ -3,11 +3,12 @@
  * lattice, and the first contact of a sphere in straight flight with them.
  *
  * A bumpy wall carries a layer of spheres of radius r whose centres lie in
- * the wall's plane, on a lattice commensurate with the box's periodic x
- * and z side L: nx = floor(L / d) bumps a row at spacing sx = L / nx, and
- * nz rows at spacing sz = L / nz. Square: nz = nx. Hexagonal: the odd rows
- * are offset by sx / 2 along x and nz is the largest even number with sz
- * >= sx sqrt(3) / 2, so that no two bumps overlap. Bump k = j nx + i (row
+ * the wall's plane, on a lattice commensurate with the box's periodic
+ * sides Lx and Lz: nx = floor(Lx / d) bumps a row at spacing sx = Lx / nx,
+ * and nz rows at spacing sz = Lz / nz. Square: nz = floor(Lz / d).
+ * Hexagonal: the odd rows are offset by sx / 2 along x and nz is the
+ * largest even number with sz >= sx sqrt(3) / 2, so that no two bumps
+ * overlap. Bump k = j nx + i (row
  * j, place i) has its centre at x = i sx (+ sx / 2 in an odd hexagonal
  * row) + shift, z = j sz, where shift is how far the wall has moved.
  * Every function here is a pure function of its values.
@@ -21,7 +22,7 @@ typedef struct {
     int nx, nz;     /* bumps a row, rows */
     double sx, sz;  /* their spacings */
     double r;       /* the bumps' radius */
-    double L;       /* the periodic side */
+    double Lx, Lz;  /* the periodic sides along x and z */
     int hex;        /* 1: odd rows offset by sx / 2 */
 } rg_bumps;
 
@@ -29,12 +30,12 @@ typedef struct {
  * (sim_impl.h) fits an int. */
 #define RGBM_SIDE_MAX 30000
 
-/* The lattice of bumps of diameter d on a side L (hex 0 square, 1
- * hexagonal); -1 when fewer than 2 fit a side, -2 when more than
- * RGBM_SIDE_MAX would. */
-int rgbm_setup(rg_bumps *b, double L, double d, int hex);
+/* The lattice of bumps of diameter d on a wall of sides Lx by Lz (hex 0
+ * square, 1 hexagonal); -1 when fewer than 2 fit a side (or 2 rows of the
+ * hexagonal lattice along z), -2 when more than RGBM_SIDE_MAX would. */
+int rgbm_setup(rg_bumps *b, double Lx, double Lz, double d, int hex);
 
-/* The centre of bump k in the wall's plane: its x (in [0, L) when shift
+/* The centre of bump k in the wall's plane: its x (in [0, Lx) when shift
  * is) and z. */
 void rgbm_centre(const rg_bumps *b, int k, double shift, double *x, double *z);
 

@@ -39,11 +39,70 @@ static double wrap_delta(double d, double L)
     return d;
 }
 
-static double dist2_periodic(rg_vec3 a, rg_vec3 b, double L)
+static double dist2_periodic(rg_vec3 a, rg_vec3 b, const double L[3])
 {
-    double dx = wrap_delta(a.x - b.x, L), dy = wrap_delta(a.y - b.y, L),
-           dz = wrap_delta(a.z - b.z, L);
+    double dx = wrap_delta(a.x - b.x, L[0]), dy = wrap_delta(a.y - b.y, L[1]),
+           dz = wrap_delta(a.z - b.z, L[2]);
     return dx * dx + dy * dy + dz * dz;
+}
+
+static int is_cube(const double L[3])
+{
+    return L[0] == L[1] && L[1] == L[2];
+}
+
+/* The insertion grid along each axis of the box L: about a cell of width
+ * wmin a side, at most 1024 and about 8 N cells in all; one cell (test
+ * against every sphere) when fewer than 3 fit. */
+static void insert_grid(int N, const double L[3], double wmin, int ng[3],
+                        double w[3])
+{
+    double ngmax = cbrt(8.0 * N) + 1.0;
+    for (int k = 0; k < 3; k++) {
+        ng[k] = (int)floor(L[k] / wmin);
+        if (ng[k] > 1024) ng[k] = 1024;
+        if (ng[k] > ngmax) ng[k] = (int)ngmax;
+        if (ng[k] < 3) ng[k] = 1;
+        w[k] = L[k] / ng[k];
+    }
+}
+
+/* The linear index of insertion-grid cell c */
+static size_t grid_index(const int c[3], const int ng[3])
+{
+    return ((size_t)c[2] * (size_t)ng[1] + (size_t)c[1]) * (size_t)ng[0] +
+           (size_t)c[0];
+}
+
+/* Is p clear of the spheres already in the insertion grid (ng cells of
+ * widths w along the sides L; lists head, next)? Contact at 1, or with
+ * diam at (dk + diam[j]) / 2. Its cell into c. */
+static int grid_near(rg_vec3 p, const double L[3], const int ng[3],
+                     const double w[3], int c[3], const int *head,
+                     const int *next, const rg_vec3 *r, const double *diam,
+                     double dk)
+{
+    c[0] = (int)((p.x + 0.5 * L[0]) / w[0]);
+    c[1] = (int)((p.y + 0.5 * L[1]) / w[1]);
+    c[2] = (int)((p.z + 0.5 * L[2]) / w[2]);
+    int span[3];
+    for (int a = 0; a < 3; a++) {
+        if (c[a] >= ng[a]) c[a] = ng[a] - 1;
+        if (c[a] < 0) c[a] = 0;
+        span[a] = ng[a] == 1 ? 0 : 1;
+    }
+    for (int dz = -span[2]; dz <= span[2]; dz++)
+        for (int dy = -span[1]; dy <= span[1]; dy++)
+            for (int dx = -span[0]; dx <= span[0]; dx++) {
+                int n[3] = {(c[0] + dx + ng[0]) % ng[0],
+                            (c[1] + dy + ng[1]) % ng[1],
+                            (c[2] + dz + ng[2]) % ng[2]};
+                for (int j = head[grid_index(n, ng)]; j >= 0; j = next[j]) {
+                    double sg = diam ? 0.5 * (dk + diam[j]) : 1.0;
+                    if (dist2_periodic(p, r[j], L) < sg * sg) return 0;
+                }
+            }
+    return 1;
 }
 
 /* A step of a partial Fisher-Yates shuffle: swaps a uniformly chosen one
@@ -57,29 +116,41 @@ static int draw_site(int *site, int k, int nsite, rg_rng *g)
     return site[k];
 }
 
-static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
+/* FCC: M[0] M[1] M[2] cubic cells, of sides a[k] = L[k] / M[k] (the
+ * fewest cells that hold N in a cube, the most that fit along each side
+ * otherwise), nearest neighbours at least amin / sqrt 2 apart. */
+static int lattice_positions(int N, const double L[3], rg_rng *g, rg_vec3 *r)
 {
-    int M = fcc_cells(N);
-    int nsite = 4 * M * M * M;
-    double a = L / M;
-    if (a / sqrt(2.0) < 1.0 + 1e-12) return -1;
+    int M[3];
+    double a[3], amin = HUGE_VAL;
+    for (int k = 0; k < 3; k++) {
+        M[k] = is_cube(L) ? fcc_cells(N)
+                          : (int)floor(L[k] / (sqrt(2.0) * (1.0 + 1e-12)));
+        if (M[k] < 1) return -1;
+        a[k] = L[k] / M[k];
+        if (a[k] < amin) amin = a[k];
+    }
+    if ((double)M[0] * M[1] * M[2] * 4.0 < N) return -1;
+    int nsite = 4 * M[0] * M[1] * M[2];
+    if (amin / sqrt(2.0) < 1.0 + 1e-12) return -1;
     int *site = malloc((size_t)nsite * sizeof *site);
     if (!site) return -1;
     for (int k = 0; k < nsite; k++) site[k] = k;
     static const double basis[4][3] = {
         {0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
     /* jitter that keeps nearest neighbours (a/sqrt 2 apart) at least d apart */
-    double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
+    double jitter = 0.45 * (amin / sqrt(2.0) - 1.0) / sqrt(3.0);
     for (int k = 0; k < N; k++) {
         int sidx = draw_site(site, k, nsite, g), b = sidx % 4, cell = sidx / 4;
-        int ix = cell % M, iy = (cell / M) % M, iz = cell / (M * M);
+        int ix = cell % M[0], iy = (cell / M[0]) % M[1],
+            iz = cell / (M[0] * M[1]);
         double p[3] = {ix + basis[b][0], iy + basis[b][1], iz + basis[b][2]};
         double q[3];
         for (int c = 0; c < 3; c++) {
-            q[c] = (p[c] + 0.25) * a - 0.5 * L +
+            q[c] = (p[c] + 0.25) * a[c] - 0.5 * L[c] +
                    jitter * (2.0 * rgrng_uniform(g) - 1.0);
-            if (q[c] >= 0.5 * L) q[c] -= L;
-            if (q[c] < -0.5 * L) q[c] += L;
+            if (q[c] >= 0.5 * L[c]) q[c] -= L[c];
+            if (q[c] < -0.5 * L[c]) q[c] += L[c];
         }
         r[k] = rgv_make(q[0], q[1], q[2]);
     }
@@ -90,17 +161,13 @@ static int lattice_positions(int N, double L, rg_rng *g, rg_vec3 *r)
 /* Random sequential insertion; returns -1 when it gives up. slab > 0:
  * centres only at y in [y0 + 1/2, y0 + slab - 1/2] (between walls slab
  * apart, the floor at y0). */
-static int insert_positions(int N, double L, double slab, double y0,
-                            rg_rng *g, rg_vec3 *r)
+static int insert_positions(int N, const double L[3], double slab,
+                            double y0, rg_rng *g, rg_vec3 *r)
 {
-    int ng = (int)floor(L);
-    if (ng > 1024) ng = 1024;
-    /* no more than about 8 N cells: a very dilute box needs no finer grid */
-    double ngmax = cbrt(8.0 * N) + 1.0;
-    if (ng > ngmax) ng = (int)ngmax;
-    if (ng < 3) ng = 1; /* tiny box: test against every sphere */
-    double w = L / ng;
-    size_t ncell = (size_t)ng * (size_t)ng * (size_t)ng;
+    int ng[3];
+    double w[3];
+    insert_grid(N, L, 1.0, ng, w);
+    size_t ncell = (size_t)ng[0] * (size_t)ng[1] * (size_t)ng[2];
     int *head = malloc(ncell * sizeof *head);
     int *next = malloc((size_t)N * sizeof *next);
     if (!head || !next) {
@@ -113,33 +180,16 @@ static int insert_positions(int N, double L, double slab, double y0,
     for (int k = 0; k < N && status == 0; k++) {
         int tries = 0;
         for (;;) {
-            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
-                                 (rgrng_uniform(g) - 0.5) * L,
-                                 (rgrng_uniform(g) - 0.5) * L);
+            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L[0],
+                                 (rgrng_uniform(g) - 0.5) * L[1],
+                                 (rgrng_uniform(g) - 0.5) * L[2]);
             /* between walls: y from the draws' order of rgv_make's
              * arguments as gcc evaluates them, the y draw rescaled */
             if (slab > 0.0)
-                p.y = y0 + 0.5 + (p.y / L + 0.5) * (slab - 1.0);
-            int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
-                        (int)((p.z + 0.5 * L) / w)};
-            for (int a = 0; a < 3; a++) {
-                if (c[a] >= ng) c[a] = ng - 1;
-                if (c[a] < 0) c[a] = 0;
-            }
-            int ok = 1, span = ng == 1 ? 0 : 1;
-            for (int dz = -span; dz <= span && ok; dz++)
-                for (int dy = -span; dy <= span && ok; dy++)
-                    for (int dx = -span; dx <= span && ok; dx++) {
-                        int x = (c[0] + dx + ng) % ng, y = (c[1] + dy + ng) % ng,
-                            z = (c[2] + dz + ng) % ng;
-                        size_t cell = ((size_t)z * (size_t)ng + (size_t)y) *
-                                          (size_t)ng + (size_t)x;
-                        for (int j = head[cell]; j >= 0; j = next[j])
-                            if (dist2_periodic(p, r[j], L) < 1.0) ok = 0;
-                    }
-            if (ok) {
-                size_t cell = ((size_t)c[2] * (size_t)ng + (size_t)c[1]) *
-                                  (size_t)ng + (size_t)c[0];
+                p.y = y0 + 0.5 + (p.y / L[1] + 0.5) * (slab - 1.0);
+            int c[3];
+            if (grid_near(p, L, ng, w, c, head, next, r, NULL, 0.0)) {
+                size_t cell = grid_index(c, ng);
                 r[k] = p;
                 next[k] = head[cell];
                 head[cell] = k;
@@ -156,10 +206,10 @@ static int insert_positions(int N, double L, double slab, double y0,
     return status;
 }
 
-rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
-                        size_t errlen)
+rg_status rgi_positions(int N, const double L[3], rg_rng *g, rg_vec3 *r,
+                        char *err, size_t errlen)
 {
-    double phi = N * (M_PI / 6.0) / (L * L * L);
+    double phi = N * (M_PI / 6.0) / (L[0] * L[1] * L[2]);
     if (phi <= INSERT_PHI_MAX && insert_positions(N, L, 0.0, 0.0, g, r) == 0)
         return RG_OK;
     if (lattice_positions(N, L, g, r) == 0) return RG_OK;
@@ -171,43 +221,45 @@ rg_status rgi_positions(int N, double L, rg_rng *g, rg_vec3 *r, char *err,
 }
 
 /* Between walls LY apart (the floor at y0): the (100) layers of an FCC
- * lattice parallel to the walls, M x M cubic cells of side a = L/M in x
- * and z (a >= sqrt 2, the largest M), the layers a/2 apart from y0 + 1/2
- * up to y0 + LY - 1/2, each with 2 M^2 sites; N random sites, jittered
- * within the walls. Nearest neighbours are a/sqrt 2 apart, in a layer and
- * between layers. Returns -1 when the sites are too few. */
-static int lattice_positions_walls(int N, double L, double LY, double y0,
-                                   rg_rng *g, rg_vec3 *r)
+ * lattice parallel to the walls, Mx x Mz cells of sides ax = Lx/Mx in x
+ * and az = Lz/Mz in z (each >= sqrt 2, the largest M), the layers a/2
+ * apart (a the smaller side) from y0 + 1/2 up to y0 + LY - 1/2, each with
+ * 2 Mx Mz sites; N random sites, jittered within the walls. Nearest
+ * neighbours are at least a/sqrt 2 apart, in a layer and between layers.
+ * Returns -1 when the sites are too few. */
+static int lattice_positions_walls(int N, const double L[3], double LY,
+                                   double y0, rg_rng *g, rg_vec3 *r)
 {
-    int M = (int)floor(L / (sqrt(2.0) * (1.0 + 1e-12)));
-    if (M < 1) return -1;
-    double a = L / M;
+    int Mx = (int)floor(L[0] / (sqrt(2.0) * (1.0 + 1e-12)));
+    int Mz = (int)floor(L[2] / (sqrt(2.0) * (1.0 + 1e-12)));
+    if (Mx < 1 || Mz < 1) return -1;
+    double ax = L[0] / Mx, az = L[2] / Mz, a = ax < az ? ax : az;
     int K = (int)floor((LY - 1.0) / (0.5 * a)) + 1;
-    if (K < 1 || (double)K * 2.0 * M * M < N) return -1;
-    int nsite = K * 2 * M * M;
+    if (K < 1 || (double)K * 2.0 * Mx * Mz < N) return -1;
+    int nsite = K * 2 * Mx * Mz;
     int *site = malloc((size_t)nsite * sizeof *site);
     if (!site) return -1;
     for (int k = 0; k < nsite; k++) site[k] = k;
     double jitter = 0.45 * (a / sqrt(2.0) - 1.0) / sqrt(3.0);
     for (int k = 0; k < N; k++) {
-        /* site = ((layer * M + iz) * M + ix) * 2 + b */
-        int s = draw_site(site, k, nsite, g), b = s % 2, ix = (s / 2) % M,
-            iz = (s / (2 * M)) % M;
-        int layer = s / (2 * M * M);
+        /* site = ((layer * Mz + iz) * Mx + ix) * 2 + b */
+        int s = draw_site(site, k, nsite, g), b = s % 2, ix = (s / 2) % Mx,
+            iz = (s / (2 * Mx)) % Mz;
+        int layer = s / (2 * Mx * Mz);
         /* even layers at (0, 0) and (1/2, 1/2) of a cell, odd ones at
          * (1/2, 0) and (0, 1/2) */
         double fx = ix + 0.5 * ((b + layer) % 2), fz = iz + 0.5 * b;
-        double q[3] = {(fx + 0.25) * a - 0.5 * L,
+        double q[3] = {(fx + 0.25) * ax - 0.5 * L[0],
                        y0 + 0.5 + 0.5 * a * layer,
-                       (fz + 0.25) * a - 0.5 * L};
+                       (fz + 0.25) * az - 0.5 * L[2]};
         for (int c = 0; c < 3; c++) {
             q[c] += jitter * (2.0 * rgrng_uniform(g) - 1.0);
             if (c == 1) {
                 if (q[c] < y0 + 0.5) q[c] = y0 + 0.5;
                 if (q[c] > y0 + LY - 0.5) q[c] = y0 + LY - 0.5;
             } else {
-                if (q[c] >= 0.5 * L) q[c] -= L;
-                if (q[c] < -0.5 * L) q[c] += L;
+                if (q[c] >= 0.5 * L[c]) q[c] -= L[c];
+                if (q[c] < -0.5 * L[c]) q[c] += L[c];
             }
         }
         r[k] = rgv_make(q[0], q[1], q[2]);
@@ -216,10 +268,10 @@ static int lattice_positions_walls(int N, double L, double LY, double y0,
     return 0;
 }
 
-rg_status rgi_positions_walls(int N, double L, double LY, double y0,
+rg_status rgi_positions_walls(int N, const double L[3], double LY, double y0,
                               rg_rng *g, rg_vec3 *r, char *err, size_t errlen)
 {
-    double phi = N * (M_PI / 6.0) / (L * L * LY);
+    double phi = N * (M_PI / 6.0) / (L[0] * L[2] * LY);
     if (phi <= INSERT_PHI_MAX && insert_positions(N, L, LY, y0, g, r) == 0)
         return RG_OK;
     if (lattice_positions_walls(N, L, LY, y0, g, r) == 0) return RG_OK;
@@ -291,18 +343,14 @@ static void sort_by_size(int *id, int *tmp, int n, const double *diam)
 
 /* slab > 0: centres only at y in [y0 + d/2, y0 + slab - d/2], as
  * insert_positions */
-static int insert_positions_mix(int N, double L, double slab, double y0,
-                                const double *diam, const int *order,
-                                rg_rng *g, rg_vec3 *r)
+static int insert_positions_mix(int N, const double L[3], double slab,
+                                double y0, const double *diam,
+                                const int *order, rg_rng *g, rg_vec3 *r)
 {
-    double dmax = diam[order[0]];
-    int ng = (int)floor(L / dmax);
-    if (ng > 1024) ng = 1024;
-    double ngmax = cbrt(8.0 * N) + 1.0;
-    if (ng > ngmax) ng = (int)ngmax;
-    if (ng < 3) ng = 1;
-    double w = L / ng;
-    size_t ncell = (size_t)ng * (size_t)ng * (size_t)ng;
+    int ng[3];
+    double w[3];
+    insert_grid(N, L, diam[order[0]], ng, w);
+    size_t ncell = (size_t)ng[0] * (size_t)ng[1] * (size_t)ng[2];
     int *head = malloc(ncell * sizeof *head);
     int *next = malloc((size_t)N * sizeof *next);
     if (!head || !next) {
@@ -315,33 +363,15 @@ static int insert_positions_mix(int N, double L, double slab, double y0,
     for (int q = 0; q < N && status == 0; q++) {
         int k = order[q], tries = 0;
         for (;;) {
-            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L,
-                                 (rgrng_uniform(g) - 0.5) * L,
-                                 (rgrng_uniform(g) - 0.5) * L);
+            rg_vec3 p = rgv_make((rgrng_uniform(g) - 0.5) * L[0],
+                                 (rgrng_uniform(g) - 0.5) * L[1],
+                                 (rgrng_uniform(g) - 0.5) * L[2]);
             if (slab > 0.0)
-                p.y = y0 + 0.5 * diam[k] + (p.y / L + 0.5) * (slab - diam[k]);
-            int c[3] = {(int)((p.x + 0.5 * L) / w), (int)((p.y + 0.5 * L) / w),
-                        (int)((p.z + 0.5 * L) / w)};
-            for (int a = 0; a < 3; a++) {
-                if (c[a] >= ng) c[a] = ng - 1;
-                if (c[a] < 0) c[a] = 0;
-            }
-            int ok = 1, span = ng == 1 ? 0 : 1;
-            for (int dz = -span; dz <= span && ok; dz++)
-                for (int dy = -span; dy <= span && ok; dy++)
-                    for (int dx = -span; dx <= span && ok; dx++) {
-                        int x = (c[0] + dx + ng) % ng, y = (c[1] + dy + ng) % ng,
-                            z = (c[2] + dz + ng) % ng;
-                        size_t cell = ((size_t)z * (size_t)ng + (size_t)y) *
-                                          (size_t)ng + (size_t)x;
-                        for (int j = head[cell]; j >= 0; j = next[j]) {
-                            double s = 0.5 * (diam[k] + diam[j]);
-                            if (dist2_periodic(p, r[j], L) < s * s) ok = 0;
-                        }
-                    }
-            if (ok) {
-                size_t cell = ((size_t)c[2] * (size_t)ng + (size_t)c[1]) *
-                                  (size_t)ng + (size_t)c[0];
+                p.y = y0 + 0.5 * diam[k] +
+                      (p.y / L[1] + 0.5) * (slab - diam[k]);
+            int c[3];
+            if (grid_near(p, L, ng, w, c, head, next, r, diam, diam[k])) {
+                size_t cell = grid_index(c, ng);
                 r[k] = p;
                 next[k] = head[cell];
                 head[cell] = k;
@@ -473,7 +503,8 @@ static double free_space(const grow_grid *gr, int i, rg_vec3 p,
                 for (int j = gr->head[(z * ng + y) * ng + x]; j >= 0;
                      j = gr->next[j]) {
                     if (j == i) continue;
-                    double f = sqrt(dist2_periodic(p, r[j], L)) -
+                    double f = sqrt(dist2_periodic(
+                                   p, r[j], (const double[3]){L, L, L})) -
                                0.5 * lam[j] * diam[j];
                     if (f < best) best = f;
                 }
@@ -507,7 +538,9 @@ static int grow_positions_mix(int N, double L, const double *diam,
         lam[i] = lam0;
         sd[i] = lam0 * diam[i];
     }
-    if (insert_positions_mix(N, L, 0.0, 0.0, sd, order, g, r) != 0) goto done;
+    if (insert_positions_mix(N, (const double[3]){L, L, L}, 0.0, 0.0, sd,
+                             order, g, r) != 0)
+        goto done;
     for (size_t c = 0; c < ncell; c++) gr.head[c] = -1;
     for (int i = 0; i < N; i++) grid_insert(&gr, i, grid_cell(&gr, r[i], L));
     double step = 0.1; /* trial displacement, in units of the own diameter */
@@ -596,20 +629,27 @@ static int *size_order(int N, const double *diam, double *vol, char *err,
     return order;
 }
 
-int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
-                      rg_vec3 *r, char *err, size_t errlen)
+int rgi_positions_mix(int N, const double L[3], const double *diam,
+                      rg_rng *g, rg_vec3 *r, char *err, size_t errlen)
 {
     double vol;
     int *order = size_order(N, diam, &vol, err, errlen);
     if (!order) return -1;
-    double phi = vol / (L * L * L);
-    int st = -1;
+    double phi = vol / (L[0] * L[1] * L[2]);
+    int st = -1, cube = is_cube(L);
     if (phi <= INSERT_PHI_MAX)
         st = insert_positions_mix(N, L, 0.0, 0.0, diam, order, g, r);
-    if (st != 0) st = lattice_positions_mix(N, L, diam, order, g, r);
-    if (st != 0) st = grow_positions_mix(N, L, diam, order, phi, g, r);
+    if (st != 0 && cube)
+        st = lattice_positions_mix(N, L[0], diam, order, g, r);
+    if (st != 0 && cube)
+        st = grow_positions_mix(N, L[0], diam, order, phi, g, r);
     free(order);
-    if (st != 0)
+    if (st != 0 && !cube)
+        snprintf(err, errlen,
+                 "phi = %.4g is above what random insertion reaches for this "
+                 "mixture of N = %d in a box of unequal sides (it places "
+                 "spheres up to phi %.2g)", phi, N, INSERT_PHI_MAX);
+    else if (st != 0)
         snprintf(err, errlen,
                  "phi = %.4g is above what the initialiser reaches for this "
                  "mixture of N = %d",
@@ -617,14 +657,14 @@ int rgi_positions_mix(int N, double L, const double *diam, rg_rng *g,
     return st;
 }
 
-int rgi_positions_mix_walls(int N, double L, double LY, double y0,
+int rgi_positions_mix_walls(int N, const double L[3], double LY, double y0,
                             const double *diam, rg_rng *g, rg_vec3 *r,
                             char *err, size_t errlen)
 {
     double vol;
     int *order = size_order(N, diam, &vol, err, errlen);
     if (!order) return -1;
-    double phi = vol / (L * L * LY);
+    double phi = vol / (L[0] * L[2] * LY);
     int st = -1;
     if (phi <= INSERT_PHI_MAX)
         st = insert_positions_mix(N, L, LY, y0, diam, order, g, r);

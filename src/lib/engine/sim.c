@@ -141,7 +141,7 @@ static __attribute__((noinline)) void bump_best(const rg_sim *s, int i,
     const particle *a = &s->pt[i];
     double T = tmax < best->tau ? tmax : best->tau;
     double sig = s->bump.r + slot_radius(s, i);
-    double h = rgb_wall_height(a->r.y - floor_at(s, s->t), s->L, s->wlo);
+    double h = rgb_wall_height(a->r.y - floor_at(s, s->t), s->L[1], s->wlo);
     double h1 = h + a->v.y * T;
     for (int k = 0; k < 2; k++) {
         if (k == 0 ? !(h < sig || h1 < sig)
@@ -169,7 +169,7 @@ static __attribute__((noinline)) void wall_best(const rg_sim *s, int i,
 {
     const particle *a = &s->pt[i];
     double t = s->t, g = s->grav, rad = slot_radius(s, i);
-    double h = rgb_wall_height(a->r.y - floor_at(s, t), s->L, s->wlo);
+    double h = rgb_wall_height(a->r.y - floor_at(s, t), s->L[1], s->wlo);
     double u = a->v.y - g * t;
     double tc = rgb_ceiling_time(s->LY - rad - h, u, g);
     double tf = s->vib_kind == 0 && s->vib_A > 0.0
@@ -377,14 +377,13 @@ static void nl_rebuild(rg_sim *s, int i)
             }
     }
     s->nl_n[i] = 0;
-    double L = s->L;
-    a->r.x = rgb_wrap1(a->r.x, L);
-    a->r.y = rgb_wrap1(a->r.y, L);
-    a->r.z = rgb_wrap1(a->r.z, L);
+    a->r.x = rgb_wrap1(a->r.x, s->L[0]);
+    a->r.y = rgb_wrap1(a->r.y, s->L[1]);
+    a->r.z = rgb_wrap1(a->r.z, s->L[2]);
     s->nl_ctr[i] = a->r;
     cell_remove(s, i);
-    cell_insert(s, i, coord_cell(s, a->r.x), coord_cell(s, a->r.y),
-                coord_cell(s, a->r.z));
+    cell_insert(s, i, coord_cell(s, 0, a->r.x), coord_cell(s, 1, a->r.y),
+                coord_cell(s, 2, a->r.z));
     int m = rgsi_nl_gather(s, i, 0);
     if (m < 0 || rgsi_nl_link(s, i, m) != 0) {
         if (s->error[0] == '\0')
@@ -437,7 +436,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     rgq_prefetch(s->q, j);
     if (s->nl) rgq_prefetch_place(s->q, j);
     particle *a = &s->pt[i], *b = &s->pt[j];
-    double t = s->t, L = s->L;
+    double t = s->t, Lx = s->L[0], Ly = s->L[1], Lz = s->L[2];
     bring_up(a, t);
     bring_up(b, t);
     int ia[3], ib[3];
@@ -445,24 +444,24 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
     cell_coords(b, ib);
     /* the rows of a pair in contact are at most one apart */
     int drow = ib[1] - ia[1];
-    if (drow > 1) drow -= s->nc;
-    if (drow < -1) drow += s->nc;
+    if (drow > 1) drow -= s->nc[1];
+    if (drow < -1) drow += s->nc[1];
     rg_vec3 rj = b->r, vj = b->v;
     double dy = rj.y - a->r.y;
     int image = 0; /* y image of j across the box boundary */
-    if (dy > 0.5 * L) image = -1;
-    else if (dy < -0.5 * L) image = 1;
-    rj.y += image * L;
+    if (dy > 0.5 * Ly) image = -1;
+    else if (dy < -0.5 * Ly) image = 1;
+    rj.y += image * Ly;
     if (s->vrow != 0.0 && drow != 0) {
         rj.x += drow * slide(s, t); /* into i's frame */
         vj.x += drow * s->vrow;
     }
     double dx = rj.x - a->r.x;
-    while (dx > 0.5 * L) dx -= L, rj.x -= L;
-    while (dx < -0.5 * L) dx += L, rj.x += L;
+    while (dx > 0.5 * Lx) dx -= Lx, rj.x -= Lx;
+    while (dx < -0.5 * Lx) dx += Lx, rj.x += Lx;
     double dz = rj.z - a->r.z;
-    if (dz > 0.5 * L) rj.z -= L;
-    else if (dz < -0.5 * L) rj.z += L;
+    if (dz > 0.5 * Lz) rj.z -= Lz;
+    else if (dz < -0.5 * Lz) rj.z += Lz;
 
     rg_vec3 rij = rgv_sub(a->r, rj);
     rg_vec3 n = rgv_scale(rij, 1.0 / sqrt(rgv_norm2(rij)));
@@ -510,7 +509,7 @@ static void do_collision(rg_sim *s, int i, int j, rg_event *ev)
         ev->y = ev->dE_i = 0.0;
         if (s->walls) {
             double gt = s->grav * t, ay = a->r.y - floor_at(s, t);
-            ev->y = rgb_wall_height(ay, L, s->wlo) + s->ypub;
+            ev->y = rgb_wall_height(ay, Ly, s->wlo) + s->ypub;
             /* the change of i's energy in the lab frame, whose velocities
              * are the falling frame's less g t in y: that frame's change
              * less g t J_y */
@@ -558,7 +557,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
     if (bump) { /* bump (k - 2) / 2 of wall k % 2: along the centres */
         int kb = (k - 2) >> 1;
         k &= 1;
-        h = rgb_wall_height(a->r.y - floor_at(s, t), s->L, s->wlo);
+        h = rgb_wall_height(a->r.y - floor_at(s, t), s->L[1], s->wlo);
         rg_vec3 r = rgv_make(a->r.x, k == 0 ? h : h - s->LY, a->r.z);
         n = rgbm_offset(&s->bump, kb, bump_shift(s, k, t), r);
         n = rgv_scale(n, 1.0 / sqrt(rgv_norm2(n)));
@@ -617,7 +616,7 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
 static void do_crossing(rg_sim *s, int i)
 {
     particle *a = &s->pt[i];
-    int nc = s->nc, dir = s->ev[i].cross_dir, idx[3];
+    int dir = s->ev[i].cross_dir, idx[3];
     cell_coords(a, idx);
     int k = dir >> 1, up = dir & 1, cx_old = idx[0];
     bring_up(a, s->t);
@@ -625,19 +624,21 @@ static void do_crossing(rg_sim *s, int i)
     idx[k] += 2 * up - 1; /* up is a coin toss: no branch on it */
     const double signs[2] = {-1.0, 1.0};
     double sign = signs[up];
-    int wrapped = idx[k] == nc || idx[k] < 0;
-    if (wrapped) idx[k] = up ? 0 : nc - 1;
-    if (k == 0 && wrapped) a->r.x -= sign * s->L;
-    if (k == 2 && wrapped) a->r.z -= sign * s->L;
-    if (k == 1 && wrapped) a->r.y -= sign * s->L;
+    int nck = s->nc[k];
+    int wrapped = idx[k] == nck || idx[k] < 0;
+    if (wrapped) idx[k] = up ? 0 : nck - 1;
+    if (k == 0 && wrapped) a->r.x -= sign * s->L[0];
+    if (k == 2 && wrapped) a->r.z -= sign * s->L[2];
+    if (k == 1 && wrapped) a->r.y -= sign * s->L[1];
     nb_spec extra[4];
     int nextra = 0;
     if (s->vrow != 0.0 && k == 1) {
         /* into the frame of the new row: slide back by s, slow by shear w
          * going up (the reverse going down) */
         int mw = rgb_row_change(&a->r.x, &a->v.x, sign, slide(s, s->t),
-                                s->vrow, s->L);
-        idx[0] = coord_cell(s, a->r.x);
+                                s->vrow, s->L[0]);
+        int nc = s->nc[0]; /* a cube under shear */
+        idx[0] = coord_cell(s, 0, a->r.x);
         int cu = idx[0] + mw * nc; /* the new cell in the old numbering */
         /* The row left behind is now seen through a window of four cells,
          * lo .. lo+3 in the old numbering; those outside the old own row's
@@ -660,7 +661,7 @@ static void do_crossing(rg_sim *s, int i)
  * the cell that has just entered the window of the row above it. */
 static void do_shift(rg_sim *s)
 {
-    int nc = s->nc;
+    int nc = s->nc[0]; /* a cube under shear */
     s->kwin++;
     if (s->kwin == 2 * nc) s->kwin = 0; /* S wraps from 2L to 0 */
     rgsi_xtab_build(s);
@@ -671,24 +672,24 @@ static void do_shift(rg_sim *s)
      * bits), in cell order; in each row the non-empty cells are gathered
      * first, without a branch on emptiness */
     int k = kslide(s);
-    double L = s->L, sl = slide(s, s->t), svx = 1 * s->vrow;
+    double L = s->L[0], sl = slide(s, s->t), svx = 1 * s->vrow;
     for (int cz = 0; cz < nc; cz++)
         for (int cy = 0; cy < nc; cy++) {
-            const int *row = s->head + (cz * nc + cy) * nc;
+            const int *row = s->head + cell_of(0, cy, cz, s->nc);
             int full[CELL_MAX], nfull = 0;
             for (int cx = 0; cx < nc; cx++) {
                 full[nfull] = cx;
                 nfull += row[cx] >= 0;
             }
             if (nfull == 0) continue;
-            int wy, y = wrap_cell(s, cy + 1, &wy);
+            int wy, y = wrap_cell(s, 1, cy + 1, &wy);
             double sy = wy * L;
             for (int h = 0; h < nfull; h++) {
-                int cx = full[h], wx, x = wrap_cell(s, cx - 2 - k, &wx);
+                int cx = full[h], wx, x = wrap_cell(s, 0, cx - 2 - k, &wx);
                 nb_cell nb[3];
                 for (int dz = -1; dz <= 1; dz++) {
-                    int wz, z = wrap_cell(s, cz + dz, &wz);
-                    nb[dz + 1].cell = (z * nc + y) * nc + x;
+                    int wz, z = wrap_cell(s, 2, cz + dz, &wz);
+                    nb[dz + 1].cell = cell_of(x, y, z, s->nc);
                     nb[dz + 1].sr = rgv_make(1 * sl + wx * L, sy, wz * L);
                     nb[dz + 1].svx = svx;
                 }

@@ -14,7 +14,8 @@
  * one scheduled event, none earlier than the clock; the shear offset lies in
  * [0, L) and agrees with the cell-window counter.
  *
- * Public coordinates have their origin at the box centre: -L/2 <= x,y,z < L/2,
+ * Public coordinates have their origin at the box centre: -L_k/2 <= r_k <
+ * L_k/2 along each axis k of the box's sides L_k (rgs_box),
  * so the imposed flow is u(y) = shear y x_hat (docs/physics.md).
  *
  * Algorithm (Smallenburg's EDMD design, with Lees-Edwards cell windows):
@@ -94,8 +95,21 @@ double rgs_wall_gap_params(const struct rg_params *p);
 /* Box side for N spheres at volume fraction phi. */
 double rgs_box_side(int N, double phi);
 
-/* Box side for the parameters, the mixture's species included. */
+/* The cube's side for the parameters, the mixture's species included,
+ * when p->box is not given. */
 double rgs_box_side_params(const rg_params *p);
+
+/* Is p->box given (a side not 0)? */
+int rgs_box_given(const rg_params *p);
+
+/* The engine's periodic box for p along x, y, z: p->box, or the cube
+ * rgs_box_side_params gives; between walls L[1] holds the gas's height and
+ * the gap (rgs_wall_gap_params). */
+void rgs_box_params(const rg_params *p, double L[3]);
+
+/* The volume fraction of N spheres (the mixture's species included) in
+ * the given box p->box: their volume over box[0] box[1] box[2]. */
+double rgs_box_phi(const rg_params *p);
 
 typedef enum {
     RG_EV_COLLISION = 0, /* binary collision of i and j */
@@ -240,10 +254,14 @@ const double *rgs_masses(const rg_sim *s);
 const rg_params *rgs_params(const rg_sim *s);
 const rg_material *rgs_material(const rg_sim *s);
 int rgs_N(const rg_sim *s);
+/* The box's side along x (the side of a cubic box). */
 double rgs_L(const rg_sim *s);
-/* The gas's height: L, or with walls the floor-to-ceiling distance LY (the
- * floor at public y = -L/2, the ceiling at LY - L/2). */
+/* The gas's height: the box's side along y, or with walls the
+ * floor-to-ceiling distance LY (the floor at public y = rgs_floor_y). */
 double rgs_LY(const rg_sim *s);
+/* The gas's box: rgs_L, rgs_LY and the side along z (public positions lie
+ * in [-L[0]/2, L[0]/2) x and z alike, y from rgs_floor_y between walls). */
+void rgs_box(const rg_sim *s, double L[3]);
 /* The public y of the floor at rest: -L/2, or above it by the amplitude
  * of a sine-vibrated floor (heights above the floor are y - rgs_floor_y;
  * 0 without walls). */
@@ -271,7 +289,7 @@ double rgs_next_time(const rg_sim *s);
 uint64_t rgs_collisions(const rg_sim *s); /* binary collisions processed */
 uint64_t rgs_sliding(const rg_sim *s);    /* of which slid (finite mu) */
 uint64_t rgs_events(const rg_sim *s);     /* all events processed */
-int rgs_cells_per_side(const rg_sim *s);
+int rgs_cells_per_side(const rg_sim *s); /* cells along x */
 size_t rgs_bytes(const rg_sim *s);        /* heap memory held by s */
 
 RG_END_DECLS

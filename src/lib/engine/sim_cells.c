@@ -25,21 +25,21 @@ static inline void row_window(const rg_sim *s, int cx, int dy,
 int rgsi_neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
                          const nb_spec *sp, double t, nb_cell *out)
 {
-    int nc = s->nc, n = 0, k = kslide(s);
-    double L = s->L, sl = s->vrow != 0.0 ? slide(s, t) : 0.0;
+    int n = 0, k = kslide(s);
+    double sl = s->vrow != 0.0 ? slide(s, t) : 0.0;
     for (int dz = sp->lo[2]; dz <= sp->hi[2]; dz++) {
-        int wz, z = wrap_cell(s, cz + dz, &wz);
-        double sz = wz * L;
+        int wz, z = wrap_cell(s, 2, cz + dz, &wz);
+        double sz = wz * s->L[2];
         for (int dy = sp->lo[1]; dy <= sp->hi[1]; dy++) {
-            int wy, y = wrap_cell(s, cy + dy, &wy), x0, x1;
-            double sy = wy * L, sx, svx;
+            int wy, y = wrap_cell(s, 1, cy + dy, &wy), x0, x1;
+            double sy = wy * s->L[1], sx, svx;
             row_window(s, cx, dy, sp, sl, k, &x0, &x1, &sx, &svx);
-            const int *row = s->head + (z * nc + y) * nc;
+            const int *row = s->head + cell_of(0, y, z, s->nc);
             for (int xu = x0; xu <= x1; xu++) {
-                int wx, x = wrap_cell(s, xu, &wx);
+                int wx, x = wrap_cell(s, 0, xu, &wx);
                 nb_cell *o = &out[n++];
                 o->cell = (int)(row - s->head) + x;
-                o->sr = rgv_make(sx + wx * L, sy, sz);
+                o->sr = rgv_make(sx + wx * s->L[0], sy, sz);
                 o->svx = svx;
             }
         }
@@ -52,7 +52,7 @@ int rgsi_neighbour_cells(const rg_sim *s, int cx, int cy, int cz,
  * window event. */
 void rgsi_xtab_build(rg_sim *s)
 {
-    int nc = s->nc, k = kslide(s);
+    int nc = s->nc[0], k = kslide(s);
     for (int t = 0; t < 7; t++) {
         const nb_spec *sp = t == 0 ? &NB_ALL : &NB_SLAB[t - 1];
         int n = 0, base = t == 0 ? 0 : NB_MAX + (t - 1) * XT_SLAB;
@@ -66,8 +66,8 @@ void rgsi_xtab_build(rg_sim *s)
                     double sx, svx;
                     row_window(s, cx, dy, sp, 0.0, k, &x0, &x1, &sx, &svx);
                     for (int xu = x0; xu <= x1; xu++) {
-                        int wx, x = wrap_cell(s, xu, &wx);
-                        off[n] = (dz * nc + dy) * nc + x - cx;
+                        int wx, x = wrap_cell(s, 0, xu, &wx);
+                        off[n] = (dz * s->nc[1] + dy) * nc + x - cx;
                         code[n++] = (unsigned char)((dy + 1) | (wx + 2) << 2 |
                                                     (dz + 1) << 5);
                     }
@@ -107,11 +107,12 @@ void rgsi_xtab_build(rg_sim *s)
  * shear. */
 void rgsi_cell_tables(rg_sim *s)
 {
-    int nc = s->nc, nall = 0, nslab[6] = {0};
+    int nall = 0, nslab[6] = {0};
     for (int dz = -1; dz <= 1; dz++)
         for (int dy = -1; dy <= 1; dy++)
             for (int dx = -1; dx <= 1; dx++) {
-                int off = (dz * nc + dy) * nc + dx, d[3] = {dx, dy, dz};
+                int off = (dz * s->nc[1] + dy) * s->nc[0] + dx;
+                int d[3] = {dx, dy, dz};
                 s->off_all[nall++] = off;
                 for (int k = 0; k < 3; k++)
                     if (d[k] != 0) {

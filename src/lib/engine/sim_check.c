@@ -58,7 +58,6 @@ static rg_status nl_check(const rg_sim *s, char *msg, size_t len)
     }
     /* every overlapping pair listed (each list's length already bounds
      * the search) */
-    int nc = s->nc;
     for (int i = 0; i < s->N; i++) {
         int idx[3];
         cell_coords(&s->pt[i], idx);
@@ -66,11 +65,11 @@ static rg_status nl_check(const rg_sim *s, char *msg, size_t len)
         for (int dz = -1; dz <= 1; dz++)
             for (int dy = -1; dy <= 1; dy++)
                 for (int dx = -1; dx <= 1; dx++) {
-                    int wx, wy, wz, x = wrap_cell(s, idx[0] + dx, &wx),
-                                    y = wrap_cell(s, idx[1] + dy, &wy),
-                                    z = wrap_cell(s, idx[2] + dz, &wz);
+                    int wx, wy, wz, x = wrap_cell(s, 0, idx[0] + dx, &wx),
+                                    y = wrap_cell(s, 1, idx[1] + dy, &wy),
+                                    z = wrap_cell(s, 2, idx[2] + dz, &wz);
                     int img = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
-                    for (int j = s->head[cell_of(x, y, z, nc)]; j >= 0;
+                    for (int j = s->head[cell_of(x, y, z, s->nc)]; j >= 0;
                          j = s->next[j]) {
                         if (j == i) continue;
                         const double *im = s->nl_img[img];
@@ -99,8 +98,8 @@ static rg_status nl_check(const rg_sim *s, char *msg, size_t len)
 
 rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
 {
-    int nc = s->nc;
-    double tol = 1e-9 * s->L + 1e-12;
+    double Lmax = fmax(s->L[0], fmax(s->L[1], s->L[2]));
+    double tol = 1e-9 * Lmax + 1e-12;
     /* every particle listed once, in the cell that contains it */
     int listed = 0;
     for (int c = 0; c < s->ncell; c++)
@@ -132,7 +131,7 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
         }
         if (s->walls) { /* between the walls, to round-off */
             double h = rgb_wall_height(p.y - floor_at(s, s->t),
-                                       s->L, s->wlo);
+                                       s->L[1], s->wlo);
             double fl = s->vib_kind == 0 && s->vib_A > 0.0
                             ? s->vib_A * sin(s->vib_w * (s->t_base + s->t))
                             : 0.0;
@@ -166,8 +165,9 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
             }
         }
         for (int k = 0; k < 3; k++) {
-            double lo = idx[k] * s->w;
-            double hi = idx[k] == nc - 1 ? s->L : (idx[k] + 1) * s->w;
+            double lo = idx[k] * s->w[k];
+            double hi = idx[k] == s->nc[k] - 1 ? s->L[k]
+                                               : (idx[k] + 1) * s->w[k];
             if (x[k] < lo - tol || x[k] > hi + tol) {
                 snprintf(msg, len,
                          "particle %d at %.17g (axis %d) is outside its cell "
@@ -212,8 +212,9 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
     if (rgq_check(s->q, msg, len) != RG_OK) return RG_ERR_STATE;
     if (s->shear != 0.0) {
         double S = slide2(s, s->t);
-        if (!(S >= s->kwin * s->w - tol && S <= (s->kwin + 1) * s->w + tol &&
-              s->kwin >= 0 && s->kwin < 2 * nc)) {
+        double w = s->w[0]; /* a cube under shear */
+        if (!(S >= s->kwin * w - tol && S <= (s->kwin + 1) * w + tol &&
+              s->kwin >= 0 && s->kwin < 2 * s->nc[0])) {
             snprintf(msg, len,
                      "row slide %.17g outside [%d w, %d w] or [0, 2L)", S,
                      s->kwin, s->kwin + 1);

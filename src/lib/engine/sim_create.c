@@ -53,10 +53,10 @@ double rgsi_bump_gap(const rg_sim *s, int i, double x, double h, double z,
 static void walls_setup(rg_sim *s, const rg_params *p)
 {
     s->walls = p->walls;
-    s->L = rgs_box_side_params(p);
-    s->LY = s->L - rgs_wall_gap_params(p);
+    rgs_box_params(p, s->L);
+    s->LY = s->L[1] - rgs_wall_gap_params(p);
     s->wlo = -0.5 - (p->vibrate_kind == 0 ? p->vibrate_A : 0.0);
-    s->ypub = -0.5 * s->L - s->wlo - 0.5;
+    s->ypub = -0.5 * s->L[1] - s->wlo - 0.5;
     s->gax = p->gravity_axis;
     s->gfall = p->gravity;
     s->grav = s->gax == 1 ? p->gravity : 0.0;
@@ -91,7 +91,8 @@ static void walls_setup(rg_sim *s, const rg_params *p)
     s->wall_visco =
         p->visco > 0.0 && isnan(p->wall_e) ? RGL_VISCO_WALL_B(p->visco) : 0.0;
     if (p->walls == RG_WALLS_BUMPY) { /* checked: it fits */
-        rgbm_setup(&s->bump, s->L, p->wall_bump_d, p->wall_bump_lattice);
+        rgbm_setup(&s->bump, s->L[0], s->L[2], p->wall_bump_d,
+                   p->wall_bump_lattice);
         s->bump_x0 = p->wall_bump_shift;
     }
 }
@@ -114,7 +115,7 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
     rgl_elastic(p->kappa, &s->law[1]);
     s->friction = p->mu < HUGE_VAL;
     s->N = p->N;
-    s->L = rgs_box_side(p->N, p->phi);
+    rgs_box_params(p, s->L);
     double wmin = p->cell > 0.0
                       ? p->cell
                       : rgsi_auto_cell_width(p->phi * 6.0 / M_PI, p->N);
@@ -131,11 +132,11 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
         s->dmax = rgsi_mixture_dmax(umix, counts);
         s->poly = rgs_mixture_is_poly(umix);
         if (s->poly) rgsi_poly_volume(p, &s->dmax); /* cells for the largest */
-        s->L = rgs_box_side_params(p); /* s->mix still has species_of */
+        rgs_box_params(p, s->L); /* s->mix still has species_of */
         s->mix.species_of = NULL; /* until species_pub exists */
         /* cells at least as wide as the largest pair's contact distance;
          * automatic widths from the number density as for one species */
-        double n = p->N / (s->L * s->L * s->L);
+        double n = p->N / (s->L[0] * s->L[1] * s->L[2]);
         wmin = p->cell > 0.0 ? p->cell : rgsi_auto_cell_width(n, p->N);
         if (wmin < s->dmax) wmin = s->dmax;
     }
@@ -146,22 +147,26 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
     /* the walls' and kicks' stream, apart from the initial state's */
     rgrng_seed(&s->wrng, p->seed ^ 0x5741554c4c530a01ULL);
     rgsi_nl_choose(s, p, &wmin);
-    s->nc = (int)floor(s->L / (wmin * (1.0 + 1e-12)));
-    if (s->nc > CELL_MAX) s->nc = CELL_MAX;
-    if (p->cell == 0.0 && s->nc < 3 && s->L >= 3.0 * (s->mixed ? s->dmax : 1.0))
-        s->nc = 3; /* small box */
-    if (s->nc < 3) {
-        snprintf(err, errlen,
-                 "box side L = %.4g d holds fewer than 3 cells of width "
-                 "%.4g d: use a smaller cell width or a larger box",
-                 s->L, wmin);
-        return RG_ERR_PARAM;
+    for (int k = 0; k < 3; k++) {
+        int nc = (int)floor(s->L[k] / (wmin * (1.0 + 1e-12)));
+        if (nc > CELL_MAX) nc = CELL_MAX;
+        if (p->cell == 0.0 && nc < 3 &&
+            s->L[k] >= 3.0 * (s->mixed ? s->dmax : 1.0))
+            nc = 3; /* small box */
+        if (nc < 3) {
+            snprintf(err, errlen,
+                     "box side %c = %.4g d holds fewer than 3 cells of width "
+                     "%.4g d: use a smaller cell width or a larger box",
+                     "xyz"[k], s->L[k], wmin);
+            return RG_ERR_PARAM;
+        }
+        s->nc[k] = nc;
+        s->w[k] = s->L[k] / nc;
+        s->inv_w[k] = 1.0 / s->w[k];
     }
-    s->ncell = s->nc * s->nc * s->nc;
-    s->w = s->L / s->nc;
-    s->inv_w = 1.0 / s->w;
+    s->ncell = s->nc[0] * s->nc[1] * s->nc[2];
     s->shear = p->shear;
-    s->vrow = rgb_flow(p->shear, s->w); /* the flow one row higher */
+    s->vrow = rgb_flow(p->shear, s->w[1]); /* the flow one row higher */
     return RG_OK;
 }
 
@@ -198,7 +203,7 @@ static int alloc_arrays(rg_sim *s, const rg_mixture *umix, const int *counts,
                         char *err, size_t errlen)
 {
     size_t n = (size_t)s->N;
-    int nc = s->nc;
+    int ncx = s->nc[0];
     /* one particle per 64-byte cache line */
     s->pt = aligned_alloc(64, n * sizeof *s->pt);
     if (s->pt) memset(s->pt, 0, n * sizeof *s->pt);
@@ -213,19 +218,24 @@ static int alloc_arrays(rg_sim *s, const rg_mixture *umix, const int *counts,
     s->next = calloc(n + 1, sizeof *s->next);
     s->prev = calloc(n + 1, sizeof *s->prev);
     s->head = malloc((size_t)s->ncell * sizeof *s->head);
-    s->u_row = malloc((size_t)nc * sizeof *s->u_row);
-    s->wrap_idx = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_idx);
-    s->wrap_img = malloc((size_t)(3 * nc + 4) * sizeof *s->wrap_img);
+    s->u_row = malloc((size_t)s->nc[1] * sizeof *s->u_row);
+    int wraps_ok = 1;
+    for (int k = 0; k < 3; k++) {
+        size_t nw = (size_t)(3 * s->nc[k] + 4);
+        s->wrap_idx[k] = malloc(nw * sizeof *s->wrap_idx[k]);
+        s->wrap_img[k] = malloc(nw * sizeof *s->wrap_img[k]);
+        wraps_ok &= s->wrap_idx[k] && s->wrap_img[k];
+    }
     s->q = rgq_create(s->N + 1);
-    s->xt_off = malloc((size_t)nc * XT_ROW * sizeof *s->xt_off);
-    s->xt_code = malloc((size_t)nc * XT_ROW);
-    s->xt_row = malloc((size_t)nc * sizeof *s->xt_row);
+    s->xt_off = malloc((size_t)ncx * XT_ROW * sizeof *s->xt_off);
+    s->xt_code = malloc((size_t)ncx * XT_ROW);
+    s->xt_row = malloc((size_t)ncx * sizeof *s->xt_row);
     if (s->drive > 0.0 && !(s->kick = malloc(n * sizeof *s->kick))) return -1;
     if (s->mixed && alloc_species(s, umix, counts, err, errlen) != 0)
         return -1;
     if ((s->nl && rgsi_nl_alloc(s) != 0) || !s->pt || !s->spin ||
         !s->last_coll || !s->orig || !s->seen || !s->ev || !s->next ||
-        !s->prev || !s->head || !s->u_row || !s->wrap_idx || !s->wrap_img ||
+        !s->prev || !s->head || !s->u_row || !wraps_ok ||
         !s->q || !s->xt_off || !s->xt_code || !s->xt_row)
         return -1;
     return 0;
@@ -237,20 +247,22 @@ static int alloc_arrays(rg_sim *s, const rg_mixture *umix, const int *counts,
 static void init_tables(rg_sim *s)
 {
     const rg_params *p = &s->p;
-    int nc = s->nc;
     for (int c = 0; c < s->ncell; c++) s->head[c] = -1;
-    for (int cy = 0; cy < nc; cy++)
-        s->u_row[cy] = rgb_row_flow(p->shear, cy, s->w, s->L);
+    for (int cy = 0; cy < s->nc[1]; cy++)
+        s->u_row[cy] = rgb_row_flow(p->shear, cy, s->w[1], s->L[1]);
     rgsi_cell_tables(s);
-    rgb_wrap_tables(nc, s->wrap_idx, s->wrap_img);
+    for (int k = 0; k < 3; k++)
+        rgb_wrap_tables(s->nc[k], s->wrap_idx[k], s->wrap_img[k]);
     s->dt_shift = p->shear > 0.0 ? 1.0 / p->shear : (double)INFINITY;
     rgsi_xtab_build(s);
     s->sort_every = rgsi_sort_interval(s);
     /* SIMD batches pay off once a full scan meets about 8 candidates (phi
      * above about 0.15; below, gathering them costs more than it saves:
      * docs/bench.md) */
-    double cand = 27.0 * p->phi * (6.0 / M_PI) * s->w * s->w * s->w;
-    if (s->mixed) cand = 27.0 * (p->N / (s->L * s->L * s->L)) * s->w * s->w * s->w;
+    double vcell = s->w[0] * s->w[1] * s->w[2];
+    double cand = 27.0 * p->phi * (6.0 / M_PI) * vcell;
+    if (s->mixed)
+        cand = 27.0 * (p->N / (s->L[0] * s->L[1] * s->L[2])) * vcell;
     s->simd = cand >= 8.0 || s->nl ? rgsi_simd_supported() : 0;
 }
 
@@ -290,15 +302,16 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
                             const rg_vec3 *v, const rg_vec3 *w, char *err,
                             size_t errlen)
 {
-    double h = 0.5 * s->L;
-    if (!(delta0 >= 0.0 && delta0 < s->L) || (s->shear == 0.0 && delta0 != 0.0)) {
+    double hb[3] = {0.5 * s->L[0], 0.5 * s->L[1], 0.5 * s->L[2]};
+    if (!(delta0 >= 0.0 && delta0 < s->L[0]) ||
+        (s->shear == 0.0 && delta0 != 0.0)) {
         snprintf(err, errlen,
                  "shear offset %.17g is out of range: need 0 <= offset < L = "
                  "%.17g, and 0 without shear",
-                 delta0, s->L);
+                 delta0, s->L[0]);
         return RG_ERR_PARAM;
     }
-    if (delta0 != 0.0) s->t_ref = -(delta0 / s->nc) / s->vrow;
+    if (delta0 != 0.0) s->t_ref = -(delta0 / s->nc[1]) / s->vrow;
     for (int i = 0; i < s->N; i++) {
         double x[9] = {r[i].x, r[i].y, r[i].z, v[i].x, v[i].y,
                        v[i].z, w[i].x, w[i].y, w[i].z};
@@ -308,10 +321,10 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
                 return RG_ERR_STATE;
             }
         for (int k = 0; k < 3; k++)
-            if (x[k] < -h || x[k] >= h) {
+            if (x[k] < -hb[k] || x[k] >= hb[k]) {
                 snprintf(err, errlen,
-                         "particle %d lies outside the box [-%.6g, %.6g)", i, h,
-                         h);
+                         "particle %d lies outside the box: %c = %.6g not in "
+                         "[-%.6g, %.6g)", i, "xyz"[k], x[k], hb[k], hb[k]);
                 return RG_ERR_STATE;
             }
         double tol = 1e-9;
@@ -326,21 +339,23 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
             return RG_ERR_STATE;
         }
         if (s->walls == RG_WALLS_BUMPY &&
-            !(rgsi_bump_gap(s, i, r[i].x + h, hy, r[i].z + h, 0.0) >= -tol)) {
+            !(rgsi_bump_gap(s, i, r[i].x + hb[0], hy, r[i].z + hb[2], 0.0) >=
+              -tol)) {
             snprintf(err, errlen,
                      "particle %d (%.6g, %.6g, %.6g) overlaps a bump of the "
                      "walls", i, r[i].x, r[i].y, r[i].z);
             return RG_ERR_STATE;
         }
         particle *a = &s->pt[i];
-        a->r = rgv_make(r[i].x + h, s->walls ? hy : r[i].y + h, r[i].z + h);
+        a->r = rgv_make(r[i].x + hb[0], s->walls ? hy : r[i].y + hb[1],
+                        r[i].z + hb[2]);
         /* r + h can round up to L */
-        if (a->r.x >= s->L) a->r.x = 0.0;
-        if (a->r.y >= s->L) a->r.y = 0.0;
-        if (a->r.z >= s->L) a->r.z = 0.0;
-        int cy = coord_cell(s, a->r.y);
+        if (a->r.x >= s->L[0]) a->r.x = 0.0;
+        if (a->r.y >= s->L[1]) a->r.y = 0.0;
+        if (a->r.z >= s->L[2]) a->r.z = 0.0;
+        int cy = coord_cell(s, 1, a->r.y);
         if (s->shear > 0.0 && delta0 != 0.0) /* into the row's frame */
-            a->r.x = rgb_to_row_frame(a->r.x, row_offset(s, cy, 0.0), s->L);
+            a->r.x = rgb_to_row_frame(a->r.x, row_offset(s, cy, 0.0), s->L[0]);
         a->v = v[i];
         a->v.x -= s->u_row[cy];
         a->t = 0.0;
@@ -349,7 +364,8 @@ static rg_status load_state(rg_sim *s, double delta0, const rg_vec3 *r,
         s->ev[i] = (evrec){INFINITY, INFINITY, -1, 0, -1}; /* none yet */
         s->orig[i] = i;
         s->spin[i] = w[i];
-        cell_insert(s, i, coord_cell(s, a->r.x), cy, coord_cell(s, a->r.z));
+        cell_insert(s, i, coord_cell(s, 0, a->r.x), cy,
+                    coord_cell(s, 2, a->r.z));
         if (s->nl) s->nl_ctr[i] = a->r;
     }
     /* at large N sorted from the start: the first re-sort may be far off
@@ -413,7 +429,8 @@ static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
     const rg_mixture *m = p->mix;
     int counts[RG_SPECIES_MAX];
     rgs_mixture_counts(m, p->N, counts, err, errlen); /* checked */
-    double L = rgs_box_side_params(p);
+    double L[3];
+    rgs_box_params(p, L);
     size_t n = (size_t)p->N;
     rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
             *w = malloc(n * sizeof *w);
@@ -446,9 +463,9 @@ static rg_status create_mixture(const rg_params *p, rg_sim **out, char *err,
     int placed =
         p->walls != RG_WALLS_NONE
             ? rgi_positions_mix_walls(p->N, L,
-                                      L - rgs_wall_gap_params(p) -
+                                      L[1] - rgs_wall_gap_params(p) -
                                           2.0 * start_lift(p),
-                                      -0.5 * L + start_lift(p) +
+                                      -0.5 * L[1] + start_lift(p) +
                                           (p->vibrate_kind == 0
                                                ? p->vibrate_A
                                                : 0.0),
@@ -481,7 +498,8 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     rg_params q;
     rgsi_mono_params(p, &q);
     p = &q;
-    double L = rgs_box_side(p->N, p->phi);
+    double L[3];
+    rgs_box_params(p, L);
     size_t n = (size_t)p->N;
     rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v),
             *w = malloc(n * sizeof *w);
@@ -494,12 +512,11 @@ rg_status rgs_create(const rg_params *p, rg_sim **out, char *err,
     }
     rg_rng g;
     rgrng_seed(&g, p->seed);
-    if (p->walls != RG_WALLS_NONE) L = rgs_box_side_params(p);
     if ((p->walls != RG_WALLS_NONE
              ? rgi_positions_walls(p->N, L,
-                                   L - rgs_wall_gap_params(p) -
+                                   L[1] - rgs_wall_gap_params(p) -
                                        2.0 * start_lift(p),
-                                   -0.5 * L + start_lift(p) +
+                                   -0.5 * L[1] + start_lift(p) +
                                        (p->vibrate_kind == 0 ? p->vibrate_A
                                                              : 0.0),
                                    &g, r, err,
@@ -527,8 +544,10 @@ void rgs_destroy(rg_sim *s)
     free(s->ev);
     free(s->head);
     free(s->u_row);
-    free(s->wrap_idx);
-    free(s->wrap_img);
+    for (int k = 0; k < 3; k++) {
+        free(s->wrap_idx[k]);
+        free(s->wrap_img[k]);
+    }
     free(s->xt_off);
     free(s->xt_code);
     free(s->xt_row);
@@ -561,7 +580,7 @@ static double fold(double x, double L)
 
 void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 {
-    double h = 0.5 * s->L;
+    double hx = 0.5 * s->L[0], hy = 0.5 * s->L[1], hz = 0.5 * s->L[2];
     for (int k = 0; k < s->N; k++) {
         const particle *a = &s->pt[k];
         int i = s->orig[k]; /* the public id */
@@ -571,16 +590,16 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
             rg_vec3 p = pos_at(a, s->t);
             if (s->nl) p = rgb_wrap_pos(p, s->L);
             if (s->walls) /* the height above the floor (lab frame) */
-                p.y = rgb_wall_height(p.y - floor_at(s, s->t), s->L,
+                p.y = rgb_wall_height(p.y - floor_at(s, s->t), s->L[1],
                                       s->wlo);
             if (s->vrow != 0.0)
                 p.x = rgb_from_row_frame(p.x, row_offset(s, idx[1], s->t),
-                                         s->L);
+                                         s->L[0]);
             if (s->gside > 0.0) /* the frame has fallen along gax */
-                *vec_at(&p, s->gax) =
-                    fold(*vec_at(&p, s->gax) - fall_at(s, s->t), s->L);
-            r[i] = rgv_make(p.x - h, s->walls ? p.y + s->ypub : p.y - h,
-                            p.z - h);
+                *vec_at(&p, s->gax) = fold(
+                    *vec_at(&p, s->gax) - fall_at(s, s->t), s->L[s->gax]);
+            r[i] = rgv_make(p.x - hx, s->walls ? p.y + s->ypub : p.y - hy,
+                            p.z - hz);
         }
         if (v) {
             v[i] = rgb_flight_vel(a->v, s->t - a->t);
@@ -600,8 +619,8 @@ void rgs_state(const rg_sim *s, rg_vec3 *r, rg_vec3 *v, rg_vec3 *w)
 static void fall_frame_reset(rg_sim *s, double t)
 {
     double gt = s->grav * t, y = floor_at(s, t);
-    s->yfall = y - s->L * floor(y / s->L);
-    if (!(s->yfall < s->L)) s->yfall = 0.0;
+    s->yfall = y - s->L[1] * floor(y / s->L[1]);
+    if (!(s->yfall < s->L[1])) s->yfall = 0.0;
     for (int i = 0; i < s->N; i++) {
         s->pt[i].v.y -= gt;
         rgsi_recross(s, i);
@@ -632,7 +651,7 @@ static void side_frame_reset(rg_sim *s, double t)
     double gt = s->gside * t;
     s->gwork += side_work(s, t);
     s->gjt = 0.0;
-    s->sfall = fold(fall_at(s, t), s->L);
+    s->sfall = fold(fall_at(s, t), s->L[s->gax]);
     for (int i = 0; i < s->N; i++) {
         *vec_at(&s->pt[i].v, s->gax) -= gt;
         rgsi_recross(s, i);
@@ -745,8 +764,14 @@ const double *rgs_masses(const rg_sim *s)
 }
 const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
 int rgs_N(const rg_sim *s) { return s->N; }
-double rgs_L(const rg_sim *s) { return s->L; }
-double rgs_LY(const rg_sim *s) { return s->walls ? s->LY : s->L; }
+double rgs_L(const rg_sim *s) { return s->L[0]; }
+double rgs_LY(const rg_sim *s) { return s->walls ? s->LY : s->L[1]; }
+void rgs_box(const rg_sim *s, double L[3])
+{
+    L[0] = s->L[0];
+    L[1] = rgs_LY(s);
+    L[2] = s->L[2];
+}
 uint64_t rgs_wall_collisions(const rg_sim *s) { return s->nwall; }
 double rgs_drive_energy(const rg_sim *s) { return s->drive_in; }
 double rgs_floor_y(const rg_sim *s) { return s->walls ? s->ypub : 0.0; }
@@ -761,13 +786,13 @@ double rgs_next_time(const rg_sim *s)
     double t = rgq_min_time(((rg_sim *)s)->q);
     return isfinite(t) ? s->t_base + t : HUGE_VAL;
 }
-int rgs_cells_per_side(const rg_sim *s) { return s->nc; }
+int rgs_cells_per_side(const rg_sim *s) { return s->nc[0]; }
 const char *rgs_error(const rg_sim *s) { return s->error; }
 
 double rgs_shear_offset(const rg_sim *s)
 {
     if (s->shear == 0.0) return 0.0;
-    return rgb_shear_offset(s->nc, slide2(s, s->t), s->L);
+    return rgb_shear_offset(s->nc[1], slide2(s, s->t), s->L[0]);
 }
 
 size_t rgs_bytes(const rg_sim *s)
@@ -777,7 +802,7 @@ size_t rgs_bytes(const rg_sim *s)
            n * (sizeof *s->pt + sizeof *s->spin + sizeof *s->last_coll +
                 sizeof *s->ev + 2 * sizeof(int)) +
            (size_t)s->ncell * sizeof *s->head + rgq_bytes(s->q) +
-           (s->xt_off ? (size_t)s->nc * (XT_ROW * (sizeof *s->xt_off + 1) +
+           (s->xt_off ? (size_t)s->nc[0] * (XT_ROW * (sizeof *s->xt_off + 1) +
                                          sizeof *s->xt_row)
                       : 0) +
            (s->mixed ? n * (sizeof *s->species_pub + sizeof *s->spc +

@@ -66,14 +66,15 @@ struct rg_sim {
     rg_law law[2];    /* [0] the contact law p asks for (law.h), [1] the TC
                          model's elastic smooth law; one species */
     int N;            /* number of particles */
-    double L;         /* box side */
-    int nc;           /* cells per side (>= 3) */
-    int ncell;        /* nc^3 */
-    double w;         /* cell width L / nc */
-    double inv_w;     /* 1 / w */
+    double L[3];      /* box sides along x, y, z (all equal under shear:
+                         rgs_box_check) */
+    int nc[3];        /* cells along each axis (>= 3) */
+    int ncell;        /* nc[0] nc[1] nc[2] */
+    double w[3];      /* cell widths L[k] / nc[k] */
+    double inv_w[3];  /* 1 / w[k] */
     double shear;     /* gamma_dot */
     double vrow;      /* shear w: velocity of one row relative to the next */
-    double *u_row;    /* [nc] lab mean flow velocity of each row */
+    double *u_row;    /* [nc[1]] lab mean flow velocity of each row */
     int off_all[27];  /* neighbour cell offsets of an interior cell, no shear */
     int off_slab[6][9]; /* the slab that enters on a crossing, by wall */
     /* for the scans under shear or at the box's faces, at the current
@@ -88,11 +89,12 @@ struct rg_sim {
      * the distinct rows come first: 5 to 11 of them at N 8000 (at most
      * 5.8 kB, against 17 kB for all 33), which stay in the L1 cache. */
     int xt_base[7], xt_n[7];
-    int *xt_off;             /* [nc * XT_ROW] */
-    unsigned char *xt_code;  /* [nc * XT_ROW] */
-    int *xt_row;             /* [nc]: x cell -> its distinct row */
-    int *wrap_idx;    /* [3 nc + 4] unwrapped cell index cu + nc + 2 -> cell */
-    signed char *wrap_img; /* [3 nc + 4] the image (multiple of L) it means */
+    int *xt_off;             /* [nc[0] * XT_ROW] */
+    unsigned char *xt_code;  /* [nc[0] * XT_ROW] */
+    int *xt_row;             /* [nc[0]]: x cell -> its distinct row */
+    int *wrap_idx[3];  /* per axis k, [3 nc[k] + 4]: unwrapped cell index
+                          cu + nc[k] + 2 -> cell */
+    signed char *wrap_img[3]; /* the image (multiple of L[k]) it means */
 
     particle *pt;     /* [N] hot state */
     rg_vec3 *spin;    /* [N] angular velocities */
@@ -110,7 +112,8 @@ struct rg_sim {
 
     double t;         /* current time since the last re-base */
     double t_base;    /* time of the last re-base since the start */
-    int kwin;         /* S(t) = kwin w + vrow (t - t_ref), 0 <= kwin < 2 nc */
+    int kwin;         /* S(t) = kwin w + vrow (t - t_ref), 0 <= kwin < 2 nc
+                         (the box is a cube under shear) */
     double t_ref;     /* time at which S was kwin w exactly */
     double dt_shift;  /* 1 / shear: time between window events */
 
@@ -242,7 +245,7 @@ static inline int partner_min(const rg_sim *s)
 static inline double bump_shift(const rg_sim *s, int k, double t)
 {
     double x = s->wall_u[k] * (s->t_base + t) + (k ? s->bump_x0 : -s->bump_x0);
-    return x - s->L * floor(x / s->L);
+    return x - s->L[0] * floor(x / s->L[0]);
 }
 
 /* gravity along x or z: the lab origin's coordinate along gax in the
@@ -277,9 +280,9 @@ static inline rg_body slot_body(const rg_sim *s, int i)
 
 #define CELL_MAX 1023 /* cells per side: coordinates packed in 10 bits */
 
-static inline int cell_of(int x, int y, int z, int nc)
+static inline int cell_of(int x, int y, int z, const int nc[3])
 {
-    return (z * nc + y) * nc + x;
+    return (z * nc[1] + y) * nc[0] + x;
 }
 
 static inline uint32_t cell_pack(int x, int y, int z)
@@ -324,11 +327,12 @@ static inline __attribute__((always_inline)) void cell_remove(rg_sim *s,
     *link = s->next[i];
 }
 
-static inline int coord_cell(const rg_sim *s, double x)
+/* the cell along axis k of coordinate x */
+static inline int coord_cell(const rg_sim *s, int k, double x)
 {
-    int c = (int)(x * s->inv_w);
+    int c = (int)(x * s->inv_w[k]);
     if (c < 0) c = 0;
-    if (c >= s->nc) c = s->nc - 1;
+    if (c >= s->nc[k]) c = s->nc[k] - 1;
     return c;
 }
 
@@ -338,21 +342,24 @@ static inline int coord_cell(const rg_sim *s, double x)
 /* S(t) mod 2L, from the window counter kwin */
 static inline double slide2(const rg_sim *s, double t)
 {
-    return rgb_slide(s->kwin, s->w, s->vrow, t, s->t_ref);
+    return rgb_slide(s->kwin, s->w[0], s->vrow, t, s->t_ref);
 }
 
-static inline int kslide(const rg_sim *s) { return rgb_kslide(s->kwin, s->nc); }
+static inline int kslide(const rg_sim *s)
+{
+    return rgb_kslide(s->kwin, s->nc[0]);
+}
 
 /* s(t) = S mod L, the slide between adjacent rows */
 static inline double slide(const rg_sim *s, double t)
 {
-    return rgb_slide(kslide(s), s->w, s->vrow, t, s->t_ref);
+    return rgb_slide(kslide(s), s->w[0], s->vrow, t, s->t_ref);
 }
 
 /* offset of row cy's frame at time t */
 static inline double row_offset(const rg_sim *s, int cy, double t)
 {
-    return rgb_row_offset(cy, s->nc, slide2(s, t), s->L);
+    return rgb_row_offset(cy, s->nc[1], slide2(s, t), s->L[0]);
 }
 
 /* particle a's position at time t */
@@ -370,9 +377,10 @@ static inline void bring_up(particle *a, double t)
     a->t = t;
 }
 
-static inline int wrap_cell(const rg_sim *s, int cu, int *wraps)
+/* unwrapped cell cu along axis k in the box, its image in *wraps */
+static inline int wrap_cell(const rg_sim *s, int k, int cu, int *wraps)
 {
-    return rgb_wrap_cell(s->wrap_idx, s->wrap_img, s->nc, cu, wraps);
+    return rgb_wrap_cell(s->wrap_idx[k], s->wrap_img[k], s->nc[k], cu, wraps);
 }
 
 /* ------------------------------------------------------------------ */
@@ -416,17 +424,15 @@ static const nb_spec NB_SLAB[6] = {
  * faces)? */
 static inline int cell_interior_yz(const rg_sim *s, const int idx[3])
 {
-    int m = s->nc - 1;
-    return idx[1] > 0 && idx[2] > 0 && idx[1] < m && idx[2] < m;
+    return idx[1] > 0 && idx[2] > 0 && idx[1] < s->nc[1] - 1 &&
+           idx[2] < s->nc[2] - 1;
 }
 
 
 /* Is cell idx interior: all its neighbours without a wrap? */
 static inline int cell_interior(const rg_sim *s, const int idx[3])
 {
-    int m = s->nc - 1;
-    return idx[0] > 0 && idx[1] > 0 && idx[2] > 0 && idx[0] < m &&
-           idx[1] < m && idx[2] < m;
+    return idx[0] > 0 && idx[0] < s->nc[0] - 1 && cell_interior_yz(s, idx);
 }
 
 /* A neighbour-list entry: the partner's slot in the low NL_SHIFT bits (N

@@ -418,7 +418,7 @@ scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
     const unsigned char *codeof = s->xt_code + row;
     int first[NB_MAX], nfirst = 0, n = s->xt_n[tab];
     unsigned char code[NB_MAX];
-    double L = s->L, ry[3] = {ri.y, ri.y, ri.y}, rz[3] = {ri.z, ri.z, ri.z};
+    double L = s->L[0], ry[3] = {ri.y, ri.y, ri.y}, rz[3] = {ri.z, ri.z, ri.z};
     if (cell_interior_yz(s, idx)) {
         for (int e = 0; e < nmax; e++) {
             int j = head[off[e]];
@@ -429,16 +429,16 @@ scan_xtab(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi, const int idx[3],
         }
     } else {
         /* corr[4 (dz + 1) + dy + 1]: the wraps' change of the offset */
-        int nc = s->nc, corr[12];
+        int corr[12], nxy = s->nc[0] * s->nc[1];
         for (int dz = -1; dz <= 1; dz++) {
             int wz;
-            wrap_cell(s, idx[2] + dz, &wz);
-            rz[dz + 1] = ri.z - wz * L;
+            wrap_cell(s, 2, idx[2] + dz, &wz);
+            rz[dz + 1] = ri.z - wz * s->L[2];
             for (int dy = -1; dy <= 1; dy++) {
                 int wy;
-                wrap_cell(s, idx[1] + dy, &wy);
-                ry[dy + 1] = ri.y - wy * L;
-                corr[4 * (dz + 1) + dy + 1] = -(wz * nc + wy) * nc * nc;
+                wrap_cell(s, 1, idx[1] + dy, &wy);
+                ry[dy + 1] = ri.y - wy * s->L[1];
+                corr[4 * (dz + 1) + dy + 1] = -(wz * s->nc[2] + wy) * nxy;
             }
         }
         for (int e = 0; e < nmax; e++) {
@@ -539,21 +539,21 @@ scan_extra(const rg_sim *s, int i, rg_vec3 ri, rg_vec3 vi,
            best_event *best)
 {
     double radi = mixed ? s->rad[i] : 0.0;
-    int nc = s->nc, idx[3];
+    int idx[3];
     cell_coords(&s->pt[i], idx);
-    double L = s->L, sl = slide(s, s->t);
+    double sl = slide(s, s->t);
     for (int e = 0; e < n; e++) {
         int dy = extra[e].lo[1];
-        int wy, y = wrap_cell(s, idx[1] + dy, &wy);
-        int wx, x = wrap_cell(s, extra[e].xcell, &wx);
-        double ry = ri.y - wy * L, svx = dy * s->vrow;
-        double rsx = ri.x - dy * sl - wx * L;
+        int wy, y = wrap_cell(s, 1, idx[1] + dy, &wy);
+        int wx, x = wrap_cell(s, 0, extra[e].xcell, &wx);
+        double ry = ri.y - wy * s->L[1], svx = dy * s->vrow;
+        double rsx = ri.x - dy * sl - wx * s->L[0];
         cand_buf cb;
         int ncand = 0, nimg = 0;
         for (int dz = -1; dz <= 1; dz++) {
-            int wz, z = wrap_cell(s, idx[2] + dz, &wz);
-            double rz = ri.z - wz * L;
-            int j = s->head[(z * nc + y) * nc + x];
+            int wz, z = wrap_cell(s, 2, idx[2] + dz, &wz);
+            double rz = ri.z - wz * s->L[2];
+            int j = s->head[cell_of(x, y, z, s->nc)];
             if (j < 0) continue;
             ncand = scan_image(s, &cb, ncand, &nimg, i, j, rsx, ry, rz, svx,
                                ri, vi, batched, mixed, radi, best);

@@ -65,18 +65,18 @@ static inline int nl_overlap(const rg_sim *s, rg_vec3 ci, double radi, int j,
  * centre cell; returns how many, or -1 out of memory. */
 int rgsi_nl_gather(rg_sim *s, int i, int only_above)
 {
-    int nc = s->nc, idx[3], m = 0;
+    int idx[3], m = 0;
     cell_coords(&s->pt[i], idx);
     rg_vec3 ci = s->nl_ctr[i];
     double radi = s->mixed ? s->rad[i] : 0.0, r = 1.0 + 2.0 * s->nl_skin;
     int first[27], imgs[27], n = 0;
     for (int dz = -1; dz <= 1; dz++) {
-        int wz, z = wrap_cell(s, idx[2] + dz, &wz);
+        int wz, z = wrap_cell(s, 2, idx[2] + dz, &wz);
         for (int dy = -1; dy <= 1; dy++) {
-            int wy, y = wrap_cell(s, idx[1] + dy, &wy);
+            int wy, y = wrap_cell(s, 1, idx[1] + dy, &wy);
             for (int dx = -1; dx <= 1; dx++) {
-                int wx, x = wrap_cell(s, idx[0] + dx, &wx);
-                first[n] = s->head[cell_of(x, y, z, nc)];
+                int wx, x = wrap_cell(s, 0, idx[0] + dx, &wx);
+                first[n] = s->head[cell_of(x, y, z, s->nc)];
                 imgs[n++] = (wx + 1) + 3 * (wy + 1) + 9 * (wz + 1);
             }
         }
@@ -195,7 +195,8 @@ void rgsi_nl_choose(rg_sim *s, const rg_params *p, double *wmin)
     int want = p->nlist > 0 || (p->nlist == 0 && p->phi >= RG_NLIST_PHI);
     double wn = (s->mixed ? s->dmax : 1.0) + 2.0 * RG_NL_SKIN;
     s->nl = want && p->shear == 0.0 &&
-            floor(s->L / (wn * (1.0 + 1e-12))) >= 3.0;
+            floor(fmin(s->L[0], fmin(s->L[1], s->L[2])) /
+                  (wn * (1.0 + 1e-12))) >= 3.0;
     if (!s->nl) return;
     s->nl_skin = RG_NL_SKIN;
     double ex = RG_NL_SKIN * (1.0 - 1e-6); /* round-off margin */
@@ -207,7 +208,7 @@ void rgsi_nl_choose(rg_sim *s, const rg_params *p, double *wmin)
 int rgsi_nl_alloc(rg_sim *s)
 {
     size_t n = (size_t)s->N;
-    double dens = s->N / (s->L * s->L * s->L), r = 1.0 + 2.0 * s->nl_skin;
+    double dens = s->N / (s->L[0] * s->L[1] * s->L[2]), r = 1.0 + 2.0 * s->nl_skin;
     if (s->mixed) r = s->dmax + 2.0 * s->nl_skin;
     /* room for twice the mean number of shells around one: grows if not */
     double mean = dens * (4.0 * M_PI / 3.0) * r * r * r;
@@ -219,9 +220,9 @@ int rgsi_nl_alloc(rg_sim *s)
         nl_tmp_room(s, s->nl_cap) != 0)
         return -1;
     for (int c = 0; c < 27; c++) {
-        s->nl_img[c][0] = (c % 3 - 1) * s->L;
-        s->nl_img[c][1] = (c / 3 % 3 - 1) * s->L;
-        s->nl_img[c][2] = (c / 9 - 1) * s->L;
+        s->nl_img[c][0] = (c % 3 - 1) * s->L[0];
+        s->nl_img[c][1] = (c / 3 % 3 - 1) * s->L[1];
+        s->nl_img[c][2] = (c / 9 - 1) * s->L[2];
         s->nl_img[c][3] = 0.0;
     }
     return 0;

@@ -301,6 +301,27 @@ static double spheres_volume(const rg_params *p)
     return vol;
 }
 
+int rgs_box_given(const rg_params *p)
+{
+    return p->box[0] != 0.0 || p->box[1] != 0.0 || p->box[2] != 0.0;
+}
+
+void rgs_box_params(const rg_params *p, double L[3])
+{
+    if (rgs_box_given(p)) {
+        L[0] = p->box[0];
+        L[1] = p->box[1] + rgs_wall_gap_params(p);
+        L[2] = p->box[2];
+        return;
+    }
+    L[0] = L[1] = L[2] = rgs_box_side_params(p);
+}
+
+double rgs_box_phi(const rg_params *p)
+{
+    return spheres_volume(p) / (p->box[0] * p->box[1] * p->box[2]);
+}
+
 double rgs_box_side_params(const rg_params *p)
 {
     if (!p->mix && p->walls == RG_WALLS_NONE)
@@ -382,29 +403,35 @@ static rg_status given_sizes_check(const rg_params *p, char *err,
     return RG_OK;
 }
 
-/* Room between the walls of a box of side L for spheres up to dmax across:
- * two diameters, and a vibrated floor that stays a diameter below the
- * ceiling. */
-static rg_status walls_room_check(const rg_params *p, double L, double dmax,
-                                  char *err, size_t errlen)
+/* Room between the walls of the engine's box L (rgs_box_params) for
+ * spheres up to dmax across: two diameters, and a vibrated floor that
+ * stays a diameter below the ceiling. */
+static rg_status walls_room_check(const rg_params *p, const double L[3],
+                                  double dmax, char *err, size_t errlen)
 {
     if (p->walls == RG_WALLS_NONE) return RG_OK;
-    double LY = L - rgs_wall_gap_params(p);
+    double LY = L[1] - rgs_wall_gap_params(p);
     if (LY < 2.0 * dmax) {
-        snprintf(err, errlen,
-                 "the walls are %.3g d apart, less than 2 diameters: use more "
-                 "particles (N = %d) or a lower phi (%g)", LY, p->N, p->phi);
+        if (rgs_box_given(p))
+            snprintf(err, errlen, "the walls are %.3g d apart (box-y), less "
+                     "than 2 diameters", LY);
+        else
+            snprintf(err, errlen,
+                     "the walls are %.3g d apart, less than 2 diameters: use "
+                     "more particles (N = %d) or a lower phi (%g)", LY, p->N,
+                     p->phi);
         return RG_ERR_PARAM;
     }
     if (p->walls == RG_WALLS_BUMPY) {
         rg_bumps b;
-        int fit = rgbm_setup(&b, L, p->wall_bump_d, p->wall_bump_lattice);
+        int fit =
+            rgbm_setup(&b, L[0], L[2], p->wall_bump_d, p->wall_bump_lattice);
         if (fit != 0) {
             snprintf(err, errlen,
-                     "wall-bump-d = %g does not fit: %s %d bumps on the box's "
-                     "side L = %.4g d", p->wall_bump_d,
+                     "wall-bump-d = %g does not fit: %s %d bumps along a "
+                     "side of the walls (%.4g d by %.4g d)", p->wall_bump_d,
                      fit == -1 ? "fewer than" : "more than",
-                     fit == -1 ? 2 : RGBM_SIDE_MAX, L);
+                     fit == -1 ? 2 : RGBM_SIDE_MAX, L[0], L[2]);
             return RG_ERR_PARAM;
         }
         if (LY < 2.0 * dmax + p->wall_bump_d) {
@@ -423,6 +450,52 @@ static rg_status walls_room_check(const rg_params *p, double L, double dmax,
         return RG_ERR_PARAM;
     }
     return RG_OK;
+}
+
+/* The box for spheres up to dmax across: a given box's sides in range,
+ * a cube under shear, phi the spheres' share of it; every side at least 3
+ * of the largest diameter and at most 1e6; room between the walls. */
+static rg_status box_check(const rg_params *p, double dmax, char *err,
+                           size_t errlen)
+{
+#define BAD(...)                                                            \
+    do {                                                                    \
+        snprintf(err, errlen, __VA_ARGS__);                                 \
+        return RG_ERR_PARAM;                                                \
+    } while (0)
+    int given = rgs_box_given(p);
+    const double *b = p->box;
+    if (given) {
+        for (int k = 0; k < 3; k++)
+            if (!(b[k] > 0.0 && b[k] <= 1e6))
+                BAD("box-%c = %g is out of range: need 0 < box-%c <= 1e6 "
+                    "(give all three sides, or none for a cube)", "xyz"[k],
+                    b[k], "xyz"[k]);
+        if (p->shear > 0.0 && !(b[0] == b[1] && b[1] == b[2]))
+            BAD("a box of %g x %g x %g under Lees-Edwards shear: the sheared "
+                "box must be a cube", b[0], b[1], b[2]);
+        double phi = rgs_box_phi(p);
+        if (!(fabs(phi - p->phi) <= 1e-9 * phi))
+            BAD("phi = %.10g does not match N = %d in the box %g x %g x %g, "
+                "which they fill to %.10g", p->phi, p->N, b[0], b[1], b[2],
+                phi);
+    }
+    double L[3];
+    rgs_box_params(p, L);
+    for (int k = 0; k < 3; k++) {
+        if (!(L[k] <= 1e6))
+            BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small "
+                "for N = %d", L[k], p->phi, p->N);
+        if (L[k] < 3.0 * dmax && given)
+            BAD("box-%c = %.3g d is below 3 of the largest diameter (%g d)",
+                "xyz"[k], L[k], dmax);
+        if (L[k] < 3.0 * dmax)
+            BAD("box side L = %.3g d is below 3 of the largest diameter "
+                "(%g d): use more particles (N = %d) or a lower phi (%g)",
+                L[k], dmax, p->N, p->phi);
+    }
+    return walls_room_check(p, L, dmax, err, errlen);
+#undef BAD
 }
 
 static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
@@ -476,21 +549,9 @@ static rg_status mixture_check(const rg_params *p, char *err, size_t errlen)
     if (rgs_mixture_counts(m, p->N, counts, err, errlen) != 0)
         return RG_ERR_PARAM;
     if (given_sizes_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
-    double L = rgs_box_side_params(p), dmax = rgsi_mixture_dmax(m, counts);
+    double dmax = rgsi_mixture_dmax(m, counts);
     if (rgs_mixture_is_poly(m)) rgsi_poly_volume(p, &dmax);
-    if (!(L <= 1e6)) {
-        snprintf(err, errlen, "box side L = %.3g d is above 1e6 d: phi = %g "
-                              "is too small for N = %d", L, p->phi, p->N);
-        return RG_ERR_PARAM;
-    }
-    if (L < 3.0 * dmax) {
-        snprintf(err, errlen,
-                 "box side L = %.3g d is below 3 of the largest diameter "
-                 "(%g d): use more particles (N = %d) or a lower phi (%g)",
-                 L, dmax, p->N, p->phi);
-        return RG_ERR_PARAM;
-    }
-    return walls_room_check(p, L, dmax, err, errlen);
+    return box_check(p, dmax, err, errlen);
 }
 
 /* Do flat walls meet some species without friction (beta -1 or mu 0 of
@@ -655,14 +716,7 @@ rg_status rgs_params_check(const rg_params *p, char *err, size_t errlen)
     if (rgl_params_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     if (walls_check(p, err, errlen) != RG_OK) return RG_ERR_PARAM;
     if (p->mix) return mixture_check(p, err, errlen);
-    double L = rgs_box_side_params(p);
-    if (!(L <= 1e6))
-        BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small for "
-            "N = %d", L, p->phi, p->N);
-    if (L < 3.0)
-        BAD("box side L = %.3g d is below 3 d: use more particles (N = %d) or "
-            "a lower phi (%g)", L, p->N, p->phi);
-    return walls_room_check(p, L, 1.0, err, errlen);
+    return box_check(p, 1.0, err, errlen);
 #undef BAD
 }
 

@@ -19,7 +19,9 @@
 typedef struct {
     uint64_t magic;     /* RAW_MAGIC */
     uint64_t N, ncell;  /* sizes the arrays must have */
-    double L, w;        /* the box and cells it was made for */
+    double L, w;        /* the box's x side and x cells it was made for
+                           (the other sides come with the run's
+                           parameters, and ncell) */
     double t, t_base, t_ref;
     int64_t kwin;
     uint64_t ncoll, nevent, next_sort;
@@ -71,8 +73,8 @@ static const unsigned char *raw_walls_get(rg_sim *s, const unsigned char *p,
         memcpy(&s->gjt, p + 9 * sizeof(uint64_t), sizeof s->gjt);
     }
     if (!(s->wrng.s[0] | s->wrng.s[1] | s->wrng.s[2] | s->wrng.s[3]) ||
-        !isfinite(s->drive_in) || !(s->yfall >= 0.0 && s->yfall < s->L) ||
-        !(s->sfall >= 0.0 && s->sfall < s->L) ||
+        !isfinite(s->drive_in) || !(s->yfall >= 0.0 && s->yfall < s->L[1]) ||
+        !(s->sfall >= 0.0 && s->sfall < s->L[s->gax]) ||
         !isfinite(s->gwork + s->gjt)) {
         snprintf(err, errlen, "engine state has a corrupt wall generator");
         return NULL;
@@ -160,7 +162,7 @@ size_t rgs_raw_size(const rg_sim *s)
 
 void rgs_raw_write(const rg_sim *s, void *buf)
 {
-    raw_header h = {s->nl ? RAW_MAGIC_NL : RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L, s->w,
+    raw_header h = {s->nl ? RAW_MAGIC_NL : RAW_MAGIC, (uint64_t)s->N, (uint64_t)s->ncell, s->L[0], s->w[0],
                     s->t, s->t_base, s->t_ref, s->kwin, s->ncoll, s->nevent,
                     s->next_sort, s->nslide};
     unsigned char *p = buf;
@@ -210,8 +212,8 @@ static rg_status raw_nl_read(rg_sim *s, const unsigned char *p, size_t cap,
     for (size_t i = 0; i < n; i++) {
         rg_vec3 c = s->nl_ctr[i];
         if (s->nl_n[i] < 0 || (size_t)s->nl_n[i] > cap ||
-            !(c.x >= 0.0 && c.x <= s->L && c.y >= 0.0 && c.y <= s->L &&
-              c.z >= 0.0 && c.z <= s->L) ||
+            !(c.x >= 0.0 && c.x <= s->L[0] && c.y >= 0.0 && c.y <= s->L[1] &&
+              c.z >= 0.0 && c.z <= s->L[2]) ||
             s->ev[i].cross_dir != -1) {
             snprintf(err, errlen, "engine state has a corrupt neighbour list "
                                   "%zu", i);
@@ -295,12 +297,12 @@ static rg_status raw_header_read(rg_sim *s, const unsigned char *p,
     }
     if (h.magic == RAW_MAGIC_NL) h.magic = RAW_MAGIC; /* raw_sizes checked */
     if (h.magic != RAW_MAGIC || h.N != (uint64_t)s->N ||
-        h.ncell != (uint64_t)s->ncell || h.L != s->L || h.w != s->w) {
+        h.ncell != (uint64_t)s->ncell || h.L != s->L[0] || h.w != s->w[0]) {
         snprintf(err, errlen, "engine state is for another system");
         return RG_ERR_STATE;
     }
     if (!(isfinite(h.t) && isfinite(h.t_base) && isfinite(h.t_ref)) ||
-        h.kwin < 0 || h.kwin >= 2 * s->nc || h.nslide > h.ncoll) {
+        h.kwin < 0 || h.kwin >= 2 * s->nc[0] || h.nslide > h.ncoll) {
         snprintf(err, errlen, "engine state has a corrupt clock");
         return RG_ERR_STATE;
     }
@@ -325,7 +327,7 @@ static rg_status raw_links_check(rg_sim *s, char *err, size_t errlen)
         int idx[3];
         cell_coords(&s->pt[i], idx);
         int pa = s->ev[i].partner;
-        if (idx[0] >= s->nc || idx[1] >= s->nc || idx[2] >= s->nc ||
+        if (idx[0] >= s->nc[0] || idx[1] >= s->nc[1] || idx[2] >= s->nc[2] ||
             s->next[i] < -1 || s->next[i] >= s->N || s->prev[i] < -1 ||
             s->prev[i] >= s->N || pa < partner_min(s) ||
             pa >= s->N || pa == i ||

@@ -27,7 +27,7 @@ uint64_t rgsi_sort_interval(const rg_sim *s)
     double phi = s->p.phi, n = phi * 6.0 / M_PI;
     double chi = (1.0 - 0.5 * phi) / ((1.0 - phi) * (1.0 - phi) * (1.0 - phi));
     double lambda = 1.0 / (sqrt(2.0) * M_PI * n * chi);
-    double cpp = s->w / lambda; /* collisions per particle */
+    double cpp = s->w[0] / lambda; /* collisions per particle */
     if (!(cpp > 1.0)) cpp = 1.0;
     if (cpp > 100.0) cpp = 100.0;
     return (uint64_t)(RG_SORT_EVERY * cpp * s->N / 2) + 1;
@@ -35,14 +35,14 @@ uint64_t rgsi_sort_interval(const rg_sim *s)
 
 /* The particles of the cells in the block of side size at (x0, y0, z0)
  * (a power of two), in Morton order, appended to perm from k on; returns
- * the new k. Blocks beyond the nc cells a side are skipped whole. */
+ * the new k. Blocks beyond the box's cells are skipped whole. */
 static int morton_walk(const rg_sim *s, int x0, int y0, int z0, int size,
                        int *perm, int k)
 {
-    int nc = s->nc;
-    if (x0 >= nc || y0 >= nc || z0 >= nc) return k;
+    if (x0 >= s->nc[0] || y0 >= s->nc[1] || z0 >= s->nc[2]) return k;
     if (size == 1) {
-        for (int i = s->head[cell_of(x0, y0, z0, nc)]; i >= 0; i = s->next[i])
+        for (int i = s->head[cell_of(x0, y0, z0, s->nc)]; i >= 0;
+             i = s->next[i])
             if (k++ < s->N) perm[k - 1] = i; /* counted past N: a broken state */
         return k;
     }
@@ -66,7 +66,9 @@ void rgsi_sort_particles(rg_sim *s, int lists)
     int k = 0;
     if (N >= RG_LARGE_N) {
         int size = 1;
-        while (size < s->nc) size *= 2;
+        int ncmax = s->nc[0] > s->nc[1] ? s->nc[0] : s->nc[1];
+        if (s->nc[2] > ncmax) ncmax = s->nc[2];
+        while (size < ncmax) size *= 2;
         k = morton_walk(s, 0, 0, 0, size, perm, 0);
     } else {
         for (int c = 0; c < s->ncell; c++)

@@ -162,6 +162,12 @@ typedef struct rg_params {
                                0 (the floor's: its negative), so that a
                                run from a saved state finds them where
                                they were */
+    /* The box's sides along x, y and z in diameters of the first species;
+     * between walls box[1] is the floor-to-ceiling height. All 0: a cube of
+     * the volume N and phi give (between walls L by L - gap by L, the gap
+     * rgs_wall_gap_params). Given, phi must be the spheres' volume over
+     * the box's (rgs_box_phi); under Lees-Edwards shear a cube. */
+    double box[3];
 } rg_params;
 
 RG_END_DECLS

@@ -714,7 +714,9 @@ static rg_status create_theta0(const rg_run_config *c, rg_run **out,
     }
     rg_rng g;
     rgrng_seed(&g, p->seed);
-    st = rgi_positions(p->N, rgs_box_side(p->N, p->phi), &g, r, err, len);
+    double L[3];
+    rgs_box_params(p, L);
+    st = rgi_positions(p->N, L, &g, r, err, len);
     if (st != RG_OK) goto done;
     rgi_velocities(p->N, p->T0, p->kappa, p->shear, r, &g, v, w);
     /* theta = (kappa/4) <W.W> / 3 was T0 exactly; W = w - mean spin */
