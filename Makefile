@@ -70,7 +70,7 @@ OBJ      = $(patsubst src/%.c,%.o,$(SRC))
 APPOBJ   = $(patsubst src/%.c,%.o,$(APPSRC))
 CLIOBJ   = $(patsubst src/%.c,%.o,$(CLI))
 TESTS    = $(patsubst tests/%.c,%,$(wildcard tests/test_*.c))
-UNIT     = test_walls test_gaxis test_drivemix test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md test_corpus test_hcsstat test_tmode
+UNIT     = test_walls test_box test_gaxis test_drivemix test_collide test_predict test_boundary test_equeue test_engine test_nlist test_raw test_analysis test_cellobs test_cellmix test_checkpoint test_claims test_stats test_capi test_friction test_mixture test_species test_poly test_study test_tailfit test_paperstart test_params test_visco test_flowshare test_h5md test_corpus test_hcsstat test_tmode
 
 B        = build
 A        = build-asan

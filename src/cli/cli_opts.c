@@ -45,6 +45,11 @@ static const cli_spec own_specs[] = {
      "I = kappa m d^2/4 per particle; a mixture's species take "
      "distribution, width, min, max, mass_law in their [species] sections",
      "every sphere d = 1", NULL},
+    {"box", CLI_STRING, OFF(box), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
+     "the box's sides LX,LY,LZ in d (box-x, box-y, box-z at once; between "
+     "walls LY is the floor-to-ceiling height); with --phi N follows, with "
+     "--N phi follows (one of them, not both; a mixture needs --N)",
+     "a cube from N and phi", NULL},
     {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
      "and phi come from the file",
@@ -619,6 +624,63 @@ static rg_status species_finish(cli_run_opts *o, char *err, size_t len)
     return cli_species_apply(o, list, n, err, len);
 }
 
+/* --box LX,LY,LZ into box-x, box-y and box-z; with a box, N from phi or
+ * phi from N, whichever was given (phi's default when neither was). */
+static rg_status box_finish(cli_run_opts *o, char *err, size_t len)
+{
+    rg_params *p = &o->c.p;
+    int gN = o->given[cli_find_spec("N") - specs];
+    int gphi = o->given[cli_find_spec("phi") - specs];
+    if (o->box) {
+        double b[3];
+        char tail;
+        if (sscanf(o->box, "%lf,%lf,%lf%c", &b[0], &b[1], &b[2], &tail) != 3 ||
+            !(b[0] > 0.0 && b[1] > 0.0 && b[2] > 0.0 && b[0] <= 1e6 &&
+              b[1] <= 1e6 && b[2] <= 1e6)) {
+            snprintf(err, len, "--box '%.200s': need three sides LX,LY,LZ, "
+                     "each > 0 and <= 1e6 d", o->box);
+            return RG_ERR_PARAM;
+        }
+        for (int k = 0; k < 3; k++) p->box[k] = b[k];
+    }
+    if (!rgs_box_given(p) || o->resume) return RG_OK;
+    if (!(p->box[0] > 0.0 && p->box[1] > 0.0 && p->box[2] > 0.0)) {
+        snprintf(err, len, "box-x, box-y and box-z: give all three sides (or "
+                 "none, for a cube)");
+        return RG_ERR_PARAM;
+    }
+    const double *b = p->box;
+    if (gN && gphi) {
+        snprintf(err, len, "--box with both --N and --phi: give one of them, "
+                 "the other follows from the box");
+        return RG_ERR_PARAM;
+    }
+    if (!gN) {
+        if (p->mix) {
+            snprintf(err, len, "--box with a mixture or a polydisperse gas: "
+                     "give --N (phi follows from the spheres' volume)");
+            return RG_ERR_PARAM;
+        }
+        double n = p->phi * b[0] * b[1] * b[2] / (M_PI / 6.0);
+        if (!(n >= 1.5 && n <= 1e8)) {
+            snprintf(err, len, "the box %g x %g x %g at phi = %g holds %.3g "
+                     "spheres: need 2 <= N <= 1e8", b[0], b[1], b[2], p->phi,
+                     n);
+            return RG_ERR_PARAM;
+        }
+        p->N = (int)lround(n);
+    }
+    double phi = rgs_box_phi(p);
+    if (!(phi > 0.0 && phi < 0.74)) {
+        snprintf(err, len, "the box %g x %g x %g cannot hold N = %d spheres: "
+                 "they would fill phi = %.4g of it (need < 0.74)", b[0], b[1],
+                 b[2], p->N, phi);
+        return RG_ERR_PARAM;
+    }
+    p->phi = phi;
+    return RG_OK;
+}
+
 /* The [pair A B] sections over the table of n species in c. */
 static rg_status pair_sections(const cli_run_opts *o, rg_run_config *c, int n,
                                char *err, size_t len)
@@ -880,6 +942,7 @@ static rg_status parse(int argc, char **argv, cli_run_opts *o,
         return RG_ERR_PARAM;
     }
     rg_status st = species_finish(o, err, len);
+    if (st == RG_OK) st = box_finish(o, err, len);
     if (st != RG_OK) return st;
     return check_ranges(o, session_only, err, len);
 }

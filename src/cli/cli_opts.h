@@ -91,6 +91,7 @@ typedef struct {
     int nsets;          /* --species.NAME.KEY / --pair.A-B.KEY given */
     cli_set sets[CLI_MAX_SETS];
     const char *out;    /* run directory, NULL: a fresh one */
+    const char *box;    /* --box LX,LY,LZ, NULL: box-x, box-y, box-z */
     const char *from;   /* extended XYZ start, NULL: random from the seed */
     const char *trajectory; /* H5MD trajectory file, NULL: DIR/trajectory.h5
                                (with --trajectory-every) */

@@ -486,6 +486,8 @@ static rg_status box_check(const rg_params *p, double dmax, char *err,
         if (!(L[k] <= 1e6))
             BAD("box side L = %.3g d is above 1e6 d: phi = %g is too small "
                 "for N = %d", L[k], p->phi, p->N);
+        if (k == 1 && p->walls != RG_WALLS_NONE)
+            continue; /* the height: walls_room_check */
         if (L[k] < 3.0 * dmax && given)
             BAD("box-%c = %.3g d is below 3 of the largest diameter (%g d)",
                 "xyz"[k], L[k], dmax);

@@ -314,6 +314,9 @@ void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
     kv_num(f, "collisions_per_particle", c->collisions);
     kv_num(f, "sample_every", c->sample_every);
     kv_num(f, "L", rgs_L(sim));
+    double box[3];
+    rgs_box(sim, box);
+    fprintf(f, ",\n  \"box\": [%.17g, %.17g, %.17g]", box[0], box[1], box[2]);
     fprintf(f, ",\n  \"cells_per_side\": %d", rgs_cells_per_side(sim));
     fprintf(f, ",\n  \"collisions\": %llu",
             (unsigned long long)rgs_collisions(sim));
@@ -364,7 +367,9 @@ void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
             snprintf(key, sizeof key, "P_%c%c_err", ax[i], ax[j]);
             kv_num(f, key, res->P_err[i][j]);
         }
-    double n = c->p.N / pow(rgs_L(sim), 3);
+    double Lb[3];
+    rgs_box_params(&c->p, Lb); /* the engine's box, as the pressure's */
+    double n = c->p.N / (Lb[0] * Lb[1] * Lb[2]);
     kv_num(f, "P", res->Pmean.mean);
     kv_num(f, "P_err", res->Pmean.err);
     kv_num(f, "Z", res->Pmean.mean / (n * res->T.mean));

@@ -129,7 +129,14 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
     if (st != RG_OK) return st;
     st = rgs_params_check(&c->p, err, len);
     if (st != RG_OK) return st;
-    double L = rgs_box_side_params(&c->p);
+    double Lb[3];
+    rgs_box_params(&c->p, Lb);
+    double L = fmax(Lb[0], fmax(Lb[1], Lb[2]));
+    if (!(L <= RGRUN_MAX_BOX) && rgs_box_given(&c->p)) {
+        snprintf(err, len, "a box side of %.3g d: need sides <= %g d", L,
+                 RGRUN_MAX_BOX);
+        return RG_ERR_PARAM;
+    }
     if (!(L <= RGRUN_MAX_BOX)) {
         snprintf(err, len,
                  "phi = %g gives a box side of %.3g d for N = %d: need L <= "
@@ -173,15 +180,18 @@ rg_status rgrun_config_check(const rg_run_config *c0, char *err, size_t len)
     }
     if (c->p.cell > 0.0) {
         /* the engine keeps a list head per cell: bound them by N */
-        double nc = floor(L / c->p.cell);
-        if (nc > 1023) nc = 1023;
+        double ncell = 1.0;
+        for (int k = 0; k < 3; k++) {
+            double nc = floor(Lb[k] / c->p.cell);
+            ncell *= nc > 1023 ? 1023 : nc;
+        }
         double most = 64.0 * c->p.N + 1e6;
-        if (nc * nc * nc > most) {
+        if (ncell > most) {
             snprintf(err, len,
                      "cell = %g gives %.3g cells for N = %d: need at most 64 "
                      "per particle + 1e6, i.e. cell >= %.4g (or 0, automatic)",
-                     c->p.cell, nc * nc * nc, c->p.N,
-                     L / cbrt(most));
+                     c->p.cell, ncell, c->p.N,
+                     cbrt(Lb[0] * Lb[1] * Lb[2] / most));
             return RG_ERR_PARAM;
         }
     }
@@ -571,8 +581,9 @@ rg_status rgrun_impl_alloc(const rg_run_config *c, rg_run **out, char *err,
     r->cw_size = r->N / 2 > 64 ? (uint64_t)(r->N / 2) : 64;
     r->ew_size = 16 * (uint64_t)r->N + 4096;
     /* 1000 mean free paths' worth of cell crossings per particle */
-    double L = rgs_box_side_params(&r->c.p);
-    double lambda = L * L * L / (sqrt(2.0) * M_PI * c->p.N);
+    double L[3];
+    rgs_box_params(&r->c.p, L);
+    double lambda = L[0] * L[1] * L[2] / (sqrt(2.0) * M_PI * c->p.N);
     double wcell = c->p.cell >= 1.0 ? c->p.cell : 1.0;
     double lim = 1000.0 * c->p.N * (lambda / wcell + 1.0) + 1e6;
     r->nocoll_limit = lim < 1e18 ? (uint64_t)lim : (uint64_t)1e18;
@@ -676,8 +687,9 @@ static rg_status run_start(rg_run *r, char *err, size_t len)
 {
     if (rgrun_impl_cells(r, err, len) != RG_OK) return RG_ERR_NOMEM;
     rgrun_impl_species(r);
-    double L = rgs_L(r->sim);
-    r->V = L * L * L;
+    double L[3];
+    rgs_box_params(&r->c.p, L); /* the engine's box, the walls' gap included */
+    r->V = L[0] * L[1] * L[2];
     r->measuring = r->coll_warm == 0;
     rg_status st = take_sample(r); /* the initial state */
     if (st != RG_OK) {
@@ -1011,9 +1023,10 @@ double rgrun_cpp_total(const rg_run *r)
 int rgrun_profile(const rg_run *r, double *y, double *vx)
 {
     int nb = r->c.profile_bins;
-    double L = rgs_L(r->sim);
+    double L[3];
+    rgs_box_params(&r->c.p, L);
     for (int b = 0; b < nb; b++) {
-        if (y) y[b] = ((b + 0.5) / nb - 0.5) * L;
+        if (y) y[b] = ((b + 0.5) / nb - 0.5) * L[1];
         if (vx)
             vx[b] = r->prof_count[b] > 0 ? r->prof_sum[b] / r->prof_count[b]
                                          : (double)NAN;

@@ -653,8 +653,9 @@ static rg_status read_engine(rgw_in *in, rg_run *r, const raw_head *h,
     st = rgs_raw_read(r->sim, engine, (size_t)elen, why, sizeof why);
     if (st != RG_OK) REFUSE("%s", why);
     rgrun_impl_species(r);
-    double L = rgs_L(r->sim);
-    r->V = L * L * L;
+    double L[3];
+    rgs_box_params(&r->c.p, L); /* the engine's box, the walls' gap included */
+    r->V = L[0] * L[1] * L[2];
     /* the driver against the engine */
     uint64_t nc = rgs_collisions(r->sim);
     if (r->coll_measured > nc || nc > r->coll_end ||

@@ -171,7 +171,9 @@ void rgrw_summary(FILE *f, const rg_run *r)
     const rgrw *w = r->wl;
     if (!w) return;
     static const char *const kinds[] = {"none", "flat", "thermal", "bumpy"};
-    double L = rgs_L(r->sim), A = L * L, t = 0.0;
+    double L[3], t = 0.0;
+    rgs_box(r->sim, L);
+    double A = L[0] * L[2];
     for (int b = 0; b < RGYP_NBATCH; b++) t += batch_time(w, b);
     double drive = t > 0.0 ? (w->drive_end - w->drive_start) / t : (double)NAN;
     if (r->c.p.walls == RG_WALLS_NONE) { /* driven alone */
