@@ -49,6 +49,18 @@ static double dist2(rg_vec3 a, rg_vec3 b, const double L[3])
     return dx * dx + dy * dy + dz * dz;
 }
 
+/* the deepest overlap among all pairs (every axis's nearest image) */
+static double overlap(int N, const rg_vec3 *r, const double L[3])
+{
+    double over = 0.0;
+    for (int i = 0; i < N; i++)
+        for (int j = i + 1; j < N; j++) {
+            double d2 = dist2(r[i], r[j], L);
+            if (d2 < 1.0 && 1.0 - sqrt(d2) > over) over = 1.0 - sqrt(d2);
+        }
+    return over;
+}
+
 static double energy(int N, const rg_vec3 *v, const rg_vec3 *w, double kappa)
 {
     double K = 0.0;
@@ -77,7 +89,9 @@ static void run_box(rg_params p, int n, int m, int *pairs, double *times,
     CHECK(rgs_nlist(s) == (p.nlist > 0), "%s: lists %d", what, rgs_nlist(s));
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
     rgs_state(s, r, v, w);
-    double K0 = energy(N, v, w, p.kappa), worst = 0.0;
+    CHECK(overlap(N, r, L) < 1e-9, "%s: the first state overlaps by %.3g",
+          what, overlap(N, r, L));
+    double K0 = energy(N, v, w, p.kappa), worst = 0.0, wrong = 0.0;
     int k = 0, outside = 0;
     rg_event ev;
     for (int e = 0; e < n; e++) {
@@ -87,6 +101,13 @@ static void run_box(rg_params p, int n, int m, int *pairs, double *times,
         rgs_state(s, r, NULL, NULL);
         double d = sqrt(dist2(r[ev.i], r[ev.j], L));
         if (fabs(d - 1.0) > worst) worst = fabs(d - 1.0);
+        /* the contact's line of centres, r_i - r_j through each axis's
+         * nearest image */
+        rg_vec3 rij = rgv_make(near_image(r[ev.i].x - r[ev.j].x, L[0]),
+                               near_image(r[ev.i].y - r[ev.j].y, L[1]),
+                               near_image(r[ev.i].z - r[ev.j].z, L[2]));
+        double dr = sqrt(rgv_norm2(rgv_sub(rij, ev.rij)));
+        if (dr > wrong) wrong = dr;
         if (k < m) {
             pairs[2 * k] = ev.i < ev.j ? ev.i : ev.j;
             pairs[2 * k + 1] = ev.i < ev.j ? ev.j : ev.i;
@@ -103,14 +124,11 @@ static void run_box(rg_params p, int n, int m, int *pairs, double *times,
     CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s: %s", what, msg);
     CHECK(k > m, "%s: %d collisions in %d events", what, k, n);
     CHECK(worst < 1e-9, "%s: a colliding pair %.3g off contact", what, worst);
+    CHECK(wrong < 1e-9, "%s: a collision's line of centres %.3g off the "
+          "pair's nearest images", what, wrong);
     CHECK(outside == 0, "%s: %d centres outside the box", what, outside);
     rgs_state(s, r, v, w);
-    double over = 0.0;
-    for (int i = 0; i < N; i++)
-        for (int j = i + 1; j < N; j++) {
-            double d2 = dist2(r[i], r[j], L);
-            if (d2 < 1.0 && 1.0 - sqrt(d2) > over) over = 1.0 - sqrt(d2);
-        }
+    double over = overlap(N, r, L);
     CHECK(over < 1e-9, "%s: a pair overlaps by %.3g", what, over);
     double K1 = energy(N, v, w, p.kappa);
     CHECK(fabs(K1 - K0) < 1e-10 * K0, "%s: energy %.17g -> %.17g", what, K0,
@@ -160,8 +178,12 @@ static void rate(void)
     CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s", err);
     if (!s) return;
     int N = p.N;
-    rg_vec3 *v = malloc((size_t)N * sizeof *v);
-    rgs_state(s, NULL, v, NULL);
+    rg_vec3 *v = malloc((size_t)N * 2 * sizeof *v), *r = v + N;
+    rgs_state(s, r, v, NULL);
+    double L[3];
+    rgs_box(s, L);
+    CHECK(overlap(N, r, L) < 1e-9, "inserted spheres overlap by %.3g",
+          overlap(N, r, L));
     double T = 0.0;
     for (int i = 0; i < N; i++) T += rgv_norm2(v[i]) / (3.0 * N);
     rg_event ev;
@@ -251,9 +273,33 @@ static void walls_column(void)
     rgs_destroy(s);
 }
 
+/* The distance from a point (engine x in [0, Lx), height h above the
+ * wall's plane, z in [0, Lz)) to the nearest centre of a lattice of bumps
+ * of diameter 1 on sides Lx by Lz (bump.h's lattice, built here from its
+ * definition): nx = floor(Lx) a row at sx = Lx / nx; square rows floor(Lz),
+ * hexagonal the even number 2 floor(Lz / (sx sqrt 3)) with odd rows
+ * offset by sx / 2; the lattice moved by shift along x. */
+static double bump_dist(double x, double h, double z, double Lx, double Lz,
+                        int hex, double shift)
+{
+    int nx = (int)floor(Lx), nz = (int)floor(Lz);
+    double sx = Lx / nx;
+    if (hex) nz = 2 * (int)floor(Lz / (sx * sqrt(3.0)));
+    double sz = Lz / nz, best = HUGE_VAL;
+    for (int j = 0; j < nz; j++)
+        for (int i = 0; i < nx; i++) {
+            double bx = i * sx + (hex && (j & 1) ? 0.5 * sx : 0.0) + shift;
+            double dx = near_image(x - bx, Lx), dz = near_image(z - j * sz, Lz);
+            double d = sqrt(dx * dx + h * h + dz * dz);
+            if (d < best) best = d;
+        }
+    return best;
+}
+
 /* Inelastic rough spheres between moving bumpy walls of unequal x and z
- * sides (square and hexagonal bumps): the engine's invariants, every
- * sphere clear of the bumps among them, over many events. */
+ * sides (square and hexagonal bumps): the engine's invariants over many
+ * events, and at every wall contact the sphere a contact distance (1)
+ * from the nearest bump of the lattice the sides make. */
 static void bumpy_rect(void)
 {
     for (int hex = 0; hex < 2; hex++) {
@@ -277,14 +323,29 @@ static void bumpy_rect(void)
         if (!s) continue;
         rg_event ev;
         uint64_t nw = 0;
+        double worst = 0.0, LY = rgs_LY(s), y0 = rgs_floor_y(s);
+        rg_vec3 *r = malloc((size_t)p.N * sizeof *r);
         for (int k = 0; k < 60000; k++) {
             CHECK(rgs_step(s, &ev) == RG_OK, "step %d: %s", k, rgs_error(s));
-            nw += ev.kind == RG_EV_WALL;
             if (k % 6000 == 5999)
                 CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s: %s",
                       hex ? "hex" : "square", msg);
+            if (ev.kind != RG_EV_WALL) continue;
+            nw++;
+            rgs_state(s, r, NULL, NULL);
+            int top = ev.image == 1;
+            /* the floor's bumps move at -U/2, the ceiling's at +U/2 */
+            double shift = (top ? 0.5 : -0.5) * p.wall_speed * ev.t;
+            double h = r[ev.i].y - y0 - (top ? LY : 0.0);
+            double d = bump_dist(r[ev.i].x + 0.5 * p.box[0], h,
+                                 r[ev.i].z + 0.5 * p.box[2], p.box[0],
+                                 p.box[2], hex, shift);
+            if (fabs(d - 1.0) > worst) worst = fabs(d - 1.0);
         }
         CHECK(nw > 1000, "%llu wall contacts", (unsigned long long)nw);
+        CHECK(worst < 1e-9, "%s: a wall contact %.3g off the nearest bump",
+              hex ? "hex" : "square", worst);
+        free(r);
         rgs_destroy(s);
     }
 }
