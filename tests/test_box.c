@@ -204,6 +204,55 @@ static void rate(void)
     rgs_destroy(s);
 }
 
+/* The first states of boxes of unequal sides, by each way of placing
+ * them: random insertion near its limit (one species, and a binary
+ * mixture of diameters 1 and 1.6, which only insertion places there), the
+ * FCC lattice of as many cells as each side holds (phi 0.45): no pair
+ * overlaps through any image, every centre in the box. */
+static void placed(void)
+{
+    for (int way = 0; way < 3; way++) {
+        rg_params p = boxed(way == 2 ? 560 : 380, 10.0, 6.0, 14.0, 21);
+        rg_mixture m;
+        if (way == 1) {
+            p.N = 150;
+            rgs_mixture_init(&m, 2, &p);
+            m.sp[0].fraction = m.sp[1].fraction = 0.5;
+            m.sp[1].diameter = 1.6;
+            m.sp[1].mass = 1.6 * 1.6 * 1.6;
+            p.mix = &m;
+            p.phi = rgs_box_phi(&p);
+        }
+        char err[256];
+        rg_sim *s = NULL;
+        CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "way %d: %s", way,
+              err);
+        if (!s) continue;
+        int N = p.N;
+        rg_vec3 *r = malloc((size_t)N * sizeof *r);
+        rgs_state(s, r, NULL, NULL);
+        double L[3], over = 0.0;
+        rgs_box(s, L);
+        int outside = 0;
+        for (int i = 0; i < N; i++) {
+            outside += !(fabs(r[i].x) <= 0.5 * L[0] &&
+                         fabs(r[i].y) <= 0.5 * L[1] &&
+                         fabs(r[i].z) <= 0.5 * L[2]);
+            for (int j = i + 1; j < N; j++) {
+                double sg = 0.5 * (rgs_diameter(s, i) + rgs_diameter(s, j));
+                double d = sqrt(dist2(r[i], r[j], L));
+                if (sg - d > over) over = sg - d;
+            }
+        }
+        printf("  way %d: N %d, phi %.3f, deepest overlap %.3g\n", way, N,
+               p.phi, over);
+        CHECK(over < 1e-9 && outside == 0,
+              "way %d: overlap %.3g, %d centres outside", way, over, outside);
+        free(r);
+        rgs_destroy(s);
+    }
+}
+
 /* Elastic smooth spheres between flat elastic walls under gravity in a box
  * of unequal sides: the walls' impulse along y balances the weight and
  * the momentum's change, energy with the potential is kept, every centre
@@ -441,6 +490,7 @@ static void refused(void)
 static const rgt_case cases[] = {
     {"cells_agree", cells_agree},
     {"rate", rate},
+    {"placed", placed},
     {"walls_column", walls_column},
     {"bumpy_rect", bumpy_rect},
     {"cube_same", cube_same},
