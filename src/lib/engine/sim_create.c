@@ -161,6 +161,7 @@ static rg_status alloc_geometry(rg_sim *s, int counts[RG_SPECIES_MAX],
             return RG_ERR_PARAM;
         }
         s->nc[k] = nc;
+        s->nin[k] = (unsigned)(nc - 2);
         s->w[k] = s->L[k] / nc;
         s->inv_w[k] = 1.0 / s->w[k];
     }

@@ -69,6 +69,8 @@ struct rg_sim {
     double L[3];      /* box sides along x, y, z (all equal under shear:
                          rgs_box_check) */
     int nc[3];        /* cells along each axis (>= 3) */
+    unsigned nin[3];  /* nc[k] - 2: the interior cells 1 .. nc[k] - 2 are
+                         those with (unsigned)(c - 1) < nin[k] */
     int ncell;        /* nc[0] nc[1] nc[2] */
     double w[3];      /* cell widths L[k] / nc[k] */
     double inv_w[3];  /* 1 / w[k] */
@@ -424,15 +426,15 @@ static const nb_spec NB_SLAB[6] = {
  * faces)? */
 static inline int cell_interior_yz(const rg_sim *s, const int idx[3])
 {
-    return idx[1] > 0 && idx[2] > 0 && idx[1] < s->nc[1] - 1 &&
-           idx[2] < s->nc[2] - 1;
+    return (unsigned)(idx[1] - 1) < s->nin[1] &&
+           (unsigned)(idx[2] - 1) < s->nin[2];
 }
 
 
 /* Is cell idx interior: all its neighbours without a wrap? */
 static inline int cell_interior(const rg_sim *s, const int idx[3])
 {
-    return idx[0] > 0 && idx[0] < s->nc[0] - 1 && cell_interior_yz(s, idx);
+    return (unsigned)(idx[0] - 1) < s->nin[0] && cell_interior_yz(s, idx);
 }
 
 /* A neighbour-list entry: the partner's slot in the low NL_SHIFT bits (N
