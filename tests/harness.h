@@ -25,6 +25,9 @@ typedef struct {
     void (*fn)(void);
 } rgt_case;
 
+/* A cubic box {L, L, L}, as the analysis and io layers take a box's sides. */
+#define RGT_CUBE(L) ((const double[3]){(L), (L), (L)})
+
 static int rgt_failures_in_case;
 static int rgt_skipped_in_case;
 static const char *rgt_case_name = "";

@@ -192,13 +192,13 @@ static void test_cells_piecewise(void)
     }
     rga_cells *c = NULL;
     CHECK(rga_cells_create(n, s.N - 1, 0, &c) == RG_OK, "create");
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
               RG_ERR_PARAM,
           "N above capacity refused");
     rga_cells_destroy(c);
     CHECK(rga_cells_create(n, s.N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
               RG_OK,
           "compute");
     double vol = pow(L / n, 3.0);
@@ -252,7 +252,7 @@ static void test_cells_piecewise(void)
     rga_hist_destroy(hp);
     rga_hist_destroy(ht);
     /* no spins */
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
               RG_OK,
           "compute without spins");
     CHECK(isnan(c->theta_mean) && isnan3(s.Om[s.N - 1]) &&
@@ -303,7 +303,7 @@ static void test_cells_shear(void)
         rga_cells *c = NULL;
         CHECK(rga_cells_create(n, s.N, flags, &c) == RG_OK && c, "create");
         if (!c) return;
-        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, shear, kappa, s.C, s.Om) ==
+        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), shear, kappa, s.C, s.Om) ==
                   RG_OK,
               "compute");
         int bad = 0;
@@ -367,9 +367,9 @@ static void test_cells_gas(void)
             r[i] = rand_box(&g, L);
             v[i] = rand_normal3(&g, sig);
         }
-        CHECK(rga_cells_compute(c0, N, r, v, NULL, L, 0.0, 0.4, C0, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c0, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C0, NULL) == RG_OK,
               "c0");
-        CHECK(rga_cells_compute(c1, N, r, v, NULL, L, 0.0, 0.4, C1, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c1, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C1, NULL) == RG_OK,
               "c1");
         for (int i = 0; i < N; i++) {
             int m = c0->count[c0->cell_of[i]];
@@ -937,25 +937,25 @@ static void test_le_separation(void)
     /* j's image above, (x + delta, y + L), sits at ri + (0.5, 0.4, -0.3) */
     double delta = 3.7;
     rg_vec3 rj = rgv_make(1.5 - delta, 5.1 - L, 1.7);
-    rg_vec3 d = rga_le_separation(ri, rj, L, delta);
+    rg_vec3 d = rga_le_separation(ri, rj, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(0.5, 0.4, -0.3)) < 1e-12, "image above: %g %g %g", d.x,
           d.y, d.z);
-    d = rga_le_separation(rj, ri, L, delta);
+    d = rga_le_separation(rj, ri, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(-0.5, -0.4, 0.3)) < 1e-12, "image below: %g %g %g", d.x,
           d.y, d.z);
     /* a shift that needs the x wrap afterwards */
     delta = 9.9;
     rj = rgv_make(1.5 - delta + L, 5.1 - L, 1.7);
-    d = rga_le_separation(ri, rj, L, delta);
+    d = rga_le_separation(ri, rj, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(0.5, 0.4, -0.3)) < 1e-12, "wrapped: %g %g %g", d.x, d.y,
           d.z);
     /* |dx| just below L/2 stays, just above wraps */
-    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2), L,
+    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2), RGT_CUBE(L),
                           0.0);
     CHECK(dist3(d, rgv_make(-4.5, 0.0, 4.4)) < 1e-12, "near L/2: %g %g %g", d.x,
           d.y, d.z);
     /* inside the box: plain minimum image, delta irrelevant */
-    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9), L, 6.1);
+    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9), RGT_CUBE(L), 6.1);
     CHECK(dist3(d, rgv_make(-0.2, 0.2, 0.3)) < 1e-12, "periodic: %g %g %g", d.x,
           d.y, d.z);
 }
@@ -970,7 +970,7 @@ static void test_corr_pair(void)
     rg_vec3 C[2] = {rgv_make(1.0, 2.0, 3.0), rgv_make(0.5, -1.0, 2.0)};
     for (int all = 0; all <= 1; all++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(L, 3.0, 30, 2, all, &c) == RG_OK && c, "create");
+        CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, all, &c) == RG_OK && c, "create");
         if (!c) return;
         CHECK((rga_corr_cells(c) == 0) == (all == 1), "cells %d", rga_corr_cells(c));
         CHECK(rga_corr_add(c, 2, r, C, delta) == RG_OK, "add");
@@ -995,9 +995,9 @@ static void test_corr_pair(void)
     }
     rga_corr_destroy(NULL);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, 7.0, 30, 2, 0, &c) == RG_ERR_PARAM,
+    CHECK(rga_corr_create(RGT_CUBE(L), 7.0, 30, 2, 0, &c) == RG_ERR_PARAM,
           "r_max = L/2 refused");
-    CHECK(rga_corr_create(L, 3.0, 30, 2, 0, &c) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, 0, &c) == RG_OK, "create");
     rga_corr_bin b[30];
     CHECK(rga_corr_result(c, b, NULL) == RG_ERR_DATA, "no configuration");
     CHECK(rga_corr_add(c, 3, r, C, delta) == RG_ERR_PARAM, "N above capacity");
@@ -1017,7 +1017,7 @@ static void test_corr_bin_index(void)
     rgrng_seed(&g, 99);
     for (int t = 0; t < 3; t++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(30.0, rmaxs[t], nbins[t], 4, 0, &c) == RG_OK && c,
+        CHECK(rga_corr_create(RGT_CUBE(30.0), rmaxs[t], nbins[t], 4, 0, &c) == RG_OK && c,
               "create");
         if (!c) return;
         double dr = rmaxs[t] / nbins[t];
@@ -1057,8 +1057,8 @@ static void test_corr_cells_vs_all(void)
     for (int t = 0; t < 4; t++) {
         double L = Ls[t];
         rga_corr *a = NULL, *b = NULL;
-        CHECK(rga_corr_create(L, rmax, 65, N, 0, &a) == RG_OK, "cells");
-        CHECK(rga_corr_create(L, rmax, 65, N, 1, &b) == RG_OK, "all pairs");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 0, &a) == RG_OK, "cells");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 1, &b) == RG_OK, "all pairs");
         if (!a || !b) return;
         CHECK(rga_corr_cells(a) == (int)floor(L / rmax) && rga_corr_cells(a) >= 4,
               "L %g: %d cells", L, rga_corr_cells(a));
@@ -1108,10 +1108,10 @@ static void test_corr_add2(void)
     if (!r) return;
     for (int all = 0; all < 2; all++) {
         rga_corr *a = NULL, *b = NULL, *c = NULL, *d = NULL;
-        rga_corr_create(L, rmax, 40, N, all, &a);
-        rga_corr_create(L, rmax, 40, N, all, &b);
-        rga_corr_create(L, rmax, 40, N, all, &c);
-        rga_corr_create(L, rmax, 40, N, all, &d);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &a);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &b);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &c);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &d);
         CHECK(a && b && c && d, "create");
         if (!a || !b || !c || !d) return;
         for (int conf = 0; conf < 3; conf++) {
@@ -1147,8 +1147,8 @@ static void test_corr_add2(void)
         rga_corr_destroy(d);
     }
     rga_corr *a = NULL, *e = NULL;
-    rga_corr_create(L, rmax, 40, N, 0, &a);
-    rga_corr_create(L, rmax, 41, N, 0, &e);
+    rga_corr_create(RGT_CUBE(L), rmax, 40, N, 0, &a);
+    rga_corr_create(RGT_CUBE(L), rmax, 41, N, 0, &e);
     CHECK(a && e && rga_corr_add2(a, C, e, D, N, r, 0.0) == RG_ERR_PARAM,
           "another bin count accepted");
     rga_corr_destroy(a);
@@ -1165,8 +1165,8 @@ static void test_corr_ideal(void)
     const double L = 40.0, rmax = 6.0, sig = 1.2;
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *C = malloc((size_t)N * sizeof *C);
     rga_corr *c = NULL, *c2 = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK, "create");
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c2) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c2) == RG_OK, "create");
     if (!r || !C || !c || !c2) return;
     CHECK(rga_corr_cells(c) == 6, "cells %d", rga_corr_cells(c));
     for (int conf = 0; conf < nconf; conf++) {
@@ -1232,7 +1232,7 @@ static void test_corr_lattice_sc(void)
         for (int t = 0; t < 3; t++) {
             double delta = t == 0 ? 0.0 : t == 1 ? 2.0 * a : 0.5 * a;
             rga_corr *c = NULL;
-            CHECK(rga_corr_create(L, rmax, nbin, N, all, &c) == RG_OK && c,
+            CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, all, &c) == RG_OK && c,
                   "create");
             if (!c) return;
             CHECK(all || rga_corr_cells(c) == 4, "4 cells");
@@ -1279,7 +1279,7 @@ static void test_corr_lattice_fcc(void)
                                       -0.5 * L + (y + basis[q][1] + 0.25) * a,
                                       -0.5 * L + (z + basis[q][2] + 0.25) * a);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK && c, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
     CHECK(rga_corr_cells(c) == 0, "all pairs for L < 3 r_max");
     rga_corr_add(c, N, r, NULL, 0.0);

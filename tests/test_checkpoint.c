@@ -532,7 +532,9 @@ static void t_xyz_round_trip(void)
     int N = rgs_N(s);
     rg_vec3 *a = malloc(3 * (size_t)N * sizeof *a);
     rgs_state(s, a, a + N, a + 2 * N);
-    CHECK(x.N == N && x.L == rgs_L(s), "N %d L %.17g", x.N, x.L);
+    CHECK(x.N == N && x.box[0] == rgs_L(s) && x.box[1] == rgs_L(s) &&
+              x.box[2] == rgs_L(s),
+          "N %d box %.17g %.17g %.17g", x.N, x.box[0], x.box[1], x.box[2]);
     if (x.N == N && x.v && x.w) {
         CHECK(memcmp(a, x.r, (size_t)N * sizeof *a) == 0, "positions differ");
         CHECK(memcmp(a + N, x.v, (size_t)N * sizeof *a) == 0, "velocities differ");
@@ -555,7 +557,9 @@ static void t_xyz_refusals(void)
         "x\n",
         "2\n",
         "2\nProperties=pos:R:3\n0 0 0\n1.5 0 0\n",
-        "2\nLattice=\"10 0 0 0 10 0 0 0 9\" Properties=pos:R:3\n0 0 0\n2 0 0\n",
+        /* a box must be rectangular (diagonal Lattice), every side > 0 */
+        "2\nLattice=\"10 0 0 0 10 0.5 0 0 9\" Properties=pos:R:3\n0 0 0\n2 0 0\n",
+        "2\nLattice=\"10 0 0 0 0 0 0 0 9\" Properties=pos:R:3\n0 0 0\n2 0 0\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\"\n0 0 0\n2 0 0\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:2\n0 0\n2 0\n",
         "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=pos:R:3\n0 0 0\n",
@@ -611,13 +615,14 @@ static long feed_xyz(const char *text, size_t len, char *err, size_t errlen)
     rg_run_config c;
     rgrun_config_default(&c);
     c.p.N = x.N;
-    c.p.phi = x.N * (M_PI / 6.0) / (x.L * x.L * x.L);
+    c.p.phi = x.N * (M_PI / 6.0) / (x.box[0] * x.box[1] * x.box[2]);
     c.p.shear = 0.0;
     c.warmup = 0;
     c.collisions = 10;
     long steps = 0;
     if (rgrun_config_check(&c, err, errlen) == RG_OK) {
-        rgx_fold(&x, rgs_box_side(c.p.N, c.p.phi));
+        double L = rgs_box_side(c.p.N, c.p.phi);
+        rgx_fold(&x, RGT_CUBE(L));
         size_t n = (size_t)x.N;
         rg_vec3 *z = calloc(n, sizeof *z);
         rg_run *r = NULL;

@@ -35,11 +35,11 @@ static void make_frame(frame_buf *b, int k)
     }
     rgxw_frame *f = &b->f;
     f->N = NP;
-    f->L = 6.125;
+    f->box[0] = f->box[1] = f->box[2] = 6.125;
     f->r = b->r, f->v = b->v, f->w = b->w;
     f->time = 0.75 * k + 0.01;
     f->shear = 1.0;
-    f->shear_offset = fmod(1.9 * k, f->L);
+    f->shear_offset = fmod(1.9 * k, f->box[0]);
     f->kappa = 0.4;
     f->mu = HUGE_VAL;
     f->nspecies = 2;
@@ -95,7 +95,9 @@ static int frame_is(rgh5 *h, size_t k, int want)
     rgx_config x;
     char err[512];
     if (rgh5_read(h, k, &x, err, sizeof err) != RG_OK) return 0;
-    int same = x.N == NP && x.L == b.f.L && x.time == b.f.time &&
+    int same = x.N == NP && x.box[0] == b.f.box[0] &&
+               x.box[1] == b.f.box[1] && x.box[2] == b.f.box[2] &&
+               x.time == b.f.time &&
                x.shear_offset == b.f.shear_offset && x.shear == 1.0 &&
                x.kappa == 0.4 && isnan(x.mu) && x.nkind == 2 &&
                strcmp(x.kind_name[1], "big") == 0 &&

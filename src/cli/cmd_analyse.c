@@ -339,7 +339,7 @@ static int parse_args(int argc, char **argv, analyse_opts *o)
 typedef struct {
     const char *first; /* its file */
     int N;
-    double L, shear, kappa;
+    double box[3], shear, kappa; /* box sides LX, LY, LZ */
     double t_first, t_last;
     /* a mixture (nkind 0: one species of radius 0.5 and mass 1) */
     int nkind;
@@ -498,17 +498,20 @@ static int match_first(const analyse_opts *o, const rgx_config *x,
     if (k == 0) {
         ref->first = file;
         ref->N = x->N;
-        ref->L = x->L;
+        for (int a = 0; a < 3; a++) ref->box[a] = x->box[a];
         ref->shear = shear;
         ref->kappa = kappa;
         return mixture_of(o, x, kappa, ref);
     }
-    if (x->N != ref->N || !close_to(x->L, ref->L) ||
-        !close_to(shear, ref->shear) || !close_to(kappa, ref->kappa)) {
-        cli_error("%s does not match %s: N %d, L %.17g, shear %.17g, kappa "
-                  "%.17g there, N %d, L %.17g, shear %.17g, kappa %.17g here",
-                  file, ref->first, ref->N, ref->L, ref->shear, ref->kappa,
-                  x->N, x->L, shear, kappa);
+    const double *b = ref->box, *c = x->box;
+    if (x->N != ref->N || !close_to(c[0], b[0]) || !close_to(c[1], b[1]) ||
+        !close_to(c[2], b[2]) || !close_to(shear, ref->shear) ||
+        !close_to(kappa, ref->kappa)) {
+        cli_error("%s does not match %s: N %d, box %.17g %.17g %.17g, shear "
+                  "%.17g, kappa %.17g there, N %d, box %.17g %.17g %.17g, "
+                  "shear %.17g, kappa %.17g here",
+                  file, ref->first, ref->N, b[0], b[1], b[2], ref->shear,
+                  ref->kappa, x->N, c[0], c[1], c[2], shear, kappa);
         return 2;
     }
     int same = x->nkind == (ref->nkind ? ref->nkind : 1);
@@ -526,19 +529,21 @@ static int match_first(const analyse_opts *o, const rgx_config *x,
     return 0;
 }
 
-/* x folded into the box [-L/2, L/2) of side ref->L; 0, or -1 after
- * printing the first particle outside. */
+/* x folded into the box [-box[a]/2, box[a]/2) of sides ref->box; 0, or -1
+ * after printing the first particle outside. */
 static int fold_into_box(rgx_config *x, const frame_ref *ref, const char *file)
 {
-    rgx_fold(x, ref->L);
-    double h = 0.5 * ref->L;
+    rgx_fold(x, ref->box);
+    double hx = 0.5 * ref->box[0], hy = 0.5 * ref->box[1];
+    double hz = 0.5 * ref->box[2];
     for (int i = 0; i < x->N; i++) {
         rg_vec3 r = x->r[i];
-        if (!(r.x >= -h && r.x < h && r.y >= -h && r.y < h && r.z >= -h &&
-              r.z < h)) {
+        if (!(r.x >= -hx && r.x < hx && r.y >= -hy && r.y < hy &&
+              r.z >= -hz && r.z < hz)) {
             cli_error("%s: line %d: particle %d at (%g, %g, %g) is outside "
-                      "the box [-L/2, L/2), L = %g",
-                      file, i + 3, i, r.x, r.y, r.z, ref->L);
+                      "the box [-L/2, L/2) of sides %g %g %g",
+                      file, i + 3, i, r.x, r.y, r.z, ref->box[0],
+                      ref->box[1], ref->box[2]);
             return -1;
         }
     }
@@ -555,7 +560,7 @@ static int create_observer(const analyse_opts *o, const rgx_config *x,
     rgco_config cc;
     rgrun_cells_config(x->N, &cc);
     if (o->cells) cc.cells = o->cells;
-    if (rgco_create(&cc, x->N, ref->L, ref->shear, ref->kappa, nfile, obs,
+    if (rgco_create(&cc, x->N, ref->box, ref->shear, ref->kappa, nfile, obs,
                     err, sizeof err) != 0) {
         cli_error("%s", err);
         return 1;
@@ -664,9 +669,9 @@ static int mode_row(const rgx_config *x, const frame_ref *ref,
     rga_tmode_result md;
     rga_flowshare_result f4, f2;
     int code = 2;
-    if (rga_tmode(x->N, x->r, x->v, m, ref->L, &md, err, sizeof err) !=
+    if (rga_tmode(x->N, x->r, x->v, m, ref->box, &md, err, sizeof err) !=
             RG_OK ||
-        rga_flowshare(x->N, x->r, x->v, m, ref->L, 4, &f4, &f2, err,
+        rga_flowshare(x->N, x->r, x->v, m, ref->box, 4, &f4, &f2, err,
                       sizeof err) != RG_OK) {
         cli_error("%s: %s", file, err);
         goto out;
@@ -689,15 +694,18 @@ static int mode_row(const rgx_config *x, const frame_ref *ref,
     th /= 3.0 * x->N;
     if (k == 0)
         printf("# k t T theta theta_over_T E_perp E_long S E_xy E_xz E_yx "
-               "E_yz E_zx E_zy S_x S_y S_z flow2 flow4 (N %d, L %.10g: "
-               "E_ab = M |w_ab|^2 / T of the velocity component b at k = "
-               "2 pi / L along a, S_a = N |rho_a|^2)\n",
-               x->N, ref->L);
+               "E_yz E_zx E_zy S_x S_y S_z flow2 flow4 (N %d, box %.10g "
+               "%.10g %.10g: E_ab = M |w_ab|^2 / T of the velocity component "
+               "b at k = 2 pi / L_a along a, S_a = N |rho_a|^2)\n",
+               x->N, ref->box[0], ref->box[1], ref->box[2]);
     rga_tmode_theory_result tt;
-    double phi = x->N * M_PI / 6.0 / (ref->L * ref->L * ref->L);
+    const double *b = ref->box;
+    double phi = x->N * M_PI / 6.0 / (b[0] * b[1] * b[2]);
+    /* the theory at the longest side: its modes go unstable first */
+    double Lmax = fmax(b[0], fmax(b[1], b[2]));
     if (k == 0 && ref->nkind == 0 && !isnan(x->e) && !isnan(x->beta) &&
         (isnan(x->mu) || isinf(x->mu)) &&
-        rga_tmode_theory(x->e, x->beta, kappa, phi, ref->L, &tt, err,
+        rga_tmode_theory(x->e, x->beta, kappa, phi, Lmax, &tt, err,
                          sizeof err) == RG_OK)
         printf("# theory: e %g beta %g kappa %g phi %.6g: theta/T %.6g "
                "zeta %.6g h %.6g chi %.6g F %.6g D %.6g kc %.6g Lc %.6g "
@@ -772,7 +780,7 @@ static int write_outputs(const analyse_opts *o, const char *adir,
     }
     rgout_analysis_info info = {o->nfiles ? "files" : o->dir,
                                 ref->N,
-                                ref->L,
+                                {ref->box[0], ref->box[1], ref->box[2]},
                                 ref->shear,
                                 ref->kappa,
                                 cells,

@@ -300,8 +300,8 @@ static int analysis_case(int samples, int part, double *t_engine,
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *v = malloc((size_t)N * sizeof *v),
             *w = malloc((size_t)N * sizeof *w);
     if (!r || !v || !w ||
-        rgco_create(&cc, N, rgs_L(s), p.shear, p.kappa, (size_t)samples, &o, err,
-                    len) != RG_OK)
+        rgco_create(&cc, N, (double[3]){rgs_L(s), rgs_L(s), rgs_L(s)},
+                    p.shear, p.kappa, (size_t)samples, &o, err, len) != RG_OK)
         goto done;
     uint64_t per = (uint64_t)N / 2, next = (uint64_t)(30 * per);
     while (rgs_collisions(s) < next)

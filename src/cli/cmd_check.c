@@ -448,16 +448,17 @@ static void check_series(check_ctx *k)
 
 static void check_in_box(const rgx_config *x)
 {
-    double h = 0.5 * x->L, tol = 1e-9 * x->L + 1e-12;
-    int outside = -1;
+    int outside = -1, axis = 0;
     for (int i = 0; i < x->N && outside < 0; i++) {
         double q[3] = {x->r[i].x, x->r[i].y, x->r[i].z};
-        for (int k = 0; k < 3; k++)
-            if (q[k] < -h - tol || q[k] >= h + tol) outside = i;
+        for (int k = 0; k < 3; k++) {
+            double h = 0.5 * x->box[k], tol = 1e-9 * x->box[k] + 1e-12;
+            if (q[k] < -h - tol || q[k] >= h + tol) outside = i, axis = k;
+        }
     }
     if (outside >= 0)
-        result(0, "in the box", "particle %d lies outside [-%.6g, %.6g)",
-               outside, h, h);
+        result(0, "in the box", "particle %d lies outside [-%.6g, %.6g) in %c",
+               outside, 0.5 * x->box[axis], 0.5 * x->box[axis], "xyz"[axis]);
     else
         result(1, "in the box", "every particle within [-L/2, L/2)");
 }
@@ -482,7 +483,7 @@ static void check_overlaps(const check_ctx *k, const rgx_config *x,
         for (int i = 0; diam && i < x->N; i++)
             diam[i] = 2.0 * x->kind_radius[x->kind[i]];
     }
-    long nov = overlaps(x->N, x->r, diam, x->L, delta, &oi, &oj, &od);
+    long nov = overlaps(x->N, x->r, diam, x->box[0], delta, &oi, &oj, &od);
     free(diam);
     if (nov < 0)
         result(0, "no overlaps", "out of memory");
@@ -502,9 +503,10 @@ static void check_engine_accepts(check_ctx *k, rgx_config *x, double delta)
 {
     rg_params p = k->c->p;
     rg_sim *s = NULL;
-    rgx_fold(x, rgs_L(rgrun_sim(k->run)));
+    double L = rgs_L(rgrun_sim(k->run));
+    rgx_fold(x, (double[3]){L, L, L});
     rg_vec3 *zero = calloc((size_t)x->N, sizeof *zero);
-    double d0 = p.shear > 0.0 && delta < x->L ? delta : 0.0;
+    double d0 = p.shear > 0.0 && delta < x->box[0] ? delta : 0.0;
     rg_status st = x->N == p.N && zero
                        ? rgs_create_state_at(&p, d0, x->r, x->v ? x->v : zero,
                                              x->w ? x->w : zero, &s, k->err,
@@ -523,7 +525,7 @@ static void check_engine_accepts(check_ctx *k, rgx_config *x, double delta)
 static void check_final_state(const check_ctx *k, const rgx_config *x)
 {
     size_t n = (size_t)x->N;
-    double L = x->L;
+    double L = x->box[0];
     rg_vec3 *r = malloc(n * sizeof *r), *v = malloc(n * sizeof *v);
     if (r && v) {
         rgrun_state(k->run, r, v, NULL, NULL);
@@ -566,10 +568,11 @@ static void check_final(check_ctx *k)
     } else if (rgx_parse(text, len, &x, k->err, sizeof k->err) != 0) {
         result(0, "final.xyz", "%s", k->err);
     } else {
-        result(1, "final.xyz", "%d particles in a box of side %.10g", x.N, x.L);
+        result(1, "final.xyz", "%d particles in a box of sides %.10g %.10g "
+               "%.10g", x.N, x.box[0], x.box[1], x.box[2]);
         check_in_box(&x);
         double delta = isnan(x.shear_offset) ? 0.0 : x.shear_offset;
-        if (!(delta >= 0 && delta <= x.L)) delta = 0.0;
+        if (!(delta >= 0 && delta <= x.box[0])) delta = 0.0;
         check_overlaps(k, &x, delta);
         if (k->run) check_engine_accepts(k, &x, delta);
         if (k->run && k->done && x.N == k->c->p.N) check_final_state(k, &x);

@@ -439,7 +439,7 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
             rg_param_store(rg_param_find(keys[k]), &o->c, file_val[k]);
     }
-    double phi = vol / (x.L * x.L * (x.L - rgs_wall_gap_params(p)));
+    double phi = vol / (x.box[0] * x.box[2] * (x.box[1] - rgs_wall_gap_params(p)));
     if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
         cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
                   p->N);
@@ -449,13 +449,13 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         !(fabs(p->phi - phi) <= 1e-9 * phi)) {
         cli_error("--from %s has volume fraction %.10g (N %d, L %.10g), --phi "
                   "says %g",
-                  o->from, phi, x.N, x.L, p->phi);
+                  o->from, phi, x.N, x.box[0], p->phi);
         goto bad;
     }
     if (!(phi > 0.0 && phi < 0.74)) {
         cli_error("--from %s: volume fraction %.6g (N %d, L %.6g) is out of "
                   "range: need 0 < phi < 0.74",
-                  o->from, phi, x.N, x.L);
+                  o->from, phi, x.N, x.box[0]);
         goto bad;
     }
     /* the round value the file was made with, when it gives the same box */
@@ -466,18 +466,19 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     int fs = from_species(o, &x);
     if (fs < 0) goto bad;
     p->phi = round;
-    if (fabs(rgs_box_side_params(p) - x.L) > 1e-12 * x.L) p->phi = phi;
+    if (fabs(rgs_box_side_params(p) - x.box[0]) > 1e-12 * x.box[0]) p->phi = phi;
     if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
         cli_error("--from %s: %s", o->from, err);
         goto bad;
     }
     double L = rgs_box_side_params(p);
-    if (!(fabs(L - x.L) <= 1e-12 * x.L)) {
-        cli_error("--from %s: box side %.17g cannot be reproduced", o->from,
-                  x.L);
+    if (!(fabs(L - x.box[0]) <= 1e-12 * x.box[0]) || x.box[1] != x.box[0] ||
+        x.box[2] != x.box[0]) {
+        cli_error("--from %s: box %.17g x %.17g x %.17g cannot be reproduced",
+                  o->from, x.box[0], x.box[1], x.box[2]);
         goto bad;
     }
-    rgx_fold(&x, L);
+    rgx_fold(&x, (double[3]){L, L, L});
     if (from_motion(o, &x, &ms, &is, code) != 0) goto bad;
     /* a sheared state goes on from its own shear offset (the file's
      * shear_offset; 0 if it has none); without shear there is none */

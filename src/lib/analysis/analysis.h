@@ -7,15 +7,17 @@
  * Analysis takes arrays (positions r, velocities v, spins w, or peculiar
  * velocities C and Omega, each N rg_vec3), never the simulation, so every
  * estimator is tested and reused alone. Public conventions of docs/physics.md:
- * origin at the box centre, box [-L/2, L/2)^3, d = m = 1, flow x, gradient
- * y, vorticity z, I = kappa/4; Lees-Edwards: the image above (y + L) is
- * shifted by +delta in x (delta in [0, L)), the image below by -delta.
+ * origin at the box centre, a box of sides box[3] = {LX, LY, LZ} (const
+ * double box[3]; {L, L, L} for a cube), [-LX/2, LX/2) x [-LY/2, LY/2) x
+ * [-LZ/2, LZ/2), d = m = 1, flow x, gradient y, vorticity z, I = kappa/4;
+ * Lees-Edwards: the image above (y + LY) is shifted by +delta in x (delta
+ * in [0, LX)), the image below by -delta.
  *
  * Typical use in a run driver (one configuration = the state at one time):
  *   first configuration: rga_cells_compute, then scales sigma_a from C and
  *     Omega for rga_vdf3_create (one accumulator each, per block);
- *   every configuration: rga_cells_compute(cells, N, r, v, w, L, kappa, C,
- *     Om); rga_cells_hist(...); rga_lambda(N, C, Om, ...);
+ *   every configuration: rga_cells_compute(cells, N, r, v, w, box, shear,
+ *     kappa, C, Om); rga_cells_hist(...); rga_lambda(N, C, Om, ...);
  *     rga_vdf3_add(vC, N, C); rga_vdf3_add(vOm, N, Om);
  *   now and then (correlated configurations add little):
  *     rga_corr_add(corr, N, r, C, delta);
@@ -47,7 +49,7 @@
  *   rga_corr   g(r) and G_CC^aa(r) through periodic and Lees-Edwards images.
  *              Cell list of side h >= r_max, each pair of neighbouring
  *              cells visited once: O(N (1 + 14 n h^3)), n = N / L^3, when
- *              L >= 4 r_max; otherwise all pairs, O(N^2 / 2) (~190 ms at
+ *              the box is a cube of side L >= 4 r_max; otherwise all pairs, O(N^2 / 2) (~190 ms at
  *              N = 8000, ~1.2 s at 16000). Per configuration: r_max = 5:
  *              4 ms (16000: 8 ms); r_max = 10: 26 ms (16000: 50 ms).
  *   rga_flatness3  flatness <x^4>/<x^2>^2 of one configuration   O(N)

@@ -77,8 +77,8 @@ static rg_status attach(rgco *o, char *err, size_t len)
     return RG_OK;
 }
 
-rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
-                double kappa, size_t expected, rgco **out, char *err,
+rg_status rgco_create(const rgco_config *c, int N, const double box[3],
+                double shear, double kappa, size_t expected, rgco **out, char *err,
                 size_t len)
 {
     if (c->cells < 1 || c->cells > 100 || c->blocks < 2 ||
@@ -89,11 +89,17 @@ rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
         snprintf(err, len, "cell observer: a setting is out of range");
         return RG_ERR_PARAM;
     }
+    for (int a = 0; a < 3; a++)
+        if (!(box[a] > 0.0) || !isfinite(box[a])) {
+            snprintf(err, len, "cell observer: box side %c is %g: need a "
+                     "finite side > 0", "XYZ"[a], box[a]);
+            return RG_ERR_PARAM;
+        }
     rgco *o = calloc(1, sizeof *o);
     if (!o) goto nomem;
     o->x.c = *c;
     o->x.N = N;
-    o->x.L = L;
+    for (int a = 0; a < 3; a++) o->x.box[a] = box[a];
     o->x.shear = shear;
     o->x.kappa = kappa;
     o->x.expected = expected > 0 ? expected : 1;
@@ -195,10 +201,10 @@ rg_status rgco_add(rgco *o, const rg_vec3 *r, const rg_vec3 *v, const rg_vec3 *w
 {
     const rgco_ctx *x = &o->x;
     rg_status cs =
-        x->ns > 0 ? rga_cells_compute_mix(o->cells, x->N, r, v, w, x->L,
+        x->ns > 0 ? rga_cells_compute_mix(o->cells, x->N, r, v, w, x->box,
                                           x->shear, x->pm, x->pI, x->pd3,
                                           o->C, o->Om)
-                  : rga_cells_compute(o->cells, x->N, r, v, w, x->L, x->shear,
+                  : rga_cells_compute(o->cells, x->N, r, v, w, x->box, x->shear,
                                       x->kappa, o->C, o->Om);
     if (cs != RG_OK) {
         snprintf(err, len, "cell observer: cell averages failed");

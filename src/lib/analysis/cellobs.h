@@ -40,7 +40,8 @@ typedef struct {
     int blocks;        /* VDF blocks for the tail-fit errors, 2..64 (8) */
     int corr_every;    /* configurations between G_CC / g(r) passes, 0: none
                           (default 10) */
-    double corr_rmax;  /* range of G_CC and g(r) in d, below L/2 (10) */
+    double corr_rmax;  /* range of G_CC and g(r) in d (10), cut to 0.49 of
+                          the box's shortest side */
     int corr_bins;     /* bins of G_CC and g(r) (100) */
     int vdf_bins;      /* bins of each VDF (480) */
     double vdf_range;  /* VDF range in first-estimate sigmas (12) */
@@ -93,12 +94,14 @@ typedef struct {
 
 typedef struct rgco rgco;
 
-/* An observer for N particles in a box of side L; expected is the number of
- * configurations that will be added (for the blocks; a larger count just
- * lands in the last block). Returns RG_OK, or a status with a message. */
-rg_status rgco_create(const rgco_config *c, int N, double L, double shear,
-                double kappa, size_t expected, rgco **out, char *err,
-                size_t len);
+/* An observer for N particles in a box of sides box[3] = {LX, LY, LZ}
+ * (the cells are n^3 boxes of sides box[a]/n, local densities by their
+ * true volume); expected is the number of configurations that will be
+ * added (for the blocks; a larger count just lands in the last block).
+ * Returns RG_OK, or a status with a message. */
+rg_status rgco_create(const rgco_config *c, int N, const double box[3],
+                      double shear, double kappa, size_t expected, rgco **out,
+                      char *err, size_t len);
 void rgco_destroy(rgco *o); /* NULL is a no-op */
 
 /* Make the observer mass-aware, before the first rgco_add or

@@ -53,13 +53,14 @@ static rg_status cells_create(const rgco_ctx *x, void **self, char *err,
         rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RG_OK)
         goto nomem;
     /* local volume fraction: a cell of k particles has phi = k dphi, dphi =
-     * (pi/6) / V_cell, so the bins are whole multiples of dphi centred on
+     * (pi/6) / V_cell (V_cell = LX LY LZ / n^3), so the bins are whole multiples of dphi centred on
      * the values that occur (finer bins would be a comb of empty ones):
      * one occupancy a bin up to 20 particles a cell on average, and 120
      * bins, at least 6 times the mean */
     int n = x->c.cells;
     double nmean = (double)x->N / ((double)n * n * n);
-    double dphi = (M_PI / 6.0) * n * n * n / (x->L * x->L * x->L);
+    double dphi = (M_PI / 6.0) * n * n * n /
+                  (x->box[0] * x->box[1] * x->box[2]);
     double wbin = dphi * ceil(nmean / 20.0);
     if (rga_hist_create(-0.5 * wbin, 119.5 * wbin, 120, &o->hphi) != RG_OK)
         goto nomem;

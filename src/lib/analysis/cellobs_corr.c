@@ -40,11 +40,13 @@ static rg_status corr_create(const rgco_ctx *x, void **self, char *err,
                              size_t len)
 {
     corr_obs *o = calloc(1, sizeof *o);
-    double rmax = fmin(x->c.corr_rmax, 0.49 * x->L);
+    /* below half the shortest side: one image of each close pair */
+    double side = fmin(x->box[0], fmin(x->box[1], x->box[2]));
+    double rmax = fmin(x->c.corr_rmax, 0.49 * side);
     if (!o || !(o->X = malloc((size_t)x->N * sizeof *o->X)) ||
-        rga_corr_create(x->L, rmax, x->c.corr_bins, x->N, 0, &o->cell) !=
+        rga_corr_create(x->box, rmax, x->c.corr_bins, x->N, 0, &o->cell) !=
             RG_OK ||
-        rga_corr_create(x->L, rmax, x->c.corr_bins, x->N, 0, &o->prof) !=
+        rga_corr_create(x->box, rmax, x->c.corr_bins, x->N, 0, &o->prof) !=
             RG_OK) {
         corr_destroy(o);
         snprintf(err, len, "cell observer: out of memory");
@@ -56,8 +58,8 @@ static rg_status corr_create(const rgco_ctx *x, void **self, char *err,
 }
 
 /* X = v - shear y x - its mean: the peculiar velocity against the imposed
- * profile, the same in every Lees-Edwards image (an image at y + L moves
- * with + shear L). */
+ * profile, the same in every Lees-Edwards image (an image at y + LY moves
+ * with + shear LY). */
 static void profile_peculiar(int N, const rg_vec3 *r, const rg_vec3 *v,
                              double shear, rg_vec3 *X)
 {

@@ -35,7 +35,8 @@
 typedef struct {
     rgco_config c;
     int N;
-    double L, shear, kappa;
+    double box[3];         /* box sides LX, LY, LZ */
+    double shear, kappa;
     size_t expected;       /* configurations announced (at least 1) */
     size_t cap;            /* entries of the per-configuration series */
     size_t n;              /* configurations added before this one */

@@ -65,28 +65,45 @@ void rga_cells_destroy(rga_cells *c)
     free(c);
 }
 
-/* Cell coordinate of x in [-L/2, L/2) among n, clamped into the box. */
-int rga_cell_coord(double x, double L, int n)
+/* Cell coordinate of x in [-side/2, side/2) among n, clamped into the box. */
+int rga_cell_coord(double x, double side, int n)
 {
-    double t = (x / L + 0.5) * n;
+    double t = (x / side + 0.5) * n;
     if (!(t >= 0.0)) return 0;
     if (t >= n) return n - 1;
     return (int)t;
 }
 
+/* Every side finite and > 0. */
+static int box_ok(const double box[3])
+{
+    for (int a = 0; a < 3; a++)
+        if (!(box[a] > 0.0) || !isfinite(box[a])) return 0;
+    return 1;
+}
+
+/* The cell of position x: ix + n (iy + n iz), each axis by its own side. */
+static int cell_index(rg_vec3 x, const double box[3], int n)
+{
+    return rga_cell_coord(x.x, box[0], n) +
+           n * (rga_cell_coord(x.y, box[1], n) +
+                n * rga_cell_coord(x.z, box[2], n));
+}
+
 rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
-                             const rg_vec3 *v, const rg_vec3 *w, double L,
-                             double shear, double kappa, rg_vec3 *C,
-                             rg_vec3 *Om)
+                             const rg_vec3 *v, const rg_vec3 *w,
+                             const double box[3], double shear, double kappa,
+                             rg_vec3 *C, rg_vec3 *Om)
 {
     assert(c && (N == 0 || (r && v)));
-    if (N < 0 || N > c->nmax || !(L > 0.0) || !isfinite(L) ||
-        !isfinite(shear) || !(kappa >= 0.0) || !isfinite(kappa))
+    if (N < 0 || N > c->nmax || !box_ok(box) || !isfinite(shear) ||
+        !(kappa >= 0.0) || !isfinite(kappa))
         return RG_ERR_PARAM;
     int n = c->n, nc = c->ncell;
-    double h = L / n, inertia = 0.25 * kappa;
+    double hx = box[0] / n, hy = box[1] / n, hz = box[2] / n;
+    double inertia = 0.25 * kappa;
     c->N = N;
-    c->L = L;
+    for (int a = 0; a < 3; a++) c->box[a] = box[a];
     c->shear = shear;
     for (int k = 0; k < nc; k++) {
         c->count[k] = 0;
@@ -98,15 +115,14 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
     /* pass 1: membership and sums */
     for (int i = 0; i < N; i++) {
         if (!rgv_isfinite(r[i])) return RG_ERR_PARAM;
-        int k = rga_cell_coord(r[i].x, L, n) +
-                n * (rga_cell_coord(r[i].y, L, n) + n * rga_cell_coord(r[i].z, L, n));
+        int k = cell_index(r[i], box, n);
         c->cell_of[i] = k;
         c->count[k]++;
         c->mean_y[k] += r[i].y;
         c->mean_v[k] = rgv_add(c->mean_v[k], v[i]);
         if (w) c->mean_w[k] = rgv_add(c->mean_w[k], w[i]);
     }
-    double vol = h * h * h;
+    double vol = hx * hy * hz;
     c->nused = c->nlone = c->nempty = 0;
     for (int k = 0; k < nc; k++) {
         int m = c->count[k];
@@ -169,19 +185,19 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
 }
 
 rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
-                                const rg_vec3 *v, const rg_vec3 *w, double L,
-                                double shear, const double *m,
+                                const rg_vec3 *v, const rg_vec3 *w,
+                                const double box[3], double shear,
+                                const double *m,
                                 const double *I, const double *d3, rg_vec3 *C,
                                 rg_vec3 *Om)
 {
     assert(c && (N == 0 || (r && v && m && I && d3)));
-    if (N < 0 || N > c->nmax || !(L > 0.0) || !isfinite(L) ||
-        !isfinite(shear))
+    if (N < 0 || N > c->nmax || !box_ok(box) || !isfinite(shear))
         return RG_ERR_PARAM;
     int n = c->n, nc = c->ncell;
-    double h = L / n;
+    double hx = box[0] / n, hy = box[1] / n, hz = box[2] / n;
     c->N = N;
-    c->L = L;
+    for (int a = 0; a < 3; a++) c->box[a] = box[a];
     c->shear = shear;
     for (int k = 0; k < nc; k++) {
         c->count[k] = 0;
@@ -195,8 +211,7 @@ rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
         if (!rgv_isfinite(r[i]) || !(m[i] > 0.0) || !(I[i] > 0.0) ||
             !(d3[i] > 0.0))
             return RG_ERR_PARAM;
-        int k = rga_cell_coord(r[i].x, L, n) +
-                n * (rga_cell_coord(r[i].y, L, n) + n * rga_cell_coord(r[i].z, L, n));
+        int k = cell_index(r[i], box, n);
         c->cell_of[i] = k;
         c->count[k]++;
         c->msum[k] += m[i];
@@ -206,7 +221,7 @@ rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
         c->mean_v[k] = rgv_add(c->mean_v[k], rgv_scale(v[i], m[i]));
         if (w) c->mean_w[k] = rgv_add(c->mean_w[k], rgv_scale(w[i], I[i]));
     }
-    double vol = h * h * h;
+    double vol = hx * hy * hz;
     c->nused = c->nlone = c->nempty = 0;
     for (int k = 0; k < nc; k++) {
         int cnt = c->count[k];

@@ -3,10 +3,12 @@
  * (prefix rga_; analysis.h includes every estimator).
  *
  * Cell-wise averaging (the paper's Fig. 2 and the basis of its VDFs): the box
- * is cut into n^3 equal cubes (n = 10 by default: about 8 particles each at
- * N = 8000, phi = 0.01); a particle belongs to the cell holding its centre
- * (coordinates clamped into the box, so round-off at L/2 stays in the edge
- * cell). Per cell: count, local volume fraction count (pi/6) / (L/n)^3, mean
+ * of sides box = {LX, LY, LZ} is cut into n^3 equal cells of sides
+ * h_a = box[a]/n (cubes in a cubic box; n = 10 by default: about 8
+ * particles each at N = 8000, phi = 0.01); a particle belongs to the cell
+ * holding its centre (coordinates clamped into the box, so round-off at
+ * box[a]/2 stays in the edge cell). Per cell: count, local volume fraction
+ * count (pi/6) / (hx hy hz), mean
  * velocity, mean spin, T = <C.C>/3 and theta = (I/3) <Omega.Omega> with C,
  * Omega relative to that cell's own means.
  *
@@ -14,7 +16,7 @@
  * its mean velocity absorbs the shear profile at the cell's mean height.
  * The residual shear inside the cell, shear (y - <y>_cell) x_hat, stays in
  * C in the paper's definition (the default): it adds shear^2 h^2/12 to
- * <C_x^2> (h = L/n; 4.7 (shear d)^2 at the paper's N = 8000, phi = 0.01,
+ * <C_x^2> (h = LY/n; 4.7 (shear d)^2 at the paper's N = 8000, phi = 0.01,
  * against T of order 10-100) and makes G_CC^xx(r) positive for r < h/2 and
  * negative near h with cell-periodic ripples (an artefact of the binning,
  * checked on an ideal gas). With RGA_CELLS_DETREND the imposed profile is
@@ -61,7 +63,7 @@ typedef struct {
     int detrend;        /* 1: shear (y - <y>_cell) x_hat also subtracted */
     /* outputs of the last rga_cells_compute (read-only to callers): */
     int N;              /* particles in the last compute */
-    double L;           /* box side of the last compute */
+    double box[3];      /* box sides of the last compute */
     double shear;       /* shear rate of the last compute */
     int *cell_of;       /* [nmax] cell of particle i */
     int *count;         /* [ncell] particles in each cell */
@@ -96,15 +98,16 @@ void rga_cells_destroy(rga_cells *c); /* NULL is a no-op */
  * be NULL) receive each particle's cell-wise peculiar velocity and spin.
  * shear is used only with RGA_CELLS_DETREND. */
 rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
-                             const rg_vec3 *v, const rg_vec3 *w, double L,
-                             double shear, double kappa, rg_vec3 *C,
+                             const rg_vec3 *v, const rg_vec3 *w,
+                             const double box[3], double shear, double kappa,
+                             rg_vec3 *C,
                              rg_vec3 *Om);
 /* The same for a mixture: particle i of mass m[i], moment of inertia I[i]
  * and diameter cubed d3[i] (all > 0). The cell's mean velocity is its
  * centre-of-mass velocity sum m v / sum m (mean y mass-weighted alike, for
  * RGA_CELLS_DETREND), its mean spin sum I w / sum I, so that sum m C = 0
  * and sum I Omega = 0 in every cell and sum m C.C is the cell's internal
- * kinetic energy; phi = (pi/6) sum d3 / (L/n)^3; T = sum m C.C / (3k),
+ * kinetic energy; phi = (pi/6) sum d3 / (hx hy hz); T = sum m C.C / (3k),
  * theta = sum I Omega.Omega / (3k), T_mean = sum m C.C / (3 nvalid),
  * theta_mean = sum I Omega.Omega / (3 nvalid). For independent Maxwellian
  * velocities of one temperature T, E[m_i C_i^2] = 3 T (1 - m_i / M) in a
@@ -114,8 +117,9 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
  * for equal masses. Equal masses 1, I = kappa/4 and d3 = 1 give the
  * values of rga_cells_compute to round-off (not bit for bit). */
 rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
-                                const rg_vec3 *v, const rg_vec3 *w, double L,
-                                double shear, const double *m,
+                                const rg_vec3 *v, const rg_vec3 *w,
+                                const double box[3], double shear,
+                                const double *m,
                                 const double *I, const double *d3, rg_vec3 *C,
                                 rg_vec3 *Om);
 /* Add the last compute's cells to distributions (each may be NULL): phi of
@@ -124,8 +128,9 @@ void rga_cells_hist(const rga_cells *c, rga_hist *phi, rga_hist *T,
                     rga_hist *theta);
 
 
-/* Cell coordinate of x in [-L/2, L/2) among n, clamped into the box. */
-int rga_cell_coord(double x, double L, int n);
+/* Cell coordinate of x in [-side/2, side/2) among n, clamped into the box:
+ * one axis, side that axis's box side. */
+int rga_cell_coord(double x, double side, int n);
 
 RG_END_DECLS
 

@@ -24,13 +24,14 @@
 #define CORR_MAX_CELLS 64 /* cells per side at most (memory m^3 ints) */
 
 struct rga_corr {
-    double L;       /* box side */
+    double box[3];  /* box sides LX, LY, LZ */
+    double inv[3];  /* 1 / box[a] */
     double r_max;   /* pairs with |r| < r_max are binned */
     double dr;      /* bin width r_max / nbin */
     int nbin;       /* bins */
     int nmax;       /* particle capacity */
-    int m;          /* cells per side (>= 4), 0: all pairs */
-    double h;       /* cell side L / m (> r_max) */
+    int m;          /* cells per side (>= 4) of a cubic box, 0: all pairs */
+    double h;       /* cell side LX / m (> r_max) */
     int *start;     /* [m^3 + 1] cell k holds sorted slots start[k] ..
                        start[k+1] - 1 */
     int *id;        /* [nmax] particle in each sorted slot */
@@ -52,7 +53,8 @@ struct rga_corr {
     long long *cnt; /* [nbin] pairs of the pass under way */
     long long *vcnt; /* [nbin] pairs with both velocities finite, the same */
     double nconf;   /* configurations added */
-    double ideal;   /* sum over configurations of N (N - 1) / (2 L^3) */
+    double ideal;   /* sum over configurations of N (N - 1) / (2 V), V the
+                       box's volume LX LY LZ */
     double *pairs;  /* [nbin] pair counts */
     double *vpairs; /* [nbin] pairs with both C finite */
     double *sum;    /* [3 nbin] sum of C_a(i) C_a(j), a-major */
@@ -72,21 +74,24 @@ static inline double min_image(double x, double L, double invL)
     return x - k * L;
 }
 
-static inline rg_vec3 le_sep(rg_vec3 ri, rg_vec3 rj, double L, double invL,
-                             double delta)
+/* box[] the sides, inv[] their inverses: each axis by its own side. */
+static inline rg_vec3 le_sep(rg_vec3 ri, rg_vec3 rj, const double *box,
+                             const double *inv, double delta)
 {
     rg_vec3 d = rgv_sub(rj, ri);
-    /* s = +1: the partner's image below (y - L, x - delta); -1: above */
-    int s = (d.y > 0.5 * L) - (d.y < -0.5 * L);
-    d.y -= s * L;
-    d.x = min_image(d.x - s * delta, L, invL);
-    d.z = min_image(d.z, L, invL);
+    /* s = +1: the partner's image below (y - LY, x - delta); -1: above */
+    int s = (d.y > 0.5 * box[1]) - (d.y < -0.5 * box[1]);
+    d.y -= s * box[1];
+    d.x = min_image(d.x - s * delta, box[0], inv[0]);
+    d.z = min_image(d.z, box[2], inv[2]);
     return d;
 }
 
-rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, double L, double delta)
+rg_vec3 rga_le_separation(rg_vec3 ri, rg_vec3 rj, const double box[3],
+                          double delta)
 {
-    return le_sep(ri, rj, L, 1.0 / L, delta);
+    double inv[3] = {1.0 / box[0], 1.0 / box[1], 1.0 / box[2]};
+    return le_sep(ri, rj, box, inv, delta);
 }
 
 /* The bin of a pair at squared distance r2, as the pair tests have always
@@ -161,17 +166,24 @@ static int bin_tables(rga_corr *c)
     return 0;
 }
 
-rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
-                           int all_pairs, rga_corr **out)
+rg_status rga_corr_create(const double box[3], double r_max, int nbin,
+                          int nmax, int all_pairs, rga_corr **out)
 {
-    assert(out);
+    assert(out && box);
     *out = NULL;
-    if (!(L > 0.0) || !isfinite(L) || !(r_max > 0.0) || !(r_max < 0.5 * L) ||
-        nbin < 1 || nbin > 65535 || nmax < 0)
+    for (int a = 0; a < 3; a++)
+        if (!(box[a] > 0.0) || !isfinite(box[a]) || !(r_max < 0.5 * box[a]))
+            return RG_ERR_PARAM;
+    if (!(r_max > 0.0) || nbin < 1 || nbin > 65535 || nmax < 0)
         return RG_ERR_PARAM;
     rga_corr *c = calloc(1, sizeof *c);
     if (!c) return RG_ERR_NOMEM;
-    c->L = L;
+    for (int a = 0; a < 3; a++) {
+        c->box[a] = box[a];
+        c->inv[a] = 1.0 / box[a];
+    }
+    double L = box[0];
+    int cubic = box[1] == L && box[2] == L;
     c->r_max = r_max;
     c->nbin = nbin;
     c->dr = r_max / nbin;
@@ -181,10 +193,11 @@ rg_status rga_corr_create(double L, double r_max, int nbin, int nmax,
      * 4 when shifted across the y boundary (width h + 2 reach < 3 h). With
      * 3 cells per side every cell neighbours every other (nothing saved over
      * the plain loop) and 4 shifted columns would not be distinct: the cell
-     * list starts at 4. */
+     * list starts at 4. The cells are cubes of a cubic box; a box of
+     * unequal sides takes the plain loop. */
     double mf = floor(L / (r_max * (1.0 + 1e-6)));
     int m = mf > CORR_MAX_CELLS ? CORR_MAX_CELLS : (int)mf;
-    c->m = (all_pairs || m < 4) ? 0 : m;
+    c->m = (all_pairs || !cubic || m < 4) ? 0 : m;
     c->h = c->m ? L / c->m : 0.0;
     size_t np = nmax > 0 ? (size_t)nmax : 1, nb = (size_t)nbin;
     size_t ncell = c->m ? (size_t)c->m * (size_t)c->m * (size_t)c->m : 1;
@@ -325,9 +338,9 @@ static int corr_neighbours(const rga_corr *c, int ax, int ay, int az,
 /* The velocity sums of one configuration into c (g's normalisation too). */
 static void corr_conf(rga_corr *c, int N, const rg_vec3 *C)
 {
-    double L = c->L;
+    const double *b = c->box;
     c->nconf += 1.0;
-    c->ideal += (double)N * (N - 1) / (2.0 * L * L * L);
+    c->ideal += (double)N * (N - 1) / (2.0 * b[0] * b[1] * b[2]);
     if (C)
         for (int i = 0; i < N; i++) {
             if (!rgv_isfinite(C[i])) continue;
@@ -474,7 +487,7 @@ static void cell_image(const rga_corr *c, int A, int B, double delta,
                        double *sL, double *sdel, double *kxL, double *kzL)
 {
     int m = c->m;
-    double L = c->L, h = c->h, invL = 1.0 / L;
+    double L = c->box[0], h = c->h, invL = c->inv[0];
     double dx = ((B % m) - (A % m)) * h, dy = ((B / m) % m - (A / m) % m) * h;
     double dz = (B / (m * m) - A / (m * m)) * h;
     int s = (dy > 0.5 * L) - (dy < -0.5 * L);
@@ -486,6 +499,12 @@ static void cell_image(const rga_corr *c, int A, int B, double delta,
     *kzL = kz * L;
 }
 
+static int same_box(const rga_corr *a, const rga_corr *b)
+{
+    return a->box[0] == b->box[0] && a->box[1] == b->box[1] &&
+           a->box[2] == b->box[2];
+}
+
 /* One pass over the pairs of a configuration for c and, when d is not
  * NULL, for d too (velocities D): d has c's geometry, so the pairs and
  * separations are found once. */
@@ -495,12 +514,13 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
 {
     assert(c && (N == 0 || r));
     if (N < 0 || N > c->nmax || !isfinite(delta)) return RG_ERR_PARAM;
-    if (d && (d->L != c->L || d->r_max != c->r_max || d->nbin != c->nbin ||
+    if (d && (!same_box(d, c) || d->r_max != c->r_max || d->nbin != c->nbin ||
               d->m != c->m || N > d->nmax))
         return RG_ERR_PARAM;
     for (int i = 0; i < N; i++)
         if (!rgv_isfinite(r[i])) return RG_ERR_PARAM;
-    double L = c->L, invL = 1.0 / L;
+    /* the offset of the image above, in x: modulo LX */
+    double L = c->box[0];
     delta -= L * floor(delta / L);
     if (delta >= L) delta = 0.0; /* round-off of a tiny negative delta */
     corr_conf(c, N, C);
@@ -508,13 +528,14 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     if (c->m == 0) {
         for (int i = 0; i < N; i++)
             for (int j = i + 1; j < N; j++) {
-                rg_vec3 sep = le_sep(r[i], r[j], L, invL, delta);
+                rg_vec3 sep = le_sep(r[i], r[j], c->box, c->inv, delta);
                 pair_add(c, C, i, j, sep);
                 if (d) pair_add(d, D, i, j, sep);
             }
         return RG_OK;
     }
-    /* counting sort of the particles by cell: contiguous cells */
+    /* counting sort of the particles by cell: contiguous cells (a cubic
+     * box of side L) */
     int m = c->m, ncell = m * m * m;
     for (int k = 0; k <= ncell; k++) c->start[k] = 0;
     for (int i = 0; i < N; i++) {
@@ -610,7 +631,7 @@ rg_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
 rg_status rga_corr_merge(rga_corr *dst, const rga_corr *src)
 {
     assert(dst && src);
-    if (dst->L != src->L || dst->r_max != src->r_max || dst->nbin != src->nbin)
+    if (!same_box(dst, src) || dst->r_max != src->r_max || dst->nbin != src->nbin)
         return RG_ERR_PARAM;
     dst->nconf += src->nconf;
     dst->ideal += src->ideal;

@@ -15,8 +15,8 @@
 
 #define MAXC (RGA_FLOWSHARE_MAXN * RGA_FLOWSHARE_MAXN * RGA_FLOWSHARE_MAXN)
 
-/* the cell of coordinate x along one side: periodic, 0 .. n-1 (u = n (x
- * / L + 1/2), the cell index unless x lies outside the box) */
+/* the cell of coordinate x along one axis of side L: periodic, 0 .. n-1
+ * (u = n (x / L + 1/2), the cell index unless x lies outside the box) */
 static int side_index(double x, double L, double inv, int n)
 {
     int k = (int)((x + 0.5 * L) * inv);
@@ -47,17 +47,20 @@ static void cells_sum(const double *cm, const double (*cp)[3], int nc,
 }
 
 rg_status rga_flowshare(int N, const rg_vec3 *r, const rg_vec3 *v,
-                        const double *m, double L, int n,
+                        const double *m, const double box[3], int n,
                         rga_flowshare_result *out,
                         rga_flowshare_result *coarse, char *err, size_t len)
 {
-    assert(r && v && out);
+    assert(r && v && out && box);
+    int sides = 1;
+    for (int a = 0; a < 3; a++) sides &= box[a] > 0.0 && isfinite(box[a]);
     if (n < 1 || n > RGA_FLOWSHARE_MAXN || (coarse && n % 2 != 0) || N < 2 ||
-        !(L > 0.0) || !isfinite(L)) {
+        !sides) {
         snprintf(err, len,
                  "flow share: need 1 <= cells per side <= %d (even with the "
-                 "coarse grid), N >= 2 and a finite L > 0 (have %d, %d, %g)",
-                 RGA_FLOWSHARE_MAXN, n, N, L);
+                 "coarse grid), N >= 2 and finite sides > 0 (have %d, %d, "
+                 "%g %g %g)",
+                 RGA_FLOWSHARE_MAXN, n, N, box[0], box[1], box[2]);
         return RG_ERR_PARAM;
     }
     double M = 0.0, P[3] = {0, 0, 0};
@@ -80,13 +83,14 @@ rg_status rga_flowshare(int N, const rg_vec3 *r, const rg_vec3 *v,
     double cm[MAXC], cp[MAXC][3];
     int nc = n * n * n;
     for (int c = 0; c < nc; c++) cm[c] = cp[c][0] = cp[c][1] = cp[c][2] = 0.0;
-    double E = 0.0, inv = n / L;
+    double E = 0.0;
+    double inv[3] = {n / box[0], n / box[1], n / box[2]};
     for (int i = 0; i < N; i++) {
         double mi = m ? m[i] : 1.0;
         double d[3] = {v[i].x - U[0], v[i].y - U[1], v[i].z - U[2]};
-        int c = (side_index(r[i].x, L, inv, n) * n +
-                 side_index(r[i].y, L, inv, n)) * n +
-                side_index(r[i].z, L, inv, n);
+        int c = (side_index(r[i].x, box[0], inv[0], n) * n +
+                 side_index(r[i].y, box[1], inv[1], n)) * n +
+                side_index(r[i].z, box[2], inv[2], n);
         cm[c] += mi;
         for (int a = 0; a < 3; a++) {
             cp[c][a] += mi * d[a];

@@ -2,7 +2,8 @@
  * flowshare.h - the share of the kinetic energy carried by the box-scale
  * flow (prefix rga_flowshare).
  *
- * The box is cut into n x n x n equal cells. With M_c and U_c the mass and
+ * The box is cut into n x n x n equal cells (of sides box[a] / n, each
+ * axis a by its own side). With M_c and U_c the mass and
  * the mass-weighted mean velocity of cell c, and U that of the whole gas,
  * the coarse flow's energy is F = sum_c M_c |U_c - U|^2 / 2 and the
  * peculiar kinetic energy E = sum_i m_i |v_i - U|^2 / 2; the share is F / E
@@ -22,7 +23,8 @@
  * the exact mean of F / E for Gaussian velocities (F / E is then
  * Beta(3 (K - 1)/2, 3 (N - K)/2)), about n^3 / N in a dilute gas.
  *
- * Positions are taken periodically in the box [-L/2, L/2)^3 (any image);
+ * Positions are taken periodically in the box [-LX/2, LX/2) x [-LY/2,
+ * LY/2) x [-LZ/2, LZ/2) (any image);
  * velocities are the lab's: U is subtracted here. Nothing is allocated.
  */
 #ifndef RG_FLOWSHARE_H
@@ -48,12 +50,13 @@ typedef struct {
 
 /* The flow's share at n cells per side (1 <= n <= RGA_FLOWSHARE_MAXN) of N
  * >= 2 particles at r with velocities v and masses m (NULL: all 1) in a
- * cubic box of side L > 0, into out; with coarse not NULL (n even), also
- * that of n/2 cells per side, from the same pass (each coarse cell is 2^3
- * fine ones). RG_ERR_PARAM with a message for n, N or L out of range or a
- * non-finite position, velocity or mass (m > 0 needed). */
+ * box of sides box[3] = {LX, LY, LZ} (each finite, > 0), into out; with
+ * coarse not NULL (n even), also that of n/2 cells per side, from the same
+ * pass (each coarse cell is 2^3 fine ones). RG_ERR_PARAM with a message
+ * for n, N or a side out of range or a non-finite position, velocity or
+ * mass (m > 0 needed). */
 rg_status rga_flowshare(int N, const rg_vec3 *r, const rg_vec3 *v,
-                        const double *m, double L, int n,
+                        const double *m, const double box[3], int n,
                         rga_flowshare_result *out,
                         rga_flowshare_result *coarse, char *err, size_t len);
 

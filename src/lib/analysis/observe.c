@@ -147,11 +147,13 @@ void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
     }
 }
 
-void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
-                     int nbin, double *sum, double *count)
+void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v,
+                     const double box[3], int nbin, double *sum,
+                     double *count)
 {
+    double LY = box[1];
     for (int i = 0; i < N; i++) {
-        int b = (int)((r[i].y / L + 0.5) * nbin);
+        int b = (int)((r[i].y / LY + 0.5) * nbin);
         if (b < 0) b = 0;
         if (b >= nbin) b = nbin - 1;
         sum[b] += v[i].x;

@@ -49,10 +49,12 @@ void rgo_measure_species(int N, const rg_vec3 *r, const rg_vec3 *v,
                          const double *I, const int *species, int ns,
                          rg_vec3 mean_spin, rg_obs *o);
 
-/* Mean x velocity in nbin equal slabs of y over [-L/2, L/2): adds each
- * particle's v_x to sum[b] and 1 to count[b]. */
-void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v, double L,
-                     int nbin, double *sum, double *count);
+/* Mean x velocity in nbin equal slabs of y over [-LY/2, LY/2) (LY =
+ * box[1], the box's side along the gradient): adds each particle's v_x to
+ * sum[b] and 1 to count[b]. */
+void rgo_profile_add(int N, const rg_vec3 *r, const rg_vec3 *v,
+                     const double box[3], int nbin, double *sum,
+                     double *count);
 
 RG_END_DECLS
 

@@ -3,7 +3,8 @@
  * the linear theory of the shear mode (see tmode.h).
  *
  * Two passes over the particles: the mass-weighted mean velocity U, then
- * the phases exp(-i 2 pi x_a / L) of every particle along each axis (one
+ * the phases exp(-i 2 pi x_a / L_a) of every particle along each axis a of
+ * side L_a (one
  * sine and cosine per axis, whatever the periodic image) and the sums of
  * m_i C_i times them.
  */
@@ -49,19 +50,23 @@ static int mean_velocity(int N, const rg_vec3 *r, const rg_vec3 *v,
 }
 
 rg_status rga_tmode(int N, const rg_vec3 *r, const rg_vec3 *v,
-                    const double *m, double L, rga_tmode_result *out,
-                    char *err, size_t len)
+                    const double *m, const double box[3],
+                    rga_tmode_result *out, char *err, size_t len)
 {
-    assert(r && v && out);
-    if (N < 2 || !(L > 0.0) || !isfinite(L)) {
-        snprintf(err, len, "modes: need N >= 2 and a finite L > 0 (have %d, %g)",
-                 N, L);
+    assert(r && v && out && box);
+    int sides = 1;
+    for (int a = 0; a < 3; a++) sides &= box[a] > 0.0 && isfinite(box[a]);
+    if (N < 2 || !sides) {
+        snprintf(err, len, "modes: need N >= 2 and finite box sides > 0 "
+                 "(have %d, %g %g %g)", N, box[0], box[1], box[2]);
         return RG_ERR_PARAM;
     }
     double U[3], M;
     if (mean_velocity(N, r, v, m, U, &M, err, len) != 0) return RG_ERR_PARAM;
     double wr[3][3] = {{0}}, wi[3][3] = {{0}}, dr[3] = {0}, di[3] = {0};
-    double E2 = 0.0, q = 2.0 * M_PI / L;
+    double E2 = 0.0;
+    double q[3] = {2.0 * M_PI / box[0], 2.0 * M_PI / box[1],
+                   2.0 * M_PI / box[2]};
     for (int i = 0; i < N; i++) {
         double mi = m ? m[i] : 1.0;
         double c[3];
@@ -70,7 +75,7 @@ rg_status rga_tmode(int N, const rg_vec3 *r, const rg_vec3 *v,
             E2 += mi * c[b] * c[b];
         }
         for (int a = 0; a < 3; a++) {
-            double ph = q * comp(r[i], a);
+            double ph = q[a] * comp(r[i], a);
             double cs = cos(ph), sn = -sin(ph); /* exp(-i k x) */
             dr[a] += cs;
             di[a] += sn;

@@ -4,7 +4,9 @@
  * mode of the homogeneous cooling state of rough spheres (prefix
  * rga_tmode_; docs/hcs.md, "The clustering instability").
  *
- * Modes: with k_a = (2 pi / L) e_a along axis a, C_i = v_i - U the
+ * Modes: in a box of sides box[3] = {LX, LY, LZ}, with k_a = (2 pi /
+ * box[a]) e_a along axis a (each axis's longest wavelength, its own side),
+ * C_i = v_i - U the
  * velocities less the mass-weighted mean U and M = sum_i m_i,
  *
  *     w_ab = sum_i m_i C_ib exp(-i k_a . r_i) / M       (a, b = x, y, z)
@@ -58,7 +60,7 @@
 
 RG_BEGIN_DECLS
 
-/* One configuration's modes at k = 2 pi / L along each axis. */
+/* One configuration's modes at k_a = 2 pi / box[a] along each axis a. */
 typedef struct {
     double re[3][3], im[3][3]; /* w_ab: [a] the axis of k, [b] the component */
     double E[3][3];            /* M |w_ab|^2 / T */
@@ -72,15 +74,19 @@ typedef struct {
 } rga_tmode_result;
 
 /* The modes of N >= 2 particles at r (any periodic image) with velocities
- * v and masses m (NULL: all 1) in a cubic box of side L > 0, into out.
- * RG_ERR_PARAM with a message for N or L out of range, a non-finite
- * position or velocity, a mass not > 0, or no peculiar motion (T = 0). */
+ * v and masses m (NULL: all 1) in a box of sides box[3] (each finite,
+ * > 0), into out. RG_ERR_PARAM with a message for N or a side out of
+ * range, a non-finite position or velocity, a mass not > 0, or no peculiar
+ * motion (T = 0). */
 rg_status rga_tmode(int N, const rg_vec3 *r, const rg_vec3 *v,
-                    const double *m, double L, rga_tmode_result *out,
-                    char *err, size_t len);
+                    const double *m, const double box[3],
+                    rga_tmode_result *out, char *err, size_t len);
 
-/* The linear theory at (e, beta, kappa, phi) for a cubic box of side L
- * (every rate per collision per particle, lengths in d). */
+/* The linear theory at (e, beta, kappa, phi) for the mode of wavelength L,
+ * k = 2 pi / L (every rate per collision per particle, lengths in d). In a
+ * box of unequal sides the modes along the longest side have the smallest
+ * k and go unstable first (at L > Lc): pass that side for the box's
+ * stability. */
 typedef struct {
     double theta_over_T; /* r, the Huthmann-Zippelius cooling value */
     double zeta;         /* -d ln T / ds, (4/3) (A - B r) */
@@ -90,7 +96,7 @@ typedef struct {
     double D;            /* eta / (n m nu), in d^2: s_perp = zeta/2 - D k^2 */
     double kc;           /* critical wave number sqrt(zeta / (2 D)) */
     double Lc;           /* critical box side 2 pi / kc */
-    double k;            /* 2 pi / L */
+    double k;            /* 2 pi / L, L the wavelength passed */
     double s_perp;       /* the mode's growth rate at k (of u/sqrt(T)) */
 } rga_tmode_theory_result;
 

@@ -29,12 +29,13 @@ static const char *const cols[] = {
     "P_xy", "q_y"};
 #define NCOL (sizeof cols / sizeof cols[0])
 
-rgyp *rgyp_create(int nb, double y0, double H, double L, double I,
-                  long nexpect)
+rgyp *rgyp_create(int nb, double y0, double H, double LX, double LZ,
+                  double I, long nexpect)
 {
     rgyp *p = calloc(1, sizeof *p);
     if (!p) return NULL;
-    *p = (rgyp){nb, y0, H, L, I, nexpect > 0 ? nexpect : 1, 0, NULL, {0}, {0}};
+    *p = (rgyp){nb,   y0,   H, LX, LZ, I, nexpect > 0 ? nexpect : 1,
+                0,    NULL, {0}, {0}};
     p->sum = calloc((size_t)RGYP_NBATCH * (size_t)nb * RGYP_NSUM,
                     sizeof *p->sum);
     if (!p->sum) {
@@ -134,7 +135,7 @@ void rgyp_add_transfer(rgyp *p, double yi, rg_vec3 rij, rg_vec3 J,
 static void columns(const rgyp *p, const double *s, double nsamp, double tau,
                     double out[NCOL])
 {
-    double Vb = p->L * p->L * p->H / p->nb, c = s[S_N];
+    double Vb = p->LX * p->LZ * p->H / p->nb, c = s[S_N];
     for (size_t k = 0; k < NCOL; k++) out[k] = (double)NAN;
     if (!(nsamp > 0.0)) return;
     double n = c / (nsamp * Vb);

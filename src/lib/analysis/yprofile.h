@@ -2,7 +2,8 @@
  * yprofile.h - profiles across a walled gas, bins along y (prefix rgyp_).
  *
  * nb bins of equal height between the floor (public y = y0) and the
- * ceiling (y0 + H), periodic in x and z of side L; spheres of their own
+ * ceiling (y0 + H), periodic in x and z of sides LX and LZ (a bin's volume
+ * LX LZ H / nb); spheres of their own
  * masses, moments of inertia and diameters (mass 1, moment of inertia I
  * and diameter 1 where none are given). Each measured sample adds the particles of each bin
  * (kinetic parts); each collision and wall contact adds its collisional
@@ -34,7 +35,8 @@
 
 typedef struct {
     int nb;          /* bins */
-    double y0, H, L; /* floor, height, side in x and z */
+    double y0, H;    /* floor, height */
+    double LX, LZ;   /* periodic sides in x and z */
     double I;        /* moment of inertia of a sphere (kappa / 4) */
     long nexpect;    /* samples the measurement will take (batches) */
     long nsample;    /* samples added */
@@ -45,8 +47,8 @@ typedef struct {
 
 /* A profile of nb bins over [y0, y0 + H] (nexpect samples expected);
  * NULL out of memory. */
-rgyp *rgyp_create(int nb, double y0, double H, double L, double I,
-                  long nexpect);
+rgyp *rgyp_create(int nb, double y0, double H, double LX, double LZ,
+                  double I, long nexpect);
 void rgyp_destroy(rgyp *p);
 
 /* A measured sample: N particles' public positions, lab velocities and

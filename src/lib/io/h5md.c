@@ -39,7 +39,8 @@ struct rgh5 {
     int writing;
     double *buf;       /* [3 N] one frame's vectors */
     /* reading: the fixed part */
-    double L, shear, kappa, e, beta, mu, walls;
+    double box[3];     /* box/edges: LX, LY, LZ */
+    double shear, kappa, e, beta, mu, walls;
     int nspecies;
     char names[RGX_KINDS][32];
     int *species;      /* [N] */
@@ -211,14 +212,15 @@ static int write_h5md(hid_t file, const rgh5_info *info)
     return bad ? -1 : 0;
 }
 
-/* The box: dimension, boundary, edges (the periodic cell's side L in
- * every direction; between walls y is not periodic). */
-static int write_box(hid_t file, double L, int walled)
+/* The box: dimension, boundary, edges (the periodic cell's sides LX, LY,
+ * LZ; between walls y is not periodic and LY is the floor-to-ceiling
+ * height the frame gives). */
+static int write_box(hid_t file, const double box[3], int walled)
 {
     static const int three = 3;
     const char *bnd[3] = {"periodic", walled ? "none" : "periodic",
                           "periodic"};
-    double edges[3] = {L, L, L};
+    double edges[3] = {box[0], box[1], box[2]};
     hid_t g = group_make(file, P_ALL "/box");
     int bad = g < 0 || attr_ints(g, "dimension", &three, 0) < 0 ||
               attr_strings(g, "boundary", bnd, 3) < 0;
@@ -284,7 +286,7 @@ static int create_layout(rgh5 *h, const rgxw_frame *f, const rgh5_info *info)
 {
     hid_t file = h->file;
     hsize_t N = (hsize_t)f->N;
-    if (write_h5md(file, info) < 0 || write_box(file, f->L, f->walled) < 0 ||
+    if (write_h5md(file, info) < 0 || write_box(file, f->box, f->walled) < 0 ||
         write_particles(file, f) < 0 || write_params(file, info) < 0)
         return -1;
     static const char *const groups[] = {P_ALL "/position", P_ALL "/velocity",
@@ -627,7 +629,10 @@ static int read_fixed_part(rgh5 *h)
             0 ||
         read_names(h) < 0)
         return -1;
-    h->L = edges[0];
+    for (int a = 0; a < 3; a++) {
+        if (!(edges[a] > 0.0) || !isfinite(edges[a])) return -1;
+        h->box[a] = edges[a];
+    }
     for (size_t i = 0; i < n; i++)
         if (h->species[i] < 0 || h->species[i] >= h->nspecies ||
             !(h->diameter[i] > 0) || !(h->mass[i] > 0))
@@ -738,7 +743,7 @@ rg_status rgh5_read(rgh5 *h, size_t k, rgx_config *x, char *err, size_t len)
     }
     size_t n = (size_t)h->N;
     x->N = h->N;
-    x->L = h->L;
+    for (int a = 0; a < 3; a++) x->box[a] = h->box[a];
     x->r = malloc(n * sizeof *x->r);
     x->v = malloc(n * sizeof *x->v);
     x->w = malloc(n * sizeof *x->w);

@@ -8,7 +8,8 @@
  *   h5md                      version [1, 1]; author (name), creator (name,
  *                             version)
  *   particles/all/box         dimension 3, boundary ("periodic" x 3, or
- *                             "none" in y between walls), edges [3]
+ *                             "none" in y between walls), edges [3]:
+ *                             the sides LX, LY, LZ
  *   particles/all/position    step [F] (binary collisions), time [F], value
  *                             [F][N][3] (velocity, spin alike; step and time
  *                             one pair of datasets, hard-linked)
@@ -56,7 +57,7 @@ typedef struct rgh5 rgh5; /* an open trajectory, written or read */
 
 /* Open path for appending frames of N particles. fresh: create it (it must
  * not exist), its layout from info and the particles of first (species,
- * diameters, masses, box side); no frame is written. Else: open the
+ * diameters, masses, box sides); no frame is written. Else: open the
  * existing file of the same run (creator roughgas, N first->N), which must
  * hold at least keep frames, and trim it back to keep (the frames a
  * checkpoint has seen). RG_ERR_IO with a line naming the file. */

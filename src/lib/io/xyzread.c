@@ -254,7 +254,7 @@ typedef struct {
     size_t nl;               /* lines, without an empty one after the last
                               * newline */
     long long N;             /* line 1 */
-    double L, org[3];        /* Lattice's side, Origin */
+    double box[3], org[3];   /* Lattice's sides, Origin */
     column col[MAX_COLS];    /* Properties' columns */
     int ncol, has[COL_KINDS];
     const char **pnames;     /* [N] each particle's species name (in buf) */
@@ -286,14 +286,16 @@ static int split_lines(xyz_parse *p, const char *text, size_t len)
     return 0;
 }
 
-/* Lattice (a cube) and Origin of comment line cm into p->L, p->org */
+/* Lattice (diagonal: a rectangular box) and Origin of comment line cm into
+ * p->box, p->org */
 static int read_box(xyz_parse *p, const char *cm)
 {
     char val[4096], **tok = p->tok;
     int k = comment_value(cm, "Lattice", val, sizeof val);
     double lat[9];
     if (k <= 0 || tokens(val, tok, 9) != 9) {
-        snprintf(p->err, p->errlen, "line 2: no Lattice=\"L 0 0 0 L 0 0 0 L\"");
+        snprintf(p->err, p->errlen,
+                 "line 2: no Lattice=\"LX 0 0 0 LY 0 0 0 LZ\"");
         return -1;
     }
     for (int j = 0; j < 9; j++)
@@ -302,15 +304,21 @@ static int read_box(xyz_parse *p, const char *cm)
                      "finite number", j + 1);
             return -1;
         }
-    double L = lat[0];
-    if (!(L > 0.0) || lat[1] != 0 || lat[2] != 0 || lat[3] != 0 ||
-        lat[5] != 0 || lat[6] != 0 || lat[7] != 0 ||
-        fabs(lat[4] - L) > 1e-12 * L || fabs(lat[8] - L) > 1e-12 * L) {
-        snprintf(p->err, p->errlen, "line 2: Lattice is not a cube: roughgas "
-                 "needs Lattice=\"L 0 0 0 L 0 0 0 L\" with L > 0");
+    if (lat[1] != 0 || lat[2] != 0 || lat[3] != 0 || lat[5] != 0 ||
+        lat[6] != 0 || lat[7] != 0) {
+        snprintf(p->err, p->errlen, "line 2: Lattice is not diagonal: "
+                 "roughgas needs a rectangular box, Lattice=\"LX 0 0 0 LY 0 "
+                 "0 0 LZ\"");
         return -1;
     }
-    p->L = L;
+    for (int a = 0; a < 3; a++) {
+        p->box[a] = lat[4 * a];
+        if (!(p->box[a] > 0.0)) {
+            snprintf(p->err, p->errlen, "line 2: Lattice side %c is %g: need "
+                     "LX, LY, LZ > 0", "XYZ"[a], p->box[a]);
+            return -1;
+        }
+    }
     k = comment_value(cm, "Origin", val, sizeof val);
     if (k < 0 || (k > 0 && tokens(val, tok, 3) != 3)) {
         snprintf(p->err, p->errlen, "line 2: Origin must be three numbers");
@@ -414,8 +422,9 @@ static int read_particle(xyz_parse *p, rgx_config *c, size_t i, double *prad,
         }
         switch (cl->kind) {
         case COL_POS:
-            /* one subtraction: exact for rgout_xyz's Origin = -L/2 */
-            set_comp(&c->r[i], cl->comp, x - (p->org[cl->comp] + 0.5 * p->L));
+            /* one subtraction: exact for rgout_xyz's Origin = -box/2 */
+            set_comp(&c->r[i], cl->comp,
+                     x - (p->org[cl->comp] + 0.5 * p->box[cl->comp]));
             break;
         case COL_VELO: set_comp(&c->v[i], cl->comp, x); break;
         case COL_OMEGA: set_comp(&c->w[i], cl->comp, x); break;
@@ -532,7 +541,7 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
         st = RG_ERR_FORMAT;
     } else {
         c->N = (int)p.N;
-        c->L = p.L;
+        for (int a = 0; a < 3; a++) c->box[a] = p.box[a];
         if (alloc_config(&p, c) != 0) st = RG_ERR_NOMEM;
         else if (read_particles(&p, c) != 0) st = RG_ERR_FORMAT;
     }
@@ -576,12 +585,13 @@ static double fold_clamp(double y, double L, double tol)
     return y;
 }
 
-void rgx_fold(rgx_config *c, double L)
+void rgx_fold(rgx_config *c, const double box[3])
 {
-    double tol = 1e-9 * L + 1e-12;
+    double tx = 1e-9 * box[0] + 1e-12, ty = 1e-9 * box[1] + 1e-12;
+    double tz = 1e-9 * box[2] + 1e-12;
     for (int i = 0; i < c->N; i++) {
-        c->r[i].x = fold_periodic(c->r[i].x, L, tol);
-        c->r[i].y = fold_clamp(c->r[i].y, L, tol);
-        c->r[i].z = fold_periodic(c->r[i].z, L, tol);
+        c->r[i].x = fold_periodic(c->r[i].x, box[0], tx);
+        c->r[i].y = fold_clamp(c->r[i].y, box[1], ty);
+        c->r[i].z = fold_periodic(c->r[i].z, box[2], tz);
     }
 }

@@ -2,8 +2,9 @@
  * xyzread.h - a configuration from extended XYZ (prefix rgx_), the format
  * rgout_xyz writes (final.xyz) and OVITO and ASE read.
  *
- * Accepted: line 1 the particle count; line 2 key=value pairs with a cubic
- * Lattice="L 0 0 0 L 0 0 0 L", an optional Origin (default 0 0 0) and
+ * Accepted: line 1 the particle count; line 2 key=value pairs with a
+ * diagonal Lattice="LX 0 0 0 LY 0 0 0 LZ" (a rectangular box, every side
+ * > 0; a cube has LX = LY = LZ), an optional Origin (default 0 0 0) and
  * Properties naming the columns (pos:R:3 required; velo:R:3, omega:R:3 and
  * radius:R:1, mass:R:1 (or masses:R:1) and species:S:1 (or type:S:1)
  * optional, at most one of each pair; any others, momenta among them,
@@ -33,8 +34,9 @@ RG_BEGIN_DECLS
 
 typedef struct {
     int N;         /* particles */
-    double L;      /* box side from Lattice */
-    rg_vec3 *r;    /* [N] public positions: file position - Origin - L/2 */
+    double box[3]; /* box sides LX, LY, LZ from Lattice */
+    rg_vec3 *r;    /* [N] public positions: file position - Origin - box/2
+                    * (per axis) */
     rg_vec3 *v;    /* [N] velocities, NULL when the file has no velo */
     rg_vec3 *w;    /* [N] spins, NULL when the file has no omega */
     /* from the comment line, NaN when absent */
@@ -67,11 +69,11 @@ rg_status rgx_parse(const char *text, size_t len, rgx_config *c, char *err,
                     size_t errlen);
 void rgx_free(rgx_config *c); /* frees the arrays; NULL-safe */
 
-/* Fold positions that lie outside [-L/2, L/2) by no more than round-off
- * (1e-9 L) back in: periodic in x and z, clamped in y (under shear an image
- * in y is shifted). Positions further out are left for the engine to
- * refuse. */
-void rgx_fold(rgx_config *c, double L);
+/* Fold positions that lie outside [-box[a]/2, box[a]/2) along axis a by no
+ * more than round-off (1e-9 box[a]) back in: periodic in x and z, clamped
+ * in y (under shear an image in y is shifted; between walls y is not
+ * periodic). Positions further out are left for the engine to refuse. */
+void rgx_fold(rgx_config *c, const double box[3]);
 
 RG_END_DECLS
 

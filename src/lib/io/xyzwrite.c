@@ -28,7 +28,7 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
     rgd_file a;
     rg_status st = rgd_open(&a, dir, name, err, len);
     if (st != RG_OK) return st;
-    double L = x->L;
+    const double *b = x->box;
     int with_mass = 0;
     /* a mass column unless every mass is 1 and every diameter 1 (--from
      * takes d^3 without the column, so unit masses of other sizes need it) */
@@ -41,7 +41,7 @@ rg_status rgxw_frame_write_extra(const char *dir, const char *name,
             "%.17g\" Properties=type:S:1:pos:R:3:velo:R:3:omega:R:3:"
             "radius:R:1%s:momenta:R:3 pbc=\"T %s T\" Time=%.17g shear=%.17g "
             "shear_offset=%.17g e=%.17g beta=%.17g kappa=%.17g ",
-            L, L, L, -0.5 * L, -0.5 * L, -0.5 * L,
+            b[0], b[1], b[2], -0.5 * b[0], -0.5 * b[1], -0.5 * b[2],
             with_mass ? ":masses:R:1" : "", x->walled ? "F" : "T", x->time,
             x->shear, x->shear_offset,
             x->e, x->beta, x->kappa);

@@ -2,7 +2,8 @@
  * xyzwrite.h - configurations as extended XYZ files (prefix rgxw_), the
  * format OVITO and ASE read and xyzread.h reads back: one line per sphere
  * with its species, position, lab velocity, spin, radius, (mass) and
- * momentum, the box and the run's parameters on the comment line. Each file
+ * momentum, the box (Lattice="LX 0 0 0 LY 0 0 0 LZ", Origin -box/2 per
+ * axis) and the run's parameters on the comment line. Each file
  * is written durably (durable.h).
  *
  * The species column is named type (OVITO's particle type), not species:
@@ -29,7 +30,7 @@ RG_BEGIN_DECLS
 /* One configuration for rgxw_frame_write (rgout_xyz writes the engine's). */
 typedef struct {
     int N;
-    double L;                 /* box side */
+    double box[3];            /* box sides LX, LY, LZ (x, y, z) */
     const rg_vec3 *r, *v, *w; /* [N] public positions, lab velocities, spins */
     double time, shear, shear_offset, e, beta, kappa; /* the comment line */
     double mu; /* friction coefficient, written (mu=) only when finite */

@@ -395,7 +395,15 @@ rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
     kv_str(f, "version", RG_VERSION);
     kv_str(f, "source", in->source);
     fprintf(f, ",\n  \"N\": %d", in->N);
-    kv_num(f, "L", in->L);
+    /* L for a cube, as summary.json has it; the sides always */
+    if (in->box[1] == in->box[0] && in->box[2] == in->box[0])
+        kv_num(f, "L", in->box[0]);
+    fprintf(f, ",\n  \"box\": [");
+    for (int k = 0; k < 3; k++) {
+        if (k) fprintf(f, ", ");
+        rgout_json_number(f, in->box[k]);
+    }
+    fprintf(f, "]");
     kv_num(f, "shear", in->shear);
     kv_num(f, "kappa", in->kappa);
     fprintf(f, ",\n  \"cell_grid\": %d", in->cells);
@@ -480,7 +488,7 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
  * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
  * '-' in a name written '_' (keys as ASE and OVITO read them). */
 /* The parameters of c as key=value for the comment line of a frame at
- * time t in a box of side L: moving bumps' offset (wall-bump-shift) as it
+ * time t in a box of side L along x: moving bumps' offset (wall-bump-shift) as it
  * is at t, so that a run --from the frame finds them there. */
 static void xyz_parameters(const rg_run_config *c, double t, double L,
                            char *buf, size_t len)
@@ -533,7 +541,8 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
     const rg_params *p = rgs_params(sim);
     rgxw_frame x;
     memset(&x, 0, sizeof x); /* one species unless set below */
-    x.N = N, x.L = rgs_L(sim), x.r = r, x.v = v, x.w = w, x.time = t;
+    x.N = N, x.r = r, x.v = v, x.w = w, x.time = t;
+    x.box[0] = x.box[1] = x.box[2] = rgs_L(sim);
     x.shear = p->shear, x.shear_offset = rgs_shear_offset(sim);
     x.e = p->e, x.beta = p->beta, x.kappa = p->kappa, x.mu = p->mu;
     x.walled = p->walls != RG_WALLS_NONE;
@@ -556,7 +565,7 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
         }
     }
     char extra[1024] = "";
-    if (run) xyz_parameters(rgrun_config(run), x.time, x.L, extra, sizeof extra);
+    if (run) xyz_parameters(rgrun_config(run), x.time, x.box[0], extra, sizeof extra);
     rg_status st = rgxw_frame_write_extra(dir, name, &x, extra, err, len);
     free(spec);
     free(r);
@@ -605,7 +614,7 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
         char extra[1024];
-        xyz_parameters(rgrun_config(run), x.time, x.L, extra, sizeof extra);
+        xyz_parameters(rgrun_config(run), x.time, x.box[0], extra, sizeof extra);
         rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
                                               len);
         if (st != RG_OK) return st;
@@ -622,7 +631,7 @@ rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
     rgxw_frame x;
     memset(&x, 0, sizeof x);
     x.N = rgs_N(sim);
-    x.L = rgs_L(sim);
+    x.box[0] = x.box[1] = x.box[2] = rgs_L(sim);
     x.walled = c->p.walls != RG_WALLS_NONE;
     rgrun_species_frame(run, &x);
     rgh5_info info;

@@ -56,7 +56,8 @@ rg_status rgout_run_xyz(const char *dir, const char *name, const rg_run *run,
 typedef struct {
     const char *source;    /* the run directory or the files analysed */
     int N;
-    double L, shear, kappa;
+    double box[3];         /* box sides LX, LY, LZ */
+    double shear, kappa;
     int cells;             /* cells per side of the analysis grid */
     size_t configurations; /* configurations analysed */
     double t_first, t_last; /* their first and last time */

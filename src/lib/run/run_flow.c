@@ -43,7 +43,8 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
     rga_flowshare_result fs[2];
     char why[200];
     /* 4^3 cells and, from the same pass, 2^3 */
-    if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL, L, 4,
+    if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL,
+                      (double[3]){L, L, L}, 4,
                       &fs[1], &fs[0], why, sizeof why) != RG_OK)
         return RG_OK; /* not a state the watch can read (take_sample
                          checks the values) */

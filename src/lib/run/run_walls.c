@@ -29,7 +29,7 @@ rg_status rgrw_create(rg_run *r)
     if (r->c.p.walls == RG_WALLS_NONE) LY = L;
     double y0 = -0.5 * L + (r->c.p.vibrate_kind == 0 ? r->c.p.vibrate_A : 0.0);
     r->wl->prof = rgyp_create(r->c.p.walls ? r->c.profile_bins : 1, y0, LY, L,
-                              0.25 * r->c.p.kappa, nexp);
+                              L, 0.25 * r->c.p.kappa, nexp);
     if (r->ns > 0) r->wl->diam = malloc((size_t)r->N * sizeof *r->wl->diam);
     if (!r->wl->prof || (r->ns > 0 && !r->wl->diam)) {
         rgyp_destroy(r->wl->prof);
