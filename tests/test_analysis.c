@@ -20,8 +20,10 @@
 
 #include "analysis.h"
 #include "harness.h"
+#include "observe.h"
 #include "rng.h"
 #include "vec.h"
+#include "yprofile.h"
 
 #define PI 3.14159265358979323846
 
@@ -960,6 +962,121 @@ static void test_le_separation(void)
           d.y, d.z);
 }
 
+/* A box of sides 6 x 10 x 8: the minimum image of each axis by its own
+ * side, and the Lees-Edwards image in y (side 10) shifting x (side 6). */
+static void test_box_separation(void)
+{
+    const double box[3] = {6.0, 10.0, 8.0};
+    /* dx 4 > 3 wraps to -2, dy 4.5 < 5 stays, dz -4.5 < -4 wraps to 3.5 */
+    rg_vec3 d = rga_le_separation(rgv_make(0.25, -2.0, 1.5),
+                                  rgv_make(4.25, 2.5, -3.0), box, 0.0);
+    CHECK(dist3(d, rgv_make(-2.0, 4.5, 3.5)) < 1e-12,
+          "minimum image per axis: %g %g %g", d.x, d.y, d.z);
+    /* dy 8.5 > 5: the image below, dy - 10 = -1.5, dx 1 - delta = -3.5,
+     * then wrapped by LX = 6 to 2.5 */
+    d = rga_le_separation(rgv_make(0.0, -4.0, 0.0), rgv_make(1.0, 4.5, 0.0),
+                          box, 4.5);
+    CHECK(dist3(d, rgv_make(2.5, -1.5, 0.0)) < 1e-12,
+          "Lees-Edwards image per axis: %g %g %g", d.x, d.y, d.z);
+}
+
+/* An ideal gas in a box of unequal sides: g(r) = 1 with the ideal count
+ * from the true volume LX LY LZ, every pair through the per-axis images
+ * (no cell list); r_max below half the shortest side. */
+static void test_corr_box(void)
+{
+    enum { N = 400, CONF = 20, NB = 8 };
+    const double box[3] = {12.5, 9.0, 15.5}, rmax = 4.0;
+    rga_corr *c = NULL;
+    CHECK(rga_corr_create(box, 4.5, NB, N, 0, &c) == RG_ERR_PARAM,
+          "r_max = LY/2 refused");
+    CHECK(rga_corr_create(box, rmax, NB, N, 0, &c) == RG_OK && c, "create");
+    if (!c) return;
+    CHECK(rga_corr_cells(c) == 0, "a box of unequal sides: all pairs");
+    static rg_vec3 r[N];
+    rg_rng g;
+    rgrng_seed(&g, 4321);
+    for (int k = 0; k < CONF; k++) {
+        for (int i = 0; i < N; i++)
+            r[i] = rgv_make(box[0] * (rgrng_uniform(&g) - 0.5),
+                            box[1] * (rgrng_uniform(&g) - 0.5),
+                            box[2] * (rgrng_uniform(&g) - 0.5));
+        CHECK(rga_corr_add(c, N, r, NULL, 0.0) == RG_OK, "add");
+    }
+    rga_corr_bin b[NB];
+    CHECK(rga_corr_result(c, b, NULL) == RG_OK, "result");
+    double pairs = 0.0, ideal = 0.0;
+    for (int k = 0; k < NB; k++) pairs += b[k].pairs, ideal += b[k].ideal;
+    /* ideal = CONF N (N-1) / (2 V) (4 pi/3) rmax^3, about 2.6e5 pairs */
+    double V = box[0] * box[1] * box[2];
+    CHECK_NEAR(ideal, CONF * N * (N - 1) / (2 * V) * 4 * PI / 3 * 64, 1e-6,
+               "ideal count from LX LY LZ");
+    CHECK_NEAR(pairs / ideal, 1.0, 5 / sqrt(ideal), "g over [0, r_max)");
+    for (int k = 2; k < NB; k++)
+        CHECK_NEAR(b[k].g, 1.0, 5 * b[k].g_err, "g in each bin");
+    rga_corr_destroy(c);
+}
+
+/* Cells of a box of sides 8 x 4 x 12, n = 2: each axis cut by its own
+ * side, a cell's volume fraction from its true volume 4 x 2 x 6. */
+static void test_cells_box(void)
+{
+    const double box[3] = {8.0, 4.0, 12.0};
+    rga_cells *c = NULL;
+    CHECK(rga_cells_create(2, 8, 0, &c) == RG_OK && c, "create");
+    if (!c) return;
+    /* 3 particles in cell (1, 0, 1), 2 in (0, 1, 0), 1 in (1, 1, 0) */
+    rg_vec3 r[6] = {rgv_make(3.9, -1.9, 5.9), rgv_make(0.1, -0.1, 0.1),
+                    rgv_make(2.5, -1.0, 3.0), rgv_make(-3.9, 1.9, -5.9),
+                    rgv_make(-0.1, 0.1, -0.1), rgv_make(1.0, 1.5, -2.5)};
+    rg_vec3 v[6] = {rgv_make(1, 0, 0), rgv_make(0, 1, 0), rgv_make(0, 0, 1),
+                    rgv_make(1, 1, 0), rgv_make(0, 1, 1), rgv_make(2, 0, 0)};
+    CHECK(rga_cells_compute(c, 6, r, v, NULL, box, 0.0, 0.4, NULL, NULL) ==
+              RG_OK,
+          "compute");
+    int want[6] = {1 + 2 * (0 + 2 * 1), 1 + 2 * (0 + 2 * 1),
+                   1 + 2 * (0 + 2 * 1), 0 + 2 * (1 + 2 * 0),
+                   0 + 2 * (1 + 2 * 0), 1 + 2 * (1 + 2 * 0)};
+    for (int i = 0; i < 6; i++)
+        CHECK(c->cell_of[i] == want[i], "particle %d in cell %d, want %d", i,
+              c->cell_of[i], want[i]);
+    double dphi = (PI / 6.0) / (4.0 * 2.0 * 6.0);
+    CHECK_NEAR(c->phi[want[0]], 3 * dphi, 1e-15, "phi of 3 in 4 x 2 x 6");
+    CHECK_NEAR(c->phi[want[3]], 2 * dphi, 1e-15, "phi of 2 in 4 x 2 x 6");
+    CHECK(c->nused == 2 && c->nlone == 1 && c->nempty == 5,
+          "used %d lone %d empty %d", c->nused, c->nlone, c->nempty);
+    rga_cells_destroy(c);
+}
+
+/* The x-velocity profile in slabs of y over the side LY = box[1], and a
+ * walled profile's number density over bins of volume LX LZ H / nb. */
+static void test_profile_box(void)
+{
+    const double box[3] = {4.0, 10.0, 6.0};
+    rg_vec3 r[3] = {rgv_make(1.9, 2.0, -2.9), rgv_make(-1.5, -4.5, 2.5),
+                    rgv_make(0.5, 4.9, 0.0)};
+    rg_vec3 v[3] = {rgv_make(0.5, 0, 0), rgv_make(-1.0, 0, 0),
+                    rgv_make(2.0, 0, 0)};
+    double sum[10] = {0}, count[10] = {0};
+    rgo_profile_add(3, r, v, box, 10, sum, count);
+    CHECK(count[7] == 1 && sum[7] == 0.5 && count[0] == 1 && sum[0] == -1.0 &&
+              count[9] == 1 && sum[9] == 2.0,
+          "slabs of LY / 10: counts %g %g %g", count[0], count[7], count[9]);
+    /* LX 4, LZ 6, H 10, two bins: bins of volume 120 */
+    rgyp *p = rgyp_create(2, -5.0, 10.0, 4.0, 6.0, 0.1, 1);
+    CHECK(p != NULL, "create");
+    if (!p) return;
+    rg_vec3 w[3] = {rgv_make(0, 0, 0), rgv_make(0, 0, 0), rgv_make(0, 0, 0)};
+    rgyp_add_sample(p, 3, r, v, w, NULL, NULL, NULL, 1.0);
+    double n0, n1, e;
+    CHECK(rgyp_value(p, 0, "n", &n0, &e) == 0 &&
+              rgyp_value(p, 1, "n", &n1, &e) == 0,
+          "n column");
+    CHECK_NEAR(n0, 1.0 / 120.0, 1e-15, "n of the lower bin, LX LZ H / 2");
+    CHECK_NEAR(n1, 2.0 / 120.0, 1e-15, "n of the upper bin, LX LZ H / 2");
+    rgyp_destroy(p);
+}
+
 /* Two particles across the sheared boundary: G is their product. */
 static void test_corr_pair(void)
 {
@@ -1314,6 +1431,10 @@ int main(int argc, char **argv)
         {"vdf3_pooled", test_vdf3_pooled},
         {"flatness", test_flatness},
         {"le_separation", test_le_separation},
+        {"box_separation", test_box_separation},
+        {"corr_box", test_corr_box},
+        {"cells_box", test_cells_box},
+        {"profile_box", test_profile_box},
         {"corr_pair", test_corr_pair},
         {"corr_bin_index", test_corr_bin_index},
         {"corr_cells_vs_all", test_corr_cells_vs_all},

@@ -234,6 +234,29 @@ static void bad_config(void)
           "one block accepted");
 }
 
+/* A box of sides 30 x 12 x 30: G_CC and g(r) reach 0.49 of the shortest
+ * side (the default 10 d would be past LY/2), and a side not > 0 is
+ * refused with a message. */
+static void box_sides(void)
+{
+    rgco_config c;
+    rgco_config_default(&c);
+    rgco *o = NULL;
+    char err[256] = "";
+    const double box[3] = {30.0, 12.0, 30.0};
+    CHECK(rgco_create(&c, 100, box, 1.0, 0.4, 10, &o, err, sizeof err) ==
+              RG_OK,
+          "%s", err);
+    rgco_destroy(o);
+    o = NULL;
+    const double flat[3] = {30.0, 0.0, 30.0};
+    err[0] = '\0';
+    CHECK(rgco_create(&c, 100, flat, 1.0, 0.4, 10, &o, err, sizeof err) ==
+                  RG_ERR_PARAM &&
+              strstr(err, "side Y") && o == NULL,
+          "a side 0 accepted: %s", err);
+}
+
 /* The whole of a file, or NULL (caller frees); its length in *n. */
 static char *slurp(const char *dir, const char *name, long *n)
 {
@@ -324,6 +347,7 @@ int main(int argc, char **argv)
         {"cellobs_ideal_gas", ideal_gas},
         {"cellobs_heating_gas", heating_gas},
         {"cellobs_bad_config", bad_config},
+        {"cellobs_box_sides", box_sides},
         {"cellobs_resumed", resumed},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));

@@ -20,6 +20,7 @@
 #include "output.h"
 #include "run.h"
 #include "xyzread.h"
+#include "xyzwrite.h"
 
 /* the option parsers live in the command line (linked from its objects);
    the regression inputs of the INI and command-line fuzzers go through
@@ -550,6 +551,69 @@ static void t_xyz_round_trip(void)
     rgrun_destroy(r);
 }
 
+/* A box of sides LX != LY != LZ: Lattice and Origin per axis, read back
+ * to the same sides and the very bits of the positions; the fold takes
+ * each axis by its own side. */
+static void t_xyz_box(void)
+{
+    char err[400], dir[] = "/tmp/rg-test-xyzbox-XXXXXX";
+    CHECK(mkdtemp(dir) != NULL, "mkdtemp");
+    enum { N = 4 };
+    const double box[3] = {6.5, 9.25, 7.75};
+    rg_vec3 r[N] = {rgv_make(3.2, -4.6, 3.8), rgv_make(-3.25, 4.5, -3.875),
+                    rgv_make(0.1, 0.2, 0.3), rgv_make(-1.7, 2.9, 1.1)};
+    rg_vec3 v[N] = {rgv_make(1, 2, 3), rgv_make(-1, 0.5, 0),
+                    rgv_make(0, 0, 0.25), rgv_make(2.5, -1, 1)};
+    rgxw_frame f;
+    memset(&f, 0, sizeof f);
+    f.N = N;
+    for (int a = 0; a < 3; a++) f.box[a] = box[a];
+    f.r = r, f.v = v, f.w = v;
+    f.time = 1.5, f.e = 0.9, f.kappa = 0.4, f.mu = HUGE_VAL;
+    CHECK(rgxw_frame_write(dir, "b.xyz", &f, err, sizeof err) == RG_OK, "%s",
+          err);
+    char path[256], *text = NULL;
+    size_t len = 0;
+    snprintf(path, sizeof path, "%s/b.xyz", dir);
+    CHECK(rgd_read(path, 1 << 20, &text, &len, err, sizeof err) == RG_OK,
+          "%s", err);
+    CHECK(text && strstr(text, "Lattice=\"6.5 0 0 0 9.25 0 0 0 7.75\" "
+                               "Origin=\"-3.25 -4.625 -3.875\""),
+          "Lattice and Origin per axis");
+    rgx_config x;
+    memset(&x, 0, sizeof x);
+    CHECK(text && rgx_parse(text, len, &x, err, sizeof err) == RG_OK, "%s",
+          err);
+    CHECK(x.box[0] == box[0] && x.box[1] == box[1] && x.box[2] == box[2],
+          "box %g %g %g", x.box[0], x.box[1], x.box[2]);
+    CHECK(x.N == N && memcmp(x.r, r, sizeof r) == 0, "positions differ");
+    if (x.N == N) {
+        /* z = -LZ/2 (on the edge) stays; x = LX/2 + 1e-9 LX folds to the
+         * other side; y = LY/2 + 1e-9 LY is clamped below LY/2 */
+        x.r[0] = rgv_make(0.5 * box[0] * (1 + 2e-9), 0.5 * box[1] * (1 + 1e-9),
+                          0.5 * box[2] * (1 + 1e-9));
+        rgx_fold(&x, box);
+        CHECK(x.r[0].x < -0.5 * box[0] * (1 - 1e-8) &&
+                  x.r[0].y < 0.5 * box[1] && x.r[0].y > 0.49 * box[1] &&
+                  x.r[0].z < -0.5 * box[2] * (1 - 1e-8),
+              "folded per axis: %.17g %.17g %.17g", x.r[0].x, x.r[0].y,
+              x.r[0].z);
+        CHECK(x.r[1].z == -3.875, "the edge -LZ/2 stays: %.17g", x.r[1].z);
+    }
+    rgx_free(&x);
+    free(text);
+    /* a Lattice with a shear component: one line naming it */
+    const char *tilt = "2\nLattice=\"10 0 0 1 10 0 0 0 9\" "
+                       "Properties=pos:R:3\n0 0 0\n2 0 0\n";
+    err[0] = '\0';
+    CHECK(rgx_parse(tilt, strlen(tilt), &x, err, sizeof err) ==
+                  RG_ERR_FORMAT &&
+              strstr(err, "not diagonal") && !strchr(err, '\n'),
+          "tilted Lattice: %s", err);
+    unlink(path);
+    rmdir(dir);
+}
+
 static void t_xyz_refusals(void)
 {
     static const char *const bad[] = {
@@ -733,6 +797,7 @@ int main(int argc, char **argv)
         {"nan_hook", t_nan_hook},
         {"xyz_round_trip", t_xyz_round_trip},
         {"xyz_refusals", t_xyz_refusals},
+        {"xyz_box", t_xyz_box},
         {"regress", t_regress},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof cases[0]));

@@ -290,6 +290,42 @@ static void run_blob(void)
     free(v7);
 }
 
+/* A box of sides 4 x 8 x 12 cut 4 x 4 x 4, each axis by its own side:
+ * particles spread over each cell, all moving with that cell's own
+ * velocity, carry all of their energy in the coarse flow (share 1, every
+ * cell occupied); a particle counted in a neighbour cell lowers it. */
+static void box_cells(void)
+{
+    enum { n = 4, PER = 5, N = n * n * n * PER };
+    static rg_vec3 r[N], v[N];
+    const double box[3] = {4.0, 8.0, 12.0};
+    rg_rng g;
+    rgrng_seed(&g, 4812);
+    int i = 0;
+    for (int a = 0; a < n; a++)
+        for (int b = 0; b < n; b++)
+            for (int c = 0; c < n; c++) {
+                rg_vec3 u = rgv_make(rgrng_normal(&g), rgrng_normal(&g),
+                                     rgrng_normal(&g));
+                for (int k = 0; k < PER; k++, i++) {
+                    double q[3] = {a + 0.02 + 0.96 * rgrng_uniform(&g),
+                                   b + 0.02 + 0.96 * rgrng_uniform(&g),
+                                   c + 0.02 + 0.96 * rgrng_uniform(&g)};
+                    r[i] = rgv_make((q[0] / n - 0.5) * box[0],
+                                    (q[1] / n - 0.5) * box[1],
+                                    (q[2] / n - 0.5) * box[2]);
+                    v[i] = u;
+                }
+            }
+    rga_flowshare_result res;
+    char err[200];
+    CHECK(rga_flowshare(N, r, v, NULL, box, n, &res, NULL, err, sizeof err) ==
+              RG_OK,
+          "%s", err);
+    CHECK(res.occupied == n * n * n, "%d cells occupied", res.occupied);
+    CHECK_NEAR(res.share, 1.0, 1e-12, "share of cell-wise motion");
+}
+
 int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
@@ -297,6 +333,7 @@ int main(int argc, char **argv)
         {"lattice_mode", lattice_mode},
         {"noisy_mode", noisy_mode},
         {"bad_input", bad_input},
+        {"box_cells", box_cells},
         {"run_blob", run_blob},
     };
     return rgt_main(argc, argv, cases, (int)(sizeof cases / sizeof *cases));

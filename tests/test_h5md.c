@@ -23,6 +23,9 @@ typedef struct {
     rgxw_frame f;
 } frame_buf;
 
+/* The sides of the frames make_frame builds (a cube unless a test says) */
+static double frame_box[3] = {6.125, 6.125, 6.125};
+
 static void make_frame(frame_buf *b, int k)
 {
     memset(b, 0, sizeof *b);
@@ -35,7 +38,7 @@ static void make_frame(frame_buf *b, int k)
     }
     rgxw_frame *f = &b->f;
     f->N = NP;
-    f->box[0] = f->box[1] = f->box[2] = 6.125;
+    for (int a = 0; a < 3; a++) f->box[a] = frame_box[a];
     f->r = b->r, f->v = b->v, f->w = b->w;
     f->time = 0.75 * k + 0.01;
     f->shear = 1.0;
@@ -127,6 +130,28 @@ static void round_trip(void)
     rgh5_close(h, err, sizeof err);
 }
 
+/* A box of sides LX != LY != LZ: box/edges are the three sides, and each
+ * frame reads back with them. */
+static void box_sides(void)
+{
+    char path[300], err[512];
+    path_in(path, sizeof path, "box.h5");
+    frame_box[0] = 6.125, frame_box[1] = 8.5, frame_box[2] = 5.25;
+    write_frames(path, 3);
+    rgh5 *h = NULL;
+    CHECK(rgh5_read_open(path, &h, err, sizeof err) == RG_OK, "%s", err);
+    for (size_t k = 0; h && k < 3; k++)
+        CHECK(frame_is(h, k, (int)k), "frame %zu differs", k);
+    rgx_config x;
+    if (h && rgh5_read(h, 0, &x, err, sizeof err) == RG_OK) {
+        CHECK(x.box[0] == 6.125 && x.box[1] == 8.5 && x.box[2] == 5.25,
+              "edges %g %g %g", x.box[0], x.box[1], x.box[2]);
+        rgx_free(&x);
+    }
+    rgh5_close(h, err, sizeof err);
+    frame_box[0] = frame_box[1] = frame_box[2] = 6.125;
+}
+
 static void reopen_trims(void)
 {
     char path[300], err[512];
@@ -215,6 +240,7 @@ int main(int argc, char **argv)
     }
     static const rgt_case cases[] = {
         {"round_trip", round_trip},
+        {"box_sides", box_sides},
         {"reopen_trims", reopen_trims},
         {"refusals", refusals},
     };

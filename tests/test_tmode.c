@@ -139,6 +139,43 @@ static void t_lattice(void)
     CHECK_NEAR(res.perp, N * A * A / (4 * T) / 6, 1e-10 * N, "perp");
 }
 
+/* A box of unequal sides: u = A sin(k_y y + p) x_hat along the long axis y
+ * and u = B sin(k_z z) y_hat along z on an Mx x My x Mz lattice, each k_a =
+ * 2 pi / L_a of its own side; exact */
+static void t_lattice_box(void)
+{
+    enum { MX = 6, MY = 15, MZ = 9, N = MX * MY * MZ };
+    static rg_vec3 r[N], v[N];
+    const double box[3] = {7.35, 18.6, 11.1}, A = 0.73, B = 0.41, p = 0.4;
+    int i = 0;
+    for (int a = 0; a < MX; a++)
+        for (int b = 0; b < MY; b++)
+            for (int c = 0; c < MZ; c++, i++) {
+                double x = (a + 0.1) * box[0] / MX - 0.5 * box[0];
+                double y = (b + 0.3) * box[1] / MY - 0.5 * box[1];
+                double z = (c + 0.6) * box[2] / MZ - 0.5 * box[2];
+                r[i] = rgv_make(x, y, z);
+                v[i] = rgv_make(A * sin(2 * M_PI * y / box[1] + p),
+                                B * sin(2 * M_PI * z / box[2]), 0.0);
+            }
+    rga_tmode_result res;
+    char err[200];
+    CHECK(rga_tmode(N, r, v, NULL, box, &res, err, sizeof err) == RG_OK,
+          "%s", err);
+    double T = (A * A + B * B) / 6.0;
+    CHECK_NEAR(res.T, T, 1e-12, "T of the two shear flows");
+    CHECK_NEAR(res.E[1][0], N * A * A / (4 * T), 1e-10 * N,
+               "E_yx at k = 2 pi / LY");
+    CHECK_NEAR(res.E[2][1], N * B * B / (4 * T), 1e-10 * N,
+               "E_zy at k = 2 pi / LZ");
+    for (int a = 0; a < 3; a++) {
+        for (int b = 0; b < 3; b++)
+            if (!(a == 1 && b == 0) && !(a == 2 && b == 1))
+                CHECK_NEAR(res.E[a][b], 0.0, 1e-10, "the other modes");
+        CHECK_NEAR(res.S[a], 0.0, 1e-10, "a lattice's density modes");
+    }
+}
+
 /* the same shear on random positions with noise sigma */
 static void t_noisy_shear(void)
 {
@@ -325,6 +362,7 @@ int main(int argc, char **argv)
 {
     static const rgt_case cases[] = {
         {"maxwellian", t_maxwellian}, {"lattice", t_lattice},
+        {"lattice_box", t_lattice_box},
         {"noisy_shear", t_noisy_shear}, {"density", t_density},
         {"bad", t_bad},               {"theory", t_theory}};
     return rgt_main(argc, argv, cases, sizeof cases / sizeof *cases);

@@ -235,9 +235,9 @@ _KV = re.compile(r'(\w+)=("([^"]*)"|\S+)')
 
 def read_xyz(path):
     """An extended XYZ configuration of roughgas (final.xyz, a snapshot):
-    a dict with N, L, time, shear_offset, positions, velocities, spins,
-    radius (numpy arrays) and the comment line's key=value pairs in
-    properties."""
+    a dict with N, L (the x side), box (the sides LX, LY, LZ), time,
+    shear_offset, positions, velocities, spins, radius (numpy arrays) and
+    the comment line's key=value pairs in properties."""
     try:
         with open(path, encoding="utf-8") as f:
             first = f.readline()
@@ -270,7 +270,10 @@ def read_xyz(path):
         start, n, _ = cols[name]
         return num[:, start - 1:start - 1 + n].copy()
     lattice = [float(x) for x in props.get("Lattice", "nan").split()]
-    cfg = Run(N=N, L=lattice[0], properties=props,
+    # the sides LX, LY, LZ of the diagonal Lattice (NaN without one)
+    box = [lattice[k] if len(lattice) == 9 else float("nan")
+           for k in (0, 4, 8)]
+    cfg = Run(N=N, L=lattice[0], box=np.array(box), properties=props,
               time=float(props.get("Time", "nan")),
               shear_offset=float(props.get("shear_offset", "0")),
               positions=block("pos"), velocities=block("velo"),

@@ -82,6 +82,12 @@ static int box_ok(const double box[3])
     return 1;
 }
 
+/* The volume of one of the n^3 cells, box[0]/n x box[1]/n x box[2]/n. */
+static double cell_volume(const double box[3], int n)
+{
+    return (box[0] / n) * (box[1] / n) * (box[2] / n);
+}
+
 /* The cell of position x: ix + n (iy + n iz), each axis by its own side. */
 static int cell_index(rg_vec3 x, const double box[3], int n)
 {
@@ -100,7 +106,6 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
         !(kappa >= 0.0) || !isfinite(kappa))
         return RG_ERR_PARAM;
     int n = c->n, nc = c->ncell;
-    double hx = box[0] / n, hy = box[1] / n, hz = box[2] / n;
     double inertia = 0.25 * kappa;
     c->N = N;
     for (int a = 0; a < 3; a++) c->box[a] = box[a];
@@ -122,7 +127,7 @@ rg_status rga_cells_compute(rga_cells *c, int N, const rg_vec3 *r,
         c->mean_v[k] = rgv_add(c->mean_v[k], v[i]);
         if (w) c->mean_w[k] = rgv_add(c->mean_w[k], w[i]);
     }
-    double vol = hx * hy * hz;
+    double vol = cell_volume(box, n);
     c->nused = c->nlone = c->nempty = 0;
     for (int k = 0; k < nc; k++) {
         int m = c->count[k];
@@ -195,7 +200,6 @@ rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
     if (N < 0 || N > c->nmax || !box_ok(box) || !isfinite(shear))
         return RG_ERR_PARAM;
     int n = c->n, nc = c->ncell;
-    double hx = box[0] / n, hy = box[1] / n, hz = box[2] / n;
     c->N = N;
     for (int a = 0; a < 3; a++) c->box[a] = box[a];
     c->shear = shear;
@@ -221,7 +225,7 @@ rg_status rga_cells_compute_mix(rga_cells *c, int N, const rg_vec3 *r,
         c->mean_v[k] = rgv_add(c->mean_v[k], rgv_scale(v[i], m[i]));
         if (w) c->mean_w[k] = rgv_add(c->mean_w[k], rgv_scale(w[i], I[i]));
     }
-    double vol = hx * hy * hz;
+    double vol = cell_volume(box, n);
     c->nused = c->nlone = c->nempty = 0;
     for (int k = 0; k < nc; k++) {
         int cnt = c->count[k];
