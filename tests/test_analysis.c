@@ -1017,33 +1017,35 @@ static void test_corr_box(void)
     rga_corr_destroy(c);
 }
 
-/* Cells of a box of sides 8 x 4 x 12, n = 2: each axis cut by its own
- * side, a cell's volume fraction from its true volume 4 x 2 x 6. */
+/* Cells of a box of sides 9 x 4.5 x 12, n = 3: each axis cut by its own
+ * side (particles near the cells' edges, so that a longer or a shorter
+ * side moves one), a cell's volume fraction from its true volume
+ * 3 x 1.5 x 4. */
 static void test_cells_box(void)
 {
-    const double box[3] = {8.0, 4.0, 12.0};
+    const double box[3] = {9.0, 4.5, 12.0};
     rga_cells *c = NULL;
-    CHECK(rga_cells_create(2, 8, 0, &c) == RG_OK && c, "create");
+    CHECK(rga_cells_create(3, 8, 0, &c) == RG_OK && c, "create");
     if (!c) return;
-    /* 3 particles in cell (1, 0, 1), 2 in (0, 1, 0), 1 in (1, 1, 0) */
-    rg_vec3 r[6] = {rgv_make(3.9, -1.9, 5.9), rgv_make(0.1, -0.1, 0.1),
-                    rgv_make(2.5, -1.0, 3.0), rgv_make(-3.9, 1.9, -5.9),
-                    rgv_make(-0.1, 0.1, -0.1), rgv_make(1.0, 1.5, -2.5)};
+    /* 3 particles in cell (2, 0, 2), 2 in (0, 2, 0), 1 in (1, 1, 1) */
+    rg_vec3 r[6] = {rgv_make(4.4, -2.2, 5.9), rgv_make(1.6, -0.8, 2.1),
+                    rgv_make(3.0, -1.5, 4.0), rgv_make(-4.4, 2.2, -5.9),
+                    rgv_make(-1.6, 0.8, -2.1), rgv_make(0.0, 0.0, 0.0)};
     rg_vec3 v[6] = {rgv_make(1, 0, 0), rgv_make(0, 1, 0), rgv_make(0, 0, 1),
                     rgv_make(1, 1, 0), rgv_make(0, 1, 1), rgv_make(2, 0, 0)};
     CHECK(rga_cells_compute(c, 6, r, v, NULL, box, 0.0, 0.4, NULL, NULL) ==
               RG_OK,
           "compute");
-    int want[6] = {1 + 2 * (0 + 2 * 1), 1 + 2 * (0 + 2 * 1),
-                   1 + 2 * (0 + 2 * 1), 0 + 2 * (1 + 2 * 0),
-                   0 + 2 * (1 + 2 * 0), 1 + 2 * (1 + 2 * 0)};
+    const int A = 2 + 3 * (0 + 3 * 2), B = 0 + 3 * (2 + 3 * 0),
+              C = 1 + 3 * (1 + 3 * 1);
+    int want[6] = {A, A, A, B, B, C};
     for (int i = 0; i < 6; i++)
         CHECK(c->cell_of[i] == want[i], "particle %d in cell %d, want %d", i,
               c->cell_of[i], want[i]);
-    double dphi = (PI / 6.0) / (4.0 * 2.0 * 6.0);
-    CHECK_NEAR(c->phi[want[0]], 3 * dphi, 1e-15, "phi of 3 in 4 x 2 x 6");
-    CHECK_NEAR(c->phi[want[3]], 2 * dphi, 1e-15, "phi of 2 in 4 x 2 x 6");
-    CHECK(c->nused == 2 && c->nlone == 1 && c->nempty == 5,
+    double dphi = (PI / 6.0) / (3.0 * 1.5 * 4.0);
+    CHECK_NEAR(c->phi[A], 3 * dphi, 1e-15, "phi of 3 in 3 x 1.5 x 4");
+    CHECK_NEAR(c->phi[B], 2 * dphi, 1e-15, "phi of 2 in 3 x 1.5 x 4");
+    CHECK(c->nused == 2 && c->nlone == 1 && c->nempty == 24,
           "used %d lone %d empty %d", c->nused, c->nlone, c->nempty);
     rga_cells_destroy(c);
 }
