@@ -194,13 +194,15 @@ static void test_cells_piecewise(void)
     }
     rga_cells *c = NULL;
     CHECK(rga_cells_create(n, s.N - 1, 0, &c) == RG_OK, "create");
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C,
+                            s.Om) ==
               RG_ERR_PARAM,
           "N above capacity refused");
     rga_cells_destroy(c);
     CHECK(rga_cells_create(n, s.N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C,
+                            s.Om) ==
               RG_OK,
           "compute");
     double vol = pow(L / n, 3.0);
@@ -254,7 +256,8 @@ static void test_cells_piecewise(void)
     rga_hist_destroy(hp);
     rga_hist_destroy(ht);
     /* no spins */
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, RGT_CUBE(L), 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, RGT_CUBE(L), 0.0, kappa,
+                            s.C, s.Om) ==
               RG_OK,
           "compute without spins");
     CHECK(isnan(c->theta_mean) && isnan3(s.Om[s.N - 1]) &&
@@ -305,7 +308,8 @@ static void test_cells_shear(void)
         rga_cells *c = NULL;
         CHECK(rga_cells_create(n, s.N, flags, &c) == RG_OK && c, "create");
         if (!c) return;
-        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), shear, kappa, s.C, s.Om) ==
+        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), shear,
+                                kappa, s.C, s.Om) ==
                   RG_OK,
               "compute");
         int bad = 0;
@@ -369,9 +373,11 @@ static void test_cells_gas(void)
             r[i] = rand_box(&g, L);
             v[i] = rand_normal3(&g, sig);
         }
-        CHECK(rga_cells_compute(c0, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C0, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c0, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C0,
+                                NULL) == RG_OK,
               "c0");
-        CHECK(rga_cells_compute(c1, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C1, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c1, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C1,
+                                NULL) == RG_OK,
               "c1");
         for (int i = 0; i < N; i++) {
             int m = c0->count[c0->cell_of[i]];
@@ -952,12 +958,13 @@ static void test_le_separation(void)
     CHECK(dist3(d, rgv_make(0.5, 0.4, -0.3)) < 1e-12, "wrapped: %g %g %g", d.x, d.y,
           d.z);
     /* |dx| just below L/2 stays, just above wraps */
-    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2), RGT_CUBE(L),
-                          0.0);
+    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2),
+                          RGT_CUBE(L), 0.0);
     CHECK(dist3(d, rgv_make(-4.5, 0.0, 4.4)) < 1e-12, "near L/2: %g %g %g", d.x,
           d.y, d.z);
     /* inside the box: plain minimum image, delta irrelevant */
-    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9), RGT_CUBE(L), 6.1);
+    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9),
+                          RGT_CUBE(L), 6.1);
     CHECK(dist3(d, rgv_make(-0.2, 0.2, 0.3)) < 1e-12, "periodic: %g %g %g", d.x,
           d.y, d.z);
 }
@@ -1089,7 +1096,8 @@ static void test_corr_pair(void)
     rg_vec3 C[2] = {rgv_make(1.0, 2.0, 3.0), rgv_make(0.5, -1.0, 2.0)};
     for (int all = 0; all <= 1; all++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, all, &c) == RG_OK && c, "create");
+        CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, all, &c) == RG_OK && c,
+              "create");
         if (!c) return;
         CHECK((rga_corr_cells(c) == 0) == (all == 1), "cells %d", rga_corr_cells(c));
         CHECK(rga_corr_add(c, 2, r, C, delta) == RG_OK, "add");
@@ -1136,7 +1144,8 @@ static void test_corr_bin_index(void)
     rgrng_seed(&g, 99);
     for (int t = 0; t < 3; t++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(RGT_CUBE(30.0), rmaxs[t], nbins[t], 4, 0, &c) == RG_OK && c,
+        CHECK(rga_corr_create(RGT_CUBE(30.0), rmaxs[t], nbins[t], 4, 0,
+                              &c) == RG_OK && c,
               "create");
         if (!c) return;
         double dr = rmaxs[t] / nbins[t];
@@ -1176,8 +1185,10 @@ static void test_corr_cells_vs_all(void)
     for (int t = 0; t < 4; t++) {
         double L = Ls[t];
         rga_corr *a = NULL, *b = NULL;
-        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 0, &a) == RG_OK, "cells");
-        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 1, &b) == RG_OK, "all pairs");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 0, &a) == RG_OK,
+              "cells");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 1, &b) == RG_OK,
+              "all pairs");
         if (!a || !b) return;
         CHECK(rga_corr_cells(a) == (int)floor(L / rmax) && rga_corr_cells(a) >= 4,
               "L %g: %d cells", L, rga_corr_cells(a));
@@ -1284,8 +1295,10 @@ static void test_corr_ideal(void)
     const double L = 40.0, rmax = 6.0, sig = 1.2;
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *C = malloc((size_t)N * sizeof *C);
     rga_corr *c = NULL, *c2 = NULL;
-    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK, "create");
-    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c2) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK,
+          "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c2) == RG_OK,
+          "create");
     if (!r || !C || !c || !c2) return;
     CHECK(rga_corr_cells(c) == 6, "cells %d", rga_corr_cells(c));
     for (int conf = 0; conf < nconf; conf++) {
@@ -1351,7 +1364,8 @@ static void test_corr_lattice_sc(void)
         for (int t = 0; t < 3; t++) {
             double delta = t == 0 ? 0.0 : t == 1 ? 2.0 * a : 0.5 * a;
             rga_corr *c = NULL;
-            CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, all, &c) == RG_OK && c,
+            CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, all,
+                                  &c) == RG_OK && c,
                   "create");
             if (!c) return;
             CHECK(all || rga_corr_cells(c) == 4, "4 cells");
@@ -1398,7 +1412,8 @@ static void test_corr_lattice_fcc(void)
                                       -0.5 * L + (y + basis[q][1] + 0.25) * a,
                                       -0.5 * L + (z + basis[q][2] + 0.25) * a);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK && c, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK && c,
+          "create");
     if (!c) return;
     CHECK(rga_corr_cells(c) == 0, "all pairs for L < 3 r_max");
     rga_corr_add(c, N, r, NULL, 0.0);

@@ -64,9 +64,11 @@ static void t_equal_masses(void)
         CHECK(rga_cells_create(5, N, flags, &a) == RG_OK, "create");
         CHECK(rga_cells_create(5, N, flags, &b) == RG_OK, "create");
         if (!a || !b) return;
-        CHECK(rga_cells_compute(a, N, r, v, w, RGT_CUBE(L), 0.7, kappa, C1, O1) == RG_OK,
+        CHECK(rga_cells_compute(a, N, r, v, w, RGT_CUBE(L), 0.7, kappa, C1,
+                                O1) == RG_OK,
               "compute");
-        CHECK(rga_cells_compute_mix(b, N, r, v, w, RGT_CUBE(L), 0.7, m, I, d3, C2, O2) ==
+        CHECK(rga_cells_compute_mix(b, N, r, v, w, RGT_CUBE(L), 0.7, m, I, d3,
+                                    C2, O2) ==
                   RG_OK,
               "compute_mix");
         double worst = 0.0;
@@ -115,7 +117,8 @@ static void t_definition(void)
     rga_cells *c = NULL;
     CHECK(rga_cells_create(4, N, 0, &c) == RG_OK, "create");
     if (!c) return;
-    CHECK(rga_cells_compute_mix(c, N, r, v, w, RGT_CUBE(L), 1.3, m, I, d3, C, O) == RG_OK,
+    CHECK(rga_cells_compute_mix(c, N, r, v, w, RGT_CUBE(L), 1.3, m, I, d3, C,
+                                O) == RG_OK,
           "compute");
     int nc = c->ncell;
     rg_vec3 *P = calloc((size_t)nc, sizeof *P), *S = calloc((size_t)nc, sizeof *S);
@@ -186,7 +189,8 @@ static void t_bias(void)
         double n[2] = {0, 0};
         for (int k = 0; k < CONF; k++) {
             ideal_mixture(&g, N, L, 0.0, T, m, I, r, v, w);
-            CHECK(rga_cells_compute_mix(c, N, r, v, w, RGT_CUBE(L), 0.0, m, I, d3, C,
+            CHECK(rga_cells_compute_mix(c, N, r, v, w, RGT_CUBE(L), 0.0, m, I,
+                                        d3, C,
                                         O) == RG_OK,
                   "compute");
             for (int i = 0; i < N; i++) {
@@ -231,7 +235,8 @@ static rgco *observer(int N, double L, int nconf, int ns, const int *spec,
     cc.corr_every = 4;
     rgco *o = NULL;
     char err[300];
-    CHECK(rgco_create(&cc, N, RGT_CUBE(L), 0.5, kap ? kap[0] : 0.4, (size_t)nconf, &o, err,
+    CHECK(rgco_create(&cc, N, RGT_CUBE(L), 0.5, kap ? kap[0] : 0.4,
+                      (size_t)nconf, &o, err,
                       sizeof err) == RG_OK,
           "%s", err);
     if (o && ns > 0)

@@ -45,7 +45,8 @@ static rgco *observer(int N, double L, int nconf, int corr_every)
     c.corr_every = corr_every;
     rgco *o = NULL;
     char err[256];
-    CHECK(rgco_create(&c, N, RGT_CUBE(L), 1.0, 0.4, (size_t)nconf, &o, err, sizeof err) == 0,
+    CHECK(rgco_create(&c, N, RGT_CUBE(L), 1.0, 0.4, (size_t)nconf, &o, err,
+                      sizeof err) == 0,
           "%s", err);
     return o;
 }
@@ -229,7 +230,8 @@ static void bad_config(void)
     c.blocks = 1;
     rgco *o = NULL;
     char err[256] = "";
-    CHECK(rgco_create(&c, 100, RGT_CUBE(10.0), 1.0, 0.4, 10, &o, err, sizeof err) != 0 &&
+    CHECK(rgco_create(&c, 100, RGT_CUBE(10.0), 1.0, 0.4, 10, &o, err,
+                      sizeof err) != 0 &&
               err[0] != '\0' && o == NULL,
           "one block accepted");
 }

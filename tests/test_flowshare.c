@@ -64,7 +64,8 @@ static void homogeneous_case(const double *m, int n, const char *what)
                             drift.z + sd * rgrng_normal(&g));
         }
         rga_flowshare_result res, fine, coarse;
-        CHECK(rga_flowshare(N, r, v, m, RGT_CUBE(L), n, &res, NULL, err, sizeof err) == RG_OK,
+        CHECK(rga_flowshare(N, r, v, m, RGT_CUBE(L), n, &res, NULL, err,
+                            sizeof err) == RG_OK,
               "%s", err);
         /* the same grid as the coarse one of twice the cells per side */
         CHECK(rga_flowshare(N, r, v, m, RGT_CUBE(L), 2 * n, &fine, &coarse, err,
@@ -123,7 +124,8 @@ static void lattice_mode(void)
         double want = 8.0 / pow(M * sin(M_PI / M), 2);
         for (int n = 2; n <= 4; n += 2) {
             rga_flowshare_result res;
-            CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), n, &res, NULL, err, sizeof err) ==
+            CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), n, &res, NULL, err,
+                                sizeof err) ==
                       RG_OK,
                   "%s", err);
             CHECK_NEAR(res.share, want, 1e-12, "lattice mode share");
@@ -134,7 +136,8 @@ static void lattice_mode(void)
     }
     /* one cell: no flow beyond the mean, and a homogeneous value of 0 */
     rga_flowshare_result res;
-    CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), 1, &res, NULL, err, sizeof err) == RG_OK,
+    CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), 1, &res, NULL, err,
+                        sizeof err) == RG_OK,
           "%s", err);
     CHECK(fabs(res.share) < 1e-14 && res.expected == 0.0,
           "one cell: share %g, expected %g", res.share, res.expected);
@@ -156,7 +159,8 @@ static void noisy_mode(void)
     char err[200];
     for (int n = 2; n <= 4; n += 2) {
         rga_flowshare_result res;
-        CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), n, &res, NULL, err, sizeof err) ==
+        CHECK(rga_flowshare(N, r, v, NULL, RGT_CUBE(L), n, &res, NULL, err,
+                            sizeof err) ==
                   RG_OK,
               "%s", err);
         double K = n * n * n;
@@ -175,24 +179,32 @@ static void bad_input(void)
     double m[3] = {1, 0, 1};
     rga_flowshare_result res;
     char err[200];
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 3, &res, &res, err, sizeof err) ==
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 3, &res, &res, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "a coarse grid of an odd one");
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 0, &res, NULL, err, sizeof err) ==
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 0, &res, NULL, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "n = 0");
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), RGA_FLOWSHARE_MAXN + 1, &res, NULL, err,
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), RGA_FLOWSHARE_MAXN + 1,
+                        &res, NULL, err,
                         sizeof err) == RG_ERR_PARAM, "n too large");
-    CHECK(rga_flowshare(1, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err, sizeof err) ==
+    CHECK(rga_flowshare(1, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "N = 1");
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(0), 2, &res, NULL, err, sizeof err) ==
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(0), 2, &res, NULL, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "L = 0");
-    CHECK(rga_flowshare(3, r, v, m, RGT_CUBE(10), 2, &res, NULL, err, sizeof err) ==
+    CHECK(rga_flowshare(3, r, v, m, RGT_CUBE(10), 2, &res, NULL, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "mass 0");
     v[2].z = NAN;
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err, sizeof err) ==
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err,
+                        sizeof err) ==
               RG_ERR_PARAM, "NaN velocity");
     /* at rest: no share (NaN), not an error */
     for (int i = 0; i < 3; i++) v[i] = rgv_make(0.5, 0.5, 0.5);
-    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err, sizeof err) == RG_OK,
+    CHECK(rga_flowshare(3, r, v, NULL, RGT_CUBE(10), 2, &res, NULL, err,
+                        sizeof err) == RG_OK,
           "%s", err);
     CHECK(isnan(res.share), "at rest: share %g", res.share);
 }

@@ -274,9 +274,11 @@ static void t_observer(void)
     cc.corr_every = 0;
     rgco *o, *sh;
     char err[256];
-    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 0.0, 0.4, K, &o, err, sizeof err) == RG_OK,
+    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 0.0, 0.4, K, &o, err,
+                      sizeof err) == RG_OK,
           "%s", err);
-    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 1.0, 0.4, K, &sh, err, sizeof err) == RG_OK,
+    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 1.0, 0.4, K, &sh, err,
+                      sizeof err) == RG_OK,
           "%s", err);
     rg_rng g;
     rgrng_seed(&g, 4411);
@@ -314,7 +316,8 @@ static void t_observer(void)
     rgw_out wr = {buf, 0};
     rgco_state_put(o, &wr);
     rgco *o2;
-    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 0.0, 0.4, K, &o2, err, sizeof err) == RG_OK,
+    CHECK(rgco_create(&cc, M, RGT_CUBE(L), 0.0, 0.4, K, &o2, err,
+                      sizeof err) == RG_OK,
           "%s", err);
     rgw_in in = {buf, wr.pos, 0, 0};
     CHECK(rgco_state_get(o2, &in, err, sizeof err) == RG_OK, "%s", err);

@@ -124,7 +124,8 @@ static void t_lattice(void)
             }
     rga_tmode_result res;
     char err[200];
-    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK, "%s",
+    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK,
+          "%s",
           err);
     double T = A * A / 6.0;
     CHECK_NEAR(res.T, T, 1e-12, "T of the shear flow");
@@ -190,7 +191,8 @@ static void t_noisy_shear(void)
                         sigma * rgrng_normal(&g), sigma * rgrng_normal(&g));
     rga_tmode_result res;
     char err[200];
-    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK, "%s",
+    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK,
+          "%s",
           err);
     double T = sigma * sigma + A * A / 6.0;
     double want = N * A * A / (4 * T);
@@ -225,7 +227,8 @@ static void t_density(void)
     }
     rga_tmode_result res;
     char err[200];
-    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK, "%s",
+    CHECK(rga_tmode(N, r, v, NULL, RGT_CUBE(L), &res, err, sizeof err) == RG_OK,
+          "%s",
           err);
     double want = N * eps * eps / 4;
     CHECK_NEAR(res.S[0], want, 4 * sqrt(2 * want) + 10, "S_x of the wave");
@@ -239,17 +242,22 @@ static void t_bad(void)
     double m[2] = {1, 0};
     rga_tmode_result res;
     char err[200];
-    CHECK(rga_tmode(1, r, v, NULL, RGT_CUBE(5), &res, err, sizeof err) == RG_ERR_PARAM,
+    CHECK(rga_tmode(1, r, v, NULL, RGT_CUBE(5), &res, err,
+                    sizeof err) == RG_ERR_PARAM,
           "N 1");
-    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(0), &res, err, sizeof err) == RG_ERR_PARAM,
+    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(0), &res, err,
+                    sizeof err) == RG_ERR_PARAM,
           "L 0");
-    CHECK(rga_tmode(2, r, v, m, RGT_CUBE(5), &res, err, sizeof err) == RG_ERR_PARAM,
+    CHECK(rga_tmode(2, r, v, m, RGT_CUBE(5), &res, err,
+                    sizeof err) == RG_ERR_PARAM,
           "mass 0");
     v[1].y = NAN;
-    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(5), &res, err, sizeof err) == RG_ERR_PARAM,
+    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(5), &res, err,
+                    sizeof err) == RG_ERR_PARAM,
           "NaN");
     v[0] = v[1] = rgv_make(0.3, 0, 0);
-    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(5), &res, err, sizeof err) == RG_ERR_PARAM,
+    CHECK(rga_tmode(2, r, v, NULL, RGT_CUBE(5), &res, err,
+                    sizeof err) == RG_ERR_PARAM,
           "T 0");
     rga_tmode_theory_result th;
     CHECK(rga_tmode_theory(1.1, 0, 0.4, 0.01, 100, &th, err, sizeof err) ==

@@ -27,7 +27,8 @@ rg_status rggr_measure(const rggr_params *p, rgco_summary *out, char *err,
     rgrun_cells_config(N, &cc);
     cc.corr_every = 0;
     rgco *o = NULL;
-    if (rgco_create(&cc, N, (double[3]){L, L, L}, p->shear, p->kappa, p->nconf, &o, err, len))
+    if (rgco_create(&cc, N, (double[3]){L, L, L}, p->shear, p->kappa, p->nconf,
+                    &o, err, len))
         return RG_ERR_PARAM;
     rg_vec3 *x = malloc(3 * (size_t)N * sizeof *x);
     rg_status st = x ? RG_OK : RG_ERR_NOMEM;

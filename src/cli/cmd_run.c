@@ -439,7 +439,8 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
             rg_param_store(rg_param_find(keys[k]), &o->c, file_val[k]);
     }
-    double phi = vol / (x.box[0] * x.box[2] * (x.box[1] - rgs_wall_gap_params(p)));
+    double phi =
+        vol / (x.box[0] * x.box[2] * (x.box[1] - rgs_wall_gap_params(p)));
     if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
         cli_error("--from %s holds %d particles, --N says %d", o->from, x.N,
                   p->N);
@@ -466,7 +467,8 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     int fs = from_species(o, &x);
     if (fs < 0) goto bad;
     p->phi = round;
-    if (fabs(rgs_box_side_params(p) - x.box[0]) > 1e-12 * x.box[0]) p->phi = phi;
+    if (fabs(rgs_box_side_params(p) - x.box[0]) > 1e-12 * x.box[0])
+        p->phi = phi;
     if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
         cli_error("--from %s: %s", o->from, err);
         goto bad;

@@ -49,9 +49,10 @@
  *   rga_corr   g(r) and G_CC^aa(r) through periodic and Lees-Edwards images.
  *              Cell list of side h >= r_max, each pair of neighbouring
  *              cells visited once: O(N (1 + 14 n h^3)), n = N / L^3, when
- *              the box is a cube of side L >= 4 r_max; otherwise all pairs, O(N^2 / 2) (~190 ms at
- *              N = 8000, ~1.2 s at 16000). Per configuration: r_max = 5:
- *              4 ms (16000: 8 ms); r_max = 10: 26 ms (16000: 50 ms).
+ *              the box is a cube of side L >= 4 r_max; otherwise all
+ *              pairs, O(N^2 / 2) (~190 ms at N = 8000, ~1.2 s at
+ *              16000). Per configuration: r_max = 5: 4 ms (16000: 8 ms);
+ *              r_max = 10: 26 ms (16000: 50 ms).
  *   rga_flatness3  flatness <x^4>/<x^2>^2 of one configuration   O(N)
  *   rga_flowshare  share of the kinetic energy in the mean velocities of
  *              n^3 cells, and its homogeneous value       O(N + n^3)

@@ -78,8 +78,8 @@ static rg_status attach(rgco *o, char *err, size_t len)
 }
 
 rg_status rgco_create(const rgco_config *c, int N, const double box[3],
-                double shear, double kappa, size_t expected, rgco **out, char *err,
-                size_t len)
+                      double shear, double kappa, size_t expected, rgco **out,
+                      char *err, size_t len)
 {
     if (c->cells < 1 || c->cells > 100 || c->blocks < 2 ||
         c->blocks > RGCO_MAXBLOCK || c->corr_every < 0 || c->corr_bins < 1 ||

@@ -53,8 +53,9 @@ static rg_status cells_create(const rgco_ctx *x, void **self, char *err,
         rga_hist_create(-1.0, 1.0, 100, &o->cosp) != RG_OK)
         goto nomem;
     /* local volume fraction: a cell of k particles has phi = k dphi, dphi =
-     * (pi/6) / V_cell (V_cell = LX LY LZ / n^3), so the bins are whole multiples of dphi centred on
-     * the values that occur (finer bins would be a comb of empty ones):
+     * (pi/6) / V_cell (V_cell = LX LY LZ / n^3), so the bins are whole
+     * multiples of dphi centred on the values that occur (finer bins would
+     * be a comb of empty ones):
      * one occupancy a bin up to 20 particles a cell on average, and 120
      * bins, at least 6 times the mean */
     int n = x->c.cells;

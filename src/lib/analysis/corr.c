@@ -631,7 +631,8 @@ rg_status rga_corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
 rg_status rga_corr_merge(rga_corr *dst, const rga_corr *src)
 {
     assert(dst && src);
-    if (!same_box(dst, src) || dst->r_max != src->r_max || dst->nbin != src->nbin)
+    if (!same_box(dst, src) || dst->r_max != src->r_max ||
+        dst->nbin != src->nbin)
         return RG_ERR_PARAM;
     dst->nconf += src->nconf;
     dst->ideal += src->ideal;

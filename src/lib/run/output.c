@@ -488,8 +488,9 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
  * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
  * '-' in a name written '_' (keys as ASE and OVITO read them). */
 /* The parameters of c as key=value for the comment line of a frame at
- * time t in a box of side L along x: moving bumps' offset (wall-bump-shift) as it
- * is at t, so that a run --from the frame finds them there. */
+ * time t in a box of side L along x: moving bumps' offset
+ * (wall-bump-shift) as it is at t, so that a run --from the frame finds
+ * them there. */
 static void xyz_parameters(const rg_run_config *c, double t, double L,
                            char *buf, size_t len)
 {
@@ -565,7 +566,8 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
         }
     }
     char extra[1024] = "";
-    if (run) xyz_parameters(rgrun_config(run), x.time, x.box[0], extra, sizeof extra);
+    if (run) xyz_parameters(rgrun_config(run), x.time, x.box[0], extra,
+                            sizeof extra);
     rg_status st = rgxw_frame_write_extra(dir, name, &x, extra, err, len);
     free(spec);
     free(r);
@@ -614,7 +616,8 @@ rg_status rgout_snapshots(const char *snapdir, const rg_run *run, char *err,
         char name[64];
         snprintf(name, sizeof name, "snap-%06zu.xyz", num);
         char extra[1024];
-        xyz_parameters(rgrun_config(run), x.time, x.box[0], extra, sizeof extra);
+        xyz_parameters(rgrun_config(run), x.time, x.box[0], extra,
+                       sizeof extra);
         rg_status st = rgxw_frame_write_extra(snapdir, name, &x, extra, err,
                                               len);
         if (st != RG_OK) return st;

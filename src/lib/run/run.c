@@ -629,8 +629,8 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rgrun_cells_config(r->N, &cc);
     size_t expected = measured_expected(r);
     double L = rgs_box_side_params(&r->c.p);
-    if (rgco_create(&cc, r->N, (double[3]){L, L, L}, r->c.p.shear, r->c.p.kappa, expected,
-                    &r->cells, err, len) != 0)
+    if (rgco_create(&cc, r->N, (double[3]){L, L, L}, r->c.p.shear,
+                    r->c.p.kappa, expected, &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
     if (r->ns == 0) return RG_OK;
     /* a mixture: ids in species order (species_of is NULL in a run) */
