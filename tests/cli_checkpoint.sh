@@ -333,7 +333,7 @@ bad_xyz "an empty file" 'line 1'
 sed '2s/Lattice="[^"]*"//' "$X" >"$T/b.xyz"
 bad_xyz "a file without Lattice" 'Lattice'
 sed '2s/Lattice="\([^ ]*\) 0 /Lattice="\1 1 /' "$X" >"$T/b.xyz"
-bad_xyz "a non-cubic Lattice" 'Lattice|cube'
+bad_xyz "a tilted (non-diagonal) Lattice" 'Lattice|cube'
 sed '2s/Properties=[^ ]*//' "$X" >"$T/b.xyz"
 bad_xyz "a file without Properties" 'Properties'
 sed '7s/^S [^ ]*/S abc/' "$X" >"$T/b.xyz"
