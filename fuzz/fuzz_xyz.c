@@ -22,12 +22,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rg_run_config c;
     rgrun_config_default(&c);
     c.p.N = x.N;
-    c.p.phi = x.N * (M_PI / 6.0) / (x.L * x.L * x.L);
+    c.p.phi = x.N * (M_PI / 6.0) / (x.box[0] * x.box[1] * x.box[2]);
     c.p.shear = isnan(x.shear) ? 0.0 : x.shear;
     c.warmup = 0;
     c.collisions = 5;
     if (x.N <= 5000 && rgrun_config_check(&c, err, sizeof err) == RG_OK) {
-        rgx_fold(&x, rgs_box_side(c.p.N, c.p.phi));
+        double L = rgs_box_side(c.p.N, c.p.phi);
+        rgx_fold(&x, (double[3]){L, L, L});
         rg_vec3 *z = calloc((size_t)x.N, sizeof *z);
         rg_run *r = NULL;
         if (z && rgrun_create_state(&c, x.r, x.v ? x.v : z, x.w ? x.w : z, &r,

@@ -52,7 +52,7 @@ static void analyse_help(FILE *f)
             "--snapshot-every K), else the run's H5MD trajectory\n(roughgas "
             "run --trajectory-every K), else DIR/final.xyz, or the extended "
             "XYZ\nfiles and every frame of the trajectories (.h5) given.\n"
-            "They must agree in N, L, shear and kappa, and hold velocities "
+            "They must agree in N, box, shear and kappa, and hold velocities "
             "and spins.\nAnalysing every measured sample of a run "
             "(--snapshot-every 1) gives the run's\nown cell-wise results.\n\n"
             "options:\n"
