@@ -526,9 +526,12 @@ static rg_status corr_add2(rga_corr *c, const rg_vec3 *C, rga_corr *d,
     corr_conf(c, N, C);
     if (d) corr_conf(d, N, D);
     if (c->m == 0) {
+        /* local copies: the sums written per pair cannot alias them */
+        const double box[3] = {c->box[0], c->box[1], c->box[2]};
+        const double inv[3] = {c->inv[0], c->inv[1], c->inv[2]};
         for (int i = 0; i < N; i++)
             for (int j = i + 1; j < N; j++) {
-                rg_vec3 sep = le_sep(r[i], r[j], c->box, c->inv, delta);
+                rg_vec3 sep = le_sep(r[i], r[j], box, inv, delta);
                 pair_add(c, C, i, j, sep);
                 if (d) pair_add(d, D, i, j, sep);
             }
