@@ -474,8 +474,9 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         goto bad;
     }
     double L = rgs_box_side_params(p);
-    if (!(fabs(L - x.box[0]) <= 1e-12 * x.box[0]) || x.box[1] != x.box[0] ||
-        x.box[2] != x.box[0]) {
+    if (!(fabs(L - x.box[0]) <= 1e-12 * x.box[0]) ||
+        !(fabs(L - x.box[1]) <= 1e-12 * x.box[1]) ||
+        !(fabs(L - x.box[2]) <= 1e-12 * x.box[2])) {
         cli_error("--from %s: box %.17g x %.17g x %.17g cannot be reproduced",
                   o->from, x.box[0], x.box[1], x.box[2]);
         goto bad;
