@@ -20,8 +20,10 @@
 
 #include "analysis.h"
 #include "harness.h"
+#include "observe.h"
 #include "rng.h"
 #include "vec.h"
+#include "yprofile.h"
 
 #define PI 3.14159265358979323846
 
@@ -192,13 +194,15 @@ static void test_cells_piecewise(void)
     }
     rga_cells *c = NULL;
     CHECK(rga_cells_create(n, s.N - 1, 0, &c) == RG_OK, "create");
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C,
+                            s.Om) ==
               RG_ERR_PARAM,
           "N above capacity refused");
     rga_cells_destroy(c);
     CHECK(rga_cells_create(n, s.N, 0, &c) == RG_OK && c, "create");
     if (!c) return;
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), 0.0, kappa, s.C,
+                            s.Om) ==
               RG_OK,
           "compute");
     double vol = pow(L / n, 3.0);
@@ -252,7 +256,8 @@ static void test_cells_piecewise(void)
     rga_hist_destroy(hp);
     rga_hist_destroy(ht);
     /* no spins */
-    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, L, 0.0, kappa, s.C, s.Om) ==
+    CHECK(rga_cells_compute(c, s.N, s.r, s.v, NULL, RGT_CUBE(L), 0.0, kappa,
+                            s.C, s.Om) ==
               RG_OK,
           "compute without spins");
     CHECK(isnan(c->theta_mean) && isnan3(s.Om[s.N - 1]) &&
@@ -303,7 +308,8 @@ static void test_cells_shear(void)
         rga_cells *c = NULL;
         CHECK(rga_cells_create(n, s.N, flags, &c) == RG_OK && c, "create");
         if (!c) return;
-        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, L, shear, kappa, s.C, s.Om) ==
+        CHECK(rga_cells_compute(c, s.N, s.r, s.v, s.w, RGT_CUBE(L), shear,
+                                kappa, s.C, s.Om) ==
                   RG_OK,
               "compute");
         int bad = 0;
@@ -367,9 +373,11 @@ static void test_cells_gas(void)
             r[i] = rand_box(&g, L);
             v[i] = rand_normal3(&g, sig);
         }
-        CHECK(rga_cells_compute(c0, N, r, v, NULL, L, 0.0, 0.4, C0, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c0, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C0,
+                                NULL) == RG_OK,
               "c0");
-        CHECK(rga_cells_compute(c1, N, r, v, NULL, L, 0.0, 0.4, C1, NULL) == RG_OK,
+        CHECK(rga_cells_compute(c1, N, r, v, NULL, RGT_CUBE(L), 0.0, 0.4, C1,
+                                NULL) == RG_OK,
               "c1");
         for (int i = 0; i < N; i++) {
             int m = c0->count[c0->cell_of[i]];
@@ -937,27 +945,145 @@ static void test_le_separation(void)
     /* j's image above, (x + delta, y + L), sits at ri + (0.5, 0.4, -0.3) */
     double delta = 3.7;
     rg_vec3 rj = rgv_make(1.5 - delta, 5.1 - L, 1.7);
-    rg_vec3 d = rga_le_separation(ri, rj, L, delta);
+    rg_vec3 d = rga_le_separation(ri, rj, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(0.5, 0.4, -0.3)) < 1e-12, "image above: %g %g %g", d.x,
           d.y, d.z);
-    d = rga_le_separation(rj, ri, L, delta);
+    d = rga_le_separation(rj, ri, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(-0.5, -0.4, 0.3)) < 1e-12, "image below: %g %g %g", d.x,
           d.y, d.z);
     /* a shift that needs the x wrap afterwards */
     delta = 9.9;
     rj = rgv_make(1.5 - delta + L, 5.1 - L, 1.7);
-    d = rga_le_separation(ri, rj, L, delta);
+    d = rga_le_separation(ri, rj, RGT_CUBE(L), delta);
     CHECK(dist3(d, rgv_make(0.5, 0.4, -0.3)) < 1e-12, "wrapped: %g %g %g", d.x, d.y,
           d.z);
     /* |dx| just below L/2 stays, just above wraps */
-    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2), L,
-                          0.0);
+    d = rga_le_separation(rgv_make(-2.75, 0.0, -2.2), rgv_make(2.75, 0.0, 2.2),
+                          RGT_CUBE(L), 0.0);
     CHECK(dist3(d, rgv_make(-4.5, 0.0, 4.4)) < 1e-12, "near L/2: %g %g %g", d.x,
           d.y, d.z);
     /* inside the box: plain minimum image, delta irrelevant */
-    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9), L, 6.1);
+    d = rga_le_separation(rgv_make(-4.9, 0.1, 4.8), rgv_make(4.9, 0.3, -4.9),
+                          RGT_CUBE(L), 6.1);
     CHECK(dist3(d, rgv_make(-0.2, 0.2, 0.3)) < 1e-12, "periodic: %g %g %g", d.x,
           d.y, d.z);
+}
+
+/* A box of sides 6 x 10 x 8: the minimum image of each axis by its own
+ * side, and the Lees-Edwards image in y (side 10) shifting x (side 6). */
+static void test_box_separation(void)
+{
+    const double box[3] = {6.0, 10.0, 8.0};
+    /* dx 4 > 3 wraps to -2, dy 4.5 < 5 stays, dz -4.5 < -4 wraps to 3.5 */
+    rg_vec3 d = rga_le_separation(rgv_make(0.25, -2.0, 1.5),
+                                  rgv_make(4.25, 2.5, -3.0), box, 0.0);
+    CHECK(dist3(d, rgv_make(-2.0, 4.5, 3.5)) < 1e-12,
+          "minimum image per axis: %g %g %g", d.x, d.y, d.z);
+    /* dy 8.5 > 5: the image below, dy - 10 = -1.5, dx 1 - delta = -3.5,
+     * then wrapped by LX = 6 to 2.5 */
+    d = rga_le_separation(rgv_make(0.0, -4.0, 0.0), rgv_make(1.0, 4.5, 0.0),
+                          box, 4.5);
+    CHECK(dist3(d, rgv_make(2.5, -1.5, 0.0)) < 1e-12,
+          "Lees-Edwards image per axis: %g %g %g", d.x, d.y, d.z);
+}
+
+/* An ideal gas in a box of unequal sides: g(r) = 1 with the ideal count
+ * from the true volume LX LY LZ, every pair through the per-axis images
+ * (no cell list); r_max below half the shortest side. */
+static void test_corr_box(void)
+{
+    enum { N = 400, CONF = 20, NB = 8 };
+    const double box[3] = {12.5, 9.0, 15.5}, rmax = 4.0;
+    rga_corr *c = NULL;
+    CHECK(rga_corr_create(box, 4.5, NB, N, 0, &c) == RG_ERR_PARAM,
+          "r_max = LY/2 refused");
+    CHECK(rga_corr_create(box, rmax, NB, N, 0, &c) == RG_OK && c, "create");
+    if (!c) return;
+    CHECK(rga_corr_cells(c) == 0, "a box of unequal sides: all pairs");
+    static rg_vec3 r[N];
+    rg_rng g;
+    rgrng_seed(&g, 4321);
+    for (int k = 0; k < CONF; k++) {
+        for (int i = 0; i < N; i++)
+            r[i] = rgv_make(box[0] * (rgrng_uniform(&g) - 0.5),
+                            box[1] * (rgrng_uniform(&g) - 0.5),
+                            box[2] * (rgrng_uniform(&g) - 0.5));
+        CHECK(rga_corr_add(c, N, r, NULL, 0.0) == RG_OK, "add");
+    }
+    rga_corr_bin b[NB];
+    CHECK(rga_corr_result(c, b, NULL) == RG_OK, "result");
+    double pairs = 0.0, ideal = 0.0;
+    for (int k = 0; k < NB; k++) pairs += b[k].pairs, ideal += b[k].ideal;
+    /* ideal = CONF N (N-1) / (2 V) (4 pi/3) rmax^3, about 2.6e5 pairs */
+    double V = box[0] * box[1] * box[2];
+    CHECK_NEAR(ideal, CONF * N * (N - 1) / (2 * V) * 4 * PI / 3 * 64, 1e-6,
+               "ideal count from LX LY LZ");
+    CHECK_NEAR(pairs / ideal, 1.0, 5 / sqrt(ideal), "g over [0, r_max)");
+    for (int k = 2; k < NB; k++)
+        CHECK_NEAR(b[k].g, 1.0, 5 * b[k].g_err, "g in each bin");
+    rga_corr_destroy(c);
+}
+
+/* Cells of a box of sides 9 x 4.5 x 12, n = 3: each axis cut by its own
+ * side (particles near the cells' edges, so that a longer or a shorter
+ * side moves one), a cell's volume fraction from its true volume
+ * 3 x 1.5 x 4. */
+static void test_cells_box(void)
+{
+    const double box[3] = {9.0, 4.5, 12.0};
+    rga_cells *c = NULL;
+    CHECK(rga_cells_create(3, 8, 0, &c) == RG_OK && c, "create");
+    if (!c) return;
+    /* 3 particles in cell (2, 0, 2), 2 in (0, 2, 0), 1 in (1, 1, 1) */
+    rg_vec3 r[6] = {rgv_make(4.4, -2.2, 5.9), rgv_make(1.6, -0.8, 2.1),
+                    rgv_make(3.0, -1.5, 4.0), rgv_make(-4.4, 2.2, -5.9),
+                    rgv_make(-1.6, 0.8, -2.1), rgv_make(0.0, 0.0, 0.0)};
+    rg_vec3 v[6] = {rgv_make(1, 0, 0), rgv_make(0, 1, 0), rgv_make(0, 0, 1),
+                    rgv_make(1, 1, 0), rgv_make(0, 1, 1), rgv_make(2, 0, 0)};
+    CHECK(rga_cells_compute(c, 6, r, v, NULL, box, 0.0, 0.4, NULL, NULL) ==
+              RG_OK,
+          "compute");
+    const int A = 2 + 3 * (0 + 3 * 2), B = 0 + 3 * (2 + 3 * 0),
+              C = 1 + 3 * (1 + 3 * 1);
+    int want[6] = {A, A, A, B, B, C};
+    for (int i = 0; i < 6; i++)
+        CHECK(c->cell_of[i] == want[i], "particle %d in cell %d, want %d", i,
+              c->cell_of[i], want[i]);
+    double dphi = (PI / 6.0) / (3.0 * 1.5 * 4.0);
+    CHECK_NEAR(c->phi[A], 3 * dphi, 1e-15, "phi of 3 in 3 x 1.5 x 4");
+    CHECK_NEAR(c->phi[B], 2 * dphi, 1e-15, "phi of 2 in 3 x 1.5 x 4");
+    CHECK(c->nused == 2 && c->nlone == 1 && c->nempty == 24,
+          "used %d lone %d empty %d", c->nused, c->nlone, c->nempty);
+    rga_cells_destroy(c);
+}
+
+/* The x-velocity profile in slabs of y over the side LY = box[1], and a
+ * walled profile's number density over bins of volume LX LZ H / nb. */
+static void test_profile_box(void)
+{
+    const double box[3] = {4.0, 10.0, 6.0};
+    rg_vec3 r[3] = {rgv_make(1.9, 2.0, -2.9), rgv_make(-1.5, -4.5, 2.5),
+                    rgv_make(0.5, 4.9, 0.0)};
+    rg_vec3 v[3] = {rgv_make(0.5, 0, 0), rgv_make(-1.0, 0, 0),
+                    rgv_make(2.0, 0, 0)};
+    double sum[10] = {0}, count[10] = {0};
+    rgo_profile_add(3, r, v, box, 10, sum, count);
+    CHECK(count[7] == 1 && sum[7] == 0.5 && count[0] == 1 && sum[0] == -1.0 &&
+              count[9] == 1 && sum[9] == 2.0,
+          "slabs of LY / 10: counts %g %g %g", count[0], count[7], count[9]);
+    /* LX 4, LZ 6, H 10, two bins: bins of volume 120 */
+    rgyp *p = rgyp_create(2, -5.0, 10.0, 4.0, 6.0, 0.1, 1);
+    CHECK(p != NULL, "create");
+    if (!p) return;
+    rg_vec3 w[3] = {rgv_make(0, 0, 0), rgv_make(0, 0, 0), rgv_make(0, 0, 0)};
+    rgyp_add_sample(p, 3, r, v, w, NULL, NULL, NULL, 1.0);
+    double n0, n1, e;
+    CHECK(rgyp_value(p, 0, "n", &n0, &e) == 0 &&
+              rgyp_value(p, 1, "n", &n1, &e) == 0,
+          "n column");
+    CHECK_NEAR(n0, 1.0 / 120.0, 1e-15, "n of the lower bin, LX LZ H / 2");
+    CHECK_NEAR(n1, 2.0 / 120.0, 1e-15, "n of the upper bin, LX LZ H / 2");
+    rgyp_destroy(p);
 }
 
 /* Two particles across the sheared boundary: G is their product. */
@@ -970,7 +1096,8 @@ static void test_corr_pair(void)
     rg_vec3 C[2] = {rgv_make(1.0, 2.0, 3.0), rgv_make(0.5, -1.0, 2.0)};
     for (int all = 0; all <= 1; all++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(L, 3.0, 30, 2, all, &c) == RG_OK && c, "create");
+        CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, all, &c) == RG_OK && c,
+              "create");
         if (!c) return;
         CHECK((rga_corr_cells(c) == 0) == (all == 1), "cells %d", rga_corr_cells(c));
         CHECK(rga_corr_add(c, 2, r, C, delta) == RG_OK, "add");
@@ -995,9 +1122,9 @@ static void test_corr_pair(void)
     }
     rga_corr_destroy(NULL);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, 7.0, 30, 2, 0, &c) == RG_ERR_PARAM,
+    CHECK(rga_corr_create(RGT_CUBE(L), 7.0, 30, 2, 0, &c) == RG_ERR_PARAM,
           "r_max = L/2 refused");
-    CHECK(rga_corr_create(L, 3.0, 30, 2, 0, &c) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), 3.0, 30, 2, 0, &c) == RG_OK, "create");
     rga_corr_bin b[30];
     CHECK(rga_corr_result(c, b, NULL) == RG_ERR_DATA, "no configuration");
     CHECK(rga_corr_add(c, 3, r, C, delta) == RG_ERR_PARAM, "N above capacity");
@@ -1017,7 +1144,8 @@ static void test_corr_bin_index(void)
     rgrng_seed(&g, 99);
     for (int t = 0; t < 3; t++) {
         rga_corr *c = NULL;
-        CHECK(rga_corr_create(30.0, rmaxs[t], nbins[t], 4, 0, &c) == RG_OK && c,
+        CHECK(rga_corr_create(RGT_CUBE(30.0), rmaxs[t], nbins[t], 4, 0,
+                              &c) == RG_OK && c,
               "create");
         if (!c) return;
         double dr = rmaxs[t] / nbins[t];
@@ -1057,8 +1185,10 @@ static void test_corr_cells_vs_all(void)
     for (int t = 0; t < 4; t++) {
         double L = Ls[t];
         rga_corr *a = NULL, *b = NULL;
-        CHECK(rga_corr_create(L, rmax, 65, N, 0, &a) == RG_OK, "cells");
-        CHECK(rga_corr_create(L, rmax, 65, N, 1, &b) == RG_OK, "all pairs");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 0, &a) == RG_OK,
+              "cells");
+        CHECK(rga_corr_create(RGT_CUBE(L), rmax, 65, N, 1, &b) == RG_OK,
+              "all pairs");
         if (!a || !b) return;
         CHECK(rga_corr_cells(a) == (int)floor(L / rmax) && rga_corr_cells(a) >= 4,
               "L %g: %d cells", L, rga_corr_cells(a));
@@ -1108,10 +1238,10 @@ static void test_corr_add2(void)
     if (!r) return;
     for (int all = 0; all < 2; all++) {
         rga_corr *a = NULL, *b = NULL, *c = NULL, *d = NULL;
-        rga_corr_create(L, rmax, 40, N, all, &a);
-        rga_corr_create(L, rmax, 40, N, all, &b);
-        rga_corr_create(L, rmax, 40, N, all, &c);
-        rga_corr_create(L, rmax, 40, N, all, &d);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &a);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &b);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &c);
+        rga_corr_create(RGT_CUBE(L), rmax, 40, N, all, &d);
         CHECK(a && b && c && d, "create");
         if (!a || !b || !c || !d) return;
         for (int conf = 0; conf < 3; conf++) {
@@ -1147,8 +1277,8 @@ static void test_corr_add2(void)
         rga_corr_destroy(d);
     }
     rga_corr *a = NULL, *e = NULL;
-    rga_corr_create(L, rmax, 40, N, 0, &a);
-    rga_corr_create(L, rmax, 41, N, 0, &e);
+    rga_corr_create(RGT_CUBE(L), rmax, 40, N, 0, &a);
+    rga_corr_create(RGT_CUBE(L), rmax, 41, N, 0, &e);
     CHECK(a && e && rga_corr_add2(a, C, e, D, N, r, 0.0) == RG_ERR_PARAM,
           "another bin count accepted");
     rga_corr_destroy(a);
@@ -1165,8 +1295,10 @@ static void test_corr_ideal(void)
     const double L = 40.0, rmax = 6.0, sig = 1.2;
     rg_vec3 *r = malloc((size_t)N * sizeof *r), *C = malloc((size_t)N * sizeof *C);
     rga_corr *c = NULL, *c2 = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK, "create");
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c2) == RG_OK, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK,
+          "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c2) == RG_OK,
+          "create");
     if (!r || !C || !c || !c2) return;
     CHECK(rga_corr_cells(c) == 6, "cells %d", rga_corr_cells(c));
     for (int conf = 0; conf < nconf; conf++) {
@@ -1232,7 +1364,8 @@ static void test_corr_lattice_sc(void)
         for (int t = 0; t < 3; t++) {
             double delta = t == 0 ? 0.0 : t == 1 ? 2.0 * a : 0.5 * a;
             rga_corr *c = NULL;
-            CHECK(rga_corr_create(L, rmax, nbin, N, all, &c) == RG_OK && c,
+            CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, all,
+                                  &c) == RG_OK && c,
                   "create");
             if (!c) return;
             CHECK(all || rga_corr_cells(c) == 4, "4 cells");
@@ -1279,7 +1412,8 @@ static void test_corr_lattice_fcc(void)
                                       -0.5 * L + (y + basis[q][1] + 0.25) * a,
                                       -0.5 * L + (z + basis[q][2] + 0.25) * a);
     rga_corr *c = NULL;
-    CHECK(rga_corr_create(L, rmax, nbin, N, 0, &c) == RG_OK && c, "create");
+    CHECK(rga_corr_create(RGT_CUBE(L), rmax, nbin, N, 0, &c) == RG_OK && c,
+          "create");
     if (!c) return;
     CHECK(rga_corr_cells(c) == 0, "all pairs for L < 3 r_max");
     rga_corr_add(c, N, r, NULL, 0.0);
@@ -1314,6 +1448,10 @@ int main(int argc, char **argv)
         {"vdf3_pooled", test_vdf3_pooled},
         {"flatness", test_flatness},
         {"le_separation", test_le_separation},
+        {"box_separation", test_box_separation},
+        {"corr_box", test_corr_box},
+        {"cells_box", test_cells_box},
+        {"profile_box", test_profile_box},
         {"corr_pair", test_corr_pair},
         {"corr_bin_index", test_corr_bin_index},
         {"corr_cells_vs_all", test_corr_cells_vs_all},
