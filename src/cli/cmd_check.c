@@ -137,14 +137,16 @@ static int read_series(const char *path, series *s, char *err, size_t len)
 
 /* Squared distance of i and the nearest image of j under Lees-Edwards:
  * the image k rows up sits at (x + k delta, y + k L). */
-static double le_dist2(rg_vec3 a, rg_vec3 b, double L, double delta)
+/* the squared distance of a and b through the nearest image of each side
+ * of the box L, the images across y shifted by delta along x */
+static double le_dist2(rg_vec3 a, rg_vec3 b, const double L[3], double delta)
 {
-    double dy = b.y - a.y, k = -floor(dy / L + 0.5);
-    dy += k * L;
+    double dy = b.y - a.y, k = -floor(dy / L[1] + 0.5);
+    dy += k * L[1];
     double dx = b.x - a.x + k * delta;
-    dx -= L * floor(dx / L + 0.5);
+    dx -= L[0] * floor(dx / L[0] + 0.5);
     double dz = b.z - a.z;
-    dz -= L * floor(dz / L + 0.5);
+    dz -= L[2] * floor(dz / L[2] + 0.5);
     return dx * dx + dy * dy + dz * dz;
 }
 
@@ -166,15 +168,21 @@ static double contact(const double *diam, int i, int j)
  * the y boundary are searched around x -+ delta. Returns the number of
  * overlapping pairs (the first in *oi, *oj, its distance in *dist), or -1
  * when out of memory. */
-static long overlaps(int N, const rg_vec3 *r, const double *diam, double L,
-                     double delta, int *oi, int *oj, double *dist)
+static long overlaps(int N, const rg_vec3 *r, const double *diam,
+                     const double L[3], double delta, int *oi, int *oj,
+                     double *dist)
 {
     long count = 0;
     double dmax = 1.0;
     for (int i = 0; diam && i < N; i++)
         if (diam[i] > dmax) dmax = diam[i];
-    int nc = (int)floor(L / dmax);
-    if (nc > 256) nc = 256;
+    int nca[3];
+    for (int a = 0; a < 3; a++) {
+        nca[a] = (int)floor(L[a] / dmax);
+        if (nca[a] > 256) nca[a] = 256;
+    }
+    int nc = nca[0] < nca[1] ? nca[0] : nca[1];
+    if (nca[2] < nc) nc = nca[2];
     if (nc < 5) { /* a tiny box: every pair */
         for (int i = 0; i < N; i++)
             for (int j = i + 1; j < N; j++) {
@@ -186,8 +194,10 @@ static long overlaps(int N, const rg_vec3 *r, const double *diam, double L,
             }
         return count;
     }
-    double w = L / nc, h = 0.5 * L;
-    size_t ncell = (size_t)nc * (size_t)nc * (size_t)nc;
+    int nx = nca[0], ny = nca[1], nz = nca[2];
+    double wx = L[0] / nx, wy = L[1] / ny, wz = L[2] / nz;
+    double hx = 0.5 * L[0], hy = 0.5 * L[1], hz = 0.5 * L[2];
+    size_t ncell = (size_t)nx * (size_t)ny * (size_t)nz;
     int *head = malloc(ncell * sizeof *head);
     int *next = malloc((size_t)N * sizeof *next);
     if (!head || !next) {
@@ -197,25 +207,25 @@ static long overlaps(int N, const rg_vec3 *r, const double *diam, double L,
     }
     for (size_t c = 0; c < ncell; c++) head[c] = -1;
     for (int i = 0; i < N; i++) {
-        size_t c = ((size_t)cell_1d(r[i].z, h, w, nc) * (size_t)nc +
-                    (size_t)cell_1d(r[i].y, h, w, nc)) * (size_t)nc +
-                   (size_t)cell_1d(r[i].x, h, w, nc);
+        size_t c = ((size_t)cell_1d(r[i].z, hz, wz, nz) * (size_t)ny +
+                    (size_t)cell_1d(r[i].y, hy, wy, ny)) * (size_t)nx +
+                   (size_t)cell_1d(r[i].x, hx, wx, nx);
         next[i] = head[c];
         head[c] = i;
     }
     for (int i = 0; i < N; i++) {
-        int cy = cell_1d(r[i].y, h, w, nc), cz = cell_1d(r[i].z, h, w, nc);
+        int cy = cell_1d(r[i].y, hy, wy, ny), cz = cell_1d(r[i].z, hz, wz, nz);
         for (int dy = -1; dy <= 1; dy++) {
             int y = cy + dy;
             double xs = r[i].x; /* where the partners' x lie */
-            if (y < 0) y += nc, xs += delta;
-            else if (y >= nc) y -= nc, xs -= delta;
-            int cx = cell_1d(xs, h, w, nc);
+            if (y < 0) y += ny, xs += delta;
+            else if (y >= ny) y -= ny, xs -= delta;
+            int cx = cell_1d(xs, hx, wx, nx);
             for (int dz = -1; dz <= 1; dz++) {
-                int z = ((cz + dz) % nc + nc) % nc;
+                int z = ((cz + dz) % nz + nz) % nz;
                 for (int dx = -2; dx <= 2; dx++) {
-                    int x = ((cx + dx) % nc + nc) % nc;
-                    size_t c = ((size_t)z * (size_t)nc + (size_t)y) * (size_t)nc +
+                    int x = ((cx + dx) % nx + nx) % nx;
+                    size_t c = ((size_t)z * (size_t)ny + (size_t)y) * (size_t)nx +
                                (size_t)x;
                     for (int j = head[c]; j >= 0; j = next[j]) {
                         if (j <= i) continue;
@@ -483,7 +493,7 @@ static void check_overlaps(const check_ctx *k, const rgx_config *x,
         for (int i = 0; diam && i < x->N; i++)
             diam[i] = 2.0 * x->kind_radius[x->kind[i]];
     }
-    long nov = overlaps(x->N, x->r, diam, x->box[0], delta, &oi, &oj, &od);
+    long nov = overlaps(x->N, x->r, diam, x->box, delta, &oi, &oj, &od);
     free(diam);
     if (nov < 0)
         result(0, "no overlaps", "out of memory");
@@ -503,8 +513,9 @@ static void check_engine_accepts(check_ctx *k, rgx_config *x, double delta)
 {
     rg_params p = k->c->p;
     rg_sim *s = NULL;
-    double L = rgs_L(rgrun_sim(k->run));
-    rgx_fold(x, (double[3]){L, L, L});
+    double L[3];
+    rgs_box_cells(rgrun_sim(k->run), L);
+    rgx_fold(x, L);
     rg_vec3 *zero = calloc((size_t)x->N, sizeof *zero);
     double d0 = p.shear > 0.0 && delta < x->box[0] ? delta : 0.0;
     rg_status st = x->N == p.N && zero

@@ -439,6 +439,20 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
         if (!o->given[sp - cli_spec_at(0)] && !isnan(file_val[k]))
             rg_param_store(rg_param_find(keys[k]), &o->c, file_val[k]);
     }
+    /* a Lattice of three sides is the run's box (between walls its y side
+     * holds the gap); a cube's is the cube N and phi make */
+    if (rgs_box_given(p)) {
+        cli_error("--from %s: the file's Lattice gives the box: leave out "
+                  "--box", o->from);
+        goto bad;
+    }
+    int cube = fabs(x.box[1] - x.box[0]) <= 1e-12 * x.box[0] &&
+               fabs(x.box[2] - x.box[0]) <= 1e-12 * x.box[0];
+    if (!cube) {
+        p->box[0] = x.box[0];
+        p->box[1] = x.box[1] - rgs_wall_gap_params(p);
+        p->box[2] = x.box[2];
+    }
     double phi =
         vol / (x.box[0] * x.box[2] * (x.box[1] - rgs_wall_gap_params(p)));
     if (o->given[sp_N - cli_spec_at(0)] && p->N != x.N) {
@@ -467,21 +481,22 @@ static int run_from_file(cli_run_opts *o, rg_run **run, int *code)
     int fs = from_species(o, &x);
     if (fs < 0) goto bad;
     p->phi = round;
-    if (fabs(rgs_box_side_params(p) - x.box[0]) > 1e-12 * x.box[0])
+    if (!cube || fabs(rgs_box_side_params(p) - x.box[0]) > 1e-12 * x.box[0])
         p->phi = phi;
     if (rgrun_config_check(&o->c, err, sizeof err) != RG_OK) {
         cli_error("--from %s: %s", o->from, err);
         goto bad;
     }
-    double L = rgs_box_side_params(p);
-    if (!(fabs(L - x.box[0]) <= 1e-12 * x.box[0]) ||
-        !(fabs(L - x.box[1]) <= 1e-12 * x.box[1]) ||
-        !(fabs(L - x.box[2]) <= 1e-12 * x.box[2])) {
+    double L[3];
+    rgs_box_params(p, L);
+    if (!(fabs(L[0] - x.box[0]) <= 1e-12 * x.box[0]) ||
+        !(fabs(L[1] - x.box[1]) <= 1e-12 * x.box[1]) ||
+        !(fabs(L[2] - x.box[2]) <= 1e-12 * x.box[2])) {
         cli_error("--from %s: box %.17g x %.17g x %.17g cannot be reproduced",
                   o->from, x.box[0], x.box[1], x.box[2]);
         goto bad;
     }
-    rgx_fold(&x, (double[3]){L, L, L});
+    rgx_fold(&x, L);
     if (from_motion(o, &x, &ms, &is, code) != 0) goto bad;
     /* a sheared state goes on from its own shear offset (the file's
      * shear_offset; 0 if it has none); without shear there is none */

@@ -262,6 +262,9 @@ double rgs_LY(const rg_sim *s);
 /* The gas's box: rgs_L, rgs_LY and the side along z (public positions lie
  * in [-L[0]/2, L[0]/2) x and z alike, y from rgs_floor_y between walls). */
 void rgs_box(const rg_sim *s, double L[3]);
+/* The engine's periodic box (rgs_box_params): rgs_box, between walls with
+ * the gap above the ceiling in L[1]; what final.xyz's Lattice records. */
+void rgs_box_cells(const rg_sim *s, double L[3]);
 /* The public y of the floor at rest: -L/2, or above it by the amplitude
  * of a sine-vibrated floor (heights above the floor are y - rgs_floor_y;
  * 0 without walls). */

@@ -767,6 +767,10 @@ const rg_material *rgs_material(const rg_sim *s) { return &s->mat; }
 int rgs_N(const rg_sim *s) { return s->N; }
 double rgs_L(const rg_sim *s) { return s->L[0]; }
 double rgs_LY(const rg_sim *s) { return s->walls ? s->LY : s->L[1]; }
+void rgs_box_cells(const rg_sim *s, double L[3])
+{
+    for (int k = 0; k < 3; k++) L[k] = s->L[k];
+}
 void rgs_box(const rg_sim *s, double L[3])
 {
     L[0] = s->L[0];

@@ -491,9 +491,8 @@ rg_status rgout_profile(const char *dir, const rg_run *run, char *err, size_t le
 
 /* The run's parameters the comment line of an XYZ file does not already
  * hold (Time, shear, e, beta, kappa, mu, N), as KEY=VALUE from the registry,
- * '-' in a name written '_' (keys as ASE and OVITO read them). */
-/* The parameters of c as key=value for the comment line of a frame at
- * time t in a box of side L along x: moving bumps' offset
+ * '-' in a name written '_' (keys as ASE and OVITO read them), for a frame
+ * at time t in a box of side L along x: moving bumps' offset
  * (wall-bump-shift) as it is at t, so that a run --from the frame finds
  * them there. */
 static void xyz_parameters(const rg_run_config *c, double t, double L,
@@ -548,7 +547,7 @@ static rg_status xyz_of(const char *dir, const char *name, const rg_sim *sim,
     rgxw_frame x;
     memset(&x, 0, sizeof x); /* one species unless set below */
     x.N = N, x.r = r, x.v = v, x.w = w, x.time = t;
-    x.box[0] = x.box[1] = x.box[2] = rgs_L(sim);
+    rgs_box_cells(sim, x.box);
     x.shear = p->shear, x.shear_offset = rgs_shear_offset(sim);
     x.e = p->e, x.beta = p->beta, x.kappa = p->kappa, x.mu = p->mu;
     x.walled = p->walls != RG_WALLS_NONE;
@@ -639,7 +638,7 @@ rg_status rgout_trajectory_open(const char *path, const rg_run *run, int fresh,
     rgxw_frame x;
     memset(&x, 0, sizeof x);
     x.N = rgs_N(sim);
-    x.box[0] = x.box[1] = x.box[2] = rgs_L(sim);
+    rgs_box_cells(sim, x.box);
     x.walled = c->p.walls != RG_WALLS_NONE;
     rgrun_species_frame(run, &x);
     rgh5_info info;

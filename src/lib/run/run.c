@@ -487,9 +487,10 @@ static rg_status take_sample(rg_run *r)
     if (free_cooling(r) && (st = rgrun_impl_flow(r, smp->cpp)) != RG_OK)
         return st;
     if (r->measuring) {
-        double L = rgs_L(r->sim);
+        double L[3];
+        rgs_box_cells(r->sim, L);
         for (int i = 0; i < r->N; i++) r->v[i] = rgv_scale(r->v[i], s1);
-        rgo_profile_add(r->N, r->r, r->v, (double[3]){L, L, L},
+        rgo_profile_add(r->N, r->r, r->v, L,
                         r->c.profile_bins, r->prof_sum, r->prof_count);
         rgrw_sample(r, smp->dt, r->nmeasured == 0);
         if (r->cells) {
@@ -639,8 +640,9 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rgco_config cc;
     rgrun_cells_config(r->N, &cc);
     size_t expected = measured_expected(r);
-    double L = rgs_box_side_params(&r->c.p);
-    if (rgco_create(&cc, r->N, (double[3]){L, L, L}, r->c.p.shear,
+    double L[3];
+    rgs_box_params(&r->c.p, L);
+    if (rgco_create(&cc, r->N, L, r->c.p.shear,
                     r->c.p.kappa, expected, &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
     if (r->ns == 0) return RG_OK;
@@ -1047,7 +1049,7 @@ void rgrun_snapshot(const rg_run *r, size_t k, rgxw_frame *f, size_t *number)
     int kept = k == 0 && r->snap_kept; /* only the first is ever kept */
     const rg_vec3 *a = kept ? r->snap_keep : NULL;
     f->N = r->N;
-    f->box[0] = f->box[1] = f->box[2] = rgs_L(r->sim);
+    rgs_box_cells(r->sim, f->box);
     f->r = kept ? a : r->r;
     f->v = kept ? a + n : r->v;
     f->w = kept ? a + 2 * n : r->w;

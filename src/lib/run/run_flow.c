@@ -39,12 +39,13 @@ void rgrun_impl_flow_reset(rg_run *r)
 
 rg_status rgrun_impl_flow(rg_run *r, double cpp)
 {
-    double L = rgs_L(r->sim);
+    double L[3];
+    rgs_box_cells(r->sim, L);
     rga_flowshare_result fs[2];
     char why[200];
     /* 4^3 cells and, from the same pass, 2^3 */
     if (rga_flowshare(r->N, r->r, r->v, r->ns > 0 ? r->mass : NULL,
-                      (double[3]){L, L, L}, 4,
+                      L, 4,
                       &fs[1], &fs[0], why, sizeof why) != RG_OK)
         return RG_OK; /* not a state the watch can read (take_sample
                          checks the values) */
@@ -89,12 +90,13 @@ rg_status rgrun_impl_flow(rg_run *r, double cpp)
                      "collisions per particle: the flow of %dx%dx%d cells "
                      "carries %.3g of the kinetic energy (%.2g if "
                      "homogeneous; --flow-stop %g), so T measures that flow; "
-                     "the box (L = %.4g d) is past the shear mode's critical "
-                     "size: use fewer N at this phi, a larger e or a shorter "
-                     "run (a run under the TC model, --tc, carries on into "
-                     "the clustering regime instead); --flow-stop 0 turns "
-                     "this stop off",
-                     cpp, n, n, n, f->share, f->expected, r->c.flow_stop, L);
+                     "the box (its longest side %.4g d) is past the shear "
+                     "mode's critical size: use fewer N at this phi, a "
+                     "larger e or a shorter run (a run under the TC model, "
+                     "--tc, carries on into the clustering regime instead); "
+                     "--flow-stop 0 turns this stop off",
+                     cpp, n, n, n, f->share, f->expected, r->c.flow_stop,
+                     fmax(L[0], fmax(L[1], L[2])));
             r->failed = 1;
             r->flow_stopped = 1;
             return RG_ERR_STATE;

@@ -22,14 +22,16 @@ rg_status rgrw_create(rg_run *r)
         return RG_OK;
     r->wl = calloc(1, sizeof *r->wl);
     if (!r->wl) return RG_ERR_NOMEM;
-    double L = rgs_box_side_params(&r->c.p);
-    double LY = L - rgs_wall_gap_params(&r->c.p);
+    double L[3];
+    rgs_box_params(&r->c.p, L); /* the engine's box, the gap included */
+    double LY = L[1] - rgs_wall_gap_params(&r->c.p);
     long nexp = (long)floor(r->c.collisions / r->c.sample_every) + 1;
     /* a driven periodic gas: no profile, one batch of the same sizes */
-    if (r->c.p.walls == RG_WALLS_NONE) LY = L;
-    double y0 = -0.5 * L + (r->c.p.vibrate_kind == 0 ? r->c.p.vibrate_A : 0.0);
-    r->wl->prof = rgyp_create(r->c.p.walls ? r->c.profile_bins : 1, y0, LY, L,
-                              L, 0.25 * r->c.p.kappa, nexp);
+    if (r->c.p.walls == RG_WALLS_NONE) LY = L[1];
+    double y0 =
+        -0.5 * L[1] + (r->c.p.vibrate_kind == 0 ? r->c.p.vibrate_A : 0.0);
+    r->wl->prof = rgyp_create(r->c.p.walls ? r->c.profile_bins : 1, y0, LY,
+                              L[0], L[2], 0.25 * r->c.p.kappa, nexp);
     if (r->ns > 0) r->wl->diam = malloc((size_t)r->N * sizeof *r->wl->diam);
     if (!r->wl->prof || (r->ns > 0 && !r->wl->diam)) {
         rgyp_destroy(r->wl->prof);
