@@ -70,7 +70,7 @@ N = round(0.05 * 30 * 8 * 15 / (math.pi / 6))
 if d["N"] != N: why.append("N %s, want %d" % (d["N"], N))
 phi = N * math.pi / 6 / (30 * 8 * 15)
 if abs(d["phi"] / phi - 1) > 1e-12: why.append("phi %r, want %r" % (d["phi"], phi))
-if d["box"] != [30, 8, 15]: why.append("box %s" % d["box"])
+if d["box"] != {"x": 30, "y": 8, "z": 15}: why.append("box %s" % d["box"])
 # elastic smooth spheres: Z = 1 + 4 phi chi, Carnahan-Starling
 chi = (1 - phi / 2) / (1 - phi) ** 3
 Z = 1 + 4 * phi * chi
@@ -121,7 +121,7 @@ if [ "$rc" -ne 0 ]; then
     why="exit status $rc, stderr: $(errtext)"
 else
     b=$(json '["box"]' "$T/from/summary.json")
-    [ "$b" = "[14, 10, 9]" ] || why="box $b, want [14, 10, 9]"
+    [ "$b" = "{'x': 14, 'y': 10, 'z': 9}" ] || why="box $b, want x 14, y 10, z 9"
     [ "$(json '["N"]' "$T/from/summary.json")" = 400 ] || why="${why}N $(json '["N"]' "$T/from/summary.json")"
 fi
 report "--from a box of three sides keeps its box" "$why"

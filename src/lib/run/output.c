@@ -25,6 +25,17 @@ void rgout_json_number(FILE *f, double x)
         fputs("null", f);
 }
 
+void rgout_json_box(FILE *f, const double box[3])
+{
+    fprintf(f, ",\n  \"box\": {\"x\": ");
+    rgout_json_number(f, box[0]);
+    fprintf(f, ", \"y\": ");
+    rgout_json_number(f, box[1]);
+    fprintf(f, ", \"z\": ");
+    rgout_json_number(f, box[2]);
+    fprintf(f, "}");
+}
+
 static void json_string(FILE *f, const char *s)
 {
     fputc('"', f);
@@ -316,7 +327,7 @@ void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
     kv_num(f, "L", rgs_L(sim));
     double box[3];
     rgs_box(sim, box);
-    fprintf(f, ",\n  \"box\": [%.17g, %.17g, %.17g]", box[0], box[1], box[2]);
+    rgout_json_box(f, box);
     fprintf(f, ",\n  \"cells_per_side\": %d", rgs_cells_per_side(sim));
     fprintf(f, ",\n  \"collisions\": %llu",
             (unsigned long long)rgs_collisions(sim));
@@ -403,12 +414,7 @@ rg_status rgout_analysis(const char *dir, const rgout_analysis_info *in,
     /* L for a cube, as summary.json has it; the sides always */
     if (in->box[1] == in->box[0] && in->box[2] == in->box[0])
         kv_num(f, "L", in->box[0]);
-    fprintf(f, ",\n  \"box\": [");
-    for (int k = 0; k < 3; k++) {
-        if (k) fprintf(f, ", ");
-        rgout_json_number(f, in->box[k]);
-    }
-    fprintf(f, "]");
+    rgout_json_box(f, in->box);
     kv_num(f, "shear", in->shear);
     kv_num(f, "kappa", in->kappa);
     fprintf(f, ",\n  \"cell_grid\": %d", in->cells);

@@ -105,4 +105,8 @@ rg_status rgout_trajectory_ref_read(const char *dir, char *path, size_t plen,
 /* JSON number: %.17g, or null when not finite. */
 void rgout_json_number(FILE *f, double x);
 
+/* ,\n  "box": {"x": LX, "y": LY, "z": LZ} (an object: the summaries'
+ * readers take objects of numbers, not arrays) */
+void rgout_json_box(FILE *f, const double box[3]);
+
 #endif
