@@ -333,7 +333,7 @@ refuse "bumps too large for the box's side are refused" 'wall-bump-d = 20 does n
     run $SMALL --shear 0 --walls bumpy --wall-bump-d 20 --out "$T/bad16"
 refuse "an unknown lattice of bumps is refused with the lattices" 'square,hex' -- \
     run $SMALL --shear 0 --walls bumpy --wall-bump-lattice tri --out "$T/bad17"
-refuse "bumpy walls under gravity are refused" 'bumpy walls under gravity' -- \
+refuse "bumpy walls under gravity without the TC model are refused" 'bumpy walls under gravity need the TC model' -- \
     run $SMALL --shear 0 --walls bumpy --gravity 1 --out "$T/bad18"
 
 # an inelastic gas on a still flat floor comes to rest: the run stops with
@@ -413,6 +413,29 @@ why=
 grep -q '"walls": {"kind": "bumpy"' "$T/from-bumpy/summary.json" 2>/dev/null || why="${why}no bumpy walls in summary.json; "
 grep -q 'wall_bump_shift=' "$T/rough-bumpy/final.xyz" || why="${why}final.xyz has no wall_bump_shift; "
 report "a run --from a moving bumpy final.xyz keeps its bumps where they were" "$why"
+rg check "$T/rough-bumpy"
+why=
+[ "$rc" -eq 0 ] || why="exit status $rc; $(grep FAIL "$T/out" | head -n 2)"
+report "roughgas check passes a moving bumpy run (the bumps where final.xyz has them)" "$why"
+
+# a driven bed on a bumpy floor under gravity (the TC model): it runs,
+# roughgas check passes it, and in the steady state what the driving and
+# the walls put in is the dissipation
+rg run --N 600 --phi 0.1 --shear 0 --walls bumpy --drive-white 0.5 --gravity 0.5 \
+    --e 0.9 --beta 0.3 --tc 1e-4 --seed 8 --warmup 300 --collisions 600 \
+    --quiet --out "$T/bumpy-bed"
+why=
+if [ "$rc" -ne 0 ]; then
+    why="exit status $rc; stderr: $(errtext)"
+else
+    rg check "$T/bumpy-bed"
+    [ "$rc" -eq 0 ] || why="check: exit status $rc; $(grep FAIL "$T/out" | head -n 2); "
+    in=$(sed -n 's/.*"energy_input": \([-+0-9.eE]*\).*/\1/p' "$T/bumpy-bed/summary.json" | head -n 1)
+    out=$(sed -n 's/.*"dissipation_rate": \([-+0-9.eE]*\).*/\1/p' "$T/bumpy-bed/summary.json" | head -n 1)
+    awk -v a="$in" -v b="$out" 'BEGIN { exit !(a > 0 && b > 0 && (a - b) / b < 0.05 && (b - a) / b < 0.05) }' ||
+        why="${why}energy input $in against dissipation $out"
+fi
+report "a driven bed on a bumpy floor under gravity: input = dissipation" "$why"
 
 # ------------------------------------------------------------------
 # roughgas plot

@@ -58,6 +58,8 @@ static const char *const *companions(const char *name)
                                         LONGER, NULL};
     static const char *const drive[] = {"--shear", "0", "--drive-white", "1",
                                         LONGER, NULL};
+    static const char *const box[] = {"--shear", "0", "--box-x", "6",
+                                      "--box-y", "6", "--box-z", "6", NULL};
 #undef LONGER
     static const char *const none[] = {NULL};
     if (!strcmp(name, "walls") || !strcmp(name, "drive-white")) return walls;
@@ -68,7 +70,15 @@ static const char *const *companions(const char *name)
     if (!strcmp(name, "vibrate-A") || !strcmp(name, "vibrate-kind")) return vib;
     if (!strcmp(name, "vibrate-F")) return vibf;
     if (!strncmp(name, "drive-", 6)) return drive;
+    if (!strncmp(name, "box-", 4)) return box;
     return none;
+}
+
+/* A given box's phi: the spheres' share of it, as the command line makes
+ * it from N (the library takes a box with a phi that matches) */
+static void box_phi(rg_run_config *c)
+{
+    if (rgs_box_given(&c->p)) c->p.phi = rgs_box_phi(&c->p);
 }
 
 /* c with row name's companions set */
@@ -79,6 +89,7 @@ static void with_companions(rg_run_config *c, const char *name)
     for (size_t k = 0; x[k]; k += 2)
         CHECK(rg_set_text(c, x[k] + 2, x[k + 1], err, sizeof err) == RG_OK,
               "%s", err);
+    box_phi(c);
 }
 
 static void base_config(rg_run_config *c)
@@ -97,7 +108,8 @@ static int other_value(const rg_param *p, const rg_run_config *base,
                        double *x)
 {
     double d = p->def, b = rg_param_value(p, base);
-    double cand[] = {d * 1.25, d + 0.5, d - 0.5, p->min * 1.5, 0.5, 1.5};
+    double cand[] = {d * 1.25, d + 0.5, d - 0.5, p->min * 1.5, 0.5, 1.5,
+                     b * 1.25};
     if (p->type == RG_PARAM_BOOL) cand[0] = d == 0.0 ? 1.0 : 0.0;
     if (isnan(d)) cand[0] = 0.5; /* unset by default: a middle value */
     for (size_t k = 0; k < sizeof cand / sizeof cand[0]; k++) {
@@ -108,6 +120,7 @@ static int other_value(const rg_param *p, const rg_run_config *base,
         rg_run_config c = *base;
         char err[300];
         rg_param_store(p, &c, y);
+        box_phi(&c);
         if (rgrun_config_check(&c, err, sizeof err) != RG_OK) continue;
         *x = y;
         return 0;
@@ -217,7 +230,10 @@ static int point_args(char **argv, const char *name, const char *v,
 {
     int n = 0;
     for (size_t k = 0; k < NBASE; k++) {
-        if (name && k % 2 == 0 && strcmp(base_args[k] + 2, name) == 0) {
+        /* the row's own, and phi where a box takes it from N */
+        if (name && k % 2 == 0 &&
+            (strcmp(base_args[k] + 2, name) == 0 ||
+             (!strncmp(name, "box-", 4) && !strcmp(base_args[k], "--phi")))) {
             k++;
             continue;
         }
@@ -296,6 +312,7 @@ static void trajectory_flags(void)
             if (other_value(p, &rb, &x) != 0) continue;
             rg_run_config c = rb;
             rg_param_store(p, &c, x);
+            box_phi(&c);
             uint64_t ha = state_at(&c, E), hb = state_at(&rb, E);
             if (getenv("RGT_VERBOSE"))
                 fprintf(stderr, "  %s base %d: %s\n", p->name, b,
@@ -332,6 +349,7 @@ static void walk(void)
         }
         rg_run_config c = rb;
         rg_param_store(p, &c, x);
+        box_phi(&c);
         char want[64], pdir[RGD_PATH], key[96], flag[80], why[600];
         rg_param_format(p, &c, want, sizeof want);
         snprintf(pdir, sizeof pdir, "%s/%s", dir, p->name);
@@ -367,8 +385,11 @@ static void walk(void)
         int agree = h.agrees(h.ctx, n, argv, &js, why, sizeof why);
         CHECK(agree == !changes, "%s: asked without %s, %s (%s)", p->name,
               want, agree ? "accepted" : "a conflict", why);
-        CHECK(agree || strstr(why, p->name), "%s: the conflict names it: %s",
-              p->name, why);
+        /* (a box's side changes the phi that follows from it, the first
+         * row that differs) */
+        CHECK(agree || strstr(why, p->name) ||
+                  (!strncmp(p->name, "box-", 4) && strstr(why, "phi")),
+              "%s: the conflict names it: %s", p->name, why);
         conflicts += !agree;
         jv_free(&js);
     }

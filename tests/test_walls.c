@@ -861,9 +861,10 @@ static double tlat_dist(const tlat *b, double shift, double x, double y,
  * point is unchanged. One species on a hexagonal lattice (the plane out
  * of reach), and a binary mixture on a square one whose small spheres
  * (d 0.45 against bumps of 1.2) reach the plane between the bumps. */
-static void bumpy_geometry_of(int mixed)
+static void bumpy_geometry_of(int mixed, double g)
 {
-    rg_params p = walled(150, 0.05, RG_WALLS_BUMPY, 0.0, mixed ? 31 : 29);
+    rg_params p = walled(150, 0.05, RG_WALLS_BUMPY, g, mixed ? 31 : 29);
+    p.tc = g > 0.0 ? 1e-3 : 0.0; /* under gravity the TC model */
     p.e = 0.85;
     p.beta = 0.4;
     p.wall_speed = 1.7;
@@ -884,22 +885,37 @@ static void bumpy_geometry_of(int mixed)
     double L = rgs_L(s), LY = rgs_LY(s), y0 = rgs_floor_y(s);
     tlat b = tlat_make(L, p.wall_bump_d, p.wall_bump_lattice);
     if (!mixed) CHECK(b.nz != b.nx, "a hexagonal lattice of %d rows", b.nz);
+    /* each sphere's last contact: within tc of it the TC model makes a
+     * contact elastic and smooth */
+    double *last = malloc((size_t)N * sizeof *last);
+    for (int q = 0; q < N; q++) last[q] = -HUGE_VAL;
+    rg_event ev;
+    for (int k = 0; g > 0.0 && k < 100000; k++) { /* settled on the floor */
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        if (ev.kind == RG_EV_WALL || ev.kind == RG_EV_COLLISION)
+            last[ev.i] = rgs_time(s);
+        if (ev.kind == RG_EV_COLLISION) last[ev.j] = rgs_time(s);
+    }
     double U[2] = {-0.5 * p.wall_speed, 0.5 * p.wall_speed};
     rg_vec3 *r = malloc((size_t)N * 6 * sizeof *r), *v = r + N, *w = r + 2 * N;
     rg_vec3 *v0 = r + 3 * N, *w0 = r + 4 * N;
     double *rad = malloc((size_t)N * sizeof *rad);
     for (int i = 0; i < N; i++)
         rad[i] = 0.5 * (mixed ? m.sp[rgs_species(s, i)].diameter : 1.0);
-    rg_event ev;
     double worst = HUGE_VAL, worst_plane = HUGE_VAL, at = 0.0, gerr = 0.0,
            lerr = 0.0, minh = HUGE_VAL;
-    long walked = 0, nbump = 0, nplane = 0;
+    long walked = 0, nbump = 0, nplane = 0, nelastic = 0;
     rgs_state(s, r, v0, w0);
+    double tprev = rgs_time(s);
     for (int k = 0; k < 10000; k++) {
         CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
         double t = rgs_time(s), tn = rgs_next_time(s);
         rgs_state(s, r, v, w);
         int i = ev.i;
+        for (int q = 0; q < N; q++) v0[q].y -= g * (t - tprev); /* fallen */
+        tprev = t;
+        /* new falling frames now and then (the engine's crossings move) */
+        if (g > 0.0 && k % 1500 == 1499) rgs_rebase(s);
         if (ev.kind == RG_EV_WALL && ev.rij.x * ev.rij.x + ev.rij.z * ev.rij.z > 0.0) {
             int kw = ev.image;
             double h = r[i].y - y0 - (kw ? LY : 0.0);
@@ -920,7 +936,13 @@ static void bumpy_geometry_of(int mixed)
             rg_vec3 V = rgv_make(U[kw], 0, 0);
             double gn0 = rgv_dot(n, contact_g(&bd, n, V, v0[i], w0[i]));
             double gn1 = rgv_dot(n, contact_g(&bd, n, V, v[i], w[i]));
-            double e = gerr, ge = fabs(gn1 + p.e * gn0) / (1.0 + fabs(gn0));
+            /* elastic: within tc of i's last contact, or on the floor
+             * slower than a bounce of WALL_REST_HEIGHT (docs/walls.md) */
+            int el = (p.tc > 0.0 && t - last[i] < p.tc) ||
+                     (kw == 0 && gn0 * gn0 < 2.0 * g * 1e-6);
+            nelastic += el;
+            double en = el ? 1.0 : p.e;
+            double e = gerr, ge = fabs(gn1 + en * gn0) / (1.0 + fabs(gn0));
             gerr = ge > e ? ge : e;
             double I = 0.25 * bd.kappa * bd.m * bd.d * bd.d;
             rg_vec3 dL = rgv_add(rgv_scale(rgv_sub(w[i], w0[i]), I),
@@ -930,17 +952,21 @@ static void bumpy_geometry_of(int mixed)
             nbump++;
         } else if (ev.kind == RG_EV_WALL)
             nplane++;
+        if (ev.kind == RG_EV_WALL || ev.kind == RG_EV_COLLISION) last[i] = t;
+        if (ev.kind == RG_EV_COLLISION) last[ev.j] = t;
         for (int q = 0; q < N; q++) {
             double h = r[q].y - y0;
             if (h < minh) minh = h - rad[q];
-            double reach = b.r + rad[q] + sqrt(rgv_norm2(v[q])) * (tn - t);
+            double reach = b.r + rad[q] + sqrt(rgv_norm2(v[q])) * (tn - t) +
+                           0.5 * g * (tn - t) * (tn - t);
             int kw = h < reach ? 0 : h > LY - reach ? 1 : -1;
             double gp = fmin(h - rad[q], LY - rad[q] - h);
             if (gp < worst_plane) worst_plane = gp;
             if (kw < 0) continue;
             for (int st = 1; st <= 8; st++) {
                 double tau = (tn - t) * st / 8.0;
-                double hy = h + v[q].y * tau - (kw ? LY : 0.0);
+                double hy = h + v[q].y * tau - 0.5 * g * tau * tau -
+                            (kw ? LY : 0.0);
                 double d = tlat_dist(&b, U[kw] * (t + tau), r[q].x + v[q].x * tau,
                                      hy, r[q].z + v[q].z * tau);
                 double gap = d - b.r - rad[q];
@@ -955,10 +981,11 @@ static void bumpy_geometry_of(int mixed)
     }
     char msg[256];
     CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
-    printf("  %s: %ld bump and %ld plane contacts, %ld points walked, "
-           "nearest %.3g, at contact %.2g off, n.g' %.2g, L %.2g\n",
-           mixed ? "mixture, square" : "one species, hex", nbump, nplane,
-           walked, worst, at, gerr, lerr);
+    printf("  %s, g %g: %ld bump (%ld elastic) and %ld plane contacts, %ld "
+           "points walked, nearest %.3g, at contact %.2g off, n.g' %.2g, L "
+           "%.2g\n",
+           mixed ? "mixture, square" : "one species, hex", g, nbump, nelastic,
+           nplane, walked, worst, at, gerr, lerr);
     CHECK(worst > -1e-9, "a sphere passed %g into a bump", -worst);
     CHECK(worst_plane > -1e-9, "a sphere passed %g into a wall's plane",
           -worst_plane);
@@ -973,8 +1000,9 @@ static void bumpy_geometry_of(int mixed)
     if (mixed)
         CHECK(nplane > 0, "no sphere reached a plane: %ld contacts", nplane);
     else
-        CHECK(nplane == 0 && minh > 0.2, "%ld plane contacts, lowest %g above "
-              "the plane", nplane, minh);
+        CHECK(nplane == 0 && minh > (g > 0.0 ? 0.1 : 0.2),
+              "%ld plane contacts, lowest %g above the plane", nplane, minh);
+    free(last);
     free(r);
     free(rad);
     rgs_destroy(s);
@@ -982,8 +1010,10 @@ static void bumpy_geometry_of(int mixed)
 
 static void bumpy_geometry(void)
 {
-    bumpy_geometry_of(0);
-    bumpy_geometry_of(1);
+    bumpy_geometry_of(0, 0.0);
+    bumpy_geometry_of(1, 0.0);
+    bumpy_geometry_of(0, 0.4); /* parabolas, new falling frames */
+    bumpy_geometry_of(1, 0.4);
 }
 
 /* Elastic smooth spheres between still elastic bumpy walls: the kinetic
@@ -1062,6 +1092,89 @@ static void bumpy_balance(void)
     rgs_destroy(s);
 }
 
+/* Under gravity (with the TC model the walls need there): elastic smooth
+ * spheres on still elastic smooth bumps keep their energy with the
+ * potential, and the walls' impulse along y balances the weight; then
+ * inelastic rough spheres sheared by moving bumpy walls: the walls' heat
+ * less the collisions' dissipation is the change of the energy with the
+ * potential, to round-off, and the bed runs on at a bounded number of
+ * events a collision (no lasting contacts in the hollows). */
+static void bumpy_gravity(void)
+{
+    rg_params p = walled(300, 0.08, RG_WALLS_BUMPY, 0.3, 37);
+    p.e = 1.0;
+    p.beta = -1.0;
+    p.wall_e = 1.0;
+    p.wall_beta = -1.0;
+    p.wall_bump_d = 1.3;
+    p.tc = 1e-3;
+    rg_sim *s = make_sim(&p);
+    if (!s) return;
+    int N = p.N;
+    rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
+    double E0 = total_energy(s, r, v, w, p.gravity, p.kappa), Emax = 0.0;
+    double P0 = 0.0, J = 0.0, t0 = rgs_time(s);
+    for (int i = 0; i < N; i++) P0 += v[i].y;
+    rg_event ev;
+    long nw = 0;
+    for (int k = 0; k < 300000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        if (ev.kind == RG_EV_WALL) nw++, J += ev.impulse.y;
+        if (k % 50000 == 49999) {
+            char msg[256];
+            CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+            double E = total_energy(s, r, v, w, p.gravity, p.kappa);
+            if (fabs(E - E0) > Emax) Emax = fabs(E - E0);
+        }
+    }
+    total_energy(s, r, v, w, p.gravity, p.kappa);
+    double P1 = 0.0;
+    for (int i = 0; i < N; i++) P1 += v[i].y;
+    double weight = N * p.gravity * (rgs_time(s) - t0);
+    double bal = J - weight - (P1 - P0);
+    printf("  elastic on bumps: %ld wall contacts, energy drift %.2g, "
+           "momentum balance %.2g of the weight's impulse\n", nw, Emax / E0,
+           bal / weight);
+    CHECK(Emax < 1e-9 * E0, "energy with the potential drifted by %g of %g",
+          Emax, E0);
+    CHECK(fabs(bal) < 1e-9 * weight, "impulse %g, weight %g, dP %g", J,
+          weight, P1 - P0);
+    CHECK(nw > 5000, "%ld wall contacts", nw);
+    rgs_destroy(s);
+
+    p = walled(300, 0.05, RG_WALLS_BUMPY, 0.3, 39);
+    p.e = 0.9;
+    p.beta = 0.0;
+    p.wall_speed = 2.0;
+    p.tc = 1e-3;
+    s = make_sim(&p);
+    if (!s) {
+        free(r);
+        return;
+    }
+    double heat = 0.0, diss = 0.0;
+    E0 = total_energy(s, r, v, w, p.gravity, p.kappa);
+    uint64_t c0 = rgs_collisions(s), n0 = rgs_events(s);
+    for (int k = 0; k < 400000; k++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s", rgs_error(s));
+        if (ev.kind == RG_EV_WALL) heat += ev.dE;
+        if (ev.kind == RG_EV_COLLISION) diss -= ev.dE;
+    }
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s", msg);
+    double E1 = total_energy(s, r, v, w, p.gravity, p.kappa);
+    double per = (double)(rgs_events(s) - n0) /
+                 (double)(rgs_collisions(s) - c0 + 1);
+    printf("  sheared on bumps: heat %.6g, dissipated %.6g, energy change "
+           "%.6g, off by %.2g; %.3g events a collision\n", heat, diss,
+           E1 - E0, (heat - diss - (E1 - E0)) / heat, per);
+    CHECK(fabs(heat - diss - (E1 - E0)) < 1e-9 * (heat + diss + E0),
+          "heat %g, dissipated %g, energy change %g", heat, diss, E1 - E0);
+    CHECK(per < 20.0, "%g events a collision: lasting contacts", per);
+    free(r);
+    rgs_destroy(s);
+}
+
 static const rgt_case cases[] = {
     {"wall_rule", wall_rule},
     {"thermal_draw", thermal_draw},
@@ -1079,6 +1192,7 @@ static const rgt_case cases[] = {
     {"bumpy_geometry", bumpy_geometry},
     {"bumpy_energy", bumpy_energy},
     {"bumpy_balance", bumpy_balance},
+    {"bumpy_gravity", bumpy_gravity},
 };
 
 int main(int argc, char **argv)

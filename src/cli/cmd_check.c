@@ -512,6 +512,8 @@ static void check_overlaps(const check_ctx *k, const rgx_config *x,
 static void check_engine_accepts(check_ctx *k, rgx_config *x, double delta)
 {
     rg_params p = k->c->p;
+    /* moving bumps where the file has them (as --from takes them) */
+    if (!isnan(x->wall_bump_shift)) p.wall_bump_shift = x->wall_bump_shift;
     rg_sim *s = NULL;
     double L[3];
     rgs_box_cells(rgrun_sim(k->run), L);

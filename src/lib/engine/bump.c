@@ -2,11 +2,14 @@
  * bump.c - a bumpy wall's lattice and the first contact with its bumps
  * (bump.h). The contact search walks the lattice rows and places within
  * sigma of the flight's box in x and z, over the part of the flight that
- * lies within sigma of the plane; each bump is the root of a quadratic.
+ * lies within sigma of the plane; each bump is the root of a quadratic,
+ * or under gravity found by steps that cannot pass it.
  */
 #include "bump.h"
 
 #include <math.h>
+
+#include "boundary.h"
 
 int rgbm_setup(rg_bumps *b, double Lx, double Lz, double d, int hex)
 {
@@ -58,12 +61,39 @@ static double contact_time(rg_vec3 d, rg_vec3 u, double sigma)
     return c / (-bq + sqrt(disc));
 }
 
-double rgbm_first(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 u,
-                  double sigma, double T, int *k)
+/* The same falling with g: d(tau) = d + u tau - (0, g tau^2 / 2, 0). The
+ * gap f = |d| - sigma has f'' = (|d'|^2 - (d'.n)^2) / |d| + d''.n >= -g,
+ * so f stays above f + f' s - g s^2 / 2 over a step s, whose first root
+ * (rgb_floor_time) is a step that cannot pass the contact; the steps
+ * close on it quadratically and carry a grazing sphere past its nearest
+ * approach. inf when none comes by T. */
+static double fall_contact_time(rg_vec3 d0, rg_vec3 u, double g,
+                                double sigma, double T)
 {
-    /* the part of [0, T] within sigma of the plane */
+    double tau = 0.0;
+    for (int it = 0; it < 1000000; it++) {
+        rg_vec3 d = rgv_make(d0.x + u.x * tau,
+                             d0.y + tau * (u.y - 0.5 * g * tau),
+                             d0.z + u.z * tau);
+        rg_vec3 dv = rgv_make(u.x, u.y - g * tau, u.z);
+        double dn = sqrt(rgv_norm2(d)), f = dn - sigma;
+        double df = rgv_dot(d, dv) / dn;
+        if (f <= 1e-12 && df < 0.0) return tau; /* touching, approaching */
+        double step = rgb_floor_time(f, df, g);
+        if (!(step > 1e-15)) step = 1e-15; /* receding from a touch */
+        tau += step;
+        if (tau > T) return (double)INFINITY;
+    }
+    return tau;
+}
+
+double rgbm_first(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 u,
+                  double g, double sigma, double T, int *k)
+{
+    /* the part of [0, T] within sigma of the plane (under gravity all of
+     * it: the caller bounds the flight's heights) */
     double t0 = 0.0, t1 = T;
-    if (u.y != 0.0) {
+    if (g == 0.0 && u.y != 0.0) {
         double ta = (-sigma - r.y) / u.y, tb = (sigma - r.y) / u.y;
         if (ta > tb) {
             double x = ta;
@@ -72,7 +102,7 @@ double rgbm_first(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 u,
         }
         if (ta > t0) t0 = ta;
         if (tb < t1) t1 = tb;
-    } else if (!(fabs(r.y) < sigma))
+    } else if (g == 0.0 && !(fabs(r.y) < sigma))
         return (double)INFINITY;
     if (!(t0 <= t1)) return (double)INFINITY;
     double xa = r.x + u.x * t0, xb = r.x + u.x * t1;
@@ -88,7 +118,9 @@ double rgbm_first(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 u,
             ihi = (int)floor((xhi - x0) / b->sx);
         for (int i = ilo; i <= ihi; i++) {
             rg_vec3 d = rgv_make(r.x - (x0 + i * b->sx), r.y, r.z - j * b->sz);
-            double tau = contact_time(d, u, sigma);
+            double tau = g > 0.0 ? fall_contact_time(d, u, g, sigma,
+                                                     best < T ? best : T)
+                                 : contact_time(d, u, sigma);
             if (tau <= T && tau < best) {
                 best = tau;
                 *k = jw * b->nx + wrap_index(i, b->nx);

@@ -40,13 +40,14 @@ int rgbm_setup(rg_bumps *b, double Lx, double Lz, double d, int hex);
 void rgbm_centre(const rg_bumps *b, int k, double shift, double *x, double *z);
 
 /* The first contact within [0, T] of a sphere at r (x, the height above
- * the wall's plane, z), moving at u relative to the wall, with a bump at
- * the contact distance sigma (the bump's radius plus the sphere's): the
- * least tau at which |r + u tau - c| = sigma while approaching, 0 for one
- * already at (or, to round-off, within) contact and approaching; inf when
- * none comes by T. The bump's index into *k. */
+ * the wall's plane, z), moving at u relative to the wall and falling with
+ * g >= 0, with a bump at the contact distance sigma (the bump's radius
+ * plus the sphere's): the least tau at which |r + u tau - (0, g tau^2 /
+ * 2, 0) - c| = sigma while approaching, 0 for one already at (or, to
+ * round-off, within) contact and approaching; inf when none comes by T.
+ * The bump's index into *k. */
 double rgbm_first(const rg_bumps *b, double shift, rg_vec3 r, rg_vec3 u,
-                  double sigma, double T, int *k);
+                  double g, double sigma, double T, int *k);
 
 /* The bump nearest to the point r (x, height, z) and the vector from its
  * centre to r through the nearest image; its index. */

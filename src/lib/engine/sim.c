@@ -129,29 +129,34 @@ static double vib_floor_time(const rg_sim *s, double h, double a, double u,
     return tau;
 }
 
-/* i's first contact with a bump (i at the current time, without gravity)
- * within tmax, when it comes before best's: the flight is straight, and
- * each wall's bumps move along x with it. Searched up to i's next cell
- * crossing (tmax), and again from each crossing to the next
- * (predict_after_crossing_as), so that every part of a flight is
- * searched once while it is i's coming part. */
+/* i's first contact with a bump (i at the current time) within tmax, when
+ * it comes before best's: relative to the bumps, which move along x with
+ * their wall, the flight is straight, or a parabola under gravity.
+ * Searched up to i's next cell crossing (tmax), and again from each
+ * crossing to the next (predict_after_crossing_as) and from a new falling
+ * frame's crossing (rgsi_recross), so that every part of a flight is
+ * searched while it is i's coming part. */
 static __attribute__((noinline)) void bump_best(const rg_sim *s, int i,
                                                 double tmax, best_event *best)
 {
     const particle *a = &s->pt[i];
-    double T = tmax < best->tau ? tmax : best->tau;
+    double T = tmax < best->tau ? tmax : best->tau, g = s->grav;
     double sig = s->bump.r + slot_radius(s, i);
+    /* the height and lab v_y (sim_impl.h: the falling frame), the lowest
+     * and highest heights by T (at its ends, or the parabola's top) */
     double h = rgb_wall_height(a->r.y - floor_at(s, s->t), s->L[1], s->wlo);
-    double h1 = h + a->v.y * T;
+    double uy = a->v.y - g * s->t;
+    double h1 = h + T * (uy - 0.5 * g * T);
+    double hlo = h < h1 ? h : h1, hhi = h < h1 ? h1 : h;
+    if (uy > 0.0 && uy < g * T) hhi = h + 0.5 * uy * uy / g;
     for (int k = 0; k < 2; k++) {
-        if (k == 0 ? !(h < sig || h1 < sig)
-                   : !(h > s->LY - sig || h1 > s->LY - sig))
+        if (k == 0 ? !(hlo < sig) : !(hhi > s->LY - sig))
             continue; /* out of the bumps' reach */
         rg_vec3 r = rgv_make(a->r.x, k == 0 ? h : h - s->LY, a->r.z);
-        rg_vec3 u = rgv_make(a->v.x - s->wall_u[k], a->v.y, a->v.z);
+        rg_vec3 u = rgv_make(a->v.x - s->wall_u[k], uy, a->v.z);
         int b = 0;
-        double tau =
-            rgbm_first(&s->bump, bump_shift(s, k, s->t), r, u, sig, T, &b);
+        double tau = rgbm_first(&s->bump, bump_shift(s, k, s->t), r, u, g,
+                                sig, T, &b);
         if (tau < best->tau) {
             best->tau = T = tau;
             best->partner = WALL_BUMPS - (2 * b + k);
@@ -226,6 +231,15 @@ void rgsi_recross(rg_sim *s, int i)
         s->ev[i].cross_t = s->t + nl_exit_time(s, i);
     else
         predict_crossing(s, i);
+    if (s->walls == RG_WALLS_BUMPY && s->grav > 0.0) {
+        /* a new falling frame's crossing may come later than the one the
+         * bumps were searched to: search up to it, keeping a remembered
+         * event as it is (valid or not) unless a bump comes first */
+        best_event best = {s->ev[i].coll_t - s->t, s->ev[i].partner};
+        double tau0 = best.tau;
+        bump_best(s, i, s->ev[i].cross_t - s->t, &best);
+        if (best.tau < tau0) remember(s, i, &best);
+    }
     schedule(s, i);
 }
 
@@ -585,8 +599,14 @@ static __attribute__((noinline)) void do_wall(rg_sim *s, int i, int k,
         rg_contact law = s->mixed ? s->wall_law_sp[s->spc[i]] : s->wall_law;
         double gn = rgv_dot(n, rgv_sub(v, V));
         if (s->wall_visco > 0.0) law.e = rgl_visco_e(s->wall_visco, gn);
-        if (k == 0 && s->grav > 0.0 && gn * gn < 2.0 * s->grav * WALL_REST_HEIGHT)
-            law.e = 1.0;
+        int slow = k == 0 && s->grav > 0.0 &&
+                   gn * gn < 2.0 * s->grav * WALL_REST_HEIGHT;
+        if (slow) law.e = 1.0;
+        /* On a bumpy floor friction would still drain such a sphere in a
+         * hollow between bumps, touching several, until it came to rest
+         * there in a finite time: its slow contacts with the floor's bumps
+         * are elastic and smooth. */
+        if (bump && slow) tc = 1;
         rgwl_flat(tc ? &elastic : &law, &b, n, V, &v, &s->spin[i], &out);
     }
     v.y += gt;

@@ -589,9 +589,10 @@ static rg_status bumps_check(const rg_params *p, char *err, size_t errlen)
     if (p->wall_bump_lattice < 0 || p->wall_bump_lattice > 1)
         BAD("wall-bump-lattice = %d is out of range: need 0 (square) or 1 "
             "(hex)", p->wall_bump_lattice);
-    if (p->gravity > 0.0)
-        BAD("bumpy walls under gravity are not supported: give --gravity 0 "
-            "or flat walls");
+    if (p->gravity > 0.0 && !(p->tc > 0.0))
+        BAD("bumpy walls under gravity need the TC model (--tc > 0): a bed "
+            "on bumps settles into lasting contacts in the hollows between "
+            "them, whose events the TC model keeps finite");
     if (p->vibrate_A > 0.0)
         BAD("a vibrated bumpy floor is not supported: give --vibrate-A 0 or "
             "flat walls");

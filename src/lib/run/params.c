@@ -29,18 +29,6 @@ static const rg_param table[] = {
      "volume fraction N (pi/6) d^3 / L^3 (a mixture: the total, sum "
      "N_s (pi/6) d_s^3 / L^3)",
      TRAJ, NULL},
-    {"box-x", NULL, RG_PARAM_DOUBLE, OFF(p.box[0]), 0, 0, 1e6,
-     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
-     "the box's side along x (--box LX,LY,LZ sets all three; with them "
-     "--phi fixes N, or --N fixes phi)",
-     TRAJ, NULL},
-    {"box-y", NULL, RG_PARAM_DOUBLE, OFF(p.box[1]), 0, 0, 1e6,
-     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
-     "the box's side along y; between walls the floor-to-ceiling height",
-     TRAJ, NULL},
-    {"box-z", NULL, RG_PARAM_DOUBLE, OFF(p.box[2]), 0, 0, 1e6,
-     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
-     "the box's side along z", TRAJ, NULL},
     {"e", "e", RG_PARAM_DOUBLE, OFF(p.e), 0.9, 0, 1, 0, NULL, "1",
      "normal restitution coefficient", TRAJ, NULL},
     {"beta", "beta", RG_PARAM_DOUBLE, OFF(p.beta), 0, -1, 1, 0, NULL, "1",
@@ -112,6 +100,18 @@ static const rg_param table[] = {
      "constant b instead of --e; tangential: constant --beta; one species, "
      "--mu inf, and --rescale 0 in free cooling (e depends on the speed)",
      TRAJ, NULL},
+    {"box-x", NULL, RG_PARAM_DOUBLE, OFF(p.box[0]), 0, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
+     "the box's side along x (--box LX,LY,LZ sets all three; with them "
+     "--phi fixes N, or --N fixes phi)",
+     TRAJ, NULL},
+    {"box-y", NULL, RG_PARAM_DOUBLE, OFF(p.box[1]), 0, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
+     "the box's side along y; between walls the floor-to-ceiling height",
+     TRAJ, NULL},
+    {"box-z", NULL, RG_PARAM_DOUBLE, OFF(p.box[2]), 0, 0, 1e6,
+     RG_PARAM_MIN_OPEN | RG_PARAM_ZERO, "a cube from N and phi", "d",
+     "the box's side along z", TRAJ, NULL},
     {"walls", NULL, RG_PARAM_INT, OFF(p.walls), 0, 0, 3, 0, NULL, "1",
      "faces normal to y (docs/walls.md): none (periodic, or Lees-Edwards "
      "under shear), flat (planes met by the contact law of --wall-e, "
