@@ -19,19 +19,6 @@ trap 'exit 1' HUP INT TERM
 PY=
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
 
-# refuse NAME PATTERN -- ARGS: status 2 and one line on stderr matching
-# the ERE PATTERN
-refuse() {
-    r_name=$1 r_pat=$2
-    shift 3
-    rg "$@"
-    r_why=
-    [ "$rc" -eq 2 ] || r_why="exit status $rc, want 2; "
-    [ "$(nlines "$T/err")" -eq 1 ] || r_why="${r_why}$(nlines "$T/err") lines on stderr; "
-    head -n 1 "$T/err" | grep -Eq -- "$r_pat" || r_why="${r_why}message lacks /$r_pat/; "
-    [ -n "$r_why" ] && r_why="${r_why}stderr: $(errtext)"
-    report "$r_name" "$r_why"
-}
 
 # json KEY FILE: a number of summary.json by its Python path
 json() {
@@ -129,29 +116,8 @@ report "--from a box of three sides keeps its box" "$why"
 # ------------------------------------------------------------------
 # killed and resumed: the same bits as the uninterrupted run
 
-args="--box 16,9,11 --N 500 --shear 0 --walls thermal --wall-speed 1 --e 0.9 \
-    --beta 0.3 --seed 7 --warmup 10 --collisions 3000 --quiet"
-rg run $args --out "$T/ref"
-"$BIN" run $args --checkpoint-every 0.005 --out "$T/kill" >"$T/bg.out" 2>"$T/bg.err" &
-pid=$!
-k=0
-while [ ! -f "$T/kill/.checkpoint" ] && [ $k -lt 500 ]; do
-    sleep 0.02
-    k=$((k + 1))
-done
-sleep 0.1
-kill -KILL "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
-krc=$?
-if [ "$krc" -ne 137 ]; then
-    skip "a killed run in a box of three sides resumes with the same bits" "the run ended before the kill (status $krc)"
-else
-    rg run --resume "$T/kill"
-    why=
-    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
-    cmp -s "$T/ref/final.xyz" "$T/kill/final.xyz" || why="${why}final.xyz differs; "
-    cmp -s "$T/ref/profile_y.tsv" "$T/kill/profile_y.tsv" || why="${why}profile_y.tsv differs; "
-    report "a killed run in a box of three sides resumes with the same bits" "$why"
-fi
+kill_resume "box of three sides" "" --box 16,9,11 --N 500 --shear 0 \
+    --walls thermal --wall-speed 1 --e 0.9 --beta 0.3 --seed 7 --warmup 10 \
+    --collisions 3000 --quiet
 
 finish

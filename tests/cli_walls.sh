@@ -20,19 +20,6 @@ PY=
 [ -x /usr/bin/python3 ] && PY=/usr/bin/python3
 SMALL="--N 400 --warmup 5 --collisions 20 --quiet"
 
-# refuse NAME PATTERN -- ARGS: status 2 and one line on stderr matching
-# the ERE PATTERN
-refuse() {
-    r_name=$1 r_pat=$2
-    shift 3
-    rg "$@"
-    r_why=
-    [ "$rc" -eq 2 ] || r_why="exit status $rc, want 2; "
-    [ "$(nlines "$T/err")" -eq 1 ] || r_why="${r_why}$(nlines "$T/err") lines on stderr; "
-    head -n 1 "$T/err" | grep -Eq -- "$r_pat" || r_why="${r_why}message lacks /$r_pat/; "
-    [ -n "$r_why" ] && r_why="${r_why}stderr: $(errtext)"
-    report "$r_name" "$r_why"
-}
 
 # profile_ok FILE BINS: the first line names the columns (a line of names
 # without '#', as pandas reads it), BINS rows of 39 fields follow
@@ -349,37 +336,6 @@ report "a gas at rest on a still floor stops with one line naming the inputs" "$
 # a walled run under gravity with thermal walls, a moving ceiling and a
 # vibrated floor, killed after a checkpoint and resumed: the same bits
 
-# kill_resume WHAT NAME ARGS...: the run ARGS to its end in $T/ref$NAME,
-# and again in $T/kill$NAME killed (SIGKILL) once its first checkpoint is
-# written, then resumed: the same bits
-kill_resume() {
-    kr_what=$1 kr_name=$2
-    shift 2
-    rg run "$@" --out "$T/ref$kr_name"
-    why=
-    [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
-    report "the $kr_what reference run completes" "$why"
-    "$BIN" run "$@" --checkpoint-every 0.005 --out "$T/kill$kr_name" >"$T/bg.out" 2>"$T/bg.err" &
-    pid=$!
-    k=0
-    while [ ! -f "$T/kill$kr_name/.checkpoint" ] && [ $k -lt 500 ]; do
-        sleep 0.02
-        k=$((k + 1))
-    done
-    sleep 0.1
-    kill -KILL "$pid" 2>/dev/null
-    wait "$pid" 2>/dev/null
-    krc=$?
-    if [ "$krc" -ne 137 ]; then
-        skip "a killed $kr_what run resumes with the same bits" "the run ended before the kill (status $krc)"
-        return
-    fi
-    rg run --resume "$T/kill$kr_name"
-    why=
-    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
-    cmp -s "$T/ref$kr_name/profile_y.tsv" "$T/kill$kr_name/profile_y.tsv" || why="${why}profile_y.tsv differs; "
-    report "a killed $kr_what run resumes with the same bits" "$why$(same_results "$T/ref$kr_name" "$T/kill$kr_name")"
-}
 kill_resume walled "" --N 600 --phi 0.02 --shear 0 --e 0.9 --beta 0.3 --walls thermal \
     --wall-T 1 --wall-T-top 2 --wall-speed 0.5 --gravity 0.2 --vibrate-A 0.4 \
     --vibrate-F 1 --seed 5 --warmup 10 --collisions 1500 --quiet

@@ -1,9 +1,9 @@
 # lib.sh - what the tests/cli_*.sh scripts share: the binary under test, a
 # temporary directory, and the counting of checks.
 #   usage (in a script, with the binary as $1): . "$(dirname "$0")/lib.sh"
-# Defines BIN (absolute), ok/fail/skip/report, make_tmp NAME (sets T) and
+# Defines BIN (absolute), ok/fail/skip/report, make_tmp NAME (sets T),
 # finish, which prints the closing "N passed, N failed, N skipped" and sets
-# the status. A skip is counted and shown; under CI tests/run.sh fails on
+# the status, and checks several scripts make (refuse, kill_resume). A skip is counted and shown; under CI tests/run.sh fails on
 # one that tests/allowed-skips does not list.
 # shellcheck shell=sh disable=SC2034
 
@@ -129,4 +129,50 @@ term_resume() {
 finish() {
     echo "$passed passed, $failed failed, $skipped skipped"
     [ "$failed" -eq 0 ]
+}
+
+# refuse NAME PATTERN -- ARGS: status 2 and one line on stderr matching
+# the ERE PATTERN
+refuse() {
+    r_name=$1 r_pat=$2
+    shift 3
+    rg "$@"
+    r_why=
+    [ "$rc" -eq 2 ] || r_why="exit status $rc, want 2; "
+    [ "$(nlines "$T/err")" -eq 1 ] || r_why="${r_why}$(nlines "$T/err") lines on stderr; "
+    head -n 1 "$T/err" | grep -Eq -- "$r_pat" || r_why="${r_why}message lacks /$r_pat/; "
+    [ -n "$r_why" ] && r_why="${r_why}stderr: $(errtext)"
+    report "$r_name" "$r_why"
+}
+
+# kill_resume WHAT NAME ARGS...: the run ARGS to its end in $T/ref$NAME,
+# and again in $T/kill$NAME killed (SIGKILL) once its first checkpoint is
+# written, then resumed: the same bits
+kill_resume() {
+    kr_what=$1 kr_name=$2
+    shift 2
+    rg run "$@" --out "$T/ref$kr_name"
+    why=
+    [ "$rc" -eq 0 ] || why="exit status $rc; stderr: $(errtext)"
+    report "the $kr_what reference run completes" "$why"
+    "$BIN" run "$@" --checkpoint-every 0.005 --out "$T/kill$kr_name" >"$T/bg.out" 2>"$T/bg.err" &
+    pid=$!
+    k=0
+    while [ ! -f "$T/kill$kr_name/.checkpoint" ] && [ $k -lt 500 ]; do
+        sleep 0.02
+        k=$((k + 1))
+    done
+    sleep 0.1
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+    krc=$?
+    if [ "$krc" -ne 137 ]; then
+        skip "a killed $kr_what run resumes with the same bits" "the run ended before the kill (status $krc)"
+        return
+    fi
+    rg run --resume "$T/kill$kr_name"
+    why=
+    [ "$rc" -eq 0 ] || why="resume: exit status $rc, stderr: $(errtext); "
+    cmp -s "$T/ref$kr_name/profile_y.tsv" "$T/kill$kr_name/profile_y.tsv" || why="${why}profile_y.tsv differs; "
+    report "a killed $kr_what run resumes with the same bits" "$why$(same_results "$T/ref$kr_name" "$T/kill$kr_name")"
 }
