@@ -9,7 +9,7 @@
 
 RG_BEGIN_DECLS
 
-#define RG_VERSION "0.2.0"
+#define RG_VERSION "0.3.0"
 
 RG_END_DECLS
 
