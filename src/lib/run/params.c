@@ -117,19 +117,21 @@ static const rg_param table[] = {
      "under shear), flat (planes met by the contact law of --wall-e, "
      "--wall-beta, --wall-mu), thermal (planes that send spheres back "
      "from the Maxwellian at --wall-T) or bumpy (planes carrying a layer "
-     "of fixed spheres of --wall-bump-d, met by the flat walls' law); the "
-     "gas fills L x (L - 1) x L, needs --shear 0",
+     "of fixed spheres of --wall-bump-d, met by the flat walls' law; "
+     "under gravity with --tc); the gas fills L x (L - 1) x L or the "
+     "--box, needs --shear 0",
      TRAJ, "none|flat|thermal|bumpy"},
     {"wall-bump-d", NULL, RG_PARAM_DOUBLE, OFF(p.wall_bump_d), 1, 0, 1e6,
      RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "d",
-     "bumpy walls: the bumps' diameter (at least 2 bumps a side: L / "
-     "wall-bump-d >= 2); their centres lie in the walls' planes",
+     "bumpy walls: the bumps' diameter (at least 2 bumps along each side "
+     "of the walls: LX / wall-bump-d >= 2 and LZ / wall-bump-d >= 2); "
+     "their centres lie in the walls' planes",
      TRAJ, NULL},
     {"wall-bump-lattice", NULL, RG_PARAM_INT, OFF(p.wall_bump_lattice), 0, 0,
      1, 0, NULL, "1",
-     "bumpy walls: the bumps' lattice, square (floor(L / wall-bump-d) a "
-     "side) or hex (rows offset by half a spacing, an even number of rows "
-     "at least sqrt(3)/2 spacings apart)",
+     "bumpy walls: the bumps' lattice, square (floor(LX / wall-bump-d) "
+     "by floor(LZ / wall-bump-d)) or hex (rows along x offset by half a "
+     "spacing, an even number of rows at least sqrt(3)/2 spacings apart)",
      TRAJ, "square|hex"},
     {"wall-bump-shift", NULL, RG_PARAM_DOUBLE, OFF(p.wall_bump_shift), 0,
      -1e12, 1e12, RG_PARAM_MIN_OPEN | RG_PARAM_MAX_OPEN, NULL, "d",
