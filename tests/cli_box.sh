@@ -31,7 +31,7 @@ json() {
 refuse "a box of two sides" "--box '10,10'.*three sides" -- run --box 10,10 --shear 0 --out "$T/x"
 refuse "a box with both N and phi" "both --N and --phi" -- run --box 10,10,10 --N 100 --phi 0.1 --shear 0 --out "$T/x"
 refuse "a box too small for N" "cannot hold N = 100" -- run --box 4,4,4 --N 100 --shear 0 --out "$T/x"
-refuse "a box of unequal sides under shear" "must be a cube" -- run --box 20,10,20 --N 200 --shear 1 --out "$T/x"
+refuse "a box of unequal x and y sides under shear" "x and y sides must be equal" -- run --box 20,10,20 --N 200 --shear 1 --out "$T/x"
 refuse "a mixture's box without N" "mixture.*give --N" -- run --box 20,10,20 --species a:0.5,b:0.5:1.5 --shear 0 --out "$T/x"
 refuse "a box side out of range" "box-z" -- run --box-x 10 --box-y 10 --box-z -1 --shear 0 --out "$T/x"
 

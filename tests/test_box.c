@@ -6,9 +6,11 @@
  * minimum image of each axis's own side, are a diameter apart; at the end
  * no pair of the whole box overlaps (all pairs, every image); every
  * centre lies in the box; an elastic gas keeps its energy; the collision
- * rate of a dilute gas is Enskog's at the density N / (LX LY LZ); gravity's
- * column between walls balances its weight; a given box of the cube's
- * sides is the cube, bit for bit; impossible boxes are refused.
+ * rate of a dilute gas is Enskog's at the density N / (LX LY LZ); a
+ * sheared box long along z meets the same collisions on other cells, each
+ * at contact through its Lees-Edwards image; gravity's column between
+ * walls balances its weight; a given box of the cube's sides is the cube,
+ * bit for bit; impossible boxes are refused.
  */
 #include <math.h>
 #include <stdio.h>
@@ -165,6 +167,87 @@ static void cells_agree(void)
               pr[0][2 * (bad > 0 ? bad : 0)], pr[0][2 * (bad > 0 ? bad : 0) + 1],
               tm[0][bad > 0 ? bad : 0]);
     }
+}
+
+/* the squared distance of a and b through the nearest Lees-Edwards image:
+ * the images across y shifted along x by delta */
+static double le_dist2(rg_vec3 a, rg_vec3 b, const double L[3], double delta)
+{
+    double dy = b.y - a.y, k = -floor(dy / L[1] + 0.5);
+    dy += k * L[1];
+    double dx = near_image(b.x - a.x + k * delta, L[0]);
+    double dz = near_image(b.z - a.z, L[2]);
+    return dx * dx + dy * dy + dz * dz;
+}
+
+/* Run n events of the sheared gas p: every collision's pair a diameter
+ * apart through its Lees-Edwards image, no pair of the whole box
+ * overlapping at the end; the first m collisions' pairs and times. */
+static void run_sheared(rg_params p, int n, int m, int *pairs, double *times,
+                        const char *what)
+{
+    char err[256];
+    rg_sim *s = NULL;
+    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s: %s", what, err);
+    if (!s) return;
+    int N = p.N, k = 0;
+    double L[3], worst = 0.0, over = 0.0;
+    rgs_box(s, L);
+    rg_vec3 *r = malloc((size_t)N * sizeof *r);
+    rg_event ev;
+    for (int e = 0; e < n; e++) {
+        CHECK(rgs_step(s, &ev) == RG_OK, "%s: step %d: %s", what, e,
+              rgs_error(s));
+        if (ev.kind != RG_EV_COLLISION) continue;
+        rgs_state(s, r, NULL, NULL);
+        double d = sqrt(le_dist2(r[ev.i], r[ev.j], L, rgs_shear_offset(s)));
+        if (fabs(d - 1.0) > worst) worst = fabs(d - 1.0);
+        if (k < m) {
+            pairs[2 * k] = ev.i < ev.j ? ev.i : ev.j;
+            pairs[2 * k + 1] = ev.i < ev.j ? ev.j : ev.i;
+            times[k] = ev.t;
+        }
+        k++;
+    }
+    rgs_state(s, r, NULL, NULL);
+    double delta = rgs_shear_offset(s);
+    for (int i = 0; i < N; i++)
+        for (int j = i + 1; j < N; j++) {
+            double d2 = le_dist2(r[i], r[j], L, delta);
+            if (d2 < 1.0 && 1.0 - sqrt(d2) > over) over = 1.0 - sqrt(d2);
+        }
+    char msg[256];
+    CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s: %s", what, msg);
+    CHECK(k > m, "%s: %d collisions", what, k);
+    CHECK(worst < 1e-9, "%s: a colliding pair %.3g off contact", what, worst);
+    CHECK(over < 1e-9, "%s: a pair overlaps by %.3g", what, over);
+    free(r);
+    rgs_destroy(s);
+}
+
+/* Lees-Edwards shear in a box long along z (LX = LY = 9, LZ = 15): on
+ * cells of the automatic width and on wider ones (other windows, other
+ * counts along z), the same collisions at the same times, each at contact
+ * through its sheared image. */
+static void sheared_long_z(void)
+{
+    rg_params p = boxed(600, 9.0, 9.0, 15.0, 13);
+    p.shear = 1.0;
+    p.e = 0.9;
+    p.beta = 0.0;
+    enum { M = 3000 };
+    static int pr[2][2 * M];
+    static double tm[2][M];
+    run_sheared(p, 40000, M, pr[0], tm[0], "sheared, automatic cells");
+    p.cell = 2.2;
+    run_sheared(p, 40000, M, pr[1], tm[1], "sheared, cells of 2.2");
+    int bad = -1;
+    for (int k = 0; k < M && bad < 0; k++)
+        if (pr[1][2 * k] != pr[0][2 * k] ||
+            pr[1][2 * k + 1] != pr[0][2 * k + 1] ||
+            fabs(tm[1][k] - tm[0][k]) > 1e-9 * (1.0 + tm[0][k]))
+            bad = k;
+    CHECK(bad < 0, "collision %d differs between the cell widths", bad);
 }
 
 /* A dilute elastic smooth gas in a long flat box: its collision rate per
@@ -473,7 +556,7 @@ static void refused(void)
     refused_one(&q, "box-z");
     q = p;
     q.shear = 1.0;
-    refused_one(&q, "must be a cube");
+    refused_one(&q, "x and y sides must be equal");
     q = boxed(20, 10.0, 2.5, 12.0, 1);
     refused_one(&q, "box-y");
     q = boxed(20, 10.0, 1.5, 12.0, 1);
@@ -491,6 +574,7 @@ static const rgt_case cases[] = {
     {"cells_agree", cells_agree},
     {"rate", rate},
     {"placed", placed},
+    {"sheared_long_z", sheared_long_z},
     {"walls_column", walls_column},
     {"bumpy_rect", bumpy_rect},
     {"cube_same", cube_same},

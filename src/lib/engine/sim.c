@@ -657,7 +657,7 @@ static void do_crossing(rg_sim *s, int i)
          * going up (the reverse going down) */
         int mw = rgb_row_change(&a->r.x, &a->v.x, sign, slide(s, s->t),
                                 s->vrow, s->L[0]);
-        int nc = s->nc[0]; /* a cube under shear */
+        int nc = s->nc[0];
         idx[0] = coord_cell(s, 0, a->r.x);
         int cu = idx[0] + mw * nc; /* the new cell in the old numbering */
         /* The row left behind is now seen through a window of four cells,
@@ -681,9 +681,9 @@ static void do_crossing(rg_sim *s, int i)
  * the cell that has just entered the window of the row above it. */
 static void do_shift(rg_sim *s)
 {
-    int nc = s->nc[0]; /* a cube under shear */
+    int nx = s->nc[0]; /* as many as rows: LX = LY under shear */
     s->kwin++;
-    if (s->kwin == 2 * nc) s->kwin = 0; /* S wraps from 2L to 0 */
+    if (s->kwin == 2 * nx) s->kwin = 0; /* S wraps from 2L to 0 */
     rgsi_xtab_build(s);
     s->t_ref = s->t;
     rgq_set(s->q, s->N, s->t + s->dt_shift);
@@ -692,25 +692,26 @@ static void do_shift(rg_sim *s)
      * bits), in cell order; in each row the non-empty cells are gathered
      * first, without a branch on emptiness */
     int k = kslide(s);
-    double L = s->L[0], sl = slide(s, s->t), svx = 1 * s->vrow;
-    for (int cz = 0; cz < nc; cz++)
-        for (int cy = 0; cy < nc; cy++) {
+    double sl = slide(s, s->t), svx = 1 * s->vrow;
+    for (int cz = 0; cz < s->nc[2]; cz++)
+        for (int cy = 0; cy < s->nc[1]; cy++) {
             const int *row = s->head + cell_of(0, cy, cz, s->nc);
             int full[CELL_MAX], nfull = 0;
-            for (int cx = 0; cx < nc; cx++) {
+            for (int cx = 0; cx < nx; cx++) {
                 full[nfull] = cx;
                 nfull += row[cx] >= 0;
             }
             if (nfull == 0) continue;
             int wy, y = wrap_cell(s, 1, cy + 1, &wy);
-            double sy = wy * L;
+            double sy = wy * s->L[1];
             for (int h = 0; h < nfull; h++) {
                 int cx = full[h], wx, x = wrap_cell(s, 0, cx - 2 - k, &wx);
                 nb_cell nb[3];
                 for (int dz = -1; dz <= 1; dz++) {
                     int wz, z = wrap_cell(s, 2, cz + dz, &wz);
                     nb[dz + 1].cell = cell_of(x, y, z, s->nc);
-                    nb[dz + 1].sr = rgv_make(1 * sl + wx * L, sy, wz * L);
+                    nb[dz + 1].sr = rgv_make(1 * sl + wx * s->L[0], sy,
+                                             wz * s->L[2]);
                     nb[dz + 1].svx = svx;
                 }
                 for (int i = row[cx]; i >= 0; i = s->next[i]) {

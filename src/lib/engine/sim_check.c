@@ -212,7 +212,7 @@ rg_status rgs_check(const rg_sim *s, char *msg, size_t len)
     if (rgq_check(s->q, msg, len) != RG_OK) return RG_ERR_STATE;
     if (s->shear != 0.0) {
         double S = slide2(s, s->t);
-        double w = s->w[0]; /* a cube under shear */
+        double w = s->w[0]; /* the window's steps along x */
         if (!(S >= s->kwin * w - tol && S <= (s->kwin + 1) * w + tol &&
               s->kwin >= 0 && s->kwin < 2 * s->nc[0])) {
             snprintf(msg, len,

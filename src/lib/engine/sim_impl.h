@@ -66,8 +66,8 @@ struct rg_sim {
     rg_law law[2];    /* [0] the contact law p asks for (law.h), [1] the TC
                          model's elastic smooth law; one species */
     int N;            /* number of particles */
-    double L[3];      /* box sides along x, y, z (all equal under shear:
-                         rgs_box_check) */
+    double L[3];      /* box sides along x, y, z (under shear LX = LY:
+                         box_check) */
     int nc[3];        /* cells along each axis (>= 3) */
     unsigned nin[3];  /* nc[k] - 2: the interior cells 1 .. nc[k] - 2 are
                          those with (unsigned)(c - 1) < nin[k] */
@@ -115,7 +115,8 @@ struct rg_sim {
     double t;         /* current time since the last re-base */
     double t_base;    /* time of the last re-base since the start */
     int kwin;         /* S(t) = kwin w + vrow (t - t_ref), 0 <= kwin < 2 nc
-                         (the box is a cube under shear) */
+                         (under shear LX = LY: as many x cells as rows,
+                         of the same width) */
     double t_ref;     /* time at which S was kwin w exactly */
     double dt_shift;  /* 1 / shear: time between window events */
 

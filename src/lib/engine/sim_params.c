@@ -453,7 +453,7 @@ static rg_status walls_room_check(const rg_params *p, const double L[3],
 }
 
 /* The box for spheres up to dmax across: a given box's sides in range,
- * a cube under shear, phi the spheres' share of it; every side at least 3
+ * LX = LY under shear, phi the spheres' share of it; every side at least 3
  * of the largest diameter and at most 1e6; room between the walls. */
 static rg_status box_check(const rg_params *p, double dmax, char *err,
                            size_t errlen)
@@ -471,9 +471,9 @@ static rg_status box_check(const rg_params *p, double dmax, char *err,
                 BAD("box-%c = %g is out of range: need 0 < box-%c <= 1e6 "
                     "(give all three sides, or none for a cube)", "xyz"[k],
                     b[k], "xyz"[k]);
-        if (p->shear > 0.0 && !(b[0] == b[1] && b[1] == b[2]))
-            BAD("a box of %g x %g x %g under Lees-Edwards shear: the sheared "
-                "box must be a cube", b[0], b[1], b[2]);
+        if (p->shear > 0.0 && !(b[0] == b[1]))
+            BAD("a box of %g x %g x %g under Lees-Edwards shear: its x and y "
+                "sides must be equal (LZ may differ)", b[0], b[1], b[2]);
         double phi = rgs_box_phi(p);
         if (!(fabs(phi - p->phi) <= 1e-9 * phi))
             BAD("phi = %.10g does not match N = %d in the box %g x %g x %g, "

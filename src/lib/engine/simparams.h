@@ -166,7 +166,7 @@ typedef struct rg_params {
      * between walls box[1] is the floor-to-ceiling height. All 0: a cube of
      * the volume N and phi give (between walls L by L - gap by L, the gap
      * rgs_wall_gap_params). Given, phi must be the spheres' volume over
-     * the box's (rgs_box_phi); under Lees-Edwards shear a cube. */
+     * the box's (rgs_box_phi); under Lees-Edwards shear box[0] = box[1]. */
     double box[3];
 } rg_params;
 
