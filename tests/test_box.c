@@ -182,7 +182,8 @@ static double le_dist2(rg_vec3 a, rg_vec3 b, const double L[3], double delta)
 
 /* Run n events of the sheared gas p: every collision's pair a diameter
  * apart through its Lees-Edwards image, no pair of the whole box
- * overlapping at the end; the first m collisions' pairs and times. */
+ * overlapping every 200 events and at the end; the first m collisions'
+ * pairs and times. */
 static void run_sheared(rg_params p, int n, int m, int *pairs, double *times,
                         const char *what)
 {
@@ -198,6 +199,16 @@ static void run_sheared(rg_params p, int n, int m, int *pairs, double *times,
     for (int e = 0; e < n; e++) {
         CHECK(rgs_step(s, &ev) == RG_OK, "%s: step %d: %s", what, e,
               rgs_error(s));
+        if (e % 200 == 199) { /* no pair overlaps: no collision missed */
+            rgs_state(s, r, NULL, NULL);
+            double delta = rgs_shear_offset(s);
+            for (int i = 0; i < N; i++)
+                for (int j = i + 1; j < N; j++) {
+                    double d2 = le_dist2(r[i], r[j], L, delta);
+                    if (d2 < 1.0 && 1.0 - sqrt(d2) > over)
+                        over = 1.0 - sqrt(d2);
+                }
+        }
         if (ev.kind != RG_EV_COLLISION) continue;
         rgs_state(s, r, NULL, NULL);
         double d = sqrt(le_dist2(r[ev.i], r[ev.j], L, rgs_shear_offset(s)));
@@ -225,13 +236,13 @@ static void run_sheared(rg_params p, int n, int m, int *pairs, double *times,
     rgs_destroy(s);
 }
 
-/* Lees-Edwards shear in a box long along z (LX = LY = 9, LZ = 15): on
- * cells of the automatic width and on wider ones (other windows, other
- * counts along z), the same collisions at the same times, each at contact
- * through its sheared image. */
-static void sheared_long_z(void)
+/* Lees-Edwards shear in a box of LX = LY = 9 and LZ of its own: on cells
+ * of the automatic width and on wider ones (other windows, other counts
+ * along z), the same collisions at the same times, each at contact through
+ * its sheared image. */
+static void sheared_z_of(int N, double Lz, double cell)
 {
-    rg_params p = boxed(600, 9.0, 9.0, 15.0, 13);
+    rg_params p = boxed(N, 9.0, 9.0, Lz, 13);
     p.shear = 1.0;
     p.e = 0.9;
     p.beta = 0.0;
@@ -239,15 +250,25 @@ static void sheared_long_z(void)
     static int pr[2][2 * M];
     static double tm[2][M];
     run_sheared(p, 40000, M, pr[0], tm[0], "sheared, automatic cells");
-    p.cell = 2.2;
-    run_sheared(p, 40000, M, pr[1], tm[1], "sheared, cells of 2.2");
-    int bad = -1;
-    for (int k = 0; k < M && bad < 0; k++)
+    p.cell = cell;
+    run_sheared(p, 40000, M, pr[1], tm[1], "sheared, wider cells");
+    /* round-off grows apart along the ways' own arithmetic: compare the
+     * first 5 collisions a particle */
+    int bad = -1, m = 5 * N < M ? 5 * N : M;
+    for (int k = 0; k < m && bad < 0; k++)
         if (pr[1][2 * k] != pr[0][2 * k] ||
             pr[1][2 * k + 1] != pr[0][2 * k + 1] ||
             fabs(tm[1][k] - tm[0][k]) > 1e-9 * (1.0 + tm[0][k]))
             bad = k;
-    CHECK(bad < 0, "collision %d differs between the cell widths", bad);
+    CHECK(bad < 0, "LZ %g: collision %d differs between the cell widths", Lz,
+          bad);
+}
+
+/* (and short along z: three planes of cells, each at a face) */
+static void sheared_long_z(void)
+{
+    sheared_z_of(600, 15.0, 2.2);
+    sheared_z_of(120, 3.7, 1.2);
 }
 
 /* A dilute elastic smooth gas in a long flat box: its collision rate per
