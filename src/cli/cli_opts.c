@@ -48,7 +48,8 @@ static const cli_spec own_specs[] = {
     {"box", CLI_STRING, OFF(box), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "the box's sides LX,LY,LZ in d (box-x, box-y, box-z at once; between "
      "walls LY is the floor-to-ceiling height); with --phi N follows, with "
-     "--N phi follows (one of them, not both; a mixture needs --N)",
+     "--N phi follows (one of them, not both; a mixture needs --N); under "
+     "shear LX = LY",
      "a cube from N and phi", NULL},
     {"from", CLI_STRING, OFF(from), CLI_NEWRUN, 1, 0, 0, 0, 0, NULL,
      "start from this configuration, extended XYZ (a run's final.xyz); N "
