@@ -3,7 +3,8 @@
 # N from phi or phi from N, the pressure of a dilute elastic gas at the
 # box's true volume, a gravitating column's weight on the floor per unit
 # of the floor's area, the density profile's integral, final.xyz carrying
-# the box to --from, a killed run resumed with the same bits, and one
+# the box to --from and to the Python reader, a killed run resumed with
+# the same bits, and one
 # clear line for each impossible box.
 #   usage: sh tests/cli_box.sh build/roughgas   (from the repo root)
 # Each check prints "ok   name", "FAIL name: details" or "skip name: why";
@@ -112,6 +113,23 @@ else
     [ "$(json '["N"]' "$T/from/summary.json")" = 400 ] || why="${why}N $(json '["N"]' "$T/from/summary.json")"
 fi
 report "--from a box of three sides keeps its box" "$why"
+
+# the Python package reads the box's three sides (the engine's: the gap
+# above the ceiling in y) and positions within them
+why=$(PYTHONPATH="$(dirname "$0")/../python" PYTHONDONTWRITEBYTECODE=1 $PY - "$T/col/final.xyz" 2>&1 <<'EOF'
+import sys
+import numpy as np
+import roughgas
+x = roughgas.read_xyz(sys.argv[1])
+why = []
+if list(x["box"]) != [14, 11, 9] or x["L"] != 14:
+    why.append("box %s, L %s" % (list(x["box"]), x["L"]))
+if not (np.abs(x["positions"]) <= x["box"] / 2).all():
+    why.append("positions outside the box")
+print("; ".join(why))
+EOF
+)
+report "roughgas.read_xyz gives the three sides" "$why"
 
 # ------------------------------------------------------------------
 # killed and resumed: the same bits as the uninterrupted run
