@@ -4,8 +4,7 @@
 # box's true volume, a gravitating column's weight on the floor per unit
 # of the floor's area, the density profile's integral, final.xyz carrying
 # the box to --from and to the Python reader, a killed run resumed with
-# the same bits, and one
-# clear line for each impossible box.
+# the same bits, and one clear line for each impossible box.
 #   usage: sh tests/cli_box.sh build/roughgas   (from the repo root)
 # Each check prints "ok   name", "FAIL name: details" or "skip name: why";
 # the last line is "N passed, N failed, N skipped".
