@@ -379,7 +379,7 @@ void rgout_summary_write(FILE *f, const rg_run *run, const rg_result *res,
             kv_num(f, key, res->P_err[i][j]);
         }
     double Lb[3];
-    rgs_box_params(&c->p, Lb); /* the engine's box, as the pressure's */
+    rgs_box_cells(sim, Lb); /* the engine's box, as the pressure's */
     double n = c->p.N / (Lb[0] * Lb[1] * Lb[2]);
     kv_num(f, "P", res->Pmean.mean);
     kv_num(f, "P_err", res->Pmean.err);

@@ -641,7 +641,7 @@ rg_status rgrun_impl_cells(rg_run *r, char *err, size_t len)
     rgrun_cells_config(r->N, &cc);
     size_t expected = measured_expected(r);
     double L[3];
-    rgs_box_params(&r->c.p, L);
+    rgs_box_params(&r->c.p, L); /* (a raw read calls this before the engine) */
     if (rgco_create(&cc, r->N, L, r->c.p.shear,
                     r->c.p.kappa, expected, &r->cells, err, len) != 0)
         return RG_ERR_NOMEM;
@@ -690,7 +690,7 @@ static rg_status run_start(rg_run *r, char *err, size_t len)
     if (rgrun_impl_cells(r, err, len) != RG_OK) return RG_ERR_NOMEM;
     rgrun_impl_species(r);
     double L[3];
-    rgs_box_params(&r->c.p, L); /* the engine's box, the walls' gap included */
+    rgs_box_cells(r->sim, L); /* the walls' gap included */
     r->V = L[0] * L[1] * L[2];
     r->measuring = r->coll_warm == 0;
     rg_status st = take_sample(r); /* the initial state */
@@ -1026,7 +1026,7 @@ int rgrun_profile(const rg_run *r, double *y, double *vx)
 {
     int nb = r->c.profile_bins;
     double L[3];
-    rgs_box_params(&r->c.p, L);
+    rgs_box_cells(r->sim, L);
     for (int b = 0; b < nb; b++) {
         if (y) y[b] = ((b + 0.5) / nb - 0.5) * L[1];
         if (vx)

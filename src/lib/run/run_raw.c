@@ -654,7 +654,7 @@ static rg_status read_engine(rgw_in *in, rg_run *r, const raw_head *h,
     if (st != RG_OK) REFUSE("%s", why);
     rgrun_impl_species(r);
     double L[3];
-    rgs_box_params(&r->c.p, L); /* the engine's box, the walls' gap included */
+    rgs_box_cells(r->sim, L); /* the walls' gap included */
     r->V = L[0] * L[1] * L[2];
     /* the driver against the engine */
     uint64_t nc = rgs_collisions(r->sim);
