@@ -43,21 +43,29 @@ static double near_image(double d, double L)
     return d - L * floor(d / L + 0.5);
 }
 
-/* the squared distance of i and j through the nearest image of each axis */
-static double dist2(rg_vec3 a, rg_vec3 b, const double L[3])
+/* a - b through the nearest image of each side of the box L, the images
+ * across y shifted along x by delta (Lees-Edwards; 0 without shear) */
+static rg_vec3 separation(rg_vec3 a, rg_vec3 b, const double L[3],
+                          double delta)
 {
-    double dx = near_image(a.x - b.x, L[0]), dy = near_image(a.y - b.y, L[1]);
-    double dz = near_image(a.z - b.z, L[2]);
-    return dx * dx + dy * dy + dz * dz;
+    double dy = a.y - b.y, k = floor(dy / L[1] + 0.5);
+    return rgv_make(near_image(a.x - b.x - k * delta, L[0]), dy - k * L[1],
+                    near_image(a.z - b.z, L[2]));
+}
+
+static double dist2(rg_vec3 a, rg_vec3 b, const double L[3], double delta)
+{
+    return rgv_norm2(separation(a, b, L, delta));
 }
 
 /* the deepest overlap among all pairs (every axis's nearest image) */
-static double overlap(int N, const rg_vec3 *r, const double L[3])
+static double overlap(int N, const rg_vec3 *r, const double L[3],
+                      double delta)
 {
     double over = 0.0;
     for (int i = 0; i < N; i++)
         for (int j = i + 1; j < N; j++) {
-            double d2 = dist2(r[i], r[j], L);
+            double d2 = dist2(r[i], r[j], L, delta);
             if (d2 < 1.0 && 1.0 - sqrt(d2) > over) over = 1.0 - sqrt(d2);
         }
     return over;
@@ -71,9 +79,10 @@ static double energy(int N, const rg_vec3 *v, const rg_vec3 *w, double kappa)
     return K;
 }
 
-/* Run n events of the gas p (cell width cell, lists nlist): every
- * collision's pair a diameter apart by the box's own images, every centre
- * in the box; at the end no overlap among all pairs, energy kept. The
+/* Run n events of the gas p (cell width cell, lists nlist, shear): every
+ * collision's pair a diameter apart along the line of centres through its
+ * nearest image (Lees-Edwards under shear), every centre in the box, no
+ * pair overlapping every 200 events; without shear the energy kept. The
  * collisions' pairs and times into pairs[] / times[] (the first m). */
 static void run_box(rg_params p, int n, int m, int *pairs, double *times,
                     const char *what)
@@ -91,23 +100,25 @@ static void run_box(rg_params p, int n, int m, int *pairs, double *times,
     CHECK(rgs_nlist(s) == (p.nlist > 0), "%s: lists %d", what, rgs_nlist(s));
     rg_vec3 *r = malloc((size_t)N * 3 * sizeof *r), *v = r + N, *w = r + 2 * N;
     rgs_state(s, r, v, w);
-    CHECK(overlap(N, r, L) < 1e-9, "%s: the first state overlaps by %.3g",
-          what, overlap(N, r, L));
-    double K0 = energy(N, v, w, p.kappa), worst = 0.0, wrong = 0.0;
+    CHECK(overlap(N, r, L, 0.0) < 1e-9, "%s: the first state overlaps by "
+          "%.3g", what, overlap(N, r, L, 0.0));
+    double K0 = energy(N, v, w, p.kappa), worst = 0.0, wrong = 0.0, over = 0.0;
     int k = 0, outside = 0;
     rg_event ev;
     for (int e = 0; e < n; e++) {
         CHECK(rgs_step(s, &ev) == RG_OK, "%s: step %d: %s", what, e,
               rgs_error(s));
+        if (e % 200 == 199) { /* no pair overlaps: no collision missed */
+            rgs_state(s, r, NULL, NULL);
+            double o = overlap(N, r, L, rgs_shear_offset(s));
+            if (o > over) over = o;
+        }
         if (ev.kind != RG_EV_COLLISION) continue;
         rgs_state(s, r, NULL, NULL);
-        double d = sqrt(dist2(r[ev.i], r[ev.j], L));
+        /* the contact's line of centres, r_i - r_j through its image */
+        rg_vec3 rij = separation(r[ev.i], r[ev.j], L, rgs_shear_offset(s));
+        double d = sqrt(rgv_norm2(rij));
         if (fabs(d - 1.0) > worst) worst = fabs(d - 1.0);
-        /* the contact's line of centres, r_i - r_j through each axis's
-         * nearest image */
-        rg_vec3 rij = rgv_make(near_image(r[ev.i].x - r[ev.j].x, L[0]),
-                               near_image(r[ev.i].y - r[ev.j].y, L[1]),
-                               near_image(r[ev.i].z - r[ev.j].z, L[2]));
         double dr = sqrt(rgv_norm2(rgv_sub(rij, ev.rij)));
         if (dr > wrong) wrong = dr;
         if (k < m) {
@@ -130,13 +141,26 @@ static void run_box(rg_params p, int n, int m, int *pairs, double *times,
           "pair's nearest images", what, wrong);
     CHECK(outside == 0, "%s: %d centres outside the box", what, outside);
     rgs_state(s, r, v, w);
-    double over = overlap(N, r, L);
+    double o = overlap(N, r, L, rgs_shear_offset(s));
+    if (o > over) over = o;
     CHECK(over < 1e-9, "%s: a pair overlaps by %.3g", what, over);
     double K1 = energy(N, v, w, p.kappa);
-    CHECK(fabs(K1 - K0) < 1e-10 * K0, "%s: energy %.17g -> %.17g", what, K0,
-          K1);
+    CHECK(p.shear > 0.0 || fabs(K1 - K0) < 1e-10 * K0,
+          "%s: energy %.17g -> %.17g", what, K0, K1);
     free(r);
     rgs_destroy(s);
+}
+
+/* The first of m collisions where two ways (pairs pa, pb and times ta,
+ * tb) differ in the pair or the time (beyond 1e-9); -1 if none does */
+static int first_differing(const int *pa, const double *ta, const int *pb,
+                           const double *tb, int m)
+{
+    for (int k = 0; k < m; k++)
+        if (pb[2 * k] != pa[2 * k] || pb[2 * k + 1] != pa[2 * k + 1] ||
+            fabs(tb[k] - ta[k]) > 1e-9 * (1.0 + ta[k]))
+            return k;
+    return -1;
 }
 
 /* One gas of three unequal sides on cells of the automatic width, on
@@ -155,85 +179,13 @@ static void cells_agree(void)
     p.nlist = 1;
     run_box(p, 40000, M, pr[2], tm[2], "neighbour lists");
     for (int c = 1; c < 3; c++) {
-        int bad = -1;
-        for (int k = 0; k < M && bad < 0; k++)
-            if (pr[c][2 * k] != pr[0][2 * k] ||
-                pr[c][2 * k + 1] != pr[0][2 * k + 1] ||
-                fabs(tm[c][k] - tm[0][k]) > 1e-9 * (1.0 + tm[0][k]))
-                bad = k;
+        int bad = first_differing(pr[0], tm[0], pr[c], tm[c], M);
         CHECK(bad < 0, "way %d: collision %d differs (%d-%d at %.17g, not "
               "%d-%d at %.17g)", c, bad, pr[c][2 * (bad > 0 ? bad : 0)],
               pr[c][2 * (bad > 0 ? bad : 0) + 1], tm[c][bad > 0 ? bad : 0],
               pr[0][2 * (bad > 0 ? bad : 0)], pr[0][2 * (bad > 0 ? bad : 0) + 1],
               tm[0][bad > 0 ? bad : 0]);
     }
-}
-
-/* the squared distance of a and b through the nearest Lees-Edwards image:
- * the images across y shifted along x by delta */
-static double le_dist2(rg_vec3 a, rg_vec3 b, const double L[3], double delta)
-{
-    double dy = b.y - a.y, k = -floor(dy / L[1] + 0.5);
-    dy += k * L[1];
-    double dx = near_image(b.x - a.x + k * delta, L[0]);
-    double dz = near_image(b.z - a.z, L[2]);
-    return dx * dx + dy * dy + dz * dz;
-}
-
-/* Run n events of the sheared gas p: every collision's pair a diameter
- * apart through its Lees-Edwards image, no pair of the whole box
- * overlapping every 200 events and at the end; the first m collisions'
- * pairs and times. */
-static void run_sheared(rg_params p, int n, int m, int *pairs, double *times,
-                        const char *what)
-{
-    char err[256];
-    rg_sim *s = NULL;
-    CHECK(rgs_create(&p, &s, err, sizeof err) == RG_OK, "%s: %s", what, err);
-    if (!s) return;
-    int N = p.N, k = 0;
-    double L[3], worst = 0.0, over = 0.0;
-    rgs_box(s, L);
-    rg_vec3 *r = malloc((size_t)N * sizeof *r);
-    rg_event ev;
-    for (int e = 0; e < n; e++) {
-        CHECK(rgs_step(s, &ev) == RG_OK, "%s: step %d: %s", what, e,
-              rgs_error(s));
-        if (e % 200 == 199) { /* no pair overlaps: no collision missed */
-            rgs_state(s, r, NULL, NULL);
-            double delta = rgs_shear_offset(s);
-            for (int i = 0; i < N; i++)
-                for (int j = i + 1; j < N; j++) {
-                    double d2 = le_dist2(r[i], r[j], L, delta);
-                    if (d2 < 1.0 && 1.0 - sqrt(d2) > over)
-                        over = 1.0 - sqrt(d2);
-                }
-        }
-        if (ev.kind != RG_EV_COLLISION) continue;
-        rgs_state(s, r, NULL, NULL);
-        double d = sqrt(le_dist2(r[ev.i], r[ev.j], L, rgs_shear_offset(s)));
-        if (fabs(d - 1.0) > worst) worst = fabs(d - 1.0);
-        if (k < m) {
-            pairs[2 * k] = ev.i < ev.j ? ev.i : ev.j;
-            pairs[2 * k + 1] = ev.i < ev.j ? ev.j : ev.i;
-            times[k] = ev.t;
-        }
-        k++;
-    }
-    rgs_state(s, r, NULL, NULL);
-    double delta = rgs_shear_offset(s);
-    for (int i = 0; i < N; i++)
-        for (int j = i + 1; j < N; j++) {
-            double d2 = le_dist2(r[i], r[j], L, delta);
-            if (d2 < 1.0 && 1.0 - sqrt(d2) > over) over = 1.0 - sqrt(d2);
-        }
-    char msg[256];
-    CHECK(rgs_check(s, msg, sizeof msg) == RG_OK, "%s: %s", what, msg);
-    CHECK(k > m, "%s: %d collisions", what, k);
-    CHECK(worst < 1e-9, "%s: a colliding pair %.3g off contact", what, worst);
-    CHECK(over < 1e-9, "%s: a pair overlaps by %.3g", what, over);
-    free(r);
-    rgs_destroy(s);
 }
 
 /* Lees-Edwards shear in a box of LX = LY = 9 and LZ of its own: on cells
@@ -249,17 +201,12 @@ static void sheared_z_of(int N, double Lz, double cell)
     enum { M = 3000 };
     static int pr[2][2 * M];
     static double tm[2][M];
-    run_sheared(p, 40000, M, pr[0], tm[0], "sheared, automatic cells");
+    run_box(p, 40000, M, pr[0], tm[0], "sheared, automatic cells");
     p.cell = cell;
-    run_sheared(p, 40000, M, pr[1], tm[1], "sheared, wider cells");
+    run_box(p, 40000, M, pr[1], tm[1], "sheared, wider cells");
     /* round-off grows apart along the ways' own arithmetic: compare the
      * first 5 collisions a particle */
-    int bad = -1, m = 5 * N < M ? 5 * N : M;
-    for (int k = 0; k < m && bad < 0; k++)
-        if (pr[1][2 * k] != pr[0][2 * k] ||
-            pr[1][2 * k + 1] != pr[0][2 * k + 1] ||
-            fabs(tm[1][k] - tm[0][k]) > 1e-9 * (1.0 + tm[0][k]))
-            bad = k;
+    int bad = first_differing(pr[0], tm[0], pr[1], tm[1], 5 * N < M ? 5 * N : M);
     CHECK(bad < 0, "LZ %g: collision %d differs between the cell widths", Lz,
           bad);
 }
@@ -286,8 +233,8 @@ static void rate(void)
     rgs_state(s, r, v, NULL);
     double L[3];
     rgs_box(s, L);
-    CHECK(overlap(N, r, L) < 1e-9, "inserted spheres overlap by %.3g",
-          overlap(N, r, L));
+    CHECK(overlap(N, r, L, 0.0) < 1e-9, "inserted spheres overlap by %.3g",
+          overlap(N, r, L, 0.0));
     double T = 0.0;
     for (int i = 0; i < N; i++) T += rgv_norm2(v[i]) / (3.0 * N);
     rg_event ev;
@@ -344,7 +291,7 @@ static void placed(void)
                          fabs(r[i].z) <= 0.5 * L[2]);
             for (int j = i + 1; j < N; j++) {
                 double sg = 0.5 * (rgs_diameter(s, i) + rgs_diameter(s, j));
-                double d = sqrt(dist2(r[i], r[j], L));
+                double d = sqrt(dist2(r[i], r[j], L, 0.0));
                 if (sg - d > over) over = sg - d;
             }
         }
